@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.20)
+project(cairn VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CAIRN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CAIRN_BUILD_EXAMPLES "Build the example programs and command-line tools" ON)
+option(CAIRN_BUILD_BENCHMARKS "Build the benchmark executables" ON)
+option(CAIRN_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(CAIRN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(CAIRN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(glog REQUIRED)
+find_package(gflags REQUIRED)
+
+include(GNUInstallDirs)
+set(CAIRN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/cairn)
+
+add_subdirectory(core)
+add_subdirectory(factors)
+
+add_library(cairn INTERFACE)
+add_library(cairn::cairn ALIAS cairn)
+target_link_libraries(cairn INTERFACE cairn_core cairn_factors)
+set_target_properties(cairn PROPERTIES EXPORT_NAME cairn)
+
+if(CAIRN_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(CAIRN_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(CAIRN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CAIRN_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
+
+install(TARGETS cairn_core cairn_factors cairn EXPORT cairnTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY core/include/ factors/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT cairnTargets NAMESPACE cairn:: DESTINATION ${CAIRN_INSTALL_CMAKEDIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/cairnConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/cairnConfig.cmake INSTALL_DESTINATION ${CAIRN_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cairnConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cairnConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/cairnConfigVersion.cmake DESTINATION ${CAIRN_INSTALL_CMAKEDIR})

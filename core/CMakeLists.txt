@@ -1,0 +1,26 @@
+add_library(cairn_core
+  src/status.cc
+  src/vertex.cc
+  src/pose.cc
+  src/manifolds.cc
+  src/information.cc
+  src/factor_registry.cc
+  src/pose_graph.cc
+  src/text_fields.cc
+  src/graph_io.cc
+  src/parsed_graph.cc
+  src/g2o_io.cc
+  src/toro_io.cc
+  src/spanning_tree.cc
+  src/optimizer.cc
+  src/simulation.cc
+  src/json_writer.cc
+  src/atomic_file.cc
+)
+add_library(cairn::core ALIAS cairn_core)
+set_target_properties(cairn_core PROPERTIES EXPORT_NAME core OUTPUT_NAME cairn_core)
+target_include_directories(cairn_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(cairn_core PUBLIC Ceres::ceres Eigen3::Eigen PRIVATE glog::glog)
+target_compile_options(cairn_core PRIVATE -Wall -Wextra)

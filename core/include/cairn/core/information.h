@@ -1,0 +1,32 @@
+#ifndef CAIRN_CORE_INFORMATION_H_
+#define CAIRN_CORE_INFORMATION_H_
+
+#include <Eigen/Core>
+
+#include "cairn/core/status.h"
+
+namespace cairn {
+
+// Information matrices (inverse covariances) of factors.
+
+// n x n symmetric matrix from its upper triangle given row by row (g2o's file order).
+Eigen::MatrixXd UpperTriangleToSymmetric(const double* upper, int n);
+// The upper triangle of `m`, row by row.
+void SymmetricToUpperTriangle(const Eigen::MatrixXd& m, double* upper);
+
+// OK when `information` is size x size, finite, symmetric and positive definite; otherwise a
+// message saying which (e.g. "information matrix is not positive definite (min eigenvalue -3)").
+Status ValidateInformation(const Eigen::MatrixXd& information, int size);
+
+// Projects a symmetric matrix to the nearest positive-definite one with eigenvalues no smaller
+// than kInformationEigenvalueFloor * max(|largest eigenvalue|, 1). Returns true when it changed.
+constexpr double kInformationEigenvalueFloor = 1e-9;
+bool RepairInformation(Eigen::MatrixXd* information);
+
+// Upper Cholesky factor U of a positive-definite matrix (information = U^T U), used as the
+// residual weight so that |U e|^2 = e^T * information * e.
+Eigen::MatrixXd UpperCholeskyFactor(const Eigen::MatrixXd& information);
+
+}  // namespace cairn
+
+#endif  // CAIRN_CORE_INFORMATION_H_

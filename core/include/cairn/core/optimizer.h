@@ -1,0 +1,70 @@
+#ifndef CAIRN_CORE_OPTIMIZER_H_
+#define CAIRN_CORE_OPTIMIZER_H_
+
+#include <string>
+#include <vector>
+
+#include "cairn/core/pose_graph.h"
+#include "cairn/core/status.h"
+
+namespace cairn {
+
+struct OptimizerOptions {
+  enum class Algorithm {
+    kLevenbergMarquardt,
+    // Ceres has no plain Gauss-Newton: this is Levenberg-Marquardt with a trust region so large
+    // that each step is the Gauss-Newton step; a step that raises the cost is still rejected.
+    kGaussNewton,
+    kDogleg,
+  };
+  // Sparse Cholesky of the normal equations, by CHOLMOD (SuiteSparse) or Eigen's SimplicialLDLT.
+  enum class SparseLibrary { kSuiteSparse, kEigen };
+
+  Algorithm algorithm = Algorithm::kLevenbergMarquardt;
+  SparseLibrary sparse_library = SparseLibrary::kSuiteSparse;
+  int max_iterations = 100;
+  int num_threads = 1;
+  // Ceres' convergence tests (relative cost change, gradient max-norm, relative step size).
+  double function_tolerance = 1e-6;
+  double gradient_tolerance = 1e-10;
+  double parameter_tolerance = 1e-8;
+  bool verbose = false;  // Ceres' per-iteration progress on stdout
+
+  // OK, or which field is out of range.
+  Status Validate() const;
+};
+
+Status ParseAlgorithm(const std::string& name, OptimizerOptions::Algorithm* algorithm);  // lm|gn|dogleg
+Status ParseSparseLibrary(const std::string& name, OptimizerOptions::SparseLibrary* library);  // suitesparse|eigen
+const char* AlgorithmName(OptimizerOptions::Algorithm algorithm);
+
+struct OptimizerSummary {
+  int vertices = 0;
+  int factors = 0;
+  int components = 0;
+  // Vertices held constant to fix the gauge (one per component without absolute factors and
+  // without a FIX'd vertex), plus the FIX'd ones.
+  std::vector<VertexId> constant_vertices;
+  // chi2 = sum over factors of e^T * information * e (g2o's convention, twice Ceres' cost).
+  double initial_chi2 = 0.0;
+  double final_chi2 = 0.0;
+  int iterations = 0;              // Ceres iterations, the initial evaluation not counted
+  double build_seconds = 0.0;      // problem construction
+  double solve_seconds = 0.0;      // Ceres Solve
+  double total_seconds = 0.0;      // build + solve + write-back
+  std::string termination;         // Ceres' termination type: CONVERGENCE, NO_CONVERGENCE, ...
+  bool converged = false;          // termination == CONVERGENCE
+  std::string ceres_report;        // Ceres' FullReport()
+};
+
+// Optimizes the graph's estimates in place: one Ceres parameter block per vertex on its
+// manifold, gauge fixed per component (DESIGN.md), sparse normal Cholesky. Fails without
+// touching the graph on invalid options or an empty graph.
+Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSummary* summary);
+
+// chi2 of the current estimates (g2o's convention).
+Status ComputeChi2(const PoseGraph& graph, double* chi2);
+
+}  // namespace cairn
+
+#endif  // CAIRN_CORE_OPTIMIZER_H_

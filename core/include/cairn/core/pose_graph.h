@@ -1,0 +1,55 @@
+#ifndef CAIRN_CORE_POSE_GRAPH_H_
+#define CAIRN_CORE_POSE_GRAPH_H_
+
+#include <unordered_map>
+#include <vector>
+
+#include "cairn/core/factor.h"
+#include "cairn/core/factor_registry.h"
+#include "cairn/core/status.h"
+#include "cairn/core/vertex.h"
+
+namespace cairn {
+
+// Vertices (poses) and factors (measurements). Grows one vertex or factor at a time; every
+// addition is validated, so a graph never holds data Ceres would choke on.
+class PoseGraph {
+ public:
+  // `registry` describes the factor tags this graph accepts; not owned, must outlive the graph.
+  explicit PoseGraph(const FactorRegistry* registry);
+
+  // Fails on a duplicate id, a non-finite estimate or a zero quaternion; SE3 quaternions are
+  // renormalized. Only the first AmbientSize(kind) entries of `estimate` are read.
+  Status AddVertex(VertexId id, VertexKind kind, const double* estimate, bool fixed = false);
+  Status AddVertex(Vertex vertex);
+
+  // Fails on an unknown tag, a wrong number of vertices, a missing vertex or one of the wrong
+  // kind, a vertex used twice (self-loop), a wrong measurement size, non-finite values, or an
+  // information matrix that is not symmetric positive definite.
+  Status AddFactor(Factor factor);
+
+  Status SetFixed(VertexId id, bool fixed);
+  // Sets the estimate (AmbientSize(kind) values); SE3 quaternions are renormalized.
+  Status SetEstimate(VertexId id, const double* estimate);
+
+  const Vertex* FindVertex(VertexId id) const;
+  // Index of the vertex in vertices(), or -1.
+  int VertexIndex(VertexId id) const;
+  const std::vector<Vertex>& vertices() const { return vertices_; }
+  const std::vector<Factor>& factors() const { return factors_; }
+  const FactorRegistry& registry() const { return *registry_; }
+
+  // Connected components through factors of two or more vertices. Each lists vertex indices
+  // (into vertices()) in ascending id order; components are ordered by their lowest id.
+  std::vector<std::vector<int>> ConnectedComponents() const;
+
+ private:
+  const FactorRegistry* registry_;
+  std::vector<Vertex> vertices_;
+  std::vector<Factor> factors_;
+  std::unordered_map<VertexId, int> index_of_id_;
+};
+
+}  // namespace cairn
+
+#endif  // CAIRN_CORE_POSE_GRAPH_H_

@@ -1,0 +1,67 @@
+#ifndef CAIRN_CORE_SRC_PARSED_GRAPH_H_
+#define CAIRN_CORE_SRC_PARSED_GRAPH_H_
+
+#include <istream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cairn/core/graph_io.h"
+#include "cairn/core/pose_graph.h"
+#include "cairn/core/status.h"
+
+namespace cairn::internal {
+
+// What a reader parsed from a file, with line numbers, before it is checked as a graph.
+struct ParsedGraph {
+  std::string name;  // file path for messages
+  struct VertexLine {
+    Vertex vertex;
+    int line;
+    std::string tag;
+  };
+  struct FactorLine {
+    Factor factor;
+    int line;
+    std::string tag;  // as written in the file (TORO's EDGE2 becomes an EDGE_SE2 factor)
+  };
+  struct FixLine {
+    VertexId id;
+    int line;
+  };
+  std::vector<VertexLine> vertices;
+  std::vector<FactorLine> factors;
+  std::vector<FixLine> fixed;
+};
+
+// "name:line: tag" for messages.
+std::string Location(const std::string& name, int line, std::string_view tag);
+
+// Parses a factor line through the registry (the type's parse, else the default layout).
+Status ParseRegisteredFactor(const FactorType& type, const std::vector<std::string_view>& fields,
+                             Factor* factor);
+
+// Handles an unknown tag per options: an error, or a one-time warning and a skipped line.
+Status HandleUnknownTag(const std::string& name, int line, std::string_view tag,
+                        const ReadOptions& options, ReadReport* report);
+
+// Adds everything to an empty graph built on `registry`, checking every item; a file with
+// factors and no vertices gets vertices initialized along a spanning tree. On error `graph`
+// is untouched.
+Status AssembleGraph(ParsedGraph parsed, const ReadOptions& options, PoseGraph* graph,
+                     ReadReport* report);
+
+// Format-specific parsers into a ParsedGraph (g2o_io.cc, toro_io.cc).
+Status ParseG2o(std::istream& in, const FactorRegistry& registry, const ReadOptions& options,
+                ParsedGraph* parsed, ReadReport* report);
+Status ParseToro(std::istream& in, const FactorRegistry& registry, const ReadOptions& options,
+                 ParsedGraph* parsed, ReadReport* report);
+
+// g2o vertex lines (VERTEX_SE2, VERTEX_SE3:QUAT); false when `tag` is not a vertex tag.
+bool IsG2oVertexTag(std::string_view tag);
+Status ParseG2oVertex(std::string_view tag, const std::vector<std::string_view>& fields,
+                      Vertex* vertex);
+
+}  // namespace cairn::internal
+
+#endif  // CAIRN_CORE_SRC_PARSED_GRAPH_H_

@@ -1,0 +1,53 @@
+#include "cairn/core/text_fields.h"
+
+#include <charconv>
+#include <cmath>
+
+namespace cairn {
+
+std::vector<std::string_view> SplitFields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  size_t i = 0;
+  const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  while (i < line.size()) {
+    while (i < line.size() && is_space(line[i])) ++i;
+    const size_t begin = i;
+    while (i < line.size() && !is_space(line[i])) ++i;
+    if (i > begin) fields.push_back(line.substr(begin, i - begin));
+  }
+  return fields;
+}
+
+Status ParseFiniteDouble(std::string_view field, double* value) {
+  std::string_view digits = field;
+  if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+  const char* end = digits.data() + digits.size();
+  const auto result = std::from_chars(digits.data(), end, *value);
+  if (result.ec == std::errc::result_out_of_range) {
+    return Status::InvalidArgument("number out of range: '" + std::string(field) + "'");
+  }
+  if (result.ec != std::errc() || result.ptr != end || digits.empty()) {
+    return Status::InvalidArgument("not a number: '" + std::string(field) + "'");
+  }
+  if (!std::isfinite(*value)) {
+    return Status::InvalidArgument("non-finite number: '" + std::string(field) + "'");
+  }
+  return Status::Ok();
+}
+
+Status ParseVertexId(std::string_view field, VertexId* id) {
+  const char* end = field.data() + field.size();
+  const auto result = std::from_chars(field.data(), end, *id);
+  if (result.ec != std::errc() || result.ptr != end || field.empty()) {
+    return Status::InvalidArgument("not a vertex id: '" + std::string(field) + "'");
+  }
+  return Status::Ok();
+}
+
+std::string FormatDouble(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
+}  // namespace cairn

@@ -1,0 +1,155 @@
+// TORO / HOG-Man .graph format (read only):
+//   VERTEX2 id x y theta
+//   EDGE2 i j forward sideward rotate inf_ff inf_fs inf_ss inf_rr inf_fr inf_sr
+//   VERTEX3 id x y z roll pitch yaw            (R = Rz(yaw) Ry(pitch) Rx(roll))
+//   EDGE3 i j x y z roll pitch yaw + 21 upper-triangular information entries on
+//         [x y z roll pitch yaw]
+// Lines starting with '#' (e.g. HOG-Man's #LOOP / #SEQUENTIAL markers) are comments.
+//
+// EDGE2 becomes EDGE_SE2 with its information reordered to [x y theta]. EDGE3 becomes
+// EDGE_SE3:QUAT. TORO's 3D information is on [t, rpy] coordinates of the relative pose, cairn's
+// on [t, q.vec()] of the error Z^-1 * X: the translation coordinates agree, and the rotation
+// coordinates change by J = d q.vec(Z^-1 * R(rpy)) / d rpy at rpy = rpy(Z), so the information
+// becomes  Omega' = J^-T Omega J^-1  with J = blockdiag(I3, J_rpy). Near identity J_rpy ~ I/2.
+#include <array>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <ceres/jet.h>
+
+#include "cairn/core/information.h"
+#include "cairn/core/text_fields.h"
+#include "parsed_graph.h"
+
+namespace cairn::internal {
+namespace {
+
+template <typename T>
+Eigen::Quaternion<T> QuaternionFromRollPitchYaw(const T& roll, const T& pitch, const T& yaw) {
+  using Axis = Eigen::Matrix<T, 3, 1>;
+  return Eigen::Quaternion<T>(Eigen::AngleAxis<T>(yaw, Axis::UnitZ())) *
+         Eigen::Quaternion<T>(Eigen::AngleAxis<T>(pitch, Axis::UnitY())) *
+         Eigen::Quaternion<T>(Eigen::AngleAxis<T>(roll, Axis::UnitX()));
+}
+
+// J = d q.vec(Z^-1 R(rpy)) / d rpy at rpy = rpy(Z), with q.w >= 0 (true at the measurement).
+Eigen::Matrix3d RollPitchYawToErrorJacobian(const double* rpy) {
+  using Jet = ceres::Jet<double, 3>;
+  const Eigen::Quaterniond qz = QuaternionFromRollPitchYaw(rpy[0], rpy[1], rpy[2]);
+  const Eigen::Quaternion<Jet> q =
+      qz.conjugate().cast<Jet>() * QuaternionFromRollPitchYaw(Jet(rpy[0], 0), Jet(rpy[1], 1),
+                                                              Jet(rpy[2], 2));
+  Eigen::Matrix3d jacobian;
+  for (int r = 0; r < 3; ++r) jacobian.row(r) = q.vec()[r].v.transpose();
+  return jacobian;
+}
+
+Status ParseNumbers(const std::vector<std::string_view>& fields, size_t first, size_t count,
+                    double* values) {
+  for (size_t i = 0; i < count; ++i) CAIRN_RETURN_IF_ERROR(ParseFiniteDouble(fields[first + i], &values[i]));
+  return Status::Ok();
+}
+
+Status CheckFieldCount(const std::vector<std::string_view>& fields, size_t expected) {
+  if (fields.size() == expected) return Status::Ok();
+  return Status::InvalidArgument("expected " + std::to_string(expected) + " fields after the tag, got " +
+                                 std::to_string(fields.size()));
+}
+
+Status ParseVertex2(const std::vector<std::string_view>& fields, Vertex* vertex) {
+  CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, 4));
+  vertex->kind = VertexKind::kSE2;
+  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &vertex->id));
+  return ParseNumbers(fields, 1, 3, vertex->estimate.data());
+}
+
+Status ParseVertex3(const std::vector<std::string_view>& fields, Vertex* vertex) {
+  CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, 7));
+  vertex->kind = VertexKind::kSE3;
+  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &vertex->id));
+  double values[6];
+  CAIRN_RETURN_IF_ERROR(ParseNumbers(fields, 1, 6, values));
+  const Eigen::Quaterniond q = QuaternionFromRollPitchYaw(values[3], values[4], values[5]);
+  for (int i = 0; i < 3; ++i) vertex->estimate[i] = values[i];
+  for (int i = 0; i < 4; ++i) vertex->estimate[3 + i] = q.coeffs()[i];
+  return Status::Ok();
+}
+
+Status ParseEdge2(const std::vector<std::string_view>& fields, Factor* factor) {
+  CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, 11));
+  factor->tag = "EDGE_SE2";
+  factor->vertices.resize(2);
+  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &factor->vertices[0]));
+  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[1], &factor->vertices[1]));
+  factor->measurement.resize(3);
+  CAIRN_RETURN_IF_ERROR(ParseNumbers(fields, 2, 3, factor->measurement.data()));
+  double inf[6];  // ff fs ss rr fr sr
+  CAIRN_RETURN_IF_ERROR(ParseNumbers(fields, 5, 6, inf));
+  factor->information.resize(3, 3);
+  factor->information << inf[0], inf[1], inf[4],  //
+      inf[1], inf[2], inf[5],                      //
+      inf[4], inf[5], inf[3];
+  return Status::Ok();
+}
+
+Status ParseEdge3(const std::vector<std::string_view>& fields, Factor* factor) {
+  CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, 29));
+  factor->tag = "EDGE_SE3:QUAT";
+  factor->vertices.resize(2);
+  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &factor->vertices[0]));
+  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[1], &factor->vertices[1]));
+  double pose[6];
+  CAIRN_RETURN_IF_ERROR(ParseNumbers(fields, 2, 6, pose));
+  double upper[21];
+  CAIRN_RETURN_IF_ERROR(ParseNumbers(fields, 8, 21, upper));
+  const Eigen::Quaterniond q = QuaternionFromRollPitchYaw(pose[3], pose[4], pose[5]);
+  factor->measurement = {pose[0], pose[1], pose[2], q.x(), q.y(), q.z(), q.w()};
+  Eigen::Matrix<double, 6, 6> jacobian = Eigen::Matrix<double, 6, 6>::Identity();
+  jacobian.bottomRightCorner<3, 3>() = RollPitchYawToErrorJacobian(pose + 3);
+  const Eigen::Matrix<double, 6, 6> inverse = jacobian.inverse();
+  const Eigen::MatrixXd toro_information = UpperTriangleToSymmetric(upper, 6);
+  const Eigen::MatrixXd mapped = inverse.transpose() * toro_information * inverse;
+  factor->information = 0.5 * (mapped + mapped.transpose());
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status ParseToro(std::istream& in, const FactorRegistry& registry, const ReadOptions& options,
+                 ParsedGraph* parsed, ReadReport* report) {
+  std::string text;
+  int line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    const std::vector<std::string_view> fields = SplitFields(text);
+    if (fields.empty() || fields[0].front() == '#') continue;
+    const std::string_view tag = fields[0];
+    const std::vector<std::string_view> rest(fields.begin() + 1, fields.end());
+    const std::string location = Location(parsed->name, line, tag);
+    if (tag == "VERTEX2" || tag == "VERTEX3") {
+      ParsedGraph::VertexLine item{Vertex(), line, std::string(tag)};
+      CAIRN_RETURN_IF_ERROR((tag == "VERTEX2" ? ParseVertex2(rest, &item.vertex)
+                                              : ParseVertex3(rest, &item.vertex))
+                                .WithPrefix(location));
+      parsed->vertices.push_back(std::move(item));
+    } else if (tag == "EDGE2" || tag == "EDGE3") {
+      ParsedGraph::FactorLine item{Factor(), line, std::string(tag)};
+      CAIRN_RETURN_IF_ERROR(
+          (tag == "EDGE2" ? ParseEdge2(rest, &item.factor) : ParseEdge3(rest, &item.factor))
+              .WithPrefix(location));
+      if (registry.Find(item.factor.tag) == nullptr) {
+        return Status::FailedPrecondition(location + ": needs factor type " + item.factor.tag +
+                                          ", which is not registered");
+      }
+      parsed->factors.push_back(std::move(item));
+    } else {
+      CAIRN_RETURN_IF_ERROR(HandleUnknownTag(parsed->name, line, tag, options, report));
+    }
+  }
+  if (in.bad()) return Status::IoError(parsed->name + ": read failed after line " + std::to_string(line));
+  report->lines = line;
+  return Status::Ok();
+}
+
+}  // namespace cairn::internal

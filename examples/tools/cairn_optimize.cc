@@ -1,0 +1,133 @@
+// cairn_optimize: reads a pose graph (g2o or TORO), optimizes it, prints a summary and writes
+// the result. Without --input it optimizes an embedded default: a simulated noisy sphere.
+//
+//   cairn_optimize --input=sphere2500.g2o --output=out.g2o --summary_json=summary.json
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include "cairn/core/atomic_file.h"
+#include "cairn/core/graph_io.h"
+#include "cairn/core/json_writer.h"
+#include "cairn/core/optimizer.h"
+#include "cairn/core/simulation.h"
+#include "cairn/factors/builtin_factors.h"
+
+DEFINE_string(input, "", "graph file (.g2o or .graph); empty: a simulated sphere");
+DEFINE_string(output, "", "where to write the optimized graph (g2o format)");
+DEFINE_string(format, "auto", "input format: auto (from the extension), g2o, toro");
+DEFINE_int32(max_iterations, 100, "maximum solver iterations");
+DEFINE_string(solver, "lm", "lm (Levenberg-Marquardt), gn (Gauss-Newton), dogleg");
+DEFINE_string(sparse_library, "suitesparse", "sparse Cholesky: suitesparse (CHOLMOD) or eigen");
+DEFINE_int32(threads, 1, "threads for Jacobian evaluation");
+DEFINE_string(summary_json, "", "write the summary as JSON to this path");
+DEFINE_bool(verbose, false, "print Ceres' per-iteration progress");
+DEFINE_bool(skip_unknown_tags, false, "warn once per unknown tag and skip its lines");
+DEFINE_bool(repair_information, false,
+            "project information matrices that are not positive definite to the nearest "
+            "positive-definite matrix instead of rejecting the file");
+DEFINE_int32(sphere_rings, 20, "embedded default: rings of the simulated sphere");
+DEFINE_int32(sphere_poses_per_ring, 40, "embedded default: poses per ring");
+
+namespace {
+
+int Fail(const cairn::Status& status) {
+  std::cerr << "cairn_optimize: " << status.message() << "\n";
+  return 1;
+}
+
+cairn::Status LoadGraph(cairn::PoseGraph* graph, cairn::ReadReport* report, std::string* name) {
+  if (FLAGS_input.empty()) {
+    cairn::SimulationOptions simulation;
+    simulation.rings = FLAGS_sphere_rings;
+    simulation.poses_per_ring = FLAGS_sphere_poses_per_ring;
+    *name = "simulated sphere (" + std::to_string(simulation.rings) + " rings x " +
+            std::to_string(simulation.poses_per_ring) + " poses)";
+    return cairn::SimulateSphere(simulation, graph, nullptr);
+  }
+  *name = FLAGS_input;
+  cairn::GraphFormat format;
+  CAIRN_RETURN_IF_ERROR(cairn::ParseGraphFormat(FLAGS_format, &format));
+  cairn::ReadOptions options;
+  options.skip_unknown_tags = FLAGS_skip_unknown_tags;
+  options.repair_information = FLAGS_repair_information;
+  return cairn::ReadGraph(FLAGS_input, format, options, graph, report);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage("optimize a pose graph: cairn_optimize --input=FILE --output=FILE");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_logtostderr = true;
+
+  cairn::OptimizerOptions options;
+  options.max_iterations = FLAGS_max_iterations;
+  options.num_threads = FLAGS_threads;
+  options.verbose = FLAGS_verbose;
+  cairn::Status status = cairn::ParseAlgorithm(FLAGS_solver, &options.algorithm);
+  if (status.ok()) status = cairn::ParseSparseLibrary(FLAGS_sparse_library, &options.sparse_library);
+  if (status.ok()) status = options.Validate();
+  if (!status.ok()) return Fail(status);
+
+  cairn::FactorRegistry registry;
+  status = cairn::RegisterBuiltinFactors(&registry);
+  if (!status.ok()) return Fail(status);
+  cairn::PoseGraph graph(&registry);
+  cairn::ReadReport report;
+  std::string name;
+  status = LoadGraph(&graph, &report, &name);
+  if (!status.ok()) return Fail(status);
+
+  cairn::OptimizerSummary summary;
+  status = cairn::Optimize(&graph, options, &summary);
+  if (!status.ok()) return Fail(status);
+  if (!FLAGS_output.empty()) {
+    status = cairn::WriteG2o(graph, FLAGS_output);
+    if (!status.ok()) return Fail(status);
+  }
+
+  std::printf("input            %s\n", name.c_str());
+  std::printf("vertices         %d\n", summary.vertices);
+  std::printf("edges            %d\n", summary.factors);
+  std::printf("components       %d%s\n", summary.components,
+              summary.components > 1 ? " (disconnected: each has its own gauge)" : "");
+  if (report.repaired_information > 0) {
+    std::printf("repaired info    %d information matrices projected to positive definite\n",
+                report.repaired_information);
+  }
+  if (report.skipped_lines > 0) std::printf("skipped lines    %d (unknown tags)\n", report.skipped_lines);
+  if (report.vertices_from_factors) std::printf("initial guess    spanning tree (file has no vertices)\n");
+  std::printf("solver           %s\n", cairn::AlgorithmName(options.algorithm));
+  std::printf("initial chi2     %.10g\n", summary.initial_chi2);
+  std::printf("final chi2       %.10g\n", summary.final_chi2);
+  std::printf("iterations       %d\n", summary.iterations);
+  std::printf("termination      %s\n", summary.termination.c_str());
+  std::printf("solve seconds    %.4f\n", summary.solve_seconds);
+  std::printf("total seconds    %.4f\n", summary.total_seconds);
+  if (!FLAGS_output.empty()) std::printf("output           %s\n", FLAGS_output.c_str());
+
+  if (!FLAGS_summary_json.empty()) {
+    cairn::JsonObject json;
+    json.Add("input", name)
+        .Add("vertices", summary.vertices)
+        .Add("edges", summary.factors)
+        .Add("components", summary.components)
+        .Add("repaired_information", report.repaired_information)
+        .Add("solver", cairn::AlgorithmName(options.algorithm))
+        .Add("initial_chi2", summary.initial_chi2)
+        .Add("final_chi2", summary.final_chi2)
+        .Add("iterations", summary.iterations)
+        .Add("solve_seconds", summary.solve_seconds)
+        .Add("total_seconds", summary.total_seconds)
+        .Add("termination", summary.termination);
+    status = cairn::WriteFileAtomically(FLAGS_summary_json, json.ToString() + "\n");
+    if (!status.ok()) return Fail(status);
+  }
+  return 0;
+}

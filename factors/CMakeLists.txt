@@ -1,0 +1,12 @@
+add_library(cairn_factors
+  src/relative_pose_se2.cc
+  src/relative_pose_se3.cc
+  src/builtin_factors.cc
+)
+add_library(cairn::factors ALIAS cairn_factors)
+set_target_properties(cairn_factors PROPERTIES EXPORT_NAME factors OUTPUT_NAME cairn_factors)
+target_include_directories(cairn_factors PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(cairn_factors PUBLIC cairn_core PRIVATE glog::glog)
+target_compile_options(cairn_factors PRIVATE -Wall -Wextra)
