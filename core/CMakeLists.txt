@@ -16,6 +16,7 @@ add_library(cairn_core
   src/simulation.cc
   src/json_writer.cc
   src/atomic_file.cc
+  src/openmp_thread_limit.cc
 )
 add_library(cairn::core ALIAS cairn_core)
 set_target_properties(cairn_core PROPERTIES EXPORT_NAME core OUTPUT_NAME cairn_core)

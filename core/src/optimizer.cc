@@ -138,11 +138,11 @@ void ConfigureSolver(const OptimizerOptions& options, ceres::Solver::Options* so
   switch (options.algorithm) {
     case OptimizerOptions::Algorithm::kLevenbergMarquardt:
       solver->trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+      solver->initial_trust_region_radius = options.initial_trust_region_radius;
       break;
     case OptimizerOptions::Algorithm::kGaussNewton:
       solver->trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-      solver->initial_trust_region_radius = 1e12;
-      solver->max_trust_region_radius = 1e16;
+      solver->initial_trust_region_radius = solver->max_trust_region_radius;
       break;
     case OptimizerOptions::Algorithm::kDogleg:
       solver->trust_region_strategy_type = ceres::DOGLEG;
@@ -161,6 +161,9 @@ void ConfigureSolver(const OptimizerOptions& options, ceres::Solver::Options* so
 
 Status OptimizerOptions::Validate() const {
   if (max_iterations < 0) return Status::InvalidArgument("max_iterations must be >= 0");
+  if (!(initial_trust_region_radius > 0.0)) {
+    return Status::InvalidArgument("initial_trust_region_radius must be positive");
+  }
   if (num_threads < 1) return Status::InvalidArgument("num_threads must be >= 1");
   if (!(function_tolerance >= 0.0) || !(gradient_tolerance >= 0.0) || !(parameter_tolerance >= 0.0)) {
     return Status::InvalidArgument("tolerances must be non-negative numbers");

@@ -13,6 +13,7 @@
 #include "cairn/core/atomic_file.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/json_writer.h"
+#include "cairn/core/openmp_thread_limit.h"
 #include "cairn/core/optimizer.h"
 #include "cairn/core/simulation.h"
 #include "cairn/factors/builtin_factors.h"
@@ -23,9 +24,13 @@ DEFINE_string(format, "auto", "input format: auto (from the extension), g2o, tor
 DEFINE_int32(max_iterations, 100, "maximum solver iterations");
 DEFINE_string(solver, "lm", "lm (Levenberg-Marquardt), gn (Gauss-Newton), dogleg");
 DEFINE_string(sparse_library, "suitesparse", "sparse Cholesky: suitesparse (CHOLMOD) or eigen");
+DEFINE_double(function_tolerance, cairn::OptimizerOptions().function_tolerance,
+              "stop when the relative cost change of a step falls below this");
+DEFINE_double(initial_trust_region_radius, cairn::OptimizerOptions().initial_trust_region_radius,
+              "Levenberg-Marquardt's initial trust region radius");
 DEFINE_int32(threads, 1, "threads for Jacobian evaluation");
 DEFINE_string(summary_json, "", "write the summary as JSON to this path");
-DEFINE_bool(verbose, false, "print Ceres' per-iteration progress");
+DEFINE_bool(verbose, false, "print Ceres' per-iteration progress and its full report");
 DEFINE_bool(skip_unknown_tags, false, "warn once per unknown tag and skip its lines");
 DEFINE_bool(repair_information, false,
             "project information matrices that are not positive definite to the nearest "
@@ -61,6 +66,7 @@ cairn::Status LoadGraph(cairn::PoseGraph* graph, cairn::ReadReport* report, std:
 }  // namespace
 
 int main(int argc, char** argv) {
+  cairn::ReexecWithOpenMpThreadLimit(argv);
   gflags::SetUsageMessage("optimize a pose graph: cairn_optimize --input=FILE --output=FILE");
   gflags::ParseCommandLineFlags(&argc, &argv, true);
   google::InitGoogleLogging(argv[0]);
@@ -69,6 +75,8 @@ int main(int argc, char** argv) {
   cairn::OptimizerOptions options;
   options.max_iterations = FLAGS_max_iterations;
   options.num_threads = FLAGS_threads;
+  options.function_tolerance = FLAGS_function_tolerance;
+  options.initial_trust_region_radius = FLAGS_initial_trust_region_radius;
   options.verbose = FLAGS_verbose;
   cairn::Status status = cairn::ParseAlgorithm(FLAGS_solver, &options.algorithm);
   if (status.ok()) status = cairn::ParseSparseLibrary(FLAGS_sparse_library, &options.sparse_library);
@@ -111,6 +119,7 @@ int main(int argc, char** argv) {
   std::printf("solve seconds    %.4f\n", summary.solve_seconds);
   std::printf("total seconds    %.4f\n", summary.total_seconds);
   if (!FLAGS_output.empty()) std::printf("output           %s\n", FLAGS_output.c_str());
+  if (FLAGS_verbose) std::printf("%s\n", summary.ceres_report.c_str());
 
   if (!FLAGS_summary_json.empty()) {
     cairn::JsonObject json;

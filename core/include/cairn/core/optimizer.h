@@ -23,9 +23,16 @@ struct OptimizerOptions {
   Algorithm algorithm = Algorithm::kLevenbergMarquardt;
   SparseLibrary sparse_library = SparseLibrary::kSuiteSparse;
   int max_iterations = 100;
+  // Levenberg-Marquardt's starting trust region (1 / initial damping, relative to the scaled
+  // diagonal of J^T J). cairn starts large, i.e. with Gauss-Newton-like steps, and LM shrinks
+  // the region as soon as a step fails. Measured (docs/benchmarks.md): Ceres' default 1e4 takes
+  // 19 iterations on sphere2500, 29 on parking-garage, 382 on MIT; 1e10 takes 7, 4 and 47.
+  double initial_trust_region_radius = 1e10;
   int num_threads = 1;
   // Ceres' convergence tests (relative cost change, gradient max-norm, relative step size).
-  double function_tolerance = 1e-6;
+  // Tighter than Ceres' 1e-6 default: near the optimum steps converge quadratically, so the
+  // extra digits cost about one iteration (intel: 45.004727 at 1e-6, 45.004696 at 1e-10).
+  double function_tolerance = 1e-10;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;
   bool verbose = false;  // Ceres' per-iteration progress on stdout
