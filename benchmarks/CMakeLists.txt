@@ -1,1 +1,22 @@
+# Benchmarks: whole problems on the public datasets (cairn_bench_batch --data_dir=...) and
+# per-edge factor costs (cairn_micro_factors). Sources include "benchmarks/..." from the root.
 
+# The plain Ceres yardstick (Ceres' examples/slam style, g2o's error), shared by both.
+add_library(cairn_ceres_baseline STATIC ceres_baseline.cc)
+target_include_directories(cairn_ceres_baseline PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cairn_ceres_baseline PUBLIC cairn::core Ceres::ceres Eigen3::Eigen)
+target_compile_options(cairn_ceres_baseline PRIVATE -Wall -Wextra)
+
+add_executable(cairn_bench_batch cairn_bench_batch.cc batch_row.cc dataset_files.cc)
+target_link_libraries(cairn_bench_batch PRIVATE cairn_ceres_baseline cairn::cairn gflags glog::glog)
+target_compile_options(cairn_bench_batch PRIVATE -Wall -Wextra)
+
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(cairn_micro_factors cairn_micro_factors.cc)
+  target_link_libraries(cairn_micro_factors PRIVATE cairn_ceres_baseline cairn::factors
+                        benchmark::benchmark)
+  target_compile_options(cairn_micro_factors PRIVATE -Wall -Wextra)
+else()
+  message(STATUS "Google Benchmark not found: cairn_micro_factors is not built")
+endif()

@@ -204,6 +204,10 @@ const char* AlgorithmName(OptimizerOptions::Algorithm algorithm) {
   return "?";
 }
 
+const char* SparseLibraryName(OptimizerOptions::SparseLibrary library) {
+  return library == OptimizerOptions::SparseLibrary::kSuiteSparse ? "suitesparse" : "eigen";
+}
+
 Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
   CAIRN_RETURN_IF_ERROR(options.Validate());

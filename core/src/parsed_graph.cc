@@ -80,7 +80,12 @@ Status AssembleGraph(ParsedGraph parsed, const ReadOptions& options, PoseGraph* 
       ++report->repaired_information;
       item.factor.source_text.clear();  // the line no longer says what the factor holds
     }
-    CAIRN_RETURN_IF_ERROR(assembled.AddFactor(std::move(item.factor)).WithPrefix(location));
+    // AddFactor's messages start with the factor's tag; name the file's tag only if it differs
+    // (TORO's EDGE2 is read as EDGE_SE2).
+    const std::string prefix = item.tag == item.factor.tag
+                                   ? parsed.name + ":" + std::to_string(item.line)
+                                   : location + " (as " + item.factor.tag + ")";
+    CAIRN_RETURN_IF_ERROR(assembled.AddFactor(std::move(item.factor)).WithPrefix(prefix));
   }
   for (const ParsedGraph::FixLine& item : parsed.fixed) {
     CAIRN_RETURN_IF_ERROR(

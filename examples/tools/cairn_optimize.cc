@@ -16,11 +16,16 @@
 #include "cairn/core/openmp_thread_limit.h"
 #include "cairn/core/optimizer.h"
 #include "cairn/core/simulation.h"
+#include "cairn/core/spanning_tree.h"
 #include "cairn/factors/builtin_factors.h"
 
 DEFINE_string(input, "", "graph file (.g2o or .graph); empty: a simulated sphere");
 DEFINE_string(output, "", "where to write the optimized graph (g2o format)");
 DEFINE_string(format, "auto", "input format: auto (from the extension), g2o, toro");
+DEFINE_string(init, "file",
+              "initial guess: file (the file's vertices) or spanning_tree (compose measurements "
+              "along a BFS tree from each component's gauge vertex); edges-only files always "
+              "get spanning_tree");
 DEFINE_int32(max_iterations, 100, "maximum solver iterations");
 DEFINE_string(solver, "lm", "lm (Levenberg-Marquardt), gn (Gauss-Newton), dogleg");
 DEFINE_string(sparse_library, "suitesparse", "sparse Cholesky: suitesparse (CHOLMOD) or eigen");
@@ -60,7 +65,11 @@ cairn::Status LoadGraph(cairn::PoseGraph* graph, cairn::ReadReport* report, std:
   cairn::ReadOptions options;
   options.skip_unknown_tags = FLAGS_skip_unknown_tags;
   options.repair_information = FLAGS_repair_information;
-  return cairn::ReadGraph(FLAGS_input, format, options, graph, report);
+  CAIRN_RETURN_IF_ERROR(cairn::ReadGraph(FLAGS_input, format, options, graph, report));
+  if (FLAGS_init == "spanning_tree" && !report->vertices_from_factors) {
+    return cairn::InitializeFromSpanningTree(graph);
+  }
+  return cairn::Status::Ok();
 }
 
 }  // namespace
@@ -79,6 +88,9 @@ int main(int argc, char** argv) {
   options.initial_trust_region_radius = FLAGS_initial_trust_region_radius;
   options.verbose = FLAGS_verbose;
   cairn::Status status = cairn::ParseAlgorithm(FLAGS_solver, &options.algorithm);
+  if (status.ok() && FLAGS_init != "file" && FLAGS_init != "spanning_tree") {
+    status = cairn::Status::InvalidArgument("unknown --init '" + FLAGS_init + "' (file, spanning_tree)");
+  }
   if (status.ok()) status = cairn::ParseSparseLibrary(FLAGS_sparse_library, &options.sparse_library);
   if (status.ok()) status = options.Validate();
   if (!status.ok()) return Fail(status);
@@ -110,7 +122,11 @@ int main(int argc, char** argv) {
                 report.repaired_information);
   }
   if (report.skipped_lines > 0) std::printf("skipped lines    %d (unknown tags)\n", report.skipped_lines);
-  if (report.vertices_from_factors) std::printf("initial guess    spanning tree (file has no vertices)\n");
+  if (report.vertices_from_factors) {
+    std::printf("initial guess    spanning tree (file has no vertices)\n");
+  } else if (FLAGS_init == "spanning_tree") {
+    std::printf("initial guess    spanning tree (--init)\n");
+  }
   std::printf("solver           %s\n", cairn::AlgorithmName(options.algorithm));
   std::printf("initial chi2     %.10g\n", summary.initial_chi2);
   std::printf("final chi2       %.10g\n", summary.final_chi2);

@@ -43,7 +43,8 @@ struct OptimizerOptions {
 
 Status ParseAlgorithm(const std::string& name, OptimizerOptions::Algorithm* algorithm);  // lm|gn|dogleg
 Status ParseSparseLibrary(const std::string& name, OptimizerOptions::SparseLibrary* library);  // suitesparse|eigen
-const char* AlgorithmName(OptimizerOptions::Algorithm algorithm);
+const char* AlgorithmName(OptimizerOptions::Algorithm algorithm);          // inverse of ParseAlgorithm
+const char* SparseLibraryName(OptimizerOptions::SparseLibrary library);  // inverse of ParseSparseLibrary
 
 struct OptimizerSummary {
   int vertices = 0;

@@ -1,0 +1,234 @@
+// cairn_bench_batch: for every pose-graph file in a directory, optimizes it with cairn and with a
+// plain Ceres baseline (benchmarks/ceres_baseline.h) in the same process, and prints a table of
+// chi2, iterations, solve time, speedup and peak memory; --json writes the rows.
+//
+//   cairn_bench_batch --data_dir=DIR [--datasets=sphere2500,intel] [--json=PATH] [--threads=N]
+//
+// Each file is read once; cairn optimizes a copy, the baseline its own copy of the poses, so both
+// start from the file's estimates. Times are Ceres' total_time_in_seconds (solve only). A file
+// that fails to read is reported with its error and the run goes on; the exit code is non-zero
+// only for bad flags (or an unwritable --json path).
+#include <sys/resource.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <ceres/version.h>
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include "benchmarks/batch_row.h"
+#include "benchmarks/ceres_baseline.h"
+#include "benchmarks/dataset_files.h"
+#include "cairn/core/atomic_file.h"
+#include "cairn/core/graph_io.h"
+#include "cairn/core/openmp_thread_limit.h"
+#include "cairn/core/optimizer.h"
+#include "cairn/factors/builtin_factors.h"
+
+namespace {
+
+const cairn::OptimizerOptions kDefaultOptions;
+const cairn::ReadOptions kDefaultReadOptions;
+
+}  // namespace
+
+DEFINE_string(data_dir, "", "directory of the datasets (.g2o and .graph files); required");
+DEFINE_string(datasets, "",
+              "comma-separated base names to run (e.g. sphere2500,intel); empty: all");
+DEFINE_string(json, "", "write the rows as a JSON array to this path (atomically)");
+DEFINE_string(solver, cairn::AlgorithmName(kDefaultOptions.algorithm),
+              "cairn's algorithm: lm, gn, dogleg");
+DEFINE_string(sparse_library, cairn::SparseLibraryName(kDefaultOptions.sparse_library),
+              "cairn's sparse Cholesky: suitesparse or eigen (the baseline keeps Ceres' default)");
+DEFINE_int32(threads, kDefaultOptions.num_threads,
+             "threads for cairn and, so that speedup compares like with like, the baseline");
+DEFINE_int32(max_iterations, kDefaultOptions.max_iterations,
+             "cairn's maximum iterations (the baseline keeps the Ceres examples' 200)");
+DEFINE_bool(repair_information, kDefaultReadOptions.repair_information,
+            "project non-positive-definite information matrices instead of rejecting the file");
+DEFINE_bool(skip_unknown_tags, kDefaultReadOptions.skip_unknown_tags,
+            "warn once per unknown tag and skip its lines instead of rejecting the file");
+
+namespace {
+
+// Relative final-chi2 difference under which cairn and the baseline count as agreeing.
+constexpr double kAgreementTolerance = 1e-6;
+
+int BadFlags(const std::string& message) {
+  std::fprintf(stderr, "cairn_bench_batch: %s\n", message.c_str());
+  return 1;
+}
+
+// Peak resident set size of the process so far, in MB (Linux reports ru_maxrss in KB).
+double PeakRssMegabytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+void AppendError(const std::string& message, cairn::internal::BatchRow* row) {
+  row->error += (row->error.empty() ? "" : "; ") + message;
+}
+
+void RunCairn(const cairn::PoseGraph& graph, const cairn::OptimizerOptions& options,
+              cairn::internal::BatchRow* row) {
+  cairn::PoseGraph copy = graph;
+  cairn::OptimizerSummary summary;
+  const cairn::Status status = cairn::Optimize(&copy, options, &summary);
+  if (!status.ok() && summary.termination.empty()) {  // failed before solving
+    AppendError("cairn: " + status.message(), row);
+    return;
+  }
+  if (!status.ok()) AppendError("cairn: " + status.message(), row);
+  row->initial_chi2 = summary.initial_chi2;
+  row->final_chi2 = summary.final_chi2;
+  row->iterations = summary.iterations;
+  row->solve_seconds = summary.solve_seconds;
+  row->termination = summary.termination;
+}
+
+void RunBaseline(const cairn::PoseGraph& graph,
+                 const cairn::internal::CeresBaselineOptions& options,
+                 cairn::internal::BatchRow* row) {
+  cairn::internal::CeresBaselineSummary summary;
+  const cairn::Status status = cairn::internal::SolveCeresBaseline(graph, options, &summary);
+  if (!status.ok() && summary.termination.empty()) {
+    AppendError("baseline: " + status.message(), row);
+    return;
+  }
+  if (!status.ok()) AppendError("baseline: " + status.message(), row);
+  row->baseline_initial_chi2 = summary.initial_chi2;
+  row->baseline_final_chi2 = summary.final_chi2;
+  row->baseline_iterations = summary.iterations;
+  row->baseline_solve_seconds = summary.solve_seconds;
+  row->baseline_termination = summary.termination;
+}
+
+cairn::internal::BatchRow RunDataset(
+    const cairn::internal::DatasetFile& dataset, const cairn::FactorRegistry& registry,
+    const cairn::ReadOptions& read_options, const cairn::OptimizerOptions& options,
+    const cairn::internal::CeresBaselineOptions& baseline_options) {
+  cairn::internal::BatchRow row;
+  row.dataset = dataset.name;
+  row.path = dataset.path;
+  if (dataset.path.empty()) {
+    row.error = "no .g2o or .graph file named '" + dataset.name + "' in " + FLAGS_data_dir;
+    return row;
+  }
+  cairn::PoseGraph graph(&registry);
+  cairn::ReadReport report;
+  const cairn::Status status =
+      cairn::ReadGraph(dataset.path, cairn::GraphFormat::kAuto, read_options, &graph, &report);
+  if (!status.ok()) {
+    row.error = status.message();
+    row.peak_rss_mb = PeakRssMegabytes();
+    return row;
+  }
+  row.read_ok = true;
+  row.vertices = static_cast<int>(graph.vertices().size());
+  row.edges = static_cast<int>(graph.factors().size());
+  row.repaired_information = report.repaired_information;
+  row.skipped_lines = report.skipped_lines;
+  row.vertices_from_factors = report.vertices_from_factors;
+  RunCairn(graph, options, &row);
+  RunBaseline(graph, baseline_options, &row);
+  row.peak_rss_mb = PeakRssMegabytes();
+  return row;
+}
+
+// Says, after the table, where cairn and the baseline disagree or did not both converge.
+void PrintAgreement(const std::vector<cairn::internal::BatchRow>& rows) {
+  int compared = 0;
+  for (const cairn::internal::BatchRow& row : rows) {
+    if (!row.read_ok) continue;
+    ++compared;
+    const double initial_difference = cairn::internal::BatchRow::Chi2RelativeDifference(
+        row.initial_chi2, row.baseline_initial_chi2);
+    if (!(initial_difference <= 1e-9)) {
+      std::printf(
+          "note: %s: initial chi2 differs (cairn %.12g, baseline %.12g): not the same error\n",
+          row.dataset.c_str(), row.initial_chi2, row.baseline_initial_chi2);
+    }
+    const bool both_converged =
+        row.termination == "CONVERGENCE" && row.baseline_termination == "CONVERGENCE";
+    const double difference = row.FinalChi2RelativeDifference();
+    if (!(difference <= kAgreementTolerance)) {
+      std::printf("note: %s: final chi2 differs by %.2e relative (cairn %s, baseline %s)\n",
+                  row.dataset.c_str(), difference, row.termination.c_str(),
+                  row.baseline_termination.c_str());
+    } else if (!both_converged) {
+      std::printf("note: %s: final chi2 agrees but termination is cairn %s, baseline %s\n",
+                  row.dataset.c_str(), row.termination.c_str(), row.baseline_termination.c_str());
+    }
+  }
+  std::printf("compared %d dataset(s); agreement tolerance %.0e relative on final chi2\n", compared,
+              kAgreementTolerance);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // As cairn's other executables: caps CHOLMOD's OpenMP team (both solvers use CHOLMOD).
+  cairn::ReexecWithOpenMpThreadLimit(argv);
+  gflags::SetUsageMessage(
+      "cairn vs. a plain Ceres baseline on pose-graph datasets:\n"
+      "  cairn_bench_batch --data_dir=DIR [--datasets=a,b] [--json=PATH] [--threads=N]");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_logtostderr = true;
+
+  if (argc > 1) return BadFlags(std::string("unexpected argument '") + argv[1] + "'");
+  if (FLAGS_data_dir.empty()) return BadFlags("--data_dir is required");
+  cairn::OptimizerOptions options;
+  options.max_iterations = FLAGS_max_iterations;
+  options.num_threads = FLAGS_threads;
+  cairn::Status status = cairn::ParseAlgorithm(FLAGS_solver, &options.algorithm);
+  if (status.ok())
+    status = cairn::ParseSparseLibrary(FLAGS_sparse_library, &options.sparse_library);
+  if (status.ok()) status = options.Validate();
+  if (!status.ok()) return BadFlags(status.message());
+  cairn::internal::CeresBaselineOptions baseline_options;
+  baseline_options.num_threads = FLAGS_threads;
+  cairn::ReadOptions read_options;
+  read_options.repair_information = FLAGS_repair_information;
+  read_options.skip_unknown_tags = FLAGS_skip_unknown_tags;
+
+  std::vector<cairn::internal::DatasetFile> datasets;
+  status = cairn::internal::FindDatasets(
+      FLAGS_data_dir, cairn::internal::SplitDatasetNames(FLAGS_datasets), &datasets);
+  if (!status.ok()) return BadFlags("--data_dir: " + status.message());
+
+  cairn::FactorRegistry registry;
+  status = cairn::RegisterBuiltinFactors(&registry);
+  CHECK(status.ok()) << status.message();  // built-ins into an empty registry cannot clash
+
+  const char* omp_thread_limit = std::getenv("OMP_THREAD_LIMIT");
+  std::printf(
+      "Ceres %s; cairn: %s, %s, max %d iterations; baseline: LM, SPARSE_NORMAL_CHOLESKY, "
+      "max %d iterations; %d thread(s); OMP_THREAD_LIMIT=%s\n",
+      CERES_VERSION_STRING, cairn::AlgorithmName(options.algorithm),
+      cairn::SparseLibraryName(options.sparse_library), options.max_iterations,
+      baseline_options.max_num_iterations, options.num_threads,
+      omp_thread_limit == nullptr ? "unset" : omp_thread_limit);
+  std::printf("%s\n", cairn::internal::FormatTableHeader().c_str());
+  std::fflush(stdout);
+  std::vector<cairn::internal::BatchRow> rows;
+  for (const cairn::internal::DatasetFile& dataset : datasets) {
+    rows.push_back(RunDataset(dataset, registry, read_options, options, baseline_options));
+    std::printf("%s\n", cairn::internal::FormatTableRow(rows.back()).c_str());
+    std::fflush(stdout);
+  }
+  if (datasets.empty()) std::printf("(no .g2o or .graph files in %s)\n", FLAGS_data_dir.c_str());
+  PrintAgreement(rows);
+
+  if (!FLAGS_json.empty()) {
+    status = cairn::WriteFileAtomically(FLAGS_json, cairn::internal::FormatJson(rows));
+    if (!status.ok()) return BadFlags("--json: " + status.message());
+    std::printf("wrote %s\n", FLAGS_json.c_str());
+  }
+  return 0;
+}

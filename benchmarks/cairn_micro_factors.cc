@@ -1,0 +1,197 @@
+// cairn_micro_factors: the cost of one CostFunction::Evaluate() with Jacobians, per edge, for
+// cairn's relative-pose factors (one ambient block per pose: SE2 [x y theta], SE3
+// [x y z qx qy qz qw]) and for the Ceres-example-style baseline's (SE2: x, y, yaw blocks; SE3:
+// position and quaternion blocks). Both compute g2o's error, so their residuals and ambient
+// Jacobians are the same numbers; main() checks that before timing. Only Evaluate() is timed:
+// the manifold's PlusJacobian, which Ceres applies on top in a solve, is not.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <benchmark/benchmark.h>
+#include <ceres/cost_function.h>
+
+#include "benchmarks/ceres_baseline.h"
+#include "cairn/core/pose.h"
+#include "cairn/factors/relative_pose_se2.h"
+#include "cairn/factors/relative_pose_se3.h"
+
+namespace {
+
+// A fixed, generic edge: poses away from identity, a measurement near their relative pose (so
+// the error is small but non-zero) and a dense, well-conditioned information matrix.
+template <int kSize>
+Eigen::Matrix<double, kSize, kSize> DenseInformation() {
+  Eigen::Matrix<double, kSize, kSize> a;
+  for (int i = 0; i < kSize; ++i) {
+    for (int j = 0; j < kSize; ++j) a(i, j) = std::sin(1.0 + 3 * i + 7 * j);
+  }
+  return a * a.transpose() + 10.0 * Eigen::Matrix<double, kSize, kSize>::Identity();
+}
+
+struct SE2Edge {
+  double a[3] = {1.0, -2.0, 0.7};
+  double b[3] = {2.5, -1.0, 2.9};
+  cairn::SE2 measurement = cairn::SE2(1.4, -0.6, 2.1);
+  Eigen::Matrix3d information = DenseInformation<3>();
+};
+
+struct SE3Edge {
+  double a[7];
+  double b[7];
+  cairn::SE3 measurement;
+  Eigen::Matrix<double, 6, 6> information = DenseInformation<6>();
+
+  SE3Edge() {
+    const cairn::SE3 pose_a(
+        Eigen::Vector3d(1.0, -2.0, 0.5),
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())));
+    const cairn::SE3 pose_b(
+        Eigen::Vector3d(2.5, -1.0, 0.9),
+        Eigen::Quaterniond(Eigen::AngleAxisd(1.9, Eigen::Vector3d(-1, 0, 2).normalized())));
+    pose_a.ToArray(a);
+    pose_b.ToArray(b);
+    const cairn::SE3 noise(
+        Eigen::Vector3d(0.01, -0.02, 0.03),
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.02, Eigen::Vector3d(0, 1, 1).normalized())));
+    measurement = pose_a.Between(pose_b) * noise;
+  }
+};
+
+// Storage for one Evaluate() call: parameter pointers and a Jacobian per block.
+class Evaluation {
+ public:
+  Evaluation(const ceres::CostFunction& cost, std::vector<const double*> parameters)
+      : cost_(cost), parameters_(std::move(parameters)), residuals_(cost.num_residuals()) {
+    for (int size : cost.parameter_block_sizes()) {
+      jacobian_storage_.emplace_back(cost.num_residuals() * size);
+    }
+    for (std::vector<double>& jacobian : jacobian_storage_) jacobians_.push_back(jacobian.data());
+  }
+
+  bool Run() { return cost_.Evaluate(parameters_.data(), residuals_.data(), jacobians_.data()); }
+  const std::vector<double>& residuals() const { return residuals_; }
+  // d residual(r) / d (ambient parameter k), k counting through the blocks in order.
+  double Jacobian(int r, int k) const {
+    for (size_t block = 0; block < jacobian_storage_.size(); ++block) {
+      const int size = cost_.parameter_block_sizes()[block];
+      if (k < size) return jacobian_storage_[block][r * size + k];
+      k -= size;
+    }
+    return NAN;
+  }
+  int ambient_size() const {
+    int sum = 0;
+    for (int size : cost_.parameter_block_sizes()) sum += size;
+    return sum;
+  }
+
+ private:
+  const ceres::CostFunction& cost_;
+  std::vector<const double*> parameters_;
+  std::vector<double> residuals_;
+  std::vector<std::vector<double>> jacobian_storage_;
+  std::vector<double*> jacobians_;
+};
+
+std::unique_ptr<ceres::CostFunction> CairnSE2(const SE2Edge& e) {
+  return cairn::MakeRelativePoseSE2Cost(e.measurement, e.information);
+}
+std::unique_ptr<ceres::CostFunction> BaselineSE2(const SE2Edge& e) {
+  return cairn::internal::MakeBaselineSE2Cost(
+      Eigen::Vector3d(e.measurement.t.x(), e.measurement.t.y(), e.measurement.theta),
+      e.information);
+}
+std::unique_ptr<ceres::CostFunction> CairnSE3(const SE3Edge& e) {
+  return cairn::MakeRelativePoseSE3Cost(e.measurement, e.information);
+}
+std::unique_ptr<ceres::CostFunction> BaselineSE3(const SE3Edge& e) {
+  return cairn::internal::MakeBaselineSE3Cost(e.measurement.t, e.measurement.q, e.information);
+}
+
+// cairn: one block per pose; baseline: the same ambient values split into the example's blocks.
+std::vector<const double*> CairnBlocks(const double* a, const double* b) { return {a, b}; }
+std::vector<const double*> BaselineSE2Blocks(const SE2Edge& e) {
+  return {e.a, e.a + 1, e.a + 2, e.b, e.b + 1, e.b + 2};
+}
+std::vector<const double*> BaselineSE3Blocks(const SE3Edge& e) {
+  return {e.a, e.a + 3, e.b, e.b + 3};
+}
+
+void TimeEvaluate(benchmark::State& state, const ceres::CostFunction& cost,
+                  std::vector<const double*> blocks) {
+  Evaluation evaluation(cost, std::move(blocks));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(evaluation.Run());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());  // items = edges
+}
+
+void BM_CairnSE2(benchmark::State& state) {
+  const SE2Edge edge;
+  TimeEvaluate(state, *CairnSE2(edge), CairnBlocks(edge.a, edge.b));
+}
+void BM_BaselineSE2(benchmark::State& state) {
+  const SE2Edge edge;
+  TimeEvaluate(state, *BaselineSE2(edge), BaselineSE2Blocks(edge));
+}
+void BM_CairnSE3(benchmark::State& state) {
+  const SE3Edge edge;
+  TimeEvaluate(state, *CairnSE3(edge), CairnBlocks(edge.a, edge.b));
+}
+void BM_BaselineSE3(benchmark::State& state) {
+  const SE3Edge edge;
+  TimeEvaluate(state, *BaselineSE3(edge), BaselineSE3Blocks(edge));
+}
+BENCHMARK(BM_CairnSE2);
+BENCHMARK(BM_BaselineSE2);
+BENCHMARK(BM_CairnSE3);
+BENCHMARK(BM_BaselineSE3);
+
+// Largest difference between the two costs' residuals and ambient Jacobians; 0 up to rounding.
+double MaxDifference(const ceres::CostFunction& cairn_cost, std::vector<const double*> cairn_blocks,
+                     const ceres::CostFunction& baseline_cost,
+                     std::vector<const double*> baseline_blocks) {
+  Evaluation x(cairn_cost, std::move(cairn_blocks));
+  Evaluation y(baseline_cost, std::move(baseline_blocks));
+  if (!x.Run() || !y.Run() || x.ambient_size() != y.ambient_size()) return INFINITY;
+  double difference = 0.0;
+  for (size_t r = 0; r < x.residuals().size(); ++r) {
+    difference = std::max(difference, std::abs(x.residuals()[r] - y.residuals()[r]));
+    for (int k = 0; k < x.ambient_size(); ++k) {
+      difference = std::max(difference, std::abs(x.Jacobian(r, k) - y.Jacobian(r, k)));
+    }
+  }
+  return difference;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  const SE2Edge se2;
+  const SE3Edge se3;
+  const double se2_difference = MaxDifference(*CairnSE2(se2), CairnBlocks(se2.a, se2.b),
+                                              *BaselineSE2(se2), BaselineSE2Blocks(se2));
+  const double se3_difference = MaxDifference(*CairnSE3(se3), CairnBlocks(se3.a, se3.b),
+                                              *BaselineSE3(se3), BaselineSE3Blocks(se3));
+  std::printf(
+      "cairn vs baseline, max |difference| of residuals and ambient Jacobians: "
+      "SE2 %.2e, SE3 %.2e\n",
+      se2_difference, se3_difference);
+  std::fflush(stdout);
+  if (!(se2_difference < 1e-9 && se3_difference < 1e-9)) {
+    std::fprintf(stderr, "cairn_micro_factors: cairn and baseline costs differ; not timing\n");
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
