@@ -30,7 +30,8 @@ std::string Count(int value, int width) {
 }
 
 // Column layout shared by the header and the rows.
-constexpr char kHeaderFormat[] = "%-18s %6s %6s %13s %16s %16s %6s %6s %9s %9s %7s %-29s %8s %9s";
+constexpr char kHeaderFormat[] =
+    "%-18s %6s %6s %13s %16s %16s %6s %6s %9s %9s %7s %9s %9s %7s %-29s %8s %9s";
 
 // null for unknown values, so consumers do not mistake -1 or NaN for a measurement.
 void AddCount(const std::string& key, int value, JsonObject* json) {
@@ -49,7 +50,8 @@ double BatchRow::Chi2RelativeDifference(double a, double b) {
 
 std::string FormatTableHeader() {
   return Format(kHeaderFormat, "dataset", "V", "E", "initial chi2", "final chi2 cairn",
-                "final chi2 base", "it c", "it b", "solve c s", "solve b s", "speedup",
+                "final chi2 base", "it c", "it b", "solve c s", "solve b s", "speedup", "common c", "common b",
+                "speedup",
                 "termination cairn/base", "RSS MB", "chi2 rdiff");
 }
 
@@ -63,7 +65,9 @@ std::string FormatTableRow(const BatchRow& row) {
       " " + Number(row.baseline_final_chi2, 16, "%*.10g") + " " + Count(row.iterations, 6) + " " +
       Count(row.baseline_iterations, 6) + " " + Number(row.solve_seconds, 9, "%*.4f") + " " +
       Number(row.baseline_solve_seconds, 9, "%*.4f") + " " + Number(row.Speedup(), 7, "%*.2f") +
-      " " + Format("%-29s ", termination.c_str()) + Number(row.peak_rss_mb, 8, "%*.1f") + " " +
+      " " + Number(row.seconds_to_common, 9, "%*.4f") + " " +
+      Number(row.baseline_seconds_to_common, 9, "%*.4f") + " " +
+      Number(row.SpeedupToCommon(), 7, "%*.2f") + " " + Format("%-29s ", termination.c_str()) + Number(row.peak_rss_mb, 8, "%*.1f") + " " +
       Number(row.FinalChi2RelativeDifference(), 9, "%*.1e");
   if (!row.error.empty()) line += "  error: " + row.error;
   return line;
@@ -87,6 +91,10 @@ std::string FormatJson(const std::vector<BatchRow>& rows) {
     json.Add("solve_seconds", row.solve_seconds)
         .Add("baseline_solve_seconds", row.baseline_solve_seconds)
         .Add("speedup", row.Speedup())
+        .Add("common_chi2", row.common_chi2)
+        .Add("seconds_to_common_chi2", row.seconds_to_common)
+        .Add("baseline_seconds_to_common_chi2", row.baseline_seconds_to_common)
+        .Add("speedup_to_common_chi2", row.SpeedupToCommon())
         .Add("peak_rss_mb", row.peak_rss_mb)
         .Add("termination", row.termination)
         .Add("baseline_termination", row.baseline_termination)

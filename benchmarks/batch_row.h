@@ -36,9 +36,15 @@ struct BatchRow {
   double baseline_solve_seconds = kUnknown;
   std::string termination;
   std::string baseline_termination;
+  // Time each solver took to first reach the worse of the two final chi2 (so a solver that
+  // converges further is not charged for the extra digits): "time to the common chi2".
+  double common_chi2 = kUnknown;
+  double seconds_to_common = kUnknown;
+  double baseline_seconds_to_common = kUnknown;
   double peak_rss_mb = kUnknown;  // process peak so far (getrusage ru_maxrss), after this dataset
 
   double Speedup() const { return baseline_solve_seconds / solve_seconds; }  // > 1: cairn faster
+  double SpeedupToCommon() const { return baseline_seconds_to_common / seconds_to_common; }
   double FinalChi2RelativeDifference() const {
     return Chi2RelativeDifference(final_chi2, baseline_final_chi2);
   }

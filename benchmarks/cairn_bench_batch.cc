@@ -10,9 +10,11 @@
 // only for bad flags (or an unwritable --json path).
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,6 +50,8 @@ DEFINE_int32(threads, kDefaultOptions.num_threads,
              "threads for cairn and, so that speedup compares like with like, the baseline");
 DEFINE_int32(max_iterations, kDefaultOptions.max_iterations,
              "cairn's maximum iterations (the baseline keeps the Ceres examples' 200)");
+DEFINE_int32(repetitions, 3,
+             "solves per dataset and solver, alternating which goes first; the fastest counts");
 DEFINE_bool(repair_information, kDefaultReadOptions.repair_information,
             "project non-positive-definite information matrices instead of rejecting the file");
 DEFINE_bool(skip_unknown_tags, kDefaultReadOptions.skip_unknown_tags,
@@ -74,8 +78,23 @@ void AppendError(const std::string& message, cairn::internal::BatchRow* row) {
   row->error += (row->error.empty() ? "" : "; ") + message;
 }
 
+// Seconds at which `trace` first reaches chi2 <= target (relative slack for round-off), or
+// infinity if it never does.
+double SecondsToReach(const std::vector<cairn::IterationRecord>& trace, double target) {
+  for (const cairn::IterationRecord& record : trace) {
+    if (record.chi2 <= target * (1.0 + 1e-12)) return record.seconds;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+// The solvers' traces of one repetition.
+struct Traces {
+  std::vector<cairn::IterationRecord> cairn;
+  std::vector<cairn::IterationRecord> baseline;
+};
+
 void RunCairn(const cairn::PoseGraph& graph, const cairn::OptimizerOptions& options,
-              cairn::internal::BatchRow* row) {
+              cairn::internal::BatchRow* row, Traces* traces) {
   cairn::PoseGraph copy = graph;
   cairn::OptimizerSummary summary;
   const cairn::Status status = cairn::Optimize(&copy, options, &summary);
@@ -87,13 +106,14 @@ void RunCairn(const cairn::PoseGraph& graph, const cairn::OptimizerOptions& opti
   row->initial_chi2 = summary.initial_chi2;
   row->final_chi2 = summary.final_chi2;
   row->iterations = summary.iterations;
-  row->solve_seconds = summary.solve_seconds;
+  row->solve_seconds = std::min(row->solve_seconds, summary.solve_seconds);
+  traces->cairn = summary.trace;
   row->termination = summary.termination;
 }
 
 void RunBaseline(const cairn::PoseGraph& graph,
                  const cairn::internal::CeresBaselineOptions& options,
-                 cairn::internal::BatchRow* row) {
+                 cairn::internal::BatchRow* row, Traces* traces) {
   cairn::internal::CeresBaselineSummary summary;
   const cairn::Status status = cairn::internal::SolveCeresBaseline(graph, options, &summary);
   if (!status.ok() && summary.termination.empty()) {
@@ -104,7 +124,8 @@ void RunBaseline(const cairn::PoseGraph& graph,
   row->baseline_initial_chi2 = summary.initial_chi2;
   row->baseline_final_chi2 = summary.final_chi2;
   row->baseline_iterations = summary.iterations;
-  row->baseline_solve_seconds = summary.solve_seconds;
+  row->baseline_solve_seconds = std::min(row->baseline_solve_seconds, summary.solve_seconds);
+  traces->baseline = summary.trace;
   row->baseline_termination = summary.termination;
 }
 
@@ -134,8 +155,30 @@ cairn::internal::BatchRow RunDataset(
   row.repaired_information = report.repaired_information;
   row.skipped_lines = report.skipped_lines;
   row.vertices_from_factors = report.vertices_from_factors;
-  RunCairn(graph, options, &row);
-  RunBaseline(graph, baseline_options, &row);
+  // Alternate which solver goes first, so neither always pays the process's warm-up (page
+  // faults, thread start, CHOLMOD workspace), and keep each one's fastest solve.
+  const double infinity = std::numeric_limits<double>::infinity();
+  row.solve_seconds = row.baseline_solve_seconds = infinity;
+  row.seconds_to_common = row.baseline_seconds_to_common = infinity;
+  for (int repetition = 0; repetition < FLAGS_repetitions; ++repetition) {
+    Traces traces;
+    if (repetition % 2 == 0) {
+      RunCairn(graph, options, &row, &traces);
+      RunBaseline(graph, baseline_options, &row, &traces);
+    } else {
+      RunBaseline(graph, baseline_options, &row, &traces);
+      RunCairn(graph, options, &row, &traces);
+    }
+    if (traces.cairn.empty() || traces.baseline.empty()) continue;
+    row.common_chi2 = std::max(traces.cairn.back().chi2, traces.baseline.back().chi2);
+    row.seconds_to_common = std::min(row.seconds_to_common, SecondsToReach(traces.cairn, row.common_chi2));
+    row.baseline_seconds_to_common =
+        std::min(row.baseline_seconds_to_common, SecondsToReach(traces.baseline, row.common_chi2));
+  }
+  for (double* seconds : {&row.solve_seconds, &row.baseline_solve_seconds, &row.seconds_to_common,
+                          &row.baseline_seconds_to_common}) {
+    if (std::isinf(*seconds)) *seconds = cairn::internal::BatchRow::kUnknown;  // never measured
+  }
   row.peak_rss_mb = PeakRssMegabytes();
   return row;
 }
@@ -183,6 +226,7 @@ int main(int argc, char** argv) {
 
   if (argc > 1) return BadFlags(std::string("unexpected argument '") + argv[1] + "'");
   if (FLAGS_data_dir.empty()) return BadFlags("--data_dir is required");
+  if (FLAGS_repetitions < 1) return BadFlags("--repetitions must be >= 1");
   cairn::OptimizerOptions options;
   options.max_iterations = FLAGS_max_iterations;
   options.num_threads = FLAGS_threads;

@@ -281,6 +281,10 @@ Status SolveCeresBaseline(const PoseGraph& graph, const CeresBaselineOptions& op
   summary->iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
   summary->solve_seconds = ceres_summary.total_time_in_seconds;
   summary->termination = ceres::TerminationTypeToString(ceres_summary.termination_type);
+  for (const ceres::IterationSummary& iteration : ceres_summary.iterations) {
+    summary->trace.push_back({iteration.iteration, 2.0 * iteration.cost,
+                              iteration.cumulative_time_in_seconds, iteration.step_is_successful});
+  }
   if (ceres_summary.termination_type == ceres::FAILURE) {
     return Status::Internal("Ceres baseline failed: " + ceres_summary.message);
   }

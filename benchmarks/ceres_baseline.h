@@ -3,11 +3,13 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <ceres/cost_function.h>
 
+#include "cairn/core/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
 
@@ -41,6 +43,7 @@ struct CeresBaselineSummary {
   int iterations = 0;          // Ceres iterations, the initial evaluation not counted
   double solve_seconds = 0.0;  // Ceres' total_time_in_seconds (Solve only, no problem building)
   std::string termination;     // CONVERGENCE, NO_CONVERGENCE, ...
+  std::vector<IterationRecord> trace;  // chi2 and time after each iteration
 };
 
 // Solves the graph's EDGE_SE2 / EDGE_SE3:QUAT factors from the graph's vertex estimates, on the

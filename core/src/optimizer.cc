@@ -234,6 +234,10 @@ Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSumm
   summary->termination = ceres::TerminationTypeToString(ceres_summary.termination_type);
   summary->converged = ceres_summary.termination_type == ceres::CONVERGENCE;
   summary->ceres_report = ceres_summary.FullReport();
+  for (const ceres::IterationSummary& iteration : ceres_summary.iterations) {
+    summary->trace.push_back({iteration.iteration, 2.0 * iteration.cost,
+                              iteration.cumulative_time_in_seconds, iteration.step_is_successful});
+  }
   if (ceres_summary.termination_type == ceres::FAILURE) {
     return Status::Internal("Ceres failed: " + ceres_summary.message);
   }

@@ -46,6 +46,14 @@ Status ParseSparseLibrary(const std::string& name, OptimizerOptions::SparseLibra
 const char* AlgorithmName(OptimizerOptions::Algorithm algorithm);          // inverse of ParseAlgorithm
 const char* SparseLibraryName(OptimizerOptions::SparseLibrary library);  // inverse of ParseSparseLibrary
 
+// One minimizer iteration (iteration 0 is the initial evaluation).
+struct IterationRecord {
+  int iteration = 0;
+  double chi2 = 0.0;     // after the iteration (g2o's convention)
+  double seconds = 0.0;  // since Optimize started solving (Ceres' cumulative time)
+  bool step_accepted = false;
+};
+
 struct OptimizerSummary {
   int vertices = 0;
   int factors = 0;
@@ -63,6 +71,7 @@ struct OptimizerSummary {
   std::string termination;         // Ceres' termination type: CONVERGENCE, NO_CONVERGENCE, ...
   bool converged = false;          // termination == CONVERGENCE
   std::string ceres_report;        // Ceres' FullReport()
+  std::vector<IterationRecord> trace;  // chi2 and time after each iteration
 };
 
 // Optimizes the graph's estimates in place: one Ceres parameter block per vertex on its
