@@ -12,6 +12,7 @@ add_library(cairn_core
   src/g2o_io.cc
   src/toro_io.cc
   src/spanning_tree.cc
+  src/chordal_initialization.cc
   src/optimizer.cc
   src/simulation.cc
   src/json_writer.cc

@@ -2,6 +2,7 @@
 // the result. Without --input it optimizes an embedded default: a simulated noisy sphere.
 //
 //   cairn_optimize --input=sphere2500.g2o --output=out.g2o --summary_json=summary.json
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include <glog/logging.h>
 
 #include "cairn/core/atomic_file.h"
+#include "cairn/core/chordal_initialization.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/json_writer.h"
 #include "cairn/core/openmp_thread_limit.h"
@@ -23,9 +25,9 @@ DEFINE_string(input, "", "graph file (.g2o or .graph); empty: a simulated sphere
 DEFINE_string(output, "", "where to write the optimized graph (g2o format)");
 DEFINE_string(format, "auto", "input format: auto (from the extension), g2o, toro");
 DEFINE_string(init, "file",
-              "initial guess: file (the file's vertices) or spanning_tree (compose measurements "
-              "along a BFS tree from each component's gauge vertex); edges-only files always "
-              "get spanning_tree");
+              "initial guess: file (the file's vertices), spanning_tree (compose measurements "
+              "along a BFS tree from each component's gauge vertex) or chordal (chordal rotation "
+              "averaging, then translations); edges-only files get spanning_tree under 'file'");
 DEFINE_int32(max_iterations, 100, "maximum solver iterations");
 DEFINE_string(solver, "lm", "lm (Levenberg-Marquardt), gn (Gauss-Newton), dogleg");
 DEFINE_string(sparse_library, "suitesparse", "sparse Cholesky: suitesparse (CHOLMOD) or eigen");
@@ -65,10 +67,13 @@ cairn::Status LoadGraph(cairn::PoseGraph* graph, cairn::ReadReport* report, std:
   cairn::ReadOptions options;
   options.skip_unknown_tags = FLAGS_skip_unknown_tags;
   options.repair_information = FLAGS_repair_information;
-  CAIRN_RETURN_IF_ERROR(cairn::ReadGraph(FLAGS_input, format, options, graph, report));
-  if (FLAGS_init == "spanning_tree" && !report->vertices_from_factors) {
-    return cairn::InitializeFromSpanningTree(graph);
-  }
+  return cairn::ReadGraph(FLAGS_input, format, options, graph, report);
+}
+
+// Applies --init; the file's (or simulator's) estimates stay for "file".
+cairn::Status Initialize(cairn::PoseGraph* graph) {
+  if (FLAGS_init == "spanning_tree") return cairn::InitializeFromSpanningTree(graph);
+  if (FLAGS_init == "chordal") return cairn::InitializeChordal(graph);
   return cairn::Status::Ok();
 }
 
@@ -88,8 +93,9 @@ int main(int argc, char** argv) {
   options.initial_trust_region_radius = FLAGS_initial_trust_region_radius;
   options.verbose = FLAGS_verbose;
   cairn::Status status = cairn::ParseAlgorithm(FLAGS_solver, &options.algorithm);
-  if (status.ok() && FLAGS_init != "file" && FLAGS_init != "spanning_tree") {
-    status = cairn::Status::InvalidArgument("unknown --init '" + FLAGS_init + "' (file, spanning_tree)");
+  if (status.ok() && FLAGS_init != "file" && FLAGS_init != "spanning_tree" && FLAGS_init != "chordal") {
+    status = cairn::Status::InvalidArgument("unknown --init '" + FLAGS_init +
+                                            "' (file, spanning_tree, chordal)");
   }
   if (status.ok()) status = cairn::ParseSparseLibrary(FLAGS_sparse_library, &options.sparse_library);
   if (status.ok()) status = options.Validate();
@@ -103,6 +109,11 @@ int main(int argc, char** argv) {
   std::string name;
   status = LoadGraph(&graph, &report, &name);
   if (!status.ok()) return Fail(status);
+  const auto init_start = std::chrono::steady_clock::now();
+  status = Initialize(&graph);
+  if (!status.ok()) return Fail(status);
+  const double init_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - init_start).count();
 
   cairn::OptimizerSummary summary;
   status = cairn::Optimize(&graph, options, &summary);
@@ -122,11 +133,11 @@ int main(int argc, char** argv) {
                 report.repaired_information);
   }
   if (report.skipped_lines > 0) std::printf("skipped lines    %d (unknown tags)\n", report.skipped_lines);
-  if (report.vertices_from_factors) {
-    std::printf("initial guess    spanning tree (file has no vertices)\n");
-  } else if (FLAGS_init == "spanning_tree") {
-    std::printf("initial guess    spanning tree (--init)\n");
-  }
+  std::printf("init             %s%s, %.4f s\n", FLAGS_init.c_str(),
+              report.vertices_from_factors && FLAGS_init == "file"
+                  ? " (no vertices in the file: spanning tree)"
+                  : "",
+              init_seconds);
   std::printf("solver           %s\n", cairn::AlgorithmName(options.algorithm));
   std::printf("initial chi2     %.10g\n", summary.initial_chi2);
   std::printf("final chi2       %.10g\n", summary.final_chi2);
@@ -144,6 +155,8 @@ int main(int argc, char** argv) {
         .Add("edges", summary.factors)
         .Add("components", summary.components)
         .Add("repaired_information", report.repaired_information)
+        .Add("init", FLAGS_init)
+        .Add("init_seconds", init_seconds)
         .Add("solver", cairn::AlgorithmName(options.algorithm))
         .Add("initial_chi2", summary.initial_chi2)
         .Add("final_chi2", summary.final_chi2)
