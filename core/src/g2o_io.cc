@@ -24,21 +24,20 @@ const char* VertexTag(VertexKind kind) {
 }
 
 // The current estimate equals what the vertex's source line says (after normalization).
-bool SourceLineIsCurrent(const Vertex& vertex) {
+bool SourceLineIsCurrent(const Vertex& vertex, const FactorRegistry& registry) {
   if (vertex.source_text.empty()) return false;
   const std::vector<std::string_view> fields = SplitFields(vertex.source_text);
   if (fields.empty() || fields[0] != VertexTag(vertex.kind)) return false;
   Vertex parsed;
   if (!ParseG2oVertex(fields[0], {fields.begin() + 1, fields.end()}, &parsed).ok()) return false;
+  // The same normalization as reading (PoseGraph::AddVertex).
+  PoseGraph scratch(&registry);
+  if (!scratch.AddVertex(parsed).ok()) return false;
+  const Vertex& normalized = scratch.vertices().front();
   const int size = AmbientSize(vertex.kind);
-  if (vertex.kind == VertexKind::kSE3) {
-    double norm = 0.0;
-    for (int i = 3; i < 7; ++i) norm += parsed.estimate[i] * parsed.estimate[i];
-    norm = std::sqrt(norm);
-    for (int i = 3; i < 7; ++i) parsed.estimate[i] /= norm;
-  }
-  return parsed.id == vertex.id &&
-         std::equal(parsed.estimate.begin(), parsed.estimate.begin() + size, vertex.estimate.begin());
+  return normalized.id == vertex.id &&
+         std::equal(normalized.estimate.begin(), normalized.estimate.begin() + size,
+                    vertex.estimate.begin());
 }
 
 }  // namespace
@@ -109,7 +108,7 @@ namespace cairn {
 
 void WriteG2oToStream(const PoseGraph& graph, std::ostream& out) {
   for (const Vertex& vertex : graph.vertices()) {
-    if (internal::SourceLineIsCurrent(vertex)) {
+    if (internal::SourceLineIsCurrent(vertex, graph.registry())) {
       out << vertex.source_text << '\n';
       continue;
     }

@@ -62,8 +62,9 @@ bool RepairInformation(Eigen::MatrixXd* information) {
       kInformationEigenvalueFloor * std::max(values.cwiseAbs().maxCoeff(), 1.0);
   if (values.minCoeff() >= floor && symmetric == *information) return false;
   const Eigen::VectorXd clamped = values.cwiseMax(floor);
-  *information = eigen.eigenvectors() * clamped.asDiagonal() * eigen.eigenvectors().transpose();
-  *information = 0.5 * (*information + information->transpose());
+  const Eigen::MatrixXd projected =
+      eigen.eigenvectors() * clamped.asDiagonal() * eigen.eigenvectors().transpose();
+  *information = 0.5 * (projected + projected.transpose());  // exactly symmetric
   return true;
 }
 

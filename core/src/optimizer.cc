@@ -63,10 +63,13 @@ class GraphProblem {
     return Status::Ok();
   }
 
+  // Copies the free blocks back; constant and unused vertices keep their exact values.
   void WriteBack(PoseGraph* graph) const {
     for (size_t i = 0; i < graph->vertices().size(); ++i) {
+      double* block = const_cast<double*>(parameters_.data()) + offsets_[i];
+      if (!problem_->HasParameterBlock(block) || problem_->IsParameterBlockConstant(block)) continue;
       // Estimates come from valid blocks on their manifolds, so this cannot fail.
-      (void)graph->SetEstimate(graph->vertices()[i].id, parameters_.data() + offsets_[i]);
+      (void)graph->SetEstimate(graph->vertices()[i].id, block);
     }
   }
 

@@ -5,10 +5,11 @@
 namespace cairn {
 
 double WrapAngle(double radians) {
-  const double two_pi = 2.0 * M_PI;
-  double wrapped = std::fmod(radians + M_PI, two_pi);
-  if (wrapped < 0.0) wrapped += two_pi;
-  return wrapped - M_PI;
+  if (radians >= -M_PI && radians < M_PI) return radians;  // exact: no rounding in range
+  double wrapped = std::remainder(radians, 2.0 * M_PI);     // in [-pi, pi]
+  if (wrapped >= M_PI) wrapped -= 2.0 * M_PI;
+  if (wrapped < -M_PI) wrapped = -M_PI;  // only if rounding pushed it below
+  return wrapped;
 }
 
 void SE2::ToArray(double* xyt) const {

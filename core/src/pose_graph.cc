@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <utility>
@@ -23,7 +24,11 @@ Status NormalizeEstimate(VertexKind kind, double* estimate) {
     const double norm = std::sqrt(estimate[3] * estimate[3] + estimate[4] * estimate[4] +
                                   estimate[5] * estimate[5] + estimate[6] * estimate[6]);
     if (!(norm > 1e-12)) return Status::InvalidArgument("vertex quaternion is zero");
-    for (int i = 3; i < 7; ++i) estimate[i] /= norm;
+    // Unit to rounding already (e.g. written by cairn): leave the bits alone, so writing and
+    // reading back, or optimizing with the vertex held constant, changes nothing.
+    if (std::abs(norm - 1.0) > 4 * std::numeric_limits<double>::epsilon()) {
+      for (int i = 3; i < 7; ++i) estimate[i] /= norm;
+    }
   }
   return Status::Ok();
 }
