@@ -16,6 +16,10 @@ option(CAIRN_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(CAIRN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(CAIRN_SANITIZE)
+  # Eigen decides EIGEN_MALLOC_ALREADY_ALIGNED from the allocator; under ASan it flips to 0 in
+  # our code while the uninstrumented libceres was built with 1, so Eigen objects allocated in
+  # one and freed in the other corrupt the heap. Pin it to the system libraries' value.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -1,0 +1,95 @@
+// FactorRegistry: registration rules, lookup, and the default file layout
+// (ParseFactorFields / WriteFactorFields).
+#include "cairn/core/factor_registry.h"
+
+#include <string_view>
+
+#include "cairn/core/text_fields.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "test_util.h"
+
+namespace cairn {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+FactorType MinimalType(const std::string& tag) {
+  FactorType type;
+  type.name = "minimal";
+  type.tag = tag;
+  type.vertex_kinds = {VertexKind::kSE2, VertexKind::kSE2};
+  type.measurement_size = 3;
+  type.error_size = 3;
+  type.make_cost = [](const Factor&) { return std::unique_ptr<ceres::CostFunction>(); };
+  return type;
+}
+
+TEST(FactorRegistryTest, BuiltinsAreRegisteredExplicitly) {
+  FactorRegistry registry;
+  EXPECT_TRUE(registry.Tags().empty());
+  EXPECT_EQ(registry.Find("EDGE_SE2"), nullptr);
+  ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
+  EXPECT_THAT(registry.Tags(), ElementsAre("EDGE_SE2", "EDGE_SE3:QUAT"));
+  const FactorType* se2 = registry.Find("EDGE_SE2");
+  ASSERT_NE(se2, nullptr);
+  EXPECT_EQ(se2->error_size, 3);
+  EXPECT_EQ(se2->measurement_size, 3);
+  EXPECT_THAT(se2->vertex_kinds, ElementsAre(VertexKind::kSE2, VertexKind::kSE2));
+  EXPECT_FALSE(se2->is_absolute);
+  const FactorType* se3 = registry.Find("EDGE_SE3:QUAT");
+  ASSERT_NE(se3, nullptr);
+  EXPECT_EQ(se3->error_size, 6);
+  EXPECT_EQ(se3->measurement_size, 7);
+  EXPECT_THAT(se3->vertex_kinds, ElementsAre(VertexKind::kSE3, VertexKind::kSE3));
+  // Twice is an error: the tags are taken.
+  const Status again = RegisterBuiltinFactors(&registry);
+  EXPECT_FALSE(again.ok());
+  EXPECT_THAT(again.message(), HasSubstr("already registered"));
+}
+
+TEST(FactorRegistryTest, RejectsInconsistentTypes) {
+  FactorRegistry registry;
+  ASSERT_TRUE(registry.Register(MinimalType("MINE")).ok());
+  EXPECT_FALSE(registry.Register(MinimalType("MINE")).ok());
+  EXPECT_FALSE(registry.Register(MinimalType("")).ok());
+  FactorType no_cost = MinimalType("NO_COST");
+  no_cost.make_cost = nullptr;
+  EXPECT_THAT(registry.Register(no_cost).message(), HasSubstr("make_cost"));
+  FactorType no_vertices = MinimalType("NO_VERTICES");
+  no_vertices.vertex_kinds.clear();
+  EXPECT_FALSE(registry.Register(no_vertices).ok());
+  FactorType bad_size = MinimalType("BAD_SIZE");
+  bad_size.error_size = 0;
+  EXPECT_FALSE(registry.Register(bad_size).ok());
+  FactorType parse_only = MinimalType("PARSE_ONLY");
+  parse_only.parse = [](const std::vector<std::string_view>&, Factor*) { return Status::Ok(); };
+  EXPECT_THAT(registry.Register(parse_only).message(), HasSubstr("write"));
+  EXPECT_THAT(registry.Tags(), ElementsAre("MINE"));
+}
+
+TEST(FactorRegistryTest, DefaultLayoutParsesAndWrites) {
+  const FactorType type = MinimalType("MINE");
+  const std::vector<std::string_view> fields =
+      SplitFields("4 9 0.5 -1 0.1 10 1 2 20 3 30");
+  Factor factor;
+  const Status status = ParseFactorFields(type, fields, &factor);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  EXPECT_EQ(factor.tag, "MINE");
+  EXPECT_THAT(factor.vertices, ElementsAre(4, 9));
+  EXPECT_THAT(factor.measurement, ElementsAre(0.5, -1.0, 0.1));
+  Eigen::Matrix3d expected;
+  expected << 10, 1, 2, 1, 20, 3, 2, 3, 30;
+  EXPECT_EQ(factor.information, Eigen::MatrixXd(expected));
+  EXPECT_EQ(WriteFactorFields(type, factor), "4 9 0.5 -1 0.1 10 1 2 20 3 30");
+
+  Factor bad;
+  EXPECT_THAT(ParseFactorFields(type, SplitFields("4 9 0.5"), &bad).message(),
+              HasSubstr("expected 11 fields"));
+  EXPECT_FALSE(ParseFactorFields(type, SplitFields("4 x 0.5 -1 0.1 10 1 2 20 3 30"), &bad).ok());
+  EXPECT_FALSE(ParseFactorFields(type, SplitFields("4 9 0.5 -1 0.1 10 1 2 20 3 nan"), &bad).ok());
+}
+
+}  // namespace
+}  // namespace cairn

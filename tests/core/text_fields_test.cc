@@ -1,0 +1,80 @@
+// Field splitting, strict number parsing, shortest exact number formatting.
+#include "cairn/core/text_fields.h"
+
+#include <cstdlib>
+#include <random>
+#include <string>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace cairn {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+TEST(TextFieldsTest, SplitFieldsOnSpacesTabsAndCarriageReturns) {
+  EXPECT_THAT(SplitFields("  EDGE_SE2\t0  1 \r"), ElementsAre("EDGE_SE2", "0", "1"));
+  EXPECT_TRUE(SplitFields("").empty());
+  EXPECT_TRUE(SplitFields(" \t \r").empty());
+  EXPECT_THAT(SplitFields("a"), ElementsAre("a"));
+}
+
+TEST(TextFieldsTest, ParseFiniteDoubleAcceptsNumbers) {
+  double value = 0.0;
+  ASSERT_TRUE(ParseFiniteDouble("1.5", &value).ok());
+  EXPECT_EQ(value, 1.5);
+  ASSERT_TRUE(ParseFiniteDouble("+2", &value).ok());
+  EXPECT_EQ(value, 2.0);
+  ASSERT_TRUE(ParseFiniteDouble("-3e2", &value).ok());
+  EXPECT_EQ(value, -300.0);
+  ASSERT_TRUE(ParseFiniteDouble("0.1", &value).ok());
+  EXPECT_EQ(value, 0.1);
+  ASSERT_TRUE(ParseFiniteDouble("-0", &value).ok());
+  EXPECT_EQ(value, 0.0);
+}
+
+TEST(TextFieldsTest, ParseFiniteDoubleRejectsNonNumbersAndNonFinite) {
+  for (const char* field : {"abc", "", "1.5x", "1..2", "--1", "+", "0x10", "nan", "NaN", "-nan",
+                            "inf", "-inf", "+inf", "infinity", "1e400", "-1e999"}) {
+    double value = 0.0;
+    const Status status = ParseFiniteDouble(field, &value);
+    EXPECT_FALSE(status.ok()) << "'" << field << "'";
+    EXPECT_THAT(status.message(), HasSubstr("'" + std::string(field) + "'"));
+  }
+}
+
+TEST(TextFieldsTest, ParseVertexId) {
+  VertexId id = 0;
+  ASSERT_TRUE(ParseVertexId("42", &id).ok());
+  EXPECT_EQ(id, 42);
+  ASSERT_TRUE(ParseVertexId("-7", &id).ok());
+  EXPECT_EQ(id, -7);
+  ASSERT_TRUE(ParseVertexId("9000000000", &id).ok());
+  EXPECT_EQ(id, 9000000000LL);
+  for (const char* field : {"", "1.5", "x", "1e3", "12a", "99999999999999999999"}) {
+    EXPECT_FALSE(ParseVertexId(field, &id).ok()) << "'" << field << "'";
+  }
+}
+
+TEST(TextFieldsTest, FormatDoubleIsShortestAndExact) {
+  EXPECT_EQ(FormatDouble(0.1), "0.1");
+  EXPECT_EQ(FormatDouble(0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(FormatDouble(1.0), "1");
+  EXPECT_EQ(FormatDouble(-2.5), "-2.5");
+  EXPECT_EQ(FormatDouble(100.0), "100");
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> uniform(-1e3, 1e3);
+  for (int i = 0; i < 2000; ++i) {
+    const double value = i % 2 == 0 ? uniform(rng) : uniform(rng) * 1e-200;
+    const std::string text = FormatDouble(value);
+    EXPECT_EQ(std::strtod(text.c_str(), nullptr), value) << text;
+    double parsed = 0.0;
+    ASSERT_TRUE(ParseFiniteDouble(text, &parsed).ok()) << text;
+    EXPECT_EQ(parsed, value);
+  }
+}
+
+}  // namespace
+}  // namespace cairn

@@ -1,0 +1,111 @@
+// The built-in factor types as registered: spanning-tree predictions agree with the costs,
+// measurement normalization, and the default file layout round trip per tag.
+#include "cairn/factors/builtin_factors.h"
+
+#include <memory>
+#include <random>
+
+#include "cairn/core/factor_registry.h"
+#include "cairn/core/pose.h"
+#include "cairn/core/text_fields.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "test_util.h"
+
+namespace cairn {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::BuiltinRegistry;
+using testing::RandomQuaternion;
+using testing::Uniform;
+
+Factor MakeFactor(const std::string& tag, std::vector<double> measurement, Eigen::MatrixXd information) {
+  Factor factor;
+  factor.tag = tag;
+  factor.vertices = {3, 8};
+  factor.measurement = std::move(measurement);
+  factor.information = std::move(information);
+  return factor;
+}
+
+double Cost(const FactorType& type, const Factor& factor, const double* a, const double* b) {
+  const std::unique_ptr<ceres::CostFunction> cost = type.make_cost(factor);
+  const double* parameters[2] = {a, b};
+  Eigen::VectorXd residual(type.error_size);
+  EXPECT_TRUE(cost->Evaluate(parameters, residual.data(), nullptr));
+  return residual.squaredNorm();
+}
+
+TEST(BuiltinFactorsTest, PredictionsSatisfyTheFactor) {
+  std::mt19937 rng(10);
+  const FactorType& se2 = *BuiltinRegistry().Find("EDGE_SE2");
+  const FactorType& se3 = *BuiltinRegistry().Find("EDGE_SE3:QUAT");
+  for (int trial = 0; trial < 20; ++trial) {
+    const Factor f2 = MakeFactor("EDGE_SE2", {Uniform(&rng, -3, 3), Uniform(&rng, -3, 3), Uniform(&rng, -3, 3)},
+                                 testing::RandomInformation(3, &rng, 10.0));
+    const double a2[3] = {Uniform(&rng, -5, 5), Uniform(&rng, -5, 5), Uniform(&rng, -3, 3)};
+    double b2[3], back2[3];
+    se2.predict_forward(f2, a2, b2);
+    EXPECT_LT(Cost(se2, f2, a2, b2), 1e-20);
+    se2.predict_backward(f2, b2, back2);
+    EXPECT_LT(Cost(se2, f2, back2, b2), 1e-20);
+    EXPECT_NEAR(back2[0], a2[0], 1e-12);
+    EXPECT_NEAR(WrapAngle(back2[2] - a2[2]), 0.0, 1e-12);
+
+    const Eigen::Quaterniond qz = RandomQuaternion(&rng);
+    const Factor f3 = MakeFactor("EDGE_SE3:QUAT",
+                                 {Uniform(&rng, -3, 3), Uniform(&rng, -3, 3), Uniform(&rng, -3, 3), qz.x(),
+                                  qz.y(), qz.z(), qz.w()},
+                                 testing::RandomInformation(6, &rng, 10.0));
+    double a3[7] = {Uniform(&rng, -5, 5), Uniform(&rng, -5, 5), Uniform(&rng, -5, 5)};
+    const Eigen::Quaterniond qa = RandomQuaternion(&rng);
+    for (int k = 0; k < 4; ++k) a3[3 + k] = qa.coeffs()[k];
+    double b3[7], back3[7];
+    se3.predict_forward(f3, a3, b3);
+    EXPECT_LT(Cost(se3, f3, a3, b3), 1e-20);
+    se3.predict_backward(f3, b3, back3);
+    EXPECT_LT(Cost(se3, f3, back3, b3), 1e-20);
+  }
+}
+
+TEST(BuiltinFactorsTest, SE3MeasurementQuaternionIsNormalizedOrRejected) {
+  const FactorType& se3 = *BuiltinRegistry().Find("EDGE_SE3:QUAT");
+  ASSERT_TRUE(se3.normalize_measurement);
+  std::vector<double> m = {1, 2, 3, 0, 0, 3, 4};
+  ASSERT_TRUE(se3.normalize_measurement(&m).ok());
+  EXPECT_DOUBLE_EQ(m[5], 0.6);
+  EXPECT_DOUBLE_EQ(m[6], 0.8);
+  EXPECT_EQ(m[0], 1.0);
+  std::vector<double> zero = {1, 2, 3, 0, 0, 0, 0};
+  const Status status = se3.normalize_measurement(&zero);
+  EXPECT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr("quaternion is zero"));
+}
+
+TEST(BuiltinFactorsTest, DefaultLayoutRoundTripPerTag) {
+  std::mt19937 rng(12);
+  for (const std::string tag : {"EDGE_SE2", "EDGE_SE3:QUAT"}) {
+    SCOPED_TRACE(tag);
+    const FactorType& type = *BuiltinRegistry().Find(tag);
+    std::vector<double> measurement(type.measurement_size);
+    for (double& v : measurement) v = Uniform(&rng, -2, 2);
+    const Factor factor = MakeFactor(tag, measurement, testing::RandomInformation(type.error_size, &rng, 7.0));
+    const std::string line = type.write ? type.write(factor) : WriteFactorFields(type, factor);
+    Factor parsed;
+    const Status status = type.parse ? type.parse(SplitFields(line), &parsed)
+                                     : ParseFactorFields(type, SplitFields(line), &parsed);
+    ASSERT_TRUE(status.ok()) << status.ToString();
+    EXPECT_EQ(parsed.vertices, factor.vertices);
+    EXPECT_EQ(parsed.measurement, factor.measurement);
+    // Only the upper triangle is written: the symmetric matrix comes back exactly.
+    Eigen::MatrixXd upper_symmetric = factor.information;
+    for (int i = 0; i < type.error_size; ++i) {
+      for (int j = 0; j < i; ++j) upper_symmetric(i, j) = upper_symmetric(j, i);
+    }
+    EXPECT_EQ(parsed.information, upper_symmetric);
+  }
+}
+
+}  // namespace
+}  // namespace cairn

@@ -1,0 +1,168 @@
+// Shared helpers of cairn's tests: a registry with the built-in factors, reading inline g2o
+// text, random poses and information matrices, g2o's error computed independently of cairn
+// (plain Eigen isometries), and a scratch directory.
+#ifndef CAIRN_TESTS_TEST_UTIL_H_
+#define CAIRN_TESTS_TEST_UTIL_H_
+
+#include <stdlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "cairn/core/factor_registry.h"
+#include "cairn/core/graph_io.h"
+#include "cairn/core/pose_graph.h"
+#include "cairn/core/status.h"
+#include "cairn/factors/builtin_factors.h"
+#include "gtest/gtest.h"
+
+#ifndef CAIRN_DATA_DIR
+#define CAIRN_DATA_DIR "../shared/datasets"
+#endif
+
+namespace cairn::testing {
+
+// A registry holding the built-in factors, alive for the whole test program.
+inline const FactorRegistry& BuiltinRegistry() {
+  static const FactorRegistry* registry = [] {
+    auto* r = new FactorRegistry;
+    const Status status = RegisterBuiltinFactors(r);
+    EXPECT_TRUE(status.ok()) << status.ToString();
+    return r;
+  }();
+  return *registry;
+}
+
+// Reads g2o (or TORO) text given inline. `name` stands for the file name in messages and
+// decides nothing else (the format is given explicitly).
+inline Status ReadText(const std::string& text, PoseGraph* graph, ReadReport* report = nullptr,
+                       const ReadOptions& options = ReadOptions(),
+                       GraphFormat format = GraphFormat::kG2o,
+                       const std::string& name = "inline.g2o") {
+  std::istringstream in(text);
+  return ReadGraphFromStream(in, name, format, options, graph, report);
+}
+
+inline std::string DataPath(const std::string& file) { return std::string(CAIRN_DATA_DIR) + "/" + file; }
+
+// ---------------------------------------------------------------------------------------------
+// Random states.
+
+inline double Uniform(std::mt19937* rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(*rng);
+}
+
+inline Eigen::Quaterniond RandomQuaternion(std::mt19937* rng) {
+  std::normal_distribution<double> normal;
+  Eigen::Quaterniond q(normal(*rng), normal(*rng), normal(*rng), normal(*rng));
+  return q.normalized();  // either sign of w
+}
+
+// A random symmetric positive-definite matrix with sizeable off-diagonal entries, entries of
+// order `scale`.
+inline Eigen::MatrixXd RandomInformation(int n, std::mt19937* rng, double scale = 1.0) {
+  Eigen::MatrixXd a(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) a(i, j) = Uniform(rng, -1.0, 1.0);
+  }
+  Eigen::MatrixXd information = a.transpose() * a + 0.5 * Eigen::MatrixXd::Identity(n, n);
+  information = 0.5 * (information + information.transpose());
+  return scale * information;
+}
+
+// ---------------------------------------------------------------------------------------------
+// g2o's error, computed with Eigen isometries only (independent of cairn's pose code).
+
+inline Eigen::Isometry2d Isometry2(const double* xyt) {
+  return Eigen::Translation2d(xyt[0], xyt[1]) * Eigen::Rotation2Dd(xyt[2]);
+}
+
+inline Eigen::Isometry3d Isometry3(const double* xyzq) {
+  const Eigen::Quaterniond q(xyzq[6], xyzq[3], xyzq[4], xyzq[5]);
+  return Eigen::Translation3d(xyzq[0], xyzq[1], xyzq[2]) * q.normalized();
+}
+
+// e = [t, wrap(theta)] of Z^-1 * (Xa^-1 * Xb).
+inline Eigen::Vector3d G2oErrorSE2(const double* a, const double* b, const double* z) {
+  const Eigen::Isometry2d d = Isometry2(z).inverse() * (Isometry2(a).inverse() * Isometry2(b));
+  const Eigen::Matrix2d r = d.linear();
+  return Eigen::Vector3d(d.translation().x(), d.translation().y(), std::atan2(r(1, 0), r(0, 0)));
+}
+
+// e = [t, q.vec()] of Z^-1 * (Xa^-1 * Xb), q taken with w >= 0.
+inline Eigen::Matrix<double, 6, 1> G2oErrorSE3(const double* a, const double* b, const double* z) {
+  const Eigen::Isometry3d d = Isometry3(z).inverse() * (Isometry3(a).inverse() * Isometry3(b));
+  Eigen::Quaterniond q(Eigen::Matrix3d(d.linear()));
+  if (q.w() < 0.0) q.coeffs() *= -1.0;
+  Eigen::Matrix<double, 6, 1> e;
+  e << d.translation(), q.vec();
+  return e;
+}
+
+// chi2 = sum e^T Omega e over the graph's factors, computed from the graph's data with the
+// functions above (built-in tags only).
+inline double IndependentChi2(const PoseGraph& graph) {
+  double chi2 = 0.0;
+  for (const Factor& factor : graph.factors()) {
+    const double* a = graph.FindVertex(factor.vertices[0])->estimate.data();
+    const double* b = graph.FindVertex(factor.vertices[1])->estimate.data();
+    if (factor.tag == "EDGE_SE2") {
+      const Eigen::Vector3d e = G2oErrorSE2(a, b, factor.measurement.data());
+      chi2 += e.dot(factor.information * e);
+    } else if (factor.tag == "EDGE_SE3:QUAT") {
+      const Eigen::Matrix<double, 6, 1> e = G2oErrorSE3(a, b, factor.measurement.data());
+      chi2 += e.dot(factor.information * e);
+    } else {
+      ADD_FAILURE() << "IndependentChi2: unexpected tag " << factor.tag;
+    }
+  }
+  return chi2;
+}
+
+// ---------------------------------------------------------------------------------------------
+// A fresh directory under the test temp dir, removed with everything in it on destruction.
+class ScratchDir {
+ public:
+  ScratchDir() {
+    std::string pattern = ::testing::TempDir() + "cairn_test_XXXXXX";
+    std::vector<char> buffer(pattern.begin(), pattern.end());
+    buffer.push_back('\0');
+    const char* made = ::mkdtemp(buffer.data());
+    EXPECT_NE(made, nullptr) << "mkdtemp failed for " << pattern;
+    path_ = made != nullptr ? std::string(made) : std::string();
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+
+  const std::string& path() const { return path_; }
+  std::string File(const std::string& name) const { return path_ + "/" + name; }
+  // Names of the directory's entries, sorted.
+  std::vector<std::string> List() const {
+    std::vector<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(path_)) {
+      names.push_back(entry.path().filename().string());
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace cairn::testing
+
+#endif  // CAIRN_TESTS_TEST_UTIL_H_
