@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Set-up: installs the Debian packages cairn needs (only those missing), then configures a
+# Release build in build/ and builds it with two jobs. Safe to run again: an up-to-date tree
+# does no apt work and rebuilds nothing. Works from any directory.
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+# ---------------------------------------------------------------------------------------------
+# Debian packages needed to build and test cairn. Add packages here (one per line).
+CAIRN_PACKAGES=(
+  cmake
+  g++
+  make
+  libceres-dev
+  libeigen3-dev
+  libgoogle-glog-dev
+  libgflags-dev
+  libgtest-dev
+  libgmock-dev
+  libbenchmark-dev
+)
+# ---------------------------------------------------------------------------------------------
+
+scripts/ensure_packages.sh "${CAIRN_PACKAGES[@]}"
+
+# Every option is given explicitly, so a build/ configured by hand earlier (say with tests off)
+# comes back to the one configuration the demo and the tests expect.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCAIRN_BUILD_TESTS=ON -DCAIRN_BUILD_EXAMPLES=ON \
+  -DCAIRN_BUILD_BENCHMARKS=ON -DCAIRN_BUILD_FUZZERS=OFF -DCAIRN_SANITIZE=OFF
+cmake --build build --parallel 2
