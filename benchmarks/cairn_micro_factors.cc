@@ -1,9 +1,10 @@
 // cairn_micro_factors: the cost of one CostFunction::Evaluate() with Jacobians, per edge, for
 // cairn's relative-pose factors (one ambient block per pose: SE2 [x y theta], SE3
 // [x y z qx qy qz qw]) and for the Ceres-example-style baseline's (SE2: x, y, yaw blocks; SE3:
-// position and quaternion blocks). Both compute g2o's error, so their residuals and ambient
-// Jacobians are the same numbers; main() checks that before timing. Only Evaluate() is timed:
-// the manifold's PlusJacobian, which Ceres applies on top in a solve, is not.
+// position and quaternion blocks), and for cairn's autodiff SE3 functor beside its analytic
+// cost. All compute g2o's error, so their residuals and their Jacobians in the manifold's
+// tangent space (ambient Jacobian times PlusJacobian, what a solve uses) are the same numbers;
+// main() checks that before timing. Only Evaluate() is timed, not the PlusJacobian product.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,15 +12,19 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
+#include <ceres/autodiff_cost_function.h>
 #include <ceres/cost_function.h>
 
 #include "benchmarks/ceres_baseline.h"
+#include "cairn/core/manifolds.h"
 #include "cairn/core/pose.h"
 #include "cairn/factors/relative_pose_se2.h"
 #include "cairn/factors/relative_pose_se3.h"
+#include "cairn/factors/relative_pose_se3_error.h"
 
 namespace {
 
@@ -110,6 +115,11 @@ std::unique_ptr<ceres::CostFunction> BaselineSE2(const SE2Edge& e) {
 std::unique_ptr<ceres::CostFunction> CairnSE3(const SE3Edge& e) {
   return cairn::MakeRelativePoseSE3Cost(e.measurement, e.information);
 }
+std::unique_ptr<ceres::CostFunction> CairnSE3Autodiff(const SE3Edge& e) {
+  const Eigen::Matrix<double, 6, 6> sqrt_information = e.information.llt().matrixU();
+  return std::make_unique<ceres::AutoDiffCostFunction<cairn::RelativePoseSE3Error, 6, 7, 7>>(
+      new cairn::RelativePoseSE3Error(e.measurement.t, e.measurement.q, sqrt_information));
+}
 std::unique_ptr<ceres::CostFunction> BaselineSE3(const SE3Edge& e) {
   return cairn::internal::MakeBaselineSE3Cost(e.measurement.t, e.measurement.q, e.information);
 }
@@ -145,6 +155,10 @@ void BM_CairnSE3(benchmark::State& state) {
   const SE3Edge edge;
   TimeEvaluate(state, *CairnSE3(edge), CairnBlocks(edge.a, edge.b));
 }
+void BM_CairnSE3Autodiff(benchmark::State& state) {
+  const SE3Edge edge;
+  TimeEvaluate(state, *CairnSE3Autodiff(edge), CairnBlocks(edge.a, edge.b));
+}
 void BM_BaselineSE3(benchmark::State& state) {
   const SE3Edge edge;
   TimeEvaluate(state, *BaselineSE3(edge), BaselineSE3Blocks(edge));
@@ -152,23 +166,42 @@ void BM_BaselineSE3(benchmark::State& state) {
 BENCHMARK(BM_CairnSE2);
 BENCHMARK(BM_BaselineSE2);
 BENCHMARK(BM_CairnSE3);
+BENCHMARK(BM_CairnSE3Autodiff);
 BENCHMARK(BM_BaselineSE3);
 
-// Largest difference between the two costs' residuals and ambient Jacobians; 0 up to rounding.
-double MaxDifference(const ceres::CostFunction& cairn_cost, std::vector<const double*> cairn_blocks,
-                     const ceres::CostFunction& baseline_cost,
-                     std::vector<const double*> baseline_blocks) {
-  Evaluation x(cairn_cost, std::move(cairn_blocks));
-  Evaluation y(baseline_cost, std::move(baseline_blocks));
-  if (!x.Run() || !y.Run() || x.ambient_size() != y.ambient_size()) return INFINITY;
-  double difference = 0.0;
-  for (size_t r = 0; r < x.residuals().size(); ++r) {
-    difference = std::max(difference, std::abs(x.residuals()[r] - y.residuals()[r]));
-    for (int k = 0; k < x.ambient_size(); ++k) {
-      difference = std::max(difference, std::abs(x.Jacobian(r, k) - y.Jacobian(r, k)));
-    }
+// Residuals and tangent-space Jacobian of one evaluation: each pose's ambient columns (in
+// order a, b) times its manifold's PlusJacobian at the pose.
+Eigen::MatrixXd TangentResult(Evaluation* evaluation, const double* a, const double* b, bool se3) {
+  if (!evaluation->Run()) return Eigen::MatrixXd();
+  const int ambient = se3 ? 7 : 3, tangent = se3 ? 6 : 3, rows = se3 ? 6 : 3;
+  Eigen::MatrixXd jacobian(rows, 2 * ambient);
+  for (int r = 0; r < rows; ++r) {
+    for (int k = 0; k < 2 * ambient; ++k) jacobian(r, k) = evaluation->Jacobian(r, k);
   }
-  return difference;
+  Eigen::MatrixXd result(rows, 1 + 2 * tangent);
+  for (int r = 0; r < rows; ++r) result(r, 0) = evaluation->residuals()[r];
+  const cairn::SE3Manifold se3_manifold;
+  const cairn::SE2Manifold se2_manifold;
+  const ceres::Manifold& manifold =
+      se3 ? static_cast<const ceres::Manifold&>(se3_manifold) : se2_manifold;
+  const double* poses[2] = {a, b};
+  for (int pose = 0; pose < 2; ++pose) {
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus(ambient, tangent);
+    manifold.PlusJacobian(poses[pose], plus.data());
+    result.middleCols(1 + pose * tangent, tangent) = jacobian.middleCols(pose * ambient, ambient) * plus;
+  }
+  return result;
+}
+
+// Largest difference between two costs' residuals and tangent Jacobians; 0 up to rounding.
+double MaxDifference(const ceres::CostFunction& first, std::vector<const double*> first_blocks,
+                     const ceres::CostFunction& second, std::vector<const double*> second_blocks,
+                     const double* a, const double* b, bool se3) {
+  Evaluation x(first, std::move(first_blocks));
+  Evaluation y(second, std::move(second_blocks));
+  const Eigen::MatrixXd rx = TangentResult(&x, a, b, se3), ry = TangentResult(&y, a, b, se3);
+  if (rx.size() == 0 || ry.size() == 0) return INFINITY;
+  return (rx - ry).cwiseAbs().maxCoeff();
 }
 
 }  // namespace
@@ -179,15 +212,20 @@ int main(int argc, char** argv) {
   const SE2Edge se2;
   const SE3Edge se3;
   const double se2_difference = MaxDifference(*CairnSE2(se2), CairnBlocks(se2.a, se2.b),
-                                              *BaselineSE2(se2), BaselineSE2Blocks(se2));
+                                              *BaselineSE2(se2), BaselineSE2Blocks(se2), se2.a,
+                                              se2.b, /*se3=*/false);
   const double se3_difference = MaxDifference(*CairnSE3(se3), CairnBlocks(se3.a, se3.b),
-                                              *BaselineSE3(se3), BaselineSE3Blocks(se3));
+                                              *BaselineSE3(se3), BaselineSE3Blocks(se3), se3.a,
+                                              se3.b, /*se3=*/true);
+  const double autodiff_difference =
+      MaxDifference(*CairnSE3(se3), CairnBlocks(se3.a, se3.b), *CairnSE3Autodiff(se3),
+                    CairnBlocks(se3.a, se3.b), se3.a, se3.b, /*se3=*/true);
   std::printf(
-      "cairn vs baseline, max |difference| of residuals and ambient Jacobians: "
-      "SE2 %.2e, SE3 %.2e\n",
-      se2_difference, se3_difference);
+      "max |difference| of residuals and tangent Jacobians: cairn vs baseline SE2 %.2e, "
+      "SE3 %.2e; cairn SE3 vs its autodiff functor %.2e\n",
+      se2_difference, se3_difference, autodiff_difference);
   std::fflush(stdout);
-  if (!(se2_difference < 1e-9 && se3_difference < 1e-9)) {
+  if (!(se2_difference < 1e-9 && se3_difference < 1e-9 && autodiff_difference < 1e-9)) {
     std::fprintf(stderr, "cairn_micro_factors: cairn and baseline costs differ; not timing\n");
     return 1;
   }

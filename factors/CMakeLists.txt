@@ -1,6 +1,7 @@
 add_library(cairn_factors
   src/relative_pose_se2.cc
   src/relative_pose_se3.cc
+  src/relative_pose_se3_analytic.cc
   src/builtin_factors.cc
 )
 add_library(cairn::factors ALIAS cairn_factors)

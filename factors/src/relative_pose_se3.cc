@@ -1,17 +1,18 @@
 #include "cairn/factors/relative_pose_se3.h"
 
 #include <Eigen/Cholesky>
-#include <ceres/autodiff_cost_function.h>
 
-#include "cairn/factors/relative_pose_se3_error.h"
+#include "cairn/factors/relative_pose_se3_analytic.h"
 
 namespace cairn {
 
 std::unique_ptr<ceres::CostFunction> MakeRelativePoseSE3Cost(
     const SE3& measurement, const Eigen::Matrix<double, 6, 6>& information) {
   const Eigen::Matrix<double, 6, 6> sqrt_information = information.llt().matrixU();
-  return std::make_unique<ceres::AutoDiffCostFunction<RelativePoseSE3Error, 6, 7, 7>>(
-      new RelativePoseSE3Error(measurement.t, measurement.q.normalized(), sqrt_information));
+  // Analytic Jacobians: ~11x less CPU per edge than the autodiff functor (RelativePoseSE3Error,
+  // kept as the reference the tests compare against); see docs/benchmarks.md.
+  return std::make_unique<RelativePoseSE3AnalyticCost>(measurement.t, measurement.q.normalized(),
+                                                       sqrt_information);
 }
 
 }  // namespace cairn

@@ -11,11 +11,13 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <ceres/autodiff_cost_function.h>
 #include <ceres/gradient_checker.h>
 
 #include "cairn/core/factor.h"
 #include "cairn/core/manifolds.h"
 #include "cairn/core/pose.h"
+#include "cairn/factors/relative_pose_se3_error.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -175,6 +177,43 @@ TEST(RelativePoseSE3Test, ZeroAtTheMeasurement) {
   double residual[6];
   ASSERT_TRUE(cost->Evaluate(parameters, residual, nullptr));
   for (double r : residual) EXPECT_NEAR(r, 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace cairn
+
+namespace cairn {
+namespace {
+
+// The built-in cost has hand-derived Jacobians; the autodiff functor of the same error is the
+// reference. They must agree on residuals and on Jacobians in the manifold's tangent space.
+TEST(RelativePoseSE3Test, AnalyticCostMatchesTheAutodiffFunctor) {
+  std::mt19937 rng(2024);
+  const SE3Manifold manifold;
+  for (int trial = 0; trial < 50; ++trial) {
+    const State s = RandomState(&rng);
+    const SE3 z = SE3::FromArray(s.z);
+    const Matrix6d sqrt_information = s.information.llt().matrixU();
+    const std::unique_ptr<ceres::CostFunction> analytic = MakeRelativePoseSE3Cost(z, s.information);
+    const ceres::AutoDiffCostFunction<RelativePoseSE3Error, 6, 7, 7> autodiff(
+        new RelativePoseSE3Error(z.t, z.q.normalized(), sqrt_information));
+    const double* parameters[2] = {s.a, s.b};
+    Vector6d residual[2];
+    Eigen::Matrix<double, 6, 7, Eigen::RowMajor> ambient[2][2];
+    double* jacobians[2][2] = {{ambient[0][0].data(), ambient[0][1].data()},
+                               {ambient[1][0].data(), ambient[1][1].data()}};
+    ASSERT_TRUE(analytic->Evaluate(parameters, residual[0].data(), jacobians[0]));
+    ASSERT_TRUE(autodiff.Evaluate(parameters, residual[1].data(), jacobians[1]));
+    EXPECT_LT((residual[0] - residual[1]).cwiseAbs().maxCoeff(), 1e-9 * (1 + residual[1].norm()));
+    for (int block = 0; block < 2; ++block) {
+      Eigen::Matrix<double, 7, 6, Eigen::RowMajor> plus;
+      ASSERT_TRUE(manifold.PlusJacobian(parameters[block], plus.data()));
+      const Eigen::Matrix<double, 6, 6> expected = ambient[1][block] * plus;
+      const Eigen::Matrix<double, 6, 6> actual = ambient[0][block] * plus;
+      EXPECT_LT((actual - expected).cwiseAbs().maxCoeff(), 1e-8 * (1 + expected.cwiseAbs().maxCoeff()))
+          << "trial " << trial << " block " << block;
+    }
+  }
 }
 
 }  // namespace
