@@ -5,7 +5,7 @@ namespace cairn {
 
 // Debian 12's CHOLMOD (SuiteSparse 5.12) runs parts of its supernodal factorization with a
 // compile-time team of 4 OpenMP threads, whatever OMP_NUM_THREADS says; on a 2-core machine
-// that costs more than it gains (sphere2500: CPU time -37% with the cap, see
+// that costs more than it gains (sphere2500: CPU time -43% with the cap, see
 // docs/benchmarks.md). Only OMP_THREAD_LIMIT caps it, and libgomp reads it once, when it is
 // loaded, so a process cannot set it for itself afterwards.
 //
