@@ -162,8 +162,8 @@ Status InitializeChordal(PoseGraph* graph) {
       return Status::InvalidArgument("chordal initialization: the graph mixes SE2 and SE3 poses");
     }
   }
-  // Gauge: per component of the chordal edges, a fixed vertex (else the lowest id) keeps its
-  // pose, as do vertices no chordal edge reaches.
+  // Gauge: per component of the chordal edges, its fixed vertices (else its lowest id) keep
+  // their poses, as do vertices no chordal edge reaches.
   std::vector<int> parent(n);
   for (int i = 0; i < n; ++i) parent[i] = i;
   const auto root_of = [&parent](int i) {
@@ -182,8 +182,11 @@ Status InitializeChordal(PoseGraph* graph) {
     int& current = gauge[root_of(i)];
     if (better_gauge(i, current)) current = i;
   }
+  // Fixed vertices always keep their poses; a component without one keeps its lowest id.
   std::vector<bool> known(n, true);
-  for (int i = 0; i < n; ++i) known[i] = !reached[i] || gauge[root_of(i)] == i;
+  for (int i = 0; i < n; ++i) {
+    known[i] = !reached[i] || vertices[i].fixed || gauge[root_of(i)] == i;
+  }
   std::vector<Eigen::Matrix3d> rotations(n);
   std::vector<Eigen::Vector3d> translations(n);
   for (int i = 0; i < n; ++i) PoseOf(vertices[i], &rotations[i], &translations[i]);

@@ -44,7 +44,8 @@ Status ValidateInformation(const Eigen::MatrixXd& information, int size) {
   if (!(min_eigenvalue > 0.0)) {
     std::ostringstream message;
     message << "information matrix is not positive definite (smallest eigenvalue " << min_eigenvalue
-            << "; --repair_information projects it to the nearest positive-definite matrix)";
+            << "; reading with ReadOptions::repair_information, --repair_information in the "
+               "tools, projects it to the nearest positive-definite matrix)";
     return Status::InvalidArgument(message.str());
   }
   if (information.llt().info() != Eigen::Success) {

@@ -1,5 +1,6 @@
 #include "cairn/core/optimizer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <vector>
@@ -66,7 +67,7 @@ class GraphProblem {
   // Copies the free blocks back; constant and unused vertices keep their exact values.
   void WriteBack(PoseGraph* graph) const {
     for (size_t i = 0; i < graph->vertices().size(); ++i) {
-      double* block = const_cast<double*>(parameters_.data()) + offsets_[i];
+      const double* block = parameters_.data() + offsets_[i];
       if (!problem_->HasParameterBlock(block) || problem_->IsParameterBlockConstant(block)) continue;
       // Estimates come from valid blocks on their manifolds, so this cannot fail.
       (void)graph->SetEstimate(graph->vertices()[i].id, block);
@@ -126,11 +127,11 @@ class GraphProblem {
   }
 
   const PoseGraph& graph_;
-  std::unique_ptr<ceres::Problem> problem_;
   std::vector<double> parameters_;
   std::vector<int> offsets_;
   SE2Manifold se2_manifold_;
   SE3Manifold se3_manifold_;
+  std::unique_ptr<ceres::Problem> problem_;  // last: destroyed before the blocks and manifolds
 };
 
 void ConfigureSolver(const OptimizerOptions& options, ceres::Solver::Options* solver) {
@@ -232,7 +233,8 @@ Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSumm
 
   summary->initial_chi2 = 2.0 * ceres_summary.initial_cost;
   summary->final_chi2 = 2.0 * ceres_summary.final_cost;
-  summary->iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
+  // No free block at all: Ceres returns without iterating (not even iteration 0).
+  summary->iterations = std::max(0, static_cast<int>(ceres_summary.iterations.size()) - 1);
   summary->solve_seconds = ceres_summary.total_time_in_seconds;
   summary->termination = ceres::TerminationTypeToString(ceres_summary.termination_type);
   summary->converged = ceres_summary.termination_type == ceres::CONVERGENCE;

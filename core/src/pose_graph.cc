@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include <Eigen/Core>
 #include <glog/logging.h>
 
 #include "cairn/core/information.h"
@@ -21,9 +22,11 @@ Status NormalizeEstimate(VertexKind kind, double* estimate) {
     if (!std::isfinite(estimate[i])) return Status::InvalidArgument("vertex estimate is not finite");
   }
   if (kind == VertexKind::kSE3) {
-    const double norm = std::sqrt(estimate[3] * estimate[3] + estimate[4] * estimate[4] +
-                                  estimate[5] * estimate[5] + estimate[6] * estimate[6]);
-    if (!(norm > 1e-12)) return Status::InvalidArgument("vertex quaternion is zero");
+    // stableNorm: no overflow for huge components (a plain sum of squares gives inf).
+    const double norm = Eigen::Map<const Eigen::Vector4d>(estimate + 3).stableNorm();
+    if (!(norm > 1e-12) || !std::isfinite(norm)) {
+      return Status::InvalidArgument("vertex quaternion is zero or not normalizable");
+    }
     // Unit to rounding already (e.g. written by cairn): leave the bits alone, so writing and
     // reading back, or optimizing with the vertex held constant, changes nothing.
     if (std::abs(norm - 1.0) > 4 * std::numeric_limits<double>::epsilon()) {
@@ -106,6 +109,8 @@ Status PoseGraph::AddFactor(Factor factor) {
     CAIRN_RETURN_IF_ERROR(type->normalize_measurement(&factor.measurement).WithPrefix(factor.tag));
   }
   CAIRN_RETURN_IF_ERROR(ValidateInformation(factor.information, type->error_size).WithPrefix(factor.tag));
+  // Symmetric to the last bit: costs read one triangle, files write the other.
+  factor.information = (0.5 * (factor.information + factor.information.transpose())).eval();
   factors_.push_back(std::move(factor));
   return Status::Ok();
 }

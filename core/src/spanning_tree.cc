@@ -22,16 +22,13 @@ Status InitializeFromSpanningTree(PoseGraph* graph) {
   for (int i = 0; i < n; ++i) estimate[i] = vertices[i].estimate;
   std::vector<bool> visited(n, false);
   for (const std::vector<int>& component : graph->ConnectedComponents()) {
-    int root = component.front();  // lowest id
-    for (int index : component) {
-      if (vertices[index].fixed) {
-        root = index;
-        break;
-      }
-    }
+    // Roots: every fixed vertex (they keep their poses), else the lowest id.
     std::queue<int> frontier;
-    frontier.push(root);
-    visited[root] = true;
+    for (int index : component) {
+      if (vertices[index].fixed) frontier.push(index);
+    }
+    if (frontier.empty()) frontier.push(component.front());
+    for (std::queue<int> roots = frontier; !roots.empty(); roots.pop()) visited[roots.front()] = true;
     while (!frontier.empty()) {
       const int current = frontier.front();
       frontier.pop();
@@ -53,6 +50,7 @@ Status InitializeFromSpanningTree(PoseGraph* graph) {
     }
   }
   for (int i = 0; i < n; ++i) {
+    if (vertices[i].fixed) continue;
     CAIRN_RETURN_IF_ERROR(graph->SetEstimate(vertices[i].id, estimate[i].data()));
   }
   return Status::Ok();

@@ -7,11 +7,17 @@
 // Lines starting with '#' (e.g. HOG-Man's #LOOP / #SEQUENTIAL markers) are comments.
 //
 // EDGE2 becomes EDGE_SE2 with its information reordered to [x y theta]. EDGE3 becomes
-// EDGE_SE3:QUAT. TORO's 3D information is on [t, rpy] coordinates of the relative pose, cairn's
-// on [t, q.vec()] of the error Z^-1 * X: the translation coordinates agree, and the rotation
-// coordinates change by J = d q.vec(Z^-1 * R(rpy)) / d rpy at rpy = rpy(Z), so the information
-// becomes  Omega' = J^-T Omega J^-1  with J = blockdiag(I3, J_rpy). Near identity J_rpy ~ I/2.
+// EDGE_SE3:QUAT. TORO's 3D information is on [t, rpy], cairn's on [t, q.vec()] of the error
+// Z^-1 * X. The mapping is  Omega' = J^-T Omega J^-1, J = blockdiag(J_t, J_r):
+//  - J_r = d q.vec(Z^-1 * R(rpy)) / d rpy at rpy = rpy(Z): TORO's rotation error read as a
+//    difference of roll-pitch-yaw parameters at the measurement. (If a file means the local
+//    error rpy(Z^-1 X) instead, as HOG-Man's code computes it, J_r is I/2; the two agree for small
+//    roll and pitch, as in the HOG-Man spheres.) J_r is singular at pitch = +-90 degrees: such an
+//    edge is rejected with a message.
+//  - J_t = I: the translation is taken as already in the measurement frame, as g2o's
+//    EdgeSE3Euler reads it.
 #include <array>
+#include <cmath>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -107,6 +113,12 @@ Status ParseEdge3(const std::vector<std::string_view>& fields, Factor* factor) {
   factor->measurement = {pose[0], pose[1], pose[2], q.x(), q.y(), q.z(), q.w()};
   Eigen::Matrix<double, 6, 6> jacobian = Eigen::Matrix<double, 6, 6>::Identity();
   jacobian.bottomRightCorner<3, 3>() = RollPitchYawToErrorJacobian(pose + 3);
+  // det J_r = cos(pitch) / 8 (up to sign): roll and yaw coincide at the gimbal lock.
+  if (!(std::abs(jacobian.determinant()) > 1e-9)) {
+    return Status::InvalidArgument("pitch " + std::to_string(pose[4]) +
+                                   " rad is at the roll-pitch-yaw singularity (+-pi/2): its "
+                                   "information cannot be mapped to quaternion coordinates");
+  }
   const Eigen::Matrix<double, 6, 6> inverse = jacobian.inverse();
   const Eigen::MatrixXd toro_information = UpperTriangleToSymmetric(upper, 6);
   const Eigen::MatrixXd mapped = inverse.transpose() * toro_information * inverse;

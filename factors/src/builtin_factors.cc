@@ -33,8 +33,10 @@ FactorType RelativePoseSE2Type() {
 
 Status NormalizeQuaternionMeasurement(std::vector<double>* measurement) {
   double* q = measurement->data() + 3;
-  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (!(norm > 1e-12)) return Status::InvalidArgument("measurement quaternion is zero");
+  const double norm = Eigen::Map<const Eigen::Vector4d>(q).stableNorm();  // no overflow
+  if (!(norm > 1e-12) || !std::isfinite(norm)) {
+    return Status::InvalidArgument("measurement quaternion is zero or not normalizable");
+  }
   for (int i = 0; i < 4; ++i) q[i] /= norm;
   return Status::Ok();
 }

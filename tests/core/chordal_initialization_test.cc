@@ -5,6 +5,7 @@
 #include "cairn/core/optimizer.h"
 #include "cairn/core/pose.h"
 #include "cairn/core/simulation.h"
+#include "cairn/core/spanning_tree.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -101,6 +102,32 @@ TEST(ChordalInitializationTest, FailsWithoutRelativePoseFactors) {
   const double origin[3] = {0.0, 0.0, 0.0};
   ASSERT_TRUE(graph.AddVertex(0, VertexKind::kSE2, origin).ok());
   EXPECT_FALSE(InitializeChordal(&graph).ok());
+}
+
+}  // namespace
+}  // namespace cairn
+
+namespace cairn {
+namespace {
+
+// Every FIX'd vertex is a constant of the optimizer, so no initializer may move one.
+TEST(InitializationTest, EveryFixedVertexKeepsItsPose) {
+  for (const bool chordal : {false, true}) {
+    PoseGraph graph(&testing::BuiltinRegistry());
+    SimulatedGraph truth;
+    ASSERT_TRUE(SimulateManhattan(NoiseFree(), &graph, &truth).ok());
+    const double first[3] = {1.0, 2.0, 0.3};
+    const double second[3] = {-4.0, 0.5, -1.2};
+    ASSERT_TRUE(graph.SetEstimate(3, first).ok());
+    ASSERT_TRUE(graph.SetEstimate(20, second).ok());
+    ASSERT_TRUE(graph.SetFixed(3, true).ok());
+    ASSERT_TRUE(graph.SetFixed(20, true).ok());
+    ASSERT_TRUE((chordal ? InitializeChordal(&graph) : InitializeFromSpanningTree(&graph)).ok());
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(graph.FindVertex(3)->estimate[k], first[k]) << (chordal ? "chordal" : "tree");
+      EXPECT_EQ(graph.FindVertex(20)->estimate[k], second[k]) << (chordal ? "chordal" : "tree");
+    }
+  }
 }
 
 }  // namespace

@@ -168,3 +168,19 @@ TEST(PoseGraphComponentsTest, ComponentsAreSortedByLowestId) {
 
 }  // namespace
 }  // namespace cairn
+
+namespace cairn {
+namespace {
+
+// A sum of squares of 1e200 overflows to inf; the quaternion must still come out unit.
+TEST(PoseGraphQuaternionTest, HugeQuaternionComponentsNormalizeWithoutOverflow) {
+  PoseGraph graph(&testing::BuiltinRegistry());
+  const double huge[7] = {0, 0, 0, 1e200, 0, 0, 1e200};
+  ASSERT_TRUE(graph.AddVertex(0, VertexKind::kSE3, huge).ok());
+  const Vertex& vertex = *graph.FindVertex(0);
+  EXPECT_NEAR(vertex.estimate[3], std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(vertex.estimate[6], std::sqrt(0.5), 1e-15);
+}
+
+}  // namespace
+}  // namespace cairn

@@ -32,7 +32,7 @@ struct ReadReport {
   int skipped_lines = 0;          // lines of unknown tags (skip_unknown_tags)
   std::vector<std::string> skipped_tags;
   // The file had factors but no vertices: vertices were made from the factors and initialized
-  // by composing measurements along a BFS spanning tree from the lowest id.
+  // by composing measurements along a BFS spanning tree (InitializeFromSpanningTree).
   bool vertices_from_factors = false;
 };
 

@@ -15,7 +15,8 @@ Eigen::MatrixXd UpperTriangleToSymmetric(const double* upper, int n);
 void SymmetricToUpperTriangle(const Eigen::MatrixXd& m, double* upper);
 
 // OK when `information` is size x size, finite, symmetric and positive definite; otherwise a
-// message saying which (e.g. "information matrix is not positive definite (min eigenvalue -3)").
+// message saying which (e.g. "information matrix is not positive definite (smallest eigenvalue
+// -3; ...)").
 Status ValidateInformation(const Eigen::MatrixXd& information, int size);
 
 // Projects a symmetric matrix to the nearest positive-definite one with eigenvalues no smaller

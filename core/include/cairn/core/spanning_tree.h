@@ -6,9 +6,9 @@
 
 namespace cairn {
 
-// Overwrites the estimates by composing measurements along a breadth-first spanning tree of
-// each connected component, rooted at its gauge vertex (a fixed vertex, else the lowest id),
-// which keeps its estimate. Uses the factor types' predict_forward/predict_backward; factors
+// Overwrites the estimates by composing measurements along a breadth-first spanning forest of
+// each connected component, grown from all its fixed vertices at once (else from its lowest
+// id); fixed vertices and the root keep their estimates. Uses the factor types' predict_forward/predict_backward; factors
 // without them are not used as tree edges. Vertices no tree edge reaches keep their estimate.
 Status InitializeFromSpanningTree(PoseGraph* graph);
 
