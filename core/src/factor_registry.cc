@@ -17,8 +17,19 @@ Status FactorRegistry::Register(FactorType type) {
   if (type.vertex_kinds.empty()) {
     return Status::InvalidArgument("factor type '" + type.tag + "' connects no vertex");
   }
-  if (type.error_size <= 0 || type.measurement_size < 0) {
-    return Status::InvalidArgument("factor type '" + type.tag + "' has invalid sizes");
+  if (type.error_size <= 0 || type.error_size > kMaxFactorErrorSize || type.measurement_size < 0 ||
+      type.measurement_size > kMaxFactorMeasurementSize ||
+      type.vertex_kinds.size() > static_cast<size_t>(kMaxFactorVertices)) {
+    return Status::InvalidArgument("factor type '" + type.tag + "' has invalid sizes (error_size 1.." +
+                                   std::to_string(kMaxFactorErrorSize) + ", measurement_size 0.." +
+                                   std::to_string(kMaxFactorMeasurementSize) + ", at most " +
+                                   std::to_string(kMaxFactorVertices) + " vertices)");
+  }
+  // The g2o reader must be able to tell the tag apart from its own keywords and comments.
+  if (type.tag.find_first_of(" \t\r\n") != std::string::npos || type.tag.front() == '#' ||
+      type.tag == "VERTEX_SE2" || type.tag == "VERTEX_SE3:QUAT" || type.tag == "FIX") {
+    return Status::InvalidArgument("factor tag '" + type.tag +
+                                   "' is reserved or not a single word (no '#' start)");
   }
   if (type.parse && !type.write) {
     return Status::InvalidArgument("factor type '" + type.tag + "' overrides parse but not write");

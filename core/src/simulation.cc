@@ -69,6 +69,10 @@ Factor MakeFactor(const char* tag, VertexId a, VertexId b, std::vector<double> m
 
 Status SimulationOptions::Validate() const {
   if (rings < 1 || poses_per_ring < 2) return Status::InvalidArgument("simulation needs rings >= 1, poses_per_ring >= 2");
+  if (static_cast<int64_t>(rings) * poses_per_ring > kMaxSimulatedPoses) {
+    return Status::InvalidArgument("simulation of more than " + std::to_string(kMaxSimulatedPoses) +
+                                   " poses");
+  }
   if (!(radius > 0.0)) return Status::InvalidArgument("simulation radius must be positive");
   if (!(translation_sigma > 0.0) || !(rotation_sigma > 0.0)) {
     return Status::InvalidArgument("simulation noise sigmas must be positive");

@@ -93,3 +93,23 @@ TEST(FactorRegistryTest, DefaultLayoutParsesAndWrites) {
 
 }  // namespace
 }  // namespace cairn
+
+namespace cairn {
+namespace {
+
+TEST(FactorRegistryTest, RejectsReservedTagsAndOversizedTypes) {
+  FactorRegistry registry;
+  for (const char* tag : {"VERTEX_SE2", "VERTEX_SE3:QUAT", "FIX", "#EDGE", "TWO WORDS"}) {
+    EXPECT_FALSE(registry.Register(MinimalType(tag)).ok()) << tag;
+  }
+  FactorType huge = MinimalType("HUGE");
+  huge.error_size = kMaxFactorErrorSize + 1;
+  EXPECT_FALSE(registry.Register(huge).ok());
+  FactorType long_measurement = MinimalType("LONG");
+  long_measurement.measurement_size = kMaxFactorMeasurementSize + 1;
+  EXPECT_FALSE(registry.Register(long_measurement).ok());
+  EXPECT_TRUE(registry.Tags().empty());
+}
+
+}  // namespace
+}  // namespace cairn

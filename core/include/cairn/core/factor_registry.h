@@ -50,11 +50,18 @@ struct FactorType {
   std::function<void(const Factor&, const double* to, double* from)> predict_backward;
 };
 
+// Bounds FactorRegistry::Register enforces.
+constexpr int kMaxFactorErrorSize = 64;
+constexpr int kMaxFactorMeasurementSize = 1024;
+constexpr int kMaxFactorVertices = 16;
+
 // A plain object holding the known factor types by tag. No global instance: make one, call
 // RegisterBuiltinFactors(&registry), add your own, and hand it to the graph.
 class FactorRegistry {
  public:
-  // Fails on an empty or duplicate tag, a missing make_cost, or inconsistent sizes.
+  // Fails on an empty, duplicate or reserved tag (VERTEX_SE2, VERTEX_SE3:QUAT, FIX, anything
+  // with whitespace or starting with '#'), a missing make_cost, no vertex kinds, or sizes out of
+  // the bounds above. Whether make_cost's cost matches the sizes is checked when it is built.
   Status Register(FactorType type);
   const FactorType* Find(std::string_view tag) const;
   std::vector<std::string> Tags() const;

@@ -10,10 +10,12 @@
 namespace cairn {
 
 // Simulated pose graphs with ground truth. Measurements are the true relative poses perturbed
-// by zero-mean Gaussian noise (translation in metres, rotation as an axis-angle in radians,
-// applied on the right: Z = T_true * Exp(noise)); information is the matching diagonal in the
+// by zero-mean Gaussian noise applied on the right, Z = T_true * (t_noise, R(w_noise)) with
+// t_noise in metres and w_noise an axis-angle in radians; information is the matching diagonal in the
 // factor's error coordinates. Estimates start at the composition of the noisy odometry from
 // the true first pose, as a front-end would hand them over.
+constexpr int64_t kMaxSimulatedPoses = 10'000'000;
+
 struct SimulationOptions {
   int rings = 10;            // sphere: number of stacked rings (laps); grid: unused
   int poses_per_ring = 30;   // sphere: poses per ring; grid: total poses = rings * poses_per_ring
