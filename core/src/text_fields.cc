@@ -20,7 +20,10 @@ std::vector<std::string_view> SplitFields(std::string_view line) {
 
 Status ParseFiniteDouble(std::string_view field, double* value) {
   std::string_view digits = field;
-  if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+  if (!digits.empty() && digits.front() == '+') {
+    digits.remove_prefix(1);
+    if (!digits.empty() && (digits.front() == '-' || digits.front() == '+')) digits = {};  // "+-5"
+  }
   const char* end = digits.data() + digits.size();
   const auto result = std::from_chars(digits.data(), end, *value);
   if (result.ec == std::errc::result_out_of_range) {

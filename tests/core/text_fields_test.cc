@@ -37,7 +37,7 @@ TEST(TextFieldsTest, ParseFiniteDoubleAcceptsNumbers) {
 
 TEST(TextFieldsTest, ParseFiniteDoubleRejectsNonNumbersAndNonFinite) {
   for (const char* field : {"abc", "", "1.5x", "1..2", "--1", "+", "0x10", "nan", "NaN", "-nan",
-                            "inf", "-inf", "+inf", "infinity", "1e400", "-1e999"}) {
+                            "inf", "-inf", "+inf", "infinity", "1e400", "-1e999", "+-5", "++5"}) {
     double value = 0.0;
     const Status status = ParseFiniteDouble(field, &value);
     EXPECT_FALSE(status.ok()) << "'" << field << "'";
