@@ -7,9 +7,15 @@ target_include_directories(cairn_ceres_baseline PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cairn_ceres_baseline PUBLIC cairn::core Ceres::ceres Eigen3::Eigen)
 target_compile_options(cairn_ceres_baseline PRIVATE -Wall -Wextra)
 
-add_executable(cairn_bench_batch cairn_bench_batch.cc batch_row.cc dataset_files.cc)
+add_executable(cairn_bench_batch cairn_bench_batch.cc batch_row.cc dataset_files.cc peak_memory.cc)
 target_link_libraries(cairn_bench_batch PRIVATE cairn_ceres_baseline cairn::cairn gflags glog::glog)
 target_compile_options(cairn_bench_batch PRIVATE -Wall -Wextra)
+
+# Initial guesses (file / spanning tree / chordal) on simulated graphs of growing rotation noise.
+add_executable(cairn_bench_init cairn_bench_init.cc peak_memory.cc)
+target_include_directories(cairn_bench_init PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(cairn_bench_init PRIVATE cairn::cairn gflags glog::glog)
+target_compile_options(cairn_bench_init PRIVATE -Wall -Wextra)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

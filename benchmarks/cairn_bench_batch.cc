@@ -8,8 +8,6 @@
 // start from the file's estimates. Times are Ceres' total_time_in_seconds (solve only). A file
 // that fails to read is reported with its error and the run goes on; the exit code is non-zero
 // only for bad flags (or an unwritable --json path).
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +23,7 @@
 #include "benchmarks/batch_row.h"
 #include "benchmarks/ceres_baseline.h"
 #include "benchmarks/dataset_files.h"
+#include "benchmarks/peak_memory.h"
 #include "cairn/core/atomic_file.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/openmp_thread_limit.h"
@@ -65,13 +64,6 @@ constexpr double kAgreementTolerance = 1e-6;
 int BadFlags(const std::string& message) {
   std::fprintf(stderr, "cairn_bench_batch: %s\n", message.c_str());
   return 1;
-}
-
-// Peak resident set size of the process so far, in MB (Linux reports ru_maxrss in KB).
-double PeakRssMegabytes() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
 
 void AppendError(const std::string& message, cairn::internal::BatchRow* row) {
@@ -146,7 +138,7 @@ cairn::internal::BatchRow RunDataset(
       cairn::ReadGraph(dataset.path, cairn::GraphFormat::kAuto, read_options, &graph, &report);
   if (!status.ok()) {
     row.error = status.message();
-    row.peak_rss_mb = PeakRssMegabytes();
+    row.peak_rss_mb = cairn::internal::PeakRssMegabytes();
     return row;
   }
   row.read_ok = true;
@@ -179,7 +171,7 @@ cairn::internal::BatchRow RunDataset(
                           &row.baseline_seconds_to_common}) {
     if (std::isinf(*seconds)) *seconds = cairn::internal::BatchRow::kUnknown;  // never measured
   }
-  row.peak_rss_mb = PeakRssMegabytes();
+  row.peak_rss_mb = cairn::internal::PeakRssMegabytes();
   return row;
 }
 

@@ -15,9 +15,14 @@ add_library(cairn_core
   src/chordal_initialization.cc
   src/optimizer.cc
   src/simulation.cc
+  src/simulated_worlds.cc
   src/json_writer.cc
   src/atomic_file.cc
   src/openmp_thread_limit.cc
+  src/svg_plot.cc
+  src/graph_plot.cc
+  src/trajectory.cc
+  src/trajectory_evaluation.cc
 )
 add_library(cairn::core ALIAS cairn_core)
 set_target_properties(cairn_core PROPERTIES EXPORT_NAME core OUTPUT_NAME cairn_core)

@@ -21,6 +21,7 @@
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/pose_graph.h"
+#include "cairn/core/simulation.h"
 #include "cairn/core/status.h"
 #include "cairn/factors/builtin_factors.h"
 #include "gtest/gtest.h"
@@ -50,6 +51,12 @@ inline Status ReadText(const std::string& text, PoseGraph* graph, ReadReport* re
                        const std::string& name = "inline.g2o") {
   std::istringstream in(text);
   return ReadGraphFromStream(in, name, format, options, graph, report);
+}
+
+// `options` simulating `world`.
+inline SimulationOptions InWorld(World world, SimulationOptions options) {
+  options.world = world;
+  return options;
 }
 
 inline std::string DataPath(const std::string& file) { return std::string(CAIRN_DATA_DIR) + "/" + file; }

@@ -1,14 +1,22 @@
 #include "cairn/core/simulation.h"
 
 #include <cmath>
-#include <map>
 #include <random>
 #include <utility>
 
 #include "cairn/core/pose.h"
+#include "simulated_worlds.h"
 
 namespace cairn {
 namespace {
+
+// Independent random streams of one seed.
+enum Stream : uint32_t { kWalkStream = 1, kNoiseStream = 2, kLoopStream = 3, kOutlierStream = 4 };
+
+std::mt19937 Engine(uint32_t seed, Stream stream) {
+  std::seed_seq sequence{seed, static_cast<uint32_t>(stream)};
+  return std::mt19937(sequence);
+}
 
 Eigen::Quaterniond ExpRotation(const Eigen::Vector3d& axis_angle) {
   const double angle = axis_angle.norm();
@@ -16,180 +24,218 @@ Eigen::Quaterniond ExpRotation(const Eigen::Vector3d& axis_angle) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis_angle / angle));
 }
 
-class Noise {
+SE2 ToSE2(const SE3& pose) {
+  const Eigen::Matrix3d rotation = pose.q.toRotationMatrix();
+  return SE2(pose.t.x(), pose.t.y(), std::atan2(rotation(1, 0), rotation(0, 0)));
+}
+
+// Makes the measurements of one kind of vertex: noisy relative poses and their information.
+class MeasurementMaker {
  public:
-  explicit Noise(uint32_t seed) : engine_(seed) {}
-  double operator()(double sigma) { return sigma * normal_(engine_); }
+  MeasurementMaker(const SimulationOptions& options, bool planar)
+      : options_(options), planar_(planar), noise_(Engine(options.seed, kNoiseStream)) {
+    const double t = 1.0 / (options.translation_sigma * options.translation_sigma);
+    if (planar_) {
+      information_ = Eigen::Vector3d(t, t, 1.0 / (options.rotation_sigma * options.rotation_sigma)).asDiagonal();
+    } else {
+      // SE3 error coordinates [t, q.vec()]: q.vec() ~ angle / 2.
+      const double half_angle_sigma = 0.5 * options.rotation_sigma;
+      const double r = 1.0 / (half_angle_sigma * half_angle_sigma);
+      Eigen::VectorXd diagonal(6);
+      diagonal << t, t, t, r, r, r;
+      information_ = diagonal.asDiagonal();
+    }
+  }
+
+  const char* tag() const { return planar_ ? "EDGE_SE2" : "EDGE_SE3:QUAT"; }
+
+  // The true relative pose from `from` to `to`, perturbed on the right.
+  SE3 Noisy(const SE3& from, const SE3& to) {
+    const double ts = options_.translation_sigma, rs = options_.rotation_sigma;
+    if (planar_) {
+      const SE2 truth = ToSE2(from).Between(ToSE2(to));
+      const SE2 noisy = truth * SE2(Draw(ts), Draw(ts), Draw(rs));
+      return Lift(noisy);
+    }
+    const SE3 perturbation(Eigen::Vector3d(Draw(ts), Draw(ts), Draw(ts)),
+                           ExpRotation(Eigen::Vector3d(Draw(rs), Draw(rs), Draw(rs))));
+    return from.Between(to) * perturbation;
+  }
+
+  Factor MakeFactor(VertexId a, VertexId b, const SE3& measurement) const {
+    Factor factor;
+    factor.tag = tag();
+    factor.vertices = {a, b};
+    if (planar_) {
+      const SE2 z = ToSE2(measurement);
+      factor.measurement = {z.t.x(), z.t.y(), z.theta};
+    } else {
+      factor.measurement.resize(7);
+      measurement.ToArray(factor.measurement.data());
+    }
+    factor.information = information_;
+    return factor;
+  }
+
+  static SE3 Lift(const SE2& pose) {
+    return SE3(Eigen::Vector3d(pose.t.x(), pose.t.y(), 0.0),
+               Eigen::Quaterniond(Eigen::AngleAxisd(pose.theta, Eigen::Vector3d::UnitZ())));
+  }
 
  private:
-  std::mt19937 engine_;
+  double Draw(double sigma) { return sigma * normal_(noise_); }
+
+  const SimulationOptions& options_;
+  const bool planar_;
+  std::mt19937 noise_;
   std::normal_distribution<double> normal_{0.0, 1.0};
+  Eigen::MatrixXd information_;
 };
 
-// Diagonal information in the SE3 error coordinates [t, q.vec()]: q.vec() ~ angle / 2.
-Eigen::MatrixXd SE3Information(const SimulationOptions& options) {
-  Eigen::VectorXd diagonal(6);
-  const double t = 1.0 / (options.translation_sigma * options.translation_sigma);
-  const double half_angle_sigma = 0.5 * options.rotation_sigma;
-  const double r = 1.0 / (half_angle_sigma * half_angle_sigma);
-  diagonal << t, t, t, r, r, r;
-  return diagonal.asDiagonal();
-}
-
-Eigen::MatrixXd SE2Information(const SimulationOptions& options) {
-  Eigen::VectorXd diagonal(3);
-  const double t = 1.0 / (options.translation_sigma * options.translation_sigma);
-  diagonal << t, t, 1.0 / (options.rotation_sigma * options.rotation_sigma);
-  return diagonal.asDiagonal();
-}
-
-SE3 NoisySE3(const SE3& truth, const SimulationOptions& options, Noise* noise) {
-  const double ts = options.translation_sigma, rs = options.rotation_sigma;
-  const SE3 perturbation(Eigen::Vector3d((*noise)(ts), (*noise)(ts), (*noise)(ts)),
-                         ExpRotation(Eigen::Vector3d((*noise)(rs), (*noise)(rs), (*noise)(rs))));
-  return truth * perturbation;
-}
-
-SE2 NoisySE2(const SE2& truth, const SimulationOptions& options, Noise* noise) {
-  const double ts = options.translation_sigma;
-  return truth * SE2((*noise)(ts), (*noise)(ts), (*noise)(options.rotation_sigma));
-}
-
-Factor MakeFactor(const char* tag, VertexId a, VertexId b, std::vector<double> measurement,
-                  Eigen::MatrixXd information) {
-  Factor factor;
-  factor.tag = tag;
-  factor.vertices = {a, b};
-  factor.measurement = std::move(measurement);
-  factor.information = std::move(information);
-  return factor;
+// A wrong loop closure: a random pose pair with a random relative pose.
+Factor MakeOutlier(const SimulationOptions& options, int64_t pose_count, bool planar,
+                   const MeasurementMaker& maker, std::mt19937* engine) {
+  std::uniform_int_distribution<int64_t> pose(0, pose_count - 1);
+  int64_t a = 0, b = 0;
+  while (std::abs(a - b) < 2) {
+    a = pose(*engine);
+    b = pose(*engine);
+  }
+  const double reach = 10.0 * options.ScaleOrDefault();
+  std::uniform_real_distribution<double> offset(-reach, reach);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  SE3 measurement;
+  if (planar) {
+    const double x = offset(*engine), y = offset(*engine);
+    measurement = MeasurementMaker::Lift(SE2(x, y, std::uniform_real_distribution<double>(-M_PI, M_PI)(*engine)));
+  } else {
+    measurement.t = Eigen::Vector3d(offset(*engine), offset(*engine), offset(*engine));
+    Eigen::Vector4d q;  // uniform on SO(3): a normalized 4D Gaussian
+    for (int i = 0; i < 4; ++i) q[i] = normal(*engine);
+    measurement.q = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
+  }
+  return maker.MakeFactor(std::min(a, b), std::max(a, b), measurement);
 }
 
 }  // namespace
 
+Status ParseWorld(const std::string& name, World* world) {
+  for (World candidate : {World::kSphere, World::kGrid3d, World::kManhattan, World::kCorridor, World::kGarage}) {
+    if (name == WorldName(candidate)) {
+      *world = candidate;
+      return Status::Ok();
+    }
+  }
+  return Status::InvalidArgument("unknown world '" + name + "' (sphere, grid3d, manhattan, corridor, garage)");
+}
+
+const char* WorldName(World world) {
+  switch (world) {
+    case World::kSphere: return "sphere";
+    case World::kGrid3d: return "grid3d";
+    case World::kManhattan: return "manhattan";
+    case World::kCorridor: return "corridor";
+    case World::kGarage: return "garage";
+  }
+  return "unknown";
+}
+
+bool IsPlanarWorld(World world) { return world == World::kManhattan || world == World::kCorridor; }
+
+double SimulationOptions::ScaleOrDefault() const {
+  if (scale != 0.0) return scale;
+  return world == World::kSphere ? 10.0 : 1.0;
+}
+
 Status SimulationOptions::Validate() const {
-  if (rings < 1 || poses_per_ring < 2) return Status::InvalidArgument("simulation needs rings >= 1, poses_per_ring >= 2");
-  if (static_cast<int64_t>(rings) * poses_per_ring > kMaxSimulatedPoses) {
-    return Status::InvalidArgument("simulation of more than " + std::to_string(kMaxSimulatedPoses) +
-                                   " poses");
+  if (pose_count < 2 || pose_count > kMaxSimulatedPoses) {
+    return Status::InvalidArgument("simulation needs 2 to " + std::to_string(kMaxSimulatedPoses) +
+                                   " poses, got " + std::to_string(pose_count));
   }
-  if (!(radius > 0.0)) return Status::InvalidArgument("simulation radius must be positive");
-  if (!(translation_sigma > 0.0) || !(rotation_sigma > 0.0)) {
-    return Status::InvalidArgument("simulation noise sigmas must be positive");
+  if (poses_per_ring < 0 || poses_per_ring == 1) {
+    return Status::InvalidArgument("poses_per_ring must be 0 (automatic) or >= 2");
   }
+  if (levels < 1) return Status::InvalidArgument("a garage needs at least one level");
+  if (!(scale >= 0.0) || !std::isfinite(scale)) return Status::InvalidArgument("simulation scale must be >= 0 metres");
+  if (!(translation_sigma > 0.0) || !(rotation_sigma > 0.0) || !std::isfinite(translation_sigma) ||
+      !std::isfinite(rotation_sigma)) {
+    return Status::InvalidArgument("simulation noise sigmas must be positive and finite");
+  }
+  if (!(loop_probability >= 0.0 && loop_probability <= 1.0)) {
+    return Status::InvalidArgument("loop_probability must be in [0, 1]");
+  }
+  if (!(outlier_ratio >= 0.0 && outlier_ratio < 1.0)) return Status::InvalidArgument("outlier_ratio must be in [0, 1)");
   return Status::Ok();
 }
 
-Status SimulateSphere(const SimulationOptions& options, PoseGraph* graph, SimulatedGraph* truth) {
+Status Simulate(const SimulationOptions& options, PoseGraph* graph, SimulatedGraph* truth) {
   CAIRN_RETURN_IF_ERROR(options.Validate());
   if (!graph->vertices().empty()) return Status::FailedPrecondition("simulating into a non-empty graph");
-  const int n = options.poses_per_ring;
-  const int count = options.rings * n;
-  std::vector<SE3> poses(count);
-  for (int k = 0; k < count; ++k) {
-    // A spiral from the south to the north pole: one lap per ring.
-    const double yaw = 2.0 * M_PI * (k % n) / n;
-    const double elevation = -M_PI / 2 + M_PI * (k + 0.5 * n) / (count + n);
-    const Eigen::Vector3d position = options.radius * Eigen::Vector3d(std::cos(elevation) * std::cos(yaw),
-                                                                      std::cos(elevation) * std::sin(yaw),
-                                                                      std::sin(elevation));
-    // Heading along the ring, tilted with the surface.
-    const Eigen::Quaterniond rotation(Eigen::AngleAxisd(yaw + M_PI / 2, Eigen::Vector3d::UnitZ()) *
-                                      Eigen::AngleAxisd(elevation, Eigen::Vector3d::UnitX()));
-    poses[k] = SE3(position, rotation);
-  }
-  Noise noise(options.seed);
+  internal::WorldPath path;
+  CAIRN_RETURN_IF_ERROR(
+      internal::GenerateWorldPath(options, static_cast<uint32_t>(Engine(options.seed, kWalkStream)()), &path));
+  const bool planar = IsPlanarWorld(options.world);
+  const VertexKind kind = planar ? VertexKind::kSE2 : VertexKind::kSE3;
+  const int64_t count = static_cast<int64_t>(path.poses.size());
+
+  MeasurementMaker maker(options, planar);
   PoseGraph built(&graph->registry());
   SimulatedGraph simulated;
-  SE3 estimate = poses[0];
+  simulated.kind = kind;
   std::vector<Factor> factors;
-  for (int k = 0; k < count; ++k) {
+  SE3 estimate = path.poses[0];
+  for (int64_t k = 0; k < count; ++k) {
     if (k > 0) {
-      const SE3 odometry = NoisySE3(poses[k - 1].Between(poses[k]), options, &noise);
+      const SE3 odometry = maker.Noisy(path.poses[k - 1], path.poses[k]);
       estimate = estimate * odometry;
-      std::vector<double> z(7);
-      odometry.ToArray(z.data());
-      factors.push_back(MakeFactor("EDGE_SE3:QUAT", k - 1, k, z, SE3Information(options)));
+      factors.push_back(maker.MakeFactor(k - 1, k, odometry));
     }
-    double values[7];
-    estimate.ToArray(values);
-    CAIRN_RETURN_IF_ERROR(built.AddVertex(k, VertexKind::kSE3, values));
+    std::array<double, kMaxVertexAmbientSize> values{}, true_values{};
+    if (planar) {
+      ToSE2(estimate).ToArray(values.data());
+      ToSE2(path.poses[k]).ToArray(true_values.data());
+    } else {
+      estimate.ToArray(values.data());
+      path.poses[k].ToArray(true_values.data());
+    }
+    CAIRN_RETURN_IF_ERROR(built.AddVertex(k, kind, values.data()));
     simulated.ids.push_back(k);
-    std::array<double, kMaxVertexAmbientSize> true_values{};
-    poses[k].ToArray(true_values.data());
     simulated.ground_truth.push_back(true_values);
   }
-  for (int k = n; k < count; ++k) {
-    const SE3 loop = NoisySE3(poses[k - n].Between(poses[k]), options, &noise);
-    std::vector<double> z(7);
-    loop.ToArray(z.data());
-    factors.push_back(MakeFactor("EDGE_SE3:QUAT", k - n, k, z, SE3Information(options)));
+  simulated.odometry_factors = factors.size();
+
+  std::mt19937 loop_engine = Engine(options.seed, kLoopStream);
+  std::bernoulli_distribution keep(options.loop_probability);
+  for (const auto& [earlier, later] : path.loops) {
+    if (!keep(loop_engine)) continue;
+    factors.push_back(maker.MakeFactor(earlier, later, maker.Noisy(path.poses[earlier], path.poses[later])));
   }
+  simulated.loop_closures = factors.size() - simulated.odometry_factors;
+
+  const int64_t outliers =
+      std::llround(static_cast<double>(simulated.loop_closures) * options.outlier_ratio / (1.0 - options.outlier_ratio));
+  std::mt19937 outlier_engine = Engine(options.seed, kOutlierStream);
+  for (int64_t i = 0; i < outliers && count >= 3; ++i) {
+    simulated.outlier_factors.push_back(factors.size());
+    factors.push_back(MakeOutlier(options, count, planar, maker, &outlier_engine));
+  }
+
   for (Factor& factor : factors) CAIRN_RETURN_IF_ERROR(built.AddFactor(std::move(factor)));
   *graph = std::move(built);
   if (truth != nullptr) *truth = std::move(simulated);
   return Status::Ok();
 }
 
-Status SimulateManhattan(const SimulationOptions& options, PoseGraph* graph, SimulatedGraph* truth) {
-  CAIRN_RETURN_IF_ERROR(options.Validate());
-  if (!graph->vertices().empty()) return Status::FailedPrecondition("simulating into a non-empty graph");
-  const int count = options.rings * options.poses_per_ring;
-  std::mt19937 walk(options.seed + 7919);
-  Noise noise(options.seed);
-  // Cells are bounded so the walk keeps revisiting them.
-  const int half_extent = std::max(2, static_cast<int>(std::sqrt(count) / 3));
-  std::vector<SE2> poses;
-  int x = 0, y = 0, heading = 0;  // heading in quarter turns
-  for (int k = 0; k < count; ++k) {
-    poses.emplace_back(x * options.radius, y * options.radius, WrapAngle(heading * M_PI / 2));
-    const int turn = std::uniform_int_distribution<int>(0, 5)(walk);  // mostly straight
-    if (turn == 4) heading = (heading + 1) % 4;
-    if (turn == 5) heading = (heading + 3) % 4;
-    int nx = x + (heading == 0) - (heading == 2), ny = y + (heading == 1) - (heading == 3);
-    if (std::abs(nx) > half_extent || std::abs(ny) > half_extent) {
-      heading = (heading + 2) % 4;
-      nx = x + (heading == 0) - (heading == 2);
-      ny = y + (heading == 1) - (heading == 3);
-    }
-    x = nx;
-    y = ny;
+Status GroundTruthGraph(const SimulatedGraph& truth, const FactorRegistry* registry, PoseGraph* out) {
+  if (truth.ids.size() != truth.ground_truth.size()) {
+    return Status::InvalidArgument("ground truth has " + std::to_string(truth.ids.size()) + " ids but " +
+                                   std::to_string(truth.ground_truth.size()) + " poses");
   }
-  PoseGraph built(&graph->registry());
-  SimulatedGraph simulated;
-  std::vector<Factor> factors;
-  std::map<std::pair<int, int>, std::vector<int>> visits;  // cell -> pose indices
-  SE2 estimate = poses[0];
-  for (int k = 0; k < count; ++k) {
-    if (k > 0) {
-      const SE2 odometry = NoisySE2(poses[k - 1].Between(poses[k]), options, &noise);
-      estimate = estimate * odometry;
-      factors.push_back(MakeFactor("EDGE_SE2", k - 1, k, {odometry.t.x(), odometry.t.y(), odometry.theta},
-                                   SE2Information(options)));
-    }
-    double values[3];
-    estimate.ToArray(values);
-    CAIRN_RETURN_IF_ERROR(built.AddVertex(k, VertexKind::kSE2, values));
-    simulated.ids.push_back(k);
-    std::array<double, kMaxVertexAmbientSize> true_values{};
-    poses[k].ToArray(true_values.data());
-    simulated.ground_truth.push_back(true_values);
-    const std::pair<int, int> cell(static_cast<int>(std::lround(poses[k].t.x() / options.radius)),
-                                   static_cast<int>(std::lround(poses[k].t.y() / options.radius)));
-    std::vector<int>& earlier = visits[cell];
-    for (int j : earlier) {
-      if (k - j > 2) {
-        const SE2 loop = NoisySE2(poses[j].Between(poses[k]), options, &noise);
-        factors.push_back(MakeFactor("EDGE_SE2", j, k, {loop.t.x(), loop.t.y(), loop.theta},
-                                     SE2Information(options)));
-        break;  // one closure per revisit
-      }
-    }
-    earlier.push_back(k);
+  PoseGraph built(registry);
+  for (size_t i = 0; i < truth.ids.size(); ++i) {
+    CAIRN_RETURN_IF_ERROR(built.AddVertex(truth.ids[i], truth.kind, truth.ground_truth[i].data()));
   }
-  for (Factor& factor : factors) CAIRN_RETURN_IF_ERROR(built.AddFactor(std::move(factor)));
-  *graph = std::move(built);
-  if (truth != nullptr) *truth = std::move(simulated);
+  *out = std::move(built);
   return Status::Ok();
 }
 

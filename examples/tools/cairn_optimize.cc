@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -14,11 +15,13 @@
 #include "cairn/core/atomic_file.h"
 #include "cairn/core/chordal_initialization.h"
 #include "cairn/core/graph_io.h"
+#include "cairn/core/graph_plot.h"
 #include "cairn/core/json_writer.h"
 #include "cairn/core/openmp_thread_limit.h"
 #include "cairn/core/optimizer.h"
 #include "cairn/core/simulation.h"
 #include "cairn/core/spanning_tree.h"
+#include "cairn/core/svg_plot.h"
 #include "cairn/factors/builtin_factors.h"
 
 DEFINE_string(input, "", "graph file (.g2o or .graph); empty: a simulated sphere");
@@ -44,6 +47,9 @@ DEFINE_bool(repair_information, false,
             "positive-definite matrix instead of rejecting the file");
 DEFINE_int32(sphere_rings, 20, "embedded default: rings of the simulated sphere");
 DEFINE_int32(sphere_poses_per_ring, 40, "embedded default: poses per ring");
+DEFINE_string(plot, "",
+              "write an SVG of the graph before (initial guess, grey) and after optimization");
+DEFINE_string(plot_view, "xy", "--plot's view: xy (top-down) or xz (side view)");
 
 namespace {
 
@@ -55,11 +61,11 @@ int Fail(const cairn::Status& status) {
 cairn::Status LoadGraph(cairn::PoseGraph* graph, cairn::ReadReport* report, std::string* name) {
   if (FLAGS_input.empty()) {
     cairn::SimulationOptions simulation;
-    simulation.rings = FLAGS_sphere_rings;
+    simulation.pose_count = static_cast<int64_t>(FLAGS_sphere_rings) * FLAGS_sphere_poses_per_ring;
     simulation.poses_per_ring = FLAGS_sphere_poses_per_ring;
-    *name = "simulated sphere (" + std::to_string(simulation.rings) + " rings x " +
+    *name = "simulated sphere (" + std::to_string(FLAGS_sphere_rings) + " rings x " +
             std::to_string(simulation.poses_per_ring) + " poses)";
-    return cairn::SimulateSphere(simulation, graph, nullptr);
+    return cairn::Simulate(simulation, graph, nullptr);
   }
   *name = FLAGS_input;
   cairn::GraphFormat format;
@@ -75,6 +81,28 @@ cairn::Status Initialize(cairn::PoseGraph* graph) {
   if (FLAGS_init == "spanning_tree") return cairn::InitializeFromSpanningTree(graph);
   if (FLAGS_init == "chordal") return cairn::InitializeChordal(graph);
   return cairn::Status::Ok();
+}
+
+// --plot: the initial guess (grey) under the optimized graph, in one SVG.
+cairn::Status WritePlot(const cairn::PoseGraph& before, const cairn::PoseGraph& after,
+                        const std::string& name, const std::string& init,
+                        const cairn::OptimizerSummary& summary, cairn::PlotOptions options) {
+  cairn::GraphPlotSources sources;
+  sources.estimate = &after;
+  sources.estimate_label = "optimized";
+  sources.initial = &before;
+  sources.initial_label = init == "file"            ? "initial guess (the file's)"
+                          : init == "spanning_tree" ? "initial guess (spanning tree)"
+                                                    : "initial guess (" + init + ")";
+  const size_t slash = name.find_last_of('/');
+  char chi2[96];
+  std::snprintf(chi2, sizeof(chi2), " (chi2 %.6g -> %.6g)", summary.initial_chi2,
+                summary.final_chi2);
+  options.title = (slash == std::string::npos ? name : name.substr(slash + 1)) +
+                  ": before and after optimization" + chi2;
+  std::vector<cairn::PlotLayer> layers;
+  CAIRN_RETURN_IF_ERROR(cairn::MakeGraphPlotLayers(sources, &layers));
+  return cairn::WriteSvgPlot(layers, options, FLAGS_plot);
 }
 
 }  // namespace
@@ -99,6 +127,8 @@ int main(int argc, char** argv) {
   }
   if (status.ok()) status = cairn::ParseSparseLibrary(FLAGS_sparse_library, &options.sparse_library);
   if (status.ok()) status = options.Validate();
+  cairn::PlotOptions plot_options;
+  if (status.ok()) status = cairn::ParsePlotView(FLAGS_plot_view, &plot_options.view);
   if (!status.ok()) return Fail(status);
 
   cairn::FactorRegistry registry;
@@ -114,12 +144,21 @@ int main(int argc, char** argv) {
   if (!status.ok()) return Fail(status);
   const double init_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - init_start).count();
+  // The plot's "before" is the optimizer's starting point, i.e. after --init.
+  std::unique_ptr<cairn::PoseGraph> before;
+  if (!FLAGS_plot.empty()) before = std::make_unique<cairn::PoseGraph>(graph);
 
   cairn::OptimizerSummary summary;
   status = cairn::Optimize(&graph, options, &summary);
   if (!status.ok()) return Fail(status);
   if (!FLAGS_output.empty()) {
     status = cairn::WriteG2o(graph, FLAGS_output);
+    if (!status.ok()) return Fail(status);
+  }
+  if (before != nullptr) {
+    const bool tree = report.vertices_from_factors && FLAGS_init == "file";
+    status = WritePlot(*before, graph, name, tree ? "spanning_tree" : FLAGS_init, summary,
+                       plot_options);
     if (!status.ok()) return Fail(status);
   }
 
@@ -146,6 +185,7 @@ int main(int argc, char** argv) {
   std::printf("solve seconds    %.4f\n", summary.solve_seconds);
   std::printf("total seconds    %.4f\n", summary.total_seconds);
   if (!FLAGS_output.empty()) std::printf("output           %s\n", FLAGS_output.c_str());
+  if (!FLAGS_plot.empty()) std::printf("plot             %s\n", FLAGS_plot.c_str());
   if (FLAGS_verbose) std::printf("%s\n", summary.ceres_report.c_str());
 
   if (!FLAGS_summary_json.empty()) {

@@ -17,7 +17,7 @@ using testing::BuiltinRegistry;
 // Noise this small makes the measurements exact to ~1e-12.
 SimulationOptions NoiseFree() {
   SimulationOptions options;
-  options.rings = 4;
+  options.pose_count = 48;
   options.poses_per_ring = 12;
   options.translation_sigma = 1e-12;
   options.rotation_sigma = 1e-12;
@@ -45,7 +45,7 @@ void Scramble(PoseGraph* graph) {
 TEST(ChordalInitializationTest, RecoversExactSE3PosesFromNoiseFreeMeasurements) {
   PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(SimulateSphere(NoiseFree(), &graph, &truth).ok());
+  ASSERT_TRUE(Simulate(NoiseFree(), &graph, &truth).ok());
   Scramble(&graph);
   double scrambled_chi2 = 0.0;
   ASSERT_TRUE(ComputeChi2(graph, &scrambled_chi2).ok());
@@ -63,7 +63,7 @@ TEST(ChordalInitializationTest, RecoversExactSE3PosesFromNoiseFreeMeasurements) 
 TEST(ChordalInitializationTest, RecoversExactSE2PosesFromNoiseFreeMeasurements) {
   PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(SimulateManhattan(NoiseFree(), &graph, &truth).ok());
+  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, NoiseFree()), &graph, &truth).ok());
   Scramble(&graph);
   ASSERT_TRUE(InitializeChordal(&graph).ok());
   for (size_t k = 0; k < truth.ids.size(); ++k) {
@@ -77,7 +77,7 @@ TEST(ChordalInitializationTest, RecoversExactSE2PosesFromNoiseFreeMeasurements) 
 TEST(ChordalInitializationTest, KeepsTheFixedVertexAsGauge) {
   PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(SimulateManhattan(NoiseFree(), &graph, &truth).ok());
+  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, NoiseFree()), &graph, &truth).ok());
   const double moved[3] = {5.0, -2.0, 0.5};
   ASSERT_TRUE(graph.SetEstimate(7, moved).ok());
   ASSERT_TRUE(graph.SetFixed(7, true).ok());
@@ -115,7 +115,7 @@ TEST(InitializationTest, EveryFixedVertexKeepsItsPose) {
   for (const bool chordal : {false, true}) {
     PoseGraph graph(&testing::BuiltinRegistry());
     SimulatedGraph truth;
-    ASSERT_TRUE(SimulateManhattan(NoiseFree(), &graph, &truth).ok());
+    ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, NoiseFree()), &graph, &truth).ok());
     const double first[3] = {1.0, 2.0, 0.3};
     const double second[3] = {-4.0, 0.5, -1.2};
     ASSERT_TRUE(graph.SetEstimate(3, first).ok());

@@ -307,12 +307,12 @@ void ExpectChi2NearDegreesOfFreedom(double chi2, int error_size, int tangent_siz
 
 TEST(OptimizerConvergenceTest, SimulatedSphere) {
   SimulationOptions simulation;
-  simulation.rings = 6;
+  simulation.pose_count = 72;
   simulation.poses_per_ring = 12;
   simulation.seed = 3;
   PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(SimulateSphere(simulation, &graph, &truth).ok());
+  ASSERT_TRUE(Simulate(simulation, &graph, &truth).ok());
   ASSERT_EQ(graph.vertices().size(), 72u);
   const double initial_error = MeanPositionErrorSE3(graph, truth);
 
@@ -332,13 +332,13 @@ TEST(OptimizerConvergenceTest, SimulatedSphere) {
 
 TEST(OptimizerConvergenceTest, SimulatedManhattan) {
   SimulationOptions simulation;
-  simulation.rings = 5;
+  simulation.pose_count = 150;
   simulation.poses_per_ring = 30;
-  simulation.radius = 2.0;
+  simulation.scale = 2.0;
   simulation.seed = 5;
   PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(SimulateManhattan(simulation, &graph, &truth).ok());
+  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, simulation), &graph, &truth).ok());
   ASSERT_EQ(graph.vertices().size(), 150u);
   ASSERT_GT(graph.factors().size(), graph.vertices().size() + 20);  // loop closures
   const double initial_error = MeanPositionErrorSE2(graph, truth);
@@ -355,11 +355,11 @@ TEST(OptimizerConvergenceTest, SimulatedManhattan) {
 
 TEST(OptimizerConvergenceTest, EveryAlgorithmAndSparseLibraryConverges) {
   SimulationOptions simulation;
-  simulation.rings = 3;
+  simulation.pose_count = 60;
   simulation.poses_per_ring = 20;
-  simulation.radius = 2.0;
+  simulation.scale = 2.0;
   PoseGraph original(&BuiltinRegistry());
-  ASSERT_TRUE(SimulateManhattan(simulation, &original, nullptr).ok());
+  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, simulation), &original, nullptr).ok());
   double reference = -1.0;
   for (const char* algorithm : {"lm", "gn", "dogleg"}) {
     for (const char* library : {"suitesparse", "eigen"}) {
@@ -382,10 +382,10 @@ TEST(OptimizerConvergenceTest, EveryAlgorithmAndSparseLibraryConverges) {
 
 TEST(OptimizerDeterminismTest, OneThreadIsBitIdentical) {
   SimulationOptions simulation;
-  simulation.rings = 5;
+  simulation.pose_count = 50;
   simulation.poses_per_ring = 10;
   PoseGraph first(&BuiltinRegistry());
-  ASSERT_TRUE(SimulateSphere(simulation, &first, nullptr).ok());
+  ASSERT_TRUE(Simulate(simulation, &first, nullptr).ok());
   PoseGraph second = first;
   OptimizerOptions options;
   options.num_threads = 1;
@@ -407,7 +407,7 @@ TEST(OptimizerDeterminismTest, OneThreadIsBitIdentical) {
   EXPECT_EQ(chi2_first, chi2_second);
   // A freshly simulated graph with the same seed gives the same result too.
   PoseGraph third(&BuiltinRegistry());
-  ASSERT_TRUE(SimulateSphere(simulation, &third, nullptr).ok());
+  ASSERT_TRUE(Simulate(simulation, &third, nullptr).ok());
   OptimizerSummary summary_third;
   ASSERT_TRUE(Optimize(&third, options, &summary_third).ok());
   EXPECT_EQ(summary_third.final_chi2, summary_first.final_chi2);
@@ -446,10 +446,10 @@ TEST(OptimizerOptionsTest, ValidateRejectsBadValues) {
   bad.emplace_back("initial_trust_region_radius", o);
 
   SimulationOptions simulation;
-  simulation.rings = 2;
+  simulation.pose_count = 10;
   simulation.poses_per_ring = 5;
   PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(SimulateManhattan(simulation, &graph, nullptr).ok());
+  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, simulation), &graph, nullptr).ok());
   const PoseGraph before = graph;
   for (const auto& [field, options] : bad) {
     const Status status = options.Validate();
@@ -465,10 +465,10 @@ TEST(OptimizerOptionsTest, ValidateRejectsBadValues) {
 
 TEST(OptimizerSummaryTest, TraceFollowsTheIterations) {
   SimulationOptions simulation;
-  simulation.rings = 4;
+  simulation.pose_count = 40;
   simulation.poses_per_ring = 10;
   PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(SimulateSphere(simulation, &graph, nullptr).ok());
+  ASSERT_TRUE(Simulate(simulation, &graph, nullptr).ok());
   OptimizerSummary summary;
   ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
   ASSERT_EQ(summary.trace.size(), static_cast<size_t>(summary.iterations) + 1);

@@ -14,11 +14,11 @@ using testing::BuiltinRegistry;
 
 TEST(SpanningTreeTest, ChainOfOdometryHasZeroChi2AndKeepsTheRoot) {
   SimulationOptions options;
-  options.rings = 1;
+  options.pose_count = 30;
   options.poses_per_ring = 30;  // one ring: odometry only, a chain
   PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(SimulateSphere(options, &graph, &truth).ok());
+  ASSERT_TRUE(Simulate(options, &graph, &truth).ok());
   ASSERT_EQ(graph.factors().size(), 29u);
   // Scramble every estimate but the root's.
   for (const Vertex& vertex : std::vector<Vertex>(graph.vertices())) {

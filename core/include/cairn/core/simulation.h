@@ -1,7 +1,10 @@
 #ifndef CAIRN_CORE_SIMULATION_H_
 #define CAIRN_CORE_SIMULATION_H_
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "cairn/core/pose_graph.h"
@@ -9,37 +12,69 @@
 
 namespace cairn {
 
-// Simulated pose graphs with ground truth. Measurements are the true relative poses perturbed
-// by zero-mean Gaussian noise applied on the right, Z = T_true * (t_noise, R(w_noise)) with
-// t_noise in metres and w_noise an axis-angle in radians; information is the matching diagonal in the
-// factor's error coordinates. Estimates start at the composition of the noisy odometry from
-// the true first pose, as a front-end would hand them over.
+// Simulated pose graphs with ground truth, for tests, benchmarks and the cairn_simulate tool.
+//
+// A world is a true trajectory plus the pairs of poses a loop detector would find. Measurements
+// are the true relative poses perturbed by zero-mean Gaussian noise applied on the right,
+// Z = T_true * (t_noise, R(w_noise)), t_noise in metres and w_noise an axis-angle in radians, per
+// axis; information is the matching diagonal in the factor's error coordinates. Estimates start at
+// the composition of the noisy odometry from the true first pose, as a front-end hands them over.
+// Deterministic for a seed: the trajectory, the noise, the loop selection and the outliers draw
+// from separate generators, so changing one option leaves the other draws as they were.
+enum class World {
+  kSphere,     // SE3: g2o's create_sphere, rings of poses stacked on a sphere of radius `scale`,
+               // each pose closing a loop to the pose below it one ring down
+  kGrid3d,     // SE3: random walk on a cubic lattice of `scale`-metre cells (quarter turns, climbs)
+  kManhattan,  // SE2: city-block random walk on a square lattice of `scale`-metre cells
+  kCorridor,   // SE2: a long zigzag corridor, `scale`-metre steps, never revisited: no loops
+  kGarage,     // SE3: `levels` floors joined by ramps, two laps per floor, back down the ramps,
+               // `scale`-metre steps
+};
+
+Status ParseWorld(const std::string& name, World* world);  // "sphere", "grid3d", ...
+const char* WorldName(World world);
+
 constexpr int64_t kMaxSimulatedPoses = 10'000'000;
 
 struct SimulationOptions {
-  int rings = 10;            // sphere: number of stacked rings (laps); grid: unused
-  int poses_per_ring = 30;   // sphere: poses per ring; grid: total poses = rings * poses_per_ring
-  double radius = 10.0;      // sphere radius / grid cell size, metres
+  World world = World::kSphere;
+  int64_t pose_count = 300;
+  int poses_per_ring = 0;           // sphere: poses per ring; 0 = round(sqrt(pose_count))
+  int levels = 3;                   // garage: floors
+  // Metres: the sphere's radius, else the step (lattice cell) length; 0 = the world's default
+  // (sphere 10, the others 1).
+  double scale = 0.0;
   double translation_sigma = 0.05;  // metres, per axis
   double rotation_sigma = 0.01;     // radians, per axis
+  double loop_probability = 1.0;    // each loop the world offers is kept with this probability
+  // Fraction of all loop closures that are outliers, in [0, 1): with L kept true loops,
+  // round(L * ratio / (1 - ratio)) closures join random pose pairs with a random measurement
+  // (translation uniform within 10 `scale` per axis, uniformly random rotation).
+  double outlier_ratio = 0.0;
   uint32_t seed = 1;
   Status Validate() const;
+  double ScaleOrDefault() const;  // `scale`, or the world's default when it is 0
 };
 
 struct SimulatedGraph {
-  std::vector<VertexId> ids;                  // vertex ids in trajectory order
+  VertexKind kind = VertexKind::kSE3;  // kSE2 for planar worlds
+  std::vector<VertexId> ids;  // vertex ids (0, 1, ...) in trajectory order
   std::vector<std::array<double, kMaxVertexAmbientSize>> ground_truth;  // same order
+  size_t odometry_factors = 0;          // factors [0, odometry_factors) join consecutive poses
+  size_t loop_closures = 0;             // true loop closures, after them
+  std::vector<size_t> outlier_factors;  // indices into graph.factors() of the outliers, last
 };
 
-// g2o's create_sphere idea: SE3 poses on stacked rings of a sphere, odometry between
-// consecutive poses, loop closures between each pose and its neighbour one ring down.
-// Uses EDGE_SE3:QUAT, which `graph`'s registry must hold; `graph` must be empty.
-Status SimulateSphere(const SimulationOptions& options, PoseGraph* graph, SimulatedGraph* truth);
+// Fills the empty `graph` (whose registry must hold EDGE_SE2 for planar worlds, EDGE_SE3:QUAT
+// otherwise) and, when non-null, `truth`. On error both are untouched.
+Status Simulate(const SimulationOptions& options, PoseGraph* graph, SimulatedGraph* truth);
 
-// A planar Manhattan-world walk: SE2 poses on a grid of `radius`-metre cells, turning by
-// multiples of 90 degrees, with a loop closure whenever a pose revisits a cell (to its first
-// earlier visit at least three poses back). Uses EDGE_SE2.
-Status SimulateManhattan(const SimulationOptions& options, PoseGraph* graph, SimulatedGraph* truth);
+// The ground truth as a graph of vertices only (same ids and kinds as the simulated graph), e.g.
+// to write it as a g2o file. `registry` is the one the simulated graph used.
+Status GroundTruthGraph(const SimulatedGraph& truth, const FactorRegistry* registry, PoseGraph* out);
+
+// True for the worlds whose poses are SE2.
+bool IsPlanarWorld(World world);
 
 }  // namespace cairn
 

@@ -1,0 +1,15 @@
+#include "benchmarks/peak_memory.h"
+
+#include <sys/resource.h>
+
+namespace cairn {
+namespace internal {
+
+double PeakRssMegabytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux reports KB
+}
+
+}  // namespace internal
+}  // namespace cairn

@@ -1,0 +1,112 @@
+// cairn_plot: draws a pose graph top-down as SVG: odometry and loop closures in distinct
+// colours, optionally over a ground truth and an initial guess, with metre axes and a legend.
+//
+//   cairn_plot --input=optimized.g2o --initial=intel.g2o --output=intel.svg
+//   cairn_plot --input=sphere2500.g2o --view=xz --output=sphere.svg
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include "cairn/core/graph_io.h"
+#include "cairn/core/graph_plot.h"
+#include "cairn/core/svg_plot.h"
+#include "cairn/factors/builtin_factors.h"
+
+DEFINE_string(input, "", "graph to draw (.g2o or .graph), in full colour");
+DEFINE_string(groundtruth, "", "optional graph whose vertices are the ground truth trajectory");
+DEFINE_string(initial, "", "optional graph drawn muted underneath, e.g. the initial guess");
+DEFINE_string(output, "", "where to write the SVG");
+DEFINE_string(format, "auto", "format of all input files: auto (from the extension), g2o, toro");
+DEFINE_string(view, "xy", "xy (top-down) or xz (side view)");
+DEFINE_int32(width, 1000, "image width in pixels");
+DEFINE_string(title, "", "title above the plot; default: the input file's name");
+DEFINE_bool(skip_unknown_tags, false, "warn once per unknown tag and skip its lines");
+DEFINE_bool(repair_information, false,
+            "project information matrices that are not positive definite to the nearest "
+            "positive-definite matrix instead of rejecting the file");
+
+namespace {
+
+int Fail(const cairn::Status& status) {
+  std::cerr << "cairn_plot: " << status.message() << "\n";
+  return 1;
+}
+
+// Reads `path` into `graph`; an empty file (no vertex) is an error naming the file.
+cairn::Status Load(const std::string& path, cairn::PoseGraph* graph) {
+  cairn::GraphFormat format;
+  CAIRN_RETURN_IF_ERROR(cairn::ParseGraphFormat(FLAGS_format, &format));
+  cairn::ReadOptions options;
+  options.skip_unknown_tags = FLAGS_skip_unknown_tags;
+  options.repair_information = FLAGS_repair_information;
+  CAIRN_RETURN_IF_ERROR(cairn::ReadGraph(path, format, options, graph, nullptr));
+  if (graph->vertices().empty()) {
+    return cairn::Status::InvalidArgument(path + ": no vertices to plot (empty graph)");
+  }
+  return cairn::Status::Ok();
+}
+
+std::string BaseName(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage(
+      "draw a pose graph as SVG: cairn_plot --input=FILE [--groundtruth=FILE] [--initial=FILE] "
+      "--output=PLOT.svg");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_logtostderr = true;
+
+  if (FLAGS_input.empty()) return Fail(cairn::Status::InvalidArgument("--input is required"));
+  if (FLAGS_output.empty()) return Fail(cairn::Status::InvalidArgument("--output is required"));
+  cairn::PlotOptions options;
+  cairn::Status status = cairn::ParsePlotView(FLAGS_view, &options.view);
+  if (!status.ok()) return Fail(status.WithPrefix("--view"));
+  options.width = FLAGS_width;
+  options.title = FLAGS_title.empty() ? BaseName(FLAGS_input) : FLAGS_title;
+  status = options.Validate();
+  if (!status.ok()) return Fail(status);
+
+  cairn::FactorRegistry registry;
+  status = cairn::RegisterBuiltinFactors(&registry);
+  if (!status.ok()) return Fail(status);
+  cairn::PoseGraph estimate(&registry);
+  status = Load(FLAGS_input, &estimate);
+  if (!status.ok()) return Fail(status);
+
+  cairn::GraphPlotSources sources;
+  sources.estimate = &estimate;
+  sources.estimate_label = BaseName(FLAGS_input);
+  std::unique_ptr<cairn::PoseGraph> initial;
+  if (!FLAGS_initial.empty()) {
+    initial = std::make_unique<cairn::PoseGraph>(&registry);
+    status = Load(FLAGS_initial, initial.get());
+    if (!status.ok()) return Fail(status);
+    sources.initial = initial.get();
+    sources.initial_label = "initial: " + BaseName(FLAGS_initial);
+  }
+  std::unique_ptr<cairn::PoseGraph> truth;
+  if (!FLAGS_groundtruth.empty()) {
+    truth = std::make_unique<cairn::PoseGraph>(&registry);
+    status = Load(FLAGS_groundtruth, truth.get());
+    if (!status.ok()) return Fail(status);
+    sources.ground_truth = truth.get();
+    sources.ground_truth_label = "ground truth: " + BaseName(FLAGS_groundtruth);
+  }
+
+  std::vector<cairn::PlotLayer> layers;
+  status = cairn::MakeGraphPlotLayers(sources, &layers);
+  if (status.ok()) status = cairn::WriteSvgPlot(layers, options, FLAGS_output);
+  if (!status.ok()) return Fail(status);
+  std::cout << "wrote " << FLAGS_output << " (" << estimate.vertices().size() << " vertices, "
+            << estimate.factors().size() << " edges, view " << cairn::PlotViewName(options.view)
+            << ")\n";
+  return 0;
+}
