@@ -13,10 +13,13 @@
 #include "cairn/core/graph_io.h"
 #include "cairn/core/graph_plot.h"
 #include "cairn/core/svg_plot.h"
+#include "cairn/core/trajectory.h"
 #include "cairn/factors/builtin_factors.h"
 
 DEFINE_string(input, "", "graph to draw (.g2o or .graph), in full colour");
-DEFINE_string(groundtruth, "", "optional graph whose vertices are the ground truth trajectory");
+DEFINE_string(groundtruth, "",
+              "optional ground truth trajectory: a graph's vertices (.g2o, .graph) or a TUM "
+              "trajectory (.tum, .txt)");
 DEFINE_string(initial, "", "optional graph drawn muted underneath, e.g. the initial guess");
 DEFINE_string(output, "", "where to write the SVG");
 DEFINE_string(format, "auto", "format of all input files: auto (from the extension), g2o, toro");
@@ -45,6 +48,24 @@ cairn::Status Load(const std::string& path, cairn::PoseGraph* graph) {
   CAIRN_RETURN_IF_ERROR(cairn::ReadGraph(path, format, options, graph, nullptr));
   if (graph->vertices().empty()) {
     return cairn::Status::InvalidArgument(path + ": no vertices to plot (empty graph)");
+  }
+  return cairn::Status::Ok();
+}
+
+// The ground truth as a graph of vertices: a graph file as Load reads it, or a TUM trajectory
+// whose poses become SE3 vertices numbered in file order.
+cairn::Status LoadGroundTruth(const std::string& path, cairn::PoseGraph* graph) {
+  cairn::TrajectoryFormat format;
+  if (!cairn::ResolveTrajectoryFormat(path, cairn::TrajectoryFormat::kAuto, &format).ok() ||
+      format != cairn::TrajectoryFormat::kTum) {
+    return Load(path, graph);
+  }
+  cairn::Trajectory trajectory;
+  CAIRN_RETURN_IF_ERROR(cairn::ReadTrajectory(path, format, &trajectory));
+  for (const cairn::StampedPose& pose : trajectory.poses) {
+    double values[7];
+    pose.pose.ToArray(values);
+    CAIRN_RETURN_IF_ERROR(graph->AddVertex(pose.id, cairn::VertexKind::kSE3, values));
   }
   return cairn::Status::Ok();
 }
@@ -95,7 +116,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<cairn::PoseGraph> truth;
   if (!FLAGS_groundtruth.empty()) {
     truth = std::make_unique<cairn::PoseGraph>(&registry);
-    status = Load(FLAGS_groundtruth, truth.get());
+    status = LoadGroundTruth(FLAGS_groundtruth, truth.get());
     if (!status.ok()) return Fail(status);
     sources.ground_truth = truth.get();
     sources.ground_truth_label = "ground truth: " + BaseName(FLAGS_groundtruth);

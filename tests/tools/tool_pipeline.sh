@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# End to end through the tools as a user runs them: simulate a graph with ground truth, optimize
+# it from a chordal guess with a plot, evaluate against the truth, plot over the TUM ground
+# truth. Passes when every step succeeds and the optimized ATE is well below the odometry's.
+#   tool_pipeline.sh BIN_DIR SCRATCH_DIR
+set -euo pipefail
+bin="$1"
+dir="$2"
+rm -rf "$dir"
+mkdir -p "$dir"
+cd "$dir"
+
+"$bin/cairn_simulate" --world=manhattan --poses=400 --rotation_sigma=0.05 --seed=3 --output=sim.g2o
+"$bin/cairn_optimize" --input=sim.g2o --init=chordal --output=opt.g2o --plot=opt.svg
+"$bin/cairn_evaluate" --estimate=sim.g2o --groundtruth=sim_gt.g2o --json=odometry.json
+"$bin/cairn_evaluate" --estimate=opt.g2o --groundtruth=sim_gt.tum --json=optimized.json \
+  --write_aligned=aligned.tum
+"$bin/cairn_plot" --input=opt.g2o --groundtruth=sim_gt.tum --output=truth.svg
+
+# "ate_rmse": 1.234 -> 1.234
+ate() { sed -E 's/.*"ate_rmse": *([^,}]*).*/\1/' "$1"; }
+odometry_ate="$(ate odometry.json)"
+optimized_ate="$(ate optimized.json)"
+echo "ATE rmse: odometry $odometry_ate m, optimized $optimized_ate m"
+awk -v o="$odometry_ate" -v p="$optimized_ate" 'BEGIN { exit !(p < 0.25 * o && p < 0.2) }'
+for svg in opt.svg truth.svg; do
+  head -c 4 "$svg" | grep -q '<svg'
+  tail -c 7 "$svg" | grep -q '</svg>'
+done
+test -s aligned.tum
