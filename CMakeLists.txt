@@ -14,6 +14,17 @@ option(CAIRN_BUILD_EXAMPLES "Build the example programs and command-line tools" 
 option(CAIRN_BUILD_BENCHMARKS "Build the benchmark executables" ON)
 option(CAIRN_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(CAIRN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Shared by default: a factor plugin (a dlopen'ed .so, see cairn/core/factor_plugin.h) has to call
+# into the same cairn code as the program that loads it, which only shared libraries give. The
+# code is the same either way (everything is -fPIC, above); only calls into cairn go through the
+# PLT, which measured no slower (docs/benchmarks.md, "Shared libraries"). OFF: static libraries
+# and no plugins (the plugin example and the plugin tests are not built).
+option(CAIRN_SHARED_LIBS "Build cairn_core and cairn_factors as shared libraries (needed for factor plugins)" ON)
+if(CAIRN_SHARED_LIBS)
+  set(CAIRN_LIBRARY_TYPE SHARED)
+else()
+  set(CAIRN_LIBRARY_TYPE STATIC)
+endif()
 
 if(CAIRN_SANITIZE)
   # Eigen decides EIGEN_MALLOC_ALREADY_ALIGNED from the allocator; under ASan it flips to 0 in
@@ -31,6 +42,11 @@ find_package(gflags REQUIRED)
 
 include(GNUInstallDirs)
 set(CAIRN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/cairn)
+# Installed executables (bin/) and libraries (lib/) find libcairn_*.so relative to themselves, so
+# an install prefix can be moved; the build tree uses CMake's absolute build RPATH.
+if(NOT DEFINED CMAKE_INSTALL_RPATH)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN")
+endif()
 
 add_subdirectory(core)
 add_subdirectory(factors)

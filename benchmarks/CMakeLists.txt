@@ -17,6 +17,18 @@ target_include_directories(cairn_bench_init PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cairn_bench_init PRIVATE cairn::cairn gflags glog::glog)
 target_compile_options(cairn_bench_init PRIVATE -Wall -Wextra)
 
+# Absolute position priors on a loop-free simulated corridor: ATE with and without them.
+add_executable(cairn_bench_priors cairn_bench_priors.cc peak_memory.cc)
+target_include_directories(cairn_bench_priors PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(cairn_bench_priors PRIVATE cairn::cairn gflags glog::glog)
+target_compile_options(cairn_bench_priors PRIVATE -Wall -Wextra)
+
+# Robust kernels against planted wrong loop closures on the datasets.
+add_executable(cairn_bench_robust cairn_bench_robust.cc dataset_files.cc peak_memory.cc)
+target_include_directories(cairn_bench_robust PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(cairn_bench_robust PRIVATE cairn::cairn gflags glog::glog)
+target_compile_options(cairn_bench_robust PRIVATE -Wall -Wextra)
+
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(cairn_micro_factors cairn_micro_factors.cc)

@@ -1,10 +1,12 @@
-add_library(cairn_core
+add_library(cairn_core ${CAIRN_LIBRARY_TYPE}
   src/status.cc
   src/vertex.cc
+  src/factor.cc
   src/pose.cc
   src/manifolds.cc
   src/information.cc
   src/factor_registry.cc
+  src/factor_plugin.cc
   src/pose_graph.cc
   src/text_fields.cc
   src/graph_io.cc
@@ -13,9 +15,11 @@ add_library(cairn_core
   src/toro_io.cc
   src/spanning_tree.cc
   src/chordal_initialization.cc
+  src/graph_problem.cc
   src/optimizer.cc
   src/simulation.cc
   src/simulated_worlds.cc
+  src/outliers.cc
   src/json_writer.cc
   src/atomic_file.cc
   src/openmp_thread_limit.cc
@@ -23,11 +27,16 @@ add_library(cairn_core
   src/graph_plot.cc
   src/trajectory.cc
   src/trajectory_evaluation.cc
+  src/robust_kernel.cc
+  src/covariance.cc
+  src/covariance_io.cc
 )
 add_library(cairn::core ALIAS cairn_core)
-set_target_properties(cairn_core PROPERTIES EXPORT_NAME core OUTPUT_NAME cairn_core)
+set_target_properties(cairn_core PROPERTIES EXPORT_NAME core OUTPUT_NAME cairn_core
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_include_directories(cairn_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(cairn_core PUBLIC Ceres::ceres Eigen3::Eigen PRIVATE glog::glog)
+# CMAKE_DL_LIBS: dlopen for factor plugins (factor_plugin.cc).
+target_link_libraries(cairn_core PUBLIC Ceres::ceres Eigen3::Eigen PRIVATE glog::glog ${CMAKE_DL_LIBS})
 target_compile_options(cairn_core PRIVATE -Wall -Wextra)

@@ -27,5 +27,5 @@ scripts/ensure_packages.sh "${CAIRN_PACKAGES[@]}"
 # Every option is given explicitly, so a build/ configured by hand earlier (say with tests off)
 # comes back to the one configuration the demo and the tests expect.
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCAIRN_BUILD_TESTS=ON -DCAIRN_BUILD_EXAMPLES=ON \
-  -DCAIRN_BUILD_BENCHMARKS=ON -DCAIRN_BUILD_FUZZERS=OFF -DCAIRN_SANITIZE=OFF
+  -DCAIRN_BUILD_BENCHMARKS=ON -DCAIRN_BUILD_FUZZERS=OFF -DCAIRN_SANITIZE=OFF -DCAIRN_SHARED_LIBS=ON
 cmake --build build --parallel 2

@@ -1,5 +1,5 @@
 # GoogleTest suite, one executable per module (tests/core -> cairn_core_tests, tests/factors ->
-# cairn_factors_tests) to keep the build small. Tests that read the public datasets look for
+# cairn_factors_tests, tests/examples -> cairn_examples_tests) to keep the build small. Tests that read the public datasets look for
 # them in CAIRN_DATA_DIR and GTEST_SKIP() when a file is missing; they never copy them.
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -20,6 +20,27 @@ endfunction()
 
 cairn_add_test_module(cairn_core_tests core)
 cairn_add_test_module(cairn_factors_tests factors)
+
+# Factor plugins need the shared libraries: tests/plugins/ builds the loader's test plugins, and
+# the tests that dlopen them (or the example's) depend on them so they exist when tests run.
+if(CAIRN_SHARED_LIBS)
+  add_subdirectory(plugins)
+  add_dependencies(cairn_core_tests cairn_test_plugins)
+  target_compile_definitions(cairn_core_tests PRIVATE
+                             "CAIRN_TEST_PLUGIN_DIR=\"$<TARGET_FILE_DIR:good_plugin>\"")
+endif()
+# The custom factor of examples/custom_factor, in code and as a plugin.
+if(CAIRN_BUILD_EXAMPLES)
+  cairn_add_test_module(cairn_examples_tests examples)
+  target_link_libraries(cairn_examples_tests PRIVATE cairn_planar_motion)
+  target_compile_definitions(cairn_examples_tests PRIVATE
+    "CAIRN_PLANAR_LOOP_FILE=\"${PROJECT_SOURCE_DIR}/examples/custom_factor/planar_loop.g2o\"")
+  if(TARGET planar_motion_plugin)
+    add_dependencies(cairn_examples_tests planar_motion_plugin)
+    target_compile_definitions(cairn_examples_tests PRIVATE
+                               "CAIRN_PLANAR_MOTION_PLUGIN=\"$<TARGET_FILE:planar_motion_plugin>\"")
+  endif()
+endif()
 
 # The command-line tools, run as a user runs them: one pipeline through all of them, and bad
 # input to each (exit code non-zero, a message naming the problem).
@@ -55,4 +76,27 @@ if(CAIRN_BUILD_EXAMPLES)
   cairn_add_tool_failure_test(PlotEmptyGroundTruth "empty.tum: no poses" cairn_plot
                               --input=${two_poses} --groundtruth=${empty}
                               --output=${CMAKE_CURRENT_BINARY_DIR}/empty.svg)
+endif()
+
+# cairn_optimize --plugins=... as the README runs it: the example plugin flattens the example
+# loop (and the same file without it stays off the floor), and each way loading can fail.
+if(CAIRN_BUILD_EXAMPLES AND CAIRN_SHARED_LIBS)
+  set(planar_loop "${PROJECT_SOURCE_DIR}/examples/custom_factor/planar_loop.g2o")
+  set(planar_plugin "$<TARGET_FILE:planar_motion_plugin>")
+  add_test(NAME ToolPlugin.OptimizePlanarLoop
+           COMMAND "${tools_dir}/optimize_with_plugin.sh" "$<TARGET_FILE:cairn_optimize>"
+                   "${planar_plugin}" "${planar_loop}" "${CMAKE_CURRENT_BINARY_DIR}/optimize_with_plugin")
+  add_test(NAME Example.CustomFactorInCode COMMAND planar_motion_example "${planar_loop}")
+  set_tests_properties(Example.CustomFactorInCode PROPERTIES
+                       PASS_REGULAR_EXPRESSION "max \\|z\\| +0\\.3[0-9]* m -> 0\\.00[0-9]* m")
+  cairn_add_tool_failure_test(OptimizeMissingPlugin "no_such_plugin.so: cannot open plugin: .*No such file"
+                              cairn_optimize --plugins=${CMAKE_CURRENT_BINARY_DIR}/no_such_plugin.so
+                              --input=${planar_loop})
+  cairn_add_tool_failure_test(OptimizeNotAPlugin "no entry point 'cairn_factor_plugin'" cairn_optimize
+                              --plugins=$<TARGET_FILE:no_entry_point_plugin> --input=${planar_loop})
+  cairn_add_tool_failure_test(OptimizePluginTwice "tag 'EDGE_SE3_PLANAR' is already registered"
+                              cairn_optimize --plugins=${planar_plugin},${planar_plugin}
+                              --input=${planar_loop})
+  cairn_add_tool_failure_test(OptimizeWithoutPlugin "planar_loop.g2o:[0-9]+: EDGE_SE3_PLANAR: unknown tag"
+                              cairn_optimize --input=${planar_loop})
 endif()

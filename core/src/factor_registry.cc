@@ -27,15 +27,32 @@ Status FactorRegistry::Register(FactorType type) {
   }
   // The g2o reader must be able to tell the tag apart from its own keywords and comments.
   if (type.tag.find_first_of(" \t\r\n") != std::string::npos || type.tag.front() == '#' ||
-      type.tag == "VERTEX_SE2" || type.tag == "VERTEX_SE3:QUAT" || type.tag == "FIX") {
+      type.tag == "VERTEX_SE2" || type.tag == "VERTEX_SE3:QUAT" || type.tag == "FIX" ||
+      type.tag == "PARAMS_SE3OFFSET") {
     return Status::InvalidArgument("factor tag '" + type.tag +
                                    "' is reserved or not a single word (no '#' start)");
+  }
+  if (type.position_only && (!type.is_absolute || type.vertex_kinds.size() != 1)) {
+    return Status::InvalidArgument("factor type '" + type.tag +
+                                   "' is position_only but not a unary absolute factor");
   }
   if (type.parse && !type.write) {
     return Status::InvalidArgument("factor type '" + type.tag + "' overrides parse but not write");
   }
   const std::string tag = type.tag;
   types_.emplace(tag, std::move(type));
+  return Status::Ok();
+}
+
+Status FactorRegistry::MergeFrom(FactorRegistry* other) {
+  for (const auto& entry : other->types_) {
+    const auto it = types_.find(entry.first);
+    if (it != types_.end()) {
+      return Status::InvalidArgument("factor tag '" + entry.first + "' is already registered (by '" +
+                                     it->second.name + "')");
+    }
+  }
+  types_.merge(other->types_);  // moves the nodes: no FactorType is copied
   return Status::Ok();
 }
 

@@ -2,11 +2,14 @@
 //   VERTEX_SE2 id x y theta
 //   VERTEX_SE3:QUAT id x y z qx qy qz qw
 //   FIX id [id ...]
+//   PARAMS_SE3OFFSET id x y z qx qy qz qw   (g2o's sensor offset; see ParseSE3Offset)
 //   any registered factor tag (EDGE_SE2, EDGE_SE3:QUAT, a plugin's), see FactorType.
 #include <algorithm>
 #include <cmath>
 #include <ostream>
 #include <string>
+
+#include <Eigen/Core>
 
 #include "cairn/core/graph_io.h"
 #include "cairn/core/text_fields.h"
@@ -18,6 +21,49 @@ namespace {
 constexpr char kVertexSE2Tag[] = "VERTEX_SE2";
 constexpr char kVertexSE3Tag[] = "VERTEX_SE3:QUAT";
 constexpr char kFixTag[] = "FIX";
+constexpr char kSE3OffsetTag[] = "PARAMS_SE3OFFSET";
+// g2o's edges whose lines carry an SE3 offset parameter id after the vertex id. cairn writes
+// them with offset id 0, so a file holding one starts with the identity offset 0 for g2o.
+constexpr const char* kTagsWithSE3Offset[] = {"EDGE_SE3_PRIOR", "EDGE_SE3_XYZ_PRIOR"};
+constexpr char kIdentitySE3OffsetLine[] = "PARAMS_SE3OFFSET 0 0 0 0 0 0 0 1";
+
+// g2o's "PARAMS_SE3OFFSET id x y z qx qy qz qw" (g2o/types/slam3d/parameter_se3_offset.cpp):
+// the sensor pose in the vertex frame that g2o's SE3 prior edges refer to by id. cairn has no
+// sensor offsets: its SE3 priors read only offset id 0 and take it as the identity (what g2o
+// writes for a plain prior). So offset 0 must be the identity (translation and quaternion
+// vector part within 1e-9, quaternion normalized as g2o does); other ids are checked for
+// syntax and dropped, nothing cairn reads refers to them.
+Status ParseSE3Offset(const std::vector<std::string_view>& fields) {
+  if (fields.size() != 8) {
+    return Status::InvalidArgument("expected 8 fields after the tag (id x y z qx qy qz qw), got " +
+                                   std::to_string(fields.size()));
+  }
+  VertexId id = 0;
+  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &id));
+  double offset[7];
+  for (int i = 0; i < 7; ++i) CAIRN_RETURN_IF_ERROR(ParseFiniteDouble(fields[i + 1], &offset[i]));
+  if (id != 0) return Status::Ok();
+  const double norm = Eigen::Map<const Eigen::Vector4d>(offset + 3).stableNorm();
+  const bool identity = norm > 1e-12 && std::isfinite(norm) && std::abs(offset[0]) <= 1e-9 &&
+                        std::abs(offset[1]) <= 1e-9 && std::abs(offset[2]) <= 1e-9 &&
+                        std::abs(offset[3]) <= 1e-9 * norm && std::abs(offset[4]) <= 1e-9 * norm &&
+                        std::abs(offset[5]) <= 1e-9 * norm;
+  if (!identity) {
+    return Status::InvalidArgument(
+        "offset 0 is not the identity: cairn's SE3 priors (EDGE_SE3_PRIOR, EDGE_SE3_XYZ_PRIOR) "
+        "have no sensor offset and read offset id 0 as the identity");
+  }
+  return Status::Ok();
+}
+
+bool NeedsIdentitySE3Offset(const PoseGraph& graph) {
+  for (const Factor& factor : graph.factors()) {
+    for (const char* tag : kTagsWithSE3Offset) {
+      if (factor.tag == tag) return true;
+    }
+  }
+  return false;
+}
 
 const char* VertexTag(VertexKind kind) {
   return kind == VertexKind::kSE2 ? kVertexSE2Tag : kVertexSE3Tag;
@@ -87,6 +133,8 @@ Status ParseG2o(std::istream& in, const FactorRegistry& registry, const ReadOpti
             ParseVertexId(field, &item.id).WithPrefix(Location(parsed->name, line, tag)));
         parsed->fixed.push_back(item);
       }
+    } else if (tag == kSE3OffsetTag) {
+      CAIRN_RETURN_IF_ERROR(ParseSE3Offset(rest).WithPrefix(Location(parsed->name, line, tag)));
     } else if (const FactorType* type = registry.Find(tag)) {
       ParsedGraph::FactorLine item{Factor(), line, std::string(tag)};
       CAIRN_RETURN_IF_ERROR(ParseRegisteredFactor(*type, rest, &item.factor)
@@ -107,6 +155,8 @@ Status ParseG2o(std::istream& in, const FactorRegistry& registry, const ReadOpti
 namespace cairn {
 
 void WriteG2oToStream(const PoseGraph& graph, std::ostream& out) {
+  // g2o resolves an edge's parameter when it reads the edge: the offset comes first.
+  if (internal::NeedsIdentitySE3Offset(graph)) out << internal::kIdentitySE3OffsetLine << '\n';
   for (const Vertex& vertex : graph.vertices()) {
     if (internal::SourceLineIsCurrent(vertex, graph.registry())) {
       out << vertex.source_text << '\n';

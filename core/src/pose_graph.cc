@@ -111,7 +111,18 @@ Status PoseGraph::AddFactor(Factor factor) {
   CAIRN_RETURN_IF_ERROR(ValidateInformation(factor.information, type->error_size).WithPrefix(factor.tag));
   // Symmetric to the last bit: costs read one triangle, files write the other.
   factor.information = (0.5 * (factor.information + factor.information.transpose())).eval();
+  CAIRN_RETURN_IF_ERROR(factor.robust.Validate().WithPrefix(factor.tag));
   factors_.push_back(std::move(factor));
+  return Status::Ok();
+}
+
+Status PoseGraph::SetRobustKernel(size_t factor_index, const RobustKernel& kernel) {
+  if (factor_index >= factors_.size()) {
+    return Status::InvalidArgument("no factor " + std::to_string(factor_index) + " (the graph has " +
+                                   std::to_string(factors_.size()) + ")");
+  }
+  CAIRN_RETURN_IF_ERROR(kernel.Validate());
+  factors_[factor_index].robust = kernel;
   return Status::Ok();
 }
 
@@ -171,6 +182,19 @@ std::vector<std::vector<int>> PoseGraph::ConnectedComponents() const {
     components[component_of_root[root]].push_back(index);
   }
   return components;
+}
+
+Status SetLoopClosureRobustKernels(const RobustKernel& kernel, PoseGraph* graph, int* count) {
+  CAIRN_RETURN_IF_ERROR(kernel.Validate());
+  int set = 0;
+  for (size_t i = 0; i < graph->factors().size(); ++i) {
+    const Factor& factor = graph->factors()[i];
+    if (!IsBinaryFactor(factor) || ClassifyEdge(factor) != EdgeKind::kLoopClosure) continue;
+    CAIRN_RETURN_IF_ERROR(graph->SetRobustKernel(i, kernel));
+    ++set;
+  }
+  if (count != nullptr) *count = set;
+  return Status::Ok();
 }
 
 }  // namespace cairn

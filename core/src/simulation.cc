@@ -92,31 +92,6 @@ class MeasurementMaker {
   Eigen::MatrixXd information_;
 };
 
-// A wrong loop closure: a random pose pair with a random relative pose.
-Factor MakeOutlier(const SimulationOptions& options, int64_t pose_count, bool planar,
-                   const MeasurementMaker& maker, std::mt19937* engine) {
-  std::uniform_int_distribution<int64_t> pose(0, pose_count - 1);
-  int64_t a = 0, b = 0;
-  while (std::abs(a - b) < 2) {
-    a = pose(*engine);
-    b = pose(*engine);
-  }
-  const double reach = 10.0 * options.ScaleOrDefault();
-  std::uniform_real_distribution<double> offset(-reach, reach);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  SE3 measurement;
-  if (planar) {
-    const double x = offset(*engine), y = offset(*engine);
-    measurement = MeasurementMaker::Lift(SE2(x, y, std::uniform_real_distribution<double>(-M_PI, M_PI)(*engine)));
-  } else {
-    measurement.t = Eigen::Vector3d(offset(*engine), offset(*engine), offset(*engine));
-    Eigen::Vector4d q;  // uniform on SO(3): a normalized 4D Gaussian
-    for (int i = 0; i < 4; ++i) q[i] = normal(*engine);
-    measurement.q = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
-  }
-  return maker.MakeFactor(std::min(a, b), std::max(a, b), measurement);
-}
-
 }  // namespace
 
 Status ParseWorld(const std::string& name, World* world) {
@@ -212,15 +187,13 @@ Status Simulate(const SimulationOptions& options, PoseGraph* graph, SimulatedGra
   }
   simulated.loop_closures = factors.size() - simulated.odometry_factors;
 
-  const int64_t outliers =
-      std::llround(static_cast<double>(simulated.loop_closures) * options.outlier_ratio / (1.0 - options.outlier_ratio));
-  std::mt19937 outlier_engine = Engine(options.seed, kOutlierStream);
-  for (int64_t i = 0; i < outliers && count >= 3; ++i) {
-    simulated.outlier_factors.push_back(factors.size());
-    factors.push_back(MakeOutlier(options, count, planar, maker, &outlier_engine));
-  }
-
   for (Factor& factor : factors) CAIRN_RETURN_IF_ERROR(built.AddFactor(std::move(factor)));
+  OutlierOptions outliers;
+  outliers.count = std::llround(static_cast<double>(simulated.loop_closures) * options.outlier_ratio /
+                                (1.0 - options.outlier_ratio));
+  outliers.reach = 10.0 * options.ScaleOrDefault();
+  outliers.seed = Engine(options.seed, kOutlierStream)();
+  if (outliers.count > 0) CAIRN_RETURN_IF_ERROR(PlantOutlierLoopClosures(outliers, &built, &simulated.outlier_factors));
   *graph = std::move(built);
   if (truth != nullptr) *truth = std::move(simulated);
   return Status::Ok();

@@ -2,23 +2,29 @@
 // the result. Without --input it optimizes an embedded default: a simulated noisy sphere.
 //
 //   cairn_optimize --input=sphere2500.g2o --output=out.g2o --summary_json=summary.json
+#include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
 #include "cairn/core/atomic_file.h"
 #include "cairn/core/chordal_initialization.h"
+#include "cairn/core/covariance.h"
+#include "cairn/core/factor_plugin.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/graph_plot.h"
 #include "cairn/core/json_writer.h"
 #include "cairn/core/openmp_thread_limit.h"
 #include "cairn/core/optimizer.h"
+#include "cairn/core/robust_kernel.h"
 #include "cairn/core/simulation.h"
 #include "cairn/core/spanning_tree.h"
 #include "cairn/core/svg_plot.h"
@@ -27,6 +33,9 @@
 DEFINE_string(input, "", "graph file (.g2o or .graph); empty: a simulated sphere");
 DEFINE_string(output, "", "where to write the optimized graph (g2o format)");
 DEFINE_string(format, "auto", "input format: auto (from the extension), g2o, toro");
+DEFINE_string(plugins, "",
+              "factor plugins to load before reading the input, comma-separated shared "
+              "libraries (a.so,b.so) exporting cairn_factor_plugin (cairn/core/factor_plugin.h)");
 DEFINE_string(init, "file",
               "initial guess: file (the file's vertices), spanning_tree (compose measurements "
               "along a BFS tree from each component's gauge vertex) or chordal (chordal rotation "
@@ -50,6 +59,15 @@ DEFINE_int32(sphere_poses_per_ring, 40, "embedded default: poses per ring");
 DEFINE_string(plot, "",
               "write an SVG of the graph before (initial guess, grey) and after optimization");
 DEFINE_string(plot_view, "xy", "--plot's view: xy (top-down) or xz (side view)");
+DEFINE_string(robust, "none",
+              "robust kernel on the loop closures (binary edges between non-consecutive ids): none, "
+              "huber, cauchy, tukey, dcs");
+DEFINE_double(robust_width, cairn::RobustKernel().width,
+              "the kernel's width in whitened-error units (sqrt of an edge's chi2), cairn/core/robust_kernel.h");
+DEFINE_string(covariances, "",
+              "write the optimized vertices' marginal covariances (world-frame perturbation, relative to "
+              "the gauge) as JSON to this path");
+DEFINE_string(covariance_vertices, "", "comma-separated vertex ids for --covariances; empty: all");
 
 namespace {
 
@@ -74,6 +92,22 @@ cairn::Status LoadGraph(cairn::PoseGraph* graph, cairn::ReadReport* report, std:
   options.skip_unknown_tags = FLAGS_skip_unknown_tags;
   options.repair_information = FLAGS_repair_information;
   return cairn::ReadGraph(FLAGS_input, format, options, graph, report);
+}
+
+// "3,7, 12" -> {3, 7, 12}; empty -> {}.
+cairn::Status ParseIds(const std::string& list, std::vector<cairn::VertexId>* ids) {
+  std::stringstream stream(list);
+  for (std::string item; std::getline(stream, item, ',');) {
+    if (item.find_first_not_of(' ') == std::string::npos) continue;
+    char* end = nullptr;
+    errno = 0;
+    const long long id = std::strtoll(item.c_str(), &end, 10);
+    if (errno != 0 || *end != '\0') {
+      return cairn::Status::InvalidArgument("--covariance_vertices: '" + item + "' is not a vertex id");
+    }
+    ids->push_back(id);
+  }
+  return cairn::Status::Ok();
 }
 
 // Applies --init; the file's (or simulator's) estimates stay for "file".
@@ -129,16 +163,28 @@ int main(int argc, char** argv) {
   if (status.ok()) status = options.Validate();
   cairn::PlotOptions plot_options;
   if (status.ok()) status = cairn::ParsePlotView(FLAGS_plot_view, &plot_options.view);
+  cairn::RobustKernel robust;
+  robust.width = FLAGS_robust_width;
+  if (status.ok()) status = cairn::ParseRobustKernelType(FLAGS_robust, &robust.type);
+  if (status.ok()) status = robust.Validate().WithPrefix("--robust_width");
+  std::vector<cairn::VertexId> covariance_ids;
+  if (status.ok()) status = ParseIds(FLAGS_covariance_vertices, &covariance_ids);
   if (!status.ok()) return Fail(status);
 
   cairn::FactorRegistry registry;
   status = cairn::RegisterBuiltinFactors(&registry);
+  if (status.ok()) status = cairn::LoadFactorPlugins(FLAGS_plugins, &registry);
   if (!status.ok()) return Fail(status);
   cairn::PoseGraph graph(&registry);
   cairn::ReadReport report;
   std::string name;
   status = LoadGraph(&graph, &report, &name);
   if (!status.ok()) return Fail(status);
+  int robust_edges = 0;
+  if (robust.type != cairn::RobustKernel::Type::kNone) {
+    status = cairn::SetLoopClosureRobustKernels(robust, &graph, &robust_edges);
+    if (!status.ok()) return Fail(status);
+  }
   const auto init_start = std::chrono::steady_clock::now();
   status = Initialize(&graph);
   if (!status.ok()) return Fail(status);
@@ -153,6 +199,12 @@ int main(int argc, char** argv) {
   if (!status.ok()) return Fail(status);
   if (!FLAGS_output.empty()) {
     status = cairn::WriteG2o(graph, FLAGS_output);
+    if (!status.ok()) return Fail(status);
+  }
+  std::vector<cairn::VertexCovariance> covariances;
+  if (!FLAGS_covariances.empty()) {
+    status = cairn::ComputeMarginalCovariances(graph, covariance_ids, &covariances);
+    if (status.ok()) status = cairn::WriteCovariancesJson(covariances, FLAGS_covariances);
     if (!status.ok()) return Fail(status);
   }
   if (before != nullptr) {
@@ -178,6 +230,12 @@ int main(int argc, char** argv) {
                   : "",
               init_seconds);
   std::printf("solver           %s\n", cairn::AlgorithmName(options.algorithm));
+  if (robust_edges > 0) {
+    std::printf("robust kernel    %s, width %g, on %d loop closures\n", FLAGS_robust.c_str(), robust.width,
+                robust_edges);
+    std::printf("objective        %.10g -> %.10g (robustified; chi2 below is without kernels)\n",
+                summary.initial_objective, summary.final_objective);
+  }
   std::printf("initial chi2     %.10g\n", summary.initial_chi2);
   std::printf("final chi2       %.10g\n", summary.final_chi2);
   std::printf("iterations       %d\n", summary.iterations);
@@ -186,6 +244,9 @@ int main(int argc, char** argv) {
   std::printf("total seconds    %.4f\n", summary.total_seconds);
   if (!FLAGS_output.empty()) std::printf("output           %s\n", FLAGS_output.c_str());
   if (!FLAGS_plot.empty()) std::printf("plot             %s\n", FLAGS_plot.c_str());
+  if (!FLAGS_covariances.empty()) {
+    std::printf("covariances      %s (%zu vertices)\n", FLAGS_covariances.c_str(), covariances.size());
+  }
   if (FLAGS_verbose) std::printf("%s\n", summary.ceres_report.c_str());
 
   if (!FLAGS_summary_json.empty()) {
@@ -203,7 +264,12 @@ int main(int argc, char** argv) {
         .Add("iterations", summary.iterations)
         .Add("solve_seconds", summary.solve_seconds)
         .Add("total_seconds", summary.total_seconds)
-        .Add("termination", summary.termination);
+        .Add("termination", summary.termination)
+        .Add("robust", FLAGS_robust)
+        .Add("robust_width", robust.width)
+        .Add("robust_edges", robust_edges)
+        .Add("initial_objective", summary.initial_objective)
+        .Add("final_objective", summary.final_objective);
     status = cairn::WriteFileAtomically(FLAGS_summary_json, json.ToString() + "\n");
     if (!status.ok()) return Fail(status);
   }

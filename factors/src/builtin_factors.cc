@@ -1,10 +1,17 @@
 #include "cairn/factors/builtin_factors.h"
 
 #include <cmath>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include <Eigen/Cholesky>
 
 #include "cairn/core/pose.h"
+#include "cairn/core/text_fields.h"
+#include "cairn/factors/pose_prior.h"
+#include "cairn/factors/position_prior.h"
 #include "cairn/factors/relative_pose_se2.h"
 #include "cairn/factors/relative_pose_se3.h"
 
@@ -37,6 +44,9 @@ Status NormalizeQuaternionMeasurement(std::vector<double>* measurement) {
   if (!(norm > 1e-12) || !std::isfinite(norm)) {
     return Status::InvalidArgument("measurement quaternion is zero or not normalizable");
   }
+  // Unit to rounding already (e.g. written by cairn): leave the bits alone, so a write-read
+  // round trip gives the same measurement (as PoseGraph does for vertex quaternions).
+  if (std::abs(norm - 1.0) <= 4 * std::numeric_limits<double>::epsilon()) return Status::Ok();
   for (int i = 0; i < 4; ++i) q[i] /= norm;
   return Status::Ok();
 }
@@ -62,11 +72,101 @@ FactorType RelativePoseSE3Type() {
   return type;
 }
 
+// A unary factor type's shape: what the default file layout needs.
+FactorType UnaryShape(const char* name, const char* tag, VertexKind kind, int measurement_size,
+                      int error_size) {
+  FactorType type;
+  type.name = name;
+  type.tag = tag;
+  type.vertex_kinds = {kind};
+  type.measurement_size = measurement_size;
+  type.error_size = error_size;
+  type.is_absolute = true;
+  return type;
+}
+
+// g2o's SE3 prior lines carry an offset parameter id after the vertex id:
+// "id offset_id measurement... information...". cairn has no sensor offsets: the id must be 0
+// (the identity offset, see g2o_io.cc); the rest is the default layout. Written with 0.
+void UseSE3OffsetLayout(FactorType* type) {
+  const FactorType shape = *type;  // no functions yet: sizes and tag only
+  type->parse = [shape](const std::vector<std::string_view>& fields, Factor* factor) -> Status {
+    const int information_size = shape.error_size * (shape.error_size + 1) / 2;
+    const size_t expected = 2 + shape.measurement_size + information_size;
+    if (fields.size() != expected) {
+      return Status::InvalidArgument(
+          "expected " + std::to_string(expected) + " fields after the tag (1 id, 1 offset id, " +
+          std::to_string(shape.measurement_size) + " measurement values, " +
+          std::to_string(information_size) + " information entries), got " +
+          std::to_string(fields.size()));
+    }
+    VertexId offset_id = 0;
+    CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[1], &offset_id).WithPrefix("offset id"));
+    if (offset_id != 0) {
+      return Status::InvalidArgument("offset id " + std::to_string(offset_id) +
+                                     " is not supported: cairn has no sensor offsets and reads "
+                                     "only offset 0, the identity");
+    }
+    std::vector<std::string_view> rest(fields);
+    rest.erase(rest.begin() + 1);
+    return ParseFactorFields(shape, rest, factor);
+  };
+  type->write = [shape](const Factor& factor) {
+    const std::string fields = WriteFactorFields(shape, factor);
+    const size_t after_id = fields.find(' ');
+    return fields.substr(0, after_id) + " 0" + fields.substr(after_id);
+  };
+}
+
+FactorType PosePriorSE2Type() {
+  FactorType type = UnaryShape("pose_prior_se2", kPosePriorSE2Tag, VertexKind::kSE2, 3, 3);
+  type.make_cost = [](const Factor& factor) {
+    return MakePosePriorSE2Cost(SE2::FromArray(factor.measurement.data()), factor.information);
+  };
+  return type;
+}
+
+FactorType PosePriorSE3Type() {
+  FactorType type = UnaryShape("pose_prior_se3", kPosePriorSE3Tag, VertexKind::kSE3, 7, 6);
+  UseSE3OffsetLayout(&type);
+  type.normalize_measurement = NormalizeQuaternionMeasurement;
+  type.make_cost = [](const Factor& factor) {
+    return MakePosePriorSE3Cost(SE3::FromArray(factor.measurement.data()), factor.information);
+  };
+  return type;
+}
+
+FactorType PositionPriorSE2Type() {
+  FactorType type = UnaryShape("position_prior_se2", kPositionPriorSE2Tag, VertexKind::kSE2, 2, 2);
+  type.position_only = true;
+  type.make_cost = [](const Factor& factor) {
+    return MakePositionPriorSE2Cost(Eigen::Vector2d(factor.measurement[0], factor.measurement[1]),
+                                    factor.information);
+  };
+  return type;
+}
+
+FactorType PositionPriorSE3Type() {
+  FactorType type = UnaryShape("position_prior_se3", kPositionPriorSE3Tag, VertexKind::kSE3, 3, 3);
+  type.position_only = true;
+  UseSE3OffsetLayout(&type);
+  type.make_cost = [](const Factor& factor) {
+    return MakePositionPriorSE3Cost(
+        Eigen::Vector3d(factor.measurement[0], factor.measurement[1], factor.measurement[2]),
+        factor.information);
+  };
+  return type;
+}
+
 }  // namespace
 
 Status RegisterBuiltinFactors(FactorRegistry* registry) {
   CAIRN_RETURN_IF_ERROR(registry->Register(RelativePoseSE2Type()));
   CAIRN_RETURN_IF_ERROR(registry->Register(RelativePoseSE3Type()));
+  CAIRN_RETURN_IF_ERROR(registry->Register(PosePriorSE2Type()));
+  CAIRN_RETURN_IF_ERROR(registry->Register(PosePriorSE3Type()));
+  CAIRN_RETURN_IF_ERROR(registry->Register(PositionPriorSE2Type()));
+  CAIRN_RETURN_IF_ERROR(registry->Register(PositionPriorSE3Type()));
   return Status::Ok();
 }
 

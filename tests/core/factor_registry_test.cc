@@ -31,7 +31,8 @@ TEST(FactorRegistryTest, BuiltinsAreRegisteredExplicitly) {
   EXPECT_TRUE(registry.Tags().empty());
   EXPECT_EQ(registry.Find("EDGE_SE2"), nullptr);
   ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
-  EXPECT_THAT(registry.Tags(), ElementsAre("EDGE_SE2", "EDGE_SE3:QUAT"));
+  EXPECT_THAT(registry.Tags(), ElementsAre("EDGE_PRIOR_SE2", "EDGE_PRIOR_SE2_XY", "EDGE_SE2",
+                                           "EDGE_SE3:QUAT", "EDGE_SE3_PRIOR", "EDGE_SE3_XYZ_PRIOR"));
   const FactorType* se2 = registry.Find("EDGE_SE2");
   ASSERT_NE(se2, nullptr);
   EXPECT_EQ(se2->error_size, 3);
@@ -99,7 +100,7 @@ namespace {
 
 TEST(FactorRegistryTest, RejectsReservedTagsAndOversizedTypes) {
   FactorRegistry registry;
-  for (const char* tag : {"VERTEX_SE2", "VERTEX_SE3:QUAT", "FIX", "#EDGE", "TWO WORDS"}) {
+  for (const char* tag : {"VERTEX_SE2", "VERTEX_SE3:QUAT", "FIX", "PARAMS_SE3OFFSET", "#EDGE", "TWO WORDS"}) {
     EXPECT_FALSE(registry.Register(MinimalType(tag)).ok()) << tag;
   }
   FactorType huge = MinimalType("HUGE");
@@ -109,6 +110,33 @@ TEST(FactorRegistryTest, RejectsReservedTagsAndOversizedTypes) {
   long_measurement.measurement_size = kMaxFactorMeasurementSize + 1;
   EXPECT_FALSE(registry.Register(long_measurement).ok());
   EXPECT_TRUE(registry.Tags().empty());
+}
+
+}  // namespace
+}  // namespace cairn
+
+namespace cairn {
+namespace {
+
+TEST(FactorRegistryTest, MergeFromMovesAllTypesOrNone) {
+  FactorRegistry target;
+  ASSERT_TRUE(target.Register(MinimalType("MINE")).ok());
+  FactorRegistry clashing;
+  ASSERT_TRUE(clashing.Register(MinimalType("NEW")).ok());
+  ASSERT_TRUE(clashing.Register(MinimalType("MINE")).ok());
+  EXPECT_THAT(target.MergeFrom(&clashing).message(),
+              HasSubstr("factor tag 'MINE' is already registered (by 'minimal')"));
+  EXPECT_THAT(target.Tags(), ElementsAre("MINE"));
+  EXPECT_THAT(clashing.Tags(), ElementsAre("MINE", "NEW"));
+
+  FactorRegistry other;
+  ASSERT_TRUE(other.Register(MinimalType("A")).ok());
+  ASSERT_TRUE(other.Register(MinimalType("B")).ok());
+  ASSERT_TRUE(target.MergeFrom(&other).ok());
+  EXPECT_THAT(target.Tags(), ElementsAre("A", "B", "MINE"));
+  EXPECT_TRUE(other.Tags().empty());
+  ASSERT_NE(target.Find("B"), nullptr);
+  EXPECT_TRUE(static_cast<bool>(target.Find("B")->make_cost));
 }
 
 }  // namespace

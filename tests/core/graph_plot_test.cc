@@ -3,7 +3,6 @@
 #include "cairn/core/graph_plot.h"
 
 #include <cstdint>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,33 +27,11 @@ constexpr char kSquare[] =
     "EDGE_SE2 2 3 1 0 1.5708 1 0 0 1 0 1\n"
     "EDGE_SE2 0 2 1 1 3.1416 1 0 0 1 0 1\n";
 
-Factor Edge(VertexId a, VertexId b) {
-  Factor factor;
-  factor.vertices = {a, b};
-  return factor;
-}
-
 const PlotLayer* FindLayer(const std::vector<PlotLayer>& layers, const std::string& name) {
   for (const PlotLayer& layer : layers) {
     if (layer.name == name) return &layer;
   }
   return nullptr;
-}
-
-TEST(GraphPlotTest, ConsecutiveIdsAreOdometryEverythingElseALoopClosure) {
-  EXPECT_EQ(ClassifyEdge(Edge(5, 6)), EdgeKind::kOdometry);
-  EXPECT_EQ(ClassifyEdge(Edge(6, 5)), EdgeKind::kOdometry);
-  EXPECT_EQ(ClassifyEdge(Edge(-1, 0)), EdgeKind::kOdometry);
-  EXPECT_EQ(ClassifyEdge(Edge(5, 7)), EdgeKind::kLoopClosure);
-  EXPECT_EQ(ClassifyEdge(Edge(9, 0)), EdgeKind::kLoopClosure);
-  // Far apart ids of opposite sign: no overflow turns them into neighbours.
-  EXPECT_EQ(ClassifyEdge(Edge(std::numeric_limits<int64_t>::min(),
-                              std::numeric_limits<int64_t>::max())),
-            EdgeKind::kLoopClosure);
-  EXPECT_TRUE(IsBinaryFactor(Edge(1, 2)));
-  Factor prior;
-  prior.vertices = {1};
-  EXPECT_FALSE(IsBinaryFactor(prior));
 }
 
 TEST(GraphPlotTest, OdometryAndLoopClosuresLandInDifferentLayers) {

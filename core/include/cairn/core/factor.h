@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "cairn/core/robust_kernel.h"
 #include "cairn/core/vertex.h"
 
 namespace cairn {
@@ -18,9 +19,18 @@ struct Factor {
   std::vector<double> measurement;  // layout defined by the FactorType (measurement_size values)
   // Symmetric positive definite, error_size x error_size, in the factor's error coordinates.
   Eigen::MatrixXd information;
-  // The file line this factor came from, if any; written back verbatim (factors never change).
+  // The file line this factor came from, if any; written back verbatim (the measurement never
+  // changes).
   std::string source_text;
+  // Applied to this factor's chi2 in the optimizer; not part of the file line (g2o has none).
+  RobustKernel robust;
 };
+
+// Odometry: a binary factor between consecutive ids (|id_1 - id_0| == 1); loop closure: any
+// other binary factor.
+enum class EdgeKind { kOdometry, kLoopClosure };
+bool IsBinaryFactor(const Factor& factor);
+EdgeKind ClassifyEdge(const Factor& factor);  // factor must be binary
 
 }  // namespace cairn
 

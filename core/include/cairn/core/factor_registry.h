@@ -29,8 +29,13 @@ struct FactorType {
   int measurement_size = 0;              // number of measurement values
   int error_size = 0;                    // dimension of the error = size of the information
   // True for factors that pin the graph to a global frame (absolute priors): a component with
-  // one has no vertex held constant for gauge.
+  // one has no vertex held constant for gauge (but see position_only).
   bool is_absolute = false;
+  // For unary absolute factors that pin only their vertex's position, not its rotation (GPS, a
+  // localizer's position fix: EDGE_PRIOR_SE2_XY, EDGE_SE3_XYZ_PRIOR). One such prior leaves the
+  // rotation about it free, so they anchor a component only on at least 2 distinct vertices
+  // (SE2) or 3 (SE3); with fewer, only the gauge vertex's rotation is held (see Optimize).
+  bool position_only = false;
 
   // Required. Cost with error_size residuals = upper Cholesky factor of information * error,
   // parameter blocks = the vertices' ambient blocks in order. So chi2 = sum of squared residuals.
@@ -59,10 +64,15 @@ constexpr int kMaxFactorVertices = 16;
 // RegisterBuiltinFactors(&registry), add your own, and hand it to the graph.
 class FactorRegistry {
  public:
-  // Fails on an empty, duplicate or reserved tag (VERTEX_SE2, VERTEX_SE3:QUAT, FIX, anything
-  // with whitespace or starting with '#'), a missing make_cost, no vertex kinds, or sizes out of
-  // the bounds above. Whether make_cost's cost matches the sizes is checked when it is built.
+  // Fails on an empty, duplicate or reserved tag (VERTEX_SE2, VERTEX_SE3:QUAT, FIX,
+  // PARAMS_SE3OFFSET, anything with whitespace or starting with '#'), a missing make_cost, no
+  // vertex kinds, sizes out of the bounds above, or position_only on a type that is not unary
+  // and absolute. Whether make_cost's cost matches the sizes is checked when it is built.
   Status Register(FactorType type);
+  // Moves every type of `other` (already validated by its Register) into this registry. If one
+  // of its tags is registered here already, fails naming it and changes neither registry, so
+  // a set of types (e.g. a plugin's, see LoadFactorPlugin) arrives entirely or not at all.
+  Status MergeFrom(FactorRegistry* other);
   const FactorType* Find(std::string_view tag) const;
   std::vector<std::string> Tags() const;
 

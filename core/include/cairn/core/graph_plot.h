@@ -21,11 +21,6 @@ namespace cairn {
 // The vertex's position in world metres: [x y 0] for SE2, [x y z] for SE3.
 Eigen::Vector3d VertexPosition(const Vertex& vertex);
 
-// Odometry: a binary factor between consecutive ids (|id_1 - id_0| == 1); loop closure: any
-// other binary factor.
-enum class EdgeKind { kOdometry, kLoopClosure };
-bool IsBinaryFactor(const Factor& factor);
-EdgeKind ClassifyEdge(const Factor& factor);  // factor must be binary
 
 // Appends to `layer` (its style untouched) one segment per binary factor of `kind`. Returns the
 // number of segments added.

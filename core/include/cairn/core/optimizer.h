@@ -49,7 +49,9 @@ const char* SparseLibraryName(OptimizerOptions::SparseLibrary library);  // inve
 // One minimizer iteration (iteration 0 is the initial evaluation).
 struct IterationRecord {
   int iteration = 0;
-  double chi2 = 0.0;     // after the iteration (g2o's convention)
+  // The objective after the iteration: chi2 (g2o's convention), or with robust kernels the
+  // robustified sum of rho(chi2) over factors (OptimizerSummary::final_objective).
+  double chi2 = 0.0;
   double seconds = 0.0;  // since Optimize started solving (Ceres' cumulative time)
   bool step_accepted = false;
 };
@@ -61,9 +63,18 @@ struct OptimizerSummary {
   // Vertices held constant to fix the gauge (one per component without absolute factors and
   // without a FIX'd vertex), plus the FIX'd ones.
   std::vector<VertexId> constant_vertices;
-  // chi2 = sum over factors of e^T * information * e (g2o's convention, twice Ceres' cost).
+  // Gauge vertices of components whose only absolute factors are position priors on too few
+  // vertices to fix the rotation (FactorType::position_only): their rotation is held, their
+  // position is free.
+  std::vector<VertexId> rotation_constant_vertices;
+  // chi2 = sum over factors of e^T * information * e (g2o's convention, twice Ceres' cost),
+  // without robust kernels, so it compares across kernels.
   double initial_chi2 = 0.0;
   double final_chi2 = 0.0;
+  // What was minimized: sum over factors of rho(e^T * information * e) with each factor's
+  // robust kernel (robust_kernel.h); equal to chi2 when no factor has one.
+  double initial_objective = 0.0;
+  double final_objective = 0.0;
   int iterations = 0;              // Ceres iterations, the initial evaluation not counted
   double build_seconds = 0.0;      // problem construction
   double solve_seconds = 0.0;      // Ceres Solve
@@ -71,12 +82,16 @@ struct OptimizerSummary {
   std::string termination;         // Ceres' termination type: CONVERGENCE, NO_CONVERGENCE, ...
   bool converged = false;          // termination == CONVERGENCE
   std::string ceres_report;        // Ceres' FullReport()
-  std::vector<IterationRecord> trace;  // chi2 and time after each iteration
+  std::vector<IterationRecord> trace;  // objective and time after each iteration
 };
 
 // Optimizes the graph's estimates in place: one Ceres parameter block per vertex on its
-// manifold, gauge fixed per component (DESIGN.md), sparse normal Cholesky. Fails without
-// touching the graph on invalid options or an empty graph.
+// manifold, gauge fixed per component, sparse normal Cholesky. Gauge (DESIGN.md): FIX'd
+// vertices are constant; a component without one is anchored (nothing held) by a full absolute
+// factor or by position-only priors on >= 2 distinct vertices (SE2) / >= 3 (SE3); with position
+// priors on fewer, its gauge vertex (lowest id) has only its rotation held; with no absolute
+// factor at all, its gauge vertex is constant. Fails without touching the graph on invalid
+// options or an empty graph.
 Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSummary* summary);
 
 // chi2 of the current estimates (g2o's convention).

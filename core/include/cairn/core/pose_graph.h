@@ -25,8 +25,11 @@ class PoseGraph {
 
   // Fails on an unknown tag, a wrong number of vertices, a missing vertex or one of the wrong
   // kind, a vertex used twice (self-loop), a wrong measurement size, non-finite values, or an
-  // information matrix that is not symmetric positive definite.
+  // information matrix that is not symmetric positive definite, or a robust kernel with a
+  // width that is not positive and finite.
   Status AddFactor(Factor factor);
+  // Sets the robust kernel of factors()[factor_index] (the only part of a factor that changes).
+  Status SetRobustKernel(size_t factor_index, const RobustKernel& kernel);
 
   Status SetFixed(VertexId id, bool fixed);
   // Sets the estimate (AmbientSize(kind) values); SE3 quaternions are renormalized.
@@ -49,6 +52,11 @@ class PoseGraph {
   std::vector<Factor> factors_;
   std::unordered_map<VertexId, int> index_of_id_;
 };
+
+// Sets `kernel` on every loop closure of `graph` (a binary factor not between consecutive ids,
+// see ClassifyEdge), the factors a wrong place recognition corrupts; `*count` (may be null) is
+// how many. Odometry and priors keep theirs.
+Status SetLoopClosureRobustKernels(const RobustKernel& kernel, PoseGraph* graph, int* count);
 
 }  // namespace cairn
 

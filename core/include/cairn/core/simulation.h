@@ -69,6 +69,23 @@ struct SimulatedGraph {
 // otherwise) and, when non-null, `truth`. On error both are untouched.
 Status Simulate(const SimulationOptions& options, PoseGraph* graph, SimulatedGraph* truth);
 
+// Wrong loop closures, as a failing place recognizer makes them: each joins a random pair of
+// vertices at least two apart in vertices() order with a random relative pose (translation
+// uniform within `reach` metres per axis; rotation uniform: a random heading for SE2, a uniformly
+// random quaternion for SE3) and the information of a randomly chosen existing factor of the
+// relative-pose tag for that vertex kind (EDGE_SE2 / EDGE_SE3:QUAT). The vertices must all be of
+// one kind.
+struct OutlierOptions {
+  int64_t count = 0;
+  double reach = 10.0;  // metres
+  uint32_t seed = 1;
+};
+
+// Appends options.count outliers to `graph` and their indices into graph->factors() to
+// `indices` (may be null). Fails without changing anything on a graph with fewer than three
+// vertices, mixed vertex kinds or no relative-pose factor to take an information matrix from.
+Status PlantOutlierLoopClosures(const OutlierOptions& options, PoseGraph* graph, std::vector<size_t>* indices);
+
 // The ground truth as a graph of vertices only (same ids and kinds as the simulated graph), e.g.
 // to write it as a g2o file. `registry` is the one the simulated graph used.
 Status GroundTruthGraph(const SimulatedGraph& truth, const FactorRegistry* registry, PoseGraph* out);

@@ -6,8 +6,11 @@
 
 namespace cairn {
 
-// Registers cairn's built-in factor types (EDGE_SE2, EDGE_SE3:QUAT) into `registry`, through the
-// same FactorRegistry::Register a user's factor uses. Fails if a tag is already taken.
+// Registers cairn's built-in factor types into `registry`, through the same
+// FactorRegistry::Register a user's factor uses: the relative poses EDGE_SE2 and EDGE_SE3:QUAT,
+// the absolute pose priors EDGE_PRIOR_SE2 and EDGE_SE3_PRIOR (pose_prior.h) and the absolute
+// position priors EDGE_PRIOR_SE2_XY and EDGE_SE3_XYZ_PRIOR (position_prior.h). Fails if a tag is
+// already taken.
 Status RegisterBuiltinFactors(FactorRegistry* registry);
 
 }  // namespace cairn

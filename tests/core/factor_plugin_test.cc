@@ -1,0 +1,182 @@
+// LoadFactorPlugin / LoadFactorPlugins on the tiny plugins of tests/plugins/: a working one
+// (its types arrive and its code runs), and each way a plugin can be wrong, after which the
+// registry must be exactly as before. The example plugin is tested in tests/examples/.
+#include "cairn/core/factor_plugin.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ceres/cost_function.h>
+
+#include "cairn/core/atomic_file.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "test_util.h"
+
+namespace cairn {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+#ifdef CAIRN_TEST_PLUGIN_DIR
+
+std::string PluginPath(const std::string& name) {
+  return std::string(CAIRN_TEST_PLUGIN_DIR) + "/" + name + ".so";
+}
+
+// A registry with the built-ins, and its tags before anything is loaded.
+class FactorPluginTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(RegisterBuiltinFactors(&registry_).ok());
+    builtin_tags_ = registry_.Tags();
+  }
+
+  // Loading `name` fails with a message starting with its path and containing `expected`, and
+  // leaves the registry as it was.
+  void ExpectLoadFails(const std::string& name, const std::string& expected) {
+    const std::string path = PluginPath(name);
+    const Status status = LoadFactorPlugin(path, &registry_);
+    EXPECT_FALSE(status.ok());
+    EXPECT_THAT(status.message(), StartsWith(path + ": "));
+    EXPECT_THAT(status.message(), HasSubstr(expected));
+    EXPECT_EQ(registry_.Tags(), builtin_tags_);
+  }
+
+  FactorRegistry registry_;
+  std::vector<std::string> builtin_tags_;
+};
+
+TEST_F(FactorPluginTest, RegistersThePluginsTypesAndRunsItsCode) {
+  std::vector<std::string> tags;
+  const Status status = LoadFactorPlugin(PluginPath("good_plugin"), &registry_, &tags);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  EXPECT_THAT(tags, ElementsAre("TEST_PLUGIN_A", "TEST_PLUGIN_B"));
+  EXPECT_EQ(registry_.Tags().size(), builtin_tags_.size() + 2);
+  const FactorType* type = registry_.Find("TEST_PLUGIN_B");
+  ASSERT_NE(type, nullptr);
+  EXPECT_EQ(type->name, "test_x");
+  EXPECT_THAT(type->vertex_kinds, ElementsAre(VertexKind::kSE2));
+
+  // The plugin's make_cost: residual sqrt(information) * (x - m) = 2 * (5 - 2).
+  Factor factor;
+  factor.tag = "TEST_PLUGIN_B";
+  factor.vertices = {0};
+  factor.measurement = {2.0};
+  factor.information = Eigen::MatrixXd::Constant(1, 1, 4.0);
+  const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(factor);
+  ASSERT_NE(cost, nullptr);
+  ASSERT_EQ(cost->num_residuals(), 1);
+  const double pose[3] = {5.0, -1.0, 0.3};
+  const double* parameters[1] = {pose};
+  double residual = 0.0;
+  ASSERT_TRUE(cost->Evaluate(parameters, &residual, nullptr));
+  EXPECT_DOUBLE_EQ(residual, 6.0);
+
+  // Its tags are now taken: a graph accepts them like a built-in's.
+  PoseGraph graph(&registry_);
+  ASSERT_TRUE(graph.AddVertex(0, VertexKind::kSE2, pose).ok());
+  EXPECT_TRUE(graph.AddFactor(factor).ok());
+}
+
+TEST_F(FactorPluginTest, LoadingTwiceClashesAndChangesNothing) {
+  ASSERT_TRUE(LoadFactorPlugin(PluginPath("good_plugin"), &registry_).ok());
+  const std::vector<std::string> loaded = registry_.Tags();
+  const Status again = LoadFactorPlugin(PluginPath("good_plugin"), &registry_);
+  EXPECT_FALSE(again.ok());
+  EXPECT_THAT(again.message(), HasSubstr("tag 'TEST_PLUGIN_A' is already registered"));
+  EXPECT_EQ(registry_.Tags(), loaded);
+  // The first load's code is still there (dlclose of the second load only drops a reference).
+  EXPECT_NE(registry_.Find("TEST_PLUGIN_A")->make_cost, nullptr);
+}
+
+TEST_F(FactorPluginTest, ATagRegisteredInCodeClashesAndNoneOfThePluginsTypesArrive) {
+  FactorType mine = *registry_.Find("EDGE_SE2");
+  mine.tag = "TEST_PLUGIN_B";
+  ASSERT_TRUE(registry_.Register(mine).ok());
+  builtin_tags_ = registry_.Tags();
+  ExpectLoadFails("good_plugin", "tag 'TEST_PLUGIN_B' is already registered (by 'relative_pose_se2')");
+  EXPECT_EQ(registry_.Find("TEST_PLUGIN_A"), nullptr);
+}
+
+TEST_F(FactorPluginTest, ClashWithABuiltinRegistersNothing) {
+  ExpectLoadFails("clashing_plugin", "tag 'EDGE_SE2' is already registered");
+  EXPECT_EQ(registry_.Find("TEST_PLUGIN_NEW"), nullptr);
+}
+
+TEST_F(FactorPluginTest, MissingFile) {
+  ExpectLoadFails("no_such_plugin", "cannot open plugin: ");
+  const Status status = LoadFactorPlugin(PluginPath("no_such_plugin"), &registry_);
+  EXPECT_THAT(status.message(), HasSubstr("No such file"));
+}
+
+TEST_F(FactorPluginTest, ABareNameIsAFileNotALibrarySearch) {
+  // dlopen("libm.so.6") would find the system's libm on the library path.
+  const Status status = LoadFactorPlugin("libm.so.6", &registry_);
+  EXPECT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), StartsWith("libm.so.6: cannot open plugin: ./libm.so.6"));
+}
+
+TEST_F(FactorPluginTest, NotASharedLibrary) {
+  const testing::ScratchDir scratch;
+  const std::string text_file = scratch.File("text.so");
+  ASSERT_TRUE(WriteFileAtomically(text_file, "VERTEX_SE2 0 0 0 0\n").ok());
+  const Status status = LoadFactorPlugin(text_file, &registry_);
+  EXPECT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), StartsWith(text_file + ": cannot open plugin: "));
+  EXPECT_EQ(registry_.Tags(), builtin_tags_);
+}
+
+TEST_F(FactorPluginTest, MissingEntryPoint) {
+  ExpectLoadFails("no_entry_point_plugin", "no entry point 'cairn_factor_plugin'");
+}
+
+TEST_F(FactorPluginTest, AbiVersionMismatch) {
+  ExpectLoadFails("newer_abi_plugin", "plugin ABI version " + std::to_string(kFactorPluginAbiVersion + 1) +
+                                          ", this cairn has " + std::to_string(kFactorPluginAbiVersion));
+}
+
+TEST_F(FactorPluginTest, TypeSizeMismatch) {
+  ExpectLoadFails("other_headers_plugin", "built against different cairn headers");
+}
+
+TEST_F(FactorPluginTest, FailingRegistrationRegistersNothing) {
+  ExpectLoadFails("failing_plugin", "plugin 'failing' failed to register its factors: no calibration file");
+  EXPECT_EQ(registry_.Find("TEST_PLUGIN_FIRST"), nullptr);
+}
+
+TEST_F(FactorPluginTest, ThrowingRegistrationIsAStatus) {
+  ExpectLoadFails("throwing_plugin", "plugin 'throwing' failed to register its factors: threw out of coffee");
+}
+
+TEST_F(FactorPluginTest, RegisteringNothingIsAnError) {
+  ExpectLoadFails("empty_plugin", "plugin 'empty' registered no factor type");
+}
+
+TEST_F(FactorPluginTest, ListsLoadInOrderAndStopAtTheFirstFailure) {
+  EXPECT_TRUE(LoadFactorPlugins("", &registry_).ok());
+  EXPECT_EQ(registry_.Tags(), builtin_tags_);
+  // The list is checked before anything is loaded.
+  const Status empty_item = LoadFactorPlugins(PluginPath("good_plugin") + ",,x.so", &registry_);
+  EXPECT_THAT(empty_item.message(), HasSubstr("empty plugin path in the list"));
+  EXPECT_EQ(registry_.Tags(), builtin_tags_);
+  // The good plugin, then the missing one: the first stays registered.
+  const Status missing =
+      LoadFactorPlugins(PluginPath("good_plugin") + "," + PluginPath("no_such_plugin"), &registry_);
+  EXPECT_THAT(missing.message(), StartsWith(PluginPath("no_such_plugin") + ": cannot open plugin"));
+  EXPECT_NE(registry_.Find("TEST_PLUGIN_A"), nullptr);
+}
+
+#else  // !CAIRN_TEST_PLUGIN_DIR
+
+TEST(FactorPluginTest, NeedsSharedLibraries) {
+  GTEST_SKIP() << "built with CAIRN_SHARED_LIBS=OFF: no plugins";
+}
+
+#endif  // CAIRN_TEST_PLUGIN_DIR
+
+}  // namespace
+}  // namespace cairn
