@@ -2,12 +2,13 @@
 // <path> per layer, the legend, clipping, and errors for empty or invalid input.
 #include "cairn/core/svg_plot.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <iterator>
 #include <limits>
 #include <random>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -218,14 +219,23 @@ TEST(SvgPlotTest, EachLayerIsOnePathAndTheLegendListsNamedLayers) {
   EXPECT_EQ(Count(svg, "<svg"), 1u);
   EXPECT_EQ(Count(svg, "<text"), Count(svg, "</text>"));
   EXPECT_EQ(Count(svg, "<g"), Count(svg, "</g>"));
-  // Every path element is closed: self-closing, or with just a <title> inside.
-  const auto matches = [&](const std::string& pattern) {
-    const std::regex re(pattern);
-    return static_cast<size_t>(
-        std::distance(std::sregex_iterator(svg.begin(), svg.end(), re), std::sregex_iterator()));
-  };
-  EXPECT_EQ(matches("<path[^>]*/>") + matches("<path[^>]*><title>[^<]*</title></path>"),
-            Count(svg, "<path"));
+  // Every path element is closed: self-closing, or with just a <title> inside. (Scanned by hand:
+  // std::regex recurses per character and overflows the stack on a large SVG under ASan.)
+  size_t closed_paths = 0;
+  for (size_t at = svg.find("<path"); at != std::string::npos; at = svg.find("<path", at + 1)) {
+    const size_t end = svg.find('>', at);
+    ASSERT_NE(end, std::string::npos);
+    if (svg[end - 1] == '/') {
+      ++closed_paths;
+      continue;
+    }
+    const size_t title_end = svg.find("</title></path>", end);
+    if (svg.compare(end + 1, 7, "<title>") == 0 && title_end != std::string::npos &&
+        svg.find('<', end + 8) == title_end) {
+      ++closed_paths;
+    }
+  }
+  EXPECT_EQ(closed_paths, Count(svg, "<path"));
   EXPECT_THAT(svg, HasSubstr(">dense &amp; &lt;edges&gt;</text>"));
   EXPECT_THAT(svg, HasSubstr(">poses</text>"));
   EXPECT_THAT(svg, HasSubstr(">my &quot;plot&quot;</text>"));
@@ -291,7 +301,12 @@ TEST(SvgPlotTest, GeometryOutsideTheBoundsIsClipped) {
   const std::string d = PathData(svg, "far");
   ASSERT_FALSE(d.empty());
   EXPECT_EQ(Count(d, "M"), 1u) << d;  // only the first segment survives
-  EXPECT_FALSE(std::regex_search(svg, std::regex("[0-9]{6}"))) << "a huge number was written";
+  int digits_in_a_row = 0, longest = 0;
+  for (char c : svg) {
+    digits_in_a_row = std::isdigit(static_cast<unsigned char>(c)) ? digits_in_a_row + 1 : 0;
+    longest = std::max(longest, digits_in_a_row);
+  }
+  EXPECT_LT(longest, 6) << "a huge number was written";
 }
 
 TEST(SvgPlotTest, EmptyOrInvalidInputIsAnError) {
