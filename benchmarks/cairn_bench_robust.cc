@@ -8,6 +8,7 @@
 //   cairn_bench_robust --data_dir=../shared/datasets --datasets=intel,sphere2500
 //       --outlier_fractions=0.05,0.1,0.2 --kernels=none,huber,cauchy,tukey,dcs --width=1
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -96,7 +97,11 @@ cairn::Status RunDataset(const cairn::internal::DatasetFile& file, const cairn::
   const double reference_chi2 = summary.final_chi2;
   const int loops = LoopClosureCount(original);
   for (const std::string& fraction_text : Split(FLAGS_outlier_fractions)) {
-    const double fraction = std::stod(fraction_text);
+    char* end = nullptr;
+    const double fraction = std::strtod(fraction_text.c_str(), &end);
+    if (*end != '\0' || !(fraction >= 0.0 && fraction < 1.0)) {
+      return cairn::Status::InvalidArgument("--outlier_fractions: '" + fraction_text + "' is not a fraction in [0, 1)");
+    }
     cairn::OutlierOptions planting;
     planting.count = std::llround(loops * fraction / (1.0 - fraction));
     planting.reach = FLAGS_reach;

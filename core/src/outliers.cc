@@ -10,8 +10,10 @@ namespace cairn {
 
 Status PlantOutlierLoopClosures(const OutlierOptions& options, PoseGraph* graph, std::vector<size_t>* indices) {
   const std::vector<Vertex>& vertices = graph->vertices();
-  if (options.count < 0 || !(options.reach > 0.0) || !std::isfinite(options.reach)) {
-    return Status::InvalidArgument("outliers need count >= 0 and a positive, finite reach");
+  if (options.count < 0 || options.count > kMaxSimulatedPoses || !(options.reach > 0.0) ||
+      !std::isfinite(options.reach)) {
+    return Status::InvalidArgument("outliers need a count in [0, " + std::to_string(kMaxSimulatedPoses) +
+                                   "] and a positive, finite reach");
   }
   if (vertices.size() < 3) return Status::FailedPrecondition("outliers need a graph of at least 3 vertices");
   const VertexKind kind = vertices[0].kind;

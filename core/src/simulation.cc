@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "cairn/core/pose.h"
+#include "cairn/core/text_fields.h"
 #include "simulated_worlds.h"
 
 namespace cairn {
@@ -189,8 +190,13 @@ Status Simulate(const SimulationOptions& options, PoseGraph* graph, SimulatedGra
 
   for (Factor& factor : factors) CAIRN_RETURN_IF_ERROR(built.AddFactor(std::move(factor)));
   OutlierOptions outliers;
-  outliers.count = std::llround(static_cast<double>(simulated.loop_closures) * options.outlier_ratio /
-                                (1.0 - options.outlier_ratio));
+  const double wanted = static_cast<double>(simulated.loop_closures) * options.outlier_ratio /
+                        (1.0 - options.outlier_ratio);
+  if (!(wanted <= static_cast<double>(kMaxSimulatedPoses))) {
+    return Status::InvalidArgument("outlier_ratio " + FormatDouble(options.outlier_ratio) + " asks for more than " +
+                                   std::to_string(kMaxSimulatedPoses) + " outliers");
+  }
+  outliers.count = std::llround(wanted);
   outliers.reach = 10.0 * options.ScaleOrDefault();
   outliers.seed = Engine(options.seed, kOutlierStream)();
   if (outliers.count > 0) CAIRN_RETURN_IF_ERROR(PlantOutlierLoopClosures(outliers, &built, &simulated.outlier_factors));

@@ -303,6 +303,14 @@ TEST(SimulationTest, RejectsBadOptionsAndNonEmptyGraphs) {
   o.outlier_ratio = 1.0;
   expect_rejected(o);
 
+  // Valid on its own, but asks for billions of outliers: an error, not an allocation failure.
+  o = Options(World::kManhattan, 300);
+  o.outlier_ratio = 0.9999999999;
+  PoseGraph greedy(&BuiltinRegistry());
+  const Status greedy_status = Simulate(o, &greedy, nullptr);
+  EXPECT_THAT(greedy_status.message(), ::testing::HasSubstr("outliers"));
+  EXPECT_TRUE(greedy.vertices().empty());
+
   PoseGraph graph(&BuiltinRegistry());
   const double x[3] = {0, 0, 0};
   ASSERT_TRUE(graph.AddVertex(0, VertexKind::kSE2, x).ok());

@@ -82,7 +82,8 @@ struct OutlierOptions {
 };
 
 // Appends options.count outliers to `graph` and their indices into graph->factors() to
-// `indices` (may be null). Fails without changing anything on a graph with fewer than three
+// `indices` (may be null). Fails without changing anything on a count above kMaxSimulatedPoses
+// (an outlier_ratio near 1 asks for that many), a graph with fewer than three
 // vertices, mixed vertex kinds or no relative-pose factor to take an information matrix from.
 Status PlantOutlierLoopClosures(const OutlierOptions& options, PoseGraph* graph, std::vector<size_t>* indices);
 
