@@ -40,10 +40,13 @@ DEFINE_string(data_dir, "", "directory of the datasets; empty: simulated graphs 
 DEFINE_string(datasets, "MIT,parking-garage,sphere2500,city10000",
               "comma-separated base names; 'all' for every graph file in --data_dir");
 DEFINE_string(methods, "lagrange,augmented_lagrangian", "cycle-space methods to run");
+DEFINE_string(bases, "short", "cycle bases to run each method with: short, fundamental (comma-separated)");
 DEFINE_bool(simulated, true, "also the simulated corridor (1000 poses, 5 loops) and grocery (10000 poses, 20 loops)");
 DEFINE_string(scaling, "10000,100000,1000000", "scaling series: corridor pose counts (empty: none)");
 DEFINE_int32(scaling_loops, 20, "random loop closures of every scaling graph");
 DEFINE_bool(scaling_vertex, true, "also time the vertex-space solver on the scaling graphs");
+DEFINE_int64(scaling_vertex_max_poses, 200000,
+             "scaling graphs above this many poses run cycle space only (vertex space took > 12 min at 1M)");
 DEFINE_string(scaling_methods, "lagrange", "cycle-space methods of the scaling series");
 DEFINE_int32(max_iterations, 100, "iterations of either solver");
 DEFINE_string(json, "", "write the rows as a JSON array to this path");
@@ -60,7 +63,7 @@ using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 struct Row {
-  std::string name, method, series;
+  std::string name, method, basis, series;
   int vertices = 0, edges = 0, loops = 0;
   long long loop_steps = 0, reduced_nonzeros = 0;
   // vertex space
@@ -119,10 +122,12 @@ cairn::Status RunVertex(const cairn::PoseGraph& input, Row* row, cairn::PoseGrap
   return cairn::Status::Ok();
 }
 
-cairn::Status RunCycle(const cairn::PoseGraph& input, const std::string& method, Row* row, cairn::PoseGraph* result) {
+cairn::Status RunCycle(const cairn::PoseGraph& input, const std::string& method, const std::string& basis, Row* row,
+                       cairn::PoseGraph* result) {
   *result = input;
   cairn::CycleSolverOptions options;
   CAIRN_RETURN_IF_ERROR(cairn::ParseCycleMethod(method, &options.method));
+  CAIRN_RETURN_IF_ERROR(cairn::ParseCycleBasisKind(basis, &options.basis));
   options.max_iterations = FLAGS_max_iterations;
   cairn::CycleSolverSummary summary;
   CAIRN_RETURN_IF_ERROR(cairn::OptimizeCycleSpace(result, options, &summary));
@@ -142,10 +147,10 @@ cairn::Status RunCycle(const cairn::PoseGraph& input, const std::string& method,
 }
 
 void PrintHeader() {
-  std::printf("| graph | method | V | E | L | loop steps | nnz(C H^-1 C^T) | vertex it | vertex s (+chordal s) | "
+  std::printf("| graph | method | basis | V | E | L | loop steps | nnz(C H^-1 C^T) | vertex it | vertex s (+chordal s) | "
               "vertex chi2 | cycle it | cycle s | cycle chi2 | rel. chi2 diff | max pose diff | max loop err | "
               "speed-up (vertex+chordal)/cycle |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
 }
 
 void PrintRow(const Row& r) {
@@ -163,8 +168,8 @@ void PrintRow(const Row& r) {
   } else {
     std::snprintf(iterations, sizeof(iterations), "%d", r.cycle_iterations);
   }
-  std::printf("| %s | %s | %d | %d | %d | %lld | %lld | %s | %s%s | %.3f | %.10g | %.1e | %.1e | %.1e | %s |\n",
-              r.name.c_str(), r.method.c_str(), r.vertices, r.edges, r.loops, r.loop_steps, r.reduced_nonzeros,
+  std::printf("| %s | %s | %s | %d | %d | %d | %lld | %lld | %s | %s%s | %.3f | %.10g | %.1e | %.1e | %.1e | %s |\n",
+              r.name.c_str(), r.method.c_str(), r.basis.c_str(), r.vertices, r.edges, r.loops, r.loop_steps, r.reduced_nonzeros,
               vertex, iterations, r.cycle_converged ? "" : " (not conv.)", r.cycle_seconds, r.cycle_chi2,
               r.vertex_run ? r.relative_chi2 : NAN, r.vertex_run ? r.max_pose_difference : NAN, r.max_loop_residual,
               ratio);
@@ -172,36 +177,40 @@ void PrintRow(const Row& r) {
 }
 
 cairn::Status RunGraph(const std::string& name, const std::string& series, const cairn::PoseGraph& graph,
-                       const std::vector<std::string>& methods, bool vertex, std::vector<Row>* rows) {
+                       const std::vector<std::string>& methods, const std::vector<std::string>& bases, bool vertex,
+                       std::vector<Row>* rows) {
   cairn::PoseGraph vertex_result(&graph.registry());
   Row base;
   base.name = name;
   base.series = series;
   if (vertex) CAIRN_RETURN_IF_ERROR(RunVertex(graph, &base, &vertex_result));
   for (const std::string& method : methods) {
-    Row row = base;
-    cairn::PoseGraph cycle_result(&graph.registry());
-    row.method = method;
-    row.vertices = static_cast<int>(graph.vertices().size());
-    row.edges = static_cast<int>(graph.factors().size());
-    row.loops = row.edges - row.vertices + static_cast<int>(graph.ConnectedComponents().size());
-    if (method == "augmented_lagrangian" && row.loops > FLAGS_al_max_loops) continue;
-    const cairn::Status status = RunCycle(graph, method, &row, &cycle_result);
-    if (status.code() == cairn::Status::Code::kFailedPrecondition) {
-      row.note = status.message();
-      std::printf("| %s | %s | %d | %d | %d | not run: %s |\n", name.c_str(), method.c_str(), row.vertices, row.edges,
-                  row.loops, row.note.c_str());
-      std::fflush(stdout);
+    for (const std::string& basis : bases) {
+      Row row = base;
+      cairn::PoseGraph cycle_result(&graph.registry());
+      row.method = method;
+      row.basis = basis;
+      row.vertices = static_cast<int>(graph.vertices().size());
+      row.edges = static_cast<int>(graph.factors().size());
+      row.loops = row.edges - row.vertices + static_cast<int>(graph.ConnectedComponents().size());
+      if (method == "augmented_lagrangian" && row.loops > FLAGS_al_max_loops) continue;
+      const cairn::Status status = RunCycle(graph, method, basis, &row, &cycle_result);
+      if (status.code() == cairn::Status::Code::kFailedPrecondition) {
+        row.note = status.message();
+        std::printf("| %s | %s | %s | %d | %d | %d | not run: %s |\n", name.c_str(), method.c_str(), basis.c_str(),
+                    row.vertices, row.edges, row.loops, row.note.c_str());
+        std::fflush(stdout);
+        rows->push_back(row);
+        continue;
+      }
+      CAIRN_RETURN_IF_ERROR(status);
+      if (vertex) {
+        row.relative_chi2 = std::abs(row.cycle_chi2 - row.vertex_chi2) / row.vertex_chi2;
+        row.max_pose_difference = MaxPoseDifference(cycle_result, vertex_result);
+      }
+      PrintRow(row);
       rows->push_back(row);
-      continue;
     }
-    CAIRN_RETURN_IF_ERROR(status);
-    if (vertex) {
-      row.relative_chi2 = std::abs(row.cycle_chi2 - row.vertex_chi2) / row.vertex_chi2;
-      row.max_pose_difference = MaxPoseDifference(cycle_result, vertex_result);
-    }
-    PrintRow(row);
-    rows->push_back(row);
   }
   return cairn::Status::Ok();
 }
@@ -224,6 +233,7 @@ std::string RowsAsJson(const std::vector<Row>& rows) {
     json.Add("graph", r.name)
         .Add("series", r.series)
         .Add("method", r.method)
+        .Add("basis", r.basis)
         .Add("vertices", r.vertices)
         .Add("edges", r.edges)
         .Add("loops", r.loops)
@@ -284,6 +294,13 @@ int main(int argc, char** argv) {
     status = cairn::ParseCycleMethod(method, &parsed);
     if (!status.ok()) return fail(status);
   }
+  const std::vector<std::string> bases = Split(FLAGS_bases);
+  if (bases.empty()) return fail(cairn::Status::InvalidArgument("--bases is empty"));
+  cairn::CycleBasisKind parsed_basis;
+  for (const std::string& basis : bases) {
+    status = cairn::ParseCycleBasisKind(basis, &parsed_basis);
+    if (!status.ok()) return fail(status);
+  }
   std::vector<Row> rows;
   PrintHeader();
   std::fflush(stdout);
@@ -298,7 +315,7 @@ int main(int argc, char** argv) {
       cairn::PoseGraph graph(&registry);
       cairn::ReadReport report;
       status = cairn::ReadGraph(file.path, cairn::GraphFormat::kAuto, cairn::ReadOptions(), &graph, &report);
-      if (status.ok()) status = RunGraph(file.name, "dataset", graph, methods, true, &rows);
+      if (status.ok()) status = RunGraph(file.name, "dataset", graph, methods, bases, true, &rows);
       if (!status.ok()) return fail(status.WithPrefix(file.name));
     }
   }
@@ -307,7 +324,7 @@ int main(int argc, char** argv) {
                                              {"grocery-like corridor (20 loops)", 10000, 20}}) {
       cairn::PoseGraph graph(&registry);
       status = Corridor(poses, loops, &graph);
-      if (status.ok()) status = RunGraph(name, "simulated", graph, methods, true, &rows);
+      if (status.ok()) status = RunGraph(name, "simulated", graph, methods, bases, true, &rows);
       if (!status.ok()) return fail(status.WithPrefix(name));
     }
   }
@@ -318,14 +335,18 @@ int main(int argc, char** argv) {
     const std::string name = "scaling corridor " + item + " poses";
     status = Corridor(poses, FLAGS_scaling_loops, &graph);
     const size_t before = rows.size();
-    if (status.ok()) status = RunGraph(name, "scaling", graph, Split(FLAGS_scaling_methods), FLAGS_scaling_vertex, &rows);
+    const bool vertex = FLAGS_scaling_vertex && poses <= FLAGS_scaling_vertex_max_poses;
+    if (status.ok()) {
+      status = RunGraph(name, "scaling", graph, Split(FLAGS_scaling_methods), {bases.front()}, vertex, &rows);
+    }
     if (!status.ok()) return fail(status.WithPrefix(name));
     edges.push_back(rows[before].edges);
     seconds.push_back(rows[before].cycle_seconds);
     per_iteration.push_back(rows[before].cycle_seconds / std::max(rows[before].cycle_iterations, 1));
   }
   if (edges.size() >= 2) {
-    std::printf("\nscaling (%s, %d loops): ", Split(FLAGS_scaling_methods).front().c_str(), FLAGS_scaling_loops);
+    std::printf("\nscaling (%s, %s basis, %d loops): ", Split(FLAGS_scaling_methods).front().c_str(),
+                bases.front().c_str(), FLAGS_scaling_loops);
     for (size_t i = 0; i < edges.size(); ++i) std::printf("%s%.0f edges %.3f s", i ? ", " : "", edges[i], seconds[i]);
     std::printf("\nfitted exponent (seconds ~ edges^k): k = %.2f\n", FittedExponent(edges, seconds));
     // The iteration count may grow with the graph (longer loops, more heading drift): per

@@ -66,6 +66,8 @@ if(CAIRN_BUILD_EXAMPLES)
                               --input=${missing})
   cairn_add_tool_failure_test(OptimizeUnknownCycleMethod "unknown cycle method 'newton'" cairn_optimize
                               --solver=cycle --cycle_method=newton --input=${two_poses})
+  cairn_add_tool_failure_test(OptimizeUnknownCycleBasis "unknown cycle basis 'minimum'" cairn_optimize
+                              --solver=cycle --cycle_basis=minimum --input=${two_poses})
   cairn_add_tool_failure_test(SimulateUnknownWorld "unknown world 'moon'" cairn_simulate --world=moon
                               --output=${CMAKE_CURRENT_BINARY_DIR}/moon.g2o)
   cairn_add_tool_failure_test(SimulateTooFewPoses "2 to [0-9]+ poses, got 1" cairn_simulate --poses=1

@@ -28,7 +28,75 @@ bool CycleBasis::TreePath(int from, int to, std::vector<CycleStep>* steps) const
   return true;
 }
 
-Status BuildCycleBasis(const PoseGraph& graph, CycleBasis* basis) {
+namespace {
+
+// kShortCycles: rewrites basis->loops (their loop factors unchanged). `ends`, `offset` and
+// `incident` are the binary factors' endpoint indices and the compressed adjacency.
+void ShortenLoops(const std::vector<std::pair<int, int>>& ends, const std::vector<int>& offset,
+                  const std::vector<int>& incident, CycleBasis* basis) {
+  const int n = static_cast<int>(offset.size()) - 1;
+  std::vector<bool> usable(ends.size(), false);  // forest factors and loop factors closed so far
+  for (int f : basis->tree_factors) usable[f] = true;
+  std::vector<int> order(basis->loops.size());
+  for (size_t l = 0; l < order.size(); ++l) order[l] = static_cast<int>(l);
+  std::stable_sort(order.begin(), order.end(), [basis](int x, int y) {
+    return basis->loops[x].size() < basis->loops[y].size();  // loop factors are in index order
+  });
+  // BFS state; `seen` holds the stamp of the search that reached a vertex (no clearing).
+  std::vector<int> seen(n, -1), reached_by(n, -1), queue;
+  queue.reserve(n);
+  for (int l : order) {
+    const int f = basis->loop_factors[l];
+    const int a = ends[f].first, b = ends[f].second;
+    usable[f] = true;  // closed by this loop; never part of it (it is its first step)
+    if (a == b) continue;
+    queue.clear();
+    queue.push_back(b);
+    seen[b] = l;
+    for (size_t head = 0; head < queue.size() && seen[a] != l; ++head) {
+      const int current = queue[head];
+      for (int k = offset[current]; k < offset[current + 1]; ++k) {
+        const int g = incident[k];
+        if (!usable[g] || g == f) continue;
+        const int next = ends[g].first == current ? ends[g].second : ends[g].first;
+        if (seen[next] == l) continue;
+        seen[next] = l;
+        reached_by[next] = g;
+        queue.push_back(next);
+      }
+    }
+    // The forest joins a and b, so the search reached a; walk back to b.
+    std::vector<CycleStep> back;  // a -> ... -> b, each step reversed when the loop is read
+    for (int v = a; v != b;) {
+      const int g = reached_by[v];
+      const int previous = ends[g].first == v ? ends[g].second : ends[g].first;
+      back.push_back({g, ends[g].first == previous});  // traversed previous -> v
+      v = previous;
+    }
+    std::vector<CycleStep>& loop = basis->loops[l];
+    loop.resize(1);
+    loop.insert(loop.end(), back.rbegin(), back.rend());
+  }
+}
+
+}  // namespace
+
+Status ParseCycleBasisKind(const std::string& name, CycleBasisKind* kind) {
+  if (name == "fundamental") {
+    *kind = CycleBasisKind::kFundamental;
+  } else if (name == "short") {
+    *kind = CycleBasisKind::kShortCycles;
+  } else {
+    return Status::InvalidArgument("unknown cycle basis '" + name + "' (fundamental, short)");
+  }
+  return Status::Ok();
+}
+
+const char* CycleBasisKindName(CycleBasisKind kind) {
+  return kind == CycleBasisKind::kFundamental ? "fundamental" : "short";
+}
+
+Status BuildCycleBasis(const PoseGraph& graph, CycleBasis* basis, CycleBasisKind kind) {
   const std::vector<Vertex>& vertices = graph.vertices();
   const std::vector<Factor>& factors = graph.factors();
   const int n = static_cast<int>(vertices.size());
@@ -106,6 +174,7 @@ Status BuildCycleBasis(const PoseGraph& graph, CycleBasis* basis) {
     out.loop_factors.push_back(static_cast<int>(f));
     out.loops.push_back(std::move(loop));
   }
+  if (kind == CycleBasisKind::kShortCycles) ShortenLoops(ends, offset, incident, &out);
   *basis = std::move(out);
   return Status::Ok();
 }

@@ -47,6 +47,9 @@ DEFINE_string(solver, "lm", "lm (Levenberg-Marquardt), gn (Gauss-Newton), dogleg
               "relative poses with hard loop equations, cairn/factors/cycle_space_solver.h), hierarchical "
               "(HOG-Man hierarchy built and optimized top-down, see --hierarchy_final_pass)");
 DEFINE_string(cycle_method, "lagrange", "--solver=cycle: lagrange (constrained Gauss-Newton) or augmented_lagrangian");
+DEFINE_string(cycle_basis, "short",
+              "--solver=cycle: the loops enforced, short (shortest paths, sparse reduced system) or fundamental "
+              "(spanning-tree paths)");
 DEFINE_bool(hierarchy_final_pass, true,
             "--solver=hierarchical: finish with a full level-0 pass (Levenberg-Marquardt), the best map");
 DEFINE_string(sparse_library, "suitesparse", "sparse Cholesky: suitesparse (CHOLMOD) or eigen");
@@ -152,6 +155,7 @@ cairn::Status OptimizeInCycleSpace(cairn::PoseGraph* graph, int max_iterations, 
   cairn::CycleSolverOptions options;
   options.max_iterations = max_iterations;
   CAIRN_RETURN_IF_ERROR(cairn::ParseCycleMethod(FLAGS_cycle_method, &options.method));
+  CAIRN_RETURN_IF_ERROR(cairn::ParseCycleBasisKind(FLAGS_cycle_basis, &options.basis));
   CAIRN_RETURN_IF_ERROR(cairn::OptimizeCycleSpace(graph, options, cycle));
   summary->vertices = cycle->vertices;
   summary->factors = cycle->edges;
@@ -186,6 +190,8 @@ int main(int argc, char** argv) {
   cairn::Status status = cycle_space    ? cairn::ParseCycleMethod(FLAGS_cycle_method, &cycle_method)
                          : hierarchical ? cairn::Status::Ok()
                                         : cairn::ParseAlgorithm(FLAGS_solver, &options.algorithm);
+  cairn::CycleBasisKind cycle_basis;
+  if (status.ok() && cycle_space) status = cairn::ParseCycleBasisKind(FLAGS_cycle_basis, &cycle_basis);
   if (status.ok() && hierarchical && FLAGS_robust != "none") {
     status = cairn::Status::InvalidArgument("--solver=hierarchical does not take --robust (coarse edges are Gaussian)");
   }
@@ -274,7 +280,8 @@ int main(int argc, char** argv) {
                                             : std::string(cairn::AlgorithmName(options.algorithm));
   std::printf("solver           %s\n", solver.c_str());
   if (cycle_space) {
-    std::printf("loops            %d (+%d path equations)\n", cycle.loops, cycle.path_equations);
+    std::printf("loops            %d (+%d path equations), %s basis, %lld steps\n", cycle.loops,
+                cycle.path_equations, FLAGS_cycle_basis.c_str(), cycle.loop_steps);
     std::printf("max loop resid.  %.3g\n", cycle.max_loop_residual);
   }
   if (hierarchical) {
@@ -321,7 +328,12 @@ int main(int argc, char** argv) {
         .Add("robust_edges", robust_edges)
         .Add("initial_objective", summary.initial_objective)
         .Add("final_objective", summary.final_objective);
-    if (cycle_space) json.Add("loops", cycle.loops).Add("max_loop_residual", cycle.max_loop_residual);
+    if (cycle_space) {
+      json.Add("loops", cycle.loops)
+          .Add("max_loop_residual", cycle.max_loop_residual)
+          .Add("cycle_basis", FLAGS_cycle_basis)
+          .Add("loop_steps", static_cast<double>(cycle.loop_steps));
+    }
     status = cairn::WriteFileAtomically(FLAGS_summary_json, json.ToString() + "\n");
     if (!status.ok()) return Fail(status);
   }

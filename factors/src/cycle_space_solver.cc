@@ -236,8 +236,8 @@ Status SolveLagrange(const CycleSolverOptions& options, CycleProblem* problem, C
     total_steps += static_cast<long long>(steps.size());
   }
   // The block pattern of the lower triangle of C H^-1 C^T.
-  // The work of one C H^-1 C^T: a product per pair of loops through each edge. Edges near a
-  // BFS root lie on most loops, so with many loops this is ~L^2 / 2 blocks (dense).
+  // The work of one C H^-1 C^T: a product per pair of loops through each edge. With the
+  // fundamental basis the edges near a BFS root lie on most loops: ~L^2 / 2 blocks (dense).
   double products = 0.0;
   size_t most_shared = 0;
   for (int k = 0; k < e; ++k) {
@@ -328,7 +328,7 @@ Status SolveLagrange(const CycleSolverOptions& options, CycleProblem* problem, C
       }
     }
     // C H^-1 C^T = B B^T.
-    // A tree path repeats no edge, so a loop meets an edge at most once: each (a, b) pair of an
+    // A loop or path repeats no edge, so it meets an edge at most once: each (a, b) pair of an
     // edge is one product, the diagonal (a == b) included once.
     std::fill(block_values.begin(), block_values.end(), 0.0);
     size_t pair = 0;
@@ -639,7 +639,7 @@ Status OptimizeCycleSpace(PoseGraph* graph, const CycleSolverOptions& options, C
   out.edges = static_cast<int>(graph->factors().size());
   CAIRN_RETURN_IF_ERROR(ComputeChi2(*graph, &out.initial_chi2));
   CycleBasis basis;
-  CAIRN_RETURN_IF_ERROR(BuildCycleBasis(*graph, &basis));
+  CAIRN_RETURN_IF_ERROR(BuildCycleBasis(*graph, &basis, options.basis));
   out.basis_seconds = Since(start);
   out.components = static_cast<int>(basis.roots.size());
   out.loops = static_cast<int>(basis.loops.size());

@@ -1,10 +1,15 @@
 // BuildCycleBasis on graphs of known cycle structure: a tree (no loops), a triangle, multi-edges
 // between one pair, two components, the FIX'd root; L = E - N + C, every loop starts with its
-// loop factor forward, and each loop's steps compose to the identity for consistent poses.
+// loop factor forward, and each loop's steps compose to the identity for consistent poses. The
+// short basis: the same forest and loop factors, loops no longer, independent (rank over GF(2)),
+// a lattice's faces.
 #include "cairn/core/cycle_basis.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <random>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "cairn/core/pose.h"
@@ -159,6 +164,120 @@ TEST(CycleBasisTest, SimulatedGraphLoopCountAndClosure) {
     const SE2 product = Compose(graph, loop);
     EXPECT_LT(product.t.norm(), 1e-5);
   }
+}
+
+// Rank over GF(2) of the loops' edge sets: the number of independent loops.
+int LoopRank(const std::vector<std::vector<CycleStep>>& loops, size_t edges) {
+  const size_t words = (edges + 63) / 64;
+  std::vector<std::vector<uint64_t>> rows;
+  for (const auto& loop : loops) {
+    std::vector<uint64_t> row(words, 0);
+    for (const CycleStep& step : loop) row[step.factor / 64] ^= uint64_t{1} << (step.factor % 64);
+    rows.push_back(row);
+  }
+  int rank = 0;
+  for (size_t bit = 0; bit < edges && rank < static_cast<int>(rows.size()); ++bit) {
+    const uint64_t mask = uint64_t{1} << (bit % 64);
+    size_t pivot = rank;
+    while (pivot < rows.size() && !(rows[pivot][bit / 64] & mask)) ++pivot;
+    if (pivot == rows.size()) continue;
+    std::swap(rows[rank], rows[pivot]);
+    for (size_t r = 0; r < rows.size(); ++r) {
+      if (r == static_cast<size_t>(rank) || !(rows[r][bit / 64] & mask)) continue;
+      for (size_t w = 0; w < words; ++w) rows[r][w] ^= rows[rank][w];
+    }
+    ++rank;
+  }
+  return rank;
+}
+
+// The short basis keeps the fundamental basis' forest and loop factors; its loops are no longer
+// and still independent.
+void ExpectShortBasisOf(const PoseGraph& graph, const CycleBasis& fundamental, const CycleBasis& short_cycles) {
+  EXPECT_EQ(short_cycles.tree_factors, fundamental.tree_factors);
+  EXPECT_EQ(short_cycles.loop_factors, fundamental.loop_factors);
+  ASSERT_EQ(short_cycles.loops.size(), fundamental.loops.size());
+  for (size_t l = 0; l < fundamental.loops.size(); ++l) {
+    EXPECT_LE(short_cycles.loops[l].size(), fundamental.loops[l].size()) << "loop " << l;
+  }
+  EXPECT_EQ(LoopRank(short_cycles.loops, graph.factors().size()), static_cast<int>(short_cycles.loops.size()));
+  ExpectLoopsClose(graph, short_cycles);
+}
+
+// On a lattice the fundamental loops from a corner root run back towards the corner; the short
+// basis is the lattice's faces: every loop has 4 steps (the minimum cycle basis).
+TEST(CycleBasisTest, ShortBasisOfALatticeIsItsFaces) {
+  const int side = 8;
+  Builder b(side * side);
+  for (int row = 0; row < side; ++row) {
+    for (int col = 0; col < side; ++col) {
+      if (col + 1 < side) b.Edge(row * side + col, row * side + col + 1);
+      if (row + 1 < side) b.Edge(row * side + col, (row + 1) * side + col);
+    }
+  }
+  CycleBasis fundamental, short_cycles;
+  ASSERT_TRUE(BuildCycleBasis(*b.graph(), &fundamental, CycleBasisKind::kFundamental).ok());
+  ASSERT_TRUE(BuildCycleBasis(*b.graph(), &short_cycles, CycleBasisKind::kShortCycles).ok());
+  ASSERT_EQ(short_cycles.loops.size(), static_cast<size_t>((side - 1) * (side - 1)));
+  ExpectShortBasisOf(*b.graph(), fundamental, short_cycles);
+  size_t longest_fundamental = 0;
+  for (const auto& loop : fundamental.loops) longest_fundamental = std::max(longest_fundamental, loop.size());
+  EXPECT_GT(longest_fundamental, 4u);
+  for (const auto& loop : short_cycles.loops) EXPECT_EQ(loop.size(), 4u);
+}
+
+TEST(CycleBasisTest, ShortBasisOfMultiEdgesAndComponents) {
+  Builder b(7);
+  b.Edge(0, 1);
+  b.Edge(0, 1);
+  b.Edge(1, 0);
+  b.Edge(1, 2);
+  b.Edge(2, 0);
+  b.Edge(3, 4);
+  b.Edge(4, 5);
+  b.Edge(5, 3);
+  b.Edge(5, 4);
+  CycleBasis fundamental, short_cycles;
+  ASSERT_TRUE(BuildCycleBasis(*b.graph(), &fundamental, CycleBasisKind::kFundamental).ok());
+  ASSERT_TRUE(BuildCycleBasis(*b.graph(), &short_cycles, CycleBasisKind::kShortCycles).ok());
+  EXPECT_EQ(short_cycles.loops.size(), 9u - 6u + 2u);
+  ExpectShortBasisOf(*b.graph(), fundamental, short_cycles);
+}
+
+TEST(CycleBasisTest, ShortBasisOfASimulatedCityIsIndependentAndShorter) {
+  PoseGraph graph(&testing::BuiltinRegistry());
+  SimulationOptions options;
+  options.world = World::kManhattan;
+  options.pose_count = 600;
+  options.translation_sigma = 1e-9;
+  options.rotation_sigma = 1e-9;
+  ASSERT_TRUE(Simulate(options, &graph, nullptr).ok());
+  CycleBasis fundamental, short_cycles;
+  ASSERT_TRUE(BuildCycleBasis(graph, &fundamental, CycleBasisKind::kFundamental).ok());
+  ASSERT_TRUE(BuildCycleBasis(graph, &short_cycles, CycleBasisKind::kShortCycles).ok());
+  ASSERT_GT(fundamental.loops.size(), 50u);
+  EXPECT_EQ(LoopRank(short_cycles.loops, graph.factors().size()), static_cast<int>(short_cycles.loops.size()));
+  size_t fundamental_steps = 0, short_steps = 0;
+  for (size_t l = 0; l < fundamental.loops.size(); ++l) {
+    fundamental_steps += fundamental.loops[l].size();
+    short_steps += short_cycles.loops[l].size();
+    EXPECT_LE(short_cycles.loops[l].size(), fundamental.loops[l].size());
+    const SE2 product = Compose(graph, short_cycles.loops[l]);
+    EXPECT_LT(product.t.norm(), 1e-5);
+  }
+  EXPECT_LT(10 * short_steps, 6 * fundamental_steps);  // measured 2074 vs 4016 steps
+}
+
+TEST(CycleBasisTest, BasisKindNames) {
+  CycleBasisKind kind;
+  ASSERT_TRUE(ParseCycleBasisKind("short", &kind).ok());
+  EXPECT_EQ(kind, CycleBasisKind::kShortCycles);
+  EXPECT_STREQ(CycleBasisKindName(kind), "short");
+  ASSERT_TRUE(ParseCycleBasisKind("fundamental", &kind).ok());
+  EXPECT_STREQ(CycleBasisKindName(kind), "fundamental");
+  const Status status = ParseCycleBasisKind("minimum", &kind);
+  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(status.message().find("fundamental, short"), std::string::npos);
 }
 
 }  // namespace

@@ -57,12 +57,14 @@ double MaxPoseDifference(const PoseGraph& a, const PoseGraph& b) {
   return worst;
 }
 
-void ExpectSameOptimum(const PoseGraph& input, CycleSolverOptions::Method method) {
+void ExpectSameOptimum(const PoseGraph& input, CycleSolverOptions::Method method,
+                       CycleBasisKind basis = CycleBasisKind::kShortCycles) {
   OptimizerSummary vertex_summary;
   const PoseGraph reference = VertexSpaceOptimum(input, &vertex_summary);
   PoseGraph graph = input;
   CycleSolverOptions options;
   options.method = method;
+  options.basis = basis;
   CycleSolverSummary summary;
   const Status status = OptimizeCycleSpace(&graph, options, &summary);
   ASSERT_TRUE(status.ok()) << status.ToString();
@@ -79,13 +81,19 @@ void ExpectSameOptimum(const PoseGraph& input, CycleSolverOptions::Method method
 }
 
 TEST(CycleSpaceSolverTest, LagrangeMatchesVertexSpaceSE2) {
-  ExpectSameOptimum(Simulated(World::kCorridor, 300, 4), CycleSolverOptions::Method::kLagrange);
-  ExpectSameOptimum(Simulated(World::kManhattan, 200, 0, 0.3), CycleSolverOptions::Method::kLagrange);
+  for (CycleBasisKind basis : {CycleBasisKind::kShortCycles, CycleBasisKind::kFundamental}) {
+    SCOPED_TRACE(CycleBasisKindName(basis));
+    ExpectSameOptimum(Simulated(World::kCorridor, 300, 4), CycleSolverOptions::Method::kLagrange, basis);
+    ExpectSameOptimum(Simulated(World::kManhattan, 200, 0, 0.3), CycleSolverOptions::Method::kLagrange, basis);
+  }
 }
 
 TEST(CycleSpaceSolverTest, LagrangeMatchesVertexSpaceSE3) {
-  ExpectSameOptimum(Simulated(World::kSphere, 100, 0, 0.5), CycleSolverOptions::Method::kLagrange);
-  ExpectSameOptimum(Simulated(World::kGrid3d, 150, 3), CycleSolverOptions::Method::kLagrange);
+  for (CycleBasisKind basis : {CycleBasisKind::kShortCycles, CycleBasisKind::kFundamental}) {
+    SCOPED_TRACE(CycleBasisKindName(basis));
+    ExpectSameOptimum(Simulated(World::kSphere, 100, 0, 0.5), CycleSolverOptions::Method::kLagrange, basis);
+    ExpectSameOptimum(Simulated(World::kGrid3d, 150, 3), CycleSolverOptions::Method::kLagrange, basis);
+  }
 }
 
 TEST(CycleSpaceSolverTest, AugmentedLagrangianMatchesVertexSpace) {
@@ -171,6 +179,9 @@ TEST(CycleSpaceSolverTest, LineSearchConvergesWhereTheFullStepOvershoots) {
   CycleSolverOptions options;
   options.max_iterations = 30;
   options.line_search = false;
+  // The fundamental basis' long loops are strongly nonlinear: there the full step diverges
+  // (the short basis' full step converges on this graph).
+  options.basis = CycleBasisKind::kFundamental;
   PoseGraph full_step = input;
   CycleSolverSummary summary;
   ASSERT_TRUE(OptimizeCycleSpace(&full_step, options, &summary).ok());

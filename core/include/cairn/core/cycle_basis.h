@@ -1,6 +1,7 @@
 #ifndef CAIRN_CORE_CYCLE_BASIS_H_
 #define CAIRN_CORE_CYCLE_BASIS_H_
 
+#include <string>
 #include <vector>
 
 #include "cairn/core/pose_graph.h"
@@ -21,8 +22,10 @@ struct CycleStep {
 // id, else its lowest id), and one loop per binary factor not in the forest, L = E - N + C.
 //
 // Loop l starts and ends at loop_factor's vertices[0] = a: it first traverses its loop factor
-// forward (a -> b), then walks the tree from b up to the lowest common ancestor and down to a.
-// The product of the steps' relative poses, in order, is the identity for consistent poses.
+// forward (a -> b), then returns from b to a: up the tree to the lowest common ancestor and
+// down (kFundamental), or along a shortest path (kShortCycles, below). A loop never repeats a
+// factor. The product of the steps' relative poses, in order, is the identity for consistent
+// poses.
 //
 // Only binary factors take part; unary factors (absolute priors) are skipped, they close no
 // cycle. Multi-edges between one pair are loops of two steps. O(E + total loop length).
@@ -45,8 +48,25 @@ struct CycleBasis {
   bool TreePath(int from, int to, std::vector<CycleStep>* steps) const;
 };
 
+enum class CycleBasisKind {
+  // Each loop factor closed by its tree path (above): O(E + total loop length). The loops are
+  // long and overlap near the roots, so with many loops C H^-1 C^T is nearly dense.
+  kFundamental,
+  // The same forest and loop factors, each loop closed by a shortest path (fewest steps, BFS)
+  // through the forest and the loop factors closed before it, taken in order of their tree-path
+  // length (ties by factor index). Every loop holds one loop factor that no earlier loop holds,
+  // so the loops stay independent (a basis of the same cycle space) and each is a simple cycle,
+  // never longer than its fundamental one. One BFS per loop, bounded by the loop's length.
+  kShortCycles,
+};
+
 // Fails on a factor with more than two vertices (a hyperedge has no such basis).
-Status BuildCycleBasis(const PoseGraph& graph, CycleBasis* basis);
+Status BuildCycleBasis(const PoseGraph& graph, CycleBasis* basis,
+                       CycleBasisKind kind = CycleBasisKind::kFundamental);
+
+// "fundamental" | "short"; InvalidArgument naming the choices otherwise.
+Status ParseCycleBasisKind(const std::string& name, CycleBasisKind* kind);
+const char* CycleBasisKindName(CycleBasisKind kind);
 
 }  // namespace cairn
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/core/cycle_basis.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
 #include "cairn/core/vertex.h"
@@ -34,6 +35,9 @@ struct CycleSolverOptions {
   enum class Start { kMeasurements, kEstimates };
   Method method = Method::kLagrange;
   Start start = Start::kMeasurements;
+  // The loops to enforce (core/cycle_basis.h). Short cycles keep C H^-1 C^T sparse where loops
+  // are many: two loops are coupled only when they share an edge.
+  CycleBasisKind basis = CycleBasisKind::kShortCycles;
   // Lagrange: globalize each Gauss-Newton step with a backtracking line search on the l1 exact
   // penalty merit phi(x) = chi2 / 2 + nu ||c(x)||_1, nu >= 1.1 ||lambda||_inf (non-decreasing):
   // Armijo (1e-4) on phi's directional derivative, halving the step; a rejected full step first
