@@ -27,6 +27,7 @@ DEFINE_double(translation_sigma, cairn::SimulationOptions().translation_sigma, "
 DEFINE_double(rotation_sigma, cairn::SimulationOptions().rotation_sigma, "radians per axis");
 DEFINE_double(loop_probability, 1.0, "probability that each loop closure the world offers is kept");
 DEFINE_double(outlier_ratio, 0.0, "fraction of the loop closures that are wrong, in [0, 1)");
+DEFINE_int64(random_loop_closures, 0, "extra loop closures between random pose pairs (e.g. a few on the corridor)");
 DEFINE_uint32(seed, 1, "random seed");
 DEFINE_string(output, "simulated.g2o", "the noisy graph (g2o)");
 DEFINE_string(groundtruth, "", "ground truth vertices (g2o); default: <output>_gt.g2o");
@@ -66,6 +67,7 @@ int main(int argc, char** argv) {
   options.rotation_sigma = FLAGS_rotation_sigma;
   options.loop_probability = FLAGS_loop_probability;
   options.outlier_ratio = FLAGS_outlier_ratio;
+  options.random_loop_closures = FLAGS_random_loop_closures;
   options.seed = FLAGS_seed;
   if (FLAGS_output.empty()) return Fail(cairn::Status::InvalidArgument("--output is empty"));
   const std::string groundtruth = FLAGS_groundtruth.empty() ? Sibling(FLAGS_output, "_gt.g2o") : FLAGS_groundtruth;
