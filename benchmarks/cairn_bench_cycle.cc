@@ -74,6 +74,7 @@ struct Row {
   double cycle_seconds = 0, cycle_chi2 = 0, max_loop_residual = 0;
   int cycle_iterations = 0, inner_iterations = 0;
   bool cycle_converged = false;
+  std::string cycle_termination;
   double relative_chi2 = 0, max_pose_difference = 0;
   std::string note;  // why cycle space did not run (a FailedPrecondition's message)
 };
@@ -143,6 +144,7 @@ cairn::Status RunCycle(const cairn::PoseGraph& input, const std::string& method,
   row->cycle_iterations = summary.iterations;
   row->inner_iterations = summary.inner_iterations;
   row->cycle_converged = summary.converged;
+  row->cycle_termination = summary.termination;
   return cairn::Status::Ok();
 }
 
@@ -162,7 +164,7 @@ void PrintRow(const Row& r) {
   } else {
     std::snprintf(vertex, sizeof(vertex), "- | - | -");
   }
-  char iterations[48];
+  char iterations[64];
   if (r.inner_iterations > 0) {
     std::snprintf(iterations, sizeof(iterations), "%d (%d Ceres)", r.cycle_iterations, r.inner_iterations);
   } else {
@@ -170,7 +172,7 @@ void PrintRow(const Row& r) {
   }
   std::printf("| %s | %s | %s | %d | %d | %d | %lld | %lld | %s | %s%s | %.3f | %.10g | %.1e | %.1e | %.1e | %s |\n",
               r.name.c_str(), r.method.c_str(), r.basis.c_str(), r.vertices, r.edges, r.loops, r.loop_steps, r.reduced_nonzeros,
-              vertex, iterations, r.cycle_converged ? "" : " (not conv.)", r.cycle_seconds, r.cycle_chi2,
+              vertex, iterations, r.cycle_converged ? "" : (" (" + r.cycle_termination + ")").c_str(), r.cycle_seconds, r.cycle_chi2,
               r.vertex_run ? r.relative_chi2 : NAN, r.vertex_run ? r.max_pose_difference : NAN, r.max_loop_residual,
               ratio);
   std::fflush(stdout);
@@ -249,6 +251,7 @@ std::string RowsAsJson(const std::vector<Row>& rows) {
         .Add("cycle_iterations", r.cycle_iterations)
         .Add("cycle_inner_iterations", r.inner_iterations)
         .Add("cycle_converged", r.cycle_converged)
+        .Add("cycle_termination", r.cycle_termination)
         .Add("cycle_chi2", r.cycle_chi2)
         .Add("max_loop_residual", r.max_loop_residual)
         .Add("relative_chi2_difference", r.relative_chi2)

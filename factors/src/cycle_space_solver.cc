@@ -302,6 +302,8 @@ Status SolveLagrange(const CycleSolverOptions& options, CycleProblem* problem, C
   Small jk(d, d);
   Eigen::VectorXd prior_residual(static_cast<Eigen::Index>(e) * d);  // r_k
   double nu = 0.0;  // the merit function's penalty weight
+  double best_residual = INFINITY;
+  int stalled_iterations = 0;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     double constraint_l1 = 0.0;  // ||c(x)||_1
     // Linearize the priors.
@@ -457,9 +459,19 @@ Status SolveLagrange(const CycleSolverOptions& options, CycleProblem* problem, C
     const double change = std::abs(new_chi2 - chi2);
     chi2 = new_chi2;
     VLOG(1) << "cycle lagrange " << iteration << ": chi2 " << chi2 << " max loop error " << residual;
-    if (residual <= options.constraint_tolerance &&
-        (change <= options.function_tolerance * std::max(chi2, 1e-300) || step_norm < 1e-15)) {
+    const bool flat = change <= options.function_tolerance * std::max(chi2, 1e-300) || step_norm < 1e-15;
+    if (residual <= options.constraint_tolerance && flat) {
       summary->termination = "CONVERGENCE";
+      break;
+    }
+    // Round-off floor: a loop of tens of thousands of steps spanning kilometres composes to an
+    // error of ~1e-8 m in double precision, above constraint_tolerance. Stop when chi2 stays
+    // flat and the worst loop error has not fallen by 10% for three iterations.
+    if (residual < 0.9 * best_residual || !flat) {
+      best_residual = std::min(best_residual, residual);
+      stalled_iterations = 0;
+    } else if (++stalled_iterations >= 3) {
+      summary->termination = "STALLED";
       break;
     }
   }

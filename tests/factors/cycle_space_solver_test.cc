@@ -198,6 +198,24 @@ TEST(CycleSpaceSolverTest, LineSearchConvergesWhereTheFullStepOvershoots) {
   EXPECT_LT(MaxPoseDifference(graph, reference), 1e-5);
 }
 
+// A loop tolerance below double precision's reach: the solver stops once chi2 and the loop
+// errors stop moving, says STALLED (not converged), and the graph is at the optimum anyway.
+TEST(CycleSpaceSolverTest, StopsAtTheRoundOffFloor) {
+  const PoseGraph input = Simulated(World::kCorridor, 300, 4);
+  OptimizerSummary vertex_summary;
+  VertexSpaceOptimum(input, &vertex_summary);
+  PoseGraph graph = input;
+  CycleSolverOptions options;
+  options.constraint_tolerance = 1e-30;
+  CycleSolverSummary summary;
+  ASSERT_TRUE(OptimizeCycleSpace(&graph, options, &summary).ok());
+  EXPECT_EQ(summary.termination, "STALLED");
+  EXPECT_FALSE(summary.converged);
+  EXPECT_LT(summary.iterations, 25);
+  EXPECT_LE(summary.max_loop_residual, 1e-9);
+  EXPECT_NEAR(summary.final_chi2, vertex_summary.final_chi2, 1e-6 * vertex_summary.final_chi2);
+}
+
 TEST(CycleSpaceSolverTest, BadInputIsAStatusAndLeavesTheGraph) {
   PoseGraph graph = Simulated(World::kCorridor, 50, 2);
   const PoseGraph before = graph;

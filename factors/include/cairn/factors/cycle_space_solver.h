@@ -83,7 +83,11 @@ struct CycleSolverSummary {
   double solve_seconds = 0.0;
   double total_seconds = 0.0;
   bool converged = false;
-  std::string termination;          // CONVERGENCE, NO_CONVERGENCE or FAILURE (non-finite step, or the line search found no decrease)
+  // CONVERGENCE, NO_CONVERGENCE, FAILURE (non-finite step, or the line search found no
+  // decrease) or, Lagrange, STALLED: chi2 flat and the worst loop error not falling for three
+  // iterations while still above constraint_tolerance (its round-off floor; max_loop_residual
+  // says where).
+  std::string termination;
 };
 
 // Optimizes `graph` in cycle space (Kelly & Unnikrishnan): one variable per relative-pose factor
