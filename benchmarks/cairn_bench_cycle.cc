@@ -72,7 +72,8 @@ struct Row {
   bool vertex_converged = false, vertex_run = false;
   // cycle space
   double cycle_seconds = 0, cycle_chi2 = 0, max_loop_residual = 0;
-  int cycle_iterations = 0, inner_iterations = 0;
+  int cycle_iterations = 0, inner_iterations = 0, merit_evaluations = 0;
+  double cycle_solve_seconds = 0;
   bool cycle_converged = false;
   std::string cycle_termination;
   double relative_chi2 = 0, max_pose_difference = 0;
@@ -142,6 +143,8 @@ cairn::Status RunCycle(const cairn::PoseGraph& input, const std::string& method,
   row->cycle_chi2 = summary.final_chi2;
   row->max_loop_residual = summary.max_loop_residual;
   row->cycle_iterations = summary.iterations;
+  row->merit_evaluations = summary.merit_evaluations;
+  row->cycle_solve_seconds = summary.solve_seconds;
   row->inner_iterations = summary.inner_iterations;
   row->cycle_converged = summary.converged;
   row->cycle_termination = summary.termination;
@@ -249,6 +252,8 @@ std::string RowsAsJson(const std::vector<Row>& rows) {
         .Add("vertex_chi2", r.vertex_chi2)
         .Add("cycle_seconds", r.cycle_seconds)
         .Add("cycle_iterations", r.cycle_iterations)
+        .Add("cycle_merit_evaluations", r.merit_evaluations)
+        .Add("cycle_solve_seconds", r.cycle_solve_seconds)
         .Add("cycle_inner_iterations", r.inner_iterations)
         .Add("cycle_converged", r.cycle_converged)
         .Add("cycle_termination", r.cycle_termination)
@@ -331,7 +336,12 @@ int main(int argc, char** argv) {
       if (!status.ok()) return fail(status.WithPrefix(name));
     }
   }
-  std::vector<double> edges, seconds, per_iteration;
+  // Cost units of the Lagrange solve: an iteration (linearize, form and factor C H^-1 C^T, the
+  // block-diagonal update) and a line-search trial point (chi2 and loop errors), both O(E +
+  // loop steps). Their count grows with the graph (longer loops start farther from closed; at
+  // the round-off floor the line search backtracks), so seconds per unit is the linearity check.
+  std::vector<double> edges, seconds, per_unit;
+  std::vector<int> iterations, evaluations;
   for (const std::string& item : Split(FLAGS_scaling)) {
     const int64_t poses = std::atoll(item.c_str());
     cairn::PoseGraph graph(&registry);
@@ -343,20 +353,23 @@ int main(int argc, char** argv) {
       status = RunGraph(name, "scaling", graph, Split(FLAGS_scaling_methods), {bases.front()}, vertex, &rows);
     }
     if (!status.ok()) return fail(status.WithPrefix(name));
-    edges.push_back(rows[before].edges);
-    seconds.push_back(rows[before].cycle_seconds);
-    per_iteration.push_back(rows[before].cycle_seconds / std::max(rows[before].cycle_iterations, 1));
+    const Row& row = rows[before];
+    edges.push_back(row.edges);
+    seconds.push_back(row.cycle_seconds);
+    iterations.push_back(row.cycle_iterations);
+    evaluations.push_back(row.merit_evaluations);
+    per_unit.push_back(row.cycle_solve_seconds / std::max(row.cycle_iterations + row.merit_evaluations, 1));
   }
   if (edges.size() >= 2) {
     std::printf("\nscaling (%s, %s basis, %d loops): ", Split(FLAGS_scaling_methods).front().c_str(),
                 bases.front().c_str(), FLAGS_scaling_loops);
     for (size_t i = 0; i < edges.size(); ++i) std::printf("%s%.0f edges %.3f s", i ? ", " : "", edges[i], seconds[i]);
     std::printf("\nfitted exponent (seconds ~ edges^k): k = %.2f\n", FittedExponent(edges, seconds));
-    // The iteration count may grow with the graph (longer loops, more heading drift): per
-    // iteration separates the cost of one constrained Gauss-Newton step.
-    std::printf("per iteration: ");
-    for (size_t i = 0; i < edges.size(); ++i) std::printf("%s%.0f edges %.4f s", i ? ", " : "", edges[i], per_iteration[i]);
-    std::printf("\nfitted exponent (seconds per iteration ~ edges^k): k = %.2f\n", FittedExponent(edges, per_iteration));
+    std::printf("solve seconds per unit (iterations + line-search trial points): ");
+    for (size_t i = 0; i < edges.size(); ++i) {
+      std::printf("%s%.0f edges %.4f s (%d + %d)", i ? ", " : "", edges[i], per_unit[i], iterations[i], evaluations[i]);
+    }
+    std::printf("\nfitted exponent (seconds per unit ~ edges^k): k = %.2f\n", FittedExponent(edges, per_unit));
   }
   std::printf("peak RSS %.1f MB\n", cairn::internal::PeakRssMegabytes());
   if (!FLAGS_json.empty()) {

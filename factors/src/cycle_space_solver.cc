@@ -413,6 +413,7 @@ Status SolveLagrange(const CycleSolverOptions& options, CycleProblem* problem, C
       Eigen::VectorXd errors;
       // Sets Y = start (+) alpha d (+) correction and returns phi there (infinity if not finite).
       auto merit_at = [&](double alpha, const std::vector<SmallVector>* correction, double* trial_chi2) {
+        ++summary->merit_evaluations;
         problem->values() = start;
         for (int k = 0; k < e; ++k) {
           const SmallVector step = alpha * delta[k];

@@ -75,6 +75,7 @@ struct CycleSolverSummary {
   int inner_iterations = 0;         // augmented Lagrangian: Ceres iterations in all rounds
   int line_search_steps = 0;        // Lagrange: step halvings of the line search, all iterations
   int second_order_corrections = 0; // Lagrange: accepted second-order corrected steps
+  int merit_evaluations = 0;        // Lagrange: trial points the line search evaluated (O(E) each)
   double initial_chi2 = 0.0;        // vertex-space chi2 of the graph's estimates before
   double final_chi2 = 0.0;          // vertex-space chi2 after (g2o's convention)
   double edge_chi2 = 0.0;           // the cycle-space objective: sum of edge prior chi2
