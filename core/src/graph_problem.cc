@@ -62,7 +62,7 @@ ceres::Manifold* GraphProblem::ManifoldFor(VertexKind kind) {
   return kind == VertexKind::kSE2 ? static_cast<ceres::Manifold*>(&se2_manifold_) : &se3_manifold_;
 }
 
-Status GraphProblem::CheckCostShape(const FactorType& type, const ceres::CostFunction& cost) const {
+Status CheckCostShape(const FactorType& type, const ceres::CostFunction& cost) {
   const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
   bool ok = cost.num_residuals() == type.error_size && sizes.size() == type.vertex_kinds.size();
   for (size_t i = 0; ok && i < sizes.size(); ++i) ok = sizes[i] == AmbientSize(type.vertex_kinds[i]);

@@ -16,6 +16,10 @@
 namespace cairn {
 namespace internal {
 
+// A user factor whose cost does not match its declared shape (residuals = error_size, one block
+// per vertex of its ambient size) would CHECK-fail inside Ceres: InvalidArgument instead.
+Status CheckCostShape(const FactorType& type, const ceres::CostFunction& cost);
+
 // The ceres::Problem for a graph, over a contiguous copy of the estimates.
 class GraphProblem {
  public:
@@ -36,8 +40,6 @@ class GraphProblem {
 
  private:
   ceres::Manifold* ManifoldFor(VertexKind kind);
-  // A user factor whose cost does not match its declared shape would CHECK-fail inside Ceres.
-  Status CheckCostShape(const FactorType& type, const ceres::CostFunction& cost) const;
   // Gauge rule (DESIGN.md, FactorType::position_only): a component is anchored, nothing held
   // constant, by a full absolute factor or by position-only priors on at least 2 distinct
   // vertices (SE2) or 3 (SE3). Position priors on fewer fix its position but leave the rotation

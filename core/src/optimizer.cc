@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <ceres/problem.h>
@@ -142,16 +143,27 @@ Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSumm
   return Status::Ok();
 }
 
+// Each factor's cost evaluated at the estimates directly (no ceres::Problem: building one costs
+// more than the evaluation on large graphs).
 Status ComputeChi2(const PoseGraph& graph, double* chi2) {
-  OptimizerSummary unused;
-  internal::GraphProblem problem(graph);
-  CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/false, &unused));
-  double cost = 0.0;
-  ceres::Problem::EvaluateOptions options;
-  if (!problem.problem()->Evaluate(options, &cost, nullptr, nullptr, nullptr)) {
-    return Status::Internal("evaluating the residuals failed");
+  double sum = 0.0;
+  std::vector<const double*> blocks;
+  std::vector<double> residual;
+  for (size_t f = 0; f < graph.factors().size(); ++f) {
+    const Factor& factor = graph.factors()[f];
+    const FactorType* type = graph.registry().Find(factor.tag);
+    const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(factor);
+    if (cost == nullptr) return Status::Internal(factor.tag + ": make_cost returned no cost function");
+    CAIRN_RETURN_IF_ERROR(internal::CheckCostShape(*type, *cost));
+    blocks.clear();
+    for (VertexId id : factor.vertices) blocks.push_back(graph.FindVertex(id)->estimate.data());
+    residual.resize(cost->num_residuals());
+    if (!cost->Evaluate(blocks.data(), residual.data(), nullptr)) {
+      return Status::Internal("factor " + std::to_string(f) + " (" + factor.tag + "): evaluating its residual failed");
+    }
+    for (double r : residual) sum += r * r;
   }
-  *chi2 = 2.0 * cost;
+  *chi2 = sum;
   return Status::Ok();
 }
 
