@@ -42,8 +42,11 @@ DEFINE_string(datasets, "MIT,parking-garage,sphere2500,city10000",
 DEFINE_string(methods, "lagrange,augmented_lagrangian", "cycle-space methods to run");
 DEFINE_string(bases, "short", "cycle bases to run each method with: short, fundamental (comma-separated)");
 DEFINE_bool(simulated, true, "also the simulated corridor (1000 poses, 5 loops) and grocery (10000 poses, 20 loops)");
-DEFINE_string(scaling, "10000,100000,1000000", "scaling series: corridor pose counts (empty: none)");
+DEFINE_string(scaling, "10000,30000,100000,300000,1000000", "scaling series: corridor pose counts (empty: none)");
 DEFINE_int32(scaling_loops, 20, "random loop closures of every scaling graph");
+DEFINE_double(scaling_rotation_sigma, 0.00005,
+              "scaling graphs' rotation noise (rad per axis): small enough that the 70,000-step loops of the "
+              "1M-pose graph converge (at 0.0002 it stalls at loop errors ~0.2)");
 DEFINE_bool(scaling_vertex, true, "also time the vertex-space solver on the scaling graphs");
 DEFINE_int64(scaling_vertex_max_poses, 200000,
              "scaling graphs above this many poses run cycle space only (vertex space took > 12 min at 1M)");
@@ -220,12 +223,12 @@ cairn::Status RunGraph(const std::string& name, const std::string& series, const
   return cairn::Status::Ok();
 }
 
-cairn::Status Corridor(int64_t poses, int64_t loops, cairn::PoseGraph* graph) {
+cairn::Status Corridor(int64_t poses, int64_t loops, double rotation_sigma, cairn::PoseGraph* graph) {
   cairn::SimulationOptions options;
   options.world = cairn::World::kCorridor;
   options.pose_count = poses;
   options.random_loop_closures = loops;
-  options.rotation_sigma = FLAGS_sim_rotation_sigma;
+  options.rotation_sigma = rotation_sigma;
   options.translation_sigma = FLAGS_sim_translation_sigma;
   return cairn::Simulate(options, graph, nullptr);
 }
@@ -331,7 +334,7 @@ int main(int argc, char** argv) {
     for (const auto& [name, poses, loops] : {std::tuple<const char*, int64_t, int64_t>{"corridor (5 loops)", 1000, 5},
                                              {"grocery-like corridor (20 loops)", 10000, 20}}) {
       cairn::PoseGraph graph(&registry);
-      status = Corridor(poses, loops, &graph);
+      status = Corridor(poses, loops, FLAGS_sim_rotation_sigma, &graph);
       if (status.ok()) status = RunGraph(name, "simulated", graph, methods, bases, true, &rows);
       if (!status.ok()) return fail(status.WithPrefix(name));
     }
@@ -346,7 +349,7 @@ int main(int argc, char** argv) {
     const int64_t poses = std::atoll(item.c_str());
     cairn::PoseGraph graph(&registry);
     const std::string name = "scaling corridor " + item + " poses";
-    status = Corridor(poses, FLAGS_scaling_loops, &graph);
+    status = Corridor(poses, FLAGS_scaling_loops, FLAGS_scaling_rotation_sigma, &graph);
     const size_t before = rows.size();
     const bool vertex = FLAGS_scaling_vertex && poses <= FLAGS_scaling_vertex_max_poses;
     if (status.ok()) {
