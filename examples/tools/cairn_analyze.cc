@@ -33,6 +33,7 @@
 #include "cairn/core/atomic_file.h"
 #include "cairn/core/chordal_initialization.h"
 #include "cairn/core/edge_weights.h"
+#include "cairn/core/factor_plugin.h"
 #include "cairn/core/fisher_information.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/information_gain.h"
@@ -42,6 +43,9 @@
 #include "cairn/core/weighted_laplacian.h"
 #include "cairn/factors/builtin_factors.h"
 
+DEFINE_string(plugins, "",
+              "factor plugins to load before reading the input (comma-separated shared libraries, as "
+              "cairn_optimize --plugins), so files with their tags can be read");
 DEFINE_string(input, "", "pose graph (.g2o or TORO .graph)");
 DEFINE_string(format, "auto", "auto (from the extension), g2o, toro");
 DEFINE_bool(optimize, false, "optimize the graph first (the metrics are taken at the estimate)");
@@ -98,6 +102,7 @@ int main(int argc, char** argv) {
   }
   cairn::FactorRegistry registry;
   cairn::Status status = cairn::RegisterBuiltinFactors(&registry);
+  if (status.ok()) status = cairn::LoadFactorPlugins(FLAGS_plugins, &registry);
   if (!status.ok()) return Fail(status);
   cairn::GraphFormat format;
   status = cairn::ParseGraphFormat(FLAGS_format, &format);

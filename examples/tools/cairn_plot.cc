@@ -10,6 +10,7 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
+#include "cairn/core/factor_plugin.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/graph_plot.h"
 #include "cairn/core/svg_plot.h"
@@ -17,6 +18,9 @@
 #include "cairn/factors/builtin_factors.h"
 #include "hierarchy_plot.h"
 
+DEFINE_string(plugins, "",
+              "factor plugins to load before reading the input (comma-separated shared libraries, as "
+              "cairn_optimize --plugins), so files with their tags can be read");
 DEFINE_string(input, "", "graph to draw (.g2o or .graph), in full colour");
 DEFINE_string(groundtruth, "",
               "optional ground truth trajectory: a graph's vertices (.g2o, .graph) or a TUM "
@@ -102,6 +106,7 @@ int main(int argc, char** argv) {
 
   cairn::FactorRegistry registry;
   status = cairn::RegisterBuiltinFactors(&registry);
+  if (status.ok()) status = cairn::LoadFactorPlugins(FLAGS_plugins, &registry);
   if (!status.ok()) return Fail(status);
   cairn::PoseGraph estimate(&registry);
   status = Load(FLAGS_input, &estimate);
