@@ -76,7 +76,7 @@ struct Row {
   // cycle space
   double cycle_seconds = 0, cycle_chi2 = 0, max_loop_residual = 0;
   int cycle_iterations = 0, inner_iterations = 0, merit_evaluations = 0;
-  double cycle_solve_seconds = 0;
+  double cycle_solve_seconds = 0, basis_seconds = 0, line_search_seconds = 0;
   bool cycle_converged = false;
   std::string cycle_termination;
   double relative_chi2 = 0, max_pose_difference = 0;
@@ -148,6 +148,8 @@ cairn::Status RunCycle(const cairn::PoseGraph& input, const std::string& method,
   row->cycle_iterations = summary.iterations;
   row->merit_evaluations = summary.merit_evaluations;
   row->cycle_solve_seconds = summary.solve_seconds;
+  row->basis_seconds = summary.basis_seconds;
+  row->line_search_seconds = summary.line_search_seconds;
   row->inner_iterations = summary.inner_iterations;
   row->cycle_converged = summary.converged;
   row->cycle_termination = summary.termination;
@@ -257,6 +259,8 @@ std::string RowsAsJson(const std::vector<Row>& rows) {
         .Add("cycle_iterations", r.cycle_iterations)
         .Add("cycle_merit_evaluations", r.merit_evaluations)
         .Add("cycle_solve_seconds", r.cycle_solve_seconds)
+        .Add("cycle_basis_seconds", r.basis_seconds)
+        .Add("cycle_line_search_seconds", r.line_search_seconds)
         .Add("cycle_inner_iterations", r.inner_iterations)
         .Add("cycle_converged", r.cycle_converged)
         .Add("cycle_termination", r.cycle_termination)
@@ -339,12 +343,17 @@ int main(int argc, char** argv) {
       if (!status.ok()) return fail(status.WithPrefix(name));
     }
   }
-  // Cost units of the Lagrange solve: an iteration (linearize, form and factor C H^-1 C^T, the
-  // block-diagonal update) and a line-search trial point (chi2 and loop errors), both O(E +
-  // loop steps). Their count grows with the graph (longer loops start farther from closed; at
-  // the round-off floor the line search backtracks), so seconds per unit is the linearity check.
-  std::vector<double> edges, seconds, per_unit;
+  // The Lagrange solve's two kinds of work, timed apart: an iteration (linearize, form and
+  // factor C H^-1 C^T, the block-diagonal update) and a line-search trial point (chi2 and loop
+  // errors), both O(E + loop steps). Their counts grow with the graph (longer loops start
+  // farther from closed; at the round-off floor the line search backtracks), so the seconds
+  // per iteration and per trial point are the linearity check.
+  std::vector<double> edges, seconds, per_iteration, per_trial, basis;
   std::vector<int> iterations, evaluations;
+  const std::vector<std::string> scaling_methods = Split(FLAGS_scaling_methods);
+  if (!Split(FLAGS_scaling).empty() && scaling_methods.empty()) {
+    return fail(cairn::Status::InvalidArgument("--scaling_methods is empty"));
+  }
   for (const std::string& item : Split(FLAGS_scaling)) {
     const int64_t poses = std::atoll(item.c_str());
     cairn::PoseGraph graph(&registry);
@@ -352,27 +361,30 @@ int main(int argc, char** argv) {
     status = Corridor(poses, FLAGS_scaling_loops, FLAGS_scaling_rotation_sigma, &graph);
     const size_t before = rows.size();
     const bool vertex = FLAGS_scaling_vertex && poses <= FLAGS_scaling_vertex_max_poses;
-    if (status.ok()) {
-      status = RunGraph(name, "scaling", graph, Split(FLAGS_scaling_methods), {bases.front()}, vertex, &rows);
-    }
+    if (status.ok()) status = RunGraph(name, "scaling", graph, {scaling_methods.front()}, {bases.front()}, vertex, &rows);
     if (!status.ok()) return fail(status.WithPrefix(name));
+    if (rows.size() == before || !rows[before].note.empty()) continue;  // skipped or refused: not in the fit
     const Row& row = rows[before];
     edges.push_back(row.edges);
     seconds.push_back(row.cycle_seconds);
+    basis.push_back(row.basis_seconds);
     iterations.push_back(row.cycle_iterations);
     evaluations.push_back(row.merit_evaluations);
-    per_unit.push_back(row.cycle_solve_seconds / std::max(row.cycle_iterations + row.merit_evaluations, 1));
+    per_iteration.push_back((row.cycle_solve_seconds - row.line_search_seconds) / std::max(row.cycle_iterations, 1));
+    per_trial.push_back(row.line_search_seconds / std::max(row.merit_evaluations, 1));
   }
   if (edges.size() >= 2) {
-    std::printf("\nscaling (%s, %s basis, %d loops): ", Split(FLAGS_scaling_methods).front().c_str(),
-                bases.front().c_str(), FLAGS_scaling_loops);
+    std::printf("\nscaling (%s, %s basis, %d loops): ", scaling_methods.front().c_str(), bases.front().c_str(),
+                FLAGS_scaling_loops);
     for (size_t i = 0; i < edges.size(); ++i) std::printf("%s%.0f edges %.3f s", i ? ", " : "", edges[i], seconds[i]);
     std::printf("\nfitted exponent (seconds ~ edges^k): k = %.2f\n", FittedExponent(edges, seconds));
-    std::printf("solve seconds per unit (iterations + line-search trial points): ");
+    std::printf("per iteration / per line-search trial point / basis: ");
     for (size_t i = 0; i < edges.size(); ++i) {
-      std::printf("%s%.0f edges %.4f s (%d + %d)", i ? ", " : "", edges[i], per_unit[i], iterations[i], evaluations[i]);
+      std::printf("%s%.0f edges %.4f s (%d it) / %.4f s (%d) / %.4f s", i ? ", " : "", edges[i], per_iteration[i],
+                  iterations[i], per_trial[i], evaluations[i], basis[i]);
     }
-    std::printf("\nfitted exponent (seconds per unit ~ edges^k): k = %.2f\n", FittedExponent(edges, per_unit));
+    std::printf("\nfitted exponents (~ edges^k): per iteration k = %.2f, per trial point k = %.2f, basis k = %.2f\n",
+                FittedExponent(edges, per_iteration), FittedExponent(edges, per_trial), FittedExponent(edges, basis));
   }
   std::printf("peak RSS %.1f MB\n", cairn::internal::PeakRssMegabytes());
   if (!FLAGS_json.empty()) {

@@ -15,6 +15,7 @@ add_library(cairn_core ${CAIRN_LIBRARY_TYPE}
   src/toro_io.cc
   src/spanning_tree.cc
   src/cycle_basis.cc
+  src/prior_alignment.cc
   src/chordal_initialization.cc
   src/graph_problem.cc
   src/optimizer.cc

@@ -66,7 +66,7 @@ void ShortenLoops(const std::vector<std::pair<int, int>>& ends, const std::vecto
       }
     }
     // The forest joins a and b, so the search reached a; walk back to b.
-    std::vector<CycleStep> back;  // a -> ... -> b, each step reversed when the loop is read
+    std::vector<CycleStep> back;  // collected from a towards b; each step already points b -> a
     for (int v = a; v != b;) {
       const int g = reached_by[v];
       const int previous = ends[g].first == v ? ends[g].second : ends[g].first;

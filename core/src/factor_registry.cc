@@ -36,6 +36,10 @@ Status FactorRegistry::Register(FactorType type) {
     return Status::InvalidArgument("factor type '" + type.tag +
                                    "' is position_only but not a unary absolute factor");
   }
+  if (type.predict_absolute && (!type.is_absolute || type.vertex_kinds.size() != 1)) {
+    return Status::InvalidArgument("factor type '" + type.tag +
+                                   "' has predict_absolute but is not a unary absolute factor");
+  }
   if (type.parse && !type.write) {
     return Status::InvalidArgument("factor type '" + type.tag + "' overrides parse but not write");
   }

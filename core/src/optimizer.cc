@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -157,11 +159,17 @@ Status ComputeChi2(const PoseGraph& graph, double* chi2) {
     CAIRN_RETURN_IF_ERROR(internal::CheckCostShape(*type, *cost));
     blocks.clear();
     for (VertexId id : factor.vertices) blocks.push_back(graph.FindVertex(id)->estimate.data());
-    residual.resize(cost->num_residuals());
+    // NaN first, so an entry the cost does not write is caught like a non-finite one.
+    residual.assign(cost->num_residuals(), std::numeric_limits<double>::quiet_NaN());
     if (!cost->Evaluate(blocks.data(), residual.data(), nullptr)) {
       return Status::Internal("factor " + std::to_string(f) + " (" + factor.tag + "): evaluating its residual failed");
     }
-    for (double r : residual) sum += r * r;
+    for (double r : residual) {
+      if (!std::isfinite(r)) {
+        return Status::Internal("factor " + std::to_string(f) + " (" + factor.tag + "): residual is not finite");
+      }
+      sum += r * r;
+    }
   }
   *chi2 = sum;
   return Status::Ok();

@@ -19,6 +19,7 @@
 #include "cairn/core/chordal_initialization.h"
 #include "cairn/core/covariance.h"
 #include "cairn/core/factor_plugin.h"
+#include "cairn/core/prior_alignment.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/graph_plot.h"
 #include "cairn/core/json_writer.h"
@@ -42,6 +43,9 @@ DEFINE_string(init, "file",
               "initial guess: file (the file's vertices), spanning_tree (compose measurements "
               "along a BFS tree from each component's gauge vertex) or chordal (chordal rotation "
               "averaging, then translations); edges-only files get spanning_tree under 'file'");
+DEFINE_bool(align_to_priors, true,
+            "after --init=spanning_tree|chordal (or an edges-only file), move each component rigidly onto "
+            "its absolute priors (those guesses start at the gauge vertex's pose, wherever the priors are)");
 DEFINE_int32(max_iterations, 100, "maximum solver iterations");
 DEFINE_string(solver, "lm", "lm (Levenberg-Marquardt), gn (Gauss-Newton), dogleg, cycle (cycle space: edge "
               "relative poses with hard loop equations, cairn/factors/cycle_space_solver.h), hierarchical "
@@ -120,10 +124,14 @@ cairn::Status ParseIds(const std::string& list, std::vector<cairn::VertexId>* id
   return cairn::Status::Ok();
 }
 
-// Applies --init; the file's (or simulator's) estimates stay for "file".
-cairn::Status Initialize(cairn::PoseGraph* graph) {
-  if (FLAGS_init == "spanning_tree") return cairn::InitializeFromSpanningTree(graph);
-  if (FLAGS_init == "chordal") return cairn::InitializeChordal(graph);
+// Applies --init (the file's or simulator's estimates stay for "file"), then --align_to_priors
+// where the guess was composed from measurements.
+cairn::Status Initialize(bool vertices_from_factors, cairn::PoseGraph* graph, cairn::PriorAlignmentReport* aligned) {
+  if (FLAGS_init == "spanning_tree") CAIRN_RETURN_IF_ERROR(cairn::InitializeFromSpanningTree(graph));
+  if (FLAGS_init == "chordal") CAIRN_RETURN_IF_ERROR(cairn::InitializeChordal(graph));
+  if (FLAGS_align_to_priors && (FLAGS_init != "file" || vertices_from_factors)) {
+    CAIRN_RETURN_IF_ERROR(cairn::AlignToAbsolutePriors(graph, aligned));
+  }
   return cairn::Status::Ok();
 }
 
@@ -157,6 +165,10 @@ cairn::Status OptimizeInCycleSpace(cairn::PoseGraph* graph, int max_iterations, 
   CAIRN_RETURN_IF_ERROR(cairn::ParseCycleMethod(FLAGS_cycle_method, &options.method));
   CAIRN_RETURN_IF_ERROR(cairn::ParseCycleBasisKind(FLAGS_cycle_basis, &options.basis));
   CAIRN_RETURN_IF_ERROR(cairn::OptimizeCycleSpace(graph, options, cycle));
+  if (cycle->termination == "FAILURE") {  // as the vertex-space solvers: no output from a failed solve
+    return cairn::Status::Internal("cycle-space solver failed after " + std::to_string(cycle->iterations) +
+                                   " iterations (non-finite step or no decrease along it)");
+  }
   summary->vertices = cycle->vertices;
   summary->factors = cycle->edges;
   summary->components = cycle->components;
@@ -226,8 +238,10 @@ int main(int argc, char** argv) {
     if (!status.ok()) return Fail(status);
   }
   const auto init_start = std::chrono::steady_clock::now();
-  status = Initialize(&graph);
+  cairn::PriorAlignmentReport aligned;
+  status = Initialize(report.vertices_from_factors, &graph, &aligned);
   if (!status.ok()) return Fail(status);
+  const int aligned_components = aligned.rigid + aligned.pose + aligned.translated;
   const double init_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - init_start).count();
   // The plot's "before" is the optimizer's starting point, i.e. after --init.
@@ -275,6 +289,10 @@ int main(int argc, char** argv) {
                   ? " (no vertices in the file: spanning tree)"
                   : "",
               init_seconds);
+  if (aligned_components > 0) {
+    std::printf("aligned to priors %d components (%d rigid fit, %d one pose prior, %d translated)\n",
+                aligned_components, aligned.rigid, aligned.pose, aligned.translated);
+  }
   const std::string solver = cycle_space    ? "cycle (" + FLAGS_cycle_method + ")"
                              : hierarchical ? std::string("hierarchical")
                                             : std::string(cairn::AlgorithmName(options.algorithm));
@@ -316,6 +334,7 @@ int main(int argc, char** argv) {
         .Add("repaired_information", report.repaired_information)
         .Add("init", FLAGS_init)
         .Add("init_seconds", init_seconds)
+        .Add("aligned_to_priors", aligned_components)
         .Add("solver", solver)
         .Add("initial_chi2", summary.initial_chi2)
         .Add("final_chi2", summary.final_chi2)

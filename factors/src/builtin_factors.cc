@@ -1,5 +1,6 @@
 #include "cairn/factors/builtin_factors.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -119,11 +120,18 @@ void UseSE3OffsetLayout(FactorType* type) {
   };
 }
 
+// The built-in priors measure the leading entries of the ambient pose: all of it (pose priors)
+// or the position (position priors).
+void PredictMeasuredEntries(const Factor& factor, double* estimate) {
+  std::copy(factor.measurement.begin(), factor.measurement.end(), estimate);
+}
+
 FactorType PosePriorSE2Type() {
   FactorType type = UnaryShape("pose_prior_se2", kPosePriorSE2Tag, VertexKind::kSE2, 3, 3);
   type.make_cost = [](const Factor& factor) {
     return MakePosePriorSE2Cost(SE2::FromArray(factor.measurement.data()), factor.information);
   };
+  type.predict_absolute = PredictMeasuredEntries;
   return type;
 }
 
@@ -134,6 +142,7 @@ FactorType PosePriorSE3Type() {
   type.make_cost = [](const Factor& factor) {
     return MakePosePriorSE3Cost(SE3::FromArray(factor.measurement.data()), factor.information);
   };
+  type.predict_absolute = PredictMeasuredEntries;
   return type;
 }
 
@@ -144,6 +153,7 @@ FactorType PositionPriorSE2Type() {
     return MakePositionPriorSE2Cost(Eigen::Vector2d(factor.measurement[0], factor.measurement[1]),
                                     factor.information);
   };
+  type.predict_absolute = PredictMeasuredEntries;
   return type;
 }
 
@@ -156,6 +166,7 @@ FactorType PositionPriorSE3Type() {
         Eigen::Vector3d(factor.measurement[0], factor.measurement[1], factor.measurement[2]),
         factor.information);
   };
+  type.predict_absolute = PredictMeasuredEntries;
   return type;
 }
 

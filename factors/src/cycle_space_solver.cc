@@ -74,7 +74,7 @@ class CycleProblem {
     ambient_ = AmbientSize(kind);
   }
 
-  Status Build(const CycleBasis& basis, const std::vector<Constraint>& constraints, CycleSolverOptions::Start start) {
+  Status Build(const std::vector<Constraint>& constraints, CycleSolverOptions::Start start) {
     const std::vector<Factor>& factors = graph_.factors();
     const int e = static_cast<int>(factors.size());
     values_.assign(static_cast<size_t>(e) * ambient_, 0.0);
@@ -108,7 +108,6 @@ class CycleProblem {
       cycles_.emplace_back(cycle);
       steps_.push_back(constraint.steps);
     }
-    (void)basis;
     return Status::Ok();
   }
 
@@ -257,34 +256,42 @@ Status SolveLagrange(const CycleSolverOptions& options, CycleProblem* problem, C
     return Status::FailedPrecondition(message);
   }
   // pair_block lists, edge by edge and pair (a, b <= a) by pair, the block each product adds to.
+  // Counting the stored entries (lower triangle) stops, and the solve is refused, as soon as
+  // they pass max_reduced_nonzeros, before the whole pattern is built.
   std::unordered_map<uint64_t, int> block_of;
   std::vector<std::pair<int, int>> block_position;
   std::vector<int> pair_block;
-  for (int k = 0; k < e; ++k) {
-    for (size_t a = 0; a < through[k].size(); ++a) {
+  summary->reduced_nonzeros = 0;
+  const long long diagonal_entries = d * (d + 1) / 2, block_entries = d * d;
+  bool too_dense = false;
+  for (int k = 0; k < e && !too_dense; ++k) {
+    for (size_t a = 0; a < through[k].size() && !too_dense; ++a) {
       for (size_t b = 0; b <= a; ++b) {
         int l = through[k][a].first, m = through[k][b].first;
         if (l < m) std::swap(l, m);
         const uint64_t key = (static_cast<uint64_t>(l) << 32) | static_cast<uint32_t>(m);
         const auto inserted = block_of.emplace(key, static_cast<int>(block_position.size()));
-        if (inserted.second) block_position.push_back({l, m});
+        if (inserted.second) {
+          block_position.push_back({l, m});
+          summary->reduced_nonzeros += l == m ? diagonal_entries : block_entries;
+          too_dense = static_cast<double>(summary->reduced_nonzeros) > options.max_reduced_nonzeros;
+          if (too_dense) break;
+        }
         pair_block.push_back(inserted.first->second);
       }
     }
   }
   block_of.clear();
-  summary->reduced_nonzeros = 0;
-  for (const auto& [l, m] : block_position) summary->reduced_nonzeros += l == m ? d * (d + 1) / 2 : d * d;
-  if (static_cast<double>(summary->reduced_nonzeros) > options.max_reduced_nonzeros) {
+  if (too_dense) {
     char message[512];
     std::snprintf(message, sizeof(message),
                   "cycle space (lagrange): C H^-1 C^T of %d constraints (total length %lld, one edge on %zu of "
-                  "them) has %lld stored entries (lower triangle; %.0f%% of dense), above max_reduced_nonzeros "
-                  "%.3g: too many overlapping loops for cycle space; use the vertex-space solver",
-                  c, total_steps, most_shared, summary->reduced_nonzeros,
-                  100.0 * static_cast<double>(summary->reduced_nonzeros) /
-                      (0.5 * static_cast<double>(c) * d * (static_cast<double>(c) * d + 1)),
-                  options.max_reduced_nonzeros);
+                  "them) stores more than max_reduced_nonzeros %.3g entries (lower triangle; counting stopped "
+                  "there: over %.2g%% of dense): too many overlapping loops for cycle space; use the vertex-space "
+                  "solver",
+                  c, total_steps, most_shared, options.max_reduced_nonzeros,
+                  100.0 * options.max_reduced_nonzeros /
+                      (0.5 * static_cast<double>(c) * d * (static_cast<double>(c) * d + 1)));
     return Status::FailedPrecondition(message);
   }
 
@@ -394,9 +401,11 @@ Status SolveLagrange(const CycleSolverOptions& options, CycleProblem* problem, C
     }
     double new_chi2 = 0.0, residual = 0.0;
     if (!options.line_search) {
+      const std::vector<double> start = problem->values();
       for (int k = 0; k < e; ++k) problem->Plus(k, delta[k].data());
       new_chi2 = problem->EdgeChi2();
       residual = problem->MaxConstraintError();
+      if (!std::isfinite(new_chi2) || !std::isfinite(residual)) problem->values() = start;  // FAILURE below
     } else {
       // l1 exact-penalty merit phi = chi2 / 2 + nu ||c||_1 with nu >= 1.1 ||lambda||_inf (never
       // decreased), so the step is a descent direction: D = g^T d - nu ||c||_1 <= -|J d|^2 - (nu -
@@ -414,6 +423,7 @@ Status SolveLagrange(const CycleSolverOptions& options, CycleProblem* problem, C
       // Sets Y = start (+) alpha d (+) correction and returns phi there (infinity if not finite).
       auto merit_at = [&](double alpha, const std::vector<SmallVector>* correction, double* trial_chi2) {
         ++summary->merit_evaluations;
+        const Clock::time_point trial_start = Clock::now();
         problem->values() = start;
         for (int k = 0; k < e; ++k) {
           const SmallVector step = alpha * delta[k];
@@ -421,8 +431,9 @@ Status SolveLagrange(const CycleSolverOptions& options, CycleProblem* problem, C
           if (correction != nullptr) problem->Plus(k, (*correction)[k].data());
         }
         *trial_chi2 = problem->EdgeChi2();
-        if (!std::isfinite(*trial_chi2) || !problem->ConstraintErrors(&errors)) return double{INFINITY};
-        return 0.5 * *trial_chi2 + nu * errors.lpNorm<1>();
+        const bool finite = std::isfinite(*trial_chi2) && problem->ConstraintErrors(&errors);
+        summary->line_search_seconds += Since(trial_start);
+        return finite ? 0.5 * *trial_chi2 + nu * errors.lpNorm<1>() : double{INFINITY};
       };
       double alpha = 1.0;
       bool accepted = false;
@@ -467,8 +478,9 @@ Status SolveLagrange(const CycleSolverOptions& options, CycleProblem* problem, C
     }
     // Round-off floor: a loop of tens of thousands of steps spanning kilometres composes to an
     // error of ~1e-8 m in double precision, above constraint_tolerance. Stop when chi2 stays
-    // flat and the worst loop error has not fallen by 10% for three iterations.
-    if (residual < 0.9 * best_residual || !flat) {
+    // flat and the worst loop error, already below stall_tolerance, has not fallen by 10% for
+    // three iterations.
+    if (residual < 0.9 * best_residual || !flat || residual > options.stall_tolerance) {
       best_residual = std::min(best_residual, residual);
       stalled_iterations = 0;
     } else if (++stalled_iterations >= 3) {
@@ -499,11 +511,9 @@ void SolveAugmentedLagrangian(const CycleSolverOptions& options, CycleProblem* p
     ceres_problem.AddResidualBlock(problem->prior(k), nullptr, identity.data(), problem->Y(k));
   }
   std::vector<LoopCycleCost*> cycles;
-  long long total_steps = 0;
   for (int l = 0; l < c; ++l) {
     std::vector<double*> blocks;
     for (const CycleStep& step : problem->steps(l)) blocks.push_back(problem->Y(step.factor));
-    total_steps += static_cast<long long>(blocks.size());
     LoopCycleCost* cycle = problem->cycle(l);
     cycles.push_back(cycle);
     ceres_problem.AddResidualBlock(cycle, nullptr, blocks);
@@ -583,7 +593,6 @@ void SolveAugmentedLagrangian(const CycleSolverOptions& options, CycleProblem* p
     previous_residual = residual;
   }
   for (LoopCycleCost* cycle : cycles) cycle->SetPenalty(1.0, Eigen::VectorXd::Zero(d));
-  (void)total_steps;
 }
 
 Status CheckGraph(const PoseGraph& graph, VertexKind* kind) {
@@ -618,6 +627,9 @@ Status CycleSolverOptions::Validate() const {
   if (!(max_reduced_nonzeros >= 1)) return Status::InvalidArgument("cycle solver max_reduced_nonzeros must be >= 1");
   if (!(max_reduced_products >= 1)) return Status::InvalidArgument("cycle solver max_reduced_products must be >= 1");
   if (max_inner_iterations < 1) return Status::InvalidArgument("cycle solver max_inner_iterations must be >= 1");
+  if (!(stall_tolerance > 0.0) || !std::isfinite(stall_tolerance)) {
+    return Status::InvalidArgument("cycle solver stall_tolerance must be positive and finite");
+  }
   if (!(constraint_tolerance > 0.0) || !std::isfinite(constraint_tolerance)) {
     return Status::InvalidArgument("cycle solver constraint_tolerance must be positive and finite");
   }
@@ -661,7 +673,7 @@ Status OptimizeCycleSpace(PoseGraph* graph, const CycleSolverOptions& options, C
   for (const std::vector<CycleStep>& loop : basis.loops) {
     Constraint constraint;
     constraint.steps = loop;
-    constraint.reference = Between(kind, vertices[0].estimate.data(), vertices[0].estimate.data());  // identity
+    if (kind == VertexKind::kSE3) constraint.reference[6] = 1.0;  // identity (SE2: all zero)
     constraints.push_back(std::move(constraint));
   }
   // Path equations: the given ones, then FIX'd vertices that are not their component's root.
@@ -719,7 +731,7 @@ Status OptimizeCycleSpace(PoseGraph* graph, const CycleSolverOptions& options, C
   for (const Constraint& constraint : constraints) out.loop_steps += static_cast<long long>(constraint.steps.size());
 
   CycleProblem problem(*graph, kind);
-  CAIRN_RETURN_IF_ERROR(problem.Build(basis, constraints, options.start));
+  CAIRN_RETURN_IF_ERROR(problem.Build(constraints, options.start));
   const Clock::time_point solve_start = Clock::now();
   if (options.method == CycleSolverOptions::Method::kLagrange) {
     CAIRN_RETURN_IF_ERROR(SolveLagrange(options, &problem, &out));
@@ -739,6 +751,15 @@ Status OptimizeCycleSpace(PoseGraph* graph, const CycleSolverOptions& options, C
     const int parent = basis.parent_vertex[index];
     if (parent < 0) continue;
     pose[index] = Compose(kind, pose[parent].data(), problem.Y(basis.parent_factor[index]), basis.up_is_forward[index]);
+  }
+  // Nothing is written unless every pose is finite (a failed solve can leave NaN edges).
+  for (int index : basis.bfs_order) {
+    for (int k = 0; k < AmbientSize(kind); ++k) {
+      if (!std::isfinite(pose[index][k])) {
+        return Status::Internal("cycle-space solver (" + out.termination + "): vertex " +
+                                std::to_string(vertices[index].id) + " recovered a non-finite pose; graph unchanged");
+      }
+    }
   }
   for (int index : basis.bfs_order) {
     if (vertices[index].fixed || basis.parent_vertex[index] < 0) continue;

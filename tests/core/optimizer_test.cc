@@ -550,6 +550,42 @@ TEST(OptimizerPreconditionTest, MisshapenUserCostIsAnErrorNotACrash) {
   }
 }
 
+// A user cost that writes a non-finite residual, or leaves one unwritten: ComputeChi2 names the
+// factor instead of summing garbage.
+struct NonFiniteError {
+  bool write_all = true;
+  template <typename T>
+  bool operator()(const T* x, T* residual) const {
+    residual[0] = x[0];
+    if (write_all) {
+      residual[1] = T(std::numeric_limits<double>::infinity());
+      residual[2] = x[2];
+    } else {
+      residual[1] = x[1];  // residual[2] never written
+    }
+    return true;
+  }
+};
+
+TEST(ComputeChi2Test, NonFiniteOrUnwrittenResidualIsAnError) {
+  for (bool write_all : {true, false}) {
+    FactorRegistry registry;
+    ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
+    FactorType type = PriorSE2Type();
+    type.tag = "TEST_NONFINITE";
+    type.make_cost = [write_all](const Factor&) -> std::unique_ptr<ceres::CostFunction> {
+      return std::make_unique<ceres::AutoDiffCostFunction<NonFiniteError, 3, 3>>(new NonFiniteError{write_all});
+    };
+    ASSERT_TRUE(registry.Register(type).ok());
+    PoseGraph graph(&registry);
+    ASSERT_TRUE(ReadText("VERTEX_SE2 0 0 0 0\nTEST_NONFINITE 0 1 0 0 1 0 0 1 0 1\n", &graph).ok());
+    double chi2 = 0;
+    const Status status = ComputeChi2(graph, &chi2);
+    EXPECT_EQ(status.code(), Status::Code::kInternal);
+    EXPECT_THAT(status.message(), HasSubstr("TEST_NONFINITE"));
+  }
+}
+
 TEST(OptimizerPreconditionTest, IsolatedVerticesKeepTheirEstimates) {
   PoseGraph graph(&BuiltinRegistry());
   ASSERT_TRUE(ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1.5 0 0\nVERTEX_SE2 2 7 8 0.9\n"

@@ -51,7 +51,7 @@ double MaxPoseDifference(const PoseGraph& a, const PoseGraph& b) {
       worst = std::max({worst, std::abs(x[0] - y[0]), std::abs(x[1] - y[1]), std::abs(WrapAngle(x[2] - y[2]))});
     } else {
       const SE3 d = SE3::FromArray(x).Between(SE3::FromArray(y));
-      worst = std::max({worst, d.t.cwiseAbs().maxCoeff(), 2.0 * Eigen::AngleAxisd(d.q).angle()});
+      worst = std::max({worst, d.t.cwiseAbs().maxCoeff(), Eigen::AngleAxisd(d.q).angle()});
     }
   }
   return worst;
@@ -214,6 +214,27 @@ TEST(CycleSpaceSolverTest, StopsAtTheRoundOffFloor) {
   EXPECT_LT(summary.iterations, 25);
   EXPECT_LE(summary.max_loop_residual, 1e-9);
   EXPECT_NEAR(summary.final_chi2, vertex_summary.final_chi2, 1e-6 * vertex_summary.final_chi2);
+}
+
+// Too many overlapping loops for the reduced system: refused before the solve, naming the limit,
+// with the graph untouched.
+TEST(CycleSpaceSolverTest, RefusesAReducedSystemAboveTheLimit) {
+  PoseGraph graph = Simulated(World::kManhattan, 200, 0, 0.3);
+  const PoseGraph before = graph;
+  CycleSolverOptions options;
+  options.max_reduced_nonzeros = 50;
+  CycleSolverSummary summary;
+  Status status = OptimizeCycleSpace(&graph, options, &summary);
+  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
+  EXPECT_NE(status.message().find("max_reduced_nonzeros"), std::string::npos) << status.message();
+  options = CycleSolverOptions();
+  options.max_reduced_products = 10;
+  status = OptimizeCycleSpace(&graph, options, &summary);
+  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
+  EXPECT_NE(status.message().find("max_reduced_products"), std::string::npos) << status.message();
+  for (size_t i = 0; i < before.vertices().size(); ++i) {
+    EXPECT_EQ(graph.vertices()[i].estimate, before.vertices()[i].estimate);
+  }
 }
 
 TEST(CycleSpaceSolverTest, BadInputIsAStatusAndLeavesTheGraph) {

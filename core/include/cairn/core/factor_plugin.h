@@ -33,7 +33,7 @@ namespace cairn {
 
 // Bumped whenever what a plugin sees changes incompatibly: FactorPluginInfo, the entry point,
 // or the layout or meaning of FactorType, Factor, Status or FactorRegistry.
-inline constexpr int kFactorPluginAbiVersion = 1;
+inline constexpr int kFactorPluginAbiVersion = 2;  // 2: FactorType::predict_absolute
 
 // The entry point's name. Its signature: extern "C" const cairn::FactorPluginInfo* (void).
 inline constexpr char kFactorPluginEntryPoint[] = "cairn_factor_plugin";

@@ -53,6 +53,11 @@ struct FactorType {
   // (and back), used to build an initial guess by composing along a spanning tree.
   std::function<void(const Factor&, const double* from, double* to)> predict_forward;
   std::function<void(const Factor&, const double* to, double* from)> predict_backward;
+  // Optional, unary absolute factors only: writes the pose the factor alone asks of its vertex
+  // into `estimate` (ambient layout): the whole pose, or with position_only only the position
+  // entries (the rotation left as it is). Used to move an initial guess onto the priors
+  // (AlignToAbsolutePriors).
+  std::function<void(const Factor&, double* estimate)> predict_absolute;
 };
 
 // Bounds FactorRegistry::Register enforces.
@@ -66,8 +71,8 @@ class FactorRegistry {
  public:
   // Fails on an empty, duplicate or reserved tag (VERTEX_SE2, VERTEX_SE3:QUAT, FIX,
   // PARAMS_SE3OFFSET, anything with whitespace or starting with '#'), a missing make_cost, no
-  // vertex kinds, sizes out of the bounds above, or position_only on a type that is not unary
-  // and absolute. Whether make_cost's cost matches the sizes is checked when it is built.
+  // vertex kinds, sizes out of the bounds above, or position_only / predict_absolute on a type
+  // that is not unary and absolute. Whether make_cost's cost matches the sizes is checked when it is built.
   Status Register(FactorType type);
   // Moves every type of `other` (already validated by its Register) into this registry. If one
   // of its tags is registered here already, fails naming it and changes neither registry, so

@@ -48,7 +48,13 @@ struct CycleSolverOptions {
   int max_iterations = 100;            // Gauss-Newton iterations, or augmented-Lagrangian rounds
   int max_inner_iterations = 50;       // augmented Lagrangian: Ceres iterations per round
   double constraint_tolerance = 1e-9;  // every loop / path error entry (m, rad or q.vec) below it
-  double function_tolerance = 1e-12;   // and the relative chi2 change of the last iteration
+  // Lagrange: and the relative chi2 change of the last iteration (the augmented Lagrangian's
+  // rounds stop at a relative change of 1e-9).
+  double function_tolerance = 1e-12;
+  // Lagrange: STALLED (below) only once the worst loop error is under this (m, rad or q.vec):
+  // the round-off floor of very long loops lies far below it, a solver creeping at larger
+  // errors runs on to max_iterations (NO_CONVERGENCE).
+  double stall_tolerance = 1e-6;
   std::vector<PathEquation> path_equations;
   // Lagrange: refuse (FailedPrecondition, with the numbers) when forming C H^-1 C^T takes more
   // than this many d x d block products per iteration, i.e. when loops overlap so much that the
@@ -75,7 +81,8 @@ struct CycleSolverSummary {
   int inner_iterations = 0;         // augmented Lagrangian: Ceres iterations in all rounds
   int line_search_steps = 0;        // Lagrange: step halvings of the line search, all iterations
   int second_order_corrections = 0; // Lagrange: accepted second-order corrected steps
-  int merit_evaluations = 0;        // Lagrange: trial points the line search evaluated (O(E) each)
+  int merit_evaluations = 0;        // Lagrange: trial points the line search evaluated (O(E + loop steps) each)
+  double line_search_seconds = 0.0; // Lagrange: in those evaluations (part of solve_seconds)
   double initial_chi2 = 0.0;        // vertex-space chi2 of the graph's estimates before
   double final_chi2 = 0.0;          // vertex-space chi2 after (g2o's convention)
   double edge_chi2 = 0.0;           // the cycle-space objective: sum of edge prior chi2
@@ -85,9 +92,9 @@ struct CycleSolverSummary {
   double total_seconds = 0.0;
   bool converged = false;
   // CONVERGENCE, NO_CONVERGENCE, FAILURE (non-finite step, or the line search found no
-  // decrease) or, Lagrange, STALLED: chi2 flat and the worst loop error not falling for three
-  // iterations while still above constraint_tolerance (its round-off floor; max_loop_residual
-  // says where).
+  // decrease) or, Lagrange, STALLED: chi2 flat and the worst loop error below stall_tolerance
+  // but above constraint_tolerance, not down by 10% for three iterations (its round-off floor;
+  // max_loop_residual says where).
   std::string termination;
 };
 
