@@ -147,8 +147,9 @@ int main(int argc, char** argv) {
   if (!status.ok()) return Fail(status.WithPrefix("--levels"));
   HierarchyMapper hierarchy(&registry, hierarchy_options);
   StepTimes times;
+  StepTimes cpu_times;
   start = std::chrono::steady_clock::now();
-  status = cairn::internal::RunReplay(steps, step_count, "hierarchy", &hierarchy, &times);
+  status = cairn::internal::RunReplay(steps, step_count, "hierarchy", &hierarchy, &times, &cpu_times);
   if (!status.ok()) return Fail(status.WithPrefix("hierarchy replay"));
   const double total_seconds = SecondsSince(start);
   cairn::PoseGraph online(&registry);
@@ -192,8 +193,21 @@ int main(int argc, char** argv) {
               "optimized %d times (%d GN iterations), %d groups moved (%d level-0 vertex moves)\n",
               hierarchy.Describe().c_str(), totals.coarse_edges_recomputed, totals.top_level_optimizations,
               totals.top_level_iterations, totals.groups_moved, totals.level0_vertices_moved);
+  const cairn::HierarchyStepStats& slowest = totals.slowest;
+  std::printf("hierarchy time by phase grouping+coarse edges %.2f s, top level %.2f s, propagation+refinement "
+              "%.2f s; slowest update #%d: %.1f ms = %.1f + %.1f + %.1f ms (%d coarse edges, top level %s "
+              "%d iterations, %d groups moved)\n",
+              totals.grouping_seconds, totals.top_level_seconds, totals.propagation_seconds,
+              totals.slowest_update, 1e3 * slowest.seconds, 1e3 * slowest.grouping_seconds,
+              1e3 * slowest.top_level_seconds, 1e3 * slowest.propagation_seconds,
+              slowest.coarse_edges_recomputed, slowest.top_level_optimized ? "optimized" : "not optimized,",
+              slowest.top_level_iterations, slowest.groups_moved);
   std::printf("hierarchy step ms       avg %.3f  std %.3f  max %.3f  (%d steps, total %.2f s)\n", times.Average(),
               times.StandardDeviation(), times.Max(), times.count(), total_seconds);
+  std::printf("hierarchy step CPU ms   avg %.3f  std %.3f  max %.3f  p99 %.3f  (thread CPU time, total %.2f s; "
+              "wall p99 %.3f ms)\n",
+              cpu_times.Average(), cpu_times.StandardDeviation(), cpu_times.Max(), cpu_times.Percentile(0.99),
+              1e-3 * cpu_times.Total(), times.Percentile(0.99));
   std::printf("hierarchy step ms avg by tenth of the replay:");
   for (int tenth = 0; tenth < 10; ++tenth) {
     const int begin = times.count() * tenth / 10, end = times.count() * (tenth + 1) / 10;
@@ -266,6 +280,11 @@ int main(int argc, char** argv) {
         .Add("std_step_ms", times.StandardDeviation())
         .Add("max_step_ms", times.Max())
         .Add("total_seconds", total_seconds)
+        .Add("avg_step_cpu_ms", cpu_times.Average())
+        .Add("std_step_cpu_ms", cpu_times.StandardDeviation())
+        .Add("max_step_cpu_ms", cpu_times.Max())
+        .Add("p99_step_ms", times.Percentile(0.99))
+        .Add("p99_step_cpu_ms", cpu_times.Percentile(0.99))
         .Add("chi2_without_final_pass", chi2_without)
         .Add("chi2_with_final_pass", chi2_with)
         .Add("batch_chi2", batch_chi2)

@@ -44,6 +44,13 @@ Status HierarchyMapper::AddStep(const ReplayStep& step) {
   totals.top_level_iterations += stats.top_level_iterations;
   totals.groups_moved += stats.groups_moved;
   totals.level0_vertices_moved += stats.level0_vertices_moved;
+  totals.grouping_seconds += stats.grouping_seconds;
+  totals.top_level_seconds += stats.top_level_seconds;
+  totals.propagation_seconds += stats.propagation_seconds;
+  if (totals.slowest_update < 0 || stats.seconds > totals.slowest.seconds) {
+    totals.slowest = stats;
+    totals.slowest_update = totals.updates - 1;
+  }
   return Status::Ok();
 }
 

@@ -23,6 +23,13 @@ struct HierarchyUpdateTotals {
   int top_level_iterations = 0;
   int groups_moved = 0;
   int level0_vertices_moved = 0;
+  // Wall time by phase (HierarchyStepStats' *_seconds), summed.
+  double grouping_seconds = 0.0;
+  double top_level_seconds = 0.0;
+  double propagation_seconds = 0.0;
+  // The longest Update and its index among the updates (0-based), to see what bounds the max step.
+  HierarchyStepStats slowest;
+  int slowest_update = -1;
 };
 
 // The hierarchy manager (cairn/hierarchy) as an OnlineMapper: each replay step is one AddVertex

@@ -1,5 +1,6 @@
 #include "benchmarks/online_replay.h"
 
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -104,6 +105,15 @@ double StepTimes::Max() const {
   return times_.empty() ? 0.0 : *std::max_element(times_.begin(), times_.end());
 }
 
+double StepTimes::Percentile(double p) const {
+  if (times_.empty()) return 0.0;
+  std::vector<double> sorted = times_;
+  const size_t rank = static_cast<size_t>(std::ceil(std::clamp(p, 0.0, 1.0) * sorted.size()));
+  const size_t index = rank == 0 ? 0 : rank - 1;
+  std::nth_element(sorted.begin(), sorted.begin() + index, sorted.end());
+  return sorted[index];
+}
+
 ProgressBar::ProgressBar(const std::string& label, int total)
     : label_(label), total_(std::max(total, 1)), enabled_(isatty(fileno(stderr)) != 0) {}
 
@@ -123,15 +133,28 @@ void ProgressBar::Update(int done) {
   std::fflush(stderr);
 }
 
+namespace {
+
+// The calling thread's CPU time, milliseconds.
+double ThreadCpuMilliseconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return 1e3 * static_cast<double>(now.tv_sec) + 1e-6 * static_cast<double>(now.tv_nsec);
+}
+
+}  // namespace
+
 Status RunReplay(const std::vector<ReplayStep>& steps, int max_steps, const std::string& label,
-                 OnlineMapper* mapper, StepTimes* times) {
+                 OnlineMapper* mapper, StepTimes* times, StepTimes* cpu_times) {
   const int count = max_steps > 0 ? std::min<int>(max_steps, steps.size()) : steps.size();
   ProgressBar progress(label, count);
   for (int i = 0; i < count; ++i) {
+    const double cpu_start = cpu_times != nullptr ? ThreadCpuMilliseconds() : 0.0;
     const auto start = std::chrono::steady_clock::now();
     CAIRN_RETURN_IF_ERROR(mapper->AddStep(steps[i]).WithPrefix("step " + std::to_string(i) + " (vertex " +
                                                                std::to_string(steps[i].vertex.id) + ")"));
     times->Add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    if (cpu_times != nullptr) cpu_times->Add(ThreadCpuMilliseconds() - cpu_start);
     progress.Update(i + 1);
   }
   return Status::Ok();

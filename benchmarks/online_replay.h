@@ -52,6 +52,9 @@ class StepTimes {
   double Average() const;
   double StandardDeviation() const;  // population
   double Max() const;
+  // The p-quantile (p in [0, 1], nearest rank) of the times: p = 0.99 is the step time 99% of
+  // the steps stay within, which a rare stall of the machine does not move (unlike Max).
+  double Percentile(double p) const;
   double Total() const;  // milliseconds
   const std::vector<double>& times() const { return times_; }
 
@@ -84,10 +87,12 @@ class OnlineMapper {
 };
 
 // Feeds `steps` (at most max_steps of them; <= 0: all) to `mapper`, one AddStep per step, each
-// timed with a steady clock. The mapper's AddStep computes the initial guess itself (through
-// InitialGuess and its own estimates), so that cost is part of the step.
+// timed with a steady clock (`times`) and, if `cpu_times` is not null, with the calling thread's
+// CPU clock (CLOCK_THREAD_CPUTIME_ID: time the machine's other jobs preempt the replay does not
+// count, so it is the steadier number on a shared machine). The mapper's AddStep computes the
+// initial guess itself (through InitialGuess and its own estimates), so that cost is part of the step.
 Status RunReplay(const std::vector<ReplayStep>& steps, int max_steps, const std::string& label,
-                 OnlineMapper* mapper, StepTimes* times);
+                 OnlineMapper* mapper, StepTimes* times, StepTimes* cpu_times = nullptr);
 
 // The baseline: after every step, the whole level-0 graph is re-optimized to convergence,
 // warm-started from the previous solution. A persistent ceres::Problem grows in place (one

@@ -644,8 +644,13 @@ Status PoseHierarchy::Update(HierarchyStepStats* stats) {
   HierarchyStepStats local;
   const std::vector<int> new_nodes = impl_->pending_nodes;
   impl_->ProcessPending(&local);
+  local.grouping_seconds = Seconds(start);
+  const auto top_start = std::chrono::steady_clock::now();
   CAIRN_RETURN_IF_ERROR(impl_->OptimizeTop(impl_->options.top_level_iterations, /*force=*/false, &local));
+  local.top_level_seconds = Seconds(top_start);
+  const auto propagation_start = std::chrono::steady_clock::now();
   impl_->Propagate(new_nodes, /*refine=*/true, impl_->options.online_refine_max_seeds, &local);
+  local.propagation_seconds = Seconds(propagation_start);
   local.seconds = Seconds(start);
   if (stats != nullptr) *stats = local;
   return Status::Ok();

@@ -24,12 +24,6 @@ namespace {
 constexpr int kMaxDenseSize = 60;
 
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-// Stack-allocated per-factor blocks (residuals <= kMaxFactorErrorSize, ambient <= 7, tangent <= 6).
-using AmbientJacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor,
-                                      kMaxFactorErrorSize, kMaxVertexAmbientSize>;
-using TangentJacobianBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFactorErrorSize, 6>;
-using PlusBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxVertexAmbientSize, 6>;
-using HessianBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 
 // Ambient-to-tangent map (AmbientSize x TangentSize) at x.
 template <typename Matrix>
@@ -58,16 +52,89 @@ struct Linearization {
   double chi2 = 0.0;
 };
 
+// One factor's residual r and tangent Jacobians J_b (residuals x T per block b), evaluated at the
+// problem's poses with fixed-size Eigen blocks: R residuals (R = T for relative-pose factors and
+// pose priors, the hot path; Dynamic up to kMaxFactorErrorSize otherwise), tangent size T and
+// ambient size A of the vertex kind (SE2: 3/3, SE3: 6/7). `emit(i, j, H_ij)` receives
+// J_i^T J_j for every pair of free blocks and `gradient(i, g)` J_i^T r; returns false if the cost
+// function fails, *finite false if the residual is not finite.
+template <int T, int A, int R>
+struct FactorKernel {
+  using Residual = Eigen::Matrix<double, R, 1, 0, R == Eigen::Dynamic ? kMaxFactorErrorSize : R, 1>;
+  using Ambient = Eigen::Matrix<double, R, A, Eigen::RowMajor, R == Eigen::Dynamic ? kMaxFactorErrorSize : R, A>;
+  using Tangent = Eigen::Matrix<double, R, T, 0, R == Eigen::Dynamic ? kMaxFactorErrorSize : R, T>;
+
+  template <typename Emit, typename Gradient>
+  static bool Run(const LocalProblem& problem, const LocalFactor& factor, const std::vector<int>& free_index,
+                  double* chi2, bool* finite, const Emit& emit, const Gradient& gradient) {
+    const int blocks = static_cast<int>(factor.variables.size());
+    const int r = factor.cost->num_residuals();
+    thread_local std::vector<const double*> params;
+    thread_local std::vector<double*> jacobian_ptrs;
+    thread_local std::vector<Ambient> ambient;
+    thread_local std::vector<Tangent> tangent;
+    params.resize(blocks);
+    jacobian_ptrs.assign(blocks, nullptr);
+    if (static_cast<int>(ambient.size()) < blocks) {
+      ambient.resize(blocks);
+      tangent.resize(blocks);
+    }
+    Residual residual(r);
+    bool any_free = false;
+    for (int b = 0; b < blocks; ++b) {
+      const int v = factor.variables[b];
+      params[b] = problem.poses[v];
+      if (free_index[v] >= 0) {
+        ambient[b].resize(r, A);
+        jacobian_ptrs[b] = ambient[b].data();
+        any_free = true;
+      }
+    }
+    if (!factor.cost->Evaluate(params.data(), residual.data(), any_free ? jacobian_ptrs.data() : nullptr)) {
+      return false;
+    }
+    *finite = residual.allFinite();
+    if (!*finite) return true;
+    *chi2 += residual.squaredNorm();
+    if (!any_free) return true;
+    for (int b = 0; b < blocks; ++b) {
+      if (jacobian_ptrs[b] == nullptr) continue;
+      if constexpr (A == T) {
+        tangent[b] = ambient[b];  // SE2: the angle manifold's plus Jacobian is the identity
+      } else {
+        // SE3: translation block as is; quaternion block times Ceres' EigenQuaternionManifold
+        // PlusJacobian (4 x 3, row-major).
+        static const ceres::EigenQuaternionManifold quaternion;
+        Eigen::Matrix<double, 4, 3, Eigen::RowMajor> jq;
+        quaternion.PlusJacobian(params[b] + 3, jq.data());
+        tangent[b].resize(r, T);
+        tangent[b].template leftCols<3>() = ambient[b].template leftCols<3>();
+        tangent[b].template rightCols<3>().noalias() = ambient[b].template rightCols<4>() * jq;
+      }
+    }
+    Eigen::Matrix<double, T, T> block;
+    for (int i = 0; i < blocks; ++i) {
+      if (jacobian_ptrs[i] == nullptr) continue;
+      gradient(i, (tangent[i].transpose() * residual).eval());
+      for (int j = 0; j < blocks; ++j) {
+        if (jacobian_ptrs[j] == nullptr) continue;
+        block.noalias() = tangent[i].transpose() * tangent[j];
+        emit(i, j, block);
+      }
+    }
+    return true;
+  }
+};
+
 // With `slots` empty, a sparse Hessian is built from triplets and *slots receives each
 // triplet's value index (emission order; duplicates share an entry). With `slots` non-empty
 // (from an earlier call on the same problem and free set), the
 // sparse Hessian keeps out->sparse_h's pattern and each upper-triangle entry is added straight
 // into its value slot, in the order the triplets were emitted: no triplet sort per iteration.
-Status Linearize(const LocalProblem& problem, const std::vector<int>& free_index, int num_free,
-                 Linearization* out, std::vector<int>* slots = nullptr) {
-  const int t = TangentSize(problem.kind);
-  const int a = AmbientSize(problem.kind);
-  out->size = num_free * t;
+template <int T, int A>
+Status LinearizeKind(const LocalProblem& problem, const std::vector<int>& free_index, int num_free,
+                     Linearization* out, std::vector<int>* slots) {
+  out->size = num_free * T;
   out->dense = out->size <= kMaxDenseSize;
   out->gradient.setZero(out->size);
   out->chi2 = 0.0;
@@ -84,68 +151,40 @@ Status Linearize(const LocalProblem& problem, const std::vector<int>& free_index
     std::fill(out->sparse_h.valuePtr(), out->sparse_h.valuePtr() + out->sparse_h.nonZeros(), 0.0);
     values = out->sparse_h.valuePtr();
   }
-
-  std::vector<const double*> params;
-  std::vector<double*> jacobian_ptrs;
-  std::vector<AmbientJacobian> ambient;
-  std::vector<TangentJacobianBlock> tangent;
-  PlusBlock plus;
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxFactorErrorSize, 1> residual;
-  HessianBlock block;
+  const int* slot = reuse ? slots->data() : nullptr;
   for (const LocalFactor& factor : problem.factors) {
-    const int blocks = static_cast<int>(factor.variables.size());
-    const int r = factor.cost->num_residuals();
-    params.resize(blocks);
-    jacobian_ptrs.assign(blocks, nullptr);
-    ambient.resize(blocks);
-    tangent.resize(blocks);
-    residual.resize(r);
-    bool any_free = false;
-    for (int b = 0; b < blocks; ++b) {
-      const int v = factor.variables[b];
-      params[b] = problem.poses[v];
-      if (free_index[v] >= 0) {
-        ambient[b].resize(r, a);
-        jacobian_ptrs[b] = ambient[b].data();
-        any_free = true;
+    const std::vector<int>& vars = factor.variables;
+    auto gradient = [&](int i, const Eigen::Matrix<double, T, 1>& g) {
+      out->gradient.template segment<T>(free_index[vars[i]] * T) += g;
+    };
+    auto emit = [&](int i, int j, const Eigen::Matrix<double, T, T>& block) {
+      const int row = free_index[vars[i]] * T;
+      const int col = free_index[vars[j]] * T;
+      if (out->dense) {
+        out->dense_h.template block<T, T>(row, col) += block;
+        return;
       }
-    }
-    if (!factor.cost->Evaluate(params.data(), residual.data(), any_free ? jacobian_ptrs.data() : nullptr)) {
-      return Status::Internal("a cost function failed to evaluate");
-    }
-    if (!residual.allFinite()) return Status::Internal("a residual is not finite");
-    out->chi2 += residual.squaredNorm();
-    if (!any_free) continue;
-    for (int b = 0; b < blocks; ++b) {
-      if (jacobian_ptrs[b] == nullptr) continue;
-      PlusJacobian(problem.kind, params[b], &plus);
-      tangent[b].noalias() = ambient[b] * plus;
-    }
-    for (int i = 0; i < blocks; ++i) {
-      if (jacobian_ptrs[i] == nullptr) continue;
-      const int row = free_index[factor.variables[i]] * t;
-      out->gradient.segment(row, t) += tangent[i].transpose() * residual;
-      for (int j = 0; j < blocks; ++j) {
-        if (jacobian_ptrs[j] == nullptr) continue;
-        const int col = free_index[factor.variables[j]] * t;
-        block.noalias() = tangent[i].transpose() * tangent[j];
-        if (out->dense) {
-          out->dense_h.block(row, col, t, t) += block;
-        } else {
-          if (row > col) continue;  // its transpose is the (j, i) block
-          for (int rr = 0; rr < t; ++rr) {
-            for (int cc = row == col ? rr : 0; cc < t; ++cc) {
-              if (reuse) {
-                values[(*slots)[next_slot++]] += block(rr, cc);
-              } else {
-                triplets.emplace_back(row + rr, col + cc, block(rr, cc));
-              }
-            }
+      if (row > col) return;  // its transpose is the (j, i) block
+      for (int rr = 0; rr < T; ++rr) {
+        for (int cc = row == col ? rr : 0; cc < T; ++cc) {
+          if (reuse) {
+            values[*slot++] += block(rr, cc);
+          } else {
+            triplets.emplace_back(row + rr, col + cc, block(rr, cc));
           }
         }
       }
-    }
+    };
+    bool finite = true;
+    const bool evaluated =
+        factor.cost->num_residuals() == T
+            ? FactorKernel<T, A, T>::Run(problem, factor, free_index, &out->chi2, &finite, emit, gradient)
+            : FactorKernel<T, A, Eigen::Dynamic>::Run(problem, factor, free_index, &out->chi2, &finite, emit,
+                                                      gradient);
+    if (!evaluated) return Status::Internal("a cost function failed to evaluate");
+    if (!finite) return Status::Internal("a residual is not finite");
   }
+  next_slot = reuse ? static_cast<size_t>(slot - slots->data()) : 0;
   if (reuse) {
     CHECK_EQ(next_slot, slots->size());
   } else if (!out->dense) {
@@ -168,6 +207,11 @@ Status Linearize(const LocalProblem& problem, const std::vector<int>& free_index
   return Status::Ok();
 }
 
+Status Linearize(const LocalProblem& problem, const std::vector<int>& free_index, int num_free,
+                 Linearization* out, std::vector<int>* slots = nullptr) {
+  return problem.kind == VertexKind::kSE2 ? LinearizeKind<3, 3>(problem, free_index, num_free, out, slots)
+                                          : LinearizeKind<6, 7>(problem, free_index, num_free, out, slots);
+}
 
 // Free variable numbering: -1 for held ones.
 int NumberFree(const LocalProblem& problem, std::vector<int>* free_index) {

@@ -2,7 +2,7 @@
 # The hierarchy through the tools: on simulated graphs (2D Manhattan world, 3D sphere),
 # cairn_optimize --solver=hierarchical with the final level-0 pass reaches the batch optimum
 # (chi2 within 1e-6 relative of --solver=lm) and without it stays at or above it;
-# cairn_bench_online --max_steps writes JSON with every documented key and its final pass
+# cairn_bench_online --max_steps writes JSON with every documented key (p99 within the max) and its final pass
 # reaches the batch chi2; cairn_plot --hierarchy_levels=3 draws a legend entry per level.
 #   hierarchy_tools.sh BIN_DIR BENCH_DIR SCRATCH_DIR
 set -euo pipefail
@@ -34,10 +34,15 @@ done
 
 "$bench/cairn_bench_online" --input=planar.g2o --max_steps=200 --baseline=true --json=online.json
 for key in dataset steps avg_step_ms std_step_ms max_step_ms total_seconds chi2_without_final_pass \
-           chi2_with_final_pass batch_chi2 baseline_avg_step_ms baseline_max_step_ms; do
+           chi2_with_final_pass batch_chi2 baseline_avg_step_ms baseline_max_step_ms avg_step_cpu_ms \
+           max_step_cpu_ms p99_step_ms p99_step_cpu_ms; do
   grep -q "\"$key\": *[^ ,}]" online.json || { echo "online.json lacks $key"; exit 1; }
 done
 test "$(field online.json steps)" = 200
+# The 99th percentile lies within [0, max], wall and CPU.
+awk -v p="$(field online.json p99_step_ms)" -v m="$(field online.json max_step_ms)" \
+    -v pc="$(field online.json p99_step_cpu_ms)" -v mc="$(field online.json max_step_cpu_ms)" \
+  'BEGIN { exit !(p >= 0 && p <= m && pc >= 0 && pc <= mc) }'
 with="$(field online.json chi2_with_final_pass)"
 batch="$(field online.json batch_chi2)"
 without="$(field online.json chi2_without_final_pass)"

@@ -27,6 +27,11 @@ struct HierarchyStepStats {
   int level0_vertices_moved = 0;     // level-0 vertices those moves touched
   int refined_vertices = 0;          // RefineAround: free vertices of the region
   double seconds = 0.0;              // wall time of the call
+  // Update only: where that wall time went (grouping and coarse edges; the top level's chi2
+  // check and optimization; propagation and online refinement).
+  double grouping_seconds = 0.0;
+  double top_level_seconds = 0.0;
+  double propagation_seconds = 0.0;
 };
 
 // Which coarse node a node belongs to one level up.
