@@ -54,6 +54,14 @@ struct Level {
   std::vector<Edge> edges;
   std::unordered_map<VertexId, int> index;
   std::map<std::pair<int, int>, int> pair_edge;  // coarse levels: (a, b) a < b, or (a, a) prior
+  // Bumped whenever a node or an edge is added: the key of the level's Gauss-Newton structure.
+  uint64_t structure = 0;
+  // Each edge's chi2 at the current estimates, for the top level's "did chi2 rise" test without
+  // evaluating every edge each step: entries flagged stale (recomputed edges; edges past the end
+  // are new) are re-evaluated, all of them when any of the level's poses changed.
+  std::vector<double> edge_chi2;
+  std::vector<char> edge_chi2_stale;
+  bool all_chi2_stale = true;
   mutable std::unique_ptr<PoseGraph> cache;
   mutable uint64_t cache_version = 0;
 };
@@ -94,6 +102,11 @@ struct PoseHierarchy::Impl {
   std::vector<int> pending_nodes;  // level-0 node indices not grouped yet
   std::vector<int> pending_edges;  // level-0 edge indices not yet seen by level 1
   double top_chi2 = 0.0;           // top level's chi2 after the last step
+  // The top level's local problem (LevelProblem), kept while the top's structure stays
+  // (top_problem_structure == levels[top()].structure), and its solver's sparse structure.
+  internal::LocalProblem top_problem;
+  uint64_t top_problem_structure = UINT64_MAX;
+  internal::GaussNewtonCache top_cache;
   // Online refinement over budget (options.online_refine_max_seeds): per level, the moved nodes
   // not refined yet, oldest first, with a membership flag per node; later steps take them first.
   std::vector<std::deque<int>> refine_backlog;
@@ -113,6 +126,7 @@ struct PoseHierarchy::Impl {
     l0.index.emplace(id, static_cast<int>(l0.nodes.size()));
     l0.nodes.push_back(std::move(node));
     pending_nodes.push_back(static_cast<int>(l0.nodes.size()) - 1);
+    ++l0.structure;
     ++version;
     return Status::Ok();
   }
@@ -135,6 +149,7 @@ struct PoseHierarchy::Impl {
     }
     l0.edges.push_back(std::move(edge));
     pending_edges.push_back(e);
+    ++l0.structure;
     ++version;
     return Status::Ok();
   }
@@ -179,6 +194,7 @@ struct PoseHierarchy::Impl {
         node.depth = 0;
         up.index.emplace(coarse.id, node.group);
         up.nodes.push_back(std::move(coarse));
+        ++up.structure;
         new_up_nodes.push_back(node.group);
         ++stats->new_groups;
       }
@@ -224,6 +240,7 @@ struct PoseHierarchy::Impl {
         e = it->second;
         up.edges[e].factor = std::move(factor);
         up.edges[e].cost = std::move(cost);
+        if (e < static_cast<int>(up.edge_chi2_stale.size())) up.edge_chi2_stale[e] = 1;
       } else {
         e = static_cast<int>(up.edges.size());
         Edge edge;
@@ -232,6 +249,7 @@ struct PoseHierarchy::Impl {
         edge.absolute = a == b;
         edge.nodes = a == b ? std::vector<int>{a} : std::vector<int>{a, b};
         up.edges.push_back(std::move(edge));
+        ++up.structure;
         up.pair_edge.emplace(std::make_pair(a, b), e);
         up.nodes[a].edges.push_back(e);
         if (b != a) up.nodes[b].edges.push_back(e);
@@ -374,19 +392,59 @@ struct PoseHierarchy::Impl {
     return problem;
   }
 
+  // The top level's local problem: rebuilt (LevelProblem) when the top's structure changed,
+  // else only its cost functions refreshed (recomputed coarse edges get new ones).
+  const internal::LocalProblem& TopProblem() {
+    Level& level = levels[top()];
+    if (top_problem_structure != level.structure) {
+      top_problem = LevelProblem(top());
+      top_problem_structure = level.structure;
+    } else {
+      for (size_t e = 0; e < level.edges.size(); ++e) top_problem.factors[e].cost = level.edges[e].cost.get();
+    }
+    return top_problem;
+  }
+
+  // The top level's chi2, re-evaluating only the stale edges (Level::edge_chi2).
+  double TopChi2(const internal::LocalProblem& problem) {
+    Level& level = levels[top()];
+    const size_t edges = level.edges.size();
+    if (level.all_chi2_stale) {
+      level.edge_chi2_stale.assign(edges, 1);
+      level.all_chi2_stale = false;
+    }
+    level.edge_chi2.resize(edges, 0.0);
+    level.edge_chi2_stale.resize(edges, 1);
+    double chi2 = 0.0;
+    for (size_t e = 0; e < edges; ++e) {
+      if (level.edge_chi2_stale[e]) {
+        level.edge_chi2[e] = internal::LocalFactorChi2(problem, static_cast<int>(e));
+        level.edge_chi2_stale[e] = 0;
+      }
+      chi2 += level.edge_chi2[e];
+    }
+    return chi2;
+  }
+
   // Optimizes the top level when its chi2 rose since the last step (or always, `force`).
   Status OptimizeTop(int iterations, bool force, HierarchyStepStats* stats) {
-    internal::LocalProblem problem = LevelProblem(top());
-    const double chi2 = internal::LocalChi2(problem);
+    const internal::LocalProblem& problem = TopProblem();
+    const double chi2 = TopChi2(problem);
     const bool rose = chi2 > top_chi2 * (1.0 + 1e-9) + 1e-12;
     top_chi2 = chi2;
     if (!(force || rose) || iterations == 0) {
       stats->top_level_chi2 = chi2;
       return Status::Ok();
     }
+    Level& level = levels[top()];
     internal::GaussNewtonResult result;
-    CAIRN_RETURN_IF_ERROR(internal::GaussNewton(problem, iterations, options.relative_chi2_tolerance, &result)
-                              .WithPrefix("top level"));
+    const Status status = internal::GaussNewton(problem, iterations, options.relative_chi2_tolerance, &result,
+                                                &top_cache, level.structure, &level.edge_chi2);
+    if (!status.ok()) {
+      level.all_chi2_stale = true;
+      return status.WithPrefix("top level");
+    }
+    level.edge_chi2_stale.assign(level.edges.size(), 0);
     stats->top_level_optimized = true;
     stats->top_level_iterations += result.iterations;
     top_chi2 = result.final_chi2;
@@ -408,6 +466,7 @@ struct PoseHierarchy::Impl {
       const SE3 correction = ToSE3(coarse.pose) * ToSE3(rep).Inverse();
       for (int m : coarse.members) (correction * ToSE3(low.nodes[m].pose)).ToArray(low.nodes[m].pose.data());
     }
+    low.all_chi2_stale = true;
     ++stats->groups_moved;
     if (k == 1) stats->level0_vertices_moved += static_cast<int>(coarse.members.size());
     moved->insert(moved->end(), coarse.members.begin(), coarse.members.end());
@@ -484,6 +543,7 @@ struct PoseHierarchy::Impl {
       if (!problem.held[i]) changed->push_back(region[i]);
     }
     stats->refined_vertices += k == 0 ? static_cast<int>(changed->size()) : 0;
+    level.all_chi2_stale = true;
     ++version;
     if (changed->empty() || iterations == 0) return Status::Ok();
     internal::GaussNewtonResult result;
@@ -577,6 +637,7 @@ struct PoseHierarchy::Impl {
         ++stats->coarse_edges_recomputed;
       }
     }
+    for (Level& level : levels) level.all_chi2_stale = true;
     top_chi2 = internal::LocalChi2(LevelProblem(top()));
     ++version;
   }
@@ -767,6 +828,7 @@ Status PoseHierarchy::SetNodePose(int level, VertexId id, const double* estimate
     pose[2] = WrapAngle(pose[2]);
   }
   l.nodes[it->second].pose = pose;
+  l.all_chi2_stale = true;
   ++impl_->version;
   return Status::Ok();
 }

@@ -50,14 +50,16 @@ struct Linearization {
   Eigen::SparseMatrix<double> sparse_h;
   Eigen::VectorXd gradient;
   double chi2 = 0.0;
+  bool per_factor = false;          // set by the caller: fill factor_chi2
+  std::vector<double> factor_chi2;  // per factor of the problem, when per_factor
 };
 
 // One factor's residual r and tangent Jacobians J_b (residuals x T per block b), evaluated at the
 // problem's poses with fixed-size Eigen blocks: R residuals (R = T for relative-pose factors and
 // pose priors, the hot path; Dynamic up to kMaxFactorErrorSize otherwise), tangent size T and
 // ambient size A of the vertex kind (SE2: 3/3, SE3: 6/7). `emit(i, j, H_ij)` receives
-// J_i^T J_j for every pair of free blocks and `gradient(i, g)` J_i^T r; returns false if the cost
-// function fails, *finite false if the residual is not finite.
+// J_i^T J_j for every pair of free blocks and `gradient(i, g)` J_i^T r, *chi2 the factor's
+// chi2; returns false if the cost function fails, *finite false if the residual is not finite.
 template <int T, int A, int R>
 struct FactorKernel {
   using Residual = Eigen::Matrix<double, R, 1, 0, R == Eigen::Dynamic ? kMaxFactorErrorSize : R, 1>;
@@ -95,7 +97,7 @@ struct FactorKernel {
     }
     *finite = residual.allFinite();
     if (!*finite) return true;
-    *chi2 += residual.squaredNorm();
+    *chi2 = residual.squaredNorm();
     if (!any_free) return true;
     for (int b = 0; b < blocks; ++b) {
       if (jacobian_ptrs[b] == nullptr) continue;
@@ -152,7 +154,9 @@ Status LinearizeKind(const LocalProblem& problem, const std::vector<int>& free_i
     values = out->sparse_h.valuePtr();
   }
   const int* slot = reuse ? slots->data() : nullptr;
-  for (const LocalFactor& factor : problem.factors) {
+  if (out->per_factor) out->factor_chi2.resize(problem.factors.size());
+  for (size_t f = 0; f < problem.factors.size(); ++f) {
+    const LocalFactor& factor = problem.factors[f];
     const std::vector<int>& vars = factor.variables;
     auto gradient = [&](int i, const Eigen::Matrix<double, T, 1>& g) {
       out->gradient.template segment<T>(free_index[vars[i]] * T) += g;
@@ -176,13 +180,15 @@ Status LinearizeKind(const LocalProblem& problem, const std::vector<int>& free_i
       }
     };
     bool finite = true;
+    double chi2 = 0.0;
     const bool evaluated =
         factor.cost->num_residuals() == T
-            ? FactorKernel<T, A, T>::Run(problem, factor, free_index, &out->chi2, &finite, emit, gradient)
-            : FactorKernel<T, A, Eigen::Dynamic>::Run(problem, factor, free_index, &out->chi2, &finite, emit,
-                                                      gradient);
+            ? FactorKernel<T, A, T>::Run(problem, factor, free_index, &chi2, &finite, emit, gradient)
+            : FactorKernel<T, A, Eigen::Dynamic>::Run(problem, factor, free_index, &chi2, &finite, emit, gradient);
     if (!evaluated) return Status::Internal("a cost function failed to evaluate");
     if (!finite) return Status::Internal("a residual is not finite");
+    out->chi2 += chi2;
+    if (out->per_factor) out->factor_chi2[f] = chi2;
   }
   next_slot = reuse ? static_cast<size_t>(slot - slots->data()) : 0;
   if (reuse) {
@@ -271,22 +277,37 @@ void ManifoldPlus(VertexKind kind, double* x, const double* delta) {
   for (int i = 0; i < 4; ++i) x[3 + i] = q[i] / norm;
 }
 
+double LocalFactorChi2(const LocalProblem& problem, int factor_index) {
+  const LocalFactor& factor = problem.factors[factor_index];
+  thread_local std::vector<const double*> params;
+  params.clear();
+  for (int v : factor.variables) params.push_back(problem.poses[v]);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxFactorErrorSize, 1> residual(factor.cost->num_residuals());
+  if (!factor.cost->Evaluate(params.data(), residual.data(), nullptr)) return 0.0;
+  return residual.squaredNorm();
+}
+
 double LocalChi2(const LocalProblem& problem) {
   double chi2 = 0.0;
-  std::vector<const double*> params;
-  Eigen::VectorXd residual;
-  for (const LocalFactor& factor : problem.factors) {
-    params.clear();
-    for (int v : factor.variables) params.push_back(problem.poses[v]);
-    residual.resize(factor.cost->num_residuals());
-    if (!factor.cost->Evaluate(params.data(), residual.data(), nullptr)) continue;
-    chi2 += residual.squaredNorm();
-  }
+  for (size_t f = 0; f < problem.factors.size(); ++f) chi2 += LocalFactorChi2(problem, static_cast<int>(f));
   return chi2;
 }
 
+struct GaussNewtonCache::State {
+  uint64_t key = 0;
+  int size = -1;  // tangent variables of the cached structure
+  size_t factors = 0;
+  std::vector<int> slots;
+  Eigen::SparseMatrix<double> pattern;
+  SparseLLT llt;  // analyzed on `pattern`
+};
+
+GaussNewtonCache::GaussNewtonCache() = default;
+GaussNewtonCache::~GaussNewtonCache() = default;
+
 Status GaussNewton(const LocalProblem& problem, int max_iterations, double relative_tolerance,
-                   GaussNewtonResult* result) {
+                   GaussNewtonResult* result, GaussNewtonCache* cache, uint64_t structure_key,
+                   std::vector<double>* factor_chi2) {
   CHECK_EQ(problem.poses.size(), problem.held.size());
   std::vector<int> free_index;
   const int num_free = NumberFree(problem, &free_index);
@@ -294,18 +315,48 @@ Status GaussNewton(const LocalProblem& problem, int max_iterations, double relat
   const int a = AmbientSize(problem.kind);
   *result = GaussNewtonResult();
   if (num_free == 0 || max_iterations == 0) {
+    if (factor_chi2 != nullptr) {
+      factor_chi2->resize(problem.factors.size());
+      for (size_t f = 0; f < problem.factors.size(); ++f) {
+        (*factor_chi2)[f] = LocalFactorChi2(problem, static_cast<int>(f));
+      }
+    }
     result->initial_chi2 = result->final_chi2 = LocalChi2(problem);
     return Status::Ok();
   }
+  // Sparse: the Hessian's pattern and symbolic analysis are built once per run, or once per
+  // structure with a cache.
+  std::vector<int> local_slots;
+  SparseLLT local_llt;
+  bool analyzed = false;
   Linearization lin;
-  std::vector<int> slots;  // sparse: the Hessian's pattern is built once per run
+  lin.per_factor = factor_chi2 != nullptr;
+  GaussNewtonCache::State* state = nullptr;
+  if (cache != nullptr) {
+    if (cache->state == nullptr) cache->state = std::make_unique<GaussNewtonCache::State>();
+    state = cache->state.get();
+    if (state->size == num_free * t && state->key == structure_key && state->factors == problem.factors.size() &&
+        !state->slots.empty()) {
+      lin.sparse_h = state->pattern;  // Linearize refills its values through the slots
+      analyzed = true;
+    } else {
+      state->size = -1;  // rebuilt below
+      state->slots.clear();
+    }
+  }
+  std::vector<int>& slots = state != nullptr ? state->slots : local_slots;
+  SparseLLT& sparse_llt = state != nullptr ? state->llt : local_llt;
   CAIRN_RETURN_IF_ERROR(Linearize(problem, free_index, num_free, &lin, &slots));
+  if (state != nullptr && state->size < 0 && !lin.dense) {
+    state->key = structure_key;
+    state->size = num_free * t;
+    state->factors = problem.factors.size();
+    state->pattern = lin.sparse_h;
+  }
   result->initial_chi2 = lin.chi2;
   double chi2 = lin.chi2;
   Linearization next = lin;  // same pattern; the two swap on every accepted step
   std::vector<double> saved(problem.poses.size() * a);
-  SparseLLT sparse_llt;
-  bool analyzed = false;
   // Gauss-Newton first; a step that fails or raises chi2 is undone and retried with Marquardt
   // damping (lambda * diag(H), lambda 1e-4 then x10, up to kMaxRetries times), which lands on
   // gradient-descent-like steps from a poor start (the top level after a 3D loop closure).
@@ -357,6 +408,7 @@ Status GaussNewton(const LocalProblem& problem, int max_iterations, double relat
     if (decrease <= relative_tolerance * std::max(chi2, 1e-300)) break;
   }
   result->final_chi2 = chi2;
+  if (factor_chi2 != nullptr) *factor_chi2 = lin.factor_chi2;  // lin: the accepted estimates
   return Status::Ok();
 }
 

@@ -1,6 +1,8 @@
 #ifndef CAIRN_HIERARCHY_SRC_LOCAL_SOLVER_H_
 #define CAIRN_HIERARCHY_SRC_LOCAL_SOLVER_H_
 
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,14 +39,35 @@ struct GaussNewtonResult {
   int iterations = 0;  // accepted steps
 };
 
+// What repeated GaussNewton runs on one problem of unchanged structure (same poses, held flags
+// and factors' variables; estimates and cost functions may change) can keep between runs: the
+// sparse Hessian's pattern, where each factor's entries go in it, and the symbolic Cholesky
+// analysis (AMD ordering, elimination tree). The caller names the structure with a key that
+// changes whenever the structure does; a run with another key (or another problem size)
+// rebuilds. Dense problems (small) keep nothing.
+class GaussNewtonCache {
+ public:
+  GaussNewtonCache();
+  ~GaussNewtonCache();
+  GaussNewtonCache(const GaussNewtonCache&) = delete;
+  GaussNewtonCache& operator=(const GaussNewtonCache&) = delete;
+  struct State;
+  std::unique_ptr<State> state;
+};
+
 // chi2 = sum of squared residuals.
 double LocalChi2(const LocalProblem& problem);
+// One factor's chi2 (0 if its cost function fails to evaluate, as LocalChi2 skips it).
+double LocalFactorChi2(const LocalProblem& problem, int factor);
 
 // Up to `max_iterations` Gauss-Newton steps; a step that raises chi2 is undone and ends the run,
 // as does a relative decrease below `relative_tolerance`. Fails if the normal equations are
-// singular (a free direction: missing gauge or an unconstrained variable).
+// singular (a free direction: missing gauge or an unconstrained variable). With `cache`, the
+// sparse structure is reused from the last run with the same `structure_key` (see
+// GaussNewtonCache). With `factor_chi2`, it receives each factor's chi2 at the final estimates.
 Status GaussNewton(const LocalProblem& problem, int max_iterations, double relative_tolerance,
-                   GaussNewtonResult* result);
+                   GaussNewtonResult* result, GaussNewtonCache* cache = nullptr, uint64_t structure_key = 0,
+                   std::vector<double>* factor_chi2 = nullptr);
 
 // Marginal covariance (tangent coordinates, TangentSize x TangentSize) of poses[variable] at the
 // current estimates: the block of the inverse Gauss-Newton Hessian. Fails if singular.
