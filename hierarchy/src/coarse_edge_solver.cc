@@ -57,9 +57,8 @@ Status SolveCoarseEdge(LocalProblem* problem, int from, int to, VertexId from_id
   problem->held.assign(problem->poses.size(), 0);
   problem->held[from] = 1;
   GaussNewtonResult result;
-  CAIRN_RETURN_IF_ERROR(GaussNewton(*problem, iterations, 1e-12, &result));
   Eigen::MatrixXd covariance;
-  CAIRN_RETURN_IF_ERROR(LocalMarginalCovariance(*problem, to, &covariance));
+  CAIRN_RETURN_IF_ERROR(GaussNewtonWithMarginal(*problem, iterations, 1e-12, to, &result, &covariance));
   Factor factor;
   factor.vertices = {from_id, to_id};
   if (problem->kind == VertexKind::kSE2) {
@@ -82,9 +81,8 @@ Status SolveCoarsePrior(LocalProblem* problem, int representative, VertexId repr
                         std::unique_ptr<ceres::CostFunction>* cost) {
   problem->held.assign(problem->poses.size(), 0);
   GaussNewtonResult result;
-  CAIRN_RETURN_IF_ERROR(GaussNewton(*problem, iterations, 1e-12, &result));
   Eigen::MatrixXd covariance;
-  CAIRN_RETURN_IF_ERROR(LocalMarginalCovariance(*problem, representative, &covariance));
+  CAIRN_RETURN_IF_ERROR(GaussNewtonWithMarginal(*problem, iterations, 1e-12, representative, &result, &covariance));
   Factor factor;
   factor.vertices = {representative_id};
   const int a = AmbientSize(problem->kind);

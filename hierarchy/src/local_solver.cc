@@ -18,10 +18,10 @@ namespace internal {
 namespace {
 
 // Problems with at most this many tangent variables use a dense LLT: a coarse edge's union of
-// two 2-hop groups is 10-30 poses, where a dense factorization beats the sparse bookkeeping.
-// Measured on w10000: beyond ~60 the dense matrix (and its page faults) costs more than the
-// sparse path.
-constexpr int kMaxDenseSize = 60;
+// two 2-hop groups is 10-50 poses, where a dense factorization beats the sparse bookkeeping
+// (AMD ordering, permutation, simplicial factorization). Measured on w10000's online replay
+// (thread CPU time, 6000 steps): 150 instead of 60 took ~10% less per step.
+constexpr int kMaxDenseSize = 150;
 
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -66,15 +66,23 @@ struct FactorKernel {
   using Ambient = Eigen::Matrix<double, R, A, Eigen::RowMajor, R == Eigen::Dynamic ? kMaxFactorErrorSize : R, A>;
   using Tangent = Eigen::Matrix<double, R, T, 0, R == Eigen::Dynamic ? kMaxFactorErrorSize : R, T>;
 
+  // Per-block buffers, kept across the factors of one linearization.
+  struct Scratch {
+    std::vector<const double*> params;
+    std::vector<double*> jacobian_ptrs;
+    std::vector<Ambient> ambient;
+    std::vector<Tangent> tangent;
+  };
+
   template <typename Emit, typename Gradient>
   static bool Run(const LocalProblem& problem, const LocalFactor& factor, const std::vector<int>& free_index,
-                  double* chi2, bool* finite, const Emit& emit, const Gradient& gradient) {
+                  Scratch* scratch, double* chi2, bool* finite, const Emit& emit, const Gradient& gradient) {
     const int blocks = static_cast<int>(factor.variables.size());
     const int r = factor.cost->num_residuals();
-    thread_local std::vector<const double*> params;
-    thread_local std::vector<double*> jacobian_ptrs;
-    thread_local std::vector<Ambient> ambient;
-    thread_local std::vector<Tangent> tangent;
+    std::vector<const double*>& params = scratch->params;
+    std::vector<double*>& jacobian_ptrs = scratch->jacobian_ptrs;
+    std::vector<Ambient>& ambient = scratch->ambient;
+    std::vector<Tangent>& tangent = scratch->tangent;
     params.resize(blocks);
     jacobian_ptrs.assign(blocks, nullptr);
     if (static_cast<int>(ambient.size()) < blocks) {
@@ -155,6 +163,8 @@ Status LinearizeKind(const LocalProblem& problem, const std::vector<int>& free_i
   }
   const int* slot = reuse ? slots->data() : nullptr;
   if (out->per_factor) out->factor_chi2.resize(problem.factors.size());
+  typename FactorKernel<T, A, T>::Scratch fixed_scratch;
+  typename FactorKernel<T, A, Eigen::Dynamic>::Scratch dynamic_scratch;
   for (size_t f = 0; f < problem.factors.size(); ++f) {
     const LocalFactor& factor = problem.factors[f];
     const std::vector<int>& vars = factor.variables;
@@ -183,8 +193,9 @@ Status LinearizeKind(const LocalProblem& problem, const std::vector<int>& free_i
     double chi2 = 0.0;
     const bool evaluated =
         factor.cost->num_residuals() == T
-            ? FactorKernel<T, A, T>::Run(problem, factor, free_index, &chi2, &finite, emit, gradient)
-            : FactorKernel<T, A, Eigen::Dynamic>::Run(problem, factor, free_index, &chi2, &finite, emit, gradient);
+            ? FactorKernel<T, A, T>::Run(problem, factor, free_index, &fixed_scratch, &chi2, &finite, emit, gradient)
+            : FactorKernel<T, A, Eigen::Dynamic>::Run(problem, factor, free_index, &dynamic_scratch, &chi2, &finite,
+                                                      emit, gradient);
     if (!evaluated) return Status::Internal("a cost function failed to evaluate");
     if (!finite) return Status::Internal("a residual is not finite");
     out->chi2 += chi2;
@@ -305,9 +316,14 @@ struct GaussNewtonCache::State {
 GaussNewtonCache::GaussNewtonCache() = default;
 GaussNewtonCache::~GaussNewtonCache() = default;
 
-Status GaussNewton(const LocalProblem& problem, int max_iterations, double relative_tolerance,
-                   GaussNewtonResult* result, GaussNewtonCache* cache, uint64_t structure_key,
-                   std::vector<double>* factor_chi2) {
+namespace {
+
+// GaussNewton; *final_lin (if not null) receives the linearization at the final estimates, or
+// size -1 when none was made (nothing free, or no iteration asked for).
+Status RunGaussNewton(const LocalProblem& problem, int max_iterations, double relative_tolerance,
+                      GaussNewtonResult* result, GaussNewtonCache* cache, uint64_t structure_key,
+                      std::vector<double>* factor_chi2, Linearization* final_lin) {
+  if (final_lin != nullptr) final_lin->size = -1;
   CHECK_EQ(problem.poses.size(), problem.held.size());
   std::vector<int> free_index;
   const int num_free = NumberFree(problem, &free_index);
@@ -409,7 +425,46 @@ Status GaussNewton(const LocalProblem& problem, int max_iterations, double relat
   }
   result->final_chi2 = chi2;
   if (factor_chi2 != nullptr) *factor_chi2 = lin.factor_chi2;  // lin: the accepted estimates
+  if (final_lin != nullptr) *final_lin = std::move(lin);
   return Status::Ok();
+}
+
+// The marginal covariance block of `variable` (free, numbered by free_index) from `lin`.
+Status MarginalFromLinearization(const Linearization& lin, const std::vector<int>& free_index, int variable,
+                                 int t, SparseLLT* sparse_llt, bool* analyzed, Eigen::MatrixXd* covariance) {
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(lin.size, t);
+  rhs.middleRows(free_index[variable] * t, t).setIdentity();
+  Eigen::MatrixXd x;
+  CAIRN_RETURN_IF_ERROR(SolveNormal(lin, rhs, &x, sparse_llt, analyzed));
+  const Eigen::MatrixXd block = x.middleRows(free_index[variable] * t, t);
+  *covariance = 0.5 * (block + block.transpose());
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status GaussNewton(const LocalProblem& problem, int max_iterations, double relative_tolerance,
+                   GaussNewtonResult* result, GaussNewtonCache* cache, uint64_t structure_key,
+                   std::vector<double>* factor_chi2) {
+  return RunGaussNewton(problem, max_iterations, relative_tolerance, result, cache, structure_key, factor_chi2,
+                        nullptr);
+}
+
+Status GaussNewtonWithMarginal(const LocalProblem& problem, int max_iterations, double relative_tolerance,
+                               int variable, GaussNewtonResult* result, Eigen::MatrixXd* covariance) {
+  CHECK(!problem.held[variable]);
+  GaussNewtonCache cache;  // the run's sparse analysis, reused for the marginal
+  Linearization lin;
+  CAIRN_RETURN_IF_ERROR(
+      RunGaussNewton(problem, max_iterations, relative_tolerance, result, &cache, 0, nullptr, &lin));
+  if (lin.size < 0) return LocalMarginalCovariance(problem, variable, covariance);
+  std::vector<int> free_index;
+  NumberFree(problem, &free_index);
+  const bool sparse_analyzed = !lin.dense && cache.state != nullptr && cache.state->size == lin.size;
+  bool analyzed = sparse_analyzed;
+  return MarginalFromLinearization(lin, free_index, variable, TangentSize(problem.kind),
+                                   sparse_analyzed ? &cache.state->llt : nullptr, sparse_analyzed ? &analyzed : nullptr,
+                                   covariance);
 }
 
 Status LocalMarginalCovariance(const LocalProblem& problem, int variable, Eigen::MatrixXd* covariance) {
@@ -419,13 +474,7 @@ Status LocalMarginalCovariance(const LocalProblem& problem, int variable, Eigen:
   const int t = TangentSize(problem.kind);
   Linearization lin;
   CAIRN_RETURN_IF_ERROR(Linearize(problem, free_index, num_free, &lin));
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(lin.size, t);
-  rhs.middleRows(free_index[variable] * t, t).setIdentity();
-  Eigen::MatrixXd x;
-  CAIRN_RETURN_IF_ERROR(SolveNormal(lin, rhs, &x));
-  const Eigen::MatrixXd block = x.middleRows(free_index[variable] * t, t);
-  *covariance = 0.5 * (block + block.transpose());
-  return Status::Ok();
+  return MarginalFromLinearization(lin, free_index, variable, t, nullptr, nullptr, covariance);
 }
 
 Status TangentJacobian(VertexKind kind, const ceres::CostFunction& cost,

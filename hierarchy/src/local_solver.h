@@ -69,6 +69,11 @@ Status GaussNewton(const LocalProblem& problem, int max_iterations, double relat
                    GaussNewtonResult* result, GaussNewtonCache* cache = nullptr, uint64_t structure_key = 0,
                    std::vector<double>* factor_chi2 = nullptr);
 
+// GaussNewton (no cache), then LocalMarginalCovariance of poses[variable] at the final
+// estimates from the run's last linearization and symbolic analysis instead of new ones.
+Status GaussNewtonWithMarginal(const LocalProblem& problem, int max_iterations, double relative_tolerance,
+                               int variable, GaussNewtonResult* result, Eigen::MatrixXd* covariance);
+
 // Marginal covariance (tangent coordinates, TangentSize x TangentSize) of poses[variable] at the
 // current estimates: the block of the inverse Gauss-Newton Hessian. Fails if singular.
 Status LocalMarginalCovariance(const LocalProblem& problem, int variable, Eigen::MatrixXd* covariance);
