@@ -1,8 +1,8 @@
 // cairn_micro_factors: the cost of one CostFunction::Evaluate() with Jacobians, per edge, for
 // cairn's relative-pose factors (one ambient block per pose: SE2 [x y theta], SE3
 // [x y z qx qy qz qw]) and for the Ceres-example-style baseline's (SE2: x, y, yaw blocks; SE3:
-// position and quaternion blocks), and for cairn's autodiff SE3 functor beside its analytic
-// cost. All compute g2o's error, so their residuals and their Jacobians in the manifold's
+// position and quaternion blocks), and for cairn's autodiff SE2 and SE3 functors beside their
+// analytic costs. All compute g2o's error, so their residuals and their Jacobians in the manifold's
 // tangent space (ambient Jacobian times PlusJacobian, what a solve uses) are the same numbers;
 // main() checks that before timing. Only Evaluate() is timed, not the PlusJacobian product.
 #include <algorithm>
@@ -23,6 +23,7 @@
 #include "cairn/core/manifolds.h"
 #include "cairn/core/pose.h"
 #include "cairn/factors/relative_pose_se2.h"
+#include "cairn/factors/relative_pose_se2_error.h"
 #include "cairn/factors/relative_pose_se3.h"
 #include "cairn/factors/relative_pose_se3_error.h"
 
@@ -107,6 +108,12 @@ class Evaluation {
 std::unique_ptr<ceres::CostFunction> CairnSE2(const SE2Edge& e) {
   return cairn::MakeRelativePoseSE2Cost(e.measurement, e.information);
 }
+std::unique_ptr<ceres::CostFunction> CairnSE2Autodiff(const SE2Edge& e) {
+  const Eigen::Matrix3d sqrt_information = e.information.llt().matrixU();
+  return std::make_unique<ceres::AutoDiffCostFunction<cairn::RelativePoseSE2Error, 3, 3, 3>>(
+      new cairn::RelativePoseSE2Error(
+          Eigen::Vector3d(e.measurement.t.x(), e.measurement.t.y(), e.measurement.theta), sqrt_information));
+}
 std::unique_ptr<ceres::CostFunction> BaselineSE2(const SE2Edge& e) {
   return cairn::internal::MakeBaselineSE2Cost(
       Eigen::Vector3d(e.measurement.t.x(), e.measurement.t.y(), e.measurement.theta),
@@ -147,6 +154,10 @@ void BM_CairnSE2(benchmark::State& state) {
   const SE2Edge edge;
   TimeEvaluate(state, *CairnSE2(edge), CairnBlocks(edge.a, edge.b));
 }
+void BM_CairnSE2Autodiff(benchmark::State& state) {
+  const SE2Edge edge;
+  TimeEvaluate(state, *CairnSE2Autodiff(edge), CairnBlocks(edge.a, edge.b));
+}
 void BM_BaselineSE2(benchmark::State& state) {
   const SE2Edge edge;
   TimeEvaluate(state, *BaselineSE2(edge), BaselineSE2Blocks(edge));
@@ -164,6 +175,7 @@ void BM_BaselineSE3(benchmark::State& state) {
   TimeEvaluate(state, *BaselineSE3(edge), BaselineSE3Blocks(edge));
 }
 BENCHMARK(BM_CairnSE2);
+BENCHMARK(BM_CairnSE2Autodiff);
 BENCHMARK(BM_BaselineSE2);
 BENCHMARK(BM_CairnSE3);
 BENCHMARK(BM_CairnSE3Autodiff);
@@ -220,12 +232,16 @@ int main(int argc, char** argv) {
   const double autodiff_difference =
       MaxDifference(*CairnSE3(se3), CairnBlocks(se3.a, se3.b), *CairnSE3Autodiff(se3),
                     CairnBlocks(se3.a, se3.b), se3.a, se3.b, /*se3=*/true);
+  const double se2_autodiff_difference =
+      MaxDifference(*CairnSE2(se2), CairnBlocks(se2.a, se2.b), *CairnSE2Autodiff(se2),
+                    CairnBlocks(se2.a, se2.b), se2.a, se2.b, /*se3=*/false);
   std::printf(
       "max |difference| of residuals and tangent Jacobians: cairn vs baseline SE2 %.2e, "
-      "SE3 %.2e; cairn SE3 vs its autodiff functor %.2e\n",
-      se2_difference, se3_difference, autodiff_difference);
+      "SE3 %.2e; cairn vs its autodiff functor SE2 %.2e, SE3 %.2e\n",
+      se2_difference, se3_difference, se2_autodiff_difference, autodiff_difference);
   std::fflush(stdout);
-  if (!(se2_difference < 1e-9 && se3_difference < 1e-9 && autodiff_difference < 1e-9)) {
+  if (!(se2_difference < 1e-9 && se3_difference < 1e-9 && autodiff_difference < 1e-9 &&
+        se2_autodiff_difference < 1e-9)) {
     std::fprintf(stderr, "cairn_micro_factors: cairn and baseline costs differ; not timing\n");
     return 1;
   }

@@ -10,11 +10,13 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <ceres/autodiff_cost_function.h>
 #include <ceres/gradient_checker.h>
 
 #include "cairn/core/factor.h"
 #include "cairn/core/manifolds.h"
 #include "cairn/core/pose.h"
+#include "cairn/factors/relative_pose_se2_error.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -145,6 +147,34 @@ TEST(RelativePoseSE2Test, ResidualIsPeriodicInTheAngles) {
     s.b[2] += 2 * M_PI;
     s.a[2] -= 4 * M_PI;
     EXPECT_NEAR((Residual(*cost, s) - r).norm(), 0.0, 1e-11);
+  }
+}
+
+// The built-in cost has hand-derived Jacobians; the autodiff functor of the same error is the
+// reference (SE2's plus Jacobian is the identity, so ambient Jacobians must agree).
+TEST(RelativePoseSE2Test, AnalyticCostMatchesTheAutodiffFunctor) {
+  std::mt19937 rng(2026);
+  for (int trial = 0; trial < 60; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const State s = RandomState(&rng, trial);
+    const std::unique_ptr<ceres::CostFunction> analytic =
+        MakeRelativePoseSE2Cost(SE2::FromArray(s.z), s.information);
+    const Eigen::Matrix3d sqrt_information = s.information.llt().matrixU();
+    const ceres::AutoDiffCostFunction<RelativePoseSE2Error, 3, 3, 3> autodiff(
+        new RelativePoseSE2Error(Eigen::Vector3d(s.z[0], s.z[1], s.z[2]), sqrt_information));
+    const double* parameters[2] = {s.a, s.b};
+    Eigen::Vector3d residual[2];
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> jacobian[2][2];
+    double* jacobians[2][2] = {{jacobian[0][0].data(), jacobian[0][1].data()},
+                               {jacobian[1][0].data(), jacobian[1][1].data()}};
+    ASSERT_TRUE(analytic->Evaluate(parameters, residual[0].data(), jacobians[0]));
+    ASSERT_TRUE(autodiff.Evaluate(parameters, residual[1].data(), jacobians[1]));
+    EXPECT_LT((residual[0] - residual[1]).cwiseAbs().maxCoeff(), 1e-12 * (1 + residual[1].norm()));
+    for (int block = 0; block < 2; ++block) {
+      EXPECT_LT((jacobian[0][block] - jacobian[1][block]).cwiseAbs().maxCoeff(),
+                1e-12 * (1 + jacobian[1][block].cwiseAbs().maxCoeff()))
+          << "block " << block;
+    }
   }
 }
 
