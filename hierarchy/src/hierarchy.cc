@@ -426,8 +426,9 @@ struct PoseHierarchy::Impl {
     return chi2;
   }
 
-  // Optimizes the top level when its chi2 rose since the last step (or always, `force`).
-  Status OptimizeTop(int iterations, bool force, HierarchyStepStats* stats) {
+  // Optimizes the top level when its chi2 rose since the last step (or always, `force`); the run
+  // stops at `iterations` or an iteration's relative chi2 decrease below `tolerance`.
+  Status OptimizeTop(int iterations, double tolerance, bool force, HierarchyStepStats* stats) {
     const internal::LocalProblem& problem = TopProblem();
     const double chi2 = TopChi2(problem);
     const bool rose = chi2 > top_chi2 * (1.0 + 1e-9) + 1e-12;
@@ -438,7 +439,7 @@ struct PoseHierarchy::Impl {
     }
     Level& level = levels[top()];
     internal::GaussNewtonResult result;
-    const Status status = internal::GaussNewton(problem, iterations, options.relative_chi2_tolerance, &result,
+    const Status status = internal::GaussNewton(problem, iterations, tolerance, &result,
                                                 &top_cache, level.structure, &level.edge_chi2);
     if (!status.ok()) {
       level.all_chi2_stale = true;
@@ -707,7 +708,8 @@ Status PoseHierarchy::Update(HierarchyStepStats* stats) {
   impl_->ProcessPending(&local);
   local.grouping_seconds = Seconds(start);
   const auto top_start = std::chrono::steady_clock::now();
-  CAIRN_RETURN_IF_ERROR(impl_->OptimizeTop(impl_->options.top_level_iterations, /*force=*/false, &local));
+  CAIRN_RETURN_IF_ERROR(impl_->OptimizeTop(impl_->options.top_level_iterations,
+                                           impl_->options.online_top_level_tolerance, /*force=*/false, &local));
   local.top_level_seconds = Seconds(top_start);
   const auto propagation_start = std::chrono::steady_clock::now();
   impl_->Propagate(new_nodes, /*refine=*/true, impl_->options.online_refine_max_seeds, &local);
@@ -747,7 +749,8 @@ Status PoseHierarchy::Build(const PoseGraph& graph, HierarchyStepStats* stats) {
   }
   HierarchyStepStats local;
   impl_->ProcessPending(&local);
-  CAIRN_RETURN_IF_ERROR(impl_->OptimizeTop(impl_->options.build_top_level_iterations, /*force=*/true, &local));
+  CAIRN_RETURN_IF_ERROR(impl_->OptimizeTop(impl_->options.build_top_level_iterations,
+                                           impl_->options.relative_chi2_tolerance, /*force=*/true, &local));
   // Top-down sweep: every level refined against its parents (all nodes are new), so level 0
   // without a final pass follows the coarse solution beyond rigid group moves.
   std::vector<int> all(impl_->levels[0].nodes.size());

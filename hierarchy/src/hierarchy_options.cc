@@ -51,6 +51,9 @@ Status HierarchyOptions::Validate() const {
   if (!std::isfinite(relative_chi2_tolerance) || relative_chi2_tolerance < 0.0) {
     return Status::InvalidArgument("relative_chi2_tolerance must be finite and >= 0");
   }
+  if (!std::isfinite(online_top_level_tolerance) || online_top_level_tolerance < 0.0) {
+    return Status::InvalidArgument("online_top_level_tolerance must be finite and >= 0");
+  }
   if (consistency_samples < 100) {
     return Status::InvalidArgument("consistency_samples must be >= 100, got " +
                                    std::to_string(consistency_samples));

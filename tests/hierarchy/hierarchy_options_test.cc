@@ -36,6 +36,11 @@ TEST(HierarchyOptions, BadFieldsAreNamed) {
   o.online_refine_max_seeds = -1;
   EXPECT_NE(message(o).find("online_refine_max_seeds"), std::string::npos);
   o = HierarchyOptions();
+  o.online_top_level_tolerance = -1e-6;
+  EXPECT_NE(message(o).find("online_top_level_tolerance"), std::string::npos);
+  o.online_top_level_tolerance = std::nan("");
+  EXPECT_NE(message(o).find("online_top_level_tolerance"), std::string::npos);
+  o = HierarchyOptions();
   o.consistency_samples = 3;
   EXPECT_NE(message(o).find("consistency_samples"), std::string::npos);
 }

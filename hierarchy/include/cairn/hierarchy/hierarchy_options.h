@@ -32,6 +32,14 @@ struct HierarchyOptions {
   int top_level_iterations = 3;
   // Gauss-Newton iterations of the top level in a batch Build (the whole problem is new).
   int build_top_level_iterations = 20;
+  // Online (Update): the top level's run stops once an iteration lowers its chi2 by less than
+  // this fraction (Build and the other runs use relative_chi2_tolerance). The top is
+  // re-optimized, warm-started, whenever its chi2 rises, so polishing it to 1e-9 each time buys
+  // nothing: measured on the online replay (same run), 1e-6 instead of 1e-9 cut the top level's
+  // Gauss-Newton iterations by 25% (w10000 13616 -> 10283, city10000 12300 -> 9335) and left
+  // level 0's chi2 without the final pass as good or better (w10000 1.5230 -> 1.5213 of the
+  // optimum, city10000 5.2767 -> 5.2763).
+  double online_top_level_tolerance = 1e-6;
   // Online (Update): after the rigid moves, each level's moved groups and the new node's region
   // are re-optimized with the boundary and the representatives held (HOG-Man re-optimizes the
   // region around the new node on each level, 3 iterations): hop radius and iterations
