@@ -22,6 +22,8 @@ cairn_add_test_module(cairn_core_tests core)
 cairn_add_test_module(cairn_factors_tests factors)
 cairn_add_test_module(cairn_hierarchy_tests hierarchy)
 target_link_libraries(cairn_hierarchy_tests PRIVATE cairn::hierarchy)
+# The hierarchy's private headers (local_solver.h) for its solver's unit test.
+target_include_directories(cairn_hierarchy_tests PRIVATE "${PROJECT_SOURCE_DIR}/hierarchy/src")
 
 # Factor plugins need the shared libraries: tests/plugins/ builds the loader's test plugins, and
 # the tests that dlopen them (or the example's) depend on them so they exist when tests run.

@@ -1,5 +1,6 @@
 // PoseHierarchy end to end: lazy propagation thresholds, insertion order, disconnected input, a
 // single vertex, priors, the consistency report, local refinement and bad input.
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -31,6 +32,49 @@ double BatchChi2(const PoseGraph& input) {
   const Status status = Optimize(&graph, OptimizerOptions(), &summary);
   EXPECT_TRUE(status.ok()) << status.ToString();
   return summary.final_chi2;
+}
+
+// The top level's chi2 after each Update (tracked per coarse edge, only recomputed edges
+// re-evaluated) equals a full evaluation of level(top) at that moment.
+double TopChi2(const PoseHierarchy& hierarchy) {
+  double chi2 = 0.0;
+  EXPECT_TRUE(ComputeChi2(hierarchy.level(hierarchy.num_levels() - 1), &chi2).ok());
+  return chi2;
+}
+
+TEST(HierarchyTopLevel, TrackedChi2MatchesAFullEvaluationAfterEveryUpdate) {
+  const PoseGraph graph = SimulatedGraph2(World::kManhattan, 300);
+  auto hierarchy = MakeHierarchy(VertexKind::kSE2);
+  int optimized = 0, not_optimized = 0;
+  ASSERT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats& stats) {
+                const double full = TopChi2(*hierarchy);
+                EXPECT_NEAR(stats.top_level_chi2, full, 1e-9 * std::max(1.0, full));
+                ++(stats.top_level_optimized ? optimized : not_optimized);
+              }).ok());
+  EXPECT_GT(optimized, 0);
+  EXPECT_GT(not_optimized, 0);
+}
+
+TEST(HierarchyTopLevel, TrackedChi2FollowsPosesSetFromOutside) {
+  // Without top-level iterations, Update reports the tracked chi2 as it is; moving top nodes
+  // with SetNodePose (up or down in chi2) must be seen by the next Update.
+  HierarchyOptions options;
+  options.top_level_iterations = 0;
+  auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
+  const PoseGraph graph = SimulatedGraph2(World::kManhattan, 200);
+  const int top = hierarchy->num_levels() - 1;
+  std::mt19937 rng(11);
+  int moves = 0;
+  ASSERT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats& stats) {
+                const double full = TopChi2(*hierarchy);
+                EXPECT_NEAR(stats.top_level_chi2, full, 1e-9 * std::max(1.0, full));
+                if (hierarchy->num_nodes(top) < 2 || ++moves % 7 != 0) return;
+                const VertexId id = hierarchy->level(top).vertices()[rng() % hierarchy->num_nodes(top)].id;
+                const double* p = hierarchy->NodeEstimate(top, id);
+                const double moved[3] = {p[0] + Uniform(&rng, -0.3, 0.3), p[1] + Uniform(&rng, -0.3, 0.3), p[2]};
+                EXPECT_TRUE(hierarchy->SetNodePose(top, id, moved).ok());
+              }).ok());
+  EXPECT_GT(moves, 20);
 }
 
 TEST(HierarchyPropagation, AGroupMovesExactlyWhenAThresholdIsCrossed) {

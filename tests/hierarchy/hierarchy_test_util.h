@@ -1,6 +1,7 @@
 #ifndef CAIRN_TESTS_HIERARCHY_HIERARCHY_TEST_UTIL_H_
 #define CAIRN_TESTS_HIERARCHY_HIERARCHY_TEST_UTIL_H_
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -44,8 +45,10 @@ inline Factor Se2Edge(VertexId a, VertexId b, double x, double y, double theta, 
 }
 
 // Replays `graph` into `hierarchy` online: vertices in the order of `order` (ids), each followed
-// by its factors whose other vertices are already in, then Update.
-inline Status Replay(const PoseGraph& graph, const std::vector<VertexId>& order, PoseHierarchy* hierarchy) {
+// by its factors whose other vertices are already in, then Update (whose stats go to
+// `after_update`, when given).
+inline Status Replay(const PoseGraph& graph, const std::vector<VertexId>& order, PoseHierarchy* hierarchy,
+                     const std::function<void(const HierarchyStepStats&)>& after_update = nullptr) {
   std::vector<char> in(graph.vertices().size(), 0);
   std::vector<std::vector<int>> factors_of(graph.vertices().size());
   for (size_t f = 0; f < graph.factors().size(); ++f) {
@@ -63,7 +66,9 @@ inline Status Replay(const PoseGraph& graph, const std::vector<VertexId>& order,
       added[f] = 1;
       CAIRN_RETURN_IF_ERROR(hierarchy->AddFactor(graph.factors()[f]));
     }
-    CAIRN_RETURN_IF_ERROR(hierarchy->Update(nullptr));
+    HierarchyStepStats stats;
+    CAIRN_RETURN_IF_ERROR(hierarchy->Update(&stats));
+    if (after_update) after_update(stats);
   }
   return Status::Ok();
 }
