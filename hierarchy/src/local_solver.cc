@@ -20,7 +20,8 @@ namespace {
 // Problems with at most this many tangent variables use a dense LLT: a coarse edge's union of
 // two 2-hop groups is 10-50 poses, where a dense factorization beats the sparse bookkeeping
 // (AMD ordering, permutation, simplicial factorization). Measured on w10000's online replay
-// (thread CPU time, 6000 steps): 150 instead of 60 took ~10% less per step.
+// (thread CPU time, 6000 steps, three alternating runs on a loaded machine): 150 instead of 60
+// took 8-13% less per step in two runs, 8% more in the third (noise of the machine).
 constexpr int kMaxDenseSize = 150;
 
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
