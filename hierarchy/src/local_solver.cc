@@ -18,18 +18,13 @@ namespace internal {
 namespace {
 
 // Problems with at most this many tangent variables use a dense LLT: a coarse edge's union of
-// two 2-hop groups is 10-30 poses, where a dense factorization beats the sparse bookkeeping.
-// Measured on w10000: beyond ~60 the dense matrix (and its page faults) costs more than the
-// sparse path.
-constexpr int kMaxDenseSize = 60;
+// two 2-hop groups is 10-50 poses, where a dense factorization beats the sparse bookkeeping
+// (AMD ordering, permutation, simplicial factorization). Measured on w10000's online replay
+// (thread CPU time, 6000 steps, three alternating runs on a loaded machine): 150 instead of 60
+// took 8-13% less per step in two runs, 8% more in the third (noise of the machine).
+constexpr int kMaxDenseSize = 150;
 
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-// Stack-allocated per-factor blocks (residuals <= kMaxFactorErrorSize, ambient <= 7, tangent <= 6).
-using AmbientJacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor,
-                                      kMaxFactorErrorSize, kMaxVertexAmbientSize>;
-using TangentJacobianBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFactorErrorSize, 6>;
-using PlusBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxVertexAmbientSize, 6>;
-using HessianBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 
 // Ambient-to-tangent map (AmbientSize x TangentSize) at x.
 template <typename Matrix>
@@ -56,6 +51,90 @@ struct Linearization {
   Eigen::SparseMatrix<double> sparse_h;
   Eigen::VectorXd gradient;
   double chi2 = 0.0;
+  bool per_factor = false;          // set by the caller: fill factor_chi2
+  std::vector<double> factor_chi2;  // per factor of the problem, when per_factor
+};
+
+// One factor's residual r and tangent Jacobians J_b (residuals x T per block b), evaluated at the
+// problem's poses with fixed-size Eigen blocks: R residuals (R = T for relative-pose factors and
+// pose priors, the hot path; Dynamic up to kMaxFactorErrorSize otherwise), tangent size T and
+// ambient size A of the vertex kind (SE2: 3/3, SE3: 6/7). `emit(i, j, H_ij)` receives
+// J_i^T J_j for every pair of free blocks and `gradient(i, g)` J_i^T r, *chi2 the factor's
+// chi2; returns false if the cost function fails, *finite false if the residual is not finite.
+template <int T, int A, int R>
+struct FactorKernel {
+  using Residual = Eigen::Matrix<double, R, 1, 0, R == Eigen::Dynamic ? kMaxFactorErrorSize : R, 1>;
+  using Ambient = Eigen::Matrix<double, R, A, Eigen::RowMajor, R == Eigen::Dynamic ? kMaxFactorErrorSize : R, A>;
+  using Tangent = Eigen::Matrix<double, R, T, 0, R == Eigen::Dynamic ? kMaxFactorErrorSize : R, T>;
+
+  // Per-block buffers, kept across the factors of one linearization.
+  struct Scratch {
+    std::vector<const double*> params;
+    std::vector<double*> jacobian_ptrs;
+    std::vector<Ambient> ambient;
+    std::vector<Tangent> tangent;
+  };
+
+  template <typename Emit, typename Gradient>
+  static bool Run(const LocalProblem& problem, const LocalFactor& factor, const std::vector<int>& free_index,
+                  Scratch* scratch, double* chi2, bool* finite, const Emit& emit, const Gradient& gradient) {
+    const int blocks = static_cast<int>(factor.variables.size());
+    const int r = factor.cost->num_residuals();
+    std::vector<const double*>& params = scratch->params;
+    std::vector<double*>& jacobian_ptrs = scratch->jacobian_ptrs;
+    std::vector<Ambient>& ambient = scratch->ambient;
+    std::vector<Tangent>& tangent = scratch->tangent;
+    params.resize(blocks);
+    jacobian_ptrs.assign(blocks, nullptr);
+    if (static_cast<int>(ambient.size()) < blocks) {
+      ambient.resize(blocks);
+      tangent.resize(blocks);
+    }
+    Residual residual(r);
+    bool any_free = false;
+    for (int b = 0; b < blocks; ++b) {
+      const int v = factor.variables[b];
+      params[b] = problem.poses[v];
+      if (free_index[v] >= 0) {
+        ambient[b].resize(r, A);
+        jacobian_ptrs[b] = ambient[b].data();
+        any_free = true;
+      }
+    }
+    if (!factor.cost->Evaluate(params.data(), residual.data(), any_free ? jacobian_ptrs.data() : nullptr)) {
+      return false;
+    }
+    *finite = residual.allFinite();
+    if (!*finite) return true;
+    *chi2 = residual.squaredNorm();
+    if (!any_free) return true;
+    for (int b = 0; b < blocks; ++b) {
+      if (jacobian_ptrs[b] == nullptr) continue;
+      if constexpr (A == T) {
+        tangent[b] = ambient[b];  // SE2: the angle manifold's plus Jacobian is the identity
+      } else {
+        // SE3: translation block as is; quaternion block times Ceres' EigenQuaternionManifold
+        // PlusJacobian (4 x 3, row-major).
+        static const ceres::EigenQuaternionManifold quaternion;
+        Eigen::Matrix<double, 4, 3, Eigen::RowMajor> jq;
+        quaternion.PlusJacobian(params[b] + 3, jq.data());
+        tangent[b].resize(r, T);
+        tangent[b].template leftCols<3>() = ambient[b].template leftCols<3>();
+        tangent[b].template rightCols<3>().noalias() = ambient[b].template rightCols<4>() * jq;
+      }
+    }
+    Eigen::Matrix<double, T, T> block;
+    for (int i = 0; i < blocks; ++i) {
+      if (jacobian_ptrs[i] == nullptr) continue;
+      gradient(i, (tangent[i].transpose() * residual).eval());
+      for (int j = 0; j < blocks; ++j) {
+        if (jacobian_ptrs[j] == nullptr) continue;
+        block.noalias() = tangent[i].transpose() * tangent[j];
+        emit(i, j, block);
+      }
+    }
+    return true;
+  }
 };
 
 // With `slots` empty, a sparse Hessian is built from triplets and *slots receives each
@@ -63,11 +142,10 @@ struct Linearization {
 // (from an earlier call on the same problem and free set), the
 // sparse Hessian keeps out->sparse_h's pattern and each upper-triangle entry is added straight
 // into its value slot, in the order the triplets were emitted: no triplet sort per iteration.
-Status Linearize(const LocalProblem& problem, const std::vector<int>& free_index, int num_free,
-                 Linearization* out, std::vector<int>* slots = nullptr) {
-  const int t = TangentSize(problem.kind);
-  const int a = AmbientSize(problem.kind);
-  out->size = num_free * t;
+template <int T, int A>
+Status LinearizeKind(const LocalProblem& problem, const std::vector<int>& free_index, int num_free,
+                     Linearization* out, std::vector<int>* slots) {
+  out->size = num_free * T;
   out->dense = out->size <= kMaxDenseSize;
   out->gradient.setZero(out->size);
   out->chi2 = 0.0;
@@ -84,68 +162,47 @@ Status Linearize(const LocalProblem& problem, const std::vector<int>& free_index
     std::fill(out->sparse_h.valuePtr(), out->sparse_h.valuePtr() + out->sparse_h.nonZeros(), 0.0);
     values = out->sparse_h.valuePtr();
   }
-
-  std::vector<const double*> params;
-  std::vector<double*> jacobian_ptrs;
-  std::vector<AmbientJacobian> ambient;
-  std::vector<TangentJacobianBlock> tangent;
-  PlusBlock plus;
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxFactorErrorSize, 1> residual;
-  HessianBlock block;
-  for (const LocalFactor& factor : problem.factors) {
-    const int blocks = static_cast<int>(factor.variables.size());
-    const int r = factor.cost->num_residuals();
-    params.resize(blocks);
-    jacobian_ptrs.assign(blocks, nullptr);
-    ambient.resize(blocks);
-    tangent.resize(blocks);
-    residual.resize(r);
-    bool any_free = false;
-    for (int b = 0; b < blocks; ++b) {
-      const int v = factor.variables[b];
-      params[b] = problem.poses[v];
-      if (free_index[v] >= 0) {
-        ambient[b].resize(r, a);
-        jacobian_ptrs[b] = ambient[b].data();
-        any_free = true;
+  const int* slot = reuse ? slots->data() : nullptr;
+  if (out->per_factor) out->factor_chi2.resize(problem.factors.size());
+  typename FactorKernel<T, A, T>::Scratch fixed_scratch;
+  typename FactorKernel<T, A, Eigen::Dynamic>::Scratch dynamic_scratch;
+  for (size_t f = 0; f < problem.factors.size(); ++f) {
+    const LocalFactor& factor = problem.factors[f];
+    const std::vector<int>& vars = factor.variables;
+    auto gradient = [&](int i, const Eigen::Matrix<double, T, 1>& g) {
+      out->gradient.template segment<T>(free_index[vars[i]] * T) += g;
+    };
+    auto emit = [&](int i, int j, const Eigen::Matrix<double, T, T>& block) {
+      const int row = free_index[vars[i]] * T;
+      const int col = free_index[vars[j]] * T;
+      if (out->dense) {
+        out->dense_h.template block<T, T>(row, col) += block;
+        return;
       }
-    }
-    if (!factor.cost->Evaluate(params.data(), residual.data(), any_free ? jacobian_ptrs.data() : nullptr)) {
-      return Status::Internal("a cost function failed to evaluate");
-    }
-    if (!residual.allFinite()) return Status::Internal("a residual is not finite");
-    out->chi2 += residual.squaredNorm();
-    if (!any_free) continue;
-    for (int b = 0; b < blocks; ++b) {
-      if (jacobian_ptrs[b] == nullptr) continue;
-      PlusJacobian(problem.kind, params[b], &plus);
-      tangent[b].noalias() = ambient[b] * plus;
-    }
-    for (int i = 0; i < blocks; ++i) {
-      if (jacobian_ptrs[i] == nullptr) continue;
-      const int row = free_index[factor.variables[i]] * t;
-      out->gradient.segment(row, t) += tangent[i].transpose() * residual;
-      for (int j = 0; j < blocks; ++j) {
-        if (jacobian_ptrs[j] == nullptr) continue;
-        const int col = free_index[factor.variables[j]] * t;
-        block.noalias() = tangent[i].transpose() * tangent[j];
-        if (out->dense) {
-          out->dense_h.block(row, col, t, t) += block;
-        } else {
-          if (row > col) continue;  // its transpose is the (j, i) block
-          for (int rr = 0; rr < t; ++rr) {
-            for (int cc = row == col ? rr : 0; cc < t; ++cc) {
-              if (reuse) {
-                values[(*slots)[next_slot++]] += block(rr, cc);
-              } else {
-                triplets.emplace_back(row + rr, col + cc, block(rr, cc));
-              }
-            }
+      if (row > col) return;  // its transpose is the (j, i) block
+      for (int rr = 0; rr < T; ++rr) {
+        for (int cc = row == col ? rr : 0; cc < T; ++cc) {
+          if (reuse) {
+            values[*slot++] += block(rr, cc);
+          } else {
+            triplets.emplace_back(row + rr, col + cc, block(rr, cc));
           }
         }
       }
-    }
+    };
+    bool finite = true;
+    double chi2 = 0.0;
+    const bool evaluated =
+        factor.cost->num_residuals() == T
+            ? FactorKernel<T, A, T>::Run(problem, factor, free_index, &fixed_scratch, &chi2, &finite, emit, gradient)
+            : FactorKernel<T, A, Eigen::Dynamic>::Run(problem, factor, free_index, &dynamic_scratch, &chi2, &finite,
+                                                      emit, gradient);
+    if (!evaluated) return Status::Internal("a cost function failed to evaluate");
+    if (!finite) return Status::Internal("a residual is not finite");
+    out->chi2 += chi2;
+    if (out->per_factor) out->factor_chi2[f] = chi2;
   }
+  next_slot = reuse ? static_cast<size_t>(slot - slots->data()) : 0;
   if (reuse) {
     CHECK_EQ(next_slot, slots->size());
   } else if (!out->dense) {
@@ -168,6 +225,11 @@ Status Linearize(const LocalProblem& problem, const std::vector<int>& free_index
   return Status::Ok();
 }
 
+Status Linearize(const LocalProblem& problem, const std::vector<int>& free_index, int num_free,
+                 Linearization* out, std::vector<int>* slots = nullptr) {
+  return problem.kind == VertexKind::kSE2 ? LinearizeKind<3, 3>(problem, free_index, num_free, out, slots)
+                                          : LinearizeKind<6, 7>(problem, free_index, num_free, out, slots);
+}
 
 // Free variable numbering: -1 for held ones.
 int NumberFree(const LocalProblem& problem, std::vector<int>* free_index) {
@@ -227,22 +289,42 @@ void ManifoldPlus(VertexKind kind, double* x, const double* delta) {
   for (int i = 0; i < 4; ++i) x[3 + i] = q[i] / norm;
 }
 
+double LocalFactorChi2(const LocalProblem& problem, int factor_index) {
+  const LocalFactor& factor = problem.factors[factor_index];
+  thread_local std::vector<const double*> params;
+  params.clear();
+  for (int v : factor.variables) params.push_back(problem.poses[v]);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxFactorErrorSize, 1> residual(factor.cost->num_residuals());
+  if (!factor.cost->Evaluate(params.data(), residual.data(), nullptr)) return 0.0;
+  return residual.squaredNorm();
+}
+
 double LocalChi2(const LocalProblem& problem) {
   double chi2 = 0.0;
-  std::vector<const double*> params;
-  Eigen::VectorXd residual;
-  for (const LocalFactor& factor : problem.factors) {
-    params.clear();
-    for (int v : factor.variables) params.push_back(problem.poses[v]);
-    residual.resize(factor.cost->num_residuals());
-    if (!factor.cost->Evaluate(params.data(), residual.data(), nullptr)) continue;
-    chi2 += residual.squaredNorm();
-  }
+  for (size_t f = 0; f < problem.factors.size(); ++f) chi2 += LocalFactorChi2(problem, static_cast<int>(f));
   return chi2;
 }
 
-Status GaussNewton(const LocalProblem& problem, int max_iterations, double relative_tolerance,
-                   GaussNewtonResult* result) {
+struct GaussNewtonCache::State {
+  uint64_t key = 0;
+  int size = -1;  // tangent variables of the cached structure
+  size_t factors = 0;
+  std::vector<int> slots;
+  Eigen::SparseMatrix<double> pattern;
+  SparseLLT llt;  // analyzed on `pattern`
+};
+
+GaussNewtonCache::GaussNewtonCache() = default;
+GaussNewtonCache::~GaussNewtonCache() = default;
+
+namespace {
+
+// GaussNewton; *final_lin (if not null) receives the linearization at the final estimates, or
+// size -1 when none was made (nothing free, or no iteration asked for).
+Status RunGaussNewton(const LocalProblem& problem, int max_iterations, double relative_tolerance,
+                      GaussNewtonResult* result, GaussNewtonCache* cache, uint64_t structure_key,
+                      std::vector<double>* factor_chi2, Linearization* final_lin) {
+  if (final_lin != nullptr) final_lin->size = -1;
   CHECK_EQ(problem.poses.size(), problem.held.size());
   std::vector<int> free_index;
   const int num_free = NumberFree(problem, &free_index);
@@ -250,18 +332,48 @@ Status GaussNewton(const LocalProblem& problem, int max_iterations, double relat
   const int a = AmbientSize(problem.kind);
   *result = GaussNewtonResult();
   if (num_free == 0 || max_iterations == 0) {
+    if (factor_chi2 != nullptr) {
+      factor_chi2->resize(problem.factors.size());
+      for (size_t f = 0; f < problem.factors.size(); ++f) {
+        (*factor_chi2)[f] = LocalFactorChi2(problem, static_cast<int>(f));
+      }
+    }
     result->initial_chi2 = result->final_chi2 = LocalChi2(problem);
     return Status::Ok();
   }
+  // Sparse: the Hessian's pattern and symbolic analysis are built once per run, or once per
+  // structure with a cache.
+  std::vector<int> local_slots;
+  SparseLLT local_llt;
+  bool analyzed = false;
   Linearization lin;
-  std::vector<int> slots;  // sparse: the Hessian's pattern is built once per run
+  lin.per_factor = factor_chi2 != nullptr;
+  GaussNewtonCache::State* state = nullptr;
+  if (cache != nullptr) {
+    if (cache->state == nullptr) cache->state = std::make_unique<GaussNewtonCache::State>();
+    state = cache->state.get();
+    if (state->size == num_free * t && state->key == structure_key && state->factors == problem.factors.size() &&
+        !state->slots.empty()) {
+      lin.sparse_h = state->pattern;  // Linearize refills its values through the slots
+      analyzed = true;
+    } else {
+      state->size = -1;  // rebuilt below
+      state->slots.clear();
+    }
+  }
+  std::vector<int>& slots = state != nullptr ? state->slots : local_slots;
+  SparseLLT& sparse_llt = state != nullptr ? state->llt : local_llt;
   CAIRN_RETURN_IF_ERROR(Linearize(problem, free_index, num_free, &lin, &slots));
+  if (state != nullptr && state->size < 0 && !lin.dense) {
+    state->key = structure_key;
+    state->size = num_free * t;
+    state->factors = problem.factors.size();
+    state->pattern = lin.sparse_h;
+  }
   result->initial_chi2 = lin.chi2;
   double chi2 = lin.chi2;
   Linearization next = lin;  // same pattern; the two swap on every accepted step
   std::vector<double> saved(problem.poses.size() * a);
-  SparseLLT sparse_llt;
-  bool analyzed = false;
   // Gauss-Newton first; a step that fails or raises chi2 is undone and retried with Marquardt
   // damping (lambda * diag(H), lambda 1e-4 then x10, up to kMaxRetries times), which lands on
   // gradient-descent-like steps from a poor start (the top level after a 3D loop closure).
@@ -313,7 +425,47 @@ Status GaussNewton(const LocalProblem& problem, int max_iterations, double relat
     if (decrease <= relative_tolerance * std::max(chi2, 1e-300)) break;
   }
   result->final_chi2 = chi2;
+  if (factor_chi2 != nullptr) *factor_chi2 = lin.factor_chi2;  // lin: the accepted estimates
+  if (final_lin != nullptr) *final_lin = std::move(lin);
   return Status::Ok();
+}
+
+// The marginal covariance block of `variable` (free, numbered by free_index) from `lin`.
+Status MarginalFromLinearization(const Linearization& lin, const std::vector<int>& free_index, int variable,
+                                 int t, SparseLLT* sparse_llt, bool* analyzed, Eigen::MatrixXd* covariance) {
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(lin.size, t);
+  rhs.middleRows(free_index[variable] * t, t).setIdentity();
+  Eigen::MatrixXd x;
+  CAIRN_RETURN_IF_ERROR(SolveNormal(lin, rhs, &x, sparse_llt, analyzed));
+  const Eigen::MatrixXd block = x.middleRows(free_index[variable] * t, t);
+  *covariance = 0.5 * (block + block.transpose());
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status GaussNewton(const LocalProblem& problem, int max_iterations, double relative_tolerance,
+                   GaussNewtonResult* result, GaussNewtonCache* cache, uint64_t structure_key,
+                   std::vector<double>* factor_chi2) {
+  return RunGaussNewton(problem, max_iterations, relative_tolerance, result, cache, structure_key, factor_chi2,
+                        nullptr);
+}
+
+Status GaussNewtonWithMarginal(const LocalProblem& problem, int max_iterations, double relative_tolerance,
+                               int variable, GaussNewtonResult* result, Eigen::MatrixXd* covariance) {
+  CHECK(!problem.held[variable]);
+  GaussNewtonCache cache;  // the run's sparse analysis, reused for the marginal
+  Linearization lin;
+  CAIRN_RETURN_IF_ERROR(
+      RunGaussNewton(problem, max_iterations, relative_tolerance, result, &cache, 0, nullptr, &lin));
+  if (lin.size < 0) return LocalMarginalCovariance(problem, variable, covariance);
+  std::vector<int> free_index;
+  NumberFree(problem, &free_index);
+  const bool sparse_analyzed = !lin.dense && cache.state != nullptr && cache.state->size == lin.size;
+  bool analyzed = sparse_analyzed;
+  return MarginalFromLinearization(lin, free_index, variable, TangentSize(problem.kind),
+                                   sparse_analyzed ? &cache.state->llt : nullptr, sparse_analyzed ? &analyzed : nullptr,
+                                   covariance);
 }
 
 Status LocalMarginalCovariance(const LocalProblem& problem, int variable, Eigen::MatrixXd* covariance) {
@@ -323,13 +475,7 @@ Status LocalMarginalCovariance(const LocalProblem& problem, int variable, Eigen:
   const int t = TangentSize(problem.kind);
   Linearization lin;
   CAIRN_RETURN_IF_ERROR(Linearize(problem, free_index, num_free, &lin));
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(lin.size, t);
-  rhs.middleRows(free_index[variable] * t, t).setIdentity();
-  Eigen::MatrixXd x;
-  CAIRN_RETURN_IF_ERROR(SolveNormal(lin, rhs, &x));
-  const Eigen::MatrixXd block = x.middleRows(free_index[variable] * t, t);
-  *covariance = 0.5 * (block + block.transpose());
-  return Status::Ok();
+  return MarginalFromLinearization(lin, free_index, variable, t, nullptr, nullptr, covariance);
 }
 
 Status TangentJacobian(VertexKind kind, const ceres::CostFunction& cost,
