@@ -10,6 +10,7 @@
 // it is, so poses compare directly. Each row prints V, E, L, the total loop length, the stored
 // entries of C H^-1 C^T (the Lagrange method's reduced system), iterations, seconds, chi2 of
 // both, their relative difference, the largest pose difference and the largest loop error.
+// Graphs whose solve takes under a second are solved --repetitions times; the fastest counts.
 //
 //   cairn_bench_cycle --data_dir=../shared/datasets --json=cycle.json
 #include <algorithm>
@@ -52,6 +53,10 @@ DEFINE_int64(scaling_vertex_max_poses, 200000,
              "scaling graphs above this many poses run cycle space only (vertex space took > 12 min at 1M)");
 DEFINE_string(scaling_methods, "lagrange", "cycle-space methods of the scaling series");
 DEFINE_int32(max_iterations, 100, "iterations of either solver");
+DEFINE_int32(repetitions, 3,
+             "solves of each solver on graphs whose first solve took under --repeat_below_seconds; the fastest "
+             "counts (small graphs take milliseconds, where one run is mostly noise)");
+DEFINE_double(repeat_below_seconds, 1.0, "see --repetitions");
 DEFINE_string(json, "", "write the rows as a JSON array to this path");
 DEFINE_double(sim_rotation_sigma, 0.002,
               "simulated graphs' rotation noise (rad per axis); scan-matched odometry like the paper's ladar. "
@@ -193,7 +198,14 @@ cairn::Status RunGraph(const std::string& name, const std::string& series, const
   Row base;
   base.name = name;
   base.series = series;
-  if (vertex) CAIRN_RETURN_IF_ERROR(RunVertex(graph, &base, &vertex_result));
+  if (vertex) {
+    CAIRN_RETURN_IF_ERROR(RunVertex(graph, &base, &vertex_result));
+    for (int r = 1; r < FLAGS_repetitions && base.vertex_seconds + base.chordal_seconds < FLAGS_repeat_below_seconds; ++r) {
+      Row again = base;
+      CAIRN_RETURN_IF_ERROR(RunVertex(graph, &again, &vertex_result));
+      if (again.vertex_seconds + again.chordal_seconds < base.vertex_seconds + base.chordal_seconds) base = again;
+    }
+  }
   for (const std::string& method : methods) {
     for (const std::string& basis : bases) {
       Row row = base;
@@ -204,7 +216,12 @@ cairn::Status RunGraph(const std::string& name, const std::string& series, const
       row.edges = static_cast<int>(graph.factors().size());
       row.loops = row.edges - row.vertices + static_cast<int>(graph.ConnectedComponents().size());
       if (method == "augmented_lagrangian" && row.loops > FLAGS_al_max_loops) continue;
-      const cairn::Status status = RunCycle(graph, method, basis, &row, &cycle_result);
+      cairn::Status status = RunCycle(graph, method, basis, &row, &cycle_result);
+      for (int r = 1; status.ok() && r < FLAGS_repetitions && row.cycle_seconds < FLAGS_repeat_below_seconds; ++r) {
+        Row again = row;
+        status = RunCycle(graph, method, basis, &again, &cycle_result);
+        if (status.ok() && again.cycle_seconds < row.cycle_seconds) row = again;
+      }
       if (status.code() == cairn::Status::Code::kFailedPrecondition) {
         row.note = status.message();
         std::printf("| %s | %s | %s | %d | %d | %d | not run: %s |\n", name.c_str(), method.c_str(), basis.c_str(),
