@@ -5,7 +5,11 @@
 // the full, optimized level-0 problem (PoseHierarchy::ComputeConsistencyReport): the probability
 // mass of the full marginal outside the coarse 3-sigma ellipsoid (the coarse map overconfident)
 // and the fraction of the coarse 3-sigma ellipsoid outside the full one (too conservative),
-// averaged over the nodes, next to the paper's numbers.
+// averaged over the nodes, next to the paper's numbers. Each side's marginals are linearized at
+// its own optimum (the report optimizes copies of level 0 and of the coarse level). With
+// --final_pass the table is measured again after PoseHierarchy::OptimizeLevel0 (level 0 at the
+// optimum, coarse factors recomputed from it; --summarize_optimum picks how, see
+// HierarchyOptions::final_pass_summarizes_optimum).
 //
 //   cairn_bench_consistency --data_dir=../shared/datasets
 //       --datasets=intel,w10000,parking-garage,sphere_mednoise --json=consistency.json
@@ -36,6 +40,9 @@ DEFINE_string(datasets, "intel,w10000,parking-garage,sphere_mednoise", "comma-se
 DEFINE_int32(levels, cairn::HierarchyOptions().levels, "hierarchy levels including level 0");
 DEFINE_int32(samples, cairn::HierarchyOptions().consistency_samples, "Monte Carlo samples per node");
 DEFINE_string(json, "", "write the rows as a JSON array to this path");
+DEFINE_bool(final_pass, true, "also measure after the final level-0 pass (PoseHierarchy::OptimizeLevel0)");
+DEFINE_bool(summarize_optimum, cairn::HierarchyOptions().final_pass_summarizes_optimum,
+            "the final pass linearizes coarse factors at the optimum (false: HOG-Man's union iterations)");
 
 namespace {
 
@@ -58,11 +65,15 @@ const std::map<std::string, PaperRow>& PaperTable() {
 
 struct Row {
   std::string dataset;
+  std::string stage;  // "build" (after PoseHierarchy::Build) or "final" (after OptimizeLevel0)
   int level = 0, nodes = 0, entries = 0;
   double full_outside_coarse = 0, coarse_outside_full = 0;  // fractions
   double max_full_outside_coarse = 0;
-  double full_chi2 = 0, seconds = 0;
+  double full_chi2 = 0, coarse_chi2_at_estimate = 0, coarse_chi2 = 0, seconds = 0;
 };
+
+cairn::Status ReportLevels(const std::string& name, const char* stage, const cairn::PoseHierarchy& hierarchy,
+                           std::vector<Row>* rows);
 
 cairn::Status RunDataset(const cairn::internal::DatasetFile& file, const cairn::FactorRegistry& registry,
                          std::vector<Row>* rows) {
@@ -72,18 +83,28 @@ cairn::Status RunDataset(const cairn::internal::DatasetFile& file, const cairn::
   cairn::HierarchyOptions options;
   options.levels = FLAGS_levels;
   options.consistency_samples = FLAGS_samples;
+  options.final_pass_summarizes_optimum = FLAGS_summarize_optimum;
   CAIRN_RETURN_IF_ERROR(options.Validate());
   std::unique_ptr<cairn::PoseHierarchy> hierarchy;
   CAIRN_RETURN_IF_ERROR(cairn::PoseHierarchy::Create(options, graph.vertices().front().kind, &registry, &hierarchy));
   CAIRN_RETURN_IF_ERROR(hierarchy->Build(graph, nullptr));
-  for (int level = 1; level < hierarchy->num_levels(); ++level) {
+  CAIRN_RETURN_IF_ERROR(ReportLevels(file.name, "build", *hierarchy, rows));
+  if (!FLAGS_final_pass) return cairn::Status::Ok();
+  CAIRN_RETURN_IF_ERROR(hierarchy->OptimizeLevel0(cairn::OptimizerOptions(), nullptr));
+  return ReportLevels(file.name, "final", *hierarchy, rows);
+}
+
+cairn::Status ReportLevels(const std::string& name, const char* stage, const cairn::PoseHierarchy& hierarchy,
+                           std::vector<Row>* rows) {
+  for (int level = 1; level < hierarchy.num_levels(); ++level) {
     const auto start = std::chrono::steady_clock::now();
     cairn::ConsistencyReport report;
-    CAIRN_RETURN_IF_ERROR(hierarchy->ComputeConsistencyReport(level, cairn::OptimizerOptions(), &report));
+    CAIRN_RETURN_IF_ERROR(hierarchy.ComputeConsistencyReport(level, cairn::OptimizerOptions(), &report));
     Row row;
-    row.dataset = file.name;
+    row.dataset = name;
+    row.stage = stage;
     row.level = level;
-    row.nodes = hierarchy->num_nodes(level);
+    row.nodes = hierarchy.num_nodes(level);
     row.entries = static_cast<int>(report.entries.size());
     row.full_outside_coarse = report.mean_full_mass_outside_coarse;
     row.coarse_outside_full = report.mean_coarse_volume_outside_full;
@@ -91,16 +112,18 @@ cairn::Status RunDataset(const cairn::internal::DatasetFile& file, const cairn::
       row.max_full_outside_coarse = std::max(row.max_full_outside_coarse, entry.full_mass_outside_coarse);
     }
     row.full_chi2 = report.full_chi2;
+    row.coarse_chi2_at_estimate = report.coarse_chi2_at_estimate;
+    row.coarse_chi2 = report.coarse_chi2;
     row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const auto paper = PaperTable().find(file.name);
+    const auto paper = PaperTable().find(name);
     char paper_text[96] = "-";
     if (paper != PaperTable().end()) {
       std::snprintf(paper_text, sizeof(paper_text), "%.2f%% / %.2f%% (%s)", paper->second.full_outside_coarse,
                     paper->second.coarse_outside_full, paper->second.name);
     }
-    std::printf("| %s | %d | %d | %.2f%% | %.2f%% | %.2f%% | %s | %.1f |\n", row.dataset.c_str(), level,
-                row.nodes, 100 * row.full_outside_coarse, 100 * row.coarse_outside_full,
-                100 * row.max_full_outside_coarse, paper_text, row.seconds);
+    std::printf("| %s | %s | %d | %d | %.6g -> %.6g | %.2f%% | %.2f%% | %.2f%% | %s | %.1f |\n", row.dataset.c_str(),
+                stage, level, row.nodes, row.coarse_chi2_at_estimate, row.coarse_chi2, 100 * row.full_outside_coarse,
+                100 * row.coarse_outside_full, 100 * row.max_full_outside_coarse, paper_text, row.seconds);
     std::fflush(stdout);
     rows->push_back(row);
   }
@@ -113,6 +136,7 @@ std::string RowsAsJson(const std::vector<Row>& rows) {
     const Row& row = rows[i];
     cairn::JsonObject json;
     json.Add("dataset", row.dataset)
+        .Add("stage", row.stage)
         .Add("level", row.level)
         .Add("nodes", row.nodes)
         .Add("compared_nodes", row.entries)
@@ -120,6 +144,8 @@ std::string RowsAsJson(const std::vector<Row>& rows) {
         .Add("coarse_volume_outside_full", row.coarse_outside_full)
         .Add("max_full_mass_outside_coarse", row.max_full_outside_coarse)
         .Add("full_chi2", row.full_chi2)
+        .Add("coarse_chi2_at_estimate", row.coarse_chi2_at_estimate)
+        .Add("coarse_chi2", row.coarse_chi2)
         .Add("seconds", row.seconds);
     const auto paper = PaperTable().find(row.dataset);
     if (paper != PaperTable().end()) {
@@ -152,9 +178,10 @@ int main(int argc, char** argv) {
     status = cairn::internal::FindDatasets(FLAGS_data_dir, cairn::internal::SplitDatasetNames(FLAGS_datasets), &files);
   }
   if (!status.ok()) return fail(status);
-  std::printf("| dataset | level | nodes | full marginal outside coarse 3-sigma (mean) | coarse 3-sigma outside "
-              "full (mean) | full outside coarse (max node) | paper Table I | s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::printf("| dataset | stage | level | nodes | coarse chi2 (estimate -> optimum) | full marginal outside coarse "
+              "3-sigma (mean) | coarse 3-sigma outside full (mean) | full outside coarse (max node) | paper Table I "
+              "| s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<Row> rows;
   for (const auto& file : files) {
     if (file.path.empty()) return fail(cairn::Status::NotFound(file.name + ": no such dataset in " + FLAGS_data_dir));

@@ -70,7 +70,7 @@ Status MakeSubProblem(const PoseGraph& graph, const std::vector<VertexId>& verti
 Status ComputeCoarseEdge(const PoseGraph& graph, const std::vector<VertexId>& vertices, VertexId from,
                          VertexId to, int iterations, Factor* edge) {
   if (from == to) return Status::InvalidArgument("a coarse edge needs two vertices, got " + std::to_string(from) + " twice");
-  if (iterations < 1) return Status::InvalidArgument("iterations must be >= 1");
+  if (iterations < 0) return Status::InvalidArgument("iterations must be >= 0");
   SubProblem sub;
   CAIRN_RETURN_IF_ERROR(MakeSubProblem(graph, vertices, /*with_absolute=*/false, &sub));
   auto f = sub.index.find(from);
@@ -86,7 +86,7 @@ Status ComputeCoarseEdge(const PoseGraph& graph, const std::vector<VertexId>& ve
 
 Status ComputeCoarsePrior(const PoseGraph& graph, const std::vector<VertexId>& vertices,
                           VertexId representative, int iterations, Factor* prior) {
-  if (iterations < 1) return Status::InvalidArgument("iterations must be >= 1");
+  if (iterations < 0) return Status::InvalidArgument("iterations must be >= 0");
   SubProblem sub;
   CAIRN_RETURN_IF_ERROR(MakeSubProblem(graph, vertices, /*with_absolute=*/true, &sub));
   auto r = sub.index.find(representative);

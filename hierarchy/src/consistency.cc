@@ -104,6 +104,15 @@ Status CompareWithFullProblem(const PoseGraph& full_in, const PoseGraph& coarse_
     return full_options.Validate();
   }
   CAIRN_RETURN_IF_ERROR(Optimize(&full, full_options, &summary).WithPrefix("full problem"));
+  // Marginals are blocks of the inverse Hessian at an optimum: the coarse graph is optimized too
+  // (from the hierarchy's estimate), so both sides are linearized at their own optimum.
+  double coarse_chi2_at_estimate = 0.0, coarse_chi2 = 0.0;
+  if (!coarse.factors().empty()) {
+    OptimizerSummary coarse_summary;
+    CAIRN_RETURN_IF_ERROR(Optimize(&coarse, full_options, &coarse_summary).WithPrefix("coarse problem"));
+    coarse_chi2_at_estimate = coarse_summary.initial_chi2;
+    coarse_chi2 = coarse_summary.final_chi2;
+  }
   std::vector<VertexId> ids;
   for (size_t i = 0; i < coarse.vertices().size(); ++i) {
     const VertexId id = coarse.vertices()[i].id;
@@ -112,6 +121,8 @@ Status CompareWithFullProblem(const PoseGraph& full_in, const PoseGraph& coarse_
   ConsistencyReport out;
   out.level = level;
   out.full_chi2 = summary.final_chi2;
+  out.coarse_chi2_at_estimate = coarse_chi2_at_estimate;
+  out.coarse_chi2 = coarse_chi2;
   if (!ids.empty()) {
     std::vector<VertexCovariance> full_cov, coarse_cov;
     CAIRN_RETURN_IF_ERROR(ComputeMarginalCovariances(full, ids, &full_cov).WithPrefix("full marginals"));

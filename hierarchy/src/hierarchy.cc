@@ -211,7 +211,7 @@ struct PoseHierarchy::Impl {
     for (const auto& [a, b] : dirty) {
       Factor factor;
       std::unique_ptr<ceres::CostFunction> cost;
-      const Status status = ComputePair(k, a, b, &factor, &cost);
+      const Status status = ComputePair(k, a, b, options.coarse_edge_iterations, &factor, &cost);
       if (!status.ok()) {
         VLOG(1) << "level " << k + 1 << ": no coarse factor " << up.nodes[a].id << "-" << up.nodes[b].id
                 << ": " << status.message();
@@ -242,8 +242,10 @@ struct PoseHierarchy::Impl {
   }
 
   // The coarse edge (a != b) or coarse prior (a == b) between level-(k+1) nodes a and b, from
-  // their members at level k.
-  Status ComputePair(int k, int a, int b, Factor* factor, std::unique_ptr<ceres::CostFunction>* cost) {
+  // their members at level k, after `iterations` Gauss-Newton steps on their union (0: linearized
+  // at the level-k estimates, the mean their relative pose).
+  Status ComputePair(int k, int a, int b, int iterations, Factor* factor,
+                     std::unique_ptr<ceres::CostFunction>* cost) {
     Level& low = levels[k];
     const Level& up = levels[k + 1];
     const bool prior = a == b;
@@ -294,15 +296,14 @@ struct PoseHierarchy::Impl {
       }
       const int rep = static_cast<int>(std::find(members.begin(), members.end(), up.nodes[a].representative) -
                                        members.begin());
-      return internal::SolveCoarsePrior(&problem, rep, up.nodes[a].id, options.coarse_edge_iterations,
-                                        *registry, factor, cost);
+      return internal::SolveCoarsePrior(&problem, rep, up.nodes[a].id, iterations, *registry, factor, cost);
     }
     const int from = static_cast<int>(std::find(members.begin(), members.end(), up.nodes[a].representative) -
                                       members.begin());
     const int to = static_cast<int>(std::find(members.begin(), members.end(), up.nodes[b].representative) -
                                     members.begin());
-    return internal::SolveCoarseEdge(&problem, from, to, up.nodes[a].id, up.nodes[b].id,
-                                     options.coarse_edge_iterations, *registry, factor, cost);
+    return internal::SolveCoarseEdge(&problem, from, to, up.nodes[a].id, up.nodes[b].id, iterations, *registry,
+                                     factor, cost);
   }
 
   // Applies the queued level-0 insertions up the levels.
@@ -563,15 +564,32 @@ struct PoseHierarchy::Impl {
     ++version;
   }
 
-  // Puts every coarse node on its representative and recomputes every coarse factor, bottom up.
-  void RecomputeAll(HierarchyStepStats* stats) {
+  // One more Build round: coarse factors recomputed from the unions of the current (refined)
+  // level 0, the top level optimized, and every level below refined as a whole against its
+  // parents (representatives held at their coarse poses), top down.
+  Status Relinearize(HierarchyStepStats* stats) {
+    RecomputeAll(options.coarse_edge_iterations, stats);
+    CAIRN_RETURN_IF_ERROR(OptimizeTop(options.build_top_level_iterations, /*force=*/true, stats));
+    for (int k = top() - 1; k >= 0; --k) {
+      std::vector<int> all(levels[k].nodes.size());
+      std::iota(all.begin(), all.end(), 0);
+      std::vector<int> changed;
+      CAIRN_RETURN_IF_ERROR(RefineRegion(k, all, /*radius=*/0, options.build_top_level_iterations, &changed, stats)
+                                .WithPrefix("level " + std::to_string(k)));
+    }
+    return Status::Ok();
+  }
+
+  // Puts every coarse node on its representative and recomputes every coarse factor, bottom up,
+  // with `iterations` Gauss-Newton steps per union (see ComputePair).
+  void RecomputeAll(int iterations, HierarchyStepStats* stats) {
     for (int k = 0; k < top(); ++k) {
       Level& up = levels[k + 1];
       for (Node& node : up.nodes) node.pose = levels[k].nodes[node.representative].pose;
       for (auto& [pair, e] : up.pair_edge) {
         Factor factor;
         std::unique_ptr<ceres::CostFunction> cost;
-        if (!ComputePair(k, pair.first, pair.second, &factor, &cost).ok()) continue;
+        if (!ComputePair(k, pair.first, pair.second, iterations, &factor, &cost).ok()) continue;
         up.edges[e].factor = std::move(factor);
         up.edges[e].cost = std::move(cost);
         ++stats->coarse_edges_recomputed;
@@ -687,6 +705,9 @@ Status PoseHierarchy::Build(const PoseGraph& graph, HierarchyStepStats* stats) {
   std::vector<int> all(impl_->levels[0].nodes.size());
   std::iota(all.begin(), all.end(), 0);
   impl_->Propagate(all, /*refine=*/true, /*seed_budget=*/0, &local);
+  for (int round = 1; round < impl_->options.build_rounds; ++round) {
+    CAIRN_RETURN_IF_ERROR(impl_->Relinearize(&local));
+  }
   local.seconds = Seconds(start);
   if (stats != nullptr) *stats = local;
   return Status::Ok();
@@ -737,7 +758,7 @@ Status PoseHierarchy::OptimizeLevel0(const OptimizerOptions& options, OptimizerS
   CAIRN_RETURN_IF_ERROR(Optimize(&impl.graph0, options, summary != nullptr ? summary : &local_summary));
   for (Node& node : impl.levels[0].nodes) node.pose = impl.graph0.FindVertex(node.id)->estimate;
   HierarchyStepStats stats;
-  impl.RecomputeAll(&stats);
+  impl.RecomputeAll(impl.options.final_pass_summarizes_optimum ? 0 : impl.options.coarse_edge_iterations, &stats);
   return Status::Ok();
 }
 

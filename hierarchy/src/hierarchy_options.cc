@@ -39,6 +39,9 @@ Status HierarchyOptions::Validate() const {
   if (online_refine_radius < 0 || online_refine_iterations < 0) {
     return Status::InvalidArgument("online_refine_radius and online_refine_iterations must be >= 0");
   }
+  if (build_rounds < 1) {
+    return Status::InvalidArgument("build_rounds must be >= 1, got " + std::to_string(build_rounds));
+  }
   if (online_refine_max_seeds < 0) {
     return Status::InvalidArgument("online_refine_max_seeds must be >= 0");
   }

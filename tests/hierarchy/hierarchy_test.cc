@@ -3,10 +3,12 @@
 #include <cmath>
 #include <random>
 
+#include "cairn/core/covariance.h"
 #include "cairn/core/optimizer.h"
 #include "cairn/core/pose.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/position_prior.h"
+#include "cairn/factors/relative_pose_se3.h"
 #include "hierarchy/hierarchy_test_util.h"
 
 namespace cairn::testing {
@@ -253,6 +255,126 @@ TEST(HierarchyConsistency, ACoarseChainIsExactlyAsUncertainAsTheFullOne) {
   EXPECT_LT(report.mean_coarse_volume_outside_full, 0.002);
 }
 
+// A 3D chain 0..n-1 with random orientations and random informations, exact measurements (the
+// estimates are the optimum).
+PoseGraph Se3Chain(int n, uint32_t seed) {
+  PoseGraph graph(&BuiltinRegistry());
+  std::mt19937 rng(seed);
+  SE3 pose(Eigen::Vector3d(1, -2, 0.5), RandomQuaternion(&rng));
+  const SE3 step(Eigen::Vector3d(1.0, 0.3, -0.2),
+                 Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.3, -0.5, 1.0).normalized())));
+  for (int i = 0; i < n; ++i) {
+    double x[7];
+    pose.ToArray(x);
+    EXPECT_TRUE(graph.AddVertex(i, VertexKind::kSE3, x).ok());
+    if (i > 0) {
+      Factor f;
+      f.tag = kRelativePoseSE3Tag;
+      f.vertices = {i - 1, i};
+      f.measurement.resize(7);
+      step.ToArray(f.measurement.data());
+      f.information = RandomInformation(6, &rng, 20.0);
+      EXPECT_TRUE(graph.AddFactor(f).ok());
+    }
+    pose = pose * step;
+  }
+  return graph;
+}
+
+TEST(HierarchyConsistency, A3dCoarseChainHasExactlyTheFullMarginals) {
+  // Known answer for the tangent conventions: on a tree each coarse edge composes the chain
+  // between two representatives once, so its coarse marginals (world-frame translation and
+  // rotation vector, from the coarse graph's EDGE_SE3:QUAT factors) must equal the full ones.
+  const PoseGraph graph = Se3Chain(13, 7);
+  HierarchyOptions options;
+  options.levels = 3;
+  auto hierarchy = MakeHierarchy(VertexKind::kSE3, options);
+  ASSERT_TRUE(hierarchy->Build(graph, nullptr).ok());
+  for (int k = 1; k < 3; ++k) {
+    std::vector<VertexId> ids;
+    for (const Vertex& v : hierarchy->level(k).vertices()) {
+      if (v.id != 0) ids.push_back(v.id);  // 0 is the gauge on every level
+    }
+    ASSERT_GE(ids.size(), 1u);
+    std::vector<VertexCovariance> coarse, full;
+    ASSERT_TRUE(hierarchy->ComputeLevelCovariances(k, ids, &coarse).ok());
+    ASSERT_TRUE(ComputeMarginalCovariances(graph, ids, &full).ok());
+    for (size_t i = 0; i < ids.size(); ++i) {
+      EXPECT_LT((coarse[i].covariance - full[i].covariance).norm(), 1e-6 * full[i].covariance.norm())
+          << "level " << k << " node " << ids[i] << "\ncoarse\n" << coarse[i].covariance << "\nfull\n"
+          << full[i].covariance;
+    }
+  }
+}
+
+TEST(HierarchyConsistency, TheFinalPassLeavesEveryCoarseLevelAtItsOptimum) {
+  // Noisy 3D loops: after OptimizeLevel0 every coarse level summarizes the optimized level 0
+  // (factors linearized there, means its relative poses), so it has no residual and its own
+  // optimum is where it is; HOG-Man's recomputation (union iterations) leaves a residual.
+  SimulationOptions sim;
+  sim.world = World::kSphere;
+  sim.pose_count = 120;
+  sim.seed = 11;
+  sim.rotation_sigma = 0.05;
+  sim.translation_sigma = 0.2;
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(Simulate(sim, &graph, nullptr).ok());
+  for (const bool summarize : {true, false}) {
+    HierarchyOptions options;
+    options.final_pass_summarizes_optimum = summarize;
+    auto hierarchy = MakeHierarchy(VertexKind::kSE3, options);
+    ASSERT_TRUE(hierarchy->Build(graph, nullptr).ok());
+    OptimizerSummary summary;
+    ASSERT_TRUE(hierarchy->OptimizeLevel0(OptimizerOptions(), &summary).ok());
+    ASSERT_GT(summary.final_chi2, 1.0);
+    for (int k = 1; k < hierarchy->num_levels(); ++k) {
+      double chi2 = 0.0;
+      ASSERT_TRUE(ComputeChi2(hierarchy->level(k), &chi2).ok());
+      if (summarize) {
+        EXPECT_LT(chi2, 1e-9 * summary.final_chi2) << "level " << k;
+        PoseGraph copy = hierarchy->level(k);
+        OptimizerSummary coarse;
+        ASSERT_TRUE(Optimize(&copy, OptimizerOptions(), &coarse).ok());
+        EXPECT_LT(coarse.initial_chi2 - coarse.final_chi2, 1e-9 * summary.final_chi2) << "level " << k;
+      } else if (k == 1) {
+        EXPECT_GT(chi2, 1e-3 * summary.final_chi2);
+      }
+    }
+  }
+}
+
+TEST(HierarchyBuild, MoreRoundsBringLevel0AndTheTopLevelToTheirOptimum) {
+  // Noisy 3D loops from odometry-composed estimates: each further round recomputes the coarse
+  // factors from the refined level 0, so level 0 ends closer to the batch optimum; the top level
+  // is at its own optimum after every round.
+  SimulationOptions sim;
+  sim.world = World::kSphere;
+  sim.pose_count = 200;
+  sim.seed = 5;
+  sim.rotation_sigma = 0.05;
+  sim.translation_sigma = 0.2;
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(Simulate(sim, &graph, nullptr).ok());
+  const double batch = BatchChi2(graph);
+  std::vector<double> level0_chi2;
+  for (const int rounds : {1, 3}) {
+    HierarchyOptions options;
+    options.build_rounds = rounds;
+    auto hierarchy = MakeHierarchy(VertexKind::kSE3, options);
+    ASSERT_TRUE(hierarchy->Build(graph, nullptr).ok());
+    double chi2 = 0.0;
+    ASSERT_TRUE(ComputeChi2(hierarchy->level(0), &chi2).ok());
+    level0_chi2.push_back(chi2);
+    PoseGraph top = hierarchy->level(hierarchy->num_levels() - 1);
+    OptimizerSummary summary;
+    ASSERT_TRUE(Optimize(&top, OptimizerOptions(), &summary).ok());
+    EXPECT_LT(summary.initial_chi2 - summary.final_chi2, 1e-3 * summary.final_chi2 + 1e-9) << rounds << " rounds";
+  }
+  // Measured: batch 1077, level 0 after 1 round 24132, after 3 rounds 1331.
+  EXPECT_LT(level0_chi2[1], 0.5 * level0_chi2[0]);
+  EXPECT_LT(level0_chi2[1], 2.0 * batch);
+}
+
 TEST(HierarchyConsistency, WithLoopsEntriesAreProbabilitiesAndReproducible) {
   const PoseGraph graph = SimulatedGraph2(World::kManhattan, 150, 2);
   HierarchyOptions options;
@@ -273,6 +395,13 @@ TEST(HierarchyConsistency, WithLoopsEntriesAreProbabilitiesAndReproducible) {
   EXPECT_EQ(again.mean_full_mass_outside_coarse, report.mean_full_mass_outside_coarse);  // fixed seed
   EXPECT_EQ(again.mean_coarse_volume_outside_full, report.mean_coarse_volume_outside_full);
   EXPECT_NEAR(report.full_chi2, BatchChi2(graph), 1e-6 * BatchChi2(graph));
+  // The coarse side is linearized at the coarse level's optimum (a copy optimized from the
+  // hierarchy's estimate).
+  EXPECT_LE(report.coarse_chi2, report.coarse_chi2_at_estimate);
+  PoseGraph coarse = hierarchy->level(2);
+  OptimizerSummary summary;
+  ASSERT_TRUE(Optimize(&coarse, OptimizerOptions(), &summary).ok());
+  EXPECT_NEAR(report.coarse_chi2, summary.final_chi2, 1e-6 * summary.final_chi2 + 1e-9);
 }
 
 TEST(HierarchyRefine, RefineAroundImprovesTheRegionAndHoldsRepresentatives) {

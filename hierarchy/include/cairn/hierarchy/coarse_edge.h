@@ -11,7 +11,8 @@ namespace cairn {
 
 // A coarse edge (HOG-Man, item 2): the sub-problem made of `vertices` of `graph` and every
 // non-absolute factor whose vertices all lie in `vertices` is optimized by `iterations`
-// Gauss-Newton steps from the graph's estimates, with `from` held constant (the paper holds it at
+// Gauss-Newton steps from the graph's estimates (0: none, the edge linearizes the sub-problem at
+// the graph's estimates), with `from` held constant (the paper holds it at
 // the origin; holding it at its estimate is the same problem moved rigidly). Then
 //   measurement = from^-1 * to                      (the optimized relative pose)
 //   information = inverse of to's marginal covariance, mapped into the error coordinates of

@@ -37,7 +37,7 @@ struct GroupMembership {
 };
 
 // Item 6: for one representative, its marginal covariance from the coarse level only vs. from the
-// full level-0 problem (both at their own estimates, same gauge vertex).
+// full level-0 problem (each linearized at its own optimum, same gauge vertex).
 struct ConsistencyEntry {
   VertexId id = 0;  // the representative (its id is the coarse node's id)
   // Probability mass of N(0, full) outside the coarse 3-sigma ellipsoid (coarse overconfident).
@@ -57,6 +57,10 @@ struct ConsistencyReport {
   double mean_full_mass_outside_coarse = 0.0;
   double mean_coarse_volume_outside_full = 0.0;
   double full_chi2 = 0.0;  // chi2 of the optimized level-0 copy the full marginals came from
+  // chi2 of the coarse level at the hierarchy's estimate, and of the optimized coarse copy the
+  // coarse marginals came from.
+  double coarse_chi2_at_estimate = 0.0;
+  double coarse_chi2 = 0.0;
 };
 
 // The HOG-Man hierarchy manager (Grisetti, Kuemmerle, Stachniss, Frese, Hertzberg, ICRA 2010).
@@ -105,7 +109,9 @@ class PoseHierarchy {
   // Batch: inserts every vertex of `graph` (ascending id, each with its factors to earlier
   // vertices) into an empty hierarchy, then optimizes the top level (build_top_level_iterations),
   // propagates corrections down and refines every level against its parents (one top-down sweep
-  // of online_refine_iterations). FIX'd vertices stay fixed in OptimizeLevel0.
+  // of online_refine_iterations); then build_rounds - 1 more rounds, each recomputing every
+  // coarse factor from the refined level 0, optimizing the top level and refining every level
+  // below as a whole against its parents. FIX'd vertices stay fixed in OptimizeLevel0.
   Status Build(const PoseGraph& graph, HierarchyStepStats* stats);
 
   // Item 4 on its own: compares every coarse node with its representative one level down, top
@@ -118,8 +124,10 @@ class PoseHierarchy {
   Status RefineAround(VertexId id, int radius, HierarchyStepStats* stats);
 
   // Final full pass: optimizes level 0 as a whole with cairn::Optimize (`options`), then
-  // recomputes every coarse edge and puts every coarse node on its representative. A level 0
-  // without factors (a single vertex) is left as it is. `summary` may be null.
+  // puts every coarse node on its representative and recomputes every coarse factor, bottom up
+  // (linearized at the optimum, or by HOG-Man's union iterations:
+  // HierarchyOptions::final_pass_summarizes_optimum). A level 0 without factors (a single
+  // vertex) is left as it is. `summary` may be null.
   Status OptimizeLevel0(const OptimizerOptions& options, OptimizerSummary* summary);
 
   // Sets a node's pose at `level` (e.g. a relocalized coarse node) without propagating.
@@ -147,8 +155,8 @@ class PoseHierarchy {
   Status ComputeLevelCovariances(int k, const std::vector<VertexId>& ids,
                                  std::vector<VertexCovariance>* out) const;
   // Item 6: compares, for every node of `level` (>= 1), the coarse marginal with the marginal of
-  // its representative in the full problem (a copy of level 0 optimized with `full_options`;
-  // the hierarchy is not changed). Both problems hold the same gauge vertex per component (its
+  // its representative in the full problem, each at its own optimum (copies of level 0 and of
+  // level `level`, optimized with `full_options`; the hierarchy is not changed). Both problems hold the same gauge vertex per component (its
   // lowest-id coarse node) unless they have priors.
   Status ComputeConsistencyReport(int level, const OptimizerOptions& full_options,
                                   ConsistencyReport* report) const;

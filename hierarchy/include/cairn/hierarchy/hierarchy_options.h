@@ -28,10 +28,27 @@ struct HierarchyOptions {
 
   // Gauss-Newton iterations for a coarse edge's sub-problem (union of two groups). HOG-Man: 5.
   int coarse_edge_iterations = 5;
+  // The final pass (PoseHierarchy::OptimizeLevel0) recomputes every coarse factor from the
+  // optimized level 0. true: each is linearized at that optimum with its mean the optimum's
+  // relative pose (no iterations on the union), so every coarse level summarizes the best
+  // estimate of the full problem and sits at its own optimum. false: HOG-Man's recomputation,
+  // coarse_edge_iterations on each union from the optimum; a union's own optimum ignores the rest
+  // of the graph, and in 3D with weak rotation information (sphere_mednoise, 1 rad per edge) it
+  // is far enough from the full optimum that the coarse marginals, linearized there, are
+  // overconfident (docs/benchmarks.md, "Coarse vs full marginals").
+  bool final_pass_summarizes_optimum = true;
   // Gauss-Newton iterations on the top level after an insertion that raised its chi2. HOG-Man: 3.
   int top_level_iterations = 3;
   // Gauss-Newton iterations of the top level in a batch Build (the whole problem is new).
   int build_top_level_iterations = 20;
+  // Rounds of a batch Build. 1: one bottom-up pass of coarse factors from the input estimates,
+  // the top level optimized, one top-down sweep (corrections propagated, online refinement).
+  // Each further round recomputes every coarse factor from the refined level 0, optimizes the
+  // top level and refines each level below as a whole against its parents
+  // (build_top_level_iterations each), so the coarse factors come from better linearization
+  // points. Measured on sphere_mednoise (docs/benchmarks.md, "Coarse vs full marginals"): level-0
+  // chi2 after Build 1.4e7 / 2.3e4 / 2.2e3 with 1 / 2 / 3 rounds (optimum 384.79).
+  int build_rounds = 3;
   // Online (Update): after the rigid moves, each level's moved groups and the new node's region
   // are re-optimized with the boundary and the representatives held (HOG-Man re-optimizes the
   // region around the new node on each level, 3 iterations): hop radius and iterations
