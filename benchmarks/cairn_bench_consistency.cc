@@ -40,6 +40,7 @@ DEFINE_string(datasets, "intel,w10000,parking-garage,sphere_mednoise", "comma-se
 DEFINE_int32(levels, cairn::HierarchyOptions().levels, "hierarchy levels including level 0");
 DEFINE_int32(samples, cairn::HierarchyOptions().consistency_samples, "Monte Carlo samples per node");
 DEFINE_string(json, "", "write the rows as a JSON array to this path");
+DEFINE_int32(build_rounds, cairn::HierarchyOptions().build_rounds, "PoseHierarchy::Build rounds");
 DEFINE_bool(final_pass, true, "also measure after the final level-0 pass (PoseHierarchy::OptimizeLevel0)");
 DEFINE_bool(summarize_optimum, cairn::HierarchyOptions().final_pass_summarizes_optimum,
             "the final pass linearizes coarse factors at the optimum (false: HOG-Man's union iterations)");
@@ -84,10 +85,13 @@ cairn::Status RunDataset(const cairn::internal::DatasetFile& file, const cairn::
   options.levels = FLAGS_levels;
   options.consistency_samples = FLAGS_samples;
   options.final_pass_summarizes_optimum = FLAGS_summarize_optimum;
+  options.build_rounds = FLAGS_build_rounds;
   CAIRN_RETURN_IF_ERROR(options.Validate());
   std::unique_ptr<cairn::PoseHierarchy> hierarchy;
   CAIRN_RETURN_IF_ERROR(cairn::PoseHierarchy::Create(options, graph.vertices().front().kind, &registry, &hierarchy));
-  CAIRN_RETURN_IF_ERROR(hierarchy->Build(graph, nullptr));
+  cairn::HierarchyStepStats stats;
+  CAIRN_RETURN_IF_ERROR(hierarchy->Build(graph, &stats));
+  std::printf("%s: Build %.2f s (%d rounds)\n", file.name.c_str(), stats.seconds, options.build_rounds);
   CAIRN_RETURN_IF_ERROR(ReportLevels(file.name, "build", *hierarchy, rows));
   if (!FLAGS_final_pass) return cairn::Status::Ok();
   CAIRN_RETURN_IF_ERROR(hierarchy->OptimizeLevel0(cairn::OptimizerOptions(), nullptr));
@@ -121,8 +125,9 @@ cairn::Status ReportLevels(const std::string& name, const char* stage, const cai
       std::snprintf(paper_text, sizeof(paper_text), "%.2f%% / %.2f%% (%s)", paper->second.full_outside_coarse,
                     paper->second.coarse_outside_full, paper->second.name);
     }
-    std::printf("| %s | %s | %d | %d | %.6g -> %.6g | %.2f%% | %.2f%% | %.2f%% | %s | %.1f |\n", row.dataset.c_str(),
-                stage, level, row.nodes, row.coarse_chi2_at_estimate, row.coarse_chi2, 100 * row.full_outside_coarse,
+    std::printf("| %s | %s | %d | %d | %.10g | %.6g -> %.6g | %.2f%% | %.2f%% | %.2f%% | %s | %.1f |\n",
+                row.dataset.c_str(), stage, level, row.nodes, row.full_chi2, row.coarse_chi2_at_estimate,
+                row.coarse_chi2, 100 * row.full_outside_coarse,
                 100 * row.coarse_outside_full, 100 * row.max_full_outside_coarse, paper_text, row.seconds);
     std::fflush(stdout);
     rows->push_back(row);
@@ -178,10 +183,10 @@ int main(int argc, char** argv) {
     status = cairn::internal::FindDatasets(FLAGS_data_dir, cairn::internal::SplitDatasetNames(FLAGS_datasets), &files);
   }
   if (!status.ok()) return fail(status);
-  std::printf("| dataset | stage | level | nodes | coarse chi2 (estimate -> optimum) | full marginal outside coarse "
+  std::printf("| dataset | stage | level | nodes | full chi2 | coarse chi2 (estimate -> optimum) | full marginal outside coarse "
               "3-sigma (mean) | coarse 3-sigma outside full (mean) | full outside coarse (max node) | paper Table I "
               "| s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<Row> rows;
   for (const auto& file : files) {
     if (file.path.empty()) return fail(cairn::Status::NotFound(file.name + ": no such dataset in " + FLAGS_data_dir));
