@@ -566,16 +566,17 @@ struct PoseHierarchy::Impl {
 
   // One more Build round: coarse factors recomputed from the unions of the current (refined)
   // level 0, the top level optimized, and every level below refined as a whole against its
-  // parents (representatives held at their coarse poses), top down.
-  Status Relinearize(HierarchyStepStats* stats) {
+  // parents (representatives held at their coarse poses), top down. A level whose refinement
+  // fails (singular) keeps its estimate, as in Propagate.
+  Status BuildRound(HierarchyStepStats* stats) {
     RecomputeAll(options.coarse_edge_iterations, stats);
     CAIRN_RETURN_IF_ERROR(OptimizeTop(options.build_top_level_iterations, /*force=*/true, stats));
     for (int k = top() - 1; k >= 0; --k) {
       std::vector<int> all(levels[k].nodes.size());
       std::iota(all.begin(), all.end(), 0);
       std::vector<int> changed;
-      CAIRN_RETURN_IF_ERROR(RefineRegion(k, all, /*radius=*/0, options.build_top_level_iterations, &changed, stats)
-                                .WithPrefix("level " + std::to_string(k)));
+      const Status status = RefineRegion(k, all, /*radius=*/0, options.build_top_level_iterations, &changed, stats);
+      if (!status.ok()) VLOG(1) << "Build: level " << k << " refinement: " << status.message();
     }
     return Status::Ok();
   }
@@ -706,7 +707,7 @@ Status PoseHierarchy::Build(const PoseGraph& graph, HierarchyStepStats* stats) {
   std::iota(all.begin(), all.end(), 0);
   impl_->Propagate(all, /*refine=*/true, /*seed_budget=*/0, &local);
   for (int round = 1; round < impl_->options.build_rounds; ++round) {
-    CAIRN_RETURN_IF_ERROR(impl_->Relinearize(&local));
+    CAIRN_RETURN_IF_ERROR(impl_->BuildRound(&local));
   }
   local.seconds = Seconds(start);
   if (stats != nullptr) *stats = local;

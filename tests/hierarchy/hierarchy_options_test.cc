@@ -36,6 +36,9 @@ TEST(HierarchyOptions, BadFieldsAreNamed) {
   o.online_refine_max_seeds = -1;
   EXPECT_NE(message(o).find("online_refine_max_seeds"), std::string::npos);
   o = HierarchyOptions();
+  o.build_rounds = 0;
+  EXPECT_NE(message(o).find("build_rounds"), std::string::npos);
+  o = HierarchyOptions();
   o.consistency_samples = 3;
   EXPECT_NE(message(o).find("consistency_samples"), std::string::npos);
 }
