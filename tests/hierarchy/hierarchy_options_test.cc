@@ -41,6 +41,9 @@ TEST(HierarchyOptions, BadFieldsAreNamed) {
   o.online_top_level_tolerance = std::nan("");
   EXPECT_NE(message(o).find("online_top_level_tolerance"), std::string::npos);
   o = HierarchyOptions();
+  o.build_rounds = 0;
+  EXPECT_NE(message(o).find("build_rounds"), std::string::npos);
+  o = HierarchyOptions();
   o.consistency_samples = 3;
   EXPECT_NE(message(o).find("consistency_samples"), std::string::npos);
 }
