@@ -19,7 +19,7 @@ option(CAIRN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 # code is the same either way (everything is -fPIC, above); only calls into cairn go through the
 # PLT, which measured no slower (docs/benchmarks.md, "Shared libraries"). OFF: static libraries
 # and no plugins (the plugin example and the plugin tests are not built).
-option(CAIRN_SHARED_LIBS "Build cairn_core and cairn_factors as shared libraries (needed for factor plugins)" ON)
+option(CAIRN_SHARED_LIBS "Build cairn's modules as shared libraries (needed for factor plugins)" ON)
 if(CAIRN_SHARED_LIBS)
   set(CAIRN_LIBRARY_TYPE SHARED)
 else()
@@ -48,13 +48,21 @@ if(NOT DEFINED CMAKE_INSTALL_RPATH)
   set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN")
 endif()
 
+# The library's modules, each below the ones it depends on (docs/architecture.md).
+include(cmake/CairnModule.cmake)
 add_subdirectory(core)
 add_subdirectory(factors)
+add_subdirectory(solvers)
+add_subdirectory(analysis)
+add_subdirectory(toolkit)
 add_subdirectory(hierarchy)
+get_property(CAIRN_MODULE_TARGETS GLOBAL PROPERTY CAIRN_MODULE_TARGETS)
+get_property(CAIRN_MODULE_INCLUDE_DIRS GLOBAL PROPERTY CAIRN_MODULE_INCLUDE_DIRS)
 
+# The umbrella: every module.
 add_library(cairn INTERFACE)
 add_library(cairn::cairn ALIAS cairn)
-target_link_libraries(cairn INTERFACE cairn_core cairn_factors cairn_hierarchy)
+target_link_libraries(cairn INTERFACE ${CAIRN_MODULE_TARGETS})
 set_target_properties(cairn PROPERTIES EXPORT_NAME cairn)
 
 if(CAIRN_BUILD_EXAMPLES)
@@ -71,11 +79,11 @@ if(CAIRN_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
 
-install(TARGETS cairn_core cairn_factors cairn_hierarchy cairn EXPORT cairnTargets
+install(TARGETS ${CAIRN_MODULE_TARGETS} cairn EXPORT cairnTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY core/include/ factors/include/ hierarchy/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${CAIRN_MODULE_INCLUDE_DIRS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT cairnTargets NAMESPACE cairn:: DESTINATION ${CAIRN_INSTALL_CMAKEDIR})
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/cairnConfig.cmake.in

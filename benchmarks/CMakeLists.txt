@@ -4,7 +4,7 @@
 # The plain Ceres yardstick (Ceres' examples/slam style, g2o's error), shared by both.
 add_library(cairn_ceres_baseline STATIC ceres_baseline.cc)
 target_include_directories(cairn_ceres_baseline PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cairn_ceres_baseline PUBLIC cairn::core Ceres::ceres Eigen3::Eigen)
+target_link_libraries(cairn_ceres_baseline PUBLIC cairn::solvers Ceres::ceres Eigen3::Eigen)
 target_compile_options(cairn_ceres_baseline PRIVATE -Wall -Wextra)
 
 add_executable(cairn_bench_batch cairn_bench_batch.cc batch_row.cc dataset_files.cc peak_memory.cc)

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "cairn/core/json_writer.h"
+#include "cairn/toolkit/json_writer.h"
 
 namespace cairn {
 namespace internal {

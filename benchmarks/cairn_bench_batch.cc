@@ -26,8 +26,8 @@
 #include "benchmarks/peak_memory.h"
 #include "cairn/core/atomic_file.h"
 #include "cairn/core/graph_io.h"
-#include "cairn/core/openmp_thread_limit.h"
-#include "cairn/core/optimizer.h"
+#include "cairn/toolkit/openmp_thread_limit.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/factors/builtin_factors.h"
 
 namespace {

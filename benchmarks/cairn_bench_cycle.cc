@@ -27,15 +27,15 @@
 #include "benchmarks/dataset_files.h"
 #include "benchmarks/peak_memory.h"
 #include "cairn/core/atomic_file.h"
-#include "cairn/core/chordal_initialization.h"
+#include "cairn/solvers/chordal_initialization.h"
 #include "cairn/core/graph_io.h"
-#include "cairn/core/json_writer.h"
-#include "cairn/core/openmp_thread_limit.h"
-#include "cairn/core/optimizer.h"
+#include "cairn/toolkit/json_writer.h"
+#include "cairn/toolkit/openmp_thread_limit.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
-#include "cairn/core/simulation.h"
+#include "cairn/toolkit/simulation.h"
 #include "cairn/factors/builtin_factors.h"
-#include "cairn/factors/cycle_space_solver.h"
+#include "cairn/solvers/cycle_space_solver.h"
 
 DEFINE_string(data_dir, "", "directory of the datasets; empty: simulated graphs only");
 DEFINE_string(datasets, "MIT,parking-garage,sphere2500,city10000",

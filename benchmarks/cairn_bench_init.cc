@@ -17,14 +17,14 @@
 
 #include "benchmarks/peak_memory.h"
 #include "cairn/core/atomic_file.h"
-#include "cairn/core/chordal_initialization.h"
-#include "cairn/core/json_writer.h"
-#include "cairn/core/openmp_thread_limit.h"
-#include "cairn/core/optimizer.h"
-#include "cairn/core/simulation.h"
+#include "cairn/solvers/chordal_initialization.h"
+#include "cairn/toolkit/json_writer.h"
+#include "cairn/toolkit/openmp_thread_limit.h"
+#include "cairn/solvers/optimizer.h"
+#include "cairn/toolkit/simulation.h"
 #include "cairn/core/spanning_tree.h"
-#include "cairn/core/trajectory.h"
-#include "cairn/core/trajectory_evaluation.h"
+#include "cairn/toolkit/trajectory.h"
+#include "cairn/toolkit/trajectory_evaluation.h"
 #include "cairn/factors/builtin_factors.h"
 
 DEFINE_string(world, "sphere", "simulated world: sphere, grid3d, manhattan, corridor, garage");

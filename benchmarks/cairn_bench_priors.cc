@@ -32,12 +32,12 @@
 
 #include "benchmarks/peak_memory.h"
 #include "cairn/core/atomic_file.h"
-#include "cairn/core/json_writer.h"
-#include "cairn/core/openmp_thread_limit.h"
-#include "cairn/core/optimizer.h"
-#include "cairn/core/simulation.h"
-#include "cairn/core/trajectory.h"
-#include "cairn/core/trajectory_evaluation.h"
+#include "cairn/toolkit/json_writer.h"
+#include "cairn/toolkit/openmp_thread_limit.h"
+#include "cairn/solvers/optimizer.h"
+#include "cairn/toolkit/simulation.h"
+#include "cairn/toolkit/trajectory.h"
+#include "cairn/toolkit/trajectory_evaluation.h"
 #include "cairn/factors/builtin_factors.h"
 #include "cairn/factors/position_prior.h"
 

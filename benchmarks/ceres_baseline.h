@@ -9,7 +9,7 @@
 #include <Eigen/Geometry>
 #include <ceres/cost_function.h>
 
-#include "cairn/core/optimizer.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "benchmarks/online_replay.h"
-#include "cairn/core/optimizer.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
 #include "cairn/hierarchy/hierarchy.h"

@@ -15,7 +15,5 @@ install(TARGETS cairn_simulate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_executable(cairn_analyze tools/cairn_analyze.cc)
 target_link_libraries(cairn_analyze PRIVATE cairn::cairn gflags glog::glog)
 install(TARGETS cairn_analyze RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# --solver=hierarchical: the HOG-Man hierarchy (cairn::hierarchy) in batch.
-target_sources(cairn_optimize PRIVATE tools/hierarchical_solve.cc)
 # --hierarchy_levels: each level of the HOG-Man hierarchy in its own colour.
 target_sources(cairn_plot PRIVATE tools/hierarchy_plot.cc)

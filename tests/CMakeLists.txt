@@ -1,5 +1,5 @@
-# GoogleTest suite, one executable per module (tests/core -> cairn_core_tests, tests/factors ->
-# cairn_factors_tests, tests/examples -> cairn_examples_tests) to keep the build small. Tests that read the public datasets look for
+# GoogleTest suite, one executable per module (tests/<module> -> cairn_<module>_tests, linked to
+# that module and the ones below it), plus tests/examples -> cairn_examples_tests. Tests that read the public datasets look for
 # them in CAIRN_DATA_DIR and GTEST_SKIP() when a file is missing; they never copy them.
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -11,17 +11,22 @@ function(cairn_add_test_module target directory)
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${directory}/*_test.cc")
   add_executable(${target} ${sources})
   target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  # gmock: ceres/manifold_test_utils.h is written with gmock matchers.
-  target_link_libraries(${target} PRIVATE cairn::core cairn::factors GTest::gmock GTest::gtest_main)
+  # gmock: ceres/manifold_test_utils.h is written with gmock matchers. ARGN: the modules tested.
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gmock GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE "CAIRN_DATA_DIR=\"${CAIRN_DATA_DIR}\"")
   target_compile_options(${target} PRIVATE -Wall -Wextra)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120)
 endfunction()
 
-cairn_add_test_module(cairn_core_tests core)
-cairn_add_test_module(cairn_factors_tests factors)
-cairn_add_test_module(cairn_hierarchy_tests hierarchy)
-target_link_libraries(cairn_hierarchy_tests PRIVATE cairn::hierarchy)
+# tests/test_util.h reads inline graphs through the built-in factors and simulates worlds, so
+# every module's tests link factors and toolkit as well.
+set(test_support cairn::factors cairn::toolkit)
+cairn_add_test_module(cairn_core_tests core cairn::core ${test_support})
+cairn_add_test_module(cairn_factors_tests factors cairn::factors ${test_support})
+cairn_add_test_module(cairn_solvers_tests solvers cairn::solvers ${test_support})
+cairn_add_test_module(cairn_analysis_tests analysis cairn::analysis ${test_support})
+cairn_add_test_module(cairn_toolkit_tests toolkit cairn::toolkit)
+cairn_add_test_module(cairn_hierarchy_tests hierarchy cairn::hierarchy ${test_support})
 # The hierarchy's private headers (local_solver.h) for its solver's unit test.
 target_include_directories(cairn_hierarchy_tests PRIVATE "${PROJECT_SOURCE_DIR}/hierarchy/src")
 
@@ -35,7 +40,7 @@ if(CAIRN_SHARED_LIBS)
 endif()
 # The custom factor of examples/custom_factor, in code and as a plugin.
 if(CAIRN_BUILD_EXAMPLES)
-  cairn_add_test_module(cairn_examples_tests examples)
+  cairn_add_test_module(cairn_examples_tests examples cairn::cairn)
   target_link_libraries(cairn_examples_tests PRIVATE cairn_planar_motion)
   target_compile_definitions(cairn_examples_tests PRIVATE
     "CAIRN_PLANAR_LOOP_FILE=\"${PROJECT_SOURCE_DIR}/examples/custom_factor/planar_loop.g2o\"")

@@ -21,7 +21,7 @@
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/pose_graph.h"
-#include "cairn/core/simulation.h"
+#include "cairn/toolkit/simulation.h"
 #include "cairn/core/status.h"
 #include "cairn/factors/builtin_factors.h"
 #include "gtest/gtest.h"

@@ -88,24 +88,6 @@ bool SourceLineIsCurrent(const Vertex& vertex, const FactorRegistry& registry) {
 
 }  // namespace
 
-bool IsG2oVertexTag(std::string_view tag) { return tag == kVertexSE2Tag || tag == kVertexSE3Tag; }
-
-Status ParseG2oVertex(std::string_view tag, const std::vector<std::string_view>& fields,
-                      Vertex* vertex) {
-  vertex->kind = tag == kVertexSE2Tag ? VertexKind::kSE2 : VertexKind::kSE3;
-  const size_t size = AmbientSize(vertex->kind);
-  if (fields.size() != size + 1) {
-    return Status::InvalidArgument("expected " + std::to_string(size + 1) +
-                                   " fields after the tag (id and " + std::to_string(size) +
-                                   " values), got " + std::to_string(fields.size()));
-  }
-  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &vertex->id));
-  for (size_t i = 0; i < size; ++i) {
-    CAIRN_RETURN_IF_ERROR(ParseFiniteDouble(fields[i + 1], &vertex->estimate[i]));
-  }
-  return Status::Ok();
-}
-
 Status ParseG2o(std::istream& in, const FactorRegistry& registry, const ReadOptions& options,
                 ParsedGraph* parsed, ReadReport* report) {
   std::string text;
@@ -153,6 +135,25 @@ Status ParseG2o(std::istream& in, const FactorRegistry& registry, const ReadOpti
 }  // namespace cairn::internal
 
 namespace cairn {
+
+bool IsG2oVertexTag(std::string_view tag) { return tag == internal::kVertexSE2Tag || tag == internal::kVertexSE3Tag; }
+
+Status ParseG2oVertex(std::string_view tag, const std::vector<std::string_view>& fields,
+                      Vertex* vertex) {
+  vertex->kind = tag == internal::kVertexSE2Tag ? VertexKind::kSE2 : VertexKind::kSE3;
+  const size_t size = AmbientSize(vertex->kind);
+  if (fields.size() != size + 1) {
+    return Status::InvalidArgument("expected " + std::to_string(size + 1) +
+                                   " fields after the tag (id and " + std::to_string(size) +
+                                   " values), got " + std::to_string(fields.size()));
+  }
+  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &vertex->id));
+  for (size_t i = 0; i < size; ++i) {
+    CAIRN_RETURN_IF_ERROR(ParseFiniteDouble(fields[i + 1], &vertex->estimate[i]));
+  }
+  return Status::Ok();
+}
+
 
 void WriteG2oToStream(const PoseGraph& graph, std::ostream& out) {
   // g2o resolves an edge's parameter when it reads the edge: the offset comes first.

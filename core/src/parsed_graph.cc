@@ -8,11 +8,14 @@
 #include "cairn/core/information.h"
 #include "cairn/core/spanning_tree.h"
 
-namespace cairn::internal {
+namespace cairn {
 
 std::string Location(const std::string& name, int line, std::string_view tag) {
   return name + ":" + std::to_string(line) + ": " + std::string(tag);
 }
+
+namespace internal {
+
 
 Status ParseRegisteredFactor(const FactorType& type, const std::vector<std::string_view>& fields,
                              Factor* factor) {
@@ -113,4 +116,5 @@ Status AssembleGraph(ParsedGraph parsed, const ReadOptions& options, PoseGraph* 
   return Status::Ok();
 }
 
-}  // namespace cairn::internal
+}  // namespace internal
+}  // namespace cairn

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cairn/core/g2o_vertex.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
@@ -34,9 +35,6 @@ struct ParsedGraph {
   std::vector<FixLine> fixed;
 };
 
-// "name:line: tag" for messages.
-std::string Location(const std::string& name, int line, std::string_view tag);
-
 // Parses a factor line through the registry (the type's parse, else the default layout).
 Status ParseRegisteredFactor(const FactorType& type, const std::vector<std::string_view>& fields,
                              Factor* factor);
@@ -56,11 +54,6 @@ Status ParseG2o(std::istream& in, const FactorRegistry& registry, const ReadOpti
                 ParsedGraph* parsed, ReadReport* report);
 Status ParseToro(std::istream& in, const FactorRegistry& registry, const ReadOptions& options,
                  ParsedGraph* parsed, ReadReport* report);
-
-// g2o vertex lines (VERTEX_SE2, VERTEX_SE3:QUAT); false when `tag` is not a vertex tag.
-bool IsG2oVertexTag(std::string_view tag);
-Status ParseG2oVertex(std::string_view tag, const std::vector<std::string_view>& fields,
-                      Vertex* vertex);
 
 }  // namespace cairn::internal
 

@@ -14,7 +14,7 @@
 
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/graph_io.h"
-#include "cairn/core/optimizer.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/factors/builtin_factors.h"
 #include "planar_motion.h"

@@ -16,7 +16,7 @@
 
 #include "cairn/core/factor.h"
 #include "cairn/core/factor_registry.h"
-#include "cairn/core/optimizer.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"

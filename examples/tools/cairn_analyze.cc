@@ -29,18 +29,18 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
-#include "cairn/core/anchor_selection.h"
+#include "cairn/analysis/anchor_selection.h"
 #include "cairn/core/atomic_file.h"
-#include "cairn/core/chordal_initialization.h"
-#include "cairn/core/edge_weights.h"
+#include "cairn/solvers/chordal_initialization.h"
+#include "cairn/analysis/edge_weights.h"
 #include "cairn/core/factor_plugin.h"
-#include "cairn/core/fisher_information.h"
+#include "cairn/analysis/fisher_information.h"
 #include "cairn/core/graph_io.h"
-#include "cairn/core/information_gain.h"
-#include "cairn/core/json_writer.h"
-#include "cairn/core/optimizer.h"
-#include "cairn/core/tree_connectivity.h"
-#include "cairn/core/weighted_laplacian.h"
+#include "cairn/analysis/information_gain.h"
+#include "cairn/toolkit/json_writer.h"
+#include "cairn/solvers/optimizer.h"
+#include "cairn/analysis/tree_connectivity.h"
+#include "cairn/analysis/weighted_laplacian.h"
 #include "cairn/factors/builtin_factors.h"
 
 DEFINE_string(plugins, "",

@@ -14,9 +14,9 @@
 #include <glog/logging.h>
 
 #include "cairn/core/atomic_file.h"
-#include "cairn/core/json_writer.h"
-#include "cairn/core/trajectory.h"
-#include "cairn/core/trajectory_evaluation.h"
+#include "cairn/toolkit/json_writer.h"
+#include "cairn/toolkit/trajectory.h"
+#include "cairn/toolkit/trajectory_evaluation.h"
 
 DEFINE_string(estimate, "", "estimated trajectory (.g2o vertices, or TUM .tum/.txt)");
 DEFINE_string(groundtruth, "", "ground-truth trajectory (.g2o vertices, or TUM .tum/.txt)");

@@ -16,22 +16,22 @@
 #include <glog/logging.h>
 
 #include "cairn/core/atomic_file.h"
-#include "cairn/core/chordal_initialization.h"
-#include "cairn/core/covariance.h"
+#include "cairn/solvers/chordal_initialization.h"
+#include "cairn/solvers/covariance.h"
 #include "cairn/core/factor_plugin.h"
 #include "cairn/core/graph_io.h"
-#include "cairn/core/graph_plot.h"
-#include "cairn/core/json_writer.h"
-#include "cairn/core/openmp_thread_limit.h"
-#include "cairn/core/optimizer.h"
-#include "cairn/core/prior_alignment.h"
+#include "cairn/toolkit/graph_plot.h"
+#include "cairn/toolkit/json_writer.h"
+#include "cairn/toolkit/openmp_thread_limit.h"
+#include "cairn/solvers/optimizer.h"
+#include "cairn/solvers/prior_alignment.h"
 #include "cairn/core/robust_kernel.h"
-#include "cairn/core/simulation.h"
+#include "cairn/toolkit/simulation.h"
 #include "cairn/core/spanning_tree.h"
-#include "cairn/core/svg_plot.h"
+#include "cairn/toolkit/svg_plot.h"
 #include "cairn/factors/builtin_factors.h"
-#include "cairn/factors/cycle_space_solver.h"
-#include "hierarchical_solve.h"
+#include "cairn/solvers/cycle_space_solver.h"
+#include "cairn/hierarchy/hierarchical_solve.h"
 
 DEFINE_string(input, "", "graph file (.g2o or .graph); empty: a simulated sphere");
 DEFINE_string(output, "", "where to write the optimized graph (g2o format)");

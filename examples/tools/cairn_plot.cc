@@ -12,9 +12,9 @@
 
 #include "cairn/core/factor_plugin.h"
 #include "cairn/core/graph_io.h"
-#include "cairn/core/graph_plot.h"
-#include "cairn/core/svg_plot.h"
-#include "cairn/core/trajectory.h"
+#include "cairn/toolkit/graph_plot.h"
+#include "cairn/toolkit/svg_plot.h"
+#include "cairn/toolkit/trajectory.h"
 #include "cairn/factors/builtin_factors.h"
 #include "hierarchy_plot.h"
 

@@ -13,9 +13,9 @@
 #include <glog/logging.h>
 
 #include "cairn/core/graph_io.h"
-#include "cairn/core/optimizer.h"
-#include "cairn/core/simulation.h"
-#include "cairn/core/trajectory.h"
+#include "cairn/solvers/optimizer.h"
+#include "cairn/toolkit/simulation.h"
+#include "cairn/toolkit/trajectory.h"
 #include "cairn/factors/builtin_factors.h"
 
 DEFINE_string(world, "sphere", "sphere, grid3d, manhattan, corridor (loop-free) or garage");

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "cairn/core/graph_plot.h"
+#include "cairn/toolkit/graph_plot.h"
 #include "cairn/hierarchy/hierarchy.h"
 
 namespace cairn {

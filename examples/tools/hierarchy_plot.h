@@ -5,7 +5,7 @@
 
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
-#include "cairn/core/svg_plot.h"
+#include "cairn/toolkit/svg_plot.h"
 #include "cairn/hierarchy/hierarchy_options.h"
 
 namespace cairn {

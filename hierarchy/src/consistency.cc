@@ -7,7 +7,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "cairn/core/covariance.h"
+#include "cairn/solvers/covariance.h"
 
 namespace cairn {
 namespace internal {

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "cairn/core/optimizer.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
 #include "cairn/hierarchy/hierarchy.h"

@@ -10,7 +10,7 @@
 
 #include "cairn/core/graph_io.h"
 #include "cairn/core/information.h"
-#include "cairn/core/optimizer.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/text_fields.h"
 #include "gmock/gmock.h"

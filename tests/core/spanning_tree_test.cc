@@ -2,8 +2,8 @@
 // vertex (FIX'd, else lowest id), which keeps its estimate.
 #include "cairn/core/spanning_tree.h"
 
-#include "cairn/core/optimizer.h"
-#include "cairn/core/simulation.h"
+#include "cairn/solvers/optimizer.h"
+#include "cairn/toolkit/simulation.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 

@@ -11,7 +11,7 @@
 
 #include "cairn/core/graph_io.h"
 #include "cairn/core/information.h"
-#include "cairn/core/optimizer.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"

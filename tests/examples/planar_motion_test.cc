@@ -20,7 +20,7 @@
 #include "cairn/core/factor_plugin.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/manifolds.h"
-#include "cairn/core/optimizer.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"

@@ -15,7 +15,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "cairn/core/optimizer.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/position_prior.h"

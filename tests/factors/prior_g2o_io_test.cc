@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "cairn/core/graph_io.h"
-#include "cairn/core/optimizer.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/text_fields.h"

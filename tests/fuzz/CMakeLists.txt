@@ -38,10 +38,11 @@ if(NOT CAIRN_HAVE_LIBFUZZER)
     "(Debian: apt-get install libclang-rt-14-dev).")
 endif()
 
-# The targets under test are defined in core/ and factors/; instrument them from here so that
-# the normal build is untouched.
-target_compile_options(cairn_core PRIVATE ${CAIRN_FUZZ_LIBRARY_FLAGS})
-target_compile_options(cairn_factors PRIVATE ${CAIRN_FUZZ_LIBRARY_FLAGS})
+# The code under test is in the library's modules; instrument them from here so that the normal
+# build is untouched.
+foreach(module ${CAIRN_MODULE_TARGETS})
+  target_compile_options(${module} PRIVATE ${CAIRN_FUZZ_LIBRARY_FLAGS})
+endforeach()
 
 foreach(fuzzer g2o_reader_fuzzer toro_reader_fuzzer)
   add_executable(${fuzzer} ${fuzzer}.cc)

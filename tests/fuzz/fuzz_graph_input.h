@@ -16,7 +16,7 @@
 #include <glog/logging.h>
 
 #include "cairn/core/graph_io.h"
-#include "cairn/core/optimizer.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/factors/builtin_factors.h"
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <random>
 
-#include "cairn/core/covariance.h"
-#include "cairn/core/optimizer.h"
+#include "cairn/solvers/covariance.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/position_prior.h"

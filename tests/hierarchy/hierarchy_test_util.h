@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "cairn/core/pose_graph.h"
-#include "cairn/core/simulation.h"
+#include "cairn/toolkit/simulation.h"
 #include "cairn/factors/relative_pose_se2.h"
 #include "cairn/hierarchy/hierarchy.h"
 #include "test_util.h"

@@ -4,10 +4,10 @@
 #include <memory>
 #include <vector>
 
-#include "cairn/core/covariance.h"
+#include "cairn/solvers/covariance.h"
 #include "cairn/core/factor.h"
 #include "cairn/core/factor_registry.h"
-#include "cairn/core/optimizer.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
 #include "cairn/core/vertex.h"

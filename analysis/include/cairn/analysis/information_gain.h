@@ -1,0 +1,79 @@
+#ifndef CAIRN_ANALYSIS_INFORMATION_GAIN_H_
+#define CAIRN_ANALYSIS_INFORMATION_GAIN_H_
+
+#include <istream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cairn/analysis/edge_weights.h"
+#include "cairn/core/factor.h"
+#include "cairn/core/pose_graph.h"
+#include "cairn/core/status.h"
+
+namespace cairn {
+
+// Information gain of candidate new edges (a candidate trajectory's loop closures between poses
+// already in the graph), without refactorizing the graph: for edges with incidence columns
+// A = [e_i - e_j] (reduced: removed vertices' entries dropped) and weights W,
+//   delta tau = log det(L + A W A^T) - log det L = log det(I + W^1/2 A^T L^-1 A W^1/2)
+// (matrix determinant lemma), with A^T L^-1 A = Z^T Z, Z = L_c^-1 P A: one half solve per
+// edge on the existing factor (AMD ordering), then a |set| x |set| dense determinant.
+// Per part; the D-optimality approximation's gain is d_t dtau_t + d_r dtau_r. T-optimality's
+// gain is exact and needs no factor: sum over edges of (d_t w_t + d_r w_r) times the number of
+// non-removed endpoints.
+
+struct CandidateSet {
+  std::string name;
+  std::vector<Factor> factors;  // binary relative-pose factors between vertices of the graph
+};
+
+struct InformationGain {
+  std::string name;
+  int edges = 0;
+  double translation_tau_gain = 0.0;  // dtau_t
+  double rotation_tau_gain = 0.0;     // dtau_r
+  double d_opt_gain = 0.0;            // d_t dtau_t + d_r dtau_r
+  double t_opt_gain = 0.0;
+};
+
+// Evaluates candidate sets against one factorization of the base graph's reduced Laplacians.
+// Evaluate is const but reuses internal buffers: one evaluator per thread.
+class InformationGainEvaluator {
+ public:
+  InformationGainEvaluator();
+  ~InformationGainEvaluator();
+  InformationGainEvaluator(const InformationGainEvaluator&) = delete;
+  InformationGainEvaluator& operator=(const InformationGainEvaluator&) = delete;
+
+  // Factorizes the reduced Laplacians of `base` (kept by reference: must outlive this).
+  Status Init(const GraphStructure& base);
+  // Gain of adding `edges` (analysis indices of the base, positive finite weights).
+  Status Evaluate(const std::vector<WeightedEdge>& edges, InformationGain* gain) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The weighted edges of `set` in `structure`'s numbering with weights by `rule`; fails on a
+// factor that is not a relative-pose factor of the structure's kind or names an unknown vertex.
+Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure, const CandidateSet& set,
+                      WeightRule rule, std::vector<WeightedEdge>* edges);
+
+// Gains of every set, sorted by d_opt_gain, largest first (ties by name).
+Status RankCandidateSets(const PoseGraph& graph, const std::vector<CandidateSet>& sets, WeightRule rule,
+                         std::vector<InformationGain>* ranked);
+
+// Candidate file: g2o edge lines of the graph's relative-pose tags ("EDGE_SE2 i j x y theta
+// info...", "EDGE_SE3:QUAT i j x y z qx qy qz qw info...", the measurement is not used by the
+// gain but must parse), '#' comments and blank lines ignored, and "CANDIDATE name" lines: each
+// starts a new set holding the edges up to the next CANDIDATE line. Edges before the first
+// CANDIDATE line, or all edges of a file without one, form one set each, named "line N".
+Status ReadCandidateSets(const std::string& path, const PoseGraph& graph, std::vector<CandidateSet>* sets);
+Status ReadCandidateSetsFromStream(std::istream& in, const std::string& name, const PoseGraph& graph,
+                                   std::vector<CandidateSet>* sets);
+
+}  // namespace cairn
+
+#endif  // CAIRN_ANALYSIS_INFORMATION_GAIN_H_

@@ -1,0 +1,283 @@
+#include "cairn/analysis/edge_weights.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+
+#include "cairn/core/factor_registry.h"
+#include "cairn/core/information.h"
+
+namespace cairn {
+namespace {
+
+// Union-find over analysis indices.
+int Find(std::vector<int>* parent, int i) {
+  while ((*parent)[i] != i) i = (*parent)[i] = (*parent)[(*parent)[i]];
+  return i;
+}
+
+int CountComponents(int n, const std::vector<WeightedEdge>& edges, std::vector<int>* root) {
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const WeightedEdge& e : edges) parent[Find(&parent, e.from)] = Find(&parent, e.to);
+  int count = 0;
+  root->resize(n);
+  for (int i = 0; i < n; ++i) {
+    (*root)[i] = Find(&parent, i);
+    if ((*root)[i] == i) ++count;
+  }
+  return count;
+}
+
+double BlockEigenvalue(const Eigen::MatrixXd& block, bool smallest) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(block, Eigen::EigenvaluesOnly);
+  return smallest ? solver.eigenvalues()(0) : solver.eigenvalues()(block.rows() - 1);
+}
+
+}  // namespace
+
+const char* WeightRuleName(WeightRule rule) {
+  switch (rule) {
+    case WeightRule::kGeometricMean: return "geometric_mean";
+    case WeightRule::kTraceMean: return "trace_mean";
+    case WeightRule::kLowerBound: return "lower_bound";
+    case WeightRule::kUpperBound: return "upper_bound";
+  }
+  return "unknown";
+}
+
+Status IsotropicWeights(const Eigen::MatrixXd& information, int translation_dim, WeightRule rule,
+                        double* translation_weight, double* rotation_weight) {
+  const int n = static_cast<int>(information.rows());
+  if (translation_dim < 1 || translation_dim >= n) {
+    return Status::InvalidArgument("information of size " + std::to_string(n) +
+                                   " has no rotation block after " + std::to_string(translation_dim) +
+                                   " translation rows");
+  }
+  CAIRN_RETURN_IF_ERROR(ValidateInformation(information, n));
+  const int r = n - translation_dim;
+  const Eigen::MatrixXd t_block = information.topLeftCorner(translation_dim, translation_dim);
+  const Eigen::MatrixXd r_block = information.bottomRightCorner(r, r);
+  switch (rule) {
+    case WeightRule::kGeometricMean:
+      // exp(mean log eigenvalue), computed from the LLT's diagonal to stay finite.
+      *translation_weight = std::exp(2.0 * t_block.llt().matrixL().toDenseMatrix().diagonal().array().log().sum() /
+                                     translation_dim);
+      *rotation_weight = std::exp(2.0 * r_block.llt().matrixL().toDenseMatrix().diagonal().array().log().sum() / r);
+      break;
+    case WeightRule::kTraceMean:
+      *translation_weight = t_block.trace() / translation_dim;
+      *rotation_weight = r_block.trace() / r;
+      break;
+    case WeightRule::kLowerBound:
+    case WeightRule::kUpperBound: {
+      const bool lower = rule == WeightRule::kLowerBound;
+      const double a = BlockEigenvalue(t_block, lower);
+      const double b = BlockEigenvalue(r_block, lower);
+      Eigen::VectorXd s(n);
+      s.head(translation_dim).setConstant(1.0 / std::sqrt(a));
+      s.tail(r).setConstant(1.0 / std::sqrt(b));
+      const Eigen::MatrixXd scaled = s.asDiagonal() * information * s.asDiagonal();
+      const double c = BlockEigenvalue(scaled, lower);
+      *translation_weight = c * a;
+      *rotation_weight = c * b;
+      break;
+    }
+  }
+  if (!(std::isfinite(*translation_weight) && *translation_weight > 0.0 && std::isfinite(*rotation_weight) &&
+        *rotation_weight > 0.0)) {
+    return Status::InvalidArgument("information matrix gives a non-positive or non-finite isotropic weight");
+  }
+  return Status::Ok();
+}
+
+int GraphStructure::IndexOf(VertexId id) const {
+  const auto it = std::find(ids.begin(), ids.end(), id);
+  return it == ids.end() ? -1 : static_cast<int>(it - ids.begin());
+}
+
+Status BuildGraphStructure(const PoseGraph& graph, WeightRule rule, GraphStructure* structure) {
+  const std::vector<Vertex>& vertices = graph.vertices();
+  GraphStructure out;
+  bool kind_set = false;
+  std::vector<int> analysis_index(vertices.size(), -1);
+  // First pass: which vertices the modelled factors touch.
+  struct Modelled {
+    const Factor* factor;
+    bool prior;
+    bool position_only;
+  };
+  std::vector<Modelled> modelled;
+  for (const Factor& factor : graph.factors()) {
+    const FactorType* type = graph.registry().Find(factor.tag);
+    const VertexKind kind = type->vertex_kinds[0];
+    const int tangent = TangentSize(kind);
+    const bool relative = factor.vertices.size() == 2 && type->vertex_kinds[1] == kind &&
+                          type->error_size == tangent && !type->is_absolute;
+    const bool pose_prior = factor.vertices.size() == 1 && type->is_absolute && !type->position_only &&
+                            type->error_size == tangent;
+    const bool position_prior = factor.vertices.size() == 1 && type->is_absolute && type->position_only &&
+                                type->error_size == (kind == VertexKind::kSE2 ? 2 : 3);
+    if (!relative && !pose_prior && !position_prior) {
+      ++out.ignored_factors;
+      continue;
+    }
+    if (!kind_set) {
+      out.kind = kind;
+      kind_set = true;
+    } else if (kind != out.kind) {
+      return Status::InvalidArgument("graph-structure analysis needs one vertex kind; found both SE2 and SE3");
+    }
+    modelled.push_back({&factor, !relative, position_prior});
+  }
+  if (!kind_set) return Status::InvalidArgument("graph has no relative-pose factor to analyze");
+  out.translation_dim = out.kind == VertexKind::kSE2 ? 2 : 3;
+  out.rotation_dim = out.kind == VertexKind::kSE2 ? 1 : 3;
+  for (const Modelled& m : modelled) {
+    for (VertexId id : m.factor->vertices) analysis_index[graph.VertexIndex(id)] = 0;
+  }
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    if (analysis_index[i] < 0) continue;
+    analysis_index[i] = static_cast<int>(out.ids.size());
+    out.ids.push_back(vertices[i].id);
+    const double* x = vertices[i].estimate.data();
+    out.positions.emplace_back(x[0], x[1], out.kind == VertexKind::kSE2 ? 0.0 : x[2]);
+  }
+  const int n = out.vertex_count();
+  out.ground_translation.assign(n, 0.0);
+  out.ground_rotation.assign(n, 0.0);
+  out.translation_removed.assign(n, false);
+  out.rotation_removed.assign(n, false);
+  bool any_full_prior = false;
+  std::vector<bool> position_prior_on(n, false);
+  for (const Modelled& m : modelled) {
+    const Factor& f = *m.factor;
+    if (m.position_only) {
+      // Position prior: information is the translation block alone; its weight by the same rule
+      // applied to a 1x1 "rotation" would be meaningless, so take the block's own statistic.
+      const Eigen::MatrixXd& info = f.information;
+      double w = 0.0;
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(info, Eigen::EigenvaluesOnly);
+      const Eigen::VectorXd& ev = solver.eigenvalues();
+      switch (rule) {
+        case WeightRule::kGeometricMean: w = std::exp(ev.array().log().mean()); break;
+        case WeightRule::kTraceMean: w = ev.mean(); break;
+        case WeightRule::kLowerBound: w = ev(0); break;
+        case WeightRule::kUpperBound: w = ev(ev.size() - 1); break;
+      }
+      const int v = analysis_index[graph.VertexIndex(f.vertices[0])];
+      out.ground_translation[v] += w;
+      position_prior_on[v] = true;
+      continue;
+    }
+    double wt = 0.0, wr = 0.0;
+    Status status = IsotropicWeights(f.information, out.translation_dim, rule, &wt, &wr);
+    if (!status.ok()) return status.WithPrefix(f.tag);
+    if (m.prior) {
+      const int v = analysis_index[graph.VertexIndex(f.vertices[0])];
+      out.ground_translation[v] += wt;
+      out.ground_rotation[v] += wr;
+      any_full_prior = true;
+      continue;
+    }
+    WeightedEdge e;
+    e.from = analysis_index[graph.VertexIndex(f.vertices[0])];
+    e.to = analysis_index[graph.VertexIndex(f.vertices[1])];
+    e.translation = wt;
+    e.rotation = wr;
+    out.edges.push_back(e);
+  }
+  if (out.edges.empty()) return Status::InvalidArgument("graph has no relative-pose factor to analyze");
+  std::vector<int> root;
+  const int components = CountComponents(n, out.edges, &root);
+  if (components != 1) {
+    return Status::FailedPrecondition("graph is disconnected: " + std::to_string(components) +
+                                      " components through its relative-pose factors (the tree-connectivity "
+                                      "of a disconnected graph is -infinity; analyze each component)");
+  }
+  bool any_fixed = false;
+  for (int i = 0; i < n; ++i) {
+    if (graph.FindVertex(out.ids[i])->fixed) {
+      out.translation_removed[i] = out.rotation_removed[i] = true;
+      any_fixed = true;
+    }
+  }
+  if (!any_fixed && !any_full_prior) {
+    const int position_prior_vertices =
+        static_cast<int>(std::count(position_prior_on.begin(), position_prior_on.end(), true));
+    const int needed = out.kind == VertexKind::kSE2 ? 2 : 3;
+    // Lowest id: analysis order is vertices() order, not id order.
+    const int gauge = static_cast<int>(std::min_element(out.ids.begin(), out.ids.end()) - out.ids.begin());
+    if (position_prior_vertices == 0) {
+      out.translation_removed[gauge] = out.rotation_removed[gauge] = true;
+    } else if (position_prior_vertices < needed) {
+      out.rotation_removed[gauge] = true;
+    } else {
+      // Optimize holds nothing; the rotations are observable only through the translation rows'
+      // coupling, which the Laplacian model leaves out: its rotation Laplacian is singular.
+      return Status::FailedPrecondition(
+          "the rotation Laplacian has no reference: position priors on " + std::to_string(position_prior_vertices) +
+          " vertices fix the rotations only through the translation coupling, which the graph-structure model "
+          "leaves out; add a pose prior or FIX a vertex to analyze this graph");
+    }
+  }
+  CAIRN_RETURN_IF_ERROR(ValidateGraphStructure(out));
+  *structure = std::move(out);
+  return Status::Ok();
+}
+
+Status ValidateGraphStructure(const GraphStructure& s) {
+  const int n = s.vertex_count();
+  if (n < 1) return Status::InvalidArgument("graph structure has no vertices");
+  if (!((s.translation_dim == 2 && s.rotation_dim == 1) || (s.translation_dim == 3 && s.rotation_dim == 3))) {
+    return Status::InvalidArgument("graph structure dimensions must be (2, 1) or (3, 3)");
+  }
+  if (s.positions.size() != static_cast<size_t>(n) || s.ground_translation.size() != static_cast<size_t>(n) ||
+      s.ground_rotation.size() != static_cast<size_t>(n) || s.translation_removed.size() != static_cast<size_t>(n) ||
+      s.rotation_removed.size() != static_cast<size_t>(n)) {
+    return Status::InvalidArgument("graph structure: per-vertex vectors must have one entry per vertex");
+  }
+  for (size_t k = 0; k < s.edges.size(); ++k) {
+    const WeightedEdge& e = s.edges[k];
+    const std::string where = "edge " + std::to_string(k) + ": ";
+    if (e.from < 0 || e.from >= n || e.to < 0 || e.to >= n) {
+      return Status::InvalidArgument(where + "vertex index out of range");
+    }
+    if (e.from == e.to) return Status::InvalidArgument(where + "self-loop");
+    if (!(std::isfinite(e.translation) && e.translation > 0.0 && std::isfinite(e.rotation) && e.rotation > 0.0)) {
+      return Status::InvalidArgument(where + "weights must be finite and positive (translation " +
+                                     std::to_string(e.translation) + ", rotation " + std::to_string(e.rotation) + ")");
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!(std::isfinite(s.ground_translation[i]) && s.ground_translation[i] >= 0.0 &&
+          std::isfinite(s.ground_rotation[i]) && s.ground_rotation[i] >= 0.0)) {
+      return Status::InvalidArgument("vertex " + std::to_string(i) + ": ground weights must be finite and >= 0");
+    }
+    if (!std::isfinite(s.positions[i].squaredNorm())) {
+      return Status::InvalidArgument("vertex " + std::to_string(i) + ": position is not finite");
+    }
+  }
+  std::vector<int> root;
+  const int components = CountComponents(n, s.edges, &root);
+  if (components != 1) {
+    return Status::FailedPrecondition("graph is disconnected: " + std::to_string(components) +
+                                      " components (the tree-connectivity of a disconnected graph is -infinity)");
+  }
+  bool translation_grounded = false, rotation_grounded = false;
+  for (int i = 0; i < n; ++i) {
+    translation_grounded |= s.translation_removed[i] || s.ground_translation[i] > 0.0;
+    rotation_grounded |= s.rotation_removed[i] || s.ground_rotation[i] > 0.0;
+  }
+  if (!translation_grounded || !rotation_grounded) {
+    return Status::FailedPrecondition(std::string("graph structure has no gauge for its ") +
+                                      (translation_grounded ? "rotation" : "translation") +
+                                      " part: remove a vertex or give one a ground (prior) weight");
+  }
+  return Status::Ok();
+}
+
+}  // namespace cairn

@@ -1,0 +1,229 @@
+#include "cairn/analysis/information_gain.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include <Eigen/Cholesky>
+
+#include "cairn/core/factor_registry.h"
+#include "cairn/core/information.h"
+#include "cairn/core/text_fields.h"
+#include "cairn/analysis/weighted_laplacian.h"
+#include "cairn/solvers/sparse_cholesky.h"
+
+namespace cairn {
+namespace {
+
+// The factor shape the analysis models as an edge (BuildGraphStructure's "relative").
+bool IsRelativePoseType(const FactorType& type) {
+  return !type.is_absolute && type.vertex_kinds.size() == 2 && type.vertex_kinds[0] == type.vertex_kinds[1] &&
+         type.error_size == TangentSize(type.vertex_kinds[0]);
+}
+
+}  // namespace
+
+struct InformationGainEvaluator::Impl {
+  const GraphStructure* base = nullptr;
+  ReducedLaplacian laplacian[2];
+  internal::SparseCholesky cholesky[2];
+  mutable Eigen::VectorXd buffer[2];
+};
+
+InformationGainEvaluator::InformationGainEvaluator() : impl_(std::make_unique<Impl>()) {}
+InformationGainEvaluator::~InformationGainEvaluator() = default;
+
+Status InformationGainEvaluator::Init(const GraphStructure& base) {
+  const LaplacianPart parts[2] = {LaplacianPart::kTranslation, LaplacianPart::kRotation};
+  for (int p = 0; p < 2; ++p) {
+    CAIRN_RETURN_IF_ERROR(BuildReducedLaplacian(base, parts[p], &impl_->laplacian[p]));
+    CAIRN_RETURN_IF_ERROR(impl_->cholesky[p].Factorize(impl_->laplacian[p].matrix));
+    impl_->buffer[p] = Eigen::VectorXd::Zero(impl_->cholesky[p].size());
+  }
+  impl_->base = &base;
+  return Status::Ok();
+}
+
+Status InformationGainEvaluator::Evaluate(const std::vector<WeightedEdge>& edges, InformationGain* gain) const {
+  if (impl_->base == nullptr) return Status::FailedPrecondition("InformationGainEvaluator::Init was not called");
+  const GraphStructure& s = *impl_->base;
+  const int n = s.vertex_count();
+  for (const WeightedEdge& e : edges) {
+    if (e.from < 0 || e.from >= n || e.to < 0 || e.to >= n || e.from == e.to) {
+      return Status::InvalidArgument("candidate edge has a vertex index out of range or is a self-loop");
+    }
+    if (!(std::isfinite(e.translation) && e.translation > 0.0 && std::isfinite(e.rotation) && e.rotation > 0.0)) {
+      return Status::InvalidArgument("candidate edge weights must be finite and positive");
+    }
+  }
+  gain->edges = static_cast<int>(edges.size());
+  const int m = static_cast<int>(edges.size());
+  double tau[2] = {0.0, 0.0};
+  for (int p = 0; p < 2; ++p) {
+    const std::vector<int>& row = impl_->laplacian[p].row_of;
+    // Z columns, sparse: (rows, values) per edge.
+    std::vector<std::vector<std::pair<int, double>>> z(m);
+    std::vector<int> pattern;
+    Eigen::VectorXd& y = impl_->buffer[p];
+    for (int k = 0; k < m; ++k) {
+      const WeightedEdge& e = edges[k];
+      const double w = std::sqrt(p == 0 ? e.translation : e.rotation);
+      internal::SparseCholesky::SparseVector b;
+      if (row[e.from] >= 0) b.push_back({row[e.from], w});
+      if (row[e.to] >= 0) b.push_back({row[e.to], -w});
+      impl_->cholesky[p].HalfSolve(b, &y, &pattern);
+      for (int j : pattern) {
+        z[k].push_back({j, y(j)});
+        y(j) = 0.0;
+      }
+    }
+    // G = I + Z^T Z by merging sorted patterns.
+    Eigen::MatrixXd g = Eigen::MatrixXd::Identity(m, m);
+    for (int a = 0; a < m; ++a) {
+      for (int b = a; b < m; ++b) {
+        double dot = 0.0;
+        size_t i = 0, j = 0;
+        while (i < z[a].size() && j < z[b].size()) {
+          if (z[a][i].first < z[b][j].first) {
+            ++i;
+          } else if (z[a][i].first > z[b][j].first) {
+            ++j;
+          } else {
+            dot += z[a][i++].second * z[b][j++].second;
+          }
+        }
+        g(a, b) += dot;
+        if (b != a) g(b, a) += dot;
+      }
+    }
+    if (m > 0) {
+      Eigen::LLT<Eigen::MatrixXd> llt(g);
+      if (llt.info() != Eigen::Success) return Status::Internal("I + Z^T Z is not positive definite");
+      tau[p] = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+    }
+  }
+  gain->translation_tau_gain = tau[0];
+  gain->rotation_tau_gain = tau[1];
+  gain->d_opt_gain = s.translation_dim * tau[0] + s.rotation_dim * tau[1];
+  double t_opt = 0.0;
+  for (const WeightedEdge& e : edges) {
+    const int t_ends = !s.translation_removed[e.from] + !s.translation_removed[e.to];
+    const int r_ends = !s.rotation_removed[e.from] + !s.rotation_removed[e.to];
+    t_opt += s.translation_dim * e.translation * t_ends + s.rotation_dim * e.rotation * r_ends;
+  }
+  gain->t_opt_gain = t_opt;
+  return Status::Ok();
+}
+
+Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure, const CandidateSet& set,
+                      WeightRule rule, std::vector<WeightedEdge>* edges) {
+  edges->clear();
+  for (const Factor& f : set.factors) {
+    const FactorType* type = graph.registry().Find(f.tag);
+    const std::string where = set.name + ": " + f.tag + ": ";
+    if (type == nullptr) return Status::InvalidArgument(where + "unknown tag");
+    if (f.vertices.size() != 2 || !IsRelativePoseType(*type) || type->vertex_kinds[0] != structure.kind) {
+      return Status::InvalidArgument(where + "not a relative-pose factor between " +
+                                     VertexKindName(structure.kind) + " vertices");
+    }
+    WeightedEdge e;
+    e.from = structure.IndexOf(f.vertices[0]);
+    e.to = structure.IndexOf(f.vertices[1]);
+    if (e.from < 0 || e.to < 0) {
+      return Status::NotFound(where + "vertex " + std::to_string(e.from < 0 ? f.vertices[0] : f.vertices[1]) +
+                              " is not in the analyzed graph");
+    }
+    if (e.from == e.to) return Status::InvalidArgument(where + "self-loop");
+    Status status = IsotropicWeights(f.information, structure.translation_dim, rule, &e.translation, &e.rotation);
+    if (!status.ok()) return status.WithPrefix(where.substr(0, where.size() - 2));
+    edges->push_back(e);
+  }
+  return Status::Ok();
+}
+
+Status RankCandidateSets(const PoseGraph& graph, const std::vector<CandidateSet>& sets, WeightRule rule,
+                         std::vector<InformationGain>* ranked) {
+  GraphStructure structure;
+  CAIRN_RETURN_IF_ERROR(BuildGraphStructure(graph, rule, &structure));
+  InformationGainEvaluator evaluator;
+  CAIRN_RETURN_IF_ERROR(evaluator.Init(structure));
+  std::vector<InformationGain> out;
+  for (const CandidateSet& set : sets) {
+    std::vector<WeightedEdge> edges;
+    CAIRN_RETURN_IF_ERROR(CandidateEdges(graph, structure, set, rule, &edges));
+    InformationGain gain;
+    CAIRN_RETURN_IF_ERROR(evaluator.Evaluate(edges, &gain));
+    gain.name = set.name;
+    out.push_back(gain);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const InformationGain& a, const InformationGain& b) {
+    return a.d_opt_gain > b.d_opt_gain || (a.d_opt_gain == b.d_opt_gain && a.name < b.name);
+  });
+  *ranked = std::move(out);
+  return Status::Ok();
+}
+
+Status ReadCandidateSetsFromStream(std::istream& in, const std::string& name, const PoseGraph& graph,
+                                   std::vector<CandidateSet>* sets) {
+  std::vector<CandidateSet> out;
+  bool in_named_set = false;
+  std::string line;
+  int line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::string where = name + ":" + std::to_string(line_number);
+    const std::vector<std::string_view> fields = SplitFields(line);
+    if (fields.empty() || fields[0][0] == '#') continue;
+    if (fields[0] == "CANDIDATE") {
+      if (fields.size() < 2) return Status::InvalidArgument(where + ": CANDIDATE: expected a name");
+      std::string set_name(fields[1]);
+      for (size_t i = 2; i < fields.size(); ++i) set_name += " " + std::string(fields[i]);
+      out.push_back({set_name, {}});
+      in_named_set = true;
+      continue;
+    }
+    const std::string tag(fields[0]);
+    const FactorType* type = graph.registry().Find(tag);
+    if (type == nullptr) return Status::InvalidArgument(where + ": " + tag + ": unknown tag");
+    Factor factor;
+    factor.tag = tag;
+    const std::vector<std::string_view> rest(fields.begin() + 1, fields.end());
+    Status status = type->parse ? type->parse(rest, &factor) : ParseFactorFields(*type, rest, &factor);
+    if (status.ok() && type->normalize_measurement) status = type->normalize_measurement(&factor.measurement);
+    if (status.ok()) status = ValidateInformation(factor.information, type->error_size);
+    if (status.ok() && factor.vertices.size() != 2) status = Status::InvalidArgument("not a binary factor");
+    if (status.ok() && !IsRelativePoseType(*type)) {
+      status = Status::InvalidArgument("not a relative-pose factor (two vertices of one kind, error of its tangent size)");
+    }
+    for (size_t i = 0; status.ok() && i < factor.vertices.size(); ++i) {
+      const Vertex* vertex = graph.FindVertex(factor.vertices[i]);
+      if (vertex == nullptr) {
+        status = Status::NotFound("vertex " + std::to_string(factor.vertices[i]) + " is not in the graph");
+      } else if (vertex->kind != type->vertex_kinds[i]) {
+        status = Status::InvalidArgument("needs " + std::string(VertexKindName(type->vertex_kinds[i])) +
+                                         " vertices, but vertex " + std::to_string(vertex->id) + " is " +
+                                         VertexKindName(vertex->kind));
+      }
+    }
+    if (status.ok() && factor.vertices[0] == factor.vertices[1]) status = Status::InvalidArgument("self-loop");
+    if (!status.ok()) return status.WithPrefix(where + ": " + tag);
+    factor.tag = tag;
+    factor.source_text = line;
+    if (!in_named_set) out.push_back({"line " + std::to_string(line_number), {}});
+    out.back().factors.push_back(std::move(factor));
+  }
+  if (out.empty()) return Status::InvalidArgument(name + ": no candidate edges");
+  for (const CandidateSet& set : out) {
+    if (set.factors.empty()) return Status::InvalidArgument(name + ": candidate set '" + set.name + "' has no edges");
+  }
+  *sets = std::move(out);
+  return Status::Ok();
+}
+
+Status ReadCandidateSets(const std::string& path, const PoseGraph& graph, std::vector<CandidateSet>* sets) {
+  std::ifstream in(path);
+  if (!in) return Status::IoError(path + ": cannot open");
+  return ReadCandidateSetsFromStream(in, path, graph, sets);
+}
+
+}  // namespace cairn

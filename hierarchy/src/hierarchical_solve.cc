@@ -1,0 +1,56 @@
+#include "cairn/hierarchy/hierarchical_solve.h"
+
+#include <chrono>
+#include <memory>
+
+#include "cairn/hierarchy/hierarchy.h"
+#include "cairn/hierarchy/hierarchy_options.h"
+
+namespace cairn {
+namespace internal {
+
+Status SolveHierarchical(const OptimizerOptions& options, bool final_pass, PoseGraph* graph,
+                         OptimizerSummary* summary, double* top_down_chi2, std::string* levels) {
+  const auto start = std::chrono::steady_clock::now();
+  if (graph->vertices().empty()) return Status::InvalidArgument("the graph has no vertices");
+  const VertexKind kind = graph->vertices().front().kind;
+  for (const Vertex& vertex : graph->vertices()) {
+    if (vertex.kind != kind) {
+      return Status::InvalidArgument("--solver=hierarchical needs vertices of one kind; vertex " +
+                                     std::to_string(vertex.id) + " is " + VertexKindName(vertex.kind) +
+                                     ", others " + VertexKindName(kind));
+    }
+  }
+  double initial_chi2 = 0.0;
+  CAIRN_RETURN_IF_ERROR(ComputeChi2(*graph, &initial_chi2));
+  std::unique_ptr<PoseHierarchy> hierarchy;
+  CAIRN_RETURN_IF_ERROR(PoseHierarchy::Create(HierarchyOptions(), kind, &graph->registry(), &hierarchy));
+  CAIRN_RETURN_IF_ERROR(hierarchy->Build(*graph, nullptr));
+  CAIRN_RETURN_IF_ERROR(ComputeChi2(hierarchy->level(0), top_down_chi2));
+  *summary = OptimizerSummary();
+  if (final_pass) CAIRN_RETURN_IF_ERROR(hierarchy->OptimizeLevel0(options, summary));
+  const PoseGraph& level0 = hierarchy->level(0);
+  for (const Vertex& vertex : level0.vertices()) {
+    CAIRN_RETURN_IF_ERROR(graph->SetEstimate(vertex.id, vertex.estimate.data()));
+  }
+  summary->initial_chi2 = initial_chi2;
+  summary->initial_objective = initial_chi2;
+  if (!final_pass) {
+    summary->vertices = static_cast<int>(graph->vertices().size());
+    summary->factors = static_cast<int>(graph->factors().size());
+    summary->components = static_cast<int>(graph->ConnectedComponents().size());
+    CAIRN_RETURN_IF_ERROR(ComputeChi2(*graph, &summary->final_chi2));
+    summary->final_objective = summary->final_chi2;
+    summary->termination = "HIERARCHY_TOP_DOWN";
+  }
+  summary->total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  *levels = std::to_string(hierarchy->num_levels()) + " levels:";
+  for (int k = 0; k < hierarchy->num_levels(); ++k) {
+    *levels += (k == 0 ? " " : " / ") + std::to_string(hierarchy->num_nodes(k));
+  }
+  *levels += " nodes";
+  return Status::Ok();
+}
+
+}  // namespace internal
+}  // namespace cairn

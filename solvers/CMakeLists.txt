@@ -1,0 +1,14 @@
+# Solving a graph: the Ceres problem of a graph and its gauge, the vertex-space optimizer,
+# initial guesses (chordal, alignment onto priors), marginal covariances, sparse Cholesky, the
+# cycle basis and the cycle-space solver.
+cairn_add_module(solvers
+  SOURCES
+    src/graph_problem.cc
+    src/optimizer.cc
+    src/chordal_initialization.cc
+    src/prior_alignment.cc
+    src/covariance.cc
+    src/sparse_cholesky.cc
+    src/cycle_basis.cc
+    src/cycle_space_solver.cc
+  DEPENDS cairn::core cairn::factors)

@@ -1,0 +1,46 @@
+#ifndef CAIRN_SOLVERS_COVARIANCE_H_
+#define CAIRN_SOLVERS_COVARIANCE_H_
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cairn/core/pose_graph.h"
+#include "cairn/core/status.h"
+
+namespace cairn {
+
+// Marginal covariances of vertex poses at the current estimates: blocks of (J^T J)^-1 of the
+// whitened, robustified problem Optimize solves (same gauge), by ceres::Covariance (sparse QR
+// through SuiteSparse). Call it at the optimum; elsewhere the blocks are those of the
+// linearization at the estimates.
+//
+// Coordinates: a perturbation of the pose in the world frame,
+//   SE2  [dx dy dtheta]                    x_true = x + dx, y_true = y + dy, theta_true = theta + dtheta
+//   SE3  [dx dy dz dphi_x dphi_y dphi_z]   t_true = t + dt, R_true = Exp(dphi) R (dphi a rotation vector)
+// in metres and radians, so d^T covariance^-1 d is the squared Mahalanobis distance a front-end
+// gates with (the 3-sigma, 99.73% chi2 quantile: 14.16 for 3 degrees of freedom, 20.06 for 6).
+// Covariances are relative to the gauge: a vertex held constant has a zero block (`gauge`);
+// a vertex whose rotation is held (one position prior, see Optimize) has zero rotation rows.
+struct VertexCovariance {
+  VertexId id = 0;
+  VertexKind kind = VertexKind::kSE2;
+  bool gauge = false;          // held constant by the gauge: the block is zero
+  Eigen::MatrixXd covariance;  // 3 x 3 (SE2) or 6 x 6 (SE3), symmetric
+};
+
+// The covariances of the vertices `ids` (empty: every vertex a factor uses), in the order given.
+// Fails naming the problem on an unknown id, a vertex no factor uses, or a rank-deficient
+// problem (an unobservable direction beyond the gauge); `*out` is untouched on error.
+Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
+                                  std::vector<VertexCovariance>* out);
+
+// The squared Mahalanobis distance of the world-frame perturbation `error` (coordinates as
+// above) under `covariance`, for gating. Coordinates with zero variance (held by the gauge) are
+// left out. Fails on a size mismatch, a non-finite value or an indefinite covariance.
+Status MahalanobisSquared(const VertexCovariance& covariance, const Eigen::VectorXd& error, double* distance);
+
+}  // namespace cairn
+
+#endif  // CAIRN_SOLVERS_COVARIANCE_H_

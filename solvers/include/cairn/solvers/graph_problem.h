@@ -1,0 +1,65 @@
+#ifndef CAIRN_SOLVERS_GRAPH_PROBLEM_H_
+#define CAIRN_SOLVERS_GRAPH_PROBLEM_H_
+
+#include <memory>
+#include <vector>
+
+#include <ceres/manifold.h>
+#include <ceres/problem.h>
+
+#include "cairn/core/manifolds.h"
+#include "cairn/solvers/optimizer.h"
+#include "cairn/core/pose_graph.h"
+#include "cairn/core/robust_kernel.h"
+#include "cairn/core/status.h"
+
+namespace cairn {
+namespace internal {
+
+// A user factor whose cost does not match its declared shape (residuals = error_size, one block
+// per vertex of its ambient size) would CHECK-fail inside Ceres: InvalidArgument instead.
+Status CheckCostShape(const FactorType& type, const ceres::CostFunction& cost);
+
+// The ceres::Problem for a graph, over a contiguous copy of the estimates.
+class GraphProblem {
+ public:
+  explicit GraphProblem(const PoseGraph& graph);
+
+  // Adds every vertex with a factor and every factor; holds gauge vertices constant (and
+  // reports them and the component count in `summary`). With `robust`, each factor's robust
+  // kernel becomes its Ceres loss; without, every loss is the plain square, so the problem's
+  // cost is chi2 / 2.
+  Status Build(bool robust, OptimizerSummary* summary);
+
+  // Copies the free blocks back; constant and unused vertices keep their exact values.
+  void WriteBack(PoseGraph* graph) const;
+
+  ceres::Problem* problem() { return problem_.get(); }
+  // The parameter block of vertices()[index] (in the problem only if a factor uses it).
+  double* Block(int index) { return parameters_.data() + offsets_[index]; }
+
+ private:
+  ceres::Manifold* ManifoldFor(VertexKind kind);
+  // Gauge rule (DESIGN.md, FactorType::position_only): a component is anchored, nothing held
+  // constant, by a full absolute factor or by position-only priors on at least 2 distinct
+  // vertices (SE2) or 3 (SE3). Position priors on fewer fix its position but leave the rotation
+  // about them free: only the gauge vertex's rotation is held then. Without priors the gauge
+  // vertex (a FIX'd one, else the lowest id) is constant. (Priors on 3 collinear SE3 positions
+  // leave the roll about that line to the relative factors; that is observability, not gauge,
+  // and is not checked.)
+  void FixGauge(const std::vector<bool>& used, OptimizerSummary* summary);
+
+  const PoseGraph& graph_;
+  std::vector<double> parameters_;
+  std::vector<int> offsets_;
+  SE2Manifold se2_manifold_;
+  SE3Manifold se3_manifold_;
+  ceres::SubsetManifold se2_rotation_held_{3, {2}};
+  ceres::SubsetManifold se3_rotation_held_{7, {3, 4, 5, 6}};
+  std::unique_ptr<ceres::Problem> problem_;  // last: destroyed before the blocks and manifolds
+};
+
+}  // namespace internal
+}  // namespace cairn
+
+#endif  // CAIRN_SOLVERS_GRAPH_PROBLEM_H_

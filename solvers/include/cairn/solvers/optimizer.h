@@ -1,0 +1,102 @@
+#ifndef CAIRN_SOLVERS_OPTIMIZER_H_
+#define CAIRN_SOLVERS_OPTIMIZER_H_
+
+#include <string>
+#include <vector>
+
+#include "cairn/core/pose_graph.h"
+#include "cairn/core/status.h"
+
+namespace cairn {
+
+struct OptimizerOptions {
+  enum class Algorithm {
+    kLevenbergMarquardt,
+    // Ceres has no plain Gauss-Newton: this is Levenberg-Marquardt with a trust region so large
+    // that each step is the Gauss-Newton step; a step that raises the cost is still rejected.
+    kGaussNewton,
+    kDogleg,
+  };
+  // Sparse Cholesky of the normal equations, by CHOLMOD (SuiteSparse) or Eigen's SimplicialLDLT.
+  enum class SparseLibrary { kSuiteSparse, kEigen };
+
+  Algorithm algorithm = Algorithm::kLevenbergMarquardt;
+  SparseLibrary sparse_library = SparseLibrary::kSuiteSparse;
+  int max_iterations = 100;
+  // Levenberg-Marquardt's starting trust region (1 / initial damping, relative to the scaled
+  // diagonal of J^T J). cairn starts large, i.e. with Gauss-Newton-like steps, and LM shrinks
+  // the region as soon as a step fails. Measured (docs/benchmarks.md): Ceres' default 1e4 takes
+  // 19 iterations on sphere2500, 29 on parking-garage, 382 on MIT; 1e10 takes 7, 4 and 47.
+  double initial_trust_region_radius = 1e10;
+  int num_threads = 1;
+  // Ceres' convergence tests (relative cost change, gradient max-norm, relative step size).
+  // Tighter than Ceres' 1e-6 default: near the optimum steps converge quadratically, so the
+  // extra digits cost about one iteration (intel: 45.004727 at 1e-6, 45.004696 at 1e-10).
+  double function_tolerance = 1e-10;
+  double gradient_tolerance = 1e-10;
+  double parameter_tolerance = 1e-8;
+  bool verbose = false;  // Ceres' per-iteration progress on stdout
+
+  // OK, or which field is out of range.
+  Status Validate() const;
+};
+
+Status ParseAlgorithm(const std::string& name, OptimizerOptions::Algorithm* algorithm);  // lm|gn|dogleg
+Status ParseSparseLibrary(const std::string& name, OptimizerOptions::SparseLibrary* library);  // suitesparse|eigen
+const char* AlgorithmName(OptimizerOptions::Algorithm algorithm);          // inverse of ParseAlgorithm
+const char* SparseLibraryName(OptimizerOptions::SparseLibrary library);  // inverse of ParseSparseLibrary
+
+// One minimizer iteration (iteration 0 is the initial evaluation).
+struct IterationRecord {
+  int iteration = 0;
+  // The objective after the iteration: chi2 (g2o's convention), or with robust kernels the
+  // robustified sum of rho(chi2) over factors (OptimizerSummary::final_objective).
+  double chi2 = 0.0;
+  double seconds = 0.0;  // since Optimize started solving (Ceres' cumulative time)
+  bool step_accepted = false;
+};
+
+struct OptimizerSummary {
+  int vertices = 0;
+  int factors = 0;
+  int components = 0;
+  // Vertices held constant to fix the gauge (one per component without absolute factors and
+  // without a FIX'd vertex), plus the FIX'd ones.
+  std::vector<VertexId> constant_vertices;
+  // Gauge vertices of components whose only absolute factors are position priors on too few
+  // vertices to fix the rotation (FactorType::position_only): their rotation is held, their
+  // position is free.
+  std::vector<VertexId> rotation_constant_vertices;
+  // chi2 = sum over factors of e^T * information * e (g2o's convention, twice Ceres' cost),
+  // without robust kernels, so it compares across kernels.
+  double initial_chi2 = 0.0;
+  double final_chi2 = 0.0;
+  // What was minimized: sum over factors of rho(e^T * information * e) with each factor's
+  // robust kernel (robust_kernel.h); equal to chi2 when no factor has one.
+  double initial_objective = 0.0;
+  double final_objective = 0.0;
+  int iterations = 0;              // Ceres iterations, the initial evaluation not counted
+  double build_seconds = 0.0;      // problem construction
+  double solve_seconds = 0.0;      // Ceres Solve
+  double total_seconds = 0.0;      // build + solve + write-back
+  std::string termination;         // Ceres' termination type: CONVERGENCE, NO_CONVERGENCE, ...
+  bool converged = false;          // termination == CONVERGENCE
+  std::string ceres_report;        // Ceres' FullReport()
+  std::vector<IterationRecord> trace;  // objective and time after each iteration
+};
+
+// Optimizes the graph's estimates in place: one Ceres parameter block per vertex on its
+// manifold, gauge fixed per component, sparse normal Cholesky. Gauge (DESIGN.md): FIX'd
+// vertices are constant; a component without one is anchored (nothing held) by a full absolute
+// factor or by position-only priors on >= 2 distinct vertices (SE2) / >= 3 (SE3); with position
+// priors on fewer, its gauge vertex (lowest id) has only its rotation held; with no absolute
+// factor at all, its gauge vertex is constant. Fails without touching the graph on invalid
+// options or an empty graph.
+Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSummary* summary);
+
+// chi2 of the current estimates (g2o's convention).
+Status ComputeChi2(const PoseGraph& graph, double* chi2);
+
+}  // namespace cairn
+
+#endif  // CAIRN_SOLVERS_OPTIMIZER_H_

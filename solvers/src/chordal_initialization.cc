@@ -1,0 +1,255 @@
+#include "cairn/solvers/chordal_initialization.h"
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <Eigen/SparseCholesky>
+
+#include "cairn/core/pose.h"
+
+namespace cairn {
+namespace {
+
+using Triplets = std::vector<Eigen::Triplet<double>>;
+
+// A relative-pose measurement in matrix form.
+struct Edge {
+  int a = 0;  // vertex indices
+  int b = 0;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // Z's rotation (2D: top-left 2x2)
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();   // Z's translation (2D: z = 0)
+  double rotation_weight = 1.0;
+  Eigen::Matrix3d translation_information = Eigen::Matrix3d::Identity();  // in Z's frame
+};
+
+// The linear unknowns: one d-vector per free vertex; gauge vertices are known.
+class Unknowns {
+ public:
+  Unknowns(int vertex_count, const std::vector<bool>& known, int dimension)
+      : index_(vertex_count, -1), dimension_(dimension) {
+    for (int i = 0; i < vertex_count; ++i) {
+      if (!known[i]) index_[i] = count_++;
+    }
+  }
+  int Index(int vertex) const { return index_[vertex]; }  // -1 when known
+  int Size() const { return count_ * dimension_; }
+  int dimension() const { return dimension_; }
+
+ private:
+  std::vector<int> index_;
+  int count_ = 0;
+  int dimension_;
+};
+
+// Adds w * ||M x_a - x_b - c||^2 (x_a, x_b of `unknowns`' dimension d; M d x d, c a d-vector)
+// to the normal equations H x = g; known vertices move to the right-hand side (`known_a`,
+// `known_b` hold their values, one column per right-hand side).
+void AddTerm(const Unknowns& unknowns, int a, int b, const Eigen::MatrixXd& m, const Eigen::MatrixXd& w,
+             const Eigen::MatrixXd& c, const Eigen::MatrixXd& known_a, const Eigen::MatrixXd& known_b,
+             Triplets* h, Eigen::MatrixXd* g) {
+  const int d = unknowns.dimension();
+  const int ia = unknowns.Index(a), ib = unknowns.Index(b);
+  // Residual r = M x_a - x_b - c = A_a x_a + A_b x_b - c with A_a = M, A_b = -I.
+  const Eigen::MatrixXd a_a = m, a_b = -Eigen::MatrixXd::Identity(d, d);
+  Eigen::MatrixXd rhs = c;  // minus the known part of the residual
+  if (ia < 0) rhs -= a_a * known_a;
+  if (ib < 0) rhs -= a_b * known_b;
+  const auto add_block = [&](int row, int col, const Eigen::MatrixXd& block) {
+    for (int r = 0; r < d; ++r) {
+      for (int k = 0; k < d; ++k) h->emplace_back(row * d + r, col * d + k, block(r, k));
+    }
+  };
+  if (ia >= 0) {
+    add_block(ia, ia, a_a.transpose() * w * a_a);
+    g->middleRows(ia * d, d) += a_a.transpose() * w * rhs;
+  }
+  if (ib >= 0) {
+    add_block(ib, ib, a_b.transpose() * w * a_b);
+    g->middleRows(ib * d, d) += a_b.transpose() * w * rhs;
+  }
+  if (ia >= 0 && ib >= 0) {
+    add_block(ia, ib, a_a.transpose() * w * a_b);
+    add_block(ib, ia, a_b.transpose() * w * a_a);
+  }
+}
+
+Status Solve(const Unknowns& unknowns, const Triplets& triplets, const Eigen::MatrixXd& g,
+             Eigen::MatrixXd* x) {
+  if (unknowns.Size() == 0) {
+    *x = Eigen::MatrixXd(0, g.cols());
+    return Status::Ok();
+  }
+  Eigen::SparseMatrix<double> h(unknowns.Size(), unknowns.Size());
+  h.setFromTriplets(triplets.begin(), triplets.end());
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky(h);
+  if (cholesky.info() != Eigen::Success) {
+    return Status::FailedPrecondition("chordal initialization: the linear system is singular");
+  }
+  *x = cholesky.solve(g);
+  if (cholesky.info() != Eigen::Success || !x->allFinite()) {
+    return Status::FailedPrecondition("chordal initialization: the linear solve failed");
+  }
+  return Status::Ok();
+}
+
+Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& m) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return svd.matrixU() * d * svd.matrixV().transpose();
+}
+
+// World rotation and translation of a vertex's estimate.
+void PoseOf(const Vertex& vertex, Eigen::Matrix3d* rotation, Eigen::Vector3d* translation) {
+  if (vertex.kind == VertexKind::kSE2) {
+    const SE2 pose = SE2::FromArray(vertex.estimate.data());
+    rotation->setIdentity();
+    rotation->topLeftCorner<2, 2>() = pose.Rotation();
+    *translation << pose.t, 0.0;
+  } else {
+    const SE3 pose = SE3::FromArray(vertex.estimate.data());
+    *rotation = pose.q.toRotationMatrix();
+    *translation = pose.t;
+  }
+}
+
+void SetPose(VertexKind kind, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation,
+             double* estimate) {
+  if (kind == VertexKind::kSE2) {
+    SE2(translation.x(), translation.y(), std::atan2(rotation(1, 0), rotation(0, 0))).ToArray(estimate);
+  } else {
+    SE3(translation, Eigen::Quaterniond(rotation)).ToArray(estimate);
+  }
+}
+
+}  // namespace
+
+Status InitializeChordal(PoseGraph* graph) {
+  const std::vector<Vertex>& vertices = graph->vertices();
+  const int n = static_cast<int>(vertices.size());
+  std::vector<Edge> edges;
+  std::vector<bool> reached(n, false);
+  for (const Factor& factor : graph->factors()) {
+    const FactorType* type = graph->registry().Find(factor.tag);
+    if (factor.vertices.size() != 2 || !type->predict_forward) continue;
+    const Vertex& from = *graph->FindVertex(factor.vertices[0]);
+    const Vertex& to = *graph->FindVertex(factor.vertices[1]);
+    if (from.kind != to.kind || type->error_size != TangentSize(from.kind)) continue;
+    Vertex identity = from;
+    identity.estimate.fill(0.0);
+    if (identity.kind == VertexKind::kSE3) identity.estimate[6] = 1.0;
+    Vertex measured = identity;
+    type->predict_forward(factor, identity.estimate.data(), measured.estimate.data());
+    Edge edge;
+    edge.a = graph->VertexIndex(from.id);
+    edge.b = graph->VertexIndex(to.id);
+    PoseOf(measured, &edge.rotation, &edge.translation);
+    const int t = from.kind == VertexKind::kSE2 ? 2 : 3;
+    const int r = type->error_size - t;
+    edge.rotation_weight = factor.information.bottomRightCorner(r, r).trace() / r;
+    edge.translation_information.setIdentity();
+    edge.translation_information.topLeftCorner(t, t) = factor.information.topLeftCorner(t, t);
+    edges.push_back(edge);
+    reached[edge.a] = reached[edge.b] = true;
+  }
+  if (edges.empty()) return Status::FailedPrecondition("chordal initialization: no relative-pose factors");
+
+  const bool planar = vertices[edges.front().a].kind == VertexKind::kSE2;
+  for (const Edge& edge : edges) {
+    if ((vertices[edge.a].kind == VertexKind::kSE2) != planar) {
+      return Status::InvalidArgument("chordal initialization: the graph mixes SE2 and SE3 poses");
+    }
+  }
+  // Gauge: per component of the chordal edges, its fixed vertices (else its lowest id) keep
+  // their poses, as do vertices no chordal edge reaches.
+  std::vector<int> parent(n);
+  for (int i = 0; i < n; ++i) parent[i] = i;
+  const auto root_of = [&parent](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (const Edge& edge : edges) parent[root_of(edge.a)] = root_of(edge.b);
+  std::vector<int> gauge(n, -1);  // per union-find root: the component's gauge vertex
+  const auto better_gauge = [&vertices](int candidate, int current) {
+    if (current < 0) return true;
+    if (vertices[candidate].fixed != vertices[current].fixed) return vertices[candidate].fixed;
+    return vertices[candidate].id < vertices[current].id;
+  };
+  for (int i = 0; i < n; ++i) {
+    if (!reached[i]) continue;
+    int& current = gauge[root_of(i)];
+    if (better_gauge(i, current)) current = i;
+  }
+  // Fixed vertices always keep their poses; a component without one keeps its lowest id.
+  std::vector<bool> known(n, true);
+  for (int i = 0; i < n; ++i) {
+    known[i] = !reached[i] || vertices[i].fixed || gauge[root_of(i)] == i;
+  }
+  std::vector<Eigen::Matrix3d> rotations(n);
+  std::vector<Eigen::Vector3d> translations(n);
+  for (int i = 0; i < n; ++i) PoseOf(vertices[i], &rotations[i], &translations[i]);
+
+  // 1. Rotations. 3D: the rows r of each R satisfy r_b^T = Z^T r_a^T, one right-hand side per
+  // row. 2D: the first column c of R satisfies c_b = Rot(Z) c_a.
+  const int d = planar ? 2 : 3;
+  const int columns = planar ? 1 : 3;
+  const Unknowns rotation_unknowns(n, known, d);
+  Triplets triplets;
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(rotation_unknowns.Size(), columns);
+  const auto rotation_value = [&](int vertex) -> Eigen::MatrixXd {
+    if (planar) return rotations[vertex].topLeftCorner<2, 1>();
+    return rotations[vertex].transpose();  // column k = row k of R
+  };
+  for (const Edge& edge : edges) {
+    const Eigen::MatrixXd m =
+        planar ? Eigen::MatrixXd(edge.rotation.topLeftCorner<2, 2>()) : Eigen::MatrixXd(edge.rotation.transpose());
+    const Eigen::MatrixXd w = edge.rotation_weight * Eigen::MatrixXd::Identity(d, d);
+    AddTerm(rotation_unknowns, edge.a, edge.b, m, w, Eigen::MatrixXd::Zero(d, columns),
+            rotation_value(edge.a), rotation_value(edge.b), &triplets, &g);
+  }
+  Eigen::MatrixXd x;
+  CAIRN_RETURN_IF_ERROR(Solve(rotation_unknowns, triplets, g, &x));
+  for (int i = 0; i < n; ++i) {
+    const int index = rotation_unknowns.Index(i);
+    if (index < 0) continue;
+    const Eigen::MatrixXd block = x.middleRows(index * d, d);
+    if (planar) {
+      const double norm = block.norm();
+      if (!(norm > 1e-12)) return Status::FailedPrecondition("chordal initialization: degenerate rotation");
+      rotations[i].setIdentity();
+      rotations[i].topLeftCorner<2, 2>() << block(0, 0) / norm, -block(1, 0) / norm, block(1, 0) / norm,
+          block(0, 0) / norm;
+    } else {
+      rotations[i] = NearestRotation(block.transpose());
+    }
+  }
+
+  // 2. Translations: t_b = t_a + R_a t_ab, weighted by R_a R_z Omega_t R_z^T R_a^T (world frame).
+  const Unknowns translation_unknowns(n, known, d);
+  triplets.clear();
+  g = Eigen::MatrixXd::Zero(translation_unknowns.Size(), 1);
+  for (const Edge& edge : edges) {
+    const Eigen::Matrix3d frame = rotations[edge.a] * edge.rotation;
+    const Eigen::Matrix3d w = frame * edge.translation_information * frame.transpose();
+    const Eigen::Vector3d c = -(rotations[edge.a] * edge.translation);
+    // r = t_a - t_b - c with c = -R_a t_ab, i.e. t_a + R_a t_ab - t_b.
+    AddTerm(translation_unknowns, edge.a, edge.b, Eigen::MatrixXd::Identity(d, d), w.topLeftCorner(d, d),
+            c.head(d), translations[edge.a].head(d), translations[edge.b].head(d), &triplets, &g);
+  }
+  CAIRN_RETURN_IF_ERROR(Solve(translation_unknowns, triplets, g, &x));
+  for (int i = 0; i < n; ++i) {
+    const int index = translation_unknowns.Index(i);
+    if (index >= 0) translations[i].head(d) = x.middleRows(index * d, d);
+  }
+  for (int i = 0; i < n; ++i) {
+    if (known[i]) continue;
+    double estimate[kMaxVertexAmbientSize];
+    SetPose(vertices[i].kind, rotations[i], translations[i], estimate);
+    CAIRN_RETURN_IF_ERROR(graph->SetEstimate(vertices[i].id, estimate));
+  }
+  return Status::Ok();
+}
+
+}  // namespace cairn

@@ -1,0 +1,130 @@
+#include "cairn/solvers/graph_problem.h"
+
+#include <algorithm>
+
+namespace cairn {
+namespace internal {
+
+GraphProblem::GraphProblem(const PoseGraph& graph) : graph_(graph) {
+  ceres::Problem::Options options;
+  options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.enable_fast_removal = false;
+  problem_ = std::make_unique<ceres::Problem>(options);
+}
+
+Status GraphProblem::Build(bool robust, OptimizerSummary* summary) {
+  const std::vector<Vertex>& vertices = graph_.vertices();
+  offsets_.resize(vertices.size());
+  int size = 0;
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    offsets_[i] = size;
+    size += AmbientSize(vertices[i].kind);
+  }
+  parameters_.resize(size);
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    std::copy(vertices[i].estimate.begin(), vertices[i].estimate.begin() + AmbientSize(vertices[i].kind),
+              parameters_.begin() + offsets_[i]);
+  }
+  std::vector<bool> used(vertices.size(), false);
+  std::vector<double*> blocks;
+  for (const Factor& factor : graph_.factors()) {
+    const FactorType* type = graph_.registry().Find(factor.tag);
+    std::unique_ptr<ceres::CostFunction> cost = type->make_cost(factor);
+    if (cost == nullptr) return Status::Internal(factor.tag + ": make_cost returned no cost function");
+    CAIRN_RETURN_IF_ERROR(CheckCostShape(*type, *cost));
+    blocks.clear();
+    for (VertexId id : factor.vertices) {
+      const int index = graph_.VertexIndex(id);
+      if (!used[index]) {
+        used[index] = true;
+        problem_->AddParameterBlock(Block(index), AmbientSize(vertices[index].kind),
+                                    ManifoldFor(vertices[index].kind));
+      }
+      blocks.push_back(Block(index));
+    }
+    std::unique_ptr<ceres::LossFunction> loss = robust ? MakeLossFunction(factor.robust) : nullptr;
+    problem_->AddResidualBlock(cost.release(), loss.release(), blocks);
+  }
+  FixGauge(used, summary);
+  return Status::Ok();
+}
+
+void GraphProblem::WriteBack(PoseGraph* graph) const {
+  for (size_t i = 0; i < graph->vertices().size(); ++i) {
+    const double* block = parameters_.data() + offsets_[i];
+    if (!problem_->HasParameterBlock(block) || problem_->IsParameterBlockConstant(block)) continue;
+    // Estimates come from valid blocks on their manifolds, so this cannot fail.
+    (void)graph->SetEstimate(graph->vertices()[i].id, block);
+  }
+}
+
+ceres::Manifold* GraphProblem::ManifoldFor(VertexKind kind) {
+  return kind == VertexKind::kSE2 ? static_cast<ceres::Manifold*>(&se2_manifold_) : &se3_manifold_;
+}
+
+Status CheckCostShape(const FactorType& type, const ceres::CostFunction& cost) {
+  const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
+  bool ok = cost.num_residuals() == type.error_size && sizes.size() == type.vertex_kinds.size();
+  for (size_t i = 0; ok && i < sizes.size(); ++i) ok = sizes[i] == AmbientSize(type.vertex_kinds[i]);
+  if (ok) return Status::Ok();
+  return Status::InvalidArgument(type.tag + ": cost function shape does not match the factor type "
+                                 "(residuals = error_size, one block per vertex of its ambient size)");
+}
+
+void GraphProblem::FixGauge(const std::vector<bool>& used, OptimizerSummary* summary) {
+  const std::vector<Vertex>& vertices = graph_.vertices();
+  const std::vector<std::vector<int>> components = graph_.ConnectedComponents();
+  std::vector<int> component_of(vertices.size());
+  for (size_t c = 0; c < components.size(); ++c) {
+    for (int index : components[c]) component_of[index] = static_cast<int>(c);
+  }
+  std::vector<bool> anchored(components.size(), false);
+  std::vector<std::vector<int>> position_prior_vertices(components.size());
+  for (const Factor& factor : graph_.factors()) {
+    const FactorType* type = graph_.registry().Find(factor.tag);
+    if (!type->is_absolute) continue;
+    const int index = graph_.VertexIndex(factor.vertices[0]);
+    if (type->position_only) {
+      position_prior_vertices[component_of[index]].push_back(index);
+    } else {
+      anchored[component_of[index]] = true;
+    }
+  }
+  std::vector<bool> has_position_priors(components.size(), false);
+  for (size_t c = 0; c < components.size(); ++c) {
+    std::vector<int>& indices = position_prior_vertices[c];
+    std::sort(indices.begin(), indices.end());
+    indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
+    const size_t needed = vertices[components[c].front()].kind == VertexKind::kSE2 ? 2 : 3;
+    if (indices.size() >= needed) anchored[c] = true;
+    has_position_priors[c] = !indices.empty();
+  }
+  summary->components = 0;
+  for (size_t c = 0; c < components.size(); ++c) {
+    const int first = components[c].front();  // lowest id
+    if (!used[first]) continue;                // an isolated vertex: not in the problem
+    ++summary->components;
+    bool has_fixed = false;
+    for (int index : components[c]) {
+      if (vertices[index].fixed) {
+        has_fixed = true;
+        problem_->SetParameterBlockConstant(Block(index));
+        summary->constant_vertices.push_back(vertices[index].id);
+      }
+    }
+    if (has_fixed || anchored[c]) continue;
+    if (has_position_priors[c]) {
+      // Position free, rotation coordinates held (SE2 theta; SE3 qx qy qz qw).
+      problem_->SetManifold(Block(first), vertices[first].kind == VertexKind::kSE2
+                                              ? &se2_rotation_held_
+                                              : &se3_rotation_held_);
+      summary->rotation_constant_vertices.push_back(vertices[first].id);
+    } else {
+      problem_->SetParameterBlockConstant(Block(first));
+      summary->constant_vertices.push_back(vertices[first].id);
+    }
+  }
+}
+
+}  // namespace internal
+}  // namespace cairn

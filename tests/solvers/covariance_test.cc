@@ -1,0 +1,235 @@
+// Marginal covariances: a chain with the closed-form answer, agreement with the inverse of the
+// numerically differentiated Hessian of chi2, calibration as a 3-sigma gate on simulated graphs
+// against their ground truth, and the errors.
+#include "cairn/solvers/covariance.h"
+
+#include <cmath>
+
+#include "cairn/solvers/optimizer.h"
+#include "cairn/core/pose.h"
+#include "cairn/toolkit/simulation.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "test_util.h"
+
+namespace cairn {
+namespace {
+
+using testing::BuiltinRegistry;
+using ::testing::HasSubstr;
+
+// The world-frame perturbation taking `estimate` to `truth` (covariance.h's coordinates).
+Eigen::VectorXd WorldPerturbation(VertexKind kind, const double* estimate, const double* truth) {
+  if (kind == VertexKind::kSE2) {
+    return Eigen::Vector3d(truth[0] - estimate[0], truth[1] - estimate[1], WrapAngle(truth[2] - estimate[2]));
+  }
+  const SE3 a = SE3::FromArray(estimate), b = SE3::FromArray(truth);
+  const Eigen::AngleAxisd rotation(b.q * a.q.inverse());
+  Eigen::VectorXd d(6);
+  d << b.t - a.t, rotation.angle() * rotation.axis();
+  return d;
+}
+
+// The estimate moved by the world-frame perturbation `d`.
+void Perturb(VertexKind kind, const Eigen::VectorXd& d, double* estimate) {
+  if (kind == VertexKind::kSE2) {
+    for (int i = 0; i < 3; ++i) estimate[i] += d[i];
+    return;
+  }
+  SE3 pose = SE3::FromArray(estimate);
+  pose.t += d.head<3>();
+  const double angle = d.tail<3>().norm();
+  if (angle > 0) pose.q = Eigen::Quaterniond(Eigen::AngleAxisd(angle, d.tail<3>() / angle)) * pose.q;
+  pose.ToArray(estimate);
+}
+
+TEST(CovarianceTest, ChainMatchesTheClosedForm) {
+  // Odometry along x, heading 0: theta and x variances add up; y gains the heading noise
+  // through the lever arm, var(y_k) = k sy^2 + L^2 st^2 sum_{m<k} m^2.
+  const double step = 2.0, sx = 0.1, sy = 0.2, st = 0.05;
+  const int count = 6;
+  PoseGraph graph(&BuiltinRegistry());
+  for (int k = 0; k < count; ++k) {
+    const double pose[3] = {step * k, 0.0, 0.0};
+    ASSERT_TRUE(graph.AddVertex(k, VertexKind::kSE2, pose).ok());
+  }
+  for (int k = 1; k < count; ++k) {
+    Factor factor;
+    factor.tag = "EDGE_SE2";
+    factor.vertices = {k - 1, k};
+    factor.measurement = {step, 0.0, 0.0};
+    factor.information = Eigen::Vector3d(1 / (sx * sx), 1 / (sy * sy), 1 / (st * st)).asDiagonal();
+    ASSERT_TRUE(graph.AddFactor(factor).ok());
+  }
+  std::vector<VertexCovariance> covariances;
+  const Status status = ComputeMarginalCovariances(graph, {}, &covariances);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_EQ(covariances.size(), static_cast<size_t>(count));
+  EXPECT_TRUE(covariances[0].gauge);
+  EXPECT_TRUE(covariances[0].covariance.isZero());
+  for (int k = 1; k < count; ++k) {
+    const Eigen::MatrixXd& c = covariances[k].covariance;
+    double lever_squares = 0, levers = 0;
+    for (int m = 0; m < k; ++m) {
+      lever_squares += m * m;
+      levers += m;
+    }
+    EXPECT_FALSE(covariances[k].gauge);
+    EXPECT_NEAR(c(0, 0), k * sx * sx, 1e-10) << k;
+    EXPECT_NEAR(c(1, 1), k * sy * sy + step * step * st * st * lever_squares, 1e-10) << k;
+    EXPECT_NEAR(c(2, 2), k * st * st, 1e-10) << k;
+    EXPECT_NEAR(c(1, 2), step * st * st * levers, 1e-10) << k;
+    EXPECT_NEAR(c(0, 1), 0.0, 1e-10) << k;
+  }
+}
+
+// At a zero-residual optimum the Hessian of chi2 is exactly 2 J^T J, so its inverse (over the
+// non-gauge vertices, times 2) is the joint covariance; differentiated numerically in the
+// world-frame coordinates, it checks Ceres, the tangent conversion and the gauge at once.
+TEST(CovarianceTest, AgreesWithTheInverseOfTheNumericalHessian) {
+  SimulationOptions simulation;
+  simulation.pose_count = 12;
+  simulation.poses_per_ring = 4;
+  simulation.translation_sigma = 0.2;
+  simulation.rotation_sigma = 0.1;
+  PoseGraph noisy(&BuiltinRegistry());
+  SimulatedGraph truth;
+  ASSERT_TRUE(Simulate(simulation, &noisy, &truth).ok());
+  // The same graph with exact measurements, at the truth.
+  PoseGraph graph(&BuiltinRegistry());
+  for (size_t i = 0; i < truth.ids.size(); ++i) {
+    ASSERT_TRUE(graph.AddVertex(truth.ids[i], VertexKind::kSE3, truth.ground_truth[i].data()).ok());
+  }
+  for (Factor factor : noisy.factors()) {
+    const SE3 exact = SE3::FromArray(truth.ground_truth[factor.vertices[0]].data())
+                          .Between(SE3::FromArray(truth.ground_truth[factor.vertices[1]].data()));
+    exact.ToArray(factor.measurement.data());
+    factor.source_text.clear();
+    ASSERT_TRUE(graph.AddFactor(factor).ok());
+  }
+  const int free = static_cast<int>(truth.ids.size()) - 1;  // vertex 0 is the gauge
+  const int n = 6 * free;
+  const auto chi2_at = [&](const Eigen::VectorXd& d) {
+    PoseGraph moved = graph;
+    for (int v = 0; v < free; ++v) {
+      double estimate[7];
+      std::copy_n(graph.vertices()[v + 1].estimate.data(), 7, estimate);
+      Perturb(VertexKind::kSE3, d.segment<6>(6 * v), estimate);
+      EXPECT_TRUE(moved.SetEstimate(v + 1, estimate).ok());
+    }
+    double chi2 = 0;
+    EXPECT_TRUE(ComputeChi2(moved, &chi2).ok());
+    return chi2;
+  };
+  const double h = 1e-4;
+  Eigen::MatrixXd hessian(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i; j < n; ++j) {
+      Eigen::VectorXd pp = Eigen::VectorXd::Zero(n), pm = pp, mp = pp, mm = pp;
+      pp[i] += h, pp[j] += h;
+      pm[i] += h, pm[j] -= h;
+      mp[i] -= h, mp[j] += h;
+      mm[i] -= h, mm[j] -= h;
+      hessian(i, j) = hessian(j, i) = (chi2_at(pp) - chi2_at(pm) - chi2_at(mp) + chi2_at(mm)) / (4 * h * h);
+    }
+  }
+  const Eigen::MatrixXd joint = (0.5 * hessian).inverse();
+
+  std::vector<VertexCovariance> covariances;
+  const Status status = ComputeMarginalCovariances(graph, {0, 3, 7, 11}, &covariances);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_EQ(covariances.size(), 4u);
+  EXPECT_TRUE(covariances[0].gauge);
+  for (int k = 1; k < 4; ++k) {
+    const int v = static_cast<int>(covariances[k].id);
+    const Eigen::MatrixXd expected = joint.block<6, 6>(6 * (v - 1), 6 * (v - 1));
+    EXPECT_LT((covariances[k].covariance - expected).norm(), 1e-4 * expected.norm()) << "vertex " << v << "\n"
+                                                                                     << covariances[k].covariance
+                                                                                     << "\n"
+                                                                                     << expected;
+  }
+}
+
+// The front-end's use: the true pose lies inside the 3-sigma ellipsoid about the estimate as
+// often as the chi2 distribution says (Mahalanobis distance squared ~ chi2(dof)).
+TEST(CovarianceTest, CalibratedAsAThreeSigmaGateOnSimulatedGraphs) {
+  for (World world : {World::kManhattan, World::kSphere}) {
+    SCOPED_TRACE(WorldName(world));
+    const bool planar = IsPlanarWorld(world);
+    const double dof = planar ? 3 : 6, gate = planar ? 14.156 : 20.062;  // 99.73% quantiles
+    double sum = 0;
+    int inside = 0, total = 0;
+    for (uint32_t seed = 1; seed <= 12; ++seed) {
+      SimulationOptions simulation;
+      simulation.world = world;
+      simulation.pose_count = planar ? 150 : 60;
+      simulation.poses_per_ring = 10;
+      simulation.translation_sigma = 0.05;
+      simulation.rotation_sigma = 0.02;
+      simulation.seed = seed;
+      PoseGraph graph(&BuiltinRegistry());
+      SimulatedGraph truth;
+      ASSERT_TRUE(Simulate(simulation, &graph, &truth).ok());
+      OptimizerSummary summary;
+      ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
+      std::vector<VertexCovariance> covariances;
+      ASSERT_TRUE(ComputeMarginalCovariances(graph, {}, &covariances).ok());
+      for (size_t i = 1; i < covariances.size(); ++i) {  // vertex 0: gauge, at the truth
+        const Vertex& vertex = graph.vertices()[i];
+        const Eigen::VectorXd d = WorldPerturbation(vertex.kind, vertex.estimate.data(), truth.ground_truth[i].data());
+        double distance = 0;
+        ASSERT_TRUE(MahalanobisSquared(covariances[i], d, &distance).ok());
+        sum += distance;
+        inside += distance < gate;
+        ++total;
+      }
+    }
+    // Poses of one graph are correlated, so the bands are wider than for independent samples.
+    EXPECT_NEAR(sum / total / dof, 1.0, 0.25) << "mean squared distance per dof";
+    EXPECT_GT(static_cast<double>(inside) / total, 0.97);
+  }
+}
+
+TEST(CovarianceTest, MahalanobisLeavesOutGaugeCoordinates) {
+  VertexCovariance c;
+  c.kind = VertexKind::kSE2;
+  c.covariance = Eigen::Vector3d(4.0, 1.0, 0.0).asDiagonal();  // theta held
+  double distance = 0;
+  ASSERT_TRUE(MahalanobisSquared(c, Eigen::Vector3d(2.0, 3.0, 0.0), &distance).ok());
+  EXPECT_DOUBLE_EQ(distance, 1.0 + 9.0);
+  EXPECT_FALSE(MahalanobisSquared(c, Eigen::Vector2d(1.0, 1.0), &distance).ok());
+  EXPECT_FALSE(MahalanobisSquared(c, Eigen::Vector3d(NAN, 0, 0), &distance).ok());
+}
+
+TEST(CovarianceTest, ErrorsNameTheProblem) {
+  PoseGraph graph(&BuiltinRegistry());
+  std::vector<VertexCovariance> covariances(1);
+  EXPECT_FALSE(ComputeMarginalCovariances(graph, {}, &covariances).ok());  // no factors
+
+  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 5 5 0\n"
+                                "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n",
+                                &graph)
+                  .ok());
+  Status status = ComputeMarginalCovariances(graph, {4}, &covariances);
+  EXPECT_THAT(status.message(), HasSubstr("no vertex 4"));
+  status = ComputeMarginalCovariances(graph, {2}, &covariances);
+  EXPECT_THAT(status.message(), HasSubstr("vertex 2 is in no factor"));
+  EXPECT_EQ(covariances.size(), 1u);  // untouched
+
+  // Position priors on three collinear SE3 poses: the roll about their line is free.
+  PoseGraph collinear(&BuiltinRegistry());
+  ASSERT_TRUE(testing::ReadText("VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
+                                "VERTEX_SE3:QUAT 2 2 0 0 0 0 0 1\n"
+                                "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
+                                "EDGE_SE3:QUAT 1 2 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
+                                "EDGE_SE3_XYZ_PRIOR 0 0 0 0 0 1 0 0 1 0 1\n"
+                                "EDGE_SE3_XYZ_PRIOR 1 0 1 0 0 1 0 0 1 0 1\n"
+                                "EDGE_SE3_XYZ_PRIOR 2 0 2 0 0 1 0 0 1 0 1\n",
+                                &collinear)
+                  .ok());
+  status = ComputeMarginalCovariances(collinear, {}, &covariances);
+  EXPECT_THAT(status.message(), HasSubstr("rank deficient"));
+}
+
+}  // namespace
+}  // namespace cairn

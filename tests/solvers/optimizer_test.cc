@@ -1,0 +1,604 @@
+// Optimize / ComputeChi2: chi2 of a hand-made graph against a hand computation, gauge per
+// component (lowest id or FIX; none with absolute priors), convergence on simulated graphs
+// with ground truth, single-thread determinism, option validation.
+#include "cairn/solvers/optimizer.h"
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <ceres/autodiff_cost_function.h>
+
+#include "cairn/core/graph_io.h"
+#include "cairn/core/information.h"
+#include "cairn/core/pose.h"
+#include "cairn/toolkit/simulation.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "test_util.h"
+
+namespace cairn {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using testing::BuiltinRegistry;
+using testing::ReadText;
+
+// Four SE2 and three SE3 vertices, non-diagonal information everywhere, an SE2 angle
+// difference across +-pi (vertices 2 and 3), SE3 quaternions with w < 0 and not unit norm.
+constexpr char kHandMadeGraph[] = R"(# hand-made mixed graph
+VERTEX_SE2 0 0 0 0
+VERTEX_SE2 1 1.1 0.05 0.12
+VERTEX_SE2 2 2.05 0.3 3.1
+VERTEX_SE2 3 1.0 1.2 -3.05
+EDGE_SE2 0 1 1 0 0.1 100 10 5 80 -3 400
+EDGE_SE2 1 2 1 0.2 2.9 50 -2 1 60 4 300
+EDGE_SE2 2 3 -1 0.9 0.1 70 3 -2 90 1 200
+EDGE_SE2 0 3 1.0 1.3 -3.0 40 1 1 40 1 100
+VERTEX_SE3:QUAT 10 0 0 0 0 0 0 1
+VERTEX_SE3:QUAT 11 1 0.1 -0.1 0.05 0.02 0.1 0.99
+VERTEX_SE3:QUAT 12 1.9 1.1 0.2 -0.1 0.3 0.2 -0.9
+EDGE_SE3:QUAT 10 11 1 0 0 0 0 0.1 1 100 1 0 0.5 0 0 110 2 0 0.5 0 120 0 0 1 400 3 0 410 4 420
+EDGE_SE3:QUAT 11 12 1 1 0 0.1 -0.3 -0.2 0.9 200 -5 3 1 0 2 150 0 -4 2 1 180 1 0 -3 500 10 -5 450 8 600
+EDGE_SE3:QUAT 10 12 2 1 0 0 0.3 0.2 -1 100 1 0 0.5 0 0 110 2 0 0.5 0 120 0 0 1 400 3 0 410 4 420
+)";
+
+// chi2 of g2o text computed here from the text alone: its own tokenizer, Eigen isometries.
+double HandChi2(const std::string& text) {
+  std::map<long, std::vector<double>> vertices;
+  double chi2 = 0.0;
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream in(line);
+    std::string tag;
+    if (!(in >> tag) || tag[0] == '#') continue;
+    const bool se2 = tag == "VERTEX_SE2" || tag == "EDGE_SE2";
+    const int pose_size = se2 ? 3 : 7, error_size = se2 ? 3 : 6;
+    if (tag.rfind("VERTEX", 0) == 0) {
+      long id;
+      in >> id;
+      std::vector<double> x(pose_size);
+      for (double& v : x) in >> v;
+      vertices[id] = x;
+      continue;
+    }
+    long a, b;
+    in >> a >> b;
+    std::vector<double> z(pose_size);
+    for (double& v : z) in >> v;
+    Eigen::MatrixXd omega(error_size, error_size);
+    for (int i = 0; i < error_size; ++i) {
+      for (int j = i; j < error_size; ++j) {
+        in >> omega(i, j);
+        omega(j, i) = omega(i, j);
+      }
+    }
+    EXPECT_TRUE(static_cast<bool>(in)) << line;
+    Eigen::VectorXd e = se2 ? Eigen::VectorXd(testing::G2oErrorSE2(vertices[a].data(), vertices[b].data(), z.data()))
+                            : Eigen::VectorXd(testing::G2oErrorSE3(vertices[a].data(), vertices[b].data(), z.data()));
+    chi2 += e.dot(omega * e);
+  }
+  return chi2;
+}
+
+TEST(ComputeChi2Test, MatchesAHandComputationOnAMixedGraph) {
+  PoseGraph graph(&BuiltinRegistry());
+  const Status status = ReadText(kHandMadeGraph, &graph);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  const double expected = HandChi2(kHandMadeGraph);
+  ASSERT_GT(expected, 1.0);
+  double chi2 = 0.0;
+  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
+  EXPECT_NEAR(chi2, expected, 1e-9 * expected);
+  EXPECT_NEAR(testing::IndependentChi2(graph), expected, 1e-9 * expected);
+  // The SE2 pair 2-3 really is an angle difference across +-pi.
+  EXPECT_GT(std::abs(graph.FindVertex(3)->estimate[2] - graph.FindVertex(2)->estimate[2]), M_PI);
+
+  // Optimize reports the same initial chi2, and its final chi2 is ComputeChi2 of the result.
+  PoseGraph optimized = graph;
+  OptimizerSummary summary;
+  ASSERT_TRUE(Optimize(&optimized, OptimizerOptions(), &summary).ok());
+  EXPECT_NEAR(summary.initial_chi2, expected, 1e-9 * expected);
+  double final_chi2 = 0.0;
+  ASSERT_TRUE(ComputeChi2(optimized, &final_chi2).ok());
+  EXPECT_NEAR(summary.final_chi2, final_chi2, 1e-9 * expected);
+  EXPECT_NEAR(testing::IndependentChi2(optimized), final_chi2, 1e-9 * expected);
+  EXPECT_LT(summary.final_chi2, summary.initial_chi2);
+  EXPECT_EQ(summary.vertices, 7);
+  EXPECT_EQ(summary.factors, 7);
+  EXPECT_EQ(summary.components, 2);
+  EXPECT_THAT(summary.constant_vertices, ElementsAre(0, 10));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Gauge.
+
+constexpr char kTwoComponents[] = R"(VERTEX_SE2 0 0 0 0
+VERTEX_SE2 1 1.2 0.1 0.05
+VERTEX_SE2 2 2.1 -0.2 0.1
+VERTEX_SE2 5 10 10 1
+VERTEX_SE2 6 11 10.5 1.2
+VERTEX_SE2 7 12 11 1.1
+FIX 6
+EDGE_SE2 0 1 1 0 0 100 0 0 100 0 400
+EDGE_SE2 1 2 1 0 0 100 0 0 100 0 400
+EDGE_SE2 0 2 2 0.1 0 100 0 0 100 0 400
+EDGE_SE2 5 6 1 0 0.1 100 0 0 100 0 400
+EDGE_SE2 6 7 1 0 0 100 0 0 100 0 400
+EDGE_SE2 5 7 2 0 0.05 100 0 0 100 0 400
+)";
+
+bool SameEstimate(const Vertex& a, const Vertex& b) {
+  for (int k = 0; k < AmbientSize(a.kind); ++k) {
+    if (a.estimate[k] != b.estimate[k]) return false;
+  }
+  return true;
+}
+
+TEST(OptimizerGaugeTest, OneConstantVertexPerComponentLowestIdOrFix) {
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(ReadText(kTwoComponents, &graph).ok());
+  const std::vector<std::vector<int>> components = graph.ConnectedComponents();
+  ASSERT_EQ(components.size(), 2u);
+  EXPECT_THAT(components[0], ElementsAre(graph.VertexIndex(0), graph.VertexIndex(1), graph.VertexIndex(2)));
+  EXPECT_THAT(components[1], ElementsAre(graph.VertexIndex(5), graph.VertexIndex(6), graph.VertexIndex(7)));
+
+  const PoseGraph before = graph;
+  OptimizerSummary summary;
+  const Status status = Optimize(&graph, OptimizerOptions(), &summary);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  EXPECT_EQ(summary.components, 2);
+  EXPECT_THAT(summary.constant_vertices, ElementsAre(0, 6));
+  EXPECT_TRUE(summary.converged) << summary.termination;
+  EXPECT_LT(summary.final_chi2, summary.initial_chi2);
+  for (VertexId id : {0, 6}) {
+    EXPECT_TRUE(SameEstimate(*graph.FindVertex(id), *before.FindVertex(id))) << "constant vertex " << id;
+  }
+  for (VertexId id : {1, 2, 5, 7}) {
+    EXPECT_FALSE(SameEstimate(*graph.FindVertex(id), *before.FindVertex(id))) << "free vertex " << id;
+  }
+}
+
+TEST(OptimizerGaugeTest, SE3ConstantVerticesDoNotMove) {
+  // Two SE3 components; the quaternions in the file are not unit norm.
+  const std::string info = " 100 0 0 0 0 0 100 0 0 0 0 100 0 0 0 400 0 0 400 0 400";
+  const std::string text =
+      "VERTEX_SE3:QUAT 3 0.1 0.2 0.3 0.1 0.2 0.3 0.8\n"
+      "VERTEX_SE3:QUAT 4 1.1 0.2 0.3 0.15 0.2 0.3 0.8\n"
+      "VERTEX_SE3:QUAT 5 2.1 0.3 0.3 0.1 0.25 0.3 0.8\n"
+      "VERTEX_SE3:QUAT 8 5 5 5 -0.3 0.3 0.7 0.11\n"
+      "VERTEX_SE3:QUAT 9 6 5 5 -0.3 0.3 0.7 0.13\n"
+      "EDGE_SE3:QUAT 3 4 1 0 0 0 0 0 1" + info + "\n" +
+      "EDGE_SE3:QUAT 4 5 1 0 0 0 0 0 1" + info + "\n" +
+      "EDGE_SE3:QUAT 3 5 2 0.1 0 0 0.01 0 1" + info + "\n" +
+      "EDGE_SE3:QUAT 8 9 1 0 0 0.01 0 0 1" + info + "\n";
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(ReadText(text, &graph).ok());
+  const PoseGraph before = graph;
+  OptimizerSummary summary;
+  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
+  EXPECT_EQ(summary.components, 2);
+  EXPECT_THAT(summary.constant_vertices, ElementsAre(3, 8));
+  for (VertexId id : {3, 8}) {
+    const Vertex& now = *graph.FindVertex(id);
+    const Vertex& then = *before.FindVertex(id);
+    for (int k = 0; k < 7; ++k) {
+      EXPECT_EQ(now.estimate[k], then.estimate[k]) << "constant vertex " << id << " entry " << k;
+    }
+  }
+  // ... and so their lines still come back verbatim.
+  std::ostringstream out;
+  WriteG2oToStream(graph, out);
+  EXPECT_THAT(out.str(), HasSubstr("VERTEX_SE3:QUAT 3 0.1 0.2 0.3 0.1 0.2 0.3 0.8\n"));
+  EXPECT_THAT(out.str(), HasSubstr("VERTEX_SE3:QUAT 8 5 5 5 -0.3 0.3 0.7 0.11\n"));
+}
+
+TEST(OptimizerGaugeTest, SeveralFixedVerticesAreAllConstant) {
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(ReadText(std::string(kTwoComponents) + "FIX 1 2\n", &graph).ok());
+  OptimizerSummary summary;
+  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
+  EXPECT_THAT(summary.constant_vertices, ElementsAre(1, 2, 6));
+}
+
+// A user-defined absolute prior on an SE2 pose, registered like a built-in.
+struct PriorSE2Error {
+  Eigen::Vector3d z;
+  Eigen::Matrix3d sqrt_information;
+  template <typename T>
+  bool operator()(const T* x, T* residual) const {
+    const T e[3] = {x[0] - z[0], x[1] - z[1], x[2] - z[2]};
+    for (int i = 0; i < 3; ++i) {
+      residual[i] = sqrt_information(i, 0) * e[0] + sqrt_information(i, 1) * e[1] +
+                    sqrt_information(i, 2) * e[2];
+    }
+    return true;
+  }
+};
+
+FactorType PriorSE2Type() {
+  FactorType type;
+  type.name = "test_prior_se2";
+  type.tag = "TEST_PRIOR_SE2";
+  type.vertex_kinds = {VertexKind::kSE2};
+  type.measurement_size = 3;
+  type.error_size = 3;
+  type.is_absolute = true;
+  type.make_cost = [](const Factor& factor) -> std::unique_ptr<ceres::CostFunction> {
+    auto* functor = new PriorSE2Error{Eigen::Vector3d(factor.measurement.data()),
+                                      UpperCholeskyFactor(factor.information)};
+    return std::make_unique<ceres::AutoDiffCostFunction<PriorSE2Error, 3, 3>>(functor);
+  };
+  return type;
+}
+
+TEST(OptimizerGaugeTest, ComponentsWithAbsolutePriorsHaveNothingFixed) {
+  FactorRegistry registry;
+  ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
+  ASSERT_TRUE(registry.Register(PriorSE2Type()).ok());
+  PoseGraph graph(&registry);
+  const Status status = ReadText(
+      "VERTEX_SE2 0 0.5 0.5 0.1\n"
+      "VERTEX_SE2 1 1.2 0.1 0.05\n"
+      "VERTEX_SE2 2 2.1 -0.2 0.1\n"
+      "VERTEX_SE2 5 10 10 1\n"
+      "VERTEX_SE2 6 11 10.5 1.2\n"
+      "EDGE_SE2 0 1 1 0 0 100 0 0 100 0 400\n"
+      "EDGE_SE2 1 2 1 0 0 100 0 0 100 0 400\n"
+      "EDGE_SE2 5 6 1 0 0 100 0 0 100 0 400\n"
+      "TEST_PRIOR_SE2 1 1 0 0 1000 0 0 1000 0 1000\n",
+      &graph);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  const PoseGraph before = graph;
+  OptimizerSummary summary;
+  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
+  EXPECT_EQ(summary.components, 2);
+  EXPECT_THAT(summary.constant_vertices, ElementsAre(5));  // only the component without a prior
+  EXPECT_FALSE(SameEstimate(*graph.FindVertex(0), *before.FindVertex(0)));
+  const Vertex* v1 = graph.FindVertex(1);
+  EXPECT_NEAR(v1->estimate[0], 1.0, 1e-6);
+  EXPECT_NEAR(v1->estimate[1], 0.0, 1e-6);
+  EXPECT_NEAR(graph.FindVertex(0)->estimate[0], 0.0, 1e-6);
+  EXPECT_NEAR(graph.FindVertex(2)->estimate[0], 2.0, 1e-6);
+  EXPECT_LT(summary.final_chi2, 1e-9);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Convergence on simulated graphs with ground truth.
+
+// Mean position error after aligning the first pose with its ground truth.
+double MeanPositionErrorSE3(const PoseGraph& graph, const SimulatedGraph& truth) {
+  const Eigen::Isometry3d align = testing::Isometry3(truth.ground_truth[0].data()) *
+                                  testing::Isometry3(graph.FindVertex(truth.ids[0])->estimate.data()).inverse();
+  double sum = 0.0;
+  for (size_t i = 0; i < truth.ids.size(); ++i) {
+    const Eigen::Isometry3d estimate = align * testing::Isometry3(graph.FindVertex(truth.ids[i])->estimate.data());
+    sum += (estimate.translation() - testing::Isometry3(truth.ground_truth[i].data()).translation()).norm();
+  }
+  return sum / truth.ids.size();
+}
+
+double MeanPositionErrorSE2(const PoseGraph& graph, const SimulatedGraph& truth) {
+  const Eigen::Isometry2d align = testing::Isometry2(truth.ground_truth[0].data()) *
+                                  testing::Isometry2(graph.FindVertex(truth.ids[0])->estimate.data()).inverse();
+  double sum = 0.0;
+  for (size_t i = 0; i < truth.ids.size(); ++i) {
+    const Eigen::Isometry2d estimate = align * testing::Isometry2(graph.FindVertex(truth.ids[i])->estimate.data());
+    sum += (estimate.translation() - testing::Isometry2(truth.ground_truth[i].data()).translation()).norm();
+  }
+  return sum / truth.ids.size();
+}
+
+// chi2 at the optimum ~ chi2(dof), dof = residual dimensions - free parameters.
+void ExpectChi2NearDegreesOfFreedom(double chi2, int error_size, int tangent_size, const PoseGraph& graph) {
+  const int dof = error_size * static_cast<int>(graph.factors().size()) -
+                  tangent_size * (static_cast<int>(graph.vertices().size()) - 1);
+  ASSERT_GT(dof, 20);
+  const double band = std::max(0.25, 4.0 * std::sqrt(2.0 / dof));
+  EXPECT_GT(chi2 / dof, 1.0 - band) << "chi2 " << chi2 << " dof " << dof;
+  EXPECT_LT(chi2 / dof, 1.0 + band) << "chi2 " << chi2 << " dof " << dof;
+}
+
+TEST(OptimizerConvergenceTest, SimulatedSphere) {
+  SimulationOptions simulation;
+  simulation.pose_count = 72;
+  simulation.poses_per_ring = 12;
+  simulation.seed = 3;
+  PoseGraph graph(&BuiltinRegistry());
+  SimulatedGraph truth;
+  ASSERT_TRUE(Simulate(simulation, &graph, &truth).ok());
+  ASSERT_EQ(graph.vertices().size(), 72u);
+  const double initial_error = MeanPositionErrorSE3(graph, truth);
+
+  OptimizerSummary summary;
+  const Status status = Optimize(&graph, OptimizerOptions(), &summary);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  EXPECT_EQ(summary.termination, "CONVERGENCE");
+  EXPECT_TRUE(summary.converged);
+  EXPECT_GT(summary.iterations, 0);
+  EXPECT_LT(summary.final_chi2, 0.1 * summary.initial_chi2);
+  ExpectChi2NearDegreesOfFreedom(summary.final_chi2, 6, 6, graph);
+  EXPECT_THAT(summary.constant_vertices, ElementsAre(0));
+  const double final_error = MeanPositionErrorSE3(graph, truth);
+  EXPECT_LT(final_error, 0.5 * initial_error) << "initial " << initial_error;
+  EXPECT_LT(final_error, 0.2);  // metres, sphere of radius 10 with 5 cm noise
+}
+
+TEST(OptimizerConvergenceTest, SimulatedManhattan) {
+  SimulationOptions simulation;
+  simulation.pose_count = 150;
+  simulation.poses_per_ring = 30;
+  simulation.scale = 2.0;
+  simulation.seed = 5;
+  PoseGraph graph(&BuiltinRegistry());
+  SimulatedGraph truth;
+  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, simulation), &graph, &truth).ok());
+  ASSERT_EQ(graph.vertices().size(), 150u);
+  ASSERT_GT(graph.factors().size(), graph.vertices().size() + 20);  // loop closures
+  const double initial_error = MeanPositionErrorSE2(graph, truth);
+
+  OptimizerSummary summary;
+  const Status status = Optimize(&graph, OptimizerOptions(), &summary);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  EXPECT_EQ(summary.termination, "CONVERGENCE");
+  EXPECT_LT(summary.final_chi2, 0.1 * summary.initial_chi2);
+  ExpectChi2NearDegreesOfFreedom(summary.final_chi2, 3, 3, graph);
+  const double final_error = MeanPositionErrorSE2(graph, truth);
+  EXPECT_LT(final_error, 0.5 * initial_error) << "initial " << initial_error;
+}
+
+TEST(OptimizerConvergenceTest, EveryAlgorithmAndSparseLibraryConverges) {
+  SimulationOptions simulation;
+  simulation.pose_count = 60;
+  simulation.poses_per_ring = 20;
+  simulation.scale = 2.0;
+  PoseGraph original(&BuiltinRegistry());
+  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, simulation), &original, nullptr).ok());
+  double reference = -1.0;
+  for (const char* algorithm : {"lm", "gn", "dogleg"}) {
+    for (const char* library : {"suitesparse", "eigen"}) {
+      SCOPED_TRACE(std::string(algorithm) + " / " + library);
+      OptimizerOptions options;
+      ASSERT_TRUE(ParseAlgorithm(algorithm, &options.algorithm).ok());
+      ASSERT_TRUE(ParseSparseLibrary(library, &options.sparse_library).ok());
+      EXPECT_STREQ(AlgorithmName(options.algorithm), algorithm);
+      options.function_tolerance = 1e-10;
+      PoseGraph graph = original;
+      OptimizerSummary summary;
+      const Status status = Optimize(&graph, options, &summary);
+      ASSERT_TRUE(status.ok()) << status.ToString();
+      EXPECT_TRUE(summary.converged) << summary.termination;
+      if (reference < 0) reference = summary.final_chi2;
+      EXPECT_NEAR(summary.final_chi2, reference, 1e-6 * reference);
+    }
+  }
+}
+
+TEST(OptimizerDeterminismTest, OneThreadIsBitIdentical) {
+  SimulationOptions simulation;
+  simulation.pose_count = 50;
+  simulation.poses_per_ring = 10;
+  PoseGraph first(&BuiltinRegistry());
+  ASSERT_TRUE(Simulate(simulation, &first, nullptr).ok());
+  PoseGraph second = first;
+  OptimizerOptions options;
+  options.num_threads = 1;
+  OptimizerSummary summary_first, summary_second;
+  ASSERT_TRUE(Optimize(&first, options, &summary_first).ok());
+  ASSERT_TRUE(Optimize(&second, options, &summary_second).ok());
+  EXPECT_EQ(summary_first.final_chi2, summary_second.final_chi2);
+  EXPECT_EQ(summary_first.initial_chi2, summary_second.initial_chi2);
+  EXPECT_EQ(summary_first.iterations, summary_second.iterations);
+  ASSERT_EQ(first.vertices().size(), second.vertices().size());
+  for (size_t i = 0; i < first.vertices().size(); ++i) {
+    for (int k = 0; k < 7; ++k) {
+      ASSERT_EQ(first.vertices()[i].estimate[k], second.vertices()[i].estimate[k]) << i << " " << k;
+    }
+  }
+  double chi2_first = 0, chi2_second = 0;
+  ASSERT_TRUE(ComputeChi2(first, &chi2_first).ok());
+  ASSERT_TRUE(ComputeChi2(second, &chi2_second).ok());
+  EXPECT_EQ(chi2_first, chi2_second);
+  // A freshly simulated graph with the same seed gives the same result too.
+  PoseGraph third(&BuiltinRegistry());
+  ASSERT_TRUE(Simulate(simulation, &third, nullptr).ok());
+  OptimizerSummary summary_third;
+  ASSERT_TRUE(Optimize(&third, options, &summary_third).ok());
+  EXPECT_EQ(summary_third.final_chi2, summary_first.final_chi2);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Options and preconditions.
+
+TEST(OptimizerOptionsTest, ValidateRejectsBadValues) {
+  EXPECT_TRUE(OptimizerOptions().Validate().ok());
+  const double nan = std::nan("");
+  std::vector<std::pair<std::string, OptimizerOptions>> bad;
+  OptimizerOptions o;
+  o.max_iterations = -1;
+  bad.emplace_back("max_iterations", o);
+  o = OptimizerOptions();
+  o.num_threads = 0;
+  bad.emplace_back("num_threads", o);
+  o = OptimizerOptions();
+  o.num_threads = -4;
+  bad.emplace_back("num_threads", o);
+  o = OptimizerOptions();
+  o.function_tolerance = -1e-6;
+  bad.emplace_back("tolerance", o);
+  o = OptimizerOptions();
+  o.gradient_tolerance = nan;
+  bad.emplace_back("tolerance", o);
+  o = OptimizerOptions();
+  o.parameter_tolerance = -std::numeric_limits<double>::infinity();
+  bad.emplace_back("tolerance", o);
+  o = OptimizerOptions();
+  o.initial_trust_region_radius = 0.0;
+  bad.emplace_back("initial_trust_region_radius", o);
+  o = OptimizerOptions();
+  o.initial_trust_region_radius = nan;
+  bad.emplace_back("initial_trust_region_radius", o);
+
+  SimulationOptions simulation;
+  simulation.pose_count = 10;
+  simulation.poses_per_ring = 5;
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, simulation), &graph, nullptr).ok());
+  const PoseGraph before = graph;
+  for (const auto& [field, options] : bad) {
+    const Status status = options.Validate();
+    EXPECT_FALSE(status.ok()) << field;
+    EXPECT_THAT(status.message(), HasSubstr(field));
+    OptimizerSummary summary;
+    EXPECT_FALSE(Optimize(&graph, options, &summary).ok()) << field;
+    for (size_t i = 0; i < graph.vertices().size(); ++i) {
+      EXPECT_TRUE(SameEstimate(graph.vertices()[i], before.vertices()[i]));
+    }
+  }
+}
+
+TEST(OptimizerSummaryTest, TraceFollowsTheIterations) {
+  SimulationOptions simulation;
+  simulation.pose_count = 40;
+  simulation.poses_per_ring = 10;
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(Simulate(simulation, &graph, nullptr).ok());
+  OptimizerSummary summary;
+  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
+  ASSERT_EQ(summary.trace.size(), static_cast<size_t>(summary.iterations) + 1);
+  EXPECT_EQ(summary.trace[0].iteration, 0);
+  EXPECT_NEAR(summary.trace[0].chi2, summary.initial_chi2, 1e-12 * summary.initial_chi2);
+  EXPECT_NEAR(summary.trace.back().chi2, summary.final_chi2, 1e-12 * summary.initial_chi2);
+  for (size_t i = 1; i < summary.trace.size(); ++i) {
+    EXPECT_EQ(summary.trace[i].iteration, static_cast<int>(i));
+    EXPECT_LE(summary.trace[i].chi2, summary.trace[i - 1].chi2) << i;  // the current point's chi2
+    EXPECT_GE(summary.trace[i].seconds, summary.trace[i - 1].seconds) << i;
+  }
+}
+
+TEST(OptimizerOptionsTest, ParseNames) {
+  OptimizerOptions::Algorithm algorithm;
+  EXPECT_TRUE(ParseAlgorithm("gn", &algorithm).ok());
+  EXPECT_EQ(algorithm, OptimizerOptions::Algorithm::kGaussNewton);
+  EXPECT_FALSE(ParseAlgorithm("newton", &algorithm).ok());
+  EXPECT_FALSE(ParseAlgorithm("", &algorithm).ok());
+  OptimizerOptions::SparseLibrary library;
+  EXPECT_TRUE(ParseSparseLibrary("eigen", &library).ok());
+  EXPECT_EQ(library, OptimizerOptions::SparseLibrary::kEigen);
+  EXPECT_FALSE(ParseSparseLibrary("cxsparse", &library).ok());
+  for (auto value : {OptimizerOptions::SparseLibrary::kSuiteSparse, OptimizerOptions::SparseLibrary::kEigen}) {
+    ASSERT_TRUE(ParseSparseLibrary(SparseLibraryName(value), &library).ok());
+    EXPECT_EQ(library, value);
+  }
+  for (auto value : {OptimizerOptions::Algorithm::kLevenbergMarquardt, OptimizerOptions::Algorithm::kGaussNewton,
+                     OptimizerOptions::Algorithm::kDogleg}) {
+    ASSERT_TRUE(ParseAlgorithm(AlgorithmName(value), &algorithm).ok());
+    EXPECT_EQ(algorithm, value);
+  }
+}
+
+TEST(OptimizerPreconditionTest, GraphWithoutFactorsIsAnError) {
+  PoseGraph empty(&BuiltinRegistry());
+  OptimizerSummary summary;
+  EXPECT_FALSE(Optimize(&empty, OptimizerOptions(), &summary).ok());
+
+  PoseGraph vertices_only(&BuiltinRegistry());
+  const double x[3] = {1, 2, 0.5};
+  ASSERT_TRUE(vertices_only.AddVertex(0, VertexKind::kSE2, x).ok());
+  ASSERT_TRUE(vertices_only.AddVertex(1, VertexKind::kSE2, x).ok());
+  const Status status = Optimize(&vertices_only, OptimizerOptions(), &summary);
+  EXPECT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr("no factors"));
+  EXPECT_EQ(vertices_only.FindVertex(1)->estimate[0], 1.0);
+}
+
+// A user factor whose cost does not have the declared shape must give a Status, not a Ceres
+// CHECK failure.
+TEST(OptimizerPreconditionTest, MisshapenUserCostIsAnErrorNotACrash) {
+  for (int variant = 0; variant < 2; ++variant) {
+    FactorRegistry registry;
+    ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
+    FactorType type = PriorSE2Type();
+    type.tag = "TEST_BAD_COST";
+    if (variant == 0) {
+      type.make_cost = [](const Factor& factor) -> std::unique_ptr<ceres::CostFunction> {
+        auto* functor = new PriorSE2Error{Eigen::Vector3d(factor.measurement.data()),
+                                          Eigen::Matrix3d::Identity()};
+        return std::make_unique<ceres::AutoDiffCostFunction<PriorSE2Error, 2, 3>>(functor);
+      };
+    } else {
+      type.make_cost = [](const Factor&) { return std::unique_ptr<ceres::CostFunction>(); };
+    }
+    ASSERT_TRUE(registry.Register(type).ok());
+    PoseGraph graph(&registry);
+    ASSERT_TRUE(ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
+                         "TEST_BAD_COST 1 1 0 0 1 0 0 1 0 1\n",
+                         &graph)
+                    .ok());
+    OptimizerSummary summary;
+    const Status status = Optimize(&graph, OptimizerOptions(), &summary);
+    EXPECT_FALSE(status.ok()) << variant;
+    EXPECT_THAT(status.message(), HasSubstr("TEST_BAD_COST"));
+    double chi2 = 0;
+    EXPECT_FALSE(ComputeChi2(graph, &chi2).ok());
+  }
+}
+
+// A user cost that writes a non-finite residual, or leaves one unwritten: ComputeChi2 names the
+// factor instead of summing garbage.
+struct NonFiniteError {
+  bool write_all = true;
+  template <typename T>
+  bool operator()(const T* x, T* residual) const {
+    residual[0] = x[0];
+    if (write_all) {
+      residual[1] = T(std::numeric_limits<double>::infinity());
+      residual[2] = x[2];
+    } else {
+      residual[1] = x[1];  // residual[2] never written
+    }
+    return true;
+  }
+};
+
+TEST(ComputeChi2Test, NonFiniteOrUnwrittenResidualIsAnError) {
+  for (bool write_all : {true, false}) {
+    FactorRegistry registry;
+    ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
+    FactorType type = PriorSE2Type();
+    type.tag = "TEST_NONFINITE";
+    type.make_cost = [write_all](const Factor&) -> std::unique_ptr<ceres::CostFunction> {
+      return std::make_unique<ceres::AutoDiffCostFunction<NonFiniteError, 3, 3>>(new NonFiniteError{write_all});
+    };
+    ASSERT_TRUE(registry.Register(type).ok());
+    PoseGraph graph(&registry);
+    ASSERT_TRUE(ReadText("VERTEX_SE2 0 0 0 0\nTEST_NONFINITE 0 1 0 0 1 0 0 1 0 1\n", &graph).ok());
+    double chi2 = 0;
+    const Status status = ComputeChi2(graph, &chi2);
+    EXPECT_EQ(status.code(), Status::Code::kInternal);
+    EXPECT_THAT(status.message(), HasSubstr("TEST_NONFINITE"));
+  }
+}
+
+TEST(OptimizerPreconditionTest, IsolatedVerticesKeepTheirEstimates) {
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1.5 0 0\nVERTEX_SE2 2 7 8 0.9\n"
+                       "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n",
+                       &graph)
+                  .ok());
+  OptimizerSummary summary;
+  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
+  EXPECT_EQ(summary.components, 1);
+  EXPECT_NEAR(graph.FindVertex(1)->estimate[0], 1.0, 1e-6);
+  EXPECT_EQ(graph.FindVertex(2)->estimate[0], 7.0);
+  EXPECT_EQ(graph.FindVertex(2)->estimate[2], 0.9);
+}
+
+}  // namespace
+}  // namespace cairn

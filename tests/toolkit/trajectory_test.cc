@@ -1,0 +1,359 @@
+// Trajectories: lifting a graph's vertices, format names, TUM and g2o-vertex reading (and every
+// kind of bad input, named path:line), the bit-exact TUM round trip, and association by id and
+// by timestamp (TUM associate.py's greedy nearest match within a tolerance).
+#include "cairn/toolkit/trajectory.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cairn/core/factor_registry.h"
+#include "cairn/core/pose_graph.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "test_util.h"
+
+namespace cairn {
+namespace {
+
+using testing::BuiltinRegistry;
+using ::testing::HasSubstr;
+using testing::ScratchDir;
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+StampedPose Stamped(double timestamp, VertexId id,
+                    const Eigen::Vector3d& t = Eigen::Vector3d::Zero(),
+                    const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
+  StampedPose stamped;
+  stamped.timestamp = timestamp;
+  stamped.id = id;
+  stamped.pose = SE3(t, q);
+  return stamped;
+}
+
+Trajectory WithStamps(const std::vector<double>& stamps) {
+  Trajectory trajectory;
+  for (size_t i = 0; i < stamps.size(); ++i) {
+    trajectory.poses.push_back(Stamped(stamps[i], static_cast<VertexId>(i)));
+  }
+  return trajectory;
+}
+
+// A sentinel trajectory, to check that failing reads leave their output alone.
+Trajectory Sentinel() { return WithStamps({42.0}); }
+
+void ExpectSentinel(const Trajectory& trajectory) {
+  ASSERT_EQ(trajectory.poses.size(), 1u);
+  EXPECT_EQ(trajectory.poses[0].timestamp, 42.0);
+}
+
+TEST(TrajectoryTest, FromGraphSortsByIdAndLiftsSE2) {
+  PoseGraph graph(&BuiltinRegistry());
+  const double se2[3] = {1.0, 2.0, 0.5};
+  const double se3[7] = {4.0, 5.0, 6.0, 0.0, 0.0, 0.6, 0.8};
+  ASSERT_TRUE(graph.AddVertex(7, VertexKind::kSE3, se3).ok());
+  ASSERT_TRUE(graph.AddVertex(3, VertexKind::kSE2, se2).ok());
+  const Trajectory trajectory = TrajectoryFromGraph(graph);
+  ASSERT_EQ(trajectory.poses.size(), 2u);
+  EXPECT_EQ(trajectory.poses[0].id, 3);
+  EXPECT_EQ(trajectory.poses[0].timestamp, 3.0);
+  EXPECT_EQ(trajectory.poses[0].pose.t, Eigen::Vector3d(1.0, 2.0, 0.0));
+  const Eigen::Quaterniond yaw(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
+  EXPECT_NEAR(trajectory.poses[0].pose.q.angularDistance(yaw), 0.0, 1e-15);
+  EXPECT_EQ(trajectory.poses[1].id, 7);
+  EXPECT_EQ(trajectory.poses[1].timestamp, 7.0);
+  EXPECT_EQ(trajectory.poses[1].pose.t, Eigen::Vector3d(4.0, 5.0, 6.0));
+  EXPECT_EQ(trajectory.poses[1].pose.q.coeffs(), Eigen::Vector4d(0.0, 0.0, 0.6, 0.8));
+  EXPECT_TRUE(CheckTrajectory(trajectory).ok());
+}
+
+TEST(TrajectoryTest, FormatNamesAndExtensions) {
+  TrajectoryFormat format;
+  ASSERT_TRUE(ParseTrajectoryFormat("tum", &format).ok());
+  EXPECT_EQ(format, TrajectoryFormat::kTum);
+  ASSERT_TRUE(ParseTrajectoryFormat("g2o", &format).ok());
+  EXPECT_EQ(format, TrajectoryFormat::kG2o);
+  ASSERT_TRUE(ParseTrajectoryFormat("auto", &format).ok());
+  EXPECT_EQ(format, TrajectoryFormat::kAuto);
+  EXPECT_THAT(ParseTrajectoryFormat("kitti", &format).message(), HasSubstr("'kitti'"));
+  EXPECT_STREQ(TrajectoryFormatName(TrajectoryFormat::kTum), "tum");
+
+  TrajectoryFormat resolved;
+  ASSERT_TRUE(ResolveTrajectoryFormat("a/b.g2o", TrajectoryFormat::kAuto, &resolved).ok());
+  EXPECT_EQ(resolved, TrajectoryFormat::kG2o);
+  ASSERT_TRUE(ResolveTrajectoryFormat("b.tum", TrajectoryFormat::kAuto, &resolved).ok());
+  EXPECT_EQ(resolved, TrajectoryFormat::kTum);
+  ASSERT_TRUE(ResolveTrajectoryFormat("groundtruth.txt", TrajectoryFormat::kAuto, &resolved).ok());
+  EXPECT_EQ(resolved, TrajectoryFormat::kTum);
+  ASSERT_TRUE(ResolveTrajectoryFormat("b.csv", TrajectoryFormat::kG2o, &resolved).ok());
+  EXPECT_EQ(resolved, TrajectoryFormat::kG2o);
+  const Status status = ResolveTrajectoryFormat("b.csv", TrajectoryFormat::kAuto, &resolved);
+  EXPECT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr("b.csv: cannot tell the trajectory format"));
+}
+
+TEST(TrajectoryTest, ReadsTumWithCommentsBlankLinesAndNonUnitQuaternions) {
+  ScratchDir dir;
+  const std::string path = dir.File("traj.tum");
+  WriteText(path,
+            "# timestamp tx ty tz qx qy qz qw\n"
+            "\n"
+            "1305031102.175304 1.3405 0.6266 1.6575 0.6574 0.6126 -0.2949 -0.3248\n"
+            "   # indented comment\n"
+            "1305031102.2\t1 2 3 0 0 0 2\r\n"
+            "1305031102.3 -1 -2 -3 0 0 0.6 0.8\n");
+  Trajectory trajectory;
+  const Status status = ReadTrajectory(path, TrajectoryFormat::kAuto, &trajectory);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_EQ(trajectory.poses.size(), 3u);
+  EXPECT_EQ(trajectory.poses[0].timestamp, 1305031102.175304);
+  EXPECT_EQ(trajectory.poses[0].id, 0);
+  EXPECT_EQ(trajectory.poses[0].pose.t, Eigen::Vector3d(1.3405, 0.6266, 1.6575));
+  EXPECT_NEAR(trajectory.poses[0].pose.q.norm(), 1.0, 1e-15);
+  EXPECT_EQ(trajectory.poses[1].id, 1);
+  EXPECT_EQ(trajectory.poses[1].timestamp, 1305031102.2);
+  EXPECT_EQ(trajectory.poses[1].pose.q.coeffs(), Eigen::Vector4d(0, 0, 0, 1));  // renormalized
+  EXPECT_EQ(trajectory.poses[2].id, 2);
+  EXPECT_EQ(trajectory.poses[2].pose.t, Eigen::Vector3d(-1, -2, -3));
+  EXPECT_EQ(trajectory.poses[2].pose.q.coeffs(), Eigen::Vector4d(0, 0, 0.6, 0.8));
+}
+
+TEST(TrajectoryTest, TumRoundTripIsBitExact) {
+  std::mt19937 rng(7);
+  Trajectory trajectory;
+  double stamp = 1305031102.175304;
+  for (int i = 0; i < 50; ++i) {
+    stamp += testing::Uniform(&rng, 1e-3, 0.1);
+    const Eigen::Vector3d t(testing::Uniform(&rng, -1e3, 1e3), testing::Uniform(&rng, -1, 1),
+                            testing::Uniform(&rng, -1e-7, 1e-7));
+    trajectory.poses.push_back(Stamped(stamp, i, t, testing::RandomQuaternion(&rng)));
+  }
+  trajectory.poses.push_back(Stamped(stamp + 1.0, 50, Eigen::Vector3d(0.1, 1.0 / 3.0, -0.0)));
+  ScratchDir dir;
+  const std::string path = dir.File("out.tum");
+  ASSERT_TRUE(WriteTum(path, trajectory).ok());
+  Trajectory read;
+  const Status status = ReadTrajectory(path, TrajectoryFormat::kAuto, &read);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_EQ(read.poses.size(), trajectory.poses.size());
+  for (size_t i = 0; i < read.poses.size(); ++i) {
+    EXPECT_EQ(read.poses[i].timestamp, trajectory.poses[i].timestamp) << i;
+    EXPECT_EQ(read.poses[i].id, static_cast<VertexId>(i));
+    EXPECT_EQ(read.poses[i].pose.t, trajectory.poses[i].pose.t) << i;
+    EXPECT_EQ(read.poses[i].pose.q.coeffs(), trajectory.poses[i].pose.q.coeffs()) << i;
+  }
+  // The text itself: a header, then shortest round-tripping numbers; rewriting is identical.
+  const std::string text = ReadText(path);
+  EXPECT_EQ(text.rfind("# timestamp tx ty tz qx qy qz qw\n", 0), 0u);
+  EXPECT_THAT(text, HasSubstr(" 0.1 0.3333333333333333 -0 0 0 0 1\n"));
+  ASSERT_TRUE(WriteTum(dir.File("again.tum"), read).ok());
+  EXPECT_EQ(ReadText(dir.File("again.tum")), text);
+  EXPECT_EQ(dir.List(), (std::vector<std::string>{"again.tum", "out.tum"}));  // no temporaries
+}
+
+TEST(TrajectoryTest, WriteTumRejectsWhatCannotBeReadBack) {
+  ScratchDir dir;
+  const std::string path = dir.File("bad.tum");
+  EXPECT_THAT(WriteTum(path, Trajectory()).message(), HasSubstr("no poses"));
+  Trajectory nan = WithStamps({0.0, 1.0});
+  nan.poses[1].pose.t.y() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT(WriteTum(path, nan).message(), HasSubstr("pose 1: pose is not finite"));
+  EXPECT_THAT(WriteTum(path, WithStamps({1.0, 1.0})).message(), HasSubstr("not after"));
+  EXPECT_TRUE(dir.List().empty());
+}
+
+TEST(TrajectoryTest, ReadsG2oVerticesOnlyIgnoringOtherLines) {
+  ScratchDir dir;
+  const std::string path = dir.File("truth.g2o");
+  WriteText(path,
+            "# vertices out of order, edges, FIX and an unknown tag\n"
+            "VERTEX_SE3:QUAT 5 1 2 3 0 0 0 2\n"
+            "VERTEX_SE2 2 1.5 -2 0.25\n"
+            "EDGE_SE2 2 5 1 0 0 1 0 0 1 0 1\n"
+            "EDGE_SE3:QUAT this line is not even parsed\n"
+            "FIX 2\n"
+            "PARAMS_SE3OFFSET 0 0 0 0 0 0 0 1\n"
+            "VERTEX_SE3:QUAT 4 0 0 0 0 0 0 1\n");
+  Trajectory trajectory;
+  const Status status = ReadTrajectory(path, TrajectoryFormat::kAuto, &trajectory);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_EQ(trajectory.poses.size(), 3u);
+  EXPECT_EQ(trajectory.poses[0].id, 2);
+  EXPECT_EQ(trajectory.poses[0].timestamp, 2.0);
+  EXPECT_EQ(trajectory.poses[0].pose.t, Eigen::Vector3d(1.5, -2.0, 0.0));
+  EXPECT_NEAR(trajectory.poses[0].pose.q.z(), std::sin(0.125), 1e-15);
+  EXPECT_EQ(trajectory.poses[1].id, 4);
+  EXPECT_EQ(trajectory.poses[2].id, 5);
+  EXPECT_EQ(trajectory.poses[2].timestamp, 5.0);
+  EXPECT_EQ(trajectory.poses[2].pose.q.coeffs(), Eigen::Vector4d(0, 0, 0, 1));
+}
+
+TEST(TrajectoryTest, ReadsTheVerticesOfADatasetLikeTheGraphReader) {
+  const std::string path = testing::DataPath("sphere2500.g2o");
+  if (!std::ifstream(path)) GTEST_SKIP() << path << " not found";
+  Trajectory trajectory;
+  ASSERT_TRUE(ReadTrajectory(path, TrajectoryFormat::kAuto, &trajectory).ok());
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(ReadGraph(path, GraphFormat::kAuto, ReadOptions(), &graph, nullptr).ok());
+  const Trajectory expected = TrajectoryFromGraph(graph);
+  ASSERT_EQ(trajectory.poses.size(), 2500u);
+  ASSERT_EQ(trajectory.poses.size(), expected.poses.size());
+  for (size_t i = 0; i < expected.poses.size(); ++i) {
+    ASSERT_EQ(trajectory.poses[i].id, expected.poses[i].id);
+    ASSERT_EQ(trajectory.poses[i].pose.t, expected.poses[i].pose.t);
+    ASSERT_EQ(trajectory.poses[i].pose.q.coeffs(), expected.poses[i].pose.q.coeffs());
+  }
+}
+
+// Each bad file: the read fails with a message holding `expected`, and the output is untouched.
+void ExpectReadError(const std::string& name, const std::string& text,
+                     const std::string& expected) {
+  ScratchDir dir;
+  const std::string path = dir.File(name);
+  WriteText(path, text);
+  Trajectory trajectory = Sentinel();
+  const Status status = ReadTrajectory(path, TrajectoryFormat::kAuto, &trajectory);
+  EXPECT_FALSE(status.ok()) << name << ":\n" << text;
+  EXPECT_THAT(status.message(), HasSubstr(path + expected)) << text;
+  ExpectSentinel(trajectory);
+}
+
+TEST(TrajectoryTest, BadTumInputNamesPathAndLine) {
+  ExpectReadError("a.tum", "", ": no poses");
+  ExpectReadError("a.tum", "# only a comment\n\n", ": no poses");
+  ExpectReadError("a.tum", "# c\n0 0 0 0 0 0 0 1\n1 0 0 0 0 0 1\n", ":3: expected 8 fields");
+  ExpectReadError("a.tum", "0 0 0 0 0 0 0 1 9\n", ":1: expected 8 fields");
+  ExpectReadError("a.tum", "0 0 nan 0 0 0 0 1\n", ":1: non-finite number: 'nan'");
+  ExpectReadError("a.tum", "0 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 inf\n", ":2: non-finite number");
+  ExpectReadError("a.tum", "0 0 0 0 0 0 0 x1\n", ":1: not a number: 'x1'");
+  ExpectReadError("a.tum", "0 0 0 0 0 0 0 0\n", ":1: quaternion (qx qy qz qw) is zero");
+  ExpectReadError("a.tum", "1 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n", ":2: timestamp 1 is not after");
+  ExpectReadError("a.tum", "2 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n", ":2: timestamp 1 is not after");
+}
+
+TEST(TrajectoryTest, BadG2oInputNamesPathAndLine) {
+  ExpectReadError("a.g2o", "", ": no VERTEX_SE2 or VERTEX_SE3:QUAT lines");
+  ExpectReadError("a.g2o", "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n", ": no VERTEX_SE2");
+  ExpectReadError("a.g2o", "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 0 0\n",
+                  ":2: VERTEX_SE2: expected 4 fields");
+  ExpectReadError("a.g2o", "VERTEX_SE2 0 0 0 0\nVERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n",
+                  ":2: VERTEX_SE3:QUAT: duplicate vertex id 0");
+  ExpectReadError("a.g2o", "VERTEX_SE2 0 0 NaN 0\n", ":1: VERTEX_SE2: non-finite number");
+  ExpectReadError("a.g2o", "VERTEX_SE3:QUAT 3 0 0 0 0 0 0 0\n",
+                  ":1: VERTEX_SE3:QUAT: vertex 3: vertex quaternion is zero");
+}
+
+TEST(TrajectoryTest, MissingFileIsNotFound) {
+  ScratchDir dir;
+  Trajectory trajectory = Sentinel();
+  const Status status =
+      ReadTrajectory(dir.File("missing.tum"), TrajectoryFormat::kAuto, &trajectory);
+  EXPECT_EQ(status.code(), Status::Code::kNotFound);
+  EXPECT_THAT(status.message(), HasSubstr("missing.tum: cannot open"));
+  ExpectSentinel(trajectory);
+  EXPECT_FALSE(ReadTrajectory(dir.File("missing.csv"), TrajectoryFormat::kAuto, &trajectory).ok());
+  ExpectSentinel(trajectory);
+}
+
+TEST(TrajectoryAssociationTest, ByIdPairsSharedIdsInEstimateOrder) {
+  Trajectory estimate, groundtruth;
+  for (VertexId id : {0, 1, 2, 3, 4}) {
+    estimate.poses.push_back(Stamped(id, id, Eigen::Vector3d(id, 0, 0)));
+  }
+  for (VertexId id : {6, 4, 2, 3, 5}) {
+    groundtruth.poses.push_back(Stamped(id, id, Eigen::Vector3d(0, id, 0)));
+  }
+  std::vector<PosePair> pairs;
+  ASSERT_TRUE(AssociateById(estimate, groundtruth, &pairs).ok());
+  ASSERT_EQ(pairs.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(pairs[k].estimate.id, k + 2);
+    EXPECT_EQ(pairs[k].groundtruth.id, k + 2);
+    EXPECT_EQ(pairs[k].estimate.pose.t.x(), k + 2);
+    EXPECT_EQ(pairs[k].groundtruth.pose.t.y(), k + 2);
+  }
+}
+
+TEST(TrajectoryAssociationTest, ByIdFailsWithoutSharedIdsOrOnDuplicates) {
+  Trajectory estimate = WithStamps({0, 1, 2});
+  Trajectory groundtruth = WithStamps({0, 1});
+  for (StampedPose& stamped : groundtruth.poses) stamped.id += 10;
+  std::vector<PosePair> pairs(1);
+  Status status = AssociateById(estimate, groundtruth, &pairs);
+  EXPECT_THAT(status.message(), HasSubstr("no id is shared by the estimate (3 poses) and the "
+                                          "ground truth (2 poses)"));
+  EXPECT_EQ(pairs.size(), 1u);  // untouched
+  EXPECT_FALSE(AssociateById(estimate, Trajectory(), &pairs).ok());
+  groundtruth.poses[1].id = 10;
+  EXPECT_THAT(AssociateById(estimate, groundtruth, &pairs).message(), HasSubstr("id 10 twice"));
+}
+
+TEST(TrajectoryAssociationTest, ByTimestampTakesNearestWithinToleranceEachOnce) {
+  // 0 <-> 0.01; 1.0 loses 1.01 to 1.012 (0.002 < 0.01); 2.0 has nothing within 0.02 (2.03).
+  const Trajectory estimate = WithStamps({0.0, 1.0, 1.012, 2.0});
+  const Trajectory groundtruth = WithStamps({0.01, 1.01, 2.03, 5.0});
+  std::vector<PosePair> pairs;
+  ASSERT_TRUE(AssociateByTimestamp(estimate, groundtruth, 0.02, &pairs).ok());
+  ASSERT_EQ(pairs.size(), 2u);
+  EXPECT_EQ(pairs[0].estimate.timestamp, 0.0);
+  EXPECT_EQ(pairs[0].groundtruth.timestamp, 0.01);
+  EXPECT_EQ(pairs[1].estimate.timestamp, 1.012);
+  EXPECT_EQ(pairs[1].groundtruth.timestamp, 1.01);
+  // A wider tolerance: 2.0 now gets 2.03; 1.0 still has only 1.01, already taken.
+  ASSERT_TRUE(AssociateByTimestamp(estimate, groundtruth, 0.05, &pairs).ok());
+  ASSERT_EQ(pairs.size(), 3u);
+  EXPECT_EQ(pairs[2].estimate.timestamp, 2.0);
+  EXPECT_EQ(pairs[2].groundtruth.timestamp, 2.03);
+}
+
+TEST(TrajectoryAssociationTest, ByTimestampToleranceIsInclusive) {
+  // 0.25 is exact in binary: a difference of exactly max_difference matches, 0 means equal.
+  const Trajectory estimate = WithStamps({1.0, 2.0});
+  const Trajectory groundtruth = WithStamps({1.25, 2.0});
+  std::vector<PosePair> pairs;
+  ASSERT_TRUE(AssociateByTimestamp(estimate, groundtruth, 0.25, &pairs).ok());
+  EXPECT_EQ(pairs.size(), 2u);
+  ASSERT_TRUE(AssociateByTimestamp(estimate, groundtruth, 0.0, &pairs).ok());
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(pairs[0].estimate.timestamp, 2.0);
+  ASSERT_TRUE(AssociateByTimestamp(estimate, groundtruth, 0.2499, &pairs).ok());
+  EXPECT_EQ(pairs.size(), 1u);
+}
+
+TEST(TrajectoryAssociationTest, ByTimestampBadInput) {
+  const Trajectory estimate = WithStamps({0.0, 1.0});
+  std::vector<PosePair> pairs;
+  Status status = AssociateByTimestamp(estimate, WithStamps({10.0, 11.0}), 0.02, &pairs);
+  EXPECT_THAT(status.message(), HasSubstr("no estimate timestamp is within 0.02 s of a "
+                                          "ground-truth timestamp (estimate 0..1, ground truth "
+                                          "10..11)"));
+  EXPECT_THAT(AssociateByTimestamp(estimate, Trajectory(), 0.02, &pairs).message(),
+              HasSubstr("ground truth empty"));
+  EXPECT_THAT(AssociateByTimestamp(estimate, estimate, -1.0, &pairs).message(),
+              HasSubstr("max time difference"));
+  EXPECT_FALSE(AssociateByTimestamp(estimate, estimate, std::nan(""), &pairs).ok());
+  EXPECT_THAT(AssociateByTimestamp(WithStamps({1.0, 0.5}), estimate, 0.1, &pairs).message(),
+              HasSubstr("estimate pose 1: timestamp 0.5 is not after"));
+  EXPECT_THAT(
+      AssociateByTimestamp(estimate, WithStamps({0.0, std::nan("")}), 0.1, &pairs).message(),
+      HasSubstr("ground truth pose 1: timestamp is not finite"));
+  EXPECT_TRUE(pairs.empty());  // never written
+}
+
+}  // namespace
+}  // namespace cairn

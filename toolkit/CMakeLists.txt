@@ -1,0 +1,16 @@
+# What tools and experiments use around a solve: simulated worlds and planted outliers,
+# trajectories (TUM, g2o vertices) and their evaluation (ATE/RPE), SVG plots, JSON output,
+# covariance files, the OpenMP thread limit of executables.
+cairn_add_module(toolkit
+  SOURCES
+    src/simulation.cc
+    src/simulated_worlds.cc
+    src/outliers.cc
+    src/trajectory.cc
+    src/trajectory_evaluation.cc
+    src/svg_plot.cc
+    src/graph_plot.cc
+    src/json_writer.cc
+    src/covariance_io.cc
+    src/openmp_thread_limit.cc
+  DEPENDS cairn::solvers)

@@ -1,0 +1,309 @@
+// Trajectories: reading TUM and g2o-vertex files, writing TUM, associating an estimate with a
+// ground truth. Poses are validated and quaternions renormalized through PoseGraph::AddVertex
+// (an SE3 vertex's layout [x y z qx qy qz qw] is a TUM line's after the timestamp), so a
+// trajectory pose obeys exactly the rules a graph vertex does.
+#include "cairn/toolkit/trajectory.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <unordered_map>
+#include <utility>
+
+#include "cairn/core/atomic_file.h"
+#include "cairn/core/factor_registry.h"
+#include "cairn/core/g2o_vertex.h"
+#include "cairn/core/text_fields.h"
+
+namespace cairn {
+namespace {
+
+constexpr int kTumFields = 8;  // timestamp tx ty tz qx qy qz qw
+
+bool EndsWith(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string At(const std::string& path, int line) { return path + ":" + std::to_string(line); }
+
+StampedPose FromVertex(const Vertex& vertex) {
+  StampedPose stamped;
+  stamped.id = vertex.id;
+  stamped.timestamp = static_cast<double>(vertex.id);
+  if (vertex.kind == VertexKind::kSE3) {
+    stamped.pose = SE3::FromArray(vertex.estimate.data());
+  } else {
+    const double* xyt = vertex.estimate.data();
+    stamped.pose = SE3(Eigen::Vector3d(xyt[0], xyt[1], 0.0),
+                       Eigen::Quaterniond(Eigen::AngleAxisd(xyt[2], Eigen::Vector3d::UnitZ())));
+  }
+  return stamped;
+}
+
+// TUM: each line's pose goes through an SE3 vertex (id = pose order) for its checks.
+Status ReadTum(std::istream& in, const std::string& path, Trajectory* out) {
+  const FactorRegistry no_factors;
+  PoseGraph graph(&no_factors);
+  std::vector<double> timestamps;
+  std::string text;
+  int line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    const std::vector<std::string_view> fields = SplitFields(text);
+    if (fields.empty() || fields[0].front() == '#') continue;
+    if (fields.size() != kTumFields) {
+      return Status::InvalidArgument(At(path, line) +
+                                     ": expected 8 fields (timestamp tx ty tz "
+                                     "qx qy qz qw), got " +
+                                     std::to_string(fields.size()));
+    }
+    double values[kTumFields];
+    for (int i = 0; i < kTumFields; ++i) {
+      CAIRN_RETURN_IF_ERROR(ParseFiniteDouble(fields[i], &values[i]).WithPrefix(At(path, line)));
+    }
+    if (!timestamps.empty() && !(values[0] > timestamps.back())) {
+      return Status::InvalidArgument(At(path, line) + ": timestamp " + std::string(fields[0]) +
+                                     " is not after the previous one (" +
+                                     FormatDouble(timestamps.back()) + ")");
+    }
+    // The values are finite and the id is new: only the quaternion can be refused.
+    const VertexId id = static_cast<VertexId>(timestamps.size());
+    if (!graph.AddVertex(id, VertexKind::kSE3, values + 1).ok()) {
+      return Status::InvalidArgument(At(path, line) +
+                                     ": quaternion (qx qy qz qw) is zero or not normalizable");
+    }
+    timestamps.push_back(values[0]);
+  }
+  if (in.bad()) return Status::IoError(path + ": read failed after line " + std::to_string(line));
+  if (timestamps.empty()) return Status::InvalidArgument(path + ": no poses in the file");
+  Trajectory trajectory;
+  for (size_t i = 0; i < timestamps.size(); ++i) {
+    trajectory.poses.push_back(FromVertex(graph.vertices()[i]));
+    trajectory.poses.back().timestamp = timestamps[i];
+  }
+  *out = std::move(trajectory);
+  return Status::Ok();
+}
+
+// g2o: vertex lines only, through a graph without factors (duplicates, non-finite values).
+Status ReadG2oVertices(std::istream& in, const std::string& path, Trajectory* out) {
+  const FactorRegistry no_factors;
+  PoseGraph graph(&no_factors);
+  std::string text;
+  int line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    const std::vector<std::string_view> fields = SplitFields(text);
+    if (fields.empty() || !IsG2oVertexTag(fields[0])) continue;
+    const std::string location = Location(path, line, fields[0]);
+    Vertex vertex;
+    CAIRN_RETURN_IF_ERROR(
+        ParseG2oVertex(fields[0], {fields.begin() + 1, fields.end()}, &vertex)
+            .WithPrefix(location));
+    if (graph.FindVertex(vertex.id) != nullptr) {
+      return Status::InvalidArgument(location + ": duplicate vertex id " +
+                                     std::to_string(vertex.id));
+    }
+    CAIRN_RETURN_IF_ERROR(graph.AddVertex(std::move(vertex)).WithPrefix(location));
+  }
+  if (in.bad()) return Status::IoError(path + ": read failed after line " + std::to_string(line));
+  if (graph.vertices().empty()) {
+    return Status::InvalidArgument(path + ": no VERTEX_SE2 or VERTEX_SE3:QUAT lines");
+  }
+  *out = TrajectoryFromGraph(graph);
+  return Status::Ok();
+}
+
+Status CheckIncreasingTimestamps(const Trajectory& trajectory, const char* which) {
+  for (size_t i = 0; i < trajectory.poses.size(); ++i) {
+    const double stamp = trajectory.poses[i].timestamp;
+    if (!std::isfinite(stamp)) {
+      return Status::InvalidArgument(std::string(which) + " pose " + std::to_string(i) +
+                                     ": timestamp is not finite");
+    }
+    if (i > 0 && !(stamp > trajectory.poses[i - 1].timestamp)) {
+      return Status::InvalidArgument(std::string(which) + " pose " + std::to_string(i) +
+                                     ": timestamp " + FormatDouble(stamp) +
+                                     " is not after the previous one");
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Trajectory TrajectoryFromGraph(const PoseGraph& graph) {
+  std::vector<const Vertex*> vertices;
+  for (const Vertex& vertex : graph.vertices()) vertices.push_back(&vertex);
+  std::sort(vertices.begin(), vertices.end(),
+            [](const Vertex* a, const Vertex* b) { return a->id < b->id; });
+  Trajectory trajectory;
+  for (const Vertex* vertex : vertices) trajectory.poses.push_back(FromVertex(*vertex));
+  return trajectory;
+}
+
+Status CheckTrajectory(const Trajectory& trajectory) {
+  if (trajectory.poses.empty()) return Status::InvalidArgument("trajectory has no poses");
+  CAIRN_RETURN_IF_ERROR(CheckIncreasingTimestamps(trajectory, "trajectory"));
+  std::unordered_map<VertexId, size_t> seen;
+  for (size_t i = 0; i < trajectory.poses.size(); ++i) {
+    const StampedPose& stamped = trajectory.poses[i];
+    const std::string where = "trajectory pose " + std::to_string(i);
+    if (!seen.emplace(stamped.id, i).second) {
+      return Status::InvalidArgument(where + ": duplicate id " + std::to_string(stamped.id));
+    }
+    if (!stamped.pose.t.allFinite() || !stamped.pose.q.coeffs().allFinite()) {
+      return Status::InvalidArgument(where + ": pose is not finite");
+    }
+    if (std::abs(stamped.pose.q.norm() - 1.0) > 1e-9) {
+      return Status::InvalidArgument(where + ": quaternion is not unit-norm");
+    }
+  }
+  return Status::Ok();
+}
+
+Status ParseTrajectoryFormat(const std::string& name, TrajectoryFormat* format) {
+  if (name == "auto") {
+    *format = TrajectoryFormat::kAuto;
+  } else if (name == "tum") {
+    *format = TrajectoryFormat::kTum;
+  } else if (name == "g2o") {
+    *format = TrajectoryFormat::kG2o;
+  } else {
+    return Status::InvalidArgument("unknown trajectory format '" + name + "' (auto, tum, g2o)");
+  }
+  return Status::Ok();
+}
+
+const char* TrajectoryFormatName(TrajectoryFormat format) {
+  switch (format) {
+    case TrajectoryFormat::kAuto: return "auto";
+    case TrajectoryFormat::kTum: return "tum";
+    case TrajectoryFormat::kG2o: return "g2o";
+  }
+  return "unknown";
+}
+
+Status ResolveTrajectoryFormat(const std::string& path, TrajectoryFormat format,
+                               TrajectoryFormat* resolved) {
+  if (format != TrajectoryFormat::kAuto) {
+    *resolved = format;
+  } else if (EndsWith(path, ".g2o")) {
+    *resolved = TrajectoryFormat::kG2o;
+  } else if (EndsWith(path, ".tum") || EndsWith(path, ".txt")) {
+    *resolved = TrajectoryFormat::kTum;
+  } else {
+    return Status::InvalidArgument(path +
+                                   ": cannot tell the trajectory format from the "
+                                   "extension (.g2o, .tum or .txt); give it explicitly");
+  }
+  return Status::Ok();
+}
+
+Status ReadTrajectory(const std::string& path, TrajectoryFormat format, Trajectory* out) {
+  TrajectoryFormat resolved;
+  CAIRN_RETURN_IF_ERROR(ResolveTrajectoryFormat(path, format, &resolved));
+  std::ifstream in(path);
+  if (!in) return Status::NotFound(path + ": cannot open for reading");
+  return resolved == TrajectoryFormat::kTum ? ReadTum(in, path, out)
+                                            : ReadG2oVertices(in, path, out);
+}
+
+Status WriteTum(const std::string& path, const Trajectory& trajectory) {
+  CAIRN_RETURN_IF_ERROR(CheckTrajectory(trajectory).WithPrefix(path));
+  std::string content = "# timestamp tx ty tz qx qy qz qw\n";
+  for (const StampedPose& stamped : trajectory.poses) {
+    content += FormatDouble(stamped.timestamp);
+    for (int i = 0; i < 3; ++i) content += ' ' + FormatDouble(stamped.pose.t[i]);
+    for (int i = 0; i < 4; ++i) content += ' ' + FormatDouble(stamped.pose.q.coeffs()[i]);
+    content += '\n';
+  }
+  return WriteFileAtomically(path, content);
+}
+
+Status AssociateById(const Trajectory& estimate, const Trajectory& groundtruth,
+                     std::vector<PosePair>* pairs) {
+  std::unordered_map<VertexId, size_t> groundtruth_index;
+  for (size_t j = 0; j < groundtruth.poses.size(); ++j) {
+    if (!groundtruth_index.emplace(groundtruth.poses[j].id, j).second) {
+      return Status::InvalidArgument("ground truth has id " +
+                                     std::to_string(groundtruth.poses[j].id) + " twice");
+    }
+  }
+  std::unordered_map<VertexId, size_t> estimate_index;
+  std::vector<PosePair> matched;
+  for (size_t i = 0; i < estimate.poses.size(); ++i) {
+    const StampedPose& stamped = estimate.poses[i];
+    if (!estimate_index.emplace(stamped.id, i).second) {
+      return Status::InvalidArgument("estimate has id " + std::to_string(stamped.id) + " twice");
+    }
+    const auto found = groundtruth_index.find(stamped.id);
+    if (found != groundtruth_index.end()) {
+      matched.push_back({stamped, groundtruth.poses[found->second]});
+    }
+  }
+  if (matched.empty()) {
+    return Status::InvalidArgument(
+        "no id is shared by the estimate (" + std::to_string(estimate.poses.size()) +
+        " poses) and the ground truth (" + std::to_string(groundtruth.poses.size()) + " poses)");
+  }
+  *pairs = std::move(matched);
+  return Status::Ok();
+}
+
+Status AssociateByTimestamp(const Trajectory& estimate, const Trajectory& groundtruth,
+                            double max_difference, std::vector<PosePair>* pairs) {
+  if (!std::isfinite(max_difference) || max_difference < 0.0) {
+    return Status::InvalidArgument("max time difference must be finite and >= 0, got " +
+                                   FormatDouble(max_difference));
+  }
+  CAIRN_RETURN_IF_ERROR(CheckIncreasingTimestamps(estimate, "estimate"));
+  CAIRN_RETURN_IF_ERROR(CheckIncreasingTimestamps(groundtruth, "ground truth"));
+  // Candidates (difference, estimate index, ground truth index); both sides are sorted, so
+  // each estimate's window of ground-truth stamps is found by advancing a lower bound. The
+  // window tests the same rounded differences as the match (subtraction rounds monotonically).
+  std::vector<std::tuple<double, size_t, size_t>> candidates;
+  size_t first = 0;
+  const std::vector<StampedPose>& gt = groundtruth.poses;
+  for (size_t i = 0; i < estimate.poses.size(); ++i) {
+    const double stamp = estimate.poses[i].timestamp;
+    while (first < gt.size() && stamp - gt[first].timestamp > max_difference) ++first;
+    for (size_t j = first; j < gt.size() && gt[j].timestamp - stamp <= max_difference; ++j) {
+      candidates.emplace_back(std::abs(stamp - gt[j].timestamp), i, j);
+    }
+  }
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<int> match_of_estimate(estimate.poses.size(), -1);
+  std::vector<bool> groundtruth_used(gt.size(), false);
+  for (const auto& [difference, i, j] : candidates) {
+    if (match_of_estimate[i] >= 0 || groundtruth_used[j]) continue;
+    match_of_estimate[i] = static_cast<int>(j);
+    groundtruth_used[j] = true;
+  }
+  std::vector<PosePair> matched;
+  for (size_t i = 0; i < estimate.poses.size(); ++i) {
+    if (match_of_estimate[i] >= 0) matched.push_back({estimate.poses[i], gt[match_of_estimate[i]]});
+  }
+  if (matched.empty()) {
+    return Status::InvalidArgument(
+        "no estimate timestamp is within " + FormatDouble(max_difference) +
+        " s of a ground-truth timestamp (estimate " +
+        (estimate.poses.empty() ? std::string("empty")
+                                : FormatDouble(estimate.poses.front().timestamp) + ".." +
+                                      FormatDouble(estimate.poses.back().timestamp)) +
+        ", ground truth " +
+        (gt.empty()
+             ? std::string("empty")
+             : FormatDouble(gt.front().timestamp) + ".." + FormatDouble(gt.back().timestamp)) +
+        ")");
+  }
+  *pairs = std::move(matched);
+  return Status::Ok();
+}
+
+}  // namespace cairn
