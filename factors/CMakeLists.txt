@@ -9,5 +9,6 @@ cairn_add_module(factors
     src/position_prior.cc
     src/particle_prior.cc
     src/builtin_factors.cc
+    src/graph_builders.cc
     src/loop_cycle.cc
   DEPENDS cairn::core)

@@ -26,6 +26,14 @@ scripts/ensure_packages.sh "${CAIRN_PACKAGES[@]}"
 
 # Every option is given explicitly, so a build/ configured by hand earlier (say with tests off)
 # comes back to the one configuration the demo and the tests expect.
+# ccache, when the machine has it (set-up does not install it), makes rebuilds of other
+# checkouts cheap: paths under the checkout are hashed relative to it.
+launcher=()
+if command -v ccache >/dev/null; then
+  export CCACHE_BASEDIR="$PWD"
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCAIRN_BUILD_TESTS=ON -DCAIRN_BUILD_EXAMPLES=ON \
-  -DCAIRN_BUILD_BENCHMARKS=ON -DCAIRN_BUILD_FUZZERS=OFF -DCAIRN_SANITIZE=OFF -DCAIRN_SHARED_LIBS=ON
+  -DCAIRN_BUILD_BENCHMARKS=ON -DCAIRN_BUILD_FUZZERS=OFF -DCAIRN_SANITIZE=OFF -DCAIRN_SHARED_LIBS=ON \
+  "${launcher[@]}"
 cmake --build build --parallel 2

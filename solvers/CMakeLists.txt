@@ -3,7 +3,9 @@
 # cycle basis and the cycle-space solver.
 cairn_add_module(solvers
   SOURCES
+    src/gauge.cc
     src/graph_problem.cc
+    src/jacobian_check.cc
     src/optimizer.cc
     src/chordal_initialization.cc
     src/prior_alignment.cc

@@ -100,7 +100,7 @@ if(CAIRN_BUILD_EXAMPLES)
                               --input=${two_poses} --candidates=${missing})
   cairn_add_tool_failure_test(AnalyzeChordalWithoutOptimize "--chordal needs --optimize" cairn_analyze
                               --input=${two_poses} --chordal)
-  cairn_add_tool_failure_test(AnalyzeCandidateUnknownVertex "far_candidate.g2o:3: EDGE_SE2: vertex 7 is not in the graph"
+  cairn_add_tool_failure_test(AnalyzeCandidateUnknownVertex "far_candidate.g2o:3: EDGE_SE2 refers to missing vertex 7"
                               cairn_analyze --input=${two_poses} --candidates=${CMAKE_CURRENT_SOURCE_DIR}/tools/far_candidate.g2o)
   # The hierarchy: cairn_optimize --solver=hierarchical, cairn_bench_online, cairn_plot's levels.
   if(CAIRN_BUILD_BENCHMARKS)

@@ -9,6 +9,7 @@
 
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/information.h"
+#include "cairn/solvers/gauge.h"
 
 namespace cairn {
 namespace {
@@ -198,31 +199,29 @@ Status BuildGraphStructure(const PoseGraph& graph, WeightRule rule, GraphStructu
                                       " components through its relative-pose factors (the tree-connectivity "
                                       "of a disconnected graph is -infinity; analyze each component)");
   }
-  bool any_fixed = false;
+  // The gauge (gauge.h) of the analysed graph: held coordinates are removed from the Laplacians.
+  GaugeInput gauge_input;
   for (int i = 0; i < n; ++i) {
-    if (graph.FindVertex(out.ids[i])->fixed) {
-      out.translation_removed[i] = out.rotation_removed[i] = true;
-      any_fixed = true;
-    }
+    gauge_input.nodes.push_back(
+        {out.ids[i], graph.FindVertex(out.ids[i])->fixed, out.kind == VertexKind::kSE2 ? 2 : 3});
+    if (position_prior_on[i]) gauge_input.absolutes.push_back({i, true});
   }
-  if (!any_fixed && !any_full_prior) {
-    const int position_prior_vertices =
-        static_cast<int>(std::count(position_prior_on.begin(), position_prior_on.end(), true));
-    const int needed = out.kind == VertexKind::kSE2 ? 2 : 3;
-    // Lowest id: analysis order is vertices() order, not id order.
-    const int gauge = static_cast<int>(std::min_element(out.ids.begin(), out.ids.end()) - out.ids.begin());
-    if (position_prior_vertices == 0) {
-      out.translation_removed[gauge] = out.rotation_removed[gauge] = true;
-    } else if (position_prior_vertices < needed) {
-      out.rotation_removed[gauge] = true;
-    } else {
-      // Optimize holds nothing; the rotations are observable only through the translation rows'
-      // coupling, which the Laplacian model leaves out: its rotation Laplacian is singular.
-      return Status::FailedPrecondition(
-          "the rotation Laplacian has no reference: position priors on " + std::to_string(position_prior_vertices) +
-          " vertices fix the rotations only through the translation coupling, which the graph-structure model "
-          "leaves out; add a pose prior or FIX a vertex to analyze this graph");
-    }
+  if (any_full_prior) gauge_input.absolutes.push_back({0, false});
+  for (const WeightedEdge& e : out.edges) gauge_input.links.push_back({e.from, e.to});
+  const GaugeChoice gauge = ChooseGauge(gauge_input);
+  const GaugeChoice::Component& component = gauge.components.front();  // connected, checked above
+  if (component.anchored && !component.has_fixed && !any_full_prior) {
+    // Optimize holds nothing; the rotations are observable only through the translation rows'
+    // coupling, which the Laplacian model leaves out: its rotation Laplacian is singular.
+    return Status::FailedPrecondition(
+        "the rotation Laplacian has no reference: position priors on " +
+        std::to_string(component.position_prior_vertices) +
+        " vertices fix the rotations only through the translation coupling, which the graph-structure model "
+        "leaves out; add a pose prior or FIX a vertex to analyze this graph");
+  }
+  for (int i = 0; i < n; ++i) {
+    if (gauge.hold[i] != GaugeHold::kNothing) out.rotation_removed[i] = true;
+    if (gauge.hold[i] == GaugeHold::kWhole) out.translation_removed[i] = true;
   }
   CAIRN_RETURN_IF_ERROR(ValidateGraphStructure(out));
   *structure = std::move(out);

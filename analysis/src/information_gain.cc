@@ -187,27 +187,15 @@ Status ReadCandidateSetsFromStream(std::istream& in, const std::string& name, co
     if (type == nullptr) return Status::InvalidArgument(where + ": " + tag + ": unknown tag");
     Factor factor;
     factor.tag = tag;
-    const std::vector<std::string_view> rest(fields.begin() + 1, fields.end());
-    Status status = type->parse ? type->parse(rest, &factor) : ParseFactorFields(*type, rest, &factor);
-    if (status.ok() && type->normalize_measurement) status = type->normalize_measurement(&factor.measurement);
-    if (status.ok()) status = ValidateInformation(factor.information, type->error_size);
+    Status status = ParseFactorLine(*type, {fields.begin() + 1, fields.end()}, &factor);
     if (status.ok() && factor.vertices.size() != 2) status = Status::InvalidArgument("not a binary factor");
     if (status.ok() && !IsRelativePoseType(*type)) {
       status = Status::InvalidArgument("not a relative-pose factor (two vertices of one kind, error of its tangent size)");
     }
-    for (size_t i = 0; status.ok() && i < factor.vertices.size(); ++i) {
-      const Vertex* vertex = graph.FindVertex(factor.vertices[i]);
-      if (vertex == nullptr) {
-        status = Status::NotFound("vertex " + std::to_string(factor.vertices[i]) + " is not in the graph");
-      } else if (vertex->kind != type->vertex_kinds[i]) {
-        status = Status::InvalidArgument("needs " + std::string(VertexKindName(type->vertex_kinds[i])) +
-                                         " vertices, but vertex " + std::to_string(vertex->id) + " is " +
-                                         VertexKindName(vertex->kind));
-      }
-    }
-    if (status.ok() && factor.vertices[0] == factor.vertices[1]) status = Status::InvalidArgument("self-loop");
     if (!status.ok()) return status.WithPrefix(where + ": " + tag);
-    factor.tag = tag;
+    // The graph's own validation (vertices, kinds, sizes, information), as for any factor.
+    status = graph.CheckFactor(&factor);
+    if (!status.ok()) return status.WithPrefix(where);
     factor.source_text = line;
     if (!in_named_set) out.push_back({"line " + std::to_string(line_number), {}});
     out.back().factors.push_back(std::move(factor));

@@ -119,7 +119,7 @@ Status ParseG2o(std::istream& in, const FactorRegistry& registry, const ReadOpti
       CAIRN_RETURN_IF_ERROR(ParseSE3Offset(rest).WithPrefix(Location(parsed->name, line, tag)));
     } else if (const FactorType* type = registry.Find(tag)) {
       ParsedGraph::FactorLine item{Factor(), line, std::string(tag)};
-      CAIRN_RETURN_IF_ERROR(ParseRegisteredFactor(*type, rest, &item.factor)
+      CAIRN_RETURN_IF_ERROR(ParseFactorLine(*type, rest, &item.factor)
                                 .WithPrefix(Location(parsed->name, line, tag)));
       item.factor.source_text = text;
       parsed->factors.push_back(std::move(item));

@@ -17,26 +17,6 @@ std::string Location(const std::string& name, int line, std::string_view tag) {
 namespace internal {
 
 
-Status ParseRegisteredFactor(const FactorType& type, const std::vector<std::string_view>& fields,
-                             Factor* factor) {
-  if (type.parse) {
-    CAIRN_RETURN_IF_ERROR(type.parse(fields, factor));
-    factor->tag = type.tag;
-    // A custom parser's output is checked for shape before anything indexes by it.
-    if (factor->vertices.size() != type.vertex_kinds.size()) {
-      return Status::InvalidArgument("parsed " + std::to_string(factor->vertices.size()) +
-                                     " vertex ids, the type connects " +
-                                     std::to_string(type.vertex_kinds.size()));
-    }
-    if (factor->information.rows() != type.error_size || factor->information.cols() != type.error_size) {
-      return Status::InvalidArgument("parsed information is not " + std::to_string(type.error_size) +
-                                     "x" + std::to_string(type.error_size));
-    }
-    return Status::Ok();
-  }
-  return ParseFactorFields(type, fields, factor);
-}
-
 Status HandleUnknownTag(const std::string& name, int line, std::string_view tag,
                         const ReadOptions& options, ReadReport* report) {
   if (!options.skip_unknown_tags) {

@@ -35,10 +35,6 @@ struct ParsedGraph {
   std::vector<FixLine> fixed;
 };
 
-// Parses a factor line through the registry (the type's parse, else the default layout).
-Status ParseRegisteredFactor(const FactorType& type, const std::vector<std::string_view>& fields,
-                             Factor* factor);
-
 // Handles an unknown tag per options: an error, or a one-time warning and a skipped line.
 Status HandleUnknownTag(const std::string& name, int line, std::string_view tag,
                         const ReadOptions& options, ReadReport* report);

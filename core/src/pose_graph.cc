@@ -71,6 +71,13 @@ Status PoseGraph::AddVertex(Vertex vertex) {
 }
 
 Status PoseGraph::AddFactor(Factor factor) {
+  CAIRN_RETURN_IF_ERROR(CheckFactor(&factor));
+  factors_.push_back(std::move(factor));
+  return Status::Ok();
+}
+
+Status PoseGraph::CheckFactor(Factor* factor_in) const {
+  Factor& factor = *factor_in;
   const FactorType* type = registry_->Find(factor.tag);
   if (type == nullptr) return Status::InvalidArgument("unknown factor tag '" + factor.tag + "'");
   const size_t arity = type->vertex_kinds.size();
@@ -111,9 +118,7 @@ Status PoseGraph::AddFactor(Factor factor) {
   CAIRN_RETURN_IF_ERROR(ValidateInformation(factor.information, type->error_size).WithPrefix(factor.tag));
   // Symmetric to the last bit: costs read one triangle, files write the other.
   factor.information = (0.5 * (factor.information + factor.information.transpose())).eval();
-  CAIRN_RETURN_IF_ERROR(factor.robust.Validate().WithPrefix(factor.tag));
-  factors_.push_back(std::move(factor));
-  return Status::Ok();
+  return factor.robust.Validate().WithPrefix(factor.tag);
 }
 
 Status PoseGraph::SetRobustKernel(size_t factor_index, const RobustKernel& kernel) {

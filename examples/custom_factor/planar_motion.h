@@ -9,8 +9,8 @@
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/status.h"
 
-// A user's factor, written the way a built-in is: the error functor (planar_motion_error.h),
-// a cost maker, and a FactorType registered into a FactorRegistry. Nothing in cairn knows it;
+// A user's factor: its error functor (planar_motion_error.h) made into a FactorType by
+// cairn::AutoDiffFactorType and registered into a FactorRegistry. Nothing in cairn knows it;
 // it is registered in code (planar_motion_example.cc, examples/embed) or loaded as a plugin
 // (planar_motion_plugin.cc, cairn_optimize --plugins=planar_motion_plugin.so).
 namespace cairn_examples {

@@ -13,28 +13,22 @@ namespace cairn_examples {
 //   e = [D.t.z, up.x, up.y]
 // metres of height change, and the tilt of b's up axis in a's frame: [sin pitch, -sin roll] of D
 // for a single-axis tilt. Smooth everywhere; zero also for an upside-down b (up = -z), which
-// only a wrong initial guess can reach. residual = U e with information = U^T U.
-// Blocks Xa, Xb: [x y z qx qy qz qw] (unit quaternions, kept so by the SE3 manifold).
-class PlanarMotionError {
- public:
-  explicit PlanarMotionError(const Eigen::Matrix3d& sqrt_information)
-      : sqrt_information_(sqrt_information) {}
-
+// only a wrong initial guess can reach. The error alone: cairn weights it by the square-root
+// information (AutoDiffFactorType). Blocks Xa, Xb: [x y z qx qy qz qw] (unit quaternions, kept so
+// by the SE3 manifold).
+struct PlanarMotionError {
   template <typename T>
-  bool operator()(const T* a, const T* b, T* residual) const {
+  bool operator()(const T* a, const T* b, T* error) const {
     const Eigen::Map<const Eigen::Matrix<T, 3, 1>> ta(a), tb(b);
     const Eigen::Map<const Eigen::Quaternion<T>> qa(a + 3), qb(b + 3);
     const Eigen::Quaternion<T> inverse_qa = qa.conjugate();
     const Eigen::Matrix<T, 3, 1> t_ab = inverse_qa * (tb - ta);
     const Eigen::Matrix<T, 3, 1> up = inverse_qa * (qb * Eigen::Matrix<T, 3, 1>::UnitZ());
-    const Eigen::Matrix<T, 3, 1> error(t_ab.z(), up.x(), up.y());
-    Eigen::Map<Eigen::Matrix<T, 3, 1>> weighted(residual);
-    weighted = sqrt_information_.cast<T>() * error;
+    error[0] = t_ab.z();
+    error[1] = up.x();
+    error[2] = up.y();
     return true;
   }
-
- private:
-  Eigen::Matrix3d sqrt_information_;
 };
 
 }  // namespace cairn_examples

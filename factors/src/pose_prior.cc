@@ -1,8 +1,9 @@
 #include "cairn/factors/pose_prior.h"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <ceres/sized_cost_function.h>
+
+#include "cairn/core/information.h"
 
 namespace cairn {
 namespace {
@@ -87,13 +88,13 @@ class PosePriorSE3Cost final : public ceres::SizedCostFunction<6, 7> {
 
 std::unique_ptr<ceres::CostFunction> MakePosePriorSE2Cost(const SE2& measurement,
                                                           const Eigen::Matrix3d& information) {
-  const Eigen::Matrix3d sqrt_information = information.llt().matrixU();
+  const Eigen::Matrix3d sqrt_information = SquareRootInformation<3>(information);
   return std::make_unique<PosePriorSE2Cost>(measurement, sqrt_information);
 }
 
 std::unique_ptr<ceres::CostFunction> MakePosePriorSE3Cost(
     const SE3& measurement, const Eigen::Matrix<double, 6, 6>& information) {
-  const Eigen::Matrix<double, 6, 6> sqrt_information = information.llt().matrixU();
+  const Eigen::Matrix<double, 6, 6> sqrt_information = SquareRootInformation<6>(information);
   return std::make_unique<PosePriorSE3Cost>(measurement, sqrt_information);
 }
 

@@ -1,7 +1,8 @@
 #include "cairn/factors/position_prior.h"
 
-#include <Eigen/Cholesky>
 #include <ceres/sized_cost_function.h>
+
+#include "cairn/core/information.h"
 
 namespace cairn {
 namespace {
@@ -39,13 +40,13 @@ class PositionPriorCost final : public ceres::SizedCostFunction<kDim, kAmbient> 
 
 std::unique_ptr<ceres::CostFunction> MakePositionPriorSE2Cost(const Eigen::Vector2d& measurement,
                                                               const Eigen::Matrix2d& information) {
-  const Eigen::Matrix2d sqrt_information = information.llt().matrixU();
+  const Eigen::Matrix2d sqrt_information = SquareRootInformation<2>(information);
   return std::make_unique<PositionPriorCost<2, 3>>(measurement, sqrt_information);
 }
 
 std::unique_ptr<ceres::CostFunction> MakePositionPriorSE3Cost(const Eigen::Vector3d& measurement,
                                                               const Eigen::Matrix3d& information) {
-  const Eigen::Matrix3d sqrt_information = information.llt().matrixU();
+  const Eigen::Matrix3d sqrt_information = SquareRootInformation<3>(information);
   return std::make_unique<PositionPriorCost<3, 7>>(measurement, sqrt_information);
 }
 

@@ -2,8 +2,9 @@
 
 #include <cmath>
 
-#include <Eigen/Cholesky>
 #include <ceres/sized_cost_function.h>
+
+#include "cairn/core/information.h"
 
 namespace cairn {
 namespace {
@@ -57,12 +58,6 @@ class RelativePoseSE2AnalyticCost final : public ceres::SizedCostFunction<3, 3, 
   }
 
  private:
-  // To [-pi, pi), as RelativePoseSE2Error::WrapAngle.
-  static double WrapAngle(double angle) {
-    const double two_pi = 2.0 * M_PI;
-    return angle - two_pi * std::floor((angle + M_PI) / two_pi);
-  }
-
   Eigen::Vector3d measurement_;
   double cz_, sz_;  // cos, sin of the measured angle
   Eigen::Matrix3d sqrt_information_;
@@ -72,7 +67,7 @@ class RelativePoseSE2AnalyticCost final : public ceres::SizedCostFunction<3, 3, 
 
 std::unique_ptr<ceres::CostFunction> MakeRelativePoseSE2Cost(const SE2& measurement,
                                                              const Eigen::Matrix3d& information) {
-  const Eigen::Matrix3d sqrt_information = information.llt().matrixU();
+  const Eigen::Matrix3d sqrt_information = SquareRootInformation<3>(information);
   const Eigen::Vector3d z(measurement.t.x(), measurement.t.y(), measurement.theta);
   // Analytic Jacobians: cheaper than the autodiff functor (docs/benchmarks.md, "Analytic vs
   // autodiff Jacobians"); the hierarchy's many small solves evaluate every edge several times.

@@ -8,6 +8,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "cairn/core/pose.h"
+#include "cairn/solvers/gauge.h"
 
 namespace cairn {
 namespace {
@@ -162,31 +163,16 @@ Status InitializeChordal(PoseGraph* graph) {
       return Status::InvalidArgument("chordal initialization: the graph mixes SE2 and SE3 poses");
     }
   }
-  // Gauge: per component of the chordal edges, its fixed vertices (else its lowest id) keep
-  // their poses, as do vertices no chordal edge reaches.
-  std::vector<int> parent(n);
-  for (int i = 0; i < n; ++i) parent[i] = i;
-  const auto root_of = [&parent](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  for (const Edge& edge : edges) parent[root_of(edge.a)] = root_of(edge.b);
-  std::vector<int> gauge(n, -1);  // per union-find root: the component's gauge vertex
-  const auto better_gauge = [&vertices](int candidate, int current) {
-    if (current < 0) return true;
-    if (vertices[candidate].fixed != vertices[current].fixed) return vertices[candidate].fixed;
-    return vertices[candidate].id < vertices[current].id;
-  };
-  for (int i = 0; i < n; ++i) {
-    if (!reached[i]) continue;
-    int& current = gauge[root_of(i)];
-    if (better_gauge(i, current)) current = i;
-  }
-  // Fixed vertices always keep their poses; a component without one keeps its lowest id.
+  // Gauge (gauge.h) of the chordal edges alone: absolute priors are not part of the relaxation
+  // (AlignToAbsolutePriors moves the result onto them), so FIX'd vertices keep their poses and a
+  // component without one keeps its lowest id's; so do vertices no chordal edge reaches.
+  GaugeInput gauge_input = GaugeInputOf(*graph);
+  gauge_input.links.clear();
+  gauge_input.absolutes.clear();
+  for (const Edge& edge : edges) gauge_input.links.push_back({edge.a, edge.b});
+  const GaugeChoice gauge = ChooseGauge(gauge_input);
   std::vector<bool> known(n, true);
-  for (int i = 0; i < n; ++i) {
-    known[i] = !reached[i] || vertices[i].fixed || gauge[root_of(i)] == i;
-  }
+  for (int i = 0; i < n; ++i) known[i] = !reached[i] || gauge.hold[i] != GaugeHold::kNothing;
   std::vector<Eigen::Matrix3d> rotations(n);
   std::vector<Eigen::Vector3d> translations(n);
   for (int i = 0; i < n; ++i) PoseOf(vertices[i], &rotations[i], &translations[i]);

@@ -4,6 +4,8 @@
 #include <string>
 #include <utility>
 
+#include "cairn/solvers/gauge.h"
+
 namespace cairn {
 
 bool CycleBasis::TreePath(int from, int to, std::vector<CycleStep>* steps) const {
@@ -130,18 +132,13 @@ Status BuildCycleBasis(const PoseGraph& graph, CycleBasis* basis, CycleBasisKind
     incident[fill[ends[f].first]++] = static_cast<int>(f);
     incident[fill[ends[f].second]++] = static_cast<int>(f);
   }
-  // Roots in the order of the graph's components (each by ascending id): a FIX'd vertex of
-  // lowest id, else the lowest id.
+  // Roots in the order of the graph's components: each one's gauge root (gauge.h: a FIX'd
+  // vertex of lowest id, else the lowest id).
   std::vector<bool> in_tree(factors.size(), false);
-  for (const std::vector<int>& members : graph.ConnectedComponents()) {
+  for (const GaugeChoice::Component& component : ChooseGauge(GaugeInputOf(graph)).components) {
+    const std::vector<int>& members = component.nodes;
     if (degree[members.front()] == 0 && members.size() == 1) continue;  // isolated vertex
-    int root = members.front();
-    for (int index : members) {
-      if (vertices[index].fixed) {
-        root = index;
-        break;
-      }
-    }
+    const int root = component.root;
     const int c = static_cast<int>(out.roots.size());
     out.roots.push_back(root);
     out.component[root] = c;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "cairn/solvers/gauge.h"
+
 namespace cairn {
 namespace internal {
 
@@ -73,55 +75,22 @@ Status CheckCostShape(const FactorType& type, const ceres::CostFunction& cost) {
 
 void GraphProblem::FixGauge(const std::vector<bool>& used, OptimizerSummary* summary) {
   const std::vector<Vertex>& vertices = graph_.vertices();
-  const std::vector<std::vector<int>> components = graph_.ConnectedComponents();
-  std::vector<int> component_of(vertices.size());
-  for (size_t c = 0; c < components.size(); ++c) {
-    for (int index : components[c]) component_of[index] = static_cast<int>(c);
-  }
-  std::vector<bool> anchored(components.size(), false);
-  std::vector<std::vector<int>> position_prior_vertices(components.size());
-  for (const Factor& factor : graph_.factors()) {
-    const FactorType* type = graph_.registry().Find(factor.tag);
-    if (!type->is_absolute) continue;
-    const int index = graph_.VertexIndex(factor.vertices[0]);
-    if (type->position_only) {
-      position_prior_vertices[component_of[index]].push_back(index);
-    } else {
-      anchored[component_of[index]] = true;
-    }
-  }
-  std::vector<bool> has_position_priors(components.size(), false);
-  for (size_t c = 0; c < components.size(); ++c) {
-    std::vector<int>& indices = position_prior_vertices[c];
-    std::sort(indices.begin(), indices.end());
-    indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
-    const size_t needed = vertices[components[c].front()].kind == VertexKind::kSE2 ? 2 : 3;
-    if (indices.size() >= needed) anchored[c] = true;
-    has_position_priors[c] = !indices.empty();
-  }
+  const GaugeChoice gauge = ChooseGauge(GaugeInputOf(graph_));
   summary->components = 0;
-  for (size_t c = 0; c < components.size(); ++c) {
-    const int first = components[c].front();  // lowest id
-    if (!used[first]) continue;                // an isolated vertex: not in the problem
+  for (const GaugeChoice::Component& component : gauge.components) {
+    if (!used[component.nodes.front()]) continue;  // an isolated vertex: not in the problem
     ++summary->components;
-    bool has_fixed = false;
-    for (int index : components[c]) {
-      if (vertices[index].fixed) {
-        has_fixed = true;
+    for (int index : component.nodes) {
+      if (gauge.hold[index] == GaugeHold::kWhole) {
         problem_->SetParameterBlockConstant(Block(index));
         summary->constant_vertices.push_back(vertices[index].id);
+      } else if (gauge.hold[index] == GaugeHold::kRotation) {
+        // Position free, rotation coordinates held (SE2 theta; SE3 qx qy qz qw).
+        problem_->SetManifold(Block(index), vertices[index].kind == VertexKind::kSE2
+                                                ? &se2_rotation_held_
+                                                : &se3_rotation_held_);
+        summary->rotation_constant_vertices.push_back(vertices[index].id);
       }
-    }
-    if (has_fixed || anchored[c]) continue;
-    if (has_position_priors[c]) {
-      // Position free, rotation coordinates held (SE2 theta; SE3 qx qy qz qw).
-      problem_->SetManifold(Block(first), vertices[first].kind == VertexKind::kSE2
-                                              ? &se2_rotation_held_
-                                              : &se3_rotation_held_);
-      summary->rotation_constant_vertices.push_back(vertices[first].id);
-    } else {
-      problem_->SetParameterBlockConstant(Block(first));
-      summary->constant_vertices.push_back(vertices[first].id);
     }
   }
 }

@@ -87,7 +87,7 @@ TEST(InformationGain, BadCandidatesAreAClearStatus) {
   std::vector<CandidateSet> sets;
   std::istringstream missing("EDGE_SE2 0 7 1 0 0 1 0 0 1 0 1\n");
   Status status = ReadCandidateSetsFromStream(missing, "c.g2o", graph, &sets);
-  EXPECT_NE(status.message().find("c.g2o:1: EDGE_SE2: vertex 7 is not in the graph"), std::string::npos)
+  EXPECT_NE(status.message().find("c.g2o:1: EDGE_SE2 refers to missing vertex 7"), std::string::npos)
       << status.message();
   std::istringstream zero("EDGE_SE2 0 1 1 0 0 0 0 0 0 0 0\n");
   EXPECT_FALSE(ReadCandidateSetsFromStream(zero, "c.g2o", graph, &sets).ok());
@@ -98,7 +98,7 @@ TEST(InformationGain, BadCandidatesAreAClearStatus) {
   // not later by the ranking.
   std::istringstream other_kind("EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n");
   status = ReadCandidateSetsFromStream(other_kind, "c.g2o", graph, &sets);
-  EXPECT_NE(status.message().find("c.g2o:1: EDGE_SE3:QUAT: needs SE3 vertices, but vertex 0 is SE2"),
+  EXPECT_NE(status.message().find("c.g2o:1: EDGE_SE3:QUAT needs an SE3 vertex, but vertex 0 is SE2"),
             std::string::npos)
       << status.message();
   std::istringstream prior("EDGE_PRIOR_SE2 0 0 0 0 1 0 0 1 0 1\n");
@@ -107,7 +107,7 @@ TEST(InformationGain, BadCandidatesAreAClearStatus) {
       << status.message();
   std::istringstream loop("EDGE_SE2 1 1 0 0 0 1 0 0 1 0 1\n");
   status = ReadCandidateSetsFromStream(loop, "c.g2o", graph, &sets);
-  EXPECT_NE(status.message().find("c.g2o:1: EDGE_SE2: self-loop"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("c.g2o:1: EDGE_SE2 is a self-loop on vertex 1"), std::string::npos) << status.message();
   std::istringstream empty_set("CANDIDATE a\n");
   EXPECT_FALSE(ReadCandidateSetsFromStream(empty_set, "c.g2o", graph, &sets).ok());
   EXPECT_EQ(ReadCandidateSets("/no/such/file.g2o", graph, &sets).code(), Status::Code::kIoError);

@@ -89,6 +89,10 @@ class FactorRegistry {
 // `factor` (tag, vertices, measurement, information) or says which field is wrong.
 Status ParseFactorFields(const FactorType& type, const std::vector<std::string_view>& fields,
                          Factor* factor);
+// Parses the fields after `type`'s tag: its own `parse`, its result checked for shape (vertex
+// count, information size), else the default layout. Used by every reader of factor lines.
+Status ParseFactorLine(const FactorType& type, const std::vector<std::string_view>& fields,
+                       Factor* factor);
 // The fields after the tag in the default layout, shortest exact number formatting.
 std::string WriteFactorFields(const FactorType& type, const Factor& factor);
 

@@ -1,6 +1,7 @@
 #ifndef CAIRN_CORE_INFORMATION_H_
 #define CAIRN_CORE_INFORMATION_H_
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "cairn/core/status.h"
@@ -24,9 +25,14 @@ Status ValidateInformation(const Eigen::MatrixXd& information, int size);
 constexpr double kInformationEigenvalueFloor = 1e-9;
 bool RepairInformation(Eigen::MatrixXd* information);
 
-// Upper Cholesky factor U of a positive-definite matrix (information = U^T U), used as the
-// residual weight so that |U e|^2 = e^T * information * e.
+// Upper Cholesky factor U of a positive-definite matrix (information = U^T U), the square-root
+// information every factor's residual is weighted by: residual = U e, so |U e|^2 = e^T * information
+// * e (chi2). The one place cairn takes it; the fixed-size form is for costs of a known size.
 Eigen::MatrixXd UpperCholeskyFactor(const Eigen::MatrixXd& information);
+template <int kSize, typename Derived>
+Eigen::Matrix<double, kSize, kSize> SquareRootInformation(const Eigen::MatrixBase<Derived>& information) {
+  return Eigen::Matrix<double, kSize, kSize>(information).llt().matrixU();
+}
 
 }  // namespace cairn
 

@@ -1,13 +1,23 @@
 #ifndef CAIRN_CORE_POSE_H_
 #define CAIRN_CORE_POSE_H_
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 namespace cairn {
 
-// Wraps an angle in radians to [-pi, pi).
+// Wraps an angle in radians to [-pi, pi); exact (the same bits) for angles already in range.
 double WrapAngle(double radians);
+// The same for ceres::Jet and other autodiff scalars: a piecewise-constant shift by a multiple of
+// 2 pi, so the derivative is 1 everywhere. (For double the overload above is chosen.)
+template <typename T>
+T WrapAngle(const T& radians) {
+  using std::floor;
+  const double two_pi = 2.0 * M_PI;
+  return radians - two_pi * floor((radians + M_PI) / two_pi);
+}
 
 // A planar rigid transform. Parameter layout (g2o, Ceres block): [x y theta], theta in radians.
 // A pose X maps points of its local frame into the world frame: p_world = R(theta) p + t.

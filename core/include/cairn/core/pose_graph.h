@@ -28,6 +28,10 @@ class PoseGraph {
   // information matrix that is not symmetric positive definite, or a robust kernel with a
   // width that is not positive and finite.
   Status AddFactor(Factor factor);
+  // The checks AddFactor applies, without adding anything: the one validation of a factor, for
+  // files, code and candidate edges alike. On success `factor` is as AddFactor would store it
+  // (measurement normalized by its type, information symmetric).
+  Status CheckFactor(Factor* factor) const;
   // Sets the robust kernel of factors()[factor_index] (the only part of a factor that changes).
   Status SetRobustKernel(size_t factor_index, const RobustKernel& kernel);
 

@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <ceres/jet.h>
 
+#include "cairn/core/pose.h"
+
 namespace cairn {
 
 // Autodiff functor of g2o's SE2 error e = [t, wrap(theta)] of Z^-1 * (Xa^-1 * Xb), weighted by
@@ -37,14 +39,6 @@ class RelativePoseSE2Error {
   }
 
  private:
-  // To [-pi, pi); the derivative is 1 everywhere (the shift is piecewise constant).
-  template <typename T>
-  static T WrapAngle(const T& angle) {
-    using std::floor;
-    const double two_pi = 2.0 * M_PI;
-    return angle - two_pi * floor((angle + M_PI) / two_pi);
-  }
-
   Eigen::Vector3d measurement_;
   Eigen::Matrix3d sqrt_information_;
 };

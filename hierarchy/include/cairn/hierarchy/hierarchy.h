@@ -41,7 +41,7 @@ struct GroupMembership {
   int hops_to_representative = 0;  // along group members' edges, < group distance
 };
 
-// Item 6: for one representative, its marginal covariance from the coarse level only vs. from the
+// Consistency of the coarse levels (HOG-Man's Table I): for one representative, its marginal covariance from the coarse level only vs. from the
 // full level-0 problem (each linearized at its own optimum, same gauge vertex).
 struct ConsistencyEntry {
   VertexId id = 0;  // the representative (its id is the coarse node's id)
@@ -119,11 +119,11 @@ class PoseHierarchy {
   // below as a whole against its parents. FIX'd vertices stay fixed in OptimizeLevel0.
   Status Build(const PoseGraph& graph, HierarchyStepStats* stats);
 
-  // Item 4 on its own: compares every coarse node with its representative one level down, top
+  // Top-down corrections on their own: compares every coarse node with its representative one level down, top
   // to bottom, and moves groups rigidly where a threshold is crossed (Update calls it).
   Status PropagateCorrections(HierarchyStepStats* stats);
 
-  // Item 5: optimizes the level-0 region within `radius` hops of `id` (radius < 0: the option's
+  // Local refinement: optimizes the level-0 region within `radius` hops of `id` (radius < 0: the option's
   // refine_radius), holding constant the representatives in it (at their coarse poses) and the
   // region's boundary (vertices just outside that share a factor with it).
   Status RefineAround(VertexId id, int radius, HierarchyStepStats* stats);
@@ -155,11 +155,11 @@ class PoseHierarchy {
   // The coarse node at `level` (>= 1) holding level-0 vertex `id`; false if unknown.
   bool AncestorAt(VertexId id, int level, VertexId* ancestor) const;
 
-  // Item 6: marginal covariances of level-k nodes from level k's sparse graph only
+  // Marginal covariances of level-k nodes from level k's sparse graph only
   // (ComputeMarginalCovariances on level(k); same coordinates and gauge rules). Empty ids: all.
   Status ComputeLevelCovariances(int k, const std::vector<VertexId>& ids,
                                  std::vector<VertexCovariance>* out) const;
-  // Item 6: compares, for every node of `level` (>= 1), the coarse marginal with the marginal of
+  // Consistency report: compares, for every node of `level` (>= 1), the coarse marginal with the marginal of
   // its representative in the full problem, each at its own optimum (copies of level 0 and of
   // level `level`, optimized with `full_options`; the hierarchy is not changed). Both problems hold the same gauge vertex per component (its
   // lowest-id coarse node) unless they have priors.

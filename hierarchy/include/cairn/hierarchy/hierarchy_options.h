@@ -44,30 +44,28 @@ struct HierarchyOptions {
   // Online (Update): the top level's run stops once an iteration lowers its chi2 by less than
   // this fraction (Build and the other runs use relative_chi2_tolerance). The top is
   // re-optimized, warm-started, whenever its chi2 rises, so polishing it to 1e-9 each time buys
-  // nothing: measured on the online replay (same run), 1e-6 instead of 1e-9 cut the top level's
-  // Gauss-Newton iterations by 25% (w10000 13616 -> 10283, city10000 12300 -> 9335) and left
-  // level 0's chi2 without the final pass as good or better (w10000 1.5230 -> 1.5213 of the
-  // optimum, city10000 5.2767 -> 5.2763).
+  // nothing: 1e-6 saves a quarter of the top level's iterations on the online replays and leaves
+  // level 0 as close to the optimum (docs/benchmarks.md, "Hierarchy (online)").
   double online_top_level_tolerance = 1e-6;
   // Rounds of a batch Build. 1: one bottom-up pass of coarse factors from the input estimates,
   // the top level optimized, one top-down sweep (corrections propagated, online refinement).
   // Each further round recomputes every coarse factor from the refined level 0, optimizes the
   // top level and refines each level below as a whole against its parents
   // (build_top_level_iterations each), so the coarse factors come from better linearization
-  // points. Measured on sphere_mednoise (docs/benchmarks.md, "Coarse vs full marginals"): level-0
-  // chi2 after Build 1.4e7 / 2.3e4 / 2.2e3 with 1 / 2 / 3 rounds (optimum 384.79).
+  // points; each round brings level 0 after Build much closer to the optimum on the noisy
+  // spheres (docs/benchmarks.md, "Coarse vs full marginals").
   int build_rounds = 3;
   // Online (Update): after the rigid moves, each level's moved groups and the new node's region
   // are re-optimized with the boundary and the representatives held (HOG-Man re-optimizes the
   // region around the new node on each level, 3 iterations): hop radius and iterations
   // (0 iterations: rigid moves only).
-  // Defaults measured on w10000 (docs/benchmarks.md, "Hierarchy (library)"): radius 0 (the
-  // seeds free, their neighbours held), 1 iteration.
+  // Defaults: radius 0 (the seeds free, their neighbours held), 1 iteration, the cheapest
+  // setting that keeps level 0 near the optimum online (docs/benchmarks.md, "Hierarchy (online)").
   int online_refine_radius = 0;
   int online_refine_iterations = 1;
   // Moved groups are refined on levels >= this one; the new vertex's region always is. 1 (the
-  // default): level-0 groups keep their shape when moved; online w10000 level-0 chi2 1.62x the
-  // optimum at 9.9 ms/step. 0: level 0 too, 1.02x the optimum but 25.5 ms/step (same run).
+  // default): level-0 groups keep their shape when moved. 0: level 0 too, much closer to the
+  // optimum online at about 2.5x the time per step (docs/benchmarks.md, "Hierarchy (online)").
   int refine_moved_from_level = 1;
   // Per-step budget of moved nodes refined per level (the new vertex's ancestors come on top);
   // the rest wait in a per-level backlog, oldest first, for the next steps. Bounds the step

@@ -18,7 +18,7 @@ struct CycleStep {
 };
 
 // A cycle basis of the graph's binary factors (Kelly & Unnikrishnan): a breadth-first
-// spanning forest grown from each component's gauge vertex (DESIGN.md: its FIX'd vertex of lowest
+// spanning forest grown from each component's gauge root (gauge.h: its FIX'd vertex of lowest
 // id, else its lowest id), and one loop per binary factor not in the forest, L = E - N + C.
 //
 // Loop l starts and ends at loop_factor's vertices[0] = a: it first traverses its loop factor

@@ -40,13 +40,8 @@ class GraphProblem {
 
  private:
   ceres::Manifold* ManifoldFor(VertexKind kind);
-  // Gauge rule (DESIGN.md, FactorType::position_only): a component is anchored, nothing held
-  // constant, by a full absolute factor or by position-only priors on at least 2 distinct
-  // vertices (SE2) or 3 (SE3). Position priors on fewer fix its position but leave the rotation
-  // about them free: only the gauge vertex's rotation is held then. Without priors the gauge
-  // vertex (a FIX'd one, else the lowest id) is constant. (Priors on 3 collinear SE3 positions
-  // leave the roll about that line to the relative factors; that is observability, not gauge,
-  // and is not checked.)
+  // Holds what cairn's gauge rule (gauge.h) says: FIX'd vertices, else an unanchored
+  // component's gauge vertex, whole or only its rotation.
   void FixGauge(const std::vector<bool>& used, OptimizerSummary* summary);
 
   const PoseGraph& graph_;

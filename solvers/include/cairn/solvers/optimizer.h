@@ -25,13 +25,13 @@ struct OptimizerOptions {
   int max_iterations = 100;
   // Levenberg-Marquardt's starting trust region (1 / initial damping, relative to the scaled
   // diagonal of J^T J). cairn starts large, i.e. with Gauss-Newton-like steps, and LM shrinks
-  // the region as soon as a step fails. Measured (docs/benchmarks.md): Ceres' default 1e4 takes
-  // 19 iterations on sphere2500, 29 on parking-garage, 382 on MIT; 1e10 takes 7, 4 and 47.
+  // the region as soon as a step fails; on the datasets this takes several times fewer
+  // iterations than Ceres' default 1e4 (docs/benchmarks.md, "What the defaults come from").
   double initial_trust_region_radius = 1e10;
   int num_threads = 1;
   // Ceres' convergence tests (relative cost change, gradient max-norm, relative step size).
   // Tighter than Ceres' 1e-6 default: near the optimum steps converge quadratically, so the
-  // extra digits cost about one iteration (intel: 45.004727 at 1e-6, 45.004696 at 1e-10).
+  // extra digits cost about one iteration.
   double function_tolerance = 1e-10;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;
@@ -86,12 +86,8 @@ struct OptimizerSummary {
 };
 
 // Optimizes the graph's estimates in place: one Ceres parameter block per vertex on its
-// manifold, gauge fixed per component, sparse normal Cholesky. Gauge (DESIGN.md): FIX'd
-// vertices are constant; a component without one is anchored (nothing held) by a full absolute
-// factor or by position-only priors on >= 2 distinct vertices (SE2) / >= 3 (SE3); with position
-// priors on fewer, its gauge vertex (lowest id) has only its rotation held; with no absolute
-// factor at all, its gauge vertex is constant. Fails without touching the graph on invalid
-// options or an empty graph.
+// manifold, gauge fixed per component by cairn's gauge rule (gauge.h), sparse normal Cholesky.
+// Fails without touching the graph on invalid options or an empty graph.
 Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSummary* summary);
 
 // chi2 of the current estimates (g2o's convention).

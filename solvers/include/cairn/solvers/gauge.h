@@ -1,0 +1,70 @@
+#ifndef CAIRN_SOLVERS_GAUGE_H_
+#define CAIRN_SOLVERS_GAUGE_H_
+
+#include <vector>
+
+#include "cairn/core/pose_graph.h"
+#include "cairn/core/vertex.h"
+
+namespace cairn {
+
+// cairn's gauge rule, the one place it is decided. A pose graph's relative factors fix poses only
+// up to a rigid motion per connected component; the rule picks what to hold so that each
+// component has exactly one solution:
+//   1. FIX'd vertices are held whole, and a component with one holds nothing else.
+//   2. A component is anchored (holds nothing) by a full absolute factor (a pose prior), or by
+//      position-only priors (FactorType::position_only) on at least 2 distinct vertices (SE2) or
+//      3 (SE3).
+//   3. Otherwise its gauge vertex, the lowest id, is held: whole without position priors, only its
+//      rotation with position priors on too few vertices (they fix the position, not the rotation
+//      about them).
+// Priors on 3 collinear SE3 positions leave the roll about that line to the relative factors; that
+// is observability, not gauge, and is not checked.
+
+// What the rule needs of a graph, independent of how a caller stores it (a PoseGraph, a hierarchy
+// level). Node indices are the caller's.
+struct GaugeInput {
+  struct Node {
+    VertexId id = 0;
+    bool fixed = false;
+    // Distinct position-only prior vertices that anchor a component led by this node (2 for SE2,
+    // 3 for SE3).
+    int position_priors_to_anchor = 2;
+  };
+  struct AbsoluteFactor {
+    int node = 0;
+    bool position_only = false;
+  };
+  std::vector<Node> nodes;
+  // Factors joining two or more nodes (connectivity); unary factors are left out.
+  std::vector<std::vector<int>> links;
+  std::vector<AbsoluteFactor> absolutes;
+};
+
+enum class GaugeHold { kNothing, kWhole, kRotation };
+
+struct GaugeChoice {
+  std::vector<GaugeHold> hold;  // per node
+  // Per component (in order of their lowest id): its nodes by ascending id, the node that leads it
+  // (a FIX'd node of lowest id, else the lowest id: a spanning tree's root) and whether it is
+  // anchored by absolute factors (rule 2).
+  struct Component {
+    std::vector<int> nodes;
+    int root = 0;
+    bool has_fixed = false;
+    bool anchored = false;
+    int position_prior_vertices = 0;  // distinct vertices with position-only priors
+  };
+  std::vector<Component> components;
+};
+
+// Applies the rule; O(nodes + links + absolutes).
+GaugeChoice ChooseGauge(const GaugeInput& input);
+
+// The rule's input for a whole graph: every vertex, every factor of two or more vertices as a
+// link, every absolute factor (FactorType::is_absolute) as an absolute.
+GaugeInput GaugeInputOf(const PoseGraph& graph);
+
+}  // namespace cairn
+
+#endif  // CAIRN_SOLVERS_GAUGE_H_

@@ -1,0 +1,107 @@
+// cairn's gauge rule (gauge.h) as a table of cases, and GaugeInputOf on a graph read from a file.
+#include "cairn/solvers/gauge.h"
+
+#include <string>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "test_util.h"
+
+namespace cairn {
+namespace {
+
+constexpr GaugeHold kNo = GaugeHold::kNothing;
+constexpr GaugeHold kWhole = GaugeHold::kWhole;
+constexpr GaugeHold kRot = GaugeHold::kRotation;
+
+struct GaugeCase {
+  std::string name;
+  std::vector<VertexId> ids;
+  std::vector<int> fixed;       // node indices
+  int priors_to_anchor;         // 2 (SE2) or 3 (SE3), for every node
+  std::vector<std::vector<int>> links;
+  std::vector<GaugeInput::AbsoluteFactor> absolutes;
+  std::vector<GaugeHold> hold;  // expected, per node
+  std::vector<int> roots;       // expected, per component in order
+};
+
+GaugeInput InputOf(const GaugeCase& c) {
+  GaugeInput input;
+  for (VertexId id : c.ids) input.nodes.push_back({id, false, c.priors_to_anchor});
+  for (int i : c.fixed) input.nodes[i].fixed = true;
+  input.links = c.links;
+  input.absolutes = c.absolutes;
+  return input;
+}
+
+const std::vector<GaugeCase>& Cases() {
+  static const std::vector<GaugeCase> cases = {
+      {"ChainHoldsItsLowestId", {5, 3, 9}, {}, 2, {{0, 1}, {1, 2}}, {}, {kNo, kWhole, kNo}, {1}},
+      {"FixedVertexReplacesTheLowestId", {5, 3, 9}, {2}, 2, {{0, 1}, {1, 2}}, {}, {kNo, kNo, kWhole}, {2}},
+      {"EveryFixedVertexIsHeldAndTheLowestLeads", {5, 3, 9}, {0, 2}, 2, {{0, 1}, {1, 2}}, {},
+       {kWhole, kNo, kWhole}, {0}},
+      {"FullPriorAnchors", {1, 2, 3}, {}, 2, {{0, 1}, {1, 2}}, {{2, false}}, {kNo, kNo, kNo}, {0}},
+      {"FixedVertexStaysHeldBesideAPrior", {1, 2}, {1}, 2, {{0, 1}}, {{0, false}}, {kNo, kWhole}, {1}},
+      {"OnePositionPriorHoldsTheRotation", {1, 2, 3}, {}, 2, {{0, 1}, {1, 2}}, {{2, true}},
+       {kRot, kNo, kNo}, {0}},
+      {"TwoPlanarPositionPriorsAnchor", {1, 2, 3}, {}, 2, {{0, 1}, {1, 2}}, {{1, true}, {2, true}},
+       {kNo, kNo, kNo}, {0}},
+      {"PriorsOnOneVertexCountOnce", {1, 2, 3}, {}, 2, {{0, 1}, {1, 2}}, {{2, true}, {2, true}},
+       {kRot, kNo, kNo}, {0}},
+      {"TwoSpatialPositionPriorsDoNotAnchor", {1, 2, 3}, {}, 3, {{0, 1}, {1, 2}}, {{1, true}, {2, true}},
+       {kRot, kNo, kNo}, {0}},
+      {"ThreeSpatialPositionPriorsAnchor", {1, 2, 3}, {}, 3, {{0, 1}, {1, 2}},
+       {{0, true}, {1, true}, {2, true}}, {kNo, kNo, kNo}, {0}},
+      {"EachComponentHasItsOwnGauge", {8, 1, 7, 2}, {}, 2, {{0, 2}, {1, 3}}, {{0, false}},
+       {kNo, kWhole, kNo, kNo}, {1, 2}},
+      {"IsolatedVertexIsItsOwnComponent", {4, 1, 2}, {}, 2, {{1, 2}}, {}, {kWhole, kWhole, kNo}, {1, 0}},
+      {"ALinkOfThreeJoinsThem", {4, 1, 2}, {}, 2, {{0, 1, 2}}, {}, {kNo, kWhole, kNo}, {1}},
+  };
+  return cases;
+}
+
+class GaugeRuleTest : public ::testing::TestWithParam<GaugeCase> {};
+
+TEST_P(GaugeRuleTest, HoldsWhatTheRuleSays) {
+  const GaugeCase& c = GetParam();
+  const GaugeChoice choice = ChooseGauge(InputOf(c));
+  EXPECT_EQ(choice.hold, c.hold);
+  std::vector<int> roots;
+  for (const GaugeChoice::Component& component : choice.components) roots.push_back(component.root);
+  EXPECT_EQ(roots, c.roots);
+  for (const GaugeChoice::Component& component : choice.components) {
+    for (size_t k = 1; k < component.nodes.size(); ++k) {
+      EXPECT_LT(c.ids[component.nodes[k - 1]], c.ids[component.nodes[k]]) << "members by ascending id";
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, GaugeRuleTest, ::testing::ValuesIn(Cases()),
+                         [](const ::testing::TestParamInfo<GaugeCase>& info) { return info.param.name; });
+
+TEST(GaugeInputOfTest, TakesLinksAndAbsoluteFactorsFromTheRegistry) {
+  PoseGraph graph(&testing::BuiltinRegistry());
+  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 4 0 0 0\n"
+                                "VERTEX_SE2 2 1 0 0\n"
+                                "VERTEX_SE2 9 2 0 0\n"
+                                "EDGE_SE2 4 2 1 0 0 1 0 0 1 0 1\n"
+                                "EDGE_PRIOR_SE2_XY 9 2 0 1 0 1\n"
+                                "FIX 9\n",
+                                &graph)
+                  .ok());
+  const GaugeInput input = GaugeInputOf(graph);
+  ASSERT_EQ(input.nodes.size(), 3u);
+  EXPECT_EQ(input.nodes[2].id, 9);
+  EXPECT_TRUE(input.nodes[2].fixed);
+  EXPECT_EQ(input.nodes[0].position_priors_to_anchor, 2);
+  ASSERT_EQ(input.links.size(), 1u);
+  EXPECT_EQ(input.links[0], (std::vector<int>{0, 1}));
+  ASSERT_EQ(input.absolutes.size(), 1u);
+  EXPECT_EQ(input.absolutes[0].node, 2);
+  EXPECT_TRUE(input.absolutes[0].position_only);
+  const GaugeChoice choice = ChooseGauge(input);
+  EXPECT_EQ(choice.hold, (std::vector<GaugeHold>{kNo, kWhole, kWhole}));
+}
+
+}  // namespace
+}  // namespace cairn
