@@ -10,5 +10,9 @@ cairn_add_module(solvers
     src/covariance.cc
     src/sparse_cholesky.cc
     src/cycle_basis.cc
+    src/cycle_problem.cc
+    src/cycle_lagrange.cc
+    src/cycle_line_search.cc
+    src/cycle_augmented_lagrangian.cc
     src/cycle_space_solver.cc
   DEPENDS cairn::core cairn::factors)
