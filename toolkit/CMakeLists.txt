@@ -9,6 +9,7 @@ cairn_add_module(toolkit
     src/trajectory.cc
     src/trajectory_evaluation.cc
     src/svg_plot.cc
+    src/svg_elements.cc
     src/graph_plot.cc
     src/json_writer.cc
     src/covariance_io.cc

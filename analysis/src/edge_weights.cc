@@ -37,6 +37,147 @@ double BlockEigenvalue(const Eigen::MatrixXd& block, bool smallest) {
   return smallest ? solver.eigenvalues()(0) : solver.eigenvalues()(block.rows() - 1);
 }
 
+
+// A factor the graph-structure model takes: a relative pose, a pose prior or a position prior.
+struct ModelledFactor {
+  const Factor* factor;
+  bool prior;
+  bool position_only;
+};
+
+// First pass: the modelled factors and the graph's vertex kind (out->kind and the dimensions);
+// the others count as out->ignored_factors.
+Status ClassifyFactors(const PoseGraph& graph, GraphStructure* out,
+                       std::vector<ModelledFactor>* modelled) {
+  bool kind_set = false;
+  for (const Factor& factor : graph.factors()) {
+    const FactorType* type = graph.registry().Find(factor.tag);
+    const VertexKind kind = type->vertex_kinds[0];
+    const int tangent = TangentSize(kind);
+    const bool relative = factor.vertices.size() == 2 && type->vertex_kinds[1] == kind &&
+                          type->error_size == tangent && !type->is_absolute;
+    const bool pose_prior = factor.vertices.size() == 1 && type->is_absolute && !type->position_only &&
+                            type->error_size == tangent;
+    const bool position_prior = factor.vertices.size() == 1 && type->is_absolute && type->position_only &&
+                                type->error_size == (kind == VertexKind::kSE2 ? 2 : 3);
+    if (!relative && !pose_prior && !position_prior) {
+      ++out->ignored_factors;
+      continue;
+    }
+    if (!kind_set) {
+      out->kind = kind;
+      kind_set = true;
+    } else if (kind != out->kind) {
+      return Status::InvalidArgument("graph-structure analysis needs one vertex kind; found both SE2 and SE3");
+    }
+    modelled->push_back({&factor, !relative, position_prior});
+  }
+  if (!kind_set) return Status::InvalidArgument("graph has no relative-pose factor to analyze");
+  out->translation_dim = out->kind == VertexKind::kSE2 ? 2 : 3;
+  out->rotation_dim = out->kind == VertexKind::kSE2 ? 1 : 3;
+  return Status::Ok();
+}
+
+// The analysed vertices (those the modelled factors touch, in vertices() order) into out->ids and
+// out->positions; `*analysis_index` maps graph vertex indices to them (-1: not analysed).
+void IndexVertices(const PoseGraph& graph, const std::vector<ModelledFactor>& modelled,
+                   GraphStructure* out, std::vector<int>* analysis_index) {
+  const std::vector<Vertex>& vertices = graph.vertices();
+  analysis_index->assign(vertices.size(), -1);
+  for (const ModelledFactor& m : modelled) {
+    for (VertexId id : m.factor->vertices) (*analysis_index)[graph.VertexIndex(id)] = 0;
+  }
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    if ((*analysis_index)[i] < 0) continue;
+    (*analysis_index)[i] = static_cast<int>(out->ids.size());
+    out->ids.push_back(vertices[i].id);
+    const double* x = vertices[i].estimate.data();
+    out->positions.emplace_back(x[0], x[1], out->kind == VertexKind::kSE2 ? 0.0 : x[2]);
+  }
+}
+
+// Second pass: the modelled factors' isotropic weights, as edges (relative poses) or ground
+// weights (priors). `*any_full_prior` and `*position_prior_on` (per analysed vertex) say where
+// the priors are.
+Status AddWeights(const PoseGraph& graph, const std::vector<ModelledFactor>& modelled,
+                  WeightRule rule, const std::vector<int>& analysis_index, GraphStructure* out,
+                  bool* any_full_prior, std::vector<bool>* position_prior_on) {
+  for (const ModelledFactor& m : modelled) {
+    const Factor& f = *m.factor;
+    if (m.position_only) {
+      // Position prior: information is the translation block alone; its weight by the same rule
+      // applied to a 1x1 "rotation" would be meaningless, so take the block's own statistic.
+      const Eigen::MatrixXd& info = f.information;
+      double w = 0.0;
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(info, Eigen::EigenvaluesOnly);
+      const Eigen::VectorXd& ev = solver.eigenvalues();
+      switch (rule) {
+        case WeightRule::kGeometricMean: w = std::exp(ev.array().log().mean()); break;
+        case WeightRule::kTraceMean: w = ev.mean(); break;
+        case WeightRule::kLowerBound: w = ev(0); break;
+        case WeightRule::kUpperBound: w = ev(ev.size() - 1); break;
+      }
+      const int v = analysis_index[graph.VertexIndex(f.vertices[0])];
+      out->ground_translation[v] += w;
+      (*position_prior_on)[v] = true;
+      continue;
+    }
+    double wt = 0.0, wr = 0.0;
+    Status status = IsotropicWeights(f.information, out->translation_dim, rule, &wt, &wr);
+    if (!status.ok()) return status.WithPrefix(f.tag);
+    if (m.prior) {
+      const int v = analysis_index[graph.VertexIndex(f.vertices[0])];
+      out->ground_translation[v] += wt;
+      out->ground_rotation[v] += wr;
+      *any_full_prior = true;
+      continue;
+    }
+    WeightedEdge e;
+    e.from = analysis_index[graph.VertexIndex(f.vertices[0])];
+    e.to = analysis_index[graph.VertexIndex(f.vertices[1])];
+    e.translation = wt;
+    e.rotation = wr;
+    out->edges.push_back(e);
+  }
+  return Status::Ok();
+}
+
+// The gauge: the coordinates Optimize holds are removed from the Laplacians. FIX'd vertices;
+// without them and without a pose prior, the lowest id's pose, or only its rotation when
+// position priors on fewer than 2 (SE2) / 3 (SE3) vertices fix the translations.
+Status RemoveGauge(const PoseGraph& graph, bool any_full_prior,
+                   const std::vector<bool>& position_prior_on, GraphStructure* out) {
+  const int n = out->vertex_count();
+  bool any_fixed = false;
+  for (int i = 0; i < n; ++i) {
+    if (graph.FindVertex(out->ids[i])->fixed) {
+      out->translation_removed[i] = out->rotation_removed[i] = true;
+      any_fixed = true;
+    }
+  }
+  if (!any_fixed && !any_full_prior) {
+    const int position_prior_vertices =
+        static_cast<int>(std::count(position_prior_on.begin(), position_prior_on.end(), true));
+    const int needed = out->kind == VertexKind::kSE2 ? 2 : 3;
+    // Lowest id: analysis order is vertices() order, not id order.
+    const int gauge =
+        static_cast<int>(std::min_element(out->ids.begin(), out->ids.end()) - out->ids.begin());
+    if (position_prior_vertices == 0) {
+      out->translation_removed[gauge] = out->rotation_removed[gauge] = true;
+    } else if (position_prior_vertices < needed) {
+      out->rotation_removed[gauge] = true;
+    } else {
+      // Optimize holds nothing; the rotations are observable only through the translation rows'
+      // coupling, which the Laplacian model leaves out: its rotation Laplacian is singular.
+      return Status::FailedPrecondition(
+          "the rotation Laplacian has no reference: position priors on " + std::to_string(position_prior_vertices) +
+          " vertices fix the rotations only through the translation coupling, which the graph-structure model "
+          "leaves out; add a pose prior or FIX a vertex to analyze this graph");
+    }
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 const char* WeightRuleName(WeightRule rule) {
@@ -100,52 +241,11 @@ int GraphStructure::IndexOf(VertexId id) const {
 }
 
 Status BuildGraphStructure(const PoseGraph& graph, WeightRule rule, GraphStructure* structure) {
-  const std::vector<Vertex>& vertices = graph.vertices();
   GraphStructure out;
-  bool kind_set = false;
-  std::vector<int> analysis_index(vertices.size(), -1);
-  // First pass: which vertices the modelled factors touch.
-  struct Modelled {
-    const Factor* factor;
-    bool prior;
-    bool position_only;
-  };
-  std::vector<Modelled> modelled;
-  for (const Factor& factor : graph.factors()) {
-    const FactorType* type = graph.registry().Find(factor.tag);
-    const VertexKind kind = type->vertex_kinds[0];
-    const int tangent = TangentSize(kind);
-    const bool relative = factor.vertices.size() == 2 && type->vertex_kinds[1] == kind &&
-                          type->error_size == tangent && !type->is_absolute;
-    const bool pose_prior = factor.vertices.size() == 1 && type->is_absolute && !type->position_only &&
-                            type->error_size == tangent;
-    const bool position_prior = factor.vertices.size() == 1 && type->is_absolute && type->position_only &&
-                                type->error_size == (kind == VertexKind::kSE2 ? 2 : 3);
-    if (!relative && !pose_prior && !position_prior) {
-      ++out.ignored_factors;
-      continue;
-    }
-    if (!kind_set) {
-      out.kind = kind;
-      kind_set = true;
-    } else if (kind != out.kind) {
-      return Status::InvalidArgument("graph-structure analysis needs one vertex kind; found both SE2 and SE3");
-    }
-    modelled.push_back({&factor, !relative, position_prior});
-  }
-  if (!kind_set) return Status::InvalidArgument("graph has no relative-pose factor to analyze");
-  out.translation_dim = out.kind == VertexKind::kSE2 ? 2 : 3;
-  out.rotation_dim = out.kind == VertexKind::kSE2 ? 1 : 3;
-  for (const Modelled& m : modelled) {
-    for (VertexId id : m.factor->vertices) analysis_index[graph.VertexIndex(id)] = 0;
-  }
-  for (size_t i = 0; i < vertices.size(); ++i) {
-    if (analysis_index[i] < 0) continue;
-    analysis_index[i] = static_cast<int>(out.ids.size());
-    out.ids.push_back(vertices[i].id);
-    const double* x = vertices[i].estimate.data();
-    out.positions.emplace_back(x[0], x[1], out.kind == VertexKind::kSE2 ? 0.0 : x[2]);
-  }
+  std::vector<ModelledFactor> modelled;
+  CAIRN_RETURN_IF_ERROR(ClassifyFactors(graph, &out, &modelled));
+  std::vector<int> analysis_index;
+  IndexVertices(graph, modelled, &out, &analysis_index);
   const int n = out.vertex_count();
   out.ground_translation.assign(n, 0.0);
   out.ground_rotation.assign(n, 0.0);
@@ -153,43 +253,8 @@ Status BuildGraphStructure(const PoseGraph& graph, WeightRule rule, GraphStructu
   out.rotation_removed.assign(n, false);
   bool any_full_prior = false;
   std::vector<bool> position_prior_on(n, false);
-  for (const Modelled& m : modelled) {
-    const Factor& f = *m.factor;
-    if (m.position_only) {
-      // Position prior: information is the translation block alone; its weight by the same rule
-      // applied to a 1x1 "rotation" would be meaningless, so take the block's own statistic.
-      const Eigen::MatrixXd& info = f.information;
-      double w = 0.0;
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(info, Eigen::EigenvaluesOnly);
-      const Eigen::VectorXd& ev = solver.eigenvalues();
-      switch (rule) {
-        case WeightRule::kGeometricMean: w = std::exp(ev.array().log().mean()); break;
-        case WeightRule::kTraceMean: w = ev.mean(); break;
-        case WeightRule::kLowerBound: w = ev(0); break;
-        case WeightRule::kUpperBound: w = ev(ev.size() - 1); break;
-      }
-      const int v = analysis_index[graph.VertexIndex(f.vertices[0])];
-      out.ground_translation[v] += w;
-      position_prior_on[v] = true;
-      continue;
-    }
-    double wt = 0.0, wr = 0.0;
-    Status status = IsotropicWeights(f.information, out.translation_dim, rule, &wt, &wr);
-    if (!status.ok()) return status.WithPrefix(f.tag);
-    if (m.prior) {
-      const int v = analysis_index[graph.VertexIndex(f.vertices[0])];
-      out.ground_translation[v] += wt;
-      out.ground_rotation[v] += wr;
-      any_full_prior = true;
-      continue;
-    }
-    WeightedEdge e;
-    e.from = analysis_index[graph.VertexIndex(f.vertices[0])];
-    e.to = analysis_index[graph.VertexIndex(f.vertices[1])];
-    e.translation = wt;
-    e.rotation = wr;
-    out.edges.push_back(e);
-  }
+  CAIRN_RETURN_IF_ERROR(
+      AddWeights(graph, modelled, rule, analysis_index, &out, &any_full_prior, &position_prior_on));
   if (out.edges.empty()) return Status::InvalidArgument("graph has no relative-pose factor to analyze");
   std::vector<int> root;
   const int components = CountComponents(n, out.edges, &root);
@@ -198,32 +263,7 @@ Status BuildGraphStructure(const PoseGraph& graph, WeightRule rule, GraphStructu
                                       " components through its relative-pose factors (the tree-connectivity "
                                       "of a disconnected graph is -infinity; analyze each component)");
   }
-  bool any_fixed = false;
-  for (int i = 0; i < n; ++i) {
-    if (graph.FindVertex(out.ids[i])->fixed) {
-      out.translation_removed[i] = out.rotation_removed[i] = true;
-      any_fixed = true;
-    }
-  }
-  if (!any_fixed && !any_full_prior) {
-    const int position_prior_vertices =
-        static_cast<int>(std::count(position_prior_on.begin(), position_prior_on.end(), true));
-    const int needed = out.kind == VertexKind::kSE2 ? 2 : 3;
-    // Lowest id: analysis order is vertices() order, not id order.
-    const int gauge = static_cast<int>(std::min_element(out.ids.begin(), out.ids.end()) - out.ids.begin());
-    if (position_prior_vertices == 0) {
-      out.translation_removed[gauge] = out.rotation_removed[gauge] = true;
-    } else if (position_prior_vertices < needed) {
-      out.rotation_removed[gauge] = true;
-    } else {
-      // Optimize holds nothing; the rotations are observable only through the translation rows'
-      // coupling, which the Laplacian model leaves out: its rotation Laplacian is singular.
-      return Status::FailedPrecondition(
-          "the rotation Laplacian has no reference: position priors on " + std::to_string(position_prior_vertices) +
-          " vertices fix the rotations only through the translation coupling, which the graph-structure model "
-          "leaves out; add a pose prior or FIX a vertex to analyze this graph");
-    }
-  }
+  CAIRN_RETURN_IF_ERROR(RemoveGauge(graph, any_full_prior, position_prior_on, &out));
   CAIRN_RETURN_IF_ERROR(ValidateGraphStructure(out));
   *structure = std::move(out);
   return Status::Ok();

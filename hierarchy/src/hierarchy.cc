@@ -170,7 +170,8 @@ Status PoseHierarchy::OptimizeLevel0(const OptimizerOptions& options, OptimizerS
   }
   OptimizerSummary local_summary;
   CAIRN_RETURN_IF_ERROR(Optimize(&impl.graph0, options, summary != nullptr ? summary : &local_summary));
-  for (Impl::Node& node : impl.levels[0].nodes) node.pose = impl.graph0.FindVertex(node.id)->estimate;
+  for (Impl::Node& node : impl.levels[0].nodes)
+    node.pose = impl.graph0.FindVertex(node.id)->estimate;
   HierarchyStepStats stats;
   impl.RecomputeAll(impl.options.final_pass_summarizes_optimum ? 0 : impl.options.coarse_edge_iterations, &stats);
   return Status::Ok();

@@ -32,7 +32,8 @@ void PoseHierarchy::Impl::ProcessLevel(int k, const std::vector<int>& new_nodes,
 }
 
 std::vector<int> PoseHierarchy::Impl::GroupNewNodes(int k, const std::vector<int>& new_nodes,
-                                                    std::set<int>* grown, HierarchyStepStats* stats) {
+                                                    std::set<int>* grown,
+                                                    HierarchyStepStats* stats) {
   Level& low = levels[k];
   Level& up = levels[k + 1];
   const int distance = options.GroupDistance(k);

@@ -137,6 +137,22 @@ struct FactorKernel {
   }
 };
 
+// Each triplet's index in the values of `h` (built from `triplets`), in emission order.
+void FindValueSlots(const std::vector<Eigen::Triplet<double>>& triplets,
+                    const Eigen::SparseMatrix<double>& h, std::vector<int>* slots) {
+  std::vector<int>& out_slots = *slots;
+  out_slots.resize(triplets.size());
+  const int* outer = h.outerIndexPtr();
+  const int* inner = h.innerIndexPtr();
+  for (size_t k = 0; k < triplets.size(); ++k) {  // column-major: column = col(), row = inner
+    const int* begin = inner + outer[triplets[k].col()];
+    const int* end = inner + outer[triplets[k].col() + 1];
+    const int* found = std::lower_bound(begin, end, triplets[k].row());
+    CHECK(found != end && *found == triplets[k].row());
+    out_slots[k] = static_cast<int>(found - inner);
+  }
+}
+
 // With `slots` empty, a sparse Hessian is built from triplets and *slots receives each
 // triplet's value index (emission order; duplicates share an entry). With `slots` non-empty
 // (from an earlier call on the same problem and free set), the
@@ -208,19 +224,7 @@ Status LinearizeKind(const LocalProblem& problem, const std::vector<int>& free_i
   } else if (!out->dense) {
     out->sparse_h.resize(out->size, out->size);
     out->sparse_h.setFromTriplets(triplets.begin(), triplets.end());
-    if (slots != nullptr) {
-      std::vector<int>& out_slots = *slots;
-      out_slots.resize(triplets.size());
-      const int* outer = out->sparse_h.outerIndexPtr();
-      const int* inner = out->sparse_h.innerIndexPtr();
-      for (size_t k = 0; k < triplets.size(); ++k) {  // column-major: column = col(), row = inner
-        const int* begin = inner + outer[triplets[k].col()];
-        const int* end = inner + outer[triplets[k].col() + 1];
-        const int* found = std::lower_bound(begin, end, triplets[k].row());
-        CHECK(found != end && *found == triplets[k].row());
-        out_slots[k] = static_cast<int>(found - inner);
-      }
-    }
+    if (slots != nullptr) FindValueSlots(triplets, out->sparse_h, slots);
   }
   return Status::Ok();
 }
@@ -319,6 +323,108 @@ GaussNewtonCache::~GaussNewtonCache() = default;
 
 namespace {
 
+// The linearizations' shared state in one GaussNewton run: the free variables' numbering, the
+// sparse Hessian's slots and symbolic analysis (the run's own, or a cache's), and the saved
+// poses of a trial step.
+struct RunState {
+  explicit RunState(const LocalProblem& p) : problem(p) {}
+  const LocalProblem& problem;
+  std::vector<int> free_index;
+  int num_free = 0;
+  std::vector<int>* slots = nullptr;
+  SparseLLT* sparse_llt = nullptr;
+  bool analyzed = false;
+  std::vector<double> saved;
+};
+
+// With nothing free or no iteration asked for: only the chi2 (per factor, when asked).
+void EvaluateWithoutSteps(const LocalProblem& problem, GaussNewtonResult* result,
+                          std::vector<double>* factor_chi2) {
+  if (factor_chi2 != nullptr) {
+    factor_chi2->resize(problem.factors.size());
+    for (size_t f = 0; f < problem.factors.size(); ++f) {
+      (*factor_chi2)[f] = LocalFactorChi2(problem, static_cast<int>(f));
+    }
+  }
+  result->initial_chi2 = result->final_chi2 = LocalChi2(problem);
+}
+
+// The cache's state (null without a cache). When it holds the structure of `structure_key`
+// (`size` tangent variables, `factors` factors), *lin takes its Hessian pattern and *analyzed
+// is set; else it is marked for rebuilding.
+GaussNewtonCache::State* ReuseCache(GaussNewtonCache* cache, uint64_t structure_key, int size,
+                                    size_t factors, Linearization* lin, bool* analyzed) {
+  if (cache == nullptr) return nullptr;
+  if (cache->state == nullptr) cache->state = std::make_unique<GaussNewtonCache::State>();
+  GaussNewtonCache::State* state = cache->state.get();
+  if (state->size == size && state->key == structure_key && state->factors == factors &&
+      !state->slots.empty()) {
+    lin->sparse_h = state->pattern;  // Linearize refills its values through the slots
+    *analyzed = true;
+  } else {
+    state->size = -1;  // rebuilt below
+    state->slots.clear();
+  }
+  return state;
+}
+
+// Gauss-Newton first; a step that fails or raises chi2 is undone and retried with Marquardt
+// damping (lambda * diag(H), lambda 1e-4 then x10, up to kMaxRetries times), which lands on
+// gradient-descent-like steps from a poor start (the top level after a 3D loop closure).
+constexpr int kMaxRetries = 8;
+
+// One iteration from `lin` (chi2 `chi2`): with a step accepted, the poses have moved, *next is
+// the linearization there and *accepted is true; else the poses are back where they were.
+// `*lambda` is the damping, carried from iteration to iteration. Fails when the undamped
+// normal equations are singular.
+Status Iterate(RunState* run, const Linearization& lin, double chi2, double* lambda,
+               Linearization* next, bool* accepted) {
+  const LocalProblem& problem = run->problem;
+  const std::vector<int>& free_index = run->free_index;
+  const int t = TangentSize(problem.kind);
+  const int a = AmbientSize(problem.kind);
+  std::vector<double>& saved = run->saved;
+  *accepted = false;
+  for (int attempt = 0; attempt <= kMaxRetries && !*accepted; ++attempt) {
+    Linearization damped;
+    const Linearization* system = &lin;
+    if (*lambda > 0.0) {
+      damped = lin;
+      if (damped.dense) {
+        damped.dense_h.diagonal() += *lambda * lin.dense_h.diagonal();
+      } else {
+        for (int i = 0; i < damped.size; ++i) damped.sparse_h.coeffRef(i, i) *= 1.0 + *lambda;
+      }
+      system = &damped;
+    }
+    Eigen::MatrixXd step;
+    const Status solved =
+        SolveNormal(*system, -lin.gradient, &step, run->sparse_llt, &run->analyzed);
+    if (!solved.ok()) {
+      if (*lambda == 0.0) return solved;  // singular: a free direction, not a bad start
+      *lambda *= 10.0;
+      continue;
+    }
+    for (size_t v = 0; v < problem.poses.size(); ++v) {
+      if (free_index[v] < 0) continue;
+      std::copy(problem.poses[v], problem.poses[v] + a, saved.begin() + v * a);
+      ManifoldPlus(problem.kind, problem.poses[v], step.data() + free_index[v] * t);
+    }
+    const Status status = Linearize(problem, free_index, run->num_free, next, run->slots);
+    if (status.ok() && next->chi2 <= chi2) {
+      *accepted = true;
+      *lambda = *lambda > 0.0 ? *lambda / 10.0 : 0.0;
+      if (*lambda < 1e-6) *lambda = 0.0;
+      break;
+    }
+    for (size_t v = 0; v < problem.poses.size(); ++v) {  // undo
+      if (free_index[v] >= 0) std::copy(saved.begin() + v * a, saved.begin() + (v + 1) * a, problem.poses[v]);
+    }
+    *lambda = *lambda > 0.0 ? *lambda * 10.0 : 1e-4;
+  }
+  return Status::Ok();
+}
+
 // GaussNewton; *final_lin (if not null) receives the linearization at the final estimates, or
 // size -1 when none was made (nothing free, or no iteration asked for).
 Status RunGaussNewton(const LocalProblem& problem, int max_iterations, double relative_tolerance,
@@ -326,97 +432,40 @@ Status RunGaussNewton(const LocalProblem& problem, int max_iterations, double re
                       std::vector<double>* factor_chi2, Linearization* final_lin) {
   if (final_lin != nullptr) final_lin->size = -1;
   CHECK_EQ(problem.poses.size(), problem.held.size());
-  std::vector<int> free_index;
-  const int num_free = NumberFree(problem, &free_index);
+  RunState run(problem);
+  run.num_free = NumberFree(problem, &run.free_index);
   const int t = TangentSize(problem.kind);
   const int a = AmbientSize(problem.kind);
   *result = GaussNewtonResult();
-  if (num_free == 0 || max_iterations == 0) {
-    if (factor_chi2 != nullptr) {
-      factor_chi2->resize(problem.factors.size());
-      for (size_t f = 0; f < problem.factors.size(); ++f) {
-        (*factor_chi2)[f] = LocalFactorChi2(problem, static_cast<int>(f));
-      }
-    }
-    result->initial_chi2 = result->final_chi2 = LocalChi2(problem);
+  if (run.num_free == 0 || max_iterations == 0) {
+    EvaluateWithoutSteps(problem, result, factor_chi2);
     return Status::Ok();
   }
   // Sparse: the Hessian's pattern and symbolic analysis are built once per run, or once per
   // structure with a cache.
   std::vector<int> local_slots;
   SparseLLT local_llt;
-  bool analyzed = false;
   Linearization lin;
   lin.per_factor = factor_chi2 != nullptr;
-  GaussNewtonCache::State* state = nullptr;
-  if (cache != nullptr) {
-    if (cache->state == nullptr) cache->state = std::make_unique<GaussNewtonCache::State>();
-    state = cache->state.get();
-    if (state->size == num_free * t && state->key == structure_key && state->factors == problem.factors.size() &&
-        !state->slots.empty()) {
-      lin.sparse_h = state->pattern;  // Linearize refills its values through the slots
-      analyzed = true;
-    } else {
-      state->size = -1;  // rebuilt below
-      state->slots.clear();
-    }
-  }
-  std::vector<int>& slots = state != nullptr ? state->slots : local_slots;
-  SparseLLT& sparse_llt = state != nullptr ? state->llt : local_llt;
-  CAIRN_RETURN_IF_ERROR(Linearize(problem, free_index, num_free, &lin, &slots));
+  GaussNewtonCache::State* state = ReuseCache(cache, structure_key, run.num_free * t,
+                                              problem.factors.size(), &lin, &run.analyzed);
+  run.slots = state != nullptr ? &state->slots : &local_slots;
+  run.sparse_llt = state != nullptr ? &state->llt : &local_llt;
+  CAIRN_RETURN_IF_ERROR(Linearize(problem, run.free_index, run.num_free, &lin, run.slots));
   if (state != nullptr && state->size < 0 && !lin.dense) {
     state->key = structure_key;
-    state->size = num_free * t;
+    state->size = run.num_free * t;
     state->factors = problem.factors.size();
     state->pattern = lin.sparse_h;
   }
   result->initial_chi2 = lin.chi2;
   double chi2 = lin.chi2;
   Linearization next = lin;  // same pattern; the two swap on every accepted step
-  std::vector<double> saved(problem.poses.size() * a);
-  // Gauss-Newton first; a step that fails or raises chi2 is undone and retried with Marquardt
-  // damping (lambda * diag(H), lambda 1e-4 then x10, up to kMaxRetries times), which lands on
-  // gradient-descent-like steps from a poor start (the top level after a 3D loop closure).
-  constexpr int kMaxRetries = 8;
+  run.saved.resize(problem.poses.size() * a);
   double lambda = 0.0;
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
     bool accepted = false;
-    for (int attempt = 0; attempt <= kMaxRetries && !accepted; ++attempt) {
-      Linearization damped;
-      const Linearization* system = &lin;
-      if (lambda > 0.0) {
-        damped = lin;
-        if (damped.dense) {
-          damped.dense_h.diagonal() += lambda * lin.dense_h.diagonal();
-        } else {
-          for (int i = 0; i < damped.size; ++i) damped.sparse_h.coeffRef(i, i) *= 1.0 + lambda;
-        }
-        system = &damped;
-      }
-      Eigen::MatrixXd step;
-      const Status solved = SolveNormal(*system, -lin.gradient, &step, &sparse_llt, &analyzed);
-      if (!solved.ok()) {
-        if (lambda == 0.0) return solved;  // singular: a free direction, not a bad start
-        lambda *= 10.0;
-        continue;
-      }
-      for (size_t v = 0; v < problem.poses.size(); ++v) {
-        if (free_index[v] < 0) continue;
-        std::copy(problem.poses[v], problem.poses[v] + a, saved.begin() + v * a);
-        ManifoldPlus(problem.kind, problem.poses[v], step.data() + free_index[v] * t);
-      }
-      const Status status = Linearize(problem, free_index, num_free, &next, &slots);
-      if (status.ok() && next.chi2 <= chi2) {
-        accepted = true;
-        lambda = lambda > 0.0 ? lambda / 10.0 : 0.0;
-        if (lambda < 1e-6) lambda = 0.0;
-        break;
-      }
-      for (size_t v = 0; v < problem.poses.size(); ++v) {  // undo
-        if (free_index[v] >= 0) std::copy(saved.begin() + v * a, saved.begin() + (v + 1) * a, problem.poses[v]);
-      }
-      lambda = lambda > 0.0 ? lambda * 10.0 : 1e-4;
-    }
+    CAIRN_RETURN_IF_ERROR(Iterate(&run, lin, chi2, &lambda, &next, &accepted));
     if (!accepted) break;
     ++result->iterations;
     const double decrease = chi2 - next.chi2;

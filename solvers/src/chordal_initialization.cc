@@ -124,18 +124,16 @@ void SetPose(VertexKind kind, const Eigen::Matrix3d& rotation, const Eigen::Vect
   }
 }
 
-}  // namespace
-
-Status InitializeChordal(PoseGraph* graph) {
-  const std::vector<Vertex>& vertices = graph->vertices();
-  const int n = static_cast<int>(vertices.size());
+// The chordal edges: every binary factor with a forward prediction between two vertices of one
+// kind whose error is a full tangent vector. `*reached` flags the vertices they touch.
+std::vector<Edge> CollectEdges(const PoseGraph& graph, std::vector<bool>* reached) {
   std::vector<Edge> edges;
-  std::vector<bool> reached(n, false);
-  for (const Factor& factor : graph->factors()) {
-    const FactorType* type = graph->registry().Find(factor.tag);
+  reached->assign(graph.vertices().size(), false);
+  for (const Factor& factor : graph.factors()) {
+    const FactorType* type = graph.registry().Find(factor.tag);
     if (factor.vertices.size() != 2 || !type->predict_forward) continue;
-    const Vertex& from = *graph->FindVertex(factor.vertices[0]);
-    const Vertex& to = *graph->FindVertex(factor.vertices[1]);
+    const Vertex& from = *graph.FindVertex(factor.vertices[0]);
+    const Vertex& to = *graph.FindVertex(factor.vertices[1]);
     if (from.kind != to.kind || type->error_size != TangentSize(from.kind)) continue;
     Vertex identity = from;
     identity.estimate.fill(0.0);
@@ -143,8 +141,8 @@ Status InitializeChordal(PoseGraph* graph) {
     Vertex measured = identity;
     type->predict_forward(factor, identity.estimate.data(), measured.estimate.data());
     Edge edge;
-    edge.a = graph->VertexIndex(from.id);
-    edge.b = graph->VertexIndex(to.id);
+    edge.a = graph.VertexIndex(from.id);
+    edge.b = graph.VertexIndex(to.id);
     PoseOf(measured, &edge.rotation, &edge.translation);
     const int t = from.kind == VertexKind::kSE2 ? 2 : 3;
     const int r = type->error_size - t;
@@ -152,16 +150,15 @@ Status InitializeChordal(PoseGraph* graph) {
     edge.translation_information.setIdentity();
     edge.translation_information.topLeftCorner(t, t) = factor.information.topLeftCorner(t, t);
     edges.push_back(edge);
-    reached[edge.a] = reached[edge.b] = true;
+    (*reached)[edge.a] = (*reached)[edge.b] = true;
   }
-  if (edges.empty()) return Status::FailedPrecondition("chordal initialization: no relative-pose factors");
+  return edges;
+}
 
-  const bool planar = vertices[edges.front().a].kind == VertexKind::kSE2;
-  for (const Edge& edge : edges) {
-    if ((vertices[edge.a].kind == VertexKind::kSE2) != planar) {
-      return Status::InvalidArgument("chordal initialization: the graph mixes SE2 and SE3 poses");
-    }
-  }
+// The vertices whose poses are known (kept): the gauge.
+std::vector<bool> KnownVertices(const std::vector<Vertex>& vertices, const std::vector<Edge>& edges,
+                                const std::vector<bool>& reached) {
+  const int n = static_cast<int>(vertices.size());
   // Gauge: per component of the chordal edges, its fixed vertices (else its lowest id) keep
   // their poses, as do vertices no chordal edge reaches.
   std::vector<int> parent(n);
@@ -187,12 +184,16 @@ Status InitializeChordal(PoseGraph* graph) {
   for (int i = 0; i < n; ++i) {
     known[i] = !reached[i] || vertices[i].fixed || gauge[root_of(i)] == i;
   }
-  std::vector<Eigen::Matrix3d> rotations(n);
-  std::vector<Eigen::Vector3d> translations(n);
-  for (int i = 0; i < n; ++i) PoseOf(vertices[i], &rotations[i], &translations[i]);
+  return known;
+}
 
-  // 1. Rotations. 3D: the rows r of each R satisfy r_b^T = Z^T r_a^T, one right-hand side per
-  // row. 2D: the first column c of R satisfies c_b = Rot(Z) c_a.
+// 1. Rotations (of the unknown vertices, in place). 3D: the rows r of each R satisfy
+// r_b^T = Z^T r_a^T, one right-hand side per row. 2D: the first column c of R satisfies
+// c_b = Rot(Z) c_a.
+Status SolveRotations(const std::vector<Edge>& edges, const std::vector<bool>& known, bool planar,
+                      std::vector<Eigen::Matrix3d>* rotations_out) {
+  std::vector<Eigen::Matrix3d>& rotations = *rotations_out;
+  const int n = static_cast<int>(known.size());
   const int d = planar ? 2 : 3;
   const int columns = planar ? 1 : 3;
   const Unknowns rotation_unknowns(n, known, d);
@@ -225,11 +226,20 @@ Status InitializeChordal(PoseGraph* graph) {
       rotations[i] = NearestRotation(block.transpose());
     }
   }
+  return Status::Ok();
+}
 
-  // 2. Translations: t_b = t_a + R_a t_ab, weighted by R_a R_z Omega_t R_z^T R_a^T (world frame).
+// 2. Translations (of the unknown vertices, in place): t_b = t_a + R_a t_ab, weighted by
+// R_a R_z Omega_t R_z^T R_a^T (world frame).
+Status SolveTranslations(const std::vector<Edge>& edges, const std::vector<bool>& known,
+                         bool planar, const std::vector<Eigen::Matrix3d>& rotations,
+                         std::vector<Eigen::Vector3d>* translations_out) {
+  std::vector<Eigen::Vector3d>& translations = *translations_out;
+  const int n = static_cast<int>(known.size());
+  const int d = planar ? 2 : 3;
   const Unknowns translation_unknowns(n, known, d);
-  triplets.clear();
-  g = Eigen::MatrixXd::Zero(translation_unknowns.Size(), 1);
+  Triplets triplets;
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(translation_unknowns.Size(), 1);
   for (const Edge& edge : edges) {
     const Eigen::Matrix3d frame = rotations[edge.a] * edge.rotation;
     const Eigen::Matrix3d w = frame * edge.translation_information * frame.transpose();
@@ -238,11 +248,36 @@ Status InitializeChordal(PoseGraph* graph) {
     AddTerm(translation_unknowns, edge.a, edge.b, Eigen::MatrixXd::Identity(d, d), w.topLeftCorner(d, d),
             c.head(d), translations[edge.a].head(d), translations[edge.b].head(d), &triplets, &g);
   }
+  Eigen::MatrixXd x;
   CAIRN_RETURN_IF_ERROR(Solve(translation_unknowns, triplets, g, &x));
   for (int i = 0; i < n; ++i) {
     const int index = translation_unknowns.Index(i);
     if (index >= 0) translations[i].head(d) = x.middleRows(index * d, d);
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status InitializeChordal(PoseGraph* graph) {
+  const std::vector<Vertex>& vertices = graph->vertices();
+  const int n = static_cast<int>(vertices.size());
+  std::vector<bool> reached;
+  const std::vector<Edge> edges = CollectEdges(*graph, &reached);
+  if (edges.empty()) return Status::FailedPrecondition("chordal initialization: no relative-pose factors");
+
+  const bool planar = vertices[edges.front().a].kind == VertexKind::kSE2;
+  for (const Edge& edge : edges) {
+    if ((vertices[edge.a].kind == VertexKind::kSE2) != planar) {
+      return Status::InvalidArgument("chordal initialization: the graph mixes SE2 and SE3 poses");
+    }
+  }
+  const std::vector<bool> known = KnownVertices(vertices, edges, reached);
+  std::vector<Eigen::Matrix3d> rotations(n);
+  std::vector<Eigen::Vector3d> translations(n);
+  for (int i = 0; i < n; ++i) PoseOf(vertices[i], &rotations[i], &translations[i]);
+  CAIRN_RETURN_IF_ERROR(SolveRotations(edges, known, planar, &rotations));
+  CAIRN_RETURN_IF_ERROR(SolveTranslations(edges, known, planar, rotations, &translations));
   for (int i = 0; i < n; ++i) {
     if (known[i]) continue;
     double estimate[kMaxVertexAmbientSize];

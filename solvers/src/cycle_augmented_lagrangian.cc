@@ -20,7 +20,8 @@ std::vector<LoopCycleCost*> AddToCeresProblem(CycleProblem* problem, std::vector
   ceres_problem->AddParameterBlock(identity->data(), static_cast<int>(identity->size()));
   ceres_problem->SetParameterBlockConstant(identity->data());
   for (int k = 0; k < problem->edges(); ++k) {
-    ceres_problem->AddParameterBlock(problem->Y(k), AmbientSize(problem->kind()), problem->manifold());
+    ceres_problem->AddParameterBlock(problem->Y(k), AmbientSize(problem->kind()),
+                                     problem->manifold());
     ceres_problem->AddResidualBlock(problem->prior(k), nullptr, identity->data(), problem->Y(k));
   }
   std::vector<LoopCycleCost*> cycles;

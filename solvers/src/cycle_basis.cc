@@ -79,36 +79,24 @@ void ShortenLoops(const std::vector<std::pair<int, int>>& ends, const std::vecto
   }
 }
 
-}  // namespace
 
-Status ParseCycleBasisKind(const std::string& name, CycleBasisKind* kind) {
-  if (name == "fundamental") {
-    *kind = CycleBasisKind::kFundamental;
-  } else if (name == "short") {
-    *kind = CycleBasisKind::kShortCycles;
-  } else {
-    return Status::InvalidArgument("unknown cycle basis '" + name + "' (fundamental, short)");
-  }
-  return Status::Ok();
-}
+// The binary factors' endpoint indices and the compressed adjacency (factor ids per vertex).
+struct Adjacency {
+  std::vector<std::pair<int, int>> ends;  // per factor; -1 for unary ones
+  std::vector<int> degree;                // per vertex
+  std::vector<int> offset;                // vertex i's factors: incident[offset[i], offset[i + 1])
+  std::vector<int> incident;
+};
 
-const char* CycleBasisKindName(CycleBasisKind kind) {
-  return kind == CycleBasisKind::kFundamental ? "fundamental" : "short";
-}
-
-Status BuildCycleBasis(const PoseGraph& graph, CycleBasis* basis, CycleBasisKind kind) {
-  const std::vector<Vertex>& vertices = graph.vertices();
+// Fails on a factor joining more than two vertices.
+Status BuildAdjacency(const PoseGraph& graph, Adjacency* adjacency) {
   const std::vector<Factor>& factors = graph.factors();
-  const int n = static_cast<int>(vertices.size());
-  CycleBasis out;
-  out.component.assign(n, -1);
-  out.parent_factor.assign(n, -1);
-  out.parent_vertex.assign(n, -1);
-  out.depth.assign(n, 0);
-  out.up_is_forward.assign(n, false);
+  const int n = static_cast<int>(graph.vertices().size());
   // Endpoint indices of every binary factor; -1 for unary ones.
-  std::vector<std::pair<int, int>> ends(factors.size(), {-1, -1});
-  std::vector<int> degree(n, 0);
+  std::vector<std::pair<int, int>>& ends = adjacency->ends;
+  std::vector<int>& degree = adjacency->degree;
+  ends.assign(factors.size(), {-1, -1});
+  degree.assign(n, 0);
   for (size_t f = 0; f < factors.size(); ++f) {
     if (factors[f].vertices.size() > 2) {
       return Status::InvalidArgument("factor " + std::to_string(f) + " (" + factors[f].tag + ") joins " +
@@ -121,20 +109,34 @@ Status BuildCycleBasis(const PoseGraph& graph, CycleBasis* basis, CycleBasisKind
     ++degree[ends[f].second];
   }
   // Compressed adjacency (factor ids per vertex), O(E).
-  std::vector<int> offset(n + 1, 0);
+  std::vector<int>& offset = adjacency->offset;
+  offset.assign(n + 1, 0);
   for (int i = 0; i < n; ++i) offset[i + 1] = offset[i] + degree[i];
-  std::vector<int> incident(offset[n]);
+  std::vector<int>& incident = adjacency->incident;
+  incident.assign(offset[n], 0);
   std::vector<int> fill(offset.begin(), offset.end() - 1);
   for (size_t f = 0; f < factors.size(); ++f) {
     if (ends[f].first < 0) continue;
     incident[fill[ends[f].first]++] = static_cast<int>(f);
     incident[fill[ends[f].second]++] = static_cast<int>(f);
   }
+  return Status::Ok();
+}
+
+// The breadth-first spanning forest (out's roots, component, parents, depths, bfs_order,
+// tree_factors); `*in_tree` flags its factors.
+void GrowForest(const PoseGraph& graph, const Adjacency& adjacency, CycleBasis* basis,
+                std::vector<bool>* in_tree) {
+  const std::vector<Vertex>& vertices = graph.vertices();
+  const std::vector<std::pair<int, int>>& ends = adjacency.ends;
+  const std::vector<int>& offset = adjacency.offset;
+  const std::vector<int>& incident = adjacency.incident;
+  CycleBasis& out = *basis;
   // Roots in the order of the graph's components (each by ascending id): a FIX'd vertex of
   // lowest id, else the lowest id.
-  std::vector<bool> in_tree(factors.size(), false);
+  in_tree->assign(graph.factors().size(), false);
   for (const std::vector<int>& members : graph.ConnectedComponents()) {
-    if (degree[members.front()] == 0 && members.size() == 1) continue;  // isolated vertex
+    if (adjacency.degree[members.front()] == 0 && members.size() == 1) continue;  // isolated vertex
     int root = members.front();
     for (int index : members) {
       if (vertices[index].fixed) {
@@ -158,23 +160,62 @@ Status BuildCycleBasis(const PoseGraph& graph, CycleBasis* basis, CycleBasisKind
         out.parent_vertex[next] = current;
         out.depth[next] = out.depth[current] + 1;
         out.up_is_forward[next] = ends[f].first == next;
-        in_tree[f] = true;
+        (*in_tree)[f] = true;
         out.tree_factors.push_back(f);
         out.bfs_order.push_back(next);
       }
     }
   }
-  for (size_t f = 0; f < factors.size(); ++f) {
+}
+
+// One loop per binary factor off the forest: the factor, then the tree path back.
+void AddFundamentalLoops(const Adjacency& adjacency, const std::vector<bool>& in_tree,
+                         CycleBasis* out) {
+  const std::vector<std::pair<int, int>>& ends = adjacency.ends;
+  for (size_t f = 0; f < ends.size(); ++f) {
     if (ends[f].first < 0 || in_tree[f]) continue;
     const int a = ends[f].first, b = ends[f].second;
     std::vector<CycleStep> loop = {{static_cast<int>(f), true}};
     std::vector<CycleStep> path;
-    out.TreePath(b, a, &path);  // b -> a along the tree
+    out->TreePath(b, a, &path);  // b -> a along the tree
     loop.insert(loop.end(), path.begin(), path.end());
-    out.loop_factors.push_back(static_cast<int>(f));
-    out.loops.push_back(std::move(loop));
+    out->loop_factors.push_back(static_cast<int>(f));
+    out->loops.push_back(std::move(loop));
   }
-  if (kind == CycleBasisKind::kShortCycles) ShortenLoops(ends, offset, incident, &out);
+}
+
+}  // namespace
+
+Status ParseCycleBasisKind(const std::string& name, CycleBasisKind* kind) {
+  if (name == "fundamental") {
+    *kind = CycleBasisKind::kFundamental;
+  } else if (name == "short") {
+    *kind = CycleBasisKind::kShortCycles;
+  } else {
+    return Status::InvalidArgument("unknown cycle basis '" + name + "' (fundamental, short)");
+  }
+  return Status::Ok();
+}
+
+const char* CycleBasisKindName(CycleBasisKind kind) {
+  return kind == CycleBasisKind::kFundamental ? "fundamental" : "short";
+}
+
+Status BuildCycleBasis(const PoseGraph& graph, CycleBasis* basis, CycleBasisKind kind) {
+  const int n = static_cast<int>(graph.vertices().size());
+  CycleBasis out;
+  out.component.assign(n, -1);
+  out.parent_factor.assign(n, -1);
+  out.parent_vertex.assign(n, -1);
+  out.depth.assign(n, 0);
+  out.up_is_forward.assign(n, false);
+  Adjacency adjacency;
+  CAIRN_RETURN_IF_ERROR(BuildAdjacency(graph, &adjacency));
+  std::vector<bool> in_tree;
+  GrowForest(graph, adjacency, &out, &in_tree);
+  AddFundamentalLoops(adjacency, in_tree, &out);
+  if (kind == CycleBasisKind::kShortCycles)
+    ShortenLoops(adjacency.ends, adjacency.offset, adjacency.incident, &out);
   *basis = std::move(out);
   return Status::Ok();
 }

@@ -33,7 +33,8 @@ void BuildIncidence(const CycleProblem& problem, ReducedPattern* pattern) {
   pattern->total_steps = 0;
   for (int l = 0; l < problem.constraints(); ++l) {
     const std::vector<CycleStep>& steps = problem.steps(l);
-    for (int i = 0; i < static_cast<int>(steps.size()); ++i) pattern->through[steps[i].factor].push_back({l, i});
+    for (int i = 0; i < static_cast<int>(steps.size()); ++i)
+      pattern->through[steps[i].factor].push_back({l, i});
     pattern->total_steps += static_cast<long long>(steps.size());
   }
 }
@@ -51,13 +52,16 @@ Status CheckReducedProducts(const CycleSolverOptions& options, int c, ReducedPat
   }
   if (products > static_cast<double>(options.max_reduced_products)) {
     char message[512];
-    std::snprintf(message, sizeof(message),
-                  "cycle space (lagrange): C H^-1 C^T of %d constraints (total length %lld, one edge on %zu of "
-                  "them) needs %.3g block products per iteration and up to %.3g stored blocks, above "
-                  "max_reduced_products %.3g: too many overlapping loops for cycle space; use the vertex-space "
-                  "solver",
-                  c, pattern->total_steps, pattern->most_shared, products, 0.5 * static_cast<double>(c) * (c + 1),
-                  static_cast<double>(options.max_reduced_products));
+    std::snprintf(
+        message, sizeof(message),
+        "cycle space (lagrange): C H^-1 C^T of %d constraints (total length %lld, one edge on %zu "
+        "of "
+        "them) needs %.3g block products per iteration and up to %.3g stored blocks, above "
+        "max_reduced_products %.3g: too many overlapping loops for cycle space; use the "
+        "vertex-space "
+        "solver",
+        c, pattern->total_steps, pattern->most_shared, products,
+        0.5 * static_cast<double>(c) * (c + 1), static_cast<double>(options.max_reduced_products));
     return Status::FailedPrecondition(message);
   }
   return Status::Ok();
@@ -138,7 +142,8 @@ void Linearize(CycleProblem* problem, LagrangeLinearization* lin) {
     jacobians.resize(steps.size() * d * d);
     problem->EvaluateConstraint(l, lin->constraint_error.data() + static_cast<Eigen::Index>(l) * d,
                                 jacobians.data());
-    lin->constraint_l1 += lin->constraint_error.segment(static_cast<Eigen::Index>(l) * d, d).lpNorm<1>();
+    lin->constraint_l1 +=
+        lin->constraint_error.segment(static_cast<Eigen::Index>(l) * d, d).lpNorm<1>();
     for (size_t i = 0; i < steps.size(); ++i) {
       RowBlock b(jacobians.data() + i * d * d, d, d);
       const Small cl = b;

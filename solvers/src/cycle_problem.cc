@@ -254,7 +254,8 @@ Status WriteRecoveredPoses(const CycleBasis& basis, VertexKind kind, const std::
   for (int index : basis.bfs_order) {
     const int parent = basis.parent_vertex[index];
     if (parent < 0) continue;
-    pose[index] = Compose(kind, pose[parent].data(), problem->Y(basis.parent_factor[index]), basis.up_is_forward[index]);
+    pose[index] = Compose(kind, pose[parent].data(), problem->Y(basis.parent_factor[index]),
+                          basis.up_is_forward[index]);
   }
   // Nothing is written unless every pose is finite (a failed solve can leave NaN edges).
   for (int index : basis.bfs_order) {
