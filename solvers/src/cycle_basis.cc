@@ -81,6 +81,105 @@ void ShortenLoops(const std::vector<std::pair<int, int>>& ends, const std::vecto
   }
 }
 
+
+// The binary factors' endpoint indices and the compressed adjacency (factor ids per vertex).
+struct Adjacency {
+  std::vector<std::pair<int, int>> ends;  // per factor; -1 for unary ones
+  std::vector<int> degree;                // per vertex
+  std::vector<int> offset;                // vertex i's factors: incident[offset[i], offset[i + 1])
+  std::vector<int> incident;
+};
+
+// Fails on a factor joining more than two vertices.
+Status BuildAdjacency(const PoseGraph& graph, Adjacency* adjacency) {
+  const std::vector<Factor>& factors = graph.factors();
+  const int n = static_cast<int>(graph.vertices().size());
+  // Endpoint indices of every binary factor; -1 for unary ones.
+  std::vector<std::pair<int, int>>& ends = adjacency->ends;
+  std::vector<int>& degree = adjacency->degree;
+  ends.assign(factors.size(), {-1, -1});
+  degree.assign(n, 0);
+  for (size_t f = 0; f < factors.size(); ++f) {
+    if (factors[f].vertices.size() > 2) {
+      return Status::InvalidArgument("factor " + std::to_string(f) + " (" + factors[f].tag + ") joins " +
+                                     std::to_string(factors[f].vertices.size()) +
+                                     " vertices: a cycle basis needs binary factors");
+    }
+    if (factors[f].vertices.size() != 2) continue;
+    ends[f] = {graph.VertexIndex(factors[f].vertices[0]), graph.VertexIndex(factors[f].vertices[1])};
+    ++degree[ends[f].first];
+    ++degree[ends[f].second];
+  }
+  // Compressed adjacency (factor ids per vertex), O(E).
+  std::vector<int>& offset = adjacency->offset;
+  offset.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i) offset[i + 1] = offset[i] + degree[i];
+  std::vector<int>& incident = adjacency->incident;
+  incident.assign(offset[n], 0);
+  std::vector<int> fill(offset.begin(), offset.end() - 1);
+  for (size_t f = 0; f < factors.size(); ++f) {
+    if (ends[f].first < 0) continue;
+    incident[fill[ends[f].first]++] = static_cast<int>(f);
+    incident[fill[ends[f].second]++] = static_cast<int>(f);
+  }
+  return Status::Ok();
+}
+
+// The breadth-first spanning forest (out's roots, component, parents, depths, bfs_order,
+// tree_factors); `*in_tree` flags its factors.
+void GrowForest(const PoseGraph& graph, const Adjacency& adjacency, CycleBasis* basis,
+                std::vector<bool>* in_tree) {
+  const std::vector<std::pair<int, int>>& ends = adjacency.ends;
+  const std::vector<int>& offset = adjacency.offset;
+  const std::vector<int>& incident = adjacency.incident;
+  CycleBasis& out = *basis;
+  // Roots in the order of the graph's components: each one's gauge root (gauge.h: a FIX'd
+  // vertex of lowest id, else the lowest id).
+  in_tree->assign(graph.factors().size(), false);
+  for (const GaugeChoice::Component& component : ChooseGauge(GaugeInputOf(graph)).components) {
+    const std::vector<int>& members = component.nodes;
+    if (adjacency.degree[members.front()] == 0 && members.size() == 1) continue;  // isolated vertex
+    const int root = component.root;
+    const int c = static_cast<int>(out.roots.size());
+    out.roots.push_back(root);
+    out.component[root] = c;
+    size_t head = out.bfs_order.size();
+    out.bfs_order.push_back(root);
+    while (head < out.bfs_order.size()) {
+      const int current = out.bfs_order[head++];
+      for (int k = offset[current]; k < offset[current + 1]; ++k) {
+        const int f = incident[k];
+        const int next = ends[f].first == current ? ends[f].second : ends[f].first;
+        if (out.component[next] >= 0) continue;
+        out.component[next] = c;
+        out.parent_factor[next] = f;
+        out.parent_vertex[next] = current;
+        out.depth[next] = out.depth[current] + 1;
+        out.up_is_forward[next] = ends[f].first == next;
+        (*in_tree)[f] = true;
+        out.tree_factors.push_back(f);
+        out.bfs_order.push_back(next);
+      }
+    }
+  }
+}
+
+// One loop per binary factor off the forest: the factor, then the tree path back.
+void AddFundamentalLoops(const Adjacency& adjacency, const std::vector<bool>& in_tree,
+                         CycleBasis* out) {
+  const std::vector<std::pair<int, int>>& ends = adjacency.ends;
+  for (size_t f = 0; f < ends.size(); ++f) {
+    if (ends[f].first < 0 || in_tree[f]) continue;
+    const int a = ends[f].first, b = ends[f].second;
+    std::vector<CycleStep> loop = {{static_cast<int>(f), true}};
+    std::vector<CycleStep> path;
+    out->TreePath(b, a, &path);  // b -> a along the tree
+    loop.insert(loop.end(), path.begin(), path.end());
+    out->loop_factors.push_back(static_cast<int>(f));
+    out->loops.push_back(std::move(loop));
+  }
+}
+
 }  // namespace
 
 Status ParseCycleBasisKind(const std::string& name, CycleBasisKind* kind) {
@@ -99,79 +198,20 @@ const char* CycleBasisKindName(CycleBasisKind kind) {
 }
 
 Status BuildCycleBasis(const PoseGraph& graph, CycleBasis* basis, CycleBasisKind kind) {
-  const std::vector<Vertex>& vertices = graph.vertices();
-  const std::vector<Factor>& factors = graph.factors();
-  const int n = static_cast<int>(vertices.size());
+  const int n = static_cast<int>(graph.vertices().size());
   CycleBasis out;
   out.component.assign(n, -1);
   out.parent_factor.assign(n, -1);
   out.parent_vertex.assign(n, -1);
   out.depth.assign(n, 0);
   out.up_is_forward.assign(n, false);
-  // Endpoint indices of every binary factor; -1 for unary ones.
-  std::vector<std::pair<int, int>> ends(factors.size(), {-1, -1});
-  std::vector<int> degree(n, 0);
-  for (size_t f = 0; f < factors.size(); ++f) {
-    if (factors[f].vertices.size() > 2) {
-      return Status::InvalidArgument("factor " + std::to_string(f) + " (" + factors[f].tag + ") joins " +
-                                     std::to_string(factors[f].vertices.size()) +
-                                     " vertices: a cycle basis needs binary factors");
-    }
-    if (factors[f].vertices.size() != 2) continue;
-    ends[f] = {graph.VertexIndex(factors[f].vertices[0]), graph.VertexIndex(factors[f].vertices[1])};
-    ++degree[ends[f].first];
-    ++degree[ends[f].second];
-  }
-  // Compressed adjacency (factor ids per vertex), O(E).
-  std::vector<int> offset(n + 1, 0);
-  for (int i = 0; i < n; ++i) offset[i + 1] = offset[i] + degree[i];
-  std::vector<int> incident(offset[n]);
-  std::vector<int> fill(offset.begin(), offset.end() - 1);
-  for (size_t f = 0; f < factors.size(); ++f) {
-    if (ends[f].first < 0) continue;
-    incident[fill[ends[f].first]++] = static_cast<int>(f);
-    incident[fill[ends[f].second]++] = static_cast<int>(f);
-  }
-  // Roots in the order of the graph's components: each one's gauge root (gauge.h: a FIX'd
-  // vertex of lowest id, else the lowest id).
-  std::vector<bool> in_tree(factors.size(), false);
-  for (const GaugeChoice::Component& component : ChooseGauge(GaugeInputOf(graph)).components) {
-    const std::vector<int>& members = component.nodes;
-    if (degree[members.front()] == 0 && members.size() == 1) continue;  // isolated vertex
-    const int root = component.root;
-    const int c = static_cast<int>(out.roots.size());
-    out.roots.push_back(root);
-    out.component[root] = c;
-    size_t head = out.bfs_order.size();
-    out.bfs_order.push_back(root);
-    while (head < out.bfs_order.size()) {
-      const int current = out.bfs_order[head++];
-      for (int k = offset[current]; k < offset[current + 1]; ++k) {
-        const int f = incident[k];
-        const int next = ends[f].first == current ? ends[f].second : ends[f].first;
-        if (out.component[next] >= 0) continue;
-        out.component[next] = c;
-        out.parent_factor[next] = f;
-        out.parent_vertex[next] = current;
-        out.depth[next] = out.depth[current] + 1;
-        out.up_is_forward[next] = ends[f].first == next;
-        in_tree[f] = true;
-        out.tree_factors.push_back(f);
-        out.bfs_order.push_back(next);
-      }
-    }
-  }
-  for (size_t f = 0; f < factors.size(); ++f) {
-    if (ends[f].first < 0 || in_tree[f]) continue;
-    const int a = ends[f].first, b = ends[f].second;
-    std::vector<CycleStep> loop = {{static_cast<int>(f), true}};
-    std::vector<CycleStep> path;
-    out.TreePath(b, a, &path);  // b -> a along the tree
-    loop.insert(loop.end(), path.begin(), path.end());
-    out.loop_factors.push_back(static_cast<int>(f));
-    out.loops.push_back(std::move(loop));
-  }
-  if (kind == CycleBasisKind::kShortCycles) ShortenLoops(ends, offset, incident, &out);
+  Adjacency adjacency;
+  CAIRN_RETURN_IF_ERROR(BuildAdjacency(graph, &adjacency));
+  std::vector<bool> in_tree;
+  GrowForest(graph, adjacency, &out, &in_tree);
+  AddFundamentalLoops(adjacency, in_tree, &out);
+  if (kind == CycleBasisKind::kShortCycles)
+    ShortenLoops(adjacency.ends, adjacency.offset, adjacency.incident, &out);
   *basis = std::move(out);
   return Status::Ok();
 }
