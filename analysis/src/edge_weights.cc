@@ -143,10 +143,8 @@ Status AddWeights(const PoseGraph& graph, const std::vector<ModelledFactor>& mod
   return Status::Ok();
 }
 
-// The gauge: the coordinates Optimize holds are removed from the Laplacians. FIX'd vertices;
-// without them and without a pose prior, the lowest id's pose, or only its rotation when
-// position priors on fewer than 2 (SE2) / 3 (SE3) vertices fix the translations.
-// The gauge (gauge.h) of the analysed graph: held coordinates are removed from the Laplacians.
+// The gauge (gauge.h) of the analysed graph: the coordinates Optimize holds are removed from the
+// Laplacians.
 Status RemoveGauge(const PoseGraph& graph, bool any_full_prior,
                    const std::vector<bool>& position_prior_on, GraphStructure* out) {
   const int n = out->vertex_count();

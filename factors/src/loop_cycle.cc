@@ -142,7 +142,7 @@ FactorType LoopCycleType(const char* name, const char* tag, VertexKind kind) {
   type.parse = [tag](const std::vector<std::string_view>&, Factor*) {
     return Status::InvalidArgument(std::string(tag) +
                                    " is a cycle-space constraint over edges' relative poses "
-                                   "(cairn/factors/cycle_space_solver.h), not a graph-file factor");
+                                   "(cairn/solvers/cycle_space_solver.h), not a graph-file factor");
   };
   // Never in a file (parse fails); the default layout, should one be written from code.
   type.write = [shape = type](const Factor& factor) { return WriteFactorFields(shape, factor); };

@@ -8,6 +8,7 @@
 #include <Eigen/Cholesky>
 
 #include "cairn/solvers/covariance.h"
+#include "cairn/solvers/gauge.h"
 
 namespace cairn {
 namespace internal {
@@ -76,20 +77,16 @@ Status CompareWithFullProblem(const PoseGraph& full_in, const PoseGraph& coarse_
                               ConsistencyReport* report) {
   PoseGraph full = full_in;
   PoseGraph coarse = coarse_in;
-  // Same gauge in both: each coarse component without an absolute factor holds its lowest-id
-  // node, in the coarse graph and (the same vertex) in the full one.
+  // Same gauge in both: where cairn's gauge rule (gauge.h) holds a coarse component's gauge node
+  // whole, that node is FIX'd in the coarse graph and (the same vertex) in the full one, whose
+  // own rule would pick its lowest id instead. (Coarse levels carry no FIX'd nodes; a component
+  // with one would keep just those.)
   std::vector<VertexId> gauge;
   std::vector<char> used(coarse.vertices().size(), 0);
-  for (const std::vector<int>& component : coarse.ConnectedComponents()) {
-    bool absolute = false;
-    for (const Factor& factor : coarse.factors()) {
-      const FactorType* type = coarse.registry().Find(factor.tag);
-      if (type->is_absolute && coarse.VertexIndex(factor.vertices[0]) >= 0) {
-        for (int i : component) absolute = absolute || coarse.vertices()[i].id == factor.vertices[0];
-      }
-    }
-    if (absolute) continue;
-    const VertexId id = coarse.vertices()[component.front()].id;
+  const GaugeChoice choice = ChooseGauge(GaugeInputOf(coarse));
+  for (const GaugeChoice::Component& component : choice.components) {
+    if (component.has_fixed || choice.hold[component.root] != GaugeHold::kWhole) continue;
+    const VertexId id = coarse.vertices()[component.root].id;
     gauge.push_back(id);
     CAIRN_RETURN_IF_ERROR(coarse.SetFixed(id, true));
     CAIRN_RETURN_IF_ERROR(full.SetFixed(id, true));

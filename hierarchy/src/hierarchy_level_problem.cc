@@ -1,60 +1,33 @@
 #include "hierarchy_impl.h"
 
-#include <numeric>
-#include <set>
 #include <vector>
+
+#include "cairn/solvers/gauge.h"
 
 namespace cairn {
 
 internal::LocalProblem PoseHierarchy::Impl::LevelProblem(int k) {
   Level& level = levels[k];
-  const int n = static_cast<int>(level.nodes.size());
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
   internal::LocalProblem problem;
   problem.kind = kind;
-  problem.held.assign(n, 0);
-  for (Node& node : level.nodes) problem.poses.push_back(node.pose.data());
+  GaugeInput gauge_input;
+  for (Node& node : level.nodes) {
+    problem.poses.push_back(node.pose.data());
+    gauge_input.nodes.push_back({node.id, node.fixed, kind == VertexKind::kSE2 ? 2 : 3});
+  }
   for (const Edge& edge : level.edges) {
     internal::LocalFactor local;
     local.cost = edge.cost.get();
     local.variables = edge.nodes;
     problem.factors.push_back(local);
-    for (size_t i = 1; i < edge.nodes.size(); ++i) parent[find(edge.nodes[i])] = find(edge.nodes[0]);
+    if (edge.nodes.size() >= 2) gauge_input.links.push_back(edge.nodes);
+    if (edge.absolute) gauge_input.absolutes.push_back({edge.nodes[0], edge.position_only});
   }
-  std::vector<char> anchored(n, 0);
-  std::vector<std::set<int>> position_vertices(n);
-  for (const Edge& edge : level.edges) {
-    if (!edge.absolute) continue;
-    const int root = find(edge.nodes[0]);
-    if (edge.position_only) {
-      position_vertices[root].insert(edge.nodes[0]);
-    } else {
-      anchored[root] = 1;
-    }
-  }
-  const size_t needed = kind == VertexKind::kSE2 ? 2 : 3;
-  std::vector<int> gauge(n, -1);
-  for (int i = 0; i < n; ++i) {
-    const int root = find(i);
-    if (level.nodes[i].fixed) {
-      problem.held[i] = 1;
-      anchored[root] = 1;
-    }
-    if (position_vertices[root].size() >= needed) anchored[root] = 1;
-  }
-  for (int i = 0; i < n; ++i) {
-    const int root = find(i);
-    if (anchored[root]) continue;
-    if (gauge[root] < 0 || level.nodes[i].id < level.nodes[gauge[root]].id) gauge[root] = i;
-  }
-  for (int i = 0; i < n; ++i) {
-    if (gauge[i] >= 0) problem.held[gauge[i]] = 1;
-  }
+  // cairn's gauge rule (gauge.h). A local problem holds whole nodes only, so a component whose
+  // rule holds just the gauge node's rotation (too few position priors) holds the whole node.
+  const GaugeChoice gauge = ChooseGauge(gauge_input);
+  problem.held.assign(level.nodes.size(), 0);
+  for (size_t i = 0; i < level.nodes.size(); ++i) problem.held[i] = gauge.hold[i] != GaugeHold::kNothing;
   return problem;
 }
 

@@ -61,6 +61,7 @@ Status OptimizeCycleSpace(PoseGraph* graph, const CycleSolverOptions& options,
   CycleSolverSummary out;
   out.vertices = static_cast<int>(graph->vertices().size());
   out.edges = static_cast<int>(graph->factors().size());
+  out.factors = out.edges;
   CAIRN_RETURN_IF_ERROR(ComputeChi2(*graph, &out.initial_chi2));
   CycleBasis basis;
   CAIRN_RETURN_IF_ERROR(BuildCycleBasis(*graph, &basis, options.basis));

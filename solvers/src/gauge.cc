@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include <glog/logging.h>
+
 namespace cairn {
 namespace {
 
@@ -49,6 +51,13 @@ std::vector<GaugeChoice::Component> ComponentsOf(const GaugeInput& input, std::v
 }  // namespace
 
 GaugeChoice ChooseGauge(const GaugeInput& input) {
+  const int n = static_cast<int>(input.nodes.size());
+  for (const std::vector<int>& link : input.links) {
+    for (int node : link) CHECK(node >= 0 && node < n) << "gauge input: link to node " << node;
+  }
+  for (const GaugeInput::AbsoluteFactor& absolute : input.absolutes) {
+    CHECK(absolute.node >= 0 && absolute.node < n) << "gauge input: absolute on node " << absolute.node;
+  }
   GaugeChoice choice;
   std::vector<int> component_of;
   choice.components = ComponentsOf(input, &component_of);

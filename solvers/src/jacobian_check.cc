@@ -17,7 +17,9 @@ Status CheckFactorJacobians(const PoseGraph& graph, size_t factor_index, double 
                                    std::to_string(graph.factors().size()) + ")");
   }
   const Factor& factor = graph.factors()[factor_index];
-  const FactorType& type = *graph.registry().Find(factor.tag);
+  const FactorType* found = graph.registry().Find(factor.tag);
+  if (found == nullptr) return Status::InvalidArgument("unknown factor tag '" + factor.tag + "'");
+  const FactorType& type = *found;
   const std::unique_ptr<ceres::CostFunction> cost = type.make_cost(factor);
   if (cost == nullptr) return Status::Internal(factor.tag + ": make_cost returned no cost function");
   CAIRN_RETURN_IF_ERROR(internal::CheckCostShape(type, *cost));
@@ -32,8 +34,11 @@ Status CheckFactorJacobians(const PoseGraph& graph, size_t factor_index, double 
     blocks.push_back(vertex.estimate.data());
   }
   const ceres::GradientChecker checker(cost.get(), &manifolds, ceres::NumericDiffOptions());
+  // ProbeResults only on failure: its Eigen members are allocated by Ceres' code and freed here,
+  // which ASan builds (EIGEN_MALLOC_ALREADY_ALIGNED, CMakeLists.txt) must not mix on success paths.
+  if (checker.Probe(blocks.data(), relative_precision, nullptr)) return Status::Ok();
   ceres::GradientChecker::ProbeResults results;
-  if (checker.Probe(blocks.data(), relative_precision, &results)) return Status::Ok();
+  checker.Probe(blocks.data(), relative_precision, &results);
   if (!results.return_value) {
     return Status::FailedPrecondition(factor.tag + ": the cost could not be evaluated at the estimates");
   }

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <string>
 
+#include <Eigen/Cholesky>
+
 #include "cairn/core/graph_io.h"
 #include "cairn/core/pose_graph.h"
 #include "gtest/gtest.h"
@@ -55,9 +57,19 @@ TEST(AutoDiffFactorTest, ResidualIsTheWeightedError) {
     // Independently: e in a's frame with an Eigen rotation.
     const Eigen::Vector2d e = Eigen::Rotation2Dd(a[2]).inverse() * Eigen::Vector2d(b[0] - a[0], b[1] - a[1]) -
                               Eigen::Vector2d(factor.measurement[0], factor.measurement[1]);
+    const Eigen::Vector2d expected = Eigen::Matrix2d(factor.information).llt().matrixU() * e;
+    EXPECT_NEAR(residual[0], expected[0], 1e-12 * (1 + expected.norm()));
+    EXPECT_NEAR(residual[1], expected[1], 1e-12 * (1 + expected.norm()));
     const double chi2 = e.dot(factor.information * e);
     EXPECT_NEAR(residual[0] * residual[0] + residual[1] * residual[1], chi2, 1e-12 * (1 + chi2));
   }
+}
+
+TEST(AutoDiffFactorTest, BadInformationMakesNoCost) {
+  const SeenFromError error{Eigen::Vector2d(1, 2)};
+  EXPECT_EQ((MakeAutoDiffCost<SeenFromError, 2, 3, 3>(error, Eigen::Matrix3d::Identity())), nullptr);
+  EXPECT_EQ((MakeAutoDiffCost<SeenFromError, 2, 3, 3>(error, -Eigen::Matrix2d::Identity())), nullptr);
+  EXPECT_NE((MakeAutoDiffCost<SeenFromError, 2, 3, 3>(error, Eigen::Matrix2d::Identity())), nullptr);
 }
 
 TEST(AutoDiffFactorTest, ReadsAndWritesTheDefaultLayout) {

@@ -1,6 +1,8 @@
 // cairn's gauge rule (gauge.h) as a table of cases, and GaugeInputOf on a graph read from a file.
 #include "cairn/solvers/gauge.h"
 
+#include <algorithm>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -23,7 +25,12 @@ struct GaugeCase {
   std::vector<GaugeInput::AbsoluteFactor> absolutes;
   std::vector<GaugeHold> hold;  // expected, per node
   std::vector<int> roots;       // expected, per component in order
+  std::vector<bool> anchored;   // expected, per component (empty: none anchored)
+  int position_prior_vertices = 0;  // expected, of the first component
 };
+
+// Named in test output by its case name (not gtest's byte dump).
+void PrintTo(const GaugeCase& c, std::ostream* out) { *out << c.name; }
 
 GaugeInput InputOf(const GaugeCase& c) {
   GaugeInput input;
@@ -40,20 +47,22 @@ const std::vector<GaugeCase>& Cases() {
       {"FixedVertexReplacesTheLowestId", {5, 3, 9}, {2}, 2, {{0, 1}, {1, 2}}, {}, {kNo, kNo, kWhole}, {2}},
       {"EveryFixedVertexIsHeldAndTheLowestLeads", {5, 3, 9}, {0, 2}, 2, {{0, 1}, {1, 2}}, {},
        {kWhole, kNo, kWhole}, {0}},
-      {"FullPriorAnchors", {1, 2, 3}, {}, 2, {{0, 1}, {1, 2}}, {{2, false}}, {kNo, kNo, kNo}, {0}},
-      {"FixedVertexStaysHeldBesideAPrior", {1, 2}, {1}, 2, {{0, 1}}, {{0, false}}, {kNo, kWhole}, {1}},
+      {"FullPriorAnchors", {1, 2, 3}, {}, 2, {{0, 1}, {1, 2}}, {{2, false}}, {kNo, kNo, kNo}, {0}, {true}},
+      {"FixedVertexStaysHeldBesideAPrior", {1, 2}, {1}, 2, {{0, 1}}, {{0, false}}, {kNo, kWhole}, {1}, {true}},
+      {"FixedVertexSuppressesTheRotationHold", {1, 2, 3}, {1}, 2, {{0, 1}, {1, 2}}, {{2, true}},
+       {kNo, kWhole, kNo}, {1}, {false}, 1},
       {"OnePositionPriorHoldsTheRotation", {1, 2, 3}, {}, 2, {{0, 1}, {1, 2}}, {{2, true}},
-       {kRot, kNo, kNo}, {0}},
+       {kRot, kNo, kNo}, {0}, {}, 1},
       {"TwoPlanarPositionPriorsAnchor", {1, 2, 3}, {}, 2, {{0, 1}, {1, 2}}, {{1, true}, {2, true}},
-       {kNo, kNo, kNo}, {0}},
+       {kNo, kNo, kNo}, {0}, {true}, 2},
       {"PriorsOnOneVertexCountOnce", {1, 2, 3}, {}, 2, {{0, 1}, {1, 2}}, {{2, true}, {2, true}},
-       {kRot, kNo, kNo}, {0}},
+       {kRot, kNo, kNo}, {0}, {}, 1},
       {"TwoSpatialPositionPriorsDoNotAnchor", {1, 2, 3}, {}, 3, {{0, 1}, {1, 2}}, {{1, true}, {2, true}},
-       {kRot, kNo, kNo}, {0}},
+       {kRot, kNo, kNo}, {0}, {}, 2},
       {"ThreeSpatialPositionPriorsAnchor", {1, 2, 3}, {}, 3, {{0, 1}, {1, 2}},
-       {{0, true}, {1, true}, {2, true}}, {kNo, kNo, kNo}, {0}},
+       {{0, true}, {1, true}, {2, true}}, {kNo, kNo, kNo}, {0}, {true}, 3},
       {"EachComponentHasItsOwnGauge", {8, 1, 7, 2}, {}, 2, {{0, 2}, {1, 3}}, {{0, false}},
-       {kNo, kWhole, kNo, kNo}, {1, 2}},
+       {kNo, kWhole, kNo, kNo}, {1, 2}, {false, true}},
       {"IsolatedVertexIsItsOwnComponent", {4, 1, 2}, {}, 2, {{1, 2}}, {}, {kWhole, kWhole, kNo}, {1, 0}},
       {"ALinkOfThreeJoinsThem", {4, 1, 2}, {}, 2, {{0, 1, 2}}, {}, {kNo, kWhole, kNo}, {1}},
   };
@@ -69,6 +78,14 @@ TEST_P(GaugeRuleTest, HoldsWhatTheRuleSays) {
   std::vector<int> roots;
   for (const GaugeChoice::Component& component : choice.components) roots.push_back(component.root);
   EXPECT_EQ(roots, c.roots);
+  for (size_t k = 0; k < choice.components.size(); ++k) {
+    const GaugeChoice::Component& component = choice.components[k];
+    EXPECT_EQ(component.anchored, k < c.anchored.size() && c.anchored[k]) << "component " << k;
+    bool has_fixed = false;
+    for (int node : component.nodes) has_fixed = has_fixed || std::count(c.fixed.begin(), c.fixed.end(), node) > 0;
+    EXPECT_EQ(component.has_fixed, has_fixed) << "component " << k;
+  }
+  EXPECT_EQ(choice.components.front().position_prior_vertices, c.position_prior_vertices);
   for (const GaugeChoice::Component& component : choice.components) {
     for (size_t k = 1; k < component.nodes.size(); ++k) {
       EXPECT_LT(c.ids[component.nodes[k - 1]], c.ids[component.nodes[k]]) << "members by ascending id";
@@ -101,6 +118,23 @@ TEST(GaugeInputOfTest, TakesLinksAndAbsoluteFactorsFromTheRegistry) {
   EXPECT_TRUE(input.absolutes[0].position_only);
   const GaugeChoice choice = ChooseGauge(input);
   EXPECT_EQ(choice.hold, (std::vector<GaugeHold>{kNo, kWhole, kWhole}));
+}
+
+TEST(GaugeInputOfTest, SpatialVerticesNeedThreePositionPriors) {
+  PoseGraph graph(&testing::BuiltinRegistry());
+  ASSERT_TRUE(testing::ReadText("VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n"
+                                "VERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
+                                "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
+                                "EDGE_SE3_XYZ_PRIOR 0 0 0 0 0 1 0 0 1 0 1\n"
+                                "EDGE_SE3_XYZ_PRIOR 1 0 1 0 0 1 0 0 1 0 1\n",
+                                &graph)
+                  .ok());
+  const GaugeInput input = GaugeInputOf(graph);
+  EXPECT_EQ(input.nodes[0].position_priors_to_anchor, 3);
+  const GaugeChoice choice = ChooseGauge(input);
+  EXPECT_EQ(choice.hold, (std::vector<GaugeHold>{kRot, kNo}));
+  EXPECT_FALSE(choice.components.front().anchored);
+  EXPECT_EQ(choice.components.front().position_prior_vertices, 2);
 }
 
 }  // namespace

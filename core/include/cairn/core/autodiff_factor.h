@@ -66,18 +66,22 @@ class WeightedError {
 }  // namespace internal
 
 // The cost of one factor from its error functor: kErrorSize residuals, blocks of kBlockSizes
-// (the vertices' ambient sizes, in the factor's vertex order). `information` must be
-// kErrorSize x kErrorSize and positive definite (PoseGraph::AddFactor checks it).
+// (the vertices' ambient sizes, in the factor's vertex order). Null when `information` is not
+// kErrorSize x kErrorSize and positive definite (PoseGraph::AddFactor has checked a graph's).
 template <typename Error, int kErrorSize, int... kBlockSizes>
 std::unique_ptr<ceres::CostFunction> MakeAutoDiffCost(Error error, const Eigen::MatrixXd& information) {
+  if (information.rows() != kErrorSize || information.cols() != kErrorSize) return nullptr;
+  const Eigen::LLT<Eigen::Matrix<double, kErrorSize, kErrorSize>> llt(information);
+  if (llt.info() != Eigen::Success) return nullptr;
   using Weighted = internal::WeightedError<Error, kErrorSize>;
   return std::make_unique<ceres::AutoDiffCostFunction<Weighted, kErrorSize, kBlockSizes...>>(
-      new Weighted(std::move(error), SquareRootInformation<kErrorSize>(information)));
+      new Weighted(std::move(error), llt.matrixU()));
 }
 
 // A complete FactorType whose error functor `make_error` builds from each factor (usually from its
 // measurement). name, tag, vertex_kinds and measurement_size as in FactorType; error_size is
-// kErrorSize. Set further members (is_absolute, predict_forward, parse/write, ...) on the result
+// kErrorSize; vertex_kinds must have one kind per block, of that block's ambient size (checked
+// when the cost is built: GraphProblem's shape check). Set further members (is_absolute, predict_forward, parse/write, ...) on the result
 // before registering it.
 template <typename Error, int kErrorSize, int... kBlockSizes>
 FactorType AutoDiffFactorType(std::string name, std::string tag, std::vector<VertexKind> vertex_kinds,

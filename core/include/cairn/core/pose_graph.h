@@ -30,7 +30,8 @@ class PoseGraph {
   Status AddFactor(Factor factor);
   // The checks AddFactor applies, without adding anything: the one validation of a factor, for
   // files, code and candidate edges alike. On success `factor` is as AddFactor would store it
-  // (measurement normalized by its type, information symmetric).
+  // (measurement normalized by its type, information symmetric); on failure it may be partly
+  // normalized.
   Status CheckFactor(Factor* factor) const;
   // Sets the robust kernel of factors()[factor_index] (the only part of a factor that changes).
   Status SetRobustKernel(size_t factor_index, const RobustKernel& kernel);

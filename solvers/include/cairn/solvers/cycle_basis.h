@@ -60,7 +60,7 @@ enum class CycleBasisKind {
   // never longer than its fundamental one. Closing them closes every fundamental loop too: by
   // induction in that order, each loop's extra steps are tree paths and loops already closed.
   // One BFS per loop, over the vertices nearer to its far end than its length: worst case
-  // O(L E), in practice small balls (w10000: 54,312 loops in 0.06 s).
+  // O(L E), in practice small balls (docs/benchmarks.md, "Cycle bases").
   kShortCycles,
 };
 

@@ -8,6 +8,7 @@
 #include "cairn/solvers/cycle_basis.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
+#include "cairn/solvers/solve_summary.h"
 #include "cairn/core/vertex.h"
 
 namespace cairn {
@@ -35,7 +36,7 @@ struct CycleSolverOptions {
   enum class Start { kMeasurements, kEstimates };
   Method method = Method::kLagrange;
   Start start = Start::kMeasurements;
-  // The loops to enforce (core/cycle_basis.h). Short cycles keep C H^-1 C^T sparse where loops
+  // The loops to enforce (cycle_basis.h). Short cycles keep C H^-1 C^T sparse where loops
   // are many: two loops are coupled only when they share an edge.
   CycleBasisKind basis = CycleBasisKind::kShortCycles;
   // Lagrange: globalize each Gauss-Newton step with a backtracking line search on the l1 exact
@@ -60,8 +61,8 @@ struct CycleSolverOptions {
   // than this many d x d block products per iteration, i.e. when loops overlap so much that the
   // reduced system is dense: ~L^2/2 blocks for L loops sharing the edges near the BFS root.
   double max_reduced_products = 5e7;
-  // Lagrange: and when C H^-1 C^T stores more entries than this (its LDLT then costs minutes:
-  // city10000, 9.2e6 entries, takes ~30 s per iteration on 2 cores).
+  // Lagrange: and when C H^-1 C^T stores more entries than this (its LDLT then costs tens of
+  // seconds per iteration).
   double max_reduced_nonzeros = 1e7;
   Status Validate() const;
 };
@@ -69,33 +70,26 @@ struct CycleSolverOptions {
 Status ParseCycleMethod(const std::string& name, CycleSolverOptions::Method* method);  // lagrange|augmented_lagrangian
 const char* CycleMethodName(CycleSolverOptions::Method method);
 
-struct CycleSolverSummary {
-  int vertices = 0;
-  int edges = 0;           // relative-pose factors = edge variables
-  int components = 0;
+// SolveSummary's factors are the relative-pose factors (the edge variables), its chi2 the
+// vertex-space chi2 of the estimates before and after, its iterations Gauss-Newton iterations or
+// augmented-Lagrangian rounds. Its termination: CONVERGENCE, NO_CONVERGENCE, FAILURE (non-finite
+// step, or the line search found no decrease) or, Lagrange, STALLED: chi2 flat and the worst loop
+// error below stall_tolerance but above constraint_tolerance, not down by 10% for three
+// iterations (its round-off floor; max_loop_residual says where).
+struct CycleSolverSummary : SolveSummary {
+  int edges = 0;           // edge variables (= factors: every factor is a relative pose)
   int loops = 0;           // L = E - N + C
   int path_equations = 0;  // given ones plus one per FIX'd vertex that is not its component's root
-  long long loop_steps = 0;         // total length of the loops and paths
-  long long reduced_nonzeros = 0;   // Lagrange: stored entries of C H^-1 C^T (lower triangle)
-  int iterations = 0;               // Gauss-Newton iterations or augmented-Lagrangian rounds
-  int inner_iterations = 0;         // augmented Lagrangian: Ceres iterations in all rounds
-  int line_search_steps = 0;        // Lagrange: step halvings of the line search, all iterations
-  int second_order_corrections = 0; // Lagrange: accepted second-order corrected steps
-  int merit_evaluations = 0;        // Lagrange: trial points the line search evaluated (O(E + loop steps) each)
-  double line_search_seconds = 0.0; // Lagrange: in those evaluations (part of solve_seconds)
-  double initial_chi2 = 0.0;        // vertex-space chi2 of the graph's estimates before
-  double final_chi2 = 0.0;          // vertex-space chi2 after (g2o's convention)
-  double edge_chi2 = 0.0;           // the cycle-space objective: sum of edge prior chi2
-  double max_loop_residual = 0.0;   // max |entry| of every loop and path error at the end
-  double basis_seconds = 0.0;       // cycle basis
-  double solve_seconds = 0.0;
-  double total_seconds = 0.0;
-  bool converged = false;
-  // CONVERGENCE, NO_CONVERGENCE, FAILURE (non-finite step, or the line search found no
-  // decrease) or, Lagrange, STALLED: chi2 flat and the worst loop error below stall_tolerance
-  // but above constraint_tolerance, not down by 10% for three iterations (its round-off floor;
-  // max_loop_residual says where).
-  std::string termination;
+  long long loop_steps = 0;          // total length of the loops and paths
+  long long reduced_nonzeros = 0;    // Lagrange: stored entries of C H^-1 C^T (lower triangle)
+  int inner_iterations = 0;          // augmented Lagrangian: Ceres iterations in all rounds
+  int line_search_steps = 0;         // Lagrange: step halvings of the line search, all iterations
+  int second_order_corrections = 0;  // Lagrange: accepted second-order corrected steps
+  int merit_evaluations = 0;  // Lagrange: trial points the line search evaluated (O(E + loop steps) each)
+  double line_search_seconds = 0.0;  // Lagrange: in those evaluations (part of solve_seconds)
+  double edge_chi2 = 0.0;            // the cycle-space objective: sum of edge prior chi2
+  double max_loop_residual = 0.0;    // max |entry| of every loop and path error at the end
+  double basis_seconds = 0.0;        // cycle basis
 };
 
 // Optimizes `graph` in cycle space (Kelly & Unnikrishnan): one variable per relative-pose factor

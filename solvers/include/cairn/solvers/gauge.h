@@ -58,7 +58,8 @@ struct GaugeChoice {
   std::vector<Component> components;
 };
 
-// Applies the rule; O(nodes + links + absolutes).
+// Applies the rule; O(nodes + links + absolutes). Every index in `links` and `absolutes` must be a
+// node index (a caller's bug otherwise: CHECK-fails).
 GaugeChoice ChooseGauge(const GaugeInput& input);
 
 // The rule's input for a whole graph: every vertex, every factor of two or more vertices as a

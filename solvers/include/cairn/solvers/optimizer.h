@@ -6,6 +6,7 @@
 
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
+#include "cairn/solvers/solve_summary.h"
 
 namespace cairn {
 
@@ -56,10 +57,10 @@ struct IterationRecord {
   bool step_accepted = false;
 };
 
-struct OptimizerSummary {
-  int vertices = 0;
-  int factors = 0;
-  int components = 0;
+// SolveSummary's iterations are Ceres iterations, its termination Ceres' termination type
+// (CONVERGENCE, NO_CONVERGENCE, ...), converged is termination == CONVERGENCE, solve_seconds is
+// Ceres' Solve and total_seconds build + solve + write-back.
+struct OptimizerSummary : SolveSummary {
   // Vertices held constant to fix the gauge (one per component without absolute factors and
   // without a FIX'd vertex), plus the FIX'd ones.
   std::vector<VertexId> constant_vertices;
@@ -67,21 +68,12 @@ struct OptimizerSummary {
   // vertices to fix the rotation (FactorType::position_only): their rotation is held, their
   // position is free.
   std::vector<VertexId> rotation_constant_vertices;
-  // chi2 = sum over factors of e^T * information * e (g2o's convention, twice Ceres' cost),
-  // without robust kernels, so it compares across kernels.
-  double initial_chi2 = 0.0;
-  double final_chi2 = 0.0;
   // What was minimized: sum over factors of rho(e^T * information * e) with each factor's
   // robust kernel (robust_kernel.h); equal to chi2 when no factor has one.
   double initial_objective = 0.0;
   double final_objective = 0.0;
-  int iterations = 0;              // Ceres iterations, the initial evaluation not counted
-  double build_seconds = 0.0;      // problem construction
-  double solve_seconds = 0.0;      // Ceres Solve
-  double total_seconds = 0.0;      // build + solve + write-back
-  std::string termination;         // Ceres' termination type: CONVERGENCE, NO_CONVERGENCE, ...
-  bool converged = false;          // termination == CONVERGENCE
-  std::string ceres_report;        // Ceres' FullReport()
+  double build_seconds = 0.0;          // problem construction
+  std::string ceres_report;            // Ceres' FullReport()
   std::vector<IterationRecord> trace;  // objective and time after each iteration
 };
 
