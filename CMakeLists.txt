@@ -65,6 +65,11 @@ add_library(cairn::cairn ALIAS cairn)
 target_link_libraries(cairn INTERFACE ${CAIRN_MODULE_TARGETS})
 set_target_properties(cairn PROPERTIES EXPORT_NAME cairn)
 
+# What the executables share around main() (cli/, target cairn::cli): not a module of the
+# library, not installed.
+if(CAIRN_BUILD_EXAMPLES OR CAIRN_BUILD_BENCHMARKS)
+  add_subdirectory(cli)
+endif()
 if(CAIRN_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "cairn/cli/json_output.h"
+
 namespace cairn {
 namespace internal {
 
@@ -14,6 +16,18 @@ namespace internal {
 // and print as "-" and JSON null.
 struct BatchRow {
   static constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+
+  // One solver's (cairn's or the baseline's) result, its fastest solve.
+  struct Solver {
+    double initial_chi2 = kUnknown;  // at the file's estimates: the same for both solvers
+    double final_chi2 = kUnknown;
+    int iterations = -1;
+    double solve_seconds = kUnknown;
+    std::string termination;
+    // Time to first reach the worse of the two final chi2 (so a solver that converges further is
+    // not charged for the extra digits): "time to the common chi2".
+    double seconds_to_common = kUnknown;
+  };
 
   std::string dataset;  // file base name
   std::string path;
@@ -26,27 +40,15 @@ struct BatchRow {
   int skipped_lines = 0;               // lines of unknown tags (--skip_unknown_tags)
   bool vertices_from_factors = false;  // no VERTEX lines: initial guess from a spanning tree
 
-  double initial_chi2 = kUnknown;           // cairn's, at the file's estimates
-  double baseline_initial_chi2 = kUnknown;  // must equal initial_chi2 (same error, same poses)
-  double final_chi2 = kUnknown;
-  double baseline_final_chi2 = kUnknown;
-  int iterations = -1;
-  int baseline_iterations = -1;
-  double solve_seconds = kUnknown;
-  double baseline_solve_seconds = kUnknown;
-  std::string termination;
-  std::string baseline_termination;
-  // Time each solver took to first reach the worse of the two final chi2 (so a solver that
-  // converges further is not charged for the extra digits): "time to the common chi2".
+  Solver cairn, baseline;
   double common_chi2 = kUnknown;
-  double seconds_to_common = kUnknown;
-  double baseline_seconds_to_common = kUnknown;
   double peak_rss_mb = kUnknown;  // process peak so far (getrusage ru_maxrss), after this dataset
 
-  double Speedup() const { return baseline_solve_seconds / solve_seconds; }  // > 1: cairn faster
-  double SpeedupToCommon() const { return baseline_seconds_to_common / seconds_to_common; }
+  // > 1: cairn faster.
+  double Speedup() const { return baseline.solve_seconds / cairn.solve_seconds; }
+  double SpeedupToCommon() const { return baseline.seconds_to_common / cairn.seconds_to_common; }
   double FinalChi2RelativeDifference() const {
-    return Chi2RelativeDifference(final_chi2, baseline_final_chi2);
+    return Chi2RelativeDifference(cairn.final_chi2, baseline.final_chi2);
   }
 
   // |a - b| / max(|a|, |b|, 1). chi2 is dimensionless; below 1 (a near-perfect fit, e.g. a
@@ -58,8 +60,9 @@ struct BatchRow {
 std::string FormatTableHeader();
 std::string FormatTableRow(const BatchRow& row);
 
-// A JSON array with one object per row.
-std::string FormatJson(const std::vector<BatchRow>& rows);
+// The row as a JSON object, unknown values null (so consumers do not mistake -1 or NaN for a
+// measurement).
+void to_json(cli::Json& json, const BatchRow& row);
 
 }  // namespace internal
 }  // namespace cairn

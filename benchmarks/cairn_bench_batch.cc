@@ -22,13 +22,14 @@
 
 #include "benchmarks/batch_row.h"
 #include "benchmarks/ceres_baseline.h"
-#include "benchmarks/dataset_files.h"
-#include "benchmarks/peak_memory.h"
-#include "cairn/core/atomic_file.h"
+#include "cairn/cli/datasets.h"
+#include "cairn/cli/failure.h"
+#include "cairn/cli/json_output.h"
+#include "cairn/cli/peak_memory.h"
+#include "cairn/cli/startup.h"
 #include "cairn/core/graph_io.h"
-#include "cairn/toolkit/openmp_thread_limit.h"
-#include "cairn/solvers/optimizer.h"
 #include "cairn/factors/builtin_factors.h"
+#include "cairn/solvers/optimizer.h"
 
 namespace {
 
@@ -61,11 +62,6 @@ namespace {
 // Relative final-chi2 difference under which cairn and the baseline count as agreeing.
 constexpr double kAgreementTolerance = 1e-6;
 
-int BadFlags(const std::string& message) {
-  std::fprintf(stderr, "cairn_bench_batch: %s\n", message.c_str());
-  return 1;
-}
-
 void AppendError(const std::string& message, cairn::internal::BatchRow* row) {
   row->error += (row->error.empty() ? "" : "; ") + message;
 }
@@ -79,50 +75,50 @@ double SecondsToReach(const std::vector<cairn::IterationRecord>& trace, double t
   return std::numeric_limits<double>::infinity();
 }
 
-// The solvers' traces of one repetition.
-struct Traces {
-  std::vector<cairn::IterationRecord> cairn;
-  std::vector<cairn::IterationRecord> baseline;
-};
-
-void RunCairn(const cairn::PoseGraph& graph, const cairn::OptimizerOptions& options,
-              cairn::internal::BatchRow* row, Traces* traces) {
-  cairn::PoseGraph copy = graph;
-  cairn::OptimizerSummary summary;
-  const cairn::Status status = cairn::Optimize(&copy, options, &summary);
-  if (!status.ok() && summary.termination.empty()) {  // failed before solving
-    AppendError("cairn: " + status.message(), row);
-    return;
-  }
-  if (!status.ok()) AppendError("cairn: " + status.message(), row);
-  row->initial_chi2 = summary.initial_chi2;
-  row->final_chi2 = summary.final_chi2;
-  row->iterations = summary.iterations;
-  row->solve_seconds = std::min(row->solve_seconds, summary.solve_seconds);
-  traces->cairn = summary.trace;
-  row->termination = summary.termination;
+// Records one solve of `solver` ("cairn" or "baseline") in `result`, keeping the fastest one,
+// and its trace; a solve that failed before solving leaves only its error in `row`.
+template <typename Summary>
+void Record(const char* solver, const cairn::Status& status, const Summary& summary,
+            cairn::internal::BatchRow* row, cairn::internal::BatchRow::Solver* result,
+            std::vector<cairn::IterationRecord>* trace) {
+  if (!status.ok()) AppendError(std::string(solver) + ": " + status.message(), row);
+  if (!status.ok() && summary.termination.empty()) return;
+  result->initial_chi2 = summary.initial_chi2;
+  result->final_chi2 = summary.final_chi2;
+  result->iterations = summary.iterations;
+  result->solve_seconds = std::min(result->solve_seconds, summary.solve_seconds);
+  result->termination = summary.termination;
+  *trace = summary.trace;
 }
 
-void RunBaseline(const cairn::PoseGraph& graph,
-                 const cairn::internal::CeresBaselineOptions& options,
-                 cairn::internal::BatchRow* row, Traces* traces) {
-  cairn::internal::CeresBaselineSummary summary;
-  const cairn::Status status = cairn::internal::SolveCeresBaseline(graph, options, &summary);
-  if (!status.ok() && summary.termination.empty()) {
-    AppendError("baseline: " + status.message(), row);
-    return;
+// One repetition: both solvers from the file's estimates, cairn on a copy, `cairn_first` or not.
+void SolveBoth(const cairn::PoseGraph& graph, const cairn::OptimizerOptions& options,
+               const cairn::internal::CeresBaselineOptions& baseline_options, bool cairn_first,
+               cairn::internal::BatchRow* row) {
+  std::vector<cairn::IterationRecord> cairn_trace, baseline_trace;
+  for (int turn = 0; turn < 2; ++turn) {
+    if ((turn == 0) == cairn_first) {
+      cairn::PoseGraph copy = graph;
+      cairn::OptimizerSummary summary;
+      const cairn::Status status = cairn::Optimize(&copy, options, &summary);
+      Record("cairn", status, summary, row, &row->cairn, &cairn_trace);
+    } else {
+      cairn::internal::CeresBaselineSummary summary;
+      const cairn::Status status =
+          cairn::internal::SolveCeresBaseline(graph, baseline_options, &summary);
+      Record("baseline", status, summary, row, &row->baseline, &baseline_trace);
+    }
   }
-  if (!status.ok()) AppendError("baseline: " + status.message(), row);
-  row->baseline_initial_chi2 = summary.initial_chi2;
-  row->baseline_final_chi2 = summary.final_chi2;
-  row->baseline_iterations = summary.iterations;
-  row->baseline_solve_seconds = std::min(row->baseline_solve_seconds, summary.solve_seconds);
-  traces->baseline = summary.trace;
-  row->baseline_termination = summary.termination;
+  if (cairn_trace.empty() || baseline_trace.empty()) return;
+  row->common_chi2 = std::max(cairn_trace.back().chi2, baseline_trace.back().chi2);
+  row->cairn.seconds_to_common =
+      std::min(row->cairn.seconds_to_common, SecondsToReach(cairn_trace, row->common_chi2));
+  row->baseline.seconds_to_common =
+      std::min(row->baseline.seconds_to_common, SecondsToReach(baseline_trace, row->common_chi2));
 }
 
 cairn::internal::BatchRow RunDataset(
-    const cairn::internal::DatasetFile& dataset, const cairn::FactorRegistry& registry,
+    const cairn::cli::DatasetFile& dataset, const cairn::FactorRegistry& registry,
     const cairn::ReadOptions& read_options, const cairn::OptimizerOptions& options,
     const cairn::internal::CeresBaselineOptions& baseline_options) {
   cairn::internal::BatchRow row;
@@ -138,7 +134,7 @@ cairn::internal::BatchRow RunDataset(
       cairn::ReadGraph(dataset.path, cairn::GraphFormat::kAuto, read_options, &graph, &report);
   if (!status.ok()) {
     row.error = status.message();
-    row.peak_rss_mb = cairn::internal::PeakRssMegabytes();
+    row.peak_rss_mb = cairn::cli::PeakRssMegabytes();
     return row;
   }
   row.read_ok = true;
@@ -149,29 +145,18 @@ cairn::internal::BatchRow RunDataset(
   row.vertices_from_factors = report.vertices_from_factors;
   // Alternate which solver goes first, so neither always pays the process's warm-up (page
   // faults, thread start, CHOLMOD workspace), and keep each one's fastest solve.
-  const double infinity = std::numeric_limits<double>::infinity();
-  row.solve_seconds = row.baseline_solve_seconds = infinity;
-  row.seconds_to_common = row.baseline_seconds_to_common = infinity;
+  for (cairn::internal::BatchRow::Solver* solver : {&row.cairn, &row.baseline}) {
+    solver->solve_seconds = solver->seconds_to_common = std::numeric_limits<double>::infinity();
+  }
   for (int repetition = 0; repetition < FLAGS_repetitions; ++repetition) {
-    Traces traces;
-    if (repetition % 2 == 0) {
-      RunCairn(graph, options, &row, &traces);
-      RunBaseline(graph, baseline_options, &row, &traces);
-    } else {
-      RunBaseline(graph, baseline_options, &row, &traces);
-      RunCairn(graph, options, &row, &traces);
+    SolveBoth(graph, options, baseline_options, /*cairn_first=*/repetition % 2 == 0, &row);
+  }
+  for (cairn::internal::BatchRow::Solver* solver : {&row.cairn, &row.baseline}) {
+    for (double* seconds : {&solver->solve_seconds, &solver->seconds_to_common}) {
+      if (std::isinf(*seconds)) *seconds = cairn::internal::BatchRow::kUnknown;  // never measured
     }
-    if (traces.cairn.empty() || traces.baseline.empty()) continue;
-    row.common_chi2 = std::max(traces.cairn.back().chi2, traces.baseline.back().chi2);
-    row.seconds_to_common = std::min(row.seconds_to_common, SecondsToReach(traces.cairn, row.common_chi2));
-    row.baseline_seconds_to_common =
-        std::min(row.baseline_seconds_to_common, SecondsToReach(traces.baseline, row.common_chi2));
   }
-  for (double* seconds : {&row.solve_seconds, &row.baseline_solve_seconds, &row.seconds_to_common,
-                          &row.baseline_seconds_to_common}) {
-    if (std::isinf(*seconds)) *seconds = cairn::internal::BatchRow::kUnknown;  // never measured
-  }
-  row.peak_rss_mb = cairn::internal::PeakRssMegabytes();
+  row.peak_rss_mb = cairn::cli::PeakRssMegabytes();
   return row;
 }
 
@@ -181,23 +166,23 @@ void PrintAgreement(const std::vector<cairn::internal::BatchRow>& rows) {
   for (const cairn::internal::BatchRow& row : rows) {
     if (!row.read_ok) continue;
     ++compared;
-    const double initial_difference = cairn::internal::BatchRow::Chi2RelativeDifference(
-        row.initial_chi2, row.baseline_initial_chi2);
+    const cairn::internal::BatchRow::Solver& c = row.cairn;
+    const cairn::internal::BatchRow::Solver& b = row.baseline;
+    const double initial_difference =
+        cairn::internal::BatchRow::Chi2RelativeDifference(c.initial_chi2, b.initial_chi2);
     if (!(initial_difference <= 1e-9)) {
       std::printf(
           "note: %s: initial chi2 differs (cairn %.12g, baseline %.12g): not the same error\n",
-          row.dataset.c_str(), row.initial_chi2, row.baseline_initial_chi2);
+          row.dataset.c_str(), c.initial_chi2, b.initial_chi2);
     }
-    const bool both_converged =
-        row.termination == "CONVERGENCE" && row.baseline_termination == "CONVERGENCE";
+    const bool both_converged = c.termination == "CONVERGENCE" && b.termination == "CONVERGENCE";
     const double difference = row.FinalChi2RelativeDifference();
     if (!(difference <= kAgreementTolerance)) {
       std::printf("note: %s: final chi2 differs by %.2e relative (cairn %s, baseline %s)\n",
-                  row.dataset.c_str(), difference, row.termination.c_str(),
-                  row.baseline_termination.c_str());
+                  row.dataset.c_str(), difference, c.termination.c_str(), b.termination.c_str());
     } else if (!both_converged) {
       std::printf("note: %s: final chi2 agrees but termination is cairn %s, baseline %s\n",
-                  row.dataset.c_str(), row.termination.c_str(), row.baseline_termination.c_str());
+                  row.dataset.c_str(), c.termination.c_str(), b.termination.c_str());
     }
   }
   std::printf("compared %d dataset(s); agreement tolerance %.0e relative on final chi2\n", compared,
@@ -208,17 +193,12 @@ void PrintAgreement(const std::vector<cairn::internal::BatchRow>& rows) {
 
 int main(int argc, char** argv) {
   // As cairn's other executables: caps CHOLMOD's OpenMP team (both solvers use CHOLMOD).
-  cairn::ReexecWithOpenMpThreadLimit(argv);
-  gflags::SetUsageMessage(
+  cairn::cli::Start(
       "cairn vs. a plain Ceres baseline on pose-graph datasets:\n"
-      "  cairn_bench_batch --data_dir=DIR [--datasets=a,b] [--json=PATH] [--threads=N]");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
-
-  if (argc > 1) return BadFlags(std::string("unexpected argument '") + argv[1] + "'");
-  if (FLAGS_data_dir.empty()) return BadFlags("--data_dir is required");
-  if (FLAGS_repetitions < 1) return BadFlags("--repetitions must be >= 1");
+      "  cairn_bench_batch --data_dir=DIR [--datasets=a,b] [--json=PATH] [--threads=N]",
+      &argc, &argv, cairn::cli::OpenMp::kLimitThreads, {"data_dir"});
+  if (argc > 1) return cairn::cli::Fail(std::string("unexpected argument '") + argv[1] + "'");
+  if (FLAGS_repetitions < 1) return cairn::cli::Fail("--repetitions must be >= 1");
   cairn::OptimizerOptions options;
   options.max_iterations = FLAGS_max_iterations;
   options.num_threads = FLAGS_threads;
@@ -226,17 +206,16 @@ int main(int argc, char** argv) {
   if (status.ok())
     status = cairn::ParseSparseLibrary(FLAGS_sparse_library, &options.sparse_library);
   if (status.ok()) status = options.Validate();
-  if (!status.ok()) return BadFlags(status.message());
+  if (!status.ok()) return cairn::cli::Fail(status);
   cairn::internal::CeresBaselineOptions baseline_options;
   baseline_options.num_threads = FLAGS_threads;
   cairn::ReadOptions read_options;
   read_options.repair_information = FLAGS_repair_information;
   read_options.skip_unknown_tags = FLAGS_skip_unknown_tags;
 
-  std::vector<cairn::internal::DatasetFile> datasets;
-  status = cairn::internal::FindDatasets(
-      FLAGS_data_dir, cairn::internal::SplitDatasetNames(FLAGS_datasets), &datasets);
-  if (!status.ok()) return BadFlags("--data_dir: " + status.message());
+  std::vector<cairn::cli::DatasetFile> datasets;
+  status = cairn::cli::FindDatasets(FLAGS_data_dir, FLAGS_datasets, &datasets);
+  if (!status.ok()) return cairn::cli::Fail(status.WithPrefix("--data_dir"));
 
   cairn::FactorRegistry registry;
   status = cairn::RegisterBuiltinFactors(&registry);
@@ -244,8 +223,8 @@ int main(int argc, char** argv) {
 
   const char* omp_thread_limit = std::getenv("OMP_THREAD_LIMIT");
   std::printf(
-      "Ceres %s; cairn: %s, %s, max %d iterations; baseline: LM, SPARSE_NORMAL_CHOLESKY, "
-      "max %d iterations; %d thread(s); OMP_THREAD_LIMIT=%s\n",
+      "Ceres %s; cairn: %s, %s, max %d iterations; baseline: LM, SPARSE_NORMAL_CHOLESKY, max %d "
+      "iterations; %d thread(s); OMP_THREAD_LIMIT=%s\n",
       CERES_VERSION_STRING, cairn::AlgorithmName(options.algorithm),
       cairn::SparseLibraryName(options.sparse_library), options.max_iterations,
       baseline_options.max_num_iterations, options.num_threads,
@@ -253,7 +232,7 @@ int main(int argc, char** argv) {
   std::printf("%s\n", cairn::internal::FormatTableHeader().c_str());
   std::fflush(stdout);
   std::vector<cairn::internal::BatchRow> rows;
-  for (const cairn::internal::DatasetFile& dataset : datasets) {
+  for (const cairn::cli::DatasetFile& dataset : datasets) {
     rows.push_back(RunDataset(dataset, registry, read_options, options, baseline_options));
     std::printf("%s\n", cairn::internal::FormatTableRow(rows.back()).c_str());
     std::fflush(stdout);
@@ -262,8 +241,7 @@ int main(int argc, char** argv) {
   PrintAgreement(rows);
 
   if (!FLAGS_json.empty()) {
-    status = cairn::WriteFileAtomically(FLAGS_json, cairn::internal::FormatJson(rows));
-    if (!status.ok()) return BadFlags("--json: " + status.message());
+    cairn::cli::ExitIfError(cairn::cli::WriteJson(FLAGS_json, rows).WithPrefix("--json"));
     std::printf("wrote %s\n", FLAGS_json.c_str());
   }
   return 0;

@@ -14,7 +14,6 @@
 //   cairn_bench_consistency --data_dir=../shared/datasets
 //       --datasets=intel,w10000,parking-garage,sphere_mednoise --json=consistency.json
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -22,30 +21,37 @@
 #include <vector>
 
 #include <gflags/gflags.h>
-#include <glog/logging.h>
 
-#include "benchmarks/dataset_files.h"
-#include "benchmarks/peak_memory.h"
-#include "cairn/core/atomic_file.h"
-#include "cairn/core/graph_io.h"
-#include "cairn/toolkit/json_writer.h"
-#include "cairn/toolkit/openmp_thread_limit.h"
-#include "cairn/solvers/optimizer.h"
+#include "cairn/cli/datasets.h"
+#include "cairn/cli/failure.h"
+#include "cairn/cli/json_output.h"
+#include "cairn/cli/list_flags.h"
+#include "cairn/cli/markdown_table.h"
+#include "cairn/cli/peak_memory.h"
+#include "cairn/cli/startup.h"
+#include "cairn/cli/timers.h"
 #include "cairn/factors/builtin_factors.h"
 #include "cairn/hierarchy/hierarchy.h"
 #include "cairn/hierarchy/hierarchy_options.h"
+#include "cairn/solvers/optimizer.h"
 
 DEFINE_string(data_dir, "", "directory of the datasets; required");
-DEFINE_string(datasets, "intel,w10000,parking-garage,sphere_mednoise", "comma-separated base names");
+DEFINE_string(datasets, "intel,w10000,parking-garage,sphere_mednoise",
+              "comma-separated base names");
 DEFINE_int32(levels, cairn::HierarchyOptions().levels, "hierarchy levels including level 0");
-DEFINE_int32(samples, cairn::HierarchyOptions().consistency_samples, "Monte Carlo samples per node");
+DEFINE_int32(samples, cairn::HierarchyOptions().consistency_samples,
+             "Monte Carlo samples per node");
 DEFINE_string(json, "", "write the rows as a JSON array to this path");
 DEFINE_int32(build_rounds, cairn::HierarchyOptions().build_rounds, "PoseHierarchy::Build rounds");
-DEFINE_bool(final_pass, true, "also measure after the final level-0 pass (PoseHierarchy::OptimizeLevel0)");
-DEFINE_bool(summarize_optimum, cairn::HierarchyOptions().final_pass_summarizes_optimum,
-            "the final pass linearizes coarse factors at the optimum (false: HOG-Man's union iterations)");
+DEFINE_bool(final_pass, true,
+            "also measure after the final level-0 pass (PoseHierarchy::OptimizeLevel0)");
+DEFINE_bool(
+    summarize_optimum, cairn::HierarchyOptions().final_pass_summarizes_optimum,
+    "the final pass linearizes coarse factors at the optimum (false: HOG-Man's union iterations)");
 
 namespace {
+
+using cairn::cli::Json;
 
 // HOG-Man's Table I: mass of the full marginal outside the coarse 3-sigma ellipse / of the coarse
 // ellipse outside the full one, percent.
@@ -73,37 +79,33 @@ struct Row {
   double full_chi2 = 0, coarse_chi2_at_estimate = 0, coarse_chi2 = 0, seconds = 0;
 };
 
-cairn::Status ReportLevels(const std::string& name, const char* stage, const cairn::PoseHierarchy& hierarchy,
-                           std::vector<Row>* rows);
-
-cairn::Status RunDataset(const cairn::internal::DatasetFile& file, const cairn::FactorRegistry& registry,
-                         std::vector<Row>* rows) {
-  cairn::PoseGraph graph(&registry);
-  CAIRN_RETURN_IF_ERROR(cairn::ReadGraph(file.path, cairn::GraphFormat::kAuto, cairn::ReadOptions(), &graph, nullptr));
-  if (graph.vertices().empty()) return cairn::Status::InvalidArgument("no vertices");
-  cairn::HierarchyOptions options;
-  options.levels = FLAGS_levels;
-  options.consistency_samples = FLAGS_samples;
-  options.final_pass_summarizes_optimum = FLAGS_summarize_optimum;
-  options.build_rounds = FLAGS_build_rounds;
-  CAIRN_RETURN_IF_ERROR(options.Validate());
-  std::unique_ptr<cairn::PoseHierarchy> hierarchy;
-  CAIRN_RETURN_IF_ERROR(cairn::PoseHierarchy::Create(options, graph.vertices().front().kind, &registry, &hierarchy));
-  cairn::HierarchyStepStats stats;
-  CAIRN_RETURN_IF_ERROR(hierarchy->Build(graph, &stats));
-  std::printf("%s: Build %.2f s (%d rounds)\n", file.name.c_str(), stats.seconds, options.build_rounds);
-  CAIRN_RETURN_IF_ERROR(ReportLevels(file.name, "build", *hierarchy, rows));
-  if (!FLAGS_final_pass) return cairn::Status::Ok();
-  CAIRN_RETURN_IF_ERROR(hierarchy->OptimizeLevel0(cairn::OptimizerOptions(), nullptr));
-  return ReportLevels(file.name, "final", *hierarchy, rows);
+void to_json(Json& json, const Row& row) {
+  json = {{"dataset", row.dataset},
+          {"stage", row.stage},
+          {"level", row.level},
+          {"nodes", row.nodes},
+          {"compared_nodes", row.entries},
+          {"full_mass_outside_coarse", row.full_outside_coarse},
+          {"coarse_volume_outside_full", row.coarse_outside_full},
+          {"max_full_mass_outside_coarse", row.max_full_outside_coarse},
+          {"full_chi2", row.full_chi2},
+          {"coarse_chi2_at_estimate", row.coarse_chi2_at_estimate},
+          {"coarse_chi2", row.coarse_chi2},
+          {"seconds", row.seconds}};
+  const auto paper = PaperTable().find(row.dataset);
+  if (paper != PaperTable().end()) {
+    json["paper_full_mass_outside_coarse"] = paper->second.full_outside_coarse / 100;
+    json["paper_coarse_volume_outside_full"] = paper->second.coarse_outside_full / 100;
+  }
 }
 
-cairn::Status ReportLevels(const std::string& name, const char* stage, const cairn::PoseHierarchy& hierarchy,
-                           std::vector<Row>* rows) {
+cairn::Status ReportLevels(const std::string& name, const char* stage,
+                           const cairn::PoseHierarchy& hierarchy, std::vector<Row>* rows) {
   for (int level = 1; level < hierarchy.num_levels(); ++level) {
-    const auto start = std::chrono::steady_clock::now();
+    const cairn::cli::WallTimer timer;
     cairn::ConsistencyReport report;
-    CAIRN_RETURN_IF_ERROR(hierarchy.ComputeConsistencyReport(level, cairn::OptimizerOptions(), &report));
+    CAIRN_RETURN_IF_ERROR(
+        hierarchy.ComputeConsistencyReport(level, cairn::OptimizerOptions(), &report));
     Row row;
     row.dataset = name;
     row.stage = stage;
@@ -113,90 +115,71 @@ cairn::Status ReportLevels(const std::string& name, const char* stage, const cai
     row.full_outside_coarse = report.mean_full_mass_outside_coarse;
     row.coarse_outside_full = report.mean_coarse_volume_outside_full;
     for (const cairn::ConsistencyEntry& entry : report.entries) {
-      row.max_full_outside_coarse = std::max(row.max_full_outside_coarse, entry.full_mass_outside_coarse);
+      row.max_full_outside_coarse =
+          std::max(row.max_full_outside_coarse, entry.full_mass_outside_coarse);
     }
     row.full_chi2 = report.full_chi2;
     row.coarse_chi2_at_estimate = report.coarse_chi2_at_estimate;
     row.coarse_chi2 = report.coarse_chi2;
-    row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    row.seconds = timer.Seconds();
     const auto paper = PaperTable().find(name);
     char paper_text[96] = "-";
     if (paper != PaperTable().end()) {
-      std::snprintf(paper_text, sizeof(paper_text), "%.2f%% / %.2f%% (%s)", paper->second.full_outside_coarse,
-                    paper->second.coarse_outside_full, paper->second.name);
+      std::snprintf(paper_text, sizeof(paper_text), "%.2f%% / %.2f%% (%s)",
+                    paper->second.full_outside_coarse, paper->second.coarse_outside_full,
+                    paper->second.name);
     }
-    std::printf("| %s | %s | %d | %d | %.10g | %.6g -> %.6g | %.2f%% | %.2f%% | %.2f%% | %s | %.1f |\n",
-                row.dataset.c_str(), stage, level, row.nodes, row.full_chi2, row.coarse_chi2_at_estimate,
-                row.coarse_chi2, 100 * row.full_outside_coarse,
-                100 * row.coarse_outside_full, 100 * row.max_full_outside_coarse, paper_text, row.seconds);
+    std::printf(
+        "| %s | %s | %d | %d | %.10g | %.6g -> %.6g | %.2f%% | %.2f%% | %.2f%% | %s | %.1f |\n",
+        row.dataset.c_str(), stage, level, row.nodes, row.full_chi2, row.coarse_chi2_at_estimate,
+        row.coarse_chi2, 100 * row.full_outside_coarse, 100 * row.coarse_outside_full,
+        100 * row.max_full_outside_coarse, paper_text, row.seconds);
     std::fflush(stdout);
     rows->push_back(row);
   }
   return cairn::Status::Ok();
 }
 
-std::string RowsAsJson(const std::vector<Row>& rows) {
-  std::string out = "[\n";
-  for (size_t i = 0; i < rows.size(); ++i) {
-    const Row& row = rows[i];
-    cairn::JsonObject json;
-    json.Add("dataset", row.dataset)
-        .Add("stage", row.stage)
-        .Add("level", row.level)
-        .Add("nodes", row.nodes)
-        .Add("compared_nodes", row.entries)
-        .Add("full_mass_outside_coarse", row.full_outside_coarse)
-        .Add("coarse_volume_outside_full", row.coarse_outside_full)
-        .Add("max_full_mass_outside_coarse", row.max_full_outside_coarse)
-        .Add("full_chi2", row.full_chi2)
-        .Add("coarse_chi2_at_estimate", row.coarse_chi2_at_estimate)
-        .Add("coarse_chi2", row.coarse_chi2)
-        .Add("seconds", row.seconds);
-    const auto paper = PaperTable().find(row.dataset);
-    if (paper != PaperTable().end()) {
-      json.Add("paper_full_mass_outside_coarse", paper->second.full_outside_coarse / 100)
-          .Add("paper_coarse_volume_outside_full", paper->second.coarse_outside_full / 100);
-    }
-    out += "  " + json.ToString() + (i + 1 < rows.size() ? ",\n" : "\n");
-  }
-  return out + "]\n";
+cairn::Status RunDataset(const std::string& name, const cairn::PoseGraph& graph,
+                         std::vector<Row>* rows) {
+  if (graph.vertices().empty()) return cairn::Status::InvalidArgument("no vertices");
+  cairn::HierarchyOptions options;
+  options.levels = FLAGS_levels;
+  options.consistency_samples = FLAGS_samples;
+  options.final_pass_summarizes_optimum = FLAGS_summarize_optimum;
+  options.build_rounds = FLAGS_build_rounds;
+  CAIRN_RETURN_IF_ERROR(options.Validate());
+  std::unique_ptr<cairn::PoseHierarchy> hierarchy;
+  CAIRN_RETURN_IF_ERROR(cairn::PoseHierarchy::Create(options, graph.vertices().front().kind,
+                                                     &graph.registry(), &hierarchy));
+  cairn::HierarchyStepStats stats;
+  CAIRN_RETURN_IF_ERROR(hierarchy->Build(graph, &stats));
+  std::printf("%s: Build %.2f s (%d rounds)\n", name.c_str(), stats.seconds, options.build_rounds);
+  CAIRN_RETURN_IF_ERROR(ReportLevels(name, "build", *hierarchy, rows));
+  if (!FLAGS_final_pass) return cairn::Status::Ok();
+  CAIRN_RETURN_IF_ERROR(hierarchy->OptimizeLevel0(cairn::OptimizerOptions(), nullptr));
+  return ReportLevels(name, "final", *hierarchy, rows);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  cairn::ReexecWithOpenMpThreadLimit(argv);
-  gflags::SetUsageMessage("coarse vs full marginals (HOG-Man Table I): cairn_bench_consistency --data_dir=DIR");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
-
-  const auto fail = [](const cairn::Status& status) {
-    std::fprintf(stderr, "cairn_bench_consistency: %s\n", status.message().c_str());
-    return 1;
-  };
-  if (FLAGS_data_dir.empty()) return fail(cairn::Status::InvalidArgument("--data_dir is required"));
+  cairn::cli::Start(
+      "coarse vs full marginals (HOG-Man Table I): cairn_bench_consistency --data_dir=DIR", &argc,
+      &argv, cairn::cli::OpenMp::kLimitThreads, {"data_dir"});
   cairn::FactorRegistry registry;
-  cairn::Status status = cairn::RegisterBuiltinFactors(&registry);
-  std::vector<cairn::internal::DatasetFile> files;
-  if (status.ok()) {
-    status = cairn::internal::FindDatasets(FLAGS_data_dir, cairn::internal::SplitDatasetNames(FLAGS_datasets), &files);
-  }
-  if (!status.ok()) return fail(status);
-  std::printf("| dataset | stage | level | nodes | full chi2 | coarse chi2 (estimate -> optimum) | full marginal outside coarse "
-              "3-sigma (mean) | coarse 3-sigma outside full (mean) | full outside coarse (max node) | paper Table I "
-              "| s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  cairn::cli::ExitIfError(cairn::RegisterBuiltinFactors(&registry));
+  cairn::cli::PrintMarkdownHeader(
+      {"dataset", "stage", "level", "nodes", "full chi2", "coarse chi2 (estimate -> optimum)",
+       "full marginal outside coarse 3-sigma (mean)", "coarse 3-sigma outside full (mean)",
+       "full outside coarse (max node)", "paper Table I", "s"});
   std::vector<Row> rows;
-  for (const auto& file : files) {
-    if (file.path.empty()) return fail(cairn::Status::NotFound(file.name + ": no such dataset in " + FLAGS_data_dir));
-    status = RunDataset(file, registry, &rows);
-    if (!status.ok()) return fail(status.WithPrefix(file.name));
-  }
-  std::printf("peak RSS %.1f MB\n", cairn::internal::PeakRssMegabytes());
-  if (!FLAGS_json.empty()) {
-    status = cairn::WriteFileAtomically(FLAGS_json, RowsAsJson(rows));
-    if (!status.ok()) return fail(status);
-  }
+  cairn::cli::ExitIfError(cairn::cli::ForEachDataset(
+      FLAGS_data_dir, FLAGS_datasets, registry,
+      [&](const cairn::cli::DatasetFile& file, const cairn::PoseGraph& graph) {
+        return RunDataset(file.name, graph, &rows);
+      }));
+  std::printf("peak RSS %.1f MB\n", cairn::cli::PeakRssMegabytes());
+  cairn::cli::ExitIfError(cairn::cli::WriteJson(FLAGS_json, rows));
   return 0;
 }

@@ -14,61 +14,68 @@
 //
 //   cairn_bench_cycle --data_dir=../shared/datasets --json=cycle.json
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gflags/gflags.h>
-#include <glog/logging.h>
 
-#include "benchmarks/dataset_files.h"
-#include "benchmarks/peak_memory.h"
-#include "cairn/core/atomic_file.h"
-#include "cairn/solvers/chordal_initialization.h"
-#include "cairn/core/graph_io.h"
-#include "cairn/toolkit/json_writer.h"
-#include "cairn/toolkit/openmp_thread_limit.h"
-#include "cairn/solvers/optimizer.h"
+#include "cairn/cli/datasets.h"
+#include "cairn/cli/failure.h"
+#include "cairn/cli/json_output.h"
+#include "cairn/cli/list_flags.h"
+#include "cairn/cli/markdown_table.h"
+#include "cairn/cli/peak_memory.h"
+#include "cairn/cli/startup.h"
+#include "cairn/cli/timers.h"
 #include "cairn/core/pose.h"
-#include "cairn/toolkit/simulation.h"
 #include "cairn/factors/builtin_factors.h"
+#include "cairn/solvers/chordal_initialization.h"
 #include "cairn/solvers/cycle_space_solver.h"
+#include "cairn/solvers/optimizer.h"
+#include "cairn/toolkit/simulation.h"
 
 DEFINE_string(data_dir, "", "directory of the datasets; empty: simulated graphs only");
 DEFINE_string(datasets, "MIT,parking-garage,sphere2500,city10000",
               "comma-separated base names; 'all' for every graph file in --data_dir");
 DEFINE_string(methods, "lagrange,augmented_lagrangian", "cycle-space methods to run");
-DEFINE_string(bases, "short", "cycle bases to run each method with: short, fundamental (comma-separated)");
-DEFINE_bool(simulated, true, "also the simulated corridor (1000 poses, 5 loops) and grocery (10000 poses, 20 loops)");
-DEFINE_string(scaling, "10000,30000,100000,300000,1000000", "scaling series: corridor pose counts (empty: none)");
+DEFINE_string(bases, "short",
+              "cycle bases to run each method with: short, fundamental (comma-separated)");
+DEFINE_bool(
+    simulated, true,
+    "also the simulated corridor (1000 poses, 5 loops) and grocery (10000 poses, 20 loops)");
+DEFINE_string(scaling, "10000,30000,100000,300000,1000000",
+              "scaling series: corridor pose counts (empty: none)");
 DEFINE_int32(scaling_loops, 20, "random loop closures of every scaling graph");
-DEFINE_double(scaling_rotation_sigma, 0.00005,
-              "scaling graphs' rotation noise (rad per axis): small enough that the 70,000-step loops of the "
-              "1M-pose graph converge (at 0.0002 it stalls at loop errors ~0.2)");
+DEFINE_double(
+    scaling_rotation_sigma, 0.00005,
+    "scaling graphs' rotation noise (rad per axis): small enough that the 70,000-step loops of the "
+    "1M-pose graph converge (at 0.0002 it stalls at loop errors ~0.2)");
 DEFINE_bool(scaling_vertex, true, "also time the vertex-space solver on the scaling graphs");
-DEFINE_int64(scaling_vertex_max_poses, 200000,
-             "scaling graphs above this many poses run cycle space only (vertex space took > 12 min at 1M)");
+DEFINE_int64(
+    scaling_vertex_max_poses, 200000,
+    "scaling graphs above this many poses run cycle space only (vertex space took > 12 min at 1M)");
 DEFINE_string(scaling_methods, "lagrange", "cycle-space methods of the scaling series");
 DEFINE_int32(max_iterations, 100, "iterations of either solver");
 DEFINE_int32(repetitions, 3,
-             "solves of each solver on graphs whose first solve took under --repeat_below_seconds; the fastest "
-             "counts (small graphs take milliseconds, where one run is mostly noise)");
+             "solves of each solver on graphs whose first solve took under --repeat_below_seconds; "
+             "the fastest counts (small graphs take milliseconds, where one run is mostly noise)");
 DEFINE_double(repeat_below_seconds, 1.0, "see --repetitions");
 DEFINE_string(json, "", "write the rows as a JSON array to this path");
 DEFINE_double(sim_rotation_sigma, 0.002,
-              "simulated graphs' rotation noise (rad per axis); scan-matched odometry like the paper's ladar. "
-              "At the simulator's default 0.01 the heading drifts ~1 rad over 10,000 poses and neither solver "
-              "converges from its start on the 20-loop corridor");
+              "simulated graphs' rotation noise (rad per axis); scan-matched odometry like the "
+              "paper's ladar. At the simulator's default 0.01 the heading drifts ~1 rad over "
+              "10,000 poses and neither solver converges from its start on the 20-loop corridor");
 DEFINE_double(sim_translation_sigma, 0.02, "simulated graphs' translation noise (m per axis)");
-DEFINE_int32(al_max_loops, 100, "run the augmented Lagrangian only on graphs with at most this many loops");
+DEFINE_int32(al_max_loops, 100,
+             "run the augmented Lagrangian only on graphs with at most this many loops");
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+using cairn::cli::Json;
+using cairn::cli::SplitList;
 
 struct Row {
   std::string name, method, basis, series;
@@ -88,13 +95,36 @@ struct Row {
   std::string note;  // why cycle space did not run (a FailedPrecondition's message)
 };
 
-std::vector<std::string> Split(const std::string& list) {
-  std::vector<std::string> items;
-  std::stringstream stream(list);
-  for (std::string item; std::getline(stream, item, ',');) {
-    if (!item.empty()) items.push_back(item);
-  }
-  return items;
+void to_json(Json& json, const Row& r) {
+  json = {{"graph", r.name},
+          {"series", r.series},
+          {"method", r.method},
+          {"basis", r.basis},
+          {"vertices", r.vertices},
+          {"edges", r.edges},
+          {"loops", r.loops},
+          {"loop_steps", r.loop_steps},
+          {"reduced_nonzeros", r.reduced_nonzeros},
+          {"vertex_run", r.vertex_run},
+          {"chordal_seconds", r.chordal_seconds},
+          {"vertex_seconds", r.vertex_seconds},
+          {"vertex_iterations", r.vertex_iterations},
+          {"vertex_converged", r.vertex_converged},
+          {"vertex_chi2", r.vertex_chi2},
+          {"cycle_seconds", r.cycle_seconds},
+          {"cycle_iterations", r.cycle_iterations},
+          {"cycle_merit_evaluations", r.merit_evaluations},
+          {"cycle_solve_seconds", r.cycle_solve_seconds},
+          {"cycle_basis_seconds", r.basis_seconds},
+          {"cycle_line_search_seconds", r.line_search_seconds},
+          {"cycle_inner_iterations", r.inner_iterations},
+          {"cycle_converged", r.cycle_converged},
+          {"cycle_termination", r.cycle_termination},
+          {"cycle_chi2", r.cycle_chi2},
+          {"max_loop_residual", r.max_loop_residual},
+          {"relative_chi2_difference", r.relative_chi2},
+          {"max_pose_difference", r.max_pose_difference},
+          {"note", r.note}};
 }
 
 double MaxPoseDifference(const cairn::PoseGraph& a, const cairn::PoseGraph& b) {
@@ -103,7 +133,8 @@ double MaxPoseDifference(const cairn::PoseGraph& a, const cairn::PoseGraph& b) {
     const double* x = a.vertices()[i].estimate.data();
     const double* y = b.vertices()[i].estimate.data();
     if (a.vertices()[i].kind == cairn::VertexKind::kSE2) {
-      worst = std::max({worst, std::abs(x[0] - y[0]), std::abs(x[1] - y[1]), std::abs(cairn::WrapAngle(x[2] - y[2]))});
+      worst = std::max({worst, std::abs(x[0] - y[0]), std::abs(x[1] - y[1]),
+                        std::abs(cairn::WrapAngle(x[2] - y[2]))});
     } else {
       const cairn::SE3 d = cairn::SE3::FromArray(x).Between(cairn::SE3::FromArray(y));
       worst = std::max({worst, d.t.cwiseAbs().maxCoeff(), Eigen::AngleAxisd(d.q).angle()});
@@ -114,9 +145,9 @@ double MaxPoseDifference(const cairn::PoseGraph& a, const cairn::PoseGraph& b) {
 
 cairn::Status RunVertex(const cairn::PoseGraph& input, Row* row, cairn::PoseGraph* result) {
   *result = input;
-  const Clock::time_point start = Clock::now();
+  const cairn::cli::WallTimer timer;
   CAIRN_RETURN_IF_ERROR(cairn::InitializeChordal(result));
-  row->chordal_seconds = Since(start);
+  row->chordal_seconds = timer.Seconds();
   cairn::OptimizerOptions options;
   options.max_iterations = FLAGS_max_iterations;
   options.function_tolerance = 1e-13;
@@ -132,8 +163,8 @@ cairn::Status RunVertex(const cairn::PoseGraph& input, Row* row, cairn::PoseGrap
   return cairn::Status::Ok();
 }
 
-cairn::Status RunCycle(const cairn::PoseGraph& input, const std::string& method, const std::string& basis, Row* row,
-                       cairn::PoseGraph* result) {
+cairn::Status RunCycle(const cairn::PoseGraph& input, const std::string& method,
+                       const std::string& basis, Row* row, cairn::PoseGraph* result) {
   *result = input;
   cairn::CycleSolverOptions options;
   CAIRN_RETURN_IF_ERROR(cairn::ParseCycleMethod(method, &options.method));
@@ -162,48 +193,57 @@ cairn::Status RunCycle(const cairn::PoseGraph& input, const std::string& method,
 }
 
 void PrintHeader() {
-  std::printf("| graph | method | basis | V | E | L | loop steps | nnz(C H^-1 C^T) | vertex it | vertex s (+chordal s) | "
-              "vertex chi2 | cycle it | cycle s | cycle chi2 | rel. chi2 diff | max pose diff | max loop err | "
-              "speed-up (vertex+chordal)/cycle |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  cairn::cli::PrintMarkdownHeader(
+      {"graph", "method", "basis", "V", "E", "L", "loop steps", "nnz(C H^-1 C^T)", "vertex it",
+       "vertex s (+chordal s)", "vertex chi2", "cycle it", "cycle s", "cycle chi2",
+       "rel. chi2 diff", "max pose diff", "max loop err", "speed-up (vertex+chordal)/cycle"});
 }
 
 void PrintRow(const Row& r) {
   char vertex[96] = "-", ratio[32] = "-";
   if (r.vertex_run) {
     std::snprintf(vertex, sizeof(vertex), "%d%s | %.3f (+%.3f) | %.10g", r.vertex_iterations,
-                  r.vertex_converged ? "" : " (not conv.)", r.vertex_seconds, r.chordal_seconds, r.vertex_chi2);
-    std::snprintf(ratio, sizeof(ratio), "%.1fx", (r.vertex_seconds + r.chordal_seconds) / r.cycle_seconds);
+                  r.vertex_converged ? "" : " (not conv.)", r.vertex_seconds, r.chordal_seconds,
+                  r.vertex_chi2);
+    std::snprintf(ratio, sizeof(ratio), "%.1fx",
+                  (r.vertex_seconds + r.chordal_seconds) / r.cycle_seconds);
   } else {
     std::snprintf(vertex, sizeof(vertex), "- | - | -");
   }
   char iterations[64];
   if (r.inner_iterations > 0) {
-    std::snprintf(iterations, sizeof(iterations), "%d (%d Ceres)", r.cycle_iterations, r.inner_iterations);
+    std::snprintf(iterations, sizeof(iterations), "%d (%d Ceres)", r.cycle_iterations,
+                  r.inner_iterations);
   } else {
     std::snprintf(iterations, sizeof(iterations), "%d", r.cycle_iterations);
   }
-  std::printf("| %s | %s | %s | %d | %d | %d | %lld | %lld | %s | %s%s | %.3f | %.10g | %.1e | %.1e | %.1e | %s |\n",
-              r.name.c_str(), r.method.c_str(), r.basis.c_str(), r.vertices, r.edges, r.loops, r.loop_steps, r.reduced_nonzeros,
-              vertex, iterations, r.cycle_converged ? "" : (" (" + r.cycle_termination + ")").c_str(), r.cycle_seconds, r.cycle_chi2,
-              r.vertex_run ? r.relative_chi2 : NAN, r.vertex_run ? r.max_pose_difference : NAN, r.max_loop_residual,
-              ratio);
+  std::printf(
+      "| %s | %s | %s | %d | %d | %d | %lld | %lld | %s | %s%s | %.3f | %.10g | %.1e | %.1e | %.1e "
+      "| %s |\n",
+      r.name.c_str(), r.method.c_str(), r.basis.c_str(), r.vertices, r.edges, r.loops, r.loop_steps,
+      r.reduced_nonzeros, vertex, iterations,
+      r.cycle_converged ? "" : (" (" + r.cycle_termination + ")").c_str(), r.cycle_seconds,
+      r.cycle_chi2, r.vertex_run ? r.relative_chi2 : NAN,
+      r.vertex_run ? r.max_pose_difference : NAN, r.max_loop_residual, ratio);
   std::fflush(stdout);
 }
 
-cairn::Status RunGraph(const std::string& name, const std::string& series, const cairn::PoseGraph& graph,
-                       const std::vector<std::string>& methods, const std::vector<std::string>& bases, bool vertex,
-                       std::vector<Row>* rows) {
+cairn::Status RunGraph(const std::string& name, const std::string& series,
+                       const cairn::PoseGraph& graph, const std::vector<std::string>& methods,
+                       const std::vector<std::string>& bases, bool vertex, std::vector<Row>* rows) {
   cairn::PoseGraph vertex_result(&graph.registry());
   Row base;
   base.name = name;
   base.series = series;
   if (vertex) {
     CAIRN_RETURN_IF_ERROR(RunVertex(graph, &base, &vertex_result));
-    for (int r = 1; r < FLAGS_repetitions && base.vertex_seconds + base.chordal_seconds < FLAGS_repeat_below_seconds; ++r) {
+    for (int r = 1; r < FLAGS_repetitions &&
+                    base.vertex_seconds + base.chordal_seconds < FLAGS_repeat_below_seconds;
+         ++r) {
       Row again = base;
       CAIRN_RETURN_IF_ERROR(RunVertex(graph, &again, &vertex_result));
-      if (again.vertex_seconds + again.chordal_seconds < base.vertex_seconds + base.chordal_seconds) base = again;
+      if (again.vertex_seconds + again.chordal_seconds < base.vertex_seconds + base.chordal_seconds)
+        base = again;
     }
   }
   for (const std::string& method : methods) {
@@ -217,15 +257,17 @@ cairn::Status RunGraph(const std::string& name, const std::string& series, const
       row.loops = row.edges - row.vertices + static_cast<int>(graph.ConnectedComponents().size());
       if (method == "augmented_lagrangian" && row.loops > FLAGS_al_max_loops) continue;
       cairn::Status status = RunCycle(graph, method, basis, &row, &cycle_result);
-      for (int r = 1; status.ok() && r < FLAGS_repetitions && row.cycle_seconds < FLAGS_repeat_below_seconds; ++r) {
+      for (int r = 1;
+           status.ok() && r < FLAGS_repetitions && row.cycle_seconds < FLAGS_repeat_below_seconds;
+           ++r) {
         Row again = row;
         status = RunCycle(graph, method, basis, &again, &cycle_result);
         if (status.ok() && again.cycle_seconds < row.cycle_seconds) row = again;
       }
       if (status.code() == cairn::Status::Code::kFailedPrecondition) {
         row.note = status.message();
-        std::printf("| %s | %s | %s | %d | %d | %d | not run: %s |\n", name.c_str(), method.c_str(), basis.c_str(),
-                    row.vertices, row.edges, row.loops, row.note.c_str());
+        std::printf("| %s | %s | %s | %d | %d | %d | not run: %s |\n", name.c_str(), method.c_str(),
+                    basis.c_str(), row.vertices, row.edges, row.loops, row.note.c_str());
         std::fflush(stdout);
         rows->push_back(row);
         continue;
@@ -242,7 +284,8 @@ cairn::Status RunGraph(const std::string& name, const std::string& series, const
   return cairn::Status::Ok();
 }
 
-cairn::Status Corridor(int64_t poses, int64_t loops, double rotation_sigma, cairn::PoseGraph* graph) {
+cairn::Status Corridor(int64_t poses, int64_t loops, double rotation_sigma,
+                       cairn::PoseGraph* graph) {
   cairn::SimulationOptions options;
   options.world = cairn::World::kCorridor;
   options.pose_count = poses;
@@ -250,45 +293,6 @@ cairn::Status Corridor(int64_t poses, int64_t loops, double rotation_sigma, cair
   options.rotation_sigma = rotation_sigma;
   options.translation_sigma = FLAGS_sim_translation_sigma;
   return cairn::Simulate(options, graph, nullptr);
-}
-
-std::string RowsAsJson(const std::vector<Row>& rows) {
-  std::string out = "[\n";
-  for (size_t i = 0; i < rows.size(); ++i) {
-    const Row& r = rows[i];
-    cairn::JsonObject json;
-    json.Add("graph", r.name)
-        .Add("series", r.series)
-        .Add("method", r.method)
-        .Add("basis", r.basis)
-        .Add("vertices", r.vertices)
-        .Add("edges", r.edges)
-        .Add("loops", r.loops)
-        .Add("loop_steps", static_cast<double>(r.loop_steps))
-        .Add("reduced_nonzeros", static_cast<double>(r.reduced_nonzeros))
-        .Add("vertex_run", r.vertex_run)
-        .Add("chordal_seconds", r.chordal_seconds)
-        .Add("vertex_seconds", r.vertex_seconds)
-        .Add("vertex_iterations", r.vertex_iterations)
-        .Add("vertex_converged", r.vertex_converged)
-        .Add("vertex_chi2", r.vertex_chi2)
-        .Add("cycle_seconds", r.cycle_seconds)
-        .Add("cycle_iterations", r.cycle_iterations)
-        .Add("cycle_merit_evaluations", r.merit_evaluations)
-        .Add("cycle_solve_seconds", r.cycle_solve_seconds)
-        .Add("cycle_basis_seconds", r.basis_seconds)
-        .Add("cycle_line_search_seconds", r.line_search_seconds)
-        .Add("cycle_inner_iterations", r.inner_iterations)
-        .Add("cycle_converged", r.cycle_converged)
-        .Add("cycle_termination", r.cycle_termination)
-        .Add("cycle_chi2", r.cycle_chi2)
-        .Add("max_loop_residual", r.max_loop_residual)
-        .Add("relative_chi2_difference", r.relative_chi2)
-        .Add("max_pose_difference", r.max_pose_difference)
-        .Add("note", r.note);
-    out += "  " + json.ToString() + (i + 1 < rows.size() ? ",\n" : "\n");
-  }
-  return out + "]\n";
 }
 
 // Least-squares slope of log(seconds) against log(edges).
@@ -308,56 +312,42 @@ double FittedExponent(const std::vector<double>& edges, const std::vector<double
 }  // namespace
 
 int main(int argc, char** argv) {
-  cairn::ReexecWithOpenMpThreadLimit(argv);
-  gflags::SetUsageMessage("cycle space vs vertex space: cairn_bench_cycle --data_dir=DIR");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
-  const auto fail = [](const cairn::Status& status) {
-    std::fprintf(stderr, "cairn_bench_cycle: %s\n", status.message().c_str());
-    return 1;
-  };
+  cairn::cli::Start("cycle space vs vertex space: cairn_bench_cycle --data_dir=DIR", &argc, &argv);
   cairn::FactorRegistry registry;
-  cairn::Status status = cairn::RegisterBuiltinFactors(&registry);
-  if (!status.ok()) return fail(status);
-  const std::vector<std::string> methods = Split(FLAGS_methods);
+  cairn::cli::ExitIfError(cairn::RegisterBuiltinFactors(&registry));
+  const std::vector<std::string> methods = SplitList(FLAGS_methods);
   cairn::CycleSolverOptions::Method parsed;
-  for (const std::string& method : Split(FLAGS_methods + "," + FLAGS_scaling_methods)) {
-    status = cairn::ParseCycleMethod(method, &parsed);
-    if (!status.ok()) return fail(status);
+  for (const std::string& method : SplitList(FLAGS_methods + "," + FLAGS_scaling_methods)) {
+    cairn::cli::ExitIfError(cairn::ParseCycleMethod(method, &parsed));
   }
-  const std::vector<std::string> bases = Split(FLAGS_bases);
-  if (bases.empty()) return fail(cairn::Status::InvalidArgument("--bases is empty"));
+  const std::vector<std::string> bases = SplitList(FLAGS_bases);
+  if (bases.empty()) return cairn::cli::Fail("--bases is empty");
   cairn::CycleBasisKind parsed_basis;
-  for (const std::string& basis : bases) {
-    status = cairn::ParseCycleBasisKind(basis, &parsed_basis);
-    if (!status.ok()) return fail(status);
-  }
+  for (const std::string& basis : bases)
+    cairn::cli::ExitIfError(cairn::ParseCycleBasisKind(basis, &parsed_basis));
+  std::vector<int64_t> scaling_poses;
+  cairn::cli::ExitIfError(cairn::cli::ParseIntegerList("scaling", FLAGS_scaling, &scaling_poses));
+  const std::vector<std::string> scaling_methods = SplitList(FLAGS_scaling_methods);
+  if (!scaling_poses.empty() && scaling_methods.empty())
+    return cairn::cli::Fail("--scaling_methods is empty");
   std::vector<Row> rows;
   PrintHeader();
   std::fflush(stdout);
   if (!FLAGS_data_dir.empty()) {
-    std::vector<cairn::internal::DatasetFile> files;
-    const std::vector<std::string> names =
-        FLAGS_datasets == "all" ? std::vector<std::string>{} : cairn::internal::SplitDatasetNames(FLAGS_datasets);
-    status = cairn::internal::FindDatasets(FLAGS_data_dir, names, &files);
-    if (!status.ok()) return fail(status);
-    for (const auto& file : files) {
-      if (file.path.empty()) return fail(cairn::Status::NotFound(file.name + ": no such dataset in " + FLAGS_data_dir));
-      cairn::PoseGraph graph(&registry);
-      cairn::ReadReport report;
-      status = cairn::ReadGraph(file.path, cairn::GraphFormat::kAuto, cairn::ReadOptions(), &graph, &report);
-      if (status.ok()) status = RunGraph(file.name, "dataset", graph, methods, bases, true, &rows);
-      if (!status.ok()) return fail(status.WithPrefix(file.name));
-    }
+    cairn::cli::ExitIfError(cairn::cli::ForEachDataset(
+        FLAGS_data_dir, FLAGS_datasets == "all" ? "" : FLAGS_datasets, registry,
+        [&](const cairn::cli::DatasetFile& file, const cairn::PoseGraph& graph) {
+          return RunGraph(file.name, "dataset", graph, methods, bases, true, &rows);
+        }));
   }
   if (FLAGS_simulated) {
-    for (const auto& [name, poses, loops] : {std::tuple<const char*, int64_t, int64_t>{"corridor (5 loops)", 1000, 5},
-                                             {"grocery-like corridor (20 loops)", 10000, 20}}) {
+    for (const auto& [name, poses, loops] :
+         {std::tuple<const char*, int64_t, int64_t>{"corridor (5 loops)", 1000, 5},
+          {"grocery-like corridor (20 loops)", 10000, 20}}) {
       cairn::PoseGraph graph(&registry);
-      status = Corridor(poses, loops, FLAGS_sim_rotation_sigma, &graph);
+      cairn::Status status = Corridor(poses, loops, FLAGS_sim_rotation_sigma, &graph);
       if (status.ok()) status = RunGraph(name, "simulated", graph, methods, bases, true, &rows);
-      if (!status.ok()) return fail(status.WithPrefix(name));
+      cairn::cli::ExitIfError(status.WithPrefix(name));
     }
   }
   // The Lagrange solve's two kinds of work, timed apart: an iteration (linearize, form and
@@ -367,46 +357,49 @@ int main(int argc, char** argv) {
   // per iteration and per trial point are the linearity check.
   std::vector<double> edges, seconds, per_iteration, per_trial, basis;
   std::vector<int> iterations, evaluations;
-  const std::vector<std::string> scaling_methods = Split(FLAGS_scaling_methods);
-  if (!Split(FLAGS_scaling).empty() && scaling_methods.empty()) {
-    return fail(cairn::Status::InvalidArgument("--scaling_methods is empty"));
-  }
-  for (const std::string& item : Split(FLAGS_scaling)) {
-    const int64_t poses = std::atoll(item.c_str());
+  for (const int64_t poses : scaling_poses) {
     cairn::PoseGraph graph(&registry);
-    const std::string name = "scaling corridor " + item + " poses";
-    status = Corridor(poses, FLAGS_scaling_loops, FLAGS_scaling_rotation_sigma, &graph);
+    const std::string name = "scaling corridor " + std::to_string(poses) + " poses";
+    cairn::Status status =
+        Corridor(poses, FLAGS_scaling_loops, FLAGS_scaling_rotation_sigma, &graph);
     const size_t before = rows.size();
     const bool vertex = FLAGS_scaling_vertex && poses <= FLAGS_scaling_vertex_max_poses;
-    if (status.ok()) status = RunGraph(name, "scaling", graph, {scaling_methods.front()}, {bases.front()}, vertex, &rows);
-    if (!status.ok()) return fail(status.WithPrefix(name));
-    if (rows.size() == before || !rows[before].note.empty()) continue;  // skipped or refused: not in the fit
+    if (status.ok())
+      status = RunGraph(name, "scaling", graph, {scaling_methods.front()}, {bases.front()}, vertex,
+                        &rows);
+    cairn::cli::ExitIfError(status.WithPrefix(name));
+    if (rows.size() == before || !rows[before].note.empty())
+      continue;  // skipped or refused: not in the fit
     const Row& row = rows[before];
     edges.push_back(row.edges);
     seconds.push_back(row.cycle_seconds);
     basis.push_back(row.basis_seconds);
     iterations.push_back(row.cycle_iterations);
     evaluations.push_back(row.merit_evaluations);
-    per_iteration.push_back((row.cycle_solve_seconds - row.line_search_seconds) / std::max(row.cycle_iterations, 1));
+    per_iteration.push_back((row.cycle_solve_seconds - row.line_search_seconds) /
+                            std::max(row.cycle_iterations, 1));
     per_trial.push_back(row.line_search_seconds / std::max(row.merit_evaluations, 1));
   }
   if (edges.size() >= 2) {
-    std::printf("\nscaling (%s, %s basis, %d loops): ", scaling_methods.front().c_str(), bases.front().c_str(),
-                FLAGS_scaling_loops);
-    for (size_t i = 0; i < edges.size(); ++i) std::printf("%s%.0f edges %.3f s", i ? ", " : "", edges[i], seconds[i]);
-    std::printf("\nfitted exponent (seconds ~ edges^k): k = %.2f\n", FittedExponent(edges, seconds));
+    std::printf("\nscaling (%s, %s basis, %d loops): ", scaling_methods.front().c_str(),
+                bases.front().c_str(), FLAGS_scaling_loops);
+    for (size_t i = 0; i < edges.size(); ++i)
+      std::printf("%s%.0f edges %.3f s", i ? ", " : "", edges[i], seconds[i]);
+    std::printf("\nfitted exponent (seconds ~ edges^k): k = %.2f\n",
+                FittedExponent(edges, seconds));
     std::printf("per iteration / per line-search trial point / basis: ");
     for (size_t i = 0; i < edges.size(); ++i) {
-      std::printf("%s%.0f edges %.4f s (%d it) / %.4f s (%d) / %.4f s", i ? ", " : "", edges[i], per_iteration[i],
-                  iterations[i], per_trial[i], evaluations[i], basis[i]);
+      std::printf("%s%.0f edges %.4f s (%d it) / %.4f s (%d) / %.4f s", i ? ", " : "", edges[i],
+                  per_iteration[i], iterations[i], per_trial[i], evaluations[i], basis[i]);
     }
-    std::printf("\nfitted exponents (~ edges^k): per iteration k = %.2f, per trial point k = %.2f, basis k = %.2f\n",
-                FittedExponent(edges, per_iteration), FittedExponent(edges, per_trial), FittedExponent(edges, basis));
+    std::printf(
+        "\n"
+        "fitted exponents (~ edges^k): per iteration k = %.2f, per trial point k = %.2f, basis k = "
+        "%.2f\n",
+        FittedExponent(edges, per_iteration), FittedExponent(edges, per_trial),
+        FittedExponent(edges, basis));
   }
-  std::printf("peak RSS %.1f MB\n", cairn::internal::PeakRssMegabytes());
-  if (!FLAGS_json.empty()) {
-    status = cairn::WriteFileAtomically(FLAGS_json, RowsAsJson(rows));
-    if (!status.ok()) return fail(status);
-  }
+  std::printf("peak RSS %.1f MB\n", cairn::cli::PeakRssMegabytes());
+  cairn::cli::ExitIfError(cairn::cli::WriteJson(FLAGS_json, rows));
   return 0;
 }

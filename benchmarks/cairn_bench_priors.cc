@@ -18,7 +18,8 @@
 // priors' and the ATE is unaligned.
 //
 //   cairn_bench_priors [--poses=5000] [--prior_every=10] [--prior_sigma=1] [--covered_poses=700]
-//                      [--gap_poses=300] [--incremental_poses=100] [--segment_poses=500] [--json=...]
+//                      [--gap_poses=300] [--incremental_poses=100] [--segment_poses=500]
+//                      [--json=...]
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -28,18 +29,17 @@
 #include <vector>
 
 #include <gflags/gflags.h>
-#include <glog/logging.h>
 
-#include "benchmarks/peak_memory.h"
-#include "cairn/core/atomic_file.h"
-#include "cairn/toolkit/json_writer.h"
-#include "cairn/toolkit/openmp_thread_limit.h"
-#include "cairn/solvers/optimizer.h"
-#include "cairn/toolkit/simulation.h"
-#include "cairn/toolkit/trajectory.h"
-#include "cairn/toolkit/trajectory_evaluation.h"
+#include "benchmarks/graph_ate.h"
+#include "cairn/cli/failure.h"
+#include "cairn/cli/json_output.h"
+#include "cairn/cli/markdown_table.h"
+#include "cairn/cli/peak_memory.h"
+#include "cairn/cli/startup.h"
 #include "cairn/factors/builtin_factors.h"
 #include "cairn/factors/position_prior.h"
+#include "cairn/solvers/optimizer.h"
+#include "cairn/toolkit/simulation.h"
 
 DEFINE_int64(poses, 5000, "poses of the corridor");
 DEFINE_double(scale, 1.0, "metres per odometry step");
@@ -47,7 +47,8 @@ DEFINE_double(translation_sigma, 0.05, "odometry noise, metres per axis per step
 DEFINE_double(rotation_sigma, 0.01, "odometry noise, radians per step");
 DEFINE_int32(prior_every, 10, "a position prior on every k-th pose (outside the gaps)");
 DEFINE_double(prior_sigma, 1.0, "position prior noise, metres per axis");
-DEFINE_int32(covered_poses, 700, "poses with priors in each period (half before, half after its gap)");
+DEFINE_int32(covered_poses, 700,
+             "poses with priors in each period (half before, half after its gap)");
 DEFINE_int32(gap_poses, 300, "poses without priors in the middle of each period (0: no gaps)");
 DEFINE_int32(incremental_poses, 100, "the online run optimizes after every this many new poses");
 DEFINE_int32(segment_poses, 500, "poses per row of the prefix and segment tables");
@@ -57,6 +58,7 @@ DEFINE_string(json, "", "write the runs, prefix and segment rows as JSON to this
 
 namespace {
 
+using cairn::cli::Json;
 using Estimate = std::array<double, cairn::kMaxVertexAmbientSize>;
 
 // One run: solver totals, the estimate paired with the truth, per-pose errors (metres,
@@ -68,7 +70,7 @@ struct Run {
   int iterations = 0;        // summed over the optimizations
   double solve_seconds = 0;  // summed
   size_t constant_vertices = 0;
-  std::string termination;   // of the last optimization
+  std::string termination;  // of the last optimization
   std::vector<cairn::PosePair> pairs;
   std::vector<double> aligned;    // after SE3 alignment of the whole trajectory
   std::vector<double> unaligned;  // as estimated
@@ -77,12 +79,15 @@ struct Run {
 cairn::Status Validate() {
   if (FLAGS_poses < 10) return cairn::Status::InvalidArgument("--poses must be >= 10");
   if (FLAGS_prior_every < 1) return cairn::Status::InvalidArgument("--prior_every must be >= 1");
-  if (!(FLAGS_prior_sigma > 0.0)) return cairn::Status::InvalidArgument("--prior_sigma must be positive");
+  if (!(FLAGS_prior_sigma > 0.0))
+    return cairn::Status::InvalidArgument("--prior_sigma must be positive");
   if (FLAGS_covered_poses < 1 || FLAGS_gap_poses < 0) {
     return cairn::Status::InvalidArgument("--covered_poses must be >= 1 and --gap_poses >= 0");
   }
-  if (FLAGS_incremental_poses < 1) return cairn::Status::InvalidArgument("--incremental_poses must be >= 1");
-  if (FLAGS_segment_poses < 3) return cairn::Status::InvalidArgument("--segment_poses must be >= 3");
+  if (FLAGS_incremental_poses < 1)
+    return cairn::Status::InvalidArgument("--incremental_poses must be >= 1");
+  if (FLAGS_segment_poses < 3)
+    return cairn::Status::InvalidArgument("--segment_poses must be >= 3");
   return cairn::Status::Ok();
 }
 
@@ -95,7 +100,8 @@ bool Covered(int64_t index) {
 }
 
 // Adds the position priors (ground truth + N(0, prior_sigma^2) per axis) and marks their poses.
-cairn::Status AddPriors(const cairn::SimulatedGraph& truth, cairn::PoseGraph* graph, std::vector<bool>* has_prior) {
+cairn::Status AddPriors(const cairn::SimulatedGraph& truth, cairn::PoseGraph* graph,
+                        std::vector<bool>* has_prior) {
   std::mt19937 rng(FLAGS_seed + 1);
   std::normal_distribution<double> noise(0.0, FLAGS_prior_sigma);
   has_prior->assign(truth.ids.size(), false);
@@ -126,8 +132,9 @@ void Accumulate(const cairn::OptimizerSummary& summary, Run* run) {
 // Optimizes `graph` (vertex ids 0..n-1 in trajectory order, odometry factor i joining i and
 // i + 1) online: after every `step` poses, the subgraph of the poses so far and the factors
 // among them, new poses predicted from the last optimized one through the odometry.
-cairn::Status OptimizeOnline(const cairn::OptimizerOptions& options, const cairn::SimulatedGraph& truth,
-                             int step, cairn::PoseGraph* graph, Run* run) {
+cairn::Status OptimizeOnline(const cairn::OptimizerOptions& options,
+                             const cairn::SimulatedGraph& truth, int step, cairn::PoseGraph* graph,
+                             Run* run) {
   const size_t n = truth.ids.size();
   std::vector<Estimate> estimate(n);
   for (size_t i = 0; i < n; ++i) estimate[i] = graph->FindVertex(truth.ids[i])->estimate;
@@ -136,15 +143,18 @@ cairn::Status OptimizeOnline(const cairn::OptimizerOptions& options, const cairn
   while (done < n) {
     const size_t count = std::min(n, done + step);
     for (size_t i = done; i < count; ++i) {
-      odometry->predict_forward(graph->factors()[i - 1], estimate[i - 1].data(), estimate[i].data());
+      odometry->predict_forward(graph->factors()[i - 1], estimate[i - 1].data(),
+                                estimate[i].data());
     }
     cairn::PoseGraph prefix(&graph->registry());
     for (size_t i = 0; i < count; ++i) {
-      CAIRN_RETURN_IF_ERROR(prefix.AddVertex(truth.ids[i], graph->vertices()[i].kind, estimate[i].data()));
+      CAIRN_RETURN_IF_ERROR(
+          prefix.AddVertex(truth.ids[i], graph->vertices()[i].kind, estimate[i].data()));
     }
     for (const cairn::Factor& factor : graph->factors()) {
-      const bool inside = std::all_of(factor.vertices.begin(), factor.vertices.end(),
-                                      [count](cairn::VertexId id) { return id < static_cast<cairn::VertexId>(count); });
+      const bool inside = std::all_of(
+          factor.vertices.begin(), factor.vertices.end(),
+          [count](cairn::VertexId id) { return id < static_cast<cairn::VertexId>(count); });
       if (inside) CAIRN_RETURN_IF_ERROR(prefix.AddFactor(factor));
     }
     cairn::OptimizerSummary summary;
@@ -153,15 +163,15 @@ cairn::Status OptimizeOnline(const cairn::OptimizerOptions& options, const cairn
     for (size_t i = 0; i < count; ++i) estimate[i] = prefix.FindVertex(truth.ids[i])->estimate;
     done = count;
   }
-  for (size_t i = 0; i < n; ++i) CAIRN_RETURN_IF_ERROR(graph->SetEstimate(truth.ids[i], estimate[i].data()));
+  for (size_t i = 0; i < n; ++i)
+    CAIRN_RETURN_IF_ERROR(graph->SetEstimate(truth.ids[i], estimate[i].data()));
   return cairn::Status::Ok();
 }
 
 cairn::Status Evaluate(const cairn::PoseGraph& estimate, const cairn::PoseGraph& truth, Run* run) {
-  CAIRN_RETURN_IF_ERROR(cairn::AssociateById(cairn::TrajectoryFromGraph(estimate),
-                                             cairn::TrajectoryFromGraph(truth), &run->pairs));
   cairn::AteResult aligned, unaligned;
-  CAIRN_RETURN_IF_ERROR(cairn::ComputeAte(run->pairs, cairn::AlignmentType::kSE3, &aligned));
+  CAIRN_RETURN_IF_ERROR(cairn::internal::GraphAte(estimate, truth, cairn::AlignmentType::kSE3,
+                                                  &aligned, &run->pairs));
   CAIRN_RETURN_IF_ERROR(cairn::ComputeAte(run->pairs, cairn::AlignmentType::kNone, &unaligned));
   run->aligned = aligned.errors;
   run->unaligned = unaligned.errors;
@@ -202,30 +212,17 @@ void SplitByCoverage(const std::vector<double>& errors, bool in_gaps, double* rm
   *rmse = count == 0 ? 0.0 : std::sqrt(sum / static_cast<double>(count));
 }
 
-std::string JoinRows(const std::vector<std::string>& rows) {
-  std::string out;
-  for (size_t i = 0; i < rows.size(); ++i) out += "    " + rows[i] + (i + 1 < rows.size() ? ",\n" : "\n");
-  return out;
-}
+// The experiment: the corridor, which of its poses have priors, and the three runs on it.
+struct Experiment {
+  cairn::SimulatedGraph truth;
+  std::vector<double> distance;  // travelled along the true path to each pose, metres
+  std::vector<bool> has_prior;
+  int prior_count = 0;
+  Run runs[3];
+};
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  cairn::ReexecWithOpenMpThreadLimit(argv);
-  gflags::SetUsageMessage("position priors on a loop-free corridor: cairn_bench_priors [--poses=5000]");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
-  const auto fail = [](const cairn::Status& status) {
-    std::fprintf(stderr, "cairn_bench_priors: %s\n", status.message().c_str());
-    return 1;
-  };
-  cairn::Status status = Validate();
-  if (!status.ok()) return fail(status);
-
-  cairn::FactorRegistry registry;
-  status = cairn::RegisterBuiltinFactors(&registry);
-  if (!status.ok()) return fail(status);
+// Simulates the corridor and optimizes it the three ways, each run evaluated against the truth.
+cairn::Status RunExperiment(const cairn::FactorRegistry& registry, Experiment* experiment) {
   cairn::SimulationOptions simulation;
   simulation.world = cairn::World::kCorridor;
   simulation.pose_count = FLAGS_poses;
@@ -233,155 +230,179 @@ int main(int argc, char** argv) {
   simulation.translation_sigma = FLAGS_translation_sigma;
   simulation.rotation_sigma = FLAGS_rotation_sigma;
   simulation.seed = FLAGS_seed;
+  const cairn::SimulatedGraph& truth = experiment->truth;
   cairn::PoseGraph odometry(&registry), truth_graph(&registry);
-  cairn::SimulatedGraph truth;
-  status = cairn::Simulate(simulation, &odometry, &truth);
-  if (status.ok()) status = cairn::GroundTruthGraph(truth, &registry, &truth_graph);
-  if (!status.ok()) return fail(status);
+  CAIRN_RETURN_IF_ERROR(cairn::Simulate(simulation, &odometry, &experiment->truth));
+  CAIRN_RETURN_IF_ERROR(cairn::GroundTruthGraph(truth, &registry, &truth_graph));
   cairn::PoseGraph online = odometry;
-  std::vector<bool> has_prior;
-  status = AddPriors(truth, &online, &has_prior);
-  if (!status.ok()) return fail(status);
+  CAIRN_RETURN_IF_ERROR(AddPriors(truth, &online, &experiment->has_prior));
   cairn::PoseGraph batch = online;
-  const int prior_count = static_cast<int>(std::count(has_prior.begin(), has_prior.end(), true));
-
-  // Distance travelled along the true path to each pose, metres.
+  const std::vector<bool>& has_prior = experiment->has_prior;
+  experiment->prior_count = static_cast<int>(std::count(has_prior.begin(), has_prior.end(), true));
   const size_t n = truth.ids.size();
-  std::vector<double> distance(n, 0.0);
+  experiment->distance.assign(n, 0.0);
   for (size_t i = 1; i < n; ++i) {
-    distance[i] = distance[i - 1] + std::hypot(truth.ground_truth[i][0] - truth.ground_truth[i - 1][0],
-                                               truth.ground_truth[i][1] - truth.ground_truth[i - 1][1]);
+    experiment->distance[i] = experiment->distance[i - 1] +
+                              std::hypot(truth.ground_truth[i][0] - truth.ground_truth[i - 1][0],
+                                         truth.ground_truth[i][1] - truth.ground_truth[i - 1][1]);
   }
 
   cairn::OptimizerOptions options;
   options.max_iterations = FLAGS_max_iterations;
-  Run runs[3];
+  Run* runs = experiment->runs;
   runs[0].name = "no_priors";
   runs[1].name = "priors";
   runs[2].name = "priors_batch";
   cairn::OptimizerSummary summary;
-  status = cairn::Optimize(&odometry, options, &summary);
-  if (status.ok()) {
-    Accumulate(summary, &runs[0]);
-    status = OptimizeOnline(options, truth, FLAGS_incremental_poses, &online, &runs[1]);
-  }
-  if (status.ok()) status = cairn::Optimize(&batch, options, &summary);
-  if (status.ok()) {
-    Accumulate(summary, &runs[2]);
-    status = Evaluate(odometry, truth_graph, &runs[0]);
-  }
-  if (status.ok()) status = Evaluate(online, truth_graph, &runs[1]);
-  if (status.ok()) status = Evaluate(batch, truth_graph, &runs[2]);
-  if (!status.ok()) return fail(status);
+  CAIRN_RETURN_IF_ERROR(cairn::Optimize(&odometry, options, &summary));
+  Accumulate(summary, &runs[0]);
+  CAIRN_RETURN_IF_ERROR(OptimizeOnline(options, truth, FLAGS_incremental_poses, &online, &runs[1]));
+  CAIRN_RETURN_IF_ERROR(cairn::Optimize(&batch, options, &summary));
+  Accumulate(summary, &runs[2]);
+  CAIRN_RETURN_IF_ERROR(Evaluate(odometry, truth_graph, &runs[0]));
+  CAIRN_RETURN_IF_ERROR(Evaluate(online, truth_graph, &runs[1]));
+  return Evaluate(batch, truth_graph, &runs[2]);
+}
 
-  std::printf("corridor: %zu poses, %.0f m, %zu odometry edges (sigma %.3g m, %.3g rad per step), no loop "
-              "closures; %d position priors (every %d-th pose, sigma %.3g m; in every %d poses, the middle %d "
-              "without); online run optimized every %d poses; seed %u\n\n",
-              n, distance.back(), truth.odometry_factors, FLAGS_translation_sigma, FLAGS_rotation_sigma,
-              prior_count, FLAGS_prior_every, FLAGS_prior_sigma, FLAGS_covered_poses + FLAGS_gap_poses,
-              FLAGS_gap_poses, FLAGS_incremental_poses, FLAGS_seed);
-  std::printf("| run | final chi2 | optimizations | iterations | solve s | constant vertices | ATE rmse m "
-              "(SE3-aligned) | ATE rmse m (unaligned) | max error m (unaligned) | rmse / max m where priors | "
-              "rmse / max m in gaps | termination |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  std::vector<std::string> json_runs;
-  for (const Run& run : runs) {
+// Each run over the whole trajectory, as a table and its JSON rows.
+Json RunsTable(const Experiment& experiment) {
+  cairn::cli::PrintMarkdownHeader(
+      {"run", "final chi2", "optimizations", "iterations", "solve s", "constant vertices",
+       "ATE rmse m (SE3-aligned)", "ATE rmse m (unaligned)", "max error m (unaligned)",
+       "rmse / max m where priors", "rmse / max m in gaps", "termination"});
+  const size_t n = experiment.truth.ids.size();
+  Json rows = Json::array();
+  for (const Run& run : experiment.runs) {
     double covered_rmse, covered_max, gap_rmse, gap_max;
     SplitByCoverage(run.unaligned, false, &covered_rmse, &covered_max);
     SplitByCoverage(run.unaligned, true, &gap_rmse, &gap_max);
-    std::printf("| %s | %.6g | %d | %d | %.3f | %zu | %.3f | %.3f | %.3f | %.3f / %.3f | %.3f / %.3f | %s |\n",
-                run.name.c_str(), run.final_chi2, run.optimizations, run.iterations, run.solve_seconds,
-                run.constant_vertices, Rmse(run.aligned, 0, n), Rmse(run.unaligned, 0, n),
-                Max(run.unaligned, 0, n), covered_rmse, covered_max, gap_rmse, gap_max, run.termination.c_str());
-    cairn::JsonObject json;
-    json.Add("run", run.name)
-        .Add("poses", static_cast<int>(n))
-        .Add("distance_m", distance.back())
-        .Add("priors", run.name == "no_priors" ? 0 : prior_count)
-        .Add("prior_every", FLAGS_prior_every)
-        .Add("prior_sigma_m", FLAGS_prior_sigma)
-        .Add("covered_poses", FLAGS_covered_poses)
-        .Add("gap_poses", FLAGS_gap_poses)
-        .Add("incremental_poses", FLAGS_incremental_poses)
-        .Add("translation_sigma", FLAGS_translation_sigma)
-        .Add("rotation_sigma", FLAGS_rotation_sigma)
-        .Add("seed", static_cast<int>(FLAGS_seed))
-        .Add("final_chi2", run.final_chi2)
-        .Add("optimizations", run.optimizations)
-        .Add("iterations", run.iterations)
-        .Add("solve_seconds", run.solve_seconds)
-        .Add("constant_vertices", static_cast<int>(run.constant_vertices))
-        .Add("ate_rmse_aligned_m", Rmse(run.aligned, 0, n))
-        .Add("ate_rmse_unaligned_m", Rmse(run.unaligned, 0, n))
-        .Add("max_error_unaligned_m", Max(run.unaligned, 0, n))
-        .Add("covered_rmse_m", covered_rmse)
-        .Add("covered_max_m", covered_max)
-        .Add("gap_rmse_m", gap_rmse)
-        .Add("gap_max_m", gap_max)
-        .Add("termination", run.termination);
-    json_runs.push_back(json.ToString());
+    const double aligned_rmse = Rmse(run.aligned, 0, n), unaligned_rmse = Rmse(run.unaligned, 0, n);
+    const double unaligned_max = Max(run.unaligned, 0, n);
+    std::printf(
+        "| %s | %.6g | %d | %d | %.3f | %zu | %.3f | %.3f | %.3f | %.3f / %.3f | %.3f / %.3f | %s |"
+        "\n",
+        run.name.c_str(), run.final_chi2, run.optimizations, run.iterations, run.solve_seconds,
+        run.constant_vertices, aligned_rmse, unaligned_rmse, unaligned_max, covered_rmse,
+        covered_max, gap_rmse, gap_max, run.termination.c_str());
+    rows.push_back({{"run", run.name},
+                    {"poses", n},
+                    {"distance_m", experiment.distance.back()},
+                    {"priors", run.name == "no_priors" ? 0 : experiment.prior_count},
+                    {"prior_every", FLAGS_prior_every},
+                    {"prior_sigma_m", FLAGS_prior_sigma},
+                    {"covered_poses", FLAGS_covered_poses},
+                    {"gap_poses", FLAGS_gap_poses},
+                    {"incremental_poses", FLAGS_incremental_poses},
+                    {"translation_sigma", FLAGS_translation_sigma},
+                    {"rotation_sigma", FLAGS_rotation_sigma},
+                    {"seed", FLAGS_seed},
+                    {"final_chi2", run.final_chi2},
+                    {"optimizations", run.optimizations},
+                    {"iterations", run.iterations},
+                    {"solve_seconds", run.solve_seconds},
+                    {"constant_vertices", run.constant_vertices},
+                    {"ate_rmse_aligned_m", aligned_rmse},
+                    {"ate_rmse_unaligned_m", unaligned_rmse},
+                    {"max_error_unaligned_m", unaligned_max},
+                    {"covered_rmse_m", covered_rmse},
+                    {"covered_max_m", covered_max},
+                    {"gap_rmse_m", gap_rmse},
+                    {"gap_max_m", gap_max},
+                    {"termination", run.termination}});
   }
+  return rows;
+}
 
-  // ATE of growing prefixes: the error after travelling that far.
-  std::printf("\n| first poses | distance m | no priors ATE rmse m (SE3-aligned) | no priors ATE rmse m (unaligned) "
-              "| priors ATE rmse m | priors max error m | priors_batch ATE rmse m |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
-  std::vector<std::string> json_prefixes;
-  for (size_t count = std::min<size_t>(n, FLAGS_segment_poses);; count = std::min<size_t>(n, count + FLAGS_segment_poses)) {
+// ATE of growing prefixes (the error after travelling that far), as a table and its JSON rows.
+cairn::Status PrefixTable(const Experiment& experiment, Json* rows) {
+  std::printf("\n");
+  cairn::cli::PrintMarkdownHeader({"first poses", "distance m",
+                                   "no priors ATE rmse m (SE3-aligned)",
+                                   "no priors ATE rmse m (unaligned)", "priors ATE rmse m",
+                                   "priors max error m", "priors_batch ATE rmse m"});
+  const size_t n = experiment.truth.ids.size();
+  const Run* runs = experiment.runs;
+  *rows = Json::array();
+  for (size_t count = std::min<size_t>(n, FLAGS_segment_poses);;
+       count = std::min<size_t>(n, count + FLAGS_segment_poses)) {
     double no_aligned = 0.0, no_unaligned = 0.0, with = 0.0, with_batch = 0.0;
-    status = PrefixAte(runs[0], count, cairn::AlignmentType::kSE3, &no_aligned);
-    if (status.ok()) status = PrefixAte(runs[0], count, cairn::AlignmentType::kNone, &no_unaligned);
-    if (status.ok()) status = PrefixAte(runs[1], count, cairn::AlignmentType::kNone, &with);
-    if (status.ok()) status = PrefixAte(runs[2], count, cairn::AlignmentType::kNone, &with_batch);
-    if (!status.ok()) return fail(status);
+    CAIRN_RETURN_IF_ERROR(PrefixAte(runs[0], count, cairn::AlignmentType::kSE3, &no_aligned));
+    CAIRN_RETURN_IF_ERROR(PrefixAte(runs[0], count, cairn::AlignmentType::kNone, &no_unaligned));
+    CAIRN_RETURN_IF_ERROR(PrefixAte(runs[1], count, cairn::AlignmentType::kNone, &with));
+    CAIRN_RETURN_IF_ERROR(PrefixAte(runs[2], count, cairn::AlignmentType::kNone, &with_batch));
     const double with_max = Max(runs[1].unaligned, 0, count);
-    std::printf("| %zu | %.0f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", count, distance[count - 1], no_aligned,
+    const double distance = experiment.distance[count - 1];
+    std::printf("| %zu | %.0f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", count, distance, no_aligned,
                 no_unaligned, with, with_max, with_batch);
-    cairn::JsonObject row;
-    row.Add("poses", static_cast<int>(count))
-        .Add("distance_m", distance[count - 1])
-        .Add("no_priors_ate_aligned_m", no_aligned)
-        .Add("no_priors_ate_unaligned_m", no_unaligned)
-        .Add("priors_ate_m", with)
-        .Add("priors_max_m", with_max)
-        .Add("priors_batch_ate_m", with_batch);
-    json_prefixes.push_back(row.ToString());
+    rows->push_back({{"poses", count},
+                     {"distance_m", distance},
+                     {"no_priors_ate_aligned_m", no_aligned},
+                     {"no_priors_ate_unaligned_m", no_unaligned},
+                     {"priors_ate_m", with},
+                     {"priors_max_m", with_max},
+                     {"priors_batch_ate_m", with_batch}});
     if (count == n) break;
   }
+  return cairn::Status::Ok();
+}
 
-  // Error along the trajectory, segment by segment (unaligned: every run in its own frame).
-  std::printf("\n| poses | distance m | priors | no priors rmse m (unaligned) | priors rmse m | priors max m | "
-              "priors_batch rmse m |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
-  std::vector<std::string> json_segments;
+// The error along the trajectory, segment by segment (unaligned: every run in its own frame), as
+// a table and its JSON rows.
+Json SegmentTable(const Experiment& experiment) {
+  std::printf("\n");
+  cairn::cli::PrintMarkdownHeader({"poses", "distance m", "priors", "no priors rmse m (unaligned)",
+                                   "priors rmse m", "priors max m", "priors_batch rmse m"});
+  const size_t n = experiment.truth.ids.size();
+  const Run* runs = experiment.runs;
+  const std::vector<bool>& has_prior = experiment.has_prior;
+  const std::vector<double>& distance = experiment.distance;
+  Json rows = Json::array();
   for (size_t begin = 0; begin < n; begin += FLAGS_segment_poses) {
     const size_t end = std::min<size_t>(n, begin + FLAGS_segment_poses);
-    const int priors = static_cast<int>(std::count(has_prior.begin() + begin, has_prior.begin() + end, true));
+    const int priors =
+        static_cast<int>(std::count(has_prior.begin() + begin, has_prior.begin() + end, true));
     const double no_unaligned = Rmse(runs[0].unaligned, begin, end);
     const double with = Rmse(runs[1].unaligned, begin, end);
     const double with_max = Max(runs[1].unaligned, begin, end);
     const double with_batch = Rmse(runs[2].unaligned, begin, end);
-    std::printf("| %zu-%zu | %.0f-%.0f | %d | %.3f | %.3f | %.3f | %.3f |\n", begin, end - 1, distance[begin],
-                distance[end - 1], priors, no_unaligned, with, with_max, with_batch);
-    cairn::JsonObject row;
-    row.Add("first_pose", static_cast<int>(begin))
-        .Add("last_pose", static_cast<int>(end - 1))
-        .Add("distance_begin_m", distance[begin])
-        .Add("distance_end_m", distance[end - 1])
-        .Add("priors", priors)
-        .Add("no_priors_rmse_unaligned_m", no_unaligned)
-        .Add("priors_rmse_m", with)
-        .Add("priors_max_m", with_max)
-        .Add("priors_batch_rmse_m", with_batch);
-    json_segments.push_back(row.ToString());
+    std::printf("| %zu-%zu | %.0f-%.0f | %d | %.3f | %.3f | %.3f | %.3f |\n", begin, end - 1,
+                distance[begin], distance[end - 1], priors, no_unaligned, with, with_max,
+                with_batch);
+    rows.push_back({{"first_pose", begin},
+                    {"last_pose", end - 1},
+                    {"distance_begin_m", distance[begin]},
+                    {"distance_end_m", distance[end - 1]},
+                    {"priors", priors},
+                    {"no_priors_rmse_unaligned_m", no_unaligned},
+                    {"priors_rmse_m", with},
+                    {"priors_max_m", with_max},
+                    {"priors_batch_rmse_m", with_batch}});
   }
-  std::printf("peak RSS %.1f MB\n", cairn::internal::PeakRssMegabytes());
+  return rows;
+}
 
-  if (!FLAGS_json.empty()) {
-    const std::string out = "{\n  \"runs\": [\n" + JoinRows(json_runs) + "  ],\n  \"prefixes\": [\n" +
-                            JoinRows(json_prefixes) + "  ],\n  \"segments\": [\n" + JoinRows(json_segments) + "  ]\n}\n";
-    status = cairn::WriteFileAtomically(FLAGS_json, out);
-    if (!status.ok()) return fail(status);
-  }
+}  // namespace
+
+int main(int argc, char** argv) {
+  cairn::cli::Start("position priors on a loop-free corridor: cairn_bench_priors [--poses=5000]",
+                    &argc, &argv);
+  cairn::cli::ExitIfError(Validate());
+  cairn::FactorRegistry registry;
+  cairn::cli::ExitIfError(cairn::RegisterBuiltinFactors(&registry));
+  Experiment experiment;
+  cairn::cli::ExitIfError(RunExperiment(registry, &experiment));
+  std::printf(
+      "corridor: %zu poses, %.0f m, %zu odometry edges (sigma %.3g m, %.3g rad per step), no loop "
+      "closures; %d position priors (every %d-th pose, sigma %.3g m; in every %d poses, the middle "
+      "%d without); online run optimized every %d poses; seed %u\n\n",
+      experiment.truth.ids.size(), experiment.distance.back(), experiment.truth.odometry_factors,
+      FLAGS_translation_sigma, FLAGS_rotation_sigma, experiment.prior_count, FLAGS_prior_every,
+      FLAGS_prior_sigma, FLAGS_covered_poses + FLAGS_gap_poses, FLAGS_gap_poses,
+      FLAGS_incremental_poses, FLAGS_seed);
+  Json json = {{"runs", RunsTable(experiment)}};
+  cairn::cli::ExitIfError(PrefixTable(experiment, &json["prefixes"]));
+  json["segments"] = SegmentTable(experiment);
+  std::printf("peak RSS %.1f MB\n", cairn::cli::PeakRssMegabytes());
+  cairn::cli::ExitIfError(cairn::cli::WriteJson(FLAGS_json, json));
   return 0;
 }

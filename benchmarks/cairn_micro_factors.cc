@@ -12,12 +12,12 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
 #include <ceres/autodiff_cost_function.h>
 #include <ceres/cost_function.h>
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "benchmarks/ceres_baseline.h"
 #include "cairn/core/manifolds.h"
@@ -112,7 +112,8 @@ std::unique_ptr<ceres::CostFunction> CairnSE2Autodiff(const SE2Edge& e) {
   const Eigen::Matrix3d sqrt_information = e.information.llt().matrixU();
   return std::make_unique<ceres::AutoDiffCostFunction<cairn::RelativePoseSE2Error, 3, 3, 3>>(
       new cairn::RelativePoseSE2Error(
-          Eigen::Vector3d(e.measurement.t.x(), e.measurement.t.y(), e.measurement.theta), sqrt_information));
+          Eigen::Vector3d(e.measurement.t.x(), e.measurement.t.y(), e.measurement.theta),
+          sqrt_information));
 }
 std::unique_ptr<ceres::CostFunction> BaselineSE2(const SE2Edge& e) {
   return cairn::internal::MakeBaselineSE2Cost(
@@ -132,7 +133,10 @@ std::unique_ptr<ceres::CostFunction> BaselineSE3(const SE3Edge& e) {
 }
 
 // cairn: one block per pose; baseline: the same ambient values split into the example's blocks.
-std::vector<const double*> CairnBlocks(const double* a, const double* b) { return {a, b}; }
+template <typename Edge>
+std::vector<const double*> CairnBlocks(const Edge& e) {
+  return {e.a, e.b};
+}
 std::vector<const double*> BaselineSE2Blocks(const SE2Edge& e) {
   return {e.a, e.a + 1, e.a + 2, e.b, e.b + 1, e.b + 2};
 }
@@ -150,36 +154,36 @@ void TimeEvaluate(benchmark::State& state, const ceres::CostFunction& cost,
   state.SetItemsProcessed(state.iterations());  // items = edges
 }
 
-void BM_CairnSE2(benchmark::State& state) {
-  const SE2Edge edge;
-  TimeEvaluate(state, *CairnSE2(edge), CairnBlocks(edge.a, edge.b));
+// A timed cost: the benchmark's name, the cost for the fixed edge and the blocks it evaluates.
+template <typename Edge>
+struct Timed {
+  const char* name;
+  std::unique_ptr<ceres::CostFunction> (*cost)(const Edge&);
+  std::vector<const double*> (*blocks)(const Edge&);
+};
+
+template <typename Edge>
+void Register(const Timed<Edge>& timed) {
+  benchmark::RegisterBenchmark(timed.name, [timed](benchmark::State& state) {
+    const Edge edge;
+    TimeEvaluate(state, *timed.cost(edge), timed.blocks(edge));
+  });
 }
-void BM_CairnSE2Autodiff(benchmark::State& state) {
-  const SE2Edge edge;
-  TimeEvaluate(state, *CairnSE2Autodiff(edge), CairnBlocks(edge.a, edge.b));
+
+void RegisterBenchmarks() {
+  for (const Timed<SE2Edge>& timed :
+       {Timed<SE2Edge>{"BM_CairnSE2", CairnSE2, CairnBlocks},
+        Timed<SE2Edge>{"BM_CairnSE2Autodiff", CairnSE2Autodiff, CairnBlocks},
+        Timed<SE2Edge>{"BM_BaselineSE2", BaselineSE2, BaselineSE2Blocks}}) {
+    Register(timed);
+  }
+  for (const Timed<SE3Edge>& timed :
+       {Timed<SE3Edge>{"BM_CairnSE3", CairnSE3, CairnBlocks},
+        Timed<SE3Edge>{"BM_CairnSE3Autodiff", CairnSE3Autodiff, CairnBlocks},
+        Timed<SE3Edge>{"BM_BaselineSE3", BaselineSE3, BaselineSE3Blocks}}) {
+    Register(timed);
+  }
 }
-void BM_BaselineSE2(benchmark::State& state) {
-  const SE2Edge edge;
-  TimeEvaluate(state, *BaselineSE2(edge), BaselineSE2Blocks(edge));
-}
-void BM_CairnSE3(benchmark::State& state) {
-  const SE3Edge edge;
-  TimeEvaluate(state, *CairnSE3(edge), CairnBlocks(edge.a, edge.b));
-}
-void BM_CairnSE3Autodiff(benchmark::State& state) {
-  const SE3Edge edge;
-  TimeEvaluate(state, *CairnSE3Autodiff(edge), CairnBlocks(edge.a, edge.b));
-}
-void BM_BaselineSE3(benchmark::State& state) {
-  const SE3Edge edge;
-  TimeEvaluate(state, *BaselineSE3(edge), BaselineSE3Blocks(edge));
-}
-BENCHMARK(BM_CairnSE2);
-BENCHMARK(BM_CairnSE2Autodiff);
-BENCHMARK(BM_BaselineSE2);
-BENCHMARK(BM_CairnSE3);
-BENCHMARK(BM_CairnSE3Autodiff);
-BENCHMARK(BM_BaselineSE3);
 
 // Residuals and tangent-space Jacobian of one evaluation: each pose's ambient columns (in
 // order a, b) times its manifold's PlusJacobian at the pose.
@@ -200,7 +204,8 @@ Eigen::MatrixXd TangentResult(Evaluation* evaluation, const double* a, const dou
   for (int pose = 0; pose < 2; ++pose) {
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus(ambient, tangent);
     manifold.PlusJacobian(poses[pose], plus.data());
-    result.middleCols(1 + pose * tangent, tangent) = jacobian.middleCols(pose * ambient, ambient) * plus;
+    result.middleCols(1 + pose * tangent, tangent) =
+        jacobian.middleCols(pose * ambient, ambient) * plus;
   }
   return result;
 }
@@ -223,18 +228,16 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   const SE2Edge se2;
   const SE3Edge se3;
-  const double se2_difference = MaxDifference(*CairnSE2(se2), CairnBlocks(se2.a, se2.b),
-                                              *BaselineSE2(se2), BaselineSE2Blocks(se2), se2.a,
-                                              se2.b, /*se3=*/false);
-  const double se3_difference = MaxDifference(*CairnSE3(se3), CairnBlocks(se3.a, se3.b),
-                                              *BaselineSE3(se3), BaselineSE3Blocks(se3), se3.a,
-                                              se3.b, /*se3=*/true);
+  const double se2_difference = MaxDifference(*CairnSE2(se2), CairnBlocks(se2), *BaselineSE2(se2),
+                                              BaselineSE2Blocks(se2), se2.a, se2.b, /*se3=*/false);
+  const double se3_difference = MaxDifference(*CairnSE3(se3), CairnBlocks(se3), *BaselineSE3(se3),
+                                              BaselineSE3Blocks(se3), se3.a, se3.b, /*se3=*/true);
   const double autodiff_difference =
-      MaxDifference(*CairnSE3(se3), CairnBlocks(se3.a, se3.b), *CairnSE3Autodiff(se3),
-                    CairnBlocks(se3.a, se3.b), se3.a, se3.b, /*se3=*/true);
+      MaxDifference(*CairnSE3(se3), CairnBlocks(se3), *CairnSE3Autodiff(se3), CairnBlocks(se3),
+                    se3.a, se3.b, /*se3=*/true);
   const double se2_autodiff_difference =
-      MaxDifference(*CairnSE2(se2), CairnBlocks(se2.a, se2.b), *CairnSE2Autodiff(se2),
-                    CairnBlocks(se2.a, se2.b), se2.a, se2.b, /*se3=*/false);
+      MaxDifference(*CairnSE2(se2), CairnBlocks(se2), *CairnSE2Autodiff(se2), CairnBlocks(se2),
+                    se2.a, se2.b, /*se3=*/false);
   std::printf(
       "max |difference| of residuals and tangent Jacobians: cairn vs baseline SE2 %.2e, "
       "SE3 %.2e; cairn vs its autodiff functor SE2 %.2e, SE3 %.2e\n",
@@ -245,6 +248,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cairn_micro_factors: cairn and baseline costs differ; not timing\n");
     return 1;
   }
+  RegisterBenchmarks();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -1,10 +1,8 @@
 #include "benchmarks/online_replay.h"
 
-#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -12,6 +10,7 @@
 
 #include <ceres/solver.h>
 
+#include "cairn/cli/timers.h"
 #include "cairn/core/factor_registry.h"
 
 namespace cairn {
@@ -21,9 +20,8 @@ Status MakeReplaySteps(const PoseGraph& graph, std::vector<ReplayStep>* steps) {
   steps->clear();
   std::vector<int> order(graph.vertices().size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return graph.vertices()[a].id < graph.vertices()[b].id;
-  });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return graph.vertices()[a].id < graph.vertices()[b].id; });
   std::unordered_map<VertexId, int> step_of_id;
   steps->reserve(order.size());
   for (int index : order) {
@@ -35,8 +33,8 @@ Status MakeReplaySteps(const PoseGraph& graph, std::vector<ReplayStep>* steps) {
   for (size_t i = 0; i < graph.factors().size(); ++i) {
     const Factor& factor = graph.factors()[i];
     if (factor.vertices.size() > 2) {
-      return Status::InvalidArgument("factor " + std::to_string(i) + " (" + factor.tag + ") joins " +
-                                     std::to_string(factor.vertices.size()) +
+      return Status::InvalidArgument("factor " + std::to_string(i) + " (" + factor.tag +
+                                     ") joins " + std::to_string(factor.vertices.size()) +
                                      " vertices: the replay handles unary and binary factors only");
     }
     const VertexId newest = *std::max_element(factor.vertices.begin(), factor.vertices.end());
@@ -133,28 +131,17 @@ void ProgressBar::Update(int done) {
   std::fflush(stderr);
 }
 
-namespace {
-
-// The calling thread's CPU time, milliseconds.
-double ThreadCpuMilliseconds() {
-  timespec now{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-  return 1e3 * static_cast<double>(now.tv_sec) + 1e-6 * static_cast<double>(now.tv_nsec);
-}
-
-}  // namespace
-
 Status RunReplay(const std::vector<ReplayStep>& steps, int max_steps, const std::string& label,
                  OnlineMapper* mapper, StepTimes* times, StepTimes* cpu_times) {
   const int count = max_steps > 0 ? std::min<int>(max_steps, steps.size()) : steps.size();
   ProgressBar progress(label, count);
   for (int i = 0; i < count; ++i) {
-    const double cpu_start = cpu_times != nullptr ? ThreadCpuMilliseconds() : 0.0;
-    const auto start = std::chrono::steady_clock::now();
-    CAIRN_RETURN_IF_ERROR(mapper->AddStep(steps[i]).WithPrefix("step " + std::to_string(i) + " (vertex " +
-                                                               std::to_string(steps[i].vertex.id) + ")"));
-    times->Add(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-    if (cpu_times != nullptr) cpu_times->Add(ThreadCpuMilliseconds() - cpu_start);
+    const cli::ThreadCpuTimer cpu_timer;
+    const cli::WallTimer timer;
+    CAIRN_RETURN_IF_ERROR(mapper->AddStep(steps[i]).WithPrefix(
+        "step " + std::to_string(i) + " (vertex " + std::to_string(steps[i].vertex.id) + ")"));
+    times->Add(timer.Milliseconds());
+    if (cpu_times != nullptr) cpu_times->Add(cpu_timer.Milliseconds());
     progress.Update(i + 1);
   }
   return Status::Ok();
@@ -180,8 +167,8 @@ Status BaselineMapper::AddStep(const ReplayStep& step) {
   }
   const int size = AmbientSize(step.vertex.kind);
   auto block = std::make_unique<double[]>(size);
-  CAIRN_RETURN_IF_ERROR(InitialGuess(step, *registry_, [this](VertexId id) { return Estimate(id); },
-                                     block.get()));
+  CAIRN_RETURN_IF_ERROR(InitialGuess(
+      step, *registry_, [this](VertexId id) { return Estimate(id); }, block.get()));
   // Build every cost first: a factor that fails leaves the problem untouched.
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   for (const Factor& factor : step.factors) {
@@ -200,9 +187,10 @@ Status BaselineMapper::AddStep(const ReplayStep& step) {
   blocks_.push_back(std::move(block));
   vertices_.push_back(step.vertex);
   block_of_id_[step.vertex.id] = x;
-  problem_->AddParameterBlock(x, size, step.vertex.kind == VertexKind::kSE2
-                                           ? static_cast<ceres::Manifold*>(&se2_manifold_)
-                                           : static_cast<ceres::Manifold*>(&se3_manifold_));
+  problem_->AddParameterBlock(x, size,
+                              step.vertex.kind == VertexKind::kSE2
+                                  ? static_cast<ceres::Manifold*>(&se2_manifold_)
+                                  : static_cast<ceres::Manifold*>(&se3_manifold_));
   if (step.vertex.fixed) {
     problem_->SetParameterBlockConstant(x);
     if (gauge_block_ != nullptr && !anchored_) problem_->SetParameterBlockVariable(gauge_block_);
@@ -247,7 +235,8 @@ Status BaselineMapper::AddStep(const ReplayStep& step) {
 
 Status BaselineMapper::ToGraph(PoseGraph* graph) const {
   for (const Vertex& vertex : vertices_) {
-    CAIRN_RETURN_IF_ERROR(graph->AddVertex(vertex.id, vertex.kind, block_of_id_.at(vertex.id), vertex.fixed));
+    CAIRN_RETURN_IF_ERROR(
+        graph->AddVertex(vertex.id, vertex.kind, block_of_id_.at(vertex.id), vertex.fixed));
   }
   for (const Factor& factor : factors_) CAIRN_RETURN_IF_ERROR(graph->AddFactor(factor));
   return Status::Ok();

@@ -1,19 +1,17 @@
 add_subdirectory(custom_factor)
 
-add_executable(cairn_optimize tools/cairn_optimize.cc)
-target_link_libraries(cairn_optimize PRIVATE cairn::cairn gflags glog::glog)
-install(TARGETS cairn_optimize RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-add_executable(cairn_plot tools/cairn_plot.cc)
-target_link_libraries(cairn_plot PRIVATE cairn::cairn gflags glog::glog)
-install(TARGETS cairn_plot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-add_executable(cairn_evaluate tools/cairn_evaluate.cc)
-target_link_libraries(cairn_evaluate PRIVATE cairn::cairn gflags glog::glog)
-install(TARGETS cairn_evaluate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-add_executable(cairn_simulate tools/cairn_simulate.cc)
-target_link_libraries(cairn_simulate PRIVATE cairn::cairn gflags glog::glog)
-install(TARGETS cairn_simulate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-add_executable(cairn_analyze tools/cairn_analyze.cc)
-target_link_libraries(cairn_analyze PRIVATE cairn::cairn gflags glog::glog)
-install(TARGETS cairn_analyze RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# cairn_add_tool(<name> [<sources>...]): the installed command-line tool <name> from
+# tools/<name>.cc and <sources>, on cairn::cli and the whole library.
+function(cairn_add_tool name)
+  add_executable(${name} tools/${name}.cc ${ARGN})
+  target_link_libraries(${name} PRIVATE cairn::cli cairn::cairn)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+
+cairn_add_tool(cairn_optimize)
 # --hierarchy_levels: each level of the HOG-Man hierarchy in its own colour.
-target_sources(cairn_plot PRIVATE tools/hierarchy_plot.cc)
+cairn_add_tool(cairn_plot tools/hierarchy_plot.cc)
+cairn_add_tool(cairn_evaluate)
+cairn_add_tool(cairn_simulate)
+cairn_add_tool(cairn_analyze)

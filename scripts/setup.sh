@@ -19,6 +19,7 @@ CAIRN_PACKAGES=(
   libgtest-dev
   libgmock-dev
   libbenchmark-dev
+  nlohmann-json3-dev
 )
 # ---------------------------------------------------------------------------------------------
 

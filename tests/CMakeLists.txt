@@ -30,6 +30,11 @@ cairn_add_test_module(cairn_hierarchy_tests hierarchy cairn::hierarchy ${test_su
 # The hierarchy's private headers (local_solver.h) for its solver's unit test.
 target_include_directories(cairn_hierarchy_tests PRIVATE "${PROJECT_SOURCE_DIR}/hierarchy/src")
 
+# The executables' support library (cli/), built with the examples or the benchmarks.
+if(TARGET cairn_cli)
+  cairn_add_test_module(cairn_cli_tests cli cairn::cli ${test_support})
+endif()
+
 # Factor plugins need the shared libraries: tests/plugins/ builds the loader's test plugins, and
 # the tests that dlopen them (or the example's) depend on them so they exist when tests run.
 if(CAIRN_SHARED_LIBS)

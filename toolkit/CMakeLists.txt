@@ -1,6 +1,6 @@
 # What tools and experiments use around a solve: simulated worlds and planted outliers,
 # trajectories (TUM, g2o vertices) and their evaluation (ATE/RPE), SVG plots, JSON output,
-# covariance files, the OpenMP thread limit of executables.
+# covariance files.
 cairn_add_module(toolkit
   SOURCES
     src/simulation.cc
@@ -12,5 +12,4 @@ cairn_add_module(toolkit
     src/graph_plot.cc
     src/json_writer.cc
     src/covariance_io.cc
-    src/openmp_thread_limit.cc
   DEPENDS cairn::solvers)

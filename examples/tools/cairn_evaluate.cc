@@ -6,15 +6,14 @@
 //   cairn_evaluate --estimate=optimized.g2o --groundtruth=truth.g2o --json=eval.json
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <string>
 #include <vector>
 
 #include <gflags/gflags.h>
-#include <glog/logging.h>
 
-#include "cairn/core/atomic_file.h"
-#include "cairn/toolkit/json_writer.h"
+#include "cairn/cli/failure.h"
+#include "cairn/cli/json_output.h"
+#include "cairn/cli/startup.h"
 #include "cairn/toolkit/trajectory.h"
 #include "cairn/toolkit/trajectory_evaluation.h"
 
@@ -23,13 +22,13 @@ DEFINE_string(groundtruth, "", "ground-truth trajectory (.g2o vertices, or TUM .
 DEFINE_string(estimate_format, "auto", "auto (from the extension), tum, g2o");
 DEFINE_string(groundtruth_format, "auto", "auto (from the extension), tum, g2o");
 DEFINE_string(match, "",
-              "how poses are paired: id or timestamp; empty: id when both files are g2o, "
-              "else timestamp");
+              "how poses are paired: id or timestamp; empty: id when both files are g2o, else "
+              "timestamp");
 DEFINE_double(max_time_difference, 0.02,
               "timestamp matching: largest |t_estimate - t_groundtruth| paired, seconds");
 DEFINE_string(alignment, "se3",
-              "se3 (rigid, TUM evaluate_ate.py), sim3 (with scale) or none, fitted on the "
-              "matched positions (Umeyama)");
+              "se3 (rigid, TUM evaluate_ate.py), sim3 (with scale) or none, fitted on the matched "
+              "positions (Umeyama)");
 DEFINE_int32(delta, 1, "RPE step, in matched poses (ids or frames when they are consecutive)");
 DEFINE_string(json, "", "also write the results as a flat JSON object to this path");
 DEFINE_string(write_aligned, "", "write the whole aligned estimate as a TUM trajectory here");
@@ -38,10 +37,8 @@ namespace {
 
 constexpr double kDegreesPerRadian = 180.0 / M_PI;
 
-int Fail(const cairn::Status& status) {
-  std::cerr << "cairn_evaluate: " << status.message() << "\n";
-  return 1;
-}
+using cairn::cli::Fail;
+using cairn::cli::Json;
 
 struct Input {
   cairn::Trajectory trajectory;
@@ -82,25 +79,21 @@ void PrintRow(const char* name, const cairn::ErrorStatistics& s, double factor) 
               factor * s.max);
 }
 
-void AddStatistics(const std::string& prefix, const cairn::ErrorStatistics& s,
-                   cairn::JsonObject* json) {
-  json->Add(prefix + "_count", s.count)
-      .Add(prefix + "_rmse", s.rmse)
-      .Add(prefix + "_mean", s.mean)
-      .Add(prefix + "_median", s.median)
-      .Add(prefix + "_std", s.std)
-      .Add(prefix + "_min", s.min)
-      .Add(prefix + "_max", s.max);
+void AddStatistics(const std::string& prefix, const cairn::ErrorStatistics& s, Json* json) {
+  json->update({{prefix + "_count", s.count},
+                {prefix + "_rmse", s.rmse},
+                {prefix + "_mean", s.mean},
+                {prefix + "_median", s.median},
+                {prefix + "_std", s.std},
+                {prefix + "_min", s.min},
+                {prefix + "_max", s.max}});
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
-      "ATE/RPE of a trajectory: cairn_evaluate --estimate=FILE --groundtruth=FILE");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
+  cairn::cli::Start("ATE/RPE of a trajectory: cairn_evaluate --estimate=FILE --groundtruth=FILE",
+                    &argc, &argv, cairn::cli::OpenMp::kAsIs);
 
   cairn::AlignmentType alignment_type;
   cairn::Status status = cairn::ParseAlignmentType(FLAGS_alignment, &alignment_type);
@@ -165,27 +158,24 @@ int main(int argc, char** argv) {
     std::printf("\naligned estimate %s\n", FLAGS_write_aligned.c_str());
   }
 
-  if (!FLAGS_json.empty()) {
-    cairn::JsonObject json;
-    json.Add("estimate", FLAGS_estimate)
-        .Add("groundtruth", FLAGS_groundtruth)
-        .Add("estimate_format", cairn::TrajectoryFormatName(estimate.format))
-        .Add("groundtruth_format", cairn::TrajectoryFormatName(groundtruth.format))
-        .Add("match", match)
-        .Add("max_time_difference", FLAGS_max_time_difference)
-        .Add("matched", static_cast<int>(pairs.size()))
-        .Add("alignment", cairn::AlignmentTypeName(alignment_type))
-        .Add("alignment_scale", a.scale)
-        .Add("alignment_rotation_deg", kDegreesPerRadian * a.RotationAngle())
-        .Add("alignment_translation_x", a.translation.x())
-        .Add("alignment_translation_y", a.translation.y())
-        .Add("alignment_translation_z", a.translation.z())
-        .Add("delta", rpe.delta);
-    AddStatistics("ate", ate.statistics, &json);
-    AddStatistics("rpe_trans", rpe.translation, &json);
-    AddStatistics("rpe_rot_rad", rpe.rotation, &json);
-    status = cairn::WriteFileAtomically(FLAGS_json, json.ToString() + "\n");
-    if (!status.ok()) return Fail(status);
-  }
+  Json json = {{"estimate", FLAGS_estimate},
+               {"groundtruth", FLAGS_groundtruth},
+               {"estimate_format", cairn::TrajectoryFormatName(estimate.format)},
+               {"groundtruth_format", cairn::TrajectoryFormatName(groundtruth.format)},
+               {"match", match},
+               {"max_time_difference", FLAGS_max_time_difference},
+               {"matched", pairs.size()},
+               {"alignment", cairn::AlignmentTypeName(alignment_type)},
+               {"alignment_scale", a.scale},
+               {"alignment_rotation_deg", kDegreesPerRadian * a.RotationAngle()},
+               {"alignment_translation_x", a.translation.x()},
+               {"alignment_translation_y", a.translation.y()},
+               {"alignment_translation_z", a.translation.z()},
+               {"delta", rpe.delta}};
+  AddStatistics("ate", ate.statistics, &json);
+  AddStatistics("rpe_trans", rpe.translation, &json);
+  AddStatistics("rpe_rot_rad", rpe.rotation, &json);
+  status = cairn::cli::WriteJson(FLAGS_json, json);
+  if (!status.ok()) return Fail(status);
   return 0;
 }

@@ -3,24 +3,25 @@
 //
 //   cairn_plot --input=optimized.g2o --initial=intel.g2o --output=intel.svg
 //   cairn_plot --input=sphere2500.g2o --view=xz --output=sphere.svg
+#include <filesystem>
 #include <iostream>
-#include <memory>
 #include <string>
 
 #include <gflags/gflags.h>
-#include <glog/logging.h>
 
-#include "cairn/core/factor_plugin.h"
+#include "cairn/cli/factors.h"
+#include "cairn/cli/failure.h"
+#include "cairn/cli/startup.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/toolkit/graph_plot.h"
 #include "cairn/toolkit/svg_plot.h"
 #include "cairn/toolkit/trajectory.h"
-#include "cairn/factors/builtin_factors.h"
 #include "hierarchy_plot.h"
 
-DEFINE_string(plugins, "",
-              "factor plugins to load before reading the input (comma-separated shared libraries, as "
-              "cairn_optimize --plugins), so files with their tags can be read");
+DEFINE_string(
+    plugins, "",
+    "factor plugins to load before reading the input (comma-separated shared libraries, as "
+    "cairn_optimize --plugins), so files with their tags can be read");
 DEFINE_string(input, "", "graph to draw (.g2o or .graph), in full colour");
 DEFINE_string(groundtruth, "",
               "optional ground truth trajectory: a graph's vertices (.g2o, .graph) or a TUM "
@@ -31,10 +32,11 @@ DEFINE_string(format, "auto", "format of all input files: auto (from the extensi
 DEFINE_string(view, "xy", "xy (top-down) or xz (side view)");
 DEFINE_int32(width, 1000, "image width in pixels");
 DEFINE_string(title, "", "title above the plot; default: the input file's name");
-DEFINE_int32(hierarchy_levels, 0,
-             "N >= 2: build the HOG-Man hierarchy of the input (N levels including level 0) and draw "
-             "each level in its own colour over level 0 (then --initial/--groundtruth are not drawn); "
-             "0: the plain graph");
+DEFINE_int32(
+    hierarchy_levels, 0,
+    "N >= 2: build the HOG-Man hierarchy of the input (N levels including level 0) and draw each "
+    "level in its own colour over level 0 (then --initial/--groundtruth are not drawn); 0: the "
+    "plain graph");
 DEFINE_bool(skip_unknown_tags, false, "warn once per unknown tag and skip its lines");
 DEFINE_bool(repair_information, false,
             "project information matrices that are not positive definite to the nearest "
@@ -42,10 +44,7 @@ DEFINE_bool(repair_information, false,
 
 namespace {
 
-int Fail(const cairn::Status& status) {
-  std::cerr << "cairn_plot: " << status.message() << "\n";
-  return 1;
-}
+using cairn::cli::Fail;
 
 // Reads `path` into `graph`; an empty file (no vertex) is an error naming the file.
 cairn::Status Load(const std::string& path, cairn::PoseGraph* graph) {
@@ -80,22 +79,16 @@ cairn::Status LoadGroundTruth(const std::string& path, cairn::PoseGraph* graph) 
 }
 
 std::string BaseName(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
+  return std::filesystem::path(path).filename().string();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  cairn::cli::Start(
       "draw a pose graph as SVG: cairn_plot --input=FILE [--groundtruth=FILE] [--initial=FILE] "
-      "--output=PLOT.svg");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
-
-  if (FLAGS_input.empty()) return Fail(cairn::Status::InvalidArgument("--input is required"));
-  if (FLAGS_output.empty()) return Fail(cairn::Status::InvalidArgument("--output is required"));
+      "--output=PLOT.svg",
+      &argc, &argv, cairn::cli::OpenMp::kAsIs, {"input", "output"});
   cairn::PlotOptions options;
   cairn::Status status = cairn::ParsePlotView(FLAGS_view, &options.view);
   if (!status.ok()) return Fail(status.WithPrefix("--view"));
@@ -105,8 +98,7 @@ int main(int argc, char** argv) {
   if (!status.ok()) return Fail(status);
 
   cairn::FactorRegistry registry;
-  status = cairn::RegisterBuiltinFactors(&registry);
-  if (status.ok()) status = cairn::LoadFactorPlugins(FLAGS_plugins, &registry);
+  status = cairn::cli::RegisterFactors(FLAGS_plugins, &registry);
   if (!status.ok()) return Fail(status);
   cairn::PoseGraph estimate(&registry);
   status = Load(FLAGS_input, &estimate);
@@ -115,20 +107,15 @@ int main(int argc, char** argv) {
   cairn::GraphPlotSources sources;
   sources.estimate = &estimate;
   sources.estimate_label = BaseName(FLAGS_input);
-  std::unique_ptr<cairn::PoseGraph> initial;
+  cairn::PoseGraph initial(&registry), truth(&registry);
   if (!FLAGS_initial.empty()) {
-    initial = std::make_unique<cairn::PoseGraph>(&registry);
-    status = Load(FLAGS_initial, initial.get());
-    if (!status.ok()) return Fail(status);
-    sources.initial = initial.get();
+    cairn::cli::ExitIfError(Load(FLAGS_initial, &initial));
+    sources.initial = &initial;
     sources.initial_label = "initial: " + BaseName(FLAGS_initial);
   }
-  std::unique_ptr<cairn::PoseGraph> truth;
   if (!FLAGS_groundtruth.empty()) {
-    truth = std::make_unique<cairn::PoseGraph>(&registry);
-    status = LoadGroundTruth(FLAGS_groundtruth, truth.get());
-    if (!status.ok()) return Fail(status);
-    sources.ground_truth = truth.get();
+    cairn::cli::ExitIfError(LoadGroundTruth(FLAGS_groundtruth, &truth));
+    sources.ground_truth = &truth;
     sources.ground_truth_label = "ground truth: " + BaseName(FLAGS_groundtruth);
   }
 
@@ -136,9 +123,11 @@ int main(int argc, char** argv) {
   if (FLAGS_hierarchy_levels != 0) {
     cairn::HierarchyOptions hierarchy;
     hierarchy.levels = FLAGS_hierarchy_levels;
-    status = FLAGS_hierarchy_levels >= 2 ? hierarchy.Validate()
-                                         : cairn::Status::InvalidArgument("must be 0 or at least 2");
-    if (status.ok()) status = cairn::internal::MakeHierarchyPlotLayers(estimate, hierarchy, &layers);
+    status = FLAGS_hierarchy_levels >= 2
+                 ? hierarchy.Validate()
+                 : cairn::Status::InvalidArgument("must be 0 or at least 2");
+    if (status.ok())
+      status = cairn::internal::MakeHierarchyPlotLayers(estimate, hierarchy, &layers);
     if (!status.ok()) return Fail(status.WithPrefix("--hierarchy_levels"));
   } else {
     status = cairn::MakeGraphPlotLayers(sources, &layers);

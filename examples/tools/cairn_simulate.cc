@@ -6,17 +6,17 @@
 // true poses as g2o vertices) and garage_gt.tum (the same as a TUM trajectory, timestamp = id).
 // Deterministic for a seed.
 #include <cstdio>
-#include <iostream>
 #include <string>
 
 #include <gflags/gflags.h>
-#include <glog/logging.h>
 
+#include "cairn/cli/failure.h"
+#include "cairn/cli/startup.h"
 #include "cairn/core/graph_io.h"
+#include "cairn/factors/builtin_factors.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/toolkit/simulation.h"
 #include "cairn/toolkit/trajectory.h"
-#include "cairn/factors/builtin_factors.h"
 
 DEFINE_string(world, "sphere", "sphere, grid3d, manhattan, corridor (loop-free) or garage");
 DEFINE_int64(poses, 1000, "number of poses");
@@ -27,7 +27,8 @@ DEFINE_double(translation_sigma, cairn::SimulationOptions().translation_sigma, "
 DEFINE_double(rotation_sigma, cairn::SimulationOptions().rotation_sigma, "radians per axis");
 DEFINE_double(loop_probability, 1.0, "probability that each loop closure the world offers is kept");
 DEFINE_double(outlier_ratio, 0.0, "fraction of the loop closures that are wrong, in [0, 1)");
-DEFINE_int64(random_loop_closures, 0, "extra loop closures between random pose pairs (e.g. a few on the corridor)");
+DEFINE_int64(random_loop_closures, 0,
+             "extra loop closures between random pose pairs (e.g. a few on the corridor)");
 DEFINE_uint32(seed, 1, "random seed");
 DEFINE_string(output, "simulated.g2o", "the noisy graph (g2o)");
 DEFINE_string(groundtruth, "", "ground truth vertices (g2o); default: <output>_gt.g2o");
@@ -35,26 +36,23 @@ DEFINE_string(groundtruth_tum, "", "ground truth trajectory (TUM); default: <out
 
 namespace {
 
-int Fail(const cairn::Status& status) {
-  std::cerr << "cairn_simulate: " << status.message() << "\n";
-  return 1;
-}
+using cairn::cli::Fail;
 
 // "dir/name.g2o" + "_gt.tum" -> "dir/name_gt.tum".
 std::string Sibling(const std::string& path, const std::string& suffix) {
   const size_t slash = path.find_last_of('/');
   const size_t dot = path.find_last_of('.');
-  const bool has_extension = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  const bool has_extension =
+      dot != std::string::npos && (slash == std::string::npos || dot > slash);
   return (has_extension ? path.substr(0, dot) : path) + suffix;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage("simulate a pose graph with ground truth: cairn_simulate --world=NAME --output=FILE");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
+  cairn::cli::Start(
+      "simulate a pose graph with ground truth: cairn_simulate --world=NAME --output=FILE", &argc,
+      &argv, cairn::cli::OpenMp::kAsIs);
 
   cairn::SimulationOptions options;
   cairn::Status status = cairn::ParseWorld(FLAGS_world, &options.world);
@@ -70,7 +68,8 @@ int main(int argc, char** argv) {
   options.random_loop_closures = FLAGS_random_loop_closures;
   options.seed = FLAGS_seed;
   if (FLAGS_output.empty()) return Fail(cairn::Status::InvalidArgument("--output is empty"));
-  const std::string groundtruth = FLAGS_groundtruth.empty() ? Sibling(FLAGS_output, "_gt.g2o") : FLAGS_groundtruth;
+  const std::string groundtruth =
+      FLAGS_groundtruth.empty() ? Sibling(FLAGS_output, "_gt.g2o") : FLAGS_groundtruth;
   const std::string groundtruth_tum =
       FLAGS_groundtruth_tum.empty() ? Sibling(FLAGS_output, "_gt.tum") : FLAGS_groundtruth_tum;
 
@@ -94,7 +93,8 @@ int main(int argc, char** argv) {
   if (status.ok()) status = cairn::ComputeChi2(at_truth, &truth_chi2);
   if (status.ok()) status = cairn::WriteG2o(graph, FLAGS_output);
   if (status.ok()) status = cairn::WriteG2o(truth_graph, groundtruth);
-  if (status.ok()) status = cairn::WriteTum(groundtruth_tum, cairn::TrajectoryFromGraph(truth_graph));
+  if (status.ok())
+    status = cairn::WriteTum(groundtruth_tum, cairn::TrajectoryFromGraph(truth_graph));
   if (!status.ok()) return Fail(status);
 
   std::printf("world            %s (%s)\n", cairn::WorldName(options.world),
@@ -104,7 +104,8 @@ int main(int argc, char** argv) {
   std::printf("odometry edges   %zu\n", truth.odometry_factors);
   std::printf("loop closures    %zu\n", truth.loop_closures);
   std::printf("outliers         %zu\n", truth.outlier_factors.size());
-  std::printf("noise            %g m, %g rad per axis\n", options.translation_sigma, options.rotation_sigma);
+  std::printf("noise            %g m, %g rad per axis\n", options.translation_sigma,
+              options.rotation_sigma);
   std::printf("chi2 odometry    %.10g\n", initial_chi2);
   std::printf("chi2 truth       %.10g\n", truth_chi2);
   std::printf("graph            %s\n", FLAGS_output.c_str());

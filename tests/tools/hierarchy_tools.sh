@@ -6,15 +6,10 @@
 # reaches the batch chi2; cairn_plot --hierarchy_levels=3 draws a legend entry per level.
 #   hierarchy_tools.sh BIN_DIR BENCH_DIR SCRATCH_DIR
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/tool_test_lib.sh"
 bin="$1"
 bench="$2"
-dir="$3"
-rm -rf "$dir"
-mkdir -p "$dir"
-cd "$dir"
-
-# "key": 1.5 -> 1.5
-field() { sed -E "s/.*\"$2\": *([^,}]*).*/\1/" "$1"; }
+enter_fresh_dir "$3"
 
 "$bin/cairn_simulate" --world=manhattan --poses=300 --seed=5 --output=planar.g2o
 "$bin/cairn_simulate" --world=sphere --poses=400 --seed=5 --output=sphere.g2o

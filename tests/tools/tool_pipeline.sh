@@ -5,11 +5,9 @@
 # well below the odometry's and cycle space reaches the same chi2 with its loops closed.
 #   tool_pipeline.sh BIN_DIR SCRATCH_DIR
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/tool_test_lib.sh"
 bin="$1"
-dir="$2"
-rm -rf "$dir"
-mkdir -p "$dir"
-cd "$dir"
+enter_fresh_dir "$2"
 
 "$bin/cairn_simulate" --world=manhattan --poses=400 --rotation_sigma=0.05 --seed=3 --output=sim.g2o
 "$bin/cairn_optimize" --input=sim.g2o --init=chordal --output=opt.g2o --plot=opt.svg --summary_json=opt.json
@@ -19,8 +17,6 @@ cd "$dir"
   --write_aligned=aligned.tum
 "$bin/cairn_plot" --input=opt.g2o --groundtruth=sim_gt.tum --output=truth.svg
 
-# "key": 1.234 -> 1.234
-field() { sed -E "s/.*\"$2\": *([^,}]*).*/\1/" "$1"; }
 ate() { field "$1" ate_rmse; }
 
 # Cycle space reaches the vertex-space optimum with every loop closed.

@@ -1,9 +1,9 @@
-#include "benchmarks/peak_memory.h"
+#include "cairn/cli/peak_memory.h"
 
 #include <sys/resource.h>
 
 namespace cairn {
-namespace internal {
+namespace cli {
 
 double PeakRssMegabytes() {
   rusage usage{};
@@ -11,5 +11,5 @@ double PeakRssMegabytes() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux reports KB
 }
 
-}  // namespace internal
+}  // namespace cli
 }  // namespace cairn

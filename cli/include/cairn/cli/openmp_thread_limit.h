@@ -1,7 +1,8 @@
-#ifndef CAIRN_TOOLKIT_OPENMP_THREAD_LIMIT_H_
-#define CAIRN_TOOLKIT_OPENMP_THREAD_LIMIT_H_
+#ifndef CAIRN_CLI_OPENMP_THREAD_LIMIT_H_
+#define CAIRN_CLI_OPENMP_THREAD_LIMIT_H_
 
 namespace cairn {
+namespace cli {
 
 // Debian 12's CHOLMOD (SuiteSparse 5.12) runs parts of its supernodal factorization with a
 // compile-time team of 4 OpenMP threads, whatever OMP_NUM_THREADS says; on a 2-core machine
@@ -9,11 +10,13 @@ namespace cairn {
 // docs/benchmarks.md). Only OMP_THREAD_LIMIT caps it, and libgomp reads it once, when it is
 // loaded, so a process cannot set it for itself afterwards.
 //
-// For executables: call first thing in main(). When OMP_THREAD_LIMIT is unset, sets it to 1
-// and re-executes the program (same argv); when it is set (to anything), does nothing, so a
-// user can choose another value. Returns only when no re-execution happened or it failed.
+// For executables: first thing in main(), as Start (startup.h) does. When OMP_THREAD_LIMIT is
+// unset, sets it to 1 and re-executes the program (same argv); when it is set (to anything),
+// does nothing, so a user can choose another value. Returns only when no re-execution happened
+// or it failed.
 void ReexecWithOpenMpThreadLimit(char** argv);
 
+}  // namespace cli
 }  // namespace cairn
 
-#endif  // CAIRN_TOOLKIT_OPENMP_THREAD_LIMIT_H_
+#endif  // CAIRN_CLI_OPENMP_THREAD_LIMIT_H_

@@ -1,9 +1,10 @@
-#include "cairn/toolkit/openmp_thread_limit.h"
+#include "cairn/cli/openmp_thread_limit.h"
 
-#include <cstdlib>
 #include <unistd.h>
+#include <cstdlib>
 
 namespace cairn {
+namespace cli {
 
 void ReexecWithOpenMpThreadLimit(char** argv) {
   if (std::getenv("OMP_THREAD_LIMIT") != nullptr) return;
@@ -12,4 +13,5 @@ void ReexecWithOpenMpThreadLimit(char** argv) {
   // execv failed (no /proc?): carry on uncapped; OMP_THREAD_LIMIT stays set for children.
 }
 
+}  // namespace cli
 }  // namespace cairn

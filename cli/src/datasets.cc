@@ -1,28 +1,17 @@
-#include "benchmarks/dataset_files.h"
+#include "cairn/cli/datasets.h"
 
 #include <algorithm>
 #include <filesystem>
 #include <map>
-#include <sstream>
 #include <system_error>
 
+#include "cairn/cli/list_flags.h"
+#include "cairn/core/graph_io.h"
+
 namespace cairn {
-namespace internal {
+namespace cli {
 
-std::vector<std::string> SplitDatasetNames(const std::string& list) {
-  std::vector<std::string> names;
-  std::stringstream stream(list);
-  std::string name;
-  while (std::getline(stream, name, ',')) {
-    const size_t begin = name.find_first_not_of(" \t");
-    if (begin == std::string::npos) continue;
-    name = name.substr(begin, name.find_last_not_of(" \t") - begin + 1);
-    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
-  }
-  return names;
-}
-
-Status FindDatasets(const std::string& dir, const std::vector<std::string>& names,
+Status FindDatasets(const std::string& dir, const std::string& names,
                     std::vector<DatasetFile>* datasets) {
   namespace fs = std::filesystem;
   std::error_code error;
@@ -45,11 +34,15 @@ Status FindDatasets(const std::string& dir, const std::vector<std::string>& name
   };
 
   datasets->clear();
-  if (names.empty()) {
+  std::vector<std::string> listed;
+  for (const std::string& name : SplitList(names)) {
+    if (std::find(listed.begin(), listed.end(), name) == listed.end()) listed.push_back(name);
+  }
+  if (listed.empty()) {
     for (const fs::path& file : files) datasets->push_back(entry(file));
     return Status::Ok();
   }
-  for (const std::string& name : names) {
+  for (const std::string& name : listed) {
     const size_t before = datasets->size();
     for (const fs::path& file : files) {
       if (file.stem().string() == name || file.filename().string() == name) {
@@ -61,5 +54,21 @@ Status FindDatasets(const std::string& dir, const std::vector<std::string>& name
   return Status::Ok();
 }
 
-}  // namespace internal
+Status ForEachDataset(const std::string& dir, const std::string& names,
+                      const FactorRegistry& registry,
+                      const std::function<Status(const DatasetFile&, const PoseGraph&)>& run) {
+  std::vector<DatasetFile> files;
+  CAIRN_RETURN_IF_ERROR(FindDatasets(dir, names, &files));
+  for (const DatasetFile& file : files) {
+    if (file.path.empty()) return Status::NotFound(file.name + ": no such dataset in " + dir);
+    PoseGraph graph(&registry);
+    Status status =
+        ReadGraph(file.path, GraphFormat::kAuto, ReadOptions(), &graph, /*report=*/nullptr);
+    if (status.ok()) status = run(file, graph);
+    CAIRN_RETURN_IF_ERROR(status.WithPrefix(file.name));
+  }
+  return Status::Ok();
+}
+
+}  // namespace cli
 }  // namespace cairn

@@ -1,0 +1,22 @@
+# What cairn's executables (examples/tools, benchmarks) share around their main(): start-up,
+# failure exit, flag values, the factor registry, the dataset loop, JSON output, Markdown table
+# heads, timers and peak memory. A static library of the build tree: not installed, not part of
+# the cairn::cairn umbrella.
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(cairn_cli STATIC
+  src/startup.cc
+  src/openmp_thread_limit.cc
+  src/failure.cc
+  src/list_flags.cc
+  src/factors.cc
+  src/datasets.cc
+  src/json_output.cc
+  src/markdown_table.cc
+  src/timers.cc
+  src/peak_memory.cc)
+add_library(cairn::cli ALIAS cairn_cli)
+target_include_directories(cairn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# gflags and glog are public: an executable on cairn_cli defines its flags and logs with them.
+target_link_libraries(cairn_cli PUBLIC cairn::factors nlohmann_json::nlohmann_json gflags glog::glog)
+target_compile_options(cairn_cli PRIVATE -Wall -Wextra)

@@ -1,0 +1,29 @@
+#include "cairn/cli/startup.h"
+
+#include <cstdlib>
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include "cairn/cli/failure.h"
+#include "cairn/cli/openmp_thread_limit.h"
+
+namespace cairn {
+namespace cli {
+
+void Start(const char* usage, int* argc, char*** argv, OpenMp openmp,
+           const std::vector<std::string>& required_flags) {
+  if (openmp == OpenMp::kLimitThreads) ReexecWithOpenMpThreadLimit(*argv);
+  gflags::SetUsageMessage(usage);
+  gflags::ParseCommandLineFlags(argc, argv, /*remove_flags=*/true);
+  google::InitGoogleLogging((*argv)[0]);
+  FLAGS_logtostderr = true;
+  for (const std::string& flag : required_flags) {
+    std::string value;
+    CHECK(gflags::GetCommandLineOption(flag.c_str(), &value)) << "no flag --" << flag;
+    if (value.empty()) std::exit(Fail("--" + flag + " is required"));
+  }
+}
+
+}  // namespace cli
+}  // namespace cairn

@@ -1,0 +1,57 @@
+#include "cairn/cli/json_output.h"
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "gtest/gtest.h"
+#include "test_util.h"
+
+namespace cairn::cli {
+namespace {
+
+TEST(JsonOutputTest, ObjectsAreCompactWithKeysInOrder) {
+  const Json json = {{"name", "sphere"}, {"iterations", 7}, {"converged", true}, {"chi2", 0.5}};
+  EXPECT_EQ(FormatJson(json),
+            "{\"name\":\"sphere\",\"iterations\":7,\"converged\":true,\"chi2\":0.5}\n");
+}
+
+TEST(JsonOutputTest, ArraysHaveOneElementPerLine) {
+  const Json rows = {{{"k", 1}}, {{"k", 2}}};
+  EXPECT_EQ(FormatJson(rows), "[\n  {\"k\":1},\n  {\"k\":2}\n]\n");
+  EXPECT_EQ(FormatJson(Json::array()), "[]\n");
+}
+
+TEST(JsonOutputTest, NumbersRoundTripAndNonFiniteOnesAreNull) {
+  const double value = 0.1 + 0.2;  // 0.30000000000000004
+  const Json json = {{"x", value},
+                     {"nan", std::numeric_limits<double>::quiet_NaN()},
+                     {"inf", std::numeric_limits<double>::infinity()}};
+  const std::string text = FormatJson(json);
+  EXPECT_EQ(text, "{\"x\":0.30000000000000004,\"nan\":null,\"inf\":null}\n");
+  EXPECT_EQ(Json::parse(text)["x"].get<double>(), value);
+}
+
+TEST(JsonOutputTest, StringsAreEscapedAndInvalidUtf8Replaced) {
+  EXPECT_EQ(FormatJson(Json("a\"b\\c\nd\te")), "\"a\\\"b\\\\c\\nd\\te\"\n");
+  EXPECT_EQ(FormatJson(Json(std::string("\x01", 1))), "\"\\u0001\"\n");
+  EXPECT_EQ(FormatJson(Json("caf\xe9")), "\"caf\xef\xbf\xbd\"\n");  // U+FFFD
+}
+
+TEST(JsonOutputTest, WritesTheFileOrNothingForAnEmptyPath) {
+  const cairn::testing::ScratchDir dir;
+  ASSERT_TRUE(WriteJson("", Json::array()).ok());
+  EXPECT_TRUE(dir.List().empty());
+  const Json json = {{"k", 1}};
+  ASSERT_TRUE(WriteJson(dir.File("out.json"), json).ok());
+  std::ifstream in(dir.File("out.json"));
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), FormatJson(json));
+  EXPECT_FALSE(WriteJson(dir.File("no_such_dir/out.json"), json).ok());
+}
+
+}  // namespace
+}  // namespace cairn::cli
