@@ -67,33 +67,31 @@ std::string FormatTableRow(const BatchRow& row) {
 }
 
 void to_json(cli::Json& json, const BatchRow& row) {
-  const BatchRow::Solver& c = row.cairn;
-  const BatchRow::Solver& b = row.baseline;
+  // "key" for cairn's value and "baseline_key" for the baseline's, side by side.
+  const auto both = [&](const std::string& key, const auto& value) {
+    json[key] = value(row.cairn);
+    json["baseline_" + key] = value(row.baseline);
+  };
+  using Solver = BatchRow::Solver;
   json = {{"dataset", row.dataset},
           {"path", row.path},
           {"vertices", CountJson(row.vertices)},
-          {"edges", CountJson(row.edges)},
-          {"initial_chi2", c.initial_chi2},
-          {"baseline_initial_chi2", b.initial_chi2},
-          {"final_chi2", c.final_chi2},
-          {"baseline_final_chi2", b.final_chi2},
-          {"final_chi2_relative_difference", row.FinalChi2RelativeDifference()},
-          {"iterations", CountJson(c.iterations)},
-          {"baseline_iterations", CountJson(b.iterations)},
-          {"solve_seconds", c.solve_seconds},
-          {"baseline_solve_seconds", b.solve_seconds},
-          {"speedup", row.Speedup()},
-          {"common_chi2", row.common_chi2},
-          {"seconds_to_common_chi2", c.seconds_to_common},
-          {"baseline_seconds_to_common_chi2", b.seconds_to_common},
-          {"speedup_to_common_chi2", row.SpeedupToCommon()},
-          {"peak_rss_mb", row.peak_rss_mb},
-          {"termination", c.termination},
-          {"baseline_termination", b.termination},
-          {"repaired_information", row.repaired_information},
-          {"skipped_lines", row.skipped_lines},
-          {"vertices_from_factors", row.vertices_from_factors},
-          {"error", row.error}};
+          {"edges", CountJson(row.edges)}};
+  both("initial_chi2", [](const Solver& s) { return s.initial_chi2; });
+  both("final_chi2", [](const Solver& s) { return s.final_chi2; });
+  json["final_chi2_relative_difference"] = row.FinalChi2RelativeDifference();
+  both("iterations", [](const Solver& s) { return CountJson(s.iterations); });
+  both("solve_seconds", [](const Solver& s) { return s.solve_seconds; });
+  json["speedup"] = row.Speedup();
+  json["common_chi2"] = row.common_chi2;
+  both("seconds_to_common_chi2", [](const Solver& s) { return s.seconds_to_common; });
+  json["speedup_to_common_chi2"] = row.SpeedupToCommon();
+  json["peak_rss_mb"] = row.peak_rss_mb;
+  both("termination", [](const Solver& s) { return s.termination; });
+  json.update({{"repaired_information", row.repaired_information},
+               {"skipped_lines", row.skipped_lines},
+               {"vertices_from_factors", row.vertices_from_factors},
+               {"error", row.error}});
 }
 
 }  // namespace internal

@@ -70,33 +70,29 @@ const std::map<std::string, PaperRow>& PaperTable() {
   return *table;
 }
 
+// One row: a coarse level's nodes against their representatives in the full problem.
 struct Row {
   std::string dataset;
   std::string stage;  // "build" (after PoseHierarchy::Build) or "final" (after OptimizeLevel0)
-  int level = 0, nodes = 0, entries = 0;
-  double full_outside_coarse = 0, coarse_outside_full = 0;  // fractions
-  double max_full_outside_coarse = 0;
+  int level = 0, nodes = 0, compared_nodes = 0;
+  double full_mass_outside_coarse = 0, coarse_volume_outside_full = 0;  // means, fractions
+  double max_full_mass_outside_coarse = 0;
   double full_chi2 = 0, coarse_chi2_at_estimate = 0, coarse_chi2 = 0, seconds = 0;
 };
+CAIRN_CLI_JSON_FIELDS(Row, dataset, stage, level, nodes, compared_nodes, full_mass_outside_coarse,
+                      coarse_volume_outside_full, max_full_mass_outside_coarse, full_chi2,
+                      coarse_chi2_at_estimate, coarse_chi2, seconds)
 
-void to_json(Json& json, const Row& row) {
-  json = {{"dataset", row.dataset},
-          {"stage", row.stage},
-          {"level", row.level},
-          {"nodes", row.nodes},
-          {"compared_nodes", row.entries},
-          {"full_mass_outside_coarse", row.full_outside_coarse},
-          {"coarse_volume_outside_full", row.coarse_outside_full},
-          {"max_full_mass_outside_coarse", row.max_full_outside_coarse},
-          {"full_chi2", row.full_chi2},
-          {"coarse_chi2_at_estimate", row.coarse_chi2_at_estimate},
-          {"coarse_chi2", row.coarse_chi2},
-          {"seconds", row.seconds}};
-  const auto paper = PaperTable().find(row.dataset);
-  if (paper != PaperTable().end()) {
-    json["paper_full_mass_outside_coarse"] = paper->second.full_outside_coarse / 100;
-    json["paper_coarse_volume_outside_full"] = paper->second.coarse_outside_full / 100;
+// The rows as JSON, with the paper's numbers (fractions) beside the datasets of its Table I.
+Json RowsJson(const std::vector<Row>& rows) {
+  Json json = rows;
+  for (Json& row : json) {
+    const auto paper = PaperTable().find(row["dataset"].get<std::string>());
+    if (paper == PaperTable().end()) continue;
+    row["paper_full_mass_outside_coarse"] = paper->second.full_outside_coarse / 100;
+    row["paper_coarse_volume_outside_full"] = paper->second.coarse_outside_full / 100;
   }
+  return json;
 }
 
 cairn::Status ReportLevels(const std::string& name, const char* stage,
@@ -111,12 +107,12 @@ cairn::Status ReportLevels(const std::string& name, const char* stage,
     row.stage = stage;
     row.level = level;
     row.nodes = hierarchy.num_nodes(level);
-    row.entries = static_cast<int>(report.entries.size());
-    row.full_outside_coarse = report.mean_full_mass_outside_coarse;
-    row.coarse_outside_full = report.mean_coarse_volume_outside_full;
+    row.compared_nodes = static_cast<int>(report.entries.size());
+    row.full_mass_outside_coarse = report.mean_full_mass_outside_coarse;
+    row.coarse_volume_outside_full = report.mean_coarse_volume_outside_full;
     for (const cairn::ConsistencyEntry& entry : report.entries) {
-      row.max_full_outside_coarse =
-          std::max(row.max_full_outside_coarse, entry.full_mass_outside_coarse);
+      row.max_full_mass_outside_coarse =
+          std::max(row.max_full_mass_outside_coarse, entry.full_mass_outside_coarse);
     }
     row.full_chi2 = report.full_chi2;
     row.coarse_chi2_at_estimate = report.coarse_chi2_at_estimate;
@@ -132,8 +128,8 @@ cairn::Status ReportLevels(const std::string& name, const char* stage,
     std::printf(
         "| %s | %s | %d | %d | %.10g | %.6g -> %.6g | %.2f%% | %.2f%% | %.2f%% | %s | %.1f |\n",
         row.dataset.c_str(), stage, level, row.nodes, row.full_chi2, row.coarse_chi2_at_estimate,
-        row.coarse_chi2, 100 * row.full_outside_coarse, 100 * row.coarse_outside_full,
-        100 * row.max_full_outside_coarse, paper_text, row.seconds);
+        row.coarse_chi2, 100 * row.full_mass_outside_coarse, 100 * row.coarse_volume_outside_full,
+        100 * row.max_full_mass_outside_coarse, paper_text, row.seconds);
     std::fflush(stdout);
     rows->push_back(row);
   }
@@ -180,6 +176,6 @@ int main(int argc, char** argv) {
         return RunDataset(file.name, graph, &rows);
       }));
   std::printf("peak RSS %.1f MB\n", cairn::cli::PeakRssMegabytes());
-  cairn::cli::ExitIfError(cairn::cli::WriteJson(FLAGS_json, rows));
+  cairn::cli::ExitIfError(cairn::cli::WriteJson(FLAGS_json, RowsJson(rows)));
   return 0;
 }

@@ -74,58 +74,37 @@ DEFINE_int32(al_max_loops, 100,
 
 namespace {
 
-using cairn::cli::Json;
 using cairn::cli::SplitList;
 
+// One row: a graph solved in cycle space with one method and basis, next to vertex space.
 struct Row {
-  std::string name, method, basis, series;
+  std::string graph, series, method, basis;
   int vertices = 0, edges = 0, loops = 0;
   long long loop_steps = 0, reduced_nonzeros = 0;
   // vertex space
-  double chordal_seconds = 0, vertex_seconds = 0, vertex_chi2 = 0;
+  bool vertex_run = false;
+  double chordal_seconds = 0, vertex_seconds = 0;
   int vertex_iterations = 0;
-  bool vertex_converged = false, vertex_run = false;
+  bool vertex_converged = false;
+  double vertex_chi2 = 0;
   // cycle space
-  double cycle_seconds = 0, cycle_chi2 = 0, max_loop_residual = 0;
-  int cycle_iterations = 0, inner_iterations = 0, merit_evaluations = 0;
-  double cycle_solve_seconds = 0, basis_seconds = 0, line_search_seconds = 0;
+  double cycle_seconds = 0;
+  int cycle_iterations = 0, cycle_merit_evaluations = 0;
+  double cycle_solve_seconds = 0, cycle_basis_seconds = 0, cycle_line_search_seconds = 0;
+  int cycle_inner_iterations = 0;
   bool cycle_converged = false;
   std::string cycle_termination;
-  double relative_chi2 = 0, max_pose_difference = 0;
+  double cycle_chi2 = 0, max_loop_residual = 0;
+  double relative_chi2_difference = 0, max_pose_difference = 0;
   std::string note;  // why cycle space did not run (a FailedPrecondition's message)
 };
-
-void to_json(Json& json, const Row& r) {
-  json = {{"graph", r.name},
-          {"series", r.series},
-          {"method", r.method},
-          {"basis", r.basis},
-          {"vertices", r.vertices},
-          {"edges", r.edges},
-          {"loops", r.loops},
-          {"loop_steps", r.loop_steps},
-          {"reduced_nonzeros", r.reduced_nonzeros},
-          {"vertex_run", r.vertex_run},
-          {"chordal_seconds", r.chordal_seconds},
-          {"vertex_seconds", r.vertex_seconds},
-          {"vertex_iterations", r.vertex_iterations},
-          {"vertex_converged", r.vertex_converged},
-          {"vertex_chi2", r.vertex_chi2},
-          {"cycle_seconds", r.cycle_seconds},
-          {"cycle_iterations", r.cycle_iterations},
-          {"cycle_merit_evaluations", r.merit_evaluations},
-          {"cycle_solve_seconds", r.cycle_solve_seconds},
-          {"cycle_basis_seconds", r.basis_seconds},
-          {"cycle_line_search_seconds", r.line_search_seconds},
-          {"cycle_inner_iterations", r.inner_iterations},
-          {"cycle_converged", r.cycle_converged},
-          {"cycle_termination", r.cycle_termination},
-          {"cycle_chi2", r.cycle_chi2},
-          {"max_loop_residual", r.max_loop_residual},
-          {"relative_chi2_difference", r.relative_chi2},
-          {"max_pose_difference", r.max_pose_difference},
-          {"note", r.note}};
-}
+CAIRN_CLI_JSON_FIELDS(Row, graph, series, method, basis, vertices, edges, loops, loop_steps,
+                      reduced_nonzeros, vertex_run, chordal_seconds, vertex_seconds,
+                      vertex_iterations, vertex_converged, vertex_chi2, cycle_seconds,
+                      cycle_iterations, cycle_merit_evaluations, cycle_solve_seconds,
+                      cycle_basis_seconds, cycle_line_search_seconds, cycle_inner_iterations,
+                      cycle_converged, cycle_termination, cycle_chi2, max_loop_residual,
+                      relative_chi2_difference, max_pose_difference, note)
 
 double MaxPoseDifference(const cairn::PoseGraph& a, const cairn::PoseGraph& b) {
   double worst = 0.0;
@@ -182,11 +161,11 @@ cairn::Status RunCycle(const cairn::PoseGraph& input, const std::string& method,
   row->cycle_chi2 = summary.final_chi2;
   row->max_loop_residual = summary.max_loop_residual;
   row->cycle_iterations = summary.iterations;
-  row->merit_evaluations = summary.merit_evaluations;
+  row->cycle_merit_evaluations = summary.merit_evaluations;
   row->cycle_solve_seconds = summary.solve_seconds;
-  row->basis_seconds = summary.basis_seconds;
-  row->line_search_seconds = summary.line_search_seconds;
-  row->inner_iterations = summary.inner_iterations;
+  row->cycle_basis_seconds = summary.basis_seconds;
+  row->cycle_line_search_seconds = summary.line_search_seconds;
+  row->cycle_inner_iterations = summary.inner_iterations;
   row->cycle_converged = summary.converged;
   row->cycle_termination = summary.termination;
   return cairn::Status::Ok();
@@ -211,19 +190,19 @@ void PrintRow(const Row& r) {
     std::snprintf(vertex, sizeof(vertex), "- | - | -");
   }
   char iterations[64];
-  if (r.inner_iterations > 0) {
+  if (r.cycle_inner_iterations > 0) {
     std::snprintf(iterations, sizeof(iterations), "%d (%d Ceres)", r.cycle_iterations,
-                  r.inner_iterations);
+                  r.cycle_inner_iterations);
   } else {
     std::snprintf(iterations, sizeof(iterations), "%d", r.cycle_iterations);
   }
   std::printf(
       "| %s | %s | %s | %d | %d | %d | %lld | %lld | %s | %s%s | %.3f | %.10g | %.1e | %.1e | %.1e "
       "| %s |\n",
-      r.name.c_str(), r.method.c_str(), r.basis.c_str(), r.vertices, r.edges, r.loops, r.loop_steps,
-      r.reduced_nonzeros, vertex, iterations,
+      r.graph.c_str(), r.method.c_str(), r.basis.c_str(), r.vertices, r.edges, r.loops,
+      r.loop_steps, r.reduced_nonzeros, vertex, iterations,
       r.cycle_converged ? "" : (" (" + r.cycle_termination + ")").c_str(), r.cycle_seconds,
-      r.cycle_chi2, r.vertex_run ? r.relative_chi2 : NAN,
+      r.cycle_chi2, r.vertex_run ? r.relative_chi2_difference : NAN,
       r.vertex_run ? r.max_pose_difference : NAN, r.max_loop_residual, ratio);
   std::fflush(stdout);
 }
@@ -233,7 +212,7 @@ cairn::Status RunGraph(const std::string& name, const std::string& series,
                        const std::vector<std::string>& bases, bool vertex, std::vector<Row>* rows) {
   cairn::PoseGraph vertex_result(&graph.registry());
   Row base;
-  base.name = name;
+  base.graph = name;
   base.series = series;
   if (vertex) {
     CAIRN_RETURN_IF_ERROR(RunVertex(graph, &base, &vertex_result));
@@ -274,7 +253,7 @@ cairn::Status RunGraph(const std::string& name, const std::string& series,
       }
       CAIRN_RETURN_IF_ERROR(status);
       if (vertex) {
-        row.relative_chi2 = std::abs(row.cycle_chi2 - row.vertex_chi2) / row.vertex_chi2;
+        row.relative_chi2_difference = std::abs(row.cycle_chi2 - row.vertex_chi2) / row.vertex_chi2;
         row.max_pose_difference = MaxPoseDifference(cycle_result, vertex_result);
       }
       PrintRow(row);
@@ -373,12 +352,12 @@ int main(int argc, char** argv) {
     const Row& row = rows[before];
     edges.push_back(row.edges);
     seconds.push_back(row.cycle_seconds);
-    basis.push_back(row.basis_seconds);
+    basis.push_back(row.cycle_basis_seconds);
     iterations.push_back(row.cycle_iterations);
-    evaluations.push_back(row.merit_evaluations);
-    per_iteration.push_back((row.cycle_solve_seconds - row.line_search_seconds) /
+    evaluations.push_back(row.cycle_merit_evaluations);
+    per_iteration.push_back((row.cycle_solve_seconds - row.cycle_line_search_seconds) /
                             std::max(row.cycle_iterations, 1));
-    per_trial.push_back(row.line_search_seconds / std::max(row.merit_evaluations, 1));
+    per_trial.push_back(row.cycle_line_search_seconds / std::max(row.cycle_merit_evaluations, 1));
   }
   if (edges.size() >= 2) {
     std::printf("\nscaling (%s, %s basis, %d loops): ", scaling_methods.front().c_str(),

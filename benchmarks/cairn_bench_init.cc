@@ -82,6 +82,17 @@ cairn::Status ApplyStart(const std::string& start, const cairn::SimulatedGraph& 
   return cairn::Status::Ok();
 }
 
+// Prints the row in the table, flushed so that a long run shows its progress.
+void PrintRow(const Row& row) {
+  std::printf("| %s | %.2f | %s | %d | %d | %.6g | %.10g | %d | %.3f | %.3f | %.3f | %.4f | %s |\n",
+              FLAGS_world.c_str(), row.rotation_sigma, row.start.c_str(), row.vertices, row.edges,
+              row.summary.initial_chi2, row.summary.final_chi2, row.summary.iterations,
+              row.init_seconds, row.summary.solve_seconds,
+              row.init_seconds + row.summary.total_seconds, row.ate_rmse,
+              row.summary.termination.c_str());
+  std::fflush(stdout);
+}
+
 cairn::Status RunNoiseLevel(const cairn::FactorRegistry& registry, double rotation_sigma,
                             std::vector<Row>* rows) {
   cairn::SimulationOptions simulation;
@@ -112,13 +123,7 @@ cairn::Status RunNoiseLevel(const cairn::FactorRegistry& registry, double rotati
     CAIRN_RETURN_IF_ERROR(
         cairn::internal::GraphAte(graph, truth_graph, cairn::AlignmentType::kSE3, &ate));
     row.ate_rmse = ate.statistics.rmse;
-    std::printf(
-        "| %s | %.2f | %s | %d | %d | %.6g | %.10g | %d | %.3f | %.3f | %.3f | %.4f | %s |\n",
-        FLAGS_world.c_str(), rotation_sigma, start, row.vertices, row.edges,
-        row.summary.initial_chi2, row.summary.final_chi2, row.summary.iterations, row.init_seconds,
-        row.summary.solve_seconds, row.init_seconds + row.summary.total_seconds, row.ate_rmse,
-        row.summary.termination.c_str());
-    std::fflush(stdout);
+    PrintRow(row);
     rows->push_back(row);
   }
   return cairn::Status::Ok();

@@ -40,26 +40,21 @@ DEFINE_string(json, "", "write the rows as a JSON array to this path");
 
 namespace {
 
-using cairn::cli::Json;
-
+// One row: a kernel on the dataset with a fraction of planted outliers.
 struct Row {
-  std::string dataset, kernel;
-  double fraction = 0;
+  std::string dataset;
+  double outlier_fraction = 0;
   int outliers = 0;
+  std::string kernel;
+  double width = 0;           // the kernel's, whitened-error units
   double reference_chi2 = 0;  // correct edges at the outlier-free optimum
   double inlier_chi2 = 0;     // correct edges at this result
   double ate_to_reference = 0;
   int iterations = 0;
-  double seconds = 0;
+  double solve_seconds = 0;
 };
-
-void to_json(Json& json, const Row& row) {
-  json = {{"dataset", row.dataset},         {"outlier_fraction", row.fraction},
-          {"outliers", row.outliers},       {"kernel", row.kernel},
-          {"width", FLAGS_width},           {"reference_chi2", row.reference_chi2},
-          {"inlier_chi2", row.inlier_chi2}, {"ate_to_reference", row.ate_to_reference},
-          {"iterations", row.iterations},   {"solve_seconds", row.seconds}};
-}
+CAIRN_CLI_JSON_FIELDS(Row, dataset, outlier_fraction, outliers, kernel, width, reference_chi2,
+                      inlier_chi2, ate_to_reference, iterations, solve_seconds)
 
 int LoopClosureCount(const cairn::PoseGraph& graph) {
   int count = 0;
@@ -78,6 +73,14 @@ cairn::Status InlierChi2(const cairn::PoseGraph& inliers, const cairn::PoseGraph
     CAIRN_RETURN_IF_ERROR(at_result.SetEstimate(vertex.id, vertex.estimate.data()));
   }
   return cairn::ComputeChi2(at_result, chi2);
+}
+
+// Prints the row in the table, flushed so that a long run shows its progress.
+void PrintRow(const Row& row) {
+  std::printf("| %s | %.2f | %d | %s | %.6g | %.6g | %.4g | %d | %.3f |\n", row.dataset.c_str(),
+              row.outlier_fraction, row.outliers, row.kernel.c_str(), row.reference_chi2,
+              row.inlier_chi2, row.ate_to_reference, row.iterations, row.solve_seconds);
+  std::fflush(stdout);
 }
 
 // Every fraction and kernel on `original`, one row each.
@@ -105,20 +108,18 @@ cairn::Status RunDataset(const std::string& name, const std::vector<double>& fra
       Row row;
       row.dataset = name;
       row.kernel = kernel_name;
-      row.fraction = fraction;
+      row.width = kernel.width;
+      row.outlier_fraction = fraction;
       row.outliers = static_cast<int>(planting.count);
       row.reference_chi2 = reference_chi2;
       row.iterations = summary.iterations;
-      row.seconds = summary.solve_seconds;
+      row.solve_seconds = summary.solve_seconds;
       CAIRN_RETURN_IF_ERROR(InlierChi2(original, graph, &row.inlier_chi2));
       cairn::AteResult ate;
       CAIRN_RETURN_IF_ERROR(
           cairn::internal::GraphAte(graph, reference, cairn::AlignmentType::kSE3, &ate));
       row.ate_to_reference = ate.statistics.rmse;
-      std::printf("| %s | %.2f | %d | %s | %.6g | %.6g | %.4g | %d | %.3f |\n", row.dataset.c_str(),
-                  fraction, row.outliers, kernel_name.c_str(), row.reference_chi2, row.inlier_chi2,
-                  row.ate_to_reference, row.iterations, row.seconds);
-      std::fflush(stdout);
+      PrintRow(row);
       rows->push_back(row);
     }
   }

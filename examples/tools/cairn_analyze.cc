@@ -72,6 +72,27 @@ double Median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
+// The flags that no parser checks, and --weight_rule.
+cairn::Status CheckFlags(cairn::WeightRule* rule) {
+  if (FLAGS_anchors < 0) return cairn::Status::InvalidArgument("--anchors must be >= 0");
+  if (FLAGS_chordal && !FLAGS_optimize) {
+    return cairn::Status::InvalidArgument(
+        "--chordal needs --optimize (it is the optimizer's start)");
+  }
+  if (!(FLAGS_anchor_translation_weight >= 0.0) || !(FLAGS_anchor_rotation_weight >= 0.0)) {
+    return cairn::Status::InvalidArgument("--anchor_*_weight must be >= 0");
+  }
+  if (FLAGS_weight_rule == "geometric_mean") {
+    *rule = cairn::WeightRule::kGeometricMean;
+  } else if (FLAGS_weight_rule == "trace_mean") {
+    *rule = cairn::WeightRule::kTraceMean;
+  } else {
+    return cairn::Status::InvalidArgument("--weight_rule: unknown rule '" + FLAGS_weight_rule +
+                                          "' (geometric_mean, trace_mean)");
+  }
+  return cairn::Status::Ok();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -79,23 +100,8 @@ int main(int argc, char** argv) {
       "graph-structure analysis: cairn_analyze --input=FILE [--anchors=K] [--candidates=FILE] "
       "[--json=PATH]",
       &argc, &argv, cairn::cli::OpenMp::kAsIs, {"input"});
-  if (FLAGS_anchors < 0) return Fail(cairn::Status::InvalidArgument("--anchors must be >= 0"));
-  if (FLAGS_chordal && !FLAGS_optimize) {
-    return Fail(
-        cairn::Status::InvalidArgument("--chordal needs --optimize (it is the optimizer's start)"));
-  }
-  if (!(FLAGS_anchor_translation_weight >= 0.0) || !(FLAGS_anchor_rotation_weight >= 0.0)) {
-    return Fail(cairn::Status::InvalidArgument("--anchor_*_weight must be >= 0"));
-  }
-  cairn::WeightRule rule;
-  if (FLAGS_weight_rule == "geometric_mean") {
-    rule = cairn::WeightRule::kGeometricMean;
-  } else if (FLAGS_weight_rule == "trace_mean") {
-    rule = cairn::WeightRule::kTraceMean;
-  } else {
-    return Fail(cairn::Status::InvalidArgument("--weight_rule: unknown rule '" + FLAGS_weight_rule +
-                                               "' (geometric_mean, trace_mean)"));
-  }
+  cairn::WeightRule rule = cairn::WeightRule::kGeometricMean;
+  cairn::cli::ExitIfError(CheckFlags(&rule));
   cairn::FactorRegistry registry;
   cairn::Status status = cairn::cli::RegisterFactors(FLAGS_plugins, &registry);
   if (!status.ok()) return Fail(status);

@@ -330,18 +330,12 @@ int main(int argc, char** argv) {
                            {"init", FLAGS_init},
                            {"init_seconds", init_seconds},
                            {"aligned_to_priors", aligned_components},
-                           {"solver", solver},
-                           {"initial_chi2", summary.initial_chi2},
-                           {"final_chi2", summary.final_chi2},
-                           {"iterations", summary.iterations},
-                           {"solve_seconds", summary.solve_seconds},
-                           {"total_seconds", summary.total_seconds},
-                           {"termination", summary.termination},
-                           {"robust", FLAGS_robust},
-                           {"robust_width", robust.width},
-                           {"robust_edges", robust_edges},
-                           {"initial_objective", summary.initial_objective},
-                           {"final_objective", summary.final_objective}};
+                           {"solver", solver}};
+  json.update(CAIRN_CLI_JSON_OF(summary, initial_chi2, final_chi2, iterations, solve_seconds,
+                                total_seconds, termination));
+  json.update(
+      {{"robust", FLAGS_robust}, {"robust_width", robust.width}, {"robust_edges", robust_edges}});
+  json.update(CAIRN_CLI_JSON_OF(summary, initial_objective, final_objective));
   if (cycle_space) {
     json.update({{"loops", cycle.loops},
                  {"max_loop_residual", cycle.max_loop_residual},

@@ -4,8 +4,8 @@
 #include <memory>
 #include <string>
 
-#include "cairn/toolkit/graph_plot.h"
 #include "cairn/hierarchy/hierarchy.h"
+#include "cairn/toolkit/graph_plot.h"
 
 namespace cairn {
 namespace internal {
@@ -21,7 +21,8 @@ Status MakeHierarchyPlotLayers(const PoseGraph& graph, const HierarchyOptions& o
   if (graph.vertices().empty()) return Status::InvalidArgument("the graph has no vertices");
   const VertexKind kind = graph.vertices().front().kind;
   for (const Vertex& vertex : graph.vertices()) {
-    if (vertex.kind != kind) return Status::InvalidArgument("the hierarchy needs vertices of one kind");
+    if (vertex.kind != kind)
+      return Status::InvalidArgument("the hierarchy needs vertices of one kind");
   }
   std::unique_ptr<PoseHierarchy> hierarchy;
   CAIRN_RETURN_IF_ERROR(PoseHierarchy::Create(options, kind, &graph.registry(), &hierarchy));
@@ -39,7 +40,8 @@ Status MakeHierarchyPlotLayers(const PoseGraph& graph, const HierarchyOptions& o
   for (int k = 1; k < hierarchy->num_levels(); ++k) {
     const PoseGraph& coarse = hierarchy->level(k);
     PlotLayer layer;
-    layer.name = "level " + std::to_string(k) + ": " + std::to_string(coarse.vertices().size()) + " nodes";
+    layer.name =
+        "level " + std::to_string(k) + ": " + std::to_string(coarse.vertices().size()) + " nodes";
     layer.color = kLevelColors[(k - 1) % (sizeof(kLevelColors) / sizeof(kLevelColors[0]))];
     const int edges = AddEdgeSegments(coarse, EdgeKind::kOdometry, &layer) +
                       AddEdgeSegments(coarse, EdgeKind::kLoopClosure, &layer);

@@ -5,12 +5,20 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "gtest/gtest.h"
 #include "test_util.h"
 
 namespace cairn::cli {
 namespace {
+
+struct Row {
+  std::string name = "intel";
+  int iterations = 4;
+  double chi2 = 0.25;
+};
+CAIRN_CLI_JSON_FIELDS(Row, name, chi2)
 
 TEST(JsonOutputTest, ObjectsAreCompactWithKeysInOrder) {
   const Json json = {{"name", "sphere"}, {"iterations", 7}, {"converged", true}, {"chi2", 0.5}};
@@ -38,6 +46,15 @@ TEST(JsonOutputTest, StringsAreEscapedAndInvalidUtf8Replaced) {
   EXPECT_EQ(FormatJson(Json("a\"b\\c\nd\te")), "\"a\\\"b\\\\c\\nd\\te\"\n");
   EXPECT_EQ(FormatJson(Json(std::string("\x01", 1))), "\"\\u0001\"\n");
   EXPECT_EQ(FormatJson(Json("caf\xe9")), "\"caf\xef\xbf\xbd\"\n");  // U+FFFD
+}
+
+TEST(JsonOutputTest, FieldsUnderTheirNamesInTheOrderListed) {
+  const Row row;
+  EXPECT_EQ(CAIRN_CLI_JSON_OF(row, iterations, name).dump(),
+            "{\"iterations\":4,\"name\":\"intel\"}");
+  const Json rows = std::vector<Row>(2);  // CAIRN_CLI_JSON_FIELDS' to_json
+  EXPECT_EQ(FormatJson(rows),
+            "[\n  {\"name\":\"intel\",\"chi2\":0.25},\n  {\"name\":\"intel\",\"chi2\":0.25}\n]\n");
 }
 
 TEST(JsonOutputTest, WritesTheFileOrNothingForAnEmptyPath) {

@@ -18,6 +18,26 @@ using Json = nlohmann::ordered_json;
 // rows diff and grep by line); ends with a newline.
 std::string FormatJson(const Json& json);
 
+// CAIRN_CLI_JSON_OF(source, field...): a Json object of the listed fields of `source`, each under
+// its own name, in the order listed: CAIRN_CLI_JSON_OF(summary, iterations, termination) is
+// {"iterations": summary.iterations, "termination": summary.termination}.
+#define CAIRN_CLI_JSON_OF(source, ...)                                            \
+  ([](const auto& cairn_cli_object) {                                             \
+    ::cairn::cli::Json cairn_cli_json = ::cairn::cli::Json::object();             \
+    NLOHMANN_JSON_EXPAND(NLOHMANN_JSON_PASTE(CAIRN_CLI_JSON_MEMBER, __VA_ARGS__)) \
+    return cairn_cli_json;                                                        \
+  }(source))
+#define CAIRN_CLI_JSON_MEMBER(field) cairn_cli_json[#field] = cairn_cli_object.field;
+
+// CAIRN_CLI_JSON_FIELDS(Type, field...): defines to_json(Json&, const Type&) as CAIRN_CLI_JSON_OF
+// of the listed fields (as nlohmann-json's NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE does for
+// nlohmann::json, whose keys are sorted). At Type's namespace scope; then `Json json = row;` and
+// `Json(rows)` for a vector of rows work.
+#define CAIRN_CLI_JSON_FIELDS(Type, ...)                             \
+  inline void to_json(::cairn::cli::Json& json, const Type& value) { \
+    json = CAIRN_CLI_JSON_OF(value, __VA_ARGS__);                    \
+  }
+
 // Writes FormatJson(json) to `path` atomically (cairn/core/atomic_file.h); an empty `path` (the
 // flag unset) writes nothing.
 Status WriteJson(const std::string& path, const Json& json);
