@@ -321,11 +321,7 @@ Status AnchoredAte(const cairn::PoseGraph& base, const cairn::SimulatedGraph& tr
   options.max_iterations = 100;
   cairn::OptimizerSummary summary;
   CAIRN_RETURN_IF_ERROR(cairn::Optimize(&graph, options, &summary));
-  cairn::AteResult ate;
-  CAIRN_RETURN_IF_ERROR(
-      cairn::internal::GraphAte(graph, truth_graph, cairn::AlignmentType::kNone, &ate));
-  *rmse = ate.statistics.rmse;
-  return Status::Ok();
+  return cairn::internal::GraphAteRmse(graph, truth_graph, cairn::AlignmentType::kNone, rmse);
 }
 
 Status AteTable(const cairn::FactorRegistry& registry) {

@@ -59,6 +59,10 @@ DEFINE_bool(skip_unknown_tags, kDefaultReadOptions.skip_unknown_tags,
 
 namespace {
 
+constexpr char kUsage[] =
+    "cairn vs. a plain Ceres baseline on pose-graph datasets:\n"
+    "  cairn_bench_batch --data_dir=DIR [--datasets=a,b] [--json=PATH] [--threads=N]";
+
 // Relative final-chi2 difference under which cairn and the baseline count as agreeing.
 constexpr double kAgreementTolerance = 1e-6;
 
@@ -193,10 +197,7 @@ void PrintAgreement(const std::vector<cairn::internal::BatchRow>& rows) {
 
 int main(int argc, char** argv) {
   // As cairn's other executables: caps CHOLMOD's OpenMP team (both solvers use CHOLMOD).
-  cairn::cli::Start(
-      "cairn vs. a plain Ceres baseline on pose-graph datasets:\n"
-      "  cairn_bench_batch --data_dir=DIR [--datasets=a,b] [--json=PATH] [--threads=N]",
-      &argc, &argv, cairn::cli::OpenMp::kLimitThreads, {"data_dir"});
+  cairn::cli::Start(kUsage, &argc, &argv, cairn::cli::OpenMp::kLimitThreads, {"data_dir"});
   if (argc > 1) return cairn::cli::Fail(std::string("unexpected argument '") + argv[1] + "'");
   if (FLAGS_repetitions < 1) return cairn::cli::Fail("--repetitions must be >= 1");
   cairn::OptimizerOptions options;

@@ -119,10 +119,8 @@ cairn::Status RunNoiseLevel(const cairn::FactorRegistry& registry, double rotati
     CAIRN_RETURN_IF_ERROR(ApplyStart(start, truth, &graph));
     row.init_seconds = init_timer.Seconds();
     CAIRN_RETURN_IF_ERROR(cairn::Optimize(&graph, options, &row.summary));
-    cairn::AteResult ate;
-    CAIRN_RETURN_IF_ERROR(
-        cairn::internal::GraphAte(graph, truth_graph, cairn::AlignmentType::kSE3, &ate));
-    row.ate_rmse = ate.statistics.rmse;
+    CAIRN_RETURN_IF_ERROR(cairn::internal::GraphAteRmse(graph, truth_graph,
+                                                        cairn::AlignmentType::kSE3, &row.ate_rmse));
     PrintRow(row);
     rows->push_back(row);
   }

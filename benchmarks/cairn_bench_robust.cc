@@ -115,10 +115,8 @@ cairn::Status RunDataset(const std::string& name, const std::vector<double>& fra
       row.iterations = summary.iterations;
       row.solve_seconds = summary.solve_seconds;
       CAIRN_RETURN_IF_ERROR(InlierChi2(original, graph, &row.inlier_chi2));
-      cairn::AteResult ate;
-      CAIRN_RETURN_IF_ERROR(
-          cairn::internal::GraphAte(graph, reference, cairn::AlignmentType::kSE3, &ate));
-      row.ate_to_reference = ate.statistics.rmse;
+      CAIRN_RETURN_IF_ERROR(cairn::internal::GraphAteRmse(
+          graph, reference, cairn::AlignmentType::kSE3, &row.ate_to_reference));
       PrintRow(row);
       rows->push_back(row);
     }

@@ -12,5 +12,13 @@ Status GraphAte(const PoseGraph& estimate, const PoseGraph& reference, Alignment
   return ComputeAte(*paired, alignment, ate);
 }
 
+Status GraphAteRmse(const PoseGraph& estimate, const PoseGraph& reference, AlignmentType alignment,
+                    double* rmse) {
+  AteResult ate;
+  CAIRN_RETURN_IF_ERROR(GraphAte(estimate, reference, alignment, &ate));
+  *rmse = ate.statistics.rmse;
+  return Status::Ok();
+}
+
 }  // namespace internal
 }  // namespace cairn

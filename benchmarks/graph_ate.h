@@ -17,6 +17,10 @@ namespace internal {
 Status GraphAte(const PoseGraph& estimate, const PoseGraph& reference, AlignmentType alignment,
                 AteResult* ate, std::vector<PosePair>* pairs = nullptr);
 
+// GraphAte's rmse alone, metres.
+Status GraphAteRmse(const PoseGraph& estimate, const PoseGraph& reference, AlignmentType alignment,
+                    double* rmse);
+
 }  // namespace internal
 }  // namespace cairn
 
