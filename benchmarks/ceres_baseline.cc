@@ -221,7 +221,8 @@ class BaselineProblem {
   }
 
   // pose_graph_2d/3d hold the first pose constant; per connected component here, and a
-  // component's FIX'd vertices instead when it has any (cairn's gauge rule, DESIGN.md).
+  // component's FIX'd vertices instead when it has any (cairn's gauge rule, solvers/gauge.h,
+  // without its priors: the yardstick has none).
   void FixGauge(const PoseGraph& graph) {
     const std::vector<Vertex>& vertices = graph.vertices();
     for (const std::vector<int>& component : graph.ConnectedComponents()) {
