@@ -75,9 +75,12 @@ bool NeedsChordal(const std::string& name) {
   return name == "MIT" || name == "sphere_mednoise" || name == "sphere_smallnoise";
 }
 
-double Median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
+// The median of the edges' `weight` (translation or rotation): the default anchor prior weight.
+double MedianEdgeWeight(const cairn::GraphStructure& s, double cairn::WeightedEdge::*weight) {
+  std::vector<double> values;
+  for (const cairn::WeightedEdge& edge : s.edges) values.push_back(edge.*weight);
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -152,15 +155,10 @@ Status DatasetRow(const cairn::cli::DatasetFile& file, cairn::PoseGraph* graph) 
 Status AnchorTable(const std::string& name, const cairn::PoseGraph& graph) {
   cairn::GraphStructure s;
   CAIRN_RETURN_IF_ERROR(cairn::BuildGraphStructure(graph, cairn::WeightRule::kGeometricMean, &s));
-  std::vector<double> wt, wr;
-  for (const cairn::WeightedEdge& e : s.edges) {
-    wt.push_back(e.translation);
-    wr.push_back(e.rotation);
-  }
   cairn::AnchorOptions options;
   options.count = FLAGS_max_anchors;
-  options.translation_weight = Median(wt);
-  options.rotation_weight = Median(wr);
+  options.translation_weight = MedianEdgeWeight(s, &cairn::WeightedEdge::translation);
+  options.rotation_weight = MedianEdgeWeight(s, &cairn::WeightedEdge::rotation);
   cairn::AnchorSelection lazy, naive;
   CAIRN_RETURN_IF_ERROR(cairn::SelectAnchors(s, options, cairn::AnchorMethod::kLazyGreedy, &lazy));
   options.max_seconds = FLAGS_naive_max_seconds;

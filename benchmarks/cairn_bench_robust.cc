@@ -124,20 +124,26 @@ cairn::Status RunDataset(const std::string& name, const std::vector<double>& fra
   return cairn::Status::Ok();
 }
 
+// --outlier_fractions, each in [0, 1).
+cairn::Status ParseFractions(std::vector<double>* fractions) {
+  CAIRN_RETURN_IF_ERROR(
+      cairn::cli::ParseNumberList("outlier_fractions", FLAGS_outlier_fractions, fractions));
+  for (const double fraction : *fractions) {
+    if (!(fraction >= 0.0 && fraction < 1.0)) {
+      return cairn::Status::InvalidArgument(
+          "--outlier_fractions: " + cairn::FormatDouble(fraction) + " is not a fraction in [0, 1)");
+    }
+  }
+  return cairn::Status::Ok();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   cairn::cli::Start("robust kernels against planted outliers: cairn_bench_robust --data_dir=DIR",
                     &argc, &argv, cairn::cli::OpenMp::kLimitThreads, {"data_dir"});
   std::vector<double> fractions;
-  cairn::cli::ExitIfError(
-      cairn::cli::ParseNumberList("outlier_fractions", FLAGS_outlier_fractions, &fractions));
-  for (const double fraction : fractions) {
-    if (!(fraction >= 0.0 && fraction < 1.0)) {
-      return cairn::cli::Fail("--outlier_fractions: " + cairn::FormatDouble(fraction) +
-                              " is not a fraction in [0, 1)");
-    }
-  }
+  cairn::cli::ExitIfError(ParseFractions(&fractions));
   cairn::FactorRegistry registry;
   cairn::cli::ExitIfError(cairn::RegisterBuiltinFactors(&registry));
   cairn::cli::PrintMarkdownHeader({"dataset", "outlier fraction", "outliers", "kernel",

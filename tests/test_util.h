@@ -1,6 +1,7 @@
 // Shared helpers of cairn's tests: a registry with the built-in factors, reading inline g2o
-// text, random poses and information matrices, g2o's error computed independently of cairn
-// (plain Eigen isometries), and a scratch directory.
+// text, simulated graphs, the public datasets, name parsers, random poses and information
+// matrices, g2o's error computed independently of cairn (plain Eigen isometries), and a scratch
+// directory.
 #ifndef CAIRN_TESTS_TEST_UTIL_H_
 #define CAIRN_TESTS_TEST_UTIL_H_
 
@@ -12,6 +13,8 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -53,6 +56,15 @@ inline Status ReadText(const std::string& text, PoseGraph* graph, ReadReport* re
   return ReadGraphFromStream(in, name, format, options, graph, report);
 }
 
+// The graph of inline g2o text over the built-in factors; a text that does not read fails the
+// test.
+inline PoseGraph GraphFromText(const std::string& text) {
+  PoseGraph graph(&BuiltinRegistry());
+  const Status status = ReadText(text, &graph);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  return graph;
+}
+
 // `options` simulating `world`.
 inline SimulationOptions InWorld(World world, SimulationOptions options) {
   options.world = world;
@@ -60,6 +72,73 @@ inline SimulationOptions InWorld(World world, SimulationOptions options) {
 }
 
 inline std::string DataPath(const std::string& file) { return std::string(CAIRN_DATA_DIR) + "/" + file; }
+
+// The graph Simulate makes from `options` over the built-in factors, its truth into `truth` if
+// not null; a failure fails the test.
+inline PoseGraph Simulated(const SimulationOptions& options, SimulatedGraph* truth = nullptr) {
+  PoseGraph graph(&BuiltinRegistry());
+  const Status status = Simulate(options, &graph, truth);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  return graph;
+}
+
+// Reads the public dataset `file` (in CAIRN_DATA_DIR) into `graph` (a PoseGraph*, format from
+// the extension): skips the calling test when the file is not there, fails it when it does not
+// read.
+#define CAIRN_READ_DATASET_OR_SKIP(file, graph)                                                 \
+  do {                                                                                           \
+    const std::string cairn_dataset_path = ::cairn::testing::DataPath(file);                    \
+    const ::cairn::Status cairn_dataset_read = ::cairn::ReadGraph(                              \
+        cairn_dataset_path, ::cairn::GraphFormat::kAuto, ::cairn::ReadOptions(), graph, nullptr); \
+    if (cairn_dataset_read.code() == ::cairn::Status::Code::kNotFound) {                        \
+      GTEST_SKIP() << cairn_dataset_path << " not found";                                       \
+    }                                                                                            \
+    ASSERT_TRUE(cairn_dataset_read.ok()) << cairn_dataset_read.ToString();                      \
+  } while (false)
+
+// Expects a library name parser (ParseGraphFormat, ParseAlignmentType, ...) to read each name
+// as the value beside it.
+template <typename T>
+void ExpectParses(Status (*parse)(const std::string&, T*),
+                  const std::vector<std::pair<std::string, T>>& names) {
+  for (const auto& [name, expected] : names) {
+    T value{};
+    const Status status = parse(name, &value);
+    EXPECT_TRUE(status.ok()) << name << ": " << status.ToString();
+    EXPECT_EQ(value, expected) << name;
+  }
+}
+
+// Expects a library format resolver (ResolveGraphFormat, ResolveTrajectoryFormat) to resolve
+// each path with the format asked for (kAuto: from the extension) to the one beside them.
+template <typename T>
+void ExpectResolves(Status (*resolve)(const std::string&, T, T*),
+                    const std::vector<std::tuple<std::string, T, T>>& cases) {
+  for (const auto& [path, asked, expected] : cases) {
+    T resolved{};
+    const Status status = resolve(path, asked, &resolved);
+    EXPECT_TRUE(status.ok()) << path << ": " << status.ToString();
+    EXPECT_EQ(resolved, expected) << path;
+  }
+}
+
+// Expects every value of `values` to read back from its name, and the name `bad` to be rejected
+// with a message naming it and the output left as it was.
+template <typename T>
+void ExpectNamesRoundTrip(Status (*parse)(const std::string&, T*), const char* (*name)(T),
+                          const std::vector<T>& values, const std::string& bad) {
+  for (const T value : values) {
+    T parsed = values.front() == value ? values.back() : values.front();
+    const Status status = parse(name(value), &parsed);
+    EXPECT_TRUE(status.ok()) << name(value) << ": " << status.ToString();
+    EXPECT_EQ(parsed, value) << name(value);
+  }
+  T parsed = values.back();
+  const Status status = parse(bad, &parsed);
+  EXPECT_FALSE(status.ok()) << bad;
+  EXPECT_NE(status.message().find(bad), std::string::npos) << status.message();
+  EXPECT_EQ(parsed, values.back());
+}
 
 // ---------------------------------------------------------------------------------------------
 // Random states.

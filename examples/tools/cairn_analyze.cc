@@ -67,7 +67,10 @@ namespace {
 using cairn::cli::Fail;
 using cairn::cli::Json;
 
-double Median(std::vector<double> values) {
+// The median of the edges' `weight` (translation or rotation): the default anchor prior weight.
+double MedianEdgeWeight(const cairn::GraphStructure& s, double cairn::WeightedEdge::*weight) {
+  std::vector<double> values;
+  for (const cairn::WeightedEdge& edge : s.edges) values.push_back(edge.*weight);
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
   return values[values.size() / 2];
 }
@@ -166,21 +169,21 @@ int main(int argc, char** argv) {
   std::printf("seconds: T-opt %.4f, tree-connectivity %.4f, D-opt with bounds %.4f, exact %.4f\n",
               t_opt_seconds, tc_seconds, d_seconds, exact_seconds);
 
+  // The graph, each metric, then the seconds each took.
   Json json = {{"input", FLAGS_input},
                {"kind", cairn::VertexKindName(structure.kind)},
                {"vertices", structure.vertex_count()},
                {"edges", structure.edges.size()},
-               {"weight_rule", cairn::WeightRuleName(rule)},
-               {"t_optimality", t_optimality},
-               {"tree_connectivity", tc.unweighted},
+               {"weight_rule", cairn::WeightRuleName(rule)}};
+  json["t_optimality"] = t_optimality;
+  json.update({{"tree_connectivity", tc.unweighted},
                {"tree_connectivity_translation", tc.translation},
-               {"tree_connectivity_rotation", tc.rotation},
-               {"d_opt_approx", d.approximation},
-               {"d_opt_lower", d.lower},
-               {"d_opt_upper", d.upper},
-               {"fim_dimension", dimension},
-               // Always present: null (with the reason) when the FIM is singular.
-               {"d_opt_exact", exact_status.ok() ? Json(exact) : Json()}};
+               {"tree_connectivity_rotation", tc.rotation}});
+  json.update(
+      {{"d_opt_approx", d.approximation}, {"d_opt_lower", d.lower}, {"d_opt_upper", d.upper}});
+  json["fim_dimension"] = dimension;
+  // Always present: null (with the reason) when the FIM is singular.
+  json["d_opt_exact"] = exact_status.ok() ? Json(exact) : Json();
   if (!exact_status.ok()) json["d_opt_exact_error"] = exact_status.message();
   json.update({{"seconds_t_optimality", t_opt_seconds},
                {"seconds_tree_connectivity", tc_seconds},
@@ -189,17 +192,15 @@ int main(int argc, char** argv) {
 
   Json anchors = Json::array();
   if (FLAGS_anchors > 0) {
-    std::vector<double> wt, wr;
-    for (const cairn::WeightedEdge& e : structure.edges) {
-      wt.push_back(e.translation);
-      wr.push_back(e.rotation);
-    }
     cairn::AnchorOptions options;
     options.count = FLAGS_anchors;
     options.translation_weight =
-        FLAGS_anchor_translation_weight > 0.0 ? FLAGS_anchor_translation_weight : Median(wt);
-    options.rotation_weight =
-        FLAGS_anchor_rotation_weight > 0.0 ? FLAGS_anchor_rotation_weight : Median(wr);
+        FLAGS_anchor_translation_weight > 0.0
+            ? FLAGS_anchor_translation_weight
+            : MedianEdgeWeight(structure, &cairn::WeightedEdge::translation);
+    options.rotation_weight = FLAGS_anchor_rotation_weight > 0.0
+                                  ? FLAGS_anchor_rotation_weight
+                                  : MedianEdgeWeight(structure, &cairn::WeightedEdge::rotation);
     cairn::AnchorSelection selection;
     status = cairn::SelectAnchors(structure, options, cairn::AnchorMethod::kLazyGreedy, &selection);
     if (!status.ok()) return Fail(status.WithPrefix("--anchors"));

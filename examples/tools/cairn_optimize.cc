@@ -322,15 +322,16 @@ int main(int argc, char** argv) {
   }
   if (FLAGS_verbose) std::printf("%s\n", summary.ceres_report.c_str());
 
+  // The graph, the initial guess, the solve.
   cairn::cli::Json json = {{"input", name},
                            {"vertices", summary.vertices},
                            {"edges", summary.factors},
                            {"components", summary.components},
-                           {"repaired_information", report.repaired_information},
-                           {"init", FLAGS_init},
-                           {"init_seconds", init_seconds},
-                           {"aligned_to_priors", aligned_components},
-                           {"solver", solver}};
+                           {"repaired_information", report.repaired_information}};
+  json.update({{"init", FLAGS_init},
+               {"init_seconds", init_seconds},
+               {"aligned_to_priors", aligned_components}});
+  json["solver"] = solver;
   json.update(CAIRN_CLI_JSON_OF(summary, initial_chi2, final_chi2, iterations, solve_seconds,
                                 total_seconds, termination));
   json.update(

@@ -59,12 +59,10 @@ TEST(IsotropicWeights, RejectsBadInformation) {
 }
 
 TEST(BuildGraphStructure, ReadsEdgesPriorsAndGauge) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 5 0 0 0\nVERTEX_SE2 3 1 0 0\nVERTEX_SE2 7 2 0 0\n"
-                                "EDGE_SE2 5 3 1 0 0 4 0 0 16 0 9\n"
-                                "EDGE_SE2 3 7 1 0 0 1 0 0 1 0 1\n",
-                                &graph)
-                  .ok());
+  PoseGraph graph = testing::GraphFromText(
+      "VERTEX_SE2 5 0 0 0\nVERTEX_SE2 3 1 0 0\nVERTEX_SE2 7 2 0 0\n"
+      "EDGE_SE2 5 3 1 0 0 4 0 0 16 0 9\n"
+      "EDGE_SE2 3 7 1 0 0 1 0 0 1 0 1\n");
   GraphStructure s;
   ASSERT_TRUE(BuildGraphStructure(graph, WeightRule::kGeometricMean, &s).ok());
   ASSERT_EQ(s.vertex_count(), 3);
@@ -90,11 +88,9 @@ TEST(BuildGraphStructure, ReadsEdgesPriorsAndGauge) {
 }
 
 TEST(BuildGraphStructure, DisconnectedGraphIsAClearError) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 2 0 0\nVERTEX_SE2 3 3 0 0\n"
-                                "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 3 1 0 0 1 0 0 1 0 1\n",
-                                &graph)
-                  .ok());
+  PoseGraph graph = testing::GraphFromText(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 2 0 0\nVERTEX_SE2 3 3 0 0\n"
+      "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 3 1 0 0 1 0 0 1 0 1\n");
   GraphStructure s;
   const Status status = BuildGraphStructure(graph, WeightRule::kGeometricMean, &s);
   EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
@@ -107,20 +103,16 @@ TEST(BuildGraphStructure, GraphsWithoutEdgesAreAClearError) {
   Status status = BuildGraphStructure(empty, WeightRule::kGeometricMean, &s);
   EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
   EXPECT_NE(status.message().find("no relative-pose factor"), std::string::npos) << status.message();
-  PoseGraph priors_only(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n"
-                                "EDGE_PRIOR_SE2 0 0 0 0 1 0 0 1 0 1\nEDGE_PRIOR_SE2 1 1 0 0 1 0 0 1 0 1\n",
-                                &priors_only)
-                  .ok());
+  PoseGraph priors_only = testing::GraphFromText(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n"
+      "EDGE_PRIOR_SE2 0 0 0 0 1 0 0 1 0 1\nEDGE_PRIOR_SE2 1 1 0 0 1 0 0 1 0 1\n");
   status = BuildGraphStructure(priors_only, WeightRule::kGeometricMean, &s);
   EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
   EXPECT_NE(status.message().find("no relative-pose factor"), std::string::npos) << status.message();
-  PoseGraph mixed(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
-                                "VERTEX_SE3:QUAT 2 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 3 1 0 0 0 0 0 1\n"
-                                "EDGE_SE3:QUAT 2 3 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n",
-                                &mixed)
-                  .ok());
+  PoseGraph mixed = testing::GraphFromText(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
+      "VERTEX_SE3:QUAT 2 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 3 1 0 0 0 0 0 1\n"
+      "EDGE_SE3:QUAT 2 3 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n");
   status = BuildGraphStructure(mixed, WeightRule::kGeometricMean, &s);
   EXPECT_NE(status.message().find("one vertex kind"), std::string::npos) << status.message();
 }

@@ -119,11 +119,9 @@ TEST(FisherInformation, SE3BoundsSandwichTheExactLogDet) {
 // Two components: each has its gauge vertex held, so J^T J is regular; D-opt refuses the
 // disconnected graph instead.
 TEST(FisherInformation, DisconnectedGraphHasAnExactValueButNoApproximation) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 2 0 0\nVERTEX_SE2 3 3 0 0\n"
-                                "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 3 1 0 0 1 0 0 1 0 1\n",
-                                &graph)
-                  .ok());
+  PoseGraph graph = testing::GraphFromText(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 2 0 0\nVERTEX_SE2 3 3 0 0\n"
+      "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 3 1 0 0 1 0 0 1 0 1\n");
   double exact = 0.0;
   EXPECT_TRUE(ComputeExactFisherLogDeterminant(graph, &exact, nullptr).ok());
   DOptimality d;
@@ -134,12 +132,10 @@ TEST(FisherInformation, DisconnectedGraphHasAnExactValueButNoApproximation) {
 // an SE2 graph), but the common rotation about that point is unobservable. The exact FIM is
 // singular and the Laplacian model has no rotation reference; both say so.
 TEST(FisherInformation, SingularFimIsAStatus) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 0 0 0\n"
-                                "EDGE_SE2 0 1 0 0 0 1 0 0 1 0 1\n"
-                                "EDGE_PRIOR_SE2_XY 0 0 0 1 0 1\nEDGE_PRIOR_SE2_XY 1 0 0 1 0 1\n",
-                                &graph)
-                  .ok());
+  PoseGraph graph = testing::GraphFromText(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 0 0 0\n"
+      "EDGE_SE2 0 1 0 0 0 1 0 0 1 0 1\n"
+      "EDGE_PRIOR_SE2_XY 0 0 0 1 0 1\nEDGE_PRIOR_SE2_XY 1 0 0 1 0 1\n");
   double exact = 0.0;
   Status status = ComputeExactFisherLogDeterminant(graph, &exact, nullptr);
   EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);

@@ -11,25 +11,20 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(GraphIoTest, ParseGraphFormat) {
+  testing::ExpectParses<GraphFormat>(
+      ParseGraphFormat,
+      {{"auto", GraphFormat::kAuto}, {"g2o", GraphFormat::kG2o}, {"toro", GraphFormat::kToro}});
   GraphFormat format;
-  ASSERT_TRUE(ParseGraphFormat("auto", &format).ok());
-  EXPECT_EQ(format, GraphFormat::kAuto);
-  ASSERT_TRUE(ParseGraphFormat("g2o", &format).ok());
-  EXPECT_EQ(format, GraphFormat::kG2o);
-  ASSERT_TRUE(ParseGraphFormat("toro", &format).ok());
-  EXPECT_EQ(format, GraphFormat::kToro);
   EXPECT_FALSE(ParseGraphFormat("G2O", &format).ok());
   EXPECT_FALSE(ParseGraphFormat("", &format).ok());
 }
 
 TEST(GraphIoTest, ResolveGraphFormatFromExtension) {
+  testing::ExpectResolves<GraphFormat>(ResolveGraphFormat,
+                                       {{"a/b.g2o", GraphFormat::kAuto, GraphFormat::kG2o},
+                                        {"w10000.graph", GraphFormat::kAuto, GraphFormat::kToro},
+                                        {"w10000.graph", GraphFormat::kG2o, GraphFormat::kG2o}});
   GraphFormat format;
-  ASSERT_TRUE(ResolveGraphFormat("a/b.g2o", GraphFormat::kAuto, &format).ok());
-  EXPECT_EQ(format, GraphFormat::kG2o);
-  ASSERT_TRUE(ResolveGraphFormat("w10000.graph", GraphFormat::kAuto, &format).ok());
-  EXPECT_EQ(format, GraphFormat::kToro);
-  ASSERT_TRUE(ResolveGraphFormat("w10000.graph", GraphFormat::kG2o, &format).ok());
-  EXPECT_EQ(format, GraphFormat::kG2o);
   const Status status = ResolveGraphFormat("graph.txt", GraphFormat::kAuto, &format);
   EXPECT_FALSE(status.ok());
   EXPECT_THAT(status.message(), HasSubstr("graph.txt"));

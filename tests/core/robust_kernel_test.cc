@@ -6,6 +6,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "test_util.h"
 
 namespace cairn {
 namespace {
@@ -73,16 +74,9 @@ TEST(RobustKernelTest, DcsScalesTheErrorAsThePaper) {
 TEST(RobustKernelTest, NoneIsNoLossFunction) { EXPECT_EQ(MakeLossFunction(RobustKernel()), nullptr); }
 
 TEST(RobustKernelTest, NamesRoundTripAndBadInputIsRejected) {
-  for (Type type : {Type::kNone, Type::kHuber, Type::kCauchy, Type::kTukey, Type::kDcs}) {
-    Type parsed = Type::kNone;
-    ASSERT_TRUE(ParseRobustKernelType(RobustKernelTypeName(type), &parsed).ok());
-    EXPECT_EQ(parsed, type);
-  }
-  Type parsed = Type::kTukey;
-  const Status status = ParseRobustKernelType("welsch", &parsed);
-  EXPECT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), ::testing::HasSubstr("welsch"));
-  EXPECT_EQ(parsed, Type::kTukey);
+  testing::ExpectNamesRoundTrip<Type>(
+      ParseRobustKernelType, RobustKernelTypeName,
+      {Type::kNone, Type::kHuber, Type::kCauchy, Type::kDcs, Type::kTukey}, "welsch");
 
   EXPECT_TRUE((RobustKernel{Type::kHuber, 1.0}).Validate().ok());
   EXPECT_FALSE((RobustKernel{Type::kHuber, 0.0}).Validate().ok());

@@ -173,11 +173,19 @@ void OptimizePlanarLoop(const ReadOptions& read_options, PoseGraph* graph, Optim
   ASSERT_TRUE(optimized.ok()) << optimized.ToString();
 }
 
+// The built-in factors and the example's factor registered in code, for the whole test program.
+const FactorRegistry& InCodeRegistry() {
+  static const FactorRegistry* registry = [] {
+    auto* r = new FactorRegistry;
+    EXPECT_TRUE(RegisterBuiltinFactors(r).ok());
+    EXPECT_TRUE(cairn_examples::RegisterPlanarMotionFactor(r).ok());
+    return r;
+  }();
+  return *registry;
+}
+
 TEST(PlanarMotionTest, BringsTheExampleLoopBackToTheFloor) {
-  FactorRegistry registry;
-  ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
-  ASSERT_TRUE(cairn_examples::RegisterPlanarMotionFactor(&registry).ok());
-  PoseGraph graph(&registry);
+  PoseGraph graph(&InCodeRegistry());
   OptimizerSummary summary;
   OffFloor before;
   ASSERT_NO_FATAL_FAILURE(OptimizePlanarLoop(ReadOptions(), &graph, &summary, &before));
@@ -209,10 +217,7 @@ TEST(PlanarMotionTest, WithoutTheFactorTheLoopStaysOffTheFloor) {
 #ifdef CAIRN_PLANAR_MOTION_PLUGIN
 
 TEST(PlanarMotionPluginTest, OptimizesTheExampleLoopLikeTheInCodeRegistration) {
-  FactorRegistry in_code;
-  ASSERT_TRUE(RegisterBuiltinFactors(&in_code).ok());
-  ASSERT_TRUE(cairn_examples::RegisterPlanarMotionFactor(&in_code).ok());
-  PoseGraph expected(&in_code);
+  PoseGraph expected(&InCodeRegistry());
   OptimizerSummary expected_summary;
   OffFloor before;
   ASSERT_NO_FATAL_FAILURE(OptimizePlanarLoop(ReadOptions(), &expected, &expected_summary, &before));

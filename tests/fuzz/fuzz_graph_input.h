@@ -16,9 +16,9 @@
 #include <glog/logging.h>
 
 #include "cairn/core/graph_io.h"
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/factors/builtin_factors.h"
+#include "cairn/solvers/optimizer.h"
 
 namespace cairn::fuzz {
 
@@ -95,5 +95,17 @@ inline void FuzzGraphBytes(const uint8_t* data, size_t size, const std::string& 
 }
 
 }  // namespace cairn::fuzz
+
+// A reader's libFuzzer entry points: logging quieted once, then each input read as the file
+// `name` in `format` (FuzzGraphBytes).
+#define CAIRN_GRAPH_READER_FUZZER(name, format)                             \
+  extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {    \
+    cairn::fuzz::QuietLogging();                                            \
+    return 0;                                                               \
+  }                                                                         \
+  extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) { \
+    cairn::fuzz::FuzzGraphBytes(data, size, name, format);                  \
+    return 0;                                                               \
+  }
 
 #endif  // CAIRN_TESTS_FUZZ_FUZZ_GRAPH_INPUT_H_

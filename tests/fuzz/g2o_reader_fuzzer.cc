@@ -4,12 +4,4 @@
 
 #include "fuzz_graph_input.h"
 
-extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
-  cairn::fuzz::QuietLogging();
-  return 0;
-}
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  cairn::fuzz::FuzzGraphBytes(data, size, "fuzz.g2o", cairn::GraphFormat::kG2o);
-  return 0;
-}
+CAIRN_GRAPH_READER_FUZZER("fuzz.g2o", cairn::GraphFormat::kG2o)

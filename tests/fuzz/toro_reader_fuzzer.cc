@@ -5,12 +5,4 @@
 
 #include "fuzz_graph_input.h"
 
-extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
-  cairn::fuzz::QuietLogging();
-  return 0;
-}
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  cairn::fuzz::FuzzGraphBytes(data, size, "fuzz.graph", cairn::GraphFormat::kToro);
-  return 0;
-}
+CAIRN_GRAPH_READER_FUZZER("fuzz.graph", cairn::GraphFormat::kToro)

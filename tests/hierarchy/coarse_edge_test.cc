@@ -26,6 +26,22 @@ Eigen::MatrixXd NumericJacobian(const std::function<Eigen::VectorXd(const Eigen:
   return j;
 }
 
+// The coarse edge's covariance (the inverse of `information`) is the two input edges'
+// covariances (inverses of info01, info12, independent) propagated through `j`, the Jacobian of
+// the coarse error with respect to the two edges' errors.
+void ExpectPropagatedCovariance(const Eigen::MatrixXd& j, const Eigen::MatrixXd& info01,
+                                const Eigen::MatrixXd& info12, const Eigen::MatrixXd& information) {
+  const int n = static_cast<int>(info01.rows());
+  Eigen::MatrixXd input = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  input.topLeftCorner(n, n) = info01.inverse();
+  input.bottomRightCorner(n, n) = info12.inverse();
+  const Eigen::MatrixXd expected = j * input * j.transpose();
+  const Eigen::MatrixXd actual = information.inverse();
+  EXPECT_LT((actual - expected).norm(), 1e-6 * expected.norm()) << "actual\n"
+                                                                << actual << "\nexpected\n"
+                                                                << expected;
+}
+
 TEST(CoarseEdge, ChainOfTwoSE2EdgesIsTheirCompositionWithPropagatedCovariance) {
   PoseGraph graph(&BuiltinRegistry());
   const SE2 z01(1.0, 0.2, 0.3), z12(0.5, -0.4, -0.8);
@@ -63,12 +79,7 @@ TEST(CoarseEdge, ChainOfTwoSE2EdgesIsTheirCompositionWithPropagatedCovariance) {
     return Eigen::Vector3d(d.t.x(), d.t.y(), d.theta).eval();
   };
   const Eigen::MatrixXd j = NumericJacobian([&](const Eigen::VectorXd& e) -> Eigen::VectorXd { return coarse_error(e); }, 6);
-  Eigen::MatrixXd input = Eigen::MatrixXd::Zero(6, 6);
-  input.topLeftCorner(3, 3) = info01.inverse();
-  input.bottomRightCorner(3, 3) = info12.inverse();
-  const Eigen::MatrixXd expected = j * input * j.transpose();
-  const Eigen::MatrixXd actual = edge.information.inverse();
-  EXPECT_LT((actual - expected).norm(), 1e-6 * expected.norm()) << "actual\n" << actual << "\nexpected\n" << expected;
+  ExpectPropagatedCovariance(j, info01, info12, edge.information);
 }
 
 TEST(CoarseEdge, ChainOfTwoSE3EdgesIsTheirCompositionWithPropagatedCovariance) {
@@ -118,12 +129,7 @@ TEST(CoarseEdge, ChainOfTwoSE3EdgesIsTheirCompositionWithPropagatedCovariance) {
     return out;
   };
   const Eigen::MatrixXd j = NumericJacobian(coarse_error, 12);
-  Eigen::MatrixXd input = Eigen::MatrixXd::Zero(12, 12);
-  input.topLeftCorner(6, 6) = info01.inverse();
-  input.bottomRightCorner(6, 6) = info12.inverse();
-  const Eigen::MatrixXd expected = j * input * j.transpose();
-  const Eigen::MatrixXd actual = edge.information.inverse();
-  EXPECT_LT((actual - expected).norm(), 1e-6 * expected.norm()) << "actual\n" << actual << "\nexpected\n" << expected;
+  ExpectPropagatedCovariance(j, info01, info12, edge.information);
 }
 
 TEST(CoarseEdge, BadInputIsAStatus) {

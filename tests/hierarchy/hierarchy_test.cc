@@ -351,18 +351,22 @@ TEST(HierarchyConsistency, A3dCoarseChainHasExactlyTheFullMarginals) {
   }
 }
 
+// Noisy 3D loops (0.05 rad, 0.2 m per axis) from odometry-composed estimates.
+PoseGraph NoisySphere(int poses, uint32_t seed) {
+  SimulationOptions sim;
+  sim.world = World::kSphere;
+  sim.pose_count = poses;
+  sim.seed = seed;
+  sim.rotation_sigma = 0.05;
+  sim.translation_sigma = 0.2;
+  return Simulated(sim);
+}
+
 TEST(HierarchyConsistency, TheFinalPassLeavesEveryCoarseLevelAtItsOptimum) {
   // Noisy 3D loops: after OptimizeLevel0 every coarse level summarizes the optimized level 0
   // (factors linearized there, means its relative poses), so it has no residual and its own
   // optimum is where it is; HOG-Man's recomputation (union iterations) leaves a residual.
-  SimulationOptions sim;
-  sim.world = World::kSphere;
-  sim.pose_count = 120;
-  sim.seed = 11;
-  sim.rotation_sigma = 0.05;
-  sim.translation_sigma = 0.2;
-  PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(Simulate(sim, &graph, nullptr).ok());
+  PoseGraph graph = NoisySphere(120, 11);
   for (const bool summarize : {true, false}) {
     HierarchyOptions options;
     options.final_pass_summarizes_optimum = summarize;
@@ -391,14 +395,7 @@ TEST(HierarchyBuild, MoreRoundsBringLevel0AndTheTopLevelToTheirOptimum) {
   // Noisy 3D loops from odometry-composed estimates: each further round recomputes the coarse
   // factors from the refined level 0, so level 0 ends closer to the batch optimum; the top level
   // is at its own optimum after every round.
-  SimulationOptions sim;
-  sim.world = World::kSphere;
-  sim.pose_count = 200;
-  sim.seed = 5;
-  sim.rotation_sigma = 0.05;
-  sim.translation_sigma = 0.2;
-  PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(Simulate(sim, &graph, nullptr).ok());
+  PoseGraph graph = NoisySphere(200, 5);
   const double batch = BatchChi2(graph);
   std::vector<double> level0_chi2;
   for (const int rounds : {1, 3}) {

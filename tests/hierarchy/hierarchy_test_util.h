@@ -23,14 +23,11 @@ inline std::unique_ptr<PoseHierarchy> MakeHierarchy(VertexKind kind, const Hiera
 
 // A simulated graph (manhattan: SE2 with loops; sphere: SE3).
 inline PoseGraph SimulatedGraph2(World world, int poses, uint32_t seed = 3) {
-  PoseGraph graph(&BuiltinRegistry());
   SimulationOptions options;
   options.world = world;
   options.pose_count = poses;
   options.seed = seed;
-  const Status status = Simulate(options, &graph, nullptr);
-  EXPECT_TRUE(status.ok()) << status.ToString();
-  return graph;
+  return Simulated(options);
 }
 
 // An EDGE_SE2 factor a -> b measuring (x, y, theta) with a diagonal information.

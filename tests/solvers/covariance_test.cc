@@ -92,9 +92,8 @@ TEST(CovarianceTest, AgreesWithTheInverseOfTheNumericalHessian) {
   simulation.poses_per_ring = 4;
   simulation.translation_sigma = 0.2;
   simulation.rotation_sigma = 0.1;
-  PoseGraph noisy(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(Simulate(simulation, &noisy, &truth).ok());
+  PoseGraph noisy = testing::Simulated(simulation, &truth);
   // The same graph with exact measurements, at the truth.
   PoseGraph graph(&BuiltinRegistry());
   for (size_t i = 0; i < truth.ids.size(); ++i) {

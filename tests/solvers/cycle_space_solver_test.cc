@@ -18,15 +18,12 @@ namespace cairn {
 namespace {
 
 PoseGraph Simulated(World world, int64_t poses, int64_t random_loops, double loop_probability = 1.0) {
-  PoseGraph graph(&testing::BuiltinRegistry());
   SimulationOptions options;
   options.world = world;
   options.pose_count = poses;
   options.random_loop_closures = random_loops;
   options.loop_probability = loop_probability;
-  const Status status = Simulate(options, &graph, nullptr);
-  EXPECT_TRUE(status.ok()) << status.ToString();
-  return graph;
+  return testing::Simulated(options);
 }
 
 // Vertex-space reference: chordal start, Gauss-Newton-like LM to tight tolerances.
@@ -171,11 +168,8 @@ TEST(CycleSpaceSolverTest, PathEquationAnchorsTheEndOfALoopFreeCorridor) {
 // iterations); the l1-merit line search reaches the vertex-space optimum with every loop closed in
 // ~24. Both get 30 iterations (the test's time).
 TEST(CycleSpaceSolverTest, LineSearchConvergesWhereTheFullStepOvershoots) {
-  const std::string path = testing::DataPath("smallGrid3D.g2o");
   PoseGraph input(&testing::BuiltinRegistry());
-  const Status read = ReadGraph(path, GraphFormat::kAuto, ReadOptions(), &input, nullptr);
-  if (read.code() == Status::Code::kNotFound) GTEST_SKIP() << path << " not found";
-  ASSERT_TRUE(read.ok()) << read.ToString();
+  CAIRN_READ_DATASET_OR_SKIP("smallGrid3D.g2o", &input);
   CycleSolverOptions options;
   options.max_iterations = 30;
   options.line_search = false;

@@ -336,9 +336,8 @@ TEST(OptimizerConvergenceTest, SimulatedManhattan) {
   simulation.poses_per_ring = 30;
   simulation.scale = 2.0;
   simulation.seed = 5;
-  PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, simulation), &graph, &truth).ok());
+  PoseGraph graph = testing::Simulated(testing::InWorld(World::kManhattan, simulation), &truth);
   ASSERT_EQ(graph.vertices().size(), 150u);
   ASSERT_GT(graph.factors().size(), graph.vertices().size() + 20);  // loop closures
   const double initial_error = MeanPositionErrorSE2(graph, truth);

@@ -81,6 +81,17 @@ OptimizerSummary OptimizeOrFail(PoseGraph* graph) {
   return summary;
 }
 
+// Optimizes `graph` and expects the priors alone to hold the gauge (no vertex held constant) and
+// the truth reached: chi2 ~ 0, every pose within 1e-6 of `chain`'s.
+template <typename Chain>
+void ExpectPriorsHoldTheGauge(PoseGraph* graph, const Chain& chain) {
+  const OptimizerSummary summary = OptimizeOrFail(graph);
+  EXPECT_THAT(summary.constant_vertices, IsEmpty());
+  EXPECT_THAT(summary.rotation_constant_vertices, IsEmpty());
+  EXPECT_LT(summary.final_chi2, 1e-12);
+  EXPECT_LT(MaxErrorToTruth(*graph, chain), 1e-6);
+}
+
 const SE2 kWrongFrame(3.0, -4.0, 0.7);
 
 TEST(PriorGaugeTest, FullPosePriorAnchorsItsComponent) {
@@ -92,11 +103,7 @@ TEST(PriorGaugeTest, FullPosePriorAnchorsItsComponent) {
   prior.measurement = {chain.truth[3].t.x(), chain.truth[3].t.y(), chain.truth[3].theta};
   prior.information = Eigen::Matrix3d::Identity();
   ASSERT_TRUE(graph.AddFactor(prior).ok());
-  const OptimizerSummary summary = OptimizeOrFail(&graph);
-  EXPECT_THAT(summary.constant_vertices, IsEmpty());
-  EXPECT_THAT(summary.rotation_constant_vertices, IsEmpty());
-  EXPECT_LT(summary.final_chi2, 1e-12);
-  EXPECT_LT(MaxErrorToTruth(graph, chain), 1e-6);
+  ExpectPriorsHoldTheGauge(&graph, chain);
 }
 
 TEST(PriorGaugeTest, OnePositionPriorHoldsOnlyTheGaugeRotation) {
@@ -125,11 +132,7 @@ TEST(PriorGaugeTest, PositionPriorsOnTwoPlanarVerticesAnchor) {
   const ChainSE2 chain = AddChainSE2(&graph, 0, 6, kWrongFrame);
   AddPositionPriorSE2(&graph, chain, 1);
   AddPositionPriorSE2(&graph, chain, 5);
-  const OptimizerSummary summary = OptimizeOrFail(&graph);
-  EXPECT_THAT(summary.constant_vertices, IsEmpty());
-  EXPECT_THAT(summary.rotation_constant_vertices, IsEmpty());
-  EXPECT_LT(summary.final_chi2, 1e-12);
-  EXPECT_LT(MaxErrorToTruth(graph, chain), 1e-6);  // rotation recovered too
+  ExpectPriorsHoldTheGauge(&graph, chain);  // rotation recovered too
 }
 
 TEST(PriorGaugeTest, EachComponentByItsOwnPriors) {
@@ -215,11 +218,7 @@ TEST(PriorGaugeTest, SE3NeedsPositionPriorsOnThreeVertices) {
   EXPECT_THAT(held.rotation_constant_vertices, ElementsAre(0));
   for (int k = 3; k < 7; ++k) EXPECT_EQ(two.FindVertex(0)->estimate[k], before.FindVertex(0)->estimate[k]);
 
-  const OptimizerSummary anchored = OptimizeOrFail(&three);
-  EXPECT_THAT(anchored.constant_vertices, IsEmpty());
-  EXPECT_THAT(anchored.rotation_constant_vertices, IsEmpty());
-  EXPECT_LT(anchored.final_chi2, 1e-12);
-  EXPECT_LT(MaxErrorToTruth(three, chain), 1e-6);
+  ExpectPriorsHoldTheGauge(&three, chain);
 }
 
 TEST(PriorGaugeTest, RegistryRejectsPositionOnlyOnNonAbsoluteOrBinaryTypes) {

@@ -110,12 +110,10 @@ TEST(RobustOptimizationTest, WithoutKernelsObjectiveIsChi2) {
 }
 
 TEST(RobustOptimizationTest, KernelsGoOnLoopClosuresOnlyAndBadWidthsAreRejected) {
-  PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 2 0 0\n"
-                                "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 1 2 1 0 0 1 0 0 1 0 1\n"
-                                "EDGE_SE2 0 2 2 0 0 1 0 0 1 0 1\n",
-                                &graph)
-                  .ok());
+  PoseGraph graph = testing::GraphFromText(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 2 0 0\n"
+      "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 1 2 1 0 0 1 0 0 1 0 1\n"
+      "EDGE_SE2 0 2 2 0 0 1 0 0 1 0 1\n");
   int count = 0;
   ASSERT_TRUE(SetLoopClosureRobustKernels({RobustKernel::Type::kHuber, 2.0}, &graph, &count).ok());
   EXPECT_EQ(count, 1);

@@ -203,11 +203,8 @@ TEST(GraphPlotTest, DenseGraphsGetThinnerLines) {
 
 // city10000 (10000 poses, 20687 edges): a compact file with a handful of path elements.
 TEST(GraphPlotTest, City10000GivesACompactFile) {
-  const std::string path = testing::DataPath("city10000.g2o");
   PoseGraph graph(&testing::BuiltinRegistry());
-  const Status read = ReadGraph(path, GraphFormat::kAuto, ReadOptions(), &graph, nullptr);
-  if (read.code() == Status::Code::kNotFound) GTEST_SKIP() << path << " not found";
-  ASSERT_TRUE(read.ok()) << read.ToString();
+  CAIRN_READ_DATASET_OR_SKIP("city10000.g2o", &graph);
   GraphPlotSources sources;
   sources.estimate = &graph;
   std::vector<PlotLayer> layers;

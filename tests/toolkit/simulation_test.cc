@@ -253,16 +253,9 @@ TEST(SimulationTest, GroundTruthGraphHoldsTheTruePoses) {
 }
 
 TEST(SimulationTest, WorldNamesRoundTrip) {
-  for (World world : kAllWorlds) {
-    World parsed = World::kSphere;
-    ASSERT_TRUE(ParseWorld(WorldName(world), &parsed).ok());
-    EXPECT_EQ(parsed, world);
-  }
-  World parsed = World::kGarage;
-  const Status status = ParseWorld("moon", &parsed);
-  EXPECT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), ::testing::HasSubstr("moon"));
-  EXPECT_EQ(parsed, World::kGarage);
+  testing::ExpectNamesRoundTrip<World>(
+      ParseWorld, WorldName, std::vector<World>(std::begin(kAllWorlds), std::end(kAllWorlds)),
+      "moon");
 }
 
 TEST(SimulationTest, RejectsBadOptionsAndNonEmptyGraphs) {

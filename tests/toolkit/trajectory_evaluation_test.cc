@@ -273,13 +273,10 @@ TEST(TrajectoryEvaluationTest, IdentityAlignmentLeavesPosesBitExact) {
 }
 
 TEST(TrajectoryEvaluationTest, AlignmentNames) {
+  testing::ExpectParses<AlignmentType>(ParseAlignmentType, {{"sim3", AlignmentType::kSim3},
+                                                            {"se3", AlignmentType::kSE3},
+                                                            {"none", AlignmentType::kNone}});
   AlignmentType type;
-  ASSERT_TRUE(ParseAlignmentType("sim3", &type).ok());
-  EXPECT_EQ(type, AlignmentType::kSim3);
-  ASSERT_TRUE(ParseAlignmentType("se3", &type).ok());
-  EXPECT_EQ(type, AlignmentType::kSE3);
-  ASSERT_TRUE(ParseAlignmentType("none", &type).ok());
-  EXPECT_EQ(type, AlignmentType::kNone);
   EXPECT_THAT(ParseAlignmentType("affine", &type).message(), HasSubstr("'affine'"));
   EXPECT_STREQ(AlignmentTypeName(AlignmentType::kSim3), "sim3");
 }

@@ -83,25 +83,21 @@ TEST(TrajectoryTest, FromGraphSortsByIdAndLiftsSE2) {
 }
 
 TEST(TrajectoryTest, FormatNamesAndExtensions) {
+  testing::ExpectParses<TrajectoryFormat>(ParseTrajectoryFormat,
+                                          {{"tum", TrajectoryFormat::kTum},
+                                           {"g2o", TrajectoryFormat::kG2o},
+                                           {"auto", TrajectoryFormat::kAuto}});
   TrajectoryFormat format;
-  ASSERT_TRUE(ParseTrajectoryFormat("tum", &format).ok());
-  EXPECT_EQ(format, TrajectoryFormat::kTum);
-  ASSERT_TRUE(ParseTrajectoryFormat("g2o", &format).ok());
-  EXPECT_EQ(format, TrajectoryFormat::kG2o);
-  ASSERT_TRUE(ParseTrajectoryFormat("auto", &format).ok());
-  EXPECT_EQ(format, TrajectoryFormat::kAuto);
   EXPECT_THAT(ParseTrajectoryFormat("kitti", &format).message(), HasSubstr("'kitti'"));
   EXPECT_STREQ(TrajectoryFormatName(TrajectoryFormat::kTum), "tum");
 
+  testing::ExpectResolves<TrajectoryFormat>(
+      ResolveTrajectoryFormat,
+      {{"a/b.g2o", TrajectoryFormat::kAuto, TrajectoryFormat::kG2o},
+       {"b.tum", TrajectoryFormat::kAuto, TrajectoryFormat::kTum},
+       {"groundtruth.txt", TrajectoryFormat::kAuto, TrajectoryFormat::kTum},
+       {"b.csv", TrajectoryFormat::kG2o, TrajectoryFormat::kG2o}});
   TrajectoryFormat resolved;
-  ASSERT_TRUE(ResolveTrajectoryFormat("a/b.g2o", TrajectoryFormat::kAuto, &resolved).ok());
-  EXPECT_EQ(resolved, TrajectoryFormat::kG2o);
-  ASSERT_TRUE(ResolveTrajectoryFormat("b.tum", TrajectoryFormat::kAuto, &resolved).ok());
-  EXPECT_EQ(resolved, TrajectoryFormat::kTum);
-  ASSERT_TRUE(ResolveTrajectoryFormat("groundtruth.txt", TrajectoryFormat::kAuto, &resolved).ok());
-  EXPECT_EQ(resolved, TrajectoryFormat::kTum);
-  ASSERT_TRUE(ResolveTrajectoryFormat("b.csv", TrajectoryFormat::kG2o, &resolved).ok());
-  EXPECT_EQ(resolved, TrajectoryFormat::kG2o);
   const Status status = ResolveTrajectoryFormat("b.csv", TrajectoryFormat::kAuto, &resolved);
   EXPECT_FALSE(status.ok());
   EXPECT_THAT(status.message(), HasSubstr("b.csv: cannot tell the trajectory format"));
