@@ -1,5 +1,5 @@
 # The model (vertices, factors, the factor registry and plugins, the pose graph), pose algebra,
-# Status, and graph files (g2o, TORO). Names no factor tag: factors arrive through the registry.
+# Status, and graph files (g2o, TORO). Factors arrive through the registry (docs/architecture.md).
 cairn_add_module(core
   SOURCES
     src/status.cc
