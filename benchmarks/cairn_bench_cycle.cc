@@ -288,68 +288,75 @@ double FittedExponent(const std::vector<double>& edges, const std::vector<double
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  cairn::cli::Start("cycle space vs vertex space: cairn_bench_cycle --data_dir=DIR", &argc, &argv);
-  cairn::FactorRegistry registry;
-  cairn::cli::ExitIfError(cairn::RegisterBuiltinFactors(&registry));
-  const std::vector<std::string> methods = SplitList(FLAGS_methods);
-  cairn::CycleSolverOptions::Method parsed;
-  for (const std::string& method : SplitList(FLAGS_methods + "," + FLAGS_scaling_methods)) {
-    cairn::cli::ExitIfError(cairn::ParseCycleMethod(method, &parsed));
-  }
-  const std::vector<std::string> bases = SplitList(FLAGS_bases);
-  if (bases.empty()) return cairn::cli::Fail("--bases is empty");
-  cairn::CycleBasisKind parsed_basis;
-  for (const std::string& basis : bases)
-    cairn::cli::ExitIfError(cairn::ParseCycleBasisKind(basis, &parsed_basis));
+// The flags naming what to run: --methods, --bases, --scaling and --scaling_methods, each
+// checked.
+struct Plan {
+  std::vector<std::string> methods, bases, scaling_methods;
   std::vector<int64_t> scaling_poses;
-  cairn::cli::ExitIfError(cairn::cli::ParseIntegerList("scaling", FLAGS_scaling, &scaling_poses));
-  const std::vector<std::string> scaling_methods = SplitList(FLAGS_scaling_methods);
-  if (!scaling_poses.empty() && scaling_methods.empty())
-    return cairn::cli::Fail("--scaling_methods is empty");
-  std::vector<Row> rows;
-  PrintHeader();
-  std::fflush(stdout);
-  if (!FLAGS_data_dir.empty()) {
-    cairn::cli::ExitIfError(cairn::cli::ForEachDataset(
-        FLAGS_data_dir, FLAGS_datasets == "all" ? "" : FLAGS_datasets, registry,
-        [&](const cairn::cli::DatasetFile& file, const cairn::PoseGraph& graph) {
-          return RunGraph(file.name, "dataset", graph, methods, bases, true, &rows);
-        }));
+};
+
+cairn::Status MakePlan(Plan* plan) {
+  plan->methods = SplitList(FLAGS_methods);
+  plan->bases = SplitList(FLAGS_bases);
+  plan->scaling_methods = SplitList(FLAGS_scaling_methods);
+  cairn::CycleSolverOptions::Method method;
+  for (const std::string& name : SplitList(FLAGS_methods + "," + FLAGS_scaling_methods)) {
+    CAIRN_RETURN_IF_ERROR(cairn::ParseCycleMethod(name, &method));
   }
-  if (FLAGS_simulated) {
-    for (const auto& [name, poses, loops] :
-         {std::tuple<const char*, int64_t, int64_t>{"corridor (5 loops)", 1000, 5},
-          {"grocery-like corridor (20 loops)", 10000, 20}}) {
-      cairn::PoseGraph graph(&registry);
-      cairn::Status status = Corridor(poses, loops, FLAGS_sim_rotation_sigma, &graph);
-      if (status.ok()) status = RunGraph(name, "simulated", graph, methods, bases, true, &rows);
-      cairn::cli::ExitIfError(status.WithPrefix(name));
-    }
+  if (plan->bases.empty()) return cairn::Status::InvalidArgument("--bases is empty");
+  cairn::CycleBasisKind basis;
+  for (const std::string& name : plan->bases) {
+    CAIRN_RETURN_IF_ERROR(cairn::ParseCycleBasisKind(name, &basis));
   }
-  // The Lagrange solve's two kinds of work, timed apart: an iteration (linearize, form and
-  // factor C H^-1 C^T, the block-diagonal update) and a line-search trial point (chi2 and loop
-  // errors), both O(E + loop steps). Their counts grow with the graph (longer loops start
-  // farther from closed; at the round-off floor the line search backtracks), so the seconds
-  // per iteration and per trial point are the linearity check.
+  CAIRN_RETURN_IF_ERROR(
+      cairn::cli::ParseIntegerList("scaling", FLAGS_scaling, &plan->scaling_poses));
+  if (!plan->scaling_poses.empty() && plan->scaling_methods.empty()) {
+    return cairn::Status::InvalidArgument("--scaling_methods is empty");
+  }
+  return cairn::Status::Ok();
+}
+
+// The simulated few-loop corridors (--simulated).
+cairn::Status RunSimulated(const cairn::FactorRegistry& registry, const Plan& plan,
+                           std::vector<Row>* rows) {
+  for (const auto& [name, poses, loops] :
+       {std::tuple<const char*, int64_t, int64_t>{"corridor (5 loops)", 1000, 5},
+        {"grocery-like corridor (20 loops)", 10000, 20}}) {
+    cairn::PoseGraph graph(&registry);
+    cairn::Status status = Corridor(poses, loops, FLAGS_sim_rotation_sigma, &graph);
+    if (status.ok())
+      status = RunGraph(name, "simulated", graph, plan.methods, plan.bases, true, rows);
+    CAIRN_RETURN_IF_ERROR(status.WithPrefix(name));
+  }
+  return cairn::Status::Ok();
+}
+
+// The scaling series (--scaling) with the first scaling method and basis, then the fitted
+// exponents. The Lagrange solve's two kinds of work are timed apart: an iteration (linearize,
+// form and factor C H^-1 C^T, the block-diagonal update) and a line-search trial point (chi2 and
+// loop errors), both O(E + loop steps). Their counts grow with the graph (longer loops start
+// farther from closed; at the round-off floor the line search backtracks), so the seconds per
+// iteration and per trial point are the linearity check.
+cairn::Status RunScaling(const cairn::FactorRegistry& registry, const Plan& plan,
+                         std::vector<Row>* rows) {
   std::vector<double> edges, seconds, per_iteration, per_trial, basis;
   std::vector<int> iterations, evaluations;
-  for (const int64_t poses : scaling_poses) {
+  for (const int64_t poses : plan.scaling_poses) {
     cairn::PoseGraph graph(&registry);
     const std::string name = "scaling corridor " + std::to_string(poses) + " poses";
     cairn::Status status =
         Corridor(poses, FLAGS_scaling_loops, FLAGS_scaling_rotation_sigma, &graph);
-    const size_t before = rows.size();
+    const size_t before = rows->size();
     const bool vertex = FLAGS_scaling_vertex && poses <= FLAGS_scaling_vertex_max_poses;
-    if (status.ok())
-      status = RunGraph(name, "scaling", graph, {scaling_methods.front()}, {bases.front()}, vertex,
-                        &rows);
-    cairn::cli::ExitIfError(status.WithPrefix(name));
-    if (rows.size() == before || !rows[before].note.empty())
+    if (status.ok()) {
+      status = RunGraph(name, "scaling", graph, {plan.scaling_methods.front()},
+                        {plan.bases.front()}, vertex, rows);
+    }
+    CAIRN_RETURN_IF_ERROR(status.WithPrefix(name));
+    if (rows->size() == before || !(*rows)[before].note.empty()) {
       continue;  // skipped or refused: not in the fit
-    const Row& row = rows[before];
+    }
+    const Row& row = (*rows)[before];
     edges.push_back(row.edges);
     seconds.push_back(row.cycle_seconds);
     basis.push_back(row.cycle_basis_seconds);
@@ -359,25 +366,47 @@ int main(int argc, char** argv) {
                             std::max(row.cycle_iterations, 1));
     per_trial.push_back(row.cycle_line_search_seconds / std::max(row.cycle_merit_evaluations, 1));
   }
-  if (edges.size() >= 2) {
-    std::printf("\nscaling (%s, %s basis, %d loops): ", scaling_methods.front().c_str(),
-                bases.front().c_str(), FLAGS_scaling_loops);
-    for (size_t i = 0; i < edges.size(); ++i)
-      std::printf("%s%.0f edges %.3f s", i ? ", " : "", edges[i], seconds[i]);
-    std::printf("\nfitted exponent (seconds ~ edges^k): k = %.2f\n",
-                FittedExponent(edges, seconds));
-    std::printf("per iteration / per line-search trial point / basis: ");
-    for (size_t i = 0; i < edges.size(); ++i) {
-      std::printf("%s%.0f edges %.4f s (%d it) / %.4f s (%d) / %.4f s", i ? ", " : "", edges[i],
-                  per_iteration[i], iterations[i], per_trial[i], evaluations[i], basis[i]);
-    }
-    std::printf(
-        "\n"
-        "fitted exponents (~ edges^k): per iteration k = %.2f, per trial point k = %.2f, basis k = "
-        "%.2f\n",
-        FittedExponent(edges, per_iteration), FittedExponent(edges, per_trial),
-        FittedExponent(edges, basis));
+  if (edges.size() < 2) return cairn::Status::Ok();
+  std::printf("\nscaling (%s, %s basis, %d loops): ", plan.scaling_methods.front().c_str(),
+              plan.bases.front().c_str(), FLAGS_scaling_loops);
+  for (size_t i = 0; i < edges.size(); ++i) {
+    std::printf("%s%.0f edges %.3f s", i ? ", " : "", edges[i], seconds[i]);
   }
+  std::printf("\nfitted exponent (seconds ~ edges^k): k = %.2f\n", FittedExponent(edges, seconds));
+  std::printf("per iteration / per line-search trial point / basis: ");
+  for (size_t i = 0; i < edges.size(); ++i) {
+    std::printf("%s%.0f edges %.4f s (%d it) / %.4f s (%d) / %.4f s", i ? ", " : "", edges[i],
+                per_iteration[i], iterations[i], per_trial[i], evaluations[i], basis[i]);
+  }
+  std::printf(
+      "\n"
+      "fitted exponents (~ edges^k): per iteration k = %.2f, per trial point k = %.2f, basis k = "
+      "%.2f\n",
+      FittedExponent(edges, per_iteration), FittedExponent(edges, per_trial),
+      FittedExponent(edges, basis));
+  return cairn::Status::Ok();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cairn::cli::Start("cycle space vs vertex space: cairn_bench_cycle --data_dir=DIR", &argc, &argv);
+  Plan plan;
+  cairn::cli::ExitIfError(MakePlan(&plan));
+  cairn::FactorRegistry registry;
+  cairn::cli::ExitIfError(cairn::RegisterBuiltinFactors(&registry));
+  std::vector<Row> rows;
+  PrintHeader();
+  std::fflush(stdout);
+  if (!FLAGS_data_dir.empty()) {
+    cairn::cli::ExitIfError(cairn::cli::ForEachDataset(
+        FLAGS_data_dir, FLAGS_datasets == "all" ? "" : FLAGS_datasets, registry,
+        [&](const cairn::cli::DatasetFile& file, const cairn::PoseGraph& graph) {
+          return RunGraph(file.name, "dataset", graph, plan.methods, plan.bases, true, &rows);
+        }));
+  }
+  if (FLAGS_simulated) cairn::cli::ExitIfError(RunSimulated(registry, plan, &rows));
+  cairn::cli::ExitIfError(RunScaling(registry, plan, &rows));
   std::printf("peak RSS %.1f MB\n", cairn::cli::PeakRssMegabytes());
   cairn::cli::ExitIfError(cairn::cli::WriteJson(FLAGS_json, rows));
   return 0;
