@@ -39,6 +39,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(glog REQUIRED)
 find_package(gflags REQUIRED)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(CHOLMOD REQUIRED)  # cmake/FindCHOLMOD.cmake: orderings and covariances
 
 include(GNUInstallDirs)
 set(CAIRN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/cairn)
@@ -95,5 +97,5 @@ configure_package_config_file(cmake/cairnConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/cairnConfig.cmake INSTALL_DESTINATION ${CAIRN_INSTALL_CMAKEDIR})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cairnConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cairnConfig.cmake
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cairnConfig.cmake cmake/FindCHOLMOD.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/cairnConfigVersion.cmake DESTINATION ${CAIRN_INSTALL_CMAKEDIR})

@@ -31,6 +31,9 @@ cairn_add_benchmark(cairn_bench_init)
 # Absolute position priors on a loop-free simulated corridor: ATE with and without them.
 cairn_add_benchmark(cairn_bench_priors)
 
+# The batch solve's cost against size on simulated worlds, beside one reference factorization.
+cairn_add_benchmark(cairn_bench_scale reference_factorization.cc LIBS CHOLMOD::CHOLMOD)
+
 # Robust kernels against planted wrong loop closures on the datasets.
 cairn_add_benchmark(cairn_bench_robust)
 

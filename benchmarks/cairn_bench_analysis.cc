@@ -91,7 +91,7 @@ Status DatasetRow(const cairn::cli::DatasetFile& file, cairn::PoseGraph* graph) 
       cairn::ReadGraph(file.path, cairn::GraphFormat::kAuto, cairn::ReadOptions(), graph, nullptr));
   cairn::cli::WallTimer timer;
   if (NeedsChordal(file.name)) CAIRN_RETURN_IF_ERROR(cairn::InitializeChordal(graph));
-  cairn::OptimizerOptions options;
+  cairn::OptimizerOptions options = cairn::OptimizerOptions::FromEstimates();
   options.max_iterations = 200;
   cairn::OptimizerSummary summary;
   CAIRN_RETURN_IF_ERROR(cairn::Optimize(graph, options, &summary));
@@ -315,7 +315,7 @@ Status AnchoredAte(const cairn::PoseGraph& base, const cairn::SimulatedGraph& tr
   }
   CAIRN_RETURN_IF_ERROR(graph.SetEstimate(truth.ids[0], truth.ground_truth[0].data()));
   CAIRN_RETURN_IF_ERROR(graph.SetFixed(truth.ids[0], true));
-  cairn::OptimizerOptions options;
+  cairn::OptimizerOptions options = cairn::OptimizerOptions::FromEstimates();
   options.max_iterations = 100;
   cairn::OptimizerSummary summary;
   CAIRN_RETURN_IF_ERROR(cairn::Optimize(&graph, options, &summary));
@@ -345,7 +345,7 @@ Status AteTable(const cairn::FactorRegistry& registry) {
               Simulated(c.world, c.poses, c.loops, seed, registry, &graph, &truth));
           CAIRN_RETURN_IF_ERROR(cairn::GroundTruthGraph(truth, &registry, &truth_graph));
           cairn::OptimizerSummary summary;
-          CAIRN_RETURN_IF_ERROR(cairn::Optimize(&graph, cairn::OptimizerOptions(), &summary));
+          CAIRN_RETURN_IF_ERROR(cairn::Optimize(&graph, cairn::OptimizerOptions::FromEstimates(), &summary));
           poses = static_cast<int>(truth.ids.size());
           cairn::GraphStructure s;
           CAIRN_RETURN_IF_ERROR(
@@ -473,7 +473,7 @@ Status RankTable(const cairn::FactorRegistry& registry) {
         }
       }
       cairn::OptimizerSummary summary;
-      CAIRN_RETURN_IF_ERROR(cairn::Optimize(&base, cairn::OptimizerOptions(), &summary));
+      CAIRN_RETURN_IF_ERROR(cairn::Optimize(&base, cairn::OptimizerOptions::FromEstimates(), &summary));
       cairn::cli::WallTimer timer;
       cairn::GraphStructure s;
       CAIRN_RETURN_IF_ERROR(

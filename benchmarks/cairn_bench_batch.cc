@@ -33,7 +33,7 @@
 
 namespace {
 
-const cairn::OptimizerOptions kDefaultOptions;
+const cairn::OptimizerOptions kDefaultOptions = cairn::OptimizerOptions::FromEstimates();
 const cairn::ReadOptions kDefaultReadOptions;
 
 }  // namespace
@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
   cairn::cli::Start(kUsage, &argc, &argv, cairn::cli::OpenMp::kLimitThreads, {"data_dir"});
   if (argc > 1) return cairn::cli::Fail(std::string("unexpected argument '") + argv[1] + "'");
   if (FLAGS_repetitions < 1) return cairn::cli::Fail("--repetitions must be >= 1");
-  cairn::OptimizerOptions options;
+  cairn::OptimizerOptions options = cairn::OptimizerOptions::FromEstimates();
   options.max_iterations = FLAGS_max_iterations;
   options.num_threads = FLAGS_threads;
   cairn::Status status = cairn::ParseAlgorithm(FLAGS_solver, &options.algorithm);

@@ -127,7 +127,7 @@ cairn::Status RunVertex(const cairn::PoseGraph& input, Row* row, cairn::PoseGrap
   const cairn::cli::WallTimer timer;
   CAIRN_RETURN_IF_ERROR(cairn::InitializeChordal(result));
   row->chordal_seconds = timer.Seconds();
-  cairn::OptimizerOptions options;
+  cairn::OptimizerOptions options = cairn::OptimizerOptions::FromEstimates();
   options.max_iterations = FLAGS_max_iterations;
   options.function_tolerance = 1e-13;
   options.gradient_tolerance = 1e-13;

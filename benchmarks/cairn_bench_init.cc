@@ -106,7 +106,7 @@ cairn::Status RunNoiseLevel(const cairn::FactorRegistry& registry, double rotati
   cairn::SimulatedGraph truth;
   CAIRN_RETURN_IF_ERROR(cairn::Simulate(simulation, &simulated, &truth));
   CAIRN_RETURN_IF_ERROR(cairn::GroundTruthGraph(truth, &registry, &truth_graph));
-  cairn::OptimizerOptions options;
+  cairn::OptimizerOptions options = cairn::OptimizerOptions::FromEstimates();
   options.max_iterations = FLAGS_max_iterations;
   for (const char* start : kStarts) {
     Row row;

@@ -94,7 +94,7 @@ Status AteBetween(const cairn::PoseGraph& estimate, const cairn::PoseGraph& refe
 
 // The batch optimum of the replayed steps' graph: chordal initialization, then cairn::Optimize.
 struct Batch {
-  cairn::OptimizerOptions options;
+  cairn::OptimizerOptions options = cairn::OptimizerOptions::FromEstimates();
   cairn::OptimizerSummary summary;
   int factors = 0;
   double seconds = 0;  // initialization and optimization

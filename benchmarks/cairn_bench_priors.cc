@@ -247,7 +247,7 @@ cairn::Status RunExperiment(const cairn::FactorRegistry& registry, Experiment* e
                                          truth.ground_truth[i][1] - truth.ground_truth[i - 1][1]);
   }
 
-  cairn::OptimizerOptions options;
+  cairn::OptimizerOptions options = cairn::OptimizerOptions::FromEstimates();
   options.max_iterations = FLAGS_max_iterations;
   Run* runs = experiment->runs;
   runs[0].name = "no_priors";

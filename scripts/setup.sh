@@ -13,6 +13,7 @@ CAIRN_PACKAGES=(
   g++
   make
   libceres-dev
+  libsuitesparse-dev
   libeigen3-dev
   libgoogle-glog-dev
   libgflags-dev

@@ -1,5 +1,6 @@
 # Solving a graph: the Ceres problem of a graph and its gauge, the vertex-space optimizer,
-# initial guesses (chordal, alignment onto priors), marginal covariances, sparse Cholesky, the
+# initial guesses (chordal, alignment onto priors), elimination orders, marginal covariances
+# (block sparse Cholesky and its selected inverse), sparse Cholesky, the
 # cycle basis and the cycle-space solver.
 cairn_add_module(solvers
   SOURCES
@@ -8,7 +9,10 @@ cairn_add_module(solvers
     src/jacobian_check.cc
     src/optimizer.cc
     src/chordal_initialization.cc
+    src/initial_guess.cc
     src/prior_alignment.cc
+    src/fill_reducing_ordering.cc
+    src/block_sparse_cholesky.cc
     src/covariance.cc
     src/sparse_cholesky.cc
     src/cycle_basis.cc
@@ -17,4 +21,5 @@ cairn_add_module(solvers
     src/cycle_line_search.cc
     src/cycle_augmented_lagrangian.cc
     src/cycle_space_solver.cc
-  DEPENDS cairn::core cairn::factors)
+  DEPENDS cairn::core cairn::factors
+  PRIVATE_DEPENDS CHOLMOD::CHOLMOD)

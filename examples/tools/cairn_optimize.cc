@@ -17,11 +17,10 @@
 #include "cairn/cli/timers.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/robust_kernel.h"
-#include "cairn/core/spanning_tree.h"
 #include "cairn/hierarchy/hierarchical_solve.h"
-#include "cairn/solvers/chordal_initialization.h"
 #include "cairn/solvers/covariance.h"
 #include "cairn/solvers/cycle_space_solver.h"
+#include "cairn/solvers/initial_guess.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/solvers/prior_alignment.h"
 #include "cairn/toolkit/covariance_io.h"
@@ -35,15 +34,16 @@ DEFINE_string(format, "auto", "input format: auto (from the extension), g2o, tor
 DEFINE_string(plugins, "",
               "factor plugins to load before reading the input, comma-separated shared libraries "
               "(a.so,b.so) exporting cairn_factor_plugin (cairn/core/factor_plugin.h)");
-DEFINE_string(init, "file",
-              "initial guess: file (the file's vertices), spanning_tree (compose measurements "
-              "along a BFS tree from each component's gauge vertex) or chordal (chordal rotation "
-              "averaging, then translations); edges-only files get spanning_tree under 'file'");
+DEFINE_string(init, "auto",
+              "initial guess: auto (chordal, unless the file's vertices already have the lower "
+              "chi2), file (the file's vertices), spanning_tree (compose measurements along a BFS "
+              "tree from each component's gauge vertex) or chordal (chordal rotation averaging, "
+              "then translations); edges-only files get spanning_tree under 'file'");
 DEFINE_bool(
     align_to_priors, true,
-    "after --init=spanning_tree|chordal (or an edges-only file), move each component rigidly onto "
-    "its absolute priors (those guesses start at the gauge vertex's pose, wherever the priors "
-    "are)");
+    "after a spanning_tree or chordal guess (or an edges-only file), move each component rigidly "
+    "onto its absolute priors (those guesses start at the gauge vertex's pose, wherever the "
+    "priors are)");
 DEFINE_int32(max_iterations, 100, "maximum solver iterations");
 DEFINE_string(
     solver, "lm",
@@ -110,15 +110,20 @@ cairn::Status LoadGraph(cairn::PoseGraph* graph, cairn::ReadReport* report, std:
   return cairn::ReadGraph(FLAGS_input, format, options, graph, report);
 }
 
-// Applies --init (the file's or simulator's estimates stay for "file"), then --align_to_priors
-// where the guess was composed from measurements.
-cairn::Status Initialize(bool vertices_from_factors, cairn::PoseGraph* graph,
-                         cairn::PriorAlignmentReport* aligned) {
-  if (FLAGS_init == "spanning_tree")
-    CAIRN_RETURN_IF_ERROR(cairn::InitializeFromSpanningTree(graph));
-  if (FLAGS_init == "chordal") CAIRN_RETURN_IF_ERROR(cairn::InitializeChordal(graph));
-  if (FLAGS_align_to_priors && (FLAGS_init != "file" || vertices_from_factors)) {
-    CAIRN_RETURN_IF_ERROR(cairn::AlignToAbsolutePriors(graph, aligned));
+// --init's guess; "file" is the library's "estimates".
+cairn::Status ParseInit(cairn::InitialGuess* guess) {
+  return cairn::ParseInitialGuess(FLAGS_init == "file" ? "estimates" : FLAGS_init, guess)
+      .WithPrefix("--init");
+}
+
+// Applies --init and --align_to_priors. An edges-only file's vertices were composed along a
+// spanning tree when it was read, so they are aligned as a composed guess is.
+cairn::Status Initialize(cairn::InitialGuess guess, bool vertices_from_factors,
+                         cairn::PoseGraph* graph, cairn::InitialGuessReport* report) {
+  CAIRN_RETURN_IF_ERROR(cairn::ApplyInitialGuess(guess, FLAGS_align_to_priors, graph, report));
+  if (FLAGS_align_to_priors && vertices_from_factors && report->used == cairn::InitialGuess::kEstimates) {
+    CAIRN_RETURN_IF_ERROR(cairn::AlignToAbsolutePriors(graph, &report->alignment));
+    report->aligned = true;
   }
   return cairn::Status::Ok();
 }
@@ -191,11 +196,10 @@ int main(int argc, char** argv) {
     status = cairn::Status::InvalidArgument(
         "--solver=hierarchical does not take --robust (coarse edges are Gaussian)");
   }
-  if (status.ok() && FLAGS_init != "file" && FLAGS_init != "spanning_tree" &&
-      FLAGS_init != "chordal") {
-    status = cairn::Status::InvalidArgument("unknown --init '" + FLAGS_init +
-                                            "' (file, spanning_tree, chordal)");
-  }
+  cairn::InitialGuess init;
+  if (status.ok()) status = ParseInit(&init);
+  // The guess is applied below (the plot shows it); the solve starts from it.
+  options.initial_guess = cairn::InitialGuess::kEstimates;
   if (status.ok())
     status = cairn::ParseSparseLibrary(FLAGS_sparse_library, &options.sparse_library);
   if (status.ok()) status = options.Validate();
@@ -226,10 +230,13 @@ int main(int argc, char** argv) {
     if (!status.ok()) return Fail(status);
   }
   const cairn::cli::WallTimer init_timer;
-  cairn::PriorAlignmentReport aligned;
-  status = Initialize(report.vertices_from_factors, &graph, &aligned);
+  cairn::InitialGuessReport guess;
+  status = Initialize(init, report.vertices_from_factors, &graph, &guess);
   if (!status.ok()) return Fail(status);
+  const cairn::PriorAlignmentReport& aligned = guess.alignment;
   const int aligned_components = aligned.rigid + aligned.pose + aligned.translated;
+  const std::string init_used =
+      guess.used == cairn::InitialGuess::kEstimates ? "file" : cairn::InitialGuessName(guess.used);
   const double init_seconds = init_timer.Seconds();
   // The plot's "before" is the optimizer's starting point, i.e. after --init.
   std::unique_ptr<cairn::PoseGraph> before;
@@ -256,9 +263,9 @@ int main(int argc, char** argv) {
     if (!status.ok()) return Fail(status);
   }
   if (before != nullptr) {
-    const bool tree = report.vertices_from_factors && FLAGS_init == "file";
+    const bool tree = report.vertices_from_factors && init_used == "file";
     status =
-        WritePlot(*before, graph, name, tree ? "spanning_tree" : FLAGS_init, summary, plot_options);
+        WritePlot(*before, graph, name, tree ? "spanning_tree" : init_used, summary, plot_options);
     if (!status.ok()) return Fail(status);
   }
 
@@ -273,11 +280,18 @@ int main(int argc, char** argv) {
   }
   if (report.skipped_lines > 0)
     std::printf("skipped lines    %d (unknown tags)\n", report.skipped_lines);
-  std::printf("init             %s%s, %.4f s\n", FLAGS_init.c_str(),
-              report.vertices_from_factors && FLAGS_init == "file"
+  std::printf("init             %s%s%s, %.4f s\n", FLAGS_init.c_str(),
+              FLAGS_init == "auto" ? (" -> " + init_used).c_str() : "",
+              report.vertices_from_factors && init_used == "file"
                   ? " (no vertices in the file: spanning tree)"
                   : "",
               init_seconds);
+  if (init == cairn::InitialGuess::kAuto && guess.used == cairn::InitialGuess::kChordal) {
+    std::printf("init chi2        file %.10g, chordal %.10g (kept)\n", guess.estimates_chi2,
+                guess.guess_chi2);
+  } else if (init == cairn::InitialGuess::kAuto) {
+    std::printf("init chi2        file %.10g, chordal not lower (file kept)\n", guess.estimates_chi2);
+  }
   if (aligned_components > 0) {
     std::printf(
         "aligned to priors %d components (%d rigid fit, %d one pose prior, %d translated)\n",
@@ -323,6 +337,7 @@ int main(int argc, char** argv) {
                            {"components", summary.components},
                            {"repaired_information", report.repaired_information}};
   json.update({{"init", FLAGS_init},
+               {"init_used", init_used},
                {"init_seconds", init_seconds},
                {"aligned_to_priors", aligned_components}});
   json["solver"] = solver;

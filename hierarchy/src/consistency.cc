@@ -106,7 +106,9 @@ Status CompareWithFullProblem(const PoseGraph& full_in, const PoseGraph& coarse_
   double coarse_chi2_at_estimate = 0.0, coarse_chi2 = 0.0;
   if (!coarse.factors().empty()) {
     OptimizerSummary coarse_summary;
-    CAIRN_RETURN_IF_ERROR(Optimize(&coarse, full_options, &coarse_summary).WithPrefix("coarse problem"));
+    OptimizerOptions coarse_options = full_options;
+    coarse_options.initial_guess = InitialGuess::kEstimates;  // chi2 at the hierarchy's estimate first
+    CAIRN_RETURN_IF_ERROR(Optimize(&coarse, coarse_options, &coarse_summary).WithPrefix("coarse problem"));
     coarse_chi2_at_estimate = coarse_summary.initial_chi2;
     coarse_chi2 = coarse_summary.final_chi2;
   }

@@ -1,16 +1,21 @@
 #include "cairn/solvers/covariance.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
-#include <unordered_set>
 #include <utility>
 
 #include <Eigen/Cholesky>
-#include <ceres/covariance.h>
 
+#include "cairn/solvers/block_sparse_cholesky.h"
 #include "cairn/solvers/graph_problem.h"
 
 namespace cairn {
 namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 // Ceres' quaternion tangent d is half a rotation vector (q (+) d = [sin|d| d/|d|, cos|d|] q,
 // a rotation by 2|d|); SE2's tangent is already [dx dy dtheta].
@@ -20,76 +25,182 @@ Eigen::MatrixXd TangentToWorldPerturbation(VertexKind kind) {
   return scale.asDiagonal();
 }
 
-}  // namespace
+// J^T J of the whitened, robustified problem over its free parameter blocks (tangent
+// coordinates), factorized: one block per free vertex.
+struct FactorizedInformation {
+  internal::FreeBlockStructure structure;
+  internal::BlockSparseCholesky cholesky;
+};
 
-Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
-                                  std::vector<VertexCovariance>* out) {
-  if (graph.factors().empty()) return Status::FailedPrecondition("covariances: the graph has no factors");
-  internal::GraphProblem problem(graph);
-  OptimizerSummary gauge;
-  CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/true, &gauge));
-  ceres::Problem& ceres_problem = *problem.problem();
-
-  std::vector<int> indices;
-  if (ids.empty()) {
-    for (size_t i = 0; i < graph.vertices().size(); ++i) {
-      if (ceres_problem.HasParameterBlock(problem.Block(static_cast<int>(i)))) indices.push_back(static_cast<int>(i));
+// Adds each residual block's J_a^T J_b (Ceres' tangent-space, robustified Jacobians).
+Status AccumulateInformation(ceres::Problem& problem, FactorizedInformation* out) {
+  const internal::FreeBlockStructure& structure = out->structure;
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  std::vector<RowMajor> jacobians;
+  std::vector<double*> pointers;
+  for (size_t r = 0; r < structure.residuals.size(); ++r) {
+    const std::vector<int>& blocks = structure.residual_blocks[r];
+    const int residuals = problem.GetCostFunctionForResidualBlock(structure.residuals[r])->num_residuals();
+    jacobians.resize(blocks.size());
+    pointers.assign(blocks.size(), nullptr);
+    for (size_t a = 0; a < blocks.size(); ++a) {
+      if (blocks[a] < 0) continue;
+      jacobians[a].resize(residuals, structure.tangent_sizes[blocks[a]]);
+      pointers[a] = jacobians[a].data();
     }
-  } else {
-    for (VertexId id : ids) {
-      const int index = graph.VertexIndex(id);
-      if (index < 0) return Status::InvalidArgument("covariances: no vertex " + std::to_string(id));
-      if (!ceres_problem.HasParameterBlock(problem.Block(index))) {
-        return Status::InvalidArgument("covariances: vertex " + std::to_string(id) + " is in no factor");
+    double cost = 0.0;
+    if (!problem.EvaluateResidualBlock(structure.residuals[r], /*apply_loss_function=*/true, &cost, nullptr,
+                                       pointers.data())) {
+      return Status::Internal("covariances: evaluating residual block " + std::to_string(r) + " failed");
+    }
+    for (size_t a = 0; a < blocks.size(); ++a) {
+      if (blocks[a] < 0) continue;
+      for (size_t b = 0; b <= a; ++b) {
+        if (blocks[b] < 0) continue;
+        if (!jacobians[a].allFinite() || !jacobians[b].allFinite()) {
+          return Status::Internal("covariances: residual block " + std::to_string(r) + " has a non-finite Jacobian");
+        }
+        Eigen::MatrixXd product = jacobians[a].transpose() * jacobians[b];
+        // A block paired with itself (a vertex twice in one factor) adds both cross terms.
+        if (a != b && blocks[a] == blocks[b]) product += Eigen::MatrixXd(product.transpose());
+        CAIRN_RETURN_IF_ERROR(out->cholesky.AddBlock(blocks[a], blocks[b], product));
       }
-      indices.push_back(index);
     }
   }
-  std::vector<std::pair<const double*, const double*>> pairs;
-  std::unordered_set<const double*> requested;
-  for (int index : indices) {
-    const double* block = problem.Block(index);
-    if (!ceres_problem.IsParameterBlockConstant(block) && requested.insert(block).second) {
-      pairs.emplace_back(block, block);
-    }
-  }
+  return Status::Ok();
+}
 
-  ceres::Covariance::Options options;
-  options.algorithm_type = ceres::SPARSE_QR;
-  options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-  ceres::Covariance covariance(options);
-  if (!pairs.empty() && !covariance.Compute(pairs, &ceres_problem)) {
+Status FactorizeInformation(internal::GraphProblem& problem, FactorizedInformation* out) {
+  out->structure = problem.ComputeFreeBlockStructure();
+  CAIRN_RETURN_IF_ERROR(out->cholesky.Analyze(out->structure.tangent_sizes, out->structure.adjacency));
+  CAIRN_RETURN_IF_ERROR(AccumulateInformation(*problem.problem(), out));
+  if (!out->cholesky.Factorize().ok()) {
     return Status::FailedPrecondition(
         "covariances: the problem is rank deficient (a direction no factor or gauge constrains, "
         "e.g. a rotation about too few position priors), so (J^T J)^-1 does not exist");
   }
+  return Status::Ok();
+}
+
+// The vertex indices of `ids` (empty: every vertex a factor uses).
+Status ResolveVertices(const PoseGraph& graph, internal::GraphProblem& problem, const std::vector<VertexId>& ids,
+                       std::vector<int>* indices) {
+  ceres::Problem& ceres_problem = *problem.problem();
+  if (ids.empty()) {
+    for (size_t i = 0; i < graph.vertices().size(); ++i) {
+      if (ceres_problem.HasParameterBlock(problem.Block(static_cast<int>(i)))) indices->push_back(static_cast<int>(i));
+    }
+    return Status::Ok();
+  }
+  for (VertexId id : ids) {
+    const int index = graph.VertexIndex(id);
+    if (index < 0) return Status::InvalidArgument("covariances: no vertex " + std::to_string(id));
+    if (!ceres_problem.HasParameterBlock(problem.Block(index))) {
+      return Status::InvalidArgument("covariances: vertex " + std::to_string(id) + " is in no factor");
+    }
+    indices->push_back(index);
+  }
+  return Status::Ok();
+}
+
+int PerturbationSize(VertexKind kind) { return kind == VertexKind::kSE2 ? 3 : 6; }
+
+// Maps a tangent-space block of vertices a (rows) and b (columns) to world-frame perturbation
+// coordinates (covariance.h). A vertex whose rotation is held has only position tangent rows,
+// which are the world-frame translation.
+Eigen::MatrixXd ToWorldCoordinates(const Vertex& a, const Vertex& b, const Eigen::MatrixXd& tangent) {
+  Eigen::MatrixXd world = Eigen::MatrixXd::Zero(PerturbationSize(a.kind), PerturbationSize(b.kind));
+  const auto scale = [](const Vertex& v, Eigen::Index tangent_size) {
+    return tangent_size == PerturbationSize(v.kind) ? TangentToWorldPerturbation(v.kind)
+                                                    : Eigen::MatrixXd(Eigen::MatrixXd::Identity(tangent_size, tangent_size));
+  };
+  world.topLeftCorner(tangent.rows(), tangent.cols()) = scale(a, tangent.rows()) * tangent * scale(b, tangent.cols());
+  return world;
+}
+
+}  // namespace
+
+Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
+                                  std::vector<VertexCovariance>* out) {
+  return ComputeMarginalCovariances(graph, ids, CovarianceOptions(), out, nullptr);
+}
+
+Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
+                                  const CovarianceOptions& options, std::vector<VertexCovariance>* out,
+                                  CovarianceReport* report) {
+  const auto start = std::chrono::steady_clock::now();
+  if (graph.factors().empty()) return Status::FailedPrecondition("covariances: the graph has no factors");
+  internal::GraphProblem problem(graph);
+  OptimizerSummary gauge;
+  CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/true, &gauge));
+  std::vector<int> indices;
+  CAIRN_RETURN_IF_ERROR(ResolveVertices(graph, problem, ids, &indices));
+
+  FactorizedInformation information;
+  if (options.progress) options.progress("factorizing J^T J", 0.0);
+  CAIRN_RETURN_IF_ERROR(FactorizeInformation(problem, &information));
+  const double factorization_seconds = SecondsSince(start);
+  if (options.progress) options.progress("selected inverse", 0.5);
+  information.cholesky.ComputeSelectedInverse();
 
   std::vector<VertexCovariance> result;
   for (int index : indices) {
     const Vertex& vertex = graph.vertices()[index];
-    const double* block = problem.Block(index);
     VertexCovariance entry;
     entry.id = vertex.id;
     entry.kind = vertex.kind;
-    const int size = vertex.kind == VertexKind::kSE2 ? 3 : 6;
-    entry.covariance = Eigen::MatrixXd::Zero(size, size);
-    if (ceres_problem.IsParameterBlockConstant(block)) {
-      entry.gauge = true;
-      result.push_back(std::move(entry));
-      continue;
-    }
-    const int tangent = ceres_problem.ParameterBlockTangentSize(block);
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> tangent_covariance(tangent, tangent);
-    if (!covariance.GetCovarianceBlockInTangentSpace(block, block, tangent_covariance.data())) {
-      return Status::Internal("covariances: Ceres has no block for vertex " + std::to_string(vertex.id));
-    }
-    if (tangent == size) {
-      const Eigen::MatrixXd jacobian = TangentToWorldPerturbation(vertex.kind);
-      entry.covariance = jacobian * tangent_covariance * jacobian.transpose();
-    } else {
-      // Rotation held by the gauge (graph_problem.h): the tangent is the position alone, and
-      // ambient position coordinates are the world-frame translation.
-      entry.covariance.topLeftCorner(tangent, tangent) = tangent_covariance;
+    const int block = information.structure.block_of_vertex[index];
+    entry.gauge = block < 0;
+    entry.covariance = entry.gauge ? Eigen::MatrixXd::Zero(PerturbationSize(vertex.kind), PerturbationSize(vertex.kind))
+                                   : ToWorldCoordinates(vertex, vertex, information.cholesky.InverseBlock(block, block));
+    entry.covariance = (0.5 * (entry.covariance + entry.covariance.transpose())).eval();
+    result.push_back(std::move(entry));
+  }
+  if (options.progress) options.progress("done", 1.0);
+  if (report != nullptr) {
+    report->seconds = SecondsSince(start);
+    report->factorization_seconds = factorization_seconds;
+    report->ordering = information.cholesky.order().method;
+    report->factor_entries = information.cholesky.FactorEntries();
+  }
+  *out = std::move(result);
+  return Status::Ok();
+}
+
+Status ComputeJointCovariances(const PoseGraph& graph, const std::vector<std::pair<VertexId, VertexId>>& pairs,
+                               std::vector<JointCovariance>* out) {
+  if (graph.factors().empty()) return Status::FailedPrecondition("covariances: the graph has no factors");
+  internal::GraphProblem problem(graph);
+  OptimizerSummary gauge;
+  CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/true, &gauge));
+  std::vector<VertexId> ids;
+  for (const auto& pair : pairs) {
+    ids.push_back(pair.first);
+    ids.push_back(pair.second);
+  }
+  std::vector<int> indices;
+  if (!ids.empty()) CAIRN_RETURN_IF_ERROR(ResolveVertices(graph, problem, ids, &indices));
+  FactorizedInformation information;
+  CAIRN_RETURN_IF_ERROR(FactorizeInformation(problem, &information));
+  information.cholesky.ComputeSelectedInverse();
+
+  std::vector<JointCovariance> result;
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    const int index[2] = {indices[2 * p], indices[2 * p + 1]};
+    const Vertex* vertex[2] = {&graph.vertices()[index[0]], &graph.vertices()[index[1]]};
+    const int sizes[2] = {PerturbationSize(vertex[0]->kind), PerturbationSize(vertex[1]->kind)};
+    JointCovariance entry;
+    entry.first = vertex[0]->id;
+    entry.second = vertex[1]->id;
+    entry.covariance = Eigen::MatrixXd::Zero(sizes[0] + sizes[1], sizes[0] + sizes[1]);
+    for (int a = 0; a < 2; ++a) {
+      for (int b = 0; b < 2; ++b) {
+        const int block_a = information.structure.block_of_vertex[index[a]];
+        const int block_b = information.structure.block_of_vertex[index[b]];
+        if (block_a < 0 || block_b < 0) continue;  // held by the gauge: zero rows and columns
+        entry.covariance.block(a * sizes[0], b * sizes[0], sizes[a], sizes[b]) =
+            ToWorldCoordinates(*vertex[a], *vertex[b], information.cholesky.InverseBlock(block_a, block_b));
+      }
     }
     entry.covariance = (0.5 * (entry.covariance + entry.covariance.transpose())).eval();
     result.push_back(std::move(entry));

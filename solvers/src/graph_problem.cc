@@ -1,6 +1,7 @@
 #include "cairn/solvers/graph_problem.h"
 
 #include <algorithm>
+#include <unordered_map>
 
 #include "cairn/solvers/gauge.h"
 
@@ -58,6 +59,39 @@ void GraphProblem::WriteBack(PoseGraph* graph) const {
     // Estimates come from valid blocks on their manifolds, so this cannot fail.
     (void)graph->SetEstimate(graph->vertices()[i].id, block);
   }
+}
+
+FreeBlockStructure GraphProblem::ComputeFreeBlockStructure() {
+  FreeBlockStructure structure;
+  const int vertex_count = static_cast<int>(graph_.vertices().size());
+  structure.block_of_vertex.assign(vertex_count, -1);
+  std::unordered_map<const double*, int> block_of_pointer;
+  for (int v = 0; v < vertex_count; ++v) {
+    double* pointer = Block(v);
+    if (!problem_->HasParameterBlock(pointer) || problem_->IsParameterBlockConstant(pointer)) continue;
+    structure.block_of_vertex[v] = static_cast<int>(structure.pointers.size());
+    block_of_pointer[pointer] = structure.block_of_vertex[v];
+    structure.pointers.push_back(pointer);
+    structure.tangent_sizes.push_back(problem_->ParameterBlockTangentSize(pointer));
+  }
+  problem_->GetResidualBlocks(&structure.residuals);
+  structure.residual_blocks.resize(structure.residuals.size());
+  structure.adjacency.resize(structure.pointers.size());
+  std::vector<double*> parameters;
+  for (size_t r = 0; r < structure.residuals.size(); ++r) {
+    problem_->GetParameterBlocksForResidualBlock(structure.residuals[r], &parameters);
+    std::vector<int>& blocks = structure.residual_blocks[r];
+    for (const double* pointer : parameters) {
+      const auto it = block_of_pointer.find(pointer);
+      blocks.push_back(it == block_of_pointer.end() ? -1 : it->second);
+    }
+    for (int a : blocks) {
+      for (int b : blocks) {
+        if (a >= 0 && b >= 0 && a != b) structure.adjacency[a].push_back(b);
+      }
+    }
+  }
+  return structure;
 }
 
 ceres::Manifold* GraphProblem::ManifoldFor(VertexKind kind) {

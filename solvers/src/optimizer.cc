@@ -8,9 +8,11 @@
 #include <string>
 #include <vector>
 
+#include <ceres/ordered_groups.h>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
 
+#include "cairn/solvers/fill_reducing_ordering.h"
 #include "cairn/solvers/graph_problem.h"
 
 namespace cairn {
@@ -47,7 +49,49 @@ void ConfigureSolver(const OptimizerOptions& options, ceres::Solver::Options* so
   solver->logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
 }
 
+// options.ordering == kAuto: the elimination order of the free vertices CHOLMOD's analysis
+// prefers, given to Ceres as one elimination group per parameter block (Ceres keeps the groups'
+// order). Where AMD wins, Ceres' own AMD is left in place.
+Status ChooseOrdering(internal::GraphProblem& problem, ceres::Solver::Options* solver, OptimizerSummary* summary) {
+  const auto start = std::chrono::steady_clock::now();
+  const internal::FreeBlockStructure structure = problem.ComputeFreeBlockStructure();
+  internal::EliminationOrder order;
+  CAIRN_RETURN_IF_ERROR(internal::ChooseEliminationOrder(structure.adjacency, &order));
+  summary->ordering = order.method == "nesdis" ? "nesdis" : "amd";
+  if (order.method == "nesdis") {
+    auto groups = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (size_t k = 0; k < order.order.size(); ++k) {
+      groups->AddElementToGroup(structure.pointers[order.order[k]], static_cast<int>(k));
+    }
+    // Constant blocks belong to the ordering too; Ceres drops them before solving.
+    std::vector<double*> all;
+    problem.problem()->GetParameterBlocks(&all);
+    const int last = static_cast<int>(order.order.size());
+    for (double* block : all) {
+      if (!groups->IsMember(block)) groups->AddElementToGroup(block, last);
+    }
+    solver->linear_solver_ordering = groups;
+  }
+  summary->ordering_seconds = SecondsSince(start);
+  return Status::Ok();
+}
+
 }  // namespace
+
+Status ParseOrdering(const std::string& name, OptimizerOptions::Ordering* ordering) {
+  if (name == "auto") {
+    *ordering = OptimizerOptions::Ordering::kAuto;
+  } else if (name == "ceres") {
+    *ordering = OptimizerOptions::Ordering::kCeres;
+  } else {
+    return Status::InvalidArgument("unknown ordering '" + name + "' (auto, ceres)");
+  }
+  return Status::Ok();
+}
+
+const char* OrderingName(OptimizerOptions::Ordering ordering) {
+  return ordering == OptimizerOptions::Ordering::kAuto ? "auto" : "ceres";
+}
 
 Status OptimizerOptions::Validate() const {
   if (max_iterations < 0) return Status::InvalidArgument("max_iterations must be >= 0");
@@ -106,15 +150,30 @@ Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSumm
   summary->vertices = static_cast<int>(graph->vertices().size());
   summary->factors = static_cast<int>(graph->factors().size());
 
-  internal::GraphProblem problem(*graph);
+  // The solve runs on a copy when the guess replaces the estimates, so a failure leaves the
+  // graph as it was.
+  std::unique_ptr<PoseGraph> guessed;
+  PoseGraph* target = graph;
+  if (options.initial_guess != InitialGuess::kEstimates) {
+    guessed = std::make_unique<PoseGraph>(*graph);
+    CAIRN_RETURN_IF_ERROR(
+        ApplyInitialGuess(options.initial_guess, options.align_to_priors, guessed.get(), &summary->initial_guess));
+    target = guessed.get();
+  }
+
+  internal::GraphProblem problem(*target);
   CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/true, summary));
-  const bool robust = std::any_of(graph->factors().begin(), graph->factors().end(),
+  const bool robust = std::any_of(target->factors().begin(), target->factors().end(),
                                   [](const Factor& f) { return f.robust.type != RobustKernel::Type::kNone; });
-  if (robust) CAIRN_RETURN_IF_ERROR(ComputeChi2(*graph, &summary->initial_chi2));
-  summary->build_seconds = SecondsSince(start);
+  if (robust) CAIRN_RETURN_IF_ERROR(ComputeChi2(*target, &summary->initial_chi2));
 
   ceres::Solver::Options solver_options;
   ConfigureSolver(options, &solver_options);
+  summary->ordering = "ceres";
+  if (options.ordering == OptimizerOptions::Ordering::kAuto) {
+    CAIRN_RETURN_IF_ERROR(ChooseOrdering(problem, &solver_options, summary));
+  }
+  summary->build_seconds = SecondsSince(start) - summary->initial_guess.seconds;
   std::string why;
   if (!solver_options.IsValid(&why)) return Status::InvalidArgument("solver options: " + why);
   ceres::Solver::Summary ceres_summary;
@@ -139,8 +198,9 @@ Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSumm
   if (ceres_summary.termination_type == ceres::FAILURE) {
     return Status::Internal("Ceres failed: " + ceres_summary.message);
   }
-  problem.WriteBack(graph);
-  if (robust) CAIRN_RETURN_IF_ERROR(ComputeChi2(*graph, &summary->final_chi2));
+  problem.WriteBack(target);
+  if (robust) CAIRN_RETURN_IF_ERROR(ComputeChi2(*target, &summary->final_chi2));
+  if (guessed != nullptr) *graph = std::move(*guessed);
   summary->total_seconds = SecondsSince(start);
   return Status::Ok();
 }

@@ -5,6 +5,9 @@
 
 #include <cmath>
 
+#include <ceres/covariance.h>
+
+#include "cairn/solvers/graph_problem.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
 #include "cairn/toolkit/simulation.h"
@@ -147,6 +150,83 @@ TEST(CovarianceTest, AgreesWithTheInverseOfTheNumericalHessian) {
                                                                                      << "\n"
                                                                                      << expected;
   }
+}
+
+// ceres::Covariance (sparse QR) on the same problem, in covariance.h's coordinates: the
+// reference the block Cholesky path replaced. Blocks for vertex pairs (a, b).
+Eigen::MatrixXd CeresCovarianceBlock(const PoseGraph& graph, int a, int b) {
+  internal::GraphProblem problem(graph);
+  OptimizerSummary gauge;
+  EXPECT_TRUE(problem.Build(/*robust=*/true, &gauge).ok());
+  ceres::Covariance::Options options;
+  options.algorithm_type = ceres::SPARSE_QR;
+  ceres::Covariance covariance(options);
+  const double* block_a = problem.Block(a);
+  const double* block_b = problem.Block(b);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{block_a, block_b}};
+  EXPECT_TRUE(covariance.Compute(blocks, problem.problem()));
+  const VertexKind kind = graph.vertices()[a].kind;
+  const int size = kind == VertexKind::kSE2 ? 3 : 6;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> tangent(size, size);
+  EXPECT_TRUE(covariance.GetCovarianceBlockInTangentSpace(block_a, block_b, tangent.data()));
+  Eigen::VectorXd scale = Eigen::VectorXd::Ones(size);
+  if (kind == VertexKind::kSE3) scale.tail<3>().setConstant(2.0);  // half rotation vector -> rotation vector
+  return scale.asDiagonal() * tangent * scale.asDiagonal();
+}
+
+TEST(CovarianceTest, MatchesCeresCovarianceWithRobustKernels) {
+  for (World world : {World::kManhattan, World::kSphere}) {
+    SCOPED_TRACE(WorldName(world));
+    SimulationOptions simulation;
+    simulation.world = world;
+    simulation.pose_count = IsPlanarWorld(world) ? 120 : 50;
+    simulation.poses_per_ring = 10;
+    simulation.seed = 5;
+    PoseGraph graph = testing::Simulated(simulation);
+    RobustKernel cauchy;
+    cauchy.type = RobustKernel::Type::kCauchy;
+    for (size_t f = 0; f < graph.factors().size(); f += 3) ASSERT_TRUE(graph.SetRobustKernel(f, cauchy).ok());
+    OptimizerSummary summary;
+    ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
+
+    std::vector<VertexCovariance> marginals;
+    ASSERT_TRUE(ComputeMarginalCovariances(graph, {}, &marginals).ok());
+    const int n = static_cast<int>(graph.vertices().size());
+    for (int v : {1, n / 3, n / 2, n - 1}) {
+      const Eigen::MatrixXd expected = CeresCovarianceBlock(graph, v, v);
+      EXPECT_LT((marginals[v].covariance - expected).norm(), 1e-6 * expected.norm()) << "vertex " << v;
+    }
+    // Joint blocks: the diagonal ones are the marginals, the cross block Ceres' (a, b) block.
+    const VertexId a = graph.vertices()[2].id, b = graph.vertices()[n - 2].id;
+    std::vector<JointCovariance> joint;
+    ASSERT_TRUE(ComputeJointCovariances(graph, {{a, b}}, &joint).ok());
+    ASSERT_EQ(joint.size(), 1u);
+    const int size = IsPlanarWorld(world) ? 3 : 6;
+    ASSERT_EQ(joint[0].covariance.rows(), 2 * size);
+    EXPECT_EQ(joint[0].first, a);
+    EXPECT_EQ(joint[0].second, b);
+    EXPECT_LT((joint[0].covariance.topLeftCorner(size, size) - marginals[2].covariance).norm(),
+              1e-9 * marginals[2].covariance.norm());
+    const Eigen::MatrixXd cross = CeresCovarianceBlock(graph, 2, n - 2);
+    EXPECT_LT((joint[0].covariance.topRightCorner(size, size) - cross).norm(), 1e-6 * cross.norm());
+  }
+}
+
+TEST(CovarianceTest, ReportsWhatItTook) {
+  SimulationOptions simulation;
+  simulation.world = World::kManhattan;
+  simulation.pose_count = 60;
+  PoseGraph graph = testing::Simulated(simulation);
+  std::vector<std::string> stages;
+  CovarianceOptions options;
+  options.progress = [&](const std::string& stage, double) { stages.push_back(stage); };
+  CovarianceReport report;
+  std::vector<VertexCovariance> covariances;
+  ASSERT_TRUE(ComputeMarginalCovariances(graph, {}, options, &covariances, &report).ok());
+  EXPECT_EQ(stages.size(), 3u);
+  EXPECT_EQ(report.ordering, "amd");
+  EXPECT_GT(report.factor_entries, 0);
+  EXPECT_GE(report.seconds, report.factorization_seconds);
 }
 
 // The front-end's use: the true pose lies inside the 3-sigma ellipsoid about the estimate as

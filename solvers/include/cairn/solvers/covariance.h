@@ -1,7 +1,9 @@
 #ifndef CAIRN_SOLVERS_COVARIANCE_H_
 #define CAIRN_SOLVERS_COVARIANCE_H_
 
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -12,9 +14,10 @@
 namespace cairn {
 
 // Marginal covariances of vertex poses at the current estimates: blocks of (J^T J)^-1 of the
-// whitened, robustified problem Optimize solves (same gauge), by ceres::Covariance (sparse QR
-// through SuiteSparse). Call it at the optimum; elsewhere the blocks are those of the
-// linearization at the estimates.
+// whitened, robustified problem Optimize solves (same gauge), from one block sparse Cholesky
+// factorization of J^T J and its selected inverse (block_sparse_cholesky.h): about two
+// factorizations' work however many vertices are asked for. Call it at the optimum; elsewhere
+// the blocks are those of the linearization at the estimates.
 //
 // Coordinates: a perturbation of the pose in the world frame,
 //   SE2  [dx dy dtheta]                    x_true = x + dx, y_true = y + dy, theta_true = theta + dtheta
@@ -35,6 +38,36 @@ struct VertexCovariance {
 // problem (an unobservable direction beyond the gauge); `*out` is untouched on error.
 Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
                                   std::vector<VertexCovariance>* out);
+
+struct CovarianceOptions {
+  // Called at each stage with the fraction of the work done (0, 0.5, 1), for long runs.
+  std::function<void(const std::string& stage, double fraction)> progress;
+};
+
+// What the computation took.
+struct CovarianceReport {
+  double seconds = 0.0;                // everything, problem construction included
+  double factorization_seconds = 0.0;  // up to and including the Cholesky factorization
+  std::string ordering;                // the elimination order's method (amd, nesdis)
+  long factor_entries = 0;             // scalars stored in the factor
+};
+
+Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
+                                  const CovarianceOptions& options, std::vector<VertexCovariance>* out,
+                                  CovarianceReport* report);
+
+// The joint covariance of two vertices, [[C_ii C_ij]; [C_ji C_jj]] in the coordinates above
+// (first's rows first): what gating a loop closure between them needs.
+struct JointCovariance {
+  VertexId first = 0;
+  VertexId second = 0;
+  Eigen::MatrixXd covariance;  // (size_first + size_second) square, symmetric
+};
+
+// The joint covariances of `pairs`, in the order given, with the errors of
+// ComputeMarginalCovariances. Pairs whose vertices share no factor cost a few solves each.
+Status ComputeJointCovariances(const PoseGraph& graph, const std::vector<std::pair<VertexId, VertexId>>& pairs,
+                               std::vector<JointCovariance>* out);
 
 // The squared Mahalanobis distance of the world-frame perturbation `error` (coordinates as
 // above) under `covariance`, for gating. Coordinates with zero variance (held by the gauge) are

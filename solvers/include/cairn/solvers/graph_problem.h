@@ -20,6 +20,17 @@ namespace internal {
 // per vertex of its ambient size) would CHECK-fail inside Ceres: InvalidArgument instead.
 Status CheckCostShape(const FactorType& type, const ceres::CostFunction& cost);
 
+// The free (non-constant) parameter blocks of a built GraphProblem and which of them share a
+// residual block: the block structure of J^T J.
+struct FreeBlockStructure {
+  std::vector<int> block_of_vertex;  // vertex index -> free block, -1 when constant or unused
+  std::vector<double*> pointers;     // by free block, in vertex order
+  std::vector<int> tangent_sizes;    // by free block
+  std::vector<ceres::ResidualBlockId> residuals;
+  std::vector<std::vector<int>> residual_blocks;  // per residual: each parameter's free block, -1 constant
+  std::vector<std::vector<int>> adjacency;        // by free block: the others it shares a residual with
+};
+
 // The ceres::Problem for a graph, over a contiguous copy of the estimates.
 class GraphProblem {
  public:
@@ -35,6 +46,8 @@ class GraphProblem {
   void WriteBack(PoseGraph* graph) const;
 
   ceres::Problem* problem() { return problem_.get(); }
+  // After Build.
+  FreeBlockStructure ComputeFreeBlockStructure();
   // The parameter block of vertices()[index] (in the problem only if a factor uses it).
   double* Block(int index) { return parameters_.data() + offsets_[index]; }
 

@@ -6,6 +6,7 @@
 
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
+#include "cairn/solvers/initial_guess.h"
 #include "cairn/solvers/solve_summary.h"
 
 namespace cairn {
@@ -21,6 +22,17 @@ struct OptimizerOptions {
   // Sparse Cholesky of the normal equations, by CHOLMOD (SuiteSparse) or Eigen's SimplicialLDLT.
   enum class SparseLibrary { kSuiteSparse, kEigen };
 
+  // The fill-reducing order of the normal equations' sparse Cholesky: kAuto analyzes the
+  // vertex graph under AMD and (from kMinNodesForNestedDissection free vertices) nested
+  // dissection and hands Ceres the order with fewer flops; kCeres leaves the order to Ceres
+  // (AMD inside its sparse library).
+  enum class Ordering { kAuto, kCeres };
+
+  // Where the solve starts (initial_guess.h); with align_to_priors a composed guess is moved
+  // onto the absolute priors.
+  InitialGuess initial_guess = InitialGuess::kAuto;
+  bool align_to_priors = true;
+  Ordering ordering = Ordering::kAuto;
   Algorithm algorithm = Algorithm::kLevenbergMarquardt;
   SparseLibrary sparse_library = SparseLibrary::kSuiteSparse;
   int max_iterations = 100;
@@ -40,10 +52,20 @@ struct OptimizerOptions {
 
   // OK, or which field is out of range.
   Status Validate() const;
+
+  // The defaults, but starting from the graph's estimates as they are: a warm start, or a
+  // measurement that fixes the starting point.
+  static OptimizerOptions FromEstimates() {
+    OptimizerOptions options;
+    options.initial_guess = InitialGuess::kEstimates;
+    return options;
+  }
 };
 
 Status ParseAlgorithm(const std::string& name, OptimizerOptions::Algorithm* algorithm);  // lm|gn|dogleg
 Status ParseSparseLibrary(const std::string& name, OptimizerOptions::SparseLibrary* library);  // suitesparse|eigen
+Status ParseOrdering(const std::string& name, OptimizerOptions::Ordering* ordering);  // auto|ceres
+const char* OrderingName(OptimizerOptions::Ordering ordering);  // inverse of ParseOrdering
 const char* AlgorithmName(OptimizerOptions::Algorithm algorithm);          // inverse of ParseAlgorithm
 const char* SparseLibraryName(OptimizerOptions::SparseLibrary library);  // inverse of ParseSparseLibrary
 
@@ -72,14 +94,17 @@ struct OptimizerSummary : SolveSummary {
   // robust kernel (robust_kernel.h); equal to chi2 when no factor has one.
   double initial_objective = 0.0;
   double final_objective = 0.0;
+  InitialGuessReport initial_guess;    // where the solve started (initial_chi2 is there)
+  std::string ordering;                // "amd", "nesdis" (OptimizerOptions::kAuto) or "ceres"
+  double ordering_seconds = 0.0;       // choosing it
   double build_seconds = 0.0;          // problem construction
   std::string ceres_report;            // Ceres' FullReport()
   std::vector<IterationRecord> trace;  // objective and time after each iteration
 };
 
-// Optimizes the graph's estimates in place: one Ceres parameter block per vertex on its
-// manifold, gauge fixed per component by cairn's gauge rule (gauge.h), sparse normal Cholesky.
-// Fails without touching the graph on invalid options or an empty graph.
+// Optimizes the graph's estimates in place from options.initial_guess: one Ceres parameter block
+// per vertex on its manifold, gauge fixed per component by cairn's gauge rule (gauge.h), sparse
+// normal Cholesky in options.ordering. Fails without touching the graph.
 Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSummary* summary);
 
 // chi2 of the current estimates (g2o's convention).

@@ -1,0 +1,88 @@
+#include "cairn/solvers/initial_guess.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "cairn/core/spanning_tree.h"
+#include "cairn/solvers/chordal_initialization.h"
+#include "cairn/solvers/optimizer.h"
+
+namespace cairn {
+namespace {
+
+// `graph` with the composed guess `guess` (spanning tree or chordal), aligned onto its priors.
+Status Compose(InitialGuess guess, bool align_to_priors, PoseGraph* graph, InitialGuessReport* report) {
+  if (guess == InitialGuess::kSpanningTree) CAIRN_RETURN_IF_ERROR(InitializeFromSpanningTree(graph));
+  if (guess == InitialGuess::kChordal) CAIRN_RETURN_IF_ERROR(InitializeChordal(graph));
+  if (align_to_priors) {
+    CAIRN_RETURN_IF_ERROR(AlignToAbsolutePriors(graph, &report->alignment));
+    report->aligned = true;
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status ParseInitialGuess(const std::string& name, InitialGuess* guess) {
+  if (name == "estimates") {
+    *guess = InitialGuess::kEstimates;
+  } else if (name == "spanning_tree") {
+    *guess = InitialGuess::kSpanningTree;
+  } else if (name == "chordal") {
+    *guess = InitialGuess::kChordal;
+  } else if (name == "auto") {
+    *guess = InitialGuess::kAuto;
+  } else {
+    return Status::InvalidArgument("unknown initial guess '" + name + "' (estimates, spanning_tree, chordal, auto)");
+  }
+  return Status::Ok();
+}
+
+const char* InitialGuessName(InitialGuess guess) {
+  switch (guess) {
+    case InitialGuess::kEstimates: return "estimates";
+    case InitialGuess::kSpanningTree: return "spanning_tree";
+    case InitialGuess::kChordal: return "chordal";
+    case InitialGuess::kAuto: return "auto";
+  }
+  return "?";
+}
+
+Status ApplyInitialGuess(InitialGuess guess, bool align_to_priors, PoseGraph* graph, InitialGuessReport* report) {
+  const auto start = std::chrono::steady_clock::now();
+  InitialGuessReport result;
+  result.used = guess;
+  if (guess != InitialGuess::kEstimates) {
+    PoseGraph composed = *graph;
+    const InitialGuess compose = guess == InitialGuess::kAuto ? InitialGuess::kChordal : guess;
+    // kAuto keeps the estimates under robust kernels: the chordal relaxation is not robust, and
+    // wrong loop closures would pull its guess away from the inliers' optimum.
+    const bool robust = std::any_of(graph->factors().begin(), graph->factors().end(),
+                                    [](const Factor& f) { return f.robust.type != RobustKernel::Type::kNone; });
+    const Status composed_status = guess == InitialGuess::kAuto && robust
+                                       ? Status::FailedPrecondition("robust kernels")
+                                       : Compose(compose, align_to_priors, &composed, &result);
+    // kAuto falls back to the estimates where the chordal guess does not apply.
+    if (!composed_status.ok() && guess != InitialGuess::kAuto) return composed_status;
+    bool keep = composed_status.ok();
+    if (guess == InitialGuess::kAuto) {
+      CAIRN_RETURN_IF_ERROR(ComputeChi2(*graph, &result.estimates_chi2));
+      if (keep) {
+        CAIRN_RETURN_IF_ERROR(ComputeChi2(composed, &result.guess_chi2));
+        keep = result.guess_chi2 < result.estimates_chi2;
+      }
+      result.used = keep ? InitialGuess::kChordal : InitialGuess::kEstimates;
+      if (!keep) {
+        result.guess_chi2 = result.estimates_chi2;
+        result.aligned = false;
+        result.alignment = PriorAlignmentReport();
+      }
+    }
+    if (keep) *graph = std::move(composed);
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (report != nullptr) *report = result;
+  return Status::Ok();
+}
+
+}  // namespace cairn
