@@ -21,6 +21,8 @@ CAIRN_PACKAGES=(
   libgmock-dev
   libbenchmark-dev
   nlohmann-json3-dev
+  python3
+  python3-numpy
 )
 # ---------------------------------------------------------------------------------------------
 

@@ -63,6 +63,9 @@ if(CAIRN_BUILD_EXAMPLES)
   add_test(NAME ToolPipeline.SimulateOptimizeEvaluatePlot
            COMMAND "${tools_dir}/tool_pipeline.sh" "$<TARGET_FILE_DIR:cairn_simulate>"
                    "${CMAKE_CURRENT_BINARY_DIR}/tool_pipeline")
+  add_test(NAME ToolPipeline.OptimizeCovariances
+           COMMAND "${tools_dir}/optimize_covariances.sh" "$<TARGET_FILE_DIR:cairn_simulate>"
+                   "${CMAKE_CURRENT_BINARY_DIR}/optimize_covariances")
   add_test(NAME ToolPipeline.AnalyzeJson
            COMMAND "${tools_dir}/analyze_json.sh" "$<TARGET_FILE_DIR:cairn_analyze>"
                    "${CMAKE_CURRENT_BINARY_DIR}/analyze_json")
@@ -76,6 +79,14 @@ if(CAIRN_BUILD_EXAMPLES)
   set(other_ids "${CMAKE_CURRENT_SOURCE_DIR}/tools/other_ids.g2o")
   cairn_add_tool_failure_test(OptimizeMissingFile "no_such_file.g2o: cannot open" cairn_optimize
                               --input=${missing})
+  cairn_add_tool_failure_test(OptimizeBadCovariancePair "'3-250' is not a pair i:j" cairn_optimize
+                              --input=${two_poses} --covariances=c.json --covariance_pairs=3-250)
+  cairn_add_tool_failure_test(OptimizePairsWithoutCovariances "--covariance_pairs needs --covariances"
+                              cairn_optimize --input=${two_poses} --covariance_pairs=0:1)
+  cairn_add_tool_failure_test(OptimizeUnknownOrdering "unknown ordering 'metis'" cairn_optimize
+                              --input=${two_poses} --ordering=metis)
+  cairn_add_tool_failure_test(OptimizeUnknownInit "unknown initial guess 'odometry'" cairn_optimize
+                              --input=${two_poses} --init=odometry)
   cairn_add_tool_failure_test(OptimizeUnknownCycleMethod "unknown cycle method 'newton'" cairn_optimize
                               --solver=cycle --cycle_method=newton --input=${two_poses})
   cairn_add_tool_failure_test(OptimizeUnknownCycleBasis "unknown cycle basis 'minimum'" cairn_optimize

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gflags/gflags.h>
@@ -87,6 +88,12 @@ DEFINE_string(
     "write the optimized vertices' marginal covariances (world-frame perturbation, relative to the "
     "gauge) as JSON to this path");
 DEFINE_string(covariance_vertices, "", "comma-separated vertex ids for --covariances; empty: all");
+DEFINE_string(covariance_pairs, "",
+              "comma-separated vertex pairs i:j whose joint covariance --covariances also writes "
+              "(\"pairs\"), e.g. to gate a loop closure between i and j");
+DEFINE_string(ordering, "auto",
+              "fill-reducing order of the sparse Cholesky: auto (AMD or nested dissection, the "
+              "fewer flops on the vertex graph) or ceres (Ceres' own AMD)");
 
 namespace {
 
@@ -125,6 +132,45 @@ cairn::Status Initialize(cairn::InitialGuess guess, bool vertices_from_factors,
     CAIRN_RETURN_IF_ERROR(cairn::AlignToAbsolutePriors(graph, &report->alignment));
     report->aligned = true;
   }
+  return cairn::Status::Ok();
+}
+
+// --covariance_pairs: "3:250, 7:9" -> {(3, 250), (7, 9)}.
+cairn::Status ParsePairs(const std::string& list,
+                         std::vector<std::pair<cairn::VertexId, cairn::VertexId>>* pairs) {
+  for (const std::string& item : cairn::cli::SplitList(list)) {
+    const size_t colon = item.find(':');
+    std::vector<int64_t> ids;
+    const cairn::Status status =
+        colon == std::string::npos
+            ? cairn::Status::InvalidArgument("'" + item + "' is not i:j")
+            : cairn::cli::ParseIntegerList("covariance_pairs",
+                                           item.substr(0, colon) + "," + item.substr(colon + 1), &ids);
+    if (!status.ok() || ids.size() != 2) {
+      return cairn::Status::InvalidArgument("--covariance_pairs: '" + item + "' is not a pair i:j of vertex ids");
+    }
+    pairs->emplace_back(ids[0], ids[1]);
+  }
+  return cairn::Status::Ok();
+}
+
+// --covariances: the marginals of `ids` and the joint blocks of `pairs`, with progress on stderr
+// once a run has taken more than two seconds.
+cairn::Status ComputeCovariances(const cairn::PoseGraph& graph, const std::vector<cairn::VertexId>& ids,
+                                 const std::vector<std::pair<cairn::VertexId, cairn::VertexId>>& pairs,
+                                 std::vector<cairn::VertexCovariance>* covariances,
+                                 std::vector<cairn::JointCovariance>* joint,
+                                 cairn::CovarianceReport* report) {
+  const cairn::cli::WallTimer timer;
+  cairn::CovarianceOptions options;
+  options.progress = [&timer](const std::string& stage, double fraction) {
+    if (timer.Seconds() > 2.0) {
+      std::fprintf(stderr, "covariances: %s (%.0f%%, %.1f s)\n", stage.c_str(), 100 * fraction, timer.Seconds());
+    }
+  };
+  CAIRN_RETURN_IF_ERROR(cairn::ComputeMarginalCovariances(graph, ids, options, covariances, report));
+  if (!pairs.empty()) CAIRN_RETURN_IF_ERROR(cairn::ComputeJointCovariances(graph, pairs, joint));
+  report->seconds = timer.Seconds();
   return cairn::Status::Ok();
 }
 
@@ -202,6 +248,7 @@ int main(int argc, char** argv) {
   options.initial_guess = cairn::InitialGuess::kEstimates;
   if (status.ok())
     status = cairn::ParseSparseLibrary(FLAGS_sparse_library, &options.sparse_library);
+  if (status.ok()) status = cairn::ParseOrdering(FLAGS_ordering, &options.ordering).WithPrefix("--ordering");
   if (status.ok()) status = options.Validate();
   cairn::PlotOptions plot_options;
   if (status.ok()) status = cairn::ParsePlotView(FLAGS_plot_view, &plot_options.view);
@@ -213,6 +260,11 @@ int main(int argc, char** argv) {
   if (status.ok()) {
     status = cairn::cli::ParseIntegerList("covariance_vertices", FLAGS_covariance_vertices,
                                           &covariance_ids);
+  }
+  std::vector<std::pair<cairn::VertexId, cairn::VertexId>> covariance_pairs;
+  if (status.ok()) status = ParsePairs(FLAGS_covariance_pairs, &covariance_pairs);
+  if (status.ok() && FLAGS_covariances.empty() && !covariance_pairs.empty()) {
+    status = cairn::Status::InvalidArgument("--covariance_pairs needs --covariances (the file they go to)");
   }
   if (!status.ok()) return Fail(status);
 
@@ -257,9 +309,12 @@ int main(int argc, char** argv) {
     if (!status.ok()) return Fail(status);
   }
   std::vector<cairn::VertexCovariance> covariances;
+  std::vector<cairn::JointCovariance> joint;
+  cairn::CovarianceReport covariance_report;
   if (!FLAGS_covariances.empty()) {
-    status = cairn::ComputeMarginalCovariances(graph, covariance_ids, &covariances);
-    if (status.ok()) status = cairn::WriteCovariancesJson(covariances, FLAGS_covariances);
+    status = ComputeCovariances(graph, covariance_ids, covariance_pairs, &covariances, &joint,
+                                &covariance_report);
+    if (status.ok()) status = cairn::WriteCovariancesJson(covariances, joint, FLAGS_covariances);
     if (!status.ok()) return Fail(status);
   }
   if (before != nullptr) {
@@ -320,13 +375,15 @@ int main(int argc, char** argv) {
   std::printf("final chi2       %.10g\n", summary.final_chi2);
   std::printf("iterations       %d\n", summary.iterations);
   std::printf("termination      %s\n", summary.termination.c_str());
+  if (!cycle_space && !hierarchical) std::printf("ordering         %s\n", summary.ordering.c_str());
   std::printf("solve seconds    %.4f\n", summary.solve_seconds);
   std::printf("total seconds    %.4f\n", summary.total_seconds);
   if (!FLAGS_output.empty()) std::printf("output           %s\n", FLAGS_output.c_str());
   if (!FLAGS_plot.empty()) std::printf("plot             %s\n", FLAGS_plot.c_str());
   if (!FLAGS_covariances.empty()) {
-    std::printf("covariances      %s (%zu vertices)\n", FLAGS_covariances.c_str(),
-                covariances.size());
+    std::printf("covariances      %s (%zu vertices, %zu pairs), %.3f s (%s order)\n",
+                FLAGS_covariances.c_str(), covariances.size(), joint.size(),
+                covariance_report.seconds, covariance_report.ordering.c_str());
   }
   if (FLAGS_verbose) std::printf("%s\n", summary.ceres_report.c_str());
 
@@ -341,8 +398,10 @@ int main(int argc, char** argv) {
                {"init_seconds", init_seconds},
                {"aligned_to_priors", aligned_components}});
   json["solver"] = solver;
+  if (init == cairn::InitialGuess::kAuto) json["file_chi2"] = guess.estimates_chi2;
   json.update(CAIRN_CLI_JSON_OF(summary, initial_chi2, final_chi2, iterations, solve_seconds,
-                                total_seconds, termination));
+                                total_seconds, termination, converged, ordering));
+  if (!FLAGS_covariances.empty()) json["covariance_seconds"] = covariance_report.seconds;
   json.update(
       {{"robust", FLAGS_robust}, {"robust_width", robust.width}, {"robust_edges", robust_edges}});
   json.update(CAIRN_CLI_JSON_OF(summary, initial_objective, final_objective));

@@ -8,7 +8,27 @@
 
 namespace cairn {
 
+namespace {
+
+// [[row], [row], ...] with shortest round-trip numbers.
+std::string MatrixJson(const Eigen::MatrixXd& matrix) {
+  std::string out = "[";
+  for (Eigen::Index r = 0; r < matrix.rows(); ++r) {
+    out += r == 0 ? "[" : ", [";
+    for (Eigen::Index c = 0; c < matrix.cols(); ++c) out += (c == 0 ? "" : ", ") + FormatDouble(matrix(r, c));
+    out += "]";
+  }
+  return out + "]";
+}
+
+}  // namespace
+
 Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances, const std::string& path) {
+  return WriteCovariancesJson(covariances, {}, path);
+}
+
+Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances,
+                            const std::vector<JointCovariance>& pairs, const std::string& path) {
   std::string out = "{\n  \"convention\": " +
                     JsonQuote("world-frame pose perturbation: SE2 [dx dy dtheta], SE3 [dx dy dz dphi_x dphi_y "
                               "dphi_z] with R_true = Exp(dphi) R; metres, radians; relative to the gauge") +
@@ -16,17 +36,19 @@ Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances, co
   for (size_t v = 0; v < covariances.size(); ++v) {
     const VertexCovariance& entry = covariances[v];
     out += "    {\"id\": " + std::to_string(entry.id) + ", \"kind\": " + JsonQuote(VertexKindName(entry.kind)) +
-           ", \"gauge\": " + (entry.gauge ? "true" : "false") + ", \"covariance\": [";
-    for (Eigen::Index r = 0; r < entry.covariance.rows(); ++r) {
-      out += r == 0 ? "[" : ", [";
-      for (Eigen::Index c = 0; c < entry.covariance.cols(); ++c) {
-        out += (c == 0 ? "" : ", ") + FormatDouble(entry.covariance(r, c));
-      }
-      out += "]";
-    }
-    out += v + 1 < covariances.size() ? "]},\n" : "]}\n";
+           ", \"gauge\": " + (entry.gauge ? "true" : "false") + ", \"covariance\": " + MatrixJson(entry.covariance) +
+           (v + 1 < covariances.size() ? "},\n" : "}\n");
   }
-  out += "  ]\n}\n";
+  out += "  ]";
+  if (!pairs.empty()) {
+    out += ",\n  \"pairs\": [\n";
+    for (size_t p = 0; p < pairs.size(); ++p) {
+      out += "    {\"first\": " + std::to_string(pairs[p].first) + ", \"second\": " + std::to_string(pairs[p].second) +
+             ", \"covariance\": " + MatrixJson(pairs[p].covariance) + (p + 1 < pairs.size() ? "},\n" : "}\n");
+    }
+    out += "  ]";
+  }
+  out += "\n}\n";
   return WriteFileAtomically(path, out);
 }
 

@@ -43,9 +43,10 @@ struct OptimizerOptions {
   double initial_trust_region_radius = 1e10;
   int num_threads = 1;
   // Ceres' convergence tests (relative cost change, gradient max-norm, relative step size).
-  // Tighter than Ceres' 1e-6 default: near the optimum steps converge quadratically, so the
-  // extra digits cost about one iteration.
-  double function_tolerance = 1e-10;
+  // The relative cost change is Ceres' default 1e-6: from the chordal guess it ends every dataset
+  // of docs/benchmarks.md within 1e-6 of the chi2 reached with 1e-10, and it stops flat problems
+  // (ais2klinik's weakly determined corridor: 8 iterations instead of 20).
+  double function_tolerance = 1e-6;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;
   bool verbose = false;  // Ceres' per-iteration progress on stdout
