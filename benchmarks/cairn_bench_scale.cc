@@ -2,7 +2,8 @@
 // size it optimizes the simulator's graph with Optimize's defaults (the initial guess chosen by
 // InitialGuess::kAuto) and times, in the same process, one CHOLMOD supernodal factorization of
 // the same normal equations under nested dissection: the yardstick for an iteration. Prints and
-// writes (--json) per row: world, poses, edges, init_seconds, iterations, seconds_per_iteration,
+// writes (--json) per row: world, poses, edges, init_seconds, iterations, seconds_per_iteration
+// (minimizer seconds per linear solve),
 // factorization_seconds, total_seconds, chi2 before and after, converged, ate_rmse (against the
 // simulator's ground truth, rigidly aligned), peak_rss_mb (the process's peak so far: run sizes
 // in increasing order).
@@ -31,6 +32,7 @@ DEFINE_string(worlds, "manhattan,grid3d", "comma-separated simulated worlds (cai
 DEFINE_string(poses, "10000,100000", "comma-separated graph sizes, poses");
 DEFINE_uint32(seed, 1, "simulation seed");
 DEFINE_int32(max_iterations, 100, "solver iteration cap");
+DEFINE_string(ordering, "auto", "the sparse Cholesky's order: auto (cairn's choice) or ceres (Ceres' AMD)");
 DEFINE_string(json, "", "write the rows as a JSON array to this path");
 
 namespace {
@@ -44,8 +46,10 @@ struct Row {
   cairn::internal::ReferenceFactorization reference;
   double ate_rmse = 0.0;
   double peak_rss_mb = 0.0;
+  // The minimizer's time per linear solve: one per iteration, accepted or not (the last one's
+  // step is computed before the convergence test stops the loop).
   double SecondsPerIteration() const {
-    return summary.iterations > 0 ? summary.solve_seconds / summary.iterations : 0.0;
+    return summary.linear_solves > 0 ? summary.minimizer_seconds / summary.linear_solves : 0.0;
   }
 };
 
@@ -58,6 +62,8 @@ void to_json(Json& json, const Row& row) {
           {"init_seconds", row.summary.initial_guess.seconds},
           {"ordering", row.summary.ordering},
           {"iterations", row.summary.iterations},
+          {"linear_solves", row.summary.linear_solves},
+          {"preprocessor_seconds", row.summary.preprocessor_seconds},
           {"seconds_per_iteration", row.SecondsPerIteration()},
           {"factorization_seconds", row.reference.seconds},
           {"factorization_gflop", row.reference.flops * 1e-9},
@@ -96,6 +102,7 @@ cairn::Status RunOne(const cairn::FactorRegistry& registry, const std::string& w
   row->edges = static_cast<int>(graph.factors().size());
   cairn::OptimizerOptions options;  // the defaults: what a user gets
   options.max_iterations = FLAGS_max_iterations;
+  CAIRN_RETURN_IF_ERROR(cairn::ParseOrdering(FLAGS_ordering, &options.ordering));
   CAIRN_RETURN_IF_ERROR(cairn::Optimize(&graph, options, &row->summary));
   CAIRN_RETURN_IF_ERROR(cairn::internal::TimeReferenceFactorization(graph, &row->reference));
   CAIRN_RETURN_IF_ERROR(

@@ -13,6 +13,7 @@ cairn_add_module(solvers
     src/prior_alignment.cc
     src/fill_reducing_ordering.cc
     src/block_sparse_cholesky.cc
+    src/cholmod_solver.cc
     src/covariance.cc
     src/sparse_cholesky.cc
     src/cycle_basis.cc

@@ -5,9 +5,11 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
 #include "cairn/core/pose.h"
+#include "cairn/solvers/cholmod_solver.h"
+#include "cairn/solvers/fill_reducing_ordering.h"
 #include "cairn/solvers/gauge.h"
 
 namespace cairn {
@@ -76,22 +78,33 @@ void AddTerm(const Unknowns& unknowns, int a, int b, const Eigen::MatrixXd& m, c
   }
 }
 
+// Solves H x = g with one CHOLMOD supernodal factorization, eliminating the unknown vertices in
+// the order ChooseEliminationOrder picks for their graph (AMD, or nested dissection on large
+// graphs), each vertex's d scalars together.
 Status Solve(const Unknowns& unknowns, const Triplets& triplets, const Eigen::MatrixXd& g,
              Eigen::MatrixXd* x) {
   if (unknowns.Size() == 0) {
     *x = Eigen::MatrixXd(0, g.cols());
     return Status::Ok();
   }
+  const int d = unknowns.dimension();
   Eigen::SparseMatrix<double> h(unknowns.Size(), unknowns.Size());
   h.setFromTriplets(triplets.begin(), triplets.end());
-  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky(h);
-  if (cholesky.info() != Eigen::Success) {
+  std::vector<std::vector<int>> adjacency(unknowns.Size() / d);
+  for (const Eigen::Triplet<double>& entry : triplets) {
+    const int row = entry.row() / d, col = entry.col() / d;
+    if (row != col) adjacency[row].push_back(col);
+  }
+  internal::EliminationOrder order;
+  CAIRN_RETURN_IF_ERROR(internal::ChooseEliminationOrder(adjacency, &order));
+  internal::CholmodSolver cholesky;
+  const Status factorized = cholesky.Factorize(h, internal::ExpandBlockOrder(order.order, d));
+  if (factorized.code() == Status::Code::kFailedPrecondition) {
     return Status::FailedPrecondition("chordal initialization: the linear system is singular");
   }
-  *x = cholesky.solve(g);
-  if (cholesky.info() != Eigen::Success || !x->allFinite()) {
-    return Status::FailedPrecondition("chordal initialization: the linear solve failed");
-  }
+  CAIRN_RETURN_IF_ERROR(factorized);
+  CAIRN_RETURN_IF_ERROR(cholesky.Solve(g, x));
+  if (!x->allFinite()) return Status::FailedPrecondition("chordal initialization: the linear solve failed");
   return Status::Ok();
 }
 

@@ -188,6 +188,10 @@ Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSumm
   // No free block at all: Ceres returns without iterating (not even iteration 0).
   summary->iterations = std::max(0, static_cast<int>(ceres_summary.iterations.size()) - 1);
   summary->solve_seconds = ceres_summary.total_time_in_seconds;
+  summary->preprocessor_seconds = ceres_summary.preprocessor_time_in_seconds;
+  summary->minimizer_seconds = ceres_summary.minimizer_time_in_seconds;
+  summary->linear_solver_seconds = ceres_summary.linear_solver_time_in_seconds;
+  summary->linear_solves = ceres_summary.num_linear_solves;
   summary->termination = ceres::TerminationTypeToString(ceres_summary.termination_type);
   summary->converged = ceres_summary.termination_type == ceres::CONVERGENCE;
   summary->ceres_report = ceres_summary.FullReport();

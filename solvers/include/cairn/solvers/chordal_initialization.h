@@ -19,7 +19,7 @@ namespace cairn {
 // applied to the identity) and whose information is ordered [translation, rotation] with
 // error_size equal to the vertices' tangent size, as the built-in relative-pose factors; other
 // factors are ignored. Vertices no such factor reaches keep their estimates. Sparse algebra:
-// Eigen's SimplicialLDLT.
+// CHOLMOD's supernodal Cholesky in the vertex order ChooseEliminationOrder picks.
 Status InitializeChordal(PoseGraph* graph);
 
 }  // namespace cairn

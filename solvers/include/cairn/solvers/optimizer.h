@@ -99,6 +99,13 @@ struct OptimizerSummary : SolveSummary {
   std::string ordering;                // "amd", "nesdis" (OptimizerOptions::kAuto) or "ceres"
   double ordering_seconds = 0.0;       // choosing it
   double build_seconds = 0.0;          // problem construction
+  // Ceres' split of solve_seconds: preprocessing (ordering the Jacobian, symbolic analysis),
+  // the minimizer's loop, and within it the linear solves (one per iteration, accepted or not;
+  // each forms J^T J and factorizes it).
+  double preprocessor_seconds = 0.0;
+  double minimizer_seconds = 0.0;
+  double linear_solver_seconds = 0.0;
+  int linear_solves = 0;
   std::string ceres_report;            // Ceres' FullReport()
   std::vector<IterationRecord> trace;  // objective and time after each iteration
 };

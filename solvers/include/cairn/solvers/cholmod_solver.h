@@ -1,0 +1,45 @@
+#ifndef CAIRN_SOLVERS_CHOLMOD_SOLVER_H_
+#define CAIRN_SOLVERS_CHOLMOD_SOLVER_H_
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "cairn/core/status.h"
+
+namespace cairn {
+namespace internal {
+
+// A CHOLMOD supernodal Cholesky factorization of a sparse symmetric positive-definite matrix in
+// a given elimination order (e.g. a vertex order from ChooseEliminationOrder expanded to its
+// scalars), and solves with it. The fast path for large linear least-squares systems (the
+// chordal initialization's); BLAS does the dense supernode work.
+class CholmodSolver {
+ public:
+  CholmodSolver();
+  ~CholmodSolver();
+  CholmodSolver(const CholmodSolver&) = delete;
+  CholmodSolver& operator=(const CholmodSolver&) = delete;
+
+  // Factorizes `matrix` (square; only its lower triangle is read) in `order` (order[k]: the
+  // column eliminated k-th, a permutation of 0..n-1). FailedPrecondition when the matrix is
+  // not positive definite, InvalidArgument on a bad order.
+  Status Factorize(const Eigen::SparseMatrix<double>& matrix, const std::vector<int>& order);
+  // X = A^-1 B, one column per right-hand side.
+  Status Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// The scalar order of a block order: block k's `block_size` scalars in place of block k
+// (scalars numbered block * block_size + r).
+std::vector<int> ExpandBlockOrder(const std::vector<int>& block_order, int block_size);
+
+}  // namespace internal
+}  // namespace cairn
+
+#endif  // CAIRN_SOLVERS_CHOLMOD_SOLVER_H_

@@ -1,0 +1,102 @@
+#include "cairn/solvers/cholmod_solver.h"
+
+#include <string>
+
+#include <cholmod.h>
+
+namespace cairn {
+namespace internal {
+
+struct CholmodSolver::State {
+  cholmod_common common;
+  cholmod_factor* factor = nullptr;
+  int size = 0;
+  State() { cholmod_start(&common); }
+  ~State() {
+    if (factor != nullptr) cholmod_free_factor(&factor, &common);
+    cholmod_finish(&common);
+  }
+};
+
+CholmodSolver::CholmodSolver() : state_(std::make_unique<State>()) {}
+CholmodSolver::~CholmodSolver() = default;
+
+Status CholmodSolver::Factorize(const Eigen::SparseMatrix<double>& matrix, const std::vector<int>& order) {
+  const int n = static_cast<int>(matrix.rows());
+  if (matrix.cols() != n || static_cast<int>(order.size()) != n) {
+    return Status::InvalidArgument("CHOLMOD: a " + std::to_string(matrix.rows()) + " x " + std::to_string(matrix.cols()) +
+                                   " matrix with an order of " + std::to_string(order.size()));
+  }
+  std::vector<char> seen(n, 0);
+  for (int k : order) {
+    if (k < 0 || k >= n || seen[k]) return Status::InvalidArgument("CHOLMOD: the order is not a permutation");
+    seen[k] = 1;
+  }
+  Eigen::SparseMatrix<double> lower = matrix.triangularView<Eigen::Lower>();
+  lower.makeCompressed();
+  cholmod_sparse view = {};
+  view.nrow = view.ncol = static_cast<size_t>(n);
+  view.nzmax = static_cast<size_t>(lower.nonZeros());
+  view.p = lower.outerIndexPtr();
+  view.i = lower.innerIndexPtr();
+  view.x = lower.valuePtr();
+  view.stype = -1;
+  view.itype = CHOLMOD_INT;
+  view.xtype = CHOLMOD_REAL;
+  view.dtype = CHOLMOD_DOUBLE;
+  view.sorted = 1;
+  view.packed = 1;
+
+  cholmod_common* c = &state_->common;
+  if (state_->factor != nullptr) cholmod_free_factor(&state_->factor, c);
+  c->nmethods = 1;
+  c->method[0].ordering = CHOLMOD_GIVEN;
+  c->postorder = 1;
+  c->supernodal = CHOLMOD_SUPERNODAL;
+  c->quick_return_if_not_posdef = 1;
+  std::vector<int> permutation(order);
+  state_->factor = cholmod_analyze_p(&view, permutation.data(), nullptr, 0, c);
+  if (state_->factor == nullptr) return Status::Internal("CHOLMOD: analysis failed (status " + std::to_string(c->status) + ")");
+  const int ok = cholmod_factorize(&view, state_->factor, c);
+  if (c->status == CHOLMOD_NOT_POSDEF) {
+    return Status::FailedPrecondition("CHOLMOD: the matrix is not positive definite (column " +
+                                      std::to_string(state_->factor->minor) + " of the factor)");
+  }
+  if (!ok || c->status != CHOLMOD_OK) {
+    return Status::Internal("CHOLMOD: factorization failed (status " + std::to_string(c->status) + ")");
+  }
+  state_->size = n;
+  return Status::Ok();
+}
+
+Status CholmodSolver::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const {
+  if (state_->factor == nullptr) return Status::FailedPrecondition("CHOLMOD: Solve before Factorize");
+  if (b.rows() != state_->size) return Status::InvalidArgument("CHOLMOD: right-hand side of the wrong size");
+  Eigen::MatrixXd rhs = b;  // column-major, as CHOLMOD's dense matrices
+  cholmod_dense view = {};
+  view.nrow = static_cast<size_t>(rhs.rows());
+  view.ncol = static_cast<size_t>(rhs.cols());
+  view.nzmax = view.nrow * view.ncol;
+  view.d = view.nrow;
+  view.x = rhs.data();
+  view.xtype = CHOLMOD_REAL;
+  view.dtype = CHOLMOD_DOUBLE;
+  cholmod_common* c = &state_->common;
+  cholmod_dense* solution = cholmod_solve(CHOLMOD_A, state_->factor, &view, c);
+  if (solution == nullptr) return Status::Internal("CHOLMOD: solve failed (status " + std::to_string(c->status) + ")");
+  *x = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(solution->x), rhs.rows(), rhs.cols());
+  cholmod_free_dense(&solution, c);
+  return Status::Ok();
+}
+
+std::vector<int> ExpandBlockOrder(const std::vector<int>& block_order, int block_size) {
+  std::vector<int> order;
+  order.reserve(block_order.size() * block_size);
+  for (int block : block_order) {
+    for (int r = 0; r < block_size; ++r) order.push_back(block * block_size + r);
+  }
+  return order;
+}
+
+}  // namespace internal
+}  // namespace cairn

@@ -1,0 +1,69 @@
+// CholmodSolver against Eigen's dense LLT on a random sparse positive-definite system, in a
+// block order expanded to scalars, and its refusals.
+#include "cairn/solvers/cholmod_solver.h"
+
+#include <random>
+
+#include <Eigen/Cholesky>
+
+#include "gtest/gtest.h"
+
+namespace cairn {
+namespace internal {
+namespace {
+
+// J^T J + I/10 of a random sparse J: 30 blocks of 3 scalars, a chain plus a few chords.
+Eigen::SparseMatrix<double> RandomSystem() {
+  std::mt19937 random(7);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd dense = 0.1 * Eigen::MatrixXd::Identity(90, 90);
+  for (int k = 0; k < 40; ++k) {
+    const int a = k % 30, b = k < 29 ? k + 1 : (7 * k) % 30;
+    if (a == b) continue;
+    Eigen::MatrixXd j = Eigen::MatrixXd::Zero(3, 90);
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        j(r, 3 * a + c) = normal(random);
+        j(r, 3 * b + c) = normal(random);
+      }
+    }
+    dense += j.transpose() * j;
+  }
+  return dense.sparseView();
+}
+
+TEST(CholmodSolverTest, SolvesInAGivenBlockOrder) {
+  const Eigen::SparseMatrix<double> a = RandomSystem();
+  std::vector<int> blocks(30);
+  for (int k = 0; k < 30; ++k) blocks[k] = (k * 11) % 30;  // a scrambled order
+  const std::vector<int> order = ExpandBlockOrder(blocks, 3);
+  ASSERT_EQ(order.size(), 90u);
+  EXPECT_EQ(order[3], 33);  // block 11's first scalar
+  CholmodSolver solver;
+  ASSERT_TRUE(solver.Factorize(a, order).ok());
+  Eigen::MatrixXd b(90, 2);
+  b.col(0) = Eigen::VectorXd::LinSpaced(90, -1.0, 1.0);
+  b.col(1) = Eigen::VectorXd::Ones(90);
+  Eigen::MatrixXd x;
+  ASSERT_TRUE(solver.Solve(b, &x).ok());
+  const Eigen::MatrixXd expected = Eigen::MatrixXd(a).llt().solve(b);
+  EXPECT_LT((x - expected).norm(), 1e-10 * expected.norm());
+}
+
+TEST(CholmodSolverTest, RefusesWhatItCannotFactorize) {
+  CholmodSolver solver;
+  Eigen::MatrixXd x;
+  EXPECT_EQ(solver.Solve(Eigen::VectorXd::Ones(3), &x).code(), Status::Code::kFailedPrecondition);
+  Eigen::MatrixXd indefinite = Eigen::MatrixXd::Identity(3, 3);
+  indefinite(2, 2) = -1.0;
+  EXPECT_EQ(solver.Factorize(indefinite.sparseView(), {0, 1, 2}).code(), Status::Code::kFailedPrecondition);
+  const Eigen::SparseMatrix<double> identity = Eigen::MatrixXd(Eigen::MatrixXd::Identity(3, 3)).sparseView();
+  EXPECT_EQ(solver.Factorize(identity, {0, 1}).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(solver.Factorize(identity, {0, 1, 1}).code(), Status::Code::kInvalidArgument);
+  ASSERT_TRUE(solver.Factorize(identity, {2, 0, 1}).ok());
+  EXPECT_EQ(solver.Solve(Eigen::VectorXd::Ones(4), &x).code(), Status::Code::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace internal
+}  // namespace cairn
