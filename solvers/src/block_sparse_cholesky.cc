@@ -9,7 +9,7 @@ namespace cairn {
 namespace internal {
 
 Status BlockSparseCholesky::Analyze(const std::vector<int>& block_sizes,
-                                    const std::vector<std::vector<int>>& adjacency) {
+                                    const std::vector<std::vector<int>>& adjacency, OrderingMethod method) {
   const int n = static_cast<int>(block_sizes.size());
   if (static_cast<int>(adjacency.size()) != n) {
     return Status::InvalidArgument("block Cholesky: " + std::to_string(adjacency.size()) + " adjacency lists for " +
@@ -18,8 +18,10 @@ Status BlockSparseCholesky::Analyze(const std::vector<int>& block_sizes,
   for (int i = 0; i < n; ++i) {
     if (block_sizes[i] <= 0) return Status::InvalidArgument("block Cholesky: block " + std::to_string(i) + " has size <= 0");
   }
+  double scalars = 0.0;
+  for (int size : block_sizes) scalars += size;
   EliminationOrder order;
-  CAIRN_RETURN_IF_ERROR(ChooseEliminationOrder(adjacency, &order));
+  CAIRN_RETURN_IF_ERROR(ChooseEliminationOrder(adjacency, n > 0 ? scalars / n : 1.0, method, &order));
 
   block_sizes_ = block_sizes;
   order_ = std::move(order);

@@ -79,10 +79,9 @@ void AddTerm(const Unknowns& unknowns, int a, int b, const Eigen::MatrixXd& m, c
 }
 
 // Solves H x = g with one CHOLMOD supernodal factorization, eliminating the unknown vertices in
-// the order ChooseEliminationOrder picks for their graph (AMD, or nested dissection on large
-// graphs), each vertex's d scalars together.
-Status Solve(const Unknowns& unknowns, const Triplets& triplets, const Eigen::MatrixXd& g,
-             Eigen::MatrixXd* x) {
+// `order` (of unknown indices), each vertex's d scalars together.
+Status Solve(const Unknowns& unknowns, const std::vector<int>& order, const Triplets& triplets,
+             const Eigen::MatrixXd& g, Eigen::MatrixXd* x) {
   if (unknowns.Size() == 0) {
     *x = Eigen::MatrixXd(0, g.cols());
     return Status::Ok();
@@ -90,15 +89,8 @@ Status Solve(const Unknowns& unknowns, const Triplets& triplets, const Eigen::Ma
   const int d = unknowns.dimension();
   Eigen::SparseMatrix<double> h(unknowns.Size(), unknowns.Size());
   h.setFromTriplets(triplets.begin(), triplets.end());
-  std::vector<std::vector<int>> adjacency(unknowns.Size() / d);
-  for (const Eigen::Triplet<double>& entry : triplets) {
-    const int row = entry.row() / d, col = entry.col() / d;
-    if (row != col) adjacency[row].push_back(col);
-  }
-  internal::EliminationOrder order;
-  CAIRN_RETURN_IF_ERROR(internal::ChooseEliminationOrder(adjacency, &order));
   internal::CholmodSolver cholesky;
-  const Status factorized = cholesky.Factorize(h, internal::ExpandBlockOrder(order.order, d));
+  const Status factorized = cholesky.Factorize(h, internal::ExpandBlockOrder(order, d));
   if (factorized.code() == Status::Code::kFailedPrecondition) {
     return Status::FailedPrecondition("chordal initialization: the linear system is singular");
   }
@@ -185,11 +177,29 @@ std::vector<bool> KnownVertices(const std::vector<Vertex>& vertices, const std::
   return known;
 }
 
+// The elimination order of the unknown vertices (numbered as Unknowns numbers them) for both
+// linear systems, which share the graph of the edges between unknowns.
+Status UnknownsOrder(const std::vector<Edge>& edges, const std::vector<bool>& known, int d,
+                     std::vector<int>* order) {
+  const Unknowns unknowns(static_cast<int>(known.size()), known, 1);
+  std::vector<std::vector<int>> adjacency(unknowns.Size());
+  for (const Edge& edge : edges) {
+    const int a = unknowns.Index(edge.a), b = unknowns.Index(edge.b);
+    if (a < 0 || b < 0 || a == b) continue;
+    adjacency[a].push_back(b);
+    adjacency[b].push_back(a);
+  }
+  internal::EliminationOrder elimination;
+  CAIRN_RETURN_IF_ERROR(internal::ChooseEliminationOrder(adjacency, d, &elimination));
+  *order = std::move(elimination.order);
+  return Status::Ok();
+}
+
 // 1. Rotations (of the unknown vertices, in place). 3D: the rows r of each R satisfy
 // r_b^T = Z^T r_a^T, one right-hand side per row. 2D: the first column c of R satisfies
 // c_b = Rot(Z) c_a.
 Status SolveRotations(const std::vector<Edge>& edges, const std::vector<bool>& known, bool planar,
-                      std::vector<Eigen::Matrix3d>* rotations_out) {
+                      const std::vector<int>& order, std::vector<Eigen::Matrix3d>* rotations_out) {
   std::vector<Eigen::Matrix3d>& rotations = *rotations_out;
   const int n = static_cast<int>(known.size());
   const int d = planar ? 2 : 3;
@@ -209,7 +219,7 @@ Status SolveRotations(const std::vector<Edge>& edges, const std::vector<bool>& k
             rotation_value(edge.a), rotation_value(edge.b), &triplets, &g);
   }
   Eigen::MatrixXd x;
-  CAIRN_RETURN_IF_ERROR(Solve(rotation_unknowns, triplets, g, &x));
+  CAIRN_RETURN_IF_ERROR(Solve(rotation_unknowns, order, triplets, g, &x));
   for (int i = 0; i < n; ++i) {
     const int index = rotation_unknowns.Index(i);
     if (index < 0) continue;
@@ -230,7 +240,7 @@ Status SolveRotations(const std::vector<Edge>& edges, const std::vector<bool>& k
 // 2. Translations (of the unknown vertices, in place): t_b = t_a + R_a t_ab, weighted by
 // R_a R_z Omega_t R_z^T R_a^T (world frame).
 Status SolveTranslations(const std::vector<Edge>& edges, const std::vector<bool>& known,
-                         bool planar, const std::vector<Eigen::Matrix3d>& rotations,
+                         bool planar, const std::vector<int>& order, const std::vector<Eigen::Matrix3d>& rotations,
                          std::vector<Eigen::Vector3d>* translations_out) {
   std::vector<Eigen::Vector3d>& translations = *translations_out;
   const int n = static_cast<int>(known.size());
@@ -247,7 +257,7 @@ Status SolveTranslations(const std::vector<Edge>& edges, const std::vector<bool>
             c.head(d), translations[edge.a].head(d), translations[edge.b].head(d), &triplets, &g);
   }
   Eigen::MatrixXd x;
-  CAIRN_RETURN_IF_ERROR(Solve(translation_unknowns, triplets, g, &x));
+  CAIRN_RETURN_IF_ERROR(Solve(translation_unknowns, order, triplets, g, &x));
   for (int i = 0; i < n; ++i) {
     const int index = translation_unknowns.Index(i);
     if (index >= 0) translations[i].head(d) = x.middleRows(index * d, d);
@@ -274,8 +284,10 @@ Status InitializeChordal(PoseGraph* graph) {
   std::vector<Eigen::Matrix3d> rotations(n);
   std::vector<Eigen::Vector3d> translations(n);
   for (int i = 0; i < n; ++i) PoseOf(vertices[i], &rotations[i], &translations[i]);
-  CAIRN_RETURN_IF_ERROR(SolveRotations(edges, known, planar, &rotations));
-  CAIRN_RETURN_IF_ERROR(SolveTranslations(edges, known, planar, rotations, &translations));
+  std::vector<int> order;
+  CAIRN_RETURN_IF_ERROR(UnknownsOrder(edges, known, planar ? 2 : 3, &order));
+  CAIRN_RETURN_IF_ERROR(SolveRotations(edges, known, planar, order, &rotations));
+  CAIRN_RETURN_IF_ERROR(SolveTranslations(edges, known, planar, order, rotations, &translations));
   for (int i = 0; i < n; ++i) {
     if (known[i]) continue;
     double estimate[kMaxVertexAmbientSize];

@@ -1,6 +1,7 @@
 #include "cairn/solvers/optimizer.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -49,16 +50,19 @@ void ConfigureSolver(const OptimizerOptions& options, ceres::Solver::Options* so
   solver->logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
 }
 
-// options.ordering == kAuto: the elimination order of the free vertices CHOLMOD's analysis
-// prefers, given to Ceres as one elimination group per parameter block (Ceres keeps the groups'
-// order). Where AMD wins, Ceres' own AMD is left in place.
+// options.ordering == kAuto: the elimination order of the free vertices ChooseEliminationOrder
+// picks; nested dissection goes to Ceres as one elimination group per parameter block (Ceres
+// keeps the groups' order), where AMD wins Ceres' own AMD is left in place.
 Status ChooseOrdering(internal::GraphProblem& problem, ceres::Solver::Options* solver, OptimizerSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
   const internal::FreeBlockStructure structure = problem.ComputeFreeBlockStructure();
+  double scalars = 0.0;
+  for (int size : structure.tangent_sizes) scalars += size;
+  const double block_size = structure.tangent_sizes.empty() ? 1.0 : scalars / structure.tangent_sizes.size();
   internal::EliminationOrder order;
-  CAIRN_RETURN_IF_ERROR(internal::ChooseEliminationOrder(structure.adjacency, &order));
-  summary->ordering = order.method == "nesdis" ? "nesdis" : "amd";
-  if (order.method == "nesdis") {
+  CAIRN_RETURN_IF_ERROR(internal::ChooseEliminationOrder(structure.adjacency, block_size, &order));
+  summary->ordering = order.method == "metis" ? "metis" : "amd";
+  if (order.method == "metis") {
     auto groups = std::make_shared<ceres::ParameterBlockOrdering>();
     for (size_t k = 0; k < order.order.size(); ++k) {
       groups->AddElementToGroup(structure.pointers[order.order[k]], static_cast<int>(k));
@@ -73,6 +77,58 @@ Status ChooseOrdering(internal::GraphProblem& problem, ceres::Solver::Options* s
     solver->linear_solver_ordering = groups;
   }
   summary->ordering_seconds = SecondsSince(start);
+  return Status::Ok();
+}
+
+// Optimize's solve from the graph's estimates as they are (its guess applied); `start` is when
+// Optimize began.
+Status SolveFromEstimates(const OptimizerOptions& options, std::chrono::steady_clock::time_point start,
+                          PoseGraph* target, OptimizerSummary* summary) {
+
+  internal::GraphProblem problem(*target);
+  CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/true, summary));
+  const bool robust = std::any_of(target->factors().begin(), target->factors().end(),
+                                  [](const Factor& f) { return f.robust.type != RobustKernel::Type::kNone; });
+  if (robust) CAIRN_RETURN_IF_ERROR(ComputeChi2(*target, &summary->initial_chi2));
+
+  ceres::Solver::Options solver_options;
+  ConfigureSolver(options, &solver_options);
+  summary->ordering = "ceres";
+  if (options.ordering == OptimizerOptions::Ordering::kAuto) {
+    CAIRN_RETURN_IF_ERROR(ChooseOrdering(problem, &solver_options, summary));
+  }
+  summary->build_seconds = SecondsSince(start) - summary->initial_guess.seconds;
+  std::string why;
+  if (!solver_options.IsValid(&why)) return Status::InvalidArgument("solver options: " + why);
+  ceres::Solver::Summary ceres_summary;
+  ceres::Solve(solver_options, problem.problem(), &ceres_summary);
+
+  summary->initial_objective = 2.0 * ceres_summary.initial_cost;
+  summary->final_objective = 2.0 * ceres_summary.final_cost;
+  if (!robust) {
+    summary->initial_chi2 = summary->initial_objective;
+    summary->final_chi2 = summary->final_objective;
+  }
+  // No free block at all: Ceres returns without iterating (not even iteration 0).
+  summary->iterations = std::max(0, static_cast<int>(ceres_summary.iterations.size()) - 1);
+  summary->solve_seconds = ceres_summary.total_time_in_seconds;
+  summary->preprocessor_seconds = ceres_summary.preprocessor_time_in_seconds;
+  summary->minimizer_seconds = ceres_summary.minimizer_time_in_seconds;
+  summary->linear_solver_seconds = ceres_summary.linear_solver_time_in_seconds;
+  summary->linear_solves = ceres_summary.num_linear_solves;
+  summary->termination = ceres::TerminationTypeToString(ceres_summary.termination_type);
+  summary->converged = ceres_summary.termination_type == ceres::CONVERGENCE;
+  summary->ceres_report = ceres_summary.FullReport();
+  for (const ceres::IterationSummary& iteration : ceres_summary.iterations) {
+    summary->trace.push_back({iteration.iteration, 2.0 * iteration.cost,
+                              iteration.cumulative_time_in_seconds, iteration.step_is_successful});
+  }
+  if (ceres_summary.termination_type == ceres::FAILURE) {
+    return Status::Internal("Ceres failed: " + ceres_summary.message);
+  }
+  problem.WriteBack(target);
+  if (robust) CAIRN_RETURN_IF_ERROR(ComputeChi2(*target, &summary->final_chi2));
+  summary->total_seconds = SecondsSince(start);
   return Status::Ok();
 }
 
@@ -150,63 +206,21 @@ Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSumm
   summary->vertices = static_cast<int>(graph->vertices().size());
   summary->factors = static_cast<int>(graph->factors().size());
 
-  // The solve runs on a copy when the guess replaces the estimates, so a failure leaves the
-  // graph as it was.
-  std::unique_ptr<PoseGraph> guessed;
-  PoseGraph* target = graph;
+  // The guess replaces the estimates in place; the originals come back on any failure.
+  std::vector<std::array<double, kMaxVertexAmbientSize>> original;
   if (options.initial_guess != InitialGuess::kEstimates) {
-    guessed = std::make_unique<PoseGraph>(*graph);
+    for (const Vertex& vertex : graph->vertices()) original.push_back(vertex.estimate);
     CAIRN_RETURN_IF_ERROR(
-        ApplyInitialGuess(options.initial_guess, options.align_to_priors, guessed.get(), &summary->initial_guess));
-    target = guessed.get();
+        ApplyInitialGuess(options.initial_guess, options.align_to_priors, graph, &summary->initial_guess));
   }
-
-  internal::GraphProblem problem(*target);
-  CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/true, summary));
-  const bool robust = std::any_of(target->factors().begin(), target->factors().end(),
-                                  [](const Factor& f) { return f.robust.type != RobustKernel::Type::kNone; });
-  if (robust) CAIRN_RETURN_IF_ERROR(ComputeChi2(*target, &summary->initial_chi2));
-
-  ceres::Solver::Options solver_options;
-  ConfigureSolver(options, &solver_options);
-  summary->ordering = "ceres";
-  if (options.ordering == OptimizerOptions::Ordering::kAuto) {
-    CAIRN_RETURN_IF_ERROR(ChooseOrdering(problem, &solver_options, summary));
+  const Status status = SolveFromEstimates(options, start, graph, summary);
+  if (!status.ok() && !original.empty()) {
+    for (size_t v = 0; v < original.size(); ++v) {
+      const Status restored = graph->SetEstimate(graph->vertices()[v].id, original[v].data());
+      (void)restored;  // the estimates it held before: valid
+    }
   }
-  summary->build_seconds = SecondsSince(start) - summary->initial_guess.seconds;
-  std::string why;
-  if (!solver_options.IsValid(&why)) return Status::InvalidArgument("solver options: " + why);
-  ceres::Solver::Summary ceres_summary;
-  ceres::Solve(solver_options, problem.problem(), &ceres_summary);
-
-  summary->initial_objective = 2.0 * ceres_summary.initial_cost;
-  summary->final_objective = 2.0 * ceres_summary.final_cost;
-  if (!robust) {
-    summary->initial_chi2 = summary->initial_objective;
-    summary->final_chi2 = summary->final_objective;
-  }
-  // No free block at all: Ceres returns without iterating (not even iteration 0).
-  summary->iterations = std::max(0, static_cast<int>(ceres_summary.iterations.size()) - 1);
-  summary->solve_seconds = ceres_summary.total_time_in_seconds;
-  summary->preprocessor_seconds = ceres_summary.preprocessor_time_in_seconds;
-  summary->minimizer_seconds = ceres_summary.minimizer_time_in_seconds;
-  summary->linear_solver_seconds = ceres_summary.linear_solver_time_in_seconds;
-  summary->linear_solves = ceres_summary.num_linear_solves;
-  summary->termination = ceres::TerminationTypeToString(ceres_summary.termination_type);
-  summary->converged = ceres_summary.termination_type == ceres::CONVERGENCE;
-  summary->ceres_report = ceres_summary.FullReport();
-  for (const ceres::IterationSummary& iteration : ceres_summary.iterations) {
-    summary->trace.push_back({iteration.iteration, 2.0 * iteration.cost,
-                              iteration.cumulative_time_in_seconds, iteration.step_is_successful});
-  }
-  if (ceres_summary.termination_type == ceres::FAILURE) {
-    return Status::Internal("Ceres failed: " + ceres_summary.message);
-  }
-  problem.WriteBack(target);
-  if (robust) CAIRN_RETURN_IF_ERROR(ComputeChi2(*target, &summary->final_chi2));
-  if (guessed != nullptr) *graph = std::move(*guessed);
-  summary->total_seconds = SecondsSince(start);
-  return Status::Ok();
+  return status;
 }
 
 // Each factor's cost evaluated at the estimates directly (no ceres::Problem: building one costs

@@ -77,8 +77,9 @@ Eigen::MatrixXd Block(const RandomSystem& system, int i, int j) {
   return Eigen::MatrixXd(system.sparse.block(system.offsets[i], system.offsets[j], system.sizes[i], system.sizes[j]));
 }
 
-void Load(const RandomSystem& system, BlockSparseCholesky* cholesky) {
-  ASSERT_TRUE(cholesky->Analyze(system.sizes, system.adjacency).ok());
+void Load(const RandomSystem& system, BlockSparseCholesky* cholesky,
+          OrderingMethod method = OrderingMethod::kAuto) {
+  ASSERT_TRUE(cholesky->Analyze(system.sizes, system.adjacency, method).ok());
   cholesky->SetZero();
   const int n = static_cast<int>(system.sizes.size());
   for (int i = 0; i < n; ++i) {
@@ -124,13 +125,15 @@ TEST(BlockSparseCholeskyTest, SmallSystemMatchesDenseWithAmd) {
   ExpectMatchesDense(system, &cholesky);
 }
 
-TEST(BlockSparseCholeskyTest, LargeSystemTriesNestedDissectionAndSolves) {
-  // A ring with many chords: nested dissection is tried from kMinNodesForNestedDissection up.
-  // Too large for a dense reference: the solve is checked by its residual, selected-inverse
-  // blocks against columns of A^-1 from solves.
-  const RandomSystem system = MakeSystem(kMinNodesForNestedDissection, 200, 2);
+TEST(BlockSparseCholeskyTest, NestedDissectionOrderSolves) {
+  // A ring of 2,000 blocks with chords in a nested-dissection order. Too large for a dense
+  // reference: the solve is checked by its residual, selected-inverse blocks against columns of
+  // A^-1 from solves.
+  const int n = 2000;
+  const RandomSystem system = MakeSystem(n, 200, 2);
   BlockSparseCholesky cholesky;
-  Load(system, &cholesky);
+  Load(system, &cholesky, OrderingMethod::kNestedDissection);
+  EXPECT_EQ(cholesky.order().method, "metis");
   std::vector<int> order = cholesky.order().order;
   std::sort(order.begin(), order.end());
   for (int k = 0; k < static_cast<int>(order.size()); ++k) ASSERT_EQ(order[k], k);
@@ -139,7 +142,7 @@ TEST(BlockSparseCholeskyTest, LargeSystemTriesNestedDissectionAndSolves) {
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(system.sparse.rows(), -1.0, 2.0);
   EXPECT_LT((system.sparse * cholesky.Solve(b) - b).norm(), 1e-8 * b.norm());
   cholesky.ComputeSelectedInverse();
-  for (int i : {0, 7, 500, kMinNodesForNestedDissection - 1}) {
+  for (int i : {0, 7, 500, n - 1}) {
     Eigen::VectorXd unit = Eigen::VectorXd::Zero(system.sparse.rows());
     for (int c = 0; c < system.sizes[i]; ++c) {
       unit[system.offsets[i] + c] = 1.0;
@@ -154,6 +157,22 @@ TEST(BlockSparseCholeskyTest, LargeSystemTriesNestedDissectionAndSolves) {
       }
     }
   }
+}
+
+TEST(EliminationOrderTest, NestedDissectionIsTriedWhereItCanPay) {
+  // AMD's estimated factorization time against twice the partitioning's estimate.
+  EXPECT_FALSE(NestedDissectionPays(3.34e6, 10000, 3.0));    // city10000-like: 45 ms vs 100 ms
+  EXPECT_TRUE(NestedDissectionPays(4.61e8, 100000, 3.0));    // 100k Manhattan: 6.2 s vs 1 s
+  EXPECT_TRUE(NestedDissectionPays(1.81e6, 2500, 6.0));      // sphere2500: 0.2 s vs 25 ms
+  EliminationOrder order;
+  ASSERT_TRUE(ChooseEliminationOrder({{1}, {0, 2}, {1}}, 3.0, &order).ok());
+  EXPECT_EQ(order.method, "amd");
+  std::vector<int> sorted = order.order;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(sorted, (std::vector<int>{0, 1, 2}));
+  ASSERT_TRUE(ChooseEliminationOrder({{}}, 3.0, &order).ok());
+  EXPECT_EQ(order.method, "natural");
+  EXPECT_EQ(ChooseEliminationOrder({{1}, {3}}, 3.0, &order).code(), Status::Code::kInvalidArgument);
 }
 
 TEST(BlockSparseCholeskyTest, RefactorizesNewValuesOnTheSameStructure) {

@@ -585,6 +585,32 @@ TEST(ComputeChi2Test, NonFiniteOrUnwrittenResidualIsAnError) {
   }
 }
 
+// A solve that fails after the initial guess was applied leaves the estimates as they were.
+TEST(OptimizerFailureTest, RestoresTheEstimatesAfterAGuess) {
+  FactorRegistry registry;
+  ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
+  FactorType type = PriorSE2Type();
+  type.tag = "TEST_NONFINITE";
+  type.make_cost = [](const Factor&) -> std::unique_ptr<ceres::CostFunction> {
+    return std::make_unique<ceres::AutoDiffCostFunction<NonFiniteError, 3, 3>>(new NonFiniteError{true});
+  };
+  ASSERT_TRUE(registry.Register(type).ok());
+  PoseGraph graph(&registry);
+  ASSERT_TRUE(ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 3 1 0.4\nVERTEX_SE2 2 5 -2 1\n"
+                       "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 1 2 1 0 0 1 0 0 1 0 1\n"
+                       "TEST_NONFINITE 2 1 0 0 1 0 0 1 0 1\n",
+                       &graph)
+                  .ok());
+  const PoseGraph before = graph;
+  OptimizerOptions options;
+  options.initial_guess = InitialGuess::kChordal;  // moves vertices 1 and 2, then Ceres fails
+  OptimizerSummary summary;
+  EXPECT_FALSE(Optimize(&graph, options, &summary).ok());
+  for (size_t v = 0; v < graph.vertices().size(); ++v) {
+    EXPECT_EQ(graph.vertices()[v].estimate, before.vertices()[v].estimate) << "vertex " << v;
+  }
+}
+
 TEST(OptimizerPreconditionTest, IsolatedVerticesKeepTheirEstimates) {
   PoseGraph graph(&BuiltinRegistry());
   ASSERT_TRUE(ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1.5 0 0\nVERTEX_SE2 2 7 8 0.9\n"

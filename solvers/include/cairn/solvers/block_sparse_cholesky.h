@@ -24,7 +24,8 @@ class BlockSparseCholesky {
   // `block_sizes[i]` is the size of block i (> 0); `adjacency[i]` lists the blocks j with a
   // nonzero A_ij (symmetric; i itself and repeats are ignored). Chooses the elimination order
   // (fill_reducing_ordering.h) and the symbolic factor.
-  Status Analyze(const std::vector<int>& block_sizes, const std::vector<std::vector<int>>& adjacency);
+  Status Analyze(const std::vector<int>& block_sizes, const std::vector<std::vector<int>>& adjacency,
+                 OrderingMethod method = OrderingMethod::kAuto);
 
   // A = 0 on the analyzed pattern.
   void SetZero();

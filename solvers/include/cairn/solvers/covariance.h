@@ -48,7 +48,7 @@ struct CovarianceOptions {
 struct CovarianceReport {
   double seconds = 0.0;                // everything, problem construction included
   double factorization_seconds = 0.0;  // up to and including the Cholesky factorization
-  std::string ordering;                // the elimination order's method (amd, nesdis)
+  std::string ordering;                // the elimination order's method (amd, metis)
   long factor_entries = 0;             // scalars stored in the factor
 };
 

@@ -22,10 +22,10 @@ struct OptimizerOptions {
   // Sparse Cholesky of the normal equations, by CHOLMOD (SuiteSparse) or Eigen's SimplicialLDLT.
   enum class SparseLibrary { kSuiteSparse, kEigen };
 
-  // The fill-reducing order of the normal equations' sparse Cholesky: kAuto analyzes the
-  // vertex graph under AMD and (from kMinNodesForNestedDissection free vertices) nested
-  // dissection and hands Ceres the order with fewer flops; kCeres leaves the order to Ceres
-  // (AMD inside its sparse library).
+  // The fill-reducing order of the normal equations' sparse Cholesky: kAuto orders the vertex
+  // graph as ChooseEliminationOrder's kAuto does (AMD, or METIS' nested dissection where it pays
+  // and has fewer flops) and hands a nested-dissection order to Ceres; kCeres leaves the order
+  // to Ceres (AMD inside its sparse library).
   enum class Ordering { kAuto, kCeres };
 
   // Where the solve starts (initial_guess.h); with align_to_priors a composed guess is moved
@@ -96,7 +96,7 @@ struct OptimizerSummary : SolveSummary {
   double initial_objective = 0.0;
   double final_objective = 0.0;
   InitialGuessReport initial_guess;    // where the solve started (initial_chi2 is there)
-  std::string ordering;                // "amd", "nesdis" (OptimizerOptions::kAuto) or "ceres"
+  std::string ordering;                // "amd", "metis" (OptimizerOptions::kAuto) or "ceres"
   double ordering_seconds = 0.0;       // choosing it
   double build_seconds = 0.0;          // problem construction
   // Ceres' split of solve_seconds: preprocessing (ordering the Jacobian, symbolic analysis),
