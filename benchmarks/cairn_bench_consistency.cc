@@ -88,7 +88,9 @@ cairn::Status RunDataset(const cairn::internal::DatasetFile& file, const cairn::
   options.build_rounds = FLAGS_build_rounds;
   CAIRN_RETURN_IF_ERROR(options.Validate());
   std::unique_ptr<cairn::PoseHierarchy> hierarchy;
-  CAIRN_RETURN_IF_ERROR(cairn::PoseHierarchy::Create(options, graph.vertices().front().kind, &registry, &hierarchy));
+  cairn::VertexKind kind;
+  CAIRN_RETURN_IF_ERROR(cairn::PoseKindOf(graph.vertices().front(), "the hierarchy", &kind));
+  CAIRN_RETURN_IF_ERROR(cairn::PoseHierarchy::Create(options, kind, &registry, &hierarchy));
   cairn::HierarchyStepStats stats;
   CAIRN_RETURN_IF_ERROR(hierarchy->Build(graph, &stats));
   std::printf("%s: Build %.2f s (%d rounds)\n", file.name.c_str(), stats.seconds, options.build_rounds);

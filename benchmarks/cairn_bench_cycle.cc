@@ -102,7 +102,7 @@ double MaxPoseDifference(const cairn::PoseGraph& a, const cairn::PoseGraph& b) {
   for (size_t i = 0; i < a.vertices().size(); ++i) {
     const double* x = a.vertices()[i].estimate.data();
     const double* y = b.vertices()[i].estimate.data();
-    if (a.vertices()[i].kind == cairn::VertexKind::kSE2) {
+    if (cairn::IsPoseOfKind(a.vertices()[i], cairn::VertexKind::kSE2)) {
       worst = std::max({worst, std::abs(x[0] - y[0]), std::abs(x[1] - y[1]), std::abs(cairn::WrapAngle(x[2] - y[2]))});
     } else {
       const cairn::SE3 d = cairn::SE3::FromArray(x).Between(cairn::SE3::FromArray(y));

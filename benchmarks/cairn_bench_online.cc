@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
     for (const cairn::GroupMembership& membership : built.Groups(k - 1)) {
       const double* pose = built.NodeEstimate(k, membership.group);
       if (pose != nullptr && nodes.FindVertex(membership.group) == nullptr) {
-        status = nodes.AddVertex(membership.group, steps[0].vertex.kind, pose);
+        status = nodes.AddVertex(membership.group, steps[0].vertex.tag, pose);
         if (!status.ok()) return Fail(status.WithPrefix("level " + std::to_string(k)));
       }
     }

@@ -140,7 +140,7 @@ cairn::Status OptimizeOnline(const cairn::OptimizerOptions& options, const cairn
     }
     cairn::PoseGraph prefix(&graph->registry());
     for (size_t i = 0; i < count; ++i) {
-      CAIRN_RETURN_IF_ERROR(prefix.AddVertex(truth.ids[i], graph->vertices()[i].kind, estimate[i].data()));
+      CAIRN_RETURN_IF_ERROR(prefix.AddVertex(truth.ids[i], graph->vertices()[i].tag, estimate[i].data()));
     }
     for (const cairn::Factor& factor : graph->factors()) {
       const bool inside = std::all_of(factor.vertices.begin(), factor.vertices.end(),

@@ -26,8 +26,9 @@ HierarchyMapper::~HierarchyMapper() = default;
 
 Status HierarchyMapper::AddStep(const ReplayStep& step) {
   if (impl_->hierarchy == nullptr) {
-    CAIRN_RETURN_IF_ERROR(
-        PoseHierarchy::Create(impl_->options, step.vertex.kind, impl_->registry, &impl_->hierarchy));
+    VertexKind kind;
+    CAIRN_RETURN_IF_ERROR(PoseKindOf(step.vertex, "the hierarchy", &kind));
+    CAIRN_RETURN_IF_ERROR(PoseHierarchy::Create(impl_->options, kind, impl_->registry, &impl_->hierarchy));
   }
   std::array<double, kMaxVertexAmbientSize> guess{};
   CAIRN_RETURN_IF_ERROR(InitialGuess(step, *impl_->registry, [this](VertexId id) { return Estimate(id); },

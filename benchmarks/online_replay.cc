@@ -65,7 +65,7 @@ Status MakeReplaySteps(const PoseGraph& graph, std::vector<ReplayStep>* steps) {
 
 Status InitialGuess(const ReplayStep& step, const FactorRegistry& registry,
                     const std::function<const double*(VertexId)>& current, double* guess) {
-  const int size = AmbientSize(step.vertex.kind);
+  const int size = registry.FindVariable(step.vertex.tag)->ambient_size;
   if (step.guess_factor < 0) {
     std::copy(step.vertex.estimate.begin(), step.vertex.estimate.begin() + size, guess);
     return Status::Ok();
@@ -178,7 +178,7 @@ Status BaselineMapper::AddStep(const ReplayStep& step) {
   if (block_of_id_.count(step.vertex.id) != 0) {
     return Status::InvalidArgument("vertex " + std::to_string(step.vertex.id) + " added twice");
   }
-  const int size = AmbientSize(step.vertex.kind);
+  const int size = registry_->FindVariable(step.vertex.tag)->ambient_size;
   auto block = std::make_unique<double[]>(size);
   CAIRN_RETURN_IF_ERROR(InitialGuess(step, *registry_, [this](VertexId id) { return Estimate(id); },
                                      block.get()));
@@ -200,7 +200,7 @@ Status BaselineMapper::AddStep(const ReplayStep& step) {
   blocks_.push_back(std::move(block));
   vertices_.push_back(step.vertex);
   block_of_id_[step.vertex.id] = x;
-  problem_->AddParameterBlock(x, size, step.vertex.kind == VertexKind::kSE2
+  problem_->AddParameterBlock(x, size, IsPoseOfKind(step.vertex, VertexKind::kSE2)
                                            ? static_cast<ceres::Manifold*>(&se2_manifold_)
                                            : static_cast<ceres::Manifold*>(&se3_manifold_));
   if (step.vertex.fixed) {
@@ -247,7 +247,7 @@ Status BaselineMapper::AddStep(const ReplayStep& step) {
 
 Status BaselineMapper::ToGraph(PoseGraph* graph) const {
   for (const Vertex& vertex : vertices_) {
-    CAIRN_RETURN_IF_ERROR(graph->AddVertex(vertex.id, vertex.kind, block_of_id_.at(vertex.id), vertex.fixed));
+    CAIRN_RETURN_IF_ERROR(graph->AddVertex(vertex.id, vertex.tag, block_of_id_.at(vertex.id), vertex.fixed));
   }
   for (const Factor& factor : factors_) CAIRN_RETURN_IF_ERROR(graph->AddFactor(factor));
   return Status::Ok();

@@ -1,9 +1,11 @@
 # The model (vertices, factors, the factor registry and plugins, the pose graph), pose algebra,
-# Status, and graph files (g2o, TORO). Names no factor tag: factors arrive through the registry.
+# Status, and graph files (g2o, TORO). Names no factor tag: variable and factor types arrive
+# through the registry.
 cairn_add_module(core
   SOURCES
     src/status.cc
     src/vertex.cc
+    src/variable_type.cc
     src/factor.cc
     src/pose.cc
     src/manifolds.cc

@@ -1,4 +1,5 @@
 add_subdirectory(custom_factor)
+add_subdirectory(range_beacon)
 
 add_executable(cairn_optimize tools/cairn_optimize.cc)
 target_link_libraries(cairn_optimize PRIVATE cairn::cairn gflags glog::glog)

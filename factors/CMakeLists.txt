@@ -1,5 +1,5 @@
-# The built-in factor types (relative poses, priors, the particle prior, loop cycles) and their
-# registration: RegisterBuiltinFactors.
+# The built-in variable types (poses, points) and factor types (relative poses, priors, the
+# particle prior, point observations, loop cycles) and their registration: RegisterBuiltinFactors.
 cairn_add_module(factors
   SOURCES
     src/relative_pose_se2.cc
@@ -8,6 +8,10 @@ cairn_add_module(factors
     src/pose_prior.cc
     src/position_prior.cc
     src/particle_prior.cc
+    src/pose_variables.cc
+    src/point_variables.cc
+    src/point_observation_se2.cc
+    src/point_observation_se3.cc
     src/builtin_factors.cc
     src/loop_cycle.cc
   DEPENDS cairn::core)

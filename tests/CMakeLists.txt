@@ -13,7 +13,8 @@ function(cairn_add_test_module target directory)
   target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   # gmock: ceres/manifold_test_utils.h is written with gmock matchers. ARGN: the modules tested.
   target_link_libraries(${target} PRIVATE ${ARGN} GTest::gmock GTest::gtest_main)
-  target_compile_definitions(${target} PRIVATE "CAIRN_DATA_DIR=\"${CAIRN_DATA_DIR}\"")
+  target_compile_definitions(${target} PRIVATE "CAIRN_DATA_DIR=\"${CAIRN_DATA_DIR}\""
+                             "CAIRN_TEST_GRAPHS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/graphs\"")
   target_compile_options(${target} PRIVATE -Wall -Wextra)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120)
 endfunction()
@@ -41,13 +42,19 @@ endif()
 # The custom factor of examples/custom_factor, in code and as a plugin.
 if(CAIRN_BUILD_EXAMPLES)
   cairn_add_test_module(cairn_examples_tests examples cairn::cairn)
-  target_link_libraries(cairn_examples_tests PRIVATE cairn_planar_motion)
+  target_link_libraries(cairn_examples_tests PRIVATE cairn_planar_motion cairn_range_beacon)
   target_compile_definitions(cairn_examples_tests PRIVATE
-    "CAIRN_PLANAR_LOOP_FILE=\"${PROJECT_SOURCE_DIR}/examples/custom_factor/planar_loop.g2o\"")
+    "CAIRN_PLANAR_LOOP_FILE=\"${PROJECT_SOURCE_DIR}/examples/custom_factor/planar_loop.g2o\""
+    "CAIRN_BEACON_WALK_FILE=\"${PROJECT_SOURCE_DIR}/examples/range_beacon/beacon_walk.g2o\"")
   if(TARGET planar_motion_plugin)
     add_dependencies(cairn_examples_tests planar_motion_plugin)
     target_compile_definitions(cairn_examples_tests PRIVATE
                                "CAIRN_PLANAR_MOTION_PLUGIN=\"$<TARGET_FILE:planar_motion_plugin>\"")
+  endif()
+  if(TARGET range_beacon_plugin)
+    add_dependencies(cairn_examples_tests range_beacon_plugin)
+    target_compile_definitions(cairn_examples_tests PRIVATE
+                               "CAIRN_RANGE_BEACON_PLUGIN=\"$<TARGET_FILE:range_beacon_plugin>\"")
   endif()
 endif()
 
@@ -98,6 +105,16 @@ if(CAIRN_BUILD_EXAMPLES)
                               cairn_analyze --input=${two_poses} --anchors=5)
   cairn_add_tool_failure_test(AnalyzeMissingCandidates "no_such_file.g2o: cannot open" cairn_analyze
                               --input=${two_poses} --candidates=${missing})
+  # A landmark graph: optimized and written; what only makes sense for poses says so.
+  set(landmarks "${CMAKE_CURRENT_SOURCE_DIR}/graphs/landmarks_se2.g2o")
+  add_test(NAME ToolLandmarks.Optimize
+           COMMAND cairn_optimize --input=${landmarks} --output=${CMAKE_CURRENT_BINARY_DIR}/landmarks.g2o)
+  set_tests_properties(ToolLandmarks.Optimize PROPERTIES PASS_REGULAR_EXPRESSION "termination +CONVERGENCE")
+  cairn_add_tool_failure_test(OptimizeLandmarksChordal
+                              "chordal initialization needs pose vertices .*vertex 100 is VERTEX_XY"
+                              cairn_optimize --input=${landmarks} --init=chordal)
+  cairn_add_tool_failure_test(AnalyzeLandmarks "graph-structure analysis needs pose vertices" cairn_analyze
+                              --input=${landmarks})
   cairn_add_tool_failure_test(AnalyzeChordalWithoutOptimize "--chordal needs --optimize" cairn_analyze
                               --input=${two_poses} --chordal)
   cairn_add_tool_failure_test(AnalyzeCandidateUnknownVertex "far_candidate.g2o:3: EDGE_SE2: vertex 7 is not in the graph"
@@ -139,4 +156,13 @@ if(CAIRN_BUILD_EXAMPLES AND CAIRN_SHARED_LIBS)
                               --input=${planar_loop})
   cairn_add_tool_failure_test(OptimizeWithoutPlugin "planar_loop.g2o:[0-9]+: EDGE_SE3_PLANAR: unknown tag"
                               cairn_optimize --input=${planar_loop})
+  # A plugin's variable type: beacon_walk.g2o's VERTEX_BEACON lines need range_beacon_plugin.so.
+  set(beacon_walk "${PROJECT_SOURCE_DIR}/examples/range_beacon/beacon_walk.g2o")
+  add_test(NAME ToolPlugin.OptimizeBeaconWalk
+           COMMAND cairn_optimize --plugins=$<TARGET_FILE:range_beacon_plugin> --input=${beacon_walk}
+                   --output=${CMAKE_CURRENT_BINARY_DIR}/beacon_walk_optimized.g2o)
+  set_tests_properties(ToolPlugin.OptimizeBeaconWalk PROPERTIES
+                       PASS_REGULAR_EXPRESSION "termination +CONVERGENCE")
+  cairn_add_tool_failure_test(OptimizeBeaconsWithoutPlugin "beacon_walk.g2o:[0-9]+: VERTEX_BEACON: unknown tag"
+                              cairn_optimize --input=${beacon_walk})
 endif()

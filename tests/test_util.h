@@ -61,6 +61,13 @@ inline SimulationOptions InWorld(World world, SimulationOptions options) {
 
 inline std::string DataPath(const std::string& file) { return std::string(CAIRN_DATA_DIR) + "/" + file; }
 
+#ifndef CAIRN_TEST_GRAPHS_DIR
+#define CAIRN_TEST_GRAPHS_DIR "tests/graphs"
+#endif
+
+// A small graph committed in tests/graphs/ (landmarks_se2.g2o, landmarks_se3.g2o).
+inline std::string TestGraphPath(const std::string& file) { return std::string(CAIRN_TEST_GRAPHS_DIR) + "/" + file; }
+
 // ---------------------------------------------------------------------------------------------
 // Random states.
 
@@ -115,8 +122,19 @@ inline Eigen::Matrix<double, 6, 1> G2oErrorSE3(const double* a, const double* b,
   return e;
 }
 
+// EDGE_SE2_XY: e = Xa^-1 p - z (the point in the pose's frame).
+inline Eigen::Vector2d G2oErrorSE2XY(const double* pose, const double* point, const double* z) {
+  return Isometry2(pose).inverse() * Eigen::Vector2d(point[0], point[1]) - Eigen::Vector2d(z[0], z[1]);
+}
+
+// EDGE_SE3_TRACKXYZ with the identity offset: e = Xa^-1 p - z.
+inline Eigen::Vector3d G2oErrorSE3XYZ(const double* pose, const double* point, const double* z) {
+  return Isometry3(pose).inverse() * Eigen::Vector3d(point[0], point[1], point[2]) -
+         Eigen::Vector3d(z[0], z[1], z[2]);
+}
+
 // chi2 = sum e^T Omega e over the graph's factors, computed from the graph's data with the
-// functions above (built-in tags only).
+// functions above (the built-in relative-pose and point-observation tags only).
 inline double IndependentChi2(const PoseGraph& graph) {
   double chi2 = 0.0;
   for (const Factor& factor : graph.factors()) {
@@ -127,6 +145,12 @@ inline double IndependentChi2(const PoseGraph& graph) {
       chi2 += e.dot(factor.information * e);
     } else if (factor.tag == "EDGE_SE3:QUAT") {
       const Eigen::Matrix<double, 6, 1> e = G2oErrorSE3(a, b, factor.measurement.data());
+      chi2 += e.dot(factor.information * e);
+    } else if (factor.tag == "EDGE_SE2_XY") {
+      const Eigen::Vector2d e = G2oErrorSE2XY(a, b, factor.measurement.data());
+      chi2 += e.dot(factor.information * e);
+    } else if (factor.tag == "EDGE_SE3_TRACKXYZ") {
+      const Eigen::Vector3d e = G2oErrorSE3XYZ(a, b, factor.measurement.data());
       chi2 += e.dot(factor.information * e);
     } else {
       ADD_FAILURE() << "IndependentChi2: unexpected tag " << factor.tag;

@@ -325,7 +325,9 @@ Status MakeAnchorPrior(const PoseGraph& graph, VertexId id, AnchorPriorKind kind
         rotation_weight > 0.0)) {
     return Status::InvalidArgument("anchor prior weights must be finite and positive");
   }
-  const bool se2 = vertex->kind == VertexKind::kSE2;
+  VertexKind vertex_kind;
+  CAIRN_RETURN_IF_ERROR(PoseKindOf(*vertex, "an anchor prior", &vertex_kind));
+  const bool se2 = vertex_kind == VertexKind::kSE2;
   Factor f;
   f.vertices = {id};
   if (kind == AnchorPriorKind::kPosition) {
@@ -336,7 +338,7 @@ Status MakeAnchorPrior(const PoseGraph& graph, VertexId id, AnchorPriorKind kind
   } else {
     f.tag = se2 ? kPosePriorSE2Tag : kPosePriorSE3Tag;
     const int dt = se2 ? 2 : 3, dr = se2 ? 1 : 3;
-    f.measurement.assign(measurement, measurement + AmbientSize(vertex->kind));
+    f.measurement.assign(measurement, measurement + AmbientSize(vertex_kind));
     f.information = Eigen::MatrixXd::Identity(dt + dr, dt + dr);
     f.information.topLeftCorner(dt, dt) *= translation_weight;
     f.information.bottomRightCorner(dr, dr) *= rotation_weight;

@@ -100,6 +100,7 @@ int GraphStructure::IndexOf(VertexId id) const {
 }
 
 Status BuildGraphStructure(const PoseGraph& graph, WeightRule rule, GraphStructure* structure) {
+  CAIRN_RETURN_IF_ERROR(CheckPoseVertices(graph, "graph-structure analysis"));
   const std::vector<Vertex>& vertices = graph.vertices();
   GraphStructure out;
   bool kind_set = false;
@@ -113,9 +114,10 @@ Status BuildGraphStructure(const PoseGraph& graph, WeightRule rule, GraphStructu
   std::vector<Modelled> modelled;
   for (const Factor& factor : graph.factors()) {
     const FactorType* type = graph.registry().Find(factor.tag);
-    const VertexKind kind = type->vertex_kinds[0];
+    VertexKind kind = VertexKind::kSE2;
+    (void)PoseKindOfTag(type->vertex_types[0], &kind);  // every vertex is a pose (checked above)
     const int tangent = TangentSize(kind);
-    const bool relative = factor.vertices.size() == 2 && type->vertex_kinds[1] == kind &&
+    const bool relative = factor.vertices.size() == 2 && type->vertex_types[1] == type->vertex_types[0] &&
                           type->error_size == tangent && !type->is_absolute;
     const bool pose_prior = factor.vertices.size() == 1 && type->is_absolute && !type->position_only &&
                             type->error_size == tangent;

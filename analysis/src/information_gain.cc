@@ -17,8 +17,9 @@ namespace {
 
 // The factor shape the analysis models as an edge (BuildGraphStructure's "relative").
 bool IsRelativePoseType(const FactorType& type) {
-  return !type.is_absolute && type.vertex_kinds.size() == 2 && type.vertex_kinds[0] == type.vertex_kinds[1] &&
-         type.error_size == TangentSize(type.vertex_kinds[0]);
+  VertexKind kind;
+  return !type.is_absolute && type.vertex_types.size() == 2 && type.vertex_types[0] == type.vertex_types[1] &&
+         PoseKindOfTag(type.vertex_types[0], &kind) && type.error_size == TangentSize(kind);
 }
 
 }  // namespace
@@ -122,7 +123,7 @@ Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure, c
     const FactorType* type = graph.registry().Find(f.tag);
     const std::string where = set.name + ": " + f.tag + ": ";
     if (type == nullptr) return Status::InvalidArgument(where + "unknown tag");
-    if (f.vertices.size() != 2 || !IsRelativePoseType(*type) || type->vertex_kinds[0] != structure.kind) {
+    if (f.vertices.size() != 2 || !IsRelativePoseType(*type) || type->vertex_types[0] != VertexKindTag(structure.kind)) {
       return Status::InvalidArgument(where + "not a relative-pose factor between " +
                                      VertexKindName(structure.kind) + " vertices");
     }
@@ -199,10 +200,11 @@ Status ReadCandidateSetsFromStream(std::istream& in, const std::string& name, co
       const Vertex* vertex = graph.FindVertex(factor.vertices[i]);
       if (vertex == nullptr) {
         status = Status::NotFound("vertex " + std::to_string(factor.vertices[i]) + " is not in the graph");
-      } else if (vertex->kind != type->vertex_kinds[i]) {
-        status = Status::InvalidArgument("needs " + std::string(VertexKindName(type->vertex_kinds[i])) +
+      } else if (vertex->tag != type->vertex_types[i]) {
+        const VariableType* needed = graph.registry().FindVariable(type->vertex_types[i]);
+        status = Status::InvalidArgument("needs " + (needed != nullptr ? needed->name : type->vertex_types[i]) +
                                          " vertices, but vertex " + std::to_string(vertex->id) + " is " +
-                                         VertexKindName(vertex->kind));
+                                         graph.VariableTypeOf(*vertex).name);
       }
     }
     if (status.ok() && factor.vertices[0] == factor.vertices[1]) status = Status::InvalidArgument("self-loop");

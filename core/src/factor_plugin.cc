@@ -24,16 +24,15 @@ Status CheckInfo(const FactorPluginInfo* info) {
         std::to_string(kFactorPluginAbiVersion) + ": rebuild the plugin against this cairn");
   }
   const FactorPluginInfo expected = internal::MakeFactorPluginInfo(nullptr, nullptr);
-  if (info->factor_type_size != expected.factor_type_size ||
-      info->factor_size != expected.factor_size || info->status_size != expected.status_size ||
-      info->registry_size != expected.registry_size) {
+  const auto sizes = [](const FactorPluginInfo& i) {
+    return std::to_string(i.factor_type_size) + "/" + std::to_string(i.factor_size) + "/" +
+           std::to_string(i.status_size) + "/" + std::to_string(i.registry_size) + "/" +
+           std::to_string(i.variable_type_size) + "/" + std::to_string(i.vertex_size);
+  };
+  if (sizes(*info) != sizes(expected)) {
     return Status::FailedPrecondition(
         "plugin built against different cairn headers (sizeof FactorType/Factor/Status/"
-        "FactorRegistry " + std::to_string(info->factor_type_size) + "/" +
-        std::to_string(info->factor_size) + "/" + std::to_string(info->status_size) + "/" +
-        std::to_string(info->registry_size) + ", here " +
-        std::to_string(expected.factor_type_size) + "/" + std::to_string(expected.factor_size) +
-        "/" + std::to_string(expected.status_size) + "/" + std::to_string(expected.registry_size) +
+        "FactorRegistry/VariableType/Vertex " + sizes(*info) + ", here " + sizes(expected) +
         "): rebuild the plugin against this cairn");
   }
   if (info->name == nullptr || info->register_factors == nullptr) {
@@ -68,8 +67,11 @@ Status RegisterFromHandle(void* handle, FactorRegistry* registry, std::vector<st
     status = Status::Internal("threw an exception that is not a std::exception");
   }
   if (!status.ok()) return status.WithPrefix("plugin '" + name + "' failed to register its factors");
-  const std::vector<std::string> plugin_tags = scratch.Tags();
-  if (plugin_tags.empty()) return Status::InvalidArgument("plugin '" + name + "' registered no factor type");
+  std::vector<std::string> plugin_tags = scratch.VariableTags();
+  for (const std::string& tag : scratch.Tags()) plugin_tags.push_back(tag);
+  if (plugin_tags.empty()) {
+    return Status::InvalidArgument("plugin '" + name + "' registered no factor type and no variable type");
+  }
   CAIRN_RETURN_IF_ERROR(registry->MergeFrom(&scratch));
   std::string joined;
   for (const std::string& tag : plugin_tags) joined += (joined.empty() ? "" : " ") + tag;

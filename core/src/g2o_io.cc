@@ -1,9 +1,9 @@
 // g2o text format: one item per line, "TAG fields...", '#' comments, blank lines.
-//   VERTEX_SE2 id x y theta
-//   VERTEX_SE3:QUAT id x y z qx qy qz qw
+//   any registered variable tag: "TAG id values..." (VERTEX_SE2, VERTEX_XY, a plugin's), see
+//     VariableType
 //   FIX id [id ...]
 //   PARAMS_SE3OFFSET id x y z qx qy qz qw   (g2o's sensor offset; see ParseSE3Offset)
-//   any registered factor tag (EDGE_SE2, EDGE_SE3:QUAT, a plugin's), see FactorType.
+//   any registered factor tag (EDGE_SE2, EDGE_SE2_XY, a plugin's), see FactorType.
 #include <algorithm>
 #include <cmath>
 #include <ostream>
@@ -18,22 +18,18 @@
 namespace cairn::internal {
 namespace {
 
-constexpr char kVertexSE2Tag[] = "VERTEX_SE2";
-constexpr char kVertexSE3Tag[] = "VERTEX_SE3:QUAT";
 constexpr char kFixTag[] = "FIX";
 constexpr char kSE3OffsetTag[] = "PARAMS_SE3OFFSET";
-// g2o's edges whose lines carry an SE3 offset parameter id after the vertex id. cairn writes
-// them with offset id 0, so a file holding one starts with the identity offset 0 for g2o.
-constexpr const char* kTagsWithSE3Offset[] = {"EDGE_SE3_PRIOR", "EDGE_SE3_XYZ_PRIOR"};
+// Written first when a factor type carries_se3_offset: cairn writes them with offset id 0.
 constexpr char kIdentitySE3OffsetLine[] = "PARAMS_SE3OFFSET 0 0 0 0 0 0 0 1";
 
 // g2o's "PARAMS_SE3OFFSET id x y z qx qy qz qw" (g2o/types/slam3d/parameter_se3_offset.cpp):
-// the sensor pose in the vertex frame that g2o's SE3 prior edges refer to by id. cairn has no
-// sensor offsets: its SE3 priors read only offset id 0 and take it as the identity (what g2o
-// writes for a plain prior). So offset 0 must be the identity (translation and quaternion
-// vector part within 1e-9, quaternion normalized as g2o does); other ids are checked for
-// syntax and dropped, nothing cairn reads refers to them.
-Status ParseSE3Offset(const std::vector<std::string_view>& fields) {
+// the sensor pose in the vertex frame that g2o's SE3 edges (priors, point observations) refer to
+// by id. cairn has no sensor offsets: its factor types that carry_se3_offset read only offset
+// id 0 and take it as the identity (what g2o writes for a plain prior). So offset 0 must be the
+// identity (translation and quaternion vector part within 1e-9, quaternion normalized as g2o
+// does); other ids are checked for syntax and dropped, nothing cairn reads refers to them.
+Status ParseSE3Offset(const std::vector<std::string_view>& fields, const FactorRegistry& registry) {
   if (fields.size() != 8) {
     return Status::InvalidArgument("expected 8 fields after the tag (id x y z qx qy qz qw), got " +
                                    std::to_string(fields.size()));
@@ -49,40 +45,35 @@ Status ParseSE3Offset(const std::vector<std::string_view>& fields) {
                         std::abs(offset[3]) <= 1e-9 * norm && std::abs(offset[4]) <= 1e-9 * norm &&
                         std::abs(offset[5]) <= 1e-9 * norm;
   if (!identity) {
-    return Status::InvalidArgument(
-        "offset 0 is not the identity: cairn's SE3 priors (EDGE_SE3_PRIOR, EDGE_SE3_XYZ_PRIOR) "
-        "have no sensor offset and read offset id 0 as the identity");
+    std::string tags;
+    for (const std::string& tag : registry.Tags()) {
+      if (registry.Find(tag)->carries_se3_offset) tags += (tags.empty() ? "" : ", ") + tag;
+    }
+    return Status::InvalidArgument("offset 0 is not the identity: cairn's factors with an SE3 offset id (" +
+                                   (tags.empty() ? std::string("none registered") : tags) +
+                                   ") have no sensor offset and read offset id 0 as the identity");
   }
   return Status::Ok();
 }
 
 bool NeedsIdentitySE3Offset(const PoseGraph& graph) {
   for (const Factor& factor : graph.factors()) {
-    for (const char* tag : kTagsWithSE3Offset) {
-      if (factor.tag == tag) return true;
-    }
+    if (graph.registry().Find(factor.tag)->carries_se3_offset) return true;
   }
   return false;
 }
 
-const char* VertexTag(VertexKind kind) {
-  return kind == VertexKind::kSE2 ? kVertexSE2Tag : kVertexSE3Tag;
-}
-
-// The current estimate equals what the vertex's source line says (after normalization).
-bool SourceLineIsCurrent(const Vertex& vertex, const FactorRegistry& registry) {
+// The current estimate equals what the vertex's source line says (after the normalization
+// reading applies, NormalizeEstimate).
+bool SourceLineIsCurrent(const Vertex& vertex, const VariableType& type) {
   if (vertex.source_text.empty()) return false;
   const std::vector<std::string_view> fields = SplitFields(vertex.source_text);
-  if (fields.empty() || fields[0] != VertexTag(vertex.kind)) return false;
+  if (fields.empty() || fields[0] != type.tag) return false;
   Vertex parsed;
-  if (!ParseG2oVertex(fields[0], {fields.begin() + 1, fields.end()}, &parsed).ok()) return false;
-  // The same normalization as reading (PoseGraph::AddVertex).
-  PoseGraph scratch(&registry);
-  if (!scratch.AddVertex(parsed).ok()) return false;
-  const Vertex& normalized = scratch.vertices().front();
-  const int size = AmbientSize(vertex.kind);
-  return normalized.id == vertex.id &&
-         std::equal(normalized.estimate.begin(), normalized.estimate.begin() + size,
+  if (!ParseG2oVertex(type, {fields.begin() + 1, fields.end()}, &parsed).ok()) return false;
+  if (!NormalizeEstimate(type, parsed.estimate.data()).ok()) return false;
+  return parsed.id == vertex.id &&
+         std::equal(parsed.estimate.begin(), parsed.estimate.begin() + type.ambient_size,
                     vertex.estimate.begin());
 }
 
@@ -99,10 +90,10 @@ Status ParseG2o(std::istream& in, const FactorRegistry& registry, const ReadOpti
     if (fields.empty() || fields[0].front() == '#') continue;
     const std::string_view tag = fields[0];
     const std::vector<std::string_view> rest(fields.begin() + 1, fields.end());
-    if (IsG2oVertexTag(tag)) {
+    if (const VariableType* variable = registry.FindVariable(tag)) {
       ParsedGraph::VertexLine item{Vertex(), line, std::string(tag)};
       CAIRN_RETURN_IF_ERROR(
-          ParseG2oVertex(tag, rest, &item.vertex).WithPrefix(Location(parsed->name, line, tag)));
+          ParseG2oVertex(*variable, rest, &item.vertex).WithPrefix(Location(parsed->name, line, tag)));
       item.vertex.source_text = text;
       parsed->vertices.push_back(std::move(item));
     } else if (tag == kFixTag) {
@@ -116,7 +107,7 @@ Status ParseG2o(std::istream& in, const FactorRegistry& registry, const ReadOpti
         parsed->fixed.push_back(item);
       }
     } else if (tag == kSE3OffsetTag) {
-      CAIRN_RETURN_IF_ERROR(ParseSE3Offset(rest).WithPrefix(Location(parsed->name, line, tag)));
+      CAIRN_RETURN_IF_ERROR(ParseSE3Offset(rest, registry).WithPrefix(Location(parsed->name, line, tag)));
     } else if (const FactorType* type = registry.Find(tag)) {
       ParsedGraph::FactorLine item{Factor(), line, std::string(tag)};
       CAIRN_RETURN_IF_ERROR(ParseRegisteredFactor(*type, rest, &item.factor)
@@ -136,36 +127,34 @@ Status ParseG2o(std::istream& in, const FactorRegistry& registry, const ReadOpti
 
 namespace cairn {
 
-bool IsG2oVertexTag(std::string_view tag) { return tag == internal::kVertexSE2Tag || tag == internal::kVertexSE3Tag; }
-
-Status ParseG2oVertex(std::string_view tag, const std::vector<std::string_view>& fields,
+Status ParseG2oVertex(const VariableType& type, const std::vector<std::string_view>& fields,
                       Vertex* vertex) {
-  vertex->kind = tag == internal::kVertexSE2Tag ? VertexKind::kSE2 : VertexKind::kSE3;
-  const size_t size = AmbientSize(vertex->kind);
-  if (fields.size() != size + 1) {
-    return Status::InvalidArgument("expected " + std::to_string(size + 1) +
-                                   " fields after the tag (id and " + std::to_string(size) +
-                                   " values), got " + std::to_string(fields.size()));
+  const size_t size = type.ambient_size;
+  if (type.parse ? fields.empty() : fields.size() != size + 1) {
+    return Status::InvalidArgument("expected " + (type.parse ? std::string("an id and values")
+                                                              : std::to_string(size + 1) + " fields") +
+                                   " after the tag (id and " + std::to_string(size) + " values), got " +
+                                   std::to_string(fields.size()));
   }
+  vertex->tag = type.tag;
   CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &vertex->id));
-  for (size_t i = 0; i < size; ++i) {
-    CAIRN_RETURN_IF_ERROR(ParseFiniteDouble(fields[i + 1], &vertex->estimate[i]));
-  }
-  return Status::Ok();
+  const std::vector<std::string_view> values(fields.begin() + 1, fields.end());
+  return type.parse ? type.parse(values, vertex->estimate.data())
+                    : ParseVariableFields(type, values, vertex->estimate.data());
 }
-
 
 void WriteG2oToStream(const PoseGraph& graph, std::ostream& out) {
   // g2o resolves an edge's parameter when it reads the edge: the offset comes first.
   if (internal::NeedsIdentitySE3Offset(graph)) out << internal::kIdentitySE3OffsetLine << '\n';
   for (const Vertex& vertex : graph.vertices()) {
-    if (internal::SourceLineIsCurrent(vertex, graph.registry())) {
+    const VariableType& type = graph.VariableTypeOf(vertex);
+    if (internal::SourceLineIsCurrent(vertex, type)) {
       out << vertex.source_text << '\n';
       continue;
     }
-    out << internal::VertexTag(vertex.kind) << ' ' << vertex.id;
-    for (int i = 0; i < AmbientSize(vertex.kind); ++i) out << ' ' << FormatDouble(vertex.estimate[i]);
-    out << '\n';
+    out << type.tag << ' ' << vertex.id << ' '
+        << (type.write ? type.write(vertex.estimate.data()) : WriteVariableFields(type, vertex.estimate.data()))
+        << '\n';
   }
   for (const Vertex& vertex : graph.vertices()) {
     if (vertex.fixed) out << internal::kFixTag << ' ' << vertex.id << '\n';

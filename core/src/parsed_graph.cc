@@ -23,10 +23,10 @@ Status ParseRegisteredFactor(const FactorType& type, const std::vector<std::stri
     CAIRN_RETURN_IF_ERROR(type.parse(fields, factor));
     factor->tag = type.tag;
     // A custom parser's output is checked for shape before anything indexes by it.
-    if (factor->vertices.size() != type.vertex_kinds.size()) {
+    if (factor->vertices.size() != type.vertex_types.size()) {
       return Status::InvalidArgument("parsed " + std::to_string(factor->vertices.size()) +
                                      " vertex ids, the type connects " +
-                                     std::to_string(type.vertex_kinds.size()));
+                                     std::to_string(type.vertex_types.size()));
     }
     if (factor->information.rows() != type.error_size || factor->information.cols() != type.error_size) {
       return Status::InvalidArgument("parsed information is not " + std::to_string(type.error_size) +
@@ -68,7 +68,8 @@ Status AssembleGraph(ParsedGraph parsed, const ReadOptions& options, PoseGraph* 
   }
   const bool vertices_from_factors = parsed.vertices.empty();
   if (vertices_from_factors) {
-    // Edges-only file: one vertex per id, of the kind its first factor declares, at identity.
+    // Edges-only file: one vertex per id, of the variable type its first factor declares, at
+    // that type's identity.
     for (const ParsedGraph::FactorLine& item : parsed.factors) {
       const FactorType* type = graph->registry().Find(item.factor.tag);
       for (size_t i = 0; i < item.factor.vertices.size(); ++i) {
@@ -76,8 +77,10 @@ Status AssembleGraph(ParsedGraph parsed, const ReadOptions& options, PoseGraph* 
         if (assembled.FindVertex(id) != nullptr) continue;
         Vertex vertex;
         vertex.id = id;
-        vertex.kind = type->vertex_kinds[i];
-        if (vertex.kind == VertexKind::kSE3) vertex.estimate[6] = 1.0;
+        vertex.tag = type->vertex_types[i];
+        if (const VariableType* variable = graph->registry().FindVariable(vertex.tag)) {
+          std::copy(variable->identity.begin(), variable->identity.end(), vertex.estimate.begin());
+        }
         CAIRN_RETURN_IF_ERROR(assembled.AddVertex(std::move(vertex))
                                   .WithPrefix(Location(parsed.name, item.line, item.tag)));
       }

@@ -1,13 +1,11 @@
 #include "cairn/core/pose_graph.h"
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
+#include <cctype>
 #include <numeric>
 #include <string>
 #include <utility>
 
-#include <Eigen/Core>
 #include <glog/logging.h>
 
 #include "cairn/core/information.h"
@@ -15,25 +13,17 @@
 namespace cairn {
 namespace {
 
-// Checks finiteness and renormalizes SE3 quaternions in place.
-Status NormalizeEstimate(VertexKind kind, double* estimate) {
-  const int size = AmbientSize(kind);
-  for (int i = 0; i < size; ++i) {
-    if (!std::isfinite(estimate[i])) return Status::InvalidArgument("vertex estimate is not finite");
-  }
-  if (kind == VertexKind::kSE3) {
-    // stableNorm: no overflow for huge components (a plain sum of squares gives inf).
-    const double norm = Eigen::Map<const Eigen::Vector4d>(estimate + 3).stableNorm();
-    if (!(norm > 1e-12) || !std::isfinite(norm)) {
-      return Status::InvalidArgument("vertex quaternion is zero or not normalizable");
-    }
-    // Unit to rounding already (e.g. written by cairn): leave the bits alone, so writing and
-    // reading back, or optimizing with the vertex held constant, changes nothing.
-    if (std::abs(norm - 1.0) > 4 * std::numeric_limits<double>::epsilon()) {
-      for (int i = 3; i < 7; ++i) estimate[i] /= norm;
-    }
-  }
-  return Status::Ok();
+// "an SE2", "an XY", "a beacon": an initialism by its first letter's sound, a word by its
+// first letter.
+std::string WithArticle(const std::string& name) {
+  if (name.empty()) return "a";
+  const bool initialism = name.size() > 1 && std::isupper(static_cast<unsigned char>(name[0])) &&
+                          (std::isupper(static_cast<unsigned char>(name[1])) ||
+                           std::isdigit(static_cast<unsigned char>(name[1])));
+  const char first = name[0];
+  const bool vowel_sound = initialism ? std::string("AEFHILMNORSX").find(first) != std::string::npos
+                                      : std::string("aeiouAEIOU").find(first) != std::string::npos;
+  return (vowel_sound ? "an " : "a ") + name;
 }
 
 int FindRoot(std::vector<int>* parent, int i) {
@@ -50,20 +40,34 @@ PoseGraph::PoseGraph(const FactorRegistry* registry) : registry_(registry) {
   CHECK(registry != nullptr) << "PoseGraph needs a FactorRegistry";
 }
 
-Status PoseGraph::AddVertex(VertexId id, VertexKind kind, const double* estimate, bool fixed) {
+Status PoseGraph::AddVertex(VertexId id, std::string_view tag, const double* estimate, bool fixed) {
+  const VariableType* type = registry_->FindVariable(tag);
+  if (type == nullptr) {
+    return Status::InvalidArgument("vertex " + std::to_string(id) + ": unknown variable tag '" +
+                                   std::string(tag) + "'");
+  }
   Vertex vertex;
   vertex.id = id;
-  vertex.kind = kind;
-  std::copy(estimate, estimate + AmbientSize(kind), vertex.estimate.begin());
+  vertex.tag = std::string(tag);
+  std::copy(estimate, estimate + type->ambient_size, vertex.estimate.begin());
   vertex.fixed = fixed;
   return AddVertex(std::move(vertex));
+}
+
+Status PoseGraph::AddVertex(VertexId id, VertexKind kind, const double* estimate, bool fixed) {
+  return AddVertex(id, VertexKindTag(kind), estimate, fixed);
 }
 
 Status PoseGraph::AddVertex(Vertex vertex) {
   if (index_of_id_.count(vertex.id) != 0) {
     return Status::InvalidArgument("duplicate vertex id " + std::to_string(vertex.id));
   }
-  CAIRN_RETURN_IF_ERROR(NormalizeEstimate(vertex.kind, vertex.estimate.data())
+  const VariableType* type = registry_->FindVariable(vertex.tag);
+  if (type == nullptr) {
+    return Status::InvalidArgument("vertex " + std::to_string(vertex.id) + ": unknown variable tag '" +
+                                   vertex.tag + "'");
+  }
+  CAIRN_RETURN_IF_ERROR(NormalizeEstimate(*type, vertex.estimate.data())
                             .WithPrefix("vertex " + std::to_string(vertex.id)));
   index_of_id_.emplace(vertex.id, static_cast<int>(vertices_.size()));
   vertices_.push_back(std::move(vertex));
@@ -73,7 +77,7 @@ Status PoseGraph::AddVertex(Vertex vertex) {
 Status PoseGraph::AddFactor(Factor factor) {
   const FactorType* type = registry_->Find(factor.tag);
   if (type == nullptr) return Status::InvalidArgument("unknown factor tag '" + factor.tag + "'");
-  const size_t arity = type->vertex_kinds.size();
+  const size_t arity = type->vertex_types.size();
   if (factor.vertices.size() != arity) {
     return Status::InvalidArgument(factor.tag + " connects " + std::to_string(arity) +
                                    " vertices, got " + std::to_string(factor.vertices.size()));
@@ -84,11 +88,12 @@ Status PoseGraph::AddFactor(Factor factor) {
       return Status::InvalidArgument(factor.tag + " refers to missing vertex " +
                                      std::to_string(factor.vertices[i]));
     }
-    if (vertex->kind != type->vertex_kinds[i]) {
-      return Status::InvalidArgument(factor.tag + " needs an " +
-                                     VertexKindName(type->vertex_kinds[i]) + " vertex, but vertex " +
-                                     std::to_string(vertex->id) + " is " +
-                                     VertexKindName(vertex->kind));
+    if (vertex->tag != type->vertex_types[i]) {
+      const VariableType* needed = registry_->FindVariable(type->vertex_types[i]);
+      return Status::InvalidArgument(factor.tag + " needs " +
+                                     WithArticle(needed != nullptr ? needed->name : type->vertex_types[i]) +
+                                     " vertex, but vertex " + std::to_string(vertex->id) + " is " +
+                                     VariableTypeOf(*vertex).name);
     }
     for (size_t j = 0; j < i; ++j) {
       if (factor.vertices[j] == factor.vertices[i]) {
@@ -137,10 +142,10 @@ Status PoseGraph::SetEstimate(VertexId id, const double* estimate) {
   const int index = VertexIndex(id);
   if (index < 0) return Status::NotFound("no vertex " + std::to_string(id));
   Vertex& vertex = vertices_[index];
+  const VariableType& type = VariableTypeOf(vertex);
   std::array<double, kMaxVertexAmbientSize> values{};
-  std::copy(estimate, estimate + AmbientSize(vertex.kind), values.begin());
-  CAIRN_RETURN_IF_ERROR(NormalizeEstimate(vertex.kind, values.data())
-                            .WithPrefix("vertex " + std::to_string(id)));
+  std::copy(estimate, estimate + type.ambient_size, values.begin());
+  CAIRN_RETURN_IF_ERROR(NormalizeEstimate(type, values.data()).WithPrefix("vertex " + std::to_string(id)));
   vertex.estimate = values;
   return Status::Ok();
 }
@@ -148,6 +153,12 @@ Status PoseGraph::SetEstimate(VertexId id, const double* estimate) {
 const Vertex* PoseGraph::FindVertex(VertexId id) const {
   const int index = VertexIndex(id);
   return index < 0 ? nullptr : &vertices_[index];
+}
+
+const VariableType& PoseGraph::VariableTypeOf(const Vertex& vertex) const {
+  const VariableType* type = registry_->FindVariable(vertex.tag);
+  CHECK(type != nullptr) << "vertex " << vertex.id << " has the unregistered variable tag '" << vertex.tag << "'";
+  return *type;
 }
 
 int PoseGraph::VertexIndex(VertexId id) const {
@@ -182,6 +193,12 @@ std::vector<std::vector<int>> PoseGraph::ConnectedComponents() const {
     components[component_of_root[root]].push_back(index);
   }
   return components;
+}
+
+Status CheckPoseVertices(const PoseGraph& graph, std::string_view who) {
+  VertexKind kind;
+  for (const Vertex& vertex : graph.vertices()) CAIRN_RETURN_IF_ERROR(PoseKindOf(vertex, who, &kind));
+  return Status::Ok();
 }
 
 Status SetLoopClosureRobustKernels(const RobustKernel& kernel, PoseGraph* graph, int* count) {

@@ -6,9 +6,12 @@
 //         [x y z roll pitch yaw]
 // Lines starting with '#' (e.g. HOG-Man's #LOOP / #SEQUENTIAL markers) are comments.
 //
-// EDGE2 becomes EDGE_SE2 with its information reordered to [x y theta]. EDGE3 becomes
-// EDGE_SE3:QUAT. TORO's 3D information is on [t, rpy], cairn's on [t, q.vec()] of the error
-// Z^-1 * X. The mapping is  Omega' = J^-T Omega J^-1, J = blockdiag(J_t, J_r):
+// VERTEX2 / VERTEX3 become the pose variable types VERTEX_SE2 / VERTEX_SE3:QUAT (VertexKind),
+// EDGE2 / EDGE3 the registry's relative-pose factor type of that variable type
+// (FactorRegistry::FindRelativePoseFactor: g2o's EDGE_SE2 / EDGE_SE3:QUAT when the built-ins are
+// registered), whose measurement and information layouts are g2o's. EDGE2's information is
+// reordered to [x y theta]. TORO's 3D information is on [t, rpy], g2o's on [t, q.vec()] of the
+// error Z^-1 * X. The mapping is  Omega' = J^-T Omega J^-1, J = blockdiag(J_t, J_r):
 //  - J_r = d q.vec(Z^-1 * R(rpy)) / d rpy at rpy = rpy(Z): TORO's rotation error read as a
 //    difference of roll-pitch-yaw parameters at the measurement. (If a file means the local
 //    error rpy(Z^-1 X) instead, as HOG-Man's code computes it, J_r is I/2; the two agree for small
@@ -65,14 +68,14 @@ Status CheckFieldCount(const std::vector<std::string_view>& fields, size_t expec
 
 Status ParseVertex2(const std::vector<std::string_view>& fields, Vertex* vertex) {
   CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, 4));
-  vertex->kind = VertexKind::kSE2;
+  vertex->tag = VertexKindTag(VertexKind::kSE2);
   CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &vertex->id));
   return ParseNumbers(fields, 1, 3, vertex->estimate.data());
 }
 
 Status ParseVertex3(const std::vector<std::string_view>& fields, Vertex* vertex) {
   CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, 7));
-  vertex->kind = VertexKind::kSE3;
+  vertex->tag = VertexKindTag(VertexKind::kSE3);
   CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &vertex->id));
   double values[6];
   CAIRN_RETURN_IF_ERROR(ParseNumbers(fields, 1, 6, values));
@@ -84,7 +87,6 @@ Status ParseVertex3(const std::vector<std::string_view>& fields, Vertex* vertex)
 
 Status ParseEdge2(const std::vector<std::string_view>& fields, Factor* factor) {
   CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, 11));
-  factor->tag = "EDGE_SE2";
   factor->vertices.resize(2);
   CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &factor->vertices[0]));
   CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[1], &factor->vertices[1]));
@@ -101,7 +103,6 @@ Status ParseEdge2(const std::vector<std::string_view>& fields, Factor* factor) {
 
 Status ParseEdge3(const std::vector<std::string_view>& fields, Factor* factor) {
   CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, 29));
-  factor->tag = "EDGE_SE3:QUAT";
   factor->vertices.resize(2);
   CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &factor->vertices[0]));
   CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[1], &factor->vertices[1]));
@@ -126,6 +127,30 @@ Status ParseEdge3(const std::vector<std::string_view>& fields, Factor* factor) {
   return Status::Ok();
 }
 
+// The registry's types for TORO's pose kind: the pose variable type, and the relative-pose
+// factor type on it with g2o's layout (measurement = the ambient pose, error = its tangent).
+Status FindToroTypes(const FactorRegistry& registry, VertexKind kind, bool need_factor,
+                     const FactorType** factor_type) {
+  const char* variable_tag = VertexKindTag(kind);
+  if (registry.FindVariable(variable_tag) == nullptr) {
+    return Status::FailedPrecondition(std::string("needs variable type ") + variable_tag +
+                                      ", which is not registered");
+  }
+  if (!need_factor) return Status::Ok();
+  *factor_type = registry.FindRelativePoseFactor(variable_tag);
+  if (*factor_type == nullptr) {
+    return Status::FailedPrecondition(std::string("needs the relative-pose factor type of ") + variable_tag +
+                                      " (FactorType::relative_pose), and none is registered");
+  }
+  if ((*factor_type)->measurement_size != AmbientSize(kind) || (*factor_type)->error_size != TangentSize(kind)) {
+    return Status::FailedPrecondition("the relative-pose factor type " + (*factor_type)->tag + " of " +
+                                      variable_tag + " does not have g2o's layout (" +
+                                      std::to_string(AmbientSize(kind)) + " measurement values, error size " +
+                                      std::to_string(TangentSize(kind)) + ")");
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status ParseToro(std::istream& in, const FactorRegistry& registry, const ReadOptions& options,
@@ -140,20 +165,22 @@ Status ParseToro(std::istream& in, const FactorRegistry& registry, const ReadOpt
     const std::vector<std::string_view> rest(fields.begin() + 1, fields.end());
     const std::string location = Location(parsed->name, line, tag);
     if (tag == "VERTEX2" || tag == "VERTEX3") {
+      const VertexKind kind = tag == "VERTEX2" ? VertexKind::kSE2 : VertexKind::kSE3;
+      CAIRN_RETURN_IF_ERROR(FindToroTypes(registry, kind, /*need_factor=*/false, nullptr).WithPrefix(location));
       ParsedGraph::VertexLine item{Vertex(), line, std::string(tag)};
-      CAIRN_RETURN_IF_ERROR((tag == "VERTEX2" ? ParseVertex2(rest, &item.vertex)
-                                              : ParseVertex3(rest, &item.vertex))
+      CAIRN_RETURN_IF_ERROR((kind == VertexKind::kSE2 ? ParseVertex2(rest, &item.vertex)
+                                                      : ParseVertex3(rest, &item.vertex))
                                 .WithPrefix(location));
       parsed->vertices.push_back(std::move(item));
     } else if (tag == "EDGE2" || tag == "EDGE3") {
+      const VertexKind kind = tag == "EDGE2" ? VertexKind::kSE2 : VertexKind::kSE3;
+      const FactorType* type = nullptr;
+      CAIRN_RETURN_IF_ERROR(FindToroTypes(registry, kind, /*need_factor=*/true, &type).WithPrefix(location));
       ParsedGraph::FactorLine item{Factor(), line, std::string(tag)};
       CAIRN_RETURN_IF_ERROR(
-          (tag == "EDGE2" ? ParseEdge2(rest, &item.factor) : ParseEdge3(rest, &item.factor))
+          (kind == VertexKind::kSE2 ? ParseEdge2(rest, &item.factor) : ParseEdge3(rest, &item.factor))
               .WithPrefix(location));
-      if (registry.Find(item.factor.tag) == nullptr) {
-        return Status::FailedPrecondition(location + ": needs factor type " + item.factor.tag +
-                                          ", which is not registered");
-      }
+      item.factor.tag = type->tag;
       parsed->factors.push_back(std::move(item));
     } else {
       CAIRN_RETURN_IF_ERROR(HandleUnknownTag(parsed->name, line, tag, options, report));

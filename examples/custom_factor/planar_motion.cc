@@ -17,7 +17,7 @@ cairn::FactorType PlanarMotionFactorType() {
   cairn::FactorType type;
   type.name = "planar_motion_se3";
   type.tag = kPlanarMotionTag;
-  type.vertex_kinds = {cairn::VertexKind::kSE3, cairn::VertexKind::kSE3};
+  type.vertex_types = {cairn::kVertexSE3Tag, cairn::kVertexSE3Tag};
   type.measurement_size = 0;
   type.error_size = 3;
   type.make_cost = [](const cairn::Factor& factor) {

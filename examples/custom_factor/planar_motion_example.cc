@@ -35,7 +35,7 @@ void OffFloor(const cairn::PoseGraph& graph, double* height, double* tilt) {
   *height = 0.0;
   *tilt = 0.0;
   for (const cairn::Vertex& vertex : graph.vertices()) {
-    if (vertex.kind != cairn::VertexKind::kSE3) continue;
+    if (!cairn::IsPoseOfKind(vertex, cairn::VertexKind::kSE3)) continue;
     const Eigen::Quaterniond q(vertex.estimate[6], vertex.estimate[3], vertex.estimate[4],
                                vertex.estimate[5]);
     const double up_z = std::clamp((q * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0);

@@ -18,6 +18,7 @@
 #include "cairn/core/atomic_file.h"
 #include "cairn/solvers/chordal_initialization.h"
 #include "cairn/solvers/covariance.h"
+#include "cairn/toolkit/covariance_io.h"
 #include "cairn/core/factor_plugin.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/toolkit/graph_plot.h"

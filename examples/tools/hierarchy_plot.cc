@@ -19,9 +19,11 @@ constexpr const char* kLevelColors[] = {"#d62728", "#2ca02c", "#9467bd", "#ff7f0
 Status MakeHierarchyPlotLayers(const PoseGraph& graph, const HierarchyOptions& options,
                                std::vector<PlotLayer>* layers) {
   if (graph.vertices().empty()) return Status::InvalidArgument("the graph has no vertices");
-  const VertexKind kind = graph.vertices().front().kind;
+  CAIRN_RETURN_IF_ERROR(CheckPoseVertices(graph, "the hierarchy"));
+  VertexKind kind = VertexKind::kSE2;
+  (void)PoseKindOfTag(graph.vertices().front().tag, &kind);
   for (const Vertex& vertex : graph.vertices()) {
-    if (vertex.kind != kind) return Status::InvalidArgument("the hierarchy needs vertices of one kind");
+    if (!IsPoseOfKind(vertex, kind)) return Status::InvalidArgument("the hierarchy needs vertices of one kind");
   }
   std::unique_ptr<PoseHierarchy> hierarchy;
   CAIRN_RETURN_IF_ERROR(PoseHierarchy::Create(options, kind, &graph.registry(), &hierarchy));

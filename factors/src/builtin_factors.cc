@@ -3,16 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <string>
-#include <string_view>
 #include <vector>
 
 #include <Eigen/Cholesky>
 
 #include "cairn/core/pose.h"
-#include "cairn/core/text_fields.h"
 #include "cairn/factors/loop_cycle.h"
+#include "cairn/factors/point_observation_se2.h"
+#include "cairn/factors/point_observation_se3.h"
+#include "cairn/factors/point_variables.h"
 #include "cairn/factors/pose_prior.h"
+#include "cairn/factors/pose_variables.h"
 #include "cairn/factors/position_prior.h"
 #include "cairn/factors/relative_pose_se2.h"
 #include "cairn/factors/relative_pose_se3.h"
@@ -24,9 +25,10 @@ FactorType RelativePoseSE2Type() {
   FactorType type;
   type.name = "relative_pose_se2";
   type.tag = kRelativePoseSE2Tag;
-  type.vertex_kinds = {VertexKind::kSE2, VertexKind::kSE2};
+  type.vertex_types = {kVertexSE2Tag, kVertexSE2Tag};
   type.measurement_size = 3;
   type.error_size = 3;
+  type.relative_pose = true;
   type.make_cost = [](const Factor& factor) {
     return MakeRelativePoseSE2Cost(SE2::FromArray(factor.measurement.data()),
                                    factor.information);
@@ -57,9 +59,10 @@ FactorType RelativePoseSE3Type() {
   FactorType type;
   type.name = "relative_pose_se3";
   type.tag = kRelativePoseSE3Tag;
-  type.vertex_kinds = {VertexKind::kSE3, VertexKind::kSE3};
+  type.vertex_types = {kVertexSE3Tag, kVertexSE3Tag};
   type.measurement_size = 7;
   type.error_size = 6;
+  type.relative_pose = true;
   type.normalize_measurement = NormalizeQuaternionMeasurement;
   type.make_cost = [](const Factor& factor) {
     return MakeRelativePoseSE3Cost(SE3::FromArray(factor.measurement.data()),
@@ -80,44 +83,11 @@ FactorType UnaryShape(const char* name, const char* tag, VertexKind kind, int me
   FactorType type;
   type.name = name;
   type.tag = tag;
-  type.vertex_kinds = {kind};
+  type.vertex_types = {VertexKindTag(kind)};
   type.measurement_size = measurement_size;
   type.error_size = error_size;
   type.is_absolute = true;
   return type;
-}
-
-// g2o's SE3 prior lines carry an offset parameter id after the vertex id:
-// "id offset_id measurement... information...". cairn has no sensor offsets: the id must be 0
-// (the identity offset, see g2o_io.cc); the rest is the default layout. Written with 0.
-void UseSE3OffsetLayout(FactorType* type) {
-  const FactorType shape = *type;  // no functions yet: sizes and tag only
-  type->parse = [shape](const std::vector<std::string_view>& fields, Factor* factor) -> Status {
-    const int information_size = shape.error_size * (shape.error_size + 1) / 2;
-    const size_t expected = 2 + shape.measurement_size + information_size;
-    if (fields.size() != expected) {
-      return Status::InvalidArgument(
-          "expected " + std::to_string(expected) + " fields after the tag (1 id, 1 offset id, " +
-          std::to_string(shape.measurement_size) + " measurement values, " +
-          std::to_string(information_size) + " information entries), got " +
-          std::to_string(fields.size()));
-    }
-    VertexId offset_id = 0;
-    CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[1], &offset_id).WithPrefix("offset id"));
-    if (offset_id != 0) {
-      return Status::InvalidArgument("offset id " + std::to_string(offset_id) +
-                                     " is not supported: cairn has no sensor offsets and reads "
-                                     "only offset 0, the identity");
-    }
-    std::vector<std::string_view> rest(fields);
-    rest.erase(rest.begin() + 1);
-    return ParseFactorFields(shape, rest, factor);
-  };
-  type->write = [shape](const Factor& factor) {
-    const std::string fields = WriteFactorFields(shape, factor);
-    const size_t after_id = fields.find(' ');
-    return fields.substr(0, after_id) + " 0" + fields.substr(after_id);
-  };
 }
 
 // The built-in priors measure the leading entries of the ambient pose: all of it (pose priors)
@@ -137,7 +107,7 @@ FactorType PosePriorSE2Type() {
 
 FactorType PosePriorSE3Type() {
   FactorType type = UnaryShape("pose_prior_se3", kPosePriorSE3Tag, VertexKind::kSE3, 7, 6);
-  UseSE3OffsetLayout(&type);
+  type.carries_se3_offset = true;  // "id offset_id measurement... information..."
   type.normalize_measurement = NormalizeQuaternionMeasurement;
   type.make_cost = [](const Factor& factor) {
     return MakePosePriorSE3Cost(SE3::FromArray(factor.measurement.data()), factor.information);
@@ -160,7 +130,7 @@ FactorType PositionPriorSE2Type() {
 FactorType PositionPriorSE3Type() {
   FactorType type = UnaryShape("position_prior_se3", kPositionPriorSE3Tag, VertexKind::kSE3, 3, 3);
   type.position_only = true;
-  UseSE3OffsetLayout(&type);
+  type.carries_se3_offset = true;
   type.make_cost = [](const Factor& factor) {
     return MakePositionPriorSE3Cost(
         Eigen::Vector3d(factor.measurement[0], factor.measurement[1], factor.measurement[2]),
@@ -173,12 +143,18 @@ FactorType PositionPriorSE3Type() {
 }  // namespace
 
 Status RegisterBuiltinFactors(FactorRegistry* registry) {
+  CAIRN_RETURN_IF_ERROR(registry->Register(PoseSE2VariableType()));
+  CAIRN_RETURN_IF_ERROR(registry->Register(PoseSE3VariableType()));
+  CAIRN_RETURN_IF_ERROR(registry->Register(PointXYVariableType()));
+  CAIRN_RETURN_IF_ERROR(registry->Register(PointXYZVariableType()));
   CAIRN_RETURN_IF_ERROR(registry->Register(RelativePoseSE2Type()));
   CAIRN_RETURN_IF_ERROR(registry->Register(RelativePoseSE3Type()));
   CAIRN_RETURN_IF_ERROR(registry->Register(PosePriorSE2Type()));
   CAIRN_RETURN_IF_ERROR(registry->Register(PosePriorSE3Type()));
   CAIRN_RETURN_IF_ERROR(registry->Register(PositionPriorSE2Type()));
   CAIRN_RETURN_IF_ERROR(registry->Register(PositionPriorSE3Type()));
+  CAIRN_RETURN_IF_ERROR(registry->Register(PointObservationSE2Type()));
+  CAIRN_RETURN_IF_ERROR(registry->Register(PointObservationSE3Type()));
   CAIRN_RETURN_IF_ERROR(RegisterLoopCycleFactors(registry));
   return Status::Ok();
 }

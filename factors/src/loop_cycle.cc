@@ -128,7 +128,7 @@ FactorType LoopCycleType(const char* name, const char* tag, VertexKind kind) {
   FactorType type;
   type.name = name;
   type.tag = tag;
-  type.vertex_kinds = {kind};
+  type.vertex_types = {VertexKindTag(kind)};
   type.measurement_size = AmbientSize(kind);
   type.error_size = TangentSize(kind);
   type.make_cost = [kind](const Factor& factor) -> std::unique_ptr<ceres::CostFunction> {

@@ -25,15 +25,15 @@ Status MakeSubProblem(const PoseGraph& graph, const std::vector<VertexId>& verti
   if (vertices.empty()) return Status::InvalidArgument("no vertices");
   const Vertex* first = graph.FindVertex(vertices[0]);
   if (first == nullptr) return Status::NotFound("vertex " + std::to_string(vertices[0]) + " is not in the graph");
-  sub->problem.kind = first->kind;
+  CAIRN_RETURN_IF_ERROR(PoseKindOf(*first, "a coarse edge", &sub->problem.kind));
   sub->poses.reserve(vertices.size());
   for (VertexId id : vertices) {
     const Vertex* vertex = graph.FindVertex(id);
     if (vertex == nullptr) return Status::NotFound("vertex " + std::to_string(id) + " is not in the graph");
-    if (vertex->kind != first->kind) {
-      return Status::InvalidArgument("vertex " + std::to_string(id) + " is " + VertexKindName(vertex->kind) +
+    if (vertex->tag != first->tag) {
+      return Status::InvalidArgument("vertex " + std::to_string(id) + " is " + graph.VariableTypeOf(*vertex).name +
                                      ", vertex " + std::to_string(vertices[0]) + " is " +
-                                     VertexKindName(first->kind));
+                                     graph.VariableTypeOf(*first).name);
     }
     if (!sub->index.emplace(id, static_cast<int>(sub->poses.size())).second) {
       return Status::InvalidArgument("vertex " + std::to_string(id) + " is listed twice");

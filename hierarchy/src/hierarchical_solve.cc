@@ -13,11 +13,13 @@ Status SolveHierarchical(const OptimizerOptions& options, bool final_pass, PoseG
                          OptimizerSummary* summary, double* top_down_chi2, std::string* levels) {
   const auto start = std::chrono::steady_clock::now();
   if (graph->vertices().empty()) return Status::InvalidArgument("the graph has no vertices");
-  const VertexKind kind = graph->vertices().front().kind;
+  CAIRN_RETURN_IF_ERROR(CheckPoseVertices(*graph, "--solver=hierarchical"));
+  VertexKind kind = VertexKind::kSE2;
+  (void)PoseKindOfTag(graph->vertices().front().tag, &kind);
   for (const Vertex& vertex : graph->vertices()) {
-    if (vertex.kind != kind) {
+    if (!IsPoseOfKind(vertex, kind)) {
       return Status::InvalidArgument("--solver=hierarchical needs vertices of one kind; vertex " +
-                                     std::to_string(vertex.id) + " is " + VertexKindName(vertex.kind) +
+                                     std::to_string(vertex.id) + " is " + graph->VariableTypeOf(vertex).name +
                                      ", others " + VertexKindName(kind));
     }
   }

@@ -760,8 +760,8 @@ Status PoseHierarchy::Build(const PoseGraph& graph, HierarchyStepStats* stats) {
   }
   for (size_t i = 0; i < order.size(); ++i) {
     const Vertex& vertex = graph.vertices()[order[i]];
-    if (vertex.kind != impl_->kind) {
-      return Status::InvalidArgument("vertex " + std::to_string(vertex.id) + " is " + VertexKindName(vertex.kind) +
+    if (!IsPoseOfKind(vertex, impl_->kind)) {
+      return Status::InvalidArgument("vertex " + std::to_string(vertex.id) + " is " + graph.VariableTypeOf(vertex).name +
                                      ", the hierarchy is " + VertexKindName(impl_->kind));
     }
     CAIRN_RETURN_IF_ERROR(impl_->AddVertex(vertex.id, vertex.estimate.data(), vertex.fixed));

@@ -101,9 +101,9 @@ Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& m) {
   return svd.matrixU() * d * svd.matrixV().transpose();
 }
 
-// World rotation and translation of a vertex's estimate.
+// World rotation and translation of a pose vertex's estimate.
 void PoseOf(const Vertex& vertex, Eigen::Matrix3d* rotation, Eigen::Vector3d* translation) {
-  if (vertex.kind == VertexKind::kSE2) {
+  if (IsPoseOfKind(vertex, VertexKind::kSE2)) {
     const SE2 pose = SE2::FromArray(vertex.estimate.data());
     rotation->setIdentity();
     rotation->topLeftCorner<2, 2>() = pose.Rotation();
@@ -127,6 +127,7 @@ void SetPose(VertexKind kind, const Eigen::Matrix3d& rotation, const Eigen::Vect
 }  // namespace
 
 Status InitializeChordal(PoseGraph* graph) {
+  CAIRN_RETURN_IF_ERROR(CheckPoseVertices(*graph, "chordal initialization"));
   const std::vector<Vertex>& vertices = graph->vertices();
   const int n = static_cast<int>(vertices.size());
   std::vector<Edge> edges;
@@ -136,17 +137,20 @@ Status InitializeChordal(PoseGraph* graph) {
     if (factor.vertices.size() != 2 || !type->predict_forward) continue;
     const Vertex& from = *graph->FindVertex(factor.vertices[0]);
     const Vertex& to = *graph->FindVertex(factor.vertices[1]);
-    if (from.kind != to.kind || type->error_size != TangentSize(from.kind)) continue;
+    VertexKind kind = VertexKind::kSE2, to_kind = VertexKind::kSE2;
+    (void)PoseKindOfTag(from.tag, &kind);  // every vertex is a pose (checked above)
+    (void)PoseKindOfTag(to.tag, &to_kind);
+    if (kind != to_kind || type->error_size != TangentSize(kind)) continue;
     Vertex identity = from;
     identity.estimate.fill(0.0);
-    if (identity.kind == VertexKind::kSE3) identity.estimate[6] = 1.0;
+    if (kind == VertexKind::kSE3) identity.estimate[6] = 1.0;
     Vertex measured = identity;
     type->predict_forward(factor, identity.estimate.data(), measured.estimate.data());
     Edge edge;
     edge.a = graph->VertexIndex(from.id);
     edge.b = graph->VertexIndex(to.id);
     PoseOf(measured, &edge.rotation, &edge.translation);
-    const int t = from.kind == VertexKind::kSE2 ? 2 : 3;
+    const int t = kind == VertexKind::kSE2 ? 2 : 3;
     const int r = type->error_size - t;
     edge.rotation_weight = factor.information.bottomRightCorner(r, r).trace() / r;
     edge.translation_information.setIdentity();
@@ -156,9 +160,9 @@ Status InitializeChordal(PoseGraph* graph) {
   }
   if (edges.empty()) return Status::FailedPrecondition("chordal initialization: no relative-pose factors");
 
-  const bool planar = vertices[edges.front().a].kind == VertexKind::kSE2;
+  const bool planar = IsPoseOfKind(vertices[edges.front().a], VertexKind::kSE2);
   for (const Edge& edge : edges) {
-    if ((vertices[edge.a].kind == VertexKind::kSE2) != planar) {
+    if (IsPoseOfKind(vertices[edge.a], VertexKind::kSE2) != planar) {
       return Status::InvalidArgument("chordal initialization: the graph mixes SE2 and SE3 poses");
     }
   }
@@ -246,7 +250,7 @@ Status InitializeChordal(PoseGraph* graph) {
   for (int i = 0; i < n; ++i) {
     if (known[i]) continue;
     double estimate[kMaxVertexAmbientSize];
-    SetPose(vertices[i].kind, rotations[i], translations[i], estimate);
+    SetPose(planar ? VertexKind::kSE2 : VertexKind::kSE3, rotations[i], translations[i], estimate);
     CAIRN_RETURN_IF_ERROR(graph->SetEstimate(vertices[i].id, estimate));
   }
   return Status::Ok();

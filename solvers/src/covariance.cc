@@ -31,14 +31,19 @@ Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<Vert
   ceres::Problem& ceres_problem = *problem.problem();
 
   std::vector<int> indices;
+  std::vector<VertexKind> kinds(graph.vertices().size(), VertexKind::kSE2);
   if (ids.empty()) {
     for (size_t i = 0; i < graph.vertices().size(); ++i) {
-      if (ceres_problem.HasParameterBlock(problem.Block(static_cast<int>(i)))) indices.push_back(static_cast<int>(i));
+      if (ceres_problem.HasParameterBlock(problem.Block(static_cast<int>(i))) &&
+          PoseKindOfTag(graph.vertices()[i].tag, &kinds[i])) {
+        indices.push_back(static_cast<int>(i));
+      }
     }
   } else {
     for (VertexId id : ids) {
       const int index = graph.VertexIndex(id);
       if (index < 0) return Status::InvalidArgument("covariances: no vertex " + std::to_string(id));
+      CAIRN_RETURN_IF_ERROR(PoseKindOf(graph.vertices()[index], "covariance", &kinds[index]));
       if (!ceres_problem.HasParameterBlock(problem.Block(index))) {
         return Status::InvalidArgument("covariances: vertex " + std::to_string(id) + " is in no factor");
       }
@@ -70,8 +75,8 @@ Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<Vert
     const double* block = problem.Block(index);
     VertexCovariance entry;
     entry.id = vertex.id;
-    entry.kind = vertex.kind;
-    const int size = vertex.kind == VertexKind::kSE2 ? 3 : 6;
+    entry.kind = kinds[index];
+    const int size = TangentSize(entry.kind);
     entry.covariance = Eigen::MatrixXd::Zero(size, size);
     if (ceres_problem.IsParameterBlockConstant(block)) {
       entry.gauge = true;
@@ -84,7 +89,7 @@ Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<Vert
       return Status::Internal("covariances: Ceres has no block for vertex " + std::to_string(vertex.id));
     }
     if (tangent == size) {
-      const Eigen::MatrixXd jacobian = TangentToWorldPerturbation(vertex.kind);
+      const Eigen::MatrixXd jacobian = TangentToWorldPerturbation(entry.kind);
       entry.covariance = jacobian * tangent_covariance * jacobian.transpose();
     } else {
       // Rotation held by the gauge (graph_problem.h): the tangent is the position alone, and

@@ -597,6 +597,7 @@ void SolveAugmentedLagrangian(const CycleSolverOptions& options, CycleProblem* p
 
 Status CheckGraph(const PoseGraph& graph, VertexKind* kind) {
   if (graph.vertices().empty()) return Status::InvalidArgument("cycle-space solver: the graph is empty");
+  CAIRN_RETURN_IF_ERROR(CheckPoseVertices(graph, "the cycle-space solver"));
   bool have_kind = false;
   for (size_t f = 0; f < graph.factors().size(); ++f) {
     const Factor& factor = graph.factors()[f];
@@ -616,7 +617,7 @@ Status CheckGraph(const PoseGraph& graph, VertexKind* kind) {
     *kind = this_kind;
     have_kind = true;
   }
-  if (!have_kind) *kind = graph.vertices().front().kind;
+  if (!have_kind) (void)PoseKindOfTag(graph.vertices().front().tag, kind);
   return Status::Ok();
 }
 
@@ -708,7 +709,7 @@ Status OptimizeCycleSpace(PoseGraph* graph, const CycleSolverOptions& options, C
                                              "ones or FIX'd vertices): implied or contradictory");
     }
     joined[find(from)] = find(to);
-    if (vertices[from].kind != kind || vertices[to].kind != kind) {
+    if (!IsPoseOfKind(vertices[from], kind) || !IsPoseOfKind(vertices[to], kind)) {
       return Status::InvalidArgument(where + ": vertex kind is not the graph's");
     }
     Constraint constraint;

@@ -16,13 +16,15 @@ Status GraphProblem::Build(bool robust, OptimizerSummary* summary) {
   const std::vector<Vertex>& vertices = graph_.vertices();
   offsets_.resize(vertices.size());
   int size = 0;
+  std::vector<const VariableType*> types(vertices.size());
   for (size_t i = 0; i < vertices.size(); ++i) {
+    types[i] = &graph_.VariableTypeOf(vertices[i]);
     offsets_[i] = size;
-    size += AmbientSize(vertices[i].kind);
+    size += types[i]->ambient_size;
   }
   parameters_.resize(size);
   for (size_t i = 0; i < vertices.size(); ++i) {
-    std::copy(vertices[i].estimate.begin(), vertices[i].estimate.begin() + AmbientSize(vertices[i].kind),
+    std::copy(vertices[i].estimate.begin(), vertices[i].estimate.begin() + types[i]->ambient_size,
               parameters_.begin() + offsets_[i]);
   }
   std::vector<bool> used(vertices.size(), false);
@@ -31,14 +33,14 @@ Status GraphProblem::Build(bool robust, OptimizerSummary* summary) {
     const FactorType* type = graph_.registry().Find(factor.tag);
     std::unique_ptr<ceres::CostFunction> cost = type->make_cost(factor);
     if (cost == nullptr) return Status::Internal(factor.tag + ": make_cost returned no cost function");
-    CAIRN_RETURN_IF_ERROR(CheckCostShape(*type, *cost));
+    CAIRN_RETURN_IF_ERROR(CheckCostShape(graph_.registry(), *type, *cost));
     blocks.clear();
     for (VertexId id : factor.vertices) {
       const int index = graph_.VertexIndex(id);
       if (!used[index]) {
         used[index] = true;
-        problem_->AddParameterBlock(Block(index), AmbientSize(vertices[index].kind),
-                                    ManifoldFor(vertices[index].kind));
+        // Null for a Euclidean variable: Ceres' default.
+        problem_->AddParameterBlock(Block(index), types[index]->ambient_size, types[index]->manifold.get());
       }
       blocks.push_back(Block(index));
     }
@@ -58,14 +60,13 @@ void GraphProblem::WriteBack(PoseGraph* graph) const {
   }
 }
 
-ceres::Manifold* GraphProblem::ManifoldFor(VertexKind kind) {
-  return kind == VertexKind::kSE2 ? static_cast<ceres::Manifold*>(&se2_manifold_) : &se3_manifold_;
-}
-
-Status CheckCostShape(const FactorType& type, const ceres::CostFunction& cost) {
+Status CheckCostShape(const FactorRegistry& registry, const FactorType& type, const ceres::CostFunction& cost) {
   const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
-  bool ok = cost.num_residuals() == type.error_size && sizes.size() == type.vertex_kinds.size();
-  for (size_t i = 0; ok && i < sizes.size(); ++i) ok = sizes[i] == AmbientSize(type.vertex_kinds[i]);
+  bool ok = cost.num_residuals() == type.error_size && sizes.size() == type.vertex_types.size();
+  for (size_t i = 0; ok && i < sizes.size(); ++i) {
+    const VariableType* variable = registry.FindVariable(type.vertex_types[i]);
+    ok = variable != nullptr && sizes[i] == variable->ambient_size;
+  }
   if (ok) return Status::Ok();
   return Status::InvalidArgument(type.tag + ": cost function shape does not match the factor type "
                                  "(residuals = error_size, one block per vertex of its ambient size)");
@@ -80,12 +81,15 @@ void GraphProblem::FixGauge(const std::vector<bool>& used, OptimizerSummary* sum
   }
   std::vector<bool> anchored(components.size(), false);
   std::vector<std::vector<int>> position_prior_vertices(components.size());
+  // Per component: distinct position-prior vertices that anchor it (a position's dimension).
+  std::vector<size_t> needed(components.size(), 0);
   for (const Factor& factor : graph_.factors()) {
     const FactorType* type = graph_.registry().Find(factor.tag);
     if (!type->is_absolute) continue;
     const int index = graph_.VertexIndex(factor.vertices[0]);
     if (type->position_only) {
       position_prior_vertices[component_of[index]].push_back(index);
+      needed[component_of[index]] = std::max(needed[component_of[index]], static_cast<size_t>(type->error_size));
     } else {
       anchored[component_of[index]] = true;
     }
@@ -95,14 +99,20 @@ void GraphProblem::FixGauge(const std::vector<bool>& used, OptimizerSummary* sum
     std::vector<int>& indices = position_prior_vertices[c];
     std::sort(indices.begin(), indices.end());
     indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
-    const size_t needed = vertices[components[c].front()].kind == VertexKind::kSE2 ? 2 : 3;
-    if (indices.size() >= needed) anchored[c] = true;
+    if (!indices.empty() && indices.size() >= needed[c]) anchored[c] = true;
     has_position_priors[c] = !indices.empty();
   }
   summary->components = 0;
   for (size_t c = 0; c < components.size(); ++c) {
-    const int first = components[c].front();  // lowest id
-    if (!used[first]) continue;                // an isolated vertex: not in the problem
+    // The gauge vertex: the lowest id whose type holds the gauge (a pose), else the lowest id.
+    int first = components[c].front();
+    for (int index : components[c]) {
+      if (graph_.VariableTypeOf(vertices[index]).holds_gauge) {
+        first = index;
+        break;
+      }
+    }
+    if (!used[first]) continue;  // an isolated vertex: not in the problem
     ++summary->components;
     bool has_fixed = false;
     for (int index : components[c]) {
@@ -113,11 +123,10 @@ void GraphProblem::FixGauge(const std::vector<bool>& used, OptimizerSummary* sum
       }
     }
     if (has_fixed || anchored[c]) continue;
-    if (has_position_priors[c]) {
+    VertexKind kind;
+    if (has_position_priors[c] && PoseKindOfTag(vertices[first].tag, &kind)) {
       // Position free, rotation coordinates held (SE2 theta; SE3 qx qy qz qw).
-      problem_->SetManifold(Block(first), vertices[first].kind == VertexKind::kSE2
-                                              ? &se2_rotation_held_
-                                              : &se3_rotation_held_);
+      problem_->SetManifold(Block(first), kind == VertexKind::kSE2 ? &se2_rotation_held_ : &se3_rotation_held_);
       summary->rotation_constant_vertices.push_back(vertices[first].id);
     } else {
       problem_->SetParameterBlockConstant(Block(first));

@@ -156,7 +156,7 @@ Status ComputeChi2(const PoseGraph& graph, double* chi2) {
     const FactorType* type = graph.registry().Find(factor.tag);
     const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(factor);
     if (cost == nullptr) return Status::Internal(factor.tag + ": make_cost returned no cost function");
-    CAIRN_RETURN_IF_ERROR(internal::CheckCostShape(*type, *cost));
+    CAIRN_RETURN_IF_ERROR(internal::CheckCostShape(graph.registry(), *type, *cost));
     blocks.clear();
     for (VertexId id : factor.vertices) blocks.push_back(graph.FindVertex(id)->estimate.data());
     // NaN first, so an entry the cost does not write is caught like a non-finite one.

@@ -9,6 +9,7 @@
 #include <Eigen/SVD>
 
 #include "cairn/core/pose.h"
+#include "cairn/factors/point_variables.h"
 
 namespace cairn {
 namespace {
@@ -85,13 +86,39 @@ bool FitMove(const PoseGraph& graph, VertexKind kind, const std::vector<PriorTar
   return true;
 }
 
+// How a vertex moves with its component: as a pose of that kind, or as a built-in point in the
+// plane (kSE2) / in space (kSE3); false for other variables (nothing known moves them rigidly).
+bool MotionOf(const Vertex& vertex, VertexKind* kind, bool* point) {
+  *point = vertex.tag == kPointXYTag || vertex.tag == kPointXYZTag;
+  if (*point) {
+    *kind = vertex.tag == kPointXYTag ? VertexKind::kSE2 : VertexKind::kSE3;
+    return true;
+  }
+  return PoseKindOfTag(vertex.tag, kind);
+}
+
+// `x` (a vertex moving as `kind` / `point`) moved by `move` into `moved`.
+void Apply(const Move& move, VertexKind kind, bool point, const double* x, double* moved) {
+  if (point && kind == VertexKind::kSE2) {
+    (move.planar * SE2(x[0], x[1], 0.0)).ToArray(moved);  // the angle entry is not the point's
+    moved[2] = 0.0;
+  } else if (point) {
+    const Eigen::Vector3d p = move.spatial.q * Eigen::Vector3d(x[0], x[1], x[2]) + move.spatial.t;
+    for (int i = 0; i < 3; ++i) moved[i] = p[i];
+  } else if (kind == VertexKind::kSE2) {
+    (move.planar * SE2::FromArray(x)).ToArray(moved);
+  } else {
+    (move.spatial * SE3::FromArray(x)).ToArray(moved);
+  }
+}
+
 }  // namespace
 
 Status AlignToAbsolutePriors(PoseGraph* graph, PriorAlignmentReport* report) {
   PriorAlignmentReport out;
   const std::vector<Vertex>& vertices = graph->vertices();
   for (size_t i = 0; i < vertices.size(); ++i) {
-    for (int k = 0; k < AmbientSize(vertices[i].kind); ++k) {
+    for (int k = 0; k < graph->VariableTypeOf(vertices[i]).ambient_size; ++k) {
       if (!std::isfinite(vertices[i].estimate[k])) {
         return Status::InvalidArgument("vertex " + std::to_string(vertices[i].id) +
                                        ": estimate is not finite; cannot align to the priors");
@@ -109,36 +136,39 @@ Status AlignToAbsolutePriors(PoseGraph* graph, PriorAlignmentReport* report) {
     if (!type->is_absolute || !type->predict_absolute) continue;
     PriorTarget prior;
     prior.vertex = graph->VertexIndex(factor.vertices[0]);
-    prior.full = !type->position_only;
+    VertexKind kind;
+    prior.full = !type->position_only && PoseKindOfTag(vertices[prior.vertex].tag, &kind);
     prior.target = vertices[prior.vertex].estimate;
     type->predict_absolute(factor, prior.target.data());
     bool finite = true;
-    for (int k = 0; k < AmbientSize(vertices[prior.vertex].kind); ++k) finite = finite && std::isfinite(prior.target[k]);
+    for (int k = 0; k < graph->VariableTypeOf(vertices[prior.vertex]).ambient_size; ++k) {
+      finite = finite && std::isfinite(prior.target[k]);
+    }
     if (finite) priors[component_of[prior.vertex]].push_back(prior);
   }
   // All moves are computed first, then applied: the graph changes only when every one is known.
   std::vector<std::pair<int, Move>> moves;
+  std::vector<VertexKind> kind_of(components.size(), VertexKind::kSE2);
   for (size_t c = 0; c < components.size(); ++c) {
-    bool fixed = false, mixed = false;
+    bool fixed = false, mixed = false, point = false;
+    VertexKind first = VertexKind::kSE2, kind = VertexKind::kSE2;
+    mixed = !MotionOf(vertices[components[c].front()], &first, &point);
     for (int index : components[c]) {
       fixed = fixed || vertices[index].fixed;
-      mixed = mixed || vertices[index].kind != vertices[components[c].front()].kind;
+      mixed = mixed || !MotionOf(vertices[index], &kind, &point) || kind != first;
     }
-    if (mixed) continue;  // no single rigid motion type: left alone
+    if (mixed) continue;  // no single rigid motion type (or a variable it does not know): left alone
+    kind_of[c] = first;
     Move move;
-    if (!fixed && FitMove(*graph, vertices[components[c].front()].kind, priors[c], &move, &out)) {
-      moves.push_back({static_cast<int>(c), move});
-    }
+    if (!fixed && FitMove(*graph, first, priors[c], &move, &out)) moves.push_back({static_cast<int>(c), move});
   }
   for (const auto& [c, move] : moves) {
     for (int index : components[c]) {
       Ambient moved{};
-      const double* x = vertices[index].estimate.data();
-      if (vertices[index].kind == VertexKind::kSE2) {
-        (move.planar * SE2::FromArray(x)).ToArray(moved.data());
-      } else {
-        (move.spatial * SE3::FromArray(x)).ToArray(moved.data());
-      }
+      VertexKind kind = kind_of[c];
+      bool point = false;
+      (void)MotionOf(vertices[index], &kind, &point);
+      Apply(move, kind, point, vertices[index].estimate.data(), moved.data());
       CAIRN_RETURN_IF_ERROR(graph->SetEstimate(vertices[index].id, moved.data()));
     }
   }

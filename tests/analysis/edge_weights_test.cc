@@ -125,6 +125,23 @@ TEST(BuildGraphStructure, GraphsWithoutEdgesAreAClearError) {
   EXPECT_NE(status.message().find("one vertex kind"), std::string::npos) << status.message();
 }
 
+// The Laplacian model is one of poses: a landmark graph is refused naming the first landmark
+// (its observations are no pose edges, and leaving them out would misstate the connectivity).
+TEST(BuildGraphStructure, LandmarkGraphIsAClearError) {
+  PoseGraph graph(&testing::BuiltinRegistry());
+  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_XY 7 1 1\n"
+                                "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2_XY 0 7 1 1 1 0 1\n",
+                                &graph)
+                  .ok());
+  GraphStructure s;
+  const Status status = BuildGraphStructure(graph, WeightRule::kGeometricMean, &s);
+  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
+  EXPECT_NE(status.message().find("graph-structure analysis needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), "
+                                  "vertex 7 is VERTEX_XY"),
+            std::string::npos)
+      << status.message();
+}
+
 // Position priors on enough vertices anchor the graph for Optimize (nothing held), but the
 // Laplacian model's rotation part has no reference then; fewer remove the gauge's rotation only.
 TEST(BuildGraphStructure, PositionPriorGauge) {

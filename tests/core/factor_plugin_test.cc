@@ -4,12 +4,15 @@
 #include "cairn/core/factor_plugin.h"
 
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <ceres/cost_function.h>
 
 #include "cairn/core/atomic_file.h"
+#include "cairn/core/graph_io.h"
+#include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
@@ -59,7 +62,7 @@ TEST_F(FactorPluginTest, RegistersThePluginsTypesAndRunsItsCode) {
   const FactorType* type = registry_.Find("TEST_PLUGIN_B");
   ASSERT_NE(type, nullptr);
   EXPECT_EQ(type->name, "test_x");
-  EXPECT_THAT(type->vertex_kinds, ElementsAre(VertexKind::kSE2));
+  EXPECT_THAT(type->vertex_types, ElementsAre(kVertexSE2Tag));
 
   // The plugin's make_cost: residual sqrt(information) * (x - m) = 2 * (5 - 2).
   Factor factor;
@@ -141,6 +144,52 @@ TEST_F(FactorPluginTest, AbiVersionMismatch) {
 
 TEST_F(FactorPluginTest, TypeSizeMismatch) {
   ExpectLoadFails("other_headers_plugin", "built against different cairn headers");
+}
+
+TEST_F(FactorPluginTest, VariableTypeSizeMismatch) {
+  ExpectLoadFails("other_variable_headers_plugin", "built against different cairn headers");
+}
+
+TEST_F(FactorPluginTest, RegistersAVariableTypeAndAFactorOnIt) {
+  const std::vector<std::string> builtin_variables = registry_.VariableTags();
+  std::vector<std::string> tags;
+  const Status status = LoadFactorPlugin(PluginPath("variable_plugin"), &registry_, &tags);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  EXPECT_THAT(tags, ElementsAre("VERTEX_TEST_X", "TEST_X_PRIOR"));  // variables first
+  EXPECT_EQ(registry_.VariableTags().size(), builtin_variables.size() + 1);
+  const VariableType* variable = registry_.FindVariable("VERTEX_TEST_X");
+  ASSERT_NE(variable, nullptr);
+  EXPECT_EQ(variable->name, "test_x");
+  EXPECT_EQ(variable->ambient_size, 1);
+
+  // A graph reads, optimizes and writes the plugin's variable like a built-in one.
+  PoseGraph graph(&registry_);
+  const Status read = testing::ReadText("VERTEX_TEST_X 4 5\nTEST_X_PRIOR 4 2 4\n", &graph);
+  ASSERT_TRUE(read.ok()) << read.ToString();
+  OptimizerSummary summary;
+  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
+  EXPECT_NEAR(graph.FindVertex(4)->estimate[0], 2.0, 1e-9);
+  EXPECT_NEAR(summary.initial_chi2, 4.0 * 9.0, 1e-12);
+  std::ostringstream written;
+  WriteG2oToStream(graph, written);
+  EXPECT_THAT(written.str(), StartsWith("VERTEX_TEST_X 4 2"));
+  EXPECT_THAT(written.str(), HasSubstr("TEST_X_PRIOR 4 2 4\n"));
+}
+
+TEST_F(FactorPluginTest, LoadingAVariablePluginTwiceChangesNothing) {
+  ASSERT_TRUE(LoadFactorPlugin(PluginPath("variable_plugin"), &registry_).ok());
+  const std::vector<std::string> variables = registry_.VariableTags();
+  builtin_tags_ = registry_.Tags();
+  ExpectLoadFails("variable_plugin", "is already registered");
+  EXPECT_EQ(registry_.VariableTags(), variables);
+}
+
+TEST_F(FactorPluginTest, VariableClashWithABuiltinRegistersNothing) {
+  const std::vector<std::string> variables = registry_.VariableTags();
+  ExpectLoadFails("clashing_variable_plugin", "variable tag 'VERTEX_XY' is already registered (by 'XY')");
+  EXPECT_EQ(registry_.VariableTags(), variables);
+  EXPECT_EQ(registry_.FindVariable("VERTEX_TEST_X"), nullptr);
+  EXPECT_EQ(registry_.Find("TEST_X_PRIOR"), nullptr);
 }
 
 TEST_F(FactorPluginTest, FailingRegistrationRegistersNothing) {

@@ -19,7 +19,7 @@ FactorType MinimalType(const std::string& tag) {
   FactorType type;
   type.name = "minimal";
   type.tag = tag;
-  type.vertex_kinds = {VertexKind::kSE2, VertexKind::kSE2};
+  type.vertex_types = {kVertexSE2Tag, kVertexSE2Tag};
   type.measurement_size = 3;
   type.error_size = 3;
   type.make_cost = [](const Factor&) { return std::unique_ptr<ceres::CostFunction>(); };
@@ -32,19 +32,20 @@ TEST(FactorRegistryTest, BuiltinsAreRegisteredExplicitly) {
   EXPECT_EQ(registry.Find("EDGE_SE2"), nullptr);
   ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
   EXPECT_THAT(registry.Tags(), ElementsAre("EDGE_PRIOR_SE2", "EDGE_PRIOR_SE2_XY", "EDGE_SE2",
-                                           "EDGE_SE3:QUAT", "EDGE_SE3_PRIOR", "EDGE_SE3_XYZ_PRIOR",
+                                           "EDGE_SE2_XY", "EDGE_SE3:QUAT", "EDGE_SE3_PRIOR",
+                                           "EDGE_SE3_TRACKXYZ", "EDGE_SE3_XYZ_PRIOR",
                                            "LOOP_CYCLE_SE2", "LOOP_CYCLE_SE3"));
   const FactorType* se2 = registry.Find("EDGE_SE2");
   ASSERT_NE(se2, nullptr);
   EXPECT_EQ(se2->error_size, 3);
   EXPECT_EQ(se2->measurement_size, 3);
-  EXPECT_THAT(se2->vertex_kinds, ElementsAre(VertexKind::kSE2, VertexKind::kSE2));
+  EXPECT_THAT(se2->vertex_types, ElementsAre(kVertexSE2Tag, kVertexSE2Tag));
   EXPECT_FALSE(se2->is_absolute);
   const FactorType* se3 = registry.Find("EDGE_SE3:QUAT");
   ASSERT_NE(se3, nullptr);
   EXPECT_EQ(se3->error_size, 6);
   EXPECT_EQ(se3->measurement_size, 7);
-  EXPECT_THAT(se3->vertex_kinds, ElementsAre(VertexKind::kSE3, VertexKind::kSE3));
+  EXPECT_THAT(se3->vertex_types, ElementsAre(kVertexSE3Tag, kVertexSE3Tag));
   // Twice is an error: the tags are taken.
   const Status again = RegisterBuiltinFactors(&registry);
   EXPECT_FALSE(again.ok());
@@ -60,7 +61,7 @@ TEST(FactorRegistryTest, RejectsInconsistentTypes) {
   no_cost.make_cost = nullptr;
   EXPECT_THAT(registry.Register(no_cost).message(), HasSubstr("make_cost"));
   FactorType no_vertices = MinimalType("NO_VERTICES");
-  no_vertices.vertex_kinds.clear();
+  no_vertices.vertex_types.clear();
   EXPECT_FALSE(registry.Register(no_vertices).ok());
   FactorType bad_size = MinimalType("BAD_SIZE");
   bad_size.error_size = 0;

@@ -77,9 +77,10 @@ void ExpectSameGraph(const PoseGraph& actual, const PoseGraph& expected) {
     const Vertex& e = expected.vertices()[i];
     SCOPED_TRACE("vertex " + std::to_string(e.id));
     EXPECT_EQ(a.id, e.id);
-    EXPECT_EQ(a.kind, e.kind);
+    EXPECT_EQ(a.tag, e.tag);
     EXPECT_EQ(a.fixed, e.fixed);
-    for (int k = 0; k < AmbientSize(e.kind); ++k) EXPECT_EQ(a.estimate[k], e.estimate[k]) << k;
+    const int size = BuiltinRegistry().FindVariable(e.tag)->ambient_size;
+    for (int k = 0; k < size; ++k) EXPECT_EQ(a.estimate[k], e.estimate[k]) << k;
   }
   ASSERT_EQ(actual.factors().size(), expected.factors().size());
   for (size_t i = 0; i < expected.factors().size(); ++i) {
@@ -108,7 +109,7 @@ TEST(G2oReadTest, ReadsVerticesFactorsFixAndInformation) {
   for (size_t i = 0; i < ids.size(); ++i) {
     EXPECT_EQ(graph.vertices()[i].id, ids[i]);
     EXPECT_EQ(graph.VertexIndex(ids[i]), static_cast<int>(i));
-    EXPECT_EQ(graph.vertices()[i].kind, i < 3 ? VertexKind::kSE2 : VertexKind::kSE3);
+    EXPECT_EQ(graph.vertices()[i].tag, i < 3 ? kVertexSE2Tag : kVertexSE3Tag);
     EXPECT_EQ(graph.vertices()[i].fixed, ids[i] == 0 || ids[i] == 12) << ids[i];
   }
   const Vertex* v2 = graph.FindVertex(2);
@@ -286,7 +287,7 @@ TEST(G2oEdgesOnlyTest, SE2ChainGetsVerticesAlongTheSpanningTree) {
   ASSERT_TRUE(status.ok()) << status.ToString();
   EXPECT_TRUE(report.vertices_from_factors);
   ASSERT_EQ(graph.vertices().size(), 4u);
-  for (const Vertex& vertex : graph.vertices()) EXPECT_EQ(vertex.kind, VertexKind::kSE2);
+  for (const Vertex& vertex : graph.vertices()) EXPECT_EQ(vertex.tag, kVertexSE2Tag);
   EXPECT_THAT(graph.FindVertex(0)->estimate, ::testing::Each(0.0));
 
   // Composition by hand with Eigen isometries.
@@ -322,7 +323,7 @@ TEST(G2oEdgesOnlyTest, SE3ChainWithFixRootsAtTheFixedVertex) {
   const double identity[7] = {0, 0, 0, 0, 0, 0, 1};
   for (int k = 0; k < 7; ++k) EXPECT_EQ(root->estimate[k], identity[k]) << k;
   for (const Vertex& vertex : graph.vertices()) {
-    EXPECT_EQ(vertex.kind, VertexKind::kSE3);
+    EXPECT_EQ(vertex.tag, kVertexSE3Tag);
     EXPECT_NEAR(Eigen::Map<const Eigen::Vector4d>(vertex.estimate.data() + 3).norm(), 1.0, 1e-15);
   }
   double chi2 = -1.0;

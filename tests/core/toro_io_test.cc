@@ -62,7 +62,7 @@ TEST(ToroReadTest, Vertex2AndEdge2WithInformationOrder) {
   ASSERT_TRUE(status.ok()) << status.ToString();
   EXPECT_EQ(report.lines, 5);
   ASSERT_EQ(graph.vertices().size(), 2u);
-  EXPECT_EQ(graph.vertices()[1].kind, VertexKind::kSE2);
+  EXPECT_EQ(graph.vertices()[1].tag, kVertexSE2Tag);
   EXPECT_EQ(graph.vertices()[1].estimate[0], 1.0);
   EXPECT_EQ(graph.vertices()[1].estimate[1], 0.1);
   EXPECT_EQ(graph.vertices()[1].estimate[2], 0.2);
@@ -89,7 +89,7 @@ TEST(ToroReadTest, Vertex3IsRollPitchYaw) {
   ASSERT_TRUE(status.ok()) << status.ToString();
   const Vertex* v0 = graph.FindVertex(0);
   ASSERT_NE(v0, nullptr);
-  EXPECT_EQ(v0->kind, VertexKind::kSE3);
+  EXPECT_EQ(v0->tag, kVertexSE3Tag);
   EXPECT_EQ(v0->estimate[0], 1.0);
   EXPECT_EQ(v0->estimate[1], 2.0);
   EXPECT_EQ(v0->estimate[2], 3.0);
@@ -192,15 +192,31 @@ TEST(ToroReadTest, BadInputNamesFileLineAndTag) {
   }
 }
 
+// Core names no factor tag: TORO's lines become the registry's pose variable types and their
+// relative-pose factor types, so without them the read fails at the first line needing one.
 TEST(ToroReadTest, NeedsTheBuiltinFactorTypes) {
+  const std::string text = "VERTEX2 0 0 0 0\nVERTEX2 1 1 0 0\nEDGE2 0 1 1 0 0 1 0 1 1 0 0\n";
   const FactorRegistry empty;
   PoseGraph graph(&empty);
-  const Status status =
-      ReadToro("VERTEX2 0 0 0 0\nVERTEX2 1 1 0 0\nEDGE2 0 1 1 0 0 1 0 1 1 0 0\n", &graph);
+  Status status = ReadToro(text, &graph);
   ASSERT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), HasSubstr("inline.graph:3: EDGE2"));
-  EXPECT_THAT(status.message(), HasSubstr("EDGE_SE2"));
+  EXPECT_THAT(status.message(), HasSubstr("inline.graph:1: VERTEX2: needs variable type VERTEX_SE2, which is not registered"));
   EXPECT_TRUE(graph.vertices().empty());
+  // With the pose variables but no factors, the edge line names what it needs.
+  FactorRegistry variables_only;
+  for (const std::string& tag : BuiltinRegistry().VariableTags()) {
+    ASSERT_TRUE(variables_only.Register(*BuiltinRegistry().FindVariable(tag)).ok());
+  }
+  PoseGraph poses(&variables_only);
+  status = ReadToro(text, &poses);
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr("inline.graph:3: EDGE2: needs the relative-pose factor type of VERTEX_SE2"));
+  EXPECT_TRUE(poses.vertices().empty());
+  // The relative-pose factor found through the registry is the built-in EDGE_SE2.
+  PoseGraph builtin(&BuiltinRegistry());
+  ASSERT_TRUE(ReadToro(text, &builtin).ok());
+  EXPECT_EQ(builtin.factors()[0].tag, BuiltinRegistry().FindRelativePoseFactor(kVertexSE2Tag)->tag);
+  EXPECT_EQ(builtin.factors()[0].tag, "EDGE_SE2");
 }
 
 TEST(ToroReadTest, WrittenAsG2oReadsBackTheSameGraph) {
@@ -242,7 +258,7 @@ void ExpectDataset(const std::string& file, size_t vertices, size_t factors, Ver
   EXPECT_EQ(graph.ConnectedComponents().size(), 1u);
   EXPECT_FALSE(report.vertices_from_factors);
   EXPECT_EQ(report.repaired_information, 0);
-  for (const Vertex& vertex : graph.vertices()) ASSERT_EQ(vertex.kind, kind);
+  for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(IsPoseOfKind(vertex, kind));
   double chi2 = 0.0;
   ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
   EXPECT_TRUE(std::isfinite(chi2));

@@ -140,7 +140,7 @@ TEST(PlanarMotionTest, RegistersAndRoundTripsItsTag) {
   Factor copy = factor;
   copy.source_text.clear();
   PoseGraph built(&registry);
-  for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(built.AddVertex(vertex.id, vertex.kind, vertex.estimate.data()).ok());
+  for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(built.AddVertex(vertex.id, vertex.tag, vertex.estimate.data()).ok());
   ASSERT_TRUE(built.AddFactor(copy).ok());
   std::ostringstream rewritten;
   WriteG2oToStream(built, rewritten);

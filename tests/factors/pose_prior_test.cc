@@ -123,7 +123,7 @@ TEST(PosePriorSE2Test, RegistryPathGivesTheSameCost) {
   ASSERT_NE(type, nullptr);
   EXPECT_TRUE(type->is_absolute);
   EXPECT_FALSE(type->position_only);
-  EXPECT_EQ(type->vertex_kinds, std::vector<VertexKind>{VertexKind::kSE2});
+  EXPECT_EQ(type->vertex_types, std::vector<std::string>{kVertexSE2Tag});
   std::mt19937 rng(42);
   const SE2Manifold manifold;
   for (int trial = 0; trial < 30; ++trial) {
@@ -218,7 +218,7 @@ TEST(PosePriorSE3Test, RegistryPathGivesTheSameCost) {
   ASSERT_NE(type, nullptr);
   EXPECT_TRUE(type->is_absolute);
   EXPECT_FALSE(type->position_only);
-  EXPECT_EQ(type->vertex_kinds, std::vector<VertexKind>{VertexKind::kSE3});
+  EXPECT_EQ(type->vertex_types, std::vector<std::string>{kVertexSE3Tag});
   std::mt19937 rng(44);
   const SE3Manifold manifold;
   for (int trial = 0; trial < 30; ++trial) {

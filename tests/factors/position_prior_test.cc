@@ -56,7 +56,7 @@ TEST(PositionPriorSE2Test, ResidualsAndJacobiansAtRandomStates) {
   ASSERT_NE(type, nullptr);
   EXPECT_TRUE(type->is_absolute);
   EXPECT_TRUE(type->position_only);
-  EXPECT_EQ(type->vertex_kinds, std::vector<VertexKind>{VertexKind::kSE2});
+  EXPECT_EQ(type->vertex_types, std::vector<std::string>{kVertexSE2Tag});
   std::mt19937 rng(51);
   const SE2Manifold manifold;
   for (int trial = 0; trial < 50; ++trial) {
@@ -87,7 +87,7 @@ TEST(PositionPriorSE3Test, ResidualsAndJacobiansAtRandomStates) {
   ASSERT_NE(type, nullptr);
   EXPECT_TRUE(type->is_absolute);
   EXPECT_TRUE(type->position_only);
-  EXPECT_EQ(type->vertex_kinds, std::vector<VertexKind>{VertexKind::kSE3});
+  EXPECT_EQ(type->vertex_types, std::vector<std::string>{kVertexSE3Tag});
   std::mt19937 rng(52);
   const SE3Manifold manifold;
   for (int trial = 0; trial < 50; ++trial) {

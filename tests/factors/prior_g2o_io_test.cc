@@ -54,7 +54,7 @@ PoseGraph RandomGraphWithPriors(std::mt19937* rng) {
     for (VertexId id : {1, 2}) {
       Factor factor;
       factor.tag = tag;
-      factor.vertices = {type.vertex_kinds[0] == VertexKind::kSE2 ? id : id + 10};
+      factor.vertices = {type.vertex_types[0] == kVertexSE2Tag ? id : id + 10};
       factor.measurement.resize(type.measurement_size);
       for (double& v : factor.measurement) v = Uniform(rng, -3, 3);
       factor.information = testing::RandomInformation(type.error_size, rng, 7.0);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "cairn/hierarchy/hierarchical_solve.h"
 #include "cairn/solvers/covariance.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
@@ -471,6 +472,28 @@ TEST(HierarchyRefine, RefineAroundImprovesTheRegionAndHoldsRepresentatives) {
   EXPECT_LT(after, before);
   EXPECT_GT(stats.refined_vertices, 0);
   for (int i = 0; i < 3; ++i) EXPECT_EQ(hierarchy->NodeEstimate(0, 6)[i], rep6[i]);
+}
+
+// The hierarchy groups poses: a landmark graph is refused, by the batch solve and by Build.
+TEST(HierarchyBadInput, LandmarksAreRefused) {
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_XY 5 1 1\n"
+                                "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2_XY 0 5 1 1 1 0 1\n",
+                                &graph)
+                  .ok());
+  OptimizerSummary summary;
+  double top_down = 0.0;
+  std::string levels;
+  const Status batch = internal::SolveHierarchical(OptimizerOptions(), true, &graph, &summary, &top_down, &levels);
+  EXPECT_EQ(batch.code(), Status::Code::kFailedPrecondition);
+  EXPECT_NE(batch.message().find("--solver=hierarchical needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), vertex 5 "
+                                 "is VERTEX_XY"),
+            std::string::npos)
+      << batch.message();
+  std::unique_ptr<PoseHierarchy> hierarchy = MakeHierarchy(VertexKind::kSE2);
+  const Status build = hierarchy->Build(graph, nullptr);
+  EXPECT_FALSE(build.ok());
+  EXPECT_NE(build.message().find("vertex 5 is XY, the hierarchy is SE2"), std::string::npos) << build.message();
 }
 
 TEST(HierarchyBadInput, IsAStatus) {

@@ -1,5 +1,5 @@
-# Tiny factor plugins for tests/core/factor_plugin_test.cc: one that works and one per way a
-# plugin can be wrong. Built like a user's plugin (MODULE, linked to the shared cairn_core,
+# Tiny factor plugins for tests/core/factor_plugin_test.cc: two that work (factors; a variable
+# type and a factor on it) and one per way a plugin can be wrong. Built like a user's plugin (MODULE, linked to the shared cairn_core,
 # hidden visibility), into this directory: the test finds them by CAIRN_TEST_PLUGIN_DIR.
 add_custom_target(cairn_test_plugins)
 function(cairn_add_test_plugin name source)
@@ -13,6 +13,8 @@ function(cairn_add_test_plugin name source)
 endfunction()
 
 cairn_add_test_plugin(good_plugin good_plugin.cc)
+cairn_add_test_plugin(variable_plugin variable_plugin.cc)
+cairn_add_test_plugin(clashing_variable_plugin variable_plugin.cc CAIRN_TEST_CLASH_WITH_BUILTIN)
 cairn_add_test_plugin(clashing_plugin clashing_plugin.cc)
 cairn_add_test_plugin(failing_plugin failing_plugin.cc)
 cairn_add_test_plugin(throwing_plugin throwing_plugin.cc)
@@ -20,3 +22,4 @@ cairn_add_test_plugin(empty_plugin empty_plugin.cc)
 cairn_add_test_plugin(no_entry_point_plugin no_entry_point_plugin.cc)
 cairn_add_test_plugin(newer_abi_plugin wrong_abi_plugin.cc CAIRN_TEST_NEWER_ABI_VERSION)
 cairn_add_test_plugin(other_headers_plugin wrong_abi_plugin.cc CAIRN_TEST_OTHER_HEADERS)
+cairn_add_test_plugin(other_variable_headers_plugin wrong_abi_plugin.cc CAIRN_TEST_OTHER_VARIABLE_HEADERS)

@@ -10,7 +10,7 @@ cairn::FactorType Type(const char* tag) {
   cairn::FactorType type;
   type.name = "clashing";
   type.tag = tag;
-  type.vertex_kinds = {cairn::VertexKind::kSE2, cairn::VertexKind::kSE2};
+  type.vertex_types = {cairn::kVertexSE2Tag, cairn::kVertexSE2Tag};
   type.measurement_size = 3;
   type.error_size = 3;
   type.make_cost = [](const cairn::Factor&) { return std::unique_ptr<ceres::CostFunction>(); };

@@ -9,7 +9,7 @@ cairn::Status RegisterFailing(cairn::FactorRegistry* registry) {
   cairn::FactorType type;
   type.name = "failing";
   type.tag = "TEST_PLUGIN_FIRST";
-  type.vertex_kinds = {cairn::VertexKind::kSE2};
+  type.vertex_types = {cairn::kVertexSE2Tag};
   type.measurement_size = 1;
   type.error_size = 1;
   type.make_cost = [](const cairn::Factor&) { return std::unique_ptr<ceres::CostFunction>(); };

@@ -23,7 +23,7 @@ cairn::FactorType XType(const char* tag) {
   cairn::FactorType type;
   type.name = "test_x";
   type.tag = tag;
-  type.vertex_kinds = {cairn::VertexKind::kSE2};
+  type.vertex_types = {cairn::kVertexSE2Tag};
   type.measurement_size = 1;
   type.error_size = 1;
   type.make_cost = [](const cairn::Factor& factor) -> std::unique_ptr<ceres::CostFunction> {

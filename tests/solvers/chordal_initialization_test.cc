@@ -31,7 +31,7 @@ void Scramble(PoseGraph* graph) {
   for (const Vertex& vertex : graph->vertices()) {
     if (vertex.id == 0) continue;
     double estimate[7];
-    if (vertex.kind == VertexKind::kSE2) {
+    if (IsPoseOfKind(vertex, VertexKind::kSE2)) {
       SE2(uniform(rng), uniform(rng), uniform(rng)).ToArray(estimate);
     } else {
       SE3(Eigen::Vector3d(uniform(rng), uniform(rng), uniform(rng)),

@@ -176,7 +176,7 @@ TEST(CovarianceTest, CalibratedAsAThreeSigmaGateOnSimulatedGraphs) {
       ASSERT_TRUE(ComputeMarginalCovariances(graph, {}, &covariances).ok());
       for (size_t i = 1; i < covariances.size(); ++i) {  // vertex 0: gauge, at the truth
         const Vertex& vertex = graph.vertices()[i];
-        const Eigen::VectorXd d = WorldPerturbation(vertex.kind, vertex.estimate.data(), truth.ground_truth[i].data());
+        const Eigen::VectorXd d = WorldPerturbation(covariances[i].kind, vertex.estimate.data(), truth.ground_truth[i].data());
         double distance = 0;
         ASSERT_TRUE(MahalanobisSquared(covariances[i], d, &distance).ok());
         sum += distance;

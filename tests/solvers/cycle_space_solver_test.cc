@@ -47,7 +47,7 @@ double MaxPoseDifference(const PoseGraph& a, const PoseGraph& b) {
   for (size_t i = 0; i < a.vertices().size(); ++i) {
     const double* x = a.vertices()[i].estimate.data();
     const double* y = b.vertices()[i].estimate.data();
-    if (a.vertices()[i].kind == VertexKind::kSE2) {
+    if (IsPoseOfKind(a.vertices()[i], VertexKind::kSE2)) {
       worst = std::max({worst, std::abs(x[0] - y[0]), std::abs(x[1] - y[1]), std::abs(WrapAngle(x[2] - y[2]))});
     } else {
       const SE3 d = SE3::FromArray(x).Between(SE3::FromArray(y));

@@ -135,7 +135,7 @@ EDGE_SE2 5 7 2 0 0.05 100 0 0 100 0 400
 )";
 
 bool SameEstimate(const Vertex& a, const Vertex& b) {
-  for (int k = 0; k < AmbientSize(a.kind); ++k) {
+  for (int k = 0; k < BuiltinRegistry().FindVariable(a.tag)->ambient_size; ++k) {
     if (a.estimate[k] != b.estimate[k]) return false;
   }
   return true;
@@ -226,7 +226,7 @@ FactorType PriorSE2Type() {
   FactorType type;
   type.name = "test_prior_se2";
   type.tag = "TEST_PRIOR_SE2";
-  type.vertex_kinds = {VertexKind::kSE2};
+  type.vertex_types = {kVertexSE2Tag};
   type.measurement_size = 3;
   type.error_size = 3;
   type.is_absolute = true;

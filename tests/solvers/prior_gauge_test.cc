@@ -229,9 +229,9 @@ TEST(PriorGaugeTest, RegistryRejectsPositionOnlyOnNonAbsoluteOrBinaryTypes) {
   type.is_absolute = false;
   EXPECT_FALSE(registry.Register(type).ok());
   type.is_absolute = true;
-  type.vertex_kinds = {VertexKind::kSE2, VertexKind::kSE2};
+  type.vertex_types = {kVertexSE2Tag, kVertexSE2Tag};
   EXPECT_FALSE(registry.Register(type).ok());
-  type.vertex_kinds = {VertexKind::kSE2};
+  type.vertex_types = {kVertexSE2Tag};
   EXPECT_TRUE(registry.Register(type).ok());
 }
 

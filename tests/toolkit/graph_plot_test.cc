@@ -97,7 +97,7 @@ TEST(GraphPlotTest, Se3VerticesUseTheirTranslation) {
   EXPECT_NEAR(frame.world_max.y(), 6.0, 1e-9);
 
   Vertex se2;
-  se2.kind = VertexKind::kSE2;
+  se2.tag = kVertexSE2Tag;
   se2.estimate = {7, 8, 0.5};
   EXPECT_EQ(VertexPosition(se2), Eigen::Vector3d(7, 8, 0));
 }
@@ -186,6 +186,20 @@ TEST(GraphPlotTest, MissingOrEmptyGraphsAreErrors) {
   sources.ground_truth = &empty;
   status = MakeGraphPlotLayers(sources, &layers);
   EXPECT_THAT(status.message(), HasSubstr("ground truth graph has no vertices"));
+}
+
+TEST(GraphPlotTest, LandmarkGraphsAreRefused) {
+  PoseGraph graph(&testing::BuiltinRegistry());
+  ASSERT_TRUE(testing::ReadText(std::string(kSquare) + "VERTEX_XY 9 0.5 0.5\nEDGE_SE2_XY 0 9 0.5 0.5 1 0 1\n", &graph)
+                  .ok());
+  GraphPlotSources sources;
+  sources.estimate = &graph;
+  std::vector<PlotLayer> layers;
+  const Status status = MakeGraphPlotLayers(sources, &layers);
+  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
+  EXPECT_THAT(status.message(), HasSubstr("a graph plot (estimate) needs pose vertices (VERTEX_SE2, "
+                                          "VERTEX_SE3:QUAT), vertex 9 is VERTEX_XY"));
+  EXPECT_TRUE(layers.empty());
 }
 
 TEST(GraphPlotTest, DenseGraphsGetThinnerLines) {

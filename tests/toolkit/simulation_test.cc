@@ -74,7 +74,7 @@ TEST(SimulationTest, EveryWorldHasTheRequestedPosesAndConsistentGroundTruth) {
     ASSERT_EQ(truth.ground_truth.size(), 400u);
     for (size_t i = 0; i < truth.ids.size(); ++i) {
       EXPECT_EQ(truth.ids[i], static_cast<VertexId>(i));
-      EXPECT_EQ(graph.FindVertex(truth.ids[i])->kind, kind);
+      EXPECT_TRUE(IsPoseOfKind(*graph.FindVertex(truth.ids[i]), kind));
     }
     // Odometry first, joining consecutive poses; then the loop closures.
     ASSERT_EQ(truth.odometry_factors, 399u);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cairn/core/factor_registry.h"
+#include "cairn/core/graph_io.h"
 #include "cairn/core/pose_graph.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -80,6 +81,29 @@ TEST(TrajectoryTest, FromGraphSortsByIdAndLiftsSE2) {
   EXPECT_EQ(trajectory.poses[1].pose.t, Eigen::Vector3d(4.0, 5.0, 6.0));
   EXPECT_EQ(trajectory.poses[1].pose.q.coeffs(), Eigen::Vector4d(0.0, 0.0, 0.6, 0.8));
   EXPECT_TRUE(CheckTrajectory(trajectory).ok());
+}
+
+// A landmark graph's trajectory is its poses: from the graph and from the file alike.
+TEST(TrajectoryTest, ALandmarkGraphsTrajectoryIsItsPoses) {
+  const std::string path = testing::TestGraphPath("landmarks_se2.g2o");
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(ReadGraph(path, GraphFormat::kAuto, ReadOptions(), &graph, nullptr).ok());
+  ASSERT_EQ(graph.vertices().size(), 17u);
+  const Trajectory from_graph = TrajectoryFromGraph(graph);
+  ASSERT_EQ(from_graph.poses.size(), 12u);
+  EXPECT_EQ(from_graph.poses.back().id, 11);
+  Trajectory from_file;
+  ASSERT_TRUE(ReadTrajectory(path, TrajectoryFormat::kG2o, &from_file).ok());
+  ASSERT_EQ(from_file.poses.size(), 12u);
+  for (size_t i = 0; i < 12; ++i) {
+    EXPECT_EQ(from_file.poses[i].id, from_graph.poses[i].id);
+    EXPECT_EQ(from_file.poses[i].pose.t, from_graph.poses[i].pose.t);
+  }
+  const ScratchDir scratch;
+  WriteText(scratch.File("points.g2o"), "VERTEX_XY 0 1 2\nVERTEX_TRACKXYZ 1 1 2 3\n");
+  Trajectory none;
+  EXPECT_THAT(ReadTrajectory(scratch.File("points.g2o"), TrajectoryFormat::kG2o, &none).message(),
+              HasSubstr("no VERTEX_SE2 or VERTEX_SE3:QUAT lines"));
 }
 
 TEST(TrajectoryTest, FormatNamesAndExtensions) {

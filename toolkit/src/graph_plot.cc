@@ -29,8 +29,8 @@ void AddOdometryOrTrajectory(const PoseGraph& graph, PlotLayer* layer) {
 
 Eigen::Vector3d VertexPosition(const Vertex& vertex) {
   const double* e = vertex.estimate.data();
-  return vertex.kind == VertexKind::kSE2 ? Eigen::Vector3d(e[0], e[1], 0.0)
-                                         : Eigen::Vector3d(e[0], e[1], e[2]);
+  return IsPoseOfKind(vertex, VertexKind::kSE2) ? Eigen::Vector3d(e[0], e[1], 0.0)
+                                                 : Eigen::Vector3d(e[0], e[1], e[2]);
 }
 
 int AddEdgeSegments(const PoseGraph& graph, EdgeKind kind, PlotLayer* layer) {
@@ -84,7 +84,7 @@ Status MakeGraphPlotLayers(const GraphPlotSources& sources, std::vector<PlotLaye
     if (graph != nullptr && graph->vertices().empty()) {
       return Status::InvalidArgument("graph plot: the " + label + " graph has no vertices");
     }
-    return Status::Ok();
+    return graph != nullptr ? CheckPoseVertices(*graph, "a graph plot (" + label + ")") : Status::Ok();
   };
   CAIRN_RETURN_IF_ERROR(check(sources.estimate, sources.estimate_label));
   CAIRN_RETURN_IF_ERROR(check(sources.initial, sources.initial_label));

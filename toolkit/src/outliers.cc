@@ -16,9 +16,11 @@ Status PlantOutlierLoopClosures(const OutlierOptions& options, PoseGraph* graph,
                                    "] and a positive, finite reach");
   }
   if (vertices.size() < 3) return Status::FailedPrecondition("outliers need a graph of at least 3 vertices");
-  const VertexKind kind = vertices[0].kind;
+  CAIRN_RETURN_IF_ERROR(CheckPoseVertices(*graph, "planting outlier loop closures"));
+  VertexKind kind = VertexKind::kSE2;
+  (void)PoseKindOfTag(vertices[0].tag, &kind);
   for (const Vertex& vertex : vertices) {
-    if (vertex.kind != kind) return Status::FailedPrecondition("outliers need vertices of one kind");
+    if (!IsPoseOfKind(vertex, kind)) return Status::FailedPrecondition("outliers need vertices of one kind");
   }
   const std::string tag = kind == VertexKind::kSE2 ? "EDGE_SE2" : "EDGE_SE3:QUAT";
   std::vector<const Eigen::MatrixXd*> informations;

@@ -1,7 +1,7 @@
 // Trajectories: reading TUM and g2o-vertex files, writing TUM, associating an estimate with a
 // ground truth. Poses are validated and quaternions renormalized through PoseGraph::AddVertex
-// (an SE3 vertex's layout [x y z qx qy qz qw] is a TUM line's after the timestamp), so a
-// trajectory pose obeys exactly the rules a graph vertex does.
+// on the built-in pose variable types (an SE3 vertex's layout [x y z qx qy qz qw] is a TUM
+// line's after the timestamp), so a trajectory pose obeys exactly the rules a graph vertex does.
 #include "cairn/toolkit/trajectory.h"
 
 #include <algorithm>
@@ -16,8 +16,10 @@
 
 #include "cairn/core/atomic_file.h"
 #include "cairn/core/factor_registry.h"
+#include "cairn/core/variable_type.h"
 #include "cairn/core/g2o_vertex.h"
 #include "cairn/core/text_fields.h"
+#include "cairn/factors/pose_variables.h"
 
 namespace cairn {
 namespace {
@@ -31,11 +33,23 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
 
 std::string At(const std::string& path, int line) { return path + ":" + std::to_string(line); }
 
+// The pose variable types only: g2o vertex lines of other types are no trajectory's.
+const FactorRegistry& PoseTypes() {
+  static const FactorRegistry* registry = [] {
+    auto* types = new FactorRegistry;
+    // Two fresh tags: cannot fail.
+    (void)types->Register(PoseSE2VariableType());
+    (void)types->Register(PoseSE3VariableType());
+    return types;
+  }();
+  return *registry;
+}
+
 StampedPose FromVertex(const Vertex& vertex) {
   StampedPose stamped;
   stamped.id = vertex.id;
   stamped.timestamp = static_cast<double>(vertex.id);
-  if (vertex.kind == VertexKind::kSE3) {
+  if (IsPoseOfKind(vertex, VertexKind::kSE3)) {
     stamped.pose = SE3::FromArray(vertex.estimate.data());
   } else {
     const double* xyt = vertex.estimate.data();
@@ -47,8 +61,7 @@ StampedPose FromVertex(const Vertex& vertex) {
 
 // TUM: each line's pose goes through an SE3 vertex (id = pose order) for its checks.
 Status ReadTum(std::istream& in, const std::string& path, Trajectory* out) {
-  const FactorRegistry no_factors;
-  PoseGraph graph(&no_factors);
+  PoseGraph graph(&PoseTypes());
   std::vector<double> timestamps;
   std::string text;
   int line = 0;
@@ -90,21 +103,22 @@ Status ReadTum(std::istream& in, const std::string& path, Trajectory* out) {
   return Status::Ok();
 }
 
-// g2o: vertex lines only, through a graph without factors (duplicates, non-finite values).
+// g2o: pose vertex lines only, dispatched through the pose types' registry, into a graph
+// without factors (duplicates, non-finite values).
 Status ReadG2oVertices(std::istream& in, const std::string& path, Trajectory* out) {
-  const FactorRegistry no_factors;
-  PoseGraph graph(&no_factors);
+  PoseGraph graph(&PoseTypes());
   std::string text;
   int line = 0;
   while (std::getline(in, text)) {
     ++line;
     const std::vector<std::string_view> fields = SplitFields(text);
-    if (fields.empty() || !IsG2oVertexTag(fields[0])) continue;
+    if (fields.empty()) continue;
+    const VariableType* type = PoseTypes().FindVariable(fields[0]);
+    if (type == nullptr) continue;
     const std::string location = Location(path, line, fields[0]);
     Vertex vertex;
     CAIRN_RETURN_IF_ERROR(
-        ParseG2oVertex(fields[0], {fields.begin() + 1, fields.end()}, &vertex)
-            .WithPrefix(location));
+        ParseG2oVertex(*type, {fields.begin() + 1, fields.end()}, &vertex).WithPrefix(location));
     if (graph.FindVertex(vertex.id) != nullptr) {
       return Status::InvalidArgument(location + ": duplicate vertex id " +
                                      std::to_string(vertex.id));
@@ -139,7 +153,10 @@ Status CheckIncreasingTimestamps(const Trajectory& trajectory, const char* which
 
 Trajectory TrajectoryFromGraph(const PoseGraph& graph) {
   std::vector<const Vertex*> vertices;
-  for (const Vertex& vertex : graph.vertices()) vertices.push_back(&vertex);
+  VertexKind kind;
+  for (const Vertex& vertex : graph.vertices()) {
+    if (PoseKindOfTag(vertex.tag, &kind)) vertices.push_back(&vertex);
+  }
   std::sort(vertices.begin(), vertices.end(),
             [](const Vertex* a, const Vertex* b) { return a->id < b->id; });
   Trajectory trajectory;

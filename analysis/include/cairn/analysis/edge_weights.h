@@ -94,8 +94,9 @@ struct GraphStructure {
   int IndexOf(VertexId id) const;
 };
 
-// Builds the structure of `graph` with weights by `rule`. Fails on an empty graph (no relative-
-// pose factor), mixed vertex kinds, a graph disconnected through its relative-pose factors
+// Builds the structure of `graph` with weights by `rule`. Fails on a vertex that is not a pose
+// (FailedPrecondition "graph-structure analysis needs pose vertices ..."), an empty graph (no
+// relative-pose factor), mixed vertex kinds, a graph disconnected through its relative-pose factors
 // (its tree-connectivity is -infinity: analyze each component on its own), or one whose rotations
 // are anchored by position priors alone (see above).
 Status BuildGraphStructure(const PoseGraph& graph, WeightRule rule, GraphStructure* structure);

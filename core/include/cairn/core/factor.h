@@ -15,7 +15,7 @@ namespace cairn {
 // FactorType registered under `tag`; the factor itself is plain data.
 struct Factor {
   std::string tag;                  // file tag of its FactorType, e.g. "EDGE_SE3:QUAT"
-  std::vector<VertexId> vertices;   // in the order the FactorType's vertex_kinds declares
+  std::vector<VertexId> vertices;   // in the order the FactorType's vertex_types declares
   std::vector<double> measurement;  // layout defined by the FactorType (measurement_size values)
   // Symmetric positive definite, error_size x error_size, in the factor's error coordinates.
   Eigen::MatrixXd information;

@@ -8,13 +8,16 @@
 #include "cairn/core/factor.h"
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/status.h"
+#include "cairn/core/variable_type.h"
+#include "cairn/core/vertex.h"
 
-// Factor plugins: a shared library that registers factor types, loaded at run time
+// Factor plugins: a shared library that registers factor types and variable types, loaded at run time
 // (`cairn_optimize --plugins=a.so,b.so`, or LoadFactorPlugin in code). A plugin exports one C
 // symbol, the entry point kFactorPluginEntryPoint, which returns a FactorPluginInfo; write it with
 // the macro at the end of this file:
 //
 //   cairn::Status RegisterMyFactors(cairn::FactorRegistry* registry) {
+//     CAIRN_RETURN_IF_ERROR(registry->Register(MyVariableType()));  // optional
 //     return registry->Register(MyFactorType());
 //   }
 //   CAIRN_FACTOR_PLUGIN("my_factors", RegisterMyFactors)
@@ -23,7 +26,8 @@
 // so that the plugin calls the same cairn code as the program loading it. See
 // examples/custom_factor/.
 //
-// The boundary is C++ (FactorRegistry, FactorType's std::functions, Status): a plugin must be
+// The boundary is C++ (FactorRegistry, FactorType's and VariableType's std::functions, Status): a
+// plugin must be
 // built against the headers of the cairn it is loaded into, with an ABI-compatible compiler and
 // standard library (in practice: the same toolchain). The ABI version and the type sizes in
 // FactorPluginInfo reject a plugin built against other headers before any of its code but the
@@ -32,8 +36,11 @@
 namespace cairn {
 
 // Bumped whenever what a plugin sees changes incompatibly: FactorPluginInfo, the entry point,
-// or the layout or meaning of FactorType, Factor, Status or FactorRegistry.
-inline constexpr int kFactorPluginAbiVersion = 2;  // 2: FactorType::predict_absolute
+// or the layout or meaning of FactorType, Factor, VariableType, Vertex, Status or
+// FactorRegistry.
+// 2: FactorType::predict_absolute. 3: variable types (VariableType, Vertex::tag,
+// FactorType::vertex_types / relative_pose / carries_se3_offset).
+inline constexpr int kFactorPluginAbiVersion = 3;
 
 // The entry point's name. Its signature: extern "C" const cairn::FactorPluginInfo* (void).
 inline constexpr char kFactorPluginEntryPoint[] = "cairn_factor_plugin";
@@ -48,22 +55,26 @@ struct FactorPluginInfo {
   int factor_size;
   int status_size;
   int registry_size;
+  int variable_type_size;
+  int vertex_size;
   const char* name;  // human-readable, e.g. "planar_motion"
-  // Registers the plugin's factor types into `registry`, which is empty (see LoadFactorPlugin).
+  // Registers the plugin's factor and variable types into `registry`, which is empty (see
+  // LoadFactorPlugin).
   Status (*register_factors)(FactorRegistry* registry);
 };
 
 using FactorPluginEntryPoint = const FactorPluginInfo* (*)();
 
-// Loads the plugin at `path` (dlopen) and registers its factor types into `registry`. A path
-// without '/' is relative to the working directory (never searched for on the library path).
-// Either every type of the plugin is registered or none is: the plugin registers into an empty
-// registry, which is merged only when no tag clashes with `registry`'s. Errors, each starting
-// with "path: ": the file cannot be opened (dlerror's reason), it has no entry point, its ABI
-// version or type sizes differ from this cairn's, its registration fails (or throws), it
-// registers nothing, or a tag is already registered ("tag 'X' is already registered").
-// A loaded plugin stays loaded until the process exits (the registry and the graphs' costs
-// hold its code), also when `registry` goes away. `tags`, if given, receives its tags.
+// Loads the plugin at `path` (dlopen) and registers its factor and variable types into
+// `registry`. A path without '/' is relative to the working directory (never searched for on the
+// library path). Either every type of the plugin is registered or none is: the plugin registers
+// into an empty registry, which is merged only when no tag clashes with `registry`'s. Errors,
+// each starting with "path: ": the file cannot be opened (dlerror's reason), it has no entry
+// point, its ABI version or type sizes differ from this cairn's, its registration fails (or
+// throws), it registers nothing, or a tag is already registered ("tag 'X' is already
+// registered"). A loaded plugin stays loaded until the process exits (the registry and the
+// graphs' costs and manifolds hold its code), also when `registry` goes away. `tags`, if given,
+// receives its tags: its variable tags, then its factor tags, each sorted.
 Status LoadFactorPlugin(const std::string& path, FactorRegistry* registry,
                         std::vector<std::string>* tags = nullptr);
 
@@ -82,6 +93,8 @@ inline FactorPluginInfo MakeFactorPluginInfo(const char* name,
           static_cast<int>(sizeof(Factor)),
           static_cast<int>(sizeof(Status)),
           static_cast<int>(sizeof(FactorRegistry)),
+          static_cast<int>(sizeof(VariableType)),
+          static_cast<int>(sizeof(Vertex)),
           name,
           register_factors};
 }

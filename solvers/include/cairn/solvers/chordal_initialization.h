@@ -19,7 +19,8 @@ namespace cairn {
 // applied to the identity) and whose information is ordered [translation, rotation] with
 // error_size equal to the vertices' tangent size, as the built-in relative-pose factors; other
 // factors are ignored. Vertices no such factor reaches keep their estimates. Sparse algebra:
-// Eigen's SimplicialLDLT.
+// Eigen's SimplicialLDLT. Poses only: a graph with another vertex (a landmark) is refused
+// (FailedPrecondition "chordal initialization needs pose vertices ..., vertex 7 is VERTEX_XY").
 Status InitializeChordal(PoseGraph* graph);
 
 }  // namespace cairn

@@ -30,9 +30,11 @@ struct VertexCovariance {
   Eigen::MatrixXd covariance;  // 3 x 3 (SE2) or 6 x 6 (SE3), symmetric
 };
 
-// The covariances of the vertices `ids` (empty: every vertex a factor uses), in the order given.
-// Fails naming the problem on an unknown id, a vertex no factor uses, or a rank-deficient
-// problem (an unobservable direction beyond the gauge); `*out` is untouched on error.
+// The covariances of the pose vertices `ids` (empty: every pose vertex a factor uses; other
+// vertices, e.g. landmarks, still shape them), in the order given. Fails naming the problem on
+// an unknown id, a vertex that is not a pose ("covariance needs pose vertices"), a vertex no
+// factor uses, or a rank-deficient problem (an unobservable direction beyond the gauge); `*out`
+// is untouched on error.
 Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
                                   std::vector<VertexCovariance>* out);
 

@@ -17,8 +17,9 @@ namespace cairn {
 namespace internal {
 
 // A user factor whose cost does not match its declared shape (residuals = error_size, one block
-// per vertex of its ambient size) would CHECK-fail inside Ceres: InvalidArgument instead.
-Status CheckCostShape(const FactorType& type, const ceres::CostFunction& cost);
+// per vertex of its variable type's ambient size) would CHECK-fail inside Ceres: InvalidArgument
+// instead.
+Status CheckCostShape(const FactorRegistry& registry, const FactorType& type, const ceres::CostFunction& cost);
 
 // The ceres::Problem for a graph, over a contiguous copy of the estimates.
 class GraphProblem {
@@ -39,21 +40,21 @@ class GraphProblem {
   double* Block(int index) { return parameters_.data() + offsets_[index]; }
 
  private:
-  ceres::Manifold* ManifoldFor(VertexKind kind);
   // Gauge rule (DESIGN.md, FactorType::position_only): a component is anchored, nothing held
   // constant, by a full absolute factor or by position-only priors on at least 2 distinct
-  // vertices (SE2) or 3 (SE3). Position priors on fewer fix its position but leave the rotation
-  // about them free: only the gauge vertex's rotation is held then. Without priors the gauge
-  // vertex (a FIX'd one, else the lowest id) is constant. (Priors on 3 collinear SE3 positions
-  // leave the roll about that line to the relative factors; that is observability, not gauge,
-  // and is not checked.)
+  // vertices (SE2) or 3 (SE3) (the priors' error_size). Position priors on fewer fix its
+  // position but leave the rotation about them free: only the gauge vertex's rotation is held
+  // then (a pose's; another variable is held whole). Without priors the gauge vertex (a FIX'd
+  // one, else the lowest id among the vertices whose type holds_gauge, else the lowest id) is
+  // constant. (Priors on 3 collinear SE3 positions leave the roll about that line to the
+  // relative factors; that is observability, not gauge, and is not checked.)
   void FixGauge(const std::vector<bool>& used, OptimizerSummary* summary);
 
   const PoseGraph& graph_;
   std::vector<double> parameters_;
   std::vector<int> offsets_;
-  SE2Manifold se2_manifold_;
-  SE3Manifold se3_manifold_;
+  // The manifolds of the variable types are theirs (VariableType::manifold); these hold a pose's
+  // rotation for the gauge.
   ceres::SubsetManifold se2_rotation_held_{3, {2}};
   ceres::SubsetManifold se3_rotation_held_{7, {3, 4, 5, 6}};
   std::unique_ptr<ceres::Problem> problem_;  // last: destroyed before the blocks and manifolds

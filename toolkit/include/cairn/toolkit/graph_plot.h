@@ -18,7 +18,7 @@ namespace cairn {
 // (SE2: z = 0); a binary factor as the segment between its two vertices. Factors of one vertex
 // (absolute priors) or of more than two are not drawn.
 
-// The vertex's position in world metres: [x y 0] for SE2, [x y z] for SE3.
+// The pose vertex's position in world metres: [x y 0] for SE2, [x y z] for SE3.
 Eigen::Vector3d VertexPosition(const Vertex& vertex);
 
 
@@ -56,7 +56,8 @@ inline constexpr const char* kInitialColor = "#a3a3a3";      // grey
 inline constexpr const char* kGroundTruthColor = "#2b8a3e";  // green, dashed
 
 // The standard picture's layers, bottom first: initial guess, ground truth, loop closures,
-// odometry, poses. Fails when `estimate` is missing or a given graph has no vertex.
+// odometry, poses. Fails when `estimate` is missing, a given graph has no vertex, or one has a
+// vertex that is not a pose (a landmark: FailedPrecondition "... needs pose vertices ...").
 Status MakeGraphPlotLayers(const GraphPlotSources& sources, std::vector<PlotLayer>* layers);
 
 }  // namespace cairn

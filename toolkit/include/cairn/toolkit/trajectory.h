@@ -28,7 +28,8 @@ struct Trajectory {
   std::vector<StampedPose> poses;
 };
 
-// The graph's vertices in increasing id order, timestamp = id.
+// The graph's pose vertices in increasing id order, timestamp = id. Other vertices (landmarks,
+// a plugin's variables) are no part of a trajectory and are left out.
 Trajectory TrajectoryFromGraph(const PoseGraph& graph);
 
 // What ReadTrajectory guarantees: not empty, finite values, unit quaternions (to rounding),
@@ -51,9 +52,10 @@ Status ResolveTrajectoryFormat(const std::string& path, TrajectoryFormat format,
 //        quaternion), '#' comments and blank lines skipped. Exactly 8 finite numbers a line,
 //        a non-zero quaternion (renormalized as a graph's SE3 vertex is), strictly increasing
 //        timestamps; id = 0-based pose order.
-//   g2o: only VERTEX_SE2 and VERTEX_SE3:QUAT lines are read (edges, FIX and any other tag are
-//        ignored, so a file of vertices only is a valid ground truth); duplicate ids are
-//        rejected; poses sorted by id, timestamp = id.
+//   g2o: only VERTEX_SE2 and VERTEX_SE3:QUAT lines are read (edges, FIX, landmarks and any
+//        other tag are ignored, so a file of vertices only is a valid ground truth, and a
+//        landmark graph's trajectory is its poses); duplicate ids are rejected; poses sorted by
+//        id, timestamp = id.
 // A file without poses is an error.
 Status ReadTrajectory(const std::string& path, TrajectoryFormat format, Trajectory* out);
 

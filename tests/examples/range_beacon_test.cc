@@ -1,0 +1,174 @@
+// The custom variable type of examples/range_beacon (VERTEX_BEACON) and its range factor
+// (EDGE_SE2_RANGE): residuals against a direct computation and Jacobians against numeric
+// differentiation, registration and a write-read round trip of both tags, and beacon_walk.g2o
+// optimized with them registered in code and loaded as the plugin: the beacons and the bent
+// trajectory come back to their true places, which odometry alone cannot do.
+#include "range_beacon.h"
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <ceres/gradient_checker.h>
+
+#include "cairn/core/factor_plugin.h"
+#include "cairn/core/graph_io.h"
+#include "cairn/core/manifolds.h"
+#include "cairn/solvers/optimizer.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "test_util.h"
+
+namespace cairn {
+namespace {
+
+using cairn_examples::kBeaconTag;
+using cairn_examples::kRangeTag;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using testing::Uniform;
+
+TEST(RangeBeaconTest, ResidualsAndJacobiansAtRandomStates) {
+  std::mt19937 rng(99);
+  const SE2Manifold se2;
+  const std::vector<const ceres::Manifold*> manifolds = {&se2, nullptr};
+  for (int trial = 0; trial < 100; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const double pose[3] = {Uniform(&rng, -10, 10), Uniform(&rng, -10, 10), Uniform(&rng, -M_PI, M_PI)};
+    const double beacon[2] = {Uniform(&rng, -10, 10), Uniform(&rng, -10, 10)};
+    const double range = Uniform(&rng, 0, 20), information = Uniform(&rng, 0.5, 100);
+    const std::unique_ptr<ceres::CostFunction> cost = cairn_examples::MakeRangeCost(range, information);
+    const double* parameters[2] = {pose, beacon};
+    double residual = 0.0;
+    ASSERT_TRUE(cost->Evaluate(parameters, &residual, nullptr));
+    const double expected = std::sqrt(information) * (std::hypot(beacon[0] - pose[0], beacon[1] - pose[1]) - range);
+    EXPECT_NEAR(residual, expected, 1e-12 * (1.0 + std::abs(expected)));
+    const ceres::GradientChecker checker(cost.get(), &manifolds, ceres::NumericDiffOptions());
+    if (checker.Probe(parameters, 1e-7, nullptr)) continue;
+    ceres::GradientChecker::ProbeResults results;
+    checker.Probe(parameters, 1e-7, &results);
+    ADD_FAILURE() << results.error_log;
+  }
+}
+
+TEST(RangeBeaconTest, RegistersAndRoundTripsBothTags) {
+  FactorRegistry registry;
+  ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
+  ASSERT_TRUE(cairn_examples::RegisterRangeBeacon(&registry).ok());
+  EXPECT_THAT(cairn_examples::RegisterRangeBeacon(&registry).message(), HasSubstr("already registered"));
+  PoseGraph graph(&registry);
+  const Status read = testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_BEACON 7 3 4\nEDGE_SE2_RANGE 0 7 5.5 4\n", &graph);
+  ASSERT_TRUE(read.ok()) << read.ToString();
+  EXPECT_EQ(graph.FindVertex(7)->tag, kBeaconTag);
+  double chi2 = 0.0;
+  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
+  EXPECT_NEAR(chi2, 4 * 0.25, 1e-12);  // (5 - 5.5)^2 * 4
+  // Estimates changed in code are written in the default layouts and read back the same.
+  const double moved[2] = {6, 8};
+  ASSERT_TRUE(graph.SetEstimate(7, moved).ok());
+  Factor range = graph.factors()[0];
+  range.source_text.clear();
+  PoseGraph built(&registry);
+  for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(built.AddVertex(vertex).ok());
+  ASSERT_TRUE(built.AddFactor(range).ok());
+  std::ostringstream written;
+  WriteG2oToStream(built, written);
+  EXPECT_EQ(written.str(), "VERTEX_SE2 0 0 0 0\nVERTEX_BEACON 7 6 8\nEDGE_SE2_RANGE 0 7 5.5 4\n");
+  PoseGraph bad(&registry);
+  EXPECT_THAT(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 7 3 4 0\nEDGE_SE2_RANGE 0 7 5 1\n", &bad).message(),
+              HasSubstr("EDGE_SE2_RANGE needs a beacon vertex, but vertex 7 is SE2"));
+}
+
+// Largest distance of the poses from their true places (1 m steps around the square).
+double TrajectoryError(const PoseGraph& graph) {
+  double error = 0.0;
+  for (int k = 0; k < 16; ++k) {
+    const Eigen::Vector2d truth = k <= 4 ? Eigen::Vector2d(k, 0) : k <= 8 ? Eigen::Vector2d(4, k - 4)
+                                : k <= 12 ? Eigen::Vector2d(12 - k, 4) : Eigen::Vector2d(0, 16 - k);
+    const double* x = graph.FindVertex(k)->estimate.data();
+    error = std::max(error, (Eigen::Vector2d(x[0], x[1]) - truth).norm());
+  }
+  return error;
+}
+
+double BeaconError(const PoseGraph& graph) {
+  const std::vector<std::pair<VertexId, Eigen::Vector2d>> truth = {{100, {2, -1.5}}, {101, {5.5, 2.5}}, {102, {-1, 3.5}}};
+  double error = 0.0;
+  for (const auto& [id, position] : truth) {
+    const double* x = graph.FindVertex(id)->estimate.data();
+    error = std::max(error, (Eigen::Vector2d(x[0], x[1]) - position).norm());
+  }
+  return error;
+}
+
+// Reads beacon_walk.g2o into `graph` (with its registry) and optimizes it.
+void OptimizeBeaconWalk(const ReadOptions& options, PoseGraph* graph, OptimizerSummary* summary) {
+  const Status read = ReadGraph(CAIRN_BEACON_WALK_FILE, GraphFormat::kAuto, options, graph, nullptr);
+  ASSERT_TRUE(read.ok()) << read.ToString();
+  const Status optimized = Optimize(graph, OptimizerOptions(), summary);
+  ASSERT_TRUE(optimized.ok()) << optimized.ToString();
+}
+
+TEST(RangeBeaconTest, RangesStraightenTheWalkAndFindTheBeacons) {
+  FactorRegistry registry;
+  ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
+  ASSERT_TRUE(cairn_examples::RegisterRangeBeacon(&registry).ok());
+  PoseGraph guess(&registry);
+  ASSERT_TRUE(ReadGraph(CAIRN_BEACON_WALK_FILE, GraphFormat::kAuto, ReadOptions(), &guess, nullptr).ok());
+  EXPECT_GT(TrajectoryError(guess), 1.0);
+  EXPECT_GT(BeaconError(guess), 0.5);
+  PoseGraph graph(&registry);
+  OptimizerSummary summary;
+  ASSERT_NO_FATAL_FAILURE(OptimizeBeaconWalk(ReadOptions(), &graph, &summary));
+  EXPECT_TRUE(summary.converged) << summary.termination;
+  EXPECT_EQ(summary.vertices, 19);
+  EXPECT_EQ(summary.factors, 15 + 48);
+  EXPECT_THAT(summary.constant_vertices, ElementsAre(0));  // a pose, not a beacon
+  EXPECT_LT(TrajectoryError(graph), 0.1);
+  EXPECT_LT(BeaconError(graph), 0.1);
+
+  // Without the types (their lines skipped) the odometry keeps the walk bent.
+  ReadOptions skip;
+  skip.skip_unknown_tags = true;
+  PoseGraph odometry_only(&testing::BuiltinRegistry());
+  OptimizerSummary odometry_summary;
+  ASSERT_NO_FATAL_FAILURE(OptimizeBeaconWalk(skip, &odometry_only, &odometry_summary));
+  EXPECT_EQ(odometry_only.vertices().size(), 16u);
+  EXPECT_GT(TrajectoryError(odometry_only), 1.0);
+}
+
+#ifdef CAIRN_RANGE_BEACON_PLUGIN
+
+TEST(RangeBeaconPluginTest, LoadsTheVariableAndTheFactorAndOptimizesLikeInCode) {
+  FactorRegistry in_code;
+  ASSERT_TRUE(RegisterBuiltinFactors(&in_code).ok());
+  ASSERT_TRUE(cairn_examples::RegisterRangeBeacon(&in_code).ok());
+  PoseGraph expected(&in_code);
+  OptimizerSummary expected_summary;
+  ASSERT_NO_FATAL_FAILURE(OptimizeBeaconWalk(ReadOptions(), &expected, &expected_summary));
+
+  FactorRegistry registry;
+  ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
+  std::vector<std::string> tags;
+  const Status loaded = LoadFactorPlugin(CAIRN_RANGE_BEACON_PLUGIN, &registry, &tags);
+  ASSERT_TRUE(loaded.ok()) << loaded.ToString();
+  EXPECT_THAT(tags, ElementsAre(kBeaconTag, kRangeTag));
+  ASSERT_NE(registry.FindVariable(kBeaconTag), nullptr);
+  EXPECT_EQ(registry.FindVariable(kBeaconTag)->name, "beacon");
+  PoseGraph graph(&registry);
+  OptimizerSummary summary;
+  ASSERT_NO_FATAL_FAILURE(OptimizeBeaconWalk(ReadOptions(), &graph, &summary));
+  EXPECT_LT(BeaconError(graph), 0.1);
+  EXPECT_NEAR(summary.final_chi2, expected_summary.final_chi2, 1e-9 * expected_summary.final_chi2);
+  // Loaded twice: the variable tag clashes, nothing changes.
+  const Status again = LoadFactorPlugin(CAIRN_RANGE_BEACON_PLUGIN, &registry);
+  EXPECT_THAT(again.message(), HasSubstr("is already registered"));
+}
+
+#endif  // CAIRN_RANGE_BEACON_PLUGIN
+
+}  // namespace
+}  // namespace cairn

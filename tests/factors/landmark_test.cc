@@ -1,0 +1,405 @@
+// Point landmarks: g2o's VERTEX_XY / EDGE_SE2_XY and VERTEX_TRACKXYZ / EDGE_SE3_TRACKXYZ.
+// Residuals against an independent computation (Eigen isometries) and Jacobians against numeric
+// differentiation (ceres::GradientChecker, through the pose manifolds); the committed graphs
+// tests/graphs/landmarks_se{2,3}.g2o read, optimized and written back, chi2 equal to the
+// independent evaluation before and after; bad lines; landmarks placed by the spanning tree
+// from their first observation; the gauge held on a pose, not on a landmark.
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <ceres/gradient_checker.h>
+
+#include "cairn/core/graph_io.h"
+#include "cairn/core/manifolds.h"
+#include "cairn/core/spanning_tree.h"
+#include "cairn/factors/point_observation_se2.h"
+#include "cairn/factors/point_observation_se3.h"
+#include "cairn/factors/point_variables.h"
+#include "cairn/solvers/optimizer.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "test_util.h"
+
+namespace cairn {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using testing::BuiltinRegistry;
+using testing::Uniform;
+
+// Jacobians of `cost` at `parameters` against central differences through `manifolds`.
+void ExpectJacobiansMatchNumeric(const ceres::CostFunction& cost, const std::vector<const ceres::Manifold*>& manifolds,
+                                 const double* const* parameters) {
+  const ceres::GradientChecker checker(&cost, &manifolds, ceres::NumericDiffOptions());
+  // ProbeResults only on failure: see relative_pose_se3_test.cc (ASan and Eigen alignment).
+  if (checker.Probe(parameters, 1e-7, nullptr)) return;
+  ceres::GradientChecker::ProbeResults results;
+  checker.Probe(parameters, 1e-7, &results);
+  ADD_FAILURE() << results.error_log;
+}
+
+TEST(PointObservationTest, SE2ResidualsAndJacobiansAtRandomStates) {
+  std::mt19937 rng(77);
+  const SE2Manifold se2;
+  const std::vector<const ceres::Manifold*> manifolds = {&se2, nullptr};
+  for (int trial = 0; trial < 100; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const double pose[3] = {Uniform(&rng, -20, 20), Uniform(&rng, -20, 20), Uniform(&rng, -M_PI, M_PI)};
+    const double point[2] = {Uniform(&rng, -20, 20), Uniform(&rng, -20, 20)};
+    const double z[2] = {Uniform(&rng, -5, 5), Uniform(&rng, -5, 5)};
+    const Eigen::Matrix2d information = testing::RandomInformation(2, &rng, 4.0);
+    const std::unique_ptr<ceres::CostFunction> cost =
+        MakePointObservationSE2Cost(Eigen::Vector2d(z[0], z[1]), information);
+    ASSERT_EQ(cost->num_residuals(), 2);
+    ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{3, 2}));
+    const double* parameters[2] = {pose, point};
+    Eigen::Vector2d residual;
+    ASSERT_TRUE(cost->Evaluate(parameters, residual.data(), nullptr));
+    const Eigen::Vector2d e = testing::G2oErrorSE2XY(pose, point, z);
+    const Eigen::Matrix2d u = information.llt().matrixU();
+    EXPECT_NEAR((residual - u * e).norm(), 0.0, 1e-10 * (1.0 + e.norm()));
+    ExpectJacobiansMatchNumeric(*cost, manifolds, parameters);
+  }
+}
+
+TEST(PointObservationTest, SE3ResidualsAndJacobiansAtRandomStates) {
+  std::mt19937 rng(78);
+  const SE3Manifold se3;
+  const std::vector<const ceres::Manifold*> manifolds = {&se3, nullptr};
+  for (int trial = 0; trial < 100; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const Eigen::Quaterniond q = testing::RandomQuaternion(&rng);
+    const double pose[7] = {Uniform(&rng, -20, 20), Uniform(&rng, -20, 20), Uniform(&rng, -20, 20), q.x(), q.y(),
+                            q.z(), q.w()};
+    const double point[3] = {Uniform(&rng, -20, 20), Uniform(&rng, -20, 20), Uniform(&rng, -20, 20)};
+    const double z[3] = {Uniform(&rng, -5, 5), Uniform(&rng, -5, 5), Uniform(&rng, -5, 5)};
+    const Eigen::Matrix3d information = testing::RandomInformation(3, &rng, 4.0);
+    const std::unique_ptr<ceres::CostFunction> cost =
+        MakePointObservationSE3Cost(Eigen::Vector3d(z[0], z[1], z[2]), information);
+    ASSERT_EQ(cost->num_residuals(), 3);
+    ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{7, 3}));
+    const double* parameters[2] = {pose, point};
+    Eigen::Vector3d residual;
+    ASSERT_TRUE(cost->Evaluate(parameters, residual.data(), nullptr));
+    const Eigen::Vector3d e = testing::G2oErrorSE3XYZ(pose, point, z);
+    const Eigen::Matrix3d u = information.llt().matrixU();
+    EXPECT_NEAR((residual - u * e).norm(), 0.0, 1e-10 * (1.0 + e.norm()));
+    ExpectJacobiansMatchNumeric(*cost, manifolds, parameters);
+  }
+}
+
+TEST(PointObservationTest, TypesAreG2osShapes) {
+  const FactorType* se2 = BuiltinRegistry().Find(kPointObservationSE2Tag);
+  ASSERT_NE(se2, nullptr);
+  EXPECT_THAT(se2->vertex_types, ElementsAre("VERTEX_SE2", "VERTEX_XY"));
+  EXPECT_EQ(se2->measurement_size, 2);
+  EXPECT_EQ(se2->error_size, 2);
+  EXPECT_FALSE(se2->is_absolute || se2->relative_pose || se2->carries_se3_offset);
+  EXPECT_TRUE(se2->predict_forward && !se2->predict_backward);
+  const FactorType* se3 = BuiltinRegistry().Find(kPointObservationSE3Tag);
+  ASSERT_NE(se3, nullptr);
+  EXPECT_THAT(se3->vertex_types, ElementsAre("VERTEX_SE3:QUAT", "VERTEX_TRACKXYZ"));
+  EXPECT_EQ(se3->measurement_size, 3);
+  EXPECT_EQ(se3->error_size, 3);
+  EXPECT_TRUE(se3->carries_se3_offset);
+  EXPECT_TRUE(se3->predict_forward && !se3->predict_backward);
+  // The predictions place the point where the measurement says, in the world frame.
+  Factor factor;
+  factor.measurement = {1.0, 2.0};
+  const double pose2[3] = {3.0, 4.0, M_PI / 2};
+  double point2[2];
+  se2->predict_forward(factor, pose2, point2);
+  EXPECT_NEAR(point2[0], 1.0, 1e-12);
+  EXPECT_NEAR(point2[1], 5.0, 1e-12);
+  factor.measurement = {1.0, 2.0, 3.0};
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
+  const double pose3[7] = {3.0, 4.0, 5.0, q.x(), q.y(), q.z(), q.w()};
+  double point3[3];
+  se3->predict_forward(factor, pose3, point3);
+  EXPECT_NEAR(point3[0], 1.0, 1e-12);
+  EXPECT_NEAR(point3[1], 5.0, 1e-12);
+  EXPECT_NEAR(point3[2], 8.0, 1e-12);
+}
+
+std::string ReadFileText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int CountTag(const PoseGraph& graph, const std::string& tag) {
+  int count = 0;
+  for (const Vertex& vertex : graph.vertices()) count += vertex.tag == tag;
+  for (const Factor& factor : graph.factors()) count += factor.tag == tag;
+  return count;
+}
+
+struct LandmarkFile {
+  std::string name;
+  int poses, points, odometry, observations;
+  std::string pose_tag, point_tag, odometry_tag, observation_tag;
+  // Landmark id -> true position (the file's header).
+  std::vector<std::pair<VertexId, Eigen::Vector3d>> truth;
+};
+
+class LandmarkGraphTest : public ::testing::TestWithParam<LandmarkFile> {};
+
+TEST_P(LandmarkGraphTest, ReadsOptimizesAndWritesWithIndependentChi2) {
+  const LandmarkFile& file = GetParam();
+  PoseGraph graph(&BuiltinRegistry());
+  const Status read = ReadGraph(testing::TestGraphPath(file.name), GraphFormat::kAuto, ReadOptions(), &graph, nullptr);
+  ASSERT_TRUE(read.ok()) << read.ToString();
+  EXPECT_EQ(CountTag(graph, file.pose_tag), file.poses);
+  EXPECT_EQ(CountTag(graph, file.point_tag), file.points);
+  EXPECT_EQ(CountTag(graph, file.odometry_tag), file.odometry);
+  EXPECT_EQ(CountTag(graph, file.observation_tag), file.observations);
+
+  double chi2 = 0.0;
+  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
+  const double independent = testing::IndependentChi2(graph);
+  EXPECT_NEAR(chi2, independent, 1e-9 * independent);
+  EXPECT_GT(chi2, 100.0);  // the landmarks start 0.2-0.4 m off
+
+  OptimizerSummary summary;
+  const Status optimized = Optimize(&graph, OptimizerOptions(), &summary);
+  ASSERT_TRUE(optimized.ok()) << optimized.ToString();
+  EXPECT_TRUE(summary.converged) << summary.termination;
+  EXPECT_EQ(summary.vertices, file.poses + file.points);
+  EXPECT_EQ(summary.components, 1);
+  EXPECT_THAT(summary.constant_vertices, ElementsAre(0));  // pose 0 (FIX'd or the gauge)
+  EXPECT_NEAR(summary.initial_chi2, chi2, 1e-9 * chi2);
+  EXPECT_LT(summary.final_chi2, 0.1 * summary.initial_chi2);
+  const double final_independent = testing::IndependentChi2(graph);
+  EXPECT_NEAR(summary.final_chi2, final_independent, 1e-9 * final_independent);
+  // The noise is ~5 cm: the landmarks come back to their true places.
+  for (const auto& [id, position] : file.truth) {
+    const double* x = graph.FindVertex(id)->estimate.data();
+    const Eigen::Vector3d estimated(x[0], x[1], file.pose_tag == kVertexSE2Tag ? 0.0 : x[2]);
+    EXPECT_LT((estimated - position).norm(), 0.1) << "landmark " << id;
+  }
+
+  // Written and read back: the same estimates to the bit, the same chi2, and a second write
+  // gives the same text (factor lines verbatim, vertex lines from the estimates).
+  std::ostringstream written;
+  WriteG2oToStream(graph, written);
+  PoseGraph again(&BuiltinRegistry());
+  const Status reread = testing::ReadText(written.str(), &again);
+  ASSERT_TRUE(reread.ok()) << reread.ToString();
+  ASSERT_EQ(again.vertices().size(), graph.vertices().size());
+  for (size_t i = 0; i < graph.vertices().size(); ++i) {
+    EXPECT_EQ(again.vertices()[i].tag, graph.vertices()[i].tag);
+    EXPECT_EQ(again.vertices()[i].estimate, graph.vertices()[i].estimate) << graph.vertices()[i].id;
+    EXPECT_EQ(again.vertices()[i].fixed, graph.vertices()[i].fixed);
+  }
+  double chi2_again = 0.0;
+  ASSERT_TRUE(ComputeChi2(again, &chi2_again).ok());
+  EXPECT_EQ(chi2_again, summary.final_chi2);
+  std::ostringstream rewritten;
+  WriteG2oToStream(again, rewritten);
+  EXPECT_EQ(rewritten.str(), written.str());
+  for (const Factor& factor : graph.factors()) {
+    EXPECT_THAT(written.str(), HasSubstr(factor.source_text + "\n"));
+  }
+  // g2o needs the offset parameter before an EDGE_SE3_TRACKXYZ: the writer puts it first.
+  if (file.observation_tag == kPointObservationSE3Tag) {
+    EXPECT_EQ(written.str().rfind("PARAMS_SE3OFFSET 0 0 0 0 0 0 0 1\n", 0), 0u);
+  } else {
+    EXPECT_EQ(written.str().find("PARAMS_SE3OFFSET"), std::string::npos);
+  }
+}
+
+TEST_P(LandmarkGraphTest, UnchangedGraphWritesTheFilesDataLinesVerbatim) {
+  const LandmarkFile& file = GetParam();
+  const std::string path = testing::TestGraphPath(file.name);
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(ReadGraph(path, GraphFormat::kAuto, ReadOptions(), &graph, nullptr).ok());
+  std::ostringstream written;
+  WriteG2oToStream(graph, written);
+  // Every vertex and factor line of the file comes back as it was.
+  std::istringstream lines(ReadFileText(path));
+  std::string line;
+  int data_lines = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind("VERTEX_", 0) != 0 && line.rfind("EDGE_", 0) != 0) continue;
+    ++data_lines;
+    EXPECT_THAT(written.str(), HasSubstr(line + "\n"));
+  }
+  EXPECT_EQ(data_lines, file.poses + file.points + file.odometry + file.observations);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, LandmarkGraphTest,
+    ::testing::Values(LandmarkFile{"landmarks_se2.g2o",
+                                   12,
+                                   5,
+                                   12,
+                                   36,
+                                   kVertexSE2Tag,
+                                   kPointXYTag,
+                                   "EDGE_SE2",
+                                   kPointObservationSE2Tag,
+                                   {{100, {1.5, -1.5, 0}},
+                                    {101, {4.5, 1.5, 0}},
+                                    {102, {1.5, 4.5, 0}},
+                                    {103, {-1.5, 1.5, 0}},
+                                    {104, {1.5, 1.5, 0}}}},
+                      LandmarkFile{"landmarks_se3.g2o",
+                                   8,
+                                   5,
+                                   8,
+                                   26,
+                                   kVertexSE3Tag,
+                                   kPointXYZTag,
+                                   "EDGE_SE3:QUAT",
+                                   kPointObservationSE3Tag,
+                                   {{50, {0, 0, 1}},
+                                    {51, {4.5, 0, 0.5}},
+                                    {52, {0, 4.5, -0.5}},
+                                    {53, {-4.5, 0, 0.5}},
+                                    {54, {0, -4.5, 1.5}}}}),
+    [](const ::testing::TestParamInfo<LandmarkFile>& info) {
+      return info.param.pose_tag == kVertexSE2Tag ? std::string("SE2") : std::string("SE3");
+    });
+
+struct BadLine {
+  std::string name;
+  std::string text;
+  std::string where;  // "bad.g2o:line: TAG"
+  std::string why;
+};
+
+std::vector<BadLine> BadLines() {
+  const std::string se2 = "VERTEX_SE2 0 0 0 0\nVERTEX_XY 1 1 2\n";
+  const std::string se3 = "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_TRACKXYZ 1 1 2 3\n";
+  return {
+      {"PointTooFewFields", "VERTEX_XY 1 2\n", "bad.g2o:1: VERTEX_XY", "expected 3 fields after the tag (id and 2 values), got 2"},
+      {"PointTooManyFields", "VERTEX_TRACKXYZ 1 2 3 4 5\n", "bad.g2o:1: VERTEX_TRACKXYZ",
+       "expected 4 fields after the tag (id and 3 values), got 5"},
+      {"PointNaN", "VERTEX_XY 1 nan 2\n", "bad.g2o:1: VERTEX_XY", "nan"},
+      {"PointInf", "VERTEX_TRACKXYZ 1 1 inf 2\n", "bad.g2o:1: VERTEX_TRACKXYZ", "inf"},
+      {"ObservationTooFewFields", se2 + "EDGE_SE2_XY 0 1 1 2 1 0\n", "bad.g2o:3: EDGE_SE2_XY",
+       "expected 7 fields after the tag (2 ids, 2 measurement values, 3 information entries), got 6"},
+      {"ObservationNaN", se2 + "EDGE_SE2_XY 0 1 1 nan 1 0 1\n", "bad.g2o:3: EDGE_SE2_XY", "nan"},
+      {"ObservationUnknownVertex", se2 + "EDGE_SE2_XY 0 7 1 2 1 0 1\n", "bad.g2o:3", "EDGE_SE2_XY refers to missing vertex 7"},
+      {"ObservationOfAPose", se2 + "VERTEX_SE2 2 1 0 0\nEDGE_SE2_XY 0 2 1 2 1 0 1\n", "bad.g2o:4",
+       "EDGE_SE2_XY needs an XY vertex, but vertex 2 is SE2"},
+      {"ObservationFromAPoint", se2 + "EDGE_SE2_XY 1 0 1 2 1 0 1\n", "bad.g2o:3",
+       "EDGE_SE2_XY needs an SE2 vertex, but vertex 1 is XY"},
+      {"ObservationOfA3DPoint", se2 + "VERTEX_TRACKXYZ 2 1 2 3\nEDGE_SE2_XY 0 2 1 2 1 0 1\n", "bad.g2o:4",
+       "needs an XY vertex, but vertex 2 is XYZ"},
+      {"ObservationIndefiniteInformation", se2 + "EDGE_SE2_XY 0 1 1 2 1 2 1\n", "bad.g2o:3", "not positive definite"},
+      {"TrackTooFewFields", se3 + "EDGE_SE3_TRACKXYZ 0 1 1 2 3 1 0 0 1 0 1\n", "bad.g2o:3: EDGE_SE3_TRACKXYZ",
+       "(2 ids, 1 offset id, 3 measurement values, 6 information entries), got 11"},
+      {"TrackNonZeroOffset", se3 + "EDGE_SE3_TRACKXYZ 0 1 2 1 2 3 1 0 0 1 0 1\n", "bad.g2o:3: EDGE_SE3_TRACKXYZ",
+       "offset id 2 is not supported"},
+      {"TrackNaN", se3 + "EDGE_SE3_TRACKXYZ 0 1 0 1 nan 3 1 0 0 1 0 1\n", "bad.g2o:3: EDGE_SE3_TRACKXYZ", "nan"},
+      {"TrackUnknownVertex", se3 + "EDGE_SE3_TRACKXYZ 0 9 0 1 2 3 1 0 0 1 0 1\n", "bad.g2o:3", "missing vertex 9"},
+      {"TrackOfA2DPoint", se3 + "VERTEX_XY 2 1 2\nEDGE_SE3_TRACKXYZ 0 2 0 1 2 3 1 0 0 1 0 1\n", "bad.g2o:4",
+       "needs an XYZ vertex, but vertex 2 is XY"},
+      {"TrackFromAnSE2Pose", se3 + "VERTEX_SE2 2 0 0 0\nEDGE_SE3_TRACKXYZ 2 1 0 1 2 3 1 0 0 1 0 1\n", "bad.g2o:4",
+       "needs an SE3 vertex, but vertex 2 is SE2"},
+      {"DuplicateIdAcrossTypes", se2 + "VERTEX_XY 0 5 5\n", "bad.g2o:3: VERTEX_XY", "duplicate vertex id 0"},
+  };
+}
+
+class LandmarkBadLineTest : public ::testing::TestWithParam<BadLine> {};
+
+TEST_P(LandmarkBadLineTest, FailsNamingTheLineAndLeavesTheGraphEmpty) {
+  const BadLine& bad = GetParam();
+  PoseGraph graph(&BuiltinRegistry());
+  const Status status =
+      testing::ReadText(bad.text, &graph, nullptr, ReadOptions(), GraphFormat::kG2o, "bad.g2o");
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr(bad.where));
+  EXPECT_THAT(status.message(), HasSubstr(bad.why));
+  EXPECT_TRUE(graph.vertices().empty());
+  EXPECT_TRUE(graph.factors().empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(Lines, LandmarkBadLineTest, ::testing::ValuesIn(BadLines()),
+                         [](const ::testing::TestParamInfo<BadLine>& info) { return info.param.name; });
+
+// The file's factor lines alone: every vertex is made from the factors and placed by the
+// spanning tree, each landmark from the first observation the tree reaches it by.
+TEST(LandmarkSpanningTreeTest, EdgesOnlyFilePlacesLandmarksFromAnObservation) {
+  std::istringstream lines(ReadFileText(testing::TestGraphPath("landmarks_se2.g2o")));
+  std::string line, edges;
+  while (std::getline(lines, line)) {
+    if (line.rfind("EDGE_", 0) == 0) edges += line + "\n";
+  }
+  PoseGraph graph(&BuiltinRegistry());
+  ReadReport report;
+  const Status read = testing::ReadText(edges, &graph, &report);
+  ASSERT_TRUE(read.ok()) << read.ToString();
+  EXPECT_TRUE(report.vertices_from_factors);
+  ASSERT_EQ(graph.vertices().size(), 17u);
+  EXPECT_EQ(graph.FindVertex(100)->tag, kPointXYTag);
+  const FactorType& observation = *BuiltinRegistry().Find(kPointObservationSE2Tag);
+  for (VertexId id = 100; id <= 104; ++id) {
+    const double* landmark = graph.FindVertex(id)->estimate.data();
+    bool placed_by_an_observation = false;
+    bool seen_from_the_root = false;
+    double from_root[2] = {0, 0};
+    for (const Factor& factor : graph.factors()) {
+      if (factor.tag != kPointObservationSE2Tag || factor.vertices[1] != id) continue;
+      double predicted[2];
+      observation.predict_forward(factor, graph.FindVertex(factor.vertices[0])->estimate.data(), predicted);
+      placed_by_an_observation |= predicted[0] == landmark[0] && predicted[1] == landmark[1];
+      if (factor.vertices[0] == 0 && !seen_from_the_root) {
+        seen_from_the_root = true;
+        std::copy(predicted, predicted + 2, from_root);
+      }
+    }
+    EXPECT_TRUE(placed_by_an_observation) << id;
+    // Pose 0 is the root: what it sees is placed from its first observation of it.
+    if (seen_from_the_root) {
+      EXPECT_EQ(landmark[0], from_root[0]) << id;
+      EXPECT_EQ(landmark[1], from_root[1]) << id;
+    }
+  }
+  // From there the optimizer reaches the same optimum as from the file's own guess.
+  OptimizerSummary summary;
+  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
+  PoseGraph from_file(&BuiltinRegistry());
+  ASSERT_TRUE(ReadGraph(testing::TestGraphPath("landmarks_se2.g2o"), GraphFormat::kAuto, ReadOptions(), &from_file,
+                        nullptr)
+                  .ok());
+  OptimizerSummary file_summary;
+  ASSERT_TRUE(Optimize(&from_file, OptimizerOptions(), &file_summary).ok());
+  EXPECT_NEAR(summary.final_chi2, file_summary.final_chi2, 1e-6 * file_summary.final_chi2);
+}
+
+TEST(LandmarkSpanningTreeTest, RootsAtThePoseNotAtALowerLandmarkId) {
+  PoseGraph graph(&BuiltinRegistry());
+  // Landmark 0 has the lowest id; a point predicts nothing, so the tree grows from pose 1.
+  const Status read = testing::ReadText(
+      "VERTEX_XY 0 9 9\nVERTEX_SE2 1 0 0 0\nVERTEX_SE2 2 5 5 1\n"
+      "EDGE_SE2 1 2 1 0 0.5 1 0 0 1 0 1\n"
+      "EDGE_SE2_XY 2 0 1 1 1 0 1\n",
+      &graph);
+  ASSERT_TRUE(read.ok()) << read.ToString();
+  ASSERT_TRUE(InitializeFromSpanningTree(&graph).ok());
+  EXPECT_EQ(graph.FindVertex(1)->estimate[0], 0.0);
+  EXPECT_NEAR(graph.FindVertex(2)->estimate[0], 1.0, 1e-12);
+  EXPECT_NEAR(graph.FindVertex(2)->estimate[2], 0.5, 1e-12);
+  // The point: pose 2 at (1, 0, 0.5) sees it at (1, 1) in its frame.
+  const double c = std::cos(0.5), s = std::sin(0.5);
+  EXPECT_NEAR(graph.FindVertex(0)->estimate[0], 1.0 + c - s, 1e-12);
+  EXPECT_NEAR(graph.FindVertex(0)->estimate[1], s + c, 1e-12);
+  // The optimizer's gauge is the pose too (holding the point would leave the rotation free).
+  OptimizerSummary summary;
+  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
+  EXPECT_THAT(summary.constant_vertices, ElementsAre(1));
+}
+
+}  // namespace
+}  // namespace cairn
