@@ -146,8 +146,9 @@ cairn::Status RunDataset(const std::string& name, const cairn::PoseGraph& graph,
   options.build_rounds = FLAGS_build_rounds;
   CAIRN_RETURN_IF_ERROR(options.Validate());
   std::unique_ptr<cairn::PoseHierarchy> hierarchy;
-  CAIRN_RETURN_IF_ERROR(cairn::PoseHierarchy::Create(options, graph.vertices().front().kind,
-                                                     &graph.registry(), &hierarchy));
+  cairn::VertexKind kind;
+  CAIRN_RETURN_IF_ERROR(cairn::PoseKindOf(graph.vertices().front(), "the hierarchy", &kind));
+  CAIRN_RETURN_IF_ERROR(cairn::PoseHierarchy::Create(options, kind, &graph.registry(), &hierarchy));
   cairn::HierarchyStepStats stats;
   CAIRN_RETURN_IF_ERROR(hierarchy->Build(graph, &stats));
   std::printf("%s: Build %.2f s (%d rounds)\n", name.c_str(), stats.seconds, options.build_rounds);

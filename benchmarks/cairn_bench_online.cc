@@ -155,7 +155,7 @@ Status RunHierarchy(const cairn::HierarchyOptions& options, const std::vector<Re
     for (const cairn::GroupMembership& membership : built.Groups(k - 1)) {
       const double* pose = built.NodeEstimate(k, membership.group);
       if (pose != nullptr && nodes.FindVertex(membership.group) == nullptr) {
-        CAIRN_RETURN_IF_ERROR(nodes.AddVertex(membership.group, steps[0].vertex.kind, pose)
+        CAIRN_RETURN_IF_ERROR(nodes.AddVertex(membership.group, steps[0].vertex.tag, pose)
                                   .WithPrefix("level " + std::to_string(k)));
       }
     }

@@ -1,9 +1,11 @@
 # The model (vertices, factors, the factor registry and plugins, the pose graph), pose algebra,
-# Status, and graph files (g2o, TORO). Factors arrive through the registry (docs/architecture.md).
+# Status, and graph files (g2o, TORO). Variable and factor types arrive through the registry
+# (docs/architecture.md).
 cairn_add_module(core
   SOURCES
     src/status.cc
     src/vertex.cc
+    src/variable_type.cc
     src/factor.cc
     src/pose.cc
     src/manifolds.cc

@@ -53,9 +53,10 @@ Status ClassifyFactors(const PoseGraph& graph, GraphStructure* out,
   bool kind_set = false;
   for (const Factor& factor : graph.factors()) {
     const FactorType* type = graph.registry().Find(factor.tag);
-    const VertexKind kind = type->vertex_kinds[0];
+    VertexKind kind = VertexKind::kSE2;
+    (void)PoseKindOfTag(type->vertex_types[0], &kind);  // every vertex is a pose (BuildGraphStructure checks)
     const int tangent = TangentSize(kind);
-    const bool relative = factor.vertices.size() == 2 && type->vertex_kinds[1] == kind &&
+    const bool relative = factor.vertices.size() == 2 && type->vertex_types[1] == type->vertex_types[0] &&
                           type->error_size == tangent && !type->is_absolute;
     const bool pose_prior = factor.vertices.size() == 1 && type->is_absolute && !type->position_only &&
                             type->error_size == tangent;
@@ -236,6 +237,7 @@ int GraphStructure::IndexOf(VertexId id) const {
 }
 
 Status BuildGraphStructure(const PoseGraph& graph, WeightRule rule, GraphStructure* structure) {
+  CAIRN_RETURN_IF_ERROR(CheckPoseVertices(graph, "graph-structure analysis"));
   GraphStructure out;
   std::vector<ModelledFactor> modelled;
   CAIRN_RETURN_IF_ERROR(ClassifyFactors(graph, &out, &modelled));

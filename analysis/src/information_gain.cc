@@ -17,8 +17,9 @@ namespace {
 
 // The factor shape the analysis models as an edge (BuildGraphStructure's "relative").
 bool IsRelativePoseType(const FactorType& type) {
-  return !type.is_absolute && type.vertex_kinds.size() == 2 && type.vertex_kinds[0] == type.vertex_kinds[1] &&
-         type.error_size == TangentSize(type.vertex_kinds[0]);
+  VertexKind kind;
+  return !type.is_absolute && type.vertex_types.size() == 2 && type.vertex_types[0] == type.vertex_types[1] &&
+         PoseKindOfTag(type.vertex_types[0], &kind) && type.error_size == TangentSize(kind);
 }
 
 }  // namespace
@@ -122,7 +123,7 @@ Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure, c
     const FactorType* type = graph.registry().Find(f.tag);
     const std::string where = set.name + ": " + f.tag + ": ";
     if (type == nullptr) return Status::InvalidArgument(where + "unknown tag");
-    if (f.vertices.size() != 2 || !IsRelativePoseType(*type) || type->vertex_kinds[0] != structure.kind) {
+    if (f.vertices.size() != 2 || !IsRelativePoseType(*type) || type->vertex_types[0] != VertexKindTag(structure.kind)) {
       return Status::InvalidArgument(where + "not a relative-pose factor between " +
                                      VertexKindName(structure.kind) + " vertices");
     }

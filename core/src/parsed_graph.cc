@@ -48,7 +48,8 @@ Status AssembleGraph(ParsedGraph parsed, const ReadOptions& options, PoseGraph* 
   }
   const bool vertices_from_factors = parsed.vertices.empty();
   if (vertices_from_factors) {
-    // Edges-only file: one vertex per id, of the kind its first factor declares, at identity.
+    // Edges-only file: one vertex per id, of the variable type its first factor declares, at
+    // that type's identity.
     for (const ParsedGraph::FactorLine& item : parsed.factors) {
       const FactorType* type = graph->registry().Find(item.factor.tag);
       for (size_t i = 0; i < item.factor.vertices.size(); ++i) {
@@ -56,8 +57,10 @@ Status AssembleGraph(ParsedGraph parsed, const ReadOptions& options, PoseGraph* 
         if (assembled.FindVertex(id) != nullptr) continue;
         Vertex vertex;
         vertex.id = id;
-        vertex.kind = type->vertex_kinds[i];
-        if (vertex.kind == VertexKind::kSE3) vertex.estimate[6] = 1.0;
+        vertex.tag = type->vertex_types[i];
+        if (const VariableType* variable = graph->registry().FindVariable(vertex.tag)) {
+          std::copy(variable->identity.begin(), variable->identity.end(), vertex.estimate.begin());
+        }
         CAIRN_RETURN_IF_ERROR(assembled.AddVertex(std::move(vertex))
                                   .WithPrefix(Location(parsed.name, item.line, item.tag)));
       }

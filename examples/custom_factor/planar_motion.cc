@@ -13,7 +13,7 @@ cairn::FactorType PlanarMotionFactorType() {
   // Relative, so not is_absolute: a component keeps its gauge vertex. No predict_forward: it
   // says nothing about where b is in the plane, so initial guesses come from other factors.
   return cairn::AutoDiffFactorType<PlanarMotionError, 3, 7, 7>(
-      "planar_motion_se3", kPlanarMotionTag, {cairn::VertexKind::kSE3, cairn::VertexKind::kSE3},
+      "planar_motion_se3", kPlanarMotionTag, {cairn::kVertexSE3Tag, cairn::kVertexSE3Tag},
       /*measurement_size=*/0, [](const cairn::Factor&) { return PlanarMotionError(); });
 }
 

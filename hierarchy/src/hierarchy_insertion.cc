@@ -61,8 +61,8 @@ Status PoseHierarchy::Impl::InsertGraph(const PoseGraph& graph) {
   }
   for (size_t i = 0; i < order.size(); ++i) {
     const Vertex& vertex = graph.vertices()[order[i]];
-    if (vertex.kind != kind) {
-      return Status::InvalidArgument("vertex " + std::to_string(vertex.id) + " is " + VertexKindName(vertex.kind) +
+    if (!IsPoseOfKind(vertex, kind)) {
+      return Status::InvalidArgument("vertex " + std::to_string(vertex.id) + " is " + graph.VariableTypeOf(vertex).name +
                                      ", the hierarchy is " + VertexKindName(kind));
     }
     CAIRN_RETURN_IF_ERROR(AddVertex(vertex.id, vertex.estimate.data(), vertex.fixed));

@@ -35,6 +35,7 @@ Ambient Compose(VertexKind kind, const double* x, const double* y, bool invert_y
 
 Status CheckCycleGraph(const PoseGraph& graph, VertexKind* kind) {
   if (graph.vertices().empty()) return Status::InvalidArgument("cycle-space solver: the graph is empty");
+  CAIRN_RETURN_IF_ERROR(CheckPoseVertices(graph, "the cycle-space solver"));
   bool have_kind = false;
   for (size_t f = 0; f < graph.factors().size(); ++f) {
     const Factor& factor = graph.factors()[f];
@@ -54,7 +55,7 @@ Status CheckCycleGraph(const PoseGraph& graph, VertexKind* kind) {
     *kind = this_kind;
     have_kind = true;
   }
-  if (!have_kind) *kind = graph.vertices().front().kind;
+  if (!have_kind) (void)PoseKindOfTag(graph.vertices().front().tag, kind);
   return Status::Ok();
 }
 
@@ -84,7 +85,7 @@ Status PathConstraint(const PoseGraph& graph, const CycleBasis& basis, VertexKin
                       const PathEquation& path, int from, int to, const std::string& where,
                       CycleConstraint* constraint) {
   const std::vector<Vertex>& vertices = graph.vertices();
-  if (vertices[from].kind != kind || vertices[to].kind != kind) {
+  if (!IsPoseOfKind(vertices[from], kind) || !IsPoseOfKind(vertices[to], kind)) {
     return Status::InvalidArgument(where + ": vertex kind is not the graph's");
   }
   if (!basis.TreePath(from, to, &constraint->steps)) {

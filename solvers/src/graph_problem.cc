@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <glog/logging.h>
+
 #include "cairn/solvers/gauge.h"
 
 namespace cairn {
@@ -18,13 +20,15 @@ Status GraphProblem::Build(bool robust, OptimizerSummary* summary) {
   const std::vector<Vertex>& vertices = graph_.vertices();
   offsets_.resize(vertices.size());
   int size = 0;
+  std::vector<const VariableType*> types(vertices.size());
   for (size_t i = 0; i < vertices.size(); ++i) {
+    types[i] = &graph_.VariableTypeOf(vertices[i]);
     offsets_[i] = size;
-    size += AmbientSize(vertices[i].kind);
+    size += types[i]->ambient_size;
   }
   parameters_.resize(size);
   for (size_t i = 0; i < vertices.size(); ++i) {
-    std::copy(vertices[i].estimate.begin(), vertices[i].estimate.begin() + AmbientSize(vertices[i].kind),
+    std::copy(vertices[i].estimate.begin(), vertices[i].estimate.begin() + types[i]->ambient_size,
               parameters_.begin() + offsets_[i]);
   }
   std::vector<bool> used(vertices.size(), false);
@@ -33,14 +37,14 @@ Status GraphProblem::Build(bool robust, OptimizerSummary* summary) {
     const FactorType* type = graph_.registry().Find(factor.tag);
     std::unique_ptr<ceres::CostFunction> cost = type->make_cost(factor);
     if (cost == nullptr) return Status::Internal(factor.tag + ": make_cost returned no cost function");
-    CAIRN_RETURN_IF_ERROR(CheckCostShape(*type, *cost));
+    CAIRN_RETURN_IF_ERROR(CheckCostShape(graph_.registry(), *type, *cost));
     blocks.clear();
     for (VertexId id : factor.vertices) {
       const int index = graph_.VertexIndex(id);
       if (!used[index]) {
         used[index] = true;
-        problem_->AddParameterBlock(Block(index), AmbientSize(vertices[index].kind),
-                                    ManifoldFor(vertices[index].kind));
+        // Null for a Euclidean variable: Ceres' default.
+        problem_->AddParameterBlock(Block(index), types[index]->ambient_size, types[index]->manifold.get());
       }
       blocks.push_back(Block(index));
     }
@@ -60,14 +64,13 @@ void GraphProblem::WriteBack(PoseGraph* graph) const {
   }
 }
 
-ceres::Manifold* GraphProblem::ManifoldFor(VertexKind kind) {
-  return kind == VertexKind::kSE2 ? static_cast<ceres::Manifold*>(&se2_manifold_) : &se3_manifold_;
-}
-
-Status CheckCostShape(const FactorType& type, const ceres::CostFunction& cost) {
+Status CheckCostShape(const FactorRegistry& registry, const FactorType& type, const ceres::CostFunction& cost) {
   const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
-  bool ok = cost.num_residuals() == type.error_size && sizes.size() == type.vertex_kinds.size();
-  for (size_t i = 0; ok && i < sizes.size(); ++i) ok = sizes[i] == AmbientSize(type.vertex_kinds[i]);
+  bool ok = cost.num_residuals() == type.error_size && sizes.size() == type.vertex_types.size();
+  for (size_t i = 0; ok && i < sizes.size(); ++i) {
+    const VariableType* variable = registry.FindVariable(type.vertex_types[i]);
+    ok = variable != nullptr && sizes[i] == variable->ambient_size;
+  }
   if (ok) return Status::Ok();
   return Status::InvalidArgument(type.tag + ": cost function shape does not match the factor type "
                                  "(residuals = error_size, one block per vertex of its ambient size)");
@@ -85,10 +88,12 @@ void GraphProblem::FixGauge(const std::vector<bool>& used, OptimizerSummary* sum
         problem_->SetParameterBlockConstant(Block(index));
         summary->constant_vertices.push_back(vertices[index].id);
       } else if (gauge.hold[index] == GaugeHold::kRotation) {
-        // Position free, rotation coordinates held (SE2 theta; SE3 qx qy qz qw).
-        problem_->SetManifold(Block(index), vertices[index].kind == VertexKind::kSE2
-                                                ? &se2_rotation_held_
-                                                : &se3_rotation_held_);
+        // Position free, rotation coordinates held (SE2 theta; SE3 qx qy qz qw). The rule holds
+        // only a pose's rotation (GaugeInput::Node::is_pose).
+        VertexKind kind = VertexKind::kSE2;
+        CHECK(PoseKindOfTag(vertices[index].tag, &kind)) << "rotation held on a non-pose vertex";
+        problem_->SetManifold(Block(index),
+                              kind == VertexKind::kSE2 ? &se2_rotation_held_ : &se3_rotation_held_);
         summary->rotation_constant_vertices.push_back(vertices[index].id);
       }
     }

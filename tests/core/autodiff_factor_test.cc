@@ -11,6 +11,7 @@
 
 #include "cairn/core/graph_io.h"
 #include "cairn/core/pose_graph.h"
+#include "cairn/factors/pose_variables.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -33,7 +34,7 @@ struct SeenFromError {
 
 FactorType SeenFromType() {
   return AutoDiffFactorType<SeenFromError, 2, 3, 3>(
-      "seen_from", "EDGE_SEEN_FROM", {VertexKind::kSE2, VertexKind::kSE2}, 2,
+      "seen_from", "EDGE_SEEN_FROM", {kVertexSE2Tag, kVertexSE2Tag}, 2,
       [](const Factor& f) { return SeenFromError{Eigen::Vector2d(f.measurement[0], f.measurement[1])}; });
 }
 
@@ -74,6 +75,7 @@ TEST(AutoDiffFactorTest, BadInformationMakesNoCost) {
 
 TEST(AutoDiffFactorTest, ReadsAndWritesTheDefaultLayout) {
   FactorRegistry registry;
+  ASSERT_TRUE(registry.Register(PoseSE2VariableType()).ok());  // its vertices' variable type
   ASSERT_TRUE(registry.Register(SeenFromType()).ok());
   PoseGraph graph(&registry);
   const std::string text =

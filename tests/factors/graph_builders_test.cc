@@ -20,7 +20,7 @@ void ExpectSameFactors(const PoseGraph& built, const PoseGraph& read) {
   ASSERT_EQ(built.vertices().size(), read.vertices().size());
   for (size_t i = 0; i < built.vertices().size(); ++i) {
     EXPECT_EQ(built.vertices()[i].id, read.vertices()[i].id);
-    EXPECT_EQ(built.vertices()[i].kind, read.vertices()[i].kind);
+    EXPECT_EQ(built.vertices()[i].tag, read.vertices()[i].tag);
     EXPECT_EQ(built.vertices()[i].estimate, read.vertices()[i].estimate);
     EXPECT_EQ(built.vertices()[i].fixed, read.vertices()[i].fixed);
   }

@@ -9,7 +9,7 @@
 namespace cairn {
 namespace cli {
 
-// An executable's factor types: the built-in factors, then the plugins of a --plugins flag
+// An executable's variable and factor types: the built-in ones, then the plugins of a --plugins flag
 // (comma-separated shared libraries, cairn/core/factor_plugin.h; empty: none).
 Status RegisterFactors(const std::string& plugins, FactorRegistry* registry);
 
