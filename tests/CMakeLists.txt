@@ -31,6 +31,12 @@ cairn_add_test_module(cairn_hierarchy_tests hierarchy cairn::hierarchy ${test_su
 # The hierarchy's private headers (local_solver.h) for its solver's unit test.
 target_include_directories(cairn_hierarchy_tests PRIVATE "${PROJECT_SOURCE_DIR}/hierarchy/src")
 
+# The generator of tests/graphs/landmarks_se3.g2o (make_landmarks_se3 > landmarks_se3.g2o);
+# standalone, not installed.
+add_executable(make_landmarks_se3 graphs/make_landmarks_se3.cc)
+target_link_libraries(make_landmarks_se3 PRIVATE Eigen3::Eigen)
+target_compile_options(make_landmarks_se3 PRIVATE -Wall -Wextra)
+
 # The executables' support library (cli/), built with the examples or the benchmarks.
 if(TARGET cairn_cli)
   cairn_add_test_module(cairn_cli_tests cli cairn::cli ${test_support})

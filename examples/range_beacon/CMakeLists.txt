@@ -7,6 +7,10 @@ target_include_directories(cairn_range_beacon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(cairn_range_beacon PUBLIC cairn::core)
 target_compile_options(cairn_range_beacon PRIVATE -Wall -Wextra)
 
+# The generator of beacon_walk.g2o (make_beacon_walk > beacon_walk.g2o); standalone, not installed.
+add_executable(make_beacon_walk make_beacon_walk.cc)
+target_compile_options(make_beacon_walk PRIVATE -Wall -Wextra)
+
 # As examples/custom_factor's plugin: hidden visibility, linked to the shared cairn_core.
 if(CAIRN_SHARED_LIBS)
   add_library(range_beacon_plugin MODULE range_beacon_plugin.cc range_beacon.cc)

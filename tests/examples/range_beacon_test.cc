@@ -1,17 +1,21 @@
 // The custom variable type of examples/range_beacon (VERTEX_BEACON) and its range factor
 // (EDGE_SE2_RANGE): residuals against a direct computation and Jacobians against numeric
 // differentiation, registration and a write-read round trip of both tags, and beacon_walk.g2o
-// optimized with them registered in code and loaded as the plugin: the beacons and the bent
-// trajectory come back to their true places, which odometry alone cannot do.
+// (written by examples/range_beacon/make_beacon_walk.cc) optimized with them registered in code
+// and loaded as the plugin: the beacons and the bent trajectory come back to their true places,
+// which odometry alone cannot do.
 #include "range_beacon.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include <Eigen/Core>
 #include <ceres/gradient_checker.h>
 
 #include "cairn/core/factor_plugin.h"
@@ -87,22 +91,34 @@ TEST(RangeBeaconTest, RegistersAndRoundTripsBothTags) {
               HasSubstr("EDGE_SE2_RANGE needs a beacon vertex, but vertex 7 is SE2"));
 }
 
-// Largest distance of the poses from their true places (1 m steps around the square).
+// beacon_walk.g2o's ground truth: pose k of the 4 m x 4 m square walked in 1 m steps from (0, 0)
+// along +x, a 90 degree left turn at every corner (poses 4, 8, 12), and the three beacons.
+Eigen::Vector3d TruePose(int k) {
+  const Eigen::Vector2d corners[4] = {{0, 0}, {4, 0}, {4, 4}, {0, 4}};
+  const Eigen::Vector2d directions[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+  const Eigen::Vector2d position = corners[k / 4] + (k % 4) * directions[k / 4];
+  return {position.x(), position.y(), std::remainder(M_PI / 2 * (k / 4), 2 * M_PI)};
+}
+
+const std::vector<std::pair<VertexId, Eigen::Vector2d>>& TrueBeacons() {
+  static const std::vector<std::pair<VertexId, Eigen::Vector2d>> beacons = {
+      {100, {2, -1.5}}, {101, {5.5, 2.5}}, {102, {-1, 3.5}}};
+  return beacons;
+}
+
+// Largest distance of the poses from their true places.
 double TrajectoryError(const PoseGraph& graph) {
   double error = 0.0;
   for (int k = 0; k < 16; ++k) {
-    const Eigen::Vector2d truth = k <= 4 ? Eigen::Vector2d(k, 0) : k <= 8 ? Eigen::Vector2d(4, k - 4)
-                                : k <= 12 ? Eigen::Vector2d(12 - k, 4) : Eigen::Vector2d(0, 16 - k);
     const double* x = graph.FindVertex(k)->estimate.data();
-    error = std::max(error, (Eigen::Vector2d(x[0], x[1]) - truth).norm());
+    error = std::max(error, (Eigen::Vector2d(x[0], x[1]) - TruePose(k).head<2>()).norm());
   }
   return error;
 }
 
 double BeaconError(const PoseGraph& graph) {
-  const std::vector<std::pair<VertexId, Eigen::Vector2d>> truth = {{100, {2, -1.5}}, {101, {5.5, 2.5}}, {102, {-1, 3.5}}};
   double error = 0.0;
-  for (const auto& [id, position] : truth) {
+  for (const auto& [id, position] : TrueBeacons()) {
     const double* x = graph.FindVertex(id)->estimate.data();
     error = std::max(error, (Eigen::Vector2d(x[0], x[1]) - position).norm());
   }
@@ -117,32 +133,55 @@ void OptimizeBeaconWalk(const ReadOptions& options, PoseGraph* graph, OptimizerS
   ASSERT_TRUE(optimized.ok()) << optimized.ToString();
 }
 
+// The file's noise (zero-mean, sigma 1 cm for ranges, the marker and the odometry's translation,
+// 0.1 rad for its heading) makes the largest posterior standard deviation of any pose or beacon
+// position 1.3 cm (largest axis, linearized at the truth): 0.1 m is over 7 sigma, so the bound
+// holds for any likely draw of the noise, not just this file's.
+constexpr double kBound = 0.1;
+
 TEST(RangeBeaconTest, RangesStraightenTheWalkAndFindTheBeacons) {
   FactorRegistry registry;
   ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
   ASSERT_TRUE(cairn_examples::RegisterRangeBeacon(&registry).ok());
   PoseGraph guess(&registry);
   ASSERT_TRUE(ReadGraph(CAIRN_BEACON_WALK_FILE, GraphFormat::kAuto, ReadOptions(), &guess, nullptr).ok());
-  EXPECT_GT(TrajectoryError(guess), 1.0);
+  // Dead reckoning at 0.1 rad per step bends the square by more than 3 times the bound (in 99% of
+  // draws; 1.3 m typically); each beacon's guess is 0.75 m off.
+  EXPECT_GT(TrajectoryError(guess), 3 * kBound);
   EXPECT_GT(BeaconError(guess), 0.5);
+
+  // The noise is what the information says: at the truth, chi2 is a draw of chi-square with 95
+  // degrees of freedom (15 odometry factors x 3, 48 ranges, the marker's 2), inside its 0.1% and
+  // 99.9% quantiles (58, 143). A bias (a turn the odometry always overstates) fails this.
+  PoseGraph truth(&registry);
+  ASSERT_TRUE(ReadGraph(CAIRN_BEACON_WALK_FILE, GraphFormat::kAuto, ReadOptions(), &truth, nullptr).ok());
+  for (int k = 0; k < 16; ++k) ASSERT_TRUE(truth.SetEstimate(k, TruePose(k).data()).ok());
+  for (const auto& [id, position] : TrueBeacons()) ASSERT_TRUE(truth.SetEstimate(id, position.data()).ok());
+  double chi2_at_truth = 0.0;
+  ASSERT_TRUE(ComputeChi2(truth, &chi2_at_truth).ok());
+  EXPECT_GT(chi2_at_truth, 58.0);
+  EXPECT_LT(chi2_at_truth, 143.0);
+
   PoseGraph graph(&registry);
   OptimizerSummary summary;
   ASSERT_NO_FATAL_FAILURE(OptimizeBeaconWalk(ReadOptions(), &graph, &summary));
   EXPECT_TRUE(summary.converged) << summary.termination;
   EXPECT_EQ(summary.vertices, 19);
-  EXPECT_EQ(summary.factors, 15 + 48);
-  EXPECT_THAT(summary.constant_vertices, ElementsAre(0));  // a pose, not a beacon
-  EXPECT_LT(TrajectoryError(graph), 0.1);
-  EXPECT_LT(BeaconError(graph), 0.1);
+  EXPECT_EQ(summary.factors, 15 + 1 + 48);
+  EXPECT_THAT(summary.constant_vertices, ElementsAre(0));  // the dock, FIX'd (not a beacon)
+  EXPECT_LE(summary.final_chi2, chi2_at_truth);
+  EXPECT_LT(TrajectoryError(graph), kBound);
+  EXPECT_LT(BeaconError(graph), kBound);
 
-  // Without the types (their lines skipped) the odometry keeps the walk bent.
+  // Without the types (their lines skipped) the odometry and the marker (which pins pose 8 only)
+  // leave the walk bent beyond the bound (in 99% of draws; 0.7 m typically).
   ReadOptions skip;
   skip.skip_unknown_tags = true;
   PoseGraph odometry_only(&testing::BuiltinRegistry());
   OptimizerSummary odometry_summary;
   ASSERT_NO_FATAL_FAILURE(OptimizeBeaconWalk(skip, &odometry_only, &odometry_summary));
   EXPECT_EQ(odometry_only.vertices().size(), 16u);
-  EXPECT_GT(TrajectoryError(odometry_only), 1.0);
+  EXPECT_GT(TrajectoryError(odometry_only), kBound);
 }
 
 #ifdef CAIRN_RANGE_BEACON_PLUGIN
@@ -166,7 +205,7 @@ TEST(RangeBeaconPluginTest, LoadsTheVariableAndTheFactorAndOptimizesLikeInCode) 
   PoseGraph graph(&registry);
   OptimizerSummary summary;
   ASSERT_NO_FATAL_FAILURE(OptimizeBeaconWalk(ReadOptions(), &graph, &summary));
-  EXPECT_LT(BeaconError(graph), 0.1);
+  EXPECT_LT(BeaconError(graph), kBound);
   EXPECT_NEAR(summary.final_chi2, expected_summary.final_chi2, 1e-9 * expected_summary.final_chi2);
   // Loaded twice: the variable tag clashes, nothing changes.
   const Status again = LoadFactorPlugin(CAIRN_RANGE_BEACON_PLUGIN, &registry);

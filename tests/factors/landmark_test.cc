@@ -1,9 +1,10 @@
 // Point landmarks: g2o's VERTEX_XY / EDGE_SE2_XY and VERTEX_TRACKXYZ / EDGE_SE3_TRACKXYZ.
 // Residuals against an independent computation (Eigen isometries) and Jacobians against numeric
 // differentiation (ceres::GradientChecker, through the pose manifolds); the committed graphs
-// tests/graphs/landmarks_se{2,3}.g2o read, optimized and written back, chi2 equal to the
-// independent evaluation before and after; bad lines; landmarks placed by the spanning tree
-// from their first observation; the gauge held on a pose, not on a landmark.
+// tests/graphs/landmarks_se{2,3}.g2o (the 3D one written by tests/graphs/make_landmarks_se3.cc)
+// read, optimized and written back, chi2 equal to the independent evaluation before and after;
+// bad lines; landmarks placed by the spanning tree from their first observation; the gauge held
+// on a pose, not on a landmark.
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -180,7 +181,11 @@ TEST_P(LandmarkGraphTest, ReadsOptimizesAndWritesWithIndependentChi2) {
   EXPECT_LT(summary.final_chi2, 0.1 * summary.initial_chi2);
   const double final_independent = testing::IndependentChi2(graph);
   EXPECT_NEAR(summary.final_chi2, final_independent, 1e-9 * final_independent);
-  // The noise is ~5 cm: the landmarks come back to their true places.
+  // The landmarks come back to their true places. landmarks_se3.g2o (make_landmarks_se3.cc): the
+  // largest posterior sigma of a landmark (along any axis, marginal at the optimum, pose 0 held)
+  // is 2.3 cm (53, across the ring from pose 0, and 54, seen from 3 poses only), so 0.1 m is over
+  // 4 sigma: a draw of its noise exceeds it with probability about 0.1%. landmarks_se2.g2o (no
+  // generator): 4.8 cm (landmark 102), so 0.1 m is about 2 sigma, met by this file's draw.
   for (const auto& [id, position] : file.truth) {
     const double* x = graph.FindVertex(id)->estimate.data();
     const Eigen::Vector3d estimated(x[0], x[1], file.pose_tag == kVertexSE2Tag ? 0.0 : x[2]);
