@@ -1,4 +1,5 @@
 add_subdirectory(custom_factor)
+add_subdirectory(range_beacon)
 
 # cairn_add_tool(<name> [<sources>...]): the installed command-line tool <name> from
 # tools/<name>.cc and <sources>, on cairn::cli and the whole library.

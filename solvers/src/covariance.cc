@@ -82,19 +82,25 @@ Status FactorizeInformation(internal::GraphProblem& problem, FactorizedInformati
   return Status::Ok();
 }
 
-// The vertex indices of `ids` (empty: every vertex a factor uses).
+// The vertex indices of `ids` (empty: every pose vertex a factor uses) and their pose kinds
+// (by vertex index).
 Status ResolveVertices(const PoseGraph& graph, internal::GraphProblem& problem, const std::vector<VertexId>& ids,
-                       std::vector<int>* indices) {
+                       std::vector<int>* indices, std::vector<VertexKind>* kinds) {
   ceres::Problem& ceres_problem = *problem.problem();
+  kinds->assign(graph.vertices().size(), VertexKind::kSE2);
   if (ids.empty()) {
     for (size_t i = 0; i < graph.vertices().size(); ++i) {
-      if (ceres_problem.HasParameterBlock(problem.Block(static_cast<int>(i)))) indices->push_back(static_cast<int>(i));
+      if (ceres_problem.HasParameterBlock(problem.Block(static_cast<int>(i))) &&
+          PoseKindOfTag(graph.vertices()[i].tag, &(*kinds)[i])) {
+        indices->push_back(static_cast<int>(i));
+      }
     }
     return Status::Ok();
   }
   for (VertexId id : ids) {
     const int index = graph.VertexIndex(id);
     if (index < 0) return Status::InvalidArgument("covariances: no vertex " + std::to_string(id));
+    CAIRN_RETURN_IF_ERROR(PoseKindOf(graph.vertices()[index], "covariance", &(*kinds)[index]));
     if (!ceres_problem.HasParameterBlock(problem.Block(index))) {
       return Status::InvalidArgument("covariances: vertex " + std::to_string(id) + " is in no factor");
     }
@@ -105,14 +111,14 @@ Status ResolveVertices(const PoseGraph& graph, internal::GraphProblem& problem, 
 
 int PerturbationSize(VertexKind kind) { return kind == VertexKind::kSE2 ? 3 : 6; }
 
-// Maps a tangent-space block of vertices a (rows) and b (columns) to world-frame perturbation
-// coordinates (covariance.h). A vertex whose rotation is held has only position tangent rows,
-// which are the world-frame translation.
-Eigen::MatrixXd ToWorldCoordinates(const Vertex& a, const Vertex& b, const Eigen::MatrixXd& tangent) {
-  Eigen::MatrixXd world = Eigen::MatrixXd::Zero(PerturbationSize(a.kind), PerturbationSize(b.kind));
-  const auto scale = [](const Vertex& v, Eigen::Index tangent_size) {
-    return tangent_size == PerturbationSize(v.kind) ? TangentToWorldPerturbation(v.kind)
-                                                    : Eigen::MatrixXd(Eigen::MatrixXd::Identity(tangent_size, tangent_size));
+// Maps a tangent-space block of poses of kinds a (rows) and b (columns) to world-frame
+// perturbation coordinates (covariance.h). A pose whose rotation is held has only position
+// tangent rows, which are the world-frame translation.
+Eigen::MatrixXd ToWorldCoordinates(VertexKind a, VertexKind b, const Eigen::MatrixXd& tangent) {
+  Eigen::MatrixXd world = Eigen::MatrixXd::Zero(PerturbationSize(a), PerturbationSize(b));
+  const auto scale = [](VertexKind kind, Eigen::Index tangent_size) {
+    return tangent_size == PerturbationSize(kind) ? TangentToWorldPerturbation(kind)
+                                                  : Eigen::MatrixXd(Eigen::MatrixXd::Identity(tangent_size, tangent_size));
   };
   world.topLeftCorner(tangent.rows(), tangent.cols()) = scale(a, tangent.rows()) * tangent * scale(b, tangent.cols());
   return world;
@@ -134,7 +140,8 @@ Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<Vert
   OptimizerSummary gauge;
   CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/true, &gauge));
   std::vector<int> indices;
-  CAIRN_RETURN_IF_ERROR(ResolveVertices(graph, problem, ids, &indices));
+  std::vector<VertexKind> kinds;
+  CAIRN_RETURN_IF_ERROR(ResolveVertices(graph, problem, ids, &indices, &kinds));
 
   FactorizedInformation information;
   if (options.progress) options.progress("factorizing J^T J", 0.0);
@@ -148,11 +155,12 @@ Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<Vert
     const Vertex& vertex = graph.vertices()[index];
     VertexCovariance entry;
     entry.id = vertex.id;
-    entry.kind = vertex.kind;
+    entry.kind = kinds[index];
     const int block = information.structure.block_of_vertex[index];
     entry.gauge = block < 0;
-    entry.covariance = entry.gauge ? Eigen::MatrixXd::Zero(PerturbationSize(vertex.kind), PerturbationSize(vertex.kind))
-                                   : ToWorldCoordinates(vertex, vertex, information.cholesky.InverseBlock(block, block));
+    const int size = PerturbationSize(entry.kind);
+    entry.covariance = entry.gauge ? Eigen::MatrixXd::Zero(size, size)
+                                   : ToWorldCoordinates(entry.kind, entry.kind, information.cholesky.InverseBlock(block, block));
     entry.covariance = (0.5 * (entry.covariance + entry.covariance.transpose())).eval();
     result.push_back(std::move(entry));
   }
@@ -179,7 +187,8 @@ Status ComputeJointCovariances(const PoseGraph& graph, const std::vector<std::pa
     ids.push_back(pair.second);
   }
   std::vector<int> indices;
-  if (!ids.empty()) CAIRN_RETURN_IF_ERROR(ResolveVertices(graph, problem, ids, &indices));
+  std::vector<VertexKind> kinds;
+  if (!ids.empty()) CAIRN_RETURN_IF_ERROR(ResolveVertices(graph, problem, ids, &indices, &kinds));
   FactorizedInformation information;
   CAIRN_RETURN_IF_ERROR(FactorizeInformation(problem, &information));
   information.cholesky.ComputeSelectedInverse();
@@ -187,11 +196,11 @@ Status ComputeJointCovariances(const PoseGraph& graph, const std::vector<std::pa
   std::vector<JointCovariance> result;
   for (size_t p = 0; p < pairs.size(); ++p) {
     const int index[2] = {indices[2 * p], indices[2 * p + 1]};
-    const Vertex* vertex[2] = {&graph.vertices()[index[0]], &graph.vertices()[index[1]]};
-    const int sizes[2] = {PerturbationSize(vertex[0]->kind), PerturbationSize(vertex[1]->kind)};
+    const VertexKind kind[2] = {kinds[index[0]], kinds[index[1]]};
+    const int sizes[2] = {PerturbationSize(kind[0]), PerturbationSize(kind[1])};
     JointCovariance entry;
-    entry.first = vertex[0]->id;
-    entry.second = vertex[1]->id;
+    entry.first = graph.vertices()[index[0]].id;
+    entry.second = graph.vertices()[index[1]].id;
     entry.covariance = Eigen::MatrixXd::Zero(sizes[0] + sizes[1], sizes[0] + sizes[1]);
     for (int a = 0; a < 2; ++a) {
       for (int b = 0; b < 2; ++b) {
@@ -199,7 +208,7 @@ Status ComputeJointCovariances(const PoseGraph& graph, const std::vector<std::pa
         const int block_b = information.structure.block_of_vertex[index[b]];
         if (block_a < 0 || block_b < 0) continue;  // held by the gauge: zero rows and columns
         entry.covariance.block(a * sizes[0], b * sizes[0], sizes[a], sizes[b]) =
-            ToWorldCoordinates(*vertex[a], *vertex[b], information.cholesky.InverseBlock(block_a, block_b));
+            ToWorldCoordinates(kind[a], kind[b], information.cholesky.InverseBlock(block_a, block_b));
       }
     }
     entry.covariance = (0.5 * (entry.covariance + entry.covariance.transpose())).eval();

@@ -134,7 +134,7 @@ void GrowForest(const PoseGraph& graph, const Adjacency& adjacency, CycleBasis* 
   const std::vector<int>& incident = adjacency.incident;
   CycleBasis& out = *basis;
   // Roots in the order of the graph's components: each one's gauge root (gauge.h: a FIX'd
-  // vertex of lowest id, else the lowest id).
+  // vertex of lowest id, else its gauge vertex: a pose graph's lowest id).
   in_tree->assign(graph.factors().size(), false);
   for (const GaugeChoice::Component& component : ChooseGauge(GaugeInputOf(graph)).components) {
     const std::vector<int>& members = component.nodes;

@@ -64,10 +64,12 @@ GaugeChoice ChooseGauge(const GaugeInput& input) {
   choice.hold.assign(input.nodes.size(), GaugeHold::kNothing);
 
   std::vector<std::vector<int>> position_prior_nodes(choice.components.size());
+  std::vector<int> position_size(choice.components.size(), 0);  // largest given, per component
   for (const GaugeInput::AbsoluteFactor& absolute : input.absolutes) {
     const int c = component_of[absolute.node];
     if (absolute.position_only) {
       position_prior_nodes[c].push_back(absolute.node);
+      position_size[c] = std::max(position_size[c], absolute.position_size);
     } else {
       choice.components[c].anchored = true;
     }
@@ -78,11 +80,19 @@ GaugeChoice ChooseGauge(const GaugeInput& input) {
     std::sort(priors.begin(), priors.end());
     priors.erase(std::unique(priors.begin(), priors.end()), priors.end());
     component.position_prior_vertices = static_cast<int>(priors.size());
-    const int lowest = component.nodes.front();
-    if (component.position_prior_vertices >= input.nodes[lowest].position_priors_to_anchor) {
+    // The gauge vertex: the lowest id holding the gauge (a pose), else the lowest id.
+    int gauge = component.nodes.front();
+    for (int node : component.nodes) {
+      if (input.nodes[node].holds_gauge) {
+        gauge = node;
+        break;
+      }
+    }
+    const int needed = position_size[c] > 0 ? position_size[c] : input.nodes[gauge].position_priors_to_anchor;
+    if (component.position_prior_vertices > 0 && component.position_prior_vertices >= needed) {
       component.anchored = true;
     }
-    component.root = lowest;
+    component.root = gauge;
     for (int node : component.nodes) {
       if (!input.nodes[node].fixed) continue;
       if (!component.has_fixed) component.root = node;
@@ -90,7 +100,8 @@ GaugeChoice ChooseGauge(const GaugeInput& input) {
       choice.hold[node] = GaugeHold::kWhole;
     }
     if (component.has_fixed || component.anchored) continue;
-    choice.hold[lowest] = component.position_prior_vertices > 0 ? GaugeHold::kRotation : GaugeHold::kWhole;
+    choice.hold[gauge] = component.position_prior_vertices > 0 && input.nodes[gauge].is_pose ? GaugeHold::kRotation
+                                                                                              : GaugeHold::kWhole;
   }
   return choice;
 }
@@ -102,7 +113,12 @@ GaugeInput GaugeInputOf(const PoseGraph& graph) {
     GaugeInput::Node node;
     node.id = vertex.id;
     node.fixed = vertex.fixed;
-    node.position_priors_to_anchor = vertex.kind == VertexKind::kSE2 ? 2 : 3;
+    const VariableType& type = graph.VariableTypeOf(vertex);
+    VertexKind kind = VertexKind::kSE2;
+    node.is_pose = PoseKindOfTag(vertex.tag, &kind);
+    // Another variable's position dimension is unknown here; its priors give theirs.
+    node.position_priors_to_anchor = node.is_pose ? (kind == VertexKind::kSE2 ? 2 : 3) : type.tangent_size;
+    node.holds_gauge = type.holds_gauge;
     input.nodes.push_back(node);
   }
   for (const Factor& factor : graph.factors()) {
@@ -114,7 +130,8 @@ GaugeInput GaugeInputOf(const PoseGraph& graph) {
     }
     const FactorType* type = graph.registry().Find(factor.tag);
     if (type != nullptr && type->is_absolute) {
-      input.absolutes.push_back({graph.VertexIndex(factor.vertices[0]), type->position_only});
+      input.absolutes.push_back({graph.VertexIndex(factor.vertices[0]), type->position_only,
+                                 type->position_only ? type->error_size : 0});
     }
   }
   return input;

@@ -6,7 +6,6 @@
 
 #include <ceres/gradient_checker.h>
 
-#include "cairn/core/manifolds.h"
 #include "cairn/solvers/graph_problem.h"
 
 namespace cairn {
@@ -22,15 +21,14 @@ Status CheckFactorJacobians(const PoseGraph& graph, size_t factor_index, double 
   const FactorType& type = *found;
   const std::unique_ptr<ceres::CostFunction> cost = type.make_cost(factor);
   if (cost == nullptr) return Status::Internal(factor.tag + ": make_cost returned no cost function");
-  CAIRN_RETURN_IF_ERROR(internal::CheckCostShape(type, *cost));
+  CAIRN_RETURN_IF_ERROR(internal::CheckCostShape(graph.registry(), type, *cost));
 
-  const SE2Manifold se2;
-  const SE3Manifold se3;
+  // The vertices' variable types' manifolds, as the optimizer uses them (null: Euclidean).
   std::vector<const ceres::Manifold*> manifolds;
   std::vector<const double*> blocks;
   for (VertexId id : factor.vertices) {
     const Vertex& vertex = *graph.FindVertex(id);
-    manifolds.push_back(vertex.kind == VertexKind::kSE2 ? static_cast<const ceres::Manifold*>(&se2) : &se3);
+    manifolds.push_back(graph.VariableTypeOf(vertex).manifold.get());
     blocks.push_back(vertex.estimate.data());
   }
   const ceres::GradientChecker checker(cost.get(), &manifolds, ceres::NumericDiffOptions());

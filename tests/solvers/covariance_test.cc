@@ -165,7 +165,8 @@ Eigen::MatrixXd CeresCovarianceBlock(const PoseGraph& graph, int a, int b) {
   const double* block_b = problem.Block(b);
   const std::vector<std::pair<const double*, const double*>> blocks = {{block_a, block_b}};
   EXPECT_TRUE(covariance.Compute(blocks, problem.problem()));
-  const VertexKind kind = graph.vertices()[a].kind;
+  VertexKind kind = VertexKind::kSE2;
+  EXPECT_TRUE(PoseKindOfTag(graph.vertices()[a].tag, &kind));
   const int size = kind == VertexKind::kSE2 ? 3 : 6;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> tangent(size, size);
   EXPECT_TRUE(covariance.GetCovarianceBlockInTangentSpace(block_a, block_b, tangent.data()));
@@ -255,7 +256,7 @@ TEST(CovarianceTest, CalibratedAsAThreeSigmaGateOnSimulatedGraphs) {
       ASSERT_TRUE(ComputeMarginalCovariances(graph, {}, &covariances).ok());
       for (size_t i = 1; i < covariances.size(); ++i) {  // vertex 0: gauge, at the truth
         const Vertex& vertex = graph.vertices()[i];
-        const Eigen::VectorXd d = WorldPerturbation(vertex.kind, vertex.estimate.data(), truth.ground_truth[i].data());
+        const Eigen::VectorXd d = WorldPerturbation(covariances[i].kind, vertex.estimate.data(), truth.ground_truth[i].data());
         double distance = 0;
         ASSERT_TRUE(MahalanobisSquared(covariances[i], d, &distance).ok());
         sum += distance;

@@ -137,5 +137,58 @@ TEST(GaugeInputOfTest, SpatialVerticesNeedThreePositionPriors) {
   EXPECT_EQ(choice.components.front().position_prior_vertices, 2);
 }
 
+TEST(GaugeRuleTest, TheGaugeVertexIsTheLowestIdThatHoldsTheGauge) {
+  // Node 0 (id 1) is a landmark: the lowest id, but holding it leaves the rotation about it free.
+  GaugeInput input;
+  input.nodes = {{1, false, 2}, {2, false, 2}, {3, false, 2}};
+  input.nodes[0].holds_gauge = false;
+  input.nodes[0].is_pose = false;
+  input.links = {{1, 0}, {1, 2}};
+  GaugeChoice choice = ChooseGauge(input);
+  EXPECT_EQ(choice.hold, (std::vector<GaugeHold>{kNo, kWhole, kNo}));
+  EXPECT_EQ(choice.components.front().root, 1);
+  // A component of landmarks only holds its lowest id whole; there is no rotation to hold alone.
+  input.nodes[1].holds_gauge = input.nodes[2].holds_gauge = false;
+  input.nodes[1].is_pose = input.nodes[2].is_pose = false;
+  input.absolutes = {{2, true, 2}};
+  choice = ChooseGauge(input);
+  EXPECT_EQ(choice.hold, (std::vector<GaugeHold>{kWhole, kNo, kNo}));
+}
+
+TEST(GaugeRuleTest, ThePriorsPositionSizeSaysHowManyVerticesAnchor) {
+  // Nodes that say 3 (spatial), priors that say 2: the priors' size decides.
+  GaugeInput input;
+  input.nodes = {{1, false, 3}, {2, false, 3}, {3, false, 3}};
+  input.links = {{0, 1}, {1, 2}};
+  input.absolutes = {{1, true, 2}, {2, true, 2}};
+  EXPECT_TRUE(ChooseGauge(input).components.front().anchored);
+  input.absolutes = {{1, true, 3}, {2, true, 3}};
+  EXPECT_FALSE(ChooseGauge(input).components.front().anchored);
+}
+
+TEST(GaugeInputOfTest, LandmarksDoNotHoldTheGauge) {
+  PoseGraph graph(&testing::BuiltinRegistry());
+  ASSERT_TRUE(testing::ReadText("VERTEX_XY 0 1 1\n"
+                                "VERTEX_SE2 1 0 0 0\n"
+                                "VERTEX_SE2 2 1 0 0\n"
+                                "EDGE_SE2 1 2 1 0 0 1 0 0 1 0 1\n"
+                                "EDGE_SE2_XY 1 0 1 1 1 0 1\n"
+                                "EDGE_PRIOR_SE2_XY 2 1 0 1 0 1\n",
+                                &graph)
+                  .ok());
+  const GaugeInput input = GaugeInputOf(graph);
+  ASSERT_EQ(input.nodes.size(), 3u);
+  EXPECT_FALSE(input.nodes[0].holds_gauge);
+  EXPECT_FALSE(input.nodes[0].is_pose);
+  EXPECT_TRUE(input.nodes[1].holds_gauge);
+  EXPECT_TRUE(input.nodes[1].is_pose);
+  ASSERT_EQ(input.absolutes.size(), 1u);
+  EXPECT_EQ(input.absolutes[0].position_size, 2);
+  const GaugeChoice choice = ChooseGauge(input);
+  // One position prior: the gauge pose (id 1, not the landmark 0) keeps only its rotation.
+  EXPECT_EQ(choice.hold, (std::vector<GaugeHold>{kNo, kRot, kNo}));
+  EXPECT_EQ(choice.components.front().root, 1);
+}
+
 }  // namespace
 }  // namespace cairn

@@ -12,6 +12,7 @@
 #include "cairn/core/factor_registry.h"
 #include "cairn/factors/builtin_factors.h"
 #include "cairn/factors/graph_builders.h"
+#include "cairn/factors/pose_variables.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
@@ -97,7 +98,7 @@ FactorType OneBlockType(const char* tag) {
   FactorType type;
   type.name = tag;
   type.tag = tag;
-  type.vertex_kinds = {VertexKind::kSE2};
+  type.vertex_types = {kVertexSE2Tag};
   type.error_size = 1;
   return type;
 }
@@ -112,11 +113,12 @@ struct XError {  // e = x - 1, written as an error function only
 
 TEST(JacobianCheckTest, AWrongJacobianFailsAndARightOnePasses) {
   FactorRegistry registry;
+  ASSERT_TRUE(registry.Register(PoseSE2VariableType()).ok());  // the factors' vertices
   FactorType wrong = OneBlockType("WRONG_X");
   wrong.make_cost = [](const Factor&) { return std::make_unique<WrongJacobianCost>(); };
   ASSERT_TRUE(registry.Register(std::move(wrong)).ok());
   ASSERT_TRUE(registry
-                  .Register(AutoDiffFactorType<XError, 1, 3>("x", "AUTODIFF_X", {VertexKind::kSE2}, 0,
+                  .Register(AutoDiffFactorType<XError, 1, 3>("x", "AUTODIFF_X", {kVertexSE2Tag}, 0,
                                                              [](const Factor&) { return XError(); }))
                   .ok());
   PoseGraph graph(&registry);

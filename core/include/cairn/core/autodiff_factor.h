@@ -79,18 +79,18 @@ std::unique_ptr<ceres::CostFunction> MakeAutoDiffCost(Error error, const Eigen::
 }
 
 // A complete FactorType whose error functor `make_error` builds from each factor (usually from its
-// measurement). name, tag, vertex_kinds and measurement_size as in FactorType; error_size is
-// kErrorSize; vertex_kinds must have one kind per block, of that block's ambient size (checked
+// measurement). name, tag, vertex_types and measurement_size as in FactorType; error_size is
+// kErrorSize; vertex_types must have one variable tag per block, of that block's ambient size (checked
 // when the cost is built: GraphProblem's shape check). Set further members (is_absolute, predict_forward, parse/write, ...) on the result
 // before registering it.
 template <typename Error, int kErrorSize, int... kBlockSizes>
-FactorType AutoDiffFactorType(std::string name, std::string tag, std::vector<VertexKind> vertex_kinds,
+FactorType AutoDiffFactorType(std::string name, std::string tag, std::vector<std::string> vertex_types,
                               int measurement_size, std::function<Error(const Factor&)> make_error) {
   static_assert(kErrorSize > 0 && sizeof...(kBlockSizes) > 0, "an error and at least one block");
   FactorType type;
   type.name = std::move(name);
   type.tag = std::move(tag);
-  type.vertex_kinds = std::move(vertex_kinds);
+  type.vertex_types = std::move(vertex_types);
   type.measurement_size = measurement_size;
   type.error_size = kErrorSize;
   type.make_cost = [make_error = std::move(make_error)](const Factor& factor) {

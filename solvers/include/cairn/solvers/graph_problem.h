@@ -17,8 +17,9 @@ namespace cairn {
 namespace internal {
 
 // A user factor whose cost does not match its declared shape (residuals = error_size, one block
-// per vertex of its ambient size) would CHECK-fail inside Ceres: InvalidArgument instead.
-Status CheckCostShape(const FactorType& type, const ceres::CostFunction& cost);
+// per vertex of its variable type's ambient size) would CHECK-fail inside Ceres: InvalidArgument
+// instead.
+Status CheckCostShape(const FactorRegistry& registry, const FactorType& type, const ceres::CostFunction& cost);
 
 // The free (non-constant) parameter blocks of a built GraphProblem and which of them share a
 // residual block: the block structure of J^T J.
@@ -52,16 +53,16 @@ class GraphProblem {
   double* Block(int index) { return parameters_.data() + offsets_[index]; }
 
  private:
-  ceres::Manifold* ManifoldFor(VertexKind kind);
   // Holds what cairn's gauge rule (gauge.h) says: FIX'd vertices, else an unanchored
-  // component's gauge vertex, whole or only its rotation.
+  // component's gauge vertex (the lowest id among the vertices whose type holds_gauge, else the
+  // lowest id), whole or only its rotation (a pose's; another variable is held whole).
   void FixGauge(const std::vector<bool>& used, OptimizerSummary* summary);
 
   const PoseGraph& graph_;
   std::vector<double> parameters_;
   std::vector<int> offsets_;
-  SE2Manifold se2_manifold_;
-  SE3Manifold se3_manifold_;
+  // The manifolds of the variable types are theirs (VariableType::manifold); these hold a pose's
+  // rotation for the gauge.
   ceres::SubsetManifold se2_rotation_held_{3, {2}};
   ceres::SubsetManifold se3_rotation_held_{7, {3, 4, 5, 6}};
   std::unique_ptr<ceres::Problem> problem_;  // last: destroyed before the blocks and manifolds
