@@ -96,8 +96,8 @@ if(CAIRN_BUILD_EXAMPLES)
                               --input=${two_poses} --covariances=c.json --covariance_pairs=3-250)
   cairn_add_tool_failure_test(OptimizePairsWithoutCovariances "--covariance_pairs needs --covariances"
                               cairn_optimize --input=${two_poses} --covariance_pairs=0:1)
-  cairn_add_tool_failure_test(OptimizeUnknownOrdering "unknown ordering 'metis'" cairn_optimize
-                              --input=${two_poses} --ordering=metis)
+  cairn_add_tool_failure_test(OptimizeUnknownOrdering "unknown ordering 'nesdis'" cairn_optimize
+                              --input=${two_poses} --ordering=nesdis)
   cairn_add_tool_failure_test(OptimizeUnknownInit "unknown initial guess 'odometry'" cairn_optimize
                               --input=${two_poses} --init=odometry)
   cairn_add_tool_failure_test(OptimizeUnknownCycleMethod "unknown cycle method 'newton'" cairn_optimize

@@ -92,8 +92,9 @@ DEFINE_string(covariance_pairs, "",
               "comma-separated vertex pairs i:j whose joint covariance --covariances also writes "
               "(\"pairs\"), e.g. to gate a loop closure between i and j");
 DEFINE_string(ordering, "auto",
-              "fill-reducing order of the sparse Cholesky: auto (AMD or nested dissection, the "
-              "fewer flops on the vertex graph) or ceres (Ceres' own AMD)");
+              "fill-reducing order of the sparse Cholesky: auto (AMD, or METIS nested dissection "
+              "where it pays and has fewer flops), ceres (Ceres' own AMD) or metis (always "
+              "nested dissection); only --sparse_library=suitesparse takes an order");
 
 namespace {
 
@@ -168,8 +169,7 @@ cairn::Status ComputeCovariances(const cairn::PoseGraph& graph, const std::vecto
       std::fprintf(stderr, "covariances: %s (%.0f%%, %.1f s)\n", stage.c_str(), 100 * fraction, timer.Seconds());
     }
   };
-  CAIRN_RETURN_IF_ERROR(cairn::ComputeMarginalCovariances(graph, ids, options, covariances, report));
-  if (!pairs.empty()) CAIRN_RETURN_IF_ERROR(cairn::ComputeJointCovariances(graph, pairs, joint));
+  CAIRN_RETURN_IF_ERROR(cairn::ComputeCovariances(graph, ids, pairs, options, covariances, joint, report));
   report->seconds = timer.Seconds();
   return cairn::Status::Ok();
 }
@@ -345,7 +345,8 @@ int main(int argc, char** argv) {
     std::printf("init chi2        file %.10g, chordal %.10g (kept)\n", guess.estimates_chi2,
                 guess.guess_chi2);
   } else if (init == cairn::InitialGuess::kAuto) {
-    std::printf("init chi2        file %.10g, chordal not lower (file kept)\n", guess.estimates_chi2);
+    std::printf("init chi2        file %.10g, file kept: %s\n", guess.estimates_chi2,
+                guess.fallback_reason.c_str());
   }
   if (aligned_components > 0) {
     std::printf(
@@ -398,7 +399,10 @@ int main(int argc, char** argv) {
                {"init_seconds", init_seconds},
                {"aligned_to_priors", aligned_components}});
   json["solver"] = solver;
-  if (init == cairn::InitialGuess::kAuto) json["file_chi2"] = guess.estimates_chi2;
+  if (init == cairn::InitialGuess::kAuto) {
+    json["file_chi2"] = guess.estimates_chi2;
+    if (!guess.fallback_reason.empty()) json["init_fallback_reason"] = guess.fallback_reason;
+  }
   json.update(CAIRN_CLI_JSON_OF(summary, initial_chi2, final_chi2, iterations, solve_seconds,
                                 total_seconds, termination, converged, ordering));
   if (!FLAGS_covariances.empty()) json["covariance_seconds"] = covariance_report.seconds;

@@ -213,6 +213,12 @@ void BlockSparseCholesky::InvertColumn(int k) {
   column.inverse.bottomRows(below_rows) = z_below;
 }
 
+bool BlockSparseCholesky::OnPattern(int i, int j) const {
+  const int low = std::min(position_[i], position_[j]);
+  const int high = std::max(position_[i], position_[j]);
+  return OffsetIn(columns_[low], low, high) >= 0;
+}
+
 Eigen::MatrixXd BlockSparseCholesky::InverseBlock(int i, int j) const {
   const int pi = position_[i];
   const int pj = position_[j];

@@ -11,7 +11,14 @@ struct CholmodSolver::State {
   cholmod_common common;
   cholmod_factor* factor = nullptr;
   int size = 0;
-  State() { cholmod_start(&common); }
+  State() {
+    cholmod_start(&common);
+    common.print = 0;  // failures come back as a Status, not on stdout
+  }
+  void Reset() {
+    if (factor != nullptr) cholmod_free_factor(&factor, &common);
+    size = 0;
+  }
   ~State() {
     if (factor != nullptr) cholmod_free_factor(&factor, &common);
     cholmod_finish(&common);
@@ -48,7 +55,7 @@ Status CholmodSolver::Factorize(const Eigen::SparseMatrix<double>& matrix, const
   view.packed = 1;
 
   cholmod_common* c = &state_->common;
-  if (state_->factor != nullptr) cholmod_free_factor(&state_->factor, c);
+  state_->Reset();
   c->nmethods = 1;
   c->method[0].ordering = CHOLMOD_GIVEN;
   c->postorder = 1;
@@ -59,10 +66,13 @@ Status CholmodSolver::Factorize(const Eigen::SparseMatrix<double>& matrix, const
   if (state_->factor == nullptr) return Status::Internal("CHOLMOD: analysis failed (status " + std::to_string(c->status) + ")");
   const int ok = cholmod_factorize(&view, state_->factor, c);
   if (c->status == CHOLMOD_NOT_POSDEF) {
-    return Status::FailedPrecondition("CHOLMOD: the matrix is not positive definite (column " +
-                                      std::to_string(state_->factor->minor) + " of the factor)");
+    const std::string column = std::to_string(state_->factor->minor);
+    state_->Reset();
+    return Status::FailedPrecondition("CHOLMOD: the matrix is not positive definite (column " + column +
+                                      " of the factor)");
   }
   if (!ok || c->status != CHOLMOD_OK) {
+    state_->Reset();
     return Status::Internal("CHOLMOD: factorization failed (status " + std::to_string(c->status) + ")");
   }
   state_->size = n;

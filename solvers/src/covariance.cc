@@ -124,6 +124,46 @@ Eigen::MatrixXd ToWorldCoordinates(VertexKind a, VertexKind b, const Eigen::Matr
   return world;
 }
 
+// The marginal block of pose vertex `index` (gauge: zero).
+VertexCovariance MarginalOf(const PoseGraph& graph, const FactorizedInformation& information, int index,
+                            VertexKind kind) {
+  VertexCovariance entry;
+  entry.id = graph.vertices()[index].id;
+  entry.kind = kind;
+  const int block = information.structure.block_of_vertex[index];
+  entry.gauge = block < 0;
+  const int size = PerturbationSize(kind);
+  entry.covariance = entry.gauge ? Eigen::MatrixXd::Zero(size, size)
+                                 : ToWorldCoordinates(kind, kind, information.cholesky.InverseBlock(block, block));
+  entry.covariance = (0.5 * (entry.covariance + entry.covariance.transpose())).eval();
+  return entry;
+}
+
+// The joint block of pose vertices `first` and `second` (gauge rows and columns zero).
+JointCovariance JointOf(const PoseGraph& graph, const FactorizedInformation& information, const int index[2],
+                        const VertexKind kind[2]) {
+  const int sizes[2] = {PerturbationSize(kind[0]), PerturbationSize(kind[1])};
+  const int blocks[2] = {information.structure.block_of_vertex[index[0]],
+                         information.structure.block_of_vertex[index[1]]};
+  JointCovariance entry;
+  entry.first = graph.vertices()[index[0]].id;
+  entry.second = graph.vertices()[index[1]].id;
+  entry.covariance = Eigen::MatrixXd::Zero(sizes[0] + sizes[1], sizes[0] + sizes[1]);
+  for (int a = 0; a < 2; ++a) {
+    if (blocks[a] < 0) continue;  // held by the gauge
+    entry.covariance.block(a * sizes[0], a * sizes[0], sizes[a], sizes[a]) =
+        ToWorldCoordinates(kind[a], kind[a], information.cholesky.InverseBlock(blocks[a], blocks[a]));
+  }
+  if (blocks[0] >= 0 && blocks[1] >= 0) {
+    const Eigen::MatrixXd cross =
+        ToWorldCoordinates(kind[0], kind[1], information.cholesky.InverseBlock(blocks[0], blocks[1]));
+    entry.covariance.block(0, sizes[0], sizes[0], sizes[1]) = cross;
+    entry.covariance.block(sizes[0], 0, sizes[1], sizes[0]) = cross.transpose();
+  }
+  entry.covariance = (0.5 * (entry.covariance + entry.covariance.transpose())).eval();
+  return entry;
+}
+
 }  // namespace
 
 Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
@@ -134,6 +174,26 @@ Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<Vert
 Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
                                   const CovarianceOptions& options, std::vector<VertexCovariance>* out,
                                   CovarianceReport* report) {
+  std::vector<JointCovariance> none;
+  return ComputeCovariances(graph, ids, {}, options, out, &none, report);
+}
+
+Status ComputeJointCovariances(const PoseGraph& graph, const std::vector<std::pair<VertexId, VertexId>>& pairs,
+                               std::vector<JointCovariance>* out) {
+  if (pairs.empty()) {
+    out->clear();
+    return Status::Ok();
+  }
+  // Marginals of the pairs' own vertices only (an empty id list would mean every vertex).
+  std::vector<VertexId> ids = {pairs.front().first};
+  std::vector<VertexCovariance> marginals;
+  return ComputeCovariances(graph, ids, pairs, CovarianceOptions(), &marginals, out, nullptr);
+}
+
+Status ComputeCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
+                          const std::vector<std::pair<VertexId, VertexId>>& pairs, const CovarianceOptions& options,
+                          std::vector<VertexCovariance>* marginals, std::vector<JointCovariance>* joint,
+                          CovarianceReport* report) {
   const auto start = std::chrono::steady_clock::now();
   if (graph.factors().empty()) return Status::FailedPrecondition("covariances: the graph has no factors");
   internal::GraphProblem problem(graph);
@@ -142,6 +202,14 @@ Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<Vert
   std::vector<int> indices;
   std::vector<VertexKind> kinds;
   CAIRN_RETURN_IF_ERROR(ResolveVertices(graph, problem, ids, &indices, &kinds));
+  std::vector<VertexId> pair_ids;
+  for (const auto& pair : pairs) {
+    pair_ids.push_back(pair.first);
+    pair_ids.push_back(pair.second);
+  }
+  std::vector<int> pair_indices;
+  std::vector<VertexKind> pair_kinds;
+  if (!pair_ids.empty()) CAIRN_RETURN_IF_ERROR(ResolveVertices(graph, problem, pair_ids, &pair_indices, &pair_kinds));
 
   FactorizedInformation information;
   if (options.progress) options.progress("factorizing J^T J", 0.0);
@@ -150,19 +218,13 @@ Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<Vert
   if (options.progress) options.progress("selected inverse", 0.5);
   information.cholesky.ComputeSelectedInverse();
 
-  std::vector<VertexCovariance> result;
-  for (int index : indices) {
-    const Vertex& vertex = graph.vertices()[index];
-    VertexCovariance entry;
-    entry.id = vertex.id;
-    entry.kind = kinds[index];
-    const int block = information.structure.block_of_vertex[index];
-    entry.gauge = block < 0;
-    const int size = PerturbationSize(entry.kind);
-    entry.covariance = entry.gauge ? Eigen::MatrixXd::Zero(size, size)
-                                   : ToWorldCoordinates(entry.kind, entry.kind, information.cholesky.InverseBlock(block, block));
-    entry.covariance = (0.5 * (entry.covariance + entry.covariance.transpose())).eval();
-    result.push_back(std::move(entry));
+  std::vector<VertexCovariance> marginal_result;
+  for (int index : indices) marginal_result.push_back(MarginalOf(graph, information, index, kinds[index]));
+  std::vector<JointCovariance> joint_result;
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    const int index[2] = {pair_indices[2 * p], pair_indices[2 * p + 1]};
+    const VertexKind kind[2] = {pair_kinds[index[0]], pair_kinds[index[1]]};
+    joint_result.push_back(JointOf(graph, information, index, kind));
   }
   if (options.progress) options.progress("done", 1.0);
   if (report != nullptr) {
@@ -171,50 +233,8 @@ Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<Vert
     report->ordering = information.cholesky.order().method;
     report->factor_entries = information.cholesky.FactorEntries();
   }
-  *out = std::move(result);
-  return Status::Ok();
-}
-
-Status ComputeJointCovariances(const PoseGraph& graph, const std::vector<std::pair<VertexId, VertexId>>& pairs,
-                               std::vector<JointCovariance>* out) {
-  if (graph.factors().empty()) return Status::FailedPrecondition("covariances: the graph has no factors");
-  internal::GraphProblem problem(graph);
-  OptimizerSummary gauge;
-  CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/true, &gauge));
-  std::vector<VertexId> ids;
-  for (const auto& pair : pairs) {
-    ids.push_back(pair.first);
-    ids.push_back(pair.second);
-  }
-  std::vector<int> indices;
-  std::vector<VertexKind> kinds;
-  if (!ids.empty()) CAIRN_RETURN_IF_ERROR(ResolveVertices(graph, problem, ids, &indices, &kinds));
-  FactorizedInformation information;
-  CAIRN_RETURN_IF_ERROR(FactorizeInformation(problem, &information));
-  information.cholesky.ComputeSelectedInverse();
-
-  std::vector<JointCovariance> result;
-  for (size_t p = 0; p < pairs.size(); ++p) {
-    const int index[2] = {indices[2 * p], indices[2 * p + 1]};
-    const VertexKind kind[2] = {kinds[index[0]], kinds[index[1]]};
-    const int sizes[2] = {PerturbationSize(kind[0]), PerturbationSize(kind[1])};
-    JointCovariance entry;
-    entry.first = graph.vertices()[index[0]].id;
-    entry.second = graph.vertices()[index[1]].id;
-    entry.covariance = Eigen::MatrixXd::Zero(sizes[0] + sizes[1], sizes[0] + sizes[1]);
-    for (int a = 0; a < 2; ++a) {
-      for (int b = 0; b < 2; ++b) {
-        const int block_a = information.structure.block_of_vertex[index[a]];
-        const int block_b = information.structure.block_of_vertex[index[b]];
-        if (block_a < 0 || block_b < 0) continue;  // held by the gauge: zero rows and columns
-        entry.covariance.block(a * sizes[0], b * sizes[0], sizes[a], sizes[b]) =
-            ToWorldCoordinates(kind[a], kind[b], information.cholesky.InverseBlock(block_a, block_b));
-      }
-    }
-    entry.covariance = (0.5 * (entry.covariance + entry.covariance.transpose())).eval();
-    result.push_back(std::move(entry));
-  }
-  *out = std::move(result);
+  *marginals = std::move(marginal_result);
+  *joint = std::move(joint_result);
   return Status::Ok();
 }
 

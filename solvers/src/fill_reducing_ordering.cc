@@ -114,9 +114,10 @@ Status ChooseEliminationOrder(const std::vector<std::vector<int>>& adjacency, do
   EliminationOrder amd;
   CAIRN_RETURN_IF_ERROR(Analyze(pattern.view(), CHOLMOD_AMD, "amd", &amd));
   if (method == OrderingMethod::kAuto && NestedDissectionPays(amd.flops, n, block_size)) {
+    // A failed partitioning (CHOLMOD without METIS, out of memory) leaves AMD's order.
     EliminationOrder dissection;
-    CAIRN_RETURN_IF_ERROR(Analyze(pattern.view(), CHOLMOD_METIS, "metis", &dissection));
-    if (dissection.flops < amd.flops) {
+    const Status partitioned = Analyze(pattern.view(), CHOLMOD_METIS, "metis", &dissection);
+    if (partitioned.ok() && dissection.flops < amd.flops) {
       *out = std::move(dissection);
       return Status::Ok();
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 
 #include "cairn/core/spanning_tree.h"
 #include "cairn/solvers/chordal_initialization.h"
@@ -9,6 +10,8 @@
 
 namespace cairn {
 namespace {
+
+constexpr double kInfiniteChi2 = std::numeric_limits<double>::infinity();
 
 // `graph` with the composed guess `guess` (spanning tree or chordal), aligned onto its priors.
 Status Compose(InitialGuess guess, bool align_to_priors, PoseGraph* graph, InitialGuessReport* report) {
@@ -53,6 +56,8 @@ Status ApplyInitialGuess(InitialGuess guess, bool align_to_priors, PoseGraph* gr
   InitialGuessReport result;
   result.used = guess;
   if (guess != InitialGuess::kEstimates) {
+    // The guess is composed on a copy; only the estimates come back, so pointers into the
+    // graph stay valid.
     PoseGraph composed = *graph;
     const InitialGuess compose = guess == InitialGuess::kAuto ? InitialGuess::kChordal : guess;
     // kAuto keeps the estimates under robust kernels: the chordal relaxation is not robust, and
@@ -60,16 +65,20 @@ Status ApplyInitialGuess(InitialGuess guess, bool align_to_priors, PoseGraph* gr
     const bool robust = std::any_of(graph->factors().begin(), graph->factors().end(),
                                     [](const Factor& f) { return f.robust.type != RobustKernel::Type::kNone; });
     const Status composed_status = guess == InitialGuess::kAuto && robust
-                                       ? Status::FailedPrecondition("robust kernels")
+                                       ? Status::FailedPrecondition("robust kernels: the chordal guess is not robust")
                                        : Compose(compose, align_to_priors, &composed, &result);
     // kAuto falls back to the estimates where the chordal guess does not apply.
     if (!composed_status.ok() && guess != InitialGuess::kAuto) return composed_status;
     bool keep = composed_status.ok();
     if (guess == InitialGuess::kAuto) {
-      CAIRN_RETURN_IF_ERROR(ComputeChi2(*graph, &result.estimates_chi2));
+      // Estimates whose chi2 cannot be evaluated (a non-finite residual) lose to any guess.
+      if (!ComputeChi2(*graph, &result.estimates_chi2).ok()) result.estimates_chi2 = kInfiniteChi2;
       if (keep) {
         CAIRN_RETURN_IF_ERROR(ComputeChi2(composed, &result.guess_chi2));
         keep = result.guess_chi2 < result.estimates_chi2;
+        if (!keep) result.fallback_reason = "the estimates' chi2 is not higher than the chordal guess's";
+      } else {
+        result.fallback_reason = composed_status.message();
       }
       result.used = keep ? InitialGuess::kChordal : InitialGuess::kEstimates;
       if (!keep) {
@@ -78,7 +87,11 @@ Status ApplyInitialGuess(InitialGuess guess, bool align_to_priors, PoseGraph* gr
         result.alignment = PriorAlignmentReport();
       }
     }
-    if (keep) *graph = std::move(composed);
+    if (keep) {
+      for (size_t v = 0; v < composed.vertices().size(); ++v) {
+        CAIRN_RETURN_IF_ERROR(graph->SetEstimate(composed.vertices()[v].id, composed.vertices()[v].estimate.data()));
+      }
+    }
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (report != nullptr) *report = result;

@@ -53,14 +53,15 @@ void ConfigureSolver(const OptimizerOptions& options, ceres::Solver::Options* so
 // options.ordering == kAuto: the elimination order of the free vertices ChooseEliminationOrder
 // picks; nested dissection goes to Ceres as one elimination group per parameter block (Ceres
 // keeps the groups' order), where AMD wins Ceres' own AMD is left in place.
-Status ChooseOrdering(internal::GraphProblem& problem, ceres::Solver::Options* solver, OptimizerSummary* summary) {
+Status ChooseOrdering(internal::GraphProblem& problem, internal::OrderingMethod method, ceres::Solver::Options* solver,
+                      OptimizerSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
   const internal::FreeBlockStructure structure = problem.ComputeFreeBlockStructure();
   double scalars = 0.0;
   for (int size : structure.tangent_sizes) scalars += size;
   const double block_size = structure.tangent_sizes.empty() ? 1.0 : scalars / structure.tangent_sizes.size();
   internal::EliminationOrder order;
-  CAIRN_RETURN_IF_ERROR(internal::ChooseEliminationOrder(structure.adjacency, block_size, &order));
+  CAIRN_RETURN_IF_ERROR(internal::ChooseEliminationOrder(structure.adjacency, block_size, method, &order));
   summary->ordering = order.method == "metis" ? "metis" : "amd";
   if (order.method == "metis") {
     auto groups = std::make_shared<ceres::ParameterBlockOrdering>();
@@ -94,8 +95,13 @@ Status SolveFromEstimates(const OptimizerOptions& options, std::chrono::steady_c
   ceres::Solver::Options solver_options;
   ConfigureSolver(options, &solver_options);
   summary->ordering = "ceres";
-  if (options.ordering == OptimizerOptions::Ordering::kAuto) {
-    CAIRN_RETURN_IF_ERROR(ChooseOrdering(problem, &solver_options, summary));
+  // Ceres 2.1 gives a user order to CHOLMOD only; under Eigen it runs its own AMD.
+  if (options.ordering != OptimizerOptions::Ordering::kCeres &&
+      options.sparse_library == OptimizerOptions::SparseLibrary::kSuiteSparse) {
+    const internal::OrderingMethod method = options.ordering == OptimizerOptions::Ordering::kNestedDissection
+                                                ? internal::OrderingMethod::kNestedDissection
+                                                : internal::OrderingMethod::kAuto;
+    CAIRN_RETURN_IF_ERROR(ChooseOrdering(problem, method, &solver_options, summary));
   }
   summary->build_seconds = SecondsSince(start) - summary->initial_guess.seconds;
   std::string why;
@@ -139,14 +145,21 @@ Status ParseOrdering(const std::string& name, OptimizerOptions::Ordering* orderi
     *ordering = OptimizerOptions::Ordering::kAuto;
   } else if (name == "ceres") {
     *ordering = OptimizerOptions::Ordering::kCeres;
+  } else if (name == "metis") {
+    *ordering = OptimizerOptions::Ordering::kNestedDissection;
   } else {
-    return Status::InvalidArgument("unknown ordering '" + name + "' (auto, ceres)");
+    return Status::InvalidArgument("unknown ordering '" + name + "' (auto, ceres, metis)");
   }
   return Status::Ok();
 }
 
 const char* OrderingName(OptimizerOptions::Ordering ordering) {
-  return ordering == OptimizerOptions::Ordering::kAuto ? "auto" : "ceres";
+  switch (ordering) {
+    case OptimizerOptions::Ordering::kAuto: return "auto";
+    case OptimizerOptions::Ordering::kCeres: return "ceres";
+    case OptimizerOptions::Ordering::kNestedDissection: return "metis";
+  }
+  return "?";
 }
 
 Status OptimizerOptions::Validate() const {

@@ -111,9 +111,22 @@ void ExpectMatchesDense(const RandomSystem& system, BlockSparseCholesky* cholesk
     expect_block(i, i);
     for (int j : system.adjacency[i]) expect_block(i, j);
   }
-  // Far apart on the ring: usually off the factor's pattern, answered by solves.
+  // Far apart on the ring: answered from the pattern or, off it, by solves.
   expect_block(0, n / 2);
   expect_block(n / 2, 0);
+}
+
+TEST(BlockSparseCholeskyTest, BlocksOffThePatternComeFromSolves) {
+  // A chain has no fill under AMD: its ends share no block of L.
+  const RandomSystem system = MakeSystem(12, 0, 4);
+  BlockSparseCholesky cholesky;
+  Load(system, &cholesky);
+  ASSERT_FALSE(cholesky.OnPattern(0, 11));
+  ASSERT_TRUE(cholesky.OnPattern(0, 1));
+  ExpectMatchesDense(system, &cholesky);
+  const Eigen::MatrixXd inverse = system.dense.llt().solve(Eigen::MatrixXd::Identity(system.dense.rows(), system.dense.cols()));
+  const Eigen::MatrixXd expected = inverse.block(system.offsets[0], system.offsets[11], system.sizes[0], system.sizes[11]);
+  EXPECT_LT((cholesky.InverseBlock(0, 11) - expected).cwiseAbs().maxCoeff(), 1e-9 * inverse.cwiseAbs().maxCoeff());
 }
 
 TEST(BlockSparseCholeskyTest, SmallSystemMatchesDenseWithAmd) {

@@ -16,6 +16,8 @@
 #include "cairn/core/graph_io.h"
 #include "cairn/core/information.h"
 #include "cairn/core/pose.h"
+#include "cairn/factors/graph_builders.h"
+#include "cairn/solvers/chordal_initialization.h"
 #include "cairn/toolkit/simulation.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -604,8 +606,14 @@ TEST(OptimizerFailureTest, RestoresTheEstimatesAfterAGuess) {
   const PoseGraph before = graph;
   OptimizerOptions options;
   options.initial_guess = InitialGuess::kChordal;  // moves vertices 1 and 2, then Ceres fails
+  PoseGraph chordal = graph;
+  ASSERT_TRUE(InitializeChordal(&chordal).ok());
+  ASSERT_NE(chordal.vertices()[1].estimate, before.vertices()[1].estimate);  // the guess moves it
   OptimizerSummary summary;
-  EXPECT_FALSE(Optimize(&graph, options, &summary).ok());
+  const Status status = Optimize(&graph, options, &summary);
+  EXPECT_EQ(status.code(), Status::Code::kInternal);
+  EXPECT_THAT(status.message(), HasSubstr("Ceres failed")) << status.ToString();
+  EXPECT_EQ(summary.initial_guess.used, InitialGuess::kChordal);
   for (size_t v = 0; v < graph.vertices().size(); ++v) {
     EXPECT_EQ(graph.vertices()[v].estimate, before.vertices()[v].estimate) << "vertex " << v;
   }
@@ -672,7 +680,47 @@ TEST(InitialGuessTest, NamesRoundTrip) {
                                  InitialGuess::kAuto},
                                 "odometry");
   testing::ExpectNamesRoundTrip(&ParseOrdering, &OrderingName,
-                                {OptimizerOptions::Ordering::kAuto, OptimizerOptions::Ordering::kCeres}, "metis");
+                                {OptimizerOptions::Ordering::kAuto, OptimizerOptions::Ordering::kCeres,
+                                 OptimizerOptions::Ordering::kNestedDissection},
+                                "nesdis");
+}
+
+// The nested-dissection order handed to Ceres (one elimination group per block, the constant
+// blocks in a last group): the same optimum as Ceres' own order, with a FIX'd vertex and with a
+// component whose rotation alone is held (one position prior).
+TEST(OptimizerOrderingTest, NestedDissectionReachesCeresOptimum) {
+  for (bool fixed : {true, false}) {
+    SCOPED_TRACE(fixed ? "FIX'd vertex" : "rotation held by one position prior");
+    SimulationOptions simulation;
+    simulation.pose_count = 200;
+    simulation.seed = 9;
+    PoseGraph graph = testing::Simulated(testing::InWorld(World::kManhattan, simulation));
+    if (fixed) {
+      ASSERT_TRUE(graph.SetFixed(graph.vertices()[40].id, true).ok());
+    } else {
+      const Eigen::Vector2d position(graph.vertices()[40].estimate[0], graph.vertices()[40].estimate[1]);
+      ASSERT_TRUE(AddPositionPrior(&graph, graph.vertices()[40].id, position, 100.0 * Eigen::Matrix2d::Identity()).ok());
+    }
+    OptimizerOptions options = OptimizerOptions::FromEstimates();
+    options.ordering = OptimizerOptions::Ordering::kCeres;
+    PoseGraph reference = graph;
+    OptimizerSummary reference_summary;
+    ASSERT_TRUE(Optimize(&reference, options, &reference_summary).ok());
+    EXPECT_EQ(reference_summary.ordering, "ceres");
+
+    options.ordering = OptimizerOptions::Ordering::kNestedDissection;
+    OptimizerSummary summary;
+    ASSERT_TRUE(Optimize(&graph, options, &summary).ok());
+    EXPECT_EQ(summary.ordering, "metis");
+    EXPECT_TRUE(summary.converged) << summary.termination;
+    EXPECT_NEAR(summary.final_chi2, reference_summary.final_chi2, 1e-9 * reference_summary.final_chi2);
+    if (!fixed) EXPECT_FALSE(summary.rotation_constant_vertices.empty());
+
+    options.sparse_library = OptimizerOptions::SparseLibrary::kEigen;  // takes no order
+    PoseGraph eigen = reference;
+    ASSERT_TRUE(Optimize(&eigen, options, &summary).ok());
+    EXPECT_EQ(summary.ordering, "ceres");
+  }
 }
 
 }  // namespace

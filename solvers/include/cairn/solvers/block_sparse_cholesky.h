@@ -45,6 +45,9 @@ class BlockSparseCholesky {
   // ComputeSelectedInverse first); other pairs from block solves with the factor.
   Eigen::MatrixXd InverseBlock(int i, int j) const;
 
+  // Whether blocks i and j share a block of L (so (A^-1)_ij comes from the selected inverse).
+  bool OnPattern(int i, int j) const;
+
   // x = A^-1 b, b of size Dimension().
   Eigen::VectorXd Solve(const Eigen::VectorXd& b) const;
 
@@ -67,8 +70,6 @@ class BlockSparseCholesky {
   int OffsetIn(const Column& column, int column_index, int row) const;
   void EliminateColumn(int j);
   void InvertColumn(int j);
-  // Forward and backward block substitution on a vector in elimination numbering.
-  void SolveInPlace(Eigen::VectorXd* x) const;
 
   std::vector<int> block_sizes_;       // by original index
   std::vector<int> position_;          // original index -> elimination position

@@ -67,9 +67,17 @@ struct JointCovariance {
 };
 
 // The joint covariances of `pairs`, in the order given, with the errors of
-// ComputeMarginalCovariances. Pairs whose vertices share no factor cost a few solves each.
+// ComputeMarginalCovariances. A pair off the factor's pattern (vertices far apart in the
+// elimination) costs one solve per column of the second vertex's block.
 Status ComputeJointCovariances(const PoseGraph& graph, const std::vector<std::pair<VertexId, VertexId>>& pairs,
                                std::vector<JointCovariance>* out);
+
+// Both from one factorization: the marginals of `ids` (empty: every pose vertex) and the joint
+// covariances of `pairs`. Nothing is written on error.
+Status ComputeCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
+                          const std::vector<std::pair<VertexId, VertexId>>& pairs, const CovarianceOptions& options,
+                          std::vector<VertexCovariance>* marginals, std::vector<JointCovariance>* joint,
+                          CovarianceReport* report);
 
 // The squared Mahalanobis distance of the world-frame perturbation `error` (coordinates as
 // above) under `covariance`, for gating. Coordinates with zero variance (held by the gauge) are

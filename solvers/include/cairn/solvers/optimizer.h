@@ -25,8 +25,10 @@ struct OptimizerOptions {
   // The fill-reducing order of the normal equations' sparse Cholesky: kAuto orders the vertex
   // graph as ChooseEliminationOrder's kAuto does (AMD, or METIS' nested dissection where it pays
   // and has fewer flops) and hands a nested-dissection order to Ceres; kCeres leaves the order
-  // to Ceres (AMD inside its sparse library).
-  enum class Ordering { kAuto, kCeres };
+  // to Ceres (AMD inside its sparse library); kNestedDissection always hands Ceres METIS'
+  // order. Only CHOLMOD (SparseLibrary::kSuiteSparse) takes a given order: with kEigen, Ceres
+  // runs Eigen's AMD and the summary says "ceres".
+  enum class Ordering { kAuto, kCeres, kNestedDissection };
 
   // Where the solve starts (initial_guess.h); with align_to_priors a composed guess is moved
   // onto the absolute priors.
@@ -65,7 +67,7 @@ struct OptimizerOptions {
 
 Status ParseAlgorithm(const std::string& name, OptimizerOptions::Algorithm* algorithm);  // lm|gn|dogleg
 Status ParseSparseLibrary(const std::string& name, OptimizerOptions::SparseLibrary* library);  // suitesparse|eigen
-Status ParseOrdering(const std::string& name, OptimizerOptions::Ordering* ordering);  // auto|ceres
+Status ParseOrdering(const std::string& name, OptimizerOptions::Ordering* ordering);  // auto|ceres|metis
 const char* OrderingName(OptimizerOptions::Ordering ordering);  // inverse of ParseOrdering
 const char* AlgorithmName(OptimizerOptions::Algorithm algorithm);          // inverse of ParseAlgorithm
 const char* SparseLibraryName(OptimizerOptions::SparseLibrary library);  // inverse of ParseSparseLibrary
