@@ -46,8 +46,8 @@ struct OptimizerOptions {
   int num_threads = 1;
   // Ceres' convergence tests (relative cost change, gradient max-norm, relative step size).
   // The relative cost change is Ceres' default 1e-6: from the chordal guess it ends every dataset
-  // of docs/benchmarks.md within 1e-6 of the chi2 reached with 1e-10, and it stops flat problems
-  // (ais2klinik's weakly determined corridor: 8 iterations instead of 20).
+  // within 1e-6 of the chi2 reached with 1e-10, and it stops flat problems (ais2klinik's weakly
+  // determined corridor: 8 iterations instead of 20); docs/benchmarks.md, "Defaults: no flags".
   double function_tolerance = 1e-6;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;
