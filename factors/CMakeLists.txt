@@ -13,6 +13,7 @@ cairn_add_module(factors
     src/point_observation_se2.cc
     src/point_observation_se3.cc
     src/builtin_factors.cc
+    src/factor_type_util.cc
     src/graph_builders.cc
     src/loop_cycle.cc
   DEPENDS cairn::core)

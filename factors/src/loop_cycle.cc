@@ -208,9 +208,17 @@ bool LoopCycleCost::Evaluate(double const* const* parameters, double* residuals,
   return true;
 }
 
+FactorType LoopCycleSE2Type() {
+  return LoopCycleType("loop_cycle_se2", kLoopCycleSE2Tag, VertexKind::kSE2);
+}
+
+FactorType LoopCycleSE3Type() {
+  return LoopCycleType("loop_cycle_se3", kLoopCycleSE3Tag, VertexKind::kSE3);
+}
+
 Status RegisterLoopCycleFactors(FactorRegistry* registry) {
-  CAIRN_RETURN_IF_ERROR(registry->Register(LoopCycleType("loop_cycle_se2", kLoopCycleSE2Tag, VertexKind::kSE2)));
-  return registry->Register(LoopCycleType("loop_cycle_se3", kLoopCycleSE3Tag, VertexKind::kSE3));
+  CAIRN_RETURN_IF_ERROR(registry->Register(LoopCycleSE2Type()));
+  return registry->Register(LoopCycleSE3Type());
 }
 
 }  // namespace cairn

@@ -4,6 +4,7 @@
 #include <ceres/sized_cost_function.h>
 
 #include "cairn/core/information.h"
+#include "factor_type_util.h"
 
 namespace cairn {
 namespace {
@@ -96,6 +97,28 @@ std::unique_ptr<ceres::CostFunction> MakePosePriorSE3Cost(
     const SE3& measurement, const Eigen::Matrix<double, 6, 6>& information) {
   const Eigen::Matrix<double, 6, 6> sqrt_information = SquareRootInformation<6>(information);
   return std::make_unique<PosePriorSE3Cost>(measurement, sqrt_information);
+}
+
+FactorType PosePriorSE2Type() {
+  FactorType type =
+      internal::UnaryShape("pose_prior_se2", kPosePriorSE2Tag, VertexKind::kSE2, 3, 3);
+  type.make_cost = [](const Factor& factor) {
+    return MakePosePriorSE2Cost(SE2::FromArray(factor.measurement.data()), factor.information);
+  };
+  type.predict_absolute = internal::PredictMeasuredEntries;
+  return type;
+}
+
+FactorType PosePriorSE3Type() {
+  FactorType type =
+      internal::UnaryShape("pose_prior_se3", kPosePriorSE3Tag, VertexKind::kSE3, 7, 6);
+  type.carries_se3_offset = true;  // "id offset_id measurement... information..."
+  type.normalize_measurement = internal::NormalizeSE3PoseMeasurement;
+  type.make_cost = [](const Factor& factor) {
+    return MakePosePriorSE3Cost(SE3::FromArray(factor.measurement.data()), factor.information);
+  };
+  type.predict_absolute = internal::PredictMeasuredEntries;
+  return type;
 }
 
 }  // namespace cairn

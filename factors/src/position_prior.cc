@@ -3,6 +3,7 @@
 #include <ceres/sized_cost_function.h>
 
 #include "cairn/core/information.h"
+#include "factor_type_util.h"
 
 namespace cairn {
 namespace {
@@ -48,6 +49,32 @@ std::unique_ptr<ceres::CostFunction> MakePositionPriorSE3Cost(const Eigen::Vecto
                                                               const Eigen::Matrix3d& information) {
   const Eigen::Matrix3d sqrt_information = SquareRootInformation<3>(information);
   return std::make_unique<PositionPriorCost<3, 7>>(measurement, sqrt_information);
+}
+
+FactorType PositionPriorSE2Type() {
+  FactorType type =
+      internal::UnaryShape("position_prior_se2", kPositionPriorSE2Tag, VertexKind::kSE2, 2, 2);
+  type.position_only = true;
+  type.make_cost = [](const Factor& factor) {
+    return MakePositionPriorSE2Cost(Eigen::Vector2d(factor.measurement[0], factor.measurement[1]),
+                                    factor.information);
+  };
+  type.predict_absolute = internal::PredictMeasuredEntries;
+  return type;
+}
+
+FactorType PositionPriorSE3Type() {
+  FactorType type =
+      internal::UnaryShape("position_prior_se3", kPositionPriorSE3Tag, VertexKind::kSE3, 3, 3);
+  type.position_only = true;
+  type.carries_se3_offset = true;
+  type.make_cost = [](const Factor& factor) {
+    return MakePositionPriorSE3Cost(
+        Eigen::Vector3d(factor.measurement[0], factor.measurement[1], factor.measurement[2]),
+        factor.information);
+  };
+  type.predict_absolute = internal::PredictMeasuredEntries;
+  return type;
 }
 
 }  // namespace cairn

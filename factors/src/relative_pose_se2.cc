@@ -5,6 +5,7 @@
 #include <ceres/sized_cost_function.h>
 
 #include "cairn/core/information.h"
+#include "cairn/core/vertex.h"
 
 namespace cairn {
 namespace {
@@ -72,6 +73,27 @@ std::unique_ptr<ceres::CostFunction> MakeRelativePoseSE2Cost(const SE2& measurem
   // Analytic Jacobians: cheaper than the autodiff functor (docs/benchmarks.md, "Analytic vs
   // autodiff Jacobians"); the hierarchy's many small solves evaluate every edge several times.
   return std::make_unique<RelativePoseSE2AnalyticCost>(z, sqrt_information);
+}
+
+FactorType RelativePoseSE2Type() {
+  FactorType type;
+  type.name = "relative_pose_se2";
+  type.tag = kRelativePoseSE2Tag;
+  type.vertex_types = {kVertexSE2Tag, kVertexSE2Tag};
+  type.measurement_size = 3;
+  type.error_size = 3;
+  type.relative_pose = true;
+  type.make_cost = [](const Factor& factor) {
+    return MakeRelativePoseSE2Cost(SE2::FromArray(factor.measurement.data()),
+                                   factor.information);
+  };
+  type.predict_forward = [](const Factor& factor, const double* from, double* to) {
+    (SE2::FromArray(from) * SE2::FromArray(factor.measurement.data())).ToArray(to);
+  };
+  type.predict_backward = [](const Factor& factor, const double* to, double* from) {
+    (SE2::FromArray(to) * SE2::FromArray(factor.measurement.data()).Inverse()).ToArray(from);
+  };
+  return type;
 }
 
 }  // namespace cairn

@@ -1,7 +1,9 @@
 #include "cairn/factors/relative_pose_se3.h"
 
 #include "cairn/core/information.h"
+#include "cairn/core/vertex.h"
 #include "cairn/factors/relative_pose_se3_analytic.h"
+#include "factor_type_util.h"
 
 namespace cairn {
 
@@ -12,6 +14,28 @@ std::unique_ptr<ceres::CostFunction> MakeRelativePoseSE3Cost(
   // kept as the reference the tests compare against); see docs/benchmarks.md.
   return std::make_unique<RelativePoseSE3AnalyticCost>(measurement.t, measurement.q.normalized(),
                                                        sqrt_information);
+}
+
+FactorType RelativePoseSE3Type() {
+  FactorType type;
+  type.name = "relative_pose_se3";
+  type.tag = kRelativePoseSE3Tag;
+  type.vertex_types = {kVertexSE3Tag, kVertexSE3Tag};
+  type.measurement_size = 7;
+  type.error_size = 6;
+  type.relative_pose = true;
+  type.normalize_measurement = internal::NormalizeSE3PoseMeasurement;
+  type.make_cost = [](const Factor& factor) {
+    return MakeRelativePoseSE3Cost(SE3::FromArray(factor.measurement.data()),
+                                   factor.information);
+  };
+  type.predict_forward = [](const Factor& factor, const double* from, double* to) {
+    (SE3::FromArray(from) * SE3::FromArray(factor.measurement.data())).ToArray(to);
+  };
+  type.predict_backward = [](const Factor& factor, const double* to, double* from) {
+    (SE3::FromArray(to) * SE3::FromArray(factor.measurement.data()).Inverse()).ToArray(from);
+  };
+  return type;
 }
 
 }  // namespace cairn

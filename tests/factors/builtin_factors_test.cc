@@ -2,12 +2,22 @@
 // measurement normalization, and the default file layout round trip per tag.
 #include "cairn/factors/builtin_factors.h"
 
+#include <algorithm>
 #include <memory>
 #include <random>
 
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/pose.h"
 #include "cairn/core/text_fields.h"
+#include "cairn/core/variable_type.h"
+#include "cairn/factors/loop_cycle.h"
+#include "cairn/factors/point_observation_se2.h"
+#include "cairn/factors/point_observation_se3.h"
+#include "cairn/factors/pose_prior.h"
+#include "cairn/factors/pose_variables.h"
+#include "cairn/factors/position_prior.h"
+#include "cairn/factors/relative_pose_se2.h"
+#include "cairn/factors/relative_pose_se3.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
@@ -81,6 +91,57 @@ TEST(BuiltinFactorsTest, SE3MeasurementQuaternionIsNormalizedOrRejected) {
   const Status status = se3.normalize_measurement(&zero);
   EXPECT_FALSE(status.ok());
   EXPECT_THAT(status.message(), HasSubstr("quaternion is zero"));
+}
+
+// Each factor's header declares its descriptor; RegisterBuiltinFactors registers exactly those.
+TEST(BuiltinFactorsTest, EachDescriptorIsTheRegisteredType) {
+  const std::vector<FactorType> descriptors = {RelativePoseSE2Type(),     RelativePoseSE3Type(),
+                                               PosePriorSE2Type(),        PosePriorSE3Type(),
+                                               PositionPriorSE2Type(),    PositionPriorSE3Type(),
+                                               PointObservationSE2Type(), PointObservationSE3Type(),
+                                               LoopCycleSE2Type(),        LoopCycleSE3Type()};
+  std::vector<std::string> tags;
+  for (const FactorType& type : descriptors) {
+    SCOPED_TRACE(type.tag);
+    tags.push_back(type.tag);
+    const FactorType* registered = BuiltinRegistry().Find(type.tag);
+    ASSERT_NE(registered, nullptr);
+    EXPECT_EQ(registered->name, type.name);
+    EXPECT_EQ(registered->vertex_types, type.vertex_types);
+    EXPECT_EQ(registered->measurement_size, type.measurement_size);
+    EXPECT_EQ(registered->error_size, type.error_size);
+    EXPECT_EQ(registered->relative_pose, type.relative_pose);
+    EXPECT_EQ(registered->is_absolute, type.is_absolute);
+    EXPECT_EQ(registered->position_only, type.position_only);
+    EXPECT_EQ(registered->carries_se3_offset, type.carries_se3_offset);
+    EXPECT_EQ(static_cast<bool>(registered->normalize_measurement),
+              static_cast<bool>(type.normalize_measurement));
+    EXPECT_EQ(static_cast<bool>(registered->predict_absolute),
+              static_cast<bool>(type.predict_absolute));
+  }
+  std::sort(tags.begin(), tags.end());
+  EXPECT_EQ(tags, BuiltinRegistry().Tags());
+}
+
+// The SE3 pose factors' measurements and VERTEX_SE3:QUAT's estimates share one normalization.
+TEST(BuiltinFactorsTest, SE3MeasurementsAreNormalizedAsVertices) {
+  std::mt19937 rng(13);
+  const VariableType vertex = PoseSE3VariableType();
+  for (const char* tag : {kRelativePoseSE3Tag, kPosePriorSE3Tag}) {
+    SCOPED_TRACE(tag);
+    const FactorType& type = *BuiltinRegistry().Find(tag);
+    for (int trial = 0; trial < 50; ++trial) {
+      std::vector<double> measurement(7);
+      for (double& value : measurement) value = Uniform(&rng, -3, 3);
+      std::vector<double> estimate = measurement;
+      ASSERT_TRUE(type.normalize_measurement(&measurement).ok());
+      ASSERT_TRUE(NormalizeEstimate(vertex, estimate.data()).ok());
+      EXPECT_EQ(measurement, estimate);
+    }
+    std::vector<double> zero = {1, 2, 3, 0, 0, 0, 0};
+    EXPECT_THAT(type.normalize_measurement(&zero).message(),
+                HasSubstr("measurement quaternion is zero or not normalizable"));
+  }
 }
 
 TEST(BuiltinFactorsTest, DefaultLayoutRoundTripPerTag) {

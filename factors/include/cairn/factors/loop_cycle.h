@@ -56,8 +56,12 @@ class LoopCycleCost final : public ceres::CostFunction {
   Eigen::VectorXd shift_;
 };
 
-// The FactorTypes of kLoopCycleSE2Tag and kLoopCycleSE3Tag (see above), registered by
-// RegisterBuiltinFactors.
+// The FactorTypes of kLoopCycleSE2Tag ("loop_cycle_se2") and kLoopCycleSE3Tag
+// ("loop_cycle_se3"), see above, registered by RegisterBuiltinFactors.
+FactorType LoopCycleSE2Type();
+FactorType LoopCycleSE3Type();
+
+// Registers both (RegisterBuiltinFactors registers them already).
 Status RegisterLoopCycleFactors(FactorRegistry* registry);
 
 }  // namespace cairn

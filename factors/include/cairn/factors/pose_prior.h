@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <ceres/cost_function.h>
 
+#include "cairn/core/factor_registry.h"
 #include "cairn/core/pose.h"
 
 namespace cairn {
@@ -25,6 +26,13 @@ inline constexpr char kPosePriorSE2Tag[] = "EDGE_PRIOR_SE2";
 // so offset_id must be 0 and offset 0 is the identity (a PARAMS_SE3OFFSET line defining it
 // otherwise is rejected; see g2o_io.cc). Error e = [D.t, D.q.vec()] of D = Z^-1 * X with D.q.w >= 0.
 inline constexpr char kPosePriorSE3Tag[] = "EDGE_SE3_PRIOR";
+
+// The FactorTypes of kPosePriorSE2Tag ("pose_prior_se2", on VERTEX_SE2) and kPosePriorSE3Tag
+// ("pose_prior_se3", on VERTEX_SE3:QUAT, carries the offset id, its measurement's quaternion
+// normalized as a vertex's is), absolute: each predicts its pose as the measurement. Registered
+// by RegisterBuiltinFactors.
+FactorType PosePriorSE2Type();
+FactorType PosePriorSE3Type();
 
 // Cost with residual = U e, information = U^T U. Parameter block: X as [x y theta].
 std::unique_ptr<ceres::CostFunction> MakePosePriorSE2Cost(const SE2& measurement,

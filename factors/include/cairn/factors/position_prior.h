@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <ceres/cost_function.h>
 
+#include "cairn/core/factor_registry.h"
+
 namespace cairn {
 
 // Position-only priors: a global position measurement z of one pose vertex, its rotation left
@@ -23,6 +25,13 @@ inline constexpr char kPositionPriorSE2Tag[] = "EDGE_PRIOR_SE2_XY";
 // upper-triangle information entries; offset_id must be 0 (as for EDGE_SE3_PRIOR; g2o's error
 // ignores the offset anyway). Error e = t_x - z (metres, world frame).
 inline constexpr char kPositionPriorSE3Tag[] = "EDGE_SE3_XYZ_PRIOR";
+
+// The FactorTypes of kPositionPriorSE2Tag ("position_prior_se2", on VERTEX_SE2) and
+// kPositionPriorSE3Tag ("position_prior_se3", on VERTEX_SE3:QUAT, carries the offset id),
+// absolute and position_only: each predicts its pose's position as the measurement. Registered by
+// RegisterBuiltinFactors.
+FactorType PositionPriorSE2Type();
+FactorType PositionPriorSE3Type();
 
 // Cost with residual = U e, information = U^T U. Parameter block: X as [x y theta].
 std::unique_ptr<ceres::CostFunction> MakePositionPriorSE2Cost(const Eigen::Vector2d& measurement,

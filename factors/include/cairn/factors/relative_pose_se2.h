@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <ceres/cost_function.h>
 
+#include "cairn/core/factor_registry.h"
 #include "cairn/core/pose.h"
 
 namespace cairn {
@@ -13,6 +14,10 @@ namespace cairn {
 // Tag of the planar relative-pose factor (g2o's EDGE_SE2): vertices [a b], measurement Z =
 // [dx dy dtheta] of b seen from a, information on the error [dx dy dtheta].
 inline constexpr char kRelativePoseSE2Tag[] = "EDGE_SE2";
+
+// The FactorType of kRelativePoseSE2Tag ("relative_pose_se2", vertices two VERTEX_SE2, a
+// relative pose: predicts either end from the other), registered by RegisterBuiltinFactors.
+FactorType RelativePoseSE2Type();
 
 // g2o's error: e = [t, wrap(theta)] of Z^-1 * (Xa^-1 * Xb); residual = U e with
 // information = U^T U. Parameter blocks: Xa, Xb as [x y theta].

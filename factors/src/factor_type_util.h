@@ -1,0 +1,33 @@
+#ifndef CAIRN_FACTORS_SRC_FACTOR_TYPE_UTIL_H_
+#define CAIRN_FACTORS_SRC_FACTOR_TYPE_UTIL_H_
+
+#include <vector>
+
+#include "cairn/core/factor.h"
+#include "cairn/core/factor_registry.h"
+#include "cairn/core/status.h"
+#include "cairn/core/vertex.h"
+
+// What the built-in variable and factor types share (each type's descriptor is in its own file).
+namespace cairn::internal {
+
+// Normalizes the unit quaternion [qx qy qz qw] at `q` in place: renormalized unless unit to
+// rounding already (then its bits are left alone, so a write-read round trip or a vertex held
+// constant changes nothing); a zero or non-normalizable one is rejected with a message starting
+// with `what` ("vertex", "measurement"). The norm is the same wherever `q` lives (see the .cc).
+Status NormalizeQuaternion(double* q, const char* what);
+
+// normalize_measurement of the SE3 pose factors: the measurement [x y z qx qy qz qw]'s quaternion.
+Status NormalizeSE3PoseMeasurement(std::vector<double>* measurement);
+
+// A unary (absolute) factor type's shape on a pose of `kind`: what the default file layout needs.
+FactorType UnaryShape(const char* name, const char* tag, VertexKind kind, int measurement_size,
+                      int error_size);
+
+// predict_absolute of the built-in priors, which measure the leading entries of the ambient
+// pose: all of it (pose priors) or the position (position priors).
+void PredictMeasuredEntries(const Factor& factor, double* estimate);
+
+}  // namespace cairn::internal
+
+#endif  // CAIRN_FACTORS_SRC_FACTOR_TYPE_UTIL_H_
