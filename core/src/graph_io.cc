@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "cairn/core/atomic_file.h"
+#include "cairn/core/enum_names.h"
 
 #include "parsed_graph.h"
 
@@ -17,17 +18,11 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
 
 }  // namespace
 
+constexpr internal::EnumName<GraphFormat> kGraphFormatNames[] = {
+    {GraphFormat::kAuto, "auto"}, {GraphFormat::kG2o, "g2o"}, {GraphFormat::kToro, "toro"}};
+
 Status ParseGraphFormat(const std::string& name, GraphFormat* format) {
-  if (name == "auto") {
-    *format = GraphFormat::kAuto;
-  } else if (name == "g2o") {
-    *format = GraphFormat::kG2o;
-  } else if (name == "toro") {
-    *format = GraphFormat::kToro;
-  } else {
-    return Status::InvalidArgument("unknown format '" + name + "' (auto, g2o, toro)");
-  }
-  return Status::Ok();
+  return internal::ParseEnumName(name, kGraphFormatNames, "format", format);
 }
 
 Status ResolveGraphFormat(const std::string& path, GraphFormat format, GraphFormat* resolved) {

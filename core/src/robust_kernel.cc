@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "cairn/core/enum_names.h"
+
 namespace cairn {
 
 Status RobustKernel::Validate() const {
@@ -11,26 +13,17 @@ Status RobustKernel::Validate() const {
   return Status::Ok();
 }
 
+constexpr internal::EnumName<RobustKernel::Type> kRobustKernelTypeNames[] = {
+    {RobustKernel::Type::kNone, "none"},     {RobustKernel::Type::kHuber, "huber"},
+    {RobustKernel::Type::kCauchy, "cauchy"}, {RobustKernel::Type::kTukey, "tukey"},
+    {RobustKernel::Type::kDcs, "dcs"}};
+
 Status ParseRobustKernelType(const std::string& name, RobustKernel::Type* type) {
-  for (RobustKernel::Type candidate : {RobustKernel::Type::kNone, RobustKernel::Type::kHuber, RobustKernel::Type::kCauchy,
-                                       RobustKernel::Type::kTukey, RobustKernel::Type::kDcs}) {
-    if (name == RobustKernelTypeName(candidate)) {
-      *type = candidate;
-      return Status::Ok();
-    }
-  }
-  return Status::InvalidArgument("unknown robust kernel '" + name + "' (none, huber, cauchy, tukey, dcs)");
+  return internal::ParseEnumName(name, kRobustKernelTypeNames, "robust kernel", type);
 }
 
 const char* RobustKernelTypeName(RobustKernel::Type type) {
-  switch (type) {
-    case RobustKernel::Type::kNone: return "none";
-    case RobustKernel::Type::kHuber: return "huber";
-    case RobustKernel::Type::kCauchy: return "cauchy";
-    case RobustKernel::Type::kTukey: return "tukey";
-    case RobustKernel::Type::kDcs: return "dcs";
-  }
-  return "unknown";
+  return internal::EnumNameOf(type, kRobustKernelTypeNames);
 }
 
 std::unique_ptr<ceres::LossFunction> MakeLossFunction(const RobustKernel& kernel) {

@@ -4,6 +4,7 @@
 #include <string>
 #include <utility>
 
+#include "cairn/core/enum_names.h"
 #include "cairn/solvers/gauge.h"
 
 namespace cairn {
@@ -182,19 +183,15 @@ void AddFundamentalLoops(const Adjacency& adjacency, const std::vector<bool>& in
 
 }  // namespace
 
+constexpr internal::EnumName<CycleBasisKind> kCycleBasisKindNames[] = {
+    {CycleBasisKind::kFundamental, "fundamental"}, {CycleBasisKind::kShortCycles, "short"}};
+
 Status ParseCycleBasisKind(const std::string& name, CycleBasisKind* kind) {
-  if (name == "fundamental") {
-    *kind = CycleBasisKind::kFundamental;
-  } else if (name == "short") {
-    *kind = CycleBasisKind::kShortCycles;
-  } else {
-    return Status::InvalidArgument("unknown cycle basis '" + name + "' (fundamental, short)");
-  }
-  return Status::Ok();
+  return internal::ParseEnumName(name, kCycleBasisKindNames, "cycle basis", kind);
 }
 
 const char* CycleBasisKindName(CycleBasisKind kind) {
-  return kind == CycleBasisKind::kFundamental ? "fundamental" : "short";
+  return internal::EnumNameOf(kind, kCycleBasisKindNames);
 }
 
 Status BuildCycleBasis(const PoseGraph& graph, CycleBasis* basis, CycleBasisKind kind) {

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "cairn/core/enum_names.h"
 #include "cairn/solvers/cycle_basis.h"
 #include "cairn/solvers/optimizer.h"
 #include "cycle_augmented_lagrangian.h"
@@ -37,19 +38,16 @@ Status CycleSolverOptions::Validate() const {
   return Status::Ok();
 }
 
+constexpr internal::EnumName<CycleSolverOptions::Method> kCycleMethodNames[] = {
+    {CycleSolverOptions::Method::kLagrange, "lagrange"},
+    {CycleSolverOptions::Method::kAugmentedLagrangian, "augmented_lagrangian"}};
+
 Status ParseCycleMethod(const std::string& name, CycleSolverOptions::Method* method) {
-  if (name == "lagrange") {
-    *method = CycleSolverOptions::Method::kLagrange;
-  } else if (name == "augmented_lagrangian") {
-    *method = CycleSolverOptions::Method::kAugmentedLagrangian;
-  } else {
-    return Status::InvalidArgument("unknown cycle method '" + name + "' (lagrange, augmented_lagrangian)");
-  }
-  return Status::Ok();
+  return internal::ParseEnumName(name, kCycleMethodNames, "cycle method", method);
 }
 
 const char* CycleMethodName(CycleSolverOptions::Method method) {
-  return method == CycleSolverOptions::Method::kLagrange ? "lagrange" : "augmented_lagrangian";
+  return internal::EnumNameOf(method, kCycleMethodNames);
 }
 
 Status OptimizeCycleSpace(PoseGraph* graph, const CycleSolverOptions& options,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "cairn/core/enum_names.h"
 #include "cairn/core/spanning_tree.h"
 #include "cairn/solvers/chordal_initialization.h"
 #include "cairn/solvers/optimizer.h"
@@ -23,29 +24,18 @@ Status Compose(InitialGuess guess, bool align_to_priors, PoseGraph* graph, Initi
 
 }  // namespace
 
+constexpr internal::EnumName<InitialGuess> kInitialGuessNames[] = {
+    {InitialGuess::kEstimates, "estimates"},
+    {InitialGuess::kSpanningTree, "spanning_tree"},
+    {InitialGuess::kChordal, "chordal"},
+    {InitialGuess::kAuto, "auto"}};
+
 Status ParseInitialGuess(const std::string& name, InitialGuess* guess) {
-  if (name == "estimates") {
-    *guess = InitialGuess::kEstimates;
-  } else if (name == "spanning_tree") {
-    *guess = InitialGuess::kSpanningTree;
-  } else if (name == "chordal") {
-    *guess = InitialGuess::kChordal;
-  } else if (name == "auto") {
-    *guess = InitialGuess::kAuto;
-  } else {
-    return Status::InvalidArgument("unknown initial guess '" + name + "' (estimates, spanning_tree, chordal, auto)");
-  }
-  return Status::Ok();
+  return internal::ParseEnumName(name, kInitialGuessNames, "initial guess", guess);
 }
 
 const char* InitialGuessName(InitialGuess guess) {
-  switch (guess) {
-    case InitialGuess::kEstimates: return "estimates";
-    case InitialGuess::kSpanningTree: return "spanning_tree";
-    case InitialGuess::kChordal: return "chordal";
-    case InitialGuess::kAuto: return "auto";
-  }
-  return "?";
+  return internal::EnumNameOf(guess, kInitialGuessNames, "?");
 }
 
 Status ApplyInitialGuess(InitialGuess guess, bool align_to_priors, PoseGraph* graph, InitialGuessReport* report) {

@@ -13,6 +13,7 @@
 #include <ceres/problem.h>
 #include <ceres/solver.h>
 
+#include "cairn/core/enum_names.h"
 #include "cairn/solvers/fill_reducing_ordering.h"
 #include "cairn/solvers/graph_problem.h"
 
@@ -134,19 +135,15 @@ Status SolveFromEstimates(const OptimizerOptions& options, std::chrono::steady_c
 
 }  // namespace
 
+constexpr internal::EnumName<OptimizerOptions::Ordering> kOrderingNames[] = {
+    {OptimizerOptions::Ordering::kAuto, "auto"}, {OptimizerOptions::Ordering::kCeres, "ceres"}};
+
 Status ParseOrdering(const std::string& name, OptimizerOptions::Ordering* ordering) {
-  if (name == "auto") {
-    *ordering = OptimizerOptions::Ordering::kAuto;
-  } else if (name == "ceres") {
-    *ordering = OptimizerOptions::Ordering::kCeres;
-  } else {
-    return Status::InvalidArgument("unknown ordering '" + name + "' (auto, ceres)");
-  }
-  return Status::Ok();
+  return internal::ParseEnumName(name, kOrderingNames, "ordering", ordering);
 }
 
 const char* OrderingName(OptimizerOptions::Ordering ordering) {
-  return ordering == OptimizerOptions::Ordering::kAuto ? "auto" : "ceres";
+  return internal::EnumNameOf(ordering, kOrderingNames);
 }
 
 Status OptimizerOptions::Validate() const {
@@ -161,41 +158,29 @@ Status OptimizerOptions::Validate() const {
   return Status::Ok();
 }
 
+constexpr internal::EnumName<OptimizerOptions::Algorithm> kAlgorithmNames[] = {
+    {OptimizerOptions::Algorithm::kLevenbergMarquardt, "lm"},
+    {OptimizerOptions::Algorithm::kGaussNewton, "gn"},
+    {OptimizerOptions::Algorithm::kDogleg, "dogleg"}};
+
 Status ParseAlgorithm(const std::string& name, OptimizerOptions::Algorithm* algorithm) {
-  if (name == "lm") {
-    *algorithm = OptimizerOptions::Algorithm::kLevenbergMarquardt;
-  } else if (name == "gn") {
-    *algorithm = OptimizerOptions::Algorithm::kGaussNewton;
-  } else if (name == "dogleg") {
-    *algorithm = OptimizerOptions::Algorithm::kDogleg;
-  } else {
-    return Status::InvalidArgument("unknown solver '" + name + "' (lm, gn, dogleg)");
-  }
-  return Status::Ok();
+  return internal::ParseEnumName(name, kAlgorithmNames, "solver", algorithm);
 }
 
+constexpr internal::EnumName<OptimizerOptions::SparseLibrary> kSparseLibraryNames[] = {
+    {OptimizerOptions::SparseLibrary::kSuiteSparse, "suitesparse"},
+    {OptimizerOptions::SparseLibrary::kEigen, "eigen"}};
+
 Status ParseSparseLibrary(const std::string& name, OptimizerOptions::SparseLibrary* library) {
-  if (name == "suitesparse") {
-    *library = OptimizerOptions::SparseLibrary::kSuiteSparse;
-  } else if (name == "eigen") {
-    *library = OptimizerOptions::SparseLibrary::kEigen;
-  } else {
-    return Status::InvalidArgument("unknown sparse library '" + name + "' (suitesparse, eigen)");
-  }
-  return Status::Ok();
+  return internal::ParseEnumName(name, kSparseLibraryNames, "sparse library", library);
 }
 
 const char* AlgorithmName(OptimizerOptions::Algorithm algorithm) {
-  switch (algorithm) {
-    case OptimizerOptions::Algorithm::kLevenbergMarquardt: return "lm";
-    case OptimizerOptions::Algorithm::kGaussNewton: return "gn";
-    case OptimizerOptions::Algorithm::kDogleg: return "dogleg";
-  }
-  return "?";
+  return internal::EnumNameOf(algorithm, kAlgorithmNames, "?");
 }
 
 const char* SparseLibraryName(OptimizerOptions::SparseLibrary library) {
-  return library == OptimizerOptions::SparseLibrary::kSuiteSparse ? "suitesparse" : "eigen";
+  return internal::EnumNameOf(library, kSparseLibraryNames);
 }
 
 Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSummary* summary) {

@@ -4,6 +4,7 @@
 #include <random>
 #include <utility>
 
+#include "cairn/core/enum_names.h"
 #include "cairn/core/pose.h"
 #include "cairn/core/text_fields.h"
 #include "simulated_worlds.h"
@@ -96,26 +97,17 @@ class MeasurementMaker {
 
 }  // namespace
 
+constexpr internal::EnumName<World> kWorldNames[] = {{World::kSphere, "sphere"},
+                                                    {World::kGrid3d, "grid3d"},
+                                                    {World::kManhattan, "manhattan"},
+                                                    {World::kCorridor, "corridor"},
+                                                    {World::kGarage, "garage"}};
+
 Status ParseWorld(const std::string& name, World* world) {
-  for (World candidate : {World::kSphere, World::kGrid3d, World::kManhattan, World::kCorridor, World::kGarage}) {
-    if (name == WorldName(candidate)) {
-      *world = candidate;
-      return Status::Ok();
-    }
-  }
-  return Status::InvalidArgument("unknown world '" + name + "' (sphere, grid3d, manhattan, corridor, garage)");
+  return internal::ParseEnumName(name, kWorldNames, "world", world);
 }
 
-const char* WorldName(World world) {
-  switch (world) {
-    case World::kSphere: return "sphere";
-    case World::kGrid3d: return "grid3d";
-    case World::kManhattan: return "manhattan";
-    case World::kCorridor: return "corridor";
-    case World::kGarage: return "garage";
-  }
-  return "unknown";
-}
+const char* WorldName(World world) { return internal::EnumNameOf(world, kWorldNames); }
 
 bool IsPlanarWorld(World world) { return world == World::kManhattan || world == World::kCorridor; }
 

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "cairn/core/atomic_file.h"
+#include "cairn/core/enum_names.h"
 #include "svg_elements.h"
 
 namespace cairn {
@@ -169,18 +170,14 @@ constexpr double kTickLabelGap = 8.0;
 
 }  // namespace
 
+constexpr internal::EnumName<PlotView> kPlotViewNames[] = {{PlotView::kXY, "xy"},
+                                                          {PlotView::kXZ, "xz"}};
+
 Status ParsePlotView(const std::string& name, PlotView* view) {
-  if (name == "xy") {
-    *view = PlotView::kXY;
-  } else if (name == "xz") {
-    *view = PlotView::kXZ;
-  } else {
-    return Status::InvalidArgument("unknown plot view '" + name + "' (xy, xz)");
-  }
-  return Status::Ok();
+  return internal::ParseEnumName(name, kPlotViewNames, "plot view", view);
 }
 
-const char* PlotViewName(PlotView view) { return view == PlotView::kXY ? "xy" : "xz"; }
+const char* PlotViewName(PlotView view) { return internal::EnumNameOf(view, kPlotViewNames); }
 
 Eigen::Vector2d ProjectToPlane(const Eigen::Vector3d& world, PlotView view) {
   return view == PlotView::kXY ? Eigen::Vector2d(world.x(), world.y())

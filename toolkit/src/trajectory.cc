@@ -2,6 +2,7 @@
 // ground truth. Poses are validated and quaternions renormalized through PoseGraph::AddVertex
 // on the built-in pose variable types (an SE3 vertex's layout [x y z qx qy qz qw] is a TUM
 // line's after the timestamp), so a trajectory pose obeys exactly the rules a graph vertex does.
+#include "cairn/core/enum_names.h"
 #include "cairn/toolkit/trajectory.h"
 
 #include <algorithm>
@@ -184,26 +185,17 @@ Status CheckTrajectory(const Trajectory& trajectory) {
   return Status::Ok();
 }
 
+constexpr internal::EnumName<TrajectoryFormat> kTrajectoryFormatNames[] = {
+    {TrajectoryFormat::kAuto, "auto"},
+    {TrajectoryFormat::kTum, "tum"},
+    {TrajectoryFormat::kG2o, "g2o"}};
+
 Status ParseTrajectoryFormat(const std::string& name, TrajectoryFormat* format) {
-  if (name == "auto") {
-    *format = TrajectoryFormat::kAuto;
-  } else if (name == "tum") {
-    *format = TrajectoryFormat::kTum;
-  } else if (name == "g2o") {
-    *format = TrajectoryFormat::kG2o;
-  } else {
-    return Status::InvalidArgument("unknown trajectory format '" + name + "' (auto, tum, g2o)");
-  }
-  return Status::Ok();
+  return internal::ParseEnumName(name, kTrajectoryFormatNames, "trajectory format", format);
 }
 
 const char* TrajectoryFormatName(TrajectoryFormat format) {
-  switch (format) {
-    case TrajectoryFormat::kAuto: return "auto";
-    case TrajectoryFormat::kTum: return "tum";
-    case TrajectoryFormat::kG2o: return "g2o";
-  }
-  return "unknown";
+  return internal::EnumNameOf(format, kTrajectoryFormatNames);
 }
 
 Status ResolveTrajectoryFormat(const std::string& path, TrajectoryFormat format,

@@ -8,6 +8,8 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
+#include "cairn/core/enum_names.h"
+
 namespace cairn {
 namespace {
 
@@ -33,26 +35,15 @@ bool Coincident(const Eigen::Matrix3Xd& points) {
 
 }  // namespace
 
+constexpr internal::EnumName<AlignmentType> kAlignmentTypeNames[] = {
+    {AlignmentType::kNone, "none"}, {AlignmentType::kSE3, "se3"}, {AlignmentType::kSim3, "sim3"}};
+
 Status ParseAlignmentType(const std::string& name, AlignmentType* type) {
-  if (name == "none") {
-    *type = AlignmentType::kNone;
-  } else if (name == "se3") {
-    *type = AlignmentType::kSE3;
-  } else if (name == "sim3") {
-    *type = AlignmentType::kSim3;
-  } else {
-    return Status::InvalidArgument("unknown alignment '" + name + "' (none, se3, sim3)");
-  }
-  return Status::Ok();
+  return internal::ParseEnumName(name, kAlignmentTypeNames, "alignment", type);
 }
 
 const char* AlignmentTypeName(AlignmentType type) {
-  switch (type) {
-    case AlignmentType::kNone: return "none";
-    case AlignmentType::kSE3: return "se3";
-    case AlignmentType::kSim3: return "sim3";
-  }
-  return "unknown";
+  return internal::EnumNameOf(type, kAlignmentTypeNames);
 }
 
 Eigen::Vector3d Alignment::Apply(const Eigen::Vector3d& point) const {
