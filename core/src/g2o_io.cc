@@ -81,46 +81,36 @@ bool SourceLineIsCurrent(const Vertex& vertex, const VariableType& type) {
 
 Status ParseG2o(std::istream& in, const FactorRegistry& registry, const ReadOptions& options,
                 ParsedGraph* parsed, ReadReport* report) {
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    if (!text.empty() && text.back() == '\r') text.pop_back();
-    const std::vector<std::string_view> fields = SplitFields(text);
-    if (fields.empty() || fields[0].front() == '#') continue;
+  const auto parse_line = [&](int line, const std::vector<std::string_view>& fields,
+                              const std::string& text) {
     const std::string_view tag = fields[0];
     const std::vector<std::string_view> rest(fields.begin() + 1, fields.end());
+    const std::string location = Location(parsed->name, line, tag);
     if (const VariableType* variable = registry.FindVariable(tag)) {
       ParsedGraph::VertexLine item{Vertex(), line, std::string(tag)};
-      CAIRN_RETURN_IF_ERROR(
-          ParseG2oVertex(*variable, rest, &item.vertex).WithPrefix(Location(parsed->name, line, tag)));
+      CAIRN_RETURN_IF_ERROR(ParseG2oVertex(*variable, rest, &item.vertex).WithPrefix(location));
       item.vertex.source_text = text;
       parsed->vertices.push_back(std::move(item));
     } else if (tag == kFixTag) {
-      if (rest.empty()) {
-        return Status::InvalidArgument(Location(parsed->name, line, tag) + ": no vertex id");
-      }
+      if (rest.empty()) return Status::InvalidArgument(location + ": no vertex id");
       for (std::string_view field : rest) {
         ParsedGraph::FixLine item{0, line};
-        CAIRN_RETURN_IF_ERROR(
-            ParseVertexId(field, &item.id).WithPrefix(Location(parsed->name, line, tag)));
+        CAIRN_RETURN_IF_ERROR(ParseVertexId(field, &item.id).WithPrefix(location));
         parsed->fixed.push_back(item);
       }
     } else if (tag == kSE3OffsetTag) {
-      CAIRN_RETURN_IF_ERROR(ParseSE3Offset(rest, registry).WithPrefix(Location(parsed->name, line, tag)));
+      CAIRN_RETURN_IF_ERROR(ParseSE3Offset(rest, registry).WithPrefix(location));
     } else if (const FactorType* type = registry.Find(tag)) {
       ParsedGraph::FactorLine item{Factor(), line, std::string(tag)};
-      CAIRN_RETURN_IF_ERROR(ParseFactorLine(*type, rest, &item.factor)
-                                .WithPrefix(Location(parsed->name, line, tag)));
+      CAIRN_RETURN_IF_ERROR(ParseFactorLine(*type, rest, &item.factor).WithPrefix(location));
       item.factor.source_text = text;
       parsed->factors.push_back(std::move(item));
     } else {
       CAIRN_RETURN_IF_ERROR(HandleUnknownTag(parsed->name, line, tag, options, report));
     }
-  }
-  if (in.bad()) return Status::IoError(parsed->name + ": read failed after line " + std::to_string(line));
-  report->lines = line;
-  return Status::Ok();
+    return Status::Ok();
+  };
+  return ForEachDataLine(in, parsed->name, parse_line, &report->lines);
 }
 
 }  // namespace cairn::internal

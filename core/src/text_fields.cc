@@ -18,6 +18,22 @@ std::vector<std::string_view> SplitFields(std::string_view line) {
   return fields;
 }
 
+Status ForEachDataLine(std::istream& in, const std::string& name, const DataLineVisitor& visit,
+                       int* lines) {
+  std::string text;
+  int line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    const std::vector<std::string_view> fields = SplitFields(text);
+    if (fields.empty() || fields[0].front() == '#') continue;
+    CAIRN_RETURN_IF_ERROR(visit(line, fields, text));
+  }
+  if (in.bad()) return Status::IoError(name + ": read failed after line " + std::to_string(line));
+  if (lines != nullptr) *lines = line;
+  return Status::Ok();
+}
+
 Status ParseFiniteDouble(std::string_view field, double* value) {
   std::string_view digits = field;
   if (!digits.empty() && digits.front() == '+') {

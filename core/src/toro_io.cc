@@ -155,12 +155,8 @@ Status FindToroTypes(const FactorRegistry& registry, VertexKind kind, bool need_
 
 Status ParseToro(std::istream& in, const FactorRegistry& registry, const ReadOptions& options,
                  ParsedGraph* parsed, ReadReport* report) {
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    const std::vector<std::string_view> fields = SplitFields(text);
-    if (fields.empty() || fields[0].front() == '#') continue;
+  const auto parse_line = [&](int line, const std::vector<std::string_view>& fields,
+                              const std::string&) {
     const std::string_view tag = fields[0];
     const std::vector<std::string_view> rest(fields.begin() + 1, fields.end());
     const std::string location = Location(parsed->name, line, tag);
@@ -185,10 +181,9 @@ Status ParseToro(std::istream& in, const FactorRegistry& registry, const ReadOpt
     } else {
       CAIRN_RETURN_IF_ERROR(HandleUnknownTag(parsed->name, line, tag, options, report));
     }
-  }
-  if (in.bad()) return Status::IoError(parsed->name + ": read failed after line " + std::to_string(line));
-  report->lines = line;
-  return Status::Ok();
+    return Status::Ok();
+  };
+  return ForEachDataLine(in, parsed->name, parse_line, &report->lines);
 }
 
 }  // namespace cairn::internal

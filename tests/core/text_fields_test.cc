@@ -1,9 +1,12 @@
-// Field splitting, strict number parsing, shortest exact number formatting.
+// Field splitting, the readers' line loop, strict number parsing, shortest exact number
+// formatting.
 #include "cairn/core/text_fields.h"
 
 #include <cstdlib>
 #include <random>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -19,6 +22,52 @@ TEST(TextFieldsTest, SplitFieldsOnSpacesTabsAndCarriageReturns) {
   EXPECT_TRUE(SplitFields("").empty());
   EXPECT_TRUE(SplitFields(" \t \r").empty());
   EXPECT_THAT(SplitFields("a"), ElementsAre("a"));
+}
+
+TEST(TextFieldsTest, ForEachDataLineSkipsBlankAndCommentLines) {
+  std::istringstream in("A 1\r\n\n   \n# comment\n  #also\nB 2 3\n");
+  std::vector<int> lines;
+  std::vector<std::string> texts;
+  int count = 0;
+  const Status status = ForEachDataLine(
+      in, "f.txt",
+      [&](int line, const std::vector<std::string_view>& fields, const std::string& text) {
+        lines.push_back(line);
+        texts.push_back(text);
+        EXPECT_FALSE(fields.empty());
+        return Status::Ok();
+      },
+      &count);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  EXPECT_THAT(lines, ElementsAre(1, 6));
+  EXPECT_THAT(texts, ElementsAre("A 1", "B 2 3"));  // no trailing CR
+  EXPECT_EQ(count, 6);
+}
+
+TEST(TextFieldsTest, ForEachDataLineStopsAtTheFirstError) {
+  std::istringstream in("A\nB\nC\n");
+  int visited = 0, count = -1;
+  const Status status = ForEachDataLine(
+      in, "f.txt",
+      [&](int line, const std::vector<std::string_view>&, const std::string&) {
+        ++visited;
+        return line == 2 ? Status::InvalidArgument("bad line 2") : Status::Ok();
+      },
+      &count);
+  EXPECT_EQ(status.message(), "bad line 2");
+  EXPECT_EQ(visited, 2);
+  EXPECT_EQ(count, -1);  // only set on success
+}
+
+TEST(TextFieldsTest, ForEachDataLineReportsABrokenStream) {
+  std::istringstream in("A\n");
+  in.setstate(std::ios::badbit);
+  const Status status = ForEachDataLine(
+      in, "f.txt", [](int, const std::vector<std::string_view>&, const std::string&) {
+        return Status::Ok();
+      });
+  EXPECT_EQ(status.code(), Status::Code::kIoError);
+  EXPECT_THAT(status.message(), HasSubstr("f.txt: read failed after line 0"));
 }
 
 TEST(TextFieldsTest, ParseFiniteDoubleAcceptsNumbers) {

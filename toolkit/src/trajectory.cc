@@ -64,12 +64,8 @@ StampedPose FromVertex(const Vertex& vertex) {
 Status ReadTum(std::istream& in, const std::string& path, Trajectory* out) {
   PoseGraph graph(&PoseTypes());
   std::vector<double> timestamps;
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    const std::vector<std::string_view> fields = SplitFields(text);
-    if (fields.empty() || fields[0].front() == '#') continue;
+  const auto read_line = [&](int line, const std::vector<std::string_view>& fields,
+                             const std::string&) {
     if (fields.size() != kTumFields) {
       return Status::InvalidArgument(At(path, line) +
                                      ": expected 8 fields (timestamp tx ty tz "
@@ -92,8 +88,9 @@ Status ReadTum(std::istream& in, const std::string& path, Trajectory* out) {
                                      ": quaternion (qx qy qz qw) is zero or not normalizable");
     }
     timestamps.push_back(values[0]);
-  }
-  if (in.bad()) return Status::IoError(path + ": read failed after line " + std::to_string(line));
+    return Status::Ok();
+  };
+  CAIRN_RETURN_IF_ERROR(ForEachDataLine(in, path, read_line));
   if (timestamps.empty()) return Status::InvalidArgument(path + ": no poses in the file");
   Trajectory trajectory;
   for (size_t i = 0; i < timestamps.size(); ++i) {
@@ -108,14 +105,10 @@ Status ReadTum(std::istream& in, const std::string& path, Trajectory* out) {
 // without factors (duplicates, non-finite values).
 Status ReadG2oVertices(std::istream& in, const std::string& path, Trajectory* out) {
   PoseGraph graph(&PoseTypes());
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    const std::vector<std::string_view> fields = SplitFields(text);
-    if (fields.empty()) continue;
+  const auto read_line = [&](int line, const std::vector<std::string_view>& fields,
+                             const std::string&) {
     const VariableType* type = PoseTypes().FindVariable(fields[0]);
-    if (type == nullptr) continue;
+    if (type == nullptr) return Status::Ok();  // not a pose vertex line
     const std::string location = Location(path, line, fields[0]);
     Vertex vertex;
     CAIRN_RETURN_IF_ERROR(
@@ -124,9 +117,9 @@ Status ReadG2oVertices(std::istream& in, const std::string& path, Trajectory* ou
       return Status::InvalidArgument(location + ": duplicate vertex id " +
                                      std::to_string(vertex.id));
     }
-    CAIRN_RETURN_IF_ERROR(graph.AddVertex(std::move(vertex)).WithPrefix(location));
-  }
-  if (in.bad()) return Status::IoError(path + ": read failed after line " + std::to_string(line));
+    return graph.AddVertex(std::move(vertex)).WithPrefix(location);
+  };
+  CAIRN_RETURN_IF_ERROR(ForEachDataLine(in, path, read_line));
   if (graph.vertices().empty()) {
     return Status::InvalidArgument(path + ": no VERTEX_SE2 or VERTEX_SE3:QUAT lines");
   }

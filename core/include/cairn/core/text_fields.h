@@ -1,6 +1,8 @@
 #ifndef CAIRN_CORE_TEXT_FIELDS_H_
 #define CAIRN_CORE_TEXT_FIELDS_H_
 
+#include <functional>
+#include <istream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -15,6 +17,16 @@ namespace cairn {
 
 // Splits on spaces, tabs and CR; views point into `line`.
 std::vector<std::string_view> SplitFields(std::string_view line);
+
+// The line loop of a text file reader: calls `visit(line, fields, text)` for each line of `in`
+// that has fields and does not start with '#' (a comment), with its number (from 1), its
+// SplitFields and its text (without a trailing CR). Returns visit's first error; IoError
+// "<name>: read failed after line N" if the stream breaks; else OK with the number of lines read
+// in `*lines` (if not null).
+using DataLineVisitor = std::function<Status(
+    int line, const std::vector<std::string_view>& fields, const std::string& text)>;
+Status ForEachDataLine(std::istream& in, const std::string& name, const DataLineVisitor& visit,
+                       int* lines = nullptr);
 
 // A finite double (NaN and inf are rejected with a message naming the field).
 Status ParseFiniteDouble(std::string_view field, double* value);
