@@ -14,8 +14,10 @@ Status RobustKernel::Validate() const {
 }
 
 constexpr internal::EnumName<RobustKernel::Type> kRobustKernelTypeNames[] = {
-    {RobustKernel::Type::kNone, "none"},     {RobustKernel::Type::kHuber, "huber"},
-    {RobustKernel::Type::kCauchy, "cauchy"}, {RobustKernel::Type::kTukey, "tukey"},
+    {RobustKernel::Type::kNone, "none"},
+    {RobustKernel::Type::kHuber, "huber"},
+    {RobustKernel::Type::kCauchy, "cauchy"},
+    {RobustKernel::Type::kTukey, "tukey"},
     {RobustKernel::Type::kDcs, "dcs"}};
 
 Status ParseRobustKernelType(const std::string& name, RobustKernel::Type* type) {

@@ -84,8 +84,7 @@ FactorType RelativePoseSE2Type() {
   type.error_size = 3;
   type.relative_pose = true;
   type.make_cost = [](const Factor& factor) {
-    return MakeRelativePoseSE2Cost(SE2::FromArray(factor.measurement.data()),
-                                   factor.information);
+    return MakeRelativePoseSE2Cost(SE2::FromArray(factor.measurement.data()), factor.information);
   };
   type.predict_forward = [](const Factor& factor, const double* from, double* to) {
     (SE2::FromArray(from) * SE2::FromArray(factor.measurement.data())).ToArray(to);

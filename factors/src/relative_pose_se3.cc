@@ -26,8 +26,7 @@ FactorType RelativePoseSE3Type() {
   type.relative_pose = true;
   type.normalize_measurement = internal::NormalizeSE3PoseMeasurement;
   type.make_cost = [](const Factor& factor) {
-    return MakeRelativePoseSE3Cost(SE3::FromArray(factor.measurement.data()),
-                                   factor.information);
+    return MakeRelativePoseSE3Cost(SE3::FromArray(factor.measurement.data()), factor.information);
   };
   type.predict_forward = [](const Factor& factor, const double* from, double* to) {
     (SE3::FromArray(from) * SE3::FromArray(factor.measurement.data())).ToArray(to);

@@ -63,9 +63,8 @@ TEST(TextFieldsTest, ForEachDataLineReportsABrokenStream) {
   std::istringstream in("A\n");
   in.setstate(std::ios::badbit);
   const Status status = ForEachDataLine(
-      in, "f.txt", [](int, const std::vector<std::string_view>&, const std::string&) {
-        return Status::Ok();
-      });
+      in, "f.txt",
+      [](int, const std::vector<std::string_view>&, const std::string&) { return Status::Ok(); });
   EXPECT_EQ(status.code(), Status::Code::kIoError);
   EXPECT_THAT(status.message(), HasSubstr("f.txt: read failed after line 0"));
 }

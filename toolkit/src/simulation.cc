@@ -98,10 +98,10 @@ class MeasurementMaker {
 }  // namespace
 
 constexpr internal::EnumName<World> kWorldNames[] = {{World::kSphere, "sphere"},
-                                                    {World::kGrid3d, "grid3d"},
-                                                    {World::kManhattan, "manhattan"},
-                                                    {World::kCorridor, "corridor"},
-                                                    {World::kGarage, "garage"}};
+                                                     {World::kGrid3d, "grid3d"},
+                                                     {World::kManhattan, "manhattan"},
+                                                     {World::kCorridor, "corridor"},
+                                                     {World::kGarage, "garage"}};
 
 Status ParseWorld(const std::string& name, World* world) {
   return internal::ParseEnumName(name, kWorldNames, "world", world);

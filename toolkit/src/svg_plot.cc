@@ -171,7 +171,7 @@ constexpr double kTickLabelGap = 8.0;
 }  // namespace
 
 constexpr internal::EnumName<PlotView> kPlotViewNames[] = {{PlotView::kXY, "xy"},
-                                                          {PlotView::kXZ, "xz"}};
+                                                           {PlotView::kXZ, "xz"}};
 
 Status ParsePlotView(const std::string& name, PlotView* view) {
   return internal::ParseEnumName(name, kPlotViewNames, "plot view", view);

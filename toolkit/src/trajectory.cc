@@ -2,7 +2,6 @@
 // ground truth. Poses are validated and quaternions renormalized through PoseGraph::AddVertex
 // on the built-in pose variable types (an SE3 vertex's layout [x y z qx qy qz qw] is a TUM
 // line's after the timestamp), so a trajectory pose obeys exactly the rules a graph vertex does.
-#include "cairn/core/enum_names.h"
 #include "cairn/toolkit/trajectory.h"
 
 #include <algorithm>
@@ -16,10 +15,11 @@
 #include <utility>
 
 #include "cairn/core/atomic_file.h"
+#include "cairn/core/enum_names.h"
 #include "cairn/core/factor_registry.h"
-#include "cairn/core/variable_type.h"
 #include "cairn/core/g2o_vertex.h"
 #include "cairn/core/text_fields.h"
+#include "cairn/core/variable_type.h"
 #include "cairn/factors/pose_variables.h"
 
 namespace cairn {

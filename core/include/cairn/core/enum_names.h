@@ -37,7 +37,8 @@ Status ParseEnumName(const std::string& name, const EnumName<Enum> (&names)[N], 
   for (const EnumName<Enum>& entry : names) {
     known += (known.empty() ? "" : ", ") + std::string(entry.name);
   }
-  return Status::InvalidArgument("unknown " + std::string(what) + " '" + name + "' (" + known + ")");
+  return Status::InvalidArgument("unknown " + std::string(what) + " '" + name + "' (" + known +
+                                 ")");
 }
 
 // The name of `value` in `names`, or `unknown` for a value the table does not hold.

@@ -23,8 +23,8 @@ std::vector<std::string_view> SplitFields(std::string_view line);
 // SplitFields and its text (without a trailing CR). Returns visit's first error; IoError
 // "<name>: read failed after line N" if the stream breaks; else OK with the number of lines read
 // in `*lines` (if not null).
-using DataLineVisitor = std::function<Status(
-    int line, const std::vector<std::string_view>& fields, const std::string& text)>;
+using DataLineVisitor = std::function<Status(int line, const std::vector<std::string_view>& fields,
+                                             const std::string& text)>;
 Status ForEachDataLine(std::istream& in, const std::string& name, const DataLineVisitor& visit,
                        int* lines = nullptr);
 
