@@ -15,10 +15,11 @@
 #include <utility>
 
 #include "cairn/core/atomic_file.h"
+#include "cairn/core/enum_names.h"
 #include "cairn/core/factor_registry.h"
-#include "cairn/core/variable_type.h"
 #include "cairn/core/g2o_vertex.h"
 #include "cairn/core/text_fields.h"
+#include "cairn/core/variable_type.h"
 #include "cairn/factors/pose_variables.h"
 
 namespace cairn {
@@ -63,12 +64,8 @@ StampedPose FromVertex(const Vertex& vertex) {
 Status ReadTum(std::istream& in, const std::string& path, Trajectory* out) {
   PoseGraph graph(&PoseTypes());
   std::vector<double> timestamps;
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    const std::vector<std::string_view> fields = SplitFields(text);
-    if (fields.empty() || fields[0].front() == '#') continue;
+  const auto read_line = [&](int line, const std::vector<std::string_view>& fields,
+                             const std::string&) {
     if (fields.size() != kTumFields) {
       return Status::InvalidArgument(At(path, line) +
                                      ": expected 8 fields (timestamp tx ty tz "
@@ -91,8 +88,9 @@ Status ReadTum(std::istream& in, const std::string& path, Trajectory* out) {
                                      ": quaternion (qx qy qz qw) is zero or not normalizable");
     }
     timestamps.push_back(values[0]);
-  }
-  if (in.bad()) return Status::IoError(path + ": read failed after line " + std::to_string(line));
+    return Status::Ok();
+  };
+  CAIRN_RETURN_IF_ERROR(ForEachDataLine(in, path, read_line));
   if (timestamps.empty()) return Status::InvalidArgument(path + ": no poses in the file");
   Trajectory trajectory;
   for (size_t i = 0; i < timestamps.size(); ++i) {
@@ -107,14 +105,10 @@ Status ReadTum(std::istream& in, const std::string& path, Trajectory* out) {
 // without factors (duplicates, non-finite values).
 Status ReadG2oVertices(std::istream& in, const std::string& path, Trajectory* out) {
   PoseGraph graph(&PoseTypes());
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    const std::vector<std::string_view> fields = SplitFields(text);
-    if (fields.empty()) continue;
+  const auto read_line = [&](int line, const std::vector<std::string_view>& fields,
+                             const std::string&) {
     const VariableType* type = PoseTypes().FindVariable(fields[0]);
-    if (type == nullptr) continue;
+    if (type == nullptr) return Status::Ok();  // not a pose vertex line
     const std::string location = Location(path, line, fields[0]);
     Vertex vertex;
     CAIRN_RETURN_IF_ERROR(
@@ -123,9 +117,9 @@ Status ReadG2oVertices(std::istream& in, const std::string& path, Trajectory* ou
       return Status::InvalidArgument(location + ": duplicate vertex id " +
                                      std::to_string(vertex.id));
     }
-    CAIRN_RETURN_IF_ERROR(graph.AddVertex(std::move(vertex)).WithPrefix(location));
-  }
-  if (in.bad()) return Status::IoError(path + ": read failed after line " + std::to_string(line));
+    return graph.AddVertex(std::move(vertex)).WithPrefix(location);
+  };
+  CAIRN_RETURN_IF_ERROR(ForEachDataLine(in, path, read_line));
   if (graph.vertices().empty()) {
     return Status::InvalidArgument(path + ": no VERTEX_SE2 or VERTEX_SE3:QUAT lines");
   }
@@ -184,26 +178,17 @@ Status CheckTrajectory(const Trajectory& trajectory) {
   return Status::Ok();
 }
 
+constexpr internal::EnumName<TrajectoryFormat> kTrajectoryFormatNames[] = {
+    {TrajectoryFormat::kAuto, "auto"},
+    {TrajectoryFormat::kTum, "tum"},
+    {TrajectoryFormat::kG2o, "g2o"}};
+
 Status ParseTrajectoryFormat(const std::string& name, TrajectoryFormat* format) {
-  if (name == "auto") {
-    *format = TrajectoryFormat::kAuto;
-  } else if (name == "tum") {
-    *format = TrajectoryFormat::kTum;
-  } else if (name == "g2o") {
-    *format = TrajectoryFormat::kG2o;
-  } else {
-    return Status::InvalidArgument("unknown trajectory format '" + name + "' (auto, tum, g2o)");
-  }
-  return Status::Ok();
+  return internal::ParseEnumName(name, kTrajectoryFormatNames, "trajectory format", format);
 }
 
 const char* TrajectoryFormatName(TrajectoryFormat format) {
-  switch (format) {
-    case TrajectoryFormat::kAuto: return "auto";
-    case TrajectoryFormat::kTum: return "tum";
-    case TrajectoryFormat::kG2o: return "g2o";
-  }
-  return "unknown";
+  return internal::EnumNameOf(format, kTrajectoryFormatNames);
 }
 
 Status ResolveTrajectoryFormat(const std::string& path, TrajectoryFormat format,
