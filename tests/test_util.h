@@ -65,6 +65,17 @@ inline PoseGraph GraphFromText(const std::string& text) {
   return graph;
 }
 
+// A factor of `tag` on `vertices`, for a type's make_cost or PoseGraph::AddFactor.
+inline Factor MakeFactor(const std::string& tag, std::vector<VertexId> vertices,
+                         std::vector<double> measurement, Eigen::MatrixXd information) {
+  Factor factor;
+  factor.tag = tag;
+  factor.vertices = std::move(vertices);
+  factor.measurement = std::move(measurement);
+  factor.information = std::move(information);
+  return factor;
+}
+
 // `options` simulating `world`.
 inline SimulationOptions InWorld(World world, SimulationOptions options) {
   options.world = world;

@@ -13,15 +13,15 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
-#include <ceres/gradient_checker.h>
+#include <ceres/cost_function.h>
 
 #include "cairn/core/factor_plugin.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/manifolds.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
+#include "cost_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
@@ -69,19 +69,9 @@ TEST(PlanarMotionTest, ResidualsAndJacobiansAtRandomStates) {
     const std::unique_ptr<ceres::CostFunction> cost = cairn_examples::MakePlanarMotionCost(information);
     ASSERT_EQ(cost->num_residuals(), 3);
     ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{7, 7}));
-    const double* parameters[2] = {a, b};
-    Eigen::Vector3d residual;
-    ASSERT_TRUE(cost->Evaluate(parameters, residual.data(), nullptr));
-    const Eigen::Vector3d e = ExpectedError(a, b);
-    const Eigen::Matrix3d u = information.llt().matrixU();
-    EXPECT_NEAR((residual - u * e).norm(), 0.0, 1e-10 * (1.0 + e.norm()));
-
-    const ceres::GradientChecker checker(cost.get(), &manifolds, ceres::NumericDiffOptions());
-    // ProbeResults only on failure: see relative_pose_se3_test.cc (ASan and Eigen alignment).
-    if (checker.Probe(parameters, 1e-7, nullptr)) continue;
-    ceres::GradientChecker::ProbeResults results;
-    checker.Probe(parameters, 1e-7, &results);
-    ADD_FAILURE() << results.error_log;
+    testing::ExpectWeightedError(testing::Residual(*cost, {a, b}), ExpectedError(a, b),
+                                 information);
+    testing::ExpectJacobiansMatchNumeric(*cost, manifolds, {a, b});
   }
 }
 

@@ -16,12 +16,13 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <ceres/gradient_checker.h>
+#include <ceres/cost_function.h>
 
 #include "cairn/core/factor_plugin.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/manifolds.h"
 #include "cairn/solvers/optimizer.h"
+#include "cost_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
@@ -45,21 +46,13 @@ TEST(RangeBeaconTest, ResidualsAndJacobiansAtRandomStates) {
     const double beacon[2] = {Uniform(&rng, -10, 10), Uniform(&rng, -10, 10)};
     const double range = Uniform(&rng, 0, 20), information = Uniform(&rng, 0.5, 100);
     const std::unique_ptr<ceres::CostFunction> cost = cairn_examples::MakeRangeCost(range, information);
-    const double* parameters[2] = {pose, beacon};
-    double residual = 0.0;
-    ASSERT_TRUE(cost->Evaluate(parameters, &residual, nullptr));
+    const double residual = testing::Residual(*cost, {pose, beacon})[0];
     const double expected = std::sqrt(information) * (std::hypot(beacon[0] - pose[0], beacon[1] - pose[1]) - range);
     EXPECT_NEAR(residual, expected, 1e-12 * (1.0 + std::abs(expected)));
     // Ridders' differences from Ceres' default first step (1e-2 of the value) come out up to
     // 1e-3 wrong for this cost at some states (central differences and smaller first steps
     // agree with the analytic Jacobian to 1e-9); a smaller first step keeps the reference exact.
-    ceres::NumericDiffOptions numeric;
-    numeric.ridders_relative_initial_step_size = 1e-3;
-    const ceres::GradientChecker checker(cost.get(), &manifolds, numeric);
-    if (checker.Probe(parameters, 1e-7, nullptr)) continue;
-    ceres::GradientChecker::ProbeResults results;
-    checker.Probe(parameters, 1e-7, &results);
-    ADD_FAILURE() << results.error_log;
+    testing::ExpectJacobiansMatchNumeric(*cost, manifolds, {pose, beacon}, 1e-3);
   }
 }
 

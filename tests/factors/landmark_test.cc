@@ -13,9 +13,7 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
-#include <ceres/gradient_checker.h>
 
 #include "cairn/core/graph_io.h"
 #include "cairn/core/manifolds.h"
@@ -24,6 +22,7 @@
 #include "cairn/factors/point_observation_se3.h"
 #include "cairn/factors/point_variables.h"
 #include "cairn/solvers/optimizer.h"
+#include "cost_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
@@ -35,17 +34,6 @@ using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using testing::BuiltinRegistry;
 using testing::Uniform;
-
-// Jacobians of `cost` at `parameters` against central differences through `manifolds`.
-void ExpectJacobiansMatchNumeric(const ceres::CostFunction& cost, const std::vector<const ceres::Manifold*>& manifolds,
-                                 const double* const* parameters) {
-  const ceres::GradientChecker checker(&cost, &manifolds, ceres::NumericDiffOptions());
-  // ProbeResults only on failure: see relative_pose_se3_test.cc (ASan and Eigen alignment).
-  if (checker.Probe(parameters, 1e-7, nullptr)) return;
-  ceres::GradientChecker::ProbeResults results;
-  checker.Probe(parameters, 1e-7, &results);
-  ADD_FAILURE() << results.error_log;
-}
 
 TEST(PointObservationTest, SE2ResidualsAndJacobiansAtRandomStates) {
   std::mt19937 rng(77);
@@ -61,13 +49,9 @@ TEST(PointObservationTest, SE2ResidualsAndJacobiansAtRandomStates) {
         MakePointObservationSE2Cost(Eigen::Vector2d(z[0], z[1]), information);
     ASSERT_EQ(cost->num_residuals(), 2);
     ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{3, 2}));
-    const double* parameters[2] = {pose, point};
-    Eigen::Vector2d residual;
-    ASSERT_TRUE(cost->Evaluate(parameters, residual.data(), nullptr));
-    const Eigen::Vector2d e = testing::G2oErrorSE2XY(pose, point, z);
-    const Eigen::Matrix2d u = information.llt().matrixU();
-    EXPECT_NEAR((residual - u * e).norm(), 0.0, 1e-10 * (1.0 + e.norm()));
-    ExpectJacobiansMatchNumeric(*cost, manifolds, parameters);
+    testing::ExpectWeightedError(testing::Residual(*cost, {pose, point}),
+                                 testing::G2oErrorSE2XY(pose, point, z), information);
+    testing::ExpectJacobiansMatchNumeric(*cost, manifolds, {pose, point});
   }
 }
 
@@ -87,13 +71,9 @@ TEST(PointObservationTest, SE3ResidualsAndJacobiansAtRandomStates) {
         MakePointObservationSE3Cost(Eigen::Vector3d(z[0], z[1], z[2]), information);
     ASSERT_EQ(cost->num_residuals(), 3);
     ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{7, 3}));
-    const double* parameters[2] = {pose, point};
-    Eigen::Vector3d residual;
-    ASSERT_TRUE(cost->Evaluate(parameters, residual.data(), nullptr));
-    const Eigen::Vector3d e = testing::G2oErrorSE3XYZ(pose, point, z);
-    const Eigen::Matrix3d u = information.llt().matrixU();
-    EXPECT_NEAR((residual - u * e).norm(), 0.0, 1e-10 * (1.0 + e.norm()));
-    ExpectJacobiansMatchNumeric(*cost, manifolds, parameters);
+    testing::ExpectWeightedError(testing::Residual(*cost, {pose, point}),
+                                 testing::G2oErrorSE3XYZ(pose, point, z), information);
+    testing::ExpectJacobiansMatchNumeric(*cost, manifolds, {pose, point});
   }
 }
 

@@ -12,6 +12,7 @@
 
 #include "cairn/core/manifolds.h"
 #include "cairn/core/pose.h"
+#include "cost_test_util.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -95,14 +96,11 @@ void CheckAtRandomStates(VertexKind kind, uint32_t seed) {
     ++checked;
     // SE2 blocks' angles are ambient coordinates: Ridders' first step 1e-2 |theta| is so long
     // that its estimate of d R(theta) v is off by ~h^2/6; start it at 1e-4 |theta|.
-    ceres::NumericDiffOptions numeric;
-    if (kind == VertexKind::kSE2) numeric.ridders_relative_initial_step_size = 1e-4;
-    const ceres::GradientChecker checker(&cost, &manifolds, numeric);
-    // See relative_pose_se3_test.cc: ProbeResults only on failure (ASan and libceres' Eigen).
-    if (checker.Probe(parameters.data(), 1e-7, nullptr)) continue;
-    ceres::GradientChecker::ProbeResults results;
-    checker.Probe(parameters.data(), 1e-7, &results);
-    ADD_FAILURE() << "trial " << trial << ": " << results.error_log;
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const double first_step = kind == VertexKind::kSE2
+                                  ? 1e-4
+                                  : ceres::NumericDiffOptions().ridders_relative_initial_step_size;
+    testing::ExpectJacobiansMatchNumeric(cost, manifolds, parameters, first_step);
   }
   EXPECT_GE(checked, 30);
 }

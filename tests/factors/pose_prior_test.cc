@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
-#include <ceres/gradient_checker.h>
+#include <ceres/cost_function.h>
 
 #include "cairn/core/factor.h"
 #include "cairn/core/manifolds.h"
 #include "cairn/core/pose.h"
+#include "cost_test_util.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -28,44 +28,25 @@ using testing::Uniform;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
-// g2o's EdgeSE2Prior error: [t, wrap(theta)] of Z^-1 * X.
+// g2o's EdgeSE2Prior / EdgeSE3Prior (identity offset) error: that of Z^-1 * X, the relative-pose
+// error [t, wrap(theta)] / [t, q.vec()] (q.w >= 0) of X seen from the origin.
 Eigen::Vector3d G2oPriorErrorSE2(const double* x, const double* z) {
-  const Eigen::Isometry2d d = testing::Isometry2(z).inverse() * testing::Isometry2(x);
-  const Eigen::Matrix2d r = d.linear();
-  return Eigen::Vector3d(d.translation().x(), d.translation().y(), std::atan2(r(1, 0), r(0, 0)));
+  const double origin[3] = {0, 0, 0};
+  return testing::G2oErrorSE2(origin, x, z);
 }
 
-// g2o's EdgeSE3Prior error with the identity offset: [t, q.vec()] of Z^-1 * X, q.w >= 0.
 Vector6d G2oPriorErrorSE3(const double* x, const double* z) {
-  const Eigen::Isometry3d d = testing::Isometry3(z).inverse() * testing::Isometry3(x);
-  Eigen::Quaterniond q(Eigen::Matrix3d(d.linear()));
-  if (q.w() < 0.0) q.coeffs() *= -1.0;
-  Vector6d e;
-  e << d.translation(), q.vec();
-  return e;
+  const double origin[7] = {0, 0, 0, 0, 0, 0, 1};
+  return testing::G2oErrorSE3(origin, x, z);
 }
 
-// Runs the GradientChecker through `manifold`; reports the log on failure. (ProbeResults is
-// only filled on failure: see relative_pose_se2_test.cc for why, under ASan.)
 void ExpectJacobiansMatchNumeric(const ceres::CostFunction& cost, const ceres::Manifold& manifold,
                                  const double* x, double relative_step) {
-  const std::vector<const ceres::Manifold*> manifolds = {&manifold};
-  ceres::NumericDiffOptions options;
-  options.ridders_relative_initial_step_size = relative_step;
-  const ceres::GradientChecker checker(&cost, &manifolds, options);
-  const double* parameters[1] = {x};
-  if (checker.Probe(parameters, 1e-7, nullptr)) return;
-  ceres::GradientChecker::ProbeResults results;
-  checker.Probe(parameters, 1e-7, &results);
-  ADD_FAILURE() << results.error_log;
+  testing::ExpectJacobiansMatchNumeric(cost, {&manifold}, {x}, relative_step);
 }
 
-template <int kResiduals>
-Eigen::Matrix<double, kResiduals, 1> Residual(const ceres::CostFunction& cost, const double* x) {
-  const double* parameters[1] = {x};
-  Eigen::Matrix<double, kResiduals, 1> residual;
-  EXPECT_TRUE(cost.Evaluate(parameters, residual.data(), nullptr));
-  return residual;
+Eigen::VectorXd Residual(const ceres::CostFunction& cost, const double* x) {
+  return testing::Residual(cost, {x});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -96,11 +77,7 @@ StateSE2 RandomStateSE2(std::mt19937* rng, int trial) {
 void ExpectMatchesG2oSE2(const ceres::CostFunction& cost, const StateSE2& s) {
   ASSERT_EQ(cost.num_residuals(), 3);
   ASSERT_EQ(cost.parameter_block_sizes(), (std::vector<int32_t>{3}));
-  const Eigen::Vector3d e = G2oPriorErrorSE2(s.x, s.z);
-  const Eigen::Matrix3d u = s.information.llt().matrixU();
-  const Eigen::Vector3d r = Residual<3>(cost, s.x);
-  EXPECT_NEAR((r - u * e).norm(), 0.0, 1e-10 * (1.0 + e.norm())) << "r " << r.transpose()
-                                                                  << "\nU e " << (u * e).transpose();
+  testing::ExpectWeightedError(Residual(cost, s.x), G2oPriorErrorSE2(s.x, s.z), s.information);
 }
 
 TEST(PosePriorSE2Test, ResidualsAndJacobiansAtRandomStates) {
@@ -119,22 +96,16 @@ TEST(PosePriorSE2Test, ResidualsAndJacobiansAtRandomStates) {
 }
 
 TEST(PosePriorSE2Test, RegistryPathGivesTheSameCost) {
-  const FactorType* type = testing::BuiltinRegistry().Find(kPosePriorSE2Tag);
+  const FactorType* type =
+      testing::RegisteredPriorType(kPosePriorSE2Tag, kVertexSE2Tag, /*position_only=*/false);
   ASSERT_NE(type, nullptr);
-  EXPECT_TRUE(type->is_absolute);
-  EXPECT_FALSE(type->position_only);
-  EXPECT_EQ(type->vertex_types, std::vector<std::string>{kVertexSE2Tag});
   std::mt19937 rng(42);
   const SE2Manifold manifold;
   for (int trial = 0; trial < 30; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
     const StateSE2 s = RandomStateSE2(&rng, trial);
-    Factor factor;
-    factor.tag = kPosePriorSE2Tag;
-    factor.vertices = {4};
-    factor.measurement = {s.z[0], s.z[1], s.z[2]};
-    factor.information = s.information;
-    const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(factor);
+    const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(
+        testing::MakeFactor(kPosePriorSE2Tag, {4}, {s.z[0], s.z[1], s.z[2]}, s.information));
     ASSERT_NE(cost, nullptr);
     ExpectMatchesG2oSE2(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, manifold, s.x, 1e-4);
@@ -146,9 +117,9 @@ TEST(PosePriorSE2Test, ZeroAtTheMeasurementAndPeriodicInTheAngle) {
   double z[3] = {3.0, -2.0, 3.1};
   const std::unique_ptr<ceres::CostFunction> cost =
       MakePosePriorSE2Cost(SE2::FromArray(z), testing::RandomInformation(3, &rng));
-  EXPECT_LT(Residual<3>(*cost, z).norm(), 1e-14);
+  EXPECT_LT(Residual(*cost, z).norm(), 1e-14);
   double shifted[3] = {3.0, -2.0, 3.1 - 4 * M_PI};
-  EXPECT_LT(Residual<3>(*cost, shifted).norm(), 1e-12);
+  EXPECT_LT(Residual(*cost, shifted).norm(), 1e-12);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -159,25 +130,17 @@ struct StateSE3 {
   Matrix6d information;
 };
 
-Eigen::Vector3d RandomVector(std::mt19937* rng, double half_width) {
-  return Eigen::Vector3d(Uniform(rng, -half_width, half_width), Uniform(rng, -half_width, half_width),
-                         Uniform(rng, -half_width, half_width));
-}
-
 // X = Z * E with an error rotation of up to ~2.6 rad (|w| >= 0.26, away from the sign flip),
 // random quaternion signs for X and Z.
 StateSE3 RandomStateSE3(std::mt19937* rng) {
   StateSE3 s;
-  const SE3 z(RandomVector(rng, 50), RandomQuaternion(rng));
-  const Eigen::Vector3d axis = RandomVector(rng, 1).normalized();
-  const SE3 e(RandomVector(rng, 2), Eigen::Quaterniond(Eigen::AngleAxisd(Uniform(rng, 0, 2.6), axis)));
+  const SE3 z(testing::RandomVector3(rng, 50), RandomQuaternion(rng));
+  const Eigen::Vector3d axis = testing::RandomVector3(rng, 1).normalized();
+  const SE3 e(testing::RandomVector3(rng, 2),
+              Eigen::Quaterniond(Eigen::AngleAxisd(Uniform(rng, 0, 2.6), axis)));
   (z * e).ToArray(s.x);
   z.ToArray(s.z);
-  for (double* q : {s.x + 3, s.z + 3}) {
-    if (Uniform(rng, 0, 1) < 0.5) {
-      for (int k = 0; k < 4; ++k) q[k] = -q[k];
-    }
-  }
+  testing::RandomizeQuaternionSigns(rng, {s.x + 3, s.z + 3});
   s.information = testing::RandomInformation(6, rng, 3.0);
   return s;
 }
@@ -191,11 +154,7 @@ double RawErrorW(const StateSE3& s) {
 void ExpectMatchesG2oSE3(const ceres::CostFunction& cost, const StateSE3& s) {
   ASSERT_EQ(cost.num_residuals(), 6);
   ASSERT_EQ(cost.parameter_block_sizes(), (std::vector<int32_t>{7}));
-  const Vector6d e = G2oPriorErrorSE3(s.x, s.z);
-  const Matrix6d u = s.information.llt().matrixU();
-  const Vector6d r = Residual<6>(cost, s.x);
-  EXPECT_NEAR((r - u * e).norm(), 0.0, 1e-10 * (1.0 + e.norm()))
-      << "r   " << r.transpose() << "\nU e " << (u * e).transpose();
+  testing::ExpectWeightedError(Residual(cost, s.x), G2oPriorErrorSE3(s.x, s.z), s.information);
 }
 
 TEST(PosePriorSE3Test, ResidualsAndJacobiansAtRandomStates) {
@@ -214,22 +173,16 @@ TEST(PosePriorSE3Test, ResidualsAndJacobiansAtRandomStates) {
 }
 
 TEST(PosePriorSE3Test, RegistryPathGivesTheSameCost) {
-  const FactorType* type = testing::BuiltinRegistry().Find(kPosePriorSE3Tag);
+  const FactorType* type =
+      testing::RegisteredPriorType(kPosePriorSE3Tag, kVertexSE3Tag, /*position_only=*/false);
   ASSERT_NE(type, nullptr);
-  EXPECT_TRUE(type->is_absolute);
-  EXPECT_FALSE(type->position_only);
-  EXPECT_EQ(type->vertex_types, std::vector<std::string>{kVertexSE3Tag});
   std::mt19937 rng(44);
   const SE3Manifold manifold;
   for (int trial = 0; trial < 30; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
     const StateSE3 s = RandomStateSE3(&rng);
-    Factor factor;
-    factor.tag = kPosePriorSE3Tag;
-    factor.vertices = {4};
-    factor.measurement.assign(s.z, s.z + 7);
-    factor.information = s.information;
-    const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(factor);
+    const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(testing::MakeFactor(
+        kPosePriorSE3Tag, {4}, std::vector<double>(s.z, s.z + 7), s.information));
     ASSERT_NE(cost, nullptr);
     ExpectMatchesG2oSE3(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, manifold, s.x, 1e-2);
@@ -240,10 +193,12 @@ TEST(PosePriorSE3Test, MeasurementQuaternionSignAndScaleDoNotMatter) {
   std::mt19937 rng(45);
   for (int trial = 0; trial < 20; ++trial) {
     const StateSE3 s = RandomStateSE3(&rng);
-    const Vector6d expected = Residual<6>(*MakePosePriorSE3Cost(SE3::FromArray(s.z), s.information), s.x);
+    const Eigen::VectorXd expected =
+        Residual(*MakePosePriorSE3Cost(SE3::FromArray(s.z), s.information), s.x);
     SE3 scaled = SE3::FromArray(s.z);
     scaled.q.coeffs() *= -2.5;
-    EXPECT_NEAR((Residual<6>(*MakePosePriorSE3Cost(scaled, s.information), s.x) - expected).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((Residual(*MakePosePriorSE3Cost(scaled, s.information), s.x) - expected).norm(),
+                0.0, 1e-12);
   }
 }
 

@@ -10,10 +10,11 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
-#include <ceres/gradient_checker.h>
+#include <ceres/cost_function.h>
 
 #include "cairn/core/factor.h"
 #include "cairn/core/manifolds.h"
+#include "cost_test_util.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -23,40 +24,10 @@ namespace {
 using testing::RandomQuaternion;
 using testing::Uniform;
 
-void ExpectJacobiansMatchNumeric(const ceres::CostFunction& cost, const ceres::Manifold& manifold,
-                                 const double* x) {
-  const std::vector<const ceres::Manifold*> manifolds = {&manifold};
-  const ceres::GradientChecker checker(&cost, &manifolds, ceres::NumericDiffOptions());
-  const double* parameters[1] = {x};
-  // ProbeResults only on failure (see relative_pose_se2_test.cc, ASan).
-  if (checker.Probe(parameters, 1e-7, nullptr)) return;
-  ceres::GradientChecker::ProbeResults results;
-  checker.Probe(parameters, 1e-7, &results);
-  ADD_FAILURE() << results.error_log;
-}
-
-Eigen::VectorXd Residual(const ceres::CostFunction& cost, const double* x) {
-  const double* parameters[1] = {x};
-  Eigen::VectorXd residual(cost.num_residuals());
-  EXPECT_TRUE(cost.Evaluate(parameters, residual.data(), nullptr));
-  return residual;
-}
-
-Factor PriorFactor(const char* tag, std::vector<double> z, Eigen::MatrixXd information) {
-  Factor factor;
-  factor.tag = tag;
-  factor.vertices = {7};
-  factor.measurement = std::move(z);
-  factor.information = std::move(information);
-  return factor;
-}
-
 TEST(PositionPriorSE2Test, ResidualsAndJacobiansAtRandomStates) {
-  const FactorType* type = testing::BuiltinRegistry().Find(kPositionPriorSE2Tag);
+  const FactorType* type =
+      testing::RegisteredPriorType(kPositionPriorSE2Tag, kVertexSE2Tag, /*position_only=*/true);
   ASSERT_NE(type, nullptr);
-  EXPECT_TRUE(type->is_absolute);
-  EXPECT_TRUE(type->position_only);
-  EXPECT_EQ(type->vertex_types, std::vector<std::string>{kVertexSE2Tag});
   std::mt19937 rng(51);
   const SE2Manifold manifold;
   for (int trial = 0; trial < 50; ++trial) {
@@ -67,27 +38,25 @@ TEST(PositionPriorSE2Test, ResidualsAndJacobiansAtRandomStates) {
     const Eigen::Vector2d e(x[0] - z.x(), x[1] - z.y());
     const Eigen::Vector2d expected = information.llt().matrixU() * e;
     const std::unique_ptr<ceres::CostFunction> direct = MakePositionPriorSE2Cost(z, information);
-    const std::unique_ptr<ceres::CostFunction> registered =
-        type->make_cost(PriorFactor(kPositionPriorSE2Tag, {z.x(), z.y()}, information));
+    const std::unique_ptr<ceres::CostFunction> registered = type->make_cost(
+        testing::MakeFactor(kPositionPriorSE2Tag, {7}, {z.x(), z.y()}, information));
     for (const ceres::CostFunction* cost : {direct.get(), registered.get()}) {
       ASSERT_EQ(cost->num_residuals(), 2);
       ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{3}));
-      const Eigen::VectorXd r = Residual(*cost, x);
+      const Eigen::VectorXd r = testing::Residual(*cost, {x});
       EXPECT_NEAR((r - expected).norm(), 0.0, 1e-12 * (1 + expected.norm()));
       EXPECT_NEAR(r.squaredNorm(), e.dot(information * e), 1e-9 * (1 + e.dot(information * e)));
-      ExpectJacobiansMatchNumeric(*cost, manifold, x);
+      testing::ExpectJacobiansMatchNumeric(*cost, {&manifold}, {x});
       double turned[3] = {x[0], x[1], x[2] + 1.0};  // the heading does not enter
-      EXPECT_EQ(Residual(*cost, turned), r);
+      EXPECT_EQ(testing::Residual(*cost, {turned}), r);
     }
   }
 }
 
 TEST(PositionPriorSE3Test, ResidualsAndJacobiansAtRandomStates) {
-  const FactorType* type = testing::BuiltinRegistry().Find(kPositionPriorSE3Tag);
+  const FactorType* type =
+      testing::RegisteredPriorType(kPositionPriorSE3Tag, kVertexSE3Tag, /*position_only=*/true);
   ASSERT_NE(type, nullptr);
-  EXPECT_TRUE(type->is_absolute);
-  EXPECT_TRUE(type->position_only);
-  EXPECT_EQ(type->vertex_types, std::vector<std::string>{kVertexSE3Tag});
   std::mt19937 rng(52);
   const SE3Manifold manifold;
   for (int trial = 0; trial < 50; ++trial) {
@@ -100,17 +69,17 @@ TEST(PositionPriorSE3Test, ResidualsAndJacobiansAtRandomStates) {
     const Eigen::Vector3d e = Eigen::Vector3d(x[0], x[1], x[2]) - z;
     const Eigen::Vector3d expected = information.llt().matrixU() * e;
     const std::unique_ptr<ceres::CostFunction> direct = MakePositionPriorSE3Cost(z, information);
-    const std::unique_ptr<ceres::CostFunction> registered =
-        type->make_cost(PriorFactor(kPositionPriorSE3Tag, {z.x(), z.y(), z.z()}, information));
+    const std::unique_ptr<ceres::CostFunction> registered = type->make_cost(
+        testing::MakeFactor(kPositionPriorSE3Tag, {7}, {z.x(), z.y(), z.z()}, information));
     for (const ceres::CostFunction* cost : {direct.get(), registered.get()}) {
       ASSERT_EQ(cost->num_residuals(), 3);
       ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{7}));
-      const Eigen::VectorXd r = Residual(*cost, x);
+      const Eigen::VectorXd r = testing::Residual(*cost, {x});
       EXPECT_NEAR((r - expected).norm(), 0.0, 1e-12 * (1 + expected.norm()));
-      ExpectJacobiansMatchNumeric(*cost, manifold, x);
+      testing::ExpectJacobiansMatchNumeric(*cost, {&manifold}, {x});
       const Eigen::Quaterniond other = RandomQuaternion(&rng);
       double turned[7] = {x[0], x[1], x[2], other.x(), other.y(), other.z(), other.w()};
-      EXPECT_EQ(Residual(*cost, turned), r);
+      EXPECT_EQ(testing::Residual(*cost, {turned}), r);
     }
   }
 }

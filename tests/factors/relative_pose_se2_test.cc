@@ -11,12 +11,12 @@
 
 #include <Eigen/Cholesky>
 #include <ceres/autodiff_cost_function.h>
-#include <ceres/gradient_checker.h>
 
 #include "cairn/core/factor.h"
 #include "cairn/core/manifolds.h"
 #include "cairn/core/pose.h"
 #include "cairn/factors/relative_pose_se2_error.h"
+#include "cost_test_util.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -63,41 +63,24 @@ State RandomState(std::mt19937* rng, int trial) {
   return s;
 }
 
-Eigen::Vector3d Residual(const ceres::CostFunction& cost, const State& s) {
-  const double* parameters[2] = {s.a, s.b};
-  Eigen::Vector3d residual;
-  EXPECT_TRUE(cost.Evaluate(parameters, residual.data(), nullptr));
-  return residual;
+Eigen::VectorXd Residual(const ceres::CostFunction& cost, const State& s) {
+  return testing::Residual(cost, {s.a, s.b});
 }
 
 void ExpectMatchesG2o(const ceres::CostFunction& cost, const State& s) {
   ASSERT_EQ(cost.num_residuals(), 3);
   ASSERT_EQ(cost.parameter_block_sizes(), (std::vector<int32_t>{3, 3}));
   const Eigen::Vector3d e = testing::G2oErrorSE2(s.a, s.b, s.z);
-  const Eigen::Matrix3d u = s.information.llt().matrixU();
-  const Eigen::Vector3d r = Residual(cost, s);
-  EXPECT_NEAR((r - u * e).norm(), 0.0, 1e-10 * (1.0 + e.norm())) << "r " << r.transpose()
-                                                                  << "\nU e " << (u * e).transpose();
+  const Eigen::VectorXd r = Residual(cost, s);
+  testing::ExpectWeightedError(r, e, s.information);
   EXPECT_NEAR(r.squaredNorm(), e.dot(s.information * e), 1e-9 * (1.0 + e.dot(s.information * e)));
 }
 
 void ExpectJacobiansMatchNumeric(const ceres::CostFunction& cost, const State& s) {
   const SE2Manifold manifold;
-  const std::vector<const ceres::Manifold*> manifolds = {&manifold, &manifold};
-  // GradientChecker differentiates with Ridders' method, starting at 1e-2 * |x| by default;
-  // smaller steps keep the probe from straddling the wrap of errors near +-pi.
-  ceres::NumericDiffOptions options;
-  options.ridders_relative_initial_step_size = 1e-4;
-  const ceres::GradientChecker checker(&cost, &manifolds, options);
-  const double* parameters[2] = {s.a, s.b};
-  // ProbeResults is only filled (and destroyed here) on failure: its Eigen matrices are
-  // allocated inside libceres, and under CAIRN_SANITIZE (ASan) Eigen sets
-  // EIGEN_MALLOC_ALREADY_ALIGNED=0 in this instrumented code but not in the system libceres,
-  // so freeing them here would be a heap-buffer-overflow.
-  if (checker.Probe(parameters, 1e-7, nullptr)) return;
-  ceres::GradientChecker::ProbeResults results;
-  checker.Probe(parameters, 1e-7, &results);
-  ADD_FAILURE() << results.error_log;
+  // Ridders' first step 1e-4 |x| (not Ceres' 1e-2) keeps the probes of errors near +-pi off the
+  // wrap.
+  testing::ExpectJacobiansMatchNumeric(cost, {&manifold, &manifold}, {s.a, s.b}, 1e-4);
 }
 
 TEST(RelativePoseSE2Test, ResidualsAndJacobiansAtRandomStates) {
@@ -122,12 +105,8 @@ TEST(RelativePoseSE2Test, RegistryPathGivesTheSameCost) {
   for (int trial = 0; trial < 50; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
     const State s = RandomState(&rng, trial);
-    Factor factor;
-    factor.tag = kRelativePoseSE2Tag;
-    factor.vertices = {0, 1};
-    factor.measurement = {s.z[0], s.z[1], s.z[2]};
-    factor.information = s.information;
-    const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(factor);
+    const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(
+        testing::MakeFactor(kRelativePoseSE2Tag, {0, 1}, {s.z[0], s.z[1], s.z[2]}, s.information));
     ASSERT_NE(cost, nullptr);
     ExpectMatchesG2o(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, s);
@@ -143,7 +122,7 @@ TEST(RelativePoseSE2Test, ResidualIsPeriodicInTheAngles) {
     State s = RandomState(&rng, trial);
     const std::unique_ptr<ceres::CostFunction> cost =
         MakeRelativePoseSE2Cost(SE2::FromArray(s.z), s.information);
-    const Eigen::Vector3d r = Residual(*cost, s);
+    const Eigen::VectorXd r = Residual(*cost, s);
     s.b[2] += 2 * M_PI;
     s.a[2] -= 4 * M_PI;
     EXPECT_NEAR((Residual(*cost, s) - r).norm(), 0.0, 1e-11);
@@ -162,19 +141,7 @@ TEST(RelativePoseSE2Test, AnalyticCostMatchesTheAutodiffFunctor) {
     const Eigen::Matrix3d sqrt_information = s.information.llt().matrixU();
     const ceres::AutoDiffCostFunction<RelativePoseSE2Error, 3, 3, 3> autodiff(
         new RelativePoseSE2Error(Eigen::Vector3d(s.z[0], s.z[1], s.z[2]), sqrt_information));
-    const double* parameters[2] = {s.a, s.b};
-    Eigen::Vector3d residual[2];
-    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> jacobian[2][2];
-    double* jacobians[2][2] = {{jacobian[0][0].data(), jacobian[0][1].data()},
-                               {jacobian[1][0].data(), jacobian[1][1].data()}};
-    ASSERT_TRUE(analytic->Evaluate(parameters, residual[0].data(), jacobians[0]));
-    ASSERT_TRUE(autodiff.Evaluate(parameters, residual[1].data(), jacobians[1]));
-    EXPECT_LT((residual[0] - residual[1]).cwiseAbs().maxCoeff(), 1e-12 * (1 + residual[1].norm()));
-    for (int block = 0; block < 2; ++block) {
-      EXPECT_LT((jacobian[0][block] - jacobian[1][block]).cwiseAbs().maxCoeff(),
-                1e-12 * (1 + jacobian[1][block].cwiseAbs().maxCoeff()))
-          << "block " << block;
-    }
+    testing::ExpectCostsAgree(*analytic, autodiff, {s.a, s.b}, {nullptr, nullptr}, 1e-12, 1e-12);
   }
 }
 
@@ -185,10 +152,7 @@ TEST(RelativePoseSE2Test, ZeroAtTheMeasurement) {
   Eigen::Matrix3d information;
   information << 4, 1, 0.5, 1, 3, 0.2, 0.5, 0.2, 2;
   const std::unique_ptr<ceres::CostFunction> cost = MakeRelativePoseSE2Cost(SE2::FromArray(z), information);
-  const double* parameters[2] = {a, b};
-  double residual[3];
-  ASSERT_TRUE(cost->Evaluate(parameters, residual, nullptr));
-  for (double r : residual) EXPECT_NEAR(r, 0.0, 1e-14);
+  EXPECT_LT(testing::Residual(*cost, {a, b}).cwiseAbs().maxCoeff(), 1e-14);
 }
 
 }  // namespace
