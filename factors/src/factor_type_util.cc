@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -31,14 +32,20 @@ Status NormalizeSE3PoseMeasurement(std::vector<double>* measurement) {
   return NormalizeQuaternion(measurement->data() + 3, "measurement");
 }
 
-FactorType UnaryShape(const char* name, const char* tag, VertexKind kind, int measurement_size,
-                      int error_size) {
+FactorType FactorShape(const char* name, const char* tag, std::vector<std::string> vertex_types,
+                       int measurement_size, int error_size) {
   FactorType type;
   type.name = name;
   type.tag = tag;
-  type.vertex_types = {VertexKindTag(kind)};
+  type.vertex_types = std::move(vertex_types);
   type.measurement_size = measurement_size;
   type.error_size = error_size;
+  return type;
+}
+
+FactorType UnaryShape(const char* name, const char* tag, VertexKind kind, int measurement_size,
+                      int error_size) {
+  FactorType type = FactorShape(name, tag, {VertexKindTag(kind)}, measurement_size, error_size);
   type.is_absolute = true;
   return type;
 }

@@ -1,6 +1,7 @@
 #ifndef CAIRN_FACTORS_SRC_FACTOR_TYPE_UTIL_H_
 #define CAIRN_FACTORS_SRC_FACTOR_TYPE_UTIL_H_
 
+#include <string>
 #include <vector>
 
 #include "cairn/core/factor.h"
@@ -20,7 +21,12 @@ Status NormalizeQuaternion(double* q, const char* what);
 // normalize_measurement of the SE3 pose factors: the measurement [x y z qx qy qz qw]'s quaternion.
 Status NormalizeSE3PoseMeasurement(std::vector<double>* measurement);
 
-// A unary (absolute) factor type's shape on a pose of `kind`: what the default file layout needs.
+// A factor type's shape, what the registry checks and the default file layout needs: its name,
+// tag, vertices' variable tags and measurement and error sizes; the rest is left to fill in.
+FactorType FactorShape(const char* name, const char* tag, std::vector<std::string> vertex_types,
+                       int measurement_size, int error_size);
+
+// The shape of a unary absolute factor type (a prior) on a pose of `kind`.
 FactorType UnaryShape(const char* name, const char* tag, VertexKind kind, int measurement_size,
                       int error_size);
 

@@ -9,6 +9,7 @@
 
 #include "cairn/core/manifolds.h"
 #include "cairn/core/pose.h"
+#include "factor_type_util.h"
 
 namespace cairn {
 namespace {
@@ -125,12 +126,8 @@ void EvaluateSE3(const std::vector<bool>& forward, const double* reference, doub
 }
 
 FactorType LoopCycleType(const char* name, const char* tag, VertexKind kind) {
-  FactorType type;
-  type.name = name;
-  type.tag = tag;
-  type.vertex_types = {VertexKindTag(kind)};
-  type.measurement_size = AmbientSize(kind);
-  type.error_size = TangentSize(kind);
+  FactorType type =
+      internal::FactorShape(name, tag, {VertexKindTag(kind)}, AmbientSize(kind), TangentSize(kind));
   type.make_cost = [kind](const Factor& factor) -> std::unique_ptr<ceres::CostFunction> {
     std::vector<bool> forward;
     forward.reserve(factor.vertices.size());

@@ -7,6 +7,7 @@
 
 #include "cairn/core/vertex.h"
 #include "cairn/factors/point_variables.h"
+#include "factor_type_util.h"
 
 namespace cairn {
 namespace {
@@ -55,12 +56,8 @@ std::unique_ptr<ceres::CostFunction> MakePointObservationSE2Cost(const Eigen::Ve
 }
 
 FactorType PointObservationSE2Type() {
-  FactorType type;
-  type.name = "point_observation_se2";
-  type.tag = kPointObservationSE2Tag;
-  type.vertex_types = {kVertexSE2Tag, kPointXYTag};
-  type.measurement_size = 2;
-  type.error_size = 2;
+  FactorType type = internal::FactorShape("point_observation_se2", kPointObservationSE2Tag,
+                                          {kVertexSE2Tag, kPointXYTag}, 2, 2);
   type.make_cost = [](const Factor& factor) {
     return MakePointObservationSE2Cost(Eigen::Vector2d(factor.measurement[0], factor.measurement[1]),
                                        factor.information);

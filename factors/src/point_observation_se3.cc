@@ -6,6 +6,7 @@
 
 #include "cairn/core/vertex.h"
 #include "cairn/factors/point_variables.h"
+#include "factor_type_util.h"
 
 namespace cairn {
 namespace {
@@ -35,12 +36,8 @@ std::unique_ptr<ceres::CostFunction> MakePointObservationSE3Cost(const Eigen::Ve
 }
 
 FactorType PointObservationSE3Type() {
-  FactorType type;
-  type.name = "point_observation_se3";
-  type.tag = kPointObservationSE3Tag;
-  type.vertex_types = {kVertexSE3Tag, kPointXYZTag};
-  type.measurement_size = 3;
-  type.error_size = 3;
+  FactorType type = internal::FactorShape("point_observation_se3", kPointObservationSE3Tag,
+                                          {kVertexSE3Tag, kPointXYZTag}, 3, 3);
   type.carries_se3_offset = true;
   type.make_cost = [](const Factor& factor) {
     return MakePointObservationSE3Cost(Eigen::Map<const Eigen::Vector3d>(factor.measurement.data()),

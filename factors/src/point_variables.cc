@@ -1,23 +1,23 @@
 #include "cairn/factors/point_variables.h"
 
 namespace cairn {
+namespace {
 
-VariableType PointXYVariableType() {
+// A Euclidean point of `dimension` coordinates: no manifold, tangent = ambient, the origin as
+// identity (the defaults), no compose / inverse, does not hold the gauge.
+VariableType PointVariableType(const char* name, const char* tag, int dimension) {
   VariableType type;
-  type.name = "XY";
-  type.tag = kPointXYTag;
-  type.ambient_size = 2;
-  type.tangent_size = 2;
+  type.name = name;
+  type.tag = tag;
+  type.ambient_size = dimension;
+  type.tangent_size = dimension;
   return type;
 }
 
-VariableType PointXYZVariableType() {
-  VariableType type;
-  type.name = "XYZ";
-  type.tag = kPointXYZTag;
-  type.ambient_size = 3;
-  type.tangent_size = 3;
-  return type;
-}
+}  // namespace
+
+VariableType PointXYVariableType() { return PointVariableType("XY", kPointXYTag, 2); }
+
+VariableType PointXYZVariableType() { return PointVariableType("XYZ", kPointXYZTag, 3); }
 
 }  // namespace cairn

@@ -14,38 +14,35 @@ Status NormalizeSE3Quaternion(double* estimate) {
   return internal::NormalizeQuaternion(estimate + 3, "vertex");
 }
 
-}  // namespace
-
-VariableType PoseSE2VariableType() {
+// The variable type of the pose kind `kind`, a rigid transform `Pose` (SE2, SE3: pose.h) on
+// `Manifold`: the identity transform as identity, composes as a transform, holds the gauge.
+template <typename Pose, typename Manifold>
+VariableType PoseVariableType(VertexKind kind) {
   VariableType type;
-  type.name = VertexKindName(VertexKind::kSE2);
-  type.tag = kVertexSE2Tag;
-  type.ambient_size = 3;
-  type.tangent_size = 3;
-  type.manifold = std::make_shared<SE2Manifold>();
-  type.identity = {0.0, 0.0, 0.0};
+  type.name = VertexKindName(kind);
+  type.tag = VertexKindTag(kind);
+  type.ambient_size = AmbientSize(kind);
+  type.tangent_size = TangentSize(kind);
+  type.manifold = std::make_shared<Manifold>();
+  type.identity.resize(type.ambient_size);
+  Pose().ToArray(type.identity.data());
   type.compose = [](const double* a, const double* b, double* a_b) {
-    (SE2::FromArray(a) * SE2::FromArray(b)).ToArray(a_b);
+    (Pose::FromArray(a) * Pose::FromArray(b)).ToArray(a_b);
   };
-  type.inverse = [](const double* a, double* a_inverse) { SE2::FromArray(a).Inverse().ToArray(a_inverse); };
+  type.inverse = [](const double* a, double* a_inverse) {
+    Pose::FromArray(a).Inverse().ToArray(a_inverse);
+  };
   type.holds_gauge = true;
   return type;
 }
 
+}  // namespace
+
+VariableType PoseSE2VariableType() { return PoseVariableType<SE2, SE2Manifold>(VertexKind::kSE2); }
+
 VariableType PoseSE3VariableType() {
-  VariableType type;
-  type.name = VertexKindName(VertexKind::kSE3);
-  type.tag = kVertexSE3Tag;
-  type.ambient_size = 7;
-  type.tangent_size = 6;
-  type.manifold = std::make_shared<SE3Manifold>();
-  type.identity = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0};
+  VariableType type = PoseVariableType<SE3, SE3Manifold>(VertexKind::kSE3);
   type.normalize = NormalizeSE3Quaternion;
-  type.compose = [](const double* a, const double* b, double* a_b) {
-    (SE3::FromArray(a) * SE3::FromArray(b)).ToArray(a_b);
-  };
-  type.inverse = [](const double* a, double* a_inverse) { SE3::FromArray(a).Inverse().ToArray(a_inverse); };
-  type.holds_gauge = true;
   return type;
 }
 

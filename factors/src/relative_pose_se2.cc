@@ -6,6 +6,7 @@
 
 #include "cairn/core/information.h"
 #include "cairn/core/vertex.h"
+#include "factor_type_util.h"
 
 namespace cairn {
 namespace {
@@ -76,12 +77,8 @@ std::unique_ptr<ceres::CostFunction> MakeRelativePoseSE2Cost(const SE2& measurem
 }
 
 FactorType RelativePoseSE2Type() {
-  FactorType type;
-  type.name = "relative_pose_se2";
-  type.tag = kRelativePoseSE2Tag;
-  type.vertex_types = {kVertexSE2Tag, kVertexSE2Tag};
-  type.measurement_size = 3;
-  type.error_size = 3;
+  FactorType type = internal::FactorShape("relative_pose_se2", kRelativePoseSE2Tag,
+                                          {kVertexSE2Tag, kVertexSE2Tag}, 3, 3);
   type.relative_pose = true;
   type.make_cost = [](const Factor& factor) {
     return MakeRelativePoseSE2Cost(SE2::FromArray(factor.measurement.data()), factor.information);

@@ -17,12 +17,8 @@ std::unique_ptr<ceres::CostFunction> MakeRelativePoseSE3Cost(
 }
 
 FactorType RelativePoseSE3Type() {
-  FactorType type;
-  type.name = "relative_pose_se3";
-  type.tag = kRelativePoseSE3Tag;
-  type.vertex_types = {kVertexSE3Tag, kVertexSE3Tag};
-  type.measurement_size = 7;
-  type.error_size = 6;
+  FactorType type = internal::FactorShape("relative_pose_se3", kRelativePoseSE3Tag,
+                                          {kVertexSE3Tag, kVertexSE3Tag}, 7, 6);
   type.relative_pose = true;
   type.normalize_measurement = internal::NormalizeSE3PoseMeasurement;
   type.make_cost = [](const Factor& factor) {
