@@ -33,6 +33,8 @@ cairn_add_benchmark(cairn_bench_priors)
 
 # The batch solve's cost against size on simulated worlds, beside one reference factorization.
 cairn_add_benchmark(cairn_bench_scale reference_factorization.cc LIBS CHOLMOD::CHOLMOD)
+# The solvers' private CHOLMOD view of a matrix (cholmod_view.h), for the reference factorization.
+target_include_directories(cairn_bench_scale PRIVATE "${PROJECT_SOURCE_DIR}/solvers/src")
 
 # Robust kernels against planted wrong loop closures on the datasets.
 cairn_add_benchmark(cairn_bench_robust)

@@ -8,6 +8,7 @@
 #include <cholmod.h>
 
 #include "cairn/solvers/graph_problem.h"
+#include "cholmod_view.h"  // solvers/src
 
 namespace cairn {
 namespace internal {
@@ -54,18 +55,7 @@ Status TimeReferenceFactorization(const PoseGraph& graph, ReferenceFactorization
   common.nmethods = 1;
   common.method[0].ordering = CHOLMOD_NESDIS;
   common.supernodal = CHOLMOD_SUPERNODAL;
-  cholmod_sparse matrix = {};
-  matrix.nrow = matrix.ncol = static_cast<size_t>(normal.rows());
-  matrix.nzmax = static_cast<size_t>(normal.nonZeros());
-  matrix.p = normal.outerIndexPtr();
-  matrix.i = normal.innerIndexPtr();
-  matrix.x = normal.valuePtr();
-  matrix.stype = -1;
-  matrix.itype = CHOLMOD_INT;
-  matrix.xtype = CHOLMOD_REAL;
-  matrix.dtype = CHOLMOD_DOUBLE;
-  matrix.sorted = 1;
-  matrix.packed = 1;
+  cholmod_sparse matrix = LowerTriangleView(&normal);
 
   auto start = std::chrono::steady_clock::now();
   cholmod_factor* factor = cholmod_analyze(&matrix, &common);

@@ -4,6 +4,8 @@
 
 #include <cholmod.h>
 
+#include "cholmod_view.h"
+
 namespace cairn {
 namespace internal {
 
@@ -34,18 +36,7 @@ Status CholmodSolver::Factorize(const Eigen::SparseMatrix<double>& matrix, const
   }
   Eigen::SparseMatrix<double> lower = matrix.triangularView<Eigen::Lower>();
   lower.makeCompressed();
-  cholmod_sparse view = {};
-  view.nrow = view.ncol = static_cast<size_t>(n);
-  view.nzmax = static_cast<size_t>(lower.nonZeros());
-  view.p = lower.outerIndexPtr();
-  view.i = lower.innerIndexPtr();
-  view.x = lower.valuePtr();
-  view.stype = -1;
-  view.itype = CHOLMOD_INT;
-  view.xtype = CHOLMOD_REAL;
-  view.dtype = CHOLMOD_DOUBLE;
-  view.sorted = 1;
-  view.packed = 1;
+  cholmod_sparse view = LowerTriangleView(&lower);
 
   cholmod_common* c = &state_->common;
   if (state_->factor != nullptr) cholmod_free_factor(&state_->factor, c);

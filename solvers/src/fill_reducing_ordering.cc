@@ -6,6 +6,8 @@
 
 #include <cholmod.h>
 
+#include "cholmod_view.h"
+
 namespace cairn {
 namespace internal {
 namespace {
@@ -45,17 +47,7 @@ class LowerPattern {
       rows_.insert(rows_.end(), column.begin(), column.end());
       column_starts_[j + 1] = static_cast<int>(rows_.size());
     }
-    std::fill(reinterpret_cast<char*>(&view_), reinterpret_cast<char*>(&view_) + sizeof(view_), 0);
-    view_.nrow = view_.ncol = static_cast<size_t>(n);
-    view_.nzmax = rows_.size();
-    view_.p = column_starts_.data();
-    view_.i = rows_.data();
-    view_.stype = -1;
-    view_.itype = CHOLMOD_INT;
-    view_.xtype = CHOLMOD_PATTERN;
-    view_.dtype = CHOLMOD_DOUBLE;
-    view_.sorted = 1;
-    view_.packed = 1;
+    view_ = LowerTriangleView(n, rows_.size(), column_starts_.data(), rows_.data(), nullptr);
     return Status::Ok();
   }
   cholmod_sparse* view() { return &view_; }

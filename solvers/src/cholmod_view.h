@@ -1,0 +1,40 @@
+#ifndef CAIRN_SOLVERS_SRC_CHOLMOD_VIEW_H_
+#define CAIRN_SOLVERS_SRC_CHOLMOD_VIEW_H_
+
+#include <cstddef>
+
+#include <Eigen/SparseCore>
+#include <cholmod.h>
+
+namespace cairn::internal {
+
+// A CHOLMOD view, without a copy, of an n x n symmetric matrix given by its lower triangle in
+// compressed columns (CHOLMOD's stype -1): `column_starts` (n + 1 entries) and the sorted
+// `rows` of each column, and `values`, or null for the pattern alone (CHOLMOD_PATTERN). The
+// arrays must outlive the view.
+inline cholmod_sparse LowerTriangleView(int n, size_t nonzeros, int* column_starts, int* rows,
+                                        double* values) {
+  cholmod_sparse view = {};
+  view.nrow = view.ncol = static_cast<size_t>(n);
+  view.nzmax = nonzeros;
+  view.p = column_starts;
+  view.i = rows;
+  view.x = values;
+  view.stype = -1;
+  view.itype = CHOLMOD_INT;
+  view.xtype = values != nullptr ? CHOLMOD_REAL : CHOLMOD_PATTERN;
+  view.dtype = CHOLMOD_DOUBLE;
+  view.sorted = 1;
+  view.packed = 1;
+  return view;
+}
+
+// The view of `lower`, a compressed lower triangle (Eigen keeps each column's rows sorted).
+inline cholmod_sparse LowerTriangleView(Eigen::SparseMatrix<double>* lower) {
+  return LowerTriangleView(static_cast<int>(lower->rows()), static_cast<size_t>(lower->nonZeros()),
+                           lower->outerIndexPtr(), lower->innerIndexPtr(), lower->valuePtr());
+}
+
+}  // namespace cairn::internal
+
+#endif  // CAIRN_SOLVERS_SRC_CHOLMOD_VIEW_H_
