@@ -10,6 +10,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cairn/core/pose.h"
@@ -39,6 +40,9 @@ class Builder {
     factor.information = Eigen::Matrix3d::Identity();
     EXPECT_TRUE(graph_.AddFactor(factor).ok());
   }
+  void Edges(const std::vector<std::pair<int, int>>& edges) {
+    for (const auto& [a, b] : edges) Edge(a, b);
+  }
   SE2 Pose(int index) const { return SE2::FromArray(graph_.vertices()[index].estimate.data()); }
   PoseGraph* graph() { return &graph_; }
 
@@ -46,6 +50,23 @@ class Builder {
   PoseGraph graph_;
   std::mt19937 rng_;
 };
+
+// A simulated Manhattan world of `pose_count` poses with nearly exact measurements: its loops
+// close to ~1e-6.
+PoseGraph NearlyExactManhattan(int pose_count) {
+  SimulationOptions options;
+  options.world = World::kManhattan;
+  options.pose_count = pose_count;
+  options.translation_sigma = 1e-9;
+  options.rotation_sigma = 1e-9;
+  return testing::Simulated(options);
+}
+
+// Both cycle bases of `graph`.
+void BuildBothBases(const PoseGraph& graph, CycleBasis* fundamental, CycleBasis* short_cycles) {
+  ASSERT_TRUE(BuildCycleBasis(graph, fundamental, CycleBasisKind::kFundamental).ok());
+  ASSERT_TRUE(BuildCycleBasis(graph, short_cycles, CycleBasisKind::kShortCycles).ok());
+}
 
 // Composes the steps' relative poses (the measurements, exact here).
 SE2 Compose(const PoseGraph& graph, const std::vector<CycleStep>& steps) {
@@ -73,10 +94,7 @@ void ExpectLoopsClose(const PoseGraph& graph, const CycleBasis& basis) {
 
 TEST(CycleBasisTest, TreeHasNoLoops) {
   Builder b(5);
-  b.Edge(0, 1);
-  b.Edge(1, 2);
-  b.Edge(3, 1);
-  b.Edge(3, 4);
+  b.Edges({{0, 1}, {1, 2}, {3, 1}, {3, 4}});
   CycleBasis basis;
   ASSERT_TRUE(BuildCycleBasis(*b.graph(), &basis).ok());
   EXPECT_TRUE(basis.loops.empty());
@@ -94,10 +112,7 @@ TEST(CycleBasisTest, TreeHasNoLoops) {
 
 TEST(CycleBasisTest, TriangleAndSquareWithChord) {
   Builder b(4);
-  b.Edge(0, 1);
-  b.Edge(1, 2);
-  b.Edge(2, 3);
-  b.Edge(3, 0);
+  b.Edges({{0, 1}, {1, 2}, {2, 3}, {3, 0}});
   b.Edge(2, 0);  // chord
   CycleBasis basis;
   ASSERT_TRUE(BuildCycleBasis(*b.graph(), &basis).ok());
@@ -107,10 +122,7 @@ TEST(CycleBasisTest, TriangleAndSquareWithChord) {
 
 TEST(CycleBasisTest, MultiEdgesAreTwoStepLoops) {
   Builder b(3);
-  b.Edge(0, 1);
-  b.Edge(0, 1);
-  b.Edge(1, 0);
-  b.Edge(1, 2);
+  b.Edges({{0, 1}, {0, 1}, {1, 0}, {1, 2}});
   CycleBasis basis;
   ASSERT_TRUE(BuildCycleBasis(*b.graph(), &basis).ok());
   ASSERT_EQ(basis.loops.size(), 2u);
@@ -126,13 +138,7 @@ TEST(CycleBasisTest, MultiEdgesAreTwoStepLoops) {
 
 TEST(CycleBasisTest, SeveralComponentsAndFixedRoot) {
   Builder b(7);
-  b.Edge(0, 1);
-  b.Edge(1, 2);
-  b.Edge(2, 0);
-  b.Edge(3, 4);
-  b.Edge(4, 5);
-  b.Edge(5, 3);
-  b.Edge(5, 4);
+  b.Edges({{0, 1}, {1, 2}, {2, 0}, {3, 4}, {4, 5}, {5, 3}, {5, 4}});
   // vertex 6 is isolated: no component in the basis
   ASSERT_TRUE(b.graph()->SetFixed(40, true).ok());
   CycleBasis basis;
@@ -147,13 +153,7 @@ TEST(CycleBasisTest, SeveralComponentsAndFixedRoot) {
 }
 
 TEST(CycleBasisTest, SimulatedGraphLoopCountAndClosure) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  SimulationOptions options;
-  options.world = World::kManhattan;
-  options.pose_count = 400;
-  options.translation_sigma = 1e-9;  // nearly exact measurements: loops close to ~1e-6
-  options.rotation_sigma = 1e-9;
-  ASSERT_TRUE(Simulate(options, &graph, nullptr).ok());
+  const PoseGraph graph = NearlyExactManhattan(400);
   CycleBasis basis;
   ASSERT_TRUE(BuildCycleBasis(graph, &basis).ok());
   const size_t e = graph.factors().size(), n = graph.vertices().size();
@@ -216,8 +216,7 @@ TEST(CycleBasisTest, ShortBasisOfALatticeIsItsFaces) {
     }
   }
   CycleBasis fundamental, short_cycles;
-  ASSERT_TRUE(BuildCycleBasis(*b.graph(), &fundamental, CycleBasisKind::kFundamental).ok());
-  ASSERT_TRUE(BuildCycleBasis(*b.graph(), &short_cycles, CycleBasisKind::kShortCycles).ok());
+  ASSERT_NO_FATAL_FAILURE(BuildBothBases(*b.graph(), &fundamental, &short_cycles));
   ASSERT_EQ(short_cycles.loops.size(), static_cast<size_t>((side - 1) * (side - 1)));
   ExpectShortBasisOf(*b.graph(), fundamental, short_cycles);
   size_t longest_fundamental = 0;
@@ -228,33 +227,17 @@ TEST(CycleBasisTest, ShortBasisOfALatticeIsItsFaces) {
 
 TEST(CycleBasisTest, ShortBasisOfMultiEdgesAndComponents) {
   Builder b(7);
-  b.Edge(0, 1);
-  b.Edge(0, 1);
-  b.Edge(1, 0);
-  b.Edge(1, 2);
-  b.Edge(2, 0);
-  b.Edge(3, 4);
-  b.Edge(4, 5);
-  b.Edge(5, 3);
-  b.Edge(5, 4);
+  b.Edges({{0, 1}, {0, 1}, {1, 0}, {1, 2}, {2, 0}, {3, 4}, {4, 5}, {5, 3}, {5, 4}});
   CycleBasis fundamental, short_cycles;
-  ASSERT_TRUE(BuildCycleBasis(*b.graph(), &fundamental, CycleBasisKind::kFundamental).ok());
-  ASSERT_TRUE(BuildCycleBasis(*b.graph(), &short_cycles, CycleBasisKind::kShortCycles).ok());
+  ASSERT_NO_FATAL_FAILURE(BuildBothBases(*b.graph(), &fundamental, &short_cycles));
   EXPECT_EQ(short_cycles.loops.size(), 9u - 6u + 2u);
   ExpectShortBasisOf(*b.graph(), fundamental, short_cycles);
 }
 
 TEST(CycleBasisTest, ShortBasisOfASimulatedCityIsIndependentAndShorter) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  SimulationOptions options;
-  options.world = World::kManhattan;
-  options.pose_count = 600;
-  options.translation_sigma = 1e-9;
-  options.rotation_sigma = 1e-9;
-  ASSERT_TRUE(Simulate(options, &graph, nullptr).ok());
+  const PoseGraph graph = NearlyExactManhattan(600);
   CycleBasis fundamental, short_cycles;
-  ASSERT_TRUE(BuildCycleBasis(graph, &fundamental, CycleBasisKind::kFundamental).ok());
-  ASSERT_TRUE(BuildCycleBasis(graph, &short_cycles, CycleBasisKind::kShortCycles).ok());
+  ASSERT_NO_FATAL_FAILURE(BuildBothBases(graph, &fundamental, &short_cycles));
   ASSERT_GT(fundamental.loops.size(), 50u);
   EXPECT_EQ(LoopRank(short_cycles.loops, graph.factors().size()), static_cast<int>(short_cycles.loops.size()));
   size_t fundamental_steps = 0, short_steps = 0;

@@ -23,7 +23,26 @@ struct MovedWorld {
   SimulatedGraph truth;
 };
 
-void MakeMovedWorld(World world, MovedWorld* out) {
+enum class Prior { kPosition, kFullPose };
+
+// A prior on truth vertex `index`: its true position, or its whole true pose.
+void AddTruePrior(MovedWorld* world, size_t index, Prior kind) {
+  const bool full = kind == Prior::kFullPose;
+  Factor prior;
+  prior.vertices = {world->truth.ids[index]};
+  const double* x = world->truth.ground_truth[index].data();
+  const bool planar = world->truth.kind == VertexKind::kSE2;
+  prior.tag = planar ? (full ? kPosePriorSE2Tag : kPositionPriorSE2Tag)
+                     : (full ? kPosePriorSE3Tag : kPositionPriorSE3Tag);
+  const int size = full ? (planar ? 3 : 7) : (planar ? 2 : 3);
+  prior.measurement.assign(x, x + size);
+  const int error = full ? (planar ? 3 : 6) : size;
+  prior.information = Eigen::MatrixXd::Identity(error, error);
+  ASSERT_TRUE(world->graph.AddFactor(prior).ok());
+}
+
+// `world` simulated and moved far off, with a prior of `kind` on each truth vertex of `priors`.
+void MakeMovedWorld(World world, const std::vector<size_t>& priors, Prior kind, MovedWorld* out) {
   SimulationOptions options;
   options.world = world;
   options.pose_count = 120;
@@ -40,20 +59,15 @@ void MakeMovedWorld(World world, MovedWorld* out) {
     }
     ASSERT_TRUE(out->graph.SetEstimate(out->truth.ids[i], moved.data()).ok());
   }
+  for (size_t index : priors) ASSERT_NO_FATAL_FAILURE(AddTruePrior(out, index, kind));
 }
 
-// A prior on truth vertex `index`: its true position, or its whole true pose.
-void AddTruePrior(MovedWorld* world, size_t index, bool full) {
-  Factor prior;
-  prior.vertices = {world->truth.ids[index]};
-  const double* x = world->truth.ground_truth[index].data();
-  const bool planar = world->truth.kind == VertexKind::kSE2;
-  prior.tag = planar ? (full ? kPosePriorSE2Tag : kPositionPriorSE2Tag) : (full ? kPosePriorSE3Tag : kPositionPriorSE3Tag);
-  const int size = full ? (planar ? 3 : 7) : (planar ? 2 : 3);
-  prior.measurement.assign(x, x + size);
-  const int error = full ? (planar ? 3 : 6) : size;
-  prior.information = Eigen::MatrixXd::Identity(error, error);
-  ASSERT_TRUE(world->graph.AddFactor(prior).ok());
+// Aligns the world's graph onto its priors; a failure fails the test.
+PriorAlignmentReport Align(MovedWorld* world) {
+  PriorAlignmentReport report;
+  const Status status = AlignToAbsolutePriors(&world->graph, &report);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  return report;
 }
 
 // Largest distance between a vertex's estimated and true position.
@@ -71,22 +85,17 @@ double WorstPositionError(const MovedWorld& world) {
 
 TEST(PriorAlignmentTest, PositionsOnThreeVerticesGiveTheRigidFitSE3) {
   MovedWorld world;
-  MakeMovedWorld(World::kSphere, &world);
-  for (size_t index : {5, 60, 110}) AddTruePrior(&world, index, false);
+  ASSERT_NO_FATAL_FAILURE(MakeMovedWorld(World::kSphere, {5, 60, 110}, Prior::kPosition, &world));
   ASSERT_GT(WorstPositionError(world), 100.0);
-  PriorAlignmentReport report;
-  ASSERT_TRUE(AlignToAbsolutePriors(&world.graph, &report).ok());
+  const PriorAlignmentReport report = Align(&world);
   EXPECT_EQ(report.rigid, 1);
   EXPECT_LT(WorstPositionError(world), 1e-9);
 }
 
 TEST(PriorAlignmentTest, PositionsOnTwoVerticesGiveTheRigidFitSE2) {
   MovedWorld world;
-  MakeMovedWorld(World::kManhattan, &world);
-  AddTruePrior(&world, 3, false);
-  AddTruePrior(&world, 100, false);
-  PriorAlignmentReport report;
-  ASSERT_TRUE(AlignToAbsolutePriors(&world.graph, &report).ok());
+  ASSERT_NO_FATAL_FAILURE(MakeMovedWorld(World::kManhattan, {3, 100}, Prior::kPosition, &world));
+  const PriorAlignmentReport report = Align(&world);
   EXPECT_EQ(report.rigid, 1);
   EXPECT_LT(WorstPositionError(world), 1e-9);
   // The headings turned with the map.
@@ -96,21 +105,17 @@ TEST(PriorAlignmentTest, PositionsOnTwoVerticesGiveTheRigidFitSE2) {
 
 TEST(PriorAlignmentTest, OneFullPosePriorIsMadeExact) {
   MovedWorld world;
-  MakeMovedWorld(World::kSphere, &world);
-  AddTruePrior(&world, 40, true);
-  PriorAlignmentReport report;
-  ASSERT_TRUE(AlignToAbsolutePriors(&world.graph, &report).ok());
+  ASSERT_NO_FATAL_FAILURE(MakeMovedWorld(World::kSphere, {40}, Prior::kFullPose, &world));
+  const PriorAlignmentReport report = Align(&world);
   EXPECT_EQ(report.pose, 1);
   EXPECT_LT(WorstPositionError(world), 1e-9);
 }
 
 TEST(PriorAlignmentTest, OnePositionOnlyTranslates) {
   MovedWorld world;
-  MakeMovedWorld(World::kManhattan, &world);
-  AddTruePrior(&world, 30, false);
+  ASSERT_NO_FATAL_FAILURE(MakeMovedWorld(World::kManhattan, {30}, Prior::kPosition, &world));
   const double heading_before = world.graph.FindVertex(world.truth.ids[30])->estimate[2];
-  PriorAlignmentReport report;
-  ASSERT_TRUE(AlignToAbsolutePriors(&world.graph, &report).ok());
+  const PriorAlignmentReport report = Align(&world);
   EXPECT_EQ(report.translated, 1);
   const double* x = world.graph.FindVertex(world.truth.ids[30])->estimate.data();
   EXPECT_NEAR(x[0], world.truth.ground_truth[30][0], 1e-9);
@@ -127,20 +132,17 @@ TEST(PriorAlignmentTest, CollinearPositionsTranslateOrUseAFullPrior) {
     ASSERT_TRUE(graph.AddVertex(i, VertexKind::kSE3, pose).ok());
   }
   for (int i = 0; i < 2; ++i) {
-    Factor odometry;
-    odometry.tag = "EDGE_SE3:QUAT";
-    odometry.vertices = {i, i + 1};
-    odometry.measurement = {1, 0, 0, 0, 0, 0, 1};
-    odometry.information = Eigen::MatrixXd::Identity(6, 6);
-    ASSERT_TRUE(graph.AddFactor(odometry).ok());
+    ASSERT_TRUE(
+        graph
+            .AddFactor(testing::MakeFactor("EDGE_SE3:QUAT", {i, i + 1}, {1, 0, 0, 0, 0, 0, 1},
+                                           Eigen::MatrixXd::Identity(6, 6)))
+            .ok());
   }
   for (int i = 0; i < 3; ++i) {
-    Factor gps;
-    gps.tag = kPositionPriorSE3Tag;
-    gps.vertices = {i};
-    gps.measurement = {10.0 + i, 5, 0};
-    gps.information = Eigen::MatrixXd::Identity(3, 3);
-    ASSERT_TRUE(graph.AddFactor(gps).ok());
+    ASSERT_TRUE(graph
+                    .AddFactor(testing::MakeFactor(kPositionPriorSE3Tag, {i}, {10.0 + i, 5, 0},
+                                                   Eigen::MatrixXd::Identity(3, 3)))
+                    .ok());
   }
   PoseGraph with_pose = graph;
   PriorAlignmentReport report;
@@ -150,11 +152,9 @@ TEST(PriorAlignmentTest, CollinearPositionsTranslateOrUseAFullPrior) {
   EXPECT_NEAR(graph.FindVertex(2)->estimate[1], 5.0, 1e-12);
   EXPECT_DOUBLE_EQ(graph.FindVertex(2)->estimate[6], 1.0);  // rotation untouched
 
-  Factor pose;
-  pose.tag = kPosePriorSE3Tag;
-  pose.vertices = {0};
-  pose.measurement = {0, 0, 0, 0, 0, std::sin(0.5), std::cos(0.5)};  // yawed by 1 rad
-  pose.information = Eigen::MatrixXd::Identity(6, 6);
+  const Factor pose = testing::MakeFactor(
+      kPosePriorSE3Tag, {0}, {0, 0, 0, 0, 0, std::sin(0.5), std::cos(0.5)},  // yawed by 1 rad
+      Eigen::MatrixXd::Identity(6, 6));
   ASSERT_TRUE(with_pose.AddFactor(pose).ok());
   ASSERT_TRUE(AlignToAbsolutePriors(&with_pose, &report).ok());
   EXPECT_EQ(report.pose, 1);
@@ -164,21 +164,18 @@ TEST(PriorAlignmentTest, CollinearPositionsTranslateOrUseAFullPrior) {
 
 TEST(PriorAlignmentTest, FixedComponentsAndComponentsWithoutPriorsStay) {
   MovedWorld world;
-  MakeMovedWorld(World::kManhattan, &world);
-  AddTruePrior(&world, 3, false);
-  AddTruePrior(&world, 100, false);
+  ASSERT_NO_FATAL_FAILURE(MakeMovedWorld(World::kManhattan, {3, 100}, Prior::kPosition, &world));
   ASSERT_TRUE(world.graph.SetFixed(world.truth.ids[0], true).ok());
   const PoseGraph before = world.graph;
-  PriorAlignmentReport report;
-  ASSERT_TRUE(AlignToAbsolutePriors(&world.graph, &report).ok());
+  PriorAlignmentReport report = Align(&world);
   EXPECT_EQ(report.rigid + report.pose + report.translated, 0);
   for (size_t i = 0; i < before.vertices().size(); ++i) {
     EXPECT_EQ(world.graph.vertices()[i].estimate, before.vertices()[i].estimate);
   }
   MovedWorld unanchored;
-  MakeMovedWorld(World::kSphere, &unanchored);
+  ASSERT_NO_FATAL_FAILURE(MakeMovedWorld(World::kSphere, {}, Prior::kPosition, &unanchored));
   const PoseGraph untouched = unanchored.graph;
-  ASSERT_TRUE(AlignToAbsolutePriors(&unanchored.graph, &report).ok());
+  report = Align(&unanchored);
   EXPECT_EQ(report.rigid + report.pose + report.translated, 0);
   EXPECT_EQ(unanchored.graph.vertices()[7].estimate, untouched.vertices()[7].estimate);
 }
