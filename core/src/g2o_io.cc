@@ -81,36 +81,35 @@ bool SourceLineIsCurrent(const Vertex& vertex, const VariableType& type) {
 
 Status ParseG2o(std::istream& in, const FactorRegistry& registry, const ReadOptions& options,
                 ParsedGraph* parsed, ReadReport* report) {
-  const auto parse_line = [&](int line, const std::vector<std::string_view>& fields,
-                              const std::string& text) {
-    const std::string_view tag = fields[0];
-    const std::vector<std::string_view> rest(fields.begin() + 1, fields.end());
-    const std::string location = Location(parsed->name, line, tag);
+  const auto parse_line = [&](const TaggedLine& line, bool* known) {
+    const std::string_view tag = line.tag;
     if (const VariableType* variable = registry.FindVariable(tag)) {
-      ParsedGraph::VertexLine item{Vertex(), line, std::string(tag)};
-      CAIRN_RETURN_IF_ERROR(ParseG2oVertex(*variable, rest, &item.vertex).WithPrefix(location));
-      item.vertex.source_text = text;
+      ParsedGraph::VertexLine item{Vertex(), line.number, std::string(tag)};
+      CAIRN_RETURN_IF_ERROR(
+          ParseG2oVertex(*variable, line.fields, &item.vertex).WithPrefix(line.location));
+      item.vertex.source_text = line.text;
       parsed->vertices.push_back(std::move(item));
     } else if (tag == kFixTag) {
-      if (rest.empty()) return Status::InvalidArgument(location + ": no vertex id");
-      for (std::string_view field : rest) {
-        ParsedGraph::FixLine item{0, line};
-        CAIRN_RETURN_IF_ERROR(ParseVertexId(field, &item.id).WithPrefix(location));
+      if (line.fields.empty()) return Status::InvalidArgument(line.location + ": no vertex id");
+      for (std::string_view field : line.fields) {
+        ParsedGraph::FixLine item{0, line.number};
+        CAIRN_RETURN_IF_ERROR(ParseVertexId(field, &item.id).WithPrefix(line.location));
         parsed->fixed.push_back(item);
       }
     } else if (tag == kSE3OffsetTag) {
-      CAIRN_RETURN_IF_ERROR(ParseSE3Offset(rest, registry).WithPrefix(location));
+      CAIRN_RETURN_IF_ERROR(ParseSE3Offset(line.fields, registry).WithPrefix(line.location));
     } else if (const FactorType* type = registry.Find(tag)) {
-      ParsedGraph::FactorLine item{Factor(), line, std::string(tag)};
-      CAIRN_RETURN_IF_ERROR(ParseFactorLine(*type, rest, &item.factor).WithPrefix(location));
-      item.factor.source_text = text;
+      ParsedGraph::FactorLine item{Factor(), line.number, std::string(tag)};
+      CAIRN_RETURN_IF_ERROR(
+          ParseFactorLine(*type, line.fields, &item.factor).WithPrefix(line.location));
+      item.factor.source_text = line.text;
       parsed->factors.push_back(std::move(item));
     } else {
-      CAIRN_RETURN_IF_ERROR(HandleUnknownTag(parsed->name, line, tag, options, report));
+      *known = false;
     }
     return Status::Ok();
   };
-  return ForEachDataLine(in, parsed->name, parse_line, &report->lines);
+  return ForEachTaggedLine(in, options, parsed, report, parse_line);
 }
 
 }  // namespace cairn::internal

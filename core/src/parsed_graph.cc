@@ -7,6 +7,7 @@
 
 #include "cairn/core/information.h"
 #include "cairn/core/spanning_tree.h"
+#include "cairn/core/text_fields.h"
 
 namespace cairn {
 
@@ -31,6 +32,22 @@ Status HandleUnknownTag(const std::string& name, int line, std::string_view tag,
     report->skipped_tags.push_back(tag_text);
   }
   return Status::Ok();
+}
+
+Status ForEachTaggedLine(std::istream& in, const ReadOptions& options, ParsedGraph* parsed,
+                         ReadReport* report, const TaggedLineParser& parse) {
+  const auto visit = [&](int number, const std::vector<std::string_view>& fields,
+                         const std::string& text) {
+    const TaggedLine line{number,
+                          fields[0],
+                          {fields.begin() + 1, fields.end()},
+                          Location(parsed->name, number, fields[0]),
+                          text};
+    bool known = true;
+    CAIRN_RETURN_IF_ERROR(parse(line, &known));
+    return known ? Status::Ok() : HandleUnknownTag(parsed->name, number, line.tag, options, report);
+  };
+  return ForEachDataLine(in, parsed->name, visit, &report->lines);
 }
 
 Status AssembleGraph(ParsedGraph parsed, const ReadOptions& options, PoseGraph* graph,

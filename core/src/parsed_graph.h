@@ -1,6 +1,7 @@
 #ifndef CAIRN_CORE_SRC_PARSED_GRAPH_H_
 #define CAIRN_CORE_SRC_PARSED_GRAPH_H_
 
+#include <functional>
 #include <istream>
 #include <string>
 #include <string_view>
@@ -38,6 +39,24 @@ struct ParsedGraph {
 // Handles an unknown tag per options: an error, or a one-time warning and a skipped line.
 Status HandleUnknownTag(const std::string& name, int line, std::string_view tag,
                         const ReadOptions& options, ReadReport* report);
+
+// A data line of a graph file as a reader's parser sees it.
+struct TaggedLine {
+  int number;                            // from 1
+  std::string_view tag;                  // its first field
+  std::vector<std::string_view> fields;  // the fields after the tag
+  std::string location;                  // "file:line: TAG", its messages' prefix
+  const std::string& text;               // the whole line, without a trailing CR
+};
+
+// Called for each data line; sets *known = false for a tag it does not read (*known is true on
+// entry).
+using TaggedLineParser = std::function<Status(const TaggedLine& line, bool* known)>;
+
+// The graph readers' line loop (ForEachDataLine over `in`, named parsed->name): each data line
+// to `parse`, a line of a tag it does not know to HandleUnknownTag; report->lines at the end.
+Status ForEachTaggedLine(std::istream& in, const ReadOptions& options, ParsedGraph* parsed,
+                         ReadReport* report, const TaggedLineParser& parse);
 
 // Adds everything to an empty graph built on `registry`, checking every item; a file with
 // factors and no vertices gets vertices initialized along a spanning tree. On error `graph`

@@ -66,17 +66,29 @@ Status CheckFieldCount(const std::vector<std::string_view>& fields, size_t expec
                                  std::to_string(fields.size()));
 }
 
+// What starts a VERTEX2 / VERTEX3 line: `count` fields after the tag, the id first.
+Status ParseVertexStart(const std::vector<std::string_view>& fields, size_t count, VertexKind kind,
+                        Vertex* vertex) {
+  CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, count));
+  vertex->tag = VertexKindTag(kind);
+  return ParseVertexId(fields[0], &vertex->id);
+}
+
+// What starts an EDGE2 / EDGE3 line: `count` fields after the tag, the two vertex ids first.
+Status ParseEdgeStart(const std::vector<std::string_view>& fields, size_t count, Factor* factor) {
+  CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, count));
+  factor->vertices.resize(2);
+  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &factor->vertices[0]));
+  return ParseVertexId(fields[1], &factor->vertices[1]);
+}
+
 Status ParseVertex2(const std::vector<std::string_view>& fields, Vertex* vertex) {
-  CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, 4));
-  vertex->tag = VertexKindTag(VertexKind::kSE2);
-  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &vertex->id));
+  CAIRN_RETURN_IF_ERROR(ParseVertexStart(fields, 4, VertexKind::kSE2, vertex));
   return ParseNumbers(fields, 1, 3, vertex->estimate.data());
 }
 
 Status ParseVertex3(const std::vector<std::string_view>& fields, Vertex* vertex) {
-  CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, 7));
-  vertex->tag = VertexKindTag(VertexKind::kSE3);
-  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &vertex->id));
+  CAIRN_RETURN_IF_ERROR(ParseVertexStart(fields, 7, VertexKind::kSE3, vertex));
   double values[6];
   CAIRN_RETURN_IF_ERROR(ParseNumbers(fields, 1, 6, values));
   const Eigen::Quaterniond q = QuaternionFromRollPitchYaw(values[3], values[4], values[5]);
@@ -86,10 +98,7 @@ Status ParseVertex3(const std::vector<std::string_view>& fields, Vertex* vertex)
 }
 
 Status ParseEdge2(const std::vector<std::string_view>& fields, Factor* factor) {
-  CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, 11));
-  factor->vertices.resize(2);
-  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &factor->vertices[0]));
-  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[1], &factor->vertices[1]));
+  CAIRN_RETURN_IF_ERROR(ParseEdgeStart(fields, 11, factor));
   factor->measurement.resize(3);
   CAIRN_RETURN_IF_ERROR(ParseNumbers(fields, 2, 3, factor->measurement.data()));
   double inf[6];  // ff fs ss rr fr sr
@@ -102,10 +111,7 @@ Status ParseEdge2(const std::vector<std::string_view>& fields, Factor* factor) {
 }
 
 Status ParseEdge3(const std::vector<std::string_view>& fields, Factor* factor) {
-  CAIRN_RETURN_IF_ERROR(CheckFieldCount(fields, 29));
-  factor->vertices.resize(2);
-  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &factor->vertices[0]));
-  CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[1], &factor->vertices[1]));
+  CAIRN_RETURN_IF_ERROR(ParseEdgeStart(fields, 29, factor));
   double pose[6];
   CAIRN_RETURN_IF_ERROR(ParseNumbers(fields, 2, 6, pose));
   double upper[21];
@@ -155,35 +161,34 @@ Status FindToroTypes(const FactorRegistry& registry, VertexKind kind, bool need_
 
 Status ParseToro(std::istream& in, const FactorRegistry& registry, const ReadOptions& options,
                  ParsedGraph* parsed, ReadReport* report) {
-  const auto parse_line = [&](int line, const std::vector<std::string_view>& fields,
-                              const std::string&) {
-    const std::string_view tag = fields[0];
-    const std::vector<std::string_view> rest(fields.begin() + 1, fields.end());
-    const std::string location = Location(parsed->name, line, tag);
+  const auto parse_line = [&](const TaggedLine& line, bool* known) {
+    const std::string_view tag = line.tag;
     if (tag == "VERTEX2" || tag == "VERTEX3") {
       const VertexKind kind = tag == "VERTEX2" ? VertexKind::kSE2 : VertexKind::kSE3;
-      CAIRN_RETURN_IF_ERROR(FindToroTypes(registry, kind, /*need_factor=*/false, nullptr).WithPrefix(location));
-      ParsedGraph::VertexLine item{Vertex(), line, std::string(tag)};
-      CAIRN_RETURN_IF_ERROR((kind == VertexKind::kSE2 ? ParseVertex2(rest, &item.vertex)
-                                                      : ParseVertex3(rest, &item.vertex))
-                                .WithPrefix(location));
+      CAIRN_RETURN_IF_ERROR(
+          FindToroTypes(registry, kind, /*need_factor=*/false, nullptr).WithPrefix(line.location));
+      ParsedGraph::VertexLine item{Vertex(), line.number, std::string(tag)};
+      CAIRN_RETURN_IF_ERROR((kind == VertexKind::kSE2 ? ParseVertex2(line.fields, &item.vertex)
+                                                      : ParseVertex3(line.fields, &item.vertex))
+                                .WithPrefix(line.location));
       parsed->vertices.push_back(std::move(item));
     } else if (tag == "EDGE2" || tag == "EDGE3") {
       const VertexKind kind = tag == "EDGE2" ? VertexKind::kSE2 : VertexKind::kSE3;
       const FactorType* type = nullptr;
-      CAIRN_RETURN_IF_ERROR(FindToroTypes(registry, kind, /*need_factor=*/true, &type).WithPrefix(location));
-      ParsedGraph::FactorLine item{Factor(), line, std::string(tag)};
       CAIRN_RETURN_IF_ERROR(
-          (kind == VertexKind::kSE2 ? ParseEdge2(rest, &item.factor) : ParseEdge3(rest, &item.factor))
-              .WithPrefix(location));
+          FindToroTypes(registry, kind, /*need_factor=*/true, &type).WithPrefix(line.location));
+      ParsedGraph::FactorLine item{Factor(), line.number, std::string(tag)};
+      CAIRN_RETURN_IF_ERROR((kind == VertexKind::kSE2 ? ParseEdge2(line.fields, &item.factor)
+                                                      : ParseEdge3(line.fields, &item.factor))
+                                .WithPrefix(line.location));
       item.factor.tag = type->tag;
       parsed->factors.push_back(std::move(item));
     } else {
-      CAIRN_RETURN_IF_ERROR(HandleUnknownTag(parsed->name, line, tag, options, report));
+      *known = false;
     }
     return Status::Ok();
   };
-  return ForEachDataLine(in, parsed->name, parse_line, &report->lines);
+  return ForEachTaggedLine(in, options, parsed, report, parse_line);
 }
 
 }  // namespace cairn::internal
