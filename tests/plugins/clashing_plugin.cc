@@ -1,20 +1,12 @@
 // A plugin registering a new tag and one that a registry with the built-ins already has
 // (EDGE_SE2): loading it there must register neither.
-#include <memory>
-
-#include "cairn/core/factor_plugin.h"
+#include "test_plugin.h"
 
 namespace {
 
 cairn::FactorType Type(const char* tag) {
-  cairn::FactorType type;
-  type.name = "clashing";
-  type.tag = tag;
-  type.vertex_types = {cairn::kVertexSE2Tag, cairn::kVertexSE2Tag};
-  type.measurement_size = 3;
-  type.error_size = 3;
-  type.make_cost = [](const cairn::Factor&) { return std::unique_ptr<ceres::CostFunction>(); };
-  return type;
+  return cairn_test_plugins::ShapeOnly("clashing", tag,
+                                       {cairn::kVertexSE2Tag, cairn::kVertexSE2Tag}, 3, 3);
 }
 
 cairn::Status RegisterClashing(cairn::FactorRegistry* registry) {

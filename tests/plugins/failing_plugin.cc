@@ -1,19 +1,11 @@
 // A plugin whose registration registers one type, then fails: nothing may arrive.
-#include <memory>
-
-#include "cairn/core/factor_plugin.h"
+#include "test_plugin.h"
 
 namespace {
 
 cairn::Status RegisterFailing(cairn::FactorRegistry* registry) {
-  cairn::FactorType type;
-  type.name = "failing";
-  type.tag = "TEST_PLUGIN_FIRST";
-  type.vertex_types = {cairn::kVertexSE2Tag};
-  type.measurement_size = 1;
-  type.error_size = 1;
-  type.make_cost = [](const cairn::Factor&) { return std::unique_ptr<ceres::CostFunction>(); };
-  CAIRN_RETURN_IF_ERROR(registry->Register(type));
+  CAIRN_RETURN_IF_ERROR(registry->Register(
+      cairn_test_plugins::ShapeOnly("failing", "TEST_PLUGIN_FIRST", {cairn::kVertexSE2Tag}, 1, 1)));
   return cairn::Status::FailedPrecondition("no calibration file");
 }
 
