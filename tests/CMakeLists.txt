@@ -35,6 +35,7 @@ target_include_directories(cairn_hierarchy_tests PRIVATE "${PROJECT_SOURCE_DIR}/
 # standalone, not installed.
 add_executable(make_landmarks_se3 graphs/make_landmarks_se3.cc)
 target_link_libraries(make_landmarks_se3 PRIVATE Eigen3::Eigen)
+target_include_directories(make_landmarks_se3 PRIVATE "${PROJECT_SOURCE_DIR}/cli/include")  # header-only
 target_compile_options(make_landmarks_se3 PRIVATE -Wall -Wextra)
 
 # The executables' support library (cli/), built with the examples or the benchmarks.

@@ -6,12 +6,12 @@
 // that Gaussian: odometry Z = T_true * N with N = (n_x, n_y, n_theta) (error N^-1, isotropic
 // translation), ranges and the marker's position additive. The vertices are the noisy odometry
 // chained from the dock (pose 0, the truth, FIX'd) and each beacon 0.75 m from its truth in a
-// random direction. Deterministic: std::mt19937 with a fixed seed and Box-Muller normals (not
-// std::normal_distribution, whose draws differ between standard libraries).
+// random direction. Deterministic: a fixed seed and portable normals (cairn/cli/portable_normal.h).
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <random>
+
+#include "cairn/cli/portable_normal.h"
 
 namespace {
 
@@ -47,32 +47,10 @@ Pose TruePose(int k) {
           Wrap(M_PI / 2 * side)};
 }
 
-class Normal {
- public:
-  explicit Normal(uint32_t seed) : engine_(seed) {}
-  double operator()() {  // standard normal, Box-Muller
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    const double u1 = Uniform(), u2 = Uniform();
-    const double radius = std::sqrt(-2.0 * std::log(u1));
-    spare_ = radius * std::sin(2 * M_PI * u2);
-    has_spare_ = true;
-    return radius * std::cos(2 * M_PI * u2);
-  }
-  double Uniform() { return (engine_() + 0.5) / 4294967296.0; }  // in (0, 1)
-
- private:
-  std::mt19937 engine_;
-  bool has_spare_ = false;
-  double spare_ = 0.0;
-};
-
 }  // namespace
 
 int main() {
-  Normal normal(kSeed);
+  cairn::cli::PortableNormal normal(kSeed);
   // Odometry and the chained guess.
   Pose odometry[kPoses - 1];
   Pose guess[kPoses];

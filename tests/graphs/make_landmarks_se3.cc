@@ -8,17 +8,18 @@
 // odometry Z = T_true * N, N = (n_t, q(n_v)) with q(n_v) the unit quaternion of vector part n_v
 // (error N^-1: -R_N^T n_t, -n_v); observations z = R^T (p - t) + n. The vertices are the odometry
 // chained from pose 0 (the truth, FIX'd) and each landmark 0.2-0.4 m (uniform, random direction)
-// off where its first observation (lowest pose id) puts it. Deterministic: std::mt19937 with a
-// fixed seed and Box-Muller normals (std::normal_distribution differs between standard libraries).
+// off where its first observation (lowest pose id) puts it. Deterministic: a fixed seed and
+// portable normals (cairn/cli/portable_normal.h).
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <random>
 #include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+
+#include "cairn/cli/portable_normal.h"
 
 namespace {
 
@@ -48,31 +49,11 @@ Eigen::Isometry3d TruePose(int k) {
   return pose;
 }
 
-class Random {
- public:
-  explicit Random(uint32_t seed) : engine_(seed) {}
-  double Normal() {  // standard normal, Box-Muller
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    const double u1 = Uniform(), u2 = Uniform();
-    const double radius = std::sqrt(-2.0 * std::log(u1));
-    spare_ = radius * std::sin(2 * M_PI * u2);
-    has_spare_ = true;
-    return radius * std::cos(2 * M_PI * u2);
-  }
-  double Uniform() { return (engine_() + 0.5) / 4294967296.0; }  // in (0, 1)
-  Eigen::Vector3d Normal3() {
-    const double x = Normal(), y = Normal(), z = Normal();
-    return {x, y, z};
-  }
-
- private:
-  std::mt19937 engine_;
-  bool has_spare_ = false;
-  double spare_ = 0.0;
-};
+// Three standard normals, drawn x, y, z.
+Eigen::Vector3d Normal3(cairn::cli::PortableNormal* normal) {
+  const double x = (*normal)(), y = (*normal)(), z = (*normal)();
+  return {x, y, z};
+}
 
 // "x y z qx qy qz qw", the quaternion unit and with qw >= 0.
 void PrintPose(const Eigen::Isometry3d& pose) {
@@ -86,12 +67,12 @@ void PrintPose(const Eigen::Isometry3d& pose) {
 }  // namespace
 
 int main() {
-  Random random(kSeed);
+  cairn::cli::PortableNormal normal(kSeed);
   // Odometry around the ring, the last factor (7 -> 0) closing the loop.
   std::vector<Eigen::Isometry3d> odometry(kPoses);
   for (int k = 0; k < kPoses; ++k) {
-    const Eigen::Vector3d translation_noise = random.Normal3() / std::sqrt(kTranslationInformation);
-    const Eigen::Vector3d vector_noise = random.Normal3() / std::sqrt(kRotationInformation);
+    const Eigen::Vector3d translation_noise = Normal3(&normal) / std::sqrt(kTranslationInformation);
+    const Eigen::Vector3d vector_noise = Normal3(&normal) / std::sqrt(kRotationInformation);
     Eigen::Isometry3d noise = Eigen::Isometry3d::Identity();
     noise.translation() = translation_noise;
     noise.linear() =
@@ -118,15 +99,17 @@ int main() {
     for (int l = 0; l < 5; ++l) {
       const Eigen::Isometry3d pose = TruePose(k);
       if ((kLandmarks[l].position - pose.translation()).norm() > kSensingRange) continue;
-      observations.push_back({k, l, pose.inverse() * kLandmarks[l].position + noise_factor * random.Normal3()});
+      observations.push_back(
+          {k, l, pose.inverse() * kLandmarks[l].position + noise_factor * Normal3(&normal)});
     }
   }
   Eigen::Vector3d landmark_guess[5];
   for (int l = 0; l < 5; ++l) {
     for (const Observation& observation : observations) {
       if (observation.landmark != l) continue;
-      const double distance = 0.2 + 0.2 * random.Uniform();
-      landmark_guess[l] = guess[observation.pose] * observation.z + distance * random.Normal3().normalized();
+      const double distance = 0.2 + 0.2 * normal.Uniform();
+      landmark_guess[l] =
+          guess[observation.pose] * observation.z + distance * Normal3(&normal).normalized();
       break;
     }
   }
