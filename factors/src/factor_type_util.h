@@ -26,6 +26,23 @@ Status NormalizeSE3PoseMeasurement(std::vector<double>* measurement);
 FactorType FactorShape(const char* name, const char* tag, std::vector<std::string> vertex_types,
                        int measurement_size, int error_size);
 
+// The shape of the relative-pose factor type between two poses of `kind`, a rigid transform `Pose`
+// (SE2, SE3: pose.h) whose measurement Z is vertex 1 seen from vertex 0: relative_pose, and the
+// spanning tree's predictions X_1 = X_0 * Z and X_0 = X_1 * Z^-1.
+template <typename Pose>
+FactorType RelativePoseShape(const char* name, const char* tag, VertexKind kind) {
+  FactorType type = FactorShape(name, tag, {VertexKindTag(kind), VertexKindTag(kind)},
+                                AmbientSize(kind), TangentSize(kind));
+  type.relative_pose = true;
+  type.predict_forward = [](const Factor& factor, const double* from, double* to) {
+    (Pose::FromArray(from) * Pose::FromArray(factor.measurement.data())).ToArray(to);
+  };
+  type.predict_backward = [](const Factor& factor, const double* to, double* from) {
+    (Pose::FromArray(to) * Pose::FromArray(factor.measurement.data()).Inverse()).ToArray(from);
+  };
+  return type;
+}
+
 // The shape of a unary absolute factor type (a prior) on a pose of `kind`.
 FactorType UnaryShape(const char* name, const char* tag, VertexKind kind, int measurement_size,
                       int error_size);

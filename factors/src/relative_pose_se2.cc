@@ -77,17 +77,10 @@ std::unique_ptr<ceres::CostFunction> MakeRelativePoseSE2Cost(const SE2& measurem
 }
 
 FactorType RelativePoseSE2Type() {
-  FactorType type = internal::FactorShape("relative_pose_se2", kRelativePoseSE2Tag,
-                                          {kVertexSE2Tag, kVertexSE2Tag}, 3, 3);
-  type.relative_pose = true;
+  FactorType type =
+      internal::RelativePoseShape<SE2>("relative_pose_se2", kRelativePoseSE2Tag, VertexKind::kSE2);
   type.make_cost = [](const Factor& factor) {
     return MakeRelativePoseSE2Cost(SE2::FromArray(factor.measurement.data()), factor.information);
-  };
-  type.predict_forward = [](const Factor& factor, const double* from, double* to) {
-    (SE2::FromArray(from) * SE2::FromArray(factor.measurement.data())).ToArray(to);
-  };
-  type.predict_backward = [](const Factor& factor, const double* to, double* from) {
-    (SE2::FromArray(to) * SE2::FromArray(factor.measurement.data()).Inverse()).ToArray(from);
   };
   return type;
 }

@@ -17,18 +17,11 @@ std::unique_ptr<ceres::CostFunction> MakeRelativePoseSE3Cost(
 }
 
 FactorType RelativePoseSE3Type() {
-  FactorType type = internal::FactorShape("relative_pose_se3", kRelativePoseSE3Tag,
-                                          {kVertexSE3Tag, kVertexSE3Tag}, 7, 6);
-  type.relative_pose = true;
+  FactorType type =
+      internal::RelativePoseShape<SE3>("relative_pose_se3", kRelativePoseSE3Tag, VertexKind::kSE3);
   type.normalize_measurement = internal::NormalizeSE3PoseMeasurement;
   type.make_cost = [](const Factor& factor) {
     return MakeRelativePoseSE3Cost(SE3::FromArray(factor.measurement.data()), factor.information);
-  };
-  type.predict_forward = [](const Factor& factor, const double* from, double* to) {
-    (SE3::FromArray(from) * SE3::FromArray(factor.measurement.data())).ToArray(to);
-  };
-  type.predict_backward = [](const Factor& factor, const double* to, double* from) {
-    (SE3::FromArray(to) * SE3::FromArray(factor.measurement.data()).Inverse()).ToArray(from);
   };
   return type;
 }
