@@ -35,46 +35,57 @@ using ::testing::HasSubstr;
 using testing::BuiltinRegistry;
 using testing::Uniform;
 
-TEST(PointObservationTest, SE2ResidualsAndJacobiansAtRandomStates) {
-  std::mt19937 rng(77);
+// The observation cost of a `kind` pose at random poses, points and measurements: residuals
+// equal g2o's error (Eigen isometries) weighted by the upper Cholesky factor of the information,
+// Jacobians match numeric differences through the pose's manifold.
+void CheckObservationsAtRandomStates(VertexKind kind, uint32_t seed) {
+  std::mt19937 rng(seed);
+  const bool planar = kind == VertexKind::kSE2;
+  const int d = planar ? 2 : 3;  // the point's dimension
   const SE2Manifold se2;
-  const std::vector<const ceres::Manifold*> manifolds = {&se2, nullptr};
+  const SE3Manifold se3;
+  const std::vector<const ceres::Manifold*> manifolds = {
+      planar ? static_cast<const ceres::Manifold*>(&se2) : &se3, nullptr};
   for (int trial = 0; trial < 100; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
-    const double pose[3] = {Uniform(&rng, -20, 20), Uniform(&rng, -20, 20), Uniform(&rng, -M_PI, M_PI)};
-    const double point[2] = {Uniform(&rng, -20, 20), Uniform(&rng, -20, 20)};
-    const double z[2] = {Uniform(&rng, -5, 5), Uniform(&rng, -5, 5)};
-    const Eigen::Matrix2d information = testing::RandomInformation(2, &rng, 4.0);
+    std::vector<double> pose;
+    if (planar) {
+      pose = {Uniform(&rng, -20, 20), Uniform(&rng, -20, 20), Uniform(&rng, -M_PI, M_PI)};
+    } else {
+      const Eigen::Quaterniond q = testing::RandomQuaternion(&rng);
+      pose = {Uniform(&rng, -20, 20),
+              Uniform(&rng, -20, 20),
+              Uniform(&rng, -20, 20),
+              q.x(),
+              q.y(),
+              q.z(),
+              q.w()};
+    }
+    std::vector<double> point(d), z(d);
+    for (double& value : point) value = Uniform(&rng, -20, 20);
+    for (double& value : z) value = Uniform(&rng, -5, 5);
+    const Eigen::MatrixXd information = testing::RandomInformation(d, &rng, 4.0);
     const std::unique_ptr<ceres::CostFunction> cost =
-        MakePointObservationSE2Cost(Eigen::Vector2d(z[0], z[1]), information);
-    ASSERT_EQ(cost->num_residuals(), 2);
-    ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{3, 2}));
-    testing::ExpectWeightedError(testing::Residual(*cost, {pose, point}),
-                                 testing::G2oErrorSE2XY(pose, point, z), information);
-    testing::ExpectJacobiansMatchNumeric(*cost, manifolds, {pose, point});
+        planar ? MakePointObservationSE2Cost(Eigen::Vector2d(z[0], z[1]), information)
+               : MakePointObservationSE3Cost(Eigen::Vector3d(z[0], z[1], z[2]), information);
+    ASSERT_EQ(cost->num_residuals(), d);
+    ASSERT_EQ(cost->parameter_block_sizes(),
+              (std::vector<int32_t>{static_cast<int32_t>(pose.size()), d}));
+    const Eigen::VectorXd e =
+        planar ? Eigen::VectorXd(testing::G2oErrorSE2XY(pose.data(), point.data(), z.data()))
+               : Eigen::VectorXd(testing::G2oErrorSE3XYZ(pose.data(), point.data(), z.data()));
+    testing::ExpectWeightedError(testing::Residual(*cost, {pose.data(), point.data()}), e,
+                                 information);
+    testing::ExpectJacobiansMatchNumeric(*cost, manifolds, {pose.data(), point.data()});
   }
 }
 
+TEST(PointObservationTest, SE2ResidualsAndJacobiansAtRandomStates) {
+  CheckObservationsAtRandomStates(VertexKind::kSE2, 77);
+}
+
 TEST(PointObservationTest, SE3ResidualsAndJacobiansAtRandomStates) {
-  std::mt19937 rng(78);
-  const SE3Manifold se3;
-  const std::vector<const ceres::Manifold*> manifolds = {&se3, nullptr};
-  for (int trial = 0; trial < 100; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const Eigen::Quaterniond q = testing::RandomQuaternion(&rng);
-    const double pose[7] = {Uniform(&rng, -20, 20), Uniform(&rng, -20, 20), Uniform(&rng, -20, 20), q.x(), q.y(),
-                            q.z(), q.w()};
-    const double point[3] = {Uniform(&rng, -20, 20), Uniform(&rng, -20, 20), Uniform(&rng, -20, 20)};
-    const double z[3] = {Uniform(&rng, -5, 5), Uniform(&rng, -5, 5), Uniform(&rng, -5, 5)};
-    const Eigen::Matrix3d information = testing::RandomInformation(3, &rng, 4.0);
-    const std::unique_ptr<ceres::CostFunction> cost =
-        MakePointObservationSE3Cost(Eigen::Vector3d(z[0], z[1], z[2]), information);
-    ASSERT_EQ(cost->num_residuals(), 3);
-    ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{7, 3}));
-    testing::ExpectWeightedError(testing::Residual(*cost, {pose, point}),
-                                 testing::G2oErrorSE3XYZ(pose, point, z), information);
-    testing::ExpectJacobiansMatchNumeric(*cost, manifolds, {pose, point});
-  }
+  CheckObservationsAtRandomStates(VertexKind::kSE3, 78);
 }
 
 TEST(PointObservationTest, TypesAreG2osShapes) {
