@@ -120,11 +120,9 @@ TEST(BuildGraphStructure, GraphsWithoutEdgesAreAClearError) {
 // The Laplacian model is one of poses: a landmark graph is refused naming the first landmark
 // (its observations are no pose edges, and leaving them out would misstate the connectivity).
 TEST(BuildGraphStructure, LandmarkGraphIsAClearError) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_XY 7 1 1\n"
-                                "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2_XY 0 7 1 1 1 0 1\n",
-                                &graph)
-                  .ok());
+  const PoseGraph graph = testing::GraphFromText(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_XY 7 1 1\n"
+      "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2_XY 0 7 1 1 1 0 1\n");
   GraphStructure s;
   const Status status = BuildGraphStructure(graph, WeightRule::kGeometricMean, &s);
   EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
@@ -139,15 +137,13 @@ TEST(BuildGraphStructure, LandmarkGraphIsAClearError) {
 TEST(BuildGraphStructure, PositionPriorGauge) {
   const std::string graph_text =
       "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_PRIOR_SE2_XY 1 1 0 1 0 1\n";
-  PoseGraph one(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText(graph_text, &one).ok());
+  const PoseGraph one = testing::GraphFromText(graph_text);
   GraphStructure s;
   ASSERT_TRUE(BuildGraphStructure(one, WeightRule::kGeometricMean, &s).ok());
   EXPECT_EQ(s.translation_removed, (std::vector<bool>{false, false}));
   EXPECT_EQ(s.rotation_removed, (std::vector<bool>{true, false}));
   EXPECT_DOUBLE_EQ(s.ground_translation[1], 1.0);
-  PoseGraph two(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText(graph_text + "EDGE_PRIOR_SE2_XY 0 0 0 1 0 1\n", &two).ok());
+  const PoseGraph two = testing::GraphFromText(graph_text + "EDGE_PRIOR_SE2_XY 0 0 0 1 0 1\n");
   const Status status = BuildGraphStructure(two, WeightRule::kGeometricMean, &s);
   EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
   EXPECT_NE(status.message().find("position priors on 2 vertices"), std::string::npos) << status.message();

@@ -34,8 +34,7 @@ std::string ZeroLengthCycle(bool se3, int n, double wt, double wr) {
 }
 
 TEST(FisherInformation, ZeroLengthCycleSE2IsExactlyTheLaplacianModel) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText(ZeroLengthCycle(false, 6, 4.0, 9.0), &graph).ok());
+  const PoseGraph graph = testing::GraphFromText(ZeroLengthCycle(false, 6, 4.0, 9.0));
   DOptimality d;
   ASSERT_TRUE(ComputeDOptimality(graph, WeightRule::kGeometricMean, &d).ok());
   // Reduced cycle Laplacian with weight w: det = n w^(n-1).
@@ -51,8 +50,7 @@ TEST(FisherInformation, ZeroLengthCycleSE2IsExactlyTheLaplacianModel) {
 }
 
 TEST(FisherInformation, ZeroLengthCycleSE3UsesCeresHalfAngleTangent) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText(ZeroLengthCycle(true, 5, 2.0, 50.0), &graph).ok());
+  const PoseGraph graph = testing::GraphFromText(ZeroLengthCycle(true, 5, 2.0, 50.0));
   DOptimality d;
   ASSERT_TRUE(ComputeDOptimality(graph, WeightRule::kGeometricMean, &d).ok());
   const double tau_t = std::log(5.0) + 4 * std::log(2.0), tau_r = std::log(5.0) + 4 * std::log(50.0);

@@ -82,8 +82,8 @@ TEST(InformationGain, RanksAndReadsCandidateFile) {
 }
 
 TEST(InformationGain, BadCandidatesAreAClearStatus) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n", &graph).ok());
+  const PoseGraph graph = testing::GraphFromText(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n");
   std::vector<CandidateSet> sets;
   std::istringstream missing("EDGE_SE2 0 7 1 0 0 1 0 0 1 0 1\n");
   Status status = ReadCandidateSetsFromStream(missing, "c.g2o", graph, &sets);

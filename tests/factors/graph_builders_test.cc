@@ -45,15 +45,13 @@ TEST(GraphBuildersTest, PlanarBuildersMakeTheFileLinesFactors) {
   ASSERT_TRUE(AddPosePrior(&built, 1, SE2(1, 0.5, 0.25), information).ok());
   ASSERT_TRUE(AddPositionPrior(&built, 1, Eigen::Vector2d(1, 0.5), Eigen::Matrix2d::Identity() * 2).ok());
 
-  PoseGraph read(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\n"
-                                "VERTEX_SE2 1 1 0.5 0.25\n"
-                                "FIX 0\n"
-                                "EDGE_SE2 0 1 1 0.5 0.25 4 1 0 5 0.5 6\n"
-                                "EDGE_PRIOR_SE2 1 1 0.5 0.25 4 1 0 5 0.5 6\n"
-                                "EDGE_PRIOR_SE2_XY 1 1 0.5 2 0 2\n",
-                                &read)
-                  .ok());
+  const PoseGraph read = testing::GraphFromText(
+      "VERTEX_SE2 0 0 0 0\n"
+      "VERTEX_SE2 1 1 0.5 0.25\n"
+      "FIX 0\n"
+      "EDGE_SE2 0 1 1 0.5 0.25 4 1 0 5 0.5 6\n"
+      "EDGE_PRIOR_SE2 1 1 0.5 0.25 4 1 0 5 0.5 6\n"
+      "EDGE_PRIOR_SE2_XY 1 1 0.5 2 0 2\n");
   ExpectSameFactors(built, read);
 }
 

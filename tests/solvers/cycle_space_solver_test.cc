@@ -274,11 +274,9 @@ TEST(CycleSpaceSolverTest, BadInputIsAStatusAndLeavesTheGraph) {
   EXPECT_FALSE(OptimizeCycleSpace(&empty, CycleSolverOptions(), &summary).ok());
 
   // An absolute prior: not a relative pose; the message points to the vertex-space solver.
-  PoseGraph with_prior(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
-                                "EDGE_PRIOR_SE2 1 1 0 0 1 0 0 1 0 1\n",
-                                &with_prior)
-                  .ok());
+  PoseGraph with_prior = testing::GraphFromText(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
+      "EDGE_PRIOR_SE2 1 1 0 0 1 0 0 1 0 1\n");
   status = OptimizeCycleSpace(&with_prior, CycleSolverOptions(), &summary);
   EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
   EXPECT_NE(status.message().find("vertex-space"), std::string::npos) << status.message();

@@ -97,15 +97,13 @@ INSTANTIATE_TEST_SUITE_P(Cases, GaugeRuleTest, ::testing::ValuesIn(Cases()),
                          [](const ::testing::TestParamInfo<GaugeCase>& info) { return info.param.name; });
 
 TEST(GaugeInputOfTest, TakesLinksAndAbsoluteFactorsFromTheRegistry) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 4 0 0 0\n"
-                                "VERTEX_SE2 2 1 0 0\n"
-                                "VERTEX_SE2 9 2 0 0\n"
-                                "EDGE_SE2 4 2 1 0 0 1 0 0 1 0 1\n"
-                                "EDGE_PRIOR_SE2_XY 9 2 0 1 0 1\n"
-                                "FIX 9\n",
-                                &graph)
-                  .ok());
+  const PoseGraph graph = testing::GraphFromText(
+      "VERTEX_SE2 4 0 0 0\n"
+      "VERTEX_SE2 2 1 0 0\n"
+      "VERTEX_SE2 9 2 0 0\n"
+      "EDGE_SE2 4 2 1 0 0 1 0 0 1 0 1\n"
+      "EDGE_PRIOR_SE2_XY 9 2 0 1 0 1\n"
+      "FIX 9\n");
   const GaugeInput input = GaugeInputOf(graph);
   ASSERT_EQ(input.nodes.size(), 3u);
   EXPECT_EQ(input.nodes[2].id, 9);
@@ -121,15 +119,14 @@ TEST(GaugeInputOfTest, TakesLinksAndAbsoluteFactorsFromTheRegistry) {
 }
 
 TEST(GaugeInputOfTest, SpatialVerticesNeedThreePositionPriors) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n"
-                                "VERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
-                                "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
-                                "EDGE_SE3_XYZ_PRIOR 0 0 0 0 0 1 0 0 1 0 1\n"
-                                "EDGE_SE3_XYZ_PRIOR 1 0 1 0 0 1 0 0 1 0 1\n",
-                                &graph)
-                  .ok());
+  const PoseGraph graph = testing::GraphFromText(
+      "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n"
+      "VERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
+      "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
+      "EDGE_SE3_XYZ_PRIOR 0 0 0 0 0 1 0 0 1 0 1\n"
+      "EDGE_SE3_XYZ_PRIOR 1 0 1 0 0 1 0 0 1 0 1\n");
   const GaugeInput input = GaugeInputOf(graph);
+  ASSERT_EQ(input.nodes.size(), 2u);
   EXPECT_EQ(input.nodes[0].position_priors_to_anchor, 3);
   const GaugeChoice choice = ChooseGauge(input);
   EXPECT_EQ(choice.hold, (std::vector<GaugeHold>{kRot, kNo}));
@@ -167,15 +164,13 @@ TEST(GaugeRuleTest, ThePriorsPositionSizeSaysHowManyVerticesAnchor) {
 }
 
 TEST(GaugeInputOfTest, LandmarksDoNotHoldTheGauge) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_XY 0 1 1\n"
-                                "VERTEX_SE2 1 0 0 0\n"
-                                "VERTEX_SE2 2 1 0 0\n"
-                                "EDGE_SE2 1 2 1 0 0 1 0 0 1 0 1\n"
-                                "EDGE_SE2_XY 1 0 1 1 1 0 1\n"
-                                "EDGE_PRIOR_SE2_XY 2 1 0 1 0 1\n",
-                                &graph)
-                  .ok());
+  const PoseGraph graph = testing::GraphFromText(
+      "VERTEX_XY 0 1 1\n"
+      "VERTEX_SE2 1 0 0 0\n"
+      "VERTEX_SE2 2 1 0 0\n"
+      "EDGE_SE2 1 2 1 0 0 1 0 0 1 0 1\n"
+      "EDGE_SE2_XY 1 0 1 1 1 0 1\n"
+      "EDGE_PRIOR_SE2_XY 2 1 0 1 0 1\n");
   const GaugeInput input = GaugeInputOf(graph);
   ASSERT_EQ(input.nodes.size(), 3u);
   EXPECT_FALSE(input.nodes[0].holds_gauge);

@@ -35,8 +35,7 @@ const PlotLayer* FindLayer(const std::vector<PlotLayer>& layers, const std::stri
 }
 
 TEST(GraphPlotTest, OdometryAndLoopClosuresLandInDifferentLayers) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText(kSquare, &graph).ok());
+  PoseGraph graph = testing::GraphFromText(kSquare);
   GraphPlotSources sources;
   sources.estimate = &graph;
   sources.estimate_label = "est";
@@ -73,13 +72,12 @@ TEST(GraphPlotTest, OdometryAndLoopClosuresLandInDifferentLayers) {
 }
 
 TEST(GraphPlotTest, Se3VerticesUseTheirTranslation) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE3:QUAT 0 1 2 3 0 0 0 1\n"
-                                "VERTEX_SE3:QUAT 1 4 5 6 0 0 0.6 0.8\n"
-                                "EDGE_SE3:QUAT 0 1 3 3 3 0 0 0.6 0.8 "
-                                "1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n",
-                                &graph)
-                  .ok());
+  const PoseGraph graph = testing::GraphFromText(
+      "VERTEX_SE3:QUAT 0 1 2 3 0 0 0 1\n"
+      "VERTEX_SE3:QUAT 1 4 5 6 0 0 0.6 0.8\n"
+      "EDGE_SE3:QUAT 0 1 3 3 3 0 0 0.6 0.8 "
+      "1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n");
+  ASSERT_EQ(graph.vertices().size(), 2u);
   EXPECT_EQ(VertexPosition(graph.vertices()[1]), Eigen::Vector3d(4, 5, 6));
   PlotLayer odometry;
   EXPECT_EQ(AddEdgeSegments(graph, EdgeKind::kOdometry, &odometry), 1);
@@ -103,15 +101,13 @@ TEST(GraphPlotTest, Se3VerticesUseTheirTranslation) {
 }
 
 TEST(GraphPlotTest, TrajectoryBreaksWhereIdsSkip) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 6 6 0 0\n"
-                                "VERTEX_SE2 0 0 0 0\n"
-                                "VERTEX_SE2 2 2 0 0\n"
-                                "VERTEX_SE2 1 1 0 0\n"
-                                "VERTEX_SE2 5 5 0 0\n"
-                                "VERTEX_SE2 9 9 0 0\n",
-                                &graph)
-                  .ok());
+  PoseGraph graph = testing::GraphFromText(
+      "VERTEX_SE2 6 6 0 0\n"
+      "VERTEX_SE2 0 0 0 0\n"
+      "VERTEX_SE2 2 2 0 0\n"
+      "VERTEX_SE2 1 1 0 0\n"
+      "VERTEX_SE2 5 5 0 0\n"
+      "VERTEX_SE2 9 9 0 0\n");
   PlotLayer layer;
   EXPECT_EQ(AddTrajectory(graph, &layer), 6);
   // 0-1-2 and 5-6; 9 alone is no line.
@@ -134,12 +130,9 @@ TEST(GraphPlotTest, TrajectoryBreaksWhereIdsSkip) {
 }
 
 TEST(GraphPlotTest, InitialGuessAndGroundTruthAreMutedAndUnderneath) {
-  PoseGraph estimate(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText(kSquare, &estimate).ok());
-  PoseGraph initial(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText(kSquare, &initial).ok());
-  PoseGraph truth(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n", &truth).ok());
+  PoseGraph estimate = testing::GraphFromText(kSquare);
+  PoseGraph initial = testing::GraphFromText(kSquare);
+  PoseGraph truth = testing::GraphFromText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n");
   GraphPlotSources sources;
   sources.estimate = &estimate;
   sources.estimate_label = "optimized";
@@ -180,8 +173,7 @@ TEST(GraphPlotTest, MissingOrEmptyGraphsAreErrors) {
   EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
   EXPECT_THAT(status.message(), HasSubstr("estimate graph has no vertices"));
 
-  PoseGraph square(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText(kSquare, &square).ok());
+  PoseGraph square = testing::GraphFromText(kSquare);
   sources.estimate = &square;
   sources.ground_truth = &empty;
   status = MakeGraphPlotLayers(sources, &layers);
@@ -189,9 +181,8 @@ TEST(GraphPlotTest, MissingOrEmptyGraphsAreErrors) {
 }
 
 TEST(GraphPlotTest, LandmarkGraphsAreRefused) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText(std::string(kSquare) + "VERTEX_XY 9 0.5 0.5\nEDGE_SE2_XY 0 9 0.5 0.5 1 0 1\n", &graph)
-                  .ok());
+  PoseGraph graph = testing::GraphFromText(std::string(kSquare) +
+                                           "VERTEX_XY 9 0.5 0.5\nEDGE_SE2_XY 0 9 0.5 0.5 1 0 1\n");
   GraphPlotSources sources;
   sources.estimate = &graph;
   std::vector<PlotLayer> layers;
