@@ -3,7 +3,10 @@
 #include "cairn/toolkit/simulation.h"
 
 #include <cmath>
+#include <functional>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "cairn/core/pose.h"
 #include "gmock/gmock.h"
@@ -259,45 +262,32 @@ TEST(SimulationTest, WorldNamesRoundTrip) {
 }
 
 TEST(SimulationTest, RejectsBadOptionsAndNonEmptyGraphs) {
-  const auto expect_rejected = [](SimulationOptions options) {
+  // Each a default SimulationOptions with one bad value.
+  const std::vector<std::function<void(SimulationOptions*)>> bad_values = {
+      [](SimulationOptions* o) { o->pose_count = 1; },
+      [](SimulationOptions* o) { o->pose_count = kMaxSimulatedPoses + 1; },
+      [](SimulationOptions* o) { o->poses_per_ring = 1; },
+      [](SimulationOptions* o) { o->levels = 0; },
+      [](SimulationOptions* o) { o->scale = -1; },
+      [](SimulationOptions* o) { o->translation_sigma = 0; },
+      [](SimulationOptions* o) { o->rotation_sigma = std::nan(""); },
+      [](SimulationOptions* o) { o->loop_probability = 1.5; },
+      [](SimulationOptions* o) { o->outlier_ratio = 1.0; },
+  };
+  for (size_t i = 0; i < bad_values.size(); ++i) {
+    SCOPED_TRACE("bad value " + std::to_string(i));
+    SimulationOptions options;
+    bad_values[i](&options);
     EXPECT_FALSE(options.Validate().ok());
     for (World world : kAllWorlds) {
       PoseGraph graph(&BuiltinRegistry());
       EXPECT_FALSE(Simulate(InWorld(world, options), &graph, nullptr).ok());
       EXPECT_TRUE(graph.vertices().empty());
     }
-  };
-  const double nan = std::nan("");
-  SimulationOptions o;
-  o.pose_count = 1;
-  expect_rejected(o);
-  o = SimulationOptions();
-  o.pose_count = kMaxSimulatedPoses + 1;
-  expect_rejected(o);
-  o = SimulationOptions();
-  o.poses_per_ring = 1;
-  expect_rejected(o);
-  o = SimulationOptions();
-  o.levels = 0;
-  expect_rejected(o);
-  o = SimulationOptions();
-  o.scale = -1;
-  expect_rejected(o);
-  o = SimulationOptions();
-  o.translation_sigma = 0;
-  expect_rejected(o);
-  o = SimulationOptions();
-  o.rotation_sigma = nan;
-  expect_rejected(o);
-  o = SimulationOptions();
-  o.loop_probability = 1.5;
-  expect_rejected(o);
-  o = SimulationOptions();
-  o.outlier_ratio = 1.0;
-  expect_rejected(o);
+  }
 
   // Valid on its own, but asks for billions of outliers: an error, not an allocation failure.
-  o = Options(World::kManhattan, 300);
+  SimulationOptions o = Options(World::kManhattan, 300);
   o.outlier_ratio = 0.9999999999;
   PoseGraph greedy(&BuiltinRegistry());
   const Status greedy_status = Simulate(o, &greedy, nullptr);
