@@ -1,6 +1,7 @@
 #ifndef CAIRN_FACTORS_SRC_FACTOR_TYPE_UTIL_H_
 #define CAIRN_FACTORS_SRC_FACTOR_TYPE_UTIL_H_
 
+#include <string>
 #include <vector>
 
 #include "cairn/core/factor.h"
@@ -20,7 +21,29 @@ Status NormalizeQuaternion(double* q, const char* what);
 // normalize_measurement of the SE3 pose factors: the measurement [x y z qx qy qz qw]'s quaternion.
 Status NormalizeSE3PoseMeasurement(std::vector<double>* measurement);
 
-// A unary (absolute) factor type's shape on a pose of `kind`: what the default file layout needs.
+// A factor type's shape, what the registry checks and the default file layout needs: its name,
+// tag, vertices' variable tags and measurement and error sizes; the rest is left to fill in.
+FactorType FactorShape(const char* name, const char* tag, std::vector<std::string> vertex_types,
+                       int measurement_size, int error_size);
+
+// The shape of the relative-pose factor type between two poses of `kind`, a rigid transform `Pose`
+// (SE2, SE3: pose.h) whose measurement Z is vertex 1 seen from vertex 0: relative_pose, and the
+// spanning tree's predictions X_1 = X_0 * Z and X_0 = X_1 * Z^-1.
+template <typename Pose>
+FactorType RelativePoseShape(const char* name, const char* tag, VertexKind kind) {
+  FactorType type = FactorShape(name, tag, {VertexKindTag(kind), VertexKindTag(kind)},
+                                AmbientSize(kind), TangentSize(kind));
+  type.relative_pose = true;
+  type.predict_forward = [](const Factor& factor, const double* from, double* to) {
+    (Pose::FromArray(from) * Pose::FromArray(factor.measurement.data())).ToArray(to);
+  };
+  type.predict_backward = [](const Factor& factor, const double* to, double* from) {
+    (Pose::FromArray(to) * Pose::FromArray(factor.measurement.data()).Inverse()).ToArray(from);
+  };
+  return type;
+}
+
+// The shape of a unary absolute factor type (a prior) on a pose of `kind`.
 FactorType UnaryShape(const char* name, const char* tag, VertexKind kind, int measurement_size,
                       int error_size);
 
