@@ -185,7 +185,8 @@ void BlockSparseCholesky::InvertColumn(int k) {
   const int below_rows = static_cast<int>(column.panel.rows()) - size;
   const Eigen::MatrixXd diagonal = column.panel.topRows(size);
   Eigen::MatrixXd u = column.panel.bottomRows(below_rows);
-  diagonal.triangularView<Eigen::Lower>().solveInPlace<Eigen::OnTheRight>(u);
+  // Eigen's triangular solve touches the first coefficient even of an empty right-hand side.
+  if (below_rows > 0) diagonal.triangularView<Eigen::Lower>().solveInPlace<Eigen::OnTheRight>(u);
 
   Eigen::MatrixXd z_below = Eigen::MatrixXd::Zero(below_rows, size);
   for (size_t a = 0; a < column.rows.size(); ++a) {
