@@ -85,7 +85,9 @@ void Load(const RandomSystem& system, BlockSparseCholesky* cholesky,
   for (int i = 0; i < n; ++i) {
     ASSERT_TRUE(cholesky->AddBlock(i, i, Block(system, i, i)).ok());
     for (int j : system.adjacency[i]) {
-      if (j < i) ASSERT_TRUE(cholesky->AddBlock(i, j, Block(system, i, j)).ok());
+      if (j < i) {
+        ASSERT_TRUE(cholesky->AddBlock(i, j, Block(system, i, j)).ok());
+      }
     }
   }
 }
@@ -199,7 +201,9 @@ TEST(BlockSparseCholeskyTest, RefactorizesNewValuesOnTheSameStructure) {
   for (int i = 0; i < 30; ++i) {
     ASSERT_TRUE(cholesky.AddBlock(i, i, Block(system, i, i)).ok());
     for (int j : system.adjacency[i]) {
-      if (j < i) ASSERT_TRUE(cholesky.AddBlock(j, i, Block(system, j, i)).ok());  // the transposed side
+      if (j < i) {
+        ASSERT_TRUE(cholesky.AddBlock(j, i, Block(system, j, i)).ok());  // the transposed side
+      }
     }
   }
   ExpectMatchesDense(system, &cholesky);
