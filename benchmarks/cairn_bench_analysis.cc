@@ -345,7 +345,8 @@ Status AteTable(const cairn::FactorRegistry& registry) {
               Simulated(c.world, c.poses, c.loops, seed, registry, &graph, &truth));
           CAIRN_RETURN_IF_ERROR(cairn::GroundTruthGraph(truth, &registry, &truth_graph));
           cairn::OptimizerSummary summary;
-          CAIRN_RETURN_IF_ERROR(cairn::Optimize(&graph, cairn::OptimizerOptions::FromEstimates(), &summary));
+          CAIRN_RETURN_IF_ERROR(
+              cairn::Optimize(&graph, cairn::OptimizerOptions::FromEstimates(), &summary));
           poses = static_cast<int>(truth.ids.size());
           cairn::GraphStructure s;
           CAIRN_RETURN_IF_ERROR(
@@ -473,7 +474,8 @@ Status RankTable(const cairn::FactorRegistry& registry) {
         }
       }
       cairn::OptimizerSummary summary;
-      CAIRN_RETURN_IF_ERROR(cairn::Optimize(&base, cairn::OptimizerOptions::FromEstimates(), &summary));
+      CAIRN_RETURN_IF_ERROR(
+          cairn::Optimize(&base, cairn::OptimizerOptions::FromEstimates(), &summary));
       cairn::cli::WallTimer timer;
       cairn::GraphStructure s;
       CAIRN_RETURN_IF_ERROR(

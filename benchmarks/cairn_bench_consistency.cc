@@ -100,8 +100,8 @@ cairn::Status ReportLevels(const std::string& name, const char* stage,
   for (int level = 1; level < hierarchy.num_levels(); ++level) {
     const cairn::cli::WallTimer timer;
     cairn::ConsistencyReport report;
-    CAIRN_RETURN_IF_ERROR(
-        hierarchy.ComputeConsistencyReport(level, cairn::OptimizerOptions::FromEstimates(), &report));
+    CAIRN_RETURN_IF_ERROR(hierarchy.ComputeConsistencyReport(
+        level, cairn::OptimizerOptions::FromEstimates(), &report));
     Row row;
     row.dataset = name;
     row.stage = stage;
@@ -154,7 +154,8 @@ cairn::Status RunDataset(const std::string& name, const cairn::PoseGraph& graph,
   std::printf("%s: Build %.2f s (%d rounds)\n", name.c_str(), stats.seconds, options.build_rounds);
   CAIRN_RETURN_IF_ERROR(ReportLevels(name, "build", *hierarchy, rows));
   if (!FLAGS_final_pass) return cairn::Status::Ok();
-  CAIRN_RETURN_IF_ERROR(hierarchy->OptimizeLevel0(cairn::OptimizerOptions::FromEstimates(), nullptr));
+  CAIRN_RETURN_IF_ERROR(
+      hierarchy->OptimizeLevel0(cairn::OptimizerOptions::FromEstimates(), nullptr));
   return ReportLevels(name, "final", *hierarchy, rows);
 }
 

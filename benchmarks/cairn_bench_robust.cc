@@ -88,7 +88,8 @@ cairn::Status RunDataset(const std::string& name, const std::vector<double>& fra
                          const cairn::PoseGraph& original, std::vector<Row>* rows) {
   cairn::PoseGraph reference = original;
   cairn::OptimizerSummary summary;
-  CAIRN_RETURN_IF_ERROR(cairn::Optimize(&reference, cairn::OptimizerOptions::FromEstimates(), &summary));
+  CAIRN_RETURN_IF_ERROR(
+      cairn::Optimize(&reference, cairn::OptimizerOptions::FromEstimates(), &summary));
   const double reference_chi2 = summary.final_chi2;
   const int loops = LoopClosureCount(original);
   for (const double fraction : fractions) {
@@ -104,7 +105,8 @@ cairn::Status RunDataset(const std::string& name, const std::vector<double>& fra
       kernel.width = FLAGS_width;
       cairn::PoseGraph graph = corrupted;
       CAIRN_RETURN_IF_ERROR(cairn::SetLoopClosureRobustKernels(kernel, &graph, nullptr));
-      CAIRN_RETURN_IF_ERROR(cairn::Optimize(&graph, cairn::OptimizerOptions::FromEstimates(), &summary));
+      CAIRN_RETURN_IF_ERROR(
+          cairn::Optimize(&graph, cairn::OptimizerOptions::FromEstimates(), &summary));
       Row row;
       row.dataset = name;
       row.kernel = kernel_name;

@@ -32,7 +32,8 @@ DEFINE_string(worlds, "manhattan,grid3d", "comma-separated simulated worlds (cai
 DEFINE_string(poses, "10000,100000", "comma-separated graph sizes, poses");
 DEFINE_uint32(seed, 1, "simulation seed");
 DEFINE_int32(max_iterations, 100, "solver iteration cap");
-DEFINE_string(ordering, "auto", "the sparse Cholesky's order: auto (cairn's choice) or ceres (Ceres' AMD)");
+DEFINE_string(ordering, "auto",
+              "the sparse Cholesky's order: auto (cairn's choice) or ceres (Ceres' AMD)");
 DEFINE_string(json, "", "write the rows as a JSON array to this path");
 
 namespace {
@@ -78,17 +79,21 @@ void to_json(Json& json, const Row& row) {
 }
 
 void PrintRow(const Row& row) {
-  std::printf("| %s | %d | %d | %s %.3f | %s | %d | %.3f | %.3f | %.2f | %.3f | %.6g | %.10g | %s | %.4f | %.0f |\n",
-              row.world.c_str(), row.poses, row.edges, cairn::InitialGuessName(row.summary.initial_guess.used),
-              row.summary.initial_guess.seconds, row.summary.ordering.c_str(), row.summary.iterations,
-              row.SecondsPerIteration(), row.reference.seconds,
-              row.reference.seconds > 0 ? row.SecondsPerIteration() / row.reference.seconds : 0.0,
-              row.summary.total_seconds, row.summary.initial_guess.estimates_chi2, row.summary.final_chi2,
-              row.summary.termination.c_str(), row.ate_rmse, row.peak_rss_mb);
+  std::printf(
+      "| %s | %d | %d | %s %.3f | %s | %d | %.3f | %.3f | %.2f | %.3f | %.6g | %.10g | %s | %.4f | "
+      "%.0f |\n",
+      row.world.c_str(), row.poses, row.edges,
+      cairn::InitialGuessName(row.summary.initial_guess.used), row.summary.initial_guess.seconds,
+      row.summary.ordering.c_str(), row.summary.iterations, row.SecondsPerIteration(),
+      row.reference.seconds,
+      row.reference.seconds > 0 ? row.SecondsPerIteration() / row.reference.seconds : 0.0,
+      row.summary.total_seconds, row.summary.initial_guess.estimates_chi2, row.summary.final_chi2,
+      row.summary.termination.c_str(), row.ate_rmse, row.peak_rss_mb);
   std::fflush(stdout);
 }
 
-cairn::Status RunOne(const cairn::FactorRegistry& registry, const std::string& world, int poses, Row* row) {
+cairn::Status RunOne(const cairn::FactorRegistry& registry, const std::string& world, int poses,
+                     Row* row) {
   cairn::SimulationOptions simulation;
   CAIRN_RETURN_IF_ERROR(cairn::ParseWorld(world, &simulation.world));
   simulation.pose_count = poses;
@@ -105,8 +110,8 @@ cairn::Status RunOne(const cairn::FactorRegistry& registry, const std::string& w
   CAIRN_RETURN_IF_ERROR(cairn::ParseOrdering(FLAGS_ordering, &options.ordering));
   CAIRN_RETURN_IF_ERROR(cairn::Optimize(&graph, options, &row->summary));
   CAIRN_RETURN_IF_ERROR(cairn::internal::TimeReferenceFactorization(graph, &row->reference));
-  CAIRN_RETURN_IF_ERROR(
-      cairn::internal::GraphAteRmse(graph, truth_graph, cairn::AlignmentType::kSE3, &row->ate_rmse));
+  CAIRN_RETURN_IF_ERROR(cairn::internal::GraphAteRmse(graph, truth_graph,
+                                                      cairn::AlignmentType::kSE3, &row->ate_rmse));
   row->peak_rss_mb = cairn::cli::PeakRssMegabytes();
   return cairn::Status::Ok();
 }
@@ -114,14 +119,16 @@ cairn::Status RunOne(const cairn::FactorRegistry& registry, const std::string& w
 }  // namespace
 
 int main(int argc, char** argv) {
-  cairn::cli::Start("batch solve cost against size: cairn_bench_scale [--worlds=...] [--poses=...]", &argc, &argv);
+  cairn::cli::Start("batch solve cost against size: cairn_bench_scale [--worlds=...] [--poses=...]",
+                    &argc, &argv);
   std::vector<int64_t> sizes;
   cairn::cli::ExitIfError(cairn::cli::ParseIntegerList("poses", FLAGS_poses, &sizes));
   cairn::FactorRegistry registry;
   cairn::cli::ExitIfError(cairn::RegisterBuiltinFactors(&registry));
-  cairn::cli::PrintMarkdownHeader({"world", "poses", "edges", "init s", "ordering", "iterations", "s/iteration",
-                                   "factorization s", "iteration/factorization", "total s", "file chi2",
-                                   "final chi2", "termination", "ATE m", "peak RSS MB"});
+  cairn::cli::PrintMarkdownHeader({"world", "poses", "edges", "init s", "ordering", "iterations",
+                                   "s/iteration", "factorization s", "iteration/factorization",
+                                   "total s", "file chi2", "final chi2", "termination", "ATE m",
+                                   "peak RSS MB"});
   std::vector<Row> rows;
   for (const std::string& world : cairn::cli::SplitList(FLAGS_worlds)) {
     for (int64_t poses : sizes) {

@@ -5,12 +5,12 @@
 #include <memory>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <ceres/autodiff_cost_function.h>
 #include <ceres/autodiff_manifold.h>
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
+#include <Eigen/Cholesky>
 
 namespace cairn {
 namespace internal {

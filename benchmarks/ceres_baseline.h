@@ -5,13 +5,13 @@
 #include <string>
 #include <vector>
 
+#include <ceres/cost_function.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <ceres/cost_function.h>
 
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
+#include "cairn/solvers/optimizer.h"
 
 namespace cairn {
 namespace internal {

@@ -28,13 +28,15 @@ Status HierarchyMapper::AddStep(const ReplayStep& step) {
   if (impl_->hierarchy == nullptr) {
     VertexKind kind;
     CAIRN_RETURN_IF_ERROR(PoseKindOf(step.vertex, "the hierarchy", &kind));
-    CAIRN_RETURN_IF_ERROR(PoseHierarchy::Create(impl_->options, kind, impl_->registry, &impl_->hierarchy));
+    CAIRN_RETURN_IF_ERROR(
+        PoseHierarchy::Create(impl_->options, kind, impl_->registry, &impl_->hierarchy));
   }
   std::array<double, kMaxVertexAmbientSize> guess{};
-  CAIRN_RETURN_IF_ERROR(InitialGuess(step, *impl_->registry, [this](VertexId id) { return Estimate(id); },
-                                     guess.data()));
+  CAIRN_RETURN_IF_ERROR(InitialGuess(
+      step, *impl_->registry, [this](VertexId id) { return Estimate(id); }, guess.data()));
   CAIRN_RETURN_IF_ERROR(impl_->hierarchy->AddVertex(step.vertex.id, guess.data()));
-  for (const Factor& factor : step.factors) CAIRN_RETURN_IF_ERROR(impl_->hierarchy->AddFactor(factor));
+  for (const Factor& factor : step.factors)
+    CAIRN_RETURN_IF_ERROR(impl_->hierarchy->AddFactor(factor));
   HierarchyStepStats stats;
   CAIRN_RETURN_IF_ERROR(impl_->hierarchy->Update(&stats));
   HierarchyUpdateTotals& totals = impl_->totals;

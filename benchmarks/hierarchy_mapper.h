@@ -5,11 +5,11 @@
 #include <string>
 
 #include "benchmarks/online_replay.h"
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
 #include "cairn/hierarchy/hierarchy.h"
 #include "cairn/hierarchy/hierarchy_options.h"
+#include "cairn/solvers/optimizer.h"
 
 namespace cairn {
 namespace internal {

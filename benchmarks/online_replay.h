@@ -90,7 +90,8 @@ class OnlineMapper {
 // timed with a steady clock (`times`) and, if `cpu_times` is not null, with the calling thread's
 // CPU clock (CLOCK_THREAD_CPUTIME_ID: time the machine's other jobs preempt the replay does not
 // count, so it is the steadier number on a shared machine). The mapper's AddStep computes the
-// initial guess itself (through InitialGuess and its own estimates), so that cost is part of the step.
+// initial guess itself (through InitialGuess and its own estimates), so that cost is part of the
+// step.
 Status RunReplay(const std::vector<ReplayStep>& steps, int max_steps, const std::string& label,
                  OnlineMapper* mapper, StepTimes* times, StepTimes* cpu_times = nullptr);
 

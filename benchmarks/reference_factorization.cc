@@ -3,9 +3,9 @@
 #include <chrono>
 #include <vector>
 
-#include <Eigen/SparseCore>
 #include <ceres/crs_matrix.h>
 #include <cholmod.h>
+#include <Eigen/SparseCore>
 
 #include "cairn/solvers/graph_problem.h"
 #include "cholmod_view.h"  // solvers/src
@@ -31,7 +31,8 @@ Status FreeJacobian(GraphProblem* problem, Eigen::SparseMatrix<double>* jacobian
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(crs.values.size());
   for (int r = 0; r < crs.num_rows; ++r) {
-    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) entries.emplace_back(r, crs.cols[k], crs.values[k]);
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k)
+      entries.emplace_back(r, crs.cols[k], crs.values[k]);
   }
   jacobian->resize(crs.num_rows, crs.num_cols);
   jacobian->setFromTriplets(entries.begin(), entries.end());
@@ -47,7 +48,8 @@ Status TimeReferenceFactorization(const PoseGraph& graph, ReferenceFactorization
   Eigen::SparseMatrix<double> jacobian;
   CAIRN_RETURN_IF_ERROR(FreeJacobian(&problem, &jacobian));
   // The lower triangle of J^T J, column-major with sorted rows (CHOLMOD's stype -1).
-  Eigen::SparseMatrix<double> normal = (jacobian.transpose() * jacobian).triangularView<Eigen::Lower>();
+  Eigen::SparseMatrix<double> normal =
+      (jacobian.transpose() * jacobian).triangularView<Eigen::Lower>();
   normal.makeCompressed();
 
   cholmod_common common;

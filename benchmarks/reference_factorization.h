@@ -11,10 +11,10 @@ namespace internal {
 // estimates (the problem Optimize solves: same gauge, tangent coordinates) under CHOLMOD's
 // nested dissection (NESDIS): the yardstick for a solver iteration's linear algebra.
 struct ReferenceFactorization {
-  int rows = 0;              // scalar size of J^T J
-  double seconds = 0.0;      // cholmod_factorize alone (numeric, supernodal), wall
+  int rows = 0;                  // scalar size of J^T J
+  double seconds = 0.0;          // cholmod_factorize alone (numeric, supernodal), wall
   double analyze_seconds = 0.0;  // ordering and symbolic analysis
-  double flops = 0.0;        // CHOLMOD's flop count for the factor
+  double flops = 0.0;            // CHOLMOD's flop count for the factor
   double factor_nonzeros = 0.0;
 };
 

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Core>
 #include <ceres/cost_function.h>
 #include <ceres/gradient_checker.h>
 #include <ceres/manifold.h>
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
 
 #include "cairn/core/factor_registry.h"
 #include "gtest/gtest.h"

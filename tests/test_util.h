@@ -24,9 +24,9 @@
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/pose_graph.h"
-#include "cairn/toolkit/simulation.h"
 #include "cairn/core/status.h"
 #include "cairn/factors/builtin_factors.h"
+#include "cairn/toolkit/simulation.h"
 #include "gtest/gtest.h"
 
 #ifndef CAIRN_DATA_DIR
@@ -82,14 +82,18 @@ inline SimulationOptions InWorld(World world, SimulationOptions options) {
   return options;
 }
 
-inline std::string DataPath(const std::string& file) { return std::string(CAIRN_DATA_DIR) + "/" + file; }
+inline std::string DataPath(const std::string& file) {
+  return std::string(CAIRN_DATA_DIR) + "/" + file;
+}
 
 #ifndef CAIRN_TEST_GRAPHS_DIR
 #define CAIRN_TEST_GRAPHS_DIR "tests/graphs"
 #endif
 
 // A small graph committed in tests/graphs/ (landmarks_se2.g2o, landmarks_se3.g2o).
-inline std::string TestGraphPath(const std::string& file) { return std::string(CAIRN_TEST_GRAPHS_DIR) + "/" + file; }
+inline std::string TestGraphPath(const std::string& file) {
+  return std::string(CAIRN_TEST_GRAPHS_DIR) + "/" + file;
+}
 
 // The graph Simulate makes from `options` over the built-in factors, its truth into `truth` if
 // not null; a failure fails the test.
@@ -103,15 +107,15 @@ inline PoseGraph Simulated(const SimulationOptions& options, SimulatedGraph* tru
 // Reads the public dataset `file` (in CAIRN_DATA_DIR) into `graph` (a PoseGraph*, format from
 // the extension): skips the calling test when the file is not there, fails it when it does not
 // read.
-#define CAIRN_READ_DATASET_OR_SKIP(file, graph)                                                 \
-  do {                                                                                           \
-    const std::string cairn_dataset_path = ::cairn::testing::DataPath(file);                    \
-    const ::cairn::Status cairn_dataset_read = ::cairn::ReadGraph(                              \
+#define CAIRN_READ_DATASET_OR_SKIP(file, graph)                                                   \
+  do {                                                                                            \
+    const std::string cairn_dataset_path = ::cairn::testing::DataPath(file);                      \
+    const ::cairn::Status cairn_dataset_read = ::cairn::ReadGraph(                                \
         cairn_dataset_path, ::cairn::GraphFormat::kAuto, ::cairn::ReadOptions(), graph, nullptr); \
-    if (cairn_dataset_read.code() == ::cairn::Status::Code::kNotFound) {                        \
-      GTEST_SKIP() << cairn_dataset_path << " not found";                                       \
-    }                                                                                            \
-    ASSERT_TRUE(cairn_dataset_read.ok()) << cairn_dataset_read.ToString();                      \
+    if (cairn_dataset_read.code() == ::cairn::Status::Code::kNotFound) {                          \
+      GTEST_SKIP() << cairn_dataset_path << " not found";                                         \
+    }                                                                                             \
+    ASSERT_TRUE(cairn_dataset_read.ok()) << cairn_dataset_read.ToString();                        \
   } while (false)
 
 // Expects a library name parser (ParseGraphFormat, ParseAlignmentType, ...) to read each name
@@ -214,7 +218,8 @@ inline Eigen::Matrix<double, 6, 1> G2oErrorSE3(const double* a, const double* b,
 
 // EDGE_SE2_XY: e = Xa^-1 p - z (the point in the pose's frame).
 inline Eigen::Vector2d G2oErrorSE2XY(const double* pose, const double* point, const double* z) {
-  return Isometry2(pose).inverse() * Eigen::Vector2d(point[0], point[1]) - Eigen::Vector2d(z[0], z[1]);
+  return Isometry2(pose).inverse() * Eigen::Vector2d(point[0], point[1]) -
+         Eigen::Vector2d(z[0], z[1]);
 }
 
 // EDGE_SE3_TRACKXYZ with the identity offset: e = Xa^-1 p - z.

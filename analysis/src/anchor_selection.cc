@@ -87,8 +87,8 @@ Status BuildPart(const GraphStructure& s, LaplacianPart which, double weight, Pa
 }
 
 // d log det(L + a sum_S e e^T) by factorizing.
-Status PartObjective(const ReducedLaplacian& laplacian, double weight, int dim, const std::vector<int>& anchors,
-                     double* value) {
+Status PartObjective(const ReducedLaplacian& laplacian, double weight, int dim,
+                     const std::vector<int>& anchors, double* value) {
   Eigen::SparseMatrix<double> m = laplacian.matrix;
   for (int v : anchors) {
     const int row = laplacian.row_of[v];
@@ -108,14 +108,15 @@ std::vector<int> Candidates(const GraphStructure& s) {
   return out;
 }
 
-Status CheckRequest(const GraphStructure& s, const AnchorOptions& options, std::vector<int>* candidates) {
+Status CheckRequest(const GraphStructure& s, const AnchorOptions& options,
+                    std::vector<int>* candidates) {
   CAIRN_RETURN_IF_ERROR(options.Validate());
   CAIRN_RETURN_IF_ERROR(ValidateGraphStructure(s));
   *candidates = Candidates(s);
   if (options.count > static_cast<int>(candidates->size())) {
-    return Status::InvalidArgument("cannot choose " + std::to_string(options.count) + " anchors: the graph has " +
-                                   std::to_string(s.vertex_count()) + " vertices, " +
-                                   std::to_string(candidates->size()) +
+    return Status::InvalidArgument("cannot choose " + std::to_string(options.count) +
+                                   " anchors: the graph has " + std::to_string(s.vertex_count()) +
+                                   " vertices, " + std::to_string(candidates->size()) +
                                    " of them can be anchored (FIX'd and gauge vertices cannot)");
   }
   return Status::Ok();
@@ -132,22 +133,26 @@ struct Objective {
   }
   Status Value(const std::vector<int>& anchors, double* value) {
     double t = 0.0, r = 0.0;
-    CAIRN_RETURN_IF_ERROR(PartObjective(translation, options.translation_weight, s.translation_dim, anchors, &t));
-    CAIRN_RETURN_IF_ERROR(PartObjective(rotation, options.rotation_weight, s.rotation_dim, anchors, &r));
+    CAIRN_RETURN_IF_ERROR(
+        PartObjective(translation, options.translation_weight, s.translation_dim, anchors, &t));
+    CAIRN_RETURN_IF_ERROR(
+        PartObjective(rotation, options.rotation_weight, s.rotation_dim, anchors, &r));
     factorizations += 2;
     *value = t + r;
     return Status::Ok();
   }
 };
 
-Status LazyGreedy(const GraphStructure& s, const AnchorOptions& options, const std::vector<int>& candidates,
-                  std::chrono::steady_clock::time_point start, AnchorSelection* out) {
+Status LazyGreedy(const GraphStructure& s, const AnchorOptions& options,
+                  const std::vector<int>& candidates, std::chrono::steady_clock::time_point start,
+                  AnchorSelection* out) {
   Part parts[2];
-  CAIRN_RETURN_IF_ERROR(BuildPart(s, LaplacianPart::kTranslation, options.translation_weight, &parts[0]));
+  CAIRN_RETURN_IF_ERROR(
+      BuildPart(s, LaplacianPart::kTranslation, options.translation_weight, &parts[0]));
   CAIRN_RETURN_IF_ERROR(BuildPart(s, LaplacianPart::kRotation, options.rotation_weight, &parts[1]));
   out->factorizations = 2;
-  out->initial_objective =
-      parts[0].dim * parts[0].cholesky.LogDeterminant() + parts[1].dim * parts[1].cholesky.LogDeterminant();
+  out->initial_objective = parts[0].dim * parts[0].cholesky.LogDeterminant() +
+                           parts[1].dim * parts[1].cholesky.LogDeterminant();
   // Max-heap of (stale gain, candidate, round it was computed in).
   struct Entry {
     double gain;
@@ -196,7 +201,8 @@ Status LazyGreedy(const GraphStructure& s, const AnchorOptions& options, const s
   return Status::Ok();
 }
 
-Status GreedyRefactorize(const GraphStructure& s, const AnchorOptions& options, const std::vector<int>& candidates,
+Status GreedyRefactorize(const GraphStructure& s, const AnchorOptions& options,
+                         const std::vector<int>& candidates,
                          std::chrono::steady_clock::time_point start, AnchorSelection* out) {
   Objective objective{s, options, {}, {}, 0};
   CAIRN_RETURN_IF_ERROR(objective.Init());
@@ -227,14 +233,15 @@ Status GreedyRefactorize(const GraphStructure& s, const AnchorOptions& options, 
   return Status::Ok();
 }
 
-Status Exhaustive(const GraphStructure& s, const AnchorOptions& options, const std::vector<int>& candidates,
-                  AnchorSelection* out) {
+Status Exhaustive(const GraphStructure& s, const AnchorOptions& options,
+                  const std::vector<int>& candidates, AnchorSelection* out) {
   const int n = static_cast<int>(candidates.size());
   const int k = options.count;
   double subsets = 1.0;
   for (int i = 0; i < k; ++i) subsets = subsets * (n - i) / (i + 1);
   if (subsets > 2e5) {
-    return Status::InvalidArgument("exhaustive anchor search over C(" + std::to_string(n) + ", " + std::to_string(k) +
+    return Status::InvalidArgument("exhaustive anchor search over C(" + std::to_string(n) + ", " +
+                                   std::to_string(k) +
                                    ") = " + std::to_string(static_cast<long long>(subsets)) +
                                    " subsets is too large (at most 200000)");
   }
@@ -270,9 +277,10 @@ Status Exhaustive(const GraphStructure& s, const AnchorOptions& options, const s
 
 Status AnchorOptions::Validate() const {
   if (!(max_seconds >= 0.0)) return Status::InvalidArgument("max_seconds must be >= 0");
-  if (count < 1) return Status::InvalidArgument("anchor count must be >= 1, got " + std::to_string(count));
-  if (!(std::isfinite(translation_weight) && translation_weight > 0.0 && std::isfinite(rotation_weight) &&
-        rotation_weight > 0.0)) {
+  if (count < 1)
+    return Status::InvalidArgument("anchor count must be >= 1, got " + std::to_string(count));
+  if (!(std::isfinite(translation_weight) && translation_weight > 0.0 &&
+        std::isfinite(rotation_weight) && rotation_weight > 0.0)) {
     return Status::InvalidArgument("anchor weights must be finite and positive");
   }
   return Status::Ok();
@@ -280,49 +288,59 @@ Status AnchorOptions::Validate() const {
 
 const char* AnchorMethodName(AnchorMethod method) {
   switch (method) {
-    case AnchorMethod::kLazyGreedy: return "lazy_greedy";
-    case AnchorMethod::kGreedyRefactorize: return "greedy_refactorize";
-    case AnchorMethod::kExhaustive: return "exhaustive";
+    case AnchorMethod::kLazyGreedy:
+      return "lazy_greedy";
+    case AnchorMethod::kGreedyRefactorize:
+      return "greedy_refactorize";
+    case AnchorMethod::kExhaustive:
+      return "exhaustive";
   }
   return "unknown";
 }
 
-Status SelectAnchors(const GraphStructure& structure, const AnchorOptions& options, AnchorMethod method,
-                     AnchorSelection* selection) {
+Status SelectAnchors(const GraphStructure& structure, const AnchorOptions& options,
+                     AnchorMethod method, AnchorSelection* selection) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<int> candidates;
   CAIRN_RETURN_IF_ERROR(CheckRequest(structure, options, &candidates));
   AnchorSelection out;
   switch (method) {
-    case AnchorMethod::kLazyGreedy: CAIRN_RETURN_IF_ERROR(LazyGreedy(structure, options, candidates, start, &out)); break;
+    case AnchorMethod::kLazyGreedy:
+      CAIRN_RETURN_IF_ERROR(LazyGreedy(structure, options, candidates, start, &out));
+      break;
     case AnchorMethod::kGreedyRefactorize:
       CAIRN_RETURN_IF_ERROR(GreedyRefactorize(structure, options, candidates, start, &out));
       break;
-    case AnchorMethod::kExhaustive: CAIRN_RETURN_IF_ERROR(Exhaustive(structure, options, candidates, &out)); break;
+    case AnchorMethod::kExhaustive:
+      CAIRN_RETURN_IF_ERROR(Exhaustive(structure, options, candidates, &out));
+      break;
   }
   out.seconds = Seconds(start);
   *selection = std::move(out);
   return Status::Ok();
 }
 
-Status AnchorObjective(const GraphStructure& structure, const AnchorOptions& options, const std::vector<int>& anchors,
-                       double* objective) {
+Status AnchorObjective(const GraphStructure& structure, const AnchorOptions& options,
+                       const std::vector<int>& anchors, double* objective) {
   CAIRN_RETURN_IF_ERROR(ValidateGraphStructure(structure));
   CAIRN_RETURN_IF_ERROR(options.Validate());
   for (int v : anchors) {
-    if (v < 0 || v >= structure.vertex_count()) return Status::InvalidArgument("anchor index out of range");
+    if (v < 0 || v >= structure.vertex_count())
+      return Status::InvalidArgument("anchor index out of range");
   }
   Objective value{structure, options, {}, {}, 0};
   CAIRN_RETURN_IF_ERROR(value.Init());
   return value.Value(anchors, objective);
 }
 
-Status MakeAnchorPrior(const PoseGraph& graph, VertexId id, AnchorPriorKind kind, const double* measurement,
-                       double translation_weight, double rotation_weight, Factor* factor) {
+Status MakeAnchorPrior(const PoseGraph& graph, VertexId id, AnchorPriorKind kind,
+                       const double* measurement, double translation_weight, double rotation_weight,
+                       Factor* factor) {
   const Vertex* vertex = graph.FindVertex(id);
-  if (vertex == nullptr) return Status::NotFound("anchor vertex " + std::to_string(id) + " is not in the graph");
-  if (!(std::isfinite(translation_weight) && translation_weight > 0.0 && std::isfinite(rotation_weight) &&
-        rotation_weight > 0.0)) {
+  if (vertex == nullptr)
+    return Status::NotFound("anchor vertex " + std::to_string(id) + " is not in the graph");
+  if (!(std::isfinite(translation_weight) && translation_weight > 0.0 &&
+        std::isfinite(rotation_weight) && rotation_weight > 0.0)) {
     return Status::InvalidArgument("anchor prior weights must be finite and positive");
   }
   VertexKind vertex_kind;

@@ -38,7 +38,6 @@ double BlockEigenvalue(const Eigen::MatrixXd& block, bool smallest) {
   return smallest ? solver.eigenvalues()(0) : solver.eigenvalues()(block.rows() - 1);
 }
 
-
 // A factor the graph-structure model takes: a relative pose, a pose prior or a position prior.
 struct ModelledFactor {
   const Factor* factor;
@@ -54,13 +53,16 @@ Status ClassifyFactors(const PoseGraph& graph, GraphStructure* out,
   for (const Factor& factor : graph.factors()) {
     const FactorType* type = graph.registry().Find(factor.tag);
     VertexKind kind = VertexKind::kSE2;
-    (void)PoseKindOfTag(type->vertex_types[0], &kind);  // every vertex is a pose (BuildGraphStructure checks)
+    (void)PoseKindOfTag(type->vertex_types[0],
+                        &kind);  // every vertex is a pose (BuildGraphStructure checks)
     const int tangent = TangentSize(kind);
-    const bool relative = factor.vertices.size() == 2 && type->vertex_types[1] == type->vertex_types[0] &&
+    const bool relative = factor.vertices.size() == 2 &&
+                          type->vertex_types[1] == type->vertex_types[0] &&
                           type->error_size == tangent && !type->is_absolute;
-    const bool pose_prior = factor.vertices.size() == 1 && type->is_absolute && !type->position_only &&
-                            type->error_size == tangent;
-    const bool position_prior = factor.vertices.size() == 1 && type->is_absolute && type->position_only &&
+    const bool pose_prior = factor.vertices.size() == 1 && type->is_absolute &&
+                            !type->position_only && type->error_size == tangent;
+    const bool position_prior = factor.vertices.size() == 1 && type->is_absolute &&
+                                type->position_only &&
                                 type->error_size == (kind == VertexKind::kSE2 ? 2 : 3);
     if (!relative && !pose_prior && !position_prior) {
       ++out->ignored_factors;
@@ -70,7 +72,8 @@ Status ClassifyFactors(const PoseGraph& graph, GraphStructure* out,
       out->kind = kind;
       kind_set = true;
     } else if (kind != out->kind) {
-      return Status::InvalidArgument("graph-structure analysis needs one vertex kind; found both SE2 and SE3");
+      return Status::InvalidArgument(
+          "graph-structure analysis needs one vertex kind; found both SE2 and SE3");
     }
     modelled->push_back({&factor, !relative, position_prior});
   }
@@ -114,10 +117,18 @@ Status AddWeights(const PoseGraph& graph, const std::vector<ModelledFactor>& mod
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(info, Eigen::EigenvaluesOnly);
       const Eigen::VectorXd& ev = solver.eigenvalues();
       switch (rule) {
-        case WeightRule::kGeometricMean: w = std::exp(ev.array().log().mean()); break;
-        case WeightRule::kTraceMean: w = ev.mean(); break;
-        case WeightRule::kLowerBound: w = ev(0); break;
-        case WeightRule::kUpperBound: w = ev(ev.size() - 1); break;
+        case WeightRule::kGeometricMean:
+          w = std::exp(ev.array().log().mean());
+          break;
+        case WeightRule::kTraceMean:
+          w = ev.mean();
+          break;
+        case WeightRule::kLowerBound:
+          w = ev(0);
+          break;
+        case WeightRule::kUpperBound:
+          w = ev(ev.size() - 1);
+          break;
       }
       const int v = analysis_index[graph.VertexIndex(f.vertices[0])];
       out->ground_translation[v] += w;
@@ -151,7 +162,8 @@ Status RemoveGauge(const PoseGraph& graph, bool any_full_prior,
   const int n = out->vertex_count();
   GaugeInput input;
   for (int i = 0; i < n; ++i) {
-    input.nodes.push_back({out->ids[i], graph.FindVertex(out->ids[i])->fixed, out->kind == VertexKind::kSE2 ? 2 : 3});
+    input.nodes.push_back(
+        {out->ids[i], graph.FindVertex(out->ids[i])->fixed, out->kind == VertexKind::kSE2 ? 2 : 3});
     if (position_prior_on[i]) input.absolutes.push_back({i, true});
   }
   if (any_full_prior) input.absolutes.push_back({0, false});
@@ -164,7 +176,8 @@ Status RemoveGauge(const PoseGraph& graph, bool any_full_prior,
     return Status::FailedPrecondition(
         "the rotation Laplacian has no reference: position priors on " +
         std::to_string(component.position_prior_vertices) +
-        " vertices fix the rotations only through the translation coupling, which the graph-structure model "
+        " vertices fix the rotations only through the translation coupling, which the "
+        "graph-structure model "
         "leaves out; add a pose prior or FIX a vertex to analyze this graph");
   }
   for (int i = 0; i < n; ++i) {
@@ -178,10 +191,14 @@ Status RemoveGauge(const PoseGraph& graph, bool any_full_prior,
 
 const char* WeightRuleName(WeightRule rule) {
   switch (rule) {
-    case WeightRule::kGeometricMean: return "geometric_mean";
-    case WeightRule::kTraceMean: return "trace_mean";
-    case WeightRule::kLowerBound: return "lower_bound";
-    case WeightRule::kUpperBound: return "upper_bound";
+    case WeightRule::kGeometricMean:
+      return "geometric_mean";
+    case WeightRule::kTraceMean:
+      return "trace_mean";
+    case WeightRule::kLowerBound:
+      return "lower_bound";
+    case WeightRule::kUpperBound:
+      return "upper_bound";
   }
   return "unknown";
 }
@@ -191,8 +208,8 @@ Status IsotropicWeights(const Eigen::MatrixXd& information, int translation_dim,
   const int n = static_cast<int>(information.rows());
   if (translation_dim < 1 || translation_dim >= n) {
     return Status::InvalidArgument("information of size " + std::to_string(n) +
-                                   " has no rotation block after " + std::to_string(translation_dim) +
-                                   " translation rows");
+                                   " has no rotation block after " +
+                                   std::to_string(translation_dim) + " translation rows");
   }
   CAIRN_RETURN_IF_ERROR(ValidateInformation(information, n));
   const int r = n - translation_dim;
@@ -201,9 +218,11 @@ Status IsotropicWeights(const Eigen::MatrixXd& information, int translation_dim,
   switch (rule) {
     case WeightRule::kGeometricMean:
       // exp(mean log eigenvalue), computed from the LLT's diagonal to stay finite.
-      *translation_weight = std::exp(2.0 * t_block.llt().matrixL().toDenseMatrix().diagonal().array().log().sum() /
-                                     translation_dim);
-      *rotation_weight = std::exp(2.0 * r_block.llt().matrixL().toDenseMatrix().diagonal().array().log().sum() / r);
+      *translation_weight =
+          std::exp(2.0 * t_block.llt().matrixL().toDenseMatrix().diagonal().array().log().sum() /
+                   translation_dim);
+      *rotation_weight = std::exp(
+          2.0 * r_block.llt().matrixL().toDenseMatrix().diagonal().array().log().sum() / r);
       break;
     case WeightRule::kTraceMean:
       *translation_weight = t_block.trace() / translation_dim;
@@ -224,9 +243,10 @@ Status IsotropicWeights(const Eigen::MatrixXd& information, int translation_dim,
       break;
     }
   }
-  if (!(std::isfinite(*translation_weight) && *translation_weight > 0.0 && std::isfinite(*rotation_weight) &&
-        *rotation_weight > 0.0)) {
-    return Status::InvalidArgument("information matrix gives a non-positive or non-finite isotropic weight");
+  if (!(std::isfinite(*translation_weight) && *translation_weight > 0.0 &&
+        std::isfinite(*rotation_weight) && *rotation_weight > 0.0)) {
+    return Status::InvalidArgument(
+        "information matrix gives a non-positive or non-finite isotropic weight");
   }
   return Status::Ok();
 }
@@ -252,13 +272,15 @@ Status BuildGraphStructure(const PoseGraph& graph, WeightRule rule, GraphStructu
   std::vector<bool> position_prior_on(n, false);
   CAIRN_RETURN_IF_ERROR(
       AddWeights(graph, modelled, rule, analysis_index, &out, &any_full_prior, &position_prior_on));
-  if (out.edges.empty()) return Status::InvalidArgument("graph has no relative-pose factor to analyze");
+  if (out.edges.empty())
+    return Status::InvalidArgument("graph has no relative-pose factor to analyze");
   std::vector<int> root;
   const int components = CountComponents(n, out.edges, &root);
   if (components != 1) {
-    return Status::FailedPrecondition("graph is disconnected: " + std::to_string(components) +
-                                      " components through its relative-pose factors (the tree-connectivity "
-                                      "of a disconnected graph is -infinity; analyze each component)");
+    return Status::FailedPrecondition(
+        "graph is disconnected: " + std::to_string(components) +
+        " components through its relative-pose factors (the tree-connectivity "
+        "of a disconnected graph is -infinity; analyze each component)");
   }
   CAIRN_RETURN_IF_ERROR(RemoveGauge(graph, any_full_prior, position_prior_on, &out));
   CAIRN_RETURN_IF_ERROR(ValidateGraphStructure(out));
@@ -269,13 +291,17 @@ Status BuildGraphStructure(const PoseGraph& graph, WeightRule rule, GraphStructu
 Status ValidateGraphStructure(const GraphStructure& s) {
   const int n = s.vertex_count();
   if (n < 1) return Status::InvalidArgument("graph structure has no vertices");
-  if (!((s.translation_dim == 2 && s.rotation_dim == 1) || (s.translation_dim == 3 && s.rotation_dim == 3))) {
+  if (!((s.translation_dim == 2 && s.rotation_dim == 1) ||
+        (s.translation_dim == 3 && s.rotation_dim == 3))) {
     return Status::InvalidArgument("graph structure dimensions must be (2, 1) or (3, 3)");
   }
-  if (s.positions.size() != static_cast<size_t>(n) || s.ground_translation.size() != static_cast<size_t>(n) ||
-      s.ground_rotation.size() != static_cast<size_t>(n) || s.translation_removed.size() != static_cast<size_t>(n) ||
+  if (s.positions.size() != static_cast<size_t>(n) ||
+      s.ground_translation.size() != static_cast<size_t>(n) ||
+      s.ground_rotation.size() != static_cast<size_t>(n) ||
+      s.translation_removed.size() != static_cast<size_t>(n) ||
       s.rotation_removed.size() != static_cast<size_t>(n)) {
-    return Status::InvalidArgument("graph structure: per-vertex vectors must have one entry per vertex");
+    return Status::InvalidArgument(
+        "graph structure: per-vertex vectors must have one entry per vertex");
   }
   for (size_t k = 0; k < s.edges.size(); ++k) {
     const WeightedEdge& e = s.edges[k];
@@ -284,15 +310,18 @@ Status ValidateGraphStructure(const GraphStructure& s) {
       return Status::InvalidArgument(where + "vertex index out of range");
     }
     if (e.from == e.to) return Status::InvalidArgument(where + "self-loop");
-    if (!(std::isfinite(e.translation) && e.translation > 0.0 && std::isfinite(e.rotation) && e.rotation > 0.0)) {
+    if (!(std::isfinite(e.translation) && e.translation > 0.0 && std::isfinite(e.rotation) &&
+          e.rotation > 0.0)) {
       return Status::InvalidArgument(where + "weights must be finite and positive (translation " +
-                                     std::to_string(e.translation) + ", rotation " + std::to_string(e.rotation) + ")");
+                                     std::to_string(e.translation) + ", rotation " +
+                                     std::to_string(e.rotation) + ")");
     }
   }
   for (int i = 0; i < n; ++i) {
     if (!(std::isfinite(s.ground_translation[i]) && s.ground_translation[i] >= 0.0 &&
           std::isfinite(s.ground_rotation[i]) && s.ground_rotation[i] >= 0.0)) {
-      return Status::InvalidArgument("vertex " + std::to_string(i) + ": ground weights must be finite and >= 0");
+      return Status::InvalidArgument("vertex " + std::to_string(i) +
+                                     ": ground weights must be finite and >= 0");
     }
     if (!std::isfinite(s.positions[i].squaredNorm())) {
       return Status::InvalidArgument("vertex " + std::to_string(i) + ": position is not finite");
@@ -301,8 +330,9 @@ Status ValidateGraphStructure(const GraphStructure& s) {
   std::vector<int> root;
   const int components = CountComponents(n, s.edges, &root);
   if (components != 1) {
-    return Status::FailedPrecondition("graph is disconnected: " + std::to_string(components) +
-                                      " components (the tree-connectivity of a disconnected graph is -infinity)");
+    return Status::FailedPrecondition(
+        "graph is disconnected: " + std::to_string(components) +
+        " components (the tree-connectivity of a disconnected graph is -infinity)");
   }
   bool translation_grounded = false, rotation_grounded = false;
   for (int i = 0; i < n; ++i) {

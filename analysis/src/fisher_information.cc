@@ -5,10 +5,10 @@
 #include <ceres/crs_matrix.h>
 #include <ceres/problem.h>
 
-#include "cairn/solvers/optimizer.h"
 #include "cairn/analysis/tree_connectivity.h"
 #include "cairn/analysis/weighted_laplacian.h"
 #include "cairn/solvers/graph_problem.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/solvers/sparse_cholesky.h"
 
 namespace cairn {
@@ -23,7 +23,8 @@ Status CoupledRotationLogDet(const GraphStructure& s, double* log_det) {
   std::vector<Eigen::Triplet<double>> triplets;
   for (int k = 0; k < rotation.matrix.outerSize(); ++k) {
     for (Eigen::SparseMatrix<double>::InnerIterator it(rotation.matrix, k); it; ++it) {
-      for (int a = 0; a < d; ++a) triplets.emplace_back(d * it.row() + a, d * it.col() + a, it.value());
+      for (int a = 0; a < d; ++a)
+        triplets.emplace_back(d * it.row() + a, d * it.col() + a, it.value());
     }
   }
   for (const WeightedEdge& e : s.edges) {
@@ -34,7 +35,8 @@ Status CoupledRotationLogDet(const GraphStructure& s, double* log_det) {
       triplets.emplace_back(row, row, e.translation * delta.head<2>().squaredNorm());
     } else {
       const Eigen::Matrix3d block =
-          4.0 * e.translation * (delta.squaredNorm() * Eigen::Matrix3d::Identity() - delta * delta.transpose());
+          4.0 * e.translation *
+          (delta.squaredNorm() * Eigen::Matrix3d::Identity() - delta * delta.transpose());
       for (int a = 0; a < 3; ++a) {
         for (int b = 0; b < 3; ++b) triplets.emplace_back(3 * row + a, 3 * row + b, block(a, b));
       }
@@ -96,7 +98,8 @@ Status ComputeExactFisherLogDeterminant(const PoseGraph& graph, double* log_det,
   for (double* block : blocks) {
     if (!p->IsParameterBlockConstant(block)) options.parameter_blocks.push_back(block);
   }
-  if (options.parameter_blocks.empty()) return Status::FailedPrecondition("every vertex is held constant");
+  if (options.parameter_blocks.empty())
+    return Status::FailedPrecondition("every vertex is held constant");
   options.apply_loss_function = false;
   options.num_threads = 1;
   ceres::CRSMatrix jacobian;
@@ -117,8 +120,10 @@ Status ComputeExactFisherLogDeterminant(const PoseGraph& graph, double* log_det,
   const Eigen::SparseMatrix<double> fim = (jt * j).pruned();
   Status status = SparseLogDeterminant(fim, log_det);
   if (!status.ok()) {
-    return Status::FailedPrecondition("the FIM J^T J at the current estimate is singular (unobservable "
-                                      "directions): " + status.message());
+    return Status::FailedPrecondition(
+        "the FIM J^T J at the current estimate is singular (unobservable "
+        "directions): " +
+        status.message());
   }
   if (dimension != nullptr) *dimension = static_cast<int>(fim.rows());
   return Status::Ok();

@@ -6,10 +6,10 @@
 
 #include <Eigen/Cholesky>
 
+#include "cairn/analysis/weighted_laplacian.h"
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/information.h"
 #include "cairn/core/text_fields.h"
-#include "cairn/analysis/weighted_laplacian.h"
 #include "cairn/solvers/sparse_cholesky.h"
 
 namespace cairn {
@@ -18,7 +18,8 @@ namespace {
 // The factor shape the analysis models as an edge (BuildGraphStructure's "relative").
 bool IsRelativePoseType(const FactorType& type) {
   VertexKind kind;
-  return !type.is_absolute && type.vertex_types.size() == 2 && type.vertex_types[0] == type.vertex_types[1] &&
+  return !type.is_absolute && type.vertex_types.size() == 2 &&
+         type.vertex_types[0] == type.vertex_types[1] &&
          PoseKindOfTag(type.vertex_types[0], &kind) && type.error_size == TangentSize(kind);
 }
 
@@ -45,15 +46,19 @@ Status InformationGainEvaluator::Init(const GraphStructure& base) {
   return Status::Ok();
 }
 
-Status InformationGainEvaluator::Evaluate(const std::vector<WeightedEdge>& edges, InformationGain* gain) const {
-  if (impl_->base == nullptr) return Status::FailedPrecondition("InformationGainEvaluator::Init was not called");
+Status InformationGainEvaluator::Evaluate(const std::vector<WeightedEdge>& edges,
+                                          InformationGain* gain) const {
+  if (impl_->base == nullptr)
+    return Status::FailedPrecondition("InformationGainEvaluator::Init was not called");
   const GraphStructure& s = *impl_->base;
   const int n = s.vertex_count();
   for (const WeightedEdge& e : edges) {
     if (e.from < 0 || e.from >= n || e.to < 0 || e.to >= n || e.from == e.to) {
-      return Status::InvalidArgument("candidate edge has a vertex index out of range or is a self-loop");
+      return Status::InvalidArgument(
+          "candidate edge has a vertex index out of range or is a self-loop");
     }
-    if (!(std::isfinite(e.translation) && e.translation > 0.0 && std::isfinite(e.rotation) && e.rotation > 0.0)) {
+    if (!(std::isfinite(e.translation) && e.translation > 0.0 && std::isfinite(e.rotation) &&
+          e.rotation > 0.0)) {
       return Status::InvalidArgument("candidate edge weights must be finite and positive");
     }
   }
@@ -99,7 +104,8 @@ Status InformationGainEvaluator::Evaluate(const std::vector<WeightedEdge>& edges
     }
     if (m > 0) {
       Eigen::LLT<Eigen::MatrixXd> llt(g);
-      if (llt.info() != Eigen::Success) return Status::Internal("I + Z^T Z is not positive definite");
+      if (llt.info() != Eigen::Success)
+        return Status::Internal("I + Z^T Z is not positive definite");
       tau[p] = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
     }
   }
@@ -116,14 +122,15 @@ Status InformationGainEvaluator::Evaluate(const std::vector<WeightedEdge>& edges
   return Status::Ok();
 }
 
-Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure, const CandidateSet& set,
-                      WeightRule rule, std::vector<WeightedEdge>* edges) {
+Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure,
+                      const CandidateSet& set, WeightRule rule, std::vector<WeightedEdge>* edges) {
   edges->clear();
   for (const Factor& f : set.factors) {
     const FactorType* type = graph.registry().Find(f.tag);
     const std::string where = set.name + ": " + f.tag + ": ";
     if (type == nullptr) return Status::InvalidArgument(where + "unknown tag");
-    if (f.vertices.size() != 2 || !IsRelativePoseType(*type) || type->vertex_types[0] != VertexKindTag(structure.kind)) {
+    if (f.vertices.size() != 2 || !IsRelativePoseType(*type) ||
+        type->vertex_types[0] != VertexKindTag(structure.kind)) {
       return Status::InvalidArgument(where + "not a relative-pose factor between " +
                                      VertexKindName(structure.kind) + " vertices");
     }
@@ -131,19 +138,21 @@ Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure, c
     e.from = structure.IndexOf(f.vertices[0]);
     e.to = structure.IndexOf(f.vertices[1]);
     if (e.from < 0 || e.to < 0) {
-      return Status::NotFound(where + "vertex " + std::to_string(e.from < 0 ? f.vertices[0] : f.vertices[1]) +
+      return Status::NotFound(where + "vertex " +
+                              std::to_string(e.from < 0 ? f.vertices[0] : f.vertices[1]) +
                               " is not in the analyzed graph");
     }
     if (e.from == e.to) return Status::InvalidArgument(where + "self-loop");
-    Status status = IsotropicWeights(f.information, structure.translation_dim, rule, &e.translation, &e.rotation);
+    Status status = IsotropicWeights(f.information, structure.translation_dim, rule, &e.translation,
+                                     &e.rotation);
     if (!status.ok()) return status.WithPrefix(where.substr(0, where.size() - 2));
     edges->push_back(e);
   }
   return Status::Ok();
 }
 
-Status RankCandidateSets(const PoseGraph& graph, const std::vector<CandidateSet>& sets, WeightRule rule,
-                         std::vector<InformationGain>* ranked) {
+Status RankCandidateSets(const PoseGraph& graph, const std::vector<CandidateSet>& sets,
+                         WeightRule rule, std::vector<InformationGain>* ranked) {
   GraphStructure structure;
   CAIRN_RETURN_IF_ERROR(BuildGraphStructure(graph, rule, &structure));
   InformationGainEvaluator evaluator;
@@ -164,8 +173,8 @@ Status RankCandidateSets(const PoseGraph& graph, const std::vector<CandidateSet>
   return Status::Ok();
 }
 
-Status ReadCandidateSetsFromStream(std::istream& in, const std::string& name, const PoseGraph& graph,
-                                   std::vector<CandidateSet>* sets) {
+Status ReadCandidateSetsFromStream(std::istream& in, const std::string& name,
+                                   const PoseGraph& graph, std::vector<CandidateSet>* sets) {
   std::vector<CandidateSet> out;
   bool in_named_set = false;
   std::string line;
@@ -189,9 +198,11 @@ Status ReadCandidateSetsFromStream(std::istream& in, const std::string& name, co
     Factor factor;
     factor.tag = tag;
     Status status = ParseFactorLine(*type, {fields.begin() + 1, fields.end()}, &factor);
-    if (status.ok() && factor.vertices.size() != 2) status = Status::InvalidArgument("not a binary factor");
+    if (status.ok() && factor.vertices.size() != 2)
+      status = Status::InvalidArgument("not a binary factor");
     if (status.ok() && !IsRelativePoseType(*type)) {
-      status = Status::InvalidArgument("not a relative-pose factor (two vertices of one kind, error of its tangent size)");
+      status = Status::InvalidArgument(
+          "not a relative-pose factor (two vertices of one kind, error of its tangent size)");
     }
     if (!status.ok()) return status.WithPrefix(where + ": " + tag);
     // The graph's own validation (vertices, kinds, sizes, information), as for any factor.
@@ -203,13 +214,15 @@ Status ReadCandidateSetsFromStream(std::istream& in, const std::string& name, co
   }
   if (out.empty()) return Status::InvalidArgument(name + ": no candidate edges");
   for (const CandidateSet& set : out) {
-    if (set.factors.empty()) return Status::InvalidArgument(name + ": candidate set '" + set.name + "' has no edges");
+    if (set.factors.empty())
+      return Status::InvalidArgument(name + ": candidate set '" + set.name + "' has no edges");
   }
   *sets = std::move(out);
   return Status::Ok();
 }
 
-Status ReadCandidateSets(const std::string& path, const PoseGraph& graph, std::vector<CandidateSet>* sets) {
+Status ReadCandidateSets(const std::string& path, const PoseGraph& graph,
+                         std::vector<CandidateSet>* sets) {
   std::ifstream in(path);
   if (!in) return Status::IoError(path + ": cannot open");
   return ReadCandidateSetsFromStream(in, path, graph, sets);

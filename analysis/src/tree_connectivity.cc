@@ -12,9 +12,11 @@ Status SparseLogDeterminant(const Eigen::SparseMatrix<double>& matrix, double* l
   return Status::Ok();
 }
 
-Status ComputeTreeConnectivity(const GraphStructure& structure, TreeConnectivity* tree_connectivity) {
+Status ComputeTreeConnectivity(const GraphStructure& structure,
+                               TreeConnectivity* tree_connectivity) {
   ReducedLaplacian translation, rotation;
-  CAIRN_RETURN_IF_ERROR(BuildReducedLaplacian(structure, LaplacianPart::kTranslation, &translation));
+  CAIRN_RETURN_IF_ERROR(
+      BuildReducedLaplacian(structure, LaplacianPart::kTranslation, &translation));
   CAIRN_RETURN_IF_ERROR(BuildReducedLaplacian(structure, LaplacianPart::kRotation, &rotation));
   TreeConnectivity out;
   out.reduced_size = static_cast<int>(translation.matrix.rows());

@@ -27,13 +27,16 @@ Status BuildWeightedLaplacian(const GraphStructure& structure, LaplacianPart par
   return Status::Ok();
 }
 
-Status BuildReducedLaplacian(const GraphStructure& structure, LaplacianPart part, ReducedLaplacian* reduced) {
+Status BuildReducedLaplacian(const GraphStructure& structure, LaplacianPart part,
+                             ReducedLaplacian* reduced) {
   CAIRN_RETURN_IF_ERROR(ValidateGraphStructure(structure));
   const int n = structure.vertex_count();
-  const std::vector<bool>& removed =
-      part == LaplacianPart::kTranslation ? structure.translation_removed : structure.rotation_removed;
-  const std::vector<double>& ground =
-      part == LaplacianPart::kTranslation ? structure.ground_translation : structure.ground_rotation;
+  const std::vector<bool>& removed = part == LaplacianPart::kTranslation
+                                         ? structure.translation_removed
+                                         : structure.rotation_removed;
+  const std::vector<double>& ground = part == LaplacianPart::kTranslation
+                                          ? structure.ground_translation
+                                          : structure.ground_rotation;
   reduced->row_of.assign(n, -1);
   reduced->vertex_of_row.clear();
   for (int i = 0; i < n; ++i) {
@@ -63,11 +66,13 @@ Status BuildReducedLaplacian(const GraphStructure& structure, LaplacianPart part
   return Status::Ok();
 }
 
-Status WeightedDegrees(const GraphStructure& structure, LaplacianPart part, std::vector<double>* degrees) {
+Status WeightedDegrees(const GraphStructure& structure, LaplacianPart part,
+                       std::vector<double>* degrees) {
   CAIRN_RETURN_IF_ERROR(ValidateGraphStructure(structure));
   degrees->assign(structure.vertex_count(), 0.0);
-  const std::vector<double>& ground =
-      part == LaplacianPart::kTranslation ? structure.ground_translation : structure.ground_rotation;
+  const std::vector<double>& ground = part == LaplacianPart::kTranslation
+                                          ? structure.ground_translation
+                                          : structure.ground_rotation;
   for (const WeightedEdge& e : structure.edges) {
     (*degrees)[e.from] += EdgeWeight(e, part);
     (*degrees)[e.to] += EdgeWeight(e, part);

@@ -1,10 +1,10 @@
 #include "cairn/core/atomic_file.h"
 
+#include <fcntl.h>
+#include <unistd.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fcntl.h>
-#include <unistd.h>
 
 namespace cairn {
 namespace {
@@ -30,7 +30,8 @@ bool WriteAll(int fd, const std::string& content) {
 Status WriteFileAtomically(const std::string& path, const std::string& content) {
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd < 0) return Status::IoError(path + ": cannot open " + temporary + " for writing: " + ErrnoText());
+  if (fd < 0)
+    return Status::IoError(path + ": cannot open " + temporary + " for writing: " + ErrnoText());
   // The data reaches the disk (fsync) before the rename makes it visible under `path`.
   const bool written = WriteAll(fd, content) && ::fsync(fd) == 0;
   const std::string write_error = written ? "" : ErrnoText();
@@ -46,7 +47,8 @@ Status WriteFileAtomically(const std::string& path, const std::string& content) 
   // The rename itself is durable once the directory is synced (best effort: some file systems
   // do not allow opening a directory).
   const size_t slash = path.rfind('/');
-  const std::string directory = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const std::string directory =
+      slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
   const int directory_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (directory_fd >= 0) {
     ::fsync(directory_fd);

@@ -17,7 +17,8 @@ std::string LastDlError() {
 
 // Checks the plugin's info against this build's headers before any of its other code runs.
 Status CheckInfo(const FactorPluginInfo* info) {
-  if (info == nullptr) return Status::InvalidArgument(std::string(kFactorPluginEntryPoint) + " returned null");
+  if (info == nullptr)
+    return Status::InvalidArgument(std::string(kFactorPluginEntryPoint) + " returned null");
   if (info->abi_version != kFactorPluginAbiVersion) {
     return Status::FailedPrecondition(
         "plugin ABI version " + std::to_string(info->abi_version) + ", this cairn has " +
@@ -32,8 +33,8 @@ Status CheckInfo(const FactorPluginInfo* info) {
   if (sizes(*info) != sizes(expected)) {
     return Status::FailedPrecondition(
         "plugin built against different cairn headers (sizeof FactorType/Factor/Status/"
-        "FactorRegistry/VariableType/Vertex " + sizes(*info) + ", here " + sizes(expected) +
-        "): rebuild the plugin against this cairn");
+        "FactorRegistry/VariableType/Vertex " +
+        sizes(*info) + ", here " + sizes(expected) + "): rebuild the plugin against this cairn");
   }
   if (info->name == nullptr || info->register_factors == nullptr) {
     return Status::InvalidArgument("plugin info has no name or no register function");
@@ -47,9 +48,9 @@ Status RegisterFromHandle(void* handle, FactorRegistry* registry, std::vector<st
   dlerror();
   void* symbol = dlsym(handle, kFactorPluginEntryPoint);
   if (symbol == nullptr) {
-    return Status::InvalidArgument("not a cairn factor plugin: no entry point '" +
-                                   std::string(kFactorPluginEntryPoint) +
-                                   "' (define it with CAIRN_FACTOR_PLUGIN from cairn/core/factor_plugin.h)");
+    return Status::InvalidArgument(
+        "not a cairn factor plugin: no entry point '" + std::string(kFactorPluginEntryPoint) +
+        "' (define it with CAIRN_FACTOR_PLUGIN from cairn/core/factor_plugin.h)");
   }
   // POSIX guarantees that a dlsym'ed function's address converts to a function pointer.
   const auto entry_point = reinterpret_cast<FactorPluginEntryPoint>(symbol);
@@ -66,11 +67,13 @@ Status RegisterFromHandle(void* handle, FactorRegistry* registry, std::vector<st
   } catch (...) {
     status = Status::Internal("threw an exception that is not a std::exception");
   }
-  if (!status.ok()) return status.WithPrefix("plugin '" + name + "' failed to register its factors");
+  if (!status.ok())
+    return status.WithPrefix("plugin '" + name + "' failed to register its factors");
   std::vector<std::string> plugin_tags = scratch.VariableTags();
   for (const std::string& tag : scratch.Tags()) plugin_tags.push_back(tag);
   if (plugin_tags.empty()) {
-    return Status::InvalidArgument("plugin '" + name + "' registered no factor type and no variable type");
+    return Status::InvalidArgument("plugin '" + name +
+                                   "' registered no factor type and no variable type");
   }
   CAIRN_RETURN_IF_ERROR(registry->MergeFrom(&scratch));
   std::string joined;

@@ -20,16 +20,19 @@ bool IsUsableTag(const std::string& tag) {
 }  // namespace
 
 Status FactorRegistry::Register(FactorType type) {
-  if (type.tag.empty()) return Status::InvalidArgument("factor type '" + type.name + "' has an empty tag");
+  if (type.tag.empty())
+    return Status::InvalidArgument("factor type '" + type.name + "' has an empty tag");
   if (types_.count(type.tag) != 0) {
     return Status::InvalidArgument("factor tag '" + type.tag + "' is already registered (by '" +
                                    types_.at(type.tag).name + "')");
   }
   if (variables_.count(type.tag) != 0) {
-    return Status::InvalidArgument("factor tag '" + type.tag + "' is already registered (by variable type '" +
+    return Status::InvalidArgument("factor tag '" + type.tag +
+                                   "' is already registered (by variable type '" +
                                    variables_.at(type.tag).name + "')");
   }
-  if (!type.make_cost) return Status::InvalidArgument("factor type '" + type.tag + "' has no make_cost");
+  if (!type.make_cost)
+    return Status::InvalidArgument("factor type '" + type.tag + "' has no make_cost");
   if (type.vertex_types.empty()) {
     return Status::InvalidArgument("factor type '" + type.tag + "' connects no vertex");
   }
@@ -41,7 +44,8 @@ Status FactorRegistry::Register(FactorType type) {
   if (type.error_size <= 0 || type.error_size > kMaxFactorErrorSize || type.measurement_size < 0 ||
       type.measurement_size > kMaxFactorMeasurementSize ||
       type.vertex_types.size() > static_cast<size_t>(kMaxFactorVertices)) {
-    return Status::InvalidArgument("factor type '" + type.tag + "' has invalid sizes (error_size 1.." +
+    return Status::InvalidArgument("factor type '" + type.tag +
+                                   "' has invalid sizes (error_size 1.." +
                                    std::to_string(kMaxFactorErrorSize) + ", measurement_size 0.." +
                                    std::to_string(kMaxFactorMeasurementSize) + ", at most " +
                                    std::to_string(kMaxFactorVertices) + " vertices)");
@@ -59,10 +63,11 @@ Status FactorRegistry::Register(FactorType type) {
     return Status::InvalidArgument("factor type '" + type.tag +
                                    "' has predict_absolute but is not a unary absolute factor");
   }
-  if (type.relative_pose &&
-      (type.is_absolute || type.vertex_types.size() != 2 || type.vertex_types[0] != type.vertex_types[1])) {
-    return Status::InvalidArgument("factor type '" + type.tag +
-                                   "' is relative_pose but not binary between two vertices of one type");
+  if (type.relative_pose && (type.is_absolute || type.vertex_types.size() != 2 ||
+                             type.vertex_types[0] != type.vertex_types[1])) {
+    return Status::InvalidArgument(
+        "factor type '" + type.tag +
+        "' is relative_pose but not binary between two vertices of one type");
   }
   if (type.parse && !type.write) {
     return Status::InvalidArgument("factor type '" + type.tag + "' overrides parse but not write");
@@ -74,13 +79,15 @@ Status FactorRegistry::Register(FactorType type) {
 }
 
 Status FactorRegistry::Register(VariableType type) {
-  if (type.tag.empty()) return Status::InvalidArgument("variable type '" + type.name + "' has an empty tag");
+  if (type.tag.empty())
+    return Status::InvalidArgument("variable type '" + type.name + "' has an empty tag");
   if (variables_.count(type.tag) != 0) {
     return Status::InvalidArgument("variable tag '" + type.tag + "' is already registered (by '" +
                                    variables_.at(type.tag).name + "')");
   }
   if (types_.count(type.tag) != 0) {
-    return Status::InvalidArgument("variable tag '" + type.tag + "' is already registered (by factor type '" +
+    return Status::InvalidArgument("variable tag '" + type.tag +
+                                   "' is already registered (by factor type '" +
                                    types_.at(type.tag).name + "')");
   }
   if (!IsUsableTag(type.tag)) {
@@ -89,8 +96,9 @@ Status FactorRegistry::Register(VariableType type) {
   }
   if (type.ambient_size < 1 || type.ambient_size > kMaxVertexAmbientSize || type.tangent_size < 1 ||
       type.tangent_size > type.ambient_size) {
-    return Status::InvalidArgument("variable type '" + type.tag + "' has invalid sizes (ambient_size 1.." +
-                                   std::to_string(kMaxVertexAmbientSize) + ", tangent_size 1..ambient_size)");
+    return Status::InvalidArgument(
+        "variable type '" + type.tag + "' has invalid sizes (ambient_size 1.." +
+        std::to_string(kMaxVertexAmbientSize) + ", tangent_size 1..ambient_size)");
   }
   if (type.manifold != nullptr ? type.manifold->AmbientSize() != type.ambient_size ||
                                      type.manifold->TangentSize() != type.tangent_size
@@ -108,10 +116,12 @@ Status FactorRegistry::Register(VariableType type) {
     }
   }
   if (type.parse && !type.write) {
-    return Status::InvalidArgument("variable type '" + type.tag + "' overrides parse but not write");
+    return Status::InvalidArgument("variable type '" + type.tag +
+                                   "' overrides parse but not write");
   }
   if (static_cast<bool>(type.compose) != static_cast<bool>(type.inverse)) {
-    return Status::InvalidArgument("variable type '" + type.tag + "' has only one of compose and inverse");
+    return Status::InvalidArgument("variable type '" + type.tag +
+                                   "' has only one of compose and inverse");
   }
   const std::string tag = type.tag;
   variables_.emplace(tag, std::move(type));
@@ -122,24 +132,26 @@ Status FactorRegistry::MergeFrom(FactorRegistry* other) {
   for (const auto& entry : other->types_) {
     const auto it = types_.find(entry.first);
     if (it != types_.end()) {
-      return Status::InvalidArgument("factor tag '" + entry.first + "' is already registered (by '" +
-                                     it->second.name + "')");
+      return Status::InvalidArgument("factor tag '" + entry.first +
+                                     "' is already registered (by '" + it->second.name + "')");
     }
     const auto variable = variables_.find(entry.first);
     if (variable != variables_.end()) {
-      return Status::InvalidArgument("factor tag '" + entry.first + "' is already registered (by variable type '" +
+      return Status::InvalidArgument("factor tag '" + entry.first +
+                                     "' is already registered (by variable type '" +
                                      variable->second.name + "')");
     }
   }
   for (const auto& entry : other->variables_) {
     const auto it = variables_.find(entry.first);
     if (it != variables_.end()) {
-      return Status::InvalidArgument("variable tag '" + entry.first + "' is already registered (by '" +
-                                     it->second.name + "')");
+      return Status::InvalidArgument("variable tag '" + entry.first +
+                                     "' is already registered (by '" + it->second.name + "')");
     }
     const auto factor = types_.find(entry.first);
     if (factor != types_.end()) {
-      return Status::InvalidArgument("variable tag '" + entry.first + "' is already registered (by factor type '" +
+      return Status::InvalidArgument("variable tag '" + entry.first +
+                                     "' is already registered (by factor type '" +
                                      factor->second.name + "')");
     }
   }
@@ -187,10 +199,11 @@ Status ParseFactorFields(const FactorType& type, const std::vector<std::string_v
   const int information_size = type.error_size * (type.error_size + 1) / 2;
   const int expected = arity + offset + type.measurement_size + information_size;
   if (static_cast<int>(fields.size()) != expected) {
-    const std::string ids = offset == 0 ? std::to_string(arity) + " ids, "
+    const std::string ids = offset == 0  ? std::to_string(arity) + " ids, "
                             : arity == 1 ? "1 id, 1 offset id, "
                                          : std::to_string(arity) + " ids, 1 offset id, ";
-    return Status::InvalidArgument("expected " + std::to_string(expected) + " fields after the tag (" + ids +
+    return Status::InvalidArgument("expected " + std::to_string(expected) +
+                                   " fields after the tag (" + ids +
                                    std::to_string(type.measurement_size) + " measurement values, " +
                                    std::to_string(information_size) +
                                    " information entries), got " + std::to_string(fields.size()));
@@ -206,7 +219,8 @@ Status ParseFactorFields(const FactorType& type, const std::vector<std::string_v
   }
   factor->tag = type.tag;
   factor->vertices.resize(arity);
-  for (int i = 0; i < arity; ++i) CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[i], &factor->vertices[i]));
+  for (int i = 0; i < arity; ++i)
+    CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[i], &factor->vertices[i]));
   const int first_value = arity + offset;
   factor->measurement.resize(type.measurement_size);
   for (int i = 0; i < type.measurement_size; ++i) {
@@ -214,7 +228,8 @@ Status ParseFactorFields(const FactorType& type, const std::vector<std::string_v
   }
   std::vector<double> upper(information_size);
   for (int i = 0; i < information_size; ++i) {
-    CAIRN_RETURN_IF_ERROR(ParseFiniteDouble(fields[first_value + type.measurement_size + i], &upper[i]));
+    CAIRN_RETURN_IF_ERROR(
+        ParseFiniteDouble(fields[first_value + type.measurement_size + i], &upper[i]));
   }
   factor->information = UpperTriangleToSymmetric(upper.data(), type.error_size);
   return Status::Ok();
@@ -245,9 +260,11 @@ Status ParseFactorLine(const FactorType& type, const std::vector<std::string_vie
                                      " vertex ids, the type connects " +
                                      std::to_string(type.vertex_types.size()));
     }
-    if (factor->information.rows() != type.error_size || factor->information.cols() != type.error_size) {
-      return Status::InvalidArgument("parsed information is not " + std::to_string(type.error_size) +
-                                     "x" + std::to_string(type.error_size));
+    if (factor->information.rows() != type.error_size ||
+        factor->information.cols() != type.error_size) {
+      return Status::InvalidArgument("parsed information is not " +
+                                     std::to_string(type.error_size) + "x" +
+                                     std::to_string(type.error_size));
     }
     return Status::Ok();
   }

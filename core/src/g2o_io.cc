@@ -49,9 +49,10 @@ Status ParseSE3Offset(const std::vector<std::string_view>& fields, const FactorR
     for (const std::string& tag : registry.Tags()) {
       if (registry.Find(tag)->carries_se3_offset) tags += (tags.empty() ? "" : ", ") + tag;
     }
-    return Status::InvalidArgument("offset 0 is not the identity: cairn's factors with an SE3 offset id (" +
-                                   (tags.empty() ? std::string("none registered") : tags) +
-                                   ") have no sensor offset and read offset id 0 as the identity");
+    return Status::InvalidArgument(
+        "offset 0 is not the identity: cairn's factors with an SE3 offset id (" +
+        (tags.empty() ? std::string("none registered") : tags) +
+        ") have no sensor offset and read offset id 0 as the identity");
   }
   return Status::Ok();
 }
@@ -120,10 +121,11 @@ Status ParseG2oVertex(const VariableType& type, const std::vector<std::string_vi
                       Vertex* vertex) {
   const size_t size = type.ambient_size;
   if (type.parse ? fields.empty() : fields.size() != size + 1) {
-    return Status::InvalidArgument("expected " + (type.parse ? std::string("an id and values")
-                                                              : std::to_string(size + 1) + " fields") +
-                                   " after the tag (id and " + std::to_string(size) + " values), got " +
-                                   std::to_string(fields.size()));
+    return Status::InvalidArgument(
+        "expected " +
+        (type.parse ? std::string("an id and values") : std::to_string(size + 1) + " fields") +
+        " after the tag (id and " + std::to_string(size) + " values), got " +
+        std::to_string(fields.size()));
   }
   vertex->tag = type.tag;
   CAIRN_RETURN_IF_ERROR(ParseVertexId(fields[0], &vertex->id));
@@ -142,7 +144,8 @@ void WriteG2oToStream(const PoseGraph& graph, std::ostream& out) {
       continue;
     }
     out << type.tag << ' ' << vertex.id << ' '
-        << (type.write ? type.write(vertex.estimate.data()) : WriteVariableFields(type, vertex.estimate.data()))
+        << (type.write ? type.write(vertex.estimate.data())
+                       : WriteVariableFields(type, vertex.estimate.data()))
         << '\n';
   }
   for (const Vertex& vertex : graph.vertices()) {
@@ -154,8 +157,8 @@ void WriteG2oToStream(const PoseGraph& graph, std::ostream& out) {
       continue;
     }
     const FactorType* type = graph.registry().Find(factor.tag);
-    out << factor.tag << ' ' << (type->write ? type->write(factor) : WriteFactorFields(*type, factor))
-        << '\n';
+    out << factor.tag << ' '
+        << (type->write ? type->write(factor) : WriteFactorFields(*type, factor)) << '\n';
   }
 }
 

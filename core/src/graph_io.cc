@@ -33,7 +33,8 @@ Status ResolveGraphFormat(const std::string& path, GraphFormat format, GraphForm
   } else if (EndsWith(path, ".graph")) {
     *resolved = GraphFormat::kToro;
   } else {
-    return Status::InvalidArgument(path + ": cannot tell the format from the extension "
+    return Status::InvalidArgument(path +
+                                   ": cannot tell the format from the extension "
                                    "(.g2o or .graph); give it explicitly");
   }
   return Status::Ok();

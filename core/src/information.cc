@@ -49,8 +49,9 @@ Status ValidateInformation(const Eigen::MatrixXd& information, int size) {
     return Status::InvalidArgument(message.str());
   }
   if (information.llt().info() != Eigen::Success) {
-    return Status::InvalidArgument("information matrix is numerically not positive definite "
-                                   "(Cholesky factorization failed)");
+    return Status::InvalidArgument(
+        "information matrix is numerically not positive definite "
+        "(Cholesky factorization failed)");
   }
   return Status::Ok();
 }
@@ -59,8 +60,7 @@ bool RepairInformation(Eigen::MatrixXd* information) {
   const Eigen::MatrixXd symmetric = 0.5 * (*information + information->transpose());
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(symmetric);
   const Eigen::VectorXd& values = eigen.eigenvalues();
-  const double floor =
-      kInformationEigenvalueFloor * std::max(values.cwiseAbs().maxCoeff(), 1.0);
+  const double floor = kInformationEigenvalueFloor * std::max(values.cwiseAbs().maxCoeff(), 1.0);
   if (values.minCoeff() >= floor && symmetric == *information) return false;
   const Eigen::VectorXd clamped = values.cwiseMax(floor);
   const Eigen::MatrixXd projected =

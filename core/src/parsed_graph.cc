@@ -17,7 +17,6 @@ std::string Location(const std::string& name, int line, std::string_view tag) {
 
 namespace internal {
 
-
 Status HandleUnknownTag(const std::string& name, int line, std::string_view tag,
                         const ReadOptions& options, ReadReport* report) {
   if (!options.skip_unknown_tags) {

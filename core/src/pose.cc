@@ -6,7 +6,7 @@ namespace cairn {
 
 double WrapAngle(double radians) {
   if (radians >= -M_PI && radians < M_PI) return radians;  // exact: no rounding in range
-  double wrapped = std::remainder(radians, 2.0 * M_PI);     // in [-pi, pi]
+  double wrapped = std::remainder(radians, 2.0 * M_PI);    // in [-pi, pi]
   if (wrapped >= M_PI) wrapped -= 2.0 * M_PI;
   if (wrapped < -M_PI) wrapped = -M_PI;  // only if rounding pushed it below
   return wrapped;

@@ -64,8 +64,8 @@ Status PoseGraph::AddVertex(Vertex vertex) {
   }
   const VariableType* type = registry_->FindVariable(vertex.tag);
   if (type == nullptr) {
-    return Status::InvalidArgument("vertex " + std::to_string(vertex.id) + ": unknown variable tag '" +
-                                   vertex.tag + "'");
+    return Status::InvalidArgument("vertex " + std::to_string(vertex.id) +
+                                   ": unknown variable tag '" + vertex.tag + "'");
   }
   CAIRN_RETURN_IF_ERROR(NormalizeEstimate(*type, vertex.estimate.data())
                             .WithPrefix("vertex " + std::to_string(vertex.id)));
@@ -97,10 +97,11 @@ Status PoseGraph::CheckFactor(Factor* factor_in) const {
     }
     if (vertex->tag != type->vertex_types[i]) {
       const VariableType* needed = registry_->FindVariable(type->vertex_types[i]);
-      return Status::InvalidArgument(factor.tag + " needs " +
-                                     WithArticle(needed != nullptr ? needed->name : type->vertex_types[i]) +
-                                     " vertex, but vertex " + std::to_string(vertex->id) + " is " +
-                                     VariableTypeOf(*vertex).name);
+      return Status::InvalidArgument(
+          factor.tag + " needs " +
+          WithArticle(needed != nullptr ? needed->name : type->vertex_types[i]) +
+          " vertex, but vertex " + std::to_string(vertex->id) + " is " +
+          VariableTypeOf(*vertex).name);
     }
     for (size_t j = 0; j < i; ++j) {
       if (factor.vertices[j] == factor.vertices[i]) {
@@ -115,12 +116,14 @@ Status PoseGraph::CheckFactor(Factor* factor_in) const {
                                    std::to_string(factor.measurement.size()));
   }
   for (double value : factor.measurement) {
-    if (!std::isfinite(value)) return Status::InvalidArgument(factor.tag + " measurement is not finite");
+    if (!std::isfinite(value))
+      return Status::InvalidArgument(factor.tag + " measurement is not finite");
   }
   if (type->normalize_measurement) {
     CAIRN_RETURN_IF_ERROR(type->normalize_measurement(&factor.measurement).WithPrefix(factor.tag));
   }
-  CAIRN_RETURN_IF_ERROR(ValidateInformation(factor.information, type->error_size).WithPrefix(factor.tag));
+  CAIRN_RETURN_IF_ERROR(
+      ValidateInformation(factor.information, type->error_size).WithPrefix(factor.tag));
   // Symmetric to the last bit: costs read one triangle, files write the other.
   factor.information = (0.5 * (factor.information + factor.information.transpose())).eval();
   return factor.robust.Validate().WithPrefix(factor.tag);
@@ -128,8 +131,8 @@ Status PoseGraph::CheckFactor(Factor* factor_in) const {
 
 Status PoseGraph::SetRobustKernel(size_t factor_index, const RobustKernel& kernel) {
   if (factor_index >= factors_.size()) {
-    return Status::InvalidArgument("no factor " + std::to_string(factor_index) + " (the graph has " +
-                                   std::to_string(factors_.size()) + ")");
+    return Status::InvalidArgument("no factor " + std::to_string(factor_index) +
+                                   " (the graph has " + std::to_string(factors_.size()) + ")");
   }
   CAIRN_RETURN_IF_ERROR(kernel.Validate());
   factors_[factor_index].robust = kernel;
@@ -150,7 +153,8 @@ Status PoseGraph::SetEstimate(VertexId id, const double* estimate) {
   const VariableType& type = VariableTypeOf(vertex);
   std::array<double, kMaxVertexAmbientSize> values{};
   std::copy(estimate, estimate + type.ambient_size, values.begin());
-  CAIRN_RETURN_IF_ERROR(NormalizeEstimate(type, values.data()).WithPrefix("vertex " + std::to_string(id)));
+  CAIRN_RETURN_IF_ERROR(
+      NormalizeEstimate(type, values.data()).WithPrefix("vertex " + std::to_string(id)));
   vertex.estimate = values;
   return Status::Ok();
 }
@@ -162,7 +166,8 @@ const Vertex* PoseGraph::FindVertex(VertexId id) const {
 
 const VariableType& PoseGraph::VariableTypeOf(const Vertex& vertex) const {
   const VariableType* type = registry_->FindVariable(vertex.tag);
-  CHECK(type != nullptr) << "vertex " << vertex.id << " has the unregistered variable tag '" << vertex.tag << "'";
+  CHECK(type != nullptr) << "vertex " << vertex.id << " has the unregistered variable tag '"
+                         << vertex.tag << "'";
   return *type;
 }
 
@@ -202,7 +207,8 @@ std::vector<std::vector<int>> PoseGraph::ConnectedComponents() const {
 
 Status CheckPoseVertices(const PoseGraph& graph, std::string_view who) {
   VertexKind kind;
-  for (const Vertex& vertex : graph.vertices()) CAIRN_RETURN_IF_ERROR(PoseKindOf(vertex, who, &kind));
+  for (const Vertex& vertex : graph.vertices())
+    CAIRN_RETURN_IF_ERROR(PoseKindOf(vertex, who, &kind));
   return Status::Ok();
 }
 

@@ -8,7 +8,8 @@ namespace cairn {
 
 Status RobustKernel::Validate() const {
   if (!(width > 0.0) || !std::isfinite(width)) {
-    return Status::InvalidArgument("robust kernel width must be positive and finite, got " + std::to_string(width));
+    return Status::InvalidArgument("robust kernel width must be positive and finite, got " +
+                                   std::to_string(width));
   }
   return Status::Ok();
 }
@@ -30,11 +31,16 @@ const char* RobustKernelTypeName(RobustKernel::Type type) {
 
 std::unique_ptr<ceres::LossFunction> MakeLossFunction(const RobustKernel& kernel) {
   switch (kernel.type) {
-    case RobustKernel::Type::kNone: return nullptr;
-    case RobustKernel::Type::kHuber: return std::make_unique<ceres::HuberLoss>(kernel.width);
-    case RobustKernel::Type::kCauchy: return std::make_unique<ceres::CauchyLoss>(kernel.width);
-    case RobustKernel::Type::kTukey: return std::make_unique<ceres::TukeyLoss>(kernel.width);
-    case RobustKernel::Type::kDcs: return std::make_unique<DcsLoss>(kernel.width * kernel.width);
+    case RobustKernel::Type::kNone:
+      return nullptr;
+    case RobustKernel::Type::kHuber:
+      return std::make_unique<ceres::HuberLoss>(kernel.width);
+    case RobustKernel::Type::kCauchy:
+      return std::make_unique<ceres::CauchyLoss>(kernel.width);
+    case RobustKernel::Type::kTukey:
+      return std::make_unique<ceres::TukeyLoss>(kernel.width);
+    case RobustKernel::Type::kDcs:
+      return std::make_unique<DcsLoss>(kernel.width * kernel.width);
   }
   return nullptr;
 }

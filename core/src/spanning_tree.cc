@@ -13,13 +13,15 @@ using Estimate = std::array<double, kMaxVertexAmbientSize>;
 bool CanPredict(const PoseGraph& graph, const Factor& factor, bool forward) {
   const FactorType& type = *graph.registry().Find(factor.tag);
   if (factor.vertices.size() != 2) return false;
-  if (forward ? static_cast<bool>(type.predict_forward) : static_cast<bool>(type.predict_backward)) return true;
+  if (forward ? static_cast<bool>(type.predict_forward) : static_cast<bool>(type.predict_backward))
+    return true;
   if (!type.relative_pose) return false;
   const VariableType* variable = graph.registry().FindVariable(type.vertex_types[0]);
   return variable != nullptr && variable->compose && variable->inverse;
 }
 
-void Predict(const PoseGraph& graph, const Factor& factor, bool forward, const double* from, double* to) {
+void Predict(const PoseGraph& graph, const Factor& factor, bool forward, const double* from,
+             double* to) {
   const FactorType& type = *graph.registry().Find(factor.tag);
   if (forward && type.predict_forward) return type.predict_forward(factor, from, to);
   if (!forward && type.predict_backward) return type.predict_backward(factor, from, to);
@@ -61,7 +63,8 @@ Status InitializeFromSpanningTree(PoseGraph* graph) {
       if (graph->VariableTypeOf(vertices[index]).holds_gauge) frontier.push(index);
     }
     if (frontier.empty()) frontier.push(component.front());
-    for (std::queue<int> roots = frontier; !roots.empty(); roots.pop()) visited[roots.front()] = true;
+    for (std::queue<int> roots = frontier; !roots.empty(); roots.pop())
+      visited[roots.front()] = true;
     while (!frontier.empty()) {
       const int current = frontier.front();
       frontier.pop();
@@ -72,7 +75,8 @@ Status InitializeFromSpanningTree(PoseGraph* graph) {
         const int next = current == a ? b : a;
         if (visited[next]) continue;
         visited[next] = true;
-        Predict(*graph, factor, /*forward=*/current == a, estimate[current].data(), estimate[next].data());
+        Predict(*graph, factor, /*forward=*/current == a, estimate[current].data(),
+                estimate[next].data());
         frontier.push(next);
       }
     }

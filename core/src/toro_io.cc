@@ -23,9 +23,9 @@
 #include <cmath>
 #include <string>
 
+#include <ceres/jet.h>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
-#include <ceres/jet.h>
 
 #include "cairn/core/information.h"
 #include "cairn/core/text_fields.h"
@@ -47,8 +47,8 @@ Eigen::Matrix3d RollPitchYawToErrorJacobian(const double* rpy) {
   using Jet = ceres::Jet<double, 3>;
   const Eigen::Quaterniond qz = QuaternionFromRollPitchYaw(rpy[0], rpy[1], rpy[2]);
   const Eigen::Quaternion<Jet> q =
-      qz.conjugate().cast<Jet>() * QuaternionFromRollPitchYaw(Jet(rpy[0], 0), Jet(rpy[1], 1),
-                                                              Jet(rpy[2], 2));
+      qz.conjugate().cast<Jet>() *
+      QuaternionFromRollPitchYaw(Jet(rpy[0], 0), Jet(rpy[1], 1), Jet(rpy[2], 2));
   Eigen::Matrix3d jacobian;
   for (int r = 0; r < 3; ++r) jacobian.row(r) = q.vec()[r].v.transpose();
   return jacobian;
@@ -56,14 +56,15 @@ Eigen::Matrix3d RollPitchYawToErrorJacobian(const double* rpy) {
 
 Status ParseNumbers(const std::vector<std::string_view>& fields, size_t first, size_t count,
                     double* values) {
-  for (size_t i = 0; i < count; ++i) CAIRN_RETURN_IF_ERROR(ParseFiniteDouble(fields[first + i], &values[i]));
+  for (size_t i = 0; i < count; ++i)
+    CAIRN_RETURN_IF_ERROR(ParseFiniteDouble(fields[first + i], &values[i]));
   return Status::Ok();
 }
 
 Status CheckFieldCount(const std::vector<std::string_view>& fields, size_t expected) {
   if (fields.size() == expected) return Status::Ok();
-  return Status::InvalidArgument("expected " + std::to_string(expected) + " fields after the tag, got " +
-                                 std::to_string(fields.size()));
+  return Status::InvalidArgument("expected " + std::to_string(expected) +
+                                 " fields after the tag, got " + std::to_string(fields.size()));
 }
 
 // What starts a VERTEX2 / VERTEX3 line: `count` fields after the tag, the id first.
@@ -105,7 +106,7 @@ Status ParseEdge2(const std::vector<std::string_view>& fields, Factor* factor) {
   CAIRN_RETURN_IF_ERROR(ParseNumbers(fields, 5, 6, inf));
   factor->information.resize(3, 3);
   factor->information << inf[0], inf[1], inf[4],  //
-      inf[1], inf[2], inf[5],                      //
+      inf[1], inf[2], inf[5],                     //
       inf[4], inf[5], inf[3];
   return Status::Ok();
 }
@@ -145,14 +146,16 @@ Status FindToroTypes(const FactorRegistry& registry, VertexKind kind, bool need_
   if (!need_factor) return Status::Ok();
   *factor_type = registry.FindRelativePoseFactor(variable_tag);
   if (*factor_type == nullptr) {
-    return Status::FailedPrecondition(std::string("needs the relative-pose factor type of ") + variable_tag +
+    return Status::FailedPrecondition(std::string("needs the relative-pose factor type of ") +
+                                      variable_tag +
                                       " (FactorType::relative_pose), and none is registered");
   }
-  if ((*factor_type)->measurement_size != AmbientSize(kind) || (*factor_type)->error_size != TangentSize(kind)) {
-    return Status::FailedPrecondition("the relative-pose factor type " + (*factor_type)->tag + " of " +
-                                      variable_tag + " does not have g2o's layout (" +
-                                      std::to_string(AmbientSize(kind)) + " measurement values, error size " +
-                                      std::to_string(TangentSize(kind)) + ")");
+  if ((*factor_type)->measurement_size != AmbientSize(kind) ||
+      (*factor_type)->error_size != TangentSize(kind)) {
+    return Status::FailedPrecondition(
+        "the relative-pose factor type " + (*factor_type)->tag + " of " + variable_tag +
+        " does not have g2o's layout (" + std::to_string(AmbientSize(kind)) +
+        " measurement values, error size " + std::to_string(TangentSize(kind)) + ")");
   }
   return Status::Ok();
 }

@@ -8,7 +8,8 @@ namespace cairn {
 
 Status NormalizeEstimate(const VariableType& type, double* estimate) {
   for (int i = 0; i < type.ambient_size; ++i) {
-    if (!std::isfinite(estimate[i])) return Status::InvalidArgument("vertex estimate is not finite");
+    if (!std::isfinite(estimate[i]))
+      return Status::InvalidArgument("vertex estimate is not finite");
   }
   return type.normalize ? type.normalize(estimate) : Status::Ok();
 }

@@ -3,8 +3,8 @@
 
 #include <memory>
 
-#include <Eigen/Core>
 #include <ceres/cost_function.h>
+#include <Eigen/Core>
 
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/status.h"

@@ -14,9 +14,9 @@
 
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/graph_io.h"
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/factors/builtin_factors.h"
+#include "cairn/solvers/optimizer.h"
 #include "planar_motion.h"
 
 #ifndef CAIRN_PLANAR_LOOP_FILE
@@ -57,10 +57,12 @@ int main(int argc, char** argv) {
   if (!status.ok()) return Fail(status);
 
   cairn::PoseGraph graph(&registry);
-  status = cairn::ReadGraph(input, cairn::GraphFormat::kAuto, cairn::ReadOptions(), &graph, nullptr);
+  status =
+      cairn::ReadGraph(input, cairn::GraphFormat::kAuto, cairn::ReadOptions(), &graph, nullptr);
   if (!status.ok()) return Fail(status);
   int planar = 0;
-  for (const cairn::Factor& factor : graph.factors()) planar += factor.tag == cairn_examples::kPlanarMotionTag;
+  for (const cairn::Factor& factor : graph.factors())
+    planar += factor.tag == cairn_examples::kPlanarMotionTag;
   double height_before, tilt_before;
   OffFloor(graph, &height_before, &tilt_before);
 
@@ -76,7 +78,8 @@ int main(int argc, char** argv) {
 
   std::printf("input            %s\n", input.c_str());
   std::printf("vertices         %d\n", summary.vertices);
-  std::printf("edges            %d (%d %s)\n", summary.factors, planar, cairn_examples::kPlanarMotionTag);
+  std::printf("edges            %d (%d %s)\n", summary.factors, planar,
+              cairn_examples::kPlanarMotionTag);
   std::printf("chi2             %.6g -> %.6g (%d iterations, %s)\n", summary.initial_chi2,
               summary.final_chi2, summary.iterations, summary.termination.c_str());
   std::printf("max |z|          %.4f m -> %.4f m\n", height_before, height_after);

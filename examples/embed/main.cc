@@ -16,12 +16,12 @@
 
 #include "cairn/core/factor.h"
 #include "cairn/core/factor_registry.h"
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
 #include "cairn/factors/builtin_factors.h"
 #include "cairn/factors/relative_pose_se3.h"
+#include "cairn/solvers/optimizer.h"
 #include "planar_motion.h"
 
 namespace {
@@ -56,7 +56,8 @@ cairn::Factor Planar(cairn::VertexId from, cairn::VertexId to) {
 
 double MaxHeight(const cairn::PoseGraph& graph) {
   double height = 0.0;
-  for (const cairn::Vertex& vertex : graph.vertices()) height = std::max(height, std::abs(vertex.estimate[2]));
+  for (const cairn::Vertex& vertex : graph.vertices())
+    height = std::max(height, std::abs(vertex.estimate[2]));
   return height;
 }
 
@@ -78,8 +79,9 @@ int main() {
   status = graph.AddVertex(0, cairn::VertexKind::kSE3, estimate);
   for (int i = 1; status.ok() && i <= kSteps; ++i) {
     const double turn = i % 4 == 0 ? EIGEN_PI / 2 : 0.0;  // left at each corner of the square
-    const cairn::SE3 step(Eigen::Vector3d(1, 0, 0),
-                          Eigen::Quaterniond(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())) * pitch_bias);
+    const cairn::SE3 step(
+        Eigen::Vector3d(1, 0, 0),
+        Eigen::Quaterniond(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())) * pitch_bias);
     pose = pose * step;
     pose.ToArray(estimate);
     status = graph.AddVertex(i, cairn::VertexKind::kSE3, estimate);
@@ -97,10 +99,11 @@ int main() {
   // Vertex 0 holds the gauge, so "the floor" is its plane z = 0.
   const bool ok = summary.vertices == kSteps + 1 && summary.factors == 2 * kSteps &&
                   summary.converged && height_after < 0.01 && height_before > 0.3;
-  std::printf("cairn_embed: %d vertices, %d factors (%d %s), chi2 %.4g -> %.4g in %d iterations, "
-              "max |z| %.3f m -> %.4f m: %s\n",
-              summary.vertices, summary.factors, kSteps, cairn_examples::kPlanarMotionTag,
-              summary.initial_chi2, summary.final_chi2, summary.iterations, height_before,
-              height_after, ok ? "OK" : "WRONG RESULT");
+  std::printf(
+      "cairn_embed: %d vertices, %d factors (%d %s), chi2 %.4g -> %.4g in %d iterations, "
+      "max |z| %.3f m -> %.4f m: %s\n",
+      summary.vertices, summary.factors, kSteps, cairn_examples::kPlanarMotionTag,
+      summary.initial_chi2, summary.final_chi2, summary.iterations, height_before, height_after,
+      ok ? "OK" : "WRONG RESULT");
   return ok ? 0 : 1;
 }

@@ -13,9 +13,11 @@ namespace {
 // d e / d p = d^T / n.
 class RangeCost final : public ceres::SizedCostFunction<1, 3, 2> {
  public:
-  RangeCost(double range, double sqrt_information) : range_(range), sqrt_information_(sqrt_information) {}
+  RangeCost(double range, double sqrt_information)
+      : range_(range), sqrt_information_(sqrt_information) {}
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
     const double dx = parameters[1][0] - parameters[0][0];
     const double dy = parameters[1][1] - parameters[0][1];
     const double distance = std::hypot(dx, dy);

@@ -118,7 +118,8 @@ int main(int argc, char** argv) {
     if (FLAGS_chordal) status = cairn::InitializeChordal(&graph);
     cairn::OptimizerSummary summary;
     // From the file's estimates (or --chordal's guess), as the flags say.
-    if (status.ok()) status = cairn::Optimize(&graph, cairn::OptimizerOptions::FromEstimates(), &summary);
+    if (status.ok())
+      status = cairn::Optimize(&graph, cairn::OptimizerOptions::FromEstimates(), &summary);
     if (!status.ok()) return Fail(status);
     std::printf("optimized: chi2 %.6g -> %.6g in %d iterations (%s)\n", summary.initial_chi2,
                 summary.final_chi2, summary.iterations, summary.termination.c_str());

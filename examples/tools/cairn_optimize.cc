@@ -129,7 +129,8 @@ cairn::Status ParseInit(cairn::InitialGuess* guess) {
 cairn::Status Initialize(cairn::InitialGuess guess, bool vertices_from_factors,
                          cairn::PoseGraph* graph, cairn::InitialGuessReport* report) {
   CAIRN_RETURN_IF_ERROR(cairn::ApplyInitialGuess(guess, FLAGS_align_to_priors, graph, report));
-  if (FLAGS_align_to_priors && vertices_from_factors && report->used == cairn::InitialGuess::kEstimates) {
+  if (FLAGS_align_to_priors && vertices_from_factors &&
+      report->used == cairn::InitialGuess::kEstimates) {
     CAIRN_RETURN_IF_ERROR(cairn::AlignToAbsolutePriors(graph, &report->alignment));
     report->aligned = true;
   }
@@ -145,10 +146,11 @@ cairn::Status ParsePairs(const std::string& list,
     const cairn::Status status =
         colon == std::string::npos
             ? cairn::Status::InvalidArgument("'" + item + "' is not i:j")
-            : cairn::cli::ParseIntegerList("covariance_pairs",
-                                           item.substr(0, colon) + "," + item.substr(colon + 1), &ids);
+            : cairn::cli::ParseIntegerList(
+                  "covariance_pairs", item.substr(0, colon) + "," + item.substr(colon + 1), &ids);
     if (!status.ok() || ids.size() != 2) {
-      return cairn::Status::InvalidArgument("--covariance_pairs: '" + item + "' is not a pair i:j of vertex ids");
+      return cairn::Status::InvalidArgument("--covariance_pairs: '" + item +
+                                            "' is not a pair i:j of vertex ids");
     }
     pairs->emplace_back(ids[0], ids[1]);
   }
@@ -157,19 +159,21 @@ cairn::Status ParsePairs(const std::string& list,
 
 // --covariances: the marginals of `ids` and the joint blocks of `pairs`, with progress on stderr
 // once a run has taken more than two seconds.
-cairn::Status ComputeCovariances(const cairn::PoseGraph& graph, const std::vector<cairn::VertexId>& ids,
-                                 const std::vector<std::pair<cairn::VertexId, cairn::VertexId>>& pairs,
-                                 std::vector<cairn::VertexCovariance>* covariances,
-                                 std::vector<cairn::JointCovariance>* joint,
-                                 cairn::CovarianceReport* report) {
+cairn::Status ComputeCovariances(
+    const cairn::PoseGraph& graph, const std::vector<cairn::VertexId>& ids,
+    const std::vector<std::pair<cairn::VertexId, cairn::VertexId>>& pairs,
+    std::vector<cairn::VertexCovariance>* covariances, std::vector<cairn::JointCovariance>* joint,
+    cairn::CovarianceReport* report) {
   const cairn::cli::WallTimer timer;
   cairn::CovarianceOptions options;
   options.progress = [&timer](const std::string& stage, double fraction) {
     if (timer.Seconds() > 2.0) {
-      std::fprintf(stderr, "covariances: %s (%.0f%%, %.1f s)\n", stage.c_str(), 100 * fraction, timer.Seconds());
+      std::fprintf(stderr, "covariances: %s (%.0f%%, %.1f s)\n", stage.c_str(), 100 * fraction,
+                   timer.Seconds());
     }
   };
-  CAIRN_RETURN_IF_ERROR(cairn::ComputeCovariances(graph, ids, pairs, options, covariances, joint, report));
+  CAIRN_RETURN_IF_ERROR(
+      cairn::ComputeCovariances(graph, ids, pairs, options, covariances, joint, report));
   report->seconds = timer.Seconds();
   return cairn::Status::Ok();
 }
@@ -212,7 +216,7 @@ cairn::Status OptimizeInCycleSpace(cairn::PoseGraph* graph, int max_iterations,
                                    " iterations (non-finite step or no decrease along it)");
   }
   static_cast<cairn::SolveSummary&>(*summary) = *cycle;  // what every solver reports
-  summary->initial_objective = cycle->initial_chi2;       // no robust kernels in cycle space
+  summary->initial_objective = cycle->initial_chi2;      // no robust kernels in cycle space
   summary->final_objective = cycle->final_chi2;
   return cairn::Status::Ok();
 }
@@ -248,7 +252,8 @@ int main(int argc, char** argv) {
   options.initial_guess = cairn::InitialGuess::kEstimates;
   if (status.ok())
     status = cairn::ParseSparseLibrary(FLAGS_sparse_library, &options.sparse_library);
-  if (status.ok()) status = cairn::ParseOrdering(FLAGS_ordering, &options.ordering).WithPrefix("--ordering");
+  if (status.ok())
+    status = cairn::ParseOrdering(FLAGS_ordering, &options.ordering).WithPrefix("--ordering");
   if (status.ok()) status = options.Validate();
   cairn::PlotOptions plot_options;
   if (status.ok()) status = cairn::ParsePlotView(FLAGS_plot_view, &plot_options.view);
@@ -264,7 +269,8 @@ int main(int argc, char** argv) {
   std::vector<std::pair<cairn::VertexId, cairn::VertexId>> covariance_pairs;
   if (status.ok()) status = ParsePairs(FLAGS_covariance_pairs, &covariance_pairs);
   if (status.ok() && FLAGS_covariances.empty() && !covariance_pairs.empty()) {
-    status = cairn::Status::InvalidArgument("--covariance_pairs needs --covariances (the file they go to)");
+    status = cairn::Status::InvalidArgument(
+        "--covariance_pairs needs --covariances (the file they go to)");
   }
   if (!status.ok()) return Fail(status);
 

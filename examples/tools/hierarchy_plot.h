@@ -5,8 +5,8 @@
 
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
-#include "cairn/toolkit/svg_plot.h"
 #include "cairn/hierarchy/hierarchy_options.h"
+#include "cairn/toolkit/svg_plot.h"
 
 namespace cairn {
 namespace internal {

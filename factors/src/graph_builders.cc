@@ -54,7 +54,8 @@ Status AddRelativePose(PoseGraph* graph, VertexId i, VertexId j, const SE3& meas
   return AddBuiltin(graph, kRelativePoseSE3Tag, {i, j}, ValuesOf(measurement), information);
 }
 
-Status AddPosePrior(PoseGraph* graph, VertexId i, const SE2& pose, const Eigen::Matrix3d& information) {
+Status AddPosePrior(PoseGraph* graph, VertexId i, const SE2& pose,
+                    const Eigen::Matrix3d& information) {
   return AddBuiltin(graph, kPosePriorSE2Tag, {i}, ValuesOf(pose), information);
 }
 

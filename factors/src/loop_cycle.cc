@@ -4,8 +4,8 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/Geometry>
 #include <glog/logging.h>
+#include <Eigen/Geometry>
 
 #include "cairn/core/manifolds.h"
 #include "cairn/core/pose.h"
@@ -21,11 +21,12 @@ Eigen::Matrix3d Hat(const Eigen::Vector3d& v) {
 }
 
 // SE2 steps A_i = Y_i^(+-1). Perturbation of Y = (t, theta): (t + dt, theta + dtheta).
-//   forward:  de_t/ddt = R_pre,           de_t/ddtheta = R_pre J R_Y t_post,           de_theta = +1
-//   backward: de_t/ddt = -R_pre R_Y^T,    de_t/ddtheta = R_pre J R_Y^T (t_Y - t_post),  de_theta = -1
-// with Pre = R^-1 A_1 ... A_{i-1}, Post = A_{i+1} ... A_n and J the 90-degree rotation.
-void EvaluateSE2(const std::vector<bool>& forward, const double* reference, double const* const* blocks,
-                 double* error, double* jacobians) {
+//   forward:  de_t/ddt = R_pre,           de_t/ddtheta = R_pre J R_Y t_post,           de_theta =
+//   +1
+//   backward: de_t/ddt = -R_pre R_Y^T,    de_t/ddtheta = R_pre J R_Y^T (t_Y - t_post),  de_theta =
+//   -1 with Pre = R^-1 A_1 ... A_{i-1}, Post = A_{i+1} ... A_n and J the 90-degree rotation.
+void EvaluateSE2(const std::vector<bool>& forward, const double* reference,
+                 double const* const* blocks, double* error, double* jacobians) {
   const int n = static_cast<int>(forward.size());
   auto step = [&](int i) {
     const SE2 y = SE2::FromArray(blocks[i]);
@@ -71,8 +72,8 @@ void EvaluateSE2(const std::vector<bool>& forward, const double* reference, doub
 //   forward:  de_t/ddt = R_pre,  de_t/ddr = -2 R_pre [R_Y t_post]x,  de_r/ddr = 2 G R_pre
 //   backward: de_t/ddt = -R_pre R_Y^T,  de_t/ddr = 2 R_pre R_Y^T [t_post - t_Y]x,
 //             de_r/ddr = -2 G R_pre R_Y^T
-void EvaluateSE3(const std::vector<bool>& forward, const double* reference, double const* const* blocks,
-                 double* error, double* jacobians) {
+void EvaluateSE3(const std::vector<bool>& forward, const double* reference,
+                 double const* const* blocks, double* error, double* jacobians) {
   const int n = static_cast<int>(forward.size());
   auto step = [&](int i) {
     const SE3 y = SE3::FromArray(blocks[i]);
@@ -117,7 +118,8 @@ void EvaluateSE3(const std::vector<bool>& forward, const double* reference, doub
   error[4] = s * product.q.y();
   error[5] = s * product.q.z();
   if (jacobians != nullptr) {
-    const Eigen::Matrix3d g = 0.5 * s * (product.q.w() * Eigen::Matrix3d::Identity() - Hat(product.q.vec()));
+    const Eigen::Matrix3d g =
+        0.5 * s * (product.q.w() * Eigen::Matrix3d::Identity() - Hat(product.q.vec()));
     for (int i = 0; i < n; ++i) {
       Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>> jac(jacobians + 36 * i);
       jac.bottomRightCorner<3, 3>() = g * rotation_factor[i];
@@ -132,8 +134,9 @@ FactorType LoopCycleType(const char* name, const char* tag, VertexKind kind) {
     std::vector<bool> forward;
     forward.reserve(factor.vertices.size());
     for (VertexId id : factor.vertices) forward.push_back(id >= 0);
-    const double* reference =
-        static_cast<int>(factor.measurement.size()) == AmbientSize(kind) ? factor.measurement.data() : nullptr;
+    const double* reference = static_cast<int>(factor.measurement.size()) == AmbientSize(kind)
+                                  ? factor.measurement.data()
+                                  : nullptr;
     return std::make_unique<LoopCycleCost>(kind, std::move(forward), reference);
   };
   type.parse = [tag](const std::vector<std::string_view>&, Factor*) {
@@ -175,7 +178,8 @@ void LoopCycleCost::EvaluateTangent(double const* const* parameters, double* err
   }
 }
 
-bool LoopCycleCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+bool LoopCycleCost::Evaluate(double const* const* parameters, double* residuals,
+                             double** jacobians) const {
   const int n = num_steps();
   const int d = TangentSize(kind_), ambient = AmbientSize(kind_);
   Eigen::VectorXd error(d);
@@ -190,9 +194,10 @@ bool LoopCycleCost::Evaluate(double const* const* parameters, double* residuals,
   const SE3Manifold se3;
   for (int i = 0; i < n; ++i) {
     if (jacobians[i] == nullptr) continue;
-    const Eigen::Map<const Eigen::MatrixXd> tangent_t(tangent.data() + static_cast<size_t>(d) * d * i, d, d);
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> out(jacobians[i], d,
-                                                                                            ambient);
+    const Eigen::Map<const Eigen::MatrixXd> tangent_t(
+        tangent.data() + static_cast<size_t>(d) * d * i, d, d);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> out(
+        jacobians[i], d, ambient);
     // tangent_t is the transpose of the row-major block.
     if (kind_ == VertexKind::kSE2) {
       out = scale_ * tangent_t.transpose();

@@ -8,8 +8,8 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/Eigenvalues>
 #include <ceres/cost_function.h>
+#include <Eigen/Eigenvalues>
 
 #include "cairn/core/information.h"
 #include "cairn/factors/pose_prior.h"
@@ -63,17 +63,15 @@ Status NormalizeWeights(const std::vector<double>& weights, int dim, Weights* ou
     result.sum_of_squares += w * w;
   }
   if (result.positive < dim + 1) {
-    return Status::InvalidArgument(std::to_string(result.positive) +
-                                   " particles with positive weight, a " + std::to_string(dim) +
-                                   "-dimensional covariance needs at least " +
-                                   std::to_string(dim + 1));
+    return Status::InvalidArgument(
+        std::to_string(result.positive) + " particles with positive weight, a " +
+        std::to_string(dim) + "-dimensional covariance needs at least " + std::to_string(dim + 1));
   }
   const double effective = 1.0 / result.sum_of_squares;
   if (effective < dim + 1) {
     std::ostringstream message;
-    message << "effective sample size " << effective << " (sum w)^2 / sum w^2 is below "
-            << dim + 1 << ": the weight sits on too few particles for a " << dim
-            << "-dimensional covariance";
+    message << "effective sample size " << effective << " (sum w)^2 / sum w^2 is below " << dim + 1
+            << ": the weight sits on too few particles for a " << dim << "-dimensional covariance";
     return Status::InvalidArgument(message.str());
   }
   *out = std::move(result);
@@ -96,7 +94,8 @@ Status InformationFromErrors(const std::vector<Eigen::VectorXd>& errors, const W
   const int dim = static_cast<int>(errors.front().size());
   Eigen::MatrixXd c = Eigen::MatrixXd::Zero(dim, dim);
   for (size_t i = 0; i < errors.size(); ++i) {
-    if (weights.normalized[i] > 0.0) c.noalias() += weights.normalized[i] * errors[i] * errors[i].transpose();
+    if (weights.normalized[i] > 0.0)
+      c.noalias() += weights.normalized[i] * errors[i] * errors[i].transpose();
   }
   c /= 1.0 - weights.sum_of_squares;  // > 0: the effective sample size is >= dim + 1 >= 2
   c = 0.5 * (c + c.transpose()).eval();
@@ -122,7 +121,8 @@ Status InformationFromErrors(const std::vector<Eigen::VectorXd>& errors, const W
 
 Status CheckFinite(const double* values, int size, size_t i) {
   for (int k = 0; k < size; ++k) {
-    if (!std::isfinite(values[k])) return Status::InvalidArgument(ParticleLabel(i) + ": not finite");
+    if (!std::isfinite(values[k]))
+      return Status::InvalidArgument(ParticleLabel(i) + ": not finite");
   }
   return Status::Ok();
 }
@@ -148,7 +148,8 @@ Status Finish(const char* tag, VertexId vertex, std::vector<double> measurement,
   for (const State& state : states) errors.push_back(ErrorOf(*cost, state.data()));
   Factor factor;
   Eigen::MatrixXd covariance;
-  CAIRN_RETURN_IF_ERROR(InformationFromErrors(errors, weights, options, &factor.information, &covariance));
+  CAIRN_RETURN_IF_ERROR(
+      InformationFromErrors(errors, weights, options, &factor.information, &covariance));
   factor.tag = tag;
   factor.vertices = {vertex};
   factor.measurement = std::move(measurement);
@@ -196,8 +197,9 @@ Status PosePriorSE2FromParticles(const std::vector<WeightedPoseSE2>& particles, 
     sum_cos += weights.normalized[i] * std::cos(states[i][2]);
   }
   if (std::hypot(sum_sin, sum_cos) < kMinMeanResultant) {
-    return Status::InvalidArgument("the particles' headings have no mean: they spread evenly "
-                                   "around the circle (mean resultant length ~0)");
+    return Status::InvalidArgument(
+        "the particles' headings have no mean: they spread evenly "
+        "around the circle (mean resultant length ~0)");
   }
   double heading = std::atan2(sum_sin, sum_cos);
   for (int iteration = 0; iteration < kMaxMeanIterations; ++iteration) {
@@ -239,9 +241,11 @@ Status PosePriorSE3FromParticles(const std::vector<WeightedPoseSE3>& particles, 
     scatter.noalias() += weights.normalized[i] * q * q.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(scatter);  // ascending eigenvalues
-  if (eigen.eigenvalues()[3] - eigen.eigenvalues()[2] < kMinRotationEigenGap * eigen.eigenvalues()[3]) {
-    return Status::InvalidArgument("the particles' rotations have no unique mean (the two largest "
-                                   "eigenvalues of sum w q q^T coincide)");
+  if (eigen.eigenvalues()[3] - eigen.eigenvalues()[2] <
+      kMinRotationEigenGap * eigen.eigenvalues()[3]) {
+    return Status::InvalidArgument(
+        "the particles' rotations have no unique mean (the two largest "
+        "eigenvalues of sum w q q^T coincide)");
   }
   Eigen::Vector4d q_mean = eigen.eigenvectors().col(3).normalized();  // [x y z w]
   if (q_mean[3] < 0.0) q_mean = -q_mean;

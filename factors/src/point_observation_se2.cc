@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include <Eigen/Cholesky>
 #include <ceres/sized_cost_function.h>
+#include <Eigen/Cholesky>
 
 #include "cairn/core/vertex.h"
 #include "cairn/factors/point_variables.h"
@@ -16,15 +16,18 @@ namespace {
 //   d e / d t = -R^T,   d e / d theta = [a_y, -a_x],   d e / d p = R^T.
 class PointObservationSE2Cost final : public ceres::SizedCostFunction<2, 3, 2> {
  public:
-  PointObservationSE2Cost(const Eigen::Vector2d& measurement, const Eigen::Matrix2d& sqrt_information)
+  PointObservationSE2Cost(const Eigen::Vector2d& measurement,
+                          const Eigen::Matrix2d& sqrt_information)
       : measurement_(measurement), sqrt_information_(sqrt_information) {}
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
     const double* pose = parameters[0];
     const double* point = parameters[1];
     const double c = std::cos(pose[2]), s = std::sin(pose[2]);
     const Eigen::Matrix2d rotation_t = (Eigen::Matrix2d() << c, s, -s, c).finished();
-    const Eigen::Vector2d local = rotation_t * Eigen::Vector2d(point[0] - pose[0], point[1] - pose[1]);
+    const Eigen::Vector2d local =
+        rotation_t * Eigen::Vector2d(point[0] - pose[0], point[1] - pose[1]);
     Eigen::Map<Eigen::Vector2d> residual(residuals);
     residual = sqrt_information_ * (local - measurement_);
     if (jacobians == nullptr) return true;
@@ -49,8 +52,8 @@ class PointObservationSE2Cost final : public ceres::SizedCostFunction<2, 3, 2> {
 
 }  // namespace
 
-std::unique_ptr<ceres::CostFunction> MakePointObservationSE2Cost(const Eigen::Vector2d& measurement,
-                                                                 const Eigen::Matrix2d& information) {
+std::unique_ptr<ceres::CostFunction> MakePointObservationSE2Cost(
+    const Eigen::Vector2d& measurement, const Eigen::Matrix2d& information) {
   const Eigen::Matrix2d sqrt_information = information.llt().matrixU();
   return std::make_unique<PointObservationSE2Cost>(measurement, sqrt_information);
 }
@@ -59,8 +62,8 @@ FactorType PointObservationSE2Type() {
   FactorType type = internal::FactorShape("point_observation_se2", kPointObservationSE2Tag,
                                           {kVertexSE2Tag, kPointXYTag}, 2, 2);
   type.make_cost = [](const Factor& factor) {
-    return MakePointObservationSE2Cost(Eigen::Vector2d(factor.measurement[0], factor.measurement[1]),
-                                       factor.information);
+    return MakePointObservationSE2Cost(
+        Eigen::Vector2d(factor.measurement[0], factor.measurement[1]), factor.information);
   };
   type.predict_forward = [](const Factor& factor, const double* pose, double* point) {
     const double c = std::cos(pose[2]), s = std::sin(pose[2]);

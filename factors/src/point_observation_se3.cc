@@ -1,8 +1,8 @@
 #include "cairn/factors/point_observation_se3.h"
 
+#include <ceres/autodiff_cost_function.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
-#include <ceres/autodiff_cost_function.h>
 
 #include "cairn/core/vertex.h"
 #include "cairn/factors/point_variables.h"
@@ -29,8 +29,8 @@ struct PointObservationSE3Error {
 
 }  // namespace
 
-std::unique_ptr<ceres::CostFunction> MakePointObservationSE3Cost(const Eigen::Vector3d& measurement,
-                                                                 const Eigen::Matrix3d& information) {
+std::unique_ptr<ceres::CostFunction> MakePointObservationSE3Cost(
+    const Eigen::Vector3d& measurement, const Eigen::Matrix3d& information) {
   auto* error = new PointObservationSE3Error{measurement, information.llt().matrixU()};
   return std::make_unique<ceres::AutoDiffCostFunction<PointObservationSE3Error, 3, 7, 3>>(error);
 }

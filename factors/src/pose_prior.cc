@@ -1,7 +1,7 @@
 #include "cairn/factors/pose_prior.h"
 
-#include <Eigen/Geometry>
 #include <ceres/sized_cost_function.h>
+#include <Eigen/Geometry>
 
 #include "cairn/core/information.h"
 #include "factor_type_util.h"

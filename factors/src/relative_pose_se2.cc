@@ -19,13 +19,15 @@ namespace {
 //   d e_theta / d theta_a = -1, d e_theta / d theta_b = 1 (the wrap is piecewise constant).
 class RelativePoseSE2AnalyticCost final : public ceres::SizedCostFunction<3, 3, 3> {
  public:
-  RelativePoseSE2AnalyticCost(const Eigen::Vector3d& measurement, const Eigen::Matrix3d& sqrt_information)
+  RelativePoseSE2AnalyticCost(const Eigen::Vector3d& measurement,
+                              const Eigen::Matrix3d& sqrt_information)
       : measurement_(measurement),
         cz_(std::cos(measurement[2])),
         sz_(std::sin(measurement[2])),
         sqrt_information_(sqrt_information) {}
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
     const double* a = parameters[0];
     const double* b = parameters[1];
     const double ca = std::cos(a[2]), sa = std::sin(a[2]);
@@ -36,7 +38,8 @@ class RelativePoseSE2AnalyticCost final : public ceres::SizedCostFunction<3, 3, 
     const double ey = -sz_ * (ab_x - measurement_[0]) + cz_ * (ab_y - measurement_[1]);
     const double et = WrapAngle(b[2] - a[2] - measurement_[2]);
     for (int i = 0; i < 3; ++i) {
-      residuals[i] = sqrt_information_(i, 0) * ex + sqrt_information_(i, 1) * ey + sqrt_information_(i, 2) * et;
+      residuals[i] = sqrt_information_(i, 0) * ex + sqrt_information_(i, 1) * ey +
+                     sqrt_information_(i, 2) * et;
     }
     if (jacobians == nullptr) return true;
     // Rows of d ab / d [x y theta] of each block, then d e = blockdiag(R(z)^T, 1) d [ab, theta].

@@ -20,20 +20,22 @@ struct SubProblem {
   internal::LocalProblem problem;
 };
 
-Status MakeSubProblem(const PoseGraph& graph, const std::vector<VertexId>& vertices, bool with_absolute,
-                      SubProblem* sub) {
+Status MakeSubProblem(const PoseGraph& graph, const std::vector<VertexId>& vertices,
+                      bool with_absolute, SubProblem* sub) {
   if (vertices.empty()) return Status::InvalidArgument("no vertices");
   const Vertex* first = graph.FindVertex(vertices[0]);
-  if (first == nullptr) return Status::NotFound("vertex " + std::to_string(vertices[0]) + " is not in the graph");
+  if (first == nullptr)
+    return Status::NotFound("vertex " + std::to_string(vertices[0]) + " is not in the graph");
   CAIRN_RETURN_IF_ERROR(PoseKindOf(*first, "a coarse edge", &sub->problem.kind));
   sub->poses.reserve(vertices.size());
   for (VertexId id : vertices) {
     const Vertex* vertex = graph.FindVertex(id);
-    if (vertex == nullptr) return Status::NotFound("vertex " + std::to_string(id) + " is not in the graph");
+    if (vertex == nullptr)
+      return Status::NotFound("vertex " + std::to_string(id) + " is not in the graph");
     if (vertex->tag != first->tag) {
-      return Status::InvalidArgument("vertex " + std::to_string(id) + " is " + graph.VariableTypeOf(*vertex).name +
-                                     ", vertex " + std::to_string(vertices[0]) + " is " +
-                                     graph.VariableTypeOf(*first).name);
+      return Status::InvalidArgument(
+          "vertex " + std::to_string(id) + " is " + graph.VariableTypeOf(*vertex).name +
+          ", vertex " + std::to_string(vertices[0]) + " is " + graph.VariableTypeOf(*first).name);
     }
     if (!sub->index.emplace(id, static_cast<int>(sub->poses.size())).second) {
       return Status::InvalidArgument("vertex " + std::to_string(id) + " is listed twice");
@@ -67,9 +69,11 @@ Status MakeSubProblem(const PoseGraph& graph, const std::vector<VertexId>& verti
 
 }  // namespace
 
-Status ComputeCoarseEdge(const PoseGraph& graph, const std::vector<VertexId>& vertices, VertexId from,
-                         VertexId to, int iterations, Factor* edge) {
-  if (from == to) return Status::InvalidArgument("a coarse edge needs two vertices, got " + std::to_string(from) + " twice");
+Status ComputeCoarseEdge(const PoseGraph& graph, const std::vector<VertexId>& vertices,
+                         VertexId from, VertexId to, int iterations, Factor* edge) {
+  if (from == to)
+    return Status::InvalidArgument("a coarse edge needs two vertices, got " + std::to_string(from) +
+                                   " twice");
   if (iterations < 0) return Status::InvalidArgument("iterations must be >= 0");
   SubProblem sub;
   CAIRN_RETURN_IF_ERROR(MakeSubProblem(graph, vertices, /*with_absolute=*/false, &sub));
@@ -79,8 +83,8 @@ Status ComputeCoarseEdge(const PoseGraph& graph, const std::vector<VertexId>& ve
     return Status::InvalidArgument("from and to must be among the vertices");
   }
   std::unique_ptr<ceres::CostFunction> cost;
-  return internal::SolveCoarseEdge(&sub.problem, f->second, t->second, from, to, iterations, graph.registry(),
-                                   edge, &cost)
+  return internal::SolveCoarseEdge(&sub.problem, f->second, t->second, from, to, iterations,
+                                   graph.registry(), edge, &cost)
       .WithPrefix("coarse edge " + std::to_string(from) + " -> " + std::to_string(to));
 }
 
@@ -90,10 +94,11 @@ Status ComputeCoarsePrior(const PoseGraph& graph, const std::vector<VertexId>& v
   SubProblem sub;
   CAIRN_RETURN_IF_ERROR(MakeSubProblem(graph, vertices, /*with_absolute=*/true, &sub));
   auto r = sub.index.find(representative);
-  if (r == sub.index.end()) return Status::InvalidArgument("the representative must be among the vertices");
+  if (r == sub.index.end())
+    return Status::InvalidArgument("the representative must be among the vertices");
   std::unique_ptr<ceres::CostFunction> cost;
-  return internal::SolveCoarsePrior(&sub.problem, r->second, representative, iterations, graph.registry(),
-                                    prior, &cost)
+  return internal::SolveCoarsePrior(&sub.problem, r->second, representative, iterations,
+                                    graph.registry(), prior, &cost)
       .WithPrefix("coarse prior on " + std::to_string(representative));
 }
 

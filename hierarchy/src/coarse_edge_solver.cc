@@ -20,9 +20,9 @@ namespace {
 // block `block` of `*factor`'s cost) into the factor's information in its error coordinates:
 // error e(x (+) d) ~ J d at the measurement, so Sigma_e = J Sigma J^T and information = its
 // inverse. Sets factor->information and makes *cost.
-Status FinishFactor(const FactorRegistry& registry, VertexKind kind, const Eigen::MatrixXd& covariance,
-                    const std::vector<const double*>& poses, int block, Factor* factor,
-                    std::unique_ptr<ceres::CostFunction>* cost) {
+Status FinishFactor(const FactorRegistry& registry, VertexKind kind,
+                    const Eigen::MatrixXd& covariance, const std::vector<const double*>& poses,
+                    int block, Factor* factor, std::unique_ptr<ceres::CostFunction>* cost) {
   const FactorType* type = registry.Find(factor->tag);
   if (type == nullptr) return Status::FailedPrecondition("registry has no " + factor->tag);
   const int t = TangentSize(kind);
@@ -38,7 +38,8 @@ Status FinishFactor(const FactorRegistry& registry, VertexKind kind, const Eigen
   }
   Eigen::MatrixXd information = llt.solve(Eigen::MatrixXd::Identity(t, t));
   information = 0.5 * (information + information.transpose());
-  if (!information.allFinite()) return Status::FailedPrecondition("coarse information is not finite");
+  if (!information.allFinite())
+    return Status::FailedPrecondition("coarse information is not finite");
   // Rounding can leave an eigenvalue of an ill-conditioned inverse at -1e-7: project to the
   // nearest positive-definite matrix (as --repair_information does), so every coarse factor is
   // one PoseGraph::AddFactor accepts.
@@ -58,17 +59,22 @@ Status SolveCoarseEdge(LocalProblem* problem, int from, int to, VertexId from_id
   problem->held[from] = 1;
   GaussNewtonResult result;
   Eigen::MatrixXd covariance;
-  CAIRN_RETURN_IF_ERROR(GaussNewtonWithMarginal(*problem, iterations, 1e-12, to, &result, &covariance));
+  CAIRN_RETURN_IF_ERROR(
+      GaussNewtonWithMarginal(*problem, iterations, 1e-12, to, &result, &covariance));
   Factor factor;
   factor.vertices = {from_id, to_id};
   if (problem->kind == VertexKind::kSE2) {
     factor.tag = kRelativePoseSE2Tag;
     factor.measurement.resize(3);
-    SE2::FromArray(problem->poses[from]).Between(SE2::FromArray(problem->poses[to])).ToArray(factor.measurement.data());
+    SE2::FromArray(problem->poses[from])
+        .Between(SE2::FromArray(problem->poses[to]))
+        .ToArray(factor.measurement.data());
   } else {
     factor.tag = kRelativePoseSE3Tag;
     factor.measurement.resize(7);
-    SE3::FromArray(problem->poses[from]).Between(SE3::FromArray(problem->poses[to])).ToArray(factor.measurement.data());
+    SE3::FromArray(problem->poses[from])
+        .Between(SE3::FromArray(problem->poses[to]))
+        .ToArray(factor.measurement.data());
   }
   CAIRN_RETURN_IF_ERROR(FinishFactor(registry, problem->kind, covariance,
                                      {problem->poses[from], problem->poses[to]}, 1, &factor, cost));
@@ -82,7 +88,8 @@ Status SolveCoarsePrior(LocalProblem* problem, int representative, VertexId repr
   problem->held.assign(problem->poses.size(), 0);
   GaussNewtonResult result;
   Eigen::MatrixXd covariance;
-  CAIRN_RETURN_IF_ERROR(GaussNewtonWithMarginal(*problem, iterations, 1e-12, representative, &result, &covariance));
+  CAIRN_RETURN_IF_ERROR(
+      GaussNewtonWithMarginal(*problem, iterations, 1e-12, representative, &result, &covariance));
   Factor factor;
   factor.vertices = {representative_id};
   const int a = AmbientSize(problem->kind);

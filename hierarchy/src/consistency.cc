@@ -107,8 +107,10 @@ Status CompareWithFullProblem(const PoseGraph& full_in, const PoseGraph& coarse_
   if (!coarse.factors().empty()) {
     OptimizerSummary coarse_summary;
     OptimizerOptions coarse_options = full_options;
-    coarse_options.initial_guess = InitialGuess::kEstimates;  // chi2 at the hierarchy's estimate first
-    CAIRN_RETURN_IF_ERROR(Optimize(&coarse, coarse_options, &coarse_summary).WithPrefix("coarse problem"));
+    coarse_options.initial_guess =
+        InitialGuess::kEstimates;  // chi2 at the hierarchy's estimate first
+    CAIRN_RETURN_IF_ERROR(
+        Optimize(&coarse, coarse_options, &coarse_summary).WithPrefix("coarse problem"));
     coarse_chi2_at_estimate = coarse_summary.initial_chi2;
     coarse_chi2 = coarse_summary.final_chi2;
   }
@@ -124,15 +126,18 @@ Status CompareWithFullProblem(const PoseGraph& full_in, const PoseGraph& coarse_
   out.coarse_chi2 = coarse_chi2;
   if (!ids.empty()) {
     std::vector<VertexCovariance> full_cov, coarse_cov;
-    CAIRN_RETURN_IF_ERROR(ComputeMarginalCovariances(full, ids, &full_cov).WithPrefix("full marginals"));
-    CAIRN_RETURN_IF_ERROR(ComputeMarginalCovariances(coarse, ids, &coarse_cov).WithPrefix("coarse marginals"));
+    CAIRN_RETURN_IF_ERROR(
+        ComputeMarginalCovariances(full, ids, &full_cov).WithPrefix("full marginals"));
+    CAIRN_RETURN_IF_ERROR(
+        ComputeMarginalCovariances(coarse, ids, &coarse_cov).WithPrefix("coarse marginals"));
     std::mt19937_64 rng(options.consistency_seed);
     for (size_t i = 0; i < ids.size(); ++i) {
       if (full_cov[i].gauge || coarse_cov[i].gauge) continue;
       ConsistencyEntry entry;
       entry.id = ids[i];
-      if (!CompareEllipsoids(full_cov[i].covariance, coarse_cov[i].covariance, options.consistency_samples, &rng,
-                             &entry.full_mass_outside_coarse, &entry.coarse_volume_outside_full)
+      if (!CompareEllipsoids(full_cov[i].covariance, coarse_cov[i].covariance,
+                             options.consistency_samples, &rng, &entry.full_mass_outside_coarse,
+                             &entry.coarse_volume_outside_full)
                .ok()) {
         continue;  // a rotation held by a position-prior gauge: not comparable
       }

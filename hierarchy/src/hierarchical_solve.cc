@@ -18,15 +18,16 @@ Status SolveHierarchical(const OptimizerOptions& options, bool final_pass, PoseG
   (void)PoseKindOfTag(graph->vertices().front().tag, &kind);
   for (const Vertex& vertex : graph->vertices()) {
     if (!IsPoseOfKind(vertex, kind)) {
-      return Status::InvalidArgument("--solver=hierarchical needs vertices of one kind; vertex " +
-                                     std::to_string(vertex.id) + " is " + graph->VariableTypeOf(vertex).name +
-                                     ", others " + VertexKindName(kind));
+      return Status::InvalidArgument(
+          "--solver=hierarchical needs vertices of one kind; vertex " + std::to_string(vertex.id) +
+          " is " + graph->VariableTypeOf(vertex).name + ", others " + VertexKindName(kind));
     }
   }
   double initial_chi2 = 0.0;
   CAIRN_RETURN_IF_ERROR(ComputeChi2(*graph, &initial_chi2));
   std::unique_ptr<PoseHierarchy> hierarchy;
-  CAIRN_RETURN_IF_ERROR(PoseHierarchy::Create(HierarchyOptions(), kind, &graph->registry(), &hierarchy));
+  CAIRN_RETURN_IF_ERROR(
+      PoseHierarchy::Create(HierarchyOptions(), kind, &graph->registry(), &hierarchy));
   CAIRN_RETURN_IF_ERROR(hierarchy->Build(*graph, nullptr));
   CAIRN_RETURN_IF_ERROR(ComputeChi2(hierarchy->level(0), top_down_chi2));
   *summary = OptimizerSummary();
@@ -45,7 +46,8 @@ Status SolveHierarchical(const OptimizerOptions& options, bool final_pass, PoseG
     summary->final_objective = summary->final_chi2;
     summary->termination = "HIERARCHY_TOP_DOWN";
   }
-  summary->total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary->total_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   *levels = std::to_string(hierarchy->num_levels()) + " levels:";
   for (int k = 0; k < hierarchy->num_levels(); ++k) {
     *levels += (k == 0 ? " " : " / ") + std::to_string(hierarchy->num_nodes(k));

@@ -30,7 +30,8 @@ double Seconds(std::chrono::steady_clock::time_point start) {
 void PoseHierarchy::Impl::SyncGraph0() const {
   for (const Node& node : levels[0].nodes) {
     const Vertex* vertex = graph0.FindVertex(node.id);
-    if (!std::equal(node.pose.begin(), node.pose.begin() + AmbientSize(kind), vertex->estimate.begin())) {
+    if (!std::equal(node.pose.begin(), node.pose.begin() + AmbientSize(kind),
+                    vertex->estimate.begin())) {
       CHECK(graph0.SetEstimate(node.id, node.pose.data()).ok());
     }
   }
@@ -51,23 +52,25 @@ const PoseGraph& PoseHierarchy::Impl::LevelGraph(int k) const {
   for (const Edge& edge : level.edges) {
     // Coarse factors are validated when made (coarse_edge_solver.cc); never abort on one here.
     const Status status = graph->AddFactor(edge.factor);
-    LOG_IF(WARNING, !status.ok()) << "level " << k << ": coarse factor left out: " << status.ToString();
+    LOG_IF(WARNING, !status.ok()) << "level " << k
+                                  << ": coarse factor left out: " << status.ToString();
   }
   level.cache = std::move(graph);
   level.cache_version = version;
   return *level.cache;
 }
 
-Status PoseHierarchy::Create(const HierarchyOptions& options, VertexKind kind, const FactorRegistry* registry,
-                             std::unique_ptr<PoseHierarchy>* out) {
+Status PoseHierarchy::Create(const HierarchyOptions& options, VertexKind kind,
+                             const FactorRegistry* registry, std::unique_ptr<PoseHierarchy>* out) {
   CAIRN_RETURN_IF_ERROR(options.Validate());
   if (registry == nullptr) return Status::InvalidArgument("PoseHierarchy needs a factor registry");
   const bool planar = kind == VertexKind::kSE2;
   for (const char* tag : {planar ? kRelativePoseSE2Tag : kRelativePoseSE3Tag,
                           planar ? kPosePriorSE2Tag : kPosePriorSE3Tag}) {
     if (registry->Find(tag) == nullptr) {
-      return Status::InvalidArgument(std::string("the registry has no ") + tag +
-                                     " (coarse levels need the built-in factors: RegisterBuiltinFactors)");
+      return Status::InvalidArgument(
+          std::string("the registry has no ") + tag +
+          " (coarse levels need the built-in factors: RegisterBuiltinFactors)");
     }
   }
   out->reset(new PoseHierarchy(std::make_unique<Impl>(options, kind, registry)));
@@ -78,7 +81,8 @@ PoseHierarchy::PoseHierarchy(std::unique_ptr<Impl> impl) : impl_(std::move(impl)
 PoseHierarchy::~PoseHierarchy() = default;
 
 Status PoseHierarchy::AddVertex(VertexId id, const double* estimate) {
-  if (estimate == nullptr) return Status::InvalidArgument("vertex " + std::to_string(id) + ": no estimate");
+  if (estimate == nullptr)
+    return Status::InvalidArgument("vertex " + std::to_string(id) + ": no estimate");
   return impl_->AddVertex(id, estimate, /*fixed=*/false);
 }
 
@@ -92,7 +96,8 @@ Status PoseHierarchy::Update(HierarchyStepStats* stats) {
   local.grouping_seconds = Seconds(start);
   const auto top_start = std::chrono::steady_clock::now();
   CAIRN_RETURN_IF_ERROR(impl_->OptimizeTop(impl_->options.top_level_iterations,
-                                           impl_->options.online_top_level_tolerance, /*force=*/false, &local));
+                                           impl_->options.online_top_level_tolerance,
+                                           /*force=*/false, &local));
   local.top_level_seconds = Seconds(top_start);
   const auto propagation_start = std::chrono::steady_clock::now();
   impl_->Propagate(new_nodes, /*refine=*/true, impl_->options.online_refine_max_seeds, &local);
@@ -104,7 +109,8 @@ Status PoseHierarchy::Update(HierarchyStepStats* stats) {
 
 Status PoseHierarchy::Build(const PoseGraph& graph, HierarchyStepStats* stats) {
   const auto start = std::chrono::steady_clock::now();
-  if (!impl_->levels[0].nodes.empty()) return Status::FailedPrecondition("Build needs an empty hierarchy");
+  if (!impl_->levels[0].nodes.empty())
+    return Status::FailedPrecondition("Build needs an empty hierarchy");
   if (&graph.registry() != impl_->registry) {
     // Tags are looked up in the hierarchy's registry; a different registry may still know them.
     VLOG(1) << "Build: the graph's registry differs from the hierarchy's";
@@ -113,7 +119,8 @@ Status PoseHierarchy::Build(const PoseGraph& graph, HierarchyStepStats* stats) {
   HierarchyStepStats local;
   impl_->ProcessPending(&local);
   CAIRN_RETURN_IF_ERROR(impl_->OptimizeTop(impl_->options.build_top_level_iterations,
-                                           impl_->options.relative_chi2_tolerance, /*force=*/true, &local));
+                                           impl_->options.relative_chi2_tolerance, /*force=*/true,
+                                           &local));
   // Top-down sweep: every level refined against its parents (all nodes are new), so level 0
   // without a final pass follows the coarse solution beyond rigid group moves.
   std::vector<int> all(impl_->levels[0].nodes.size());
@@ -149,9 +156,9 @@ Status PoseHierarchy::RefineAround(VertexId id, int radius, HierarchyStepStats* 
   if (radius < 0) radius = impl.options.refine_radius;
   HierarchyStepStats local;
   std::vector<int> changed;
-  CAIRN_RETURN_IF_ERROR(impl.RefineRegion(0, {it->second}, radius, impl.options.refine_iterations,
-                                          &changed, &local)
-                            .WithPrefix("RefineAround " + std::to_string(id)));
+  CAIRN_RETURN_IF_ERROR(
+      impl.RefineRegion(0, {it->second}, radius, impl.options.refine_iterations, &changed, &local)
+          .WithPrefix("RefineAround " + std::to_string(id)));
   local.seconds = Seconds(start);
   if (stats != nullptr) *stats = local;
   return Status::Ok();
@@ -169,16 +176,19 @@ Status PoseHierarchy::OptimizeLevel0(const OptimizerOptions& options, OptimizerS
     return Status::Ok();
   }
   OptimizerSummary local_summary;
-  CAIRN_RETURN_IF_ERROR(Optimize(&impl.graph0, options, summary != nullptr ? summary : &local_summary));
+  CAIRN_RETURN_IF_ERROR(
+      Optimize(&impl.graph0, options, summary != nullptr ? summary : &local_summary));
   for (Impl::Node& node : impl.levels[0].nodes)
     node.pose = impl.graph0.FindVertex(node.id)->estimate;
   HierarchyStepStats stats;
-  impl.RecomputeAll(impl.options.final_pass_summarizes_optimum ? 0 : impl.options.coarse_edge_iterations, &stats);
+  impl.RecomputeAll(
+      impl.options.final_pass_summarizes_optimum ? 0 : impl.options.coarse_edge_iterations, &stats);
   return Status::Ok();
 }
 
 Status PoseHierarchy::SetNodePose(int level, VertexId id, const double* estimate) {
-  if (level < 0 || level >= num_levels()) return Status::InvalidArgument("no level " + std::to_string(level));
+  if (level < 0 || level >= num_levels())
+    return Status::InvalidArgument("no level " + std::to_string(level));
   Impl::Level& l = impl_->levels[level];
   auto it = l.index.find(id);
   if (it == l.index.end()) {
@@ -265,11 +275,13 @@ Status PoseHierarchy::ComputeLevelCovariances(int k, const std::vector<VertexId>
   return ComputeMarginalCovariances(level(k), ids, out);
 }
 
-Status PoseHierarchy::ComputeConsistencyReport(int level_index, const OptimizerOptions& full_options,
+Status PoseHierarchy::ComputeConsistencyReport(int level_index,
+                                               const OptimizerOptions& full_options,
                                                ConsistencyReport* report) const {
   if (level_index < 1 || level_index >= num_levels()) {
     return Status::InvalidArgument("the consistency report needs a coarse level in [1, " +
-                                   std::to_string(num_levels() - 1) + "], got " + std::to_string(level_index));
+                                   std::to_string(num_levels() - 1) + "], got " +
+                                   std::to_string(level_index));
   }
   return internal::CompareWithFullProblem(level(0), level(level_index), level_index, impl_->options,
                                           full_options, report);

@@ -22,8 +22,8 @@ std::vector<int> PoseHierarchy::Impl::RecomputePairs(int k,
     std::unique_ptr<ceres::CostFunction> cost;
     const Status status = ComputePair(k, a, b, options.coarse_edge_iterations, &factor, &cost);
     if (!status.ok()) {
-      VLOG(1) << "level " << k + 1 << ": no coarse factor " << up.nodes[a].id << "-" << up.nodes[b].id
-              << ": " << status.message();
+      VLOG(1) << "level " << k + 1 << ": no coarse factor " << up.nodes[a].id << "-"
+              << up.nodes[b].id << ": " << status.message();
       continue;
     }
     ++stats->coarse_edges_recomputed;
@@ -102,16 +102,17 @@ Status PoseHierarchy::Impl::ComputePair(int k, int a, int b, int iterations, Fac
     if (!full_absolute && static_cast<int>(position_prior_vertices.size()) < needed) {
       return Status::FailedPrecondition("the group's position priors do not pin it");
     }
-    const int rep = static_cast<int>(std::find(members.begin(), members.end(), up.nodes[a].representative) -
-                                     members.begin());
-    return internal::SolveCoarsePrior(&problem, rep, up.nodes[a].id, iterations, *registry, factor, cost);
+    const int rep = static_cast<int>(
+        std::find(members.begin(), members.end(), up.nodes[a].representative) - members.begin());
+    return internal::SolveCoarsePrior(&problem, rep, up.nodes[a].id, iterations, *registry, factor,
+                                      cost);
   }
-  const int from = static_cast<int>(std::find(members.begin(), members.end(), up.nodes[a].representative) -
-                                    members.begin());
-  const int to = static_cast<int>(std::find(members.begin(), members.end(), up.nodes[b].representative) -
-                                  members.begin());
-  return internal::SolveCoarseEdge(&problem, from, to, up.nodes[a].id, up.nodes[b].id, iterations, *registry,
-                                   factor, cost);
+  const int from = static_cast<int>(
+      std::find(members.begin(), members.end(), up.nodes[a].representative) - members.begin());
+  const int to = static_cast<int>(
+      std::find(members.begin(), members.end(), up.nodes[b].representative) - members.begin());
+  return internal::SolveCoarseEdge(&problem, from, to, up.nodes[a].id, up.nodes[b].id, iterations,
+                                   *registry, factor, cost);
 }
 
 void PoseHierarchy::Impl::RecomputeAll(int iterations, HierarchyStepStats* stats) {

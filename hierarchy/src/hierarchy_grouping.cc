@@ -48,7 +48,8 @@ std::vector<int> PoseHierarchy::Impl::GroupNewNodes(int k, const std::vector<int
         // Joining through m keeps every member within `distance` hops of the representative.
         if (m == n || low.nodes[m].group < 0 || low.nodes[m].depth >= distance) continue;
         if (best < 0 || low.nodes[m].depth < low.nodes[best].depth ||
-            (low.nodes[m].depth == low.nodes[best].depth && low.nodes[m].group < low.nodes[best].group)) {
+            (low.nodes[m].depth == low.nodes[best].depth &&
+             low.nodes[m].group < low.nodes[best].group)) {
           best = m;
         }
       }

@@ -36,7 +36,7 @@ struct LevelNode {
   std::vector<int> edges;  // indices into Level::edges that use this node
   // Index of its coarse node one level up (-1: top level or not yet grouped).
   int group = -1;
-  int depth = 0;  // hops to the group's representative, inside the group
+  int depth = 0;             // hops to the group's representative, inside the group
   std::vector<int> members;  // level >= 1: member indices one level down, insertion order
   int representative = -1;   // level >= 1: index one level down
   int local = -1;            // scratch: index in a sub-problem, -1 outside
@@ -105,7 +105,7 @@ struct PoseHierarchy::Impl {
   // not refined yet, oldest first, with a membership flag per node; later steps take them first.
   std::vector<std::deque<int>> refine_backlog;
   std::vector<std::vector<char>> in_backlog;
-  uint64_t version = 1;            // bumped on every change, for level() caches
+  uint64_t version = 1;  // bumped on every change, for level() caches
   int stamp = 0;
 
   int top() const { return static_cast<int>(levels.size()) - 1; }

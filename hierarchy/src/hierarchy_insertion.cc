@@ -56,14 +56,16 @@ Status PoseHierarchy::Impl::InsertGraph(const PoseGraph& graph) {
   std::vector<std::vector<int>> factors_at(order.size());
   for (size_t f = 0; f < graph.factors().size(); ++f) {
     int last = 0;
-    for (VertexId id : graph.factors()[f].vertices) last = std::max(last, position[graph.VertexIndex(id)]);
+    for (VertexId id : graph.factors()[f].vertices)
+      last = std::max(last, position[graph.VertexIndex(id)]);
     factors_at[last].push_back(static_cast<int>(f));
   }
   for (size_t i = 0; i < order.size(); ++i) {
     const Vertex& vertex = graph.vertices()[order[i]];
     if (!IsPoseOfKind(vertex, kind)) {
-      return Status::InvalidArgument("vertex " + std::to_string(vertex.id) + " is " + graph.VariableTypeOf(vertex).name +
-                                     ", the hierarchy is " + VertexKindName(kind));
+      return Status::InvalidArgument("vertex " + std::to_string(vertex.id) + " is " +
+                                     graph.VariableTypeOf(vertex).name + ", the hierarchy is " +
+                                     VertexKindName(kind));
     }
     CAIRN_RETURN_IF_ERROR(AddVertex(vertex.id, vertex.estimate.data(), vertex.fixed));
     for (int f : factors_at[i]) CAIRN_RETURN_IF_ERROR(AddFactor(graph.factors()[f]));

@@ -27,7 +27,8 @@ internal::LocalProblem PoseHierarchy::Impl::LevelProblem(int k) {
   // rule holds just the gauge node's rotation (too few position priors) holds the whole node.
   const GaugeChoice gauge = ChooseGauge(gauge_input);
   problem.held.assign(level.nodes.size(), 0);
-  for (size_t i = 0; i < level.nodes.size(); ++i) problem.held[i] = gauge.hold[i] != GaugeHold::kNothing;
+  for (size_t i = 0; i < level.nodes.size(); ++i)
+    problem.held[i] = gauge.hold[i] != GaugeHold::kNothing;
   return problem;
 }
 
@@ -37,7 +38,8 @@ const internal::LocalProblem& PoseHierarchy::Impl::TopProblem() {
     top_problem = LevelProblem(top());
     top_problem_structure = level.structure;
   } else {
-    for (size_t e = 0; e < level.edges.size(); ++e) top_problem.factors[e].cost = level.edges[e].cost.get();
+    for (size_t e = 0; e < level.edges.size(); ++e)
+      top_problem.factors[e].cost = level.edges[e].cost.get();
   }
   return top_problem;
 }
@@ -74,8 +76,8 @@ Status PoseHierarchy::Impl::OptimizeTop(int iterations, double tolerance, bool f
   }
   Level& level = levels[top()];
   internal::GaussNewtonResult result;
-  const Status status = internal::GaussNewton(problem, iterations, tolerance, &result,
-                                              &top_cache, level.structure, &level.edge_chi2);
+  const Status status = internal::GaussNewton(problem, iterations, tolerance, &result, &top_cache,
+                                              level.structure, &level.edge_chi2);
   if (!status.ok()) {
     level.all_chi2_stale = true;
     return status.WithPrefix("top level");

@@ -6,8 +6,8 @@
 #include <numeric>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <glog/logging.h>
+#include <Eigen/Geometry>
 
 #include "cairn/core/pose.h"
 
@@ -20,7 +20,8 @@ SE2 ToSE2(const Pose& p) { return SE2::FromArray(p.data()); }
 SE3 ToSE3(const Pose& p) { return SE3::FromArray(p.data()); }
 
 // Translation distance (m) and rotation angle (rad) between two poses.
-void PoseDifference(VertexKind kind, const Pose& a, const Pose& b, double* translation, double* rotation) {
+void PoseDifference(VertexKind kind, const Pose& a, const Pose& b, double* translation,
+                    double* rotation) {
   if (kind == VertexKind::kSE2) {
     *translation = std::hypot(a[0] - b[0], a[1] - b[1]);
     *rotation = std::abs(WrapAngle(a[2] - b[2]));
@@ -42,10 +43,12 @@ void PoseHierarchy::Impl::MoveGroup(int k, int g, std::vector<int>* moved,
   const Pose& rep = low.nodes[coarse.representative].pose;
   if (kind == VertexKind::kSE2) {
     const SE2 correction = ToSE2(coarse.pose) * ToSE2(rep).Inverse();
-    for (int m : coarse.members) (correction * ToSE2(low.nodes[m].pose)).ToArray(low.nodes[m].pose.data());
+    for (int m : coarse.members)
+      (correction * ToSE2(low.nodes[m].pose)).ToArray(low.nodes[m].pose.data());
   } else {
     const SE3 correction = ToSE3(coarse.pose) * ToSE3(rep).Inverse();
-    for (int m : coarse.members) (correction * ToSE3(low.nodes[m].pose)).ToArray(low.nodes[m].pose.data());
+    for (int m : coarse.members)
+      (correction * ToSE3(low.nodes[m].pose)).ToArray(low.nodes[m].pose.data());
   }
   low.all_chi2_stale = true;
   ++stats->groups_moved;
@@ -93,8 +96,10 @@ void PoseHierarchy::Impl::Propagate(const std::vector<int>& new_nodes, bool refi
     for (int g : candidates) {
       const Node& coarse = levels[k].nodes[g];
       double translation = 0.0, rotation = 0.0;
-      PoseDifference(kind, coarse.pose, levels[k - 1].nodes[coarse.representative].pose, &translation, &rotation);
-      if (translation > options.propagation_translation || rotation > options.propagation_rotation) {
+      PoseDifference(kind, coarse.pose, levels[k - 1].nodes[coarse.representative].pose,
+                     &translation, &rotation);
+      if (translation > options.propagation_translation ||
+          rotation > options.propagation_rotation) {
         MoveGroup(k, g, &moved, stats);
       }
     }
@@ -102,7 +107,8 @@ void PoseHierarchy::Impl::Propagate(const std::vector<int>& new_nodes, bool refi
       // Level 0 refines only the new vertices' region (its moved groups keep their shape: a
       // group is a few poses); coarse levels refine their moved groups too.
       std::vector<int> seeds = new_at[k - 1];
-      if (k - 1 >= options.refine_moved_from_level) QueueAndTakeSeeds(k - 1, moved, seed_budget, &seeds);
+      if (k - 1 >= options.refine_moved_from_level)
+        QueueAndTakeSeeds(k - 1, moved, seed_budget, &seeds);
       std::vector<int> changed;
       if (!seeds.empty()) {
         const Status status = RefineRegion(k - 1, seeds, options.online_refine_radius,

@@ -65,7 +65,8 @@ Status PoseHierarchy::Impl::RefineRegion(int k, const std::vector<int>& seeds, i
       internal::LocalFactor local;
       local.cost = edge.cost.get();
       for (int m : edge.nodes) local.variables.push_back(level.nodes[m].local);
-      if (std::find(local.variables.begin(), local.variables.end(), -1) != local.variables.end()) continue;
+      if (std::find(local.variables.begin(), local.variables.end(), -1) != local.variables.end())
+        continue;
       any_absolute = any_absolute || edge.absolute;
       problem.factors.push_back(local);
     }
@@ -85,13 +86,14 @@ Status PoseHierarchy::Impl::RefineRegion(int k, const std::vector<int>& seeds, i
 
 Status PoseHierarchy::Impl::BuildRound(HierarchyStepStats* stats) {
   RecomputeAll(options.coarse_edge_iterations, stats);
-  CAIRN_RETURN_IF_ERROR(
-      OptimizeTop(options.build_top_level_iterations, options.relative_chi2_tolerance, /*force=*/true, stats));
+  CAIRN_RETURN_IF_ERROR(OptimizeTop(options.build_top_level_iterations,
+                                    options.relative_chi2_tolerance, /*force=*/true, stats));
   for (int k = top() - 1; k >= 0; --k) {
     std::vector<int> all(levels[k].nodes.size());
     std::iota(all.begin(), all.end(), 0);
     std::vector<int> changed;
-    const Status status = RefineRegion(k, all, /*radius=*/0, options.build_top_level_iterations, &changed, stats);
+    const Status status =
+        RefineRegion(k, all, /*radius=*/0, options.build_top_level_iterations, &changed, stats);
     if (!status.ok()) VLOG(1) << "Build: level " << k << " refinement: " << status.message();
   }
   return Status::Ok();

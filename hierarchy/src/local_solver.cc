@@ -4,11 +4,11 @@
 #include <cmath>
 #include <string>
 
+#include <ceres/manifold.h>
+#include <glog/logging.h>
 #include <Eigen/Cholesky>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
-#include <ceres/manifold.h>
-#include <glog/logging.h>
 
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/pose.h"
@@ -64,7 +64,8 @@ struct Linearization {
 template <int T, int A, int R>
 struct FactorKernel {
   using Residual = Eigen::Matrix<double, R, 1, 0, R == Eigen::Dynamic ? kMaxFactorErrorSize : R, 1>;
-  using Ambient = Eigen::Matrix<double, R, A, Eigen::RowMajor, R == Eigen::Dynamic ? kMaxFactorErrorSize : R, A>;
+  using Ambient = Eigen::Matrix<double, R, A, Eigen::RowMajor,
+                                R == Eigen::Dynamic ? kMaxFactorErrorSize : R, A>;
   using Tangent = Eigen::Matrix<double, R, T, 0, R == Eigen::Dynamic ? kMaxFactorErrorSize : R, T>;
 
   // Per-block buffers, kept across the factors of one linearization.
@@ -76,8 +77,9 @@ struct FactorKernel {
   };
 
   template <typename Emit, typename Gradient>
-  static bool Run(const LocalProblem& problem, const LocalFactor& factor, const std::vector<int>& free_index,
-                  Scratch* scratch, double* chi2, bool* finite, const Emit& emit, const Gradient& gradient) {
+  static bool Run(const LocalProblem& problem, const LocalFactor& factor,
+                  const std::vector<int>& free_index, Scratch* scratch, double* chi2, bool* finite,
+                  const Emit& emit, const Gradient& gradient) {
     const int blocks = static_cast<int>(factor.variables.size());
     const int r = factor.cost->num_residuals();
     std::vector<const double*>& params = scratch->params;
@@ -101,7 +103,8 @@ struct FactorKernel {
         any_free = true;
       }
     }
-    if (!factor.cost->Evaluate(params.data(), residual.data(), any_free ? jacobian_ptrs.data() : nullptr)) {
+    if (!factor.cost->Evaluate(params.data(), residual.data(),
+                               any_free ? jacobian_ptrs.data() : nullptr)) {
       return false;
     }
     *finite = residual.allFinite();
@@ -210,9 +213,10 @@ Status LinearizeKind(const LocalProblem& problem, const std::vector<int>& free_i
     double chi2 = 0.0;
     const bool evaluated =
         factor.cost->num_residuals() == T
-            ? FactorKernel<T, A, T>::Run(problem, factor, free_index, &fixed_scratch, &chi2, &finite, emit, gradient)
-            : FactorKernel<T, A, Eigen::Dynamic>::Run(problem, factor, free_index, &dynamic_scratch, &chi2, &finite,
-                                                      emit, gradient);
+            ? FactorKernel<T, A, T>::Run(problem, factor, free_index, &fixed_scratch, &chi2,
+                                         &finite, emit, gradient)
+            : FactorKernel<T, A, Eigen::Dynamic>::Run(problem, factor, free_index, &dynamic_scratch,
+                                                      &chi2, &finite, emit, gradient);
     if (!evaluated) return Status::Internal("a cost function failed to evaluate");
     if (!finite) return Status::Internal("a residual is not finite");
     out->chi2 += chi2;
@@ -231,8 +235,9 @@ Status LinearizeKind(const LocalProblem& problem, const std::vector<int>& free_i
 
 Status Linearize(const LocalProblem& problem, const std::vector<int>& free_index, int num_free,
                  Linearization* out, std::vector<int>* slots = nullptr) {
-  return problem.kind == VertexKind::kSE2 ? LinearizeKind<3, 3>(problem, free_index, num_free, out, slots)
-                                          : LinearizeKind<6, 7>(problem, free_index, num_free, out, slots);
+  return problem.kind == VertexKind::kSE2
+             ? LinearizeKind<3, 3>(problem, free_index, num_free, out, slots)
+             : LinearizeKind<6, 7>(problem, free_index, num_free, out, slots);
 }
 
 // Free variable numbering: -1 for held ones.
@@ -272,7 +277,8 @@ Status SolveNormal(const Linearization& lin, const Eigen::MatrixXd& rhs, Eigen::
     }
     *x = llt.solve(rhs);
   }
-  if (!x->allFinite()) return Status::FailedPrecondition("singular normal equations (non-finite step)");
+  if (!x->allFinite())
+    return Status::FailedPrecondition("singular normal equations (non-finite step)");
   return Status::Ok();
 }
 
@@ -298,14 +304,16 @@ double LocalFactorChi2(const LocalProblem& problem, int factor_index) {
   thread_local std::vector<const double*> params;
   params.clear();
   for (int v : factor.variables) params.push_back(problem.poses[v]);
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxFactorErrorSize, 1> residual(factor.cost->num_residuals());
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxFactorErrorSize, 1> residual(
+      factor.cost->num_residuals());
   if (!factor.cost->Evaluate(params.data(), residual.data(), nullptr)) return 0.0;
   return residual.squaredNorm();
 }
 
 double LocalChi2(const LocalProblem& problem) {
   double chi2 = 0.0;
-  for (size_t f = 0; f < problem.factors.size(); ++f) chi2 += LocalFactorChi2(problem, static_cast<int>(f));
+  for (size_t f = 0; f < problem.factors.size(); ++f)
+    chi2 += LocalFactorChi2(problem, static_cast<int>(f));
   return chi2;
 }
 
@@ -418,7 +426,8 @@ Status Iterate(RunState* run, const Linearization& lin, double chi2, double* lam
       break;
     }
     for (size_t v = 0; v < problem.poses.size(); ++v) {  // undo
-      if (free_index[v] >= 0) std::copy(saved.begin() + v * a, saved.begin() + (v + 1) * a, problem.poses[v]);
+      if (free_index[v] >= 0)
+        std::copy(saved.begin() + v * a, saved.begin() + (v + 1) * a, problem.poses[v]);
     }
     *lambda = *lambda > 0.0 ? *lambda * 10.0 : 1e-4;
   }
@@ -480,8 +489,9 @@ Status RunGaussNewton(const LocalProblem& problem, int max_iterations, double re
 }
 
 // The marginal covariance block of `variable` (free, numbered by free_index) from `lin`.
-Status MarginalFromLinearization(const Linearization& lin, const std::vector<int>& free_index, int variable,
-                                 int t, SparseLLT* sparse_llt, bool* analyzed, Eigen::MatrixXd* covariance) {
+Status MarginalFromLinearization(const Linearization& lin, const std::vector<int>& free_index,
+                                 int variable, int t, SparseLLT* sparse_llt, bool* analyzed,
+                                 Eigen::MatrixXd* covariance) {
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(lin.size, t);
   rhs.middleRows(free_index[variable] * t, t).setIdentity();
   Eigen::MatrixXd x;
@@ -496,28 +506,31 @@ Status MarginalFromLinearization(const Linearization& lin, const std::vector<int
 Status GaussNewton(const LocalProblem& problem, int max_iterations, double relative_tolerance,
                    GaussNewtonResult* result, GaussNewtonCache* cache, uint64_t structure_key,
                    std::vector<double>* factor_chi2) {
-  return RunGaussNewton(problem, max_iterations, relative_tolerance, result, cache, structure_key, factor_chi2,
-                        nullptr);
+  return RunGaussNewton(problem, max_iterations, relative_tolerance, result, cache, structure_key,
+                        factor_chi2, nullptr);
 }
 
-Status GaussNewtonWithMarginal(const LocalProblem& problem, int max_iterations, double relative_tolerance,
-                               int variable, GaussNewtonResult* result, Eigen::MatrixXd* covariance) {
+Status GaussNewtonWithMarginal(const LocalProblem& problem, int max_iterations,
+                               double relative_tolerance, int variable, GaussNewtonResult* result,
+                               Eigen::MatrixXd* covariance) {
   CHECK(!problem.held[variable]);
   GaussNewtonCache cache;  // the run's sparse analysis, reused for the marginal
   Linearization lin;
-  CAIRN_RETURN_IF_ERROR(
-      RunGaussNewton(problem, max_iterations, relative_tolerance, result, &cache, 0, nullptr, &lin));
+  CAIRN_RETURN_IF_ERROR(RunGaussNewton(problem, max_iterations, relative_tolerance, result, &cache,
+                                       0, nullptr, &lin));
   if (lin.size < 0) return LocalMarginalCovariance(problem, variable, covariance);
   std::vector<int> free_index;
   NumberFree(problem, &free_index);
-  const bool sparse_analyzed = !lin.dense && cache.state != nullptr && cache.state->size == lin.size;
+  const bool sparse_analyzed =
+      !lin.dense && cache.state != nullptr && cache.state->size == lin.size;
   bool analyzed = sparse_analyzed;
   return MarginalFromLinearization(lin, free_index, variable, TangentSize(problem.kind),
-                                   sparse_analyzed ? &cache.state->llt : nullptr, sparse_analyzed ? &analyzed : nullptr,
-                                   covariance);
+                                   sparse_analyzed ? &cache.state->llt : nullptr,
+                                   sparse_analyzed ? &analyzed : nullptr, covariance);
 }
 
-Status LocalMarginalCovariance(const LocalProblem& problem, int variable, Eigen::MatrixXd* covariance) {
+Status LocalMarginalCovariance(const LocalProblem& problem, int variable,
+                               Eigen::MatrixXd* covariance) {
   CHECK(!problem.held[variable]);
   std::vector<int> free_index;
   const int num_free = NumberFree(problem, &free_index);
@@ -528,8 +541,8 @@ Status LocalMarginalCovariance(const LocalProblem& problem, int variable, Eigen:
 }
 
 Status TangentJacobian(VertexKind kind, const ceres::CostFunction& cost,
-                       const std::vector<const double*>& poses, int block, Eigen::MatrixXd* jacobian,
-                       Eigen::VectorXd* residual) {
+                       const std::vector<const double*>& poses, int block,
+                       Eigen::MatrixXd* jacobian, Eigen::VectorXd* residual) {
   const int r = cost.num_residuals();
   RowMajor ambient(r, AmbientSize(kind));
   std::vector<double*> jacobians(poses.size(), nullptr);

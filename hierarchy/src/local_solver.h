@@ -5,8 +5,8 @@
 #include <memory>
 #include <vector>
 
-#include <Eigen/Core>
 #include <ceres/cost_function.h>
+#include <Eigen/Core>
 
 #include "cairn/core/status.h"
 #include "cairn/core/vertex.h"
@@ -23,7 +23,7 @@ namespace internal {
 // problems) or Eigen's SimplicialLLT with AMD ordering (large ones).
 struct LocalFactor {
   const ceres::CostFunction* cost = nullptr;  // not owned
-  std::vector<int> variables;                  // indices into LocalProblem::poses, block order
+  std::vector<int> variables;                 // indices into LocalProblem::poses, block order
 };
 
 struct LocalProblem {
@@ -66,22 +66,24 @@ double LocalFactorChi2(const LocalProblem& problem, int factor);
 // sparse structure is reused from the last run with the same `structure_key` (see
 // GaussNewtonCache). With `factor_chi2`, it receives each factor's chi2 at the final estimates.
 Status GaussNewton(const LocalProblem& problem, int max_iterations, double relative_tolerance,
-                   GaussNewtonResult* result, GaussNewtonCache* cache = nullptr, uint64_t structure_key = 0,
-                   std::vector<double>* factor_chi2 = nullptr);
+                   GaussNewtonResult* result, GaussNewtonCache* cache = nullptr,
+                   uint64_t structure_key = 0, std::vector<double>* factor_chi2 = nullptr);
 
 // GaussNewton (no cache), then LocalMarginalCovariance of poses[variable] at the final
 // estimates from the run's last linearization and symbolic analysis instead of new ones.
-Status GaussNewtonWithMarginal(const LocalProblem& problem, int max_iterations, double relative_tolerance,
-                               int variable, GaussNewtonResult* result, Eigen::MatrixXd* covariance);
+Status GaussNewtonWithMarginal(const LocalProblem& problem, int max_iterations,
+                               double relative_tolerance, int variable, GaussNewtonResult* result,
+                               Eigen::MatrixXd* covariance);
 
 // Marginal covariance (tangent coordinates, TangentSize x TangentSize) of poses[variable] at the
 // current estimates: the block of the inverse Gauss-Newton Hessian. Fails if singular.
-Status LocalMarginalCovariance(const LocalProblem& problem, int variable, Eigen::MatrixXd* covariance);
+Status LocalMarginalCovariance(const LocalProblem& problem, int variable,
+                               Eigen::MatrixXd* covariance);
 
 // Tangent Jacobian (residuals x TangentSize) of `cost` w.r.t. parameter block `block`, at `poses`.
 Status TangentJacobian(VertexKind kind, const ceres::CostFunction& cost,
-                       const std::vector<const double*>& poses, int block, Eigen::MatrixXd* jacobian,
-                       Eigen::VectorXd* residual);
+                       const std::vector<const double*>& poses, int block,
+                       Eigen::MatrixXd* jacobian, Eigen::VectorXd* residual);
 
 // x <- x (+) delta on the vertex manifold (tangent delta).
 void ManifoldPlus(VertexKind kind, double* x, const double* delta);

@@ -9,19 +9,23 @@ namespace cairn {
 namespace internal {
 
 Status BlockSparseCholesky::Analyze(const std::vector<int>& block_sizes,
-                                    const std::vector<std::vector<int>>& adjacency, OrderingMethod method) {
+                                    const std::vector<std::vector<int>>& adjacency,
+                                    OrderingMethod method) {
   const int n = static_cast<int>(block_sizes.size());
   if (static_cast<int>(adjacency.size()) != n) {
-    return Status::InvalidArgument("block Cholesky: " + std::to_string(adjacency.size()) + " adjacency lists for " +
-                                   std::to_string(n) + " blocks");
+    return Status::InvalidArgument("block Cholesky: " + std::to_string(adjacency.size()) +
+                                   " adjacency lists for " + std::to_string(n) + " blocks");
   }
   for (int i = 0; i < n; ++i) {
-    if (block_sizes[i] <= 0) return Status::InvalidArgument("block Cholesky: block " + std::to_string(i) + " has size <= 0");
+    if (block_sizes[i] <= 0)
+      return Status::InvalidArgument("block Cholesky: block " + std::to_string(i) +
+                                     " has size <= 0");
   }
   double scalars = 0.0;
   for (int size : block_sizes) scalars += size;
   EliminationOrder order;
-  CAIRN_RETURN_IF_ERROR(ChooseEliminationOrder(adjacency, n > 0 ? scalars / n : 1.0, method, &order));
+  CAIRN_RETURN_IF_ERROR(
+      ChooseEliminationOrder(adjacency, n > 0 ? scalars / n : 1.0, method, &order));
 
   block_sizes_ = block_sizes;
   order_ = std::move(order);
@@ -86,12 +90,13 @@ int BlockSparseCholesky::OffsetIn(const Column& column, int column_index, int ro
 Status BlockSparseCholesky::AddBlock(int i, int j, const Eigen::Ref<const Eigen::MatrixXd>& value) {
   const int n = NumBlocks();
   if (i < 0 || j < 0 || i >= n || j >= n) {
-    return Status::InvalidArgument("block Cholesky: block (" + std::to_string(i) + ", " + std::to_string(j) +
-                                   ") outside " + std::to_string(n) + " blocks");
+    return Status::InvalidArgument("block Cholesky: block (" + std::to_string(i) + ", " +
+                                   std::to_string(j) + ") outside " + std::to_string(n) +
+                                   " blocks");
   }
   if (value.rows() != block_sizes_[i] || value.cols() != block_sizes_[j]) {
-    return Status::InvalidArgument("block Cholesky: block (" + std::to_string(i) + ", " + std::to_string(j) +
-                                   ") has the wrong size");
+    return Status::InvalidArgument("block Cholesky: block (" + std::to_string(i) + ", " +
+                                   std::to_string(j) + ") has the wrong size");
   }
   // Stored: the block at (later, earlier) in elimination numbering.
   const int pi = position_[i];
@@ -101,7 +106,8 @@ Status BlockSparseCholesky::AddBlock(int i, int j, const Eigen::Ref<const Eigen:
   Column& column = columns_[low];
   const int offset = OffsetIn(column, low, high);
   if (offset < 0) {
-    return Status::InvalidArgument("block Cholesky: blocks " + std::to_string(i) + " and " + std::to_string(j) +
+    return Status::InvalidArgument("block Cholesky: blocks " + std::to_string(i) + " and " +
+                                   std::to_string(j) +
                                    " are not neighbours in the analyzed structure");
   }
   if (pi >= pj) {
@@ -131,8 +137,9 @@ Status BlockSparseCholesky::Factorize(double relative_pivot_tolerance) {
       positive = lower.diagonal().array().square().minCoeff() > threshold && lower.allFinite();
     }
     if (!positive) {
-      return Status::FailedPrecondition("block Cholesky: the matrix is not positive definite (pivot block of block " +
-                                        std::to_string(order_.order[k]) + ")");
+      return Status::FailedPrecondition(
+          "block Cholesky: the matrix is not positive definite (pivot block of block " +
+          std::to_string(order_.order[k]) + ")");
     }
     column.panel.topRows(size) = llt.matrixL();
     EliminateColumn(k);
@@ -202,7 +209,8 @@ void BlockSparseCholesky::InvertColumn(int k) {
       const int offset_b = column.row_offsets[b] - size;
       const auto z_ba = other.inverse.middleRows(other.row_offsets[t], size_b);  // Z(b, a)
       z_below.middleRows(offset_b, size_b).noalias() -= z_ba * u_a;
-      z_below.middleRows(offset_a, size_a).noalias() -= z_ba.transpose() * u.middleRows(offset_b, size_b);
+      z_below.middleRows(offset_a, size_a).noalias() -=
+          z_ba.transpose() * u.middleRows(offset_b, size_b);
     }
   }
   Eigen::MatrixXd inverse_diagonal = Eigen::MatrixXd::Identity(size, size);
@@ -228,7 +236,8 @@ Eigen::MatrixXd BlockSparseCholesky::InverseBlock(int i, int j) const {
   const int offset = inverse_ready_ ? OffsetIn(columns_[low], low, high) : -1;
   if (offset >= 0) {
     const Column& column = columns_[low];
-    const Eigen::MatrixXd block = column.inverse.block(offset, 0, block_sizes_[order_.order[high]], column.inverse.cols());
+    const Eigen::MatrixXd block =
+        column.inverse.block(offset, 0, block_sizes_[order_.order[high]], column.inverse.cols());
     if (pi == pj) return block;
     return pi > pj ? block : Eigen::MatrixXd(block.transpose());
   }
@@ -246,11 +255,13 @@ Eigen::MatrixXd BlockSparseCholesky::InverseBlock(int i, int j) const {
 Eigen::VectorXd BlockSparseCholesky::Solve(const Eigen::VectorXd& b) const {
   const int n = NumBlocks();
   std::vector<int> elimination_offsets(n + 1, 0);
-  for (int k = 0; k < n; ++k) elimination_offsets[k + 1] = elimination_offsets[k] + block_sizes_[order_.order[k]];
+  for (int k = 0; k < n; ++k)
+    elimination_offsets[k + 1] = elimination_offsets[k] + block_sizes_[order_.order[k]];
   Eigen::VectorXd y(dimension_);
   for (int k = 0; k < n; ++k) {
     const int original = order_.order[k];
-    y.segment(elimination_offsets[k], block_sizes_[original]) = b.segment(scalar_offsets_[original], block_sizes_[original]);
+    y.segment(elimination_offsets[k], block_sizes_[original]) =
+        b.segment(scalar_offsets_[original], block_sizes_[original]);
   }
   // L y' = y, then L^T x = y'.
   for (int k = 0; k < n; ++k) {
@@ -261,7 +272,8 @@ Eigen::VectorXd BlockSparseCholesky::Solve(const Eigen::VectorXd& b) const {
     for (size_t r = 0; r < column.rows.size(); ++r) {
       const int row = column.rows[r];
       const int rows = block_sizes_[order_.order[row]];
-      y.segment(elimination_offsets[row], rows).noalias() -= column.panel.middleRows(column.row_offsets[r], rows) * y_k;
+      y.segment(elimination_offsets[row], rows).noalias() -=
+          column.panel.middleRows(column.row_offsets[r], rows) * y_k;
     }
   }
   for (int k = n - 1; k >= 0; --k) {
@@ -279,7 +291,8 @@ Eigen::VectorXd BlockSparseCholesky::Solve(const Eigen::VectorXd& b) const {
   Eigen::VectorXd x(dimension_);
   for (int k = 0; k < n; ++k) {
     const int original = order_.order[k];
-    x.segment(scalar_offsets_[original], block_sizes_[original]) = y.segment(elimination_offsets[k], block_sizes_[original]);
+    x.segment(scalar_offsets_[original], block_sizes_[original]) =
+        y.segment(elimination_offsets[k], block_sizes_[original]);
   }
   return x;
 }

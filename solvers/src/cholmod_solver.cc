@@ -30,15 +30,18 @@ struct CholmodSolver::State {
 CholmodSolver::CholmodSolver() : state_(std::make_unique<State>()) {}
 CholmodSolver::~CholmodSolver() = default;
 
-Status CholmodSolver::Factorize(const Eigen::SparseMatrix<double>& matrix, const std::vector<int>& order) {
+Status CholmodSolver::Factorize(const Eigen::SparseMatrix<double>& matrix,
+                                const std::vector<int>& order) {
   const int n = static_cast<int>(matrix.rows());
   if (matrix.cols() != n || static_cast<int>(order.size()) != n) {
-    return Status::InvalidArgument("CHOLMOD: a " + std::to_string(matrix.rows()) + " x " + std::to_string(matrix.cols()) +
-                                   " matrix with an order of " + std::to_string(order.size()));
+    return Status::InvalidArgument("CHOLMOD: a " + std::to_string(matrix.rows()) + " x " +
+                                   std::to_string(matrix.cols()) + " matrix with an order of " +
+                                   std::to_string(order.size()));
   }
   std::vector<char> seen(n, 0);
   for (int k : order) {
-    if (k < 0 || k >= n || seen[k]) return Status::InvalidArgument("CHOLMOD: the order is not a permutation");
+    if (k < 0 || k >= n || seen[k])
+      return Status::InvalidArgument("CHOLMOD: the order is not a permutation");
     seen[k] = 1;
   }
   Eigen::SparseMatrix<double> lower = matrix.triangularView<Eigen::Lower>();
@@ -54,25 +57,29 @@ Status CholmodSolver::Factorize(const Eigen::SparseMatrix<double>& matrix, const
   c->quick_return_if_not_posdef = 1;
   std::vector<int> permutation(order);
   state_->factor = cholmod_analyze_p(&view, permutation.data(), nullptr, 0, c);
-  if (state_->factor == nullptr) return Status::Internal("CHOLMOD: analysis failed (status " + std::to_string(c->status) + ")");
+  if (state_->factor == nullptr)
+    return Status::Internal("CHOLMOD: analysis failed (status " + std::to_string(c->status) + ")");
   const int ok = cholmod_factorize(&view, state_->factor, c);
   if (c->status == CHOLMOD_NOT_POSDEF) {
     const std::string column = std::to_string(state_->factor->minor);
     state_->Reset();
-    return Status::FailedPrecondition("CHOLMOD: the matrix is not positive definite (column " + column +
-                                      " of the factor)");
+    return Status::FailedPrecondition("CHOLMOD: the matrix is not positive definite (column " +
+                                      column + " of the factor)");
   }
   if (!ok || c->status != CHOLMOD_OK) {
     state_->Reset();
-    return Status::Internal("CHOLMOD: factorization failed (status " + std::to_string(c->status) + ")");
+    return Status::Internal("CHOLMOD: factorization failed (status " + std::to_string(c->status) +
+                            ")");
   }
   state_->size = n;
   return Status::Ok();
 }
 
 Status CholmodSolver::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const {
-  if (state_->factor == nullptr) return Status::FailedPrecondition("CHOLMOD: Solve before Factorize");
-  if (b.rows() != state_->size) return Status::InvalidArgument("CHOLMOD: right-hand side of the wrong size");
+  if (state_->factor == nullptr)
+    return Status::FailedPrecondition("CHOLMOD: Solve before Factorize");
+  if (b.rows() != state_->size)
+    return Status::InvalidArgument("CHOLMOD: right-hand side of the wrong size");
   Eigen::MatrixXd rhs = b;  // column-major, as CHOLMOD's dense matrices
   cholmod_dense view = {};
   view.nrow = static_cast<size_t>(rhs.rows());
@@ -84,8 +91,10 @@ Status CholmodSolver::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const 
   view.dtype = CHOLMOD_DOUBLE;
   cholmod_common* c = &state_->common;
   cholmod_dense* solution = cholmod_solve(CHOLMOD_A, state_->factor, &view, c);
-  if (solution == nullptr) return Status::Internal("CHOLMOD: solve failed (status " + std::to_string(c->status) + ")");
-  *x = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(solution->x), rhs.rows(), rhs.cols());
+  if (solution == nullptr)
+    return Status::Internal("CHOLMOD: solve failed (status " + std::to_string(c->status) + ")");
+  *x = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(solution->x), rhs.rows(),
+                                         rhs.cols());
   cholmod_free_dense(&solution, c);
   return Status::Ok();
 }

@@ -3,8 +3,8 @@
 
 #include <cstddef>
 
-#include <Eigen/SparseCore>
 #include <cholmod.h>
+#include <Eigen/SparseCore>
 
 namespace cairn::internal {
 

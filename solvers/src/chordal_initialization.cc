@@ -49,9 +49,9 @@ class Unknowns {
 // Adds w * ||M x_a - x_b - c||^2 (x_a, x_b of `unknowns`' dimension d; M d x d, c a d-vector)
 // to the normal equations H x = g; known vertices move to the right-hand side (`known_a`,
 // `known_b` hold their values, one column per right-hand side).
-void AddTerm(const Unknowns& unknowns, int a, int b, const Eigen::MatrixXd& m, const Eigen::MatrixXd& w,
-             const Eigen::MatrixXd& c, const Eigen::MatrixXd& known_a, const Eigen::MatrixXd& known_b,
-             Triplets* h, Eigen::MatrixXd* g) {
+void AddTerm(const Unknowns& unknowns, int a, int b, const Eigen::MatrixXd& m,
+             const Eigen::MatrixXd& w, const Eigen::MatrixXd& c, const Eigen::MatrixXd& known_a,
+             const Eigen::MatrixXd& known_b, Triplets* h, Eigen::MatrixXd* g) {
   const int d = unknowns.dimension();
   const int ia = unknowns.Index(a), ib = unknowns.Index(b);
   // Residual r = M x_a - x_b - c = A_a x_a + A_b x_b - c with A_a = M, A_b = -I.
@@ -96,7 +96,8 @@ Status Solve(const Unknowns& unknowns, const std::vector<int>& order, const Trip
   }
   CAIRN_RETURN_IF_ERROR(factorized);
   CAIRN_RETURN_IF_ERROR(cholesky.Solve(g, x));
-  if (!x->allFinite()) return Status::FailedPrecondition("chordal initialization: the linear solve failed");
+  if (!x->allFinite())
+    return Status::FailedPrecondition("chordal initialization: the linear solve failed");
   return Status::Ok();
 }
 
@@ -124,7 +125,8 @@ void PoseOf(const Vertex& vertex, Eigen::Matrix3d* rotation, Eigen::Vector3d* tr
 void SetPose(VertexKind kind, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation,
              double* estimate) {
   if (kind == VertexKind::kSE2) {
-    SE2(translation.x(), translation.y(), std::atan2(rotation(1, 0), rotation(0, 0))).ToArray(estimate);
+    SE2(translation.x(), translation.y(), std::atan2(rotation(1, 0), rotation(0, 0)))
+        .ToArray(estimate);
   } else {
     SE3(translation, Eigen::Quaterniond(rotation)).ToArray(estimate);
   }
@@ -215,8 +217,8 @@ Status SolveRotations(const std::vector<Edge>& edges, const std::vector<bool>& k
     return rotations[vertex].transpose();  // column k = row k of R
   };
   for (const Edge& edge : edges) {
-    const Eigen::MatrixXd m =
-        planar ? Eigen::MatrixXd(edge.rotation.topLeftCorner<2, 2>()) : Eigen::MatrixXd(edge.rotation.transpose());
+    const Eigen::MatrixXd m = planar ? Eigen::MatrixXd(edge.rotation.topLeftCorner<2, 2>())
+                                     : Eigen::MatrixXd(edge.rotation.transpose());
     const Eigen::MatrixXd w = edge.rotation_weight * Eigen::MatrixXd::Identity(d, d);
     AddTerm(rotation_unknowns, edge.a, edge.b, m, w, Eigen::MatrixXd::Zero(d, columns),
             rotation_value(edge.a), rotation_value(edge.b), &triplets, &g);
@@ -229,10 +231,11 @@ Status SolveRotations(const std::vector<Edge>& edges, const std::vector<bool>& k
     const Eigen::MatrixXd block = x.middleRows(index * d, d);
     if (planar) {
       const double norm = block.norm();
-      if (!(norm > 1e-12)) return Status::FailedPrecondition("chordal initialization: degenerate rotation");
+      if (!(norm > 1e-12))
+        return Status::FailedPrecondition("chordal initialization: degenerate rotation");
       rotations[i].setIdentity();
-      rotations[i].topLeftCorner<2, 2>() << block(0, 0) / norm, -block(1, 0) / norm, block(1, 0) / norm,
-          block(0, 0) / norm;
+      rotations[i].topLeftCorner<2, 2>() << block(0, 0) / norm, -block(1, 0) / norm,
+          block(1, 0) / norm, block(0, 0) / norm;
     } else {
       rotations[i] = NearestRotation(block.transpose());
     }
@@ -243,7 +246,8 @@ Status SolveRotations(const std::vector<Edge>& edges, const std::vector<bool>& k
 // 2. Translations (of the unknown vertices, in place): t_b = t_a + R_a t_ab, weighted by
 // R_a R_z Omega_t R_z^T R_a^T (world frame).
 Status SolveTranslations(const std::vector<Edge>& edges, const std::vector<bool>& known,
-                         bool planar, const std::vector<int>& order, const std::vector<Eigen::Matrix3d>& rotations,
+                         bool planar, const std::vector<int>& order,
+                         const std::vector<Eigen::Matrix3d>& rotations,
                          std::vector<Eigen::Vector3d>* translations_out) {
   std::vector<Eigen::Vector3d>& translations = *translations_out;
   const int n = static_cast<int>(known.size());
@@ -256,8 +260,9 @@ Status SolveTranslations(const std::vector<Edge>& edges, const std::vector<bool>
     const Eigen::Matrix3d w = frame * edge.translation_information * frame.transpose();
     const Eigen::Vector3d c = -(rotations[edge.a] * edge.translation);
     // r = t_a - t_b - c with c = -R_a t_ab, i.e. t_a + R_a t_ab - t_b.
-    AddTerm(translation_unknowns, edge.a, edge.b, Eigen::MatrixXd::Identity(d, d), w.topLeftCorner(d, d),
-            c.head(d), translations[edge.a].head(d), translations[edge.b].head(d), &triplets, &g);
+    AddTerm(translation_unknowns, edge.a, edge.b, Eigen::MatrixXd::Identity(d, d),
+            w.topLeftCorner(d, d), c.head(d), translations[edge.a].head(d),
+            translations[edge.b].head(d), &triplets, &g);
   }
   Eigen::MatrixXd x;
   CAIRN_RETURN_IF_ERROR(Solve(translation_unknowns, order, triplets, g, &x));
@@ -276,7 +281,8 @@ Status InitializeChordal(PoseGraph* graph) {
   const int n = static_cast<int>(vertices.size());
   std::vector<bool> reached;
   const std::vector<Edge> edges = CollectEdges(*graph, &reached);
-  if (edges.empty()) return Status::FailedPrecondition("chordal initialization: no relative-pose factors");
+  if (edges.empty())
+    return Status::FailedPrecondition("chordal initialization: no relative-pose factors");
 
   const bool planar = IsPoseOfKind(vertices[edges.front().a], VertexKind::kSE2);
   for (const Edge& edge : edges) {

@@ -40,7 +40,8 @@ Status AccumulateInformation(ceres::Problem& problem, FactorizedInformation* out
   std::vector<double*> pointers;
   for (size_t r = 0; r < structure.residuals.size(); ++r) {
     const std::vector<int>& blocks = structure.residual_blocks[r];
-    const int residuals = problem.GetCostFunctionForResidualBlock(structure.residuals[r])->num_residuals();
+    const int residuals =
+        problem.GetCostFunctionForResidualBlock(structure.residuals[r])->num_residuals();
     jacobians.resize(blocks.size());
     pointers.assign(blocks.size(), nullptr);
     for (size_t a = 0; a < blocks.size(); ++a) {
@@ -49,16 +50,18 @@ Status AccumulateInformation(ceres::Problem& problem, FactorizedInformation* out
       pointers[a] = jacobians[a].data();
     }
     double cost = 0.0;
-    if (!problem.EvaluateResidualBlock(structure.residuals[r], /*apply_loss_function=*/true, &cost, nullptr,
-                                       pointers.data())) {
-      return Status::Internal("covariances: evaluating residual block " + std::to_string(r) + " failed");
+    if (!problem.EvaluateResidualBlock(structure.residuals[r], /*apply_loss_function=*/true, &cost,
+                                       nullptr, pointers.data())) {
+      return Status::Internal("covariances: evaluating residual block " + std::to_string(r) +
+                              " failed");
     }
     for (size_t a = 0; a < blocks.size(); ++a) {
       if (blocks[a] < 0) continue;
       for (size_t b = 0; b <= a; ++b) {
         if (blocks[b] < 0) continue;
         if (!jacobians[a].allFinite() || !jacobians[b].allFinite()) {
-          return Status::Internal("covariances: residual block " + std::to_string(r) + " has a non-finite Jacobian");
+          return Status::Internal("covariances: residual block " + std::to_string(r) +
+                                  " has a non-finite Jacobian");
         }
         Eigen::MatrixXd product = jacobians[a].transpose() * jacobians[b];
         // A block paired with itself (a vertex twice in one factor) adds both cross terms.
@@ -72,7 +75,8 @@ Status AccumulateInformation(ceres::Problem& problem, FactorizedInformation* out
 
 Status FactorizeInformation(internal::GraphProblem& problem, FactorizedInformation* out) {
   out->structure = problem.ComputeFreeBlockStructure();
-  CAIRN_RETURN_IF_ERROR(out->cholesky.Analyze(out->structure.tangent_sizes, out->structure.adjacency));
+  CAIRN_RETURN_IF_ERROR(
+      out->cholesky.Analyze(out->structure.tangent_sizes, out->structure.adjacency));
   CAIRN_RETURN_IF_ERROR(AccumulateInformation(*problem.problem(), out));
   if (!out->cholesky.Factorize().ok()) {
     return Status::FailedPrecondition(
@@ -84,8 +88,9 @@ Status FactorizeInformation(internal::GraphProblem& problem, FactorizedInformati
 
 // The vertex indices of `ids` (empty: every pose vertex a factor uses) and their pose kinds
 // (by vertex index).
-Status ResolveVertices(const PoseGraph& graph, internal::GraphProblem& problem, const std::vector<VertexId>& ids,
-                       std::vector<int>* indices, std::vector<VertexKind>* kinds) {
+Status ResolveVertices(const PoseGraph& graph, internal::GraphProblem& problem,
+                       const std::vector<VertexId>& ids, std::vector<int>* indices,
+                       std::vector<VertexKind>* kinds) {
   ceres::Problem& ceres_problem = *problem.problem();
   kinds->assign(graph.vertices().size(), VertexKind::kSE2);
   if (ids.empty()) {
@@ -102,7 +107,8 @@ Status ResolveVertices(const PoseGraph& graph, internal::GraphProblem& problem, 
     if (index < 0) return Status::InvalidArgument("covariances: no vertex " + std::to_string(id));
     CAIRN_RETURN_IF_ERROR(PoseKindOf(graph.vertices()[index], "covariance", &(*kinds)[index]));
     if (!ceres_problem.HasParameterBlock(problem.Block(index))) {
-      return Status::InvalidArgument("covariances: vertex " + std::to_string(id) + " is in no factor");
+      return Status::InvalidArgument("covariances: vertex " + std::to_string(id) +
+                                     " is in no factor");
     }
     indices->push_back(index);
   }
@@ -117,31 +123,34 @@ int PerturbationSize(VertexKind kind) { return kind == VertexKind::kSE2 ? 3 : 6;
 Eigen::MatrixXd ToWorldCoordinates(VertexKind a, VertexKind b, const Eigen::MatrixXd& tangent) {
   Eigen::MatrixXd world = Eigen::MatrixXd::Zero(PerturbationSize(a), PerturbationSize(b));
   const auto scale = [](VertexKind kind, Eigen::Index tangent_size) {
-    return tangent_size == PerturbationSize(kind) ? TangentToWorldPerturbation(kind)
-                                                  : Eigen::MatrixXd(Eigen::MatrixXd::Identity(tangent_size, tangent_size));
+    return tangent_size == PerturbationSize(kind)
+               ? TangentToWorldPerturbation(kind)
+               : Eigen::MatrixXd(Eigen::MatrixXd::Identity(tangent_size, tangent_size));
   };
-  world.topLeftCorner(tangent.rows(), tangent.cols()) = scale(a, tangent.rows()) * tangent * scale(b, tangent.cols());
+  world.topLeftCorner(tangent.rows(), tangent.cols()) =
+      scale(a, tangent.rows()) * tangent * scale(b, tangent.cols());
   return world;
 }
 
 // The marginal block of pose vertex `index` (gauge: zero).
-VertexCovariance MarginalOf(const PoseGraph& graph, const FactorizedInformation& information, int index,
-                            VertexKind kind) {
+VertexCovariance MarginalOf(const PoseGraph& graph, const FactorizedInformation& information,
+                            int index, VertexKind kind) {
   VertexCovariance entry;
   entry.id = graph.vertices()[index].id;
   entry.kind = kind;
   const int block = information.structure.block_of_vertex[index];
   entry.gauge = block < 0;
   const int size = PerturbationSize(kind);
-  entry.covariance = entry.gauge ? Eigen::MatrixXd::Zero(size, size)
-                                 : ToWorldCoordinates(kind, kind, information.cholesky.InverseBlock(block, block));
+  entry.covariance =
+      entry.gauge ? Eigen::MatrixXd::Zero(size, size)
+                  : ToWorldCoordinates(kind, kind, information.cholesky.InverseBlock(block, block));
   entry.covariance = (0.5 * (entry.covariance + entry.covariance.transpose())).eval();
   return entry;
 }
 
 // The joint block of pose vertices `first` and `second` (gauge rows and columns zero).
-JointCovariance JointOf(const PoseGraph& graph, const FactorizedInformation& information, const int index[2],
-                        const VertexKind kind[2]) {
+JointCovariance JointOf(const PoseGraph& graph, const FactorizedInformation& information,
+                        const int index[2], const VertexKind kind[2]) {
   const int sizes[2] = {PerturbationSize(kind[0]), PerturbationSize(kind[1])};
   const int blocks[2] = {information.structure.block_of_vertex[index[0]],
                          information.structure.block_of_vertex[index[1]]};
@@ -151,12 +160,12 @@ JointCovariance JointOf(const PoseGraph& graph, const FactorizedInformation& inf
   entry.covariance = Eigen::MatrixXd::Zero(sizes[0] + sizes[1], sizes[0] + sizes[1]);
   for (int a = 0; a < 2; ++a) {
     if (blocks[a] < 0) continue;  // held by the gauge
-    entry.covariance.block(a * sizes[0], a * sizes[0], sizes[a], sizes[a]) =
-        ToWorldCoordinates(kind[a], kind[a], information.cholesky.InverseBlock(blocks[a], blocks[a]));
+    entry.covariance.block(a * sizes[0], a * sizes[0], sizes[a], sizes[a]) = ToWorldCoordinates(
+        kind[a], kind[a], information.cholesky.InverseBlock(blocks[a], blocks[a]));
   }
   if (blocks[0] >= 0 && blocks[1] >= 0) {
-    const Eigen::MatrixXd cross =
-        ToWorldCoordinates(kind[0], kind[1], information.cholesky.InverseBlock(blocks[0], blocks[1]));
+    const Eigen::MatrixXd cross = ToWorldCoordinates(
+        kind[0], kind[1], information.cholesky.InverseBlock(blocks[0], blocks[1]));
     entry.covariance.block(0, sizes[0], sizes[0], sizes[1]) = cross;
     entry.covariance.block(sizes[0], 0, sizes[1], sizes[0]) = cross.transpose();
   }
@@ -172,13 +181,14 @@ Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<Vert
 }
 
 Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
-                                  const CovarianceOptions& options, std::vector<VertexCovariance>* out,
-                                  CovarianceReport* report) {
+                                  const CovarianceOptions& options,
+                                  std::vector<VertexCovariance>* out, CovarianceReport* report) {
   std::vector<JointCovariance> none;
   return ComputeCovariances(graph, ids, {}, options, out, &none, report);
 }
 
-Status ComputeJointCovariances(const PoseGraph& graph, const std::vector<std::pair<VertexId, VertexId>>& pairs,
+Status ComputeJointCovariances(const PoseGraph& graph,
+                               const std::vector<std::pair<VertexId, VertexId>>& pairs,
                                std::vector<JointCovariance>* out) {
   if (pairs.empty()) {
     out->clear();
@@ -191,11 +201,13 @@ Status ComputeJointCovariances(const PoseGraph& graph, const std::vector<std::pa
 }
 
 Status ComputeCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
-                          const std::vector<std::pair<VertexId, VertexId>>& pairs, const CovarianceOptions& options,
-                          std::vector<VertexCovariance>* marginals, std::vector<JointCovariance>* joint,
-                          CovarianceReport* report) {
+                          const std::vector<std::pair<VertexId, VertexId>>& pairs,
+                          const CovarianceOptions& options,
+                          std::vector<VertexCovariance>* marginals,
+                          std::vector<JointCovariance>* joint, CovarianceReport* report) {
   const auto start = std::chrono::steady_clock::now();
-  if (graph.factors().empty()) return Status::FailedPrecondition("covariances: the graph has no factors");
+  if (graph.factors().empty())
+    return Status::FailedPrecondition("covariances: the graph has no factors");
   internal::GraphProblem problem(graph);
   OptimizerSummary gauge;
   CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/true, &gauge));
@@ -209,7 +221,8 @@ Status ComputeCovariances(const PoseGraph& graph, const std::vector<VertexId>& i
   }
   std::vector<int> pair_indices;
   std::vector<VertexKind> pair_kinds;
-  if (!pair_ids.empty()) CAIRN_RETURN_IF_ERROR(ResolveVertices(graph, problem, pair_ids, &pair_indices, &pair_kinds));
+  if (!pair_ids.empty())
+    CAIRN_RETURN_IF_ERROR(ResolveVertices(graph, problem, pair_ids, &pair_indices, &pair_kinds));
 
   FactorizedInformation information;
   if (options.progress) options.progress("factorizing J^T J", 0.0);
@@ -219,7 +232,8 @@ Status ComputeCovariances(const PoseGraph& graph, const std::vector<VertexId>& i
   information.cholesky.ComputeSelectedInverse();
 
   std::vector<VertexCovariance> marginal_result;
-  for (int index : indices) marginal_result.push_back(MarginalOf(graph, information, index, kinds[index]));
+  for (int index : indices)
+    marginal_result.push_back(MarginalOf(graph, information, index, kinds[index]));
   std::vector<JointCovariance> joint_result;
   for (size_t p = 0; p < pairs.size(); ++p) {
     const int index[2] = {pair_indices[2 * p], pair_indices[2 * p + 1]};
@@ -238,11 +252,13 @@ Status ComputeCovariances(const PoseGraph& graph, const std::vector<VertexId>& i
   return Status::Ok();
 }
 
-Status MahalanobisSquared(const VertexCovariance& covariance, const Eigen::VectorXd& error, double* distance) {
+Status MahalanobisSquared(const VertexCovariance& covariance, const Eigen::VectorXd& error,
+                          double* distance) {
   const Eigen::Index size = covariance.covariance.rows();
   if (error.size() != size) {
-    return Status::InvalidArgument("Mahalanobis distance: error of size " + std::to_string(error.size()) +
-                                   " for a " + std::to_string(size) + " x " + std::to_string(size) + " covariance");
+    return Status::InvalidArgument("Mahalanobis distance: error of size " +
+                                   std::to_string(error.size()) + " for a " + std::to_string(size) +
+                                   " x " + std::to_string(size) + " covariance");
   }
   if (!error.allFinite() || !covariance.covariance.allFinite()) {
     return Status::InvalidArgument("Mahalanobis distance: non-finite value");
@@ -258,7 +274,8 @@ Status MahalanobisSquared(const VertexCovariance& covariance, const Eigen::Vecto
     for (size_t j = 0; j < free.size(); ++j) sub(i, j) = covariance.covariance(free[i], free[j]);
   }
   const Eigen::LLT<Eigen::MatrixXd> llt(sub);
-  if (llt.info() != Eigen::Success) return Status::InvalidArgument("Mahalanobis distance: covariance not positive definite");
+  if (llt.info() != Eigen::Success)
+    return Status::InvalidArgument("Mahalanobis distance: covariance not positive definite");
   *distance = free.empty() ? 0.0 : sub_error.dot(llt.solve(sub_error));
   return Status::Ok();
 }

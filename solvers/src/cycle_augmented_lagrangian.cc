@@ -4,10 +4,10 @@
 #include <cmath>
 #include <vector>
 
-#include <Eigen/Core>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
 #include <glog/logging.h>
+#include <Eigen/Core>
 
 namespace cairn {
 namespace internal {
@@ -48,7 +48,8 @@ ceres::Solver::Options InnerSolverOptions(const CycleSolverOptions& options,
     const long long n = static_cast<long long>(problem.steps(l).size()) * d;
     coupled += n * n;
   }
-  solver_options.linear_solver_type = coupled > 4'000'000 ? ceres::CGNR : ceres::SPARSE_NORMAL_CHOLESKY;
+  solver_options.linear_solver_type =
+      coupled > 4'000'000 ? ceres::CGNR : ceres::SPARSE_NORMAL_CHOLESKY;
   solver_options.max_num_iterations = options.max_inner_iterations;
   solver_options.function_tolerance = 1e-14;
   solver_options.gradient_tolerance = 1e-14;
@@ -100,9 +101,11 @@ void SolveAugmentedLagrangian(const CycleSolverOptions& options, CycleProblem* p
   const int c = problem->constraints();
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // the CycleProblem owns them
+  problem_options.cost_function_ownership =
+      ceres::DO_NOT_TAKE_OWNERSHIP;  // the CycleProblem owns them
   ceres::Problem ceres_problem(problem_options);
-  std::vector<double> identity(problem->identity(), problem->identity() + AmbientSize(problem->kind()));
+  std::vector<double> identity(problem->identity(),
+                               problem->identity() + AmbientSize(problem->kind()));
   const std::vector<LoopCycleCost*> cycles = AddToCeresProblem(problem, &identity, &ceres_problem);
   const ceres::Solver::Options solver_options = InnerSolverOptions(options, *problem);
   double mu = InitialPenalty(problem);
@@ -128,8 +131,8 @@ void SolveAugmentedLagrangian(const CycleSolverOptions& options, CycleProblem* p
       summary->termination = "FAILURE";
       break;
     }
-    VLOG(1) << "cycle augmented lagrangian " << round << ": chi2 " << chi2 << " max loop error " << residual
-            << " mu " << mu;
+    VLOG(1) << "cycle augmented lagrangian " << round << ": chi2 " << chi2 << " max loop error "
+            << residual << " mu " << mu;
     const double change = std::abs(chi2 - previous_chi2);
     previous_chi2 = chi2;
     summary->edge_chi2 = chi2;

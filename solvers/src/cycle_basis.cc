@@ -82,7 +82,6 @@ void ShortenLoops(const std::vector<std::pair<int, int>>& ends, const std::vecto
   }
 }
 
-
 // The binary factors' endpoint indices and the compressed adjacency (factor ids per vertex).
 struct Adjacency {
   std::vector<std::pair<int, int>> ends;  // per factor; -1 for unary ones
@@ -102,12 +101,13 @@ Status BuildAdjacency(const PoseGraph& graph, Adjacency* adjacency) {
   degree.assign(n, 0);
   for (size_t f = 0; f < factors.size(); ++f) {
     if (factors[f].vertices.size() > 2) {
-      return Status::InvalidArgument("factor " + std::to_string(f) + " (" + factors[f].tag + ") joins " +
-                                     std::to_string(factors[f].vertices.size()) +
+      return Status::InvalidArgument("factor " + std::to_string(f) + " (" + factors[f].tag +
+                                     ") joins " + std::to_string(factors[f].vertices.size()) +
                                      " vertices: a cycle basis needs binary factors");
     }
     if (factors[f].vertices.size() != 2) continue;
-    ends[f] = {graph.VertexIndex(factors[f].vertices[0]), graph.VertexIndex(factors[f].vertices[1])};
+    ends[f] = {graph.VertexIndex(factors[f].vertices[0]),
+               graph.VertexIndex(factors[f].vertices[1])};
     ++degree[ends[f].first];
     ++degree[ends[f].second];
   }

@@ -7,8 +7,8 @@
 #include <unordered_map>
 #include <utility>
 
-#include <Eigen/LU>
 #include <glog/logging.h>
+#include <Eigen/LU>
 
 #include "cycle_line_search.h"
 
@@ -101,9 +101,12 @@ Status BuildReducedBlocks(const CycleSolverOptions& options, int d, int c, Reduc
   if (too_dense) {
     char message[512];
     std::snprintf(message, sizeof(message),
-                  "cycle space (lagrange): C H^-1 C^T of %d constraints (total length %lld, one edge on %zu of "
-                  "them) stores more than max_reduced_nonzeros %.3g entries (lower triangle; counting stopped "
-                  "there: over %.2g%% of dense): too many overlapping loops for cycle space; use the vertex-space "
+                  "cycle space (lagrange): C H^-1 C^T of %d constraints (total length %lld, one "
+                  "edge on %zu of "
+                  "them) stores more than max_reduced_nonzeros %.3g entries (lower triangle; "
+                  "counting stopped "
+                  "there: over %.2g%% of dense): too many overlapping loops for cycle space; use "
+                  "the vertex-space "
                   "solver",
                   c, pattern->total_steps, pattern->most_shared, options.max_reduced_nonzeros,
                   100.0 * options.max_reduced_nonzeros /
@@ -176,8 +179,10 @@ Eigen::SparseMatrix<double> FormReducedSystem(const ReducedPattern& pattern,
         }
         Eigen::Map<Eigen::MatrixXd> block(
             block_values->data() + static_cast<size_t>(pattern.pair_block[pair]) * d * d, d, d);
-        const ConstRowBlock bl(constraint_jacobians[l].data() + static_cast<size_t>(i) * d * d, d, d);
-        const ConstRowBlock bm(constraint_jacobians[m].data() + static_cast<size_t>(j) * d * d, d, d);
+        const ConstRowBlock bl(constraint_jacobians[l].data() + static_cast<size_t>(i) * d * d, d,
+                               d);
+        const ConstRowBlock bm(constraint_jacobians[m].data() + static_cast<size_t>(j) * d * d, d,
+                               d);
         block.noalias() += bl * bm.transpose();
       }
     }
@@ -193,7 +198,8 @@ Eigen::SparseMatrix<double> FormReducedSystem(const ReducedPattern& pattern,
       }
     }
   }
-  Eigen::SparseMatrix<double> reduced(static_cast<Eigen::Index>(c) * d, static_cast<Eigen::Index>(c) * d);
+  Eigen::SparseMatrix<double> reduced(static_cast<Eigen::Index>(c) * d,
+                                      static_cast<Eigen::Index>(c) * d);
   reduced.setFromTriplets(triplets.begin(), triplets.end());
   return reduced;
 }
@@ -297,7 +303,8 @@ Status SolveLagrange(const CycleSolverOptions& options, CycleProblem* problem,
     double step_norm = 0.0, slope = 0.0;
     ComputeStep(*problem, lin, lambda, &delta, &step_norm, &slope);
     summary->iterations = iteration;
-    if (!std::isfinite(step_norm) || !std::isfinite(slope) || (c > 0 && !std::isfinite(lambda.sum()))) {
+    if (!std::isfinite(step_norm) || !std::isfinite(slope) ||
+        (c > 0 && !std::isfinite(lambda.sum()))) {
       summary->termination = "FAILURE";
       break;
     }
@@ -320,8 +327,10 @@ Status SolveLagrange(const CycleSolverOptions& options, CycleProblem* problem,
     }
     const double change = std::abs(new_chi2 - chi2);
     chi2 = new_chi2;
-    VLOG(1) << "cycle lagrange " << iteration << ": chi2 " << chi2 << " max loop error " << residual;
-    const bool flat = change <= options.function_tolerance * std::max(chi2, 1e-300) || step_norm < 1e-15;
+    VLOG(1) << "cycle lagrange " << iteration << ": chi2 " << chi2 << " max loop error "
+            << residual;
+    const bool flat =
+        change <= options.function_tolerance * std::max(chi2, 1e-300) || step_norm < 1e-15;
     if (residual <= options.constraint_tolerance && flat) {
       summary->termination = "CONVERGENCE";
       break;

@@ -24,10 +24,10 @@ using ReducedLdlt =
 struct LagrangeLinearization {
   Eigen::VectorXd prior_residual;  // r_k
   std::vector<Small> j_inverse;
-  Eigen::VectorXd unconstrained;  // u_k = J_k^-1 r_k
+  Eigen::VectorXd unconstrained;                          // u_k = J_k^-1 r_k
   std::vector<std::vector<double>> constraint_jacobians;  // per constraint, its steps' B blocks
-  Eigen::VectorXd constraint_error;  // c_l - sum C_li u_k
-  double constraint_l1 = 0.0;        // ||c(x)||_1
+  Eigen::VectorXd constraint_error;                       // c_l - sum C_li u_k
+  double constraint_l1 = 0.0;                             // ||c(x)||_1
 };
 
 // out_k += sum_l B_lk^T v_l, B stored per constraint as its steps' row-major d x d blocks.

@@ -34,21 +34,27 @@ Ambient Compose(VertexKind kind, const double* x, const double* y, bool invert_y
 }
 
 Status CheckCycleGraph(const PoseGraph& graph, VertexKind* kind) {
-  if (graph.vertices().empty()) return Status::InvalidArgument("cycle-space solver: the graph is empty");
+  if (graph.vertices().empty())
+    return Status::InvalidArgument("cycle-space solver: the graph is empty");
   CAIRN_RETURN_IF_ERROR(CheckPoseVertices(graph, "the cycle-space solver"));
   bool have_kind = false;
   for (size_t f = 0; f < graph.factors().size(); ++f) {
     const Factor& factor = graph.factors()[f];
-    const std::string where = "cycle-space solver: factor " + std::to_string(f) + " (" + factor.tag + ")";
+    const std::string where =
+        "cycle-space solver: factor " + std::to_string(f) + " (" + factor.tag + ")";
     if (factor.tag != kRelativePoseSE2Tag && factor.tag != kRelativePoseSE3Tag) {
-      return Status::FailedPrecondition(
-          where + ": only the relative-pose factors EDGE_SE2 / EDGE_SE3:QUAT have a relative-pose variable and "
-                  "a loop equation; absolute priors and custom factors need the vertex-space solver (lm|gn|dogleg)");
+      return Status::FailedPrecondition(where +
+                                        ": only the relative-pose factors EDGE_SE2 / EDGE_SE3:QUAT "
+                                        "have a relative-pose variable and "
+                                        "a loop equation; absolute priors and custom factors need "
+                                        "the vertex-space solver (lm|gn|dogleg)");
     }
     if (factor.robust.type != RobustKernel::Type::kNone) {
-      return Status::FailedPrecondition(where + " has a robust kernel; the cycle-space solver minimizes plain chi2");
+      return Status::FailedPrecondition(
+          where + " has a robust kernel; the cycle-space solver minimizes plain chi2");
     }
-    const VertexKind this_kind = factor.tag == kRelativePoseSE2Tag ? VertexKind::kSE2 : VertexKind::kSE3;
+    const VertexKind this_kind =
+        factor.tag == kRelativePoseSE2Tag ? VertexKind::kSE2 : VertexKind::kSE3;
     if (have_kind && this_kind != *kind) {
       return Status::FailedPrecondition("cycle-space solver: the graph mixes SE2 and SE3 factors");
     }
@@ -73,7 +79,8 @@ std::vector<PathEquation> WithFixedVertexPaths(const PoseGraph& graph, const Cyc
     PathEquation fixed;
     fixed.from = vertices[basis.roots[c]].id;
     fixed.to = vertices[i].id;
-    fixed.reference = Between(kind, vertices[basis.roots[c]].estimate.data(), vertices[i].estimate.data());
+    fixed.reference =
+        Between(kind, vertices[basis.roots[c]].estimate.data(), vertices[i].estimate.data());
     paths.push_back(fixed);
   }
   return paths;
@@ -89,11 +96,13 @@ Status PathConstraint(const PoseGraph& graph, const CycleBasis& basis, VertexKin
     return Status::InvalidArgument(where + ": vertex kind is not the graph's");
   }
   if (!basis.TreePath(from, to, &constraint->steps)) {
-    return Status::InvalidArgument(where + ": the vertices are not connected by relative-pose factors");
+    return Status::InvalidArgument(where +
+                                   ": the vertices are not connected by relative-pose factors");
   }
   constraint->reference = path.reference;
   for (int i = 0; i < AmbientSize(kind); ++i) {
-    if (!std::isfinite(path.reference[i])) return Status::InvalidArgument(where + ": reference is not finite");
+    if (!std::isfinite(path.reference[i]))
+      return Status::InvalidArgument(where + ": reference is not finite");
   }
   if (kind == VertexKind::kSE3) {
     Eigen::Map<Eigen::Vector4d> q(constraint->reference.data() + 3);
@@ -127,14 +136,16 @@ Status BuildCycleConstraints(const PoseGraph& graph, const CycleBasis& basis, Ve
   };
   for (size_t p = 0; p < paths.size(); ++p) {
     const PathEquation& path = paths[p];
-    const std::string where = "path equation " + std::to_string(p) + " (" + std::to_string(path.from) + " -> " +
-                              std::to_string(path.to) + ")";
+    const std::string where = "path equation " + std::to_string(p) + " (" +
+                              std::to_string(path.from) + " -> " + std::to_string(path.to) + ")";
     const int from = graph.VertexIndex(path.from), to = graph.VertexIndex(path.to);
     if (from < 0 || to < 0) return Status::InvalidArgument(where + ": no such vertex");
     if (from == to) return Status::InvalidArgument(where + ": joins a vertex to itself");
     if (find(from) == find(to)) {
-      return Status::InvalidArgument(where + ": its vertices are already joined by other path equations (given "
-                                             "ones or FIX'd vertices): implied or contradictory");
+      return Status::InvalidArgument(
+          where +
+          ": its vertices are already joined by other path equations (given "
+          "ones or FIX'd vertices): implied or contradictory");
     }
     joined[find(from)] = find(to);
     CycleConstraint constraint;
@@ -164,18 +175,22 @@ Status CycleProblem::Build(const std::vector<CycleConstraint>& constraints,
   }
   identity_.assign(ambient_, 0.0);
   if (kind_ == VertexKind::kSE3) identity_[6] = 1.0;
-  const FactorType* loop_type = graph_.registry().Find(kind_ == VertexKind::kSE2 ? kLoopCycleSE2Tag : kLoopCycleSE3Tag);
+  const FactorType* loop_type =
+      graph_.registry().Find(kind_ == VertexKind::kSE2 ? kLoopCycleSE2Tag : kLoopCycleSE3Tag);
   if (loop_type == nullptr) {
-    return Status::FailedPrecondition("the graph's registry has no loop-cycle factor (RegisterBuiltinFactors)");
+    return Status::FailedPrecondition(
+        "the graph's registry has no loop-cycle factor (RegisterBuiltinFactors)");
   }
   for (const CycleConstraint& constraint : constraints) {
     Factor loop;
     loop.tag = loop_type->tag;
-    for (const CycleStep& step : constraint.steps) loop.vertices.push_back(step.forward ? step.factor : -(step.factor + 1));
+    for (const CycleStep& step : constraint.steps)
+      loop.vertices.push_back(step.forward ? step.factor : -(step.factor + 1));
     loop.measurement.assign(constraint.reference.begin(), constraint.reference.begin() + ambient_);
     std::unique_ptr<ceres::CostFunction> cost = loop_type->make_cost(loop);
     auto* cycle = dynamic_cast<LoopCycleCost*>(cost.get());
-    if (cycle == nullptr) return Status::Internal(std::string(loop_type->tag) + " did not make a LoopCycleCost");
+    if (cycle == nullptr)
+      return Status::Internal(std::string(loop_type->tag) + " did not make a LoopCycleCost");
     cost.release();
     cycles_.emplace_back(cycle);
     steps_.push_back(constraint.steps);
@@ -187,7 +202,9 @@ bool CycleProblem::EvaluatePrior(int k, double* residual, double* tangent_jacobi
   double ambient_jacobian[6 * 7];
   const double* parameters[2] = {identity_.data(), Y(k)};
   double* jacobians[2] = {nullptr, ambient_jacobian};
-  if (!priors_[k]->Evaluate(parameters, residual, tangent_jacobian != nullptr ? jacobians : nullptr)) return false;
+  if (!priors_[k]->Evaluate(parameters, residual,
+                            tangent_jacobian != nullptr ? jacobians : nullptr))
+    return false;
   if (tangent_jacobian == nullptr) return true;
   const ConstRowBlock a(ambient_jacobian, d_, ambient_);
   Eigen::Map<Eigen::MatrixXd> out(tangent_jacobian, d_, d_);
@@ -210,7 +227,8 @@ void CycleProblem::EvaluateConstraint(int l, double* error, double* jacobians) {
 
 bool CycleProblem::ConstraintErrors(Eigen::VectorXd* errors) {
   errors->resize(static_cast<Eigen::Index>(constraints()) * d_);
-  for (int l = 0; l < constraints(); ++l) EvaluateConstraint(l, errors->data() + static_cast<Eigen::Index>(l) * d_, nullptr);
+  for (int l = 0; l < constraints(); ++l)
+    EvaluateConstraint(l, errors->data() + static_cast<Eigen::Index>(l) * d_, nullptr);
   return std::isfinite(errors->sum());
 }
 
@@ -263,7 +281,8 @@ Status WriteRecoveredPoses(const CycleBasis& basis, VertexKind kind, const std::
     for (int k = 0; k < AmbientSize(kind); ++k) {
       if (!std::isfinite(pose[index][k])) {
         return Status::Internal("cycle-space solver (" + termination + "): vertex " +
-                                std::to_string(vertices[index].id) + " recovered a non-finite pose; graph unchanged");
+                                std::to_string(vertices[index].id) +
+                                " recovered a non-finite pose; graph unchanged");
       }
     }
   }

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
 #include <ceres/cost_function.h>
 #include <ceres/manifold.h>
+#include <Eigen/Core>
 
 #include "cairn/core/manifolds.h"
 #include "cairn/core/pose_graph.h"
@@ -26,7 +26,8 @@ using Ambient = std::array<double, kMaxVertexAmbientSize>;
 using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 6, 6>;
 using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 6, 1>;
 using RowBlock = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
-using ConstRowBlock = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+using ConstRowBlock =
+    Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 
 // X^-1 * Y and X * Y in the ambient layout of `kind`.
 Ambient Between(VertexKind kind, const double* x, const double* y);
@@ -86,7 +87,8 @@ class CycleProblem {
   void Plus(int k, const double* delta);
 
   ceres::Manifold* manifold() {
-    return kind_ == VertexKind::kSE2 ? static_cast<ceres::Manifold*>(&se2_) : static_cast<ceres::Manifold*>(&se3_);
+    return kind_ == VertexKind::kSE2 ? static_cast<ceres::Manifold*>(&se2_)
+                                     : static_cast<ceres::Manifold*>(&se3_);
   }
 
  private:

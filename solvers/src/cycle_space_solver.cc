@@ -17,15 +17,21 @@ namespace cairn {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
 
 }  // namespace
 
 Status CycleSolverOptions::Validate() const {
-  if (max_iterations < 1) return Status::InvalidArgument("cycle solver max_iterations must be >= 1");
-  if (!(max_reduced_nonzeros >= 1)) return Status::InvalidArgument("cycle solver max_reduced_nonzeros must be >= 1");
-  if (!(max_reduced_products >= 1)) return Status::InvalidArgument("cycle solver max_reduced_products must be >= 1");
-  if (max_inner_iterations < 1) return Status::InvalidArgument("cycle solver max_inner_iterations must be >= 1");
+  if (max_iterations < 1)
+    return Status::InvalidArgument("cycle solver max_iterations must be >= 1");
+  if (!(max_reduced_nonzeros >= 1))
+    return Status::InvalidArgument("cycle solver max_reduced_nonzeros must be >= 1");
+  if (!(max_reduced_products >= 1))
+    return Status::InvalidArgument("cycle solver max_reduced_products must be >= 1");
+  if (max_inner_iterations < 1)
+    return Status::InvalidArgument("cycle solver max_inner_iterations must be >= 1");
   if (!(stall_tolerance > 0.0) || !std::isfinite(stall_tolerance)) {
     return Status::InvalidArgument("cycle solver stall_tolerance must be positive and finite");
   }

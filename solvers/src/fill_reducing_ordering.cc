@@ -37,8 +37,9 @@ class LowerPattern {
       column.assign(1, j);
       for (int i : adjacency[j]) {
         if (i < 0 || i >= n) {
-          return Status::InvalidArgument("elimination order: node " + std::to_string(j) + " has neighbour " +
-                                         std::to_string(i) + " outside 0.." + std::to_string(n - 1));
+          return Status::InvalidArgument("elimination order: node " + std::to_string(j) +
+                                         " has neighbour " + std::to_string(i) + " outside 0.." +
+                                         std::to_string(n - 1));
         }
         if (i > j) column.push_back(i);
       }
@@ -70,7 +71,8 @@ Status Analyze(cholmod_sparse* pattern, int ordering, const char* name, Eliminat
   cholmod_factor* factor = cholmod_analyze(pattern, c);
   if (factor == nullptr || c->status < CHOLMOD_OK) {
     if (factor != nullptr) cholmod_free_factor(&factor, c);
-    return Status::Internal("elimination order: CHOLMOD's analysis failed (status " + std::to_string(c->status) + ")");
+    return Status::Internal("elimination order: CHOLMOD's analysis failed (status " +
+                            std::to_string(c->status) + ")");
   }
   const int n = static_cast<int>(pattern->nrow);
   const int* permutation = static_cast<const int*>(factor->Perm);
@@ -85,7 +87,8 @@ Status Analyze(cholmod_sparse* pattern, int ordering, const char* name, Eliminat
 }  // namespace
 
 bool NestedDissectionPays(double amd_node_flops, int nodes, double block_size) {
-  const double amd_seconds = amd_node_flops * block_size * block_size * block_size / kFlopsPerSecond;
+  const double amd_seconds =
+      amd_node_flops * block_size * block_size * block_size / kFlopsPerSecond;
   return amd_seconds > 2.0 * kPartitionSecondsPerNode * nodes;
 }
 
@@ -102,7 +105,8 @@ Status ChooseEliminationOrder(const std::vector<std::vector<int>>& adjacency, do
     *out = std::move(natural);
     return Status::Ok();
   }
-  if (method == OrderingMethod::kNestedDissection) return Analyze(pattern.view(), CHOLMOD_METIS, "metis", out);
+  if (method == OrderingMethod::kNestedDissection)
+    return Analyze(pattern.view(), CHOLMOD_METIS, "metis", out);
   EliminationOrder amd;
   CAIRN_RETURN_IF_ERROR(Analyze(pattern.view(), CHOLMOD_AMD, "amd", &amd));
   if (method == OrderingMethod::kAuto && NestedDissectionPays(amd.flops, n, block_size)) {

@@ -17,7 +17,8 @@ int FindRoot(std::vector<int>* parent, int i) {
 }
 
 // Components through the links, each by ascending id, ordered by their lowest id.
-std::vector<GaugeChoice::Component> ComponentsOf(const GaugeInput& input, std::vector<int>* component_of) {
+std::vector<GaugeChoice::Component> ComponentsOf(const GaugeInput& input,
+                                                 std::vector<int>* component_of) {
   const int n = static_cast<int>(input.nodes.size());
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
@@ -56,7 +57,8 @@ GaugeChoice ChooseGauge(const GaugeInput& input) {
     for (int node : link) CHECK(node >= 0 && node < n) << "gauge input: link to node " << node;
   }
   for (const GaugeInput::AbsoluteFactor& absolute : input.absolutes) {
-    CHECK(absolute.node >= 0 && absolute.node < n) << "gauge input: absolute on node " << absolute.node;
+    CHECK(absolute.node >= 0 && absolute.node < n)
+        << "gauge input: absolute on node " << absolute.node;
   }
   GaugeChoice choice;
   std::vector<int> component_of;
@@ -88,7 +90,8 @@ GaugeChoice ChooseGauge(const GaugeInput& input) {
         break;
       }
     }
-    const int needed = position_size[c] > 0 ? position_size[c] : input.nodes[gauge].position_priors_to_anchor;
+    const int needed =
+        position_size[c] > 0 ? position_size[c] : input.nodes[gauge].position_priors_to_anchor;
     if (component.position_prior_vertices > 0 && component.position_prior_vertices >= needed) {
       component.anchored = true;
     }
@@ -100,8 +103,9 @@ GaugeChoice ChooseGauge(const GaugeInput& input) {
       choice.hold[node] = GaugeHold::kWhole;
     }
     if (component.has_fixed || component.anchored) continue;
-    choice.hold[gauge] = component.position_prior_vertices > 0 && input.nodes[gauge].is_pose ? GaugeHold::kRotation
-                                                                                              : GaugeHold::kWhole;
+    choice.hold[gauge] = component.position_prior_vertices > 0 && input.nodes[gauge].is_pose
+                             ? GaugeHold::kRotation
+                             : GaugeHold::kWhole;
   }
   return choice;
 }
@@ -117,7 +121,8 @@ GaugeInput GaugeInputOf(const PoseGraph& graph) {
     VertexKind kind = VertexKind::kSE2;
     node.is_pose = PoseKindOfTag(vertex.tag, &kind);
     // Another variable's position dimension is unknown here; its priors give theirs.
-    node.position_priors_to_anchor = node.is_pose ? (kind == VertexKind::kSE2 ? 2 : 3) : type.tangent_size;
+    node.position_priors_to_anchor =
+        node.is_pose ? (kind == VertexKind::kSE2 ? 2 : 3) : type.tangent_size;
     node.holds_gauge = type.holds_gauge;
     input.nodes.push_back(node);
   }

@@ -37,7 +37,8 @@ Status GraphProblem::Build(bool robust, OptimizerSummary* summary) {
   for (const Factor& factor : graph_.factors()) {
     const FactorType* type = graph_.registry().Find(factor.tag);
     std::unique_ptr<ceres::CostFunction> cost = type->make_cost(factor);
-    if (cost == nullptr) return Status::Internal(factor.tag + ": make_cost returned no cost function");
+    if (cost == nullptr)
+      return Status::Internal(factor.tag + ": make_cost returned no cost function");
     CAIRN_RETURN_IF_ERROR(CheckCostShape(graph_.registry(), *type, *cost));
     blocks.clear();
     for (VertexId id : factor.vertices) {
@@ -45,7 +46,8 @@ Status GraphProblem::Build(bool robust, OptimizerSummary* summary) {
       if (!used[index]) {
         used[index] = true;
         // Null for a Euclidean variable: Ceres' default.
-        problem_->AddParameterBlock(Block(index), types[index]->ambient_size, types[index]->manifold.get());
+        problem_->AddParameterBlock(Block(index), types[index]->ambient_size,
+                                    types[index]->manifold.get());
       }
       blocks.push_back(Block(index));
     }
@@ -72,7 +74,8 @@ FreeBlockStructure GraphProblem::ComputeFreeBlockStructure() {
   std::unordered_map<const double*, int> block_of_pointer;
   for (int v = 0; v < vertex_count; ++v) {
     double* pointer = Block(v);
-    if (!problem_->HasParameterBlock(pointer) || problem_->IsParameterBlockConstant(pointer)) continue;
+    if (!problem_->HasParameterBlock(pointer) || problem_->IsParameterBlockConstant(pointer))
+      continue;
     structure.block_of_vertex[v] = static_cast<int>(structure.pointers.size());
     block_of_pointer[pointer] = structure.block_of_vertex[v];
     structure.pointers.push_back(pointer);
@@ -98,7 +101,8 @@ FreeBlockStructure GraphProblem::ComputeFreeBlockStructure() {
   return structure;
 }
 
-Status CheckCostShape(const FactorRegistry& registry, const FactorType& type, const ceres::CostFunction& cost) {
+Status CheckCostShape(const FactorRegistry& registry, const FactorType& type,
+                      const ceres::CostFunction& cost) {
   const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
   bool ok = cost.num_residuals() == type.error_size && sizes.size() == type.vertex_types.size();
   for (size_t i = 0; ok && i < sizes.size(); ++i) {
@@ -106,8 +110,10 @@ Status CheckCostShape(const FactorRegistry& registry, const FactorType& type, co
     ok = variable != nullptr && sizes[i] == variable->ambient_size;
   }
   if (ok) return Status::Ok();
-  return Status::InvalidArgument(type.tag + ": cost function shape does not match the factor type "
-                                 "(residuals = error_size, one block per vertex of its ambient size)");
+  return Status::InvalidArgument(
+      type.tag +
+      ": cost function shape does not match the factor type "
+      "(residuals = error_size, one block per vertex of its ambient size)");
 }
 
 void GraphProblem::FixGauge(const std::vector<bool>& used, OptimizerSummary* summary) {

@@ -15,8 +15,10 @@ namespace {
 constexpr double kInfiniteChi2 = std::numeric_limits<double>::infinity();
 
 // `graph` with the composed guess `guess` (spanning tree or chordal), aligned onto its priors.
-Status Compose(InitialGuess guess, bool align_to_priors, PoseGraph* graph, InitialGuessReport* report) {
-  if (guess == InitialGuess::kSpanningTree) CAIRN_RETURN_IF_ERROR(InitializeFromSpanningTree(graph));
+Status Compose(InitialGuess guess, bool align_to_priors, PoseGraph* graph,
+               InitialGuessReport* report) {
+  if (guess == InitialGuess::kSpanningTree)
+    CAIRN_RETURN_IF_ERROR(InitializeFromSpanningTree(graph));
   if (guess == InitialGuess::kChordal) CAIRN_RETURN_IF_ERROR(InitializeChordal(graph));
   if (align_to_priors) {
     CAIRN_RETURN_IF_ERROR(AlignToAbsolutePriors(graph, &report->alignment));
@@ -41,7 +43,8 @@ const char* InitialGuessName(InitialGuess guess) {
   return internal::EnumNameOf(guess, kInitialGuessNames, "?");
 }
 
-Status ApplyInitialGuess(InitialGuess guess, bool align_to_priors, PoseGraph* graph, InitialGuessReport* report) {
+Status ApplyInitialGuess(InitialGuess guess, bool align_to_priors, PoseGraph* graph,
+                         InitialGuessReport* report) {
   const auto start = std::chrono::steady_clock::now();
   InitialGuessReport result;
   result.used = guess;
@@ -52,11 +55,13 @@ Status ApplyInitialGuess(InitialGuess guess, bool align_to_priors, PoseGraph* gr
     const InitialGuess compose = guess == InitialGuess::kAuto ? InitialGuess::kChordal : guess;
     // kAuto keeps the estimates under robust kernels: the chordal relaxation is not robust, and
     // wrong loop closures would pull its guess away from the inliers' optimum.
-    const bool robust = std::any_of(graph->factors().begin(), graph->factors().end(),
-                                    [](const Factor& f) { return f.robust.type != RobustKernel::Type::kNone; });
-    const Status composed_status = guess == InitialGuess::kAuto && robust
-                                       ? Status::FailedPrecondition("robust kernels: the chordal guess is not robust")
-                                       : Compose(compose, align_to_priors, &composed, &result);
+    const bool robust =
+        std::any_of(graph->factors().begin(), graph->factors().end(),
+                    [](const Factor& f) { return f.robust.type != RobustKernel::Type::kNone; });
+    const Status composed_status =
+        guess == InitialGuess::kAuto && robust
+            ? Status::FailedPrecondition("robust kernels: the chordal guess is not robust")
+            : Compose(compose, align_to_priors, &composed, &result);
     // kAuto falls back to the estimates where the chordal guess does not apply.
     if (!composed_status.ok() && guess != InitialGuess::kAuto) return composed_status;
     bool keep = composed_status.ok();
@@ -66,7 +71,8 @@ Status ApplyInitialGuess(InitialGuess guess, bool align_to_priors, PoseGraph* gr
       if (keep) {
         CAIRN_RETURN_IF_ERROR(ComputeChi2(composed, &result.guess_chi2));
         keep = result.guess_chi2 < result.estimates_chi2;
-        if (!keep) result.fallback_reason = "the estimates' chi2 is not higher than the chordal guess's";
+        if (!keep)
+          result.fallback_reason = "the estimates' chi2 is not higher than the chordal guess's";
       } else {
         result.fallback_reason = composed_status.message();
       }
@@ -79,7 +85,8 @@ Status ApplyInitialGuess(InitialGuess guess, bool align_to_priors, PoseGraph* gr
     }
     if (keep) {
       for (size_t v = 0; v < composed.vertices().size(); ++v) {
-        CAIRN_RETURN_IF_ERROR(graph->SetEstimate(composed.vertices()[v].id, composed.vertices()[v].estimate.data()));
+        CAIRN_RETURN_IF_ERROR(
+            graph->SetEstimate(composed.vertices()[v].id, composed.vertices()[v].estimate.data()));
       }
     }
   }

@@ -10,17 +10,20 @@
 
 namespace cairn {
 
-Status CheckFactorJacobians(const PoseGraph& graph, size_t factor_index, double relative_precision) {
+Status CheckFactorJacobians(const PoseGraph& graph, size_t factor_index,
+                            double relative_precision) {
   if (factor_index >= graph.factors().size()) {
-    return Status::InvalidArgument("no factor " + std::to_string(factor_index) + " (the graph has " +
-                                   std::to_string(graph.factors().size()) + ")");
+    return Status::InvalidArgument("no factor " + std::to_string(factor_index) +
+                                   " (the graph has " + std::to_string(graph.factors().size()) +
+                                   ")");
   }
   const Factor& factor = graph.factors()[factor_index];
   const FactorType* found = graph.registry().Find(factor.tag);
   if (found == nullptr) return Status::InvalidArgument("unknown factor tag '" + factor.tag + "'");
   const FactorType& type = *found;
   const std::unique_ptr<ceres::CostFunction> cost = type.make_cost(factor);
-  if (cost == nullptr) return Status::Internal(factor.tag + ": make_cost returned no cost function");
+  if (cost == nullptr)
+    return Status::Internal(factor.tag + ": make_cost returned no cost function");
   CAIRN_RETURN_IF_ERROR(internal::CheckCostShape(graph.registry(), type, *cost));
 
   // The vertices' variable types' manifolds, as the optimizer uses them (null: Euclidean).
@@ -38,11 +41,12 @@ Status CheckFactorJacobians(const PoseGraph& graph, size_t factor_index, double 
   ceres::GradientChecker::ProbeResults results;
   checker.Probe(blocks.data(), relative_precision, &results);
   if (!results.return_value) {
-    return Status::FailedPrecondition(factor.tag + ": the cost could not be evaluated at the estimates");
+    return Status::FailedPrecondition(factor.tag +
+                                      ": the cost could not be evaluated at the estimates");
   }
-  return Status::FailedPrecondition(factor.tag + ": Jacobians differ from numeric differentiation by up to " +
-                                    std::to_string(results.maximum_relative_error) + " (relative):\n" +
-                                    results.error_log);
+  return Status::FailedPrecondition(
+      factor.tag + ": Jacobians differ from numeric differentiation by up to " +
+      std::to_string(results.maximum_relative_error) + " (relative):\n" + results.error_log);
 }
 
 }  // namespace cairn

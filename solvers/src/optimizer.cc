@@ -54,15 +54,17 @@ void ConfigureSolver(const OptimizerOptions& options, ceres::Solver::Options* so
 // options.ordering == kAuto: the elimination order of the free vertices ChooseEliminationOrder
 // picks; nested dissection goes to Ceres as one elimination group per parameter block (Ceres
 // keeps the groups' order), where AMD wins Ceres' own AMD is left in place.
-Status ChooseOrdering(internal::GraphProblem& problem, internal::OrderingMethod method, ceres::Solver::Options* solver,
-                      OptimizerSummary* summary) {
+Status ChooseOrdering(internal::GraphProblem& problem, internal::OrderingMethod method,
+                      ceres::Solver::Options* solver, OptimizerSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
   const internal::FreeBlockStructure structure = problem.ComputeFreeBlockStructure();
   double scalars = 0.0;
   for (int size : structure.tangent_sizes) scalars += size;
-  const double block_size = structure.tangent_sizes.empty() ? 1.0 : scalars / structure.tangent_sizes.size();
+  const double block_size =
+      structure.tangent_sizes.empty() ? 1.0 : scalars / structure.tangent_sizes.size();
   internal::EliminationOrder order;
-  CAIRN_RETURN_IF_ERROR(internal::ChooseEliminationOrder(structure.adjacency, block_size, method, &order));
+  CAIRN_RETURN_IF_ERROR(
+      internal::ChooseEliminationOrder(structure.adjacency, block_size, method, &order));
   summary->ordering = order.method == "metis" ? "metis" : "amd";
   if (order.method == "metis") {
     auto groups = std::make_shared<ceres::ParameterBlockOrdering>();
@@ -84,13 +86,14 @@ Status ChooseOrdering(internal::GraphProblem& problem, internal::OrderingMethod 
 
 // Optimize's solve from the graph's estimates as they are (its guess applied); `start` is when
 // Optimize began.
-Status SolveFromEstimates(const OptimizerOptions& options, std::chrono::steady_clock::time_point start,
-                          PoseGraph* target, OptimizerSummary* summary) {
-
+Status SolveFromEstimates(const OptimizerOptions& options,
+                          std::chrono::steady_clock::time_point start, PoseGraph* target,
+                          OptimizerSummary* summary) {
   internal::GraphProblem problem(*target);
   CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/true, summary));
-  const bool robust = std::any_of(target->factors().begin(), target->factors().end(),
-                                  [](const Factor& f) { return f.robust.type != RobustKernel::Type::kNone; });
+  const bool robust =
+      std::any_of(target->factors().begin(), target->factors().end(),
+                  [](const Factor& f) { return f.robust.type != RobustKernel::Type::kNone; });
   if (robust) CAIRN_RETURN_IF_ERROR(ComputeChi2(*target, &summary->initial_chi2));
 
   ceres::Solver::Options solver_options;
@@ -99,9 +102,10 @@ Status SolveFromEstimates(const OptimizerOptions& options, std::chrono::steady_c
   // Ceres 2.1 gives a user order to CHOLMOD only; under Eigen it runs its own AMD.
   if (options.ordering != OptimizerOptions::Ordering::kCeres &&
       options.sparse_library == OptimizerOptions::SparseLibrary::kSuiteSparse) {
-    const internal::OrderingMethod method = options.ordering == OptimizerOptions::Ordering::kNestedDissection
-                                                ? internal::OrderingMethod::kNestedDissection
-                                                : internal::OrderingMethod::kAuto;
+    const internal::OrderingMethod method =
+        options.ordering == OptimizerOptions::Ordering::kNestedDissection
+            ? internal::OrderingMethod::kNestedDissection
+            : internal::OrderingMethod::kAuto;
     CAIRN_RETURN_IF_ERROR(ChooseOrdering(problem, method, &solver_options, summary));
   }
   summary->build_seconds = SecondsSince(start) - summary->initial_guess.seconds;
@@ -160,7 +164,8 @@ Status OptimizerOptions::Validate() const {
     return Status::InvalidArgument("initial_trust_region_radius must be positive");
   }
   if (num_threads < 1) return Status::InvalidArgument("num_threads must be >= 1");
-  if (!(function_tolerance >= 0.0) || !(gradient_tolerance >= 0.0) || !(parameter_tolerance >= 0.0)) {
+  if (!(function_tolerance >= 0.0) || !(gradient_tolerance >= 0.0) ||
+      !(parameter_tolerance >= 0.0)) {
     return Status::InvalidArgument("tolerances must be non-negative numbers");
   }
   return Status::Ok();
@@ -194,7 +199,8 @@ const char* SparseLibraryName(OptimizerOptions::SparseLibrary library) {
 Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
   CAIRN_RETURN_IF_ERROR(options.Validate());
-  if (graph->factors().empty()) return Status::FailedPrecondition("the graph has no factors to optimize");
+  if (graph->factors().empty())
+    return Status::FailedPrecondition("the graph has no factors to optimize");
   *summary = OptimizerSummary();
   summary->vertices = static_cast<int>(graph->vertices().size());
   summary->factors = static_cast<int>(graph->factors().size());
@@ -203,8 +209,8 @@ Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSumm
   std::vector<std::array<double, kMaxVertexAmbientSize>> original;
   if (options.initial_guess != InitialGuess::kEstimates) {
     for (const Vertex& vertex : graph->vertices()) original.push_back(vertex.estimate);
-    CAIRN_RETURN_IF_ERROR(
-        ApplyInitialGuess(options.initial_guess, options.align_to_priors, graph, &summary->initial_guess));
+    CAIRN_RETURN_IF_ERROR(ApplyInitialGuess(options.initial_guess, options.align_to_priors, graph,
+                                            &summary->initial_guess));
   }
   const Status status = SolveFromEstimates(options, start, graph, summary);
   if (!status.ok() && !original.empty()) {
@@ -226,18 +232,21 @@ Status ComputeChi2(const PoseGraph& graph, double* chi2) {
     const Factor& factor = graph.factors()[f];
     const FactorType* type = graph.registry().Find(factor.tag);
     const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(factor);
-    if (cost == nullptr) return Status::Internal(factor.tag + ": make_cost returned no cost function");
+    if (cost == nullptr)
+      return Status::Internal(factor.tag + ": make_cost returned no cost function");
     CAIRN_RETURN_IF_ERROR(internal::CheckCostShape(graph.registry(), *type, *cost));
     blocks.clear();
     for (VertexId id : factor.vertices) blocks.push_back(graph.FindVertex(id)->estimate.data());
     // NaN first, so an entry the cost does not write is caught like a non-finite one.
     residual.assign(cost->num_residuals(), std::numeric_limits<double>::quiet_NaN());
     if (!cost->Evaluate(blocks.data(), residual.data(), nullptr)) {
-      return Status::Internal("factor " + std::to_string(f) + " (" + factor.tag + "): evaluating its residual failed");
+      return Status::Internal("factor " + std::to_string(f) + " (" + factor.tag +
+                              "): evaluating its residual failed");
     }
     for (double r : residual) {
       if (!std::isfinite(r)) {
-        return Status::Internal("factor " + std::to_string(f) + " (" + factor.tag + "): residual is not finite");
+        return Status::Internal("factor " + std::to_string(f) + " (" + factor.tag +
+                                "): residual is not finite");
       }
       sum += r * r;
     }

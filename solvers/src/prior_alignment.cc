@@ -40,8 +40,8 @@ bool SpanEnough(const Eigen::MatrixXd& centred, int dimension) {
 }
 
 // The component's move, from its priors (see the header); false when nothing moves it.
-bool FitMove(const PoseGraph& graph, VertexKind kind, const std::vector<PriorTarget>& priors, Move* move,
-             PriorAlignmentReport* report) {
+bool FitMove(const PoseGraph& graph, VertexKind kind, const std::vector<PriorTarget>& priors,
+             Move* move, PriorAlignmentReport* report) {
   const int dimension = kind == VertexKind::kSE2 ? 2 : 3;
   const int n = static_cast<int>(priors.size());
   if (n == 0) return false;
@@ -157,10 +157,12 @@ Status AlignToAbsolutePriors(PoseGraph* graph, PriorAlignmentReport* report) {
       fixed = fixed || vertices[index].fixed;
       mixed = mixed || !MotionOf(vertices[index], &kind, &point) || kind != first;
     }
-    if (mixed) continue;  // no single rigid motion type (or a variable it does not know): left alone
+    // No single rigid motion type (or a variable it does not know): left alone.
+    if (mixed) continue;
     kind_of[c] = first;
     Move move;
-    if (!fixed && FitMove(*graph, first, priors[c], &move, &out)) moves.push_back({static_cast<int>(c), move});
+    if (!fixed && FitMove(*graph, first, priors[c], &move, &out))
+      moves.push_back({static_cast<int>(c), move});
   }
   for (const auto& [c, move] : moves) {
     for (int index : components[c]) {

@@ -27,14 +27,16 @@ Status SparseCholesky::Factorize(const Eigen::SparseMatrix<double>& matrix) {
     ++it;
     if (it) parent_[j] = it.row();  // rows are sorted: the first below the diagonal
   }
-  if (!std::isfinite(log_determinant_)) return Status::FailedPrecondition("log-determinant is not finite");
+  if (!std::isfinite(log_determinant_))
+    return Status::FailedPrecondition("log-determinant is not finite");
   permutation_.assign(n, 0);
   for (int i = 0; i < n; ++i) permutation_[i] = llt_.permutationP().indices()(i);
   mark_.assign(n, 0);
   return Status::Ok();
 }
 
-void SparseCholesky::HalfSolve(const SparseVector& b, Eigen::VectorXd* y, std::vector<int>* pattern) const {
+void SparseCholesky::HalfSolve(const SparseVector& b, Eigen::VectorXd* y,
+                               std::vector<int>* pattern) const {
   pattern->clear();
   // Reach of b's nonzeros in the elimination tree: the rows y can be nonzero in.
   for (const auto& [index, value] : b) {

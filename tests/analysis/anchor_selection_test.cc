@@ -94,15 +94,18 @@ TEST(AnchorSelection, BadInputIsAClearStatus) {
   AnchorSelection selection;
   Status status = SelectAnchors(s, Options(5), AnchorMethod::kLazyGreedy, &selection);
   EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(status.message().find("cannot choose 5 anchors: the graph has 5 vertices, 4 of them"), std::string::npos)
+  EXPECT_NE(status.message().find("cannot choose 5 anchors: the graph has 5 vertices, 4 of them"),
+            std::string::npos)
       << status.message();
   EXPECT_FALSE(SelectAnchors(s, Options(0), AnchorMethod::kLazyGreedy, &selection).ok());
   EXPECT_FALSE(SelectAnchors(s, Options(1, 0.0), AnchorMethod::kLazyGreedy, &selection).ok());
-  EXPECT_FALSE(SelectAnchors(s, Options(1, 1.0, std::nan("")), AnchorMethod::kLazyGreedy, &selection).ok());
+  EXPECT_FALSE(
+      SelectAnchors(s, Options(1, 1.0, std::nan("")), AnchorMethod::kLazyGreedy, &selection).ok());
   GraphStructure zero = s;
   zero.edges[2].rotation = 0.0;
   status = SelectAnchors(zero, Options(1), AnchorMethod::kLazyGreedy, &selection);
-  EXPECT_NE(status.message().find("weights must be finite and positive"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("weights must be finite and positive"), std::string::npos)
+      << status.message();
   GraphStructure disconnected = testing::MakeStructure(4, {{0, 1}, {2, 3}});
   EXPECT_EQ(SelectAnchors(disconnected, Options(1), AnchorMethod::kLazyGreedy, &selection).code(),
             Status::Code::kFailedPrecondition);
@@ -121,14 +124,19 @@ TEST(AnchorSelection, FirstAnchorOnACycleIsOppositeTheGauge) {
 
 TEST(AnchorSelection, AnchorsBecomePriorsTheGraphAccepts) {
   PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n", &graph).ok());
+  ASSERT_TRUE(testing::ReadText(
+                  "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n", &graph)
+                  .ok());
   const double pose[7] = {1, 0, 0, 0, 0, 0, 1};
   Factor pose_prior, position_prior;
-  ASSERT_TRUE(MakeAnchorPrior(graph, 1, AnchorPriorKind::kPose, pose, 100.0, 400.0, &pose_prior).ok());
+  ASSERT_TRUE(
+      MakeAnchorPrior(graph, 1, AnchorPriorKind::kPose, pose, 100.0, 400.0, &pose_prior).ok());
   EXPECT_EQ(pose_prior.tag, "EDGE_SE3_PRIOR");
   EXPECT_DOUBLE_EQ(pose_prior.information(5, 5), 400.0);
   EXPECT_TRUE(graph.AddFactor(pose_prior).ok());
-  ASSERT_TRUE(MakeAnchorPrior(graph, 1, AnchorPriorKind::kPosition, pose, 100.0, 400.0, &position_prior).ok());
+  ASSERT_TRUE(
+      MakeAnchorPrior(graph, 1, AnchorPriorKind::kPosition, pose, 100.0, 400.0, &position_prior)
+          .ok());
   EXPECT_EQ(position_prior.tag, "EDGE_SE3_XYZ_PRIOR");
   EXPECT_TRUE(graph.AddFactor(position_prior).ok());
   EXPECT_EQ(MakeAnchorPrior(graph, 9, AnchorPriorKind::kPose, pose, 1.0, 1.0, &pose_prior).code(),

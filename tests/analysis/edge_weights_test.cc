@@ -43,8 +43,10 @@ TEST(IsotropicWeights, BoundWeightsSandwichACoupledMatrix) {
     const Eigen::MatrixXd below = info - Eigen::MatrixXd(lower.asDiagonal());
     const Eigen::MatrixXd above = Eigen::MatrixXd(upper.asDiagonal()) - info;
     const double scale = info.norm();
-    EXPECT_NEAR(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(below).eigenvalues()(0), 0.0, 1e-9 * scale);
-    EXPECT_NEAR(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(above).eigenvalues()(0), 0.0, 1e-9 * scale);
+    EXPECT_NEAR(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(below).eigenvalues()(0), 0.0,
+                1e-9 * scale);
+    EXPECT_NEAR(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(above).eigenvalues()(0), 0.0,
+                1e-9 * scale);
   }
 }
 
@@ -55,7 +57,8 @@ TEST(IsotropicWeights, RejectsBadInformation) {
   Eigen::MatrixXd nan = Eigen::MatrixXd::Identity(3, 3);
   nan(0, 0) = std::nan("");
   EXPECT_FALSE(IsotropicWeights(nan, 2, WeightRule::kTraceMean, &wt, &wr).ok());
-  EXPECT_FALSE(IsotropicWeights(Eigen::MatrixXd::Identity(3, 3), 3, WeightRule::kTraceMean, &wt, &wr).ok());
+  EXPECT_FALSE(
+      IsotropicWeights(Eigen::MatrixXd::Identity(3, 3), 3, WeightRule::kTraceMean, &wt, &wr).ok());
 }
 
 TEST(BuildGraphStructure, ReadsEdgesPriorsAndGauge) {
@@ -94,7 +97,8 @@ TEST(BuildGraphStructure, DisconnectedGraphIsAClearError) {
   GraphStructure s;
   const Status status = BuildGraphStructure(graph, WeightRule::kGeometricMean, &s);
   EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
-  EXPECT_NE(status.message().find("disconnected: 2 components"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("disconnected: 2 components"), std::string::npos)
+      << status.message();
 }
 
 TEST(BuildGraphStructure, GraphsWithoutEdgesAreAClearError) {
@@ -102,13 +106,15 @@ TEST(BuildGraphStructure, GraphsWithoutEdgesAreAClearError) {
   GraphStructure s;
   Status status = BuildGraphStructure(empty, WeightRule::kGeometricMean, &s);
   EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(status.message().find("no relative-pose factor"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("no relative-pose factor"), std::string::npos)
+      << status.message();
   PoseGraph priors_only = testing::GraphFromText(
       "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n"
       "EDGE_PRIOR_SE2 0 0 0 0 1 0 0 1 0 1\nEDGE_PRIOR_SE2 1 1 0 0 1 0 0 1 0 1\n");
   status = BuildGraphStructure(priors_only, WeightRule::kGeometricMean, &s);
   EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(status.message().find("no relative-pose factor"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("no relative-pose factor"), std::string::npos)
+      << status.message();
   PoseGraph mixed = testing::GraphFromText(
       "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
       "VERTEX_SE3:QUAT 2 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 3 1 0 0 0 0 0 1\n"
@@ -126,8 +132,9 @@ TEST(BuildGraphStructure, LandmarkGraphIsAClearError) {
   GraphStructure s;
   const Status status = BuildGraphStructure(graph, WeightRule::kGeometricMean, &s);
   EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
-  EXPECT_NE(status.message().find("graph-structure analysis needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), "
-                                  "vertex 7 is VERTEX_XY"),
+  EXPECT_NE(status.message().find(
+                "graph-structure analysis needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), "
+                "vertex 7 is VERTEX_XY"),
             std::string::npos)
       << status.message();
 }
@@ -136,7 +143,8 @@ TEST(BuildGraphStructure, LandmarkGraphIsAClearError) {
 // Laplacian model's rotation part has no reference then; fewer remove the gauge's rotation only.
 TEST(BuildGraphStructure, PositionPriorGauge) {
   const std::string graph_text =
-      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_PRIOR_SE2_XY 1 1 0 1 0 1\n";
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_PRIOR_SE2_XY 1 "
+      "1 0 1 0 1\n";
   const PoseGraph one = testing::GraphFromText(graph_text);
   GraphStructure s;
   ASSERT_TRUE(BuildGraphStructure(one, WeightRule::kGeometricMean, &s).ok());
@@ -146,7 +154,8 @@ TEST(BuildGraphStructure, PositionPriorGauge) {
   const PoseGraph two = testing::GraphFromText(graph_text + "EDGE_PRIOR_SE2_XY 0 0 0 1 0 1\n");
   const Status status = BuildGraphStructure(two, WeightRule::kGeometricMean, &s);
   EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
-  EXPECT_NE(status.message().find("position priors on 2 vertices"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("position priors on 2 vertices"), std::string::npos)
+      << status.message();
 }
 
 TEST(ValidateGraphStructure, RejectsZeroAndNanWeights) {
@@ -155,7 +164,8 @@ TEST(ValidateGraphStructure, RejectsZeroAndNanWeights) {
   s.edges[1].translation = 0.0;
   Status status = ValidateGraphStructure(s);
   EXPECT_FALSE(status.ok());
-  EXPECT_NE(status.message().find("edge 1: weights must be finite and positive"), std::string::npos);
+  EXPECT_NE(status.message().find("edge 1: weights must be finite and positive"),
+            std::string::npos);
   s.edges[1].translation = -2.0;
   EXPECT_FALSE(ValidateGraphStructure(s).ok());
   s.edges[1].translation = 1.0;
@@ -167,7 +177,8 @@ TEST(ValidateGraphStructure, RejectsZeroAndNanWeights) {
   s.ground_translation[2] = 0.0;
   s.translation_removed[0] = false;  // no gauge for translation
   status = ValidateGraphStructure(s);
-  EXPECT_NE(status.message().find("no gauge for its translation"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("no gauge for its translation"), std::string::npos)
+      << status.message();
 }
 
 }  // namespace

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "cairn/analysis/tree_connectivity.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/toolkit/simulation.h"
-#include "cairn/analysis/tree_connectivity.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -19,15 +19,17 @@ namespace {
 std::string ZeroLengthCycle(bool se3, int n, double wt, double wr) {
   std::ostringstream text;
   for (int i = 0; i < n; ++i) {
-    text << (se3 ? "VERTEX_SE3:QUAT " : "VERTEX_SE2 ") << i << (se3 ? " 0 0 0 0 0 0 1\n" : " 0 0 0\n");
+    text << (se3 ? "VERTEX_SE3:QUAT " : "VERTEX_SE2 ") << i
+         << (se3 ? " 0 0 0 0 0 0 1\n" : " 0 0 0\n");
   }
   for (int i = 0; i < n; ++i) {
     const int j = (i + 1) % n;
     if (se3) {
-      text << "EDGE_SE3:QUAT " << i << " " << j << " 0 0 0 0 0 0 1 " << wt << " 0 0 0 0 0 " << wt << " 0 0 0 0 "
-           << wt << " 0 0 0 " << wr << " 0 0 " << wr << " 0 " << wr << "\n";
+      text << "EDGE_SE3:QUAT " << i << " " << j << " 0 0 0 0 0 0 1 " << wt << " 0 0 0 0 0 " << wt
+           << " 0 0 0 0 " << wt << " 0 0 0 " << wr << " 0 0 " << wr << " 0 " << wr << "\n";
     } else {
-      text << "EDGE_SE2 " << i << " " << j << " 0 0 0 " << wt << " 0 0 " << wt << " 0 " << wr << "\n";
+      text << "EDGE_SE2 " << i << " " << j << " 0 0 0 " << wt << " 0 0 " << wt << " 0 " << wr
+           << "\n";
     }
   }
   return text.str();
@@ -53,7 +55,8 @@ TEST(FisherInformation, ZeroLengthCycleSE3UsesCeresHalfAngleTangent) {
   const PoseGraph graph = testing::GraphFromText(ZeroLengthCycle(true, 5, 2.0, 50.0));
   DOptimality d;
   ASSERT_TRUE(ComputeDOptimality(graph, WeightRule::kGeometricMean, &d).ok());
-  const double tau_t = std::log(5.0) + 4 * std::log(2.0), tau_r = std::log(5.0) + 4 * std::log(50.0);
+  const double tau_t = std::log(5.0) + 4 * std::log(2.0),
+               tau_r = std::log(5.0) + 4 * std::log(50.0);
   EXPECT_NEAR(d.approximation, 3 * tau_t + 3 * tau_r, 1e-9);
   double exact = 0.0;
   int dim = 0;
@@ -106,7 +109,8 @@ TEST(FisherInformation, SE3BoundsSandwichTheExactLogDet) {
     EXPECT_EQ(dim, d.dimension);
     EXPECT_LE(d.lower, exact) << WorldName(world);
     EXPECT_GE(d.upper, exact) << WorldName(world);
-    const double rounding = 1e-12 * std::abs(d.approximation);  // equal weights: lower == approximation
+    const double rounding =
+        1e-12 * std::abs(d.approximation);  // equal weights: lower == approximation
     EXPECT_LE(d.lower, d.approximation + rounding);
     EXPECT_GE(d.upper, d.approximation - rounding);
     // The coupling term matters here: the approximation is strictly below the exact value.
@@ -123,7 +127,8 @@ TEST(FisherInformation, DisconnectedGraphHasAnExactValueButNoApproximation) {
   double exact = 0.0;
   EXPECT_TRUE(ComputeExactFisherLogDeterminant(graph, &exact, nullptr).ok());
   DOptimality d;
-  EXPECT_EQ(ComputeDOptimality(graph, WeightRule::kGeometricMean, &d).code(), Status::Code::kFailedPrecondition);
+  EXPECT_EQ(ComputeDOptimality(graph, WeightRule::kGeometricMean, &d).code(),
+            Status::Code::kFailedPrecondition);
 }
 
 // Position priors on two coincident vertices: Optimize holds nothing (two position priors anchor

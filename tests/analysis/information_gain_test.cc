@@ -51,7 +51,8 @@ TEST(InformationGain, RanksAndReadsCandidateFile) {
   PoseGraph graph(&testing::BuiltinRegistry());
   std::ostringstream text;
   for (int i = 0; i < 10; ++i) text << "VERTEX_SE2 " << i << " " << i << " 0 0\n";
-  for (int i = 0; i + 1 < 10; ++i) text << "EDGE_SE2 " << i << " " << i + 1 << " 1 0 0 1 0 0 1 0 1\n";
+  for (int i = 0; i + 1 < 10; ++i)
+    text << "EDGE_SE2 " << i << " " << i + 1 << " 1 0 0 1 0 0 1 0 1\n";
   ASSERT_TRUE(testing::ReadText(text.str(), &graph).ok());
   std::istringstream candidates(
       "# loop closures\n"
@@ -87,27 +88,34 @@ TEST(InformationGain, BadCandidatesAreAClearStatus) {
   std::vector<CandidateSet> sets;
   std::istringstream missing("EDGE_SE2 0 7 1 0 0 1 0 0 1 0 1\n");
   Status status = ReadCandidateSetsFromStream(missing, "c.g2o", graph, &sets);
-  EXPECT_NE(status.message().find("c.g2o:1: EDGE_SE2 refers to missing vertex 7"), std::string::npos)
+  EXPECT_NE(status.message().find("c.g2o:1: EDGE_SE2 refers to missing vertex 7"),
+            std::string::npos)
       << status.message();
   std::istringstream zero("EDGE_SE2 0 1 1 0 0 0 0 0 0 0 0\n");
   EXPECT_FALSE(ReadCandidateSetsFromStream(zero, "c.g2o", graph, &sets).ok());
   std::istringstream unknown("# header\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_NOPE 0 1 2\n");
   status = ReadCandidateSetsFromStream(unknown, "c.g2o", graph, &sets);
-  EXPECT_NE(status.message().find("c.g2o:3: EDGE_NOPE: unknown tag"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("c.g2o:3: EDGE_NOPE: unknown tag"), std::string::npos)
+      << status.message();
   // A relative-pose tag of the other vertex kind, a prior and a self-loop: named by file:line,
   // not later by the ranking.
-  std::istringstream other_kind("EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n");
+  std::istringstream other_kind(
+      "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n");
   status = ReadCandidateSetsFromStream(other_kind, "c.g2o", graph, &sets);
-  EXPECT_NE(status.message().find("c.g2o:1: EDGE_SE3:QUAT needs an SE3 vertex, but vertex 0 is SE2"),
-            std::string::npos)
+  EXPECT_NE(
+      status.message().find("c.g2o:1: EDGE_SE3:QUAT needs an SE3 vertex, but vertex 0 is SE2"),
+      std::string::npos)
       << status.message();
   std::istringstream prior("EDGE_PRIOR_SE2 0 0 0 0 1 0 0 1 0 1\n");
   status = ReadCandidateSetsFromStream(prior, "c.g2o", graph, &sets);
-  EXPECT_NE(status.message().find("c.g2o:1: EDGE_PRIOR_SE2: not a binary factor"), std::string::npos)
+  EXPECT_NE(status.message().find("c.g2o:1: EDGE_PRIOR_SE2: not a binary factor"),
+            std::string::npos)
       << status.message();
   std::istringstream loop("EDGE_SE2 1 1 0 0 0 1 0 0 1 0 1\n");
   status = ReadCandidateSetsFromStream(loop, "c.g2o", graph, &sets);
-  EXPECT_NE(status.message().find("c.g2o:1: EDGE_SE2 is a self-loop on vertex 1"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("c.g2o:1: EDGE_SE2 is a self-loop on vertex 1"),
+            std::string::npos)
+      << status.message();
   std::istringstream empty_set("CANDIDATE a\n");
   EXPECT_FALSE(ReadCandidateSetsFromStream(empty_set, "c.g2o", graph, &sets).ok());
   EXPECT_EQ(ReadCandidateSets("/no/such/file.g2o", graph, &sets).code(), Status::Code::kIoError);

@@ -12,8 +12,8 @@ namespace cairn::testing {
 
 // SE2 structure on n vertices with the given edges (translation weight wt, rotation wr each),
 // vertex 0 removed (the gauge), positions on a line 1 m apart.
-inline GraphStructure MakeStructure(int n, const std::vector<std::pair<int, int>>& edges, double wt = 1.0,
-                                    double wr = 1.0) {
+inline GraphStructure MakeStructure(int n, const std::vector<std::pair<int, int>>& edges,
+                                    double wt = 1.0, double wr = 1.0) {
   GraphStructure s;
   s.kind = VertexKind::kSE2;
   s.translation_dim = 2;

@@ -16,7 +16,8 @@ namespace {
 TEST(TreeConnectivity, CompleteGraphHasNToTheNMinus2SpanningTrees) {
   for (int n : {3, 4, 5, 8, 12}) {
     TreeConnectivity tc;
-    ASSERT_TRUE(ComputeTreeConnectivity(testing::MakeStructure(n, testing::CompleteGraph(n)), &tc).ok());
+    ASSERT_TRUE(
+        ComputeTreeConnectivity(testing::MakeStructure(n, testing::CompleteGraph(n)), &tc).ok());
     EXPECT_NEAR(tc.unweighted, (n - 2) * std::log(n), 1e-9) << n;
     EXPECT_NEAR(tc.translation, (n - 2) * std::log(n), 1e-9) << n;
   }
@@ -25,7 +26,8 @@ TEST(TreeConnectivity, CompleteGraphHasNToTheNMinus2SpanningTrees) {
 TEST(TreeConnectivity, CycleHasNSpanningTrees) {
   for (int n : {3, 5, 10, 100}) {
     TreeConnectivity tc;
-    ASSERT_TRUE(ComputeTreeConnectivity(testing::MakeStructure(n, testing::CycleGraph(n)), &tc).ok());
+    ASSERT_TRUE(
+        ComputeTreeConnectivity(testing::MakeStructure(n, testing::CycleGraph(n)), &tc).ok());
     EXPECT_NEAR(tc.unweighted, std::log(n), 1e-9) << n;
   }
 }
@@ -57,7 +59,8 @@ TEST(TreeConnectivity, SparseLogDetMatchesDense) {
 TEST(TreeConnectivity, SingularMatrixIsAStatus) {
   GraphStructure s = testing::MakeStructure(3, {{0, 1}, {1, 2}});
   Eigen::SparseMatrix<double> l;
-  ASSERT_TRUE(BuildWeightedLaplacian(s, LaplacianPart::kTranslation, &l).ok());  // not reduced: singular
+  ASSERT_TRUE(
+      BuildWeightedLaplacian(s, LaplacianPart::kTranslation, &l).ok());  // not reduced: singular
   double log_det = 0.0;
   EXPECT_EQ(SparseLogDeterminant(l, &log_det).code(), Status::Code::kFailedPrecondition);
 }

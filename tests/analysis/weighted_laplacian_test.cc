@@ -18,9 +18,9 @@ TEST(WeightedLaplacian, SmallGraphByHand) {
   Eigen::SparseMatrix<double> l;
   ASSERT_TRUE(BuildWeightedLaplacian(s, LaplacianPart::kTranslation, &l).ok());
   Eigen::Matrix4d expected;
-  expected << 4, -1, -3, 0,   //
-      -1, 3, -2, 0,           //
-      -3, -2, 9, -4,          //
+  expected << 4, -1, -3, 0,  //
+      -1, 3, -2, 0,          //
+      -3, -2, 9, -4,         //
       0, 0, -4, 4;
   EXPECT_TRUE(Eigen::MatrixXd(l).isApprox(expected)) << Eigen::MatrixXd(l);
 
@@ -30,7 +30,8 @@ TEST(WeightedLaplacian, SmallGraphByHand) {
   ASSERT_TRUE(BuildReducedLaplacian(s, LaplacianPart::kTranslation, &reduced).ok());
   Eigen::Matrix3d expected_reduced;
   expected_reduced << 3, -2, 0, -2, 9, -4, 0, -4, 4.5;
-  EXPECT_TRUE(Eigen::MatrixXd(reduced.matrix).isApprox(expected_reduced)) << Eigen::MatrixXd(reduced.matrix);
+  EXPECT_TRUE(Eigen::MatrixXd(reduced.matrix).isApprox(expected_reduced))
+      << Eigen::MatrixXd(reduced.matrix);
   EXPECT_EQ(reduced.row_of, (std::vector<int>{-1, 0, 1, 2}));
 
   std::vector<double> degrees;

@@ -34,8 +34,9 @@ struct SeenFromError {
 
 FactorType SeenFromType() {
   return AutoDiffFactorType<SeenFromError, 2, 3, 3>(
-      "seen_from", "EDGE_SEEN_FROM", {kVertexSE2Tag, kVertexSE2Tag}, 2,
-      [](const Factor& f) { return SeenFromError{Eigen::Vector2d(f.measurement[0], f.measurement[1])}; });
+      "seen_from", "EDGE_SEEN_FROM", {kVertexSE2Tag, kVertexSE2Tag}, 2, [](const Factor& f) {
+        return SeenFromError{Eigen::Vector2d(f.measurement[0], f.measurement[1])};
+      });
 }
 
 TEST(AutoDiffFactorTest, ResidualIsTheWeightedError) {
@@ -48,7 +49,8 @@ TEST(AutoDiffFactorTest, ResidualIsTheWeightedError) {
     factor.vertices = {0, 1};
     factor.measurement = {testing::Uniform(&rng, -2, 2), testing::Uniform(&rng, -2, 2)};
     factor.information = testing::RandomInformation(2, &rng);
-    const double a[3] = {testing::Uniform(&rng, -3, 3), testing::Uniform(&rng, -3, 3), testing::Uniform(&rng, -3, 3)};
+    const double a[3] = {testing::Uniform(&rng, -3, 3), testing::Uniform(&rng, -3, 3),
+                         testing::Uniform(&rng, -3, 3)};
     const double b[3] = {testing::Uniform(&rng, -3, 3), testing::Uniform(&rng, -3, 3), 0.1};
     const std::unique_ptr<ceres::CostFunction> cost = type.make_cost(factor);
     ASSERT_EQ(cost->num_residuals(), 2);
@@ -56,8 +58,9 @@ TEST(AutoDiffFactorTest, ResidualIsTheWeightedError) {
     double residual[2];
     ASSERT_TRUE(cost->Evaluate(blocks, residual, nullptr));
     // Independently: e in a's frame with an Eigen rotation.
-    const Eigen::Vector2d e = Eigen::Rotation2Dd(a[2]).inverse() * Eigen::Vector2d(b[0] - a[0], b[1] - a[1]) -
-                              Eigen::Vector2d(factor.measurement[0], factor.measurement[1]);
+    const Eigen::Vector2d e =
+        Eigen::Rotation2Dd(a[2]).inverse() * Eigen::Vector2d(b[0] - a[0], b[1] - a[1]) -
+        Eigen::Vector2d(factor.measurement[0], factor.measurement[1]);
     const Eigen::Vector2d expected = Eigen::Matrix2d(factor.information).llt().matrixU() * e;
     EXPECT_NEAR(residual[0], expected[0], 1e-12 * (1 + expected.norm()));
     EXPECT_NEAR(residual[1], expected[1], 1e-12 * (1 + expected.norm()));
@@ -68,9 +71,12 @@ TEST(AutoDiffFactorTest, ResidualIsTheWeightedError) {
 
 TEST(AutoDiffFactorTest, BadInformationMakesNoCost) {
   const SeenFromError error{Eigen::Vector2d(1, 2)};
-  EXPECT_EQ((MakeAutoDiffCost<SeenFromError, 2, 3, 3>(error, Eigen::Matrix3d::Identity())), nullptr);
-  EXPECT_EQ((MakeAutoDiffCost<SeenFromError, 2, 3, 3>(error, -Eigen::Matrix2d::Identity())), nullptr);
-  EXPECT_NE((MakeAutoDiffCost<SeenFromError, 2, 3, 3>(error, Eigen::Matrix2d::Identity())), nullptr);
+  EXPECT_EQ((MakeAutoDiffCost<SeenFromError, 2, 3, 3>(error, Eigen::Matrix3d::Identity())),
+            nullptr);
+  EXPECT_EQ((MakeAutoDiffCost<SeenFromError, 2, 3, 3>(error, -Eigen::Matrix2d::Identity())),
+            nullptr);
+  EXPECT_NE((MakeAutoDiffCost<SeenFromError, 2, 3, 3>(error, Eigen::Matrix2d::Identity())),
+            nullptr);
 }
 
 TEST(AutoDiffFactorTest, ReadsAndWritesTheDefaultLayout) {
@@ -83,7 +89,9 @@ TEST(AutoDiffFactorTest, ReadsAndWritesTheDefaultLayout) {
       "VERTEX_SE2 1 1 2 0\n"
       "EDGE_SEEN_FROM 0 1 1 2 4 1 3\n";
   std::istringstream in(text);
-  ASSERT_TRUE(ReadGraphFromStream(in, "inline.g2o", GraphFormat::kG2o, ReadOptions(), &graph, nullptr).ok());
+  ASSERT_TRUE(
+      ReadGraphFromStream(in, "inline.g2o", GraphFormat::kG2o, ReadOptions(), &graph, nullptr)
+          .ok());
   ASSERT_EQ(graph.factors().size(), 1u);
   EXPECT_EQ(graph.factors()[0].information, (Eigen::Matrix2d() << 4, 1, 1, 3).finished());
   EXPECT_EQ(graph.factors()[0].measurement, (std::vector<double>{1, 2}));

@@ -101,7 +101,8 @@ TEST_F(FactorPluginTest, ATagRegisteredInCodeClashesAndNoneOfThePluginsTypesArri
   mine.tag = "TEST_PLUGIN_B";
   ASSERT_TRUE(registry_.Register(mine).ok());
   builtin_tags_ = registry_.Tags();
-  ExpectLoadFails("good_plugin", "tag 'TEST_PLUGIN_B' is already registered (by 'relative_pose_se2')");
+  ExpectLoadFails("good_plugin",
+                  "tag 'TEST_PLUGIN_B' is already registered (by 'relative_pose_se2')");
   EXPECT_EQ(registry_.Find("TEST_PLUGIN_A"), nullptr);
 }
 
@@ -138,8 +139,9 @@ TEST_F(FactorPluginTest, MissingEntryPoint) {
 }
 
 TEST_F(FactorPluginTest, AbiVersionMismatch) {
-  ExpectLoadFails("newer_abi_plugin", "plugin ABI version " + std::to_string(kFactorPluginAbiVersion + 1) +
-                                          ", this cairn has " + std::to_string(kFactorPluginAbiVersion));
+  ExpectLoadFails("newer_abi_plugin",
+                  "plugin ABI version " + std::to_string(kFactorPluginAbiVersion + 1) +
+                      ", this cairn has " + std::to_string(kFactorPluginAbiVersion));
 }
 
 TEST_F(FactorPluginTest, TypeSizeMismatch) {
@@ -186,19 +188,22 @@ TEST_F(FactorPluginTest, LoadingAVariablePluginTwiceChangesNothing) {
 
 TEST_F(FactorPluginTest, VariableClashWithABuiltinRegistersNothing) {
   const std::vector<std::string> variables = registry_.VariableTags();
-  ExpectLoadFails("clashing_variable_plugin", "variable tag 'VERTEX_XY' is already registered (by 'XY')");
+  ExpectLoadFails("clashing_variable_plugin",
+                  "variable tag 'VERTEX_XY' is already registered (by 'XY')");
   EXPECT_EQ(registry_.VariableTags(), variables);
   EXPECT_EQ(registry_.FindVariable("VERTEX_TEST_X"), nullptr);
   EXPECT_EQ(registry_.Find("TEST_X_PRIOR"), nullptr);
 }
 
 TEST_F(FactorPluginTest, FailingRegistrationRegistersNothing) {
-  ExpectLoadFails("failing_plugin", "plugin 'failing' failed to register its factors: no calibration file");
+  ExpectLoadFails("failing_plugin",
+                  "plugin 'failing' failed to register its factors: no calibration file");
   EXPECT_EQ(registry_.Find("TEST_PLUGIN_FIRST"), nullptr);
 }
 
 TEST_F(FactorPluginTest, ThrowingRegistrationIsAStatus) {
-  ExpectLoadFails("throwing_plugin", "plugin 'throwing' failed to register its factors: threw out of coffee");
+  ExpectLoadFails("throwing_plugin",
+                  "plugin 'throwing' failed to register its factors: threw out of coffee");
 }
 
 TEST_F(FactorPluginTest, RegisteringNothingIsAnError) {

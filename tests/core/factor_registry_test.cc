@@ -31,10 +31,10 @@ TEST(FactorRegistryTest, BuiltinsAreRegisteredExplicitly) {
   EXPECT_TRUE(registry.Tags().empty());
   EXPECT_EQ(registry.Find("EDGE_SE2"), nullptr);
   ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
-  EXPECT_THAT(registry.Tags(), ElementsAre("EDGE_PRIOR_SE2", "EDGE_PRIOR_SE2_XY", "EDGE_SE2",
-                                           "EDGE_SE2_XY", "EDGE_SE3:QUAT", "EDGE_SE3_PRIOR",
-                                           "EDGE_SE3_TRACKXYZ", "EDGE_SE3_XYZ_PRIOR",
-                                           "LOOP_CYCLE_SE2", "LOOP_CYCLE_SE3"));
+  EXPECT_THAT(registry.Tags(),
+              ElementsAre("EDGE_PRIOR_SE2", "EDGE_PRIOR_SE2_XY", "EDGE_SE2", "EDGE_SE2_XY",
+                          "EDGE_SE3:QUAT", "EDGE_SE3_PRIOR", "EDGE_SE3_TRACKXYZ",
+                          "EDGE_SE3_XYZ_PRIOR", "LOOP_CYCLE_SE2", "LOOP_CYCLE_SE3"));
   const FactorType* se2 = registry.Find("EDGE_SE2");
   ASSERT_NE(se2, nullptr);
   EXPECT_EQ(se2->error_size, 3);
@@ -74,8 +74,7 @@ TEST(FactorRegistryTest, RejectsInconsistentTypes) {
 
 TEST(FactorRegistryTest, DefaultLayoutParsesAndWrites) {
   const FactorType type = MinimalType("MINE");
-  const std::vector<std::string_view> fields =
-      SplitFields("4 9 0.5 -1 0.1 10 1 2 20 3 30");
+  const std::vector<std::string_view> fields = SplitFields("4 9 0.5 -1 0.1 10 1 2 20 3 30");
   Factor factor;
   const Status status = ParseFactorFields(type, fields, &factor);
   ASSERT_TRUE(status.ok()) << status.ToString();
@@ -102,7 +101,8 @@ namespace {
 
 TEST(FactorRegistryTest, RejectsReservedTagsAndOversizedTypes) {
   FactorRegistry registry;
-  for (const char* tag : {"VERTEX_SE2", "VERTEX_SE3:QUAT", "FIX", "PARAMS_SE3OFFSET", "#EDGE", "TWO WORDS"}) {
+  for (const char* tag :
+       {"VERTEX_SE2", "VERTEX_SE3:QUAT", "FIX", "PARAMS_SE3OFFSET", "#EDGE", "TWO WORDS"}) {
     EXPECT_FALSE(registry.Register(MinimalType(tag)).ok()) << tag;
   }
   FactorType huge = MinimalType("HUGE");

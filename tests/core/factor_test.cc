@@ -21,9 +21,9 @@ TEST(FactorTest, ConsecutiveIdsAreOdometryEverythingElseALoopClosure) {
   EXPECT_EQ(ClassifyEdge(Edge(5, 7)), EdgeKind::kLoopClosure);
   EXPECT_EQ(ClassifyEdge(Edge(9, 0)), EdgeKind::kLoopClosure);
   // Far apart ids of opposite sign: no overflow turns them into neighbours.
-  EXPECT_EQ(ClassifyEdge(Edge(std::numeric_limits<int64_t>::min(),
-                              std::numeric_limits<int64_t>::max())),
-            EdgeKind::kLoopClosure);
+  EXPECT_EQ(
+      ClassifyEdge(Edge(std::numeric_limits<int64_t>::min(), std::numeric_limits<int64_t>::max())),
+      EdgeKind::kLoopClosure);
   EXPECT_TRUE(IsBinaryFactor(Edge(1, 2)));
   Factor prior;
   prior.vertices = {1};

@@ -10,9 +10,9 @@
 
 #include "cairn/core/graph_io.h"
 #include "cairn/core/information.h"
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/text_fields.h"
+#include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
@@ -20,32 +20,34 @@
 namespace cairn {
 namespace {
 
+using testing::BuiltinRegistry;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-using ::testing::UnorderedElementsAre;
-using testing::BuiltinRegistry;
 using testing::ReadText;
+using ::testing::UnorderedElementsAre;
 
-constexpr char kSE3Information[] =
-    "100 1 0 0.5 0 0 110 2 0 0.5 0 120 0 0 1 400 3 0 410 4 420";
+constexpr char kSE3Information[] = "100 1 0 0.5 0 0 110 2 0 0.5 0 120 0 0 1 400 3 0 410 4 420";
 
 // Comments, blank lines, odd spacing and a tab, FIX lines, a non-unit quaternion.
 const std::string kRoundTripText = std::string() +
-    "# cairn round-trip test graph\n"
-    "VERTEX_SE2 0 0 0 0\n"
-    "VERTEX_SE2 1 1.0 0.5 0.1\n"
-    "\n"
-    "VERTEX_SE2   2\t2.0000 1.0  -0.2\n"
-    "FIX 0\n"
-    "EDGE_SE2 0 1 1 0.5 0.1 100 1 2 100 3 400\n"
-    "EDGE_SE2 1 2 1.0 0.5 -0.3 50 0.5 0.25 60 0.125 70\n"
-    "   # an indented comment\n"
-    "VERTEX_SE3:QUAT 10 0 0 0 0 0 0 1\n"
-    "VERTEX_SE3:QUAT 11 1 2 3 0.1 0.2 0.3 0.9\n"
-    "VERTEX_SE3:QUAT 12 2 2 3 0 0 0.6 0.8\n"
-    "FIX 12\n"
-    "EDGE_SE3:QUAT 10 11 1 2 3 0.1 0.2 0.3 0.9 " + kSE3Information + "\n"
-    "EDGE_SE3:QUAT 11 12 1 0 0 0 0 0.2 1 " + kSE3Information + "\n";
+                                   "# cairn round-trip test graph\n"
+                                   "VERTEX_SE2 0 0 0 0\n"
+                                   "VERTEX_SE2 1 1.0 0.5 0.1\n"
+                                   "\n"
+                                   "VERTEX_SE2   2\t2.0000 1.0  -0.2\n"
+                                   "FIX 0\n"
+                                   "EDGE_SE2 0 1 1 0.5 0.1 100 1 2 100 3 400\n"
+                                   "EDGE_SE2 1 2 1.0 0.5 -0.3 50 0.5 0.25 60 0.125 70\n"
+                                   "   # an indented comment\n"
+                                   "VERTEX_SE3:QUAT 10 0 0 0 0 0 0 1\n"
+                                   "VERTEX_SE3:QUAT 11 1 2 3 0.1 0.2 0.3 0.9\n"
+                                   "VERTEX_SE3:QUAT 12 2 2 3 0 0 0.6 0.8\n"
+                                   "FIX 12\n"
+                                   "EDGE_SE3:QUAT 10 11 1 2 3 0.1 0.2 0.3 0.9 " +
+                                   kSE3Information +
+                                   "\n"
+                                   "EDGE_SE3:QUAT 11 12 1 0 0 0 0 0.2 1 " +
+                                   kSE3Information + "\n";
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -237,8 +239,8 @@ TEST(G2oRoundTripTest, ChangedSE3EstimatesReadBackBitIdentical) {
       if (after.estimate[k] == before.estimate[k]) continue;
       if (changed == 0) {
         example = "vertex " + std::to_string(before.id) + " entry " + std::to_string(k) + ": " +
-                  FormatDouble(before.estimate[k]) + " written, " + FormatDouble(after.estimate[k]) +
-                  " read back";
+                  FormatDouble(before.estimate[k]) + " written, " +
+                  FormatDouble(after.estimate[k]) + " read back";
       }
       ++changed;
       break;
@@ -308,10 +310,9 @@ TEST(G2oEdgesOnlyTest, SE2ChainGetsVerticesAlongTheSpanningTree) {
 
 TEST(G2oEdgesOnlyTest, SE3ChainWithFixRootsAtTheFixedVertex) {
   const std::string info = std::string(" ") + kSE3Information;
-  const std::string text =
-      "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0.2 1" + info + "\n" +
-      "EDGE_SE3:QUAT 2 1 0.5 1 -1 0.3 -0.1 0.2 0.9" + info + "\n" +
-      "EDGE_SE3:QUAT 2 3 -1 2 0.5 -0.5 0.5 0.5 0.5" + info + "\n" + "FIX 2\n";
+  const std::string text = "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0.2 1" + info + "\n" +
+                           "EDGE_SE3:QUAT 2 1 0.5 1 -1 0.3 -0.1 0.2 0.9" + info + "\n" +
+                           "EDGE_SE3:QUAT 2 3 -1 2 0.5 -0.5 0.5 0.5 0.5" + info + "\n" + "FIX 2\n";
   PoseGraph graph(&BuiltinRegistry());
   ReadReport report;
   const Status status = ReadText(text, &graph, &report);
@@ -356,7 +357,8 @@ std::vector<BadInput> BadInputs() {
   return {
       {"VertexTooFewFields", se2 + "VERTEX_SE2 2 1 0\n", 3, "VERTEX_SE2", "expected 4 fields"},
       {"VertexTooManyFields", se2 + "VERTEX_SE2 2 1 0 0 0\n", 3, "VERTEX_SE2", "expected"},
-      {"SE3VertexTooFewFields", "VERTEX_SE3:QUAT 0 0 0 0 0 0 1\n", 1, "VERTEX_SE3:QUAT", "expected"},
+      {"SE3VertexTooFewFields", "VERTEX_SE3:QUAT 0 0 0 0 0 0 1\n", 1, "VERTEX_SE3:QUAT",
+       "expected"},
       {"EdgeTooManyFields", se2 + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1 7\n", 3, "EDGE_SE2", "expected"},
       {"EdgeTooFewFields", se2 + good_edge + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0\n", 4, "EDGE_SE2",
        "expected"},
@@ -371,12 +373,14 @@ std::vector<BadInput> BadInputs() {
       {"EdgeIdNotAnInteger", se2 + "EDGE_SE2 0 one 1 0 0 1 0 0 1 0 1\n", 3, "EDGE_SE2",
        "not a vertex id: 'one'"},
       {"VertexNaN", se2 + "VERTEX_SE2 2 nan 0 0\n", 3, "VERTEX_SE2", "non-finite"},
-      {"EdgeMeasurementNaN", se2 + "EDGE_SE2 0 1 1 NaN 0 1 0 0 1 0 1\n", 3, "EDGE_SE2", "non-finite"},
+      {"EdgeMeasurementNaN", se2 + "EDGE_SE2 0 1 1 NaN 0 1 0 0 1 0 1\n", 3, "EDGE_SE2",
+       "non-finite"},
       {"SE3VertexNaN", "VERTEX_SE3:QUAT 0 0 0 0 0 0 nan 1\n", 1, "VERTEX_SE3:QUAT", "non-finite"},
       {"VertexInf", se2 + "VERTEX_SE2 2 inf 0 0\n", 3, "VERTEX_SE2", "non-finite"},
       {"EdgeInformationMinusInf", se2 + "EDGE_SE2 0 1 1 0 0 1 0 0 -inf 0 1\n", 3, "EDGE_SE2",
        "non-finite"},
-      {"NumberOutOfRange", se2 + "EDGE_SE2 0 1 1e999 0 0 1 0 0 1 0 1\n", 3, "EDGE_SE2", "out of range"},
+      {"NumberOutOfRange", se2 + "EDGE_SE2 0 1 1e999 0 0 1 0 0 1 0 1\n", 3, "EDGE_SE2",
+       "out of range"},
       {"InformationIndefinite", se2 + "EDGE_SE2 0 1 1 0 0 1 2 1 1 0 1\n", 3, "EDGE_SE2",
        "not positive definite"},
       {"InformationZero", se2 + good_edge + "EDGE_SE2 1 0 1 0 0 0 0 0 0 0 0\n", 4, "EDGE_SE2",
@@ -390,7 +394,8 @@ std::vector<BadInput> BadInputs() {
        "quaternion is zero"},
       {"EdgeZeroQuaternion", se3 + "EDGE_SE3:QUAT 10 11 1 0 0 0 0 0 0" + info6 + "\n", 3,
        "EDGE_SE3:QUAT", "quaternion is zero"},
-      {"DuplicateVertexId", se2 + "VERTEX_SE2 1 5 5 0.5\n", 3, "VERTEX_SE2", "duplicate vertex id 1"},
+      {"DuplicateVertexId", se2 + "VERTEX_SE2 1 5 5 0.5\n", 3, "VERTEX_SE2",
+       "duplicate vertex id 1"},
       {"DuplicateVertexIdAcrossKinds", se2 + "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n", 3,
        "VERTEX_SE3:QUAT", "duplicate vertex id 0"},
       {"EdgeToMissingVertex", se2 + good_edge + "EDGE_SE2 1 9 1 0 0 1 0 0 1 0 1\n", 4, "EDGE_SE2",
@@ -417,8 +422,8 @@ TEST_P(G2oBadInputTest, FailsWithFileLineAndTagAndLeavesGraphEmpty) {
   const BadInput& input = GetParam();
   PoseGraph graph(&BuiltinRegistry());
   ReadReport report;
-  const Status status = ReadText(input.text, &graph, &report, ReadOptions(), GraphFormat::kG2o,
-                                 "bad.g2o");
+  const Status status =
+      ReadText(input.text, &graph, &report, ReadOptions(), GraphFormat::kG2o, "bad.g2o");
   ASSERT_FALSE(status.ok()) << input.text;
   EXPECT_THAT(status.message(),
               HasSubstr("bad.g2o:" + std::to_string(input.line) + ": " + input.tag));
@@ -428,12 +433,15 @@ TEST_P(G2oBadInputTest, FailsWithFileLineAndTagAndLeavesGraphEmpty) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllCases, G2oBadInputTest, ::testing::ValuesIn(BadInputs()),
-                         [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<BadInput>& info) {
+                           return info.param.name;
+                         });
 
 TEST(G2oBadFileTest, EmptyFilesAreErrors) {
   for (const std::string text : {"", "\n\n  \n", "# only\n# comments\n\n   # here\n"}) {
     PoseGraph graph(&BuiltinRegistry());
-    const Status status = ReadText(text, &graph, nullptr, ReadOptions(), GraphFormat::kG2o, "empty.g2o");
+    const Status status =
+        ReadText(text, &graph, nullptr, ReadOptions(), GraphFormat::kG2o, "empty.g2o");
     ASSERT_FALSE(status.ok()) << "'" << text << "'";
     EXPECT_THAT(status.message(), HasSubstr("empty.g2o"));
     EXPECT_THAT(status.message(), HasSubstr("empty"));
@@ -483,11 +491,12 @@ TEST(G2oSkipUnknownTagsTest, SkipsAndCountsUnknownLines) {
 TEST(G2oRepairInformationTest, ProjectsIndefiniteInformationAndOptimizes) {
   const std::string text = std::string(kTwoSE2) +
                            "VERTEX_SE2 2 2 0.3 0.1\n"
-                           "EDGE_SE2 0 1 1 0 0 100 0 0 -5 0 100\n"    // indefinite
+                           "EDGE_SE2 0 1 1 0 0 100 0 0 -5 0 100\n"  // indefinite
                            "EDGE_SE2 1 2 1 0.1 0.1 100 0 0 100 0 400\n"
                            "EDGE_SE2 0 2 2 0.2 0.05 50 1 0 50 0 0\n";  // semidefinite
   PoseGraph strict(&BuiltinRegistry());
-  const Status rejected = ReadText(text, &strict, nullptr, ReadOptions(), GraphFormat::kG2o, "r.g2o");
+  const Status rejected =
+      ReadText(text, &strict, nullptr, ReadOptions(), GraphFormat::kG2o, "r.g2o");
   ASSERT_FALSE(rejected.ok());
   EXPECT_THAT(rejected.message(), HasSubstr("r.g2o:4: EDGE_SE2"));
 
@@ -530,8 +539,8 @@ TEST(G2oRepairInformationTest, ProjectsIndefiniteInformationAndOptimizes) {
 // repair needed any more) must give the matrix the optimizer used.
 TEST(G2oRepairInformationTest, RepairedSE3InformationRoundTripsExactly) {
   const std::string text = std::string(kTwoSE3) +
-      "EDGE_SE3:QUAT 10 11 1 0 0 0 0 0 1 "
-      "100 20 -10 5 3 -2 -50 8 1 0.5 4 90 -7 2 1 60 25 -9 40 6 -30\n";
+                           "EDGE_SE3:QUAT 10 11 1 0 0 0 0 0 1 "
+                           "100 20 -10 5 3 -2 -50 8 1 0.5 4 90 -7 2 1 60 25 -9 40 6 -30\n";
   ReadOptions options;
   options.repair_information = true;
   PoseGraph graph(&BuiltinRegistry());

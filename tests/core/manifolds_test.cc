@@ -76,7 +76,7 @@ TEST(SE2ManifoldTest, InvariantsHoldWithAnglesNearPlusMinusPi) {
   std::mt19937 rng(7);
   // The matchers' numeric Jacobians (Ridders, steps of 1e-4 and up) must not straddle the
   // wrap themselves, so the points stay >= 2e-3 away from +-pi; the deltas do cross it.
-  const std::vector<double> angles = {M_PI - 2e-3, M_PI - 1e-2, M_PI - 0.2, -M_PI + 2e-3,
+  const std::vector<double> angles = {M_PI - 2e-3,  M_PI - 1e-2, M_PI - 0.2,   -M_PI + 2e-3,
                                       -M_PI + 1e-2, -M_PI + 0.2, -M_PI + 5e-3, M_PI - 5e-3};
   const std::vector<double> delta_angles = {0.5, -0.5, 2e-3, -2e-3, 1.0, -1.0, 3.0, -3.0, 0.0};
   for (size_t i = 0; i < angles.size(); ++i) {

@@ -12,11 +12,12 @@
 namespace cairn {
 namespace {
 
+using testing::BuiltinRegistry;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-using testing::BuiltinRegistry;
 
-Factor SE2Factor(VertexId a, VertexId b, Eigen::MatrixXd information = Eigen::MatrixXd::Identity(3, 3)) {
+Factor SE2Factor(VertexId a, VertexId b,
+                 Eigen::MatrixXd information = Eigen::MatrixXd::Identity(3, 3)) {
   Factor factor;
   factor.tag = "EDGE_SE2";
   factor.vertices = {a, b};

@@ -38,8 +38,9 @@ void ExpectSE3Near(const SE3& actual, const SE3& expected, double tolerance) {
 
 TEST(WrapAngleTest, ResultIsCongruentAndInRange) {
   std::mt19937 rng(3);
-  std::vector<double> angles = {0.0, M_PI, -M_PI, 2 * M_PI, -2 * M_PI, 3 * M_PI, -3 * M_PI,
-                                M_PI / 2, -M_PI / 2, 1e3, -1e3, 7.5, -7.5};
+  std::vector<double> angles = {0.0,      M_PI,      -M_PI,    2 * M_PI,  -2 * M_PI,
+                                3 * M_PI, -3 * M_PI, M_PI / 2, -M_PI / 2, 1e3,
+                                -1e3,     7.5,       -7.5};
   for (int i = 0; i < 1000; ++i) angles.push_back(Uniform(&rng, -50, 50));
   for (double angle : angles) {
     const double wrapped = WrapAngle(angle);
@@ -162,8 +163,9 @@ TEST(SE3Test, ComposeMatchesEigenIsometry) {
     EXPECT_NEAR((expected.matrix() - testing::Isometry3(xab).matrix()).norm(), 0.0, 1e-12);
     double xinv[7];
     a.Inverse().ToArray(xinv);
-    EXPECT_NEAR((testing::Isometry3(xa).inverse().matrix() - testing::Isometry3(xinv).matrix()).norm(),
-                0.0, 1e-12);
+    EXPECT_NEAR(
+        (testing::Isometry3(xa).inverse().matrix() - testing::Isometry3(xinv).matrix()).norm(), 0.0,
+        1e-12);
   }
 }
 

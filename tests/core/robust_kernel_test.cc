@@ -25,11 +25,16 @@ double Rho(const ceres::LossFunction& loss, double s, int derivative) {
 double DocumentedRho(Type type, double w, double s) {
   const double b = w * w;
   switch (type) {
-    case Type::kHuber: return s <= b ? s : 2.0 * w * std::sqrt(s) - b;
-    case Type::kCauchy: return b * std::log1p(s / b);
-    case Type::kTukey: return s <= b ? b / 3.0 * (1.0 - std::pow(1.0 - s / b, 3)) : b / 3.0;
-    case Type::kDcs: return s <= b ? s : b * (3.0 * s - b) / (b + s);
-    case Type::kNone: return s;
+    case Type::kHuber:
+      return s <= b ? s : 2.0 * w * std::sqrt(s) - b;
+    case Type::kCauchy:
+      return b * std::log1p(s / b);
+    case Type::kTukey:
+      return s <= b ? b / 3.0 * (1.0 - std::pow(1.0 - s / b, 3)) : b / 3.0;
+    case Type::kDcs:
+      return s <= b ? s : b * (3.0 * s - b) / (b + s);
+    case Type::kNone:
+      return s;
   }
   return 0.0;
 }
@@ -68,10 +73,12 @@ TEST(RobustKernelTest, DcsScalesTheErrorAsThePaper) {
     EXPECT_NEAR(Rho(loss, s, 1), scale * scale, 1e-14) << s;
   }
   EXPECT_NEAR(Rho(loss, phi * (1 + 1e-12), 0), phi, 1e-9);  // continuous at Phi
-  EXPECT_LT(Rho(loss, 1e12, 0), 3.0 * phi);                  // bounded by 3 Phi
+  EXPECT_LT(Rho(loss, 1e12, 0), 3.0 * phi);                 // bounded by 3 Phi
 }
 
-TEST(RobustKernelTest, NoneIsNoLossFunction) { EXPECT_EQ(MakeLossFunction(RobustKernel()), nullptr); }
+TEST(RobustKernelTest, NoneIsNoLossFunction) {
+  EXPECT_EQ(MakeLossFunction(RobustKernel()), nullptr);
+}
 
 TEST(RobustKernelTest, NamesRoundTripAndBadInputIsRejected) {
   testing::ExpectNamesRoundTrip<Type>(

@@ -53,11 +53,15 @@ TEST(SpanningTreeTest, RootsAtTheFixedVertexPerComponent) {
   EXPECT_EQ(graph.FindVertex(2)->estimate[0], 5.0);
   EXPECT_EQ(graph.FindVertex(2)->estimate[2], 1.0);
   const double z12[3] = {1, 0, 0.5}, z01[3] = {1, 0, 0};
-  const Eigen::Isometry2d x1 = testing::Isometry2(graph.FindVertex(2)->estimate.data()) *
-                               testing::Isometry2(z12).inverse();
+  const Eigen::Isometry2d x1 =
+      testing::Isometry2(graph.FindVertex(2)->estimate.data()) * testing::Isometry2(z12).inverse();
   const Eigen::Isometry2d x0 = x1 * testing::Isometry2(z01).inverse();
-  EXPECT_NEAR((testing::Isometry2(graph.FindVertex(1)->estimate.data()).matrix() - x1.matrix()).norm(), 0, 1e-12);
-  EXPECT_NEAR((testing::Isometry2(graph.FindVertex(0)->estimate.data()).matrix() - x0.matrix()).norm(), 0, 1e-12);
+  EXPECT_NEAR(
+      (testing::Isometry2(graph.FindVertex(1)->estimate.data()).matrix() - x1.matrix()).norm(), 0,
+      1e-12);
+  EXPECT_NEAR(
+      (testing::Isometry2(graph.FindVertex(0)->estimate.data()).matrix() - x0.matrix()).norm(), 0,
+      1e-12);
   // Component {10, 11} is rooted at its lowest id.
   EXPECT_EQ(graph.FindVertex(10)->estimate[0], 3.0);
   EXPECT_NEAR(graph.FindVertex(11)->estimate[0], 3.0, 1e-12);

@@ -11,8 +11,8 @@
 
 #include "cairn/core/graph_io.h"
 #include "cairn/core/information.h"
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
+#include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
@@ -20,9 +20,9 @@
 namespace cairn {
 namespace {
 
+using testing::BuiltinRegistry;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-using testing::BuiltinRegistry;
 
 Status ReadToro(const std::string& text, PoseGraph* graph, ReadReport* report = nullptr,
                 const std::string& name = "inline.graph") {
@@ -140,13 +140,16 @@ TEST(ToroReadTest, Edge3MeasurementAndInformationMapping) {
   const Eigen::MatrixXd expected = inverse.transpose() * toro_information * inverse;
   ASSERT_EQ(factor.information.rows(), 6);
   EXPECT_NEAR((factor.information - expected).norm(), 0.0, 1e-7 * expected.norm())
-      << "actual\n" << factor.information << "\nexpected\n" << expected;
+      << "actual\n"
+      << factor.information << "\nexpected\n"
+      << expected;
   EXPECT_EQ(factor.information, factor.information.transpose());
 
   // Consequence: for a small rotation-only offset d (in rpy) of vertex 1 from the measurement,
   // cairn's chi2 is TORO's d^T Omega_rr d.
   const Eigen::Vector3d d(2e-5, -1e-5, 3e-5);
-  const Eigen::Quaterniond q(Eigen::Matrix3d(RollPitchYaw(z_rpy[0] + d[0], z_rpy[1] + d[1], z_rpy[2] + d[2])));
+  const Eigen::Quaterniond q(
+      Eigen::Matrix3d(RollPitchYaw(z_rpy[0] + d[0], z_rpy[1] + d[1], z_rpy[2] + d[2])));
   const double moved[7] = {z_t[0], z_t[1], z_t[2], q.x(), q.y(), q.z(), q.w()};
   ASSERT_TRUE(graph.SetEstimate(1, moved).ok());
   double chi2 = 0.0;
@@ -200,7 +203,10 @@ TEST(ToroReadTest, NeedsTheBuiltinFactorTypes) {
   PoseGraph graph(&empty);
   Status status = ReadToro(text, &graph);
   ASSERT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), HasSubstr("inline.graph:1: VERTEX2: needs variable type VERTEX_SE2, which is not registered"));
+  EXPECT_THAT(
+      status.message(),
+      HasSubstr(
+          "inline.graph:1: VERTEX2: needs variable type VERTEX_SE2, which is not registered"));
   EXPECT_TRUE(graph.vertices().empty());
   // With the pose variables but no factors, the edge line names what it needs.
   FactorRegistry variables_only;
@@ -210,7 +216,9 @@ TEST(ToroReadTest, NeedsTheBuiltinFactorTypes) {
   PoseGraph poses(&variables_only);
   status = ReadToro(text, &poses);
   ASSERT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), HasSubstr("inline.graph:3: EDGE2: needs the relative-pose factor type of VERTEX_SE2"));
+  EXPECT_THAT(
+      status.message(),
+      HasSubstr("inline.graph:3: EDGE2: needs the relative-pose factor type of VERTEX_SE2"));
   EXPECT_TRUE(poses.vertices().empty());
   // The relative-pose factor found through the registry is the built-in EDGE_SE2.
   PoseGraph builtin(&BuiltinRegistry());
@@ -221,11 +229,12 @@ TEST(ToroReadTest, NeedsTheBuiltinFactorTypes) {
 
 TEST(ToroReadTest, WrittenAsG2oReadsBackTheSameGraph) {
   PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(ReadToro("VERTEX2 0 0 0 0\nVERTEX2 1 1 0.1 0.2\nEDGE2 0 1 1 0.1 0.05 10 1 20 30 2 3\n"
-                       "VERTEX3 5 1 2 3 0.1 0.2 0.3\nVERTEX3 6 2 2 3 0.1 0.25 0.3\n"
-                       "EDGE3 5 6 1 0 0 0 0.05 0 100 1 2 3 4 5 110 6 7 8 9 120 1 2 3 400 4 5 410 6 420\n",
-                       &graph)
-                  .ok());
+  ASSERT_TRUE(
+      ReadToro("VERTEX2 0 0 0 0\nVERTEX2 1 1 0.1 0.2\nEDGE2 0 1 1 0.1 0.05 10 1 20 30 2 3\n"
+               "VERTEX3 5 1 2 3 0.1 0.2 0.3\nVERTEX3 6 2 2 3 0.1 0.25 0.3\n"
+               "EDGE3 5 6 1 0 0 0 0.05 0 100 1 2 3 4 5 110 6 7 8 9 120 1 2 3 400 4 5 410 6 420\n",
+               &graph)
+          .ok());
   std::ostringstream out;
   WriteG2oToStream(graph, out);
   PoseGraph again(&BuiltinRegistry());

@@ -29,9 +29,9 @@
 namespace cairn {
 namespace {
 
+using testing::BuiltinRegistry;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-using testing::BuiltinRegistry;
 
 // A position on a rail: one metre value, composing by addition (a 1D "pose").
 VariableType RailType() {
@@ -76,7 +76,8 @@ TEST(VariableTypeTest, BuiltinsAreRegisteredWithTheFactors) {
   FactorRegistry registry;
   EXPECT_TRUE(registry.VariableTags().empty());
   ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
-  EXPECT_THAT(registry.VariableTags(), ElementsAre("VERTEX_SE2", "VERTEX_SE3:QUAT", "VERTEX_TRACKXYZ", "VERTEX_XY"));
+  EXPECT_THAT(registry.VariableTags(),
+              ElementsAre("VERTEX_SE2", "VERTEX_SE3:QUAT", "VERTEX_TRACKXYZ", "VERTEX_XY"));
   const VariableType* se2 = registry.FindVariable(kVertexSE2Tag);
   ASSERT_NE(se2, nullptr);
   EXPECT_EQ(se2->name, "SE2");
@@ -108,7 +109,8 @@ TEST(VariableTypeTest, BuiltinsAreRegisteredWithTheFactors) {
 TEST(VariableTypeTest, RegistrationRejectsInconsistentTypes) {
   FactorRegistry registry;
   ASSERT_TRUE(registry.Register(RailType()).ok());
-  EXPECT_THAT(registry.Register(RailType()).message(), HasSubstr("variable tag 'VERTEX_RAIL' is already registered"));
+  EXPECT_THAT(registry.Register(RailType()).message(),
+              HasSubstr("variable tag 'VERTEX_RAIL' is already registered"));
   const auto rejects = [&registry](VariableType type, const std::string& why) {
     const Status status = registry.Register(std::move(type));
     EXPECT_FALSE(status.ok()) << why;
@@ -162,11 +164,13 @@ TEST(VariableTypeTest, VariableAndFactorTagsShareOneNamespace) {
   ASSERT_TRUE(registry.Register(RailType()).ok());
   FactorType edge = RailEdgeType();
   edge.tag = "VERTEX_RAIL";
-  EXPECT_THAT(registry.Register(edge).message(), HasSubstr("already registered (by variable type 'rail')"));
+  EXPECT_THAT(registry.Register(edge).message(),
+              HasSubstr("already registered (by variable type 'rail')"));
   ASSERT_TRUE(registry.Register(RailEdgeType()).ok());
   VariableType variable = RailType();
   variable.tag = "EDGE_RAIL";
-  EXPECT_THAT(registry.Register(variable).message(), HasSubstr("already registered (by factor type 'rail_edge')"));
+  EXPECT_THAT(registry.Register(variable).message(),
+              HasSubstr("already registered (by factor type 'rail_edge')"));
   // A second relative-pose factor type of a variable type registers; readers keep the first.
   FactorType second = RailEdgeType();
   second.tag = "EDGE_A_RAIL";  // sorts first: the registration order decides, not the tag
@@ -195,7 +199,8 @@ TEST(VariableTypeTest, MergeFromMovesVariablesTooOrNothing) {
   FactorRegistry clashing;
   ASSERT_TRUE(clashing.Register(RailType()).ok());
   ASSERT_TRUE(clashing.Register(PointXYVariableType()).ok());  // a built-in's tag
-  EXPECT_THAT(target.MergeFrom(&clashing).message(), HasSubstr("variable tag 'VERTEX_XY' is already registered"));
+  EXPECT_THAT(target.MergeFrom(&clashing).message(),
+              HasSubstr("variable tag 'VERTEX_XY' is already registered"));
   EXPECT_EQ(target.VariableTags(), variables);
   EXPECT_THAT(clashing.VariableTags(), ElementsAre("VERTEX_RAIL", "VERTEX_XY"));
   // A factor tag against a variable tag; a second relative-pose factor of a type merges, after
@@ -340,11 +345,14 @@ TEST(VariableTypeTest, GraphStoresTheTypesAmbientSizeNormalized) {
   observation.vertices = {5, 4};
   observation.measurement = {1, 0};
   observation.information = Eigen::Matrix2d::Identity();
-  EXPECT_THAT(graph.AddFactor(observation).message(), HasSubstr("EDGE_SE2_XY needs an SE2 vertex, but vertex 5 is SE3"));
+  EXPECT_THAT(graph.AddFactor(observation).message(),
+              HasSubstr("EDGE_SE2_XY needs an SE2 vertex, but vertex 5 is SE3"));
   // CheckPoseVertices names the first vertex that is not a pose.
-  EXPECT_THAT(CheckPoseVertices(graph, "chordal initialization").message(),
-              HasSubstr("chordal initialization needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), vertex 4 is "
-                        "VERTEX_XY"));
+  EXPECT_THAT(
+      CheckPoseVertices(graph, "chordal initialization").message(),
+      HasSubstr(
+          "chordal initialization needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), vertex 4 is "
+          "VERTEX_XY"));
 }
 
 // A plugin-style variable whose relative factor has no predict functions: the spanning tree

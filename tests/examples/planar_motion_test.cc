@@ -13,14 +13,14 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <ceres/cost_function.h>
+#include <Eigen/Geometry>
 
 #include "cairn/core/factor_plugin.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/manifolds.h"
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
+#include "cairn/solvers/optimizer.h"
 #include "cost_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -66,7 +66,8 @@ TEST(PlanarMotionTest, ResidualsAndJacobiansAtRandomStates) {
     RandomPose(&rng, a);
     RandomPose(&rng, b);
     const Eigen::Matrix3d information = testing::RandomInformation(3, &rng, 3.0);
-    const std::unique_ptr<ceres::CostFunction> cost = cairn_examples::MakePlanarMotionCost(information);
+    const std::unique_ptr<ceres::CostFunction> cost =
+        cairn_examples::MakePlanarMotionCost(information);
     ASSERT_EQ(cost->num_residuals(), 3);
     ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{7, 7}));
     testing::ExpectWeightedError(testing::Residual(*cost, {a, b}), ExpectedError(a, b),
@@ -79,10 +80,15 @@ TEST(PlanarMotionTest, ZeroOnTheFloorAndMeasuresHeightAndTilt) {
   const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
   const std::unique_ptr<ceres::CostFunction> cost = cairn_examples::MakePlanarMotionCost(identity);
   // b: 3 m ahead, 2 m left, turned 1 rad: on the floor, whatever a's heading.
-  const SE3 a(Eigen::Vector3d(1, 2, 0.5), Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ())));
-  const SE3 on_floor = a * SE3(Eigen::Vector3d(3, 2, 0), Eigen::Quaterniond(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ())));
+  const SE3 a(Eigen::Vector3d(1, 2, 0.5),
+              Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ())));
+  const SE3 on_floor =
+      a * SE3(Eigen::Vector3d(3, 2, 0),
+              Eigen::Quaterniond(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ())));
   // 0.1 m higher and pitched 0.2 rad nose up (a negative rotation about y).
-  const SE3 off_floor = a * SE3(Eigen::Vector3d(3, 2, 0.1), Eigen::Quaterniond(Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY())));
+  const SE3 off_floor =
+      a * SE3(Eigen::Vector3d(3, 2, 0.1),
+              Eigen::Quaterniond(Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY())));
   double xa[7], xb[7], xc[7];
   a.ToArray(xa);
   on_floor.ToArray(xb);
@@ -130,7 +136,8 @@ TEST(PlanarMotionTest, RegistersAndRoundTripsItsTag) {
   Factor copy = factor;
   copy.source_text.clear();
   PoseGraph built(&registry);
-  for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(built.AddVertex(vertex.id, vertex.tag, vertex.estimate.data()).ok());
+  for (const Vertex& vertex : graph.vertices())
+    ASSERT_TRUE(built.AddVertex(vertex.id, vertex.tag, vertex.estimate.data()).ok());
   ASSERT_TRUE(built.AddFactor(copy).ok());
   std::ostringstream rewritten;
   WriteG2oToStream(built, rewritten);
@@ -155,8 +162,10 @@ OffFloor Measure(const PoseGraph& graph) {
 }
 
 // Reads planar_loop.g2o into `graph` (with its registry) and optimizes it.
-void OptimizePlanarLoop(const ReadOptions& read_options, PoseGraph* graph, OptimizerSummary* summary, OffFloor* before) {
-  const Status read = ReadGraph(CAIRN_PLANAR_LOOP_FILE, GraphFormat::kAuto, read_options, graph, nullptr);
+void OptimizePlanarLoop(const ReadOptions& read_options, PoseGraph* graph,
+                        OptimizerSummary* summary, OffFloor* before) {
+  const Status read =
+      ReadGraph(CAIRN_PLANAR_LOOP_FILE, GraphFormat::kAuto, read_options, graph, nullptr);
   ASSERT_TRUE(read.ok()) << read.ToString();
   *before = Measure(*graph);
   const Status optimized = Optimize(graph, OptimizerOptions(), summary);

@@ -15,8 +15,8 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
 #include <ceres/cost_function.h>
+#include <Eigen/Core>
 
 #include "cairn/core/factor_plugin.h"
 #include "cairn/core/graph_io.h"
@@ -42,12 +42,15 @@ TEST(RangeBeaconTest, ResidualsAndJacobiansAtRandomStates) {
   const std::vector<const ceres::Manifold*> manifolds = {&se2, nullptr};
   for (int trial = 0; trial < 100; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
-    const double pose[3] = {Uniform(&rng, -10, 10), Uniform(&rng, -10, 10), Uniform(&rng, -M_PI, M_PI)};
+    const double pose[3] = {Uniform(&rng, -10, 10), Uniform(&rng, -10, 10),
+                            Uniform(&rng, -M_PI, M_PI)};
     const double beacon[2] = {Uniform(&rng, -10, 10), Uniform(&rng, -10, 10)};
     const double range = Uniform(&rng, 0, 20), information = Uniform(&rng, 0.5, 100);
-    const std::unique_ptr<ceres::CostFunction> cost = cairn_examples::MakeRangeCost(range, information);
+    const std::unique_ptr<ceres::CostFunction> cost =
+        cairn_examples::MakeRangeCost(range, information);
     const double residual = testing::Residual(*cost, {pose, beacon})[0];
-    const double expected = std::sqrt(information) * (std::hypot(beacon[0] - pose[0], beacon[1] - pose[1]) - range);
+    const double expected =
+        std::sqrt(information) * (std::hypot(beacon[0] - pose[0], beacon[1] - pose[1]) - range);
     EXPECT_NEAR(residual, expected, 1e-12 * (1.0 + std::abs(expected)));
     // Ridders' differences from Ceres' default first step (1e-2 of the value) come out up to
     // 1e-3 wrong for this cost at some states (central differences and smaller first steps
@@ -60,9 +63,11 @@ TEST(RangeBeaconTest, RegistersAndRoundTripsBothTags) {
   FactorRegistry registry;
   ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
   ASSERT_TRUE(cairn_examples::RegisterRangeBeacon(&registry).ok());
-  EXPECT_THAT(cairn_examples::RegisterRangeBeacon(&registry).message(), HasSubstr("already registered"));
+  EXPECT_THAT(cairn_examples::RegisterRangeBeacon(&registry).message(),
+              HasSubstr("already registered"));
   PoseGraph graph(&registry);
-  const Status read = testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_BEACON 7 3 4\nEDGE_SE2_RANGE 0 7 5.5 4\n", &graph);
+  const Status read = testing::ReadText(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_BEACON 7 3 4\nEDGE_SE2_RANGE 0 7 5.5 4\n", &graph);
   ASSERT_TRUE(read.ok()) << read.ToString();
   EXPECT_EQ(graph.FindVertex(7)->tag, kBeaconTag);
   double chi2 = 0.0;
@@ -80,8 +85,10 @@ TEST(RangeBeaconTest, RegistersAndRoundTripsBothTags) {
   WriteG2oToStream(built, written);
   EXPECT_EQ(written.str(), "VERTEX_SE2 0 0 0 0\nVERTEX_BEACON 7 6 8\nEDGE_SE2_RANGE 0 7 5.5 4\n");
   PoseGraph bad(&registry);
-  EXPECT_THAT(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 7 3 4 0\nEDGE_SE2_RANGE 0 7 5 1\n", &bad).message(),
-              HasSubstr("EDGE_SE2_RANGE needs a beacon vertex, but vertex 7 is SE2"));
+  EXPECT_THAT(
+      testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 7 3 4 0\nEDGE_SE2_RANGE 0 7 5 1\n", &bad)
+          .message(),
+      HasSubstr("EDGE_SE2_RANGE needs a beacon vertex, but vertex 7 is SE2"));
 }
 
 // beacon_walk.g2o's ground truth: pose k of the 4 m x 4 m square walked in 1 m steps from (0, 0)
@@ -120,7 +127,8 @@ double BeaconError(const PoseGraph& graph) {
 
 // Reads beacon_walk.g2o into `graph` (with its registry) and optimizes it.
 void OptimizeBeaconWalk(const ReadOptions& options, PoseGraph* graph, OptimizerSummary* summary) {
-  const Status read = ReadGraph(CAIRN_BEACON_WALK_FILE, GraphFormat::kAuto, options, graph, nullptr);
+  const Status read =
+      ReadGraph(CAIRN_BEACON_WALK_FILE, GraphFormat::kAuto, options, graph, nullptr);
   ASSERT_TRUE(read.ok()) << read.ToString();
   const Status optimized = Optimize(graph, OptimizerOptions(), summary);
   ASSERT_TRUE(optimized.ok()) << optimized.ToString();
@@ -137,7 +145,8 @@ TEST(RangeBeaconTest, RangesStraightenTheWalkAndFindTheBeacons) {
   ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
   ASSERT_TRUE(cairn_examples::RegisterRangeBeacon(&registry).ok());
   PoseGraph guess(&registry);
-  ASSERT_TRUE(ReadGraph(CAIRN_BEACON_WALK_FILE, GraphFormat::kAuto, ReadOptions(), &guess, nullptr).ok());
+  ASSERT_TRUE(
+      ReadGraph(CAIRN_BEACON_WALK_FILE, GraphFormat::kAuto, ReadOptions(), &guess, nullptr).ok());
   // Dead reckoning at 0.1 rad per step bends the square by more than 3 times the bound (in 99% of
   // draws; 1.3 m typically); each beacon's guess is 0.75 m off.
   EXPECT_GT(TrajectoryError(guess), 3 * kBound);
@@ -147,9 +156,11 @@ TEST(RangeBeaconTest, RangesStraightenTheWalkAndFindTheBeacons) {
   // degrees of freedom (15 odometry factors x 3, 48 ranges, the marker's 2), inside its 0.1% and
   // 99.9% quantiles (58, 143). A bias (a turn the odometry always overstates) fails this.
   PoseGraph truth(&registry);
-  ASSERT_TRUE(ReadGraph(CAIRN_BEACON_WALK_FILE, GraphFormat::kAuto, ReadOptions(), &truth, nullptr).ok());
+  ASSERT_TRUE(
+      ReadGraph(CAIRN_BEACON_WALK_FILE, GraphFormat::kAuto, ReadOptions(), &truth, nullptr).ok());
   for (int k = 0; k < 16; ++k) ASSERT_TRUE(truth.SetEstimate(k, TruePose(k).data()).ok());
-  for (const auto& [id, position] : TrueBeacons()) ASSERT_TRUE(truth.SetEstimate(id, position.data()).ok());
+  for (const auto& [id, position] : TrueBeacons())
+    ASSERT_TRUE(truth.SetEstimate(id, position.data()).ok());
   double chi2_at_truth = 0.0;
   ASSERT_TRUE(ComputeChi2(truth, &chi2_at_truth).ok());
   EXPECT_GT(chi2_at_truth, 58.0);

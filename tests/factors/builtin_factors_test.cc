@@ -25,8 +25,8 @@
 namespace cairn {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::BuiltinRegistry;
+using ::testing::HasSubstr;
 using testing::RandomQuaternion;
 using testing::Uniform;
 

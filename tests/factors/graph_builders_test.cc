@@ -43,7 +43,8 @@ TEST(GraphBuildersTest, PlanarBuildersMakeTheFileLinesFactors) {
   information << 4, 1, 0, 1, 5, 0.5, 0, 0.5, 6;
   ASSERT_TRUE(AddRelativePose(&built, 0, 1, SE2(1, 0.5, 0.25), information).ok());
   ASSERT_TRUE(AddPosePrior(&built, 1, SE2(1, 0.5, 0.25), information).ok());
-  ASSERT_TRUE(AddPositionPrior(&built, 1, Eigen::Vector2d(1, 0.5), Eigen::Matrix2d::Identity() * 2).ok());
+  ASSERT_TRUE(
+      AddPositionPrior(&built, 1, Eigen::Vector2d(1, 0.5), Eigen::Matrix2d::Identity() * 2).ok());
 
   const PoseGraph read = testing::GraphFromText(
       "VERTEX_SE2 0 0 0 0\n"
@@ -56,14 +57,16 @@ TEST(GraphBuildersTest, PlanarBuildersMakeTheFileLinesFactors) {
 }
 
 TEST(GraphBuildersTest, SpatialBuildersMakeTheFileLinesFactors) {
-  const SE3 pose(Eigen::Vector3d(1, 2, 3), Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())));
+  const SE3 pose(Eigen::Vector3d(1, 2, 3),
+                 Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())));
   PoseGraph built(&testing::BuiltinRegistry());
   ASSERT_TRUE(AddPose(&built, 0, SE3()).ok());
   ASSERT_TRUE(AddPose(&built, 1, pose).ok());
   const Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Identity() * 3;
   ASSERT_TRUE(AddRelativePose(&built, 0, 1, pose, information).ok());
   ASSERT_TRUE(AddPosePrior(&built, 0, SE3(), information).ok());
-  ASSERT_TRUE(AddPositionPrior(&built, 1, Eigen::Vector3d(1, 2, 3), Eigen::Matrix3d::Identity()).ok());
+  ASSERT_TRUE(
+      AddPositionPrior(&built, 1, Eigen::Vector3d(1, 2, 3), Eigen::Matrix3d::Identity()).ok());
 
   double values[7];
   pose.ToArray(values);
@@ -72,10 +75,16 @@ TEST(GraphBuildersTest, SpatialBuildersMakeTheFileLinesFactors) {
   const std::string info6 = " 3 0 0 0 0 0 3 0 0 0 0 3 0 0 0 3 0 0 3 0 3";
   PoseGraph read(&testing::BuiltinRegistry());
   ASSERT_TRUE(testing::ReadText("VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n"
-                                "VERTEX_SE3:QUAT 1 1 2 3" + q + "\n"
-                                "EDGE_SE3:QUAT 0 1 1 2 3" + q + info6 + "\n"
-                                "EDGE_SE3_PRIOR 0 0 0 0 0 0 0 0 1" + info6 + "\n"
-                                "EDGE_SE3_XYZ_PRIOR 1 0 1 2 3 1 0 0 1 0 1\n",
+                                "VERTEX_SE3:QUAT 1 1 2 3" +
+                                    q +
+                                    "\n"
+                                    "EDGE_SE3:QUAT 0 1 1 2 3" +
+                                    q + info6 +
+                                    "\n"
+                                    "EDGE_SE3_PRIOR 0 0 0 0 0 0 0 0 1" +
+                                    info6 +
+                                    "\n"
+                                    "EDGE_SE3_XYZ_PRIOR 1 0 1 2 3 1 0 0 1 0 1\n",
                                 &read)
                   .ok());
   ExpectSameFactors(built, read);

@@ -30,9 +30,9 @@
 namespace cairn {
 namespace {
 
+using testing::BuiltinRegistry;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-using testing::BuiltinRegistry;
 using testing::Uniform;
 
 // The observation cost of a `kind` pose at random poses, points and measurements: residuals
@@ -148,7 +148,8 @@ class LandmarkGraphTest : public ::testing::TestWithParam<LandmarkFile> {};
 TEST_P(LandmarkGraphTest, ReadsOptimizesAndWritesWithIndependentChi2) {
   const LandmarkFile& file = GetParam();
   PoseGraph graph(&BuiltinRegistry());
-  const Status read = ReadGraph(testing::TestGraphPath(file.name), GraphFormat::kAuto, ReadOptions(), &graph, nullptr);
+  const Status read = ReadGraph(testing::TestGraphPath(file.name), GraphFormat::kAuto,
+                                ReadOptions(), &graph, nullptr);
   ASSERT_TRUE(read.ok()) << read.ToString();
   EXPECT_EQ(CountTag(graph, file.pose_tag), file.poses);
   EXPECT_EQ(CountTag(graph, file.point_tag), file.points);
@@ -234,39 +235,39 @@ TEST_P(LandmarkGraphTest, UnchangedGraphWritesTheFilesDataLinesVerbatim) {
   EXPECT_EQ(data_lines, file.poses + file.points + file.odometry + file.observations);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Files, LandmarkGraphTest,
-    ::testing::Values(LandmarkFile{"landmarks_se2.g2o",
-                                   12,
-                                   5,
-                                   12,
-                                   36,
-                                   kVertexSE2Tag,
-                                   kPointXYTag,
-                                   "EDGE_SE2",
-                                   kPointObservationSE2Tag,
-                                   {{100, {1.5, -1.5, 0}},
-                                    {101, {4.5, 1.5, 0}},
-                                    {102, {1.5, 4.5, 0}},
-                                    {103, {-1.5, 1.5, 0}},
-                                    {104, {1.5, 1.5, 0}}}},
-                      LandmarkFile{"landmarks_se3.g2o",
-                                   8,
-                                   5,
-                                   8,
-                                   26,
-                                   kVertexSE3Tag,
-                                   kPointXYZTag,
-                                   "EDGE_SE3:QUAT",
-                                   kPointObservationSE3Tag,
-                                   {{50, {0, 0, 1}},
-                                    {51, {4.5, 0, 0.5}},
-                                    {52, {0, 4.5, -0.5}},
-                                    {53, {-4.5, 0, 0.5}},
-                                    {54, {0, -4.5, 1.5}}}}),
-    [](const ::testing::TestParamInfo<LandmarkFile>& info) {
-      return info.param.pose_tag == kVertexSE2Tag ? std::string("SE2") : std::string("SE3");
-    });
+INSTANTIATE_TEST_SUITE_P(Files, LandmarkGraphTest,
+                         ::testing::Values(LandmarkFile{"landmarks_se2.g2o",
+                                                        12,
+                                                        5,
+                                                        12,
+                                                        36,
+                                                        kVertexSE2Tag,
+                                                        kPointXYTag,
+                                                        "EDGE_SE2",
+                                                        kPointObservationSE2Tag,
+                                                        {{100, {1.5, -1.5, 0}},
+                                                         {101, {4.5, 1.5, 0}},
+                                                         {102, {1.5, 4.5, 0}},
+                                                         {103, {-1.5, 1.5, 0}},
+                                                         {104, {1.5, 1.5, 0}}}},
+                                           LandmarkFile{"landmarks_se3.g2o",
+                                                        8,
+                                                        5,
+                                                        8,
+                                                        26,
+                                                        kVertexSE3Tag,
+                                                        kPointXYZTag,
+                                                        "EDGE_SE3:QUAT",
+                                                        kPointObservationSE3Tag,
+                                                        {{50, {0, 0, 1}},
+                                                         {51, {4.5, 0, 0.5}},
+                                                         {52, {0, 4.5, -0.5}},
+                                                         {53, {-4.5, 0, 0.5}},
+                                                         {54, {0, -4.5, 1.5}}}}),
+                         [](const ::testing::TestParamInfo<LandmarkFile>& info) {
+                           return info.param.pose_tag == kVertexSE2Tag ? std::string("SE2")
+                                                                       : std::string("SE3");
+                         });
 
 struct BadLine {
   std::string name;
@@ -279,33 +280,42 @@ std::vector<BadLine> BadLines() {
   const std::string se2 = "VERTEX_SE2 0 0 0 0\nVERTEX_XY 1 1 2\n";
   const std::string se3 = "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_TRACKXYZ 1 1 2 3\n";
   return {
-      {"PointTooFewFields", "VERTEX_XY 1 2\n", "bad.g2o:1: VERTEX_XY", "expected 3 fields after the tag (id and 2 values), got 2"},
+      {"PointTooFewFields", "VERTEX_XY 1 2\n", "bad.g2o:1: VERTEX_XY",
+       "expected 3 fields after the tag (id and 2 values), got 2"},
       {"PointTooManyFields", "VERTEX_TRACKXYZ 1 2 3 4 5\n", "bad.g2o:1: VERTEX_TRACKXYZ",
        "expected 4 fields after the tag (id and 3 values), got 5"},
       {"PointNaN", "VERTEX_XY 1 nan 2\n", "bad.g2o:1: VERTEX_XY", "nan"},
       {"PointInf", "VERTEX_TRACKXYZ 1 1 inf 2\n", "bad.g2o:1: VERTEX_TRACKXYZ", "inf"},
       {"ObservationTooFewFields", se2 + "EDGE_SE2_XY 0 1 1 2 1 0\n", "bad.g2o:3: EDGE_SE2_XY",
-       "expected 7 fields after the tag (2 ids, 2 measurement values, 3 information entries), got 6"},
+       "expected 7 fields after the tag (2 ids, 2 measurement values, 3 information entries), got "
+       "6"},
       {"ObservationNaN", se2 + "EDGE_SE2_XY 0 1 1 nan 1 0 1\n", "bad.g2o:3: EDGE_SE2_XY", "nan"},
-      {"ObservationUnknownVertex", se2 + "EDGE_SE2_XY 0 7 1 2 1 0 1\n", "bad.g2o:3", "EDGE_SE2_XY refers to missing vertex 7"},
+      {"ObservationUnknownVertex", se2 + "EDGE_SE2_XY 0 7 1 2 1 0 1\n", "bad.g2o:3",
+       "EDGE_SE2_XY refers to missing vertex 7"},
       {"ObservationOfAPose", se2 + "VERTEX_SE2 2 1 0 0\nEDGE_SE2_XY 0 2 1 2 1 0 1\n", "bad.g2o:4",
        "EDGE_SE2_XY needs an XY vertex, but vertex 2 is SE2"},
       {"ObservationFromAPoint", se2 + "EDGE_SE2_XY 1 0 1 2 1 0 1\n", "bad.g2o:3",
        "EDGE_SE2_XY needs an SE2 vertex, but vertex 1 is XY"},
-      {"ObservationOfA3DPoint", se2 + "VERTEX_TRACKXYZ 2 1 2 3\nEDGE_SE2_XY 0 2 1 2 1 0 1\n", "bad.g2o:4",
-       "needs an XY vertex, but vertex 2 is XYZ"},
-      {"ObservationIndefiniteInformation", se2 + "EDGE_SE2_XY 0 1 1 2 1 2 1\n", "bad.g2o:3", "not positive definite"},
-      {"TrackTooFewFields", se3 + "EDGE_SE3_TRACKXYZ 0 1 1 2 3 1 0 0 1 0 1\n", "bad.g2o:3: EDGE_SE3_TRACKXYZ",
+      {"ObservationOfA3DPoint", se2 + "VERTEX_TRACKXYZ 2 1 2 3\nEDGE_SE2_XY 0 2 1 2 1 0 1\n",
+       "bad.g2o:4", "needs an XY vertex, but vertex 2 is XYZ"},
+      {"ObservationIndefiniteInformation", se2 + "EDGE_SE2_XY 0 1 1 2 1 2 1\n", "bad.g2o:3",
+       "not positive definite"},
+      {"TrackTooFewFields", se3 + "EDGE_SE3_TRACKXYZ 0 1 1 2 3 1 0 0 1 0 1\n",
+       "bad.g2o:3: EDGE_SE3_TRACKXYZ",
        "(2 ids, 1 offset id, 3 measurement values, 6 information entries), got 11"},
-      {"TrackNonZeroOffset", se3 + "EDGE_SE3_TRACKXYZ 0 1 2 1 2 3 1 0 0 1 0 1\n", "bad.g2o:3: EDGE_SE3_TRACKXYZ",
-       "offset id 2 is not supported"},
-      {"TrackNaN", se3 + "EDGE_SE3_TRACKXYZ 0 1 0 1 nan 3 1 0 0 1 0 1\n", "bad.g2o:3: EDGE_SE3_TRACKXYZ", "nan"},
-      {"TrackUnknownVertex", se3 + "EDGE_SE3_TRACKXYZ 0 9 0 1 2 3 1 0 0 1 0 1\n", "bad.g2o:3", "missing vertex 9"},
-      {"TrackOfA2DPoint", se3 + "VERTEX_XY 2 1 2\nEDGE_SE3_TRACKXYZ 0 2 0 1 2 3 1 0 0 1 0 1\n", "bad.g2o:4",
-       "needs an XYZ vertex, but vertex 2 is XY"},
-      {"TrackFromAnSE2Pose", se3 + "VERTEX_SE2 2 0 0 0\nEDGE_SE3_TRACKXYZ 2 1 0 1 2 3 1 0 0 1 0 1\n", "bad.g2o:4",
+      {"TrackNonZeroOffset", se3 + "EDGE_SE3_TRACKXYZ 0 1 2 1 2 3 1 0 0 1 0 1\n",
+       "bad.g2o:3: EDGE_SE3_TRACKXYZ", "offset id 2 is not supported"},
+      {"TrackNaN", se3 + "EDGE_SE3_TRACKXYZ 0 1 0 1 nan 3 1 0 0 1 0 1\n",
+       "bad.g2o:3: EDGE_SE3_TRACKXYZ", "nan"},
+      {"TrackUnknownVertex", se3 + "EDGE_SE3_TRACKXYZ 0 9 0 1 2 3 1 0 0 1 0 1\n", "bad.g2o:3",
+       "missing vertex 9"},
+      {"TrackOfA2DPoint", se3 + "VERTEX_XY 2 1 2\nEDGE_SE3_TRACKXYZ 0 2 0 1 2 3 1 0 0 1 0 1\n",
+       "bad.g2o:4", "needs an XYZ vertex, but vertex 2 is XY"},
+      {"TrackFromAnSE2Pose",
+       se3 + "VERTEX_SE2 2 0 0 0\nEDGE_SE3_TRACKXYZ 2 1 0 1 2 3 1 0 0 1 0 1\n", "bad.g2o:4",
        "needs an SE3 vertex, but vertex 2 is SE2"},
-      {"DuplicateIdAcrossTypes", se2 + "VERTEX_XY 0 5 5\n", "bad.g2o:3: VERTEX_XY", "duplicate vertex id 0"},
+      {"DuplicateIdAcrossTypes", se2 + "VERTEX_XY 0 5 5\n", "bad.g2o:3: VERTEX_XY",
+       "duplicate vertex id 0"},
   };
 }
 
@@ -324,7 +334,9 @@ TEST_P(LandmarkBadLineTest, FailsNamingTheLineAndLeavesTheGraphEmpty) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Lines, LandmarkBadLineTest, ::testing::ValuesIn(BadLines()),
-                         [](const ::testing::TestParamInfo<BadLine>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<BadLine>& info) {
+                           return info.param.name;
+                         });
 
 // The file's factor lines alone: every vertex is made from the factors and placed by the
 // spanning tree, each landmark from the first observation the tree reaches it by.
@@ -350,7 +362,8 @@ TEST(LandmarkSpanningTreeTest, EdgesOnlyFilePlacesLandmarksFromAnObservation) {
     for (const Factor& factor : graph.factors()) {
       if (factor.tag != kPointObservationSE2Tag || factor.vertices[1] != id) continue;
       double predicted[2];
-      observation.predict_forward(factor, graph.FindVertex(factor.vertices[0])->estimate.data(), predicted);
+      observation.predict_forward(factor, graph.FindVertex(factor.vertices[0])->estimate.data(),
+                                  predicted);
       placed_by_an_observation |= predicted[0] == landmark[0] && predicted[1] == landmark[1];
       if (factor.vertices[0] == 0 && !seen_from_the_root) {
         seen_from_the_root = true;
@@ -368,8 +381,8 @@ TEST(LandmarkSpanningTreeTest, EdgesOnlyFilePlacesLandmarksFromAnObservation) {
   OptimizerSummary summary;
   ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
   PoseGraph from_file(&BuiltinRegistry());
-  ASSERT_TRUE(ReadGraph(testing::TestGraphPath("landmarks_se2.g2o"), GraphFormat::kAuto, ReadOptions(), &from_file,
-                        nullptr)
+  ASSERT_TRUE(ReadGraph(testing::TestGraphPath("landmarks_se2.g2o"), GraphFormat::kAuto,
+                        ReadOptions(), &from_file, nullptr)
                   .ok());
   OptimizerSummary file_summary;
   ASSERT_TRUE(Optimize(&from_file, OptimizerOptions(), &file_summary).ok());

@@ -23,14 +23,17 @@ using testing::RandomQuaternion;
 using testing::Uniform;
 
 std::vector<double> RandomBlock(VertexKind kind, std::mt19937* rng) {
-  if (kind == VertexKind::kSE2) return {Uniform(rng, -3, 3), Uniform(rng, -3, 3), Uniform(rng, -3.1, 3.1)};
+  if (kind == VertexKind::kSE2)
+    return {Uniform(rng, -3, 3), Uniform(rng, -3, 3), Uniform(rng, -3.1, 3.1)};
   const Eigen::Quaterniond q = RandomQuaternion(rng);
-  return {Uniform(rng, -3, 3), Uniform(rng, -3, 3), Uniform(rng, -3, 3), q.x(), q.y(), q.z(), q.w()};
+  return {
+      Uniform(rng, -3, 3), Uniform(rng, -3, 3), Uniform(rng, -3, 3), q.x(), q.y(), q.z(), q.w()};
 }
 
 // err(R^-1 * prod A_i) with Eigen isometries and g2o's error convention.
 Eigen::VectorXd ReferenceError(VertexKind kind, const std::vector<std::vector<double>>& blocks,
-                               const std::vector<bool>& forward, const std::vector<double>& reference) {
+                               const std::vector<bool>& forward,
+                               const std::vector<double>& reference) {
   if (kind == VertexKind::kSE2) {
     Eigen::Isometry2d p = testing::Isometry2(reference.data()).inverse();
     for (size_t i = 0; i < blocks.size(); ++i) {
@@ -38,7 +41,8 @@ Eigen::VectorXd ReferenceError(VertexKind kind, const std::vector<std::vector<do
       p = p * (forward[i] ? y : y.inverse());
     }
     const double identity[3] = {0, 0, 0};
-    double pose[3] = {p.translation().x(), p.translation().y(), std::atan2(p.linear()(1, 0), p.linear()(0, 0))};
+    double pose[3] = {p.translation().x(), p.translation().y(),
+                      std::atan2(p.linear()(1, 0), p.linear()(0, 0))};
     return testing::G2oErrorSE2(identity, pose, identity);
   }
   Eigen::Isometry3d p = testing::Isometry3(reference.data()).inverse();
@@ -48,7 +52,8 @@ Eigen::VectorXd ReferenceError(VertexKind kind, const std::vector<std::vector<do
   }
   const Eigen::Quaterniond q(p.linear());
   const double identity[7] = {0, 0, 0, 0, 0, 0, 1};
-  double pose[7] = {p.translation().x(), p.translation().y(), p.translation().z(), q.x(), q.y(), q.z(), q.w()};
+  double pose[7] = {
+      p.translation().x(), p.translation().y(), p.translation().z(), q.x(), q.y(), q.z(), q.w()};
   return testing::G2oErrorSE3(identity, pose, identity);
 }
 
@@ -83,15 +88,17 @@ void CheckAtRandomStates(VertexKind kind, uint32_t seed) {
     for (const auto& block : blocks) parameters.push_back(block.data());
     Eigen::VectorXd residual(d);
     ASSERT_TRUE(cost.Evaluate(parameters.data(), residual.data(), nullptr));
-    const Eigen::VectorXd expected = scale * (ReferenceError(kind, blocks, forward, reference) + shift);
+    const Eigen::VectorXd expected =
+        scale * (ReferenceError(kind, blocks, forward, reference) + shift);
     EXPECT_LT((residual - expected).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
     std::vector<const ceres::Manifold*> manifolds(
         n, kind == VertexKind::kSE2 ? static_cast<const ceres::Manifold*>(&se2) : &se3);
     // GradientChecker differentiates with Ridders' method from a step of 1e-2 |x|, which crosses
     // the error's two discontinuities when the loop is near them: the SE2 angle wrap at +-pi (a
     // 2 pi jump) and the SE3 sign choice q.w >= 0 at w = 0. Skip loops within reach of them.
-    const double near_jump = kind == VertexKind::kSE2 ? std::abs(expected[2] / scale - shift[2]) > 2.8
-                                                      : (expected.tail<3>() / scale - shift.tail<3>()).norm() > 0.95;
+    const double near_jump = kind == VertexKind::kSE2
+                                 ? std::abs(expected[2] / scale - shift[2]) > 2.8
+                                 : (expected.tail<3>() / scale - shift.tail<3>()).norm() > 0.95;
     if (near_jump) continue;
     ++checked;
     // SE2 blocks' angles are ambient coordinates: Ridders' first step 1e-2 |theta| is so long
@@ -105,16 +112,23 @@ void CheckAtRandomStates(VertexKind kind, uint32_t seed) {
   EXPECT_GE(checked, 30);
 }
 
-TEST(LoopCycleCostTest, SE2ResidualAndJacobiansAtRandomStates) { CheckAtRandomStates(VertexKind::kSE2, 7); }
+TEST(LoopCycleCostTest, SE2ResidualAndJacobiansAtRandomStates) {
+  CheckAtRandomStates(VertexKind::kSE2, 7);
+}
 
-TEST(LoopCycleCostTest, SE3ResidualAndJacobiansAtRandomStates) { CheckAtRandomStates(VertexKind::kSE3, 11); }
+TEST(LoopCycleCostTest, SE3ResidualAndJacobiansAtRandomStates) {
+  CheckAtRandomStates(VertexKind::kSE3, 11);
+}
 
 TEST(LoopCycleCostTest, ConsistentLoopHasZeroError) {
   // Three poses X0, X1, X2 and the relative poses of the loop 0 -> 1 -> 2 -> 0, with the last
   // edge stored as 0 -> 2 and traversed backward.
-  const SE3 x0(Eigen::Vector3d(1, 2, 3), Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())));
-  const SE3 x1(Eigen::Vector3d(-1, 0, 2), Eigen::Quaterniond(Eigen::AngleAxisd(1.3, Eigen::Vector3d::UnitY())));
-  const SE3 x2(Eigen::Vector3d(4, 1, 0), Eigen::Quaterniond(Eigen::AngleAxisd(-2.0, Eigen::Vector3d::UnitZ())));
+  const SE3 x0(Eigen::Vector3d(1, 2, 3),
+               Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX())));
+  const SE3 x1(Eigen::Vector3d(-1, 0, 2),
+               Eigen::Quaterniond(Eigen::AngleAxisd(1.3, Eigen::Vector3d::UnitY())));
+  const SE3 x2(Eigen::Vector3d(4, 1, 0),
+               Eigen::Quaterniond(Eigen::AngleAxisd(-2.0, Eigen::Vector3d::UnitZ())));
   double y01[7], y12[7], y02[7];
   x0.Between(x1).ToArray(y01);
   x1.Between(x2).ToArray(y12);

@@ -15,10 +15,10 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/position_prior.h"
+#include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
@@ -50,7 +50,8 @@ void ExpectCovarianceNear(const Eigen::MatrixXd& estimate, const Eigen::MatrixXd
   ASSERT_EQ(estimate.rows(), truth.rows());
   for (int i = 0; i < truth.rows(); ++i) {
     for (int j = 0; j < truth.cols(); ++j) {
-      const double standard_error = std::sqrt((truth(i, i) * truth(j, j) + truth(i, j) * truth(i, j)) / n);
+      const double standard_error =
+          std::sqrt((truth(i, i) * truth(j, j) + truth(i, j) * truth(i, j)) / n);
       EXPECT_NEAR(estimate(i, j), truth(i, j), 5 * standard_error) << "entry " << i << "," << j;
     }
   }
@@ -141,7 +142,8 @@ TEST(ParticlePriorTest, PositionsRecoverKnownGaussians) {
   const Eigen::Matrix3d sigma3 = testing::RandomInformation(3, &rng, 2.0);
   const Eigen::Vector3d mu3(100, -50, 3);
   std::vector<WeightedPosition3> particles3;
-  for (const Eigen::VectorXd& e : Gaussian(sigma3, kSamples, &rng)) particles3.push_back({mu3 + e, 1.0});
+  for (const Eigen::VectorXd& e : Gaussian(sigma3, kSamples, &rng))
+    particles3.push_back({mu3 + e, 1.0});
   Factor prior3;
   ParticlePriorReport report3;
   ASSERT_TRUE(PositionPriorSE3FromParticles(particles3, 2, &prior3, {}, &report3).ok());
@@ -156,7 +158,8 @@ TEST(ParticlePriorTest, PositionsRecoverKnownGaussians) {
   sigma2 << 2.0, -0.8, -0.8, 1.0;
   const Eigen::Vector2d mu2(-20, 30);
   const Eigen::Matrix2d proposal = 2.25 * sigma2;
-  const Eigen::Vector2d shift = 0.5 * Eigen::Vector2d(std::sqrt(sigma2(0, 0)), std::sqrt(sigma2(1, 1)));
+  const Eigen::Vector2d shift =
+      0.5 * Eigen::Vector2d(std::sqrt(sigma2(0, 0)), std::sqrt(sigma2(1, 1)));
   const Eigen::Matrix2d target_inverse = sigma2.inverse(), proposal_inverse = proposal.inverse();
   std::vector<WeightedPosition2> particles2;
   for (const Eigen::VectorXd& e : Gaussian(proposal, kSamples, &rng)) {
@@ -170,7 +173,8 @@ TEST(ParticlePriorTest, PositionsRecoverKnownGaussians) {
   EXPECT_EQ(prior2.tag, kPositionPriorSE2Tag);
   EXPECT_LT(report2.effective_sample_size, 0.8 * kSamples);
   EXPECT_GT(report2.effective_sample_size, 0.2 * kSamples);
-  ExpectMeanErrorNear(Eigen::Vector2d(prior2.measurement.data()) - mu2, sigma2, report2.effective_sample_size);
+  ExpectMeanErrorNear(Eigen::Vector2d(prior2.measurement.data()) - mu2, sigma2,
+                      report2.effective_sample_size);
   ExpectCovarianceNear(report2.covariance, sigma2, report2.effective_sample_size);
 }
 
@@ -193,7 +197,8 @@ TEST(ParticlePriorTest, WeightsAreRelativeAndTheFactorIsUsable) {
   std::mt19937 rng(74);
   std::vector<WeightedPoseSE2> particles;
   for (int i = 0; i < 50; ++i) {
-    particles.push_back({SE2(Uniform(&rng, -1, 1), Uniform(&rng, -1, 1), Uniform(&rng, -0.2, 0.2)), 1.0});
+    particles.push_back(
+        {SE2(Uniform(&rng, -1, 1), Uniform(&rng, -1, 1), Uniform(&rng, -0.2, 0.2)), 1.0});
   }
   Factor unit, huge, tiny;
   ASSERT_TRUE(PosePriorSE2FromParticles(particles, 0, &unit).ok());
@@ -226,7 +231,8 @@ TEST(ParticlePriorTest, DegenerateInputIsAClearStatus) {
   std::mt19937 rng(75);
   auto spread2 = [&rng](int n) {
     std::vector<WeightedPosition2> p;
-    for (int i = 0; i < n; ++i) p.push_back({Eigen::Vector2d(Uniform(&rng, -1, 1), Uniform(&rng, -1, 1)), 1.0});
+    for (int i = 0; i < n; ++i)
+      p.push_back({Eigen::Vector2d(Uniform(&rng, -1, 1), Uniform(&rng, -1, 1)), 1.0});
     return p;
   };
   ExpectFails(PositionPriorSE2FromParticles({}, 0, &prior), prior, "total particle weight is zero");
@@ -234,10 +240,13 @@ TEST(ParticlePriorTest, DegenerateInputIsAClearStatus) {
               "2 particles with positive weight, a 2-dimensional covariance needs at least 3");
   std::vector<WeightedPosition2> zero_weights = spread2(10);
   for (WeightedPosition2& p : zero_weights) p.weight = 0.0;
-  ExpectFails(PositionPriorSE2FromParticles(zero_weights, 0, &prior), prior, "total particle weight is zero");
+  ExpectFails(PositionPriorSE2FromParticles(zero_weights, 0, &prior), prior,
+              "total particle weight is zero");
   zero_weights[3].weight = zero_weights[5].weight = 2.0;  // zero-weight particles do not count
-  ExpectFails(PositionPriorSE2FromParticles(zero_weights, 0, &prior), prior, "2 particles with positive weight");
-  for (double bad : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+  ExpectFails(PositionPriorSE2FromParticles(zero_weights, 0, &prior), prior,
+              "2 particles with positive weight");
+  for (double bad :
+       {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     std::vector<WeightedPosition2> p = spread2(10);
     p[4].weight = bad;
     ExpectFails(PositionPriorSE2FromParticles(p, 0, &prior), prior, "particle 4: weight");
@@ -248,33 +257,43 @@ TEST(ParticlePriorTest, DegenerateInputIsAClearStatus) {
   ExpectFails(PositionPriorSE2FromParticles(skewed, 0, &prior), prior, "effective sample size");
   std::vector<WeightedPosition2> not_finite = spread2(10);
   not_finite[1].position.y() = std::numeric_limits<double>::infinity();
-  ExpectFails(PositionPriorSE2FromParticles(not_finite, 0, &prior), prior, "particle 1: not finite");
+  ExpectFails(PositionPriorSE2FromParticles(not_finite, 0, &prior), prior,
+              "particle 1: not finite");
   std::vector<WeightedPosition2> on_a_line;
   for (int i = 0; i < 10; ++i) on_a_line.push_back({Eigen::Vector2d(i, 2.0 * i), 1.0});
-  ExpectFails(PositionPriorSE2FromParticles(on_a_line, 0, &prior), prior, "singular or ill-conditioned");
+  ExpectFails(PositionPriorSE2FromParticles(on_a_line, 0, &prior), prior,
+              "singular or ill-conditioned");
   std::vector<WeightedPosition3> coincident(10, {Eigen::Vector3d(1, 2, 3), 1.0});
-  ExpectFails(PositionPriorSE3FromParticles(coincident, 0, &prior), prior, "singular or ill-conditioned");
+  ExpectFails(PositionPriorSE3FromParticles(coincident, 0, &prior), prior,
+              "singular or ill-conditioned");
 
   // Poses: one heading for all, headings spread evenly, rotations without a unique mean.
   std::vector<WeightedPoseSE2> same_heading;
-  for (const WeightedPosition2& p : spread2(10)) same_heading.push_back({SE2(p.position.x(), p.position.y(), 0.4), 1.0});
-  ExpectFails(PosePriorSE2FromParticles(same_heading, 0, &prior), prior, "singular or ill-conditioned");
+  for (const WeightedPosition2& p : spread2(10))
+    same_heading.push_back({SE2(p.position.x(), p.position.y(), 0.4), 1.0});
+  ExpectFails(PosePriorSE2FromParticles(same_heading, 0, &prior), prior,
+              "singular or ill-conditioned");
   std::vector<WeightedPoseSE2> around;
-  for (int k = 0; k < 8; ++k) around.push_back({SE2(Uniform(&rng, -1, 1), Uniform(&rng, -1, 1), k * M_PI / 4), 1.0});
+  for (int k = 0; k < 8; ++k)
+    around.push_back({SE2(Uniform(&rng, -1, 1), Uniform(&rng, -1, 1), k * M_PI / 4), 1.0});
   ExpectFails(PosePriorSE2FromParticles(around, 0, &prior), prior, "headings have no mean");
   std::vector<WeightedPoseSE3> spun;
   for (int k = 0; k < 8; ++k) {
     const Eigen::Quaterniond q(Eigen::AngleAxisd(k * M_PI / 4, Eigen::Vector3d::UnitZ()));
-    spun.push_back({SE3(Eigen::Vector3d(Uniform(&rng, -1, 1), Uniform(&rng, -1, 1), Uniform(&rng, -1, 1)), q), 1.0});
+    spun.push_back(
+        {SE3(Eigen::Vector3d(Uniform(&rng, -1, 1), Uniform(&rng, -1, 1), Uniform(&rng, -1, 1)), q),
+         1.0});
   }
   ExpectFails(PosePriorSE3FromParticles(spun, 0, &prior), prior, "rotations have no unique mean");
   std::vector<WeightedPoseSE3> zero_q(10);
   zero_q[6].pose.q.coeffs().setZero();
-  ExpectFails(PosePriorSE3FromParticles(zero_q, 0, &prior), prior, "particle 6: quaternion is zero");
+  ExpectFails(PosePriorSE3FromParticles(zero_q, 0, &prior), prior,
+              "particle 6: quaternion is zero");
 
   ParticlePriorOptions options;
   options.min_eigenvalue_ratio = 0.0;
-  ExpectFails(PositionPriorSE2FromParticles(spread2(10), 0, &prior, options), prior, "min_eigenvalue_ratio");
+  ExpectFails(PositionPriorSE2FromParticles(spread2(10), 0, &prior, options), prior,
+              "min_eigenvalue_ratio");
   // A strict ratio rejects an anisotropic but regular set that the default accepts.
   std::vector<WeightedPosition2> thin = spread2(100);
   for (WeightedPosition2& p : thin) p.position.y() *= 1e-3;

@@ -88,7 +88,8 @@ TEST(PosePriorSE2Test, ResidualsAndJacobiansAtRandomStates) {
     SCOPED_TRACE("trial " + std::to_string(trial));
     const StateSE2 s = RandomStateSE2(&rng, trial);
     if (std::abs(s.x[2] - s.z[2]) > M_PI) ++across_pi;
-    const std::unique_ptr<ceres::CostFunction> cost = MakePosePriorSE2Cost(SE2::FromArray(s.z), s.information);
+    const std::unique_ptr<ceres::CostFunction> cost =
+        MakePosePriorSE2Cost(SE2::FromArray(s.z), s.information);
     ExpectMatchesG2oSE2(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, manifold, s.x, 1e-4);
   }
@@ -165,7 +166,8 @@ TEST(PosePriorSE3Test, ResidualsAndJacobiansAtRandomStates) {
     SCOPED_TRACE("trial " + std::to_string(trial));
     const StateSE3 s = RandomStateSE3(&rng);
     if (RawErrorW(s) < 0) ++negative_w;
-    const std::unique_ptr<ceres::CostFunction> cost = MakePosePriorSE3Cost(SE3::FromArray(s.z), s.information);
+    const std::unique_ptr<ceres::CostFunction> cost =
+        MakePosePriorSE3Cost(SE3::FromArray(s.z), s.information);
     ExpectMatchesG2oSE3(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, manifold, s.x, 1e-2);
   }

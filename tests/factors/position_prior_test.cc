@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <ceres/cost_function.h>
+#include <Eigen/Cholesky>
 
 #include "cairn/core/factor.h"
 #include "cairn/core/manifolds.h"
@@ -33,7 +33,8 @@ TEST(PositionPriorSE2Test, ResidualsAndJacobiansAtRandomStates) {
   for (int trial = 0; trial < 50; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
     const Eigen::Vector2d z(Uniform(&rng, -100, 100), Uniform(&rng, -100, 100));
-    double x[3] = {z.x() + Uniform(&rng, -5, 5), z.y() + Uniform(&rng, -5, 5), Uniform(&rng, -M_PI, M_PI)};
+    double x[3] = {z.x() + Uniform(&rng, -5, 5), z.y() + Uniform(&rng, -5, 5),
+                   Uniform(&rng, -M_PI, M_PI)};
     const Eigen::Matrix2d information = testing::RandomInformation(2, &rng, 4.0);
     const Eigen::Vector2d e(x[0] - z.x(), x[1] - z.y());
     const Eigen::Vector2d expected = information.llt().matrixU() * e;
@@ -61,10 +62,16 @@ TEST(PositionPriorSE3Test, ResidualsAndJacobiansAtRandomStates) {
   const SE3Manifold manifold;
   for (int trial = 0; trial < 50; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
-    const Eigen::Vector3d z(Uniform(&rng, -100, 100), Uniform(&rng, -100, 100), Uniform(&rng, -10, 10));
+    const Eigen::Vector3d z(Uniform(&rng, -100, 100), Uniform(&rng, -100, 100),
+                            Uniform(&rng, -10, 10));
     const Eigen::Quaterniond q = RandomQuaternion(&rng);
-    double x[7] = {z.x() + Uniform(&rng, -5, 5), z.y() + Uniform(&rng, -5, 5), z.z() + Uniform(&rng, -5, 5),
-                   q.x(), q.y(), q.z(), q.w()};
+    double x[7] = {z.x() + Uniform(&rng, -5, 5),
+                   z.y() + Uniform(&rng, -5, 5),
+                   z.z() + Uniform(&rng, -5, 5),
+                   q.x(),
+                   q.y(),
+                   q.z(),
+                   q.w()};
     const Eigen::Matrix3d information = testing::RandomInformation(3, &rng, 4.0);
     const Eigen::Vector3d e = Eigen::Vector3d(x[0], x[1], x[2]) - z;
     const Eigen::Vector3d expected = information.llt().matrixU() * e;

@@ -9,12 +9,12 @@
 #include <vector>
 
 #include "cairn/core/graph_io.h"
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/text_fields.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/position_prior.h"
+#include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
@@ -22,12 +22,12 @@
 namespace cairn {
 namespace {
 
+using testing::BuiltinRegistry;
 using ::testing::HasSubstr;
 using ::testing::Not;
-using ::testing::StartsWith;
-using testing::BuiltinRegistry;
 using testing::RandomQuaternion;
 using testing::ReadText;
+using ::testing::StartsWith;
 using testing::Uniform;
 
 std::string Write(const PoseGraph& graph) {
@@ -45,11 +45,13 @@ PoseGraph RandomGraphWithPriors(std::mt19937* rng) {
   }
   for (VertexId id = 10; id < 13; ++id) {
     double x[7];
-    SE3(Eigen::Vector3d(Uniform(rng, -9, 9), Uniform(rng, -9, 9), Uniform(rng, -9, 9)), RandomQuaternion(rng))
+    SE3(Eigen::Vector3d(Uniform(rng, -9, 9), Uniform(rng, -9, 9), Uniform(rng, -9, 9)),
+        RandomQuaternion(rng))
         .ToArray(x);
     EXPECT_TRUE(graph.AddVertex(id, VertexKind::kSE3, x).ok());
   }
-  for (const char* tag : {kPosePriorSE2Tag, kPositionPriorSE2Tag, kPosePriorSE3Tag, kPositionPriorSE3Tag}) {
+  for (const char* tag :
+       {kPosePriorSE2Tag, kPositionPriorSE2Tag, kPosePriorSE3Tag, kPositionPriorSE3Tag}) {
     const FactorType& type = *BuiltinRegistry().Find(tag);
     for (VertexId id : {1, 2}) {
       Factor factor;
@@ -167,12 +169,14 @@ TEST(PriorG2oIoTest, RejectsWhatCairnDoesNotSupportWithFileLine) {
   const std::string info21 = " 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1";
   // A non-zero offset id.
   Status status = ReadStatus(se3 + "EDGE_SE3_PRIOR 2 1 1 2 2 0 0 0 1" + info21 + "\n");
-  EXPECT_THAT(status.message(), HasSubstr("inline.g2o:2: EDGE_SE3_PRIOR: offset id 1 is not supported"));
+  EXPECT_THAT(status.message(),
+              HasSubstr("inline.g2o:2: EDGE_SE3_PRIOR: offset id 1 is not supported"));
   status = ReadStatus(se3 + "EDGE_SE3_XYZ_PRIOR 2 3 1 2 2 1 0 0 1 0 1\n");
   EXPECT_THAT(status.message(), HasSubstr("inline.g2o:2: EDGE_SE3_XYZ_PRIOR: offset id 3"));
   // Offset 0 that is not the identity; another id may be anything.
   status = ReadStatus("PARAMS_SE3OFFSET 0 0.1 0 0 0 0 0 1\n" + se3);
-  EXPECT_THAT(status.message(), HasSubstr("inline.g2o:1: PARAMS_SE3OFFSET: offset 0 is not the identity"));
+  EXPECT_THAT(status.message(),
+              HasSubstr("inline.g2o:1: PARAMS_SE3OFFSET: offset 0 is not the identity"));
   status = ReadStatus("PARAMS_SE3OFFSET 0 0 0 0 0 0.1 0 1\n" + se3);
   EXPECT_THAT(status.message(), HasSubstr("offset 0 is not the identity"));
   EXPECT_TRUE(ReadStatus("PARAMS_SE3OFFSET 0 0 0 0 0 0 0 -2\n" + se3).ok());  // identity, any scale
@@ -181,17 +185,21 @@ TEST(PriorG2oIoTest, RejectsWhatCairnDoesNotSupportWithFileLine) {
   EXPECT_THAT(status.message(), HasSubstr("inline.g2o:1: PARAMS_SE3OFFSET: expected 8 fields"));
   // Wrong field counts, with the layout spelled out.
   status = ReadStatus(se3 + "EDGE_SE3_PRIOR 2 1 2 2 0 0 0 1" + info21 + "\n");  // no offset id
-  EXPECT_THAT(status.message(), HasSubstr("inline.g2o:2: EDGE_SE3_PRIOR: expected 30 fields after the tag "
-                                          "(1 id, 1 offset id, 7 measurement values, 21 information"));
+  EXPECT_THAT(status.message(),
+              HasSubstr("inline.g2o:2: EDGE_SE3_PRIOR: expected 30 fields after the tag "
+                        "(1 id, 1 offset id, 7 measurement values, 21 information"));
   status = ReadStatus("VERTEX_SE2 0 0 0 0\nEDGE_PRIOR_SE2_XY 0 1 2 1 0\n");
   EXPECT_THAT(status.message(), HasSubstr("inline.g2o:2: EDGE_PRIOR_SE2_XY: expected 6 fields"));
   // A prior on a vertex of the wrong kind, a zero quaternion, an information that is not PD.
   status = ReadStatus(se3 + "EDGE_PRIOR_SE2 2 1 2 0 1 0 0 1 0 1\n");
   EXPECT_THAT(status.message(), HasSubstr("inline.g2o:2: EDGE_PRIOR_SE2 needs an SE2 vertex"));
   status = ReadStatus(se3 + "EDGE_SE3_PRIOR 2 0 1 2 2 0 0 0 0" + info21 + "\n");
-  EXPECT_THAT(status.message(), HasSubstr("inline.g2o:2: EDGE_SE3_PRIOR: measurement quaternion is zero"));
+  EXPECT_THAT(status.message(),
+              HasSubstr("inline.g2o:2: EDGE_SE3_PRIOR: measurement quaternion is zero"));
   status = ReadStatus("VERTEX_SE2 0 0 0 0\nEDGE_PRIOR_SE2_XY 0 1 2 1 2 1\n");
-  EXPECT_THAT(status.message(), HasSubstr("inline.g2o:2: EDGE_PRIOR_SE2_XY: information matrix is not positive definite"));
+  EXPECT_THAT(
+      status.message(),
+      HasSubstr("inline.g2o:2: EDGE_PRIOR_SE2_XY: information matrix is not positive definite"));
 }
 
 TEST(PriorG2oIoTest, PriorsAnchorAnEdgesOnlyFile) {

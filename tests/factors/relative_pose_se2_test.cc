@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <ceres/autodiff_cost_function.h>
+#include <Eigen/Cholesky>
 
 #include "cairn/core/factor.h"
 #include "cairn/core/manifolds.h"
@@ -151,7 +151,8 @@ TEST(RelativePoseSE2Test, ZeroAtTheMeasurement) {
   (SE2::FromArray(a) * SE2::FromArray(z)).ToArray(b);
   Eigen::Matrix3d information;
   information << 4, 1, 0.5, 1, 3, 0.2, 0.5, 0.2, 2;
-  const std::unique_ptr<ceres::CostFunction> cost = MakeRelativePoseSE2Cost(SE2::FromArray(z), information);
+  const std::unique_ptr<ceres::CostFunction> cost =
+      MakeRelativePoseSE2Cost(SE2::FromArray(z), information);
   EXPECT_LT(testing::Residual(*cost, {a, b}).cwiseAbs().maxCoeff(), 1e-14);
 }
 

@@ -10,8 +10,8 @@
 #include <random>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <ceres/autodiff_cost_function.h>
+#include <Eigen/Cholesky>
 
 #include "cairn/core/factor.h"
 #include "cairn/core/manifolds.h"
@@ -124,7 +124,8 @@ TEST(RelativePoseSE3Test, ResidualDoesNotDependOnQuaternionSigns) {
     }
     SE3 flipped = SE3::FromArray(s.z);
     flipped.q.coeffs() *= -1.0;
-    EXPECT_NEAR((Residual(*MakeRelativePoseSE3Cost(flipped, s.information), s) - r).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((Residual(*MakeRelativePoseSE3Cost(flipped, s.information), s) - r).norm(), 0.0,
+                1e-12);
   }
 }
 
@@ -135,7 +136,8 @@ TEST(RelativePoseSE3Test, NonUnitMeasurementQuaternionIsNormalized) {
   scaled.q.coeffs() *= 3.5;
   const Eigen::VectorXd expected =
       Residual(*MakeRelativePoseSE3Cost(SE3::FromArray(s.z), s.information), s);
-  EXPECT_NEAR((Residual(*MakeRelativePoseSE3Cost(scaled, s.information), s) - expected).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((Residual(*MakeRelativePoseSE3Cost(scaled, s.information), s) - expected).norm(), 0.0,
+              1e-12);
 }
 
 TEST(RelativePoseSE3Test, ZeroAtTheMeasurement) {

@@ -25,7 +25,7 @@ namespace {
 
 constexpr uint32_t kSeed = 1;
 constexpr int kPoses = 8;
-constexpr double kSensingRange = 5.5;            // metres
+constexpr double kSensingRange = 5.5;              // metres
 constexpr double kTranslationInformation = 10000;  // odometry, per axis (sigma 0.01 m)
 // Odometry, per quaternion vector axis: sigma 0.0032 (a rotation of 0.0063 rad per axis).
 constexpr double kRotationInformation = 100000;
@@ -36,8 +36,11 @@ struct Landmark {
   int id;
   Eigen::Vector3d position;
 };
-const Landmark kLandmarks[] = {{50, {0, 0, 1}}, {51, {4.5, 0, 0.5}}, {52, {0, 4.5, -0.5}},
-                               {53, {-4.5, 0, 0.5}}, {54, {0, -4.5, 1.5}}};
+const Landmark kLandmarks[] = {{50, {0, 0, 1}},
+                               {51, {4.5, 0, 0.5}},
+                               {52, {0, 4.5, -0.5}},
+                               {53, {-4.5, 0, 0.5}},
+                               {54, {0, -4.5, 1.5}}};
 
 Eigen::Isometry3d TruePose(int k) {
   const double a = k * M_PI / 4;
@@ -75,10 +78,9 @@ int main() {
     const Eigen::Vector3d vector_noise = Normal3(&normal) / std::sqrt(kRotationInformation);
     Eigen::Isometry3d noise = Eigen::Isometry3d::Identity();
     noise.translation() = translation_noise;
-    noise.linear() =
-        Eigen::Quaterniond(std::sqrt(1.0 - vector_noise.squaredNorm()), vector_noise.x(), vector_noise.y(),
-                           vector_noise.z())
-            .toRotationMatrix();
+    noise.linear() = Eigen::Quaterniond(std::sqrt(1.0 - vector_noise.squaredNorm()),
+                                        vector_noise.x(), vector_noise.y(), vector_noise.z())
+                         .toRotationMatrix();
     odometry[k] = TruePose(k).inverse() * TruePose((k + 1) % kPoses) * noise;
   }
   std::vector<Eigen::Isometry3d> guess(kPoses);
@@ -115,11 +117,14 @@ int main() {
   }
 
   std::printf(
-      "# 3D landmark graph for cairn's tests: 8 poses on a 3 m ring (rising and falling 0.3 m, pitch\n"
-      "# +-0.1 rad), the loop closed, 5 point landmarks each seen from every pose within 5.5 m of it\n"
+      "# 3D landmark graph for cairn's tests: 8 poses on a 3 m ring (rising and falling 0.3 m, "
+      "pitch\n"
+      "# +-0.1 rad), the loop closed, 5 point landmarks each seen from every pose within 5.5 m of "
+      "it\n"
       "# (26 observations). Odometry sigma 1 cm / 0.0032 (quaternion vector part), landmark sigma\n"
       "# ~1 cm (correlated information), all zero-mean Gaussian. Vertices: noisy odometry chained\n"
-      "# from pose 0 (FIX'd at the truth) and landmarks 0.2-0.4 m off their first observation. Offset 0\n"
+      "# from pose 0 (FIX'd at the truth) and landmarks 0.2-0.4 m off their first observation. "
+      "Offset 0\n"
       "# is the identity, as g2o needs it for EDGE_SE3_TRACKXYZ. Written by make_landmarks_se3.cc\n"
       "# (seed %u), which states the true poses. Truth: landmark 50 (0, 0, 1), 51 (4.5, 0, 0.5),\n"
       "# 52 (0, 4.5, -0.5), 53 (-4.5, 0, 0.5), 54 (0, -4.5, 1.5).\n",
@@ -131,8 +136,8 @@ int main() {
     std::printf("\n");
   }
   for (int l = 0; l < 5; ++l) {
-    std::printf("VERTEX_TRACKXYZ %d %g %g %g\n", kLandmarks[l].id, landmark_guess[l].x(), landmark_guess[l].y(),
-                landmark_guess[l].z());
+    std::printf("VERTEX_TRACKXYZ %d %g %g %g\n", kLandmarks[l].id, landmark_guess[l].x(),
+                landmark_guess[l].y(), landmark_guess[l].z());
   }
   std::printf("FIX 0\n");
   for (int k = 0; k < kPoses; ++k) {
@@ -142,8 +147,9 @@ int main() {
     std::printf(" %g 0 0 0 0 0 %g 0 0 0 0 %g 0 0 0 %g 0 0 %g 0 %g\n", t, t, t, r, r, r);
   }
   for (const Observation& observation : observations) {
-    std::printf("EDGE_SE3_TRACKXYZ %d %d 0 %g %g %g", observation.pose, kLandmarks[observation.landmark].id,
-                observation.z.x(), observation.z.y(), observation.z.z());
+    std::printf("EDGE_SE3_TRACKXYZ %d %d 0 %g %g %g", observation.pose,
+                kLandmarks[observation.landmark].id, observation.z.x(), observation.z.y(),
+                observation.z.z());
     for (const double entry : kObservationInformation) std::printf(" %g", entry);
     std::printf("\n");
   }

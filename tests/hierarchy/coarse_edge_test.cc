@@ -14,7 +14,8 @@ namespace cairn::testing {
 namespace {
 
 // Numeric Jacobian (central differences) of f: R^n -> R^m at 0.
-Eigen::MatrixXd NumericJacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, int n) {
+Eigen::MatrixXd NumericJacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
+                                int n) {
   const double h = 1e-6;
   const Eigen::VectorXd f0 = f(Eigen::VectorXd::Zero(n));
   Eigen::MatrixXd j(f0.size(), n);
@@ -46,7 +47,8 @@ TEST(CoarseEdge, ChainOfTwoSE2EdgesIsTheirCompositionWithPropagatedCovariance) {
   PoseGraph graph(&BuiltinRegistry());
   const SE2 z01(1.0, 0.2, 0.3), z12(0.5, -0.4, -0.8);
   std::mt19937 rng(2);
-  const Eigen::MatrixXd info01 = RandomInformation(3, &rng, 50.0), info12 = RandomInformation(3, &rng, 20.0);
+  const Eigen::MatrixXd info01 = RandomInformation(3, &rng, 50.0),
+                        info12 = RandomInformation(3, &rng, 20.0);
   const double p0[3] = {0.3, -1.0, 0.5};
   double p1[3], p2[3];
   (SE2::FromArray(p0) * z01).ToArray(p1);
@@ -56,7 +58,8 @@ TEST(CoarseEdge, ChainOfTwoSE2EdgesIsTheirCompositionWithPropagatedCovariance) {
   ASSERT_TRUE(graph.AddVertex(0, VertexKind::kSE2, p0).ok());
   ASSERT_TRUE(graph.AddVertex(1, VertexKind::kSE2, p1).ok());
   ASSERT_TRUE(graph.AddVertex(2, VertexKind::kSE2, p2).ok());
-  Factor f01 = Se2Edge(0, 1, z01.t.x(), z01.t.y(), z01.theta), f12 = Se2Edge(1, 2, z12.t.x(), z12.t.y(), z12.theta);
+  Factor f01 = Se2Edge(0, 1, z01.t.x(), z01.t.y(), z01.theta),
+         f12 = Se2Edge(1, 2, z12.t.x(), z12.t.y(), z12.theta);
   f01.information = info01;
   f12.information = info12;
   ASSERT_TRUE(graph.AddFactor(f01).ok());
@@ -78,7 +81,8 @@ TEST(CoarseEdge, ChainOfTwoSE2EdgesIsTheirCompositionWithPropagatedCovariance) {
     const SE2 d = z02.Between(x2);
     return Eigen::Vector3d(d.t.x(), d.t.y(), d.theta).eval();
   };
-  const Eigen::MatrixXd j = NumericJacobian([&](const Eigen::VectorXd& e) -> Eigen::VectorXd { return coarse_error(e); }, 6);
+  const Eigen::MatrixXd j = NumericJacobian(
+      [&](const Eigen::VectorXd& e) -> Eigen::VectorXd { return coarse_error(e); }, 6);
   ExpectPropagatedCovariance(j, info01, info12, edge.information);
 }
 
@@ -87,7 +91,8 @@ TEST(CoarseEdge, ChainOfTwoSE3EdgesIsTheirCompositionWithPropagatedCovariance) {
   std::mt19937 rng(4);
   const SE3 z01(Eigen::Vector3d(1.0, 0.2, -0.3), RandomQuaternion(&rng));
   const SE3 z12(Eigen::Vector3d(0.4, -0.6, 0.2), RandomQuaternion(&rng));
-  const Eigen::MatrixXd info01 = RandomInformation(6, &rng, 40.0), info12 = RandomInformation(6, &rng, 30.0);
+  const Eigen::MatrixXd info01 = RandomInformation(6, &rng, 40.0),
+                        info12 = RandomInformation(6, &rng, 30.0);
   double p0[7], p1[7], p2[7];
   const SE3 x0(Eigen::Vector3d(2, 1, 0), RandomQuaternion(&rng));
   x0.ToArray(p0);
@@ -115,10 +120,12 @@ TEST(CoarseEdge, ChainOfTwoSE3EdgesIsTheirCompositionWithPropagatedCovariance) {
   EXPECT_LT((measured.t - z02.t).norm(), 1e-9);
   EXPECT_LT(measured.q.angularDistance(z02.q), 1e-9);
 
-  // Error coordinates of an EDGE_SE3:QUAT: Xi^-1 Xj = Z * E(e), E = (e_t, q(e_v, sqrt(1 - |e_v|^2))).
+  // Error coordinates of an EDGE_SE3:QUAT: Xi^-1 Xj = Z * E(e), E = (e_t, q(e_v, sqrt(1 -
+  // |e_v|^2))).
   auto from_error = [](const Eigen::VectorXd& e, int at) {
     const Eigen::Vector3d v = e.segment<3>(at + 3);
-    return SE3(e.segment<3>(at), Eigen::Quaterniond(std::sqrt(1.0 - v.squaredNorm()), v.x(), v.y(), v.z()));
+    return SE3(e.segment<3>(at),
+               Eigen::Quaterniond(std::sqrt(1.0 - v.squaredNorm()), v.x(), v.y(), v.z()));
   };
   auto coarse_error = [&](const Eigen::VectorXd& e) -> Eigen::VectorXd {
     const SE3 d = z02.Between(z01 * from_error(e, 0) * z12 * from_error(e, 6));
@@ -140,13 +147,16 @@ TEST(CoarseEdge, BadInputIsAStatus) {
   ASSERT_TRUE(graph.AddVertex(2, VertexKind::kSE2, p).ok());
   ASSERT_TRUE(graph.AddFactor(Se2Edge(0, 1, 1, 0, 0)).ok());
   Factor edge;
-  EXPECT_EQ(ComputeCoarseEdge(graph, {0, 1}, 0, 0, 5, &edge).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(ComputeCoarseEdge(graph, {0, 1}, 0, 0, 5, &edge).code(),
+            Status::Code::kInvalidArgument);
   EXPECT_EQ(ComputeCoarseEdge(graph, {0, 1, 7}, 0, 1, 5, &edge).code(), Status::Code::kNotFound);
-  EXPECT_EQ(ComputeCoarseEdge(graph, {0, 1}, 0, 2, 5, &edge).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(ComputeCoarseEdge(graph, {0, 1}, 0, 2, 5, &edge).code(),
+            Status::Code::kInvalidArgument);
   // 2 is not connected to 0 in the sub-problem: unobservable.
   const Status status = ComputeCoarseEdge(graph, {0, 1, 2}, 0, 2, 5, &edge);
   EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition) << status.ToString();
-  EXPECT_EQ(ComputeCoarsePrior(graph, {0, 1}, 0, 5, &edge).code(), Status::Code::kFailedPrecondition);
+  EXPECT_EQ(ComputeCoarsePrior(graph, {0, 1}, 0, 5, &edge).code(),
+            Status::Code::kFailedPrecondition);
 }
 
 }  // namespace

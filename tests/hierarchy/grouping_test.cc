@@ -20,7 +20,8 @@ void ExpectGroupingInvariants(const PoseHierarchy& hierarchy) {
     ASSERT_EQ(groups.size(), low.vertices().size());
     std::map<VertexId, VertexId> group_of;
     for (const GroupMembership& m : groups) {
-      EXPECT_TRUE(group_of.emplace(m.node, m.group).second) << "node " << m.node << " in two groups";
+      EXPECT_TRUE(group_of.emplace(m.node, m.group).second)
+          << "node " << m.node << " in two groups";
       EXPECT_LE(m.hops_to_representative, hierarchy.options().GroupDistance(k));
     }
     // Every coarse node is a group, with its representative (same id) a member.
@@ -64,7 +65,8 @@ void ExpectGroupingInvariants(const PoseHierarchy& hierarchy) {
     }
     for (const Factor& f : up.factors()) {
       if (f.vertices.size() != 2) continue;
-      actual.emplace(std::min(f.vertices[0], f.vertices[1]), std::max(f.vertices[0], f.vertices[1]));
+      actual.emplace(std::min(f.vertices[0], f.vertices[1]),
+                     std::max(f.vertices[0], f.vertices[1]));
     }
     EXPECT_EQ(actual, expected);
   }

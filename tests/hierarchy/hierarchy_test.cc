@@ -4,13 +4,13 @@
 #include <cmath>
 #include <random>
 
-#include "cairn/hierarchy/hierarchical_solve.h"
-#include "cairn/solvers/covariance.h"
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/position_prior.h"
 #include "cairn/factors/relative_pose_se3.h"
+#include "cairn/hierarchy/hierarchical_solve.h"
+#include "cairn/solvers/covariance.h"
+#include "cairn/solvers/optimizer.h"
 #include "hierarchy/hierarchy_test_util.h"
 
 namespace cairn::testing {
@@ -49,11 +49,12 @@ TEST(HierarchyTopLevel, TrackedChi2MatchesAFullEvaluationAfterEveryUpdate) {
   const PoseGraph graph = SimulatedGraph2(World::kManhattan, 300);
   auto hierarchy = MakeHierarchy(VertexKind::kSE2);
   int optimized = 0, not_optimized = 0;
-  ASSERT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats& stats) {
-                const double full = TopChi2(*hierarchy);
-                EXPECT_NEAR(stats.top_level_chi2, full, 1e-9 * std::max(1.0, full));
-                ++(stats.top_level_optimized ? optimized : not_optimized);
-              }).ok());
+  ASSERT_TRUE(
+      Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats& stats) {
+        const double full = TopChi2(*hierarchy);
+        EXPECT_NEAR(stats.top_level_chi2, full, 1e-9 * std::max(1.0, full));
+        ++(stats.top_level_optimized ? optimized : not_optimized);
+      }).ok());
   EXPECT_GT(optimized, 0);
   EXPECT_GT(not_optimized, 0);
 }
@@ -68,15 +69,17 @@ TEST(HierarchyTopLevel, TrackedChi2FollowsPosesSetFromOutside) {
   const int top = hierarchy->num_levels() - 1;
   std::mt19937 rng(11);
   int moves = 0;
-  ASSERT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats& stats) {
-                const double full = TopChi2(*hierarchy);
-                EXPECT_NEAR(stats.top_level_chi2, full, 1e-9 * std::max(1.0, full));
-                if (hierarchy->num_nodes(top) < 2 || ++moves % 7 != 0) return;
-                const VertexId id = hierarchy->level(top).vertices()[rng() % hierarchy->num_nodes(top)].id;
-                const double* p = hierarchy->NodeEstimate(top, id);
-                const double moved[3] = {p[0] + Uniform(&rng, -0.3, 0.3), p[1] + Uniform(&rng, -0.3, 0.3), p[2]};
-                EXPECT_TRUE(hierarchy->SetNodePose(top, id, moved).ok());
-              }).ok());
+  ASSERT_TRUE(
+      Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats& stats) {
+        const double full = TopChi2(*hierarchy);
+        EXPECT_NEAR(stats.top_level_chi2, full, 1e-9 * std::max(1.0, full));
+        if (hierarchy->num_nodes(top) < 2 || ++moves % 7 != 0) return;
+        const VertexId id = hierarchy->level(top).vertices()[rng() % hierarchy->num_nodes(top)].id;
+        const double* p = hierarchy->NodeEstimate(top, id);
+        const double moved[3] = {p[0] + Uniform(&rng, -0.3, 0.3), p[1] + Uniform(&rng, -0.3, 0.3),
+                                 p[2]};
+        EXPECT_TRUE(hierarchy->SetNodePose(top, id, moved).ok());
+      }).ok());
   EXPECT_GT(moves, 20);
 }
 
@@ -137,7 +140,8 @@ TEST(HierarchyOnline, InsertionOrderDoesNotChangeTheFinalOptimum) {
     EXPECT_NEAR(summary.final_chi2, batch, 1e-6 * batch);
     // The coarse levels follow the final pass: every coarse node on its representative.
     for (int k = 1; k < h->num_levels(); ++k) {
-      for (const Vertex& v : h->level(k).vertices()) EXPECT_EQ(v.estimate, h->level(0).FindVertex(v.id)->estimate);
+      for (const Vertex& v : h->level(k).vertices())
+        EXPECT_EQ(v.estimate, h->level(0).FindVertex(v.id)->estimate);
     }
   }
 }
@@ -160,7 +164,8 @@ TEST(HierarchyOnline, OnlineLevel0StaysCloseToTheBatchOptimum) {
     ASSERT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get()).ok());
     double online = 0.0;
     ASSERT_TRUE(ComputeChi2(hierarchy->level(0), &online).ok());
-    EXPECT_LT(online, bound * batch) << "refine_moved_from_level " << from_level << " initial " << initial;
+    EXPECT_LT(online, bound * batch)
+        << "refine_moved_from_level " << from_level << " initial " << initial;
   }
 }
 
@@ -294,7 +299,8 @@ TEST(HierarchyConsistency, ACoarseChainIsExactlyAsUncertainAsTheFullOne) {
   ConsistencyReport report;
   const Status status = hierarchy->ComputeConsistencyReport(1, OptimizerOptions(), &report);
   ASSERT_TRUE(status.ok()) << status.ToString();
-  EXPECT_EQ(report.entries.size(), static_cast<size_t>(hierarchy->num_nodes(1) - 1));  // less the gauge
+  EXPECT_EQ(report.entries.size(),
+            static_cast<size_t>(hierarchy->num_nodes(1) - 1));  // less the gauge
   EXPECT_GT(report.mean_full_mass_outside_coarse, 0.0005);
   EXPECT_LT(report.mean_full_mass_outside_coarse, 0.006);
   EXPECT_LT(report.mean_coarse_volume_outside_full, 0.002);
@@ -306,8 +312,9 @@ PoseGraph Se3Chain(int n, uint32_t seed) {
   PoseGraph graph(&BuiltinRegistry());
   std::mt19937 rng(seed);
   SE3 pose(Eigen::Vector3d(1, -2, 0.5), RandomQuaternion(&rng));
-  const SE3 step(Eigen::Vector3d(1.0, 0.3, -0.2),
-                 Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.3, -0.5, 1.0).normalized())));
+  const SE3 step(
+      Eigen::Vector3d(1.0, 0.3, -0.2),
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.3, -0.5, 1.0).normalized())));
   for (int i = 0; i < n; ++i) {
     double x[7];
     pose.ToArray(x);
@@ -345,8 +352,10 @@ TEST(HierarchyConsistency, A3dCoarseChainHasExactlyTheFullMarginals) {
     ASSERT_TRUE(hierarchy->ComputeLevelCovariances(k, ids, &coarse).ok());
     ASSERT_TRUE(ComputeMarginalCovariances(graph, ids, &full).ok());
     for (size_t i = 0; i < ids.size(); ++i) {
-      EXPECT_LT((coarse[i].covariance - full[i].covariance).norm(), 1e-6 * full[i].covariance.norm())
-          << "level " << k << " node " << ids[i] << "\ncoarse\n" << coarse[i].covariance << "\nfull\n"
+      EXPECT_LT((coarse[i].covariance - full[i].covariance).norm(),
+                1e-6 * full[i].covariance.norm())
+          << "level " << k << " node " << ids[i] << "\ncoarse\n"
+          << coarse[i].covariance << "\nfull\n"
           << full[i].covariance;
     }
   }
@@ -384,7 +393,8 @@ TEST(HierarchyConsistency, TheFinalPassLeavesEveryCoarseLevelAtItsOptimum) {
         PoseGraph copy = hierarchy->level(k);
         OptimizerSummary coarse;
         ASSERT_TRUE(Optimize(&copy, OptimizerOptions(), &coarse).ok());
-        EXPECT_LT(coarse.initial_chi2 - coarse.final_chi2, 1e-9 * summary.final_chi2) << "level " << k;
+        EXPECT_LT(coarse.initial_chi2 - coarse.final_chi2, 1e-9 * summary.final_chi2)
+            << "level " << k;
       } else if (k == 1) {
         EXPECT_GT(chi2, 1e-3 * summary.final_chi2);
       }
@@ -410,7 +420,8 @@ TEST(HierarchyBuild, MoreRoundsBringLevel0AndTheTopLevelToTheirOptimum) {
     PoseGraph top = hierarchy->level(hierarchy->num_levels() - 1);
     OptimizerSummary summary;
     ASSERT_TRUE(Optimize(&top, OptimizerOptions(), &summary).ok());
-    EXPECT_LT(summary.initial_chi2 - summary.final_chi2, 1e-3 * summary.final_chi2 + 1e-9) << rounds << " rounds";
+    EXPECT_LT(summary.initial_chi2 - summary.final_chi2, 1e-3 * summary.final_chi2 + 1e-9)
+        << rounds << " rounds";
   }
   // Measured: batch 1077, level 0 after 1 round 24132, after 3 rounds 1331.
   EXPECT_LT(level0_chi2[1], 0.5 * level0_chi2[0]);
@@ -434,7 +445,8 @@ TEST(HierarchyConsistency, WithLoopsEntriesAreProbabilitiesAndReproducible) {
   }
   ConsistencyReport again;
   ASSERT_TRUE(hierarchy->ComputeConsistencyReport(2, OptimizerOptions(), &again).ok());
-  EXPECT_EQ(again.mean_full_mass_outside_coarse, report.mean_full_mass_outside_coarse);  // fixed seed
+  EXPECT_EQ(again.mean_full_mass_outside_coarse,
+            report.mean_full_mass_outside_coarse);  // fixed seed
   EXPECT_EQ(again.mean_coarse_volume_outside_full, report.mean_coarse_volume_outside_full);
   EXPECT_NEAR(report.full_chi2, BatchChi2(graph), 1e-6 * BatchChi2(graph));
   // The coarse side is linearized at the coarse level's optimum (a copy optimized from the
@@ -461,7 +473,8 @@ TEST(HierarchyRefine, RefineAroundImprovesTheRegionAndHoldsRepresentatives) {
   ASSERT_TRUE(hierarchy->Build(graph, nullptr).ok());
   double before = 0.0, after = 0.0;
   ASSERT_TRUE(ComputeChi2(hierarchy->level(0), &before).ok());
-  const std::array<double, 3> rep6 = {hierarchy->NodeEstimate(1, 6)[0], hierarchy->NodeEstimate(1, 6)[1],
+  const std::array<double, 3> rep6 = {hierarchy->NodeEstimate(1, 6)[0],
+                                      hierarchy->NodeEstimate(1, 6)[1],
                                       hierarchy->NodeEstimate(1, 6)[2]};
   HierarchyStepStats stats;
   ASSERT_TRUE(hierarchy->RefineAround(7, 3, &stats).ok());
@@ -481,16 +494,19 @@ TEST(HierarchyBadInput, LandmarksAreRefused) {
   OptimizerSummary summary;
   double top_down = 0.0;
   std::string levels;
-  const Status batch = internal::SolveHierarchical(OptimizerOptions(), true, &graph, &summary, &top_down, &levels);
+  const Status batch =
+      internal::SolveHierarchical(OptimizerOptions(), true, &graph, &summary, &top_down, &levels);
   EXPECT_EQ(batch.code(), Status::Code::kFailedPrecondition);
-  EXPECT_NE(batch.message().find("--solver=hierarchical needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), vertex 5 "
-                                 "is VERTEX_XY"),
+  EXPECT_NE(batch.message().find(
+                "--solver=hierarchical needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), vertex 5 "
+                "is VERTEX_XY"),
             std::string::npos)
       << batch.message();
   std::unique_ptr<PoseHierarchy> hierarchy = MakeHierarchy(VertexKind::kSE2);
   const Status build = hierarchy->Build(graph, nullptr);
   EXPECT_FALSE(build.ok());
-  EXPECT_NE(build.message().find("vertex 5 is XY, the hierarchy is SE2"), std::string::npos) << build.message();
+  EXPECT_NE(build.message().find("vertex 5 is XY, the hierarchy is SE2"), std::string::npos)
+      << build.message();
 }
 
 TEST(HierarchyBadInput, IsAStatus) {
@@ -500,10 +516,12 @@ TEST(HierarchyBadInput, IsAStatus) {
   EXPECT_EQ(PoseHierarchy::Create(bad, VertexKind::kSE2, &BuiltinRegistry(), &hierarchy).code(),
             Status::Code::kInvalidArgument);
   FactorRegistry empty;
-  const Status no_tags = PoseHierarchy::Create(HierarchyOptions(), VertexKind::kSE2, &empty, &hierarchy);
+  const Status no_tags =
+      PoseHierarchy::Create(HierarchyOptions(), VertexKind::kSE2, &empty, &hierarchy);
   EXPECT_EQ(no_tags.code(), Status::Code::kInvalidArgument);
   EXPECT_NE(no_tags.message().find("EDGE_SE2"), std::string::npos);
-  EXPECT_FALSE(PoseHierarchy::Create(HierarchyOptions(), VertexKind::kSE2, nullptr, &hierarchy).ok());
+  EXPECT_FALSE(
+      PoseHierarchy::Create(HierarchyOptions(), VertexKind::kSE2, nullptr, &hierarchy).ok());
 
   hierarchy = MakeHierarchy(VertexKind::kSE2);
   const double pose[3] = {0, 0, 0};
@@ -516,10 +534,12 @@ TEST(HierarchyBadInput, IsAStatus) {
   Factor unknown = Se2Edge(0, 0, 1, 0, 0);
   unknown.tag = "EDGE_NOPE";
   EXPECT_FALSE(hierarchy->AddFactor(unknown).ok());
-  EXPECT_EQ(hierarchy->RefineAround(0, 2, nullptr).code(), Status::Code::kFailedPrecondition);  // queued
+  EXPECT_EQ(hierarchy->RefineAround(0, 2, nullptr).code(),
+            Status::Code::kFailedPrecondition);  // queued
   ASSERT_TRUE(hierarchy->Update(nullptr).ok());
   EXPECT_EQ(hierarchy->RefineAround(9, 2, nullptr).code(), Status::Code::kNotFound);
-  EXPECT_EQ(hierarchy->Build(Chain(3), nullptr).code(), Status::Code::kFailedPrecondition);  // not empty
+  EXPECT_EQ(hierarchy->Build(Chain(3), nullptr).code(),
+            Status::Code::kFailedPrecondition);  // not empty
   ConsistencyReport report;
   EXPECT_EQ(hierarchy->ComputeConsistencyReport(0, OptimizerOptions(), &report).code(),
             Status::Code::kInvalidArgument);

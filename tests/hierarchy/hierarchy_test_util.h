@@ -6,15 +6,16 @@
 #include <vector>
 
 #include "cairn/core/pose_graph.h"
-#include "cairn/toolkit/simulation.h"
 #include "cairn/factors/relative_pose_se2.h"
 #include "cairn/hierarchy/hierarchy.h"
+#include "cairn/toolkit/simulation.h"
 #include "test_util.h"
 
 namespace cairn::testing {
 
 // A hierarchy over the built-in registry; fails the test on error.
-inline std::unique_ptr<PoseHierarchy> MakeHierarchy(VertexKind kind, const HierarchyOptions& options = {}) {
+inline std::unique_ptr<PoseHierarchy> MakeHierarchy(VertexKind kind,
+                                                    const HierarchyOptions& options = {}) {
   std::unique_ptr<PoseHierarchy> hierarchy;
   const Status status = PoseHierarchy::Create(options, kind, &BuiltinRegistry(), &hierarchy);
   EXPECT_TRUE(status.ok()) << status.ToString();
@@ -31,8 +32,8 @@ inline PoseGraph SimulatedGraph2(World world, int poses, uint32_t seed = 3) {
 }
 
 // An EDGE_SE2 factor a -> b measuring (x, y, theta) with a diagonal information.
-inline Factor Se2Edge(VertexId a, VertexId b, double x, double y, double theta, double info_t = 100.0,
-                      double info_r = 1000.0) {
+inline Factor Se2Edge(VertexId a, VertexId b, double x, double y, double theta,
+                      double info_t = 100.0, double info_r = 1000.0) {
   Factor factor;
   factor.tag = kRelativePoseSE2Tag;
   factor.vertices = {a, b};
@@ -44,12 +45,14 @@ inline Factor Se2Edge(VertexId a, VertexId b, double x, double y, double theta, 
 // Replays `graph` into `hierarchy` online: vertices in the order of `order` (ids), each followed
 // by its factors whose other vertices are already in, then Update (whose stats go to
 // `after_update`, when given).
-inline Status Replay(const PoseGraph& graph, const std::vector<VertexId>& order, PoseHierarchy* hierarchy,
+inline Status Replay(const PoseGraph& graph, const std::vector<VertexId>& order,
+                     PoseHierarchy* hierarchy,
                      const std::function<void(const HierarchyStepStats&)>& after_update = nullptr) {
   std::vector<char> in(graph.vertices().size(), 0);
   std::vector<std::vector<int>> factors_of(graph.vertices().size());
   for (size_t f = 0; f < graph.factors().size(); ++f) {
-    for (VertexId id : graph.factors()[f].vertices) factors_of[graph.VertexIndex(id)].push_back(static_cast<int>(f));
+    for (VertexId id : graph.factors()[f].vertices)
+      factors_of[graph.VertexIndex(id)].push_back(static_cast<int>(f));
   }
   std::vector<char> added(graph.factors().size(), 0);
   for (VertexId id : order) {

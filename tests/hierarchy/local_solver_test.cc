@@ -56,7 +56,9 @@ TEST(LocalSolver, CachedSparseStructureGivesTheSameRuns) {
     Perturb(&plain, 7 + run);
     GaussNewtonResult a, b;
     std::vector<double> factor_chi2;
-    ASSERT_TRUE(internal::GaussNewton(cached.problem, 3, 1e-12, &a, &cache, /*structure_key=*/42, &factor_chi2).ok());
+    ASSERT_TRUE(internal::GaussNewton(cached.problem, 3, 1e-12, &a, &cache, /*structure_key=*/42,
+                                      &factor_chi2)
+                    .ok());
     ASSERT_TRUE(internal::GaussNewton(plain.problem, 3, 1e-12, &b).ok());
     EXPECT_EQ(a.iterations, b.iterations);
     EXPECT_NEAR(a.final_chi2, b.final_chi2, 1e-12 * b.final_chi2);
@@ -76,7 +78,8 @@ TEST(LocalSolver, CachedSparseStructureGivesTheSameRuns) {
   Perturb(&cached, 99);
   Perturb(&plain, 99);
   GaussNewtonResult a, b;
-  ASSERT_TRUE(internal::GaussNewton(cached.problem, 3, 1e-12, &a, &cache, /*structure_key=*/43).ok());
+  ASSERT_TRUE(
+      internal::GaussNewton(cached.problem, 3, 1e-12, &a, &cache, /*structure_key=*/43).ok());
   ASSERT_TRUE(internal::GaussNewton(plain.problem, 3, 1e-12, &b).ok());
   EXPECT_NEAR(a.final_chi2, b.final_chi2, 1e-12 * b.final_chi2);
 }
@@ -91,9 +94,12 @@ TEST(LocalSolver, MarginalFromTheFinalLinearizationEqualsANewOne) {
     const int variable = poses - 1;
     GaussNewtonResult a, b;
     Eigen::MatrixXd fused_covariance, separate_covariance;
-    ASSERT_TRUE(internal::GaussNewtonWithMarginal(fused.problem, 5, 1e-12, variable, &a, &fused_covariance).ok());
+    ASSERT_TRUE(
+        internal::GaussNewtonWithMarginal(fused.problem, 5, 1e-12, variable, &a, &fused_covariance)
+            .ok());
     ASSERT_TRUE(internal::GaussNewton(separate.problem, 5, 1e-12, &b).ok());
-    ASSERT_TRUE(internal::LocalMarginalCovariance(separate.problem, variable, &separate_covariance).ok());
+    ASSERT_TRUE(
+        internal::LocalMarginalCovariance(separate.problem, variable, &separate_covariance).ok());
     EXPECT_EQ(a.iterations, b.iterations);
     ASSERT_EQ(fused_covariance.rows(), 3);
     EXPECT_LT((fused_covariance - separate_covariance).cwiseAbs().maxCoeff(),

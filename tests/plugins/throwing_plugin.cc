@@ -5,7 +5,9 @@
 
 namespace {
 
-cairn::Status RegisterThrowing(cairn::FactorRegistry*) { throw std::runtime_error("out of coffee"); }
+cairn::Status RegisterThrowing(cairn::FactorRegistry*) {
+  throw std::runtime_error("out of coffee");
+}
 
 }  // namespace
 

@@ -12,7 +12,8 @@ cairn::Status MustNotRun(cairn::FactorRegistry*) { std::abort(); }
 
 }  // namespace
 
-extern "C" __attribute__((visibility("default"))) const cairn::FactorPluginInfo* cairn_factor_plugin() {
+extern "C" __attribute__((visibility("default"))) const cairn::FactorPluginInfo*
+cairn_factor_plugin() {
   static const cairn::FactorPluginInfo info = [] {
     cairn::FactorPluginInfo wrong = cairn::internal::MakeFactorPluginInfo("wrong_abi", MustNotRun);
 #ifdef CAIRN_TEST_NEWER_ABI_VERSION

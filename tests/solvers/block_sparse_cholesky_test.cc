@@ -74,7 +74,8 @@ RandomSystem MakeSystem(int n, int chords, unsigned seed) {
 }
 
 Eigen::MatrixXd Block(const RandomSystem& system, int i, int j) {
-  return Eigen::MatrixXd(system.sparse.block(system.offsets[i], system.offsets[j], system.sizes[i], system.sizes[j]));
+  return Eigen::MatrixXd(
+      system.sparse.block(system.offsets[i], system.offsets[j], system.sizes[i], system.sizes[j]));
 }
 
 void Load(const RandomSystem& system, BlockSparseCholesky* cholesky,
@@ -94,7 +95,8 @@ void Load(const RandomSystem& system, BlockSparseCholesky* cholesky,
 
 void ExpectMatchesDense(const RandomSystem& system, BlockSparseCholesky* cholesky) {
   ASSERT_TRUE(cholesky->Factorize().ok());
-  const Eigen::MatrixXd inverse = system.dense.llt().solve(Eigen::MatrixXd::Identity(system.dense.rows(), system.dense.cols()));
+  const Eigen::MatrixXd inverse =
+      system.dense.llt().solve(Eigen::MatrixXd::Identity(system.dense.rows(), system.dense.cols()));
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(system.dense.rows(), -1.0, 2.0);
   const Eigen::VectorXd x = cholesky->Solve(b);
   EXPECT_LT((system.dense * x - b).norm(), 1e-8 * b.norm());
@@ -103,11 +105,13 @@ void ExpectMatchesDense(const RandomSystem& system, BlockSparseCholesky* cholesk
   const int n = static_cast<int>(system.sizes.size());
   const double scale = inverse.cwiseAbs().maxCoeff();
   auto expect_block = [&](int i, int j) {
-    const Eigen::MatrixXd expected = inverse.block(system.offsets[i], system.offsets[j], system.sizes[i], system.sizes[j]);
+    const Eigen::MatrixXd expected =
+        inverse.block(system.offsets[i], system.offsets[j], system.sizes[i], system.sizes[j]);
     const Eigen::MatrixXd actual = cholesky->InverseBlock(i, j);
     ASSERT_EQ(actual.rows(), expected.rows());
     ASSERT_EQ(actual.cols(), expected.cols());
-    EXPECT_LT((actual - expected).cwiseAbs().maxCoeff(), 1e-9 * scale) << "block (" << i << ", " << j << ")";
+    EXPECT_LT((actual - expected).cwiseAbs().maxCoeff(), 1e-9 * scale)
+        << "block (" << i << ", " << j << ")";
   };
   for (int i = 0; i < n; ++i) {
     expect_block(i, i);
@@ -126,9 +130,12 @@ TEST(BlockSparseCholeskyTest, BlocksOffThePatternComeFromSolves) {
   ASSERT_FALSE(cholesky.OnPattern(0, 11));
   ASSERT_TRUE(cholesky.OnPattern(0, 1));
   ExpectMatchesDense(system, &cholesky);
-  const Eigen::MatrixXd inverse = system.dense.llt().solve(Eigen::MatrixXd::Identity(system.dense.rows(), system.dense.cols()));
-  const Eigen::MatrixXd expected = inverse.block(system.offsets[0], system.offsets[11], system.sizes[0], system.sizes[11]);
-  EXPECT_LT((cholesky.InverseBlock(0, 11) - expected).cwiseAbs().maxCoeff(), 1e-9 * inverse.cwiseAbs().maxCoeff());
+  const Eigen::MatrixXd inverse =
+      system.dense.llt().solve(Eigen::MatrixXd::Identity(system.dense.rows(), system.dense.cols()));
+  const Eigen::MatrixXd expected =
+      inverse.block(system.offsets[0], system.offsets[11], system.sizes[0], system.sizes[11]);
+  EXPECT_LT((cholesky.InverseBlock(0, 11) - expected).cwiseAbs().maxCoeff(),
+            1e-9 * inverse.cwiseAbs().maxCoeff());
 }
 
 TEST(BlockSparseCholeskyTest, SmallSystemMatchesDenseWithAmd) {
@@ -167,7 +174,8 @@ TEST(BlockSparseCholeskyTest, NestedDissectionOrderSolves) {
       blocks.push_back(i);
       for (int j : blocks) {
         const Eigen::VectorXd expected = column.segment(system.offsets[j], system.sizes[j]);
-        EXPECT_LT((cholesky.InverseBlock(j, i).col(c) - expected).norm(), 1e-9 * (1.0 + expected.norm()))
+        EXPECT_LT((cholesky.InverseBlock(j, i).col(c) - expected).norm(),
+                  1e-9 * (1.0 + expected.norm()))
             << "block (" << j << ", " << i << ")";
       }
     }
@@ -176,9 +184,9 @@ TEST(BlockSparseCholeskyTest, NestedDissectionOrderSolves) {
 
 TEST(EliminationOrderTest, NestedDissectionIsTriedWhereItCanPay) {
   // AMD's estimated factorization time against twice the partitioning's estimate.
-  EXPECT_FALSE(NestedDissectionPays(3.34e6, 10000, 3.0));    // city10000-like: 45 ms vs 100 ms
-  EXPECT_TRUE(NestedDissectionPays(4.61e8, 100000, 3.0));    // 100k Manhattan: 6.2 s vs 1 s
-  EXPECT_TRUE(NestedDissectionPays(1.81e6, 2500, 6.0));      // sphere2500: 0.2 s vs 25 ms
+  EXPECT_FALSE(NestedDissectionPays(3.34e6, 10000, 3.0));  // city10000-like: 45 ms vs 100 ms
+  EXPECT_TRUE(NestedDissectionPays(4.61e8, 100000, 3.0));  // 100k Manhattan: 6.2 s vs 1 s
+  EXPECT_TRUE(NestedDissectionPays(1.81e6, 2500, 6.0));    // sphere2500: 0.2 s vs 25 ms
   EliminationOrder order;
   ASSERT_TRUE(ChooseEliminationOrder({{1}, {0, 2}, {1}}, 3.0, &order).ok());
   EXPECT_EQ(order.method, "amd");
@@ -223,8 +231,10 @@ TEST(BlockSparseCholeskyTest, RefusesSingularMatricesAndBadBlocks) {
   const Status singular = cholesky.Factorize();
   EXPECT_EQ(singular.code(), Status::Code::kFailedPrecondition) << singular.ToString();
 
-  EXPECT_EQ(cholesky.AddBlock(0, 2, identity).code(), Status::Code::kInvalidArgument);  // not neighbours
-  EXPECT_EQ(cholesky.AddBlock(0, 1, Eigen::Matrix3d::Identity()).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(cholesky.AddBlock(0, 2, identity).code(),
+            Status::Code::kInvalidArgument);  // not neighbours
+  EXPECT_EQ(cholesky.AddBlock(0, 1, Eigen::Matrix3d::Identity()).code(),
+            Status::Code::kInvalidArgument);
   EXPECT_EQ(cholesky.AddBlock(0, 3, identity).code(), Status::Code::kInvalidArgument);
   EXPECT_EQ(cholesky.Analyze({2, 0}, {{1}, {0}}).code(), Status::Code::kInvalidArgument);
   EXPECT_EQ(cholesky.Analyze({2, 2}, {{1}}).code(), Status::Code::kInvalidArgument);

@@ -56,8 +56,10 @@ TEST(CholmodSolverTest, RefusesWhatItCannotFactorize) {
   EXPECT_EQ(solver.Solve(Eigen::VectorXd::Ones(3), &x).code(), Status::Code::kFailedPrecondition);
   Eigen::MatrixXd indefinite = Eigen::MatrixXd::Identity(3, 3);
   indefinite(2, 2) = -1.0;
-  EXPECT_EQ(solver.Factorize(indefinite.sparseView(), {0, 1, 2}).code(), Status::Code::kFailedPrecondition);
-  const Eigen::SparseMatrix<double> identity = Eigen::MatrixXd(Eigen::MatrixXd::Identity(3, 3)).sparseView();
+  EXPECT_EQ(solver.Factorize(indefinite.sparseView(), {0, 1, 2}).code(),
+            Status::Code::kFailedPrecondition);
+  const Eigen::SparseMatrix<double> identity =
+      Eigen::MatrixXd(Eigen::MatrixXd::Identity(3, 3)).sparseView();
   EXPECT_EQ(solver.Factorize(identity, {0, 1}).code(), Status::Code::kInvalidArgument);
   EXPECT_EQ(solver.Factorize(identity, {0, 1, 1}).code(), Status::Code::kInvalidArgument);
   ASSERT_TRUE(solver.Factorize(identity, {2, 0, 1}).ok());

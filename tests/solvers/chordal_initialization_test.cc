@@ -2,10 +2,10 @@
 
 #include <random>
 
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
-#include "cairn/toolkit/simulation.h"
 #include "cairn/core/spanning_tree.h"
+#include "cairn/solvers/optimizer.h"
+#include "cairn/toolkit/simulation.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -70,7 +70,8 @@ TEST(ChordalInitializationTest, RecoversExactSE2PosesFromNoiseFreeMeasurements) 
     const SE2 expected = SE2::FromArray(truth.ground_truth[k].data());
     const SE2 actual = SE2::FromArray(graph.FindVertex(truth.ids[k])->estimate.data());
     EXPECT_LT((actual.t - expected.t).norm(), 1e-6) << "vertex " << truth.ids[k];
-    EXPECT_LT(std::abs(WrapAngle(actual.theta - expected.theta)), 1e-6) << "vertex " << truth.ids[k];
+    EXPECT_LT(std::abs(WrapAngle(actual.theta - expected.theta)), 1e-6)
+        << "vertex " << truth.ids[k];
   }
 }
 
@@ -91,9 +92,11 @@ TEST(ChordalInitializationTest, KeepsTheFixedVertexAsGauge) {
   for (size_t k = 0; k < truth.ids.size(); ++k) {
     const SE2 expected = true_fixed.Between(SE2::FromArray(truth.ground_truth[k].data()));
     const SE2 actual =
-        SE2::FromArray(fixed.estimate.data()).Between(SE2::FromArray(graph.FindVertex(truth.ids[k])->estimate.data()));
+        SE2::FromArray(fixed.estimate.data())
+            .Between(SE2::FromArray(graph.FindVertex(truth.ids[k])->estimate.data()));
     EXPECT_LT((actual.t - expected.t).norm(), 1e-6) << "vertex " << truth.ids[k];
-    EXPECT_LT(std::abs(WrapAngle(actual.theta - expected.theta)), 1e-6) << "vertex " << truth.ids[k];
+    EXPECT_LT(std::abs(WrapAngle(actual.theta - expected.theta)), 1e-6)
+        << "vertex " << truth.ids[k];
   }
 }
 

@@ -7,9 +7,9 @@
 
 #include <ceres/covariance.h>
 
+#include "cairn/core/pose.h"
 #include "cairn/solvers/graph_problem.h"
 #include "cairn/solvers/optimizer.h"
-#include "cairn/core/pose.h"
 #include "cairn/toolkit/simulation.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -24,7 +24,8 @@ using ::testing::HasSubstr;
 // The world-frame perturbation taking `estimate` to `truth` (covariance.h's coordinates).
 Eigen::VectorXd WorldPerturbation(VertexKind kind, const double* estimate, const double* truth) {
   if (kind == VertexKind::kSE2) {
-    return Eigen::Vector3d(truth[0] - estimate[0], truth[1] - estimate[1], WrapAngle(truth[2] - estimate[2]));
+    return Eigen::Vector3d(truth[0] - estimate[0], truth[1] - estimate[1],
+                           WrapAngle(truth[2] - estimate[2]));
   }
   const SE3 a = SE3::FromArray(estimate), b = SE3::FromArray(truth);
   const Eigen::AngleAxisd rotation(b.q * a.q.inverse());
@@ -42,7 +43,8 @@ void Perturb(VertexKind kind, const Eigen::VectorXd& d, double* estimate) {
   SE3 pose = SE3::FromArray(estimate);
   pose.t += d.head<3>();
   const double angle = d.tail<3>().norm();
-  if (angle > 0) pose.q = Eigen::Quaterniond(Eigen::AngleAxisd(angle, d.tail<3>() / angle)) * pose.q;
+  if (angle > 0)
+    pose.q = Eigen::Quaterniond(Eigen::AngleAxisd(angle, d.tail<3>() / angle)) * pose.q;
   pose.ToArray(estimate);
 }
 
@@ -132,7 +134,8 @@ TEST(CovarianceTest, AgreesWithTheInverseOfTheNumericalHessian) {
       pm[i] += h, pm[j] -= h;
       mp[i] -= h, mp[j] += h;
       mm[i] -= h, mm[j] -= h;
-      hessian(i, j) = hessian(j, i) = (chi2_at(pp) - chi2_at(pm) - chi2_at(mp) + chi2_at(mm)) / (4 * h * h);
+      hessian(i, j) = hessian(j, i) =
+          (chi2_at(pp) - chi2_at(pm) - chi2_at(mp) + chi2_at(mm)) / (4 * h * h);
     }
   }
   const Eigen::MatrixXd joint = (0.5 * hessian).inverse();
@@ -145,10 +148,10 @@ TEST(CovarianceTest, AgreesWithTheInverseOfTheNumericalHessian) {
   for (int k = 1; k < 4; ++k) {
     const int v = static_cast<int>(covariances[k].id);
     const Eigen::MatrixXd expected = joint.block<6, 6>(6 * (v - 1), 6 * (v - 1));
-    EXPECT_LT((covariances[k].covariance - expected).norm(), 1e-4 * expected.norm()) << "vertex " << v << "\n"
-                                                                                     << covariances[k].covariance
-                                                                                     << "\n"
-                                                                                     << expected;
+    EXPECT_LT((covariances[k].covariance - expected).norm(), 1e-4 * expected.norm())
+        << "vertex " << v << "\n"
+        << covariances[k].covariance << "\n"
+        << expected;
   }
 }
 
@@ -171,7 +174,8 @@ Eigen::MatrixXd CeresCovarianceBlock(const PoseGraph& graph, int a, int b) {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> tangent(size, size);
   EXPECT_TRUE(covariance.GetCovarianceBlockInTangentSpace(block_a, block_b, tangent.data()));
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(size);
-  if (kind == VertexKind::kSE3) scale.tail<3>().setConstant(2.0);  // half rotation vector -> rotation vector
+  if (kind == VertexKind::kSE3)
+    scale.tail<3>().setConstant(2.0);  // half rotation vector -> rotation vector
   return scale.asDiagonal() * tangent * scale.asDiagonal();
 }
 
@@ -186,7 +190,8 @@ TEST(CovarianceTest, MatchesCeresCovarianceWithRobustKernels) {
     PoseGraph graph = testing::Simulated(simulation);
     RobustKernel cauchy;
     cauchy.type = RobustKernel::Type::kCauchy;
-    for (size_t f = 0; f < graph.factors().size(); f += 3) ASSERT_TRUE(graph.SetRobustKernel(f, cauchy).ok());
+    for (size_t f = 0; f < graph.factors().size(); f += 3)
+      ASSERT_TRUE(graph.SetRobustKernel(f, cauchy).ok());
     OptimizerSummary summary;
     ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
 
@@ -195,7 +200,8 @@ TEST(CovarianceTest, MatchesCeresCovarianceWithRobustKernels) {
     const int n = static_cast<int>(graph.vertices().size());
     for (int v : {1, n / 3, n / 2, n - 1}) {
       const Eigen::MatrixXd expected = CeresCovarianceBlock(graph, v, v);
-      EXPECT_LT((marginals[v].covariance - expected).norm(), 1e-6 * expected.norm()) << "vertex " << v;
+      EXPECT_LT((marginals[v].covariance - expected).norm(), 1e-6 * expected.norm())
+          << "vertex " << v;
     }
     // Joint blocks: the diagonal ones are the marginals, the cross block Ceres' (a, b) block.
     const VertexId a = graph.vertices()[2].id, b = graph.vertices()[n - 2].id;
@@ -256,7 +262,8 @@ TEST(CovarianceTest, CalibratedAsAThreeSigmaGateOnSimulatedGraphs) {
       ASSERT_TRUE(ComputeMarginalCovariances(graph, {}, &covariances).ok());
       for (size_t i = 1; i < covariances.size(); ++i) {  // vertex 0: gauge, at the truth
         const Vertex& vertex = graph.vertices()[i];
-        const Eigen::VectorXd d = WorldPerturbation(covariances[i].kind, vertex.estimate.data(), truth.ground_truth[i].data());
+        const Eigen::VectorXd d = WorldPerturbation(covariances[i].kind, vertex.estimate.data(),
+                                                    truth.ground_truth[i].data());
         double distance = 0;
         ASSERT_TRUE(MahalanobisSquared(covariances[i], d, &distance).ok());
         sum += distance;
@@ -298,14 +305,15 @@ TEST(CovarianceTest, ErrorsNameTheProblem) {
 
   // Position priors on three collinear SE3 poses: the roll about their line is free.
   PoseGraph collinear(&BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
-                                "VERTEX_SE3:QUAT 2 2 0 0 0 0 0 1\n"
-                                "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
-                                "EDGE_SE3:QUAT 1 2 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
-                                "EDGE_SE3_XYZ_PRIOR 0 0 0 0 0 1 0 0 1 0 1\n"
-                                "EDGE_SE3_XYZ_PRIOR 1 0 1 0 0 1 0 0 1 0 1\n"
-                                "EDGE_SE3_XYZ_PRIOR 2 0 2 0 0 1 0 0 1 0 1\n",
-                                &collinear)
+  ASSERT_TRUE(testing::ReadText(
+                  "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
+                  "VERTEX_SE3:QUAT 2 2 0 0 0 0 0 1\n"
+                  "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
+                  "EDGE_SE3:QUAT 1 2 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
+                  "EDGE_SE3_XYZ_PRIOR 0 0 0 0 0 1 0 0 1 0 1\n"
+                  "EDGE_SE3_XYZ_PRIOR 1 0 1 0 0 1 0 0 1 0 1\n"
+                  "EDGE_SE3_XYZ_PRIOR 2 0 2 0 0 1 0 0 1 0 1\n",
+                  &collinear)
                   .ok());
   status = ComputeMarginalCovariances(collinear, {}, &covariances);
   EXPECT_THAT(status.message(), HasSubstr("rank deficient"));

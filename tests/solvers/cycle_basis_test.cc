@@ -25,7 +25,8 @@ class Builder {
  public:
   explicit Builder(int vertices) : graph_(&testing::BuiltinRegistry()), rng_(5) {
     for (int i = 0; i < vertices; ++i) {
-      const SE2 pose(testing::Uniform(&rng_, -5, 5), testing::Uniform(&rng_, -5, 5), testing::Uniform(&rng_, -3, 3));
+      const SE2 pose(testing::Uniform(&rng_, -5, 5), testing::Uniform(&rng_, -5, 5),
+                     testing::Uniform(&rng_, -3, 3));
       double xyt[3];
       pose.ToArray(xyt);
       EXPECT_TRUE(graph_.AddVertex(i * 10, VertexKind::kSE2, xyt).ok());  // ids 0, 10, 20, ...
@@ -85,7 +86,8 @@ void ExpectLoopsClose(const PoseGraph& graph, const CycleBasis& basis) {
     EXPECT_EQ(basis.loops[l][0].factor, basis.loop_factors[l]);
     EXPECT_TRUE(basis.loops[l][0].forward);
     std::set<int> seen;
-    for (const CycleStep& step : basis.loops[l]) EXPECT_TRUE(seen.insert(step.factor).second) << "edge repeated";
+    for (const CycleStep& step : basis.loops[l])
+      EXPECT_TRUE(seen.insert(step.factor).second) << "edge repeated";
     const SE2 product = Compose(graph, basis.loops[l]);
     EXPECT_NEAR(product.t.norm(), 0.0, 1e-9) << "loop " << l;
     EXPECT_NEAR(WrapAngle(product.theta), 0.0, 1e-9) << "loop " << l;
@@ -193,14 +195,16 @@ int LoopRank(const std::vector<std::vector<CycleStep>>& loops, size_t edges) {
 
 // The short basis keeps the fundamental basis' forest and loop factors; its loops are no longer
 // and still independent.
-void ExpectShortBasisOf(const PoseGraph& graph, const CycleBasis& fundamental, const CycleBasis& short_cycles) {
+void ExpectShortBasisOf(const PoseGraph& graph, const CycleBasis& fundamental,
+                        const CycleBasis& short_cycles) {
   EXPECT_EQ(short_cycles.tree_factors, fundamental.tree_factors);
   EXPECT_EQ(short_cycles.loop_factors, fundamental.loop_factors);
   ASSERT_EQ(short_cycles.loops.size(), fundamental.loops.size());
   for (size_t l = 0; l < fundamental.loops.size(); ++l) {
     EXPECT_LE(short_cycles.loops[l].size(), fundamental.loops[l].size()) << "loop " << l;
   }
-  EXPECT_EQ(LoopRank(short_cycles.loops, graph.factors().size()), static_cast<int>(short_cycles.loops.size()));
+  EXPECT_EQ(LoopRank(short_cycles.loops, graph.factors().size()),
+            static_cast<int>(short_cycles.loops.size()));
   ExpectLoopsClose(graph, short_cycles);
 }
 
@@ -220,7 +224,8 @@ TEST(CycleBasisTest, ShortBasisOfALatticeIsItsFaces) {
   ASSERT_EQ(short_cycles.loops.size(), static_cast<size_t>((side - 1) * (side - 1)));
   ExpectShortBasisOf(*b.graph(), fundamental, short_cycles);
   size_t longest_fundamental = 0;
-  for (const auto& loop : fundamental.loops) longest_fundamental = std::max(longest_fundamental, loop.size());
+  for (const auto& loop : fundamental.loops)
+    longest_fundamental = std::max(longest_fundamental, loop.size());
   EXPECT_GT(longest_fundamental, 4u);
   for (const auto& loop : short_cycles.loops) EXPECT_EQ(loop.size(), 4u);
 }
@@ -239,7 +244,8 @@ TEST(CycleBasisTest, ShortBasisOfASimulatedCityIsIndependentAndShorter) {
   CycleBasis fundamental, short_cycles;
   ASSERT_NO_FATAL_FAILURE(BuildBothBases(graph, &fundamental, &short_cycles));
   ASSERT_GT(fundamental.loops.size(), 50u);
-  EXPECT_EQ(LoopRank(short_cycles.loops, graph.factors().size()), static_cast<int>(short_cycles.loops.size()));
+  EXPECT_EQ(LoopRank(short_cycles.loops, graph.factors().size()),
+            static_cast<int>(short_cycles.loops.size()));
   size_t fundamental_steps = 0, short_steps = 0;
   for (size_t l = 0; l < fundamental.loops.size(); ++l) {
     fundamental_steps += fundamental.loops[l].size();

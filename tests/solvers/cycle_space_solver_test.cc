@@ -7,17 +7,18 @@
 #include <cmath>
 #include <vector>
 
-#include "cairn/solvers/chordal_initialization.h"
 #include "cairn/core/graph_io.h"
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
+#include "cairn/solvers/chordal_initialization.h"
+#include "cairn/solvers/optimizer.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
 namespace cairn {
 namespace {
 
-PoseGraph Simulated(World world, int64_t poses, int64_t random_loops, double loop_probability = 1.0) {
+PoseGraph Simulated(World world, int64_t poses, int64_t random_loops,
+                    double loop_probability = 1.0) {
   SimulationOptions options;
   options.world = world;
   options.pose_count = poses;
@@ -45,7 +46,8 @@ double MaxPoseDifference(const PoseGraph& a, const PoseGraph& b) {
     const double* x = a.vertices()[i].estimate.data();
     const double* y = b.vertices()[i].estimate.data();
     if (IsPoseOfKind(a.vertices()[i], VertexKind::kSE2)) {
-      worst = std::max({worst, std::abs(x[0] - y[0]), std::abs(x[1] - y[1]), std::abs(WrapAngle(x[2] - y[2]))});
+      worst = std::max(
+          {worst, std::abs(x[0] - y[0]), std::abs(x[1] - y[1]), std::abs(WrapAngle(x[2] - y[2]))});
     } else {
       const SE3 d = SE3::FromArray(x).Between(SE3::FromArray(y));
       worst = std::max({worst, d.t.cwiseAbs().maxCoeff(), Eigen::AngleAxisd(d.q).angle()});
@@ -80,22 +82,28 @@ void ExpectSameOptimum(const PoseGraph& input, CycleSolverOptions::Method method
 TEST(CycleSpaceSolverTest, LagrangeMatchesVertexSpaceSE2) {
   for (CycleBasisKind basis : {CycleBasisKind::kShortCycles, CycleBasisKind::kFundamental}) {
     SCOPED_TRACE(CycleBasisKindName(basis));
-    ExpectSameOptimum(Simulated(World::kCorridor, 300, 4), CycleSolverOptions::Method::kLagrange, basis);
-    ExpectSameOptimum(Simulated(World::kManhattan, 200, 0, 0.3), CycleSolverOptions::Method::kLagrange, basis);
+    ExpectSameOptimum(Simulated(World::kCorridor, 300, 4), CycleSolverOptions::Method::kLagrange,
+                      basis);
+    ExpectSameOptimum(Simulated(World::kManhattan, 200, 0, 0.3),
+                      CycleSolverOptions::Method::kLagrange, basis);
   }
 }
 
 TEST(CycleSpaceSolverTest, LagrangeMatchesVertexSpaceSE3) {
   for (CycleBasisKind basis : {CycleBasisKind::kShortCycles, CycleBasisKind::kFundamental}) {
     SCOPED_TRACE(CycleBasisKindName(basis));
-    ExpectSameOptimum(Simulated(World::kSphere, 100, 0, 0.5), CycleSolverOptions::Method::kLagrange, basis);
-    ExpectSameOptimum(Simulated(World::kGrid3d, 150, 3), CycleSolverOptions::Method::kLagrange, basis);
+    ExpectSameOptimum(Simulated(World::kSphere, 100, 0, 0.5), CycleSolverOptions::Method::kLagrange,
+                      basis);
+    ExpectSameOptimum(Simulated(World::kGrid3d, 150, 3), CycleSolverOptions::Method::kLagrange,
+                      basis);
   }
 }
 
 TEST(CycleSpaceSolverTest, AugmentedLagrangianMatchesVertexSpace) {
-  ExpectSameOptimum(Simulated(World::kCorridor, 150, 3), CycleSolverOptions::Method::kAugmentedLagrangian);
-  ExpectSameOptimum(Simulated(World::kSphere, 64, 0, 0.3), CycleSolverOptions::Method::kAugmentedLagrangian);
+  ExpectSameOptimum(Simulated(World::kCorridor, 150, 3),
+                    CycleSolverOptions::Method::kAugmentedLagrangian);
+  ExpectSameOptimum(Simulated(World::kSphere, 64, 0, 0.3),
+                    CycleSolverOptions::Method::kAugmentedLagrangian);
 }
 
 TEST(CycleSpaceSolverTest, StartFromEstimatesReachesTheSameOptimum) {
@@ -159,7 +167,8 @@ TEST(CycleSpaceSolverTest, PathEquationAnchorsTheEndOfALoopFreeCorridor) {
   CycleSolverSummary fixed_summary;
   ASSERT_TRUE(OptimizeCycleSpace(&fixed_cycle, CycleSolverOptions(), &fixed_summary).ok());
   EXPECT_EQ(fixed_summary.path_equations, 1);
-  EXPECT_NEAR(fixed_summary.final_chi2, vertex_summary.final_chi2, 1e-6 * vertex_summary.final_chi2);
+  EXPECT_NEAR(fixed_summary.final_chi2, vertex_summary.final_chi2,
+              1e-6 * vertex_summary.final_chi2);
   EXPECT_LT(MaxPoseDifference(fixed_cycle, fixed), 1e-6);
 }
 
@@ -179,7 +188,8 @@ TEST(CycleSpaceSolverTest, LineSearchConvergesWhereTheFullStepOvershoots) {
   PoseGraph full_step = input;
   CycleSolverSummary summary;
   ASSERT_TRUE(OptimizeCycleSpace(&full_step, options, &summary).ok());
-  EXPECT_FALSE(summary.converged) << "the full step converged: the test no longer exercises the line search";
+  EXPECT_FALSE(summary.converged)
+      << "the full step converged: the test no longer exercises the line search";
   OptimizerSummary vertex_summary;
   const PoseGraph reference = VertexSpaceOptimum(input, &vertex_summary);
   options.line_search = true;

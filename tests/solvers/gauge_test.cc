@@ -19,13 +19,13 @@ constexpr GaugeHold kRot = GaugeHold::kRotation;
 struct GaugeCase {
   std::string name;
   std::vector<VertexId> ids;
-  std::vector<int> fixed;       // node indices
-  int priors_to_anchor;         // 2 (SE2) or 3 (SE3), for every node
+  std::vector<int> fixed;  // node indices
+  int priors_to_anchor;    // 2 (SE2) or 3 (SE3), for every node
   std::vector<std::vector<int>> links;
   std::vector<GaugeInput::AbsoluteFactor> absolutes;
-  std::vector<GaugeHold> hold;  // expected, per node
-  std::vector<int> roots;       // expected, per component in order
-  std::vector<bool> anchored;   // expected, per component (empty: none anchored)
+  std::vector<GaugeHold> hold;      // expected, per node
+  std::vector<int> roots;           // expected, per component in order
+  std::vector<bool> anchored;       // expected, per component (empty: none anchored)
   int position_prior_vertices = 0;  // expected, of the first component
 };
 
@@ -44,26 +44,117 @@ GaugeInput InputOf(const GaugeCase& c) {
 const std::vector<GaugeCase>& Cases() {
   static const std::vector<GaugeCase> cases = {
       {"ChainHoldsItsLowestId", {5, 3, 9}, {}, 2, {{0, 1}, {1, 2}}, {}, {kNo, kWhole, kNo}, {1}},
-      {"FixedVertexReplacesTheLowestId", {5, 3, 9}, {2}, 2, {{0, 1}, {1, 2}}, {}, {kNo, kNo, kWhole}, {2}},
-      {"EveryFixedVertexIsHeldAndTheLowestLeads", {5, 3, 9}, {0, 2}, 2, {{0, 1}, {1, 2}}, {},
-       {kWhole, kNo, kWhole}, {0}},
-      {"FullPriorAnchors", {1, 2, 3}, {}, 2, {{0, 1}, {1, 2}}, {{2, false}}, {kNo, kNo, kNo}, {0}, {true}},
-      {"FixedVertexStaysHeldBesideAPrior", {1, 2}, {1}, 2, {{0, 1}}, {{0, false}}, {kNo, kWhole}, {1}, {true}},
-      {"FixedVertexSuppressesTheRotationHold", {1, 2, 3}, {1}, 2, {{0, 1}, {1, 2}}, {{2, true}},
-       {kNo, kWhole, kNo}, {1}, {false}, 1},
-      {"OnePositionPriorHoldsTheRotation", {1, 2, 3}, {}, 2, {{0, 1}, {1, 2}}, {{2, true}},
-       {kRot, kNo, kNo}, {0}, {}, 1},
-      {"TwoPlanarPositionPriorsAnchor", {1, 2, 3}, {}, 2, {{0, 1}, {1, 2}}, {{1, true}, {2, true}},
-       {kNo, kNo, kNo}, {0}, {true}, 2},
-      {"PriorsOnOneVertexCountOnce", {1, 2, 3}, {}, 2, {{0, 1}, {1, 2}}, {{2, true}, {2, true}},
-       {kRot, kNo, kNo}, {0}, {}, 1},
-      {"TwoSpatialPositionPriorsDoNotAnchor", {1, 2, 3}, {}, 3, {{0, 1}, {1, 2}}, {{1, true}, {2, true}},
-       {kRot, kNo, kNo}, {0}, {}, 2},
-      {"ThreeSpatialPositionPriorsAnchor", {1, 2, 3}, {}, 3, {{0, 1}, {1, 2}},
-       {{0, true}, {1, true}, {2, true}}, {kNo, kNo, kNo}, {0}, {true}, 3},
-      {"EachComponentHasItsOwnGauge", {8, 1, 7, 2}, {}, 2, {{0, 2}, {1, 3}}, {{0, false}},
-       {kNo, kWhole, kNo, kNo}, {1, 2}, {false, true}},
-      {"IsolatedVertexIsItsOwnComponent", {4, 1, 2}, {}, 2, {{1, 2}}, {}, {kWhole, kWhole, kNo}, {1, 0}},
+      {"FixedVertexReplacesTheLowestId",
+       {5, 3, 9},
+       {2},
+       2,
+       {{0, 1}, {1, 2}},
+       {},
+       {kNo, kNo, kWhole},
+       {2}},
+      {"EveryFixedVertexIsHeldAndTheLowestLeads",
+       {5, 3, 9},
+       {0, 2},
+       2,
+       {{0, 1}, {1, 2}},
+       {},
+       {kWhole, kNo, kWhole},
+       {0}},
+      {"FullPriorAnchors",
+       {1, 2, 3},
+       {},
+       2,
+       {{0, 1}, {1, 2}},
+       {{2, false}},
+       {kNo, kNo, kNo},
+       {0},
+       {true}},
+      {"FixedVertexStaysHeldBesideAPrior",
+       {1, 2},
+       {1},
+       2,
+       {{0, 1}},
+       {{0, false}},
+       {kNo, kWhole},
+       {1},
+       {true}},
+      {"FixedVertexSuppressesTheRotationHold",
+       {1, 2, 3},
+       {1},
+       2,
+       {{0, 1}, {1, 2}},
+       {{2, true}},
+       {kNo, kWhole, kNo},
+       {1},
+       {false},
+       1},
+      {"OnePositionPriorHoldsTheRotation",
+       {1, 2, 3},
+       {},
+       2,
+       {{0, 1}, {1, 2}},
+       {{2, true}},
+       {kRot, kNo, kNo},
+       {0},
+       {},
+       1},
+      {"TwoPlanarPositionPriorsAnchor",
+       {1, 2, 3},
+       {},
+       2,
+       {{0, 1}, {1, 2}},
+       {{1, true}, {2, true}},
+       {kNo, kNo, kNo},
+       {0},
+       {true},
+       2},
+      {"PriorsOnOneVertexCountOnce",
+       {1, 2, 3},
+       {},
+       2,
+       {{0, 1}, {1, 2}},
+       {{2, true}, {2, true}},
+       {kRot, kNo, kNo},
+       {0},
+       {},
+       1},
+      {"TwoSpatialPositionPriorsDoNotAnchor",
+       {1, 2, 3},
+       {},
+       3,
+       {{0, 1}, {1, 2}},
+       {{1, true}, {2, true}},
+       {kRot, kNo, kNo},
+       {0},
+       {},
+       2},
+      {"ThreeSpatialPositionPriorsAnchor",
+       {1, 2, 3},
+       {},
+       3,
+       {{0, 1}, {1, 2}},
+       {{0, true}, {1, true}, {2, true}},
+       {kNo, kNo, kNo},
+       {0},
+       {true},
+       3},
+      {"EachComponentHasItsOwnGauge",
+       {8, 1, 7, 2},
+       {},
+       2,
+       {{0, 2}, {1, 3}},
+       {{0, false}},
+       {kNo, kWhole, kNo, kNo},
+       {1, 2},
+       {false, true}},
+      {"IsolatedVertexIsItsOwnComponent",
+       {4, 1, 2},
+       {},
+       2,
+       {{1, 2}},
+       {},
+       {kWhole, kWhole, kNo},
+       {1, 0}},
       {"ALinkOfThreeJoinsThem", {4, 1, 2}, {}, 2, {{0, 1, 2}}, {}, {kNo, kWhole, kNo}, {1}},
   };
   return cases;
@@ -82,19 +173,23 @@ TEST_P(GaugeRuleTest, HoldsWhatTheRuleSays) {
     const GaugeChoice::Component& component = choice.components[k];
     EXPECT_EQ(component.anchored, k < c.anchored.size() && c.anchored[k]) << "component " << k;
     bool has_fixed = false;
-    for (int node : component.nodes) has_fixed = has_fixed || std::count(c.fixed.begin(), c.fixed.end(), node) > 0;
+    for (int node : component.nodes)
+      has_fixed = has_fixed || std::count(c.fixed.begin(), c.fixed.end(), node) > 0;
     EXPECT_EQ(component.has_fixed, has_fixed) << "component " << k;
   }
   EXPECT_EQ(choice.components.front().position_prior_vertices, c.position_prior_vertices);
   for (const GaugeChoice::Component& component : choice.components) {
     for (size_t k = 1; k < component.nodes.size(); ++k) {
-      EXPECT_LT(c.ids[component.nodes[k - 1]], c.ids[component.nodes[k]]) << "members by ascending id";
+      EXPECT_LT(c.ids[component.nodes[k - 1]], c.ids[component.nodes[k]])
+          << "members by ascending id";
     }
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, GaugeRuleTest, ::testing::ValuesIn(Cases()),
-                         [](const ::testing::TestParamInfo<GaugeCase>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<GaugeCase>& info) {
+                           return info.param.name;
+                         });
 
 TEST(GaugeInputOfTest, TakesLinksAndAbsoluteFactorsFromTheRegistry) {
   const PoseGraph graph = testing::GraphFromText(

@@ -23,12 +23,14 @@ namespace {
 using ::testing::HasSubstr;
 
 SE2 RandomSE2(std::mt19937* rng) {
-  return SE2(testing::Uniform(rng, -5, 5), testing::Uniform(rng, -5, 5), testing::Uniform(rng, -3, 3));
+  return SE2(testing::Uniform(rng, -5, 5), testing::Uniform(rng, -5, 5),
+             testing::Uniform(rng, -3, 3));
 }
 
 // `pose` moved by a random motion of at most 1.5 rad (see Near below for SE3).
 SE2 Near(const SE2& pose, std::mt19937* rng) {
-  return pose * SE2(testing::Uniform(rng, -1, 1), testing::Uniform(rng, -1, 1), testing::Uniform(rng, -1.5, 1.5));
+  return pose * SE2(testing::Uniform(rng, -1, 1), testing::Uniform(rng, -1, 1),
+                    testing::Uniform(rng, -1.5, 1.5));
 }
 
 SE3 RandomSE3(std::mt19937* rng) {
@@ -42,8 +44,10 @@ SE3 RandomSE3(std::mt19937* rng) {
 // and Ceres' numeric differences disagree with any Jacobian well before that (seen from about
 // 2.5 rad), so states keep away from it, as the factors' own tests do.
 SE3 Near(const SE3& pose, std::mt19937* rng) {
-  const Eigen::Vector3d axis = Eigen::Vector3d(testing::Uniform(rng, -1, 1), testing::Uniform(rng, -1, 1),
-                                               testing::Uniform(rng, -1, 1)).normalized();
+  const Eigen::Vector3d axis =
+      Eigen::Vector3d(testing::Uniform(rng, -1, 1), testing::Uniform(rng, -1, 1),
+                      testing::Uniform(rng, -1, 1))
+          .normalized();
   const SE3 motion(Eigen::Vector3d(testing::Uniform(rng, -1, 1), testing::Uniform(rng, -1, 1), 0.5),
                    Eigen::Quaterniond(Eigen::AngleAxisd(testing::Uniform(rng, 0, 1.5), axis)));
   return pose * motion;
@@ -60,7 +64,9 @@ TEST(JacobianCheckTest, BuiltinFactorsPassAtRandomStates) {
     const Eigen::Matrix3d info3 = testing::RandomInformation(3, &rng);
     ASSERT_TRUE(AddRelativePose(&planar, 0, 1, z2, info3).ok());
     ASSERT_TRUE(AddPosePrior(&planar, 1, Near(b2, &rng), info3).ok());
-    ASSERT_TRUE(AddPositionPrior(&planar, 0, Eigen::Vector2d(1, 2), testing::RandomInformation(2, &rng)).ok());
+    ASSERT_TRUE(
+        AddPositionPrior(&planar, 0, Eigen::Vector2d(1, 2), testing::RandomInformation(2, &rng))
+            .ok());
     for (size_t i = 0; i < planar.factors().size(); ++i) {
       const Status status = CheckFactorJacobians(planar, i);
       EXPECT_TRUE(status.ok()) << planar.factors()[i].tag << ": " << status.ToString();
@@ -73,7 +79,9 @@ TEST(JacobianCheckTest, BuiltinFactorsPassAtRandomStates) {
     const Eigen::Matrix<double, 6, 6> info6 = testing::RandomInformation(6, &rng);
     ASSERT_TRUE(AddRelativePose(&spatial, 0, 1, z, info6).ok());
     ASSERT_TRUE(AddPosePrior(&spatial, 1, Near(b, &rng), info6).ok());
-    ASSERT_TRUE(AddPositionPrior(&spatial, 0, Eigen::Vector3d(1, 2, 3), testing::RandomInformation(3, &rng)).ok());
+    ASSERT_TRUE(
+        AddPositionPrior(&spatial, 0, Eigen::Vector3d(1, 2, 3), testing::RandomInformation(3, &rng))
+            .ok());
     for (size_t i = 0; i < spatial.factors().size(); ++i) {
       const Status status = CheckFactorJacobians(spatial, i);
       EXPECT_TRUE(status.ok()) << spatial.factors()[i].tag << ": " << status.ToString();
@@ -84,7 +92,8 @@ TEST(JacobianCheckTest, BuiltinFactorsPassAtRandomStates) {
 // e = x - 1 with the Jacobian of e = 2x: the check must catch it.
 class WrongJacobianCost final : public ceres::SizedCostFunction<1, 3> {
  public:
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
     residuals[0] = parameters[0][0] - 1.0;
     if (jacobians != nullptr && jacobians[0] != nullptr) {
       jacobians[0][0] = 2.0;
@@ -117,10 +126,11 @@ TEST(JacobianCheckTest, AWrongJacobianFailsAndARightOnePasses) {
   FactorType wrong = OneBlockType("WRONG_X");
   wrong.make_cost = [](const Factor&) { return std::make_unique<WrongJacobianCost>(); };
   ASSERT_TRUE(registry.Register(std::move(wrong)).ok());
-  ASSERT_TRUE(registry
-                  .Register(AutoDiffFactorType<XError, 1, 3>("x", "AUTODIFF_X", {kVertexSE2Tag}, 0,
-                                                             [](const Factor&) { return XError(); }))
-                  .ok());
+  ASSERT_TRUE(
+      registry
+          .Register(AutoDiffFactorType<XError, 1, 3>("x", "AUTODIFF_X", {kVertexSE2Tag}, 0,
+                                                     [](const Factor&) { return XError(); }))
+          .ok());
   PoseGraph graph(&registry);
   const double pose[3] = {0.5, 0.0, 0.0};
   ASSERT_TRUE(graph.AddVertex(0, VertexKind::kSE2, pose).ok());

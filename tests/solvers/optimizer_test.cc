@@ -26,9 +26,9 @@
 namespace cairn {
 namespace {
 
+using testing::BuiltinRegistry;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-using testing::BuiltinRegistry;
 using testing::ReadText;
 
 // Four SE2 and three SE3 vertices, non-diagonal information everywhere, an SE2 angle
@@ -82,8 +82,10 @@ double HandChi2(const std::string& text) {
       }
     }
     EXPECT_TRUE(static_cast<bool>(in)) << line;
-    Eigen::VectorXd e = se2 ? Eigen::VectorXd(testing::G2oErrorSE2(vertices[a].data(), vertices[b].data(), z.data()))
-                            : Eigen::VectorXd(testing::G2oErrorSE3(vertices[a].data(), vertices[b].data(), z.data()));
+    Eigen::VectorXd e = se2 ? Eigen::VectorXd(testing::G2oErrorSE2(vertices[a].data(),
+                                                                   vertices[b].data(), z.data()))
+                            : Eigen::VectorXd(testing::G2oErrorSE3(vertices[a].data(),
+                                                                   vertices[b].data(), z.data()));
     chi2 += e.dot(omega * e);
   }
   return chi2;
@@ -148,8 +150,10 @@ TEST(OptimizerGaugeTest, OneConstantVertexPerComponentLowestIdOrFix) {
   ASSERT_TRUE(ReadText(kTwoComponents, &graph).ok());
   const std::vector<std::vector<int>> components = graph.ConnectedComponents();
   ASSERT_EQ(components.size(), 2u);
-  EXPECT_THAT(components[0], ElementsAre(graph.VertexIndex(0), graph.VertexIndex(1), graph.VertexIndex(2)));
-  EXPECT_THAT(components[1], ElementsAre(graph.VertexIndex(5), graph.VertexIndex(6), graph.VertexIndex(7)));
+  EXPECT_THAT(components[0],
+              ElementsAre(graph.VertexIndex(0), graph.VertexIndex(1), graph.VertexIndex(2)));
+  EXPECT_THAT(components[1],
+              ElementsAre(graph.VertexIndex(5), graph.VertexIndex(6), graph.VertexIndex(7)));
 
   const PoseGraph before = graph;
   OptimizerSummary summary;
@@ -160,10 +164,12 @@ TEST(OptimizerGaugeTest, OneConstantVertexPerComponentLowestIdOrFix) {
   EXPECT_TRUE(summary.converged) << summary.termination;
   EXPECT_LT(summary.final_chi2, summary.initial_chi2);
   for (VertexId id : {0, 6}) {
-    EXPECT_TRUE(SameEstimate(*graph.FindVertex(id), *before.FindVertex(id))) << "constant vertex " << id;
+    EXPECT_TRUE(SameEstimate(*graph.FindVertex(id), *before.FindVertex(id)))
+        << "constant vertex " << id;
   }
   for (VertexId id : {1, 2, 5, 7}) {
-    EXPECT_FALSE(SameEstimate(*graph.FindVertex(id), *before.FindVertex(id))) << "free vertex " << id;
+    EXPECT_FALSE(SameEstimate(*graph.FindVertex(id), *before.FindVertex(id)))
+        << "free vertex " << id;
   }
 }
 
@@ -176,10 +182,10 @@ TEST(OptimizerGaugeTest, SE3ConstantVerticesDoNotMove) {
       "VERTEX_SE3:QUAT 5 2.1 0.3 0.3 0.1 0.25 0.3 0.8\n"
       "VERTEX_SE3:QUAT 8 5 5 5 -0.3 0.3 0.7 0.11\n"
       "VERTEX_SE3:QUAT 9 6 5 5 -0.3 0.3 0.7 0.13\n"
-      "EDGE_SE3:QUAT 3 4 1 0 0 0 0 0 1" + info + "\n" +
-      "EDGE_SE3:QUAT 4 5 1 0 0 0 0 0 1" + info + "\n" +
-      "EDGE_SE3:QUAT 3 5 2 0.1 0 0 0.01 0 1" + info + "\n" +
-      "EDGE_SE3:QUAT 8 9 1 0 0 0.01 0 0 1" + info + "\n";
+      "EDGE_SE3:QUAT 3 4 1 0 0 0 0 0 1" +
+      info + "\n" + "EDGE_SE3:QUAT 4 5 1 0 0 0 0 0 1" + info + "\n" +
+      "EDGE_SE3:QUAT 3 5 2 0.1 0 0 0.01 0 1" + info + "\n" + "EDGE_SE3:QUAT 8 9 1 0 0 0.01 0 0 1" +
+      info + "\n";
   PoseGraph graph(&BuiltinRegistry());
   ASSERT_TRUE(ReadText(text, &graph).ok());
   const PoseGraph before = graph;
@@ -276,29 +282,36 @@ TEST(OptimizerGaugeTest, ComponentsWithAbsolutePriorsHaveNothingFixed) {
 
 // Mean position error after aligning the first pose with its ground truth.
 double MeanPositionErrorSE3(const PoseGraph& graph, const SimulatedGraph& truth) {
-  const Eigen::Isometry3d align = testing::Isometry3(truth.ground_truth[0].data()) *
-                                  testing::Isometry3(graph.FindVertex(truth.ids[0])->estimate.data()).inverse();
+  const Eigen::Isometry3d align =
+      testing::Isometry3(truth.ground_truth[0].data()) *
+      testing::Isometry3(graph.FindVertex(truth.ids[0])->estimate.data()).inverse();
   double sum = 0.0;
   for (size_t i = 0; i < truth.ids.size(); ++i) {
-    const Eigen::Isometry3d estimate = align * testing::Isometry3(graph.FindVertex(truth.ids[i])->estimate.data());
-    sum += (estimate.translation() - testing::Isometry3(truth.ground_truth[i].data()).translation()).norm();
+    const Eigen::Isometry3d estimate =
+        align * testing::Isometry3(graph.FindVertex(truth.ids[i])->estimate.data());
+    sum += (estimate.translation() - testing::Isometry3(truth.ground_truth[i].data()).translation())
+               .norm();
   }
   return sum / truth.ids.size();
 }
 
 double MeanPositionErrorSE2(const PoseGraph& graph, const SimulatedGraph& truth) {
-  const Eigen::Isometry2d align = testing::Isometry2(truth.ground_truth[0].data()) *
-                                  testing::Isometry2(graph.FindVertex(truth.ids[0])->estimate.data()).inverse();
+  const Eigen::Isometry2d align =
+      testing::Isometry2(truth.ground_truth[0].data()) *
+      testing::Isometry2(graph.FindVertex(truth.ids[0])->estimate.data()).inverse();
   double sum = 0.0;
   for (size_t i = 0; i < truth.ids.size(); ++i) {
-    const Eigen::Isometry2d estimate = align * testing::Isometry2(graph.FindVertex(truth.ids[i])->estimate.data());
-    sum += (estimate.translation() - testing::Isometry2(truth.ground_truth[i].data()).translation()).norm();
+    const Eigen::Isometry2d estimate =
+        align * testing::Isometry2(graph.FindVertex(truth.ids[i])->estimate.data());
+    sum += (estimate.translation() - testing::Isometry2(truth.ground_truth[i].data()).translation())
+               .norm();
   }
   return sum / truth.ids.size();
 }
 
 // chi2 at the optimum ~ chi2(dof), dof = residual dimensions - free parameters.
-void ExpectChi2NearDegreesOfFreedom(double chi2, int error_size, int tangent_size, const PoseGraph& graph) {
+void ExpectChi2NearDegreesOfFreedom(double chi2, int error_size, int tangent_size,
+                                    const PoseGraph& graph) {
   const int dof = error_size * static_cast<int>(graph.factors().size()) -
                   tangent_size * (static_cast<int>(graph.vertices().size()) - 1);
   ASSERT_GT(dof, 20);
@@ -493,12 +506,14 @@ TEST(OptimizerOptionsTest, ParseNames) {
   EXPECT_TRUE(ParseSparseLibrary("eigen", &library).ok());
   EXPECT_EQ(library, OptimizerOptions::SparseLibrary::kEigen);
   EXPECT_FALSE(ParseSparseLibrary("cxsparse", &library).ok());
-  for (auto value : {OptimizerOptions::SparseLibrary::kSuiteSparse, OptimizerOptions::SparseLibrary::kEigen}) {
+  for (auto value :
+       {OptimizerOptions::SparseLibrary::kSuiteSparse, OptimizerOptions::SparseLibrary::kEigen}) {
     ASSERT_TRUE(ParseSparseLibrary(SparseLibraryName(value), &library).ok());
     EXPECT_EQ(library, value);
   }
-  for (auto value : {OptimizerOptions::Algorithm::kLevenbergMarquardt, OptimizerOptions::Algorithm::kGaussNewton,
-                     OptimizerOptions::Algorithm::kDogleg}) {
+  for (auto value :
+       {OptimizerOptions::Algorithm::kLevenbergMarquardt, OptimizerOptions::Algorithm::kGaussNewton,
+        OptimizerOptions::Algorithm::kDogleg}) {
     ASSERT_TRUE(ParseAlgorithm(AlgorithmName(value), &algorithm).ok());
     EXPECT_EQ(algorithm, value);
   }
@@ -575,7 +590,8 @@ TEST(ComputeChi2Test, NonFiniteOrUnwrittenResidualIsAnError) {
     FactorType type = PriorSE2Type();
     type.tag = "TEST_NONFINITE";
     type.make_cost = [write_all](const Factor&) -> std::unique_ptr<ceres::CostFunction> {
-      return std::make_unique<ceres::AutoDiffCostFunction<NonFiniteError, 3, 3>>(new NonFiniteError{write_all});
+      return std::make_unique<ceres::AutoDiffCostFunction<NonFiniteError, 3, 3>>(
+          new NonFiniteError{write_all});
     };
     ASSERT_TRUE(registry.Register(type).ok());
     PoseGraph graph(&registry);
@@ -594,7 +610,8 @@ TEST(OptimizerFailureTest, RestoresTheEstimatesAfterAGuess) {
   FactorType type = PriorSE2Type();
   type.tag = "TEST_NONFINITE";
   type.make_cost = [](const Factor&) -> std::unique_ptr<ceres::CostFunction> {
-    return std::make_unique<ceres::AutoDiffCostFunction<NonFiniteError, 3, 3>>(new NonFiniteError{true});
+    return std::make_unique<ceres::AutoDiffCostFunction<NonFiniteError, 3, 3>>(
+        new NonFiniteError{true});
   };
   ASSERT_TRUE(registry.Register(type).ok());
   PoseGraph graph(&registry);
@@ -653,7 +670,8 @@ TEST(InitialGuessTest, AutoStartsChordalFromOdometryAndKeepsAWarmStart) {
     ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
     EXPECT_EQ(summary.initial_guess.used, InitialGuess::kChordal);
     EXPECT_LT(summary.initial_guess.guess_chi2, summary.initial_guess.estimates_chi2);
-    EXPECT_NEAR(summary.initial_chi2, summary.initial_guess.guess_chi2, 1e-12 * summary.initial_chi2);  // summation order
+    EXPECT_NEAR(summary.initial_chi2, summary.initial_guess.guess_chi2,
+                1e-12 * summary.initial_chi2);  // summation order
     EXPECT_TRUE(summary.converged) << summary.termination;
     EXPECT_NEAR(summary.final_chi2, reference.final_chi2, 1e-6 * reference.final_chi2);
     EXPECT_LE(summary.iterations, reference.iterations);
@@ -676,13 +694,14 @@ TEST(InitialGuessTest, AutoStartsChordalFromOdometryAndKeepsAWarmStart) {
 
 TEST(InitialGuessTest, NamesRoundTrip) {
   testing::ExpectNamesRoundTrip(&ParseInitialGuess, &InitialGuessName,
-                                {InitialGuess::kEstimates, InitialGuess::kSpanningTree, InitialGuess::kChordal,
-                                 InitialGuess::kAuto},
+                                {InitialGuess::kEstimates, InitialGuess::kSpanningTree,
+                                 InitialGuess::kChordal, InitialGuess::kAuto},
                                 "odometry");
-  testing::ExpectNamesRoundTrip(&ParseOrdering, &OrderingName,
-                                {OptimizerOptions::Ordering::kAuto, OptimizerOptions::Ordering::kCeres,
-                                 OptimizerOptions::Ordering::kNestedDissection},
-                                "nesdis");
+  testing::ExpectNamesRoundTrip(
+      &ParseOrdering, &OrderingName,
+      {OptimizerOptions::Ordering::kAuto, OptimizerOptions::Ordering::kCeres,
+       OptimizerOptions::Ordering::kNestedDissection},
+      "nesdis");
 }
 
 // The nested-dissection order handed to Ceres (one elimination group per block, the constant
@@ -698,8 +717,11 @@ TEST(OptimizerOrderingTest, NestedDissectionReachesCeresOptimum) {
     if (fixed) {
       ASSERT_TRUE(graph.SetFixed(graph.vertices()[40].id, true).ok());
     } else {
-      const Eigen::Vector2d position(graph.vertices()[40].estimate[0], graph.vertices()[40].estimate[1]);
-      ASSERT_TRUE(AddPositionPrior(&graph, graph.vertices()[40].id, position, 100.0 * Eigen::Matrix2d::Identity()).ok());
+      const Eigen::Vector2d position(graph.vertices()[40].estimate[0],
+                                     graph.vertices()[40].estimate[1]);
+      ASSERT_TRUE(AddPositionPrior(&graph, graph.vertices()[40].id, position,
+                                   100.0 * Eigen::Matrix2d::Identity())
+                      .ok());
     }
     OptimizerOptions options = OptimizerOptions::FromEstimates();
     options.ordering = OptimizerOptions::Ordering::kCeres;
@@ -713,7 +735,8 @@ TEST(OptimizerOrderingTest, NestedDissectionReachesCeresOptimum) {
     ASSERT_TRUE(Optimize(&graph, options, &summary).ok());
     EXPECT_EQ(summary.ordering, "metis");
     EXPECT_TRUE(summary.converged) << summary.termination;
-    EXPECT_NEAR(summary.final_chi2, reference_summary.final_chi2, 1e-9 * reference_summary.final_chi2);
+    EXPECT_NEAR(summary.final_chi2, reference_summary.final_chi2,
+                1e-9 * reference_summary.final_chi2);
     if (!fixed) EXPECT_FALSE(summary.rotation_constant_vertices.empty());
 
     options.sparse_library = OptimizerOptions::SparseLibrary::kEigen;  // takes no order

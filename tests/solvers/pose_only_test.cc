@@ -20,19 +20,20 @@
 namespace cairn {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::BuiltinRegistry;
+using ::testing::HasSubstr;
 
 // tests/graphs/landmarks_se2.g2o: poses 0-11, then landmarks 100-104.
 PoseGraph ReadLandmarks() {
   PoseGraph graph(&BuiltinRegistry());
-  const Status status = ReadGraph(testing::TestGraphPath("landmarks_se2.g2o"), GraphFormat::kAuto, ReadOptions(),
-                                  &graph, nullptr);
+  const Status status = ReadGraph(testing::TestGraphPath("landmarks_se2.g2o"), GraphFormat::kAuto,
+                                  ReadOptions(), &graph, nullptr);
   EXPECT_TRUE(status.ok()) << status.ToString();
   return graph;
 }
 
-constexpr char kFirstLandmark[] = "needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), vertex 100 is VERTEX_XY";
+constexpr char kFirstLandmark[] =
+    "needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), vertex 100 is VERTEX_XY";
 
 TEST(PoseOnlyTest, ChordalInitializationRefusesLandmarks) {
   PoseGraph graph = ReadLandmarks();
@@ -86,8 +87,9 @@ TEST(PoseOnlyTest, CovariancesAreThePosesOnes) {
 
   const Status landmark = ComputeMarginalCovariances(graph, {6, 102}, &covariances);
   EXPECT_EQ(landmark.code(), Status::Code::kFailedPrecondition);
-  EXPECT_THAT(landmark.message(), HasSubstr("covariance needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), vertex "
-                                            "102 is VERTEX_XY"));
+  EXPECT_THAT(landmark.message(),
+              HasSubstr("covariance needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), vertex "
+                        "102 is VERTEX_XY"));
   EXPECT_EQ(covariances.size(), 12u);  // untouched
 }
 
@@ -109,7 +111,8 @@ TEST(PoseOnlyTest, AlignmentOntoPriorsMovesTheLandmarksWithThePoses) {
   // A rigid move: every relative and landmark factor keeps its error; the prior is met.
   PoseGraph without_prior(&BuiltinRegistry());
   for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(without_prior.AddVertex(vertex).ok());
-  for (size_t f = 0; f + 1 < graph.factors().size(); ++f) ASSERT_TRUE(without_prior.AddFactor(graph.factors()[f]).ok());
+  for (size_t f = 0; f + 1 < graph.factors().size(); ++f)
+    ASSERT_TRUE(without_prior.AddFactor(graph.factors()[f]).ok());
   double chi2_after = 0.0;
   ASSERT_TRUE(ComputeChi2(without_prior, &chi2_after).ok());
   EXPECT_NEAR(chi2_after, chi2_before, 1e-9 * chi2_before);

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "cairn/core/pose.h"
-#include "cairn/toolkit/simulation.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/position_prior.h"
+#include "cairn/toolkit/simulation.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -53,8 +53,9 @@ void MakeMovedWorld(World world, const std::vector<size_t>& priors, Prior kind, 
     if (out->truth.kind == VertexKind::kSE2) {
       (SE2(250.0, -80.0, 2.0) * SE2::FromArray(x)).ToArray(moved.data());
     } else {
-      const SE3 far(Eigen::Vector3d(250.0, -80.0, 30.0),
-                    Eigen::Quaterniond(Eigen::AngleAxisd(2.0, Eigen::Vector3d(1, 2, 3).normalized())));
+      const SE3 far(
+          Eigen::Vector3d(250.0, -80.0, 30.0),
+          Eigen::Quaterniond(Eigen::AngleAxisd(2.0, Eigen::Vector3d(1, 2, 3).normalized())));
       (far * SE3::FromArray(x)).ToArray(moved.data());
     }
     ASSERT_TRUE(out->graph.SetEstimate(out->truth.ids[i], moved.data()).ok());

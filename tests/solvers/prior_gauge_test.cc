@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/position_prior.h"
+#include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
@@ -20,9 +20,9 @@
 namespace cairn {
 namespace {
 
+using testing::BuiltinRegistry;
 using ::testing::ElementsAre;
 using ::testing::IsEmpty;
-using testing::BuiltinRegistry;
 
 // A planar chain with ids first..first+n-1, truth T_i, odometry T_i^-1 T_{i+1} (exact), and
 // estimates G * T_i for a wrong frame G.
@@ -119,7 +119,9 @@ TEST(PriorGaugeTest, OnePositionPriorHoldsOnlyTheGaugeRotation) {
   // prior (a fully fixed vertex 0 would leave chi2 > 0 and vertex 4 off the prior).
   EXPECT_EQ(graph.FindVertex(0)->estimate[2], before.FindVertex(0)->estimate[2]);
   EXPECT_GT((Eigen::Vector2d(graph.FindVertex(0)->estimate.data()) -
-             Eigen::Vector2d(before.FindVertex(0)->estimate.data())).norm(), 1.0);
+             Eigen::Vector2d(before.FindVertex(0)->estimate.data()))
+                .norm(),
+            1.0);
   EXPECT_LT(summary.final_chi2, 1e-12);
   const double* x4 = graph.FindVertex(4)->estimate.data();
   EXPECT_NEAR((Eigen::Vector2d(x4[0], x4[1]) - chain.truth[4].t).norm(), 0.0, 1e-6);
@@ -161,11 +163,13 @@ struct ChainSE3 {
 
 ChainSE3 AddChainSE3(PoseGraph* graph, int n) {
   ChainSE3 chain;
-  const SE3 wrong_frame(Eigen::Vector3d(1, -2, 3),
-                        Eigen::Quaterniond(Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 2, 3).normalized())));
+  const SE3 wrong_frame(
+      Eigen::Vector3d(1, -2, 3),
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 2, 3).normalized())));
   SE3 pose;
-  const SE3 step(Eigen::Vector3d(1.0, 0.1, 0.05),
-                 Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 0.5, 1).normalized())));
+  const SE3 step(
+      Eigen::Vector3d(1.0, 0.1, 0.05),
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 0.5, 1).normalized())));
   for (int i = 0; i < n; ++i) {
     chain.truth.push_back(pose);
     double x[7];
@@ -216,7 +220,8 @@ TEST(PriorGaugeTest, SE3NeedsPositionPriorsOnThreeVertices) {
   const OptimizerSummary held = OptimizeOrFail(&two);
   EXPECT_THAT(held.constant_vertices, IsEmpty());
   EXPECT_THAT(held.rotation_constant_vertices, ElementsAre(0));
-  for (int k = 3; k < 7; ++k) EXPECT_EQ(two.FindVertex(0)->estimate[k], before.FindVertex(0)->estimate[k]);
+  for (int k = 3; k < 7; ++k)
+    EXPECT_EQ(two.FindVertex(0)->estimate[k], before.FindVertex(0)->estimate[k]);
 
   ExpectPriorsHoldTheGauge(&three, chain);
 }

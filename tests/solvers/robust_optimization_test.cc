@@ -3,8 +3,8 @@
 // squared loss is dragged away; chi2 is reported without kernels, the objective with them.
 #include <cmath>
 
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/robust_kernel.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/toolkit/simulation.h"
 #include "cairn/toolkit/trajectory.h"
 #include "cairn/toolkit/trajectory_evaluation.h"
@@ -18,7 +18,8 @@ using testing::BuiltinRegistry;
 
 double AteRmse(const PoseGraph& estimate, const PoseGraph& reference) {
   std::vector<PosePair> pairs;
-  EXPECT_TRUE(AssociateById(TrajectoryFromGraph(estimate), TrajectoryFromGraph(reference), &pairs).ok());
+  EXPECT_TRUE(
+      AssociateById(TrajectoryFromGraph(estimate), TrajectoryFromGraph(reference), &pairs).ok());
   AteResult ate;
   EXPECT_TRUE(ComputeAte(pairs, AlignmentType::kSE3, &ate).ok());
   return ate.statistics.rmse;
@@ -90,7 +91,8 @@ TEST(RobustOptimizationTest, DcsRecoversFromTheOdometryGuess) {
   PoseGraph graph = data.corrupted;
   int count = 0;
   ASSERT_TRUE(SetLoopClosureRobustKernels({RobustKernel::Type::kDcs, kWidth}, &graph, &count).ok());
-  EXPECT_EQ(static_cast<size_t>(count), data.truth.loop_closures + data.truth.outlier_factors.size());
+  EXPECT_EQ(static_cast<size_t>(count),
+            data.truth.loop_closures + data.truth.outlier_factors.size());
   ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
   EXPECT_LT(AteRmse(graph, data.reference), 0.1 * plain_error) << "plain " << plain_error;
   double chi2 = 0;
@@ -121,7 +123,8 @@ TEST(RobustOptimizationTest, KernelsGoOnLoopClosuresOnlyAndBadWidthsAreRejected)
   EXPECT_EQ(graph.factors()[1].robust.type, RobustKernel::Type::kNone);
   EXPECT_EQ(graph.factors()[2].robust.type, RobustKernel::Type::kHuber);
   EXPECT_EQ(graph.factors()[2].robust.width, 2.0);
-  EXPECT_FALSE(SetLoopClosureRobustKernels({RobustKernel::Type::kHuber, -1.0}, &graph, &count).ok());
+  EXPECT_FALSE(
+      SetLoopClosureRobustKernels({RobustKernel::Type::kHuber, -1.0}, &graph, &count).ok());
   EXPECT_FALSE(graph.SetRobustKernel(3, {RobustKernel::Type::kDcs, 1.0}).ok());
   EXPECT_EQ(graph.factors()[2].robust.width, 2.0);
 }

@@ -27,7 +27,8 @@ TEST(CovarianceIoTest, JsonHoldsEveryBlock) {
   ASSERT_TRUE(WriteCovariancesJson({a, b}, path).ok());
   std::ifstream in(path);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_THAT(text, HasSubstr("\"id\": 3, \"kind\": \"SE2\", \"gauge\": false, \"covariance\": [[0.25, 0, 0], [0, 0.25, 0], [0, 0, 0.25]]"));
+  EXPECT_THAT(text, HasSubstr("\"id\": 3, \"kind\": \"SE2\", \"gauge\": false, \"covariance\": "
+                              "[[0.25, 0, 0], [0, 0.25, 0], [0, 0, 0.25]]"));
   EXPECT_THAT(text, HasSubstr("\"id\": 4, \"kind\": \"SE3\", \"gauge\": true"));
   EXPECT_THAT(text, HasSubstr("\"convention\""));
 }

@@ -188,8 +188,9 @@ TEST(GraphPlotTest, LandmarkGraphsAreRefused) {
   std::vector<PlotLayer> layers;
   const Status status = MakeGraphPlotLayers(sources, &layers);
   EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
-  EXPECT_THAT(status.message(), HasSubstr("a graph plot (estimate) needs pose vertices (VERTEX_SE2, "
-                                          "VERTEX_SE3:QUAT), vertex 9 is VERTEX_XY"));
+  EXPECT_THAT(status.message(),
+              HasSubstr("a graph plot (estimate) needs pose vertices (VERTEX_SE2, "
+                        "VERTEX_SE3:QUAT), vertex 9 is VERTEX_XY"));
   EXPECT_TRUE(layers.empty());
 }
 

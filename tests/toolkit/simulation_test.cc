@@ -50,7 +50,8 @@ double LargestMeasurementError(const PoseGraph& graph, const SimulatedGraph& tru
     if (truth.kind == VertexKind::kSE2) {
       const SE2 expected = SE2::FromArray(a).Between(SE2::FromArray(b));
       const SE2 z = SE2::FromArray(factor.measurement.data());
-      largest = std::max({largest, (z.t - expected.t).norm(), std::abs(WrapAngle(z.theta - expected.theta))});
+      largest = std::max(
+          {largest, (z.t - expected.t).norm(), std::abs(WrapAngle(z.theta - expected.theta))});
     } else {
       const SE3 expected = SE3::FromArray(a).Between(SE3::FromArray(b));
       const SE3 z = SE3::FromArray(factor.measurement.data());
@@ -93,7 +94,8 @@ TEST(SimulationTest, EveryWorldHasTheRequestedPosesAndConsistentGroundTruth) {
     }
     // Noise-free measurements are the true relative poses; the estimate starts at the truth.
     EXPECT_LT(LargestMeasurementError(graph, truth, graph.factors().size()), 1e-7);
-    for (int k = 0; k < AmbientSize(kind); ++k) EXPECT_EQ(graph.vertices()[0].estimate[k], truth.ground_truth[0][k]);
+    for (int k = 0; k < AmbientSize(kind); ++k)
+      EXPECT_EQ(graph.vertices()[0].estimate[k], truth.ground_truth[0][k]);
     if (world == World::kCorridor) {
       EXPECT_EQ(truth.loop_closures, 0u);
     } else {
@@ -202,7 +204,8 @@ TEST(SimulationTest, LoopProbabilityThinsTheLoopsAndOutliersAreAddedLast) {
   const size_t expected_outliers = std::llround(half_truth.loop_closures * 0.2 / 0.8);
   ASSERT_EQ(noisy_truth.outlier_factors.size(), expected_outliers);
   const size_t first_outlier = noisy_truth.odometry_factors + noisy_truth.loop_closures;
-  for (size_t i = 0; i < expected_outliers; ++i) EXPECT_EQ(noisy_truth.outlier_factors[i], first_outlier + i);
+  for (size_t i = 0; i < expected_outliers; ++i)
+    EXPECT_EQ(noisy_truth.outlier_factors[i], first_outlier + i);
   ASSERT_EQ(noisy.factors().size(), first_outlier + expected_outliers);
   for (size_t i = 0; i < first_outlier; ++i) {
     EXPECT_EQ(noisy.factors()[i].measurement, half.factors()[i].measurement);
@@ -211,8 +214,9 @@ TEST(SimulationTest, LoopProbabilityThinsTheLoopsAndOutliersAreAddedLast) {
   int far = 0;
   for (size_t index : noisy_truth.outlier_factors) {
     const Factor& factor = noisy.factors()[index];
-    const SE2 expected = SE2::FromArray(noisy_truth.ground_truth[factor.vertices[0]].data())
-                             .Between(SE2::FromArray(noisy_truth.ground_truth[factor.vertices[1]].data()));
+    const SE2 expected =
+        SE2::FromArray(noisy_truth.ground_truth[factor.vertices[0]].data())
+            .Between(SE2::FromArray(noisy_truth.ground_truth[factor.vertices[1]].data()));
     if ((SE2::FromArray(factor.measurement.data()).t - expected.t).norm() > 1.0) ++far;
   }
   EXPECT_GT(far, static_cast<int>(0.8 * expected_outliers));

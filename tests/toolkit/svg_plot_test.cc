@@ -118,8 +118,8 @@ TEST(SvgPlotTest, PaddingAndTitleMoveTheArea) {
 TEST(SvgPlotTest, LongTickLabelsWidenTheLeftMargin) {
   // UTM-like northings: 10 m ticks labelled "5213000" ... (7 digits). They need 13 + 3 (axis
   // label) + 6 + 7 * 0.62 * 13 (digits) + 8 (gap) = 86.4 -> 87 px, more than the default 72.
-  const std::vector<PlotLayer> utm = {PointsLayer(
-      "a", {Eigen::Vector3d(500000, 5213000, 0), Eigen::Vector3d(500100, 5213100, 0)})};
+  const std::vector<PlotLayer> utm = {
+      PointsLayer("a", {Eigen::Vector3d(500000, 5213000, 0), Eigen::Vector3d(500100, 5213100, 0)})};
   PlotFrame frame;
   ASSERT_TRUE(ComputePlotFrame(utm, PlotOptions(), &frame).ok());
   EXPECT_DOUBLE_EQ(frame.area_left, 87.0);
@@ -290,7 +290,7 @@ TEST(SvgPlotTest, GeometryOutsideTheBoundsIsClipped) {
   PlotLayer far;
   far.name = "far";
   far.include_in_bounds = false;
-  far.segments = {{Eigen::Vector3d(5, 5, 0), Eigen::Vector3d(1e12, 5, 0)},      // cut at the edge
+  far.segments = {{Eigen::Vector3d(5, 5, 0), Eigen::Vector3d(1e12, 5, 0)},  // cut at the edge
                   {Eigen::Vector3d(-1e12, -1e12, 0), Eigen::Vector3d(-1e11, 0, 0)}};  // gone
   far.points = {Eigen::Vector3d(1e9, 0, 0)};
   PlotFrame frame;

@@ -2,9 +2,9 @@
 #include <string>
 
 #include "cairn/core/atomic_file.h"
+#include "cairn/core/text_fields.h"
 #include "cairn/toolkit/covariance_io.h"
 #include "cairn/toolkit/json_writer.h"
-#include "cairn/core/text_fields.h"
 
 namespace cairn {
 
@@ -15,7 +15,8 @@ std::string MatrixJson(const Eigen::MatrixXd& matrix) {
   std::string out = "[";
   for (Eigen::Index r = 0; r < matrix.rows(); ++r) {
     out += r == 0 ? "[" : ", [";
-    for (Eigen::Index c = 0; c < matrix.cols(); ++c) out += (c == 0 ? "" : ", ") + FormatDouble(matrix(r, c));
+    for (Eigen::Index c = 0; c < matrix.cols(); ++c)
+      out += (c == 0 ? "" : ", ") + FormatDouble(matrix(r, c));
     out += "]";
   }
   return out + "]";
@@ -23,28 +24,35 @@ std::string MatrixJson(const Eigen::MatrixXd& matrix) {
 
 }  // namespace
 
-Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances, const std::string& path) {
+Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances,
+                            const std::string& path) {
   return WriteCovariancesJson(covariances, {}, path);
 }
 
 Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances,
                             const std::vector<JointCovariance>& pairs, const std::string& path) {
-  std::string out = "{\n  \"convention\": " +
-                    JsonQuote("world-frame pose perturbation: SE2 [dx dy dtheta], SE3 [dx dy dz dphi_x dphi_y "
-                              "dphi_z] with R_true = Exp(dphi) R; metres, radians; relative to the gauge") +
-                    ",\n  \"vertices\": [\n";
+  std::string out =
+      "{\n  \"convention\": " +
+      JsonQuote(
+          "world-frame pose perturbation: SE2 [dx dy dtheta], SE3 [dx dy dz dphi_x dphi_y "
+          "dphi_z] with R_true = Exp(dphi) R; metres, radians; relative to the gauge") +
+      ",\n  \"vertices\": [\n";
   for (size_t v = 0; v < covariances.size(); ++v) {
     const VertexCovariance& entry = covariances[v];
-    out += "    {\"id\": " + std::to_string(entry.id) + ", \"kind\": " + JsonQuote(VertexKindName(entry.kind)) +
-           ", \"gauge\": " + (entry.gauge ? "true" : "false") + ", \"covariance\": " + MatrixJson(entry.covariance) +
+    out += "    {\"id\": " + std::to_string(entry.id) +
+           ", \"kind\": " + JsonQuote(VertexKindName(entry.kind)) +
+           ", \"gauge\": " + (entry.gauge ? "true" : "false") +
+           ", \"covariance\": " + MatrixJson(entry.covariance) +
            (v + 1 < covariances.size() ? "},\n" : "}\n");
   }
   out += "  ]";
   if (!pairs.empty()) {
     out += ",\n  \"pairs\": [\n";
     for (size_t p = 0; p < pairs.size(); ++p) {
-      out += "    {\"first\": " + std::to_string(pairs[p].first) + ", \"second\": " + std::to_string(pairs[p].second) +
-             ", \"covariance\": " + MatrixJson(pairs[p].covariance) + (p + 1 < pairs.size() ? "},\n" : "}\n");
+      out += "    {\"first\": " + std::to_string(pairs[p].first) +
+             ", \"second\": " + std::to_string(pairs[p].second) +
+             ", \"covariance\": " + MatrixJson(pairs[p].covariance) +
+             (p + 1 < pairs.size() ? "},\n" : "}\n");
     }
     out += "  ]";
   }

@@ -14,9 +14,8 @@ constexpr int kMaxPoseDots = 500;
 std::vector<int> IndicesById(const PoseGraph& graph) {
   std::vector<int> order(graph.vertices().size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return graph.vertices()[a].id < graph.vertices()[b].id;
-  });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return graph.vertices()[a].id < graph.vertices()[b].id; });
   return order;
 }
 
@@ -30,7 +29,7 @@ void AddOdometryOrTrajectory(const PoseGraph& graph, PlotLayer* layer) {
 Eigen::Vector3d VertexPosition(const Vertex& vertex) {
   const double* e = vertex.estimate.data();
   return IsPoseOfKind(vertex, VertexKind::kSE2) ? Eigen::Vector3d(e[0], e[1], 0.0)
-                                                 : Eigen::Vector3d(e[0], e[1], e[2]);
+                                                : Eigen::Vector3d(e[0], e[1], e[2]);
 }
 
 int AddEdgeSegments(const PoseGraph& graph, EdgeKind kind, PlotLayer* layer) {
@@ -84,7 +83,8 @@ Status MakeGraphPlotLayers(const GraphPlotSources& sources, std::vector<PlotLaye
     if (graph != nullptr && graph->vertices().empty()) {
       return Status::InvalidArgument("graph plot: the " + label + " graph has no vertices");
     }
-    return graph != nullptr ? CheckPoseVertices(*graph, "a graph plot (" + label + ")") : Status::Ok();
+    return graph != nullptr ? CheckPoseVertices(*graph, "a graph plot (" + label + ")")
+                            : Status::Ok();
   };
   CAIRN_RETURN_IF_ERROR(check(sources.estimate, sources.estimate_label));
   CAIRN_RETURN_IF_ERROR(check(sources.initial, sources.initial_label));

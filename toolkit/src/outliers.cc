@@ -8,19 +8,23 @@
 
 namespace cairn {
 
-Status PlantOutlierLoopClosures(const OutlierOptions& options, PoseGraph* graph, std::vector<size_t>* indices) {
+Status PlantOutlierLoopClosures(const OutlierOptions& options, PoseGraph* graph,
+                                std::vector<size_t>* indices) {
   const std::vector<Vertex>& vertices = graph->vertices();
   if (options.count < 0 || options.count > kMaxSimulatedPoses || !(options.reach > 0.0) ||
       !std::isfinite(options.reach)) {
-    return Status::InvalidArgument("outliers need a count in [0, " + std::to_string(kMaxSimulatedPoses) +
+    return Status::InvalidArgument("outliers need a count in [0, " +
+                                   std::to_string(kMaxSimulatedPoses) +
                                    "] and a positive, finite reach");
   }
-  if (vertices.size() < 3) return Status::FailedPrecondition("outliers need a graph of at least 3 vertices");
+  if (vertices.size() < 3)
+    return Status::FailedPrecondition("outliers need a graph of at least 3 vertices");
   CAIRN_RETURN_IF_ERROR(CheckPoseVertices(*graph, "planting outlier loop closures"));
   VertexKind kind = VertexKind::kSE2;
   (void)PoseKindOfTag(vertices[0].tag, &kind);
   for (const Vertex& vertex : vertices) {
-    if (!IsPoseOfKind(vertex, kind)) return Status::FailedPrecondition("outliers need vertices of one kind");
+    if (!IsPoseOfKind(vertex, kind))
+      return Status::FailedPrecondition("outliers need vertices of one kind");
   }
   const std::string tag = kind == VertexKind::kSE2 ? "EDGE_SE2" : "EDGE_SE3:QUAT";
   std::vector<const Eigen::MatrixXd*> informations;
@@ -28,7 +32,8 @@ Status PlantOutlierLoopClosures(const OutlierOptions& options, PoseGraph* graph,
     if (factor.tag == tag) informations.push_back(&factor.information);
   }
   if (informations.empty()) {
-    return Status::FailedPrecondition("outliers take their information from " + tag + " factors; the graph has none");
+    return Status::FailedPrecondition("outliers take their information from " + tag +
+                                      " factors; the graph has none");
   }
 
   std::mt19937 engine(options.seed);
@@ -55,7 +60,8 @@ Status PlantOutlierLoopClosures(const OutlierOptions& options, PoseGraph* graph,
       Eigen::Vector4d q;  // uniform on SO(3): a normalized 4D Gaussian
       for (int i = 0; i < 4; ++i) q[i] = normal(engine);
       factor.measurement.resize(7);
-      SE3(t, Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized()).ToArray(factor.measurement.data());
+      SE3(t, Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized())
+          .ToArray(factor.measurement.data());
     }
     factor.information = *informations[pick_information(engine)];
     outliers.push_back(std::move(factor));
@@ -67,7 +73,8 @@ Status PlantOutlierLoopClosures(const OutlierOptions& options, PoseGraph* graph,
     CAIRN_RETURN_IF_ERROR(planted.AddFactor(std::move(factor)));
   }
   *graph = std::move(planted);
-  if (indices != nullptr) indices->insert(indices->end(), planted_indices.begin(), planted_indices.end());
+  if (indices != nullptr)
+    indices->insert(indices->end(), planted_indices.begin(), planted_indices.end());
   return Status::Ok();
 }
 

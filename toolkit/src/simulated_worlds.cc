@@ -37,8 +37,8 @@ void SpherePath(const SimulationOptions& options, WorldPath* path) {
     const double yaw = 2.0 * M_PI * static_cast<double>(k % n) / static_cast<double>(n);
     const double elevation = -M_PI / 2 + M_PI * (k + 0.5 * n) / static_cast<double>(count + n);
     const Eigen::Vector3d position =
-        radius * Eigen::Vector3d(std::cos(elevation) * std::cos(yaw), std::cos(elevation) * std::sin(yaw),
-                                 std::sin(elevation));
+        radius * Eigen::Vector3d(std::cos(elevation) * std::cos(yaw),
+                                 std::cos(elevation) * std::sin(yaw), std::sin(elevation));
     // Heading along the ring, tilted with the surface.
     const Eigen::Quaterniond rotation(Eigen::AngleAxisd(yaw + M_PI / 2, Eigen::Vector3d::UnitZ()) *
                                       Eigen::AngleAxisd(elevation, Eigen::Vector3d::UnitX()));
@@ -50,7 +50,8 @@ void SpherePath(const SimulationOptions& options, WorldPath* path) {
 // A random walk on a lattice bounded to a box so it keeps revisiting cells: mostly straight,
 // quarter turns, and (in 3D) climbs or descents of one cell keeping the heading. Each pose
 // carries the heading it leaves its cell with; at the box's wall the walk turns around.
-void LatticeWalkPath(const SimulationOptions& options, bool three_d, uint32_t seed, WorldPath* path) {
+void LatticeWalkPath(const SimulationOptions& options, bool three_d, uint32_t seed,
+                     WorldPath* path) {
   const int64_t count = options.pose_count;
   const double cell = options.ScaleOrDefault();
   const double per_axis = three_d ? std::cbrt(static_cast<double>(count)) / 2.5
@@ -90,7 +91,9 @@ void LatticeWalkPath(const SimulationOptions& options, bool three_d, uint32_t se
 // Walks straight segments; each step's pose faces the direction it moved in.
 class Turtle {
  public:
-  Turtle(double step, WorldPath* path) : step_(step), path_(path) { path_->poses.push_back(HeadingPose(position_, 0.0)); }
+  Turtle(double step, WorldPath* path) : step_(step), path_(path) {
+    path_->poses.push_back(HeadingPose(position_, 0.0));
+  }
   void Walk(double yaw, int64_t steps, double climb_per_step = 0.0) {
     const double pitch = std::atan2(climb_per_step, 1.0);
     for (int64_t i = 0; i < steps; ++i) {
@@ -128,38 +131,42 @@ Status GaragePath(const SimulationOptions& options, WorldPath* path) {
   const int64_t width = std::max<int64_t>(1, std::llround(0.75 * static_cast<double>(half_lap)));
   const int64_t depth = half_lap - width;
   if (depth < 1) {
-    return Status::InvalidArgument("garage of " + std::to_string(floors) + " floors needs at least " +
-                                   std::to_string(1 + ramp_poses + floors * 2 * 4) + " poses, got " +
-                                   std::to_string(options.pose_count));
+    return Status::InvalidArgument("garage of " + std::to_string(floors) +
+                                   " floors needs at least " +
+                                   std::to_string(1 + ramp_poses + floors * 2 * 4) +
+                                   " poses, got " + std::to_string(options.pose_count));
   }
   const double climb = kFloorHeightSteps / kRampSteps;  // per step, in steps
   Turtle turtle(options.ScaleOrDefault(), path);
-  const auto lap_sides = [&](int64_t budget) {  // walks the floor's lap sides, at most `budget` poses
-    const double yaws[4] = {0.0, M_PI / 2, M_PI, -M_PI / 2};
-    const int64_t lengths[4] = {width, depth, width, depth};
-    for (int side = 0; budget > 0; side = (side + 1) % 4) {
-      const int64_t steps = std::min(budget, lengths[side]);
-      turtle.Walk(yaws[side], steps);
-      budget -= steps;
-    }
-  };
+  const auto lap_sides =
+      [&](int64_t budget) {  // walks the floor's lap sides, at most `budget` poses
+        const double yaws[4] = {0.0, M_PI / 2, M_PI, -M_PI / 2};
+        const int64_t lengths[4] = {width, depth, width, depth};
+        for (int side = 0; budget > 0; side = (side + 1) % 4) {
+          const int64_t steps = std::min(budget, lengths[side]);
+          turtle.Walk(yaws[side], steps);
+          budget -= steps;
+        }
+      };
   for (int64_t floor = 0; floor < floors; ++floor) {
     if (floor > 0) turtle.Walk(0.0, kRampSteps, climb);
     lap_sides(4 * half_lap);
   }
   turtle.Walk(M_PI, (floors - 1) * kRampSteps, -climb);
   lap_sides(options.pose_count - static_cast<int64_t>(path->poses.size()));
-  path->loops = ProximityLoops(path->poses, kSamePlaceFraction * options.ScaleOrDefault(), kMinLoopGap);
+  path->loops =
+      ProximityLoops(path->poses, kSamePlaceFraction * options.ScaleOrDefault(), kMinLoopGap);
   return Status::Ok();
 }
 
 }  // namespace
 
-std::vector<std::pair<int64_t, int64_t>> ProximityLoops(const std::vector<SE3>& poses, double radius,
-                                                        int64_t min_gap) {
+std::vector<std::pair<int64_t, int64_t>> ProximityLoops(const std::vector<SE3>& poses,
+                                                        double radius, int64_t min_gap) {
   using Cell = std::tuple<int64_t, int64_t, int64_t>;
   const auto cell_of = [radius](const Eigen::Vector3d& p) {
-    return Cell(static_cast<int64_t>(std::floor(p.x() / radius)), static_cast<int64_t>(std::floor(p.y() / radius)),
+    return Cell(static_cast<int64_t>(std::floor(p.x() / radius)),
+                static_cast<int64_t>(std::floor(p.y() / radius)),
                 static_cast<int64_t>(std::floor(p.z() / radius)));
   };
   std::map<Cell, std::vector<int64_t>> cells;  // poses at least min_gap back, by cell

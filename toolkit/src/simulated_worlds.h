@@ -6,15 +6,15 @@
 #include <vector>
 
 #include "cairn/core/pose.h"
-#include "cairn/toolkit/simulation.h"
 #include "cairn/core/status.h"
+#include "cairn/toolkit/simulation.h"
 
 namespace cairn {
 namespace internal {
 
 // The noise-free part of a simulated world: the true trajectory and the loops a detector finds.
 struct WorldPath {
-  std::vector<SE3> poses;  // planar worlds: z = 0, rotation about z only
+  std::vector<SE3> poses;                          // planar worlds: z = 0, rotation about z only
   std::vector<std::pair<int64_t, int64_t>> loops;  // (earlier, later) indices into `poses`
 };
 
@@ -25,8 +25,8 @@ Status GenerateWorldPath(const SimulationOptions& options, uint32_t seed, WorldP
 
 // For each pose, the nearest earlier pose at least `min_gap` indices back and closer than
 // `radius` metres (ties to the earliest), as a place-recognition front-end would report.
-std::vector<std::pair<int64_t, int64_t>> ProximityLoops(const std::vector<SE3>& poses, double radius,
-                                                        int64_t min_gap);
+std::vector<std::pair<int64_t, int64_t>> ProximityLoops(const std::vector<SE3>& poses,
+                                                        double radius, int64_t min_gap);
 
 }  // namespace internal
 }  // namespace cairn

@@ -13,8 +13,13 @@ namespace cairn {
 namespace {
 
 // Independent random streams of one seed.
-enum Stream : uint32_t { kWalkStream = 1, kNoiseStream = 2, kLoopStream = 3, kOutlierStream = 4,
-              kRandomLoopStream = 5 };
+enum Stream : uint32_t {
+  kWalkStream = 1,
+  kNoiseStream = 2,
+  kLoopStream = 3,
+  kOutlierStream = 4,
+  kRandomLoopStream = 5
+};
 
 std::mt19937 Engine(uint32_t seed, Stream stream) {
   std::seed_seq sequence{seed, static_cast<uint32_t>(stream)};
@@ -39,7 +44,8 @@ class MeasurementMaker {
       : options_(options), planar_(planar), noise_(Engine(options.seed, kNoiseStream)) {
     const double t = 1.0 / (options.translation_sigma * options.translation_sigma);
     if (planar_) {
-      information_ = Eigen::Vector3d(t, t, 1.0 / (options.rotation_sigma * options.rotation_sigma)).asDiagonal();
+      information_ = Eigen::Vector3d(t, t, 1.0 / (options.rotation_sigma * options.rotation_sigma))
+                         .asDiagonal();
     } else {
       // SE3 error coordinates [t, q.vec()]: q.vec() ~ angle / 2.
       const double half_angle_sigma = 0.5 * options.rotation_sigma;
@@ -125,7 +131,8 @@ Status SimulationOptions::Validate() const {
     return Status::InvalidArgument("poses_per_ring must be 0 (automatic) or >= 2");
   }
   if (levels < 1) return Status::InvalidArgument("a garage needs at least one level");
-  if (!(scale >= 0.0) || !std::isfinite(scale)) return Status::InvalidArgument("simulation scale must be >= 0 metres");
+  if (!(scale >= 0.0) || !std::isfinite(scale))
+    return Status::InvalidArgument("simulation scale must be >= 0 metres");
   if (!(translation_sigma > 0.0) || !(rotation_sigma > 0.0) || !std::isfinite(translation_sigma) ||
       !std::isfinite(rotation_sigma)) {
     return Status::InvalidArgument("simulation noise sigmas must be positive and finite");
@@ -133,9 +140,11 @@ Status SimulationOptions::Validate() const {
   if (!(loop_probability >= 0.0 && loop_probability <= 1.0)) {
     return Status::InvalidArgument("loop_probability must be in [0, 1]");
   }
-  if (!(outlier_ratio >= 0.0 && outlier_ratio < 1.0)) return Status::InvalidArgument("outlier_ratio must be in [0, 1)");
+  if (!(outlier_ratio >= 0.0 && outlier_ratio < 1.0))
+    return Status::InvalidArgument("outlier_ratio must be in [0, 1)");
   if (random_loop_closures < 0 || random_loop_closures > kMaxSimulatedPoses) {
-    return Status::InvalidArgument("random_loop_closures must be in [0, " + std::to_string(kMaxSimulatedPoses) + "]");
+    return Status::InvalidArgument("random_loop_closures must be in [0, " +
+                                   std::to_string(kMaxSimulatedPoses) + "]");
   }
   if (random_loop_closures > 0 && pose_count < 3) {
     return Status::InvalidArgument("random_loop_closures need at least 3 poses");
@@ -145,10 +154,11 @@ Status SimulationOptions::Validate() const {
 
 Status Simulate(const SimulationOptions& options, PoseGraph* graph, SimulatedGraph* truth) {
   CAIRN_RETURN_IF_ERROR(options.Validate());
-  if (!graph->vertices().empty()) return Status::FailedPrecondition("simulating into a non-empty graph");
+  if (!graph->vertices().empty())
+    return Status::FailedPrecondition("simulating into a non-empty graph");
   internal::WorldPath path;
-  CAIRN_RETURN_IF_ERROR(
-      internal::GenerateWorldPath(options, static_cast<uint32_t>(Engine(options.seed, kWalkStream)()), &path));
+  CAIRN_RETURN_IF_ERROR(internal::GenerateWorldPath(
+      options, static_cast<uint32_t>(Engine(options.seed, kWalkStream)()), &path));
   const bool planar = IsPlanarWorld(options.world);
   const VertexKind kind = planar ? VertexKind::kSE2 : VertexKind::kSE3;
   const int64_t count = static_cast<int64_t>(path.poses.size());
@@ -183,7 +193,8 @@ Status Simulate(const SimulationOptions& options, PoseGraph* graph, SimulatedGra
   std::bernoulli_distribution keep(options.loop_probability);
   for (const auto& [earlier, later] : path.loops) {
     if (!keep(loop_engine)) continue;
-    factors.push_back(maker.MakeFactor(earlier, later, maker.Noisy(path.poses[earlier], path.poses[later])));
+    factors.push_back(
+        maker.MakeFactor(earlier, later, maker.Noisy(path.poses[earlier], path.poses[later])));
   }
   if (options.random_loop_closures > 0) {
     std::mt19937 random_loops = Engine(options.seed, kRandomLoopStream);
@@ -203,22 +214,26 @@ Status Simulate(const SimulationOptions& options, PoseGraph* graph, SimulatedGra
   const double wanted = static_cast<double>(simulated.loop_closures) * options.outlier_ratio /
                         (1.0 - options.outlier_ratio);
   if (!(wanted <= static_cast<double>(kMaxSimulatedPoses))) {
-    return Status::InvalidArgument("outlier_ratio " + FormatDouble(options.outlier_ratio) + " asks for more than " +
-                                   std::to_string(kMaxSimulatedPoses) + " outliers");
+    return Status::InvalidArgument("outlier_ratio " + FormatDouble(options.outlier_ratio) +
+                                   " asks for more than " + std::to_string(kMaxSimulatedPoses) +
+                                   " outliers");
   }
   outliers.count = std::llround(wanted);
   outliers.reach = 10.0 * options.ScaleOrDefault();
   outliers.seed = Engine(options.seed, kOutlierStream)();
-  if (outliers.count > 0) CAIRN_RETURN_IF_ERROR(PlantOutlierLoopClosures(outliers, &built, &simulated.outlier_factors));
+  if (outliers.count > 0)
+    CAIRN_RETURN_IF_ERROR(PlantOutlierLoopClosures(outliers, &built, &simulated.outlier_factors));
   *graph = std::move(built);
   if (truth != nullptr) *truth = std::move(simulated);
   return Status::Ok();
 }
 
-Status GroundTruthGraph(const SimulatedGraph& truth, const FactorRegistry* registry, PoseGraph* out) {
+Status GroundTruthGraph(const SimulatedGraph& truth, const FactorRegistry* registry,
+                        PoseGraph* out) {
   if (truth.ids.size() != truth.ground_truth.size()) {
-    return Status::InvalidArgument("ground truth has " + std::to_string(truth.ids.size()) + " ids but " +
-                                   std::to_string(truth.ground_truth.size()) + " poses");
+    return Status::InvalidArgument("ground truth has " + std::to_string(truth.ids.size()) +
+                                   " ids but " + std::to_string(truth.ground_truth.size()) +
+                                   " poses");
   }
   PoseGraph built(registry);
   for (size_t i = 0; i < truth.ids.size(); ++i) {

@@ -136,29 +136,40 @@ class PathBuilder {
 std::string DashArray(PlotDash dash, double stroke_width) {
   const double unit = std::max(1.0, stroke_width);
   switch (dash) {
-    case PlotDash::kSolid: return "";
-    case PlotDash::kDashed: return Px(5.0 * unit) + " " + Px(3.5 * unit);
-    case PlotDash::kDotted: return Px(1.0 * unit) + " " + Px(2.5 * unit);
+    case PlotDash::kSolid:
+      return "";
+    case PlotDash::kDashed:
+      return Px(5.0 * unit) + " " + Px(3.5 * unit);
+    case PlotDash::kDotted:
+      return Px(1.0 * unit) + " " + Px(2.5 * unit);
   }
   return "";
 }
 
 }  // namespace
 
-bool IsFinite(const Eigen::Vector2d& p) {
-  return std::isfinite(p.x()) && std::isfinite(p.y());
-}
+bool IsFinite(const Eigen::Vector2d& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
 
 std::string EscapeXml(const std::string& text) {
   std::string out;
   out.reserve(text.size());
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
       default:
         // Control characters are not allowed in XML 1.0 text; write them as spaces.
         out += (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n') ? ' ' : c;
@@ -193,8 +204,7 @@ void AppendText(double x, double y, const std::string& anchor, const std::string
           ">" + EscapeXml(text) + "</text>\n";
 }
 
-void AppendLayer(const PlotLayer& layer, const PlotFrame& frame, PlotView view,
-                 std::string* svg) {
+void AppendLayer(const PlotLayer& layer, const PlotFrame& frame, PlotView view, std::string* svg) {
   const Eigen::Vector2d lo(frame.area_left - kClipSlack, frame.area_top - kClipSlack);
   const Eigen::Vector2d hi(frame.area_left + frame.area_width + kClipSlack,
                            frame.area_top + frame.area_height + kClipSlack);
@@ -218,8 +228,7 @@ void AppendLayer(const PlotLayer& layer, const PlotFrame& frame, PlotView view,
   const std::string close =
       layer.name.empty() ? "\"/>\n" : "\"><title>" + EscapeXml(layer.name) + "</title></path>\n";
   if (!lines.empty()) {
-    *svg += "<path" +
-            StrokeAttributes(layer.color, layer.stroke_width, layer.opacity, layer.dash) +
+    *svg += "<path" + StrokeAttributes(layer.color, layer.stroke_width, layer.opacity, layer.dash) +
             " d=\"" + lines.d() + close;
   }
   PathBuilder dots;
@@ -230,10 +239,10 @@ void AppendLayer(const PlotLayer& layer, const PlotFrame& frame, PlotView view,
     }
   }
   if (!dots.empty()) {
-    *svg += "<path" +
-            StrokeAttributes(layer.color, 2.0 * layer.point_radius, layer.opacity,
-                             PlotDash::kSolid) +
-            " d=\"" + dots.d() + close;
+    *svg +=
+        "<path" +
+        StrokeAttributes(layer.color, 2.0 * layer.point_radius, layer.opacity, PlotDash::kSolid) +
+        " d=\"" + dots.d() + close;
   }
 }
 

@@ -21,7 +21,7 @@ using internal::StrokeAttributes;
 // Layout constants in pixels, relative to PlotOptions::font_size where they hold text.
 constexpr double kCharWidthPerFontSize = 0.62;  // a generous average for sans-serif glyphs
 constexpr double kLegendSwatchLength = 28.0;
-constexpr double kLegendGap = 6.0;         // swatch to label
+constexpr double kLegendGap = 6.0;  // swatch to label
 constexpr double kLegendEntrySpacing = 22.0;
 
 double TitleBlock(const PlotOptions& options) {
@@ -49,8 +49,7 @@ std::vector<LegendEntry> LayoutLegend(const std::vector<PlotLayer>& layers,
   double x = 0.0;
   for (size_t i = 0; i < layers.size(); ++i) {
     if (layers[i].name.empty()) continue;
-    const double width =
-        kLegendSwatchLength + kLegendGap + TextWidth(layers[i].name, options);
+    const double width = kLegendSwatchLength + kLegendGap + TextWidth(layers[i].name, options);
     if (x > 0.0 && x + width > area_width) {
       ++row;
       x = 0.0;
@@ -106,7 +105,6 @@ void AccumulateBounds(const PlotLayer& layer, PlotView view, Eigen::Vector2d* lo
   for (const Eigen::Vector3d& p : layer.points) add(p);
 }
 
-
 // Tick positions in metres: one step on both axes (equal aspect, so the grid cells are
 // squares), about one tick per options.pixels_per_tick along the longer side of the area.
 struct AxisTicks {
@@ -148,8 +146,8 @@ PlotFrame LayoutFrame(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
   out.area_left = area_left;
   out.area_top = options.top_margin + TitleBlock(options);
   out.area_width = options.width - area_left - options.right_margin;
-  const double aspect = std::clamp(range.y() / range.x(), options.min_area_aspect,
-                                   options.max_area_aspect);
+  const double aspect =
+      std::clamp(range.y() / range.x(), options.min_area_aspect, options.max_area_aspect);
   out.area_height = std::round(out.area_width * aspect);
   out.pixels_per_metre = std::min(out.area_width / range.x(), out.area_height / range.y());
   const Eigen::Vector2d center = 0.5 * (lo + hi);

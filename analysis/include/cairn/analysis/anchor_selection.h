@@ -45,9 +45,9 @@ struct AnchorOptions {
 };
 
 enum class AnchorMethod {
-  kLazyGreedy,          // lazy priority queue + factor reuse (rank-1 updates): the default
-  kGreedyRefactorize,   // plain greedy, every candidate's gain by refactorizing (the naive oracle)
-  kExhaustive,          // every k-subset, refactorizing each: small graphs only (C(n, k) <= 2e5)
+  kLazyGreedy,         // lazy priority queue + factor reuse (rank-1 updates): the default
+  kGreedyRefactorize,  // plain greedy, every candidate's gain by refactorizing (the naive oracle)
+  kExhaustive,         // every k-subset, refactorizing each: small graphs only (C(n, k) <= 2e5)
 };
 const char* AnchorMethodName(AnchorMethod method);
 
@@ -60,7 +60,8 @@ struct AnchorPick {
 
 struct AnchorSelection {
   double initial_objective = 0.0;  // f({})
-  std::vector<AnchorPick> picks;   // in pick order (exhaustive: ascending index, each with the final f)
+  // In pick order (exhaustive: ascending index, each with the final f).
+  std::vector<AnchorPick> picks;
   long long gain_evaluations = 0;  // candidate gains (or subsets) evaluated
   long long factorizations = 0;
   double seconds = 0.0;
@@ -68,8 +69,8 @@ struct AnchorSelection {
 
 // Candidates are the vertices whose translation is not removed (not FIX'd, not the gauge).
 // Fails on invalid options, k larger than the candidates, or an invalid structure.
-Status SelectAnchors(const GraphStructure& structure, const AnchorOptions& options, AnchorMethod method,
-                     AnchorSelection* selection);
+Status SelectAnchors(const GraphStructure& structure, const AnchorOptions& options,
+                     AnchorMethod method, AnchorSelection* selection);
 
 // f(S) for anchors given by analysis index (by factorizing), for tests and checks.
 Status AnchorObjective(const GraphStructure& structure, const AnchorOptions& options,
@@ -82,8 +83,9 @@ enum class AnchorPriorKind { kPose, kPosition };
 // information a_t I (translation) and a_r I (rotation, in the factor's error units: radians for
 // SE2, q.vec() for SE3). Tags: EDGE_PRIOR_SE2, EDGE_SE3_PRIOR, EDGE_PRIOR_SE2_XY,
 // EDGE_SE3_XYZ_PRIOR; the registry of `graph` must hold them (RegisterBuiltinFactors).
-Status MakeAnchorPrior(const PoseGraph& graph, VertexId id, AnchorPriorKind kind, const double* measurement,
-                       double translation_weight, double rotation_weight, Factor* factor);
+Status MakeAnchorPrior(const PoseGraph& graph, VertexId id, AnchorPriorKind kind,
+                       const double* measurement, double translation_weight, double rotation_weight,
+                       Factor* factor);
 
 }  // namespace cairn
 

@@ -40,10 +40,11 @@ enum class WeightRule {
   kGeometricMean,
   // w_t = trace(T) / d_t, w_r = trace(R) / d_r: preserves the trace (T-optimality).
   kTraceMean,
-  // (w_t, w_r) = c * (lambda_min(T), lambda_min(R)), the largest multiple of that pair with
-  // Omega >= blockdiag(w_t I, w_r I) (a valid, not the only maximal, pair): c = lambda_min(S^-1 Omega S^-1), S = blockdiag(sqrt(lambda_min(T)) I,
-  // sqrt(lambda_min(R)) I); c = 1 for block-diagonal Omega. Then J^T Omega J >= J^T W J for
-  // every Jacobian, which makes the D-optimality lower bound a bound on the exact FIM.
+  // (w_t, w_r) = c * (lambda_min(T), lambda_min(R)), the largest multiple of that pair with Omega
+  // >= blockdiag(w_t I, w_r I) (a valid, not the only maximal, pair): c = lambda_min(S^-1 Omega
+  // S^-1), S = blockdiag(sqrt(lambda_min(T)) I, sqrt(lambda_min(R)) I); c = 1 for block-diagonal
+  // Omega. Then J^T Omega J >= J^T W J for every Jacobian, which makes the D-optimality lower bound
+  // a bound on the exact FIM.
   kLowerBound,
   // The same from above: (w_t, w_r) = c * (lambda_max(T), lambda_max(R)), c = lambda_max(...).
   kUpperBound,
@@ -78,14 +79,14 @@ struct WeightedEdge {
 //    the rotation Laplacian without a reference: BuildGraphStructure fails (FailedPrecondition).
 struct GraphStructure {
   VertexKind kind = VertexKind::kSE2;
-  int translation_dim = 2;  // 2 (SE2) or 3 (SE3)
-  int rotation_dim = 1;     // 1 (SE2) or 3 (SE3)
-  std::vector<VertexId> ids;          // analysis index -> vertex id
+  int translation_dim = 2;                 // 2 (SE2) or 3 (SE3)
+  int rotation_dim = 1;                    // 1 (SE2) or 3 (SE3)
+  std::vector<VertexId> ids;               // analysis index -> vertex id
   std::vector<Eigen::Vector3d> positions;  // world-frame positions (z = 0 for SE2), metres
   std::vector<WeightedEdge> edges;
   std::vector<double> ground_translation;  // per vertex, 0 without prior
   std::vector<double> ground_rotation;
-  std::vector<bool> translation_removed;   // per vertex
+  std::vector<bool> translation_removed;  // per vertex
   std::vector<bool> rotation_removed;
   int ignored_factors = 0;  // factors of other shapes (not modelled)
 

@@ -39,12 +39,12 @@ namespace cairn {
 // dataset and test graph; a rigorous one would scale w_r by min q_w^2). Factors the model does
 // not cover (GraphStructure::ignored_factors) are in the exact value but not in the bounds.
 struct DOptimality {
-  double approximation = 0.0;  // d_t tau_t + d_r tau_r with the WeightRule given
-  double lower = 0.0;          // d_t tau_t + d_r tau_r with kLowerBound weights
-  double upper = 0.0;          // d_t tau_t + log det(L_r (x) I + D) with kUpperBound weights
+  double approximation = 0.0;    // d_t tau_t + d_r tau_r with the WeightRule given
+  double lower = 0.0;            // d_t tau_t + d_r tau_r with kLowerBound weights
+  double upper = 0.0;            // d_t tau_t + log det(L_r (x) I + D) with kUpperBound weights
   double translation_tau = 0.0;  // tau_t, tau_r of the approximation's weights
   double rotation_tau = 0.0;
-  int dimension = 0;             // rows of the reduced FIM: d_t * (free translations) + d_r * (free rotations)
+  int dimension = 0;  // rows of the reduced FIM: d_t * (free translations) + d_r * (free rotations)
 };
 
 Status ComputeDOptimality(const PoseGraph& graph, WeightRule rule, DOptimality* d_optimality);

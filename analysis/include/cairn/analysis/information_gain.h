@@ -58,21 +58,22 @@ class InformationGainEvaluator {
 
 // The weighted edges of `set` in `structure`'s numbering with weights by `rule`; fails on a
 // factor that is not a relative-pose factor of the structure's kind or names an unknown vertex.
-Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure, const CandidateSet& set,
-                      WeightRule rule, std::vector<WeightedEdge>* edges);
+Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure,
+                      const CandidateSet& set, WeightRule rule, std::vector<WeightedEdge>* edges);
 
 // Gains of every set, sorted by d_opt_gain, largest first (ties by name).
-Status RankCandidateSets(const PoseGraph& graph, const std::vector<CandidateSet>& sets, WeightRule rule,
-                         std::vector<InformationGain>* ranked);
+Status RankCandidateSets(const PoseGraph& graph, const std::vector<CandidateSet>& sets,
+                         WeightRule rule, std::vector<InformationGain>* ranked);
 
 // Candidate file: g2o edge lines of the graph's relative-pose tags ("EDGE_SE2 i j x y theta
 // info...", "EDGE_SE3:QUAT i j x y z qx qy qz qw info...", the measurement is not used by the
 // gain but must parse), '#' comments and blank lines ignored, and "CANDIDATE name" lines: each
 // starts a new set holding the edges up to the next CANDIDATE line. Edges before the first
 // CANDIDATE line, or all edges of a file without one, form one set each, named "line N".
-Status ReadCandidateSets(const std::string& path, const PoseGraph& graph, std::vector<CandidateSet>* sets);
-Status ReadCandidateSetsFromStream(std::istream& in, const std::string& name, const PoseGraph& graph,
-                                   std::vector<CandidateSet>* sets);
+Status ReadCandidateSets(const std::string& path, const PoseGraph& graph,
+                         std::vector<CandidateSet>* sets);
+Status ReadCandidateSetsFromStream(std::istream& in, const std::string& name,
+                                   const PoseGraph& graph, std::vector<CandidateSet>* sets);
 
 }  // namespace cairn
 

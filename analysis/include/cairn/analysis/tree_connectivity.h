@@ -19,13 +19,14 @@ struct TreeConnectivity {
   // log of the number of spanning trees of the unweighted graph (relative-pose edges only, one
   // vertex removed): the structure alone, independent of the information matrices.
   double unweighted = 0.0;
-  int reduced_size = 0;      // rows of the translation Laplacian
+  int reduced_size = 0;  // rows of the translation Laplacian
 };
 
 // log det of a symmetric positive-definite sparse matrix; FailedPrecondition when it is not.
 Status SparseLogDeterminant(const Eigen::SparseMatrix<double>& matrix, double* log_det);
 
-Status ComputeTreeConnectivity(const GraphStructure& structure, TreeConnectivity* tree_connectivity);
+Status ComputeTreeConnectivity(const GraphStructure& structure,
+                               TreeConnectivity* tree_connectivity);
 
 }  // namespace cairn
 

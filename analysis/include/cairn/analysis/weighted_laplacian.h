@@ -26,10 +26,12 @@ struct ReducedLaplacian {
   std::vector<int> row_of;
   std::vector<int> vertex_of_row;  // row -> analysis index
 };
-Status BuildReducedLaplacian(const GraphStructure& structure, LaplacianPart part, ReducedLaplacian* reduced);
+Status BuildReducedLaplacian(const GraphStructure& structure, LaplacianPart part,
+                             ReducedLaplacian* reduced);
 
 // Weighted degree of each vertex (sum of its edge weights, plus its ground weight), analysis order.
-Status WeightedDegrees(const GraphStructure& structure, LaplacianPart part, std::vector<double>* degrees);
+Status WeightedDegrees(const GraphStructure& structure, LaplacianPart part,
+                       std::vector<double>* degrees);
 
 // T-optimality of the graph-structure FIM approximation blockdiag(L_t (x) I_dt, L_r (x) I_dr)
 // over the reduced Laplacians: d_t trace(L_t) + d_r trace(L_r), i.e. the weighted node degrees

@@ -9,8 +9,8 @@
 namespace cairn {
 namespace cli {
 
-// An executable's variable and factor types: the built-in ones, then the plugins of a --plugins flag
-// (comma-separated shared libraries, cairn/core/factor_plugin.h; empty: none).
+// An executable's variable and factor types: the built-in ones, then the plugins of a --plugins
+// flag (comma-separated shared libraries, cairn/core/factor_plugin.h; empty: none).
 Status RegisterFactors(const std::string& plugins, FactorRegistry* registry);
 
 }  // namespace cli

@@ -9,26 +9,26 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
 #include <ceres/autodiff_cost_function.h>
+#include <Eigen/Core>
 
 #include "cairn/core/factor.h"
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/information.h"
 #include "cairn/core/vertex.h"
 
-// Writing a factor as its error function. An error functor takes the vertices' ambient blocks
-// and writes the unweighted error:
+// Writing a factor as its error function. An error functor takes the vertices' ambient blocks and
+// writes the unweighted error:
 //
 //   struct MyError {
 //     template <typename T>
 //     bool operator()(const T* x_a, const T* x_b, T* error) const;  // kErrorSize values
 //   };
 //
-// and AutoDiffFactorType makes the whole FactorType: Jacobians by Ceres' automatic
-// differentiation, the residual weighted by the factor's square-root information
-// (SquareRootInformation: residual = U e, so the sum of squared residuals is chi2). Register it like
-// any other type; the file line then uses the default layout (FactorType).
+// and AutoDiffFactorType makes the whole FactorType: Jacobians by Ceres' automatic differentiation,
+// the residual weighted by the factor's square-root information (SquareRootInformation: residual =
+// U e, so the sum of squared residuals is chi2). Register it like any other type; the file line
+// then uses the default layout (FactorType).
 
 namespace cairn {
 namespace internal {
@@ -69,7 +69,8 @@ class WeightedError {
 // (the vertices' ambient sizes, in the factor's vertex order). Null when `information` is not
 // kErrorSize x kErrorSize and positive definite (PoseGraph::AddFactor has checked a graph's).
 template <typename Error, int kErrorSize, int... kBlockSizes>
-std::unique_ptr<ceres::CostFunction> MakeAutoDiffCost(Error error, const Eigen::MatrixXd& information) {
+std::unique_ptr<ceres::CostFunction> MakeAutoDiffCost(Error error,
+                                                      const Eigen::MatrixXd& information) {
   if (information.rows() != kErrorSize || information.cols() != kErrorSize) return nullptr;
   const Eigen::LLT<Eigen::Matrix<double, kErrorSize, kErrorSize>> llt(information);
   if (llt.info() != Eigen::Success) return nullptr;
@@ -80,12 +81,13 @@ std::unique_ptr<ceres::CostFunction> MakeAutoDiffCost(Error error, const Eigen::
 
 // A complete FactorType whose error functor `make_error` builds from each factor (usually from its
 // measurement). name, tag, vertex_types and measurement_size as in FactorType; error_size is
-// kErrorSize; vertex_types must have one variable tag per block, of that block's ambient size (checked
-// when the cost is built: GraphProblem's shape check). Set further members (is_absolute, predict_forward, parse/write, ...) on the result
-// before registering it.
+// kErrorSize; vertex_types must have one variable tag per block, of that block's ambient size
+// (checked when the cost is built: GraphProblem's shape check). Set further members (is_absolute,
+// predict_forward, parse/write, ...) on the result before registering it.
 template <typename Error, int kErrorSize, int... kBlockSizes>
-FactorType AutoDiffFactorType(std::string name, std::string tag, std::vector<std::string> vertex_types,
-                              int measurement_size, std::function<Error(const Factor&)> make_error) {
+FactorType AutoDiffFactorType(std::string name, std::string tag,
+                              std::vector<std::string> vertex_types, int measurement_size,
+                              std::function<Error(const Factor&)> make_error) {
   static_assert(kErrorSize > 0 && sizeof...(kBlockSizes) > 0, "an error and at least one block");
   FactorType type;
   type.name = std::move(name);
@@ -94,7 +96,8 @@ FactorType AutoDiffFactorType(std::string name, std::string tag, std::vector<std
   type.measurement_size = measurement_size;
   type.error_size = kErrorSize;
   type.make_cost = [make_error = std::move(make_error)](const Factor& factor) {
-    return MakeAutoDiffCost<Error, kErrorSize, kBlockSizes...>(make_error(factor), factor.information);
+    return MakeAutoDiffCost<Error, kErrorSize, kBlockSizes...>(make_error(factor),
+                                                               factor.information);
   };
   return type;
 }

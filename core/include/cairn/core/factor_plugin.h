@@ -11,8 +11,8 @@
 #include "cairn/core/variable_type.h"
 #include "cairn/core/vertex.h"
 
-// Factor plugins: a shared library that registers factor types and variable types, loaded at run time
-// (`cairn_optimize --plugins=a.so,b.so`, or LoadFactorPlugin in code). A plugin exports one C
+// Factor plugins: a shared library that registers factor types and variable types, loaded at run
+// time (`cairn_optimize --plugins=a.so,b.so`, or LoadFactorPlugin in code). A plugin exports one C
 // symbol, the entry point kFactorPluginEntryPoint, which returns a FactorPluginInfo; write it with
 // the macro at the end of this file:
 //
@@ -22,16 +22,14 @@
 //   }
 //   CAIRN_FACTOR_PLUGIN("my_factors", RegisterMyFactors)
 //
-// and build it as a MODULE library linked to cairn::core (a shared library, CAIRN_SHARED_LIBS),
-// so that the plugin calls the same cairn code as the program loading it. See
-// examples/custom_factor/.
+// and build it as a MODULE library linked to cairn::core (a shared library, CAIRN_SHARED_LIBS), so
+// that the plugin calls the same cairn code as the program loading it. See examples/custom_factor/.
 //
 // The boundary is C++ (FactorRegistry, FactorType's and VariableType's std::functions, Status): a
-// plugin must be
-// built against the headers of the cairn it is loaded into, with an ABI-compatible compiler and
-// standard library (in practice: the same toolchain). The ABI version and the type sizes in
-// FactorPluginInfo reject a plugin built against other headers before any of its code but the
-// entry point runs.
+// plugin must be built against the headers of the cairn it is loaded into, with an ABI-compatible
+// compiler and standard library (in practice: the same toolchain). The ABI version and the type
+// sizes in FactorPluginInfo reject a plugin built against other headers before any of its code but
+// the entry point runs.
 
 namespace cairn {
 

@@ -26,7 +26,7 @@ namespace cairn {
 // offset_id only with carries_se3_offset.
 struct FactorType {
   std::string name;  // human-readable, e.g. "relative_pose_se2"
-  std::string tag;   // file tag, e.g. "EDGE_SE2"; unique among a registry's factor and variable tags
+  std::string tag;  // file tag, e.g. "EDGE_SE2"; unique among a registry's factor and variable tags
   // Tags of the connected vertices' variable types, in order, e.g. {"VERTEX_SE2", "VERTEX_XY"}.
   // They need not be registered before the factor type (a plugin's factors on the built-in
   // poses); a factor is checked against them when it is added to a graph.

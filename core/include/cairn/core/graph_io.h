@@ -28,8 +28,8 @@ struct ReadOptions {
 
 struct ReadReport {
   int lines = 0;
-  int repaired_information = 0;   // factors whose information was projected
-  int skipped_lines = 0;          // lines of unknown tags (skip_unknown_tags)
+  int repaired_information = 0;  // factors whose information was projected
+  int skipped_lines = 0;         // lines of unknown tags (skip_unknown_tags)
   std::vector<std::string> skipped_tags;
   // The file had factors but no vertices: vertices were made from the factors and initialized
   // by composing measurements along a BFS spanning tree (InitializeFromSpanningTree).

@@ -26,13 +26,15 @@ constexpr double kInformationEigenvalueFloor = 1e-9;
 bool RepairInformation(Eigen::MatrixXd* information);
 
 // Upper Cholesky factor U of a positive-definite matrix (information = U^T U), the square-root
-// information every factor's residual is weighted by: residual = U e, so |U e|^2 = e^T * information
+// information every factor's residual is weighted by: residual = U e, so |U e|^2 = e^T *
+// information
 // * e (chi2). The one place cairn takes it; the fixed-size form is for costs of a known size.
-// `information` must be positive definite and (fixed form) kSize x kSize: validated factors'
-// information is (ValidateInformation).
+//   `information` must be positive definite and (fixed form) kSize x kSize: validated factors'
+//   information is (ValidateInformation).
 Eigen::MatrixXd UpperCholeskyFactor(const Eigen::MatrixXd& information);
 template <int kSize, typename Derived>
-Eigen::Matrix<double, kSize, kSize> SquareRootInformation(const Eigen::MatrixBase<Derived>& information) {
+Eigen::Matrix<double, kSize, kSize> SquareRootInformation(
+    const Eigen::MatrixBase<Derived>& information) {
   return Eigen::Matrix<double, kSize, kSize>(information).llt().matrixU();
 }
 

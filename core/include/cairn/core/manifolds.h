@@ -22,7 +22,8 @@ class SE2Manifold final : public ceres::Manifold {
 
 // SE3 over [x y z qx qy qz qw]: translation Euclidean, rotation on Eigen's quaternion manifold
 // (Ceres: q (+) d = [sin|d| d/|d|, cos|d|] * q, a left-multiplied exponential map).
-using SE3Manifold = ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::EigenQuaternionManifold>;
+using SE3Manifold =
+    ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::EigenQuaternionManifold>;
 
 }  // namespace cairn
 

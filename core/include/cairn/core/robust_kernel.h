@@ -15,7 +15,8 @@ namespace cairn {
 // whitened-error units, i.e. the square root of the chi2 where the kernel starts to bend:
 //   huber   rho(s) = s for s <= w^2, else 2 w sqrt(s) - w^2        (ceres::HuberLoss(w))
 //   cauchy  rho(s) = w^2 log(1 + s / w^2)                          (ceres::CauchyLoss(w))
-//   tukey   rho(s) = w^2 / 3 (1 - (1 - s / w^2)^3) for s <= w^2, else w^2 / 3   (ceres::TukeyLoss(w))
+//   tukey   rho(s) = w^2 / 3 (1 - (1 - s / w^2)^3) for s <= w^2, else w^2 / 3
+//   (ceres::TukeyLoss(w))
 //   dcs     Dynamic Covariance Scaling (Agarwal et al., ICRA 2013) with Phi = w^2: the error is
 //           scaled by min(1, 2 Phi / (Phi + s)), i.e. rho'(s) = min(1, 2 Phi / (Phi + s))^2,
 //           rho(s) = s for s <= Phi, else Phi (3 s - Phi) / (Phi + s) (bounded by 3 Phi). It is
@@ -28,7 +29,8 @@ struct RobustKernel {
   Status Validate() const;  // width positive and finite
 };
 
-Status ParseRobustKernelType(const std::string& name, RobustKernel::Type* type);  // none|huber|cauchy|tukey|dcs
+Status ParseRobustKernelType(const std::string& name,
+                             RobustKernel::Type* type);  // none|huber|cauchy|tukey|dcs
 const char* RobustKernelTypeName(RobustKernel::Type type);
 
 // The Ceres loss for `kernel`; nullptr for kNone (a plain squared loss). Ceres takes ownership

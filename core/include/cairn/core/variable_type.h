@@ -22,8 +22,10 @@ namespace cairn {
 //   TAG id v_1 ... v_n      n = ambient_size, the estimate's values in order
 struct VariableType {
   std::string name;  // human-readable, used in messages ("needs an SE2 vertex"), e.g. "SE2"
-  std::string tag;   // file tag, e.g. "VERTEX_SE2"; unique among a registry's variable and factor tags
-  int ambient_size = 0;  // values in the estimate = the Ceres parameter block, 1..kMaxVertexAmbientSize
+  // File tag, e.g. "VERTEX_SE2"; unique among a registry's variable and factor tags.
+  std::string tag;
+  int ambient_size =
+      0;  // values in the estimate = the Ceres parameter block, 1..kMaxVertexAmbientSize
   int tangent_size = 0;  // degrees of freedom, 1..ambient_size
 
   // The parameter block's Ceres manifold (ambient_size / tangent_size as above); null for a

@@ -30,7 +30,8 @@ Status AddRelativePose(PoseGraph* graph, VertexId i, VertexId j, const SE3& meas
                        const Eigen::Matrix<double, 6, 6>& information);
 
 // EDGE_PRIOR_SE2 / EDGE_SE3_PRIOR: the whole pose of `i` in the world frame.
-Status AddPosePrior(PoseGraph* graph, VertexId i, const SE2& pose, const Eigen::Matrix3d& information);
+Status AddPosePrior(PoseGraph* graph, VertexId i, const SE2& pose,
+                    const Eigen::Matrix3d& information);
 Status AddPosePrior(PoseGraph* graph, VertexId i, const SE3& pose,
                     const Eigen::Matrix<double, 6, 6>& information);
 

@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include <Eigen/Core>
 #include <ceres/cost_function.h>
+#include <Eigen/Core>
 
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/status.h"
@@ -39,11 +39,13 @@ class LoopCycleCost final : public ceres::CostFunction {
 
   void SetPenalty(double scale, const Eigen::VectorXd& shift);
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
 
   // The unscaled error and, if `tangent_jacobians` is non-null, the Jacobian with respect to each
   // block's tangent (its manifold's Plus increment): n row-major d x d blocks, d = TangentSize.
-  void EvaluateTangent(double const* const* parameters, double* error, double* tangent_jacobians) const;
+  void EvaluateTangent(double const* const* parameters, double* error,
+                       double* tangent_jacobians) const;
 
   VertexKind kind() const { return kind_; }
   int num_steps() const { return static_cast<int>(forward_.size()); }

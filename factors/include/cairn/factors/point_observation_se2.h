@@ -3,8 +3,8 @@
 
 #include <memory>
 
-#include <Eigen/Core>
 #include <ceres/cost_function.h>
+#include <Eigen/Core>
 
 #include "cairn/core/factor_registry.h"
 
@@ -21,8 +21,8 @@ FactorType PointObservationSE2Type();
 
 // Cost with residual = U e, information = U^T U, analytic Jacobians. Parameter blocks: the pose
 // as [x y theta], the point as [x y].
-std::unique_ptr<ceres::CostFunction> MakePointObservationSE2Cost(const Eigen::Vector2d& measurement,
-                                                                 const Eigen::Matrix2d& information);
+std::unique_ptr<ceres::CostFunction> MakePointObservationSE2Cost(
+    const Eigen::Vector2d& measurement, const Eigen::Matrix2d& information);
 
 }  // namespace cairn
 

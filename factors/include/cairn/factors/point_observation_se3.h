@@ -3,8 +3,8 @@
 
 #include <memory>
 
-#include <Eigen/Core>
 #include <ceres/cost_function.h>
+#include <Eigen/Core>
 
 #include "cairn/core/factor_registry.h"
 
@@ -23,8 +23,8 @@ FactorType PointObservationSE3Type();
 
 // Cost with residual = U e, information = U^T U (autodiff). Parameter blocks: the pose as
 // [x y z qx qy qz qw] (unit quaternion, kept so by the SE3 manifold), the point as [x y z].
-std::unique_ptr<ceres::CostFunction> MakePointObservationSE3Cost(const Eigen::Vector3d& measurement,
-                                                                 const Eigen::Matrix3d& information);
+std::unique_ptr<ceres::CostFunction> MakePointObservationSE3Cost(
+    const Eigen::Vector3d& measurement, const Eigen::Matrix3d& information);
 
 }  // namespace cairn
 

@@ -3,8 +3,8 @@
 
 #include <memory>
 
-#include <Eigen/Core>
 #include <ceres/cost_function.h>
+#include <Eigen/Core>
 
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/pose.h"
@@ -22,9 +22,9 @@ inline constexpr char kPosePriorSE2Tag[] = "EDGE_PRIOR_SE2";
 
 // g2o's EDGE_SE3_PRIOR (EdgeSE3Prior, g2o/types/slam3d/edge_se3_prior.{h,cpp}, registered in
 // types_slam3d.cpp). Line: "EDGE_SE3_PRIOR id offset_id x y z qx qy qz qw" + 21 upper-triangle
-// information entries. g2o's error is that of Z^-1 * (X * offset); cairn has no sensor offsets,
-// so offset_id must be 0 and offset 0 is the identity (a PARAMS_SE3OFFSET line defining it
-// otherwise is rejected; see g2o_io.cc). Error e = [D.t, D.q.vec()] of D = Z^-1 * X with D.q.w >= 0.
+// information entries. g2o's error is that of Z^-1 * (X * offset); cairn has no sensor offsets, so
+// offset_id must be 0 and offset 0 is the identity (a PARAMS_SE3OFFSET line defining it otherwise
+// is rejected; see g2o_io.cc). Error e = [D.t, D.q.vec()] of D = Z^-1 * X with D.q.w >= 0.
 inline constexpr char kPosePriorSE3Tag[] = "EDGE_SE3_PRIOR";
 
 // The FactorTypes of kPosePriorSE2Tag ("pose_prior_se2", on VERTEX_SE2) and kPosePriorSE3Tag

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include <Eigen/Core>
 #include <ceres/jet.h>
+#include <Eigen/Core>
 
 #include "cairn/core/pose.h"
 

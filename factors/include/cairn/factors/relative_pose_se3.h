@@ -3,8 +3,8 @@
 
 #include <memory>
 
-#include <Eigen/Core>
 #include <ceres/cost_function.h>
+#include <Eigen/Core>
 
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/pose.h"
@@ -23,8 +23,8 @@ FactorType RelativePoseSE3Type();
 
 // g2o's error: with D = Z^-1 * (Xa^-1 * Xb), e = [D.t, D.q.vec()] taking D.q with w >= 0;
 // residual = U e with information = U^T U. Parameter blocks: Xa, Xb as [x y z qx qy qz qw].
-std::unique_ptr<ceres::CostFunction> MakeRelativePoseSE3Cost(const SE3& measurement,
-                                                             const Eigen::Matrix<double, 6, 6>& information);
+std::unique_ptr<ceres::CostFunction> MakeRelativePoseSE3Cost(
+    const SE3& measurement, const Eigen::Matrix<double, 6, 6>& information);
 
 }  // namespace cairn
 

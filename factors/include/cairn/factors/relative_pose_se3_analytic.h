@@ -1,9 +1,9 @@
 #ifndef CAIRN_FACTORS_RELATIVE_POSE_SE3_ANALYTIC_H_
 #define CAIRN_FACTORS_RELATIVE_POSE_SE3_ANALYTIC_H_
 
+#include <ceres/sized_cost_function.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <ceres/sized_cost_function.h>
 
 namespace cairn {
 

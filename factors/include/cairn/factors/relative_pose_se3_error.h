@@ -1,9 +1,9 @@
 #ifndef CAIRN_FACTORS_RELATIVE_POSE_SE3_ERROR_H_
 #define CAIRN_FACTORS_RELATIVE_POSE_SE3_ERROR_H_
 
+#include <ceres/jet.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <ceres/jet.h>
 
 namespace cairn {
 

@@ -4,14 +4,14 @@
 #include <memory>
 #include <vector>
 
-#include "cairn/solvers/covariance.h"
 #include "cairn/core/factor.h"
 #include "cairn/core/factor_registry.h"
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
 #include "cairn/core/vertex.h"
 #include "cairn/hierarchy/hierarchy_options.h"
+#include "cairn/solvers/covariance.h"
+#include "cairn/solvers/optimizer.h"
 
 namespace cairn {
 
@@ -36,13 +36,14 @@ struct HierarchyStepStats {
 
 // Which coarse node a node belongs to one level up.
 struct GroupMembership {
-  VertexId node = 0;            // id at level k
-  VertexId group = 0;           // id of its coarse node at level k + 1 (= its representative's id)
+  VertexId node = 0;   // id at level k
+  VertexId group = 0;  // id of its coarse node at level k + 1 (= its representative's id)
   int hops_to_representative = 0;  // along group members' edges, < group distance
 };
 
-// Consistency of the coarse levels (HOG-Man's Table I): for one representative, its marginal covariance from the coarse level only vs. from the
-// full level-0 problem (each linearized at its own optimum, same gauge vertex).
+// Consistency of the coarse levels (HOG-Man's Table I): for one representative, its marginal
+// covariance from the coarse level only vs. from the full level-0 problem (each linearized at its
+// own optimum, same gauge vertex).
 struct ConsistencyEntry {
   VertexId id = 0;  // the representative (its id is the coarse node's id)
   // Probability mass of N(0, full) outside the coarse 3-sigma ellipsoid (coarse overconfident).
@@ -119,13 +120,13 @@ class PoseHierarchy {
   // below as a whole against its parents. FIX'd vertices stay fixed in OptimizeLevel0.
   Status Build(const PoseGraph& graph, HierarchyStepStats* stats);
 
-  // Top-down corrections on their own: compares every coarse node with its representative one level down, top
-  // to bottom, and moves groups rigidly where a threshold is crossed (Update calls it).
+  // Top-down corrections on their own: compares every coarse node with its representative one level
+  // down, top to bottom, and moves groups rigidly where a threshold is crossed (Update calls it).
   Status PropagateCorrections(HierarchyStepStats* stats);
 
-  // Local refinement: optimizes the level-0 region within `radius` hops of `id` (radius < 0: the option's
-  // refine_radius), holding constant the representatives in it (at their coarse poses) and the
-  // region's boundary (vertices just outside that share a factor with it).
+  // Local refinement: optimizes the level-0 region within `radius` hops of `id` (radius < 0: the
+  // option's refine_radius), holding constant the representatives in it (at their coarse poses) and
+  // the region's boundary (vertices just outside that share a factor with it).
   Status RefineAround(VertexId id, int radius, HierarchyStepStats* stats);
 
   // Final full pass: optimizes level 0 as a whole with cairn::Optimize (`options`), then
@@ -148,7 +149,8 @@ class PoseHierarchy {
   int num_nodes(int k) const;
   // The estimate (AmbientSize values) of node `id` at level k, or null.
   const double* NodeEstimate(int k, VertexId id) const;
-  // For every node of level k < num_levels() - 1, its coarse node at level k + 1, in insertion order.
+  // For every node of level k < num_levels() - 1, its coarse node at level k + 1, in insertion
+  // order.
   std::vector<GroupMembership> Groups(int k) const;
   // Members (level-k ids) of coarse node `group` at level k + 1; empty if unknown.
   std::vector<VertexId> GroupMembers(int k, VertexId group) const;
@@ -159,10 +161,11 @@ class PoseHierarchy {
   // (ComputeMarginalCovariances on level(k); same coordinates and gauge rules). Empty ids: all.
   Status ComputeLevelCovariances(int k, const std::vector<VertexId>& ids,
                                  std::vector<VertexCovariance>* out) const;
-  // Consistency report: compares, for every node of `level` (>= 1), the coarse marginal with the marginal of
-  // its representative in the full problem, each at its own optimum (copies of level 0 and of
-  // level `level`, optimized with `full_options`; the hierarchy is not changed). Both problems hold the same gauge vertex per component (its
-  // lowest-id coarse node) unless they have priors.
+  // Consistency report: compares, for every node of `level` (>= 1), the coarse marginal with the
+  // marginal of its representative in the full problem, each at its own optimum (copies of level 0
+  // and of level `level`, optimized with `full_options`; the hierarchy is not changed). Both
+  // problems hold the same gauge vertex per component (its lowest-id coarse node) unless they have
+  // priors.
   Status ComputeConsistencyReport(int level, const OptimizerOptions& full_options,
                                   ConsistencyReport* report) const;
 

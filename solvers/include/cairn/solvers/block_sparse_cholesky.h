@@ -24,7 +24,8 @@ class BlockSparseCholesky {
   // `block_sizes[i]` is the size of block i (> 0); `adjacency[i]` lists the blocks j with a
   // nonzero A_ij (symmetric; i itself and repeats are ignored). Chooses the elimination order
   // (fill_reducing_ordering.h) and the symbolic factor.
-  Status Analyze(const std::vector<int>& block_sizes, const std::vector<std::vector<int>>& adjacency,
+  Status Analyze(const std::vector<int>& block_sizes,
+                 const std::vector<std::vector<int>>& adjacency,
                  OrderingMethod method = OrderingMethod::kAuto);
 
   // A = 0 on the analyzed pattern.
@@ -71,11 +72,11 @@ class BlockSparseCholesky {
   void EliminateColumn(int j);
   void InvertColumn(int j);
 
-  std::vector<int> block_sizes_;       // by original index
-  std::vector<int> position_;          // original index -> elimination position
-  std::vector<int> scalar_offsets_;    // original index -> offset in the scalar vector
-  EliminationOrder order_;             // elimination position -> original index
-  std::vector<Column> columns_;        // by elimination position
+  std::vector<int> block_sizes_;        // by original index
+  std::vector<int> position_;           // original index -> elimination position
+  std::vector<int> scalar_offsets_;     // original index -> offset in the scalar vector
+  EliminationOrder order_;              // elimination position -> original index
+  std::vector<Column> columns_;         // by elimination position
   std::vector<double> diagonal_scale_;  // largest |A_ii| diagonal entry per position
   int dimension_ = 0;
   bool inverse_ready_ = false;

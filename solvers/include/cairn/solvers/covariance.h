@@ -16,16 +16,18 @@ namespace cairn {
 // Marginal covariances of vertex poses at the current estimates: blocks of (J^T J)^-1 of the
 // whitened, robustified problem Optimize solves (same gauge), from one block sparse Cholesky
 // factorization of J^T J and its selected inverse (block_sparse_cholesky.h): about two
-// factorizations' work however many vertices are asked for. Call it at the optimum; elsewhere
-// the blocks are those of the linearization at the estimates.
+// factorizations' work however many vertices are asked for. Call it at the optimum; elsewhere the
+// blocks are those of the linearization at the estimates.
 //
 // Coordinates: a perturbation of the pose in the world frame,
-//   SE2  [dx dy dtheta]                    x_true = x + dx, y_true = y + dy, theta_true = theta + dtheta
-//   SE3  [dx dy dz dphi_x dphi_y dphi_z]   t_true = t + dt, R_true = Exp(dphi) R (dphi a rotation vector)
-// in metres and radians, so d^T covariance^-1 d is the squared Mahalanobis distance a front-end
-// gates with (the 3-sigma, 99.73% chi2 quantile: 14.16 for 3 degrees of freedom, 20.06 for 6).
-// Covariances are relative to the gauge: a vertex held constant has a zero block (`gauge`);
-// a vertex whose rotation is held (one position prior, see Optimize) has zero rotation rows.
+//   SE2  [dx dy dtheta]                    x_true = x + dx, y_true = y + dy, theta_true = theta +
+//   dtheta
+//   SE3  [dx dy dz dphi_x dphi_y dphi_z]   t_true = t + dt, R_true = Exp(dphi) R (dphi a rotation
+//   vector) in metres and radians, so d^T covariance^-1 d is the squared Mahalanobis distance a
+//   front-end gates with (the 3-sigma, 99.73% chi2 quantile: 14.16 for 3 degrees of freedom, 20.06
+//   for 6). Covariances are relative to the gauge: a vertex held constant has a zero block
+//   (`gauge`); a vertex whose rotation is held (one position prior, see Optimize) has zero rotation
+//   rows.
 struct VertexCovariance {
   VertexId id = 0;
   VertexKind kind = VertexKind::kSE2;
@@ -55,8 +57,8 @@ struct CovarianceReport {
 };
 
 Status ComputeMarginalCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
-                                  const CovarianceOptions& options, std::vector<VertexCovariance>* out,
-                                  CovarianceReport* report);
+                                  const CovarianceOptions& options,
+                                  std::vector<VertexCovariance>* out, CovarianceReport* report);
 
 // The joint covariance of two vertices, [[C_ii C_ij]; [C_ji C_jj]] in the coordinates above
 // (first's rows first): what gating a loop closure between them needs.
@@ -69,20 +71,23 @@ struct JointCovariance {
 // The joint covariances of `pairs`, in the order given, with the errors of
 // ComputeMarginalCovariances. A pair off the factor's pattern (vertices far apart in the
 // elimination) costs one solve per column of the second vertex's block.
-Status ComputeJointCovariances(const PoseGraph& graph, const std::vector<std::pair<VertexId, VertexId>>& pairs,
+Status ComputeJointCovariances(const PoseGraph& graph,
+                               const std::vector<std::pair<VertexId, VertexId>>& pairs,
                                std::vector<JointCovariance>* out);
 
 // Both from one factorization: the marginals of `ids` (empty: every pose vertex) and the joint
 // covariances of `pairs`. Nothing is written on error.
 Status ComputeCovariances(const PoseGraph& graph, const std::vector<VertexId>& ids,
-                          const std::vector<std::pair<VertexId, VertexId>>& pairs, const CovarianceOptions& options,
-                          std::vector<VertexCovariance>* marginals, std::vector<JointCovariance>* joint,
-                          CovarianceReport* report);
+                          const std::vector<std::pair<VertexId, VertexId>>& pairs,
+                          const CovarianceOptions& options,
+                          std::vector<VertexCovariance>* marginals,
+                          std::vector<JointCovariance>* joint, CovarianceReport* report);
 
 // The squared Mahalanobis distance of the world-frame perturbation `error` (coordinates as
 // above) under `covariance`, for gating. Coordinates with zero variance (held by the gauge) are
 // left out. Fails on a size mismatch, a non-finite value or an indefinite covariance.
-Status MahalanobisSquared(const VertexCovariance& covariance, const Eigen::VectorXd& error, double* distance);
+Status MahalanobisSquared(const VertexCovariance& covariance, const Eigen::VectorXd& error,
+                          double* distance);
 
 }  // namespace cairn
 

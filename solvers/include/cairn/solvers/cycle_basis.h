@@ -31,17 +31,17 @@ struct CycleStep {
 // cycle. Multi-edges between one pair are loops of two steps. kFundamental: O(E + total loop
 // length).
 struct CycleBasis {
-  std::vector<int> roots;           // vertex index (into vertices()) of each component's root
-  std::vector<int> component;       // per vertex index: its component (-1: in no binary factor)
-  std::vector<int> parent_factor;   // per vertex index: the tree factor to its parent, or -1
-  std::vector<int> parent_vertex;   // per vertex index: its parent's index, or -1
-  std::vector<int> depth;           // per vertex index: tree depth (roots 0)
+  std::vector<int> roots;          // vertex index (into vertices()) of each component's root
+  std::vector<int> component;      // per vertex index: its component (-1: in no binary factor)
+  std::vector<int> parent_factor;  // per vertex index: the tree factor to its parent, or -1
+  std::vector<int> parent_vertex;  // per vertex index: its parent's index, or -1
+  std::vector<int> depth;          // per vertex index: tree depth (roots 0)
   // Per vertex index: traversing parent_factor from this vertex to its parent is forward (the
   // factor's vertices[0] is this vertex).
   std::vector<bool> up_is_forward;
-  std::vector<int> bfs_order;       // reached vertex indices, each after its parent
-  std::vector<int> tree_factors;    // factor indices of the spanning forest (N - C of them)
-  std::vector<int> loop_factors;    // loop_factors[l] closes loop l
+  std::vector<int> bfs_order;     // reached vertex indices, each after its parent
+  std::vector<int> tree_factors;  // factor indices of the spanning forest (N - C of them)
+  std::vector<int> loop_factors;  // loop_factors[l] closes loop l
   std::vector<std::vector<CycleStep>> loops;
 
   // The tree path from vertex index `from` to `to` (same component): the steps whose relative

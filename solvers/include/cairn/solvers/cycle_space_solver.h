@@ -5,11 +5,11 @@
 #include <string>
 #include <vector>
 
-#include "cairn/solvers/cycle_basis.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
-#include "cairn/solvers/solve_summary.h"
 #include "cairn/core/vertex.h"
+#include "cairn/solvers/cycle_basis.h"
+#include "cairn/solvers/solve_summary.h"
 
 namespace cairn {
 
@@ -67,7 +67,8 @@ struct CycleSolverOptions {
   Status Validate() const;
 };
 
-Status ParseCycleMethod(const std::string& name, CycleSolverOptions::Method* method);  // lagrange|augmented_lagrangian
+Status ParseCycleMethod(const std::string& name,
+                        CycleSolverOptions::Method* method);  // lagrange|augmented_lagrangian
 const char* CycleMethodName(CycleSolverOptions::Method method);
 
 // SolveSummary's factors are the relative-pose factors (the edge variables), its chi2 the
@@ -85,7 +86,8 @@ struct CycleSolverSummary : SolveSummary {
   int inner_iterations = 0;          // augmented Lagrangian: Ceres iterations in all rounds
   int line_search_steps = 0;         // Lagrange: step halvings of the line search, all iterations
   int second_order_corrections = 0;  // Lagrange: accepted second-order corrected steps
-  int merit_evaluations = 0;  // Lagrange: trial points the line search evaluated (O(E + loop steps) each)
+  int merit_evaluations =
+      0;  // Lagrange: trial points the line search evaluated (O(E + loop steps) each)
   double line_search_seconds = 0.0;  // Lagrange: in those evaluations (part of solve_seconds)
   double edge_chi2 = 0.0;            // the cycle-space objective: sum of edge prior chi2
   double max_loop_residual = 0.0;    // max |entry| of every loop and path error at the end
@@ -101,7 +103,8 @@ struct CycleSolverSummary : SolveSummary {
 // are held by path equations. Fails without touching the graph on invalid options, an empty
 // graph, factors that are not EDGE_SE2 / EDGE_SE3:QUAT (absolute priors and custom factors:
 // use the vertex-space Optimize), robust kernels, mixed SE2/SE3, or a bad path equation.
-Status OptimizeCycleSpace(PoseGraph* graph, const CycleSolverOptions& options, CycleSolverSummary* summary);
+Status OptimizeCycleSpace(PoseGraph* graph, const CycleSolverOptions& options,
+                          CycleSolverSummary* summary);
 
 }  // namespace cairn
 

@@ -22,8 +22,8 @@ enum class OrderingMethod {
   // AMD, and nested dissection too when AMD's factor is costly enough that a better order can
   // repay the partitioning (kNestedDissectionPays); the one with fewer flops is kept.
   kAuto,
-  kAmd,                // approximate minimum degree alone
-  kNestedDissection,   // METIS' nested dissection alone (CHOLMOD_METIS)
+  kAmd,               // approximate minimum degree alone
+  kNestedDissection,  // METIS' nested dissection alone (CHOLMOD_METIS)
 };
 
 // kAuto's rule: nested dissection is tried when AMD's factorization, estimated at its block
@@ -41,8 +41,8 @@ bool NestedDissectionPays(double amd_node_flops, int nodes, double block_size);
 // fails (out of memory).
 Status ChooseEliminationOrder(const std::vector<std::vector<int>>& adjacency, double block_size,
                               OrderingMethod method, EliminationOrder* out);
-inline Status ChooseEliminationOrder(const std::vector<std::vector<int>>& adjacency, double block_size,
-                                     EliminationOrder* out) {
+inline Status ChooseEliminationOrder(const std::vector<std::vector<int>>& adjacency,
+                                     double block_size, EliminationOrder* out) {
   return ChooseEliminationOrder(adjacency, block_size, OrderingMethod::kAuto, out);
 }
 

@@ -8,10 +8,10 @@
 #include <ceres/problem.h>
 
 #include "cairn/core/manifolds.h"
-#include "cairn/solvers/optimizer.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/robust_kernel.h"
 #include "cairn/core/status.h"
+#include "cairn/solvers/optimizer.h"
 
 namespace cairn {
 namespace internal {
@@ -19,7 +19,8 @@ namespace internal {
 // A user factor whose cost does not match its declared shape (residuals = error_size, one block
 // per vertex of its variable type's ambient size) would CHECK-fail inside Ceres: InvalidArgument
 // instead.
-Status CheckCostShape(const FactorRegistry& registry, const FactorType& type, const ceres::CostFunction& cost);
+Status CheckCostShape(const FactorRegistry& registry, const FactorType& type,
+                      const ceres::CostFunction& cost);
 
 // The free (non-constant) parameter blocks of a built GraphProblem and which of them share a
 // residual block: the block structure of J^T J.
@@ -28,8 +29,9 @@ struct FreeBlockStructure {
   std::vector<double*> pointers;     // by free block, in vertex order
   std::vector<int> tangent_sizes;    // by free block
   std::vector<ceres::ResidualBlockId> residuals;
-  std::vector<std::vector<int>> residual_blocks;  // per residual: each parameter's free block, -1 constant
-  std::vector<std::vector<int>> adjacency;        // by free block: the others it shares a residual with
+  // Per residual: each parameter's free block, -1 constant.
+  std::vector<std::vector<int>> residual_blocks;
+  std::vector<std::vector<int>> adjacency;  // by free block: the others it shares a residual with
 };
 
 // The ceres::Problem for a graph, over a contiguous copy of the estimates.

@@ -18,8 +18,8 @@ namespace cairn {
 // optimizer uses it. OK when every entry agrees to `relative_precision`; otherwise
 // FailedPrecondition with the checker's report (the worst entry first). Also fails when the cost
 // does not match its type's declared shape or cannot be evaluated. Check at states away from an
-// error's discontinuities (an angle error near +-pi, g2o's SE3 error near a rotation of pi): numeric
-// differences near them disagree with any Jacobian.
+// error's discontinuities (an angle error near +-pi, g2o's SE3 error near a rotation of pi):
+// numeric differences near them disagree with any Jacobian.
 Status CheckFactorJacobians(const PoseGraph& graph, size_t factor_index,
                             double relative_precision = 1e-6);
 

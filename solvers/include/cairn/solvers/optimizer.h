@@ -65,12 +65,16 @@ struct OptimizerOptions {
   }
 };
 
-Status ParseAlgorithm(const std::string& name, OptimizerOptions::Algorithm* algorithm);  // lm|gn|dogleg
-Status ParseSparseLibrary(const std::string& name, OptimizerOptions::SparseLibrary* library);  // suitesparse|eigen
-Status ParseOrdering(const std::string& name, OptimizerOptions::Ordering* ordering);  // auto|ceres|metis
-const char* OrderingName(OptimizerOptions::Ordering ordering);  // inverse of ParseOrdering
-const char* AlgorithmName(OptimizerOptions::Algorithm algorithm);          // inverse of ParseAlgorithm
-const char* SparseLibraryName(OptimizerOptions::SparseLibrary library);  // inverse of ParseSparseLibrary
+Status ParseAlgorithm(const std::string& name,
+                      OptimizerOptions::Algorithm* algorithm);  // lm|gn|dogleg
+Status ParseSparseLibrary(const std::string& name,
+                          OptimizerOptions::SparseLibrary* library);  // suitesparse|eigen
+Status ParseOrdering(const std::string& name,
+                     OptimizerOptions::Ordering* ordering);        // auto|ceres|metis
+const char* OrderingName(OptimizerOptions::Ordering ordering);     // inverse of ParseOrdering
+const char* AlgorithmName(OptimizerOptions::Algorithm algorithm);  // inverse of ParseAlgorithm
+const char* SparseLibraryName(
+    OptimizerOptions::SparseLibrary library);  // inverse of ParseSparseLibrary
 
 // One minimizer iteration (iteration 0 is the initial evaluation).
 struct IterationRecord {
@@ -97,10 +101,10 @@ struct OptimizerSummary : SolveSummary {
   // robust kernel (robust_kernel.h); equal to chi2 when no factor has one.
   double initial_objective = 0.0;
   double final_objective = 0.0;
-  InitialGuessReport initial_guess;    // where the solve started (initial_chi2 is there)
-  std::string ordering;                // "amd", "metis" (OptimizerOptions::kAuto) or "ceres"
-  double ordering_seconds = 0.0;       // choosing it
-  double build_seconds = 0.0;          // problem construction
+  InitialGuessReport initial_guess;  // where the solve started (initial_chi2 is there)
+  std::string ordering;              // "amd", "metis" (OptimizerOptions::kAuto) or "ceres"
+  double ordering_seconds = 0.0;     // choosing it
+  double build_seconds = 0.0;        // problem construction
   // Ceres' split of solve_seconds: preprocessing (ordering the Jacobian, symbolic analysis),
   // the minimizer's loop, and within it the linear solves (one per iteration, accepted or not;
   // each forms J^T J and factorizes it).

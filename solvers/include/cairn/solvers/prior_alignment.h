@@ -22,11 +22,11 @@ struct PriorAlignmentReport {
 //    counts once per prior);
 //  - else a full pose prior: the transform putting its vertex at its pose (the first in factor
 //    order);
-//  - else the mean offset of the prior positions, as a translation.
-// Components with a FIX'd vertex are left alone (they are anchored where they are), as are
-// components mixing SE2 and SE3 or holding a variable other than a pose or a built-in point
-// (VERTEX_XY with SE2 poses, VERTEX_TRACKXYZ with SE3 poses: points move with their poses).
-// Relative poses inside a component do not change. Fails (graph untouched) only on non-finite estimates.
+//  - else the mean offset of the prior positions, as a translation. Components with a FIX'd vertex
+//    are left alone (they are anchored where they are), as are components mixing SE2 and SE3 or
+//    holding a variable other than a pose or a built-in point (VERTEX_XY with SE2 poses,
+//    VERTEX_TRACKXYZ with SE3 poses: points move with their poses). Relative poses inside a
+//    component do not change. Fails (graph untouched) only on non-finite estimates.
 Status AlignToAbsolutePriors(PoseGraph* graph, PriorAlignmentReport* report);
 
 }  // namespace cairn

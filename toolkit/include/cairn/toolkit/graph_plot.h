@@ -9,8 +9,8 @@
 #include "cairn/core/factor.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
-#include "cairn/toolkit/svg_plot.h"
 #include "cairn/core/vertex.h"
+#include "cairn/toolkit/svg_plot.h"
 
 namespace cairn {
 
@@ -20,7 +20,6 @@ namespace cairn {
 
 // The pose vertex's position in world metres: [x y 0] for SE2, [x y z] for SE3.
 Eigen::Vector3d VertexPosition(const Vertex& vertex);
-
 
 // Appends to `layer` (its style untouched) one segment per binary factor of `kind`. Returns the
 // number of segments added.

@@ -39,8 +39,8 @@ constexpr int64_t kMaxSimulatedPoses = 10'000'000;
 struct SimulationOptions {
   World world = World::kSphere;
   int64_t pose_count = 300;
-  int poses_per_ring = 0;           // sphere: poses per ring; 0 = round(sqrt(pose_count))
-  int levels = 3;                   // garage: floors
+  int poses_per_ring = 0;  // sphere: poses per ring; 0 = round(sqrt(pose_count))
+  int levels = 3;          // garage: floors
   // Metres: the sphere's radius, else the step (lattice cell) length; 0 = the world's default
   // (sphere 10, the others 1).
   double scale = 0.0;
@@ -63,7 +63,7 @@ struct SimulationOptions {
 
 struct SimulatedGraph {
   VertexKind kind = VertexKind::kSE3;  // kSE2 for planar worlds
-  std::vector<VertexId> ids;  // vertex ids (0, 1, ...) in trajectory order
+  std::vector<VertexId> ids;           // vertex ids (0, 1, ...) in trajectory order
   std::vector<std::array<double, kMaxVertexAmbientSize>> ground_truth;  // same order
   size_t odometry_factors = 0;          // factors [0, odometry_factors) join consecutive poses
   size_t loop_closures = 0;             // true loop closures, after them
@@ -90,11 +90,13 @@ struct OutlierOptions {
 // `indices` (may be null). Fails without changing anything on a count above kMaxSimulatedPoses
 // (an outlier_ratio near 1 asks for that many), a graph with fewer than three
 // vertices, mixed vertex kinds or no relative-pose factor to take an information matrix from.
-Status PlantOutlierLoopClosures(const OutlierOptions& options, PoseGraph* graph, std::vector<size_t>* indices);
+Status PlantOutlierLoopClosures(const OutlierOptions& options, PoseGraph* graph,
+                                std::vector<size_t>* indices);
 
 // The ground truth as a graph of vertices only (same ids and kinds as the simulated graph), e.g.
 // to write it as a g2o file. `registry` is the one the simulated graph used.
-Status GroundTruthGraph(const SimulatedGraph& truth, const FactorRegistry* registry, PoseGraph* out);
+Status GroundTruthGraph(const SimulatedGraph& truth, const FactorRegistry* registry,
+                        PoseGraph* out);
 
 // True for the worlds whose poses are SE2.
 bool IsPlanarWorld(World world);

@@ -35,12 +35,12 @@ enum class PlotDash { kSolid, kDashed, kDotted };
 // One legend entry's worth of geometry, drawn in one style. Layers are drawn in order, the first
 // at the bottom.
 struct PlotLayer {
-  std::string name;              // legend label; empty: drawn but not listed in the legend
+  std::string name;               // legend label; empty: drawn but not listed in the legend
   std::string color = "#1f77b4";  // an SVG color: "#rrggbb", "rgb(...)" or a color keyword
-  double stroke_width = 1.0;     // pixels, for segments and polylines
+  double stroke_width = 1.0;      // pixels, for segments and polylines
   PlotDash dash = PlotDash::kSolid;
-  double opacity = 1.0;          // in (0, 1]
-  double point_radius = 1.5;     // pixels, for points
+  double opacity = 1.0;       // in (0, 1]
+  double point_radius = 1.5;  // pixels, for points
   // When false the layer is drawn but does not widen the automatic bounds (e.g. a far-off
   // initial guess that would otherwise shrink the result to a speck).
   bool include_in_bounds = true;
@@ -56,19 +56,19 @@ struct PlotLayer {
 // ratio), within [min_area_aspect, max_area_aspect] times the plot area's width.
 struct PlotOptions {
   PlotView view = PlotView::kXY;
-  std::string title;       // drawn above the plot area; empty: none
-  int width = 1000;        // the whole image, [200, 20000]
+  std::string title;  // drawn above the plot area; empty: none
+  int width = 1000;   // the whole image, [200, 20000]
   // Image edge to plot area: room for the vertical axis label and tick labels; widened when
   // the tick labels need more (long coordinates), as far as a 100-pixel plot area allows.
   int left_margin = 72;
   int right_margin = 24;
-  int top_margin = 16;     // above the plot area, plus 28 for a title
+  int top_margin = 16;  // above the plot area, plus 28 for a title
   // Empty world space kept around the data, as a fraction of the data's larger extent, on
   // each side.
   double padding_fraction = 0.04;
   double min_area_aspect = 0.3;  // plot area height / width
   double max_area_aspect = 1.2;
-  int font_size = 13;            // tick labels and legend; the title is 1.3 times this
+  int font_size = 13;  // tick labels and legend; the title is 1.3 times this
   // About this many pixels between ticks (steps are 1, 2 or 5 times a power of ten).
   int pixels_per_tick = 80;
 
@@ -78,7 +78,7 @@ struct PlotOptions {
 
 // Where the world lands in the image, computed from the layers' bounds and the options.
 struct PlotFrame {
-  double width = 0.0;   // image, pixels
+  double width = 0.0;  // image, pixels
   double height = 0.0;
   // The plot area (the axes' box), pixels.
   double area_left = 0.0;
