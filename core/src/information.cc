@@ -39,8 +39,17 @@ Status ValidateInformation(const Eigen::MatrixXd& information, int size) {
   if ((information - information.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) {
     return Status::InvalidArgument("information matrix is not symmetric");
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(information, Eigen::EigenvaluesOnly);
-  const double min_eigenvalue = eigen.eigenvalues().minCoeff();
+  // Gershgorin: every eigenvalue lies in a disc a_ii +- sum_j!=i |a_ij|; when every disc lies
+  // right of 0 the matrix is positive definite without an eigen-decomposition (the usual
+  // diagonal or diagonally dominant information).
+  const Eigen::VectorXd disc_left_ends =
+      2.0 * information.diagonal() - information.cwiseAbs().rowwise().sum();
+  const double min_eigenvalue =
+      disc_left_ends.minCoeff() > 0.0
+          ? disc_left_ends.minCoeff()  // a lower bound; only its sign is used
+          : Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(information, Eigen::EigenvaluesOnly)
+                .eigenvalues()
+                .minCoeff();
   if (!(min_eigenvalue > 0.0)) {
     std::ostringstream message;
     message << "information matrix is not positive definite (smallest eigenvalue " << min_eigenvalue

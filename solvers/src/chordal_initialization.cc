@@ -46,35 +46,37 @@ class Unknowns {
   int dimension_;
 };
 
-// Adds w * ||M x_a - x_b - c||^2 (x_a, x_b of `unknowns`' dimension d; M d x d, c a d-vector)
-// to the normal equations H x = g; known vertices move to the right-hand side (`known_a`,
-// `known_b` hold their values, one column per right-hand side).
-void AddTerm(const Unknowns& unknowns, int a, int b, const Eigen::MatrixXd& m,
-             const Eigen::MatrixXd& w, const Eigen::MatrixXd& c, const Eigen::MatrixXd& known_a,
-             const Eigen::MatrixXd& known_b, Triplets* h, Eigen::MatrixXd* g) {
-  const int d = unknowns.dimension();
+// Adds w * ||M x_a - x_b - c||^2 (x_a, x_b of `unknowns`' dimension D, C right-hand sides; M
+// and w D x D, c D x C) to the normal equations H x = g; known vertices move to the right-hand
+// side (`known_a`, `known_b` hold their values).
+template <int D, int C>
+void AddTerm(const Unknowns& unknowns, int a, int b, const Eigen::Matrix<double, D, D>& m,
+             const Eigen::Matrix<double, D, D>& w, const Eigen::Matrix<double, D, C>& c,
+             const Eigen::Matrix<double, D, C>& known_a, const Eigen::Matrix<double, D, C>& known_b,
+             Triplets* h, Eigen::MatrixXd* g) {
+  using Block = Eigen::Matrix<double, D, D>;
   const int ia = unknowns.Index(a), ib = unknowns.Index(b);
   // Residual r = M x_a - x_b - c = A_a x_a + A_b x_b - c with A_a = M, A_b = -I.
-  const Eigen::MatrixXd a_a = m, a_b = -Eigen::MatrixXd::Identity(d, d);
-  Eigen::MatrixXd rhs = c;  // minus the known part of the residual
-  if (ia < 0) rhs -= a_a * known_a;
-  if (ib < 0) rhs -= a_b * known_b;
-  const auto add_block = [&](int row, int col, const Eigen::MatrixXd& block) {
-    for (int r = 0; r < d; ++r) {
-      for (int k = 0; k < d; ++k) h->emplace_back(row * d + r, col * d + k, block(r, k));
+  Eigen::Matrix<double, D, C> rhs = c;  // minus the known part of the residual
+  if (ia < 0) rhs -= m * known_a;
+  if (ib < 0) rhs += known_b;
+  const auto add_block = [&](int row, int col, const Block& block) {
+    for (int r = 0; r < D; ++r) {
+      for (int k = 0; k < D; ++k) h->emplace_back(row * D + r, col * D + k, block(r, k));
     }
   };
+  const Block mtw = m.transpose() * w;
   if (ia >= 0) {
-    add_block(ia, ia, a_a.transpose() * w * a_a);
-    g->middleRows(ia * d, d) += a_a.transpose() * w * rhs;
+    add_block(ia, ia, mtw * m);
+    g->middleRows<D>(ia * D) += mtw * rhs;
   }
   if (ib >= 0) {
-    add_block(ib, ib, a_b.transpose() * w * a_b);
-    g->middleRows(ib * d, d) += a_b.transpose() * w * rhs;
+    add_block(ib, ib, w);
+    g->middleRows<D>(ib * D) -= w * rhs;
   }
   if (ia >= 0 && ib >= 0) {
-    add_block(ia, ib, a_a.transpose() * w * a_b);
-    add_block(ib, ia, a_b.transpose() * w * a_a);
+    add_block(ia, ib, -mtw);
+    add_block(ib, ia, -mtw.transpose());
   }
 }
 
@@ -211,17 +213,22 @@ Status SolveRotations(const std::vector<Edge>& edges, const std::vector<bool>& k
   const int columns = planar ? 1 : 3;
   const Unknowns rotation_unknowns(n, known, d);
   Triplets triplets;
+  triplets.reserve(edges.size() * 4 * d * d);
   Eigen::MatrixXd g = Eigen::MatrixXd::Zero(rotation_unknowns.Size(), columns);
-  const auto rotation_value = [&](int vertex) -> Eigen::MatrixXd {
-    if (planar) return rotations[vertex].topLeftCorner<2, 1>();
-    return rotations[vertex].transpose();  // column k = row k of R
-  };
   for (const Edge& edge : edges) {
-    const Eigen::MatrixXd m = planar ? Eigen::MatrixXd(edge.rotation.topLeftCorner<2, 2>())
-                                     : Eigen::MatrixXd(edge.rotation.transpose());
-    const Eigen::MatrixXd w = edge.rotation_weight * Eigen::MatrixXd::Identity(d, d);
-    AddTerm(rotation_unknowns, edge.a, edge.b, m, w, Eigen::MatrixXd::Zero(d, columns),
-            rotation_value(edge.a), rotation_value(edge.b), &triplets, &g);
+    if (planar) {
+      // The first columns of R_a and R_b, c_b = Rot(Z) c_a.
+      const Eigen::Matrix2d m = edge.rotation.topLeftCorner<2, 2>();
+      AddTerm<2, 1>(rotation_unknowns, edge.a, edge.b, m,
+                    edge.rotation_weight * Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero(),
+                    rotations[edge.a].topLeftCorner<2, 1>(),
+                    rotations[edge.b].topLeftCorner<2, 1>(), &triplets, &g);
+    } else {
+      // Column k of R^T is row k of R.
+      AddTerm<3, 3>(rotation_unknowns, edge.a, edge.b, edge.rotation.transpose(),
+                    edge.rotation_weight * Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Zero(),
+                    rotations[edge.a].transpose(), rotations[edge.b].transpose(), &triplets, &g);
+    }
   }
   Eigen::MatrixXd x;
   CAIRN_RETURN_IF_ERROR(Solve(rotation_unknowns, order, triplets, g, &x));
@@ -254,15 +261,21 @@ Status SolveTranslations(const std::vector<Edge>& edges, const std::vector<bool>
   const int d = planar ? 2 : 3;
   const Unknowns translation_unknowns(n, known, d);
   Triplets triplets;
+  triplets.reserve(edges.size() * 4 * d * d);
   Eigen::MatrixXd g = Eigen::MatrixXd::Zero(translation_unknowns.Size(), 1);
   for (const Edge& edge : edges) {
     const Eigen::Matrix3d frame = rotations[edge.a] * edge.rotation;
     const Eigen::Matrix3d w = frame * edge.translation_information * frame.transpose();
     const Eigen::Vector3d c = -(rotations[edge.a] * edge.translation);
     // r = t_a - t_b - c with c = -R_a t_ab, i.e. t_a + R_a t_ab - t_b.
-    AddTerm(translation_unknowns, edge.a, edge.b, Eigen::MatrixXd::Identity(d, d),
-            w.topLeftCorner(d, d), c.head(d), translations[edge.a].head(d),
-            translations[edge.b].head(d), &triplets, &g);
+    if (planar) {
+      AddTerm<2, 1>(translation_unknowns, edge.a, edge.b, Eigen::Matrix2d::Identity(),
+                    w.topLeftCorner<2, 2>(), c.head<2>(), translations[edge.a].head<2>(),
+                    translations[edge.b].head<2>(), &triplets, &g);
+    } else {
+      AddTerm<3, 1>(translation_unknowns, edge.a, edge.b, Eigen::Matrix3d::Identity(), w, c,
+                    translations[edge.a], translations[edge.b], &triplets, &g);
+    }
   }
   Eigen::MatrixXd x;
   CAIRN_RETURN_IF_ERROR(Solve(translation_unknowns, order, triplets, g, &x));
