@@ -225,11 +225,11 @@ int main(int argc, char** argv) {
   const char* omp_thread_limit = std::getenv("OMP_THREAD_LIMIT");
   std::printf(
       "Ceres %s; cairn: %s, %s, max %d iterations; baseline: LM, SPARSE_NORMAL_CHOLESKY, max %d "
-      "iterations; %d thread(s); OMP_THREAD_LIMIT=%s\n",
+      "iterations; %d thread(s); OpenMP %s\n",
       CERES_VERSION_STRING, cairn::AlgorithmName(options.algorithm),
       cairn::SparseLibraryName(options.sparse_library), options.max_iterations,
       baseline_options.max_num_iterations, options.num_threads,
-      omp_thread_limit == nullptr ? "unset" : omp_thread_limit);
+      omp_thread_limit == nullptr ? "serial" : "capped by OMP_THREAD_LIMIT");
   std::printf("%s\n", cairn::internal::FormatTableHeader().c_str());
   std::fflush(stdout);
   std::vector<cairn::internal::BatchRow> rows;

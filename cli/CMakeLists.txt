@@ -3,10 +3,13 @@
 # heads, timers and peak memory. A static library of the build tree: not installed, not part of
 # the cairn::cairn umbrella.
 find_package(nlohmann_json 3 REQUIRED)
+# OpenMP only to keep CHOLMOD's team serial in the executables (openmp_serial.h).
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_library(cairn_cli STATIC
   src/startup.cc
-  src/openmp_thread_limit.cc
+  src/openmp_serial.cc
+  src/malloc_tuning.cc
   src/failure.cc
   src/list_flags.cc
   src/factors.cc
@@ -19,4 +22,5 @@ add_library(cairn::cli ALIAS cairn_cli)
 target_include_directories(cairn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # gflags and glog are public: an executable on cairn_cli defines its flags and logs with them.
 target_link_libraries(cairn_cli PUBLIC cairn::factors nlohmann_json::nlohmann_json gflags glog::glog)
+target_link_libraries(cairn_cli PRIVATE OpenMP::OpenMP_CXX)
 target_compile_options(cairn_cli PRIVATE -Wall -Wextra)

@@ -8,6 +8,8 @@ cairn_add_module(solvers
     src/graph_problem.cc
     src/jacobian_check.cc
     src/optimizer.cc
+    src/levenberg_marquardt.cc
+    src/block_normal_equations.cc
     src/chordal_initialization.cc
     src/initial_guess.cc
     src/prior_alignment.cc

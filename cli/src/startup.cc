@@ -6,14 +6,16 @@
 #include <glog/logging.h>
 
 #include "cairn/cli/failure.h"
-#include "cairn/cli/openmp_thread_limit.h"
+#include "cairn/cli/malloc_tuning.h"
+#include "cairn/cli/openmp_serial.h"
 
 namespace cairn {
 namespace cli {
 
 void Start(const char* usage, int* argc, char*** argv, OpenMp openmp,
            const std::vector<std::string>& required_flags) {
-  if (openmp == OpenMp::kLimitThreads) ReexecWithOpenMpThreadLimit(*argv);
+  KeepFreedMemoryForReuse();
+  if (openmp == OpenMp::kLimitThreads) MakeOpenMpSerialUnlessLimited();
   gflags::SetUsageMessage(usage);
   gflags::ParseCommandLineFlags(argc, argv, /*remove_flags=*/true);
   google::InitGoogleLogging((*argv)[0]);

@@ -16,6 +16,7 @@
 #include "cairn/core/enum_names.h"
 #include "cairn/solvers/fill_reducing_ordering.h"
 #include "cairn/solvers/graph_problem.h"
+#include "levenberg_marquardt.h"
 
 namespace cairn {
 namespace {
@@ -51,36 +52,71 @@ void ConfigureSolver(const OptimizerOptions& options, ceres::Solver::Options* so
   solver->logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
 }
 
-// options.ordering == kAuto: the elimination order of the free vertices ChooseEliminationOrder
-// picks; nested dissection goes to Ceres as one elimination group per parameter block (Ceres
-// keeps the groups' order), where AMD wins Ceres' own AMD is left in place.
-Status ChooseOrdering(internal::GraphProblem& problem, internal::OrderingMethod method,
-                      ceres::Solver::Options* solver, OptimizerSummary* summary) {
+// The elimination order of the free vertices (ChooseEliminationOrder with `method`), with the
+// structure it orders.
+Status ChooseOrder(internal::GraphProblem& problem, internal::OrderingMethod method,
+                   internal::FreeBlockStructure* structure, internal::EliminationOrder* order,
+                   OptimizerSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
-  const internal::FreeBlockStructure structure = problem.ComputeFreeBlockStructure();
+  *structure = problem.ComputeFreeBlockStructure();
   double scalars = 0.0;
-  for (int size : structure.tangent_sizes) scalars += size;
+  for (int size : structure->tangent_sizes) scalars += size;
   const double block_size =
-      structure.tangent_sizes.empty() ? 1.0 : scalars / structure.tangent_sizes.size();
-  internal::EliminationOrder order;
+      structure->tangent_sizes.empty() ? 1.0 : scalars / structure->tangent_sizes.size();
   CAIRN_RETURN_IF_ERROR(
-      internal::ChooseEliminationOrder(structure.adjacency, block_size, method, &order));
-  summary->ordering = order.method == "metis" ? "metis" : "amd";
-  if (order.method == "metis") {
-    auto groups = std::make_shared<ceres::ParameterBlockOrdering>();
-    for (size_t k = 0; k < order.order.size(); ++k) {
-      groups->AddElementToGroup(structure.pointers[order.order[k]], static_cast<int>(k));
-    }
-    // Constant blocks belong to the ordering too; Ceres drops them before solving.
-    std::vector<double*> all;
-    problem.problem()->GetParameterBlocks(&all);
-    const int last = static_cast<int>(order.order.size());
-    for (double* block : all) {
-      if (!groups->IsMember(block)) groups->AddElementToGroup(block, last);
-    }
-    solver->linear_solver_ordering = groups;
-  }
+      internal::ChooseEliminationOrder(structure->adjacency, block_size, method, order));
+  summary->ordering = order->method == "metis" ? "metis" : "amd";
   summary->ordering_seconds = SecondsSince(start);
+  return Status::Ok();
+}
+
+// Hands a nested-dissection order to Ceres as one elimination group per parameter block (Ceres
+// keeps the groups' order); where AMD won, Ceres' own AMD is left in place.
+void GiveOrderToCeres(internal::GraphProblem& problem,
+                      const internal::FreeBlockStructure& structure,
+                      const internal::EliminationOrder& order, ceres::Solver::Options* solver) {
+  if (order.method != "metis") return;
+  auto groups = std::make_shared<ceres::ParameterBlockOrdering>();
+  for (size_t k = 0; k < order.order.size(); ++k) {
+    groups->AddElementToGroup(structure.pointers[order.order[k]], static_cast<int>(k));
+  }
+  // Constant blocks belong to the ordering too; Ceres drops them before solving.
+  std::vector<double*> all;
+  problem.problem()->GetParameterBlocks(&all);
+  const int last = static_cast<int>(order.order.size());
+  for (double* block : all) {
+    if (!groups->IsMember(block)) groups->AddElementToGroup(block, last);
+  }
+  solver->linear_solver_ordering = groups;
+}
+
+// Ceres' minimizer on the built problem.
+Status SolveWithCeres(const ceres::Solver::Options& solver_options, internal::GraphProblem& problem,
+                      OptimizerSummary* summary) {
+  std::string why;
+  if (!solver_options.IsValid(&why)) return Status::InvalidArgument("solver options: " + why);
+  ceres::Solver::Summary ceres_summary;
+  ceres::Solve(solver_options, problem.problem(), &ceres_summary);
+  summary->minimizer = "ceres";
+  summary->initial_objective = 2.0 * ceres_summary.initial_cost;
+  summary->final_objective = 2.0 * ceres_summary.final_cost;
+  // No free block at all: Ceres returns without iterating (not even iteration 0).
+  summary->iterations = std::max(0, static_cast<int>(ceres_summary.iterations.size()) - 1);
+  summary->solve_seconds = ceres_summary.total_time_in_seconds;
+  summary->preprocessor_seconds = ceres_summary.preprocessor_time_in_seconds;
+  summary->minimizer_seconds = ceres_summary.minimizer_time_in_seconds;
+  summary->linear_solver_seconds = ceres_summary.linear_solver_time_in_seconds;
+  summary->linear_solves = ceres_summary.num_linear_solves;
+  summary->termination = ceres::TerminationTypeToString(ceres_summary.termination_type);
+  summary->converged = ceres_summary.termination_type == ceres::CONVERGENCE;
+  summary->ceres_report = ceres_summary.FullReport();
+  for (const ceres::IterationSummary& iteration : ceres_summary.iterations) {
+    summary->trace.push_back({iteration.iteration, 2.0 * iteration.cost,
+                              iteration.cumulative_time_in_seconds, iteration.step_is_successful});
+  }
+  if (ceres_summary.termination_type == ceres::FAILURE) {
+    return Status::Internal("Ceres failed: " + ceres_summary.message);
+  }
   return Status::Ok();
 }
 
@@ -100,42 +136,33 @@ Status SolveFromEstimates(const OptimizerOptions& options,
   ConfigureSolver(options, &solver_options);
   summary->ordering = "ceres";
   // Ceres 2.1 gives a user order to CHOLMOD only; under Eigen it runs its own AMD.
-  if (options.ordering != OptimizerOptions::Ordering::kCeres &&
-      options.sparse_library == OptimizerOptions::SparseLibrary::kSuiteSparse) {
+  const bool ordered = options.ordering != OptimizerOptions::Ordering::kCeres &&
+                       options.sparse_library == OptimizerOptions::SparseLibrary::kSuiteSparse;
+  internal::FreeBlockStructure structure;
+  internal::EliminationOrder order;
+  if (ordered) {
     const internal::OrderingMethod method =
         options.ordering == OptimizerOptions::Ordering::kNestedDissection
             ? internal::OrderingMethod::kNestedDissection
             : internal::OrderingMethod::kAuto;
-    CAIRN_RETURN_IF_ERROR(ChooseOrdering(problem, method, &solver_options, summary));
+    CAIRN_RETURN_IF_ERROR(ChooseOrder(problem, method, &structure, &order, summary));
   }
   summary->build_seconds = SecondsSince(start) - summary->initial_guess.seconds;
-  std::string why;
-  if (!solver_options.IsValid(&why)) return Status::InvalidArgument("solver options: " + why);
-  ceres::Solver::Summary ceres_summary;
-  ceres::Solve(solver_options, problem.problem(), &ceres_summary);
-
-  summary->initial_objective = 2.0 * ceres_summary.initial_cost;
-  summary->final_objective = 2.0 * ceres_summary.final_cost;
+  // cairn's minimizer where it applies (docs/architecture.md, "The solve"), else Ceres'.
+  const bool own = options.minimizer == OptimizerOptions::Minimizer::kAuto && ordered && !robust &&
+                   options.algorithm != OptimizerOptions::Algorithm::kDogleg && !options.verbose &&
+                   !structure.pointers.empty();
+  if (own) {
+    summary->minimizer = "cairn";
+    CAIRN_RETURN_IF_ERROR(
+        internal::MinimizeLevenbergMarquardt(options, structure, order.order, &problem, summary));
+  } else {
+    if (ordered) GiveOrderToCeres(problem, structure, order, &solver_options);
+    CAIRN_RETURN_IF_ERROR(SolveWithCeres(solver_options, problem, summary));
+  }
   if (!robust) {
     summary->initial_chi2 = summary->initial_objective;
     summary->final_chi2 = summary->final_objective;
-  }
-  // No free block at all: Ceres returns without iterating (not even iteration 0).
-  summary->iterations = std::max(0, static_cast<int>(ceres_summary.iterations.size()) - 1);
-  summary->solve_seconds = ceres_summary.total_time_in_seconds;
-  summary->preprocessor_seconds = ceres_summary.preprocessor_time_in_seconds;
-  summary->minimizer_seconds = ceres_summary.minimizer_time_in_seconds;
-  summary->linear_solver_seconds = ceres_summary.linear_solver_time_in_seconds;
-  summary->linear_solves = ceres_summary.num_linear_solves;
-  summary->termination = ceres::TerminationTypeToString(ceres_summary.termination_type);
-  summary->converged = ceres_summary.termination_type == ceres::CONVERGENCE;
-  summary->ceres_report = ceres_summary.FullReport();
-  for (const ceres::IterationSummary& iteration : ceres_summary.iterations) {
-    summary->trace.push_back({iteration.iteration, 2.0 * iteration.cost,
-                              iteration.cumulative_time_in_seconds, iteration.step_is_successful});
-  }
-  if (ceres_summary.termination_type == ceres::FAILURE) {
-    return Status::Internal("Ceres failed: " + ceres_summary.message);
   }
   problem.WriteBack(target);
   if (robust) CAIRN_RETURN_IF_ERROR(ComputeChi2(*target, &summary->final_chi2));
@@ -156,6 +183,17 @@ Status ParseOrdering(const std::string& name, OptimizerOptions::Ordering* orderi
 
 const char* OrderingName(OptimizerOptions::Ordering ordering) {
   return internal::EnumNameOf(ordering, kOrderingNames);
+}
+
+constexpr internal::EnumName<OptimizerOptions::Minimizer> kMinimizerNames[] = {
+    {OptimizerOptions::Minimizer::kAuto, "auto"}, {OptimizerOptions::Minimizer::kCeres, "ceres"}};
+
+Status ParseMinimizer(const std::string& name, OptimizerOptions::Minimizer* minimizer) {
+  return internal::ParseEnumName(name, kMinimizerNames, "minimizer", minimizer);
+}
+
+const char* MinimizerName(OptimizerOptions::Minimizer minimizer) {
+  return internal::EnumNameOf(minimizer, kMinimizerNames);
 }
 
 Status OptimizerOptions::Validate() const {

@@ -623,6 +623,7 @@ TEST(OptimizerFailureTest, RestoresTheEstimatesAfterAGuess) {
   const PoseGraph before = graph;
   OptimizerOptions options;
   options.initial_guess = InitialGuess::kChordal;  // moves vertices 1 and 2, then Ceres fails
+  options.minimizer = OptimizerOptions::Minimizer::kCeres;
   PoseGraph chordal = graph;
   ASSERT_TRUE(InitializeChordal(&chordal).ok());
   ASSERT_NE(chordal.vertices()[1].estimate, before.vertices()[1].estimate);  // the guess moves it
@@ -725,6 +726,7 @@ TEST(OptimizerOrderingTest, NestedDissectionReachesCeresOptimum) {
     }
     OptimizerOptions options = OptimizerOptions::FromEstimates();
     options.ordering = OptimizerOptions::Ordering::kCeres;
+    options.minimizer = OptimizerOptions::Minimizer::kCeres;  // the order as Ceres takes it
     PoseGraph reference = graph;
     OptimizerSummary reference_summary;
     ASSERT_TRUE(Optimize(&reference, options, &reference_summary).ok());

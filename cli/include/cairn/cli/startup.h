@@ -7,15 +7,15 @@
 namespace cairn {
 namespace cli {
 
-// Whether Start caps CHOLMOD's OpenMP team first (openmp_thread_limit.h): for the executables
+// Whether Start makes CHOLMOD's OpenMP team serial first (openmp_serial.h): for the executables
 // that solve.
 enum class OpenMp { kLimitThreads, kAsIs };
 
-// The first line of an executable's main(): with OpenMp::kLimitThreads re-executes the program
-// under OMP_THREAD_LIMIT=1 unless it is set, then parses the gflags (removing them from
-// argc/argv; --help shows `usage`) and starts glog, logging to stderr. `required_flags` are
-// string flags (names without the dashes) that must be set: for an empty one Start exits
-// through Fail (failure.h) with "--<flag> is required".
+// The first line of an executable's main(): keeps freed memory for reuse (malloc_tuning.h),
+// with OpenMp::kLimitThreads makes OpenMP serial unless OMP_THREAD_LIMIT is set, then parses the
+// gflags (removing them from argc/argv; --help shows `usage`) and starts glog, logging to stderr.
+// `required_flags` are string flags (names without the dashes) that must be set: for an empty one
+// Start exits through Fail (failure.h) with "--<flag> is required".
 void Start(const char* usage, int* argc, char*** argv, OpenMp openmp = OpenMp::kLimitThreads,
            const std::vector<std::string>& required_flags = {});
 

@@ -29,12 +29,18 @@ struct OptimizerOptions {
   // order. Only CHOLMOD (SparseLibrary::kSuiteSparse) takes a given order: with kEigen, Ceres
   // runs Eigen's AMD and the summary says "ceres".
   enum class Ordering { kAuto, kCeres, kNestedDissection };
+  // Who iterates: kAuto is cairn's own sparse Levenberg-Marquardt (Ceres' trust-region steps on
+  // normal equations assembled into a fixed pattern, analyzed once by CHOLMOD) wherever it
+  // applies: no robust kernel, lm or gn, CHOLMOD with ordering kAuto or kNestedDissection, not
+  // verbose; otherwise, and always with kCeres, ceres::Solve.
+  enum class Minimizer { kAuto, kCeres };
 
   // Where the solve starts (initial_guess.h); with align_to_priors a composed guess is moved
   // onto the absolute priors.
   InitialGuess initial_guess = InitialGuess::kAuto;
   bool align_to_priors = true;
   Ordering ordering = Ordering::kAuto;
+  Minimizer minimizer = Minimizer::kAuto;
   Algorithm algorithm = Algorithm::kLevenbergMarquardt;
   SparseLibrary sparse_library = SparseLibrary::kSuiteSparse;
   int max_iterations = 100;
@@ -70,8 +76,11 @@ Status ParseAlgorithm(const std::string& name,
 Status ParseSparseLibrary(const std::string& name,
                           OptimizerOptions::SparseLibrary* library);  // suitesparse|eigen
 Status ParseOrdering(const std::string& name,
-                     OptimizerOptions::Ordering* ordering);        // auto|ceres|metis
-const char* OrderingName(OptimizerOptions::Ordering ordering);     // inverse of ParseOrdering
+                     OptimizerOptions::Ordering* ordering);     // auto|ceres|metis
+const char* OrderingName(OptimizerOptions::Ordering ordering);  // inverse of ParseOrdering
+Status ParseMinimizer(const std::string& name,
+                      OptimizerOptions::Minimizer* minimizer);     // auto|ceres
+const char* MinimizerName(OptimizerOptions::Minimizer minimizer);  // inverse of ParseMinimizer
 const char* AlgorithmName(OptimizerOptions::Algorithm algorithm);  // inverse of ParseAlgorithm
 const char* SparseLibraryName(
     OptimizerOptions::SparseLibrary library);  // inverse of ParseSparseLibrary
@@ -103,6 +112,7 @@ struct OptimizerSummary : SolveSummary {
   double final_objective = 0.0;
   InitialGuessReport initial_guess;  // where the solve started (initial_chi2 is there)
   std::string ordering;              // "amd", "metis" (OptimizerOptions::kAuto) or "ceres"
+  std::string minimizer;             // who iterated: "cairn" or "ceres"
   double ordering_seconds = 0.0;     // choosing it
   double build_seconds = 0.0;        // problem construction
   // Ceres' split of solve_seconds: preprocessing (ordering the Jacobian, symbolic analysis),
@@ -112,7 +122,7 @@ struct OptimizerSummary : SolveSummary {
   double minimizer_seconds = 0.0;
   double linear_solver_seconds = 0.0;
   int linear_solves = 0;
-  std::string ceres_report;            // Ceres' FullReport()
+  std::string ceres_report;            // Ceres' FullReport() (empty when cairn iterated)
   std::vector<IterationRecord> trace;  // objective and time after each iteration
 };
 

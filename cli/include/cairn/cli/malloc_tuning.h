@@ -1,0 +1,20 @@
+#ifndef CAIRN_CLI_MALLOC_TUNING_H_
+#define CAIRN_CLI_MALLOC_TUNING_H_
+
+namespace cairn {
+namespace cli {
+
+// For executables (Start in startup.h does it): keeps memory that a solve frees in the process
+// for its next allocations instead of returning it to the kernel at once. glibc's defaults map
+// every block over 128 KiB with mmap and trim the heap above 128 KiB of free space, so each
+// factorization's workspace, the normal equations and the parsers' buffers are faulted in anew
+// every time; on this machine kind page faults were a third of a small graph's run (intel:
+// 3,200 faults, CPU time -18% with these settings). Blocks over 64 MiB are still mapped, and at
+// most 128 MiB of free heap is kept. Environment settings (GLIBC_TUNABLES) are not overridden
+// when they name these parameters.
+void KeepFreedMemoryForReuse();
+
+}  // namespace cli
+}  // namespace cairn
+
+#endif  // CAIRN_CLI_MALLOC_TUNING_H_

@@ -1,0 +1,29 @@
+#ifndef CAIRN_SOLVERS_SRC_LEVENBERG_MARQUARDT_H_
+#define CAIRN_SOLVERS_SRC_LEVENBERG_MARQUARDT_H_
+
+#include <vector>
+
+#include "cairn/core/status.h"
+#include "cairn/solvers/graph_problem.h"
+#include "cairn/solvers/optimizer.h"
+
+namespace cairn::internal {
+
+// cairn's own sparse Levenberg-Marquardt over a built GraphProblem without robust losses: the
+// normal equations J^T J (tangent-space Jacobians: each cost's Jacobian times its manifold's
+// PlusJacobian) assembled block by block into a fixed pattern, analyzed once by CHOLMOD in
+// `block_order` (of the free blocks) and refactorized each iteration. The trust region, its
+// updates and the three convergence tests are Ceres' (TrustRegionMinimizer with
+// LevenbergMarquardtStrategy: damping diag(J^T J) clamped to [1e-6, 1e32] over the radius), so
+// both minimizers take the same steps up to rounding. Moves the problem's parameter blocks in
+// place and fills the summary's iteration, cost, timing and termination fields
+// (initial_objective and final_objective are chi2: twice the cost). Refuses a
+// problem with a robust loss (InvalidArgument): the caller leaves those to Ceres.
+Status MinimizeLevenbergMarquardt(const OptimizerOptions& options,
+                                  const FreeBlockStructure& structure,
+                                  const std::vector<int>& block_order, GraphProblem* problem,
+                                  OptimizerSummary* summary);
+
+}  // namespace cairn::internal
+
+#endif  // CAIRN_SOLVERS_SRC_LEVENBERG_MARQUARDT_H_
