@@ -96,12 +96,7 @@ Status BlockNormalEquations::Analyze(const std::vector<int>& tangent_sizes,
   cholmod_common* c = &cholmod_->common;
   if (cholmod_->factor != nullptr) cholmod_free_factor(&cholmod_->factor, c);
   cholmod_->factorized = false;
-  c->nmethods = 1;
-  c->method[0].ordering = CHOLMOD_GIVEN;
-  c->postorder = 1;
-  c->supernodal = CHOLMOD_AUTO;  // simplicial for the small factors, where it is faster
-  c->final_ll = 1;               // LL' either way: an indefinite system fails
-  c->quick_return_if_not_posdef = 1;
+  UseGivenOrderLLt(c);
   cholmod_sparse pattern =
       LowerTriangleView(size_, rows_.size(), column_starts_.data(), rows_.data(), nullptr);
   cholmod_->factor = cholmod_analyze_p(&pattern, permutation.data(), nullptr, 0, c);

@@ -50,14 +50,7 @@ Status CholmodSolver::Factorize(const Eigen::SparseMatrix<double>& matrix,
 
   cholmod_common* c = &state_->common;
   state_->Reset();
-  c->nmethods = 1;
-  c->method[0].ordering = CHOLMOD_GIVEN;
-  c->postorder = 1;
-  // Supernodal where the factor's flops per nonzero pay for it (CHOLMOD's own switch); small
-  // pose graphs factor faster simplicially (and without CHOLMOD's per-supernode OpenMP regions).
-  c->supernodal = CHOLMOD_AUTO;
-  c->final_ll = 1;  // LL' either way: an indefinite matrix fails, simplicial or supernodal
-  c->quick_return_if_not_posdef = 1;
+  UseGivenOrderLLt(c);
   std::vector<int> permutation(order);
   state_->factor = cholmod_analyze_p(&view, permutation.data(), nullptr, 0, c);
   if (state_->factor == nullptr)

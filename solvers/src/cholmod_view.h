@@ -35,6 +35,25 @@ inline cholmod_sparse LowerTriangleView(Eigen::SparseMatrix<double>* lower) {
                            lower->outerIndexPtr(), lower->innerIndexPtr(), lower->valuePtr());
 }
 
+// CHOLMOD's choice between a simplicial and a supernodal factorization (CHOLMOD_AUTO): supernodal
+// from this many flops per factor nonzero (CHOLMOD's default is 40). Measured on the pose graphs
+// with Debian's ATLAS (one factorization of J^T J, 3x3 / 6x6 blocks, serial): simplicial wins
+// at 10-83 (ais2klinik 6 ms vs 42 ms, city10000 34 vs 59), supernodal from 214 on (sphere2500 63
+// vs 100 ms, torus3D 157 vs 309); docs/benchmarks.md, "Solver core".
+constexpr double kSupernodalFlopsPerNonzero = 150.0;
+
+// Sets `common` to factorize in the given order, choosing simplicial or supernodal by
+// kSupernodalFlopsPerNonzero, always as LL' (so an indefinite matrix fails either way).
+inline void UseGivenOrderLLt(cholmod_common* common) {
+  common->nmethods = 1;
+  common->method[0].ordering = CHOLMOD_GIVEN;
+  common->postorder = 1;
+  common->supernodal = CHOLMOD_AUTO;
+  common->supernodal_switch = kSupernodalFlopsPerNonzero;
+  common->final_ll = 1;
+  common->quick_return_if_not_posdef = 1;
+}
+
 }  // namespace cairn::internal
 
 #endif  // CAIRN_SOLVERS_SRC_CHOLMOD_VIEW_H_
