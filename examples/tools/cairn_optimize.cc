@@ -91,6 +91,10 @@ DEFINE_string(covariance_vertices, "", "comma-separated vertex ids for --covaria
 DEFINE_string(covariance_pairs, "",
               "comma-separated vertex pairs i:j whose joint covariance --covariances also writes "
               "(\"pairs\"), e.g. to gate a loop closure between i and j");
+DEFINE_string(minimizer, "auto",
+              "who iterates: auto (cairn's own sparse Levenberg-Marquardt where it applies: no "
+              "robust kernel, lm or gn, suitesparse, ordering auto or metis, not --verbose; "
+              "otherwise Ceres) or ceres (always ceres::Solve)");
 DEFINE_string(ordering, "auto",
               "fill-reducing order of the sparse Cholesky: auto (AMD, or METIS nested dissection "
               "where it pays and has fewer flops), ceres (Ceres' own AMD) or metis (always "
@@ -254,6 +258,8 @@ int main(int argc, char** argv) {
     status = cairn::ParseSparseLibrary(FLAGS_sparse_library, &options.sparse_library);
   if (status.ok())
     status = cairn::ParseOrdering(FLAGS_ordering, &options.ordering).WithPrefix("--ordering");
+  if (status.ok())
+    status = cairn::ParseMinimizer(FLAGS_minimizer, &options.minimizer).WithPrefix("--minimizer");
   if (status.ok()) status = options.Validate();
   cairn::PlotOptions plot_options;
   if (status.ok()) status = cairn::ParsePlotView(FLAGS_plot_view, &plot_options.view);
@@ -382,7 +388,10 @@ int main(int argc, char** argv) {
   std::printf("final chi2       %.10g\n", summary.final_chi2);
   std::printf("iterations       %d\n", summary.iterations);
   std::printf("termination      %s\n", summary.termination.c_str());
-  if (!cycle_space && !hierarchical) std::printf("ordering         %s\n", summary.ordering.c_str());
+  if (!cycle_space && !hierarchical) {
+    std::printf("ordering         %s\n", summary.ordering.c_str());
+    std::printf("minimizer        %s\n", summary.minimizer.c_str());
+  }
   std::printf("solve seconds    %.4f\n", summary.solve_seconds);
   std::printf("total seconds    %.4f\n", summary.total_seconds);
   if (!FLAGS_output.empty()) std::printf("output           %s\n", FLAGS_output.c_str());
@@ -410,7 +419,7 @@ int main(int argc, char** argv) {
     if (!guess.fallback_reason.empty()) json["init_fallback_reason"] = guess.fallback_reason;
   }
   json.update(CAIRN_CLI_JSON_OF(summary, initial_chi2, final_chi2, iterations, solve_seconds,
-                                total_seconds, termination, converged, ordering));
+                                total_seconds, termination, converged, ordering, minimizer));
   if (!FLAGS_covariances.empty()) json["covariance_seconds"] = covariance_report.seconds;
   json.update(
       {{"robust", FLAGS_robust}, {"robust_width", robust.width}, {"robust_edges", robust_edges}});

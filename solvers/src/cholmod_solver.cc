@@ -1,5 +1,6 @@
 #include "cairn/solvers/cholmod_solver.h"
 
+#include <algorithm>
 #include <string>
 
 #include <cholmod.h>
@@ -13,6 +14,8 @@ struct CholmodSolver::State {
   cholmod_common common;
   cholmod_factor* factor = nullptr;
   int size = 0;
+  // The pattern and order `factor`'s analysis is of.
+  std::vector<int> column_starts, rows, order;
   State() {
     cholmod_start(&common);
     common.print = 0;  // failures come back as a Status, not on stdout
@@ -20,6 +23,14 @@ struct CholmodSolver::State {
   void Reset() {
     if (factor != nullptr) cholmod_free_factor(&factor, &common);
     size = 0;
+    column_starts.clear();
+  }
+  bool Analyzed(const Eigen::SparseMatrix<double>& lower, const std::vector<int>& given) const {
+    const int n = static_cast<int>(lower.cols());
+    return factor != nullptr && static_cast<int>(column_starts.size()) == n + 1 &&
+           static_cast<long>(rows.size()) == lower.nonZeros() && given == order &&
+           std::equal(column_starts.begin(), column_starts.end(), lower.outerIndexPtr()) &&
+           std::equal(rows.begin(), rows.end(), lower.innerIndexPtr());
   }
   ~State() {
     if (factor != nullptr) cholmod_free_factor(&factor, &common);
@@ -49,12 +60,19 @@ Status CholmodSolver::Factorize(const Eigen::SparseMatrix<double>& matrix,
   cholmod_sparse view = LowerTriangleView(&lower);
 
   cholmod_common* c = &state_->common;
-  state_->Reset();
-  UseGivenOrderLLt(c);
-  std::vector<int> permutation(order);
-  state_->factor = cholmod_analyze_p(&view, permutation.data(), nullptr, 0, c);
-  if (state_->factor == nullptr)
-    return Status::Internal("CHOLMOD: analysis failed (status " + std::to_string(c->status) + ")");
+  if (!state_->Analyzed(lower, order)) {
+    state_->Reset();
+    UseGivenOrderLLt(c);
+    std::vector<int> permutation(order);
+    state_->factor = cholmod_analyze_p(&view, permutation.data(), nullptr, 0, c);
+    if (state_->factor == nullptr) {
+      return Status::Internal("CHOLMOD: analysis failed (status " + std::to_string(c->status) +
+                              ")");
+    }
+    state_->column_starts.assign(lower.outerIndexPtr(), lower.outerIndexPtr() + n + 1);
+    state_->rows.assign(lower.innerIndexPtr(), lower.innerIndexPtr() + lower.nonZeros());
+    state_->order = order;
+  }
   const int ok = cholmod_factorize(&view, state_->factor, c);
   if (c->status == CHOLMOD_NOT_POSDEF) {
     const std::string column = std::to_string(state_->factor->minor);

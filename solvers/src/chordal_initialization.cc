@@ -80,10 +80,11 @@ void AddTerm(const Unknowns& unknowns, int a, int b, const Eigen::Matrix<double,
   }
 }
 
-// Solves H x = g with one CHOLMOD supernodal factorization, eliminating the unknown vertices in
-// `order` (of unknown indices), each vertex's d scalars together.
+// Solves H x = g with one CHOLMOD factorization by `cholesky`, eliminating the unknown vertices
+// in `order` (of unknown indices), each vertex's d scalars together. The rotation and the
+// translation systems have one pattern, so the second reuses the first's analysis.
 Status Solve(const Unknowns& unknowns, const std::vector<int>& order, const Triplets& triplets,
-             const Eigen::MatrixXd& g, Eigen::MatrixXd* x) {
+             const Eigen::MatrixXd& g, internal::CholmodSolver* cholesky, Eigen::MatrixXd* x) {
   if (unknowns.Size() == 0) {
     *x = Eigen::MatrixXd(0, g.cols());
     return Status::Ok();
@@ -91,13 +92,12 @@ Status Solve(const Unknowns& unknowns, const std::vector<int>& order, const Trip
   const int d = unknowns.dimension();
   Eigen::SparseMatrix<double> h(unknowns.Size(), unknowns.Size());
   h.setFromTriplets(triplets.begin(), triplets.end());
-  internal::CholmodSolver cholesky;
-  const Status factorized = cholesky.Factorize(h, internal::ExpandBlockOrder(order, d));
+  const Status factorized = cholesky->Factorize(h, internal::ExpandBlockOrder(order, d));
   if (factorized.code() == Status::Code::kFailedPrecondition) {
     return Status::FailedPrecondition("chordal initialization: the linear system is singular");
   }
   CAIRN_RETURN_IF_ERROR(factorized);
-  CAIRN_RETURN_IF_ERROR(cholesky.Solve(g, x));
+  CAIRN_RETURN_IF_ERROR(cholesky->Solve(g, x));
   if (!x->allFinite())
     return Status::FailedPrecondition("chordal initialization: the linear solve failed");
   return Status::Ok();
@@ -206,7 +206,8 @@ Status UnknownsOrder(const std::vector<Edge>& edges, const std::vector<bool>& kn
 // r_b^T = Z^T r_a^T, one right-hand side per row. 2D: the first column c of R satisfies
 // c_b = Rot(Z) c_a.
 Status SolveRotations(const std::vector<Edge>& edges, const std::vector<bool>& known, bool planar,
-                      const std::vector<int>& order, std::vector<Eigen::Matrix3d>* rotations_out) {
+                      const std::vector<int>& order, internal::CholmodSolver* cholesky,
+                      std::vector<Eigen::Matrix3d>* rotations_out) {
   std::vector<Eigen::Matrix3d>& rotations = *rotations_out;
   const int n = static_cast<int>(known.size());
   const int d = planar ? 2 : 3;
@@ -231,7 +232,7 @@ Status SolveRotations(const std::vector<Edge>& edges, const std::vector<bool>& k
     }
   }
   Eigen::MatrixXd x;
-  CAIRN_RETURN_IF_ERROR(Solve(rotation_unknowns, order, triplets, g, &x));
+  CAIRN_RETURN_IF_ERROR(Solve(rotation_unknowns, order, triplets, g, cholesky, &x));
   for (int i = 0; i < n; ++i) {
     const int index = rotation_unknowns.Index(i);
     if (index < 0) continue;
@@ -255,6 +256,7 @@ Status SolveRotations(const std::vector<Edge>& edges, const std::vector<bool>& k
 Status SolveTranslations(const std::vector<Edge>& edges, const std::vector<bool>& known,
                          bool planar, const std::vector<int>& order,
                          const std::vector<Eigen::Matrix3d>& rotations,
+                         internal::CholmodSolver* cholesky,
                          std::vector<Eigen::Vector3d>* translations_out) {
   std::vector<Eigen::Vector3d>& translations = *translations_out;
   const int n = static_cast<int>(known.size());
@@ -278,7 +280,7 @@ Status SolveTranslations(const std::vector<Edge>& edges, const std::vector<bool>
     }
   }
   Eigen::MatrixXd x;
-  CAIRN_RETURN_IF_ERROR(Solve(translation_unknowns, order, triplets, g, &x));
+  CAIRN_RETURN_IF_ERROR(Solve(translation_unknowns, order, triplets, g, cholesky, &x));
   for (int i = 0; i < n; ++i) {
     const int index = translation_unknowns.Index(i);
     if (index >= 0) translations[i].head(d) = x.middleRows(index * d, d);
@@ -309,8 +311,10 @@ Status InitializeChordal(PoseGraph* graph) {
   for (int i = 0; i < n; ++i) PoseOf(vertices[i], &rotations[i], &translations[i]);
   std::vector<int> order;
   CAIRN_RETURN_IF_ERROR(UnknownsOrder(edges, known, planar ? 2 : 3, &order));
-  CAIRN_RETURN_IF_ERROR(SolveRotations(edges, known, planar, order, &rotations));
-  CAIRN_RETURN_IF_ERROR(SolveTranslations(edges, known, planar, order, rotations, &translations));
+  internal::CholmodSolver cholesky;
+  CAIRN_RETURN_IF_ERROR(SolveRotations(edges, known, planar, order, &cholesky, &rotations));
+  CAIRN_RETURN_IF_ERROR(
+      SolveTranslations(edges, known, planar, order, rotations, &cholesky, &translations));
   for (int i = 0; i < n; ++i) {
     if (known[i]) continue;
     double estimate[kMaxVertexAmbientSize];

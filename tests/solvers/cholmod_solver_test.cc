@@ -2,6 +2,7 @@
 // block order expanded to scalars, and its refusals.
 #include "cairn/solvers/cholmod_solver.h"
 
+#include <iterator>
 #include <random>
 
 #include <Eigen/Cholesky>
@@ -48,6 +49,41 @@ TEST(CholmodSolverTest, SolvesInAGivenBlockOrder) {
   ASSERT_TRUE(solver.Solve(b, &x).ok());
   const Eigen::MatrixXd expected = Eigen::MatrixXd(a).llt().solve(b);
   EXPECT_LT((x - expected).norm(), 1e-10 * expected.norm());
+}
+
+// A second matrix of the same pattern reuses the first's analysis; a new pattern or order gets
+// its own. Every solve matches the dense one.
+TEST(CholmodSolverTest, RefactorizesSamePatternAndReanalyzesANewOne) {
+  const Eigen::SparseMatrix<double> a = RandomSystem();
+  Eigen::SparseMatrix<double> same_pattern = a;
+  for (int k = 0; k < same_pattern.outerSize(); ++k) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(same_pattern, k); it; ++it) {
+      it.valueRef() *= it.row() == it.col() ? 3.0 : 0.5;  // still positive definite
+    }
+  }
+  Eigen::MatrixXd dense_chain = Eigen::MatrixXd(a).diagonal().asDiagonal();
+  for (int k = 0; k + 1 < 90; ++k) dense_chain(k, k + 1) = dense_chain(k + 1, k) = 0.01;
+  const Eigen::SparseMatrix<double> other_pattern = dense_chain.sparseView();
+  std::vector<int> natural(90), reversed(90);
+  for (int k = 0; k < 90; ++k) natural[k] = k, reversed[k] = 89 - k;
+  const Eigen::MatrixXd b = Eigen::VectorXd::LinSpaced(90, -1.0, 1.0);
+  CholmodSolver solver;
+  const struct {
+    const Eigen::SparseMatrix<double>* matrix;
+    const std::vector<int>* order;
+  } steps[] = {{&a, &natural},
+               {&same_pattern, &natural},
+               {&other_pattern, &natural},
+               {&a, &reversed},
+               {&a, &reversed}};
+  for (size_t step = 0; step < std::size(steps); ++step) {
+    SCOPED_TRACE(step);
+    ASSERT_TRUE(solver.Factorize(*steps[step].matrix, *steps[step].order).ok());
+    Eigen::MatrixXd x;
+    ASSERT_TRUE(solver.Solve(b, &x).ok());
+    const Eigen::MatrixXd expected = Eigen::MatrixXd(*steps[step].matrix).llt().solve(b);
+    EXPECT_LT((x - expected).norm(), 1e-10 * expected.norm());
+  }
 }
 
 TEST(CholmodSolverTest, RefusesWhatItCannotFactorize) {

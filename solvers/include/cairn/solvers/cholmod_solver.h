@@ -12,10 +12,10 @@
 namespace cairn {
 namespace internal {
 
-// A CHOLMOD supernodal Cholesky factorization of a sparse symmetric positive-definite matrix in
-// a given elimination order (e.g. a vertex order from ChooseEliminationOrder expanded to its
-// scalars), and solves with it. The fast path for large linear least-squares systems (the
-// chordal initialization's); BLAS does the dense supernode work.
+// A CHOLMOD Cholesky factorization (simplicial or supernodal, cholmod_view.h's rule) of a sparse
+// symmetric positive-definite matrix in a given elimination order (e.g. a vertex order from
+// ChooseEliminationOrder expanded to its scalars), and solves with it. The fast path for large
+// linear least-squares systems (the chordal initialization's two systems share one analysis).
 class CholmodSolver {
  public:
   CholmodSolver();
@@ -25,7 +25,8 @@ class CholmodSolver {
 
   // Factorizes `matrix` (square; only its lower triangle is read) in `order` (order[k]: the
   // column eliminated k-th, a permutation of 0..n-1). FailedPrecondition when the matrix is
-  // not positive definite, InvalidArgument on a bad order.
+  // not positive definite, InvalidArgument on a bad order. A matrix with the previous call's
+  // lower-triangle pattern and order reuses its symbolic analysis.
   Status Factorize(const Eigen::SparseMatrix<double>& matrix, const std::vector<int>& order);
   // X = A^-1 B, one column per right-hand side.
   Status Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const;
