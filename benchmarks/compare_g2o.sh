@@ -15,8 +15,9 @@
 #                                                        relative decrease 1e-6)
 # and takes g2o's chi2 from its own log (-v, its last iteration), cairn's by evaluating its output
 # (cairn_optimize --init=file --max_iterations=0; cairn's chi2 is g2o's, and it writes
-# round-trip digits). Both run with OMP_NUM_THREADS=1. g2o's "best" is its fastest solver whose
-# chi2 is within 1e-5 of the lowest g2o reached. Prints a Markdown table: median wall seconds
+# round-trip digits). Both run with OMP_NUM_THREADS=1 OMP_THREAD_LIMIT=1 (the latter caps
+# CHOLMOD's OpenMP team, which OMP_NUM_THREADS does not; cairn's executables are serial anyway).
+# g2o's "best" is its fastest solver whose chi2 is within 1e-5 of the lowest g2o reached. Prints a Markdown table: median wall seconds
 # and user CPU seconds of each, their ratio (g2o / cairn: above 1, cairn is faster), both
 # chi2. g2o is the user's own build (RainerKuemmerle/g2o); nothing of it is part of cairn.
 set -euo pipefail
@@ -41,7 +42,7 @@ fi
 [[ -x "$g2o" ]] || { echo "compare_g2o.sh: $g2o is not an executable" >&2; exit 2; }
 optimize="$cairn_bin/cairn_optimize"
 [[ -x "$optimize" ]] || { echo "compare_g2o.sh: no $optimize (build cairn first)" >&2; exit 2; }
-export OMP_NUM_THREADS=1
+export OMP_NUM_THREADS=1 OMP_THREAD_LIMIT=1
 
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
