@@ -10,6 +10,8 @@ cairn_add_module(solvers
     src/optimizer.cc
     src/levenberg_marquardt.cc
     src/block_normal_equations.cc
+    src/graduated_non_convexity.cc
+    src/chi_square.cc
     src/chordal_initialization.cc
     src/initial_guess.cc
     src/prior_alignment.cc

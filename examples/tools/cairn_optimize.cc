@@ -21,6 +21,7 @@
 #include "cairn/hierarchy/hierarchical_solve.h"
 #include "cairn/solvers/covariance.h"
 #include "cairn/solvers/cycle_space_solver.h"
+#include "cairn/solvers/graduated_non_convexity.h"
 #include "cairn/solvers/initial_guess.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/solvers/prior_alignment.h"
@@ -79,7 +80,8 @@ DEFINE_string(plot_view, "xy", "--plot's view: xy (top-down) or xz (side view)")
 DEFINE_string(
     robust, "none",
     "robust kernel on the loop closures (binary edges between non-consecutive ids): none, huber, "
-    "cauchy, tukey, dcs");
+    "cauchy, tukey, dcs; or graduated non-convexity over them: gnc_tls (truncated least "
+    "squares), gnc_gm (Geman-McClure), which with --init=auto start from the odometry alone");
 DEFINE_double(robust_width, cairn::RobustKernel().width,
               "the kernel's width in whitened-error units (sqrt of an edge's chi2), "
               "cairn/core/robust_kernel.h");
@@ -204,6 +206,23 @@ cairn::Status WritePlot(const cairn::PoseGraph& before, const cairn::PoseGraph& 
   return cairn::WriteSvgPlot(layers, options, FLAGS_plot);
 }
 
+// --robust=gnc_tls|gnc_gm: GNC over the loop closures; its summary fills the fields the
+// vertex-space one prints.
+cairn::Status OptimizeWithGnc(cairn::GncOptions::Loss loss, bool from_odometry,
+                              cairn::PoseGraph* graph, cairn::OptimizerSummary* summary,
+                              cairn::GncSummary* gnc) {
+  cairn::GncOptions options;
+  options.loss = loss;
+  options.start =
+      from_odometry ? cairn::GncOptions::Start::kOdometry : cairn::GncOptions::Start::kEstimates;
+  CAIRN_RETURN_IF_ERROR(cairn::OptimizeGnc(graph, options, gnc));
+  static_cast<cairn::SolveSummary&>(*summary) = *gnc;
+  summary->initial_objective = gnc->initial_chi2;
+  summary->final_objective = gnc->kept_chi2;  // what GNC minimized: the kept factors' chi2
+  summary->minimizer = "cairn";
+  return cairn::Status::Ok();
+}
+
 // --solver=cycle: the cycle-space solver; its summary fills the fields the vertex-space one prints.
 cairn::Status OptimizeInCycleSpace(cairn::PoseGraph* graph, int max_iterations,
                                    cairn::OptimizerSummary* summary,
@@ -265,7 +284,15 @@ int main(int argc, char** argv) {
   if (status.ok()) status = cairn::ParsePlotView(FLAGS_plot_view, &plot_options.view);
   cairn::RobustKernel robust;
   robust.width = FLAGS_robust_width;
-  if (status.ok()) status = cairn::ParseRobustKernelType(FLAGS_robust, &robust.type);
+  const bool gnc = FLAGS_robust.rfind("gnc_", 0) == 0;
+  cairn::GncOptions::Loss gnc_loss = cairn::GncOptions::Loss::kTruncatedLeastSquares;
+  if (status.ok() && gnc) {
+    status = cairn::ParseGncLoss(FLAGS_robust.substr(4), &gnc_loss).WithPrefix("--robust");
+    if (status.ok() && (cycle_space || hierarchical))
+      status = cairn::Status::InvalidArgument("--robust=gnc_* takes the vertex-space solver");
+  } else if (status.ok()) {
+    status = cairn::ParseRobustKernelType(FLAGS_robust, &robust.type);
+  }
   if (status.ok()) status = robust.Validate().WithPrefix("--robust_width");
   std::vector<cairn::VertexId> covariance_ids;
   if (status.ok()) {
@@ -295,7 +322,11 @@ int main(int argc, char** argv) {
   }
   const cairn::cli::WallTimer init_timer;
   cairn::InitialGuessReport guess;
-  status = Initialize(init, report.vertices_from_factors, &graph, &guess);
+  // GNC with --init=auto composes its own start along the odometry (the chordal guess would go
+  // through the outliers).
+  const bool gnc_from_odometry = gnc && init == cairn::InitialGuess::kAuto;
+  status = gnc_from_odometry ? cairn::Status::Ok()
+                             : Initialize(init, report.vertices_from_factors, &graph, &guess);
   if (!status.ok()) return Fail(status);
   const cairn::PriorAlignmentReport& aligned = guess.alignment;
   const int aligned_components = aligned.rigid + aligned.pose + aligned.translated;
@@ -310,7 +341,9 @@ int main(int argc, char** argv) {
   double top_down_chi2 = 0.0;
   std::string levels;
   cairn::CycleSolverSummary cycle;
+  cairn::GncSummary gnc_summary;
   status = cycle_space ? OptimizeInCycleSpace(&graph, FLAGS_max_iterations, &summary, &cycle)
+           : gnc ? OptimizeWithGnc(gnc_loss, gnc_from_odometry, &graph, &summary, &gnc_summary)
            : hierarchical
                ? cairn::internal::SolveHierarchical(options, FLAGS_hierarchy_final_pass, &graph,
                                                     &summary, &top_down_chi2, &levels)
@@ -378,6 +411,12 @@ int main(int argc, char** argv) {
     std::printf("hierarchy        %s, level-0 chi2 top-down %.10g, final level-0 pass %s\n",
                 levels.c_str(), top_down_chi2, FLAGS_hierarchy_final_pass ? "on (lm)" : "off");
   }
+  if (gnc) {
+    std::printf("gnc              %s from %s: %d steps, %zu loop closures kept, %zu rejected\n",
+                FLAGS_robust.c_str(), gnc_from_odometry ? "the odometry" : "--init",
+                gnc_summary.steps, gnc_summary.kept.size(), gnc_summary.rejected.size());
+    std::printf("kept chi2        %.10g (the factors GNC keeps)\n", gnc_summary.kept_chi2);
+  }
   if (robust_edges > 0) {
     std::printf("robust kernel    %s, width %g, on %d loop closures\n", FLAGS_robust.c_str(),
                 robust.width, robust_edges);
@@ -424,6 +463,12 @@ int main(int argc, char** argv) {
   json.update(
       {{"robust", FLAGS_robust}, {"robust_width", robust.width}, {"robust_edges", robust_edges}});
   json.update(CAIRN_CLI_JSON_OF(summary, initial_objective, final_objective));
+  if (gnc) {
+    json.update({{"gnc_steps", gnc_summary.steps},
+                 {"kept_chi2", gnc_summary.kept_chi2},
+                 {"kept_closures", gnc_summary.kept.size()},
+                 {"rejected_factors", gnc_summary.rejected}});
+  }
   if (cycle_space) {
     json.update({{"loops", cycle.loops},
                  {"max_loop_residual", cycle.max_loop_residual},

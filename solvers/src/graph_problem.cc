@@ -1,6 +1,8 @@
 #include "cairn/solvers/graph_problem.h"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 #include <unordered_map>
 
 #include <glog/logging.h>
@@ -17,7 +19,57 @@ GraphProblem::GraphProblem(const PoseGraph& graph) : graph_(graph) {
   problem_ = std::make_unique<ceres::Problem>(options);
 }
 
-Status GraphProblem::Build(bool robust, OptimizerSummary* summary) {
+namespace {
+
+// A factor's cost with its residuals and Jacobians scaled by sqrt(*weight), read at each
+// evaluation.
+class WeightedCost : public ceres::CostFunction {
+ public:
+  WeightedCost(std::unique_ptr<ceres::CostFunction> cost, const double* weight)
+      : cost_(std::move(cost)), weight_(weight) {
+    set_num_residuals(cost_->num_residuals());
+    *mutable_parameter_block_sizes() = cost_->parameter_block_sizes();
+  }
+  bool Evaluate(const double* const* parameters, double* residuals,
+                double** jacobians) const override {
+    if (!cost_->Evaluate(parameters, residuals, jacobians)) return false;
+    const double scale = std::sqrt(std::max(0.0, *weight_));
+    const int m = num_residuals();
+    for (int k = 0; k < m; ++k) residuals[k] *= scale;
+    if (jacobians == nullptr) return true;
+    for (size_t p = 0; p < parameter_block_sizes().size(); ++p) {
+      if (jacobians[p] == nullptr) continue;
+      for (int k = 0; k < m * parameter_block_sizes()[p]; ++k) jacobians[p][k] *= scale;
+    }
+    return true;
+  }
+  const ceres::CostFunction& inner() const { return *cost_; }
+
+ private:
+  std::unique_ptr<ceres::CostFunction> cost_;
+  const double* weight_;
+};
+
+}  // namespace
+
+Status GraphProblem::FactorChi2s(std::vector<double>* chi2) const {
+  chi2->assign(costs_.size(), 0.0);
+  std::vector<double> residual;
+  for (size_t f = 0; f < costs_.size(); ++f) {
+    residual.assign(costs_[f]->num_residuals(), 0.0);
+    if (!costs_[f]->Evaluate(factor_blocks_[f].data(), residual.data(), nullptr)) {
+      return Status::Internal("factor " + std::to_string(f) + ": evaluating its residual failed");
+    }
+    double sum = 0.0;
+    for (double r : residual) sum += r * r;
+    if (!std::isfinite(sum))
+      return Status::Internal("factor " + std::to_string(f) + ": residual is not finite");
+    (*chi2)[f] = sum;
+  }
+  return Status::Ok();
+}
+
+Status GraphProblem::Build(bool robust, OptimizerSummary* summary, const double* factor_weights) {
   const std::vector<Vertex>& vertices = graph_.vertices();
   offsets_.resize(vertices.size());
   int size = 0;
@@ -52,6 +104,12 @@ Status GraphProblem::Build(bool robust, OptimizerSummary* summary) {
       blocks.push_back(Block(index));
     }
     std::unique_ptr<ceres::LossFunction> loss = robust ? MakeLossFunction(factor.robust) : nullptr;
+    costs_.push_back(cost.get());
+    factor_blocks_.push_back(blocks);
+    if (factor_weights != nullptr) {
+      const double* weight = factor_weights + (costs_.size() - 1);
+      cost = std::make_unique<WeightedCost>(std::move(cost), weight);
+    }
     problem_->AddResidualBlock(cost.release(), loss.release(), blocks);
   }
   FixGauge(used, summary);

@@ -43,14 +43,13 @@ struct Residual {
   std::vector<int> pair_slots;   // per (a, b) with free_blocks[a] >= free_blocks[b]: H's slot
 };
 
-class Minimizer {
- public:
-  Minimizer(const OptimizerOptions& options, OptimizerSummary* summary)
-      : options_(options), summary_(summary) {}
+}  // namespace
 
+class LevenbergMarquardt::Minimizer {
+ public:
   Status Setup(const FreeBlockStructure& structure, const std::vector<int>& block_order,
                GraphProblem* problem);
-  Status Run(Clock::time_point start);
+  Status Run(const OptimizerOptions& options, Clock::time_point start, OptimizerSummary* summary);
 
  private:
   // Cost 1/2 sum |r|^2 at the blocks' values; with `linearize`, also J^T J into the normal
@@ -62,8 +61,8 @@ class Minimizer {
   void Restore();
   void Record(int iteration, double cost, bool accepted, Clock::time_point start);
 
-  const OptimizerOptions& options_;
-  OptimizerSummary* summary_;
+  const OptimizerOptions* options_ = nullptr;
+  OptimizerSummary* summary_ = nullptr;
   std::vector<FreeBlock> blocks_;
   std::vector<Residual> residuals_;
   BlockNormalEquations normal_;
@@ -75,8 +74,9 @@ class Minimizer {
   std::vector<RowMajor> plus_jacobians_;   // per free block
 };
 
-Status Minimizer::Setup(const FreeBlockStructure& structure, const std::vector<int>& block_order,
-                        GraphProblem* problem) {
+Status LevenbergMarquardt::Minimizer::Setup(const FreeBlockStructure& structure,
+                                            const std::vector<int>& block_order,
+                                            GraphProblem* problem) {
   ceres::Problem& ceres_problem = *problem->problem();
   int offset = 0, backup = 0;
   for (size_t b = 0; b < structure.pointers.size(); ++b) {
@@ -131,7 +131,7 @@ Status Minimizer::Setup(const FreeBlockStructure& structure, const std::vector<i
   return Status::Ok();
 }
 
-bool Minimizer::Evaluate(bool linearize, double* cost) {
+bool LevenbergMarquardt::Minimizer::Evaluate(bool linearize, double* cost) {
   if (linearize) {
     for (size_t b = 0; b < blocks_.size(); ++b) {
       const FreeBlock& block = blocks_[b];
@@ -191,20 +191,20 @@ bool Minimizer::Evaluate(bool linearize, double* cost) {
   return true;
 }
 
-void Minimizer::Save() {
+void LevenbergMarquardt::Minimizer::Save() {
   for (const FreeBlock& block : blocks_) {
     std::copy(block.values, block.values + block.ambient_size, saved_.data() + block.backup_offset);
   }
 }
 
-void Minimizer::Restore() {
+void LevenbergMarquardt::Minimizer::Restore() {
   for (const FreeBlock& block : blocks_) {
     const double* saved = saved_.data() + block.backup_offset;
     std::copy(saved, saved + block.ambient_size, block.values);
   }
 }
 
-void Minimizer::MoveBy(const Eigen::VectorXd& step) {
+void LevenbergMarquardt::Minimizer::MoveBy(const Eigen::VectorXd& step) {
   for (const FreeBlock& block : blocks_) {
     const double* saved = saved_.data() + block.backup_offset;
     const double* delta = step.data() + block.offset;
@@ -217,27 +217,31 @@ void Minimizer::MoveBy(const Eigen::VectorXd& step) {
   }
 }
 
-void Minimizer::Record(int iteration, double cost, bool accepted, Clock::time_point start) {
+void LevenbergMarquardt::Minimizer::Record(int iteration, double cost, bool accepted,
+                                           Clock::time_point start) {
   summary_->trace.push_back({iteration, 2.0 * cost, SecondsSince(start), accepted});
 }
 
-Status Minimizer::Run(Clock::time_point start) {
+Status LevenbergMarquardt::Minimizer::Run(const OptimizerOptions& options, Clock::time_point start,
+                                          OptimizerSummary* summary) {
+  options_ = &options;
+  summary_ = summary;
   const Clock::time_point minimizer_start = Clock::now();
   double cost = 0.0;
   if (!Evaluate(/*linearize=*/true, &cost))
     return Status::Internal("cairn's minimizer: the initial cost or Jacobian is not finite");
   summary_->initial_objective = 2.0 * cost;
   Record(0, cost, true, start);
-  double radius = options_.algorithm == OptimizerOptions::Algorithm::kGaussNewton
+  double radius = options_->algorithm == OptimizerOptions::Algorithm::kGaussNewton
                       ? kMaxRadius
-                      : options_.initial_trust_region_radius;
+                      : options_->initial_trust_region_radius;
   double decrease_factor = 2.0;
   std::string termination = "NO_CONVERGENCE";
-  bool done = gradient_.lpNorm<Eigen::Infinity>() <= options_.gradient_tolerance;
+  bool done = gradient_.lpNorm<Eigen::Infinity>() <= options_->gradient_tolerance;
   if (done) termination = "CONVERGENCE";
   Eigen::VectorXd damping(normal_.size()), step;
   int iteration = 0;
-  while (!done && iteration < options_.max_iterations) {
+  while (!done && iteration < options_->max_iterations) {
     ++iteration;
     for (int k = 0; k < normal_.size(); ++k) {
       damping[k] = std::clamp(normal_.Diagonal(k), kMinDiagonal, kMaxDiagonal) / radius;
@@ -259,7 +263,7 @@ Status Minimizer::Run(Clock::time_point start) {
       double x_norm = 0.0;
       for (double v : saved_) x_norm += v * v;
       x_norm = std::sqrt(x_norm);
-      if (step.norm() <= options_.parameter_tolerance * (x_norm + options_.parameter_tolerance)) {
+      if (step.norm() <= options_->parameter_tolerance * (x_norm + options_->parameter_tolerance)) {
         termination = "CONVERGENCE";
         Record(iteration, cost, false, start);
         break;
@@ -268,7 +272,7 @@ Status Minimizer::Run(Clock::time_point start) {
       if (Evaluate(/*linearize=*/false, &candidate_cost) && model_decrease > 0.0) {
         const double decrease = cost - candidate_cost;
         const double relative = decrease / model_decrease;
-        if (std::abs(decrease) <= options_.function_tolerance * cost) {
+        if (std::abs(decrease) <= options_->function_tolerance * cost) {
           // Converged; the candidate is kept when it is no worse.
           if (decrease < 0.0) Restore();
           if (decrease > 0.0) cost = candidate_cost;
@@ -289,7 +293,7 @@ Status Minimizer::Run(Clock::time_point start) {
       cost = candidate_cost;
       if (!Evaluate(/*linearize=*/true, &cost))
         return Status::Internal("cairn's minimizer: a Jacobian is not finite");
-      if (gradient_.lpNorm<Eigen::Infinity>() <= options_.gradient_tolerance) {
+      if (gradient_.lpNorm<Eigen::Infinity>() <= options_->gradient_tolerance) {
         termination = "CONVERGENCE";
         done = true;
       }
@@ -311,17 +315,34 @@ Status Minimizer::Run(Clock::time_point start) {
   return Status::Ok();
 }
 
-}  // namespace
+LevenbergMarquardt::LevenbergMarquardt() : minimizer_(std::make_unique<Minimizer>()) {}
+LevenbergMarquardt::~LevenbergMarquardt() = default;
+
+Status LevenbergMarquardt::Setup(const FreeBlockStructure& structure,
+                                 const std::vector<int>& block_order, GraphProblem* problem) {
+  if (set_up_) return Status::FailedPrecondition("cairn's minimizer: Setup twice");
+  CAIRN_RETURN_IF_ERROR(minimizer_->Setup(structure, block_order, problem));
+  set_up_ = true;
+  return Status::Ok();
+}
+
+Status LevenbergMarquardt::Run(const OptimizerOptions& options, OptimizerSummary* summary) {
+  if (!set_up_) return Status::FailedPrecondition("cairn's minimizer: Run before Setup");
+  const Clock::time_point start = Clock::now();
+  const Status status = minimizer_->Run(options, start, summary);
+  summary->solve_seconds = SecondsSince(start);
+  return status;
+}
 
 Status MinimizeLevenbergMarquardt(const OptimizerOptions& options,
                                   const FreeBlockStructure& structure,
                                   const std::vector<int>& block_order, GraphProblem* problem,
                                   OptimizerSummary* summary) {
   const Clock::time_point start = Clock::now();
-  Minimizer minimizer(options, summary);
+  LevenbergMarquardt minimizer;
   CAIRN_RETURN_IF_ERROR(minimizer.Setup(structure, block_order, problem));
   summary->preprocessor_seconds = SecondsSince(start);
-  const Status status = minimizer.Run(start);
+  const Status status = minimizer.Run(options, summary);
   summary->solve_seconds = SecondsSince(start);
   return status;
 }

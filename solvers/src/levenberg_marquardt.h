@@ -1,6 +1,7 @@
 #ifndef CAIRN_SOLVERS_SRC_LEVENBERG_MARQUARDT_H_
 #define CAIRN_SOLVERS_SRC_LEVENBERG_MARQUARDT_H_
 
+#include <memory>
 #include <vector>
 
 #include "cairn/core/status.h"
@@ -19,6 +20,29 @@ namespace cairn::internal {
 // place and fills the summary's iteration, cost, timing and termination fields
 // (initial_objective and final_objective are chi2: twice the cost). Refuses a
 // problem with a robust loss (InvalidArgument): the caller leaves those to Ceres.
+//
+// LevenbergMarquardt keeps the analysis between runs: Setup once, then Run as often as the
+// costs change their values but not their structure (GNC's weights, a warm restart); each Run
+// starts from the blocks' current values with a fresh trust region and appends to the
+// summary's trace.
+class LevenbergMarquardt {
+ public:
+  LevenbergMarquardt();
+  ~LevenbergMarquardt();
+  LevenbergMarquardt(const LevenbergMarquardt&) = delete;
+  LevenbergMarquardt& operator=(const LevenbergMarquardt&) = delete;
+
+  Status Setup(const FreeBlockStructure& structure, const std::vector<int>& block_order,
+               GraphProblem* problem);
+  Status Run(const OptimizerOptions& options, OptimizerSummary* summary);
+
+ private:
+  class Minimizer;
+  std::unique_ptr<Minimizer> minimizer_;
+  bool set_up_ = false;
+};
+
+// Setup and one Run.
 Status MinimizeLevenbergMarquardt(const OptimizerOptions& options,
                                   const FreeBlockStructure& structure,
                                   const std::vector<int>& block_order, GraphProblem* problem,

@@ -43,7 +43,14 @@ class GraphProblem {
   // reports them and the component count in `summary`). With `robust`, each factor's robust
   // kernel becomes its Ceres loss; without, every loss is the plain square, so the problem's
   // cost is chi2 / 2.
-  Status Build(bool robust, OptimizerSummary* summary);
+  // With `factor_weights` (one per factor, null: none), factor f's residuals are scaled by
+  // sqrt(factor_weights[f]), read at every evaluation: a caller re-weights factors between
+  // solves (GNC) by writing the array, which must outlive the problem.
+  Status Build(bool robust, OptimizerSummary* summary, const double* factor_weights = nullptr);
+
+  // Each factor's chi2 (its own information, without weight or kernel) at the blocks' current
+  // values, in factor order. Internal when a cost fails or is not finite.
+  Status FactorChi2s(std::vector<double>* chi2) const;
 
   // Copies the free blocks back; constant and unused vertices keep their exact values.
   void WriteBack(PoseGraph* graph) const;
@@ -67,6 +74,9 @@ class GraphProblem {
   // rotation for the gauge.
   ceres::SubsetManifold se2_rotation_held_{3, {2}};
   ceres::SubsetManifold se3_rotation_held_{7, {3, 4, 5, 6}};
+  // Per factor: its cost (unweighted) and parameter blocks, for FactorChi2s.
+  std::vector<const ceres::CostFunction*> costs_;
+  std::vector<std::vector<double*>> factor_blocks_;
   std::unique_ptr<ceres::Problem> problem_;  // last: destroyed before the blocks and manifolds
 };
 

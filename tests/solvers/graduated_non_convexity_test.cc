@@ -1,0 +1,171 @@
+// GNC (graduated_non_convexity.h) on simulated graphs with planted wrong loop closures, against
+// the optimum without them; the chi-square quantile it takes its thresholds from.
+#include "cairn/solvers/graduated_non_convexity.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "cairn/solvers/chi_square.h"
+#include "cairn/toolkit/simulation.h"
+#include "gtest/gtest.h"
+#include "test_util.h"
+
+namespace cairn {
+namespace {
+
+// Published values (e.g. NIST's table of the chi-square distribution's upper critical values).
+TEST(ChiSquareTest, QuantilesMatchTheTables) {
+  const struct {
+    int dof;
+    double probability;
+    double quantile;
+  } table[] = {{1, 0.95, 3.841459},  {2, 0.99, 9.210340}, {3, 0.99, 11.344867},
+               {6, 0.99, 16.811894}, {6, 0.5, 5.348121},  {10, 0.999, 29.588298}};
+  for (const auto& row : table) {
+    SCOPED_TRACE(row.dof);
+    EXPECT_NEAR(ChiSquareQuantile(row.dof, row.probability), row.quantile, 1e-5);
+    EXPECT_NEAR(ChiSquareCdf(row.dof, row.quantile), row.probability, 1e-7);
+  }
+  EXPECT_EQ(ChiSquareCdf(3, 0.0), 0.0);
+  EXPECT_NEAR(ChiSquareCdf(2, 4.0), 1.0 - std::exp(-2.0), 1e-14);  // 2 dof: 1 - e^(-x/2)
+  EXPECT_TRUE(std::isnan(ChiSquareQuantile(0, 0.5)));
+  EXPECT_TRUE(std::isnan(ChiSquareQuantile(3, 1.0)));
+}
+
+struct Planted {
+  PoseGraph graph;    // with the outliers (the last factors)
+  PoseGraph without;  // the same graph without them
+  std::vector<size_t> outliers;
+};
+
+Planted PlantedGraph(World world, int poses, double outlier_ratio, unsigned seed) {
+  SimulationOptions simulation = testing::InWorld(world, SimulationOptions());
+  simulation.pose_count = poses;
+  simulation.seed = seed;
+  simulation.outlier_ratio = outlier_ratio;
+  SimulatedGraph truth;
+  Planted planted{testing::Simulated(simulation, &truth), PoseGraph(&testing::BuiltinRegistry()),
+                  truth.outlier_factors};
+  for (const Vertex& vertex : planted.graph.vertices())
+    EXPECT_TRUE(planted.without.AddVertex(vertex).ok());
+  for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
+    if (std::find(planted.outliers.begin(), planted.outliers.end(), f) == planted.outliers.end())
+      EXPECT_TRUE(planted.without.AddFactor(planted.graph.factors()[f]).ok());
+  }
+  return planted;
+}
+
+// RMS distance between the positions of two estimates of one graph's vertices (both hold
+// vertex 0 where the file has it, so no alignment is needed).
+double PositionRms(const PoseGraph& a, const PoseGraph& b) {
+  double sum = 0.0;
+  for (size_t v = 0; v < a.vertices().size(); ++v) {
+    const bool planar = IsPoseOfKind(a.vertices()[v], VertexKind::kSE2);
+    for (int k = 0; k < (planar ? 2 : 3); ++k) {
+      const double d = a.vertices()[v].estimate[k] - b.vertices()[v].estimate[k];
+      sum += d * d;
+    }
+  }
+  return std::sqrt(sum / a.vertices().size());
+}
+
+// Both losses reject every planted outlier (half the loop closures wrong on the plane, a third
+// in 3D) and end within the 5 cm of the optimum without the outliers. TLS keeps at
+// least 95% of the true closures (at p = 0.99 a true one may lie beyond its threshold);
+// Geman-McClure, whose weights stay fractional, at least 85% (measured: 90% and 86%).
+TEST(GncTest, RejectsThePlantedOutliersAndReachesTheCleanOptimum) {
+  for (World world : {World::kManhattan, World::kSphere}) {
+    for (GncOptions::Loss loss :
+         {GncOptions::Loss::kTruncatedLeastSquares, GncOptions::Loss::kGemanMcClure}) {
+      SCOPED_TRACE(std::string(WorldName(world)) + " " + GncLossName(loss));
+      Planted planted = PlantedGraph(world, 200, world == World::kSphere ? 0.3 : 0.5, 3);
+      ASSERT_FALSE(planted.outliers.empty());
+      PoseGraph clean = planted.without;
+      OptimizerSummary clean_summary;
+      ASSERT_TRUE(Optimize(&clean, OptimizerOptions(), &clean_summary).ok());
+
+      GncOptions options;
+      options.loss = loss;
+      GncSummary summary;
+      ASSERT_TRUE(OptimizeGnc(&planted.graph, options, &summary).ok());
+      EXPECT_TRUE(summary.converged) << summary.termination;
+      EXPECT_GT(summary.steps, 0);
+      ASSERT_EQ(summary.weights.size(), planted.graph.factors().size());
+      size_t rejected_outliers = 0;
+      for (size_t f : summary.rejected) {
+        const bool outlier = std::count(planted.outliers.begin(), planted.outliers.end(), f) > 0;
+        rejected_outliers += outlier;
+        if (loss == GncOptions::Loss::kTruncatedLeastSquares)
+          EXPECT_EQ(summary.weights[f], 0.0) << f;  // TLS ends with binary weights
+      }
+      EXPECT_EQ(rejected_outliers, planted.outliers.size());
+      const size_t true_closures =
+          summary.kept.size() + summary.rejected.size() - planted.outliers.size();
+      EXPECT_GE(summary.kept.size(),
+                (loss == GncOptions::Loss::kTruncatedLeastSquares ? 0.95 : 0.85) * true_closures);
+      for (size_t f : summary.kept) EXPECT_GT(summary.weights[f], 0.5) << f;
+      EXPECT_LT(PositionRms(planted.graph, clean), 0.05);
+
+      // kept_chi2 is the chi2 of the trusted and kept factors at the result.
+      PoseGraph kept(&testing::BuiltinRegistry());
+      for (const Vertex& vertex : planted.graph.vertices())
+        ASSERT_TRUE(kept.AddVertex(vertex).ok());
+      for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
+        if (summary.weights[f] >= 0.5) ASSERT_TRUE(kept.AddFactor(planted.graph.factors()[f]).ok());
+      }
+      double kept_chi2 = 0.0;
+      ASSERT_TRUE(ComputeChi2(kept, &kept_chi2).ok());
+      EXPECT_NEAR(summary.kept_chi2, kept_chi2, 1e-9 * kept_chi2);
+    }
+  }
+}
+
+// Without outliers nothing is rejected and the result is the plain optimum.
+TEST(GncTest, KeepsEveryClosureWithoutOutliers) {
+  Planted planted = PlantedGraph(World::kManhattan, 300, 0.0, 5);
+  PoseGraph plain = planted.graph;
+  OptimizerSummary plain_summary;
+  ASSERT_TRUE(Optimize(&plain, OptimizerOptions(), &plain_summary).ok());
+  GncSummary summary;
+  ASSERT_TRUE(OptimizeGnc(&planted.graph, GncOptions(), &summary).ok());
+  EXPECT_TRUE(summary.rejected.empty());
+  EXPECT_FALSE(summary.kept.empty());
+  EXPECT_NEAR(summary.final_chi2, plain_summary.final_chi2, 1e-6 * plain_summary.final_chi2);
+}
+
+TEST(GncTest, RefusesBadOptionsAndEmptyGraphsWithoutTouchingTheGraph) {
+  Planted planted = PlantedGraph(World::kManhattan, 50, 0.2, 1);
+  const PoseGraph before = planted.graph;
+  const struct {
+    const char* name;
+    void (*change)(GncOptions*);
+  } cases[] = {
+      {"probability 1", [](GncOptions* o) { o->inlier_probability = 1.0; }},
+      {"mu factor 1", [](GncOptions* o) { o->mu_factor = 1.0; }},
+      {"negative steps", [](GncOptions* o) { o->max_steps = -1; }},
+      {"weight tolerance 0.5", [](GncOptions* o) { o->weight_tolerance = 0.5; }},
+      {"no iterations", [](GncOptions* o) { o->iterations_per_step = 0; }},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    GncOptions options;
+    c.change(&options);
+    GncSummary summary;
+    EXPECT_EQ(OptimizeGnc(&planted.graph, options, &summary).code(),
+              Status::Code::kInvalidArgument);
+    for (size_t v = 0; v < before.vertices().size(); ++v)
+      EXPECT_EQ(planted.graph.vertices()[v].estimate, before.vertices()[v].estimate);
+  }
+  PoseGraph empty(&testing::BuiltinRegistry());
+  GncSummary summary;
+  EXPECT_EQ(OptimizeGnc(&empty, GncOptions(), &summary).code(), Status::Code::kFailedPrecondition);
+  GncOptions::Loss loss;
+  EXPECT_FALSE(ParseGncLoss("huber", &loss).ok());
+  ASSERT_TRUE(ParseGncLoss("gm", &loss).ok());
+  EXPECT_EQ(loss, GncOptions::Loss::kGemanMcClure);
+}
+
+}  // namespace
+}  // namespace cairn
