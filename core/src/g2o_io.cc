@@ -86,23 +86,21 @@ Status ParseG2o(std::istream& in, const FactorRegistry& registry, const ReadOpti
     const std::string_view tag = line.tag;
     if (const VariableType* variable = registry.FindVariable(tag)) {
       ParsedGraph::VertexLine item{Vertex(), line.number, std::string(tag)};
-      CAIRN_RETURN_IF_ERROR(
-          ParseG2oVertex(*variable, line.fields, &item.vertex).WithPrefix(line.location));
+      CAIRN_RETURN_IF_ERROR(line.At(ParseG2oVertex(*variable, line.fields, &item.vertex)));
       item.vertex.source_text = line.text;
       parsed->vertices.push_back(std::move(item));
     } else if (tag == kFixTag) {
-      if (line.fields.empty()) return Status::InvalidArgument(line.location + ": no vertex id");
+      if (line.fields.empty()) return Status::InvalidArgument(line.location() + ": no vertex id");
       for (std::string_view field : line.fields) {
         ParsedGraph::FixLine item{0, line.number};
-        CAIRN_RETURN_IF_ERROR(ParseVertexId(field, &item.id).WithPrefix(line.location));
+        CAIRN_RETURN_IF_ERROR(line.At(ParseVertexId(field, &item.id)));
         parsed->fixed.push_back(item);
       }
     } else if (tag == kSE3OffsetTag) {
-      CAIRN_RETURN_IF_ERROR(ParseSE3Offset(line.fields, registry).WithPrefix(line.location));
+      CAIRN_RETURN_IF_ERROR(line.At(ParseSE3Offset(line.fields, registry)));
     } else if (const FactorType* type = registry.Find(tag)) {
       ParsedGraph::FactorLine item{Factor(), line.number, std::string(tag)};
-      CAIRN_RETURN_IF_ERROR(
-          ParseFactorLine(*type, line.fields, &item.factor).WithPrefix(line.location));
+      CAIRN_RETURN_IF_ERROR(line.At(ParseFactorLine(*type, line.fields, &item.factor)));
       item.factor.source_text = line.text;
       parsed->factors.push_back(std::move(item));
     } else {

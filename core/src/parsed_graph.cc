@@ -33,15 +33,18 @@ Status HandleUnknownTag(const std::string& name, int line, std::string_view tag,
   return Status::Ok();
 }
 
+std::string TaggedLine::location() const { return Location(file, number, tag); }
+
+Status TaggedLine::At(Status status) const {
+  return status.ok() ? status : status.WithPrefix(location());
+}
+
 Status ForEachTaggedLine(std::istream& in, const ReadOptions& options, ParsedGraph* parsed,
                          ReadReport* report, const TaggedLineParser& parse) {
   const auto visit = [&](int number, const std::vector<std::string_view>& fields,
                          const std::string& text) {
-    const TaggedLine line{number,
-                          fields[0],
-                          {fields.begin() + 1, fields.end()},
-                          Location(parsed->name, number, fields[0]),
-                          text};
+    const TaggedLine line{
+        parsed->name, number, fields[0], {fields.begin() + 1, fields.end()}, text};
     bool known = true;
     CAIRN_RETURN_IF_ERROR(parse(line, &known));
     return known ? Status::Ok() : HandleUnknownTag(parsed->name, number, line.tag, options, report);

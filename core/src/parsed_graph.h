@@ -42,11 +42,16 @@ Status HandleUnknownTag(const std::string& name, int line, std::string_view tag,
 
 // A data line of a graph file as a reader's parser sees it.
 struct TaggedLine {
+  const std::string& file;               // the file's name in messages
   int number;                            // from 1
   std::string_view tag;                  // its first field
   std::vector<std::string_view> fields;  // the fields after the tag
-  std::string location;                  // "file:line: TAG", its messages' prefix
   const std::string& text;               // the whole line, without a trailing CR
+
+  // "file:line: TAG", its messages' prefix (built only for a message).
+  std::string location() const;
+  // `status` prefixed with location() when it is an error; OK as it is.
+  Status At(Status status) const;
 };
 
 // Called for each data line; sets *known = false for a tag it does not read (*known is true on

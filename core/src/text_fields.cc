@@ -5,27 +5,33 @@
 
 namespace cairn {
 
-std::vector<std::string_view> SplitFields(std::string_view line) {
-  std::vector<std::string_view> fields;
+void SplitFields(std::string_view line, std::vector<std::string_view>* fields) {
+  fields->clear();
   size_t i = 0;
   const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
   while (i < line.size()) {
     while (i < line.size() && is_space(line[i])) ++i;
     const size_t begin = i;
     while (i < line.size() && !is_space(line[i])) ++i;
-    if (i > begin) fields.push_back(line.substr(begin, i - begin));
+    if (i > begin) fields->push_back(line.substr(begin, i - begin));
   }
+}
+
+std::vector<std::string_view> SplitFields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  SplitFields(line, &fields);
   return fields;
 }
 
 Status ForEachDataLine(std::istream& in, const std::string& name, const DataLineVisitor& visit,
                        int* lines) {
   std::string text;
+  std::vector<std::string_view> fields;
   int line = 0;
   while (std::getline(in, text)) {
     ++line;
     if (!text.empty() && text.back() == '\r') text.pop_back();
-    const std::vector<std::string_view> fields = SplitFields(text);
+    SplitFields(text, &fields);
     if (fields.empty() || fields[0].front() == '#') continue;
     CAIRN_RETURN_IF_ERROR(visit(line, fields, text));
   }

@@ -168,22 +168,20 @@ Status ParseToro(std::istream& in, const FactorRegistry& registry, const ReadOpt
     const std::string_view tag = line.tag;
     if (tag == "VERTEX2" || tag == "VERTEX3") {
       const VertexKind kind = tag == "VERTEX2" ? VertexKind::kSE2 : VertexKind::kSE3;
-      CAIRN_RETURN_IF_ERROR(
-          FindToroTypes(registry, kind, /*need_factor=*/false, nullptr).WithPrefix(line.location));
+      CAIRN_RETURN_IF_ERROR(line.At(FindToroTypes(registry, kind, /*need_factor=*/false, nullptr)));
       ParsedGraph::VertexLine item{Vertex(), line.number, std::string(tag)};
-      CAIRN_RETURN_IF_ERROR((kind == VertexKind::kSE2 ? ParseVertex2(line.fields, &item.vertex)
-                                                      : ParseVertex3(line.fields, &item.vertex))
-                                .WithPrefix(line.location));
+      CAIRN_RETURN_IF_ERROR(
+          line.At((kind == VertexKind::kSE2 ? ParseVertex2(line.fields, &item.vertex)
+                                            : ParseVertex3(line.fields, &item.vertex))));
       parsed->vertices.push_back(std::move(item));
     } else if (tag == "EDGE2" || tag == "EDGE3") {
       const VertexKind kind = tag == "EDGE2" ? VertexKind::kSE2 : VertexKind::kSE3;
       const FactorType* type = nullptr;
-      CAIRN_RETURN_IF_ERROR(
-          FindToroTypes(registry, kind, /*need_factor=*/true, &type).WithPrefix(line.location));
+      CAIRN_RETURN_IF_ERROR(line.At(FindToroTypes(registry, kind, /*need_factor=*/true, &type)));
       ParsedGraph::FactorLine item{Factor(), line.number, std::string(tag)};
-      CAIRN_RETURN_IF_ERROR((kind == VertexKind::kSE2 ? ParseEdge2(line.fields, &item.factor)
-                                                      : ParseEdge3(line.fields, &item.factor))
-                                .WithPrefix(line.location));
+      CAIRN_RETURN_IF_ERROR(
+          line.At((kind == VertexKind::kSE2 ? ParseEdge2(line.fields, &item.factor)
+                                            : ParseEdge3(line.fields, &item.factor))));
       item.factor.tag = type->tag;
       parsed->factors.push_back(std::move(item));
     } else {

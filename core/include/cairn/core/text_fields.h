@@ -17,6 +17,8 @@ namespace cairn {
 
 // Splits on spaces, tabs and CR; views point into `line`.
 std::vector<std::string_view> SplitFields(std::string_view line);
+// The same into *fields (cleared first), whose storage a line loop reuses.
+void SplitFields(std::string_view line, std::vector<std::string_view>* fields);
 
 // The line loop of a text file reader: calls `visit(line, fields, text)` for each line of `in`
 // that has fields and does not start with '#' (a comment), with its number (from 1), its
