@@ -1,17 +1,27 @@
-// cairn_bench_robust: robust kernels against planted wrong loop closures. For each dataset and
-// outlier fraction it plants random loop closures (PlantOutlierLoopClosures) into the file's
-// graph and optimizes it from the file's guess with each kernel on the loop closures. It
-// reports the chi2 of the correct edges at the result and the trajectory error against the
-// outlier-free optimum (ATE after SE3 alignment), next to that optimum's own chi2; --json writes
-// the rows.
+// cairn_bench_robust: robust methods against planted wrong loop closures. For each dataset,
+// outlier fraction and seed it plants random loop closures (PlantOutlierLoopClosures: wrong
+// closures between random pose pairs) into the file's graph and solves it with each method:
+// a robust kernel on the loop closures (none, huber, cauchy, tukey, dcs; from the file's guess)
+// or graduated non-convexity (gnc_tls, gnc_gm; from the odometry alone). Each row reports the
+// trajectory error against the outlier-free optimum (ATE after SE3 alignment), the precision and
+// recall of the loop closures the method keeps (a kernel keeps a closure whose final weight
+// rho'(chi2) is above one half; GNC, whose weight is above one half), its time and the plain
+// solve's time of the outlier-free graph in the same run. --json writes the rows.
 //
-//   cairn_bench_robust --data_dir=../shared/datasets --datasets=intel,sphere2500
-//       --outlier_fractions=0.05,0.1,0.2 --kernels=none,huber,cauchy,tukey,dcs --width=1
+//   cairn_bench_robust --data_dir=../shared/datasets --datasets=intel,manhattan
+//       --outlier_fractions=0.1,0.3,0.5 --methods=none,dcs,gnc_tls --seeds=3 --json=robust.json
+//
+// Outlier fraction f: outliers / (outliers + true loop closures), so f = 0.5 plants as many
+// wrong closures as the file has true ones. Only random outliers are planted (--outlier_kinds
+// names the kind in the rows; "group" outliers are not implemented yet and are refused).
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include <ceres/loss_function.h>
 #include <gflags/gflags.h>
 
 #include "benchmarks/graph_ate.h"
@@ -25,102 +35,147 @@
 #include "cairn/core/robust_kernel.h"
 #include "cairn/core/text_fields.h"
 #include "cairn/factors/builtin_factors.h"
+#include "cairn/solvers/graduated_non_convexity.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/toolkit/simulation.h"
 
 DEFINE_string(data_dir, "", "directory of the datasets; required");
-DEFINE_string(datasets, "intel,sphere2500", "comma-separated base names");
-DEFINE_string(outlier_fractions, "0.05,0.1,0.2",
-              "fractions of the loop closures that are planted outliers");
-DEFINE_string(kernels, "none,huber,cauchy,tukey,dcs", "robust kernels on the loop closures");
+DEFINE_string(datasets, "intel,manhattan", "comma-separated base names");
+DEFINE_string(outlier_fractions, "0.1,0.3,0.5",
+              "outliers / (outliers + true loop closures), each in [0, 1)");
+DEFINE_string(outlier_kinds, "random", "kinds of planted outliers: random (group: not yet)");
+DEFINE_string(methods, "none,dcs,cauchy,gnc_tls,gnc_gm",
+              "robust kernels on the loop closures (none, huber, cauchy, tukey, dcs) or GNC "
+              "(gnc_tls, gnc_gm)");
 DEFINE_double(width, 1.0, "kernel width in whitened-error units (robust_kernel.h)");
 DEFINE_double(reach, 10.0, "outlier translations uniform within this many metres per axis");
-DEFINE_uint32(seed, 1, "outlier seed");
+DEFINE_uint32(seeds, 1, "outlier seeds 1..N, one row each");
 DEFINE_string(json, "", "write the rows as a JSON array to this path");
 
 namespace {
 
-// One row: a kernel on the dataset with a fraction of planted outliers.
+// One row: a method on the dataset with a fraction of planted outliers of one seed.
 struct Row {
   std::string dataset;
+  std::string method;
   double outlier_fraction = 0;
+  std::string outlier_kind;
+  unsigned seed = 0;
   int outliers = 0;
-  std::string kernel;
-  double width = 0;           // the kernel's, whitened-error units
-  double reference_chi2 = 0;  // correct edges at the outlier-free optimum
-  double inlier_chi2 = 0;     // correct edges at this result
-  double ate_to_reference = 0;
+  double ate_to_outlier_free_m = 0;
+  double inlier_precision = 0;  // of the closures the method keeps: the true ones among them
+  double inlier_recall = 0;     // of the true closures: those it keeps
   int iterations = 0;
-  double solve_seconds = 0;
+  double seconds = 0;        // the method's solve, its guess included
+  double plain_seconds = 0;  // the outlier-free graph's solve, same run
 };
-CAIRN_CLI_JSON_FIELDS(Row, dataset, outlier_fraction, outliers, kernel, width, reference_chi2,
-                      inlier_chi2, ate_to_reference, iterations, solve_seconds)
+CAIRN_CLI_JSON_FIELDS(Row, dataset, method, outlier_fraction, outlier_kind, seed, outliers,
+                      ate_to_outlier_free_m, inlier_precision, inlier_recall, iterations, seconds,
+                      plain_seconds)
 
-int LoopClosureCount(const cairn::PoseGraph& graph) {
-  int count = 0;
-  for (const cairn::Factor& factor : graph.factors()) {
-    count += cairn::IsBinaryFactor(factor) &&
-             cairn::ClassifyEdge(factor) == cairn::EdgeKind::kLoopClosure;
-  }
-  return count;
+bool IsLoopClosure(const cairn::Factor& factor) {
+  return cairn::IsBinaryFactor(factor) &&
+         cairn::ClassifyEdge(factor) == cairn::EdgeKind::kLoopClosure;
 }
 
-// chi2 of `inliers`' factors at `result`'s poses.
-cairn::Status InlierChi2(const cairn::PoseGraph& inliers, const cairn::PoseGraph& result,
-                         double* chi2) {
-  cairn::PoseGraph at_result = inliers;
-  for (const cairn::Vertex& vertex : result.vertices()) {
-    CAIRN_RETURN_IF_ERROR(at_result.SetEstimate(vertex.id, vertex.estimate.data()));
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// A kernel's weight rho'(chi2) for each loop closure at the result (1 without a kernel).
+cairn::Status KernelWeights(const cairn::PoseGraph& graph, std::vector<double>* weights) {
+  std::vector<double> chi2;
+  CAIRN_RETURN_IF_ERROR(cairn::ComputeFactorChi2s(graph, &chi2));
+  weights->assign(graph.factors().size(), 1.0);
+  for (size_t f = 0; f < graph.factors().size(); ++f) {
+    const std::unique_ptr<ceres::LossFunction> loss =
+        cairn::MakeLossFunction(graph.factors()[f].robust);
+    if (loss == nullptr) continue;
+    double rho[3];
+    loss->Evaluate(chi2[f], rho);
+    (*weights)[f] = rho[1];
   }
-  return cairn::ComputeChi2(at_result, chi2);
+  return cairn::Status::Ok();
+}
+
+// Solves `graph` (with outliers) by `method`; the weight of every factor at the end.
+cairn::Status Solve(const std::string& method, cairn::PoseGraph* graph, int* iterations,
+                    std::vector<double>* weights) {
+  if (method.rfind("gnc_", 0) == 0) {
+    cairn::GncOptions options;
+    CAIRN_RETURN_IF_ERROR(cairn::ParseGncLoss(method.substr(4), &options.loss));
+    cairn::GncSummary summary;
+    CAIRN_RETURN_IF_ERROR(cairn::OptimizeGnc(graph, options, &summary));
+    *iterations = summary.iterations;
+    *weights = summary.weights;
+    return cairn::Status::Ok();
+  }
+  cairn::RobustKernel kernel;
+  CAIRN_RETURN_IF_ERROR(cairn::ParseRobustKernelType(method, &kernel.type));
+  kernel.width = FLAGS_width;
+  CAIRN_RETURN_IF_ERROR(cairn::SetLoopClosureRobustKernels(kernel, graph, nullptr));
+  cairn::OptimizerSummary summary;
+  CAIRN_RETURN_IF_ERROR(cairn::Optimize(graph, cairn::OptimizerOptions::FromEstimates(), &summary));
+  *iterations = summary.iterations;
+  return KernelWeights(*graph, weights);
 }
 
 // Prints the row in the table, flushed so that a long run shows its progress.
 void PrintRow(const Row& row) {
-  std::printf("| %s | %.2f | %d | %s | %.6g | %.6g | %.4g | %d | %.3f |\n", row.dataset.c_str(),
-              row.outlier_fraction, row.outliers, row.kernel.c_str(), row.reference_chi2,
-              row.inlier_chi2, row.ate_to_reference, row.iterations, row.solve_seconds);
+  std::printf("| %s | %s | %.2f | %s | %u | %d | %.4g | %.4f | %.4f | %d | %.3f | %.3f |\n",
+              row.dataset.c_str(), row.method.c_str(), row.outlier_fraction,
+              row.outlier_kind.c_str(), row.seed, row.outliers, row.ate_to_outlier_free_m,
+              row.inlier_precision, row.inlier_recall, row.iterations, row.seconds,
+              row.plain_seconds);
   std::fflush(stdout);
 }
 
-// Every fraction and kernel on `original`, one row each.
+// Every fraction, seed and method on `original`, one row each.
 cairn::Status RunDataset(const std::string& name, const std::vector<double>& fractions,
                          const cairn::PoseGraph& original, std::vector<Row>* rows) {
   cairn::PoseGraph reference = original;
   cairn::OptimizerSummary summary;
-  CAIRN_RETURN_IF_ERROR(
-      cairn::Optimize(&reference, cairn::OptimizerOptions::FromEstimates(), &summary));
-  const double reference_chi2 = summary.final_chi2;
-  const int loops = LoopClosureCount(original);
+  const auto plain_start = std::chrono::steady_clock::now();
+  CAIRN_RETURN_IF_ERROR(cairn::Optimize(&reference, cairn::OptimizerOptions(), &summary));
+  const double plain_seconds = SecondsSince(plain_start);
+  const int loops = static_cast<int>(
+      std::count_if(original.factors().begin(), original.factors().end(), IsLoopClosure));
   for (const double fraction : fractions) {
-    cairn::OutlierOptions planting;
-    planting.count = std::llround(loops * fraction / (1.0 - fraction));
-    planting.reach = FLAGS_reach;
-    planting.seed = FLAGS_seed;
-    cairn::PoseGraph corrupted = original;
-    CAIRN_RETURN_IF_ERROR(cairn::PlantOutlierLoopClosures(planting, &corrupted, nullptr));
-    for (const std::string& kernel_name : cairn::cli::SplitList(FLAGS_kernels)) {
-      cairn::RobustKernel kernel;
-      CAIRN_RETURN_IF_ERROR(cairn::ParseRobustKernelType(kernel_name, &kernel.type));
-      kernel.width = FLAGS_width;
-      cairn::PoseGraph graph = corrupted;
-      CAIRN_RETURN_IF_ERROR(cairn::SetLoopClosureRobustKernels(kernel, &graph, nullptr));
-      CAIRN_RETURN_IF_ERROR(
-          cairn::Optimize(&graph, cairn::OptimizerOptions::FromEstimates(), &summary));
-      Row row;
-      row.dataset = name;
-      row.kernel = kernel_name;
-      row.width = kernel.width;
-      row.outlier_fraction = fraction;
-      row.outliers = static_cast<int>(planting.count);
-      row.reference_chi2 = reference_chi2;
-      row.iterations = summary.iterations;
-      row.solve_seconds = summary.solve_seconds;
-      CAIRN_RETURN_IF_ERROR(InlierChi2(original, graph, &row.inlier_chi2));
-      CAIRN_RETURN_IF_ERROR(cairn::internal::GraphAteRmse(
-          graph, reference, cairn::AlignmentType::kSE3, &row.ate_to_reference));
-      PrintRow(row);
-      rows->push_back(row);
+    for (unsigned seed = 1; seed <= FLAGS_seeds; ++seed) {
+      cairn::OutlierOptions planting;
+      planting.count = std::llround(loops * fraction / (1.0 - fraction));
+      planting.reach = FLAGS_reach;
+      planting.seed = seed;
+      cairn::PoseGraph corrupted = original;
+      std::vector<size_t> outliers;
+      CAIRN_RETURN_IF_ERROR(cairn::PlantOutlierLoopClosures(planting, &corrupted, &outliers));
+      for (const std::string& method : cairn::cli::SplitList(FLAGS_methods)) {
+        cairn::PoseGraph graph = corrupted;
+        Row row;
+        row.dataset = name;
+        row.method = method;
+        row.outlier_fraction = fraction;
+        row.outlier_kind = "random";
+        row.seed = seed;
+        row.outliers = static_cast<int>(outliers.size());
+        row.plain_seconds = plain_seconds;
+        std::vector<double> weights;
+        const auto start = std::chrono::steady_clock::now();
+        CAIRN_RETURN_IF_ERROR(Solve(method, &graph, &row.iterations, &weights));
+        row.seconds = SecondsSince(start);
+        int kept = 0, kept_true = 0;
+        for (size_t f = 0; f < graph.factors().size(); ++f) {
+          if (!IsLoopClosure(graph.factors()[f]) || !(weights[f] > 0.5)) continue;
+          ++kept;
+          kept_true += !std::binary_search(outliers.begin(), outliers.end(), f);
+        }
+        row.inlier_precision = kept > 0 ? static_cast<double>(kept_true) / kept : 0.0;
+        row.inlier_recall = loops > 0 ? static_cast<double>(kept_true) / loops : 1.0;
+        CAIRN_RETURN_IF_ERROR(cairn::internal::GraphAteRmse(
+            graph, reference, cairn::AlignmentType::kSE3, &row.ate_to_outlier_free_m));
+        PrintRow(row);
+        rows->push_back(row);
+      }
     }
   }
   return cairn::Status::Ok();
@@ -142,16 +197,21 @@ cairn::Status ParseFractions(std::vector<double>* fractions) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  cairn::cli::Start("robust kernels against planted outliers: cairn_bench_robust --data_dir=DIR",
+  cairn::cli::Start("robust methods against planted outliers: cairn_bench_robust --data_dir=DIR",
                     &argc, &argv, cairn::cli::OpenMp::kLimitThreads, {"data_dir"});
   std::vector<double> fractions;
   cairn::cli::ExitIfError(ParseFractions(&fractions));
+  for (const std::string& kind : cairn::cli::SplitList(FLAGS_outlier_kinds)) {
+    if (kind != "random") {
+      cairn::cli::ExitIfError(cairn::Status::InvalidArgument("--outlier_kinds: '" + kind +
+                                                             "' is not planted yet (only random)"));
+    }
+  }
   cairn::FactorRegistry registry;
   cairn::cli::ExitIfError(cairn::RegisterBuiltinFactors(&registry));
-  cairn::cli::PrintMarkdownHeader({"dataset", "outlier fraction", "outliers", "kernel",
-                                   "chi2 correct edges, outlier-free optimum",
-                                   "chi2 correct edges, result", "ATE to outlier-free optimum (m)",
-                                   "iterations", "solve s"});
+  cairn::cli::PrintMarkdownHeader({"dataset", "method", "outlier fraction", "kind", "seed",
+                                   "outliers", "ATE to outlier-free optimum (m)", "precision",
+                                   "recall", "iterations", "seconds", "plain seconds"});
   std::vector<Row> rows;
   cairn::cli::ExitIfError(cairn::cli::ForEachDataset(
       FLAGS_data_dir, FLAGS_datasets, registry,

@@ -188,6 +188,22 @@ Status OptimizeGnc(PoseGraph* graph, const GncOptions& options, GncSummary* summ
   summary->termination = summary->converged ? "CONVERGENCE" : "NO_CONVERGENCE";
 
   problem.WriteBack(&work);
+  if (options.refine_kept) {
+    // The kept factors alone, solved again from their guess (Optimize's kAuto: the chordal one
+    // unless GNC's estimate has the lower chi2): GNC's path runs through the outliers' pull and
+    // can end in a local minimum of the inliers' problem that a global guess avoids.
+    PoseGraph kept(&work.registry());
+    for (const Vertex& vertex : work.vertices()) CAIRN_RETURN_IF_ERROR(kept.AddVertex(vertex));
+    for (size_t f = 0; f < m; ++f) {
+      if (weights[f] >= 0.5) CAIRN_RETURN_IF_ERROR(kept.AddFactor(factors[f]));
+    }
+    OptimizerSummary refined;
+    CAIRN_RETURN_IF_ERROR(Optimize(&kept, OptimizerOptions(), &refined));
+    summary->iterations += refined.iterations;
+    for (const Vertex& vertex : kept.vertices())
+      CAIRN_RETURN_IF_ERROR(work.SetEstimate(vertex.id, vertex.estimate.data()));
+    CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(work, &chi2));
+  }
   for (const Vertex& vertex : work.vertices())
     CAIRN_RETURN_IF_ERROR(graph->SetEstimate(vertex.id, vertex.estimate.data()));
   summary->weights = weights;

@@ -262,8 +262,8 @@ Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSumm
 
 // Each factor's cost evaluated at the estimates directly (no ceres::Problem: building one costs
 // more than the evaluation on large graphs).
-Status ComputeChi2(const PoseGraph& graph, double* chi2) {
-  double sum = 0.0;
+Status ComputeFactorChi2s(const PoseGraph& graph, std::vector<double>* chi2) {
+  chi2->assign(graph.factors().size(), 0.0);
   std::vector<const double*> blocks;
   std::vector<double> residual;
   for (size_t f = 0; f < graph.factors().size(); ++f) {
@@ -286,10 +286,17 @@ Status ComputeChi2(const PoseGraph& graph, double* chi2) {
         return Status::Internal("factor " + std::to_string(f) + " (" + factor.tag +
                                 "): residual is not finite");
       }
-      sum += r * r;
+      (*chi2)[f] += r * r;
     }
   }
-  *chi2 = sum;
+  return Status::Ok();
+}
+
+Status ComputeChi2(const PoseGraph& graph, double* chi2) {
+  std::vector<double> each;
+  CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(graph, &each));
+  *chi2 = 0.0;
+  for (double c : each) *chi2 += c;
   return Status::Ok();
 }
 

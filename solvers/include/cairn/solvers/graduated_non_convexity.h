@@ -41,6 +41,9 @@ struct GncOptions {
   // the graph's estimates as they are.
   enum class Start { kOdometry, kEstimates };
   Start start = Start::kOdometry;
+  // After the last step, solve the kept factors (trusted and weight >= 1/2) alone from
+  // Optimize's default guess (chordal unless GNC's estimate has the lower chi2) to convergence.
+  bool refine_kept = true;
 
   Status Validate() const;
 };

@@ -133,6 +133,8 @@ Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSumm
 
 // chi2 of the current estimates (g2o's convention).
 Status ComputeChi2(const PoseGraph& graph, double* chi2);
+// Each factor's chi2 at the current estimates, in factor order (robust kernels not applied).
+Status ComputeFactorChi2s(const PoseGraph& graph, std::vector<double>* chi2);
 
 }  // namespace cairn
 
