@@ -5,7 +5,7 @@
 // or graduated non-convexity (gnc_tls, gnc_gm; from the odometry alone). Each row reports the
 // trajectory error against the outlier-free optimum (ATE after SE3 alignment), the precision and
 // recall of the loop closures the method keeps (a kernel keeps a closure whose final weight
-// rho'(chi2) is above one half; GNC, whose weight is above one half), its time and the plain
+// rho'(chi2) is above one half; GNC, those it does not reject), its time and the plain
 // solve's time of the outlier-free graph in the same run. --json writes the rows.
 //
 //   cairn_bench_robust --data_dir=../shared/datasets --datasets=intel,manhattan
@@ -98,16 +98,18 @@ cairn::Status KernelWeights(const cairn::PoseGraph& graph, std::vector<double>* 
   return cairn::Status::Ok();
 }
 
-// Solves `graph` (with outliers) by `method`; the weight of every factor at the end.
+// Solves `graph` (with outliers) by `method`; which factors it keeps at the end (GNC: its kept
+// closures; a kernel: final weight above one half).
 cairn::Status Solve(const std::string& method, cairn::PoseGraph* graph, int* iterations,
-                    std::vector<double>* weights) {
+                    std::vector<bool>* kept) {
   if (method.rfind("gnc_", 0) == 0) {
     cairn::GncOptions options;
     CAIRN_RETURN_IF_ERROR(cairn::ParseGncLoss(method.substr(4), &options.loss));
     cairn::GncSummary summary;
     CAIRN_RETURN_IF_ERROR(cairn::OptimizeGnc(graph, options, &summary));
     *iterations = summary.iterations;
-    *weights = summary.weights;
+    kept->assign(graph->factors().size(), true);
+    for (size_t f : summary.rejected) (*kept)[f] = false;
     return cairn::Status::Ok();
   }
   cairn::RobustKernel kernel;
@@ -117,7 +119,11 @@ cairn::Status Solve(const std::string& method, cairn::PoseGraph* graph, int* ite
   cairn::OptimizerSummary summary;
   CAIRN_RETURN_IF_ERROR(cairn::Optimize(graph, cairn::OptimizerOptions::FromEstimates(), &summary));
   *iterations = summary.iterations;
-  return KernelWeights(*graph, weights);
+  std::vector<double> weights;
+  CAIRN_RETURN_IF_ERROR(KernelWeights(*graph, &weights));
+  kept->resize(weights.size());
+  for (size_t f = 0; f < weights.size(); ++f) (*kept)[f] = weights[f] > 0.5;
+  return cairn::Status::Ok();
 }
 
 // Prints the row in the table, flushed so that a long run shows its progress.
@@ -159,13 +165,13 @@ cairn::Status RunDataset(const std::string& name, const std::vector<double>& fra
         row.seed = seed;
         row.outliers = static_cast<int>(outliers.size());
         row.plain_seconds = plain_seconds;
-        std::vector<double> weights;
+        std::vector<bool> kept_factors;
         const auto start = std::chrono::steady_clock::now();
-        CAIRN_RETURN_IF_ERROR(Solve(method, &graph, &row.iterations, &weights));
+        CAIRN_RETURN_IF_ERROR(Solve(method, &graph, &row.iterations, &kept_factors));
         row.seconds = SecondsSince(start);
         int kept = 0, kept_true = 0;
         for (size_t f = 0; f < graph.factors().size(); ++f) {
-          if (!IsLoopClosure(graph.factors()[f]) || !(weights[f] > 0.5)) continue;
+          if (!IsLoopClosure(graph.factors()[f]) || !kept_factors[f]) continue;
           ++kept;
           kept_true += !std::binary_search(outliers.begin(), outliers.end(), f);
         }

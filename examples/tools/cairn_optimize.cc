@@ -95,7 +95,8 @@ DEFINE_string(covariance_pairs, "",
               "(\"pairs\"), e.g. to gate a loop closure between i and j");
 DEFINE_string(minimizer, "auto",
               "who iterates: auto (cairn's own sparse Levenberg-Marquardt where it applies: no "
-              "robust kernel, lm or gn, suitesparse, ordering auto or metis, not --verbose; "
+              "robust kernel, lm or gn, suitesparse, ordering auto or metis, --threads=1, not "
+              "--verbose; "
               "otherwise Ceres) or ceres (always ceres::Solve)");
 DEFINE_string(ordering, "auto",
               "fill-reducing order of the sparse Cholesky: auto (AMD, or METIS nested dissection "
@@ -288,8 +289,13 @@ int main(int argc, char** argv) {
   cairn::GncOptions::Loss gnc_loss = cairn::GncOptions::Loss::kTruncatedLeastSquares;
   if (status.ok() && gnc) {
     status = cairn::ParseGncLoss(FLAGS_robust.substr(4), &gnc_loss).WithPrefix("--robust");
-    if (status.ok() && (cycle_space || hierarchical))
-      status = cairn::Status::InvalidArgument("--robust=gnc_* takes the vertex-space solver");
+    // GNC runs its own schedule of cairn's minimizer (graduated_non_convexity.h).
+    if (status.ok() && (FLAGS_solver != "lm" || FLAGS_minimizer != "auto" ||
+                        FLAGS_sparse_library != "suitesparse" || FLAGS_ordering != "auto")) {
+      status = cairn::Status::InvalidArgument(
+          "--robust=gnc_* runs its own schedule of cairn's minimizer: it takes no --solver, "
+          "--minimizer, --sparse_library or --ordering");
+    }
   } else if (status.ok()) {
     status = cairn::ParseRobustKernelType(FLAGS_robust, &robust.type);
   }
@@ -427,7 +433,7 @@ int main(int argc, char** argv) {
   std::printf("final chi2       %.10g\n", summary.final_chi2);
   std::printf("iterations       %d\n", summary.iterations);
   std::printf("termination      %s\n", summary.termination.c_str());
-  if (!cycle_space && !hierarchical) {
+  if (!cycle_space && !hierarchical && !gnc) {
     std::printf("ordering         %s\n", summary.ordering.c_str());
     std::printf("minimizer        %s\n", summary.minimizer.c_str());
   }

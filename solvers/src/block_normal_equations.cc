@@ -5,6 +5,7 @@
 
 #include <cholmod.h>
 
+#include "cairn/core/vertex.h"
 #include "cholmod_view.h"
 
 namespace cairn::internal {
@@ -34,6 +35,11 @@ Status BlockNormalEquations::Analyze(const std::vector<int>& tangent_sizes,
   if (static_cast<int>(neighbours.size()) != blocks ||
       static_cast<int>(block_order.size()) != blocks) {
     return Status::InvalidArgument("normal equations: sizes, neighbours and order disagree");
+  }
+  for (int size : tangent_sizes) {
+    if (size < 1 || size > kMaxVertexAmbientSize)
+      return Status::InvalidArgument("normal equations: a block of " + std::to_string(size) +
+                                     " scalars");
   }
   tangent_sizes_ = tangent_sizes;
   offsets_.assign(blocks + 1, 0);
@@ -125,9 +131,10 @@ void BlockNormalEquations::AddBlock(int slot, int rows, const double* a, const d
   const int tj = tangent_sizes_[pair.col_block];
   const Eigen::Map<const RowMajor> ja(a, rows, ti);
   const Eigen::Map<const RowMajor> jb(b, rows, tj);
-  // At most a 6 x 6 block for the poses; larger variables fall back to the heap.
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> product =
-      ja.transpose() * jb;
+  // Tangent sizes are at most a variable's ambient size (kMaxVertexAmbientSize): no heap.
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVertexAmbientSize,
+                      kMaxVertexAmbientSize>
+      product = ja.transpose() * jb;
   const int col0 = offsets_[pair.col_block];
   for (int k = 0; k < tj; ++k) {
     double* column = values_.data() + column_starts_[col0 + k];
@@ -185,6 +192,17 @@ Status BlockNormalEquations::Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x)
   *x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(solution->x), size_);
   cholmod_free_dense(&solution, c);
   return Status::Ok();
+}
+
+void BlockNormalEquations::Multiply(const Eigen::VectorXd& x, Eigen::VectorXd* y) const {
+  y->setZero(size_);
+  for (int column = 0; column < size_; ++column) {
+    for (int k = column_starts_[column]; k < column_starts_[column + 1]; ++k) {
+      const int row = rows_[k];
+      (*y)[row] += values_[k] * x[column];
+      if (row != column) (*y)[column] += values_[k] * x[row];
+    }
+  }
 }
 
 double BlockNormalEquations::factor_nonzeros() const { return cholmod_->factor_nonzeros; }

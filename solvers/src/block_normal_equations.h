@@ -23,7 +23,8 @@ class BlockNormalEquations {
 
   // `neighbours[i]`: the blocks sharing a term with block i (either direction; repeats and i
   // itself are ignored). `block_order`: the elimination order of the blocks (a permutation).
-  // Builds the pattern and CHOLMOD's symbolic factorization.
+  // Block sizes are 1..kMaxVertexAmbientSize. Builds the pattern and CHOLMOD's symbolic
+  // factorization.
   Status Analyze(const std::vector<int>& tangent_sizes,
                  const std::vector<std::vector<int>>& neighbours,
                  const std::vector<int>& block_order);
@@ -40,6 +41,9 @@ class BlockNormalEquations {
   void AddBlock(int slot, int rows, const double* a, const double* b);
   // H's diagonal (scalar k).
   double Diagonal(int k) const { return values_[column_starts_[k]]; }
+
+  // y = H x (H's values, without damping).
+  void Multiply(const Eigen::VectorXd& x, Eigen::VectorXd* y) const;
 
   // Factorizes H + diag(damping) (damping: size() entries, may be all zero). Returns
   // FailedPrecondition when that matrix is not positive definite.

@@ -16,6 +16,7 @@ struct CholmodSolver::State {
   int size = 0;
   // The pattern and order `factor`'s analysis is of.
   std::vector<int> column_starts, rows, order;
+  int analyses = 0;
   State() {
     cholmod_start(&common);
     common.print = 0;  // failures come back as a Status, not on stdout
@@ -72,6 +73,7 @@ Status CholmodSolver::Factorize(const Eigen::SparseMatrix<double>& matrix,
     state_->column_starts.assign(lower.outerIndexPtr(), lower.outerIndexPtr() + n + 1);
     state_->rows.assign(lower.innerIndexPtr(), lower.innerIndexPtr() + lower.nonZeros());
     state_->order = order;
+    ++state_->analyses;
   }
   const int ok = cholmod_factorize(&view, state_->factor, c);
   if (c->status == CHOLMOD_NOT_POSDEF) {
@@ -112,6 +114,8 @@ Status CholmodSolver::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const 
   cholmod_free_dense(&solution, c);
   return Status::Ok();
 }
+
+int CholmodSolver::analyses() const { return state_->analyses; }
 
 std::vector<int> ExpandBlockOrder(const std::vector<int>& block_order, int block_size) {
   std::vector<int> order;

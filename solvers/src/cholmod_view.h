@@ -38,8 +38,9 @@ inline cholmod_sparse LowerTriangleView(Eigen::SparseMatrix<double>* lower) {
 // CHOLMOD's choice between a simplicial and a supernodal factorization (CHOLMOD_AUTO): supernodal
 // from this many flops per factor nonzero (CHOLMOD's default is 40). Measured on the pose graphs
 // with Debian's ATLAS (one factorization of J^T J, 3x3 / 6x6 blocks, serial): simplicial wins
-// at 10-83 (ais2klinik 6 ms vs 42 ms, city10000 34 vs 59), supernodal from 214 on (sphere2500 63
-// vs 100 ms, torus3D 157 vs 309); docs/benchmarks.md, "Solver core".
+// at 10-83 (ais2klinik 6 ms vs 42 ms, city10000 34 vs 59), supernodal at 227 and 327 (sphere2500
+// 63 vs 100 ms, torus3D 157 vs 309);
+// docs/benchmarks.md, "The solver core's parts, measured".
 constexpr double kSupernodalFlopsPerNonzero = 150.0;
 
 // Sets `common` to factorize in the given order, choosing simplicial or supernodal by

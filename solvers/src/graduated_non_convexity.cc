@@ -29,6 +29,10 @@ double Weight(Loss loss, double mu, double s) {
   return std::sqrt(mu * (mu + 1.0) / s) - mu;
 }
 
+// The weight from which a closure counts as kept: the loss's weight at the threshold (s = 1) at
+// the schedule's end (TLS: 1/2 as mu grows; Geman-McClure at mu = 1: 1/4).
+double KeptWeight(Loss loss) { return loss == Loss::kGemanMcClure ? 0.25 : 0.5; }
+
 double InitialMu(Loss loss, double max_s) {
   return loss == Loss::kGemanMcClure ? 2.0 * max_s : 1.0 / (2.0 * max_s - 1.0);
 }
@@ -130,9 +134,11 @@ Status OptimizeGnc(PoseGraph* graph, const GncOptions& options, GncSummary* summ
     // The minimizer's pattern holds the factors of nonzero weight; it is analyzed anew when a
     // step has zeroed more than a tenth of the closures it holds (TLS zeroes the outliers).
     std::unique_ptr<internal::LevenbergMarquardt> minimizer;
-    size_t zero_weights_analyzed = 0;
+    std::vector<bool> in_pattern(m, true);  // the factors the minimizer's pattern holds
+    size_t held = m;
     const auto analyze = [&]() -> Status {
-      zero_weights_analyzed = std::count(weights.begin(), weights.end(), 0.0);
+      held = 0;
+      for (size_t f = 0; f < m; ++f) held += in_pattern[f] = weights[f] != 0.0;
       const internal::FreeBlockStructure kept = WithoutZeroWeights(structure, weights);
       internal::EliminationOrder order;
       CAIRN_RETURN_IF_ERROR(internal::ChooseEliminationOrder(kept.adjacency, block_size, &order));
@@ -140,12 +146,19 @@ Status OptimizeGnc(PoseGraph* graph, const GncOptions& options, GncSummary* summ
       return minimizer->Setup(kept, order.order, &problem);
     };
     CAIRN_RETURN_IF_ERROR(analyze());
-    const size_t closures = std::count(closure.begin(), closure.end(), true);
+    // Analyzed anew when a factor outside the pattern has a weight again (it must be solved
+    // with) or when a tenth of the factors the pattern holds have weight 0.
+    const auto needs_analysis = [&]() {
+      size_t zero_held = 0;
+      for (size_t f = 0; f < m; ++f) {
+        if (!in_pattern[f] && weights[f] != 0.0) return true;
+        zero_held += in_pattern[f] && weights[f] == 0.0;
+      }
+      return 10 * zero_held > held;
+    };
     OptimizerOptions solve_options = OptimizerOptions::FromEstimates();
     const auto solve = [&](int max_iterations) -> Status {
-      const size_t zero = std::count(weights.begin(), weights.end(), 0.0);
-      if (10 * (zero - zero_weights_analyzed) > closures - zero_weights_analyzed)
-        CAIRN_RETURN_IF_ERROR(analyze());
+      if (needs_analysis()) CAIRN_RETURN_IF_ERROR(analyze());
       solve_options.max_iterations = max_iterations;
       OptimizerSummary run;
       CAIRN_RETURN_IF_ERROR(minimizer->Run(solve_options, &run));
@@ -188,14 +201,16 @@ Status OptimizeGnc(PoseGraph* graph, const GncOptions& options, GncSummary* summ
   summary->termination = summary->converged ? "CONVERGENCE" : "NO_CONVERGENCE";
 
   problem.WriteBack(&work);
-  if (options.refine_kept) {
+  const bool any_kept = std::any_of(weights.begin(), weights.end(),
+                                    [&](double w) { return w >= KeptWeight(options.loss); });
+  if (options.refine_kept && any_kept) {
     // The kept factors alone, solved again from their guess (Optimize's kAuto: the chordal one
     // unless GNC's estimate has the lower chi2): GNC's path runs through the outliers' pull and
     // can end in a local minimum of the inliers' problem that a global guess avoids.
     PoseGraph kept(&work.registry());
     for (const Vertex& vertex : work.vertices()) CAIRN_RETURN_IF_ERROR(kept.AddVertex(vertex));
     for (size_t f = 0; f < m; ++f) {
-      if (weights[f] >= 0.5) CAIRN_RETURN_IF_ERROR(kept.AddFactor(factors[f]));
+      if (weights[f] >= KeptWeight(options.loss)) CAIRN_RETURN_IF_ERROR(kept.AddFactor(factors[f]));
     }
     OptimizerSummary refined;
     CAIRN_RETURN_IF_ERROR(Optimize(&kept, OptimizerOptions(), &refined));
@@ -209,8 +224,9 @@ Status OptimizeGnc(PoseGraph* graph, const GncOptions& options, GncSummary* summ
   summary->weights = weights;
   for (size_t f = 0; f < m; ++f) {
     summary->final_chi2 += chi2[f];
-    if (closure[f]) (weights[f] < 0.5 ? summary->rejected : summary->kept).push_back(f);
-    if (weights[f] >= 0.5) summary->kept_chi2 += chi2[f];
+    const bool keep = weights[f] >= KeptWeight(options.loss);
+    if (closure[f]) (keep ? summary->kept : summary->rejected).push_back(f);
+    if (keep) summary->kept_chi2 += chi2[f];
   }
   summary->solve_seconds = summary->total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -9,6 +9,7 @@
 #include <ceres/manifold.h>
 
 #include "block_normal_equations.h"
+#include "cairn/core/factor_registry.h"
 
 namespace cairn::internal {
 namespace {
@@ -26,6 +27,7 @@ constexpr double kMinRadius = 1e-32;
 constexpr double kMinDiagonal = 1e-6;
 constexpr double kMaxDiagonal = 1e32;
 constexpr double kMinRelativeDecrease = 1e-3;
+constexpr int kMaxInvalidSteps = 5;
 
 struct FreeBlock {
   double* values;
@@ -144,12 +146,12 @@ bool LevenbergMarquardt::Minimizer::Evaluate(bool linearize, double* cost) {
     gradient_.setZero();
   }
   double sum = 0.0;
-  double* jacobian_pointers[8];
-  const double* tangent_pointers[8];
+  double* jacobian_pointers[kMaxFactorVertices];
+  const double* tangent_pointers[kMaxFactorVertices];
   for (const Residual& residual : residuals_) {
     const int m = residual.cost->num_residuals();
     const int parameters = static_cast<int>(residual.parameters.size());
-    if (parameters > 8) return false;  // FactorType allows at most a handful of vertices
+    if (parameters > kMaxFactorVertices) return false;  // the registry refuses such types
     double* ambient = ambient_jacobians_.data();
     for (int p = 0; p < parameters; ++p) {
       const bool wanted = linearize && residual.free_blocks[p] >= 0;
@@ -239,8 +241,9 @@ Status LevenbergMarquardt::Minimizer::Run(const OptimizerOptions& options, Clock
   std::string termination = "NO_CONVERGENCE";
   bool done = gradient_.lpNorm<Eigen::Infinity>() <= options_->gradient_tolerance;
   if (done) termination = "CONVERGENCE";
-  Eigen::VectorXd damping(normal_.size()), step;
+  Eigen::VectorXd damping(normal_.size()), step, h_step;
   int iteration = 0;
+  int invalid_steps = 0;  // in a row
   while (!done && iteration < options_->max_iterations) {
     ++iteration;
     for (int k = 0; k < normal_.size(); ++k) {
@@ -255,10 +258,13 @@ Status LevenbergMarquardt::Minimizer::Run(const OptimizerOptions& options, Clock
 
     bool accepted = false;
     double candidate_cost = cost;
-    if (solved.ok() && step.allFinite()) {
-      // m(0) - m(step) for m(s) = |r + J s|^2 / 2, using (J^T J + D) step = -g.
-      const double model_decrease =
-          -0.5 * gradient_.dot(step) + 0.5 * step.dot(damping.cwiseProduct(step));
+    // Ceres' invalid step: the linear solve failed (a candidate whose cost cannot be evaluated
+    // is an ordinary rejected step).
+    const bool valid = solved.ok() && step.allFinite();
+    if (valid) {
+      // m(0) - m(step) for m(s) = |r + J s|^2 / 2 = cost + g^T s + s^T J^T J s / 2.
+      normal_.Multiply(step, &h_step);
+      const double model_decrease = -(gradient_.dot(step) + 0.5 * step.dot(h_step));
       Save();
       double x_norm = 0.0;
       for (double v : saved_) x_norm += v * v;
@@ -288,6 +294,13 @@ Status LevenbergMarquardt::Minimizer::Run(const OptimizerOptions& options, Clock
         }
       }
       if (!accepted) Restore();
+    }
+    // Ceres' rule: five invalid steps in a row end the solve as a failure.
+    invalid_steps = valid ? 0 : invalid_steps + 1;
+    if (invalid_steps >= kMaxInvalidSteps) {
+      return Status::Internal("cairn's minimizer: " + std::to_string(kMaxInvalidSteps) +
+                              " invalid steps in a row (" +
+                              (solved.ok() ? "a non-finite step" : solved.message()) + ")");
     }
     if (accepted) {
       cost = candidate_cost;

@@ -148,10 +148,11 @@ Status SolveFromEstimates(const OptimizerOptions& options,
     CAIRN_RETURN_IF_ERROR(ChooseOrder(problem, method, &structure, &order, summary));
   }
   summary->build_seconds = SecondsSince(start) - summary->initial_guess.seconds;
-  // cairn's minimizer where it applies (docs/architecture.md, "The solve"), else Ceres'.
+  // cairn's minimizer where it applies (docs/architecture.md, "The data flow of a solve"), else
+  // Ceres'.
   const bool own = options.minimizer == OptimizerOptions::Minimizer::kAuto && ordered && !robust &&
                    options.algorithm != OptimizerOptions::Algorithm::kDogleg && !options.verbose &&
-                   !structure.pointers.empty();
+                   options.num_threads == 1 && !structure.pointers.empty();
   if (own) {
     summary->minimizer = "cairn";
     CAIRN_RETURN_IF_ERROR(
@@ -198,8 +199,9 @@ const char* MinimizerName(OptimizerOptions::Minimizer minimizer) {
 
 Status OptimizerOptions::Validate() const {
   if (max_iterations < 0) return Status::InvalidArgument("max_iterations must be >= 0");
-  if (!(initial_trust_region_radius > 0.0)) {
-    return Status::InvalidArgument("initial_trust_region_radius must be positive");
+  // Ceres' bound (its max_trust_region_radius), which cairn's minimizer keeps too.
+  if (!(initial_trust_region_radius > 0.0 && initial_trust_region_radius <= 1e16)) {
+    return Status::InvalidArgument("initial_trust_region_radius must be in (0, 1e16]");
   }
   if (num_threads < 1) return Status::InvalidArgument("num_threads must be >= 1");
   if (!(function_tolerance >= 0.0) || !(gradient_tolerance >= 0.0) ||

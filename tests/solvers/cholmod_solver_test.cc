@@ -71,14 +71,16 @@ TEST(CholmodSolverTest, RefactorizesSamePatternAndReanalyzesANewOne) {
   const struct {
     const Eigen::SparseMatrix<double>* matrix;
     const std::vector<int>* order;
-  } steps[] = {{&a, &natural},
-               {&same_pattern, &natural},
-               {&other_pattern, &natural},
-               {&a, &reversed},
-               {&a, &reversed}};
+    int analyses;  // after the step
+  } steps[] = {{&a, &natural, 1},
+               {&same_pattern, &natural, 1},
+               {&other_pattern, &natural, 2},
+               {&a, &reversed, 3},
+               {&a, &reversed, 3}};
   for (size_t step = 0; step < std::size(steps); ++step) {
     SCOPED_TRACE(step);
     ASSERT_TRUE(solver.Factorize(*steps[step].matrix, *steps[step].order).ok());
+    EXPECT_EQ(solver.analyses(), steps[step].analyses);
     Eigen::MatrixXd x;
     ASSERT_TRUE(solver.Solve(b, &x).ok());
     const Eigen::MatrixXd expected = Eigen::MatrixXd(*steps[step].matrix).llt().solve(b);

@@ -103,9 +103,11 @@ TEST(GncTest, RejectsThePlantedOutliersAndReachesTheCleanOptimum) {
       EXPECT_EQ(rejected_outliers, planted.outliers.size());
       const size_t true_closures =
           summary.kept.size() + summary.rejected.size() - planted.outliers.size();
-      EXPECT_GE(summary.kept.size(),
-                (loss == GncOptions::Loss::kTruncatedLeastSquares ? 0.95 : 0.85) * true_closures);
-      for (size_t f : summary.kept) EXPECT_GT(summary.weights[f], 0.5) << f;
+      EXPECT_GE(summary.kept.size(), 0.95 * true_closures);
+      // Kept from the loss's weight at its threshold: TLS 1/2, Geman-McClure at mu = 1 1/4.
+      const double kept_weight = loss == GncOptions::Loss::kTruncatedLeastSquares ? 0.5 : 0.25;
+      for (size_t f : summary.kept) EXPECT_GE(summary.weights[f], kept_weight) << f;
+      for (size_t f : summary.rejected) EXPECT_LT(summary.weights[f], kept_weight) << f;
       EXPECT_LT(PositionRms(planted.graph, clean), 0.05);
 
       // kept_chi2 is the chi2 of the trusted and kept factors at the result.
@@ -113,7 +115,8 @@ TEST(GncTest, RejectsThePlantedOutliersAndReachesTheCleanOptimum) {
       for (const Vertex& vertex : planted.graph.vertices())
         ASSERT_TRUE(kept.AddVertex(vertex).ok());
       for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
-        if (summary.weights[f] >= 0.5) ASSERT_TRUE(kept.AddFactor(planted.graph.factors()[f]).ok());
+        if (std::count(summary.rejected.begin(), summary.rejected.end(), f) == 0)
+          ASSERT_TRUE(kept.AddFactor(planted.graph.factors()[f]).ok());
       }
       double kept_chi2 = 0.0;
       ASSERT_TRUE(ComputeChi2(kept, &kept_chi2).ok());

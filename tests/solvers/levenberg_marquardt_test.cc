@@ -247,7 +247,27 @@ TEST(LevenbergMarquardtTest, NonFiniteCostsFailOrAreNeverStepped) {
     }
     EXPECT_EQ(graph.FindVertex(1)->estimate[0], 0.0);  // never moved off its finite start
     EXPECT_DOUBLE_EQ(summary.final_chi2, summary.initial_chi2);
+    // Each rejected step shrinks the region until the step falls below the parameter tolerance
+    // (or the region below Ceres' minimum): a rejected candidate is not an invalid step.
+    EXPECT_EQ(summary.termination, "CONVERGENCE");
+    EXPECT_GT(summary.iterations, 1);
   }
+}
+
+// Ceres' bound on the trust region holds for both minimizers; several threads go to Ceres.
+TEST(LevenbergMarquardtTest, RefusesAnUnboundedRegionAndHandsThreadsToCeres) {
+  PoseGraph graph = SimulatedWorld(World::kManhattan, 40, 2);
+  for (double radius : {std::numeric_limits<double>::infinity(), 2e16, 0.0, -1.0}) {
+    OptimizerOptions options = OptimizerOptions::FromEstimates();
+    options.initial_trust_region_radius = radius;
+    OptimizerSummary summary;
+    EXPECT_EQ(Optimize(&graph, options, &summary).code(), Status::Code::kInvalidArgument) << radius;
+  }
+  OptimizerOptions options = OptimizerOptions::FromEstimates();
+  options.num_threads = 2;
+  OptimizerSummary summary;
+  ASSERT_TRUE(Optimize(&graph, options, &summary).ok());
+  EXPECT_EQ(summary.minimizer, "ceres");
 }
 
 TEST(LevenbergMarquardtTest, MinimizerNamesRoundTrip) {

@@ -30,6 +30,8 @@ class CholmodSolver {
   Status Factorize(const Eigen::SparseMatrix<double>& matrix, const std::vector<int>& order);
   // X = A^-1 B, one column per right-hand side.
   Status Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const;
+  // How many symbolic analyses Factorize has run (for tests of the reuse).
+  int analyses() const;
 
  private:
   struct State;

@@ -41,7 +41,7 @@ struct GncOptions {
   // the graph's estimates as they are.
   enum class Start { kOdometry, kEstimates };
   Start start = Start::kOdometry;
-  // After the last step, solve the kept factors (trusted and weight >= 1/2) alone from
+  // After the last step, solve the kept factors (trusted and kept closures) alone from
   // Optimize's default guess (chordal unless GNC's estimate has the lower chi2) to convergence.
   bool refine_kept = true;
 
@@ -54,7 +54,8 @@ const char* GncLossName(GncOptions::Loss loss);
 struct GncSummary : SolveSummary {
   // Per factor: its final weight (1 for the trusted ones).
   std::vector<double> weights;
-  // The loop closures GNC rejects (final weight below 1/2) and keeps, as factor indices.
+  // The loop closures GNC rejects and keeps, as factor indices: kept from the loss's weight at
+  // its threshold (TLS 1/2, Geman-McClure 1/4: chi2 <= c^2 at mu = 1).
   std::vector<size_t> rejected;
   std::vector<size_t> kept;
   int steps = 0;  // weighted solves (the first, unweighted one not counted)

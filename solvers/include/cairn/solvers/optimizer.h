@@ -31,8 +31,9 @@ struct OptimizerOptions {
   enum class Ordering { kAuto, kCeres, kNestedDissection };
   // Who iterates: kAuto is cairn's own sparse Levenberg-Marquardt (Ceres' trust-region steps on
   // normal equations assembled into a fixed pattern, analyzed once by CHOLMOD) wherever it
-  // applies: no robust kernel, lm or gn, CHOLMOD with ordering kAuto or kNestedDissection, not
-  // verbose; otherwise, and always with kCeres, ceres::Solve.
+  // applies: no robust kernel, lm or gn, CHOLMOD with ordering kAuto or kNestedDissection, one
+  // thread (it evaluates serially), not verbose; otherwise, and always with kCeres,
+  // ceres::Solve.
   enum class Minimizer { kAuto, kCeres };
 
   // Where the solve starts (initial_guess.h); with align_to_priors a composed guess is moved
