@@ -13,9 +13,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "builtin_test_util.h"
 #include "cairn/core/factor_registry.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn::testing {
 

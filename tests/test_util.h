@@ -1,7 +1,8 @@
-// Shared helpers of cairn's tests: a registry with the built-in factors, reading inline g2o
-// text, simulated graphs, the public datasets, name parsers, random poses and information
-// matrices, g2o's error computed independently of cairn (plain Eigen isometries), and a scratch
-// directory.
+// Shared helpers of cairn's tests that need cairn::core alone: reading inline g2o text, factors
+// made in code, the public datasets and the committed graphs, name parsers, random poses and
+// information matrices, g2o's error computed independently of cairn (plain Eigen isometries),
+// and a scratch directory. What needs the modules above core is beside it: the built-in factors
+// (builtin_test_util.h) and simulated graphs (simulation_test_util.h).
 #ifndef CAIRN_TESTS_TEST_UTIL_H_
 #define CAIRN_TESTS_TEST_UTIL_H_
 
@@ -25,8 +26,6 @@
 #include "cairn/core/graph_io.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
-#include "cairn/factors/builtin_factors.h"
-#include "cairn/toolkit/simulation.h"
 #include "gtest/gtest.h"
 
 #ifndef CAIRN_DATA_DIR
@@ -34,17 +33,6 @@
 #endif
 
 namespace cairn::testing {
-
-// A registry holding the built-in factors, alive for the whole test program.
-inline const FactorRegistry& BuiltinRegistry() {
-  static const FactorRegistry* registry = [] {
-    auto* r = new FactorRegistry;
-    const Status status = RegisterBuiltinFactors(r);
-    EXPECT_TRUE(status.ok()) << status.ToString();
-    return r;
-  }();
-  return *registry;
-}
 
 // Reads g2o (or TORO) text given inline. `name` stands for the file name in messages and
 // decides nothing else (the format is given explicitly).
@@ -54,15 +42,6 @@ inline Status ReadText(const std::string& text, PoseGraph* graph, ReadReport* re
                        const std::string& name = "inline.g2o") {
   std::istringstream in(text);
   return ReadGraphFromStream(in, name, format, options, graph, report);
-}
-
-// The graph of inline g2o text over the built-in factors; a text that does not read fails the
-// test.
-inline PoseGraph GraphFromText(const std::string& text) {
-  PoseGraph graph(&BuiltinRegistry());
-  const Status status = ReadText(text, &graph);
-  EXPECT_TRUE(status.ok()) << status.ToString();
-  return graph;
 }
 
 // A factor of `tag` on `vertices`, for a type's make_cost or PoseGraph::AddFactor.
@@ -76,12 +55,6 @@ inline Factor MakeFactor(const std::string& tag, std::vector<VertexId> vertices,
   return factor;
 }
 
-// `options` simulating `world`.
-inline SimulationOptions InWorld(World world, SimulationOptions options) {
-  options.world = world;
-  return options;
-}
-
 inline std::string DataPath(const std::string& file) {
   return std::string(CAIRN_DATA_DIR) + "/" + file;
 }
@@ -93,15 +66,6 @@ inline std::string DataPath(const std::string& file) {
 // A small graph committed in tests/graphs/ (landmarks_se2.g2o, landmarks_se3.g2o).
 inline std::string TestGraphPath(const std::string& file) {
   return std::string(CAIRN_TEST_GRAPHS_DIR) + "/" + file;
-}
-
-// The graph Simulate makes from `options` over the built-in factors, its truth into `truth` if
-// not null; a failure fails the test.
-inline PoseGraph Simulated(const SimulationOptions& options, SimulatedGraph* truth = nullptr) {
-  PoseGraph graph(&BuiltinRegistry());
-  const Status status = Simulate(options, &graph, truth);
-  EXPECT_TRUE(status.ok()) << status.ToString();
-  return graph;
 }
 
 // Reads the public dataset `file` (in CAIRN_DATA_DIR) into `graph` (a PoseGraph*, format from

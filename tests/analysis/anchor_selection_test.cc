@@ -3,9 +3,9 @@
 #include <cmath>
 #include <random>
 
+#include "builtin_test_util.h"
 #include "gtest/gtest.h"
 #include "structure_test_util.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -5,9 +5,9 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "builtin_test_util.h"
 #include "gtest/gtest.h"
 #include "structure_test_util.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

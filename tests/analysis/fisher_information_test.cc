@@ -3,11 +3,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "builtin_test_util.h"
 #include "cairn/analysis/tree_connectivity.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/toolkit/simulation.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

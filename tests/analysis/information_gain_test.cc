@@ -4,11 +4,11 @@
 #include <random>
 #include <sstream>
 
+#include "builtin_test_util.h"
 #include "cairn/analysis/tree_connectivity.h"
 #include "cairn/analysis/weighted_laplacian.h"
 #include "gtest/gtest.h"
 #include "structure_test_util.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "builtin_test_util.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn::cli {
 namespace {

@@ -10,12 +10,12 @@
 
 #include <ceres/cost_function.h>
 
+#include "builtin_test_util.h"
 #include "cairn/core/atomic_file.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -4,10 +4,10 @@
 
 #include <string_view>
 
+#include "builtin_test_util.h"
 #include "cairn/core/text_fields.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "builtin_test_util.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/information.h"
 #include "cairn/core/pose_graph.h"
@@ -15,7 +16,6 @@
 #include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -1,9 +1,9 @@
 // graph_io front door: format names and extensions, missing files.
 #include "cairn/core/graph_io.h"
 
+#include "builtin_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 
+#include "builtin_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -2,10 +2,10 @@
 // vertex (FIX'd, else lowest id), which keeps its estimate.
 #include "cairn/core/spanning_tree.h"
 
+#include "builtin_test_util.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/toolkit/simulation.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -9,13 +9,13 @@
 
 #include <Eigen/LU>
 
+#include "builtin_test_util.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/information.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

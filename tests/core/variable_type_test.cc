@@ -14,6 +14,7 @@
 
 #include <ceres/autodiff_cost_function.h>
 
+#include "builtin_test_util.h"
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/g2o_vertex.h"
 #include "cairn/core/manifolds.h"
@@ -24,7 +25,6 @@
 #include "cairn/factors/pose_variables.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

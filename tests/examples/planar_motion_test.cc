@@ -16,6 +16,7 @@
 #include <ceres/cost_function.h>
 #include <Eigen/Geometry>
 
+#include "builtin_test_util.h"
 #include "cairn/core/factor_plugin.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/manifolds.h"
@@ -24,7 +25,6 @@
 #include "cost_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -18,6 +18,7 @@
 #include <ceres/cost_function.h>
 #include <Eigen/Core>
 
+#include "builtin_test_util.h"
 #include "cairn/core/factor_plugin.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/manifolds.h"
@@ -25,7 +26,6 @@
 #include "cost_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

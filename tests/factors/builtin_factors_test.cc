@@ -6,6 +6,7 @@
 #include <memory>
 #include <random>
 
+#include "builtin_test_util.h"
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/pose.h"
 #include "cairn/core/text_fields.h"
@@ -20,7 +21,6 @@
 #include "cairn/factors/relative_pose_se3.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -4,11 +4,11 @@
 
 #include <string>
 
+#include "builtin_test_util.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/text_fields.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

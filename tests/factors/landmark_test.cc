@@ -15,6 +15,7 @@
 
 #include <Eigen/Geometry>
 
+#include "builtin_test_util.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/manifolds.h"
 #include "cairn/core/spanning_tree.h"
@@ -25,7 +26,6 @@
 #include "cost_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -10,11 +10,11 @@
 
 #include <ceres/gradient_checker.h>
 
+#include "builtin_test_util.h"
 #include "cairn/core/manifolds.h"
 #include "cairn/core/pose.h"
 #include "cost_test_util.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -15,13 +15,13 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "builtin_test_util.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/position_prior.h"
 #include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -12,13 +12,13 @@
 #include <ceres/autodiff_cost_function.h>
 #include <Eigen/Cholesky>
 
+#include "builtin_test_util.h"
 #include "cairn/core/factor.h"
 #include "cairn/core/manifolds.h"
 #include "cairn/core/pose.h"
 #include "cairn/factors/relative_pose_se2_error.h"
 #include "cost_test_util.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -9,7 +9,7 @@
 #include "cairn/factors/relative_pose_se2.h"
 #include "cairn/hierarchy/hierarchy.h"
 #include "cairn/toolkit/simulation.h"
-#include "test_util.h"
+#include "simulation_test_util.h"
 
 namespace cairn::testing {
 

@@ -7,7 +7,7 @@
 #include "cairn/solvers/optimizer.h"
 #include "cairn/toolkit/simulation.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
+#include "simulation_test_util.h"
 
 namespace cairn {
 namespace {

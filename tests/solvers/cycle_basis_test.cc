@@ -15,7 +15,7 @@
 
 #include "cairn/core/pose.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
+#include "simulation_test_util.h"
 
 namespace cairn {
 namespace {

@@ -12,7 +12,7 @@
 #include "cairn/solvers/chordal_initialization.h"
 #include "cairn/solvers/optimizer.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
+#include "simulation_test_util.h"
 
 namespace cairn {
 namespace {

@@ -8,6 +8,7 @@
 
 #include <ceres/sized_cost_function.h>
 
+#include "builtin_test_util.h"
 #include "cairn/core/autodiff_factor.h"
 #include "cairn/core/factor_registry.h"
 #include "cairn/factors/builtin_factors.h"
@@ -15,7 +16,6 @@
 #include "cairn/factors/pose_variables.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -21,7 +21,7 @@
 #include "cairn/toolkit/simulation.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
+#include "simulation_test_util.h"
 
 namespace cairn {
 namespace {

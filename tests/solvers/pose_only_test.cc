@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "builtin_test_util.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/solvers/chordal_initialization.h"
@@ -15,7 +16,6 @@
 #include "cairn/solvers/prior_alignment.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -7,12 +7,12 @@
 #include <cmath>
 #include <vector>
 
+#include "builtin_test_util.h"
 #include "cairn/core/pose.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/position_prior.h"
 #include "cairn/toolkit/simulation.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

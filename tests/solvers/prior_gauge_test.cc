@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "builtin_test_util.h"
 #include "cairn/core/pose.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/factors/pose_prior.h"
@@ -15,7 +16,6 @@
 #include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

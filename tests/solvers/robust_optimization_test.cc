@@ -3,13 +3,13 @@
 // squared loss is dragged away; chi2 is reported without kernels, the objective with them.
 #include <cmath>
 
+#include "builtin_test_util.h"
 #include "cairn/core/robust_kernel.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/toolkit/simulation.h"
 #include "cairn/toolkit/trajectory.h"
 #include "cairn/toolkit/trajectory_evaluation.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "builtin_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {

@@ -11,7 +11,7 @@
 #include "cairn/core/pose.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
+#include "simulation_test_util.h"
 
 namespace cairn {
 namespace {

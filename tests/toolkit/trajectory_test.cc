@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "builtin_test_util.h"
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/pose_graph.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {
