@@ -1,6 +1,7 @@
 // Optimize / ComputeChi2: chi2 of a hand-made graph against a hand computation, gauge per
-// component (lowest id or FIX; none with absolute priors), convergence on simulated graphs
-// with ground truth, single-thread determinism, option validation.
+// component (lowest id or FIX; none with absolute priors), option validation and names,
+// preconditions and failures. Convergence on simulated graphs is in
+// optimizer_convergence_test.cc, the initial guesses in initial_guess_test.cc.
 #include "cairn/solvers/optimizer.h"
 
 #include <cmath>
@@ -15,8 +16,6 @@
 
 #include "cairn/core/graph_io.h"
 #include "cairn/core/information.h"
-#include "cairn/core/pose.h"
-#include "cairn/factors/graph_builders.h"
 #include "cairn/solvers/chordal_initialization.h"
 #include "cairn/toolkit/simulation.h"
 #include "gmock/gmock.h"
@@ -278,156 +277,6 @@ TEST(OptimizerGaugeTest, ComponentsWithAbsolutePriorsHaveNothingFixed) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Convergence on simulated graphs with ground truth.
-
-// Mean position error after aligning the first pose with its ground truth.
-double MeanPositionErrorSE3(const PoseGraph& graph, const SimulatedGraph& truth) {
-  const Eigen::Isometry3d align =
-      testing::Isometry3(truth.ground_truth[0].data()) *
-      testing::Isometry3(graph.FindVertex(truth.ids[0])->estimate.data()).inverse();
-  double sum = 0.0;
-  for (size_t i = 0; i < truth.ids.size(); ++i) {
-    const Eigen::Isometry3d estimate =
-        align * testing::Isometry3(graph.FindVertex(truth.ids[i])->estimate.data());
-    sum += (estimate.translation() - testing::Isometry3(truth.ground_truth[i].data()).translation())
-               .norm();
-  }
-  return sum / truth.ids.size();
-}
-
-double MeanPositionErrorSE2(const PoseGraph& graph, const SimulatedGraph& truth) {
-  const Eigen::Isometry2d align =
-      testing::Isometry2(truth.ground_truth[0].data()) *
-      testing::Isometry2(graph.FindVertex(truth.ids[0])->estimate.data()).inverse();
-  double sum = 0.0;
-  for (size_t i = 0; i < truth.ids.size(); ++i) {
-    const Eigen::Isometry2d estimate =
-        align * testing::Isometry2(graph.FindVertex(truth.ids[i])->estimate.data());
-    sum += (estimate.translation() - testing::Isometry2(truth.ground_truth[i].data()).translation())
-               .norm();
-  }
-  return sum / truth.ids.size();
-}
-
-// chi2 at the optimum ~ chi2(dof), dof = residual dimensions - free parameters.
-void ExpectChi2NearDegreesOfFreedom(double chi2, int error_size, int tangent_size,
-                                    const PoseGraph& graph) {
-  const int dof = error_size * static_cast<int>(graph.factors().size()) -
-                  tangent_size * (static_cast<int>(graph.vertices().size()) - 1);
-  ASSERT_GT(dof, 20);
-  const double band = std::max(0.25, 4.0 * std::sqrt(2.0 / dof));
-  EXPECT_GT(chi2 / dof, 1.0 - band) << "chi2 " << chi2 << " dof " << dof;
-  EXPECT_LT(chi2 / dof, 1.0 + band) << "chi2 " << chi2 << " dof " << dof;
-}
-
-TEST(OptimizerConvergenceTest, SimulatedSphere) {
-  SimulationOptions simulation;
-  simulation.pose_count = 72;
-  simulation.poses_per_ring = 12;
-  simulation.seed = 3;
-  PoseGraph graph(&BuiltinRegistry());
-  SimulatedGraph truth;
-  ASSERT_TRUE(Simulate(simulation, &graph, &truth).ok());
-  ASSERT_EQ(graph.vertices().size(), 72u);
-  const double initial_error = MeanPositionErrorSE3(graph, truth);
-
-  OptimizerSummary summary;  // from the odometry: the solver's own convergence
-  const Status status = Optimize(&graph, OptimizerOptions::FromEstimates(), &summary);
-  ASSERT_TRUE(status.ok()) << status.ToString();
-  EXPECT_EQ(summary.termination, "CONVERGENCE");
-  EXPECT_TRUE(summary.converged);
-  EXPECT_GT(summary.iterations, 0);
-  EXPECT_LT(summary.final_chi2, 0.1 * summary.initial_chi2);
-  ExpectChi2NearDegreesOfFreedom(summary.final_chi2, 6, 6, graph);
-  EXPECT_THAT(summary.constant_vertices, ElementsAre(0));
-  const double final_error = MeanPositionErrorSE3(graph, truth);
-  EXPECT_LT(final_error, 0.5 * initial_error) << "initial " << initial_error;
-  EXPECT_LT(final_error, 0.2);  // metres, sphere of radius 10 with 5 cm noise
-}
-
-TEST(OptimizerConvergenceTest, SimulatedManhattan) {
-  SimulationOptions simulation;
-  simulation.pose_count = 150;
-  simulation.poses_per_ring = 30;
-  simulation.scale = 2.0;
-  simulation.seed = 5;
-  SimulatedGraph truth;
-  PoseGraph graph = testing::Simulated(testing::InWorld(World::kManhattan, simulation), &truth);
-  ASSERT_EQ(graph.vertices().size(), 150u);
-  ASSERT_GT(graph.factors().size(), graph.vertices().size() + 20);  // loop closures
-  const double initial_error = MeanPositionErrorSE2(graph, truth);
-
-  OptimizerSummary summary;  // from the odometry: the solver's own convergence
-  const Status status = Optimize(&graph, OptimizerOptions::FromEstimates(), &summary);
-  ASSERT_TRUE(status.ok()) << status.ToString();
-  EXPECT_EQ(summary.termination, "CONVERGENCE");
-  EXPECT_LT(summary.final_chi2, 0.1 * summary.initial_chi2);
-  ExpectChi2NearDegreesOfFreedom(summary.final_chi2, 3, 3, graph);
-  const double final_error = MeanPositionErrorSE2(graph, truth);
-  EXPECT_LT(final_error, 0.5 * initial_error) << "initial " << initial_error;
-}
-
-TEST(OptimizerConvergenceTest, EveryAlgorithmAndSparseLibraryConverges) {
-  SimulationOptions simulation;
-  simulation.pose_count = 60;
-  simulation.poses_per_ring = 20;
-  simulation.scale = 2.0;
-  PoseGraph original(&BuiltinRegistry());
-  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, simulation), &original, nullptr).ok());
-  double reference = -1.0;
-  for (const char* algorithm : {"lm", "gn", "dogleg"}) {
-    for (const char* library : {"suitesparse", "eigen"}) {
-      SCOPED_TRACE(std::string(algorithm) + " / " + library);
-      OptimizerOptions options;
-      ASSERT_TRUE(ParseAlgorithm(algorithm, &options.algorithm).ok());
-      ASSERT_TRUE(ParseSparseLibrary(library, &options.sparse_library).ok());
-      EXPECT_STREQ(AlgorithmName(options.algorithm), algorithm);
-      options.function_tolerance = 1e-10;
-      PoseGraph graph = original;
-      OptimizerSummary summary;
-      const Status status = Optimize(&graph, options, &summary);
-      ASSERT_TRUE(status.ok()) << status.ToString();
-      EXPECT_TRUE(summary.converged) << summary.termination;
-      if (reference < 0) reference = summary.final_chi2;
-      EXPECT_NEAR(summary.final_chi2, reference, 1e-6 * reference);
-    }
-  }
-}
-
-TEST(OptimizerDeterminismTest, OneThreadIsBitIdentical) {
-  SimulationOptions simulation;
-  simulation.pose_count = 50;
-  simulation.poses_per_ring = 10;
-  PoseGraph first(&BuiltinRegistry());
-  ASSERT_TRUE(Simulate(simulation, &first, nullptr).ok());
-  PoseGraph second = first;
-  OptimizerOptions options;
-  options.num_threads = 1;
-  OptimizerSummary summary_first, summary_second;
-  ASSERT_TRUE(Optimize(&first, options, &summary_first).ok());
-  ASSERT_TRUE(Optimize(&second, options, &summary_second).ok());
-  EXPECT_EQ(summary_first.final_chi2, summary_second.final_chi2);
-  EXPECT_EQ(summary_first.initial_chi2, summary_second.initial_chi2);
-  EXPECT_EQ(summary_first.iterations, summary_second.iterations);
-  ASSERT_EQ(first.vertices().size(), second.vertices().size());
-  for (size_t i = 0; i < first.vertices().size(); ++i) {
-    for (int k = 0; k < 7; ++k) {
-      ASSERT_EQ(first.vertices()[i].estimate[k], second.vertices()[i].estimate[k]) << i << " " << k;
-    }
-  }
-  double chi2_first = 0, chi2_second = 0;
-  ASSERT_TRUE(ComputeChi2(first, &chi2_first).ok());
-  ASSERT_TRUE(ComputeChi2(second, &chi2_second).ok());
-  EXPECT_EQ(chi2_first, chi2_second);
-  // A freshly simulated graph with the same seed gives the same result too.
-  PoseGraph third(&BuiltinRegistry());
-  ASSERT_TRUE(Simulate(simulation, &third, nullptr).ok());
-  OptimizerSummary summary_third;
-  ASSERT_TRUE(Optimize(&third, options, &summary_third).ok());
-  EXPECT_EQ(summary_third.final_chi2, summary_first.final_chi2);
-}
-
-// ---------------------------------------------------------------------------------------------
 // Options and preconditions.
 
 TEST(OptimizerOptionsTest, ValidateRejectsBadValues) {
@@ -517,6 +366,14 @@ TEST(OptimizerOptionsTest, ParseNames) {
     ASSERT_TRUE(ParseAlgorithm(AlgorithmName(value), &algorithm).ok());
     EXPECT_EQ(algorithm, value);
   }
+}
+
+TEST(OptimizerOptionsTest, OrderingNamesRoundTrip) {
+  testing::ExpectNamesRoundTrip(
+      &ParseOrdering, &OrderingName,
+      {OptimizerOptions::Ordering::kAuto, OptimizerOptions::Ordering::kCeres,
+       OptimizerOptions::Ordering::kNestedDissection},
+      "nesdis");
 }
 
 TEST(OptimizerPreconditionTest, GraphWithoutFactorsIsAnError) {
@@ -648,102 +505,6 @@ TEST(OptimizerPreconditionTest, IsolatedVerticesKeepTheirEstimates) {
   EXPECT_NEAR(graph.FindVertex(1)->estimate[0], 1.0, 1e-6);
   EXPECT_EQ(graph.FindVertex(2)->estimate[0], 7.0);
   EXPECT_EQ(graph.FindVertex(2)->estimate[2], 0.9);
-}
-
-// The default initial guess: chordal from a poor odometry start (the same optimum), the
-// estimates when they are already better (a warm start), the estimates under robust kernels.
-TEST(InitialGuessTest, AutoStartsChordalFromOdometryAndKeepsAWarmStart) {
-  for (World world : {World::kManhattan, World::kSphere}) {
-    SCOPED_TRACE(WorldName(world));
-    SimulationOptions simulation;
-    simulation.pose_count = IsPlanarWorld(world) ? 150 : 72;
-    simulation.poses_per_ring = 12;
-    simulation.rotation_sigma = 0.05;
-    simulation.seed = 3;
-    const PoseGraph simulated = testing::Simulated(testing::InWorld(world, simulation));
-    PoseGraph from_odometry = simulated;
-    OptimizerSummary reference;
-    ASSERT_TRUE(Optimize(&from_odometry, OptimizerOptions::FromEstimates(), &reference).ok());
-
-    PoseGraph graph = simulated;
-    OptimizerSummary summary;
-    ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
-    EXPECT_EQ(summary.initial_guess.used, InitialGuess::kChordal);
-    EXPECT_LT(summary.initial_guess.guess_chi2, summary.initial_guess.estimates_chi2);
-    EXPECT_NEAR(summary.initial_chi2, summary.initial_guess.guess_chi2,
-                1e-12 * summary.initial_chi2);  // summation order
-    EXPECT_TRUE(summary.converged) << summary.termination;
-    EXPECT_NEAR(summary.final_chi2, reference.final_chi2, 1e-6 * reference.final_chi2);
-    EXPECT_LE(summary.iterations, reference.iterations);
-
-    OptimizerSummary warm;
-    ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &warm).ok());
-    EXPECT_EQ(warm.initial_guess.used, InitialGuess::kEstimates);
-    EXPECT_NEAR(warm.final_chi2, summary.final_chi2, 1e-9 * summary.final_chi2);
-
-    PoseGraph robust = simulated;
-    RobustKernel cauchy;
-    cauchy.type = RobustKernel::Type::kCauchy;
-    ASSERT_TRUE(robust.SetRobustKernel(robust.factors().size() - 1, cauchy).ok());
-    InitialGuessReport report;
-    ASSERT_TRUE(ApplyInitialGuess(InitialGuess::kAuto, true, &robust, &report).ok());
-    EXPECT_EQ(report.used, InitialGuess::kEstimates);
-    EXPECT_EQ(robust.vertices()[5].estimate, simulated.vertices()[5].estimate);
-  }
-}
-
-TEST(InitialGuessTest, NamesRoundTrip) {
-  testing::ExpectNamesRoundTrip(&ParseInitialGuess, &InitialGuessName,
-                                {InitialGuess::kEstimates, InitialGuess::kSpanningTree,
-                                 InitialGuess::kChordal, InitialGuess::kAuto},
-                                "odometry");
-  testing::ExpectNamesRoundTrip(
-      &ParseOrdering, &OrderingName,
-      {OptimizerOptions::Ordering::kAuto, OptimizerOptions::Ordering::kCeres,
-       OptimizerOptions::Ordering::kNestedDissection},
-      "nesdis");
-}
-
-// The nested-dissection order handed to Ceres (one elimination group per block, the constant
-// blocks in a last group): the same optimum as Ceres' own order, with a FIX'd vertex and with a
-// component whose rotation alone is held (one position prior).
-TEST(OptimizerOrderingTest, NestedDissectionReachesCeresOptimum) {
-  for (bool fixed : {true, false}) {
-    SCOPED_TRACE(fixed ? "FIX'd vertex" : "rotation held by one position prior");
-    SimulationOptions simulation;
-    simulation.pose_count = 200;
-    simulation.seed = 9;
-    PoseGraph graph = testing::Simulated(testing::InWorld(World::kManhattan, simulation));
-    if (fixed) {
-      ASSERT_TRUE(graph.SetFixed(graph.vertices()[40].id, true).ok());
-    } else {
-      const Eigen::Vector2d position(graph.vertices()[40].estimate[0],
-                                     graph.vertices()[40].estimate[1]);
-      ASSERT_TRUE(AddPositionPrior(&graph, graph.vertices()[40].id, position,
-                                   100.0 * Eigen::Matrix2d::Identity())
-                      .ok());
-    }
-    OptimizerOptions options = OptimizerOptions::FromEstimates();
-    options.ordering = OptimizerOptions::Ordering::kCeres;
-    PoseGraph reference = graph;
-    OptimizerSummary reference_summary;
-    ASSERT_TRUE(Optimize(&reference, options, &reference_summary).ok());
-    EXPECT_EQ(reference_summary.ordering, "ceres");
-
-    options.ordering = OptimizerOptions::Ordering::kNestedDissection;
-    OptimizerSummary summary;
-    ASSERT_TRUE(Optimize(&graph, options, &summary).ok());
-    EXPECT_EQ(summary.ordering, "metis");
-    EXPECT_TRUE(summary.converged) << summary.termination;
-    EXPECT_NEAR(summary.final_chi2, reference_summary.final_chi2,
-                1e-9 * reference_summary.final_chi2);
-    if (!fixed) EXPECT_FALSE(summary.rotation_constant_vertices.empty());
-
-    options.sparse_library = OptimizerOptions::SparseLibrary::kEigen;  // takes no order
-    PoseGraph eigen = reference;
-    ASSERT_TRUE(Optimize(&eigen, options, &summary).ok());
-    EXPECT_EQ(summary.ordering, "ceres");
-  }
 }
 
 }  // namespace
