@@ -19,15 +19,18 @@ function(cairn_add_test_module target directory)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120)
 endfunction()
 
-# tests/test_util.h reads inline graphs through the built-in factors and simulates worlds, so
-# every module's tests link factors and toolkit as well.
-set(test_support cairn::factors cairn::toolkit)
-cairn_add_test_module(cairn_core_tests core cairn::core ${test_support})
-cairn_add_test_module(cairn_factors_tests factors cairn::factors ${test_support})
-cairn_add_test_module(cairn_solvers_tests solvers cairn::solvers ${test_support})
-cairn_add_test_module(cairn_analysis_tests analysis cairn::analysis ${test_support})
+# Each module's tests link that module (and so the ones below it). The core's build their graphs
+# over test-only types (tests/core/core_test_util.h), not the built-in ones; the helpers that need
+# more than core are in their own headers (tests/builtin_test_util.h, the built-in factors;
+# tests/simulation_test_util.h, simulated worlds). Two links still reach above the module: the
+# factors' tests solve graphs of the built-ins end to end (Optimize, ComputeChi2: solvers), and the
+# tests of solvers, analysis and hierarchy run on simulated worlds (toolkit's Simulate).
+cairn_add_test_module(cairn_core_tests core cairn::core)
+cairn_add_test_module(cairn_factors_tests factors cairn::factors cairn::solvers)
+cairn_add_test_module(cairn_solvers_tests solvers cairn::solvers cairn::toolkit)
+cairn_add_test_module(cairn_analysis_tests analysis cairn::analysis cairn::toolkit)
 cairn_add_test_module(cairn_toolkit_tests toolkit cairn::toolkit)
-cairn_add_test_module(cairn_hierarchy_tests hierarchy cairn::hierarchy ${test_support})
+cairn_add_test_module(cairn_hierarchy_tests hierarchy cairn::hierarchy cairn::toolkit)
 # The hierarchy's private headers (local_solver.h) for its solver's unit test.
 target_include_directories(cairn_hierarchy_tests PRIVATE "${PROJECT_SOURCE_DIR}/hierarchy/src")
 
@@ -40,16 +43,18 @@ target_compile_options(make_landmarks_se3 PRIVATE -Wall -Wextra)
 
 # The executables' support library (cli/), built with the examples or the benchmarks.
 if(TARGET cairn_cli)
-  cairn_add_test_module(cairn_cli_tests cli cairn::cli ${test_support})
+  cairn_add_test_module(cairn_cli_tests cli cairn::cli)
 endif()
 
 # Factor plugins need the shared libraries: tests/plugins/ builds the loader's test plugins, and
 # the tests that dlopen them (or the example's) depend on them so they exist when tests run.
 if(CAIRN_SHARED_LIBS)
   add_subdirectory(plugins)
-  add_dependencies(cairn_core_tests cairn_test_plugins)
-  target_compile_definitions(cairn_core_tests PRIVATE
-                             "CAIRN_TEST_PLUGIN_DIR=\"$<TARGET_FILE_DIR:good_plugin>\"")
+  foreach(plugin_tests cairn_core_tests cairn_factors_tests)
+    add_dependencies(${plugin_tests} cairn_test_plugins)
+    target_compile_definitions(${plugin_tests} PRIVATE
+                               "CAIRN_TEST_PLUGIN_DIR=\"$<TARGET_FILE_DIR:good_plugin>\"")
+  endforeach()
 endif()
 # The custom factor of examples/custom_factor, in code and as a plugin.
 if(CAIRN_BUILD_EXAMPLES)

@@ -17,12 +17,7 @@ namespace cairn::testing {
 
 // A registry holding the built-in factors, alive for the whole test program.
 inline const FactorRegistry& BuiltinRegistry() {
-  static const FactorRegistry* registry = [] {
-    auto* r = new FactorRegistry;
-    const Status status = RegisterBuiltinFactors(r);
-    EXPECT_TRUE(status.ok()) << status.ToString();
-    return r;
-  }();
+  static const FactorRegistry* registry = NewRegistry(RegisterBuiltinFactors);
   return *registry;
 }
 

@@ -1,8 +1,8 @@
-// Shared helpers of cairn's tests that need cairn::core alone: reading inline g2o text, factors
-// made in code, the public datasets and the committed graphs, name parsers, random poses and
-// information matrices, g2o's error computed independently of cairn (plain Eigen isometries),
-// and a scratch directory. What needs the modules above core is beside it: the built-in factors
-// (builtin_test_util.h) and simulated graphs (simulation_test_util.h).
+// Shared helpers of cairn's tests that need cairn::core alone: registries, reading and writing
+// inline g2o text, factors made in code, the public datasets and the committed graphs, name
+// parsers, random poses and information matrices, g2o's error computed independently of cairn
+// (plain Eigen isometries), and a scratch directory. What needs the modules above core is beside
+// it: the built-in factors (builtin_test_util.h) and simulated graphs (simulation_test_util.h).
 #ifndef CAIRN_TESTS_TEST_UTIL_H_
 #define CAIRN_TESTS_TEST_UTIL_H_
 
@@ -34,6 +34,15 @@
 
 namespace cairn::testing {
 
+// A registry holding what `register_types` registers (the built-ins, a test's own types), for a
+// test program to keep; a registration that fails fails the test.
+inline const FactorRegistry* NewRegistry(Status (*register_types)(FactorRegistry*)) {
+  auto* registry = new FactorRegistry;
+  const Status status = register_types(registry);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  return registry;
+}
+
 // Reads g2o (or TORO) text given inline. `name` stands for the file name in messages and
 // decides nothing else (the format is given explicitly).
 inline Status ReadText(const std::string& text, PoseGraph* graph, ReadReport* report = nullptr,
@@ -53,6 +62,22 @@ inline Factor MakeFactor(const std::string& tag, std::vector<VertexId> vertices,
   factor.measurement = std::move(measurement);
   factor.information = std::move(information);
   return factor;
+}
+
+// The g2o text of `graph`, as WriteG2oToStream writes it.
+inline std::string G2oText(const PoseGraph& graph) {
+  std::ostringstream out;
+  WriteG2oToStream(graph, out);
+  return out.str();
+}
+
+// The lines of `text`, without their line ends.
+inline std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
 }
 
 inline std::string DataPath(const std::string& file) {

@@ -11,7 +11,7 @@
 
 #include "cairn/core/graph_io.h"
 #include "cairn/core/pose_graph.h"
-#include "cairn/factors/pose_variables.h"
+#include "core_test_util.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -81,7 +81,7 @@ TEST(AutoDiffFactorTest, BadInformationMakesNoCost) {
 
 TEST(AutoDiffFactorTest, ReadsAndWritesTheDefaultLayout) {
   FactorRegistry registry;
-  ASSERT_TRUE(registry.Register(PoseSE2VariableType()).ok());  // its vertices' variable type
+  ASSERT_TRUE(registry.Register(testing::TestPoseSE2Type()).ok());  // its vertices' variable type
   ASSERT_TRUE(registry.Register(SeenFromType()).ok());
   PoseGraph graph(&registry);
   const std::string text =

@@ -1,6 +1,8 @@
-// LoadFactorPlugin / LoadFactorPlugins on the tiny plugins of tests/plugins/: a working one
-// (its types arrive and its code runs), and each way a plugin can be wrong, after which the
-// registry must be exactly as before. The example plugin is tested in tests/examples/.
+// LoadFactorPlugin / LoadFactorPlugins on the tiny plugins of tests/plugins/, into a registry of
+// the core's test types: a working one (its types arrive and its code runs), and each way a
+// plugin can be wrong, after which the registry must be exactly as before. Clashes with the
+// built-ins and a plugin's variable solved: tests/factors/factor_plugin_test.cc; the example
+// plugin: tests/examples/.
 #include "cairn/core/factor_plugin.h"
 
 #include <memory>
@@ -10,12 +12,13 @@
 
 #include <ceres/cost_function.h>
 
-#include "builtin_test_util.h"
 #include "cairn/core/atomic_file.h"
 #include "cairn/core/graph_io.h"
-#include "cairn/solvers/optimizer.h"
+#include "core_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "plugins/plugin_test_util.h"
+#include "test_util.h"
 
 namespace cairn {
 namespace {
@@ -26,31 +29,12 @@ using ::testing::StartsWith;
 
 #ifdef CAIRN_TEST_PLUGIN_DIR
 
-std::string PluginPath(const std::string& name) {
-  return std::string(CAIRN_TEST_PLUGIN_DIR) + "/" + name + ".so";
-}
+using testing::PluginPath;
 
-// A registry with the built-ins, and its tags before anything is loaded.
-class FactorPluginTest : public ::testing::Test {
+// A registry with the core's test types (core_test_util.h), then the plugins.
+class FactorPluginTest : public testing::PluginLoadTest {
  protected:
-  void SetUp() override {
-    ASSERT_TRUE(RegisterBuiltinFactors(&registry_).ok());
-    builtin_tags_ = registry_.Tags();
-  }
-
-  // Loading `name` fails with a message starting with its path and containing `expected`, and
-  // leaves the registry as it was.
-  void ExpectLoadFails(const std::string& name, const std::string& expected) {
-    const std::string path = PluginPath(name);
-    const Status status = LoadFactorPlugin(path, &registry_);
-    EXPECT_FALSE(status.ok());
-    EXPECT_THAT(status.message(), StartsWith(path + ": "));
-    EXPECT_THAT(status.message(), HasSubstr(expected));
-    EXPECT_EQ(registry_.Tags(), builtin_tags_);
-  }
-
-  FactorRegistry registry_;
-  std::vector<std::string> builtin_tags_;
+  void SetUp() override { Start(testing::RegisterCoreTestTypes); }
 };
 
 TEST_F(FactorPluginTest, RegistersThePluginsTypesAndRunsItsCode) {
@@ -58,7 +42,7 @@ TEST_F(FactorPluginTest, RegistersThePluginsTypesAndRunsItsCode) {
   const Status status = LoadFactorPlugin(PluginPath("good_plugin"), &registry_, &tags);
   ASSERT_TRUE(status.ok()) << status.ToString();
   EXPECT_THAT(tags, ElementsAre("TEST_PLUGIN_A", "TEST_PLUGIN_B"));
-  EXPECT_EQ(registry_.Tags().size(), builtin_tags_.size() + 2);
+  EXPECT_EQ(registry_.Tags().size(), initial_tags_.size() + 2);
   const FactorType* type = registry_.Find("TEST_PLUGIN_B");
   ASSERT_NE(type, nullptr);
   EXPECT_EQ(type->name, "test_x");
@@ -97,18 +81,12 @@ TEST_F(FactorPluginTest, LoadingTwiceClashesAndChangesNothing) {
 }
 
 TEST_F(FactorPluginTest, ATagRegisteredInCodeClashesAndNoneOfThePluginsTypesArrive) {
-  FactorType mine = *registry_.Find("EDGE_SE2");
+  FactorType mine = *registry_.Find("EDGE_TEST_SE2");
   mine.tag = "TEST_PLUGIN_B";
   ASSERT_TRUE(registry_.Register(mine).ok());
-  builtin_tags_ = registry_.Tags();
-  ExpectLoadFails("good_plugin",
-                  "tag 'TEST_PLUGIN_B' is already registered (by 'relative_pose_se2')");
+  initial_tags_ = registry_.Tags();
+  ExpectLoadFails("good_plugin", "tag 'TEST_PLUGIN_B' is already registered (by 'test_se2')");
   EXPECT_EQ(registry_.Find("TEST_PLUGIN_A"), nullptr);
-}
-
-TEST_F(FactorPluginTest, ClashWithABuiltinRegistersNothing) {
-  ExpectLoadFails("clashing_plugin", "tag 'EDGE_SE2' is already registered");
-  EXPECT_EQ(registry_.Find("TEST_PLUGIN_NEW"), nullptr);
 }
 
 TEST_F(FactorPluginTest, MissingFile) {
@@ -131,7 +109,7 @@ TEST_F(FactorPluginTest, NotASharedLibrary) {
   const Status status = LoadFactorPlugin(text_file, &registry_);
   EXPECT_FALSE(status.ok());
   EXPECT_THAT(status.message(), StartsWith(text_file + ": cannot open plugin: "));
-  EXPECT_EQ(registry_.Tags(), builtin_tags_);
+  EXPECT_EQ(registry_.Tags(), initial_tags_);
 }
 
 TEST_F(FactorPluginTest, MissingEntryPoint) {
@@ -152,47 +130,12 @@ TEST_F(FactorPluginTest, VariableTypeSizeMismatch) {
   ExpectLoadFails("other_variable_headers_plugin", "built against different cairn headers");
 }
 
-TEST_F(FactorPluginTest, RegistersAVariableTypeAndAFactorOnIt) {
-  const std::vector<std::string> builtin_variables = registry_.VariableTags();
-  std::vector<std::string> tags;
-  const Status status = LoadFactorPlugin(PluginPath("variable_plugin"), &registry_, &tags);
-  ASSERT_TRUE(status.ok()) << status.ToString();
-  EXPECT_THAT(tags, ElementsAre("VERTEX_TEST_X", "TEST_X_PRIOR"));  // variables first
-  EXPECT_EQ(registry_.VariableTags().size(), builtin_variables.size() + 1);
-  const VariableType* variable = registry_.FindVariable("VERTEX_TEST_X");
-  ASSERT_NE(variable, nullptr);
-  EXPECT_EQ(variable->name, "test_x");
-  EXPECT_EQ(variable->ambient_size, 1);
-
-  // A graph reads, optimizes and writes the plugin's variable like a built-in one.
-  PoseGraph graph(&registry_);
-  const Status read = testing::ReadText("VERTEX_TEST_X 4 5\nTEST_X_PRIOR 4 2 4\n", &graph);
-  ASSERT_TRUE(read.ok()) << read.ToString();
-  OptimizerSummary summary;
-  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
-  EXPECT_NEAR(graph.FindVertex(4)->estimate[0], 2.0, 1e-9);
-  EXPECT_NEAR(summary.initial_chi2, 4.0 * 9.0, 1e-12);
-  std::ostringstream written;
-  WriteG2oToStream(graph, written);
-  EXPECT_THAT(written.str(), StartsWith("VERTEX_TEST_X 4 2"));
-  EXPECT_THAT(written.str(), HasSubstr("TEST_X_PRIOR 4 2 4\n"));
-}
-
 TEST_F(FactorPluginTest, LoadingAVariablePluginTwiceChangesNothing) {
   ASSERT_TRUE(LoadFactorPlugin(PluginPath("variable_plugin"), &registry_).ok());
   const std::vector<std::string> variables = registry_.VariableTags();
-  builtin_tags_ = registry_.Tags();
+  initial_tags_ = registry_.Tags();
   ExpectLoadFails("variable_plugin", "is already registered");
   EXPECT_EQ(registry_.VariableTags(), variables);
-}
-
-TEST_F(FactorPluginTest, VariableClashWithABuiltinRegistersNothing) {
-  const std::vector<std::string> variables = registry_.VariableTags();
-  ExpectLoadFails("clashing_variable_plugin",
-                  "variable tag 'VERTEX_XY' is already registered (by 'XY')");
-  EXPECT_EQ(registry_.VariableTags(), variables);
-  EXPECT_EQ(registry_.FindVariable("VERTEX_TEST_X"), nullptr);
-  EXPECT_EQ(registry_.Find("TEST_X_PRIOR"), nullptr);
 }
 
 TEST_F(FactorPluginTest, FailingRegistrationRegistersNothing) {
@@ -212,11 +155,11 @@ TEST_F(FactorPluginTest, RegisteringNothingIsAnError) {
 
 TEST_F(FactorPluginTest, ListsLoadInOrderAndStopAtTheFirstFailure) {
   EXPECT_TRUE(LoadFactorPlugins("", &registry_).ok());
-  EXPECT_EQ(registry_.Tags(), builtin_tags_);
+  EXPECT_EQ(registry_.Tags(), initial_tags_);
   // The list is checked before anything is loaded.
   const Status empty_item = LoadFactorPlugins(PluginPath("good_plugin") + ",,x.so", &registry_);
   EXPECT_THAT(empty_item.message(), HasSubstr("empty plugin path in the list"));
-  EXPECT_EQ(registry_.Tags(), builtin_tags_);
+  EXPECT_EQ(registry_.Tags(), initial_tags_);
   // The good plugin, then the missing one: the first stays registered.
   const Status missing =
       LoadFactorPlugins(PluginPath("good_plugin") + "," + PluginPath("no_such_plugin"), &registry_);

@@ -1,10 +1,10 @@
 // FactorRegistry: registration rules, lookup, and the default file layout
-// (ParseFactorFields / WriteFactorFields).
+// (ParseFactorFields / WriteFactorFields). The built-in factor types' registration is tested in
+// tests/factors/builtin_factors_test.cc.
 #include "cairn/core/factor_registry.h"
 
 #include <string_view>
 
-#include "builtin_test_util.h"
 #include "cairn/core/text_fields.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -24,32 +24,6 @@ FactorType MinimalType(const std::string& tag) {
   type.error_size = 3;
   type.make_cost = [](const Factor&) { return std::unique_ptr<ceres::CostFunction>(); };
   return type;
-}
-
-TEST(FactorRegistryTest, BuiltinsAreRegisteredExplicitly) {
-  FactorRegistry registry;
-  EXPECT_TRUE(registry.Tags().empty());
-  EXPECT_EQ(registry.Find("EDGE_SE2"), nullptr);
-  ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
-  EXPECT_THAT(registry.Tags(),
-              ElementsAre("EDGE_PRIOR_SE2", "EDGE_PRIOR_SE2_XY", "EDGE_SE2", "EDGE_SE2_XY",
-                          "EDGE_SE3:QUAT", "EDGE_SE3_PRIOR", "EDGE_SE3_TRACKXYZ",
-                          "EDGE_SE3_XYZ_PRIOR", "LOOP_CYCLE_SE2", "LOOP_CYCLE_SE3"));
-  const FactorType* se2 = registry.Find("EDGE_SE2");
-  ASSERT_NE(se2, nullptr);
-  EXPECT_EQ(se2->error_size, 3);
-  EXPECT_EQ(se2->measurement_size, 3);
-  EXPECT_THAT(se2->vertex_types, ElementsAre(kVertexSE2Tag, kVertexSE2Tag));
-  EXPECT_FALSE(se2->is_absolute);
-  const FactorType* se3 = registry.Find("EDGE_SE3:QUAT");
-  ASSERT_NE(se3, nullptr);
-  EXPECT_EQ(se3->error_size, 6);
-  EXPECT_EQ(se3->measurement_size, 7);
-  EXPECT_THAT(se3->vertex_types, ElementsAre(kVertexSE3Tag, kVertexSE3Tag));
-  // Twice is an error: the tags are taken.
-  const Status again = RegisterBuiltinFactors(&registry);
-  EXPECT_FALSE(again.ok());
-  EXPECT_THAT(again.message(), HasSubstr("already registered"));
 }
 
 TEST(FactorRegistryTest, RejectsInconsistentTypes) {

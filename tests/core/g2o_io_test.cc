@@ -1,6 +1,8 @@
-// g2o reading and writing: the round trip (vertices, estimates, FIX, factors, information,
-// verbatim unchanged lines, shortest exact doubles for changed estimates, renormalized
-// quaternions, atomic writes), edges-only files, and every kind of bad input.
+// g2o reading and writing over the core's test types (core_test_util.h): the round trip
+// (vertices, estimates, FIX, factors, information, verbatim unchanged lines, shortest exact
+// doubles for changed estimates, renormalized quaternions, atomic writes), and every kind of bad
+// input. What needs the built-in poses (bit-identical SE3 read-back, edges-only chains, repaired
+// information optimized) is in tests/factors/pose_g2o_io_test.cc.
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -8,21 +10,23 @@
 #include <string>
 #include <vector>
 
-#include "builtin_test_util.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/information.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/text_fields.h"
-#include "cairn/solvers/optimizer.h"
+#include "core_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "test_util.h"
 
 namespace cairn {
 namespace {
 
-using testing::BuiltinRegistry;
+using testing::CoreTestRegistry;
 using ::testing::ElementsAre;
+using testing::G2oText;
 using ::testing::HasSubstr;
+using testing::Lines;
 using testing::ReadText;
 using ::testing::UnorderedElementsAre;
 
@@ -36,32 +40,18 @@ const std::string kRoundTripText = std::string() +
                                    "\n"
                                    "VERTEX_SE2   2\t2.0000 1.0  -0.2\n"
                                    "FIX 0\n"
-                                   "EDGE_SE2 0 1 1 0.5 0.1 100 1 2 100 3 400\n"
-                                   "EDGE_SE2 1 2 1.0 0.5 -0.3 50 0.5 0.25 60 0.125 70\n"
+                                   "EDGE_TEST_SE2 0 1 1 0.5 0.1 100 1 2 100 3 400\n"
+                                   "EDGE_TEST_SE2 1 2 1.0 0.5 -0.3 50 0.5 0.25 60 0.125 70\n"
                                    "   # an indented comment\n"
                                    "VERTEX_SE3:QUAT 10 0 0 0 0 0 0 1\n"
                                    "VERTEX_SE3:QUAT 11 1 2 3 0.1 0.2 0.3 0.9\n"
                                    "VERTEX_SE3:QUAT 12 2 2 3 0 0 0.6 0.8\n"
                                    "FIX 12\n"
-                                   "EDGE_SE3:QUAT 10 11 1 2 3 0.1 0.2 0.3 0.9 " +
+                                   "EDGE_TEST_SE3 10 11 1 2 3 0.1 0.2 0.3 0.9 " +
                                    kSE3Information +
                                    "\n"
-                                   "EDGE_SE3:QUAT 11 12 1 0 0 0 0 0.2 1 " +
+                                   "EDGE_TEST_SE3 11 12 1 0 0 0 0 0.2 1 " +
                                    kSE3Information + "\n";
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) lines.push_back(line);
-  return lines;
-}
-
-std::string Write(const PoseGraph& graph) {
-  std::ostringstream out;
-  WriteG2oToStream(graph, out);
-  return out.str();
-}
 
 Eigen::MatrixXd SE3InformationMatrix() {
   std::vector<double> upper;
@@ -81,7 +71,7 @@ void ExpectSameGraph(const PoseGraph& actual, const PoseGraph& expected) {
     EXPECT_EQ(a.id, e.id);
     EXPECT_EQ(a.tag, e.tag);
     EXPECT_EQ(a.fixed, e.fixed);
-    const int size = BuiltinRegistry().FindVariable(e.tag)->ambient_size;
+    const int size = expected.registry().FindVariable(e.tag)->ambient_size;
     for (int k = 0; k < size; ++k) EXPECT_EQ(a.estimate[k], e.estimate[k]) << k;
   }
   ASSERT_EQ(actual.factors().size(), expected.factors().size());
@@ -97,7 +87,7 @@ void ExpectSameGraph(const PoseGraph& actual, const PoseGraph& expected) {
 }
 
 TEST(G2oReadTest, ReadsVerticesFactorsFixAndInformation) {
-  PoseGraph graph(&BuiltinRegistry());
+  PoseGraph graph(&CoreTestRegistry());
   ReadReport report;
   const Status status = ReadText(kRoundTripText, &graph, &report);
   ASSERT_TRUE(status.ok()) << status.ToString();
@@ -133,7 +123,7 @@ TEST(G2oReadTest, ReadsVerticesFactorsFixAndInformation) {
 
   ASSERT_EQ(graph.factors().size(), 4u);
   const Factor& f0 = graph.factors()[0];
-  EXPECT_EQ(f0.tag, "EDGE_SE2");
+  EXPECT_EQ(f0.tag, "EDGE_TEST_SE2");
   EXPECT_THAT(f0.vertices, ElementsAre(0, 1));
   EXPECT_THAT(f0.measurement, ElementsAre(1.0, 0.5, 0.1));
   Eigen::Matrix3d expected_info;
@@ -145,7 +135,7 @@ TEST(G2oReadTest, ReadsVerticesFactorsFixAndInformation) {
   EXPECT_THAT(f1.measurement, ElementsAre(1.0, 0.5, -0.3));
 
   const Factor& f2 = graph.factors()[2];
-  EXPECT_EQ(f2.tag, "EDGE_SE3:QUAT");
+  EXPECT_EQ(f2.tag, "EDGE_TEST_SE3");
   EXPECT_THAT(f2.vertices, ElementsAre(10, 11));
   ASSERT_EQ(f2.measurement.size(), 7u);
   const Eigen::Map<const Eigen::Vector4d> qz(f2.measurement.data() + 3);
@@ -157,22 +147,22 @@ TEST(G2oReadTest, ReadsVerticesFactorsFixAndInformation) {
 }
 
 TEST(G2oReadTest, AcceptsCrLfLineEndingsAndMultiIdFix) {
-  PoseGraph graph(&BuiltinRegistry());
+  PoseGraph graph(&CoreTestRegistry());
   const Status status = ReadText(
       "VERTEX_SE2 0 0 0 0\r\nVERTEX_SE2 1 1 0 0\r\nFIX 0 1\r\n"
-      "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\r\n",
+      "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 1 0 1\r\n",
       &graph);
   ASSERT_TRUE(status.ok()) << status.ToString();
   EXPECT_TRUE(graph.FindVertex(0)->fixed);
   EXPECT_TRUE(graph.FindVertex(1)->fixed);
   EXPECT_EQ(graph.factors().size(), 1u);
-  EXPECT_THAT(Write(graph), ::testing::Not(HasSubstr("\r")));
+  EXPECT_THAT(G2oText(graph), ::testing::Not(HasSubstr("\r")));
 }
 
 TEST(G2oRoundTripTest, UnchangedLinesComeBackByteForByte) {
-  PoseGraph graph(&BuiltinRegistry());
+  PoseGraph graph(&CoreTestRegistry());
   ASSERT_TRUE(ReadText(kRoundTripText, &graph).ok());
-  const std::string written = Write(graph);
+  const std::string written = G2oText(graph);
   const std::vector<std::string> out_lines = Lines(written);
   // Every vertex and factor line, with its spacing, tab and number spelling, verbatim.
   for (const std::string& line : Lines(kRoundTripText)) {
@@ -184,81 +174,39 @@ TEST(G2oRoundTripTest, UnchangedLinesComeBackByteForByte) {
   EXPECT_THAT(out_lines, ::testing::Contains("FIX 12"));
   EXPECT_EQ(out_lines.size(), 12u);  // 6 vertices, 2 FIX, 4 factors; comments dropped
 
-  PoseGraph again(&BuiltinRegistry());
+  PoseGraph again(&CoreTestRegistry());
   const Status status = ReadText(written, &again);
   ASSERT_TRUE(status.ok()) << status.ToString() << "\n" << written;
   ExpectSameGraph(again, graph);
-  EXPECT_EQ(Write(again), written);
+  EXPECT_EQ(G2oText(again), written);
 }
 
 TEST(G2oRoundTripTest, ChangedEstimatesAreWrittenAsShortestExactDoubles) {
-  PoseGraph graph(&BuiltinRegistry());
+  PoseGraph graph(&CoreTestRegistry());
   ASSERT_TRUE(ReadText(kRoundTripText, &graph).ok());
   const double se2[3] = {0.1 + 0.2, 1.0 / 3.0, -0.7};
   ASSERT_TRUE(graph.SetEstimate(1, se2).ok());
-  const std::string written = Write(graph);
+  const std::string written = G2oText(graph);
   EXPECT_THAT(Lines(written),
               ::testing::Contains("VERTEX_SE2 1 0.30000000000000004 0.3333333333333333 -0.7"));
   // The unchanged neighbours are still verbatim.
   EXPECT_THAT(Lines(written), ::testing::Contains("VERTEX_SE2   2\t2.0000 1.0  -0.2"));
 
-  PoseGraph again(&BuiltinRegistry());
+  PoseGraph again(&CoreTestRegistry());
   ASSERT_TRUE(ReadText(written, &again).ok());
   ExpectSameGraph(again, graph);
 }
 
-// A changed SE3 estimate is written with shortest exact doubles of its (unit) quaternion, so
-// reading it back must give the same bits.
-TEST(G2oRoundTripTest, ChangedSE3EstimatesReadBackBitIdentical) {
-  std::mt19937 rng(17);
-  PoseGraph graph(&BuiltinRegistry());
-  for (int i = 0; i < 50; ++i) {
-    double estimate[7] = {testing::Uniform(&rng, -100, 100), testing::Uniform(&rng, -100, 100),
-                          testing::Uniform(&rng, -100, 100)};
-    const Eigen::Quaterniond q = testing::RandomQuaternion(&rng);
-    for (int k = 0; k < 4; ++k) estimate[3 + k] = q.coeffs()[k] * testing::Uniform(&rng, 0.5, 2.0);
-    ASSERT_TRUE(graph.AddVertex(i, VertexKind::kSE3, estimate).ok());
-  }
-  const std::string written = Write(graph);
-  for (const std::string& line : Lines(written)) {
-    const std::vector<std::string_view> fields = SplitFields(line);
-    ASSERT_EQ(fields.size(), 9u) << line;
-    const Vertex* vertex = graph.FindVertex(std::stoll(std::string(fields[1])));
-    ASSERT_NE(vertex, nullptr);
-    for (int k = 0; k < 7; ++k) EXPECT_EQ(fields[2 + k], FormatDouble(vertex->estimate[k]));
-  }
-  PoseGraph again(&BuiltinRegistry());
-  ASSERT_TRUE(ReadText(written, &again).ok());
-  ASSERT_EQ(again.vertices().size(), graph.vertices().size());
-  int changed = 0;
-  std::string example;
-  for (size_t i = 0; i < graph.vertices().size(); ++i) {
-    const Vertex& before = graph.vertices()[i];
-    const Vertex& after = again.vertices()[i];
-    for (int k = 0; k < 7; ++k) {
-      if (after.estimate[k] == before.estimate[k]) continue;
-      if (changed == 0) {
-        example = "vertex " + std::to_string(before.id) + " entry " + std::to_string(k) + ": " +
-                  FormatDouble(before.estimate[k]) + " written, " +
-                  FormatDouble(after.estimate[k]) + " read back";
-      }
-      ++changed;
-      break;
-    }
-  }
-  EXPECT_EQ(changed, 0) << "of 50 vertices; e.g. " << example;
-}
-
 TEST(G2oRoundTripTest, WriteG2oIsAtomicAndReadable) {
   testing::ScratchDir dir;
-  PoseGraph graph(&BuiltinRegistry());
+  PoseGraph graph(&CoreTestRegistry());
   ASSERT_TRUE(ReadText(kRoundTripText, &graph).ok());
   const std::string path = dir.File("graph.g2o");
   Status status = WriteG2o(graph, path);
   ASSERT_TRUE(status.ok()) << status.ToString();
   EXPECT_THAT(dir.List(), ElementsAre("graph.g2o"));
 
-  PoseGraph again(&BuiltinRegistry());
+  PoseGraph again(&CoreTestRegistry());
   status = ReadGraph(path, GraphFormat::kAuto, ReadOptions(), &again, nullptr);
   ASSERT_TRUE(status.ok()) << status.ToString();
   ExpectSameGraph(again, graph);
@@ -268,69 +216,13 @@ TEST(G2oRoundTripTest, WriteG2oIsAtomicAndReadable) {
   ASSERT_TRUE(again.SetEstimate(2, moved).ok());
   ASSERT_TRUE(WriteG2o(again, path).ok());
   EXPECT_THAT(dir.List(), ElementsAre("graph.g2o"));
-  PoseGraph third(&BuiltinRegistry());
+  PoseGraph third(&CoreTestRegistry());
   ASSERT_TRUE(ReadGraph(path, GraphFormat::kG2o, ReadOptions(), &third, nullptr).ok());
   EXPECT_EQ(third.FindVertex(2)->estimate[0], 5.0);
 
   status = WriteG2o(graph, dir.File("no/such/dir/graph.g2o"));
   EXPECT_FALSE(status.ok());
   EXPECT_THAT(dir.List(), ElementsAre("graph.g2o"));
-}
-
-TEST(G2oEdgesOnlyTest, SE2ChainGetsVerticesAlongTheSpanningTree) {
-  // 2 -> 3 is written backwards (3 2) so the tree also composes inverse measurements.
-  const std::string text =
-      "EDGE_SE2 0 1 1 0 0.5 100 0 0 100 0 400\n"
-      "EDGE_SE2 1 2 1 0.2 -0.3 100 5 0 100 0 400\n"
-      "EDGE_SE2 3 2 0.5 -1 2.5 80 0 1 90 2 300\n";
-  PoseGraph graph(&BuiltinRegistry());
-  ReadReport report;
-  const Status status = ReadText(text, &graph, &report);
-  ASSERT_TRUE(status.ok()) << status.ToString();
-  EXPECT_TRUE(report.vertices_from_factors);
-  ASSERT_EQ(graph.vertices().size(), 4u);
-  for (const Vertex& vertex : graph.vertices()) EXPECT_EQ(vertex.tag, kVertexSE2Tag);
-  EXPECT_THAT(graph.FindVertex(0)->estimate, ::testing::Each(0.0));
-
-  // Composition by hand with Eigen isometries.
-  const double z01[3] = {1, 0, 0.5}, z12[3] = {1, 0.2, -0.3}, z32[3] = {0.5, -1, 2.5};
-  const Eigen::Isometry2d x1 = testing::Isometry2(z01);
-  const Eigen::Isometry2d x2 = x1 * testing::Isometry2(z12);
-  const Eigen::Isometry2d x3 = x2 * testing::Isometry2(z32).inverse();
-  const Eigen::Isometry2d expected[3] = {x1, x2, x3};
-  for (int id = 1; id <= 3; ++id) {
-    const Eigen::Isometry2d actual = testing::Isometry2(graph.FindVertex(id)->estimate.data());
-    EXPECT_NEAR((actual.matrix() - expected[id - 1].matrix()).norm(), 0.0, 1e-12) << id;
-  }
-  double chi2 = -1.0;
-  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
-  EXPECT_LT(chi2, 1e-20);
-  EXPECT_GE(chi2, 0.0);
-}
-
-TEST(G2oEdgesOnlyTest, SE3ChainWithFixRootsAtTheFixedVertex) {
-  const std::string info = std::string(" ") + kSE3Information;
-  const std::string text = "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0.2 1" + info + "\n" +
-                           "EDGE_SE3:QUAT 2 1 0.5 1 -1 0.3 -0.1 0.2 0.9" + info + "\n" +
-                           "EDGE_SE3:QUAT 2 3 -1 2 0.5 -0.5 0.5 0.5 0.5" + info + "\n" + "FIX 2\n";
-  PoseGraph graph(&BuiltinRegistry());
-  ReadReport report;
-  const Status status = ReadText(text, &graph, &report);
-  ASSERT_TRUE(status.ok()) << status.ToString();
-  EXPECT_TRUE(report.vertices_from_factors);
-  ASSERT_EQ(graph.vertices().size(), 4u);
-  const Vertex* root = graph.FindVertex(2);
-  EXPECT_TRUE(root->fixed);
-  const double identity[7] = {0, 0, 0, 0, 0, 0, 1};
-  for (int k = 0; k < 7; ++k) EXPECT_EQ(root->estimate[k], identity[k]) << k;
-  for (const Vertex& vertex : graph.vertices()) {
-    EXPECT_EQ(vertex.tag, kVertexSE3Tag);
-    EXPECT_NEAR(Eigen::Map<const Eigen::Vector4d>(vertex.estimate.data() + 3).norm(), 1.0, 1e-15);
-  }
-  double chi2 = -1.0;
-  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
-  EXPECT_LT(chi2, 1e-20);
-  EXPECT_NEAR(testing::IndependentChi2(graph), 0.0, 1e-20);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -352,67 +244,68 @@ const char kTwoSE3[] = "VERTEX_SE3:QUAT 10 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 11 1 0
 std::vector<BadInput> BadInputs() {
   const std::string se2 = kTwoSE2;
   const std::string se3 = kTwoSE3;
-  const std::string good_edge = "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n";
+  const std::string good_edge = "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 1 0 1\n";
   const std::string info6 = std::string(" ") + kSE3Information;
   return {
       {"VertexTooFewFields", se2 + "VERTEX_SE2 2 1 0\n", 3, "VERTEX_SE2", "expected 4 fields"},
       {"VertexTooManyFields", se2 + "VERTEX_SE2 2 1 0 0 0\n", 3, "VERTEX_SE2", "expected"},
       {"SE3VertexTooFewFields", "VERTEX_SE3:QUAT 0 0 0 0 0 0 1\n", 1, "VERTEX_SE3:QUAT",
        "expected"},
-      {"EdgeTooManyFields", se2 + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1 7\n", 3, "EDGE_SE2", "expected"},
-      {"EdgeTooFewFields", se2 + good_edge + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0\n", 4, "EDGE_SE2",
+      {"EdgeTooManyFields", se2 + "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 1 0 1 7\n", 3, "EDGE_TEST_SE2",
        "expected"},
-      {"SE3EdgeTooFewFields", se3 + "EDGE_SE3:QUAT 10 11 1 0 0 0 0 0 1 1 0 0\n", 3, "EDGE_SE3:QUAT",
+      {"EdgeTooFewFields", se2 + good_edge + "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 1 0\n", 4,
+       "EDGE_TEST_SE2", "expected"},
+      {"SE3EdgeTooFewFields", se3 + "EDGE_TEST_SE3 10 11 1 0 0 0 0 0 1 1 0 0\n", 3, "EDGE_TEST_SE3",
        "expected"},
       {"VertexNotANumber", se2 + "VERTEX_SE2 2 1 abc 0\n", 3, "VERTEX_SE2", "not a number: 'abc'"},
-      {"EdgeInformationNotANumber", se2 + "EDGE_SE2 0 1 1 0 0 1 0 0 x 0 1\n", 3, "EDGE_SE2",
-       "not a number: 'x'"},
-      {"NumberWithTrailingJunk", se2 + "EDGE_SE2 0 1 1 0 0.5rad 1 0 0 1 0 1\n", 3, "EDGE_SE2",
-       "0.5rad"},
+      {"EdgeInformationNotANumber", se2 + "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 x 0 1\n", 3,
+       "EDGE_TEST_SE2", "not a number: 'x'"},
+      {"NumberWithTrailingJunk", se2 + "EDGE_TEST_SE2 0 1 1 0 0.5rad 1 0 0 1 0 1\n", 3,
+       "EDGE_TEST_SE2", "0.5rad"},
       {"VertexIdNotAnInteger", se2 + "VERTEX_SE2 2.5 1 0 0\n", 3, "VERTEX_SE2", "not a vertex id"},
-      {"EdgeIdNotAnInteger", se2 + "EDGE_SE2 0 one 1 0 0 1 0 0 1 0 1\n", 3, "EDGE_SE2",
+      {"EdgeIdNotAnInteger", se2 + "EDGE_TEST_SE2 0 one 1 0 0 1 0 0 1 0 1\n", 3, "EDGE_TEST_SE2",
        "not a vertex id: 'one'"},
       {"VertexNaN", se2 + "VERTEX_SE2 2 nan 0 0\n", 3, "VERTEX_SE2", "non-finite"},
-      {"EdgeMeasurementNaN", se2 + "EDGE_SE2 0 1 1 NaN 0 1 0 0 1 0 1\n", 3, "EDGE_SE2",
+      {"EdgeMeasurementNaN", se2 + "EDGE_TEST_SE2 0 1 1 NaN 0 1 0 0 1 0 1\n", 3, "EDGE_TEST_SE2",
        "non-finite"},
       {"SE3VertexNaN", "VERTEX_SE3:QUAT 0 0 0 0 0 0 nan 1\n", 1, "VERTEX_SE3:QUAT", "non-finite"},
       {"VertexInf", se2 + "VERTEX_SE2 2 inf 0 0\n", 3, "VERTEX_SE2", "non-finite"},
-      {"EdgeInformationMinusInf", se2 + "EDGE_SE2 0 1 1 0 0 1 0 0 -inf 0 1\n", 3, "EDGE_SE2",
-       "non-finite"},
-      {"NumberOutOfRange", se2 + "EDGE_SE2 0 1 1e999 0 0 1 0 0 1 0 1\n", 3, "EDGE_SE2",
+      {"EdgeInformationMinusInf", se2 + "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 -inf 0 1\n", 3,
+       "EDGE_TEST_SE2", "non-finite"},
+      {"NumberOutOfRange", se2 + "EDGE_TEST_SE2 0 1 1e999 0 0 1 0 0 1 0 1\n", 3, "EDGE_TEST_SE2",
        "out of range"},
-      {"InformationIndefinite", se2 + "EDGE_SE2 0 1 1 0 0 1 2 1 1 0 1\n", 3, "EDGE_SE2",
+      {"InformationIndefinite", se2 + "EDGE_TEST_SE2 0 1 1 0 0 1 2 1 1 0 1\n", 3, "EDGE_TEST_SE2",
        "not positive definite"},
-      {"InformationZero", se2 + good_edge + "EDGE_SE2 1 0 1 0 0 0 0 0 0 0 0\n", 4, "EDGE_SE2",
-       "not positive definite"},
-      {"InformationNegativeDiagonal", se2 + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 -1\n", 3, "EDGE_SE2",
-       "not positive definite"},
+      {"InformationZero", se2 + good_edge + "EDGE_TEST_SE2 1 0 1 0 0 0 0 0 0 0 0\n", 4,
+       "EDGE_TEST_SE2", "not positive definite"},
+      {"InformationNegativeDiagonal", se2 + "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 1 0 -1\n", 3,
+       "EDGE_TEST_SE2", "not positive definite"},
       {"SE3InformationIndefinite",
-       se3 + "EDGE_SE3:QUAT 10 11 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 -1 0 0 1 0 1\n", 3,
-       "EDGE_SE3:QUAT", "not positive definite"},
+       se3 + "EDGE_TEST_SE3 10 11 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 -1 0 0 1 0 1\n", 3,
+       "EDGE_TEST_SE3", "not positive definite"},
       {"VertexZeroQuaternion", se3 + "VERTEX_SE3:QUAT 12 1 2 3 0 0 0 0\n", 3, "VERTEX_SE3:QUAT",
        "quaternion is zero"},
-      {"EdgeZeroQuaternion", se3 + "EDGE_SE3:QUAT 10 11 1 0 0 0 0 0 0" + info6 + "\n", 3,
-       "EDGE_SE3:QUAT", "quaternion is zero"},
+      {"EdgeZeroQuaternion", se3 + "EDGE_TEST_SE3 10 11 1 0 0 0 0 0 0" + info6 + "\n", 3,
+       "EDGE_TEST_SE3", "quaternion is zero"},
       {"DuplicateVertexId", se2 + "VERTEX_SE2 1 5 5 0.5\n", 3, "VERTEX_SE2",
        "duplicate vertex id 1"},
       {"DuplicateVertexIdAcrossKinds", se2 + "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n", 3,
        "VERTEX_SE3:QUAT", "duplicate vertex id 0"},
-      {"EdgeToMissingVertex", se2 + good_edge + "EDGE_SE2 1 9 1 0 0 1 0 0 1 0 1\n", 4, "EDGE_SE2",
-       "missing vertex 9"},
-      {"SE3EdgeOnSE2Vertices", se2 + "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1" + info6 + "\n", 3,
-       "EDGE_SE3:QUAT", "needs an SE3 vertex"},
-      {"SE2EdgeOnSE3Vertices", se3 + "EDGE_SE2 10 11 1 0 0 1 0 0 1 0 1\n", 3, "EDGE_SE2",
+      {"EdgeToMissingVertex", se2 + good_edge + "EDGE_TEST_SE2 1 9 1 0 0 1 0 0 1 0 1\n", 4,
+       "EDGE_TEST_SE2", "missing vertex 9"},
+      {"SE3EdgeOnSE2Vertices", se2 + "EDGE_TEST_SE3 0 1 1 0 0 0 0 0 1" + info6 + "\n", 3,
+       "EDGE_TEST_SE3", "needs an SE3 vertex"},
+      {"SE2EdgeOnSE3Vertices", se3 + "EDGE_TEST_SE2 10 11 1 0 0 1 0 0 1 0 1\n", 3, "EDGE_TEST_SE2",
        "needs an SE2 vertex"},
-      {"SelfLoop", se2 + "EDGE_SE2 1 1 0 0 0 1 0 0 1 0 1\n", 3, "EDGE_SE2", "self-loop"},
+      {"SelfLoop", se2 + "EDGE_TEST_SE2 1 1 0 0 0 1 0 0 1 0 1\n", 3, "EDGE_TEST_SE2", "self-loop"},
       {"UnknownTag", se2 + good_edge + "VERTEX_XYZ 3 1 2 3\n", 4, "VERTEX_XYZ", "unknown tag"},
       {"UnknownTagBeforeVertices", "ROBOTLASER1 0 1 2\n" + se2, 1, "ROBOTLASER1", "unknown tag"},
       {"FixOfMissingVertex", se2 + good_edge + "FIX 7\n", 4, "FIX", "no vertex 7"},
       {"FixWithoutId", se2 + "FIX\n", 3, "FIX", "no vertex id"},
       {"FixOfNonId", se2 + "FIX zero\n", 3, "FIX", "not a vertex id"},
       {"EdgesOnlyWithFixOfMissingVertex", good_edge + "FIX 5\n", 2, "FIX", "no vertex 5"},
-      {"EdgesOnlyWrongKinds", good_edge + "EDGE_SE3:QUAT 1 2 1 0 0 0 0 0 1" + info6 + "\n", 2,
-       "EDGE_SE3:QUAT", "needs an SE3 vertex"},
+      {"EdgesOnlyWrongKinds", good_edge + "EDGE_TEST_SE3 1 2 1 0 0 0 0 0 1" + info6 + "\n", 2,
+       "EDGE_TEST_SE3", "needs an SE3 vertex"},
   };
 }
 
@@ -420,7 +313,7 @@ class G2oBadInputTest : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(G2oBadInputTest, FailsWithFileLineAndTagAndLeavesGraphEmpty) {
   const BadInput& input = GetParam();
-  PoseGraph graph(&BuiltinRegistry());
+  PoseGraph graph(&CoreTestRegistry());
   ReadReport report;
   const Status status =
       ReadText(input.text, &graph, &report, ReadOptions(), GraphFormat::kG2o, "bad.g2o");
@@ -439,7 +332,7 @@ INSTANTIATE_TEST_SUITE_P(AllCases, G2oBadInputTest, ::testing::ValuesIn(BadInput
 
 TEST(G2oBadFileTest, EmptyFilesAreErrors) {
   for (const std::string text : {"", "\n\n  \n", "# only\n# comments\n\n   # here\n"}) {
-    PoseGraph graph(&BuiltinRegistry());
+    PoseGraph graph(&CoreTestRegistry());
     const Status status =
         ReadText(text, &graph, nullptr, ReadOptions(), GraphFormat::kG2o, "empty.g2o");
     ASSERT_FALSE(status.ok()) << "'" << text << "'";
@@ -454,24 +347,24 @@ TEST(G2oBadFileTest, ReadGraphNamesThePathAndLine) {
   const std::string path = dir.File("broken.g2o");
   {
     std::ofstream out(path);
-    out << kTwoSE2 << "EDGE_SE2 0 1 1 0 0 1 0 0 1 0\n";
+    out << kTwoSE2 << "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 1 0\n";
   }
-  PoseGraph graph(&BuiltinRegistry());
+  PoseGraph graph(&CoreTestRegistry());
   const Status status = ReadGraph(path, GraphFormat::kAuto, ReadOptions(), &graph, nullptr);
   ASSERT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), HasSubstr(path + ":3: EDGE_SE2"));
+  EXPECT_THAT(status.message(), HasSubstr(path + ":3: EDGE_TEST_SE2"));
   EXPECT_TRUE(graph.vertices().empty());
 }
 
 TEST(G2oSkipUnknownTagsTest, SkipsAndCountsUnknownLines) {
   const std::string text = std::string(kTwoSE2) +
                            "VERTEX_XYZ 3 1 2 3\n"
-                           "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
+                           "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
                            "ROBOTLASER1 0 1 2 3\n"
                            "VERTEX_XYZ 4 1 2 3\n";
   ReadOptions options;
   options.skip_unknown_tags = true;
-  PoseGraph graph(&BuiltinRegistry());
+  PoseGraph graph(&CoreTestRegistry());
   ReadReport report;
   const Status status = ReadText(text, &graph, &report, options);
   ASSERT_TRUE(status.ok()) << status.ToString();
@@ -481,82 +374,35 @@ TEST(G2oSkipUnknownTagsTest, SkipsAndCountsUnknownLines) {
   EXPECT_EQ(graph.factors().size(), 1u);
 
   // The same file without the option is an error.
-  PoseGraph strict(&BuiltinRegistry());
+  PoseGraph strict(&CoreTestRegistry());
   EXPECT_FALSE(ReadText(text, &strict).ok());
   // A file of nothing but unknown tags is empty once they are skipped.
-  PoseGraph nothing(&BuiltinRegistry());
+  PoseGraph nothing(&CoreTestRegistry());
   EXPECT_FALSE(ReadText("VERTEX_XYZ 3 1 2 3\n", &nothing, nullptr, options).ok());
-}
-
-TEST(G2oRepairInformationTest, ProjectsIndefiniteInformationAndOptimizes) {
-  const std::string text = std::string(kTwoSE2) +
-                           "VERTEX_SE2 2 2 0.3 0.1\n"
-                           "EDGE_SE2 0 1 1 0 0 100 0 0 -5 0 100\n"  // indefinite
-                           "EDGE_SE2 1 2 1 0.1 0.1 100 0 0 100 0 400\n"
-                           "EDGE_SE2 0 2 2 0.2 0.05 50 1 0 50 0 0\n";  // semidefinite
-  PoseGraph strict(&BuiltinRegistry());
-  const Status rejected =
-      ReadText(text, &strict, nullptr, ReadOptions(), GraphFormat::kG2o, "r.g2o");
-  ASSERT_FALSE(rejected.ok());
-  EXPECT_THAT(rejected.message(), HasSubstr("r.g2o:4: EDGE_SE2"));
-
-  ReadOptions options;
-  options.repair_information = true;
-  PoseGraph graph(&BuiltinRegistry());
-  ReadReport report;
-  const Status status = ReadText(text, &graph, &report, options);
-  ASSERT_TRUE(status.ok()) << status.ToString();
-  EXPECT_EQ(report.repaired_information, 2);
-  ASSERT_EQ(graph.factors().size(), 3u);
-  for (const Factor& factor : graph.factors()) {
-    const Status valid = ValidateInformation(factor.information, 3);
-    EXPECT_TRUE(valid.ok()) << valid.ToString();
-    EXPECT_TRUE(factor.information.llt().info() == Eigen::Success);
-  }
-  // The positive-definite one is untouched; the repaired one keeps its positive eigenvalues.
-  Eigen::Matrix3d untouched;
-  untouched << 100, 0, 0, 0, 100, 0, 0, 0, 400;
-  EXPECT_EQ(graph.factors()[1].information, Eigen::MatrixXd(untouched));
-  EXPECT_NEAR(graph.factors()[0].information(0, 0), 100.0, 1e-9);
-  EXPECT_NEAR(graph.factors()[0].information(2, 2), 100.0, 1e-9);
-  EXPECT_GT(graph.factors()[0].information(1, 1), 0.0);
-  EXPECT_LT(graph.factors()[0].information(1, 1), 1e-3);
-
-  OptimizerSummary summary;
-  const Status optimized = Optimize(&graph, OptimizerOptions(), &summary);
-  ASSERT_TRUE(optimized.ok()) << optimized.ToString();
-  EXPECT_TRUE(std::isfinite(summary.final_chi2));
-  EXPECT_LE(summary.final_chi2, summary.initial_chi2);
-
-  // Written out, the repaired matrices are what the file says: it reads without repair.
-  PoseGraph again(&BuiltinRegistry());
-  const Status reread = ReadText(Write(graph), &again);
-  ASSERT_TRUE(reread.ok()) << reread.ToString();
-  EXPECT_EQ(again.factors()[0].information, graph.factors()[0].information);
 }
 
 // A repaired factor is written from its matrix's upper triangle; reading the file back (no
 // repair needed any more) must give the matrix the optimizer used.
 TEST(G2oRepairInformationTest, RepairedSE3InformationRoundTripsExactly) {
   const std::string text = std::string(kTwoSE3) +
-                           "EDGE_SE3:QUAT 10 11 1 0 0 0 0 0 1 "
+                           "EDGE_TEST_SE3 10 11 1 0 0 0 0 0 1 "
                            "100 20 -10 5 3 -2 -50 8 1 0.5 4 90 -7 2 1 60 25 -9 40 6 -30\n";
   ReadOptions options;
   options.repair_information = true;
-  PoseGraph graph(&BuiltinRegistry());
+  PoseGraph graph(&CoreTestRegistry());
   ReadReport report;
   ASSERT_TRUE(ReadText(text, &graph, &report, options).ok());
   ASSERT_EQ(report.repaired_information, 1);
   const Eigen::MatrixXd& repaired = graph.factors()[0].information;
-  PoseGraph again(&BuiltinRegistry());
-  const Status status = ReadText(Write(graph), &again);
+  PoseGraph again(&CoreTestRegistry());
+  const Status status = ReadText(G2oText(graph), &again);
   ASSERT_TRUE(status.ok()) << status.ToString();
   EXPECT_EQ(again.factors()[0].information, repaired)
       << "max |difference| " << (again.factors()[0].information - repaired).cwiseAbs().maxCoeff();
 }
 
 TEST(G2oReadTest, RefusesToReadIntoANonEmptyGraph) {
-  PoseGraph graph(&BuiltinRegistry());
+  PoseGraph graph(&CoreTestRegistry());
   ASSERT_TRUE(ReadText(kTwoSE2, &graph).ok());
   const Status status = ReadText(kRoundTripText, &graph);
   EXPECT_FALSE(status.ok());

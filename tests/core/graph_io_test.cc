@@ -1,9 +1,10 @@
 // graph_io front door: format names and extensions, missing files.
 #include "cairn/core/graph_io.h"
 
-#include "builtin_test_util.h"
+#include "core_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "test_util.h"
 
 namespace cairn {
 namespace {
@@ -32,7 +33,7 @@ TEST(GraphIoTest, ResolveGraphFormatFromExtension) {
 
 TEST(GraphIoTest, MissingFileIsNotFound) {
   testing::ScratchDir dir;
-  PoseGraph graph(&testing::BuiltinRegistry());
+  PoseGraph graph(&testing::CoreTestRegistry());
   const std::string path = dir.File("nope.g2o");
   const Status status = ReadGraph(path, GraphFormat::kAuto, ReadOptions(), &graph, nullptr);
   EXPECT_EQ(status.code(), Status::Code::kNotFound);
@@ -40,7 +41,7 @@ TEST(GraphIoTest, MissingFileIsNotFound) {
 }
 
 TEST(GraphIoTest, StreamWithoutKnownExtensionNeedsAFormat) {
-  PoseGraph graph(&testing::BuiltinRegistry());
+  PoseGraph graph(&testing::CoreTestRegistry());
   ReadReport report;
   EXPECT_FALSE(testing::ReadText("VERTEX_SE2 0 0 0 0\n", &graph, &report, ReadOptions(),
                                  GraphFormat::kAuto, "stdin")

@@ -1,25 +1,25 @@
 // PoseGraph: validation of every addition through the API, fixed flags and estimates,
-// connected components.
+// connected components; over the core's test types (core_test_util.h).
 #include "cairn/core/pose_graph.h"
 
 #include <cmath>
 #include <limits>
 
-#include "builtin_test_util.h"
+#include "core_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 namespace cairn {
 namespace {
 
-using testing::BuiltinRegistry;
+using testing::CoreTestRegistry;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
 Factor SE2Factor(VertexId a, VertexId b,
                  Eigen::MatrixXd information = Eigen::MatrixXd::Identity(3, 3)) {
   Factor factor;
-  factor.tag = "EDGE_SE2";
+  factor.tag = "EDGE_TEST_SE2";
   factor.vertices = {a, b};
   factor.measurement = {1.0, 0.0, 0.1};
   factor.information = std::move(information);
@@ -28,7 +28,7 @@ Factor SE2Factor(VertexId a, VertexId b,
 
 class PoseGraphTest : public ::testing::Test {
  protected:
-  PoseGraphTest() : graph_(&BuiltinRegistry()) {
+  PoseGraphTest() : graph_(&CoreTestRegistry()) {
     const double zero[3] = {0, 0, 0};
     const double one[3] = {1, 0, 0.1};
     const double se3[7] = {0, 0, 0, 0, 0, 0, 1};
@@ -97,7 +97,7 @@ TEST_F(PoseGraphTest, RejectsZeroMeasurementQuaternion) {
   const double se3[7] = {1, 0, 0, 0, 0, 0, 1};
   ASSERT_TRUE(graph_.AddVertex(3, VertexKind::kSE3, se3).ok());
   Factor factor;
-  factor.tag = "EDGE_SE3:QUAT";
+  factor.tag = "EDGE_TEST_SE3";
   factor.vertices = {2, 3};
   factor.measurement = {1, 0, 0, 0, 0, 0, 0};
   factor.information = Eigen::MatrixXd::Identity(6, 6);
@@ -148,7 +148,7 @@ TEST_F(PoseGraphTest, SetFixedAndSetEstimate) {
 }
 
 TEST(PoseGraphComponentsTest, ComponentsAreSortedByLowestId) {
-  PoseGraph graph(&BuiltinRegistry());
+  PoseGraph graph(&CoreTestRegistry());
   const double x[3] = {0, 0, 0};
   // Added out of id order: 7, 3, 5, 1, 9 (isolated), 4.
   for (VertexId id : {7, 3, 5, 1, 9, 4}) ASSERT_TRUE(graph.AddVertex(id, VertexKind::kSE2, x).ok());
@@ -165,22 +165,6 @@ TEST(PoseGraphComponentsTest, ComponentsAreSortedByLowestId) {
   EXPECT_THAT(ids(components[0]), ElementsAre(1, 4, 5));
   EXPECT_THAT(ids(components[1]), ElementsAre(3, 7));
   EXPECT_THAT(ids(components[2]), ElementsAre(9));
-}
-
-}  // namespace
-}  // namespace cairn
-
-namespace cairn {
-namespace {
-
-// A sum of squares of 1e200 overflows to inf; the quaternion must still come out unit.
-TEST(PoseGraphQuaternionTest, HugeQuaternionComponentsNormalizeWithoutOverflow) {
-  PoseGraph graph(&testing::BuiltinRegistry());
-  const double huge[7] = {0, 0, 0, 1e200, 0, 0, 1e200};
-  ASSERT_TRUE(graph.AddVertex(0, VertexKind::kSE3, huge).ok());
-  const Vertex& vertex = *graph.FindVertex(0);
-  EXPECT_NEAR(vertex.estimate[3], std::sqrt(0.5), 1e-15);
-  EXPECT_NEAR(vertex.estimate[6], std::sqrt(0.5), 1e-15);
 }
 
 }  // namespace

@@ -1,41 +1,19 @@
 // InitializeFromSpanningTree: estimates composed along a BFS tree from each component's gauge
-// vertex (FIX'd, else lowest id), which keeps its estimate.
+// vertex (FIX'd, else lowest id), which keeps its estimate; over the core's test types
+// (core_test_util.h). On a simulated graph of the built-ins: tests/solvers/initial_guess_test.cc.
 #include "cairn/core/spanning_tree.h"
 
-#include "builtin_test_util.h"
-#include "cairn/solvers/optimizer.h"
-#include "cairn/toolkit/simulation.h"
+#include "core_test_util.h"
 #include "gtest/gtest.h"
+#include "test_util.h"
 
 namespace cairn {
 namespace {
 
-using testing::BuiltinRegistry;
-
-TEST(SpanningTreeTest, ChainOfOdometryHasZeroChi2AndKeepsTheRoot) {
-  SimulationOptions options;
-  options.pose_count = 30;
-  options.poses_per_ring = 30;  // one ring: odometry only, a chain
-  PoseGraph graph(&BuiltinRegistry());
-  SimulatedGraph truth;
-  ASSERT_TRUE(Simulate(options, &graph, &truth).ok());
-  ASSERT_EQ(graph.factors().size(), 29u);
-  // Scramble every estimate but the root's.
-  for (const Vertex& vertex : std::vector<Vertex>(graph.vertices())) {
-    if (vertex.id == 0) continue;
-    const double scrambled[7] = {1.0 * vertex.id, -2.0, 0.5, 0.1, 0.2, 0.3, 0.9};
-    ASSERT_TRUE(graph.SetEstimate(vertex.id, scrambled).ok());
-  }
-  const Vertex root_before = graph.vertices()[0];
-  ASSERT_TRUE(InitializeFromSpanningTree(&graph).ok());
-  for (int k = 0; k < 7; ++k) EXPECT_EQ(graph.vertices()[0].estimate[k], root_before.estimate[k]);
-  double chi2 = -1;
-  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
-  EXPECT_LT(chi2, 1e-16);
-}
+using testing::CoreTestRegistry;
 
 TEST(SpanningTreeTest, RootsAtTheFixedVertexPerComponent) {
-  PoseGraph graph(&BuiltinRegistry());
+  PoseGraph graph(&CoreTestRegistry());
   ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\n"
                                 "VERTEX_SE2 1 0 0 0\n"
                                 "VERTEX_SE2 2 5 5 1\n"
@@ -43,9 +21,9 @@ TEST(SpanningTreeTest, RootsAtTheFixedVertexPerComponent) {
                                 "VERTEX_SE2 11 9 9 9\n"
                                 "VERTEX_SE2 20 4 4 4\n"
                                 "FIX 2\n"
-                                "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
-                                "EDGE_SE2 1 2 1 0 0.5 1 0 0 1 0 1\n"
-                                "EDGE_SE2 10 11 0 1 0 1 0 0 1 0 1\n",
+                                "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
+                                "EDGE_TEST_SE2 1 2 1 0 0.5 1 0 0 1 0 1\n"
+                                "EDGE_TEST_SE2 10 11 0 1 0 1 0 0 1 0 1\n",
                                 &graph)
                   .ok());
   ASSERT_TRUE(InitializeFromSpanningTree(&graph).ok());

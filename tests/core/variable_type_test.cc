@@ -1,7 +1,9 @@
 // Variable types: registration rules (sizes, manifold, tags shared with factor types, merging),
 // NormalizeEstimate, the default vertex line layout and a custom one, PoseGraph's use of the
 // type (unknown tag, ambient size, normalization), and the spanning tree composing along a
-// relative_pose factor with the variable type's compose/inverse.
+// relative_pose factor with the variable type's compose/inverse; on the rail type below and the
+// core's test types (core_test_util.h). The built-in variable types are tested in
+// tests/factors/builtin_variables_test.cc.
 #include "cairn/core/variable_type.h"
 
 #include <cmath>
@@ -14,22 +16,20 @@
 
 #include <ceres/autodiff_cost_function.h>
 
-#include "builtin_test_util.h"
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/g2o_vertex.h"
 #include "cairn/core/manifolds.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/spanning_tree.h"
 #include "cairn/core/text_fields.h"
-#include "cairn/factors/point_variables.h"
-#include "cairn/factors/pose_variables.h"
+#include "core_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "test_util.h"
 
 namespace cairn {
 namespace {
 
-using testing::BuiltinRegistry;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
@@ -70,40 +70,6 @@ FactorType RailEdgeType() {
         new RailError{factor.measurement[0], std::sqrt(factor.information(0, 0))});
   };
   return type;
-}
-
-TEST(VariableTypeTest, BuiltinsAreRegisteredWithTheFactors) {
-  FactorRegistry registry;
-  EXPECT_TRUE(registry.VariableTags().empty());
-  ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
-  EXPECT_THAT(registry.VariableTags(),
-              ElementsAre("VERTEX_SE2", "VERTEX_SE3:QUAT", "VERTEX_TRACKXYZ", "VERTEX_XY"));
-  const VariableType* se2 = registry.FindVariable(kVertexSE2Tag);
-  ASSERT_NE(se2, nullptr);
-  EXPECT_EQ(se2->name, "SE2");
-  EXPECT_EQ(se2->ambient_size, 3);
-  EXPECT_EQ(se2->tangent_size, 3);
-  EXPECT_TRUE(se2->holds_gauge);
-  ASSERT_NE(se2->manifold, nullptr);
-  EXPECT_EQ(se2->manifold->TangentSize(), 3);
-  const VariableType* se3 = registry.FindVariable(kVertexSE3Tag);
-  ASSERT_NE(se3, nullptr);
-  EXPECT_EQ(se3->ambient_size, 7);
-  EXPECT_EQ(se3->tangent_size, 6);
-  EXPECT_THAT(se3->identity, ElementsAre(0, 0, 0, 0, 0, 0, 1));
-  const VariableType* xy = registry.FindVariable(kPointXYTag);
-  ASSERT_NE(xy, nullptr);
-  EXPECT_EQ(xy->ambient_size, 2);
-  EXPECT_EQ(xy->manifold, nullptr);  // Euclidean
-  EXPECT_FALSE(xy->holds_gauge);
-  EXPECT_EQ(registry.FindVariable(kPointXYZTag)->ambient_size, 3);
-  EXPECT_EQ(registry.FindVariable("EDGE_SE2"), nullptr);  // a factor tag
-  EXPECT_EQ(registry.Find(kVertexSE2Tag), nullptr);
-  // The relative-pose factor of each pose type, as the TORO reader finds it.
-  ASSERT_NE(registry.FindRelativePoseFactor(kVertexSE2Tag), nullptr);
-  EXPECT_EQ(registry.FindRelativePoseFactor(kVertexSE2Tag)->tag, "EDGE_SE2");
-  EXPECT_EQ(registry.FindRelativePoseFactor(kVertexSE3Tag)->tag, "EDGE_SE3:QUAT");
-  EXPECT_EQ(registry.FindRelativePoseFactor(kPointXYTag), nullptr);
 }
 
 TEST(VariableTypeTest, RegistrationRejectsInconsistentTypes) {
@@ -193,31 +159,32 @@ TEST(VariableTypeTest, VariableAndFactorTagsShareOneNamespace) {
 
 TEST(VariableTypeTest, MergeFromMovesVariablesTooOrNothing) {
   FactorRegistry target;
-  ASSERT_TRUE(RegisterBuiltinFactors(&target).ok());
+  ASSERT_TRUE(testing::RegisterCoreTestTypes(&target).ok());
   const std::vector<std::string> variables = target.VariableTags();
   const std::vector<std::string> factors = target.Tags();
   FactorRegistry clashing;
   ASSERT_TRUE(clashing.Register(RailType()).ok());
-  ASSERT_TRUE(clashing.Register(PointXYVariableType()).ok());  // a built-in's tag
+  ASSERT_TRUE(clashing.Register(testing::TestPointType()).ok());  // a tag of target's
   EXPECT_THAT(target.MergeFrom(&clashing).message(),
-              HasSubstr("variable tag 'VERTEX_XY' is already registered"));
+              HasSubstr("variable tag 'VERTEX_TEST_POINT' is already registered"));
   EXPECT_EQ(target.VariableTags(), variables);
-  EXPECT_THAT(clashing.VariableTags(), ElementsAre("VERTEX_RAIL", "VERTEX_XY"));
+  EXPECT_THAT(clashing.VariableTags(), ElementsAre("VERTEX_RAIL", "VERTEX_TEST_POINT"));
   // A factor tag against a variable tag; a second relative-pose factor of a type merges, after
   // the registry's own.
   FactorRegistry named_like_a_vertex;
   FactorType edge = RailEdgeType();
-  edge.tag = kPointXYTag;
+  edge.tag = testing::kTestPointTag;
   edge.relative_pose = false;
   ASSERT_TRUE(named_like_a_vertex.Register(edge).ok());
-  EXPECT_THAT(target.MergeFrom(&named_like_a_vertex).message(), HasSubstr("by variable type 'XY'"));
+  EXPECT_THAT(target.MergeFrom(&named_like_a_vertex).message(),
+              HasSubstr("by variable type 'point'"));
   EXPECT_EQ(target.Tags(), factors);
   FactorRegistry second_relative;
-  FactorType se2 = *target.Find("EDGE_SE2");
-  se2.tag = "EDGE_PRIOR_SE2_AGAIN";
+  FactorType se2 = *target.Find("EDGE_TEST_SE2");
+  se2.tag = "EDGE_TEST_SE2_AGAIN";
   ASSERT_TRUE(second_relative.Register(se2).ok());
   ASSERT_TRUE(target.MergeFrom(&second_relative).ok());
-  EXPECT_EQ(target.FindRelativePoseFactor(kVertexSE2Tag)->tag, "EDGE_SE2");
+  EXPECT_EQ(target.FindRelativePoseFactor(kVertexSE2Tag)->tag, "EDGE_TEST_SE2");
   EXPECT_EQ(second_relative.FindRelativePoseFactor(kVertexSE2Tag), nullptr);
 
   FactorRegistry rail;
@@ -231,7 +198,7 @@ TEST(VariableTypeTest, MergeFromMovesVariablesTooOrNothing) {
 }
 
 TEST(VariableTypeTest, NormalizeEstimateChecksFinitenessThenTheTypesRule) {
-  const VariableType se3 = PoseSE3VariableType();
+  const VariableType se3 = testing::TestPoseSE3Type();
   double unit[7] = {1, 2, 3, 0, 0, 0, 1};
   ASSERT_TRUE(NormalizeEstimate(se3, unit).ok());
   EXPECT_EQ(unit[6], 1.0);
@@ -243,38 +210,19 @@ TEST(VariableTypeTest, NormalizeEstimateChecksFinitenessThenTheTypesRule) {
   double nan[7] = {1, std::nan(""), 3, 0, 0, 0, 1};
   EXPECT_THAT(NormalizeEstimate(se3, nan).message(), HasSubstr("not finite"));
   // Only the ambient entries are looked at.
-  const VariableType xy = PointXYVariableType();
+  const VariableType xy = testing::TestPointType();
   double point[3] = {1, 2, std::numeric_limits<double>::infinity()};
   EXPECT_TRUE(NormalizeEstimate(xy, point).ok());
   point[1] = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(NormalizeEstimate(xy, point).ok());
 }
 
-// Eigen's stableNorm splits its sum where the data becomes 16-byte aligned; the quaternion's
-// normalization must not depend on where the estimate lives.
-TEST(VariableTypeTest, QuaternionNormalizationIsTheSameAtEveryAlignment) {
-  const VariableType se3 = PoseSE3VariableType();
-  std::mt19937 rng(3);
-  for (int trial = 0; trial < 200; ++trial) {
-    double reference[7];
-    for (double& value : reference) value = testing::Uniform(&rng, -1.0, 1.0);
-    alignas(16) double buffer[9];
-    double results[2][7];
-    for (int shift = 0; shift < 2; ++shift) {
-      std::copy(reference, reference + 7, buffer + shift);
-      ASSERT_TRUE(NormalizeEstimate(se3, buffer + shift).ok());
-      std::copy(buffer + shift, buffer + shift + 7, results[shift]);
-    }
-    for (int i = 0; i < 7; ++i) EXPECT_EQ(results[0][i], results[1][i]) << trial << " " << i;
-  }
-}
-
 TEST(VariableTypeTest, DefaultLayoutParsesAndWrites) {
-  const VariableType xy = PointXYVariableType();
+  const VariableType xy = testing::TestPointType();
   Vertex vertex;
   ASSERT_TRUE(ParseG2oVertex(xy, SplitFields("7 1.5 -2"), &vertex).ok());
   EXPECT_EQ(vertex.id, 7);
-  EXPECT_EQ(vertex.tag, "VERTEX_XY");
+  EXPECT_EQ(vertex.tag, "VERTEX_TEST_POINT");
   EXPECT_EQ(vertex.estimate[0], 1.5);
   EXPECT_EQ(vertex.estimate[1], -2.0);
   EXPECT_EQ(WriteVariableFields(xy, vertex.estimate.data()), "1.5 -2");
@@ -321,15 +269,16 @@ TEST(VariableTypeTest, CustomLayoutReadsAndWritesThroughTheGraph) {
 }
 
 TEST(VariableTypeTest, GraphStoresTheTypesAmbientSizeNormalized) {
-  PoseGraph graph(&BuiltinRegistry());
+  PoseGraph graph(&testing::CoreTestRegistry());
   const double point[2] = {1.5, -2.5};
-  ASSERT_TRUE(graph.AddVertex(4, kPointXYTag, point).ok());
+  ASSERT_TRUE(graph.AddVertex(4, testing::kTestPointTag, point).ok());
   const Vertex& vertex = *graph.FindVertex(4);
-  EXPECT_EQ(vertex.tag, "VERTEX_XY");
+  EXPECT_EQ(vertex.tag, "VERTEX_TEST_POINT");
   EXPECT_EQ(vertex.estimate[0], 1.5);
   EXPECT_EQ(vertex.estimate[1], -2.5);
   EXPECT_EQ(vertex.estimate[2], 0.0);  // not read
-  EXPECT_EQ(&graph.VariableTypeOf(vertex), BuiltinRegistry().FindVariable(kPointXYTag));
+  EXPECT_EQ(&graph.VariableTypeOf(vertex),
+            testing::CoreTestRegistry().FindVariable(testing::kTestPointTag));
   const double pose[7] = {0, 0, 0, 0, 0, 0, 3};
   ASSERT_TRUE(graph.AddVertex(5, kVertexSE3Tag, pose).ok());
   EXPECT_EQ(graph.FindVertex(5)->estimate[6], 1.0);
@@ -341,18 +290,18 @@ TEST(VariableTypeTest, GraphStoresTheTypesAmbientSizeNormalized) {
   EXPECT_EQ(graph.vertices().size(), 2u);
   // The factor names the types it needs by their names.
   Factor observation;
-  observation.tag = "EDGE_SE2_XY";
+  observation.tag = "EDGE_TEST_SEEN";
   observation.vertices = {5, 4};
   observation.measurement = {1, 0};
   observation.information = Eigen::Matrix2d::Identity();
   EXPECT_THAT(graph.AddFactor(observation).message(),
-              HasSubstr("EDGE_SE2_XY needs an SE2 vertex, but vertex 5 is SE3"));
+              HasSubstr("EDGE_TEST_SEEN needs an SE2 vertex, but vertex 5 is SE3"));
   // CheckPoseVertices names the first vertex that is not a pose.
   EXPECT_THAT(
       CheckPoseVertices(graph, "chordal initialization").message(),
       HasSubstr(
           "chordal initialization needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), vertex 4 is "
-          "VERTEX_XY"));
+          "VERTEX_TEST_POINT"));
 }
 
 // A plugin-style variable whose relative factor has no predict functions: the spanning tree

@@ -1,6 +1,8 @@
-# Tiny factor plugins for tests/core/factor_plugin_test.cc: two that work (factors; a variable
-# type and a factor on it) and one per way a plugin can be wrong. Built like a user's plugin (MODULE, linked to the shared cairn_core,
-# hidden visibility), into this directory: the test finds them by CAIRN_TEST_PLUGIN_DIR.
+# Tiny factor plugins for tests/core/factor_plugin_test.cc and tests/factors/factor_plugin_test.cc
+# (the fixture both share: plugin_test_util.h): two that work (factors; a variable type and a
+# factor on it) and one per way a plugin can be wrong. Built like a user's plugin (MODULE, linked
+# to the shared cairn_core, hidden visibility), into this directory: the tests find them by
+# CAIRN_TEST_PLUGIN_DIR.
 add_custom_target(cairn_test_plugins)
 function(cairn_add_test_plugin name source)
   add_library(${name} MODULE ${source})

@@ -1,8 +1,12 @@
 // The initial guess of Optimize (initial_guess.h): the default (kAuto) chooses the chordal
-// relaxation from a poor odometry start and keeps a warm start, and the names of the choices.
+// relaxation from a poor odometry start and keeps a warm start, the names of the choices, and
+// the spanning tree (core's InitializeFromSpanningTree) on a simulated chain of the built-ins.
 #include "cairn/solvers/initial_guess.h"
 
+#include <vector>
+
 #include "cairn/core/robust_kernel.h"
+#include "cairn/core/spanning_tree.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/toolkit/simulation.h"
 #include "gtest/gtest.h"
@@ -58,6 +62,28 @@ TEST(InitialGuessTest, NamesRoundTrip) {
                                 {InitialGuess::kEstimates, InitialGuess::kSpanningTree,
                                  InitialGuess::kChordal, InitialGuess::kAuto},
                                 "odometry");
+}
+
+TEST(SpanningTreeTest, ChainOfOdometryHasZeroChi2AndKeepsTheRoot) {
+  SimulationOptions options;
+  options.pose_count = 30;
+  options.poses_per_ring = 30;  // one ring: odometry only, a chain
+  PoseGraph graph(&testing::BuiltinRegistry());
+  SimulatedGraph truth;
+  ASSERT_TRUE(Simulate(options, &graph, &truth).ok());
+  ASSERT_EQ(graph.factors().size(), 29u);
+  // Scramble every estimate but the root's.
+  for (const Vertex& vertex : std::vector<Vertex>(graph.vertices())) {
+    if (vertex.id == 0) continue;
+    const double scrambled[7] = {1.0 * vertex.id, -2.0, 0.5, 0.1, 0.2, 0.3, 0.9};
+    ASSERT_TRUE(graph.SetEstimate(vertex.id, scrambled).ok());
+  }
+  const Vertex root_before = graph.vertices()[0];
+  ASSERT_TRUE(InitializeFromSpanningTree(&graph).ok());
+  for (int k = 0; k < 7; ++k) EXPECT_EQ(graph.vertices()[0].estimate[k], root_before.estimate[k]);
+  double chi2 = -1;
+  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
+  EXPECT_LT(chi2, 1e-16);
 }
 
 }  // namespace
