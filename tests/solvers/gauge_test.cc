@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "builtin_test_util.h"
@@ -16,25 +17,74 @@ constexpr GaugeHold kNo = GaugeHold::kNothing;
 constexpr GaugeHold kWhole = GaugeHold::kWhole;
 constexpr GaugeHold kRot = GaugeHold::kRotation;
 
+// One case of the rule: nodes (their ids, all with the same position priors to anchor), links
+// and absolute factors, and what the rule must choose. Built by Chain or Nodes and the setters
+// below, which name what each case changes from an unanchored graph without FIX.
 struct GaugeCase {
   std::string name;
   std::vector<VertexId> ids;
-  std::vector<int> fixed;  // node indices
-  int priors_to_anchor;    // 2 (SE2) or 3 (SE3), for every node
+  int priors_to_anchor = 2;  // 2 (SE2) or 3 (SE3), for every node
   std::vector<std::vector<int>> links;
+  std::vector<int> fixed;  // node indices
   std::vector<GaugeInput::AbsoluteFactor> absolutes;
   std::vector<GaugeHold> hold;      // expected, per node
   std::vector<int> roots;           // expected, per component in order
   std::vector<bool> anchored;       // expected, per component (empty: none anchored)
   int position_prior_vertices = 0;  // expected, of the first component
+
+  GaugeCase& Fixed(std::vector<int> nodes) {
+    fixed = std::move(nodes);
+    return *this;
+  }
+  GaugeCase& FullPrior(int node) {
+    absolutes.push_back({node, /*position_only=*/false, /*position_size=*/0});
+    return *this;
+  }
+  GaugeCase& PositionPriors(const std::vector<int>& nodes) {
+    for (int node : nodes) absolutes.push_back({node, /*position_only=*/true, /*position_size=*/0});
+    return *this;
+  }
+  GaugeCase& Holds(std::vector<GaugeHold> expected_hold, std::vector<int> expected_roots) {
+    hold = std::move(expected_hold);
+    roots = std::move(expected_roots);
+    return *this;
+  }
+  GaugeCase& Anchored(std::vector<bool> expected) {
+    anchored = std::move(expected);
+    return *this;
+  }
+  GaugeCase& PositionPriorVertices(int expected) {
+    position_prior_vertices = expected;
+    return *this;
+  }
 };
+
+GaugeCase Nodes(std::string name, std::vector<VertexId> ids, std::vector<std::vector<int>> links,
+                int priors_to_anchor = 2) {
+  GaugeCase c;
+  c.name = std::move(name);
+  c.ids = std::move(ids);
+  c.links = std::move(links);
+  c.priors_to_anchor = priors_to_anchor;
+  return c;
+}
+
+// Three nodes in a chain, 0 - 1 - 2.
+GaugeCase Chain(std::string name, std::vector<VertexId> ids, int priors_to_anchor = 2) {
+  return Nodes(std::move(name), std::move(ids), {{0, 1}, {1, 2}}, priors_to_anchor);
+}
 
 // Named in test output by its case name (not gtest's byte dump).
 void PrintTo(const GaugeCase& c, std::ostream* out) { *out << c.name; }
 
 GaugeInput InputOf(const GaugeCase& c) {
   GaugeInput input;
-  for (VertexId id : c.ids) input.nodes.push_back({id, false, c.priors_to_anchor});
+  for (VertexId id : c.ids) {
+    GaugeInput::Node node;
+    node.id = id;
+    node.position_priors_to_anchor = c.priors_to_anchor;
+    input.nodes.push_back(node);
+  }
   for (int i : c.fixed) input.nodes[i].fixed = true;
   input.links = c.links;
   input.absolutes = c.absolutes;
@@ -43,119 +93,55 @@ GaugeInput InputOf(const GaugeCase& c) {
 
 const std::vector<GaugeCase>& Cases() {
   static const std::vector<GaugeCase> cases = {
-      {"ChainHoldsItsLowestId", {5, 3, 9}, {}, 2, {{0, 1}, {1, 2}}, {}, {kNo, kWhole, kNo}, {1}},
-      {"FixedVertexReplacesTheLowestId",
-       {5, 3, 9},
-       {2},
-       2,
-       {{0, 1}, {1, 2}},
-       {},
-       {kNo, kNo, kWhole},
-       {2}},
-      {"EveryFixedVertexIsHeldAndTheLowestLeads",
-       {5, 3, 9},
-       {0, 2},
-       2,
-       {{0, 1}, {1, 2}},
-       {},
-       {kWhole, kNo, kWhole},
-       {0}},
-      {"FullPriorAnchors",
-       {1, 2, 3},
-       {},
-       2,
-       {{0, 1}, {1, 2}},
-       {{2, false}},
-       {kNo, kNo, kNo},
-       {0},
-       {true}},
-      {"FixedVertexStaysHeldBesideAPrior",
-       {1, 2},
-       {1},
-       2,
-       {{0, 1}},
-       {{0, false}},
-       {kNo, kWhole},
-       {1},
-       {true}},
-      {"FixedVertexSuppressesTheRotationHold",
-       {1, 2, 3},
-       {1},
-       2,
-       {{0, 1}, {1, 2}},
-       {{2, true}},
-       {kNo, kWhole, kNo},
-       {1},
-       {false},
-       1},
-      {"OnePositionPriorHoldsTheRotation",
-       {1, 2, 3},
-       {},
-       2,
-       {{0, 1}, {1, 2}},
-       {{2, true}},
-       {kRot, kNo, kNo},
-       {0},
-       {},
-       1},
-      {"TwoPlanarPositionPriorsAnchor",
-       {1, 2, 3},
-       {},
-       2,
-       {{0, 1}, {1, 2}},
-       {{1, true}, {2, true}},
-       {kNo, kNo, kNo},
-       {0},
-       {true},
-       2},
-      {"PriorsOnOneVertexCountOnce",
-       {1, 2, 3},
-       {},
-       2,
-       {{0, 1}, {1, 2}},
-       {{2, true}, {2, true}},
-       {kRot, kNo, kNo},
-       {0},
-       {},
-       1},
-      {"TwoSpatialPositionPriorsDoNotAnchor",
-       {1, 2, 3},
-       {},
-       3,
-       {{0, 1}, {1, 2}},
-       {{1, true}, {2, true}},
-       {kRot, kNo, kNo},
-       {0},
-       {},
-       2},
-      {"ThreeSpatialPositionPriorsAnchor",
-       {1, 2, 3},
-       {},
-       3,
-       {{0, 1}, {1, 2}},
-       {{0, true}, {1, true}, {2, true}},
-       {kNo, kNo, kNo},
-       {0},
-       {true},
-       3},
-      {"EachComponentHasItsOwnGauge",
-       {8, 1, 7, 2},
-       {},
-       2,
-       {{0, 2}, {1, 3}},
-       {{0, false}},
-       {kNo, kWhole, kNo, kNo},
-       {1, 2},
-       {false, true}},
-      {"IsolatedVertexIsItsOwnComponent",
-       {4, 1, 2},
-       {},
-       2,
-       {{1, 2}},
-       {},
-       {kWhole, kWhole, kNo},
-       {1, 0}},
-      {"ALinkOfThreeJoinsThem", {4, 1, 2}, {}, 2, {{0, 1, 2}}, {}, {kNo, kWhole, kNo}, {1}},
+      Chain("ChainHoldsItsLowestId", {5, 3, 9}).Holds({kNo, kWhole, kNo}, {1}),
+      Chain("FixedVertexReplacesTheLowestId", {5, 3, 9}).Fixed({2}).Holds({kNo, kNo, kWhole}, {2}),
+      Chain("EveryFixedVertexIsHeldAndTheLowestLeads", {5, 3, 9})
+          .Fixed({0, 2})
+          .Holds({kWhole, kNo, kWhole}, {0}),
+      Chain("FullPriorAnchors", {1, 2, 3})
+          .FullPrior(2)
+          .Holds({kNo, kNo, kNo}, {0})
+          .Anchored({true}),
+      Nodes("FixedVertexStaysHeldBesideAPrior", {1, 2}, {{0, 1}})
+          .Fixed({1})
+          .FullPrior(0)
+          .Holds({kNo, kWhole}, {1})
+          .Anchored({true}),
+      Chain("FixedVertexSuppressesTheRotationHold", {1, 2, 3})
+          .Fixed({1})
+          .PositionPriors({2})
+          .Holds({kNo, kWhole, kNo}, {1})
+          .Anchored({false})
+          .PositionPriorVertices(1),
+      Chain("OnePositionPriorHoldsTheRotation", {1, 2, 3})
+          .PositionPriors({2})
+          .Holds({kRot, kNo, kNo}, {0})
+          .PositionPriorVertices(1),
+      Chain("TwoPlanarPositionPriorsAnchor", {1, 2, 3})
+          .PositionPriors({1, 2})
+          .Holds({kNo, kNo, kNo}, {0})
+          .Anchored({true})
+          .PositionPriorVertices(2),
+      Chain("PriorsOnOneVertexCountOnce", {1, 2, 3})
+          .PositionPriors({2, 2})
+          .Holds({kRot, kNo, kNo}, {0})
+          .PositionPriorVertices(1),
+      Chain("TwoSpatialPositionPriorsDoNotAnchor", {1, 2, 3}, /*priors_to_anchor=*/3)
+          .PositionPriors({1, 2})
+          .Holds({kRot, kNo, kNo}, {0})
+          .PositionPriorVertices(2),
+      Chain("ThreeSpatialPositionPriorsAnchor", {1, 2, 3}, /*priors_to_anchor=*/3)
+          .PositionPriors({0, 1, 2})
+          .Holds({kNo, kNo, kNo}, {0})
+          .Anchored({true})
+          .PositionPriorVertices(3),
+      Nodes("EachComponentHasItsOwnGauge", {8, 1, 7, 2}, {{0, 2}, {1, 3}})
+          .FullPrior(0)
+          .Holds({kNo, kWhole, kNo, kNo}, {1, 2})
+          .Anchored({false, true}),
+      Nodes("IsolatedVertexIsItsOwnComponent", {4, 1, 2}, {{1, 2}})
+          .Holds({kWhole, kWhole, kNo}, {1, 0}),
+      Nodes("ALinkOfThreeJoinsThem", {4, 1, 2}, {{0, 1, 2}}).Holds({kNo, kWhole, kNo}, {1}),
   };
   return cases;
 }
