@@ -26,6 +26,7 @@
 #include "cairn/core/graph_io.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 #ifndef CAIRN_DATA_DIR
@@ -62,6 +63,32 @@ inline Factor MakeFactor(const std::string& tag, std::vector<VertexId> vertices,
   factor.measurement = std::move(measurement);
   factor.information = std::move(information);
   return factor;
+}
+
+// Reads inline g2o `text` into `graph` with `options`, and returns what the reader reports; a
+// text that does not read fails the test.
+inline ReadReport ReadTextOrFail(const std::string& text, PoseGraph* graph,
+                                 const ReadOptions& options = ReadOptions()) {
+  ReadReport report;
+  const Status status = ReadText(text, graph, &report, options);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  return report;
+}
+
+// Expects `text` (in `format`, called `name` in messages) not to read into a graph over
+// `registry`: the message names `where` ("bad.g2o:3: EDGE_SE2") and `why`, and the graph is left
+// empty.
+inline void ExpectReadFails(const FactorRegistry& registry, const std::string& text,
+                            const std::string& where, const std::string& why,
+                            GraphFormat format = GraphFormat::kG2o,
+                            const std::string& name = "bad.g2o") {
+  PoseGraph graph(&registry);
+  const Status status = ReadText(text, &graph, nullptr, ReadOptions(), format, name);
+  ASSERT_FALSE(status.ok()) << text;
+  EXPECT_THAT(status.message(), ::testing::HasSubstr(where)) << text;
+  EXPECT_THAT(status.message(), ::testing::HasSubstr(why)) << text;
+  EXPECT_TRUE(graph.vertices().empty());
+  EXPECT_TRUE(graph.factors().empty());
 }
 
 // The g2o text of `graph`, as WriteG2oToStream writes it.

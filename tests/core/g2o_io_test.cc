@@ -88,9 +88,7 @@ void ExpectSameGraph(const PoseGraph& actual, const PoseGraph& expected) {
 
 TEST(G2oReadTest, ReadsVerticesFactorsFixAndInformation) {
   PoseGraph graph(&CoreTestRegistry());
-  ReadReport report;
-  const Status status = ReadText(kRoundTripText, &graph, &report);
-  ASSERT_TRUE(status.ok()) << status.ToString();
+  const ReadReport report = testing::ReadTextOrFail(kRoundTripText, &graph);
   EXPECT_EQ(report.lines, static_cast<int>(Lines(kRoundTripText).size()));
   EXPECT_FALSE(report.vertices_from_factors);
   EXPECT_EQ(report.repaired_information, 0);
@@ -313,16 +311,8 @@ class G2oBadInputTest : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(G2oBadInputTest, FailsWithFileLineAndTagAndLeavesGraphEmpty) {
   const BadInput& input = GetParam();
-  PoseGraph graph(&CoreTestRegistry());
-  ReadReport report;
-  const Status status =
-      ReadText(input.text, &graph, &report, ReadOptions(), GraphFormat::kG2o, "bad.g2o");
-  ASSERT_FALSE(status.ok()) << input.text;
-  EXPECT_THAT(status.message(),
-              HasSubstr("bad.g2o:" + std::to_string(input.line) + ": " + input.tag));
-  EXPECT_THAT(status.message(), HasSubstr(input.why));
-  EXPECT_TRUE(graph.vertices().empty());
-  EXPECT_TRUE(graph.factors().empty());
+  testing::ExpectReadFails(CoreTestRegistry(), input.text,
+                           "bad.g2o:" + std::to_string(input.line) + ": " + input.tag, input.why);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllCases, G2oBadInputTest, ::testing::ValuesIn(BadInputs()),
@@ -365,9 +355,7 @@ TEST(G2oSkipUnknownTagsTest, SkipsAndCountsUnknownLines) {
   ReadOptions options;
   options.skip_unknown_tags = true;
   PoseGraph graph(&CoreTestRegistry());
-  ReadReport report;
-  const Status status = ReadText(text, &graph, &report, options);
-  ASSERT_TRUE(status.ok()) << status.ToString();
+  const ReadReport report = testing::ReadTextOrFail(text, &graph, options);
   EXPECT_EQ(report.skipped_lines, 3);
   EXPECT_THAT(report.skipped_tags, UnorderedElementsAre("VERTEX_XYZ", "ROBOTLASER1"));
   EXPECT_EQ(graph.vertices().size(), 2u);
@@ -390,9 +378,7 @@ TEST(G2oRepairInformationTest, RepairedSE3InformationRoundTripsExactly) {
   ReadOptions options;
   options.repair_information = true;
   PoseGraph graph(&CoreTestRegistry());
-  ReadReport report;
-  ASSERT_TRUE(ReadText(text, &graph, &report, options).ok());
-  ASSERT_EQ(report.repaired_information, 1);
+  ASSERT_EQ(testing::ReadTextOrFail(text, &graph, options).repaired_information, 1);
   const Eigen::MatrixXd& repaired = graph.factors()[0].information;
   PoseGraph again(&CoreTestRegistry());
   const Status status = ReadText(G2oText(graph), &again);

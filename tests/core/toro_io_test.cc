@@ -25,9 +25,8 @@ using testing::CoreTestRegistry;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-Status ReadToro(const std::string& text, PoseGraph* graph, ReadReport* report = nullptr,
-                const std::string& name = "inline.graph") {
-  return testing::ReadText(text, graph, report, ReadOptions(), GraphFormat::kToro, name);
+Status ReadToro(const std::string& text, PoseGraph* graph, ReadReport* report = nullptr) {
+  return testing::ReadText(text, graph, report, ReadOptions(), GraphFormat::kToro, "inline.graph");
 }
 
 TEST(ToroReadTest, Vertex2AndEdge2WithInformationOrder) {
@@ -87,13 +86,8 @@ TEST(ToroReadTest, BadInputNamesFileLineAndTag) {
       {"#LOOP\n#SEQUENTIAL\n", "bad.graph", "empty"},
   };
   for (const Case& c : cases) {
-    PoseGraph graph(&CoreTestRegistry());
-    const Status status = ReadToro(c.text, &graph, nullptr, "bad.graph");
-    ASSERT_FALSE(status.ok()) << c.text;
-    EXPECT_THAT(status.message(), HasSubstr(c.where)) << c.text;
-    EXPECT_THAT(status.message(), HasSubstr(c.why)) << c.text;
-    EXPECT_TRUE(graph.vertices().empty());
-    EXPECT_TRUE(graph.factors().empty());
+    testing::ExpectReadFails(CoreTestRegistry(), c.text, c.where, c.why, GraphFormat::kToro,
+                             "bad.graph");
   }
 }
 

@@ -323,14 +323,7 @@ class LandmarkBadLineTest : public ::testing::TestWithParam<BadLine> {};
 
 TEST_P(LandmarkBadLineTest, FailsNamingTheLineAndLeavesTheGraphEmpty) {
   const BadLine& bad = GetParam();
-  PoseGraph graph(&BuiltinRegistry());
-  const Status status =
-      testing::ReadText(bad.text, &graph, nullptr, ReadOptions(), GraphFormat::kG2o, "bad.g2o");
-  ASSERT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), HasSubstr(bad.where));
-  EXPECT_THAT(status.message(), HasSubstr(bad.why));
-  EXPECT_TRUE(graph.vertices().empty());
-  EXPECT_TRUE(graph.factors().empty());
+  testing::ExpectReadFails(BuiltinRegistry(), bad.text, bad.where, bad.why);
 }
 
 INSTANTIATE_TEST_SUITE_P(Lines, LandmarkBadLineTest, ::testing::ValuesIn(BadLines()),
@@ -347,10 +340,7 @@ TEST(LandmarkSpanningTreeTest, EdgesOnlyFilePlacesLandmarksFromAnObservation) {
     if (line.rfind("EDGE_", 0) == 0) edges += line + "\n";
   }
   PoseGraph graph(&BuiltinRegistry());
-  ReadReport report;
-  const Status read = testing::ReadText(edges, &graph, &report);
-  ASSERT_TRUE(read.ok()) << read.ToString();
-  EXPECT_TRUE(report.vertices_from_factors);
+  EXPECT_TRUE(testing::ReadTextOrFail(edges, &graph).vertices_from_factors);
   ASSERT_EQ(graph.vertices().size(), 17u);
   EXPECT_EQ(graph.FindVertex(100)->tag, kPointXYTag);
   const FactorType& observation = *BuiltinRegistry().Find(kPointObservationSE2Tag);

@@ -79,10 +79,7 @@ TEST(G2oEdgesOnlyTest, SE2ChainGetsVerticesAlongTheSpanningTree) {
       "EDGE_SE2 1 2 1 0.2 -0.3 100 5 0 100 0 400\n"
       "EDGE_SE2 3 2 0.5 -1 2.5 80 0 1 90 2 300\n";
   PoseGraph graph(&BuiltinRegistry());
-  ReadReport report;
-  const Status status = ReadText(text, &graph, &report);
-  ASSERT_TRUE(status.ok()) << status.ToString();
-  EXPECT_TRUE(report.vertices_from_factors);
+  EXPECT_TRUE(testing::ReadTextOrFail(text, &graph).vertices_from_factors);
   ASSERT_EQ(graph.vertices().size(), 4u);
   for (const Vertex& vertex : graph.vertices()) EXPECT_EQ(vertex.tag, kVertexSE2Tag);
   EXPECT_THAT(graph.FindVertex(0)->estimate, ::testing::Each(0.0));
@@ -109,10 +106,7 @@ TEST(G2oEdgesOnlyTest, SE3ChainWithFixRootsAtTheFixedVertex) {
                            "EDGE_SE3:QUAT 2 1 0.5 1 -1 0.3 -0.1 0.2 0.9" + info + "\n" +
                            "EDGE_SE3:QUAT 2 3 -1 2 0.5 -0.5 0.5 0.5 0.5" + info + "\n" + "FIX 2\n";
   PoseGraph graph(&BuiltinRegistry());
-  ReadReport report;
-  const Status status = ReadText(text, &graph, &report);
-  ASSERT_TRUE(status.ok()) << status.ToString();
-  EXPECT_TRUE(report.vertices_from_factors);
+  EXPECT_TRUE(testing::ReadTextOrFail(text, &graph).vertices_from_factors);
   ASSERT_EQ(graph.vertices().size(), 4u);
   const Vertex* root = graph.FindVertex(2);
   EXPECT_TRUE(root->fixed);
@@ -143,10 +137,7 @@ TEST(G2oRepairInformationTest, ProjectsIndefiniteInformationAndOptimizes) {
   ReadOptions options;
   options.repair_information = true;
   PoseGraph graph(&BuiltinRegistry());
-  ReadReport report;
-  const Status status = ReadText(text, &graph, &report, options);
-  ASSERT_TRUE(status.ok()) << status.ToString();
-  EXPECT_EQ(report.repaired_information, 2);
+  EXPECT_EQ(testing::ReadTextOrFail(text, &graph, options).repaired_information, 2);
   ASSERT_EQ(graph.factors().size(), 3u);
   for (const Factor& factor : graph.factors()) {
     const Status valid = ValidateInformation(factor.information, 3);
