@@ -35,34 +35,35 @@ std::string ZeroLengthCycle(bool se3, int n, double wt, double wr) {
   return text.str();
 }
 
-TEST(FisherInformation, ZeroLengthCycleSE2IsExactlyTheLaplacianModel) {
-  const PoseGraph graph = testing::GraphFromText(ZeroLengthCycle(false, 6, 4.0, 9.0));
+// D-optimality (geometric-mean weights) of `graph`: its approximation is `expected`, and the
+// exact log-det, over `free_coordinates`, agrees with it to `tolerance`.
+DOptimality ExpectExactDOptimality(const PoseGraph& graph, double expected, int free_coordinates,
+                                   double tolerance) {
   DOptimality d;
-  ASSERT_TRUE(ComputeDOptimality(graph, WeightRule::kGeometricMean, &d).ok());
-  // Reduced cycle Laplacian with weight w: det = n w^(n-1).
-  const double tau_t = std::log(6.0) + 5 * std::log(4.0), tau_r = std::log(6.0) + 5 * std::log(9.0);
-  EXPECT_NEAR(d.approximation, 2 * tau_t + tau_r, 1e-9);
-  EXPECT_NEAR(d.lower, d.approximation, 1e-9);
-  EXPECT_NEAR(d.upper, d.approximation, 1e-9);
+  EXPECT_TRUE(ComputeDOptimality(graph, WeightRule::kGeometricMean, &d).ok());
+  EXPECT_NEAR(d.approximation, expected, 1e-9);
   double exact = 0.0;
   int dim = 0;
-  ASSERT_TRUE(ComputeExactFisherLogDeterminant(graph, &exact, &dim).ok());
-  EXPECT_EQ(dim, 15);
-  EXPECT_NEAR(exact, d.approximation, 1e-8);
+  EXPECT_TRUE(ComputeExactFisherLogDeterminant(graph, &exact, &dim).ok());
+  EXPECT_EQ(dim, free_coordinates);
+  EXPECT_NEAR(exact, d.approximation, tolerance);
+  return d;
+}
+
+TEST(FisherInformation, ZeroLengthCycleSE2IsExactlyTheLaplacianModel) {
+  const PoseGraph graph = testing::GraphFromText(ZeroLengthCycle(false, 6, 4.0, 9.0));
+  // Reduced cycle Laplacian with weight w: det = n w^(n-1).
+  const double tau_t = std::log(6.0) + 5 * std::log(4.0), tau_r = std::log(6.0) + 5 * std::log(9.0);
+  const DOptimality d = ExpectExactDOptimality(graph, 2 * tau_t + tau_r, 15, 1e-8);
+  EXPECT_NEAR(d.lower, d.approximation, 1e-9);
+  EXPECT_NEAR(d.upper, d.approximation, 1e-9);
 }
 
 TEST(FisherInformation, ZeroLengthCycleSE3UsesCeresHalfAngleTangent) {
   const PoseGraph graph = testing::GraphFromText(ZeroLengthCycle(true, 5, 2.0, 50.0));
-  DOptimality d;
-  ASSERT_TRUE(ComputeDOptimality(graph, WeightRule::kGeometricMean, &d).ok());
   const double tau_t = std::log(5.0) + 4 * std::log(2.0),
                tau_r = std::log(5.0) + 4 * std::log(50.0);
-  EXPECT_NEAR(d.approximation, 3 * tau_t + 3 * tau_r, 1e-9);
-  double exact = 0.0;
-  int dim = 0;
-  ASSERT_TRUE(ComputeExactFisherLogDeterminant(graph, &exact, &dim).ok());
-  EXPECT_EQ(dim, 24);
-  EXPECT_NEAR(exact, d.approximation, 1e-7);
+  ExpectExactDOptimality(graph, 3 * tau_t + 3 * tau_r, 24, 1e-7);
 }
 
 // SE2: the bounds hold exactly (edge_weights.h) for any estimate; here at the optimum of a

@@ -27,7 +27,6 @@ namespace cairn {
 namespace {
 
 using testing::BuiltinRegistry;
-using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using testing::RandomQuaternion;
 using testing::Uniform;
@@ -37,21 +36,21 @@ TEST(FactorRegistryTest, BuiltinsAreRegisteredExplicitly) {
   EXPECT_TRUE(registry.Tags().empty());
   EXPECT_EQ(registry.Find("EDGE_SE2"), nullptr);
   ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
-  EXPECT_THAT(registry.Tags(),
-              ElementsAre("EDGE_PRIOR_SE2", "EDGE_PRIOR_SE2_XY", "EDGE_SE2", "EDGE_SE2_XY",
-                          "EDGE_SE3:QUAT", "EDGE_SE3_PRIOR", "EDGE_SE3_TRACKXYZ",
-                          "EDGE_SE3_XYZ_PRIOR", "LOOP_CYCLE_SE2", "LOOP_CYCLE_SE3"));
+  EXPECT_THAT(registry.Tags(), ::testing::ElementsAre(
+                                   "EDGE_PRIOR_SE2", "EDGE_PRIOR_SE2_XY", "EDGE_SE2", "EDGE_SE2_XY",
+                                   "EDGE_SE3:QUAT", "EDGE_SE3_PRIOR", "EDGE_SE3_TRACKXYZ",
+                                   "EDGE_SE3_XYZ_PRIOR", "LOOP_CYCLE_SE2", "LOOP_CYCLE_SE3"));
   const FactorType* se2 = registry.Find("EDGE_SE2");
   ASSERT_NE(se2, nullptr);
   EXPECT_EQ(se2->error_size, 3);
   EXPECT_EQ(se2->measurement_size, 3);
-  EXPECT_THAT(se2->vertex_types, ElementsAre(kVertexSE2Tag, kVertexSE2Tag));
+  EXPECT_THAT(se2->vertex_types, ::testing::ElementsAre(kVertexSE2Tag, kVertexSE2Tag));
   EXPECT_FALSE(se2->is_absolute);
   const FactorType* se3 = registry.Find("EDGE_SE3:QUAT");
   ASSERT_NE(se3, nullptr);
   EXPECT_EQ(se3->error_size, 6);
   EXPECT_EQ(se3->measurement_size, 7);
-  EXPECT_THAT(se3->vertex_types, ElementsAre(kVertexSE3Tag, kVertexSE3Tag));
+  EXPECT_THAT(se3->vertex_types, ::testing::ElementsAre(kVertexSE3Tag, kVertexSE3Tag));
   // Twice is an error: the tags are taken.
   const Status again = RegisterBuiltinFactors(&registry);
   EXPECT_FALSE(again.ok());

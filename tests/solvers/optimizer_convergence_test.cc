@@ -22,31 +22,17 @@ namespace {
 using testing::BuiltinRegistry;
 using ::testing::ElementsAre;
 
-// Mean position error after aligning the first pose with its ground truth.
-double MeanPositionErrorSE3(const PoseGraph& graph, const SimulatedGraph& truth) {
-  const Eigen::Isometry3d align =
-      testing::Isometry3(truth.ground_truth[0].data()) *
-      testing::Isometry3(graph.FindVertex(truth.ids[0])->estimate.data()).inverse();
+// Mean position error after aligning the first pose with its ground truth; `isometry` reads a
+// pose of the graph's kind as an Eigen isometry (testing::Isometry2 or testing::Isometry3).
+template <typename Isometry>
+double MeanPositionError(const PoseGraph& graph, const SimulatedGraph& truth,
+                         Isometry (*isometry)(const double*)) {
+  const Isometry align = isometry(truth.ground_truth[0].data()) *
+                         isometry(graph.FindVertex(truth.ids[0])->estimate.data()).inverse();
   double sum = 0.0;
   for (size_t i = 0; i < truth.ids.size(); ++i) {
-    const Eigen::Isometry3d estimate =
-        align * testing::Isometry3(graph.FindVertex(truth.ids[i])->estimate.data());
-    sum += (estimate.translation() - testing::Isometry3(truth.ground_truth[i].data()).translation())
-               .norm();
-  }
-  return sum / truth.ids.size();
-}
-
-double MeanPositionErrorSE2(const PoseGraph& graph, const SimulatedGraph& truth) {
-  const Eigen::Isometry2d align =
-      testing::Isometry2(truth.ground_truth[0].data()) *
-      testing::Isometry2(graph.FindVertex(truth.ids[0])->estimate.data()).inverse();
-  double sum = 0.0;
-  for (size_t i = 0; i < truth.ids.size(); ++i) {
-    const Eigen::Isometry2d estimate =
-        align * testing::Isometry2(graph.FindVertex(truth.ids[i])->estimate.data());
-    sum += (estimate.translation() - testing::Isometry2(truth.ground_truth[i].data()).translation())
-               .norm();
+    const Isometry estimate = align * isometry(graph.FindVertex(truth.ids[i])->estimate.data());
+    sum += (estimate.translation() - isometry(truth.ground_truth[i].data()).translation()).norm();
   }
   return sum / truth.ids.size();
 }
@@ -71,7 +57,7 @@ TEST(OptimizerConvergenceTest, SimulatedSphere) {
   SimulatedGraph truth;
   ASSERT_TRUE(Simulate(simulation, &graph, &truth).ok());
   ASSERT_EQ(graph.vertices().size(), 72u);
-  const double initial_error = MeanPositionErrorSE3(graph, truth);
+  const double initial_error = MeanPositionError(graph, truth, testing::Isometry3);
 
   OptimizerSummary summary;  // from the odometry: the solver's own convergence
   const Status status = Optimize(&graph, OptimizerOptions::FromEstimates(), &summary);
@@ -82,7 +68,7 @@ TEST(OptimizerConvergenceTest, SimulatedSphere) {
   EXPECT_LT(summary.final_chi2, 0.1 * summary.initial_chi2);
   ExpectChi2NearDegreesOfFreedom(summary.final_chi2, 6, 6, graph);
   EXPECT_THAT(summary.constant_vertices, ElementsAre(0));
-  const double final_error = MeanPositionErrorSE3(graph, truth);
+  const double final_error = MeanPositionError(graph, truth, testing::Isometry3);
   EXPECT_LT(final_error, 0.5 * initial_error) << "initial " << initial_error;
   EXPECT_LT(final_error, 0.2);  // metres, sphere of radius 10 with 5 cm noise
 }
@@ -97,7 +83,7 @@ TEST(OptimizerConvergenceTest, SimulatedManhattan) {
   PoseGraph graph = testing::Simulated(testing::InWorld(World::kManhattan, simulation), &truth);
   ASSERT_EQ(graph.vertices().size(), 150u);
   ASSERT_GT(graph.factors().size(), graph.vertices().size() + 20);  // loop closures
-  const double initial_error = MeanPositionErrorSE2(graph, truth);
+  const double initial_error = MeanPositionError(graph, truth, testing::Isometry2);
 
   OptimizerSummary summary;  // from the odometry: the solver's own convergence
   const Status status = Optimize(&graph, OptimizerOptions::FromEstimates(), &summary);
@@ -105,7 +91,7 @@ TEST(OptimizerConvergenceTest, SimulatedManhattan) {
   EXPECT_EQ(summary.termination, "CONVERGENCE");
   EXPECT_LT(summary.final_chi2, 0.1 * summary.initial_chi2);
   ExpectChi2NearDegreesOfFreedom(summary.final_chi2, 3, 3, graph);
-  const double final_error = MeanPositionErrorSE2(graph, truth);
+  const double final_error = MeanPositionError(graph, truth, testing::Isometry2);
   EXPECT_LT(final_error, 0.5 * initial_error) << "initial " << initial_error;
 }
 

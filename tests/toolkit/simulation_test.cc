@@ -107,9 +107,8 @@ TEST(SimulationTest, EveryWorldHasTheRequestedPosesAndConsistentGroundTruth) {
 TEST(SimulationTest, MeasurementNoiseMatchesTheInformation) {
   for (World world : kAllWorlds) {
     SCOPED_TRACE(WorldName(world));
-    PoseGraph graph(&BuiltinRegistry());
     SimulatedGraph truth;
-    ASSERT_TRUE(Simulate(Options(world, 600), &graph, &truth).ok());
+    const PoseGraph graph = testing::Simulated(Options(world, 600), &truth);
     // chi2 at the truth ~ chi2(factors * error_size).
     const double expected = (IsPlanarWorld(world) ? 3.0 : 6.0) * graph.factors().size();
     EXPECT_NEAR(Chi2AtGroundTruth(graph, truth), expected, 5.0 * std::sqrt(2.0 * expected));
@@ -119,9 +118,8 @@ TEST(SimulationTest, MeasurementNoiseMatchesTheInformation) {
 TEST(SimulationTest, SphereIsOnTheSphereWithLoopsOneRingDown) {
   SimulationOptions options = Options(World::kSphere, 80);
   options.poses_per_ring = 16;
-  PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(Simulate(options, &graph, &truth).ok());
+  const PoseGraph graph = testing::Simulated(options, &truth);
   EXPECT_EQ(truth.loop_closures, 80u - 16u);
   for (size_t i = truth.odometry_factors; i < graph.factors().size(); ++i) {
     EXPECT_EQ(graph.factors()[i].vertices[1] - graph.factors()[i].vertices[0], 16);
@@ -137,9 +135,8 @@ TEST(SimulationTest, LatticeWorldsStayOnTheirLattice) {
     SCOPED_TRACE(WorldName(world));
     SimulationOptions options = Options(world, 500);
     options.scale = 3.0;
-    PoseGraph graph(&BuiltinRegistry());
     SimulatedGraph truth;
-    ASSERT_TRUE(Simulate(options, &graph, &truth).ok());
+    const PoseGraph graph = testing::Simulated(options, &truth);
     std::set<double> heights;
     for (const auto& pose : truth.ground_truth) {
       EXPECT_NEAR(std::remainder(pose[0], 3.0), 0.0, 1e-9);
@@ -160,9 +157,8 @@ TEST(SimulationTest, LatticeWorldsStayOnTheirLattice) {
 TEST(SimulationTest, GarageHasFloorsJoinedByRampsAndLoopsOnEachFloor) {
   SimulationOptions options = Options(World::kGarage, 1000);
   options.levels = 4;
-  PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(Simulate(options, &graph, &truth).ok());
+  const PoseGraph graph = testing::Simulated(options, &truth);
   std::set<long> floors;  // poses at a whole floor height (3 m apart), the rest are on ramps
   for (const auto& pose : truth.ground_truth) {
     if (std::abs(std::remainder(pose[2], 3.0)) < 1e-9) floors.insert(std::lround(pose[2] / 3.0));
@@ -245,9 +241,8 @@ TEST(SimulationTest, SameSeedSameGraphOtherSeedOtherGraph) {
 }
 
 TEST(SimulationTest, GroundTruthGraphHoldsTheTruePoses) {
-  PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(Simulate(Options(World::kGarage, 500), &graph, &truth).ok());
+  const PoseGraph graph = testing::Simulated(Options(World::kGarage, 500), &truth);
   PoseGraph ground_truth(&BuiltinRegistry());
   ASSERT_TRUE(GroundTruthGraph(truth, &BuiltinRegistry(), &ground_truth).ok());
   ASSERT_EQ(ground_truth.vertices().size(), 500u);

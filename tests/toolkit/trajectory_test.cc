@@ -37,6 +37,18 @@ std::string ReadText(const std::string& path) {
   return text.str();
 }
 
+// The trajectory of `text` written to the file `name` (its extension gives the format) and read
+// back; a file that does not read fails the test.
+Trajectory TrajectoryOfText(const std::string& name, const std::string& text) {
+  ScratchDir dir;
+  const std::string path = dir.File(name);
+  WriteText(path, text);
+  Trajectory trajectory;
+  const Status status = ReadTrajectory(path, TrajectoryFormat::kAuto, &trajectory);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  return trajectory;
+}
+
 StampedPose Stamped(double timestamp, VertexId id,
                     const Eigen::Vector3d& t = Eigen::Vector3d::Zero(),
                     const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
@@ -128,18 +140,14 @@ TEST(TrajectoryTest, FormatNamesAndExtensions) {
 }
 
 TEST(TrajectoryTest, ReadsTumWithCommentsBlankLinesAndNonUnitQuaternions) {
-  ScratchDir dir;
-  const std::string path = dir.File("traj.tum");
-  WriteText(path,
-            "# timestamp tx ty tz qx qy qz qw\n"
-            "\n"
-            "1305031102.175304 1.3405 0.6266 1.6575 0.6574 0.6126 -0.2949 -0.3248\n"
-            "   # indented comment\n"
-            "1305031102.2\t1 2 3 0 0 0 2\r\n"
-            "1305031102.3 -1 -2 -3 0 0 0.6 0.8\n");
-  Trajectory trajectory;
-  const Status status = ReadTrajectory(path, TrajectoryFormat::kAuto, &trajectory);
-  ASSERT_TRUE(status.ok()) << status.ToString();
+  const Trajectory trajectory =
+      TrajectoryOfText("traj.tum",
+                       "# timestamp tx ty tz qx qy qz qw\n"
+                       "\n"
+                       "1305031102.175304 1.3405 0.6266 1.6575 0.6574 0.6126 -0.2949 -0.3248\n"
+                       "   # indented comment\n"
+                       "1305031102.2\t1 2 3 0 0 0 2\r\n"
+                       "1305031102.3 -1 -2 -3 0 0 0.6 0.8\n");
   ASSERT_EQ(trajectory.poses.size(), 3u);
   EXPECT_EQ(trajectory.poses[0].timestamp, 1305031102.175304);
   EXPECT_EQ(trajectory.poses[0].id, 0);
@@ -198,20 +206,16 @@ TEST(TrajectoryTest, WriteTumRejectsWhatCannotBeReadBack) {
 }
 
 TEST(TrajectoryTest, ReadsG2oVerticesOnlyIgnoringOtherLines) {
-  ScratchDir dir;
-  const std::string path = dir.File("truth.g2o");
-  WriteText(path,
-            "# vertices out of order, edges, FIX and an unknown tag\n"
-            "VERTEX_SE3:QUAT 5 1 2 3 0 0 0 2\n"
-            "VERTEX_SE2 2 1.5 -2 0.25\n"
-            "EDGE_SE2 2 5 1 0 0 1 0 0 1 0 1\n"
-            "EDGE_SE3:QUAT this line is not even parsed\n"
-            "FIX 2\n"
-            "PARAMS_SE3OFFSET 0 0 0 0 0 0 0 1\n"
-            "VERTEX_SE3:QUAT 4 0 0 0 0 0 0 1\n");
-  Trajectory trajectory;
-  const Status status = ReadTrajectory(path, TrajectoryFormat::kAuto, &trajectory);
-  ASSERT_TRUE(status.ok()) << status.ToString();
+  const Trajectory trajectory =
+      TrajectoryOfText("truth.g2o",
+                       "# vertices out of order, edges, FIX and an unknown tag\n"
+                       "VERTEX_SE3:QUAT 5 1 2 3 0 0 0 2\n"
+                       "VERTEX_SE2 2 1.5 -2 0.25\n"
+                       "EDGE_SE2 2 5 1 0 0 1 0 0 1 0 1\n"
+                       "EDGE_SE3:QUAT this line is not even parsed\n"
+                       "FIX 2\n"
+                       "PARAMS_SE3OFFSET 0 0 0 0 0 0 0 1\n"
+                       "VERTEX_SE3:QUAT 4 0 0 0 0 0 0 1\n");
   ASSERT_EQ(trajectory.poses.size(), 3u);
   EXPECT_EQ(trajectory.poses[0].id, 2);
   EXPECT_EQ(trajectory.poses[0].timestamp, 2.0);
