@@ -43,9 +43,8 @@ void Scramble(PoseGraph* graph) {
 }
 
 TEST(ChordalInitializationTest, RecoversExactSE3PosesFromNoiseFreeMeasurements) {
-  PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(Simulate(NoiseFree(), &graph, &truth).ok());
+  PoseGraph graph = testing::Simulated(NoiseFree(), &truth);
   Scramble(&graph);
   double scrambled_chi2 = 0.0;
   ASSERT_TRUE(ComputeChi2(graph, &scrambled_chi2).ok());
@@ -61,9 +60,8 @@ TEST(ChordalInitializationTest, RecoversExactSE3PosesFromNoiseFreeMeasurements) 
 }
 
 TEST(ChordalInitializationTest, RecoversExactSE2PosesFromNoiseFreeMeasurements) {
-  PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, NoiseFree()), &graph, &truth).ok());
+  PoseGraph graph = testing::Simulated(testing::InWorld(World::kManhattan, NoiseFree()), &truth);
   Scramble(&graph);
   ASSERT_TRUE(InitializeChordal(&graph).ok());
   for (size_t k = 0; k < truth.ids.size(); ++k) {
@@ -76,9 +74,8 @@ TEST(ChordalInitializationTest, RecoversExactSE2PosesFromNoiseFreeMeasurements) 
 }
 
 TEST(ChordalInitializationTest, KeepsTheFixedVertexAsGauge) {
-  PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, NoiseFree()), &graph, &truth).ok());
+  PoseGraph graph = testing::Simulated(testing::InWorld(World::kManhattan, NoiseFree()), &truth);
   const double moved[3] = {5.0, -2.0, 0.5};
   ASSERT_TRUE(graph.SetEstimate(7, moved).ok());
   ASSERT_TRUE(graph.SetFixed(7, true).ok());
@@ -116,9 +113,8 @@ namespace {
 // Every FIX'd vertex is a constant of the optimizer, so no initializer may move one.
 TEST(InitializationTest, EveryFixedVertexKeepsItsPose) {
   for (const bool chordal : {false, true}) {
-    PoseGraph graph(&testing::BuiltinRegistry());
     SimulatedGraph truth;
-    ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, NoiseFree()), &graph, &truth).ok());
+    PoseGraph graph = testing::Simulated(testing::InWorld(World::kManhattan, NoiseFree()), &truth);
     const double first[3] = {1.0, 2.0, 0.3};
     const double second[3] = {-4.0, 0.5, -1.2};
     ASSERT_TRUE(graph.SetEstimate(3, first).ok());

@@ -253,9 +253,8 @@ TEST(CovarianceTest, CalibratedAsAThreeSigmaGateOnSimulatedGraphs) {
       simulation.translation_sigma = 0.05;
       simulation.rotation_sigma = 0.02;
       simulation.seed = seed;
-      PoseGraph graph(&BuiltinRegistry());
       SimulatedGraph truth;
-      ASSERT_TRUE(Simulate(simulation, &graph, &truth).ok());
+      PoseGraph graph = testing::Simulated(simulation, &truth);
       OptimizerSummary summary;
       ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
       std::vector<VertexCovariance> covariances;

@@ -68,9 +68,8 @@ TEST(SpanningTreeTest, ChainOfOdometryHasZeroChi2AndKeepsTheRoot) {
   SimulationOptions options;
   options.pose_count = 30;
   options.poses_per_ring = 30;  // one ring: odometry only, a chain
-  PoseGraph graph(&testing::BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(Simulate(options, &graph, &truth).ok());
+  PoseGraph graph = testing::Simulated(options, &truth);
   ASSERT_EQ(graph.factors().size(), 29u);
   // Scramble every estimate but the root's.
   for (const Vertex& vertex : std::vector<Vertex>(graph.vertices())) {

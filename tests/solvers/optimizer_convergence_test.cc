@@ -48,28 +48,40 @@ void ExpectChi2NearDegreesOfFreedom(double chi2, int error_size, int tangent_siz
   EXPECT_LT(chi2 / dof, 1.0 + band) << "chi2 " << chi2 << " dof " << dof;
 }
 
+// Optimizes `graph` from its estimates (the odometry: the solver's own convergence) and expects
+// it to converge to chi2 near its degrees of freedom (`dimension`, the error and tangent size of
+// its poses) with the mean position error against `truth` at least halved; returns the summary
+// and sets `final_error` for the caller's own checks.
+template <typename Isometry>
+OptimizerSummary ExpectConvergesFromOdometry(PoseGraph* graph, const SimulatedGraph& truth,
+                                             int dimension, Isometry (*isometry)(const double*),
+                                             double* final_error) {
+  const double initial_error = MeanPositionError(*graph, truth, isometry);
+  OptimizerSummary summary;
+  const Status status = Optimize(graph, OptimizerOptions::FromEstimates(), &summary);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  EXPECT_EQ(summary.termination, "CONVERGENCE");
+  EXPECT_LT(summary.final_chi2, 0.1 * summary.initial_chi2);
+  ExpectChi2NearDegreesOfFreedom(summary.final_chi2, dimension, dimension, *graph);
+  *final_error = MeanPositionError(*graph, truth, isometry);
+  EXPECT_LT(*final_error, 0.5 * initial_error) << "initial " << initial_error;
+  return summary;
+}
+
 TEST(OptimizerConvergenceTest, SimulatedSphere) {
   SimulationOptions simulation;
   simulation.pose_count = 72;
   simulation.poses_per_ring = 12;
   simulation.seed = 3;
-  PoseGraph graph(&BuiltinRegistry());
   SimulatedGraph truth;
-  ASSERT_TRUE(Simulate(simulation, &graph, &truth).ok());
+  PoseGraph graph = testing::Simulated(simulation, &truth);
   ASSERT_EQ(graph.vertices().size(), 72u);
-  const double initial_error = MeanPositionError(graph, truth, testing::Isometry3);
-
-  OptimizerSummary summary;  // from the odometry: the solver's own convergence
-  const Status status = Optimize(&graph, OptimizerOptions::FromEstimates(), &summary);
-  ASSERT_TRUE(status.ok()) << status.ToString();
-  EXPECT_EQ(summary.termination, "CONVERGENCE");
+  double final_error = 0.0;
+  const OptimizerSummary summary =
+      ExpectConvergesFromOdometry(&graph, truth, 6, testing::Isometry3, &final_error);
   EXPECT_TRUE(summary.converged);
   EXPECT_GT(summary.iterations, 0);
-  EXPECT_LT(summary.final_chi2, 0.1 * summary.initial_chi2);
-  ExpectChi2NearDegreesOfFreedom(summary.final_chi2, 6, 6, graph);
   EXPECT_THAT(summary.constant_vertices, ElementsAre(0));
-  const double final_error = MeanPositionError(graph, truth, testing::Isometry3);
-  EXPECT_LT(final_error, 0.5 * initial_error) << "initial " << initial_error;
   EXPECT_LT(final_error, 0.2);  // metres, sphere of radius 10 with 5 cm noise
 }
 
@@ -83,16 +95,8 @@ TEST(OptimizerConvergenceTest, SimulatedManhattan) {
   PoseGraph graph = testing::Simulated(testing::InWorld(World::kManhattan, simulation), &truth);
   ASSERT_EQ(graph.vertices().size(), 150u);
   ASSERT_GT(graph.factors().size(), graph.vertices().size() + 20);  // loop closures
-  const double initial_error = MeanPositionError(graph, truth, testing::Isometry2);
-
-  OptimizerSummary summary;  // from the odometry: the solver's own convergence
-  const Status status = Optimize(&graph, OptimizerOptions::FromEstimates(), &summary);
-  ASSERT_TRUE(status.ok()) << status.ToString();
-  EXPECT_EQ(summary.termination, "CONVERGENCE");
-  EXPECT_LT(summary.final_chi2, 0.1 * summary.initial_chi2);
-  ExpectChi2NearDegreesOfFreedom(summary.final_chi2, 3, 3, graph);
-  const double final_error = MeanPositionError(graph, truth, testing::Isometry2);
-  EXPECT_LT(final_error, 0.5 * initial_error) << "initial " << initial_error;
+  double final_error = 0.0;
+  ExpectConvergesFromOdometry(&graph, truth, 3, testing::Isometry2, &final_error);
 }
 
 TEST(OptimizerConvergenceTest, EveryAlgorithmAndSparseLibraryConverges) {
@@ -100,8 +104,7 @@ TEST(OptimizerConvergenceTest, EveryAlgorithmAndSparseLibraryConverges) {
   simulation.pose_count = 60;
   simulation.poses_per_ring = 20;
   simulation.scale = 2.0;
-  PoseGraph original(&BuiltinRegistry());
-  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, simulation), &original, nullptr).ok());
+  PoseGraph original = testing::Simulated(testing::InWorld(World::kManhattan, simulation));
   double reference = -1.0;
   for (const char* algorithm : {"lm", "gn", "dogleg"}) {
     for (const char* library : {"suitesparse", "eigen"}) {
@@ -126,8 +129,7 @@ TEST(OptimizerDeterminismTest, OneThreadIsBitIdentical) {
   SimulationOptions simulation;
   simulation.pose_count = 50;
   simulation.poses_per_ring = 10;
-  PoseGraph first(&BuiltinRegistry());
-  ASSERT_TRUE(Simulate(simulation, &first, nullptr).ok());
+  PoseGraph first = testing::Simulated(simulation);
   PoseGraph second = first;
   OptimizerOptions options;
   options.num_threads = 1;
@@ -148,8 +150,7 @@ TEST(OptimizerDeterminismTest, OneThreadIsBitIdentical) {
   ASSERT_TRUE(ComputeChi2(second, &chi2_second).ok());
   EXPECT_EQ(chi2_first, chi2_second);
   // A freshly simulated graph with the same seed gives the same result too.
-  PoseGraph third(&BuiltinRegistry());
-  ASSERT_TRUE(Simulate(simulation, &third, nullptr).ok());
+  PoseGraph third = testing::Simulated(simulation);
   OptimizerSummary summary_third;
   ASSERT_TRUE(Optimize(&third, options, &summary_third).ok());
   EXPECT_EQ(summary_third.final_chi2, summary_first.final_chi2);

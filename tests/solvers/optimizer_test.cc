@@ -311,8 +311,7 @@ TEST(OptimizerOptionsTest, ValidateRejectsBadValues) {
   SimulationOptions simulation;
   simulation.pose_count = 10;
   simulation.poses_per_ring = 5;
-  PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(Simulate(testing::InWorld(World::kManhattan, simulation), &graph, nullptr).ok());
+  PoseGraph graph = testing::Simulated(testing::InWorld(World::kManhattan, simulation));
   const PoseGraph before = graph;
   for (const auto& [field, options] : bad) {
     const Status status = options.Validate();
@@ -330,8 +329,7 @@ TEST(OptimizerSummaryTest, TraceFollowsTheIterations) {
   SimulationOptions simulation;
   simulation.pose_count = 40;
   simulation.poses_per_ring = 10;
-  PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(Simulate(simulation, &graph, nullptr).ok());
+  PoseGraph graph = testing::Simulated(simulation);
   OptimizerSummary summary;
   ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
   ASSERT_EQ(summary.trace.size(), static_cast<size_t>(summary.iterations) + 1);
