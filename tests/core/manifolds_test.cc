@@ -52,6 +52,35 @@ Vector RandomSE3Point(std::mt19937* rng) {
   return v;
 }
 
+// |delta theta| < pi, where Minus(Plus(x, d), x) == d must hold.
+Vector RandomSE2Delta(std::mt19937* rng) {
+  return SE2Point(Uniform(rng, -2, 2), Uniform(rng, -2, 2), Uniform(rng, -3, 3));
+}
+
+Vector RandomSE3Delta(std::mt19937* rng) {
+  Vector delta(6);
+  for (int i = 0; i < 3; ++i) delta[i] = Uniform(rng, -2, 2);
+  // Rotation part: Ceres' quaternion Plus rotates by 2|d|; Minus inverts it for |d| < pi/2.
+  Eigen::Vector3d axis(Uniform(rng, -1, 1), Uniform(rng, -1, 1), Uniform(rng, -1, 1));
+  axis = axis.normalized() * Uniform(rng, 0.0, 1.4);
+  delta.tail<3>() = axis;
+  return delta;
+}
+
+// The invariants at 200 random pairs of points x, y (drawn by `point`) with a delta each (drawn
+// by `delta`, after the points), from the generator seeded with `seed`.
+void ExpectInvariantsAtRandomPoints(const ceres::Manifold& manifold, unsigned seed,
+                                    Vector (*point)(std::mt19937*),
+                                    Vector (*delta)(std::mt19937*)) {
+  std::mt19937 rng(seed);
+  for (int trial = 0; trial < 200; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const Vector x = point(&rng);
+    const Vector y = point(&rng);
+    ExpectInvariants(manifold, x, delta(&rng), y);
+  }
+}
+
 TEST(SE2ManifoldTest, Sizes) {
   const SE2Manifold manifold;
   EXPECT_EQ(manifold.AmbientSize(), 3);
@@ -59,16 +88,7 @@ TEST(SE2ManifoldTest, Sizes) {
 }
 
 TEST(SE2ManifoldTest, InvariantsHoldAtRandomPoints) {
-  const SE2Manifold manifold;
-  std::mt19937 rng(42);
-  for (int trial = 0; trial < 200; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const Vector x = RandomSE2Point(&rng);
-    const Vector y = RandomSE2Point(&rng);
-    // |delta theta| < pi, where Minus(Plus(x, d), x) == d must hold.
-    const Vector delta = SE2Point(Uniform(&rng, -2, 2), Uniform(&rng, -2, 2), Uniform(&rng, -3, 3));
-    ExpectInvariants(manifold, x, delta, y);
-  }
+  ExpectInvariantsAtRandomPoints(SE2Manifold(), 42, RandomSE2Point, RandomSE2Delta);
 }
 
 TEST(SE2ManifoldTest, InvariantsHoldWithAnglesNearPlusMinusPi) {
@@ -123,20 +143,7 @@ TEST(SE3ManifoldTest, Sizes) {
 }
 
 TEST(SE3ManifoldTest, InvariantsHoldAtRandomPoints) {
-  const SE3Manifold manifold;
-  std::mt19937 rng(1234);
-  for (int trial = 0; trial < 200; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const Vector x = RandomSE3Point(&rng);
-    const Vector y = RandomSE3Point(&rng);
-    Vector delta(6);
-    for (int i = 0; i < 3; ++i) delta[i] = Uniform(&rng, -2, 2);
-    // Rotation part: Ceres' quaternion Plus rotates by 2|d|; Minus inverts it for |d| < pi/2.
-    Eigen::Vector3d axis(Uniform(&rng, -1, 1), Uniform(&rng, -1, 1), Uniform(&rng, -1, 1));
-    axis = axis.normalized() * Uniform(&rng, 0.0, 1.4);
-    delta.tail<3>() = axis;
-    ExpectInvariants(manifold, x, delta, y);
-  }
+  ExpectInvariantsAtRandomPoints(SE3Manifold(), 1234, RandomSE3Point, RandomSE3Delta);
 }
 
 TEST(SE3ManifoldTest, PlusKeepsQuaternionUnitAndTranslationEuclidean) {

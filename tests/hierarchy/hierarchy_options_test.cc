@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -10,42 +11,33 @@ namespace {
 
 TEST(HierarchyOptions, DefaultsAreValid) { EXPECT_TRUE(HierarchyOptions().Validate().ok()); }
 
+// Each bad value (set on the defaults) fails Validate with a message naming the field.
 TEST(HierarchyOptions, BadFieldsAreNamed) {
-  auto message = [](HierarchyOptions options) { return options.Validate().message(); };
-  HierarchyOptions o;
-  o.levels = 0;
-  EXPECT_NE(message(o).find("levels"), std::string::npos);
-  o = HierarchyOptions();
-  o.group_distance = {2};
-  EXPECT_NE(message(o).find("group_distance needs"), std::string::npos);
-  o.group_distance = {2, 0};
-  EXPECT_NE(message(o).find("group_distance[1]"), std::string::npos);
-  o = HierarchyOptions();
-  o.propagation_translation = -1.0;
-  EXPECT_NE(message(o).find("propagation_translation"), std::string::npos);
-  o = HierarchyOptions();
-  o.propagation_rotation = std::nan("");
-  EXPECT_NE(message(o).find("propagation_rotation"), std::string::npos);
-  o = HierarchyOptions();
-  o.coarse_edge_iterations = 0;
-  EXPECT_NE(message(o).find("coarse_edge_iterations"), std::string::npos);
-  o = HierarchyOptions();
-  o.refine_radius = -2;
-  EXPECT_NE(message(o).find("refine_radius"), std::string::npos);
-  o = HierarchyOptions();
-  o.online_refine_max_seeds = -1;
-  EXPECT_NE(message(o).find("online_refine_max_seeds"), std::string::npos);
-  o = HierarchyOptions();
-  o.online_top_level_tolerance = -1e-6;
-  EXPECT_NE(message(o).find("online_top_level_tolerance"), std::string::npos);
-  o.online_top_level_tolerance = std::nan("");
-  EXPECT_NE(message(o).find("online_top_level_tolerance"), std::string::npos);
-  o = HierarchyOptions();
-  o.build_rounds = 0;
-  EXPECT_NE(message(o).find("build_rounds"), std::string::npos);
-  o = HierarchyOptions();
-  o.consistency_samples = 3;
-  EXPECT_NE(message(o).find("consistency_samples"), std::string::npos);
+  using Change = void (*)(HierarchyOptions*);
+  const std::pair<std::string, Change> bad[] = {
+      {"levels", [](HierarchyOptions* o) { o->levels = 0; }},
+      {"group_distance needs", [](HierarchyOptions* o) { o->group_distance = {2}; }},
+      {"group_distance[1]",
+       [](HierarchyOptions* o) {
+         o->group_distance = {2, 0};
+       }},
+      {"propagation_translation", [](HierarchyOptions* o) { o->propagation_translation = -1.0; }},
+      {"propagation_rotation", [](HierarchyOptions* o) { o->propagation_rotation = std::nan(""); }},
+      {"coarse_edge_iterations", [](HierarchyOptions* o) { o->coarse_edge_iterations = 0; }},
+      {"refine_radius", [](HierarchyOptions* o) { o->refine_radius = -2; }},
+      {"online_refine_max_seeds", [](HierarchyOptions* o) { o->online_refine_max_seeds = -1; }},
+      {"online_top_level_tolerance",
+       [](HierarchyOptions* o) { o->online_top_level_tolerance = -1e-6; }},
+      {"online_top_level_tolerance",
+       [](HierarchyOptions* o) { o->online_top_level_tolerance = std::nan(""); }},
+      {"build_rounds", [](HierarchyOptions* o) { o->build_rounds = 0; }},
+      {"consistency_samples", [](HierarchyOptions* o) { o->consistency_samples = 3; }},
+  };
+  for (const auto& [field, change] : bad) {
+    HierarchyOptions options;
+    change(&options);
+    EXPECT_NE(options.Validate().message().find(field), std::string::npos) << field;
+  }
 }
 
 }  // namespace
