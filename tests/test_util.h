@@ -65,6 +65,15 @@ inline Factor MakeFactor(const std::string& tag, std::vector<VertexId> vertices,
   return factor;
 }
 
+// Whether inline g2o `text` reads into `graph` (its report into `report` if not null), for
+// ASSERT_TRUE / EXPECT_TRUE: a failure says the reader's message.
+inline ::testing::AssertionResult ReadsInto(const std::string& text, PoseGraph* graph,
+                                            ReadReport* report = nullptr) {
+  const Status status = ReadText(text, graph, report);
+  if (status.ok()) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << status.ToString();
+}
+
 // Reads inline g2o `text` into `graph` with `options`, and returns what the reader reports; a
 // text that does not read fails the test.
 inline ReadReport ReadTextOrFail(const std::string& text, PoseGraph* graph,

@@ -124,9 +124,8 @@ TEST(AnchorSelection, FirstAnchorOnACycleIsOppositeTheGauge) {
 
 TEST(AnchorSelection, AnchorsBecomePriorsTheGraphAccepts) {
   PoseGraph graph(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText(
-                  "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n", &graph)
-                  .ok());
+  ASSERT_TRUE(testing::ReadsInto(
+      "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n", &graph));
   const double pose[7] = {1, 0, 0, 0, 0, 0, 1};
   Factor pose_prior, position_prior;
   ASSERT_TRUE(

@@ -53,7 +53,7 @@ TEST(InformationGain, RanksAndReadsCandidateFile) {
   for (int i = 0; i < 10; ++i) text << "VERTEX_SE2 " << i << " " << i << " 0 0\n";
   for (int i = 0; i + 1 < 10; ++i)
     text << "EDGE_SE2 " << i << " " << i + 1 << " 1 0 0 1 0 0 1 0 1\n";
-  ASSERT_TRUE(testing::ReadText(text.str(), &graph).ok());
+  ASSERT_TRUE(testing::ReadsInto(text.str(), &graph));
   std::istringstream candidates(
       "# loop closures\n"
       "CANDIDATE short\n"

@@ -146,11 +146,10 @@ TEST(G2oReadTest, ReadsVerticesFactorsFixAndInformation) {
 
 TEST(G2oReadTest, AcceptsCrLfLineEndingsAndMultiIdFix) {
   PoseGraph graph(&CoreTestRegistry());
-  const Status status = ReadText(
-      "VERTEX_SE2 0 0 0 0\r\nVERTEX_SE2 1 1 0 0\r\nFIX 0 1\r\n"
-      "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 1 0 1\r\n",
-      &graph);
-  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_TRUE(
+      testing::ReadsInto("VERTEX_SE2 0 0 0 0\r\nVERTEX_SE2 1 1 0 0\r\nFIX 0 1\r\n"
+                         "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 1 0 1\r\n",
+                         &graph));
   EXPECT_TRUE(graph.FindVertex(0)->fixed);
   EXPECT_TRUE(graph.FindVertex(1)->fixed);
   EXPECT_EQ(graph.factors().size(), 1u);
@@ -159,7 +158,7 @@ TEST(G2oReadTest, AcceptsCrLfLineEndingsAndMultiIdFix) {
 
 TEST(G2oRoundTripTest, UnchangedLinesComeBackByteForByte) {
   PoseGraph graph(&CoreTestRegistry());
-  ASSERT_TRUE(ReadText(kRoundTripText, &graph).ok());
+  ASSERT_TRUE(testing::ReadsInto(kRoundTripText, &graph));
   const std::string written = G2oText(graph);
   const std::vector<std::string> out_lines = Lines(written);
   // Every vertex and factor line, with its spacing, tab and number spelling, verbatim.
@@ -181,7 +180,7 @@ TEST(G2oRoundTripTest, UnchangedLinesComeBackByteForByte) {
 
 TEST(G2oRoundTripTest, ChangedEstimatesAreWrittenAsShortestExactDoubles) {
   PoseGraph graph(&CoreTestRegistry());
-  ASSERT_TRUE(ReadText(kRoundTripText, &graph).ok());
+  ASSERT_TRUE(testing::ReadsInto(kRoundTripText, &graph));
   const double se2[3] = {0.1 + 0.2, 1.0 / 3.0, -0.7};
   ASSERT_TRUE(graph.SetEstimate(1, se2).ok());
   const std::string written = G2oText(graph);
@@ -191,14 +190,14 @@ TEST(G2oRoundTripTest, ChangedEstimatesAreWrittenAsShortestExactDoubles) {
   EXPECT_THAT(Lines(written), ::testing::Contains("VERTEX_SE2   2\t2.0000 1.0  -0.2"));
 
   PoseGraph again(&CoreTestRegistry());
-  ASSERT_TRUE(ReadText(written, &again).ok());
+  ASSERT_TRUE(testing::ReadsInto(written, &again));
   ExpectSameGraph(again, graph);
 }
 
 TEST(G2oRoundTripTest, WriteG2oIsAtomicAndReadable) {
   testing::ScratchDir dir;
   PoseGraph graph(&CoreTestRegistry());
-  ASSERT_TRUE(ReadText(kRoundTripText, &graph).ok());
+  ASSERT_TRUE(testing::ReadsInto(kRoundTripText, &graph));
   const std::string path = dir.File("graph.g2o");
   Status status = WriteG2o(graph, path);
   ASSERT_TRUE(status.ok()) << status.ToString();
@@ -381,15 +380,14 @@ TEST(G2oRepairInformationTest, RepairedSE3InformationRoundTripsExactly) {
   ASSERT_EQ(testing::ReadTextOrFail(text, &graph, options).repaired_information, 1);
   const Eigen::MatrixXd& repaired = graph.factors()[0].information;
   PoseGraph again(&CoreTestRegistry());
-  const Status status = ReadText(G2oText(graph), &again);
-  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_TRUE(testing::ReadsInto(G2oText(graph), &again));
   EXPECT_EQ(again.factors()[0].information, repaired)
       << "max |difference| " << (again.factors()[0].information - repaired).cwiseAbs().maxCoeff();
 }
 
 TEST(G2oReadTest, RefusesToReadIntoANonEmptyGraph) {
   PoseGraph graph(&CoreTestRegistry());
-  ASSERT_TRUE(ReadText(kTwoSE2, &graph).ok());
+  ASSERT_TRUE(testing::ReadsInto(kTwoSE2, &graph));
   const Status status = ReadText(kRoundTripText, &graph);
   EXPECT_FALSE(status.ok());
   EXPECT_EQ(graph.vertices().size(), 2u);

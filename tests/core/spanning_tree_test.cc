@@ -14,18 +14,18 @@ using testing::CoreTestRegistry;
 
 TEST(SpanningTreeTest, RootsAtTheFixedVertexPerComponent) {
   PoseGraph graph(&CoreTestRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\n"
-                                "VERTEX_SE2 1 0 0 0\n"
-                                "VERTEX_SE2 2 5 5 1\n"
-                                "VERTEX_SE2 10 3 3 0\n"
-                                "VERTEX_SE2 11 9 9 9\n"
-                                "VERTEX_SE2 20 4 4 4\n"
-                                "FIX 2\n"
-                                "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
-                                "EDGE_TEST_SE2 1 2 1 0 0.5 1 0 0 1 0 1\n"
-                                "EDGE_TEST_SE2 10 11 0 1 0 1 0 0 1 0 1\n",
-                                &graph)
-                  .ok());
+  ASSERT_TRUE(
+      testing::ReadsInto("VERTEX_SE2 0 0 0 0\n"
+                         "VERTEX_SE2 1 0 0 0\n"
+                         "VERTEX_SE2 2 5 5 1\n"
+                         "VERTEX_SE2 10 3 3 0\n"
+                         "VERTEX_SE2 11 9 9 9\n"
+                         "VERTEX_SE2 20 4 4 4\n"
+                         "FIX 2\n"
+                         "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
+                         "EDGE_TEST_SE2 1 2 1 0 0.5 1 0 0 1 0 1\n"
+                         "EDGE_TEST_SE2 10 11 0 1 0 1 0 0 1 0 1\n",
+                         &graph));
   ASSERT_TRUE(InitializeFromSpanningTree(&graph).ok());
   // Component {0, 1, 2} is rooted at the FIX'd 2, which keeps (5, 5, 1).
   EXPECT_EQ(graph.FindVertex(2)->estimate[0], 5.0);

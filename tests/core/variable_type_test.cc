@@ -252,7 +252,7 @@ TEST(VariableTypeTest, CustomLayoutReadsAndWritesThroughTheGraph) {
   heading.write = [](const double* estimate) { return FormatDouble(estimate[0] * 180.0 / M_PI); };
   ASSERT_TRUE(registry.Register(heading).ok());
   PoseGraph graph(&registry);
-  ASSERT_TRUE(testing::ReadText("VERTEX_HEADING_DEG 3 90\n", &graph).ok());
+  ASSERT_TRUE(testing::ReadsInto("VERTEX_HEADING_DEG 3 90\n", &graph));
   EXPECT_DOUBLE_EQ(graph.vertices()[0].estimate[0], M_PI / 2);
   const double turned = M_PI;
   ASSERT_TRUE(graph.SetEstimate(3, &turned).ok());
@@ -312,12 +312,11 @@ TEST(VariableTypeTest, SpanningTreeComposesAlongRelativePoseFactorsOfTheType) {
   ASSERT_TRUE(registry.Register(RailEdgeType()).ok());
   PoseGraph graph(&registry);
   // 0 -> 1 forward (+2), 2 -> 1 backward (1 = 2 + 0.5 ... so 2 = 1 - 0.5), 3 from 2 (+1).
-  const Status read = testing::ReadText(
-      "EDGE_RAIL 0 1 2 1\n"
-      "EDGE_RAIL 2 1 0.5 1\n"
-      "EDGE_RAIL 2 3 1 1\n",
-      &graph);
-  ASSERT_TRUE(read.ok()) << read.ToString();
+  ASSERT_TRUE(
+      testing::ReadsInto("EDGE_RAIL 0 1 2 1\n"
+                         "EDGE_RAIL 2 1 0.5 1\n"
+                         "EDGE_RAIL 2 3 1 1\n",
+                         &graph));
   EXPECT_EQ(graph.FindVertex(0)->estimate[0], 0.0);
   EXPECT_EQ(graph.FindVertex(1)->estimate[0], 2.0);
   EXPECT_EQ(graph.FindVertex(2)->estimate[0], 1.5);

@@ -115,8 +115,7 @@ TEST(PlanarMotionTest, RegistersAndRoundTripsItsTag) {
       "VERTEX_SE3:QUAT 1 1 0 0.25 0 0 0 1\n"
       "EDGE_SE3_PLANAR 0 1 100 1.5 -2 200 0.25 300\n";
   PoseGraph graph(&registry);
-  const Status read = testing::ReadText(text, &graph);
-  ASSERT_TRUE(read.ok()) << read.ToString();
+  ASSERT_TRUE(testing::ReadsInto(text, &graph));
   ASSERT_EQ(graph.factors().size(), 1u);
   const Factor& factor = graph.factors()[0];
   EXPECT_TRUE(factor.measurement.empty());
@@ -127,7 +126,7 @@ TEST(PlanarMotionTest, RegistersAndRoundTripsItsTag) {
   std::ostringstream written;
   WriteG2oToStream(graph, written);
   PoseGraph again(&registry);
-  ASSERT_TRUE(testing::ReadText(written.str(), &again).ok()) << written.str();
+  ASSERT_TRUE(testing::ReadsInto(written.str(), &again)) << written.str();
   ASSERT_EQ(again.factors().size(), 1u);
   EXPECT_EQ(again.factors()[0].tag, kPlanarMotionTag);
   EXPECT_EQ(again.factors()[0].vertices, factor.vertices);

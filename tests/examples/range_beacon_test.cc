@@ -66,9 +66,8 @@ TEST(RangeBeaconTest, RegistersAndRoundTripsBothTags) {
   EXPECT_THAT(cairn_examples::RegisterRangeBeacon(&registry).message(),
               HasSubstr("already registered"));
   PoseGraph graph(&registry);
-  const Status read = testing::ReadText(
-      "VERTEX_SE2 0 0 0 0\nVERTEX_BEACON 7 3 4\nEDGE_SE2_RANGE 0 7 5.5 4\n", &graph);
-  ASSERT_TRUE(read.ok()) << read.ToString();
+  ASSERT_TRUE(testing::ReadsInto(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_BEACON 7 3 4\nEDGE_SE2_RANGE 0 7 5.5 4\n", &graph));
   EXPECT_EQ(graph.FindVertex(7)->tag, kBeaconTag);
   double chi2 = 0.0;
   ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());

@@ -52,8 +52,7 @@ TEST_F(FactorPluginTest, RegistersAVariableTypeAndAFactorOnIt) {
 
   // A graph reads, optimizes and writes the plugin's variable like a built-in one.
   PoseGraph graph(&registry_);
-  const Status read = testing::ReadText("VERTEX_TEST_X 4 5\nTEST_X_PRIOR 4 2 4\n", &graph);
-  ASSERT_TRUE(read.ok()) << read.ToString();
+  ASSERT_TRUE(testing::ReadsInto("VERTEX_TEST_X 4 5\nTEST_X_PRIOR 4 2 4\n", &graph));
   OptimizerSummary summary;
   ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
   EXPECT_NEAR(graph.FindVertex(4)->estimate[0], 2.0, 1e-9);

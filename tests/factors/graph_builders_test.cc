@@ -74,19 +74,19 @@ TEST(GraphBuildersTest, SpatialBuildersMakeTheFileLinesFactors) {
   for (int i = 3; i < 7; ++i) q += " " + FormatDouble(values[i]);
   const std::string info6 = " 3 0 0 0 0 0 3 0 0 0 0 3 0 0 0 3 0 0 3 0 3";
   PoseGraph read(&testing::BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n"
-                                "VERTEX_SE3:QUAT 1 1 2 3" +
-                                    q +
-                                    "\n"
-                                    "EDGE_SE3:QUAT 0 1 1 2 3" +
-                                    q + info6 +
-                                    "\n"
-                                    "EDGE_SE3_PRIOR 0 0 0 0 0 0 0 0 1" +
-                                    info6 +
-                                    "\n"
-                                    "EDGE_SE3_XYZ_PRIOR 1 0 1 2 3 1 0 0 1 0 1\n",
-                                &read)
-                  .ok());
+  ASSERT_TRUE(
+      testing::ReadsInto("VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n"
+                         "VERTEX_SE3:QUAT 1 1 2 3" +
+                             q +
+                             "\n"
+                             "EDGE_SE3:QUAT 0 1 1 2 3" +
+                             q + info6 +
+                             "\n"
+                             "EDGE_SE3_PRIOR 0 0 0 0 0 0 0 0 1" +
+                             info6 +
+                             "\n"
+                             "EDGE_SE3_XYZ_PRIOR 1 0 1 2 3 1 0 0 1 0 1\n",
+                         &read));
   ExpectSameFactors(built, read);
 }
 

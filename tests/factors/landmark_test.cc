@@ -189,8 +189,7 @@ TEST_P(LandmarkGraphTest, ReadsOptimizesAndWritesWithIndependentChi2) {
   std::ostringstream written;
   WriteG2oToStream(graph, written);
   PoseGraph again(&BuiltinRegistry());
-  const Status reread = testing::ReadText(written.str(), &again);
-  ASSERT_TRUE(reread.ok()) << reread.ToString();
+  ASSERT_TRUE(testing::ReadsInto(written.str(), &again));
   ASSERT_EQ(again.vertices().size(), graph.vertices().size());
   for (size_t i = 0; i < graph.vertices().size(); ++i) {
     EXPECT_EQ(again.vertices()[i].tag, graph.vertices()[i].tag);
@@ -382,12 +381,11 @@ TEST(LandmarkSpanningTreeTest, EdgesOnlyFilePlacesLandmarksFromAnObservation) {
 TEST(LandmarkSpanningTreeTest, RootsAtThePoseNotAtALowerLandmarkId) {
   PoseGraph graph(&BuiltinRegistry());
   // Landmark 0 has the lowest id; a point predicts nothing, so the tree grows from pose 1.
-  const Status read = testing::ReadText(
-      "VERTEX_XY 0 9 9\nVERTEX_SE2 1 0 0 0\nVERTEX_SE2 2 5 5 1\n"
-      "EDGE_SE2 1 2 1 0 0.5 1 0 0 1 0 1\n"
-      "EDGE_SE2_XY 2 0 1 1 1 0 1\n",
-      &graph);
-  ASSERT_TRUE(read.ok()) << read.ToString();
+  ASSERT_TRUE(
+      testing::ReadsInto("VERTEX_XY 0 9 9\nVERTEX_SE2 1 0 0 0\nVERTEX_SE2 2 5 5 1\n"
+                         "EDGE_SE2 1 2 1 0 0.5 1 0 0 1 0 1\n"
+                         "EDGE_SE2_XY 2 0 1 1 1 0 1\n",
+                         &graph));
   ASSERT_TRUE(InitializeFromSpanningTree(&graph).ok());
   EXPECT_EQ(graph.FindVertex(1)->estimate[0], 0.0);
   EXPECT_NEAR(graph.FindVertex(2)->estimate[0], 1.0, 1e-12);

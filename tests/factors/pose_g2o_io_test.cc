@@ -51,7 +51,7 @@ TEST(G2oRoundTripTest, ChangedSE3EstimatesReadBackBitIdentical) {
     for (int k = 0; k < 7; ++k) EXPECT_EQ(fields[2 + k], FormatDouble(vertex->estimate[k]));
   }
   PoseGraph again(&BuiltinRegistry());
-  ASSERT_TRUE(ReadText(written, &again).ok());
+  ASSERT_TRUE(testing::ReadsInto(written, &again));
   ASSERT_EQ(again.vertices().size(), graph.vertices().size());
   int changed = 0;
   std::string example;
@@ -161,8 +161,7 @@ TEST(G2oRepairInformationTest, ProjectsIndefiniteInformationAndOptimizes) {
 
   // Written out, the repaired matrices are what the file says: it reads without repair.
   PoseGraph again(&BuiltinRegistry());
-  const Status reread = ReadText(G2oText(graph), &again);
-  ASSERT_TRUE(reread.ok()) << reread.ToString();
+  ASSERT_TRUE(testing::ReadsInto(G2oText(graph), &again));
   EXPECT_EQ(again.factors()[0].information, graph.factors()[0].information);
 }
 

@@ -122,7 +122,7 @@ TEST(PriorG2oIoTest, WritesG2oLayoutsWithTheIdentityOffsetFirst) {
 
   // No SE3 prior, no offset line.
   PoseGraph planar(&BuiltinRegistry());
-  ASSERT_TRUE(ReadText("VERTEX_SE2 0 1 2 0.5\nEDGE_PRIOR_SE2_XY 0 1 2 1 0 1\n", &planar).ok());
+  ASSERT_TRUE(testing::ReadsInto("VERTEX_SE2 0 1 2 0.5\nEDGE_PRIOR_SE2_XY 0 1 2 1 0 1\n", &planar));
   EXPECT_THAT(Write(planar), Not(HasSubstr("PARAMS_SE3OFFSET")));
 }
 
@@ -137,8 +137,7 @@ TEST(PriorG2oIoTest, ReadsG2oLinesWithG2oChi2) {
       "EDGE_SE3_PRIOR 2 0 1 2 2 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 100 0 0 100 0 100\n"
       "EDGE_SE3_XYZ_PRIOR 2 0 0 0 0 1 0 0 1 0 1\n";
   PoseGraph graph(&BuiltinRegistry());
-  const Status status = ReadText(text, &graph);
-  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_TRUE(testing::ReadsInto(text, &graph));
   ASSERT_EQ(graph.factors().size(), 4u);
   EXPECT_EQ(graph.factors()[2].measurement, (std::vector<double>{1, 2, 2, 0, 0, 0, 1}));
   // EDGE_PRIOR_SE2: Z = (1, 2, -3): e = [R(-3)^T (0.5, 0), wrap(0.25 + 3)].
@@ -206,11 +205,10 @@ TEST(PriorG2oIoTest, PriorsAnchorAnEdgesOnlyFile) {
   // No VERTEX lines: vertices come from the factors (the prior's SE2 kind included).
   PoseGraph graph(&BuiltinRegistry());
   ReadReport report;
-  const Status status = ReadText(
-      "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
-      "EDGE_PRIOR_SE2 1 5 5 0 1 0 0 1 0 1\n",
-      &graph, &report);
-  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_TRUE(
+      testing::ReadsInto("EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
+                         "EDGE_PRIOR_SE2 1 5 5 0 1 0 0 1 0 1\n",
+                         &graph, &report));
   EXPECT_TRUE(report.vertices_from_factors);
   ASSERT_EQ(graph.vertices().size(), 2u);
   OptimizerSummary summary;

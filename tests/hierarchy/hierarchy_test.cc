@@ -487,10 +487,10 @@ TEST(HierarchyRefine, RefineAroundImprovesTheRegionAndHoldsRepresentatives) {
 // The hierarchy groups poses: a landmark graph is refused, by the batch solve and by Build.
 TEST(HierarchyBadInput, LandmarksAreRefused) {
   PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_XY 5 1 1\n"
-                                "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2_XY 0 5 1 1 1 0 1\n",
-                                &graph)
-                  .ok());
+  ASSERT_TRUE(
+      testing::ReadsInto("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_XY 5 1 1\n"
+                         "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2_XY 0 5 1 1 1 0 1\n",
+                         &graph));
   OptimizerSummary summary;
   double top_down = 0.0;
   std::string levels;

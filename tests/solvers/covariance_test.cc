@@ -292,10 +292,10 @@ TEST(CovarianceTest, ErrorsNameTheProblem) {
   std::vector<VertexCovariance> covariances(1);
   EXPECT_FALSE(ComputeMarginalCovariances(graph, {}, &covariances).ok());  // no factors
 
-  ASSERT_TRUE(testing::ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 5 5 0\n"
-                                "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n",
-                                &graph)
-                  .ok());
+  ASSERT_TRUE(
+      testing::ReadsInto("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 5 5 0\n"
+                         "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n",
+                         &graph));
   Status status = ComputeMarginalCovariances(graph, {4}, &covariances);
   EXPECT_THAT(status.message(), HasSubstr("no vertex 4"));
   status = ComputeMarginalCovariances(graph, {2}, &covariances);
@@ -304,16 +304,15 @@ TEST(CovarianceTest, ErrorsNameTheProblem) {
 
   // Position priors on three collinear SE3 poses: the roll about their line is free.
   PoseGraph collinear(&BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadText(
-                  "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
-                  "VERTEX_SE3:QUAT 2 2 0 0 0 0 0 1\n"
-                  "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
-                  "EDGE_SE3:QUAT 1 2 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
-                  "EDGE_SE3_XYZ_PRIOR 0 0 0 0 0 1 0 0 1 0 1\n"
-                  "EDGE_SE3_XYZ_PRIOR 1 0 1 0 0 1 0 0 1 0 1\n"
-                  "EDGE_SE3_XYZ_PRIOR 2 0 2 0 0 1 0 0 1 0 1\n",
-                  &collinear)
-                  .ok());
+  ASSERT_TRUE(testing::ReadsInto(
+      "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
+      "VERTEX_SE3:QUAT 2 2 0 0 0 0 0 1\n"
+      "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
+      "EDGE_SE3:QUAT 1 2 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
+      "EDGE_SE3_XYZ_PRIOR 0 0 0 0 0 1 0 0 1 0 1\n"
+      "EDGE_SE3_XYZ_PRIOR 1 0 1 0 0 1 0 0 1 0 1\n"
+      "EDGE_SE3_XYZ_PRIOR 2 0 2 0 0 1 0 0 1 0 1\n",
+      &collinear));
   status = ComputeMarginalCovariances(collinear, {}, &covariances);
   EXPECT_THAT(status.message(), HasSubstr("rank deficient"));
 }

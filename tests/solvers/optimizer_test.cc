@@ -28,7 +28,6 @@ namespace {
 using testing::BuiltinRegistry;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-using testing::ReadText;
 
 // Four SE2 and three SE3 vertices, non-diagonal information everywhere, an SE2 angle
 // difference across +-pi (vertices 2 and 3), SE3 quaternions with w < 0 and not unit norm.
@@ -92,8 +91,7 @@ double HandChi2(const std::string& text) {
 
 TEST(ComputeChi2Test, MatchesAHandComputationOnAMixedGraph) {
   PoseGraph graph(&BuiltinRegistry());
-  const Status status = ReadText(kHandMadeGraph, &graph);
-  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_TRUE(testing::ReadsInto(kHandMadeGraph, &graph));
   const double expected = HandChi2(kHandMadeGraph);
   ASSERT_GT(expected, 1.0);
   double chi2 = 0.0;
@@ -146,7 +144,7 @@ bool SameEstimate(const Vertex& a, const Vertex& b) {
 
 TEST(OptimizerGaugeTest, OneConstantVertexPerComponentLowestIdOrFix) {
   PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(ReadText(kTwoComponents, &graph).ok());
+  ASSERT_TRUE(testing::ReadsInto(kTwoComponents, &graph));
   const std::vector<std::vector<int>> components = graph.ConnectedComponents();
   ASSERT_EQ(components.size(), 2u);
   EXPECT_THAT(components[0],
@@ -186,7 +184,7 @@ TEST(OptimizerGaugeTest, SE3ConstantVerticesDoNotMove) {
       "EDGE_SE3:QUAT 3 5 2 0.1 0 0 0.01 0 1" + info + "\n" + "EDGE_SE3:QUAT 8 9 1 0 0 0.01 0 0 1" +
       info + "\n";
   PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(ReadText(text, &graph).ok());
+  ASSERT_TRUE(testing::ReadsInto(text, &graph));
   const PoseGraph before = graph;
   OptimizerSummary summary;
   ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
@@ -208,7 +206,7 @@ TEST(OptimizerGaugeTest, SE3ConstantVerticesDoNotMove) {
 
 TEST(OptimizerGaugeTest, SeveralFixedVerticesAreAllConstant) {
   PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(ReadText(std::string(kTwoComponents) + "FIX 1 2\n", &graph).ok());
+  ASSERT_TRUE(testing::ReadsInto(std::string(kTwoComponents) + "FIX 1 2\n", &graph));
   OptimizerSummary summary;
   ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
   EXPECT_THAT(summary.constant_vertices, ElementsAre(1, 2, 6));
@@ -250,18 +248,17 @@ TEST(OptimizerGaugeTest, ComponentsWithAbsolutePriorsHaveNothingFixed) {
   ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
   ASSERT_TRUE(registry.Register(PriorSE2Type()).ok());
   PoseGraph graph(&registry);
-  const Status status = ReadText(
-      "VERTEX_SE2 0 0.5 0.5 0.1\n"
-      "VERTEX_SE2 1 1.2 0.1 0.05\n"
-      "VERTEX_SE2 2 2.1 -0.2 0.1\n"
-      "VERTEX_SE2 5 10 10 1\n"
-      "VERTEX_SE2 6 11 10.5 1.2\n"
-      "EDGE_SE2 0 1 1 0 0 100 0 0 100 0 400\n"
-      "EDGE_SE2 1 2 1 0 0 100 0 0 100 0 400\n"
-      "EDGE_SE2 5 6 1 0 0 100 0 0 100 0 400\n"
-      "TEST_PRIOR_SE2 1 1 0 0 1000 0 0 1000 0 1000\n",
-      &graph);
-  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_TRUE(
+      testing::ReadsInto("VERTEX_SE2 0 0.5 0.5 0.1\n"
+                         "VERTEX_SE2 1 1.2 0.1 0.05\n"
+                         "VERTEX_SE2 2 2.1 -0.2 0.1\n"
+                         "VERTEX_SE2 5 10 10 1\n"
+                         "VERTEX_SE2 6 11 10.5 1.2\n"
+                         "EDGE_SE2 0 1 1 0 0 100 0 0 100 0 400\n"
+                         "EDGE_SE2 1 2 1 0 0 100 0 0 100 0 400\n"
+                         "EDGE_SE2 5 6 1 0 0 100 0 0 100 0 400\n"
+                         "TEST_PRIOR_SE2 1 1 0 0 1000 0 0 1000 0 1000\n",
+                         &graph));
   const PoseGraph before = graph;
   OptimizerSummary summary;
   ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
@@ -408,10 +405,10 @@ TEST(OptimizerPreconditionTest, MisshapenUserCostIsAnErrorNotACrash) {
     }
     ASSERT_TRUE(registry.Register(type).ok());
     PoseGraph graph(&registry);
-    ASSERT_TRUE(ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
-                         "TEST_BAD_COST 1 1 0 0 1 0 0 1 0 1\n",
-                         &graph)
-                    .ok());
+    ASSERT_TRUE(testing::ReadsInto(
+        "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
+        "TEST_BAD_COST 1 1 0 0 1 0 0 1 0 1\n",
+        &graph));
     OptimizerSummary summary;
     const Status status = Optimize(&graph, OptimizerOptions(), &summary);
     EXPECT_FALSE(status.ok()) << variant;
@@ -450,7 +447,8 @@ TEST(ComputeChi2Test, NonFiniteOrUnwrittenResidualIsAnError) {
     };
     ASSERT_TRUE(registry.Register(type).ok());
     PoseGraph graph(&registry);
-    ASSERT_TRUE(ReadText("VERTEX_SE2 0 0 0 0\nTEST_NONFINITE 0 1 0 0 1 0 0 1 0 1\n", &graph).ok());
+    ASSERT_TRUE(
+        testing::ReadsInto("VERTEX_SE2 0 0 0 0\nTEST_NONFINITE 0 1 0 0 1 0 0 1 0 1\n", &graph));
     double chi2 = 0;
     const Status status = ComputeChi2(graph, &chi2);
     EXPECT_EQ(status.code(), Status::Code::kInternal);
@@ -470,11 +468,11 @@ TEST(OptimizerFailureTest, RestoresTheEstimatesAfterAGuess) {
   };
   ASSERT_TRUE(registry.Register(type).ok());
   PoseGraph graph(&registry);
-  ASSERT_TRUE(ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 3 1 0.4\nVERTEX_SE2 2 5 -2 1\n"
-                       "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 1 2 1 0 0 1 0 0 1 0 1\n"
-                       "TEST_NONFINITE 2 1 0 0 1 0 0 1 0 1\n",
-                       &graph)
-                  .ok());
+  ASSERT_TRUE(
+      testing::ReadsInto("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 3 1 0.4\nVERTEX_SE2 2 5 -2 1\n"
+                         "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 1 2 1 0 0 1 0 0 1 0 1\n"
+                         "TEST_NONFINITE 2 1 0 0 1 0 0 1 0 1\n",
+                         &graph));
   const PoseGraph before = graph;
   OptimizerOptions options;
   options.initial_guess = InitialGuess::kChordal;  // moves vertices 1 and 2, then Ceres fails
@@ -493,10 +491,10 @@ TEST(OptimizerFailureTest, RestoresTheEstimatesAfterAGuess) {
 
 TEST(OptimizerPreconditionTest, IsolatedVerticesKeepTheirEstimates) {
   PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(ReadText("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1.5 0 0\nVERTEX_SE2 2 7 8 0.9\n"
-                       "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n",
-                       &graph)
-                  .ok());
+  ASSERT_TRUE(
+      testing::ReadsInto("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1.5 0 0\nVERTEX_SE2 2 7 8 0.9\n"
+                         "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n",
+                         &graph));
   OptimizerSummary summary;
   ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
   EXPECT_EQ(summary.components, 1);
