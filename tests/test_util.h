@@ -169,6 +169,17 @@ void ExpectResolves(Status (*resolve)(const std::string&, T, T*),
   }
 }
 
+// Expects a format resolver to refuse to guess (kAuto) the format of `path`, with a message
+// holding `expected`.
+template <typename T>
+void ExpectCannotResolve(Status (*resolve)(const std::string&, T, T*), const std::string& path,
+                         const std::string& expected) {
+  T resolved{};
+  const Status status = resolve(path, T::kAuto, &resolved);
+  EXPECT_FALSE(status.ok()) << path;
+  EXPECT_THAT(status.message(), ::testing::HasSubstr(expected));
+}
+
 // Expects every value of `values` to read back from its name, and the name `bad` to be rejected
 // with a message naming it and the output left as it was.
 template <typename T>

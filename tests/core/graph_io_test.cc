@@ -25,10 +25,7 @@ TEST(GraphIoTest, ResolveGraphFormatFromExtension) {
                                        {{"a/b.g2o", GraphFormat::kAuto, GraphFormat::kG2o},
                                         {"w10000.graph", GraphFormat::kAuto, GraphFormat::kToro},
                                         {"w10000.graph", GraphFormat::kG2o, GraphFormat::kG2o}});
-  GraphFormat format;
-  const Status status = ResolveGraphFormat("graph.txt", GraphFormat::kAuto, &format);
-  EXPECT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), HasSubstr("graph.txt"));
+  testing::ExpectCannotResolve<GraphFormat>(ResolveGraphFormat, "graph.txt", "graph.txt");
 }
 
 TEST(GraphIoTest, MissingFileIsNotFound) {

@@ -36,6 +36,20 @@ void ExpectSE3Near(const SE3& actual, const SE3& expected, double tolerance) {
   EXPECT_NEAR(actual.q.angularDistance(expected.q), 0.0, tolerance);
 }
 
+// The Eigen isometry of `pose` through its array (ToArray, then testing::Isometry2 / Isometry3):
+// independent of cairn's own composition.
+Eigen::Isometry2d IsometryOf(const SE2& pose) {
+  double x[3];
+  pose.ToArray(x);
+  return testing::Isometry2(x);
+}
+
+Eigen::Isometry3d IsometryOf(const SE3& pose) {
+  double x[7];
+  pose.ToArray(x);
+  return testing::Isometry3(x);
+}
+
 TEST(WrapAngleTest, ResultIsCongruentAndInRange) {
   std::mt19937 rng(3);
   std::vector<double> angles = {0.0,      M_PI,      -M_PI,    2 * M_PI,  -2 * M_PI,
@@ -112,13 +126,8 @@ TEST(SE2Test, ComposeMatchesEigenIsometry) {
   std::mt19937 rng(12);
   for (int trial = 0; trial < 100; ++trial) {
     const SE2 a = RandomSE2(&rng), b = RandomSE2(&rng);
-    double xa[3], xb[3], xab[3];
-    a.ToArray(xa);
-    b.ToArray(xb);
-    (a * b).ToArray(xab);
-    const Eigen::Isometry2d expected = testing::Isometry2(xa) * testing::Isometry2(xb);
-    const Eigen::Isometry2d actual = testing::Isometry2(xab);
-    EXPECT_NEAR((expected.matrix() - actual.matrix()).norm(), 0.0, 1e-12);
+    const Eigen::Isometry2d expected = IsometryOf(a) * IsometryOf(b);
+    EXPECT_NEAR((expected.matrix() - IsometryOf(a * b).matrix()).norm(), 0.0, 1e-12);
     // A point in b's frame, mapped through a * b.
     const Eigen::Vector2d p(Uniform(&rng, -3, 3), Uniform(&rng, -3, 3));
     EXPECT_NEAR(((a * b).Rotation() * p + (a * b).t - expected * p).norm(), 0.0, 1e-12);
@@ -155,17 +164,10 @@ TEST(SE3Test, ComposeMatchesEigenIsometry) {
   std::mt19937 rng(22);
   for (int trial = 0; trial < 100; ++trial) {
     const SE3 a = RandomSE3(&rng), b = RandomSE3(&rng);
-    double xa[7], xb[7], xab[7];
-    a.ToArray(xa);
-    b.ToArray(xb);
-    (a * b).ToArray(xab);
-    const Eigen::Isometry3d expected = testing::Isometry3(xa) * testing::Isometry3(xb);
-    EXPECT_NEAR((expected.matrix() - testing::Isometry3(xab).matrix()).norm(), 0.0, 1e-12);
-    double xinv[7];
-    a.Inverse().ToArray(xinv);
-    EXPECT_NEAR(
-        (testing::Isometry3(xa).inverse().matrix() - testing::Isometry3(xinv).matrix()).norm(), 0.0,
-        1e-12);
+    const Eigen::Isometry3d expected = IsometryOf(a) * IsometryOf(b);
+    EXPECT_NEAR((expected.matrix() - IsometryOf(a * b).matrix()).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((IsometryOf(a).inverse().matrix() - IsometryOf(a.Inverse()).matrix()).norm(), 0.0,
+                1e-12);
   }
 }
 

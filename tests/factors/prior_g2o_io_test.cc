@@ -23,18 +23,13 @@ namespace cairn {
 namespace {
 
 using testing::BuiltinRegistry;
+using testing::G2oText;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using testing::RandomQuaternion;
 using testing::ReadText;
 using ::testing::StartsWith;
 using testing::Uniform;
-
-std::string Write(const PoseGraph& graph) {
-  std::ostringstream out;
-  WriteG2oToStream(graph, out);
-  return out.str();
-}
 
 // An SE2 and an SE3 chain (ids 0-2 and 10-12) with random estimates and two priors of each tag.
 PoseGraph RandomGraphWithPriors(std::mt19937* rng) {
@@ -72,7 +67,7 @@ TEST(PriorG2oIoTest, WriteReadRoundTripPerTag) {
   for (int trial = 0; trial < 5; ++trial) {
     const PoseGraph graph = RandomGraphWithPriors(&rng);
     ASSERT_EQ(graph.factors().size(), 8u);
-    const std::string text = Write(graph);
+    const std::string text = G2oText(graph);
     PoseGraph read(&BuiltinRegistry());
     const Status status = ReadText(text, &read);
     ASSERT_TRUE(status.ok()) << status.ToString() << "\n" << text;
@@ -91,13 +86,13 @@ TEST(PriorG2oIoTest, WriteReadRoundTripPerTag) {
     ASSERT_TRUE(ComputeChi2(read, &chi2_read).ok());
     EXPECT_EQ(chi2_read, chi2);
     EXPECT_GT(chi2, 0.0);
-    EXPECT_EQ(Write(read), text);  // and the read lines come back verbatim
+    EXPECT_EQ(G2oText(read), text);  // and the read lines come back verbatim
   }
 }
 
 TEST(PriorG2oIoTest, WritesG2oLayoutsWithTheIdentityOffsetFirst) {
   std::mt19937 rng(62);
-  const std::string text = Write(RandomGraphWithPriors(&rng));
+  const std::string text = G2oText(RandomGraphWithPriors(&rng));
   EXPECT_THAT(text, StartsWith("PARAMS_SE3OFFSET 0 0 0 0 0 0 0 1\n"));
   std::istringstream lines(text);
   std::string line;
@@ -123,7 +118,7 @@ TEST(PriorG2oIoTest, WritesG2oLayoutsWithTheIdentityOffsetFirst) {
   // No SE3 prior, no offset line.
   PoseGraph planar(&BuiltinRegistry());
   ASSERT_TRUE(testing::ReadsInto("VERTEX_SE2 0 1 2 0.5\nEDGE_PRIOR_SE2_XY 0 1 2 1 0 1\n", &planar));
-  EXPECT_THAT(Write(planar), Not(HasSubstr("PARAMS_SE3OFFSET")));
+  EXPECT_THAT(G2oText(planar), Not(HasSubstr("PARAMS_SE3OFFSET")));
 }
 
 // Lines as g2o writes them; chi2 from g2o's errors computed by hand.

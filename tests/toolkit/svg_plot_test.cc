@@ -48,6 +48,16 @@ size_t Count(const std::string& text, const std::string& needle) {
   return count;
 }
 
+// The frame ComputePlotFrame makes with `options` for one layer called `name` of the points `a`
+// and `b`; a failure fails the test.
+PlotFrame FrameOfTwoPoints(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                           const PlotOptions& options, const std::string& name = "a") {
+  PlotFrame frame;
+  const Status status = ComputePlotFrame({PointsLayer(name, {a, b})}, options, &frame);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  return frame;
+}
+
 // The "d" attribute of the data path titled `name`.
 std::string PathData(const std::string& svg, const std::string& name) {
   const size_t title = svg.find("<title>" + name + "</title>");
@@ -60,10 +70,8 @@ std::string PathData(const std::string& svg, const std::string& name) {
 
 TEST(SvgPlotTest, MapsWorldToPixelsWithOneScaleOnBothAxes) {
   // Data 100 m x 50 m into a 1000 px wide area: 10 px per metre, area 500 px high.
-  const std::vector<PlotLayer> layers = {
-      PointsLayer("a", {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(100, 50, 0)})};
-  PlotFrame frame;
-  ASSERT_TRUE(ComputePlotFrame(layers, RoundOptions(), &frame).ok());
+  const PlotFrame frame =
+      FrameOfTwoPoints(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(100, 50, 0), RoundOptions());
   EXPECT_DOUBLE_EQ(frame.area_left, 100.0);
   EXPECT_DOUBLE_EQ(frame.area_top, 16.0);
   EXPECT_DOUBLE_EQ(frame.area_width, 1000.0);
@@ -85,10 +93,8 @@ TEST(SvgPlotTest, MapsWorldToPixelsWithOneScaleOnBothAxes) {
 TEST(SvgPlotTest, TallDataIsClampedAndCentred) {
   // 10 m x 100 m would want a 10000 px high area; max_area_aspect 1.2 caps it at 1200 px, so
   // the scale is 1200 / 100 = 12 px/m and the data sits in the middle horizontally.
-  const std::vector<PlotLayer> layers = {
-      PointsLayer("", {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10, 100, 0)})};
-  PlotFrame frame;
-  ASSERT_TRUE(ComputePlotFrame(layers, RoundOptions(), &frame).ok());
+  const PlotFrame frame =
+      FrameOfTwoPoints(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10, 100, 0), RoundOptions(), "");
   EXPECT_DOUBLE_EQ(frame.area_height, 1200.0);
   EXPECT_DOUBLE_EQ(frame.pixels_per_metre, 12.0);
   const Eigen::Vector2d centre = frame.ToPixel(Eigen::Vector2d(5, 50));
@@ -103,10 +109,8 @@ TEST(SvgPlotTest, PaddingAndTitleMoveTheArea) {
   PlotOptions options = RoundOptions();
   options.padding_fraction = 0.1;  // 10 m on each side of a 100 m extent
   options.title = "T";
-  const std::vector<PlotLayer> layers = {
-      PointsLayer("a", {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(100, 100, 0)})};
-  PlotFrame frame;
-  ASSERT_TRUE(ComputePlotFrame(layers, options, &frame).ok());
+  const PlotFrame frame =
+      FrameOfTwoPoints(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(100, 100, 0), options);
   // 120 m square into 1000 px; the title adds round(1.3 * 13) + 12 = 29 px above the area.
   EXPECT_DOUBLE_EQ(frame.area_top, 16.0 + 29.0);
   EXPECT_DOUBLE_EQ(frame.area_height, 1000.0);

@@ -133,10 +133,8 @@ TEST(TrajectoryTest, FormatNamesAndExtensions) {
        {"b.tum", TrajectoryFormat::kAuto, TrajectoryFormat::kTum},
        {"groundtruth.txt", TrajectoryFormat::kAuto, TrajectoryFormat::kTum},
        {"b.csv", TrajectoryFormat::kG2o, TrajectoryFormat::kG2o}});
-  TrajectoryFormat resolved;
-  const Status status = ResolveTrajectoryFormat("b.csv", TrajectoryFormat::kAuto, &resolved);
-  EXPECT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), HasSubstr("b.csv: cannot tell the trajectory format"));
+  testing::ExpectCannotResolve<TrajectoryFormat>(ResolveTrajectoryFormat, "b.csv",
+                                                 "b.csv: cannot tell the trajectory format");
 }
 
 TEST(TrajectoryTest, ReadsTumWithCommentsBlankLinesAndNonUnitQuaternions) {
