@@ -143,7 +143,7 @@ Status RunHierarchy(const cairn::HierarchyOptions& options, const std::vector<Re
                             .WithPrefix("hierarchy replay"));
   run->seconds = timer.Seconds();
   cairn::PoseGraph online(&registry);
-  Status status = hierarchy.Level0(&online);
+  Status status = hierarchy.Graph(&online);
   if (status.ok()) status = cairn::ComputeChi2(online, &run->chi2_without);
   if (status.ok()) status = AteBetween(online, batch, &run->ate_without);
   CAIRN_RETURN_IF_ERROR(status.WithPrefix("after the replay"));
@@ -170,7 +170,7 @@ Status RunHierarchy(const cairn::HierarchyOptions& options, const std::vector<Re
   run->description = hierarchy.Describe();
   run->totals = hierarchy.totals();
   cairn::PoseGraph polished(&registry);
-  if (status.ok()) status = hierarchy.Level0(&polished);
+  if (status.ok()) status = hierarchy.Graph(&polished);
   if (status.ok()) status = cairn::ComputeChi2(polished, &run->chi2_with);
   if (status.ok()) status = AteBetween(polished, batch, &run->ate_with);
   return status.WithPrefix("final level-0 pass");
@@ -248,7 +248,7 @@ Status RunBaseline(const std::vector<ReplayStep>& steps, const cairn::FactorRegi
   run->seconds = timer.Seconds();
   run->iterations = baseline.total_iterations();
   cairn::PoseGraph graph(&registry);
-  Status status = baseline.ToGraph(&graph);
+  Status status = baseline.Graph(&graph);
   if (status.ok()) status = cairn::ComputeChi2(graph, &run->chi2);
   return status.WithPrefix("baseline");
 }

@@ -10,15 +10,13 @@ namespace cairn {
 namespace internal {
 
 struct HierarchyMapper::Impl {
-  const FactorRegistry* registry = nullptr;
   HierarchyOptions options;
   std::unique_ptr<PoseHierarchy> hierarchy;  // created with the first vertex's kind
   HierarchyUpdateTotals totals;
 };
 
 HierarchyMapper::HierarchyMapper(const FactorRegistry* registry, const HierarchyOptions& options)
-    : impl_(std::make_unique<Impl>()) {
-  impl_->registry = registry;
+    : OnlineMapper(registry), impl_(std::make_unique<Impl>()) {
   impl_->options = options;
 }
 
@@ -29,11 +27,10 @@ Status HierarchyMapper::AddStep(const ReplayStep& step) {
     VertexKind kind;
     CAIRN_RETURN_IF_ERROR(PoseKindOf(step.vertex, "the hierarchy", &kind));
     CAIRN_RETURN_IF_ERROR(
-        PoseHierarchy::Create(impl_->options, kind, impl_->registry, &impl_->hierarchy));
+        PoseHierarchy::Create(impl_->options, kind, &registry(), &impl_->hierarchy));
   }
   std::array<double, kMaxVertexAmbientSize> guess{};
-  CAIRN_RETURN_IF_ERROR(InitialGuess(
-      step, *impl_->registry, [this](VertexId id) { return Estimate(id); }, guess.data()));
+  CAIRN_RETURN_IF_ERROR(GuessOf(step, guess.data()));
   CAIRN_RETURN_IF_ERROR(impl_->hierarchy->AddVertex(step.vertex.id, guess.data()));
   for (const Factor& factor : step.factors)
     CAIRN_RETURN_IF_ERROR(impl_->hierarchy->AddFactor(factor));
@@ -61,7 +58,7 @@ const double* HierarchyMapper::Estimate(VertexId id) const {
   return impl_->hierarchy == nullptr ? nullptr : impl_->hierarchy->NodeEstimate(0, id);
 }
 
-Status HierarchyMapper::Level0(PoseGraph* graph) const {
+Status HierarchyMapper::Graph(PoseGraph* graph) const {
   if (impl_->hierarchy == nullptr) return Status::FailedPrecondition("no vertex replayed yet");
   *graph = impl_->hierarchy->level(0);
   return Status::Ok();

@@ -43,7 +43,7 @@ class HierarchyMapper final : public OnlineMapper {
   Status AddStep(const ReplayStep& step) override;
   const double* Estimate(VertexId id) const override;
   // Level 0 (the input graph so far) with the manager's current estimates.
-  Status Level0(PoseGraph* graph) const;
+  Status Graph(PoseGraph* graph) const override;
   // The final full level-0 optimization (PoseHierarchy::OptimizeLevel0).
   Status FinalPass(const OptimizerOptions& options, OptimizerSummary* summary);
   const PoseHierarchy* hierarchy() const;  // null before the first step

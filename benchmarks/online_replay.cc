@@ -147,8 +147,13 @@ Status RunReplay(const std::vector<ReplayStep>& steps, int max_steps, const std:
   return Status::Ok();
 }
 
+Status OnlineMapper::GuessOf(const ReplayStep& step, double* guess) const {
+  return InitialGuess(
+      step, *registry_, [this](VertexId id) { return Estimate(id); }, guess);
+}
+
 BaselineMapper::BaselineMapper(const FactorRegistry* registry, const BaselineOptions& options)
-    : registry_(registry), options_(options) {
+    : OnlineMapper(registry), options_(options) {
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_ = std::make_unique<ceres::Problem>(problem_options);
@@ -165,14 +170,13 @@ Status BaselineMapper::AddStep(const ReplayStep& step) {
   if (block_of_id_.count(step.vertex.id) != 0) {
     return Status::InvalidArgument("vertex " + std::to_string(step.vertex.id) + " added twice");
   }
-  const int size = registry_->FindVariable(step.vertex.tag)->ambient_size;
+  const int size = registry().FindVariable(step.vertex.tag)->ambient_size;
   auto block = std::make_unique<double[]>(size);
-  CAIRN_RETURN_IF_ERROR(InitialGuess(
-      step, *registry_, [this](VertexId id) { return Estimate(id); }, block.get()));
+  CAIRN_RETURN_IF_ERROR(GuessOf(step, block.get()));
   // Build every cost first: a factor that fails leaves the problem untouched.
   std::vector<std::unique_ptr<ceres::CostFunction>> costs;
   for (const Factor& factor : step.factors) {
-    const FactorType* type = registry_->Find(factor.tag);
+    const FactorType* type = registry().Find(factor.tag);
     if (type == nullptr) return Status::NotFound("unknown factor tag " + factor.tag);
     for (VertexId id : factor.vertices) {
       if (id != step.vertex.id && block_of_id_.count(id) == 0) {
@@ -205,7 +209,7 @@ Status BaselineMapper::AddStep(const ReplayStep& step) {
     for (VertexId id : factor.vertices) parameters.push_back(block_of_id_.at(id));
     problem_->AddResidualBlock(costs[f].release(), nullptr, parameters);
     factors_.push_back(factor);
-    if (registry_->Find(factor.tag)->is_absolute && !anchored_) {
+    if (registry().Find(factor.tag)->is_absolute && !anchored_) {
       // An absolute factor holds the gauge (position-only priors on too few vertices leave a
       // rotation free; the baseline does not model that subtlety, the datasets have no priors).
       if (gauge_block_ != nullptr) problem_->SetParameterBlockVariable(gauge_block_);
@@ -233,7 +237,7 @@ Status BaselineMapper::AddStep(const ReplayStep& step) {
   return Status::Ok();
 }
 
-Status BaselineMapper::ToGraph(PoseGraph* graph) const {
+Status BaselineMapper::Graph(PoseGraph* graph) const {
   for (const Vertex& vertex : vertices_) {
     CAIRN_RETURN_IF_ERROR(
         graph->AddVertex(vertex.id, vertex.tag, block_of_id_.at(vertex.id), vertex.fixed));

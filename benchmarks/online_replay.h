@@ -77,13 +77,26 @@ class ProgressBar {
   bool enabled_;
 };
 
-// Something that consumes replay steps and keeps a map: the hierarchy, or the baseline.
+// Something that consumes replay steps and keeps a map: the hierarchy, or the baseline. The
+// steps' vertex and factor types are `registry`'s.
 class OnlineMapper {
  public:
+  explicit OnlineMapper(const FactorRegistry* registry) : registry_(registry) {}
   virtual ~OnlineMapper() = default;
   virtual Status AddStep(const ReplayStep& step) = 0;
   // The current estimate of a vertex added so far, or null.
   virtual const double* Estimate(VertexId id) const = 0;
+  // The graph so far (the input's level 0) with the current estimates.
+  virtual Status Graph(PoseGraph* graph) const = 0;
+
+ protected:
+  const FactorRegistry& registry() const { return *registry_; }
+  // The new vertex's initial guess (InitialGuess, AmbientSize values into `guess`) from this
+  // mapper's own current estimates; AddStep computes it, so it is part of the step's time.
+  Status GuessOf(const ReplayStep& step, double* guess) const;
+
+ private:
+  const FactorRegistry* registry_;
 };
 
 // Feeds `steps` (at most max_steps of them; <= 0: all) to `mapper`, one AddStep per step, each
@@ -117,12 +130,10 @@ class BaselineMapper final : public OnlineMapper {
   ~BaselineMapper() override;
   Status AddStep(const ReplayStep& step) override;
   const double* Estimate(VertexId id) const override;
-  // The graph so far with the current estimates.
-  Status ToGraph(PoseGraph* graph) const;
+  Status Graph(PoseGraph* graph) const override;
   int total_iterations() const { return total_iterations_; }
 
  private:
-  const FactorRegistry* registry_;
   BaselineOptions options_;
   SE2Manifold se2_manifold_;
   SE3Manifold se3_manifold_;
