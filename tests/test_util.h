@@ -1,7 +1,8 @@
-// Shared helpers of cairn's tests: a registry with the built-in factors, reading inline g2o
-// text, simulated graphs, the public datasets, name parsers, random poses and information
-// matrices, g2o's error computed independently of cairn (plain Eigen isometries), and a scratch
-// directory.
+// Shared helpers of cairn's tests that need cairn::core alone: registries, reading and writing
+// inline g2o text, factors made in code, the public datasets and the committed graphs, name
+// parsers, random poses and information matrices, g2o's error computed independently of cairn
+// (plain Eigen isometries), and a scratch directory. What needs the modules above core is beside
+// it: the built-in factors (builtin_test_util.h) and simulated graphs (simulation_test_util.h).
 #ifndef CAIRN_TESTS_TEST_UTIL_H_
 #define CAIRN_TESTS_TEST_UTIL_H_
 
@@ -25,8 +26,7 @@
 #include "cairn/core/graph_io.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
-#include "cairn/factors/builtin_factors.h"
-#include "cairn/toolkit/simulation.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 #ifndef CAIRN_DATA_DIR
@@ -35,15 +35,13 @@
 
 namespace cairn::testing {
 
-// A registry holding the built-in factors, alive for the whole test program.
-inline const FactorRegistry& BuiltinRegistry() {
-  static const FactorRegistry* registry = [] {
-    auto* r = new FactorRegistry;
-    const Status status = RegisterBuiltinFactors(r);
-    EXPECT_TRUE(status.ok()) << status.ToString();
-    return r;
-  }();
-  return *registry;
+// A registry holding what `register_types` registers (the built-ins, a test's own types), for a
+// test program to keep; a registration that fails fails the test.
+inline const FactorRegistry* NewRegistry(Status (*register_types)(FactorRegistry*)) {
+  auto* registry = new FactorRegistry;
+  const Status status = register_types(registry);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  return registry;
 }
 
 // Reads g2o (or TORO) text given inline. `name` stands for the file name in messages and
@@ -54,15 +52,6 @@ inline Status ReadText(const std::string& text, PoseGraph* graph, ReadReport* re
                        const std::string& name = "inline.g2o") {
   std::istringstream in(text);
   return ReadGraphFromStream(in, name, format, options, graph, report);
-}
-
-// The graph of inline g2o text over the built-in factors; a text that does not read fails the
-// test.
-inline PoseGraph GraphFromText(const std::string& text) {
-  PoseGraph graph(&BuiltinRegistry());
-  const Status status = ReadText(text, &graph);
-  EXPECT_TRUE(status.ok()) << status.ToString();
-  return graph;
 }
 
 // A factor of `tag` on `vertices`, for a type's make_cost or PoseGraph::AddFactor.
@@ -76,10 +65,55 @@ inline Factor MakeFactor(const std::string& tag, std::vector<VertexId> vertices,
   return factor;
 }
 
-// `options` simulating `world`.
-inline SimulationOptions InWorld(World world, SimulationOptions options) {
-  options.world = world;
-  return options;
+// Whether inline g2o `text` reads into `graph` (its report into `report` if not null), for
+// ASSERT_TRUE / EXPECT_TRUE: a failure says the reader's message.
+inline ::testing::AssertionResult ReadsInto(const std::string& text, PoseGraph* graph,
+                                            ReadReport* report = nullptr) {
+  const Status status = ReadText(text, graph, report);
+  if (status.ok()) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << status.ToString();
+}
+
+// Reads inline g2o `text` into `graph` with `options`, and returns what the reader reports; a
+// text that does not read fails the test.
+inline ReadReport ReadTextOrFail(const std::string& text, PoseGraph* graph,
+                                 const ReadOptions& options = ReadOptions()) {
+  ReadReport report;
+  const Status status = ReadText(text, graph, &report, options);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  return report;
+}
+
+// Expects `text` (in `format`, called `name` in messages) not to read into a graph over
+// `registry`: the message names `where` ("bad.g2o:3: EDGE_SE2") and `why`, and the graph is left
+// empty.
+inline void ExpectReadFails(const FactorRegistry& registry, const std::string& text,
+                            const std::string& where, const std::string& why,
+                            GraphFormat format = GraphFormat::kG2o,
+                            const std::string& name = "bad.g2o") {
+  PoseGraph graph(&registry);
+  const Status status = ReadText(text, &graph, nullptr, ReadOptions(), format, name);
+  ASSERT_FALSE(status.ok()) << text;
+  EXPECT_THAT(status.message(), ::testing::HasSubstr(where)) << text;
+  EXPECT_THAT(status.message(), ::testing::HasSubstr(why)) << text;
+  EXPECT_TRUE(graph.vertices().empty());
+  EXPECT_TRUE(graph.factors().empty());
+}
+
+// The g2o text of `graph`, as WriteG2oToStream writes it.
+inline std::string G2oText(const PoseGraph& graph) {
+  std::ostringstream out;
+  WriteG2oToStream(graph, out);
+  return out.str();
+}
+
+// The lines of `text`, without their line ends.
+inline std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
 }
 
 inline std::string DataPath(const std::string& file) {
@@ -93,15 +127,6 @@ inline std::string DataPath(const std::string& file) {
 // A small graph committed in tests/graphs/ (landmarks_se2.g2o, landmarks_se3.g2o).
 inline std::string TestGraphPath(const std::string& file) {
   return std::string(CAIRN_TEST_GRAPHS_DIR) + "/" + file;
-}
-
-// The graph Simulate makes from `options` over the built-in factors, its truth into `truth` if
-// not null; a failure fails the test.
-inline PoseGraph Simulated(const SimulationOptions& options, SimulatedGraph* truth = nullptr) {
-  PoseGraph graph(&BuiltinRegistry());
-  const Status status = Simulate(options, &graph, truth);
-  EXPECT_TRUE(status.ok()) << status.ToString();
-  return graph;
 }
 
 // Reads the public dataset `file` (in CAIRN_DATA_DIR) into `graph` (a PoseGraph*, format from
@@ -142,6 +167,17 @@ void ExpectResolves(Status (*resolve)(const std::string&, T, T*),
     EXPECT_TRUE(status.ok()) << path << ": " << status.ToString();
     EXPECT_EQ(resolved, expected) << path;
   }
+}
+
+// Expects a format resolver to refuse to guess (kAuto) the format of `path`, with a message
+// holding `expected`.
+template <typename T>
+void ExpectCannotResolve(Status (*resolve)(const std::string&, T, T*), const std::string& path,
+                         const std::string& expected) {
+  T resolved{};
+  const Status status = resolve(path, T::kAuto, &resolved);
+  EXPECT_FALSE(status.ok()) << path;
+  EXPECT_THAT(status.message(), ::testing::HasSubstr(expected));
 }
 
 // Expects every value of `values` to read back from its name, and the name `bad` to be rejected

@@ -1,6 +1,7 @@
 // graph_io front door: format names and extensions, missing files.
 #include "cairn/core/graph_io.h"
 
+#include "core_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
@@ -24,15 +25,12 @@ TEST(GraphIoTest, ResolveGraphFormatFromExtension) {
                                        {{"a/b.g2o", GraphFormat::kAuto, GraphFormat::kG2o},
                                         {"w10000.graph", GraphFormat::kAuto, GraphFormat::kToro},
                                         {"w10000.graph", GraphFormat::kG2o, GraphFormat::kG2o}});
-  GraphFormat format;
-  const Status status = ResolveGraphFormat("graph.txt", GraphFormat::kAuto, &format);
-  EXPECT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), HasSubstr("graph.txt"));
+  testing::ExpectCannotResolve<GraphFormat>(ResolveGraphFormat, "graph.txt", "graph.txt");
 }
 
 TEST(GraphIoTest, MissingFileIsNotFound) {
   testing::ScratchDir dir;
-  PoseGraph graph(&testing::BuiltinRegistry());
+  PoseGraph graph(&testing::CoreTestRegistry());
   const std::string path = dir.File("nope.g2o");
   const Status status = ReadGraph(path, GraphFormat::kAuto, ReadOptions(), &graph, nullptr);
   EXPECT_EQ(status.code(), Status::Code::kNotFound);
@@ -40,7 +38,7 @@ TEST(GraphIoTest, MissingFileIsNotFound) {
 }
 
 TEST(GraphIoTest, StreamWithoutKnownExtensionNeedsAFormat) {
-  PoseGraph graph(&testing::BuiltinRegistry());
+  PoseGraph graph(&testing::CoreTestRegistry());
   ReadReport report;
   EXPECT_FALSE(testing::ReadText("VERTEX_SE2 0 0 0 0\n", &graph, &report, ReadOptions(),
                                  GraphFormat::kAuto, "stdin")

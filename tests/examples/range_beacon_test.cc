@@ -18,6 +18,7 @@
 #include <ceres/cost_function.h>
 #include <Eigen/Core>
 
+#include "builtin_test_util.h"
 #include "cairn/core/factor_plugin.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/manifolds.h"
@@ -25,7 +26,6 @@
 #include "cost_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {
@@ -66,9 +66,8 @@ TEST(RangeBeaconTest, RegistersAndRoundTripsBothTags) {
   EXPECT_THAT(cairn_examples::RegisterRangeBeacon(&registry).message(),
               HasSubstr("already registered"));
   PoseGraph graph(&registry);
-  const Status read = testing::ReadText(
-      "VERTEX_SE2 0 0 0 0\nVERTEX_BEACON 7 3 4\nEDGE_SE2_RANGE 0 7 5.5 4\n", &graph);
-  ASSERT_TRUE(read.ok()) << read.ToString();
+  ASSERT_TRUE(testing::ReadsInto(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_BEACON 7 3 4\nEDGE_SE2_RANGE 0 7 5.5 4\n", &graph));
   EXPECT_EQ(graph.FindVertex(7)->tag, kBeaconTag);
   double chi2 = 0.0;
   ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());

@@ -15,6 +15,7 @@
 
 #include <Eigen/Geometry>
 
+#include "builtin_test_util.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/manifolds.h"
 #include "cairn/core/spanning_tree.h"
@@ -25,7 +26,6 @@
 #include "cost_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {
@@ -189,8 +189,7 @@ TEST_P(LandmarkGraphTest, ReadsOptimizesAndWritesWithIndependentChi2) {
   std::ostringstream written;
   WriteG2oToStream(graph, written);
   PoseGraph again(&BuiltinRegistry());
-  const Status reread = testing::ReadText(written.str(), &again);
-  ASSERT_TRUE(reread.ok()) << reread.ToString();
+  ASSERT_TRUE(testing::ReadsInto(written.str(), &again));
   ASSERT_EQ(again.vertices().size(), graph.vertices().size());
   for (size_t i = 0; i < graph.vertices().size(); ++i) {
     EXPECT_EQ(again.vertices()[i].tag, graph.vertices()[i].tag);
@@ -323,14 +322,7 @@ class LandmarkBadLineTest : public ::testing::TestWithParam<BadLine> {};
 
 TEST_P(LandmarkBadLineTest, FailsNamingTheLineAndLeavesTheGraphEmpty) {
   const BadLine& bad = GetParam();
-  PoseGraph graph(&BuiltinRegistry());
-  const Status status =
-      testing::ReadText(bad.text, &graph, nullptr, ReadOptions(), GraphFormat::kG2o, "bad.g2o");
-  ASSERT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), HasSubstr(bad.where));
-  EXPECT_THAT(status.message(), HasSubstr(bad.why));
-  EXPECT_TRUE(graph.vertices().empty());
-  EXPECT_TRUE(graph.factors().empty());
+  testing::ExpectReadFails(BuiltinRegistry(), bad.text, bad.where, bad.why);
 }
 
 INSTANTIATE_TEST_SUITE_P(Lines, LandmarkBadLineTest, ::testing::ValuesIn(BadLines()),
@@ -347,10 +339,7 @@ TEST(LandmarkSpanningTreeTest, EdgesOnlyFilePlacesLandmarksFromAnObservation) {
     if (line.rfind("EDGE_", 0) == 0) edges += line + "\n";
   }
   PoseGraph graph(&BuiltinRegistry());
-  ReadReport report;
-  const Status read = testing::ReadText(edges, &graph, &report);
-  ASSERT_TRUE(read.ok()) << read.ToString();
-  EXPECT_TRUE(report.vertices_from_factors);
+  EXPECT_TRUE(testing::ReadTextOrFail(edges, &graph).vertices_from_factors);
   ASSERT_EQ(graph.vertices().size(), 17u);
   EXPECT_EQ(graph.FindVertex(100)->tag, kPointXYTag);
   const FactorType& observation = *BuiltinRegistry().Find(kPointObservationSE2Tag);
@@ -392,12 +381,11 @@ TEST(LandmarkSpanningTreeTest, EdgesOnlyFilePlacesLandmarksFromAnObservation) {
 TEST(LandmarkSpanningTreeTest, RootsAtThePoseNotAtALowerLandmarkId) {
   PoseGraph graph(&BuiltinRegistry());
   // Landmark 0 has the lowest id; a point predicts nothing, so the tree grows from pose 1.
-  const Status read = testing::ReadText(
-      "VERTEX_XY 0 9 9\nVERTEX_SE2 1 0 0 0\nVERTEX_SE2 2 5 5 1\n"
-      "EDGE_SE2 1 2 1 0 0.5 1 0 0 1 0 1\n"
-      "EDGE_SE2_XY 2 0 1 1 1 0 1\n",
-      &graph);
-  ASSERT_TRUE(read.ok()) << read.ToString();
+  ASSERT_TRUE(
+      testing::ReadsInto("VERTEX_XY 0 9 9\nVERTEX_SE2 1 0 0 0\nVERTEX_SE2 2 5 5 1\n"
+                         "EDGE_SE2 1 2 1 0 0.5 1 0 0 1 0 1\n"
+                         "EDGE_SE2_XY 2 0 1 1 1 0 1\n",
+                         &graph));
   ASSERT_TRUE(InitializeFromSpanningTree(&graph).ok());
   EXPECT_EQ(graph.FindVertex(1)->estimate[0], 0.0);
   EXPECT_NEAR(graph.FindVertex(2)->estimate[0], 1.0, 1e-12);

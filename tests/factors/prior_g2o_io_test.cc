@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "builtin_test_util.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/core/pose.h"
 #include "cairn/core/pose_graph.h"
@@ -17,24 +18,18 @@
 #include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "test_util.h"
 
 namespace cairn {
 namespace {
 
 using testing::BuiltinRegistry;
+using testing::G2oText;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using testing::RandomQuaternion;
 using testing::ReadText;
 using ::testing::StartsWith;
 using testing::Uniform;
-
-std::string Write(const PoseGraph& graph) {
-  std::ostringstream out;
-  WriteG2oToStream(graph, out);
-  return out.str();
-}
 
 // An SE2 and an SE3 chain (ids 0-2 and 10-12) with random estimates and two priors of each tag.
 PoseGraph RandomGraphWithPriors(std::mt19937* rng) {
@@ -72,7 +67,7 @@ TEST(PriorG2oIoTest, WriteReadRoundTripPerTag) {
   for (int trial = 0; trial < 5; ++trial) {
     const PoseGraph graph = RandomGraphWithPriors(&rng);
     ASSERT_EQ(graph.factors().size(), 8u);
-    const std::string text = Write(graph);
+    const std::string text = G2oText(graph);
     PoseGraph read(&BuiltinRegistry());
     const Status status = ReadText(text, &read);
     ASSERT_TRUE(status.ok()) << status.ToString() << "\n" << text;
@@ -91,13 +86,13 @@ TEST(PriorG2oIoTest, WriteReadRoundTripPerTag) {
     ASSERT_TRUE(ComputeChi2(read, &chi2_read).ok());
     EXPECT_EQ(chi2_read, chi2);
     EXPECT_GT(chi2, 0.0);
-    EXPECT_EQ(Write(read), text);  // and the read lines come back verbatim
+    EXPECT_EQ(G2oText(read), text);  // and the read lines come back verbatim
   }
 }
 
 TEST(PriorG2oIoTest, WritesG2oLayoutsWithTheIdentityOffsetFirst) {
   std::mt19937 rng(62);
-  const std::string text = Write(RandomGraphWithPriors(&rng));
+  const std::string text = G2oText(RandomGraphWithPriors(&rng));
   EXPECT_THAT(text, StartsWith("PARAMS_SE3OFFSET 0 0 0 0 0 0 0 1\n"));
   std::istringstream lines(text);
   std::string line;
@@ -122,8 +117,8 @@ TEST(PriorG2oIoTest, WritesG2oLayoutsWithTheIdentityOffsetFirst) {
 
   // No SE3 prior, no offset line.
   PoseGraph planar(&BuiltinRegistry());
-  ASSERT_TRUE(ReadText("VERTEX_SE2 0 1 2 0.5\nEDGE_PRIOR_SE2_XY 0 1 2 1 0 1\n", &planar).ok());
-  EXPECT_THAT(Write(planar), Not(HasSubstr("PARAMS_SE3OFFSET")));
+  ASSERT_TRUE(testing::ReadsInto("VERTEX_SE2 0 1 2 0.5\nEDGE_PRIOR_SE2_XY 0 1 2 1 0 1\n", &planar));
+  EXPECT_THAT(G2oText(planar), Not(HasSubstr("PARAMS_SE3OFFSET")));
 }
 
 // Lines as g2o writes them; chi2 from g2o's errors computed by hand.
@@ -137,8 +132,7 @@ TEST(PriorG2oIoTest, ReadsG2oLinesWithG2oChi2) {
       "EDGE_SE3_PRIOR 2 0 1 2 2 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 100 0 0 100 0 100\n"
       "EDGE_SE3_XYZ_PRIOR 2 0 0 0 0 1 0 0 1 0 1\n";
   PoseGraph graph(&BuiltinRegistry());
-  const Status status = ReadText(text, &graph);
-  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_TRUE(testing::ReadsInto(text, &graph));
   ASSERT_EQ(graph.factors().size(), 4u);
   EXPECT_EQ(graph.factors()[2].measurement, (std::vector<double>{1, 2, 2, 0, 0, 0, 1}));
   // EDGE_PRIOR_SE2: Z = (1, 2, -3): e = [R(-3)^T (0.5, 0), wrap(0.25 + 3)].
@@ -206,11 +200,10 @@ TEST(PriorG2oIoTest, PriorsAnchorAnEdgesOnlyFile) {
   // No VERTEX lines: vertices come from the factors (the prior's SE2 kind included).
   PoseGraph graph(&BuiltinRegistry());
   ReadReport report;
-  const Status status = ReadText(
-      "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
-      "EDGE_PRIOR_SE2 1 5 5 0 1 0 0 1 0 1\n",
-      &graph, &report);
-  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_TRUE(
+      testing::ReadsInto("EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
+                         "EDGE_PRIOR_SE2 1 5 5 0 1 0 0 1 0 1\n",
+                         &graph, &report));
   EXPECT_TRUE(report.vertices_from_factors);
   ASSERT_EQ(graph.vertices().size(), 2u);
   OptimizerSummary summary;

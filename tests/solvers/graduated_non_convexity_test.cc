@@ -7,9 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "builtin_test_util.h"
 #include "cairn/solvers/chi_square.h"
 #include "cairn/toolkit/simulation.h"
 #include "gtest/gtest.h"
+#include "simulation_test_util.h"
 #include "test_util.h"
 
 namespace cairn {
@@ -51,8 +53,9 @@ Planted PlantedGraph(World world, int poses, double outlier_ratio, unsigned seed
   for (const Vertex& vertex : planted.graph.vertices())
     EXPECT_TRUE(planted.without.AddVertex(vertex).ok());
   for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
-    if (std::find(planted.outliers.begin(), planted.outliers.end(), f) == planted.outliers.end())
+    if (std::find(planted.outliers.begin(), planted.outliers.end(), f) == planted.outliers.end()) {
       EXPECT_TRUE(planted.without.AddFactor(planted.graph.factors()[f]).ok());
+    }
   }
   return planted;
 }
@@ -97,8 +100,9 @@ TEST(GncTest, RejectsThePlantedOutliersAndReachesTheCleanOptimum) {
       for (size_t f : summary.rejected) {
         const bool outlier = std::count(planted.outliers.begin(), planted.outliers.end(), f) > 0;
         rejected_outliers += outlier;
-        if (loss == GncOptions::Loss::kTruncatedLeastSquares)
+        if (loss == GncOptions::Loss::kTruncatedLeastSquares) {
           EXPECT_EQ(summary.weights[f], 0.0) << f;  // TLS ends with binary weights
+        }
       }
       EXPECT_EQ(rejected_outliers, planted.outliers.size());
       const size_t true_closures =
@@ -115,8 +119,9 @@ TEST(GncTest, RejectsThePlantedOutliersAndReachesTheCleanOptimum) {
       for (const Vertex& vertex : planted.graph.vertices())
         ASSERT_TRUE(kept.AddVertex(vertex).ok());
       for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
-        if (std::count(summary.rejected.begin(), summary.rejected.end(), f) == 0)
+        if (std::count(summary.rejected.begin(), summary.rejected.end(), f) == 0) {
           ASSERT_TRUE(kept.AddFactor(planted.graph.factors()[f]).ok());
+        }
       }
       double kept_chi2 = 0.0;
       ASSERT_TRUE(ComputeChi2(kept, &kept_chi2).ok());

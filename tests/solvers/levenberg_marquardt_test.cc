@@ -7,6 +7,7 @@
 
 #include <ceres/autodiff_cost_function.h>
 
+#include "builtin_test_util.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/factors/builtin_factors.h"
 #include "cairn/factors/graph_builders.h"
@@ -14,6 +15,7 @@
 #include "cairn/toolkit/simulation.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "simulation_test_util.h"
 #include "test_util.h"
 
 namespace cairn {
@@ -243,7 +245,9 @@ TEST(LevenbergMarquardtTest, NonFiniteCostsFailOrAreNeverStepped) {
     ASSERT_TRUE(Optimize(&graph, OptimizerOptions::FromEstimates(), &summary).ok());
     EXPECT_EQ(summary.minimizer, "cairn");
     for (const IterationRecord& record : summary.trace) {
-      if (record.iteration > 0) EXPECT_FALSE(record.step_accepted) << record.iteration;
+      if (record.iteration > 0) {
+        EXPECT_FALSE(record.step_accepted) << record.iteration;
+      }
     }
     EXPECT_EQ(graph.FindVertex(1)->estimate[0], 0.0);  // never moved off its finite start
     EXPECT_DOUBLE_EQ(summary.final_chi2, summary.initial_chi2);
