@@ -10,19 +10,9 @@
 
 namespace cairn::internal {
 
-struct BlockNormalEquations::Cholmod {
-  cholmod_common common;
-  cholmod_factor* factor = nullptr;
+struct BlockNormalEquations::Cholmod : CholmodFactor {
   bool factorized = false;
   double factor_nonzeros = 0.0;
-  Cholmod() {
-    cholmod_start(&common);
-    common.print = 0;  // failures come back as a Status, not on stdout
-  }
-  ~Cholmod() {
-    if (factor != nullptr) cholmod_free_factor(&factor, &common);
-    cholmod_finish(&common);
-  }
 };
 
 BlockNormalEquations::BlockNormalEquations() : cholmod_(std::make_unique<Cholmod>()) {}
@@ -100,7 +90,7 @@ Status BlockNormalEquations::Analyze(const std::vector<int>& tangent_sizes,
   }
 
   cholmod_common* c = &cholmod_->common;
-  if (cholmod_->factor != nullptr) cholmod_free_factor(&cholmod_->factor, c);
+  cholmod_->Free();
   cholmod_->factorized = false;
   UseGivenOrderLLt(c);
   cholmod_sparse pattern =

@@ -17,9 +17,7 @@ namespace cairn::internal {
 class BlockNormalEquations {
  public:
   BlockNormalEquations();
-  ~BlockNormalEquations();
-  BlockNormalEquations(const BlockNormalEquations&) = delete;
-  BlockNormalEquations& operator=(const BlockNormalEquations&) = delete;
+  ~BlockNormalEquations();  // not copyable: it owns a CHOLMOD factor
 
   // `neighbours[i]`: the blocks sharing a term with block i (either direction; repeats and i
   // itself are ignored). `block_order`: the elimination order of the blocks (a permutation).

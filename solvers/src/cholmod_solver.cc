@@ -10,19 +10,13 @@
 namespace cairn {
 namespace internal {
 
-struct CholmodSolver::State {
-  cholmod_common common;
-  cholmod_factor* factor = nullptr;
+struct CholmodSolver::State : CholmodFactor {
   int size = 0;
   // The pattern and order `factor`'s analysis is of.
   std::vector<int> column_starts, rows, order;
   int analyses = 0;
-  State() {
-    cholmod_start(&common);
-    common.print = 0;  // failures come back as a Status, not on stdout
-  }
   void Reset() {
-    if (factor != nullptr) cholmod_free_factor(&factor, &common);
+    Free();
     size = 0;
     column_starts.clear();
   }
@@ -32,10 +26,6 @@ struct CholmodSolver::State {
            static_cast<long>(rows.size()) == lower.nonZeros() && given == order &&
            std::equal(column_starts.begin(), column_starts.end(), lower.outerIndexPtr()) &&
            std::equal(rows.begin(), rows.end(), lower.innerIndexPtr());
-  }
-  ~State() {
-    if (factor != nullptr) cholmod_free_factor(&factor, &common);
-    cholmod_finish(&common);
   }
 };
 

@@ -35,6 +35,26 @@ inline cholmod_sparse LowerTriangleView(Eigen::SparseMatrix<double>* lower) {
                            lower->outerIndexPtr(), lower->innerIndexPtr(), lower->valuePtr());
 }
 
+// A CHOLMOD workspace and the factor analyzed in it, started and freed with it; failures come
+// back as a Status, never on stdout.
+struct CholmodFactor {
+  cholmod_common common;
+  cholmod_factor* factor = nullptr;
+  CholmodFactor() {
+    cholmod_start(&common);
+    common.print = 0;
+  }
+  ~CholmodFactor() {
+    Free();
+    cholmod_finish(&common);
+  }
+  CholmodFactor(const CholmodFactor&) = delete;
+  CholmodFactor& operator=(const CholmodFactor&) = delete;
+  void Free() {
+    if (factor != nullptr) cholmod_free_factor(&factor, &common);
+  }
+};
+
 // CHOLMOD's choice between a simplicial and a supernodal factorization (CHOLMOD_AUTO): supernodal
 // from this many flops per factor nonzero (CHOLMOD's default is 40). Measured on the pose graphs
 // with Debian's ATLAS (one factorization of J^T J, 3x3 / 6x6 blocks, serial): simplicial wins

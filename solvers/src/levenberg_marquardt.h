@@ -32,9 +32,7 @@ namespace cairn::internal {
 class LevenbergMarquardt {
  public:
   LevenbergMarquardt();
-  ~LevenbergMarquardt();
-  LevenbergMarquardt(const LevenbergMarquardt&) = delete;
-  LevenbergMarquardt& operator=(const LevenbergMarquardt&) = delete;
+  ~LevenbergMarquardt();  // not copyable: it owns a CHOLMOD factor
 
   Status Setup(const FreeBlockStructure& structure, const std::vector<int>& block_order,
                GraphProblem* problem);

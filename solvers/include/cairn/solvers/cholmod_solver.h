@@ -19,9 +19,7 @@ namespace internal {
 class CholmodSolver {
  public:
   CholmodSolver();
-  ~CholmodSolver();
-  CholmodSolver(const CholmodSolver&) = delete;
-  CholmodSolver& operator=(const CholmodSolver&) = delete;
+  ~CholmodSolver();  // not copyable: it owns a CHOLMOD factor
 
   // Factorizes `matrix` (square; only its lower triangle is read) in `order` (order[k]: the
   // column eliminated k-th, a permutation of 0..n-1). FailedPrecondition when the matrix is
