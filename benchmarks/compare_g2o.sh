@@ -43,6 +43,9 @@ fi
 optimize="$cairn_bin/cairn_optimize"
 [[ -x "$optimize" ]] || { echo "compare_g2o.sh: no $optimize (build cairn first)" >&2; exit 2; }
 export OMP_NUM_THREADS=1 OMP_THREAD_LIMIT=1
+# Absolute paths: the runs happen in the scratch directory (g2o writes debug.txt into its working
+# directory when CHOLMOD fails).
+g2o="$(realpath "$g2o")" data_dir="$(realpath "$data_dir")" optimize="$(realpath "$optimize")"
 
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
@@ -50,7 +53,8 @@ trap 'rm -rf "$scratch"' EXIT
 # Runs "$@" and prints "WALL USER" in seconds (bash's time); fails when the command does.
 timed() {
   local TIMEFORMAT="%R %U" report
-  report="$({ time "$@" > "$scratch/run.log" 2>&1; } 2>&1)" || { tail -3 "$scratch/run.log" >&2; return 1; }
+  report="$({ time env --chdir="$scratch" "$@" > "$scratch/run.log" 2>&1; } 2>&1)" ||
+    { tail -3 "$scratch/run.log" >&2; return 1; }
   echo "$report"
 }
 
