@@ -40,6 +40,7 @@ double InitialMu(Loss loss, double max_s) {
 // The poses composed along the trusted factors only (odometry, priors): a spanning tree that
 // no loop closure enters. Vertices it does not reach keep their estimates.
 Status ComposeAlongTrustedFactors(const std::vector<bool>& closure, PoseGraph* graph) {
+  if (std::find(closure.begin(), closure.end(), false) == closure.end()) return Status::Ok();
   PoseGraph trusted(&graph->registry());
   for (const Vertex& vertex : graph->vertices()) CAIRN_RETURN_IF_ERROR(trusted.AddVertex(vertex));
   for (size_t f = 0; f < graph->factors().size(); ++f) {
@@ -131,14 +132,19 @@ Status OptimizeGnc(PoseGraph* graph, const GncOptions& options, GncSummary* summ
     double scalars = 0.0;
     for (int size : structure.tangent_sizes) scalars += size;
     const double block_size = scalars / structure.tangent_sizes.size();
-    // The minimizer's pattern holds the factors of nonzero weight; it is analyzed anew when a
-    // step has zeroed more than a tenth of the closures it holds (TLS zeroes the outliers).
+    // The minimizer's pattern holds the factors of nonzero weight (TLS zeroes the outliers).
+    // GraphProblem adds one residual per factor, in factor order: residual f is factor f.
+    if (structure.residuals.size() != m)
+      return Status::Internal("GNC: the problem's residuals are not the graph's factors");
     std::unique_ptr<internal::LevenbergMarquardt> minimizer;
     std::vector<bool> in_pattern(m, true);  // the factors the minimizer's pattern holds
     size_t held = m;
     const auto analyze = [&]() -> Status {
       held = 0;
-      for (size_t f = 0; f < m; ++f) held += in_pattern[f] = weights[f] != 0.0;
+      for (size_t f = 0; f < m; ++f) {
+        in_pattern[f] = weights[f] != 0.0;
+        held += in_pattern[f];
+      }
       const internal::FreeBlockStructure kept = WithoutZeroWeights(structure, weights);
       internal::EliminationOrder order;
       CAIRN_RETURN_IF_ERROR(internal::ChooseEliminationOrder(kept.adjacency, block_size, &order));
