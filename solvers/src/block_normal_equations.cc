@@ -166,21 +166,9 @@ Status BlockNormalEquations::Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x)
     return Status::FailedPrecondition("normal equations: Solve without a factorization");
   if (b.size() != size_)
     return Status::InvalidArgument("normal equations: right-hand side of the wrong size");
-  Eigen::VectorXd rhs = b;
-  cholmod_dense view = {};
-  view.nrow = static_cast<size_t>(size_);
-  view.ncol = 1;
-  view.nzmax = view.nrow;
-  view.d = view.nrow;
-  view.x = rhs.data();
-  view.xtype = CHOLMOD_REAL;
-  view.dtype = CHOLMOD_DOUBLE;
-  cholmod_common* c = &cholmod_->common;
-  cholmod_dense* solution = cholmod_solve(CHOLMOD_A, cholmod_->factor, &view, c);
-  if (solution == nullptr)
-    return Status::Internal("CHOLMOD: solve failed (status " + std::to_string(c->status) + ")");
-  *x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(solution->x), size_);
-  cholmod_free_dense(&solution, c);
+  Eigen::MatrixXd solution;
+  CAIRN_RETURN_IF_ERROR(cholmod_->Solve(b, &solution));
+  *x = solution.col(0);
   return Status::Ok();
 }
 

@@ -86,23 +86,7 @@ Status CholmodSolver::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const 
     return Status::FailedPrecondition("CHOLMOD: Solve before Factorize");
   if (b.rows() != state_->size)
     return Status::InvalidArgument("CHOLMOD: right-hand side of the wrong size");
-  Eigen::MatrixXd rhs = b;  // column-major, as CHOLMOD's dense matrices
-  cholmod_dense view = {};
-  view.nrow = static_cast<size_t>(rhs.rows());
-  view.ncol = static_cast<size_t>(rhs.cols());
-  view.nzmax = view.nrow * view.ncol;
-  view.d = view.nrow;
-  view.x = rhs.data();
-  view.xtype = CHOLMOD_REAL;
-  view.dtype = CHOLMOD_DOUBLE;
-  cholmod_common* c = &state_->common;
-  cholmod_dense* solution = cholmod_solve(CHOLMOD_A, state_->factor, &view, c);
-  if (solution == nullptr)
-    return Status::Internal("CHOLMOD: solve failed (status " + std::to_string(c->status) + ")");
-  *x = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(solution->x), rhs.rows(),
-                                         rhs.cols());
-  cholmod_free_dense(&solution, c);
-  return Status::Ok();
+  return state_->Solve(b, x);
 }
 
 int CholmodSolver::analyses() const { return state_->analyses; }

@@ -2,9 +2,13 @@
 #define CAIRN_SOLVERS_SRC_CHOLMOD_VIEW_H_
 
 #include <cstddef>
+#include <string>
 
 #include <cholmod.h>
+#include <Eigen/Core>
 #include <Eigen/SparseCore>
+
+#include "cairn/core/status.h"
 
 namespace cairn::internal {
 
@@ -52,6 +56,27 @@ struct CholmodFactor {
   CholmodFactor& operator=(const CholmodFactor&) = delete;
   void Free() {
     if (factor != nullptr) cholmod_free_factor(&factor, &common);
+  }
+  // X = A^-1 B with the factorized `factor`, one column per right-hand side.
+  Status Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) {
+    Eigen::MatrixXd rhs = b;  // column-major, as CHOLMOD's dense matrices
+    cholmod_dense view = {};
+    view.nrow = static_cast<size_t>(rhs.rows());
+    view.ncol = static_cast<size_t>(rhs.cols());
+    view.nzmax = view.nrow * view.ncol;
+    view.d = view.nrow;
+    view.x = rhs.data();
+    view.xtype = CHOLMOD_REAL;
+    view.dtype = CHOLMOD_DOUBLE;
+    cholmod_dense* solution = cholmod_solve(CHOLMOD_A, factor, &view, &common);
+    if (solution == nullptr) {
+      return Status::Internal("CHOLMOD: solve failed (status " + std::to_string(common.status) +
+                              ")");
+    }
+    *x = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(solution->x), rhs.rows(),
+                                           rhs.cols());
+    cholmod_free_dense(&solution, &common);
+    return Status::Ok();
   }
 };
 
