@@ -54,7 +54,8 @@ cairn_add_benchmark(cairn_bench_analysis)
 
 # Online mapping (HOG-Man's Table II): a dataset replayed in id order through the hierarchy,
 # per-step times, chi2 against the batch optimum, and a full re-optimization baseline.
-cairn_add_benchmark(cairn_bench_online online_replay.cc hierarchy_mapper.cc LIBS Ceres::ceres)
+cairn_add_benchmark(cairn_bench_online online_replay.cc hierarchy_mapper.cc incremental_mapper.cc
+  LIBS Ceres::ceres)
 
 # Coarse vs full marginals of the hierarchy's nodes (HOG-Man's Table I).
 cairn_add_benchmark(cairn_bench_consistency)

@@ -9,6 +9,7 @@
 //
 //   cairn_bench_online --input=../shared/datasets/w10000.graph --baseline=true --json=w10000.json
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -19,6 +20,7 @@
 
 #include "benchmarks/graph_ate.h"
 #include "benchmarks/hierarchy_mapper.h"
+#include "benchmarks/incremental_mapper.h"
 #include "benchmarks/online_replay.h"
 #include "cairn/cli/failure.h"
 #include "cairn/cli/json_output.h"
@@ -29,6 +31,7 @@
 #include "cairn/core/graph_io.h"
 #include "cairn/factors/builtin_factors.h"
 #include "cairn/solvers/chordal_initialization.h"
+#include "cairn/solvers/incremental_optimizer.h"
 #include "cairn/solvers/optimizer.h"
 
 DEFINE_string(input, "", "graph file (.g2o or TORO .graph); required");
@@ -47,6 +50,20 @@ DEFINE_int32(levels, cairn::HierarchyOptions().levels, "hierarchy levels includi
 DEFINE_int32(
     refine_max_seeds, cairn::HierarchyOptions().online_refine_max_seeds,
     "HierarchyOptions::online_refine_max_seeds: moved nodes refined per level per step (0: all)");
+DEFINE_bool(
+    incremental, true,
+    "also replay through the exact incremental API (IncrementalOptimizer, one Update per "
+    "step) and compare it with the batch optimum of the graph so far at --incremental_checks "
+    "steps");
+DEFINE_double(relinearize_threshold, cairn::IncrementalOptions().relinearize_threshold,
+              "IncrementalOptions::relinearize_threshold (metres / radians)");
+DEFINE_double(refactorize_fraction, cairn::IncrementalOptions().refactorize_fraction,
+              "IncrementalOptions::refactorize_fraction");
+DEFINE_double(refresh_fill_ratio, cairn::IncrementalOptions().refresh_fill_ratio,
+              "IncrementalOptions::refresh_fill_ratio");
+DEFINE_int32(incremental_checks, 10,
+             "steps, evenly spaced and the last one included, where the incremental estimate's "
+             "chi2 is compared with the batch optimum of the graph up to that step");
 DEFINE_string(json, "", "write the results as one JSON object to this path");
 
 namespace {
@@ -63,6 +80,10 @@ Status ValidateFlags() {
   if (FLAGS_max_steps < 0) return Status::InvalidArgument("--max_steps must be >= 0");
   if (FLAGS_baseline_max_steps < 0)
     return Status::InvalidArgument("--baseline_max_steps must be >= 0");
+  if (FLAGS_incremental_checks < 0)
+    return Status::InvalidArgument("--incremental_checks must be >= 0");
+  if (!(FLAGS_relinearize_threshold > 0.0))
+    return Status::InvalidArgument("--relinearize_threshold must be positive");
   if (FLAGS_baseline_max_iterations < 1) {
     return Status::InvalidArgument("--baseline_max_iterations must be >= 1");
   }
@@ -226,6 +247,102 @@ void PrintHierarchy(const HierarchyRun& run, double batch_chi2) {
   std::fflush(stdout);
 }
 
+// The incremental API's replay, checked against the batch optimum of the graph so far.
+struct IncrementalCheck {
+  int step = 0;
+  bool converged = false;
+  double chi2 = 0, batch_chi2 = 0;
+};
+struct IncrementalRun {
+  StepTimes times, cpu_times;
+  double seconds = 0, chi2 = 0;
+  cairn::internal::IncrementalTotals totals;
+  int refactorizations = 0;
+  std::vector<IncrementalCheck> checks;
+};
+
+Status RunIncremental(const std::vector<ReplayStep>& steps, int count,
+                      const cairn::FactorRegistry& registry, IncrementalRun* run) {
+  cairn::IncrementalOptions options;
+  options.relinearize_threshold = FLAGS_relinearize_threshold;
+  options.refactorize_fraction = FLAGS_refactorize_fraction;
+  options.refresh_fill_ratio = FLAGS_refresh_fill_ratio;
+  cairn::internal::IncrementalMapper mapper(&registry, options, cairn::UpdateBudget{});
+  int last_converged = 0;
+  const auto check = [&](int step) -> Status {
+    const bool converged = mapper.totals().converged > last_converged;
+    last_converged = mapper.totals().converged;
+    const int checks = FLAGS_incremental_checks;
+    if (checks == 0 || ((step + 1) % std::max(1, count / checks) != 0 && step + 1 != count))
+      return Status::Ok();
+    IncrementalCheck result;
+    result.step = step;
+    result.converged = converged;
+    CAIRN_RETURN_IF_ERROR(mapper.optimizer().Chi2(&result.chi2));
+    cairn::PoseGraph batch_graph(&registry);
+    Batch batch;
+    CAIRN_RETURN_IF_ERROR(OptimizeBatch(steps, step + 1, &batch_graph, &batch));
+    result.batch_chi2 = batch.summary.final_chi2;
+    run->checks.push_back(result);
+    return Status::Ok();
+  };
+  const cairn::cli::WallTimer timer;
+  CAIRN_RETURN_IF_ERROR(cairn::internal::RunReplay(steps, count, "incremental", &mapper,
+                                                   &run->times, &run->cpu_times, check)
+                            .WithPrefix("incremental replay"));
+  run->seconds = timer.Seconds();
+  run->totals = mapper.totals();
+  run->refactorizations = mapper.optimizer().refactorizations();
+  return mapper.optimizer().Chi2(&run->chi2).WithPrefix("incremental");
+}
+
+// Average of `times` by tenth of the replay.
+std::vector<double> AverageByTenth(const StepTimes& times) {
+  std::vector<double> averages;
+  for (int tenth = 0; tenth < 10; ++tenth) {
+    const int begin = times.count() * tenth / 10, end = times.count() * (tenth + 1) / 10;
+    double sum = 0;
+    for (int i = begin; i < end; ++i) sum += times.times()[i];
+    averages.push_back(end > begin ? sum / (end - begin) : 0.0);
+  }
+  return averages;
+}
+
+double WorstCheck(const IncrementalRun& run) {
+  double worst = 0.0;
+  for (const IncrementalCheck& check : run.checks) {
+    if (check.converged)
+      worst = std::max(worst, std::abs(check.chi2 - check.batch_chi2) / check.batch_chi2);
+  }
+  return worst;
+}
+
+void PrintIncremental(const IncrementalRun& run, double batch_chi2) {
+  const cairn::internal::IncrementalTotals& totals = run.totals;
+  std::printf(
+      "incremental             %d updates (%d converged), %d GN iterations, %d variables / %d "
+      "factors relinearized, %d full factorizations\n",
+      totals.updates, totals.converged, totals.iterations, totals.relinearized_variables,
+      totals.relinearized_factors, run.refactorizations);
+  std::printf("incremental step ms     avg %.3f  std %.3f  max %.3f  p99 %.3f  (total %.2f s)\n",
+              run.times.Average(), run.times.StandardDeviation(), run.times.Max(),
+              run.times.Percentile(0.99), run.seconds);
+  std::printf("incremental step CPU ms avg %.3f  max %.3f  p99 %.3f\n", run.cpu_times.Average(),
+              run.cpu_times.Max(), run.cpu_times.Percentile(0.99));
+  std::printf("incremental step ms avg by tenth of the replay:");
+  for (double average : AverageByTenth(run.times)) std::printf(" %.2f", average);
+  std::printf("\n");
+  for (const IncrementalCheck& check : run.checks) {
+    std::printf("incremental check       step %d: chi2 %.10g, batch %.10g, relative %+.3g%s\n",
+                check.step, check.chi2, check.batch_chi2,
+                (check.chi2 - check.batch_chi2) / check.batch_chi2,
+                check.converged ? "" : " (update did not converge)");
+  }
+  std::printf("incremental final chi2  %.10g (relative to batch %+.3g)\n", run.chi2,
+              (run.chi2 - batch_chi2) / batch_chi2);
+  std::fflush(stdout);
+}
+
 // The baseline's replay of the first `steps` steps (--baseline_max_steps).
 struct BaselineRun {
   int steps = 0;
@@ -265,7 +382,8 @@ void PrintBaseline(const BaselineRun& run) {
 
 // The whole run as one JSON object.
 Json ResultJson(const std::string& dataset, int vertices, int steps, const Batch& batch,
-                const HierarchyRun& hierarchy, const BaselineRun& baseline, double peak_mb) {
+                const HierarchyRun& hierarchy, const IncrementalRun& incremental,
+                const BaselineRun& baseline, double peak_mb) {
   const double batch_chi2 = batch.summary.final_chi2;
   const StepTimes& times = hierarchy.times;
   const StepTimes& cpu_times = hierarchy.cpu_times;
@@ -283,6 +401,8 @@ Json ResultJson(const std::string& dataset, int vertices, int steps, const Batch
                {"max_step_cpu_ms", cpu_times.Max()},
                {"p99_step_ms", times.Percentile(0.99)},
                {"p99_step_cpu_ms", cpu_times.Percentile(0.99)},
+               {"avg_step_ms_by_tenth", AverageByTenth(times)},
+               {"avg_step_cpu_ms_by_tenth", AverageByTenth(cpu_times)},
                {"chi2_without_final_pass", hierarchy.chi2_without},
                {"chi2_with_final_pass", hierarchy.chi2_with},
                {"batch_chi2", batch_chi2},
@@ -319,6 +439,38 @@ Json ResultJson(const std::string& dataset, int vertices, int steps, const Batch
     // Keys always present so readers need no special case; null means "not run".
     json["baseline_avg_step_ms"] = nullptr;
     json["baseline_max_step_ms"] = nullptr;
+  }
+  json["incremental"] = FLAGS_incremental;
+  if (FLAGS_incremental) {
+    Json checks = Json::array();
+    for (const IncrementalCheck& check : incremental.checks) {
+      checks.push_back({{"step", check.step},
+                        {"converged", check.converged},
+                        {"chi2", check.chi2},
+                        {"batch_chi2", check.batch_chi2}});
+    }
+    json.update({{"incremental_avg_step_ms", incremental.times.Average()},
+                 {"incremental_std_step_ms", incremental.times.StandardDeviation()},
+                 {"incremental_max_step_ms", incremental.times.Max()},
+                 {"incremental_p99_step_ms", incremental.times.Percentile(0.99)},
+                 {"incremental_avg_step_cpu_ms", incremental.cpu_times.Average()},
+                 {"incremental_avg_step_ms_by_tenth", AverageByTenth(incremental.times)},
+                 {"incremental_avg_step_cpu_ms_by_tenth", AverageByTenth(incremental.cpu_times)},
+                 {"incremental_total_seconds", incremental.seconds},
+                 {"incremental_final_chi2", incremental.chi2},
+                 {"incremental_relinearize_threshold", FLAGS_relinearize_threshold},
+                 {"incremental_updates_converged", incremental.totals.converged},
+                 {"incremental_iterations", incremental.totals.iterations},
+                 {"incremental_refactorizations", incremental.refactorizations},
+                 {"incremental_checks", checks},
+                 {"incremental_worst_relative_chi2_converged", WorstCheck(incremental)}});
+    if (FLAGS_baseline) {
+      double average = 0;
+      for (int i = 0; i < baseline.steps; ++i) average += incremental.times.times()[i];
+      average /= baseline.steps;
+      json["incremental_avg_step_ms_over_baseline_steps"] = average;
+      json["baseline_over_incremental_avg_step"] = baseline.times.Average() / average;
+    }
   }
   json["peak_rss_mb"] = peak_mb;
   return json;
@@ -358,6 +510,12 @@ int main(int argc, char** argv) {
       RunHierarchy(hierarchy_options, steps, step_count, batch_graph, batch.options, &hierarchy));
   PrintHierarchy(hierarchy, batch.summary.final_chi2);
 
+  IncrementalRun incremental;
+  if (FLAGS_incremental) {
+    cairn::cli::ExitIfError(RunIncremental(steps, step_count, registry, &incremental));
+    PrintIncremental(incremental, batch.summary.final_chi2);
+  }
+
   BaselineRun baseline;
   baseline.steps =
       FLAGS_baseline_max_steps > 0 ? std::min(FLAGS_baseline_max_steps, step_count) : step_count;
@@ -367,6 +525,12 @@ int main(int argc, char** argv) {
   if (FLAGS_baseline) {
     cairn::cli::ExitIfError(RunBaseline(steps, registry, &baseline));
     PrintBaseline(baseline);
+    if (FLAGS_incremental) {
+      double average = 0;
+      for (int i = 0; i < baseline.steps; ++i) average += incremental.times.times()[i];
+      std::printf("baseline / incremental  %.1fx (avg step over the same %d steps)\n",
+                  baseline.times.Average() * baseline.steps / average, baseline.steps);
+    }
   }
   const double peak_mb = cairn::cli::PeakRssMegabytes();
   std::printf("peak RSS                %.1f MB\n", peak_mb);
@@ -384,6 +548,6 @@ int main(int argc, char** argv) {
   }
   cairn::cli::ExitIfError(cairn::cli::WriteJson(
       FLAGS_json, ResultJson(dataset, static_cast<int>(steps.size()), step_count, batch, hierarchy,
-                             baseline, peak_mb)));
+                             incremental, baseline, peak_mb)));
   return 0;
 }

@@ -132,7 +132,8 @@ void ProgressBar::Update(int done) {
 }
 
 Status RunReplay(const std::vector<ReplayStep>& steps, int max_steps, const std::string& label,
-                 OnlineMapper* mapper, StepTimes* times, StepTimes* cpu_times) {
+                 OnlineMapper* mapper, StepTimes* times, StepTimes* cpu_times,
+                 const std::function<Status(int)>& after_step) {
   const int count = max_steps > 0 ? std::min<int>(max_steps, steps.size()) : steps.size();
   ProgressBar progress(label, count);
   for (int i = 0; i < count; ++i) {
@@ -142,6 +143,7 @@ Status RunReplay(const std::vector<ReplayStep>& steps, int max_steps, const std:
         "step " + std::to_string(i) + " (vertex " + std::to_string(steps[i].vertex.id) + ")"));
     times->Add(timer.Milliseconds());
     if (cpu_times != nullptr) cpu_times->Add(cpu_timer.Milliseconds());
+    if (after_step) CAIRN_RETURN_IF_ERROR(after_step(i));
     progress.Update(i + 1);
   }
   return Status::Ok();

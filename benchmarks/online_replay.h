@@ -105,8 +105,10 @@ class OnlineMapper {
 // count, so it is the steadier number on a shared machine). The mapper's AddStep computes the
 // initial guess itself (through InitialGuess and its own estimates), so that cost is part of the
 // step.
+// `after_step` (may be empty) runs after step i, outside the timing: a check of the map so far.
 Status RunReplay(const std::vector<ReplayStep>& steps, int max_steps, const std::string& label,
-                 OnlineMapper* mapper, StepTimes* times, StepTimes* cpu_times = nullptr);
+                 OnlineMapper* mapper, StepTimes* times, StepTimes* cpu_times = nullptr,
+                 const std::function<Status(int)>& after_step = {});
 
 // The baseline: after every step, the whole level-0 graph is re-optimized to convergence,
 // warm-started from the previous solution. A persistent ceres::Problem grows in place (one

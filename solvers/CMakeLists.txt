@@ -11,6 +11,10 @@ cairn_add_module(solvers
     src/levenberg_marquardt.cc
     src/block_normal_equations.cc
     src/graduated_non_convexity.cc
+    src/dynamic_cholesky.cc
+    src/factor_linearization.cc
+    src/incremental_optimizer.cc
+    src/incremental_system.cc
     src/chi_square.cc
     src/chordal_initialization.cc
     src/initial_guess.cc

@@ -139,6 +139,22 @@ Status PoseGraph::SetRobustKernel(size_t factor_index, const RobustKernel& kerne
   return Status::Ok();
 }
 
+Status PoseGraph::RemoveVertex(VertexId id) {
+  const int index = VertexIndex(id);
+  if (index < 0) return Status::NotFound("no vertex " + std::to_string(id));
+  for (const Factor& factor : factors_) {
+    if (std::find(factor.vertices.begin(), factor.vertices.end(), id) != factor.vertices.end()) {
+      return Status::FailedPrecondition("vertex " + std::to_string(id) + " is used by a " +
+                                        factor.tag + " factor");
+    }
+  }
+  vertices_.erase(vertices_.begin() + index);
+  index_of_id_.erase(id);
+  for (size_t i = index; i < vertices_.size(); ++i)
+    index_of_id_[vertices_[i].id] = static_cast<int>(i);
+  return Status::Ok();
+}
+
 Status PoseGraph::SetFixed(VertexId id, bool fixed) {
   const int index = VertexIndex(id);
   if (index < 0) return Status::NotFound("no vertex " + std::to_string(id));

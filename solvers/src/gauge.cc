@@ -111,6 +111,13 @@ GaugeChoice ChooseGauge(const GaugeInput& input) {
 }
 
 GaugeInput GaugeInputOf(const PoseGraph& graph) {
+  std::vector<const Factor*> factors;
+  factors.reserve(graph.factors().size());
+  for (const Factor& factor : graph.factors()) factors.push_back(&factor);
+  return GaugeInputOf(graph, factors);
+}
+
+GaugeInput GaugeInputOf(const PoseGraph& graph, const std::vector<const Factor*>& factors) {
   GaugeInput input;
   input.nodes.reserve(graph.vertices().size());
   for (const Vertex& vertex : graph.vertices()) {
@@ -126,7 +133,8 @@ GaugeInput GaugeInputOf(const PoseGraph& graph) {
     node.holds_gauge = type.holds_gauge;
     input.nodes.push_back(node);
   }
-  for (const Factor& factor : graph.factors()) {
+  for (const Factor* pointer : factors) {
+    const Factor& factor = *pointer;
     if (factor.vertices.size() >= 2) {
       std::vector<int> link;
       link.reserve(factor.vertices.size());

@@ -147,6 +147,22 @@ TEST_F(PoseGraphTest, SetFixedAndSetEstimate) {
   EXPECT_EQ(graph_.SetEstimate(42, moved).code(), Status::Code::kNotFound);
 }
 
+TEST_F(PoseGraphTest, RemoveVertexOnlyWhenUnused) {
+  ASSERT_TRUE(graph_.AddFactor(SE2Factor(0, 1)).ok());
+  EXPECT_EQ(graph_.RemoveVertex(1).code(), Status::Code::kFailedPrecondition);
+  EXPECT_EQ(graph_.RemoveVertex(42).code(), Status::Code::kNotFound);
+  ASSERT_EQ(graph_.vertices().size(), 3u);
+  // Removing the middle vertex moves the later ones down one index.
+  const double three[3] = {3, 0, 0};
+  ASSERT_TRUE(graph_.AddVertex(3, VertexKind::kSE2, three).ok());
+  ASSERT_TRUE(graph_.RemoveVertex(2).ok());
+  EXPECT_EQ(graph_.FindVertex(2), nullptr);
+  EXPECT_EQ(graph_.VertexIndex(3), 2);
+  EXPECT_EQ(graph_.vertices()[2].id, 3);
+  EXPECT_EQ(graph_.VertexIndex(1), 1);
+  EXPECT_TRUE(graph_.AddVertex(2, VertexKind::kSE2, three).ok());  // the id is free again
+}
+
 TEST(PoseGraphComponentsTest, ComponentsAreSortedByLowestId) {
   PoseGraph graph(&CoreTestRegistry());
   const double x[3] = {0, 0, 0};

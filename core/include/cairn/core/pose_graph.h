@@ -42,6 +42,9 @@ class PoseGraph {
   // Sets the robust kernel of factors()[factor_index] (the only part of a factor that changes).
   Status SetRobustKernel(size_t factor_index, const RobustKernel& kernel);
 
+  // Removes a vertex no factor uses (FailedPrecondition otherwise; NotFound when absent); the
+  // vertices after it move down one index.
+  Status RemoveVertex(VertexId id);
   Status SetFixed(VertexId id, bool fixed);
   // Sets the estimate (ambient_size values of the vertex's type), normalized as AddVertex does.
   Status SetEstimate(VertexId id, const double* estimate);

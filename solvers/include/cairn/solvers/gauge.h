@@ -77,6 +77,9 @@ GaugeChoice ChooseGauge(const GaugeInput& input);
 // a pose), every factor of two or more vertices as a link, every absolute factor
 // (FactorType::is_absolute) as an absolute (position_size = a position-only one's error_size).
 GaugeInput GaugeInputOf(const PoseGraph& graph);
+// The same for the vertices of `graph` and the given factors instead of its own (a caller that
+// keeps its factors elsewhere); every factor's vertices must be in `graph`.
+GaugeInput GaugeInputOf(const PoseGraph& graph, const std::vector<const Factor*>& factors);
 
 }  // namespace cairn
 

@@ -1,0 +1,139 @@
+#ifndef CAIRN_SOLVERS_INCREMENTAL_OPTIMIZER_H_
+#define CAIRN_SOLVERS_INCREMENTAL_OPTIMIZER_H_
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cairn/core/factor.h"
+#include "cairn/core/factor_registry.h"
+#include "cairn/core/pose_graph.h"
+#include "cairn/core/status.h"
+#include "cairn/core/vertex.h"
+
+namespace cairn {
+
+// The exact incremental counterpart of Optimize, for a front-end that needs the map after every
+// step (like iSAM's and iSAM2's update): vertices and factors are added (and removed, e.g. a
+// retracted loop closure) between calls to Update, which starts from the last estimate and
+// changes only what the new data touches.
+//
+// How (iSAM, Kaess et al. 2008, on CHOLMOD's sparse modifications, Davis & Hager): the
+// Gauss-Newton normal equations J^T J dx = -J^T r at a linearization point are kept factorized
+// as L D L^T. A new factor is a low-rank update of that factorization, a new vertex a new row at
+// the end of the elimination order, a removed factor a downdate; a variable whose step exceeds
+// `relinearize_threshold` is relinearized (its factors downdated at the old point, updated at
+// the new one). The elimination order is refreshed (a full factorization in a fill-reducing
+// order) when the factor's fill has grown too much, its capacity is used up, or the gauge
+// (gauge.h: which vertices are held) changes. An Update that converged (no variable's step above
+// the threshold) holds the Gauss-Newton solution of the whole graph: the batch optimum up to the
+// threshold's second-order effect.
+//
+// Plain Gauss-Newton (no trust region): meant for a front-end's good initial guesses (the
+// odometry's prediction for a new pose). Robust kernels (Factor::robust) apply as in Optimize, by
+// iteratively reweighted least squares: a factor's weight is its kernel's derivative rho' at its
+// linearization point, so a converged Update is a stationary point of the same robust cost.
+//
+// Not thread-safe; one instance per map.
+struct IncrementalOptions {
+  // A variable is relinearized when its step's largest tangent coordinate exceeds this
+  // (metres / radians for poses). Smaller is closer to the batch optimum and costs more
+  // relinearizations.
+  double relinearize_threshold = 0.01;
+  // When more than this fraction of the variables is relinearized at once, the whole system is
+  // refactorized instead of modified factor by factor.
+  double refactorize_fraction = 0.1;
+  // The elimination order is refreshed when the factor's nonzeros per system scalar exceed this
+  // many times their value after the last full factorization.
+  double refresh_fill_ratio = 1.5;
+};
+
+// One Gauss-Newton iteration of an Update, for the callback.
+struct IncrementalIteration {
+  int iteration = 0;               // 1, 2, ...
+  double max_step = 0.0;           // largest tangent coordinate of the solved step
+  int relinearized_variables = 0;  // whose step exceeded the threshold (relinearized next)
+  double seconds = 0.0;            // since the Update started
+};
+
+// Per-Update limits. An iteration that started finishes; limits are checked between iterations.
+struct UpdateBudget {
+  int max_iterations = 20;   // Gauss-Newton iterations (solve, then relinearize) at most
+  double max_seconds = 0.0;  // wall time; 0: none
+  // Called after each iteration; returning false stops the Update (USER_STOP).
+  std::function<bool(const IncrementalIteration&)> callback;
+};
+
+struct UpdateSummary {
+  enum class Termination { kConvergence, kIterationLimit, kTimeLimit, kUserStop };
+  Termination termination = Termination::kConvergence;
+  bool converged() const { return termination == Termination::kConvergence; }
+  int iterations = 0;
+  int relinearized_variables = 0;  // over all iterations
+  int relinearized_factors = 0;
+  bool refactorized = false;  // at least one full factorization (a new order or a big change)
+  double max_step = 0.0;      // of the last solve
+  double seconds = 0.0;       // wall
+};
+const char* TerminationName(UpdateSummary::Termination termination);
+
+class IncrementalOptimizer {
+ public:
+  // `registry` describes the accepted variable and factor types; not owned, must outlive this.
+  explicit IncrementalOptimizer(const FactorRegistry* registry, IncrementalOptions options = {});
+  ~IncrementalOptimizer();
+  IncrementalOptimizer(const IncrementalOptimizer&) = delete;
+  IncrementalOptimizer& operator=(const IncrementalOptimizer&) = delete;
+
+  // A new vertex and its initial estimate (the linearization point it enters with). Checked as
+  // PoseGraph::AddVertex checks it; on failure nothing changes.
+  Status AddVertex(VertexId id, std::string_view tag, const double* estimate, bool fixed = false);
+  Status AddVertex(Vertex vertex);
+  // A new factor between vertices already added, checked as PoseGraph::AddFactor checks it;
+  // `key` (may be null) receives the handle RemoveFactor takes. On failure nothing changes.
+  Status AddFactor(Factor factor, int64_t* key = nullptr);
+  // Removes a factor (NotFound for an unknown or already removed key).
+  Status RemoveFactor(int64_t key);
+  // Removes a vertex no factor uses (FailedPrecondition otherwise; NotFound when absent).
+  Status RemoveVertex(VertexId id);
+
+  // Brings the estimate to the optimum of everything added so far, within `budget`. Fails
+  // (FailedPrecondition) when the system is not positive definite (a vertex only partly
+  // determined, e.g. a pose with a position-only factor alone); the estimate is then the last
+  // one reached (the one before the call when the new data itself is singular), and the data
+  // added stays: remove what made it singular, then Update again.
+  Status Update(const UpdateBudget& budget = {}, UpdateSummary* summary = nullptr);
+
+  // The current estimate of a vertex (ambient_size values of its type): its linearization point
+  // moved by the last solved step. NotFound for an unknown id.
+  Status Estimate(VertexId id, double* estimate) const;
+  // Every vertex and every factor not removed, with the current estimates: a graph to write or
+  // to hand to the batch tools.
+  Status ExportGraph(PoseGraph* graph) const;
+  // chi2 (without kernels) of every factor at the current estimate.
+  Status Chi2(double* chi2) const;
+  // The marginal covariance (tangent_size x tangent_size of its type, in its manifold's tangent)
+  // of a vertex at the last Update's linearization. Zero for a vertex held whole (FIX'd or the
+  // gauge); FailedPrecondition with changes not yet updated, or for a vertex whose rotation alone
+  // is held for the gauge.
+  Status MarginalCovariance(VertexId id, Eigen::MatrixXd* covariance) const;
+
+  int vertex_count() const;
+  int factor_count() const;  // not removed
+  // Full factorizations so far (first Update, new orders, big relinearizations).
+  int refactorizations() const;
+  double factor_nonzeros() const;  // of the current L
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cairn
+
+#endif  // CAIRN_SOLVERS_INCREMENTAL_OPTIMIZER_H_

@@ -1,0 +1,80 @@
+#ifndef CAIRN_SOLVERS_SRC_DYNAMIC_CHOLESKY_H_
+#define CAIRN_SOLVERS_SRC_DYNAMIC_CHOLESKY_H_
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cairn/core/status.h"
+
+namespace cairn::internal {
+
+// Sparse columns of an n-row matrix (C of an update, or one row of A), built column by column;
+// rows within a column are sorted and unique when Finish returns.
+struct SparseColumns {
+  std::vector<int> column_starts{0};
+  std::vector<int> rows;
+  std::vector<double> values;
+
+  void Add(int row, double value) {
+    rows.push_back(row);
+    values.push_back(value);
+  }
+  void EndColumn() { column_starts.push_back(static_cast<int>(rows.size())); }
+  int columns() const { return static_cast<int>(column_starts.size()) - 1; }
+  void Clear() {
+    column_starts.assign(1, 0);
+    rows.clear();
+    values.clear();
+  }
+  // Sorts each column's rows and sums repeats.
+  void Finish();
+};
+
+// A sparse L D L^T factorization of a symmetric positive definite n x n matrix A, kept current
+// as A changes (CHOLMOD's Modify module): A +- C C^T, and a row/column that was the identity's
+// becoming A's. Scalars are eliminated in index order (no permutation: the caller orders them),
+// so the scalars after the last one in use are free slots holding the identity.
+class DynamicCholesky {
+ public:
+  DynamicCholesky();
+  ~DynamicCholesky();  // not copyable: it owns a CHOLMOD factor
+
+  // Factorizes A fresh: its lower triangle in compressed columns (rows sorted; a free slot holds
+  // 1 on its diagonal alone). FailedPrecondition when A is not positive definite.
+  Status Factorize(int n, const std::vector<int>& column_starts, const std::vector<int>& rows,
+                   const std::vector<double>& values);
+  // A += C C^T (add) or A -= C C^T; C has n rows, finished (SparseColumns::Finish).
+  // FailedPrecondition when the result is not positive definite (the factor is then unusable
+  // until the next Factorize).
+  Status Modify(bool add, const SparseColumns& c);
+  // Row and column k of A, until now the identity's, become `row` (one column: entries at
+  // indices <= k, the diagonal included, finished).
+  Status AddRow(int k, const SparseColumns& row);
+  // Recomputes rows and columns first..n-1 of the factor from A's columns first..n-1 (`upper`: n
+  // columns of A's upper triangle, rows <= column, finished; the columns before `first` are not
+  // read), keeping rows 0..first-1: what a change of A's values confined to those rows and
+  // columns needs (A's pattern unchanged), at the cost of factorizing its trailing part only.
+  Status RefactorizeFrom(int first, const SparseColumns& upper);
+  // x = A^-1 b (b and x: n entries, or n x k for k right-hand sides).
+  Status Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const;
+
+  bool factorized() const;
+  int size() const { return n_; }
+  double factor_nonzeros() const;
+
+ private:
+  // After a CHOLMOD call that returned `ok`: OK when the factor is of a positive definite
+  // matrix, else the failure (FailedPrecondition when not positive definite) with the factor
+  // freed.
+  Status Finish(bool ok, const char* what);
+
+  struct Cholmod;
+  std::unique_ptr<Cholmod> cholmod_;
+  int n_ = 0;
+};
+
+}  // namespace cairn::internal
+
+#endif  // CAIRN_SOLVERS_SRC_DYNAMIC_CHOLESKY_H_

@@ -1,0 +1,261 @@
+#include "cairn/solvers/incremental_optimizer.h"
+
+#include <algorithm>
+#include <string>
+
+#include "cairn/core/robust_kernel.h"
+#include "cairn/core/variable_type.h"
+#include "cairn/solvers/graph_problem.h"
+#include "incremental_state.h"
+
+namespace cairn {
+
+const char* TerminationName(UpdateSummary::Termination termination) {
+  switch (termination) {
+    case UpdateSummary::Termination::kConvergence:
+      return "CONVERGENCE";
+    case UpdateSummary::Termination::kIterationLimit:
+      return "ITERATION_LIMIT";
+    case UpdateSummary::Termination::kTimeLimit:
+      return "TIME_LIMIT";
+    case UpdateSummary::Termination::kUserStop:
+      return "USER_STOP";
+  }
+  return "UNKNOWN";
+}
+
+namespace internal {
+
+IncrementalState::IncrementalState(const FactorRegistry* registry,
+                                   const IncrementalOptions& options)
+    : registry_(registry), options_(options), graph_(registry) {}
+
+Status IncrementalState::AddVertex(Vertex vertex) {
+  CAIRN_RETURN_IF_ERROR(graph_.AddVertex(vertex));
+  const Vertex& stored = graph_.vertices().back();
+  IncrementalVariable variable;
+  variable.point = stored.estimate;
+  variable.held = stored.fixed;
+  variables_.push_back(std::move(variable));
+  parent_.push_back(static_cast<int>(parent_.size()));
+  ComponentInfo info;
+  const VariableType& type = graph_.VariableTypeOf(stored);
+  info.has_fixed = stored.fixed;
+  info.any_holds = type.holds_gauge;
+  info.min_holds_id = stored.id;
+  components_.push_back(info);
+  return Status::Ok();
+}
+
+Status IncrementalState::AddFactor(Factor factor, int64_t* key) {
+  CAIRN_RETURN_IF_ERROR(graph_.CheckFactor(&factor));
+  IncrementalFactor slot;
+  slot.type = registry_->Find(factor.tag);
+  slot.cost = slot.type->make_cost(factor);
+  if (slot.cost == nullptr)
+    return Status::Internal(factor.tag + ": make_cost returned no cost function");
+  CAIRN_RETURN_IF_ERROR(CheckCostShape(*registry_, *slot.type, *slot.cost));
+  slot.loss = MakeLossFunction(factor.robust);
+  for (VertexId id : factor.vertices) slot.variables.push_back(graph_.VertexIndex(id));
+  slot.factor = std::move(factor);
+  const int index = static_cast<int>(factors_.size());
+  for (int v : slot.variables) variables_[v].factors.push_back(index);
+  factors_.push_back(std::move(slot));
+  pending_factors_.push_back(index);
+  ++alive_factors_;
+  if (key != nullptr) *key = index;
+  return Status::Ok();
+}
+
+Status IncrementalState::RemoveFactor(int64_t key) {
+  if (key < 0 || key >= static_cast<int64_t>(factors_.size()) || !factors_[key].alive)
+    return Status::NotFound("no factor with key " + std::to_string(key));
+  IncrementalFactor& slot = factors_[key];
+  slot.alive = false;
+  --alive_factors_;
+  for (int v : slot.variables) {
+    std::vector<int>& uses = variables_[v].factors;
+    uses.erase(std::remove(uses.begin(), uses.end(), static_cast<int>(key)), uses.end());
+    // A vertex left without factors leaves the system: its rows would be empty.
+    if (uses.empty() && variables_[v].offset >= 0) needs_refresh_ = true;
+  }
+  // Dropping a prior can change the gauge.
+  if (slot.type->is_absolute) needs_refresh_ = true;
+  const auto pending = std::find(pending_factors_.begin(), pending_factors_.end(), key);
+  if (pending != pending_factors_.end()) {
+    pending_factors_.erase(pending);
+  } else if (slot.in_system) {
+    removed_factors_.push_back(static_cast<int>(key));
+  }
+  return Status::Ok();
+}
+
+Status IncrementalState::RemoveVertex(VertexId id) {
+  const int index = graph_.VertexIndex(id);
+  if (index < 0) return Status::NotFound("no vertex " + std::to_string(id));
+  if (!variables_[index].factors.empty()) {
+    return Status::FailedPrecondition("vertex " + std::to_string(id) + " is used by " +
+                                      std::to_string(variables_[index].factors.size()) +
+                                      " factor(s); remove them first");
+  }
+  CAIRN_RETURN_IF_ERROR(graph_.RemoveVertex(id));
+  variables_.erase(variables_.begin() + index);
+  for (IncrementalFactor& slot : factors_) {
+    for (int& v : slot.variables) {
+      if (v > index) --v;
+    }
+  }
+  parent_.resize(variables_.size());
+  components_.resize(variables_.size());
+  needs_refresh_ = true;  // the union-find and the system are rebuilt from the data
+  return Status::Ok();
+}
+
+Status IncrementalState::Estimate(int index, double* estimate) const {
+  const IncrementalVariable& variable = variables_[index];
+  const VariableType& type = graph_.VariableTypeOf(graph_.vertices()[index]);
+  if (variable.offset < 0 || delta_.size() == 0) {
+    std::copy(variable.point.begin(), variable.point.begin() + type.ambient_size, estimate);
+    return Status::Ok();
+  }
+  const double* step = delta_.data() + variable.offset;
+  if (variable.manifold == nullptr) {
+    for (int k = 0; k < type.ambient_size; ++k) estimate[k] = variable.point[k] + step[k];
+    return Status::Ok();
+  }
+  if (!variable.manifold->Plus(variable.point.data(), step, estimate))
+    return Status::Internal("vertex " + std::to_string(graph_.vertices()[index].id) +
+                            ": the manifold's Plus failed");
+  return Status::Ok();
+}
+
+namespace {
+
+// Every vertex's current estimate, by index.
+Status AllEstimates(const IncrementalState& state, int count,
+                    std::vector<std::array<double, kMaxVertexAmbientSize>>* estimates) {
+  estimates->assign(count, {});
+  for (int v = 0; v < count; ++v) CAIRN_RETURN_IF_ERROR(state.Estimate(v, (*estimates)[v].data()));
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status IncrementalState::Chi2(double* chi2) const {
+  std::vector<std::array<double, kMaxVertexAmbientSize>> estimates;
+  CAIRN_RETURN_IF_ERROR(AllEstimates(*this, static_cast<int>(variables_.size()), &estimates));
+  *chi2 = 0.0;
+  std::vector<const double*> values;
+  for (const IncrementalFactor& slot : factors_) {
+    if (!slot.alive) continue;
+    values.clear();
+    for (int v : slot.variables) values.push_back(estimates[v].data());
+    double value = 0.0;
+    CAIRN_RETURN_IF_ERROR(FactorChi2(*slot.cost, values, &value).WithPrefix(slot.factor.tag));
+    *chi2 += value;
+  }
+  return Status::Ok();
+}
+
+Status IncrementalState::ExportGraph(PoseGraph* graph) const {
+  std::vector<std::array<double, kMaxVertexAmbientSize>> estimates;
+  CAIRN_RETURN_IF_ERROR(AllEstimates(*this, static_cast<int>(variables_.size()), &estimates));
+  PoseGraph out(registry_);
+  for (size_t v = 0; v < variables_.size(); ++v) {
+    Vertex vertex = graph_.vertices()[v];
+    vertex.estimate = estimates[v];
+    CAIRN_RETURN_IF_ERROR(out.AddVertex(std::move(vertex)));
+  }
+  for (const IncrementalFactor& slot : factors_) {
+    if (slot.alive) CAIRN_RETURN_IF_ERROR(out.AddFactor(slot.factor));
+  }
+  *graph = std::move(out);
+  return Status::Ok();
+}
+
+Status IncrementalState::MarginalCovariance(VertexId id, Eigen::MatrixXd* covariance) const {
+  const int index = graph_.VertexIndex(id);
+  if (index < 0) return Status::NotFound("no vertex " + std::to_string(id));
+  if (needs_refresh_ || !pending_factors_.empty() || !removed_factors_.empty() ||
+      !cholesky_.factorized()) {
+    return Status::FailedPrecondition("marginal covariance of vertex " + std::to_string(id) +
+                                      ": changes are not updated yet (call Update)");
+  }
+  const IncrementalVariable& variable = variables_[index];
+  const int tangent = graph_.VariableTypeOf(graph_.vertices()[index]).tangent_size;
+  if (variable.rotation_held) {
+    return Status::FailedPrecondition("vertex " + std::to_string(id) +
+                                      ": its rotation is held for the gauge");
+  }
+  if (variable.offset < 0) {
+    if (variable.factors.empty() && !variable.held) {
+      return Status::FailedPrecondition("vertex " + std::to_string(id) +
+                                        " has no factor: its covariance is unbounded");
+    }
+    *covariance = Eigen::MatrixXd::Zero(tangent, tangent);
+    return Status::Ok();
+  }
+  Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(cholesky_.size(), tangent);
+  for (int k = 0; k < tangent; ++k) unit(variable.offset + k, k) = 1.0;
+  Eigen::MatrixXd solution;
+  CAIRN_RETURN_IF_ERROR(cholesky_.Solve(unit, &solution));
+  *covariance = solution.middleRows(variable.offset, tangent);
+  *covariance = 0.5 * (*covariance + covariance->transpose()).eval();
+  return Status::Ok();
+}
+
+}  // namespace internal
+
+class IncrementalOptimizer::Impl : public internal::IncrementalState {
+ public:
+  using IncrementalState::IncrementalState;
+};
+
+IncrementalOptimizer::IncrementalOptimizer(const FactorRegistry* registry,
+                                           IncrementalOptions options)
+    : impl_(std::make_unique<Impl>(registry, options)) {}
+IncrementalOptimizer::~IncrementalOptimizer() = default;
+
+Status IncrementalOptimizer::AddVertex(VertexId id, std::string_view tag, const double* estimate,
+                                       bool fixed) {
+  Vertex vertex;
+  vertex.id = id;
+  vertex.tag = std::string(tag);
+  const VariableType* type = impl_->vertices().registry().FindVariable(tag);
+  if (type == nullptr) return Status::InvalidArgument("unknown variable tag '" + vertex.tag + "'");
+  std::copy(estimate, estimate + type->ambient_size, vertex.estimate.begin());
+  vertex.fixed = fixed;
+  return impl_->AddVertex(std::move(vertex));
+}
+Status IncrementalOptimizer::AddVertex(Vertex vertex) {
+  return impl_->AddVertex(std::move(vertex));
+}
+Status IncrementalOptimizer::AddFactor(Factor factor, int64_t* key) {
+  return impl_->AddFactor(std::move(factor), key);
+}
+Status IncrementalOptimizer::RemoveFactor(int64_t key) { return impl_->RemoveFactor(key); }
+Status IncrementalOptimizer::RemoveVertex(VertexId id) { return impl_->RemoveVertex(id); }
+Status IncrementalOptimizer::Update(const UpdateBudget& budget, UpdateSummary* summary) {
+  UpdateSummary local;
+  return impl_->Update(budget, summary != nullptr ? summary : &local);
+}
+Status IncrementalOptimizer::Estimate(VertexId id, double* estimate) const {
+  const int index = impl_->vertices().VertexIndex(id);
+  if (index < 0) return Status::NotFound("no vertex " + std::to_string(id));
+  return impl_->Estimate(index, estimate);
+}
+Status IncrementalOptimizer::ExportGraph(PoseGraph* graph) const {
+  return impl_->ExportGraph(graph);
+}
+Status IncrementalOptimizer::Chi2(double* chi2) const { return impl_->Chi2(chi2); }
+Status IncrementalOptimizer::MarginalCovariance(VertexId id, Eigen::MatrixXd* covariance) const {
+  return impl_->MarginalCovariance(id, covariance);
+}
+int IncrementalOptimizer::vertex_count() const {
+  return static_cast<int>(impl_->vertices().vertices().size());
+}
+int IncrementalOptimizer::factor_count() const { return impl_->alive_factors(); }
+int IncrementalOptimizer::refactorizations() const { return impl_->refactorizations(); }
+double IncrementalOptimizer::factor_nonzeros() const { return impl_->factor_nonzeros(); }
+
+}  // namespace cairn

@@ -1,0 +1,134 @@
+#ifndef CAIRN_SOLVERS_SRC_INCREMENTAL_STATE_H_
+#define CAIRN_SOLVERS_SRC_INCREMENTAL_STATE_H_
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include <ceres/cost_function.h>
+#include <ceres/loss_function.h>
+#include <ceres/manifold.h>
+#include <Eigen/Core>
+
+#include "cairn/core/factor.h"
+#include "cairn/core/factor_registry.h"
+#include "cairn/core/pose_graph.h"
+#include "cairn/core/status.h"
+#include "cairn/solvers/incremental_optimizer.h"
+#include "dynamic_cholesky.h"
+#include "factor_linearization.h"
+
+namespace cairn::internal {
+
+// The state behind IncrementalOptimizer: the vertices (with their linearization points), the
+// factors (with their Jacobians at the points they were linearized at, for downdates) and the
+// factorized normal equations. incremental_optimizer.cc keeps the data, incremental_system.cc
+// the linear system.
+struct IncrementalVariable {
+  std::array<double, kMaxVertexAmbientSize> point{};  // linearization point (ambient)
+  const ceres::Manifold* manifold = nullptr;          // in the system (may hold a gauge rotation)
+  int offset = -1;    // first scalar in the system's elimination order; -1: not in the system
+  int tangent = 0;    // its scalars in the system
+  bool held = false;  // held whole (FIX'd or the gauge): never in the system
+  bool rotation_held = false;
+  std::vector<int> factors;  // alive factor slots that use it
+};
+
+struct IncrementalFactor {
+  Factor factor;
+  const FactorType* type = nullptr;
+  std::unique_ptr<ceres::CostFunction> cost;
+  std::unique_ptr<ceres::LossFunction> loss;  // its robust kernel's; null without one
+  std::vector<int> variables;                 // vertex indices, in the factor's order
+  bool alive = true;
+  bool in_system = false;             // its J^T J and J^T r are in the system
+  FactorLinearization linearization;  // at the points it was last linearized at
+};
+
+// Per connected component (the root of a union-find over vertex indices): what decides whether
+// new data changes the gauge, which only a full refresh (ChooseGauge) may do.
+struct ComponentInfo {
+  bool in_system = false;  // a component of the last refresh (has factors)
+  bool stable = false;     // FIX'd or anchored by priors: new vertices and priors keep its gauge
+  bool has_fixed = false;
+  VertexId gauge_id = 0;     // its held gauge vertex (when not stable)
+  bool gauge_holds = false;  // that vertex's type holds_gauge
+  // Over vertices not yet in the system (fresh ones) merged into it:
+  bool any_holds = false;
+  VertexId min_holds_id = 0;
+};
+
+class IncrementalState {
+ public:
+  IncrementalState(const FactorRegistry* registry, const IncrementalOptions& options);
+
+  // The data (incremental_optimizer.cc).
+  Status AddVertex(Vertex vertex);
+  Status AddFactor(Factor factor, int64_t* key);
+  Status RemoveFactor(int64_t key);
+  Status RemoveVertex(VertexId id);
+  Status Estimate(int index, double* estimate) const;
+  Status Chi2(double* chi2) const;
+  Status ExportGraph(PoseGraph* graph) const;
+  Status MarginalCovariance(VertexId id, Eigen::MatrixXd* covariance) const;
+
+  // The system (incremental_system.cc).
+  Status Update(const UpdateBudget& budget, UpdateSummary* summary);
+
+  const PoseGraph& vertices() const { return graph_; }
+  int alive_factors() const { return alive_factors_; }
+  int refactorizations() const { return refactorizations_; }
+  double factor_nonzeros() const { return cholesky_.factor_nonzeros(); }
+
+ private:
+  // A full factorization at the current estimate in a fresh order, with the gauge chosen anew.
+  Status Refresh();
+  // Whether the pending changes keep the gauge and fit the capacity (else: Refresh).
+  bool PendingFitsIncrementally();
+  // Applies pending factors, new vertices and removals as modifications of the factorization.
+  Status ApplyPending();
+  Status Relinearize(const std::vector<int>& variables, int* factors);
+  // A's upper triangle in the columns from `first` on (earlier columns empty), from the factors'
+  // stored linearizations; free slots hold the identity.
+  Status UpperColumnsFrom(int first, SparseColumns* upper);
+  Status Solve();
+  Status LinearizeSlot(int slot);
+  // b -= sign * J^T r of a factor's stored linearization.
+  void AccumulateGradient(const IncrementalFactor& factor, double sign);
+  // C's columns (one per residual row) for J restricted to scalars below `limit`.
+  void AppendColumns(const IncrementalFactor& factor, int limit, SparseColumns* c) const;
+  double MaxStep(std::vector<int>* over_threshold) const;
+  int Find(int index);
+  void ResetComponents();
+
+  const FactorRegistry* registry_;
+  IncrementalOptions options_;
+  PoseGraph graph_;  // the vertices (as added) and the validation of factors
+  std::vector<IncrementalVariable> variables_;  // parallel to graph_.vertices()
+  std::vector<IncrementalFactor> factors_;      // by key; removed ones stay, not alive
+  int alive_factors_ = 0;
+  std::vector<int> pending_factors_;  // added since the last Update
+  std::vector<int> removed_factors_;  // removed since the last Update while in the system
+  bool needs_refresh_ = true;
+
+  std::vector<int> parent_;                // union-find over vertex indices
+  std::vector<ComponentInfo> components_;  // by root
+  int system_components_ = 0;              // components with factors at the last refresh
+
+  DynamicCholesky cholesky_;
+  int used_ = 0;      // scalars in use
+  int capacity_ = 0;  // scalars of the factorization (the rest are free identity slots)
+  std::vector<int> variable_at_scalar_;  // by system scalar: the variable starting there, or -1
+  double nonzeros_per_scalar_ = 0.0;     // after the last full factorization
+  Eigen::VectorXd gradient_;             // b = -J^T r, by system scalar
+  Eigen::VectorXd delta_;                // the last solved step, by system scalar
+  int refactorizations_ = 0;
+
+  // Hold a pose's rotation for the gauge (GraphProblem's choice).
+  ceres::SubsetManifold se2_rotation_held_{3, {2}};
+  ceres::SubsetManifold se3_rotation_held_{7, {3, 4, 5, 6}};
+};
+
+}  // namespace cairn::internal
+
+#endif  // CAIRN_SOLVERS_SRC_INCREMENTAL_STATE_H_

@@ -1,0 +1,429 @@
+// IncrementalOptimizer against the batch optimum (Optimize from a chordal guess) of the same
+// graph: replayed step by step, in another insertion order, after a retracted loop closure, with
+// robust kernels, within budgets; its marginals against ComputeMarginalCovariances; bad input.
+#include "cairn/solvers/incremental_optimizer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "builtin_test_util.h"
+#include "cairn/solvers/chordal_initialization.h"
+#include "cairn/solvers/covariance.h"
+#include "cairn/solvers/optimizer.h"
+#include "gtest/gtest.h"
+#include "simulation_test_util.h"
+#include "test_util.h"
+
+namespace cairn {
+namespace {
+
+using testing::BuiltinRegistry;
+
+PoseGraph SimulatedWorld(World world, int poses, unsigned seed = 1) {
+  SimulationOptions options = testing::InWorld(world, SimulationOptions());
+  options.pose_count = poses;
+  options.seed = seed;
+  return testing::Simulated(options);
+}
+
+// The batch optimum of `graph` (chordal guess, then Optimize to tight tolerances): its chi2.
+double BatchChi2(PoseGraph graph) {
+  EXPECT_TRUE(InitializeChordal(&graph).ok());
+  OptimizerOptions options = OptimizerOptions::FromEstimates();
+  options.max_iterations = 500;
+  OptimizerSummary summary;
+  const Status status = Optimize(&graph, options, &summary);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  return summary.final_chi2;
+}
+
+// The graph's vertices and factors up to vertex index `count` (exclusive), in id order.
+PoseGraph Prefix(const PoseGraph& graph, int count) {
+  PoseGraph prefix(&BuiltinRegistry());
+  for (int v = 0; v < count; ++v) EXPECT_TRUE(prefix.AddVertex(graph.vertices()[v]).ok());
+  for (const Factor& factor : graph.factors()) {
+    bool inside = true;
+    for (VertexId id : factor.vertices) inside = inside && prefix.FindVertex(id) != nullptr;
+    if (inside) {
+      EXPECT_TRUE(prefix.AddFactor(factor).ok());
+    }
+  }
+  return prefix;
+}
+
+// The factors of `graph` whose highest vertex index is `v` (the step that brings vertex v).
+std::vector<Factor> FactorsOfStep(const PoseGraph& graph, int v) {
+  std::vector<Factor> step;
+  for (const Factor& factor : graph.factors()) {
+    int highest = 0;
+    for (VertexId id : factor.vertices) highest = std::max(highest, graph.VertexIndex(id));
+    if (highest == v) step.push_back(factor);
+  }
+  return step;
+}
+
+double RelativeDifference(double a, double b) { return std::abs(a - b) / std::max(b, 1.0); }
+
+// Every vertex with its (odometry) estimate from the simulation and its factors, one Update per
+// step; every `check_every` steps the estimate's chi2 is the batch optimum's of the graph so far.
+void ExpectReplayMatchesBatch(const PoseGraph& graph, int check_every) {
+  IncrementalOptions options;
+  options.relinearize_threshold = 1e-4;
+  IncrementalOptimizer optimizer(&BuiltinRegistry(), options);
+  const int count = static_cast<int>(graph.vertices().size());
+  int checks = 0;
+  for (int v = 0; v < count; ++v) {
+    ASSERT_TRUE(optimizer.AddVertex(graph.vertices()[v]).ok());
+    for (const Factor& factor : FactorsOfStep(graph, v))
+      ASSERT_TRUE(optimizer.AddFactor(factor).ok());
+    UpdateSummary summary;
+    const Status status = optimizer.Update(UpdateBudget{}, &summary);
+    ASSERT_TRUE(status.ok()) << "step " << v << ": " << status.ToString();
+    ASSERT_TRUE(summary.converged()) << "step " << v;
+    if ((v + 1) % check_every != 0 && v + 1 != count) continue;
+    double chi2 = 0.0;
+    ASSERT_TRUE(optimizer.Chi2(&chi2).ok());
+    EXPECT_LT(RelativeDifference(chi2, BatchChi2(Prefix(graph, v + 1))), 1e-6) << "step " << v;
+    ++checks;
+  }
+  EXPECT_GE(checks, 3);
+}
+
+TEST(IncrementalOptimizerTest, ReplayEqualsTheBatchOptimumAfterUpdates2d) {
+  ExpectReplayMatchesBatch(SimulatedWorld(World::kManhattan, 400), 50);
+}
+
+TEST(IncrementalOptimizerTest, ReplayEqualsTheBatchOptimumAfterUpdates3d) {
+  ExpectReplayMatchesBatch(SimulatedWorld(World::kSphere, 225), 45);
+}
+
+// The estimate of every vertex after adding `graph` in one Update, vertices in the given order
+// and factors in the given order.
+std::vector<std::array<double, kMaxVertexAmbientSize>> SolveAllAtOnce(
+    const PoseGraph& graph, const std::vector<int>& vertex_order,
+    const std::vector<int>& factor_order) {
+  IncrementalOptions options;
+  options.relinearize_threshold = 1e-6;
+  IncrementalOptimizer optimizer(&BuiltinRegistry(), options);
+  for (int v : vertex_order) EXPECT_TRUE(optimizer.AddVertex(graph.vertices()[v]).ok());
+  for (int f : factor_order) EXPECT_TRUE(optimizer.AddFactor(graph.factors()[f]).ok());
+  UpdateSummary summary;
+  EXPECT_TRUE(optimizer.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_TRUE(summary.converged());
+  std::vector<std::array<double, kMaxVertexAmbientSize>> estimates(graph.vertices().size());
+  for (size_t v = 0; v < estimates.size(); ++v)
+    EXPECT_TRUE(optimizer.Estimate(graph.vertices()[v].id, estimates[v].data()).ok());
+  return estimates;
+}
+
+TEST(IncrementalOptimizerTest, InsertionOrderDoesNotChangeTheOptimum) {
+  const PoseGraph graph = SimulatedWorld(World::kManhattan, 150);
+  std::vector<int> vertices(graph.vertices().size()), factors(graph.factors().size());
+  std::iota(vertices.begin(), vertices.end(), 0);
+  std::iota(factors.begin(), factors.end(), 0);
+  const auto forward = SolveAllAtOnce(graph, vertices, factors);
+  std::mt19937 rng(7);
+  std::shuffle(vertices.begin(), vertices.end(), rng);
+  std::shuffle(factors.begin(), factors.end(), rng);
+  const auto shuffled = SolveAllAtOnce(graph, vertices, factors);
+  // One step at a time, in id order (the gauge vertex is the lowest id either way).
+  IncrementalOptions options;
+  options.relinearize_threshold = 1e-6;
+  IncrementalOptimizer stepwise(&BuiltinRegistry(), options);
+  for (int v = 0; v < static_cast<int>(graph.vertices().size()); ++v) {
+    ASSERT_TRUE(stepwise.AddVertex(graph.vertices()[v]).ok());
+    for (const Factor& factor : FactorsOfStep(graph, v))
+      ASSERT_TRUE(stepwise.AddFactor(factor).ok());
+    ASSERT_TRUE(stepwise.Update().ok());
+  }
+  for (size_t v = 0; v < forward.size(); ++v) {
+    std::array<double, kMaxVertexAmbientSize> step{};
+    ASSERT_TRUE(stepwise.Estimate(graph.vertices()[v].id, step.data()).ok());
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(shuffled[v][k], forward[v][k], 1e-7) << "vertex " << v;
+      EXPECT_NEAR(step[k], forward[v][k], 1e-6) << "vertex " << v;
+    }
+  }
+}
+
+TEST(IncrementalOptimizerTest, RemovingALoopClosureRestoresTheOptimumWithoutIt) {
+  const PoseGraph graph = SimulatedWorld(World::kManhattan, 200);
+  IncrementalOptions options;
+  options.relinearize_threshold = 1e-5;
+  IncrementalOptimizer optimizer(&BuiltinRegistry(), options);
+  for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(optimizer.AddVertex(vertex).ok());
+  for (const Factor& factor : graph.factors()) ASSERT_TRUE(optimizer.AddFactor(factor).ok());
+  ASSERT_TRUE(optimizer.Update().ok());
+  // A wrong loop closure pulls the map; retracting it must give back the map without it.
+  Factor wrong = graph.factors().back();
+  wrong.vertices = {graph.vertices()[10].id, graph.vertices()[150].id};
+  wrong.measurement = {3.0, -2.0, 1.0};
+  int64_t key = -1;
+  ASSERT_TRUE(optimizer.AddFactor(wrong, &key).ok());
+  ASSERT_TRUE(optimizer.Update().ok());
+  double with_wrong = 0.0;
+  ASSERT_TRUE(optimizer.Chi2(&with_wrong).ok());
+  const double batch = BatchChi2(graph);
+  EXPECT_GT(with_wrong, 2.0 * batch);
+  ASSERT_TRUE(optimizer.RemoveFactor(key).ok());
+  EXPECT_EQ(optimizer.RemoveFactor(key).code(), Status::Code::kNotFound);
+  UpdateSummary summary;
+  ASSERT_TRUE(optimizer.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_TRUE(summary.converged());
+  double chi2 = 0.0;
+  ASSERT_TRUE(optimizer.Chi2(&chi2).ok());
+  EXPECT_LT(RelativeDifference(chi2, batch), 1e-6);
+  EXPECT_EQ(optimizer.factor_count(), static_cast<int>(graph.factors().size()));
+  // A true loop closure of the file removed: the optimum of the graph without it.
+  PoseGraph without(&BuiltinRegistry());
+  for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(without.AddVertex(vertex).ok());
+  const size_t removed = graph.factors().size() - 3;
+  ASSERT_EQ(ClassifyEdge(graph.factors()[removed]), EdgeKind::kLoopClosure);
+  for (size_t f = 0; f < graph.factors().size(); ++f) {
+    if (f != removed) {
+      ASSERT_TRUE(without.AddFactor(graph.factors()[f]).ok());
+    }
+  }
+  ASSERT_TRUE(optimizer.RemoveFactor(static_cast<int64_t>(removed)).ok());
+  ASSERT_TRUE(optimizer.Update().ok());
+  ASSERT_TRUE(optimizer.Chi2(&chi2).ok());
+  EXPECT_LT(RelativeDifference(chi2, BatchChi2(without)), 1e-6);
+}
+
+TEST(IncrementalOptimizerTest, BudgetsAreRespected) {
+  const PoseGraph graph = SimulatedWorld(World::kManhattan, 200);
+  const auto fresh = [&] {
+    auto optimizer = std::make_unique<IncrementalOptimizer>(&BuiltinRegistry());
+    for (const Vertex& vertex : graph.vertices()) EXPECT_TRUE(optimizer->AddVertex(vertex).ok());
+    for (const Factor& factor : graph.factors()) EXPECT_TRUE(optimizer->AddFactor(factor).ok());
+    return optimizer;
+  };
+  // From the odometry, the loops need several iterations.
+  UpdateSummary unlimited;
+  ASSERT_TRUE(fresh()->Update(UpdateBudget{}, &unlimited).ok());
+  ASSERT_TRUE(unlimited.converged());
+  ASSERT_GE(unlimited.iterations, 3);
+
+  UpdateBudget budget;
+  budget.max_iterations = 2;
+  UpdateSummary summary;
+  ASSERT_TRUE(fresh()->Update(budget, &summary).ok());
+  EXPECT_EQ(summary.termination, UpdateSummary::Termination::kIterationLimit);
+  EXPECT_EQ(summary.iterations, 2);
+
+  int calls = 0;
+  budget = UpdateBudget{};
+  budget.callback = [&](const IncrementalIteration& iteration) {
+    ++calls;
+    EXPECT_EQ(iteration.iteration, calls);
+    EXPECT_GT(iteration.max_step, 0.0);
+    return calls < 2;
+  };
+  ASSERT_TRUE(fresh()->Update(budget, &summary).ok());
+  EXPECT_EQ(summary.termination, UpdateSummary::Termination::kUserStop);
+  EXPECT_EQ(summary.iterations, 2);
+  EXPECT_EQ(calls, 2);
+
+  budget = UpdateBudget{};
+  budget.max_seconds = 1e-9;
+  ASSERT_TRUE(fresh()->Update(budget, &summary).ok());
+  EXPECT_EQ(summary.termination, UpdateSummary::Termination::kTimeLimit);
+  EXPECT_EQ(summary.iterations, 1);
+
+  budget.max_iterations = 0;
+  EXPECT_EQ(fresh()->Update(budget, &summary).code(), Status::Code::kInvalidArgument);
+  budget = UpdateBudget{};
+  budget.max_seconds = -1.0;
+  EXPECT_EQ(fresh()->Update(budget, &summary).code(), Status::Code::kInvalidArgument);
+}
+
+TEST(IncrementalOptimizerTest, RobustKernelsReachTheBatchRobustOptimum) {
+  PoseGraph graph = SimulatedWorld(World::kManhattan, 200);
+  OutlierOptions outliers;
+  outliers.count = 6;
+  outliers.seed = 3;
+  std::vector<size_t> planted;
+  ASSERT_TRUE(PlantOutlierLoopClosures(outliers, &graph, &planted).ok());
+  RobustKernel cauchy;
+  cauchy.type = RobustKernel::Type::kCauchy;
+  cauchy.width = 1.0;
+  int kernels = 0;
+  ASSERT_TRUE(SetLoopClosureRobustKernels(cauchy, &graph, &kernels).ok());
+  ASSERT_GT(kernels, 6);
+  IncrementalOptions options;
+  options.relinearize_threshold = 1e-6;
+  IncrementalOptimizer optimizer(&BuiltinRegistry(), options);
+  for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(optimizer.AddVertex(vertex).ok());
+  for (const Factor& factor : graph.factors()) ASSERT_TRUE(optimizer.AddFactor(factor).ok());
+  UpdateBudget budget;
+  budget.max_iterations = 200;
+  UpdateSummary summary;
+  ASSERT_TRUE(optimizer.Update(budget, &summary).ok());
+  EXPECT_TRUE(summary.converged());
+  // The batch robust solve from the same (odometry) start ends no lower, and started from the
+  // incremental estimate it finds nothing to improve: the same robust cost's stationary point.
+  PoseGraph batch = graph;
+  OptimizerOptions batch_options = OptimizerOptions::FromEstimates();
+  batch_options.max_iterations = 500;
+  OptimizerSummary batch_summary;
+  ASSERT_TRUE(Optimize(&batch, batch_options, &batch_summary).ok());
+  PoseGraph incremental(&BuiltinRegistry());
+  ASSERT_TRUE(optimizer.ExportGraph(&incremental).ok());
+  OptimizerSummary polish;
+  ASSERT_TRUE(Optimize(&incremental, batch_options, &polish).ok());
+  EXPECT_LE(polish.initial_objective, batch_summary.final_objective * (1.0 + 1e-6));
+  EXPECT_GE(polish.final_objective, polish.initial_objective * (1.0 - 1e-9));
+  // Without the kernels the outliers pull the map: the robust estimate is a different one.
+  double robust_chi2 = 0.0;
+  ASSERT_TRUE(optimizer.Chi2(&robust_chi2).ok());
+  PoseGraph plain = graph;
+  for (size_t f = 0; f < plain.factors().size(); ++f)
+    ASSERT_TRUE(plain.SetRobustKernel(f, RobustKernel{}).ok());
+  EXPECT_GT(robust_chi2, BatchChi2(plain) * 1.01);
+}
+
+TEST(IncrementalOptimizerTest, MarginalsEqualTheBatchCovariances) {
+  PoseGraph graph = SimulatedWorld(World::kManhattan, 120);
+  IncrementalOptions options;
+  options.relinearize_threshold = 1e-8;
+  IncrementalOptimizer optimizer(&BuiltinRegistry(), options);
+  for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(optimizer.AddVertex(vertex).ok());
+  for (const Factor& factor : graph.factors()) ASSERT_TRUE(optimizer.AddFactor(factor).ok());
+  Eigen::MatrixXd covariance;
+  EXPECT_EQ(optimizer.MarginalCovariance(graph.vertices()[5].id, &covariance).code(),
+            Status::Code::kFailedPrecondition);  // not updated yet
+  ASSERT_TRUE(optimizer.Update().ok());
+  PoseGraph solved(&BuiltinRegistry());
+  ASSERT_TRUE(optimizer.ExportGraph(&solved).ok());
+  std::vector<VertexCovariance> batch;
+  const std::vector<VertexId> ids = {graph.vertices()[0].id, graph.vertices()[60].id,
+                                     graph.vertices()[119].id};
+  ASSERT_TRUE(ComputeMarginalCovariances(solved, ids, &batch).ok());
+  for (size_t i = 0; i < ids.size(); ++i) {
+    ASSERT_TRUE(optimizer.MarginalCovariance(ids[i], &covariance).ok());
+    ASSERT_EQ(covariance.rows(), 3);
+    EXPECT_LT((covariance - batch[i].covariance).norm(), 1e-6 * (1.0 + batch[i].covariance.norm()))
+        << "vertex " << ids[i] << "\n"
+        << covariance << "\n"
+        << batch[i].covariance;
+  }
+  EXPECT_EQ(optimizer.MarginalCovariance(123456, &covariance).code(), Status::Code::kNotFound);
+}
+
+TEST(IncrementalOptimizerTest, GaugeChangesMatchTheBatchOptimum) {
+  const PoseGraph graph = SimulatedWorld(World::kManhattan, 120);
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  // Two halves, apart: each is its own component with its own gauge vertex.
+  const int half = 60;
+  for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(optimizer.AddVertex(vertex).ok());
+  std::vector<Factor> joining;
+  for (const Factor& factor : graph.factors()) {
+    const bool first = graph.VertexIndex(factor.vertices[0]) < half;
+    const bool second = graph.VertexIndex(factor.vertices[1]) < half;
+    if (first == second) {
+      ASSERT_TRUE(optimizer.AddFactor(factor).ok());
+    } else {
+      joining.push_back(factor);
+    }
+  }
+  ASSERT_FALSE(joining.empty());
+  ASSERT_TRUE(optimizer.Update().ok());
+  // Joined: one component, one gauge vertex.
+  for (const Factor& factor : joining) ASSERT_TRUE(optimizer.AddFactor(factor).ok());
+  ASSERT_TRUE(optimizer.Update().ok());
+  double chi2 = 0.0;
+  ASSERT_TRUE(optimizer.Chi2(&chi2).ok());
+  EXPECT_LT(RelativeDifference(chi2, BatchChi2(graph)), 1e-6);
+  // A pose prior anchors the map instead of its gauge vertex.
+  Factor prior = testing::MakeFactor("EDGE_PRIOR_SE2", {graph.vertices()[30].id}, {1.0, 2.0, 0.5},
+                                     Eigen::Matrix3d::Identity() * 100.0);
+  ASSERT_TRUE(optimizer.AddFactor(prior).ok());
+  ASSERT_TRUE(optimizer.Update().ok());
+  PoseGraph with_prior = graph;
+  ASSERT_TRUE(with_prior.AddFactor(prior).ok());
+  ASSERT_TRUE(optimizer.Chi2(&chi2).ok());
+  EXPECT_LT(RelativeDifference(chi2, BatchChi2(with_prior)), 1e-6);
+  std::array<double, kMaxVertexAmbientSize> anchored{};
+  ASSERT_TRUE(optimizer.Estimate(graph.vertices()[30].id, anchored.data()).ok());
+  EXPECT_NEAR(anchored[0], 1.0, 0.1);
+  EXPECT_NEAR(anchored[1], 2.0, 0.1);
+}
+
+TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  const double origin[3] = {0.0, 0.0, 0.0};
+  const double nan[3] = {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
+  ASSERT_TRUE(optimizer.AddVertex(0, "VERTEX_SE2", origin).ok());
+  ASSERT_TRUE(optimizer.AddVertex(1, "VERTEX_SE2", origin).ok());
+  EXPECT_FALSE(optimizer.AddVertex(1, "VERTEX_SE2", origin).ok());  // duplicate id
+  EXPECT_FALSE(optimizer.AddVertex(2, "VERTEX_SE2", nan).ok());
+  EXPECT_FALSE(optimizer.AddVertex(2, "VERTEX_NOPE", origin).ok());
+  EXPECT_EQ(optimizer.vertex_count(), 2);
+  const Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
+  EXPECT_FALSE(
+      optimizer.AddFactor(testing::MakeFactor("EDGE_SE2", {0, 7}, {1, 0, 0}, information)).ok());
+  EXPECT_FALSE(
+      optimizer.AddFactor(testing::MakeFactor("EDGE_NOPE", {0, 1}, {1, 0, 0}, information)).ok());
+  EXPECT_FALSE(
+      optimizer.AddFactor(testing::MakeFactor("EDGE_SE2", {0, 1}, {nan[0], 0, 0}, information))
+          .ok());
+  EXPECT_FALSE(
+      optimizer.AddFactor(testing::MakeFactor("EDGE_SE2", {0, 1}, {1, 0, 0}, -information)).ok());
+  EXPECT_FALSE(
+      optimizer.AddFactor(testing::MakeFactor("EDGE_SE2", {0, 0}, {1, 0, 0}, information)).ok());
+  EXPECT_EQ(optimizer.factor_count(), 0);
+  EXPECT_EQ(optimizer.RemoveFactor(0).code(), Status::Code::kNotFound);
+  EXPECT_EQ(optimizer.RemoveVertex(9).code(), Status::Code::kNotFound);
+  int64_t key = -1;
+  ASSERT_TRUE(
+      optimizer.AddFactor(testing::MakeFactor("EDGE_SE2", {0, 1}, {1, 0, 0}, information), &key)
+          .ok());
+  EXPECT_EQ(optimizer.RemoveVertex(1).code(), Status::Code::kFailedPrecondition);
+  ASSERT_TRUE(optimizer.Update().ok());
+  std::array<double, kMaxVertexAmbientSize> estimate{};
+  ASSERT_TRUE(optimizer.Estimate(1, estimate.data()).ok());
+  EXPECT_NEAR(estimate[0], 1.0, 1e-9);
+  // A landmark seen from one pose is determined (2 dof, 2 residuals); a pose joined to the map
+  // by one landmark observation alone is not (it may turn about the landmark): Update fails and
+  // leaves the estimate as it was.
+  const double point[2] = {5.0, 5.0};
+  const double far_pose[3] = {9.0, 9.0, 0.0};
+  ASSERT_TRUE(optimizer.AddVertex(3, "VERTEX_XY", point).ok());
+  ASSERT_TRUE(optimizer.AddVertex(4, "VERTEX_SE2", far_pose).ok());
+  EXPECT_FALSE(optimizer
+                   .AddFactor(testing::MakeFactor("EDGE_SE2_XY", {3, 1}, {4.0, 5.0},
+                                                  Eigen::Matrix2d::Identity()))
+                   .ok());  // the pose comes first
+  ASSERT_TRUE(optimizer
+                  .AddFactor(testing::MakeFactor("EDGE_SE2_XY", {1, 3}, {3.0, 0.0},
+                                                 Eigen::Matrix2d::Identity()))
+                  .ok());
+  int64_t partial = -1;
+  ASSERT_TRUE(optimizer
+                  .AddFactor(testing::MakeFactor("EDGE_SE2_XY", {4, 3}, {-1.0, 0.0},
+                                                 Eigen::Matrix2d::Identity()),
+                             &partial)
+                  .ok());
+  ASSERT_TRUE(optimizer.Estimate(1, estimate.data()).ok());
+  const std::array<double, kMaxVertexAmbientSize> before = estimate;
+  EXPECT_EQ(optimizer.Update().code(), Status::Code::kFailedPrecondition);
+  ASSERT_TRUE(optimizer.Estimate(1, estimate.data()).ok());
+  EXPECT_EQ(estimate, before);
+  // Taking back what made it singular recovers.
+  ASSERT_TRUE(optimizer.RemoveFactor(partial).ok());
+  ASSERT_TRUE(optimizer.RemoveVertex(4).ok());
+  EXPECT_TRUE(optimizer.Update().ok());
+  EXPECT_EQ(optimizer.vertex_count(), 3);
+  ASSERT_TRUE(optimizer.Estimate(3, estimate.data()).ok());
+  EXPECT_NEAR(estimate[0], 4.0, 1e-9);  // pose 1 at (1, 0) facing +x sees it 3 m ahead
+  EXPECT_NEAR(estimate[1], 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace cairn
