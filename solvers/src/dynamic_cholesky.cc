@@ -89,29 +89,29 @@ Status CholmodFailure(const char* what, const cholmod_common& common) {
 // Pivots below this fraction of the largest are rounding errors of a singular matrix.
 constexpr double kRelativePivotTolerance = 1e-13;
 
-// An LDL^T factorization (CHOLMOD flags only D = 0 there) is of a positive definite matrix when
-// every D is positive and none is lost to rounding against the others.
-bool PositiveDiagonal(const cholmod_factor& factor) {
+// Whether pivots D[begin, end) are positive, finite and not lost to rounding against the
+// largest pivot (`*largest`, raised to theirs): CHOLMOD flags only D = 0 in an LDL^T factor.
+bool PositivePivots(const cholmod_factor& factor, size_t begin, size_t end, double* largest) {
   const int* starts = static_cast<const int*>(factor.p);
   const double* values = static_cast<const double*>(factor.x);
-  double largest = 0.0;
-  for (size_t j = 0; j < factor.n; ++j) {
+  for (size_t j = begin; j < end; ++j) {
     const double d = values[starts[j]];
     if (!(d > 0.0) || !std::isfinite(d)) return false;
-    largest = std::max(largest, d);
+    *largest = std::max(*largest, d);
   }
-  for (size_t j = 0; j < factor.n; ++j) {
-    if (values[starts[j]] <= kRelativePivotTolerance * largest) return false;
+  for (size_t j = begin; j < end; ++j) {
+    if (values[starts[j]] <= kRelativePivotTolerance * *largest) return false;
   }
   return true;
 }
 
 }  // namespace
 
-Status DynamicCholesky::Finish(bool ok, const char* what) {
+Status DynamicCholesky::Finish(bool ok, const char* what, int changed_from) {
   CholmodFactor& holder = cholmod_->holder;
   if (ok && holder.common.status == CHOLMOD_OK && holder.factor->minor == holder.factor->n &&
-      PositiveDiagonal(*holder.factor)) {
+      (changed_from < 0 ||
+       PositivePivots(*holder.factor, changed_from, holder.factor->n, &largest_pivot_))) {
     return Status::Ok();
   }
   if (ok && holder.common.status == CHOLMOD_OK) holder.common.status = CHOLMOD_NOT_POSDEF;
@@ -132,22 +132,25 @@ Status DynamicCholesky::Factorize(int n, const std::vector<int>& column_starts,
   holder.factor = cholmod_analyze(&a, &holder.common);
   if (holder.factor == nullptr) return CholmodFailure("analysis", holder.common);
   n_ = n;
-  return Finish(cholmod_factorize(&a, holder.factor, &holder.common), "factorization");
+  largest_pivot_ = 0.0;
+  return Finish(cholmod_factorize(&a, holder.factor, &holder.common), "factorization", 0);
 }
 
 Status DynamicCholesky::Modify(bool add, const SparseColumns& c) {
   if (c.columns() == 0) return Status::Ok();
   CholmodFactor& holder = cholmod_->holder;
   cholmod_sparse view = ColumnsView(n_, c);
+  // An update only raises pivots; a downdate may lower any.
   return Finish(cholmod_updown(add ? 1 : 0, &view, holder.factor, &holder.common),
-                add ? "update" : "downdate");
+                add ? "update" : "downdate", add ? -1 : 0);
 }
 
 Status DynamicCholesky::AddRow(int k, const SparseColumns& row) {
   CholmodFactor& holder = cholmod_->holder;
   cholmod_sparse view = ColumnsView(n_, row);
+  // `row` has no entries below k: only pivot k changes.
   return Finish(cholmod_rowadd(static_cast<size_t>(k), &view, holder.factor, &holder.common),
-                "row addition");
+                "row addition", k);
 }
 
 Status DynamicCholesky::RefactorizeFrom(int first, const SparseColumns& upper) {
@@ -177,7 +180,7 @@ Status DynamicCholesky::RefactorizeFrom(int first, const SparseColumns& upper) {
   double beta[2] = {0.0, 0.0};
   return Finish(cholmod_rowfac(&view, nullptr, beta, static_cast<size_t>(first),
                                static_cast<size_t>(n_), factor, &holder.common),
-                "partial refactorization");
+                "partial refactorization", first);
 }
 
 Status DynamicCholesky::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const {

@@ -66,13 +66,14 @@ class DynamicCholesky {
 
  private:
   // After a CHOLMOD call that returned `ok`: OK when the factor is of a positive definite
-  // matrix, else the failure (FailedPrecondition when not positive definite) with the factor
-  // freed.
-  Status Finish(bool ok, const char* what);
+  // matrix (the pivots from `changed_from` on checked; -1: none can have fallen), else the
+  // failure (FailedPrecondition when not positive definite) with the factor freed.
+  Status Finish(bool ok, const char* what, int changed_from);
 
   struct Cholmod;
   std::unique_ptr<Cholmod> cholmod_;
   int n_ = 0;
+  double largest_pivot_ = 0.0;  // the largest D seen since the last Factorize
 };
 
 }  // namespace cairn::internal
