@@ -82,8 +82,12 @@ Status ValidateFlags() {
     return Status::InvalidArgument("--baseline_max_steps must be >= 0");
   if (FLAGS_incremental_checks < 0)
     return Status::InvalidArgument("--incremental_checks must be >= 0");
-  if (!(FLAGS_relinearize_threshold > 0.0))
-    return Status::InvalidArgument("--relinearize_threshold must be positive");
+  cairn::IncrementalOptions incremental;
+  incremental.relinearize_threshold = FLAGS_relinearize_threshold;
+  incremental.refactorize_fraction = FLAGS_refactorize_fraction;
+  incremental.refresh_fill_ratio = FLAGS_refresh_fill_ratio;
+  CAIRN_RETURN_IF_ERROR(incremental.Validate().WithPrefix(
+      "--relinearize_threshold / --refactorize_fraction / --refresh_fill_ratio"));
   if (FLAGS_baseline_max_iterations < 1) {
     return Status::InvalidArgument("--baseline_max_iterations must be >= 1");
   }
@@ -308,11 +312,17 @@ std::vector<double> AverageByTenth(const StepTimes& times) {
   return averages;
 }
 
+// chi2's difference to the batch optimum's, relative to it (to 1 when it is below 1: a graph
+// without loops has chi2 0 at both).
+double RelativeToBatch(double chi2, double batch_chi2) {
+  return (chi2 - batch_chi2) / std::max(batch_chi2, 1.0);
+}
+
 double WorstCheck(const IncrementalRun& run) {
   double worst = 0.0;
   for (const IncrementalCheck& check : run.checks) {
     if (check.converged)
-      worst = std::max(worst, std::abs(check.chi2 - check.batch_chi2) / check.batch_chi2);
+      worst = std::max(worst, std::abs(RelativeToBatch(check.chi2, check.batch_chi2)));
   }
   return worst;
 }
@@ -335,7 +345,7 @@ void PrintIncremental(const IncrementalRun& run, double batch_chi2) {
   for (const IncrementalCheck& check : run.checks) {
     std::printf("incremental check       step %d: chi2 %.10g, batch %.10g, relative %+.3g%s\n",
                 check.step, check.chi2, check.batch_chi2,
-                (check.chi2 - check.batch_chi2) / check.batch_chi2,
+                RelativeToBatch(check.chi2, check.batch_chi2),
                 check.converged ? "" : " (update did not converge)");
   }
   std::printf("incremental final chi2  %.10g (relative to batch %+.3g)\n", run.chi2,

@@ -86,32 +86,29 @@ Status CholmodFailure(const char* what, const cholmod_common& common) {
                           std::to_string(common.status) + ")");
 }
 
-// Pivots below this fraction of the largest are rounding errors of a singular matrix.
+// A pivot D_k below this fraction of its matrix entry A_kk is a rounding error of a singular
+// matrix (in exact arithmetic 0 < D_k <= A_kk).
 constexpr double kRelativePivotTolerance = 1e-13;
 
-// Whether pivots D[begin, end) are positive, finite and not lost to rounding against the
-// largest pivot (`*largest`, raised to theirs): CHOLMOD flags only D = 0 in an LDL^T factor.
-bool PositivePivots(const cholmod_factor& factor, size_t begin, size_t end, double* largest) {
+// Whether pivots D[begin, end) are positive, finite and not lost to rounding against their
+// diagonal entries of A (CHOLMOD flags only D = 0 in an LDL^T factor).
+bool PositivePivots(const cholmod_factor& factor, const std::vector<double>& diagonal, size_t begin,
+                    size_t end) {
   const int* starts = static_cast<const int*>(factor.p);
   const double* values = static_cast<const double*>(factor.x);
   for (size_t j = begin; j < end; ++j) {
     const double d = values[starts[j]];
-    if (!(d > 0.0) || !std::isfinite(d)) return false;
-    *largest = std::max(*largest, d);
-  }
-  for (size_t j = begin; j < end; ++j) {
-    if (values[starts[j]] <= kRelativePivotTolerance * *largest) return false;
+    if (!(d > kRelativePivotTolerance * diagonal[j]) || !std::isfinite(d)) return false;
   }
   return true;
 }
 
 }  // namespace
 
-Status DynamicCholesky::Finish(bool ok, const char* what, int changed_from) {
+Status DynamicCholesky::Finish(bool ok, const char* what, int changed_from, int changed_to) {
   CholmodFactor& holder = cholmod_->holder;
   if (ok && holder.common.status == CHOLMOD_OK && holder.factor->minor == holder.factor->n &&
-      (changed_from < 0 ||
-       PositivePivots(*holder.factor, changed_from, holder.factor->n, &largest_pivot_))) {
+      PositivePivots(*holder.factor, diagonal_, changed_from, changed_to)) {
     return Status::Ok();
   }
   if (ok && holder.common.status == CHOLMOD_OK) holder.common.status = CHOLMOD_NOT_POSDEF;
@@ -132,25 +129,34 @@ Status DynamicCholesky::Factorize(int n, const std::vector<int>& column_starts,
   holder.factor = cholmod_analyze(&a, &holder.common);
   if (holder.factor == nullptr) return CholmodFailure("analysis", holder.common);
   n_ = n;
-  largest_pivot_ = 0.0;
-  return Finish(cholmod_factorize(&a, holder.factor, &holder.common), "factorization", 0);
+  diagonal_.assign(n, 0.0);
+  for (int j = 0; j < n; ++j) {
+    for (int p = column_starts[j]; p < column_starts[j + 1]; ++p) {
+      if (rows[p] == j) diagonal_[j] = values[p];
+    }
+  }
+  return Finish(cholmod_factorize(&a, holder.factor, &holder.common), "factorization", 0, n);
 }
 
 Status DynamicCholesky::Modify(bool add, const SparseColumns& c) {
   if (c.columns() == 0) return Status::Ok();
   CholmodFactor& holder = cholmod_->holder;
   cholmod_sparse view = ColumnsView(n_, c);
+  const double sign = add ? 1.0 : -1.0;
+  for (size_t p = 0; p < c.rows.size(); ++p)
+    diagonal_[c.rows[p]] += sign * c.values[p] * c.values[p];
   // An update only raises pivots; a downdate may lower any.
   return Finish(cholmod_updown(add ? 1 : 0, &view, holder.factor, &holder.common),
-                add ? "update" : "downdate", add ? -1 : 0);
+                add ? "update" : "downdate", 0, add ? 0 : n_);
 }
 
 Status DynamicCholesky::AddRow(int k, const SparseColumns& row) {
   CholmodFactor& holder = cholmod_->holder;
   cholmod_sparse view = ColumnsView(n_, row);
-  // `row` has no entries below k: only pivot k changes.
+  diagonal_[k] = row.rows.empty() || row.rows.back() != k ? 0.0 : row.values.back();
+  // `row` has no entries below k: pivot k alone changes.
   return Finish(cholmod_rowadd(static_cast<size_t>(k), &view, holder.factor, &holder.common),
-                "row addition", k);
+                "row addition", k, k + 1);
 }
 
 Status DynamicCholesky::RefactorizeFrom(int first, const SparseColumns& upper) {
@@ -175,12 +181,17 @@ Status DynamicCholesky::RefactorizeFrom(int first, const SparseColumns& upper) {
     counts[j] = 1;
     values[starts[j]] = 1.0;
   }
+  for (int j = first; j < n_; ++j) {
+    const int last = upper.column_starts[j + 1] - 1;
+    diagonal_[j] =
+        last >= upper.column_starts[j] && upper.rows[last] == j ? upper.values[last] : 0.0;
+  }
   cholmod_sparse view = ColumnsView(n_, upper);
   view.stype = 1;
   double beta[2] = {0.0, 0.0};
   return Finish(cholmod_rowfac(&view, nullptr, beta, static_cast<size_t>(first),
                                static_cast<size_t>(n_), factor, &holder.common),
-                "partial refactorization", first);
+                "partial refactorization", first, n_);
 }
 
 Status DynamicCholesky::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const {

@@ -66,14 +66,15 @@ class DynamicCholesky {
 
  private:
   // After a CHOLMOD call that returned `ok`: OK when the factor is of a positive definite
-  // matrix (the pivots from `changed_from` on checked; -1: none can have fallen), else the
-  // failure (FailedPrecondition when not positive definite) with the factor freed.
-  Status Finish(bool ok, const char* what, int changed_from);
+  // matrix (the pivots [changed_from, changed_to) checked against A's diagonal: the others
+  // cannot have fallen), else the failure (FailedPrecondition when not positive definite) with
+  // the factor freed.
+  Status Finish(bool ok, const char* what, int changed_from, int changed_to);
 
   struct Cholmod;
   std::unique_ptr<Cholmod> cholmod_;
   int n_ = 0;
-  double largest_pivot_ = 0.0;  // the largest D seen since the last Factorize
+  std::vector<double> diagonal_;  // A's diagonal, kept with every change
 };
 
 }  // namespace cairn::internal

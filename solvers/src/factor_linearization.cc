@@ -39,12 +39,12 @@ Status LinearizeFactor(const ceres::CostFunction& cost, const ceres::LossFunctio
     }
     column += tangent;
   }
-  out->chi2 = out->residual.squaredNorm();
-  if (!std::isfinite(out->chi2) || !out->jacobian.allFinite())
+  const double chi2 = out->residual.squaredNorm();
+  if (!std::isfinite(chi2) || !out->jacobian.allFinite())
     return Status::Internal("the factor's residual or Jacobian is not finite");
   if (loss != nullptr) {
     double rho[3];
-    loss->Evaluate(out->chi2, rho);
+    loss->Evaluate(chi2, rho);
     const double scale = std::sqrt(std::max(0.0, rho[1]));
     out->residual *= scale;
     out->jacobian *= scale;

@@ -19,7 +19,6 @@ using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eig
 struct FactorLinearization {
   RowMajorMatrix jacobian;  // residuals x (the free vertices' tangent sizes, in vertex order)
   Eigen::VectorXd residual;
-  double chi2 = 0.0;  // |r|^2 before any robust weight
 };
 
 // The vertices of one factor: each one's ambient values, manifold (null: Euclidean) and the

@@ -1,6 +1,7 @@
 #include "cairn/solvers/incremental_optimizer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "cairn/core/robust_kernel.h"
@@ -22,6 +23,16 @@ const char* TerminationName(UpdateSummary::Termination termination) {
       return "USER_STOP";
   }
   return "UNKNOWN";
+}
+
+Status IncrementalOptions::Validate() const {
+  if (!(relinearize_threshold > 0.0) || !std::isfinite(relinearize_threshold))
+    return Status::InvalidArgument("relinearize_threshold must be positive and finite");
+  if (!(refactorize_fraction >= 0.0) || !std::isfinite(refactorize_fraction))
+    return Status::InvalidArgument("refactorize_fraction must be >= 0 and finite");
+  if (!(refresh_fill_ratio >= 1.0) || !std::isfinite(refresh_fill_ratio))
+    return Status::InvalidArgument("refresh_fill_ratio must be >= 1 and finite");
+  return Status::Ok();
 }
 
 namespace internal {
@@ -76,11 +87,12 @@ Status IncrementalState::RemoveFactor(int64_t key) {
   for (int v : slot.variables) {
     std::vector<int>& uses = variables_[v].factors;
     uses.erase(std::remove(uses.begin(), uses.end(), static_cast<int>(key)), uses.end());
-    // A vertex left without factors leaves the system: its rows would be empty.
-    if (uses.empty() && variables_[v].offset >= 0) needs_refresh_ = true;
+    // A vertex left without factors leaves the system (its rows would be empty) and, if it was
+    // a component's held gauge vertex, the gauge: both need a refresh.
+    if (uses.empty() && slot.in_system) needs_refresh_ = true;
   }
-  // Dropping a prior can change the gauge.
-  if (slot.type->is_absolute) needs_refresh_ = true;
+  // Dropping a prior the system holds can change the gauge.
+  if (slot.type->is_absolute && slot.in_system) needs_refresh_ = true;
   const auto pending = std::find(pending_factors_.begin(), pending_factors_.end(), key);
   if (pending != pending_factors_.end()) {
     pending_factors_.erase(pending);
@@ -105,9 +117,8 @@ Status IncrementalState::RemoveVertex(VertexId id) {
       if (v > index) --v;
     }
   }
-  parent_.resize(variables_.size());
-  components_.resize(variables_.size());
-  needs_refresh_ = true;  // the union-find and the system are rebuilt from the data
+  ResetComponents();
+  needs_refresh_ = true;  // the system is rebuilt from the data
   return Status::Ok();
 }
 
@@ -223,6 +234,8 @@ Status IncrementalOptimizer::AddVertex(VertexId id, std::string_view tag, const 
   vertex.tag = std::string(tag);
   const VariableType* type = impl_->vertices().registry().FindVariable(tag);
   if (type == nullptr) return Status::InvalidArgument("unknown variable tag '" + vertex.tag + "'");
+  if (estimate == nullptr)
+    return Status::InvalidArgument("vertex " + std::to_string(id) + ": no estimate");
   std::copy(estimate, estimate + type->ambient_size, vertex.estimate.begin());
   vertex.fixed = fixed;
   return impl_->AddVertex(std::move(vertex));
@@ -240,15 +253,21 @@ Status IncrementalOptimizer::Update(const UpdateBudget& budget, UpdateSummary* s
   return impl_->Update(budget, summary != nullptr ? summary : &local);
 }
 Status IncrementalOptimizer::Estimate(VertexId id, double* estimate) const {
+  if (estimate == nullptr) return Status::InvalidArgument("Estimate: no output");
   const int index = impl_->vertices().VertexIndex(id);
   if (index < 0) return Status::NotFound("no vertex " + std::to_string(id));
   return impl_->Estimate(index, estimate);
 }
 Status IncrementalOptimizer::ExportGraph(PoseGraph* graph) const {
+  if (graph == nullptr) return Status::InvalidArgument("ExportGraph: no output");
   return impl_->ExportGraph(graph);
 }
-Status IncrementalOptimizer::Chi2(double* chi2) const { return impl_->Chi2(chi2); }
+Status IncrementalOptimizer::Chi2(double* chi2) const {
+  if (chi2 == nullptr) return Status::InvalidArgument("Chi2: no output");
+  return impl_->Chi2(chi2);
+}
 Status IncrementalOptimizer::MarginalCovariance(VertexId id, Eigen::MatrixXd* covariance) const {
+  if (covariance == nullptr) return Status::InvalidArgument("MarginalCovariance: no output");
   return impl_->MarginalCovariance(id, covariance);
 }
 int IncrementalOptimizer::vertex_count() const {

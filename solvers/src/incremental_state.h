@@ -90,7 +90,7 @@ class IncrementalState {
   Status Relinearize(const std::vector<int>& variables, int* factors);
   // A's upper triangle in the columns from `first` on (earlier columns empty), from the factors'
   // stored linearizations; free slots hold the identity.
-  Status UpperColumnsFrom(int first, SparseColumns* upper);
+  void UpperColumnsFrom(int first, SparseColumns* upper);
   Status Solve();
   Status LinearizeSlot(int slot);
   // b -= sign * J^T r of a factor's stored linearization.

@@ -28,7 +28,8 @@ using Clock = std::chrono::steady_clock;
 // Relinearized factors with at most this many residual rows in all are downdated and updated in
 // the factorization (a pass per 8 rows along their elimination-tree paths); more are
 // refactorized from the first row they touch. Measured on the first 5,000 steps of city10000
-// (cairn_bench_online, threshold 0.01): 16 rows 2.54 ms per step, 48 2.25, 150 2.13, 400 2.60.
+// (cairn_bench_online, relinearization threshold 0.01, refactorize_fraction 1.1): 16 rows 2.54 ms
+// per step, 48 2.25, 150 2.13, 400 2.60; 128 is taken between the two best.
 constexpr int kMaxModifiedRows = 128;
 
 double SecondsSince(Clock::time_point start) {
@@ -106,12 +107,12 @@ void IncrementalState::ResetComponents() {
 
 Status IncrementalState::Refresh() {
   // The current estimate becomes every variable's linearization point.
+  // (All computed before any is assigned, so a failure leaves the estimate as it was.)
   const int count = static_cast<int>(variables_.size());
-  for (int v = 0; v < count; ++v) {
-    std::array<double, kMaxVertexAmbientSize> estimate{};
-    CAIRN_RETURN_IF_ERROR(Estimate(v, estimate.data()));
-    variables_[v].point = estimate;
-  }
+  std::vector<std::array<double, kMaxVertexAmbientSize>> estimates(count);
+  for (int v = 0; v < count; ++v) CAIRN_RETURN_IF_ERROR(Estimate(v, estimates[v].data()));
+  for (int v = 0; v < count; ++v) variables_[v].point = estimates[v];
+  delta_.setZero();
   // The gauge, chosen anew (gauge.h), and the components it leaves.
   std::vector<const Factor*> alive;
   alive.reserve(alive_factors_);
@@ -143,8 +144,11 @@ Status IncrementalState::Refresh() {
     const Vertex& vertex = graph_.vertices()[v];
     const VariableType& type = graph_.VariableTypeOf(vertex);
     variable.offset = -1;
-    variable.held = gauge.hold[v] == GaugeHold::kWhole || vertex.fixed;
-    variable.rotation_held = gauge.hold[v] == GaugeHold::kRotation;
+    // A vertex without factors is its own component to the rule, held whole; here it is only
+    // not in the system yet (fresh), and enters it with its first factor.
+    const bool with_factors = !variable.factors.empty();
+    variable.held = vertex.fixed || (with_factors && gauge.hold[v] == GaugeHold::kWhole);
+    variable.rotation_held = with_factors && gauge.hold[v] == GaugeHold::kRotation;
     variable.manifold = type.manifold.get();
     variable.tangent = type.tangent_size;
     if (variable.rotation_held) {
@@ -218,8 +222,8 @@ Status IncrementalState::Refresh() {
   const std::vector<double> values(lower.valuePtr(), lower.valuePtr() + lower.nonZeros());
   pending_factors_.clear();
   removed_factors_.clear();
-  ++refactorizations_;
   CAIRN_RETURN_IF_ERROR(cholesky_.Factorize(capacity_, starts, rows, values));
+  ++refactorizations_;
   nonzeros_per_scalar_ = (cholesky_.factor_nonzeros() - (capacity_ - used_)) / std::max(1, used_);
   needs_refresh_ = false;
   return Status::Ok();
@@ -257,18 +261,19 @@ bool IncrementalState::PendingFitsIncrementally() {
       parent_[b] = a;
     }
   }
-  int needed = 0;
+  std::vector<int> fresh;
   for (int slot : pending_factors_) {
     const IncrementalFactor& factor = factors_[slot];
     if (factor.type->is_absolute && !components_[Find(factor.variables[0])].stable) return false;
     for (int v : factor.variables) {
       if (!components_[Find(v)].in_system) return false;  // a new component: its own gauge
-      const IncrementalVariable& variable = variables_[v];
-      if (variable.offset < 0 && !variable.held) {
-        needed += graph_.VariableTypeOf(graph_.vertices()[v]).tangent_size;
-      }
+      if (variables_[v].offset < 0 && !variables_[v].held) fresh.push_back(v);
     }
   }
+  std::sort(fresh.begin(), fresh.end());
+  fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
+  int needed = 0;
+  for (int v : fresh) needed += graph_.VariableTypeOf(graph_.vertices()[v]).tangent_size;
   if (used_ + needed > capacity_) return false;
   if (!removed_factors_.empty()) {
     // A removal may split a component (its parts then need their own gauges): count them.
@@ -411,11 +416,11 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
     return cholesky_.Modify(false, old_columns);
   }
   SparseColumns upper;
-  CAIRN_RETURN_IF_ERROR(UpperColumnsFrom(first, &upper));
+  UpperColumnsFrom(first, &upper);
   return cholesky_.RefactorizeFrom(first, upper);
 }
 
-Status IncrementalState::UpperColumnsFrom(int first, SparseColumns* upper) {
+void IncrementalState::UpperColumnsFrom(int first, SparseColumns* upper) {
   // Column block of each variable v from `first` on: J_u^T J_v summed over v's factors, for
   // every variable u of those factors eliminated no later than v, rows in elimination order.
   struct Term {
@@ -479,7 +484,6 @@ Status IncrementalState::UpperColumnsFrom(int first, SparseColumns* upper) {
     if (column >= used_) upper->Add(column, 1.0);  // a free slot
     upper->EndColumn();
   }
-  return Status::Ok();
 }
 
 Status IncrementalState::Solve() {
@@ -510,6 +514,7 @@ Status IncrementalState::Update(const UpdateBudget& budget, UpdateSummary* summa
     return Status::InvalidArgument("Update: max_iterations must be at least 1");
   if (!(budget.max_seconds >= 0.0) || !std::isfinite(budget.max_seconds))
     return Status::InvalidArgument("Update: max_seconds must be 0 (none) or positive");
+  CAIRN_RETURN_IF_ERROR(options_.Validate().WithPrefix("Update"));
   const int refactorizations_before = refactorizations_;
   // A modification that fails numerically (a downdate that lost definiteness to rounding) is
   // retried as one full factorization; what still fails then is the data's.

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -72,35 +73,87 @@ double RelativeDifference(double a, double b) { return std::abs(a - b) / std::ma
 
 // Every vertex with its (odometry) estimate from the simulation and its factors, one Update per
 // step; every `check_every` steps the estimate's chi2 is the batch optimum's of the graph so far.
-void ExpectReplayMatchesBatch(const PoseGraph& graph, int check_every) {
-  IncrementalOptions options;
-  options.relinearize_threshold = 1e-4;
+int ExpectReplayMatchesBatch(const PoseGraph& graph, int check_every,
+                             IncrementalOptions options = IncrementalOptions()) {
   IncrementalOptimizer optimizer(&BuiltinRegistry(), options);
   const int count = static_cast<int>(graph.vertices().size());
   int checks = 0;
   for (int v = 0; v < count; ++v) {
-    ASSERT_TRUE(optimizer.AddVertex(graph.vertices()[v]).ok());
+    EXPECT_TRUE(optimizer.AddVertex(graph.vertices()[v]).ok());
     for (const Factor& factor : FactorsOfStep(graph, v))
-      ASSERT_TRUE(optimizer.AddFactor(factor).ok());
+      EXPECT_TRUE(optimizer.AddFactor(factor).ok());
     UpdateSummary summary;
     const Status status = optimizer.Update(UpdateBudget{}, &summary);
-    ASSERT_TRUE(status.ok()) << "step " << v << ": " << status.ToString();
-    ASSERT_TRUE(summary.converged()) << "step " << v;
+    EXPECT_TRUE(status.ok()) << "step " << v << ": " << status.ToString();
+    EXPECT_TRUE(summary.converged()) << "step " << v;
+    if (!status.ok()) return -1;
     if ((v + 1) % check_every != 0 && v + 1 != count) continue;
     double chi2 = 0.0;
-    ASSERT_TRUE(optimizer.Chi2(&chi2).ok());
+    EXPECT_TRUE(optimizer.Chi2(&chi2).ok());
     EXPECT_LT(RelativeDifference(chi2, BatchChi2(Prefix(graph, v + 1))), 1e-6) << "step " << v;
     ++checks;
   }
   EXPECT_GE(checks, 3);
+  return optimizer.refactorizations();
 }
 
 TEST(IncrementalOptimizerTest, ReplayEqualsTheBatchOptimumAfterUpdates2d) {
-  ExpectReplayMatchesBatch(SimulatedWorld(World::kManhattan, 400), 50);
+  IncrementalOptions options;
+  options.relinearize_threshold = 1e-4;
+  ExpectReplayMatchesBatch(SimulatedWorld(World::kManhattan, 400), 50, options);
 }
 
 TEST(IncrementalOptimizerTest, ReplayEqualsTheBatchOptimumAfterUpdates3d) {
-  ExpectReplayMatchesBatch(SimulatedWorld(World::kSphere, 225), 45);
+  IncrementalOptions options;
+  options.relinearize_threshold = 1e-4;
+  ExpectReplayMatchesBatch(SimulatedWorld(World::kSphere, 225), 45, options);
+}
+
+// With refreshes only where the data forces them (the gauge, the capacity), the steps go through
+// the modifications: row additions, updates, relinearization by downdate/update and by partial
+// refactorization. Checked every 10 steps, at the default threshold (0.01 misses 1e-6 here by up
+// to 1.3x; 1e-4 meets it as well).
+TEST(IncrementalOptimizerTest, ModificationsAloneReachTheBatchOptimum) {
+  IncrementalOptions options;
+  options.refactorize_fraction = 1.0;
+  options.refresh_fill_ratio = 1e6;
+  const PoseGraph manhattan = SimulatedWorld(World::kManhattan, 300);
+  const int refactorizations = ExpectReplayMatchesBatch(manhattan, 10, options);
+  EXPECT_GT(refactorizations, 0);
+  EXPECT_LT(refactorizations, 30);  // capacity doublings and gauge changes, not every step
+  const PoseGraph sphere = SimulatedWorld(World::kSphere, 144);
+  EXPECT_LT(ExpectReplayMatchesBatch(sphere, 12, options), 30);
+}
+
+// A vertex that had no factor at a refresh enters the system with its first factor.
+TEST(IncrementalOptimizerTest, AVertexWithoutFactorsJoinsLater) {
+  const PoseGraph graph = SimulatedWorld(World::kManhattan, 60);
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(optimizer.AddVertex(vertex).ok());
+  std::vector<Factor> later;
+  for (const Factor& factor : graph.factors()) {
+    const bool last = factor.vertices[0] == graph.vertices().back().id ||
+                      factor.vertices[1] == graph.vertices().back().id;
+    if (last) {
+      later.push_back(factor);
+    } else {
+      ASSERT_TRUE(optimizer.AddFactor(factor).ok());
+    }
+  }
+  ASSERT_FALSE(later.empty());
+  ASSERT_TRUE(optimizer.Update().ok());
+  Eigen::MatrixXd covariance;
+  EXPECT_EQ(optimizer.MarginalCovariance(graph.vertices().back().id, &covariance).code(),
+            Status::Code::kFailedPrecondition);  // no factor: unbounded
+  for (const Factor& factor : later) ASSERT_TRUE(optimizer.AddFactor(factor).ok());
+  UpdateSummary summary;
+  ASSERT_TRUE(optimizer.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_TRUE(summary.converged());
+  double chi2 = 0.0;
+  ASSERT_TRUE(optimizer.Chi2(&chi2).ok());
+  EXPECT_LT(RelativeDifference(chi2, BatchChi2(graph)), 1e-6);
+  ASSERT_TRUE(optimizer.MarginalCovariance(graph.vertices().back().id, &covariance).ok());
+  EXPECT_GT(covariance.trace(), 0.0);
 }
 
 // The estimate of every vertex after adding `graph` in one Update, vertices in the given order
@@ -158,7 +211,9 @@ TEST(IncrementalOptimizerTest, RemovingALoopClosureRestoresTheOptimumWithoutIt) 
   options.relinearize_threshold = 1e-5;
   IncrementalOptimizer optimizer(&BuiltinRegistry(), options);
   for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(optimizer.AddVertex(vertex).ok());
-  for (const Factor& factor : graph.factors()) ASSERT_TRUE(optimizer.AddFactor(factor).ok());
+  std::vector<int64_t> keys(graph.factors().size());
+  for (size_t f = 0; f < keys.size(); ++f)
+    ASSERT_TRUE(optimizer.AddFactor(graph.factors()[f], &keys[f]).ok());
   ASSERT_TRUE(optimizer.Update().ok());
   // A wrong loop closure pulls the map; retracting it must give back the map without it.
   Factor wrong = graph.factors().back();
@@ -190,7 +245,7 @@ TEST(IncrementalOptimizerTest, RemovingALoopClosureRestoresTheOptimumWithoutIt) 
       ASSERT_TRUE(without.AddFactor(graph.factors()[f]).ok());
     }
   }
-  ASSERT_TRUE(optimizer.RemoveFactor(static_cast<int64_t>(removed)).ok());
+  ASSERT_TRUE(optimizer.RemoveFactor(keys[removed]).ok());
   ASSERT_TRUE(optimizer.Update().ok());
   ASSERT_TRUE(optimizer.Chi2(&chi2).ok());
   EXPECT_LT(RelativeDifference(chi2, BatchChi2(without)), 1e-6);
@@ -302,7 +357,7 @@ TEST(IncrementalOptimizerTest, MarginalsEqualTheBatchCovariances) {
   PoseGraph solved(&BuiltinRegistry());
   ASSERT_TRUE(optimizer.ExportGraph(&solved).ok());
   std::vector<VertexCovariance> batch;
-  const std::vector<VertexId> ids = {graph.vertices()[0].id, graph.vertices()[60].id,
+  const std::vector<VertexId> ids = {graph.vertices()[1].id, graph.vertices()[60].id,
                                      graph.vertices()[119].id};
   ASSERT_TRUE(ComputeMarginalCovariances(solved, ids, &batch).ok());
   for (size_t i = 0; i < ids.size(); ++i) {
@@ -314,6 +369,9 @@ TEST(IncrementalOptimizerTest, MarginalsEqualTheBatchCovariances) {
         << batch[i].covariance;
   }
   EXPECT_EQ(optimizer.MarginalCovariance(123456, &covariance).code(), Status::Code::kNotFound);
+  // The gauge vertex is held: zero, as the batch reports it.
+  ASSERT_TRUE(optimizer.MarginalCovariance(graph.vertices()[0].id, &covariance).ok());
+  EXPECT_EQ(covariance, Eigen::MatrixXd::Zero(3, 3));
 }
 
 TEST(IncrementalOptimizerTest, GaugeChangesMatchTheBatchOptimum) {
@@ -379,6 +437,9 @@ TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
       optimizer.AddFactor(testing::MakeFactor("EDGE_SE2", {0, 0}, {1, 0, 0}, information)).ok());
   EXPECT_EQ(optimizer.factor_count(), 0);
   EXPECT_EQ(optimizer.RemoveFactor(0).code(), Status::Code::kNotFound);
+  EXPECT_FALSE(optimizer.AddVertex(5, "VERTEX_SE2", nullptr).ok());
+  EXPECT_FALSE(optimizer.Estimate(0, nullptr).ok());
+  EXPECT_EQ(optimizer.vertex_count(), 2);
   EXPECT_EQ(optimizer.RemoveVertex(9).code(), Status::Code::kNotFound);
   int64_t key = -1;
   ASSERT_TRUE(
@@ -415,14 +476,44 @@ TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
   EXPECT_EQ(optimizer.Update().code(), Status::Code::kFailedPrecondition);
   ASSERT_TRUE(optimizer.Estimate(1, estimate.data()).ok());
   EXPECT_EQ(estimate, before);
-  // Taking back what made it singular recovers.
+  // Taking back what made it singular recovers; a vertex in the middle of the list goes too.
   ASSERT_TRUE(optimizer.RemoveFactor(partial).ok());
+  const double spare_pose[3] = {1.0, 1.0, 0.0};
+  ASSERT_TRUE(optimizer.AddVertex(6, "VERTEX_SE2", spare_pose).ok());
   ASSERT_TRUE(optimizer.RemoveVertex(4).ok());
+  int64_t pending = -1;
+  ASSERT_TRUE(optimizer
+                  .AddFactor(testing::MakeFactor("EDGE_SE2", {1, 6}, {0.0, 1.0, 0.0}, information),
+                             &pending)
+                  .ok());
+  ASSERT_TRUE(optimizer.RemoveFactor(pending).ok());  // added, never updated
+  ASSERT_TRUE(optimizer.RemoveVertex(6).ok());
   EXPECT_TRUE(optimizer.Update().ok());
   EXPECT_EQ(optimizer.vertex_count(), 3);
   ASSERT_TRUE(optimizer.Estimate(3, estimate.data()).ok());
   EXPECT_NEAR(estimate[0], 4.0, 1e-9);  // pose 1 at (1, 0) facing +x sees it 3 m ahead
   EXPECT_NEAR(estimate[1], 0.0, 1e-9);
+}
+
+TEST(IncrementalOptimizerTest, InvalidOptionsAreRefusedByUpdate) {
+  const double origin[3] = {0.0, 0.0, 0.0};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& set : std::vector<std::function<void(IncrementalOptions*)>>{
+           [&](IncrementalOptions* o) { o->relinearize_threshold = 0.0; },
+           [&](IncrementalOptions* o) { o->relinearize_threshold = nan; },
+           [&](IncrementalOptions* o) { o->refactorize_fraction = -1.0; },
+           [&](IncrementalOptions* o) { o->refresh_fill_ratio = nan; }}) {
+    IncrementalOptions options;
+    set(&options);
+    EXPECT_FALSE(options.Validate().ok());
+    IncrementalOptimizer optimizer(&BuiltinRegistry(), options);
+    ASSERT_TRUE(optimizer.AddVertex(0, "VERTEX_SE2", origin).ok());
+    EXPECT_EQ(optimizer.Update().code(), Status::Code::kInvalidArgument);
+  }
+  UpdateBudget budget;
+  budget.max_seconds = nan;
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  EXPECT_EQ(optimizer.Update(budget).code(), Status::Code::kInvalidArgument);
 }
 
 }  // namespace

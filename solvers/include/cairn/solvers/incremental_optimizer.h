@@ -28,37 +28,49 @@ namespace cairn {
 // as L D L^T. A new factor is a low-rank update of that factorization, a new vertex a new row at
 // the end of the elimination order, a removed factor a downdate; a variable whose step exceeds
 // `relinearize_threshold` is relinearized (its factors downdated at the old point, updated at
-// the new one). The elimination order is refreshed (a full factorization in a fill-reducing
-// order) when the factor's fill has grown too much, its capacity is used up, or the gauge
-// (gauge.h: which vertices are held) changes. An Update that converged (no variable's step above
-// the threshold) holds the Gauss-Newton solution of the whole graph: the batch optimum up to the
-// threshold's second-order effect.
+// the new one, or the factor's rows recomputed from the first one they touch). A refresh (the
+// gauge chosen anew by gauge.h's rule, a fill-reducing order, a full factorization at the
+// current estimate) replaces the modifications when they cannot express the change: components
+// joined or split, a new component, a prior on a component its gauge vertex holds, a vertex
+// with a lower id than its component's gauge vertex or a FIX'd one joining it, a removed vertex
+// or prior, a vertex left without factors, the capacity used up, the fill grown past
+// `refresh_fill_ratio`, more than `refactorize_fraction` of the variables relinearized at once,
+// or a modification that failed numerically. An Update that converged (no variable's step above
+// the threshold) holds a Gauss-Newton fixed point of the whole graph up to the steps left below
+// the threshold: on the replays measured (docs/benchmarks.md), the batch optimum's chi2 to 1e-7.
 //
 // Plain Gauss-Newton (no trust region): meant for a front-end's good initial guesses (the
 // odometry's prediction for a new pose). Robust kernels (Factor::robust) apply as in Optimize, by
 // iteratively reweighted least squares: a factor's weight is its kernel's derivative rho' at its
-// linearization point, so a converged Update is a stationary point of the same robust cost.
+// linearization point, so a converged Update is a stationary point of the same robust cost. A
+// factor with weight 0 (Tukey's kernel beyond its width) adds nothing: a vertex whose every
+// factor has weight 0 makes the system singular.
 //
 // Not thread-safe; one instance per map.
 struct IncrementalOptions {
   // A variable is relinearized when its step's largest tangent coordinate exceeds this
   // (metres / radians for poses). Smaller is closer to the batch optimum and costs more
   // relinearizations.
-  double relinearize_threshold = 0.01;
+  double relinearize_threshold = 0.005;
   // When more than this fraction of the variables is relinearized at once, the whole system is
   // refactorized instead of modified factor by factor.
   double refactorize_fraction = 0.1;
   // The elimination order is refreshed when the factor's nonzeros per system scalar exceed this
   // many times their value after the last full factorization.
   double refresh_fill_ratio = 1.5;
+
+  // InvalidArgument unless the threshold is positive, the fraction >= 0 and the ratio >= 1 (all
+  // finite); Update checks it.
+  Status Validate() const;
 };
 
 // One Gauss-Newton iteration of an Update, for the callback.
 struct IncrementalIteration {
-  int iteration = 0;               // 1, 2, ...
-  double max_step = 0.0;           // largest tangent coordinate of the solved step
-  int relinearized_variables = 0;  // whose step exceeded the threshold (relinearized next)
-  double seconds = 0.0;            // since the Update started
+  int iteration = 0;      // 1, 2, ...
+  double max_step = 0.0;  // largest tangent coordinate of the solved step
+  // Whose step exceeded the threshold: relinearized before the next iteration, if there is one.
+  int relinearized_variables = 0;
+  double seconds = 0.0;  // since the Update started
 };
 
 // Per-Update limits. An iteration that started finishes; limits are checked between iterations.
