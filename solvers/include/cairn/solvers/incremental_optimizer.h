@@ -37,7 +37,8 @@ namespace cairn {
 // `refresh_fill_ratio`, more than `refactorize_fraction` of the variables relinearized at once,
 // or a modification that failed numerically. An Update that converged (no variable's step above
 // the threshold) holds a Gauss-Newton fixed point of the whole graph up to the steps left below
-// the threshold: on the replays measured (docs/benchmarks.md), the batch optimum's chi2 to 1e-7.
+// the threshold: on the replays measured (docs/benchmarks.md), within 2.2e-7 of the batch
+// optimum's chi2 at every check (threshold 0.005).
 //
 // Plain Gauss-Newton (no trust region): meant for a front-end's good initial guesses (the
 // odometry's prediction for a new pose). Robust kernels (Factor::robust) apply as in Optimize, by
