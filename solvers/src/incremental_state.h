@@ -87,6 +87,9 @@ class IncrementalState {
   bool PendingFitsIncrementally();
   // Applies pending factors, new vertices and removals as modifications of the factorization.
   Status ApplyPending();
+  // Moves the variables' linearization points by their solved steps and replaces their factors'
+  // terms: by a downdate and an update (few rows) or by refactorizing from the first row they
+  // touch. `*factors`: how many factors were relinearized.
   Status Relinearize(const std::vector<int>& variables, int* factors);
   // A's upper triangle in the columns from `first` on (earlier columns empty), from the factors'
   // stored linearizations; free slots hold the identity.
