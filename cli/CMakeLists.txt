@@ -12,6 +12,7 @@ add_library(cairn_cli STATIC
   src/malloc_tuning.cc
   src/failure.cc
   src/list_flags.cc
+  src/output_paths.cc
   src/factors.cc
   src/datasets.cc
   src/json_output.cc

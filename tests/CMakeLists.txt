@@ -104,6 +104,14 @@ if(CAIRN_BUILD_EXAMPLES)
                               --input=${two_poses} --covariances=c.json --covariance_pairs=3-250)
   cairn_add_tool_failure_test(OptimizePairsWithoutCovariances "--covariance_pairs needs --covariances"
                               cairn_optimize --input=${two_poses} --covariance_pairs=0:1)
+  set(twice "${CMAKE_CURRENT_BINARY_DIR}/twice.out")
+  cairn_add_tool_failure_test(OptimizeTwoOutputsOnOneFile "--output and --summary_json name the same file"
+                              cairn_optimize --input=${two_poses} --output=${twice} --summary_json=${twice})
+  cairn_add_tool_failure_test(SimulateGroundTruthOnTheOutput "--output and --groundtruth name the same file"
+                              cairn_simulate --output=${twice} --groundtruth=${twice})
+  cairn_add_tool_failure_test(EvaluateTwoOutputsOnOneFile "--json and --write_aligned name the same file"
+                              cairn_evaluate --estimate=${two_poses} --groundtruth=${two_poses}
+                              --json=${twice} --write_aligned=${twice})
   cairn_add_tool_failure_test(OptimizeUnknownOrdering "unknown ordering 'nesdis'" cairn_optimize
                               --input=${two_poses} --ordering=nesdis)
   cairn_add_tool_failure_test(OptimizeUnknownInit "unknown initial guess 'odometry'" cairn_optimize

@@ -13,6 +13,7 @@
 
 #include "cairn/cli/failure.h"
 #include "cairn/cli/json_output.h"
+#include "cairn/cli/output_paths.h"
 #include "cairn/cli/startup.h"
 #include "cairn/toolkit/trajectory.h"
 #include "cairn/toolkit/trajectory_evaluation.h"
@@ -100,6 +101,10 @@ int main(int argc, char** argv) {
   if (status.ok() && FLAGS_delta < 1) {
     status =
         cairn::Status::InvalidArgument("--delta must be >= 1, got " + std::to_string(FLAGS_delta));
+  }
+  if (status.ok()) {
+    status = cairn::cli::CheckDistinctOutputs(
+        {{"json", FLAGS_json}, {"write_aligned", FLAGS_write_aligned}});
   }
   if (!status.ok()) return Fail(status);
 

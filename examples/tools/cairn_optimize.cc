@@ -14,6 +14,7 @@
 #include "cairn/cli/failure.h"
 #include "cairn/cli/json_output.h"
 #include "cairn/cli/list_flags.h"
+#include "cairn/cli/output_paths.h"
 #include "cairn/cli/startup.h"
 #include "cairn/cli/timers.h"
 #include "cairn/core/graph_io.h"
@@ -310,6 +311,12 @@ int main(int argc, char** argv) {
   if (status.ok() && FLAGS_covariances.empty() && !covariance_pairs.empty()) {
     status = cairn::Status::InvalidArgument(
         "--covariance_pairs needs --covariances (the file they go to)");
+  }
+  if (status.ok()) {
+    status = cairn::cli::CheckDistinctOutputs({{"output", FLAGS_output},
+                                               {"summary_json", FLAGS_summary_json},
+                                               {"plot", FLAGS_plot},
+                                               {"covariances", FLAGS_covariances}});
   }
   if (!status.ok()) return Fail(status);
 

@@ -11,6 +11,7 @@
 #include <gflags/gflags.h>
 
 #include "cairn/cli/failure.h"
+#include "cairn/cli/output_paths.h"
 #include "cairn/cli/startup.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/factors/builtin_factors.h"
@@ -72,6 +73,10 @@ int main(int argc, char** argv) {
       FLAGS_groundtruth.empty() ? Sibling(FLAGS_output, "_gt.g2o") : FLAGS_groundtruth;
   const std::string groundtruth_tum =
       FLAGS_groundtruth_tum.empty() ? Sibling(FLAGS_output, "_gt.tum") : FLAGS_groundtruth_tum;
+  status = cairn::cli::CheckDistinctOutputs({{"output", FLAGS_output},
+                                             {"groundtruth", groundtruth},
+                                             {"groundtruth_tum", groundtruth_tum}});
+  if (!status.ok()) return Fail(status);
 
   cairn::FactorRegistry registry;
   status = cairn::RegisterBuiltinFactors(&registry);
