@@ -11,6 +11,12 @@ Status CheckDistinctOutputs(const std::vector<std::pair<std::string, std::string
   for (const auto& [flag, path] : outputs) {
     if (path.empty()) continue;
     std::error_code error;
+    // A device or FIFO (/dev/null) takes any number of streams.
+    const std::filesystem::file_status status = std::filesystem::status(path, error);
+    if (!error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+        !std::filesystem::is_directory(status)) {
+      continue;
+    }
     std::filesystem::path resolved = std::filesystem::weakly_canonical(path, error);
     if (error) resolved = std::filesystem::absolute(path, error).lexically_normal();
     for (const auto& [other_flag, other] : seen) {
