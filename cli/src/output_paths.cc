@@ -11,6 +11,12 @@ Status CheckDistinctOutputs(const std::vector<std::pair<std::string, std::string
   for (const auto& [flag, path] : outputs) {
     if (path.empty()) continue;
     std::error_code error;
+    // A link to a file not there yet would be resolved only once another output created it.
+    if (std::filesystem::is_symlink(std::filesystem::symlink_status(path, error)) &&
+        !std::filesystem::exists(std::filesystem::status(path, error))) {
+      return Status::InvalidArgument("--" + flag + "=" + path +
+                                     ": a symbolic link to a file that does not exist");
+    }
     // A device or FIFO (/dev/null) takes any number of streams.
     const std::filesystem::file_status status = std::filesystem::status(path, error);
     if (!error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&

@@ -5,23 +5,22 @@
 #include <unistd.h>
 #include <cerrno>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <memory>
+#include <random>
 
 namespace cairn {
 namespace {
 
-std::string ErrnoText() { return std::strerror(errno); }
+std::string ErrnoText(int error) { return std::strerror(error); }
 
-// Writes all of `content` to `fd`, retrying short writes and EINTR.
+// Writes all of `content` to `fd`, retrying short writes and EINTR; false with errno set.
 bool WriteAll(int fd, const std::string& content) {
   const char* data = content.data();
   size_t left = content.size();
   while (left > 0) {
     const ssize_t written = ::write(fd, data, left);
     if (written < 0 && errno == EINTR) continue;
+    if (written == 0) errno = EIO;
     if (written <= 0) return false;
     data += written;
     left -= static_cast<size_t>(written);
@@ -29,85 +28,149 @@ bool WriteAll(int fd, const std::string& content) {
   return true;
 }
 
-// The process's umask without changing it (umask(2) can only be read by setting it, which races
-// with other threads creating files): Linux reports it in /proc/self/status; 022 if not.
-mode_t CurrentUmask() {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line)) {
-    if (line.rfind("Umask:", 0) == 0)
-      return static_cast<mode_t>(std::strtol(line.c_str() + 6, nullptr, 8));
-  }
-  return 022;
-}
-
 std::string DirectoryOf(const std::string& path) {
   const size_t slash = path.rfind('/');
   return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
 }
 
-// A device, FIFO or socket (e.g. /dev/null) is written through as a stream: there is no file to
-// replace.
-Status WriteThrough(const std::string& path, const std::string& target,
-                    const std::string& content) {
-  const int fd = ::open(target.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) return Status::IoError(path + ": cannot open for writing: " + ErrnoText());
-  const bool written = WriteAll(fd, content);
-  const std::string error = written ? "" : ErrnoText();
-  if (::close(fd) != 0 || !written)
-    return Status::IoError(path + ": write failed: " + (written ? ErrnoText() : error));
+// An open file descriptor, closed with its scope.
+struct Descriptor {
+  int fd = -1;
+  explicit Descriptor(int value) : fd(value) {}
+  ~Descriptor() {
+    if (fd >= 0) ::close(fd);
+  }
+  Descriptor(const Descriptor&) = delete;
+  Descriptor& operator=(const Descriptor&) = delete;
+};
+
+// A device, FIFO or pipe (/dev/null, /dev/stdout) is written through as a stream. It is opened
+// first and checked after (no window for the path to become a regular file in between);
+// `*regular` says it was a regular file after all, untouched.
+Status WriteThrough(const std::string& path, const std::string& content, bool* regular) {
+  *regular = false;
+  Descriptor out(::open(path.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY));
+  if (out.fd < 0) {
+    const int error = errno;
+    return Status::IoError(path + ": cannot open for writing: " + ErrnoText(error));
+  }
+  struct stat info;
+  if (::fstat(out.fd, &info) == 0 && S_ISREG(info.st_mode)) {
+    *regular = true;
+    return Status::Ok();
+  }
+  if (!WriteAll(out.fd, content)) {
+    const int error = errno;
+    return Status::IoError(path + ": write failed: " + ErrnoText(error));
+  }
+  const int result = ::close(out.fd);
+  out.fd = -1;
+  if (result != 0) {
+    const int error = errno;
+    return Status::IoError(path + ": write failed: " + ErrnoText(error));
+  }
   return Status::Ok();
+}
+
+// A new file in `directory` with a unique random name, created exclusively (O_EXCL, never
+// through a link planted there) with mode 0666, so the kernel applies the umask and default ACLs.
+int CreateTemporary(const std::string& directory, std::string* name) {
+  std::random_device device;
+  std::mt19937_64 random(static_cast<uint64_t>(device()) << 32 ^ device() ^ ::getpid());
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    char suffix[17];
+    std::snprintf(suffix, sizeof(suffix), "%016llx", static_cast<unsigned long long>(random()));
+    *name = directory + "/.cairn-" + suffix;
+    const int fd =
+        ::open(name->c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd >= 0 || errno != EEXIST) return fd;
+  }
+  errno = EEXIST;
+  return -1;
 }
 
 }  // namespace
 
 Status WriteFileAtomically(const std::string& path, const std::string& content) {
   if (path.empty()) return Status::InvalidArgument("an output path is empty");
-  // A symbolic link given as the output is followed: the file it names is replaced, the link
-  // stays.
+  // What `path` names, looked up by the kernel (so a symbolic link is followed only where the
+  // kernel's protections allow it, e.g. fs.protected_symlinks in sticky directories).
   std::string target = path;
-  struct stat link_info;
-  if (::lstat(path.c_str(), &link_info) == 0 && S_ISLNK(link_info.st_mode)) {
-    std::unique_ptr<char, decltype(&std::free)> resolved(::realpath(path.c_str(), nullptr),
-                                                         &std::free);
-    if (resolved == nullptr) {
-      return Status::IoError(path +
-                             ": a symbolic link whose target cannot be resolved: " + ErrnoText());
-    }
-    target = resolved.get();
-  }
   struct stat info;
-  const bool exists = ::stat(target.c_str(), &info) == 0;
-  if (exists && S_ISDIR(info.st_mode)) return Status::IoError(path + ": is a directory");
-  if (exists && !S_ISREG(info.st_mode)) return WriteThrough(path, target, content);
-
-  // A regular or new file: a temporary with a unique name, created exclusively (never through a
-  // link planted beside it) in the same directory, given the existing file's mode and owner (a
-  // new file: 0666 less the umask), synced, then renamed into place.
-  std::string temporary = DirectoryOf(target) + "/.cairn-XXXXXX";
-  const int fd = ::mkostemp(temporary.data(), O_CLOEXEC);
-  if (fd < 0) {
-    return Status::IoError(path + ": cannot create a temporary file in " + DirectoryOf(target) +
-                           ": " + ErrnoText());
+  bool exists = false;
+  {
+    Descriptor named(::open(path.c_str(), O_PATH | O_CLOEXEC));
+    if (named.fd >= 0) {
+      if (::fstat(named.fd, &info) != 0) {
+        const int error = errno;
+        return Status::IoError(path + ": cannot inspect: " + ErrnoText(error));
+      }
+      exists = true;
+      if (S_ISDIR(info.st_mode)) return Status::IoError(path + ": is a directory");
+      if (!S_ISREG(info.st_mode)) {
+        bool regular = false;
+        CAIRN_RETURN_IF_ERROR(WriteThrough(path, content, &regular));
+        if (!regular) return Status::Ok();
+        if (::fstat(named.fd, &info) != 0 || !S_ISREG(info.st_mode))
+          return Status::IoError(path + ": changed while being written");
+      }
+      // A link given as the output: its target is replaced, the link stays. The kernel's own
+      // resolution of the open file names the target.
+      struct stat link_info;
+      if (::lstat(path.c_str(), &link_info) == 0 && S_ISLNK(link_info.st_mode)) {
+        char resolved[4096];
+        const std::string fd_path = "/proc/self/fd/" + std::to_string(named.fd);
+        const ssize_t length = ::readlink(fd_path.c_str(), resolved, sizeof(resolved) - 1);
+        if (length <= 0 || resolved[0] != '/')
+          return Status::IoError(path + ": cannot resolve the symbolic link's target");
+        target.assign(resolved, static_cast<size_t>(length));
+      }
+    } else {
+      const int error = errno;
+      struct stat link_info;
+      if (::lstat(path.c_str(), &link_info) == 0 && S_ISLNK(link_info.st_mode)) {
+        return Status::IoError(
+            path + ": a symbolic link whose target cannot be opened: " + ErrnoText(error));
+      }
+      if (error != ENOENT) return Status::IoError(path + ": cannot open: " + ErrnoText(error));
+    }
   }
-  const mode_t mode = exists ? (info.st_mode & 07777) : (0666 & ~CurrentUmask());
-  bool written = ::fchmod(fd, mode) == 0;
-  if (written && exists) (void)::fchown(fd, info.st_uid, info.st_gid);  // as root; else a no-op
+
+  // A regular or new file: a temporary created exclusively beside the target, given the
+  // replaced file's permission bits (not setuid/setgid) and, where allowed, its owner; synced,
+  // then renamed into place.
+  const std::string directory = DirectoryOf(target);
+  std::string temporary;
+  const int fd = CreateTemporary(directory, &temporary);
+  if (fd < 0) {
+    const int error = errno;
+    return Status::IoError(path + ": cannot create a temporary file in " + directory + ": " +
+                           ErrnoText(error));
+  }
+  if (exists) {
+    (void)::fchown(fd, info.st_uid, info.st_gid);  // root only; best effort
+    (void)::fchmod(fd, info.st_mode & 01777);      // best effort (some file systems refuse)
+  }
   // The data reaches the disk (fsync) before the rename makes it visible under `path`.
-  written = written && WriteAll(fd, content) && ::fsync(fd) == 0;
-  const std::string write_error = written ? "" : ErrnoText();
-  if (::close(fd) != 0 || !written) {
+  bool written = WriteAll(fd, content) && ::fsync(fd) == 0;
+  int error = written ? 0 : errno;
+  if (::close(fd) != 0 && written) {
+    written = false;
+    error = errno;
+  }
+  if (!written) {
     std::remove(temporary.c_str());
-    return Status::IoError(path + ": write failed: " + (written ? ErrnoText() : write_error));
+    return Status::IoError(path + ": write failed: " + ErrnoText(error));
   }
   if (std::rename(temporary.c_str(), target.c_str()) != 0) {
-    const std::string error = ErrnoText();
+    error = errno;
     std::remove(temporary.c_str());
-    return Status::IoError(path + ": cannot rename " + temporary + " into place: " + error);
+    return Status::IoError(path + ": cannot rename " + temporary +
+                           " into place: " + ErrnoText(error));
   }
   // The rename itself is durable once the directory is synced (best effort: some file systems
   // do not allow opening a directory).
-  const int directory_fd = ::open(DirectoryOf(target).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  const int directory_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (directory_fd >= 0) {
     ::fsync(directory_fd);
     ::close(directory_fd);

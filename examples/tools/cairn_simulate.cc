@@ -5,6 +5,8 @@
 // writes garage.g2o (the noisy graph, estimates = composed noisy odometry), garage_gt.g2o (the
 // true poses as g2o vertices) and garage_gt.tum (the same as a TUM trajectory, timestamp = id).
 // Deterministic for a seed.
+#include <sys/stat.h>
+
 #include <cstdio>
 #include <string>
 
@@ -73,6 +75,14 @@ int main(int argc, char** argv) {
       FLAGS_groundtruth.empty() ? Sibling(FLAGS_output, "_gt.g2o") : FLAGS_groundtruth;
   const std::string groundtruth_tum =
       FLAGS_groundtruth_tum.empty() ? Sibling(FLAGS_output, "_gt.tum") : FLAGS_groundtruth_tum;
+  // Beside a device or pipe output (/dev/null) the default ground-truth names make no sense.
+  struct stat output_info;
+  if ((FLAGS_groundtruth.empty() || FLAGS_groundtruth_tum.empty()) &&
+      ::stat(FLAGS_output.c_str(), &output_info) == 0 && !S_ISREG(output_info.st_mode)) {
+    return Fail(cairn::Status::InvalidArgument(
+        "--output=" + FLAGS_output +
+        " is not a regular file: give --groundtruth and --groundtruth_tum explicitly"));
+  }
   status = cairn::cli::CheckDistinctOutputs({{"output", FLAGS_output},
                                              {"groundtruth", groundtruth},
                                              {"groundtruth_tum", groundtruth_tum}});

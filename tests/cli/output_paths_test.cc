@@ -27,6 +27,11 @@ TEST(OutputPathsTest, RefusesTwoOutputsOnOneFile) {
   { std::ofstream(out) << "x"; }  // links are resolved where they lead to a file
   ASSERT_EQ(::symlink(out.c_str(), dir.File("link.g2o").c_str()), 0);
   EXPECT_FALSE(CheckDistinctOutputs({{"output", out}, {"plot", dir.File("link.g2o")}}).ok());
+  // A dangling link is refused: it would resolve only once another output created its target.
+  ASSERT_EQ(::symlink(dir.File("later.g2o").c_str(), dir.File("ahead.g2o").c_str()), 0);
+  EXPECT_FALSE(
+      CheckDistinctOutputs({{"output", dir.File("later.g2o")}, {"plot", dir.File("ahead.g2o")}})
+          .ok());
   // Discarding several outputs is fine.
   EXPECT_TRUE(CheckDistinctOutputs({{"output", "/dev/null"}, {"summary_json", "/dev/null"}}).ok());
 }

@@ -79,6 +79,26 @@ TEST(AtomicFileTest, FollowsALinkGivenAsTheOutputAndKeepsIt) {
   const Status status = WriteFileAtomically(dir.File("dangling"), "x");
   EXPECT_EQ(status.code(), Status::Code::kIoError);
   EXPECT_THAT(status.message(), ::testing::HasSubstr("dangling"));
+  EXPECT_THAT(dir.List(), ::testing::ElementsAre("dangling", "link.txt", "target.txt"));
+}
+
+TEST(AtomicFileTest, DropsSetuidAndWritesThroughAPipe) {
+  testing::ScratchDir dir;
+  const std::string path = dir.File("tool");
+  ASSERT_TRUE(WriteFileAtomically(path, "v1\n").ok());
+  ASSERT_EQ(::chmod(path.c_str(), 04755), 0);
+  ASSERT_TRUE(WriteFileAtomically(path, "v2\n").ok());
+  EXPECT_EQ(ModeOf(path) & 07777, 0755u);  // new content does not inherit setuid
+  // A pipe named through /proc/self/fd (what /dev/stdout is when piped).
+  int ends[2];
+  ASSERT_EQ(::pipe(ends), 0);
+  const Status status = WriteFileAtomically("/proc/self/fd/" + std::to_string(ends[1]), "piped\n");
+  ::close(ends[1]);
+  char buffer[64] = {};
+  const ssize_t got = ::read(ends[0], buffer, sizeof(buffer) - 1);
+  ::close(ends[0]);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  EXPECT_EQ(std::string(buffer, got > 0 ? got : 0), "piped\n");
 }
 
 // The temporary's name does not derive from the output's: a link planted at the old
