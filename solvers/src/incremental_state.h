@@ -96,6 +96,8 @@ class IncrementalState {
   void UpperColumnsFrom(int first, SparseColumns* upper);
   Status Solve();
   Status LinearizeSlot(int slot);
+  // The system scalars of a factor's variables in the system, in its Jacobian's column order.
+  void SystemScalarsOf(const IncrementalFactor& factor, std::vector<int>* scalars) const;
   // b -= sign * J^T r of a factor's stored linearization.
   void AccumulateGradient(const IncrementalFactor& factor, double sign);
   // C's columns (one per residual row) for J restricted to scalars below `limit`.

@@ -72,6 +72,16 @@ void IncrementalState::AccumulateGradient(const IncrementalFactor& factor, doubl
   }
 }
 
+void IncrementalState::SystemScalarsOf(const IncrementalFactor& factor,
+                                       std::vector<int>* scalars) const {
+  scalars->clear();
+  for (int v : factor.variables) {
+    const IncrementalVariable& variable = variables_[v];
+    for (int k = 0; variable.offset >= 0 && k < variable.tangent; ++k)
+      scalars->push_back(variable.offset + k);
+  }
+}
+
 void IncrementalState::AppendColumns(const IncrementalFactor& factor, int limit,
                                      SparseColumns* c) const {
   const RowMajorMatrix& jacobian = factor.linearization.jacobian;
@@ -195,12 +205,7 @@ Status IncrementalState::Refresh() {
     slot.in_system = false;
     if (!slot.alive) continue;
     CAIRN_RETURN_IF_ERROR(LinearizeSlot(static_cast<int>(s)));
-    scalars_of.clear();
-    for (int v : slot.variables) {
-      const IncrementalVariable& variable = variables_[v];
-      for (int k = 0; variable.offset >= 0 && k < variable.tangent; ++k)
-        scalars_of.push_back(variable.offset + k);
-    }
+    SystemScalarsOf(slot, &scalars_of);
     if (scalars_of.empty()) continue;
     slot.in_system = true;
     AccumulateGradient(slot, 1.0);
@@ -333,12 +338,7 @@ Status IncrementalState::ApplyPending() {
   for (int slot : pending_factors_) {
     IncrementalFactor& factor = factors_[slot];
     CAIRN_RETURN_IF_ERROR(LinearizeSlot(slot));
-    scalars_of.clear();
-    for (int v : factor.variables) {
-      const IncrementalVariable& variable = variables_[v];
-      for (int k = 0; variable.offset >= 0 && k < variable.tangent; ++k)
-        scalars_of.push_back(variable.offset + k);
-    }
+    SystemScalarsOf(factor, &scalars_of);
     if (scalars_of.empty()) continue;
     factor.in_system = true;
     AccumulateGradient(factor, 1.0);
