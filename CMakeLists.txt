@@ -12,6 +12,11 @@ endif()
 option(CAIRN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CAIRN_BUILD_EXAMPLES "Build the example programs and command-line tools" ON)
 option(CAIRN_BUILD_BENCHMARKS "Build the benchmark executables" ON)
+# The Python module (python/, pybind11): AUTO builds it when pybind11 and Python's development
+# files are found, ON requires them. Never with CAIRN_SANITIZE (an instrumented extension does
+# not load into the uninstrumented interpreter).
+set(CAIRN_BUILD_PYTHON AUTO CACHE STRING "Build the Python module into build/python (AUTO, ON, OFF)")
+set_property(CACHE CAIRN_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
 option(CAIRN_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(CAIRN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # Shared by default: a factor plugin (a dlopen'ed .so, see cairn/core/factor_plugin.h) has to call
@@ -84,6 +89,22 @@ if(CAIRN_BUILD_TESTS)
 endif()
 if(CAIRN_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
+endif()
+if(CAIRN_SANITIZE OR CAIRN_BUILD_PYTHON STREQUAL "OFF")
+  set(cairn_python_wanted FALSE)
+elseif(CAIRN_BUILD_PYTHON STREQUAL "AUTO")
+  find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  set(cairn_python_wanted ${pybind11_FOUND})
+  if(NOT pybind11_FOUND)
+    message(STATUS "cairn: Python module not built (pybind11 not found; apt-get install "
+                   "pybind11-dev python3-dev)")
+  endif()
+else()
+  set(cairn_python_wanted TRUE)
+endif()
+if(cairn_python_wanted)
+  add_subdirectory(python)
 endif()
 
 install(TARGETS ${CAIRN_MODULE_TARGETS} cairn EXPORT cairnTargets

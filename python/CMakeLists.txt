@@ -1,0 +1,66 @@
+# The Python module `cairn` (pybind11): the package directory build/python/cairn/ holds the
+# compiled extension _cairn and the pure-Python files of python/cairn/, so that
+# PYTHONPATH=build/python makes `import cairn` work without installing. `cmake --install` puts
+# the same package into <prefix>/${CAIRN_PYTHON_INSTALL_DIR}.
+find_package(Python3 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+
+set(CAIRN_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/cairn")
+
+pybind11_add_module(cairn_python MODULE NO_EXTRAS
+  src/module.cc
+  src/errors.cc
+  src/registry.cc
+  src/numpy_io.cc
+  src/bind_graph.cc
+  src/bind_io.cc
+  src/bind_optimize.cc
+  src/bind_covariance.cc
+  src/bind_incremental.cc
+  src/bind_hierarchy.cc
+  src/bind_analysis.cc
+  src/bind_simulation.cc
+  src/bind_evaluation.cc)
+target_link_libraries(cairn_python PRIVATE cairn::cairn)
+target_compile_definitions(cairn_python PRIVATE "CAIRN_PYTHON_VERSION=\"${PROJECT_VERSION}\"")
+target_compile_options(cairn_python PRIVATE -Wall -Wextra)
+set_target_properties(cairn_python PROPERTIES OUTPUT_NAME _cairn
+  LIBRARY_OUTPUT_DIRECTORY "${CAIRN_PYTHON_PACKAGE_DIR}")
+
+# The pure-Python part of the package, copied next to the extension at build time.
+set(CAIRN_PYTHON_FILES __init__.py _cairn.pyi py.typed)
+foreach(file ${CAIRN_PYTHON_FILES})
+  add_custom_command(TARGET cairn_python POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different
+            "${CMAKE_CURRENT_SOURCE_DIR}/cairn/${file}" "${CAIRN_PYTHON_PACKAGE_DIR}/${file}")
+endforeach()
+
+# Install: <prefix>/lib/python3.X/site-packages/cairn (the posix_prefix scheme), the extension
+# finding libcairn_*.so in <prefix>/lib through a relative RPATH.
+if(NOT DEFINED CAIRN_PYTHON_INSTALL_DIR)
+  execute_process(
+    COMMAND "${Python3_EXECUTABLE}" -c
+      "import sysconfig; print(sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': '.', 'base': '.'}))"
+    OUTPUT_VARIABLE python_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
+  string(REGEX REPLACE "^\\./" "" python_platlib "${python_platlib}")
+  set(CAIRN_PYTHON_INSTALL_DIR "${python_platlib}" CACHE STRING
+      "Where cmake --install puts the Python package, relative to the prefix")
+endif()
+file(RELATIVE_PATH python_to_lib "/${CAIRN_PYTHON_INSTALL_DIR}/cairn" "/${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(cairn_python PROPERTIES INSTALL_RPATH "$ORIGIN/${python_to_lib}")
+install(TARGETS cairn_python LIBRARY DESTINATION "${CAIRN_PYTHON_INSTALL_DIR}/cairn")
+list(TRANSFORM CAIRN_PYTHON_FILES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/cairn/")
+install(FILES ${CAIRN_PYTHON_FILES} DESTINATION "${CAIRN_PYTHON_INSTALL_DIR}/cairn")
+
+# pytest, from CTest (so from the README's test command and CI).
+if(CAIRN_BUILD_TESTS)
+  set(python_test_environment
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    "CAIRN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "CAIRN_BINARY_DIR=${PROJECT_BINARY_DIR}"
+    "CAIRN_DATA_DIR=${CAIRN_DATA_DIR}"
+    "MPLBACKEND=Agg")
+  add_test(NAME python_tests
+    COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${python_test_environment}")
+endif()

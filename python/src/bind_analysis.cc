@@ -1,0 +1,157 @@
+// Graph-structure analysis: cairn.t_optimality, d_optimality, tree_connectivity,
+// exact_fisher_log_determinant, select_anchors.
+#include <string>
+#include <vector>
+
+#include <pybind11/stl.h>
+
+#include "bindings.h"
+#include "cairn/analysis/anchor_selection.h"
+#include "cairn/analysis/edge_weights.h"
+#include "cairn/analysis/fisher_information.h"
+#include "cairn/analysis/tree_connectivity.h"
+#include "cairn/analysis/weighted_laplacian.h"
+#include "errors.h"
+#include "graph_handle.h"
+
+namespace cairn {
+namespace python {
+
+namespace py = pybind11;
+
+namespace {
+
+constexpr WeightRule kWeightRules[] = {WeightRule::kGeometricMean, WeightRule::kTraceMean,
+                                       WeightRule::kLowerBound, WeightRule::kUpperBound};
+constexpr AnchorMethod kAnchorMethods[] = {
+    AnchorMethod::kLazyGreedy, AnchorMethod::kGreedyRefactorize, AnchorMethod::kExhaustive};
+
+// The value of `values` whose name (by `to_name`) is `name`; InvalidArgumentError listing them.
+template <typename Enum, size_t kCount>
+Enum ParseByName(const char* what, const std::string& name, const Enum (&values)[kCount],
+                 const char* (*to_name)(Enum)) {
+  std::string valid;
+  for (Enum value : values) {
+    if (name == to_name(value)) return value;
+    valid += (valid.empty() ? "" : ", ") + std::string(to_name(value));
+  }
+  ThrowIfError(Status::InvalidArgument(std::string(what) + ": unknown value '" + name +
+                                       "' (expected " + valid + ")"));
+  return values[0];
+}
+
+GraphStructure StructureOf(const GraphHandle& graph, const std::string& rule) {
+  GraphStructure structure;
+  ThrowIfError(BuildGraphStructure(
+      graph.graph, ParseByName("rule", rule, kWeightRules, &WeightRuleName), &structure));
+  return structure;
+}
+
+}  // namespace
+
+// The `rule` argument of the functions below.
+#define CAIRN_RULE_DOC                                                                     \
+  "`rule` turns each information matrix into isotropic weights: geometric_mean (det-"     \
+  "preserving), trace_mean (trace-preserving), lower_bound or upper_bound."
+
+void BindAnalysis(py::module_& m) {
+  py::class_<DOptimality>(m, "DOptimality", R"doc(
+D-optimality (log det of the Fisher information): the graph-structure approximation
+d_t tau_t + d_r tau_r, with rigorous lower and upper bounds (Khosoussi et al., IJRR 2019).)doc")
+      .def_readonly("approximation", &DOptimality::approximation)
+      .def_readonly("lower", &DOptimality::lower)
+      .def_readonly("upper", &DOptimality::upper)
+      .def_readonly("translation_tau", &DOptimality::translation_tau)
+      .def_readonly("rotation_tau", &DOptimality::rotation_tau)
+      .def_readonly("dimension", &DOptimality::dimension);
+
+  py::class_<TreeConnectivity>(m, "TreeConnectivity",
+                               "Log weighted numbers of spanning trees (tau) of the graph.")
+      .def_readonly("translation", &TreeConnectivity::translation)
+      .def_readonly("rotation", &TreeConnectivity::rotation)
+      .def_readonly("unweighted", &TreeConnectivity::unweighted)
+      .def_readonly("reduced_size", &TreeConnectivity::reduced_size);
+
+  py::class_<AnchorPick>(m, "AnchorPick", "One chosen anchor.")
+      .def_readonly("id", &AnchorPick::id)
+      .def_readonly("objective", &AnchorPick::objective, "f(S) after this pick")
+      .def_readonly("seconds", &AnchorPick::seconds);
+
+  py::class_<AnchorSelection>(m, "AnchorSelection", "What select_anchors chose.")
+      .def_readonly("initial_objective", &AnchorSelection::initial_objective)
+      .def_readonly("picks", &AnchorSelection::picks)
+      .def_property_readonly(
+          "ids",
+          [](const AnchorSelection& self) {
+            std::vector<VertexId> ids;
+            for (const AnchorPick& pick : self.picks) ids.push_back(pick.id);
+            return ids;
+          },
+          "the picks' vertex ids, in pick order")
+      .def_readonly("gain_evaluations", &AnchorSelection::gain_evaluations)
+      .def_readonly("factorizations", &AnchorSelection::factorizations)
+      .def_readonly("seconds", &AnchorSelection::seconds);
+
+  m.def(
+      "t_optimality",
+      [](const GraphHandle& graph, const std::string& rule) {
+        double value = 0.0;
+        ThrowIfError(ComputeTOptimality(StructureOf(graph, rule), &value));
+        return value;
+      },
+      py::arg("graph"), py::arg("rule") = "trace_mean",
+      "T-optimality of the graph-structure FIM approximation. " CAIRN_RULE_DOC);
+  m.def(
+      "d_optimality",
+      [](const GraphHandle& graph, const std::string& rule) {
+        DOptimality value;
+        ThrowIfError(ComputeDOptimality(
+            graph.graph, ParseByName("rule", rule, kWeightRules, &WeightRuleName), &value));
+        return value;
+      },
+      py::arg("graph"), py::arg("rule") = "geometric_mean",
+      "D-optimality approximation and bounds. " CAIRN_RULE_DOC);
+  m.def(
+      "tree_connectivity",
+      [](const GraphHandle& graph, const std::string& rule) {
+        TreeConnectivity value;
+        ThrowIfError(ComputeTreeConnectivity(StructureOf(graph, rule), &value));
+        return value;
+      },
+      py::arg("graph"), py::arg("rule") = "geometric_mean",
+      "Tree-connectivity (log weighted spanning-tree counts). " CAIRN_RULE_DOC);
+  m.def(
+      "exact_fisher_log_determinant",
+      [](const GraphHandle& graph) {
+        double log_det = 0.0;
+        int dimension = 0;
+        ThrowIfError(ComputeExactFisherLogDeterminant(graph.graph, &log_det, &dimension));
+        return py::make_tuple(log_det, dimension);
+      },
+      py::arg("graph"),
+      "The exact log det of J^T J at the current estimate and its dimension: (log_det, n).");
+  m.def(
+      "select_anchors",
+      [](const GraphHandle& graph, int count, double translation_weight, double rotation_weight,
+         const std::string& method, const std::string& rule) {
+        AnchorOptions options;
+        options.count = count;
+        options.translation_weight = translation_weight;
+        options.rotation_weight = rotation_weight;
+        AnchorSelection selection;
+        ThrowIfError(SelectAnchors(StructureOf(graph, rule), options,
+                                   ParseByName("method", method, kAnchorMethods,
+                                               &AnchorMethodName),
+                                   &selection));
+        return selection;
+      },
+      py::arg("graph"), py::arg("count") = 1, py::arg("translation_weight") = 1.0,
+      py::arg("rotation_weight") = 1.0, py::arg("method") = "lazy_greedy",
+      py::arg("rule") = "geometric_mean", R"doc(
+Chooses `count` poses to anchor with absolute priors (isotropic weights per metre^2 and per
+rotation unit^2) so the D-optimality approximation grows the most: lazy_greedy (default, within
+1 - 1/e of the best), greedy_refactorize or exhaustive (small graphs).)doc");
+}
+
+}  // namespace python
+}  // namespace cairn

@@ -1,0 +1,253 @@
+// cairn.PoseHierarchy (HOG-Man) and its options and reports.
+#include <memory>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include "bindings.h"
+#include "cairn/hierarchy/hierarchy.h"
+#include "enum_property.h"
+#include "errors.h"
+#include "graph_handle.h"
+#include "numpy_io.h"
+
+namespace cairn {
+namespace python {
+
+namespace py = pybind11;
+
+namespace {
+
+// The hierarchy and the registry it points to, kept alive together.
+struct HierarchyHandle {
+  RegistryPtr registry;
+  std::unique_ptr<PoseHierarchy> hierarchy;
+};
+
+VertexKind ParseKind(const std::string& name) {
+  if (name == "se2") return VertexKind::kSE2;
+  if (name == "se3") return VertexKind::kSE3;
+  ThrowIfError(Status::InvalidArgument("kind: unknown value '" + name + "' (expected se2, se3)"));
+  return VertexKind::kSE2;
+}
+
+void CheckLevel(const HierarchyHandle& self, int level) {
+  if (level < 0 || level >= self.hierarchy->num_levels()) {
+    throw py::index_error("level " + std::to_string(level) + " out of range [0, " +
+                          std::to_string(self.hierarchy->num_levels()) + ")");
+  }
+}
+
+void BindOptionsAndReports(py::module_& m) {
+  using Options = HierarchyOptions;
+  py::class_<Options>(m, "HierarchyOptions", R"doc(
+Options of the HOG-Man hierarchy (Grisetti et al., ICRA 2010); defaults follow the paper.
+Keyword arguments set fields.)doc")
+      .def(py::init([](const py::kwargs& keywords) { return FromKeywords<Options>(keywords); }))
+      .def_readwrite("levels", &Options::levels, "levels including level 0")
+      .def_readwrite("group_distance", &Options::group_distance,
+                     "per level k -> k+1, hops to a group's representative (empty: default)")
+      .def_readwrite("default_group_distance", &Options::default_group_distance)
+      .def_readwrite("propagation_translation", &Options::propagation_translation, "metres")
+      .def_readwrite("propagation_rotation", &Options::propagation_rotation, "radians")
+      .def_readwrite("coarse_edge_iterations", &Options::coarse_edge_iterations)
+      .def_readwrite("final_pass_summarizes_optimum", &Options::final_pass_summarizes_optimum)
+      .def_readwrite("top_level_iterations", &Options::top_level_iterations)
+      .def_readwrite("build_top_level_iterations", &Options::build_top_level_iterations)
+      .def_readwrite("online_top_level_tolerance", &Options::online_top_level_tolerance)
+      .def_readwrite("build_rounds", &Options::build_rounds)
+      .def_readwrite("online_refine_radius", &Options::online_refine_radius)
+      .def_readwrite("online_refine_iterations", &Options::online_refine_iterations)
+      .def_readwrite("refine_moved_from_level", &Options::refine_moved_from_level)
+      .def_readwrite("online_refine_max_seeds", &Options::online_refine_max_seeds)
+      .def_readwrite("refine_radius", &Options::refine_radius)
+      .def_readwrite("refine_iterations", &Options::refine_iterations)
+      .def_readwrite("relative_chi2_tolerance", &Options::relative_chi2_tolerance)
+      .def_readwrite("consistency_samples", &Options::consistency_samples)
+      .def_readwrite("consistency_seed", &Options::consistency_seed)
+      .def(
+          "validate", [](const Options& self) { ThrowIfError(self.Validate()); },
+          "Raises InvalidArgumentError for a field out of range.");
+
+  py::class_<HierarchyStepStats>(m, "HierarchyStepStats",
+                                 "What one update (or build, refine_around) did.")
+      .def_readonly("new_vertices", &HierarchyStepStats::new_vertices)
+      .def_readonly("new_groups", &HierarchyStepStats::new_groups)
+      .def_readonly("coarse_edges_recomputed", &HierarchyStepStats::coarse_edges_recomputed)
+      .def_readonly("top_level_optimized", &HierarchyStepStats::top_level_optimized)
+      .def_readonly("top_level_iterations", &HierarchyStepStats::top_level_iterations)
+      .def_readonly("top_level_chi2", &HierarchyStepStats::top_level_chi2)
+      .def_readonly("groups_moved", &HierarchyStepStats::groups_moved)
+      .def_readonly("level0_vertices_moved", &HierarchyStepStats::level0_vertices_moved)
+      .def_readonly("refined_vertices", &HierarchyStepStats::refined_vertices)
+      .def_readonly("seconds", &HierarchyStepStats::seconds)
+      .def_readonly("grouping_seconds", &HierarchyStepStats::grouping_seconds)
+      .def_readonly("top_level_seconds", &HierarchyStepStats::top_level_seconds)
+      .def_readonly("propagation_seconds", &HierarchyStepStats::propagation_seconds);
+}
+
+}  // namespace
+
+void BindHierarchy(py::module_& m) {
+  BindOptionsAndReports(m);
+  py::class_<HierarchyHandle>(m, "PoseHierarchy", R"doc(
+The HOG-Man hierarchy manager. Level 0 is the input graph; a level-k node is a group of
+connected level-(k-1) nodes, identified by its representative's id. Online: add_vertex,
+add_factor ..., update() once per new pose. Batch: build(graph), then optimize_level0().
+`kind` is "se2" or "se3"; the registry must hold the built-in types.)doc")
+      .def(py::init([](const std::string& kind, const HierarchyOptions& options,
+                       RegistryPtr registry) {
+             HierarchyHandle handle{RegistryOrDefault(std::move(registry)), nullptr};
+             ThrowIfError(PoseHierarchy::Create(options, ParseKind(kind), handle.registry.get(),
+                                                &handle.hierarchy));
+             return handle;
+           }),
+           py::arg("kind"), py::arg("options") = HierarchyOptions(),
+           py::arg("registry") = py::none())
+      .def(
+          "add_vertex",
+          [](HierarchyHandle& self, VertexId id, const py::handle& pose) {
+            std::vector<double> estimate = FlatValues(pose, "pose");
+            if (static_cast<int>(estimate.size()) != AmbientSize(self.hierarchy->kind())) {
+              throw py::value_error("pose must have " +
+                                    std::to_string(AmbientSize(self.hierarchy->kind())) +
+                                    " values for this hierarchy");
+            }
+            ThrowIfError(self.hierarchy->AddVertex(id, estimate.data()));
+          },
+          py::arg("id"), py::arg("pose"), "Queues a level-0 pose; update() applies it.")
+      .def(
+          "add_factor",
+          [](HierarchyHandle& self, const Factor& factor) {
+            ThrowIfError(self.hierarchy->AddFactor(factor));
+          },
+          py::arg("factor"), "Queues a level-0 factor; update() applies it.")
+      .def(
+          "add_relative_pose",
+          [](HierarchyHandle& self, VertexId i, VertexId j, const py::handle& measurement,
+             const Eigen::MatrixXd& information) {
+            ThrowIfError(self.hierarchy->AddFactor(
+                RelativePoseFactor(i, j, FlatValues(measurement, "measurement"), information)));
+          },
+          py::arg("i"), py::arg("j"), py::arg("measurement"), py::arg("information"))
+      .def(
+          "update",
+          [](HierarchyHandle& self) {
+            HierarchyStepStats stats;
+            ThrowIfError(self.hierarchy->Update(&stats));
+            return stats;
+          },
+          "Applies the queued insertions: groups them, recomputes the changed coarse edges, "
+          "optimizes the top level when its chi2 rose, propagates corrections down.")
+      .def(
+          "build",
+          [](HierarchyHandle& self, const GraphHandle& graph) {
+            HierarchyStepStats stats;
+            ThrowIfError(self.hierarchy->Build(graph.graph, &stats));
+            return stats;
+          },
+          py::arg("graph"), "Batch: builds the hierarchy of a whole graph into an empty one.")
+      .def(
+          "refine_around",
+          [](HierarchyHandle& self, VertexId id, int radius) {
+            HierarchyStepStats stats;
+            ThrowIfError(self.hierarchy->RefineAround(id, radius, &stats));
+            return stats;
+          },
+          py::arg("id"), py::arg("radius") = -1,
+          "Optimizes the level-0 region within `radius` hops of `id` (-1: the option's).")
+      .def(
+          "optimize_level0",
+          [](HierarchyHandle& self, const OptimizerOptions& options) {
+            OptimizerSummary summary;
+            ThrowIfError(self.hierarchy->OptimizeLevel0(options, &summary));
+            return summary;
+          },
+          py::arg("options") = OptimizerOptions(),
+          "Final full pass: optimizes level 0 as a whole, then recomputes every coarse level.")
+      .def_property_readonly("num_levels",
+                             [](const HierarchyHandle& self) { return self.hierarchy->num_levels(); })
+      .def_property_readonly("kind",
+                             [](const HierarchyHandle& self) {
+                               return self.hierarchy->kind() == VertexKind::kSE2 ? "se2" : "se3";
+                             })
+      .def(
+          "num_nodes",
+          [](const HierarchyHandle& self, int level) {
+            CheckLevel(self, level);
+            return self.hierarchy->num_nodes(level);
+          },
+          py::arg("level"))
+      .def(
+          "level",
+          [](const HierarchyHandle& self, int level) {
+            CheckLevel(self, level);
+            GraphHandle graph(self.registry);
+            graph.graph = self.hierarchy->level(level);
+            return graph;
+          },
+          py::arg("level"),
+          "A copy of level k as a PoseGraph (k > 0: coarse nodes, coarse edges and priors).")
+      .def(
+          "node_estimate",
+          [](const HierarchyHandle& self, int level, VertexId id) {
+            CheckLevel(self, level);
+            const double* estimate = self.hierarchy->NodeEstimate(level, id);
+            if (estimate == nullptr) {
+              ThrowIfError(Status::NotFound("no node " + std::to_string(id) + " at level " +
+                                            std::to_string(level)));
+            }
+            return NewArray(estimate, AmbientSize(self.hierarchy->kind()), 0);
+          },
+          py::arg("level"), py::arg("id"))
+      .def(
+          "groups",
+          [](const HierarchyHandle& self, int level) {
+            CheckLevel(self, level);
+            std::vector<std::tuple<VertexId, VertexId, int>> groups;
+            for (const GroupMembership& entry : self.hierarchy->Groups(level)) {
+              groups.emplace_back(entry.node, entry.group, entry.hops_to_representative);
+            }
+            return groups;
+          },
+          py::arg("level"),
+          "For every node of `level` below the top: (node, its group at level + 1, hops to the "
+          "group's representative).")
+      .def(
+          "group_members",
+          [](const HierarchyHandle& self, int level, VertexId group) {
+            CheckLevel(self, level);
+            return self.hierarchy->GroupMembers(level, group);
+          },
+          py::arg("level"), py::arg("group"), "Members (level ids) of a group at level + 1.")
+      .def(
+          "ancestor_at",
+          [](const HierarchyHandle& self, VertexId id, int level) -> py::object {
+            VertexId ancestor = 0;
+            if (!self.hierarchy->AncestorAt(id, level, &ancestor)) return py::none();
+            return py::int_(ancestor);
+          },
+          py::arg("id"), py::arg("level"),
+          "The coarse node at `level` holding level-0 vertex `id`, or None.")
+      .def(
+          "level_covariances",
+          [](const HierarchyHandle& self, int level, const std::vector<VertexId>& ids) {
+            CheckLevel(self, level);
+            std::vector<VertexCovariance> covariances;
+            ThrowIfError(self.hierarchy->ComputeLevelCovariances(level, ids, &covariances));
+            py::dict out;
+            for (const VertexCovariance& entry : covariances) {
+              out[py::int_(entry.id)] = py::cast(entry.covariance);
+            }
+            return out;
+          },
+          py::arg("level"), py::arg("ids") = std::vector<VertexId>(),
+          "Marginal covariances of level-k nodes from level k alone, as {id: array}.");
+}
+
+}  // namespace python
+}  // namespace cairn

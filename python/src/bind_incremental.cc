@@ -1,0 +1,234 @@
+// cairn.IncrementalOptimizer and its options and summaries.
+#include <array>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include "bindings.h"
+#include "cairn/solvers/incremental_optimizer.h"
+#include "enum_property.h"
+#include "errors.h"
+#include "graph_handle.h"
+#include "numpy_io.h"
+
+namespace cairn {
+namespace python {
+
+namespace py = pybind11;
+
+namespace {
+
+// The optimizer and the registry it points to, kept alive together.
+struct IncrementalHandle {
+  IncrementalHandle(RegistryPtr optimizer_registry, const IncrementalOptions& options)
+      : registry(std::move(optimizer_registry)),
+        optimizer(std::make_unique<IncrementalOptimizer>(registry.get(), options)) {}
+
+  // Adds a vertex, remembering its estimate's size for estimate().
+  void AddVertex(VertexId id, const std::string& tag, const std::vector<double>& estimate,
+                 bool fixed) {
+    ThrowIfError(optimizer->AddVertex(id, tag, estimate.data(), fixed));
+    ambient_size_of[id] = static_cast<int>(estimate.size());
+  }
+
+  RegistryPtr registry;
+  std::unique_ptr<IncrementalOptimizer> optimizer;
+  std::unordered_map<VertexId, int> ambient_size_of;  // of every vertex added and not removed
+};
+
+int64_t AddFactorTo(IncrementalHandle& self, Factor factor) {
+  int64_t key = 0;
+  ThrowIfError(self.optimizer->AddFactor(std::move(factor), &key));
+  return key;
+}
+
+std::vector<double> EstimateFor(const IncrementalHandle& self, const std::string& tag,
+                                const py::handle& values) {
+  std::vector<double> estimate = FlatValues(values, "estimate");
+  const VariableType* type = self.registry->FindVariable(tag);
+  if (type == nullptr) ThrowIfError(Status::InvalidArgument("unknown variable tag '" + tag + "'"));
+  if (static_cast<int>(estimate.size()) != type->ambient_size) {
+    throw py::value_error("estimate of a " + tag + " vertex must have " +
+                          std::to_string(type->ambient_size) + " values, got " +
+                          std::to_string(estimate.size()));
+  }
+  return estimate;
+}
+
+void BindOptionsAndSummaries(py::module_& m) {
+  py::class_<IncrementalOptions>(m, "IncrementalOptions", R"doc(
+Options of IncrementalOptimizer. Keyword arguments set fields.)doc")
+      .def(py::init(
+          [](const py::kwargs& keywords) { return FromKeywords<IncrementalOptions>(keywords); }))
+      .def_readwrite("relinearize_threshold", &IncrementalOptions::relinearize_threshold,
+                     "a variable is relinearized when its step's largest tangent coordinate "
+                     "exceeds this (metres / radians)")
+      .def_readwrite("refactorize_fraction", &IncrementalOptions::refactorize_fraction,
+                     "refactorize whole when more than this fraction is relinearized at once")
+      .def_readwrite("refresh_fill_ratio", &IncrementalOptions::refresh_fill_ratio,
+                     "new elimination order when the factor's fill grows past this ratio")
+      .def(
+          "validate", [](const IncrementalOptions& self) { ThrowIfError(self.Validate()); },
+          "Raises InvalidArgumentError for a field out of range.");
+
+  py::class_<IncrementalIteration>(m, "IncrementalIteration",
+                                   "One Gauss-Newton iteration of update(), for its callback.")
+      .def_readonly("iteration", &IncrementalIteration::iteration)
+      .def_readonly("max_step", &IncrementalIteration::max_step)
+      .def_readonly("relinearized_variables", &IncrementalIteration::relinearized_variables)
+      .def_readonly("seconds", &IncrementalIteration::seconds);
+
+  py::class_<UpdateSummary>(m, "UpdateSummary", "What one update() did.")
+      .def_property_readonly(
+          "termination",
+          [](const UpdateSummary& self) { return std::string(TerminationName(self.termination)); },
+          "CONVERGENCE, NO_CONVERGENCE (iteration limit), TIME_LIMIT or USER_STOP")
+      .def_property_readonly("converged", &UpdateSummary::converged)
+      .def_readonly("iterations", &UpdateSummary::iterations)
+      .def_readonly("relinearized_variables", &UpdateSummary::relinearized_variables)
+      .def_readonly("relinearized_factors", &UpdateSummary::relinearized_factors)
+      .def_readonly("refactorized", &UpdateSummary::refactorized)
+      .def_readonly("max_step", &UpdateSummary::max_step)
+      .def_readonly("seconds", &UpdateSummary::seconds);
+}
+
+}  // namespace
+
+void BindIncremental(py::module_& m) {
+  BindOptionsAndSummaries(m);
+  py::class_<IncrementalHandle>(m, "IncrementalOptimizer", R"doc(
+The exact incremental counterpart of optimize() (iSAM-style, on CHOLMOD's sparse updates): add
+vertices and factors between calls to update(), which starts from the last estimate and changes
+only what the new data touches. Plain Gauss-Newton: give new poses a good initial guess (the
+odometry's prediction). Not thread-safe.)doc")
+      .def(py::init([](RegistryPtr registry, const IncrementalOptions& options) {
+             return std::make_unique<IncrementalHandle>(RegistryOrDefault(std::move(registry)),
+                                                        options);
+           }),
+           py::arg("registry") = py::none(), py::arg("options") = IncrementalOptions())
+      .def(
+          "add_pose",
+          [](IncrementalHandle& self, VertexId id, const py::handle& pose, bool fixed) {
+            std::vector<double> estimate = FlatValues(pose, "pose");
+            const VertexKind kind = PoseKindOfSize(estimate.size(), "pose");
+            self.AddVertex(id, VertexKindTag(kind), estimate, fixed);
+          },
+          py::arg("id"), py::arg("pose"), py::arg("fixed") = false,
+          "Adds a pose (3 values SE2, 7 SE3) with its initial estimate.")
+      .def(
+          "add_vertex",
+          [](IncrementalHandle& self, VertexId id, const std::string& tag,
+             const py::handle& estimate, bool fixed) {
+            std::vector<double> values = EstimateFor(self, tag, estimate);
+            self.AddVertex(id, tag, values, fixed);
+          },
+          py::arg("id"), py::arg("tag"), py::arg("estimate"), py::arg("fixed") = false)
+      .def("add_factor", &AddFactorTo, py::arg("factor"),
+           "Adds a factor between vertices already added; returns its key for remove_factor.")
+      .def(
+          "add_relative_pose",
+          [](IncrementalHandle& self, VertexId i, VertexId j, const py::handle& measurement,
+             const Eigen::MatrixXd& information) {
+            return AddFactorTo(self, RelativePoseFactor(i, j, FlatValues(measurement, "measurement"),
+                                                        information));
+          },
+          py::arg("i"), py::arg("j"), py::arg("measurement"), py::arg("information"),
+          "Adds EDGE_SE2 / EDGE_SE3:QUAT (X_i^-1 X_j); returns its key.")
+      .def(
+          "add_pose_prior",
+          [](IncrementalHandle& self, VertexId i, const py::handle& pose,
+             const Eigen::MatrixXd& information) {
+            return AddFactorTo(self, PosePriorFactor(i, FlatValues(pose, "pose"), information));
+          },
+          py::arg("i"), py::arg("pose"), py::arg("information"))
+      .def(
+          "add_position_prior",
+          [](IncrementalHandle& self, VertexId i, const py::handle& position,
+             const Eigen::MatrixXd& information) {
+            return AddFactorTo(
+                self, PositionPriorFactor(i, FlatValues(position, "position"), information));
+          },
+          py::arg("i"), py::arg("position"), py::arg("information"))
+      .def(
+          "remove_factor",
+          [](IncrementalHandle& self, int64_t key) {
+            ThrowIfError(self.optimizer->RemoveFactor(key));
+          },
+          py::arg("key"))
+      .def(
+          "remove_vertex",
+          [](IncrementalHandle& self, VertexId id) {
+            ThrowIfError(self.optimizer->RemoveVertex(id));
+            self.ambient_size_of.erase(id);
+          },
+          py::arg("id"))
+      .def(
+          "update",
+          [](IncrementalHandle& self, int max_iterations, double max_seconds,
+             std::function<bool(const IncrementalIteration&)> callback) {
+            UpdateBudget budget;
+            budget.max_iterations = max_iterations;
+            budget.max_seconds = max_seconds;
+            budget.callback = std::move(callback);
+            UpdateSummary summary;
+            ThrowIfError(self.optimizer->Update(budget, &summary));
+            return summary;
+          },
+          py::arg("max_iterations") = UpdateBudget().max_iterations,
+          py::arg("max_seconds") = 0.0, py::arg("callback") = py::none(), R"doc(
+Brings the estimate to the optimum of everything added so far, within the budget (max_seconds 0:
+none). `callback(IncrementalIteration) -> bool` runs after each iteration; False stops.
+Raises FailedPreconditionError when the system is singular (e.g. a pose with a position prior
+alone); the data added stays: remove what made it singular and update again.)doc")
+      .def(
+          "estimate",
+          [](const IncrementalHandle& self, VertexId id) {
+            std::array<double, kMaxVertexAmbientSize> estimate{};
+            ThrowIfError(self.optimizer->Estimate(id, estimate.data()));
+            return NewArray(estimate.data(), self.ambient_size_of.at(id), 0);
+          },
+          py::arg("id"), "The current estimate of a vertex (its type's layout).")
+      .def(
+          "export_graph",
+          [](const IncrementalHandle& self) {
+            GraphHandle graph(self.registry);
+            ThrowIfError(self.optimizer->ExportGraph(&graph.graph));
+            return graph;
+          },
+          "Every vertex and factor not removed, with the current estimates, as a PoseGraph.")
+      .def(
+          "chi2",
+          [](const IncrementalHandle& self) {
+            double chi2 = 0.0;
+            ThrowIfError(self.optimizer->Chi2(&chi2));
+            return chi2;
+          },
+          "chi2 (without kernels) at the current estimate.")
+      .def(
+          "marginal_covariance",
+          [](const IncrementalHandle& self, VertexId id) {
+            Eigen::MatrixXd covariance;
+            ThrowIfError(self.optimizer->MarginalCovariance(id, &covariance));
+            return covariance;
+          },
+          py::arg("id"),
+          "The marginal covariance of a vertex at the last update's linearization (in its "
+          "manifold's tangent; zero for a fixed or gauge vertex).")
+      .def_property_readonly("num_vertices",
+                             [](const IncrementalHandle& self) { return self.optimizer->vertex_count(); })
+      .def_property_readonly("num_factors",
+                             [](const IncrementalHandle& self) { return self.optimizer->factor_count(); })
+      .def_property_readonly(
+          "refactorizations",
+          [](const IncrementalHandle& self) { return self.optimizer->refactorizations(); },
+          "full factorizations so far");
+}
+
+}  // namespace python
+}  // namespace cairn

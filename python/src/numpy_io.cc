@@ -1,0 +1,124 @@
+#include "numpy_io.h"
+
+#include <cstring>
+#include <optional>
+
+#include "cairn/factors/pose_prior.h"
+#include "cairn/factors/position_prior.h"
+#include "cairn/factors/relative_pose_se2.h"
+#include "cairn/factors/relative_pose_se3.h"
+#include "errors.h"
+
+namespace cairn {
+namespace python {
+
+namespace py = pybind11;
+
+std::vector<double> FlatValues(const py::handle& values, const char* what) {
+  py::array_t<double, py::array::c_style | py::array::forcecast> array;
+  try {
+    array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
+  } catch (const py::error_already_set&) {
+    array = {};
+  }
+  if (!array || array.ndim() != 1) {
+    throw py::value_error(std::string(what) + " must be a 1-D sequence of numbers");
+  }
+  return std::vector<double>(array.data(), array.data() + array.size());
+}
+
+py::array_t<double> NewArray(const double* data, py::ssize_t rows, py::ssize_t cols) {
+  py::array_t<double> array =
+      cols == 0 ? py::array_t<double>(rows) : py::array_t<double>({rows, cols});
+  const py::ssize_t count = cols == 0 ? rows : rows * cols;
+  if (count > 0) std::memcpy(array.mutable_data(), data, sizeof(double) * count);
+  return array;
+}
+
+VertexKind PoseKindOfSize(size_t size, const char* what) {
+  if (size == 3) return VertexKind::kSE2;
+  if (size == 7) return VertexKind::kSE3;
+  throw py::value_error(std::string(what) + " must have 3 values (SE2: x y theta) or 7 (SE3: x y z qx qy qz qw), got " +
+                        std::to_string(size));
+}
+
+namespace {
+
+Factor BuiltinFactor(const char* tag, std::vector<VertexId> vertices,
+                     std::vector<double> measurement, const Eigen::MatrixXd& information) {
+  Factor factor;
+  factor.tag = tag;
+  factor.vertices = std::move(vertices);
+  factor.measurement = std::move(measurement);
+  factor.information = information;
+  return factor;
+}
+
+}  // namespace
+
+Factor RelativePoseFactor(VertexId i, VertexId j, const std::vector<double>& measurement,
+                          const Eigen::MatrixXd& information) {
+  const VertexKind kind = PoseKindOfSize(measurement.size(), "measurement");
+  return BuiltinFactor(kind == VertexKind::kSE2 ? kRelativePoseSE2Tag : kRelativePoseSE3Tag,
+                       {i, j}, measurement, information);
+}
+
+Factor PosePriorFactor(VertexId i, const std::vector<double>& pose,
+                       const Eigen::MatrixXd& information) {
+  const VertexKind kind = PoseKindOfSize(pose.size(), "pose");
+  return BuiltinFactor(kind == VertexKind::kSE2 ? kPosePriorSE2Tag : kPosePriorSE3Tag, {i}, pose,
+                       information);
+}
+
+Factor PositionPriorFactor(VertexId i, const std::vector<double>& position,
+                           const Eigen::MatrixXd& information) {
+  if (position.size() != 2 && position.size() != 3) {
+    throw py::value_error("position must have 2 values (SE2) or 3 (SE3), got " +
+                          std::to_string(position.size()));
+  }
+  return BuiltinFactor(position.size() == 2 ? kPositionPriorSE2Tag : kPositionPriorSE3Tag, {i},
+                       position, information);
+}
+
+namespace {
+
+// The kind shared by every pose vertex (none: SE2, so an empty graph gives (0, 3)).
+VertexKind PoseKindOfGraph(const PoseGraph& graph) {
+  std::optional<VertexKind> kind;
+  for (const Vertex& vertex : graph.vertices()) {
+    VertexKind this_kind;
+    if (!PoseKindOfTag(vertex.tag, &this_kind)) continue;
+    if (kind && *kind != this_kind) {
+      ThrowIfError(Status::FailedPrecondition(
+          "poses() needs poses of one kind, the graph holds SE2 and SE3 poses (vertex " +
+          std::to_string(vertex.id) + ")"));
+    }
+    kind = this_kind;
+  }
+  return kind.value_or(VertexKind::kSE2);
+}
+
+}  // namespace
+
+py::array_t<double> PoseArray(const PoseGraph& graph) {
+  const VertexKind kind = PoseKindOfGraph(graph);
+  const int size = AmbientSize(kind);
+  std::vector<double> values;
+  for (const Vertex& vertex : graph.vertices()) {
+    if (!IsPoseOfKind(vertex, kind)) continue;
+    values.insert(values.end(), vertex.estimate.begin(), vertex.estimate.begin() + size);
+  }
+  return NewArray(values.data(), static_cast<py::ssize_t>(values.size() / size), size);
+}
+
+std::vector<VertexId> PoseIds(const PoseGraph& graph) {
+  const VertexKind kind = PoseKindOfGraph(graph);
+  std::vector<VertexId> ids;
+  for (const Vertex& vertex : graph.vertices()) {
+    if (IsPoseOfKind(vertex, kind)) ids.push_back(vertex.id);
+  }
+  return ids;
+}
+
+}  // namespace python
+}  // namespace cairn
