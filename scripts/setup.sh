@@ -23,6 +23,11 @@ CAIRN_PACKAGES=(
   nlohmann-json3-dev
   python3
   python3-numpy
+  python3-dev
+  python3-pybind11
+  pybind11-dev
+  python3-pytest
+  python3-matplotlib
 )
 # ---------------------------------------------------------------------------------------------
 
@@ -37,7 +42,9 @@ if command -v ccache >/dev/null; then
   export CCACHE_BASEDIR="$PWD"
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
+# The Python module is built for Debian's interpreter, the one apt installs numpy and pybind11 for
+# (not whatever python3 comes first on PATH).
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCAIRN_BUILD_TESTS=ON -DCAIRN_BUILD_EXAMPLES=ON \
   -DCAIRN_BUILD_BENCHMARKS=ON -DCAIRN_BUILD_FUZZERS=OFF -DCAIRN_SANITIZE=OFF -DCAIRN_SHARED_LIBS=ON \
-  "${launcher[@]}"
+  -DCAIRN_BUILD_PYTHON=ON -DPython3_EXECUTABLE=/usr/bin/python3 "${launcher[@]}"
 cmake --build build --parallel 2

@@ -1,6 +1,7 @@
 // Graph-structure analysis: cairn.t_optimality, d_optimality, tree_connectivity,
 // exact_fisher_log_determinant, select_anchors.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <pybind11/stl.h>
@@ -50,8 +51,8 @@ GraphStructure StructureOf(const GraphHandle& graph, const std::string& rule) {
 }  // namespace
 
 // The `rule` argument of the functions below.
-#define CAIRN_RULE_DOC                                                                     \
-  "`rule` turns each information matrix into isotropic weights: geometric_mean (det-"     \
+#define CAIRN_RULE_DOC                                                                \
+  "`rule` turns each information matrix into isotropic weights: geometric_mean (det-" \
   "preserving), trace_mean (trace-preserving), lower_bound or upper_bound."
 
 void BindAnalysis(py::module_& m) {
@@ -126,7 +127,7 @@ d_t tau_t + d_r tau_r, with rigorous lower and upper bounds (Khosoussi et al., I
         double log_det = 0.0;
         int dimension = 0;
         ThrowIfError(ComputeExactFisherLogDeterminant(graph.graph, &log_det, &dimension));
-        return py::make_tuple(log_det, dimension);
+        return std::make_pair(log_det, dimension);
       },
       py::arg("graph"),
       "The exact log det of J^T J at the current estimate and its dimension: (log_det, n).");
@@ -140,8 +141,7 @@ d_t tau_t + d_r tau_r, with rigorous lower and upper bounds (Khosoussi et al., I
         options.rotation_weight = rotation_weight;
         AnchorSelection selection;
         ThrowIfError(SelectAnchors(StructureOf(graph, rule), options,
-                                   ParseByName("method", method, kAnchorMethods,
-                                               &AnchorMethodName),
+                                   ParseByName("method", method, kAnchorMethods, &AnchorMethodName),
                                    &selection));
         return selection;
       },

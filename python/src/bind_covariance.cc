@@ -22,10 +22,8 @@ void BindCovariance(py::module_& m) {
       [](const GraphHandle& graph, const std::vector<VertexId>& ids) {
         std::vector<VertexCovariance> covariances;
         ThrowIfError(ComputeMarginalCovariances(graph.graph, ids, &covariances));
-        py::dict out;
-        for (const VertexCovariance& entry : covariances) {
-          out[py::int_(entry.id)] = py::cast(entry.covariance);
-        }
+        std::map<VertexId, Eigen::MatrixXd> out;
+        for (const VertexCovariance& entry : covariances) out[entry.id] = entry.covariance;
         return out;
       },
       py::arg("graph"), py::arg("ids") = std::vector<VertexId>(), R"doc(
@@ -39,9 +37,9 @@ factorization and its selected inverse, however many ids.)doc");
       [](const GraphHandle& graph, const std::vector<std::pair<VertexId, VertexId>>& pairs) {
         std::vector<JointCovariance> joint;
         ThrowIfError(ComputeJointCovariances(graph.graph, pairs, &joint));
-        py::dict out;
+        std::map<std::pair<VertexId, VertexId>, Eigen::MatrixXd> out;
         for (const JointCovariance& entry : joint) {
-          out[py::make_tuple(entry.first, entry.second)] = py::cast(entry.covariance);
+          out[{entry.first, entry.second}] = entry.covariance;
         }
         return out;
       },

@@ -29,9 +29,10 @@ Trajectory TrajectoryOf(const py::handle& value, const char* what) {
   throw py::type_error(std::string(what) + " must be a cairn.Trajectory or a cairn.PoseGraph");
 }
 
-Trajectory MakeTrajectory(const std::vector<double>& timestamps,
-                          const py::array_t<double, py::array::c_style | py::array::forcecast>& poses,
-                          const std::vector<VertexId>& ids) {
+Trajectory MakeTrajectory(
+    const std::vector<double>& timestamps,
+    const py::array_t<double, py::array::c_style | py::array::forcecast>& poses,
+    const std::vector<VertexId>& ids) {
   if (poses.ndim() != 2 || poses.shape(1) != 7) {
     throw py::value_error("poses must be an (N, 7) array [x y z qx qy qz qw]");
   }
@@ -120,13 +121,13 @@ are lifted to SE3 (z = 0, yaw about +z).)doc")
            py::arg("ids") = std::vector<VertexId>(),
            "From timestamps and an (N, 7) array [x y z qx qy qz qw]; ids default to 0..N-1.")
       .def_static(
-          "from_graph",
-          [](const GraphHandle& graph) { return TrajectoryFromGraph(graph.graph); },
+          "from_graph", [](const GraphHandle& graph) { return TrajectoryFromGraph(graph.graph); },
           py::arg("graph"), "The graph's pose vertices in id order, timestamp = id.")
       .def_property_readonly("timestamps",
                              [](const Trajectory& self) {
                                std::vector<double> values;
-                               for (const StampedPose& pose : self.poses) values.push_back(pose.timestamp);
+                               for (const StampedPose& pose : self.poses)
+                                 values.push_back(pose.timestamp);
                                return ArrayOf(values);
                              })
       .def_property_readonly("ids",

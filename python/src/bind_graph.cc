@@ -60,7 +60,8 @@ units (the square root of the chi2 where the kernel starts to bend).)doc");
              ThrowIfError(value.Validate().WithPrefix("width"));
              return value;
            }),
-           py::arg("type") = "none", py::arg("width") = RobustKernel().width)
+           py::arg("type") = "none", py::arg("width") = RobustKernel().width,
+           "Raises InvalidArgumentError for an unknown type or a width that is not positive.")
       .def_readwrite("width", &RobustKernel::width)
       .def("__repr__", [](const RobustKernel& self) {
         return "RobustKernel('" + std::string(RobustKernelTypeName(self.type)) +
@@ -88,15 +89,16 @@ when added to a graph.)doc")
              return factor;
            }),
            py::arg("tag"), py::arg("vertices"), py::arg("measurement"), py::arg("information"),
-           py::arg("robust") = RobustKernel())
+           py::arg_v("robust", RobustKernel(), "RobustKernel()"),
+           "A factor of any registered type; checked when added to a graph.")
       .def_readwrite("tag", &Factor::tag)
       .def_readwrite("vertices", &Factor::vertices)
       .def_readwrite("measurement", &Factor::measurement)
       .def_readwrite("information", &Factor::information)
       .def_readwrite("robust", &Factor::robust)
       .def("__repr__", [](const Factor& self) {
-        return "Factor('" + self.tag + "', vertices=" +
-               py::repr(py::cast(self.vertices)).cast<std::string>() + ")";
+        return "Factor('" + self.tag +
+               "', vertices=" + py::repr(py::cast(self.vertices)).cast<std::string>() + ")";
       });
 }
 
@@ -179,11 +181,12 @@ the factor's error: SE2 [x y theta], SE3 [t, q.vec()].)doc")
           [](GraphHandle& self, VertexId id, bool fixed) {
             ThrowIfError(self.graph.SetFixed(id, fixed));
           },
-          py::arg("id"), py::arg("fixed") = true)
+          py::arg("id"), py::arg("fixed") = true,
+          "Holds a vertex constant in the optimizer (or frees it with fixed=False).")
       .def(
           "is_fixed",
           [](const GraphHandle& self, VertexId id) { return VertexOrRaise(self.graph, id).fixed; },
-          py::arg("id"))
+          py::arg("id"), "Whether the optimizer holds the vertex constant.")
       .def(
           "set_estimate",
           [](GraphHandle& self, VertexId id, const py::handle& estimate) {
@@ -203,13 +206,11 @@ the factor's error: SE2 [x y theta], SE3 [t, q.vec()].)doc")
       .def(
           "vertex_tag",
           [](const GraphHandle& self, VertexId id) { return VertexOrRaise(self.graph, id).tag; },
-          py::arg("id"))
+          py::arg("id"), "The vertex's variable tag, e.g. 'VERTEX_SE2'.")
       .def(
           "has_vertex",
-          [](const GraphHandle& self, VertexId id) {
-            return self.graph.FindVertex(id) != nullptr;
-          },
-          py::arg("id"))
+          [](const GraphHandle& self, VertexId id) { return self.graph.FindVertex(id) != nullptr; },
+          py::arg("id"), "Whether the graph holds a vertex `id`.")
       .def(
           "vertex_ids",
           [](const GraphHandle& self) {
@@ -229,10 +230,10 @@ the factor's error: SE2 [x y theta], SE3 [t, q.vec()].)doc")
       .def(
           "factors", [](const GraphHandle& self) { return self.graph.factors(); },
           "Copies of the factors, in insertion order.")
-      .def_property_readonly(
-          "num_vertices", [](const GraphHandle& self) { return self.graph.vertices().size(); })
-      .def_property_readonly(
-          "num_factors", [](const GraphHandle& self) { return self.graph.factors().size(); })
+      .def_property_readonly("num_vertices",
+                             [](const GraphHandle& self) { return self.graph.vertices().size(); })
+      .def_property_readonly("num_factors",
+                             [](const GraphHandle& self) { return self.graph.factors().size(); })
       .def(
           "connected_components",
           [](const GraphHandle& self) {
@@ -279,11 +280,13 @@ the factor's error: SE2 [x y theta], SE3 [t, q.vec()].)doc")
             return NewArray(chi2s.data(), static_cast<py::ssize_t>(chi2s.size()), 0);
           },
           "Each factor's chi2, in factor order.")
-      .def("copy", [](const GraphHandle& self) { return GraphHandle(self); },
-           "A deep copy (sharing the registry).")
+      .def(
+          "copy", [](const GraphHandle& self) { return GraphHandle(self); },
+          "A deep copy (sharing the registry).")
       .def("__copy__", [](const GraphHandle& self) { return GraphHandle(self); })
-      .def("__deepcopy__", [](const GraphHandle& self, py::dict) { return GraphHandle(self); },
-           py::arg("memo"))
+      .def(
+          "__deepcopy__", [](const GraphHandle& self, py::dict) { return GraphHandle(self); },
+          py::arg("memo"))
       .def("__len__", [](const GraphHandle& self) { return self.graph.vertices().size(); })
       .def("__repr__", [](const GraphHandle& self) {
         return "<cairn.PoseGraph with " + std::to_string(self.graph.vertices().size()) +

@@ -1,5 +1,7 @@
 // cairn.PoseHierarchy (HOG-Man) and its options and reports.
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -99,15 +101,15 @@ The HOG-Man hierarchy manager. Level 0 is the input graph; a level-k node is a g
 connected level-(k-1) nodes, identified by its representative's id. Online: add_vertex,
 add_factor ..., update() once per new pose. Batch: build(graph), then optimize_level0().
 `kind` is "se2" or "se3"; the registry must hold the built-in types.)doc")
-      .def(py::init([](const std::string& kind, const HierarchyOptions& options,
-                       RegistryPtr registry) {
-             HierarchyHandle handle{RegistryOrDefault(std::move(registry)), nullptr};
-             ThrowIfError(PoseHierarchy::Create(options, ParseKind(kind), handle.registry.get(),
-                                                &handle.hierarchy));
-             return handle;
-           }),
-           py::arg("kind"), py::arg("options") = HierarchyOptions(),
-           py::arg("registry") = py::none())
+      .def(py::init(
+               [](const std::string& kind, const HierarchyOptions& options, RegistryPtr registry) {
+                 HierarchyHandle handle{RegistryOrDefault(std::move(registry)), nullptr};
+                 ThrowIfError(PoseHierarchy::Create(options, ParseKind(kind), handle.registry.get(),
+                                                    &handle.hierarchy));
+                 return handle;
+               }),
+           py::arg("kind"), py::arg_v("options", HierarchyOptions(), "HierarchyOptions()"),
+           py::arg("registry") = py::none(), "An empty hierarchy of `kind` poses ('se2' or 'se3').")
       .def(
           "add_vertex",
           [](HierarchyHandle& self, VertexId id, const py::handle& pose) {
@@ -133,7 +135,8 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
             ThrowIfError(self.hierarchy->AddFactor(
                 RelativePoseFactor(i, j, FlatValues(measurement, "measurement"), information)));
           },
-          py::arg("i"), py::arg("j"), py::arg("measurement"), py::arg("information"))
+          py::arg("i"), py::arg("j"), py::arg("measurement"), py::arg("information"),
+          "Queues a level-0 EDGE_SE2 / EDGE_SE3:QUAT factor; update() applies it.")
       .def(
           "update",
           [](HierarchyHandle& self) {
@@ -167,10 +170,10 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
             ThrowIfError(self.hierarchy->OptimizeLevel0(options, &summary));
             return summary;
           },
-          py::arg("options") = OptimizerOptions(),
+          py::arg_v("options", OptimizerOptions(), "OptimizerOptions()"),
           "Final full pass: optimizes level 0 as a whole, then recomputes every coarse level.")
-      .def_property_readonly("num_levels",
-                             [](const HierarchyHandle& self) { return self.hierarchy->num_levels(); })
+      .def_property_readonly(
+          "num_levels", [](const HierarchyHandle& self) { return self.hierarchy->num_levels(); })
       .def_property_readonly("kind",
                              [](const HierarchyHandle& self) {
                                return self.hierarchy->kind() == VertexKind::kSE2 ? "se2" : "se3";
@@ -181,7 +184,7 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
             CheckLevel(self, level);
             return self.hierarchy->num_nodes(level);
           },
-          py::arg("level"))
+          py::arg("level"), "Nodes at `level` (0: the input vertices).")
       .def(
           "level",
           [](const HierarchyHandle& self, int level) {
@@ -203,7 +206,8 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
             }
             return NewArray(estimate, AmbientSize(self.hierarchy->kind()), 0);
           },
-          py::arg("level"), py::arg("id"))
+          py::arg("level"), py::arg("id"),
+          "The pose of node `id` at `level` (coarse nodes carry their representative's id).")
       .def(
           "groups",
           [](const HierarchyHandle& self, int level) {
@@ -226,10 +230,10 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
           py::arg("level"), py::arg("group"), "Members (level ids) of a group at level + 1.")
       .def(
           "ancestor_at",
-          [](const HierarchyHandle& self, VertexId id, int level) -> py::object {
+          [](const HierarchyHandle& self, VertexId id, int level) -> std::optional<VertexId> {
             VertexId ancestor = 0;
-            if (!self.hierarchy->AncestorAt(id, level, &ancestor)) return py::none();
-            return py::int_(ancestor);
+            if (!self.hierarchy->AncestorAt(id, level, &ancestor)) return std::nullopt;
+            return ancestor;
           },
           py::arg("id"), py::arg("level"),
           "The coarse node at `level` holding level-0 vertex `id`, or None.")
@@ -239,10 +243,8 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
             CheckLevel(self, level);
             std::vector<VertexCovariance> covariances;
             ThrowIfError(self.hierarchy->ComputeLevelCovariances(level, ids, &covariances));
-            py::dict out;
-            for (const VertexCovariance& entry : covariances) {
-              out[py::int_(entry.id)] = py::cast(entry.covariance);
-            }
+            std::map<VertexId, Eigen::MatrixXd> out;
+            for (const VertexCovariance& entry : covariances) out[entry.id] = entry.covariance;
             return out;
           },
           py::arg("level"), py::arg("ids") = std::vector<VertexId>(),

@@ -111,7 +111,9 @@ odometry's prediction). Not thread-safe.)doc")
              return std::make_unique<IncrementalHandle>(RegistryOrDefault(std::move(registry)),
                                                         options);
            }),
-           py::arg("registry") = py::none(), py::arg("options") = IncrementalOptions())
+           py::arg("registry") = py::none(),
+           py::arg_v("options", IncrementalOptions(), "IncrementalOptions()"),
+           "An empty optimizer over `registry` (default: default_registry()).")
       .def(
           "add_pose",
           [](IncrementalHandle& self, VertexId id, const py::handle& pose, bool fixed) {
@@ -128,15 +130,17 @@ odometry's prediction). Not thread-safe.)doc")
             std::vector<double> values = EstimateFor(self, tag, estimate);
             self.AddVertex(id, tag, values, fixed);
           },
-          py::arg("id"), py::arg("tag"), py::arg("estimate"), py::arg("fixed") = false)
+          py::arg("id"), py::arg("tag"), py::arg("estimate"), py::arg("fixed") = false,
+          "Adds a vertex of any registered variable type with its initial estimate.")
       .def("add_factor", &AddFactorTo, py::arg("factor"),
            "Adds a factor between vertices already added; returns its key for remove_factor.")
       .def(
           "add_relative_pose",
           [](IncrementalHandle& self, VertexId i, VertexId j, const py::handle& measurement,
              const Eigen::MatrixXd& information) {
-            return AddFactorTo(self, RelativePoseFactor(i, j, FlatValues(measurement, "measurement"),
-                                                        information));
+            return AddFactorTo(
+                self,
+                RelativePoseFactor(i, j, FlatValues(measurement, "measurement"), information));
           },
           py::arg("i"), py::arg("j"), py::arg("measurement"), py::arg("information"),
           "Adds EDGE_SE2 / EDGE_SE3:QUAT (X_i^-1 X_j); returns its key.")
@@ -146,7 +150,8 @@ odometry's prediction). Not thread-safe.)doc")
              const Eigen::MatrixXd& information) {
             return AddFactorTo(self, PosePriorFactor(i, FlatValues(pose, "pose"), information));
           },
-          py::arg("i"), py::arg("pose"), py::arg("information"))
+          py::arg("i"), py::arg("pose"), py::arg("information"),
+          "Adds EDGE_PRIOR_SE2 / EDGE_SE3_PRIOR; returns its key.")
       .def(
           "add_position_prior",
           [](IncrementalHandle& self, VertexId i, const py::handle& position,
@@ -154,20 +159,21 @@ odometry's prediction). Not thread-safe.)doc")
             return AddFactorTo(
                 self, PositionPriorFactor(i, FlatValues(position, "position"), information));
           },
-          py::arg("i"), py::arg("position"), py::arg("information"))
+          py::arg("i"), py::arg("position"), py::arg("information"),
+          "Adds EDGE_PRIOR_SE2_XY / EDGE_SE3_XYZ_PRIOR (2 or 3 values); returns its key.")
       .def(
           "remove_factor",
           [](IncrementalHandle& self, int64_t key) {
             ThrowIfError(self.optimizer->RemoveFactor(key));
           },
-          py::arg("key"))
+          py::arg("key"), "Removes a factor by the key its add returned (e.g. a retracted loop).")
       .def(
           "remove_vertex",
           [](IncrementalHandle& self, VertexId id) {
             ThrowIfError(self.optimizer->RemoveVertex(id));
             self.ambient_size_of.erase(id);
           },
-          py::arg("id"))
+          py::arg("id"), "Removes a vertex no factor uses.")
       .def(
           "update",
           [](IncrementalHandle& self, int max_iterations, double max_seconds,
@@ -180,8 +186,8 @@ odometry's prediction). Not thread-safe.)doc")
             ThrowIfError(self.optimizer->Update(budget, &summary));
             return summary;
           },
-          py::arg("max_iterations") = UpdateBudget().max_iterations,
-          py::arg("max_seconds") = 0.0, py::arg("callback") = py::none(), R"doc(
+          py::arg("max_iterations") = UpdateBudget().max_iterations, py::arg("max_seconds") = 0.0,
+          py::arg("callback") = py::none(), R"doc(
 Brings the estimate to the optimum of everything added so far, within the budget (max_seconds 0:
 none). `callback(IncrementalIteration) -> bool` runs after each iteration; False stops.
 Raises FailedPreconditionError when the system is singular (e.g. a pose with a position prior
@@ -220,10 +226,12 @@ alone); the data added stays: remove what made it singular and update again.)doc
           py::arg("id"),
           "The marginal covariance of a vertex at the last update's linearization (in its "
           "manifold's tangent; zero for a fixed or gauge vertex).")
-      .def_property_readonly("num_vertices",
-                             [](const IncrementalHandle& self) { return self.optimizer->vertex_count(); })
-      .def_property_readonly("num_factors",
-                             [](const IncrementalHandle& self) { return self.optimizer->factor_count(); })
+      .def_property_readonly(
+          "num_vertices",
+          [](const IncrementalHandle& self) { return self.optimizer->vertex_count(); })
+      .def_property_readonly(
+          "num_factors",
+          [](const IncrementalHandle& self) { return self.optimizer->factor_count(); })
       .def_property_readonly(
           "refactorizations",
           [](const IncrementalHandle& self) { return self.optimizer->refactorizations(); },

@@ -78,8 +78,8 @@ void BindIo(py::module_& m) {
       py::arg("skip_unknown_tags") = false, py::arg("repair_information") = false,
       py::arg("registry") = py::none(), kReadDoc);
   m.def("read_graph_with_report", &ReadWithReport, py::arg("path"), py::arg("format") = "auto",
-        py::kw_only(), py::arg("skip_unknown_tags") = false,
-        py::arg("repair_information") = false, py::arg("registry") = py::none(),
+        py::kw_only(), py::arg("skip_unknown_tags") = false, py::arg("repair_information") = false,
+        py::arg("registry") = py::none(),
         "read_graph, also returning its ReadReport: (graph, report).");
   m.def(
       "parse_graph",
@@ -92,8 +92,8 @@ void BindIo(py::module_& m) {
                                          &handle.graph, nullptr));
         return handle;
       },
-      py::arg("text"), py::arg("name") = "<string>.g2o", py::arg("format") = "auto",
-      py::kw_only(), py::arg("skip_unknown_tags") = false, py::arg("repair_information") = false,
+      py::arg("text"), py::arg("name") = "<string>.g2o", py::arg("format") = "auto", py::kw_only(),
+      py::arg("skip_unknown_tags") = false, py::arg("repair_information") = false,
       py::arg("registry") = py::none(),
       "read_graph from a string; `name` stands for the path in messages (and, with format "
       "'auto', gives the format by its extension).");

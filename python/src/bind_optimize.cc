@@ -119,8 +119,8 @@ without robust kernels. `termination`: CONVERGENCE, NO_CONVERGENCE, FAILURE or a
       .def_readonly("trace", &OptimizerSummary::trace)
       .def("__repr__", [](const OptimizerSummary& self) {
         return "<cairn.OptimizerSummary " + self.termination + ", chi2 " +
-               std::to_string(self.initial_chi2) + " -> " + std::to_string(self.final_chi2) +
-               ", " + std::to_string(self.iterations) + " iterations>";
+               std::to_string(self.initial_chi2) + " -> " + std::to_string(self.final_chi2) + ", " +
+               std::to_string(self.iterations) + " iterations>";
       });
 }
 
@@ -138,10 +138,10 @@ fields.)doc");
       .def_readwrite("refine_kept", &GncOptions::refine_kept);
   DefEnumProperty(options, "loss", &GncOptions::loss, &ParseGncLoss, &GncLossName,
                   "tls (truncated least squares) or gm (Geman-McClure)");
-  DefEnumProperty(options, "start", &GncOptions::start,
-                  {{GncOptions::Start::kOdometry, "odometry"},
-                   {GncOptions::Start::kEstimates, "estimates"}},
-                  "odometry (composed along the trusted factors) or estimates");
+  DefEnumProperty(
+      options, "start", &GncOptions::start,
+      {{GncOptions::Start::kOdometry, "odometry"}, {GncOptions::Start::kEstimates, "estimates"}},
+      "odometry (composed along the trusted factors) or estimates");
 
   py::class_<GncSummary, SolveSummary>(m, "GncSummary", "What optimize_gnc() did.")
       .def_readonly("weights", &GncSummary::weights, "per factor, its final weight")
@@ -158,7 +158,7 @@ fields.)doc");
         ThrowIfError(OptimizeGnc(&graph.graph, options, &summary));
         return summary;
       },
-      py::arg("graph"), py::arg("options") = GncOptions(),
+      py::arg("graph"), py::arg_v("options", GncOptions(), "GncOptions()"),
       "Optimizes in place with graduated non-convexity over the loop closures; odometry and "
       "priors are trusted. Returns a GncSummary naming the rejected closures.");
 }
@@ -169,7 +169,8 @@ void BindCycleSpace(py::module_& m) {
 The cycle-space solver (Kelly & Unnikrishnan): one variable per relative-pose factor, hard loop
 equations. Keyword arguments set fields.)doc");
   options
-      .def(py::init([](const py::kwargs& keywords) { return FromKeywords<CycleOptions>(keywords); }))
+      .def(
+          py::init([](const py::kwargs& keywords) { return FromKeywords<CycleOptions>(keywords); }))
       .def_readwrite("line_search", &CycleOptions::line_search)
       .def_readwrite("max_iterations", &CycleOptions::max_iterations)
       .def_readwrite("max_inner_iterations", &CycleOptions::max_inner_iterations)
@@ -180,8 +181,8 @@ equations. Keyword arguments set fields.)doc");
       .def_readwrite("max_reduced_nonzeros", &CycleOptions::max_reduced_nonzeros);
   DefEnumProperty(options, "method", &CycleOptions::method, &ParseCycleMethod, &CycleMethodName,
                   "lagrange or augmented_lagrangian");
-  DefEnumProperty(options, "basis", &CycleOptions::basis, &ParseCycleBasisKind,
-                  &CycleBasisKindName, "the loops enforced (cycle_basis.h names)");
+  DefEnumProperty(options, "basis", &CycleOptions::basis, &ParseCycleBasisKind, &CycleBasisKindName,
+                  "the loops enforced (cycle_basis.h names)");
   DefEnumProperty(options, "start", &CycleOptions::start,
                   {{CycleOptions::Start::kMeasurements, "measurements"},
                    {CycleOptions::Start::kEstimates, "estimates"}},
@@ -210,7 +211,7 @@ equations. Keyword arguments set fields.)doc");
         ThrowIfError(OptimizeCycleSpace(&graph.graph, options, &summary));
         return summary;
       },
-      py::arg("graph"), py::arg("options") = CycleOptions(),
+      py::arg("graph"), py::arg_v("options", CycleOptions(), "CycleSolverOptions()"),
       "Optimizes in place in cycle space (EDGE_SE2 / EDGE_SE3:QUAT graphs without priors or "
       "robust kernels).");
 }
@@ -227,7 +228,7 @@ void BindOptimize(py::module_& m) {
         ThrowIfError(Optimize(&graph.graph, options, &summary));
         return summary;
       },
-      py::arg("graph"), py::arg("options") = Options(),
+      py::arg("graph"), py::arg_v("options", Options(), "OptimizerOptions()"),
       "Optimizes the graph's estimates in place (sparse Levenberg-Marquardt on the vertices' "
       "manifolds, the gauge fixed per component) and returns an OptimizerSummary. Raises "
       "without touching the graph on invalid options or a graph it cannot solve.");

@@ -42,10 +42,9 @@ arguments set fields.)doc");
                   "sphere, grid3d (SE3), manhattan, corridor (SE2), garage (SE3)");
 
   py::class_<SimulatedGraph>(m, "SimulatedGraph", "The ground truth of a simulated graph.")
-      .def_property_readonly("kind",
-                             [](const SimulatedGraph& self) {
-                               return self.kind == VertexKind::kSE2 ? "se2" : "se3";
-                             })
+      .def_property_readonly(
+          "kind",
+          [](const SimulatedGraph& self) { return self.kind == VertexKind::kSE2 ? "se2" : "se3"; })
       .def_readonly("ids", &SimulatedGraph::ids, "vertex ids in trajectory order")
       .def_property_readonly(
           "ground_truth",
@@ -71,9 +70,10 @@ arguments set fields.)doc");
         GraphHandle graph(RegistryOrDefault(std::move(registry)));
         SimulatedGraph truth;
         ThrowIfError(Simulate(options, &graph.graph, &truth));
-        return py::make_tuple(std::move(graph), std::move(truth));
+        return std::make_pair(std::move(graph), std::move(truth));
       },
-      py::arg("options") = SimulationOptions(), py::arg("registry") = py::none(),
+      py::arg_v("options", SimulationOptions(), "SimulationOptions()"),
+      py::arg("registry") = py::none(),
       "Simulates a graph: returns (PoseGraph, SimulatedGraph). Estimates start at the noisy "
       "odometry composed from the true first pose.");
   m.def(

@@ -34,21 +34,20 @@ void RegisterErrors(py::module_& module) {
                         "file input (\"path:line: TAG: ...\").",
                         PyExc_RuntimeError);
   using Code = Status::Code;
-  error_of_code[static_cast<int>(Code::kInvalidArgument)] = NewSubError(
-      module, "InvalidArgumentError", "Malformed input: a file line, a value, an option.",
-      PyExc_ValueError);
-  error_of_code[static_cast<int>(Code::kNotFound)] =
-      NewSubError(module, "NotFoundError", "An unknown vertex id, factor key or name.",
-                  PyExc_LookupError);
+  error_of_code[static_cast<int>(Code::kInvalidArgument)] =
+      NewSubError(module, "InvalidArgumentError",
+                  "Malformed input: a file line, a value, an option.", PyExc_ValueError);
+  error_of_code[static_cast<int>(Code::kNotFound)] = NewSubError(
+      module, "NotFoundError", "An unknown vertex id, factor key or name.", PyExc_LookupError);
   error_of_code[static_cast<int>(Code::kIoError)] =
       NewSubError(module, "IoError", "A file that cannot be read or written.", PyExc_OSError);
   error_of_code[static_cast<int>(Code::kFailedPrecondition)] = NewSubError(
       module, "FailedPreconditionError",
       "Valid input the operation cannot take: a singular system, a graph of the wrong kind.",
       PyExc_RuntimeError);
-  error_of_code[static_cast<int>(Code::kInternal)] = NewSubError(
-      module, "InternalError", "A solver failure (e.g. a numerical breakdown).",
-      PyExc_RuntimeError);
+  error_of_code[static_cast<int>(Code::kInternal)] =
+      NewSubError(module, "InternalError", "A solver failure (e.g. a numerical breakdown).",
+                  PyExc_RuntimeError);
 }
 
 void ThrowIfError(const Status& status) {

@@ -38,7 +38,8 @@ py::array_t<double> NewArray(const double* data, py::ssize_t rows, py::ssize_t c
 VertexKind PoseKindOfSize(size_t size, const char* what) {
   if (size == 3) return VertexKind::kSE2;
   if (size == 7) return VertexKind::kSE3;
-  throw py::value_error(std::string(what) + " must have 3 values (SE2: x y theta) or 7 (SE3: x y z qx qy qz qw), got " +
+  throw py::value_error(std::string(what) +
+                        " must have 3 values (SE2: x y theta) or 7 (SE3: x y z qx qy qz qw), got " +
                         std::to_string(size));
 }
 
@@ -59,8 +60,8 @@ Factor BuiltinFactor(const char* tag, std::vector<VertexId> vertices,
 Factor RelativePoseFactor(VertexId i, VertexId j, const std::vector<double>& measurement,
                           const Eigen::MatrixXd& information) {
   const VertexKind kind = PoseKindOfSize(measurement.size(), "measurement");
-  return BuiltinFactor(kind == VertexKind::kSE2 ? kRelativePoseSE2Tag : kRelativePoseSE3Tag,
-                       {i, j}, measurement, information);
+  return BuiltinFactor(kind == VertexKind::kSE2 ? kRelativePoseSE2Tag : kRelativePoseSE3Tag, {i, j},
+                       measurement, information);
 }
 
 Factor PosePriorFactor(VertexId i, const std::vector<double>& pose,

@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <Eigen/Core>
 
 #include "cairn/core/factor.h"
 #include "cairn/core/pose_graph.h"

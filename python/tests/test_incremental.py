@@ -1,0 +1,76 @@
+import numpy as np
+import pytest
+
+import cairn
+
+
+def replay(graph, optimizer):
+    """Feeds `graph` pose by pose (each with its factors to earlier poses), updating each step."""
+    ids = sorted(graph.vertex_ids())
+    position = {vertex_id: k for k, vertex_id in enumerate(ids)}
+    factors = sorted(graph.factors(), key=lambda f: max(position[v] for v in f.vertices))
+    k = 0
+    for vertex_id in ids:
+        optimizer.add_pose(vertex_id, graph.estimate(vertex_id))
+        while k < len(factors) and max(position[v] for v in factors[k].vertices) == position[vertex_id]:
+            optimizer.add_factor(factors[k])
+            k += 1
+        summary = optimizer.update()
+        assert summary.converged, summary.termination
+
+
+def test_replay_reaches_the_batch_optimum(manhattan):
+    graph, _ = manhattan
+    optimizer = cairn.IncrementalOptimizer()
+    replay(graph, optimizer)
+    assert optimizer.num_vertices == graph.num_vertices
+    assert optimizer.num_factors == graph.num_factors
+    batch = graph.copy()
+    cairn.optimize(batch)
+    assert optimizer.chi2() == pytest.approx(batch.chi2(), rel=1e-6)
+    exported = optimizer.export_graph()
+    assert exported.chi2() == pytest.approx(optimizer.chi2(), rel=1e-12)
+    np.testing.assert_allclose(optimizer.estimate(10), exported.estimate(10))
+    assert optimizer.marginal_covariance(10).shape == (3, 3)
+
+
+def test_remove_factor_and_budget_callback():
+    optimizer = cairn.IncrementalOptimizer(options=cairn.IncrementalOptions(relinearize_threshold=1e-4))
+    for i in range(4):
+        optimizer.add_pose(i, [float(i), 0.0, 0.0])
+    for i in range(3):
+        optimizer.add_relative_pose(i, i + 1, [1.0, 0.0, 0.0], np.eye(3))
+    optimizer.update()
+    wrong = optimizer.add_relative_pose(0, 3, [5.0, 2.0, 1.0], np.eye(3))
+    seen = []
+    summary = optimizer.update(callback=lambda it: seen.append(it.iteration) or False)
+    assert summary.termination == "USER_STOP" and seen == [1]
+    optimizer.update()
+    assert optimizer.chi2() > 1.0
+    optimizer.remove_factor(wrong)
+    optimizer.update()
+    assert optimizer.chi2() == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(cairn.NotFoundError):
+        optimizer.remove_factor(wrong)
+
+
+def test_singular_system_raises_and_recovers():
+    optimizer = cairn.IncrementalOptimizer()
+    optimizer.add_pose(0, [0.0, 0.0, 0.0])
+    optimizer.add_pose(1, [1.0, 0.0, 0.0])
+    optimizer.add_relative_pose(0, 1, [1.0, 0.0, 0.0], np.eye(3))
+    optimizer.update()
+    optimizer.add_pose(2, [2.0, 0.0, 0.0])
+    # Pose 2's only factor is far beyond its Tukey width: weight 0, nothing determines pose 2.
+    outlier = optimizer.add_factor(cairn.Factor("EDGE_SE2", [1, 2], [100.0, 0.0, 0.0], np.eye(3),
+                                                cairn.RobustKernel("tukey", 1.0)))
+    with pytest.raises(cairn.FailedPreconditionError, match="positive definite"):
+        optimizer.update()
+    optimizer.remove_factor(outlier)
+    optimizer.add_relative_pose(1, 2, [1.0, 0.0, 0.0], np.eye(3))
+    assert optimizer.update().converged
+
+
+def test_bad_options():
+    with pytest.raises(cairn.InvalidArgumentError):
+        cairn.IncrementalOptions(relinearize_threshold=-1.0).validate()
