@@ -21,6 +21,12 @@ cairn_add_module(core
     src/parsed_graph.cc
     src/g2o_io.cc
     src/toro_io.cc
+    src/version.cc
   # CMAKE_DL_LIBS: dlopen for factor plugins (factor_plugin.cc).
   DEPENDS Ceres::ceres Eigen3::Eigen
   PRIVATE_DEPENDS ${CMAKE_DL_LIBS})
+# cairn/version.h: generated from the project's VERSION into the build tree, installed with the
+# module headers.
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/cairn/version.h @ONLY)
+target_include_directories(cairn_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+set_property(GLOBAL APPEND PROPERTY CAIRN_MODULE_INCLUDE_DIRS ${CMAKE_CURRENT_BINARY_DIR}/include/)

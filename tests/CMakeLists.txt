@@ -26,6 +26,8 @@ endfunction()
 # factors' tests solve graphs of the built-ins end to end (Optimize, ComputeChi2: solvers), and the
 # tests of solvers, analysis and hierarchy run on simulated worlds (toolkit's Simulate).
 cairn_add_test_module(cairn_core_tests core cairn::core)
+target_compile_definitions(cairn_core_tests PRIVATE
+                           "CAIRN_PACKAGE_XML=\"${PROJECT_SOURCE_DIR}/package.xml\"")
 cairn_add_test_module(cairn_factors_tests factors cairn::factors cairn::solvers)
 cairn_add_test_module(cairn_solvers_tests solvers cairn::solvers cairn::toolkit)
 # The incremental optimizer's factorization (solvers/src/dynamic_cholesky.h) is tested directly.
