@@ -92,6 +92,16 @@ if(CAIRN_BUILD_EXAMPLES)
   add_test(NAME ToolPipeline.AnalyzeJson
            COMMAND "${tools_dir}/analyze_json.sh" "$<TARGET_FILE_DIR:cairn_analyze>"
                    "${CMAKE_CURRENT_BINARY_DIR}/analyze_json")
+  # --version and --help of every executable that starts through cairn::cli::Start.
+  set(cli_executables cairn_optimize cairn_plot cairn_evaluate cairn_simulate cairn_analyze)
+  if(CAIRN_BUILD_BENCHMARKS)
+    list(APPEND cli_executables cairn_bench_batch cairn_bench_init cairn_bench_priors
+         cairn_bench_scale cairn_bench_robust cairn_bench_analysis cairn_bench_online
+         cairn_bench_consistency cairn_bench_cycle)
+  endif()
+  list(TRANSFORM cli_executables REPLACE "(.+)" "$<TARGET_FILE:\\1>" OUTPUT_VARIABLE cli_files)
+  add_test(NAME ToolConventions.HelpAndVersion
+           COMMAND "${tools_dir}/help_version.sh" "${PROJECT_VERSION}" ${cli_files})
   function(cairn_add_tool_failure_test name pattern tool)
     add_test(NAME ToolBadInput.${name}
              COMMAND "${tools_dir}/expect_failure.sh" "${pattern}" "$<TARGET_FILE:${tool}>" ${ARGN})

@@ -6,8 +6,10 @@
 #include <glog/logging.h>
 
 #include "cairn/cli/failure.h"
+#include "cairn/cli/help.h"
 #include "cairn/cli/malloc_tuning.h"
 #include "cairn/cli/openmp_serial.h"
+#include "cairn/version.h"
 
 namespace cairn {
 namespace cli {
@@ -17,7 +19,10 @@ void Start(const char* usage, int* argc, char*** argv, OpenMp openmp,
   KeepFreedMemoryForReuse();
   if (openmp == OpenMp::kLimitThreads) MakeOpenMpSerialUnlessLimited();
   gflags::SetUsageMessage(usage);
-  gflags::ParseCommandLineFlags(argc, argv, /*remove_flags=*/true);
+  gflags::SetVersionString(CAIRN_VERSION);
+  // gflags' own --help would list glog's flags first, with source paths, and exit 1.
+  gflags::ParseCommandLineNonHelpFlags(argc, argv, /*remove_flags=*/true);
+  HandleHelpAndVersionFlags(gflags::ProgramInvocationShortName(), usage);
   google::InitGoogleLogging((*argv)[0]);
   FLAGS_logtostderr = true;
   for (const std::string& flag : required_flags) {
