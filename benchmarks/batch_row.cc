@@ -88,6 +88,8 @@ void to_json(cli::Json& json, const BatchRow& row) {
   json["speedup_to_common_chi2"] = row.SpeedupToCommon();
   json["peak_rss_mb"] = row.peak_rss_mb;
   both("termination", [](const Solver& s) { return s.termination; });
+  json["converged"] = row.cairn.termination == "CONVERGENCE" &&
+                      row.baseline.termination == "CONVERGENCE";  // both solvers
   json.update({{"repaired_information", row.repaired_information},
                {"skipped_lines", row.skipped_lines},
                {"vertices_from_factors", row.vertices_from_factors},

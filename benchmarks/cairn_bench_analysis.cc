@@ -65,10 +65,23 @@ using cairn::Status;
 using cairn::cli::Json;
 
 Json json_rows = Json::array();
+// Whether every solve since the previous row converged: the solves behind the next row, as each
+// table computes a row's numbers and then adds it.
+bool solves_converged = true;
 
 void Row(const std::string& table, Json row) {
   row["table"] = table;
+  row["converged"] = solves_converged;
+  solves_converged = true;
   json_rows.push_back(std::move(row));
+}
+
+// cairn::Optimize, its convergence noted for the next row.
+Status SolveAndNote(cairn::PoseGraph* graph, const cairn::OptimizerOptions& options,
+                    cairn::OptimizerSummary* summary) {
+  CAIRN_RETURN_IF_ERROR(cairn::Optimize(graph, options, summary));
+  solves_converged = solves_converged && summary->converged;
+  return Status::Ok();
 }
 
 bool NeedsChordal(const std::string& name) {
@@ -94,7 +107,7 @@ Status DatasetRow(const cairn::cli::DatasetFile& file, cairn::PoseGraph* graph) 
   cairn::OptimizerOptions options = cairn::OptimizerOptions::FromEstimates();
   options.max_iterations = 200;
   cairn::OptimizerSummary summary;
-  CAIRN_RETURN_IF_ERROR(cairn::Optimize(graph, options, &summary));
+  CAIRN_RETURN_IF_ERROR(SolveAndNote(graph, options, &summary));
   const double optimize_seconds = timer.Seconds();
 
   timer.Restart();
@@ -318,7 +331,7 @@ Status AnchoredAte(const cairn::PoseGraph& base, const cairn::SimulatedGraph& tr
   cairn::OptimizerOptions options = cairn::OptimizerOptions::FromEstimates();
   options.max_iterations = 100;
   cairn::OptimizerSummary summary;
-  CAIRN_RETURN_IF_ERROR(cairn::Optimize(&graph, options, &summary));
+  CAIRN_RETURN_IF_ERROR(SolveAndNote(&graph, options, &summary));
   return cairn::internal::GraphAteRmse(graph, truth_graph, cairn::AlignmentType::kNone, rmse);
 }
 
@@ -346,7 +359,7 @@ Status AteTable(const cairn::FactorRegistry& registry) {
           CAIRN_RETURN_IF_ERROR(cairn::GroundTruthGraph(truth, &registry, &truth_graph));
           cairn::OptimizerSummary summary;
           CAIRN_RETURN_IF_ERROR(
-              cairn::Optimize(&graph, cairn::OptimizerOptions::FromEstimates(), &summary));
+              SolveAndNote(&graph, cairn::OptimizerOptions::FromEstimates(), &summary));
           poses = static_cast<int>(truth.ids.size());
           cairn::GraphStructure s;
           CAIRN_RETURN_IF_ERROR(
@@ -475,7 +488,7 @@ Status RankTable(const cairn::FactorRegistry& registry) {
       }
       cairn::OptimizerSummary summary;
       CAIRN_RETURN_IF_ERROR(
-          cairn::Optimize(&base, cairn::OptimizerOptions::FromEstimates(), &summary));
+          SolveAndNote(&base, cairn::OptimizerOptions::FromEstimates(), &summary));
       cairn::cli::WallTimer timer;
       cairn::GraphStructure s;
       CAIRN_RETURN_IF_ERROR(

@@ -78,10 +78,11 @@ struct Row {
   double full_mass_outside_coarse = 0, coarse_volume_outside_full = 0;  // means, fractions
   double max_full_mass_outside_coarse = 0;
   double full_chi2 = 0, coarse_chi2_at_estimate = 0, coarse_chi2 = 0, seconds = 0;
+  bool converged = false;  // the report's optimizations (ConsistencyReport::converged)
 };
 CAIRN_CLI_JSON_FIELDS(Row, dataset, stage, level, nodes, compared_nodes, full_mass_outside_coarse,
                       coarse_volume_outside_full, max_full_mass_outside_coarse, full_chi2,
-                      coarse_chi2_at_estimate, coarse_chi2, seconds)
+                      coarse_chi2_at_estimate, coarse_chi2, seconds, converged)
 
 // The rows as JSON, with the paper's numbers (fractions) beside the datasets of its Table I.
 Json RowsJson(const std::vector<Row>& rows) {
@@ -117,6 +118,7 @@ cairn::Status ReportLevels(const std::string& name, const char* stage,
     row.full_chi2 = report.full_chi2;
     row.coarse_chi2_at_estimate = report.coarse_chi2_at_estimate;
     row.coarse_chi2 = report.coarse_chi2;
+    row.converged = report.converged;
     row.seconds = timer.Seconds();
     const auto paper = PaperTable().find(name);
     char paper_text[96] = "-";

@@ -96,7 +96,8 @@ struct Row {
   std::string cycle_termination;
   double cycle_chi2 = 0, max_loop_residual = 0;
   double relative_chi2_difference = 0, max_pose_difference = 0;
-  std::string note;  // why cycle space did not run (a FailedPrecondition's message)
+  std::string note;        // why cycle space did not run (a FailedPrecondition's message)
+  bool converged = false;  // cycle space and, when it ran, vertex space
 };
 CAIRN_CLI_JSON_FIELDS(Row, graph, series, method, basis, vertices, edges, loops, loop_steps,
                       reduced_nonzeros, vertex_run, chordal_seconds, vertex_seconds,
@@ -104,7 +105,7 @@ CAIRN_CLI_JSON_FIELDS(Row, graph, series, method, basis, vertices, edges, loops,
                       cycle_iterations, cycle_merit_evaluations, cycle_solve_seconds,
                       cycle_basis_seconds, cycle_line_search_seconds, cycle_inner_iterations,
                       cycle_converged, cycle_termination, cycle_chi2, max_loop_residual,
-                      relative_chi2_difference, max_pose_difference, note)
+                      relative_chi2_difference, max_pose_difference, note, converged)
 
 double MaxPoseDifference(const cairn::PoseGraph& a, const cairn::PoseGraph& b) {
   double worst = 0.0;
@@ -256,6 +257,7 @@ cairn::Status RunGraph(const std::string& name, const std::string& series,
         row.relative_chi2_difference = std::abs(row.cycle_chi2 - row.vertex_chi2) / row.vertex_chi2;
         row.max_pose_difference = MaxPoseDifference(cycle_result, vertex_result);
       }
+      row.converged = row.cycle_converged && (!row.vertex_run || row.vertex_converged);
       PrintRow(row);
       rows->push_back(row);
     }

@@ -66,7 +66,8 @@ void to_json(Json& json, const Row& row) {
           {"solve_seconds", row.summary.solve_seconds},
           {"total_seconds", row.init_seconds + row.summary.total_seconds},
           {"ate_rmse", row.ate_rmse},
-          {"termination", row.summary.termination}};
+          {"termination", row.summary.termination},
+          {"converged", row.summary.converged}};
 }
 
 // Moves `graph` to the start named `start`.

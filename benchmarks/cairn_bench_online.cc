@@ -428,6 +428,8 @@ Json ResultJson(const std::string& dataset, int vertices, int steps, const Batch
   json.update({{"final_pass_seconds", hierarchy.final_pass_seconds},
                {"batch_seconds", batch.seconds},
                {"batch_iterations", batch.summary.iterations},
+               // The batch optimum and the final pass; online steps stop early by design.
+               {"converged", batch.summary.converged && hierarchy.final_summary.converged},
                {"final_pass_iterations", hierarchy.final_summary.iterations},
                {"hierarchy", hierarchy.description},
                {"coarse_edges_recomputed", totals.coarse_edges_recomputed},

@@ -71,6 +71,7 @@ struct Run {
   double solve_seconds = 0;  // summed
   size_t constant_vertices = 0;
   std::string termination;  // of the last optimization
+  bool converged = true;    // every optimization
   std::vector<cairn::PosePair> pairs;
   std::vector<double> aligned;    // after SE3 alignment of the whole trajectory
   std::vector<double> unaligned;  // as estimated
@@ -127,6 +128,7 @@ void Accumulate(const cairn::OptimizerSummary& summary, Run* run) {
   run->final_chi2 = summary.final_chi2;
   run->constant_vertices = summary.constant_vertices.size();
   run->termination = summary.termination;
+  run->converged = run->converged && summary.converged;
 }
 
 // Optimizes `graph` (vertex ids 0..n-1 in trajectory order, odometry factor i joining i and
@@ -305,7 +307,8 @@ Json RunsTable(const Experiment& experiment) {
                 {"covered_max_m", covered_max},
                 {"gap_rmse_m", gap_rmse},
                 {"gap_max_m", gap_max},
-                {"termination", run.termination}});
+                {"termination", run.termination},
+                {"converged", run.converged}});
     rows.push_back(row);
   }
   return rows;
@@ -397,7 +400,9 @@ int main(int argc, char** argv) {
       FLAGS_translation_sigma, FLAGS_rotation_sigma, experiment.prior_count, FLAGS_prior_every,
       FLAGS_prior_sigma, FLAGS_covered_poses + FLAGS_gap_poses, FLAGS_gap_poses,
       FLAGS_incremental_poses, FLAGS_seed);
-  Json json = {{"runs", RunsTable(experiment)}};
+  bool converged = true;
+  for (const Run& run : experiment.runs) converged = converged && run.converged;
+  Json json = {{"converged", converged}, {"runs", RunsTable(experiment)}};
   cairn::cli::ExitIfError(PrefixTable(experiment, &json["prefixes"]));
   json["segments"] = SegmentTable(experiment);
   std::printf("peak RSS %.1f MB\n", cairn::cli::PeakRssMegabytes());

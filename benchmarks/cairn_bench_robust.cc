@@ -68,10 +68,11 @@ struct Row {
   int iterations = 0;
   double seconds = 0;        // the method's solve, its guess included
   double plain_seconds = 0;  // the outlier-free graph's solve, same run
+  bool converged = false;    // the method's solve and the outlier-free one
 };
 CAIRN_CLI_JSON_FIELDS(Row, dataset, method, outlier_fraction, outlier_kind, seed, outliers,
                       ate_to_outlier_free_m, inlier_precision, inlier_recall, iterations, seconds,
-                      plain_seconds)
+                      plain_seconds, converged)
 
 bool IsLoopClosure(const cairn::Factor& factor) {
   return cairn::IsBinaryFactor(factor) &&
@@ -101,13 +102,14 @@ cairn::Status KernelWeights(const cairn::PoseGraph& graph, std::vector<double>* 
 // Solves `graph` (with outliers) by `method`; which factors it keeps at the end (GNC: its kept
 // closures; a kernel: final weight above one half).
 cairn::Status Solve(const std::string& method, cairn::PoseGraph* graph, int* iterations,
-                    std::vector<bool>* kept) {
+                    bool* converged, std::vector<bool>* kept) {
   if (method.rfind("gnc_", 0) == 0) {
     cairn::GncOptions options;
     CAIRN_RETURN_IF_ERROR(cairn::ParseGncLoss(method.substr(4), &options.loss));
     cairn::GncSummary summary;
     CAIRN_RETURN_IF_ERROR(cairn::OptimizeGnc(graph, options, &summary));
     *iterations = summary.iterations;
+    *converged = summary.converged;
     kept->assign(graph->factors().size(), true);
     for (size_t f : summary.rejected) (*kept)[f] = false;
     return cairn::Status::Ok();
@@ -119,6 +121,7 @@ cairn::Status Solve(const std::string& method, cairn::PoseGraph* graph, int* ite
   cairn::OptimizerSummary summary;
   CAIRN_RETURN_IF_ERROR(cairn::Optimize(graph, cairn::OptimizerOptions::FromEstimates(), &summary));
   *iterations = summary.iterations;
+  *converged = summary.converged;
   std::vector<double> weights;
   CAIRN_RETURN_IF_ERROR(KernelWeights(*graph, &weights));
   kept->resize(weights.size());
@@ -144,6 +147,7 @@ cairn::Status RunDataset(const std::string& name, const std::vector<double>& fra
   const auto plain_start = std::chrono::steady_clock::now();
   CAIRN_RETURN_IF_ERROR(cairn::Optimize(&reference, cairn::OptimizerOptions(), &summary));
   const double plain_seconds = SecondsSince(plain_start);
+  const bool plain_converged = summary.converged;
   const int loops = static_cast<int>(
       std::count_if(original.factors().begin(), original.factors().end(), IsLoopClosure));
   for (const double fraction : fractions) {
@@ -167,7 +171,9 @@ cairn::Status RunDataset(const std::string& name, const std::vector<double>& fra
         row.plain_seconds = plain_seconds;
         std::vector<bool> kept_factors;
         const auto start = std::chrono::steady_clock::now();
-        CAIRN_RETURN_IF_ERROR(Solve(method, &graph, &row.iterations, &kept_factors));
+        CAIRN_RETURN_IF_ERROR(
+            Solve(method, &graph, &row.iterations, &row.converged, &kept_factors));
+        row.converged = row.converged && plain_converged;
         row.seconds = SecondsSince(start);
         int kept = 0, kept_true = 0;
         for (size_t f = 0; f < graph.factors().size(); ++f) {

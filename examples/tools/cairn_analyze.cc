@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
   cairn::PoseGraph graph(&registry);
   status = cairn::ReadGraph(FLAGS_input, format, cairn::ReadOptions(), &graph, nullptr);
   if (!status.ok()) return Fail(status);
+  bool converged = true;  // no solve without --optimize
   if (FLAGS_optimize) {
     if (FLAGS_chordal) status = cairn::InitializeChordal(&graph);
     cairn::OptimizerSummary summary;
@@ -123,6 +124,7 @@ int main(int argc, char** argv) {
     if (!status.ok()) return Fail(status);
     std::printf("optimized: chi2 %.6g -> %.6g in %d iterations (%s)\n", summary.initial_chi2,
                 summary.final_chi2, summary.iterations, summary.termination.c_str());
+    converged = summary.converged;
   }
 
   cairn::cli::WallTimer timer;
@@ -176,7 +178,8 @@ int main(int argc, char** argv) {
                {"kind", cairn::VertexKindName(structure.kind)},
                {"vertices", structure.vertex_count()},
                {"edges", structure.edges.size()},
-               {"weight_rule", cairn::WeightRuleName(rule)}};
+               {"weight_rule", cairn::WeightRuleName(rule)},
+               {"converged", converged}};
   json["t_optimality"] = t_optimality;
   json.update({{"tree_connectivity", tc.unweighted},
                {"tree_connectivity_translation", tc.translation},

@@ -176,7 +176,8 @@ int main(int argc, char** argv) {
                {"alignment_translation_x", a.translation.x()},
                {"alignment_translation_y", a.translation.y()},
                {"alignment_translation_z", a.translation.z()},
-               {"delta", rpe.delta}};
+               {"delta", rpe.delta},
+               {"converged", true}};  // no iterative solve (cli/json_output.h)
   AddStatistics("ate", ate.statistics, &json);
   AddStatistics("rpe_trans", rpe.translation, &json);
   AddStatistics("rpe_rot_rad", rpe.rotation, &json);

@@ -372,7 +372,9 @@ int main(int argc, char** argv) {
   if (!FLAGS_covariances.empty()) {
     status = ComputeCovariances(graph, covariance_ids, covariance_pairs, &covariances, &joint,
                                 &covariance_report);
-    if (status.ok()) status = cairn::WriteCovariancesJson(covariances, joint, FLAGS_covariances);
+    if (status.ok())
+      status =
+          cairn::WriteCovariancesJson(covariances, joint, summary.converged, FLAGS_covariances);
     if (!status.ok()) return Fail(status);
   }
   if (before != nullptr) {

@@ -104,6 +104,7 @@ Status CompareWithFullProblem(const PoseGraph& full_in, const PoseGraph& coarse_
   // Marginals are blocks of the inverse Hessian at an optimum: the coarse graph is optimized too
   // (from the hierarchy's estimate), so both sides are linearized at their own optimum.
   double coarse_chi2_at_estimate = 0.0, coarse_chi2 = 0.0;
+  bool converged = summary.converged;
   if (!coarse.factors().empty()) {
     OptimizerSummary coarse_summary;
     OptimizerOptions coarse_options = full_options;
@@ -113,6 +114,7 @@ Status CompareWithFullProblem(const PoseGraph& full_in, const PoseGraph& coarse_
         Optimize(&coarse, coarse_options, &coarse_summary).WithPrefix("coarse problem"));
     coarse_chi2_at_estimate = coarse_summary.initial_chi2;
     coarse_chi2 = coarse_summary.final_chi2;
+    converged = converged && coarse_summary.converged;
   }
   std::vector<VertexId> ids;
   for (size_t i = 0; i < coarse.vertices().size(); ++i) {
@@ -122,6 +124,7 @@ Status CompareWithFullProblem(const PoseGraph& full_in, const PoseGraph& coarse_
   ConsistencyReport out;
   out.level = level;
   out.full_chi2 = summary.final_chi2;
+  out.converged = converged;
   out.coarse_chi2_at_estimate = coarse_chi2_at_estimate;
   out.coarse_chi2 = coarse_chi2;
   if (!ids.empty()) {

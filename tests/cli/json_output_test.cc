@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/version.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -61,13 +62,38 @@ TEST(JsonOutputTest, WritesTheFileOrNothingForAnEmptyPath) {
   const cairn::testing::ScratchDir dir;
   ASSERT_TRUE(WriteJson("", Json::array()).ok());
   EXPECT_TRUE(dir.List().empty());
-  const Json json = {{"k", 1}};
+  const Json json = {{"k", 1}, {"converged", true}};
   ASSERT_TRUE(WriteJson(dir.File("out.json"), json).ok());
   std::ifstream in(dir.File("out.json"));
   std::stringstream text;
   text << in.rdbuf();
-  EXPECT_EQ(text.str(), FormatJson(json));
+  EXPECT_EQ(text.str(), "{\"schema_version\":" + std::to_string(CAIRN_JSON_SCHEMA_VERSION) +
+                            ",\"k\":1,\"converged\":true}\n");
   EXPECT_FALSE(WriteJson(dir.File("no_such_dir/out.json"), json).ok());
+}
+
+TEST(JsonOutputTest, EveryObjectGetsTheSchemaVersionFirst) {
+  Json stamped;
+  ASSERT_TRUE(
+      WithSchemaVersion({{{"converged", false}}, {{"k", 2}, {"converged", true}}}, &stamped).ok());
+  EXPECT_EQ(stamped.dump(), "[{\"schema_version\":" + std::to_string(CAIRN_JSON_SCHEMA_VERSION) +
+                                ",\"converged\":false},{\"schema_version\":" +
+                                std::to_string(CAIRN_JSON_SCHEMA_VERSION) +
+                                ",\"k\":2,\"converged\":true}]");
+  EXPECT_EQ(CAIRN_JSON_SCHEMA_VERSION, 1);  // raising it is a decision: docs/tools.md says why
+}
+
+TEST(JsonOutputTest, ObjectsWithoutConvergedOrOtherShapesAreRefused) {
+  const cairn::testing::ScratchDir dir;
+  Json stamped;
+  const Status missing = WriteJson(dir.File("out.json"), Json{{"k", 1}});
+  EXPECT_FALSE(missing.ok());
+  EXPECT_NE(missing.message().find("\"converged\""), std::string::npos) << missing.message();
+  EXPECT_FALSE(WithSchemaVersion({{"converged", 1}}, &stamped).ok());  // not a boolean
+  EXPECT_FALSE(WithSchemaVersion(Json::array({1, 2}), &stamped).ok());
+  EXPECT_FALSE(WithSchemaVersion(Json("text"), &stamped).ok());
+  EXPECT_FALSE(WriteJson("", Json{{"k", 1}}).ok());  // checked even when nothing is written
+  EXPECT_TRUE(dir.List().empty());
 }
 
 }  // namespace

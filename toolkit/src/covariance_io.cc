@@ -1,10 +1,11 @@
-// WriteCovariancesJson (covariance.h).
+// WriteCovariancesJson (covariance_io.h).
 #include <string>
 
 #include "cairn/core/atomic_file.h"
 #include "cairn/core/text_fields.h"
 #include "cairn/toolkit/covariance_io.h"
 #include "cairn/toolkit/json_writer.h"
+#include "cairn/version.h"
 
 namespace cairn {
 
@@ -25,14 +26,11 @@ std::string MatrixJson(const Eigen::MatrixXd& matrix) {
 }  // namespace
 
 Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances,
+                            const std::vector<JointCovariance>& pairs, bool converged,
                             const std::string& path) {
-  return WriteCovariancesJson(covariances, {}, path);
-}
-
-Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances,
-                            const std::vector<JointCovariance>& pairs, const std::string& path) {
   std::string out =
-      "{\n  \"convention\": " +
+      "{\n  \"schema_version\": " + std::to_string(CAIRN_JSON_SCHEMA_VERSION) +
+      ",\n  \"converged\": " + (converged ? "true" : "false") + ",\n  \"convention\": " +
       JsonQuote(
           "world-frame pose perturbation: SE2 [dx dy dtheta], SE3 [dx dy dz dphi_x dphi_y "
           "dphi_z] with R_true = Exp(dphi) R; metres, radians; relative to the gauge") +

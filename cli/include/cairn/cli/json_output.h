@@ -38,8 +38,17 @@ std::string FormatJson(const Json& json);
     json = CAIRN_CLI_JSON_OF(value, __VA_ARGS__);                    \
   }
 
-// Writes FormatJson(json) to `path` atomically (cairn/core/atomic_file.h); an empty `path` (the
-// flag unset) writes nothing.
+// The convention of every JSON file an executable writes (docs/tools.md, "JSON files"): an
+// object, or an array of objects (rows); each object starts with "schema_version":
+// CAIRN_JSON_SCHEMA_VERSION (cairn/version.h) and holds a boolean "converged", true when every
+// iterative solve behind its numbers ended in convergence (or it has none).
+// WithSchemaVersion returns `json` with "schema_version" put first in each object; it fails, naming
+// the key, for any other shape or an object without a boolean "converged".
+Status WithSchemaVersion(const Json& json, Json* stamped);
+
+// Writes FormatJson of WithSchemaVersion(json) to `path` atomically (cairn/core/atomic_file.h);
+// an empty `path` (the flag unset) writes nothing. Fails as WithSchemaVersion does, writing
+// nothing.
 Status WriteJson(const std::string& path, const Json& json);
 
 }  // namespace cli

@@ -67,6 +67,7 @@ struct ConsistencyReport {
   // coarse marginals came from.
   double coarse_chi2_at_estimate = 0.0;
   double coarse_chi2 = 0.0;
+  bool converged = true;  // both optimizations (full and coarse copies) converged
 };
 
 // The HOG-Man hierarchy manager (Grisetti, Kuemmerle, Stachniss, Frese, Hertzberg, ICRA 2010).

@@ -9,15 +9,15 @@
 
 namespace cairn {
 
-// Writes `covariances` as JSON: {"convention": "...", "vertices": [{"id": 7, "kind": "SE3",
-// "gauge": false, "covariance": [[...], ...]}, ...]} (rows of the matrix; shortest round-trip
-// numbers), through a temporary file renamed into place.
+// Writes `covariances` and the joint covariances of vertex `pairs` as JSON: {"schema_version":
+// CAIRN_JSON_SCHEMA_VERSION, "converged": whether the solve that gave the estimate converged,
+// "convention": "...", "vertices": [{"id": 7, "kind": "SE3", "gauge": false, "covariance": [[...],
+// ...]}, ...], "pairs": [{"first": 3, "second": 250, "covariance": [[...], ...]}, ...]} ("pairs"
+// only when there are some; rows of the matrices, first's rows and columns first; shortest
+// round-trip numbers), through a temporary file renamed into place.
 Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances,
+                            const std::vector<JointCovariance>& pairs, bool converged,
                             const std::string& path);
-// The same with the joint covariances of vertex pairs after the vertices: "pairs": [{"first": 3,
-// "second": 250, "covariance": [[...], ...]}, ...] (first's rows and columns first).
-Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances,
-                            const std::vector<JointCovariance>& pairs, const std::string& path);
 
 }  // namespace cairn
 
