@@ -64,7 +64,7 @@ median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] 
 # chi2 of a g2o file's own vertices (cairn's chi2 is g2o's; cairn writes round-trip digits).
 chi2_of() {
   rm -f "$scratch/chi2.json"
-  "$optimize" --input="$1" --init=file --max_iterations=0 --summary_json="$scratch/chi2.json" > /dev/null 2>&1 ||
+  "$optimize" --input="$1" --init=file --max_iterations=0 --allow_no_convergence --summary_json="$scratch/chi2.json" > /dev/null 2>&1 ||
     { echo "compare_g2o.sh: cannot evaluate $1" >&2; return 1; }
   sed -E 's/.*"initial_chi2": *([^,}]*).*/\1/' "$scratch/chi2.json"
 }
@@ -95,7 +95,7 @@ for input in "$data_dir"/*.g2o "$data_dir"/*.graph; do
   # tools as a g2o file with vertices: cairn's reading of them (edges-only: a spanning tree).
   if [[ "$input" == *.graph ]] || ! grep -q '^VERTEX' "$input"; then
     file="$scratch/$name.g2o"
-    "$optimize" --input="$input" --init=file --max_iterations=0 --output="$file" > /dev/null
+    "$optimize" --input="$input" --init=file --max_iterations=0 --allow_no_convergence --output="$file" > /dev/null
   fi
 
   best_solver="" best_wall="" best_user="" best_chi2=""
@@ -120,7 +120,7 @@ for input in "$data_dir"/*.g2o "$data_dir"/*.graph; do
   done
   unset wall_of user_of chi2_of_solver
 
-  report="$(median_run "$optimize" --input="$file" --output="$scratch/cairn.g2o")" || { echo "| $name | cairn failed |"; continue; }
+  report="$(median_run "$optimize" --input="$file" --allow_no_convergence --output="$scratch/cairn.g2o")" || { echo "| $name | cairn failed |"; continue; }
   cairn_wall="${report% *}" cairn_user="${report#* }"
   cairn_chi2="$(chi2_of "$scratch/cairn.g2o")"
   row="$(awk -v n="$name" -v s="$best_solver" -v gw="$best_wall" -v gu="$best_user" -v gc="$best_chi2" \

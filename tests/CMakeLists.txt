@@ -89,6 +89,9 @@ if(CAIRN_BUILD_EXAMPLES)
   add_test(NAME ToolPipeline.OptimizeCovariances
            COMMAND "${tools_dir}/optimize_covariances.sh" "$<TARGET_FILE_DIR:cairn_simulate>"
                    "${CMAKE_CURRENT_BINARY_DIR}/optimize_covariances")
+  add_test(NAME ToolPipeline.OptimizeTrajectoriesAndNoConvergence
+           COMMAND "${tools_dir}/optimize_outputs.sh" "$<TARGET_FILE_DIR:cairn_simulate>"
+                   "${CMAKE_CURRENT_BINARY_DIR}/optimize_outputs")
   add_test(NAME ToolPipeline.AnalyzeJson
            COMMAND "${tools_dir}/analyze_json.sh" "$<TARGET_FILE_DIR:cairn_analyze>"
                    "${CMAKE_CURRENT_BINARY_DIR}/analyze_json")
@@ -119,6 +122,8 @@ if(CAIRN_BUILD_EXAMPLES)
   set(twice "${CMAKE_CURRENT_BINARY_DIR}/twice.out")
   cairn_add_tool_failure_test(OptimizeTwoOutputsOnOneFile "--output and --summary_json name the same file"
                               cairn_optimize --input=${two_poses} --output=${twice} --summary_json=${twice})
+  cairn_add_tool_failure_test(OptimizeTumAndKittiOnOneFile "--output_tum and --output_kitti name the same file"
+                              cairn_optimize --input=${two_poses} --output_tum=${twice} --output_kitti=${twice})
   cairn_add_tool_failure_test(SimulateGroundTruthOnTheOutput "--output and --groundtruth name the same file"
                               cairn_simulate --output=${twice} --groundtruth=${twice})
   cairn_add_tool_failure_test(EvaluateTwoOutputsOnOneFile "--json and --write_aligned name the same file"

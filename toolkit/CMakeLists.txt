@@ -1,12 +1,13 @@
 # What tools and experiments use around a solve: simulated worlds and planted outliers,
-# trajectories (TUM, g2o vertices) and their evaluation (ATE/RPE), SVG plots, JSON output,
-# covariance files.
+# trajectories (TUM and g2o vertices; KITTI written only) and their evaluation (ATE/RPE), SVG
+# plots, JSON output, covariance files.
 cairn_add_module(toolkit
   SOURCES
     src/simulation.cc
     src/simulated_worlds.cc
     src/outliers.cc
     src/trajectory.cc
+    src/kitti_trajectory.cc
     src/trajectory_evaluation.cc
     src/svg_plot.cc
     src/svg_elements.cc

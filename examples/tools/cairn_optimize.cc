@@ -1,5 +1,7 @@
 // cairn_optimize: reads a pose graph (g2o or TORO), optimizes it, prints a summary and writes
 // the result. Without --input it optimizes an embedded default: a simulated noisy sphere.
+// Exit codes: 0 converged, 1 error, 3 (cli::kNoConvergenceExitCode) the solver stopped without
+// converging, outputs written (0 with --allow_no_convergence).
 //
 //   cairn_optimize --input=sphere2500.g2o --output=out.g2o --summary_json=summary.json
 #include <cstdio>
@@ -28,11 +30,21 @@
 #include "cairn/solvers/prior_alignment.h"
 #include "cairn/toolkit/covariance_io.h"
 #include "cairn/toolkit/graph_plot.h"
+#include "cairn/toolkit/kitti_trajectory.h"
 #include "cairn/toolkit/simulation.h"
 #include "cairn/toolkit/svg_plot.h"
+#include "cairn/toolkit/trajectory.h"
 
 DEFINE_string(input, "", "graph file (.g2o or .graph); empty: a simulated sphere");
 DEFINE_string(output, "", "where to write the optimized graph (g2o format)");
+DEFINE_string(output_tum, "",
+              "where to write the optimized poses as a TUM trajectory (timestamp = vertex id)");
+DEFINE_string(output_kitti, "",
+              "where to write the optimized poses in the KITTI format (12 numbers a line, in id "
+              "order; SE2 at z = 0)");
+DEFINE_bool(allow_no_convergence, false,
+            "exit 0 when the solver stops without converging (e.g. at --max_iterations); without "
+            "it such a run exits 3, after writing its outputs");
 DEFINE_string(format, "auto", "input format: auto (from the extension), g2o, toro");
 DEFINE_string(plugins, "",
               "factor plugins to load before reading the input, comma-separated shared libraries "
@@ -246,11 +258,30 @@ cairn::Status OptimizeInCycleSpace(cairn::PoseGraph* graph, int max_iterations,
   return cairn::Status::Ok();
 }
 
+// --output_tum, --output_kitti: the optimized pose vertices in id order (trajectory.h).
+cairn::Status WriteTrajectories(const cairn::PoseGraph& graph) {
+  if (FLAGS_output_tum.empty() && FLAGS_output_kitti.empty()) return cairn::Status::Ok();
+  const cairn::Trajectory trajectory = cairn::TrajectoryFromGraph(graph);
+  if (trajectory.poses.empty()) {
+    return cairn::Status::InvalidArgument(
+        std::string(FLAGS_output_tum.empty() ? "--output_kitti" : "--output_tum") +
+        ": the graph has no pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT)");
+  }
+  if (!FLAGS_output_tum.empty()) {
+    CAIRN_RETURN_IF_ERROR(cairn::WriteTum(FLAGS_output_tum, trajectory));
+  }
+  return FLAGS_output_kitti.empty() ? cairn::Status::Ok()
+                                    : cairn::WriteKitti(FLAGS_output_kitti, trajectory);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  cairn::cli::Start("optimize a pose graph: cairn_optimize --input=FILE --output=FILE", &argc,
-                    &argv);
+  cairn::cli::Start(
+      "optimize a pose graph: cairn_optimize --input=FILE --output=FILE\n"
+      "exit codes: 0 converged, 1 error, 3 the solver stopped without converging (outputs "
+      "written; 0 with --allow_no_convergence)",
+      &argc, &argv);
 
   cairn::OptimizerOptions options;
   options.max_iterations = FLAGS_max_iterations;
@@ -315,6 +346,8 @@ int main(int argc, char** argv) {
   if (status.ok()) {
     status = cairn::cli::CheckDistinctOutputs({{"output", FLAGS_output},
                                                {"summary_json", FLAGS_summary_json},
+                                               {"output_tum", FLAGS_output_tum},
+                                               {"output_kitti", FLAGS_output_kitti},
                                                {"plot", FLAGS_plot},
                                                {"covariances", FLAGS_covariances}});
   }
@@ -366,6 +399,8 @@ int main(int argc, char** argv) {
     status = cairn::WriteG2o(graph, FLAGS_output);
     if (!status.ok()) return Fail(status);
   }
+  status = WriteTrajectories(graph);
+  if (!status.ok()) return Fail(status);
   std::vector<cairn::VertexCovariance> covariances;
   std::vector<cairn::JointCovariance> joint;
   cairn::CovarianceReport covariance_report;
@@ -449,6 +484,8 @@ int main(int argc, char** argv) {
   std::printf("solve seconds    %.4f\n", summary.solve_seconds);
   std::printf("total seconds    %.4f\n", summary.total_seconds);
   if (!FLAGS_output.empty()) std::printf("output           %s\n", FLAGS_output.c_str());
+  if (!FLAGS_output_tum.empty()) std::printf("output tum       %s\n", FLAGS_output_tum.c_str());
+  if (!FLAGS_output_kitti.empty()) std::printf("output kitti     %s\n", FLAGS_output_kitti.c_str());
   if (!FLAGS_plot.empty()) std::printf("plot             %s\n", FLAGS_plot.c_str());
   if (!FLAGS_covariances.empty()) {
     std::printf("covariances      %s (%zu vertices, %zu pairs), %.3f s (%s order)\n",
@@ -492,5 +529,13 @@ int main(int argc, char** argv) {
   }
   status = cairn::cli::WriteJson(FLAGS_summary_json, json);
   if (!status.ok()) return Fail(status);
+  if (!summary.converged && !FLAGS_allow_no_convergence) {
+    std::fprintf(stderr,
+                 "%s: the solver stopped without converging (%s after %d iterations); "
+                 "the outputs hold the best estimate reached (--allow_no_convergence exits 0)\n",
+                 gflags::ProgramInvocationShortName(), summary.termination.c_str(),
+                 summary.iterations);
+    return cairn::cli::kNoConvergenceExitCode;
+  }
   return 0;
 }

@@ -17,7 +17,7 @@ for graph in planar sphere; do
   "$bin/cairn_optimize" --input=$graph.g2o --init=chordal --solver=lm --summary_json=${graph}_lm.json
   "$bin/cairn_optimize" --input=$graph.g2o --init=chordal --solver=hierarchical --summary_json=${graph}_h.json
   "$bin/cairn_optimize" --input=$graph.g2o --init=chordal --solver=hierarchical --hierarchy_final_pass=false \
-    --summary_json=${graph}_top.json
+    --allow_no_convergence --summary_json=${graph}_top.json  # top-down only: not CONVERGENCE
   lm="$(field ${graph}_lm.json final_chi2)"
   hier="$(field ${graph}_h.json final_chi2)"
   top="$(field ${graph}_top.json final_chi2)"

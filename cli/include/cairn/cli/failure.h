@@ -11,6 +11,9 @@ namespace cli {
 // An executable's failure: "<program>: <message>" on stderr and exit code 1, <program> being
 // the base name of argv[0] as Start (startup.h) parsed it.
 constexpr int kFailureExitCode = 1;
+// A solve that stopped without converging (cairn_optimize without --allow_no_convergence): its
+// outputs are written, holding the best estimate reached. 2 is left to gflags' usage errors.
+constexpr int kNoConvergenceExitCode = 3;
 
 // Prints the message and returns kFailureExitCode, for `return cli::Fail(...);` in main().
 int Fail(const std::string& message);

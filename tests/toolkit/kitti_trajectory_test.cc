@@ -1,0 +1,70 @@
+// KITTI trajectories: 12 numbers a line, the rows of [R t], poses in order; SE2 lifted to z = 0.
+#include "cairn/toolkit/kitti_trajectory.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "builtin_test_util.h"
+#include "cairn/core/pose_graph.h"
+#include "gtest/gtest.h"
+#include "test_util.h"
+
+namespace cairn {
+namespace {
+
+using testing::BuiltinRegistry;
+using testing::ScratchDir;
+
+// The numbers of each line of `path`.
+std::vector<std::vector<double>> ReadRows(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream fields(line);
+    rows.emplace_back();
+    for (double value; fields >> value;) rows.back().push_back(value);
+  }
+  return rows;
+}
+
+TEST(KittiTrajectoryTest, RowsAreTheRotationAndTranslationInIdOrder) {
+  PoseGraph graph(&BuiltinRegistry());
+  const Eigen::Quaterniond q =
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, -2.0, 0.5).normalized()));
+  const double se3[7] = {4.0, 5.0, 6.0, q.x(), q.y(), q.z(), q.w()};
+  const double se2[3] = {1.0, 2.0, 0.5};
+  ASSERT_TRUE(graph.AddVertex(7, VertexKind::kSE3, se3).ok());
+  ASSERT_TRUE(graph.AddVertex(3, VertexKind::kSE2, se2).ok());
+  const ScratchDir dir;
+  ASSERT_TRUE(WriteKitti(dir.File("poses.txt"), TrajectoryFromGraph(graph)).ok());
+
+  const std::vector<std::vector<double>> rows = ReadRows(dir.File("poses.txt"));
+  ASSERT_EQ(rows.size(), 2u);
+  const Eigen::Matrix3d yaw = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d rotations[2] = {yaw, q.toRotationMatrix()};
+  const Eigen::Vector3d translations[2] = {{1.0, 2.0, 0.0}, {4.0, 5.0, 6.0}};
+  for (int k = 0; k < 2; ++k) {  // id 3 (SE2) first, then id 7
+    ASSERT_EQ(rows[k].size(), 12u) << "line " << k + 1;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(rows[k][4 * r + c], rotations[k](r, c), 1e-15) << k << ": R" << r << c;
+      }
+      EXPECT_EQ(rows[k][4 * r + 3], translations[k][r]) << k << ": t" << r;
+    }
+  }
+}
+
+TEST(KittiTrajectoryTest, AnEmptyTrajectoryIsRefusedAndNothingWritten) {
+  const ScratchDir dir;
+  const Status status = WriteKitti(dir.File("none.txt"), Trajectory());
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find("none.txt"), std::string::npos) << status.message();
+  EXPECT_TRUE(dir.List().empty());
+}
+
+}  // namespace
+}  // namespace cairn
