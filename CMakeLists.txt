@@ -9,9 +9,16 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(CAIRN_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(CAIRN_BUILD_EXAMPLES "Build the example programs and command-line tools" ON)
-option(CAIRN_BUILD_BENCHMARKS "Build the benchmark executables" ON)
+# Added with add_subdirectory (not the top-level project), cairn builds only its library by
+# default: no tests, examples or benchmarks in the including project's build.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(CAIRN_TOP_LEVEL ON)
+else()
+  set(CAIRN_TOP_LEVEL OFF)
+endif()
+option(CAIRN_BUILD_TESTS "Build the GoogleTest suite" ${CAIRN_TOP_LEVEL})
+option(CAIRN_BUILD_EXAMPLES "Build the example programs and command-line tools" ${CAIRN_TOP_LEVEL})
+option(CAIRN_BUILD_BENCHMARKS "Build the benchmark executables" ${CAIRN_TOP_LEVEL})
 option(CAIRN_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(CAIRN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # Shared by default: a factor plugin (a dlopen'ed .so, see cairn/core/factor_plugin.h) has to call
@@ -99,3 +106,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cairnConfigVersion.
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cairnConfig.cmake cmake/FindCHOLMOD.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/cairnConfigVersion.cmake DESTINATION ${CAIRN_INSTALL_CMAKEDIR})
+# The build tree is a package too: -Dcairn_DIR=<build dir> uses the libraries where they were
+# built, with the same cairnConfig.cmake beside the exported targets.
+export(EXPORT cairnTargets NAMESPACE cairn:: FILE ${CMAKE_CURRENT_BINARY_DIR}/cairnTargets.cmake)
+configure_file(cmake/FindCHOLMOD.cmake ${CMAKE_CURRENT_BINARY_DIR}/FindCHOLMOD.cmake COPYONLY)

@@ -6,6 +6,8 @@
 #   cmake -S examples/embed -B /tmp/embed -DCMAKE_PREFIX_PATH=/tmp/cairn-prefix
 #   cmake --build /tmp/embed && /tmp/embed/cairn_embed
 #
+# -Dcairn_DIR=<cairn's build dir> instead uses a build tree, uninstalled.
+#
 # Besides the built-in factors it uses a custom one, the planar-motion factor of
 # examples/custom_factor, compiled into the program like any of the application's own sources.
 cmake_minimum_required(VERSION 3.20)
@@ -14,7 +16,10 @@ project(cairn_embed LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(cairn 0.1 REQUIRED)
+# The components are cairn's modules (cairn::core ... cairn::hierarchy); each named one must exist.
+set(CAIRN_EMBED_COMPONENTS core factors solvers analysis toolkit hierarchy
+    CACHE STRING "the cairn components find_package requires")
+find_package(cairn 0.1 REQUIRED COMPONENTS ${CAIRN_EMBED_COMPONENTS})
 
 set(custom_factor_dir "${CMAKE_CURRENT_SOURCE_DIR}/../custom_factor")
 add_executable(cairn_embed main.cc "${custom_factor_dir}/planar_motion.cc")
