@@ -26,6 +26,8 @@ endfunction()
 # factors' tests solve graphs of the built-ins end to end (Optimize, ComputeChi2: solvers), and the
 # tests of solvers, analysis and hierarchy run on simulated worlds (toolkit's Simulate).
 cairn_add_test_module(cairn_core_tests core cairn::core)
+target_compile_definitions(cairn_core_tests PRIVATE
+                           "CAIRN_PACKAGE_XML=\"${PROJECT_SOURCE_DIR}/package.xml\"")
 cairn_add_test_module(cairn_factors_tests factors cairn::factors cairn::solvers)
 cairn_add_test_module(cairn_solvers_tests solvers cairn::solvers cairn::toolkit)
 # The incremental optimizer's factorization (solvers/src/dynamic_cholesky.h) is tested directly.
@@ -87,9 +89,22 @@ if(CAIRN_BUILD_EXAMPLES)
   add_test(NAME ToolPipeline.OptimizeCovariances
            COMMAND "${tools_dir}/optimize_covariances.sh" "$<TARGET_FILE_DIR:cairn_simulate>"
                    "${CMAKE_CURRENT_BINARY_DIR}/optimize_covariances")
+  add_test(NAME ToolPipeline.OptimizeTrajectoriesAndNoConvergence
+           COMMAND "${tools_dir}/optimize_outputs.sh" "$<TARGET_FILE_DIR:cairn_simulate>"
+                   "${CMAKE_CURRENT_BINARY_DIR}/optimize_outputs")
   add_test(NAME ToolPipeline.AnalyzeJson
            COMMAND "${tools_dir}/analyze_json.sh" "$<TARGET_FILE_DIR:cairn_analyze>"
                    "${CMAKE_CURRENT_BINARY_DIR}/analyze_json")
+  # --version and --help of every executable that starts through cairn::cli::Start.
+  set(cli_executables cairn_optimize cairn_plot cairn_evaluate cairn_simulate cairn_analyze)
+  if(CAIRN_BUILD_BENCHMARKS)
+    list(APPEND cli_executables cairn_bench_batch cairn_bench_init cairn_bench_priors
+         cairn_bench_scale cairn_bench_robust cairn_bench_analysis cairn_bench_online
+         cairn_bench_consistency cairn_bench_cycle)
+  endif()
+  list(TRANSFORM cli_executables REPLACE "(.+)" "$<TARGET_FILE:\\1>" OUTPUT_VARIABLE cli_files)
+  add_test(NAME ToolConventions.HelpAndVersion
+           COMMAND "${tools_dir}/help_version.sh" "${PROJECT_VERSION}" ${cli_files})
   function(cairn_add_tool_failure_test name pattern tool)
     add_test(NAME ToolBadInput.${name}
              COMMAND "${tools_dir}/expect_failure.sh" "${pattern}" "$<TARGET_FILE:${tool}>" ${ARGN})
@@ -107,6 +122,8 @@ if(CAIRN_BUILD_EXAMPLES)
   set(twice "${CMAKE_CURRENT_BINARY_DIR}/twice.out")
   cairn_add_tool_failure_test(OptimizeTwoOutputsOnOneFile "--output and --summary_json name the same file"
                               cairn_optimize --input=${two_poses} --output=${twice} --summary_json=${twice})
+  cairn_add_tool_failure_test(OptimizeTumAndKittiOnOneFile "--output_tum and --output_kitti name the same file"
+                              cairn_optimize --input=${two_poses} --output_tum=${twice} --output_kitti=${twice})
   cairn_add_tool_failure_test(SimulateGroundTruthOnTheOutput "--output and --groundtruth name the same file"
                               cairn_simulate --output=${twice} --groundtruth=${twice})
   cairn_add_tool_failure_test(EvaluateTwoOutputsOnOneFile "--json and --write_aligned name the same file"
