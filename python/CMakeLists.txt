@@ -22,7 +22,6 @@ pybind11_add_module(cairn_python MODULE NO_EXTRAS
   src/bind_simulation.cc
   src/bind_evaluation.cc)
 target_link_libraries(cairn_python PRIVATE cairn::cairn)
-target_compile_definitions(cairn_python PRIVATE "CAIRN_PYTHON_VERSION=\"${PROJECT_VERSION}\"")
 target_compile_options(cairn_python PRIVATE -Wall -Wextra)
 set_target_properties(cairn_python PROPERTIES OUTPUT_NAME _cairn
   LIBRARY_OUTPUT_DIRECTORY "${CAIRN_PYTHON_PACKAGE_DIR}")

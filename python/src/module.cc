@@ -2,6 +2,7 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings.h"
+#include "cairn/version.h"
 #include "errors.h"
 #include "registry.h"
 
@@ -9,7 +10,7 @@ PYBIND11_MODULE(_cairn, module) {
   module.doc() =
       "cairn: pose-graph SLAM back-end on Ceres Solver (build graphs, optimize, covariances, "
       "incremental and hierarchical solving, graph analysis, simulation, evaluation).";
-  module.attr("__version__") = CAIRN_PYTHON_VERSION;
+  module.attr("__version__") = cairn::VersionString();  // the library loaded
   cairn::python::RegisterErrors(module);
   cairn::python::BindRegistry(module);
   cairn::python::BindGraph(module);
