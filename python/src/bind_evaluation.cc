@@ -52,8 +52,12 @@ Trajectory MakeTrajectory(
   return trajectory;
 }
 
-std::vector<PosePair> Associate(const Trajectory& estimate, const Trajectory& groundtruth,
-                                const std::string& association, double max_difference) {
+// The pose pairs of two trajectories or graphs, by id or by timestamp.
+std::vector<PosePair> Associate(const py::handle& estimate_value,
+                                const py::handle& groundtruth_value, const std::string& association,
+                                double max_difference) {
+  const Trajectory estimate = TrajectoryOf(estimate_value, "estimate");
+  const Trajectory groundtruth = TrajectoryOf(groundtruth_value, "groundtruth");
   std::vector<PosePair> pairs;
   if (association == "id") {
     ThrowIfError(AssociateById(estimate, groundtruth, &pairs));
@@ -174,8 +178,7 @@ are lifted to SE3 (z = 0, yaw about +z).)doc")
       [](const py::handle& estimate, const py::handle& groundtruth, const std::string& alignment,
          const std::string& association, double max_difference) {
         const std::vector<PosePair> pairs =
-            Associate(TrajectoryOf(estimate, "estimate"), TrajectoryOf(groundtruth, "groundtruth"),
-                      association, max_difference);
+            Associate(estimate, groundtruth, association, max_difference);
         AteResult result;
         ThrowIfError(ComputeAte(pairs, AlignmentOf(alignment), &result));
         return result;
@@ -190,8 +193,7 @@ max_difference seconds).)doc");
       [](const py::handle& estimate, const py::handle& groundtruth, int delta,
          const std::string& alignment, const std::string& association, double max_difference) {
         const std::vector<PosePair> pairs =
-            Associate(TrajectoryOf(estimate, "estimate"), TrajectoryOf(groundtruth, "groundtruth"),
-                      association, max_difference);
+            Associate(estimate, groundtruth, association, max_difference);
         Alignment aligned;
         ThrowIfError(AlignTrajectories(pairs, AlignmentOf(alignment), &aligned));
         RpeResult result;

@@ -30,19 +30,6 @@ const Vertex& VertexOrRaise(const PoseGraph& graph, VertexId id) {
 }
 
 // The ambient estimate of `values` for a vertex of `tag`: exactly ambient_size values.
-std::vector<double> EstimateFor(const PoseGraph& graph, const std::string& tag,
-                                const py::handle& values) {
-  std::vector<double> estimate = FlatValues(values, "estimate");
-  const VariableType* type = graph.registry().FindVariable(tag);
-  if (type == nullptr) ThrowIfError(Status::InvalidArgument("unknown variable tag '" + tag + "'"));
-  if (static_cast<int>(estimate.size()) != type->ambient_size) {
-    throw py::value_error("estimate of a " + tag + " vertex must have " +
-                          std::to_string(type->ambient_size) + " values, got " +
-                          std::to_string(estimate.size()));
-  }
-  return estimate;
-}
-
 void AddFactorTo(GraphHandle& self, Factor factor) {
   ThrowIfError(self.graph.AddFactor(std::move(factor)));
 }
@@ -138,7 +125,7 @@ the factor's error: SE2 [x y theta], SE3 [t, q.vec()].)doc")
           "add_vertex",
           [](GraphHandle& self, VertexId id, const std::string& tag, const py::handle& estimate,
              bool fixed) {
-            std::vector<double> values = EstimateFor(self.graph, tag, estimate);
+            std::vector<double> values = EstimateOfType(self.graph.registry(), tag, estimate);
             ThrowIfError(self.graph.AddVertex(id, tag, values.data(), fixed));
           },
           py::arg("id"), py::arg("tag"), py::arg("estimate"), py::arg("fixed") = false,
@@ -191,7 +178,8 @@ the factor's error: SE2 [x y theta], SE3 [t, q.vec()].)doc")
           "set_estimate",
           [](GraphHandle& self, VertexId id, const py::handle& estimate) {
             const Vertex& vertex = VertexOrRaise(self.graph, id);
-            std::vector<double> values = EstimateFor(self.graph, vertex.tag, estimate);
+            std::vector<double> values =
+                EstimateOfType(self.graph.registry(), vertex.tag, estimate);
             ThrowIfError(self.graph.SetEstimate(id, values.data()));
           },
           py::arg("id"), py::arg("estimate"), "Sets a vertex's estimate (its type's layout).")

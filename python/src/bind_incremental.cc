@@ -48,19 +48,6 @@ int64_t AddFactorTo(IncrementalHandle& self, Factor factor) {
   return key;
 }
 
-std::vector<double> EstimateFor(const IncrementalHandle& self, const std::string& tag,
-                                const py::handle& values) {
-  std::vector<double> estimate = FlatValues(values, "estimate");
-  const VariableType* type = self.registry->FindVariable(tag);
-  if (type == nullptr) ThrowIfError(Status::InvalidArgument("unknown variable tag '" + tag + "'"));
-  if (static_cast<int>(estimate.size()) != type->ambient_size) {
-    throw py::value_error("estimate of a " + tag + " vertex must have " +
-                          std::to_string(type->ambient_size) + " values, got " +
-                          std::to_string(estimate.size()));
-  }
-  return estimate;
-}
-
 void BindOptionsAndSummaries(py::module_& m) {
   py::class_<IncrementalOptions>(m, "IncrementalOptions", R"doc(
 Options of IncrementalOptimizer. Keyword arguments set fields.)doc")
@@ -127,7 +114,7 @@ odometry's prediction). Not thread-safe.)doc")
           "add_vertex",
           [](IncrementalHandle& self, VertexId id, const std::string& tag,
              const py::handle& estimate, bool fixed) {
-            std::vector<double> values = EstimateFor(self, tag, estimate);
+            std::vector<double> values = EstimateOfType(*self.registry, tag, estimate);
             self.AddVertex(id, tag, values, fixed);
           },
           py::arg("id"), py::arg("tag"), py::arg("estimate"), py::arg("fixed") = false,

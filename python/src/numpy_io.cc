@@ -27,6 +27,19 @@ std::vector<double> FlatValues(const py::handle& values, const char* what) {
   return std::vector<double>(array.data(), array.data() + array.size());
 }
 
+std::vector<double> EstimateOfType(const FactorRegistry& registry, const std::string& tag,
+                                   const py::handle& values) {
+  std::vector<double> estimate = FlatValues(values, "estimate");
+  const VariableType* type = registry.FindVariable(tag);
+  if (type == nullptr) ThrowIfError(Status::InvalidArgument("unknown variable tag '" + tag + "'"));
+  if (static_cast<int>(estimate.size()) != type->ambient_size) {
+    throw py::value_error("estimate of a " + tag + " vertex must have " +
+                          std::to_string(type->ambient_size) + " values, got " +
+                          std::to_string(estimate.size()));
+  }
+  return estimate;
+}
+
 py::array_t<double> NewArray(const double* data, py::ssize_t rows, py::ssize_t cols) {
   py::array_t<double> array =
       cols == 0 ? py::array_t<double>(rows) : py::array_t<double>({rows, cols});

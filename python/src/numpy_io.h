@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "cairn/core/factor.h"
+#include "cairn/core/factor_registry.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/vertex.h"
 
@@ -21,6 +22,11 @@ namespace python {
 // The values of a 1-D array-like (list, tuple, numpy array), converted to double. Raises
 // ValueError naming `what` for another shape.
 std::vector<double> FlatValues(const pybind11::handle& values, const char* what);
+
+// The estimate `values` for a vertex of variable type `tag` of `registry`: exactly its
+// ambient_size values (ValueError otherwise; InvalidArgumentError for an unknown tag).
+std::vector<double> EstimateOfType(const FactorRegistry& registry, const std::string& tag,
+                                   const pybind11::handle& values);
 
 // A float64 array of `rows` x `cols` (cols 0: 1-D of `rows`) filled from row-major `data`.
 pybind11::array_t<double> NewArray(const double* data, pybind11::ssize_t rows,
