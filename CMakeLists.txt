@@ -5,7 +5,9 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Release unless told otherwise; as a subproject the including project's build type stands.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR AND NOT CMAKE_BUILD_TYPE AND
+   NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
@@ -105,10 +107,12 @@ if(CAIRN_SANITIZE OR CAIRN_BUILD_PYTHON STREQUAL "OFF")
 elseif(CAIRN_BUILD_PYTHON STREQUAL "AUTO")
   find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module)
   find_package(pybind11 2.6 CONFIG QUIET)
-  set(cairn_python_wanted ${pybind11_FOUND})
-  if(NOT pybind11_FOUND)
-    message(STATUS "cairn: Python module not built (pybind11 not found; apt-get install "
-                   "pybind11-dev python3-dev)")
+  if(pybind11_FOUND AND Python3_FOUND)
+    set(cairn_python_wanted TRUE)
+  else()
+    set(cairn_python_wanted FALSE)
+    message(STATUS "cairn: Python module not built (pybind11 or Python's development files not "
+                   "found; apt-get install pybind11-dev python3-dev)")
   endif()
 else()
   set(cairn_python_wanted TRUE)

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -26,6 +27,7 @@
 #include "cairn/factors/relative_pose_se2_error.h"
 #include "cairn/factors/relative_pose_se3.h"
 #include "cairn/factors/relative_pose_se3_error.h"
+#include "cairn/version.h"
 
 namespace {
 
@@ -224,6 +226,14 @@ double MaxDifference(const ceres::CostFunction& first, std::vector<const double*
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Google Benchmark owns the other flags (--help lists them); --version is every cairn
+  // executable's.
+  for (int i = 1; i < argc; ++i) {
+    if (std::string_view(argv[i]) == "--version") {
+      std::printf("cairn_micro_factors %s\n", cairn::VersionString());
+      return 0;
+    }
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   const SE2Edge se2;

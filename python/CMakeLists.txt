@@ -34,16 +34,21 @@ foreach(file ${CAIRN_PYTHON_FILES})
             "${CMAKE_CURRENT_SOURCE_DIR}/cairn/${file}" "${CAIRN_PYTHON_PACKAGE_DIR}/${file}")
 endforeach()
 
-# Install: <prefix>/lib/python3.X/site-packages/cairn (the posix_prefix scheme), the extension
-# finding libcairn_*.so in <prefix>/lib through a relative RPATH.
+# Install: the package goes to <prefix>/${CAIRN_PYTHON_INSTALL_DIR}/cairn, relative to the prefix,
+# and finds libcairn_*.so in <prefix>/lib through a relative RPATH. The default is the directory
+# below the configured prefix that the interpreter already searches (Debian: /usr/local ->
+# lib/python3.X/dist-packages), else lib/python3.X/site-packages (then set PYTHONPATH).
 if(NOT DEFINED CAIRN_PYTHON_INSTALL_DIR)
   execute_process(
-    COMMAND "${Python3_EXECUTABLE}" -c
-      "import sysconfig; print(sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': '.', 'base': '.'}))"
-    OUTPUT_VARIABLE python_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
-  string(REGEX REPLACE "^\\./" "" python_platlib "${python_platlib}")
-  set(CAIRN_PYTHON_INSTALL_DIR "${python_platlib}" CACHE STRING
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/tools/install_dir.py"
+            "${CMAKE_INSTALL_PREFIX}"
+    OUTPUT_VARIABLE python_install_dir OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+  set(CAIRN_PYTHON_INSTALL_DIR "${python_install_dir}" CACHE STRING
       "Where cmake --install puts the Python package, relative to the prefix")
+endif()
+if(IS_ABSOLUTE "${CAIRN_PYTHON_INSTALL_DIR}")
+  message(FATAL_ERROR "CAIRN_PYTHON_INSTALL_DIR must be relative to the install prefix, got "
+                      "${CAIRN_PYTHON_INSTALL_DIR}")
 endif()
 file(RELATIVE_PATH python_to_lib "/${CAIRN_PYTHON_INSTALL_DIR}/cairn" "/${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(cairn_python PROPERTIES INSTALL_RPATH "$ORIGIN/${python_to_lib}")

@@ -105,6 +105,13 @@ if(CAIRN_BUILD_EXAMPLES)
   list(TRANSFORM cli_executables REPLACE "(.+)" "$<TARGET_FILE:\\1>" OUTPUT_VARIABLE cli_files)
   add_test(NAME ToolConventions.HelpAndVersion
            COMMAND "${tools_dir}/help_version.sh" "${PROJECT_VERSION}" ${cli_files})
+  # The Google Benchmark executable takes Google Benchmark's flags, and --version.
+  if(TARGET cairn_micro_factors)
+    add_test(NAME ToolConventions.MicroFactorsVersion COMMAND cairn_micro_factors --version)
+    string(REPLACE "." "\\." version_pattern "${PROJECT_VERSION}")
+    set_tests_properties(ToolConventions.MicroFactorsVersion PROPERTIES
+                         PASS_REGULAR_EXPRESSION "^cairn_micro_factors ${version_pattern}\n$")
+  endif()
   function(cairn_add_tool_failure_test name pattern tool)
     add_test(NAME ToolBadInput.${name}
              COMMAND "${tools_dir}/expect_failure.sh" "${pattern}" "$<TARGET_FILE:${tool}>" ${ARGN})

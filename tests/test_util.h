@@ -54,17 +54,6 @@ inline Status ReadText(const std::string& text, PoseGraph* graph, ReadReport* re
   return ReadGraphFromStream(in, name, format, options, graph, report);
 }
 
-// A factor of `tag` on `vertices`, for a type's make_cost or PoseGraph::AddFactor.
-inline Factor MakeFactor(const std::string& tag, std::vector<VertexId> vertices,
-                         std::vector<double> measurement, Eigen::MatrixXd information) {
-  Factor factor;
-  factor.tag = tag;
-  factor.vertices = std::move(vertices);
-  factor.measurement = std::move(measurement);
-  factor.information = std::move(information);
-  return factor;
-}
-
 // Whether inline g2o `text` reads into `graph` (its report into `report` if not null), for
 // ASSERT_TRUE / EXPECT_TRUE: a failure says the reader's message.
 inline ::testing::AssertionResult ReadsInto(const std::string& text, PoseGraph* graph,

@@ -1,6 +1,18 @@
 #include "cairn/core/factor.h"
 
+#include <utility>
+
 namespace cairn {
+
+Factor MakeFactor(std::string tag, std::vector<VertexId> vertices, std::vector<double> measurement,
+                  Eigen::MatrixXd information) {
+  Factor factor;
+  factor.tag = std::move(tag);
+  factor.vertices = std::move(vertices);
+  factor.measurement = std::move(measurement);
+  factor.information = std::move(information);
+  return factor;
+}
 
 bool IsBinaryFactor(const Factor& factor) { return factor.vertices.size() == 2; }
 

@@ -63,7 +63,7 @@ DEFINE_int32(max_iterations, 100, "maximum solver iterations");
 DEFINE_string(
     solver, "lm",
     "lm (Levenberg-Marquardt), gn (Gauss-Newton), dogleg, cycle (cycle space: edge relative poses "
-    "with hard loop equations, cairn/factors/cycle_space_solver.h), hierarchical (HOG-Man "
+    "with hard loop equations, cairn/solvers/cycle_space_solver.h), hierarchical (HOG-Man "
     "hierarchy built and optimized top-down, see --hierarchy_final_pass)");
 DEFINE_string(cycle_method, "lagrange",
               "--solver=cycle: lagrange (constrained Gauss-Newton) or augmented_lagrangian");

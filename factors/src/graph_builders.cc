@@ -14,12 +14,8 @@ namespace {
 
 Status AddBuiltin(PoseGraph* graph, const char* tag, std::vector<VertexId> vertices,
                   std::vector<double> measurement, const Eigen::MatrixXd& information) {
-  Factor factor;
-  factor.tag = tag;
-  factor.vertices = std::move(vertices);
-  factor.measurement = std::move(measurement);
-  factor.information = information;
-  return graph->AddFactor(std::move(factor));
+  return graph->AddFactor(
+      MakeFactor(tag, std::move(vertices), std::move(measurement), information));
 }
 
 std::vector<double> ValuesOf(const SE2& pose) {

@@ -12,6 +12,7 @@
 #include "cairn/analysis/fisher_information.h"
 #include "cairn/analysis/tree_connectivity.h"
 #include "cairn/analysis/weighted_laplacian.h"
+#include "enum_property.h"
 #include "errors.h"
 #include "graph_handle.h"
 
@@ -27,24 +28,11 @@ constexpr WeightRule kWeightRules[] = {WeightRule::kGeometricMean, WeightRule::k
 constexpr AnchorMethod kAnchorMethods[] = {
     AnchorMethod::kLazyGreedy, AnchorMethod::kGreedyRefactorize, AnchorMethod::kExhaustive};
 
-// The value of `values` whose name (by `to_name`) is `name`; InvalidArgumentError listing them.
-template <typename Enum, size_t kCount>
-Enum ParseByName(const char* what, const std::string& name, const Enum (&values)[kCount],
-                 const char* (*to_name)(Enum)) {
-  std::string valid;
-  for (Enum value : values) {
-    if (name == to_name(value)) return value;
-    valid += (valid.empty() ? "" : ", ") + std::string(to_name(value));
-  }
-  ThrowIfError(Status::InvalidArgument(std::string(what) + ": unknown value '" + name +
-                                       "' (expected " + valid + ")"));
-  return values[0];
-}
-
 GraphStructure StructureOf(const GraphHandle& graph, const std::string& rule) {
   GraphStructure structure;
   ThrowIfError(BuildGraphStructure(
-      graph.graph, ParseByName("rule", rule, kWeightRules, &WeightRuleName), &structure));
+      graph.graph, ParseEnumName("rule", rule, NamesOf(kWeightRules, &WeightRuleName)),
+      &structure));
   return structure;
 }
 
@@ -107,7 +95,8 @@ d_t tau_t + d_r tau_r, with rigorous lower and upper bounds (Khosoussi et al., I
       [](const GraphHandle& graph, const std::string& rule) {
         DOptimality value;
         ThrowIfError(ComputeDOptimality(
-            graph.graph, ParseByName("rule", rule, kWeightRules, &WeightRuleName), &value));
+            graph.graph, ParseEnumName("rule", rule, NamesOf(kWeightRules, &WeightRuleName)),
+            &value));
         return value;
       },
       py::arg("graph"), py::arg("rule") = "geometric_mean",
@@ -134,23 +123,26 @@ d_t tau_t + d_r tau_r, with rigorous lower and upper bounds (Khosoussi et al., I
   m.def(
       "select_anchors",
       [](const GraphHandle& graph, int count, double translation_weight, double rotation_weight,
-         const std::string& method, const std::string& rule) {
+         const std::string& method, const std::string& rule, double max_seconds) {
         AnchorOptions options;
         options.count = count;
+        options.max_seconds = max_seconds;
         options.translation_weight = translation_weight;
         options.rotation_weight = rotation_weight;
         AnchorSelection selection;
-        ThrowIfError(SelectAnchors(StructureOf(graph, rule), options,
-                                   ParseByName("method", method, kAnchorMethods, &AnchorMethodName),
-                                   &selection));
+        ThrowIfError(SelectAnchors(
+            StructureOf(graph, rule), options,
+            ParseEnumName("method", method, NamesOf(kAnchorMethods, &AnchorMethodName)),
+            &selection));
         return selection;
       },
       py::arg("graph"), py::arg("count") = 1, py::arg("translation_weight") = 1.0,
       py::arg("rotation_weight") = 1.0, py::arg("method") = "lazy_greedy",
-      py::arg("rule") = "geometric_mean", R"doc(
+      py::arg("rule") = "geometric_mean", py::arg("max_seconds") = 0.0, R"doc(
 Chooses `count` poses to anchor with absolute priors (isotropic weights per metre^2 and per
 rotation unit^2) so the D-optimality approximation grows the most: lazy_greedy (default, within
-1 - 1/e of the best), greedy_refactorize or exhaustive (small graphs).)doc");
+1 - 1/e of the best), greedy_refactorize or exhaustive (small graphs). greedy_refactorize stops
+after the first pick past `max_seconds` (0: no limit), returning fewer picks.)doc");
 }
 
 }  // namespace python

@@ -29,7 +29,6 @@ const Vertex& VertexOrRaise(const PoseGraph& graph, VertexId id) {
   return *vertex;
 }
 
-// The ambient estimate of `values` for a vertex of `tag`: exactly ambient_size values.
 void AddFactorTo(GraphHandle& self, Factor factor) {
   ThrowIfError(self.graph.AddFactor(std::move(factor)));
 }

@@ -30,11 +30,15 @@ struct HierarchyHandle {
   std::unique_ptr<PoseHierarchy> hierarchy;
 };
 
-VertexKind ParseKind(const std::string& name) {
-  if (name == "se2") return VertexKind::kSE2;
-  if (name == "se3") return VertexKind::kSE3;
-  ThrowIfError(Status::InvalidArgument("kind: unknown value '" + name + "' (expected se2, se3)"));
-  return VertexKind::kSE2;
+// A pose of the hierarchy's kind (its ambient size); ValueError otherwise.
+std::vector<double> PoseOf(const HierarchyHandle& self, const py::handle& pose) {
+  std::vector<double> estimate = FlatValues(pose, "pose");
+  const int size = AmbientSize(self.hierarchy->kind());
+  if (static_cast<int>(estimate.size()) != size) {
+    throw py::value_error("pose must have " + std::to_string(size) +
+                          " values for this hierarchy, got " + std::to_string(estimate.size()));
+  }
+  return estimate;
 }
 
 void CheckLevel(const HierarchyHandle& self, int level) {
@@ -104,8 +108,8 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
       .def(py::init(
                [](const std::string& kind, const HierarchyOptions& options, RegistryPtr registry) {
                  HierarchyHandle handle{RegistryOrDefault(std::move(registry)), nullptr};
-                 ThrowIfError(PoseHierarchy::Create(options, ParseKind(kind), handle.registry.get(),
-                                                    &handle.hierarchy));
+                 ThrowIfError(PoseHierarchy::Create(options, ParsePoseKind(kind),
+                                                    handle.registry.get(), &handle.hierarchy));
                  return handle;
                }),
            py::arg("kind"), py::arg_v("options", HierarchyOptions(), "HierarchyOptions()"),
@@ -113,12 +117,7 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
       .def(
           "add_vertex",
           [](HierarchyHandle& self, VertexId id, const py::handle& pose) {
-            std::vector<double> estimate = FlatValues(pose, "pose");
-            if (static_cast<int>(estimate.size()) != AmbientSize(self.hierarchy->kind())) {
-              throw py::value_error("pose must have " +
-                                    std::to_string(AmbientSize(self.hierarchy->kind())) +
-                                    " values for this hierarchy");
-            }
+            const std::vector<double> estimate = PoseOf(self, pose);
             ThrowIfError(self.hierarchy->AddVertex(id, estimate.data()));
           },
           py::arg("id"), py::arg("pose"), "Queues a level-0 pose; update() applies it.")
@@ -162,7 +161,29 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
             return stats;
           },
           py::arg("id"), py::arg("radius") = -1,
-          "Optimizes the level-0 region within `radius` hops of `id` (-1: the option's).")
+          "Optimizes the level-0 region within `radius` hops of `id` (negative: the option's "
+          "refine_radius).")
+      .def(
+          "propagate_corrections",
+          [](HierarchyHandle& self) {
+            HierarchyStepStats stats;
+            ThrowIfError(self.hierarchy->PropagateCorrections(&stats));
+            return stats;
+          },
+          "Compares every coarse node with its representative one level down, top to bottom, "
+          "and moves groups rigidly where the propagation thresholds are crossed.")
+      .def(
+          "set_node_pose",
+          [](HierarchyHandle& self, int level, VertexId id, const py::handle& pose) {
+            CheckLevel(self, level);
+            const std::vector<double> estimate = PoseOf(self, pose);
+            ThrowIfError(self.hierarchy->SetNodePose(level, id, estimate.data()));
+          },
+          py::arg("level"), py::arg("id"), py::arg("pose"),
+          "Sets a node's pose at `level` (e.g. a relocalized coarse node) without propagating.")
+      .def_property_readonly(
+          "options", [](const HierarchyHandle& self) { return self.hierarchy->options(); },
+          "A copy of the hierarchy's options.")
       .def(
           "optimize_level0",
           [](HierarchyHandle& self, const OptimizerOptions& options) {
@@ -174,10 +195,8 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
           "Final full pass: optimizes level 0 as a whole, then recomputes every coarse level.")
       .def_property_readonly(
           "num_levels", [](const HierarchyHandle& self) { return self.hierarchy->num_levels(); })
-      .def_property_readonly("kind",
-                             [](const HierarchyHandle& self) {
-                               return self.hierarchy->kind() == VertexKind::kSE2 ? "se2" : "se3";
-                             })
+      .def_property_readonly(
+          "kind", [](const HierarchyHandle& self) { return PoseKindName(self.hierarchy->kind()); })
       .def(
           "num_nodes",
           [](const HierarchyHandle& self, int level) {
@@ -243,9 +262,7 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
             CheckLevel(self, level);
             std::vector<VertexCovariance> covariances;
             ThrowIfError(self.hierarchy->ComputeLevelCovariances(level, ids, &covariances));
-            std::map<VertexId, Eigen::MatrixXd> out;
-            for (const VertexCovariance& entry : covariances) out[entry.id] = entry.covariance;
-            return out;
+            return CovariancesById(covariances);
           },
           py::arg("level"), py::arg("ids") = std::vector<VertexId>(),
           "Marginal covariances of level-k nodes from level k alone, as {id: array}.");

@@ -1,5 +1,6 @@
 // cairn.IncrementalOptimizer and its options and summaries.
 #include <array>
+#include <exception>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -46,6 +47,16 @@ int64_t AddFactorTo(IncrementalHandle& self, Factor factor) {
   int64_t key = 0;
   ThrowIfError(self.optimizer->AddFactor(std::move(factor), &key));
   return key;
+}
+
+// Whether update() goes on after its callback returned `result`: None or True yes, False no.
+bool ContinueAfter(const py::object& result) {
+  if (result.is_none()) return true;
+  if (!py::isinstance<py::bool_>(result)) {
+    throw py::type_error("update's callback must return None, True or False, not " +
+                         std::string(py::str(py::type::of(result).attr("__name__"))));
+  }
+  return result.cast<bool>();
 }
 
 void BindOptionsAndSummaries(py::module_& m) {
@@ -164,19 +175,34 @@ odometry's prediction). Not thread-safe.)doc")
       .def(
           "update",
           [](IncrementalHandle& self, int max_iterations, double max_seconds,
-             std::function<bool(const IncrementalIteration&)> callback) {
+             const std::function<py::object(const IncrementalIteration&)>& callback) {
             UpdateBudget budget;
             budget.max_iterations = max_iterations;
             budget.max_seconds = max_seconds;
-            budget.callback = std::move(callback);
+            // An exception in the callback stops the Update and is raised after it.
+            std::exception_ptr raised;
+            if (callback) {
+              budget.callback = [&callback, &raised](const IncrementalIteration& iteration) {
+                try {
+                  return ContinueAfter(callback(iteration));
+                } catch (...) {
+                  raised = std::current_exception();
+                  return false;
+                }
+              };
+            }
             UpdateSummary summary;
-            ThrowIfError(self.optimizer->Update(budget, &summary));
+            const Status status = self.optimizer->Update(budget, &summary);
+            if (raised) std::rethrow_exception(raised);
+            ThrowIfError(status);
             return summary;
           },
           py::arg("max_iterations") = UpdateBudget().max_iterations, py::arg("max_seconds") = 0.0,
           py::arg("callback") = py::none(), R"doc(
 Brings the estimate to the optimum of everything added so far, within the budget (max_seconds 0:
-none). `callback(IncrementalIteration) -> bool` runs after each iteration; False stops.
+none). `callback(IncrementalIteration)` runs after each iteration; returning False stops
+(USER_STOP), None or True goes on, anything else raises TypeError; an exception it raises stops
+the update and propagates.
 Raises FailedPreconditionError when the system is singular (e.g. a pose with a position prior
 alone); the data added stays: remove what made it singular and update again.)doc")
       .def(
@@ -222,7 +248,11 @@ alone); the data added stays: remove what made it singular and update again.)doc
       .def_property_readonly(
           "refactorizations",
           [](const IncrementalHandle& self) { return self.optimizer->refactorizations(); },
-          "full factorizations so far");
+          "full factorizations so far")
+      .def_property_readonly(
+          "factor_nonzeros",
+          [](const IncrementalHandle& self) { return self.optimizer->factor_nonzeros(); },
+          "nonzeros of the current Cholesky factor");
 }
 
 }  // namespace python

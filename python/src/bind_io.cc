@@ -37,13 +37,8 @@ std::tuple<GraphHandle, ReadReport> ReadWithReport(const std::string& path,
   const GraphFormat graph_format = FormatOf(format);
   GraphHandle handle(RegistryOrDefault(std::move(registry)));
   ReadReport report;
-  Status status;
-  {
-    py::gil_scoped_release release;
-    status = ReadGraph(path, graph_format, MakeReadOptions(skip_unknown_tags, repair_information),
-                       &handle.graph, &report);
-  }
-  ThrowIfError(status);
+  ThrowIfError(ReadGraph(path, graph_format, MakeReadOptions(skip_unknown_tags, repair_information),
+                         &handle.graph, &report));
   return {std::move(handle), report};
 }
 

@@ -1,5 +1,6 @@
 // cairn.optimize, cairn.optimize_gnc, cairn.optimize_cycle_space, cairn.apply_initial_guess and
 // their options and summaries.
+#include <algorithm>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "enum_property.h"
 #include "errors.h"
 #include "graph_handle.h"
+#include "numpy_io.h"
 
 namespace cairn {
 namespace python {
@@ -163,7 +165,33 @@ fields.)doc");
       "priors are trusted. Returns a GncSummary naming the rejected closures.");
 }
 
+void BindPathEquation(py::module_& m) {
+  py::class_<PathEquation>(m, "PathEquation", R"doc(
+A hard equation of the cycle-space solver: the composed relative pose from vertex `from_id` to
+vertex `to_id` must equal `reference` (the vertices' ambient layout: 3 values SE2, 7 SE3).)doc")
+      .def(py::init([](VertexId from_id, VertexId to_id, const py::handle& reference) {
+             const std::vector<double> values = FlatValues(reference, "reference");
+             PoseKindOfSize(values.size(), "reference");
+             PathEquation equation;
+             equation.from = from_id;
+             equation.to = to_id;
+             std::copy(values.begin(), values.end(), equation.reference.begin());
+             return equation;
+           }),
+           py::arg("from_id"), py::arg("to_id"), py::arg("reference"),
+           "X_from^-1 X_to = reference, held exactly.")
+      .def_readonly("from_id", &PathEquation::from)
+      .def_readonly("to_id", &PathEquation::to)
+      .def_property_readonly(
+          "reference",
+          [](const PathEquation& self) {
+            return NewArray(self.reference.data(), kMaxVertexAmbientSize, 0);
+          },
+          "7 values; an SE2 equation uses the first 3");
+}
+
 void BindCycleSpace(py::module_& m) {
+  BindPathEquation(m);
   using CycleOptions = CycleSolverOptions;
   py::class_<CycleOptions> options(m, "CycleSolverOptions", R"doc(
 The cycle-space solver (Kelly & Unnikrishnan): one variable per relative-pose factor, hard loop
@@ -178,7 +206,9 @@ equations. Keyword arguments set fields.)doc");
       .def_readwrite("function_tolerance", &CycleOptions::function_tolerance)
       .def_readwrite("stall_tolerance", &CycleOptions::stall_tolerance)
       .def_readwrite("max_reduced_products", &CycleOptions::max_reduced_products)
-      .def_readwrite("max_reduced_nonzeros", &CycleOptions::max_reduced_nonzeros);
+      .def_readwrite("max_reduced_nonzeros", &CycleOptions::max_reduced_nonzeros)
+      .def_readwrite("path_equations", &CycleOptions::path_equations,
+                     "list of PathEquation (assign a whole list: the getter returns a copy)");
   DefEnumProperty(options, "method", &CycleOptions::method, &ParseCycleMethod, &CycleMethodName,
                   "lagrange or augmented_lagrangian");
   DefEnumProperty(options, "basis", &CycleOptions::basis, &ParseCycleBasisKind, &CycleBasisKindName,

@@ -42,9 +42,8 @@ arguments set fields.)doc");
                   "sphere, grid3d (SE3), manhattan, corridor (SE2), garage (SE3)");
 
   py::class_<SimulatedGraph>(m, "SimulatedGraph", "The ground truth of a simulated graph.")
-      .def_property_readonly(
-          "kind",
-          [](const SimulatedGraph& self) { return self.kind == VertexKind::kSE2 ? "se2" : "se3"; })
+      .def_property_readonly("kind",
+                             [](const SimulatedGraph& self) { return PoseKindName(self.kind); })
       .def_readonly("ids", &SimulatedGraph::ids, "vertex ids in trajectory order")
       .def_property_readonly(
           "ground_truth",

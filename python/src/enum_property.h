@@ -1,6 +1,7 @@
 #ifndef CAIRN_PYTHON_ENUM_PROPERTY_H_
 #define CAIRN_PYTHON_ENUM_PROPERTY_H_
 
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,8 +15,35 @@ namespace cairn {
 namespace python {
 
 // Options whose C++ type is an enum appear in Python as the names the command-line flags take
-// ("lm", "suitesparse", "chordal"), converted by cairn's own Parse*/ *Name functions, so a wrong
-// name raises InvalidArgumentError with the list of valid ones.
+// ("lm", "suitesparse", "chordal"), so a wrong name raises InvalidArgumentError with the list of
+// valid ones.
+
+// Every value of an enum with its name.
+template <typename Enum>
+using EnumNames = std::vector<std::pair<Enum, std::string>>;
+
+// The names of `values` by cairn's *Name function.
+template <typename Enum, size_t kCount>
+EnumNames<Enum> NamesOf(const Enum (&values)[kCount], const char* (*to_name)(Enum)) {
+  EnumNames<Enum> names;
+  for (Enum value : values) names.emplace_back(value, to_name(value));
+  return names;
+}
+
+// The value named `name`; InvalidArgumentError "what: unknown value 'x' (expected a, b)".
+template <typename Enum>
+Enum ParseEnumName(const char* what, const std::string& name, const EnumNames<Enum>& names) {
+  std::string valid;
+  for (const auto& [value, value_name] : names) {
+    if (value_name == name) return value;
+    valid += (valid.empty() ? "" : ", ") + value_name;
+  }
+  ThrowIfError(Status::InvalidArgument(std::string(what) + ": unknown value '" + name +
+                                       "' (expected " + valid + ")"));
+  return names.front().first;
+}
+
+// A property converted by cairn's own Parse*/ *Name functions.
 template <typename Class, typename Enum>
 void DefEnumProperty(pybind11::class_<Class>& cls, const char* name, Enum Class::*member,
                      Status (*parse)(const std::string&, Enum*), const char* (*to_name)(Enum),
@@ -33,7 +61,7 @@ void DefEnumProperty(pybind11::class_<Class>& cls, const char* name, Enum Class:
 // The same for enums without Parse/Name functions: `names` lists every value with its name.
 template <typename Class, typename Enum>
 void DefEnumProperty(pybind11::class_<Class>& cls, const char* name, Enum Class::*member,
-                     std::vector<std::pair<Enum, std::string>> names, const char* doc) {
+                     EnumNames<Enum> names, const char* doc) {
   cls.def_property(
       name,
       [member, names](const Class& self) {
@@ -43,29 +71,23 @@ void DefEnumProperty(pybind11::class_<Class>& cls, const char* name, Enum Class:
         return std::string("unknown");
       },
       [member, names, name](Class& self, const std::string& value) {
-        std::string valid;
-        for (const auto& [enum_value, value_name] : names) {
-          if (value_name == value) {
-            self.*member = enum_value;
-            return;
-          }
-          valid += (valid.empty() ? "" : ", ") + value_name;
-        }
-        ThrowIfError(Status::InvalidArgument(std::string(name) + ": unknown value '" + value +
-                                             "' (expected " + valid + ")"));
+        self.*member = ParseEnumName(name, value, names);
       },
       doc);
 }
 
-// Constructs T with keyword arguments setting its Python attributes: Options(max_iterations=5).
-// Raises TypeError for a name T has no attribute for.
+// Constructs T with keyword arguments setting its Python properties: Options(max_iterations=5).
+// Raises TypeError for a name that is not a settable property of T (a method, a typo).
 template <typename T>
 T FromKeywords(const pybind11::kwargs& keywords) {
   T value;
   pybind11::object view = pybind11::cast(&value, pybind11::return_value_policy::reference);
+  const pybind11::object type = pybind11::type::of(view);
+  const pybind11::object property = pybind11::module_::import("builtins").attr("property");
   for (const auto& item : keywords) {
     const std::string key = pybind11::str(item.first);
-    if (!pybind11::hasattr(view, key.c_str())) {
+    const pybind11::object attribute = pybind11::getattr(type, key.c_str(), pybind11::none());
+    if (!pybind11::isinstance(attribute, property) || attribute.attr("fset").is_none()) {
       throw pybind11::type_error("unexpected keyword argument '" + key + "'");
     }
     pybind11::setattr(view, item.first, item.second);

@@ -15,6 +15,14 @@ namespace python {
 namespace py = pybind11;
 
 std::vector<double> FlatValues(const py::handle& values, const char* what) {
+  // Real numbers only: numpy would turn booleans into 0/1 and drop imaginary parts.
+  if (py::isinstance<py::array>(values)) {
+    const char kind = py::reinterpret_borrow<py::array>(values).dtype().kind();
+    if (kind != 'i' && kind != 'u' && kind != 'f') {
+      throw py::value_error(std::string(what) + " must hold real numbers (dtype kind '" +
+                            std::string(1, kind) + "')");
+    }
+  }
   py::array_t<double, py::array::c_style | py::array::forcecast> array;
   try {
     array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
@@ -56,32 +64,33 @@ VertexKind PoseKindOfSize(size_t size, const char* what) {
                         std::to_string(size));
 }
 
-namespace {
+const char* PoseKindName(VertexKind kind) { return kind == VertexKind::kSE2 ? "se2" : "se3"; }
 
-Factor BuiltinFactor(const char* tag, std::vector<VertexId> vertices,
-                     std::vector<double> measurement, const Eigen::MatrixXd& information) {
-  Factor factor;
-  factor.tag = tag;
-  factor.vertices = std::move(vertices);
-  factor.measurement = std::move(measurement);
-  factor.information = information;
-  return factor;
+VertexKind ParsePoseKind(const std::string& name) {
+  if (name == "se2") return VertexKind::kSE2;
+  if (name == "se3") return VertexKind::kSE3;
+  ThrowIfError(Status::InvalidArgument("kind: unknown value '" + name + "' (expected se2, se3)"));
+  return VertexKind::kSE2;
 }
 
-}  // namespace
+std::map<VertexId, Eigen::MatrixXd> CovariancesById(const std::vector<VertexCovariance>& blocks) {
+  std::map<VertexId, Eigen::MatrixXd> by_id;
+  for (const VertexCovariance& block : blocks) by_id[block.id] = block.covariance;
+  return by_id;
+}
 
 Factor RelativePoseFactor(VertexId i, VertexId j, const std::vector<double>& measurement,
                           const Eigen::MatrixXd& information) {
   const VertexKind kind = PoseKindOfSize(measurement.size(), "measurement");
-  return BuiltinFactor(kind == VertexKind::kSE2 ? kRelativePoseSE2Tag : kRelativePoseSE3Tag, {i, j},
-                       measurement, information);
+  return MakeFactor(kind == VertexKind::kSE2 ? kRelativePoseSE2Tag : kRelativePoseSE3Tag, {i, j},
+                    measurement, information);
 }
 
 Factor PosePriorFactor(VertexId i, const std::vector<double>& pose,
                        const Eigen::MatrixXd& information) {
   const VertexKind kind = PoseKindOfSize(pose.size(), "pose");
-  return BuiltinFactor(kind == VertexKind::kSE2 ? kPosePriorSE2Tag : kPosePriorSE3Tag, {i}, pose,
-                       information);
+  return MakeFactor(kind == VertexKind::kSE2 ? kPosePriorSE2Tag : kPosePriorSE3Tag, {i}, pose,
+                    information);
 }
 
 Factor PositionPriorFactor(VertexId i, const std::vector<double>& position,
@@ -90,8 +99,8 @@ Factor PositionPriorFactor(VertexId i, const std::vector<double>& position,
     throw py::value_error("position must have 2 values (SE2) or 3 (SE3), got " +
                           std::to_string(position.size()));
   }
-  return BuiltinFactor(position.size() == 2 ? kPositionPriorSE2Tag : kPositionPriorSE3Tag, {i},
-                       position, information);
+  return MakeFactor(position.size() == 2 ? kPositionPriorSE2Tag : kPositionPriorSE3Tag, {i},
+                    position, information);
 }
 
 namespace {

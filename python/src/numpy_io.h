@@ -1,6 +1,7 @@
 #ifndef CAIRN_PYTHON_NUMPY_IO_H_
 #define CAIRN_PYTHON_NUMPY_IO_H_
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/vertex.h"
+#include "cairn/solvers/covariance.h"
 
 namespace cairn {
 namespace python {
@@ -35,6 +37,13 @@ pybind11::array_t<double> NewArray(const double* data, pybind11::ssize_t rows,
 // The pose kind of an ambient pose of `size` values (3: SE2, 7: SE3); ValueError naming `what`
 // otherwise.
 VertexKind PoseKindOfSize(size_t size, const char* what);
+
+// Pose kinds in Python: "se2", "se3" (ParsePoseKind raises InvalidArgumentError otherwise).
+const char* PoseKindName(VertexKind kind);
+VertexKind ParsePoseKind(const std::string& name);
+
+// Covariances by vertex id, as Python's {id: array}.
+std::map<VertexId, Eigen::MatrixXd> CovariancesById(const std::vector<VertexCovariance>& blocks);
 
 // Factors of the built-in types, checked by the graph they are added to. Tags are chosen by the
 // measurement's size: 3 (SE2) or 7 (SE3) values for relative poses and pose priors, 2 or 3 for

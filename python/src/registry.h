@@ -17,8 +17,8 @@ using RegistryPtr = std::shared_ptr<FactorRegistry>;
 // A new registry holding the built-in variable and factor types.
 RegistryPtr NewBuiltinRegistry();
 // The registry used when none is given: the built-ins, plus the plugins cairn.load_plugin
-// loaded into it. (Adding types never invalidates a graph's view: the registry's maps keep
-// their entries in place.)
+// loaded into it. Adding types never invalidates a graph's view (the registry's maps keep their
+// entries in place); every binding holds the GIL, so no lookup runs while a plugin is added.
 const RegistryPtr& DefaultRegistry();
 // `registry`, or the default one when it is null (None from Python).
 RegistryPtr RegistryOrDefault(RegistryPtr registry);

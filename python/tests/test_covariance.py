@@ -34,3 +34,17 @@ def test_every_pose_by_default_and_unknown_ids_raise():
     assert sorted(cairn.marginal_covariances(graph)) == [0, 1, 2, 3]
     with pytest.raises(cairn.Error, match="17"):
         cairn.marginal_covariances(graph, [17])
+
+
+def test_one_factorization_for_marginals_and_pairs_and_gating():
+    information = np.diag([4.0, 9.0, 16.0])
+    graph = chain_se2(3, information)
+    marginals, joint, report = cairn.covariances(graph, [1, 2], [(1, 2)])
+    np.testing.assert_allclose(marginals[1], cairn.marginal_covariances(graph, [1])[1])
+    assert joint[(1, 2)].shape == (6, 6)
+    assert report.ordering in ("amd", "metis") and report.factor_entries > 0
+    # One standard deviation along x of pose 1: squared distance 1.
+    distance = cairn.mahalanobis_squared(marginals[1], [0.5, 0.0, 0.0])
+    assert distance == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="3x3"):
+        cairn.mahalanobis_squared(np.eye(4), np.zeros(4))

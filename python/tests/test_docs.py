@@ -18,11 +18,11 @@ def test_snippets_run(document, monkeypatch):
     path = SOURCE_DIR / document
     blocks = snippets(path)
     assert blocks, f"{document} has no Python snippet"
-    if any("plugin" in block for block in blocks) and not PLUGIN.is_file():
-        pytest.skip("the example plugin is not built")
     monkeypatch.chdir(SOURCE_DIR)
     # The docs name build/ paths; a build elsewhere stands in for it.
     namespace = {}
     for block in blocks:
+        if "load_plugin" in block and not PLUGIN.is_file():
+            continue  # CAIRN_SHARED_LIBS=OFF: no plugins
         block = block.replace('"build/', f'"{BINARY_DIR}/')
         exec(compile(block, str(path), "exec"), namespace)  # a failing snippet raises

@@ -63,6 +63,19 @@ def test_bad_additions_raise_and_change_nothing():
     assert graph.num_vertices == 3 and graph.num_factors == 2
 
 
+def test_non_real_arrays_are_refused():
+    graph = cairn.PoseGraph()
+    with pytest.raises(ValueError, match="real numbers"):
+        graph.add_pose(0, np.array([1 + 2j, 0, 0]))
+    with pytest.raises(ValueError, match="real numbers"):
+        graph.add_pose(0, np.array([True, False, True]))
+    with pytest.raises(ValueError, match="1-D"):
+        graph.add_pose(0, np.zeros((3, 1)))
+    with pytest.raises(ValueError, match="1-D"):
+        graph.add_pose(0, ["a", "b", "c"])
+    assert graph.num_vertices == 0
+
+
 def test_error_hierarchy_matches_python_conventions():
     assert issubclass(cairn.InvalidArgumentError, ValueError)
     assert issubclass(cairn.NotFoundError, LookupError)

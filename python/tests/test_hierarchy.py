@@ -37,6 +37,14 @@ def test_online_updates():
         stats = hierarchy.update()
         assert stats.new_vertices == 1
     assert hierarchy.num_nodes(0) == 20 and hierarchy.num_nodes(1) < 20
+    assert hierarchy.options.levels == 3
+    top = hierarchy.num_levels - 1
+    node = hierarchy.level(top).vertex_ids()[-1]
+    moved = hierarchy.node_estimate(top, node) + np.array([0.0, 1.0, 0.0])
+    hierarchy.set_node_pose(top, node, moved)
+    np.testing.assert_allclose(hierarchy.node_estimate(top, node), moved)
+    stats = hierarchy.propagate_corrections()
+    assert stats.groups_moved > 0
     with pytest.raises(ValueError):
         hierarchy.add_vertex(30, [0.0] * 7)
     with pytest.raises(cairn.InvalidArgumentError):

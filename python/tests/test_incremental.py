@@ -74,3 +74,43 @@ def test_singular_system_raises_and_recovers():
 def test_bad_options():
     with pytest.raises(cairn.InvalidArgumentError):
         cairn.IncrementalOptions(relinearize_threshold=-1.0).validate()
+
+
+def chain_optimizer(count=6):
+    optimizer = cairn.IncrementalOptimizer()
+    for i in range(count):
+        optimizer.add_pose(i, [1.1 * i, 0.2 * i, 0.05 * i])
+    for i in range(count - 1):
+        optimizer.add_relative_pose(i, i + 1, [1.0, 0.0, 0.0], np.eye(3))
+    optimizer.add_relative_pose(0, count - 1, [count - 0.5, 0.3, 0.1], np.eye(3))
+    return optimizer
+
+
+def test_callback_returning_none_goes_on():
+    seen = []
+    summary = chain_optimizer().update(callback=lambda it: seen.append(it.max_step))
+    assert summary.converged and len(seen) == summary.iterations > 1
+
+
+def test_callback_bad_return_and_exception_are_raised():
+    optimizer = chain_optimizer()
+    with pytest.raises(TypeError, match="callback must return None, True or False, not str"):
+        optimizer.update(callback=lambda it: "go")
+
+    def fail(iteration):
+        raise KeyError("from the callback")
+
+    with pytest.raises(KeyError, match="from the callback"):
+        optimizer.update(callback=fail)
+    assert optimizer.update().converged  # the optimizer is still usable
+
+
+def test_optimizer_outlives_its_registry():
+    registry = cairn.Registry()
+    optimizer = cairn.IncrementalOptimizer(registry)
+    graph = cairn.PoseGraph(registry)
+    del registry
+    optimizer.add_pose(0, [0.0, 0.0, 0.0])
+    graph.add_pose(0, [0.0, 0.0, 0.0])
+    assert optimizer.num_vertices == 1 and graph.num_vertices == 1
+    assert optimizer.factor_nonzeros >= 0

@@ -64,6 +64,8 @@ def test_options_keywords_and_names():
         options.algorithm = "newton"
     with pytest.raises(TypeError, match="max_iteration"):
         cairn.OptimizerOptions(max_iteration=3)
+    with pytest.raises(TypeError, match="validate"):
+        cairn.OptimizerOptions(validate=1)  # a method, not an option
     options.max_iterations = -1
     with pytest.raises(cairn.InvalidArgumentError):
         options.validate()
@@ -96,6 +98,16 @@ def test_cycle_space_reaches_the_vertex_space_optimum(manhattan):
     summary = cairn.optimize_cycle_space(graph, cairn.CycleSolverOptions(method="lagrange"))
     assert summary.loops > 0
     assert summary.final_chi2 == pytest.approx(vertex_space.chi2(), rel=1e-6)
+
+
+def test_cycle_space_path_equation_is_held():
+    graph = chain_se2(4)
+    graph.add_relative_pose(0, 3, [3.3, 0.0, 0.0], np.eye(3))
+    equation = cairn.PathEquation(0, 2, [2.5, 0.0, 0.0])
+    assert equation.from_id == 0 and equation.to_id == 2
+    summary = cairn.optimize_cycle_space(graph, cairn.CycleSolverOptions(path_equations=[equation]))
+    assert summary.path_equations == 1
+    np.testing.assert_allclose(graph.estimate(2) - graph.estimate(0), [2.5, 0.0, 0.0], atol=1e-8)
 
 
 def test_apply_initial_guess():

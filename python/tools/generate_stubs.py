@@ -37,8 +37,8 @@ def python_type(text):
     text = re.sub(r"numpy\.ndarray\[numpy\.float64(\[[^\]]*\])*\]", "NDArray", text)
     text = re.sub(r"\b(List|Dict|Tuple)\[", lambda m: m.group(1).lower() + "[", text)
     text = re.sub(r"\bOptional\[(\w+)\]", r"\1 | None", text)
-    text = text.replace("Callable[[IncrementalIteration], bool]",
-                        "Callable[[IncrementalIteration], bool] | None")
+    text = text.replace("Callable[[IncrementalIteration], object]",
+                        "Callable[[IncrementalIteration], object] | None")
     return text
 
 

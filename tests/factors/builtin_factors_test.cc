@@ -70,7 +70,7 @@ TEST(BuiltinFactorsTest, PredictionsSatisfyTheFactor) {
   const FactorType& se2 = *BuiltinRegistry().Find("EDGE_SE2");
   const FactorType& se3 = *BuiltinRegistry().Find("EDGE_SE3:QUAT");
   for (int trial = 0; trial < 20; ++trial) {
-    const Factor f2 = testing::MakeFactor(
+    const Factor f2 = MakeFactor(
         "EDGE_SE2", {3, 8}, {Uniform(&rng, -3, 3), Uniform(&rng, -3, 3), Uniform(&rng, -3, 3)},
         testing::RandomInformation(3, &rng, 10.0));
     const double a2[3] = {Uniform(&rng, -5, 5), Uniform(&rng, -5, 5), Uniform(&rng, -3, 3)};
@@ -83,7 +83,7 @@ TEST(BuiltinFactorsTest, PredictionsSatisfyTheFactor) {
     EXPECT_NEAR(WrapAngle(back2[2] - a2[2]), 0.0, 1e-12);
 
     const Eigen::Quaterniond qz = RandomQuaternion(&rng);
-    const Factor f3 = testing::MakeFactor("EDGE_SE3:QUAT", {3, 8},
+    const Factor f3 = MakeFactor("EDGE_SE3:QUAT", {3, 8},
                                           {Uniform(&rng, -3, 3), Uniform(&rng, -3, 3),
                                            Uniform(&rng, -3, 3), qz.x(), qz.y(), qz.z(), qz.w()},
                                           testing::RandomInformation(6, &rng, 10.0));
@@ -170,7 +170,7 @@ TEST(BuiltinFactorsTest, DefaultLayoutRoundTripPerTag) {
     const FactorType& type = *BuiltinRegistry().Find(tag);
     std::vector<double> measurement(type.measurement_size);
     for (double& v : measurement) v = Uniform(&rng, -2, 2);
-    const Factor factor = testing::MakeFactor(
+    const Factor factor = MakeFactor(
         tag, {3, 8}, measurement, testing::RandomInformation(type.error_size, &rng, 7.0));
     const std::string line = type.write ? type.write(factor) : WriteFactorFields(type, factor);
     Factor parsed;

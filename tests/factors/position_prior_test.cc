@@ -40,7 +40,7 @@ TEST(PositionPriorSE2Test, ResidualsAndJacobiansAtRandomStates) {
     const Eigen::Vector2d expected = information.llt().matrixU() * e;
     const std::unique_ptr<ceres::CostFunction> direct = MakePositionPriorSE2Cost(z, information);
     const std::unique_ptr<ceres::CostFunction> registered = type->make_cost(
-        testing::MakeFactor(kPositionPriorSE2Tag, {7}, {z.x(), z.y()}, information));
+        MakeFactor(kPositionPriorSE2Tag, {7}, {z.x(), z.y()}, information));
     for (const ceres::CostFunction* cost : {direct.get(), registered.get()}) {
       ASSERT_EQ(cost->num_residuals(), 2);
       ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{3}));
@@ -77,7 +77,7 @@ TEST(PositionPriorSE3Test, ResidualsAndJacobiansAtRandomStates) {
     const Eigen::Vector3d expected = information.llt().matrixU() * e;
     const std::unique_ptr<ceres::CostFunction> direct = MakePositionPriorSE3Cost(z, information);
     const std::unique_ptr<ceres::CostFunction> registered = type->make_cost(
-        testing::MakeFactor(kPositionPriorSE3Tag, {7}, {z.x(), z.y(), z.z()}, information));
+        MakeFactor(kPositionPriorSE3Tag, {7}, {z.x(), z.y(), z.z()}, information));
     for (const ceres::CostFunction* cost : {direct.get(), registered.get()}) {
       ASSERT_EQ(cost->num_residuals(), 3);
       ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{7}));

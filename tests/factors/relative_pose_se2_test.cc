@@ -106,7 +106,7 @@ TEST(RelativePoseSE2Test, RegistryPathGivesTheSameCost) {
     SCOPED_TRACE("trial " + std::to_string(trial));
     const State s = RandomState(&rng, trial);
     const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(
-        testing::MakeFactor(kRelativePoseSE2Tag, {0, 1}, {s.z[0], s.z[1], s.z[2]}, s.information));
+        MakeFactor(kRelativePoseSE2Tag, {0, 1}, {s.z[0], s.z[1], s.z[2]}, s.information));
     ASSERT_NE(cost, nullptr);
     ExpectMatchesG2o(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, s);

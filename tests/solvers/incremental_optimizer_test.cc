@@ -399,7 +399,7 @@ TEST(IncrementalOptimizerTest, GaugeChangesMatchTheBatchOptimum) {
   ASSERT_TRUE(optimizer.Chi2(&chi2).ok());
   EXPECT_LT(RelativeDifference(chi2, BatchChi2(graph)), 1e-6);
   // A pose prior anchors the map instead of its gauge vertex.
-  Factor prior = testing::MakeFactor("EDGE_PRIOR_SE2", {graph.vertices()[30].id}, {1.0, 2.0, 0.5},
+  Factor prior = MakeFactor("EDGE_PRIOR_SE2", {graph.vertices()[30].id}, {1.0, 2.0, 0.5},
                                      Eigen::Matrix3d::Identity() * 100.0);
   ASSERT_TRUE(optimizer.AddFactor(prior).ok());
   ASSERT_TRUE(optimizer.Update().ok());
@@ -425,16 +425,16 @@ TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
   EXPECT_EQ(optimizer.vertex_count(), 2);
   const Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
   EXPECT_FALSE(
-      optimizer.AddFactor(testing::MakeFactor("EDGE_SE2", {0, 7}, {1, 0, 0}, information)).ok());
+      optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 7}, {1, 0, 0}, information)).ok());
   EXPECT_FALSE(
-      optimizer.AddFactor(testing::MakeFactor("EDGE_NOPE", {0, 1}, {1, 0, 0}, information)).ok());
+      optimizer.AddFactor(MakeFactor("EDGE_NOPE", {0, 1}, {1, 0, 0}, information)).ok());
   EXPECT_FALSE(
-      optimizer.AddFactor(testing::MakeFactor("EDGE_SE2", {0, 1}, {nan[0], 0, 0}, information))
+      optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 1}, {nan[0], 0, 0}, information))
           .ok());
   EXPECT_FALSE(
-      optimizer.AddFactor(testing::MakeFactor("EDGE_SE2", {0, 1}, {1, 0, 0}, -information)).ok());
+      optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 1}, {1, 0, 0}, -information)).ok());
   EXPECT_FALSE(
-      optimizer.AddFactor(testing::MakeFactor("EDGE_SE2", {0, 0}, {1, 0, 0}, information)).ok());
+      optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 0}, {1, 0, 0}, information)).ok());
   EXPECT_EQ(optimizer.factor_count(), 0);
   EXPECT_EQ(optimizer.RemoveFactor(0).code(), Status::Code::kNotFound);
   EXPECT_FALSE(optimizer.AddVertex(5, "VERTEX_SE2", nullptr).ok());
@@ -443,7 +443,7 @@ TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
   EXPECT_EQ(optimizer.RemoveVertex(9).code(), Status::Code::kNotFound);
   int64_t key = -1;
   ASSERT_TRUE(
-      optimizer.AddFactor(testing::MakeFactor("EDGE_SE2", {0, 1}, {1, 0, 0}, information), &key)
+      optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 1}, {1, 0, 0}, information), &key)
           .ok());
   EXPECT_EQ(optimizer.RemoveVertex(1).code(), Status::Code::kFailedPrecondition);
   ASSERT_TRUE(optimizer.Update().ok());
@@ -458,16 +458,16 @@ TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
   ASSERT_TRUE(optimizer.AddVertex(3, "VERTEX_XY", point).ok());
   ASSERT_TRUE(optimizer.AddVertex(4, "VERTEX_SE2", far_pose).ok());
   EXPECT_FALSE(optimizer
-                   .AddFactor(testing::MakeFactor("EDGE_SE2_XY", {3, 1}, {4.0, 5.0},
+                   .AddFactor(MakeFactor("EDGE_SE2_XY", {3, 1}, {4.0, 5.0},
                                                   Eigen::Matrix2d::Identity()))
                    .ok());  // the pose comes first
   ASSERT_TRUE(optimizer
-                  .AddFactor(testing::MakeFactor("EDGE_SE2_XY", {1, 3}, {3.0, 0.0},
+                  .AddFactor(MakeFactor("EDGE_SE2_XY", {1, 3}, {3.0, 0.0},
                                                  Eigen::Matrix2d::Identity()))
                   .ok());
   int64_t partial = -1;
   ASSERT_TRUE(optimizer
-                  .AddFactor(testing::MakeFactor("EDGE_SE2_XY", {4, 3}, {-1.0, 0.0},
+                  .AddFactor(MakeFactor("EDGE_SE2_XY", {4, 3}, {-1.0, 0.0},
                                                  Eigen::Matrix2d::Identity()),
                              &partial)
                   .ok());
@@ -483,7 +483,7 @@ TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
   ASSERT_TRUE(optimizer.RemoveVertex(4).ok());
   int64_t pending = -1;
   ASSERT_TRUE(optimizer
-                  .AddFactor(testing::MakeFactor("EDGE_SE2", {1, 6}, {0.0, 1.0, 0.0}, information),
+                  .AddFactor(MakeFactor("EDGE_SE2", {1, 6}, {0.0, 1.0, 0.0}, information),
                              &pending)
                   .ok());
   ASSERT_TRUE(optimizer.RemoveFactor(pending).ok());  // added, never updated

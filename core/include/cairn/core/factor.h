@@ -26,6 +26,11 @@ struct Factor {
   RobustKernel robust;
 };
 
+// A factor of type `tag` (its vertices, measurement and information, no robust kernel), not yet
+// checked: PoseGraph::AddFactor and IncrementalOptimizer::AddFactor check it.
+Factor MakeFactor(std::string tag, std::vector<VertexId> vertices, std::vector<double> measurement,
+                  Eigen::MatrixXd information);
+
 // Odometry: a binary factor between consecutive ids (|id_1 - id_0| == 1); loop closure: any
 // other binary factor.
 enum class EdgeKind { kOdometry, kLoopClosure };
