@@ -1,7 +1,7 @@
 # The Python module `cairn` (pybind11): the package directory build/python/cairn/ holds the
 # compiled extension _cairn and the pure-Python files of python/cairn/, so that
 # PYTHONPATH=build/python makes `import cairn` work without installing. `cmake --install` puts
-# the same package into <prefix>/${CAIRN_PYTHON_INSTALL_DIR}.
+# the same package into the prefix (see "Install" below).
 find_package(Python3 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
@@ -34,27 +34,33 @@ foreach(file ${CAIRN_PYTHON_FILES})
             "${CMAKE_CURRENT_SOURCE_DIR}/cairn/${file}" "${CAIRN_PYTHON_PACKAGE_DIR}/${file}")
 endforeach()
 
-# Install: the package goes to <prefix>/${CAIRN_PYTHON_INSTALL_DIR}/cairn, relative to the prefix,
-# and finds libcairn_*.so in <prefix>/lib through a relative RPATH. The default is the directory
-# below the configured prefix that the interpreter already searches (Debian: /usr/local ->
-# lib/python3.X/dist-packages), else lib/python3.X/site-packages (then set PYTHONPATH).
-if(NOT DEFINED CAIRN_PYTHON_INSTALL_DIR)
-  execute_process(
-    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/tools/install_dir.py"
-            "${CMAKE_INSTALL_PREFIX}"
-    OUTPUT_VARIABLE python_install_dir OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
-  set(CAIRN_PYTHON_INSTALL_DIR "${python_install_dir}" CACHE STRING
-      "Where cmake --install puts the Python package, relative to the prefix")
-endif()
+# Install: the package goes to <prefix>/<dir>/cairn and finds libcairn_*.so in <prefix>/lib
+# through a relative RPATH. <dir> is CAIRN_PYTHON_INSTALL_DIR, or when that is empty the directory
+# below CMAKE_INSTALL_PREFIX (as configured) that the interpreter already searches (Debian,
+# /usr/local: lib/python3.X/dist-packages), else lib/python3.X/site-packages (the user site for
+# a prefix of ~/.local; elsewhere set PYTHONPATH). The choice is kept in the cache entry
+# CAIRN_PYTHON_INSTALLED_DIR for scripts.
+set(CAIRN_PYTHON_INSTALL_DIR "" CACHE STRING
+    "Where cmake --install puts the Python package, relative to the prefix (empty: chosen)")
 if(IS_ABSOLUTE "${CAIRN_PYTHON_INSTALL_DIR}")
   message(FATAL_ERROR "CAIRN_PYTHON_INSTALL_DIR must be relative to the install prefix, got "
                       "${CAIRN_PYTHON_INSTALL_DIR}")
 endif()
-file(RELATIVE_PATH python_to_lib "/${CAIRN_PYTHON_INSTALL_DIR}/cairn" "/${CMAKE_INSTALL_LIBDIR}")
+if(CAIRN_PYTHON_INSTALL_DIR STREQUAL "")
+  execute_process(
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/tools/install_dir.py"
+            "${CMAKE_INSTALL_PREFIX}"
+    OUTPUT_VARIABLE python_install_dir OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+else()
+  set(python_install_dir "${CAIRN_PYTHON_INSTALL_DIR}")
+endif()
+set(CAIRN_PYTHON_INSTALLED_DIR "${python_install_dir}" CACHE INTERNAL
+    "Where cmake --install puts the Python package, relative to the prefix")
+file(RELATIVE_PATH python_to_lib "/${python_install_dir}/cairn" "/${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(cairn_python PROPERTIES INSTALL_RPATH "$ORIGIN/${python_to_lib}")
-install(TARGETS cairn_python LIBRARY DESTINATION "${CAIRN_PYTHON_INSTALL_DIR}/cairn")
+install(TARGETS cairn_python LIBRARY DESTINATION "${python_install_dir}/cairn")
 list(TRANSFORM CAIRN_PYTHON_FILES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/cairn/")
-install(FILES ${CAIRN_PYTHON_FILES} DESTINATION "${CAIRN_PYTHON_INSTALL_DIR}/cairn")
+install(FILES ${CAIRN_PYTHON_FILES} DESTINATION "${python_install_dir}/cairn")
 
 # pytest, from CTest (so from the README's test command and CI).
 if(CAIRN_BUILD_TESTS)
