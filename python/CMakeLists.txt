@@ -62,8 +62,35 @@ install(TARGETS cairn_python LIBRARY DESTINATION "${python_install_dir}/cairn")
 list(TRANSFORM CAIRN_PYTHON_FILES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/cairn/")
 install(FILES ${CAIRN_PYTHON_FILES} DESTINATION "${python_install_dir}/cairn")
 
-# pytest, from CTest (so from the README's test command and CI).
+# pytest, from CTest (so from the README's test command and CI). CAIRN_BUILD_PYTHON=ON requires
+# numpy and pytest in the interpreter; AUTO (which already checked numpy) leaves the tests out
+# of an interpreter without pytest, saying so.
+function(cairn_python_has module result)
+  execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import ${module}"
+                  RESULT_VARIABLE missing OUTPUT_QUIET ERROR_QUIET)
+  if(missing)
+    set(${result} FALSE PARENT_SCOPE)
+  else()
+    set(${result} TRUE PARENT_SCOPE)
+  endif()
+endfunction()
+cairn_python_has(numpy has_numpy)
+if(NOT has_numpy)
+  message(FATAL_ERROR "${Python3_EXECUTABLE} has no numpy (apt-get install python3-numpy, or "
+                      "-DPython3_EXECUTABLE=/usr/bin/python3)")
+endif()
+set(cairn_python_tests ${CAIRN_BUILD_TESTS})
 if(CAIRN_BUILD_TESTS)
+  cairn_python_has(pytest has_pytest)
+  if(NOT has_pytest AND CAIRN_BUILD_PYTHON STREQUAL "ON")
+    message(FATAL_ERROR "${Python3_EXECUTABLE} has no pytest for the Python tests (apt-get "
+                        "install python3-pytest, or -DPython3_EXECUTABLE=/usr/bin/python3)")
+  elseif(NOT has_pytest)
+    message(STATUS "cairn: Python tests not registered (${Python3_EXECUTABLE} has no pytest)")
+    set(cairn_python_tests FALSE)
+  endif()
+endif()
+if(cairn_python_tests)
   set(python_test_environment
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
     "CAIRN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
