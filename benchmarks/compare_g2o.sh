@@ -15,11 +15,11 @@
 #                                                        relative decrease 1e-6)
 # and takes g2o's chi2 from its own log (-v, its last iteration), cairn's by evaluating its output
 # (cairn_optimize --init=file --max_iterations=0; cairn's chi2 is g2o's, and it writes
-# round-trip digits). Both run with OMP_NUM_THREADS=1 OMP_THREAD_LIMIT=1 (the latter caps
+# round-trip digits); the "g2o output chi2" column evaluates g2o's written estimate the same way
+# (its vertices with the input's edges: what a user of its output file gets). Both run with OMP_NUM_THREADS=1 OMP_THREAD_LIMIT=1 (the latter caps
 # CHOLMOD's OpenMP team, which OMP_NUM_THREADS does not; cairn's executables are serial anyway).
 # g2o's "best" is its fastest solver whose chi2 is within 1e-5 of the lowest g2o reached. Prints a Markdown table: median wall seconds
-# and user CPU seconds of each, their ratio (g2o / cairn: above 1, cairn is faster), both
-# chi2. g2o is the user's own build (RainerKuemmerle/g2o); nothing of it is part of cairn.
+# and user CPU seconds of each, their ratio (g2o / cairn: above 1, cairn is faster), the chi2s. g2o is the user's own build (RainerKuemmerle/g2o); nothing of it is part of cairn.
 set -euo pipefail
 
 g2o="" data_dir="" repetitions=3 solvers="gn_var_cholmod,lm_var_cholmod" markdown=""
@@ -73,6 +73,13 @@ chi2_of() {
 # to re-evaluate its output (information matrices even stop being positive definite).
 g2o_final_chi2() { grep -o 'chi2= *[0-9.eE+-]*' "$scratch/run.log" | tail -1 | sed 's/chi2= *//'; }
 
+# chi2 of the estimate g2o wrote ($1), evaluated like cairn's: its VERTEX and FIX lines with every
+# other line of the input it read ($2), since the edges it rewrites have too few digits.
+g2o_output_chi2() {
+  { grep -E '^(VERTEX|FIX)' "$1"; grep -vE '^(VERTEX|FIX)' "$2"; } > "$scratch/g2o_estimate.g2o"
+  chi2_of "$scratch/g2o_estimate.g2o"
+}
+
 # Median "WALL USER" over --repetitions runs of "$@".
 median_run() {
   local walls=() users=() i report
@@ -84,8 +91,8 @@ median_run() {
   echo "$(printf '%s\n' "${walls[@]}" | median) $(printf '%s\n' "${users[@]}" | median)"
 }
 
-table="| dataset | g2o solver | g2o wall s | g2o CPU s | g2o chi2 | cairn wall s | cairn CPU s | cairn chi2 | wall ratio | CPU ratio |
-|---|---|---|---|---|---|---|---|---|---|"
+table="| dataset | g2o solver | g2o wall s | g2o CPU s | g2o chi2 | g2o output chi2 | cairn wall s | cairn CPU s | cairn chi2 | wall ratio | CPU ratio |
+|---|---|---|---|---|---|---|---|---|---|---|"
 echo "$table"
 for input in "$data_dir"/*.g2o "$data_dir"/*.graph; do
   [[ -e "$input" ]] || continue
@@ -119,13 +126,14 @@ for input in "$data_dir"/*.g2o "$data_dir"/*.graph; do
     fi
   done
   unset wall_of user_of chi2_of_solver
+  g2o_output="$(g2o_output_chi2 "$scratch/g2o_$best_solver.g2o" "$file")" || g2o_output="nan"
 
   report="$(median_run "$optimize" --input="$file" --allow_no_convergence --output="$scratch/cairn.g2o")" || { echo "| $name | cairn failed |"; continue; }
   cairn_wall="${report% *}" cairn_user="${report#* }"
   cairn_chi2="$(chi2_of "$scratch/cairn.g2o")"
   row="$(awk -v n="$name" -v s="$best_solver" -v gw="$best_wall" -v gu="$best_user" -v gc="$best_chi2" \
-             -v cw="$cairn_wall" -v cu="$cairn_user" -v cc="$cairn_chi2" \
-             'BEGIN { printf "| %s | %s | %.3f | %.3f | %.10g | %.3f | %.3f | %.10g | %.2f | %.2f |", n, s, gw, gu, gc, cw, cu, cc, gw / cw, gu / cu }')"
+             -v go="$g2o_output" -v cw="$cairn_wall" -v cu="$cairn_user" -v cc="$cairn_chi2" \
+             'BEGIN { printf "| %s | %s | %.3f | %.3f | %.10g | %.10g | %.3f | %.3f | %.10g | %.2f | %.2f |", n, s, gw, gu, gc, go, cw, cu, cc, gw / cw, gu / cu }')"
   echo "$row"
   table+=$'\n'"$row"
 done
