@@ -107,17 +107,10 @@ if(CAIRN_SANITIZE OR CAIRN_BUILD_PYTHON STREQUAL "OFF")
 elseif(CAIRN_BUILD_PYTHON STREQUAL "AUTO")
   find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module)
   find_package(pybind11 2.6 CONFIG QUIET)
-  set(cairn_python_wanted FALSE)
   if(pybind11_FOUND AND Python3_FOUND)
-    execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import numpy"
-                    RESULT_VARIABLE numpy_missing OUTPUT_QUIET ERROR_QUIET)
-    if(numpy_missing)
-      message(STATUS "cairn: Python module not built (${Python3_EXECUTABLE} has no numpy; "
-                     "-DPython3_EXECUTABLE=/usr/bin/python3 picks Debian's)")
-    else()
-      set(cairn_python_wanted TRUE)
-    endif()
+    set(cairn_python_wanted TRUE)  # python/ checks the interpreter's numpy and pytest
   else()
+    set(cairn_python_wanted FALSE)
     message(STATUS "cairn: Python module not built (pybind11 or Python's development files not "
                    "found; apt-get install pybind11-dev python3-dev)")
   endif()

@@ -5,6 +5,27 @@
 find_package(Python3 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
+# Whether the interpreter imports `module`.
+function(cairn_python_has module result)
+  execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import ${module}"
+                  RESULT_VARIABLE missing OUTPUT_QUIET ERROR_QUIET)
+  if(missing)
+    set(${result} FALSE PARENT_SCOPE)
+  else()
+    set(${result} TRUE PARENT_SCOPE)
+  endif()
+endfunction()
+# The module needs numpy at run time: ON requires it, AUTO builds nothing without it.
+cairn_python_has(numpy has_numpy)
+if(NOT has_numpy AND CAIRN_BUILD_PYTHON STREQUAL "ON")
+  message(FATAL_ERROR "${Python3_EXECUTABLE} has no numpy (apt-get install python3-numpy, or "
+                      "-DPython3_EXECUTABLE=/usr/bin/python3)")
+elseif(NOT has_numpy)
+  message(STATUS "cairn: Python module not built (${Python3_EXECUTABLE} has no numpy; "
+                 "-DPython3_EXECUTABLE=/usr/bin/python3 picks Debian's)")
+  return()
+endif()
+
 set(CAIRN_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/cairn")
 
 pybind11_add_module(cairn_python MODULE NO_EXTRAS
@@ -63,22 +84,7 @@ list(TRANSFORM CAIRN_PYTHON_FILES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/cairn/")
 install(FILES ${CAIRN_PYTHON_FILES} DESTINATION "${python_install_dir}/cairn")
 
 # pytest, from CTest (so from the README's test command and CI). CAIRN_BUILD_PYTHON=ON requires
-# numpy and pytest in the interpreter; AUTO (which already checked numpy) leaves the tests out
-# of an interpreter without pytest, saying so.
-function(cairn_python_has module result)
-  execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import ${module}"
-                  RESULT_VARIABLE missing OUTPUT_QUIET ERROR_QUIET)
-  if(missing)
-    set(${result} FALSE PARENT_SCOPE)
-  else()
-    set(${result} TRUE PARENT_SCOPE)
-  endif()
-endfunction()
-cairn_python_has(numpy has_numpy)
-if(NOT has_numpy)
-  message(FATAL_ERROR "${Python3_EXECUTABLE} has no numpy (apt-get install python3-numpy, or "
-                      "-DPython3_EXECUTABLE=/usr/bin/python3)")
-endif()
+# pytest in the interpreter; AUTO leaves the tests out of an interpreter without it, saying so.
 set(cairn_python_tests ${CAIRN_BUILD_TESTS})
 if(CAIRN_BUILD_TESTS)
   cairn_python_has(pytest has_pytest)

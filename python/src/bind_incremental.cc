@@ -49,14 +49,16 @@ int64_t AddFactorTo(IncrementalHandle& self, Factor factor) {
   return key;
 }
 
-// Whether update() goes on after its callback returned `result`: None or True yes, False no.
+// Whether update() goes on after its callback returned `result`: None or true yes, false no
+// (Python's or numpy's booleans; no other value converts).
 bool ContinueAfter(const py::object& result) {
   if (result.is_none()) return true;
-  if (!py::isinstance<py::bool_>(result)) {
+  py::detail::make_caster<bool> boolean;
+  if (!boolean.load(result, /*convert=*/false)) {
     throw py::type_error("update's callback must return None, True or False, not " +
                          std::string(py::str(py::type::of(result).attr("__name__"))));
   }
-  return result.cast<bool>();
+  return py::detail::cast_op<bool>(boolean);
 }
 
 void BindOptionsAndSummaries(py::module_& m) {

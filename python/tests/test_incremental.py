@@ -92,6 +92,11 @@ def test_callback_returning_none_goes_on():
     assert summary.converged and len(seen) == summary.iterations > 1
 
 
+def test_callback_may_return_numpy_booleans():
+    summary = chain_optimizer().update(callback=lambda it: np.float64(it.iteration) < 1.5)
+    assert summary.termination == "USER_STOP" and summary.iterations == 2
+
+
 def test_callback_bad_return_and_exception_are_raised():
     optimizer = chain_optimizer()
     with pytest.raises(TypeError, match="callback must return None, True or False, not str"):
@@ -113,4 +118,7 @@ def test_optimizer_outlives_its_registry():
     optimizer.add_pose(0, [0.0, 0.0, 0.0])
     graph.add_pose(0, [0.0, 0.0, 0.0])
     assert optimizer.num_vertices == 1 and graph.num_vertices == 1
-    assert optimizer.factor_nonzeros >= 0
+    optimizer.add_pose(1, [1.0, 0.0, 0.0])
+    optimizer.add_relative_pose(0, 1, [1.0, 0.0, 0.0], np.eye(3))
+    assert optimizer.update().converged
+    assert optimizer.factor_nonzeros > 0

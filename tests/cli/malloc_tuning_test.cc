@@ -33,15 +33,15 @@ TEST(MallocTuningTest, HeapGetsHugePagesAndStaysUsable) {
   if (!std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled")) {
     GTEST_SKIP() << "the kernel has no transparent huge pages";
   }
-  ASSERT_EQ(HugePageHeapFlags(), "");
+  if (!HugePageHeapFlags().empty()) GTEST_SKIP() << "this process's heap is marked already";
   KeepFreedMemoryForReuse();
   EXPECT_NE(HugePageHeapFlags(), "") << "no [heap] mapping marked for transparent huge pages";
-  // The heap works as before: a block inside the marked part, written and freed.
-  char* block = static_cast<char*>(std::malloc(8 << 20));
+  // Allocating and freeing inside the marked part keeps it (the heap is not trimmed below it).
+  char* block = static_cast<char*>(std::malloc(32 << 20));
   ASSERT_NE(block, nullptr);
-  for (int i = 0; i < (8 << 20); i += 4096) block[i] = static_cast<char>(i);
-  EXPECT_EQ(block[4096 * 3], static_cast<char>(4096 * 3));
+  for (int i = 0; i < (32 << 20); i += 4096) block[i] = 1;
   std::free(block);
+  EXPECT_NE(HugePageHeapFlags(), "") << "the marked heap was released by a free";
 #endif
 }
 

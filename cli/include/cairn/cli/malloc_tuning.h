@@ -10,8 +10,9 @@ namespace cli {
 // factorization's workspace, the normal equations and the parsers' buffers are faulted in anew
 // every time; on this machine kind page faults were a third of a small graph's run (intel:
 // 3,200 faults, CPU time -18% with these settings). Blocks over 64 MiB are still mapped, and at
-// most 128 MiB of free heap is kept. The first 48 MiB of heap are also given transparent huge
-// pages (madvise; where the kernel allows them): a 4 KiB page fault costs a trap into this
+// most 128 MiB of free heap is kept. The first ~64 MiB of heap (48 MiB grown at once plus the
+// 16 MiB top pad) are also given transparent huge pages (madvise; where the kernel allows them;
+// a heap trimmed after growing past 128 MiB loses them): a 4 KiB page fault costs a trap into this
 // virtual machine's hypervisor, and a small graph's run took 2,200 of them (intel: CPU time
 // -28%, parking-garage -34%, docs/benchmarks.md "Page faults"). Environment settings
 // (GLIBC_TUNABLES) are not overridden when they name malloc's parameters.
