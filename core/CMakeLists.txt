@@ -13,6 +13,7 @@ cairn_add_module(core
     src/robust_kernel.cc
     src/factor_registry.cc
     src/factor_plugin.cc
+    src/shared_object_check.cc
     src/pose_graph.cc
     src/spanning_tree.cc
     src/text_fields.cc

@@ -7,6 +7,8 @@
 
 #include <glog/logging.h>
 
+#include "shared_object_check.h"
+
 namespace cairn {
 namespace {
 
@@ -90,6 +92,8 @@ Status LoadFactorPlugin(const std::string& path, FactorRegistry* registry,
   if (path.empty()) return Status::InvalidArgument("empty plugin path");
   // dlopen searches the library path for a bare name; a plugin is always a file.
   const std::string file = path.find('/') == std::string::npos ? "./" + path : path;
+  // A truncated or foreign file would crash the process inside dlopen (SIGBUS).
+  CAIRN_RETURN_IF_ERROR(internal::CheckLoadableSharedObject(file).WithPrefix(path));
   dlerror();
   // RTLD_NOW: an unresolved symbol fails here, not at a later call. RTLD_LOCAL: the plugin's
   // symbols do not leak into other plugins (it reaches cairn through its own libcairn_core

@@ -12,7 +12,7 @@
 namespace cairn {
 
 std::string Location(const std::string& name, int line, std::string_view tag) {
-  return name + ":" + std::to_string(line) + ": " + std::string(tag);
+  return name + ":" + std::to_string(line) + ": " + EscapeForMessage(tag);
 }
 
 namespace internal {

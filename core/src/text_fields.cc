@@ -49,13 +49,13 @@ Status ParseFiniteDouble(std::string_view field, double* value) {
   const char* end = digits.data() + digits.size();
   const auto result = std::from_chars(digits.data(), end, *value);
   if (result.ec == std::errc::result_out_of_range) {
-    return Status::InvalidArgument("number out of range: '" + std::string(field) + "'");
+    return Status::InvalidArgument("number out of range: '" + EscapeForMessage(field) + "'");
   }
   if (result.ec != std::errc() || result.ptr != end || digits.empty()) {
-    return Status::InvalidArgument("not a number: '" + std::string(field) + "'");
+    return Status::InvalidArgument("not a number: '" + EscapeForMessage(field) + "'");
   }
   if (!std::isfinite(*value)) {
-    return Status::InvalidArgument("non-finite number: '" + std::string(field) + "'");
+    return Status::InvalidArgument("non-finite number: '" + EscapeForMessage(field) + "'");
   }
   return Status::Ok();
 }
@@ -64,9 +64,27 @@ Status ParseVertexId(std::string_view field, VertexId* id) {
   const char* end = field.data() + field.size();
   const auto result = std::from_chars(field.data(), end, *id);
   if (result.ec != std::errc() || result.ptr != end || field.empty()) {
-    return Status::InvalidArgument("not a vertex id: '" + std::string(field) + "'");
+    return Status::InvalidArgument("not a vertex id: '" + EscapeForMessage(field) + "'");
   }
   return Status::Ok();
+}
+
+std::string EscapeForMessage(std::string_view text) {
+  constexpr char kHex[] = "0123456789abcdef";
+  std::string escaped;
+  const std::string_view shown = text.substr(0, kMessageTextBytes);
+  for (const char c : shown) {
+    const unsigned char byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte >= 0x7f) {
+      escaped += "\\x";
+      escaped += kHex[byte >> 4];
+      escaped += kHex[byte & 0xf];
+    } else {
+      escaped += c;
+    }
+  }
+  if (shown.size() < text.size()) escaped += "...(" + std::to_string(text.size()) + " bytes)";
+  return escaped;
 }
 
 std::string FormatDouble(double value) {

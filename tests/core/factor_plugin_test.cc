@@ -5,6 +5,7 @@
 // plugin: tests/examples/.
 #include "cairn/core/factor_plugin.h"
 
+#include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -108,8 +109,33 @@ TEST_F(FactorPluginTest, NotASharedLibrary) {
   ASSERT_TRUE(WriteFileAtomically(text_file, "VERTEX_SE2 0 0 0 0\n").ok());
   const Status status = LoadFactorPlugin(text_file, &registry_);
   EXPECT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), StartsWith(text_file + ": cannot open plugin: "));
+  EXPECT_THAT(status.message(),
+              StartsWith(text_file + ": not a loadable shared library: no ELF header"));
   EXPECT_EQ(registry_.Tags(), initial_tags_);
+}
+
+// dlopen of a shared library cut short maps segments past the end of the file and dies with
+// SIGBUS on touching them; the check refuses it first.
+TEST_F(FactorPluginTest, TruncatedSharedLibraryIsRefusedNotLoaded) {
+  std::ifstream good(PluginPath("good_plugin"), std::ios::binary);
+  ASSERT_TRUE(good) << PluginPath("good_plugin");
+  std::string head(4096, '\0');
+  ASSERT_TRUE(good.read(head.data(), static_cast<std::streamsize>(head.size())));
+  const testing::ScratchDir scratch;
+  const std::string truncated = scratch.File("truncated.so");
+  ASSERT_TRUE(WriteFileAtomically(truncated, head).ok());
+  const Status status = LoadFactorPlugin(truncated, &registry_);
+  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
+  EXPECT_THAT(
+      status.message(),
+      StartsWith(truncated + ": not a loadable shared library: truncated: loadable segment"));
+  EXPECT_EQ(registry_.Tags(), initial_tags_);
+}
+
+TEST_F(FactorPluginTest, DirectoryIsRefused) {
+  const testing::ScratchDir scratch;
+  const Status status = LoadFactorPlugin(scratch.File(""), &registry_);
+  EXPECT_THAT(status.message(), HasSubstr("not a loadable shared library: not a regular file"));
 }
 
 TEST_F(FactorPluginTest, MissingEntryPoint) {

@@ -314,6 +314,18 @@ TEST_P(G2oBadInputTest, FailsWithFileLineAndTagAndLeavesGraphEmpty) {
                            "bad.g2o:" + std::to_string(input.line) + ": " + input.tag, input.why);
 }
 
+// A tag from the file is escaped in the message's location: a terminal escape in a tag does not
+// reach stderr raw, and a megabyte tag is cut.
+TEST(G2oIoTest, MessageLocationEscapesTheFilesTag) {
+  testing::ExpectReadFails(CoreTestRegistry(), "VERTEX\x1b[2J 0 0 0 0\n",
+                           "bad.g2o:1: VERTEX\\x1b[2J", "unknown tag");
+  PoseGraph graph(&CoreTestRegistry());
+  const Status status = testing::ReadText(std::string(1 << 20, 'T') + " 1 2\n", &graph);
+  ASSERT_FALSE(status.ok());
+  EXPECT_LT(status.message().size(), 300u);
+  EXPECT_THAT(status.message(), HasSubstr("...(1048576 bytes): unknown tag"));
+}
+
 INSTANTIATE_TEST_SUITE_P(AllCases, G2oBadInputTest, ::testing::ValuesIn(BadInputs()),
                          [](const ::testing::TestParamInfo<BadInput>& info) {
                            return info.param.name;

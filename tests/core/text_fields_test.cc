@@ -124,5 +124,24 @@ TEST(TextFieldsTest, FormatDoubleIsShortestAndExact) {
   }
 }
 
+// File text reaches stderr through messages: no raw control bytes (a terminal escape), no
+// megabytes (issue: a bad 50 MB field was copied whole).
+TEST(TextFieldsTest, MessagesEscapeControlBytesAndCutLongFields) {
+  EXPECT_EQ(EscapeForMessage("plain 1.5"), "plain 1.5");
+  EXPECT_EQ(EscapeForMessage("\x1b[2J\x7f\xc3\xa9\n"), "\\x1b[2J\\x7f\\xc3\\xa9\\x0a");
+  const std::string long_field(50'000'000, '9');
+  EXPECT_EQ(EscapeForMessage(long_field),
+            std::string(kMessageTextBytes, '9') + "...(50000000 bytes)");
+
+  double value = 0.0;
+  const Status escape = ParseFiniteDouble("\x1b]0;owned\x07", &value);
+  EXPECT_EQ(escape.message(), "not a number: '\\x1b]0;owned\\x07'");
+  const Status huge = ParseFiniteDouble(long_field + "x", &value);
+  EXPECT_LT(huge.message().size(), 200u);
+  EXPECT_THAT(huge.message(), HasSubstr("...(50000001 bytes)"));
+  VertexId id = 0;
+  EXPECT_THAT(ParseVertexId("\x1b[31m7", &id).message(), HasSubstr("'\\x1b[31m7'"));
+}
+
 }  // namespace
 }  // namespace cairn

@@ -35,6 +35,12 @@ Status ParseFiniteDouble(std::string_view field, double* value);
 // A vertex id: a decimal integer.
 Status ParseVertexId(std::string_view field, VertexId* id);
 
+// Text from a file (a field, a tag) made safe for a message: bytes below 0x20, 0x7f and above
+// are written as \xNN (no terminal escapes reach stderr), and past kMessageTextBytes bytes it is
+// cut with "...(N bytes)" (a 50 MB field is not copied into a message).
+constexpr size_t kMessageTextBytes = 64;
+std::string EscapeForMessage(std::string_view text);
+
 // Shortest text that reads back to exactly `value`.
 std::string FormatDouble(double value);
 
