@@ -35,6 +35,12 @@ Status ValidateInformation(const Eigen::MatrixXd& information, int size) {
     return Status::InvalidArgument(message.str());
   }
   if (!information.allFinite()) return Status::InvalidArgument("information matrix is not finite");
+  if (information.cwiseAbs().maxCoeff() > kMaxInformationEntry) {
+    std::ostringstream message;
+    message << "information matrix has an entry of magnitude " << information.cwiseAbs().maxCoeff()
+            << ", above " << kMaxInformationEntry << " (chi2 would overflow)";
+    return Status::InvalidArgument(message.str());
+  }
   const double scale = std::max(information.cwiseAbs().maxCoeff(), 1e-300);
   if ((information - information.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) {
     return Status::InvalidArgument("information matrix is not symmetric");
@@ -66,7 +72,7 @@ Status ValidateInformation(const Eigen::MatrixXd& information, int size) {
 }
 
 bool RepairInformation(Eigen::MatrixXd* information) {
-  const Eigen::MatrixXd symmetric = 0.5 * (*information + information->transpose());
+  const Eigen::MatrixXd symmetric = 0.5 * *information + 0.5 * information->transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(symmetric);
   const Eigen::VectorXd& values = eigen.eigenvalues();
   const double floor = kInformationEigenvalueFloor * std::max(values.cwiseAbs().maxCoeff(), 1.0);

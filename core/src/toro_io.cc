@@ -130,7 +130,7 @@ Status ParseEdge3(const std::vector<std::string_view>& fields, Factor* factor) {
   const Eigen::Matrix<double, 6, 6> inverse = jacobian.inverse();
   const Eigen::MatrixXd toro_information = UpperTriangleToSymmetric(upper, 6);
   const Eigen::MatrixXd mapped = inverse.transpose() * toro_information * inverse;
-  factor->information = 0.5 * (mapped + mapped.transpose());
+  factor->information = 0.5 * mapped + 0.5 * mapped.transpose();  // no overflow near DBL_MAX
   return Status::Ok();
 }
 

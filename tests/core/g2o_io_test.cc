@@ -273,6 +273,8 @@ std::vector<BadInput> BadInputs() {
        "out of range"},
       {"InformationIndefinite", se2 + "EDGE_TEST_SE2 0 1 1 0 0 1 2 1 1 0 1\n", 3, "EDGE_TEST_SE2",
        "not positive definite"},
+      {"InformationEntryOverflows", se2 + "EDGE_TEST_SE2 0 1 1 0 0 1.7e308 0 0 1.7e308 0 1.7e308\n",
+       3, "EDGE_TEST_SE2", "above 1e+100 (chi2 would overflow)"},
       {"InformationZero", se2 + good_edge + "EDGE_TEST_SE2 1 0 1 0 0 0 0 0 0 0 0\n", 4,
        "EDGE_TEST_SE2", "not positive definite"},
       {"InformationNegativeDiagonal", se2 + "EDGE_TEST_SE2 0 1 1 0 0 1 0 0 1 0 -1\n", 3,

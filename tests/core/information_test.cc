@@ -73,6 +73,14 @@ TEST(InformationTest, ValidateRejectsBadMatrices) {
   inf(0, 2) = inf(2, 0) = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(ValidateInformation(inf, 3).ok());
 
+  // Entries near DBL_MAX: finite, but chi2 and the symmetrization 0.5 (A + A^T) would overflow.
+  Eigen::MatrixXd huge = good;
+  huge(0, 0) = 1.5e308;
+  EXPECT_THAT(ValidateInformation(huge, 3).message(),
+              HasSubstr("entry of magnitude 1.5e+308, above 1e+100"));
+  huge(0, 0) = kMaxInformationEntry;
+  EXPECT_TRUE(ValidateInformation(huge, 3).ok());
+
   Eigen::MatrixXd asymmetric = good;
   asymmetric(0, 1) = 0.5;
   EXPECT_THAT(ValidateInformation(asymmetric, 3).message(), HasSubstr("symmetric"));

@@ -258,6 +258,10 @@ TEST(TrajectoryEvaluationTest, RpeRefusesBadDeltaOrTooFewPairs) {
               HasSubstr("delta must be >= 1, got 0"));
   EXPECT_THAT(ComputeRpe(Pairs(three, three), 3, Alignment(), &rpe).message(),
               HasSubstr("RPE with delta 3 needs at least 4 matched poses, got 3"));
+  // The largest int: its message must not compute delta + 1 in int (undefined behaviour).
+  EXPECT_THAT(
+      ComputeRpe(Pairs(three, three), std::numeric_limits<int>::max(), Alignment(), &rpe).message(),
+      HasSubstr("needs at least 2147483648 matched poses, got 3"));
   EXPECT_EQ(rpe.delta, 9);
   ASSERT_TRUE(ComputeRpe(Pairs(three, three), 2, Alignment(), &rpe).ok());
   EXPECT_EQ(rpe.translation.count, 1);

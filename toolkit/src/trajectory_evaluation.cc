@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -163,7 +164,7 @@ Status ComputeRpe(const std::vector<PosePair>& pairs, int delta, const Alignment
   }
   if (pairs.size() < static_cast<size_t>(delta) + 1) {
     return Status::InvalidArgument("RPE with delta " + std::to_string(delta) + " needs at least " +
-                                   std::to_string(delta + 1) + " matched poses, got " +
+                                   std::to_string(int64_t{delta} + 1) + " matched poses, got " +
                                    std::to_string(pairs.size()));
   }
   RpeResult rpe;

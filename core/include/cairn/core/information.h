@@ -15,7 +15,12 @@ Eigen::MatrixXd UpperTriangleToSymmetric(const double* upper, int n);
 // The upper triangle of `m`, row by row.
 void SymmetricToUpperTriangle(const Eigen::MatrixXd& m, double* upper);
 
-// OK when `information` is size x size, finite, symmetric and positive definite; otherwise a
+// The largest information entry accepted: beyond it chi2 overflows for errors of ordinary size
+// (entries of 1e100 mean standard deviations of 1e-50; no sensor is that precise).
+constexpr double kMaxInformationEntry = 1e100;
+
+// OK when `information` is size x size, finite, no entry above kMaxInformationEntry in
+// magnitude, symmetric and positive definite; otherwise a
 // message saying which (e.g. "information matrix is not positive definite (smallest eigenvalue
 // -3; ...)").
 Status ValidateInformation(const Eigen::MatrixXd& information, int size);
