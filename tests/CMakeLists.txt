@@ -129,6 +129,12 @@ if(CAIRN_BUILD_EXAMPLES)
   set(twice "${CMAKE_CURRENT_BINARY_DIR}/twice.out")
   cairn_add_tool_failure_test(OptimizeTwoOutputsOnOneFile "--output and --summary_json name the same file"
                               cairn_optimize --input=${two_poses} --output=${twice} --summary_json=${twice})
+  # A graph whose TUM timestamps would collide is refused before anything is written (the
+  # graph's own --output included: the run fails after reading, before solving).
+  set(big_ids "${CMAKE_CURRENT_SOURCE_DIR}/tools/big_ids.g2o")
+  cairn_add_tool_failure_test(OptimizeTumWithIdsBeyondExactDoubles
+                              "--output_tum: vertex id 4611686018427387911 is beyond 2\\^53"
+                              cairn_optimize --input=${big_ids} --output_tum=${CMAKE_CURRENT_BINARY_DIR}/big_ids.tum)
   cairn_add_tool_failure_test(OptimizeTumAndKittiOnOneFile "--output_tum and --output_kitti name the same file"
                               cairn_optimize --input=${two_poses} --output_tum=${twice} --output_kitti=${twice})
   cairn_add_tool_failure_test(SimulateGroundTruthOnTheOutput "--output and --groundtruth name the same file"

@@ -258,8 +258,9 @@ cairn::Status OptimizeInCycleSpace(cairn::PoseGraph* graph, int max_iterations,
   return cairn::Status::Ok();
 }
 
-// --output_tum, --output_kitti: the optimized pose vertices in id order (trajectory.h).
-cairn::Status WriteTrajectories(const cairn::PoseGraph& graph) {
+// Before any work: what --output_tum and --output_kitti need of the graph, so that a run which
+// cannot write them writes nothing. TUM timestamps are the ids as doubles, exact up to 2^53.
+cairn::Status CheckTrajectoryOutputs(const cairn::PoseGraph& graph) {
   if (FLAGS_output_tum.empty() && FLAGS_output_kitti.empty()) return cairn::Status::Ok();
   const cairn::Trajectory trajectory = cairn::TrajectoryFromGraph(graph);
   if (trajectory.poses.empty()) {
@@ -267,6 +268,22 @@ cairn::Status WriteTrajectories(const cairn::PoseGraph& graph) {
         std::string(FLAGS_output_tum.empty() ? "--output_kitti" : "--output_tum") +
         ": the graph has no pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT)");
   }
+  constexpr cairn::VertexId kExactDoubleLimit = cairn::VertexId{1} << 53;
+  for (const cairn::StampedPose& pose : trajectory.poses) {
+    if (!FLAGS_output_tum.empty() &&
+        (pose.id > kExactDoubleLimit || pose.id < -kExactDoubleLimit)) {
+      return cairn::Status::InvalidArgument(
+          "--output_tum: vertex id " + std::to_string(pose.id) +
+          " is beyond 2^53, where its TUM timestamp (a double) cannot hold it exactly");
+    }
+  }
+  return cairn::Status::Ok();
+}
+
+// --output_tum, --output_kitti: the optimized pose vertices in id order (trajectory.h).
+cairn::Status WriteTrajectories(const cairn::PoseGraph& graph) {
+  if (FLAGS_output_tum.empty() && FLAGS_output_kitti.empty()) return cairn::Status::Ok();
+  const cairn::Trajectory trajectory = cairn::TrajectoryFromGraph(graph);
   if (!FLAGS_output_tum.empty()) {
     CAIRN_RETURN_IF_ERROR(cairn::WriteTum(FLAGS_output_tum, trajectory));
   }
@@ -360,6 +377,7 @@ int main(int argc, char** argv) {
   cairn::ReadReport report;
   std::string name;
   status = LoadGraph(&graph, &report, &name);
+  if (status.ok()) status = CheckTrajectoryOutputs(graph);
   if (!status.ok()) return Fail(status);
   int robust_edges = 0;
   if (robust.type != cairn::RobustKernel::Type::kNone) {

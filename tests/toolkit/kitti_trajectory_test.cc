@@ -66,5 +66,29 @@ TEST(KittiTrajectoryTest, AnEmptyTrajectoryIsRefusedAndNothingWritten) {
   EXPECT_TRUE(dir.List().empty());
 }
 
+// Ids beyond 2^53 give equal double timestamps; KITTI has none, so such a graph writes.
+TEST(KittiTrajectoryTest, IdsBeyondExactDoublesWrite) {
+  PoseGraph graph(&BuiltinRegistry());
+  const double pose[3] = {0.0, 0.0, 0.0};
+  const double next[3] = {1.0, 0.0, 0.0};
+  ASSERT_TRUE(graph.AddVertex(4611686018427387911, VertexKind::kSE2, pose).ok());
+  ASSERT_TRUE(graph.AddVertex(4611686018427387913, VertexKind::kSE2, next).ok());
+  const ScratchDir dir;
+  ASSERT_TRUE(WriteKitti(dir.File("big.txt"), TrajectoryFromGraph(graph)).ok());
+  const std::vector<std::vector<double>> rows = ReadRows(dir.File("big.txt"));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1][3], 1.0);
+}
+
+TEST(KittiTrajectoryTest, ANonFinitePoseIsRefusedAndNothingWritten) {
+  Trajectory trajectory;
+  trajectory.poses.resize(2);
+  trajectory.poses[1].pose.t.x() = std::nan("");
+  const ScratchDir dir;
+  const Status status = WriteKitti(dir.File("nan.txt"), trajectory);
+  EXPECT_NE(status.message().find("pose 1 is not finite"), std::string::npos) << status.message();
+  EXPECT_TRUE(dir.List().empty());
+}
+
 }  // namespace
 }  // namespace cairn

@@ -8,7 +8,15 @@
 namespace cairn {
 
 Status WriteKitti(const std::string& path, const Trajectory& trajectory) {
-  CAIRN_RETURN_IF_ERROR(CheckTrajectory(trajectory).WithPrefix(path));
+  // KITTI has no timestamps: the poses only have to be there and finite.
+  if (trajectory.poses.empty()) return Status::InvalidArgument(path + ": trajectory has no poses");
+  for (size_t i = 0; i < trajectory.poses.size(); ++i) {
+    const SE3& pose = trajectory.poses[i].pose;
+    if (!pose.t.allFinite() || !pose.q.coeffs().allFinite() || pose.q.norm() == 0.0) {
+      return Status::InvalidArgument(path + ": trajectory pose " + std::to_string(i) +
+                                     " is not finite");
+    }
+  }
   std::string content;
   for (const StampedPose& stamped : trajectory.poses) {
     const Eigen::Matrix3d rotation = stamped.pose.q.normalized().toRotationMatrix();
