@@ -135,6 +135,11 @@ if(CAIRN_BUILD_EXAMPLES)
   cairn_add_tool_failure_test(OptimizeTumWithIdsBeyondExactDoubles
                               "--output_tum: vertex id 4611686018427387911 is beyond 2\\^53"
                               cairn_optimize --input=${big_ids} --output_tum=${CMAKE_CURRENT_BINARY_DIR}/big_ids.tum)
+  # An output into a missing folder is refused before the graph (the first output) is written.
+  cairn_add_tool_failure_test(OptimizeSummaryIntoMissingFolder
+                              "--summary_json=.*/no_such_folder/s.json: folder .* does not exist"
+                              cairn_optimize --input=${two_poses} --output=${CMAKE_CURRENT_BINARY_DIR}/not_written.g2o
+                              --summary_json=${CMAKE_CURRENT_BINARY_DIR}/no_such_folder/s.json)
   cairn_add_tool_failure_test(OptimizeTumAndKittiOnOneFile "--output_tum and --output_kitti name the same file"
                               cairn_optimize --input=${two_poses} --output_tum=${twice} --output_kitti=${twice})
   cairn_add_tool_failure_test(SimulateGroundTruthOnTheOutput "--output and --groundtruth name the same file"

@@ -1,5 +1,7 @@
 #include "cairn/cli/output_paths.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <system_error>
 
@@ -35,6 +37,31 @@ Status CheckDistinctOutputs(const std::vector<std::pair<std::string, std::string
     seen.emplace_back(flag, resolved);
   }
   return Status::Ok();
+}
+
+Status CheckOutputFolders(const std::vector<std::pair<std::string, std::string>>& outputs) {
+  for (const auto& [flag, path] : outputs) {
+    if (path.empty()) continue;
+    std::error_code error;
+    const std::filesystem::file_status target = std::filesystem::status(path, error);
+    if (std::filesystem::is_character_file(target) || std::filesystem::is_fifo(target)) continue;
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    const std::string folder = parent.empty() ? "." : parent.string();
+    if (!std::filesystem::is_directory(folder, error)) {
+      return Status::InvalidArgument("--" + flag + "=" + path + ": folder " + folder +
+                                     " does not exist");
+    }
+    if (access(folder.c_str(), W_OK | X_OK) != 0) {
+      return Status::InvalidArgument("--" + flag + "=" + path + ": folder " + folder +
+                                     " is not writable");
+    }
+  }
+  return Status::Ok();
+}
+
+Status CheckOutputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
+  CAIRN_RETURN_IF_ERROR(CheckDistinctOutputs(outputs));
+  return CheckOutputFolders(outputs);
 }
 
 }  // namespace cli

@@ -103,8 +103,8 @@ int main(int argc, char** argv) {
         cairn::Status::InvalidArgument("--delta must be >= 1, got " + std::to_string(FLAGS_delta));
   }
   if (status.ok()) {
-    status = cairn::cli::CheckDistinctOutputs(
-        {{"json", FLAGS_json}, {"write_aligned", FLAGS_write_aligned}});
+    status =
+        cairn::cli::CheckOutputs({{"json", FLAGS_json}, {"write_aligned", FLAGS_write_aligned}});
   }
   if (!status.ok()) return Fail(status);
 

@@ -361,12 +361,12 @@ int main(int argc, char** argv) {
         "--covariance_pairs needs --covariances (the file they go to)");
   }
   if (status.ok()) {
-    status = cairn::cli::CheckDistinctOutputs({{"output", FLAGS_output},
-                                               {"summary_json", FLAGS_summary_json},
-                                               {"output_tum", FLAGS_output_tum},
-                                               {"output_kitti", FLAGS_output_kitti},
-                                               {"plot", FLAGS_plot},
-                                               {"covariances", FLAGS_covariances}});
+    status = cairn::cli::CheckOutputs({{"output", FLAGS_output},
+                                       {"summary_json", FLAGS_summary_json},
+                                       {"output_tum", FLAGS_output_tum},
+                                       {"output_kitti", FLAGS_output_kitti},
+                                       {"plot", FLAGS_plot},
+                                       {"covariances", FLAGS_covariances}});
   }
   if (!status.ok()) return Fail(status);
 

@@ -83,9 +83,9 @@ int main(int argc, char** argv) {
         "--output=" + FLAGS_output +
         " is not a regular file: give --groundtruth and --groundtruth_tum explicitly"));
   }
-  status = cairn::cli::CheckDistinctOutputs({{"output", FLAGS_output},
-                                             {"groundtruth", groundtruth},
-                                             {"groundtruth_tum", groundtruth_tum}});
+  status = cairn::cli::CheckOutputs({{"output", FLAGS_output},
+                                     {"groundtruth", groundtruth},
+                                     {"groundtruth_tum", groundtruth_tum}});
   if (!status.ok()) return Fail(status);
 
   cairn::FactorRegistry registry;

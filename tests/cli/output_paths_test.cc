@@ -1,4 +1,5 @@
-// CheckDistinctOutputs: two output flags naming one file are refused, however the path is spelt.
+// CheckDistinctOutputs: two output flags naming one file are refused, however the path is spelt;
+// CheckOutputFolders: an output into a folder that cannot take it is refused before any work.
 #include "cairn/cli/output_paths.h"
 
 #include <unistd.h>
@@ -34,6 +35,30 @@ TEST(OutputPathsTest, RefusesTwoOutputsOnOneFile) {
           .ok());
   // Discarding several outputs is fine.
   EXPECT_TRUE(CheckDistinctOutputs({{"output", "/dev/null"}, {"summary_json", "/dev/null"}}).ok());
+}
+
+// Issue: --summary_json into a missing folder failed after --output had been written.
+TEST(OutputPathsTest, RefusesOutputsWhoseFolderIsMissingOrReadOnly) {
+  const testing::ScratchDir dir;
+  EXPECT_TRUE(CheckOutputFolders({{"output", dir.File("out.g2o")}, {"plot", "relative.svg"}}).ok());
+  const Status missing = CheckOutputFolders(
+      {{"output", dir.File("out.g2o")}, {"summary_json", dir.File("no/s.json")}});
+  EXPECT_THAT(missing.message(),
+              ::testing::HasSubstr("--summary_json=" + dir.File("no/s.json") + ": folder " +
+                                   dir.File("no") + " does not exist"));
+  { std::ofstream(dir.File("file")) << "x"; }
+  EXPECT_FALSE(CheckOutputFolders({{"plot", dir.File("file/p.svg")}}).ok());  // not a folder
+  EXPECT_TRUE(CheckOutputFolders({{"output", "/dev/null"}}).ok());  // a device: written through
+  EXPECT_TRUE(CheckOutputFolders({{"output", ""}}).ok());           // not asked for
+  if (::geteuid() != 0) {  // root writes into read-only folders
+    std::filesystem::create_directory(dir.File("ro"));
+    std::filesystem::permissions(
+        dir.File("ro"), std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    EXPECT_THAT(CheckOutputFolders({{"output", dir.File("ro/o.g2o")}}).message(),
+                ::testing::HasSubstr("is not writable"));
+    std::filesystem::permissions(dir.File("ro"), std::filesystem::perms::owner_all);
+  }
+  EXPECT_FALSE(CheckOutputs({{"output", dir.File("no/o.g2o")}}).ok());
 }
 
 }  // namespace

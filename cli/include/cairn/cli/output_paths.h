@@ -17,6 +17,14 @@ namespace cli {
 // refused. Checked before any work.
 Status CheckDistinctOutputs(const std::vector<std::pair<std::string, std::string>>& outputs);
 
+// InvalidArgument naming the flag when a non-empty output's folder does not exist, is not a
+// folder, or cannot be written into (an existing device or FIFO output is written through and
+// needs none), so that a run does not write its first outputs and then fail on a later one.
+Status CheckOutputFolders(const std::vector<std::pair<std::string, std::string>>& outputs);
+
+// Both checks, as every tool runs them before any work.
+Status CheckOutputs(const std::vector<std::pair<std::string, std::string>>& outputs);
+
 }  // namespace cli
 }  // namespace cairn
 
