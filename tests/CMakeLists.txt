@@ -140,6 +140,10 @@ if(CAIRN_BUILD_EXAMPLES)
                               "--summary_json=.*/no_such_folder/s.json: folder .* does not exist"
                               cairn_optimize --input=${two_poses} --output=${CMAKE_CURRENT_BINARY_DIR}/not_written.g2o
                               --summary_json=${CMAKE_CURRENT_BINARY_DIR}/no_such_folder/s.json)
+  cairn_add_tool_failure_test(OptimizeCovarianceOfAnAbsentVertex
+                              "--covariance_vertices: the graph has no vertex 17"
+                              cairn_optimize --input=${two_poses} --output=${CMAKE_CURRENT_BINARY_DIR}/not_written.g2o
+                              --covariances=${CMAKE_CURRENT_BINARY_DIR}/c.json --covariance_vertices=0,17)
   cairn_add_tool_failure_test(OptimizeTumAndKittiOnOneFile "--output_tum and --output_kitti name the same file"
                               cairn_optimize --input=${two_poses} --output_tum=${twice} --output_kitti=${twice})
   cairn_add_tool_failure_test(SimulateGroundTruthOnTheOutput "--output and --groundtruth name the same file"

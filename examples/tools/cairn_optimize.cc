@@ -280,6 +280,32 @@ cairn::Status CheckTrajectoryOutputs(const cairn::PoseGraph& graph) {
   return cairn::Status::Ok();
 }
 
+// Before any work: the vertices --covariance_vertices and --covariance_pairs name are poses of
+// the graph (the covariances are computed, and written, last).
+cairn::Status CheckCovarianceVertices(
+    const cairn::PoseGraph& graph, const std::vector<cairn::VertexId>& ids,
+    const std::vector<std::pair<cairn::VertexId, cairn::VertexId>>& pairs) {
+  std::vector<std::pair<const char*, cairn::VertexId>> named;
+  for (const cairn::VertexId id : ids) named.emplace_back("--covariance_vertices", id);
+  for (const auto& [first, second] : pairs) {
+    named.emplace_back("--covariance_pairs", first);
+    named.emplace_back("--covariance_pairs", second);
+  }
+  for (const auto& [flag, id] : named) {
+    const cairn::Vertex* vertex = graph.FindVertex(id);
+    if (vertex == nullptr) {
+      return cairn::Status::NotFound(std::string(flag) + ": the graph has no vertex " +
+                                     std::to_string(id));
+    }
+    cairn::VertexKind kind;
+    if (!cairn::PoseKindOfTag(vertex->tag, &kind)) {
+      return cairn::Status::InvalidArgument(std::string(flag) + ": vertex " + std::to_string(id) +
+                                            " is " + vertex->tag + ", not a pose");
+    }
+  }
+  return cairn::Status::Ok();
+}
+
 // --output_tum, --output_kitti: the optimized pose vertices in id order (trajectory.h).
 cairn::Status WriteTrajectories(const cairn::PoseGraph& graph) {
   if (FLAGS_output_tum.empty() && FLAGS_output_kitti.empty()) return cairn::Status::Ok();
@@ -378,6 +404,7 @@ int main(int argc, char** argv) {
   std::string name;
   status = LoadGraph(&graph, &report, &name);
   if (status.ok()) status = CheckTrajectoryOutputs(graph);
+  if (status.ok()) status = CheckCovarianceVertices(graph, covariance_ids, covariance_pairs);
   if (!status.ok()) return Fail(status);
   int robust_edges = 0;
   if (robust.type != cairn::RobustKernel::Type::kNone) {
