@@ -70,9 +70,9 @@ TEST(BuiltinFactorsTest, PredictionsSatisfyTheFactor) {
   const FactorType& se2 = *BuiltinRegistry().Find("EDGE_SE2");
   const FactorType& se3 = *BuiltinRegistry().Find("EDGE_SE3:QUAT");
   for (int trial = 0; trial < 20; ++trial) {
-    const Factor f2 = MakeFactor(
-        "EDGE_SE2", {3, 8}, {Uniform(&rng, -3, 3), Uniform(&rng, -3, 3), Uniform(&rng, -3, 3)},
-        testing::RandomInformation(3, &rng, 10.0));
+    const Factor f2 = MakeFactor("EDGE_SE2", {3, 8},
+                                 {Uniform(&rng, -3, 3), Uniform(&rng, -3, 3), Uniform(&rng, -3, 3)},
+                                 testing::RandomInformation(3, &rng, 10.0));
     const double a2[3] = {Uniform(&rng, -5, 5), Uniform(&rng, -5, 5), Uniform(&rng, -3, 3)};
     double b2[3], back2[3];
     se2.predict_forward(f2, a2, b2);
@@ -84,9 +84,9 @@ TEST(BuiltinFactorsTest, PredictionsSatisfyTheFactor) {
 
     const Eigen::Quaterniond qz = RandomQuaternion(&rng);
     const Factor f3 = MakeFactor("EDGE_SE3:QUAT", {3, 8},
-                                          {Uniform(&rng, -3, 3), Uniform(&rng, -3, 3),
-                                           Uniform(&rng, -3, 3), qz.x(), qz.y(), qz.z(), qz.w()},
-                                          testing::RandomInformation(6, &rng, 10.0));
+                                 {Uniform(&rng, -3, 3), Uniform(&rng, -3, 3), Uniform(&rng, -3, 3),
+                                  qz.x(), qz.y(), qz.z(), qz.w()},
+                                 testing::RandomInformation(6, &rng, 10.0));
     double a3[7] = {Uniform(&rng, -5, 5), Uniform(&rng, -5, 5), Uniform(&rng, -5, 5)};
     const Eigen::Quaterniond qa = RandomQuaternion(&rng);
     for (int k = 0; k < 4; ++k) a3[3 + k] = qa.coeffs()[k];
@@ -170,8 +170,8 @@ TEST(BuiltinFactorsTest, DefaultLayoutRoundTripPerTag) {
     const FactorType& type = *BuiltinRegistry().Find(tag);
     std::vector<double> measurement(type.measurement_size);
     for (double& v : measurement) v = Uniform(&rng, -2, 2);
-    const Factor factor = MakeFactor(
-        tag, {3, 8}, measurement, testing::RandomInformation(type.error_size, &rng, 7.0));
+    const Factor factor = MakeFactor(tag, {3, 8}, measurement,
+                                     testing::RandomInformation(type.error_size, &rng, 7.0));
     const std::string line = type.write ? type.write(factor) : WriteFactorFields(type, factor);
     Factor parsed;
     const Status status = type.parse ? type.parse(SplitFields(line), &parsed)

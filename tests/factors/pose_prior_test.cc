@@ -105,8 +105,8 @@ TEST(PosePriorSE2Test, RegistryPathGivesTheSameCost) {
   for (int trial = 0; trial < 30; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
     const StateSE2 s = RandomStateSE2(&rng, trial);
-    const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(
-        MakeFactor(kPosePriorSE2Tag, {4}, {s.z[0], s.z[1], s.z[2]}, s.information));
+    const std::unique_ptr<ceres::CostFunction> cost =
+        type->make_cost(MakeFactor(kPosePriorSE2Tag, {4}, {s.z[0], s.z[1], s.z[2]}, s.information));
     ASSERT_NE(cost, nullptr);
     ExpectMatchesG2oSE2(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, manifold, s.x, 1e-4);
@@ -183,8 +183,8 @@ TEST(PosePriorSE3Test, RegistryPathGivesTheSameCost) {
   for (int trial = 0; trial < 30; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
     const StateSE3 s = RandomStateSE3(&rng);
-    const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(MakeFactor(
-        kPosePriorSE3Tag, {4}, std::vector<double>(s.z, s.z + 7), s.information));
+    const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(
+        MakeFactor(kPosePriorSE3Tag, {4}, std::vector<double>(s.z, s.z + 7), s.information));
     ASSERT_NE(cost, nullptr);
     ExpectMatchesG2oSE3(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, manifold, s.x, 1e-2);

@@ -39,8 +39,8 @@ TEST(PositionPriorSE2Test, ResidualsAndJacobiansAtRandomStates) {
     const Eigen::Vector2d e(x[0] - z.x(), x[1] - z.y());
     const Eigen::Vector2d expected = information.llt().matrixU() * e;
     const std::unique_ptr<ceres::CostFunction> direct = MakePositionPriorSE2Cost(z, information);
-    const std::unique_ptr<ceres::CostFunction> registered = type->make_cost(
-        MakeFactor(kPositionPriorSE2Tag, {7}, {z.x(), z.y()}, information));
+    const std::unique_ptr<ceres::CostFunction> registered =
+        type->make_cost(MakeFactor(kPositionPriorSE2Tag, {7}, {z.x(), z.y()}, information));
     for (const ceres::CostFunction* cost : {direct.get(), registered.get()}) {
       ASSERT_EQ(cost->num_residuals(), 2);
       ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{3}));
@@ -76,8 +76,8 @@ TEST(PositionPriorSE3Test, ResidualsAndJacobiansAtRandomStates) {
     const Eigen::Vector3d e = Eigen::Vector3d(x[0], x[1], x[2]) - z;
     const Eigen::Vector3d expected = information.llt().matrixU() * e;
     const std::unique_ptr<ceres::CostFunction> direct = MakePositionPriorSE3Cost(z, information);
-    const std::unique_ptr<ceres::CostFunction> registered = type->make_cost(
-        MakeFactor(kPositionPriorSE3Tag, {7}, {z.x(), z.y(), z.z()}, information));
+    const std::unique_ptr<ceres::CostFunction> registered =
+        type->make_cost(MakeFactor(kPositionPriorSE3Tag, {7}, {z.x(), z.y(), z.z()}, information));
     for (const ceres::CostFunction* cost : {direct.get(), registered.get()}) {
       ASSERT_EQ(cost->num_residuals(), 3);
       ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{7}));

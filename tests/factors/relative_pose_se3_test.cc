@@ -100,8 +100,8 @@ TEST(RelativePoseSE3Test, RegistryPathGivesTheSameCost) {
   for (int trial = 0; trial < 50; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
     const State s = RandomState(&rng);
-    const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(MakeFactor(
-        kRelativePoseSE3Tag, {0, 1}, std::vector<double>(s.z, s.z + 7), s.information));
+    const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(
+        MakeFactor(kRelativePoseSE3Tag, {0, 1}, std::vector<double>(s.z, s.z + 7), s.information));
     ASSERT_NE(cost, nullptr);
     ExpectMatchesG2o(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, s);

@@ -400,7 +400,7 @@ TEST(IncrementalOptimizerTest, GaugeChangesMatchTheBatchOptimum) {
   EXPECT_LT(RelativeDifference(chi2, BatchChi2(graph)), 1e-6);
   // A pose prior anchors the map instead of its gauge vertex.
   Factor prior = MakeFactor("EDGE_PRIOR_SE2", {graph.vertices()[30].id}, {1.0, 2.0, 0.5},
-                                     Eigen::Matrix3d::Identity() * 100.0);
+                            Eigen::Matrix3d::Identity() * 100.0);
   ASSERT_TRUE(optimizer.AddFactor(prior).ok());
   ASSERT_TRUE(optimizer.Update().ok());
   PoseGraph with_prior = graph;
@@ -424,17 +424,12 @@ TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
   EXPECT_FALSE(optimizer.AddVertex(2, "VERTEX_NOPE", origin).ok());
   EXPECT_EQ(optimizer.vertex_count(), 2);
   const Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
+  EXPECT_FALSE(optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 7}, {1, 0, 0}, information)).ok());
+  EXPECT_FALSE(optimizer.AddFactor(MakeFactor("EDGE_NOPE", {0, 1}, {1, 0, 0}, information)).ok());
   EXPECT_FALSE(
-      optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 7}, {1, 0, 0}, information)).ok());
-  EXPECT_FALSE(
-      optimizer.AddFactor(MakeFactor("EDGE_NOPE", {0, 1}, {1, 0, 0}, information)).ok());
-  EXPECT_FALSE(
-      optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 1}, {nan[0], 0, 0}, information))
-          .ok());
-  EXPECT_FALSE(
-      optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 1}, {1, 0, 0}, -information)).ok());
-  EXPECT_FALSE(
-      optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 0}, {1, 0, 0}, information)).ok());
+      optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 1}, {nan[0], 0, 0}, information)).ok());
+  EXPECT_FALSE(optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 1}, {1, 0, 0}, -information)).ok());
+  EXPECT_FALSE(optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 0}, {1, 0, 0}, information)).ok());
   EXPECT_EQ(optimizer.factor_count(), 0);
   EXPECT_EQ(optimizer.RemoveFactor(0).code(), Status::Code::kNotFound);
   EXPECT_FALSE(optimizer.AddVertex(5, "VERTEX_SE2", nullptr).ok());
@@ -443,8 +438,7 @@ TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
   EXPECT_EQ(optimizer.RemoveVertex(9).code(), Status::Code::kNotFound);
   int64_t key = -1;
   ASSERT_TRUE(
-      optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 1}, {1, 0, 0}, information), &key)
-          .ok());
+      optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 1}, {1, 0, 0}, information), &key).ok());
   EXPECT_EQ(optimizer.RemoveVertex(1).code(), Status::Code::kFailedPrecondition);
   ASSERT_TRUE(optimizer.Update().ok());
   std::array<double, kMaxVertexAmbientSize> estimate{};
@@ -459,18 +453,18 @@ TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
   ASSERT_TRUE(optimizer.AddVertex(4, "VERTEX_SE2", far_pose).ok());
   EXPECT_FALSE(optimizer
                    .AddFactor(MakeFactor("EDGE_SE2_XY", {3, 1}, {4.0, 5.0},
-                                                  Eigen::Matrix2d::Identity()))
+                                         Eigen::Matrix2d::Identity()))
                    .ok());  // the pose comes first
-  ASSERT_TRUE(optimizer
-                  .AddFactor(MakeFactor("EDGE_SE2_XY", {1, 3}, {3.0, 0.0},
-                                                 Eigen::Matrix2d::Identity()))
-                  .ok());
+  ASSERT_TRUE(
+      optimizer
+          .AddFactor(MakeFactor("EDGE_SE2_XY", {1, 3}, {3.0, 0.0}, Eigen::Matrix2d::Identity()))
+          .ok());
   int64_t partial = -1;
-  ASSERT_TRUE(optimizer
-                  .AddFactor(MakeFactor("EDGE_SE2_XY", {4, 3}, {-1.0, 0.0},
-                                                 Eigen::Matrix2d::Identity()),
-                             &partial)
-                  .ok());
+  ASSERT_TRUE(
+      optimizer
+          .AddFactor(MakeFactor("EDGE_SE2_XY", {4, 3}, {-1.0, 0.0}, Eigen::Matrix2d::Identity()),
+                     &partial)
+          .ok());
   ASSERT_TRUE(optimizer.Estimate(1, estimate.data()).ok());
   const std::array<double, kMaxVertexAmbientSize> before = estimate;
   EXPECT_EQ(optimizer.Update().code(), Status::Code::kFailedPrecondition);
@@ -482,10 +476,9 @@ TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
   ASSERT_TRUE(optimizer.AddVertex(6, "VERTEX_SE2", spare_pose).ok());
   ASSERT_TRUE(optimizer.RemoveVertex(4).ok());
   int64_t pending = -1;
-  ASSERT_TRUE(optimizer
-                  .AddFactor(MakeFactor("EDGE_SE2", {1, 6}, {0.0, 1.0, 0.0}, information),
-                             &pending)
-                  .ok());
+  ASSERT_TRUE(
+      optimizer.AddFactor(MakeFactor("EDGE_SE2", {1, 6}, {0.0, 1.0, 0.0}, information), &pending)
+          .ok());
   ASSERT_TRUE(optimizer.RemoveFactor(pending).ok());  // added, never updated
   ASSERT_TRUE(optimizer.RemoveVertex(6).ok());
   EXPECT_TRUE(optimizer.Update().ok());

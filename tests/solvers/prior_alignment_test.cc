@@ -133,16 +133,15 @@ TEST(PriorAlignmentTest, CollinearPositionsTranslateOrUseAFullPrior) {
     ASSERT_TRUE(graph.AddVertex(i, VertexKind::kSE3, pose).ok());
   }
   for (int i = 0; i < 2; ++i) {
-    ASSERT_TRUE(
-        graph
-            .AddFactor(MakeFactor("EDGE_SE3:QUAT", {i, i + 1}, {1, 0, 0, 0, 0, 0, 1},
-                                           Eigen::MatrixXd::Identity(6, 6)))
-            .ok());
+    ASSERT_TRUE(graph
+                    .AddFactor(MakeFactor("EDGE_SE3:QUAT", {i, i + 1}, {1, 0, 0, 0, 0, 0, 1},
+                                          Eigen::MatrixXd::Identity(6, 6)))
+                    .ok());
   }
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(graph
                     .AddFactor(MakeFactor(kPositionPriorSE3Tag, {i}, {10.0 + i, 5, 0},
-                                                   Eigen::MatrixXd::Identity(3, 3)))
+                                          Eigen::MatrixXd::Identity(3, 3)))
                     .ok());
   }
   PoseGraph with_pose = graph;
@@ -153,9 +152,9 @@ TEST(PriorAlignmentTest, CollinearPositionsTranslateOrUseAFullPrior) {
   EXPECT_NEAR(graph.FindVertex(2)->estimate[1], 5.0, 1e-12);
   EXPECT_DOUBLE_EQ(graph.FindVertex(2)->estimate[6], 1.0);  // rotation untouched
 
-  const Factor pose = MakeFactor(
-      kPosePriorSE3Tag, {0}, {0, 0, 0, 0, 0, std::sin(0.5), std::cos(0.5)},  // yawed by 1 rad
-      Eigen::MatrixXd::Identity(6, 6));
+  const Factor pose = MakeFactor(kPosePriorSE3Tag, {0},
+                                 {0, 0, 0, 0, 0, std::sin(0.5), std::cos(0.5)},  // yawed by 1 rad
+                                 Eigen::MatrixXd::Identity(6, 6));
   ASSERT_TRUE(with_pose.AddFactor(pose).ok());
   ASSERT_TRUE(AlignToAbsolutePriors(&with_pose, &report).ok());
   EXPECT_EQ(report.pose, 1);
