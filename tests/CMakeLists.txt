@@ -144,6 +144,14 @@ if(CAIRN_BUILD_EXAMPLES)
                               "--covariance_vertices: the graph has no vertex 17"
                               cairn_optimize --input=${two_poses} --output=${CMAKE_CURRENT_BINARY_DIR}/not_written.g2o
                               --covariances=${CMAKE_CURRENT_BINARY_DIR}/c.json --covariance_vertices=0,17)
+  # An output naming an input is refused (a copy in the build tree: a regression would destroy
+  # it, not the committed file).
+  configure_file(tools/two_poses.g2o ${CMAKE_CURRENT_BINARY_DIR}/own_input.g2o COPYONLY)
+  set(own_input "${CMAKE_CURRENT_BINARY_DIR}/own_input.g2o")
+  cairn_add_tool_failure_test(PlotOutputIsItsInput "--output and --input name the same file"
+                              cairn_plot --input=${own_input} --output=${own_input})
+  cairn_add_tool_failure_test(OptimizeSummaryIsItsInput "--summary_json and --input name the same file"
+                              cairn_optimize --input=${own_input} --summary_json=${own_input})
   cairn_add_tool_failure_test(OptimizeTumAndKittiOnOneFile "--output_tum and --output_kitti name the same file"
                               cairn_optimize --input=${two_poses} --output_tum=${twice} --output_kitti=${twice})
   cairn_add_tool_failure_test(SimulateGroundTruthOnTheOutput "--output and --groundtruth name the same file"

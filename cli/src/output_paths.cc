@@ -7,6 +7,25 @@
 
 namespace cairn {
 namespace cli {
+namespace {
+
+// A device or FIFO (/dev/null, /dev/stdout) takes any number of streams and is no file to lose.
+bool IsStream(const std::string& path) {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  return !error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+         !std::filesystem::is_directory(status);
+}
+
+// `path` absolute, with `.`, `..` and existing links resolved.
+std::filesystem::path Resolved(const std::string& path) {
+  std::error_code error;
+  std::filesystem::path resolved = std::filesystem::weakly_canonical(path, error);
+  if (error) resolved = std::filesystem::absolute(path, error).lexically_normal();
+  return resolved;
+}
+
+}  // namespace
 
 Status CheckDistinctOutputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
   std::vector<std::pair<std::string, std::filesystem::path>> seen;
@@ -19,14 +38,8 @@ Status CheckDistinctOutputs(const std::vector<std::pair<std::string, std::string
       return Status::InvalidArgument("--" + flag + "=" + path +
                                      ": a symbolic link to a file that does not exist");
     }
-    // A device or FIFO (/dev/null) takes any number of streams.
-    const std::filesystem::file_status status = std::filesystem::status(path, error);
-    if (!error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
-        !std::filesystem::is_directory(status)) {
-      continue;
-    }
-    std::filesystem::path resolved = std::filesystem::weakly_canonical(path, error);
-    if (error) resolved = std::filesystem::absolute(path, error).lexically_normal();
+    if (IsStream(path)) continue;
+    const std::filesystem::path resolved = Resolved(path);
     for (const auto& [other_flag, other] : seen) {
       if (other == resolved) {
         return Status::InvalidArgument("--" + other_flag + " and --" + flag +
@@ -54,6 +67,21 @@ Status CheckOutputFolders(const std::vector<std::pair<std::string, std::string>>
     if (access(folder.c_str(), W_OK | X_OK) != 0) {
       return Status::InvalidArgument("--" + flag + "=" + path + ": folder " + folder +
                                      " is not writable");
+    }
+  }
+  return Status::Ok();
+}
+
+Status CheckOutputsAreNotInputs(const std::vector<std::pair<std::string, std::string>>& outputs,
+                                const std::vector<std::pair<std::string, std::string>>& inputs) {
+  for (const auto& [input_flag, input] : inputs) {
+    if (input.empty() || IsStream(input)) continue;
+    const std::filesystem::path input_file = Resolved(input);
+    for (const auto& [output_flag, output] : outputs) {
+      if (output.empty() || IsStream(output) || Resolved(output) != input_file) continue;
+      return Status::InvalidArgument("--" + output_flag + " and --" + input_flag +
+                                     " name the same file (" + output +
+                                     "): writing it would destroy the input");
     }
   }
   return Status::Ok();

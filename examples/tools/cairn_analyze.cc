@@ -37,6 +37,7 @@
 #include "cairn/cli/json_output.h"
 #include "cairn/cli/list_flags.h"
 #include "cairn/cli/markdown_table.h"
+#include "cairn/cli/output_paths.h"
 #include "cairn/cli/startup.h"
 #include "cairn/cli/timers.h"
 #include "cairn/core/graph_io.h"
@@ -105,6 +106,9 @@ int main(int argc, char** argv) {
       &argc, &argv, cairn::cli::OpenMp::kAsIs, {"input"});
   cairn::WeightRule rule = cairn::WeightRule::kGeometricMean;
   cairn::cli::ExitIfError(CheckFlags(&rule));
+  cairn::cli::ExitIfError(cairn::cli::CheckOutputs({{"json", FLAGS_json}}));
+  cairn::cli::ExitIfError(cairn::cli::CheckOutputsAreNotInputs(
+      {{"json", FLAGS_json}}, {{"input", FLAGS_input}, {"candidates", FLAGS_candidates}}));
   cairn::FactorRegistry registry;
   cairn::Status status = cairn::cli::RegisterFactors(FLAGS_plugins, &registry);
   if (!status.ok()) return Fail(status);

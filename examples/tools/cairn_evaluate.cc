@@ -106,6 +106,11 @@ int main(int argc, char** argv) {
     status =
         cairn::cli::CheckOutputs({{"json", FLAGS_json}, {"write_aligned", FLAGS_write_aligned}});
   }
+  if (status.ok()) {
+    status = cairn::cli::CheckOutputsAreNotInputs(
+        {{"json", FLAGS_json}, {"write_aligned", FLAGS_write_aligned}},
+        {{"estimate", FLAGS_estimate}, {"groundtruth", FLAGS_groundtruth}});
+  }
   if (!status.ok()) return Fail(status);
 
   Input estimate, groundtruth;

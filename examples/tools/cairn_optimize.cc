@@ -394,6 +394,14 @@ int main(int argc, char** argv) {
                                        {"plot", FLAGS_plot},
                                        {"covariances", FLAGS_covariances}});
   }
+  if (status.ok()) {  // --output may be --input: optimizing a file in place
+    status = cairn::cli::CheckOutputsAreNotInputs({{"summary_json", FLAGS_summary_json},
+                                                   {"output_tum", FLAGS_output_tum},
+                                                   {"output_kitti", FLAGS_output_kitti},
+                                                   {"plot", FLAGS_plot},
+                                                   {"covariances", FLAGS_covariances}},
+                                                  {{"input", FLAGS_input}});
+  }
   if (!status.ok()) return Fail(status);
 
   cairn::FactorRegistry registry;

@@ -11,6 +11,7 @@
 
 #include "cairn/cli/factors.h"
 #include "cairn/cli/failure.h"
+#include "cairn/cli/output_paths.h"
 #include "cairn/cli/startup.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/toolkit/graph_plot.h"
@@ -95,6 +96,12 @@ int main(int argc, char** argv) {
   options.width = FLAGS_width;
   options.title = FLAGS_title.empty() ? BaseName(FLAGS_input) : FLAGS_title;
   status = options.Validate();
+  if (status.ok()) status = cairn::cli::CheckOutputs({{"output", FLAGS_output}});
+  if (status.ok()) {
+    status = cairn::cli::CheckOutputsAreNotInputs(
+        {{"output", FLAGS_output}},
+        {{"input", FLAGS_input}, {"initial", FLAGS_initial}, {"groundtruth", FLAGS_groundtruth}});
+  }
   if (!status.ok()) return Fail(status);
 
   cairn::FactorRegistry registry;

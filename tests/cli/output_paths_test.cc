@@ -61,5 +61,20 @@ TEST(OutputPathsTest, RefusesOutputsWhoseFolderIsMissingOrReadOnly) {
   EXPECT_FALSE(CheckOutputs({{"output", dir.File("no/o.g2o")}}).ok());
 }
 
+// Issue: cairn_plot --output equal to --input destroyed the input after reading it.
+TEST(OutputPathsTest, RefusesAnOutputThatIsAnInput) {
+  const testing::ScratchDir dir;
+  const std::string map = dir.File("map.g2o");
+  { std::ofstream(map) << "VERTEX_SE2 0 0 0 0\n"; }
+  EXPECT_THAT(
+      CheckOutputsAreNotInputs({{"output", dir.path() + "/./map.g2o"}}, {{"input", map}}).message(),
+      ::testing::HasSubstr("--output and --input name the same file"));
+  ASSERT_EQ(::symlink(map.c_str(), dir.File("link.g2o").c_str()), 0);
+  EXPECT_FALSE(CheckOutputsAreNotInputs({{"json", dir.File("link.g2o")}}, {{"input", map}}).ok());
+  EXPECT_TRUE(CheckOutputsAreNotInputs({{"output", dir.File("out.svg")}}, {{"input", map}}).ok());
+  EXPECT_TRUE(CheckOutputsAreNotInputs({{"output", ""}}, {{"input", map}}).ok());
+  EXPECT_TRUE(CheckOutputsAreNotInputs({{"output", "/dev/null"}}, {{"input", "/dev/null"}}).ok());
+}
+
 }  // namespace
 }  // namespace cairn::cli

@@ -22,7 +22,13 @@ Status CheckDistinctOutputs(const std::vector<std::pair<std::string, std::string
 // needs none), so that a run does not write its first outputs and then fail on a later one.
 Status CheckOutputFolders(const std::vector<std::pair<std::string, std::string>>& outputs);
 
-// Both checks, as every tool runs them before any work.
+// InvalidArgument when an output names the same file as an input (both non-empty, compared as
+// CheckDistinctOutputs compares; devices and FIFOs exempt): writing it would destroy the input,
+// e.g. cairn_plot --output=map.g2o --input=map.g2o. Inputs are `{flag, path}` like outputs.
+Status CheckOutputsAreNotInputs(const std::vector<std::pair<std::string, std::string>>& outputs,
+                                const std::vector<std::pair<std::string, std::string>>& inputs);
+
+// Both output checks (distinct, folders), as every tool runs them before any work.
 Status CheckOutputs(const std::vector<std::pair<std::string, std::string>>& outputs);
 
 }  // namespace cli
