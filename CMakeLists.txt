@@ -24,8 +24,8 @@ option(CAIRN_BUILD_TESTS "Build the GoogleTest suite" ${CAIRN_TOP_LEVEL})
 option(CAIRN_BUILD_EXAMPLES "Build the example programs and command-line tools" ${CAIRN_TOP_LEVEL})
 option(CAIRN_BUILD_BENCHMARKS "Build the benchmark executables" ${CAIRN_TOP_LEVEL})
 # The Python module (python/, pybind11): AUTO builds it when pybind11 and Python's development
-# files are found, ON requires them. Never with CAIRN_SANITIZE (an instrumented extension does
-# not load into the uninstrumented interpreter).
+# files are found, ON requires them. Never with CAIRN_SANITIZE or CAIRN_BUILD_FUZZERS (an
+# instrumented extension does not load into the uninstrumented interpreter).
 set(CAIRN_BUILD_PYTHON ${cairn_python_default} CACHE STRING
     "Build the Python module into build/python (AUTO, ON, OFF)")
 set_property(CACHE CAIRN_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
@@ -102,7 +102,7 @@ endif()
 if(CAIRN_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
-if(CAIRN_SANITIZE OR CAIRN_BUILD_PYTHON STREQUAL "OFF")
+if(CAIRN_SANITIZE OR CAIRN_BUILD_FUZZERS OR CAIRN_BUILD_PYTHON STREQUAL "OFF")
   set(cairn_python_wanted FALSE)
 elseif(CAIRN_BUILD_PYTHON STREQUAL "AUTO")
   find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module)
