@@ -62,6 +62,11 @@ class LevenbergMarquardt::Minimizer {
   void Save();
   void Restore();
   void Record(int iteration, double cost, bool accepted, Clock::time_point start);
+  // One step from the point just accepted with the last factorization (a chord step: the
+  // gradient here, the damped Hessian of the point before), kept when it lowers `cost`. It costs
+  // a linearization and a solve, no factorization, and takes up the last linear-convergence
+  // step the function tolerance stopped short of.
+  Status ChordStep(double* cost);
 
   const OptimizerOptions* options_ = nullptr;
   OptimizerSummary* summary_ = nullptr;
@@ -224,6 +229,27 @@ void LevenbergMarquardt::Minimizer::Record(int iteration, double cost, bool acce
   summary_->trace.push_back({iteration, 2.0 * cost, SecondsSince(start), accepted});
 }
 
+Status LevenbergMarquardt::Minimizer::ChordStep(double* cost) {
+  double linearized_cost = 0.0;
+  if (!Evaluate(/*linearize=*/true, &linearized_cost))
+    return Status::Internal("cairn's minimizer: a Jacobian is not finite");
+  Eigen::VectorXd step;
+  const Clock::time_point linear_start = Clock::now();
+  const Status solved = normal_.Solve(-gradient_, &step);
+  summary_->linear_solver_seconds += SecondsSince(linear_start);
+  ++summary_->linear_solves;
+  if (!solved.ok() || !step.allFinite()) return Status::Ok();  // the accepted point stands
+  Save();
+  MoveBy(step);
+  double polished = 0.0;
+  if (Evaluate(/*linearize=*/false, &polished) && polished < *cost) {
+    *cost = polished;
+  } else {
+    Restore();
+  }
+  return Status::Ok();
+}
+
 Status LevenbergMarquardt::Minimizer::Run(const OptimizerOptions& options, Clock::time_point start,
                                           OptimizerSummary* summary) {
   options_ = &options;
@@ -279,9 +305,12 @@ Status LevenbergMarquardt::Minimizer::Run(const OptimizerOptions& options, Clock
         const double decrease = cost - candidate_cost;
         const double relative = decrease / model_decrease;
         if (std::abs(decrease) <= options_->function_tolerance * cost) {
-          // Converged; the candidate is kept when it is no worse.
+          // Converged; the candidate is kept when it is no worse, then polished.
           if (decrease < 0.0) Restore();
-          if (decrease > 0.0) cost = candidate_cost;
+          if (decrease > 0.0) {
+            cost = candidate_cost;
+            CAIRN_RETURN_IF_ERROR(ChordStep(&cost));
+          }
           termination = "CONVERGENCE";
           Record(iteration, cost, decrease > 0.0, start);
           break;

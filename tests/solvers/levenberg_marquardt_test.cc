@@ -59,9 +59,11 @@ void ExpectSameOptimumAsCeres(const PoseGraph& graph, OptimizerOptions::Algorith
           << "vertex " << ours.vertices()[v].id << " coordinate " << k;
     }
   }
-  // One linear solve per iteration; the trace starts at the initial chi2, never rises (rejected
-  // steps keep the point) and ends at the final one.
-  EXPECT_EQ(our_summary.linear_solves, our_summary.iterations);
+  // One linear solve per iteration (and the chord step's when the function tolerance stopped
+  // it); the trace starts at the initial chi2, never rises (rejected steps keep the point) and
+  // ends at the final one.
+  EXPECT_GE(our_summary.linear_solves, our_summary.iterations);
+  EXPECT_LE(our_summary.linear_solves, our_summary.iterations + 1);
   ASSERT_EQ(our_summary.trace.size(), static_cast<size_t>(our_summary.iterations) + 1);
   EXPECT_DOUBLE_EQ(our_summary.trace.front().chi2, our_summary.initial_chi2);
   EXPECT_DOUBLE_EQ(our_summary.trace.back().chi2, our_summary.final_chi2);
@@ -176,6 +178,30 @@ TEST(LevenbergMarquardtTest, StopsAtTheIterationLimit) {
   EXPECT_EQ(summary.termination, "NO_CONVERGENCE");
   EXPECT_FALSE(summary.converged);
   EXPECT_LT(summary.final_chi2, summary.initial_chi2);
+}
+
+// The default stop (relative decrease below 1e-6) ends near the optimum itself: the chord step
+// from the last factorization takes up the step the tolerance stopped short of. On smallGrid3D
+// the defaults stopped 2.1e-8 (relative chi2) above the tightly converged optimum without it,
+// above g2o's own result; with it, 1.1e-9.
+TEST(LevenbergMarquardtTest, DefaultStopIsPolishedByAChordStep) {
+  PoseGraph input(&testing::BuiltinRegistry());
+  CAIRN_READ_DATASET_OR_SKIP("smallGrid3D.g2o", &input);
+  PoseGraph defaults = input, tight = input;
+  OptimizerSummary default_summary, tight_summary;
+  ASSERT_TRUE(Optimize(&defaults, OptimizerOptions(), &default_summary).ok());
+  OptimizerOptions tight_options;
+  tight_options.function_tolerance = 1e-14;
+  tight_options.gradient_tolerance = 1e-14;
+  tight_options.parameter_tolerance = 1e-14;
+  ASSERT_TRUE(Optimize(&tight, tight_options, &tight_summary).ok());
+  EXPECT_EQ(default_summary.minimizer, "cairn");
+  EXPECT_TRUE(default_summary.converged) << default_summary.termination;
+  EXPECT_LT(default_summary.iterations, tight_summary.iterations);
+  EXPECT_EQ(default_summary.linear_solves, default_summary.iterations + 1);
+  EXPECT_GE(default_summary.final_chi2, tight_summary.final_chi2 * (1.0 - 1e-12));
+  EXPECT_LT(default_summary.final_chi2, tight_summary.final_chi2 * (1.0 + 5e-9))
+      << "tight optimum " << tight_summary.final_chi2;
 }
 
 // A cost that turns non-finite away from its start: the first step's candidate is rejected

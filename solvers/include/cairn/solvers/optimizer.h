@@ -55,6 +55,9 @@ struct OptimizerOptions {
   // The relative cost change is Ceres' default 1e-6: from the chordal guess it ends every dataset
   // within 1e-6 of the chi2 reached with 1e-10, and it stops flat problems (ais2klinik's weakly
   // determined corridor: 8 iterations instead of 20); docs/benchmarks.md, "Defaults: no flags".
+  // When it stops cairn's minimizer, one chord step (the last factorization, the gradient at the
+  // accepted point; no new factorization) takes up the linear-convergence tail it stopped short
+  // of, and is kept only if it lowers the cost.
   double function_tolerance = 1e-6;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;
