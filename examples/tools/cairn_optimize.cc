@@ -437,16 +437,14 @@ int main(int argc, char** argv) {
   if (!FLAGS_plot.empty()) before = std::make_unique<cairn::PoseGraph>(graph);
 
   cairn::OptimizerSummary summary;
-  double top_down_chi2 = 0.0;
-  std::string levels;
+  cairn::internal::HierarchicalSolveReport hierarchy;
   cairn::CycleSolverSummary cycle;
   cairn::GncSummary gnc_summary;
   status = cycle_space ? OptimizeInCycleSpace(&graph, FLAGS_max_iterations, &summary, &cycle)
            : gnc ? OptimizeWithGnc(gnc_loss, gnc_from_odometry, &graph, &summary, &gnc_summary)
-           : hierarchical
-               ? cairn::internal::SolveHierarchical(options, FLAGS_hierarchy_final_pass, &graph,
-                                                    &summary, &top_down_chi2, &levels)
-               : cairn::Optimize(&graph, options, &summary);
+           : hierarchical ? cairn::internal::SolveHierarchical(options, FLAGS_hierarchy_final_pass,
+                                                               &graph, &summary, &hierarchy)
+                          : cairn::Optimize(&graph, options, &summary);
   if (!status.ok()) return Fail(status);
   if (!FLAGS_output.empty()) {
     status = cairn::WriteG2o(graph, FLAGS_output);
@@ -511,8 +509,10 @@ int main(int argc, char** argv) {
     std::printf("max loop resid.  %.3g\n", cycle.max_loop_residual);
   }
   if (hierarchical) {
-    std::printf("hierarchy        %s, level-0 chi2 top-down %.10g, final level-0 pass %s\n",
-                levels.c_str(), top_down_chi2, FLAGS_hierarchy_final_pass ? "on (lm)" : "off");
+    std::printf("hierarchy        %s, level-0 chi2 top-down %.10g%s, final level-0 pass %s\n",
+                hierarchy.levels.c_str(), hierarchy.top_down_chi2,
+                hierarchy.top_down_kept ? "" : " (above the input's: discarded, input kept)",
+                FLAGS_hierarchy_final_pass ? "on (lm)" : "off");
   }
   if (gnc) {
     std::printf("gnc              %s from %s: %d steps, %zu loop closures kept, %zu rejected\n",
@@ -579,6 +579,11 @@ int main(int argc, char** argv) {
                  {"max_loop_residual", cycle.max_loop_residual},
                  {"cycle_basis", FLAGS_cycle_basis},
                  {"loop_steps", cycle.loop_steps}});
+  }
+  if (hierarchical) {
+    json.update({{"hierarchy_levels", hierarchy.levels},
+                 {"top_down_chi2", hierarchy.top_down_chi2},
+                 {"top_down_kept", hierarchy.top_down_kept}});
   }
   status = cairn::cli::WriteJson(FLAGS_summary_json, json);
   if (!status.ok()) return Fail(status);

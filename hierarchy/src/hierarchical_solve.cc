@@ -10,7 +10,7 @@ namespace cairn {
 namespace internal {
 
 Status SolveHierarchical(const OptimizerOptions& options, bool final_pass, PoseGraph* graph,
-                         OptimizerSummary* summary, double* top_down_chi2, std::string* levels) {
+                         OptimizerSummary* summary, HierarchicalSolveReport* report) {
   const auto start = std::chrono::steady_clock::now();
   if (graph->vertices().empty()) return Status::InvalidArgument("the graph has no vertices");
   CAIRN_RETURN_IF_ERROR(CheckPoseVertices(*graph, "--solver=hierarchical"));
@@ -23,18 +23,29 @@ Status SolveHierarchical(const OptimizerOptions& options, bool final_pass, PoseG
           " is " + graph->VariableTypeOf(vertex).name + ", others " + VertexKindName(kind));
     }
   }
+  *report = HierarchicalSolveReport();
   double initial_chi2 = 0.0;
   CAIRN_RETURN_IF_ERROR(ComputeChi2(*graph, &initial_chi2));
   std::unique_ptr<PoseHierarchy> hierarchy;
   CAIRN_RETURN_IF_ERROR(
       PoseHierarchy::Create(HierarchyOptions(), kind, &graph->registry(), &hierarchy));
   CAIRN_RETURN_IF_ERROR(hierarchy->Build(*graph, nullptr));
-  CAIRN_RETURN_IF_ERROR(ComputeChi2(hierarchy->level(0), top_down_chi2));
+  CAIRN_RETURN_IF_ERROR(ComputeChi2(hierarchy->level(0), &report->top_down_chi2));
+  report->top_down_kept = !(report->top_down_chi2 > initial_chi2);
+  report->levels = std::to_string(hierarchy->num_levels()) + " levels:";
+  for (int k = 0; k < hierarchy->num_levels(); ++k) {
+    report->levels += (k == 0 ? " " : " / ") + std::to_string(hierarchy->num_nodes(k));
+  }
+  report->levels += " nodes";
   *summary = OptimizerSummary();
-  if (final_pass) CAIRN_RETURN_IF_ERROR(hierarchy->OptimizeLevel0(options, summary));
-  const PoseGraph& level0 = hierarchy->level(0);
-  for (const Vertex& vertex : level0.vertices()) {
-    CAIRN_RETURN_IF_ERROR(graph->SetEstimate(vertex.id, vertex.estimate.data()));
+  if (report->top_down_kept) {
+    if (final_pass) CAIRN_RETURN_IF_ERROR(hierarchy->OptimizeLevel0(options, summary));
+    const PoseGraph& level0 = hierarchy->level(0);
+    for (const Vertex& vertex : level0.vertices()) {
+      CAIRN_RETURN_IF_ERROR(graph->SetEstimate(vertex.id, vertex.estimate.data()));
+    }
+  } else if (final_pass) {
+    CAIRN_RETURN_IF_ERROR(Optimize(graph, options, summary));
   }
   summary->initial_chi2 = initial_chi2;
   summary->initial_objective = initial_chi2;
@@ -44,15 +55,11 @@ Status SolveHierarchical(const OptimizerOptions& options, bool final_pass, PoseG
     summary->components = static_cast<int>(graph->ConnectedComponents().size());
     CAIRN_RETURN_IF_ERROR(ComputeChi2(*graph, &summary->final_chi2));
     summary->final_objective = summary->final_chi2;
-    summary->termination = "HIERARCHY_TOP_DOWN";
+    summary->termination =
+        report->top_down_kept ? "HIERARCHY_TOP_DOWN" : "HIERARCHY_TOP_DOWN_DISCARDED";
   }
   summary->total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  *levels = std::to_string(hierarchy->num_levels()) + " levels:";
-  for (int k = 0; k < hierarchy->num_levels(); ++k) {
-    *levels += (k == 0 ? " " : " / ") + std::to_string(hierarchy->num_nodes(k));
-  }
-  *levels += " nodes";
   return Status::Ok();
 }
 

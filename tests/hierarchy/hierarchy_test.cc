@@ -484,6 +484,87 @@ TEST(HierarchyRefine, RefineAroundImprovesTheRegionAndHoldsRepresentatives) {
   for (int i = 0; i < 3; ++i) EXPECT_EQ(hierarchy->NodeEstimate(0, 6)[i], rep6[i]);
 }
 
+// A garage (SE3, 600 poses) with a planar robot's information, as in cubicle: odometry z 4e6 and
+// roll/pitch 1e6 against x, y 100 and yaw 6.25, loop closures with almost no z (0.0425) and
+// rotation 400. The hierarchy's rigid group moves carry the coarse levels' loosely determined
+// yaw into whole groups and break the stiff edges between them; `stiff` false keeps the
+// simulator's own (isotropic) information.
+PoseGraph PlanarRobotGarage(bool stiff) {
+  SimulationOptions options;
+  options.world = World::kGarage;
+  options.pose_count = 600;
+  options.seed = 1;
+  options.translation_sigma = 0.01;
+  options.rotation_sigma = 0.002;
+  const PoseGraph simulated = Simulated(options);
+  if (!stiff) return simulated;
+  PoseGraph graph(&BuiltinRegistry());
+  for (const Vertex& vertex : simulated.vertices()) EXPECT_TRUE(graph.AddVertex(vertex).ok());
+  for (Factor factor : simulated.factors()) {
+    const bool odometry = std::abs(factor.vertices[1] - factor.vertices[0]) == 1;
+    Eigen::Matrix<double, 6, 1> diagonal;
+    if (odometry) {
+      diagonal << 100, 100, 4e6, 1e6, 1e6, 6.25;
+    } else {
+      diagonal << 44.4, 44.4, 0.0425, 400, 400, 400;
+    }
+    factor.information = diagonal.asDiagonal();
+    EXPECT_TRUE(graph.AddFactor(std::move(factor)).ok());
+  }
+  return graph;
+}
+
+// Before the check, the batch solve returned the top-down result however much worse than its
+// input (cubicle: chi2 9.67e6 -> 7.37e7 from the file's guess, 33,209 -> 2.1e6 from chordal).
+TEST(HierarchicalSolve, DiscardsATopDownResultWorseThanItsInput) {
+  const PoseGraph input = PlanarRobotGarage(/*stiff=*/true);
+  double input_chi2 = 0.0;
+  ASSERT_TRUE(ComputeChi2(input, &input_chi2).ok());
+
+  PoseGraph top_down_only = input;
+  OptimizerSummary summary;
+  internal::HierarchicalSolveReport report;
+  ASSERT_TRUE(internal::SolveHierarchical(OptimizerOptions::FromEstimates(), false, &top_down_only,
+                                          &summary, &report)
+                  .ok());
+  EXPECT_FALSE(report.top_down_kept);
+  EXPECT_GT(report.top_down_chi2, 2.0 * input_chi2);
+  EXPECT_EQ(summary.termination, "HIERARCHY_TOP_DOWN_DISCARDED");
+  EXPECT_FALSE(summary.converged);
+  EXPECT_DOUBLE_EQ(summary.initial_chi2, input_chi2);
+  EXPECT_DOUBLE_EQ(summary.final_chi2, input_chi2);
+  for (size_t v = 0; v < input.vertices().size(); ++v) {
+    EXPECT_EQ(top_down_only.vertices()[v].estimate, input.vertices()[v].estimate);
+  }
+
+  PoseGraph with_final_pass = input;
+  ASSERT_TRUE(internal::SolveHierarchical(OptimizerOptions::FromEstimates(), true, &with_final_pass,
+                                          &summary, &report)
+                  .ok());
+  EXPECT_FALSE(report.top_down_kept);
+  EXPECT_TRUE(summary.converged) << summary.termination;
+  PoseGraph plain = input;
+  OptimizerSummary plain_summary;
+  ASSERT_TRUE(Optimize(&plain, OptimizerOptions::FromEstimates(), &plain_summary).ok());
+  EXPECT_NEAR(summary.final_chi2, plain_summary.final_chi2, 1e-9 * plain_summary.final_chi2);
+}
+
+TEST(HierarchicalSolve, KeepsATopDownResultBetterThanItsInput) {
+  PoseGraph graph = PlanarRobotGarage(/*stiff=*/false);
+  double input_chi2 = 0.0;
+  ASSERT_TRUE(ComputeChi2(graph, &input_chi2).ok());
+  OptimizerSummary summary;
+  internal::HierarchicalSolveReport report;
+  ASSERT_TRUE(internal::SolveHierarchical(OptimizerOptions::FromEstimates(), false, &graph,
+                                          &summary, &report)
+                  .ok());
+  EXPECT_TRUE(report.top_down_kept);
+  EXPECT_EQ(summary.termination, "HIERARCHY_TOP_DOWN");
+  EXPECT_LT(report.top_down_chi2, 0.01 * input_chi2);
+  EXPECT_NEAR(summary.final_chi2, report.top_down_chi2, 1e-12 * report.top_down_chi2);
+  EXPECT_EQ(report.levels.rfind("3 levels: 600 / ", 0), 0u) << report.levels;
+}
+
 // The hierarchy groups poses: a landmark graph is refused, by the batch solve and by Build.
 TEST(HierarchyBadInput, LandmarksAreRefused) {
   PoseGraph graph(&BuiltinRegistry());
@@ -492,10 +573,9 @@ TEST(HierarchyBadInput, LandmarksAreRefused) {
                          "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2_XY 0 5 1 1 1 0 1\n",
                          &graph));
   OptimizerSummary summary;
-  double top_down = 0.0;
-  std::string levels;
+  internal::HierarchicalSolveReport report;
   const Status batch =
-      internal::SolveHierarchical(OptimizerOptions(), true, &graph, &summary, &top_down, &levels);
+      internal::SolveHierarchical(OptimizerOptions(), true, &graph, &summary, &report);
   EXPECT_EQ(batch.code(), Status::Code::kFailedPrecondition);
   EXPECT_NE(batch.message().find(
                 "--solver=hierarchical needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), vertex 5 "
