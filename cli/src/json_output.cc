@@ -50,11 +50,11 @@ std::string FormatJson(const Json& json) {
   return text + "]\n";
 }
 
-Status WriteJson(const std::string& path, const Json& json) {
+Status WriteJson(const std::string& path, const Json& json, AtomicFileSet* outputs) {
   Json stamped;
   const Status status = WithSchemaVersion(json, &stamped);
   if (!status.ok()) return path.empty() ? status : status.WithPrefix(path);
-  return path.empty() ? Status::Ok() : WriteFileAtomically(path, FormatJson(stamped));
+  return path.empty() ? Status::Ok() : WriteOrStage(outputs, path, FormatJson(stamped));
 }
 
 }  // namespace cli

@@ -72,15 +72,22 @@ Status WriteThrough(const std::string& path, const std::string& content, bool* r
   return Status::Ok();
 }
 
+// A name in `directory` not taken yet: `.cairn-` and 16 random hex digits.
+std::string RandomName(const std::string& directory) {
+  static thread_local std::mt19937_64 random = [] {
+    std::random_device device;
+    return std::mt19937_64(static_cast<uint64_t>(device()) << 32 ^ device() ^ ::getpid());
+  }();
+  char suffix[17];
+  std::snprintf(suffix, sizeof(suffix), "%016llx", static_cast<unsigned long long>(random()));
+  return directory + "/.cairn-" + suffix;
+}
+
 // A new file in `directory` with a unique random name, created exclusively (O_EXCL, never
 // through a link planted there) with mode 0666, so the kernel applies the umask and default ACLs.
 int CreateTemporary(const std::string& directory, std::string* name) {
-  std::random_device device;
-  std::mt19937_64 random(static_cast<uint64_t>(device()) << 32 ^ device() ^ ::getpid());
   for (int attempt = 0; attempt < 100; ++attempt) {
-    char suffix[17];
-    std::snprintf(suffix, sizeof(suffix), "%016llx", static_cast<unsigned long long>(random()));
-    *name = directory + "/.cairn-" + suffix;
+    *name = RandomName(directory);
     const int fd =
         ::open(name->c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd >= 0 || errno != EEXIST) return fd;
@@ -89,15 +96,45 @@ int CreateTemporary(const std::string& directory, std::string* name) {
   return -1;
 }
 
+// A second hard link to `target` beside it, so a rename undone can put the old file back; empty
+// where the file system or the kernel's link protections refuse one.
+std::string LinkBackup(const std::string& target) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const std::string name = RandomName(DirectoryOf(target));
+    if (::link(target.c_str(), name.c_str()) == 0) return name;
+    if (errno != EEXIST) break;
+  }
+  return "";
+}
+
+void SyncDirectory(const std::string& directory) {
+  // Best effort: some file systems do not allow opening a directory.
+  const int fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
 }  // namespace
 
-Status WriteFileAtomically(const std::string& path, const std::string& content) {
+AtomicFileSet::~AtomicFileSet() { Discard(); }
+
+void AtomicFileSet::Discard() {
+  for (const Output& output : outputs_) {
+    if (!output.temporary.empty()) std::remove(output.temporary.c_str());
+  }
+  outputs_.clear();
+}
+
+Status AtomicFileSet::Stage(const std::string& path, const std::string& content) {
   if (path.empty()) return Status::InvalidArgument("an output path is empty");
+  Output output;
+  output.path = path;
+  output.target = path;
   // What `path` names, looked up by the kernel (so a symbolic link is followed only where the
   // kernel's protections allow it, e.g. fs.protected_symlinks in sticky directories).
-  std::string target = path;
   struct stat info;
-  bool exists = false;
   {
     Descriptor named(::open(path.c_str(), O_PATH | O_CLOEXEC));
     if (named.fd >= 0) {
@@ -105,14 +142,12 @@ Status WriteFileAtomically(const std::string& path, const std::string& content) 
         const int error = errno;
         return Status::IoError(path + ": cannot inspect: " + ErrnoText(error));
       }
-      exists = true;
+      output.existed = true;
       if (S_ISDIR(info.st_mode)) return Status::IoError(path + ": is a directory");
-      if (!S_ISREG(info.st_mode)) {
-        bool regular = false;
-        CAIRN_RETURN_IF_ERROR(WriteThrough(path, content, &regular));
-        if (!regular) return Status::Ok();
-        if (::fstat(named.fd, &info) != 0 || !S_ISREG(info.st_mode))
-          return Status::IoError(path + ": changed while being written");
+      if (!S_ISREG(info.st_mode)) {  // a stream, written by Commit
+        output.content = content;
+        outputs_.push_back(std::move(output));
+        return Status::Ok();
       }
       // A link given as the output: its target is replaced, the link stays. The kernel's own
       // resolution of the open file names the target.
@@ -123,7 +158,7 @@ Status WriteFileAtomically(const std::string& path, const std::string& content) 
         const ssize_t length = ::readlink(fd_path.c_str(), resolved, sizeof(resolved) - 1);
         if (length <= 0 || resolved[0] != '/')
           return Status::IoError(path + ": cannot resolve the symbolic link's target");
-        target.assign(resolved, static_cast<size_t>(length));
+        output.target.assign(resolved, static_cast<size_t>(length));
       }
     } else {
       const int error = errno;
@@ -135,23 +170,26 @@ Status WriteFileAtomically(const std::string& path, const std::string& content) 
       if (error != ENOENT) return Status::IoError(path + ": cannot open: " + ErrnoText(error));
     }
   }
+  for (const Output& other : outputs_) {
+    if (!other.temporary.empty() && other.target == output.target) {
+      return Status::InvalidArgument(path + ": staged twice (as " + other.path + ")");
+    }
+  }
 
   // A regular or new file: a temporary created exclusively beside the target, given the
-  // replaced file's permission bits (not setuid/setgid) and, where allowed, its owner; synced,
-  // then renamed into place.
-  const std::string directory = DirectoryOf(target);
-  std::string temporary;
-  const int fd = CreateTemporary(directory, &temporary);
+  // replaced file's permission bits (not setuid/setgid) and, where allowed, its owner; synced.
+  const std::string directory = DirectoryOf(output.target);
+  const int fd = CreateTemporary(directory, &output.temporary);
   if (fd < 0) {
     const int error = errno;
     return Status::IoError(path + ": cannot create a temporary file in " + directory + ": " +
                            ErrnoText(error));
   }
-  if (exists) {
+  if (output.existed) {
     (void)::fchown(fd, info.st_uid, info.st_gid);  // root only; best effort
     (void)::fchmod(fd, info.st_mode & 01777);      // best effort (some file systems refuse)
   }
-  // The data reaches the disk (fsync) before the rename makes it visible under `path`.
+  // The data reaches the disk (fsync) before Commit's rename makes it visible under `path`.
   bool written = WriteAll(fd, content) && ::fsync(fd) == 0;
   int error = written ? 0 : errno;
   if (::close(fd) != 0 && written) {
@@ -159,23 +197,71 @@ Status WriteFileAtomically(const std::string& path, const std::string& content) 
     error = errno;
   }
   if (!written) {
-    std::remove(temporary.c_str());
+    std::remove(output.temporary.c_str());
     return Status::IoError(path + ": write failed: " + ErrnoText(error));
   }
-  if (std::rename(temporary.c_str(), target.c_str()) != 0) {
-    error = errno;
-    std::remove(temporary.c_str());
-    return Status::IoError(path + ": cannot rename " + temporary +
-                           " into place: " + ErrnoText(error));
-  }
-  // The rename itself is durable once the directory is synced (best effort: some file systems
-  // do not allow opening a directory).
-  const int directory_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (directory_fd >= 0) {
-    ::fsync(directory_fd);
-    ::close(directory_fd);
-  }
+  outputs_.push_back(std::move(output));
   return Status::Ok();
+}
+
+Status AtomicFileSet::Commit() {
+  // Streams first: once one fails, no file has been published.
+  for (const Output& output : outputs_) {
+    if (!output.temporary.empty()) continue;
+    bool regular = false;
+    Status status = WriteThrough(output.path, output.content, &regular);
+    if (status.ok() && regular) status = Status::IoError(output.path + ": changed while staged");
+    if (!status.ok()) {
+      Discard();
+      return status;
+    }
+  }
+  // Then the renames; the first that fails undoes those before it.
+  std::vector<std::string> backups(outputs_.size());
+  std::vector<size_t> published;
+  Status status;
+  for (size_t i = 0; i < outputs_.size() && status.ok(); ++i) {
+    Output& output = outputs_[i];
+    if (output.temporary.empty()) continue;
+    if (output.existed) backups[i] = LinkBackup(output.target);
+    if (std::rename(output.temporary.c_str(), output.target.c_str()) != 0) {
+      const int error = errno;
+      status = Status::IoError(output.path + ": cannot rename " + output.temporary +
+                               " into place: " + ErrnoText(error));
+      break;
+    }
+    output.temporary.clear();
+    published.push_back(i);
+  }
+  if (!status.ok()) {
+    for (size_t i : published) {
+      const Output& output = outputs_[i];
+      if (!backups[i].empty()) {
+        if (std::rename(backups[i].c_str(), output.target.c_str()) == 0) backups[i].clear();
+      } else if (!output.existed) {
+        std::remove(output.target.c_str());
+      }
+    }
+  }
+  for (const std::string& backup : backups) {
+    if (!backup.empty()) std::remove(backup.c_str());
+  }
+  // Each rename is durable once its directory is synced.
+  if (status.ok()) {
+    for (size_t i : published) SyncDirectory(DirectoryOf(outputs_[i].target));
+  }
+  Discard();
+  return status;
+}
+
+Status WriteFileAtomically(const std::string& path, const std::string& content) {
+  AtomicFileSet set;
+  CAIRN_RETURN_IF_ERROR(set.Stage(path, content));
+  return set.Commit();
+}
+
+Status WriteOrStage(AtomicFileSet* outputs, const std::string& path, const std::string& content) {
+  return outputs != nullptr ? outputs->Stage(path, content) : WriteFileAtomically(path, content);
 }
 
 }  // namespace cairn

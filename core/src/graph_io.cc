@@ -64,10 +64,10 @@ Status ReadGraph(const std::string& path, GraphFormat format, const ReadOptions&
   return ReadGraphFromStream(in, path, format, options, graph, report);
 }
 
-Status WriteG2o(const PoseGraph& graph, const std::string& path) {
+Status WriteG2o(const PoseGraph& graph, const std::string& path, AtomicFileSet* outputs) {
   std::ostringstream out;
   WriteG2oToStream(graph, out);
-  return WriteFileAtomically(path, out.str());
+  return WriteOrStage(outputs, path, out.str());
 }
 
 }  // namespace cairn

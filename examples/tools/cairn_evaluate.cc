@@ -133,12 +133,14 @@ int main(int argc, char** argv) {
   status = cairn::ComputeRpe(pairs, FLAGS_delta, ate.alignment, &rpe);
   if (!status.ok()) return Fail(status);
 
+  // Both outputs or neither (cairn/core/atomic_file.h).
+  cairn::AtomicFileSet outputs;
   if (!FLAGS_write_aligned.empty()) {
     cairn::Trajectory aligned = estimate.trajectory;
     for (cairn::StampedPose& stamped : aligned.poses) {
       stamped.pose = ate.alignment.Apply(stamped.pose);
     }
-    status = cairn::WriteTum(FLAGS_write_aligned, aligned);
+    status = cairn::WriteTum(FLAGS_write_aligned, aligned, &outputs);
     if (!status.ok()) return Fail(status);
   }
 
@@ -186,7 +188,8 @@ int main(int argc, char** argv) {
   AddStatistics("ate", ate.statistics, &json);
   AddStatistics("rpe_trans", rpe.translation, &json);
   AddStatistics("rpe_rot_rad", rpe.rotation, &json);
-  status = cairn::cli::WriteJson(FLAGS_json, json);
+  status = cairn::cli::WriteJson(FLAGS_json, json, &outputs);
+  if (status.ok()) status = outputs.Commit();
   if (!status.ok()) return Fail(status);
   return 0;
 }

@@ -201,7 +201,8 @@ cairn::Status ComputeCovariances(
 // --plot: the initial guess (grey) under the optimized graph, in one SVG.
 cairn::Status WritePlot(const cairn::PoseGraph& before, const cairn::PoseGraph& after,
                         const std::string& name, const std::string& init,
-                        const cairn::OptimizerSummary& summary, cairn::PlotOptions options) {
+                        const cairn::OptimizerSummary& summary, cairn::PlotOptions options,
+                        cairn::AtomicFileSet* outputs) {
   cairn::GraphPlotSources sources;
   sources.estimate = &after;
   sources.estimate_label = "optimized";
@@ -217,7 +218,7 @@ cairn::Status WritePlot(const cairn::PoseGraph& before, const cairn::PoseGraph& 
                   ": before and after optimization" + chi2;
   std::vector<cairn::PlotLayer> layers;
   CAIRN_RETURN_IF_ERROR(cairn::MakeGraphPlotLayers(sources, &layers));
-  return cairn::WriteSvgPlot(layers, options, FLAGS_plot);
+  return cairn::WriteSvgPlot(layers, options, FLAGS_plot, outputs);
 }
 
 // --robust=gnc_tls|gnc_gm: GNC over the loop closures; its summary fills the fields the
@@ -307,14 +308,14 @@ cairn::Status CheckCovarianceVertices(
 }
 
 // --output_tum, --output_kitti: the optimized pose vertices in id order (trajectory.h).
-cairn::Status WriteTrajectories(const cairn::PoseGraph& graph) {
+cairn::Status WriteTrajectories(const cairn::PoseGraph& graph, cairn::AtomicFileSet* outputs) {
   if (FLAGS_output_tum.empty() && FLAGS_output_kitti.empty()) return cairn::Status::Ok();
   const cairn::Trajectory trajectory = cairn::TrajectoryFromGraph(graph);
   if (!FLAGS_output_tum.empty()) {
-    CAIRN_RETURN_IF_ERROR(cairn::WriteTum(FLAGS_output_tum, trajectory));
+    CAIRN_RETURN_IF_ERROR(cairn::WriteTum(FLAGS_output_tum, trajectory, outputs));
   }
   return FLAGS_output_kitti.empty() ? cairn::Status::Ok()
-                                    : cairn::WriteKitti(FLAGS_output_kitti, trajectory);
+                                    : cairn::WriteKitti(FLAGS_output_kitti, trajectory, outputs);
 }
 
 }  // namespace
@@ -448,11 +449,13 @@ int main(int argc, char** argv) {
                                                     &summary, &top_down_chi2, &levels)
                : cairn::Optimize(&graph, options, &summary);
   if (!status.ok()) return Fail(status);
+  // Every output is staged, then all are published at the end, or none (atomic_file.h).
+  cairn::AtomicFileSet outputs;
   if (!FLAGS_output.empty()) {
-    status = cairn::WriteG2o(graph, FLAGS_output);
+    status = cairn::WriteG2o(graph, FLAGS_output, &outputs);
     if (!status.ok()) return Fail(status);
   }
-  status = WriteTrajectories(graph);
+  status = WriteTrajectories(graph, &outputs);
   if (!status.ok()) return Fail(status);
   std::vector<cairn::VertexCovariance> covariances;
   std::vector<cairn::JointCovariance> joint;
@@ -461,14 +464,14 @@ int main(int argc, char** argv) {
     status = ComputeCovariances(graph, covariance_ids, covariance_pairs, &covariances, &joint,
                                 &covariance_report);
     if (status.ok())
-      status =
-          cairn::WriteCovariancesJson(covariances, joint, summary.converged, FLAGS_covariances);
+      status = cairn::WriteCovariancesJson(covariances, joint, summary.converged, FLAGS_covariances,
+                                           &outputs);
     if (!status.ok()) return Fail(status);
   }
   if (before != nullptr) {
     const bool tree = report.vertices_from_factors && init_used == "file";
-    status =
-        WritePlot(*before, graph, name, tree ? "spanning_tree" : init_used, summary, plot_options);
+    status = WritePlot(*before, graph, name, tree ? "spanning_tree" : init_used, summary,
+                       plot_options, &outputs);
     if (!status.ok()) return Fail(status);
   }
 
@@ -580,7 +583,8 @@ int main(int argc, char** argv) {
                  {"cycle_basis", FLAGS_cycle_basis},
                  {"loop_steps", cycle.loop_steps}});
   }
-  status = cairn::cli::WriteJson(FLAGS_summary_json, json);
+  status = cairn::cli::WriteJson(FLAGS_summary_json, json, &outputs);
+  if (status.ok()) status = outputs.Commit();
   if (!status.ok()) return Fail(status);
   if (!summary.converged && !FLAGS_allow_no_convergence) {
     std::fprintf(stderr,

@@ -106,10 +106,13 @@ int main(int argc, char** argv) {
   }
   if (status.ok()) status = cairn::ComputeChi2(graph, &initial_chi2);
   if (status.ok()) status = cairn::ComputeChi2(at_truth, &truth_chi2);
-  if (status.ok()) status = cairn::WriteG2o(graph, FLAGS_output);
-  if (status.ok()) status = cairn::WriteG2o(truth_graph, groundtruth);
+  // The three files or none (cairn/core/atomic_file.h).
+  cairn::AtomicFileSet outputs;
+  if (status.ok()) status = cairn::WriteG2o(graph, FLAGS_output, &outputs);
+  if (status.ok()) status = cairn::WriteG2o(truth_graph, groundtruth, &outputs);
   if (status.ok())
-    status = cairn::WriteTum(groundtruth_tum, cairn::TrajectoryFromGraph(truth_graph));
+    status = cairn::WriteTum(groundtruth_tum, cairn::TrajectoryFromGraph(truth_graph), &outputs);
+  if (status.ok()) status = outputs.Commit();
   if (!status.ok()) return Fail(status);
 
   std::printf("world            %s (%s)\n", cairn::WorldName(options.world),

@@ -27,7 +27,7 @@ std::string MatrixJson(const Eigen::MatrixXd& matrix) {
 
 Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances,
                             const std::vector<JointCovariance>& pairs, bool converged,
-                            const std::string& path) {
+                            const std::string& path, AtomicFileSet* outputs) {
   std::string out =
       "{\n  \"schema_version\": " + std::to_string(CAIRN_JSON_SCHEMA_VERSION) +
       ",\n  \"converged\": " + (converged ? "true" : "false") + ",\n  \"convention\": " +
@@ -55,7 +55,7 @@ Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances,
     out += "  ]";
   }
   out += "\n}\n";
-  return WriteFileAtomically(path, out);
+  return WriteOrStage(outputs, path, out);
 }
 
 }  // namespace cairn

@@ -7,7 +7,7 @@
 
 namespace cairn {
 
-Status WriteKitti(const std::string& path, const Trajectory& trajectory) {
+Status WriteKitti(const std::string& path, const Trajectory& trajectory, AtomicFileSet* outputs) {
   // KITTI has no timestamps: the poses only have to be there and finite.
   if (trajectory.poses.empty()) return Status::InvalidArgument(path + ": trajectory has no poses");
   for (size_t i = 0; i < trajectory.poses.size(); ++i) {
@@ -25,7 +25,7 @@ Status WriteKitti(const std::string& path, const Trajectory& trajectory) {
       content += FormatDouble(stamped.pose.t[row]) + (row < 2 ? ' ' : '\n');
     }
   }
-  return WriteFileAtomically(path, content);
+  return WriteOrStage(outputs, path, content);
 }
 
 }  // namespace cairn

@@ -393,10 +393,10 @@ Status RenderSvgPlot(const std::vector<PlotLayer>& layers, const PlotOptions& op
 }
 
 Status WriteSvgPlot(const std::vector<PlotLayer>& layers, const PlotOptions& options,
-                    const std::string& path) {
+                    const std::string& path, AtomicFileSet* outputs) {
   std::string svg;
   CAIRN_RETURN_IF_ERROR(RenderSvgPlot(layers, options, &svg));
-  return WriteFileAtomically(path, svg);
+  return WriteOrStage(outputs, path, svg);
 }
 
 }  // namespace cairn

@@ -216,7 +216,7 @@ Status ReadTrajectory(const std::string& path, TrajectoryFormat format, Trajecto
                                             : ReadG2oVertices(in, path, out);
 }
 
-Status WriteTum(const std::string& path, const Trajectory& trajectory) {
+Status WriteTum(const std::string& path, const Trajectory& trajectory, AtomicFileSet* outputs) {
   CAIRN_RETURN_IF_ERROR(CheckTrajectory(trajectory).WithPrefix(path));
   std::string content = "# timestamp tx ty tz qx qy qz qw\n";
   for (const StampedPose& stamped : trajectory.poses) {
@@ -225,7 +225,7 @@ Status WriteTum(const std::string& path, const Trajectory& trajectory) {
     for (int i = 0; i < 4; ++i) content += ' ' + FormatDouble(stamped.pose.q.coeffs()[i]);
     content += '\n';
   }
-  return WriteFileAtomically(path, content);
+  return WriteOrStage(outputs, path, content);
 }
 
 Status AssociateById(const Trajectory& estimate, const Trajectory& groundtruth,

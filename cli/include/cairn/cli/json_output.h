@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cairn/core/atomic_file.h"
 #include "cairn/core/status.h"
 
 namespace cairn {
@@ -48,8 +49,9 @@ Status WithSchemaVersion(const Json& json, Json* stamped);
 
 // Writes FormatJson of WithSchemaVersion(json) to `path` atomically (cairn/core/atomic_file.h);
 // an empty `path` (the flag unset) writes nothing. Fails as WithSchemaVersion does, writing
-// nothing.
-Status WriteJson(const std::string& path, const Json& json);
+// nothing. With `outputs`, staged there instead (published by its Commit,
+// cairn/core/atomic_file.h).
+Status WriteJson(const std::string& path, const Json& json, AtomicFileSet* outputs = nullptr);
 
 }  // namespace cli
 }  // namespace cairn

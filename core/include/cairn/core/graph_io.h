@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/core/atomic_file.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
 
@@ -46,8 +47,9 @@ Status ReadGraphFromStream(std::istream& in, const std::string& name, GraphForma
 
 // Writes `graph` in g2o format to `path` through a temporary file renamed into place, so a
 // failure never leaves half a file. Lines read from a g2o file whose values are unchanged are
-// written back verbatim.
-Status WriteG2o(const PoseGraph& graph, const std::string& path);
+// written back verbatim. With `outputs`, staged there instead (published by its Commit,
+// cairn/core/atomic_file.h).
+Status WriteG2o(const PoseGraph& graph, const std::string& path, AtomicFileSet* outputs = nullptr);
 void WriteG2oToStream(const PoseGraph& graph, std::ostream& out);
 
 }  // namespace cairn

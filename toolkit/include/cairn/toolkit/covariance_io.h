@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/core/atomic_file.h"
 #include "cairn/core/status.h"
 #include "cairn/solvers/covariance.h"
 
@@ -15,9 +16,10 @@ namespace cairn {
 // ...]}, ...], "pairs": [{"first": 3, "second": 250, "covariance": [[...], ...]}, ...]} ("pairs"
 // only when there are some; rows of the matrices, first's rows and columns first; shortest
 // round-trip numbers), through a temporary file renamed into place.
+// With `outputs`, staged there instead (published by its Commit, cairn/core/atomic_file.h).
 Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances,
                             const std::vector<JointCovariance>& pairs, bool converged,
-                            const std::string& path);
+                            const std::string& path, AtomicFileSet* outputs = nullptr);
 
 }  // namespace cairn
 

@@ -13,7 +13,9 @@ namespace cairn {
 // exactly-round-tripping); no timestamps, no comment (KITTI files have none). SE2 poses are
 // already lifted (trajectory.h). Atomic as WriteTum; fails without writing on an empty
 // trajectory or a pose that is not finite (timestamps are not looked at: KITTI has none).
-Status WriteKitti(const std::string& path, const Trajectory& trajectory);
+// With `outputs`, staged there instead (published by its Commit, cairn/core/atomic_file.h).
+Status WriteKitti(const std::string& path, const Trajectory& trajectory,
+                  AtomicFileSet* outputs = nullptr);
 
 }  // namespace cairn
 

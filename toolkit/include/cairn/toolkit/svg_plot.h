@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "cairn/core/atomic_file.h"
 #include "cairn/core/status.h"
 
 namespace cairn {
@@ -112,8 +113,9 @@ std::string FormatTickLabel(double value, double step);
 Status RenderSvgPlot(const std::vector<PlotLayer>& layers, const PlotOptions& options,
                      std::string* svg);
 // RenderSvgPlot written to `path` through a temporary file renamed into place.
+// With `outputs`, staged there instead (published by its Commit, cairn/core/atomic_file.h).
 Status WriteSvgPlot(const std::vector<PlotLayer>& layers, const PlotOptions& options,
-                    const std::string& path);
+                    const std::string& path, AtomicFileSet* outputs = nullptr);
 
 }  // namespace cairn
 

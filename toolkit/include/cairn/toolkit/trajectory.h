@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/core/atomic_file.h"
 #include "cairn/core/pose.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
@@ -62,7 +63,9 @@ Status ReadTrajectory(const std::string& path, TrajectoryFormat format, Trajecto
 // Writes `trajectory` in TUM format (a header comment, then "timestamp tx ty tz qx qy qz qw"
 // with shortest exactly-round-tripping numbers) through a temporary file renamed into place.
 // Fails without writing if CheckTrajectory fails, so whatever is written reads back.
-Status WriteTum(const std::string& path, const Trajectory& trajectory);
+// With `outputs`, staged there instead (published by its Commit, cairn/core/atomic_file.h).
+Status WriteTum(const std::string& path, const Trajectory& trajectory,
+                AtomicFileSet* outputs = nullptr);
 
 // A ground-truth pose matched to an estimated one (the same instant).
 struct PosePair {

@@ -1,0 +1,96 @@
+// AtomicFileSet: several outputs published all or none; a failing stream or rename leaves no
+// new file and no temporary, and a replaced file keeps its old content.
+#include <sys/stat.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "cairn/core/atomic_file.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "test_util.h"
+
+namespace cairn {
+namespace {
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+TEST(AtomicFileSetTest, NothingIsVisibleBeforeCommit) {
+  testing::ScratchDir dir;
+  AtomicFileSet outputs;
+  ASSERT_TRUE(outputs.Stage(dir.File("a.txt"), "a\n").ok());
+  ASSERT_TRUE(outputs.Stage(dir.File("b.txt"), "b\n").ok());
+  EXPECT_EQ(dir.List().size(), 2u);  // the two temporaries only
+  EXPECT_FALSE(std::ifstream(dir.File("a.txt")).good());
+  ASSERT_TRUE(outputs.Commit().ok());
+  EXPECT_THAT(dir.List(), ::testing::ElementsAre("a.txt", "b.txt"));
+  EXPECT_EQ(ReadAll(dir.File("b.txt")), "b\n");
+}
+
+TEST(AtomicFileSetTest, AnUncommittedSetLeavesNothing) {
+  testing::ScratchDir dir;
+  {
+    AtomicFileSet outputs;
+    ASSERT_TRUE(outputs.Stage(dir.File("a.txt"), "a\n").ok());
+  }
+  EXPECT_TRUE(dir.List().empty());
+}
+
+// /dev/full takes the open and refuses the write (ENOSPC): the files staged before it are not
+// published.
+TEST(AtomicFileSetTest, AFullDeviceLeavesNoNewFile) {
+  testing::ScratchDir dir;
+  ASSERT_TRUE(WriteFileAtomically(dir.File("old.txt"), "old\n").ok());
+  AtomicFileSet outputs;
+  ASSERT_TRUE(outputs.Stage(dir.File("new.txt"), "new\n").ok());
+  ASSERT_TRUE(outputs.Stage(dir.File("old.txt"), "replaced\n").ok());
+  ASSERT_TRUE(outputs.Stage("/dev/full", "x\n").ok());
+  const Status status = outputs.Commit();
+  EXPECT_EQ(status.code(), Status::Code::kIoError);
+  EXPECT_THAT(status.message(), ::testing::HasSubstr("/dev/full"));
+  EXPECT_THAT(dir.List(), ::testing::ElementsAre("old.txt"));
+  EXPECT_EQ(ReadAll(dir.File("old.txt")), "old\n");
+}
+
+// A rename that fails (here: a directory appeared at the last output's path after staging, which
+// no permission check stops, root included) undoes the earlier ones: the created file is
+// removed, the replaced one holds its old content again, no temporary or backup is left.
+TEST(AtomicFileSetTest, AFailedRenameUndoesTheEarlierOnes) {
+  testing::ScratchDir dir;
+  ASSERT_TRUE(WriteFileAtomically(dir.File("old.txt"), "old\n").ok());
+  ASSERT_EQ(::chmod(dir.File("old.txt").c_str(), 0600), 0);
+  AtomicFileSet outputs;
+  ASSERT_TRUE(outputs.Stage(dir.File("old.txt"), "replaced\n").ok());
+  ASSERT_TRUE(outputs.Stage(dir.File("new.txt"), "new\n").ok());
+  ASSERT_TRUE(outputs.Stage(dir.File("last.txt"), "last\n").ok());
+  ASSERT_EQ(::mkdir(dir.File("last.txt").c_str(), 0700), 0);
+  ASSERT_TRUE(WriteFileAtomically(dir.File("last.txt/inside"), "x").ok());  // not empty
+  const Status status = outputs.Commit();
+  EXPECT_EQ(status.code(), Status::Code::kIoError);
+  EXPECT_THAT(status.message(), ::testing::HasSubstr("last.txt: cannot rename"));
+  EXPECT_THAT(dir.List(), ::testing::ElementsAre("last.txt", "old.txt"));
+  EXPECT_EQ(ReadAll(dir.File("old.txt")), "old\n");
+  struct stat info;
+  ASSERT_EQ(::stat(dir.File("old.txt").c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0777, 0600u);
+}
+
+TEST(AtomicFileSetTest, RefusesOneFileStagedTwice) {
+  testing::ScratchDir dir;
+  AtomicFileSet outputs;
+  ASSERT_TRUE(outputs.Stage(dir.File("a.txt"), "a\n").ok());
+  const Status status = outputs.Stage(dir.File("a.txt"), "again\n");
+  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
+  ASSERT_TRUE(outputs.Commit().ok());
+  EXPECT_THAT(dir.List(), ::testing::ElementsAre("a.txt"));
+  EXPECT_EQ(ReadAll(dir.File("a.txt")), "a\n");
+}
+
+}  // namespace
+}  // namespace cairn
