@@ -269,10 +269,8 @@ cairn::Status CheckTrajectoryOutputs(const cairn::PoseGraph& graph) {
         std::string(FLAGS_output_tum.empty() ? "--output_kitti" : "--output_tum") +
         ": the graph has no pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT)");
   }
-  constexpr cairn::VertexId kExactDoubleLimit = cairn::VertexId{1} << 53;
   for (const cairn::StampedPose& pose : trajectory.poses) {
-    if (!FLAGS_output_tum.empty() &&
-        (pose.id > kExactDoubleLimit || pose.id < -kExactDoubleLimit)) {
+    if (!FLAGS_output_tum.empty() && !cairn::IsExactTimestampId(pose.id)) {
       return cairn::Status::InvalidArgument(
           "--output_tum: vertex id " + std::to_string(pose.id) +
           " is beyond 2^53, where its TUM timestamp (a double) cannot hold it exactly");

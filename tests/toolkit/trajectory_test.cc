@@ -280,6 +280,23 @@ TEST(TrajectoryTest, BadG2oInputNamesPathAndLine) {
                   ":1: VERTEX_SE3:QUAT: vertex 3: vertex quaternion is zero");
 }
 
+// Ids beyond 2^53 would read as equal timestamps (4611686018427387911 and ...913 are one
+// double); the first such line is refused, 2^53 itself still reads exactly.
+TEST(TrajectoryTest, G2oIdsBeyondExactTimestampsAreRefusedAtTheirLine) {
+  ExpectReadError("a.g2o",
+                  "VERTEX_SE2 1 0 0 0\nVERTEX_SE2 4611686018427387911 0 0 0\n"
+                  "VERTEX_SE2 4611686018427387913 1 0 0\n",
+                  ":2: VERTEX_SE2: vertex id 4611686018427387911 is beyond 2^53");
+  ExpectReadError("a.g2o", "VERTEX_SE2 -9007199254740993 0 0 0\n",
+                  ":1: VERTEX_SE2: vertex id -9007199254740993 is beyond 2^53");
+  const Trajectory exact = TrajectoryOfText(
+      "b.g2o", "VERTEX_SE2 9007199254740991 0 0 0\nVERTEX_SE2 9007199254740992 1 0 0\n");
+  ASSERT_EQ(exact.poses.size(), 2u);
+  EXPECT_EQ(exact.poses[1].id, 9007199254740992);
+  EXPECT_EQ(exact.poses[1].timestamp, 9007199254740992.0);
+  EXPECT_LT(exact.poses[0].timestamp, exact.poses[1].timestamp);
+}
+
 TEST(TrajectoryTest, MissingFileIsNotFound) {
   ScratchDir dir;
   Trajectory trajectory = Sentinel();

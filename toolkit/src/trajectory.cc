@@ -117,6 +117,11 @@ Status ReadG2oVertices(std::istream& in, const std::string& path, Trajectory* ou
       return Status::InvalidArgument(location + ": duplicate vertex id " +
                                      std::to_string(vertex.id));
     }
+    if (!IsExactTimestampId(vertex.id)) {
+      return Status::InvalidArgument(location + ": vertex id " + std::to_string(vertex.id) +
+                                     " is beyond 2^53, where its timestamp (the id as a double) "
+                                     "would equal other ids'");
+    }
     return graph.AddVertex(std::move(vertex)).WithPrefix(location);
   };
   CAIRN_RETURN_IF_ERROR(ForEachDataLine(in, path, read_line));

@@ -29,6 +29,13 @@ struct Trajectory {
   std::vector<StampedPose> poses;
 };
 
+// The largest |id| a timestamp (a double) holds exactly: beyond 2^53 distinct ids collide.
+constexpr VertexId kMaxExactTimestampId = VertexId{1} << 53;
+// Whether `id` as a timestamp is exact.
+constexpr bool IsExactTimestampId(VertexId id) {
+  return id <= kMaxExactTimestampId && id >= -kMaxExactTimestampId;
+}
+
 // The graph's pose vertices in increasing id order, timestamp = id. Other vertices (landmarks,
 // a plugin's variables) are no part of a trajectory and are left out.
 Trajectory TrajectoryFromGraph(const PoseGraph& graph);
@@ -55,8 +62,9 @@ Status ResolveTrajectoryFormat(const std::string& path, TrajectoryFormat format,
 //        timestamps; id = 0-based pose order.
 //   g2o: only VERTEX_SE2 and VERTEX_SE3:QUAT lines are read (edges, FIX, landmarks and any
 //        other tag are ignored, so a file of vertices only is a valid ground truth, and a
-//        landmark graph's trajectory is its poses); duplicate ids are rejected; poses sorted by
-//        id, timestamp = id.
+//        landmark graph's trajectory is its poses); duplicate ids and ids beyond 2^53 (whose
+//        timestamps would collide, IsExactTimestampId) are rejected at their line; poses
+//        sorted by id, timestamp = id.
 // A file without poses is an error.
 Status ReadTrajectory(const std::string& path, TrajectoryFormat format, Trajectory* out);
 
