@@ -95,6 +95,9 @@ if(CAIRN_BUILD_EXAMPLES)
   add_test(NAME ToolPipeline.OutputsAllOrNone
            COMMAND "${tools_dir}/outputs_all_or_none.sh" "$<TARGET_FILE_DIR:cairn_simulate>"
                    "${CMAKE_CURRENT_BINARY_DIR}/outputs_all_or_none")
+  add_test(NAME ToolPipeline.BigIdOutputs
+           COMMAND "${tools_dir}/big_id_outputs.sh" "$<TARGET_FILE_DIR:cairn_simulate>"
+                   "${CMAKE_CURRENT_BINARY_DIR}/big_id_outputs")
   add_test(NAME ToolPipeline.AnalyzeJson
            COMMAND "${tools_dir}/analyze_json.sh" "$<TARGET_FILE_DIR:cairn_analyze>"
                    "${CMAKE_CURRENT_BINARY_DIR}/analyze_json")
