@@ -1,12 +1,14 @@
-# libFuzzer targets for the graph readers (and, on inputs they accept, the g2o writer and the
-# optimizer). Only built with -DCAIRN_BUILD_FUZZERS=ON and clang, e.g.
+# libFuzzer targets: the graph readers (and, on inputs they accept, the g2o writer and the
+# optimizer), whole-graph checks of an accepted g2o file (graph_checks), the TUM reader with
+# the evaluation and the candidate-set reader with the ranking. Only built with -DCAIRN_BUILD_FUZZERS=ON and clang, e.g.
 #
 #   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCAIRN_BUILD_FUZZERS=ON \
 #     -DCAIRN_BUILD_TESTS=OFF -DCAIRN_BUILD_EXAMPLES=OFF -DCAIRN_BUILD_BENCHMARKS=OFF
 #   cmake --build build-fuzz -j2
 #   build-fuzz/tests/fuzz/g2o_reader_fuzzer -max_total_time=30 tests/fuzz/corpus/g2o
 #
-# .ci/run runs each fuzzer for 30 s on the seed corpora in corpus/.
+# .ci/run runs each fuzzer for its budget on its seed corpus in corpus/<fuzzer>/ (slices of the
+# datasets, a few KB each).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR
     "CAIRN_BUILD_FUZZERS needs clang (libFuzzer), but the C++ compiler is "
@@ -44,7 +46,8 @@ foreach(module ${CAIRN_MODULE_TARGETS})
   target_compile_options(${module} PRIVATE ${CAIRN_FUZZ_LIBRARY_FLAGS})
 endforeach()
 
-foreach(fuzzer g2o_reader_fuzzer toro_reader_fuzzer)
+foreach(fuzzer g2o_reader_fuzzer toro_reader_fuzzer graph_checks_fuzzer tum_reader_fuzzer
+               candidate_reader_fuzzer)
   add_executable(${fuzzer} ${fuzzer}.cc)
   target_link_libraries(${fuzzer} PRIVATE cairn::cairn glog::glog)
   target_compile_options(${fuzzer} PRIVATE ${CAIRN_FUZZ_EXECUTABLE_FLAGS})

@@ -297,6 +297,19 @@ TEST(TrajectoryTest, G2oIdsBeyondExactTimestampsAreRefusedAtTheirLine) {
   EXPECT_LT(exact.poses[0].timestamp, exact.poses[1].timestamp);
 }
 
+// A stream reads as the file it is named after (what the TUM fuzzer feeds).
+TEST(TrajectoryTest, ReadsFromAStreamUnderItsName) {
+  std::istringstream good("# t x y z qx qy qz qw\n1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n");
+  Trajectory trajectory;
+  ASSERT_TRUE(ReadTrajectoryFromStream(good, "in.tum", TrajectoryFormat::kAuto, &trajectory).ok());
+  ASSERT_EQ(trajectory.poses.size(), 2u);
+  EXPECT_EQ(trajectory.poses[1].timestamp, 2.0);
+  std::istringstream bad("1 0 0 0 0 0 0\n");
+  EXPECT_THAT(
+      ReadTrajectoryFromStream(bad, "in.tum", TrajectoryFormat::kTum, &trajectory).message(),
+      HasSubstr("in.tum:1: expected 8 fields"));
+}
+
 TEST(TrajectoryTest, MissingFileIsNotFound) {
   ScratchDir dir;
   Trajectory trajectory = Sentinel();

@@ -212,13 +212,20 @@ Status ResolveTrajectoryFormat(const std::string& path, TrajectoryFormat format,
   return Status::Ok();
 }
 
+Status ReadTrajectoryFromStream(std::istream& in, const std::string& name, TrajectoryFormat format,
+                                Trajectory* out) {
+  TrajectoryFormat resolved;
+  CAIRN_RETURN_IF_ERROR(ResolveTrajectoryFormat(name, format, &resolved));
+  return resolved == TrajectoryFormat::kTum ? ReadTum(in, name, out)
+                                            : ReadG2oVertices(in, name, out);
+}
+
 Status ReadTrajectory(const std::string& path, TrajectoryFormat format, Trajectory* out) {
   TrajectoryFormat resolved;
   CAIRN_RETURN_IF_ERROR(ResolveTrajectoryFormat(path, format, &resolved));
   std::ifstream in(path);
   if (!in) return Status::NotFound(path + ": cannot open for reading");
-  return resolved == TrajectoryFormat::kTum ? ReadTum(in, path, out)
-                                            : ReadG2oVertices(in, path, out);
+  return ReadTrajectoryFromStream(in, path, resolved, out);
 }
 
 Status WriteTum(const std::string& path, const Trajectory& trajectory, AtomicFileSet* outputs) {

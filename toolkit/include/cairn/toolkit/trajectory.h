@@ -1,6 +1,7 @@
 #ifndef CAIRN_TOOLKIT_TRAJECTORY_H_
 #define CAIRN_TOOLKIT_TRAJECTORY_H_
 
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,10 @@ Status ResolveTrajectoryFormat(const std::string& path, TrajectoryFormat format,
 //        sorted by id, timestamp = id.
 // A file without poses is an error.
 Status ReadTrajectory(const std::string& path, TrajectoryFormat format, Trajectory* out);
+// The same from a stream; `name` stands for the path in messages (and, with kAuto, gives the
+// format by its extension).
+Status ReadTrajectoryFromStream(std::istream& in, const std::string& name, TrajectoryFormat format,
+                                Trajectory* out);
 
 // Writes `trajectory` in TUM format (a header comment, then "timestamp tx ty tz qx qy qz qw"
 // with shortest exactly-round-tripping numbers) through a temporary file renamed into place.
