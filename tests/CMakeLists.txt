@@ -177,6 +177,13 @@ if(CAIRN_BUILD_EXAMPLES)
                               --output=${CMAKE_CURRENT_BINARY_DIR}/moon.g2o)
   cairn_add_tool_failure_test(SimulateTooFewPoses "2 to [0-9]+ poses, got 1" cairn_simulate --poses=1
                               --output=${CMAKE_CURRENT_BINARY_DIR}/one.g2o)
+  # Flags used only after reading are checked before it: the missing file is not reached.
+  cairn_add_tool_failure_test(EvaluateUnknownMatchBeforeReading "unknown --match 'nearest'"
+                              cairn_evaluate --estimate=${missing} --groundtruth=${two_poses}
+                              --match=nearest)
+  cairn_add_tool_failure_test(EvaluateBadTimeDifferenceBeforeReading
+                              "--max_time_difference must be finite and >= 0" cairn_evaluate
+                              --estimate=${missing} --groundtruth=${two_poses} --max_time_difference=-1)
   cairn_add_tool_failure_test(EvaluateMissingFile "no_such_file.g2o: cannot open" cairn_evaluate
                               --estimate=${missing} --groundtruth=${two_poses})
   cairn_add_tool_failure_test(EvaluateEmptyTrajectory "empty.tum: no poses" cairn_evaluate

@@ -64,14 +64,29 @@ cairn::Status Associate(const Input& estimate, const Input& groundtruth, std::st
                           groundtruth.format == cairn::TrajectoryFormat::kG2o;
     *match = both_g2o ? "id" : "timestamp";
   }
+  // --match was checked before reading (CheckFlags).
   if (*match == "id") {
     return cairn::AssociateById(estimate.trajectory, groundtruth.trajectory, pairs);
   }
-  if (*match == "timestamp") {
-    return cairn::AssociateByTimestamp(estimate.trajectory, groundtruth.trajectory,
-                                       FLAGS_max_time_difference, pairs);
+  return cairn::AssociateByTimestamp(estimate.trajectory, groundtruth.trajectory,
+                                     FLAGS_max_time_difference, pairs);
+}
+
+// Before any work: the flags that are only used after reading (--match, the formats,
+// --max_time_difference) name something valid.
+cairn::Status CheckFlags() {
+  if (!FLAGS_match.empty() && FLAGS_match != "id" && FLAGS_match != "timestamp") {
+    return cairn::Status::InvalidArgument("unknown --match '" + FLAGS_match + "' (id, timestamp)");
   }
-  return cairn::Status::InvalidArgument("unknown --match '" + *match + "' (id, timestamp)");
+  if (!std::isfinite(FLAGS_max_time_difference) || FLAGS_max_time_difference < 0.0) {
+    return cairn::Status::InvalidArgument("--max_time_difference must be finite and >= 0, got " +
+                                          std::to_string(FLAGS_max_time_difference));
+  }
+  cairn::TrajectoryFormat format;
+  CAIRN_RETURN_IF_ERROR(
+      cairn::ParseTrajectoryFormat(FLAGS_estimate_format, &format).WithPrefix("--estimate_format"));
+  return cairn::ParseTrajectoryFormat(FLAGS_groundtruth_format, &format)
+      .WithPrefix("--groundtruth_format");
 }
 
 void PrintRow(const char* name, const cairn::ErrorStatistics& s, double factor) {
@@ -98,6 +113,7 @@ int main(int argc, char** argv) {
 
   cairn::AlignmentType alignment_type;
   cairn::Status status = cairn::ParseAlignmentType(FLAGS_alignment, &alignment_type);
+  if (status.ok()) status = CheckFlags();
   if (status.ok() && FLAGS_delta < 1) {
     status =
         cairn::Status::InvalidArgument("--delta must be >= 1, got " + std::to_string(FLAGS_delta));
