@@ -92,6 +92,12 @@ if(CAIRN_BUILD_EXAMPLES)
   add_test(NAME ToolPipeline.OptimizeTrajectoriesAndNoConvergence
            COMMAND "${tools_dir}/optimize_outputs.sh" "$<TARGET_FILE_DIR:cairn_simulate>"
                    "${CMAKE_CURRENT_BINARY_DIR}/optimize_outputs")
+  add_test(NAME ToolPipeline.OutputsAllOrNone
+           COMMAND "${tools_dir}/outputs_all_or_none.sh" "$<TARGET_FILE_DIR:cairn_simulate>"
+                   "${CMAKE_CURRENT_BINARY_DIR}/outputs_all_or_none")
+  add_test(NAME ToolPipeline.BigIdOutputs
+           COMMAND "${tools_dir}/big_id_outputs.sh" "$<TARGET_FILE_DIR:cairn_simulate>"
+                   "${CMAKE_CURRENT_BINARY_DIR}/big_id_outputs")
   add_test(NAME ToolPipeline.AnalyzeJson
            COMMAND "${tools_dir}/analyze_json.sh" "$<TARGET_FILE_DIR:cairn_analyze>"
                    "${CMAKE_CURRENT_BINARY_DIR}/analyze_json")
@@ -171,6 +177,13 @@ if(CAIRN_BUILD_EXAMPLES)
                               --output=${CMAKE_CURRENT_BINARY_DIR}/moon.g2o)
   cairn_add_tool_failure_test(SimulateTooFewPoses "2 to [0-9]+ poses, got 1" cairn_simulate --poses=1
                               --output=${CMAKE_CURRENT_BINARY_DIR}/one.g2o)
+  # Flags used only after reading are checked before it: the missing file is not reached.
+  cairn_add_tool_failure_test(EvaluateUnknownMatchBeforeReading "unknown --match 'nearest'"
+                              cairn_evaluate --estimate=${missing} --groundtruth=${two_poses}
+                              --match=nearest)
+  cairn_add_tool_failure_test(EvaluateBadTimeDifferenceBeforeReading
+                              "--max_time_difference must be finite and >= 0" cairn_evaluate
+                              --estimate=${missing} --groundtruth=${two_poses} --max_time_difference=-1)
   cairn_add_tool_failure_test(EvaluateMissingFile "no_such_file.g2o: cannot open" cairn_evaluate
                               --estimate=${missing} --groundtruth=${two_poses})
   cairn_add_tool_failure_test(EvaluateEmptyTrajectory "empty.tum: no poses" cairn_evaluate

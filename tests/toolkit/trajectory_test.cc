@@ -280,6 +280,36 @@ TEST(TrajectoryTest, BadG2oInputNamesPathAndLine) {
                   ":1: VERTEX_SE3:QUAT: vertex 3: vertex quaternion is zero");
 }
 
+// Ids beyond 2^53 would read as equal timestamps (4611686018427387911 and ...913 are one
+// double); the first such line is refused, 2^53 itself still reads exactly.
+TEST(TrajectoryTest, G2oIdsBeyondExactTimestampsAreRefusedAtTheirLine) {
+  ExpectReadError("a.g2o",
+                  "VERTEX_SE2 1 0 0 0\nVERTEX_SE2 4611686018427387911 0 0 0\n"
+                  "VERTEX_SE2 4611686018427387913 1 0 0\n",
+                  ":2: VERTEX_SE2: vertex id 4611686018427387911 is beyond 2^53");
+  ExpectReadError("a.g2o", "VERTEX_SE2 -9007199254740993 0 0 0\n",
+                  ":1: VERTEX_SE2: vertex id -9007199254740993 is beyond 2^53");
+  const Trajectory exact = TrajectoryOfText(
+      "b.g2o", "VERTEX_SE2 9007199254740991 0 0 0\nVERTEX_SE2 9007199254740992 1 0 0\n");
+  ASSERT_EQ(exact.poses.size(), 2u);
+  EXPECT_EQ(exact.poses[1].id, 9007199254740992);
+  EXPECT_EQ(exact.poses[1].timestamp, 9007199254740992.0);
+  EXPECT_LT(exact.poses[0].timestamp, exact.poses[1].timestamp);
+}
+
+// A stream reads as the file it is named after (what the TUM fuzzer feeds).
+TEST(TrajectoryTest, ReadsFromAStreamUnderItsName) {
+  std::istringstream good("# t x y z qx qy qz qw\n1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n");
+  Trajectory trajectory;
+  ASSERT_TRUE(ReadTrajectoryFromStream(good, "in.tum", TrajectoryFormat::kAuto, &trajectory).ok());
+  ASSERT_EQ(trajectory.poses.size(), 2u);
+  EXPECT_EQ(trajectory.poses[1].timestamp, 2.0);
+  std::istringstream bad("1 0 0 0 0 0 0\n");
+  EXPECT_THAT(
+      ReadTrajectoryFromStream(bad, "in.tum", TrajectoryFormat::kTum, &trajectory).message(),
+      HasSubstr("in.tum:1: expected 8 fields"));
+}
+
 TEST(TrajectoryTest, MissingFileIsNotFound) {
   ScratchDir dir;
   Trajectory trajectory = Sentinel();

@@ -117,6 +117,11 @@ Status ReadG2oVertices(std::istream& in, const std::string& path, Trajectory* ou
       return Status::InvalidArgument(location + ": duplicate vertex id " +
                                      std::to_string(vertex.id));
     }
+    if (!IsExactTimestampId(vertex.id)) {
+      return Status::InvalidArgument(location + ": vertex id " + std::to_string(vertex.id) +
+                                     " is beyond 2^53, where its timestamp (the id as a double) "
+                                     "would equal other ids'");
+    }
     return graph.AddVertex(std::move(vertex)).WithPrefix(location);
   };
   CAIRN_RETURN_IF_ERROR(ForEachDataLine(in, path, read_line));
@@ -207,16 +212,23 @@ Status ResolveTrajectoryFormat(const std::string& path, TrajectoryFormat format,
   return Status::Ok();
 }
 
+Status ReadTrajectoryFromStream(std::istream& in, const std::string& name, TrajectoryFormat format,
+                                Trajectory* out) {
+  TrajectoryFormat resolved;
+  CAIRN_RETURN_IF_ERROR(ResolveTrajectoryFormat(name, format, &resolved));
+  return resolved == TrajectoryFormat::kTum ? ReadTum(in, name, out)
+                                            : ReadG2oVertices(in, name, out);
+}
+
 Status ReadTrajectory(const std::string& path, TrajectoryFormat format, Trajectory* out) {
   TrajectoryFormat resolved;
   CAIRN_RETURN_IF_ERROR(ResolveTrajectoryFormat(path, format, &resolved));
   std::ifstream in(path);
   if (!in) return Status::NotFound(path + ": cannot open for reading");
-  return resolved == TrajectoryFormat::kTum ? ReadTum(in, path, out)
-                                            : ReadG2oVertices(in, path, out);
+  return ReadTrajectoryFromStream(in, path, resolved, out);
 }
 
-Status WriteTum(const std::string& path, const Trajectory& trajectory) {
+Status WriteTum(const std::string& path, const Trajectory& trajectory, AtomicFileSet* outputs) {
   CAIRN_RETURN_IF_ERROR(CheckTrajectory(trajectory).WithPrefix(path));
   std::string content = "# timestamp tx ty tz qx qy qz qw\n";
   for (const StampedPose& stamped : trajectory.poses) {
@@ -225,7 +237,7 @@ Status WriteTum(const std::string& path, const Trajectory& trajectory) {
     for (int i = 0; i < 4; ++i) content += ' ' + FormatDouble(stamped.pose.q.coeffs()[i]);
     content += '\n';
   }
-  return WriteFileAtomically(path, content);
+  return WriteOrStage(outputs, path, content);
 }
 
 Status AssociateById(const Trajectory& estimate, const Trajectory& groundtruth,

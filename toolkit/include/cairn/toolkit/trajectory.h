@@ -1,9 +1,11 @@
 #ifndef CAIRN_TOOLKIT_TRAJECTORY_H_
 #define CAIRN_TOOLKIT_TRAJECTORY_H_
 
+#include <istream>
 #include <string>
 #include <vector>
 
+#include "cairn/core/atomic_file.h"
 #include "cairn/core/pose.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
@@ -27,6 +29,13 @@ struct StampedPose {
 struct Trajectory {
   std::vector<StampedPose> poses;
 };
+
+// The largest |id| a timestamp (a double) holds exactly: beyond 2^53 distinct ids collide.
+constexpr VertexId kMaxExactTimestampId = VertexId{1} << 53;
+// Whether `id` as a timestamp is exact.
+constexpr bool IsExactTimestampId(VertexId id) {
+  return id <= kMaxExactTimestampId && id >= -kMaxExactTimestampId;
+}
 
 // The graph's pose vertices in increasing id order, timestamp = id. Other vertices (landmarks,
 // a plugin's variables) are no part of a trajectory and are left out.
@@ -54,15 +63,22 @@ Status ResolveTrajectoryFormat(const std::string& path, TrajectoryFormat format,
 //        timestamps; id = 0-based pose order.
 //   g2o: only VERTEX_SE2 and VERTEX_SE3:QUAT lines are read (edges, FIX, landmarks and any
 //        other tag are ignored, so a file of vertices only is a valid ground truth, and a
-//        landmark graph's trajectory is its poses); duplicate ids are rejected; poses sorted by
-//        id, timestamp = id.
+//        landmark graph's trajectory is its poses); duplicate ids and ids beyond 2^53 (whose
+//        timestamps would collide, IsExactTimestampId) are rejected at their line; poses
+//        sorted by id, timestamp = id.
 // A file without poses is an error.
 Status ReadTrajectory(const std::string& path, TrajectoryFormat format, Trajectory* out);
+// The same from a stream; `name` stands for the path in messages (and, with kAuto, gives the
+// format by its extension).
+Status ReadTrajectoryFromStream(std::istream& in, const std::string& name, TrajectoryFormat format,
+                                Trajectory* out);
 
 // Writes `trajectory` in TUM format (a header comment, then "timestamp tx ty tz qx qy qz qw"
 // with shortest exactly-round-tripping numbers) through a temporary file renamed into place.
 // Fails without writing if CheckTrajectory fails, so whatever is written reads back.
-Status WriteTum(const std::string& path, const Trajectory& trajectory);
+// With `outputs`, staged there instead (published by its Commit, cairn/core/atomic_file.h).
+Status WriteTum(const std::string& path, const Trajectory& trajectory,
+                AtomicFileSet* outputs = nullptr);
 
 // A ground-truth pose matched to an estimated one (the same instant).
 struct PosePair {
