@@ -30,8 +30,6 @@ target_compile_definitions(cairn_core_tests PRIVATE
                            "CAIRN_PACKAGE_XML=\"${PROJECT_SOURCE_DIR}/package.xml\"")
 cairn_add_test_module(cairn_factors_tests factors cairn::factors cairn::solvers)
 cairn_add_test_module(cairn_solvers_tests solvers cairn::solvers cairn::toolkit)
-# The incremental optimizer's factorization (solvers/src/dynamic_cholesky.h) is tested directly.
-target_include_directories(cairn_solvers_tests PRIVATE "${PROJECT_SOURCE_DIR}/solvers/src")
 cairn_add_test_module(cairn_analysis_tests analysis cairn::analysis cairn::toolkit)
 cairn_add_test_module(cairn_toolkit_tests toolkit cairn::toolkit)
 cairn_add_test_module(cairn_hierarchy_tests hierarchy cairn::hierarchy cairn::toolkit)

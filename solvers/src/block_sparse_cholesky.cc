@@ -126,6 +126,7 @@ Status BlockSparseCholesky::Factorize(double relative_pivot_tolerance) {
     const int size = columns_[k].panel.cols();
     diagonal_scale_[k] = columns_[k].panel.topRows(size).diagonal().cwiseAbs().maxCoeff();
   }
+  log_determinant_ = 0.0;
   for (int k = 0; k < n; ++k) {
     Column& column = columns_[k];
     const int size = column.panel.cols();
@@ -142,6 +143,7 @@ Status BlockSparseCholesky::Factorize(double relative_pivot_tolerance) {
           std::to_string(order_.order[k]) + ")");
     }
     column.panel.topRows(size) = llt.matrixL();
+    log_determinant_ += 2.0 * column.panel.topRows(size).diagonal().array().log().sum();
     EliminateColumn(k);
   }
   return Status::Ok();

@@ -1,6 +1,7 @@
 #include "cairn/solvers/cholmod_solver.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include <cholmod.h>
@@ -87,6 +88,28 @@ Status CholmodSolver::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const 
   if (b.rows() != state_->size)
     return Status::InvalidArgument("CHOLMOD: right-hand side of the wrong size");
   return state_->Solve(b, x);
+}
+
+double CholmodSolver::LogDeterminant() const {
+  const cholmod_factor* f = state_->factor;
+  if (f == nullptr || state_->size == 0) return 0.0;
+  const double* x = static_cast<const double*>(f->x);
+  double sum = 0.0;  // of log L_jj (LL^T: final_ll, UseGivenOrderLLt)
+  if (f->is_super) {
+    // Supernode s holds columns super[s]..super[s+1]-1 as a dense column-major block of
+    // pi[s+1] - pi[s] rows starting at x[px[s]], its diagonal on top.
+    const int* super = static_cast<const int*>(f->super);
+    const int* pi = static_cast<const int*>(f->pi);
+    const int* px = static_cast<const int*>(f->px);
+    for (size_t s = 0; s < f->nsuper; ++s) {
+      const int rows = pi[s + 1] - pi[s];
+      for (int j = 0; j < super[s + 1] - super[s]; ++j) sum += std::log(x[px[s] + j * rows + j]);
+    }
+  } else {
+    const int* p = static_cast<const int*>(f->p);  // the diagonal first in each column
+    for (size_t j = 0; j < f->n; ++j) sum += std::log(x[p[j]]);
+  }
+  return 2.0 * sum;
 }
 
 int CholmodSolver::analyses() const { return state_->analyses; }

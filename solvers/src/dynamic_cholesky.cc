@@ -1,4 +1,4 @@
-#include "dynamic_cholesky.h"
+#include "cairn/solvers/dynamic_cholesky.h"
 
 #include <algorithm>
 #include <cmath>

@@ -14,8 +14,8 @@
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
+#include "cairn/solvers/dynamic_cholesky.h"
 #include "cairn/solvers/incremental_optimizer.h"
-#include "dynamic_cholesky.h"
 #include "factor_linearization.h"
 
 namespace cairn::internal {

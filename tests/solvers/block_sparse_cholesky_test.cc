@@ -4,6 +4,7 @@
 #include "cairn/solvers/block_sparse_cholesky.h"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 
@@ -145,6 +146,9 @@ TEST(BlockSparseCholeskyTest, SmallSystemMatchesDenseWithAmd) {
   EXPECT_EQ(cholesky.order().method, "amd");
   EXPECT_EQ(cholesky.Dimension(), static_cast<int>(system.dense.rows()));
   ExpectMatchesDense(system, &cholesky);
+  const Eigen::LLT<Eigen::MatrixXd> dense(system.dense);
+  const double log_det = 2.0 * dense.matrixLLT().diagonal().array().log().sum();
+  EXPECT_NEAR(cholesky.LogDeterminant(), log_det, 1e-10 * std::abs(log_det));
 }
 
 TEST(BlockSparseCholeskyTest, NestedDissectionOrderSolves) {

@@ -2,6 +2,7 @@
 // block order expanded to scalars, and its refusals.
 #include "cairn/solvers/cholmod_solver.h"
 
+#include <cmath>
 #include <iterator>
 #include <random>
 
@@ -85,6 +86,28 @@ TEST(CholmodSolverTest, RefactorizesSamePatternAndReanalyzesANewOne) {
     ASSERT_TRUE(solver.Solve(b, &x).ok());
     const Eigen::MatrixXd expected = Eigen::MatrixXd(*steps[step].matrix).llt().solve(b);
     EXPECT_LT((x - expected).norm(), 1e-10 * expected.norm());
+  }
+}
+
+// log det from the factor, simplicial (the sparse system) and supernodal (a dense 400 x 400,
+// about 270 flops per nonzero: past the switch at 150), against the dense LLT.
+TEST(CholmodSolverTest, LogDeterminantOfBothFactorKinds) {
+  std::mt19937 random(3);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd j(500, 400);
+  for (int r = 0; r < 500; ++r) {
+    for (int c = 0; c < 400; ++c) j(r, c) = normal(random);
+  }
+  const Eigen::MatrixXd dense = j.transpose() * j + Eigen::MatrixXd::Identity(400, 400);
+  for (const Eigen::SparseMatrix<double>& a :
+       {RandomSystem(), Eigen::SparseMatrix<double>(dense.sparseView())}) {
+    std::vector<int> order(a.rows());
+    for (int k = 0; k < a.rows(); ++k) order[k] = static_cast<int>(a.rows()) - 1 - k;
+    CholmodSolver solver;
+    ASSERT_TRUE(solver.Factorize(a, order).ok());
+    const Eigen::LLT<Eigen::MatrixXd> llt{Eigen::MatrixXd(a)};
+    const double log_det = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+    EXPECT_NEAR(solver.LogDeterminant(), log_det, 1e-10 * std::abs(log_det)) << a.rows();
   }
 }
 

@@ -1,6 +1,6 @@
-// DynamicCholesky (solvers/src/dynamic_cholesky.h): each modification of a factorization solves
+// DynamicCholesky (solvers/dynamic_cholesky.h): each modification of a factorization solves
 // as a fresh factorization of the modified matrix does.
-#include "dynamic_cholesky.h"
+#include "cairn/solvers/dynamic_cholesky.h"
 
 #include <random>
 #include <vector>

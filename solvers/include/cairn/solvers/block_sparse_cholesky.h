@@ -40,6 +40,9 @@ class BlockSparseCholesky {
   // times its block's largest diagonal entry of A).
   Status Factorize(double relative_pivot_tolerance = 1e-14);
 
+  // After Factorize: log det A = 2 sum log diag(L).
+  double LogDeterminant() const { return log_determinant_; }
+
   // After Factorize: A^-1's blocks on the pattern of L.
   void ComputeSelectedInverse();
   // (A^-1)_ij. Diagonal blocks and pairs on L's pattern come from the selected inverse (call
@@ -79,6 +82,7 @@ class BlockSparseCholesky {
   std::vector<Column> columns_;         // by elimination position
   std::vector<double> diagonal_scale_;  // largest |A_ii| diagonal entry per position
   int dimension_ = 0;
+  double log_determinant_ = 0.0;
   bool inverse_ready_ = false;
 };
 

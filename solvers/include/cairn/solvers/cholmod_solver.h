@@ -26,6 +26,8 @@ class CholmodSolver {
   // not positive definite, InvalidArgument on a bad order. A matrix with the previous call's
   // lower-triangle pattern and order reuses its symbolic analysis.
   Status Factorize(const Eigen::SparseMatrix<double>& matrix, const std::vector<int>& order);
+  // log det A = 2 sum log diag(L) of the last factorization (0 before any).
+  double LogDeterminant() const;
   // X = A^-1 B, one column per right-hand side.
   Status Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const;
   // How many symbolic analyses Factorize has run (for tests of the reuse).

@@ -1,5 +1,5 @@
-#ifndef CAIRN_SOLVERS_SRC_DYNAMIC_CHOLESKY_H_
-#define CAIRN_SOLVERS_SRC_DYNAMIC_CHOLESKY_H_
+#ifndef CAIRN_SOLVERS_DYNAMIC_CHOLESKY_H_
+#define CAIRN_SOLVERS_DYNAMIC_CHOLESKY_H_
 
 #include <memory>
 #include <vector>
@@ -79,4 +79,4 @@ class DynamicCholesky {
 
 }  // namespace cairn::internal
 
-#endif  // CAIRN_SOLVERS_SRC_DYNAMIC_CHOLESKY_H_
+#endif  // CAIRN_SOLVERS_DYNAMIC_CHOLESKY_H_
