@@ -5,7 +5,7 @@
 //      D-optimality approximation with its bounds, the exact log det of the FIM (Ceres'
 //      Jacobian), the approximation's relative gap, and seconds per metric;
 //   2. anchor selection k = 1..--max_anchors on --anchor_datasets (intel, city10000): objective
-//      and seconds per k for the lazy greedy with factor reuse, and the greedy refactorizing per
+//      and seconds per k for the greedy with rank-1 updates, and the greedy refactorizing per
 //      candidate on the same graph (capped at --naive_max_seconds) for the speed ratio;
 //   3. greedy against exhaustive search on small simulated graphs;
 //   4. ATE (against ground truth, simulated) with k anchors as pose or position priors chosen
@@ -172,28 +172,29 @@ Status AnchorTable(const std::string& name, const cairn::PoseGraph& graph) {
   options.count = FLAGS_max_anchors;
   options.translation_weight = MedianEdgeWeight(s, &cairn::WeightedEdge::translation);
   options.rotation_weight = MedianEdgeWeight(s, &cairn::WeightedEdge::rotation);
-  cairn::AnchorSelection lazy, naive;
-  CAIRN_RETURN_IF_ERROR(cairn::SelectAnchors(s, options, cairn::AnchorMethod::kLazyGreedy, &lazy));
+  cairn::AnchorSelection greedy, naive;
+  CAIRN_RETURN_IF_ERROR(cairn::SelectAnchors(s, options, cairn::AnchorMethod::kGreedy, &greedy));
   options.max_seconds = FLAGS_naive_max_seconds;
   CAIRN_RETURN_IF_ERROR(
       cairn::SelectAnchors(s, options, cairn::AnchorMethod::kGreedyRefactorize, &naive));
   std::printf(
       "\n"
-      "%s: %d vertices, anchor weights %.4g / %.4g (median edge weights), f({}) = %.6g; lazy "
+      "%s: %d vertices, anchor weights %.4g / %.4g (median edge weights), f({}) = %.6g; updating "
+      "greedy "
       "greedy %lld gain evaluations, refactorizing greedy %lld evaluations (%lld factorizations) "
       "for %zu picks\n\n",
       name.c_str(), s.vertex_count(), options.translation_weight, options.rotation_weight,
-      lazy.initial_objective, lazy.gain_evaluations, naive.gain_evaluations, naive.factorizations,
-      naive.picks.size());
-  cairn::cli::PrintMarkdownHeader({"k", "vertex", "objective", "lazy+reuse s (cumulative)",
+      greedy.initial_objective, greedy.gain_evaluations, naive.gain_evaluations,
+      naive.factorizations, naive.picks.size());
+  cairn::cli::PrintMarkdownHeader({"k", "vertex", "objective", "updating s (cumulative)",
                                    "refactorize objective", "refactorize s", "ratio"});
-  for (size_t k = 0; k < lazy.picks.size(); ++k) {
-    const cairn::AnchorPick& p = lazy.picks[k];
+  for (size_t k = 0; k < greedy.picks.size(); ++k) {
+    const cairn::AnchorPick& p = greedy.picks[k];
     Json row = {{"dataset", name},
                 {"k", k + 1},
                 {"vertex", p.id},
                 {"objective", p.objective},
-                {"lazy_seconds", p.seconds}};
+                {"greedy_seconds", p.seconds}};
     if (k < naive.picks.size()) {
       const cairn::AnchorPick& q = naive.picks[k];
       std::printf("| %zu | %lld | %.8g | %.4f | %.8g | %.3f | %.0f |\n", k + 1,
@@ -256,7 +257,7 @@ Status ExhaustiveTable(const cairn::FactorRegistry& registry) {
         options.rotation_weight = s.edges[0].rotation;
         cairn::AnchorSelection greedy, best;
         CAIRN_RETURN_IF_ERROR(
-            cairn::SelectAnchors(s, options, cairn::AnchorMethod::kLazyGreedy, &greedy));
+            cairn::SelectAnchors(s, options, cairn::AnchorMethod::kGreedy, &greedy));
         CAIRN_RETURN_IF_ERROR(
             cairn::SelectAnchors(s, options, cairn::AnchorMethod::kExhaustive, &best));
         std::vector<int> a, b;
@@ -375,7 +376,7 @@ Status AteTable(const cairn::FactorRegistry& registry) {
                                         : (se2 ? 1.0 : 4.0) / (kPriorSigmaR * kPriorSigmaR);
           cairn::AnchorSelection selection;
           CAIRN_RETURN_IF_ERROR(
-              cairn::SelectAnchors(s, options, cairn::AnchorMethod::kLazyGreedy, &selection));
+              cairn::SelectAnchors(s, options, cairn::AnchorMethod::kGreedy, &selection));
           std::vector<int> chosen, spaced, drawn;
           // Analysis index == trajectory index (ids 0..n-1 in order).
           for (const auto& p : selection.picks) chosen.push_back(p.index);

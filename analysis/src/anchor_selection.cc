@@ -4,18 +4,17 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <string>
 
 #include <Eigen/Cholesky>
 
 #include "cairn/analysis/weighted_laplacian.h"
+#include "cairn/solvers/block_sparse_cholesky.h"
+#include "cairn/solvers/dynamic_cholesky.h"
 #include "cairn/solvers/sparse_cholesky.h"
 
 namespace cairn {
 namespace {
-
-using internal::SparseCholesky;
 
 // The built-in prior tags (factors/pose_prior.h, factors/position_prior.h; core does not
 // depend on factors).
@@ -28,61 +27,79 @@ double Seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// One part (translation or rotation) of the objective: reduced Laplacian, its factor, the
-// half-solved anchor columns Y and the Woodbury core K = I + a Y^T Y.
+// One part (translation or rotation) of the objective with anchors S picked so far: M_S =
+// L + a sum_S e_s e_s^T, the diagonal of M_S^-1 (every candidate's gain d log(1 + a (M_S^-1)_ii)
+// at once), and M_S factorized. The diagonal starts as L^-1's from the selected inverse of L's
+// factor (Takahashi); a pick s moves it by Sherman-Morrison, M_{S+s}^-1 = M_S^-1 - a c c^T /
+// (1 + a c_s) with c = M_S^-1 e_s (one solve), and the factor by a rank-1 update. A pick costs
+// one solve and O(n), the selection O(k (nnz(L) + n)) after two factorizations.
 struct Part {
   ReducedLaplacian laplacian;
-  SparseCholesky cholesky;
-  double weight = 1.0;  // a
-  int dim = 1;          // d
-  Eigen::MatrixXd y;    // size() x picks
-  Eigen::MatrixXd k;    // picks x picks
-  Eigen::LLT<Eigen::MatrixXd> k_llt;
-  Eigen::VectorXd buffer;  // zero outside HalfSolve
-  std::vector<int> pattern;
+  internal::BlockSparseCholesky inverse;  // L's factor and selected inverse, for the diagonal
+  internal::DynamicCholesky factor;       // M_S in `inverse`'s elimination order
+  std::vector<int> position;              // row -> position in that order
+  Eigen::VectorXd diagonal;               // (M_S^-1)_rr per row
+  double weight = 1.0;                    // a
+  int dim = 1;                            // d
 
-  // d log(1 + a e_i^T M_S^-1 e_i) for analysis vertex v; leaves x = L_c^-1 P e_row in `buffer`
-  // (on `pattern`) for the caller to keep or clear.
-  double Gain(int v, int picks) {
+  double Gain(int v) const {
     const int row = laplacian.row_of[v];
-    if (row < 0) return 0.0;
-    cholesky.HalfSolve({{row, 1.0}}, &buffer, &pattern);
-    double quadratic = 0.0;
-    for (int j : pattern) quadratic += buffer(j) * buffer(j);
-    if (picks > 0) {
-      Eigen::VectorXd yx = Eigen::VectorXd::Zero(picks);
-      for (int j : pattern) yx += buffer(j) * y.row(j).head(picks).transpose();
-      quadratic -= weight * yx.dot(k_llt.solve(yx));
-    }
-    return dim * std::log1p(weight * std::max(quadratic, 0.0));
+    return row < 0 ? 0.0 : dim * std::log1p(weight * std::max(diagonal(row), 0.0));
   }
-  void Clear() {
-    for (int j : pattern) buffer(j) = 0.0;
-  }
-  // Appends the last Gain's x as a new anchor column and updates K.
-  void Append(int picks) {
-    const int n = cholesky.size();
-    if (y.cols() <= picks) y.conservativeResize(n, std::max(4, 2 * picks + 1));
-    y.col(picks).setZero();
-    for (int j : pattern) y(j, picks) = buffer(j);
-    Clear();
-    Eigen::MatrixXd grown = Eigen::MatrixXd::Identity(picks + 1, picks + 1);
-    if (picks > 0) grown.topLeftCorner(picks, picks) = k;
-    const Eigen::VectorXd cross = weight * y.leftCols(picks).transpose() * y.col(picks);
-    grown.block(0, picks, picks, 1) = cross;
-    grown.block(picks, 0, 1, picks) = cross.transpose();
-    grown(picks, picks) = 1.0 + weight * y.col(picks).squaredNorm();
-    k = grown;
-    k_llt.compute(k);
+  Status Pick(int v) {
+    const int row = laplacian.row_of[v];
+    if (row < 0) return Status::Ok();
+    const int n = static_cast<int>(diagonal.size());
+    Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(n, 1), c;
+    unit(position[row], 0) = 1.0;
+    CAIRN_RETURN_IF_ERROR(factor.Solve(unit, &c));
+    const double scale = weight / (1.0 + weight * c(position[row], 0));
+    for (int r = 0; r < n; ++r) diagonal(r) -= scale * c(position[r], 0) * c(position[r], 0);
+    internal::SparseColumns column;
+    column.Add(position[row], std::sqrt(weight));
+    column.EndColumn();
+    return factor.Modify(/*add=*/true, column);
   }
 };
 
 Status BuildPart(const GraphStructure& s, LaplacianPart which, double weight, Part* part) {
   CAIRN_RETURN_IF_ERROR(BuildReducedLaplacian(s, which, &part->laplacian));
-  CAIRN_RETURN_IF_ERROR(part->cholesky.Factorize(part->laplacian.matrix));
+  const Eigen::SparseMatrix<double>& l = part->laplacian.matrix;
+  const int n = static_cast<int>(l.rows());
+  std::vector<std::vector<int>> adjacency(n);
+  for (int j = 0; j < n; ++j) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it) {
+      if (it.row() != j) adjacency[j].push_back(static_cast<int>(it.row()));
+    }
+  }
+  CAIRN_RETURN_IF_ERROR(part->inverse.Analyze(std::vector<int>(n, 1), adjacency));
+  for (int j = 0; j < n; ++j) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it) {
+      if (it.row() < j) continue;  // each pair once: AddBlock adds the transpose too
+      const Eigen::Matrix<double, 1, 1> value(it.value());
+      CAIRN_RETURN_IF_ERROR(part->inverse.AddBlock(static_cast<int>(it.row()), j, value));
+    }
+  }
+  CAIRN_RETURN_IF_ERROR(part->inverse.Factorize());
+  part->inverse.ComputeSelectedInverse();
+  part->diagonal.resize(n);
+  for (int r = 0; r < n; ++r) part->diagonal(r) = part->inverse.InverseBlock(r, r)(0, 0);
+  // The same matrix in elimination order for DynamicCholesky: lower triangle, sorted columns.
+  const std::vector<int>& order = part->inverse.order().order;
+  part->position.assign(n, 0);
+  for (int k = 0; k < n; ++k) part->position[order[k]] = k;
+  internal::SparseColumns lower;
+  for (int k = 0; k < n; ++k) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(l, order[k]); it; ++it) {
+      const int p = part->position[it.row()];
+      if (p >= k) lower.Add(p, it.value());
+    }
+    lower.EndColumn();
+  }
+  lower.Finish();
+  CAIRN_RETURN_IF_ERROR(part->factor.Factorize(n, lower.column_starts, lower.rows, lower.values));
   part->weight = weight;
   part->dim = which == LaplacianPart::kTranslation ? s.translation_dim : s.rotation_dim;
-  part->buffer = Eigen::VectorXd::Zero(part->cholesky.size());
   return Status::Ok();
 }
 
@@ -143,60 +160,35 @@ struct Objective {
   }
 };
 
-Status LazyGreedy(const GraphStructure& s, const AnchorOptions& options,
-                  const std::vector<int>& candidates, std::chrono::steady_clock::time_point start,
-                  AnchorSelection* out) {
+Status Greedy(const GraphStructure& s, const AnchorOptions& options,
+              const std::vector<int>& candidates, std::chrono::steady_clock::time_point start,
+              AnchorSelection* out) {
   Part parts[2];
   CAIRN_RETURN_IF_ERROR(
       BuildPart(s, LaplacianPart::kTranslation, options.translation_weight, &parts[0]));
   CAIRN_RETURN_IF_ERROR(BuildPart(s, LaplacianPart::kRotation, options.rotation_weight, &parts[1]));
-  out->factorizations = 2;
-  out->initial_objective = parts[0].dim * parts[0].cholesky.LogDeterminant() +
-                           parts[1].dim * parts[1].cholesky.LogDeterminant();
-  // Max-heap of (stale gain, candidate, round it was computed in).
-  struct Entry {
-    double gain;
-    int vertex;
-    int round;
-    bool operator<(const Entry& other) const {
-      return gain < other.gain || (gain == other.gain && vertex > other.vertex);
-    }
-  };
-  std::priority_queue<Entry> queue;
-  for (int v : candidates) {
-    double gain = 0.0;
-    for (Part& part : parts) {
-      gain += part.Gain(v, 0);
-      part.Clear();
-    }
-    ++out->gain_evaluations;
-    queue.push({gain, v, 0});
-  }
+  out->factorizations = 4;  // per part: the selected inverse's and the updated one
+  out->initial_objective = parts[0].dim * parts[0].inverse.LogDeterminant() +
+                           parts[1].dim * parts[1].inverse.LogDeterminant();
+  std::vector<bool> taken(s.vertex_count(), false);
   double objective = out->initial_objective;
   for (int picks = 0; picks < options.count; ++picks) {
-    while (true) {
-      Entry top = queue.top();
-      queue.pop();
-      if (top.round == picks) {
-        // Fresh: by submodularity no stale bound below it can beat it. Recompute to keep its x.
-        double gain = 0.0;
-        for (Part& part : parts) {
-          gain += part.Gain(top.vertex, picks);
-          part.Append(picks);
-        }
-        ++out->gain_evaluations;
-        objective += gain;
-        out->picks.push_back({s.ids[top.vertex], top.vertex, objective, Seconds(start)});
-        break;
-      }
-      double gain = 0.0;
-      for (Part& part : parts) {
-        gain += part.Gain(top.vertex, picks);
-        part.Clear();
-      }
+    // The largest gain, the lowest index among equal ones.
+    double best = -1.0;
+    int best_vertex = -1;
+    for (int v : candidates) {
+      if (taken[v]) continue;
+      const double gain = parts[0].Gain(v) + parts[1].Gain(v);
       ++out->gain_evaluations;
-      queue.push({gain, top.vertex, picks});
+      if (gain > best) {
+        best = gain;
+        best_vertex = v;
+      }
     }
+    for (Part& part : parts) CAIRN_RETURN_IF_ERROR(part.Pick(best_vertex));
+    taken[best_vertex] = true;
+    objective += best;
+    out->picks.push_back({s.ids[best_vertex], best_vertex, objective, Seconds(start)});
   }
   return Status::Ok();
 }
@@ -288,8 +280,8 @@ Status AnchorOptions::Validate() const {
 
 const char* AnchorMethodName(AnchorMethod method) {
   switch (method) {
-    case AnchorMethod::kLazyGreedy:
-      return "lazy_greedy";
+    case AnchorMethod::kGreedy:
+      return "greedy";
     case AnchorMethod::kGreedyRefactorize:
       return "greedy_refactorize";
     case AnchorMethod::kExhaustive:
@@ -305,8 +297,8 @@ Status SelectAnchors(const GraphStructure& structure, const AnchorOptions& optio
   CAIRN_RETURN_IF_ERROR(CheckRequest(structure, options, &candidates));
   AnchorSelection out;
   switch (method) {
-    case AnchorMethod::kLazyGreedy:
-      CAIRN_RETURN_IF_ERROR(LazyGreedy(structure, options, candidates, start, &out));
+    case AnchorMethod::kGreedy:
+      CAIRN_RETURN_IF_ERROR(Greedy(structure, options, candidates, start, &out));
       break;
     case AnchorMethod::kGreedyRefactorize:
       CAIRN_RETURN_IF_ERROR(GreedyRefactorize(structure, options, candidates, start, &out));

@@ -52,7 +52,7 @@ DEFINE_string(input, "", "pose graph (.g2o or TORO .graph)");
 DEFINE_string(format, "auto", "auto (from the extension), g2o, toro");
 DEFINE_bool(optimize, false, "optimize the graph first (the metrics are taken at the estimate)");
 DEFINE_bool(chordal, false, "with --optimize: start from the chordal initialization");
-DEFINE_int32(anchors, 0, "choose this many anchor poses (greedy, lazy queue, factor reuse)");
+DEFINE_int32(anchors, 0, "choose this many anchor poses (greedy, gains kept exact by rank-1 updates)");
 DEFINE_double(
     anchor_translation_weight, 0.0,
     "anchor prior translation information per m^2; 0: the median edge translation weight");
@@ -211,7 +211,7 @@ int main(int argc, char** argv) {
                                   ? FLAGS_anchor_rotation_weight
                                   : MedianEdgeWeight(structure, &cairn::WeightedEdge::rotation);
     cairn::AnchorSelection selection;
-    status = cairn::SelectAnchors(structure, options, cairn::AnchorMethod::kLazyGreedy, &selection);
+    status = cairn::SelectAnchors(structure, options, cairn::AnchorMethod::kGreedy, &selection);
     if (!status.ok()) return Fail(status.WithPrefix("--anchors"));
     std::printf(
         "\n"

@@ -25,8 +25,8 @@ namespace {
 
 constexpr WeightRule kWeightRules[] = {WeightRule::kGeometricMean, WeightRule::kTraceMean,
                                        WeightRule::kLowerBound, WeightRule::kUpperBound};
-constexpr AnchorMethod kAnchorMethods[] = {
-    AnchorMethod::kLazyGreedy, AnchorMethod::kGreedyRefactorize, AnchorMethod::kExhaustive};
+constexpr AnchorMethod kAnchorMethods[] = {AnchorMethod::kGreedy, AnchorMethod::kGreedyRefactorize,
+                                           AnchorMethod::kExhaustive};
 
 GraphStructure StructureOf(const GraphHandle& graph, const std::string& rule) {
   GraphStructure structure;
@@ -137,10 +137,10 @@ d_t tau_t + d_r tau_r, with rigorous lower and upper bounds (Khosoussi et al., I
         return selection;
       },
       py::arg("graph"), py::arg("count") = 1, py::arg("translation_weight") = 1.0,
-      py::arg("rotation_weight") = 1.0, py::arg("method") = "lazy_greedy",
+      py::arg("rotation_weight") = 1.0, py::arg("method") = "greedy",
       py::arg("rule") = "geometric_mean", py::arg("max_seconds") = 0.0, R"doc(
 Chooses `count` poses to anchor with absolute priors (isotropic weights per metre^2 and per
-rotation unit^2) so the D-optimality approximation grows the most: lazy_greedy (default, within
+rotation unit^2) so the D-optimality approximation grows the most: greedy (default, within
 1 - 1/e of the best), greedy_refactorize or exhaustive (small graphs). greedy_refactorize stops
 after the first pick past `max_seconds` (0: no limit), returning fewer picks.)doc");
 }

@@ -1,5 +1,6 @@
 #include "cairn/analysis/anchor_selection.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -18,29 +19,56 @@ AnchorOptions Options(int k, double wt = 3.0, double wr = 0.7) {
   return options;
 }
 
-// The factor-reuse greedy (rank-1 updates, Woodbury on one factor) picks what the greedy that
-// refactorizes per candidate picks, with the same objective after each pick, and that
-// objective equals a fresh factorization of L + a sum e e^T.
+// The updating greedy (selected inverse, Sherman-Morrison, rank-1 factor updates) picks what the
+// greedy that refactorizes per candidate picks, with the same objective after each pick, and
+// that objective equals a fresh factorization of L + a sum e e^T.
 TEST(AnchorSelection, RankOneUpdatesEqualRefactorization) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 4; ++trial) {
     const GraphStructure s = testing::RandomStructure(40, 15, &rng);
-    AnchorSelection lazy, naive;
-    ASSERT_TRUE(SelectAnchors(s, Options(6), AnchorMethod::kLazyGreedy, &lazy).ok());
+    AnchorSelection greedy, naive;
+    ASSERT_TRUE(SelectAnchors(s, Options(6), AnchorMethod::kGreedy, &greedy).ok());
     ASSERT_TRUE(SelectAnchors(s, Options(6), AnchorMethod::kGreedyRefactorize, &naive).ok());
-    ASSERT_EQ(lazy.picks.size(), 6u);
-    EXPECT_NEAR(lazy.initial_objective, naive.initial_objective, 1e-9);
+    ASSERT_EQ(greedy.picks.size(), 6u);
+    EXPECT_NEAR(greedy.initial_objective, naive.initial_objective, 1e-9);
     std::vector<int> chosen;
     for (size_t k = 0; k < 6; ++k) {
-      EXPECT_EQ(lazy.picks[k].index, naive.picks[k].index) << "trial " << trial << " pick " << k;
-      EXPECT_NEAR(lazy.picks[k].objective, naive.picks[k].objective, 1e-8);
-      chosen.push_back(lazy.picks[k].index);
+      EXPECT_EQ(greedy.picks[k].index, naive.picks[k].index) << "trial " << trial << " pick " << k;
+      EXPECT_NEAR(greedy.picks[k].objective, naive.picks[k].objective, 1e-8);
+      chosen.push_back(greedy.picks[k].index);
       double refactorized = 0.0;
       ASSERT_TRUE(AnchorObjective(s, Options(6), chosen, &refactorized).ok());
-      EXPECT_NEAR(lazy.picks[k].objective, refactorized, 1e-8);
+      EXPECT_NEAR(greedy.picks[k].objective, refactorized, 1e-8);
     }
-    EXPECT_LT(lazy.gain_evaluations, naive.gain_evaluations);
+    EXPECT_EQ(greedy.factorizations, 4);
+    EXPECT_GT(naive.factorizations, 6 * 30);
   }
+}
+
+// Many picks on a long chain (a deep elimination tree, where the updates accumulate): every
+// objective still equals a fresh factorization, and no vertex is picked twice.
+TEST(AnchorSelection, ManyPicksOnAChainStayExact) {
+  std::vector<std::pair<int, int>> chain;
+  for (int i = 0; i + 1 < 150; ++i) chain.push_back({i, i + 1});
+  GraphStructure s = testing::MakeStructure(150, chain);
+  std::mt19937 rng(3);  // distinct weights: no exact ties for rounding to break differently
+  std::uniform_real_distribution<double> weight(0.5, 2.0);
+  for (WeightedEdge& e : s.edges) {
+    e.translation = weight(rng);
+    e.rotation = weight(rng);
+  }
+  AnchorSelection greedy, naive;
+  ASSERT_TRUE(SelectAnchors(s, Options(25), AnchorMethod::kGreedy, &greedy).ok());
+  ASSERT_TRUE(SelectAnchors(s, Options(25), AnchorMethod::kGreedyRefactorize, &naive).ok());
+  std::vector<int> chosen;
+  for (size_t k = 0; k < greedy.picks.size(); ++k) {
+    EXPECT_EQ(std::count(chosen.begin(), chosen.end(), greedy.picks[k].index), 0);
+    chosen.push_back(greedy.picks[k].index);
+    EXPECT_NEAR(greedy.picks[k].objective, naive.picks[k].objective, 1e-7) << "pick " << k;
+  }
+  double refactorized = 0.0;
+  ASSERT_TRUE(AnchorObjective(s, Options(25), chosen, &refactorized).ok());
+  EXPECT_NEAR(greedy.picks.back().objective, refactorized, 1e-7);
 }
 
 // Against exhaustive search: greedy >= (1 - 1/e) of the best gain (and usually equal).
@@ -50,7 +78,7 @@ TEST(AnchorSelection, GreedyWithinTheGuaranteeOfExhaustive) {
     const GraphStructure s = testing::RandomStructure(12, 6, &rng);
     for (int k : {1, 2, 3}) {
       AnchorSelection greedy, best;
-      ASSERT_TRUE(SelectAnchors(s, Options(k), AnchorMethod::kLazyGreedy, &greedy).ok());
+      ASSERT_TRUE(SelectAnchors(s, Options(k), AnchorMethod::kGreedy, &greedy).ok());
       ASSERT_TRUE(SelectAnchors(s, Options(k), AnchorMethod::kExhaustive, &best).ok());
       const double f0 = best.initial_objective;
       const double greedy_gain = greedy.picks.back().objective - f0;
@@ -92,22 +120,22 @@ TEST(AnchorSelection, ObjectiveIsMonotoneSubmodular) {
 TEST(AnchorSelection, BadInputIsAClearStatus) {
   const GraphStructure s = testing::MakeStructure(5, testing::CycleGraph(5));
   AnchorSelection selection;
-  Status status = SelectAnchors(s, Options(5), AnchorMethod::kLazyGreedy, &selection);
+  Status status = SelectAnchors(s, Options(5), AnchorMethod::kGreedy, &selection);
   EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
   EXPECT_NE(status.message().find("cannot choose 5 anchors: the graph has 5 vertices, 4 of them"),
             std::string::npos)
       << status.message();
-  EXPECT_FALSE(SelectAnchors(s, Options(0), AnchorMethod::kLazyGreedy, &selection).ok());
-  EXPECT_FALSE(SelectAnchors(s, Options(1, 0.0), AnchorMethod::kLazyGreedy, &selection).ok());
+  EXPECT_FALSE(SelectAnchors(s, Options(0), AnchorMethod::kGreedy, &selection).ok());
+  EXPECT_FALSE(SelectAnchors(s, Options(1, 0.0), AnchorMethod::kGreedy, &selection).ok());
   EXPECT_FALSE(
-      SelectAnchors(s, Options(1, 1.0, std::nan("")), AnchorMethod::kLazyGreedy, &selection).ok());
+      SelectAnchors(s, Options(1, 1.0, std::nan("")), AnchorMethod::kGreedy, &selection).ok());
   GraphStructure zero = s;
   zero.edges[2].rotation = 0.0;
-  status = SelectAnchors(zero, Options(1), AnchorMethod::kLazyGreedy, &selection);
+  status = SelectAnchors(zero, Options(1), AnchorMethod::kGreedy, &selection);
   EXPECT_NE(status.message().find("weights must be finite and positive"), std::string::npos)
       << status.message();
   GraphStructure disconnected = testing::MakeStructure(4, {{0, 1}, {2, 3}});
-  EXPECT_EQ(SelectAnchors(disconnected, Options(1), AnchorMethod::kLazyGreedy, &selection).code(),
+  EXPECT_EQ(SelectAnchors(disconnected, Options(1), AnchorMethod::kGreedy, &selection).code(),
             Status::Code::kFailedPrecondition);
   const GraphStructure big = testing::MakeStructure(60, testing::CycleGraph(60));
   status = SelectAnchors(big, Options(6), AnchorMethod::kExhaustive, &selection);
@@ -118,7 +146,7 @@ TEST(AnchorSelection, BadInputIsAClearStatus) {
 TEST(AnchorSelection, FirstAnchorOnACycleIsOppositeTheGauge) {
   const GraphStructure s = testing::MakeStructure(20, testing::CycleGraph(20));
   AnchorSelection selection;
-  ASSERT_TRUE(SelectAnchors(s, Options(1), AnchorMethod::kLazyGreedy, &selection).ok());
+  ASSERT_TRUE(SelectAnchors(s, Options(1), AnchorMethod::kGreedy, &selection).ok());
   EXPECT_EQ(selection.picks[0].id, 10);
 }
 

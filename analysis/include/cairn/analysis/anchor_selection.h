@@ -24,10 +24,11 @@ namespace cairn {
 // PSD matrix plus PSD terms), so the greedy picks satisfy f(S_k) - f({}) >= (1 - 1/e) (f(S*) -
 // f({})) for the best k-set S* (Nemhauser, Wolsey, Fisher 1978).
 //
-// Gains by the matrix determinant lemma: f(S + i) - f(S) = sum_parts d log(1 + a e_i^T M_S^-1 e_i),
-// M_S = L + a sum_S e e^T, evaluated on the one Cholesky factor of L (AMD ordering) by Woodbury:
-// with y_s = L_c^-1 P e_s (half solves along the elimination tree) for the picked s and
-// x = L_c^-1 P e_i, e_i^T M_S^-1 e_i = |x|^2 - a (Y^T x)^T (I + a Y^T Y)^-1 (Y^T x).
+// Gains by the matrix determinant lemma: f(S + i) - f(S) = sum_parts d log(1 + a (M_S^-1)_ii),
+// M_S = L + a sum_S e e^T. kGreedy keeps (M_S^-1)_ii of every candidate exact: from the selected
+// inverse of L's factor (Takahashi), then per pick s a Sherman-Morrison update with one solve
+// c = M_S^-1 e_s on a factor of M_S kept current by a rank-1 update (CHOLMOD). k picks cost two
+// factorizations per part and O(k (nnz(L) + n)), memory O(nnz(L) + n).
 //
 // How anchors then reach the optimizer: MakeAnchorPrior turns a pick into an absolute prior
 // factor (EDGE_PRIOR_SE2 / EDGE_SE3_PRIOR, or position-only EDGE_PRIOR_SE2_XY /
@@ -45,7 +46,7 @@ struct AnchorOptions {
 };
 
 enum class AnchorMethod {
-  kLazyGreedy,         // lazy priority queue + factor reuse (rank-1 updates): the default
+  kGreedy,             // exact gains kept current by rank-1 updates of one factor: the default
   kGreedyRefactorize,  // plain greedy, every candidate's gain by refactorizing (the naive oracle)
   kExhaustive,         // every k-subset, refactorizing each: small graphs only (C(n, k) <= 2e5)
 };
