@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include <Eigen/Cholesky>
@@ -10,6 +11,8 @@
 #include "cairn/core/factor_registry.h"
 #include "cairn/core/information.h"
 #include "cairn/core/text_fields.h"
+#include "cairn/solvers/cholmod_solver.h"
+#include "cairn/solvers/fill_reducing_ordering.h"
 #include "cairn/solvers/sparse_cholesky.h"
 
 namespace cairn {
@@ -23,10 +26,113 @@ bool IsRelativePoseType(const FactorType& type) {
          PoseKindOfTag(type.vertex_types[0], &kind) && type.error_size == TangentSize(kind);
 }
 
+// log(det(I + W^1/2 A^T L^-1 A W^1/2)) by the lemma on L's factor: one half solve per edge
+// (the columns of Z), then the dense |edges| x |edges| matrix I + Z^T Z.
+Status LemmaGain(const internal::SparseCholesky& cholesky, const std::vector<int>& row,
+                 const std::vector<WeightedEdge>& edges, LaplacianPart part, Eigen::VectorXd* y,
+                 double* tau) {
+  const int m = static_cast<int>(edges.size());
+  // Z columns, sparse: (rows, values) per edge.
+  std::vector<std::vector<std::pair<int, double>>> z(m);
+  std::vector<int> pattern;
+  for (int k = 0; k < m; ++k) {
+    const WeightedEdge& e = edges[k];
+    const double w = std::sqrt(part == LaplacianPart::kTranslation ? e.translation : e.rotation);
+    internal::SparseCholesky::SparseVector b;
+    if (row[e.from] >= 0) b.push_back({row[e.from], w});
+    if (row[e.to] >= 0) b.push_back({row[e.to], -w});
+    cholesky.HalfSolve(b, y, &pattern);
+    for (int j : pattern) {
+      z[k].push_back({j, (*y)(j)});
+      (*y)(j) = 0.0;
+    }
+  }
+  // G = I + Z^T Z by merging sorted patterns.
+  Eigen::MatrixXd g = Eigen::MatrixXd::Identity(m, m);
+  for (int a = 0; a < m; ++a) {
+    for (int b = a; b < m; ++b) {
+      double dot = 0.0;
+      size_t i = 0, j = 0;
+      while (i < z[a].size() && j < z[b].size()) {
+        if (z[a][i].first < z[b][j].first) {
+          ++i;
+        } else if (z[a][i].first > z[b][j].first) {
+          ++j;
+        } else {
+          dot += z[a][i++].second * z[b][j++].second;
+        }
+      }
+      g(a, b) += dot;
+      if (b != a) g(b, a) += dot;
+    }
+  }
+  *tau = 0.0;
+  if (m == 0) return Status::Ok();
+  Eigen::LLT<Eigen::MatrixXd> llt(g);
+  if (llt.info() != Eigen::Success) return Status::Internal("I + Z^T Z is not positive definite");
+  *tau = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+  return Status::Ok();
+}
+
+// log det(L + A W A^T) - log det L, factorizing L + A W A^T in its own fill-reducing order, after
+// checking that the factor fits in `max_factor_nonzeros`.
+Status RefactorizedGain(const ReducedLaplacian& laplacian, double base_log_det,
+                        const std::vector<WeightedEdge>& edges, LaplacianPart part,
+                        double max_factor_nonzeros, double* tau) {
+  const std::vector<int>& row = laplacian.row_of;
+  const int n = static_cast<int>(laplacian.matrix.rows());
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(laplacian.matrix.nonZeros() + 4 * edges.size());
+  std::vector<std::vector<int>> adjacency(n);
+  for (int j = 0; j < n; ++j) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(laplacian.matrix, j); it; ++it) {
+      triplets.emplace_back(static_cast<int>(it.row()), j, it.value());
+      if (it.row() != j) adjacency[j].push_back(static_cast<int>(it.row()));
+    }
+  }
+  for (const WeightedEdge& e : edges) {
+    const double w = part == LaplacianPart::kTranslation ? e.translation : e.rotation;
+    const int a = row[e.from], b = row[e.to];
+    if (a >= 0) triplets.emplace_back(a, a, w);
+    if (b >= 0) triplets.emplace_back(b, b, w);
+    if (a >= 0 && b >= 0) {
+      triplets.emplace_back(a, b, -w);
+      triplets.emplace_back(b, a, -w);
+      adjacency[a].push_back(b);
+      adjacency[b].push_back(a);
+    }
+  }
+  internal::EliminationOrder order;
+  CAIRN_RETURN_IF_ERROR(internal::ChooseEliminationOrder(adjacency, 1.0, &order));
+  if (order.factor_nonzeros > max_factor_nonzeros) {
+    char message[256];
+    std::snprintf(message, sizeof(message),
+                  "its %zu edges make the factor of the graph's Laplacian with them hold %.3g "
+                  "nonzeros (%.2g GB), more than max_factor_nonzeros = %.3g",
+                  edges.size(), order.factor_nonzeros, order.factor_nonzeros * 12 / 1e9,
+                  max_factor_nonzeros);
+    return Status::InvalidArgument(message);
+  }
+  Eigen::SparseMatrix<double> matrix(n, n);
+  matrix.setFromTriplets(triplets.begin(), triplets.end());
+  internal::CholmodSolver cholesky;
+  CAIRN_RETURN_IF_ERROR(cholesky.Factorize(matrix, order.order));
+  *tau = cholesky.LogDeterminant() - base_log_det;
+  return Status::Ok();
+}
+
 }  // namespace
+
+Status InformationGainOptions::Validate() const {
+  if (max_lemma_edges < 0) return Status::InvalidArgument("max_lemma_edges must be >= 0");
+  if (!(max_factor_nonzeros > 0.0))
+    return Status::InvalidArgument("max_factor_nonzeros must be > 0");
+  return Status::Ok();
+}
 
 struct InformationGainEvaluator::Impl {
   const GraphStructure* base = nullptr;
+  InformationGainOptions options;
   ReducedLaplacian laplacian[2];
   internal::SparseCholesky cholesky[2];
   mutable Eigen::VectorXd buffer[2];
@@ -35,7 +141,10 @@ struct InformationGainEvaluator::Impl {
 InformationGainEvaluator::InformationGainEvaluator() : impl_(std::make_unique<Impl>()) {}
 InformationGainEvaluator::~InformationGainEvaluator() = default;
 
-Status InformationGainEvaluator::Init(const GraphStructure& base) {
+Status InformationGainEvaluator::Init(const GraphStructure& base,
+                                      const InformationGainOptions& options) {
+  CAIRN_RETURN_IF_ERROR(options.Validate());
+  impl_->options = options;
   const LaplacianPart parts[2] = {LaplacianPart::kTranslation, LaplacianPart::kRotation};
   for (int p = 0; p < 2; ++p) {
     CAIRN_RETURN_IF_ERROR(BuildReducedLaplacian(base, parts[p], &impl_->laplacian[p]));
@@ -65,48 +174,15 @@ Status InformationGainEvaluator::Evaluate(const std::vector<WeightedEdge>& edges
   gain->edges = static_cast<int>(edges.size());
   const int m = static_cast<int>(edges.size());
   double tau[2] = {0.0, 0.0};
+  const LaplacianPart parts[2] = {LaplacianPart::kTranslation, LaplacianPart::kRotation};
   for (int p = 0; p < 2; ++p) {
-    const std::vector<int>& row = impl_->laplacian[p].row_of;
-    // Z columns, sparse: (rows, values) per edge.
-    std::vector<std::vector<std::pair<int, double>>> z(m);
-    std::vector<int> pattern;
-    Eigen::VectorXd& y = impl_->buffer[p];
-    for (int k = 0; k < m; ++k) {
-      const WeightedEdge& e = edges[k];
-      const double w = std::sqrt(p == 0 ? e.translation : e.rotation);
-      internal::SparseCholesky::SparseVector b;
-      if (row[e.from] >= 0) b.push_back({row[e.from], w});
-      if (row[e.to] >= 0) b.push_back({row[e.to], -w});
-      impl_->cholesky[p].HalfSolve(b, &y, &pattern);
-      for (int j : pattern) {
-        z[k].push_back({j, y(j)});
-        y(j) = 0.0;
-      }
-    }
-    // G = I + Z^T Z by merging sorted patterns.
-    Eigen::MatrixXd g = Eigen::MatrixXd::Identity(m, m);
-    for (int a = 0; a < m; ++a) {
-      for (int b = a; b < m; ++b) {
-        double dot = 0.0;
-        size_t i = 0, j = 0;
-        while (i < z[a].size() && j < z[b].size()) {
-          if (z[a][i].first < z[b][j].first) {
-            ++i;
-          } else if (z[a][i].first > z[b][j].first) {
-            ++j;
-          } else {
-            dot += z[a][i++].second * z[b][j++].second;
-          }
-        }
-        g(a, b) += dot;
-        if (b != a) g(b, a) += dot;
-      }
-    }
-    if (m > 0) {
-      Eigen::LLT<Eigen::MatrixXd> llt(g);
-      if (llt.info() != Eigen::Success)
-        return Status::Internal("I + Z^T Z is not positive definite");
-      tau[p] = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+    if (m <= impl_->options.max_lemma_edges) {
+      CAIRN_RETURN_IF_ERROR(LemmaGain(impl_->cholesky[p], impl_->laplacian[p].row_of, edges,
+                                      parts[p], &impl_->buffer[p], &tau[p]));
+    } else {
+      CAIRN_RETURN_IF_ERROR(RefactorizedGain(impl_->laplacian[p],
+                                             impl_->cholesky[p].LogDeterminant(), edges, parts[p],
+                                             impl_->options.max_factor_nonzeros, &tau[p]));
     }
   }
   gain->translation_tau_gain = tau[0];
@@ -152,17 +228,19 @@ Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure,
 }
 
 Status RankCandidateSets(const PoseGraph& graph, const std::vector<CandidateSet>& sets,
-                         WeightRule rule, std::vector<InformationGain>* ranked) {
+                         WeightRule rule, std::vector<InformationGain>* ranked,
+                         const InformationGainOptions& options) {
   GraphStructure structure;
   CAIRN_RETURN_IF_ERROR(BuildGraphStructure(graph, rule, &structure));
   InformationGainEvaluator evaluator;
-  CAIRN_RETURN_IF_ERROR(evaluator.Init(structure));
+  CAIRN_RETURN_IF_ERROR(evaluator.Init(structure, options));
   std::vector<InformationGain> out;
   for (const CandidateSet& set : sets) {
     std::vector<WeightedEdge> edges;
     CAIRN_RETURN_IF_ERROR(CandidateEdges(graph, structure, set, rule, &edges));
     InformationGain gain;
-    CAIRN_RETURN_IF_ERROR(evaluator.Evaluate(edges, &gain));
+    CAIRN_RETURN_IF_ERROR(
+        evaluator.Evaluate(edges, &gain).WithPrefix("candidate set '" + set.name + "'"));
     gain.name = set.name;
     out.push_back(gain);
   }

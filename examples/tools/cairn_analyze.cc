@@ -60,6 +60,9 @@ DEFINE_double(
     anchor_rotation_weight, 0.0,
     "anchor prior rotation information (tangent units); 0: the median edge rotation weight");
 DEFINE_string(candidates, "", "candidate edge sets to rank by information gain (g2o edge lines)");
+DEFINE_double(max_factor_nonzeros, cairn::InformationGainOptions().max_factor_nonzeros,
+              "a candidate set of more than 64 edges is measured by refactorizing the graph with "
+              "it; refuse a set whose factor would hold more nonzeros (12 bytes each)");
 DEFINE_string(weight_rule, "geometric_mean", "isotropic weights: geometric_mean or trace_mean");
 DEFINE_string(json, "", "write the results as JSON to this path");
 
@@ -236,10 +239,13 @@ int main(int argc, char** argv) {
   if (!FLAGS_candidates.empty()) {
     std::vector<cairn::CandidateSet> sets;
     status = cairn::ReadCandidateSets(FLAGS_candidates, graph, &sets);
+    if (!status.ok()) return Fail(status);
     std::vector<cairn::InformationGain> ranked;
     timer.Restart();
-    if (status.ok()) status = cairn::RankCandidateSets(graph, sets, rule, &ranked);
-    if (!status.ok()) return Fail(status);
+    cairn::InformationGainOptions options;
+    options.max_factor_nonzeros = FLAGS_max_factor_nonzeros;
+    status = cairn::RankCandidateSets(graph, sets, rule, &ranked, options);
+    if (!status.ok()) return Fail(status.WithPrefix("--candidates"));
     std::printf("\ncandidates ranked by D-opt gain (%.4f s):\n", timer.Seconds());
     cairn::cli::PrintMarkdownHeader(
         {"rank", "candidate", "edges", "D-opt gain", "tau_t gain", "tau_r gain", "T-opt gain"});

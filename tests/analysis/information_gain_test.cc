@@ -1,5 +1,6 @@
 #include "cairn/analysis/information_gain.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -45,6 +46,67 @@ TEST(InformationGain, EqualsRefactorization) {
     EXPECT_NEAR(gain.d_opt_gain, 2 * gain.translation_tau_gain + gain.rotation_tau_gain, 1e-12);
     EXPECT_NEAR(gain.t_opt_gain, t_after - t_before, 1e-9);
   }
+}
+
+// Sets larger than max_lemma_edges are refactorized: the same gains as the lemma, on sets of
+// 1 to 120 edges (both paths forced by the threshold).
+TEST(InformationGain, RefactorizedSetsEqualTheLemma) {
+  std::mt19937 rng(8);
+  const GraphStructure base = testing::RandomStructure(150, 40, &rng);
+  InformationGainOptions refactorize;
+  refactorize.max_lemma_edges = 0;
+  InformationGainOptions lemma;
+  lemma.max_lemma_edges = 1000;
+  InformationGainEvaluator by_lemma, by_factor;
+  ASSERT_TRUE(by_lemma.Init(base, lemma).ok());
+  ASSERT_TRUE(by_factor.Init(base, refactorize).ok());
+  std::uniform_int_distribution<int> vertex(0, 149);
+  for (int size : {1, 5, 65, 120}) {
+    std::vector<WeightedEdge> edges;
+    for (int k = 0; k < size; ++k) {
+      const int a = vertex(rng);
+      int b = vertex(rng);
+      while (b == a) b = vertex(rng);
+      edges.push_back({a, b, 0.3 + k % 7, 1.5});
+    }
+    InformationGain a, b;
+    ASSERT_TRUE(by_lemma.Evaluate(edges, &a).ok());
+    ASSERT_TRUE(by_factor.Evaluate(edges, &b).ok());
+    EXPECT_NEAR(a.translation_tau_gain, b.translation_tau_gain,
+                1e-9 * std::max(1.0, a.translation_tau_gain))
+        << size << " edges";
+    EXPECT_NEAR(a.rotation_tau_gain, b.rotation_tau_gain, 1e-9 * std::max(1.0, a.rotation_tau_gain))
+        << size << " edges";
+    EXPECT_EQ(a.t_opt_gain, b.t_opt_gain);
+  }
+}
+
+// A set whose factor would exceed max_factor_nonzeros is refused before it is factorized, the
+// Status naming the count, the limit and the set (RankCandidateSets' prefix).
+TEST(InformationGain, RefusesASetWhoseFactorIsTooBig) {
+  std::mt19937 rng(4);
+  const GraphStructure base = testing::RandomStructure(200, 10, &rng);
+  std::vector<WeightedEdge> edges;
+  std::uniform_int_distribution<int> vertex(0, 199);
+  for (int k = 0; k < 400; ++k) {  // random long edges: a factor with much fill
+    const int a = vertex(rng);
+    int b = vertex(rng);
+    while (b == a) b = vertex(rng);
+    edges.push_back({a, b, 1.0, 1.0});
+  }
+  InformationGainOptions options;
+  options.max_factor_nonzeros = 2000;
+  InformationGainEvaluator evaluator;
+  ASSERT_TRUE(evaluator.Init(base, options).ok());
+  InformationGain gain;
+  const Status status = evaluator.Evaluate(edges, &gain);
+  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(status.message().find("its 400 edges make the factor"), std::string::npos)
+      << status.message();
+  EXPECT_NE(status.message().find("more than max_factor_nonzeros = 2e+03"), std::string::npos)
+      << status.message();
+  options.max_factor_nonzeros = 0.0;
+  EXPECT_FALSE(evaluator.Init(base, options).ok());
 }
 
 TEST(InformationGain, RanksAndReadsCandidateFile) {

@@ -18,7 +18,11 @@ namespace cairn {
 // A = [e_i - e_j] (reduced: removed vertices' entries dropped) and weights W,
 //   delta tau = log det(L + A W A^T) - log det L = log det(I + W^1/2 A^T L^-1 A W^1/2)
 // (matrix determinant lemma), with A^T L^-1 A = Z^T Z, Z = L_c^-1 P A: one half solve per
-// edge on the existing factor (AMD ordering), then a |set| x |set| dense determinant.
+// edge on the existing factor (AMD ordering), then a |set| x |set| dense determinant. A set of
+// more than InformationGainOptions::max_lemma_edges edges is instead measured as log det(L +
+// A W A^T) - log det L, factorizing L + A W A^T afresh (sparse, CHOLMOD in a fill-reducing
+// order), so memory and time follow the factor's size, never |set|^2; a set whose factor would
+// exceed max_factor_nonzeros is refused with a Status naming both numbers.
 // Per part; the D-optimality approximation's gain is d_t dtau_t + d_r dtau_r. T-optimality's
 // gain is exact and needs no factor: sum over edges of (d_t w_t + d_r w_r) times the number of
 // non-removed endpoints.
@@ -37,6 +41,15 @@ struct InformationGain {
   double t_opt_gain = 0.0;
 };
 
+struct InformationGainOptions {
+  // Sets of at most this many edges use the lemma (a dense |set| x |set| matrix, 32 KB at 64).
+  int max_lemma_edges = 64;
+  // Larger sets: the most nonzeros their factor of L + A W A^T may hold (12 bytes each in
+  // memory: 5e7 is 600 MB); more is refused (InvalidArgument).
+  double max_factor_nonzeros = 5e7;
+  Status Validate() const;
+};
+
 // Evaluates candidate sets against one factorization of the base graph's reduced Laplacians.
 // Evaluate is const but reuses internal buffers: one evaluator per thread.
 class InformationGainEvaluator {
@@ -47,7 +60,8 @@ class InformationGainEvaluator {
   InformationGainEvaluator& operator=(const InformationGainEvaluator&) = delete;
 
   // Factorizes the reduced Laplacians of `base` (kept by reference: must outlive this).
-  Status Init(const GraphStructure& base);
+  Status Init(const GraphStructure& base,
+              const InformationGainOptions& options = InformationGainOptions());
   // Gain of adding `edges` (analysis indices of the base, positive finite weights).
   Status Evaluate(const std::vector<WeightedEdge>& edges, InformationGain* gain) const;
 
@@ -61,9 +75,11 @@ class InformationGainEvaluator {
 Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure,
                       const CandidateSet& set, WeightRule rule, std::vector<WeightedEdge>* edges);
 
-// Gains of every set, sorted by d_opt_gain, largest first (ties by name).
+// Gains of every set, sorted by d_opt_gain, largest first (ties by name). A set's failure is
+// prefixed "candidate set '<name>'".
 Status RankCandidateSets(const PoseGraph& graph, const std::vector<CandidateSet>& sets,
-                         WeightRule rule, std::vector<InformationGain>* ranked);
+                         WeightRule rule, std::vector<InformationGain>* ranked,
+                         const InformationGainOptions& options = InformationGainOptions());
 
 // Candidate file: g2o edge lines of the graph's relative-pose tags ("EDGE_SE2 i j x y theta
 // info...", "EDGE_SE3:QUAT i j x y z qx qy qz qw info...", the measurement is not used by the
