@@ -3,12 +3,15 @@
 // by timestamp (TUM associate.py's greedy nearest match within a tolerance).
 #include "cairn/toolkit/trajectory.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <random>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "builtin_test_util.h"
@@ -355,6 +358,62 @@ TEST(TrajectoryAssociationTest, ByTimestampToleranceIsInclusive) {
   EXPECT_EQ(pairs[0].estimate.timestamp, 2.0);
   ASSERT_TRUE(AssociateByTimestamp(estimate, groundtruth, 0.2499, &pairs).ok());
   EXPECT_EQ(pairs.size(), 1u);
+}
+
+// The association before it streamed: every pair within the window, sorted by (difference,
+// estimate index, ground-truth index), taken greedily. The reference for the heap of adjacent
+// pairs on small inputs.
+std::vector<std::pair<size_t, size_t>> AllPairsGreedy(const Trajectory& estimate,
+                                                      const Trajectory& groundtruth,
+                                                      double max_difference) {
+  std::vector<std::tuple<double, size_t, size_t>> candidates;
+  for (size_t i = 0; i < estimate.poses.size(); ++i) {
+    for (size_t j = 0; j < groundtruth.poses.size(); ++j) {
+      const double d = std::abs(estimate.poses[i].timestamp - groundtruth.poses[j].timestamp);
+      if (d <= max_difference) candidates.emplace_back(d, i, j);
+    }
+  }
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<int> match(estimate.poses.size(), -1);
+  std::vector<bool> used(groundtruth.poses.size(), false);
+  for (const auto& [d, i, j] : candidates) {
+    if (match[i] >= 0 || used[j]) continue;
+    match[i] = static_cast<int>(j);
+    used[j] = true;
+  }
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (size_t i = 0; i < match.size(); ++i) {
+    if (match[i] >= 0) pairs.push_back({i, static_cast<size_t>(match[i])});
+  }
+  return pairs;
+}
+
+// Random stamps on a grid of quarters (exact differences, so many exact ties) and windows from
+// none to everything: the same pairs, in the same order, as the all-pairs greedy.
+TEST(TrajectoryAssociationTest, ByTimestampEqualsTheAllPairsGreedy) {
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::uniform_int_distribution<int> size(1, 25), step(1, 4);
+    std::vector<double> estimate_stamps, groundtruth_stamps;
+    double t = 0.25 * step(rng);
+    for (int k = size(rng); k > 0; --k) estimate_stamps.push_back(t += 0.25 * step(rng));
+    t = 0.25 * step(rng);
+    for (int k = size(rng); k > 0; --k) groundtruth_stamps.push_back(t += 0.25 * step(rng));
+    const Trajectory estimate = WithStamps(estimate_stamps);
+    const Trajectory groundtruth = WithStamps(groundtruth_stamps);
+    for (double window : {0.0, 0.25, 0.5, 1.0, 3.0, 1e9}) {
+      const std::vector<std::pair<size_t, size_t>> expected =
+          AllPairsGreedy(estimate, groundtruth, window);
+      std::vector<PosePair> pairs;
+      const Status status = AssociateByTimestamp(estimate, groundtruth, window, &pairs);
+      ASSERT_EQ(status.ok(), !expected.empty()) << status.message();
+      ASSERT_EQ(pairs.size(), expected.size()) << "trial " << trial << " window " << window;
+      for (size_t k = 0; k < pairs.size(); ++k) {
+        EXPECT_EQ(pairs[k].estimate.id, static_cast<VertexId>(expected[k].first));
+        EXPECT_EQ(pairs[k].groundtruth.id, static_cast<VertexId>(expected[k].second));
+      }
+    }
+  }
 }
 
 TEST(TrajectoryAssociationTest, ByTimestampBadInput) {

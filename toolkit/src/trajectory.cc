@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
+#include <queue>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -266,26 +268,61 @@ Status AssociateByTimestamp(const Trajectory& estimate, const Trajectory& ground
   }
   CAIRN_RETURN_IF_ERROR(CheckIncreasingTimestamps(estimate, "estimate"));
   CAIRN_RETURN_IF_ERROR(CheckIncreasingTimestamps(groundtruth, "ground truth"));
-  // Candidates (difference, estimate index, ground truth index); both sides are sorted, so
-  // each estimate's window of ground-truth stamps is found by advancing a lower bound. The
-  // window tests the same rounded differences as the match (subtraction rounds monotonically).
-  std::vector<std::tuple<double, size_t, size_t>> candidates;
-  size_t first = 0;
+  // Greedy from the smallest difference up, ties by estimate index then ground-truth index, in
+  // O((N + M) log(N + M)) time and O(N + M) memory instead of listing every pair within the
+  // window (all N x M for a wide one). Merge both stamp sequences; the smallest remaining pair
+  // is always adjacent in the merged order of the poses still unmatched (a pose between two
+  // others is strictly closer to one of them: stamps increase strictly on each side), and a
+  // match only joins its two neighbours, so a heap of adjacent cross pairs yields the sequence
+  // of taking every pair in (difference, i, j) order (exactly where the differences are exact,
+  // e.g. stamps within a factor 2 of each other; elsewhere a tie made by rounding may differ).
+  const std::vector<StampedPose>& est = estimate.poses;
   const std::vector<StampedPose>& gt = groundtruth.poses;
-  for (size_t i = 0; i < estimate.poses.size(); ++i) {
-    const double stamp = estimate.poses[i].timestamp;
-    while (first < gt.size() && stamp - gt[first].timestamp > max_difference) ++first;
-    for (size_t j = first; j < gt.size() && gt[j].timestamp - stamp <= max_difference; ++j) {
-      candidates.emplace_back(std::abs(stamp - gt[j].timestamp), i, j);
+  struct Node {
+    double stamp;
+    size_t index;
+    bool is_estimate;
+  };
+  std::vector<Node> merged;
+  merged.reserve(est.size() + gt.size());
+  for (size_t i = 0, j = 0; i < est.size() || j < gt.size();) {
+    if (j == gt.size() || (i < est.size() && est[i].timestamp <= gt[j].timestamp)) {
+      merged.push_back({est[i].timestamp, i, true});
+      ++i;
+    } else {
+      merged.push_back({gt[j].timestamp, j, false});
+      ++j;
     }
   }
-  std::sort(candidates.begin(), candidates.end());
-  std::vector<int> match_of_estimate(estimate.poses.size(), -1);
-  std::vector<bool> groundtruth_used(gt.size(), false);
-  for (const auto& [difference, i, j] : candidates) {
-    if (match_of_estimate[i] >= 0 || groundtruth_used[j]) continue;
+  const int count = static_cast<int>(merged.size());
+  std::vector<int> previous(count), next(count);
+  for (int k = 0; k < count; ++k) {
+    previous[k] = k - 1;
+    next[k] = k + 1 < count ? k + 1 : -1;
+  }
+  // (difference, estimate index, ground-truth index, left node, right node), smallest first.
+  using Candidate = std::tuple<double, size_t, size_t, int, int>;
+  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> heap;
+  const auto push = [&](int left, int right) {
+    if (left < 0 || right < 0 || merged[left].is_estimate == merged[right].is_estimate) return;
+    const Node& e = merged[left].is_estimate ? merged[left] : merged[right];
+    const Node& g = merged[left].is_estimate ? merged[right] : merged[left];
+    const double difference = std::abs(e.stamp - g.stamp);
+    if (difference <= max_difference) heap.emplace(difference, e.index, g.index, left, right);
+  };
+  for (int k = 0; k + 1 < count; ++k) push(k, k + 1);
+  std::vector<int> match_of_estimate(est.size(), -1);
+  std::vector<bool> matched_node(count, false);
+  while (!heap.empty()) {
+    const auto [difference, i, j, left, right] = heap.top();
+    heap.pop();
+    if (matched_node[left] || matched_node[right]) continue;
     match_of_estimate[i] = static_cast<int>(j);
-    groundtruth_used[j] = true;
+    matched_node[left] = matched_node[right] = true;
+    const int before = previous[left], after = next[right];
+    if (before >= 0) next[before] = after;
+    if (after >= 0) previous[after] = before;
+    push(before, after);
   }
   std::vector<PosePair> matched;
   for (size_t i = 0; i < estimate.poses.size(); ++i) {
