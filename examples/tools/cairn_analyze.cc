@@ -52,7 +52,8 @@ DEFINE_string(input, "", "pose graph (.g2o or TORO .graph)");
 DEFINE_string(format, "auto", "auto (from the extension), g2o, toro");
 DEFINE_bool(optimize, false, "optimize the graph first (the metrics are taken at the estimate)");
 DEFINE_bool(chordal, false, "with --optimize: start from the chordal initialization");
-DEFINE_int32(anchors, 0, "choose this many anchor poses (greedy, gains kept exact by rank-1 updates)");
+DEFINE_int32(anchors, 0,
+             "choose this many anchor poses (greedy, gains kept exact by rank-1 updates)");
 DEFINE_double(
     anchor_translation_weight, 0.0,
     "anchor prior translation information per m^2; 0: the median edge translation weight");
@@ -100,9 +101,7 @@ cairn::Status CheckFlags(cairn::WeightRule* rule) {
   return cairn::Status::Ok();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   cairn::cli::Start(
       "graph-structure analysis: cairn_analyze --input=FILE [--anchors=K] [--candidates=FILE] "
       "[--json=PATH]",
@@ -268,3 +267,7 @@ int main(int argc, char** argv) {
   if (!status.ok()) return Fail(status);
   return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return cairn::cli::RunGuarded(Main, argc, argv); }

@@ -90,9 +90,7 @@ void AddStatistics(const std::string& prefix, const cairn::ErrorStatistics& s, J
                 {prefix + "_max", s.max}});
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   cairn::cli::Start("ATE/RPE of a trajectory: cairn_evaluate --estimate=FILE --groundtruth=FILE",
                     &argc, &argv, cairn::cli::OpenMp::kAsIs);
 
@@ -190,3 +188,7 @@ int main(int argc, char** argv) {
   if (!status.ok()) return Fail(status);
   return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return cairn::cli::RunGuarded(Main, argc, argv); }

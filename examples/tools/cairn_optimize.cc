@@ -317,9 +317,7 @@ cairn::Status WriteTrajectories(const cairn::PoseGraph& graph) {
                                     : cairn::WriteKitti(FLAGS_output_kitti, trajectory);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   cairn::cli::Start(
       "optimize a pose graph: cairn_optimize --input=FILE --output=FILE\n"
       "exit codes: 0 converged, 1 error, 3 the solver stopped without converging (outputs "
@@ -592,3 +590,7 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return cairn::cli::RunGuarded(Main, argc, argv); }

@@ -83,9 +83,7 @@ std::string BaseName(const std::string& path) {
   return std::filesystem::path(path).filename().string();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   cairn::cli::Start(
       "draw a pose graph as SVG: cairn_plot --input=FILE [--groundtruth=FILE] [--initial=FILE] "
       "--output=PLOT.svg",
@@ -146,3 +144,7 @@ int main(int argc, char** argv) {
             << ")\n";
   return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return cairn::cli::RunGuarded(Main, argc, argv); }

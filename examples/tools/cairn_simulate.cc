@@ -50,9 +50,7 @@ std::string Sibling(const std::string& path, const std::string& suffix) {
   return (has_extension ? path.substr(0, dot) : path) + suffix;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   cairn::cli::Start(
       "simulate a pose graph with ground truth: cairn_simulate --world=NAME --output=FILE", &argc,
       &argv, cairn::cli::OpenMp::kAsIs);
@@ -127,3 +125,7 @@ int main(int argc, char** argv) {
   std::printf("ground truth     %s, %s\n", groundtruth.c_str(), groundtruth_tum.c_str());
   return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return cairn::cli::RunGuarded(Main, argc, argv); }

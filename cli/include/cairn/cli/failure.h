@@ -22,6 +22,13 @@ int Fail(const Status& status);
 // Does nothing for an ok `status`; otherwise prints it and exits (std::exit(kFailureExitCode)).
 void ExitIfError(const Status& status);
 
+// Runs an executable's main body, `return cli::RunGuarded(Main, argc, argv);`, turning an
+// allocation failure anywhere below it (std::bad_alloc, std::length_error: a size past what a
+// container holds) into the failure exit "<program>: out of memory (...)" instead of
+// std::terminate's abort. The library bounds what input can allocate (docs/tools.md, "Limits");
+// this is the last line of defence, for what no bound foresaw.
+int RunGuarded(int (*body)(int argc, char** argv), int argc, char** argv);
+
 }  // namespace cli
 }  // namespace cairn
 
