@@ -52,6 +52,9 @@ endif()
 # Graph-structure analysis: D-/T-optimality on the datasets, anchor selection, information gain.
 cairn_add_benchmark(cairn_bench_analysis)
 
+# Time and peak RSS against input size of anchors, candidate sets, evaluation and covariances.
+cairn_add_benchmark(cairn_bench_bounds)
+
 # Online mapping (HOG-Man's Table II): a dataset replayed in id order through the hierarchy,
 # per-step times, chi2 against the batch optimum, and a full re-optimization baseline.
 cairn_add_benchmark(cairn_bench_online online_replay.cc hierarchy_mapper.cc incremental_mapper.cc

@@ -101,7 +101,7 @@ if(CAIRN_BUILD_EXAMPLES)
   if(CAIRN_BUILD_BENCHMARKS)
     list(APPEND cli_executables cairn_bench_batch cairn_bench_init cairn_bench_priors
          cairn_bench_scale cairn_bench_robust cairn_bench_analysis cairn_bench_online
-         cairn_bench_consistency cairn_bench_cycle)
+         cairn_bench_consistency cairn_bench_cycle cairn_bench_bounds)
   endif()
   list(TRANSFORM cli_executables REPLACE "(.+)" "$<TARGET_FILE:\\1>" OUTPUT_VARIABLE cli_files)
   add_test(NAME ToolConventions.HelpAndVersion
