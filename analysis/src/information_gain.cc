@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <unordered_map>
 
 #include <Eigen/Cholesky>
 
@@ -198,9 +199,24 @@ Status InformationGainEvaluator::Evaluate(const std::vector<WeightedEdge>& edges
   return Status::Ok();
 }
 
-Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure,
-                      const CandidateSet& set, WeightRule rule, std::vector<WeightedEdge>* edges) {
+namespace {
+
+// Analysis index by vertex id: one hash map per structure, not a scan per edge end.
+using IndexById = std::unordered_map<VertexId, int>;
+IndexById IndexesOf(const GraphStructure& structure) {
+  IndexById index;
+  index.reserve(structure.ids.size());
+  for (int i = 0; i < structure.vertex_count(); ++i) index.emplace(structure.ids[i], i);
+  return index;
+}
+
+Status EdgesOf(const PoseGraph& graph, const GraphStructure& structure, const IndexById& index,
+               const CandidateSet& set, WeightRule rule, std::vector<WeightedEdge>* edges) {
   edges->clear();
+  const auto index_of = [&index](VertexId id) {
+    const auto found = index.find(id);
+    return found == index.end() ? -1 : found->second;
+  };
   for (const Factor& f : set.factors) {
     const FactorType* type = graph.registry().Find(f.tag);
     const std::string where = set.name + ": " + f.tag + ": ";
@@ -211,8 +227,8 @@ Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure,
                                      VertexKindName(structure.kind) + " vertices");
     }
     WeightedEdge e;
-    e.from = structure.IndexOf(f.vertices[0]);
-    e.to = structure.IndexOf(f.vertices[1]);
+    e.from = index_of(f.vertices[0]);
+    e.to = index_of(f.vertices[1]);
     if (e.from < 0 || e.to < 0) {
       return Status::NotFound(where + "vertex " +
                               std::to_string(e.from < 0 ? f.vertices[0] : f.vertices[1]) +
@@ -227,6 +243,13 @@ Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure,
   return Status::Ok();
 }
 
+}  // namespace
+
+Status CandidateEdges(const PoseGraph& graph, const GraphStructure& structure,
+                      const CandidateSet& set, WeightRule rule, std::vector<WeightedEdge>* edges) {
+  return EdgesOf(graph, structure, IndexesOf(structure), set, rule, edges);
+}
+
 Status RankCandidateSets(const PoseGraph& graph, const std::vector<CandidateSet>& sets,
                          WeightRule rule, std::vector<InformationGain>* ranked,
                          const InformationGainOptions& options) {
@@ -234,10 +257,11 @@ Status RankCandidateSets(const PoseGraph& graph, const std::vector<CandidateSet>
   CAIRN_RETURN_IF_ERROR(BuildGraphStructure(graph, rule, &structure));
   InformationGainEvaluator evaluator;
   CAIRN_RETURN_IF_ERROR(evaluator.Init(structure, options));
+  const IndexById index = IndexesOf(structure);
   std::vector<InformationGain> out;
   for (const CandidateSet& set : sets) {
     std::vector<WeightedEdge> edges;
-    CAIRN_RETURN_IF_ERROR(CandidateEdges(graph, structure, set, rule, &edges));
+    CAIRN_RETURN_IF_ERROR(EdgesOf(graph, structure, index, set, rule, &edges));
     InformationGain gain;
     CAIRN_RETURN_IF_ERROR(
         evaluator.Evaluate(edges, &gain).WithPrefix("candidate set '" + set.name + "'"));
