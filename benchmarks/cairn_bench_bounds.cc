@@ -266,7 +266,10 @@ int Main(int argc, char** argv) {
   }
   std::printf("\n");
   cairn::cli::PrintMarkdownHeader({"path", "exponent of wall time in n", "of CPU time"});
-  cairn::cli::Json json = {{"rows", cairn::cli::Json::array()}, {"exponents", {}}};
+  // "converged" (cli/json_output.h): no iterative solve is measured (the covariance path's
+  // Optimize only makes its input).
+  cairn::cli::Json json = {
+      {"converged", true}, {"rows", cairn::cli::Json::array()}, {"exponents", {}}};
   for (const Row& row : rows) {
     json["rows"].push_back({{"path", row.path},
                             {"n", row.n},
