@@ -149,7 +149,19 @@ Status InformationGainEvaluator::Init(const GraphStructure& base,
   const LaplacianPart parts[2] = {LaplacianPart::kTranslation, LaplacianPart::kRotation};
   for (int p = 0; p < 2; ++p) {
     CAIRN_RETURN_IF_ERROR(BuildReducedLaplacian(base, parts[p], &impl_->laplacian[p]));
-    CAIRN_RETURN_IF_ERROR(impl_->cholesky[p].Factorize(impl_->laplacian[p].matrix));
+    // Nested dissection: a half solve walks its rows' elimination-tree paths, log2 n deep on a
+    // chain where AMD's tree is n/2 deep, so many small sets cost O(sets log n), not O(sets n).
+    const Eigen::SparseMatrix<double>& l = impl_->laplacian[p].matrix;
+    std::vector<std::vector<int>> adjacency(l.rows());
+    for (int j = 0; j < l.outerSize(); ++j) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it) {
+        if (it.row() != j) adjacency[j].push_back(static_cast<int>(it.row()));
+      }
+    }
+    internal::EliminationOrder order;
+    CAIRN_RETURN_IF_ERROR(internal::ChooseEliminationOrder(
+        adjacency, 1.0, internal::OrderingMethod::kNestedDissection, &order));
+    CAIRN_RETURN_IF_ERROR(impl_->cholesky[p].Factorize(l, order.order));
     impl_->buffer[p] = Eigen::VectorXd::Zero(impl_->cholesky[p].size());
   }
   impl_->base = &base;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace cairn {
 namespace internal {
@@ -16,6 +17,43 @@ Status SparseCholesky::Factorize(const Eigen::SparseMatrix<double>& matrix) {
   }
   factor_ = llt_.matrixL().nestedExpression();
   const int n = size();
+  permutation_.assign(n, 0);
+  for (int i = 0; i < n; ++i) permutation_[i] = llt_.permutationP().indices()(i);
+  return Finish();
+}
+
+Status SparseCholesky::Factorize(const Eigen::SparseMatrix<double>& matrix,
+                                 const std::vector<int>& order) {
+  const int n = static_cast<int>(matrix.rows());
+  if (matrix.cols() != n || n == 0) {
+    return Status::InvalidArgument("sparse Cholesky needs a non-empty square matrix");
+  }
+  if (static_cast<int>(order.size()) != n) {
+    return Status::InvalidArgument("sparse Cholesky: an order of " + std::to_string(order.size()) +
+                                   " for " + std::to_string(n) + " rows");
+  }
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> p(n);
+  std::vector<char> seen(n, 0);
+  for (int k = 0; k < n; ++k) {
+    if (order[k] < 0 || order[k] >= n || seen[order[k]]) {
+      return Status::InvalidArgument("sparse Cholesky: the order is not a permutation");
+    }
+    seen[order[k]] = 1;
+    p.indices()(order[k]) = k;  // row order[k] becomes row k
+  }
+  Eigen::SparseMatrix<double> permuted;
+  permuted = matrix.twistedBy(p);  // P A P^T, both triangles
+  given_order_llt_.compute(permuted);
+  if (given_order_llt_.info() != Eigen::Success) {
+    return Status::FailedPrecondition("matrix is not positive definite (sparse Cholesky failed)");
+  }
+  factor_ = given_order_llt_.matrixL().nestedExpression();
+  permutation_.assign(p.indices().data(), p.indices().data() + n);
+  return Finish();
+}
+
+Status SparseCholesky::Finish() {
+  const int n = size();
   parent_.assign(n, -1);
   log_determinant_ = 0.0;
   for (int j = 0; j < n; ++j) {
@@ -29,8 +67,6 @@ Status SparseCholesky::Factorize(const Eigen::SparseMatrix<double>& matrix) {
   }
   if (!std::isfinite(log_determinant_))
     return Status::FailedPrecondition("log-determinant is not finite");
-  permutation_.assign(n, 0);
-  for (int i = 0; i < n; ++i) permutation_[i] = llt_.permutationP().indices()(i);
   mark_.assign(n, 0);
   return Status::Ok();
 }

@@ -18,7 +18,8 @@ namespace cairn {
 // A = [e_i - e_j] (reduced: removed vertices' entries dropped) and weights W,
 //   delta tau = log det(L + A W A^T) - log det L = log det(I + W^1/2 A^T L^-1 A W^1/2)
 // (matrix determinant lemma), with A^T L^-1 A = Z^T Z, Z = L_c^-1 P A: one half solve per
-// edge on the existing factor (AMD ordering), then a |set| x |set| dense determinant. A set of
+// edge on the existing factor (nested dissection, whose shallow elimination tree keeps half
+// solves short), then a |set| x |set| dense determinant. A set of
 // more than InformationGainOptions::max_lemma_edges edges is instead measured as log det(L +
 // A W A^T) - log det L, factorizing L + A W A^T afresh (sparse, CHOLMOD in a fill-reducing
 // order), so memory and time follow the factor's size, never |set|^2; a set whose factor would

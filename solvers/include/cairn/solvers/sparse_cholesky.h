@@ -22,6 +22,10 @@ class SparseCholesky {
  public:
   // Fails (FailedPrecondition) when `matrix` is not positive definite.
   Status Factorize(const Eigen::SparseMatrix<double>& matrix);
+  // The same in a given elimination order (order[k]: the row eliminated k-th, a permutation),
+  // e.g. nested dissection, whose shallow elimination tree (depth log2 n on a chain, where AMD's
+  // is n/2) keeps half solves short. InvalidArgument on a bad order.
+  Status Factorize(const Eigen::SparseMatrix<double>& matrix, const std::vector<int>& order);
 
   int size() const { return static_cast<int>(factor_.rows()); }
   // log det A = 2 sum log L_ii.
@@ -32,11 +36,14 @@ class SparseCholesky {
   // y = L^-1 P b. `y` is dense (size()), zero outside `pattern`, the rows it touched (sorted).
   // `y` must be all zero on entry (callers reuse one buffer and clear `pattern` entries).
   void HalfSolve(const SparseVector& b, Eigen::VectorXd* y, std::vector<int>* pattern) const;
-  // x = A^-1 b, dense.
-  Eigen::VectorXd Solve(const Eigen::VectorXd& b) const { return llt_.solve(b); }
 
  private:
+  // From factor_ and permutation_: the elimination tree, the log-determinant, the checks.
+  Status Finish();
+
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> llt_;
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
+      given_order_llt_;                 // of P A P^T, P from the given order
   Eigen::SparseMatrix<double> factor_;  // L, column-major, diagonal first in each column
   std::vector<int> parent_;             // elimination tree of L
   std::vector<int> permutation_;        // P: b_i goes to row permutation_[i]
