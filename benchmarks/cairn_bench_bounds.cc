@@ -5,6 +5,8 @@
 //                         elimination tree a connected graph has);
 //   candidates            RankCandidateSets of one set of 0.6 n edges, each joining pose i to
 //                         i + 2..51, on the chain (the 12,000 edges on 20,000 poses);
+//   small_sets            RankCandidateSets of 2 n sets of one edge i -> i + 2..6 each (the
+//                         lemma once per set: 40,000 sets at 20,000 poses);
 //   evaluate              AssociateByTimestamp of two n-pose trajectories with a window of 1e9 s
 //                         (every pair inside it), then ATE and RPE;
 //   covariances           ComputeMarginalCovariances of every pose of a simulated Manhattan
@@ -45,7 +47,7 @@
 #include "cairn/toolkit/trajectory_evaluation.h"
 
 DEFINE_string(sizes, "5000,10000,20000,40000", "poses per input");
-DEFINE_string(paths, "anchors1,anchors300,candidates,evaluate,covariances",
+DEFINE_string(paths, "anchors1,anchors300,candidates,small_sets,evaluate,covariances",
               "which paths to measure");
 DEFINE_int32(repeats, 3, "children per (path, size); the fastest wall time is reported");
 DEFINE_string(json, "", "write every row and the exponents as JSON to this path");
@@ -111,15 +113,17 @@ Status RunPath(const std::string& path, int n, Measured* out) {
     CAIRN_RETURN_IF_ERROR(
         cairn::SelectAnchors(structure, options, cairn::AnchorMethod::kGreedy, &selection));
     out->detail = "last pick " + std::to_string(selection.picks.back().id);
-  } else if (path == "candidates") {
+  } else if (path == "candidates" || path == "small_sets") {
     CAIRN_RETURN_IF_ERROR(Chain(n, &graph));
     std::ostringstream text;
-    text << "CANDIDATE short\n";
-    unsigned state = 1;  // a fixed LCG: the same set on every machine
-    for (int k = 0; k < 6 * n / 10; ++k) {
+    // One named set of 0.6 n edges, or 2 n unnamed lines: a set of one edge each.
+    const bool one_set = path == "candidates";
+    if (one_set) text << "CANDIDATE short\n";
+    unsigned state = 1;  // a fixed LCG: the same edges on every machine
+    for (int k = 0; k < (one_set ? 6 * n / 10 : 2 * n); ++k) {
       state = state * 1664525u + 1013904223u;
       const int i = static_cast<int>(state % static_cast<unsigned>(n - 52));
-      const int j = i + 2 + static_cast<int>((state >> 16) % 50);
+      const int j = i + 2 + static_cast<int>((state >> 16) % (one_set ? 50 : 5));
       text << "EDGE_SE2 " << i << " " << j << " " << j - i << " 0 0 10 0 0 10 0 100\n";
     }
     std::istringstream in(text.str());
@@ -130,7 +134,8 @@ Status RunPath(const std::string& path, int n, Measured* out) {
     cpu = ProcessCpuSeconds();
     CAIRN_RETURN_IF_ERROR(
         cairn::RankCandidateSets(graph, sets, cairn::WeightRule::kGeometricMean, &ranked));
-    out->detail = "D-opt gain " + std::to_string(ranked[0].d_opt_gain);
+    out->detail = std::to_string(ranked.size()) + " sets, best D-opt gain " +
+                  std::to_string(ranked[0].d_opt_gain);
   } else if (path == "evaluate") {
     const cairn::Trajectory groundtruth = Stamped(n, 0.0), estimate = Stamped(n, 0.003);
     wall.Restart();
