@@ -30,8 +30,6 @@ target_compile_definitions(cairn_core_tests PRIVATE
                            "CAIRN_PACKAGE_XML=\"${PROJECT_SOURCE_DIR}/package.xml\"")
 cairn_add_test_module(cairn_factors_tests factors cairn::factors cairn::solvers)
 cairn_add_test_module(cairn_solvers_tests solvers cairn::solvers cairn::toolkit)
-# The incremental optimizer's factorization (solvers/src/dynamic_cholesky.h) is tested directly.
-target_include_directories(cairn_solvers_tests PRIVATE "${PROJECT_SOURCE_DIR}/solvers/src")
 cairn_add_test_module(cairn_analysis_tests analysis cairn::analysis cairn::toolkit)
 cairn_add_test_module(cairn_toolkit_tests toolkit cairn::toolkit)
 cairn_add_test_module(cairn_hierarchy_tests hierarchy cairn::hierarchy cairn::toolkit)
@@ -101,12 +99,15 @@ if(CAIRN_BUILD_EXAMPLES)
   add_test(NAME ToolPipeline.AnalyzeJson
            COMMAND "${tools_dir}/analyze_json.sh" "$<TARGET_FILE_DIR:cairn_analyze>"
                    "${CMAKE_CURRENT_BINARY_DIR}/analyze_json")
+  add_test(NAME ToolBounds.QuadraticInputsInBoundedMemory
+           COMMAND "${tools_dir}/bounded_inputs.sh" "$<TARGET_FILE_DIR:cairn_analyze>"
+                   "${CMAKE_CURRENT_BINARY_DIR}/bounded_inputs")
   # --version and --help of every executable that starts through cairn::cli::Start.
   set(cli_executables cairn_optimize cairn_plot cairn_evaluate cairn_simulate cairn_analyze)
   if(CAIRN_BUILD_BENCHMARKS)
     list(APPEND cli_executables cairn_bench_batch cairn_bench_init cairn_bench_priors
          cairn_bench_scale cairn_bench_robust cairn_bench_analysis cairn_bench_online
-         cairn_bench_consistency cairn_bench_cycle)
+         cairn_bench_consistency cairn_bench_cycle cairn_bench_bounds)
   endif()
   list(TRANSFORM cli_executables REPLACE "(.+)" "$<TARGET_FILE:\\1>" OUTPUT_VARIABLE cli_files)
   add_test(NAME ToolConventions.HelpAndVersion

@@ -52,7 +52,8 @@ DEFINE_string(input, "", "pose graph (.g2o or TORO .graph)");
 DEFINE_string(format, "auto", "auto (from the extension), g2o, toro");
 DEFINE_bool(optimize, false, "optimize the graph first (the metrics are taken at the estimate)");
 DEFINE_bool(chordal, false, "with --optimize: start from the chordal initialization");
-DEFINE_int32(anchors, 0, "choose this many anchor poses (greedy, lazy queue, factor reuse)");
+DEFINE_int32(anchors, 0,
+             "choose this many anchor poses (greedy, gains kept exact by rank-1 updates)");
 DEFINE_double(
     anchor_translation_weight, 0.0,
     "anchor prior translation information per m^2; 0: the median edge translation weight");
@@ -60,6 +61,9 @@ DEFINE_double(
     anchor_rotation_weight, 0.0,
     "anchor prior rotation information (tangent units); 0: the median edge rotation weight");
 DEFINE_string(candidates, "", "candidate edge sets to rank by information gain (g2o edge lines)");
+DEFINE_double(max_factor_nonzeros, cairn::InformationGainOptions().max_factor_nonzeros,
+              "a candidate set of more than 64 edges is measured by refactorizing the graph with "
+              "it; refuse a set whose factor would hold more nonzeros (12 bytes each)");
 DEFINE_string(weight_rule, "geometric_mean", "isotropic weights: geometric_mean or trace_mean");
 DEFINE_string(json, "", "write the results as JSON to this path");
 
@@ -97,9 +101,7 @@ cairn::Status CheckFlags(cairn::WeightRule* rule) {
   return cairn::Status::Ok();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   cairn::cli::Start(
       "graph-structure analysis: cairn_analyze --input=FILE [--anchors=K] [--candidates=FILE] "
       "[--json=PATH]",
@@ -211,7 +213,7 @@ int main(int argc, char** argv) {
                                   ? FLAGS_anchor_rotation_weight
                                   : MedianEdgeWeight(structure, &cairn::WeightedEdge::rotation);
     cairn::AnchorSelection selection;
-    status = cairn::SelectAnchors(structure, options, cairn::AnchorMethod::kLazyGreedy, &selection);
+    status = cairn::SelectAnchors(structure, options, cairn::AnchorMethod::kGreedy, &selection);
     if (!status.ok()) return Fail(status.WithPrefix("--anchors"));
     std::printf(
         "\n"
@@ -236,10 +238,13 @@ int main(int argc, char** argv) {
   if (!FLAGS_candidates.empty()) {
     std::vector<cairn::CandidateSet> sets;
     status = cairn::ReadCandidateSets(FLAGS_candidates, graph, &sets);
+    if (!status.ok()) return Fail(status);
     std::vector<cairn::InformationGain> ranked;
     timer.Restart();
-    if (status.ok()) status = cairn::RankCandidateSets(graph, sets, rule, &ranked);
-    if (!status.ok()) return Fail(status);
+    cairn::InformationGainOptions options;
+    options.max_factor_nonzeros = FLAGS_max_factor_nonzeros;
+    status = cairn::RankCandidateSets(graph, sets, rule, &ranked, options);
+    if (!status.ok()) return Fail(status.WithPrefix("--candidates"));
     std::printf("\ncandidates ranked by D-opt gain (%.4f s):\n", timer.Seconds());
     cairn::cli::PrintMarkdownHeader(
         {"rank", "candidate", "edges", "D-opt gain", "tau_t gain", "tau_r gain", "T-opt gain"});
@@ -262,3 +267,7 @@ int main(int argc, char** argv) {
   if (!status.ok()) return Fail(status);
   return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return cairn::cli::RunGuarded(Main, argc, argv); }
