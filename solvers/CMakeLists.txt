@@ -1,6 +1,6 @@
 # Solving a graph: the Ceres problem of a graph and its gauge, the vertex-space optimizer,
 # initial guesses (chordal, alignment onto priors), elimination orders, marginal covariances
-# (block sparse Cholesky and its selected inverse), sparse Cholesky, the
+# (block sparse Cholesky and its selected inverse) and their JSON file, sparse Cholesky, the
 # cycle basis and the cycle-space solver.
 cairn_add_module(solvers
   SOURCES
@@ -23,6 +23,7 @@ cairn_add_module(solvers
     src/block_sparse_cholesky.cc
     src/cholmod_solver.cc
     src/covariance.cc
+    src/covariance_io.cc
     src/sparse_cholesky.cc
     src/cycle_basis.cc
     src/cycle_problem.cc

@@ -19,21 +19,23 @@ function(cairn_add_test_module target directory)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120)
 endfunction()
 
-# Each module's tests link that module (and so the ones below it). The core's build their graphs
-# over test-only types (tests/core/core_test_util.h), not the built-in ones; the helpers that need
-# more than core are in their own headers (tests/builtin_test_util.h, the built-in factors;
-# tests/simulation_test_util.h, simulated worlds). Two links still reach above the module: the
-# factors' tests solve graphs of the built-ins end to end (Optimize, ComputeChi2: solvers), and the
-# tests of solvers, analysis and hierarchy run on simulated worlds (toolkit's Simulate).
+# Each module's tests link that module and, where they need them, modules below it (the order of
+# docs/architecture.md's table). The core's build their graphs over test-only
+# types (tests/core/core_test_util.h), not the built-in ones; the helpers that need more than core
+# are in their own headers (tests/builtin_test_util.h, the built-in factors;
+# tests/simulation_test_util.h, simulated worlds). The tests of solvers, analysis and hierarchy
+# also run on simulated worlds (toolkit's Simulate: toolkit is below them). One link still reaches
+# above the module: the factors' tests solve graphs of the built-ins end to end (Optimize,
+# ComputeChi2: solvers).
 cairn_add_test_module(cairn_core_tests core cairn::core)
 target_compile_definitions(cairn_core_tests PRIVATE
                            "CAIRN_PACKAGE_XML=\"${PROJECT_SOURCE_DIR}/package.xml\"")
 cairn_add_test_module(cairn_factors_tests factors cairn::factors cairn::solvers)
+cairn_add_test_module(cairn_toolkit_tests toolkit cairn::toolkit)
 cairn_add_test_module(cairn_solvers_tests solvers cairn::solvers cairn::toolkit)
 # The incremental optimizer's factorization (solvers/src/dynamic_cholesky.h) is tested directly.
 target_include_directories(cairn_solvers_tests PRIVATE "${PROJECT_SOURCE_DIR}/solvers/src")
 cairn_add_test_module(cairn_analysis_tests analysis cairn::analysis cairn::toolkit)
-cairn_add_test_module(cairn_toolkit_tests toolkit cairn::toolkit)
 cairn_add_test_module(cairn_hierarchy_tests hierarchy cairn::hierarchy cairn::toolkit)
 # The hierarchy's private headers (local_solver.h) for its solver's unit test.
 target_include_directories(cairn_hierarchy_tests PRIVATE "${PROJECT_SOURCE_DIR}/hierarchy/src")

@@ -1,6 +1,6 @@
 # What tools and experiments use around a solve: simulated worlds and planted outliers,
 # trajectories (TUM and g2o vertices; KITTI written only) and their evaluation (ATE/RPE), SVG
-# plots, JSON output, covariance files.
+# plots, JSON output.
 cairn_add_module(toolkit
   SOURCES
     src/simulation.cc
@@ -13,5 +13,4 @@ cairn_add_module(toolkit
     src/svg_elements.cc
     src/graph_plot.cc
     src/json_writer.cc
-    src/covariance_io.cc
-  DEPENDS cairn::solvers)
+  DEPENDS cairn::core cairn::factors)

@@ -1,5 +1,5 @@
-#ifndef CAIRN_TOOLKIT_COVARIANCE_IO_H_
-#define CAIRN_TOOLKIT_COVARIANCE_IO_H_
+#ifndef CAIRN_SOLVERS_COVARIANCE_IO_H_
+#define CAIRN_SOLVERS_COVARIANCE_IO_H_
 
 #include <string>
 #include <vector>
@@ -21,4 +21,4 @@ Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances,
 
 }  // namespace cairn
 
-#endif  // CAIRN_TOOLKIT_COVARIANCE_IO_H_
+#endif  // CAIRN_SOLVERS_COVARIANCE_IO_H_

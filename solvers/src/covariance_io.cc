@@ -3,8 +3,7 @@
 
 #include "cairn/core/atomic_file.h"
 #include "cairn/core/text_fields.h"
-#include "cairn/toolkit/covariance_io.h"
-#include "cairn/toolkit/json_writer.h"
+#include "cairn/solvers/covariance_io.h"
 #include "cairn/version.h"
 
 namespace cairn {
@@ -28,18 +27,17 @@ std::string MatrixJson(const Eigen::MatrixXd& matrix) {
 Status WriteCovariancesJson(const std::vector<VertexCovariance>& covariances,
                             const std::vector<JointCovariance>& pairs, bool converged,
                             const std::string& path) {
+  // The strings written (the convention, the kinds' names) need no JSON escaping.
   std::string out =
       "{\n  \"schema_version\": " + std::to_string(CAIRN_JSON_SCHEMA_VERSION) +
-      ",\n  \"converged\": " + (converged ? "true" : "false") + ",\n  \"convention\": " +
-      JsonQuote(
-          "world-frame pose perturbation: SE2 [dx dy dtheta], SE3 [dx dy dz dphi_x dphi_y "
-          "dphi_z] with R_true = Exp(dphi) R; metres, radians; relative to the gauge") +
-      ",\n  \"vertices\": [\n";
+      ",\n  \"converged\": " + (converged ? "true" : "false") +
+      ",\n  \"convention\": \"world-frame pose perturbation: SE2 [dx dy dtheta], SE3 [dx dy dz "
+      "dphi_x dphi_y dphi_z] with R_true = Exp(dphi) R; metres, radians; relative to the "
+      "gauge\",\n  \"vertices\": [\n";
   for (size_t v = 0; v < covariances.size(); ++v) {
     const VertexCovariance& entry = covariances[v];
-    out += "    {\"id\": " + std::to_string(entry.id) +
-           ", \"kind\": " + JsonQuote(VertexKindName(entry.kind)) +
-           ", \"gauge\": " + (entry.gauge ? "true" : "false") +
+    out += "    {\"id\": " + std::to_string(entry.id) + ", \"kind\": \"" +
+           VertexKindName(entry.kind) + "\", \"gauge\": " + (entry.gauge ? "true" : "false") +
            ", \"covariance\": " + MatrixJson(entry.covariance) +
            (v + 1 < covariances.size() ? "},\n" : "}\n");
   }

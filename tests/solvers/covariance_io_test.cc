@@ -1,6 +1,6 @@
 // WriteCovariancesJson: every block, its kind and gauge flag, the schema version and convergence,
 // in the documented layout.
-#include "cairn/toolkit/covariance_io.h"
+#include "cairn/solvers/covariance_io.h"
 
 #include <fstream>
 #include <iterator>
@@ -32,7 +32,10 @@ TEST(CovarianceIoTest, JsonHoldsEveryBlock) {
   EXPECT_THAT(text, HasSubstr("\"id\": 3, \"kind\": \"SE2\", \"gauge\": false, \"covariance\": "
                               "[[0.25, 0, 0], [0, 0.25, 0], [0, 0, 0.25]]"));
   EXPECT_THAT(text, HasSubstr("\"id\": 4, \"kind\": \"SE3\", \"gauge\": true"));
-  EXPECT_THAT(text, HasSubstr("\"convention\""));
+  EXPECT_THAT(text,
+              HasSubstr("\"convention\": \"world-frame pose perturbation: SE2 [dx dy dtheta], "
+                        "SE3 [dx dy dz dphi_x dphi_y dphi_z] with R_true = Exp(dphi) R; "
+                        "metres, radians; relative to the gauge\",\n"));
   EXPECT_THAT(text,
               HasSubstr("{\n  \"schema_version\": " + std::to_string(CAIRN_JSON_SCHEMA_VERSION) +
                         ",\n  \"converged\": false,"));
