@@ -20,17 +20,17 @@ function(cairn_add_test_module target directory)
 endfunction()
 
 # Each module's tests link that module and, where they need them, modules below it (the order of
-# docs/architecture.md's table). The core's build their graphs over test-only
-# types (tests/core/core_test_util.h), not the built-in ones; the helpers that need more than core
-# are in their own headers (tests/builtin_test_util.h, the built-in factors;
-# tests/simulation_test_util.h, simulated worlds). The tests of solvers, analysis and hierarchy
-# also run on simulated worlds (toolkit's Simulate: toolkit is below them). One link still reaches
-# above the module: the factors' tests solve graphs of the built-ins end to end (Optimize,
-# ComputeChi2: solvers).
+# docs/architecture.md's table), never one above. The core's build their graphs over test-only
+# types (tests/core/core_test_util.h), not the built-in ones, and the factors' check chi2 with the
+# factors' own costs (testing::CostChi2): solving graphs of the built-ins end to end is in the
+# solvers' tests (tests/solvers/builtin_factors_optimize_test.cc). The helpers that need more than
+# core are in their own headers (tests/builtin_test_util.h, the built-in factors;
+# tests/simulation_test_util.h, simulated worlds, which the tests of solvers, analysis and
+# hierarchy run on: toolkit is below them).
 cairn_add_test_module(cairn_core_tests core cairn::core)
 target_compile_definitions(cairn_core_tests PRIVATE
                            "CAIRN_PACKAGE_XML=\"${PROJECT_SOURCE_DIR}/package.xml\"")
-cairn_add_test_module(cairn_factors_tests factors cairn::factors cairn::solvers)
+cairn_add_test_module(cairn_factors_tests factors cairn::factors)
 cairn_add_test_module(cairn_toolkit_tests toolkit cairn::toolkit)
 cairn_add_test_module(cairn_solvers_tests solvers cairn::solvers cairn::toolkit)
 # The incremental optimizer's factorization (solvers/src/dynamic_cholesky.h) is tested directly.
@@ -56,7 +56,7 @@ endif()
 # the tests that dlopen them (or the example's) depend on them so they exist when tests run.
 if(CAIRN_SHARED_LIBS)
   add_subdirectory(plugins)
-  foreach(plugin_tests cairn_core_tests cairn_factors_tests)
+  foreach(plugin_tests cairn_core_tests cairn_factors_tests cairn_solvers_tests)
     add_dependencies(${plugin_tests} cairn_test_plugins)
     target_compile_definitions(${plugin_tests} PRIVATE
                                "CAIRN_TEST_PLUGIN_DIR=\"$<TARGET_FILE_DIR:good_plugin>\"")

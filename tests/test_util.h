@@ -1,8 +1,9 @@
 // Shared helpers of cairn's tests that need cairn::core alone: registries, reading and writing
 // inline g2o text, factors made in code, the public datasets and the committed graphs, name
 // parsers, random poses and information matrices, g2o's error computed independently of cairn
-// (plain Eigen isometries), and a scratch directory. What needs the modules above core is beside
-// it: the built-in factors (builtin_test_util.h) and simulated graphs (simulation_test_util.h).
+// (plain Eigen isometries), chi2 from the factors' costs, and a scratch directory. What needs the
+// modules above core is beside it: the built-in factors (builtin_test_util.h) and simulated graphs
+// (simulation_test_util.h).
 #ifndef CAIRN_TESTS_TEST_UTIL_H_
 #define CAIRN_TESTS_TEST_UTIL_H_
 
@@ -11,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -18,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include <ceres/cost_function.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -274,6 +278,35 @@ inline double IndependentChi2(const PoseGraph& graph) {
       chi2 += e.dot(factor.information * e);
     } else {
       ADD_FAILURE() << "IndependentChi2: unexpected tag " << factor.tag;
+    }
+  }
+  return chi2;
+}
+
+// chi2 as the factors' own costs give it: each factor's FactorType::make_cost evaluated at the
+// estimates, its squared residuals summed (robust kernels not applied). What solvers' ComputeChi2
+// computes, for the tests below solvers; a cost that is missing, fails or is not finite fails the
+// test.
+inline double CostChi2(const PoseGraph& graph) {
+  double chi2 = 0.0;
+  std::vector<const double*> blocks;
+  for (const Factor& factor : graph.factors()) {
+    const FactorType* type = graph.registry().Find(factor.tag);
+    const std::unique_ptr<ceres::CostFunction> cost =
+        type == nullptr ? nullptr : type->make_cost(factor);
+    if (cost == nullptr) {
+      ADD_FAILURE() << "CostChi2: no cost for " << factor.tag;
+      continue;
+    }
+    blocks.clear();
+    for (VertexId id : factor.vertices) blocks.push_back(graph.FindVertex(id)->estimate.data());
+    std::vector<double> residual(cost->num_residuals(), std::numeric_limits<double>::quiet_NaN());
+    if (!cost->Evaluate(blocks.data(), residual.data(), nullptr)) {
+      ADD_FAILURE() << "CostChi2: evaluating " << factor.tag << " failed";
+    }
+    for (double r : residual) {
+      if (!std::isfinite(r)) ADD_FAILURE() << "CostChi2: " << factor.tag << " residual " << r;
+      chi2 += r * r;
     }
   }
   return chi2;

@@ -1,7 +1,7 @@
 // LoadFactorPlugin into a registry with the built-in factors, as the tools load plugins: the test
 // plugins that reuse a built-in's tag register nothing, and a plugin's variable type and factor
-// read, optimize and write like built-in ones. The rest of the loader's tests, on the core's test
-// types: tests/core/factor_plugin_test.cc.
+// read and write like built-in ones (optimized: tests/solvers/builtin_factors_optimize_test.cc).
+// The rest of the loader's tests, on the core's test types: tests/core/factor_plugin_test.cc.
 #include "cairn/core/factor_plugin.h"
 
 #include <sstream>
@@ -11,7 +11,6 @@
 #include "builtin_test_util.h"
 #include "cairn/core/graph_io.h"
 #include "cairn/factors/builtin_factors.h"
-#include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "plugins/plugin_test_util.h"
@@ -50,16 +49,13 @@ TEST_F(FactorPluginTest, RegistersAVariableTypeAndAFactorOnIt) {
   EXPECT_EQ(variable->name, "test_x");
   EXPECT_EQ(variable->ambient_size, 1);
 
-  // A graph reads, optimizes and writes the plugin's variable like a built-in one.
+  // A graph reads and writes the plugin's variable like a built-in one.
   PoseGraph graph(&registry_);
   ASSERT_TRUE(testing::ReadsInto("VERTEX_TEST_X 4 5\nTEST_X_PRIOR 4 2 4\n", &graph));
-  OptimizerSummary summary;
-  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
-  EXPECT_NEAR(graph.FindVertex(4)->estimate[0], 2.0, 1e-9);
-  EXPECT_NEAR(summary.initial_chi2, 4.0 * 9.0, 1e-12);
+  EXPECT_NEAR(testing::CostChi2(graph), 4.0 * 9.0, 1e-12);
   std::ostringstream written;
   WriteG2oToStream(graph, written);
-  EXPECT_THAT(written.str(), StartsWith("VERTEX_TEST_X 4 2"));
+  EXPECT_THAT(written.str(), StartsWith("VERTEX_TEST_X 4 5\n"));
   EXPECT_THAT(written.str(), HasSubstr("TEST_X_PRIOR 4 2 4\n"));
 }
 

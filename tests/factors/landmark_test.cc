@@ -1,10 +1,10 @@
 // Point landmarks: g2o's VERTEX_XY / EDGE_SE2_XY and VERTEX_TRACKXYZ / EDGE_SE3_TRACKXYZ.
 // Residuals against an independent computation (Eigen isometries) and Jacobians against numeric
 // differentiation (ceres::GradientChecker, through the pose manifolds); the committed graphs
-// tests/graphs/landmarks_se{2,3}.g2o (the 3D one written by tests/graphs/make_landmarks_se3.cc)
-// read, optimized and written back, chi2 equal to the independent evaluation before and after;
-// bad lines; landmarks placed by the spanning tree from their first observation; the gauge held
-// on a pose, not on a landmark.
+// tests/graphs/landmarks_se{2,3}.g2o (tests/landmark_test_util.h) read with chi2 equal to the
+// independent evaluation and written back verbatim; bad lines; landmarks placed by the spanning
+// tree from their first observation, rooted at a pose. Optimizing them (and the gauge held on a
+// pose, not on a landmark): tests/solvers/builtin_factors_optimize_test.cc.
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -22,10 +22,10 @@
 #include "cairn/factors/point_observation_se2.h"
 #include "cairn/factors/point_observation_se3.h"
 #include "cairn/factors/point_variables.h"
-#include "cairn/solvers/optimizer.h"
 #include "cost_test_util.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "landmark_test_util.h"
 
 namespace cairn {
 namespace {
@@ -121,31 +121,13 @@ TEST(PointObservationTest, TypesAreG2osShapes) {
   EXPECT_NEAR(point3[2], 8.0, 1e-12);
 }
 
-std::string ReadFileText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-int CountTag(const PoseGraph& graph, const std::string& tag) {
-  int count = 0;
-  for (const Vertex& vertex : graph.vertices()) count += vertex.tag == tag;
-  for (const Factor& factor : graph.factors()) count += factor.tag == tag;
-  return count;
-}
-
-struct LandmarkFile {
-  std::string name;
-  int poses, points, odometry, observations;
-  std::string pose_tag, point_tag, odometry_tag, observation_tag;
-  // Landmark id -> true position (the file's header).
-  std::vector<std::pair<VertexId, Eigen::Vector3d>> truth;
-};
+using testing::CountTag;
+using testing::LandmarkFile;
+using testing::ReadFileText;
 
 class LandmarkGraphTest : public ::testing::TestWithParam<LandmarkFile> {};
 
-TEST_P(LandmarkGraphTest, ReadsOptimizesAndWritesWithIndependentChi2) {
+TEST_P(LandmarkGraphTest, ReadsWithChi2EqualToTheIndependentOne) {
   const LandmarkFile& file = GetParam();
   PoseGraph graph(&BuiltinRegistry());
   const Status read = ReadGraph(testing::TestGraphPath(file.name), GraphFormat::kAuto,
@@ -155,64 +137,10 @@ TEST_P(LandmarkGraphTest, ReadsOptimizesAndWritesWithIndependentChi2) {
   EXPECT_EQ(CountTag(graph, file.point_tag), file.points);
   EXPECT_EQ(CountTag(graph, file.odometry_tag), file.odometry);
   EXPECT_EQ(CountTag(graph, file.observation_tag), file.observations);
-
-  double chi2 = 0.0;
-  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
+  const double chi2 = testing::CostChi2(graph);
   const double independent = testing::IndependentChi2(graph);
   EXPECT_NEAR(chi2, independent, 1e-9 * independent);
   EXPECT_GT(chi2, 100.0);  // the landmarks start 0.2-0.4 m off
-
-  OptimizerSummary summary;
-  const Status optimized = Optimize(&graph, OptimizerOptions(), &summary);
-  ASSERT_TRUE(optimized.ok()) << optimized.ToString();
-  EXPECT_TRUE(summary.converged) << summary.termination;
-  EXPECT_EQ(summary.vertices, file.poses + file.points);
-  EXPECT_EQ(summary.components, 1);
-  EXPECT_THAT(summary.constant_vertices, ElementsAre(0));  // pose 0 (FIX'd or the gauge)
-  EXPECT_NEAR(summary.initial_chi2, chi2, 1e-9 * chi2);
-  EXPECT_LT(summary.final_chi2, 0.1 * summary.initial_chi2);
-  const double final_independent = testing::IndependentChi2(graph);
-  EXPECT_NEAR(summary.final_chi2, final_independent, 1e-9 * final_independent);
-  // The landmarks come back to their true places. landmarks_se3.g2o (make_landmarks_se3.cc): the
-  // largest posterior sigma of a landmark (along any axis, marginal at the optimum, pose 0 held)
-  // is 2.3 cm (53, across the ring from pose 0, and 54, seen from 3 poses only), so 0.1 m is over
-  // 4 sigma: a draw of its noise exceeds it with probability about 0.1%. landmarks_se2.g2o (no
-  // generator): 4.8 cm (landmark 102), so 0.1 m is about 2 sigma, met by this file's draw.
-  for (const auto& [id, position] : file.truth) {
-    const double* x = graph.FindVertex(id)->estimate.data();
-    const Eigen::Vector3d estimated(x[0], x[1], file.pose_tag == kVertexSE2Tag ? 0.0 : x[2]);
-    EXPECT_LT((estimated - position).norm(), 0.1) << "landmark " << id;
-  }
-
-  // Written and read back: the same estimates to the bit, the same chi2, and a second write
-  // gives the same text (factor lines verbatim, vertex lines from the estimates).
-  std::ostringstream written;
-  WriteG2oToStream(graph, written);
-  PoseGraph again(&BuiltinRegistry());
-  ASSERT_TRUE(testing::ReadsInto(written.str(), &again));
-  ASSERT_EQ(again.vertices().size(), graph.vertices().size());
-  for (size_t i = 0; i < graph.vertices().size(); ++i) {
-    EXPECT_EQ(again.vertices()[i].tag, graph.vertices()[i].tag);
-    EXPECT_EQ(again.vertices()[i].estimate, graph.vertices()[i].estimate) << graph.vertices()[i].id;
-    EXPECT_EQ(again.vertices()[i].fixed, graph.vertices()[i].fixed);
-  }
-  double chi2_again = 0.0;
-  ASSERT_TRUE(ComputeChi2(again, &chi2_again).ok());
-  // The same estimates to the bit; Ceres' final cost sums the residuals in its own order, so
-  // the two agree to rounding (as in the solvers' tests), not always to the last bit.
-  EXPECT_DOUBLE_EQ(chi2_again, summary.final_chi2);
-  std::ostringstream rewritten;
-  WriteG2oToStream(again, rewritten);
-  EXPECT_EQ(rewritten.str(), written.str());
-  for (const Factor& factor : graph.factors()) {
-    EXPECT_THAT(written.str(), HasSubstr(factor.source_text + "\n"));
-  }
-  // g2o needs the offset parameter before an EDGE_SE3_TRACKXYZ: the writer puts it first.
-  if (file.observation_tag == kPointObservationSE3Tag) {
-    EXPECT_EQ(written.str().rfind("PARAMS_SE3OFFSET 0 0 0 0 0 0 0 1\n", 0), 0u);
-  } else {
-    EXPECT_EQ(written.str().find("PARAMS_SE3OFFSET"), std::string::npos);
-  }
 }
 
 TEST_P(LandmarkGraphTest, UnchangedGraphWritesTheFilesDataLinesVerbatim) {
@@ -234,39 +162,8 @@ TEST_P(LandmarkGraphTest, UnchangedGraphWritesTheFilesDataLinesVerbatim) {
   EXPECT_EQ(data_lines, file.poses + file.points + file.odometry + file.observations);
 }
 
-INSTANTIATE_TEST_SUITE_P(Files, LandmarkGraphTest,
-                         ::testing::Values(LandmarkFile{"landmarks_se2.g2o",
-                                                        12,
-                                                        5,
-                                                        12,
-                                                        36,
-                                                        kVertexSE2Tag,
-                                                        kPointXYTag,
-                                                        "EDGE_SE2",
-                                                        kPointObservationSE2Tag,
-                                                        {{100, {1.5, -1.5, 0}},
-                                                         {101, {4.5, 1.5, 0}},
-                                                         {102, {1.5, 4.5, 0}},
-                                                         {103, {-1.5, 1.5, 0}},
-                                                         {104, {1.5, 1.5, 0}}}},
-                                           LandmarkFile{"landmarks_se3.g2o",
-                                                        8,
-                                                        5,
-                                                        8,
-                                                        26,
-                                                        kVertexSE3Tag,
-                                                        kPointXYZTag,
-                                                        "EDGE_SE3:QUAT",
-                                                        kPointObservationSE3Tag,
-                                                        {{50, {0, 0, 1}},
-                                                         {51, {4.5, 0, 0.5}},
-                                                         {52, {0, 4.5, -0.5}},
-                                                         {53, {-4.5, 0, 0.5}},
-                                                         {54, {0, -4.5, 1.5}}}}),
-                         [](const ::testing::TestParamInfo<LandmarkFile>& info) {
-                           return info.param.pose_tag == kVertexSE2Tag ? std::string("SE2")
-                                                                       : std::string("SE3");
-                         });
+INSTANTIATE_TEST_SUITE_P(Files, LandmarkGraphTest, ::testing::ValuesIn(testing::LandmarkFiles()),
+                         testing::LandmarkFileName);
 
 struct BadLine {
   std::string name;
@@ -366,16 +263,6 @@ TEST(LandmarkSpanningTreeTest, EdgesOnlyFilePlacesLandmarksFromAnObservation) {
       EXPECT_EQ(landmark[1], from_root[1]) << id;
     }
   }
-  // From there the optimizer reaches the same optimum as from the file's own guess.
-  OptimizerSummary summary;
-  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
-  PoseGraph from_file(&BuiltinRegistry());
-  ASSERT_TRUE(ReadGraph(testing::TestGraphPath("landmarks_se2.g2o"), GraphFormat::kAuto,
-                        ReadOptions(), &from_file, nullptr)
-                  .ok());
-  OptimizerSummary file_summary;
-  ASSERT_TRUE(Optimize(&from_file, OptimizerOptions(), &file_summary).ok());
-  EXPECT_NEAR(summary.final_chi2, file_summary.final_chi2, 1e-6 * file_summary.final_chi2);
 }
 
 TEST(LandmarkSpanningTreeTest, RootsAtThePoseNotAtALowerLandmarkId) {
@@ -394,10 +281,6 @@ TEST(LandmarkSpanningTreeTest, RootsAtThePoseNotAtALowerLandmarkId) {
   const double c = std::cos(0.5), s = std::sin(0.5);
   EXPECT_NEAR(graph.FindVertex(0)->estimate[0], 1.0 + c - s, 1e-12);
   EXPECT_NEAR(graph.FindVertex(0)->estimate[1], s + c, 1e-12);
-  // The optimizer's gauge is the pose too (holding the point would leave the rotation free).
-  OptimizerSummary summary;
-  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
-  EXPECT_THAT(summary.constant_vertices, ElementsAre(1));
 }
 
 }  // namespace

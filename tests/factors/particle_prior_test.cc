@@ -19,7 +19,6 @@
 #include "cairn/core/pose_graph.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/position_prior.h"
-#include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -213,9 +212,7 @@ TEST(ParticlePriorTest, WeightsAreRelativeAndTheFactorIsUsable) {
   PoseGraph graph(&testing::BuiltinRegistry());
   ASSERT_TRUE(graph.AddVertex(0, VertexKind::kSE2, unit.measurement.data()).ok());
   ASSERT_TRUE(graph.AddFactor(unit).ok());
-  double chi2 = -1.0;
-  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
-  EXPECT_LT(chi2, 1e-20);  // the vertex sits at the prior's mean
+  EXPECT_LT(testing::CostChi2(graph), 1e-20);  // the vertex sits at the prior's mean
 }
 
 // Expects `status` to fail with `text` in its message and `prior` untouched.

@@ -1,7 +1,8 @@
 // g2o files of the built-in poses (VERTEX_SE2 / EDGE_SE2, VERTEX_SE3:QUAT / EDGE_SE3:QUAT) end to
 // end: changed SE3 estimates read back bit-identical (the pose's quaternion normalization),
-// edges-only chains composed into a zero-chi2 guess, and repaired information that optimizes and
-// reads back. The reader's own rules, on the core's test types: tests/core/g2o_io_test.cc.
+// edges-only chains composed into a zero-chi2 guess, and repaired information that reads back
+// (optimized: tests/solvers/builtin_factors_optimize_test.cc). The reader's own rules, on the
+// core's test types: tests/core/g2o_io_test.cc.
 #include <cmath>
 #include <random>
 #include <string>
@@ -14,7 +15,6 @@
 #include "cairn/core/information.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/text_fields.h"
-#include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -94,8 +94,7 @@ TEST(G2oEdgesOnlyTest, SE2ChainGetsVerticesAlongTheSpanningTree) {
     const Eigen::Isometry2d actual = testing::Isometry2(graph.FindVertex(id)->estimate.data());
     EXPECT_NEAR((actual.matrix() - expected[id - 1].matrix()).norm(), 0.0, 1e-12) << id;
   }
-  double chi2 = -1.0;
-  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
+  const double chi2 = testing::CostChi2(graph);
   EXPECT_LT(chi2, 1e-20);
   EXPECT_GE(chi2, 0.0);
 }
@@ -116,13 +115,11 @@ TEST(G2oEdgesOnlyTest, SE3ChainWithFixRootsAtTheFixedVertex) {
     EXPECT_EQ(vertex.tag, kVertexSE3Tag);
     EXPECT_NEAR(Eigen::Map<const Eigen::Vector4d>(vertex.estimate.data() + 3).norm(), 1.0, 1e-15);
   }
-  double chi2 = -1.0;
-  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
-  EXPECT_LT(chi2, 1e-20);
+  EXPECT_LT(testing::CostChi2(graph), 1e-20);
   EXPECT_NEAR(testing::IndependentChi2(graph), 0.0, 1e-20);
 }
 
-TEST(G2oRepairInformationTest, ProjectsIndefiniteInformationAndOptimizes) {
+TEST(G2oRepairInformationTest, ProjectsIndefiniteInformationThatReadsBack) {
   const std::string text = std::string(kTwoSE2) +
                            "VERTEX_SE2 2 2 0.3 0.1\n"
                            "EDGE_SE2 0 1 1 0 0 100 0 0 -5 0 100\n"  // indefinite
@@ -152,12 +149,6 @@ TEST(G2oRepairInformationTest, ProjectsIndefiniteInformationAndOptimizes) {
   EXPECT_NEAR(graph.factors()[0].information(2, 2), 100.0, 1e-9);
   EXPECT_GT(graph.factors()[0].information(1, 1), 0.0);
   EXPECT_LT(graph.factors()[0].information(1, 1), 1e-3);
-
-  OptimizerSummary summary;
-  const Status optimized = Optimize(&graph, OptimizerOptions(), &summary);
-  ASSERT_TRUE(optimized.ok()) << optimized.ToString();
-  EXPECT_TRUE(std::isfinite(summary.final_chi2));
-  EXPECT_LE(summary.final_chi2, summary.initial_chi2);
 
   // Written out, the repaired matrices are what the file says: it reads without repair.
   PoseGraph again(&BuiltinRegistry());

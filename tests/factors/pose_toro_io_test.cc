@@ -15,7 +15,6 @@
 #include "cairn/core/graph_io.h"
 #include "cairn/core/information.h"
 #include "cairn/core/pose_graph.h"
-#include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -121,8 +120,7 @@ TEST(ToroReadTest, Edge3MeasurementAndInformationMapping) {
       Eigen::Matrix3d(RollPitchYaw(z_rpy[0] + d[0], z_rpy[1] + d[1], z_rpy[2] + d[2])));
   const double moved[7] = {z_t[0], z_t[1], z_t[2], q.x(), q.y(), q.z(), q.w()};
   ASSERT_TRUE(graph.SetEstimate(1, moved).ok());
-  double chi2 = 0.0;
-  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
+  const double chi2 = testing::CostChi2(graph);
   const double toro_chi2 = d.dot(toro_information.bottomRightCorner<3, 3>() * d);
   EXPECT_NEAR(chi2, toro_chi2, 1e-3 * toro_chi2);
 }
@@ -157,9 +155,7 @@ TEST(ToroReadTest, WrittenAsG2oReadsBackTheSameGraph) {
     EXPECT_EQ(again.factors()[i].tag, graph.factors()[i].tag);
     EXPECT_EQ(again.factors()[i].information, graph.factors()[i].information) << i;
   }
-  double chi2 = 0, chi2_again = 0;
-  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
-  ASSERT_TRUE(ComputeChi2(again, &chi2_again).ok());
+  const double chi2 = testing::CostChi2(graph), chi2_again = testing::CostChi2(again);
   EXPECT_NEAR(chi2_again, chi2, 1e-12 * (1 + chi2));
 }
 
@@ -179,8 +175,7 @@ void ExpectDataset(const std::string& file, size_t vertices, size_t factors, Ver
   EXPECT_FALSE(report.vertices_from_factors);
   EXPECT_EQ(report.repaired_information, 0);
   for (const Vertex& vertex : graph.vertices()) ASSERT_TRUE(IsPoseOfKind(vertex, kind));
-  double chi2 = 0.0;
-  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
+  const double chi2 = testing::CostChi2(graph);
   EXPECT_TRUE(std::isfinite(chi2));
   EXPECT_GT(chi2, 0.0);
 }

@@ -1,7 +1,8 @@
 // Absolute priors in g2o files: write-read round trip per tag (EDGE_PRIOR_SE2,
 // EDGE_PRIOR_SE2_XY, EDGE_SE3_PRIOR, EDGE_SE3_XYZ_PRIOR), g2o's own line layouts (the SE3 ones
 // with an offset parameter id and a PARAMS_SE3OFFSET line) read with the chi2 of g2o's error,
-// and file:line errors for what cairn does not support.
+// and file:line errors for what cairn does not support. Priors anchoring an optimized edges-only
+// file: tests/solvers/builtin_factors_optimize_test.cc.
 #include <map>
 #include <random>
 #include <sstream>
@@ -15,7 +16,6 @@
 #include "cairn/core/text_fields.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/position_prior.h"
-#include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -81,9 +81,7 @@ TEST(PriorG2oIoTest, WriteReadRoundTripPerTag) {
       EXPECT_EQ(b.measurement, a.measurement);  // shortest round-tripping numbers: exact
       EXPECT_EQ(b.information, a.information);
     }
-    double chi2 = 0.0, chi2_read = 0.0;
-    ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
-    ASSERT_TRUE(ComputeChi2(read, &chi2_read).ok());
+    const double chi2 = testing::CostChi2(graph), chi2_read = testing::CostChi2(read);
     EXPECT_EQ(chi2_read, chi2);
     EXPECT_GT(chi2, 0.0);
     EXPECT_EQ(G2oText(read), text);  // and the read lines come back verbatim
@@ -148,9 +146,7 @@ TEST(PriorG2oIoTest, ReadsG2oLinesWithG2oChi2) {
   const double chi2_3 = 1.0 + 100 * 0.36;
   // EDGE_SE3_XYZ_PRIOR: z = 0, identity information: e = (1 2 3).
   const double chi2_4 = 14.0;
-  double chi2 = 0.0;
-  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
-  EXPECT_NEAR(chi2, chi2_1 + chi2_2 + chi2_3 + chi2_4, 1e-12);
+  EXPECT_NEAR(testing::CostChi2(graph), chi2_1 + chi2_2 + chi2_3 + chi2_4, 1e-12);
 }
 
 Status ReadStatus(const std::string& text) {
@@ -194,23 +190,6 @@ TEST(PriorG2oIoTest, RejectsWhatCairnDoesNotSupportWithFileLine) {
   EXPECT_THAT(
       status.message(),
       HasSubstr("inline.g2o:2: EDGE_PRIOR_SE2_XY: information matrix is not positive definite"));
-}
-
-TEST(PriorG2oIoTest, PriorsAnchorAnEdgesOnlyFile) {
-  // No VERTEX lines: vertices come from the factors (the prior's SE2 kind included).
-  PoseGraph graph(&BuiltinRegistry());
-  ReadReport report;
-  ASSERT_TRUE(
-      testing::ReadsInto("EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
-                         "EDGE_PRIOR_SE2 1 5 5 0 1 0 0 1 0 1\n",
-                         &graph, &report));
-  EXPECT_TRUE(report.vertices_from_factors);
-  ASSERT_EQ(graph.vertices().size(), 2u);
-  OptimizerSummary summary;
-  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
-  EXPECT_TRUE(summary.constant_vertices.empty());
-  EXPECT_NEAR(graph.FindVertex(1)->estimate[0], 5.0, 1e-6);
-  EXPECT_NEAR(graph.FindVertex(0)->estimate[0], 4.0, 1e-6);
 }
 
 }  // namespace

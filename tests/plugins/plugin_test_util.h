@@ -1,5 +1,6 @@
 // What the tests of LoadFactorPlugin share (tests/core/factor_plugin_test.cc, against the core's
-// test types; tests/factors/factor_plugin_test.cc, against the built-ins): the test plugins'
+// test types; tests/factors/factor_plugin_test.cc, against the built-ins, and the optimization of a
+// plugin's variable in tests/solvers/builtin_factors_optimize_test.cc): the test plugins'
 // paths and a fixture whose failed loads must leave the registry as it was.
 #ifndef CAIRN_TESTS_PLUGINS_PLUGIN_TEST_UTIL_H_
 #define CAIRN_TESTS_PLUGINS_PLUGIN_TEST_UTIL_H_
