@@ -30,6 +30,17 @@ inline PoseGraph GraphFromText(const std::string& text) {
   return graph;
 }
 
+// One line of each prior type as g2o writes them (an SE2 and an SE3 vertex, g2o's offset 0), for
+// the prior readers' chi2 checks.
+constexpr char kPriorLinesAsG2oWrites[] =
+    "PARAMS_SE3OFFSET 0 0 0 0 0 0 0 1\n"
+    "VERTEX_SE2 1 1.5 2 0.25\n"
+    "VERTEX_SE3:QUAT 2 1 2 3 0 0 0.6 0.8\n"
+    "EDGE_PRIOR_SE2 1 1 2 -3.0 4 0 0 9 0 16\n"
+    "EDGE_PRIOR_SE2_XY 1 1 1 2 0.5 3\n"
+    "EDGE_SE3_PRIOR 2 0 1 2 2 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 100 0 0 100 0 100\n"
+    "EDGE_SE3_XYZ_PRIOR 2 0 0 0 0 1 0 0 1 0 1\n";
+
 }  // namespace cairn::testing
 
 #endif  // CAIRN_TESTS_BUILTIN_TEST_UTIL_H_

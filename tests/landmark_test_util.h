@@ -5,7 +5,6 @@
 #ifndef CAIRN_TESTS_LANDMARK_TEST_UTIL_H_
 #define CAIRN_TESTS_LANDMARK_TEST_UTIL_H_
 
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -19,16 +18,9 @@
 #include "cairn/factors/point_variables.h"
 #include "cairn/factors/pose_variables.h"
 #include "gtest/gtest.h"
+#include "test_util.h"
 
 namespace cairn::testing {
-
-// The whole text of the file at `path`.
-inline std::string ReadFileText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // How many vertices and factors of `graph` have `tag`.
 inline int CountTag(const PoseGraph& graph, const std::string& tag) {
@@ -82,6 +74,37 @@ inline std::vector<LandmarkFile> LandmarkFiles() {
 inline std::string LandmarkFileName(const ::testing::TestParamInfo<LandmarkFile>& info) {
   return info.param.pose_tag == kVertexSE2Tag ? std::string("SE2") : std::string("SE3");
 }
+
+// Reads `file` into `graph` (over the built-in registry) and expects its counts of poses, points,
+// odometry and observations; false, with the test failed, when it does not read.
+inline bool ReadLandmarkFile(const LandmarkFile& file, PoseGraph* graph) {
+  const Status read =
+      ReadGraph(TestGraphPath(file.name), GraphFormat::kAuto, ReadOptions(), graph, nullptr);
+  EXPECT_TRUE(read.ok()) << read.ToString();
+  if (!read.ok()) return false;
+  EXPECT_EQ(CountTag(*graph, file.pose_tag), file.poses);
+  EXPECT_EQ(CountTag(*graph, file.point_tag), file.points);
+  EXPECT_EQ(CountTag(*graph, file.odometry_tag), file.odometry);
+  EXPECT_EQ(CountTag(*graph, file.observation_tag), file.observations);
+  return true;
+}
+
+// The EDGE_ lines of the committed test graph `file_name`: a file of factors only, whose
+// vertices the reader makes and places by the spanning tree.
+inline std::string EdgeLinesOf(const std::string& file_name) {
+  std::istringstream lines(ReadFileText(TestGraphPath(file_name)));
+  std::string line, edges;
+  while (std::getline(lines, line)) {
+    if (line.rfind("EDGE_", 0) == 0) edges += line + "\n";
+  }
+  return edges;
+}
+
+// A landmark (VERTEX_XY 0) with a lower id than the poses 1 and 2 it is observed from.
+constexpr char kLandmarkWithTheLowestId[] =
+    "VERTEX_XY 0 9 9\nVERTEX_SE2 1 0 0 0\nVERTEX_SE2 2 5 5 1\n"
+    "EDGE_SE2 1 2 1 0 0.5 1 0 0 1 0 1\n"
+    "EDGE_SE2_XY 2 0 1 1 1 0 1\n";
 
 }  // namespace cairn::testing
 

@@ -9,6 +9,7 @@
 #include <Eigen/Cholesky>
 
 #include "cairn/analysis/weighted_laplacian.h"
+#include "cairn/core/information.h"
 #include "cairn/solvers/block_sparse_cholesky.h"
 #include "cairn/solvers/dynamic_cholesky.h"
 #include "cairn/solvers/sparse_cholesky.h"
@@ -271,9 +272,11 @@ Status AnchorOptions::Validate() const {
   if (!(max_seconds >= 0.0)) return Status::InvalidArgument("max_seconds must be >= 0");
   if (count < 1)
     return Status::InvalidArgument("anchor count must be >= 1, got " + std::to_string(count));
-  if (!(std::isfinite(translation_weight) && translation_weight > 0.0 &&
-        std::isfinite(rotation_weight) && rotation_weight > 0.0)) {
-    return Status::InvalidArgument("anchor weights must be finite and positive");
+  // Bounded like information entries (kMaxInformationEntry): the objective's log1p of weight
+  // times a variance then stays finite.
+  if (!(translation_weight > 0.0 && translation_weight <= kMaxInformationEntry &&
+        rotation_weight > 0.0 && rotation_weight <= kMaxInformationEntry)) {
+    return Status::InvalidArgument("anchor weights must be positive and at most 1e100");
   }
   return Status::Ok();
 }

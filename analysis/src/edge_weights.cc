@@ -251,11 +251,6 @@ Status IsotropicWeights(const Eigen::MatrixXd& information, int translation_dim,
   return Status::Ok();
 }
 
-int GraphStructure::IndexOf(VertexId id) const {
-  const auto it = std::find(ids.begin(), ids.end(), id);
-  return it == ids.end() ? -1 : static_cast<int>(it - ids.begin());
-}
-
 Status BuildGraphStructure(const PoseGraph& graph, WeightRule rule, GraphStructure* structure) {
   CAIRN_RETURN_IF_ERROR(CheckPoseVertices(graph, "graph-structure analysis"));
   GraphStructure out;

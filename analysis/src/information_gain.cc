@@ -15,6 +15,7 @@
 #include "cairn/solvers/cholmod_solver.h"
 #include "cairn/solvers/fill_reducing_ordering.h"
 #include "cairn/solvers/sparse_cholesky.h"
+#include "laplacian_entries.h"
 
 namespace cairn {
 namespace {
@@ -94,11 +95,7 @@ Status RefactorizedGain(const ReducedLaplacian& laplacian, double base_log_det,
   for (const WeightedEdge& e : edges) {
     const double w = part == LaplacianPart::kTranslation ? e.translation : e.rotation;
     const int a = row[e.from], b = row[e.to];
-    if (a >= 0) triplets.emplace_back(a, a, w);
-    if (b >= 0) triplets.emplace_back(b, b, w);
-    if (a >= 0 && b >= 0) {
-      triplets.emplace_back(a, b, -w);
-      triplets.emplace_back(b, a, -w);
+    if (internal::AppendEdgeEntries(a, b, w, &triplets)) {
       adjacency[a].push_back(b);
       adjacency[b].push_back(a);
     }
@@ -118,7 +115,9 @@ Status RefactorizedGain(const ReducedLaplacian& laplacian, double base_log_det,
   matrix.setFromTriplets(triplets.begin(), triplets.end());
   internal::CholmodSolver cholesky;
   CAIRN_RETURN_IF_ERROR(cholesky.Factorize(matrix, order.order));
-  *tau = cholesky.LogDeterminant() - base_log_det;
+  // Adding information never lowers log det: a negative difference of the two factorizations'
+  // log-determinants (each ~1e-15 relative) is rounding, and so is a tiny positive one.
+  *tau = std::max(0.0, cholesky.LogDeterminant() - base_log_det);
   return Status::Ok();
 }
 
@@ -189,7 +188,12 @@ Status InformationGainEvaluator::Evaluate(const std::vector<WeightedEdge>& edges
   double tau[2] = {0.0, 0.0};
   const LaplacianPart parts[2] = {LaplacianPart::kTranslation, LaplacianPart::kRotation};
   for (int p = 0; p < 2; ++p) {
-    if (m <= impl_->options.max_lemma_edges) {
+    // The lemma's dense |set| x |set| matrix is kept within the base factor's size; beyond,
+    // one factorization per set costs less than its m^3 Cholesky.
+    const double dense = static_cast<double>(m) * m;
+    if (m <= impl_->options.max_lemma_edges ||
+        (impl_->options.lemma_within_factor_size &&
+         dense <= static_cast<double>(impl_->cholesky[p].factor_nonzeros()))) {
       CAIRN_RETURN_IF_ERROR(LemmaGain(impl_->cholesky[p], impl_->laplacian[p].row_of, edges,
                                       parts[p], &impl_->buffer[p], &tau[p]));
     } else {

@@ -1,5 +1,7 @@
 #include "cairn/analysis/weighted_laplacian.h"
 
+#include "laplacian_entries.h"
+
 namespace cairn {
 namespace {
 
@@ -17,10 +19,7 @@ Status BuildWeightedLaplacian(const GraphStructure& structure, LaplacianPart par
   triplets.reserve(4 * structure.edges.size());
   for (const WeightedEdge& e : structure.edges) {
     const double w = EdgeWeight(e, part);
-    triplets.emplace_back(e.from, e.from, w);
-    triplets.emplace_back(e.to, e.to, w);
-    triplets.emplace_back(e.from, e.to, -w);
-    triplets.emplace_back(e.to, e.from, -w);
+    internal::AppendEdgeEntries(e.from, e.to, w, &triplets);
   }
   laplacian->resize(n, n);
   laplacian->setFromTriplets(triplets.begin(), triplets.end());
@@ -49,13 +48,7 @@ Status BuildReducedLaplacian(const GraphStructure& structure, LaplacianPart part
   triplets.reserve(4 * structure.edges.size() + n);
   for (const WeightedEdge& e : structure.edges) {
     const double w = EdgeWeight(e, part);
-    const int a = row[e.from], b = row[e.to];
-    if (a >= 0) triplets.emplace_back(a, a, w);
-    if (b >= 0) triplets.emplace_back(b, b, w);
-    if (a >= 0 && b >= 0) {
-      triplets.emplace_back(a, b, -w);
-      triplets.emplace_back(b, a, -w);
-    }
+    internal::AppendEdgeEntries(row[e.from], row[e.to], w, &triplets);
   }
   for (int i = 0; i < n; ++i) {
     if (row[i] >= 0 && ground[i] > 0.0) triplets.emplace_back(row[i], row[i], ground[i]);

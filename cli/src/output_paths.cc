@@ -5,12 +5,15 @@
 #include <filesystem>
 #include <system_error>
 
+#include "cairn/core/atomic_file.h"
+
 namespace cairn {
 namespace cli {
 namespace {
 
 // A device or FIFO (/dev/null, /dev/stdout) takes any number of streams and is no file to lose.
 bool IsStream(const std::string& path) {
+  if (StandardStreamDescriptor(path) >= 0) return true;  // written through its descriptor
   std::error_code error;
   const std::filesystem::file_status status = std::filesystem::status(path, error);
   return !error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
@@ -19,9 +22,12 @@ bool IsStream(const std::string& path) {
 
 // `path` absolute, with `.`, `..` and existing links resolved.
 std::filesystem::path Resolved(const std::string& path) {
+  // Absolute first: weakly_canonical keeps a path relative when none of it exists yet, and
+  // "x" and "./x" must compare equal.
   std::error_code error;
-  std::filesystem::path resolved = std::filesystem::weakly_canonical(path, error);
-  if (error) resolved = std::filesystem::absolute(path, error).lexically_normal();
+  const std::filesystem::path absolute = std::filesystem::absolute(path, error).lexically_normal();
+  std::filesystem::path resolved = std::filesystem::weakly_canonical(absolute, error);
+  if (error) resolved = absolute;
   return resolved;
 }
 

@@ -4,7 +4,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <cerrno>
+#include <climits>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 
@@ -72,6 +74,24 @@ Status WriteThrough(const std::string& path, const std::string& content, bool* r
   return Status::Ok();
 }
 
+// Writes `content` to the open descriptor `fd` of a standard stream, after what the process's
+// stdio has buffered for it.
+Status WriteToDescriptor(const std::string& path, int fd, const std::string& content) {
+  if (fd == STDOUT_FILENO) std::fflush(stdout);
+  if (fd == STDERR_FILENO) std::fflush(stderr);
+  if (!WriteAll(fd, content)) {
+    const int error = errno;
+    return Status::IoError(path + ": write failed: " + ErrnoText(error));
+  }
+  return Status::Ok();
+}
+
+// `directory`'s absolute path with links resolved, or `directory` itself when it cannot be.
+std::string ResolvedDirectory(const std::string& directory) {
+  char resolved[PATH_MAX];
+  return ::realpath(directory.c_str(), resolved) != nullptr ? std::string(resolved) : directory;
+}
+
 // A name in `directory` not taken yet: `.cairn-` and 16 random hex digits.
 std::string RandomName(const std::string& directory) {
   static thread_local std::mt19937_64 random = [] {
@@ -118,6 +138,26 @@ void SyncDirectory(const std::string& directory) {
 
 }  // namespace
 
+int StandardStreamDescriptor(const std::string& path) {
+  int fd = -1;
+  if (path == "/dev/stdout") {
+    fd = STDOUT_FILENO;
+  } else if (path == "/dev/stderr") {
+    fd = STDERR_FILENO;
+  } else {
+    for (const char* prefix : {"/dev/fd/", "/proc/self/fd/"}) {
+      const std::string start(prefix);
+      if (path.compare(0, start.size(), start) != 0 || path.size() == start.size() ||
+          path.size() > start.size() + 9)
+        continue;
+      const std::string digits = path.substr(start.size());
+      if (digits.find_first_not_of("0123456789") != std::string::npos) continue;
+      fd = std::atoi(digits.c_str());
+    }
+  }
+  return fd >= 0 && ::fcntl(fd, F_GETFD) != -1 ? fd : -1;
+}
+
 AtomicFileSet::~AtomicFileSet() { Discard(); }
 
 void AtomicFileSet::Discard() {
@@ -132,6 +172,12 @@ Status AtomicFileSet::Stage(const std::string& path, const std::string& content)
   Output output;
   output.path = path;
   output.target = path;
+  output.descriptor = StandardStreamDescriptor(path);
+  if (output.descriptor >= 0) {  // written to the descriptor at Commit, whatever it refers to
+    output.content = content;
+    outputs_.push_back(std::move(output));
+    return Status::Ok();
+  }
   // What `path` names, looked up by the kernel (so a symbolic link is followed only where the
   // kernel's protections allow it, e.g. fs.protected_symlinks in sticky directories).
   struct stat info;
@@ -143,6 +189,7 @@ Status AtomicFileSet::Stage(const std::string& path, const std::string& content)
         return Status::IoError(path + ": cannot inspect: " + ErrnoText(error));
       }
       output.existed = true;
+      output.identity = std::to_string(info.st_dev) + ":" + std::to_string(info.st_ino);
       if (S_ISDIR(info.st_mode)) return Status::IoError(path + ": is a directory");
       if (!S_ISREG(info.st_mode)) {  // a stream, written by Commit
         output.content = content;
@@ -170,8 +217,14 @@ Status AtomicFileSet::Stage(const std::string& path, const std::string& content)
       if (error != ENOENT) return Status::IoError(path + ": cannot open: " + ErrnoText(error));
     }
   }
+  if (!output.existed) {  // a new file: its folder resolved, so "./x" and "x" are one file
+    const size_t slash = output.target.rfind('/');
+    output.identity =
+        ResolvedDirectory(DirectoryOf(output.target)) + "/" +
+        (slash == std::string::npos ? output.target : output.target.substr(slash + 1));
+  }
   for (const Output& other : outputs_) {
-    if (!other.temporary.empty() && other.target == output.target) {
+    if (!other.temporary.empty() && other.identity == output.identity) {
       return Status::InvalidArgument(path + ": staged twice (as " + other.path + ")");
     }
   }
@@ -209,7 +262,9 @@ Status AtomicFileSet::Commit() {
   for (const Output& output : outputs_) {
     if (!output.temporary.empty()) continue;
     bool regular = false;
-    Status status = WriteThrough(output.path, output.content, &regular);
+    Status status = output.descriptor >= 0
+                        ? WriteToDescriptor(output.path, output.descriptor, output.content)
+                        : WriteThrough(output.path, output.content, &regular);
     if (status.ok() && regular) status = Status::IoError(output.path + ": changed while staged");
     if (!status.ok()) {
       Discard();
@@ -234,14 +289,24 @@ Status AtomicFileSet::Commit() {
     published.push_back(i);
   }
   if (!status.ok()) {
+    std::string kept;  // what could not be put back, for the message
     for (size_t i : published) {
       const Output& output = outputs_[i];
       if (!backups[i].empty()) {
-        if (std::rename(backups[i].c_str(), output.target.c_str()) == 0) backups[i].clear();
+        if (std::rename(backups[i].c_str(), output.target.c_str()) == 0) {
+          backups[i].clear();
+        } else {
+          kept += "; " + output.path + " keeps the new content, its old one is in " + backups[i];
+          backups[i].clear();  // left on disk
+        }
       } else if (!output.existed) {
         std::remove(output.target.c_str());
+      } else {
+        kept += "; " + output.path + " keeps the new content (no hard link for its old one)";
       }
     }
+    for (size_t i : published) SyncDirectory(DirectoryOf(outputs_[i].target));
+    if (!kept.empty()) status = Status::IoError(status.message() + kept);
   }
   for (const std::string& backup : backups) {
     if (!backup.empty()) std::remove(backup.c_str());

@@ -66,7 +66,7 @@ class LevenbergMarquardt::Minimizer {
   // gradient here, the damped Hessian of the point before), kept when it lowers `cost`. It costs
   // a linearization and a solve, no factorization, and takes up the last linear-convergence
   // step the function tolerance stopped short of.
-  Status ChordStep(double* cost);
+  void ChordStep(double* cost);
 
   const OptimizerOptions* options_ = nullptr;
   OptimizerSummary* summary_ = nullptr;
@@ -229,16 +229,15 @@ void LevenbergMarquardt::Minimizer::Record(int iteration, double cost, bool acce
   summary_->trace.push_back({iteration, 2.0 * cost, SecondsSince(start), accepted});
 }
 
-Status LevenbergMarquardt::Minimizer::ChordStep(double* cost) {
+void LevenbergMarquardt::Minimizer::ChordStep(double* cost) {
   double linearized_cost = 0.0;
-  if (!Evaluate(/*linearize=*/true, &linearized_cost))
-    return Status::Internal("cairn's minimizer: a Jacobian is not finite");
+  if (!Evaluate(/*linearize=*/true, &linearized_cost)) return;  // the accepted point stands
   Eigen::VectorXd step;
   const Clock::time_point linear_start = Clock::now();
   const Status solved = normal_.Solve(-gradient_, &step);
   summary_->linear_solver_seconds += SecondsSince(linear_start);
   ++summary_->linear_solves;
-  if (!solved.ok() || !step.allFinite()) return Status::Ok();  // the accepted point stands
+  if (!solved.ok() || !step.allFinite()) return;  // the accepted point stands
   Save();
   MoveBy(step);
   double polished = 0.0;
@@ -247,7 +246,6 @@ Status LevenbergMarquardt::Minimizer::ChordStep(double* cost) {
   } else {
     Restore();
   }
-  return Status::Ok();
 }
 
 Status LevenbergMarquardt::Minimizer::Run(const OptimizerOptions& options, Clock::time_point start,
@@ -309,7 +307,7 @@ Status LevenbergMarquardt::Minimizer::Run(const OptimizerOptions& options, Clock
           if (decrease < 0.0) Restore();
           if (decrease > 0.0) {
             cost = candidate_cost;
-            CAIRN_RETURN_IF_ERROR(ChordStep(&cost));
+            ChordStep(&cost);
           }
           termination = "CONVERGENCE";
           Record(iteration, cost, decrease > 0.0, start);

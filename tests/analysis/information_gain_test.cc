@@ -49,12 +49,13 @@ TEST(InformationGain, EqualsRefactorization) {
 }
 
 // Sets larger than max_lemma_edges are refactorized: the same gains as the lemma, on sets of
-// 1 to 120 edges (both paths forced by the threshold).
+// 1 to 120 edges (both paths forced by the options).
 TEST(InformationGain, RefactorizedSetsEqualTheLemma) {
   std::mt19937 rng(8);
   const GraphStructure base = testing::RandomStructure(150, 40, &rng);
   InformationGainOptions refactorize;
   refactorize.max_lemma_edges = 0;
+  refactorize.lemma_within_factor_size = false;
   InformationGainOptions lemma;
   lemma.max_lemma_edges = 1000;
   InformationGainEvaluator by_lemma, by_factor;
@@ -79,6 +80,35 @@ TEST(InformationGain, RefactorizedSetsEqualTheLemma) {
         << size << " edges";
     EXPECT_EQ(a.t_opt_gain, b.t_opt_gain);
   }
+}
+
+// A set just above max_lemma_edges on a long chain: the lemma still measures it (|set|^2 is
+// below the factor's size), so a weak set's gain is its own tiny value; refactorized, it is a
+// difference of two log-determinants of ~1e4, rounding noise that is clamped at zero.
+TEST(InformationGain, WeakSetsAboveTheLemmaLimitKeepTheirGain) {
+  const int n = 4000;
+  std::vector<std::pair<int, int>> chain;
+  for (int i = 0; i + 1 < n; ++i) chain.push_back({i, i + 1});
+  const GraphStructure base = testing::MakeStructure(n, chain, 1.0, 1.0);
+  std::vector<WeightedEdge> weak;
+  for (int k = 0; k < 65; ++k) weak.push_back({10 * k + 1, 10 * k + 3, 1e-12, 1e-12});
+  InformationGainOptions defaults, lemma, refactorize;
+  lemma.max_lemma_edges = 1000;
+  refactorize.lemma_within_factor_size = false;
+  InformationGainEvaluator by_default, by_lemma, by_factor;
+  ASSERT_TRUE(by_default.Init(base, defaults).ok());
+  ASSERT_TRUE(by_lemma.Init(base, lemma).ok());
+  ASSERT_TRUE(by_factor.Init(base, refactorize).ok());
+  InformationGain a, b, c;
+  ASSERT_TRUE(by_default.Evaluate(weak, &a).ok());
+  ASSERT_TRUE(by_lemma.Evaluate(weak, &b).ok());
+  ASSERT_TRUE(by_factor.Evaluate(weak, &c).ok());
+  // Each edge adds about w * 2 (the effective resistance of two chain links) to log det.
+  EXPECT_NEAR(b.translation_tau_gain, 65 * 2e-12, 1e-13);
+  EXPECT_DOUBLE_EQ(a.translation_tau_gain, b.translation_tau_gain);
+  EXPECT_DOUBLE_EQ(a.rotation_tau_gain, b.rotation_tau_gain);
+  EXPECT_GE(c.translation_tau_gain, 0.0);
+  EXPECT_GE(c.rotation_tau_gain, 0.0);
 }
 
 // A set whose factor would exceed max_factor_nonzeros is refused before it is factorized, the

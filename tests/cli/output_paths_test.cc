@@ -37,6 +37,22 @@ TEST(OutputPathsTest, RefusesTwoOutputsOnOneFile) {
   EXPECT_TRUE(CheckDistinctOutputs({{"output", "/dev/null"}, {"summary_json", "/dev/null"}}).ok());
 }
 
+// Relative spellings of a file not there yet ("o.g2o", "./o.g2o"): weakly_canonical kept the
+// first relative and made the second absolute, so both were accepted and one output was lost.
+TEST(OutputPathsTest, RefusesRelativeSpellingsOfOneNewFile) {
+  testing::ScratchDir dir;
+  const std::filesystem::path before = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());
+  const Status same = CheckDistinctOutputs({{"output", "o.g2o"}, {"summary_json", "./o.g2o"}});
+  const Status other = CheckDistinctOutputs({{"output", "o.g2o"}, {"summary_json", "./s.json"}});
+  std::filesystem::current_path(before);
+  EXPECT_EQ(same.code(), Status::Code::kInvalidArgument) << same.ToString();
+  EXPECT_TRUE(other.ok()) << other.ToString();
+  // Standard streams are streams whatever they are redirected to.
+  EXPECT_TRUE(
+      CheckDistinctOutputs({{"output", "/dev/stdout"}, {"summary_json", "/dev/stdout"}}).ok());
+}
+
 // Issue: --summary_json into a missing folder failed after --output had been written.
 TEST(OutputPathsTest, RefusesOutputsWhoseFolderIsMissingOrReadOnly) {
   const testing::ScratchDir dir;

@@ -1,7 +1,10 @@
 // AtomicFileSet: several outputs published all or none; a failing stream or rename leaves no
 // new file and no temporary, and a replaced file keeps its old content.
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -14,13 +17,6 @@
 namespace cairn {
 namespace {
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
 TEST(AtomicFileSetTest, NothingIsVisibleBeforeCommit) {
   testing::ScratchDir dir;
   AtomicFileSet outputs;
@@ -30,7 +26,7 @@ TEST(AtomicFileSetTest, NothingIsVisibleBeforeCommit) {
   EXPECT_FALSE(std::ifstream(dir.File("a.txt")).good());
   ASSERT_TRUE(outputs.Commit().ok());
   EXPECT_THAT(dir.List(), ::testing::ElementsAre("a.txt", "b.txt"));
-  EXPECT_EQ(ReadAll(dir.File("b.txt")), "b\n");
+  EXPECT_EQ(testing::ReadFileText(dir.File("b.txt")), "b\n");
 }
 
 TEST(AtomicFileSetTest, AnUncommittedSetLeavesNothing) {
@@ -55,7 +51,7 @@ TEST(AtomicFileSetTest, AFullDeviceLeavesNoNewFile) {
   EXPECT_EQ(status.code(), Status::Code::kIoError);
   EXPECT_THAT(status.message(), ::testing::HasSubstr("/dev/full"));
   EXPECT_THAT(dir.List(), ::testing::ElementsAre("old.txt"));
-  EXPECT_EQ(ReadAll(dir.File("old.txt")), "old\n");
+  EXPECT_EQ(testing::ReadFileText(dir.File("old.txt")), "old\n");
 }
 
 // A rename that fails (here: a directory appeared at the last output's path after staging, which
@@ -75,7 +71,7 @@ TEST(AtomicFileSetTest, AFailedRenameUndoesTheEarlierOnes) {
   EXPECT_EQ(status.code(), Status::Code::kIoError);
   EXPECT_THAT(status.message(), ::testing::HasSubstr("last.txt: cannot rename"));
   EXPECT_THAT(dir.List(), ::testing::ElementsAre("last.txt", "old.txt"));
-  EXPECT_EQ(ReadAll(dir.File("old.txt")), "old\n");
+  EXPECT_EQ(testing::ReadFileText(dir.File("old.txt")), "old\n");
   struct stat info;
   ASSERT_EQ(::stat(dir.File("old.txt").c_str(), &info), 0);
   EXPECT_EQ(info.st_mode & 0777, 0600u);
@@ -89,7 +85,53 @@ TEST(AtomicFileSetTest, RefusesOneFileStagedTwice) {
   EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
   ASSERT_TRUE(outputs.Commit().ok());
   EXPECT_THAT(dir.List(), ::testing::ElementsAre("a.txt"));
-  EXPECT_EQ(ReadAll(dir.File("a.txt")), "a\n");
+  EXPECT_EQ(testing::ReadFileText(dir.File("a.txt")), "a\n");
+}
+
+// One file under two spellings is one output: "x" and "./x" (new), a link and its target.
+TEST(AtomicFileSetTest, RefusesOneFileStagedUnderTwoSpellings) {
+  testing::ScratchDir dir;
+  { std::ofstream(dir.File("e.txt")) << "old\n"; }
+  ASSERT_EQ(::symlink(dir.File("e.txt").c_str(), dir.File("l.txt").c_str()), 0);
+  ASSERT_EQ(::mkdir(dir.File("sub").c_str(), 0755), 0);
+  AtomicFileSet outputs;
+  ASSERT_TRUE(outputs.Stage(dir.File("n.txt"), "n\n").ok());
+  EXPECT_EQ(outputs.Stage(dir.path() + "/./sub/../n.txt", "again\n").code(),
+            Status::Code::kInvalidArgument);
+  ASSERT_TRUE(outputs.Stage(dir.File("e.txt"), "e\n").ok());
+  EXPECT_EQ(outputs.Stage(dir.File("l.txt"), "through the link\n").code(),
+            Status::Code::kInvalidArgument);
+  ASSERT_TRUE(outputs.Commit().ok());
+  EXPECT_EQ(testing::ReadFileText(dir.File("n.txt")), "n\n");
+  EXPECT_EQ(testing::ReadFileText(dir.File("e.txt")), "e\n");
+}
+
+// /dev/stdout redirected to a file (a shell's `>> log`) is written through descriptor 1: the
+// file keeps what it had. Before, the path resolved to the file and the file was replaced.
+TEST(AtomicFileSetTest, StandardOutputIsWrittenThroughItsDescriptor) {
+  testing::ScratchDir dir;
+  const std::string log = dir.File("log.txt");
+  { std::ofstream(log) << "before\n"; }
+  std::fflush(stdout);
+  const int saved = ::dup(STDOUT_FILENO);
+  const int appended = ::open(log.c_str(), O_WRONLY | O_APPEND);
+  ASSERT_GE(saved, 0);
+  ASSERT_GE(appended, 0);
+  ::dup2(appended, STDOUT_FILENO);
+  ::close(appended);
+  const Status status = WriteFileAtomically("/dev/stdout", "written\n");
+  ::dup2(saved, STDOUT_FILENO);
+  ::close(saved);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  EXPECT_EQ(testing::ReadFileText(log), "before\nwritten\n");
+  EXPECT_THAT(dir.List(), ::testing::ElementsAre("log.txt"));
+  EXPECT_EQ(StandardStreamDescriptor("/dev/stdout"), STDOUT_FILENO);
+  EXPECT_EQ(StandardStreamDescriptor("/dev/fd/2"), STDERR_FILENO);
+  EXPECT_EQ(StandardStreamDescriptor("/proc/self/fd/1"), STDOUT_FILENO);
+  EXPECT_EQ(StandardStreamDescriptor("/dev/fd/999999"), -1);  // not open
+  EXPECT_EQ(StandardStreamDescriptor("/dev/fd/1x"), -1);
+  EXPECT_EQ(StandardStreamDescriptor("/dev/stdoutx"), -1);
+  EXPECT_EQ(StandardStreamDescriptor(log), -1);
 }
 
 }  // namespace

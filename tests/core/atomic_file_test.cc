@@ -17,20 +17,13 @@
 namespace cairn {
 namespace {
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
 TEST(AtomicFileTest, WritesAndReplacesWithoutLeavingTemporaries) {
   testing::ScratchDir dir;
   const std::string path = dir.File("out.txt");
   ASSERT_TRUE(WriteFileAtomically(path, "first\n").ok());
-  EXPECT_EQ(ReadAll(path), "first\n");
+  EXPECT_EQ(testing::ReadFileText(path), "first\n");
   ASSERT_TRUE(WriteFileAtomically(path, "second, longer content\n").ok());
-  EXPECT_EQ(ReadAll(path), "second, longer content\n");
+  EXPECT_EQ(testing::ReadFileText(path), "second, longer content\n");
   EXPECT_THAT(dir.List(), ::testing::ElementsAre("out.txt"));
 }
 
@@ -72,7 +65,7 @@ TEST(AtomicFileTest, FollowsALinkGivenAsTheOutputAndKeepsIt) {
   struct stat info;
   ASSERT_EQ(::lstat(dir.File("link.txt").c_str(), &info), 0);
   EXPECT_TRUE(S_ISLNK(info.st_mode));
-  EXPECT_EQ(ReadAll(target), "new\n");
+  EXPECT_EQ(testing::ReadFileText(target), "new\n");
   EXPECT_THAT(dir.List(), ::testing::ElementsAre("link.txt", "target.txt"));
   // A dangling link is refused, naming it, and nothing is created.
   ASSERT_EQ(::symlink(dir.File("nowhere/x").c_str(), dir.File("dangling").c_str()), 0);
@@ -111,11 +104,11 @@ TEST(AtomicFileTest, ThePlantedTemporaryNameAndLongNamesDoNotMatter) {
   const std::string planted = out + ".tmp." + std::to_string(::getpid());
   ASSERT_EQ(::symlink(victim.c_str(), planted.c_str()), 0);
   ASSERT_TRUE(WriteFileAtomically(out, "result\n").ok());
-  EXPECT_EQ(ReadAll(victim), "keep\n");
-  EXPECT_EQ(ReadAll(out), "result\n");
+  EXPECT_EQ(testing::ReadFileText(victim), "keep\n");
+  EXPECT_EQ(testing::ReadFileText(out), "result\n");
   const std::string long_name = dir.File(std::string(254, 'n'));
   ASSERT_TRUE(WriteFileAtomically(long_name, "long\n").ok());
-  EXPECT_EQ(ReadAll(long_name), "long\n");
+  EXPECT_EQ(testing::ReadFileText(long_name), "long\n");
 }
 
 TEST(AtomicFileTest, WritesThroughAFifoAndRefusesADirectory) {

@@ -121,7 +121,6 @@ TEST(PointObservationTest, TypesAreG2osShapes) {
   EXPECT_NEAR(point3[2], 8.0, 1e-12);
 }
 
-using testing::CountTag;
 using testing::LandmarkFile;
 using testing::ReadFileText;
 
@@ -130,13 +129,7 @@ class LandmarkGraphTest : public ::testing::TestWithParam<LandmarkFile> {};
 TEST_P(LandmarkGraphTest, ReadsWithChi2EqualToTheIndependentOne) {
   const LandmarkFile& file = GetParam();
   PoseGraph graph(&BuiltinRegistry());
-  const Status read = ReadGraph(testing::TestGraphPath(file.name), GraphFormat::kAuto,
-                                ReadOptions(), &graph, nullptr);
-  ASSERT_TRUE(read.ok()) << read.ToString();
-  EXPECT_EQ(CountTag(graph, file.pose_tag), file.poses);
-  EXPECT_EQ(CountTag(graph, file.point_tag), file.points);
-  EXPECT_EQ(CountTag(graph, file.odometry_tag), file.odometry);
-  EXPECT_EQ(CountTag(graph, file.observation_tag), file.observations);
+  ASSERT_TRUE(testing::ReadLandmarkFile(file, &graph));
   const double chi2 = testing::CostChi2(graph);
   const double independent = testing::IndependentChi2(graph);
   EXPECT_NEAR(chi2, independent, 1e-9 * independent);
@@ -230,13 +223,9 @@ INSTANTIATE_TEST_SUITE_P(Lines, LandmarkBadLineTest, ::testing::ValuesIn(BadLine
 // The file's factor lines alone: every vertex is made from the factors and placed by the
 // spanning tree, each landmark from the first observation the tree reaches it by.
 TEST(LandmarkSpanningTreeTest, EdgesOnlyFilePlacesLandmarksFromAnObservation) {
-  std::istringstream lines(ReadFileText(testing::TestGraphPath("landmarks_se2.g2o")));
-  std::string line, edges;
-  while (std::getline(lines, line)) {
-    if (line.rfind("EDGE_", 0) == 0) edges += line + "\n";
-  }
   PoseGraph graph(&BuiltinRegistry());
-  EXPECT_TRUE(testing::ReadTextOrFail(edges, &graph).vertices_from_factors);
+  EXPECT_TRUE(testing::ReadTextOrFail(testing::EdgeLinesOf("landmarks_se2.g2o"), &graph)
+                  .vertices_from_factors);
   ASSERT_EQ(graph.vertices().size(), 17u);
   EXPECT_EQ(graph.FindVertex(100)->tag, kPointXYTag);
   const FactorType& observation = *BuiltinRegistry().Find(kPointObservationSE2Tag);
@@ -268,11 +257,7 @@ TEST(LandmarkSpanningTreeTest, EdgesOnlyFilePlacesLandmarksFromAnObservation) {
 TEST(LandmarkSpanningTreeTest, RootsAtThePoseNotAtALowerLandmarkId) {
   PoseGraph graph(&BuiltinRegistry());
   // Landmark 0 has the lowest id; a point predicts nothing, so the tree grows from pose 1.
-  ASSERT_TRUE(
-      testing::ReadsInto("VERTEX_XY 0 9 9\nVERTEX_SE2 1 0 0 0\nVERTEX_SE2 2 5 5 1\n"
-                         "EDGE_SE2 1 2 1 0 0.5 1 0 0 1 0 1\n"
-                         "EDGE_SE2_XY 2 0 1 1 1 0 1\n",
-                         &graph));
+  ASSERT_TRUE(testing::ReadsInto(testing::kLandmarkWithTheLowestId, &graph));
   ASSERT_TRUE(InitializeFromSpanningTree(&graph).ok());
   EXPECT_EQ(graph.FindVertex(1)->estimate[0], 0.0);
   EXPECT_NEAR(graph.FindVertex(2)->estimate[0], 1.0, 1e-12);

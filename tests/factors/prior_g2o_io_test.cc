@@ -121,14 +121,7 @@ TEST(PriorG2oIoTest, WritesG2oLayoutsWithTheIdentityOffsetFirst) {
 
 // Lines as g2o writes them; chi2 from g2o's errors computed by hand.
 TEST(PriorG2oIoTest, ReadsG2oLinesWithG2oChi2) {
-  const std::string text =
-      "PARAMS_SE3OFFSET 0 0 0 0 0 0 0 1\n"
-      "VERTEX_SE2 1 1.5 2 0.25\n"
-      "VERTEX_SE3:QUAT 2 1 2 3 0 0 0.6 0.8\n"
-      "EDGE_PRIOR_SE2 1 1 2 -3.0 4 0 0 9 0 16\n"
-      "EDGE_PRIOR_SE2_XY 1 1 1 2 0.5 3\n"
-      "EDGE_SE3_PRIOR 2 0 1 2 2 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 100 0 0 100 0 100\n"
-      "EDGE_SE3_XYZ_PRIOR 2 0 0 0 0 1 0 0 1 0 1\n";
+  const std::string text = testing::kPriorLinesAsG2oWrites;
   PoseGraph graph(&BuiltinRegistry());
   ASSERT_TRUE(testing::ReadsInto(text, &graph));
   ASSERT_EQ(graph.factors().size(), 4u);

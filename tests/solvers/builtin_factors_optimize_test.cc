@@ -31,7 +31,6 @@ namespace cairn {
 namespace {
 
 using testing::BuiltinRegistry;
-using testing::CountTag;
 using ::testing::ElementsAre;
 using testing::G2oText;
 using ::testing::HasSubstr;
@@ -44,13 +43,7 @@ class LandmarkGraphTest : public ::testing::TestWithParam<LandmarkFile> {};
 TEST_P(LandmarkGraphTest, ReadsOptimizesAndWritesWithIndependentChi2) {
   const LandmarkFile& file = GetParam();
   PoseGraph graph(&BuiltinRegistry());
-  const Status read = ReadGraph(testing::TestGraphPath(file.name), GraphFormat::kAuto,
-                                ReadOptions(), &graph, nullptr);
-  ASSERT_TRUE(read.ok()) << read.ToString();
-  EXPECT_EQ(CountTag(graph, file.pose_tag), file.poses);
-  EXPECT_EQ(CountTag(graph, file.point_tag), file.points);
-  EXPECT_EQ(CountTag(graph, file.odometry_tag), file.odometry);
-  EXPECT_EQ(CountTag(graph, file.observation_tag), file.observations);
+  ASSERT_TRUE(testing::ReadLandmarkFile(file, &graph));
 
   double chi2 = 0.0;
   ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
@@ -117,13 +110,9 @@ INSTANTIATE_TEST_SUITE_P(Files, LandmarkGraphTest, ::testing::ValuesIn(testing::
 // landmarks_se2.g2o's factor lines alone (vertices placed by the spanning tree): the optimizer
 // reaches the same optimum as from the file's own guess.
 TEST(LandmarkSpanningTreeTest, EdgesOnlyFileOptimizesToTheFilesOptimum) {
-  std::istringstream lines(ReadFileText(testing::TestGraphPath("landmarks_se2.g2o")));
-  std::string line, edges;
-  while (std::getline(lines, line)) {
-    if (line.rfind("EDGE_", 0) == 0) edges += line + "\n";
-  }
   PoseGraph graph(&BuiltinRegistry());
-  EXPECT_TRUE(testing::ReadTextOrFail(edges, &graph).vertices_from_factors);
+  EXPECT_TRUE(testing::ReadTextOrFail(testing::EdgeLinesOf("landmarks_se2.g2o"), &graph)
+                  .vertices_from_factors);
   ASSERT_EQ(graph.vertices().size(), 17u);
   OptimizerSummary summary;
   ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
@@ -141,11 +130,7 @@ TEST(LandmarkSpanningTreeTest, EdgesOnlyFileOptimizesToTheFilesOptimum) {
 // (tests/factors/landmark_test.cc).
 TEST(LandmarkSpanningTreeTest, OptimizerHoldsThePoseNotALowerLandmarkId) {
   PoseGraph graph(&BuiltinRegistry());
-  ASSERT_TRUE(
-      testing::ReadsInto("VERTEX_XY 0 9 9\nVERTEX_SE2 1 0 0 0\nVERTEX_SE2 2 5 5 1\n"
-                         "EDGE_SE2 1 2 1 0 0.5 1 0 0 1 0 1\n"
-                         "EDGE_SE2_XY 2 0 1 1 1 0 1\n",
-                         &graph));
+  ASSERT_TRUE(testing::ReadsInto(testing::kLandmarkWithTheLowestId, &graph));
   ASSERT_TRUE(InitializeFromSpanningTree(&graph).ok());
   OptimizerSummary summary;
   ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), &summary).ok());
@@ -202,14 +187,7 @@ TEST(ComputeChi2Test, IsTheFactorsCostChi2) {
   std::vector<std::string> texts;
   for (const LandmarkFile& file : testing::LandmarkFiles())
     texts.push_back(ReadFileText(testing::TestGraphPath(file.name)));
-  texts.push_back(
-      "PARAMS_SE3OFFSET 0 0 0 0 0 0 0 1\n"
-      "VERTEX_SE2 1 1.5 2 0.25\n"
-      "VERTEX_SE3:QUAT 2 1 2 3 0 0 0.6 0.8\n"
-      "EDGE_PRIOR_SE2 1 1 2 -3.0 4 0 0 9 0 16\n"
-      "EDGE_PRIOR_SE2_XY 1 1 1 2 0.5 3\n"
-      "EDGE_SE3_PRIOR 2 0 1 2 2 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 100 0 0 100 0 100\n"
-      "EDGE_SE3_XYZ_PRIOR 2 0 0 0 0 1 0 0 1 0 1\n");
+  texts.push_back(testing::kPriorLinesAsG2oWrites);
   for (const std::string& text : texts) {
     PoseGraph graph(&BuiltinRegistry());
     ASSERT_TRUE(testing::ReadsInto(text, &graph));

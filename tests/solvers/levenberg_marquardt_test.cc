@@ -23,11 +23,12 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// Tight tests, so that both minimizers end at the optimum itself.
+// Tight tests, so that both minimizers end at the optimum itself: no relative-decrease stop (so
+// no chord step either), the gradient and step tests end them.
 OptimizerOptions Tight(OptimizerOptions::Minimizer minimizer) {
   OptimizerOptions options = OptimizerOptions::FromEstimates();
   options.minimizer = minimizer;
-  options.function_tolerance = 1e-14;
+  options.function_tolerance = 0.0;
   options.gradient_tolerance = 1e-14;
   options.parameter_tolerance = 1e-14;
   return options;
@@ -59,11 +60,9 @@ void ExpectSameOptimumAsCeres(const PoseGraph& graph, OptimizerOptions::Algorith
           << "vertex " << ours.vertices()[v].id << " coordinate " << k;
     }
   }
-  // One linear solve per iteration (and the chord step's when the function tolerance stopped
-  // it); the trace starts at the initial chi2, never rises (rejected steps keep the point) and
-  // ends at the final one.
-  EXPECT_GE(our_summary.linear_solves, our_summary.iterations);
-  EXPECT_LE(our_summary.linear_solves, our_summary.iterations + 1);
+  // One linear solve per iteration; the trace starts at the initial chi2, never rises (rejected
+  // steps keep the point) and ends at the final one.
+  EXPECT_EQ(our_summary.linear_solves, our_summary.iterations);
   ASSERT_EQ(our_summary.trace.size(), static_cast<size_t>(our_summary.iterations) + 1);
   EXPECT_DOUBLE_EQ(our_summary.trace.front().chi2, our_summary.initial_chi2);
   EXPECT_DOUBLE_EQ(our_summary.trace.back().chi2, our_summary.final_chi2);

@@ -91,8 +91,6 @@ struct GraphStructure {
   int ignored_factors = 0;  // factors of other shapes (not modelled)
 
   int vertex_count() const { return static_cast<int>(ids.size()); }
-  // Index of `id`, or -1.
-  int IndexOf(VertexId id) const;
 };
 
 // Builds the structure of `graph` with weights by `rule`. Fails on a vertex that is not a pose

@@ -19,11 +19,12 @@ namespace cairn {
 //   delta tau = log det(L + A W A^T) - log det L = log det(I + W^1/2 A^T L^-1 A W^1/2)
 // (matrix determinant lemma), with A^T L^-1 A = Z^T Z, Z = L_c^-1 P A: one half solve per
 // edge on the existing factor (nested dissection, whose shallow elimination tree keeps half
-// solves short), then a |set| x |set| dense determinant. A set of
-// more than InformationGainOptions::max_lemma_edges edges is instead measured as log det(L +
-// A W A^T) - log det L, factorizing L + A W A^T afresh (sparse, CHOLMOD in a fill-reducing
-// order), so memory and time follow the factor's size, never |set|^2; a set whose factor would
-// exceed max_factor_nonzeros is refused with a Status naming both numbers.
+// solves short), then a |set| x |set| dense determinant. A set of more than
+// InformationGainOptions::max_lemma_edges edges whose |set|^2 also exceeds the nonzeros of L's
+// factor is instead measured as log det(L + A W A^T) - log det L, factorizing L + A W A^T afresh
+// (sparse, CHOLMOD in a fill-reducing order), so memory and time follow the factor's size; its
+// gain is accurate to about 1e-15 of log det L (absolute) and never below 0. A set whose factor
+// would exceed max_factor_nonzeros is refused with a Status naming both numbers.
 // Per part; the D-optimality approximation's gain is d_t dtau_t + d_r dtau_r. T-optimality's
 // gain is exact and needs no factor: sum over edges of (d_t w_t + d_r w_r) times the number of
 // non-removed endpoints.
@@ -43,8 +44,11 @@ struct InformationGain {
 };
 
 struct InformationGainOptions {
-  // Sets of at most this many edges use the lemma (a dense |set| x |set| matrix, 32 KB at 64).
+  // Sets of at most this many edges use the lemma (a dense |set| x |set| matrix, 32 KB at 64),
+  // and so do larger ones while |set|^2 is at most the nonzeros of the graph's factor (unless
+  // lemma_within_factor_size is false: then every larger set is refactorized).
   int max_lemma_edges = 64;
+  bool lemma_within_factor_size = true;
   // Larger sets: the most nonzeros their factor of L + A W A^T may hold (12 bytes each in
   // memory: 5e7 is 600 MB); more is refused (InvalidArgument).
   double max_factor_nonzeros = 5e7;

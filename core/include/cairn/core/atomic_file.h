@@ -35,8 +35,10 @@ class AtomicFileSet {
   struct Output {
     std::string path;       // as given, for messages
     std::string target;     // the file replaced (a symbolic link's target)
+    std::string identity;   // the same file however spelled (device:inode, or resolved path)
     std::string temporary;  // empty for a stream
     std::string content;    // a stream's, written at Commit
+    int descriptor = -1;    // a standard stream's (/dev/stdout: 1), written through it
     bool existed = false;
   };
   void Discard();
@@ -51,10 +53,17 @@ class AtomicFileSet {
 // file, takes that file's permission bits (not setuid/setgid) and, as root, its owner, where the
 // file system allows. `path` is looked up by the kernel: a symbolic link is followed where the
 // kernel's protections allow (its target is replaced, the link stays; a dangling link is
-// refused); a device, FIFO or pipe (/dev/null, /dev/stdout) is written through as a stream (a
-// FIFO without a reader blocks, as for any writer); a directory is refused. A replaced file is
-// a new inode: hard links to the old one keep the old content. An AtomicFileSet of one output.
+// refused); a device, FIFO or pipe (/dev/null, a FIFO) is written through as a stream (a FIFO
+// without a reader blocks, as for any writer); /dev/stdout, /dev/stderr, /dev/fd/N and
+// /proc/self/fd/N are written to that open descriptor itself, whatever it is (a shell's
+// `> log` keeps the tool's other output and `>> log` appends); a directory is refused. A replaced
+// file is a new inode: hard links to the old one keep the old content. An AtomicFileSet of one
+// output.
 Status WriteFileAtomically(const std::string& path, const std::string& content);
+
+// The open descriptor /dev/stdout, /dev/stderr, /dev/fd/N or /proc/self/fd/N names (1, 2, N), or
+// -1 for any other path or a descriptor that is not open.
+int StandardStreamDescriptor(const std::string& path);
 
 // What every writer taking an optional set does: Stage into `outputs`, or without one (nullptr)
 // WriteFileAtomically.

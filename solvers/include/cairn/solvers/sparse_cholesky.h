@@ -13,11 +13,11 @@ namespace cairn {
 namespace internal {
 
 // Sparse Cholesky P A P^T = L L^T of a symmetric positive-definite matrix with Eigen's
-// SimplicialLLT and its AMD fill-reducing ordering (never dense). Besides the log-determinant,
-// it offers half solves y = L^-1 P b for sparse b that touch only the elimination-tree paths
-// from b's nonzeros to the root, so that b^T A^-1 b = |y|^2 and b^T A^-1 c = y_b . y_c: the
-// building block of the rank-1 / low-rank updates (matrix determinant lemma, Woodbury) that
-// reuse one factorization instead of refactorizing per candidate.
+// SimplicialLLT, in its AMD fill-reducing ordering or a given one (never dense). Besides the
+// log-determinant, it offers half solves y = L^-1 P b for sparse b that touch only the
+// elimination-tree paths from b's nonzeros to the root, so that b^T A^-1 b = |y|^2 and b^T A^-1 c =
+// y_b . y_c: the building block of the rank-1 / low-rank updates (matrix determinant lemma,
+// Woodbury) that reuse one factorization instead of refactorizing per candidate.
 class SparseCholesky {
  public:
   // Fails (FailedPrecondition) when `matrix` is not positive definite.
@@ -28,6 +28,8 @@ class SparseCholesky {
   Status Factorize(const Eigen::SparseMatrix<double>& matrix, const std::vector<int>& order);
 
   int size() const { return static_cast<int>(factor_.rows()); }
+  // Nonzeros of L.
+  long long factor_nonzeros() const { return static_cast<long long>(factor_.nonZeros()); }
   // log det A = 2 sum log L_ii.
   double LogDeterminant() const { return log_determinant_; }
 
