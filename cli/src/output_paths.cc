@@ -1,5 +1,6 @@
 #include "cairn/cli/output_paths.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -13,7 +14,13 @@ namespace {
 
 // A device or FIFO (/dev/null, /dev/stdout) takes any number of streams and is no file to lose.
 bool IsStream(const std::string& path) {
-  if (StandardStreamDescriptor(path) >= 0) return true;  // written through its descriptor
+  // A standard stream is written through its descriptor; redirected to a regular file it is
+  // that file (resolved below through /proc/self/fd).
+  const int fd = StandardStreamDescriptor(path);
+  if (fd >= 0) {
+    struct stat info;
+    return ::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode);
+  }
   std::error_code error;
   const std::filesystem::file_status status = std::filesystem::status(path, error);
   return !error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&

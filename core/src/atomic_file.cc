@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <random>
 
 namespace cairn {
@@ -86,6 +87,17 @@ Status WriteToDescriptor(const std::string& path, int fd, const std::string& con
   return Status::Ok();
 }
 
+// The absolute path of the regular file open as `fd` (its /proc/self/fd link), or "" when it is
+// not a regular file.
+std::string FileOfDescriptor(int fd) {
+  struct stat info;
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) return "";
+  char resolved[4096];
+  const std::string fd_path = "/proc/self/fd/" + std::to_string(fd);
+  const ssize_t length = ::readlink(fd_path.c_str(), resolved, sizeof(resolved) - 1);
+  return length > 0 && resolved[0] == '/' ? std::string(resolved, static_cast<size_t>(length)) : "";
+}
+
 // `directory`'s absolute path with links resolved, or `directory` itself when it cannot be.
 std::string ResolvedDirectory(const std::string& directory) {
   char resolved[PATH_MAX];
@@ -138,14 +150,16 @@ void SyncDirectory(const std::string& directory) {
 
 }  // namespace
 
-int StandardStreamDescriptor(const std::string& path) {
+int StandardStreamDescriptor(const std::string& given) {
+  // "/dev//stdout" and "/dev/./stdout" name it too.
+  const std::string path = std::filesystem::path(given).lexically_normal().string();
   int fd = -1;
   if (path == "/dev/stdout") {
     fd = STDOUT_FILENO;
   } else if (path == "/dev/stderr") {
     fd = STDERR_FILENO;
   } else {
-    for (const char* prefix : {"/dev/fd/", "/proc/self/fd/"}) {
+    for (const char* prefix : {"/dev/fd/", "/proc/self/fd/", "/proc/thread-self/fd/"}) {
       const std::string start(prefix);
       if (path.compare(0, start.size(), start) != 0 || path.size() == start.size() ||
           path.size() > start.size() + 9)
@@ -174,6 +188,17 @@ Status AtomicFileSet::Stage(const std::string& path, const std::string& content)
   output.target = path;
   output.descriptor = StandardStreamDescriptor(path);
   if (output.descriptor >= 0) {  // written to the descriptor at Commit, whatever it refers to
+    const int flags = ::fcntl(output.descriptor, F_GETFL);
+    if (flags == -1 || (flags & O_ACCMODE) == O_RDONLY)
+      return Status::IoError(path + ": the descriptor is not open for writing");
+    // Redirected to a file (`> out.tum`): that file is this output, so another output naming it
+    // is the same file.
+    output.identity = FileOfDescriptor(output.descriptor);
+    for (const Output& other : outputs_) {
+      if (!output.identity.empty() && other.identity == output.identity) {
+        return Status::InvalidArgument(path + ": the same file as " + other.path);
+      }
+    }
     output.content = content;
     outputs_.push_back(std::move(output));
     return Status::Ok();
@@ -189,7 +214,9 @@ Status AtomicFileSet::Stage(const std::string& path, const std::string& content)
         return Status::IoError(path + ": cannot inspect: " + ErrnoText(error));
       }
       output.existed = true;
-      output.identity = std::to_string(info.st_dev) + ":" + std::to_string(info.st_ino);
+      // Its path as the kernel resolves it: a link and its target are one output, two hard
+      // links two (each name gets its own new file).
+      output.identity = FileOfDescriptor(named.fd);
       if (S_ISDIR(info.st_mode)) return Status::IoError(path + ": is a directory");
       if (!S_ISREG(info.st_mode)) {  // a stream, written by Commit
         output.content = content;
@@ -224,7 +251,7 @@ Status AtomicFileSet::Stage(const std::string& path, const std::string& content)
         (slash == std::string::npos ? output.target : output.target.substr(slash + 1));
   }
   for (const Output& other : outputs_) {
-    if (!other.temporary.empty() && other.identity == output.identity) {
+    if ((!other.temporary.empty() || other.descriptor >= 0) && other.identity == output.identity) {
       return Status::InvalidArgument(path + ": staged twice (as " + other.path + ")");
     }
   }

@@ -41,6 +41,7 @@
 #include "cairn/cli/startup.h"
 #include "cairn/cli/timers.h"
 #include "cairn/core/graph_io.h"
+#include "cairn/core/information.h"
 #include "cairn/solvers/chordal_initialization.h"
 #include "cairn/solvers/optimizer.h"
 
@@ -87,12 +88,13 @@ cairn::Status CheckFlags(cairn::WeightRule* rule) {
     return cairn::Status::InvalidArgument(
         "--chordal needs --optimize (it is the optimizer's start)");
   }
-  if (!(FLAGS_anchor_translation_weight >= 0.0 && FLAGS_anchor_translation_weight <= 1e100) ||
-      !(FLAGS_anchor_rotation_weight >= 0.0 && FLAGS_anchor_rotation_weight <= 1e100)) {
+  constexpr double kMaxWeight = cairn::kMaxInformationEntry;  // 1e100, as information entries
+  if (!(FLAGS_anchor_translation_weight >= 0.0 && FLAGS_anchor_translation_weight <= kMaxWeight) ||
+      !(FLAGS_anchor_rotation_weight >= 0.0 && FLAGS_anchor_rotation_weight <= kMaxWeight)) {
     return cairn::Status::InvalidArgument("--anchor_*_weight must be in [0, 1e100]");
   }
-  if (!(FLAGS_max_factor_nonzeros > 0.0))
-    return cairn::Status::InvalidArgument("--max_factor_nonzeros must be > 0");
+  if (!(FLAGS_max_factor_nonzeros > 0.0 && std::isfinite(FLAGS_max_factor_nonzeros)))
+    return cairn::Status::InvalidArgument("--max_factor_nonzeros must be finite and > 0");
   if (FLAGS_weight_rule == "geometric_mean") {
     *rule = cairn::WeightRule::kGeometricMean;
   } else if (FLAGS_weight_rule == "trace_mean") {

@@ -84,7 +84,7 @@ TEST(InformationGain, RefactorizedSetsEqualTheLemma) {
 
 // A set just above max_lemma_edges on a long chain: the lemma still measures it (|set|^2 is
 // below the factor's size), so a weak set's gain is its own tiny value; refactorized, it is a
-// difference of two log-determinants of ~1e4, rounding noise that is clamped at zero.
+// difference of two log-determinants over 4000 pivots each, rounding noise clamped at zero.
 TEST(InformationGain, WeakSetsAboveTheLemmaLimitKeepTheirGain) {
   const int n = 4000;
   std::vector<std::pair<int, int>> chain;

@@ -128,10 +128,53 @@ TEST(AtomicFileSetTest, StandardOutputIsWrittenThroughItsDescriptor) {
   EXPECT_EQ(StandardStreamDescriptor("/dev/stdout"), STDOUT_FILENO);
   EXPECT_EQ(StandardStreamDescriptor("/dev/fd/2"), STDERR_FILENO);
   EXPECT_EQ(StandardStreamDescriptor("/proc/self/fd/1"), STDOUT_FILENO);
+  EXPECT_EQ(StandardStreamDescriptor("/dev//stdout"), STDOUT_FILENO);
+  EXPECT_EQ(StandardStreamDescriptor("/proc/thread-self/fd/1"), STDOUT_FILENO);
   EXPECT_EQ(StandardStreamDescriptor("/dev/fd/999999"), -1);  // not open
   EXPECT_EQ(StandardStreamDescriptor("/dev/fd/1x"), -1);
   EXPECT_EQ(StandardStreamDescriptor("/dev/stdoutx"), -1);
   EXPECT_EQ(StandardStreamDescriptor(log), -1);
+}
+
+// Standard output redirected to a file that another output names is one file (the rename would
+// unlink what was written through the descriptor); a read-only descriptor is refused up front.
+TEST(AtomicFileSetTest, RefusesARedirectedStreamNamedAgainAndAReadOnlyOne) {
+  testing::ScratchDir dir;
+  const std::string file = dir.File("r.tum");
+  { std::ofstream(file) << ""; }
+  const int writable = ::open(file.c_str(), O_WRONLY);
+  const int readable = ::open(file.c_str(), O_RDONLY);
+  ASSERT_GE(writable, 0);
+  ASSERT_GE(readable, 0);
+  {
+    AtomicFileSet outputs;
+    ASSERT_TRUE(outputs.Stage("/dev/fd/" + std::to_string(writable), "through\n").ok());
+    EXPECT_EQ(outputs.Stage(file, "renamed\n").code(), Status::Code::kInvalidArgument);
+  }
+  {
+    AtomicFileSet outputs;
+    ASSERT_TRUE(outputs.Stage(file, "renamed\n").ok());
+    EXPECT_EQ(outputs.Stage("/dev/fd/" + std::to_string(writable), "through\n").code(),
+              Status::Code::kInvalidArgument);
+  }
+  AtomicFileSet outputs;
+  EXPECT_EQ(outputs.Stage("/dev/fd/" + std::to_string(readable), "x\n").code(),
+            Status::Code::kIoError);
+  ::close(writable);
+  ::close(readable);
+}
+
+// Two hard links are two outputs: each name gets its own new file.
+TEST(AtomicFileSetTest, TwoHardLinksAreTwoOutputs) {
+  testing::ScratchDir dir;
+  { std::ofstream(dir.File("a.txt")) << "old\n"; }
+  ASSERT_EQ(::link(dir.File("a.txt").c_str(), dir.File("b.txt").c_str()), 0);
+  AtomicFileSet outputs;
+  ASSERT_TRUE(outputs.Stage(dir.File("a.txt"), "a\n").ok());
+  ASSERT_TRUE(outputs.Stage(dir.File("b.txt"), "b\n").ok());
+  ASSERT_TRUE(outputs.Commit().ok());
+  EXPECT_EQ(testing::ReadFileText(dir.File("a.txt")), "a\n");
+  EXPECT_EQ(testing::ReadFileText(dir.File("b.txt")), "b\n");
 }
 
 }  // namespace

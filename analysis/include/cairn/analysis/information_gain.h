@@ -23,11 +23,12 @@ namespace cairn {
 // InformationGainOptions::max_lemma_edges edges whose |set|^2 also exceeds the nonzeros of L's
 // factor is instead measured as log det(L + A W A^T) - log det L, factorizing L + A W A^T afresh
 // (sparse, CHOLMOD in a fill-reducing order), so memory and time follow the factor's size; its
-// gain is accurate to about 1e-15 of log det L (absolute) and never below 0. A set whose factor
-// would exceed max_factor_nonzeros is refused with a Status naming both numbers.
-// Per part; the D-optimality approximation's gain is d_t dtau_t + d_r dtau_r. T-optimality's
-// gain is exact and needs no factor: sum over edges of (d_t w_t + d_r w_r) times the number of
-// non-removed endpoints.
+// gain is a difference of two log-determinants, so its absolute error grows with the number of
+// pivots (a weak set's gain of 1e-10 can come out as 0), and it is never below 0. A set whose
+// factor would exceed max_factor_nonzeros is refused with a Status naming both numbers. Per part;
+// the D-optimality approximation's gain is d_t dtau_t + d_r dtau_r. T-optimality's gain is exact
+// and needs no factor: sum over edges of (d_t w_t + d_r w_r) times the number of non-removed
+// endpoints.
 
 struct CandidateSet {
   std::string name;
