@@ -101,9 +101,13 @@ if(CAIRN_BUILD_EXAMPLES)
   add_test(NAME ToolPipeline.AnalyzeJson
            COMMAND "${tools_dir}/analyze_json.sh" "$<TARGET_FILE_DIR:cairn_analyze>"
                    "${CMAKE_CURRENT_BINARY_DIR}/analyze_json")
-  add_test(NAME ToolBounds.QuadraticInputsInBoundedMemory
-           COMMAND "${tools_dir}/bounded_inputs.sh" "$<TARGET_FILE_DIR:cairn_analyze>"
-                   "${CMAKE_CURRENT_BINARY_DIR}/bounded_inputs")
+  # Under a `ulimit -v` address-space limit: not in a sanitizer build, whose shadow memory alone
+  # reserves terabytes of address space.
+  if(NOT CAIRN_SANITIZE)
+    add_test(NAME ToolBounds.QuadraticInputsInBoundedMemory
+             COMMAND "${tools_dir}/bounded_inputs.sh" "$<TARGET_FILE_DIR:cairn_analyze>"
+                     "${CMAKE_CURRENT_BINARY_DIR}/bounded_inputs")
+  endif()
   # --version and --help of every executable that starts through cairn::cli::Start.
   set(cli_executables cairn_optimize cairn_plot cairn_evaluate cairn_simulate cairn_analyze)
   if(CAIRN_BUILD_BENCHMARKS)
