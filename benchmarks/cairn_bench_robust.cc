@@ -2,11 +2,12 @@
 // outlier fraction and seed it plants random loop closures (PlantOutlierLoopClosures: wrong
 // closures between random pose pairs) into the file's graph and solves it with each method:
 // a robust kernel on the loop closures (none, huber, cauchy, tukey, dcs; from the file's guess)
-// or graduated non-convexity (gnc_tls, gnc_gm; from the odometry alone). Each row reports the
-// trajectory error against the outlier-free optimum (ATE after SE3 alignment), the precision and
-// recall of the loop closures the method keeps (a kernel keeps a closure whose final weight
-// rho'(chi2) is above one half; GNC, those it does not reject), its time and the plain
-// solve's time of the outlier-free graph in the same run. --json writes the rows.
+// graduated non-convexity (gnc_tls, gnc_gm; from the odometry alone) or auto (the closures'
+// pairwise consistency, then a solve of those kept: OptimizeRejectingInconsistent). Each row
+// reports the trajectory error against the outlier-free optimum (ATE after SE3 alignment), the
+// precision and recall of the loop closures the method keeps (a kernel keeps a closure whose final
+// weight rho'(chi2) is above one half; GNC and auto, those they do not reject), its time and the
+// plain solve's time of the outlier-free graph in the same run. --json writes the rows.
 //
 //   cairn_bench_robust --data_dir=../shared/datasets --datasets=intel,manhattan
 //       --outlier_fractions=0.1,0.3,0.5 --methods=none,dcs,gnc_tls --seeds=3 --json=robust.json
@@ -35,6 +36,7 @@
 #include "cairn/core/robust_kernel.h"
 #include "cairn/core/text_fields.h"
 #include "cairn/factors/builtin_factors.h"
+#include "cairn/solvers/consistent_optimization.h"
 #include "cairn/solvers/graduated_non_convexity.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/toolkit/simulation.h"
@@ -45,10 +47,14 @@ DEFINE_string(outlier_fractions, "0.1,0.3,0.5",
               "outliers / (outliers + true loop closures), each in [0, 1)");
 DEFINE_string(outlier_kinds, "random", "kinds of planted outliers: random (group: not yet)");
 DEFINE_string(methods, "none,dcs,cauchy,gnc_tls,gnc_gm",
-              "robust kernels on the loop closures (none, huber, cauchy, tukey, dcs) or GNC "
-              "(gnc_tls, gnc_gm)");
+              "robust kernels on the loop closures (none, huber, cauchy, tukey, dcs), GNC "
+              "(gnc_tls, gnc_gm) or auto (consistency check, then a solve of the kept closures)");
 DEFINE_double(width, 1.0, "kernel width in whitened-error units (robust_kernel.h)");
 DEFINE_double(reach, 10.0, "outlier translations uniform within this many metres per axis");
+DEFINE_int32(consistency_window, cairn::ConsistencyOptions().window,
+             "auto: closures compared when their ends lie within this many odometry steps");
+DEFINE_int32(consistency_support, cairn::ConsistencyOptions().min_support,
+             "auto: a closure is supported when consistent with this many others");
 DEFINE_uint32(seeds, 1, "outlier seeds 1..N, one row each");
 DEFINE_string(json, "", "write the rows as a JSON array to this path");
 
@@ -103,6 +109,18 @@ cairn::Status KernelWeights(const cairn::PoseGraph& graph, std::vector<double>* 
 // closures; a kernel: final weight above one half).
 cairn::Status Solve(const std::string& method, cairn::PoseGraph* graph, int* iterations,
                     bool* converged, std::vector<bool>* kept) {
+  if (method == "auto") {
+    cairn::ConsistentOptimizationSummary summary;
+    cairn::ConsistentOptimizationOptions options;
+    options.consistency.window = FLAGS_consistency_window;
+    options.consistency.min_support = FLAGS_consistency_support;
+    CAIRN_RETURN_IF_ERROR(cairn::OptimizeRejectingInconsistent(graph, options, &summary));
+    *iterations = summary.iterations;
+    *converged = summary.converged;
+    kept->assign(graph->factors().size(), true);
+    for (size_t f : summary.rejected) (*kept)[f] = false;
+    return cairn::Status::Ok();
+  }
   if (method.rfind("gnc_", 0) == 0) {
     cairn::GncOptions options;
     CAIRN_RETURN_IF_ERROR(cairn::ParseGncLoss(method.substr(4), &options.loss));

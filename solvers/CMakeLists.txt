@@ -11,6 +11,8 @@ cairn_add_module(solvers
     src/levenberg_marquardt.cc
     src/block_normal_equations.cc
     src/graduated_non_convexity.cc
+    src/loop_closure_consistency.cc
+    src/consistent_optimization.cc
     src/dynamic_cholesky.cc
     src/factor_linearization.cc
     src/incremental_optimizer.cc

@@ -22,6 +22,7 @@
 #include "cairn/core/graph_io.h"
 #include "cairn/core/robust_kernel.h"
 #include "cairn/hierarchy/hierarchical_solve.h"
+#include "cairn/solvers/consistent_optimization.h"
 #include "cairn/solvers/covariance.h"
 #include "cairn/solvers/covariance_io.h"
 #include "cairn/solvers/cycle_space_solver.h"
@@ -94,7 +95,9 @@ DEFINE_string(
     robust, "none",
     "robust kernel on the loop closures (binary edges between non-consecutive ids): none, huber, "
     "cauchy, tukey, dcs; or graduated non-convexity over them: gnc_tls (truncated least "
-    "squares), gnc_gm (Geman-McClure), which with --init=auto start from the odometry alone");
+    "squares), gnc_gm (Geman-McClure), which with --init=auto start from the odometry alone; or "
+    "auto: the loop closures' pairwise consistency, then a solve of the consistent ones "
+    "(cairn/solvers/consistent_optimization.h)");
 DEFINE_double(robust_width, cairn::RobustKernel().width,
               "the kernel's width in whitened-error units (sqrt of an edge's chi2), "
               "cairn/core/robust_kernel.h");
@@ -238,6 +241,19 @@ cairn::Status OptimizeWithGnc(cairn::GncOptions::Loss loss, bool from_odometry,
   return cairn::Status::Ok();
 }
 
+// --robust=auto: consistency-checked loop closures; its summary fills the fields the
+// vertex-space one prints.
+cairn::Status OptimizeConsistently(cairn::PoseGraph* graph, cairn::OptimizerSummary* summary,
+                                   cairn::ConsistentOptimizationSummary* consistent) {
+  CAIRN_RETURN_IF_ERROR(cairn::OptimizeRejectingInconsistent(
+      graph, cairn::ConsistentOptimizationOptions(), consistent));
+  static_cast<cairn::SolveSummary&>(*summary) = *consistent;
+  summary->initial_objective = consistent->initial_chi2;
+  summary->final_objective = consistent->kept_chi2;  // what was minimized: the kept factors' chi2
+  summary->minimizer = "cairn";
+  return cairn::Status::Ok();
+}
+
 // --solver=cycle: the cycle-space solver; its summary fills the fields the vertex-space one prints.
 cairn::Status OptimizeInCycleSpace(cairn::PoseGraph* graph, int max_iterations,
                                    cairn::OptimizerSummary* summary,
@@ -358,15 +374,19 @@ int Main(int argc, char** argv) {
   cairn::RobustKernel robust;
   robust.width = FLAGS_robust_width;
   const bool gnc = FLAGS_robust.rfind("gnc_", 0) == 0;
+  const bool consistent = FLAGS_robust == "auto";
   cairn::GncOptions::Loss gnc_loss = cairn::GncOptions::Loss::kTruncatedLeastSquares;
-  if (status.ok() && gnc) {
+  if (status.ok() && gnc)
     status = cairn::ParseGncLoss(FLAGS_robust.substr(4), &gnc_loss).WithPrefix("--robust");
-    // GNC runs its own schedule of cairn's minimizer (graduated_non_convexity.h).
-    if (status.ok() && (FLAGS_solver != "lm" || FLAGS_minimizer != "auto" ||
-                        FLAGS_sparse_library != "suitesparse" || FLAGS_ordering != "auto")) {
+  if (status.ok() && (gnc || consistent)) {
+    // Both run their own solves with cairn's minimizer (graduated_non_convexity.h,
+    // consistent_optimization.h).
+    if (FLAGS_solver != "lm" || FLAGS_minimizer != "auto" ||
+        FLAGS_sparse_library != "suitesparse" || FLAGS_ordering != "auto") {
       status = cairn::Status::InvalidArgument(
-          "--robust=gnc_* runs its own schedule of cairn's minimizer: it takes no --solver, "
-          "--minimizer, --sparse_library or --ordering");
+          "--robust=" + FLAGS_robust +
+          " runs its own solves with cairn's minimizer: it takes no --solver, --minimizer, "
+          "--sparse_library or --ordering");
     }
   } else if (status.ok()) {
     status = cairn::ParseRobustKernelType(FLAGS_robust, &robust.type);
@@ -420,9 +440,11 @@ int Main(int argc, char** argv) {
   cairn::InitialGuessReport guess;
   // GNC with --init=auto composes its own start along the odometry (the chordal guess would go
   // through the outliers).
+  // --robust=auto with --init=auto solves the consistent closures from their own chordal guess.
   const bool gnc_from_odometry = gnc && init == cairn::InitialGuess::kAuto;
-  status = gnc_from_odometry ? cairn::Status::Ok()
-                             : Initialize(init, report.vertices_from_factors, &graph, &guess);
+  const bool own_guess = gnc_from_odometry || (consistent && init == cairn::InitialGuess::kAuto);
+  status = own_guess ? cairn::Status::Ok()
+                     : Initialize(init, report.vertices_from_factors, &graph, &guess);
   if (!status.ok()) return Fail(status);
   const cairn::PriorAlignmentReport& aligned = guess.alignment;
   const int aligned_components = aligned.rigid + aligned.pose + aligned.translated;
@@ -437,8 +459,10 @@ int Main(int argc, char** argv) {
   cairn::internal::HierarchicalSolveReport hierarchy;
   cairn::CycleSolverSummary cycle;
   cairn::GncSummary gnc_summary;
+  cairn::ConsistentOptimizationSummary consistent_summary;
   status = cycle_space ? OptimizeInCycleSpace(&graph, FLAGS_max_iterations, &summary, &cycle)
            : gnc ? OptimizeWithGnc(gnc_loss, gnc_from_odometry, &graph, &summary, &gnc_summary)
+           : consistent   ? OptimizeConsistently(&graph, &summary, &consistent_summary)
            : hierarchical ? cairn::internal::SolveHierarchical(options, FLAGS_hierarchy_final_pass,
                                                                &graph, &summary, &hierarchy)
                           : cairn::Optimize(&graph, options, &summary);
@@ -519,6 +543,17 @@ int Main(int argc, char** argv) {
                 gnc_summary.steps, gnc_summary.kept.size(), gnc_summary.rejected.size());
     std::printf("kept chi2        %.10g (the factors GNC keeps)\n", gnc_summary.kept_chi2);
   }
+  if (consistent) {
+    const cairn::ConsistencyReport& check = consistent_summary.consistency;
+    std::printf(
+        "consistency      %lld pairs compared, %lld inconsistent; %zu loop closures "
+        "supported, %zu rejected; %d more solves\n",
+        static_cast<long long>(check.pairs), static_cast<long long>(check.inconsistent_pairs),
+        check.supported.size(), check.rejected.size(), consistent_summary.rounds);
+    std::printf("loop closures    %zu kept, %zu rejected; kept chi2 %.10g\n",
+                consistent_summary.kept.size(), consistent_summary.rejected.size(),
+                consistent_summary.kept_chi2);
+  }
   if (robust_edges > 0) {
     std::printf("robust kernel    %s, width %g, on %d loop closures\n", FLAGS_robust.c_str(),
                 robust.width, robust_edges);
@@ -529,7 +564,7 @@ int Main(int argc, char** argv) {
   std::printf("final chi2       %.10g\n", summary.final_chi2);
   std::printf("iterations       %d\n", summary.iterations);
   std::printf("termination      %s\n", summary.termination.c_str());
-  if (!cycle_space && !hierarchical && !gnc) {
+  if (!cycle_space && !hierarchical && !gnc && !consistent) {
     std::printf("ordering         %s\n", summary.ordering.c_str());
     std::printf("minimizer        %s\n", summary.minimizer.c_str());
   }
@@ -572,6 +607,13 @@ int Main(int argc, char** argv) {
                  {"kept_chi2", gnc_summary.kept_chi2},
                  {"kept_closures", gnc_summary.kept.size()},
                  {"rejected_factors", gnc_summary.rejected}});
+  }
+  if (consistent) {
+    json.update({{"consistency_pairs", consistent_summary.consistency.pairs},
+                 {"inconsistent_pairs", consistent_summary.consistency.inconsistent_pairs},
+                 {"kept_chi2", consistent_summary.kept_chi2},
+                 {"kept_closures", consistent_summary.kept.size()},
+                 {"rejected_factors", consistent_summary.rejected}});
   }
   if (cycle_space) {
     json.update({{"loops", cycle.loops},

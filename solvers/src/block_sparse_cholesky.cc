@@ -1,6 +1,7 @@
 #include "cairn/solvers/block_sparse_cholesky.h"
 
 #include <algorithm>
+#include <map>
 #include <string>
 
 #include <Eigen/Cholesky>
@@ -303,6 +304,35 @@ long BlockSparseCholesky::FactorEntries() const {
   long entries = 0;
   for (const Column& column : columns_) entries += static_cast<long>(column.panel.size());
   return entries;
+}
+
+Eigen::MatrixXd BlockSparseCholesky::ForwardSolveGram(
+    const std::vector<std::pair<int, Eigen::MatrixXd>>& rhs) const {
+  const Eigen::Index k = rhs.empty() ? 0 : rhs.front().second.cols();
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(k, k);
+  // The rows of Y not yet solved, by elimination position: column p of L adds only to the rows
+  // of its pattern, which lie after p, so the smallest position is always final.
+  std::map<int, Eigen::MatrixXd> pending;
+  for (const auto& [block, value] : rhs) {
+    auto [entry, inserted] = pending.try_emplace(position_[block], value);
+    if (!inserted) entry->second += value;
+  }
+  while (!pending.empty()) {
+    const int p = pending.begin()->first;
+    Eigen::MatrixXd y = std::move(pending.begin()->second);
+    pending.erase(pending.begin());
+    const Column& column = columns_[p];
+    const int size = column.panel.cols();
+    column.panel.topRows(size).triangularView<Eigen::Lower>().solveInPlace(y);
+    gram.noalias() += y.transpose() * y;
+    for (size_t r = 0; r < column.rows.size(); ++r) {
+      const int row = column.rows[r];
+      const int rows = block_sizes_[order_.order[row]];
+      auto [entry, inserted] = pending.try_emplace(row, Eigen::MatrixXd::Zero(rows, k));
+      entry->second.noalias() -= column.panel.middleRows(column.row_offsets[r], rows) * y;
+    }
+  }
+  return gram;
 }
 
 }  // namespace internal

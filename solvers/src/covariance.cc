@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <utility>
 
 #include <Eigen/Cholesky>
 
 #include "cairn/solvers/block_sparse_cholesky.h"
 #include "cairn/solvers/graph_problem.h"
+#include "factor_linearization.h"
 
 namespace cairn {
 namespace {
@@ -277,6 +279,64 @@ Status MahalanobisSquared(const VertexCovariance& covariance, const Eigen::Vecto
   if (llt.info() != Eigen::Success)
     return Status::InvalidArgument("Mahalanobis distance: covariance not positive definite");
   *distance = free.empty() ? 0.0 : sub_error.dot(llt.solve(sub_error));
+  return Status::Ok();
+}
+
+Status ComputeFactorGateDistances(const PoseGraph& graph, const std::vector<Factor>& candidates,
+                                  std::vector<double>* distances) {
+  if (graph.factors().empty())
+    return Status::FailedPrecondition("covariances: the graph has no factors");
+  internal::GraphProblem problem(graph);
+  OptimizerSummary gauge;
+  CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/true, &gauge));
+  ceres::Problem& ceres_problem = *problem.problem();
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  for (const Factor& candidate : candidates) {
+    const FactorType* type = graph.registry().Find(candidate.tag);
+    if (type == nullptr)
+      return Status::InvalidArgument("factor gate: unknown factor tag " + candidate.tag);
+    for (VertexId id : candidate.vertices) {
+      const int index = graph.VertexIndex(id);
+      if (index < 0 || !ceres_problem.HasParameterBlock(problem.Block(index))) {
+        return Status::InvalidArgument("factor gate: vertex " + std::to_string(id) +
+                                       (index < 0 ? " does not exist" : " is in no factor"));
+      }
+    }
+    costs.push_back(type->make_cost(candidate));
+    if (costs.back() == nullptr)
+      return Status::Internal(candidate.tag + ": make_cost returned no cost function");
+  }
+  FactorizedInformation information;
+  CAIRN_RETURN_IF_ERROR(FactorizeInformation(problem, &information));
+  std::vector<double> result;
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    internal::FactorVertices vertices;
+    std::vector<int> blocks;
+    for (VertexId id : candidates[c].vertices) {
+      const int index = graph.VertexIndex(id);
+      double* values = problem.Block(index);
+      const int block = information.structure.block_of_vertex[index];
+      vertices.values.push_back(values);
+      vertices.manifolds.push_back(ceres_problem.GetManifold(values));
+      vertices.tangent_sizes.push_back(block < 0 ? 0 : information.structure.tangent_sizes[block]);
+      blocks.push_back(block);
+    }
+    internal::FactorLinearization linearization;
+    CAIRN_RETURN_IF_ERROR(internal::LinearizeFactor(*costs[c], nullptr, vertices, &linearization));
+    // J C J^T = (L^-1 P J^T)^T (L^-1 P J^T): J^T's blocks are the free vertices' columns.
+    std::vector<std::pair<int, Eigen::MatrixXd>> rhs;
+    for (size_t v = 0, column = 0; v < blocks.size(); column += vertices.tangent_sizes[v], ++v) {
+      if (blocks[v] < 0) continue;
+      rhs.emplace_back(
+          blocks[v],
+          linearization.jacobian.middleCols(column, vertices.tangent_sizes[v]).transpose());
+    }
+    const Eigen::VectorXd& r = linearization.residual;
+    Eigen::MatrixXd covariance = Eigen::MatrixXd::Identity(r.size(), r.size());
+    if (!rhs.empty()) covariance += information.cholesky.ForwardSolveGram(rhs);
+    result.push_back(r.dot(covariance.ldlt().solve(r)));
+  }
+  *distances = std::move(result);
   return Status::Ok();
 }
 

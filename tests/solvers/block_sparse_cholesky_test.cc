@@ -139,6 +139,39 @@ TEST(BlockSparseCholeskyTest, BlocksOffThePatternComeFromSolves) {
             1e-9 * inverse.cwiseAbs().maxCoeff());
 }
 
+// B^T A^-1 B from the forward solve along the elimination tree equals the dense product, for
+// B on two blocks (one of them twice, which adds up) and on one.
+TEST(BlockSparseCholeskyTest, ForwardSolveGramIsBTransposeAInverseB) {
+  const RandomSystem system = MakeSystem(40, 15, 9);
+  BlockSparseCholesky cholesky;
+  Load(system, &cholesky);
+  ASSERT_TRUE(cholesky.Factorize().ok());
+  const Eigen::MatrixXd inverse =
+      system.dense.llt().solve(Eigen::MatrixXd::Identity(system.dense.rows(), system.dense.cols()));
+  std::mt19937 random(3);
+  std::normal_distribution<double> normal;
+  const auto random_matrix = [&](int rows, int cols) {
+    Eigen::MatrixXd m(rows, cols);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) m(r, c) = normal(random);
+    }
+    return m;
+  };
+  const int k = 3;
+  for (const std::vector<int>& blocks : std::vector<std::vector<int>>{{5, 31, 5}, {17}}) {
+    std::vector<std::pair<int, Eigen::MatrixXd>> rhs;
+    Eigen::MatrixXd dense_b = Eigen::MatrixXd::Zero(system.dense.rows(), k);
+    for (int block : blocks) {
+      rhs.emplace_back(block, random_matrix(system.sizes[block], k));
+      dense_b.middleRows(system.offsets[block], system.sizes[block]) += rhs.back().second;
+    }
+    const Eigen::MatrixXd expected = dense_b.transpose() * inverse * dense_b;
+    const Eigen::MatrixXd actual = cholesky.ForwardSolveGram(rhs);
+    EXPECT_LT((actual - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.cwiseAbs().maxCoeff());
+  }
+  EXPECT_EQ(cholesky.ForwardSolveGram({}).size(), 0);
+}
+
 TEST(BlockSparseCholeskyTest, SmallSystemMatchesDenseWithAmd) {
   const RandomSystem system = MakeSystem(40, 15, 1);
   BlockSparseCholesky cholesky;

@@ -276,6 +276,66 @@ TEST(CovarianceTest, CalibratedAsAThreeSigmaGateOnSimulatedGraphs) {
   }
 }
 
+// A candidate's gate distance is the chi2 the graph gains when the candidate joins it and is
+// solved again (exact for a linear model; to first order here), on loop closures left out of
+// simulated graphs, planar and 3D.
+TEST(CovarianceTest, GateDistanceIsTheChi2ACandidateAdds) {
+  for (World world : {World::kManhattan, World::kSphere}) {
+    SCOPED_TRACE(WorldName(world));
+    const testing::Planted planted = testing::PlantedGraph(world, 200, 0.0, 6);
+    std::vector<size_t> closures;
+    for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
+      const Factor& factor = planted.graph.factors()[f];
+      if (IsBinaryFactor(factor) && ClassifyEdge(factor) == EdgeKind::kLoopClosure)
+        closures.push_back(f);
+    }
+    ASSERT_GE(closures.size(), 4u);
+    for (size_t k = 0; k < 4; ++k) {
+      const size_t left_out = closures[k * (closures.size() - 1) / 3];
+      PoseGraph without(&BuiltinRegistry());
+      for (const Vertex& vertex : planted.graph.vertices())
+        ASSERT_TRUE(without.AddVertex(vertex).ok());
+      for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
+        if (f != left_out) ASSERT_TRUE(without.AddFactor(planted.graph.factors()[f]).ok());
+      }
+      OptimizerSummary before;
+      ASSERT_TRUE(Optimize(&without, OptimizerOptions(), &before).ok());
+      std::vector<double> distances;
+      const Factor& candidate = planted.graph.factors()[left_out];
+      ASSERT_TRUE(ComputeFactorGateDistances(without, {candidate}, &distances).ok());
+      ASSERT_EQ(distances.size(), 1u);
+      PoseGraph with = without;
+      ASSERT_TRUE(with.AddFactor(candidate).ok());
+      OptimizerSummary after;
+      ASSERT_TRUE(Optimize(&with, OptimizerOptions::FromEstimates(), &after).ok());
+      const double added = after.final_chi2 - before.final_chi2;
+      EXPECT_GT(distances[0], 0.0);
+      EXPECT_NEAR(distances[0], added, 0.02 * added + 1e-6) << "closure " << left_out;
+    }
+  }
+}
+
+TEST(CovarianceTest, GateRefusesUnknownVerticesAndTags) {
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(
+      testing::ReadsInto("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 5 5 0\n"
+                         "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n",
+                         &graph));
+  Factor candidate = graph.factors()[0];
+  std::vector<double> distances = {7.0};
+  candidate.vertices = {0, 4};
+  EXPECT_THAT(ComputeFactorGateDistances(graph, {candidate}, &distances).message(),
+              HasSubstr("vertex 4 does not exist"));
+  candidate.vertices = {0, 2};
+  EXPECT_THAT(ComputeFactorGateDistances(graph, {candidate}, &distances).message(),
+              HasSubstr("vertex 2 is in no factor"));
+  candidate.vertices = {0, 1};
+  candidate.tag = "EDGE_NOPE";
+  EXPECT_THAT(ComputeFactorGateDistances(graph, {candidate}, &distances).message(),
+              HasSubstr("unknown factor tag EDGE_NOPE"));
+  EXPECT_EQ(distances, std::vector<double>{7.0});  // untouched
+}
+
 TEST(CovarianceTest, MahalanobisLeavesOutGaugeCoordinates) {
   VertexCovariance c;
   c.kind = VertexKind::kSE2;

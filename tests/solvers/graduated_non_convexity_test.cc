@@ -17,6 +17,10 @@
 namespace cairn {
 namespace {
 
+using testing::Planted;
+using testing::PlantedGraph;
+using testing::PositionRms;
+
 // Published values (e.g. NIST's table of the chi-square distribution's upper critical values).
 TEST(ChiSquareTest, QuantilesMatchTheTables) {
   const struct {
@@ -34,44 +38,6 @@ TEST(ChiSquareTest, QuantilesMatchTheTables) {
   EXPECT_NEAR(ChiSquareCdf(2, 4.0), 1.0 - std::exp(-2.0), 1e-14);  // 2 dof: 1 - e^(-x/2)
   EXPECT_TRUE(std::isnan(ChiSquareQuantile(0, 0.5)));
   EXPECT_TRUE(std::isnan(ChiSquareQuantile(3, 1.0)));
-}
-
-struct Planted {
-  PoseGraph graph;    // with the outliers (the last factors)
-  PoseGraph without;  // the same graph without them
-  std::vector<size_t> outliers;
-};
-
-Planted PlantedGraph(World world, int poses, double outlier_ratio, unsigned seed) {
-  SimulationOptions simulation = testing::InWorld(world, SimulationOptions());
-  simulation.pose_count = poses;
-  simulation.seed = seed;
-  simulation.outlier_ratio = outlier_ratio;
-  SimulatedGraph truth;
-  Planted planted{testing::Simulated(simulation, &truth), PoseGraph(&testing::BuiltinRegistry()),
-                  truth.outlier_factors};
-  for (const Vertex& vertex : planted.graph.vertices())
-    EXPECT_TRUE(planted.without.AddVertex(vertex).ok());
-  for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
-    if (std::find(planted.outliers.begin(), planted.outliers.end(), f) == planted.outliers.end()) {
-      EXPECT_TRUE(planted.without.AddFactor(planted.graph.factors()[f]).ok());
-    }
-  }
-  return planted;
-}
-
-// RMS distance between the positions of two estimates of one graph's vertices (both hold
-// vertex 0 where the file has it, so no alignment is needed).
-double PositionRms(const PoseGraph& a, const PoseGraph& b) {
-  double sum = 0.0;
-  for (size_t v = 0; v < a.vertices().size(); ++v) {
-    const bool planar = IsPoseOfKind(a.vertices()[v], VertexKind::kSE2);
-    for (int k = 0; k < (planar ? 2 : 3); ++k) {
-      const double d = a.vertices()[v].estimate[k] - b.vertices()[v].estimate[k];
-      sum += d * d;
-    }
-  }
-  return std::sqrt(sum / a.vertices().size());
 }
 
 // Both losses reject every planted outlier (half the loop closures wrong on the plane, a third

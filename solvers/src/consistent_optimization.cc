@@ -1,0 +1,171 @@
+#include "cairn/solvers/consistent_optimization.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <utility>
+
+#include "cairn/core/factor.h"
+#include "cairn/solvers/chi_square.h"
+#include "cairn/solvers/covariance.h"
+#include "cairn/solvers/optimizer.h"
+
+namespace cairn {
+namespace {
+
+// Solves the factors marked in `kept` over `work`'s vertices and writes the estimates back;
+// `*subset` is the solved graph of the kept factors.
+Status SolveKept(const std::vector<bool>& kept, const OptimizerOptions& options, PoseGraph* work,
+                 PoseGraph* subset, OptimizerSummary* run) {
+  *subset = PoseGraph(&work->registry());
+  for (const Vertex& vertex : work->vertices()) CAIRN_RETURN_IF_ERROR(subset->AddVertex(vertex));
+  for (size_t f = 0; f < kept.size(); ++f) {
+    if (kept[f]) CAIRN_RETURN_IF_ERROR(subset->AddFactor(work->factors()[f]));
+  }
+  CAIRN_RETURN_IF_ERROR(Optimize(subset, options, run));
+  for (const Vertex& vertex : subset->vertices())
+    CAIRN_RETURN_IF_ERROR(work->SetEstimate(vertex.id, vertex.estimate.data()));
+  return Status::Ok();
+}
+
+// The noise level the residuals show against the one the information claims: chi2 over the
+// redundancy (residuals minus free scalars), the a-posteriori variance of unit weight. Below 1
+// the files' information is pessimistic (intel's and city10000's are, about 50x).
+double VarianceOfUnitWeight(const PoseGraph& graph) {
+  double chi2 = 0.0;
+  if (!ComputeChi2(graph, &chi2).ok()) return 1.0;
+  double redundancy = 0.0;
+  for (const Factor& factor : graph.factors())
+    redundancy += graph.registry().Find(factor.tag)->error_size;
+  for (const Vertex& vertex : graph.vertices())
+    redundancy -= vertex.fixed ? 0 : graph.VariableTypeOf(vertex).tangent_size;
+  return redundancy > 0.0 ? chi2 / redundancy : 1.0;
+}
+
+// Of the closures not kept (nor rejected by the consistency check) whose chi2 is above their
+// threshold, the `limit` of lowest chi2 whose distance with the map's uncertainty
+// (ComputeFactorGateDistances; `subset`: the kept factors at the current estimates) is within
+// the map threshold. A failing computation (e.g. a vertex no kept factor uses) admits none.
+std::vector<size_t> AdmittedByTheMap(const PoseGraph& subset, const std::vector<Factor>& factors,
+                                     const std::vector<bool>& closure,
+                                     const std::vector<bool>& kept,
+                                     const std::vector<bool>& conflicted,
+                                     const std::vector<double>& chi2,
+                                     const std::vector<double>& threshold,
+                                     const std::vector<double>& map_threshold, int limit) {
+  std::vector<std::pair<double, size_t>> candidates;
+  for (size_t f = 0; f < factors.size(); ++f) {
+    if (closure[f] && !kept[f] && !conflicted[f] && chi2[f] > threshold[f])
+      candidates.emplace_back(chi2[f], f);
+  }
+  const size_t count = std::min(candidates.size(), static_cast<size_t>(limit));
+  std::partial_sort(candidates.begin(), candidates.begin() + count, candidates.end());
+  candidates.resize(count);
+  std::vector<Factor> gated;
+  for (const auto& candidate : candidates) gated.push_back(factors[candidate.second]);
+  std::vector<double> distances;
+  std::vector<size_t> admitted;
+  if (gated.empty() || !ComputeFactorGateDistances(subset, gated, &distances).ok()) return admitted;
+  const double scale = VarianceOfUnitWeight(subset);
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    const size_t f = candidates[c].second;
+    if (distances[c] <= scale * map_threshold[f]) admitted.push_back(f);
+  }
+  return admitted;
+}
+
+}  // namespace
+
+Status ConsistentOptimizationOptions::Validate() const {
+  CAIRN_RETURN_IF_ERROR(consistency.Validate());
+  if (!(admit_probability > 0.0 && admit_probability < 1.0))
+    return Status::InvalidArgument("consistent optimization: admit_probability must be in (0, 1)");
+  if (!(map_probability > 0.0 && map_probability < 1.0))
+    return Status::InvalidArgument("consistent optimization: map_probability must be in (0, 1)");
+  if (max_map_checks < 0)
+    return Status::InvalidArgument("consistent optimization: max_map_checks must be >= 0");
+  if (max_rounds < 0)
+    return Status::InvalidArgument("consistent optimization: max_rounds must be >= 0");
+  return Status::Ok();
+}
+
+Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizationOptions& options,
+                                     ConsistentOptimizationSummary* summary) {
+  const auto start = std::chrono::steady_clock::now();
+  CAIRN_RETURN_IF_ERROR(options.Validate());
+  const std::vector<Factor>& factors = graph->factors();
+  if (factors.empty()) return Status::FailedPrecondition("the graph has no factors to optimize");
+  *summary = ConsistentOptimizationSummary();
+  summary->vertices = static_cast<int>(graph->vertices().size());
+  summary->factors = static_cast<int>(factors.size());
+  CAIRN_RETURN_IF_ERROR(
+      CheckLoopClosureConsistency(*graph, options.consistency, &summary->consistency));
+
+  const size_t m = factors.size();
+  std::vector<bool> closure(m, false), kept(m, true);
+  std::vector<double> threshold(m, 0.0), map_threshold(m, 0.0);
+  std::map<int, std::pair<double, double>> quantiles;  // by error size: admit, map
+  for (size_t f = 0; f < m; ++f) {
+    closure[f] = IsBinaryFactor(factors[f]) && ClassifyEdge(factors[f]) == EdgeKind::kLoopClosure;
+    kept[f] = !closure[f];
+    const int size = graph->registry().Find(factors[f].tag)->error_size;
+    auto [entry, inserted] = quantiles.try_emplace(size);
+    if (inserted) {
+      entry->second = {ChiSquareQuantile(size, options.admit_probability),
+                       ChiSquareQuantile(size, options.map_probability)};
+    }
+    threshold[f] = entry->second.first;
+    map_threshold[f] = entry->second.second;
+  }
+  for (size_t f : summary->consistency.supported) kept[f] = true;
+  std::vector<bool> conflicted(m, false);  // rejected by the consistency check
+  for (size_t f : summary->consistency.rejected) conflicted[f] = true;
+  std::vector<double> chi2;
+  CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(*graph, &chi2));
+  for (double c : chi2) summary->initial_chi2 += c;
+
+  PoseGraph work = *graph;
+  PoseGraph subset(&graph->registry());
+  OptimizerSummary run;
+  CAIRN_RETURN_IF_ERROR(SolveKept(kept, OptimizerOptions(), &work, &subset, &run));
+  summary->iterations += run.iterations;
+  bool stable = false;
+  int map_checks = 0;
+  for (;;) {
+    CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(work, &chi2));
+    std::vector<size_t> flips;
+    for (size_t f = 0; f < m; ++f) {
+      if (closure[f] && kept[f] != (chi2[f] <= threshold[f])) flips.push_back(f);
+    }
+    // In the first round and once the chi2 rounds are stable, also the closures the map's
+    // uncertainty explains.
+    if (map_checks < 2 && (map_checks == 0 || flips.empty())) {
+      ++map_checks;
+      const std::vector<size_t> gated =
+          AdmittedByTheMap(subset, factors, closure, kept, conflicted, chi2, threshold,
+                           map_threshold, options.max_map_checks);
+      flips.insert(flips.end(), gated.begin(), gated.end());
+    }
+    stable = flips.empty();
+    if (stable || summary->rounds == options.max_rounds) break;
+    for (size_t f : flips) kept[f] = !kept[f];
+    ++summary->rounds;
+    CAIRN_RETURN_IF_ERROR(SolveKept(kept, OptimizerOptions::FromEstimates(), &work, &subset, &run));
+    summary->iterations += run.iterations;
+  }
+  summary->converged = run.converged && stable;
+  summary->termination = summary->converged ? "CONVERGENCE" : "NO_CONVERGENCE";
+  for (const Vertex& vertex : work.vertices())
+    CAIRN_RETURN_IF_ERROR(graph->SetEstimate(vertex.id, vertex.estimate.data()));
+  for (size_t f = 0; f < m; ++f) {
+    summary->final_chi2 += chi2[f];
+    if (kept[f]) summary->kept_chi2 += chi2[f];
+    if (closure[f]) (kept[f] ? summary->kept : summary->rejected).push_back(f);
+  }
+  summary->components = run.components;
+  summary->solve_seconds = summary->total_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return Status::Ok();
+}
+
+}  // namespace cairn
