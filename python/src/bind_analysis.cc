@@ -28,20 +28,37 @@ constexpr WeightRule kWeightRules[] = {WeightRule::kGeometricMean, WeightRule::k
 constexpr AnchorMethod kAnchorMethods[] = {AnchorMethod::kGreedy, AnchorMethod::kGreedyRefactorize,
                                            AnchorMethod::kExhaustive};
 
-GraphStructure StructureOf(const GraphHandle& graph, const std::string& rule) {
-  GraphStructure structure;
-  ThrowIfError(BuildGraphStructure(
-      graph.graph, ParseEnumName("rule", rule, NamesOf(kWeightRules, &WeightRuleName)),
-      &structure));
-  return structure;
+WeightRule WeightRuleOf(const std::string& rule) {
+  return ParseEnumName("rule", rule, NamesOf(kWeightRules, &WeightRuleName));
 }
 
-}  // namespace
+GraphStructure StructureOf(const GraphHandle& graph, const std::string& rule) {
+  GraphStructure structure;
+  ThrowIfError(BuildGraphStructure(graph.graph, WeightRuleOf(rule), &structure));
+  return structure;
+}
 
 // The `rule` argument of the functions below.
 #define CAIRN_RULE_DOC                                                                \
   "`rule` turns each information matrix into isotropic weights: geometric_mean (det-" \
   "preserving), trace_mean (trace-preserving), lower_bound or upper_bound."
+
+// cairn.<name>(graph, rule): `measure` of the graph's structure under the weight rule.
+template <typename Value>
+void DefStructureMeasure(py::module_& m, const char* name,
+                         Status (*measure)(const GraphStructure&, Value*), const char* default_rule,
+                         const char* doc) {
+  m.def(
+      name,
+      [measure](const GraphHandle& graph, const std::string& rule) {
+        Value value{};
+        ThrowIfError(measure(StructureOf(graph, rule), &value));
+        return value;
+      },
+      py::arg("graph"), py::arg("rule") = default_rule, doc);
+}
+
+}  // namespace
 
 void BindAnalysis(py::module_& m) {
   py::class_<DOptimality>(m, "DOptimality", R"doc(
@@ -81,35 +98,19 @@ d_t tau_t + d_r tau_r, with rigorous lower and upper bounds (Khosoussi et al., I
       .def_readonly("factorizations", &AnchorSelection::factorizations)
       .def_readonly("seconds", &AnchorSelection::seconds);
 
-  m.def(
-      "t_optimality",
-      [](const GraphHandle& graph, const std::string& rule) {
-        double value = 0.0;
-        ThrowIfError(ComputeTOptimality(StructureOf(graph, rule), &value));
-        return value;
-      },
-      py::arg("graph"), py::arg("rule") = "trace_mean",
-      "T-optimality of the graph-structure FIM approximation. " CAIRN_RULE_DOC);
+  DefStructureMeasure(m, "t_optimality", &ComputeTOptimality, "trace_mean",
+                      "T-optimality of the graph-structure FIM approximation. " CAIRN_RULE_DOC);
   m.def(
       "d_optimality",
       [](const GraphHandle& graph, const std::string& rule) {
         DOptimality value;
-        ThrowIfError(ComputeDOptimality(
-            graph.graph, ParseEnumName("rule", rule, NamesOf(kWeightRules, &WeightRuleName)),
-            &value));
+        ThrowIfError(ComputeDOptimality(graph.graph, WeightRuleOf(rule), &value));
         return value;
       },
       py::arg("graph"), py::arg("rule") = "geometric_mean",
       "D-optimality approximation and bounds. " CAIRN_RULE_DOC);
-  m.def(
-      "tree_connectivity",
-      [](const GraphHandle& graph, const std::string& rule) {
-        TreeConnectivity value;
-        ThrowIfError(ComputeTreeConnectivity(StructureOf(graph, rule), &value));
-        return value;
-      },
-      py::arg("graph"), py::arg("rule") = "geometric_mean",
-      "Tree-connectivity (log weighted spanning-tree counts). " CAIRN_RULE_DOC);
+  DefStructureMeasure(m, "tree_connectivity", &ComputeTreeConnectivity, "geometric_mean",
+                      "Tree-connectivity (log weighted spanning-tree counts). " CAIRN_RULE_DOC);
   m.def(
       "exact_fisher_log_determinant",
       [](const GraphHandle& graph) {

@@ -48,13 +48,21 @@ void CheckLevel(const HierarchyHandle& self, int level) {
   }
 }
 
+// A method of the hierarchy that reports what it did, as self.<method>() -> HierarchyStepStats.
+auto StepStatsOf(Status (PoseHierarchy::*step)(HierarchyStepStats*)) {
+  return [step](HierarchyHandle& self) {
+    HierarchyStepStats stats;
+    ThrowIfError((self.hierarchy.get()->*step)(&stats));
+    return stats;
+  };
+}
+
 void BindOptionsAndReports(py::module_& m) {
   using Options = HierarchyOptions;
-  py::class_<Options>(m, "HierarchyOptions", R"doc(
+  py::class_<Options> options = OptionsClass<Options>(m, "HierarchyOptions", R"doc(
 Options of the HOG-Man hierarchy (Grisetti et al., ICRA 2010); defaults follow the paper.
-Keyword arguments set fields.)doc")
-      .def(py::init([](const py::kwargs& keywords) { return FromKeywords<Options>(keywords); }))
-      .def_readwrite("levels", &Options::levels, "levels including level 0")
+Keyword arguments set fields.)doc");
+  options.def_readwrite("levels", &Options::levels, "levels including level 0")
       .def_readwrite("group_distance", &Options::group_distance,
                      "per level k -> k+1, hops to a group's representative (empty: default)")
       .def_readwrite("default_group_distance", &Options::default_group_distance)
@@ -74,10 +82,8 @@ Keyword arguments set fields.)doc")
       .def_readwrite("refine_iterations", &Options::refine_iterations)
       .def_readwrite("relative_chi2_tolerance", &Options::relative_chi2_tolerance)
       .def_readwrite("consistency_samples", &Options::consistency_samples)
-      .def_readwrite("consistency_seed", &Options::consistency_seed)
-      .def(
-          "validate", [](const Options& self) { ThrowIfError(self.Validate()); },
-          "Raises InvalidArgumentError for a field out of range.");
+      .def_readwrite("consistency_seed", &Options::consistency_seed);
+  DefValidate(options, "Raises InvalidArgumentError for a field out of range.");
 
   py::class_<HierarchyStepStats>(m, "HierarchyStepStats",
                                  "What one update (or build, refine_around) did.")
@@ -136,15 +142,9 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
           },
           py::arg("i"), py::arg("j"), py::arg("measurement"), py::arg("information"),
           "Queues a level-0 EDGE_SE2 / EDGE_SE3:QUAT factor; update() applies it.")
-      .def(
-          "update",
-          [](HierarchyHandle& self) {
-            HierarchyStepStats stats;
-            ThrowIfError(self.hierarchy->Update(&stats));
-            return stats;
-          },
-          "Applies the queued insertions: groups them, recomputes the changed coarse edges, "
-          "optimizes the top level when its chi2 rose, propagates corrections down.")
+      .def("update", StepStatsOf(&PoseHierarchy::Update),
+           "Applies the queued insertions: groups them, recomputes the changed coarse edges, "
+           "optimizes the top level when its chi2 rose, propagates corrections down.")
       .def(
           "build",
           [](HierarchyHandle& self, const GraphHandle& graph) {
@@ -163,15 +163,9 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
           py::arg("id"), py::arg("radius") = -1,
           "Optimizes the level-0 region within `radius` hops of `id` (negative: the option's "
           "refine_radius).")
-      .def(
-          "propagate_corrections",
-          [](HierarchyHandle& self) {
-            HierarchyStepStats stats;
-            ThrowIfError(self.hierarchy->PropagateCorrections(&stats));
-            return stats;
-          },
-          "Compares every coarse node with its representative one level down, top to bottom, "
-          "and moves groups rigidly where the propagation thresholds are crossed.")
+      .def("propagate_corrections", StepStatsOf(&PoseHierarchy::PropagateCorrections),
+           "Compares every coarse node with its representative one level down, top to bottom, "
+           "and moves groups rigidly where the propagation thresholds are crossed.")
       .def(
           "set_node_pose",
           [](HierarchyHandle& self, int level, VertexId id, const py::handle& pose) {

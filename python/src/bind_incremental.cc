@@ -62,20 +62,18 @@ bool ContinueAfter(const py::object& result) {
 }
 
 void BindOptionsAndSummaries(py::module_& m) {
-  py::class_<IncrementalOptions>(m, "IncrementalOptions", R"doc(
-Options of IncrementalOptimizer. Keyword arguments set fields.)doc")
-      .def(py::init(
-          [](const py::kwargs& keywords) { return FromKeywords<IncrementalOptions>(keywords); }))
+  py::class_<IncrementalOptions> options =
+      OptionsClass<IncrementalOptions>(m, "IncrementalOptions", R"doc(
+Options of IncrementalOptimizer. Keyword arguments set fields.)doc");
+  options
       .def_readwrite("relinearize_threshold", &IncrementalOptions::relinearize_threshold,
                      "a variable is relinearized when its step's largest tangent coordinate "
                      "exceeds this (metres / radians)")
       .def_readwrite("refactorize_fraction", &IncrementalOptions::refactorize_fraction,
                      "refactorize whole when more than this fraction is relinearized at once")
       .def_readwrite("refresh_fill_ratio", &IncrementalOptions::refresh_fill_ratio,
-                     "new elimination order when the factor's fill grows past this ratio")
-      .def(
-          "validate", [](const IncrementalOptions& self) { ThrowIfError(self.Validate()); },
-          "Raises InvalidArgumentError for a field out of range.");
+                     "new elimination order when the factor's fill grows past this ratio");
+  DefValidate(options, "Raises InvalidArgumentError for a field out of range.");
 
   py::class_<IncrementalIteration>(m, "IncrementalIteration",
                                    "One Gauss-Newton iteration of update(), for its callback.")

@@ -28,11 +28,27 @@ namespace {
 
 using Options = OptimizerOptions;
 
+// cairn.<name>(graph, options): `solve` optimizes the graph in place and reports a Summary;
+// `options_default` is how the default options read in the signature.
+template <typename SolverOptions, typename Summary>
+void DefSolver(py::module_& m, const char* name,
+               Status (*solve)(PoseGraph*, const SolverOptions&, Summary*),
+               const char* options_default, const char* doc) {
+  m.def(
+      name,
+      [solve](GraphHandle& graph, const SolverOptions& options) {
+        Summary summary;
+        ThrowIfError(solve(&graph.graph, options, &summary));
+        return summary;
+      },
+      py::arg("graph"), py::arg_v("options", SolverOptions(), options_default), doc);
+}
+
 void BindOptimizerOptions(py::module_& m) {
-  py::class_<Options> options(m, "OptimizerOptions", R"doc(
+  py::class_<Options> options = OptionsClass<Options>(m, "OptimizerOptions", R"doc(
 Options of optimize(); the defaults are the command-line tool's. Keyword arguments set fields:
 OptimizerOptions(max_iterations=50, initial_guess="estimates").)doc");
-  options.def(py::init([](const py::kwargs& keywords) { return FromKeywords<Options>(keywords); }))
+  options
       .def_readwrite("align_to_priors", &Options::align_to_priors,
                      "move a composed initial guess onto the absolute priors")
       .def_readwrite("max_iterations", &Options::max_iterations)
@@ -42,10 +58,8 @@ OptimizerOptions(max_iterations=50, initial_guess="estimates").)doc");
                      "relative cost change (Ceres)")
       .def_readwrite("gradient_tolerance", &Options::gradient_tolerance)
       .def_readwrite("parameter_tolerance", &Options::parameter_tolerance)
-      .def_readwrite("verbose", &Options::verbose, "Ceres' per-iteration progress on stdout")
-      .def(
-          "validate", [](const Options& self) { ThrowIfError(self.Validate()); },
-          "Raises InvalidArgumentError naming the first field out of range.");
+      .def_readwrite("verbose", &Options::verbose, "Ceres' per-iteration progress on stdout");
+  DefValidate(options, "Raises InvalidArgumentError naming the first field out of range.");
   DefEnumProperty(options, "initial_guess", &Options::initial_guess, &ParseInitialGuess,
                   &InitialGuessName,
                   "where the solve starts: auto (chordal unless the estimates are better), "
@@ -127,12 +141,10 @@ without robust kernels. `termination`: CONVERGENCE, NO_CONVERGENCE, FAILURE or a
 }
 
 void BindGnc(py::module_& m) {
-  py::class_<GncOptions> options(m, "GncOptions", R"doc(
+  py::class_<GncOptions> options = OptionsClass<GncOptions>(m, "GncOptions", R"doc(
 Graduated non-convexity over the loop closures (Yang et al., RA-L 2020). Keyword arguments set
 fields.)doc");
-  options
-      .def(py::init([](const py::kwargs& keywords) { return FromKeywords<GncOptions>(keywords); }))
-      .def_readwrite("inlier_probability", &GncOptions::inlier_probability)
+  options.def_readwrite("inlier_probability", &GncOptions::inlier_probability)
       .def_readwrite("mu_factor", &GncOptions::mu_factor)
       .def_readwrite("max_steps", &GncOptions::max_steps)
       .def_readwrite("weight_tolerance", &GncOptions::weight_tolerance)
@@ -153,16 +165,9 @@ fields.)doc");
       .def_readonly("final_mu", &GncSummary::final_mu)
       .def_readonly("kept_chi2", &GncSummary::kept_chi2);
 
-  m.def(
-      "optimize_gnc",
-      [](GraphHandle& graph, const GncOptions& options) {
-        GncSummary summary;
-        ThrowIfError(OptimizeGnc(&graph.graph, options, &summary));
-        return summary;
-      },
-      py::arg("graph"), py::arg_v("options", GncOptions(), "GncOptions()"),
-      "Optimizes in place with graduated non-convexity over the loop closures; odometry and "
-      "priors are trusted. Returns a GncSummary naming the rejected closures.");
+  DefSolver(m, "optimize_gnc", &OptimizeGnc, "GncOptions()",
+            "Optimizes in place with graduated non-convexity over the loop closures; odometry and "
+            "priors are trusted. Returns a GncSummary naming the rejected closures.");
 }
 
 void BindPathEquation(py::module_& m) {
@@ -193,13 +198,10 @@ vertex `to_id` must equal `reference` (the vertices' ambient layout: 3 values SE
 void BindCycleSpace(py::module_& m) {
   BindPathEquation(m);
   using CycleOptions = CycleSolverOptions;
-  py::class_<CycleOptions> options(m, "CycleSolverOptions", R"doc(
+  py::class_<CycleOptions> options = OptionsClass<CycleOptions>(m, "CycleSolverOptions", R"doc(
 The cycle-space solver (Kelly & Unnikrishnan): one variable per relative-pose factor, hard loop
 equations. Keyword arguments set fields.)doc");
-  options
-      .def(
-          py::init([](const py::kwargs& keywords) { return FromKeywords<CycleOptions>(keywords); }))
-      .def_readwrite("line_search", &CycleOptions::line_search)
+  options.def_readwrite("line_search", &CycleOptions::line_search)
       .def_readwrite("max_iterations", &CycleOptions::max_iterations)
       .def_readwrite("max_inner_iterations", &CycleOptions::max_inner_iterations)
       .def_readwrite("constraint_tolerance", &CycleOptions::constraint_tolerance)
@@ -234,16 +236,9 @@ equations. Keyword arguments set fields.)doc");
       .def_readonly("max_loop_residual", &CycleSolverSummary::max_loop_residual)
       .def_readonly("basis_seconds", &CycleSolverSummary::basis_seconds);
 
-  m.def(
-      "optimize_cycle_space",
-      [](GraphHandle& graph, const CycleOptions& options) {
-        CycleSolverSummary summary;
-        ThrowIfError(OptimizeCycleSpace(&graph.graph, options, &summary));
-        return summary;
-      },
-      py::arg("graph"), py::arg_v("options", CycleOptions(), "CycleSolverOptions()"),
-      "Optimizes in place in cycle space (EDGE_SE2 / EDGE_SE3:QUAT graphs without priors or "
-      "robust kernels).");
+  DefSolver(m, "optimize_cycle_space", &OptimizeCycleSpace, "CycleSolverOptions()",
+            "Optimizes in place in cycle space (EDGE_SE2 / EDGE_SE3:QUAT graphs without priors or "
+            "robust kernels).");
 }
 
 }  // namespace
@@ -251,17 +246,10 @@ equations. Keyword arguments set fields.)doc");
 void BindOptimize(py::module_& m) {
   BindOptimizerOptions(m);
   BindSummaries(m);
-  m.def(
-      "optimize",
-      [](GraphHandle& graph, const Options& options) {
-        OptimizerSummary summary;
-        ThrowIfError(Optimize(&graph.graph, options, &summary));
-        return summary;
-      },
-      py::arg("graph"), py::arg_v("options", Options(), "OptimizerOptions()"),
-      "Optimizes the graph's estimates in place (sparse Levenberg-Marquardt on the vertices' "
-      "manifolds, the gauge fixed per component) and returns an OptimizerSummary. Raises "
-      "without touching the graph on invalid options or a graph it cannot solve.");
+  DefSolver(m, "optimize", &Optimize, "OptimizerOptions()",
+            "Optimizes the graph's estimates in place (sparse Levenberg-Marquardt on the vertices' "
+            "manifolds, the gauge fixed per component) and returns an OptimizerSummary. Raises "
+            "without touching the graph on invalid options or a graph it cannot solve.");
   m.def(
       "apply_initial_guess",
       [](GraphHandle& graph, const std::string& guess, bool align_to_priors) {

@@ -19,14 +19,12 @@ namespace python {
 namespace py = pybind11;
 
 void BindSimulation(py::module_& m) {
-  py::class_<SimulationOptions> options(m, "SimulationOptions", R"doc(
+  py::class_<SimulationOptions> options =
+      OptionsClass<SimulationOptions>(m, "SimulationOptions", R"doc(
 A simulated world: a true trajectory, the loops a detector would find, Gaussian noise on the
 right of each true relative pose (metres, radians per axis). Deterministic for a seed. Keyword
 arguments set fields.)doc");
-  options
-      .def(py::init(
-          [](const py::kwargs& keywords) { return FromKeywords<SimulationOptions>(keywords); }))
-      .def_readwrite("pose_count", &SimulationOptions::pose_count)
+  options.def_readwrite("pose_count", &SimulationOptions::pose_count)
       .def_readwrite("poses_per_ring", &SimulationOptions::poses_per_ring, "sphere; 0: sqrt(N)")
       .def_readwrite("levels", &SimulationOptions::levels, "garage: floors")
       .def_readwrite("scale", &SimulationOptions::scale,

@@ -95,6 +95,22 @@ T FromKeywords(const pybind11::kwargs& keywords) {
   return value;
 }
 
+// The Python class of the options struct T, constructed with keyword arguments (FromKeywords).
+template <typename T>
+pybind11::class_<T> OptionsClass(pybind11::handle scope, const char* name, const char* doc) {
+  pybind11::class_<T> options(scope, name, doc);
+  options.def(
+      pybind11::init([](const pybind11::kwargs& keywords) { return FromKeywords<T>(keywords); }));
+  return options;
+}
+
+// options.validate(): raises InvalidArgumentError where T::Validate finds a field out of range.
+template <typename T>
+void DefValidate(pybind11::class_<T>& options, const char* doc) {
+  options.def(
+      "validate", [](const T& self) { ThrowIfError(self.Validate()); }, doc);
+}
+
 }  // namespace python
 }  // namespace cairn
 
