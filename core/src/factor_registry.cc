@@ -1,6 +1,7 @@
 #include "cairn/core/factor_registry.h"
 
 #include <cmath>
+#include <string>
 #include <utility>
 
 #include "cairn/core/information.h"
@@ -17,20 +18,27 @@ bool IsUsableTag(const std::string& tag) {
          tag != "FIX" && tag != "PARAMS_SE3OFFSET";
 }
 
+// Whether a `kind` ("factor" or "variable") type called `name` may register `tag`: not empty,
+// and taken neither by a type of its own kind (`same`) nor by one of the `other_kind` (`other`).
+template <typename SameTypes, typename OtherTypes>
+Status CheckNewTag(const std::string& kind, const std::string& other_kind, const std::string& tag,
+                   const std::string& name, const SameTypes& same, const OtherTypes& other) {
+  if (tag.empty()) return Status::InvalidArgument(kind + " type '" + name + "' has an empty tag");
+  if (same.count(tag) != 0) {
+    return Status::InvalidArgument(kind + " tag '" + tag + "' is already registered (by '" +
+                                   same.at(tag).name + "')");
+  }
+  if (other.count(tag) != 0) {
+    return Status::InvalidArgument(kind + " tag '" + tag + "' is already registered (by " +
+                                   other_kind + " type '" + other.at(tag).name + "')");
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status FactorRegistry::Register(FactorType type) {
-  if (type.tag.empty())
-    return Status::InvalidArgument("factor type '" + type.name + "' has an empty tag");
-  if (types_.count(type.tag) != 0) {
-    return Status::InvalidArgument("factor tag '" + type.tag + "' is already registered (by '" +
-                                   types_.at(type.tag).name + "')");
-  }
-  if (variables_.count(type.tag) != 0) {
-    return Status::InvalidArgument("factor tag '" + type.tag +
-                                   "' is already registered (by variable type '" +
-                                   variables_.at(type.tag).name + "')");
-  }
+  CAIRN_RETURN_IF_ERROR(CheckNewTag("factor", "variable", type.tag, type.name, types_, variables_));
   if (!type.make_cost)
     return Status::InvalidArgument("factor type '" + type.tag + "' has no make_cost");
   if (type.vertex_types.empty()) {
@@ -79,17 +87,7 @@ Status FactorRegistry::Register(FactorType type) {
 }
 
 Status FactorRegistry::Register(VariableType type) {
-  if (type.tag.empty())
-    return Status::InvalidArgument("variable type '" + type.name + "' has an empty tag");
-  if (variables_.count(type.tag) != 0) {
-    return Status::InvalidArgument("variable tag '" + type.tag + "' is already registered (by '" +
-                                   variables_.at(type.tag).name + "')");
-  }
-  if (types_.count(type.tag) != 0) {
-    return Status::InvalidArgument("variable tag '" + type.tag +
-                                   "' is already registered (by factor type '" +
-                                   types_.at(type.tag).name + "')");
-  }
+  CAIRN_RETURN_IF_ERROR(CheckNewTag("variable", "factor", type.tag, type.name, variables_, types_));
   if (!IsUsableTag(type.tag)) {
     return Status::InvalidArgument("variable tag '" + type.tag +
                                    "' is reserved or not a single word (no '#' start)");
@@ -129,31 +127,11 @@ Status FactorRegistry::Register(VariableType type) {
 }
 
 Status FactorRegistry::MergeFrom(FactorRegistry* other) {
-  for (const auto& entry : other->types_) {
-    const auto it = types_.find(entry.first);
-    if (it != types_.end()) {
-      return Status::InvalidArgument("factor tag '" + entry.first +
-                                     "' is already registered (by '" + it->second.name + "')");
-    }
-    const auto variable = variables_.find(entry.first);
-    if (variable != variables_.end()) {
-      return Status::InvalidArgument("factor tag '" + entry.first +
-                                     "' is already registered (by variable type '" +
-                                     variable->second.name + "')");
-    }
+  for (const auto& [tag, type] : other->types_) {
+    CAIRN_RETURN_IF_ERROR(CheckNewTag("factor", "variable", tag, type.name, types_, variables_));
   }
-  for (const auto& entry : other->variables_) {
-    const auto it = variables_.find(entry.first);
-    if (it != variables_.end()) {
-      return Status::InvalidArgument("variable tag '" + entry.first +
-                                     "' is already registered (by '" + it->second.name + "')");
-    }
-    const auto factor = types_.find(entry.first);
-    if (factor != types_.end()) {
-      return Status::InvalidArgument("variable tag '" + entry.first +
-                                     "' is already registered (by factor type '" +
-                                     factor->second.name + "')");
-    }
+  for (const auto& [tag, type] : other->variables_) {
+    CAIRN_RETURN_IF_ERROR(CheckNewTag("variable", "factor", tag, type.name, variables_, types_));
   }
   // Moves the nodes: no type is copied. This registry's relative-pose factors stay first.
   types_.merge(other->types_);
