@@ -1,10 +1,21 @@
 #include "cairn/core/variable_type.h"
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "cairn/core/text_fields.h"
 
 namespace cairn {
+
+VariableType EuclideanVariableType(std::string name, std::string tag, int dimension) {
+  VariableType type;
+  type.name = std::move(name);
+  type.tag = std::move(tag);
+  type.ambient_size = dimension;
+  type.tangent_size = dimension;
+  return type;
+}
 
 Status NormalizeEstimate(const VariableType& type, double* estimate) {
   for (int i = 0; i < type.ambient_size; ++i) {

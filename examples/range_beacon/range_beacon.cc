@@ -44,12 +44,7 @@ class RangeCost final : public ceres::SizedCostFunction<1, 3, 2> {
 }  // namespace
 
 cairn::VariableType BeaconVariableType() {
-  cairn::VariableType type;
-  type.name = "beacon";
-  type.tag = kBeaconTag;
-  type.ambient_size = 2;
-  type.tangent_size = 2;
-  return type;
+  return cairn::EuclideanVariableType("beacon", kBeaconTag, 2);
 }
 
 cairn::FactorType RangeFactorType() {

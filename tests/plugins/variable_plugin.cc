@@ -8,12 +8,7 @@
 namespace {
 
 cairn::VariableType XVariable(const char* tag) {
-  cairn::VariableType type;
-  type.name = "test_x";
-  type.tag = tag;
-  type.ambient_size = 1;
-  type.tangent_size = 1;
-  return type;
+  return cairn::EuclideanVariableType("test_x", tag, 1);
 }
 
 cairn::FactorType XPrior() {

@@ -58,6 +58,11 @@ struct VariableType {
   bool holds_gauge = false;
 };
 
+// A Euclidean variable of `dimension` values called `name`, tagged `tag`: no manifold, tangent_size
+// = ambient_size = dimension, the origin as identity; every other field keeps its default (a
+// group-like one sets compose, inverse and holds_gauge afterwards).
+VariableType EuclideanVariableType(std::string name, std::string tag, int dimension);
+
 // What every estimate given to a PoseGraph goes through (AddVertex, SetEstimate), so also every
 // vertex line read: fails unless the first ambient_size values are finite, then applies
 // type.normalize (the built-in SE3 pose renormalizes its quaternion unless it is unit to
