@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <glog/logging.h>
 #include <Eigen/Geometry>
@@ -20,6 +21,29 @@ Eigen::Matrix3d Hat(const Eigen::Vector3d& v) {
   return m;
 }
 
+Eigen::Vector2d Rotated(const SE2& pose, const Eigen::Vector2d& v) { return pose.Rotation() * v; }
+Eigen::Vector3d Rotated(const SE3& pose, const Eigen::Vector3d& v) { return pose.q * v; }
+
+// Step i of a loop of `Pose`s: A_i = Y_i, or Y_i^-1 where the loop runs against the factor.
+template <typename Pose>
+Pose Step(const std::vector<bool>& forward, double const* const* blocks, int i) {
+  const Pose y = Pose::FromArray(blocks[i]);
+  return forward[i] ? y : y.Inverse();
+}
+
+// post[i] = the translation of Post = A_{i+1} ... A_n, for i < n (post[n - 1] = post[n] = 0).
+template <typename Pose, typename Vector>
+std::vector<Vector> PostTranslations(const std::vector<bool>& forward,
+                                     double const* const* blocks) {
+  const int n = static_cast<int>(forward.size());
+  std::vector<Vector> post(n + 1, Vector::Zero());
+  for (int i = n - 1; i >= 1; --i) {
+    const Pose a = Step<Pose>(forward, blocks, i);
+    post[i - 1] = a.t + Rotated(a, post[i]);
+  }
+  return post;
+}
+
 // SE2 steps A_i = Y_i^(+-1). Perturbation of Y = (t, theta): (t + dt, theta + dtheta).
 //   forward:  de_t/ddt = R_pre,           de_t/ddtheta = R_pre J R_Y t_post,           de_theta =
 //   +1
@@ -28,17 +52,9 @@ Eigen::Matrix3d Hat(const Eigen::Vector3d& v) {
 void EvaluateSE2(const std::vector<bool>& forward, const double* reference,
                  double const* const* blocks, double* error, double* jacobians) {
   const int n = static_cast<int>(forward.size());
-  auto step = [&](int i) {
-    const SE2 y = SE2::FromArray(blocks[i]);
-    return forward[i] ? y : y.Inverse();
-  };
-  std::vector<Eigen::Vector2d> post(n + 1, Eigen::Vector2d::Zero());
-  if (jacobians != nullptr) {
-    for (int i = n - 1; i >= 1; --i) {
-      const SE2 a = step(i);
-      post[i - 1] = a.t + a.Rotation() * post[i];
-    }
-  }
+  const std::vector<Eigen::Vector2d> post =
+      jacobians != nullptr ? PostTranslations<SE2, Eigen::Vector2d>(forward, blocks)
+                           : std::vector<Eigen::Vector2d>();
   SE2 product = SE2::FromArray(reference).Inverse();
   Eigen::Matrix2d j90;
   j90 << 0, -1, 1, 0;
@@ -59,7 +75,7 @@ void EvaluateSE2(const std::vector<bool>& forward, const double* reference,
         jac(2, 2) = -1.0;
       }
     }
-    product = product * step(i);
+    product = product * Step<SE2>(forward, blocks, i);
   }
   error[0] = product.t.x();
   error[1] = product.t.y();
@@ -75,17 +91,9 @@ void EvaluateSE2(const std::vector<bool>& forward, const double* reference,
 void EvaluateSE3(const std::vector<bool>& forward, const double* reference,
                  double const* const* blocks, double* error, double* jacobians) {
   const int n = static_cast<int>(forward.size());
-  auto step = [&](int i) {
-    const SE3 y = SE3::FromArray(blocks[i]);
-    return forward[i] ? y : y.Inverse();
-  };
-  std::vector<Eigen::Vector3d> post(n + 1, Eigen::Vector3d::Zero());
-  if (jacobians != nullptr) {
-    for (int i = n - 1; i >= 1; --i) {
-      const SE3 a = step(i);
-      post[i - 1] = a.t + a.q * post[i];
-    }
-  }
+  const std::vector<Eigen::Vector3d> post =
+      jacobians != nullptr ? PostTranslations<SE3, Eigen::Vector3d>(forward, blocks)
+                           : std::vector<Eigen::Vector3d>();
   SE3 product = SE3::FromArray(reference).Inverse();
   // Rotation-part Jacobians need G of the final product: keep R_pre factors, apply G at the end.
   std::vector<Eigen::Matrix3d> rotation_factor;
@@ -108,7 +116,7 @@ void EvaluateSE3(const std::vector<bool>& forward, const double* reference,
         rotation_factor[i] = -2.0 * r_pre_yt;
       }
     }
-    product = product * step(i);
+    product = product * Step<SE3>(forward, blocks, i);
   }
   const double s = product.q.w() < 0.0 ? -1.0 : 1.0;
   error[0] = product.t.x();
