@@ -49,6 +49,13 @@ inline const FactorRegistry* NewRegistry(Status (*register_types)(FactorRegistry
   return registry;
 }
 
+// Expects `status` to be an error of `code` whose message holds `expected` (the message is shown
+// when it does not).
+inline void ExpectError(const Status& status, Status::Code code, const std::string& expected) {
+  EXPECT_EQ(status.code(), code);
+  EXPECT_NE(status.message().find(expected), std::string::npos) << status.message();
+}
+
 // Reads g2o (or TORO) text given inline. `name` stands for the file name in messages and
 // decides nothing else (the format is given explicitly).
 inline Status ReadText(const std::string& text, PoseGraph* graph, ReadReport* report = nullptr,

@@ -121,10 +121,8 @@ TEST(AnchorSelection, BadInputIsAClearStatus) {
   const GraphStructure s = testing::MakeStructure(5, testing::CycleGraph(5));
   AnchorSelection selection;
   Status status = SelectAnchors(s, Options(5), AnchorMethod::kGreedy, &selection);
-  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(status.message().find("cannot choose 5 anchors: the graph has 5 vertices, 4 of them"),
-            std::string::npos)
-      << status.message();
+  testing::ExpectError(status, Status::Code::kInvalidArgument,
+                       "cannot choose 5 anchors: the graph has 5 vertices, 4 of them");
   EXPECT_FALSE(SelectAnchors(s, Options(0), AnchorMethod::kGreedy, &selection).ok());
   EXPECT_FALSE(SelectAnchors(s, Options(1, 0.0), AnchorMethod::kGreedy, &selection).ok());
   EXPECT_FALSE(

@@ -96,25 +96,19 @@ TEST(BuildGraphStructure, DisconnectedGraphIsAClearError) {
       "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 3 1 0 0 1 0 0 1 0 1\n");
   GraphStructure s;
   const Status status = BuildGraphStructure(graph, WeightRule::kGeometricMean, &s);
-  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
-  EXPECT_NE(status.message().find("disconnected: 2 components"), std::string::npos)
-      << status.message();
+  testing::ExpectError(status, Status::Code::kFailedPrecondition, "disconnected: 2 components");
 }
 
 TEST(BuildGraphStructure, GraphsWithoutEdgesAreAClearError) {
   PoseGraph empty(&testing::BuiltinRegistry());
   GraphStructure s;
   Status status = BuildGraphStructure(empty, WeightRule::kGeometricMean, &s);
-  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(status.message().find("no relative-pose factor"), std::string::npos)
-      << status.message();
+  testing::ExpectError(status, Status::Code::kInvalidArgument, "no relative-pose factor");
   PoseGraph priors_only = testing::GraphFromText(
       "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n"
       "EDGE_PRIOR_SE2 0 0 0 0 1 0 0 1 0 1\nEDGE_PRIOR_SE2 1 1 0 0 1 0 0 1 0 1\n");
   status = BuildGraphStructure(priors_only, WeightRule::kGeometricMean, &s);
-  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(status.message().find("no relative-pose factor"), std::string::npos)
-      << status.message();
+  testing::ExpectError(status, Status::Code::kInvalidArgument, "no relative-pose factor");
   PoseGraph mixed = testing::GraphFromText(
       "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
       "VERTEX_SE3:QUAT 2 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 3 1 0 0 0 0 0 1\n"
@@ -131,12 +125,10 @@ TEST(BuildGraphStructure, LandmarkGraphIsAClearError) {
       "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2_XY 0 7 1 1 1 0 1\n");
   GraphStructure s;
   const Status status = BuildGraphStructure(graph, WeightRule::kGeometricMean, &s);
-  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
-  EXPECT_NE(status.message().find(
-                "graph-structure analysis needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), "
-                "vertex 7 is VERTEX_XY"),
-            std::string::npos)
-      << status.message();
+  testing::ExpectError(
+      status, Status::Code::kFailedPrecondition,
+      "graph-structure analysis needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), "
+      "vertex 7 is VERTEX_XY");
 }
 
 // Position priors on enough vertices anchor the graph for Optimize (nothing held), but the
@@ -153,9 +145,7 @@ TEST(BuildGraphStructure, PositionPriorGauge) {
   EXPECT_DOUBLE_EQ(s.ground_translation[1], 1.0);
   const PoseGraph two = testing::GraphFromText(graph_text + "EDGE_PRIOR_SE2_XY 0 0 0 1 0 1\n");
   const Status status = BuildGraphStructure(two, WeightRule::kGeometricMean, &s);
-  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
-  EXPECT_NE(status.message().find("position priors on 2 vertices"), std::string::npos)
-      << status.message();
+  testing::ExpectError(status, Status::Code::kFailedPrecondition, "position priors on 2 vertices");
 }
 
 TEST(ValidateGraphStructure, RejectsZeroAndNanWeights) {

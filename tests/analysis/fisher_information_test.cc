@@ -142,12 +142,10 @@ TEST(FisherInformation, SingularFimIsAStatus) {
       "EDGE_PRIOR_SE2_XY 0 0 0 1 0 1\nEDGE_PRIOR_SE2_XY 1 0 0 1 0 1\n");
   double exact = 0.0;
   Status status = ComputeExactFisherLogDeterminant(graph, &exact, nullptr);
-  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
-  EXPECT_NE(status.message().find("singular"), std::string::npos) << status.message();
+  testing::ExpectError(status, Status::Code::kFailedPrecondition, "singular");
   DOptimality d;
   status = ComputeDOptimality(graph, WeightRule::kGeometricMean, &d);
-  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
-  EXPECT_NE(status.message().find("position priors"), std::string::npos) << status.message();
+  testing::ExpectError(status, Status::Code::kFailedPrecondition, "position priors");
 }
 
 }  // namespace

@@ -130,9 +130,7 @@ TEST(InformationGain, RefusesASetWhoseFactorIsTooBig) {
   ASSERT_TRUE(evaluator.Init(base, options).ok());
   InformationGain gain;
   const Status status = evaluator.Evaluate(edges, &gain);
-  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(status.message().find("its 400 edges make the factor"), std::string::npos)
-      << status.message();
+  testing::ExpectError(status, Status::Code::kInvalidArgument, "its 400 edges make the factor");
   EXPECT_NE(status.message().find("more than max_factor_nonzeros = 2e+03"), std::string::npos)
       << status.message();
   options.max_factor_nonzeros = 0.0;

@@ -576,12 +576,10 @@ TEST(HierarchyBadInput, LandmarksAreRefused) {
   internal::HierarchicalSolveReport report;
   const Status batch =
       internal::SolveHierarchical(OptimizerOptions(), true, &graph, &summary, &report);
-  EXPECT_EQ(batch.code(), Status::Code::kFailedPrecondition);
-  EXPECT_NE(batch.message().find(
-                "--solver=hierarchical needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), vertex 5 "
-                "is VERTEX_XY"),
-            std::string::npos)
-      << batch.message();
+  testing::ExpectError(
+      batch, Status::Code::kFailedPrecondition,
+      "--solver=hierarchical needs pose vertices (VERTEX_SE2, VERTEX_SE3:QUAT), vertex 5 "
+      "is VERTEX_XY");
   std::unique_ptr<PoseHierarchy> hierarchy = MakeHierarchy(VertexKind::kSE2);
   const Status build = hierarchy->Build(graph, nullptr);
   EXPECT_FALSE(build.ok());
@@ -598,8 +596,7 @@ TEST(HierarchyBadInput, IsAStatus) {
   FactorRegistry empty;
   const Status no_tags =
       PoseHierarchy::Create(HierarchyOptions(), VertexKind::kSE2, &empty, &hierarchy);
-  EXPECT_EQ(no_tags.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(no_tags.message().find("EDGE_SE2"), std::string::npos);
+  testing::ExpectError(no_tags, Status::Code::kInvalidArgument, "EDGE_SE2");
   EXPECT_FALSE(
       PoseHierarchy::Create(HierarchyOptions(), VertexKind::kSE2, nullptr, &hierarchy).ok());
 

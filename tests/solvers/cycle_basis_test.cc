@@ -265,8 +265,7 @@ TEST(CycleBasisTest, BasisKindNames) {
   ASSERT_TRUE(ParseCycleBasisKind("fundamental", &kind).ok());
   EXPECT_STREQ(CycleBasisKindName(kind), "fundamental");
   const Status status = ParseCycleBasisKind("minimum", &kind);
-  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(status.message().find("fundamental, short"), std::string::npos);
+  testing::ExpectError(status, Status::Code::kInvalidArgument, "fundamental, short");
 }
 
 }  // namespace

@@ -229,13 +229,11 @@ TEST(CycleSpaceSolverTest, RefusesAReducedSystemAboveTheLimit) {
   options.max_reduced_nonzeros = 50;
   CycleSolverSummary summary;
   Status status = OptimizeCycleSpace(&graph, options, &summary);
-  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
-  EXPECT_NE(status.message().find("max_reduced_nonzeros"), std::string::npos) << status.message();
+  testing::ExpectError(status, Status::Code::kFailedPrecondition, "max_reduced_nonzeros");
   options = CycleSolverOptions();
   options.max_reduced_products = 10;
   status = OptimizeCycleSpace(&graph, options, &summary);
-  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
-  EXPECT_NE(status.message().find("max_reduced_products"), std::string::npos) << status.message();
+  testing::ExpectError(status, Status::Code::kFailedPrecondition, "max_reduced_products");
   for (size_t i = 0; i < before.vertices().size(); ++i) {
     EXPECT_EQ(graph.vertices()[i].estimate, before.vertices()[i].estimate);
   }
@@ -276,8 +274,7 @@ TEST(CycleSpaceSolverTest, BadInputIsAStatusAndLeavesTheGraph) {
   graph = before;
   options.path_equations = cycle;
   status = OptimizeCycleSpace(&graph, options, &summary);
-  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(status.message().find("already joined"), std::string::npos) << status.message();
+  testing::ExpectError(status, Status::Code::kInvalidArgument, "already joined");
   EXPECT_EQ(MaxPoseDifference(graph, before), 0.0);
 
   PoseGraph empty(&testing::BuiltinRegistry());
@@ -288,8 +285,7 @@ TEST(CycleSpaceSolverTest, BadInputIsAStatusAndLeavesTheGraph) {
       "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"
       "EDGE_PRIOR_SE2 1 1 0 0 1 0 0 1 0 1\n");
   status = OptimizeCycleSpace(&with_prior, CycleSolverOptions(), &summary);
-  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
-  EXPECT_NE(status.message().find("vertex-space"), std::string::npos) << status.message();
+  testing::ExpectError(status, Status::Code::kFailedPrecondition, "vertex-space");
 
   // A robust kernel.
   PoseGraph robust = Simulated(World::kCorridor, 50, 2);

@@ -186,8 +186,7 @@ TEST(PriorAlignmentTest, RegistryRejectsPredictAbsoluteOnARelativeFactor) {
   type.tag = "EDGE_SE2_COPY";
   type.predict_absolute = [](const Factor&, double*) {};
   const Status status = registry.Register(type);
-  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(status.message().find("predict_absolute"), std::string::npos);
+  testing::ExpectError(status, Status::Code::kInvalidArgument, "predict_absolute");
 }
 
 }  // namespace
