@@ -33,10 +33,7 @@ using ::testing::StartsWith;
 using testing::PluginPath;
 
 // A registry with the core's test types (core_test_util.h), then the plugins.
-class FactorPluginTest : public testing::PluginLoadTest {
- protected:
-  void SetUp() override { Start(testing::RegisterCoreTestTypes); }
-};
+using FactorPluginTest = testing::PluginLoadTestOn<testing::RegisterCoreTestTypes>;
 
 TEST_F(FactorPluginTest, RegistersThePluginsTypesAndRunsItsCode) {
   std::vector<std::string> tags;

@@ -27,10 +27,7 @@ using ::testing::StartsWith;
 using testing::PluginPath;
 
 // A registry with the built-ins, then the plugins.
-class FactorPluginTest : public testing::PluginLoadTest {
- protected:
-  void SetUp() override { Start(RegisterBuiltinFactors); }
-};
+using FactorPluginTest = testing::PluginLoadTestOn<RegisterBuiltinFactors>;
 
 TEST_F(FactorPluginTest, ClashWithABuiltinRegistersNothing) {
   ExpectLoadFails("clashing_plugin", "tag 'EDGE_SE2' is already registered");

@@ -48,6 +48,13 @@ class PluginLoadTest : public ::testing::Test {
   std::vector<std::string> initial_tags_;
 };
 
+// The fixture of a test program: PluginLoadTest started on `register_types` before each test.
+template <Status (*register_types)(FactorRegistry*)>
+class PluginLoadTestOn : public PluginLoadTest {
+ protected:
+  void SetUp() override { Start(register_types); }
+};
+
 }  // namespace cairn::testing
 
 #endif  // CAIRN_TEST_PLUGIN_DIR

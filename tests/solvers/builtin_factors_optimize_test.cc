@@ -204,10 +204,7 @@ TEST(ComputeChi2Test, IsTheFactorsCostChi2) {
 #ifdef CAIRN_TEST_PLUGIN_DIR
 
 // A registry with the built-ins, then the plugins.
-class FactorPluginTest : public testing::PluginLoadTest {
- protected:
-  void SetUp() override { Start(RegisterBuiltinFactors); }
-};
+using FactorPluginTest = testing::PluginLoadTestOn<RegisterBuiltinFactors>;
 
 // The test plugin's variable type and its prior (tests/factors/factor_plugin_test.cc: registered,
 // read and written) optimize and write like built-in ones.
