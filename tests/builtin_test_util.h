@@ -1,6 +1,6 @@
 // Helpers of the tests that use the built-in variable and factor types (cairn::factors): a
-// registry holding them and the graph of inline g2o text over it. Everything needing core alone
-// is in test_util.h, which this includes.
+// registry holding them, the graph of inline g2o text over it, and a registry of the built-ins and
+// an example's types. Everything needing core alone is in test_util.h, which this includes.
 #ifndef CAIRN_TESTS_BUILTIN_TEST_UTIL_H_
 #define CAIRN_TESTS_BUILTIN_TEST_UTIL_H_
 
@@ -10,6 +10,7 @@
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
 #include "cairn/factors/builtin_factors.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "test_util.h"
 
@@ -28,6 +29,15 @@ inline PoseGraph GraphFromText(const std::string& text) {
   const Status status = ReadText(text, &graph);
   EXPECT_TRUE(status.ok()) << status.ToString();
   return graph;
+}
+
+// Registers the built-ins into `registry`, then what `register_types` adds (an example's own
+// types), which a second call must refuse as already registered. Call in ASSERT_NO_FATAL_FAILURE.
+inline void RegisterOverBuiltinsOnce(Status (*register_types)(FactorRegistry*),
+                                     FactorRegistry* registry) {
+  ASSERT_TRUE(RegisterBuiltinFactors(registry).ok());
+  ASSERT_TRUE(register_types(registry).ok());
+  EXPECT_THAT(register_types(registry).message(), ::testing::HasSubstr("already registered"));
 }
 
 // One line of each prior type as g2o writes them (an SE2 and an SE3 vertex, g2o's offset 0), for

@@ -106,10 +106,8 @@ TEST(PlanarMotionTest, ZeroOnTheFloorAndMeasuresHeightAndTilt) {
 
 TEST(PlanarMotionTest, RegistersAndRoundTripsItsTag) {
   FactorRegistry registry;
-  ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
-  ASSERT_TRUE(cairn_examples::RegisterPlanarMotionFactor(&registry).ok());
-  EXPECT_THAT(cairn_examples::RegisterPlanarMotionFactor(&registry).message(),
-              HasSubstr("already registered"));
+  ASSERT_NO_FATAL_FAILURE(
+      testing::RegisterOverBuiltinsOnce(cairn_examples::RegisterPlanarMotionFactor, &registry));
   const std::string text =
       "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n"
       "VERTEX_SE3:QUAT 1 1 0 0.25 0 0 0 1\n"

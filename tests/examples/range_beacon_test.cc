@@ -61,10 +61,8 @@ TEST(RangeBeaconTest, ResidualsAndJacobiansAtRandomStates) {
 
 TEST(RangeBeaconTest, RegistersAndRoundTripsBothTags) {
   FactorRegistry registry;
-  ASSERT_TRUE(RegisterBuiltinFactors(&registry).ok());
-  ASSERT_TRUE(cairn_examples::RegisterRangeBeacon(&registry).ok());
-  EXPECT_THAT(cairn_examples::RegisterRangeBeacon(&registry).message(),
-              HasSubstr("already registered"));
+  ASSERT_NO_FATAL_FAILURE(
+      testing::RegisterOverBuiltinsOnce(cairn_examples::RegisterRangeBeacon, &registry));
   PoseGraph graph(&registry);
   ASSERT_TRUE(testing::ReadsInto(
       "VERTEX_SE2 0 0 0 0\nVERTEX_BEACON 7 3 4\nEDGE_SE2_RANGE 0 7 5.5 4\n", &graph));
