@@ -42,12 +42,17 @@ mode_t ModeOf(const std::string& path) {
   return info.st_mode;
 }
 
+// Writes `path`, gives it `mode` and writes it again (call in ASSERT_NO_FATAL_FAILURE).
+void ReplaceAFileOfMode(const std::string& path, mode_t mode) {
+  ASSERT_TRUE(WriteFileAtomically(path, "first\n").ok());
+  ASSERT_EQ(::chmod(path.c_str(), mode), 0);
+  ASSERT_TRUE(WriteFileAtomically(path, "second\n").ok());
+}
+
 TEST(AtomicFileTest, KeepsTheModeOfTheFileItReplaces) {
   testing::ScratchDir dir;
   const std::string path = dir.File("secret.txt");
-  ASSERT_TRUE(WriteFileAtomically(path, "first\n").ok());
-  ASSERT_EQ(::chmod(path.c_str(), 0600), 0);
-  ASSERT_TRUE(WriteFileAtomically(path, "second\n").ok());
+  ASSERT_NO_FATAL_FAILURE(ReplaceAFileOfMode(path, 0600));
   EXPECT_EQ(ModeOf(path) & 07777, 0600u);
   // A new file: 0666 less the umask.
   const mode_t mask = ::umask(027);
@@ -78,9 +83,7 @@ TEST(AtomicFileTest, FollowsALinkGivenAsTheOutputAndKeepsIt) {
 TEST(AtomicFileTest, DropsSetuidAndWritesThroughAPipe) {
   testing::ScratchDir dir;
   const std::string path = dir.File("tool");
-  ASSERT_TRUE(WriteFileAtomically(path, "v1\n").ok());
-  ASSERT_EQ(::chmod(path.c_str(), 04755), 0);
-  ASSERT_TRUE(WriteFileAtomically(path, "v2\n").ok());
+  ASSERT_NO_FATAL_FAILURE(ReplaceAFileOfMode(path, 04755));
   EXPECT_EQ(ModeOf(path) & 07777, 0755u);  // new content does not inherit setuid
   // A pipe named through /proc/self/fd (what /dev/stdout is when piped).
   int ends[2];

@@ -25,15 +25,25 @@ SE3 RandomSE3(std::mt19937* rng) {
              RandomQuaternion(rng));
 }
 
-void ExpectSE2Near(const SE2& actual, const SE2& expected, double tolerance) {
+void ExpectPoseNear(const SE2& actual, const SE2& expected, double tolerance) {
   EXPECT_NEAR(actual.t.x(), expected.t.x(), tolerance);
   EXPECT_NEAR(actual.t.y(), expected.t.y(), tolerance);
   EXPECT_NEAR(WrapAngle(actual.theta - expected.theta), 0.0, tolerance);
 }
 
-void ExpectSE3Near(const SE3& actual, const SE3& expected, double tolerance) {
+void ExpectPoseNear(const SE3& actual, const SE3& expected, double tolerance) {
   EXPECT_NEAR((actual.t - expected.t).norm(), 0.0, tolerance);
   EXPECT_NEAR(actual.q.angularDistance(expected.q), 0.0, tolerance);
+}
+
+// Group identities that SE2 and SE3 both satisfy at a, b and c, to 1e-12.
+template <typename Pose>
+void ExpectGroupIdentities(const Pose& a, const Pose& b, const Pose& c) {
+  ExpectPoseNear(a * a.Inverse(), Pose(), 1e-12);
+  ExpectPoseNear(a.Inverse() * a, Pose(), 1e-12);
+  ExpectPoseNear(a.Between(a * b), b, 1e-12);
+  ExpectPoseNear((a * b) * c, a * (b * c), 1e-12);
+  ExpectPoseNear((a * b).Inverse(), b.Inverse() * a.Inverse(), 1e-12);
 }
 
 // The Eigen isometry of `pose` through its array (ToArray, then testing::Isometry2 / Isometry3):
@@ -48,6 +58,13 @@ Eigen::Isometry3d IsometryOf(const SE3& pose) {
   double x[7];
   pose.ToArray(x);
   return testing::Isometry3(x);
+}
+
+// a * b is the product of their Eigen isometries, to 1e-12.
+template <typename Pose>
+void ExpectComposeMatchesIsometry(const Pose& a, const Pose& b) {
+  const auto expected = IsometryOf(a) * IsometryOf(b);
+  EXPECT_NEAR((expected.matrix() - IsometryOf(a * b).matrix()).norm(), 0.0, 1e-12);
 }
 
 TEST(WrapAngleTest, ResultIsCongruentAndInRange) {
@@ -109,13 +126,9 @@ TEST(SE2Test, GroupIdentities) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 200; ++trial) {
     const SE2 a = RandomSE2(&rng), b = RandomSE2(&rng), c = RandomSE2(&rng);
-    ExpectSE2Near(a * a.Inverse(), SE2(), 1e-12);
-    ExpectSE2Near(a.Inverse() * a, SE2(), 1e-12);
-    ExpectSE2Near(a.Between(a * b), b, 1e-12);
-    ExpectSE2Near(a.Between(b), a.Inverse() * b, 1e-15);
-    ExpectSE2Near((a * b) * c, a * (b * c), 1e-12);
-    ExpectSE2Near(a.Inverse().Inverse(), a, 1e-12);
-    ExpectSE2Near((a * b).Inverse(), b.Inverse() * a.Inverse(), 1e-12);
+    ExpectGroupIdentities(a, b, c);
+    ExpectPoseNear(a.Between(b), a.Inverse() * b, 1e-15);
+    ExpectPoseNear(a.Inverse().Inverse(), a, 1e-12);
     const double composed = (a * b).theta;
     EXPECT_GE(composed, -M_PI);
     EXPECT_LT(composed, M_PI);
@@ -126,11 +139,11 @@ TEST(SE2Test, ComposeMatchesEigenIsometry) {
   std::mt19937 rng(12);
   for (int trial = 0; trial < 100; ++trial) {
     const SE2 a = RandomSE2(&rng), b = RandomSE2(&rng);
-    const Eigen::Isometry2d expected = IsometryOf(a) * IsometryOf(b);
-    EXPECT_NEAR((expected.matrix() - IsometryOf(a * b).matrix()).norm(), 0.0, 1e-12);
+    ExpectComposeMatchesIsometry(a, b);
     // A point in b's frame, mapped through a * b.
     const Eigen::Vector2d p(Uniform(&rng, -3, 3), Uniform(&rng, -3, 3));
-    EXPECT_NEAR(((a * b).Rotation() * p + (a * b).t - expected * p).norm(), 0.0, 1e-12);
+    const Eigen::Vector2d expected = IsometryOf(a) * IsometryOf(b) * p;
+    EXPECT_NEAR(((a * b).Rotation() * p + (a * b).t - expected).norm(), 0.0, 1e-12);
   }
 }
 
@@ -151,11 +164,7 @@ TEST(SE3Test, GroupIdentities) {
   std::mt19937 rng(21);
   for (int trial = 0; trial < 200; ++trial) {
     const SE3 a = RandomSE3(&rng), b = RandomSE3(&rng), c = RandomSE3(&rng);
-    ExpectSE3Near(a * a.Inverse(), SE3(), 1e-12);
-    ExpectSE3Near(a.Inverse() * a, SE3(), 1e-12);
-    ExpectSE3Near(a.Between(a * b), b, 1e-12);
-    ExpectSE3Near((a * b) * c, a * (b * c), 1e-12);
-    ExpectSE3Near((a * b).Inverse(), b.Inverse() * a.Inverse(), 1e-12);
+    ExpectGroupIdentities(a, b, c);
     EXPECT_NEAR((a * b).q.norm(), 1.0, 1e-15);
   }
 }
@@ -164,8 +173,7 @@ TEST(SE3Test, ComposeMatchesEigenIsometry) {
   std::mt19937 rng(22);
   for (int trial = 0; trial < 100; ++trial) {
     const SE3 a = RandomSE3(&rng), b = RandomSE3(&rng);
-    const Eigen::Isometry3d expected = IsometryOf(a) * IsometryOf(b);
-    EXPECT_NEAR((expected.matrix() - IsometryOf(a * b).matrix()).norm(), 0.0, 1e-12);
+    ExpectComposeMatchesIsometry(a, b);
     EXPECT_NEAR((IsometryOf(a).inverse().matrix() - IsometryOf(a.Inverse()).matrix()).norm(), 0.0,
                 1e-12);
   }

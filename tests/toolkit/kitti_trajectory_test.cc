@@ -19,11 +19,16 @@ namespace {
 using testing::BuiltinRegistry;
 using testing::ScratchDir;
 
-// The numbers of each line of `path`.
-std::vector<std::vector<double>> ReadRows(const std::string& path) {
+// The numbers of each line of the file WriteKitti writes for the poses of `graph`; none, and a
+// failed test, when it does not write.
+std::vector<std::vector<double>> KittiRowsOf(const PoseGraph& graph) {
+  const ScratchDir dir;
+  const std::string path = dir.File("poses.txt");
+  const Status status = WriteKitti(path, TrajectoryFromGraph(graph));
+  EXPECT_TRUE(status.ok()) << status.ToString();
   std::ifstream in(path);
   std::vector<std::vector<double>> rows;
-  for (std::string line; std::getline(in, line);) {
+  for (std::string line; status.ok() && std::getline(in, line);) {
     std::istringstream fields(line);
     rows.emplace_back();
     for (double value; fields >> value;) rows.back().push_back(value);
@@ -39,10 +44,7 @@ TEST(KittiTrajectoryTest, RowsAreTheRotationAndTranslationInIdOrder) {
   const double se2[3] = {1.0, 2.0, 0.5};
   ASSERT_TRUE(graph.AddVertex(7, VertexKind::kSE3, se3).ok());
   ASSERT_TRUE(graph.AddVertex(3, VertexKind::kSE2, se2).ok());
-  const ScratchDir dir;
-  ASSERT_TRUE(WriteKitti(dir.File("poses.txt"), TrajectoryFromGraph(graph)).ok());
-
-  const std::vector<std::vector<double>> rows = ReadRows(dir.File("poses.txt"));
+  const std::vector<std::vector<double>> rows = KittiRowsOf(graph);
   ASSERT_EQ(rows.size(), 2u);
   const Eigen::Matrix3d yaw = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Matrix3d rotations[2] = {yaw, q.toRotationMatrix()};
@@ -73,9 +75,7 @@ TEST(KittiTrajectoryTest, IdsBeyondExactDoublesWrite) {
   const double next[3] = {1.0, 0.0, 0.0};
   ASSERT_TRUE(graph.AddVertex(4611686018427387911, VertexKind::kSE2, pose).ok());
   ASSERT_TRUE(graph.AddVertex(4611686018427387913, VertexKind::kSE2, next).ok());
-  const ScratchDir dir;
-  ASSERT_TRUE(WriteKitti(dir.File("big.txt"), TrajectoryFromGraph(graph)).ok());
-  const std::vector<std::vector<double>> rows = ReadRows(dir.File("big.txt"));
+  const std::vector<std::vector<double>> rows = KittiRowsOf(graph);
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[1][3], 1.0);
 }
