@@ -13,8 +13,9 @@
 //       --outlier_fractions=0.1,0.3,0.5 --methods=none,dcs,gnc_tls --seeds=3 --json=robust.json
 //
 // Outlier fraction f: outliers / (outliers + true loop closures), so f = 0.5 plants as many
-// wrong closures as the file has true ones. Only random outliers are planted (--outlier_kinds
-// names the kind in the rows; "group" outliers are not implemented yet and are refused).
+// wrong closures as the file has true ones. --outlier_kinds: random (independent closures
+// between random pose pairs) and group (perceptual aliasing: groups of 5-10 closures between
+// consecutive poses at two random places, mutually consistent; OutlierOptions::min_group).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -45,7 +46,7 @@ DEFINE_string(data_dir, "", "directory of the datasets; required");
 DEFINE_string(datasets, "intel,manhattan", "comma-separated base names");
 DEFINE_string(outlier_fractions, "0.1,0.3,0.5",
               "outliers / (outliers + true loop closures), each in [0, 1)");
-DEFINE_string(outlier_kinds, "random", "kinds of planted outliers: random (group: not yet)");
+DEFINE_string(outlier_kinds, "random", "kinds of planted outliers: random, group");
 DEFINE_string(methods, "none,dcs,cauchy,gnc_tls,gnc_gm",
               "robust kernels on the loop closures (none, huber, cauchy, tukey, dcs), GNC "
               "(gnc_tls, gnc_gm) or auto (consistency check, then a solve of the kept closures)");
@@ -55,6 +56,10 @@ DEFINE_int32(consistency_window, cairn::ConsistencyOptions().window,
              "auto: closures compared when their ends lie within this many odometry steps");
 DEFINE_int32(consistency_support, cairn::ConsistencyOptions().min_support,
              "auto: a closure is supported when consistent with this many others");
+DEFINE_double(admit_probability, cairn::ConsistentOptimizationOptions().admit_probability,
+              "auto: the chi2 rule's quantile");
+DEFINE_double(map_probability, cairn::ConsistentOptimizationOptions().map_probability,
+              "auto: the gate's quantile");
 DEFINE_uint32(seeds, 1, "outlier seeds 1..N, one row each");
 DEFINE_string(json, "", "write the rows as a JSON array to this path");
 
@@ -74,11 +79,13 @@ struct Row {
   int iterations = 0;
   double seconds = 0;        // the method's solve, its guess included
   double plain_seconds = 0;  // the outlier-free graph's solve, same run
+  double final_chi2 = 0;     // the true factors' chi2 at the method's result
+  double plain_chi2 = 0;     // the outlier-free optimum's
   bool converged = false;    // the method's solve and the outlier-free one
 };
 CAIRN_CLI_JSON_FIELDS(Row, dataset, method, outlier_fraction, outlier_kind, seed, outliers,
                       ate_to_outlier_free_m, inlier_precision, inlier_recall, iterations, seconds,
-                      plain_seconds, converged)
+                      plain_seconds, final_chi2, plain_chi2, converged)
 
 bool IsLoopClosure(const cairn::Factor& factor) {
   return cairn::IsBinaryFactor(factor) &&
@@ -114,7 +121,10 @@ cairn::Status Solve(const std::string& method, cairn::PoseGraph* graph, int* ite
     cairn::ConsistentOptimizationOptions options;
     options.consistency.window = FLAGS_consistency_window;
     options.consistency.min_support = FLAGS_consistency_support;
+    options.admit_probability = FLAGS_admit_probability;
+    options.map_probability = FLAGS_map_probability;
     CAIRN_RETURN_IF_ERROR(cairn::OptimizeRejectingInconsistent(graph, options, &summary));
+
     *iterations = summary.iterations;
     *converged = summary.converged;
     kept->assign(graph->factors().size(), true);
@@ -149,62 +159,84 @@ cairn::Status Solve(const std::string& method, cairn::PoseGraph* graph, int* ite
 
 // Prints the row in the table, flushed so that a long run shows its progress.
 void PrintRow(const Row& row) {
-  std::printf("| %s | %s | %.2f | %s | %u | %d | %.4g | %.4f | %.4f | %d | %.3f | %.3f |\n",
+  std::printf("| %s | %s | %.2f | %s | %u | %d | %.4g | %.4f | %.4f | %d | %.3f | %.3f | %.3g |\n",
               row.dataset.c_str(), row.method.c_str(), row.outlier_fraction,
               row.outlier_kind.c_str(), row.seed, row.outliers, row.ate_to_outlier_free_m,
               row.inlier_precision, row.inlier_recall, row.iterations, row.seconds,
-              row.plain_seconds);
+              row.plain_seconds, (row.final_chi2 - row.plain_chi2) / row.plain_chi2);
   std::fflush(stdout);
 }
 
-// Every fraction, seed and method on `original`, one row each.
-cairn::Status RunDataset(const std::string& name, const std::vector<double>& fractions,
-                         const cairn::PoseGraph& original, std::vector<Row>* rows) {
+// The chi2 of the factors of `graph` that are not in `outliers` (sorted).
+cairn::Status TrueFactorsChi2(const cairn::PoseGraph& graph, const std::vector<size_t>& outliers,
+                              double* chi2) {
+  std::vector<double> chi2s;
+  CAIRN_RETURN_IF_ERROR(cairn::ComputeFactorChi2s(graph, &chi2s));
+  *chi2 = 0.0;
+  for (size_t f = 0; f < chi2s.size(); ++f) {
+    if (!std::binary_search(outliers.begin(), outliers.end(), f)) *chi2 += chi2s[f];
+  }
+  return cairn::Status::Ok();
+}
+
+// Every kind, fraction, seed and method on `original`, one row each.
+cairn::Status RunDataset(const std::string& name, const std::vector<std::string>& kinds,
+                         const std::vector<double>& fractions, const cairn::PoseGraph& original,
+                         std::vector<Row>* rows) {
   cairn::PoseGraph reference = original;
   cairn::OptimizerSummary summary;
   const auto plain_start = std::chrono::steady_clock::now();
   CAIRN_RETURN_IF_ERROR(cairn::Optimize(&reference, cairn::OptimizerOptions(), &summary));
   const double plain_seconds = SecondsSince(plain_start);
   const bool plain_converged = summary.converged;
+  const double plain_chi2 = summary.final_chi2;
   const int loops = static_cast<int>(
       std::count_if(original.factors().begin(), original.factors().end(), IsLoopClosure));
-  for (const double fraction : fractions) {
-    for (unsigned seed = 1; seed <= FLAGS_seeds; ++seed) {
-      cairn::OutlierOptions planting;
-      planting.count = std::llround(loops * fraction / (1.0 - fraction));
-      planting.reach = FLAGS_reach;
-      planting.seed = seed;
-      cairn::PoseGraph corrupted = original;
-      std::vector<size_t> outliers;
-      CAIRN_RETURN_IF_ERROR(cairn::PlantOutlierLoopClosures(planting, &corrupted, &outliers));
-      for (const std::string& method : cairn::cli::SplitList(FLAGS_methods)) {
-        cairn::PoseGraph graph = corrupted;
-        Row row;
-        row.dataset = name;
-        row.method = method;
-        row.outlier_fraction = fraction;
-        row.outlier_kind = "random";
-        row.seed = seed;
-        row.outliers = static_cast<int>(outliers.size());
-        row.plain_seconds = plain_seconds;
-        std::vector<bool> kept_factors;
-        const auto start = std::chrono::steady_clock::now();
-        CAIRN_RETURN_IF_ERROR(
-            Solve(method, &graph, &row.iterations, &row.converged, &kept_factors));
-        row.converged = row.converged && plain_converged;
-        row.seconds = SecondsSince(start);
-        int kept = 0, kept_true = 0;
-        for (size_t f = 0; f < graph.factors().size(); ++f) {
-          if (!IsLoopClosure(graph.factors()[f]) || !kept_factors[f]) continue;
-          ++kept;
-          kept_true += !std::binary_search(outliers.begin(), outliers.end(), f);
+  for (const std::string& kind : kinds) {
+    for (const double fraction : fractions) {
+      for (unsigned seed = 1; seed <= FLAGS_seeds; ++seed) {
+        cairn::OutlierOptions planting;
+        planting.count = std::llround(loops * fraction / (1.0 - fraction));
+        planting.reach = FLAGS_reach;
+        planting.seed = seed;
+        if (kind == "group") {
+          planting.min_group = 5;
+          planting.max_group = 10;
         }
-        row.inlier_precision = kept > 0 ? static_cast<double>(kept_true) / kept : 0.0;
-        row.inlier_recall = loops > 0 ? static_cast<double>(kept_true) / loops : 1.0;
-        CAIRN_RETURN_IF_ERROR(cairn::internal::GraphAteRmse(
-            graph, reference, cairn::AlignmentType::kSE3, &row.ate_to_outlier_free_m));
-        PrintRow(row);
-        rows->push_back(row);
+        cairn::PoseGraph corrupted = original;
+        std::vector<size_t> outliers;
+        CAIRN_RETURN_IF_ERROR(cairn::PlantOutlierLoopClosures(planting, &corrupted, &outliers));
+        for (const std::string& method : cairn::cli::SplitList(FLAGS_methods)) {
+          cairn::PoseGraph graph = corrupted;
+          Row row;
+          row.dataset = name;
+          row.method = method;
+          row.outlier_fraction = fraction;
+          row.outlier_kind = kind;
+          row.seed = seed;
+          row.outliers = static_cast<int>(outliers.size());
+          row.plain_seconds = plain_seconds;
+          row.plain_chi2 = plain_chi2;
+          std::vector<bool> kept_factors;
+          const auto start = std::chrono::steady_clock::now();
+          CAIRN_RETURN_IF_ERROR(
+              Solve(method, &graph, &row.iterations, &row.converged, &kept_factors));
+          row.converged = row.converged && plain_converged;
+          row.seconds = SecondsSince(start);
+          int kept = 0, kept_true = 0;
+          for (size_t f = 0; f < graph.factors().size(); ++f) {
+            if (!IsLoopClosure(graph.factors()[f]) || !kept_factors[f]) continue;
+            ++kept;
+            kept_true += !std::binary_search(outliers.begin(), outliers.end(), f);
+          }
+          row.inlier_precision = kept > 0 ? static_cast<double>(kept_true) / kept : 0.0;
+          row.inlier_recall = loops > 0 ? static_cast<double>(kept_true) / loops : 1.0;
+          CAIRN_RETURN_IF_ERROR(cairn::internal::GraphAteRmse(
+              graph, reference, cairn::AlignmentType::kSE3, &row.ate_to_outlier_free_m));
+          CAIRN_RETURN_IF_ERROR(TrueFactorsChi2(graph, outliers, &row.final_chi2));
+          PrintRow(row);
+          rows->push_back(row);
+        }
       }
     }
   }
@@ -231,22 +263,24 @@ int main(int argc, char** argv) {
                     &argc, &argv, cairn::cli::OpenMp::kLimitThreads, {"data_dir"});
   std::vector<double> fractions;
   cairn::cli::ExitIfError(ParseFractions(&fractions));
-  for (const std::string& kind : cairn::cli::SplitList(FLAGS_outlier_kinds)) {
-    if (kind != "random") {
+  const std::vector<std::string> kinds = cairn::cli::SplitList(FLAGS_outlier_kinds);
+  for (const std::string& kind : kinds) {
+    if (kind != "random" && kind != "group") {
       cairn::cli::ExitIfError(cairn::Status::InvalidArgument("--outlier_kinds: '" + kind +
-                                                             "' is not planted yet (only random)"));
+                                                             "' is not a kind (random, group)"));
     }
   }
   cairn::FactorRegistry registry;
   cairn::cli::ExitIfError(cairn::RegisterBuiltinFactors(&registry));
   cairn::cli::PrintMarkdownHeader({"dataset", "method", "outlier fraction", "kind", "seed",
                                    "outliers", "ATE to outlier-free optimum (m)", "precision",
-                                   "recall", "iterations", "seconds", "plain seconds"});
+                                   "recall", "iterations", "seconds", "plain seconds",
+                                   "chi2 vs plain"});
   std::vector<Row> rows;
   cairn::cli::ExitIfError(cairn::cli::ForEachDataset(
       FLAGS_data_dir, FLAGS_datasets, registry,
       [&](const cairn::cli::DatasetFile& file, const cairn::PoseGraph& graph) {
-        return RunDataset(file.name, fractions, graph, &rows);
+        return RunDataset(file.name, kinds, fractions, graph, &rows);
       }));
   std::printf("peak RSS %.1f MB\n", cairn::cli::PeakRssMegabytes());
   cairn::cli::ExitIfError(cairn::cli::WriteJson(FLAGS_json, rows));

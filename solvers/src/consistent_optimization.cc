@@ -14,13 +14,16 @@ namespace cairn {
 namespace {
 
 // Solves the factors marked in `kept` over `work`'s vertices and writes the estimates back;
-// `*subset` is the solved graph of the kept factors.
+// `*subset` is the solved graph of the kept factors, `(*index)[f]` factor f's index in it.
 Status SolveKept(const std::vector<bool>& kept, const OptimizerOptions& options, PoseGraph* work,
-                 PoseGraph* subset, OptimizerSummary* run) {
+                 PoseGraph* subset, std::vector<int>* index, OptimizerSummary* run) {
   *subset = PoseGraph(&work->registry());
+  index->assign(kept.size(), -1);
   for (const Vertex& vertex : work->vertices()) CAIRN_RETURN_IF_ERROR(subset->AddVertex(vertex));
   for (size_t f = 0; f < kept.size(); ++f) {
-    if (kept[f]) CAIRN_RETURN_IF_ERROR(subset->AddFactor(work->factors()[f]));
+    if (!kept[f]) continue;
+    (*index)[f] = static_cast<int>(subset->factors().size());
+    CAIRN_RETURN_IF_ERROR(subset->AddFactor(work->factors()[f]));
   }
   CAIRN_RETURN_IF_ERROR(Optimize(subset, options, run));
   for (const Vertex& vertex : subset->vertices())
@@ -42,20 +45,19 @@ double VarianceOfUnitWeight(const PoseGraph& graph) {
   return redundancy > 0.0 ? chi2 / redundancy : 1.0;
 }
 
-// Of the closures not kept (nor rejected by the consistency check) whose chi2 is above their
-// threshold, the `limit` of lowest chi2 whose distance with the map's uncertainty
-// (ComputeFactorGateDistances; `subset`: the kept factors at the current estimates) is within
-// the map threshold. A failing computation (e.g. a vertex no kept factor uses) admits none.
-std::vector<size_t> AdmittedByTheMap(const PoseGraph& subset, const std::vector<Factor>& factors,
-                                     const std::vector<bool>& closure,
-                                     const std::vector<bool>& kept,
-                                     const std::vector<bool>& conflicted,
-                                     const std::vector<double>& chi2,
-                                     const std::vector<double>& threshold,
-                                     const std::vector<double>& map_threshold, int limit) {
+// Of the closures not kept (nor rejected by the consistency check) whose chi2 is above
+// `chi2_scale` times their threshold, the `limit` of lowest chi2 whose distance with the map's
+// uncertainty (ComputeFactorGateDistances; `subset`: the kept factors at the current estimates)
+// is within `gate_scale` times the map threshold. A failing computation (e.g. a vertex no kept
+// factor uses) admits none.
+std::vector<size_t> AdmittedByTheMap(
+    const PoseGraph& subset, const std::vector<Factor>& factors, const std::vector<bool>& closure,
+    const std::vector<bool>& kept, const std::vector<bool>& conflicted,
+    const std::vector<double>& chi2, const std::vector<double>& threshold,
+    const std::vector<double>& map_threshold, double chi2_scale, double gate_scale, int limit) {
   std::vector<std::pair<double, size_t>> candidates;
   for (size_t f = 0; f < factors.size(); ++f) {
-    if (closure[f] && !kept[f] && !conflicted[f] && chi2[f] > threshold[f])
+    if (closure[f] && !kept[f] && !conflicted[f] && chi2[f] > chi2_scale * threshold[f])
       candidates.emplace_back(chi2[f], f);
   }
   const size_t count = std::min(candidates.size(), static_cast<size_t>(limit));
@@ -66,12 +68,40 @@ std::vector<size_t> AdmittedByTheMap(const PoseGraph& subset, const std::vector<
   std::vector<double> distances;
   std::vector<size_t> admitted;
   if (gated.empty() || !ComputeFactorGateDistances(subset, gated, &distances).ok()) return admitted;
-  const double scale = VarianceOfUnitWeight(subset);
   for (size_t c = 0; c < candidates.size(); ++c) {
     const size_t f = candidates[c].second;
-    if (distances[c] <= scale * map_threshold[f]) admitted.push_back(f);
+    if (distances[c] <= gate_scale * map_threshold[f]) admitted.push_back(f);
   }
   return admitted;
+}
+
+// The supported clusters of at most `max_size` closures whose leave-out distance from the map
+// of the others (ComputeLeaveOutDistances on `subset`, `index` its factor indices) exceeds
+// `scale` times the chi-square quantile of their error size at `probability`: a group of wrong
+// closures between two aliased places agrees with itself but not with the map the rest make.
+// A failing computation drops none.
+std::vector<size_t> InconsistentClusters(const PoseGraph& subset, const std::vector<int>& index,
+                                         const std::vector<std::vector<size_t>>& clusters,
+                                         int max_size, double probability, double scale) {
+  std::vector<std::vector<size_t>> groups;
+  std::vector<const std::vector<size_t>*> checked;
+  for (const std::vector<size_t>& cluster : clusters) {
+    if (static_cast<int>(cluster.size()) > max_size) continue;
+    std::vector<size_t> group;
+    for (size_t f : cluster) group.push_back(static_cast<size_t>(index[f]));
+    groups.push_back(std::move(group));
+    checked.push_back(&cluster);
+  }
+  std::vector<double> distances;
+  std::vector<size_t> dropped;
+  if (groups.empty() || !ComputeLeaveOutDistances(subset, groups, &distances).ok()) return dropped;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    int size = 0;
+    for (size_t f : groups[g]) size += subset.registry().Find(subset.factors()[f].tag)->error_size;
+    if (distances[g] > scale * ChiSquareQuantile(size, probability))
+      dropped.insert(dropped.end(), checked[g]->begin(), checked[g]->end());
+  }
+  return dropped;
 }
 
 }  // namespace
@@ -82,6 +112,10 @@ Status ConsistentOptimizationOptions::Validate() const {
     return Status::InvalidArgument("consistent optimization: admit_probability must be in (0, 1)");
   if (!(map_probability > 0.0 && map_probability < 1.0))
     return Status::InvalidArgument("consistent optimization: map_probability must be in (0, 1)");
+  if (max_cluster_check < 0 || max_cluster_passes < 0) {
+    return Status::InvalidArgument(
+        "consistent optimization: max_cluster_check and max_cluster_passes must be >= 0");
+  }
   if (max_map_checks < 0)
     return Status::InvalidArgument("consistent optimization: max_map_checks must be >= 0");
   if (max_rounds < 0)
@@ -126,31 +160,59 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
 
   PoseGraph work = *graph;
   PoseGraph subset(&graph->registry());
+  std::vector<int> index;
   OptimizerSummary run;
-  CAIRN_RETURN_IF_ERROR(SolveKept(kept, OptimizerOptions(), &work, &subset, &run));
+  CAIRN_RETURN_IF_ERROR(SolveKept(kept, OptimizerOptions(), &work, &subset, &index, &run));
   summary->iterations += run.iterations;
+  // Clusters that disagree with the map the others make are left out, and the rest solved
+  // again from their own guess (the first map went through the wrong clusters' pull).
+  std::vector<std::vector<size_t>> clusters = summary->consistency.clusters;
+  for (int pass = 0; pass < options.max_cluster_passes; ++pass) {
+    const std::vector<size_t> dropped =
+        InconsistentClusters(subset, index, clusters, options.max_cluster_check,
+                             options.map_probability, VarianceOfUnitWeight(subset));
+    if (dropped.empty()) break;
+    for (size_t f : dropped) {
+      kept[f] = false;
+      conflicted[f] = true;
+    }
+    clusters.erase(std::remove_if(clusters.begin(), clusters.end(),
+                                  [&](const std::vector<size_t>& c) { return !kept[c[0]]; }),
+                   clusters.end());
+    work = *graph;
+    CAIRN_RETURN_IF_ERROR(SolveKept(kept, OptimizerOptions(), &work, &subset, &index, &run));
+    summary->iterations += run.iterations;
+    summary->dropped_clusters_closures += dropped.size();
+  }
   bool stable = false;
   int map_checks = 0;
   for (;;) {
     CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(work, &chi2));
+    // Thresholds at the noise level the kept factors show: the gate's both ways, the chi2
+    // rule's only up (it must not drop what the files' own information allows).
+    const double unit_variance = VarianceOfUnitWeight(subset);
+    const double chi2_scale = std::max(1.0, unit_variance);
     std::vector<size_t> flips;
     for (size_t f = 0; f < m; ++f) {
-      if (closure[f] && kept[f] != (chi2[f] <= threshold[f])) flips.push_back(f);
+      if (closure[f] && kept[f] != (chi2[f] <= chi2_scale * threshold[f])) flips.push_back(f);
     }
     // In the first round and once the chi2 rounds are stable, also the closures the map's
-    // uncertainty explains.
+    // uncertainty explains; the second time the map is whole, and the closures the check
+    // rejected are gated too.
     if (map_checks < 2 && (map_checks == 0 || flips.empty())) {
       ++map_checks;
-      const std::vector<size_t> gated =
-          AdmittedByTheMap(subset, factors, closure, kept, conflicted, chi2, threshold,
-                           map_threshold, options.max_map_checks);
+      const std::vector<bool> none(m, false);
+      const std::vector<size_t> gated = AdmittedByTheMap(
+          subset, factors, closure, kept, map_checks == 1 ? conflicted : none, chi2, threshold,
+          map_threshold, chi2_scale, unit_variance, options.max_map_checks);
       flips.insert(flips.end(), gated.begin(), gated.end());
     }
     stable = flips.empty();
     if (stable || summary->rounds == options.max_rounds) break;
     for (size_t f : flips) kept[f] = !kept[f];
     ++summary->rounds;
-    CAIRN_RETURN_IF_ERROR(SolveKept(kept, OptimizerOptions::FromEstimates(), &work, &subset, &run));
+    CAIRN_RETURN_IF_ERROR(
+        SolveKept(kept, OptimizerOptions::FromEstimates(), &work, &subset, &index, &run));
     summary->iterations += run.iterations;
   }
   summary->converged = run.converged && stable;

@@ -282,62 +282,110 @@ Status MahalanobisSquared(const VertexCovariance& covariance, const Eigen::Vecto
   return Status::Ok();
 }
 
-Status ComputeFactorGateDistances(const PoseGraph& graph, const std::vector<Factor>& candidates,
-                                  std::vector<double>* distances) {
+namespace {
+
+// r^T (I + sign J C J^T)^-1 r over each group's stacked whitened residuals r and Jacobians J,
+// C = (J^T J)^-1 of `graph`: sign +1 for factors not in it (ComputeFactorGateDistances), -1
+// for its own (ComputeLeaveOutDistances). Infinite where the matrix is not positive definite.
+Status GroupDistances(const PoseGraph& graph, const std::vector<std::vector<Factor>>& groups,
+                      double sign, const char* who, std::vector<double>* distances) {
   if (graph.factors().empty())
     return Status::FailedPrecondition("covariances: the graph has no factors");
   internal::GraphProblem problem(graph);
   OptimizerSummary gauge;
   CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/true, &gauge));
   ceres::Problem& ceres_problem = *problem.problem();
-  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
-  for (const Factor& candidate : candidates) {
-    const FactorType* type = graph.registry().Find(candidate.tag);
-    if (type == nullptr)
-      return Status::InvalidArgument("factor gate: unknown factor tag " + candidate.tag);
-    for (VertexId id : candidate.vertices) {
-      const int index = graph.VertexIndex(id);
-      if (index < 0 || !ceres_problem.HasParameterBlock(problem.Block(index))) {
-        return Status::InvalidArgument("factor gate: vertex " + std::to_string(id) +
-                                       (index < 0 ? " does not exist" : " is in no factor"));
+  std::vector<std::vector<std::unique_ptr<ceres::CostFunction>>> costs(groups.size());
+  for (size_t g = 0; g < groups.size(); ++g) {
+    for (const Factor& factor : groups[g]) {
+      const FactorType* type = graph.registry().Find(factor.tag);
+      if (type == nullptr)
+        return Status::InvalidArgument(std::string(who) + ": unknown factor tag " + factor.tag);
+      for (VertexId id : factor.vertices) {
+        const int index = graph.VertexIndex(id);
+        if (index < 0 || !ceres_problem.HasParameterBlock(problem.Block(index))) {
+          return Status::InvalidArgument(std::string(who) + ": vertex " + std::to_string(id) +
+                                         (index < 0 ? " does not exist" : " is in no factor"));
+        }
       }
+      costs[g].push_back(type->make_cost(factor));
+      if (costs[g].back() == nullptr)
+        return Status::Internal(factor.tag + ": make_cost returned no cost function");
     }
-    costs.push_back(type->make_cost(candidate));
-    if (costs.back() == nullptr)
-      return Status::Internal(candidate.tag + ": make_cost returned no cost function");
   }
   FactorizedInformation information;
   CAIRN_RETURN_IF_ERROR(FactorizeInformation(problem, &information));
   std::vector<double> result;
-  for (size_t c = 0; c < candidates.size(); ++c) {
-    internal::FactorVertices vertices;
-    std::vector<int> blocks;
-    for (VertexId id : candidates[c].vertices) {
-      const int index = graph.VertexIndex(id);
-      double* values = problem.Block(index);
-      const int block = information.structure.block_of_vertex[index];
-      vertices.values.push_back(values);
-      vertices.manifolds.push_back(ceres_problem.GetManifold(values));
-      vertices.tangent_sizes.push_back(block < 0 ? 0 : information.structure.tangent_sizes[block]);
-      blocks.push_back(block);
+  for (size_t g = 0; g < groups.size(); ++g) {
+    std::vector<internal::FactorLinearization> linearizations(groups[g].size());
+    std::vector<std::vector<int>> blocks(groups[g].size());
+    std::vector<std::vector<int>> sizes(groups[g].size());
+    Eigen::Index rows = 0;
+    for (size_t f = 0; f < groups[g].size(); ++f) {
+      internal::FactorVertices vertices;
+      for (VertexId id : groups[g][f].vertices) {
+        const int index = graph.VertexIndex(id);
+        double* values = problem.Block(index);
+        const int block = information.structure.block_of_vertex[index];
+        vertices.values.push_back(values);
+        vertices.manifolds.push_back(ceres_problem.GetManifold(values));
+        vertices.tangent_sizes.push_back(block < 0 ? 0
+                                                   : information.structure.tangent_sizes[block]);
+        blocks[f].push_back(block);
+      }
+      sizes[f] = vertices.tangent_sizes;
+      CAIRN_RETURN_IF_ERROR(
+          internal::LinearizeFactor(*costs[g][f], nullptr, vertices, &linearizations[f]));
+      rows += linearizations[f].residual.size();
     }
-    internal::FactorLinearization linearization;
-    CAIRN_RETURN_IF_ERROR(internal::LinearizeFactor(*costs[c], nullptr, vertices, &linearization));
-    // J C J^T = (L^-1 P J^T)^T (L^-1 P J^T): J^T's blocks are the free vertices' columns.
+    // J C J^T = (L^-1 P J^T)^T (L^-1 P J^T): J^T's blocks are the free vertices' columns, each
+    // factor's in its own rows of the stack.
     std::vector<std::pair<int, Eigen::MatrixXd>> rhs;
-    for (size_t v = 0, column = 0; v < blocks.size(); column += vertices.tangent_sizes[v], ++v) {
-      if (blocks[v] < 0) continue;
-      rhs.emplace_back(
-          blocks[v],
-          linearization.jacobian.middleCols(column, vertices.tangent_sizes[v]).transpose());
+    Eigen::VectorXd r(rows);
+    for (size_t f = 0, row = 0; f < groups[g].size();
+         row += linearizations[f].residual.size(), ++f) {
+      const internal::FactorLinearization& linearization = linearizations[f];
+      r.segment(row, linearization.residual.size()) = linearization.residual;
+      for (size_t v = 0, column = 0; v < blocks[f].size(); column += sizes[f][v], ++v) {
+        if (blocks[f][v] < 0) continue;
+        Eigen::MatrixXd block = Eigen::MatrixXd::Zero(sizes[f][v], rows);
+        block.middleCols(row, linearization.residual.size()) =
+            linearization.jacobian.middleCols(column, sizes[f][v]).transpose();
+        rhs.emplace_back(blocks[f][v], std::move(block));
+      }
     }
-    const Eigen::VectorXd& r = linearization.residual;
-    Eigen::MatrixXd covariance = Eigen::MatrixXd::Identity(r.size(), r.size());
-    if (!rhs.empty()) covariance += information.cholesky.ForwardSolveGram(rhs);
-    result.push_back(r.dot(covariance.ldlt().solve(r)));
+    Eigen::MatrixXd covariance = Eigen::MatrixXd::Identity(rows, rows);
+    if (!rhs.empty()) covariance += sign * information.cholesky.ForwardSolveGram(rhs);
+    const Eigen::LLT<Eigen::MatrixXd> llt(covariance);
+    const double distance = llt.info() == Eigen::Success ? r.dot(llt.solve(r)) : INFINITY;
+    result.push_back(std::isfinite(distance) && distance >= 0.0 ? distance : INFINITY);
   }
   *distances = std::move(result);
   return Status::Ok();
+}
+
+}  // namespace
+
+Status ComputeFactorGateDistances(const PoseGraph& graph, const std::vector<Factor>& candidates,
+                                  std::vector<double>* distances) {
+  std::vector<std::vector<Factor>> groups;
+  for (const Factor& candidate : candidates) groups.push_back({candidate});
+  return GroupDistances(graph, groups, 1.0, "factor gate", distances);
+}
+
+Status ComputeLeaveOutDistances(const PoseGraph& graph,
+                                const std::vector<std::vector<size_t>>& groups,
+                                std::vector<double>* distances) {
+  std::vector<std::vector<Factor>> factors(groups.size());
+  for (size_t g = 0; g < groups.size(); ++g) {
+    for (size_t f : groups[g]) {
+      if (f >= graph.factors().size()) {
+        return Status::InvalidArgument("leave-out distance: no factor " + std::to_string(f));
+      }
+      factors[g].push_back(graph.factors()[f]);
+    }
+  }
+  return GroupDistances(graph, factors, -1.0, "leave-out distance", distances);
 }
 
 }  // namespace cairn

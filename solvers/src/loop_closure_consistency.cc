@@ -310,6 +310,35 @@ void RemoveConflicts(const std::vector<std::vector<int>>& conflicts,
   }
 }
 
+// The connected components of the consistent pairs among the supported closures.
+template <int kDim>
+void AppendClusters(const std::vector<Closure<kDim>>& closures,
+                    const std::vector<std::vector<int>>& supports,
+                    const std::vector<bool>& supported,
+                    std::vector<std::vector<size_t>>* clusters) {
+  std::vector<bool> seen(closures.size(), false);
+  std::vector<int> stack;
+  for (size_t start = 0; start < closures.size(); ++start) {
+    if (!supported[start] || seen[start]) continue;
+    std::vector<size_t> cluster;
+    stack.assign(1, static_cast<int>(start));
+    seen[start] = true;
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      cluster.push_back(closures[c].factor);
+      for (int other : supports[c]) {
+        if (supported[other] && !seen[other]) {
+          seen[other] = true;
+          stack.push_back(other);
+        }
+      }
+    }
+    std::sort(cluster.begin(), cluster.end());
+    clusters->push_back(std::move(cluster));
+  }
+}
+
 template <int kDim>
 void CheckKind(const PoseGraph& graph, VertexKind kind, const ConsistencyOptions& options,
                std::vector<bool>* handled, ConsistencyReport* report) {
@@ -346,6 +375,7 @@ void CheckKind(const PoseGraph& graph, VertexKind kind, const ConsistencyOptions
   std::vector<bool> alive;
   std::vector<int> support_left;
   RemoveConflicts(conflicts, supports, &alive, &support_left);
+  std::vector<bool> supported(closures.size(), false);
   for (size_t c = 0; c < closures.size(); ++c) {
     const size_t f = closures[c].factor;
     if (conflicts[c].empty() && supports[c].empty()) {
@@ -353,10 +383,11 @@ void CheckKind(const PoseGraph& graph, VertexKind kind, const ConsistencyOptions
     } else if (!alive[c]) {
       report->rejected.push_back(f);
     } else {
-      (support_left[c] >= options.min_support ? report->supported : report->unsupported)
-          .push_back(f);
+      supported[c] = support_left[c] >= options.min_support;
+      (supported[c] ? report->supported : report->unsupported).push_back(f);
     }
   }
+  AppendClusters(closures, supports, supported, &report->clusters);
 }
 
 }  // namespace
@@ -387,6 +418,10 @@ Status CheckLoopClosureConsistency(const PoseGraph& graph, const ConsistencyOpti
   for (std::vector<size_t>* list :
        {&report->supported, &report->unsupported, &report->rejected, &report->unchecked})
     std::sort(list->begin(), list->end());
+  std::sort(report->clusters.begin(), report->clusters.end(),
+            [](const std::vector<size_t>& a, const std::vector<size_t>& b) {
+              return a.size() != b.size() ? a.size() > b.size() : a < b;
+            });
   report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return Status::Ok();
 }

@@ -92,6 +92,38 @@ TEST(ConsistentOptimizationTest, RejectsThePlantedOutliersAndReachesTheCleanOpti
   }
 }
 
+// Groups of wrong closures between two aliased places (PlantOutlierLoopClosures' min_group)
+// support each other, so the pairwise check keeps them; the cluster test against the map the
+// others make rejects them, and the solve ends at the optimum without them.
+TEST(ConsistentOptimizationTest, RejectsGroupsOfMutuallyConsistentWrongClosures) {
+  Planted planted = PlantedGraph(World::kManhattan, 400, 0.0, 2);
+  OutlierOptions groups;
+  groups.count = 40;
+  groups.min_group = 5;
+  groups.max_group = 8;
+  groups.seed = 3;
+  std::vector<size_t> outliers;
+  ASSERT_TRUE(PlantOutlierLoopClosures(groups, &planted.graph, &outliers).ok());
+  ASSERT_EQ(outliers.size(), 40u);
+  PoseGraph clean = planted.without;
+  OptimizerSummary clean_summary;
+  ASSERT_TRUE(Optimize(&clean, OptimizerOptions(), &clean_summary).ok());
+
+  ConsistencyReport report;
+  ASSERT_TRUE(CheckLoopClosureConsistency(planted.graph, ConsistencyOptions(), &report).ok());
+  size_t supported_outliers = 0;
+  for (size_t f : outliers) supported_outliers += Contains(report.supported, f);
+  EXPECT_GT(supported_outliers, 20u);  // the pairwise check alone keeps most of them
+
+  ConsistentOptimizationSummary summary;
+  ASSERT_TRUE(
+      OptimizeRejectingInconsistent(&planted.graph, ConsistentOptimizationOptions(), &summary)
+          .ok());
+  for (size_t f : outliers) EXPECT_TRUE(Contains(summary.rejected, f)) << f;
+  EXPECT_GT(summary.dropped_clusters_closures, 0u);
+  EXPECT_LT(PositionRms(planted.graph, clean), 0.05);
+}
+
 // Without outliers every closure is kept and the result is the plain optimum.
 TEST(ConsistentOptimizationTest, KeepsEveryClosureWithoutOutliers) {
   Planted planted = PlantedGraph(World::kManhattan, 300, 0.0, 5);
@@ -124,6 +156,9 @@ TEST(ConsistentOptimizationTest, RefusesBadOptionsAndEmptyGraphsWithoutTouchingT
       {"map NaN", [](ConsistentOptimizationOptions* o) { o->map_probability = std::nan(""); }},
       {"negative checks", [](ConsistentOptimizationOptions* o) { o->max_map_checks = -1; }},
       {"negative rounds", [](ConsistentOptimizationOptions* o) { o->max_rounds = -1; }},
+      {"negative cluster size",
+       [](ConsistentOptimizationOptions* o) { o->max_cluster_check = -1; }},
+      {"negative passes", [](ConsistentOptimizationOptions* o) { o->max_cluster_passes = -1; }},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);

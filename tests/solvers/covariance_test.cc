@@ -296,7 +296,8 @@ TEST(CovarianceTest, GateDistanceIsTheChi2ACandidateAdds) {
       for (const Vertex& vertex : planted.graph.vertices())
         ASSERT_TRUE(without.AddVertex(vertex).ok());
       for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
-        if (f != left_out) ASSERT_TRUE(without.AddFactor(planted.graph.factors()[f]).ok());
+        if (f == left_out) continue;
+        ASSERT_TRUE(without.AddFactor(planted.graph.factors()[f]).ok());
       }
       OptimizerSummary before;
       ASSERT_TRUE(Optimize(&without, OptimizerOptions(), &before).ok());

@@ -14,18 +14,23 @@ namespace cairn {
 // A solve that rejects wrong loop closures before they can pull the map:
 //  1. the closures that support each other (CheckLoopClosureConsistency) are solved with every
 //     trusted factor from Optimize's default guess;
-//  2. each loop closure is judged by its chi2 at that result, which the accepted closures hold
-//     near the outlier-free optimum: below the chi-square quantile of its error size at
-//     `admit_probability` it is kept, above it dropped (supported ones too: a group of wrong
-//     closures supports itself but not the map);
-//  3. in the first such round and once the rounds are stable, the closures left out (but not
-//     those the check rejected) are also gated with the map's uncertainty
-//     (ComputeFactorGateDistances): a true closure that alone closes a long loop sits far from
-//     a map solved without it, but within its covariance. The gate is scaled by the variance
-//     of unit weight of the kept factors (chi2 over redundancy), the noise level the data shows
-//     against the one its information claims (50x lower on intel and city10000);
-//  4. whenever that changes the set, it is solved again from the last result (at most
+//  2. each small cluster of mutually supporting closures (ConsistencyReport::clusters, at most
+//     `max_cluster_check` closures) is tested as a whole against the map the others make
+//     (ComputeLeaveOutDistances, at `map_probability`): a group of wrong closures from one
+//     aliased place supports itself but not the map. Those that fail are left out and the rest
+//     solved again from their own guess, up to `max_cluster_passes` times (Baarda's data
+//     snooping, cluster by cluster);
+//  3. each loop closure is judged by its chi2 at the result: below the chi-square quantile of
+//     its error size at `admit_probability` it is kept, above it dropped;
+//  4. in the first such round and once the rounds are stable, the closures left out are also
+//     gated with the map's uncertainty (ComputeFactorGateDistances, at `map_probability`): a
+//     true closure that alone closes a long loop sits far from a map solved without it, but
+//     within its covariance (the first gate leaves out the closures steps 1-2 rejected);
+//  5. whenever that changes the set, it is solved again from the last result (at most
 //     `max_rounds` times).
+// The gates are scaled by the variance of unit weight of the kept factors (chi2 over
+// redundancy): the noise level the data shows against the one its information claims (50x
+// lower on intel and city10000); the chi2 rule is only scaled up by it.
 struct ConsistentOptimizationOptions {
   ConsistencyOptions consistency;
   double admit_probability = 0.9999;
@@ -33,7 +38,11 @@ struct ConsistentOptimizationOptions {
   // this many per gate, kept when their gate distance is within the quantile at
   // `map_probability` times the variance of unit weight.
   int max_map_checks = 200;
-  double map_probability = 0.9999;
+  // After the first solve, supported clusters of at most this many closures are tested as a
+  // whole against the map of the rest (ComputeLeaveOutDistances) at `map_probability`.
+  int max_cluster_check = 12;
+  int max_cluster_passes = 5;
+  double map_probability = 0.999999;
   int max_rounds = 10;
 
   Status Validate() const;
@@ -44,7 +53,8 @@ struct ConsistentOptimizationSummary : SolveSummary {
   // Loop closures (factor indices, ascending) kept and rejected at the end.
   std::vector<size_t> kept;
   std::vector<size_t> rejected;
-  int rounds = 0;  // solves after the first
+  int rounds = 0;                        // solves after the first
+  size_t dropped_clusters_closures = 0;  // closures in the clusters the map rejected
   // chi2 of the kept factors (trusted and kept closures); final_chi2 is all factors'.
   double kept_chi2 = 0.0;
 };

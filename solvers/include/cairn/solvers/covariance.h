@@ -103,6 +103,15 @@ Status MahalanobisSquared(const VertexCovariance& covariance, const Eigen::Vecto
 Status ComputeFactorGateDistances(const PoseGraph& graph, const std::vector<Factor>& candidates,
                                   std::vector<double>* distances);
 
+// The same for groups of the graph's own factors (indices into graph.factors()), left out:
+// r^T (I - J C J^T)^-1 r over each group's stacked residuals, the group's distance from the map
+// solved without it (exact for a linear model: Baarda's data snooping, for a group). Infinite
+// where the rest of the graph does not determine the group's vertices. Errors as above, and
+// an index out of range.
+Status ComputeLeaveOutDistances(const PoseGraph& graph,
+                                const std::vector<std::vector<size_t>>& groups,
+                                std::vector<double>* distances);
+
 }  // namespace cairn
 
 #endif  // CAIRN_SOLVERS_COVARIANCE_H_

@@ -84,12 +84,20 @@ struct OutlierOptions {
   int64_t count = 0;
   double reach = 10.0;  // metres
   uint32_t seed = 1;
+  // Group outliers (perceptual aliasing): closures come in groups of a size drawn from
+  // [min_group, max_group], each group joining g consecutive poses at one random place with g
+  // at another by one wrong relative pose W between the places (Z_k = D(i, i+k)^-1 W D(j, j+k),
+  // D the estimates' relative poses), so a group is consistent with itself along the
+  // estimates. 1 and 1: independent closures between random pose pairs.
+  int min_group = 1;
+  int max_group = 1;
 };
 
 // Appends options.count outliers to `graph` and their indices into graph->factors() to
 // `indices` (may be null). Fails without changing anything on a count above kMaxSimulatedPoses
-// (an outlier_ratio near 1 asks for that many), a graph with fewer than three
-// vertices, mixed vertex kinds or no relative-pose factor to take an information matrix from.
+// (an outlier_ratio near 1 asks for that many), group sizes outside 1 <= min_group <= max_group
+// <= 100 or too large for the graph, a graph with fewer than three vertices, mixed vertex kinds
+// or no relative-pose factor to take an information matrix from.
 Status PlantOutlierLoopClosures(const OutlierOptions& options, PoseGraph* graph,
                                 std::vector<size_t>* indices);
 
