@@ -98,6 +98,9 @@ if(CAIRN_BUILD_EXAMPLES)
   add_test(NAME ToolPipeline.BigIdOutputs
            COMMAND "${tools_dir}/big_id_outputs.sh" "$<TARGET_FILE_DIR:cairn_simulate>"
                    "${CMAKE_CURRENT_BINARY_DIR}/big_id_outputs")
+  add_test(NAME ToolPipeline.OptimizeRobustAuto
+           COMMAND "${tools_dir}/optimize_robust_auto.sh" "$<TARGET_FILE_DIR:cairn_simulate>"
+                   "${CMAKE_CURRENT_BINARY_DIR}/optimize_robust_auto")
   add_test(NAME ToolPipeline.AnalyzeJson
            COMMAND "${tools_dir}/analyze_json.sh" "$<TARGET_FILE_DIR:cairn_analyze>"
                    "${CMAKE_CURRENT_BINARY_DIR}/analyze_json")
@@ -233,6 +236,8 @@ if(CAIRN_BUILD_EXAMPLES)
                                 --input=${missing} --baseline=false)
     cairn_add_tool_failure_test(BenchOnlineNoInput "--input is required" cairn_bench_online)
   endif()
+  cairn_add_tool_failure_test(OptimizeRobustAutoSolver "--robust=auto runs its own solves"
+                              cairn_optimize --input=${two_poses} --robust=auto --solver=gn)
   cairn_add_tool_failure_test(OptimizeHierarchicalRobust "--solver=hierarchical does not take --robust"
                               cairn_optimize --input=${two_poses} --solver=hierarchical --robust=huber)
   cairn_add_tool_failure_test(PlotHierarchyOneLevel "--hierarchy_levels: must be 0 or at least 2" cairn_plot

@@ -448,8 +448,12 @@ int Main(int argc, char** argv) {
   if (!status.ok()) return Fail(status);
   const cairn::PriorAlignmentReport& aligned = guess.alignment;
   const int aligned_components = aligned.rigid + aligned.pose + aligned.translated;
+  // With its own guess the solver starts from the odometry (GNC) or from the chordal guess of
+  // the consistent closures (auto).
   const std::string init_used =
-      guess.used == cairn::InitialGuess::kEstimates ? "file" : cairn::InitialGuessName(guess.used);
+      own_guess ? (gnc ? "odometry (gnc)" : "consistent closures' chordal")
+      : guess.used == cairn::InitialGuess::kEstimates ? "file"
+                                                      : cairn::InitialGuessName(guess.used);
   const double init_seconds = init_timer.Seconds();
   // The plot's "before" is the optimizer's starting point, i.e. after --init.
   std::unique_ptr<cairn::PoseGraph> before;
@@ -510,7 +514,9 @@ int Main(int argc, char** argv) {
                   ? " (no vertices in the file: spanning tree)"
                   : "",
               init_seconds);
-  if (init == cairn::InitialGuess::kAuto && guess.used == cairn::InitialGuess::kChordal) {
+  if (own_guess) {
+    // No guess of the tool's: the solver makes its own (init_used).
+  } else if (init == cairn::InitialGuess::kAuto && guess.used == cairn::InitialGuess::kChordal) {
     std::printf("init chi2        file %.10g, chordal %.10g (kept)\n", guess.estimates_chi2,
                 guess.guess_chi2);
   } else if (init == cairn::InitialGuess::kAuto) {

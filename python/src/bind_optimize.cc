@@ -1,5 +1,5 @@
-// cairn.optimize, cairn.optimize_gnc, cairn.optimize_cycle_space, cairn.apply_initial_guess and
-// their options and summaries.
+// cairn.optimize, cairn.optimize_gnc, cairn.optimize_consistent, cairn.optimize_cycle_space,
+// cairn.apply_initial_guess and their options and summaries.
 #include <algorithm>
 #include <string>
 #include <utility>
@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.h"
+#include "cairn/solvers/consistent_optimization.h"
 #include "cairn/solvers/cycle_basis.h"
 #include "cairn/solvers/cycle_space_solver.h"
 #include "cairn/solvers/graduated_non_convexity.h"
@@ -170,6 +171,52 @@ fields.)doc");
             "priors are trusted. Returns a GncSummary naming the rejected closures.");
 }
 
+void BindConsistentOptimization(py::module_& m) {
+  py::class_<ConsistencyOptions> check =
+      OptionsClass<ConsistencyOptions>(m, "ConsistencyOptions", R"doc(
+The loop closures' pairwise consistency (loop_closure_consistency.h). Keyword arguments set
+fields.)doc");
+  check.def_readwrite("inlier_probability", &ConsistencyOptions::inlier_probability)
+      .def_readwrite("window", &ConsistencyOptions::window,
+                     "closures compared when their ends lie within this many odometry steps")
+      .def_readwrite("max_neighbours", &ConsistencyOptions::max_neighbours)
+      .def_readwrite("min_support", &ConsistencyOptions::min_support);
+  py::class_<ConsistentOptimizationOptions> options =
+      OptionsClass<ConsistentOptimizationOptions>(m, "ConsistentOptimizationOptions", R"doc(
+The solve that keeps the consistent loop closures (consistent_optimization.h). Keyword
+arguments set fields.)doc");
+  options.def_readwrite("consistency", &ConsistentOptimizationOptions::consistency)
+      .def_readwrite("admit_probability", &ConsistentOptimizationOptions::admit_probability)
+      .def_readwrite("map_probability", &ConsistentOptimizationOptions::map_probability)
+      .def_readwrite("max_map_checks", &ConsistentOptimizationOptions::max_map_checks)
+      .def_readwrite("max_cluster_check", &ConsistentOptimizationOptions::max_cluster_check)
+      .def_readwrite("max_cluster_passes", &ConsistentOptimizationOptions::max_cluster_passes)
+      .def_readwrite("max_rounds", &ConsistentOptimizationOptions::max_rounds);
+
+  py::class_<ConsistencyReport>(m, "ConsistencyReport", "What the pairwise check found.")
+      .def_readonly("supported", &ConsistencyReport::supported)
+      .def_readonly("unsupported", &ConsistencyReport::unsupported)
+      .def_readonly("rejected", &ConsistencyReport::rejected)
+      .def_readonly("unchecked", &ConsistencyReport::unchecked)
+      .def_readonly("clusters", &ConsistencyReport::clusters)
+      .def_readonly("pairs", &ConsistencyReport::pairs)
+      .def_readonly("inconsistent_pairs", &ConsistencyReport::inconsistent_pairs);
+  py::class_<ConsistentOptimizationSummary, SolveSummary>(m, "ConsistentOptimizationSummary",
+                                                          "What optimize_consistent() did.")
+      .def_readonly("consistency", &ConsistentOptimizationSummary::consistency)
+      .def_readonly("kept", &ConsistentOptimizationSummary::kept, "factor indices of kept closures")
+      .def_readonly("rejected", &ConsistentOptimizationSummary::rejected,
+                    "factor indices of rejected closures")
+      .def_readonly("rounds", &ConsistentOptimizationSummary::rounds)
+      .def_readonly("kept_chi2", &ConsistentOptimizationSummary::kept_chi2);
+
+  DefSolver(m, "optimize_consistent", &OptimizeRejectingInconsistent,
+            "ConsistentOptimizationOptions()",
+            "Optimizes in place keeping the loop closures that are consistent with each other and "
+            "with the map (the tool's --robust=auto). Returns a ConsistentOptimizationSummary "
+            "naming the rejected closures.");
+}
+
 void BindPathEquation(py::module_& m) {
   py::class_<PathEquation>(m, "PathEquation", R"doc(
 A hard equation of the cycle-space solver: the composed relative pose from vertex `from_id` to
@@ -262,6 +309,7 @@ void BindOptimize(py::module_& m) {
       py::arg("graph"), py::arg("guess") = "chordal", py::arg("align_to_priors") = true,
       "Replaces the estimates by an initial guess: estimates, spanning_tree, chordal or auto.");
   BindGnc(m);
+  BindConsistentOptimization(m);
   BindCycleSpace(m);
 }
 

@@ -91,6 +91,18 @@ def test_gnc_rejects_planted_outliers(manhattan):
     assert len(summary.weights) == graph.num_factors
 
 
+def test_consistent_optimization_rejects_planted_outliers(manhattan):
+    graph, truth = manhattan
+    outliers = cairn.plant_outlier_loop_closures(graph, 10, seed=4)
+    summary = cairn.optimize_consistent(
+        graph, cairn.ConsistentOptimizationOptions(admit_probability=0.9999))
+    assert set(outliers) <= set(summary.rejected)
+    assert summary.consistency.pairs > 0
+    assert summary.converged and summary.kept_chi2 <= summary.final_chi2
+    with pytest.raises(cairn.InvalidArgumentError):
+        cairn.optimize_consistent(graph, cairn.ConsistentOptimizationOptions(max_rounds=-1))
+
+
 def test_cycle_space_reaches_the_vertex_space_optimum(manhattan):
     graph, _ = manhattan
     vertex_space = graph.copy()
