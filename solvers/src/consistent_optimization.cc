@@ -104,6 +104,10 @@ std::vector<size_t> InconsistentClusters(const PoseGraph& subset, const std::vec
   return dropped;
 }
 
+// The final set is solved again from its chordal guess when it holds more than this many times
+// the closures of the last set that was.
+constexpr double kRegrowth = 1.25;
+
 }  // namespace
 
 Status ConsistentOptimizationOptions::Validate() const {
@@ -164,6 +168,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
   OptimizerSummary run;
   CAIRN_RETURN_IF_ERROR(SolveKept(kept, OptimizerOptions(), &work, &subset, &index, &run));
   summary->iterations += run.iterations;
+  size_t chordal_closures = summary->consistency.supported.size();  // at the last chordal start
   // Clusters that disagree with the map the others make are left out, and the rest solved
   // again from their own guess (the first map went through the wrong clusters' pull).
   std::vector<std::vector<size_t>> clusters = summary->consistency.clusters;
@@ -183,6 +188,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
     CAIRN_RETURN_IF_ERROR(SolveKept(kept, OptimizerOptions(), &work, &subset, &index, &run));
     summary->iterations += run.iterations;
     summary->dropped_clusters_closures += dropped.size();
+    chordal_closures -= dropped.size();
   }
   bool stable = false;
   int map_checks = 0;
@@ -214,6 +220,32 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
     CAIRN_RETURN_IF_ERROR(
         SolveKept(kept, OptimizerOptions::FromEstimates(), &work, &subset, &index, &run));
     summary->iterations += run.iterations;
+  }
+  // A set that grew far beyond the one last solved from its chordal guess was solved from
+  // states without much of it: its own chordal start may find a lower minimum (MIT's, whose
+  // closures none supports, does), and is kept when it does.
+  const auto kept_closures = [&]() {
+    size_t count = 0;
+    for (size_t f = 0; f < m; ++f) count += closure[f] && kept[f];
+    return count;
+  };
+  if (kept_closures() > kRegrowth * chordal_closures) {
+    PoseGraph fresh = *graph;
+    PoseGraph fresh_subset(&graph->registry());
+    std::vector<int> fresh_index;
+    OptimizerOptions chordal;
+    chordal.initial_guess = InitialGuess::kChordal;
+    OptimizerSummary fresh_run;
+    CAIRN_RETURN_IF_ERROR(
+        SolveKept(kept, chordal, &fresh, &fresh_subset, &fresh_index, &fresh_run));
+    summary->iterations += fresh_run.iterations;
+    double current = 0.0;
+    CAIRN_RETURN_IF_ERROR(ComputeChi2(subset, &current));
+    if (fresh_run.final_chi2 < current) {
+      work = std::move(fresh);
+      run = fresh_run;
+      CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(work, &chi2));
+    }
   }
   summary->converged = run.converged && stable;
   summary->termination = summary->converged ? "CONVERGENCE" : "NO_CONVERGENCE";
