@@ -243,10 +243,15 @@ cairn::Status OptimizeWithGnc(cairn::GncOptions::Loss loss, bool from_odometry,
 
 // --robust=auto: consistency-checked loop closures; its summary fills the fields the
 // vertex-space one prints.
-cairn::Status OptimizeConsistently(cairn::PoseGraph* graph, cairn::OptimizerSummary* summary,
+// `solve`: the flags' options; the first solve starts from `initial_guess`.
+cairn::Status OptimizeConsistently(const cairn::OptimizerOptions& solve,
+                                   cairn::InitialGuess initial_guess, cairn::PoseGraph* graph,
+                                   cairn::OptimizerSummary* summary,
                                    cairn::ConsistentOptimizationSummary* consistent) {
-  CAIRN_RETURN_IF_ERROR(cairn::OptimizeRejectingInconsistent(
-      graph, cairn::ConsistentOptimizationOptions(), consistent));
+  cairn::ConsistentOptimizationOptions options;
+  options.solve = solve;
+  options.solve.initial_guess = initial_guess;
+  CAIRN_RETURN_IF_ERROR(cairn::OptimizeRejectingInconsistent(graph, options, consistent));
   static_cast<cairn::SolveSummary&>(*summary) = *consistent;
   summary->initial_objective = consistent->initial_chi2;
   summary->final_objective = consistent->kept_chi2;  // what was minimized: the kept factors' chi2
@@ -466,7 +471,10 @@ int Main(int argc, char** argv) {
   cairn::ConsistentOptimizationSummary consistent_summary;
   status = cycle_space ? OptimizeInCycleSpace(&graph, FLAGS_max_iterations, &summary, &cycle)
            : gnc ? OptimizeWithGnc(gnc_loss, gnc_from_odometry, &graph, &summary, &gnc_summary)
-           : consistent   ? OptimizeConsistently(&graph, &summary, &consistent_summary)
+           : consistent   ? OptimizeConsistently(options,
+                                               own_guess ? cairn::InitialGuess::kAuto
+                                                           : cairn::InitialGuess::kEstimates,
+                                                 &graph, &summary, &consistent_summary)
            : hierarchical ? cairn::internal::SolveHierarchical(options, FLAGS_hierarchy_final_pass,
                                                                &graph, &summary, &hierarchy)
                           : cairn::Optimize(&graph, options, &summary);

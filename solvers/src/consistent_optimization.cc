@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <utility>
 
 #include "cairn/core/factor.h"
 #include "cairn/solvers/chi_square.h"
 #include "cairn/solvers/covariance.h"
+#include "cairn/solvers/initial_guess.h"
+#include "cairn/solvers/loop_closure_consistency.h"
 #include "cairn/solvers/optimizer.h"
 
 namespace cairn {
@@ -38,27 +41,55 @@ double VarianceOfUnitWeight(const PoseGraph& graph) {
   double chi2 = 0.0;
   if (!ComputeChi2(graph, &chi2).ok()) return 1.0;
   double redundancy = 0.0;
-  for (const Factor& factor : graph.factors())
+  std::vector<bool> used(graph.vertices().size(), false);
+  for (const Factor& factor : graph.factors()) {
     redundancy += graph.registry().Find(factor.tag)->error_size;
-  for (const Vertex& vertex : graph.vertices())
-    redundancy -= vertex.fixed ? 0 : graph.VariableTypeOf(vertex).tangent_size;
+    for (VertexId id : factor.vertices) used[graph.VertexIndex(id)] = true;
+  }
+  for (size_t v = 0; v < used.size(); ++v) {
+    const Vertex& vertex = graph.vertices()[v];
+    if (used[v] && !vertex.fixed) redundancy -= graph.VariableTypeOf(vertex).tangent_size;
+  }
   return redundancy > 0.0 ? chi2 / redundancy : 1.0;
+}
+
+// Each vertex's connected component in `graph` (through factors of two or more vertices).
+std::vector<int> ComponentOfVertex(const PoseGraph& graph) {
+  std::vector<int> component(graph.vertices().size(), -1);
+  const std::vector<std::vector<int>> components = graph.ConnectedComponents();
+  for (size_t c = 0; c < components.size(); ++c) {
+    for (int v : components[c]) component[v] = static_cast<int>(c);
+  }
+  int next = static_cast<int>(components.size());
+  for (int& c : component) {
+    if (c < 0) c = next++;
+  }
+  return component;
 }
 
 // Of the closures not kept (nor rejected by the consistency check) whose chi2 is above
 // `chi2_scale` times their threshold, the `limit` of lowest chi2 whose distance with the map's
 // uncertainty (ComputeFactorGateDistances; `subset`: the kept factors at the current estimates)
-// is within `gate_scale` times the map threshold. A failing computation (e.g. a vertex no kept
-// factor uses) admits none.
+// is within `gate_scale` times the map threshold, and every one that joins two components of
+// `subset` (the map cannot judge it: it would be the only tie). A failing computation admits
+// no gated one.
 std::vector<size_t> AdmittedByTheMap(
     const PoseGraph& subset, const std::vector<Factor>& factors, const std::vector<bool>& closure,
     const std::vector<bool>& kept, const std::vector<bool>& conflicted,
     const std::vector<double>& chi2, const std::vector<double>& threshold,
     const std::vector<double>& map_threshold, double chi2_scale, double gate_scale, int limit) {
+  const std::vector<int> component = ComponentOfVertex(subset);
   std::vector<std::pair<double, size_t>> candidates;
+  std::vector<size_t> admitted;
   for (size_t f = 0; f < factors.size(); ++f) {
-    if (closure[f] && !kept[f] && !conflicted[f] && chi2[f] > chi2_scale * threshold[f])
+    if (!closure[f] || kept[f]) continue;
+    const Factor& factor = factors[f];
+    if (component[subset.VertexIndex(factor.vertices[0])] !=
+        component[subset.VertexIndex(factor.vertices[1])]) {
+      admitted.push_back(f);
+    } else if (!conflicted[f] && chi2[f] > chi2_scale * threshold[f]) {
       candidates.emplace_back(chi2[f], f);
+    }
   }
   const size_t count = std::min(candidates.size(), static_cast<size_t>(limit));
   std::partial_sort(candidates.begin(), candidates.begin() + count, candidates.end());
@@ -66,7 +97,6 @@ std::vector<size_t> AdmittedByTheMap(
   std::vector<Factor> gated;
   for (const auto& candidate : candidates) gated.push_back(factors[candidate.second]);
   std::vector<double> distances;
-  std::vector<size_t> admitted;
   if (gated.empty() || !ComputeFactorGateDistances(subset, gated, &distances).ok()) return admitted;
   for (size_t c = 0; c < candidates.size(); ++c) {
     const size_t f = candidates[c].second;
@@ -79,7 +109,8 @@ std::vector<size_t> AdmittedByTheMap(
 // of the others (ComputeLeaveOutDistances on `subset`, `index` its factor indices) exceeds
 // `scale` times the chi-square quantile of their error size at `probability`: a group of wrong
 // closures between two aliased places agrees with itself but not with the map the rest make.
-// A failing computation drops none.
+// A group no other factor can judge (infinite distance) is not dropped. A failing computation
+// drops none.
 std::vector<size_t> InconsistentClusters(const PoseGraph& subset, const std::vector<int>& index,
                                          const std::vector<std::vector<size_t>>& clusters,
                                          int max_size, double probability, double scale) {
@@ -98,7 +129,9 @@ std::vector<size_t> InconsistentClusters(const PoseGraph& subset, const std::vec
   for (size_t g = 0; g < groups.size(); ++g) {
     int size = 0;
     for (size_t f : groups[g]) size += subset.registry().Find(subset.factors()[f].tag)->error_size;
-    if (distances[g] > scale * ChiSquareQuantile(size, probability))
+    // An infinite distance: nothing else determines the group's vertices, so it cannot be
+    // judged (and is kept).
+    if (std::isfinite(distances[g]) && distances[g] > scale * ChiSquareQuantile(size, probability))
       dropped.insert(dropped.end(), checked[g]->begin(), checked[g]->end());
   }
   return dropped;
@@ -112,6 +145,7 @@ constexpr double kRegrowth = 1.25;
 
 Status ConsistentOptimizationOptions::Validate() const {
   CAIRN_RETURN_IF_ERROR(consistency.Validate());
+  CAIRN_RETURN_IF_ERROR(solve.Validate());
   if (!(admit_probability > 0.0 && admit_probability < 1.0))
     return Status::InvalidArgument("consistent optimization: admit_probability must be in (0, 1)");
   if (!(map_probability > 0.0 && map_probability < 1.0))
@@ -144,7 +178,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
   std::vector<double> threshold(m, 0.0), map_threshold(m, 0.0);
   std::map<int, std::pair<double, double>> quantiles;  // by error size: admit, map
   for (size_t f = 0; f < m; ++f) {
-    closure[f] = IsBinaryFactor(factors[f]) && ClassifyEdge(factors[f]) == EdgeKind::kLoopClosure;
+    closure[f] = IsCheckedLoopClosure(*graph, factors[f]);
     kept[f] = !closure[f];
     const int size = graph->registry().Find(factors[f].tag)->error_size;
     auto [entry, inserted] = quantiles.try_emplace(size);
@@ -166,7 +200,15 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
   PoseGraph subset(&graph->registry());
   std::vector<int> index;
   OptimizerSummary run;
-  CAIRN_RETURN_IF_ERROR(SolveKept(kept, OptimizerOptions(), &work, &subset, &index, &run));
+  if (std::none_of(kept.begin(), kept.end(), [](bool k) { return k; })) {
+    return Status::FailedPrecondition(
+        "consistent optimization: no odometry (relative poses between consecutive ids), priors "
+        "or supported loop closures to judge the loop closures against");
+  }
+  // Solves after the first start from the last result.
+  OptimizerOptions warm = options.solve;
+  warm.initial_guess = InitialGuess::kEstimates;
+  CAIRN_RETURN_IF_ERROR(SolveKept(kept, options.solve, &work, &subset, &index, &run));
   summary->iterations += run.iterations;
   size_t chordal_closures = summary->consistency.supported.size();  // at the last chordal start
   // Clusters that disagree with the map the others make are left out, and the rest solved
@@ -185,7 +227,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
                                   [&](const std::vector<size_t>& c) { return !kept[c[0]]; }),
                    clusters.end());
     work = *graph;
-    CAIRN_RETURN_IF_ERROR(SolveKept(kept, OptimizerOptions(), &work, &subset, &index, &run));
+    CAIRN_RETURN_IF_ERROR(SolveKept(kept, options.solve, &work, &subset, &index, &run));
     summary->iterations += run.iterations;
     summary->dropped_clusters_closures += dropped.size();
     chordal_closures -= dropped.size();
@@ -217,8 +259,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
     if (stable || summary->rounds == options.max_rounds) break;
     for (size_t f : flips) kept[f] = !kept[f];
     ++summary->rounds;
-    CAIRN_RETURN_IF_ERROR(
-        SolveKept(kept, OptimizerOptions::FromEstimates(), &work, &subset, &index, &run));
+    CAIRN_RETURN_IF_ERROR(SolveKept(kept, warm, &work, &subset, &index, &run));
     summary->iterations += run.iterations;
   }
   // A set that grew far beyond the one last solved from its chordal guess was solved from
@@ -233,18 +274,20 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
     PoseGraph fresh = *graph;
     PoseGraph fresh_subset(&graph->registry());
     std::vector<int> fresh_index;
-    OptimizerOptions chordal;
+    OptimizerOptions chordal = options.solve;
     chordal.initial_guess = InitialGuess::kChordal;
     OptimizerSummary fresh_run;
-    CAIRN_RETURN_IF_ERROR(
-        SolveKept(kept, chordal, &fresh, &fresh_subset, &fresh_index, &fresh_run));
-    summary->iterations += fresh_run.iterations;
-    double current = 0.0;
-    CAIRN_RETURN_IF_ERROR(ComputeChi2(subset, &current));
-    if (fresh_run.final_chi2 < current) {
-      work = std::move(fresh);
-      run = fresh_run;
-      CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(work, &chi2));
+    // A graph the chordal guess cannot start (landmarks, no rotations to relax) keeps its
+    // result: this solve is only a second chance.
+    if (SolveKept(kept, chordal, &fresh, &fresh_subset, &fresh_index, &fresh_run).ok()) {
+      summary->iterations += fresh_run.iterations;
+      double current = 0.0;
+      CAIRN_RETURN_IF_ERROR(ComputeChi2(subset, &current));
+      if (fresh_run.final_chi2 < current) {
+        work = std::move(fresh);
+        run = fresh_run;
+        CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(work, &chi2));
+      }
     }
   }
   summary->converged = run.converged && stable;

@@ -291,9 +291,10 @@ Status GroupDistances(const PoseGraph& graph, const std::vector<std::vector<Fact
                       double sign, const char* who, std::vector<double>* distances) {
   if (graph.factors().empty())
     return Status::FailedPrecondition("covariances: the graph has no factors");
+  // Without robust kernels: chi2 statistics, and the groups' own rows are unweighted too.
   internal::GraphProblem problem(graph);
   OptimizerSummary gauge;
-  CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/true, &gauge));
+  CAIRN_RETURN_IF_ERROR(problem.Build(/*robust=*/false, &gauge));
   ceres::Problem& ceres_problem = *problem.problem();
   std::vector<std::vector<std::unique_ptr<ceres::CostFunction>>> costs(groups.size());
   for (size_t g = 0; g < groups.size(); ++g) {

@@ -341,7 +341,7 @@ void AppendClusters(const std::vector<Closure<kDim>>& closures,
 
 template <int kDim>
 void CheckKind(const PoseGraph& graph, VertexKind kind, const ConsistencyOptions& options,
-               std::vector<bool>* handled, ConsistencyReport* report) {
+               ConsistencyReport* report) {
   const Chain<kDim> chain = BuildChain<kDim>(graph, kind);
   std::vector<Closure<kDim>> closures;
   for (size_t f = 0; f < graph.factors().size(); ++f) {
@@ -349,7 +349,6 @@ void CheckKind(const PoseGraph& graph, VertexKind kind, const ConsistencyOptions
     if (!IsRelativePoseBetween(graph, factor, kind) ||
         ClassifyEdge(factor) != EdgeKind::kLoopClosure)
       continue;
-    (*handled)[f] = true;
     Closure<kDim> closure;
     closure.factor = f;
     closure.i = chain.position_of_vertex[graph.VertexIndex(factor.vertices[0])];
@@ -392,10 +391,17 @@ void CheckKind(const PoseGraph& graph, VertexKind kind, const ConsistencyOptions
 
 }  // namespace
 
+bool IsCheckedLoopClosure(const PoseGraph& graph, const Factor& factor) {
+  return (IsRelativePoseBetween(graph, factor, VertexKind::kSE2) ||
+          IsRelativePoseBetween(graph, factor, VertexKind::kSE3)) &&
+         ClassifyEdge(factor) == EdgeKind::kLoopClosure;
+}
+
 Status ConsistencyOptions::Validate() const {
   if (!(inlier_probability > 0.0 && inlier_probability < 1.0))
     return Status::InvalidArgument("consistency: inlier_probability must be in (0, 1)");
-  if (window < 1) return Status::InvalidArgument("consistency: window must be >= 1");
+  if (window < 1 || window > 1000)
+    return Status::InvalidArgument("consistency: window must be in [1, 1000]");
   if (max_neighbours < 1)
     return Status::InvalidArgument("consistency: max_neighbours must be >= 1");
   if (min_support < 1) return Status::InvalidArgument("consistency: min_support must be >= 1");
@@ -407,14 +413,8 @@ Status CheckLoopClosureConsistency(const PoseGraph& graph, const ConsistencyOpti
   const auto start = std::chrono::steady_clock::now();
   CAIRN_RETURN_IF_ERROR(options.Validate());
   *report = ConsistencyReport();
-  std::vector<bool> handled(graph.factors().size(), false);
-  CheckKind<2>(graph, VertexKind::kSE2, options, &handled, report);
-  CheckKind<3>(graph, VertexKind::kSE3, options, &handled, report);
-  for (size_t f = 0; f < graph.factors().size(); ++f) {
-    const Factor& factor = graph.factors()[f];
-    if (!handled[f] && IsBinaryFactor(factor) && ClassifyEdge(factor) == EdgeKind::kLoopClosure)
-      report->unchecked.push_back(f);
-  }
+  CheckKind<2>(graph, VertexKind::kSE2, options, report);
+  CheckKind<3>(graph, VertexKind::kSE3, options, report);
   for (std::vector<size_t>* list :
        {&report->supported, &report->unsupported, &report->rejected, &report->unchecked})
     std::sort(list->begin(), list->end());

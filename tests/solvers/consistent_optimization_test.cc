@@ -11,6 +11,8 @@
 #include "cairn/solvers/loop_closure_consistency.h"
 #include "cairn/solvers/optimizer.h"
 #include "gtest/gtest.h"
+#include "landmark_test_util.h"
+#include "robust_solver_test_util.h"
 #include "simulation_test_util.h"
 
 namespace cairn {
@@ -22,6 +24,28 @@ using testing::PositionRms;
 
 bool Contains(const std::vector<size_t>& list, size_t f) {
   return std::find(list.begin(), list.end(), f) != list.end();
+}
+
+// The graph's loop closures, counted from its factors: relative poses between non-consecutive
+// ids (the simulator's closures).
+std::vector<size_t> LoopClosuresOf(const PoseGraph& graph) {
+  std::vector<size_t> closures;
+  for (size_t f = 0; f < graph.factors().size(); ++f) {
+    const Factor& factor = graph.factors()[f];
+    const int64_t gap = factor.vertices.size() == 2 ? factor.vertices[1] - factor.vertices[0] : 1;
+    if (gap > 1 || gap < -1) closures.push_back(f);
+  }
+  return closures;
+}
+
+// Every loop closure of `graph` stands in exactly one of the report's four lists.
+void ExpectEachClosureInOneList(const PoseGraph& graph, const ConsistencyReport& report) {
+  std::vector<size_t> all;
+  for (const auto* list :
+       {&report.supported, &report.unsupported, &report.rejected, &report.unchecked})
+    all.insert(all.end(), list->begin(), list->end());
+  std::sort(all.begin(), all.end());
+  EXPECT_EQ(all, LoopClosuresOf(graph));
 }
 
 // Half the loop closures wrong (random pose pairs): none of them is supported by the others,
@@ -36,17 +60,9 @@ TEST(LoopClosureConsistencyTest, NoPlantedOutlierIsSupported) {
     EXPECT_GT(report.pairs, 0);
     EXPECT_GT(report.inconsistent_pairs, 0);
     for (size_t f : planted.outliers) EXPECT_FALSE(Contains(report.supported, f)) << f;
-    const size_t closures = report.supported.size() + report.unsupported.size() +
-                            report.rejected.size() + report.unchecked.size();
-    const size_t true_closures = closures - planted.outliers.size();
+    const size_t true_closures = LoopClosuresOf(planted.graph).size() - planted.outliers.size();
     EXPECT_GE(report.supported.size(), 0.5 * true_closures);
-    std::vector<size_t> all;
-    for (const auto* list :
-         {&report.supported, &report.unsupported, &report.rejected, &report.unchecked})
-      all.insert(all.end(), list->begin(), list->end());
-    std::sort(all.begin(), all.end());
-    EXPECT_TRUE(std::adjacent_find(all.begin(), all.end()) == all.end());
-    for (size_t f : planted.outliers) EXPECT_TRUE(std::binary_search(all.begin(), all.end(), f));
+    ExpectEachClosureInOneList(planted.graph, report);
   }
 }
 
@@ -59,8 +75,8 @@ TEST(LoopClosureConsistencyTest, TrueClosuresSupportEachOther) {
     const Planted planted = PlantedGraph(world, 300, 0.0, 3);
     ConsistencyReport report;
     ASSERT_TRUE(CheckLoopClosureConsistency(planted.graph, ConsistencyOptions(), &report).ok());
-    const size_t closures = report.supported.size() + report.unsupported.size() +
-                            report.rejected.size() + report.unchecked.size();
+    ExpectEachClosureInOneList(planted.graph, report);
+    const size_t closures = LoopClosuresOf(planted.graph).size();
     ASSERT_GT(closures, 20u);
     EXPECT_LE(report.rejected.size(), 0.02 * closures);
     EXPECT_GE(report.supported.size(), 0.6 * closures);
@@ -87,8 +103,16 @@ TEST(ConsistentOptimizationTest, RejectsThePlantedOutliersAndReachesTheCleanOpti
         summary.kept.size() + summary.rejected.size() - planted.outliers.size();
     EXPECT_GE(summary.kept.size(), 0.95 * true_closures);
     EXPECT_LT(PositionRms(planted.graph, clean), 0.05);
-    EXPECT_LE(summary.kept_chi2, summary.final_chi2);
-    EXPECT_GT(summary.iterations, 0);
+    // kept_chi2: the chi2 of every factor but the rejected closures, at the result.
+    PoseGraph kept(&testing::BuiltinRegistry());
+    for (const Vertex& vertex : planted.graph.vertices()) ASSERT_TRUE(kept.AddVertex(vertex).ok());
+    for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
+      if (Contains(summary.rejected, f)) continue;
+      ASSERT_TRUE(kept.AddFactor(planted.graph.factors()[f]).ok());
+    }
+    double kept_chi2 = 0.0;
+    ASSERT_TRUE(ComputeChi2(kept, &kept_chi2).ok());
+    EXPECT_NEAR(summary.kept_chi2, kept_chi2, 1e-9 * kept_chi2);
   }
 }
 
@@ -124,56 +148,102 @@ TEST(ConsistentOptimizationTest, RejectsGroupsOfMutuallyConsistentWrongClosures)
   EXPECT_LT(PositionRms(planted.graph, clean), 0.05);
 }
 
-// Without outliers every closure is kept and the result is the plain optimum.
-TEST(ConsistentOptimizationTest, KeepsEveryClosureWithoutOutliers) {
-  Planted planted = PlantedGraph(World::kManhattan, 300, 0.0, 5);
-  PoseGraph plain = planted.graph;
+// Landmark observations are trusted, not judged: none is rejected, and the result is the plain
+// optimum of the committed landmark graphs.
+TEST(ConsistentOptimizationTest, TrustsLandmarkObservations) {
+  for (const testing::LandmarkFile& file : testing::LandmarkFiles()) {
+    SCOPED_TRACE(file.name);
+    PoseGraph graph(&testing::BuiltinRegistry());
+    ASSERT_TRUE(testing::ReadLandmarkFile(file, &graph));
+    PoseGraph plain = graph;
+    OptimizerSummary plain_summary;
+    ASSERT_TRUE(Optimize(&plain, OptimizerOptions(), &plain_summary).ok());
+    ConsistentOptimizationSummary summary;
+    ASSERT_TRUE(
+        OptimizeRejectingInconsistent(&graph, ConsistentOptimizationOptions(), &summary).ok());
+    for (size_t f : summary.rejected) EXPECT_EQ(graph.factors()[f].tag, file.odometry_tag) << f;
+    for (size_t f : summary.consistency.unchecked)
+      EXPECT_EQ(graph.factors()[f].tag, file.odometry_tag) << f;
+    EXPECT_TRUE(summary.rejected.empty());
+    EXPECT_NEAR(summary.final_chi2, plain_summary.final_chi2, 1e-6 * plain_summary.final_chi2);
+  }
+}
+
+// Two sessions (no odometry between them) joined only by loop closures, the second one's guess
+// far off: those closures are the only ties between the kept factors' components, so no gate
+// can judge them; they are kept, and the result is the plain optimum.
+TEST(ConsistentOptimizationTest, KeepsTheOnlyTiesBetweenSessions) {
+  const Planted planted = PlantedGraph(World::kManhattan, 300, 0.0, 5);
+  PoseGraph graph(&testing::BuiltinRegistry());
+  for (Vertex vertex : planted.graph.vertices()) {
+    if (vertex.id >= 150) {
+      vertex.estimate[0] += 30.0;
+      vertex.estimate[1] -= 20.0;
+    }
+    ASSERT_TRUE(graph.AddVertex(vertex).ok());
+  }
+  size_t crossing = 0;
+  for (const Factor& factor : planted.graph.factors()) {
+    const bool cut = factor.vertices.size() == 2 &&
+                     std::min(factor.vertices[0], factor.vertices[1]) == 149 &&
+                     std::max(factor.vertices[0], factor.vertices[1]) == 150;
+    if (cut) continue;
+    crossing +=
+        factor.vertices.size() == 2 && (factor.vertices[0] < 150) != (factor.vertices[1] < 150);
+    ASSERT_TRUE(graph.AddFactor(factor).ok());
+  }
+  ASSERT_GT(crossing, 0u);
+  PoseGraph plain = graph;
   OptimizerSummary plain_summary;
   ASSERT_TRUE(Optimize(&plain, OptimizerOptions(), &plain_summary).ok());
   ConsistentOptimizationSummary summary;
   ASSERT_TRUE(
-      OptimizeRejectingInconsistent(&planted.graph, ConsistentOptimizationOptions(), &summary)
-          .ok());
+      OptimizeRejectingInconsistent(&graph, ConsistentOptimizationOptions(), &summary).ok());
   EXPECT_TRUE(summary.rejected.empty());
-  EXPECT_FALSE(summary.kept.empty());
   EXPECT_NEAR(summary.final_chi2, plain_summary.final_chi2, 1e-6 * plain_summary.final_chi2);
+  EXPECT_LT(PositionRms(graph, plain), 1e-4);
+}
+
+// Without odometry between consecutive ids nothing is trusted to judge the closures against:
+// a FailedPrecondition saying so, the graph untouched.
+TEST(ConsistentOptimizationTest, NoOdometryChainIsAClearError) {
+  PoseGraph graph(&testing::BuiltinRegistry());
+  ASSERT_TRUE(
+      testing::ReadsInto("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 2 1 0 0\nVERTEX_SE2 4 2 0 0\n"
+                         "EDGE_SE2 0 2 1 0 0 1 0 0 1 0 1\n"
+                         "EDGE_SE2 2 4 1 0 0 1 0 0 1 0 1\n",
+                         &graph));
+  const PoseGraph before = graph;
+  ConsistentOptimizationSummary summary;
+  const Status status =
+      OptimizeRejectingInconsistent(&graph, ConsistentOptimizationOptions(), &summary);
+  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition);
+  EXPECT_NE(status.message().find("no odometry"), std::string::npos) << status.ToString();
+  for (size_t v = 0; v < before.vertices().size(); ++v)
+    EXPECT_EQ(graph.vertices()[v].estimate, before.vertices()[v].estimate);
+}
+
+// Without outliers every closure is kept and the result is the plain optimum.
+TEST(ConsistentOptimizationTest, KeepsEveryClosureWithoutOutliers) {
+  testing::ExpectKeepsEveryClosureWithoutOutliers(&OptimizeRejectingInconsistent);
 }
 
 TEST(ConsistentOptimizationTest, RefusesBadOptionsAndEmptyGraphsWithoutTouchingTheGraph) {
-  Planted planted = PlantedGraph(World::kManhattan, 50, 0.2, 1);
-  const PoseGraph before = planted.graph;
-  const struct {
-    const char* name;
-    void (*change)(ConsistentOptimizationOptions*);
-  } cases[] = {
-      {"probability 1",
-       [](ConsistentOptimizationOptions* o) { o->consistency.inlier_probability = 1.0; }},
-      {"window 0", [](ConsistentOptimizationOptions* o) { o->consistency.window = 0; }},
-      {"no neighbours",
-       [](ConsistentOptimizationOptions* o) { o->consistency.max_neighbours = 0; }},
-      {"no support", [](ConsistentOptimizationOptions* o) { o->consistency.min_support = 0; }},
-      {"admit 0", [](ConsistentOptimizationOptions* o) { o->admit_probability = 0.0; }},
-      {"map NaN", [](ConsistentOptimizationOptions* o) { o->map_probability = std::nan(""); }},
-      {"negative checks", [](ConsistentOptimizationOptions* o) { o->max_map_checks = -1; }},
-      {"negative rounds", [](ConsistentOptimizationOptions* o) { o->max_rounds = -1; }},
-      {"negative cluster size",
-       [](ConsistentOptimizationOptions* o) { o->max_cluster_check = -1; }},
-      {"negative passes", [](ConsistentOptimizationOptions* o) { o->max_cluster_passes = -1; }},
-  };
-  for (const auto& c : cases) {
-    SCOPED_TRACE(c.name);
-    ConsistentOptimizationOptions options;
-    c.change(&options);
-    ConsistentOptimizationSummary summary;
-    const Status status = OptimizeRejectingInconsistent(&planted.graph, options, &summary);
-    EXPECT_EQ(status.code(), Status::Code::kInvalidArgument) << status.ToString();
-    for (size_t v = 0; v < before.vertices().size(); ++v)
-      EXPECT_EQ(planted.graph.vertices()[v].estimate, before.vertices()[v].estimate);
-  }
-  PoseGraph empty(&testing::BuiltinRegistry());
-  ConsistentOptimizationSummary summary;
-  EXPECT_EQ(OptimizeRejectingInconsistent(&empty, ConsistentOptimizationOptions(), &summary).code(),
-            Status::Code::kFailedPrecondition);
+  using Options = ConsistentOptimizationOptions;
+  testing::ExpectRefusesBadOptionsAndEmptyGraphs<Options, ConsistentOptimizationSummary>(
+      &OptimizeRejectingInconsistent,
+      {
+          {"probability 1", [](Options* o) { o->consistency.inlier_probability = 1.0; }},
+          {"window 0", [](Options* o) { o->consistency.window = 0; }},
+          {"no neighbours", [](Options* o) { o->consistency.max_neighbours = 0; }},
+          {"no support", [](Options* o) { o->consistency.min_support = 0; }},
+          {"admit 0", [](Options* o) { o->admit_probability = 0.0; }},
+          {"map NaN", [](Options* o) { o->map_probability = std::nan(""); }},
+          {"negative checks", [](Options* o) { o->max_map_checks = -1; }},
+          {"negative rounds", [](Options* o) { o->max_rounds = -1; }},
+          {"negative cluster size", [](Options* o) { o->max_cluster_check = -1; }},
+          {"negative passes", [](Options* o) { o->max_cluster_passes = -1; }},
+      });
 }
 
 }  // namespace

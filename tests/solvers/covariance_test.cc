@@ -3,6 +3,7 @@
 // against their ground truth, and the errors.
 #include "cairn/solvers/covariance.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <ceres/covariance.h>
@@ -314,6 +315,55 @@ TEST(CovarianceTest, GateDistanceIsTheChi2ACandidateAdds) {
       EXPECT_NEAR(distances[0], added, 0.02 * added + 1e-6) << "closure " << left_out;
     }
   }
+}
+
+// A group's leave-out distance is the chi2 the graph loses when the group is removed and the
+// rest solved again (exact for a linear model; to first order here), for groups of three loop
+// closures, planar and 3D.
+TEST(CovarianceTest, LeaveOutDistanceIsTheChi2AGroupHolds) {
+  for (World world : {World::kManhattan, World::kSphere}) {
+    SCOPED_TRACE(WorldName(world));
+    testing::Planted planted = testing::PlantedGraph(world, 200, 0.0, 6);
+    OptimizerSummary with_summary;
+    ASSERT_TRUE(Optimize(&planted.graph, OptimizerOptions(), &with_summary).ok());
+    std::vector<size_t> closures;
+    for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
+      const Factor& factor = planted.graph.factors()[f];
+      if (IsBinaryFactor(factor) && ClassifyEdge(factor) == EdgeKind::kLoopClosure)
+        closures.push_back(f);
+    }
+    ASSERT_GE(closures.size(), 9u);
+    for (size_t k = 0; k < 3; ++k) {
+      const std::vector<size_t> group = {closures[3 * k], closures[3 * k + 1],
+                                         closures[closures.size() - 1 - k]};
+      std::vector<double> distances;
+      ASSERT_TRUE(ComputeLeaveOutDistances(planted.graph, {group}, &distances).ok());
+      ASSERT_EQ(distances.size(), 1u);
+      PoseGraph without(&BuiltinRegistry());
+      for (const Vertex& vertex : planted.graph.vertices())
+        ASSERT_TRUE(without.AddVertex(vertex).ok());
+      double group_chi2 = 0.0;
+      std::vector<double> chi2;
+      ASSERT_TRUE(ComputeFactorChi2s(planted.graph, &chi2).ok());
+      for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
+        if (std::count(group.begin(), group.end(), f) > 0) {
+          group_chi2 += chi2[f];
+          continue;
+        }
+        ASSERT_TRUE(without.AddFactor(planted.graph.factors()[f]).ok());
+      }
+      OptimizerSummary without_summary;
+      ASSERT_TRUE(Optimize(&without, OptimizerOptions::FromEstimates(), &without_summary).ok());
+      const double lost = with_summary.final_chi2 - without_summary.final_chi2;
+      EXPECT_GT(distances[0], group_chi2);  // (I - J C J^T)^-1 >= I
+      EXPECT_NEAR(distances[0], lost, 0.02 * lost + 1e-6) << "group " << k;
+    }
+  }
+  std::vector<double> distances;
+  EXPECT_EQ(ComputeLeaveOutDistances(testing::PlantedGraph(World::kManhattan, 20, 0.0, 1).graph,
+                                     {{100000}}, &distances)
+                .code(),
+            Status::Code::kInvalidArgument);
 }
 
 TEST(CovarianceTest, GateRefusesUnknownVerticesAndTags) {

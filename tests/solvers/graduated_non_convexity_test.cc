@@ -11,6 +11,7 @@
 #include "cairn/solvers/chi_square.h"
 #include "cairn/toolkit/simulation.h"
 #include "gtest/gtest.h"
+#include "robust_solver_test_util.h"
 #include "simulation_test_util.h"
 #include "test_util.h"
 
@@ -98,43 +99,18 @@ TEST(GncTest, RejectsThePlantedOutliersAndReachesTheCleanOptimum) {
 
 // Without outliers nothing is rejected and the result is the plain optimum.
 TEST(GncTest, KeepsEveryClosureWithoutOutliers) {
-  Planted planted = PlantedGraph(World::kManhattan, 300, 0.0, 5);
-  PoseGraph plain = planted.graph;
-  OptimizerSummary plain_summary;
-  ASSERT_TRUE(Optimize(&plain, OptimizerOptions(), &plain_summary).ok());
-  GncSummary summary;
-  ASSERT_TRUE(OptimizeGnc(&planted.graph, GncOptions(), &summary).ok());
-  EXPECT_TRUE(summary.rejected.empty());
-  EXPECT_FALSE(summary.kept.empty());
-  EXPECT_NEAR(summary.final_chi2, plain_summary.final_chi2, 1e-6 * plain_summary.final_chi2);
+  testing::ExpectKeepsEveryClosureWithoutOutliers(&OptimizeGnc);
 }
 
 TEST(GncTest, RefusesBadOptionsAndEmptyGraphsWithoutTouchingTheGraph) {
-  Planted planted = PlantedGraph(World::kManhattan, 50, 0.2, 1);
-  const PoseGraph before = planted.graph;
-  const struct {
-    const char* name;
-    void (*change)(GncOptions*);
-  } cases[] = {
-      {"probability 1", [](GncOptions* o) { o->inlier_probability = 1.0; }},
-      {"mu factor 1", [](GncOptions* o) { o->mu_factor = 1.0; }},
-      {"negative steps", [](GncOptions* o) { o->max_steps = -1; }},
-      {"weight tolerance 0.5", [](GncOptions* o) { o->weight_tolerance = 0.5; }},
-      {"no iterations", [](GncOptions* o) { o->iterations_per_step = 0; }},
-  };
-  for (const auto& c : cases) {
-    SCOPED_TRACE(c.name);
-    GncOptions options;
-    c.change(&options);
-    GncSummary summary;
-    EXPECT_EQ(OptimizeGnc(&planted.graph, options, &summary).code(),
-              Status::Code::kInvalidArgument);
-    for (size_t v = 0; v < before.vertices().size(); ++v)
-      EXPECT_EQ(planted.graph.vertices()[v].estimate, before.vertices()[v].estimate);
-  }
-  PoseGraph empty(&testing::BuiltinRegistry());
-  GncSummary summary;
-  EXPECT_EQ(OptimizeGnc(&empty, GncOptions(), &summary).code(), Status::Code::kFailedPrecondition);
+  testing::ExpectRefusesBadOptionsAndEmptyGraphs<GncOptions, GncSummary>(
+      &OptimizeGnc, {
+                        {"probability 1", [](GncOptions* o) { o->inlier_probability = 1.0; }},
+                        {"mu factor 1", [](GncOptions* o) { o->mu_factor = 1.0; }},
+                        {"negative steps", [](GncOptions* o) { o->max_steps = -1; }},
+                        {"weight tolerance 0.5", [](GncOptions* o) { o->weight_tolerance = 0.5; }},
+                        {"no iterations", [](GncOptions* o) { o->iterations_per_step = 0; }},
+                    });
   GncOptions::Loss loss;
   EXPECT_FALSE(ParseGncLoss("huber", &loss).ok());
   ASSERT_TRUE(ParseGncLoss("gm", &loss).ok());

@@ -7,6 +7,7 @@
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
 #include "cairn/solvers/loop_closure_consistency.h"
+#include "cairn/solvers/optimizer.h"
 #include "cairn/solvers/solve_summary.h"
 
 namespace cairn {
@@ -33,17 +34,21 @@ namespace cairn {
 // lower on intel and city10000); the chi2 rule is only scaled up by it.
 struct ConsistentOptimizationOptions {
   ConsistencyOptions consistency;
-  double admit_probability = 0.9999;
-  // Step 3: the closures left out whose chi2 is above the threshold, the lowest first, up to
-  // this many per gate, kept when their gate distance is within the quantile at
-  // `map_probability` times the variance of unit weight.
-  int max_map_checks = 200;
-  // After the first solve, supported clusters of at most this many closures are tested as a
-  // whole against the map of the rest (ComputeLeaveOutDistances) at `map_probability`.
+  // Every solve's options: the first (and those after left-out clusters) start from its
+  // initial_guess, the others from the last result, the final check from the chordal guess.
+  OptimizerOptions solve;
+  double admit_probability = 0.9999;  // step 3
+  double map_probability = 0.999999;  // steps 2 and 4
+  // Step 2 (0 and 0: no cluster test). Groups of wrong closures larger than max_cluster_check
+  // are not tested (a limit of time: each test is a forward solve with the group's rows), nor
+  // are groups nothing else determines (infinite leave-out distance: kept).
   int max_cluster_check = 12;
   int max_cluster_passes = 5;
-  double map_probability = 0.999999;
-  int max_rounds = 10;
+  // Step 4: the closures left out whose chi2 is above the threshold, the lowest first, up to
+  // this many per gate. A closure between two components of the kept factors is kept without a
+  // gate (it is their only tie: no other factor can judge it).
+  int max_map_checks = 200;
+  int max_rounds = 10;  // step 5
 
   Status Validate() const;
 };
@@ -53,13 +58,17 @@ struct ConsistentOptimizationSummary : SolveSummary {
   // Loop closures (factor indices, ascending) kept and rejected at the end.
   std::vector<size_t> kept;
   std::vector<size_t> rejected;
-  int rounds = 0;                        // solves after the first
-  size_t dropped_clusters_closures = 0;  // closures in the clusters the map rejected
+  int rounds = 0;  // solves after the first
+  // Closures in the clusters step 2 left out (steps 3-4 may bring some back).
+  size_t dropped_clusters_closures = 0;
   // chi2 of the kept factors (trusted and kept closures); final_chi2 is all factors'.
   double kept_chi2 = 0.0;
 };
 
-// Optimizes `graph`'s estimates in place; fails without touching the graph.
+// Optimizes `graph`'s estimates in place; fails without touching the graph (FailedPrecondition
+// when no trusted factor or supported closure is left to judge the loop closures against, e.g.
+// no odometry between consecutive ids). Judged are the loop closures IsCheckedLoopClosure
+// names; every other factor (odometry, priors, landmark observations) is trusted.
 Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizationOptions& options,
                                      ConsistentOptimizationSummary* summary);
 

@@ -92,11 +92,11 @@ Status MahalanobisSquared(const VertexCovariance& covariance, const Eigen::Vecto
 // How far each candidate factor's measurement lies from what `graph` predicts, weighed with the
 // graph's uncertainty: r^T (I + J C J^T)^-1 r, r the candidate's whitened residual at the
 // estimates, J its Jacobian and C the joint covariance of its vertices (the gauge's certain),
-// both in the optimizer's tangent coordinates. Below the chi-square quantile of the factor's
-// error size, the candidate agrees with the map (a gate for loop closures: a true one that
-// alone closes a long loop sits far from a map solved without it, but within its covariance).
-// Candidates are factors of `graph`'s registry on its vertices that need not be in it (the
-// graph's own factors would count twice). One factorization of J^T J, then per candidate a
+// both in the optimizer's tangent coordinates, without robust kernels. Below the chi-square
+// quantile of the factor's error size, the candidate agrees with the map (a gate for loop closures:
+// a true one that alone closes a long loop sits far from a map solved without it, but within its
+// covariance). Candidates are factors of `graph`'s registry on its vertices that need not be in it
+// (the graph's own factors would count twice). One factorization of J^T J, then per candidate a
 // forward solve along its vertices' elimination-tree paths. Errors: as
 // ComputeMarginalCovariances, and a candidate on an unknown vertex, one no factor uses, or
 // of an unknown type (InvalidArgument); `*distances` is untouched on error.

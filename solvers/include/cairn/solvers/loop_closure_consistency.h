@@ -27,9 +27,10 @@ namespace cairn {
 // (priors, landmarks, other odometry) is trusted and ignored here.
 struct ConsistencyOptions {
   double inlier_probability = 0.9999;
-  // Two closures are compared when |i1 - i2| + |j1 - j2| <= window (positions along the chain),
-  // each with at most `max_neighbours` of the others, the nearest first. A short window keeps
-  // the odometry's share of the cycle's covariance small, so the test stays sharp.
+  // Two closures are compared when |i1 - i2| + |j1 - j2| <= window (positions along the chain):
+  // each closure with its `max_neighbours` nearest others (a closure may be compared more often,
+  // as another's nearest). A short window keeps the odometry's share of the cycle's covariance
+  // small, so the test stays sharp.
   int window = 10;
   int max_neighbours = 24;
   // Supported: consistent with at least this many of the closures left (two wrong closures
@@ -40,11 +41,11 @@ struct ConsistencyOptions {
 };
 
 struct ConsistencyReport {
-  // Loop closures (factor indices, ascending) by outcome. Consistent: left after removing, one
-  // at a time, the closure with the most conflicts among those left (fewest supports on a tie)
-  // until no two left conflict; supported ones among them are consistent with at least one
-  // other left. Rejected: removed. Unchecked: no pair was compared (no neighbour, no chain at
-  // an end, or not a relative pose between poses).
+  // Checked loop closures (IsCheckedLoopClosure; factor indices, ascending) by outcome.
+  // Consistent: left after removing, one at a time, the closure with the most conflicts among
+  // those left (fewest supports on a tie) until no two left conflict; supported ones among them
+  // are consistent with at least `min_support` others left. Rejected: removed. Unchecked: no
+  // pair was compared (no neighbour within the window, or no chain at an end).
   std::vector<size_t> supported;
   std::vector<size_t> unsupported;
   std::vector<size_t> rejected;
@@ -57,6 +58,10 @@ struct ConsistencyReport {
   int64_t inconsistent_pairs = 0;  // of them, over the threshold
   double seconds = 0.0;
 };
+
+// Whether `factor` of `graph` is a loop closure this check judges: a relative-pose factor
+// between two SE2 or two SE3 poses whose ids are not consecutive.
+bool IsCheckedLoopClosure(const PoseGraph& graph, const Factor& factor);
 
 // Fails (InvalidArgument) on invalid options; a graph without loop closures gives an empty
 // report.
