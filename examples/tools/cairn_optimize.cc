@@ -96,7 +96,8 @@ DEFINE_string(
     "robust kernel on the loop closures (binary edges between non-consecutive ids): none, huber, "
     "cauchy, tukey, dcs; or graduated non-convexity over them: gnc_tls (truncated least "
     "squares), gnc_gm (Geman-McClure), which with --init=auto start from the odometry alone; or "
-    "auto: the loop closures' pairwise consistency, then a solve of the consistent ones "
+    "auto: the loop closures' pairwise consistency (relative poses between poses; landmark "
+    "observations and priors are trusted), then a solve of the consistent ones "
     "(cairn/solvers/consistent_optimization.h)");
 DEFINE_double(robust_width, cairn::RobustKernel().width,
               "the kernel's width in whitened-error units (sqrt of an edge's chi2), "

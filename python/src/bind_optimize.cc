@@ -186,6 +186,8 @@ fields.)doc");
 The solve that keeps the consistent loop closures (consistent_optimization.h). Keyword
 arguments set fields.)doc");
   options.def_readwrite("consistency", &ConsistentOptimizationOptions::consistency)
+      .def_readwrite("solve", &ConsistentOptimizationOptions::solve,
+                     "every solve's OptimizerOptions (the first starts from its initial_guess)")
       .def_readwrite("admit_probability", &ConsistentOptimizationOptions::admit_probability)
       .def_readwrite("map_probability", &ConsistentOptimizationOptions::map_probability)
       .def_readwrite("max_map_checks", &ConsistentOptimizationOptions::max_map_checks)

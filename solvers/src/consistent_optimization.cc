@@ -35,7 +35,8 @@ Status SolveKept(const std::vector<bool>& kept, const OptimizerOptions& options,
 }
 
 // The noise level the residuals show against the one the information claims: chi2 over the
-// redundancy (residuals minus free scalars), the a-posteriori variance of unit weight. Below 1
+// redundancy (residuals minus the free scalars of the vertices the factors use), the
+// a-posteriori variance of unit weight. Below 1
 // the files' information is pessimistic (intel's and city10000's are, about 50x).
 double VarianceOfUnitWeight(const PoseGraph& graph) {
   double chi2 = 0.0;
@@ -67,12 +68,12 @@ std::vector<int> ComponentOfVertex(const PoseGraph& graph) {
   return component;
 }
 
-// Of the closures not kept (nor rejected by the consistency check) whose chi2 is above
-// `chi2_scale` times their threshold, the `limit` of lowest chi2 whose distance with the map's
-// uncertainty (ComputeFactorGateDistances; `subset`: the kept factors at the current estimates)
-// is within `gate_scale` times the map threshold, and every one that joins two components of
-// `subset` (the map cannot judge it: it would be the only tie). A failing computation admits
-// no gated one.
+// Of the closures not kept whose chi2 is above `chi2_scale` times their threshold: those that
+// join two components of `subset` (the map cannot judge them: they are the only ties; per pair
+// of components those the check did not reject, or else all), and of the others not rejected
+// by the check the `limit` of lowest chi2 whose distance with the map's uncertainty
+// (ComputeFactorGateDistances; `subset`: the kept factors at the current estimates) is within
+// `gate_scale` times the map threshold. A failing computation admits no gated one.
 std::vector<size_t> AdmittedByTheMap(
     const PoseGraph& subset, const std::vector<Factor>& factors, const std::vector<bool>& closure,
     const std::vector<bool>& kept, const std::vector<bool>& conflicted,
@@ -80,16 +81,24 @@ std::vector<size_t> AdmittedByTheMap(
     const std::vector<double>& map_threshold, double chi2_scale, double gate_scale, int limit) {
   const std::vector<int> component = ComponentOfVertex(subset);
   std::vector<std::pair<double, size_t>> candidates;
-  std::vector<size_t> admitted;
+  // Ties between two components, by the pair: those the check did not reject, else the others.
+  std::map<std::pair<int, int>, std::pair<std::vector<size_t>, std::vector<size_t>>> ties;
   for (size_t f = 0; f < factors.size(); ++f) {
-    if (!closure[f] || kept[f]) continue;
-    const Factor& factor = factors[f];
-    if (component[subset.VertexIndex(factor.vertices[0])] !=
-        component[subset.VertexIndex(factor.vertices[1])]) {
-      admitted.push_back(f);
-    } else if (!conflicted[f] && chi2[f] > chi2_scale * threshold[f]) {
+    // Below the threshold the chi2 rule admits it already.
+    if (!closure[f] || kept[f] || chi2[f] <= chi2_scale * threshold[f]) continue;
+    const int a = component[subset.VertexIndex(factors[f].vertices[0])];
+    const int b = component[subset.VertexIndex(factors[f].vertices[1])];
+    if (a != b) {
+      auto& tie = ties[{std::min(a, b), std::max(a, b)}];
+      (conflicted[f] ? tie.second : tie.first).push_back(f);
+    } else if (!conflicted[f]) {
       candidates.emplace_back(chi2[f], f);
     }
+  }
+  std::vector<size_t> admitted;
+  for (const auto& [pair, tie] : ties) {
+    const std::vector<size_t>& chosen = tie.first.empty() ? tie.second : tie.first;
+    admitted.insert(admitted.end(), chosen.begin(), chosen.end());
   }
   const size_t count = std::min(candidates.size(), static_cast<size_t>(limit));
   std::partial_sort(candidates.begin(), candidates.begin() + count, candidates.end());
@@ -212,7 +221,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
   summary->iterations += run.iterations;
   size_t chordal_closures = summary->consistency.supported.size();  // at the last chordal start
   // Clusters that disagree with the map the others make are left out, and the rest solved
-  // again from their own guess (the first map went through the wrong clusters' pull).
+  // again from options.solve's guess (the first map went through the wrong clusters' pull).
   std::vector<std::vector<size_t>> clusters = summary->consistency.clusters;
   for (int pass = 0; pass < options.max_cluster_passes; ++pass) {
     const std::vector<size_t> dropped =
@@ -255,6 +264,8 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
           map_threshold, chi2_scale, unit_variance, options.max_map_checks);
       flips.insert(flips.end(), gated.begin(), gated.end());
     }
+    std::sort(flips.begin(), flips.end());
+    flips.erase(std::unique(flips.begin(), flips.end()), flips.end());
     stable = flips.empty();
     if (stable || summary->rounds == options.max_rounds) break;
     for (size_t f : flips) kept[f] = !kept[f];
@@ -277,8 +288,8 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
     OptimizerOptions chordal = options.solve;
     chordal.initial_guess = InitialGuess::kChordal;
     OptimizerSummary fresh_run;
-    // A graph the chordal guess cannot start (landmarks, no rotations to relax) keeps its
-    // result: this solve is only a second chance.
+    // Only a second chance: where it fails (e.g. a chordal guess cannot start on landmarks) the
+    // result of the last solve stands.
     if (SolveKept(kept, chordal, &fresh, &fresh_subset, &fresh_index, &fresh_run).ok()) {
       summary->iterations += fresh_run.iterations;
       double current = 0.0;

@@ -161,7 +161,6 @@ TEST(ConsistentOptimizationTest, TrustsLandmarkObservations) {
     ConsistentOptimizationSummary summary;
     ASSERT_TRUE(
         OptimizeRejectingInconsistent(&graph, ConsistentOptimizationOptions(), &summary).ok());
-    for (size_t f : summary.rejected) EXPECT_EQ(graph.factors()[f].tag, file.odometry_tag) << f;
     for (size_t f : summary.consistency.unchecked)
       EXPECT_EQ(graph.factors()[f].tag, file.odometry_tag) << f;
     EXPECT_TRUE(summary.rejected.empty());
@@ -196,9 +195,14 @@ TEST(ConsistentOptimizationTest, KeepsTheOnlyTiesBetweenSessions) {
   PoseGraph plain = graph;
   OptimizerSummary plain_summary;
   ASSERT_TRUE(Optimize(&plain, OptimizerOptions(), &plain_summary).ok());
+  // Nothing supported (so the first solve holds the odometry alone: two components), the
+  // solves from the offset guess.
+  ConsistentOptimizationOptions options;
+  options.consistency.min_support = 1000;
+  options.solve = OptimizerOptions::FromEstimates();
   ConsistentOptimizationSummary summary;
-  ASSERT_TRUE(
-      OptimizeRejectingInconsistent(&graph, ConsistentOptimizationOptions(), &summary).ok());
+  ASSERT_TRUE(OptimizeRejectingInconsistent(&graph, options, &summary).ok());
+  EXPECT_TRUE(summary.consistency.supported.empty());
   EXPECT_TRUE(summary.rejected.empty());
   EXPECT_NEAR(summary.final_chi2, plain_summary.final_chi2, 1e-6 * plain_summary.final_chi2);
   EXPECT_LT(PositionRms(graph, plain), 1e-4);
@@ -235,6 +239,8 @@ TEST(ConsistentOptimizationTest, RefusesBadOptionsAndEmptyGraphsWithoutTouchingT
       {
           {"probability 1", [](Options* o) { o->consistency.inlier_probability = 1.0; }},
           {"window 0", [](Options* o) { o->consistency.window = 0; }},
+          {"window 1001", [](Options* o) { o->consistency.window = 1001; }},
+          {"bad solve", [](Options* o) { o->solve.max_iterations = -1; }},
           {"no neighbours", [](Options* o) { o->consistency.max_neighbours = 0; }},
           {"no support", [](Options* o) { o->consistency.min_support = 0; }},
           {"admit 0", [](Options* o) { o->admit_probability = 0.0; }},

@@ -9,6 +9,7 @@
 #include <ceres/covariance.h>
 
 #include "cairn/core/pose.h"
+#include "cairn/core/robust_kernel.h"
 #include "cairn/solvers/graph_problem.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/toolkit/simulation.h"
@@ -364,6 +365,38 @@ TEST(CovarianceTest, LeaveOutDistanceIsTheChi2AGroupHolds) {
                                      {{100000}}, &distances)
                 .code(),
             Status::Code::kInvalidArgument);
+}
+
+// Gate and leave-out distances are chi2 statistics: robust kernels on the graph's closures
+// leave them as they are.
+TEST(CovarianceTest, GateAndLeaveOutDistancesIgnoreRobustKernels) {
+  testing::Planted planted = testing::PlantedGraph(World::kManhattan, 200, 0.0, 6);
+  OptimizerSummary summary;
+  ASSERT_TRUE(Optimize(&planted.graph, OptimizerOptions(), &summary).ok());
+  std::vector<size_t> closures;
+  for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
+    const Factor& factor = planted.graph.factors()[f];
+    if (IsBinaryFactor(factor) && ClassifyEdge(factor) == EdgeKind::kLoopClosure)
+      closures.push_back(f);
+  }
+  ASSERT_GE(closures.size(), 3u);
+  Factor candidate = planted.graph.factors()[closures[0]];
+  candidate.measurement[0] += 0.3;  // a closure the map disagrees with a little
+  const std::vector<std::vector<size_t>> groups = {{closures[1], closures[2]}};
+  std::vector<double> gate, leave_out;
+  ASSERT_TRUE(ComputeFactorGateDistances(planted.graph, {candidate}, &gate).ok());
+  ASSERT_TRUE(ComputeLeaveOutDistances(planted.graph, groups, &leave_out).ok());
+  PoseGraph robust = planted.graph;
+  RobustKernel cauchy;
+  cauchy.type = RobustKernel::Type::kCauchy;
+  cauchy.width = 0.1;  // small enough to weigh the closures down
+  ASSERT_TRUE(SetLoopClosureRobustKernels(cauchy, &robust, nullptr).ok());
+  std::vector<double> robust_gate, robust_leave_out;
+  ASSERT_TRUE(ComputeFactorGateDistances(robust, {candidate}, &robust_gate).ok());
+  ASSERT_TRUE(ComputeLeaveOutDistances(robust, groups, &robust_leave_out).ok());
+  EXPECT_NEAR(robust_gate[0], gate[0], 1e-9 * gate[0]);
+  EXPECT_NEAR(robust_leave_out[0], leave_out[0], 1e-9 * leave_out[0]);
+  EXPECT_TRUE(std::isfinite(robust_leave_out[0]));
 }
 
 TEST(CovarianceTest, GateRefusesUnknownVerticesAndTags) {

@@ -30,7 +30,7 @@ struct ConsistencyOptions {
   // Two closures are compared when |i1 - i2| + |j1 - j2| <= window (positions along the chain):
   // each closure with its `max_neighbours` nearest others (a closure may be compared more often,
   // as another's nearest). A short window keeps the odometry's share of the cycle's covariance
-  // small, so the test stays sharp.
+  // small, so the test stays sharp. In [1, 1000].
   int window = 10;
   int max_neighbours = 24;
   // Supported: consistent with at least this many of the closures left (two wrong closures
