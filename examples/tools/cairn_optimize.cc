@@ -225,8 +225,17 @@ cairn::Status WritePlot(const cairn::PoseGraph& before, const cairn::PoseGraph& 
   return cairn::WriteSvgPlot(layers, options, FLAGS_plot, outputs);
 }
 
-// --robust=gnc_tls|gnc_gm: GNC over the loop closures; its summary fills the fields the
-// vertex-space one prints.
+// A robust solver's summary as the fields the vertex-space one prints: what it minimized is the
+// kept factors' chi2.
+void FillFromRobustSummary(const cairn::SolveSummary& robust, double kept_chi2,
+                           cairn::OptimizerSummary* summary) {
+  static_cast<cairn::SolveSummary&>(*summary) = robust;
+  summary->initial_objective = robust.initial_chi2;
+  summary->final_objective = kept_chi2;
+  summary->minimizer = "cairn";
+}
+
+// --robust=gnc_tls|gnc_gm: GNC over the loop closures.
 cairn::Status OptimizeWithGnc(cairn::GncOptions::Loss loss, bool from_odometry,
                               cairn::PoseGraph* graph, cairn::OptimizerSummary* summary,
                               cairn::GncSummary* gnc) {
@@ -235,16 +244,12 @@ cairn::Status OptimizeWithGnc(cairn::GncOptions::Loss loss, bool from_odometry,
   options.start =
       from_odometry ? cairn::GncOptions::Start::kOdometry : cairn::GncOptions::Start::kEstimates;
   CAIRN_RETURN_IF_ERROR(cairn::OptimizeGnc(graph, options, gnc));
-  static_cast<cairn::SolveSummary&>(*summary) = *gnc;
-  summary->initial_objective = gnc->initial_chi2;
-  summary->final_objective = gnc->kept_chi2;  // what GNC minimized: the kept factors' chi2
-  summary->minimizer = "cairn";
+  FillFromRobustSummary(*gnc, gnc->kept_chi2, summary);
   return cairn::Status::Ok();
 }
 
-// --robust=auto: consistency-checked loop closures; its summary fills the fields the
-// vertex-space one prints.
-// `solve`: the flags' options; the first solve starts from `initial_guess`.
+// --robust=auto: consistency-checked loop closures. `solve`: the flags' options; the first
+// solve starts from `initial_guess`.
 cairn::Status OptimizeConsistently(const cairn::OptimizerOptions& solve,
                                    cairn::InitialGuess initial_guess, cairn::PoseGraph* graph,
                                    cairn::OptimizerSummary* summary,
@@ -253,10 +258,7 @@ cairn::Status OptimizeConsistently(const cairn::OptimizerOptions& solve,
   options.solve = solve;
   options.solve.initial_guess = initial_guess;
   CAIRN_RETURN_IF_ERROR(cairn::OptimizeRejectingInconsistent(graph, options, consistent));
-  static_cast<cairn::SolveSummary&>(*summary) = *consistent;
-  summary->initial_objective = consistent->initial_chi2;
-  summary->final_objective = consistent->kept_chi2;  // what was minimized: the kept factors' chi2
-  summary->minimizer = "cairn";
+  FillFromRobustSummary(*consistent, consistent->kept_chi2, summary);
   return cairn::Status::Ok();
 }
 

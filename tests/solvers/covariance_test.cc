@@ -278,6 +278,17 @@ TEST(CovarianceTest, CalibratedAsAThreeSigmaGateOnSimulatedGraphs) {
   }
 }
 
+// The factor indices of `graph`'s loop closures (binary factors between non-consecutive ids).
+std::vector<size_t> LoopClosureIndices(const PoseGraph& graph) {
+  std::vector<size_t> closures;
+  for (size_t f = 0; f < graph.factors().size(); ++f) {
+    const Factor& factor = graph.factors()[f];
+    if (IsBinaryFactor(factor) && ClassifyEdge(factor) == EdgeKind::kLoopClosure)
+      closures.push_back(f);
+  }
+  return closures;
+}
+
 // A candidate's gate distance is the chi2 the graph gains when the candidate joins it and is
 // solved again (exact for a linear model; to first order here), on loop closures left out of
 // simulated graphs, planar and 3D.
@@ -285,12 +296,7 @@ TEST(CovarianceTest, GateDistanceIsTheChi2ACandidateAdds) {
   for (World world : {World::kManhattan, World::kSphere}) {
     SCOPED_TRACE(WorldName(world));
     const testing::Planted planted = testing::PlantedGraph(world, 200, 0.0, 6);
-    std::vector<size_t> closures;
-    for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
-      const Factor& factor = planted.graph.factors()[f];
-      if (IsBinaryFactor(factor) && ClassifyEdge(factor) == EdgeKind::kLoopClosure)
-        closures.push_back(f);
-    }
+    const std::vector<size_t> closures = LoopClosureIndices(planted.graph);
     ASSERT_GE(closures.size(), 4u);
     for (size_t k = 0; k < 4; ++k) {
       const size_t left_out = closures[k * (closures.size() - 1) / 3];
@@ -327,12 +333,7 @@ TEST(CovarianceTest, LeaveOutDistanceIsTheChi2AGroupHolds) {
     testing::Planted planted = testing::PlantedGraph(world, 200, 0.0, 6);
     OptimizerSummary with_summary;
     ASSERT_TRUE(Optimize(&planted.graph, OptimizerOptions(), &with_summary).ok());
-    std::vector<size_t> closures;
-    for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
-      const Factor& factor = planted.graph.factors()[f];
-      if (IsBinaryFactor(factor) && ClassifyEdge(factor) == EdgeKind::kLoopClosure)
-        closures.push_back(f);
-    }
+    const std::vector<size_t> closures = LoopClosureIndices(planted.graph);
     ASSERT_GE(closures.size(), 9u);
     for (size_t k = 0; k < 3; ++k) {
       const std::vector<size_t> group = {closures[3 * k], closures[3 * k + 1],
@@ -373,12 +374,7 @@ TEST(CovarianceTest, GateAndLeaveOutDistancesIgnoreRobustKernels) {
   testing::Planted planted = testing::PlantedGraph(World::kManhattan, 200, 0.0, 6);
   OptimizerSummary summary;
   ASSERT_TRUE(Optimize(&planted.graph, OptimizerOptions(), &summary).ok());
-  std::vector<size_t> closures;
-  for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
-    const Factor& factor = planted.graph.factors()[f];
-    if (IsBinaryFactor(factor) && ClassifyEdge(factor) == EdgeKind::kLoopClosure)
-      closures.push_back(f);
-  }
+  const std::vector<size_t> closures = LoopClosureIndices(planted.graph);
   ASSERT_GE(closures.size(), 3u);
   Factor candidate = planted.graph.factors()[closures[0]];
   candidate.measurement[0] += 0.3;  // a closure the map disagrees with a little
