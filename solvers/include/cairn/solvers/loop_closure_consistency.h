@@ -51,8 +51,8 @@ struct ConsistencyReport {
   std::vector<size_t> rejected;
   std::vector<size_t> unchecked;
   // The supported closures grouped by mutual support (connected components of the consistent
-  // pairs among them), each ascending; a group of wrong closures from one aliased place forms
-  // its own cluster.
+  // pairs among them), each ascending, the largest first; a group of wrong closures from one
+  // aliased place forms its own cluster.
   std::vector<std::vector<size_t>> clusters;
   int64_t pairs = 0;               // pairs compared
   int64_t inconsistent_pairs = 0;  // of them, over the threshold
