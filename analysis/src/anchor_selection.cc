@@ -85,20 +85,20 @@ Status BuildPart(const GraphStructure& s, LaplacianPart which, double weight, Pa
   part->inverse.ComputeSelectedInverse();
   part->diagonal.resize(n);
   for (int r = 0; r < n; ++r) part->diagonal(r) = part->inverse.InverseBlock(r, r)(0, 0);
-  // The same matrix in elimination order for DynamicCholesky: lower triangle, sorted columns.
+  // The same matrix in elimination order for DynamicCholesky: upper triangle, sorted columns.
   const std::vector<int>& order = part->inverse.order().order;
   part->position.assign(n, 0);
   for (int k = 0; k < n; ++k) part->position[order[k]] = k;
-  internal::SparseColumns lower;
+  internal::SparseColumns upper;
   for (int k = 0; k < n; ++k) {
     for (Eigen::SparseMatrix<double>::InnerIterator it(l, order[k]); it; ++it) {
       const int p = part->position[it.row()];
-      if (p >= k) lower.Add(p, it.value());
+      if (p <= k) upper.Add(p, it.value());
     }
-    lower.EndColumn();
+    upper.EndColumn();
   }
-  lower.Finish();
-  CAIRN_RETURN_IF_ERROR(part->factor.Factorize(n, lower.column_starts, lower.rows, lower.values));
+  upper.Finish();
+  CAIRN_RETURN_IF_ERROR(part->factor.Factorize(n, upper));
   part->weight = weight;
   part->dim = which == LaplacianPart::kTranslation ? s.translation_dim : s.rotation_dim;
   return Status::Ok();

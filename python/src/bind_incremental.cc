@@ -70,7 +70,8 @@ Options of IncrementalOptimizer. Keyword arguments set fields.)doc");
                      "a variable is relinearized when its step's largest tangent coordinate "
                      "exceeds this (metres / radians)")
       .def_readwrite("refactorize_fraction", &IncrementalOptions::refactorize_fraction,
-                     "refactorize whole when more than this fraction is relinearized at once")
+                     "refactorize whole in a fresh order when re-eliminating the rows a "
+                     "relinearization changes would cost more than this fraction of the whole")
       .def_readwrite("refresh_fill_ratio", &IncrementalOptions::refresh_fill_ratio,
                      "new elimination order when the factor's fill grows past this ratio");
   DefValidate(options, "Raises InvalidArgumentError for a field out of range.");

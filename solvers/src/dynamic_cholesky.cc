@@ -118,22 +118,19 @@ Status DynamicCholesky::Finish(bool ok, const char* what, int changed_from, int 
   return status;
 }
 
-Status DynamicCholesky::Factorize(int n, const std::vector<int>& column_starts,
-                                  const std::vector<int>& rows, const std::vector<double>& values) {
+Status DynamicCholesky::Factorize(int n, const SparseColumns& upper) {
   CholmodFactor& holder = cholmod_->holder;
   holder.Free();
   n_ = 0;
-  cholmod_sparse a =
-      LowerTriangleView(n, rows.size(), const_cast<int*>(column_starts.data()),
-                        const_cast<int*>(rows.data()), const_cast<double*>(values.data()));
+  cholmod_sparse a = ColumnsView(n, upper);
+  a.stype = 1;
   holder.factor = cholmod_analyze(&a, &holder.common);
   if (holder.factor == nullptr) return CholmodFailure("analysis", holder.common);
   n_ = n;
   diagonal_.assign(n, 0.0);
   for (int j = 0; j < n; ++j) {
-    for (int p = column_starts[j]; p < column_starts[j + 1]; ++p) {
-      if (rows[p] == j) diagonal_[j] = values[p];
-    }
+    const int last = upper.column_starts[j + 1] - 1;  // rows sorted: the diagonal is last
+    if (last >= upper.column_starts[j] && upper.rows[last] == j) diagonal_[j] = upper.values[last];
   }
   return Finish(cholmod_factorize(&a, holder.factor, &holder.common), "factorization", 0, n);
 }
@@ -159,39 +156,142 @@ Status DynamicCholesky::AddRow(int k, const SparseColumns& row) {
                 "row addition", k, k + 1);
 }
 
-Status DynamicCholesky::RefactorizeFrom(int first, const SparseColumns& upper) {
-  if (!factorized()) return Status::FailedPrecondition("no factorization to refactorize");
-  CholmodFactor& holder = cholmod_->holder;
-  cholmod_factor* factor = holder.factor;
-  const int* starts = static_cast<const int*>(factor->p);
-  const int* rows = static_cast<const int*>(factor->i);
-  int* counts = static_cast<int*>(factor->nz);
-  double* values = static_cast<double*>(factor->x);
-  // Rows and columns first.. become the identity's (what cholmod_rowfac starts from): columns
-  // before `first` keep their entries above row `first` (each column's rows are sorted, the
-  // diagonal first); later columns keep their diagonal alone, D = 1.
-  for (int j = 0; j < first; ++j) {
-    const int* begin = rows + starts[j];
-    const int* end = begin + counts[j];
-    if (counts[j] > 1 && end[-1] >= first) {
-      counts[j] = static_cast<int>(std::lower_bound(begin + 1, end, first) - begin);
+namespace {
+
+// A simplicial LDL^T factor's arrays: column j holds counts[j] entries from starts[j] on, the
+// diagonal (D_j) first, then the rows below it in ascending order.
+struct FactorColumns {
+  const int* starts;
+  const int* rows;
+  const int* counts;
+  double* values;
+
+  explicit FactorColumns(const cholmod_factor& factor)
+      : starts(static_cast<const int*>(factor.p)),
+        rows(static_cast<const int*>(factor.i)),
+        counts(static_cast<const int*>(factor.nz)),
+        values(static_cast<double*>(factor.x)) {}
+  // The elimination tree: a column's first row below the diagonal, -1 at a root.
+  int Parent(int j) const { return counts[j] > 1 ? rows[starts[j] + 1] : -1; }
+  // The position of row `row` in column j below the diagonal, -1 when not in its pattern.
+  int Find(int j, int row) const {
+    const int* begin = rows + starts[j] + 1;
+    const int* end = rows + starts[j] + counts[j];
+    const int* at = std::lower_bound(begin, end, row);
+    return at != end && *at == row ? static_cast<int>(at - rows) : -1;
+  }
+};
+
+}  // namespace
+
+std::vector<int> DynamicCholesky::RowsAffectedBy(const std::vector<int>& changed) const {
+  std::vector<int> rows;
+  if (!factorized()) return rows;
+  const FactorColumns columns(*cholmod_->holder.factor);
+  std::vector<char> marked(n_, 0);
+  for (int j : changed) {
+    for (int k = j; k >= 0 && !marked[k]; k = columns.Parent(k)) {
+      marked[k] = 1;
+      rows.push_back(k);
     }
   }
-  for (int j = first; j < n_; ++j) {
-    counts[j] = 1;
-    values[starts[j]] = 1.0;
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+double DynamicCholesky::EliminationWork(const std::vector<int>* rows) const {
+  if (!factorized()) return 0.0;
+  const FactorColumns columns(*cholmod_->holder.factor);
+  double work = 0.0;
+  const auto add = [&](int j) {
+    work += static_cast<double>(columns.counts[j]) * columns.counts[j];
+  };
+  if (rows != nullptr) {
+    for (int j : *rows) add(j);
+  } else {
+    for (int j = 0; j < n_; ++j) add(j);
   }
-  for (int j = first; j < n_; ++j) {
-    const int last = upper.column_starts[j + 1] - 1;
-    diagonal_[j] =
-        last >= upper.column_starts[j] && upper.rows[last] == j ? upper.values[last] : 0.0;
+  return work;
+}
+
+Status DynamicCholesky::RefactorizeRows(const std::vector<int>& rows, const SparseColumns& upper) {
+  if (!factorized()) return Status::FailedPrecondition("no factorization to refactorize");
+  const FactorColumns columns(*cholmod_->holder.factor);
+  // The elimination tree's children, for each row's pattern.
+  std::vector<int> child_starts(n_ + 1, 0);
+  for (int j = 0; j < n_; ++j) {
+    if (const int parent = columns.Parent(j); parent >= 0) ++child_starts[parent + 1];
   }
-  cholmod_sparse view = ColumnsView(n_, upper);
-  view.stype = 1;
-  double beta[2] = {0.0, 0.0};
-  return Finish(cholmod_rowfac(&view, nullptr, beta, static_cast<size_t>(first),
-                               static_cast<size_t>(n_), factor, &holder.common),
-                "partial refactorization", first, n_);
+  for (int j = 0; j < n_; ++j) child_starts[j + 1] += child_starts[j];
+  std::vector<int> children(child_starts[n_]);
+  std::vector<int> next(child_starts.begin(), child_starts.end() - 1);
+  for (int j = 0; j < n_; ++j) {
+    if (const int parent = columns.Parent(j); parent >= 0) children[next[parent]++] = j;
+  }
+  // Up-looking elimination of each row k in turn (the rows before it are final): with y = A's
+  // entries above the diagonal in column k, L(k, j) = y_j / D_j and y -= L(:, j) y_j over the
+  // row's pattern in ascending order, D_k = A_kk - sum_j L(k, j) y_j.
+  std::vector<double> y(n_, 0.0);
+  std::vector<int> in_row(n_, -1);    // in_row[j] == k: L(k, j) is in row k's pattern
+  std::vector<int> position(n_, -1);  // of L(k, j) in column j's arrays
+  std::vector<int> pattern, stack;
+  const auto fail = [&](const char* why) {
+    cholmod_->holder.Free();
+    n_ = 0;
+    return Status::FailedPrecondition(std::string("partial refactorization: ") + why);
+  };
+  for (int k : rows) {
+    // Row k's pattern: the part of k's subtree whose columns reach row k (a connected subtree
+    // in a Cholesky factor's pattern).
+    pattern.clear();
+    stack.assign(1, k);
+    while (!stack.empty()) {
+      const int x = stack.back();
+      stack.pop_back();
+      for (int c = child_starts[x]; c < child_starts[x + 1]; ++c) {
+        const int child = children[c];
+        const int at = columns.Find(child, k);
+        if (at < 0) continue;
+        in_row[child] = k;
+        position[child] = at;
+        pattern.push_back(child);
+        stack.push_back(child);
+      }
+    }
+    std::sort(pattern.begin(), pattern.end());
+    double d = 0.0;
+    for (int q = upper.column_starts[k]; q < upper.column_starts[k + 1]; ++q) {
+      const int row = upper.rows[q];
+      if (row == k) {
+        d += upper.values[q];
+      } else if (row < k && in_row[row] == k) {
+        y[row] += upper.values[q];
+      } else {
+        return fail("an entry of A outside the factor's pattern");
+      }
+    }
+    diagonal_[k] = d;
+    for (int j : pattern) {
+      const double yj = y[j];
+      y[j] = 0.0;
+      const int begin = columns.starts[j];
+      for (int q = begin + 1; q < position[j]; ++q) {
+        const int row = columns.rows[q];
+        if (in_row[row] != k) return fail("the factor's pattern is not closed");
+        y[row] -= columns.values[q] * yj;
+      }
+      const double l = yj / columns.values[begin];
+      d -= l * yj;
+      columns.values[position[j]] = l;
+    }
+    if (!(d > kRelativePivotTolerance * diagonal_[k]) || !std::isfinite(d)) {
+      return fail(
+          "the normal equations are not positive definite (a vertex is not fully "
+          "determined by its factors)");
+    }
+    columns.values[columns.starts[k]] = d;
+  }
+  return Status::Ok();
 }
 
 Status DynamicCholesky::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const {

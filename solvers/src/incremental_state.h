@@ -24,9 +24,11 @@ namespace cairn::internal {
 // factors (with their Jacobians at the points they were linearized at, for downdates) and the
 // factorized normal equations. incremental_optimizer.cc keeps the data, incremental_system.cc
 // the linear system.
+using Point = std::array<double, kMaxVertexAmbientSize>;  // a vertex's ambient coordinates
+
 struct IncrementalVariable {
-  std::array<double, kMaxVertexAmbientSize> point{};  // linearization point (ambient)
-  const ceres::Manifold* manifold = nullptr;          // in the system (may hold a gauge rotation)
+  Point point{};                              // linearization point (ambient)
+  const ceres::Manifold* manifold = nullptr;  // in the system (may hold a gauge rotation)
   int offset = -1;    // first scalar in the system's elimination order; -1: not in the system
   int tangent = 0;    // its scalars in the system
   bool held = false;  // held whole (FIX'd or the gauge): never in the system
@@ -83,17 +85,22 @@ class IncrementalState {
  private:
   // A full factorization at the current estimate in a fresh order, with the gauge chosen anew.
   Status Refresh();
+  // The same with the gauge and the components kept: the variables `in_system` (by index), the
+  // linearization points moved to `estimates` (CurrentEstimates').
+  Status Refactorize(const std::vector<char>& in_system, const std::vector<Point>& estimates);
+  // Every variable's estimate: its point moved by its step (on its manifold).
+  Status CurrentEstimates(std::vector<Point>* estimates) const;
   // Whether the pending changes keep the gauge and fit the capacity (else: Refresh).
   bool PendingFitsIncrementally();
   // Applies pending factors, new vertices and removals as modifications of the factorization.
   Status ApplyPending();
   // Moves the variables' linearization points by their solved steps and replaces their factors'
-  // terms: by a downdate and an update (few rows) or by refactorizing from the first row they
-  // touch. `*factors`: how many factors were relinearized.
+  // terms: by a downdate and an update (few rows) or by refactorizing the rows they change (the
+  // elimination-tree ancestors of their variables). `*factors`: how many were relinearized.
   Status Relinearize(const std::vector<int>& variables, int* factors);
-  // A's upper triangle in the columns from `first` on (earlier columns empty), from the factors'
-  // stored linearizations; free slots hold the identity.
-  void UpperColumnsFrom(int first, SparseColumns* upper);
+  // A's upper triangle in the columns of the variables with a scalar in `rows` (ascending; the
+  // other columns empty, the free slots the identity's), from the factors' stored linearizations.
+  void UpperColumnsOf(const std::vector<int>& rows, SparseColumns* upper);
   Status Solve();
   Status LinearizeSlot(int slot);
   // The system scalars of a factor's variables in the system, in its Jacobian's column order.

@@ -9,9 +9,8 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <numeric>
 #include <string>
-
-#include <Eigen/SparseCore>
 
 #include "cairn/core/variable_type.h"
 #include "cairn/core/vertex.h"
@@ -26,10 +25,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // Relinearized factors with at most this many residual rows in all are downdated and updated in
-// the factorization (a pass per 8 rows along their elimination-tree paths); more are
-// refactorized from the first row they touch. Measured on the first 5,000 steps of city10000
-// (cairn_bench_online, relinearization threshold 0.01, refactorize_fraction 1.1): 16 rows 2.54 ms
-// per step, 48 2.25, 150 2.13, 400 2.60; 128 is taken between the two best.
+// the factorization (a pass per 8 rows along their elimination-tree paths); more re-eliminate
+// the rows they change. Measured on city10000 (cairn_bench_online, the defaults of the time):
+// 0 rows 10.3 ms per step, 32 6.3, 128 4.6 (two runs at a time); with refactorization from the
+// first row touched, earlier: 16 rows 2.54 ms over the first 5,000 steps, 48 2.25, 150 2.13,
+// 400 2.60.
 constexpr int kMaxModifiedRows = 128;
 
 double SecondsSince(Clock::time_point start) {
@@ -116,13 +116,6 @@ void IncrementalState::ResetComponents() {
 }
 
 Status IncrementalState::Refresh() {
-  // The current estimate becomes every variable's linearization point.
-  // (All computed before any is assigned, so a failure leaves the estimate as it was.)
-  const int count = static_cast<int>(variables_.size());
-  std::vector<std::array<double, kMaxVertexAmbientSize>> estimates(count);
-  for (int v = 0; v < count; ++v) CAIRN_RETURN_IF_ERROR(Estimate(v, estimates[v].data()));
-  for (int v = 0; v < count; ++v) variables_[v].point = estimates[v];
-  delta_.setZero();
   // The gauge, chosen anew (gauge.h), and the components it leaves.
   std::vector<const Factor*> alive;
   alive.reserve(alive_factors_);
@@ -130,6 +123,9 @@ Status IncrementalState::Refresh() {
     if (slot.alive) alive.push_back(&slot.factor);
   }
   const GaugeChoice gauge = ChooseGauge(GaugeInputOf(graph_, alive));
+  // (Formed before anything is assigned, so a failure leaves the state as it was.)
+  std::vector<Point> estimates;
+  CAIRN_RETURN_IF_ERROR(CurrentEstimates(&estimates));
   ResetComponents();
   system_components_ = 0;
   for (const GaugeChoice::Component& component : gauge.components) {
@@ -146,14 +142,12 @@ Status IncrementalState::Refresh() {
     info.gauge_id = graph_.vertices()[component.root].id;
     info.gauge_holds = graph_.VariableTypeOf(graph_.vertices()[component.root]).holds_gauge;
   }
-  // Which variables are in the system, with which manifold, in a fill-reducing order.
-  std::vector<int> system_index(count, -1);
-  std::vector<int> system_variables;
-  for (int v = 0; v < count; ++v) {
+  // Which variables are in the system, with which manifold.
+  std::vector<char> in_system(variables_.size(), 0);
+  for (size_t v = 0; v < variables_.size(); ++v) {
     IncrementalVariable& variable = variables_[v];
     const Vertex& vertex = graph_.vertices()[v];
     const VariableType& type = graph_.VariableTypeOf(vertex);
-    variable.offset = -1;
     // A vertex without factors is its own component to the rule, held whole; here it is only
     // not in the system yet (fresh), and enters it with its first factor.
     const bool with_factors = !variable.factors.empty();
@@ -167,13 +161,35 @@ Status IncrementalState::Refresh() {
       variable.manifold = kind == VertexKind::kSE2 ? &se2_rotation_held_ : &se3_rotation_held_;
       variable.tangent = variable.manifold->TangentSize();
     }
-    if (variable.held || variable.factors.empty()) continue;
+    in_system[v] = !variable.held && with_factors;
+  }
+  return Refactorize(in_system, estimates);
+}
+
+Status IncrementalState::CurrentEstimates(std::vector<Point>* estimates) const {
+  estimates->assign(variables_.size(), Point{});
+  for (size_t v = 0; v < variables_.size(); ++v)
+    CAIRN_RETURN_IF_ERROR(Estimate(static_cast<int>(v), (*estimates)[v].data()));
+  return Status::Ok();
+}
+
+Status IncrementalState::Refactorize(const std::vector<char>& in_system,
+                                     const std::vector<Point>& estimates) {
+  // The current estimate becomes every variable's linearization point.
+  const int count = static_cast<int>(variables_.size());
+  for (int v = 0; v < count; ++v) variables_[v].point = estimates[v];
+  // A fill-reducing order of the variables in the system.
+  std::vector<int> system_index(count, -1);
+  std::vector<int> system_variables;
+  double scalars = 0.0;
+  for (int v = 0; v < count; ++v) {
+    variables_[v].offset = -1;
+    if (!in_system[v]) continue;
     system_index[v] = static_cast<int>(system_variables.size());
     system_variables.push_back(v);
+    scalars += variables_[v].tangent;
   }
   std::vector<std::vector<int>> adjacency(system_variables.size());
-  double scalars = 0.0;
-  for (int v : system_variables) scalars += variables_[v].tangent;
   for (const IncrementalFactor& slot : factors_) {
     if (!slot.alive) continue;
     for (int a : slot.variables) {
@@ -195,10 +211,9 @@ Status IncrementalState::Refresh() {
   capacity_ = 2 * used_ + 8 * kMaxVertexAmbientSize;
   variable_at_scalar_.assign(capacity_, -1);
   for (int v : system_variables) variable_at_scalar_[variables_[v].offset] = v;
-  // The normal equations at the points: J^T J's lower triangle and b.
+  // The normal equations at the points: b and J^T J's upper triangle.
   gradient_ = Eigen::VectorXd::Zero(capacity_);
   delta_ = Eigen::VectorXd::Zero(capacity_);
-  std::vector<Eigen::Triplet<double>> entries;
   std::vector<int> scalars_of;
   for (size_t s = 0; s < factors_.size(); ++s) {
     IncrementalFactor& slot = factors_[s];
@@ -209,25 +224,14 @@ Status IncrementalState::Refresh() {
     if (scalars_of.empty()) continue;
     slot.in_system = true;
     AccumulateGradient(slot, 1.0);
-    const Eigen::MatrixXd jtj =
-        slot.linearization.jacobian.transpose() * slot.linearization.jacobian;
-    for (size_t p = 0; p < scalars_of.size(); ++p) {
-      for (size_t q = 0; q < scalars_of.size(); ++q) {
-        if (scalars_of[p] >= scalars_of[q])
-          entries.emplace_back(scalars_of[p], scalars_of[q], jtj(p, q));
-      }
-    }
   }
-  for (int k = used_; k < capacity_; ++k) entries.emplace_back(k, k, 1.0);
-  Eigen::SparseMatrix<double> lower(capacity_, capacity_);
-  lower.setFromTriplets(entries.begin(), entries.end());
-  lower.makeCompressed();
-  const std::vector<int> starts(lower.outerIndexPtr(), lower.outerIndexPtr() + capacity_ + 1);
-  const std::vector<int> rows(lower.innerIndexPtr(), lower.innerIndexPtr() + lower.nonZeros());
-  const std::vector<double> values(lower.valuePtr(), lower.valuePtr() + lower.nonZeros());
+  std::vector<int> all(used_);
+  std::iota(all.begin(), all.end(), 0);
+  SparseColumns upper;
+  UpperColumnsOf(all, &upper);
   pending_factors_.clear();
   removed_factors_.clear();
-  CAIRN_RETURN_IF_ERROR(cholesky_.Factorize(capacity_, starts, rows, values));
+  CAIRN_RETURN_IF_ERROR(cholesky_.Factorize(capacity_, upper));
   ++refactorizations_;
   nonzeros_per_scalar_ = (cholesky_.factor_nonzeros() - (capacity_ - used_)) / std::max(1, used_);
   needs_refresh_ = false;
@@ -377,7 +381,8 @@ Status IncrementalState::ApplyPending() {
 
 Status IncrementalState::Relinearize(const std::vector<int>& variables, int* factor_count) {
   // The relinearized variables' factors change A's values (not its pattern) in the rows and
-  // columns of their variables: the factorization is recomputed from the first of those on.
+  // columns of their variables: the factor's rows there and above them in the elimination tree
+  // change.
   std::vector<int> slots;
   for (int v : variables) {
     IncrementalVariable& variable = variables_[v];
@@ -390,12 +395,32 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
   std::sort(slots.begin(), slots.end());
   slots.erase(std::unique(slots.begin(), slots.end()), slots.end());
   // Few factors: a downdate at the old linearization and an update at the new one cost a few
-  // passes along their elimination-tree paths; more: refactorize from the first row they touch.
-  int rows = 0;
-  for (int slot : slots) rows += factors_[slot].in_system ? factors_[slot].type->error_size : 0;
-  const bool modify = rows <= kMaxModifiedRows;
+  // passes along their elimination-tree paths; more: re-eliminate the rows they change.
+  int residuals = 0;
+  for (int slot : slots)
+    residuals += factors_[slot].in_system ? factors_[slot].type->error_size : 0;
+  const bool modify = residuals <= kMaxModifiedRows;
   SparseColumns old_columns, new_columns;
-  int first = used_;
+  std::vector<int> changed;  // the scalars of the relinearized factors' variables
+  std::vector<int> scalars_of;
+  for (int slot : slots) {
+    if (!factors_[slot].in_system) continue;
+    SystemScalarsOf(factors_[slot], &scalars_of);
+    changed.insert(changed.end(), scalars_of.begin(), scalars_of.end());
+  }
+  std::vector<int> rows;
+  if (!modify) {
+    // Re-eliminating most of the factor costs more than a refresh, whose fresh order has less fill.
+    rows = cholesky_.RowsAffectedBy(changed);
+    if (cholesky_.EliminationWork(&rows) >
+        options_.refactorize_fraction * cholesky_.EliminationWork(nullptr)) {
+      std::vector<char> in_system(variables_.size());
+      for (size_t v = 0; v < variables_.size(); ++v) in_system[v] = variables_[v].offset >= 0;
+      std::vector<Point> estimates;
+      CAIRN_RETURN_IF_ERROR(CurrentEstimates(&estimates));
+      return Refactorize(in_system, estimates);  // the gauge and the components as they are
+    }
+  }
   for (int slot : slots) {
     IncrementalFactor& factor = factors_[slot];
     if (!factor.in_system) continue;
@@ -404,9 +429,6 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
     CAIRN_RETURN_IF_ERROR(LinearizeSlot(slot));
     AccumulateGradient(factor, 1.0);
     if (modify) AppendColumns(factor, used_, &new_columns);
-    for (int v : factor.variables) {
-      if (variables_[v].offset >= 0) first = std::min(first, variables_[v].offset);
-    }
   }
   *factor_count = static_cast<int>(slots.size());
   if (modify) {
@@ -416,13 +438,13 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
     return cholesky_.Modify(false, old_columns);
   }
   SparseColumns upper;
-  UpperColumnsFrom(first, &upper);
-  return cholesky_.RefactorizeFrom(first, upper);
+  UpperColumnsOf(rows, &upper);
+  return cholesky_.RefactorizeRows(rows, upper);
 }
 
-void IncrementalState::UpperColumnsFrom(int first, SparseColumns* upper) {
-  // Column block of each variable v from `first` on: J_u^T J_v summed over v's factors, for
-  // every variable u of those factors eliminated no later than v, rows in elimination order.
+void IncrementalState::UpperColumnsOf(const std::vector<int>& rows, SparseColumns* upper) {
+  // Column block of each variable v with a scalar in `rows`: J_u^T J_v summed over v's factors,
+  // for every variable u of those factors eliminated no later than v, rows in elimination order.
   struct Term {
     int offset, tangent;     // u's
     int u_column, v_column;  // their first columns in the factor's Jacobian
@@ -434,8 +456,10 @@ void IncrementalState::UpperColumnsFrom(int first, SparseColumns* upper) {
   const auto empty_until = [&](int end) {
     for (; column < end; ++column) upper->EndColumn();
   };
-  for (int scalar = first; scalar < used_;) {
-    const int v = variable_at_scalar_[scalar];
+  for (size_t next = 0; next < rows.size();) {
+    int start = rows[next];
+    while (variable_at_scalar_[start] < 0) --start;  // the variable's first scalar
+    const int v = variable_at_scalar_[start];
     const IncrementalVariable& variable = variables_[v];
     empty_until(variable.offset);
     terms.clear();
@@ -478,10 +502,11 @@ void IncrementalState::UpperColumnsFrom(int first, SparseColumns* upper) {
       upper->EndColumn();
       ++column;
     }
-    scalar = variable.offset + variable.tangent;
+    while (next < rows.size() && rows[next] < variable.offset + variable.tangent) ++next;
   }
+  empty_until(used_);
   for (; column < capacity_; ++column) {
-    if (column >= used_) upper->Add(column, 1.0);  // a free slot
+    upper->Add(column, 1.0);  // a free slot
     upper->EndColumn();
   }
 }
@@ -561,18 +586,12 @@ Status IncrementalState::Update(const UpdateBudget& budget, UpdateSummary* summa
       break;
     }
     summary->relinearized_variables += static_cast<int>(over.size());
-    int in_system = 0;
-    for (const IncrementalVariable& variable : variables_) in_system += variable.offset >= 0;
-    if (over.size() > options_.refactorize_fraction * in_system) {
-      CAIRN_RETURN_IF_ERROR(modify_or_refresh([&] { return Refresh(); }));
-    } else {
-      CAIRN_RETURN_IF_ERROR(modify_or_refresh([&] {
-        int factors = 0;
-        Status status = Relinearize(over, &factors);
-        summary->relinearized_factors += factors;
-        return status;
-      }));
-    }
+    CAIRN_RETURN_IF_ERROR(modify_or_refresh([&] {
+      int factors = 0;
+      Status status = Relinearize(over, &factors);
+      summary->relinearized_factors += factors;
+      return status;
+    }));
   }
   summary->refactorized = refactorizations_ > refactorizations_before;
   summary->seconds = SecondsSince(start);

@@ -2,11 +2,11 @@
 // as a fresh factorization of the modified matrix does.
 #include "cairn/solvers/dynamic_cholesky.h"
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
 #include <Eigen/Dense>
-#include <Eigen/SparseCore>
 
 #include "gtest/gtest.h"
 
@@ -28,15 +28,20 @@ Eigen::MatrixXd RandomSpd(int n, std::mt19937* rng) {
   return a;
 }
 
+SparseColumns UpperColumns(const Eigen::MatrixXd& a) {
+  SparseColumns upper;
+  for (int j = 0; j < a.cols(); ++j) {
+    for (int i = 0; i <= j; ++i) {
+      if (a(i, j) != 0.0) upper.Add(i, a(i, j));
+    }
+    upper.EndColumn();
+  }
+  upper.Finish();
+  return upper;
+}
+
 Status FactorizeDense(const Eigen::MatrixXd& a, DynamicCholesky* cholesky) {
-  const Eigen::MatrixXd lower_dense = a.triangularView<Eigen::Lower>();
-  Eigen::SparseMatrix<double> lower = lower_dense.sparseView();
-  lower.makeCompressed();
-  const int n = static_cast<int>(a.rows());
-  return cholesky->Factorize(
-      n, std::vector<int>(lower.outerIndexPtr(), lower.outerIndexPtr() + n + 1),
-      std::vector<int>(lower.innerIndexPtr(), lower.innerIndexPtr() + lower.nonZeros()),
-      std::vector<double>(lower.valuePtr(), lower.valuePtr() + lower.nonZeros()));
+  return cholesky->Factorize(static_cast<int>(a.rows()), UpperColumns(a));
 }
 
 void ExpectSolves(const DynamicCholesky& cholesky, const Eigen::MatrixXd& a) {
@@ -101,29 +106,87 @@ TEST(DynamicCholeskyTest, AddedRowsSolveAsAFreshFactorization) {
   }
 }
 
-TEST(DynamicCholeskyTest, PartialRefactorizationSolvesAsAFreshFactorization) {
-  std::mt19937 rng(7);
-  const int n = 40, first = 25;
-  Eigen::MatrixXd a = RandomSpd(n, &rng);
+// Two chains, 0..19 and 20..39, joined by a dense separator 40..44 eliminated last: the
+// elimination tree has two branches under the separator.
+Eigen::MatrixXd TwoBranches(std::mt19937* rng) {
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  const int n = 45;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i + 1 < 40; ++i) {
+    if (i != 19) a(i, i + 1) = a(i + 1, i) = value(*rng);
+  }
+  for (int s = 40; s < n; ++s) {
+    for (int t = 40; t < s; ++t) a(s, t) = a(t, s) = value(*rng);
+    a(s, 7) = a(7, s) = value(*rng);
+    a(s, 33) = a(33, s) = value(*rng);
+  }
+  for (int i = 0; i < n; ++i) a(i, i) = a.row(i).cwiseAbs().sum() + 1.0;
+  return a;
+}
+
+TEST(DynamicCholeskyTest, RowsAffectedAreTheAncestorsOfTheChangedOnes) {
+  std::mt19937 rng(11);
+  const Eigen::MatrixXd a = TwoBranches(&rng);
   DynamicCholesky cholesky;
   ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
-  // New values in the rows and columns from `first` on, the pattern unchanged.
-  for (int i = 0; i < n; ++i) {
-    for (int j = std::max(i, first); j < n; ++j) {
-      if (a(i, j) != 0.0 && i != j) a(i, j) = a(j, i) = 0.5 * a(i, j);
+  // Row 3 of the first chain: its ancestors are 3..19 (fill up the chain to the separator's
+  // coupling at 7, then the chain's own links) and the separator; the second chain is untouched.
+  const std::vector<int> rows = cholesky.RowsAffectedBy({3, 3});
+  std::vector<int> expected;
+  for (int k = 3; k < 20; ++k) expected.push_back(k);
+  for (int k = 40; k < 45; ++k) expected.push_back(k);
+  EXPECT_EQ(rows, expected);
+  EXPECT_EQ(cholesky.RowsAffectedBy({44}), std::vector<int>{44});
+}
+
+TEST(DynamicCholeskyTest, RefactorizedRowsSolveAsAFreshFactorization) {
+  std::mt19937 rng(13);
+  Eigen::MatrixXd a = TwoBranches(&rng);
+  DynamicCholesky cholesky;
+  ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
+  // First a modification that grows the factor's pattern (a coupling of 2 and 12, and of 25 and
+  // the separator), so the rows are recomputed in a pattern CHOLMOD has extended.
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(a.rows(), 2);
+  c(2, 0) = 0.8, c(12, 0) = -0.6, c(25, 1) = 0.5, c(42, 1) = 0.4;
+  ASSERT_TRUE(cholesky.Modify(true, Columns(c)).ok());
+  a += c * c.transpose();
+  // New values in the rows and columns of 5 and 41 (the pattern kept).
+  for (int changed : {5, 41}) {
+    for (int i = 0; i < a.rows(); ++i) {
+      if (i != changed && a(i, changed) != 0.0) a(i, changed) = a(changed, i) *= 0.5;
     }
+    a(changed, changed) += 2.0;
   }
-  for (int j = first; j < n; ++j) a(j, j) += 2.0;
-  SparseColumns upper;
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; j >= first && i <= j; ++i) {
-      if (a(i, j) != 0.0) upper.Add(i, a(i, j));
-    }
-    upper.EndColumn();
-  }
-  upper.Finish();
-  ASSERT_TRUE(cholesky.RefactorizeFrom(first, upper).ok());
+  const std::vector<int> rows = cholesky.RowsAffectedBy({5, 41});
+  EXPECT_LT(rows.size(), 30u);  // the second chain (20..39) is not recomputed
+  EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [](int k) { return k >= 20 && k < 40; }), 0);
+  ASSERT_TRUE(cholesky.RefactorizeRows(rows, UpperColumns(a)).ok());
   ExpectSolves(cholesky, a);
+  // The work of the recomputed rows is part of the whole's.
+  EXPECT_GT(cholesky.EliminationWork(&rows), 0.0);
+  EXPECT_LT(cholesky.EliminationWork(&rows), cholesky.EliminationWork(nullptr));
+}
+
+TEST(DynamicCholeskyTest, RefactorizedRowsRefuseWhatTheFactorCannotHold) {
+  std::mt19937 rng(17);
+  const Eigen::MatrixXd a = TwoBranches(&rng);
+  // An entry outside the factor's pattern: row 0 coupled to row 30 of the other branch.
+  Eigen::MatrixXd coupled = a;
+  coupled(0, 30) = coupled(30, 0) = 0.1;
+  DynamicCholesky cholesky;
+  ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
+  Status status = cholesky.RefactorizeRows(cholesky.RowsAffectedBy({0, 30}), UpperColumns(coupled));
+  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition) << status.ToString();
+  EXPECT_FALSE(cholesky.factorized());
+  // A value change that leaves A indefinite.
+  Eigen::MatrixXd indefinite = a;
+  indefinite(10, 10) = -1.0;
+  ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
+  status = cholesky.RefactorizeRows(cholesky.RowsAffectedBy({10}), UpperColumns(indefinite));
+  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition) << status.ToString();
+  EXPECT_FALSE(cholesky.factorized());
+  EXPECT_EQ(cholesky.RefactorizeRows({0}, UpperColumns(a)).code(),
+            Status::Code::kFailedPrecondition);  // nothing factorized
 }
 
 TEST(DynamicCholeskyTest, ASingularMatrixIsRefused) {

@@ -110,9 +110,9 @@ TEST(IncrementalOptimizerTest, ReplayEqualsTheBatchOptimumAfterUpdates3d) {
 }
 
 // With refreshes only where the data forces them (the gauge, the capacity), the steps go through
-// the modifications: row additions, updates, relinearization by downdate/update and by partial
-// refactorization. Checked every 10 steps, at the default threshold (0.01 misses 1e-6 here by up
-// to 1.3x; 1e-4 meets it as well).
+// the modifications: row additions, updates, relinearization by downdate/update and by
+// re-elimination of the rows it changes. Checked every 10 steps, at the default threshold (0.01
+// misses 1e-6 here by up to 1.3x; 1e-4 meets it as well).
 TEST(IncrementalOptimizerTest, ModificationsAloneReachTheBatchOptimum) {
   IncrementalOptions options;
   options.refactorize_fraction = 1.0;

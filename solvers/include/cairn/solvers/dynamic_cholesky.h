@@ -41,10 +41,9 @@ class DynamicCholesky {
   DynamicCholesky();
   ~DynamicCholesky();  // not copyable: it owns a CHOLMOD factor
 
-  // Factorizes A fresh: its lower triangle in compressed columns (rows sorted; a free slot holds
-  // 1 on its diagonal alone). FailedPrecondition when A is not positive definite.
-  Status Factorize(int n, const std::vector<int>& column_starts, const std::vector<int>& rows,
-                   const std::vector<double>& values);
+  // Factorizes A fresh: `upper`, n columns of its upper triangle (rows <= column, finished; a
+  // free slot holds 1 on its diagonal alone). FailedPrecondition when A is not positive definite.
+  Status Factorize(int n, const SparseColumns& upper);
   // A += C C^T (add) or A -= C C^T; C has n rows, finished (SparseColumns::Finish).
   // FailedPrecondition when the result is not positive definite (the factor is then unusable
   // until the next Factorize).
@@ -52,11 +51,21 @@ class DynamicCholesky {
   // Row and column k of A, until now the identity's, become `row` (one column: entries at
   // indices <= k, the diagonal included, finished).
   Status AddRow(int k, const SparseColumns& row);
-  // Recomputes rows and columns first..n-1 of the factor from A's columns first..n-1 (`upper`: n
-  // columns of A's upper triangle, rows <= column, finished; the columns before `first` are not
-  // read), keeping rows 0..first-1: what a change of A's values confined to those rows and
-  // columns needs (A's pattern unchanged), at the cost of factorizing its trailing part only.
-  Status RefactorizeFrom(int first, const SparseColumns& upper);
+  // The rows of the factor that change when A's values change in rows and columns `changed`
+  // (any order, repeats allowed): those and their ancestors in the factor's elimination tree,
+  // ascending.
+  std::vector<int> RowsAffectedBy(const std::vector<int>& changed) const;
+  // The work of eliminating `rows` (all of them when null): the sum of their columns' squared
+  // lengths in the factor, proportional to the flops.
+  double EliminationWork(const std::vector<int>* rows) const;
+  // Recomputes the factor's `rows` (RowsAffectedBy's answer) from A's columns there (`upper`: n
+  // columns of A's upper triangle, rows <= column, finished; only the listed columns are read),
+  // keeping every other row: what a change of A's values confined to the changed rows and
+  // columns needs (within the factor's pattern), at the cost of eliminating the listed rows
+  // alone: iSAM2's partial re-elimination, on the factor's own elimination tree.
+  // FailedPrecondition when A is not positive definite or an entry falls outside the pattern
+  // (the factor is then unusable until the next Factorize).
+  Status RefactorizeRows(const std::vector<int>& rows, const SparseColumns& upper);
   // x = A^-1 b (b and x: n entries, or n x k for k right-hand sides).
   Status Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const;
 
