@@ -89,7 +89,8 @@ DEFINE_bool(repair_information, false,
 DEFINE_int32(sphere_rings, 20, "embedded default: rings of the simulated sphere");
 DEFINE_int32(sphere_poses_per_ring, 40, "embedded default: poses per ring");
 DEFINE_string(plot, "",
-              "write an SVG of the graph before (initial guess, grey) and after optimization");
+              "write an SVG of the graph before (initial guess, grey) and after optimization; "
+              "with --robust=gnc_*/auto the rejected loop closures dashed in red");
 DEFINE_string(plot_view, "xy", "--plot's view: xy (top-down) or xz (side view)");
 DEFINE_string(
     robust, "none",
@@ -205,10 +206,11 @@ cairn::Status ComputeCovariances(
 // --plot: the initial guess (grey) under the optimized graph, in one SVG.
 cairn::Status WritePlot(const cairn::PoseGraph& before, const cairn::PoseGraph& after,
                         const std::string& name, const std::string& init,
-                        const cairn::OptimizerSummary& summary, cairn::PlotOptions options,
-                        cairn::AtomicFileSet* outputs) {
+                        const cairn::OptimizerSummary& summary, const std::vector<size_t>* rejected,
+                        cairn::PlotOptions options, cairn::AtomicFileSet* outputs) {
   cairn::GraphPlotSources sources;
   sources.estimate = &after;
+  sources.rejected_factors = rejected;
   sources.estimate_label = "optimized";
   sources.initial = &before;
   sources.initial_label = init == "file"            ? "initial guess (the file's)"
@@ -503,7 +505,10 @@ int Main(int argc, char** argv) {
   }
   if (before != nullptr) {
     const bool tree = report.vertices_from_factors && init_used == "file";
-    status = WritePlot(*before, graph, name, tree ? "spanning_tree" : init_used, summary,
+    const std::vector<size_t>* rejected = gnc          ? &gnc_summary.rejected
+                                          : consistent ? &consistent_summary.rejected
+                                                       : nullptr;
+    status = WritePlot(*before, graph, name, tree ? "spanning_tree" : init_used, summary, rejected,
                        plot_options, &outputs);
     if (!status.ok()) return Fail(status);
   }

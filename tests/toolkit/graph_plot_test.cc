@@ -71,6 +71,43 @@ TEST(GraphPlotTest, OdometryAndLoopClosuresLandInDifferentLayers) {
   EXPECT_THAT(svg, HasSubstr(">est: odometry</text>"));
 }
 
+TEST(GraphPlotTest, RejectedFactorsAreDrawnApartFromTheKeptLoopClosures) {
+  PoseGraph graph = testing::GraphFromText(kSquare);
+  const std::vector<size_t> rejected = {4};  // the diagonal 0 -> 2
+  GraphPlotSources sources;
+  sources.estimate = &graph;
+  sources.estimate_label = "est";
+  sources.rejected_factors = &rejected;
+  std::vector<PlotLayer> layers;
+  ASSERT_TRUE(MakeGraphPlotLayers(sources, &layers).ok());
+  const PlotLayer* loops = FindLayer(layers, "est: loop closures");
+  const PlotLayer* dropped = FindLayer(layers, "est: rejected");
+  ASSERT_NE(loops, nullptr);
+  ASSERT_NE(dropped, nullptr);
+  ASSERT_EQ(loops->segments.size(), 1u);  // 3 -> 0 kept
+  EXPECT_EQ(loops->segments[0].first, Eigen::Vector3d(0, 1, 0));
+  ASSERT_EQ(dropped->segments.size(), 1u);
+  EXPECT_EQ(dropped->segments[0].first, Eigen::Vector3d(0, 0, 0));
+  EXPECT_EQ(dropped->segments[0].second, Eigen::Vector3d(1, 1, 0));
+  EXPECT_EQ(dropped->color, kRejectedColor);
+  EXPECT_EQ(dropped->dash, PlotDash::kDashed);
+  // Above the odometry, under the poses.
+  EXPECT_EQ(layers[layers.size() - 2].name, "est: rejected");
+  EXPECT_EQ(layers.back().name, "est: poses");
+  // Nothing rejected: no layer.
+  const std::vector<size_t> none;
+  sources.rejected_factors = &none;
+  ASSERT_TRUE(MakeGraphPlotLayers(sources, &layers).ok());
+  EXPECT_EQ(FindLayer(layers, "est: rejected"), nullptr);
+  EXPECT_EQ(FindLayer(layers, "est: loop closures")->segments.size(), 2u);
+  // An index beyond the factors is an error naming it.
+  const std::vector<size_t> beyond = {5};
+  sources.rejected_factors = &beyond;
+  const Status status = MakeGraphPlotLayers(sources, &layers);
+  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
+  EXPECT_THAT(status.message(), HasSubstr("rejected factor 5"));
+}
+
 TEST(GraphPlotTest, Se3VerticesUseTheirTranslation) {
   const PoseGraph graph = testing::GraphFromText(
       "VERTEX_SE3:QUAT 0 1 2 3 0 0 0 1\n"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # cairn_optimize --robust=auto on a simulated graph with a third of its loop closures wrong
 # (cairn_simulate --outlier_ratio appends them last): every planted closure is in the summary's
-# rejected_factors, and the result is the optimum of the graph without them.
+# rejected_factors (and the plot's rejected layer), and the result is the optimum of the graph
+# without them.
 #   optimize_robust_auto.sh BIN_DIR SCRATCH_DIR
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/tool_test_lib.sh"
@@ -17,7 +18,7 @@ planted_edges=$(edges planted.g2o)
 
 "$bin/cairn_optimize" --input=clean.g2o --output=clean_opt.g2o --summary_json=clean.json >/dev/null
 "$bin/cairn_optimize" --input=planted.g2o --robust=auto --output=auto_opt.g2o \
-  --summary_json=auto.json >auto.out
+  --summary_json=auto.json --plot=auto.svg >auto.out
 grep -q '^consistency ' auto.out
 grep -q '^loop closures ' auto.out
 [[ "$(field auto.json converged)" == true ]]
@@ -30,4 +31,6 @@ done
 awk -v a="$(field auto.json kept_chi2)" -v c="$(field clean.json final_chi2)" \
   'BEGIN { d = a - c; if (d < 0) d = -d; exit !(d <= 1e-6 * c) }' ||
   { echo "kept chi2 $(field auto.json kept_chi2) vs clean $(field clean.json final_chi2)"; exit 1; }
+# The plot draws the rejected closures in their own layer.
+grep -q '>optimized: rejected</text>' auto.svg
 echo "ok"

@@ -19,6 +19,22 @@ std::vector<int> IndicesById(const PoseGraph& graph) {
   return order;
 }
 
+// One segment per binary factor whose index `wanted` accepts; returns how many were added.
+template <typename Wanted>
+int AddFactorSegments(const PoseGraph& graph, const Wanted& wanted, PlotLayer* layer) {
+  int added = 0;
+  for (size_t f = 0; f < graph.factors().size(); ++f) {
+    const Factor& factor = graph.factors()[f];
+    if (!IsBinaryFactor(factor) || !wanted(f)) continue;
+    const Vertex* a = graph.FindVertex(factor.vertices[0]);
+    const Vertex* b = graph.FindVertex(factor.vertices[1]);
+    if (a == nullptr || b == nullptr) continue;  // PoseGraph guarantees both; be safe anyway
+    layer->segments.emplace_back(VertexPosition(*a), VertexPosition(*b));
+    ++added;
+  }
+  return added;
+}
+
 // Odometry of `graph` into `layer`, or its trajectory when it has no odometry factor.
 void AddOdometryOrTrajectory(const PoseGraph& graph, PlotLayer* layer) {
   if (AddEdgeSegments(graph, EdgeKind::kOdometry, layer) == 0) AddTrajectory(graph, layer);
@@ -33,16 +49,8 @@ Eigen::Vector3d VertexPosition(const Vertex& vertex) {
 }
 
 int AddEdgeSegments(const PoseGraph& graph, EdgeKind kind, PlotLayer* layer) {
-  int added = 0;
-  for (const Factor& factor : graph.factors()) {
-    if (!IsBinaryFactor(factor) || ClassifyEdge(factor) != kind) continue;
-    const Vertex* a = graph.FindVertex(factor.vertices[0]);
-    const Vertex* b = graph.FindVertex(factor.vertices[1]);
-    if (a == nullptr || b == nullptr) continue;  // PoseGraph guarantees both; be safe anyway
-    layer->segments.emplace_back(VertexPosition(*a), VertexPosition(*b));
-    ++added;
-  }
-  return added;
+  return AddFactorSegments(
+      graph, [&](size_t f) { return ClassifyEdge(graph.factors()[f]) == kind; }, layer);
 }
 
 int AddTrajectory(const PoseGraph& graph, PlotLayer* layer) {
@@ -91,6 +99,17 @@ Status MakeGraphPlotLayers(const GraphPlotSources& sources, std::vector<PlotLaye
   CAIRN_RETURN_IF_ERROR(check(sources.ground_truth, sources.ground_truth_label));
 
   const PoseGraph& estimate = *sources.estimate;
+  std::vector<char> rejected(estimate.factors().size(), 0);
+  if (sources.rejected_factors != nullptr) {
+    for (size_t f : *sources.rejected_factors) {
+      if (f >= rejected.size()) {
+        return Status::InvalidArgument("graph plot: rejected factor " + std::to_string(f) +
+                                       " is not one of the " + sources.estimate_label +
+                                       " graph's " + std::to_string(rejected.size()) + " factors");
+      }
+      rejected[f] = 1;
+    }
+  }
   const double width = SuggestedStrokeWidth(static_cast<int>(estimate.factors().size()));
   std::vector<PlotLayer> out;
 
@@ -117,9 +136,10 @@ Status MakeGraphPlotLayers(const GraphPlotSources& sources, std::vector<PlotLaye
   loops.color = kLoopClosureColor;
   loops.stroke_width = 0.7 * width;
   loops.opacity = 0.55;  // dense closures stay see-through
-  if (AddEdgeSegments(estimate, EdgeKind::kLoopClosure, &loops) > 0) {
-    out.push_back(std::move(loops));
-  }
+  const auto kept_closure = [&](size_t f) {
+    return !rejected[f] && ClassifyEdge(estimate.factors()[f]) == EdgeKind::kLoopClosure;
+  };
+  if (AddFactorSegments(estimate, kept_closure, &loops) > 0) out.push_back(std::move(loops));
 
   PlotLayer odometry;
   odometry.color = kOdometryColor;
@@ -128,6 +148,16 @@ Status MakeGraphPlotLayers(const GraphPlotSources& sources, std::vector<PlotLaye
   if (!has_odometry) AddTrajectory(estimate, &odometry);
   odometry.name = sources.estimate_label + (has_odometry ? ": odometry" : ": trajectory");
   out.push_back(std::move(odometry));
+
+  PlotLayer dropped;
+  dropped.name = sources.estimate_label + ": rejected";
+  dropped.color = kRejectedColor;
+  dropped.stroke_width = std::max(1.0, 0.7 * width);
+  dropped.dash = PlotDash::kDashed;
+  if (AddFactorSegments(
+          estimate, [&](size_t f) { return rejected[f] != 0; }, &dropped) > 0) {
+    out.push_back(std::move(dropped));
+  }
 
   if (static_cast<int>(estimate.vertices().size()) <= kMaxPoseDots) {
     PlotLayer poses;

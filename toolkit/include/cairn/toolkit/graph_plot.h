@@ -46,6 +46,10 @@ struct GraphPlotSources {
   std::string initial_label = "initial guess";
   const PoseGraph* ground_truth = nullptr;
   std::string ground_truth_label = "ground truth";
+  // Optional: the factors a robust solve rejected, as indices into estimate->factors() (e.g.
+  // ConsistentOptimizationSummary::rejected): drawn dashed in red over the odometry and left out
+  // of the loop closures' layer.
+  const std::vector<size_t>* rejected_factors = nullptr;
 };
 
 // Colours of the standard picture.
@@ -53,10 +57,12 @@ inline constexpr const char* kOdometryColor = "#1c4f9c";     // deep blue
 inline constexpr const char* kLoopClosureColor = "#e8590c";  // orange
 inline constexpr const char* kInitialColor = "#a3a3a3";      // grey
 inline constexpr const char* kGroundTruthColor = "#2b8a3e";  // green, dashed
+inline constexpr const char* kRejectedColor = "#c92a2a";     // red, dashed
 
 // The standard picture's layers, bottom first: initial guess, ground truth, loop closures,
-// odometry, poses. Fails when `estimate` is missing, a given graph has no vertex, or one has a
-// vertex that is not a pose (a landmark: FailedPrecondition "... needs pose vertices ...").
+// odometry, rejected factors, poses. Fails when `estimate` is missing, a given graph has no
+// vertex, one has a vertex that is not a pose (a landmark: FailedPrecondition "... needs pose
+// vertices ..."), or a rejected index is not one of the estimate's factors.
 Status MakeGraphPlotLayers(const GraphPlotSources& sources, std::vector<PlotLayer>* layers);
 
 }  // namespace cairn
