@@ -1,13 +1,14 @@
 // cairn_bench_robust: robust methods against planted wrong loop closures. For each dataset,
 // outlier fraction and seed it plants random loop closures (PlantOutlierLoopClosures: wrong
 // closures between random pose pairs) into the file's graph and solves it with each method:
-// a robust kernel on the loop closures (none, huber, cauchy, tukey, dcs; from the file's guess)
-// graduated non-convexity (gnc_tls, gnc_gm; from the odometry alone) or auto (the closures'
-// pairwise consistency, then a solve of those kept: OptimizeRejectingInconsistent). Each row
-// reports the trajectory error against the outlier-free optimum (ATE after SE3 alignment), the
-// precision and recall of the loop closures the method keeps (a kernel keeps a closure whose final
-// weight rho'(chi2) is above one half; GNC and auto, those they do not reject), its time and the
-// plain solve's time of the outlier-free graph in the same run. --json writes the rows.
+// a robust kernel on the loop closures (none, huber, cauchy, tukey, dcs; from the file's guess),
+// graduated non-convexity (gnc_tls, gnc_gm; from the odometry alone), consistency (the closures'
+// pairwise check alone, then one solve of those it does not reject) or auto (the check, then the
+// map's tests: OptimizeRejectingInconsistent). Each row reports the trajectory error against the
+// outlier-free optimum (ATE after SE3 alignment), the precision and recall of the loop closures
+// the method keeps (a kernel keeps a closure whose final weight rho'(chi2) is above one half;
+// GNC, consistency and auto, those they do not reject), its time and the plain solve's time of
+// the outlier-free graph in the same run. --json writes the rows.
 //
 //   cairn_bench_robust --data_dir=../shared/datasets --datasets=intel,manhattan
 //       --outlier_fractions=0.1,0.3,0.5 --methods=none,dcs,gnc_tls --seeds=3 --json=robust.json
@@ -49,7 +50,8 @@ DEFINE_string(outlier_fractions, "0.1,0.3,0.5",
 DEFINE_string(outlier_kinds, "random", "kinds of planted outliers: random, group");
 DEFINE_string(methods, "none,dcs,cauchy,gnc_tls,gnc_gm",
               "robust kernels on the loop closures (none, huber, cauchy, tukey, dcs), GNC "
-              "(gnc_tls, gnc_gm) or auto (consistency check, then a solve of the kept closures)");
+              "(gnc_tls, gnc_gm), consistency (the pairwise check alone, then one solve of what it "
+              "does not reject) or auto (the check, then the map's tests of the closures)");
 DEFINE_double(width, 1.0, "kernel width in whitened-error units (robust_kernel.h)");
 DEFINE_double(reach, 10.0, "outlier translations uniform within this many metres per axis");
 DEFINE_int32(consistency_window, cairn::ConsistencyOptions().window,
@@ -116,9 +118,10 @@ cairn::Status KernelWeights(const cairn::PoseGraph& graph, std::vector<double>* 
 // closures; a kernel: final weight above one half).
 cairn::Status Solve(const std::string& method, cairn::PoseGraph* graph, int* iterations,
                     bool* converged, std::vector<bool>* kept) {
-  if (method == "auto") {
+  if (method == "auto" || method == "consistency") {
     cairn::ConsistentOptimizationSummary summary;
     cairn::ConsistentOptimizationOptions options;
+    options.pairwise_only = method == "consistency";
     options.consistency.window = FLAGS_consistency_window;
     options.consistency.min_support = FLAGS_consistency_support;
     options.admit_probability = FLAGS_admit_probability;

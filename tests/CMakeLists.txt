@@ -238,6 +238,8 @@ if(CAIRN_BUILD_EXAMPLES)
   endif()
   cairn_add_tool_failure_test(OptimizeRobustAutoSolver "--robust=auto runs its own solves"
                               cairn_optimize --input=${two_poses} --robust=auto --solver=gn)
+  cairn_add_tool_failure_test(OptimizeRejectInconsistentRobust "--reject_inconsistent takes no --robust"
+                              cairn_optimize --input=${two_poses} --reject_inconsistent --robust=cauchy)
   cairn_add_tool_failure_test(OptimizeHierarchicalRobust "--solver=hierarchical does not take --robust"
                               cairn_optimize --input=${two_poses} --solver=hierarchical --robust=huber)
   cairn_add_tool_failure_test(PlotHierarchyOneLevel "--hierarchy_levels: must be 0 or at least 2" cairn_plot

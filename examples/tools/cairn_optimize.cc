@@ -92,6 +92,9 @@ DEFINE_string(plot, "",
               "write an SVG of the graph before (initial guess, grey) and after optimization; "
               "with --robust=gnc_*/auto the rejected loop closures dashed in red");
 DEFINE_string(plot_view, "xy", "--plot's view: xy (top-down) or xz (side view)");
+DEFINE_bool(reject_inconsistent, false,
+            "drop the loop closures the pairwise consistency check rejects (the consistent set "
+            "of PCM) and solve the rest once; --robust=auto goes on to test them against the map");
 DEFINE_string(
     robust, "none",
     "robust kernel on the loop closures (binary edges between non-consecutive ids): none, huber, "
@@ -250,13 +253,14 @@ cairn::Status OptimizeWithGnc(cairn::GncOptions::Loss loss, bool from_odometry,
   return cairn::Status::Ok();
 }
 
-// --robust=auto: consistency-checked loop closures. `solve`: the flags' options; the first
-// solve starts from `initial_guess`.
+// --robust=auto and --reject_inconsistent (the pairwise check alone): consistency-checked loop
+// closures. `solve`: the flags' options; the first solve starts from `initial_guess`.
 cairn::Status OptimizeConsistently(const cairn::OptimizerOptions& solve,
                                    cairn::InitialGuess initial_guess, cairn::PoseGraph* graph,
                                    cairn::OptimizerSummary* summary,
                                    cairn::ConsistentOptimizationSummary* consistent) {
   cairn::ConsistentOptimizationOptions options;
+  options.pairwise_only = FLAGS_reject_inconsistent;
   options.solve = solve;
   options.solve.initial_guess = initial_guess;
   CAIRN_RETURN_IF_ERROR(cairn::OptimizeRejectingInconsistent(graph, options, consistent));
@@ -384,7 +388,14 @@ int Main(int argc, char** argv) {
   cairn::RobustKernel robust;
   robust.width = FLAGS_robust_width;
   const bool gnc = FLAGS_robust.rfind("gnc_", 0) == 0;
-  const bool consistent = FLAGS_robust == "auto";
+  const bool consistent = FLAGS_robust == "auto" || FLAGS_reject_inconsistent;
+  const std::string robust_mode =
+      FLAGS_reject_inconsistent ? "--reject_inconsistent" : "--robust=" + FLAGS_robust;
+  if (status.ok() && FLAGS_reject_inconsistent && FLAGS_robust != "none") {
+    status = cairn::Status::InvalidArgument(
+        "--reject_inconsistent takes no --robust (--robust=auto runs the same check, then tests "
+        "the closures against the map)");
+  }
   cairn::GncOptions::Loss gnc_loss = cairn::GncOptions::Loss::kTruncatedLeastSquares;
   if (status.ok() && gnc)
     status = cairn::ParseGncLoss(FLAGS_robust.substr(4), &gnc_loss).WithPrefix("--robust");
@@ -394,7 +405,7 @@ int Main(int argc, char** argv) {
     if (FLAGS_solver != "lm" || FLAGS_minimizer != "auto" ||
         FLAGS_sparse_library != "suitesparse" || FLAGS_ordering != "auto") {
       status = cairn::Status::InvalidArgument(
-          "--robust=" + FLAGS_robust +
+          robust_mode +
           " runs its own solves with cairn's minimizer: it takes no --solver, --minimizer, "
           "--sparse_library or --ordering");
     }
@@ -450,7 +461,8 @@ int Main(int argc, char** argv) {
   cairn::InitialGuessReport guess;
   // GNC with --init=auto composes its own start along the odometry (the chordal guess would go
   // through the outliers).
-  // --robust=auto with --init=auto solves the consistent closures from their own chordal guess.
+  // --robust=auto (and --reject_inconsistent) with --init=auto solves the consistent closures
+  // from their own chordal guess.
   const bool gnc_from_odometry = gnc && init == cairn::InitialGuess::kAuto;
   const bool own_guess = gnc_from_odometry || (consistent && init == cairn::InitialGuess::kAuto);
   status = own_guess ? cairn::Status::Ok()

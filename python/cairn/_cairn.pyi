@@ -83,6 +83,7 @@ class ConsistentOptimizationOptions:
     max_cluster_passes: int
     max_map_checks: int
     max_rounds: int
+    pairwise_only: bool
     solve: OptimizerOptions
 
 class ConsistentOptimizationSummary(SolveSummary):

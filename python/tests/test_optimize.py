@@ -103,6 +103,15 @@ def test_consistent_optimization_rejects_planted_outliers(manhattan):
         cairn.optimize_consistent(graph, cairn.ConsistentOptimizationOptions(max_rounds=-1))
 
 
+def test_pairwise_only_rejects_what_the_check_rejects(manhattan):
+    graph, truth = manhattan
+    cairn.plant_outlier_loop_closures(graph, 10, seed=4)
+    summary = cairn.optimize_consistent(
+        graph, cairn.ConsistentOptimizationOptions(pairwise_only=True))
+    assert summary.rejected == summary.consistency.rejected
+    assert summary.rounds == 0 and summary.converged
+
+
 def test_cycle_space_reaches_the_vertex_space_optimum(manhattan):
     graph, _ = manhattan
     vertex_space = graph.copy()

@@ -201,6 +201,9 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
   for (size_t f : summary->consistency.supported) kept[f] = true;
   std::vector<bool> conflicted(m, false);  // rejected by the consistency check
   for (size_t f : summary->consistency.rejected) conflicted[f] = true;
+  if (options.pairwise_only) {
+    for (size_t f = 0; f < m; ++f) kept[f] = !conflicted[f];
+  }
   std::vector<double> chi2;
   CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(*graph, &chi2));
   for (double c : chi2) summary->initial_chi2 += c;
@@ -223,7 +226,8 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
   // Clusters that disagree with the map the others make are left out, and the rest solved
   // again from options.solve's guess (the first map went through the wrong clusters' pull).
   std::vector<std::vector<size_t>> clusters = summary->consistency.clusters;
-  for (int pass = 0; pass < options.max_cluster_passes; ++pass) {
+  const int cluster_passes = options.pairwise_only ? 0 : options.max_cluster_passes;
+  for (int pass = 0; pass < cluster_passes; ++pass) {
     const std::vector<size_t> dropped =
         InconsistentClusters(subset, index, clusters, options.max_cluster_check,
                              options.map_probability, VarianceOfUnitWeight(subset));
@@ -241,10 +245,10 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
     summary->dropped_clusters_closures += dropped.size();
     chordal_closures -= dropped.size();
   }
-  bool stable = false;
+  bool stable = options.pairwise_only;
   int map_checks = 0;
-  for (;;) {
-    CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(work, &chi2));
+  CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(work, &chi2));
+  while (!stable) {
     // Thresholds at the noise level the kept factors show: the gate's both ways, the chi2
     // rule's only up (it must not drop what the files' own information allows).
     const double unit_variance = VarianceOfUnitWeight(subset);
@@ -272,6 +276,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
     ++summary->rounds;
     CAIRN_RETURN_IF_ERROR(SolveKept(kept, warm, &work, &subset, &index, &run));
     summary->iterations += run.iterations;
+    CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(work, &chi2));
   }
   // A set that grew far beyond the one last solved from its chordal guess was solved from
   // states without much of it: its own chordal start may find a lower minimum (MIT's, whose
@@ -281,7 +286,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
     for (size_t f = 0; f < m; ++f) count += closure[f] && kept[f];
     return count;
   };
-  if (kept_closures() > kRegrowth * chordal_closures) {
+  if (!options.pairwise_only && kept_closures() > kRegrowth * chordal_closures) {
     PoseGraph fresh = *graph;
     PoseGraph fresh_subset(&graph->registry());
     std::vector<int> fresh_index;

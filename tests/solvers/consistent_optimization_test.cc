@@ -116,6 +116,42 @@ TEST(ConsistentOptimizationTest, RejectsThePlantedOutliersAndReachesTheCleanOpti
   }
 }
 
+// pairwise_only: exactly the closures the pairwise check rejects are left out, the rest solved
+// once: the result is the optimum of the graph without them.
+TEST(ConsistentOptimizationTest, PairwiseOnlyDropsWhatTheCheckRejectsAndSolvesTheRest) {
+  Planted planted = PlantedGraph(World::kManhattan, 400, 0.3, 2);
+  ConsistentOptimizationOptions options;
+  options.pairwise_only = true;
+  ConsistentOptimizationSummary summary;
+  ASSERT_TRUE(OptimizeRejectingInconsistent(&planted.graph, options, &summary).ok());
+  EXPECT_TRUE(summary.converged);
+  EXPECT_EQ(summary.rounds, 0);
+  EXPECT_EQ(summary.rejected, summary.consistency.rejected);
+  ASSERT_FALSE(summary.rejected.empty());
+  EXPECT_EQ(summary.kept.size() + summary.rejected.size(), LoopClosuresOf(planted.graph).size());
+  // The planted closures it drops are wrong ones more often than not (most true ones support
+  // each other).
+  size_t planted_dropped = 0;
+  for (size_t f : summary.rejected) planted_dropped += Contains(planted.outliers, f);
+  EXPECT_GT(planted_dropped, summary.rejected.size() / 2);
+  // The optimum of the graph without the rejected closures, from the same default guess.
+  PoseGraph kept(&testing::BuiltinRegistry());
+  for (const Vertex& vertex : planted.graph.vertices()) ASSERT_TRUE(kept.AddVertex(vertex).ok());
+  for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
+    if (!Contains(summary.rejected, f)) {
+      ASSERT_TRUE(kept.AddFactor(planted.graph.factors()[f]).ok());
+    }
+  }
+  OptimizerSummary kept_summary;
+  ASSERT_TRUE(Optimize(&kept, OptimizerOptions(), &kept_summary).ok());
+  EXPECT_NEAR(summary.kept_chi2, kept_summary.final_chi2, 1e-6 * kept_summary.final_chi2);
+  // Unlike auto, it does not reach the clean optimum: wrong closures no other closure lies near
+  // are kept.
+  size_t planted_kept = 0;
+  for (size_t f : summary.kept) planted_kept += Contains(planted.outliers, f);
+  EXPECT_GT(planted_kept, 0u);
+}
+
 // Groups of wrong closures between two aliased places (PlantOutlierLoopClosures' min_group)
 // support each other, so the pairwise check keeps them; the cluster test against the map the
 // others make rejects them, and the solve ends at the optimum without them.

@@ -34,6 +34,11 @@ namespace cairn {
 // lower on intel and city10000); the chi2 rule is only scaled up by it.
 struct ConsistentOptimizationOptions {
   ConsistencyOptions consistency;
+  // Only the pairwise check: every loop closure it does not reject (supported, unsupported and
+  // unchecked ones: PCM's consistent set) is kept and solved once with the trusted factors;
+  // steps 2-5 are skipped. Faster, and blind to a wrong closure no other closure is compared
+  // with (one far from the others along the odometry).
+  bool pairwise_only = false;
   // Every solve's options: the first (and those after left-out clusters) start from its
   // initial_guess, the others from the last result, the final check from the chordal guess.
   OptimizerOptions solve;
