@@ -7,38 +7,14 @@
 
 #include <Eigen/Cholesky>
 
+#include "cairn/solvers/chi_square.h"
 #include "cairn/solvers/covariance.h"
 #include "cairn/solvers/gauge.h"
 
 namespace cairn {
 namespace internal {
-namespace {
-
-// Regularized lower incomplete gamma P(a, x) by its power series (x well below ~50 here).
-double LowerGammaP(double a, double x) {
-  if (x <= 0.0) return 0.0;
-  double term = 1.0 / a;
-  double sum = term;
-  for (int n = 1; n < 1000; ++n) {
-    term *= x / (a + n);
-    sum += term;
-    if (term < sum * 1e-16) break;
-  }
-  return std::exp(-x + a * std::log(x) - std::lgamma(a)) * sum;
-}
-
-}  // namespace
 
 double ThreeSigmaProbability() { return std::erf(3.0 / std::sqrt(2.0)); }
-
-double ChiSquareQuantile(int dof, double probability) {
-  double lo = 0.0, hi = 200.0;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (LowerGammaP(0.5 * dof, 0.5 * mid) < probability ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
 
 Status CompareEllipsoids(const Eigen::MatrixXd& full, const Eigen::MatrixXd& coarse, int samples,
                          std::mt19937_64* rng, double* full_mass_outside_coarse,

@@ -14,10 +14,6 @@
 namespace cairn {
 namespace internal {
 
-// The chi-square quantile of `probability` for `dof` degrees of freedom (bisection on the
-// regularized lower incomplete gamma function).
-double ChiSquareQuantile(int dof, double probability);
-
 // The 3-sigma probability, erf(3 / sqrt(2)) = 0.99730020...
 double ThreeSigmaProbability();
 
