@@ -202,21 +202,52 @@ std::vector<int> DynamicCholesky::RowsAffectedBy(const std::vector<int>& changed
 double DynamicCholesky::EliminationWork(const std::vector<int>* rows) const {
   if (!factorized()) return 0.0;
   const FactorColumns columns(*cholmod_->holder.factor);
-  double work = 0.0;
-  const auto add = [&](int j) {
-    work += static_cast<double>(columns.counts[j]) * columns.counts[j];
-  };
+  // Up-looking, L(k, j) costs the entries of column j between j and k: for a column with b
+  // entries below the diagonal whose last m rows are recomputed, m (2b - m - 1) / 2. The rows
+  // listed are closed under ancestors, and a column's rows lie on one path to the root: those
+  // listed are a suffix of it.
+  std::vector<char> listed;
   if (rows != nullptr) {
-    for (int j : *rows) add(j);
-  } else {
-    for (int j = 0; j < n_; ++j) add(j);
+    listed.assign(n_, 0);
+    for (int k : *rows) listed[k] = 1;
+  }
+  double work = 0.0;
+  for (int j = 0; j < n_; ++j) {
+    const int* begin = columns.rows + columns.starts[j] + 1;
+    const int* end = columns.rows + columns.starts[j] + columns.counts[j];
+    const double b = static_cast<double>(end - begin);
+    const double m = rows == nullptr
+                         ? b
+                         : static_cast<double>(end - std::partition_point(begin, end, [&](int r) {
+                                                 return !listed[r];
+                                               }));
+    work += 0.5 * m * (2.0 * b - m - 1.0);
   }
   return work;
 }
 
 Status DynamicCholesky::RefactorizeRows(const std::vector<int>& rows, const SparseColumns& upper) {
   if (!factorized()) return Status::FailedPrecondition("no factorization to refactorize");
-  const FactorColumns columns(*cholmod_->holder.factor);
+  const cholmod_factor& factor = *cholmod_->holder.factor;
+  if (factor.is_super || factor.is_ll || factor.xtype != CHOLMOD_REAL)
+    return Status::FailedPrecondition("partial refactorization: not a simplicial LDL^T factor");
+  if (upper.columns() != n_)
+    return Status::InvalidArgument("partial refactorization: A's columns do not match");
+  const FactorColumns columns(factor);
+  // `rows` ascending and closed under the elimination tree's parents (checked before any write:
+  // a row recomputed before one it reads, or a missing ancestor, would be silently wrong).
+  {
+    std::vector<char> listed(n_, 0);
+    for (size_t r = 0; r < rows.size(); ++r) {
+      if (rows[r] < 0 || rows[r] >= n_ || (r > 0 && rows[r] <= rows[r - 1]))
+        return Status::InvalidArgument("partial refactorization: rows not ascending in range");
+      listed[rows[r]] = 1;
+    }
+    for (int k : rows) {
+      if (const int parent = columns.Parent(k); parent >= 0 && !listed[parent])
+        return Status::InvalidArgument("partial refactorization: rows miss an ancestor");
+    }
+  }
   // The elimination tree's children, for each row's pattern.
   std::vector<int> child_starts(n_ + 1, 0);
   for (int j = 0; j < n_; ++j) {

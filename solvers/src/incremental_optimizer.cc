@@ -140,21 +140,16 @@ Status IncrementalState::Estimate(int index, double* estimate) const {
   return Status::Ok();
 }
 
-namespace {
-
-// Every vertex's current estimate, by index.
-Status AllEstimates(const IncrementalState& state, int count,
-                    std::vector<std::array<double, kMaxVertexAmbientSize>>* estimates) {
-  estimates->assign(count, {});
-  for (int v = 0; v < count; ++v) CAIRN_RETURN_IF_ERROR(state.Estimate(v, (*estimates)[v].data()));
+Status IncrementalState::CurrentEstimates(std::vector<Point>* estimates) const {
+  estimates->assign(variables_.size(), Point{});
+  for (size_t v = 0; v < variables_.size(); ++v)
+    CAIRN_RETURN_IF_ERROR(Estimate(static_cast<int>(v), (*estimates)[v].data()));
   return Status::Ok();
 }
 
-}  // namespace
-
 Status IncrementalState::Chi2(double* chi2) const {
-  std::vector<std::array<double, kMaxVertexAmbientSize>> estimates;
-  CAIRN_RETURN_IF_ERROR(AllEstimates(*this, static_cast<int>(variables_.size()), &estimates));
+  std::vector<Point> estimates;
+  CAIRN_RETURN_IF_ERROR(CurrentEstimates(&estimates));
   *chi2 = 0.0;
   std::vector<const double*> values;
   for (const IncrementalFactor& slot : factors_) {
@@ -169,8 +164,8 @@ Status IncrementalState::Chi2(double* chi2) const {
 }
 
 Status IncrementalState::ExportGraph(PoseGraph* graph) const {
-  std::vector<std::array<double, kMaxVertexAmbientSize>> estimates;
-  CAIRN_RETURN_IF_ERROR(AllEstimates(*this, static_cast<int>(variables_.size()), &estimates));
+  std::vector<Point> estimates;
+  CAIRN_RETURN_IF_ERROR(CurrentEstimates(&estimates));
   PoseGraph out(registry_);
   for (size_t v = 0; v < variables_.size(); ++v) {
     Vertex vertex = graph_.vertices()[v];

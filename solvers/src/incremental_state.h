@@ -95,8 +95,10 @@ class IncrementalState {
   // Applies pending factors, new vertices and removals as modifications of the factorization.
   Status ApplyPending();
   // Moves the variables' linearization points by their solved steps and replaces their factors'
-  // terms: by a downdate and an update (few rows) or by refactorizing the rows they change (the
-  // elimination-tree ancestors of their variables). `*factors`: how many were relinearized.
+  // terms: by a downdate and an update (few rows), by re-eliminating the rows they change (the
+  // elimination-tree ancestors of their variables), or, when that would cost more than
+  // refactorize_fraction of the factor's work, by Refactorize. `*factors`: how many were
+  // relinearized (0 after Refactorize).
   Status Relinearize(const std::vector<int>& variables, int* factors);
   // A's upper triangle in the columns of the variables with a scalar in `rows` (ascending; the
   // other columns empty, the free slots the identity's), from the factors' stored linearizations.

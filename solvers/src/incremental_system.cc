@@ -26,9 +26,9 @@ using Clock = std::chrono::steady_clock;
 
 // Relinearized factors with at most this many residual rows in all are downdated and updated in
 // the factorization (a pass per 8 rows along their elimination-tree paths); more re-eliminate
-// the rows they change. Measured on city10000 (cairn_bench_online, the defaults of the time):
-// 0 rows 10.3 ms per step, 32 6.3, 128 4.6 (two runs at a time); with refactorization from the
-// first row touched, earlier: 16 rows 2.54 ms over the first 5,000 steps, 48 2.25, 150 2.13,
+// the rows they change. Measured on city10000 (cairn_bench_online, relinearization threshold
+// 0.01, two runs at a time): 0 rows 10.3 ms per step, 32 6.3, 128 4.6; with refactorization from
+// the first row touched, earlier: 16 rows 2.54 ms over the first 5,000 steps, 48 2.25, 150 2.13,
 // 400 2.60.
 constexpr int kMaxModifiedRows = 128;
 
@@ -164,13 +164,6 @@ Status IncrementalState::Refresh() {
     in_system[v] = !variable.held && with_factors;
   }
   return Refactorize(in_system, estimates);
-}
-
-Status IncrementalState::CurrentEstimates(std::vector<Point>* estimates) const {
-  estimates->assign(variables_.size(), Point{});
-  for (size_t v = 0; v < variables_.size(); ++v)
-    CAIRN_RETURN_IF_ERROR(Estimate(static_cast<int>(v), (*estimates)[v].data()));
-  return Status::Ok();
 }
 
 Status IncrementalState::Refactorize(const std::vector<char>& in_system,
@@ -386,7 +379,7 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
   std::vector<int> slots;
   for (int v : variables) {
     IncrementalVariable& variable = variables_[v];
-    std::array<double, kMaxVertexAmbientSize> moved{};
+    Point moved{};
     CAIRN_RETURN_IF_ERROR(Estimate(v, moved.data()));
     variable.point = moved;
     delta_.segment(variable.offset, variable.tangent).setZero();
@@ -410,7 +403,8 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
   }
   std::vector<int> rows;
   if (!modify) {
-    // Re-eliminating most of the factor costs more than a refresh, whose fresh order has less fill.
+    // Re-eliminating much of the factor costs more than factorizing it whole in a fresh order,
+    // which has less fill.
     rows = cholesky_.RowsAffectedBy(changed);
     if (cholesky_.EliminationWork(&rows) >
         options_.refactorize_fraction * cholesky_.EliminationWork(nullptr)) {
@@ -458,6 +452,7 @@ void IncrementalState::UpperColumnsOf(const std::vector<int>& rows, SparseColumn
   };
   for (size_t next = 0; next < rows.size();) {
     int start = rows[next];
+    if (start >= used_) break;                       // free slots: the identity's, below
     while (variable_at_scalar_[start] < 0) --start;  // the variable's first scalar
     const int v = variable_at_scalar_[start];
     const IncrementalVariable& variable = variables_[v];

@@ -8,10 +8,13 @@
 
 #include <Eigen/Dense>
 
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 namespace cairn::internal {
 namespace {
+
+using ::testing::HasSubstr;
 
 // A random sparse symmetric positive definite matrix: a chain plus random couplings, diagonally
 // dominant.
@@ -129,8 +132,9 @@ TEST(DynamicCholeskyTest, RowsAffectedAreTheAncestorsOfTheChangedOnes) {
   const Eigen::MatrixXd a = TwoBranches(&rng);
   DynamicCholesky cholesky;
   ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
-  // Row 3 of the first chain: its ancestors are 3..19 (fill up the chain to the separator's
-  // coupling at 7, then the chain's own links) and the separator; the second chain is untouched.
+  // Row 3 of the first chain: its ancestors are 3..19 along the chain's own links, then the
+  // separator (19's link to it is fill from the separator's coupling at 7); the second chain is
+  // untouched.
   const std::vector<int> rows = cholesky.RowsAffectedBy({3, 3});
   std::vector<int> expected;
   for (int k = 3; k < 20; ++k) expected.push_back(k);
@@ -162,9 +166,53 @@ TEST(DynamicCholeskyTest, RefactorizedRowsSolveAsAFreshFactorization) {
   EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [](int k) { return k >= 20 && k < 40; }), 0);
   ASSERT_TRUE(cholesky.RefactorizeRows(rows, UpperColumns(a)).ok());
   ExpectSolves(cholesky, a);
-  // The work of the recomputed rows is part of the whole's.
-  EXPECT_GT(cholesky.EliminationWork(&rows), 0.0);
-  EXPECT_LT(cholesky.EliminationWork(&rows), cholesky.EliminationWork(nullptr));
+  // The separator's rows read every column that reaches them: all of the whole's work.
+  EXPECT_EQ(cholesky.EliminationWork(&rows), cholesky.EliminationWork(nullptr));
+}
+
+TEST(DynamicCholeskyTest, EliminationWorkCountsTheColumnsTheRowsRead) {
+  std::mt19937 rng(11);
+  DynamicCholesky cholesky;
+  ASSERT_TRUE(FactorizeDense(TwoBranches(&rng), &cholesky).ok());
+  // Below the diagonal: columns 7..18 and 33..38 hold 6 entries (their chain's next row and the
+  // separator), 19 and 39 the separator's 5, separator column 40 + t 4 - t, the rest one.
+  // A whole factorization: sum of b (b - 1) / 2 = 18 * 15 + 2 * 10 + 6 + 3 + 1 = 300.
+  EXPECT_EQ(cholesky.EliminationWork(nullptr), 300.0);
+  // Row 44 alone (a root: nothing above it) reads every column that reaches it, each but its
+  // last entry: 18 * 5 + 2 * 4 + 3 + 2 + 1 = 104.
+  const std::vector<int> root = cholesky.RowsAffectedBy({44});
+  ASSERT_EQ(root, std::vector<int>{44});
+  EXPECT_EQ(cholesky.EliminationWork(&root), 104.0);
+}
+
+// Rows added by AddRow (CHOLMOD's row addition grows the pattern its own way), then re-eliminated.
+TEST(DynamicCholeskyTest, RefactorizedRowsAfterAddedRowsSolveAsAFreshFactorization) {
+  std::mt19937 rng(19);
+  const int n = 45, used = 35;
+  Eigen::MatrixXd full = TwoBranches(&rng);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n);
+  a.topLeftCorner(used, used) = full.topLeftCorner(used, used);
+  DynamicCholesky cholesky;
+  ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
+  for (int k = used; k < n; ++k) {
+    SparseColumns row;
+    for (int i = 0; i <= k; ++i) {
+      if (full(i, k) != 0.0) row.Add(i, full(i, k));
+    }
+    row.EndColumn();
+    row.Finish();
+    ASSERT_TRUE(cholesky.AddRow(k, row).ok());
+  }
+  // New values in the rows and columns of 12 and 37.
+  for (int changed : {12, 37}) {
+    for (int i = 0; i < n; ++i) {
+      if (i != changed && full(i, changed) != 0.0) full(i, changed) = full(changed, i) *= 0.7;
+    }
+    full(changed, changed) += 1.0;
+  }
+  const std::vector<int> rows = cholesky.RowsAffectedBy({12, 37});
+  ASSERT_TRUE(cholesky.RefactorizeRows(rows, UpperColumns(full)).ok());
+  ExpectSolves(cholesky, full);
 }
 
 TEST(DynamicCholeskyTest, RefactorizedRowsRefuseWhatTheFactorCannotHold) {
@@ -177,6 +225,7 @@ TEST(DynamicCholeskyTest, RefactorizedRowsRefuseWhatTheFactorCannotHold) {
   ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
   Status status = cholesky.RefactorizeRows(cholesky.RowsAffectedBy({0, 30}), UpperColumns(coupled));
   EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition) << status.ToString();
+  EXPECT_THAT(status.message(), HasSubstr("outside the factor's pattern"));
   EXPECT_FALSE(cholesky.factorized());
   // A value change that leaves A indefinite.
   Eigen::MatrixXd indefinite = a;
@@ -184,9 +233,22 @@ TEST(DynamicCholeskyTest, RefactorizedRowsRefuseWhatTheFactorCannotHold) {
   ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
   status = cholesky.RefactorizeRows(cholesky.RowsAffectedBy({10}), UpperColumns(indefinite));
   EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition) << status.ToString();
+  EXPECT_THAT(status.message(), HasSubstr("not positive definite"));
   EXPECT_FALSE(cholesky.factorized());
   EXPECT_EQ(cholesky.RefactorizeRows({0}, UpperColumns(a)).code(),
             Status::Code::kFailedPrecondition);  // nothing factorized
+  // Rows that are not RowsAffectedBy's answer are refused before anything is written: out of
+  // order, missing an ancestor, or with A's columns of another size.
+  ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
+  std::vector<int> rows = cholesky.RowsAffectedBy({10});
+  std::vector<int> reversed(rows.rbegin(), rows.rend());
+  EXPECT_EQ(cholesky.RefactorizeRows(reversed, UpperColumns(a)).code(),
+            Status::Code::kInvalidArgument);
+  EXPECT_EQ(cholesky.RefactorizeRows({10}, UpperColumns(a)).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(cholesky.RefactorizeRows(rows, UpperColumns(a.topLeftCorner(40, 40))).code(),
+            Status::Code::kInvalidArgument);
+  ASSERT_TRUE(cholesky.factorized());
+  ExpectSolves(cholesky, a);
 }
 
 TEST(DynamicCholeskyTest, ASingularMatrixIsRefused) {

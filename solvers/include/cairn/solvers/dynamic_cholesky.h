@@ -55,14 +55,16 @@ class DynamicCholesky {
   // (any order, repeats allowed): those and their ancestors in the factor's elimination tree,
   // ascending.
   std::vector<int> RowsAffectedBy(const std::vector<int>& changed) const;
-  // The work of eliminating `rows` (all of them when null): the sum of their columns' squared
-  // lengths in the factor, proportional to the flops.
+  // The flops of recomputing `rows` (RowsAffectedBy's answer; all rows when null) up-looking:
+  // for every column j reaching them (theirs and their descendants'), each listed row k of it
+  // costs column j's entries between j and k.
   double EliminationWork(const std::vector<int>* rows) const;
   // Recomputes the factor's `rows` (RowsAffectedBy's answer) from A's columns there (`upper`: n
   // columns of A's upper triangle, rows <= column, finished; only the listed columns are read),
   // keeping every other row: what a change of A's values confined to the changed rows and
-  // columns needs (within the factor's pattern), at the cost of eliminating the listed rows
-  // alone: iSAM2's partial re-elimination, on the factor's own elimination tree.
+  // columns needs (within the factor's pattern). Each listed row re-reads every column that
+  // reaches it, its descendants' included (EliminationWork): unlike iSAM2, nothing below the
+  // listed rows is cached, so a root row alone may cost a good part of a factorization.
   // FailedPrecondition when A is not positive definite or an entry falls outside the pattern
   // (the factor is then unusable until the next Factorize).
   Status RefactorizeRows(const std::vector<int>& rows, const SparseColumns& upper);

@@ -28,18 +28,19 @@ namespace cairn {
 // as L D L^T. A new factor is a low-rank update of that factorization, a new vertex a new row at
 // the end of the elimination order, a removed factor a downdate; a variable whose step exceeds
 // `relinearize_threshold` is relinearized (its factors downdated at the old point, updated at
-// the new one, or the factor's rows they change re-eliminated: those of their variables and
-// above them in the elimination tree, iSAM2's partial re-elimination). A refresh (the
-// gauge chosen anew by gauge.h's rule, a fill-reducing order, a full factorization at the
-// current estimate) replaces the modifications when they cannot express the change: components
-// joined or split, a new component, a prior on a component its gauge vertex holds, a vertex
-// with a lower id than its component's gauge vertex or a FIX'd one joining it, a removed vertex
-// or prior, a vertex left without factors, the capacity used up, the fill grown past
-// `refresh_fill_ratio`, a re-elimination of more than `refactorize_fraction` of the factor's
-// work, or a modification that failed numerically. An Update that converged (no variable's step
-// above the threshold) holds a Gauss-Newton fixed point of the whole graph up to the steps left
-// below the threshold: on the replays measured (docs/benchmarks.md), within 1e-6 of the batch
-// optimum's chi2 at every check (threshold 0.005).
+// the new one, or the factor's rows they change re-eliminated in place: those of their
+// variables and above them in the elimination tree; when that would cost more than
+// `refactorize_fraction` of a whole factorization's flops, the system is factorized whole at
+// the current estimate in a fresh order, its gauge kept). A refresh (the gauge chosen anew by
+// gauge.h's rule, a fill-reducing order, a full factorization at the current estimate)
+// replaces the modifications when they cannot express the change: components joined or split, a
+// new component, a prior on a component its gauge vertex holds, a vertex with a lower id than
+// its component's gauge vertex or a FIX'd one joining it, a removed vertex or prior, a vertex
+// left without factors, the capacity used up, the fill grown past `refresh_fill_ratio`, or a
+// modification that failed numerically. An Update that converged (no variable's step above the
+// threshold) holds a Gauss-Newton fixed point of the whole graph up to the steps left below the
+// threshold: on the replays measured (docs/benchmarks.md), within 1e-6 of the batch optimum's
+// chi2 at every check (threshold 0.005).
 //
 // Plain Gauss-Newton (no trust region): meant for a front-end's good initial guesses (the
 // odometry's prediction for a new pose). Robust kernels (Factor::robust) apply as in Optimize, by
@@ -55,9 +56,9 @@ struct IncrementalOptions {
   // relinearizations.
   double relinearize_threshold = 0.005;
   // When re-eliminating the rows a relinearization changes would cost more than this fraction
-  // of eliminating the whole factor (by its columns' squared lengths), the system is refreshed
-  // instead (a fresh order, a full factorization). 1 or more: never for that reason.
-  double refactorize_fraction = 0.25;
+  // of a whole factorization's flops (DynamicCholesky::EliminationWork), the system is factorized
+  // whole in a fresh order instead, its gauge kept. 1 or more: never.
+  double refactorize_fraction = 0.5;
   // The elimination order is refreshed when the factor's nonzeros per system scalar exceed this
   // many times their value after the last full factorization.
   double refresh_fill_ratio = 1.2;
