@@ -54,6 +54,17 @@ void ExpectSolves(const DynamicCholesky& cholesky, const Eigen::MatrixXd& a) {
   EXPECT_LT((a * x - b).norm(), 1e-10 * b.norm());
 }
 
+// Column k of `a` down to the diagonal, as AddRow takes it.
+SparseColumns UpperPartOfColumn(const Eigen::MatrixXd& a, int k) {
+  SparseColumns row;
+  for (int i = 0; i <= k; ++i) {
+    if (a(i, k) != 0.0) row.Add(i, a(i, k));
+  }
+  row.EndColumn();
+  row.Finish();
+  return row;
+}
+
 SparseColumns Columns(const Eigen::MatrixXd& c) {
   SparseColumns columns;
   for (int j = 0; j < c.cols(); ++j) {
@@ -96,13 +107,7 @@ TEST(DynamicCholeskyTest, AddedRowsSolveAsAFreshFactorization) {
   DynamicCholesky cholesky;
   ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
   for (int k = used; k < n; ++k) {
-    SparseColumns row;
-    for (int i = 0; i <= k; ++i) {
-      if (full(i, k) != 0.0) row.Add(i, full(i, k));
-    }
-    row.EndColumn();
-    row.Finish();
-    ASSERT_TRUE(cholesky.AddRow(k, row).ok());
+    ASSERT_TRUE(cholesky.AddRow(k, UpperPartOfColumn(full, k)).ok());
     a.row(k).head(k + 1) = full.row(k).head(k + 1);
     a.col(k).head(k + 1) = full.col(k).head(k + 1);
     ExpectSolves(cholesky, a);
@@ -195,13 +200,7 @@ TEST(DynamicCholeskyTest, RefactorizedRowsAfterAddedRowsSolveAsAFreshFactorizati
   DynamicCholesky cholesky;
   ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
   for (int k = used; k < n; ++k) {
-    SparseColumns row;
-    for (int i = 0; i <= k; ++i) {
-      if (full(i, k) != 0.0) row.Add(i, full(i, k));
-    }
-    row.EndColumn();
-    row.Finish();
-    ASSERT_TRUE(cholesky.AddRow(k, row).ok());
+    ASSERT_TRUE(cholesky.AddRow(k, UpperPartOfColumn(full, k)).ok());
   }
   // New values in the rows and columns of 12 and 37.
   for (int changed : {12, 37}) {
