@@ -3,7 +3,7 @@
 // closures between random pose pairs) into the file's graph and solves it with each method:
 // a robust kernel on the loop closures (none, huber, cauchy, tukey, dcs; from the file's guess),
 // graduated non-convexity (gnc_tls, gnc_gm; from the odometry alone), consistency (the closures'
-// pairwise check alone, then one solve of those it does not reject) or auto (the check, then the
+// pairwise check alone, then one solve of those it finds supported) or auto (the check, then the
 // map's tests: OptimizeRejectingInconsistent). Each row reports the trajectory error against the
 // outlier-free optimum (ATE after SE3 alignment), the precision and recall of the loop closures
 // the method keeps (a kernel keeps a closure whose final weight rho'(chi2) is above one half;
@@ -50,8 +50,8 @@ DEFINE_string(outlier_fractions, "0.1,0.3,0.5",
 DEFINE_string(outlier_kinds, "random", "kinds of planted outliers: random, group");
 DEFINE_string(methods, "none,dcs,cauchy,gnc_tls,gnc_gm",
               "robust kernels on the loop closures (none, huber, cauchy, tukey, dcs), GNC "
-              "(gnc_tls, gnc_gm), consistency (the pairwise check alone, then one solve of what it "
-              "does not reject) or auto (the check, then the map's tests of the closures)");
+              "(gnc_tls, gnc_gm), consistency (the pairwise check alone, then one solve of the "
+              "closures it finds supported) or auto (the check, then the map's tests)");
 DEFINE_double(width, 1.0, "kernel width in whitened-error units (robust_kernel.h)");
 DEFINE_double(reach, 10.0, "outlier translations uniform within this many metres per axis");
 DEFINE_int32(consistency_window, cairn::ConsistencyOptions().window,

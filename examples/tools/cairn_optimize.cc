@@ -93,8 +93,8 @@ DEFINE_string(plot, "",
               "with --robust=gnc_*/auto the rejected loop closures dashed in red");
 DEFINE_string(plot_view, "xy", "--plot's view: xy (top-down) or xz (side view)");
 DEFINE_bool(reject_inconsistent, false,
-            "drop the loop closures the pairwise consistency check rejects (the consistent set "
-            "of PCM) and solve the rest once; --robust=auto goes on to test them against the map");
+            "keep the loop closures the pairwise consistency check finds supported by others "
+            "(after PCM) and solve once; --robust=auto goes on to test the rest against the map");
 DEFINE_string(
     robust, "none",
     "robust kernel on the loop closures (binary edges between non-consecutive ids): none, huber, "

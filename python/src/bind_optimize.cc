@@ -187,7 +187,7 @@ The solve that keeps the consistent loop closures (consistent_optimization.h). K
 arguments set fields.)doc");
   options.def_readwrite("consistency", &ConsistentOptimizationOptions::consistency)
       .def_readwrite("pairwise_only", &ConsistentOptimizationOptions::pairwise_only,
-                     "keep every loop closure the pairwise check does not reject and solve once "
+                     "keep the loop closures the pairwise check finds supported and solve once "
                      "(no map tests)")
       .def_readwrite("solve", &ConsistentOptimizationOptions::solve,
                      "every solve's OptimizerOptions (the first starts from its initial_guess)")

@@ -108,7 +108,7 @@ def test_pairwise_only_rejects_what_the_check_rejects(manhattan):
     cairn.plant_outlier_loop_closures(graph, 10, seed=4)
     summary = cairn.optimize_consistent(
         graph, cairn.ConsistentOptimizationOptions(pairwise_only=True))
-    assert summary.rejected == summary.consistency.rejected
+    assert summary.kept == summary.consistency.supported
     assert summary.rounds == 0 and summary.converged
 
 

@@ -201,9 +201,6 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
   for (size_t f : summary->consistency.supported) kept[f] = true;
   std::vector<bool> conflicted(m, false);  // rejected by the consistency check
   for (size_t f : summary->consistency.rejected) conflicted[f] = true;
-  if (options.pairwise_only) {
-    for (size_t f = 0; f < m; ++f) kept[f] = !conflicted[f];
-  }
   std::vector<double> chi2;
   CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(*graph, &chi2));
   for (double c : chi2) summary->initial_chi2 += c;

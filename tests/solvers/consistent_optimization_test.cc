@@ -116,9 +116,9 @@ TEST(ConsistentOptimizationTest, RejectsThePlantedOutliersAndReachesTheCleanOpti
   }
 }
 
-// pairwise_only: exactly the closures the pairwise check rejects are left out, the rest solved
-// once: the result is the optimum of the graph without them.
-TEST(ConsistentOptimizationTest, PairwiseOnlyDropsWhatTheCheckRejectsAndSolvesTheRest) {
+// pairwise_only: the supported closures are kept, every other one left out, and solved once:
+// the result is the optimum of the graph without the others.
+TEST(ConsistentOptimizationTest, PairwiseOnlyKeepsTheSupportedClosuresAndSolvesThem) {
   Planted planted = PlantedGraph(World::kManhattan, 400, 0.3, 2);
   ConsistentOptimizationOptions options;
   options.pairwise_only = true;
@@ -126,14 +126,13 @@ TEST(ConsistentOptimizationTest, PairwiseOnlyDropsWhatTheCheckRejectsAndSolvesTh
   ASSERT_TRUE(OptimizeRejectingInconsistent(&planted.graph, options, &summary).ok());
   EXPECT_TRUE(summary.converged);
   EXPECT_EQ(summary.rounds, 0);
-  EXPECT_EQ(summary.rejected, summary.consistency.rejected);
-  ASSERT_FALSE(summary.rejected.empty());
+  EXPECT_EQ(summary.kept, summary.consistency.supported);
   EXPECT_EQ(summary.kept.size() + summary.rejected.size(), LoopClosuresOf(planted.graph).size());
-  // The planted closures it drops are wrong ones more often than not (most true ones support
-  // each other).
-  size_t planted_dropped = 0;
-  for (size_t f : summary.rejected) planted_dropped += Contains(planted.outliers, f);
-  EXPECT_GT(planted_dropped, summary.rejected.size() / 2);
+  // No planted closure is supported (random pose pairs: nothing near them agrees); of the true
+  // ones, those with agreeing neighbours (here about 70%).
+  for (size_t f : planted.outliers) EXPECT_TRUE(Contains(summary.rejected, f)) << f;
+  const size_t true_closures = LoopClosuresOf(planted.graph).size() - planted.outliers.size();
+  EXPECT_GE(summary.kept.size(), 0.5 * true_closures);
   // The optimum of the graph without the rejected closures, from the same default guess.
   PoseGraph kept(&testing::BuiltinRegistry());
   for (const Vertex& vertex : planted.graph.vertices()) ASSERT_TRUE(kept.AddVertex(vertex).ok());
@@ -145,11 +144,6 @@ TEST(ConsistentOptimizationTest, PairwiseOnlyDropsWhatTheCheckRejectsAndSolvesTh
   OptimizerSummary kept_summary;
   ASSERT_TRUE(Optimize(&kept, OptimizerOptions(), &kept_summary).ok());
   EXPECT_NEAR(summary.kept_chi2, kept_summary.final_chi2, 1e-6 * kept_summary.final_chi2);
-  // Unlike auto, it does not reach the clean optimum: wrong closures no other closure lies near
-  // are kept.
-  size_t planted_kept = 0;
-  for (size_t f : summary.kept) planted_kept += Contains(planted.outliers, f);
-  EXPECT_GT(planted_kept, 0u);
 }
 
 // Groups of wrong closures between two aliased places (PlantOutlierLoopClosures' min_group)

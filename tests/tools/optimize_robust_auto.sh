@@ -31,18 +31,15 @@ done
 awk -v a="$(field auto.json kept_chi2)" -v c="$(field clean.json final_chi2)" \
   'BEGIN { d = a - c; if (d < 0) d = -d; exit !(d <= 1e-6 * c) }' ||
   { echo "kept chi2 $(field auto.json kept_chi2) vs clean $(field clean.json final_chi2)"; exit 1; }
-# --reject_inconsistent: the pairwise check alone; most of what it rejects are planted closures.
+# --reject_inconsistent: the pairwise check alone keeps the supported closures; every planted
+# one is rejected.
 "$bin/cairn_optimize" --input=planted.g2o --reject_inconsistent --summary_json=pairwise.json >/dev/null
 [[ "$(field pairwise.json converged)" == true ]]
 pairwise=$(sed -E 's/.*"rejected_factors": *\[([^]]*)\].*/\1/' pairwise.json | tr ',' '\n')
 [[ -n "$(tr -d ' ' <<<"$pairwise")" ]] || { echo "--reject_inconsistent rejected nothing"; exit 1; }
-planted_rejected=0 all_rejected=0
-while read -r f; do
-  (( ++all_rejected ))
-  (( f < clean_edges )) || (( ++planted_rejected ))
-done <<<"$pairwise"
-(( 2 * planted_rejected > all_rejected )) ||
-  { echo "--reject_inconsistent: $planted_rejected of $all_rejected rejected are planted"; exit 1; }
+for ((f = clean_edges; f < planted_edges; ++f)); do
+  grep -qx " *$f *" <<<"$pairwise" || { echo "--reject_inconsistent kept planted factor $f"; exit 1; }
+done
 # The plot draws the rejected closures in their own layer.
 grep -q '>optimized: rejected</text>' auto.svg
 echo "ok"

@@ -34,10 +34,11 @@ namespace cairn {
 // lower on intel and city10000); the chi2 rule is only scaled up by it.
 struct ConsistentOptimizationOptions {
   ConsistencyOptions consistency;
-  // Only the pairwise check: every loop closure it does not reject (supported, unsupported and
-  // unchecked ones: PCM's consistent set) is kept and solved once with the trusted factors;
-  // steps 2-5 are skipped. Faster, and blind to a wrong closure no other closure is compared
-  // with (one far from the others along the odometry).
+  // Only the pairwise check: the supported loop closures (consistent with at least
+  // consistency.min_support others, as in step 1) are kept and solved once with the trusted
+  // factors; every other closure is rejected and steps 2-5 are skipped. Faster; it loses the true
+  // closures nothing else lies near (a long loop closed once) and keeps a group of wrong ones
+  // that support each other.
   bool pairwise_only = false;
   // Every solve's options: the first (and those after left-out clusters) start from its
   // initial_guess, the others from the last result, the final check from the chordal guess.
