@@ -55,9 +55,10 @@ DEFINE_string(methods, "none,dcs,cauchy,gnc_tls,gnc_gm",
 DEFINE_double(width, 1.0, "kernel width in whitened-error units (robust_kernel.h)");
 DEFINE_double(reach, 10.0, "outlier translations uniform within this many metres per axis");
 DEFINE_int32(consistency_window, cairn::ConsistencyOptions().window,
-             "auto: closures compared when their ends lie within this many odometry steps");
+             "auto and consistency: closures compared when their ends lie within this many "
+             "odometry steps");
 DEFINE_int32(consistency_support, cairn::ConsistencyOptions().min_support,
-             "auto: a closure is supported when consistent with this many others");
+             "auto and consistency: a closure is supported when consistent with this many others");
 DEFINE_double(admit_probability, cairn::ConsistentOptimizationOptions().admit_probability,
               "auto: the chi2 rule's quantile");
 DEFINE_double(map_probability, cairn::ConsistentOptimizationOptions().map_probability,

@@ -90,7 +90,8 @@ DEFINE_int32(sphere_rings, 20, "embedded default: rings of the simulated sphere"
 DEFINE_int32(sphere_poses_per_ring, 40, "embedded default: poses per ring");
 DEFINE_string(plot, "",
               "write an SVG of the graph before (initial guess, grey) and after optimization; "
-              "with --robust=gnc_*/auto the rejected loop closures dashed in red");
+              "with --robust=gnc_*/auto or --reject_inconsistent the rejected loop closures "
+              "dashed in red");
 DEFINE_string(plot_view, "xy", "--plot's view: xy (top-down) or xz (side view)");
 DEFINE_bool(reject_inconsistent, false,
             "keep the loop closures the pairwise consistency check finds supported by others "
@@ -643,7 +644,8 @@ int Main(int argc, char** argv) {
                  {"rejected_factors", gnc_summary.rejected}});
   }
   if (consistent) {
-    json.update({{"consistency_pairs", consistent_summary.consistency.pairs},
+    json.update({{"reject_inconsistent", FLAGS_reject_inconsistent},
+                 {"consistency_pairs", consistent_summary.consistency.pairs},
                  {"inconsistent_pairs", consistent_summary.consistency.inconsistent_pairs},
                  {"kept_chi2", consistent_summary.kept_chi2},
                  {"kept_closures", consistent_summary.kept.size()},

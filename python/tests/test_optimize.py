@@ -103,7 +103,7 @@ def test_consistent_optimization_rejects_planted_outliers(manhattan):
         cairn.optimize_consistent(graph, cairn.ConsistentOptimizationOptions(max_rounds=-1))
 
 
-def test_pairwise_only_rejects_what_the_check_rejects(manhattan):
+def test_pairwise_only_keeps_the_supported_closures(manhattan):
     graph, truth = manhattan
     cairn.plant_outlier_loop_closures(graph, 10, seed=4)
     summary = cairn.optimize_consistent(

@@ -68,9 +68,34 @@ std::vector<int> ComponentOfVertex(const PoseGraph& graph) {
   return component;
 }
 
+// Of the closures not kept that `wanted` accepts, those that join two components of `subset`
+// (`component`: ComponentOfVertex's): the only ties between them, which no other factor can
+// judge; per pair of components those the check did not reject, or else all.
+template <typename Wanted>
+std::vector<size_t> OnlyTies(const PoseGraph& subset, const std::vector<int>& component,
+                             const std::vector<Factor>& factors, const std::vector<bool>& closure,
+                             const std::vector<bool>& kept, const std::vector<bool>& conflicted,
+                             const Wanted& wanted) {
+  std::map<std::pair<int, int>, std::pair<std::vector<size_t>, std::vector<size_t>>> ties;
+  for (size_t f = 0; f < factors.size(); ++f) {
+    if (!closure[f] || kept[f] || !wanted(f)) continue;
+    const int a = component[subset.VertexIndex(factors[f].vertices[0])];
+    const int b = component[subset.VertexIndex(factors[f].vertices[1])];
+    if (a == b) continue;
+    auto& tie = ties[{std::min(a, b), std::max(a, b)}];
+    (conflicted[f] ? tie.second : tie.first).push_back(f);
+  }
+  std::vector<size_t> chosen;
+  for (const auto& [pair, tie] : ties) {
+    const std::vector<size_t>& side = tie.first.empty() ? tie.second : tie.first;
+    chosen.insert(chosen.end(), side.begin(), side.end());
+  }
+  std::sort(chosen.begin(), chosen.end());
+  return chosen;
+}
+
 // Of the closures not kept whose chi2 is above `chi2_scale` times their threshold: those that
-// join two components of `subset` (the map cannot judge them: they are the only ties; per pair
-// of components those the check did not reject, or else all), and of the others not rejected
+// join two components of `subset` (OnlyTies), and of the others not rejected
 // by the check the `limit` of lowest chi2 whose distance with the map's uncertainty
 // (ComputeFactorGateDistances; `subset`: the kept factors at the current estimates) is within
 // `gate_scale` times the map threshold. A failing computation admits no gated one.
@@ -80,25 +105,16 @@ std::vector<size_t> AdmittedByTheMap(
     const std::vector<double>& chi2, const std::vector<double>& threshold,
     const std::vector<double>& map_threshold, double chi2_scale, double gate_scale, int limit) {
   const std::vector<int> component = ComponentOfVertex(subset);
+  // Below the threshold the chi2 rule admits a closure already.
+  const auto above = [&](size_t f) { return chi2[f] > chi2_scale * threshold[f]; };
+  std::vector<size_t> admitted =
+      OnlyTies(subset, component, factors, closure, kept, conflicted, above);
   std::vector<std::pair<double, size_t>> candidates;
-  // Ties between two components, by the pair: those the check did not reject, else the others.
-  std::map<std::pair<int, int>, std::pair<std::vector<size_t>, std::vector<size_t>>> ties;
   for (size_t f = 0; f < factors.size(); ++f) {
-    // Below the threshold the chi2 rule admits it already.
-    if (!closure[f] || kept[f] || chi2[f] <= chi2_scale * threshold[f]) continue;
+    if (!closure[f] || kept[f] || conflicted[f] || !above(f)) continue;
     const int a = component[subset.VertexIndex(factors[f].vertices[0])];
     const int b = component[subset.VertexIndex(factors[f].vertices[1])];
-    if (a != b) {
-      auto& tie = ties[{std::min(a, b), std::max(a, b)}];
-      (conflicted[f] ? tie.second : tie.first).push_back(f);
-    } else if (!conflicted[f]) {
-      candidates.emplace_back(chi2[f], f);
-    }
-  }
-  std::vector<size_t> admitted;
-  for (const auto& [pair, tie] : ties) {
-    const std::vector<size_t>& chosen = tie.first.empty() ? tie.second : tie.first;
-    admitted.insert(admitted.end(), chosen.begin(), chosen.end());
+    if (a == b) candidates.emplace_back(chi2[f], f);
   }
   const size_t count = std::min(candidates.size(), static_cast<size_t>(limit));
   std::partial_sort(candidates.begin(), candidates.begin() + count, candidates.end());
@@ -220,6 +236,18 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
   CAIRN_RETURN_IF_ERROR(SolveKept(kept, options.solve, &work, &subset, &index, &run));
   summary->iterations += run.iterations;
   size_t chordal_closures = summary->consistency.supported.size();  // at the last chordal start
+  if (options.pairwise_only) {
+    // The closures that alone tie two parts of the supported map are kept (nothing can judge
+    // them), and the whole solved once more.
+    const std::vector<size_t> ties = OnlyTies(subset, ComponentOfVertex(subset), factors, closure,
+                                              kept, conflicted, [](size_t) { return true; });
+    if (!ties.empty()) {
+      for (size_t f : ties) kept[f] = true;
+      CAIRN_RETURN_IF_ERROR(SolveKept(kept, warm, &work, &subset, &index, &run));
+      summary->iterations += run.iterations;
+      ++summary->rounds;
+    }
+  }
   // Clusters that disagree with the map the others make are left out, and the rest solved
   // again from options.solve's guess (the first map went through the wrong clusters' pull).
   std::vector<std::vector<size_t>> clusters = summary->consistency.clusters;

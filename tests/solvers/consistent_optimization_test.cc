@@ -120,6 +120,7 @@ TEST(ConsistentOptimizationTest, RejectsThePlantedOutliersAndReachesTheCleanOpti
 // the result is the optimum of the graph without the others.
 TEST(ConsistentOptimizationTest, PairwiseOnlyKeepsTheSupportedClosuresAndSolvesThem) {
   Planted planted = PlantedGraph(World::kManhattan, 400, 0.3, 2);
+  const PoseGraph before = planted.graph;
   ConsistentOptimizationOptions options;
   options.pairwise_only = true;
   ConsistentOptimizationSummary summary;
@@ -135,7 +136,7 @@ TEST(ConsistentOptimizationTest, PairwiseOnlyKeepsTheSupportedClosuresAndSolvesT
   EXPECT_GE(summary.kept.size(), 0.5 * true_closures);
   // The optimum of the graph without the rejected closures, from the same default guess.
   PoseGraph kept(&testing::BuiltinRegistry());
-  for (const Vertex& vertex : planted.graph.vertices()) ASSERT_TRUE(kept.AddVertex(vertex).ok());
+  for (const Vertex& vertex : before.vertices()) ASSERT_TRUE(kept.AddVertex(vertex).ok());
   for (size_t f = 0; f < planted.graph.factors().size(); ++f) {
     if (!Contains(summary.rejected, f)) {
       ASSERT_TRUE(kept.AddFactor(planted.graph.factors()[f]).ok());
@@ -236,6 +237,45 @@ TEST(ConsistentOptimizationTest, KeepsTheOnlyTiesBetweenSessions) {
   EXPECT_TRUE(summary.rejected.empty());
   EXPECT_NEAR(summary.final_chi2, plain_summary.final_chi2, 1e-6 * plain_summary.final_chi2);
   EXPECT_LT(PositionRms(graph, plain), 1e-4);
+}
+
+// The pairwise check alone keeps the only ties too: nothing supported, the two sessions are
+// joined by the closures between them, the others rejected.
+TEST(ConsistentOptimizationTest, PairwiseOnlyKeepsTheOnlyTiesBetweenSessions) {
+  const Planted planted = PlantedGraph(World::kManhattan, 300, 0.0, 5);
+  PoseGraph graph(&testing::BuiltinRegistry());
+  for (Vertex vertex : planted.graph.vertices()) {
+    if (vertex.id >= 150) vertex.estimate[0] += 30.0;
+    ASSERT_TRUE(graph.AddVertex(vertex).ok());
+  }
+  std::vector<size_t> crossing;
+  for (const Factor& factor : planted.graph.factors()) {
+    const VertexId low = std::min(factor.vertices[0], factor.vertices.back());
+    const VertexId high = std::max(factor.vertices[0], factor.vertices.back());
+    if (low == 149 && high == 150) continue;  // the odometry between the sessions
+    if (low < 150 && high >= 150) crossing.push_back(graph.factors().size());
+    ASSERT_TRUE(graph.AddFactor(factor).ok());
+  }
+  ASSERT_FALSE(crossing.empty());
+  ConsistentOptimizationOptions options;
+  options.pairwise_only = true;
+  options.consistency.min_support = 1000;
+  options.solve = OptimizerOptions::FromEstimates();
+  ConsistentOptimizationSummary summary;
+  ASSERT_TRUE(OptimizeRejectingInconsistent(&graph, options, &summary).ok());
+  EXPECT_TRUE(summary.consistency.supported.empty());
+  std::vector<size_t> expected;
+  for (size_t f : crossing) {
+    if (!Contains(summary.consistency.rejected, f)) expected.push_back(f);
+  }
+  if (expected.empty()) expected = crossing;
+  EXPECT_EQ(summary.kept, expected);
+  EXPECT_EQ(summary.rounds, 1);
+  // Joined: the second session moved back by about the 30 m it was offset.
+  PoseGraph plain = planted.graph;
+  OptimizerSummary plain_summary;
+  ASSERT_TRUE(Optimize(&plain, OptimizerOptions(), &plain_summary).ok());
+  EXPECT_LT(PositionRms(graph, plain), 1.0);
 }
 
 // Without odometry between consecutive ids nothing is trusted to judge the closures against:

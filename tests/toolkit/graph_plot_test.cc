@@ -99,7 +99,9 @@ TEST(GraphPlotTest, RejectedFactorsAreDrawnApartFromTheKeptLoopClosures) {
   sources.rejected_factors = &none;
   ASSERT_TRUE(MakeGraphPlotLayers(sources, &layers).ok());
   EXPECT_EQ(FindLayer(layers, "est: rejected"), nullptr);
-  EXPECT_EQ(FindLayer(layers, "est: loop closures")->segments.size(), 2u);
+  loops = FindLayer(layers, "est: loop closures");
+  ASSERT_NE(loops, nullptr);
+  EXPECT_EQ(loops->segments.size(), 2u);
   // An index beyond the factors is an error naming it.
   const std::vector<size_t> beyond = {5};
   sources.rejected_factors = &beyond;

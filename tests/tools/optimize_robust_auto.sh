@@ -33,8 +33,14 @@ awk -v a="$(field auto.json kept_chi2)" -v c="$(field clean.json final_chi2)" \
   { echo "kept chi2 $(field auto.json kept_chi2) vs clean $(field clean.json final_chi2)"; exit 1; }
 # --reject_inconsistent: the pairwise check alone keeps the supported closures; every planted
 # one is rejected.
-"$bin/cairn_optimize" --input=planted.g2o --reject_inconsistent --summary_json=pairwise.json >/dev/null
+"$bin/cairn_optimize" --input=planted.g2o --reject_inconsistent --summary_json=pairwise.json \
+  >pairwise.out
 [[ "$(field pairwise.json converged)" == true ]]
+[[ "$(field pairwise.json reject_inconsistent)" == true ]]
+# One solve (a single session: no ties to add), keeping exactly the supported closures.
+grep -q '; 0 more solves$' pairwise.out
+supported=$(sed -nE 's/^consistency .* ([0-9]+) loop closures supported.*/\1/p' pairwise.out)
+[[ "$(field pairwise.json kept_closures)" == "$supported" ]]
 pairwise=$(sed -E 's/.*"rejected_factors": *\[([^]]*)\].*/\1/' pairwise.json | tr ',' '\n')
 [[ -n "$(tr -d ' ' <<<"$pairwise")" ]] || { echo "--reject_inconsistent rejected nothing"; exit 1; }
 for ((f = clean_edges; f < planted_edges; ++f)); do

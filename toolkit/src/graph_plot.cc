@@ -144,7 +144,10 @@ Status MakeGraphPlotLayers(const GraphPlotSources& sources, std::vector<PlotLaye
   PlotLayer odometry;
   odometry.color = kOdometryColor;
   odometry.stroke_width = width;
-  const bool has_odometry = AddEdgeSegments(estimate, EdgeKind::kOdometry, &odometry) > 0;
+  const auto kept_odometry = [&](size_t f) {
+    return !rejected[f] && ClassifyEdge(estimate.factors()[f]) == EdgeKind::kOdometry;
+  };
+  const bool has_odometry = AddFactorSegments(estimate, kept_odometry, &odometry) > 0;
   if (!has_odometry) AddTrajectory(estimate, &odometry);
   odometry.name = sources.estimate_label + (has_odometry ? ": odometry" : ": trajectory");
   out.push_back(std::move(odometry));

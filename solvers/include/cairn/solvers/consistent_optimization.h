@@ -36,7 +36,8 @@ struct ConsistentOptimizationOptions {
   ConsistencyOptions consistency;
   // Only the pairwise check: the supported loop closures (consistent with at least
   // consistency.min_support others, as in step 1) are kept and solved once with the trusted
-  // factors; every other closure is rejected and steps 2-5 are skipped. Faster; it loses the true
+  // factors, then the closures that alone tie two parts of that map (as in step 4) and once
+  // more; every other closure is rejected and steps 2-5 are skipped. Faster; it loses the true
   // closures nothing else lies near (a long loop closed once) and keeps a group of wrong ones
   // that support each other.
   bool pairwise_only = false;

@@ -47,8 +47,8 @@ struct GraphPlotSources {
   const PoseGraph* ground_truth = nullptr;
   std::string ground_truth_label = "ground truth";
   // Optional: the factors a robust solve rejected, as indices into estimate->factors() (e.g.
-  // ConsistentOptimizationSummary::rejected): drawn dashed in red over the odometry and left out
-  // of the loop closures' layer.
+  // ConsistentOptimizationSummary::rejected): the binary ones drawn dashed in red over the
+  // odometry and left out of the loop closures' and odometry's layers.
   const std::vector<size_t>* rejected_factors = nullptr;
 };
 
