@@ -27,7 +27,8 @@ using Clock = std::chrono::steady_clock;
 // Relinearized factors with at most this many residual rows in all are downdated and updated in
 // the factorization (a pass per 8 rows along their elimination-tree paths); more re-eliminate
 // the rows they change. Measured on city10000 (cairn_bench_online, relinearization threshold
-// 0.01, two runs at a time): 0 rows 10.3 ms per step, 32 6.3, 128 4.6; with refactorization from
+// 0.01, the work rule of the time, two runs at a time): 0 rows 10.3 ms per step, 32 6.3, 128
+// 4.6; with refactorization from
 // the first row touched, earlier: 16 rows 2.54 ms over the first 5,000 steps, 48 2.25, 150 2.13,
 // 400 2.60.
 constexpr int kMaxModifiedRows = 128;

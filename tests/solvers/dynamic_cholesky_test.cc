@@ -65,6 +65,20 @@ SparseColumns UpperPartOfColumn(const Eigen::MatrixXd& a, int k) {
   return row;
 }
 
+// `full`'s leading used x used block, the identity after it (free slots), factorized, then
+// rows used.. added one by one from `full`.
+void FactorizeLeadingThenAddRows(const Eigen::MatrixXd& full, int used, DynamicCholesky* cholesky) {
+  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(full.rows(), full.cols());
+  a.topLeftCorner(used, used) = full.topLeftCorner(used, used);
+  ASSERT_TRUE(FactorizeDense(a, cholesky).ok());
+  for (int k = used; k < full.rows(); ++k) {
+    ASSERT_TRUE(cholesky->AddRow(k, UpperPartOfColumn(full, k)).ok());
+    a.row(k).head(k + 1) = full.row(k).head(k + 1);
+    a.col(k).head(k + 1) = full.col(k).head(k + 1);
+    ExpectSolves(*cholesky, a);
+  }
+}
+
 SparseColumns Columns(const Eigen::MatrixXd& c) {
   SparseColumns columns;
   for (int j = 0; j < c.cols(); ++j) {
@@ -99,19 +113,9 @@ TEST(DynamicCholeskyTest, UpdatesAndDowndatesSolveAsAFreshFactorization) {
 
 TEST(DynamicCholeskyTest, AddedRowsSolveAsAFreshFactorization) {
   std::mt19937 rng(5);
-  const int n = 20, used = 14;
-  const Eigen::MatrixXd full = RandomSpd(n, &rng);
-  // The first `used` scalars in use, the rest free identity slots.
-  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n);
-  a.topLeftCorner(used, used) = full.topLeftCorner(used, used);
+  // The first 14 scalars in use, the rest free identity slots filled row by row.
   DynamicCholesky cholesky;
-  ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
-  for (int k = used; k < n; ++k) {
-    ASSERT_TRUE(cholesky.AddRow(k, UpperPartOfColumn(full, k)).ok());
-    a.row(k).head(k + 1) = full.row(k).head(k + 1);
-    a.col(k).head(k + 1) = full.col(k).head(k + 1);
-    ExpectSolves(cholesky, a);
-  }
+  FactorizeLeadingThenAddRows(RandomSpd(20, &rng), 14, &cholesky);
 }
 
 // Two chains, 0..19 and 20..39, joined by a dense separator 40..44 eliminated last: the
@@ -193,15 +197,11 @@ TEST(DynamicCholeskyTest, EliminationWorkCountsTheColumnsTheRowsRead) {
 // Rows added by AddRow (CHOLMOD's row addition grows the pattern its own way), then re-eliminated.
 TEST(DynamicCholeskyTest, RefactorizedRowsAfterAddedRowsSolveAsAFreshFactorization) {
   std::mt19937 rng(19);
-  const int n = 45, used = 35;
+  const int n = 45;
   Eigen::MatrixXd full = TwoBranches(&rng);
-  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n);
-  a.topLeftCorner(used, used) = full.topLeftCorner(used, used);
   DynamicCholesky cholesky;
-  ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
-  for (int k = used; k < n; ++k) {
-    ASSERT_TRUE(cholesky.AddRow(k, UpperPartOfColumn(full, k)).ok());
-  }
+  FactorizeLeadingThenAddRows(full, 35, &cholesky);
+  if (::testing::Test::HasFatalFailure()) return;
   // New values in the rows and columns of 12 and 37.
   for (int changed : {12, 37}) {
     for (int i = 0; i < n; ++i) {
