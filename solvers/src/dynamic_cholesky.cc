@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <string>
+#include <utility>
 
 #include "cholmod_view.h"
 
@@ -202,10 +203,10 @@ std::vector<int> DynamicCholesky::RowsAffectedBy(const std::vector<int>& changed
 double DynamicCholesky::EliminationWork(const std::vector<int>* rows) const {
   if (!factorized()) return 0.0;
   const FactorColumns columns(*cholmod_->holder.factor);
-  // Up-looking, L(k, j) costs the entries of column j between j and k: for a column with b
-  // entries below the diagonal whose last m rows are recomputed, m (2b - m - 1) / 2. The rows
-  // listed are closed under ancestors, and a column's rows lie on one path to the root: those
-  // listed are a suffix of it.
+  // A column with b entries below the diagonal: up-looking, its row at the m-th of them reads
+  // the m - 1 above it, b (b - 1) / 2 in all. Re-eliminating listed rows reads only the listed
+  // columns (a listed column's rows are its ancestors: all listed), twice: b (b + 1) / 2 + b for
+  // their old product L D L^T, b (b - 1) / 2 for the new rows.
   std::vector<char> listed;
   if (rows != nullptr) {
     listed.assign(n_, 0);
@@ -213,112 +214,145 @@ double DynamicCholesky::EliminationWork(const std::vector<int>* rows) const {
   }
   double work = 0.0;
   for (int j = 0; j < n_; ++j) {
-    const int* begin = columns.rows + columns.starts[j] + 1;
-    const int* end = columns.rows + columns.starts[j] + columns.counts[j];
-    const double b = static_cast<double>(end - begin);
-    const double m = rows == nullptr
-                         ? b
-                         : static_cast<double>(end - std::partition_point(begin, end, [&](int r) {
-                                                 return !listed[r];
-                                               }));
-    work += 0.5 * m * (2.0 * b - m - 1.0);
+    const double b = columns.counts[j] - 1.0;
+    if (rows == nullptr) {
+      work += 0.5 * b * (b - 1.0);
+    } else if (listed[j]) {
+      work += b * (b + 1.0);
+    }
   }
   return work;
 }
 
-Status DynamicCholesky::RefactorizeRows(const std::vector<int>& rows, const SparseColumns& upper) {
+Status DynamicCholesky::RefactorizeRows(const std::vector<int>& rows, const SparseColumns& change) {
   if (!factorized()) return Status::FailedPrecondition("no factorization to refactorize");
   const cholmod_factor& factor = *cholmod_->holder.factor;
   if (factor.is_super || factor.is_ll || factor.xtype != CHOLMOD_REAL)
     return Status::FailedPrecondition("partial refactorization: not a simplicial LDL^T factor");
-  if (upper.columns() != n_)
-    return Status::InvalidArgument("partial refactorization: A's columns do not match");
+  if (change.columns() != n_)
+    return Status::InvalidArgument("partial refactorization: the change's columns do not match");
   const FactorColumns columns(factor);
-  // `rows` ascending and closed under the elimination tree's parents (checked before any write:
-  // a row recomputed before one it reads, or a missing ancestor, would be silently wrong).
-  {
-    std::vector<char> listed(n_, 0);
-    for (size_t r = 0; r < rows.size(); ++r) {
-      if (rows[r] < 0 || rows[r] >= n_ || (r > 0 && rows[r] <= rows[r - 1]))
-        return Status::InvalidArgument("partial refactorization: rows not ascending in range");
-      listed[rows[r]] = 1;
-    }
-    for (int k : rows) {
-      if (const int parent = columns.Parent(k); parent >= 0 && !listed[parent])
-        return Status::InvalidArgument("partial refactorization: rows miss an ancestor");
-    }
-  }
-  // The elimination tree's children, for each row's pattern.
-  std::vector<int> child_starts(n_ + 1, 0);
-  for (int j = 0; j < n_; ++j) {
-    if (const int parent = columns.Parent(j); parent >= 0) ++child_starts[parent + 1];
-  }
-  for (int j = 0; j < n_; ++j) child_starts[j + 1] += child_starts[j];
-  std::vector<int> children(child_starts[n_]);
-  std::vector<int> next(child_starts.begin(), child_starts.end() - 1);
-  for (int j = 0; j < n_; ++j) {
-    if (const int parent = columns.Parent(j); parent >= 0) children[next[parent]++] = j;
-  }
-  // Up-looking elimination of each row k in turn (the rows before it are final): with y = A's
-  // entries above the diagonal in column k, L(k, j) = y_j / D_j and y -= L(:, j) y_j over the
-  // row's pattern in ascending order, D_k = A_kk - sum_j L(k, j) y_j.
-  std::vector<double> y(n_, 0.0);
-  std::vector<int> in_row(n_, -1);    // in_row[j] == k: L(k, j) is in row k's pattern
-  std::vector<int> position(n_, -1);  // of L(k, j) in column j's arrays
-  std::vector<int> pattern, stack;
-  const auto fail = [&](const char* why) {
-    cholmod_->holder.Free();
-    n_ = 0;
-    return Status::FailedPrecondition(std::string("partial refactorization: ") + why);
+  const auto refuse = [](const char* why) {
+    return Status::InvalidArgument(std::string("partial refactorization: ") + why);
   };
+  // Checked before any write: `rows` ascending and closed under the elimination tree's parents
+  // (a row recomputed before one it reads, or a missing ancestor, would be silently wrong), the
+  // change within the listed rows' upper triangle and the factor's pattern.
+  std::vector<int> index_of(n_, -1);  // of a listed row in `rows`
+  for (size_t r = 0; r < rows.size(); ++r) {
+    if (rows[r] < 0 || rows[r] >= n_ || (r > 0 && rows[r] <= rows[r - 1]))
+      return refuse("rows not ascending in range");
+    index_of[rows[r]] = static_cast<int>(r);
+  }
   for (int k : rows) {
-    // Row k's pattern: the part of k's subtree whose columns reach row k (a connected subtree
-    // in a Cholesky factor's pattern).
-    pattern.clear();
+    if (const int parent = columns.Parent(k); parent >= 0 && index_of[parent] < 0)
+      return refuse("rows miss an ancestor");
+  }
+  for (int k = 0; k < n_; ++k) {
+    for (int q = change.column_starts[k]; q < change.column_starts[k + 1]; ++q) {
+      if (index_of[k] < 0 || change.rows[q] > k || index_of[change.rows[q]] < 0)
+        return refuse("the change has an entry outside the listed rows' upper triangle");
+    }
+  }
+  // The listed rows and columns, S, hold every ancestor of theirs; the others, U, none. With
+  // A's change confined to S x S, L's rows in U and L(S, U) keep their values (L(S, U) D_U
+  // L_UU^T = A(S, U)), and so does L(S, U) D_U L(S, U)^T = A_SS - L_SS D_S L_SS^T. The new
+  // L_SS D_S L_SS^T is the old one plus the change: nothing outside S is read (iSAM2's cached
+  // contributions of the subtrees below).
+  //
+  // Row k's pattern within S: the part of k's subtree in S whose columns reach row k (connected,
+  // S holding every ancestor of its rows), found through the tree's children in S.
+  std::vector<int> child_starts(rows.size() + 1, 0);
+  for (int k : rows) {
+    if (const int parent = columns.Parent(k); parent >= 0) ++child_starts[index_of[parent] + 1];
+  }
+  for (size_t r = 0; r < rows.size(); ++r) child_starts[r + 1] += child_starts[r];
+  std::vector<int> children(child_starts.back());
+  std::vector<int> next(child_starts.begin(), child_starts.end() - 1);
+  for (int k : rows) {
+    if (const int parent = columns.Parent(k); parent >= 0) children[next[index_of[parent]]++] = k;
+  }
+  // Pass 1, reading the old factor only: each row's pattern in S, ascending (column j and the
+  // position of L(k, j) in column j's arrays), and M = L_SS D_S L_SS^T + change there: M(j, k)
+  // in `products`, M(k, k) in `pivots`.
+  std::vector<int> pattern_starts{0};
+  std::vector<std::pair<int, int>> pattern;  // (j, position of L(k, j))
+  std::vector<double> products, pivots(rows.size()), diagonal_changes(rows.size(), 0.0);
+  std::vector<double> y(n_, 0.0);
+  std::vector<int> in_row(n_, -1);  // in_row[j] == k: L(k, j) is in row k's pattern
+  std::vector<int> stack;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const int k = rows[r];
+    const size_t begin = pattern.size();
     stack.assign(1, k);
     while (!stack.empty()) {
-      const int x = stack.back();
+      const int x = index_of[stack.back()];
       stack.pop_back();
       for (int c = child_starts[x]; c < child_starts[x + 1]; ++c) {
         const int child = children[c];
         const int at = columns.Find(child, k);
         if (at < 0) continue;
         in_row[child] = k;
-        position[child] = at;
-        pattern.push_back(child);
+        pattern.emplace_back(child, at);
         stack.push_back(child);
       }
     }
-    std::sort(pattern.begin(), pattern.end());
-    double d = 0.0;
-    for (int q = upper.column_starts[k]; q < upper.column_starts[k + 1]; ++q) {
-      const int row = upper.rows[q];
+    std::sort(pattern.begin() + begin, pattern.end());
+    double pivot = columns.values[columns.starts[k]];  // D_k L(k, k)^2
+    for (size_t p = begin; p < pattern.size(); ++p) {
+      const auto [j, at] = pattern[p];
+      const double l_kj = columns.values[at];
+      const double w = l_kj * columns.values[columns.starts[j]];  // L(k, j) D_j
+      y[j] += w;                                                  // L(j, j) = 1
+      for (int q = columns.starts[j] + 1; q < at; ++q) {
+        const int row = columns.rows[q];
+        if (in_row[row] != k)
+          return Status::Internal("partial refactorization: pattern not closed");
+        y[row] += columns.values[q] * w;
+      }
+      pivot += l_kj * w;
+    }
+    for (int q = change.column_starts[k]; q < change.column_starts[k + 1]; ++q) {
+      const int row = change.rows[q];
       if (row == k) {
-        d += upper.values[q];
-      } else if (row < k && in_row[row] == k) {
-        y[row] += upper.values[q];
+        diagonal_changes[r] += change.values[q];
+      } else if (in_row[row] == k) {
+        y[row] += change.values[q];
       } else {
-        return fail("an entry of A outside the factor's pattern");
+        return refuse("the change has an entry outside the factor's pattern");
       }
     }
-    diagonal_[k] = d;
-    for (int j : pattern) {
+    pivots[r] = pivot + diagonal_changes[r];
+    for (size_t p = begin; p < pattern.size(); ++p) {
+      products.push_back(y[pattern[p].first]);
+      y[pattern[p].first] = 0.0;
+    }
+    pattern_starts.push_back(static_cast<int>(pattern.size()));
+  }
+  // Pass 2, up-looking elimination of M, row by row (the rows before it are final): with y = M's
+  // column k above the diagonal, L(k, j) = y_j / D_j and y -= L(:, j) y_j over the row's pattern
+  // in ascending order, D_k = M_kk - sum_j L(k, j) y_j.
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const int k = rows[r];
+    for (int p = pattern_starts[r]; p < pattern_starts[r + 1]; ++p)
+      y[pattern[p].first] = products[p];
+    double d = pivots[r];
+    for (int p = pattern_starts[r]; p < pattern_starts[r + 1]; ++p) {
+      const auto [j, at] = pattern[p];
       const double yj = y[j];
       y[j] = 0.0;
-      const int begin = columns.starts[j];
-      for (int q = begin + 1; q < position[j]; ++q) {
-        const int row = columns.rows[q];
-        if (in_row[row] != k) return fail("the factor's pattern is not closed");
-        y[row] -= columns.values[q] * yj;
-      }
-      const double l = yj / columns.values[begin];
+      for (int q = columns.starts[j] + 1; q < at; ++q) y[columns.rows[q]] -= columns.values[q] * yj;
+      const double l = yj / columns.values[columns.starts[j]];
       d -= l * yj;
-      columns.values[position[j]] = l;
+      columns.values[at] = l;
     }
+    diagonal_[k] += diagonal_changes[r];
     if (!(d > kRelativePivotTolerance * diagonal_[k]) || !std::isfinite(d)) {
-      return fail(
-          "the normal equations are not positive definite (a vertex is not fully "
-          "determined by its factors)");
+      cholmod_->holder.Free();
+      n_ = 0;
+      return Status::FailedPrecondition(
+          "partial refactorization: the normal equations are not positive definite (a vertex is "
+          "not fully determined by its factors)");
     }
     columns.values[columns.starts[k]] = d;
   }

@@ -96,19 +96,27 @@ class IncrementalState {
   Status ApplyPending();
   // Moves the variables' linearization points by their solved steps and replaces their factors'
   // terms: by a downdate and an update (few rows), by re-eliminating the rows they change (the
-  // elimination-tree ancestors of their variables), or, when that would cost more than
-  // refactorize_fraction of the factor's work, by Refactorize. `*factors`: how many were
-  // relinearized (0 after Refactorize).
+  // elimination-tree ancestors of their variables; DynamicCholesky::RefactorizeRows), or, when that
+  // would cost more than refactorize_fraction of the factor's work, by Refactorize. `*factors`: how
+  // many were relinearized (0 after Refactorize).
   Status Relinearize(const std::vector<int>& variables, int* factors);
-  // A's upper triangle in the columns of the variables with a scalar in `rows` (ascending; the
-  // other columns empty, the free slots the identity's), from the factors' stored linearizations.
-  void UpperColumnsOf(const std::vector<int>& rows, SparseColumns* upper);
+  // A's upper triangle (the free slots the identity's), from the factors' stored
+  // linearizations.
+  void UpperTriangle(SparseColumns* upper);
   Status Solve();
   Status LinearizeSlot(int slot);
   // The system scalars of a factor's variables in the system, in its Jacobian's column order.
   void SystemScalarsOf(const IncrementalFactor& factor, std::vector<int>* scalars) const;
   // b -= sign * J^T r of a factor's stored linearization.
   void AccumulateGradient(const IncrementalFactor& factor, double sign);
+  // sign * J^T J of a factor's stored linearization: its upper triangle's entries in system
+  // scalars.
+  struct GramEntry {
+    int row, column;
+    double value;
+  };
+  void AppendGram(const IncrementalFactor& factor, double sign,
+                  std::vector<GramEntry>* entries) const;
   // C's columns (one per residual row) for J restricted to scalars below `limit`.
   void AppendColumns(const IncrementalFactor& factor, int limit, SparseColumns* c) const;
   double MaxStep(std::vector<int>* over_threshold) const;

@@ -219,10 +219,8 @@ Status IncrementalState::Refactorize(const std::vector<char>& in_system,
     slot.in_system = true;
     AccumulateGradient(slot, 1.0);
   }
-  std::vector<int> all(used_);
-  std::iota(all.begin(), all.end(), 0);
   SparseColumns upper;
-  UpperColumnsOf(all, &upper);
+  UpperTriangle(&upper);
   pending_factors_.clear();
   removed_factors_.clear();
   CAIRN_RETURN_IF_ERROR(cholesky_.Factorize(capacity_, upper));
@@ -416,14 +414,23 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
       return Refactorize(in_system, estimates);  // the gauge and the components as they are
     }
   }
+  std::vector<GramEntry> change;  // of A, when re-eliminating: new J^T J - old J^T J
   for (int slot : slots) {
     IncrementalFactor& factor = factors_[slot];
     if (!factor.in_system) continue;
-    if (modify) AppendColumns(factor, used_, &old_columns);
+    if (modify) {
+      AppendColumns(factor, used_, &old_columns);
+    } else {
+      AppendGram(factor, -1.0, &change);
+    }
     AccumulateGradient(factor, -1.0);
     CAIRN_RETURN_IF_ERROR(LinearizeSlot(slot));
     AccumulateGradient(factor, 1.0);
-    if (modify) AppendColumns(factor, used_, &new_columns);
+    if (modify) {
+      AppendColumns(factor, used_, &new_columns);
+    } else {
+      AppendGram(factor, 1.0, &change);
+    }
   }
   *factor_count = static_cast<int>(slots.size());
   if (modify) {
@@ -432,14 +439,39 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
     CAIRN_RETURN_IF_ERROR(cholesky_.Modify(true, new_columns));
     return cholesky_.Modify(false, old_columns);
   }
+  // The change by columns (a counting sort), each column's repeats summed by Finish.
   SparseColumns upper;
-  UpperColumnsOf(rows, &upper);
+  upper.column_starts.assign(capacity_ + 1, 0);
+  for (const GramEntry& entry : change) ++upper.column_starts[entry.column + 1];
+  std::partial_sum(upper.column_starts.begin(), upper.column_starts.end(),
+                   upper.column_starts.begin());
+  upper.rows.resize(change.size());
+  upper.values.resize(change.size());
+  std::vector<int> next(upper.column_starts.begin(), upper.column_starts.end() - 1);
+  for (const GramEntry& entry : change) {
+    upper.rows[next[entry.column]] = entry.row;
+    upper.values[next[entry.column]++] = entry.value;
+  }
+  upper.Finish();
   return cholesky_.RefactorizeRows(rows, upper);
 }
 
-void IncrementalState::UpperColumnsOf(const std::vector<int>& rows, SparseColumns* upper) {
-  // Column block of each variable v with a scalar in `rows`: J_u^T J_v summed over v's factors,
-  // for every variable u of those factors eliminated no later than v, rows in elimination order.
+void IncrementalState::AppendGram(const IncrementalFactor& factor, double sign,
+                                  std::vector<GramEntry>* entries) const {
+  std::vector<int> scalars;
+  SystemScalarsOf(factor, &scalars);
+  const RowMajorMatrix& jacobian = factor.linearization.jacobian;
+  for (size_t a = 0; a < scalars.size(); ++a) {
+    for (size_t b = 0; b < scalars.size(); ++b) {
+      if (scalars[a] > scalars[b]) continue;
+      entries->push_back({scalars[a], scalars[b], sign * jacobian.col(a).dot(jacobian.col(b))});
+    }
+  }
+}
+
+void IncrementalState::UpperTriangle(SparseColumns* upper) {
+  // Column block of each variable v in the system: J_u^T J_v summed over v's factors, for every
+  // variable u of those factors eliminated no later than v, rows in elimination order.
   struct Term {
     int offset, tangent;     // u's
     int u_column, v_column;  // their first columns in the factor's Jacobian
@@ -451,11 +483,9 @@ void IncrementalState::UpperColumnsOf(const std::vector<int>& rows, SparseColumn
   const auto empty_until = [&](int end) {
     for (; column < end; ++column) upper->EndColumn();
   };
-  for (size_t next = 0; next < rows.size();) {
-    int start = rows[next];
-    if (start >= used_) break;                       // free slots: the identity's, below
-    while (variable_at_scalar_[start] < 0) --start;  // the variable's first scalar
+  for (int start = 0; start < used_; ++start) {
     const int v = variable_at_scalar_[start];
+    if (v < 0) continue;  // not a variable's first scalar
     const IncrementalVariable& variable = variables_[v];
     empty_until(variable.offset);
     terms.clear();
@@ -498,7 +528,6 @@ void IncrementalState::UpperColumnsOf(const std::vector<int>& rows, SparseColumn
       upper->EndColumn();
       ++column;
     }
-    while (next < rows.size() && rows[next] < variable.offset + variable.tangent) ++next;
   }
   empty_until(used_);
   for (; column < capacity_; ++column) {

@@ -43,6 +43,17 @@ SparseColumns UpperColumns(const Eigen::MatrixXd& a) {
   return upper;
 }
 
+// The upper triangle of after - before: a change of A as RefactorizeRows takes it.
+SparseColumns ChangeBetween(const Eigen::MatrixXd& before, const Eigen::MatrixXd& after) {
+  return UpperColumns(after - before);
+}
+
+// Adds `amount` to A(i, j) and A(j, i) (once on the diagonal).
+void AddSymmetric(int i, int j, double amount, Eigen::MatrixXd* a) {
+  (*a)(i, j) += amount;
+  if (i != j) (*a)(j, i) += amount;
+}
+
 Status FactorizeDense(const Eigen::MatrixXd& a, DynamicCholesky* cholesky) {
   return cholesky->Factorize(static_cast<int>(a.rows()), UpperColumns(a));
 }
@@ -163,20 +174,23 @@ TEST(DynamicCholeskyTest, RefactorizedRowsSolveAsAFreshFactorization) {
   c(2, 0) = 0.8, c(12, 0) = -0.6, c(25, 1) = 0.5, c(42, 1) = 0.4;
   ASSERT_TRUE(cholesky.Modify(true, Columns(c)).ok());
   a += c * c.transpose();
-  // New values in the rows and columns of 5 and 41 (the pattern kept).
-  for (int changed : {5, 41}) {
-    for (int i = 0; i < a.rows(); ++i) {
-      if (i != changed && a(i, changed) != 0.0) a(i, changed) = a(changed, i) *= 0.5;
-    }
-    a(changed, changed) += 2.0;
-  }
-  const std::vector<int> rows = cholesky.RowsAffectedBy({5, 41});
+  // New values among 5, 6, 41 and 42 (as a relinearized factor between them would change them;
+  // the pattern kept), larger than A's own: a wrong row keeps a residual.
+  const Eigen::MatrixXd before = a;
+  AddSymmetric(5, 5, 2.0, &a);
+  AddSymmetric(6, 6, 3.0, &a);
+  AddSymmetric(5, 6, -1.5, &a);
+  AddSymmetric(41, 41, 4.0, &a);
+  AddSymmetric(41, 42, 1.0, &a);
+  AddSymmetric(42, 42, 0.5, &a);
+  const std::vector<int> rows = cholesky.RowsAffectedBy({5, 6, 41, 42});
   EXPECT_LT(rows.size(), 30u);  // the second chain (20..39) is not recomputed
   EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [](int k) { return k >= 20 && k < 40; }), 0);
-  ASSERT_TRUE(cholesky.RefactorizeRows(rows, UpperColumns(a)).ok());
+  ASSERT_TRUE(cholesky.RefactorizeRows(rows, ChangeBetween(before, a)).ok());
   ExpectSolves(cholesky, a);
-  // The separator's rows read every column that reaches them: all of the whole's work.
-  EXPECT_EQ(cholesky.EliminationWork(&rows), cholesky.EliminationWork(nullptr));
+  // Repeatable: a second change on the re-eliminated factor (back to the first values).
+  ASSERT_TRUE(cholesky.RefactorizeRows(rows, ChangeBetween(a, before)).ok());
+  ExpectSolves(cholesky, before);
 }
 
 TEST(DynamicCholeskyTest, EliminationWorkCountsTheColumnsTheRowsRead) {
@@ -187,65 +201,82 @@ TEST(DynamicCholeskyTest, EliminationWorkCountsTheColumnsTheRowsRead) {
   // separator), 19 and 39 the separator's 5, separator column 40 + t 4 - t, the rest one.
   // A whole factorization: sum of b (b - 1) / 2 = 18 * 15 + 2 * 10 + 6 + 3 + 1 = 300.
   EXPECT_EQ(cholesky.EliminationWork(nullptr), 300.0);
-  // Row 44 alone (a root: nothing above it) reads every column that reaches it, each but its
-  // last entry: 18 * 5 + 2 * 4 + 3 + 2 + 1 = 104.
+  // Re-eliminating rows reads only their own columns, b^2 + b each: row 44 alone (a root, no
+  // entry below its diagonal) 0 although 20 columns reach it; the separator 40..44 (4, 3, 2, 1,
+  // 0 entries) 20 + 12 + 6 + 2 = 40; with 19 (5 entries) 70.
   const std::vector<int> root = cholesky.RowsAffectedBy({44});
   ASSERT_EQ(root, std::vector<int>{44});
-  EXPECT_EQ(cholesky.EliminationWork(&root), 104.0);
+  EXPECT_EQ(cholesky.EliminationWork(&root), 0.0);
+  const std::vector<int> separator = cholesky.RowsAffectedBy({40});
+  ASSERT_EQ(separator, (std::vector<int>{40, 41, 42, 43, 44}));
+  EXPECT_EQ(cholesky.EliminationWork(&separator), 40.0);
+  const std::vector<int> with_19 = cholesky.RowsAffectedBy({19});
+  ASSERT_EQ(with_19, (std::vector<int>{19, 40, 41, 42, 43, 44}));
+  EXPECT_EQ(cholesky.EliminationWork(&with_19), 70.0);
 }
 
 // Rows added by AddRow (CHOLMOD's row addition grows the pattern its own way), then re-eliminated.
 TEST(DynamicCholeskyTest, RefactorizedRowsAfterAddedRowsSolveAsAFreshFactorization) {
   std::mt19937 rng(19);
-  const int n = 45;
   Eigen::MatrixXd full = TwoBranches(&rng);
   DynamicCholesky cholesky;
   FactorizeLeadingThenAddRows(full, 35, &cholesky);
   if (::testing::Test::HasFatalFailure()) return;
-  // New values in the rows and columns of 12 and 37.
-  for (int changed : {12, 37}) {
-    for (int i = 0; i < n; ++i) {
-      if (i != changed && full(i, changed) != 0.0) full(i, changed) = full(changed, i) *= 0.7;
-    }
-    full(changed, changed) += 1.0;
-  }
-  const std::vector<int> rows = cholesky.RowsAffectedBy({12, 37});
-  ASSERT_TRUE(cholesky.RefactorizeRows(rows, UpperColumns(full)).ok());
+  // New values among 12, 13 and among 37, 38 (37 one of the added rows).
+  const Eigen::MatrixXd before = full;
+  AddSymmetric(12, 12, 1.0, &full);
+  AddSymmetric(12, 13, 0.4, &full);
+  AddSymmetric(13, 13, 2.0, &full);
+  AddSymmetric(37, 37, 3.0, &full);
+  AddSymmetric(37, 38, -0.8, &full);
+  const std::vector<int> rows = cholesky.RowsAffectedBy({12, 13, 37, 38});
+  ASSERT_TRUE(cholesky.RefactorizeRows(rows, ChangeBetween(before, full)).ok());
   ExpectSolves(cholesky, full);
 }
 
 TEST(DynamicCholeskyTest, RefactorizedRowsRefuseWhatTheFactorCannotHold) {
   std::mt19937 rng(17);
   const Eigen::MatrixXd a = TwoBranches(&rng);
-  // An entry outside the factor's pattern: row 0 coupled to row 30 of the other branch.
-  Eigen::MatrixXd coupled = a;
-  coupled(0, 30) = coupled(30, 0) = 0.1;
   DynamicCholesky cholesky;
-  ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
-  Status status = cholesky.RefactorizeRows(cholesky.RowsAffectedBy({0, 30}), UpperColumns(coupled));
-  EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition) << status.ToString();
-  EXPECT_THAT(status.message(), HasSubstr("outside the factor's pattern"));
-  EXPECT_FALSE(cholesky.factorized());
   // A value change that leaves A indefinite.
   Eigen::MatrixXd indefinite = a;
   indefinite(10, 10) = -1.0;
   ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
-  status = cholesky.RefactorizeRows(cholesky.RowsAffectedBy({10}), UpperColumns(indefinite));
+  Status status =
+      cholesky.RefactorizeRows(cholesky.RowsAffectedBy({10}), ChangeBetween(a, indefinite));
   EXPECT_EQ(status.code(), Status::Code::kFailedPrecondition) << status.ToString();
   EXPECT_THAT(status.message(), HasSubstr("not positive definite"));
   EXPECT_FALSE(cholesky.factorized());
-  EXPECT_EQ(cholesky.RefactorizeRows({0}, UpperColumns(a)).code(),
+  EXPECT_EQ(cholesky.RefactorizeRows({0}, ChangeBetween(a, a)).code(),
             Status::Code::kFailedPrecondition);  // nothing factorized
-  // Rows that are not RowsAffectedBy's answer are refused before anything is written: out of
-  // order, missing an ancestor, or with A's columns of another size.
+  // Refused before anything is written: rows out of order or missing an ancestor, a change of
+  // another size, one outside the listed rows (9 is below 10, not above it) or below the
+  // diagonal, an entry outside the factor's pattern (row 0 coupled to row 30 of the other
+  // branch).
   ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
-  std::vector<int> rows = cholesky.RowsAffectedBy({10});
-  std::vector<int> reversed(rows.rbegin(), rows.rend());
-  EXPECT_EQ(cholesky.RefactorizeRows(reversed, UpperColumns(a)).code(),
+  const std::vector<int> rows = cholesky.RowsAffectedBy({10});
+  const std::vector<int> reversed(rows.rbegin(), rows.rend());
+  Eigen::MatrixXd changed = a;
+  AddSymmetric(10, 10, 1.0, &changed);
+  EXPECT_EQ(cholesky.RefactorizeRows(reversed, ChangeBetween(a, changed)).code(),
             Status::Code::kInvalidArgument);
-  EXPECT_EQ(cholesky.RefactorizeRows({10}, UpperColumns(a)).code(), Status::Code::kInvalidArgument);
-  EXPECT_EQ(cholesky.RefactorizeRows(rows, UpperColumns(a.topLeftCorner(40, 40))).code(),
+  EXPECT_EQ(cholesky.RefactorizeRows({10}, ChangeBetween(a, changed)).code(),
             Status::Code::kInvalidArgument);
+  EXPECT_EQ(cholesky.RefactorizeRows(rows, UpperColumns(Eigen::MatrixXd::Identity(40, 40))).code(),
+            Status::Code::kInvalidArgument);
+  Eigen::MatrixXd below = a;
+  AddSymmetric(9, 10, 0.1, &below);
+  status = cholesky.RefactorizeRows(rows, ChangeBetween(a, below));
+  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
+  EXPECT_THAT(status.message(), HasSubstr("outside the listed rows"));
+  SparseColumns lower = ChangeBetween(a, changed);
+  lower.rows[0] = 11;  // column 10's one entry moved below its diagonal
+  EXPECT_EQ(cholesky.RefactorizeRows(rows, lower).code(), Status::Code::kInvalidArgument);
+  Eigen::MatrixXd coupled = a;
+  AddSymmetric(0, 30, 0.1, &coupled);
+  status = cholesky.RefactorizeRows(cholesky.RowsAffectedBy({0, 30}), ChangeBetween(a, coupled));
+  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument) << status.ToString();
+  EXPECT_THAT(status.message(), HasSubstr("outside the factor's pattern"));
   ASSERT_TRUE(cholesky.factorized());
   ExpectSolves(cholesky, a);
 }

@@ -115,7 +115,7 @@ TEST(IncrementalOptimizerTest, ReplayEqualsTheBatchOptimumAfterUpdates3d) {
 // misses 1e-6 here by up to 1.3x; 1e-4 meets it as well).
 TEST(IncrementalOptimizerTest, ModificationsAloneReachTheBatchOptimum) {
   IncrementalOptions options;
-  options.refactorize_fraction = 1.0;
+  options.refactorize_fraction = 1e6;  // never factorized whole for the work
   options.refresh_fill_ratio = 1e6;
   const PoseGraph manhattan = SimulatedWorld(World::kManhattan, 300);
   const int refactorizations = ExpectReplayMatchesBatch(manhattan, 10, options);

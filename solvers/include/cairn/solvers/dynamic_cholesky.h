@@ -51,23 +51,23 @@ class DynamicCholesky {
   // Row and column k of A, until now the identity's, become `row` (one column: entries at
   // indices <= k, the diagonal included, finished).
   Status AddRow(int k, const SparseColumns& row);
-  // The rows of the factor that change when A's values change in rows and columns `changed`
-  // (any order, repeats allowed): those and their ancestors in the factor's elimination tree,
-  // ascending.
+  // The rows of the factor that change when A's values change in entries whose row and column
+  // are both in `changed` (any order, repeats allowed): those and their ancestors in the
+  // factor's elimination tree, ascending.
   std::vector<int> RowsAffectedBy(const std::vector<int>& changed) const;
-  // The flops of recomputing `rows` (RowsAffectedBy's answer; all rows when null) up-looking:
-  // for every column j reaching them (theirs and their descendants'), each listed row k of it
-  // costs column j's entries between j and k.
+  // The flops of recomputing `rows` (RowsAffectedBy's answer) by RefactorizeRows: b^2 + b for
+  // each listed column with b entries below the diagonal. All rows when null: a whole up-looking
+  // factorization, b (b - 1) / 2 per column.
   double EliminationWork(const std::vector<int>* rows) const;
-  // Recomputes the factor's `rows` (RowsAffectedBy's answer) from A's columns there (`upper`: n
-  // columns of A's upper triangle, rows <= column, finished; only the listed columns are read),
-  // keeping every other row: what a change of A's values confined to the changed rows and
-  // columns needs (within the factor's pattern). Each listed row re-reads every column that
-  // reaches it, its descendants' included (EliminationWork): unlike iSAM2, nothing below the
-  // listed rows is cached, so a root row alone may cost a good part of a factorization.
-  // FailedPrecondition when A is not positive definite or an entry falls outside the pattern
-  // (the factor is then unusable until the next Factorize).
-  Status RefactorizeRows(const std::vector<int>& rows, const SparseColumns& upper);
+  // Recomputes the factor's `rows` (RowsAffectedBy's answer) after A changed by `change` (n
+  // columns of the change's upper triangle, finished; entries only where both row and column
+  // are listed, within the factor's pattern), keeping every other row. Reads only the listed
+  // rows' own columns, as iSAM2 does with its cached subtrees: the rows below keep their
+  // contribution to the listed ones. InvalidArgument, before anything is written, for rows that
+  // are not ascending or miss an ancestor and for a change outside them or the pattern;
+  // FailedPrecondition when the new A is not positive definite (the factor is then unusable
+  // until the next Factorize).
+  Status RefactorizeRows(const std::vector<int>& rows, const SparseColumns& change);
   // x = A^-1 b (b and x: n entries, or n x k for k right-hand sides).
   Status Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const;
 

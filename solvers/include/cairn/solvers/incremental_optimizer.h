@@ -57,7 +57,7 @@ struct IncrementalOptions {
   double relinearize_threshold = 0.005;
   // When re-eliminating the rows a relinearization changes would cost more than this fraction
   // of a whole factorization's flops (DynamicCholesky::EliminationWork), the system is factorized
-  // whole in a fresh order instead, its gauge kept. 1 or more: never.
+  // whole in a fresh order instead, its gauge kept. A large value (1e6): never.
   double refactorize_fraction = 0.5;
   // The elimination order is refreshed when the factor's nonzeros per system scalar exceed this
   // many times their value after the last full factorization.
