@@ -12,8 +12,13 @@ Status LinearizeFactor(const ceres::CostFunction& cost, const ceres::LossFunctio
   const size_t count = vertices.values.size();
   int columns = 0;
   for (int t : vertices.tangent_sizes) columns += t;
-  std::vector<RowMajorMatrix> ambient(count);
-  std::vector<double*> jacobians(count, nullptr);
+  // Scratch kept between calls (a linearization per factor is the incremental path's inner
+  // loop): their allocations cost about as much as the evaluation.
+  thread_local std::vector<RowMajorMatrix> ambient;
+  thread_local std::vector<double*> jacobians;
+  thread_local RowMajorMatrix plus;
+  if (ambient.size() < count) ambient.resize(count);
+  jacobians.assign(count, nullptr);
   for (size_t v = 0; v < count; ++v) {
     if (vertices.tangent_sizes[v] == 0) continue;
     ambient[v].resize(rows, ambient_sizes[v]);
@@ -24,7 +29,6 @@ Status LinearizeFactor(const ceres::CostFunction& cost, const ceres::LossFunctio
     return Status::Internal("evaluating the factor's residual and Jacobian failed");
   out->jacobian.resize(rows, columns);
   int column = 0;
-  RowMajorMatrix plus;
   for (size_t v = 0; v < count; ++v) {
     const int tangent = vertices.tangent_sizes[v];
     if (tangent == 0) continue;

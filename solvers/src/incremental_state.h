@@ -102,7 +102,7 @@ class IncrementalState {
   Status Relinearize(const std::vector<int>& variables, int* factors);
   // A's upper triangle (the free slots the identity's), from the factors' stored
   // linearizations.
-  void UpperTriangle(SparseColumns* upper);
+  void UpperTriangle(SparseColumns* upper) const;
   Status Solve();
   Status LinearizeSlot(int slot);
   // The system scalars of a factor's variables in the system, in its Jacobian's column order.
@@ -117,6 +117,8 @@ class IncrementalState {
   };
   void AppendGram(const IncrementalFactor& factor, double sign,
                   std::vector<GramEntry>* entries) const;
+  // The entries' upper triangle as capacity_ columns (repeats summed).
+  void ColumnsOf(const std::vector<GramEntry>& entries, SparseColumns* upper) const;
   // C's columns (one per residual row) for J restricted to scalars below `limit`.
   void AppendColumns(const IncrementalFactor& factor, int limit, SparseColumns* c) const;
   double MaxStep(std::vector<int>* over_threshold) const;
@@ -145,6 +147,8 @@ class IncrementalState {
   Eigen::VectorXd gradient_;             // b = -J^T r, by system scalar
   Eigen::VectorXd delta_;                // the last solved step, by system scalar
   int refactorizations_ = 0;
+  FactorVertices linearize_scratch_;          // LinearizeSlot's
+  mutable std::vector<int> scalars_scratch_;  // AppendGram's
 
   // Hold a pose's rotation for the gauge (GraphProblem's choice).
   ceres::SubsetManifold se2_rotation_held_{3, {2}};

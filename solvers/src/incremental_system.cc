@@ -49,7 +49,10 @@ int IncrementalState::Find(int index) {
 
 Status IncrementalState::LinearizeSlot(int slot) {
   IncrementalFactor& factor = factors_[slot];
-  FactorVertices vertices;
+  FactorVertices& vertices = linearize_scratch_;  // kept: no allocation per factor
+  vertices.values.clear();
+  vertices.manifolds.clear();
+  vertices.tangent_sizes.clear();
   for (int v : factor.variables) {
     const IncrementalVariable& variable = variables_[v];
     vertices.values.push_back(variable.point.data());
@@ -62,13 +65,13 @@ Status IncrementalState::LinearizeSlot(int slot) {
 
 void IncrementalState::AccumulateGradient(const IncrementalFactor& factor, double sign) {
   const FactorLinearization& linearization = factor.linearization;
-  const Eigen::VectorXd jtr = linearization.jacobian.transpose() * linearization.residual;
   int column = 0;
   for (int v : factor.variables) {
     const IncrementalVariable& variable = variables_[v];
     if (variable.offset < 0) continue;
-    gradient_.segment(variable.offset, variable.tangent) -=
-        sign * jtr.segment(column, variable.tangent);
+    gradient_.segment(variable.offset, variable.tangent).noalias() -=
+        sign * linearization.jacobian.middleCols(column, variable.tangent).transpose() *
+        linearization.residual;
     column += variable.tangent;
   }
 }
@@ -439,26 +442,31 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
     CAIRN_RETURN_IF_ERROR(cholesky_.Modify(true, new_columns));
     return cholesky_.Modify(false, old_columns);
   }
-  // The change by columns (a counting sort), each column's repeats summed by Finish.
   SparseColumns upper;
-  upper.column_starts.assign(capacity_ + 1, 0);
-  for (const GramEntry& entry : change) ++upper.column_starts[entry.column + 1];
-  std::partial_sum(upper.column_starts.begin(), upper.column_starts.end(),
-                   upper.column_starts.begin());
-  upper.rows.resize(change.size());
-  upper.values.resize(change.size());
-  std::vector<int> next(upper.column_starts.begin(), upper.column_starts.end() - 1);
-  for (const GramEntry& entry : change) {
-    upper.rows[next[entry.column]] = entry.row;
-    upper.values[next[entry.column]++] = entry.value;
-  }
-  upper.Finish();
+  ColumnsOf(change, &upper);
   return cholesky_.RefactorizeRows(rows, upper);
+}
+
+void IncrementalState::ColumnsOf(const std::vector<GramEntry>& entries,
+                                 SparseColumns* upper) const {
+  // A counting sort by column; Finish sorts each column's rows and sums repeats.
+  upper->column_starts.assign(capacity_ + 1, 0);
+  for (const GramEntry& entry : entries) ++upper->column_starts[entry.column + 1];
+  std::partial_sum(upper->column_starts.begin(), upper->column_starts.end(),
+                   upper->column_starts.begin());
+  upper->rows.resize(entries.size());
+  upper->values.resize(entries.size());
+  std::vector<int> next(upper->column_starts.begin(), upper->column_starts.end() - 1);
+  for (const GramEntry& entry : entries) {
+    upper->rows[next[entry.column]] = entry.row;
+    upper->values[next[entry.column]++] = entry.value;
+  }
+  upper->Finish();
 }
 
 void IncrementalState::AppendGram(const IncrementalFactor& factor, double sign,
                                   std::vector<GramEntry>* entries) const {
-  std::vector<int> scalars;
+  std::vector<int>& scalars = scalars_scratch_;
   SystemScalarsOf(factor, &scalars);
   const RowMajorMatrix& jacobian = factor.linearization.jacobian;
   for (size_t a = 0; a < scalars.size(); ++a) {
@@ -469,7 +477,7 @@ void IncrementalState::AppendGram(const IncrementalFactor& factor, double sign,
   }
 }
 
-void IncrementalState::UpperTriangle(SparseColumns* upper) {
+void IncrementalState::UpperTriangle(SparseColumns* upper) const {
   // Column block of each variable v in the system: J_u^T J_v summed over v's factors, for every
   // variable u of those factors eliminated no later than v, rows in elimination order.
   struct Term {

@@ -58,7 +58,7 @@ struct IncrementalOptions {
   // When re-eliminating the rows a relinearization changes would cost more than this fraction
   // of a whole factorization's flops (DynamicCholesky::EliminationWork), the system is factorized
   // whole in a fresh order instead, its gauge kept. A large value (1e6): never.
-  double refactorize_fraction = 0.5;
+  double refactorize_fraction = 0.75;
   // The elimination order is refreshed when the factor's nonzeros per system scalar exceed this
   // many times their value after the last full factorization.
   double refresh_fill_ratio = 1.2;
