@@ -93,6 +93,8 @@ Options of IncrementalOptimizer. Keyword arguments set fields.)doc");
       .def_readonly("relinearized_variables", &UpdateSummary::relinearized_variables)
       .def_readonly("relinearized_factors", &UpdateSummary::relinearized_factors)
       .def_readonly("refactorized", &UpdateSummary::refactorized)
+      .def_readonly("reeliminations", &UpdateSummary::reeliminations,
+                    "relinearizations done by re-eliminating the rows they change in place")
       .def_readonly("max_step", &UpdateSummary::max_step)
       .def_readonly("seconds", &UpdateSummary::seconds);
 }

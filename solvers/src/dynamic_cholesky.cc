@@ -250,7 +250,8 @@ Status DynamicCholesky::RefactorizeRows(const std::vector<int>& rows, const Spar
   }
   for (int k = 0; k < n_; ++k) {
     for (int q = change.column_starts[k]; q < change.column_starts[k + 1]; ++q) {
-      if (index_of[k] < 0 || change.rows[q] > k || index_of[change.rows[q]] < 0)
+      if (index_of[k] < 0 || change.rows[q] < 0 || change.rows[q] > k ||
+          index_of[change.rows[q]] < 0)
         return refuse("the change has an entry outside the listed rows' upper triangle");
     }
   }

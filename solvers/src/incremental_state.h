@@ -147,6 +147,7 @@ class IncrementalState {
   Eigen::VectorXd gradient_;             // b = -J^T r, by system scalar
   Eigen::VectorXd delta_;                // the last solved step, by system scalar
   int refactorizations_ = 0;
+  int reeliminations_ = 0;                    // relinearizations by RefactorizeRows
   FactorVertices linearize_scratch_;          // LinearizeSlot's
   mutable std::vector<int> scalars_scratch_;  // AppendGram's
 

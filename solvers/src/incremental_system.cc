@@ -26,11 +26,8 @@ using Clock = std::chrono::steady_clock;
 
 // Relinearized factors with at most this many residual rows in all are downdated and updated in
 // the factorization (a pass per 8 rows along their elimination-tree paths); more re-eliminate
-// the rows they change. Measured on city10000 (cairn_bench_online, relinearization threshold
-// 0.01, the work rule of the time, two runs at a time): 0 rows 10.3 ms per step, 32 6.3, 128
-// 4.6; with refactorization from
-// the first row touched, earlier: 16 rows 2.54 ms over the first 5,000 steps, 48 2.25, 150 2.13,
-// 400 2.60.
+// the rows they change. Measured on city10000 (cairn_bench_online, default options otherwise,
+// one process): 32 rows 7.0 ms per step, 128 6.1, 512 7.5.
 constexpr int kMaxModifiedRows = 128;
 
 double SecondsSince(Clock::time_point start) {
@@ -444,7 +441,9 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
   }
   SparseColumns upper;
   ColumnsOf(change, &upper);
-  return cholesky_.RefactorizeRows(rows, upper);
+  CAIRN_RETURN_IF_ERROR(cholesky_.RefactorizeRows(rows, upper));
+  ++reeliminations_;
+  return Status::Ok();
 }
 
 void IncrementalState::ColumnsOf(const std::vector<GramEntry>& entries,
@@ -574,6 +573,7 @@ Status IncrementalState::Update(const UpdateBudget& budget, UpdateSummary* summa
     return Status::InvalidArgument("Update: max_seconds must be 0 (none) or positive");
   CAIRN_RETURN_IF_ERROR(options_.Validate().WithPrefix("Update"));
   const int refactorizations_before = refactorizations_;
+  const int reeliminations_before = reeliminations_;
   // A modification that fails numerically (a downdate that lost definiteness to rounding) is
   // retried as one full factorization; what still fails then is the data's.
   const auto modify_or_refresh = [&](const std::function<Status()>& modify) {
@@ -627,6 +627,7 @@ Status IncrementalState::Update(const UpdateBudget& budget, UpdateSummary* summa
     }));
   }
   summary->refactorized = refactorizations_ > refactorizations_before;
+  summary->reeliminations = reeliminations_ - reeliminations_before;
   summary->seconds = SecondsSince(start);
   return Status::Ok();
 }

@@ -188,9 +188,18 @@ TEST(DynamicCholeskyTest, RefactorizedRowsSolveAsAFreshFactorization) {
   EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [](int k) { return k >= 20 && k < 40; }), 0);
   ASSERT_TRUE(cholesky.RefactorizeRows(rows, ChangeBetween(before, a)).ok());
   ExpectSolves(cholesky, a);
-  // Repeatable: a second change on the re-eliminated factor (back to the first values).
+  // Repeatable: a second change on the re-eliminated factor (back to the first values), and 200
+  // more there and back: each rebuilds the rows from the last ones, and the rounding errors they
+  // carry do not grow past the solve's tolerance.
   ASSERT_TRUE(cholesky.RefactorizeRows(rows, ChangeBetween(a, before)).ok());
   ExpectSolves(cholesky, before);
+  for (int k = 0; k < 100; ++k) {
+    ASSERT_TRUE(cholesky.RefactorizeRows(rows, ChangeBetween(before, a)).ok());
+    ASSERT_TRUE(cholesky.RefactorizeRows(rows, ChangeBetween(a, before)).ok());
+  }
+  ExpectSolves(cholesky, before);
+  ASSERT_TRUE(cholesky.RefactorizeRows(rows, ChangeBetween(before, a)).ok());
+  ExpectSolves(cholesky, a);
 }
 
 TEST(DynamicCholeskyTest, EliminationWorkCountsTheColumnsTheRowsRead) {
@@ -258,12 +267,15 @@ TEST(DynamicCholeskyTest, RefactorizedRowsRefuseWhatTheFactorCannotHold) {
   const std::vector<int> reversed(rows.rbegin(), rows.rend());
   Eigen::MatrixXd changed = a;
   AddSymmetric(10, 10, 1.0, &changed);
-  EXPECT_EQ(cholesky.RefactorizeRows(reversed, ChangeBetween(a, changed)).code(),
-            Status::Code::kInvalidArgument);
-  EXPECT_EQ(cholesky.RefactorizeRows({10}, ChangeBetween(a, changed)).code(),
-            Status::Code::kInvalidArgument);
-  EXPECT_EQ(cholesky.RefactorizeRows(rows, UpperColumns(Eigen::MatrixXd::Identity(40, 40))).code(),
-            Status::Code::kInvalidArgument);
+  status = cholesky.RefactorizeRows(reversed, ChangeBetween(a, changed));
+  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
+  EXPECT_THAT(status.message(), HasSubstr("not ascending"));
+  status = cholesky.RefactorizeRows({10}, ChangeBetween(a, changed));
+  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
+  EXPECT_THAT(status.message(), HasSubstr("miss an ancestor"));
+  status = cholesky.RefactorizeRows(rows, UpperColumns(Eigen::MatrixXd::Identity(40, 40)));
+  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
+  EXPECT_THAT(status.message(), HasSubstr("columns do not match"));
   Eigen::MatrixXd below = a;
   AddSymmetric(9, 10, 0.1, &below);
   status = cholesky.RefactorizeRows(rows, ChangeBetween(a, below));
@@ -271,6 +283,10 @@ TEST(DynamicCholeskyTest, RefactorizedRowsRefuseWhatTheFactorCannotHold) {
   EXPECT_THAT(status.message(), HasSubstr("outside the listed rows"));
   SparseColumns lower = ChangeBetween(a, changed);
   lower.rows[0] = 11;  // column 10's one entry moved below its diagonal
+  status = cholesky.RefactorizeRows(rows, lower);
+  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
+  EXPECT_THAT(status.message(), HasSubstr("upper triangle"));
+  lower.rows[0] = -1;
   EXPECT_EQ(cholesky.RefactorizeRows(rows, lower).code(), Status::Code::kInvalidArgument);
   Eigen::MatrixXd coupled = a;
   AddSymmetric(0, 30, 0.1, &coupled);

@@ -73,8 +73,11 @@ double RelativeDifference(double a, double b) { return std::abs(a - b) / std::ma
 
 // Every vertex with its (odometry) estimate from the simulation and its factors, one Update per
 // step; every `check_every` steps the estimate's chi2 is the batch optimum's of the graph so far.
+// Returns the full factorizations; `reeliminations` (when given) receives the relinearizations
+// that re-eliminated rows in place.
 int ExpectReplayMatchesBatch(const PoseGraph& graph, int check_every,
-                             IncrementalOptions options = IncrementalOptions()) {
+                             IncrementalOptions options = IncrementalOptions(),
+                             int* reeliminations = nullptr) {
   IncrementalOptimizer optimizer(&BuiltinRegistry(), options);
   const int count = static_cast<int>(graph.vertices().size());
   int checks = 0;
@@ -87,6 +90,7 @@ int ExpectReplayMatchesBatch(const PoseGraph& graph, int check_every,
     EXPECT_TRUE(status.ok()) << "step " << v << ": " << status.ToString();
     EXPECT_TRUE(summary.converged()) << "step " << v;
     if (!status.ok()) return -1;
+    if (reeliminations != nullptr) *reeliminations += summary.reeliminations;
     if ((v + 1) % check_every != 0 && v + 1 != count) continue;
     double chi2 = 0.0;
     EXPECT_TRUE(optimizer.Chi2(&chi2).ok());
@@ -118,11 +122,15 @@ TEST(IncrementalOptimizerTest, ModificationsAloneReachTheBatchOptimum) {
   options.refactorize_fraction = 1e6;  // never factorized whole for the work
   options.refresh_fill_ratio = 1e6;
   const PoseGraph manhattan = SimulatedWorld(World::kManhattan, 300);
-  const int refactorizations = ExpectReplayMatchesBatch(manhattan, 10, options);
+  int reeliminations = 0;
+  const int refactorizations = ExpectReplayMatchesBatch(manhattan, 10, options, &reeliminations);
   EXPECT_GT(refactorizations, 0);
   EXPECT_LT(refactorizations, 30);  // capacity doublings and gauge changes, not every step
+  EXPECT_GT(reeliminations, 50);    // the path under test, not only downdates and updates
   const PoseGraph sphere = SimulatedWorld(World::kSphere, 144);
-  EXPECT_LT(ExpectReplayMatchesBatch(sphere, 12, options), 30);
+  reeliminations = 0;
+  EXPECT_LT(ExpectReplayMatchesBatch(sphere, 12, options, &reeliminations), 30);
+  EXPECT_GT(reeliminations, 50);
 }
 
 // A vertex that had no factor at a refresh enters the system with its first factor.

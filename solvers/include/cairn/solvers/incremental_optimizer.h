@@ -57,7 +57,7 @@ struct IncrementalOptions {
   double relinearize_threshold = 0.005;
   // When re-eliminating the rows a relinearization changes would cost more than this fraction
   // of a whole factorization's flops (DynamicCholesky::EliminationWork), the system is factorized
-  // whole in a fresh order instead, its gauge kept. A large value (1e6): never.
+  // whole in a fresh order instead, its gauge kept. A large value (1e6): practically never.
   double refactorize_fraction = 0.75;
   // The elimination order is refreshed when the factor's nonzeros per system scalar exceed this
   // many times their value after the last full factorization.
@@ -93,6 +93,7 @@ struct UpdateSummary {
   int relinearized_variables = 0;  // over all iterations
   int relinearized_factors = 0;
   bool refactorized = false;  // at least one full factorization (a new order or a big change)
+  int reeliminations = 0;     // relinearizations done by re-eliminating the rows they change
   double max_step = 0.0;      // of the last solve
   double seconds = 0.0;       // wall
 };
