@@ -183,6 +183,12 @@ struct FactorColumns {
   }
 };
 
+// y[rows[q]] += scale * values[q] for q in [begin, end): the inner loop of both passes.
+void AddScaledColumn(const int* __restrict rows, const double* __restrict values, int begin,
+                     int end, double scale, double* __restrict y) {
+  for (int q = begin; q < end; ++q) y[rows[q]] += values[q] * scale;
+}
+
 }  // namespace
 
 std::vector<int> DynamicCholesky::RowsAffectedBy(const std::vector<int>& changed) const {
@@ -305,12 +311,14 @@ Status DynamicCholesky::RefactorizeRows(const std::vector<int>& rows, const Spar
       const double l_kj = columns.values[at];
       const double w = l_kj * columns.values[columns.starts[j]];  // L(k, j) D_j
       y[j] += w;                                                  // L(j, j) = 1
+#ifndef NDEBUG
+      // A Cholesky factor's pattern is closed: the rows between j and k are in row k's.
       for (int q = columns.starts[j] + 1; q < at; ++q) {
-        const int row = columns.rows[q];
-        if (in_row[row] != k)
+        if (in_row[columns.rows[q]] != k)
           return Status::Internal("partial refactorization: pattern not closed");
-        y[row] += columns.values[q] * w;
       }
+#endif
+      AddScaledColumn(columns.rows, columns.values, columns.starts[j] + 1, at, w, y.data());
       pivot += l_kj * w;
     }
     for (int q = change.column_starts[k]; q < change.column_starts[k + 1]; ++q) {
@@ -342,7 +350,7 @@ Status DynamicCholesky::RefactorizeRows(const std::vector<int>& rows, const Spar
       const auto [j, at] = pattern[p];
       const double yj = y[j];
       y[j] = 0.0;
-      for (int q = columns.starts[j] + 1; q < at; ++q) y[columns.rows[q]] -= columns.values[q] * yj;
+      AddScaledColumn(columns.rows, columns.values, columns.starts[j] + 1, at, -yj, y.data());
       const double l = yj / columns.values[columns.starts[j]];
       d -= l * yj;
       columns.values[at] = l;
