@@ -331,9 +331,9 @@ void PrintIncremental(const IncrementalRun& run, double batch_chi2) {
   const cairn::internal::IncrementalTotals& totals = run.totals;
   std::printf(
       "incremental             %d updates (%d converged), %d GN iterations, %d variables / %d "
-      "factors relinearized, %d full factorizations\n",
+      "factors relinearized (%d re-eliminations), %d full factorizations\n",
       totals.updates, totals.converged, totals.iterations, totals.relinearized_variables,
-      totals.relinearized_factors, run.refactorizations);
+      totals.relinearized_factors, totals.reeliminations, run.refactorizations);
   std::printf("incremental step ms     avg %.3f  std %.3f  max %.3f  p99 %.3f  (total %.2f s)\n",
               run.times.Average(), run.times.StandardDeviation(), run.times.Max(),
               run.times.Percentile(0.99), run.seconds);
@@ -474,6 +474,7 @@ Json ResultJson(const std::string& dataset, int vertices, int steps, const Batch
                  {"incremental_updates_converged", incremental.totals.converged},
                  {"incremental_iterations", incremental.totals.iterations},
                  {"incremental_refactorizations", incremental.refactorizations},
+                 {"incremental_reeliminations", incremental.totals.reeliminations},
                  {"incremental_checks", checks},
                  {"incremental_worst_relative_chi2_converged", WorstCheck(incremental)}});
     if (FLAGS_baseline) {

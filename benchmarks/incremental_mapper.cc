@@ -21,6 +21,7 @@ Status IncrementalMapper::AddStep(const ReplayStep& step) {
   totals_.iterations += summary.iterations;
   totals_.relinearized_variables += summary.relinearized_variables;
   totals_.relinearized_factors += summary.relinearized_factors;
+  totals_.reeliminations += summary.reeliminations;
   totals_.refactorized_updates += summary.refactorized ? 1 : 0;
   totals_.max_update_seconds = std::max(totals_.max_update_seconds, summary.seconds);
   return Status::Ok();

@@ -18,6 +18,7 @@ struct IncrementalTotals {
   int iterations = 0;
   int relinearized_variables = 0;
   int relinearized_factors = 0;
+  int reeliminations = 0;  // relinearizations that re-eliminated rows in place
   int refactorized_updates = 0;
   double max_update_seconds = 0.0;
 };

@@ -256,9 +256,11 @@ Status DynamicCholesky::RefactorizeRows(const std::vector<int>& rows, const Spar
   }
   for (int k = 0; k < n_; ++k) {
     for (int q = change.column_starts[k]; q < change.column_starts[k + 1]; ++q) {
-      if (index_of[k] < 0 || change.rows[q] < 0 || change.rows[q] > k ||
-          index_of[change.rows[q]] < 0)
-        return refuse("the change has an entry outside the listed rows' upper triangle");
+      const int row = change.rows[q];
+      if (row < 0) return refuse("the change has a row out of range");
+      if (row > k) return refuse("the change has an entry below the diagonal");
+      if (index_of[k] < 0 || index_of[row] < 0)
+        return refuse("the change has an entry outside the listed rows");
     }
   }
   // The listed rows and columns, S, hold every ancestor of theirs; the others, U, none. With
@@ -312,7 +314,9 @@ Status DynamicCholesky::RefactorizeRows(const std::vector<int>& rows, const Spar
       const double w = l_kj * columns.values[columns.starts[j]];  // L(k, j) D_j
       y[j] += w;                                                  // L(j, j) = 1
 #ifndef NDEBUG
-      // A Cholesky factor's pattern is closed: the rows between j and k are in row k's.
+      // A Cholesky factor's pattern is closed: the rows between j and k are in row k's (CHOLMOD's
+      // factorization, update and row addition keep it so; checked in debug builds only, the
+      // check costs a tenth of the kernel).
       for (int q = columns.starts[j] + 1; q < at; ++q) {
         if (in_row[columns.rows[q]] != k)
           return Status::Internal("partial refactorization: pattern not closed");

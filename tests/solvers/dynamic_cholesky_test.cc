@@ -285,9 +285,11 @@ TEST(DynamicCholeskyTest, RefactorizedRowsRefuseWhatTheFactorCannotHold) {
   lower.rows[0] = 11;  // column 10's one entry moved below its diagonal
   status = cholesky.RefactorizeRows(rows, lower);
   EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
-  EXPECT_THAT(status.message(), HasSubstr("upper triangle"));
+  EXPECT_THAT(status.message(), HasSubstr("below the diagonal"));
   lower.rows[0] = -1;
-  EXPECT_EQ(cholesky.RefactorizeRows(rows, lower).code(), Status::Code::kInvalidArgument);
+  status = cholesky.RefactorizeRows(rows, lower);
+  EXPECT_EQ(status.code(), Status::Code::kInvalidArgument);
+  EXPECT_THAT(status.message(), HasSubstr("out of range"));
   Eigen::MatrixXd coupled = a;
   AddSymmetric(0, 30, 0.1, &coupled);
   status = cholesky.RefactorizeRows(cholesky.RowsAffectedBy({0, 30}), ChangeBetween(a, coupled));
