@@ -26,8 +26,8 @@ using Clock = std::chrono::steady_clock;
 
 // Relinearized factors with at most this many residual rows in all are downdated and updated in
 // the factorization (a pass per 8 rows along their elimination-tree paths); more re-eliminate
-// the rows they change. Measured on city10000 (cairn_bench_online, default options otherwise,
-// one process): 32 rows 7.0 ms per step, 128 6.1, 512 7.5.
+// the rows they change. Measured on city10000 (cairn_bench_online, refactorize_fraction 0.7-0.85,
+// before the kernel's restrict loop, one process): 32 rows 7.0 ms per step, 128 6.1, 512 7.5.
 constexpr int kMaxModifiedRows = 128;
 
 double SecondsSince(Clock::time_point start) {
