@@ -115,8 +115,7 @@ class IncrementalState {
     int row, column;
     double value;
   };
-  void AppendGram(const IncrementalFactor& factor, double sign,
-                  std::vector<GramEntry>* entries) const;
+  void AppendGram(const IncrementalFactor& factor, double sign, std::vector<GramEntry>* entries);
   // The entries' upper triangle as capacity_ columns (repeats summed).
   void ColumnsOf(const std::vector<GramEntry>& entries, SparseColumns* upper) const;
   // C's columns (one per residual row) for J restricted to scalars below `limit`.
@@ -147,9 +146,9 @@ class IncrementalState {
   Eigen::VectorXd gradient_;             // b = -J^T r, by system scalar
   Eigen::VectorXd delta_;                // the last solved step, by system scalar
   int refactorizations_ = 0;
-  int reeliminations_ = 0;                    // relinearizations by RefactorizeRows
-  FactorVertices linearize_scratch_;          // LinearizeSlot's
-  mutable std::vector<int> scalars_scratch_;  // AppendGram's
+  int reeliminations_ = 0;            // relinearizations by RefactorizeRows
+  FactorVertices linearize_scratch_;  // LinearizeSlot's
+  std::vector<int> scalars_scratch_;  // AppendGram's
 
   // Hold a pose's rotation for the gauge (GraphProblem's choice).
   ceres::SubsetManifold se2_rotation_held_{3, {2}};

@@ -464,7 +464,7 @@ void IncrementalState::ColumnsOf(const std::vector<GramEntry>& entries,
 }
 
 void IncrementalState::AppendGram(const IncrementalFactor& factor, double sign,
-                                  std::vector<GramEntry>* entries) const {
+                                  std::vector<GramEntry>* entries) {
   std::vector<int>& scalars = scalars_scratch_;
   SystemScalarsOf(factor, &scalars);
   const RowMajorMatrix& jacobian = factor.linearization.jacobian;
