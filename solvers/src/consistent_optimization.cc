@@ -200,19 +200,31 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
 
   const size_t m = factors.size();
   std::vector<bool> closure(m, false), kept(m, true);
-  std::vector<double> threshold(m, 0.0), map_threshold(m, 0.0);
-  std::map<int, std::pair<double, double>> quantiles;  // by error size: admit, map
+  size_t closures = 0;
   for (size_t f = 0; f < m; ++f) {
     closure[f] = IsCheckedLoopClosure(*graph, factors[f]);
     kept[f] = !closure[f];
+    closures += closure[f];
+  }
+  // The final step's family-wise quantile: tail (1 - admit_probability) / closures.
+  const double family_probability =
+      1.0 - (1.0 - options.admit_probability) / static_cast<double>(std::max<size_t>(closures, 1));
+  struct Quantiles {
+    double admit, family, map;
+  };
+  std::vector<double> threshold(m, 0.0), family_threshold(m, 0.0), map_threshold(m, 0.0);
+  std::map<int, Quantiles> quantiles;  // by error size
+  for (size_t f = 0; f < m; ++f) {
     const int size = graph->registry().Find(factors[f].tag)->error_size;
     auto [entry, inserted] = quantiles.try_emplace(size);
     if (inserted) {
       entry->second = {ChiSquareQuantile(size, options.admit_probability),
+                       ChiSquareQuantile(size, family_probability),
                        ChiSquareQuantile(size, options.map_probability)};
     }
-    threshold[f] = entry->second.first;
-    map_threshold[f] = entry->second.second;
+    threshold[f] = entry->second.admit;
+    family_threshold[f] = entry->second.family;
+    map_threshold[f] = entry->second.map;
   }
   for (size_t f : summary->consistency.supported) kept[f] = true;
   std::vector<bool> conflicted(m, false);  // rejected by the consistency check
@@ -326,10 +338,31 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
       CAIRN_RETURN_IF_ERROR(ComputeChi2(subset, &current));
       if (fresh_run.final_chi2 < current) {
         work = std::move(fresh);
+        subset = std::move(fresh_subset);
+        index = std::move(fresh_index);
         run = fresh_run;
         CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(work, &chi2));
       }
     }
+  }
+  // Last, the family-wise verdict (step 6): the closures left out whose chi2 at the result is
+  // below the quantile of tail (1 - admit_probability) / closures are taken back and the set
+  // solved again from the result, until none is (at most max_rounds times).
+  const int readmission_passes = options.pairwise_only ? 0 : options.max_rounds;
+  for (int pass = 0; pass < readmission_passes; ++pass) {
+    const double chi2_scale = std::max(1.0, VarianceOfUnitWeight(subset));
+    bool readmitted = false;
+    for (size_t f = 0; f < m; ++f) {
+      if (closure[f] && !kept[f] && chi2[f] <= chi2_scale * family_threshold[f]) {
+        kept[f] = true;
+        readmitted = true;
+      }
+    }
+    if (!readmitted) break;
+    ++summary->rounds;
+    CAIRN_RETURN_IF_ERROR(SolveKept(kept, warm, &work, &subset, &index, &run));
+    summary->iterations += run.iterations;
+    CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(work, &chi2));
   }
   summary->converged = run.converged && stable;
   summary->termination = summary->converged ? "CONVERGENCE" : "NO_CONVERGENCE";

@@ -8,6 +8,10 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
+#include "cairn/core/pose.h"
+#include "cairn/factors/graph_builders.h"
 #include "cairn/solvers/loop_closure_consistency.h"
 #include "cairn/solvers/optimizer.h"
 #include "gtest/gtest.h"
@@ -295,6 +299,51 @@ TEST(ConsistentOptimizationTest, NoOdometryChainIsAClearError) {
   EXPECT_NE(status.message().find("no odometry"), std::string::npos) << status.ToString();
   for (size_t v = 0; v < before.vertices().size(); ++v)
     EXPECT_EQ(graph.vertices()[v].estimate, before.vertices()[v].estimate);
+}
+
+// A straight SE2 corridor of `closures` + 2 poses: stiff exact odometry, exact closures i -> i+2
+// of unit information, and one more closure 0.4 * n -> 0.4 * n + 3 whose x is off by sqrt(33),
+// so its chi2 stays 33 at any optimum (the odometry does not give): the closure's index is
+// `*offset_closure`.
+PoseGraph CorridorWithOneOffsetClosure(int closures, size_t* offset_closure) {
+  PoseGraph graph(&testing::BuiltinRegistry());
+  const int poses = closures + 2;
+  for (int i = 0; i < poses; ++i) EXPECT_TRUE(AddPose(&graph, i, SE2(i, 0, 0)).ok());
+  const Eigen::Matrix3d stiff = 1e8 * Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d unit = Eigen::Matrix3d::Identity();
+  for (int i = 0; i + 1 < poses; ++i)
+    EXPECT_TRUE(AddRelativePose(&graph, i, i + 1, SE2(1, 0, 0), stiff).ok());
+  for (int i = 0; i + 2 < poses; ++i)
+    EXPECT_TRUE(AddRelativePose(&graph, i, i + 2, SE2(2, 0, 0), unit).ok());
+  const int from = 2 * closures / 5;
+  *offset_closure = graph.factors().size();
+  EXPECT_TRUE(AddRelativePose(&graph, from, from + 3, SE2(3 + std::sqrt(33.0), 0, 0), unit).ok());
+  return graph;
+}
+
+// The last verdict is family-wise (step 6): a closure of chi2 33 (3 dof) is above the quantile of
+// tail 1e-4 / 21 (27.4) among 21 closures, below that of 1e-4 / 1001 (35.4) among 1001, and above
+// the per-closure rule's (21.1) and the map gate's (30.7 at 1 - 1e-6) in both: dropped in the
+// small graph, kept in the large one.
+TEST(ConsistentOptimizationTest, TheChi2RuleIsFamilyWise) {
+  for (const int closures : {20, 1000}) {
+    SCOPED_TRACE(std::to_string(closures) + " exact closures");
+    size_t offset = 0;
+    PoseGraph graph = CorridorWithOneOffsetClosure(closures, &offset);
+    ConsistentOptimizationSummary summary;
+    ASSERT_TRUE(
+        OptimizeRejectingInconsistent(&graph, ConsistentOptimizationOptions(), &summary).ok());
+    std::vector<double> chi2;
+    ASSERT_TRUE(ComputeFactorChi2s(graph, &chi2).ok());
+    EXPECT_NEAR(chi2[offset], 33.0, 0.1);
+    EXPECT_EQ(summary.kept.size() + summary.rejected.size(), static_cast<size_t>(closures + 1));
+    if (closures == 20) {
+      EXPECT_EQ(summary.rejected, std::vector<size_t>{offset});
+    } else {
+      EXPECT_TRUE(summary.rejected.empty());
+      EXPECT_TRUE(Contains(summary.kept, offset));
+    }
+  }
 }
 
 // Without outliers every closure is kept and the result is the plain optimum.

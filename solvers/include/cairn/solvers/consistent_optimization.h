@@ -28,7 +28,13 @@ namespace cairn {
 //     true closure that alone closes a long loop sits far from a map solved without it, but
 //     within its covariance (the first gate leaves out the closures steps 1-2 rejected);
 //  5. whenever that changes the set, it is solved again from the last result (at most
-//     `max_rounds` times).
+//     `max_rounds` times);
+//  6. last, the family-wise verdict: the more closures a graph has, the more true ones exceed
+//     any one quantile by chance (at 0.9999 each, about five of w10000's 54,000), so with n
+//     checked closures those left out whose chi2 at the result is below the quantile of tail
+//     (1 - admit_probability) / n are taken back and the set solved again from the result,
+//     until none is (at most `max_rounds` times). Only at the end: in steps 3-5 this looser
+//     rule lets wrong closures that sit near it bend the map (docs/benchmarks.md).
 // The gates are scaled by the variance of unit weight of the kept factors (chi2 over
 // redundancy): the noise level the data shows against the one its information claims (50x
 // lower on intel and city10000); the chi2 rule is only scaled up by it.
@@ -44,7 +50,7 @@ struct ConsistentOptimizationOptions {
   // Every solve's options: the first (and those after left-out clusters) start from its
   // initial_guess, the others from the last result, the final check from the chordal guess.
   OptimizerOptions solve;
-  double admit_probability = 0.9999;  // step 3
+  double admit_probability = 0.9999;  // steps 3 and 6
   double map_probability = 0.999999;  // steps 2 and 4
   // Step 2 (0 and 0: no cluster test). Groups of wrong closures larger than max_cluster_check
   // are not tested (a limit of time: each test is a forward solve with the group's rows), nor
