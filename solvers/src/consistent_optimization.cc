@@ -347,18 +347,26 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
   }
   // Last, the family-wise verdict (step 6): the closures left out whose chi2 at the result is
   // below the quantile of tail (1 - admit_probability) / closures are taken back and the set
-  // solved again from the result, until none is (at most max_rounds times).
+  // solved again from the result; when none is, once, those the map's uncertainty explains
+  // (step 4's gate, every closure judged); until nothing changes (at most max_rounds solves).
   const int readmission_passes = options.pairwise_only ? 0 : options.max_rounds;
+  bool gated = false;
   for (int pass = 0; pass < readmission_passes; ++pass) {
-    const double chi2_scale = std::max(1.0, VarianceOfUnitWeight(subset));
-    bool readmitted = false;
+    const double unit_variance = VarianceOfUnitWeight(subset);
+    const double chi2_scale = std::max(1.0, unit_variance);
+    std::vector<size_t> readmitted;
     for (size_t f = 0; f < m; ++f) {
-      if (closure[f] && !kept[f] && chi2[f] <= chi2_scale * family_threshold[f]) {
-        kept[f] = true;
-        readmitted = true;
-      }
+      if (closure[f] && !kept[f] && chi2[f] <= chi2_scale * family_threshold[f])
+        readmitted.push_back(f);
     }
-    if (!readmitted) break;
+    if (readmitted.empty() && !gated) {
+      gated = true;
+      readmitted = AdmittedByTheMap(subset, factors, closure, kept, std::vector<bool>(m, false),
+                                    chi2, family_threshold, map_threshold, chi2_scale,
+                                    unit_variance, options.max_map_checks);
+    }
+    if (readmitted.empty()) break;
+    for (size_t f : readmitted) kept[f] = true;
     ++summary->rounds;
     CAIRN_RETURN_IF_ERROR(SolveKept(kept, warm, &work, &subset, &index, &run));
     summary->iterations += run.iterations;

@@ -32,9 +32,11 @@ namespace cairn {
 //  6. last, the family-wise verdict: the more closures a graph has, the more true ones exceed
 //     any one quantile by chance (at 0.9999 each, about five of w10000's 54,000), so with n
 //     checked closures those left out whose chi2 at the result is below the quantile of tail
-//     (1 - admit_probability) / n are taken back and the set solved again from the result,
-//     until none is (at most `max_rounds` times). Only at the end: in steps 3-5 this looser
-//     rule lets wrong closures that sit near it bend the map (docs/benchmarks.md).
+//     (1 - admit_probability) / n are taken back and the set solved again from the result;
+//     when none is, step 4's gate once more at this map, over every closure left out (also
+//     those the pairwise check rejected); until nothing changes (at most `max_rounds` solves).
+//     Only at the end: in steps 3-5 the looser rule lets wrong closures near it bend the map
+//     before the others have pulled it right (docs/benchmarks.md).
 // The gates are scaled by the variance of unit weight of the kept factors (chi2 over
 // redundancy): the noise level the data shows against the one its information claims (50x
 // lower on intel and city10000); the chi2 rule is only scaled up by it.
