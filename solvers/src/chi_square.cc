@@ -47,6 +47,23 @@ double ChiSquareCdf(int dof, double x) {
   return half < a + 1.0 ? LowerGammaSeries(a, half) : 1.0 - UpperGammaFraction(a, half);
 }
 
+double ChiSquareTail(int dof, double x) {
+  if (!(x > 0.0)) return 1.0;
+  const double a = 0.5 * dof, half = 0.5 * x;
+  return half < a + 1.0 ? 1.0 - LowerGammaSeries(a, half) : UpperGammaFraction(a, half);
+}
+
+double ChiSquareTailQuantile(int dof, double tail) {
+  if (dof < 1 || !(tail > 0.0 && tail < 1.0)) return std::numeric_limits<double>::quiet_NaN();
+  double low = 0.0, high = dof + 10.0 * std::sqrt(2.0 * dof) + 10.0;
+  while (ChiSquareTail(dof, high) > tail) high *= 2.0;
+  for (int i = 0; i < 200 && high - low > 1e-12 * high; ++i) {
+    const double middle = 0.5 * (low + high);
+    (ChiSquareTail(dof, middle) > tail ? low : high) = middle;
+  }
+  return 0.5 * (low + high);
+}
+
 double ChiSquareQuantile(int dof, double probability) {
   if (dof < 1 || !(probability > 0.0 && probability < 1.0))
     return std::numeric_limits<double>::quiet_NaN();

@@ -206,9 +206,9 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
     kept[f] = !closure[f];
     closures += closure[f];
   }
-  // The final step's family-wise quantile: tail (1 - admit_probability) / closures.
-  const double family_probability =
-      1.0 - (1.0 - options.admit_probability) / static_cast<double>(std::max<size_t>(closures, 1));
+  // The last step's family-wise quantile: tail (1 - admit_probability) / closures.
+  const double family_tail =
+      (1.0 - options.admit_probability) / static_cast<double>(std::max<size_t>(closures, 1));
   struct Quantiles {
     double admit, family, map;
   };
@@ -219,7 +219,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
     auto [entry, inserted] = quantiles.try_emplace(size);
     if (inserted) {
       entry->second = {ChiSquareQuantile(size, options.admit_probability),
-                       ChiSquareQuantile(size, family_probability),
+                       ChiSquareTailQuantile(size, family_tail),
                        ChiSquareQuantile(size, options.map_probability)};
     }
     threshold[f] = entry->second.admit;
@@ -349,9 +349,10 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
   // below the quantile of tail (1 - admit_probability) / closures are taken back and the set
   // solved again from the result; when none is, once, those the map's uncertainty explains
   // (step 4's gate, every closure judged); until nothing changes (at most max_rounds solves).
+  // A closure taken back is not judged again.
   const int readmission_passes = options.pairwise_only ? 0 : options.max_rounds;
-  bool gated = false;
-  for (int pass = 0; pass < readmission_passes; ++pass) {
+  bool gated = false, settled = readmission_passes == 0;
+  for (int pass = 0; pass < readmission_passes && !settled; ++pass) {
     const double unit_variance = VarianceOfUnitWeight(subset);
     const double chi2_scale = std::max(1.0, unit_variance);
     std::vector<size_t> readmitted;
@@ -365,14 +366,15 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
                                     chi2, family_threshold, map_threshold, chi2_scale,
                                     unit_variance, options.max_map_checks);
     }
-    if (readmitted.empty()) break;
+    settled = readmitted.empty();
+    if (settled) break;
     for (size_t f : readmitted) kept[f] = true;
     ++summary->rounds;
     CAIRN_RETURN_IF_ERROR(SolveKept(kept, warm, &work, &subset, &index, &run));
     summary->iterations += run.iterations;
     CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(work, &chi2));
   }
-  summary->converged = run.converged && stable;
+  summary->converged = run.converged && stable && settled;
   summary->termination = summary->converged ? "CONVERGENCE" : "NO_CONVERGENCE";
   for (const Vertex& vertex : work.vertices())
     CAIRN_RETURN_IF_ERROR(graph->SetEstimate(vertex.id, vertex.estimate.data()));

@@ -323,7 +323,8 @@ PoseGraph CorridorWithOneOffsetClosure(int closures, size_t* offset_closure) {
 
 // The last verdict is family-wise (step 6): a closure of chi2 33 (3 dof) is above the quantile of
 // tail 1e-4 / 21 (27.4) among 21 closures, below that of 1e-4 / 1001 (35.4) among 1001, and above
-// the per-closure rule's (21.1) and the map gate's (30.7 at 1 - 1e-6) in both: dropped in the
+// the per-closure rule's (21.1) in both; the map gate admits nothing here (its threshold is
+// scaled by the kept factors' variance of unit weight, about 0 with exact data): dropped in the
 // small graph, kept in the large one.
 TEST(ConsistentOptimizationTest, TheChi2RuleIsFamilyWise) {
   for (const int closures : {20, 1000}) {
@@ -337,6 +338,7 @@ TEST(ConsistentOptimizationTest, TheChi2RuleIsFamilyWise) {
     ASSERT_TRUE(ComputeFactorChi2s(graph, &chi2).ok());
     EXPECT_NEAR(chi2[offset], 33.0, 0.1);
     EXPECT_EQ(summary.kept.size() + summary.rejected.size(), static_cast<size_t>(closures + 1));
+    EXPECT_TRUE(summary.converged);
     if (closures == 20) {
       EXPECT_EQ(summary.rejected, std::vector<size_t>{offset});
     } else {

@@ -41,6 +41,24 @@ TEST(ChiSquareTest, QuantilesMatchTheTables) {
   EXPECT_TRUE(std::isnan(ChiSquareQuantile(3, 1.0)));
 }
 
+// The tail's quantile where 1 - tail is not representable: 3 dof has the closed form
+// P(X > x) = erfc(sqrt(x / 2)) + sqrt(2x / pi) exp(-x / 2), 2 dof exp(-x / 2).
+TEST(ChiSquareTest, TailQuantilesHoldForTinyTails) {
+  for (const double tail : {1e-4, 1e-9, 1e-14, 1e-20, 1e-100}) {
+    SCOPED_TRACE(tail);
+    const double x3 = ChiSquareTailQuantile(3, tail);
+    const double closed =
+        std::erfc(std::sqrt(x3 / 2.0)) + std::sqrt(2.0 * x3 / M_PI) * std::exp(-x3 / 2.0);
+    EXPECT_NEAR(closed / tail, 1.0, 1e-8);
+    EXPECT_NEAR(ChiSquareTail(3, x3) / tail, 1.0, 1e-8);
+    EXPECT_NEAR(ChiSquareTailQuantile(2, tail), -2.0 * std::log(tail), 1e-8 * -std::log(tail));
+  }
+  EXPECT_NEAR(ChiSquareTailQuantile(3, 1e-4), ChiSquareQuantile(3, 1.0 - 1e-4), 1e-8);
+  EXPECT_EQ(ChiSquareTail(3, 0.0), 1.0);
+  EXPECT_TRUE(std::isnan(ChiSquareTailQuantile(3, 0.0)));
+  EXPECT_TRUE(std::isnan(ChiSquareTailQuantile(0, 0.5)));
+}
+
 // Both losses reject every planted outlier (half the loop closures wrong on the plane, a third
 // in 3D) and end within the 5 cm of the optimum without the outliers. TLS keeps at
 // least 95% of the true closures (at p = 0.99 a true one may lie beyond its threshold);

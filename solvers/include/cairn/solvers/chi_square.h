@@ -11,6 +11,12 @@ namespace cairn {
 double ChiSquareCdf(int dof, double x);
 double ChiSquareQuantile(int dof, double probability);
 
+// The upper tail P(X > x), computed as such (no 1 - P cancellation), and its quantile: the x with
+// P(X > x) = tail, for tails down to ~1e-300 (tail in (0, 1), dof >= 1; NaN otherwise). For
+// thresholds of tiny tail probability, e.g. one test's share of a family's (Bonferroni).
+double ChiSquareTail(int dof, double x);
+double ChiSquareTailQuantile(int dof, double tail);
+
 }  // namespace cairn
 
 #endif  // CAIRN_SOLVERS_CHI_SQUARE_H_
