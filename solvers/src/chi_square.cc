@@ -65,15 +65,7 @@ double ChiSquareTailQuantile(int dof, double tail) {
 }
 
 double ChiSquareQuantile(int dof, double probability) {
-  if (dof < 1 || !(probability > 0.0 && probability < 1.0))
-    return std::numeric_limits<double>::quiet_NaN();
-  double low = 0.0, high = dof + 10.0 * std::sqrt(2.0 * dof) + 10.0;
-  while (ChiSquareCdf(dof, high) < probability) high *= 2.0;
-  for (int i = 0; i < 200 && high - low > 1e-12 * high; ++i) {
-    const double middle = 0.5 * (low + high);
-    (ChiSquareCdf(dof, middle) < probability ? low : high) = middle;
-  }
-  return 0.5 * (low + high);
+  return ChiSquareTailQuantile(dof, 1.0 - probability);
 }
 
 }  // namespace cairn
