@@ -284,6 +284,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
   }
   bool stable = options.pairwise_only;
   int map_checks = 0;
+  bool gated_whole = false;  // the last round gated every closure left out (at the final map)
   CAIRN_RETURN_IF_ERROR(ComputeFactorChi2s(work, &chi2));
   while (!stable) {
     // Thresholds at the noise level the kept factors show: the gate's both ways, the chi2
@@ -297,8 +298,10 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
     // In the first round and once the chi2 rounds are stable, also the closures the map's
     // uncertainty explains; the second time the map is whole, and the closures the check
     // rejected are gated too.
+    gated_whole = false;
     if (map_checks < 2 && (map_checks == 0 || flips.empty())) {
       ++map_checks;
+      gated_whole = map_checks == 2;
       const std::vector<bool> none(m, false);
       const std::vector<size_t> gated = AdmittedByTheMap(
           subset, factors, closure, kept, map_checks == 1 ? conflicted : none, chi2, threshold,
@@ -338,6 +341,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
       CAIRN_RETURN_IF_ERROR(ComputeChi2(subset, &current));
       if (fresh_run.final_chi2 < current) {
         work = std::move(fresh);
+        gated_whole = false;
         subset = std::move(fresh_subset);
         index = std::move(fresh_index);
         run = fresh_run;
@@ -349,9 +353,11 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
   // below the quantile of tail (1 - admit_probability) / closures are taken back and the set
   // solved again from the result; when none is, once, those the map's uncertainty explains
   // (step 4's gate, every closure judged); until nothing changes (at most max_rounds solves).
-  // A closure taken back is not judged again.
+  // A closure taken back is not judged again. The gate is not repeated at the map step 5's last
+  // round gated whole: the closures left out are then those it judged, at the same map.
   const int readmission_passes = options.pairwise_only ? 0 : options.max_rounds;
   bool gated = false, settled = readmission_passes == 0;
+  bool map_gated = stable && gated_whole;  // the current map's closures left out were gated
   for (int pass = 0; pass < readmission_passes && !settled; ++pass) {
     const double unit_variance = VarianceOfUnitWeight(subset);
     const double chi2_scale = std::max(1.0, unit_variance);
@@ -360,7 +366,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
       if (closure[f] && !kept[f] && chi2[f] <= chi2_scale * family_threshold[f])
         readmitted.push_back(f);
     }
-    if (readmitted.empty() && !gated) {
+    if (readmitted.empty() && !gated && !map_gated) {
       gated = true;
       readmitted = AdmittedByTheMap(subset, factors, closure, kept, std::vector<bool>(m, false),
                                     chi2, family_threshold, map_threshold, chi2_scale,
@@ -369,6 +375,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
     settled = readmitted.empty();
     if (settled) break;
     for (size_t f : readmitted) kept[f] = true;
+    map_gated = false;
     ++summary->rounds;
     CAIRN_RETURN_IF_ERROR(SolveKept(kept, warm, &work, &subset, &index, &run));
     summary->iterations += run.iterations;
