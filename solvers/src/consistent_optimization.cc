@@ -355,10 +355,9 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
   // (step 4's gate, every closure judged); until nothing changes (at most max_rounds solves).
   // A closure taken back is not judged again. The gate is not repeated at the map step 5's last
   // round gated whole: the closures left out are then those it judged, at the same map.
-  const int readmission_passes = options.pairwise_only ? 0 : options.max_rounds;
-  bool gated = false, settled = readmission_passes == 0;
+  bool gated = false, settled = options.pairwise_only;
   bool map_gated = stable && gated_whole;  // the current map's closures left out were gated
-  for (int pass = 0; pass < readmission_passes && !settled; ++pass) {
+  for (int pass = 0; !settled; ++pass) {
     const double unit_variance = VarianceOfUnitWeight(subset);
     const double chi2_scale = std::max(1.0, unit_variance);
     std::vector<size_t> readmitted;
@@ -373,7 +372,7 @@ Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizat
                                     unit_variance, options.max_map_checks);
     }
     settled = readmitted.empty();
-    if (settled) break;
+    if (settled || pass == options.max_rounds) break;  // unsettled: not converged
     for (size_t f : readmitted) kept[f] = true;
     map_gated = false;
     ++summary->rounds;

@@ -53,10 +53,20 @@ TEST(ChiSquareTest, TailQuantilesHoldForTinyTails) {
     EXPECT_NEAR(ChiSquareTail(3, x3) / tail, 1.0, 1e-8);
     EXPECT_NEAR(ChiSquareTailQuantile(2, tail), -2.0 * std::log(tail), 1e-8 * -std::log(tail));
   }
-  EXPECT_NEAR(ChiSquareTailQuantile(3, 1e-4), ChiSquareQuantile(3, 1.0 - 1e-4), 1e-8);
+  // Reference values (6 dof: P(X > x) = exp(-x/2) (1 + x/2 + x^2/8)).
+  EXPECT_NEAR(ChiSquareTailQuantile(3, 1e-9), 44.84127533056, 1e-8);
+  EXPECT_NEAR(ChiSquareTailQuantile(6, 1e-20), 106.6995481420, 1e-8);
+  // A small lower-tail probability keeps its precision (1 - p would round it away).
+  EXPECT_NEAR(ChiSquareCdf(3, ChiSquareQuantile(3, 1e-10)) / 1e-10, 1.0, 1e-8);
+  EXPECT_GT(ChiSquareQuantile(3, 1e-17), 0.0);
   EXPECT_EQ(ChiSquareTail(3, 0.0), 1.0);
+  EXPECT_EQ(ChiSquareTail(3, INFINITY), 0.0);
+  EXPECT_TRUE(std::isnan(ChiSquareTail(0, 1.0)));
+  EXPECT_TRUE(std::isnan(ChiSquareTail(3, NAN)));
   EXPECT_TRUE(std::isnan(ChiSquareTailQuantile(3, 0.0)));
   EXPECT_TRUE(std::isnan(ChiSquareTailQuantile(0, 0.5)));
+  EXPECT_TRUE(std::isnan(ChiSquareQuantile(3, 0.0)));
+  EXPECT_TRUE(std::isnan(ChiSquareQuantile(3, NAN)));
 }
 
 // Both losses reject every planted outlier (half the loop closures wrong on the plane, a third
