@@ -12,6 +12,7 @@
 #include "cairn/solvers/initial_guess.h"
 #include "cairn/solvers/loop_closure_consistency.h"
 #include "cairn/solvers/optimizer.h"
+#include "solve_start.h"
 
 namespace cairn {
 namespace {
@@ -189,12 +190,8 @@ Status ConsistentOptimizationOptions::Validate() const {
 Status OptimizeRejectingInconsistent(PoseGraph* graph, const ConsistentOptimizationOptions& options,
                                      ConsistentOptimizationSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
-  CAIRN_RETURN_IF_ERROR(options.Validate());
+  CAIRN_RETURN_IF_ERROR(internal::StartSolve(*graph, options, summary));
   const std::vector<Factor>& factors = graph->factors();
-  if (factors.empty()) return Status::FailedPrecondition("the graph has no factors to optimize");
-  *summary = ConsistentOptimizationSummary();
-  summary->vertices = static_cast<int>(graph->vertices().size());
-  summary->factors = static_cast<int>(factors.size());
   CAIRN_RETURN_IF_ERROR(
       CheckLoopClosureConsistency(*graph, options.consistency, &summary->consistency));
 

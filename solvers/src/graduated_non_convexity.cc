@@ -11,6 +11,7 @@
 #include "cairn/solvers/fill_reducing_ordering.h"
 #include "cairn/solvers/graph_problem.h"
 #include "levenberg_marquardt.h"
+#include "solve_start.h"
 
 namespace cairn {
 namespace {
@@ -98,12 +99,8 @@ Status GncOptions::Validate() const {
 
 Status OptimizeGnc(PoseGraph* graph, const GncOptions& options, GncSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
-  CAIRN_RETURN_IF_ERROR(options.Validate());
+  CAIRN_RETURN_IF_ERROR(internal::StartSolve(*graph, options, summary));
   const std::vector<Factor>& factors = graph->factors();
-  if (factors.empty()) return Status::FailedPrecondition("the graph has no factors to optimize");
-  *summary = GncSummary();
-  summary->vertices = static_cast<int>(graph->vertices().size());
-  summary->factors = static_cast<int>(factors.size());
 
   const size_t m = factors.size();
   std::vector<bool> closure(m, false);

@@ -17,6 +17,7 @@
 #include "cairn/solvers/fill_reducing_ordering.h"
 #include "cairn/solvers/graph_problem.h"
 #include "levenberg_marquardt.h"
+#include "solve_start.h"
 
 namespace cairn {
 namespace {
@@ -238,12 +239,7 @@ const char* SparseLibraryName(OptimizerOptions::SparseLibrary library) {
 
 Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
-  CAIRN_RETURN_IF_ERROR(options.Validate());
-  if (graph->factors().empty())
-    return Status::FailedPrecondition("the graph has no factors to optimize");
-  *summary = OptimizerSummary();
-  summary->vertices = static_cast<int>(graph->vertices().size());
-  summary->factors = static_cast<int>(graph->factors().size());
+  CAIRN_RETURN_IF_ERROR(internal::StartSolve(*graph, options, summary));
 
   // The guess replaces the estimates in place; the originals come back on any failure.
   std::vector<std::array<double, kMaxVertexAmbientSize>> original;
