@@ -17,6 +17,8 @@ cairn_add_module(solvers
     src/factor_linearization.cc
     src/incremental_optimizer.cc
     src/incremental_system.cc
+    src/incremental_marginals.cc
+    src/online_closure_gate.cc
     src/chi_square.cc
     src/chordal_initialization.cc
     src/initial_guess.cc

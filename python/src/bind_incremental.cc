@@ -240,8 +240,9 @@ alone); the data added stays: remove what made it singular and update again.)doc
             return covariance;
           },
           py::arg("id"),
-          "The marginal covariance of a vertex at the last update's linearization (in its "
-          "manifold's tangent; zero for a fixed or gauge vertex).")
+          "The marginal covariance of a vertex at the last update's linearization (poses in "
+          "world-frame perturbation coordinates, metres and radians, as covariances(); other "
+          "types in their manifold's tangent; zero for a fixed or gauge vertex).")
       .def_property_readonly(
           "num_vertices",
           [](const IncrementalHandle& self) { return self.optimizer->vertex_count(); })

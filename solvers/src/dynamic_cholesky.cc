@@ -377,6 +377,38 @@ Status DynamicCholesky::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) cons
   return cholmod_->holder.Solve(b, x);
 }
 
+Status DynamicCholesky::InverseBlock(const std::vector<int>& scalars,
+                                     Eigen::MatrixXd* block) const {
+  if (!factorized()) return Status::FailedPrecondition("no factorization to invert");
+  std::vector<char> seen(n_, 0);
+  for (int s : scalars) {
+    if (s < 0 || s >= n_ || seen[s])
+      return Status::InvalidArgument("inverse block: scalar " + std::to_string(s) +
+                                     (s < 0 || s >= n_ ? " out of range" : " repeated"));
+    seen[s] = 1;
+  }
+  const FactorColumns columns(*cholmod_->holder.factor);
+  // Y's nonzero rows: the scalars' ancestors (every row L's columns on those paths reach).
+  const std::vector<int> reach = RowsAffectedBy(scalars);
+  std::vector<int> position(n_, -1);
+  for (size_t p = 0; p < reach.size(); ++p) position[reach[p]] = static_cast<int>(p);
+  const Eigen::Index k = static_cast<Eigen::Index>(scalars.size());
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> y =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(reach.size()), k);
+  for (Eigen::Index c = 0; c < k; ++c) y(position[scalars[c]], c) = 1.0;
+  // Forward substitution with the unit L, column by column in elimination order; then D^-1.
+  Eigen::VectorXd inverse_pivots(static_cast<Eigen::Index>(reach.size()));
+  for (size_t p = 0; p < reach.size(); ++p) {
+    const int j = reach[p];
+    const int start = columns.starts[j];
+    inverse_pivots(static_cast<Eigen::Index>(p)) = 1.0 / columns.values[start];
+    for (int q = start + 1; q < start + columns.counts[j]; ++q)
+      y.row(position[columns.rows[q]]) -= columns.values[q] * y.row(static_cast<Eigen::Index>(p));
+  }
+  *block = y.transpose() * inverse_pivots.asDiagonal() * y;
+  return Status::Ok();
+}
+
 bool DynamicCholesky::factorized() const { return cholmod_->holder.factor != nullptr && n_ > 0; }
 
 double DynamicCholesky::factor_nonzeros() const {

@@ -179,37 +179,6 @@ Status IncrementalState::ExportGraph(PoseGraph* graph) const {
   return Status::Ok();
 }
 
-Status IncrementalState::MarginalCovariance(VertexId id, Eigen::MatrixXd* covariance) const {
-  const int index = graph_.VertexIndex(id);
-  if (index < 0) return Status::NotFound("no vertex " + std::to_string(id));
-  if (needs_refresh_ || !pending_factors_.empty() || !removed_factors_.empty() ||
-      !cholesky_.factorized()) {
-    return Status::FailedPrecondition("marginal covariance of vertex " + std::to_string(id) +
-                                      ": changes are not updated yet (call Update)");
-  }
-  const IncrementalVariable& variable = variables_[index];
-  const int tangent = graph_.VariableTypeOf(graph_.vertices()[index]).tangent_size;
-  if (variable.rotation_held) {
-    return Status::FailedPrecondition("vertex " + std::to_string(id) +
-                                      ": its rotation is held for the gauge");
-  }
-  if (variable.offset < 0) {
-    if (variable.factors.empty() && !variable.held) {
-      return Status::FailedPrecondition("vertex " + std::to_string(id) +
-                                        " has no factor: its covariance is unbounded");
-    }
-    *covariance = Eigen::MatrixXd::Zero(tangent, tangent);
-    return Status::Ok();
-  }
-  Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(cholesky_.size(), tangent);
-  for (int k = 0; k < tangent; ++k) unit(variable.offset + k, k) = 1.0;
-  Eigen::MatrixXd solution;
-  CAIRN_RETURN_IF_ERROR(cholesky_.Solve(unit, &solution));
-  *covariance = solution.middleRows(variable.offset, tangent);
-  *covariance = 0.5 * (*covariance + covariance->transpose()).eval();
-  return Status::Ok();
-}
-
 }  // namespace internal
 
 class IncrementalOptimizer::Impl : public internal::IncrementalState {
@@ -263,7 +232,23 @@ Status IncrementalOptimizer::Chi2(double* chi2) const {
 }
 Status IncrementalOptimizer::MarginalCovariance(VertexId id, Eigen::MatrixXd* covariance) const {
   if (covariance == nullptr) return Status::InvalidArgument("MarginalCovariance: no output");
-  return impl_->MarginalCovariance(id, covariance);
+  return impl_->MarginalCovariance(std::vector<VertexId>{id}, covariance);
+}
+Status IncrementalOptimizer::MarginalCovariance(const std::vector<VertexId>& ids,
+                                                Eigen::MatrixXd* covariance) const {
+  if (covariance == nullptr) return Status::InvalidArgument("MarginalCovariance: no output");
+  return impl_->MarginalCovariance(ids, covariance);
+}
+Status IncrementalOptimizer::CheckFactor(const Factor& factor) const {
+  Factor copy = factor;
+  return impl_->vertices().CheckFactor(&copy);
+}
+Status IncrementalOptimizer::GateDistance(const Factor& candidate, double* distance) const {
+  if (distance == nullptr) return Status::InvalidArgument("GateDistance: no output");
+  return impl_->GateDistance(candidate, distance);
+}
+const FactorRegistry& IncrementalOptimizer::registry() const {
+  return impl_->vertices().registry();
 }
 int IncrementalOptimizer::vertex_count() const {
   return static_cast<int>(impl_->vertices().vertices().size());

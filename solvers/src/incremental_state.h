@@ -3,6 +3,7 @@
 
 #include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <ceres/cost_function.h>
@@ -72,7 +73,9 @@ class IncrementalState {
   Status Estimate(int index, double* estimate) const;
   Status Chi2(double* chi2) const;
   Status ExportGraph(PoseGraph* graph) const;
-  Status MarginalCovariance(VertexId id, Eigen::MatrixXd* covariance) const;
+  // The marginals (incremental_marginals.cc): see IncrementalOptimizer's.
+  Status MarginalCovariance(const std::vector<VertexId>& ids, Eigen::MatrixXd* covariance) const;
+  Status GateDistance(const Factor& candidate, double* distance) const;
 
   // The system (incremental_system.cc).
   Status Update(const UpdateBudget& budget, UpdateSummary* summary);
@@ -122,6 +125,12 @@ class IncrementalState {
   void AppendColumns(const IncrementalFactor& factor, int limit, SparseColumns* c) const;
   double MaxStep(std::vector<int>* over_threshold) const;
   int Find(int index);
+  int ComponentOf(int index) const;  // Find without path compression
+  // FailedPrecondition unless the factorization holds every change (`what` names the caller).
+  Status CheckFactorized(const std::string& what) const;
+  // The joint covariance of the system scalars of vertices (indices, distinct), in their
+  // system tangents (none for held ones).
+  Status SystemCovariance(const std::vector<int>& indices, Eigen::MatrixXd* covariance) const;
   void ResetComponents();
 
   const FactorRegistry* registry_;

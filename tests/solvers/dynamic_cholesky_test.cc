@@ -299,6 +299,39 @@ TEST(DynamicCholeskyTest, RefactorizedRowsRefuseWhatTheFactorCannotHold) {
   ExpectSolves(cholesky, a);
 }
 
+TEST(DynamicCholeskyTest, InverseBlocksAreTheDenseInverses) {
+  std::mt19937 rng(7);
+  const Eigen::MatrixXd a = RandomSpd(40, &rng);
+  DynamicCholesky cholesky;
+  ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
+  const Eigen::MatrixXd inverse = a.inverse();
+  // Any order, scattered over the tree; after modifications the same holds.
+  for (const std::vector<int>& scalars :
+       std::vector<std::vector<int>>{{0}, {39}, {17, 3, 30}, {5, 6, 7, 21, 22, 23}}) {
+    Eigen::MatrixXd block;
+    ASSERT_TRUE(cholesky.InverseBlock(scalars, &block).ok());
+    ASSERT_EQ(block.rows(), static_cast<Eigen::Index>(scalars.size()));
+    for (size_t r = 0; r < scalars.size(); ++r) {
+      for (size_t c = 0; c < scalars.size(); ++c)
+        EXPECT_NEAR(block(r, c), inverse(scalars[r], scalars[c]), 1e-12) << r << ", " << c;
+    }
+  }
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(40, 1);
+  c(4, 0) = 0.7;
+  c(33, 0) = -1.1;
+  ASSERT_TRUE(cholesky.Modify(true, Columns(c)).ok());
+  const Eigen::MatrixXd modified = (a + c * c.transpose()).inverse();
+  Eigen::MatrixXd block;
+  ASSERT_TRUE(cholesky.InverseBlock({33, 4}, &block).ok());
+  EXPECT_NEAR(block(0, 0), modified(33, 33), 1e-12);
+  EXPECT_NEAR(block(0, 1), modified(33, 4), 1e-12);
+  EXPECT_NEAR(block(1, 1), modified(4, 4), 1e-12);
+  EXPECT_THAT(cholesky.InverseBlock({3, 3}, &block).message(), HasSubstr("repeated"));
+  EXPECT_THAT(cholesky.InverseBlock({40}, &block).message(), HasSubstr("out of range"));
+  DynamicCholesky empty;
+  EXPECT_EQ(empty.InverseBlock({0}, &block).code(), Status::Code::kFailedPrecondition);
+}
+
 TEST(DynamicCholeskyTest, ASingularMatrixIsRefused) {
   Eigen::MatrixXd a(3, 3);
   a << 1, 1, 0, 1, 1, 0, 0, 0, 2;  // rank 2

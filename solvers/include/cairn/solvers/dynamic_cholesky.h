@@ -70,6 +70,12 @@ class DynamicCholesky {
   Status RefactorizeRows(const std::vector<int>& rows, const SparseColumns& change);
   // x = A^-1 b (b and x: n entries, or n x k for k right-hand sides).
   Status Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) const;
+  // The rows and columns `scalars` (distinct, any order) of A^-1, in that order:
+  // Y^T D^-1 Y with Y = L^-1 E (E: the identity's columns `scalars`), solved sparsely (Y's rows
+  // are the scalars' elimination-tree ancestors, RowsAffectedBy's), so the cost is that of the
+  // factor's columns on those paths, not of the whole factor. InvalidArgument for a scalar out
+  // of range or repeated.
+  Status InverseBlock(const std::vector<int>& scalars, Eigen::MatrixXd* block) const;
 
   bool factorized() const;
   int size() const { return n_; }

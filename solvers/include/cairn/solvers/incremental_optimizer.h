@@ -114,6 +114,8 @@ class IncrementalOptimizer {
   // A new factor between vertices already added, checked as PoseGraph::AddFactor checks it;
   // `key` (may be null) receives the handle RemoveFactor takes. On failure nothing changes.
   Status AddFactor(Factor factor, int64_t* key = nullptr);
+  // Whether AddFactor would take `factor` (the same checks; nothing changes).
+  Status CheckFactor(const Factor& factor) const;
   // Removes a factor (NotFound for an unknown or already removed key).
   Status RemoveFactor(int64_t key);
   // Removes a vertex no factor uses (FailedPrecondition otherwise; NotFound when absent).
@@ -134,12 +136,28 @@ class IncrementalOptimizer {
   Status ExportGraph(PoseGraph* graph) const;
   // chi2 (without kernels) of every factor at the current estimate.
   Status Chi2(double* chi2) const;
-  // The marginal covariance (tangent_size x tangent_size of its type, in its manifold's tangent)
-  // of a vertex at the last Update's linearization. Zero for a vertex held whole (FIX'd or the
+  // The marginal covariance (tangent_size x tangent_size of its type) of a vertex at the last
+  // Update's linearization: for poses in covariance.h's world-frame perturbation coordinates
+  // (metres, radians; the batch's), for other types in their manifold's tangent. Zero for a
+  // vertex held whole (FIX'd or the
   // gauge); FailedPrecondition with changes not yet updated, or for a vertex whose rotation alone
   // is held for the gauge.
   Status MarginalCovariance(VertexId id, Eigen::MatrixXd* covariance) const;
+  // The joint marginal covariance of several vertices (distinct; blocks in the order given,
+  // each its type's tangent size), the same conditions. Cost: the factor's columns on the
+  // vertices' elimination-tree paths (DynamicCholesky::InverseBlock), not a whole solve.
+  Status MarginalCovariance(const std::vector<VertexId>& ids, Eigen::MatrixXd* covariance) const;
 
+  // How far a candidate factor (not added) lies from the current map, given the map's
+  // uncertainty: r^T (I + J C J^T)^-1 r over its whitened residual r and Jacobian J at the
+  // current estimate, C its vertices' joint marginal covariance (no robust kernel). For a linear
+  // model this is the chi2 the factor would add to the optimum; a factor that agrees with the map
+  // gives a chi-square value with its error size as degrees of freedom. Zero when its vertices lie
+  // in different components (nothing else relates them). The factor is checked as AddFactor
+  // checks it (nothing changes on failure); FailedPrecondition as for MarginalCovariance.
+  Status GateDistance(const Factor& candidate, double* distance) const;
+
+  const FactorRegistry& registry() const;
   int vertex_count() const;
   int factor_count() const;  // not removed
   // Full factorizations so far (first Update, new orders, big relinearizations).
