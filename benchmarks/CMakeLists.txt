@@ -37,7 +37,7 @@ cairn_add_benchmark(cairn_bench_scale reference_factorization.cc LIBS CHOLMOD::C
 target_include_directories(cairn_bench_scale PRIVATE "${PROJECT_SOURCE_DIR}/solvers/src")
 
 # Robust kernels against planted wrong loop closures on the datasets.
-cairn_add_benchmark(cairn_bench_robust)
+cairn_add_benchmark(cairn_bench_robust online_replay.cc incremental_mapper.cc LIBS Ceres::ceres)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

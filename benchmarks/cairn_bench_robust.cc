@@ -3,12 +3,16 @@
 // closures between random pose pairs) into the file's graph and solves it with each method:
 // a robust kernel on the loop closures (none, huber, cauchy, tukey, dcs; from the file's guess),
 // graduated non-convexity (gnc_tls, gnc_gm; from the odometry alone), consistency (the closures'
-// pairwise check alone, then one solve of those it finds supported) or auto (the check, then the
-// map's tests: OptimizeRejectingInconsistent). Each row reports the trajectory error against the
-// outlier-free optimum (ATE after SE3 alignment), the precision and recall of the loop closures
-// the method keeps (a kernel keeps a closure whose final weight rho'(chi2) is above one half;
-// GNC, consistency and auto, those they do not reject), its time and the plain solve's time of
-// the outlier-free graph in the same run. --json writes the rows.
+// pairwise check alone, then one solve of those it finds supported), auto (the check, then the
+// map's tests: OptimizeRejectingInconsistent) or online (the graph replayed in id order through
+// the incremental API, each loop closure judged on arrival by OnlineClosureGate). Each row reports
+// the trajectory error against the outlier-free optimum (ATE after SE3 alignment), the precision
+// and recall of the loop closures the method keeps (a kernel keeps a closure whose final weight
+// rho'(chi2) is above one half; GNC, consistency and auto, those they do not reject; online, those
+// the gate accepted), its time and the plain solve's time of the outlier-free graph in the same run
+// (online: the whole replay's, against the outlier-free graph's replay without the gate, and both
+// per step).
+// --json writes the rows.
 //
 //   cairn_bench_robust --data_dir=../shared/datasets --datasets=intel,manhattan
 //       --outlier_fractions=0.1,0.3,0.5 --methods=none,dcs,gnc_tls --seeds=3 --json=robust.json
@@ -28,6 +32,8 @@
 #include <gflags/gflags.h>
 
 #include "benchmarks/graph_ate.h"
+#include "benchmarks/incremental_mapper.h"
+#include "benchmarks/online_replay.h"
 #include "cairn/cli/datasets.h"
 #include "cairn/cli/failure.h"
 #include "cairn/cli/json_output.h"
@@ -40,6 +46,7 @@
 #include "cairn/factors/builtin_factors.h"
 #include "cairn/solvers/consistent_optimization.h"
 #include "cairn/solvers/graduated_non_convexity.h"
+#include "cairn/solvers/online_closure_gate.h"
 #include "cairn/solvers/optimizer.h"
 #include "cairn/toolkit/simulation.h"
 
@@ -51,7 +58,8 @@ DEFINE_string(outlier_kinds, "random", "kinds of planted outliers: random, group
 DEFINE_string(methods, "none,dcs,cauchy,gnc_tls,gnc_gm",
               "robust kernels on the loop closures (none, huber, cauchy, tukey, dcs), GNC "
               "(gnc_tls, gnc_gm), consistency (the pairwise check alone, then one solve of the "
-              "closures it finds supported) or auto (the check, then the map's tests)");
+              "closures it finds supported), auto (the check, then the map's tests) or online "
+              "(an id-order replay through the incremental API, closures gated on arrival)");
 DEFINE_double(width, 1.0, "kernel width in whitened-error units (robust_kernel.h)");
 DEFINE_double(reach, 10.0, "outlier translations uniform within this many metres per axis");
 DEFINE_int32(consistency_window, cairn::ConsistencyOptions().window,
@@ -63,6 +71,12 @@ DEFINE_double(admit_probability, cairn::ConsistentOptimizationOptions().admit_pr
               "auto: the chi2 rule's quantile");
 DEFINE_double(map_probability, cairn::ConsistentOptimizationOptions().map_probability,
               "auto: the gate's quantile");
+DEFINE_double(gate_max_leverage, cairn::ClosureGateOptions().max_leverage,
+              "online: a closure that fits the map is accepted alone up to this leverage");
+DEFINE_int32(gate_support_window, cairn::ClosureGateOptions().support_window,
+             "online: closures support each other when their ends lie within this many ids");
+DEFINE_int32(gate_max_rechecks, cairn::ClosureGateOptions().max_rechecks,
+             "online: a deferred closure is rejected after this many re-judgements");
 DEFINE_uint32(seeds, 1, "outlier seeds 1..N, one row each");
 DEFINE_string(json, "", "write the rows as a JSON array to this path");
 
@@ -80,15 +94,32 @@ struct Row {
   double inlier_precision = 0;  // of the closures the method keeps: the true ones among them
   double inlier_recall = 0;     // of the true closures: those it keeps
   int iterations = 0;
-  double seconds = 0;        // the method's solve, its guess included
-  double plain_seconds = 0;  // the outlier-free graph's solve, same run
-  double final_chi2 = 0;     // the true factors' chi2 at the method's result
-  double plain_chi2 = 0;     // the outlier-free optimum's
-  bool converged = false;    // the method's solve and the outlier-free one
+  double seconds = 0;        // the method's solve, its guess included (online: the replay)
+  double plain_seconds = 0;  // the outlier-free graph's solve, same run (online: its replay)
+  // online: per replay step, wall and thread CPU, with the gate and (plain) without it on the
+  // outlier-free graph; 0 for the batch methods.
+  double avg_step_ms = 0;
+  double avg_step_cpu_ms = 0;
+  double plain_avg_step_ms = 0;
+  double plain_avg_step_cpu_ms = 0;
+  double final_chi2 = 0;   // the true factors' chi2 at the method's result
+  double plain_chi2 = 0;   // the outlier-free optimum's
+  bool converged = false;  // the method's solve and the outlier-free one
 };
 CAIRN_CLI_JSON_FIELDS(Row, dataset, method, outlier_fraction, outlier_kind, seed, outliers,
                       ate_to_outlier_free_m, inlier_precision, inlier_recall, iterations, seconds,
-                      plain_seconds, final_chi2, plain_chi2, converged)
+                      plain_seconds, avg_step_ms, avg_step_cpu_ms, plain_avg_step_ms,
+                      plain_avg_step_cpu_ms, final_chi2, plain_chi2, converged)
+
+// A replay through the incremental API (online), with or without the closure gate.
+struct OnlineRun {
+  cairn::internal::StepTimes wall;
+  cairn::internal::StepTimes cpu;
+  double seconds = 0;
+  int iterations = 0;
+  bool converged = false;  // every step's (last) Update
+  std::vector<bool> kept;  // by factor of the replayed graph: not refused by the gate
+};
 
 bool IsLoopClosure(const cairn::Factor& factor) {
   return cairn::IsBinaryFactor(factor) &&
@@ -111,6 +142,38 @@ cairn::Status KernelWeights(const cairn::PoseGraph& graph, std::vector<double>* 
     double rho[3];
     loss->Evaluate(chi2[f], rho);
     (*weights)[f] = rho[1];
+  }
+  return cairn::Status::Ok();
+}
+
+// Replays `graph` in id order; its estimates become the replay's final ones.
+cairn::Status ReplayOnline(bool gated, cairn::PoseGraph* graph, OnlineRun* run) {
+  std::vector<cairn::internal::ReplayStep> steps;
+  CAIRN_RETURN_IF_ERROR(cairn::internal::MakeReplaySteps(*graph, &steps));
+  cairn::ClosureGateOptions gate;
+  gate.max_leverage = FLAGS_gate_max_leverage;
+  gate.support_window = FLAGS_gate_support_window;
+  gate.max_rechecks = FLAGS_gate_max_rechecks;
+  cairn::internal::IncrementalMapper mapper(&graph->registry(), cairn::IncrementalOptions(),
+                                            cairn::UpdateBudget(), gated ? &gate : nullptr);
+  const auto start = std::chrono::steady_clock::now();
+  CAIRN_RETURN_IF_ERROR(cairn::internal::RunReplay(steps, 0, gated ? "online" : "online plain",
+                                                   &mapper, &run->wall, &run->cpu));
+  run->seconds = SecondsSince(start);
+  run->iterations = mapper.totals().iterations;
+  run->converged = mapper.totals().converged == mapper.totals().updates;
+  run->kept.assign(graph->factors().size(), true);
+  if (mapper.gate() != nullptr) {
+    for (size_t t = 0; t < mapper.offered_factors().size(); ++t) {
+      run->kept[mapper.offered_factors()[t]] =
+          mapper.gate()->closures()[t].verdict == cairn::ClosureVerdict::kAccepted;
+    }
+  }
+  for (const cairn::Vertex& vertex : graph->vertices()) {
+    const double* estimate = mapper.Estimate(vertex.id);
+    if (estimate == nullptr)
+      return cairn::Status::Internal("online: vertex " + std::to_string(vertex.id) + " not mapped");
+    CAIRN_RETURN_IF_ERROR(graph->SetEstimate(vertex.id, estimate));
   }
   return cairn::Status::Ok();
 }
@@ -163,11 +226,13 @@ cairn::Status Solve(const std::string& method, cairn::PoseGraph* graph, int* ite
 
 // Prints the row in the table, flushed so that a long run shows its progress.
 void PrintRow(const Row& row) {
-  std::printf("| %s | %s | %.2f | %s | %u | %d | %.4g | %.4f | %.4f | %d | %.3f | %.3f | %.3g |\n",
-              row.dataset.c_str(), row.method.c_str(), row.outlier_fraction,
-              row.outlier_kind.c_str(), row.seed, row.outliers, row.ate_to_outlier_free_m,
-              row.inlier_precision, row.inlier_recall, row.iterations, row.seconds,
-              row.plain_seconds, (row.final_chi2 - row.plain_chi2) / row.plain_chi2);
+  std::printf(
+      "| %s | %s | %.2f | %s | %u | %d | %.4g | %.4f | %.4f | %d | %.3f | %.3f | %.3f | %.3f | "
+      "%.3g |\n",
+      row.dataset.c_str(), row.method.c_str(), row.outlier_fraction, row.outlier_kind.c_str(),
+      row.seed, row.outliers, row.ate_to_outlier_free_m, row.inlier_precision, row.inlier_recall,
+      row.iterations, row.seconds, row.plain_seconds, row.avg_step_cpu_ms,
+      row.plain_avg_step_cpu_ms, (row.final_chi2 - row.plain_chi2) / row.plain_chi2);
   std::fflush(stdout);
 }
 
@@ -196,6 +261,12 @@ cairn::Status RunDataset(const std::string& name, const std::vector<std::string>
   const double plain_chi2 = summary.final_chi2;
   const int loops = static_cast<int>(
       std::count_if(original.factors().begin(), original.factors().end(), IsLoopClosure));
+  const std::vector<std::string> methods = cairn::cli::SplitList(FLAGS_methods);
+  OnlineRun plain_online;
+  if (std::find(methods.begin(), methods.end(), "online") != methods.end()) {
+    cairn::PoseGraph replayed = original;
+    CAIRN_RETURN_IF_ERROR(ReplayOnline(/*gated=*/false, &replayed, &plain_online));
+  }
   for (const std::string& kind : kinds) {
     for (const double fraction : fractions) {
       for (unsigned seed = 1; seed <= FLAGS_seeds; ++seed) {
@@ -210,7 +281,7 @@ cairn::Status RunDataset(const std::string& name, const std::vector<std::string>
         cairn::PoseGraph corrupted = original;
         std::vector<size_t> outliers;
         CAIRN_RETURN_IF_ERROR(cairn::PlantOutlierLoopClosures(planting, &corrupted, &outliers));
-        for (const std::string& method : cairn::cli::SplitList(FLAGS_methods)) {
+        for (const std::string& method : methods) {
           cairn::PoseGraph graph = corrupted;
           Row row;
           row.dataset = name;
@@ -222,11 +293,25 @@ cairn::Status RunDataset(const std::string& name, const std::vector<std::string>
           row.plain_seconds = plain_seconds;
           row.plain_chi2 = plain_chi2;
           std::vector<bool> kept_factors;
-          const auto start = std::chrono::steady_clock::now();
-          CAIRN_RETURN_IF_ERROR(
-              Solve(method, &graph, &row.iterations, &row.converged, &kept_factors));
-          row.converged = row.converged && plain_converged;
-          row.seconds = SecondsSince(start);
+          if (method == "online") {
+            OnlineRun run;
+            CAIRN_RETURN_IF_ERROR(ReplayOnline(/*gated=*/true, &graph, &run));
+            kept_factors = run.kept;
+            row.iterations = run.iterations;
+            row.converged = run.converged && plain_online.converged;
+            row.seconds = run.seconds;
+            row.plain_seconds = plain_online.seconds;
+            row.avg_step_ms = run.wall.Average();
+            row.avg_step_cpu_ms = run.cpu.Average();
+            row.plain_avg_step_ms = plain_online.wall.Average();
+            row.plain_avg_step_cpu_ms = plain_online.cpu.Average();
+          } else {
+            const auto start = std::chrono::steady_clock::now();
+            CAIRN_RETURN_IF_ERROR(
+                Solve(method, &graph, &row.iterations, &row.converged, &kept_factors));
+            row.converged = row.converged && plain_converged;
+            row.seconds = SecondsSince(start);
+          }
           int kept = 0, kept_true = 0;
           for (size_t f = 0; f < graph.factors().size(); ++f) {
             if (!IsLoopClosure(graph.factors()[f]) || !kept_factors[f]) continue;
@@ -279,7 +364,7 @@ int main(int argc, char** argv) {
   cairn::cli::PrintMarkdownHeader({"dataset", "method", "outlier fraction", "kind", "seed",
                                    "outliers", "ATE to outlier-free optimum (m)", "precision",
                                    "recall", "iterations", "seconds", "plain seconds",
-                                   "chi2 vs plain"});
+                                   "CPU ms/step", "plain CPU ms/step", "chi2 vs plain"});
   std::vector<Row> rows;
   cairn::cli::ExitIfError(cairn::cli::ForEachDataset(
       FLAGS_data_dir, FLAGS_datasets, registry,

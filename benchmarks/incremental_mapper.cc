@@ -6,16 +6,13 @@ namespace cairn {
 namespace internal {
 
 IncrementalMapper::IncrementalMapper(const FactorRegistry* registry,
-                                     const IncrementalOptions& options, const UpdateBudget& budget)
-    : OnlineMapper(registry), optimizer_(registry, options), budget_(budget) {}
+                                     const IncrementalOptions& options, const UpdateBudget& budget,
+                                     const ClosureGateOptions* gate)
+    : OnlineMapper(registry), optimizer_(registry, options), budget_(budget) {
+  if (gate != nullptr) gate_ = std::make_unique<OnlineClosureGate>(&optimizer_, *gate);
+}
 
-Status IncrementalMapper::AddStep(const ReplayStep& step) {
-  Vertex vertex = step.vertex;
-  CAIRN_RETURN_IF_ERROR(GuessOf(step, vertex.estimate.data()));
-  CAIRN_RETURN_IF_ERROR(optimizer_.AddVertex(std::move(vertex)));
-  for (const Factor& factor : step.factors) CAIRN_RETURN_IF_ERROR(optimizer_.AddFactor(factor));
-  UpdateSummary summary;
-  CAIRN_RETURN_IF_ERROR(optimizer_.Update(budget_, &summary));
+void IncrementalMapper::Count(const UpdateSummary& summary) {
   ++totals_.updates;
   totals_.converged += summary.converged() ? 1 : 0;
   totals_.iterations += summary.iterations;
@@ -24,6 +21,36 @@ Status IncrementalMapper::AddStep(const ReplayStep& step) {
   totals_.reeliminations += summary.reeliminations;
   totals_.refactorized_updates += summary.refactorized ? 1 : 0;
   totals_.max_update_seconds = std::max(totals_.max_update_seconds, summary.seconds);
+}
+
+Status IncrementalMapper::AddStep(const ReplayStep& step) {
+  Vertex vertex = step.vertex;
+  CAIRN_RETURN_IF_ERROR(GuessOf(step, vertex.estimate.data()));
+  CAIRN_RETURN_IF_ERROR(optimizer_.AddVertex(std::move(vertex)));
+  for (size_t f = 0; f < step.factors.size(); ++f) {
+    const Factor& factor = step.factors[f];
+    if (gate_ != nullptr && IsBinaryFactor(factor) &&
+        ClassifyEdge(factor) == EdgeKind::kLoopClosure) {
+      CAIRN_RETURN_IF_ERROR(gate_->Offer(factor));
+      offered_factors_.push_back(step.factor_indices[f]);
+      ++totals_.closures_offered;
+    } else {
+      CAIRN_RETURN_IF_ERROR(optimizer_.AddFactor(factor));
+    }
+  }
+  UpdateSummary summary;
+  if (gate_ == nullptr) {
+    CAIRN_RETURN_IF_ERROR(optimizer_.Update(budget_, &summary));
+    ++totals_.optimizer_updates;
+  } else {
+    ClosureGateSummary gated;
+    CAIRN_RETURN_IF_ERROR(gate_->Update(budget_, &gated));
+    summary = gated.last_update;
+    totals_.closures_revived += gated.revived;
+    totals_.optimizer_updates += gated.optimizer_updates;
+    totals_.gate_seconds += gated.gate_seconds;
+  }
+  Count(summary);
   return Status::Ok();
 }
 

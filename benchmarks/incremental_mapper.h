@@ -2,16 +2,20 @@
 #define CAIRN_BENCHMARKS_INCREMENTAL_MAPPER_H_
 
 #include <array>
+#include <memory>
+#include <vector>
 
 #include "benchmarks/online_replay.h"
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/status.h"
 #include "cairn/solvers/incremental_optimizer.h"
+#include "cairn/solvers/online_closure_gate.h"
 
 namespace cairn {
 namespace internal {
 
-// What the incremental API did over a replay, summed over its Updates.
+// What the incremental API did over a replay, summed over its steps (with the closure gate, each
+// step's last optimizer Update counts for the Update fields).
 struct IncrementalTotals {
   int updates = 0;
   int converged = 0;
@@ -21,23 +25,37 @@ struct IncrementalTotals {
   int reeliminations = 0;  // relinearizations that re-eliminated rows in place
   int refactorized_updates = 0;
   double max_update_seconds = 0.0;
+  // With the closure gate: its verdicts and time, summed.
+  int closures_offered = 0;
+  int closures_revived = 0;
+  int optimizer_updates = 0;
+  double gate_seconds = 0.0;
 };
 
 // IncrementalOptimizer (the exact incremental API) as an OnlineMapper: each replay step is one
-// AddVertex with the step's initial guess, its AddFactor calls and one Update.
+// AddVertex with the step's initial guess, its AddFactor calls and one Update. With `gate`
+// (may be null), the step's loop closures (binary factors between non-consecutive ids) are
+// offered to an OnlineClosureGate instead, and the step ends with the gate's Update.
 class IncrementalMapper final : public OnlineMapper {
  public:
   IncrementalMapper(const FactorRegistry* registry, const IncrementalOptions& options,
-                    const UpdateBudget& budget);
+                    const UpdateBudget& budget, const ClosureGateOptions* gate = nullptr);
   Status AddStep(const ReplayStep& step) override;
   // Valid until the next call (one buffer).
   const double* Estimate(VertexId id) const override;
   Status Graph(PoseGraph* graph) const override;
   const IncrementalOptimizer& optimizer() const { return optimizer_; }
   const IncrementalTotals& totals() const { return totals_; }
+  // With the gate: its closures (null without), and each one's index in the replayed graph.
+  const OnlineClosureGate* gate() const { return gate_.get(); }
+  const std::vector<size_t>& offered_factors() const { return offered_factors_; }
 
  private:
+  void Count(const UpdateSummary& summary);
+
   IncrementalOptimizer optimizer_;
+  std::unique_ptr<OnlineClosureGate> gate_;
+  std::vector<size_t> offered_factors_;  // by gate ticket
   UpdateBudget budget_;
   IncrementalTotals totals_;
   mutable std::array<double, kMaxVertexAmbientSize> estimate_{};

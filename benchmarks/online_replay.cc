@@ -38,7 +38,9 @@ Status MakeReplaySteps(const PoseGraph& graph, std::vector<ReplayStep>* steps) {
                                      " vertices: the replay handles unary and binary factors only");
     }
     const VertexId newest = *std::max_element(factor.vertices.begin(), factor.vertices.end());
-    (*steps)[step_of_id.at(newest)].factors.push_back(factor);
+    ReplayStep& step = (*steps)[step_of_id.at(newest)];
+    step.factors.push_back(factor);
+    step.factor_indices.push_back(i);
   }
   for (ReplayStep& step : *steps) {
     const VertexId id = step.vertex.id;

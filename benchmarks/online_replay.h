@@ -27,6 +27,7 @@ namespace internal {
 struct ReplayStep {
   Vertex vertex;  // the file's estimate; the online initial guess comes from InitialGuess
   std::vector<Factor> factors;
+  std::vector<size_t> factor_indices;  // each factor's index in the replayed graph
   // The factor (index into `factors`) whose measurement composed onto its other vertex gives
   // the new vertex's initial guess: the odometry edge to the previous id when there is one,
   // else the first binary factor with a predictor; -1: none (the first vertex, or only unary

@@ -1,10 +1,13 @@
 // Questions the incremental optimizer's factorization answers: marginal covariances and a
 // candidate factor's distance from the map.
+#include <algorithm>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include "cairn/solvers/graph_problem.h"
 #include "incremental_state.h"
@@ -88,48 +91,89 @@ int IncrementalState::ComponentOf(int index) const {
   return index;
 }
 
-Status IncrementalState::GateDistance(const Factor& candidate, double* distance) const {
-  Factor factor = candidate;
-  CAIRN_RETURN_IF_ERROR(graph_.CheckFactor(&factor).WithPrefix("gate distance"));
+Status IncrementalState::GateDistance(const std::vector<Factor>& candidates,
+                                      GateResult* result) const {
+  if (candidates.empty()) return Status::InvalidArgument("gate distance: no candidate");
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  std::vector<int> indices;  // the candidates' vertices, distinct, in order of appearance
+  std::vector<std::vector<int>> slots(candidates.size());  // each factor's vertices in `indices`
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    Factor factor = candidates[c];
+    CAIRN_RETURN_IF_ERROR(graph_.CheckFactor(&factor).WithPrefix("gate distance"));
+    const FactorType& type = *registry_->Find(factor.tag);
+    costs.push_back(type.make_cost(factor));
+    if (costs.back() == nullptr)
+      return Status::Internal(factor.tag + ": make_cost returned no cost function");
+    CAIRN_RETURN_IF_ERROR(CheckCostShape(*registry_, type, *costs.back()));
+    for (VertexId id : factor.vertices) {
+      const int index = graph_.VertexIndex(id);
+      const auto at = std::find(indices.begin(), indices.end(), index);
+      slots[c].push_back(static_cast<int>(at - indices.begin()));
+      if (at == indices.end()) indices.push_back(index);
+    }
+  }
   CAIRN_RETURN_IF_ERROR(CheckFactorized("gate distance"));
-  const FactorType& type = *registry_->Find(factor.tag);
-  const std::unique_ptr<ceres::CostFunction> cost = type.make_cost(factor);
-  if (cost == nullptr)
-    return Status::Internal(factor.tag + ": make_cost returned no cost function");
-  CAIRN_RETURN_IF_ERROR(CheckCostShape(*registry_, type, *cost));
-  std::vector<int> indices;
-  for (VertexId id : factor.vertices) indices.push_back(graph_.VertexIndex(id));
-  // Between components nothing else relates the vertices: the map cannot judge the factor.
+  // Between components nothing else relates the vertices: the map cannot judge the factors.
   for (int index : indices) {
     if (ComponentOf(index) != ComponentOf(indices[0])) {
-      *distance = 0.0;
+      *result = GateResult{0.0, std::numeric_limits<double>::infinity()};
       return Status::Ok();
     }
   }
-  // Linearized at the current estimates in the system's tangent (a held vertex: no columns;
-  // a gauge vertex with its rotation held: its translation's), as C is.
+  // C over the vertices' system scalars; each factor linearized at the current estimates in
+  // the system's tangent (a held vertex: no columns; a gauge vertex with its rotation held: its
+  // translation's), its Jacobian placed at its vertices' columns of C.
   Eigen::MatrixXd covariance;
   CAIRN_RETURN_IF_ERROR(SystemCovariance(indices, &covariance));
+  std::vector<int> column_of(indices.size());  // each vertex's first column in C
   std::vector<Point> points(indices.size());
-  FactorVertices vertices;
+  int columns = 0;
   for (size_t i = 0; i < indices.size(); ++i) {
     const IncrementalVariable& variable = variables_[indices[i]];
+    column_of[i] = columns;
+    columns += variable.offset >= 0 ? variable.tangent : 0;
     CAIRN_RETURN_IF_ERROR(Estimate(indices[i], points[i].data()));
-    vertices.values.push_back(points[i].data());
-    vertices.manifolds.push_back(variable.manifold);
-    vertices.tangent_sizes.push_back(variable.offset >= 0 ? variable.tangent : 0);
   }
-  FactorLinearization linearization;
-  CAIRN_RETURN_IF_ERROR(LinearizeFactor(*cost, /*loss=*/nullptr, vertices, &linearization)
-                            .WithPrefix("gate distance: " + factor.tag));
-  const RowMajorMatrix& jacobian = linearization.jacobian;
-  const Eigen::Index size = linearization.residual.size();
-  const Eigen::MatrixXd innovation =
-      Eigen::MatrixXd::Identity(size, size) + jacobian * covariance * jacobian.transpose();
-  const Eigen::LLT<Eigen::MatrixXd> llt(innovation);
+  std::vector<FactorLinearization> linearizations(candidates.size());
+  Eigen::Index rows = 0;
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    FactorVertices vertices;
+    for (int slot : slots[c]) {
+      const IncrementalVariable& variable = variables_[indices[slot]];
+      vertices.values.push_back(points[slot].data());
+      vertices.manifolds.push_back(variable.manifold);
+      vertices.tangent_sizes.push_back(variable.offset >= 0 ? variable.tangent : 0);
+    }
+    CAIRN_RETURN_IF_ERROR(LinearizeFactor(*costs[c], /*loss=*/nullptr, vertices, &linearizations[c])
+                              .WithPrefix("gate distance: " + candidates[c].tag));
+    rows += linearizations[c].residual.size();
+  }
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(rows, columns);
+  Eigen::VectorXd residual(rows);
+  Eigen::Index row = 0;
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    const FactorLinearization& linearization = linearizations[c];
+    const Eigen::Index size = linearization.residual.size();
+    residual.segment(row, size) = linearization.residual;
+    int column = 0;
+    for (int slot : slots[c]) {
+      const IncrementalVariable& variable = variables_[indices[slot]];
+      const int tangent = variable.offset >= 0 ? variable.tangent : 0;
+      jacobian.block(row, column_of[slot], size, tangent) +=
+          linearization.jacobian.middleCols(column, tangent);
+      column += tangent;
+    }
+    row += size;
+  }
+  const Eigen::MatrixXd predicted = jacobian * covariance * jacobian.transpose();
+  const Eigen::LLT<Eigen::MatrixXd> llt(Eigen::MatrixXd::Identity(rows, rows) + predicted);
   if (llt.info() != Eigen::Success)
     return Status::Internal("gate distance: the innovation covariance is not positive definite");
-  *distance = linearization.residual.dot(llt.solve(linearization.residual));
+  result->distance = residual.dot(llt.solve(residual));
+  result->leverage =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(predicted, Eigen::EigenvaluesOnly)
+          .eigenvalues()
+          .maxCoeff();
   return Status::Ok();
 }
 

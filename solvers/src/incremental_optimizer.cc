@@ -163,6 +163,28 @@ Status IncrementalState::Chi2(double* chi2) const {
   return Status::Ok();
 }
 
+Status IncrementalState::VarianceOfUnitWeight(double* variance, double* redundancy) const {
+  *redundancy = 0.0;
+  for (const IncrementalFactor& slot : factors_) {
+    if (slot.alive) *redundancy += slot.type->error_size;
+  }
+  for (size_t v = 0; v < variables_.size(); ++v) {
+    const IncrementalVariable& variable = variables_[v];
+    if (variable.factors.empty() || variable.held) continue;
+    *redundancy -= variable.offset >= 0
+                       ? variable.tangent  // a gauge rotation held: its translation only
+                       : graph_.VariableTypeOf(graph_.vertices()[v]).tangent_size;
+  }
+  if (*redundancy <= 0.0) {
+    *variance = 1.0;
+    return Status::Ok();
+  }
+  double chi2 = 0.0;
+  CAIRN_RETURN_IF_ERROR(Chi2(&chi2));
+  *variance = chi2 / *redundancy;
+  return Status::Ok();
+}
+
 Status IncrementalState::ExportGraph(PoseGraph* graph) const {
   std::vector<Point> estimates;
   CAIRN_RETURN_IF_ERROR(CurrentEstimates(&estimates));
@@ -230,6 +252,11 @@ Status IncrementalOptimizer::Chi2(double* chi2) const {
   if (chi2 == nullptr) return Status::InvalidArgument("Chi2: no output");
   return impl_->Chi2(chi2);
 }
+Status IncrementalOptimizer::VarianceOfUnitWeight(double* variance, double* redundancy) const {
+  if (variance == nullptr) return Status::InvalidArgument("VarianceOfUnitWeight: no output");
+  double unused = 0.0;
+  return impl_->VarianceOfUnitWeight(variance, redundancy != nullptr ? redundancy : &unused);
+}
 Status IncrementalOptimizer::MarginalCovariance(VertexId id, Eigen::MatrixXd* covariance) const {
   if (covariance == nullptr) return Status::InvalidArgument("MarginalCovariance: no output");
   return impl_->MarginalCovariance(std::vector<VertexId>{id}, covariance);
@@ -243,9 +270,10 @@ Status IncrementalOptimizer::CheckFactor(const Factor& factor) const {
   Factor copy = factor;
   return impl_->vertices().CheckFactor(&copy);
 }
-Status IncrementalOptimizer::GateDistance(const Factor& candidate, double* distance) const {
-  if (distance == nullptr) return Status::InvalidArgument("GateDistance: no output");
-  return impl_->GateDistance(candidate, distance);
+Status IncrementalOptimizer::GateDistance(const std::vector<Factor>& candidates,
+                                          GateResult* result) const {
+  if (result == nullptr) return Status::InvalidArgument("GateDistance: no output");
+  return impl_->GateDistance(candidates, result);
 }
 const FactorRegistry& IncrementalOptimizer::registry() const {
   return impl_->vertices().registry();

@@ -26,6 +26,7 @@ namespace cairn::internal {
 // factorized normal equations. incremental_optimizer.cc keeps the data, incremental_system.cc
 // the linear system.
 using Point = std::array<double, kMaxVertexAmbientSize>;  // a vertex's ambient coordinates
+using GateResult = IncrementalOptimizer::GateResult;
 
 struct IncrementalVariable {
   Point point{};                              // linearization point (ambient)
@@ -72,10 +73,11 @@ class IncrementalState {
   Status RemoveVertex(VertexId id);
   Status Estimate(int index, double* estimate) const;
   Status Chi2(double* chi2) const;
+  Status VarianceOfUnitWeight(double* variance, double* redundancy) const;
   Status ExportGraph(PoseGraph* graph) const;
   // The marginals (incremental_marginals.cc): see IncrementalOptimizer's.
   Status MarginalCovariance(const std::vector<VertexId>& ids, Eigen::MatrixXd* covariance) const;
-  Status GateDistance(const Factor& candidate, double* distance) const;
+  Status GateDistance(const std::vector<Factor>& candidates, GateResult* result) const;
 
   // The system (incremental_system.cc).
   Status Update(const UpdateBudget& budget, UpdateSummary* summary);

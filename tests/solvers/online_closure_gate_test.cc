@@ -65,12 +65,30 @@ TEST(IncrementalMapQuestionsTest, JointMarginalsAndGateDistancesEqualTheBatchOne
     ASSERT_TRUE(ComputeFactorGateDistances(map, candidates, &batch).ok());
     double largest = 0.0;
     for (size_t c = 0; c < candidates.size(); ++c) {
-      double distance = -1.0;
-      ASSERT_TRUE(optimizer.GateDistance(candidates[c], &distance).ok());
-      EXPECT_NEAR(distance, batch[c], 1e-6 * (1.0 + batch[c])) << "candidate " << c;
-      largest = std::max(largest, distance);
+      IncrementalOptimizer::GateResult gate;
+      ASSERT_TRUE(optimizer.GateDistance({candidates[c]}, &gate).ok());
+      EXPECT_NEAR(gate.distance, batch[c], 1e-6 * (1.0 + batch[c])) << "candidate " << c;
+      EXPECT_GT(gate.leverage, 0.0);
+      largest = std::max(largest, gate.distance);
     }
     EXPECT_GT(largest, 1e3);  // the planted outliers lie far from the map
+    // Two candidates judged together: at least as far as each alone, and (to first order) the
+    // chi2 the pair adds when it joins the map and is solved again.
+    IncrementalOptimizer::GateResult pair, first, second;
+    ASSERT_TRUE(optimizer.GateDistance({candidates[0], candidates[1]}, &pair).ok());
+    ASSERT_TRUE(optimizer.GateDistance({candidates[0]}, &first).ok());
+    ASSERT_TRUE(optimizer.GateDistance({candidates[1]}, &second).ok());
+    EXPECT_GE(pair.distance, std::max(first.distance, second.distance) - 1e-9);
+    EXPECT_GE(pair.leverage, std::max(first.leverage, second.leverage) - 1e-9);
+    double before = 0.0;
+    ASSERT_TRUE(optimizer.Chi2(&before).ok());
+    PoseGraph with_pair = map;
+    ASSERT_TRUE(with_pair.AddFactor(candidates[0]).ok());
+    ASSERT_TRUE(with_pair.AddFactor(candidates[1]).ok());
+    OptimizerSummary after;
+    ASSERT_TRUE(Optimize(&with_pair, OptimizerOptions::FromEstimates(), &after).ok());
+    const double added = after.final_chi2 - before;
+    EXPECT_NEAR(pair.distance, added, 0.02 * added + 1e-6);
 
     const VertexId a = planted.without.vertices()[20].id;
     const VertexId b = planted.without.vertices()[130].id;
@@ -91,21 +109,24 @@ TEST(IncrementalMapQuestionsTest, BadQuestionsAreRefused) {
   std::vector<Factor> candidates;
   BuildMap(planted, 2, &optimizer, &candidates);
   ASSERT_FALSE(candidates.empty());
-  double distance = 0.0;
+  IncrementalOptimizer::GateResult gate;
   Factor unknown = candidates[0];
   unknown.vertices[1] = 999999;
-  EXPECT_EQ(optimizer.GateDistance(unknown, &distance).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(optimizer.GateDistance({unknown}, &gate).code(), Status::Code::kInvalidArgument);
   Factor nan = candidates[0];
   nan.measurement[0] = std::nan("");
-  EXPECT_EQ(optimizer.GateDistance(nan, &distance).code(), Status::Code::kInvalidArgument);
-  EXPECT_EQ(optimizer.GateDistance(candidates[0], nullptr).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(optimizer.GateDistance({candidates[0], nan}, &gate).code(),
+            Status::Code::kInvalidArgument);
+  EXPECT_EQ(optimizer.GateDistance({}, &gate).code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(optimizer.GateDistance({candidates[0]}, nullptr).code(),
+            Status::Code::kInvalidArgument);
   Eigen::MatrixXd covariance;
   const VertexId v = planted.without.vertices()[3].id;
   EXPECT_THAT(optimizer.MarginalCovariance(std::vector<VertexId>{v, v}, &covariance).message(),
               HasSubstr("listed twice"));
   // Pending changes: nothing to answer from until the next Update.
   ASSERT_TRUE(optimizer.AddFactor(candidates[0]).ok());
-  EXPECT_EQ(optimizer.GateDistance(candidates[0], &distance).code(),
+  EXPECT_EQ(optimizer.GateDistance({candidates[0]}, &gate).code(),
             Status::Code::kFailedPrecondition);
   EXPECT_EQ(optimizer.MarginalCovariance(std::vector<VertexId>{v}, &covariance).code(),
             Status::Code::kFailedPrecondition);
@@ -168,15 +189,12 @@ TEST(OnlineClosureGateTest, APlantedReplayKeepsTheTrueClosures) {
   }
 }
 
-// Two poses, odometry 0 -> 1 measuring (1, 0, 0) with sigma 0.1; both closures measure
-// (1 + delta, 0, 0): A with sigma 1e-3 (distance ~ delta^2 / 0.01 = 30: deferred), B with the
-// odometry's sigma (~15: accepted). With B the map moves half-way and its variance halves: A's
-// distance becomes ~15, and A is revived.
 Factor Relative(VertexId a, VertexId b, double x, double sigma) {
   return MakeFactor("EDGE_SE2", {a, b}, {x, 0.0, 0.0},
                     Eigen::Matrix3d::Identity() / (sigma * sigma));
 }
 
+// Two poses, odometry 0 -> 1 measuring (1, 0, 0) with sigma 0.1 (vertex 0 holds the gauge).
 void TwoPoses(IncrementalOptimizer* optimizer) {
   const double origin[3] = {0.0, 0.0, 0.0};
   const double one[3] = {1.0, 0.0, 0.0};
@@ -185,30 +203,35 @@ void TwoPoses(IncrementalOptimizer* optimizer) {
   ASSERT_TRUE(optimizer->AddFactor(Relative(0, 1, 1.0, 0.1)).ok());
 }
 
+// Closures 0 -> 1 with sigma 0.1 (leverage 1: the map's variance 0.01 over theirs) measuring
+// 1 + delta: distance delta^2 / 0.02 along x. A (delta 0.8, distance 32 > q = 21.1) is
+// deferred; B (delta 0.6, 18) is accepted and moves the map half-way (x 1.3, variance 0.005):
+// A's distance becomes 0.5^2 / 0.015 = 16.7 with leverage 0.5, and A is revived.
 TEST(OnlineClosureGateTest, ALaterClosureRevivesADeferredOne) {
-  const double delta = 0.1 * std::sqrt(30.0);
   IncrementalOptimizer optimizer(&BuiltinRegistry());
   TwoPoses(&optimizer);
   OnlineClosureGate gate(&optimizer);
   int64_t a = -1, b = -1;
-  ASSERT_TRUE(gate.Offer(Relative(0, 1, 1.0 + delta, 1e-3), &a).ok());
+  ASSERT_TRUE(gate.Offer(Relative(0, 1, 1.8, 0.1), &a).ok());
   ClosureGateSummary summary;
   ASSERT_TRUE(gate.Update(UpdateBudget{}, &summary).ok());
   EXPECT_EQ(gate.closures()[a].verdict, ClosureVerdict::kDeferred);
-  EXPECT_NEAR(gate.closures()[a].distance, 30.0, 0.1);
+  EXPECT_NEAR(gate.closures()[a].distance, 32.0, 1e-6);
+  EXPECT_NEAR(gate.closures()[a].leverage, 1.0, 1e-6);
   EXPECT_NEAR(gate.closures()[a].threshold, ChiSquareQuantile(3, 0.9999), 1e-9);
   EXPECT_EQ(summary.deferred, 1);
   EXPECT_EQ(summary.accepted, 0);
   EXPECT_EQ(optimizer.factor_count(), 1);
 
-  ASSERT_TRUE(gate.Offer(Relative(0, 1, 1.0 + delta, 0.1), &b).ok());
+  ASSERT_TRUE(gate.Offer(Relative(0, 1, 1.6, 0.1), &b).ok());
   ASSERT_TRUE(gate.Update(UpdateBudget{}, &summary).ok());
   EXPECT_EQ(gate.closures()[b].verdict, ClosureVerdict::kAccepted);
-  EXPECT_NEAR(gate.closures()[b].distance, 15.0, 0.1);
+  EXPECT_NEAR(gate.closures()[b].distance, 18.0, 1e-6);
   EXPECT_FALSE(gate.closures()[b].revived);
   EXPECT_EQ(gate.closures()[a].verdict, ClosureVerdict::kAccepted);
   EXPECT_TRUE(gate.closures()[a].revived);
-  EXPECT_NEAR(gate.closures()[a].distance, 15.0, 0.1);
+  EXPECT_NEAR(gate.closures()[a].distance, 0.25 / 0.015, 1e-6);
+  EXPECT_NEAR(gate.closures()[a].leverage, 0.5, 1e-6);
   EXPECT_EQ(gate.closures()[a].judgements, 2);
   EXPECT_EQ(summary.accepted, 2);
   EXPECT_EQ(summary.revived, 1);
@@ -216,10 +239,10 @@ TEST(OnlineClosureGateTest, ALaterClosureRevivesADeferredOne) {
   EXPECT_EQ(summary.optimizer_updates, 3);
   EXPECT_EQ(optimizer.factor_count(), 3);
   EXPECT_GE(gate.closures()[a].key, 0);
-  // The map follows the tight closure.
+  // The map is the mean of the three measurements of x.
   double pose[3];
   ASSERT_TRUE(optimizer.Estimate(1, pose).ok());
-  EXPECT_NEAR(pose[0], 1.0 + delta, 1e-3);
+  EXPECT_NEAR(pose[0], (1.0 + 1.8 + 1.6) / 3.0, 1e-6);
 }
 
 TEST(OnlineClosureGateTest, FarClosuresAreRejectedAndDeferredOnesExpire) {
@@ -229,8 +252,8 @@ TEST(OnlineClosureGateTest, FarClosuresAreRejectedAndDeferredOnesExpire) {
   options.max_rechecks = 2;
   OnlineClosureGate gate(&optimizer, options);
   int64_t far = -1, stale = -1;
-  ASSERT_TRUE(gate.Offer(Relative(0, 1, 6.0, 0.1), &far).ok());  // distance ~ 1250
-  ASSERT_TRUE(gate.Offer(Relative(0, 1, 1.0 + 0.1 * std::sqrt(30.0), 1e-3), &stale).ok());
+  ASSERT_TRUE(gate.Offer(Relative(0, 1, 6.0, 0.1), &far).ok());    // distance 1250
+  ASSERT_TRUE(gate.Offer(Relative(0, 1, 1.8, 0.1), &stale).ok());  // 32
   ClosureGateSummary summary;
   ASSERT_TRUE(gate.Update(UpdateBudget{}, &summary).ok());
   EXPECT_EQ(gate.closures()[far].verdict, ClosureVerdict::kRejected);
@@ -248,6 +271,52 @@ TEST(OnlineClosureGateTest, FarClosuresAreRejectedAndDeferredOnesExpire) {
   EXPECT_EQ(gate.closures()[stale].verdict, ClosureVerdict::kRejected);
   EXPECT_EQ(summary.deferred, 0);
   EXPECT_EQ(optimizer.factor_count(), 3);  // the odometry and the two agreeing closures
+}
+
+// A straight corridor of 21 poses 1 m apart with loose odometry (sigma 0.3): the map is
+// uncertain between its ends, so a closure 0 -> 20 that fits it proves little (leverage >> 1)
+// and waits for support.
+void Corridor(IncrementalOptimizer* optimizer) {
+  for (VertexId id = 0; id <= 20; ++id) {
+    const double pose[3] = {static_cast<double>(id), 0.0, 0.0};
+    ASSERT_TRUE(optimizer->AddVertex(id, "VERTEX_SE2", pose).ok());
+    if (id > 0) ASSERT_TRUE(optimizer->AddFactor(Relative(id - 1, id, 1.0, 0.3)).ok());
+  }
+}
+
+TEST(OnlineClosureGateTest, UncertainClosuresNeedTheSupportOfAConsistentOne) {
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  Corridor(&optimizer);
+  OnlineClosureGate gate(&optimizer);
+  // The corridor is really 20.5 m long: two closures that say so agree with each other.
+  int64_t first = -1, second = -1, wrong = -1;
+  ASSERT_TRUE(gate.Offer(Relative(0, 20, 20.5, 0.05), &first).ok());
+  ClosureGateSummary summary;
+  ASSERT_TRUE(gate.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_EQ(gate.closures()[first].verdict, ClosureVerdict::kDeferred);
+  EXPECT_LE(gate.closures()[first].distance, gate.closures()[first].threshold);
+  EXPECT_GT(gate.closures()[first].leverage, 100.0);
+  // A wrong one nearby that also fits the uncertain map alone, but not with the first.
+  ASSERT_TRUE(gate.Offer(Relative(1, 20, 17.5, 0.05), &wrong).ok());
+  ASSERT_TRUE(gate.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_LE(gate.closures()[wrong].distance, gate.closures()[wrong].threshold);
+  EXPECT_EQ(gate.closures()[wrong].verdict, ClosureVerdict::kDeferred);
+  EXPECT_EQ(gate.closures()[first].verdict, ClosureVerdict::kDeferred);
+  EXPECT_EQ(summary.pairs, 1);
+  EXPECT_EQ(summary.accepted, 0);
+  // The consistent second closure: accepted with the first, and the map then rejects the
+  // wrong one (its re-judgement at the corrected map lies far beyond the gate).
+  ASSERT_TRUE(gate.Offer(Relative(1, 20, 19.5, 0.05), &second).ok());
+  ASSERT_TRUE(gate.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_EQ(gate.closures()[second].verdict, ClosureVerdict::kAccepted);
+  EXPECT_TRUE(gate.closures()[second].supported);
+  EXPECT_EQ(gate.closures()[first].verdict, ClosureVerdict::kAccepted);
+  EXPECT_TRUE(gate.closures()[first].supported);
+  EXPECT_EQ(gate.closures()[wrong].verdict, ClosureVerdict::kRejected);
+  EXPECT_EQ(summary.supported, 2);
+  double pose[3];
+  ASSERT_TRUE(optimizer.Estimate(20, pose).ok());
+  EXPECT_NEAR(pose[0], 20.5, 0.01);
 }
 
 TEST(OnlineClosureGateTest, BadInputIsRefusedAndChangesNothing) {
@@ -271,6 +340,12 @@ TEST(OnlineClosureGateTest, BadInputIsRefusedAndChangesNothing) {
   EXPECT_FALSE(bad.Validate().ok());
   bad = ClosureGateOptions();
   bad.max_rechecks = 0;
+  EXPECT_FALSE(bad.Validate().ok());
+  bad = ClosureGateOptions();
+  bad.max_leverage = std::nan("");
+  EXPECT_FALSE(bad.Validate().ok());
+  bad = ClosureGateOptions();
+  bad.support_window = -1;
   EXPECT_FALSE(bad.Validate().ok());
   EXPECT_EQ(OnlineClosureGate(nullptr).Offer(Relative(0, 1, 1.0, 0.1)).code(),
             Status::Code::kInvalidArgument);
@@ -298,6 +373,7 @@ TEST(OnlineClosureGateTest, AClosureNothingElseJudgesIsAccepted) {
   ASSERT_TRUE(gate.Update().ok());
   EXPECT_EQ(gate.closures()[tie].verdict, ClosureVerdict::kAccepted);
   EXPECT_EQ(gate.closures()[tie].distance, 0.0);
+  EXPECT_TRUE(std::isinf(gate.closures()[tie].leverage));
   double pose[3];
   ASSERT_TRUE(optimizer.Estimate(2, pose).ok());
   EXPECT_NEAR(pose[0], 2.0, 1e-6);

@@ -136,6 +136,11 @@ class IncrementalOptimizer {
   Status ExportGraph(PoseGraph* graph) const;
   // chi2 (without kernels) of every factor at the current estimate.
   Status Chi2(double* chi2) const;
+  // The a-posteriori variance of unit weight: chi2 over the redundancy (the factors' residuals
+  // minus the free scalars of the vertices they use), below 1 where the information is
+  // pessimistic (intel's and city10000's files: about 0.02). 1 without redundancy.
+  // `redundancy` (may be null) receives the redundancy.
+  Status VarianceOfUnitWeight(double* variance, double* redundancy = nullptr) const;
   // The marginal covariance (tangent_size x tangent_size of its type) of a vertex at the last
   // Update's linearization: for poses in covariance.h's world-frame perturbation coordinates
   // (metres, radians; the batch's), for other types in their manifold's tangent. Zero for a
@@ -148,14 +153,23 @@ class IncrementalOptimizer {
   // vertices' elimination-tree paths (DynamicCholesky::InverseBlock), not a whole solve.
   Status MarginalCovariance(const std::vector<VertexId>& ids, Eigen::MatrixXd* covariance) const;
 
-  // How far a candidate factor (not added) lies from the current map, given the map's
-  // uncertainty: r^T (I + J C J^T)^-1 r over its whitened residual r and Jacobian J at the
-  // current estimate, C its vertices' joint marginal covariance (no robust kernel). For a linear
-  // model this is the chi2 the factor would add to the optimum; a factor that agrees with the map
-  // gives a chi-square value with its error size as degrees of freedom. Zero when its vertices lie
-  // in different components (nothing else relates them). The factor is checked as AddFactor
-  // checks it (nothing changes on failure); FailedPrecondition as for MarginalCovariance.
-  Status GateDistance(const Factor& candidate, double* distance) const;
+  // How far candidate factors (not added) lie from the current map, given the map's
+  // uncertainty: distance = r^T (I + J C J^T)^-1 r over their stacked whitened residuals r and
+  // Jacobians J at the current estimate, C their vertices' joint marginal covariance (no robust
+  // kernels). For a linear model this is the chi2 they would add to the optimum; factors that
+  // agree with the map give a chi-square value with their error sizes' sum as degrees of
+  // freedom. Judged together, factors must also agree with each other through the map (two loop
+  // closures near each other: pairwise consistency). leverage: the largest eigenvalue of
+  // J C J^T, how much more uncertain the map is along the factors than they are (above 1 the
+  // map knows them less well than they know themselves, and the distance tests little). Zero
+  // distance and infinite leverage when the vertices lie in different components (nothing else
+  // relates them). The factors are checked as AddFactor checks them (nothing changes on
+  // failure); FailedPrecondition as for MarginalCovariance.
+  struct GateResult {
+    double distance = 0.0;
+    double leverage = 0.0;
+  };
+  Status GateDistance(const std::vector<Factor>& candidates, GateResult* result) const;
 
   const FactorRegistry& registry() const;
   int vertex_count() const;

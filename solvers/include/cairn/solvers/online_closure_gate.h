@@ -2,42 +2,63 @@
 #define CAIRN_SOLVERS_ONLINE_CLOSURE_GATE_H_
 
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include "cairn/core/factor.h"
 #include "cairn/core/status.h"
+#include "cairn/core/vertex.h"
 #include "cairn/solvers/incremental_optimizer.h"
 
 namespace cairn {
 
 // Loop closures judged on arrival against the incremental map: the online counterpart of
-// OptimizeRejectingInconsistent's map gate, for a front-end that hands its raw closures over.
+// OptimizeRejectingInconsistent, for a front-end that hands its raw closures over.
 //
 // The front-end adds what it trusts (vertices, odometry, priors) to the IncrementalOptimizer
-// directly and offers its loop closures here. Update updates the map with the trusted data,
-// then judges each closure offered since by its distance from the map
-// (IncrementalOptimizer::GateDistance: r^T (I + J C J^T)^-1 r, the chi2 it would add, with the
-// map's uncertainty C). With q the chi-square quantile of the closure's error size at
-// `accept_probability`:
-//   distance <= q                  accepted: added to the optimizer, the map updated with it;
-//   distance > reject_scale * q    rejected;
-//   in between                     deferred: kept aside and judged again after every Update
-//                                  that accepted closures (a later closure moves the map: a
-//                                  deferred one that then agrees is revived and added),
-//                                  rejected when its `max_rechecks`-th re-judgement does not
-//                                  accept it.
-// A closure whose vertices the map does not relate yet (different components, a vertex without
-// factors) has distance 0: it is accepted (nothing could judge it). Accepted closures are not
-// judged again: retract one with IncrementalOptimizer::RemoveFactor(key). A closure whose vertex
-// was removed after it was offered is rejected when judged.
+// directly and offers its loop closures here. Update updates the map with the trusted data, then
+// judges each closure offered since by IncrementalOptimizer::GateDistance at that map: its
+// distance d (the chi2 it would add, the map's uncertainty included) and its leverage (how much
+// more uncertain the map is along it than the closure itself). With q the chi-square quantile of
+// the closure's error size at `accept_probability`:
+//   d > reject_scale * q                rejected;
+//   d <= q and leverage <= max_leverage accepted: the map knows the closure's relative pose
+//                                       well enough that a wrong one would fail the test;
+//   d <= q, near an accepted closure    accepted: its ends lie within `support_window` ids of
+//                                       an accepted closure's (|i1 - i2| + |j1 - j2|), so the
+//                                       map it fits holds that closure and the odometry between
+//                                       them (pairwise consistency, through the map);
+//   otherwise                           deferred.
+// Where the map is uncertain and no accepted closure is near (the first closure of a loop),
+// agreeing with it proves little, so a deferred closure that fits (d <= q) needs support: a new
+// closure and a deferred one near each other that pass the gate together (their joint distance
+// within the quantile of their summed error sizes: they agree with each other through the
+// odometry) are accepted both. Accepted closures are added to the optimizer and the map updated
+// with them; the map moved, so the deferred closures are judged again by the same rules, without
+// the support test (a later closure that moved the map to a deferred one revives it); a deferred
+// closure is rejected when its `max_rechecks`-th re-judgement does not accept it, and the oldest
+// beyond `max_deferred`. A closure whose vertices the map does not relate (different components, a
+// vertex without factors; GateDistance's infinite leverage) cannot be judged: it is accepted, the
+// only tie, as OptimizeRejectingInconsistent keeps such closures. Accepted closures are not judged
+// again: retract one with IncrementalOptimizer::RemoveFactor(key). A closure whose vertex was
+// removed after it was offered is rejected when judged.
 //
 // Not thread-safe; the optimizer is not owned and must outlive the gate.
 struct ClosureGateOptions {
   double accept_probability = 0.9999;  // in (0, 1)
   double reject_scale = 10.0;          // >= 1
-  int max_rechecks = 5;                // >= 1
-  // The most closures kept deferred; beyond it the oldest is rejected. >= 0.
-  int max_deferred = 1000;
+  // Measured (docs/benchmarks.md, "Online: loop closures judged on arrival"): 16 loses true
+  // closures that only the map could check (Manhattan's, recall 0.91), 1000 lets wrong ones
+  // through where the map is still uncertain (intel at 20%).
+  double max_leverage = 100.0;  // >= 0
+  int support_window = 10;      // >= 0
+  int max_rechecks = 5;         // >= 1
+  int max_deferred = 100;       // >= 0
+  // Judge with the map's a-posteriori covariance: distances divided by the variance of unit
+  // weight (IncrementalOptimizer::VarianceOfUnitWeight) where it is below 1 and the redundancy
+  // at least 50, re-estimated whenever the factors grew by 5%. Pessimistic information (intel's
+  // and city10000's, ~50x) otherwise widens every gate as much.
+  bool use_unit_variance = true;
 
   Status Validate() const;
 };
@@ -48,28 +69,33 @@ const char* ClosureVerdictName(ClosureVerdict verdict);
 struct OfferedClosure {
   Factor factor;
   ClosureVerdict verdict = ClosureVerdict::kPending;
-  double distance = 0.0;   // at its last judgement
+  double distance = 0.0;   // at its last judgement (over the variance of unit weight used)
+  double leverage = 0.0;   // at its last judgement
   double threshold = 0.0;  // q of its error size
   int judgements = 0;
-  bool revived = false;  // accepted after it was deferred
-  int64_t key = -1;      // IncrementalOptimizer's key once accepted
+  bool supported = false;  // accepted with a supporting closure
+  bool revived = false;    // accepted at a re-judgement after it was deferred
+  int64_t key = -1;        // IncrementalOptimizer's key once accepted
 };
 
 struct ClosureGateSummary {
-  int judged = 0;    // judgements this Update (new closures and deferred ones)
-  int accepted = 0;  // this Update, revived ones included
+  int judged = 0;    // single judgements this Update (new closures and deferred ones)
+  int pairs = 0;     // joint judgements (support)
+  int accepted = 0;  // this Update, supported and revived ones included
+  int supported = 0;
   int revived = 0;
   int rejected = 0;
-  int deferred = 0;           // deferred after this Update (all, not only new ones)
-  int optimizer_updates = 0;  // IncrementalOptimizer::Update calls (1 to 3)
-  UpdateSummary last_update;  // of the last of them
-  double gate_seconds = 0.0;  // judging (GateDistance), wall
-  double seconds = 0.0;       // the whole Update, wall
+  int deferred = 0;            // deferred after this Update (all, not only new ones)
+  double unit_variance = 1.0;  // the distances' divisor this Update
+  int optimizer_updates = 0;   // IncrementalOptimizer::Update calls (1 to 3)
+  UpdateSummary last_update;   // of the last of them
+  double gate_seconds = 0.0;   // judging (GateDistance), wall
+  double seconds = 0.0;        // the whole Update, wall
 };
 
 class OnlineClosureGate {
  public:
-  OnlineClosureGate(IncrementalOptimizer* optimizer, ClosureGateOptions options = {});
+  explicit OnlineClosureGate(IncrementalOptimizer* optimizer, ClosureGateOptions options = {});
 
   // A loop closure to judge at the next Update; checked now as IncrementalOptimizer::AddFactor
   // would check it (on failure nothing changes). `ticket` (may be null): its index in closures().
@@ -77,24 +103,35 @@ class OnlineClosureGate {
 
   // Updates the map with the trusted data, judges the offered and deferred closures and updates
   // again with those accepted (`budget` applies to each IncrementalOptimizer::Update). Fails on
-  // invalid options or when an optimizer Update fails (the closures it had not judged yet stay
-  // pending).
+  // invalid options or when an optimizer Update fails (closures not yet judged stay pending).
   Status Update(const UpdateBudget& budget = {}, ClosureGateSummary* summary = nullptr);
 
   // Every closure offered, in the order offered.
   const std::vector<OfferedClosure>& closures() const { return closures_; }
 
  private:
-  // Judges closure `c` at the current map; appends it to `*accepted` when it passes.
-  Status Judge(size_t c, std::vector<size_t>* accepted, ClosureGateSummary* summary);
+  // Re-estimates unit_variance_ when the factors grew enough (use_unit_variance).
+  Status EstimateUnitVariance();
+  // Judges closure `c` alone at the current map: its verdict, accepted ones into `*accepted`.
+  Status Judge(size_t c, bool recheck, std::vector<size_t>* accepted, ClosureGateSummary* summary);
+  // Accepts the pairs of fitting deferred closures (one of them in `fresh`) that pass together.
+  Status Support(const std::vector<size_t>& fresh, std::vector<size_t>* accepted,
+                 ClosureGateSummary* summary);
   Status Accept(const std::vector<size_t>& accepted, const UpdateBudget& budget,
                 ClosureGateSummary* summary);
+  // Whether two closures' ends lie within support_window ids of each other.
+  bool Near(const Factor& a, const Factor& b) const;
+  // Whether an accepted closure lies near `closure`.
+  bool NearAnAccepted(const Factor& closure) const;
 
   IncrementalOptimizer* optimizer_;
   ClosureGateOptions options_;
   std::vector<OfferedClosure> closures_;
-  std::vector<size_t> pending_;   // offered, not judged yet
-  std::vector<size_t> deferred_;  // oldest first
+  std::vector<size_t> pending_;                      // offered, not judged yet
+  std::vector<size_t> deferred_;                     // oldest first
+  std::multimap<VertexId, VertexId> accepted_ends_;  // accepted closures' (low, high) ids
+  double unit_variance_ = 1.0;                       // the distances' divisor (use_unit_variance)
+  int unit_variance_factors_ = 0;  // the optimizer's factors when it was estimated
 };
 
 }  // namespace cairn
