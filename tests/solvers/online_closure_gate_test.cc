@@ -280,7 +280,9 @@ void Corridor(IncrementalOptimizer* optimizer) {
   for (VertexId id = 0; id <= 20; ++id) {
     const double pose[3] = {static_cast<double>(id), 0.0, 0.0};
     ASSERT_TRUE(optimizer->AddVertex(id, "VERTEX_SE2", pose).ok());
-    if (id > 0) ASSERT_TRUE(optimizer->AddFactor(Relative(id - 1, id, 1.0, 0.3)).ok());
+    if (id > 0) {
+      ASSERT_TRUE(optimizer->AddFactor(Relative(id - 1, id, 1.0, 0.3)).ok());
+    }
   }
 }
 
