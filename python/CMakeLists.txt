@@ -38,6 +38,7 @@ pybind11_add_module(cairn_python MODULE NO_EXTRAS
   src/bind_optimize.cc
   src/bind_covariance.cc
   src/bind_incremental.cc
+  src/bind_closure_gate.cc
   src/bind_hierarchy.cc
   src/bind_analysis.cc
   src/bind_simulation.cc

@@ -16,6 +16,7 @@
 #include "enum_property.h"
 #include "errors.h"
 #include "graph_handle.h"
+#include "incremental_handle.h"
 #include "numpy_io.h"
 
 namespace cairn {
@@ -24,24 +25,6 @@ namespace python {
 namespace py = pybind11;
 
 namespace {
-
-// The optimizer and the registry it points to, kept alive together.
-struct IncrementalHandle {
-  IncrementalHandle(RegistryPtr optimizer_registry, const IncrementalOptions& options)
-      : registry(std::move(optimizer_registry)),
-        optimizer(std::make_unique<IncrementalOptimizer>(registry.get(), options)) {}
-
-  // Adds a vertex, remembering its estimate's size for estimate().
-  void AddVertex(VertexId id, const std::string& tag, const std::vector<double>& estimate,
-                 bool fixed) {
-    ThrowIfError(optimizer->AddVertex(id, tag, estimate.data(), fixed));
-    ambient_size_of[id] = static_cast<int>(estimate.size());
-  }
-
-  RegistryPtr registry;
-  std::unique_ptr<IncrementalOptimizer> optimizer;
-  std::unordered_map<VertexId, int> ambient_size_of;  // of every vertex added and not removed
-};
 
 int64_t AddFactorTo(IncrementalHandle& self, Factor factor) {
   int64_t key = 0;
@@ -60,6 +43,30 @@ bool ContinueAfter(const py::object& result) {
   }
   return py::detail::cast_op<bool>(boolean);
 }
+
+}  // namespace
+
+UpdateBudget PythonBudget(int max_iterations, double max_seconds,
+                          const std::function<py::object(const IncrementalIteration&)>& callback,
+                          std::exception_ptr* raised) {
+  UpdateBudget budget;
+  budget.max_iterations = max_iterations;
+  budget.max_seconds = max_seconds;
+  // An exception in the callback stops the Update and is raised after it.
+  if (callback) {
+    budget.callback = [callback, raised](const IncrementalIteration& iteration) {
+      try {
+        return ContinueAfter(callback(iteration));
+      } catch (...) {
+        *raised = std::current_exception();
+        return false;
+      }
+    };
+  }
+  return budget;
+}
+
+namespace {
 
 void BindOptionsAndSummaries(py::module_& m) {
   py::class_<IncrementalOptions> options =
@@ -179,21 +186,9 @@ odometry's prediction). Not thread-safe.)doc")
           "update",
           [](IncrementalHandle& self, int max_iterations, double max_seconds,
              const std::function<py::object(const IncrementalIteration&)>& callback) {
-            UpdateBudget budget;
-            budget.max_iterations = max_iterations;
-            budget.max_seconds = max_seconds;
-            // An exception in the callback stops the Update and is raised after it.
             std::exception_ptr raised;
-            if (callback) {
-              budget.callback = [&callback, &raised](const IncrementalIteration& iteration) {
-                try {
-                  return ContinueAfter(callback(iteration));
-                } catch (...) {
-                  raised = std::current_exception();
-                  return false;
-                }
-              };
-            }
+            const UpdateBudget budget =
+                PythonBudget(max_iterations, max_seconds, callback, &raised);
             UpdateSummary summary;
             const Status status = self.optimizer->Update(budget, &summary);
             if (raised) std::rethrow_exception(raised);
@@ -243,6 +238,36 @@ alone); the data added stays: remove what made it singular and update again.)doc
           "The marginal covariance of a vertex at the last update's linearization (poses in "
           "world-frame perturbation coordinates, metres and radians, as covariances(); other "
           "types in their manifold's tangent; zero for a fixed or gauge vertex).")
+      .def(
+          "joint_marginal_covariance",
+          [](const IncrementalHandle& self, const std::vector<VertexId>& ids) {
+            Eigen::MatrixXd covariance;
+            ThrowIfError(self.optimizer->MarginalCovariance(ids, &covariance));
+            return covariance;
+          },
+          py::arg("ids"),
+          "The joint marginal covariance of several distinct vertices (blocks in the order "
+          "given, coordinates as marginal_covariance's).")
+      .def(
+          "gate_distance",
+          [](const IncrementalHandle& self, const std::vector<Factor>& candidates) {
+            IncrementalOptimizer::GateResult result;
+            ThrowIfError(self.optimizer->GateDistance(candidates, &result));
+            return py::make_tuple(result.distance, result.leverage);
+          },
+          py::arg("candidates"), R"doc(
+(distance, leverage) of candidate factors (not added) against the current map: the chi2 they
+would add with the map's uncertainty included (chi-square with their error sizes' sum as degrees
+of freedom when they agree with it), and how much more uncertain the map is along them than they
+are (the largest eigenvalue of J C J^T). (0, inf) when the map does not relate their vertices.)doc")
+      .def(
+          "variance_of_unit_weight",
+          [](const IncrementalHandle& self) {
+            double variance = 1.0;
+            ThrowIfError(self.optimizer->VarianceOfUnitWeight(&variance));
+            return variance;
+          },
+          "chi2 over the redundancy at the current estimate (1 without redundancy).")
       .def_property_readonly(
           "num_vertices",
           [](const IncrementalHandle& self) { return self.optimizer->vertex_count(); })

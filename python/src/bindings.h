@@ -13,6 +13,7 @@ void BindIo(pybind11::module_& module);
 void BindOptimize(pybind11::module_& module);
 void BindCovariance(pybind11::module_& module);
 void BindIncremental(pybind11::module_& module);
+void BindClosureGate(pybind11::module_& module);
 void BindHierarchy(pybind11::module_& module);
 void BindAnalysis(pybind11::module_& module);
 void BindSimulation(pybind11::module_& module);

@@ -18,6 +18,7 @@ PYBIND11_MODULE(_cairn, module) {
   cairn::python::BindOptimize(module);
   cairn::python::BindCovariance(module);
   cairn::python::BindIncremental(module);
+  cairn::python::BindClosureGate(module);
   cairn::python::BindHierarchy(module);
   cairn::python::BindAnalysis(module);
   cairn::python::BindSimulation(module);

@@ -122,3 +122,45 @@ def test_optimizer_outlives_its_registry():
     optimizer.add_relative_pose(0, 1, [1.0, 0.0, 0.0], np.eye(3))
     assert optimizer.update().converged
     assert optimizer.factor_nonzeros > 0
+
+
+def test_closure_gate_keeps_true_closures_and_rejects_far_ones():
+    optimizer = cairn.IncrementalOptimizer()
+    information = np.eye(3) / 0.01
+    for i in range(3):
+        optimizer.add_pose(i, [float(i), 0.0, 0.0])
+    optimizer.add_relative_pose(0, 1, [1.0, 0.0, 0.0], information)
+    optimizer.add_relative_pose(1, 2, [1.0, 0.0, 0.0], information)
+    gate = cairn.OnlineClosureGate(optimizer)
+    true_ticket = gate.offer(cairn.Factor("EDGE_SE2", [0, 2], [2.0, 0.0, 0.0], information))
+    far_ticket = gate.offer(cairn.Factor("EDGE_SE2", [0, 2], [9.0, 3.0, 0.0], information))
+    summary = gate.update()
+    assert summary.accepted == 1 and summary.rejected == 1
+    true_closure, far_closure = gate.closures[true_ticket], gate.closures[far_ticket]
+    assert true_closure.verdict == "accepted" and true_closure.key >= 0
+    assert far_closure.verdict == "rejected"
+    assert far_closure.distance > 10 * far_closure.threshold
+    assert optimizer.num_factors == 3
+    # Judged again at the map that holds the true closure: the map knows pose 2 better now.
+    distance, leverage = optimizer.gate_distance([far_closure.factor])
+    assert distance > far_closure.distance
+    assert 0.0 < leverage < far_closure.leverage
+    joint = optimizer.joint_marginal_covariance([1, 2])
+    assert joint.shape == (6, 6)
+    np.testing.assert_allclose(joint[3:, 3:], optimizer.marginal_covariance(2), rtol=1e-9)
+    assert optimizer.variance_of_unit_weight() >= 0.0
+
+
+def test_closure_gate_bad_input():
+    optimizer = cairn.IncrementalOptimizer()
+    optimizer.add_pose(0, [0.0, 0.0, 0.0])
+    gate = cairn.OnlineClosureGate(optimizer)
+    with pytest.raises(cairn.InvalidArgumentError):
+        gate.offer(cairn.Factor("EDGE_SE2", [0, 5], [1.0, 0.0, 0.0], np.eye(3)))
+    assert gate.closures == []
+    with pytest.raises(TypeError):
+        cairn.OnlineClosureGate(object())
+    with pytest.raises(cairn.InvalidArgumentError):
+        cairn.ClosureGateOptions(accept_probability=1.5).validate()
+    with pytest.raises(cairn.InvalidArgumentError):
+        optimizer.joint_marginal_covariance([0, 0])
