@@ -47,13 +47,16 @@ namespace cairn {
 struct ClosureGateOptions {
   double accept_probability = 0.9999;  // in (0, 1)
   double reject_scale = 10.0;          // >= 1
-  // Measured (docs/benchmarks.md, "Online: loop closures judged on arrival"): 16 loses true
-  // closures that only the map could check (Manhattan's, recall 0.91), 1000 lets wrong ones
-  // through where the map is still uncertain (intel at 20%).
+  // Measured (docs/benchmarks.md, "Online: loop closures judged on arrival"): with 16,
+  // Manhattan ends 0.24 m off (true closures the map cannot check yet wait too long); 1000 gives
+  // the same rows, 40-60% slower per step; without a bound intel at 50% accepts wrong closures.
   double max_leverage = 100.0;  // >= 0
-  int support_window = 10;      // >= 0
-  int max_rechecks = 5;         // >= 1
-  int max_deferred = 100;       // >= 0
+  // Measured (the same section): 10 keeps intel up to 90% random outliers but loses 6.7% of
+  // Manhattan's true closures (0.046 m); 100 keeps Manhattan's (98.8%) but lets intel at 50-90%
+  // accept wrong ones; 30 keeps 97.8% of Manhattan's and intel up to 70%.
+  int support_window = 30;  // >= 0
+  int max_rechecks = 5;     // >= 1
+  int max_deferred = 100;   // >= 0
   // Judge with the map's a-posteriori covariance: distances divided by the variance of unit
   // weight (IncrementalOptimizer::VarianceOfUnitWeight) where it is below 1 and the redundancy
   // at least 50, re-estimated whenever the factors grew by 5%. Pessimistic information (intel's
