@@ -102,6 +102,9 @@ struct Row {
   double avg_step_cpu_ms = 0;
   double plain_avg_step_ms = 0;
   double plain_avg_step_cpu_ms = 0;
+  // online: the replay without the gate on the outlier-free graph, its ATE to the (batch)
+  // outlier-free optimum: how far the online map itself ends from it.
+  double plain_ate_to_outlier_free_m = 0;
   double final_chi2 = 0;   // the true factors' chi2 at the method's result
   double plain_chi2 = 0;   // the outlier-free optimum's
   bool converged = false;  // the method's solve and the outlier-free one
@@ -109,7 +112,8 @@ struct Row {
 CAIRN_CLI_JSON_FIELDS(Row, dataset, method, outlier_fraction, outlier_kind, seed, outliers,
                       ate_to_outlier_free_m, inlier_precision, inlier_recall, iterations, seconds,
                       plain_seconds, avg_step_ms, avg_step_cpu_ms, plain_avg_step_ms,
-                      plain_avg_step_cpu_ms, final_chi2, plain_chi2, converged)
+                      plain_avg_step_cpu_ms, plain_ate_to_outlier_free_m, final_chi2, plain_chi2,
+                      converged)
 
 // A replay through the incremental API (online), with or without the closure gate.
 struct OnlineRun {
@@ -118,7 +122,7 @@ struct OnlineRun {
   double seconds = 0;
   int iterations = 0;
   bool converged = false;  // every step's (last) Update
-  std::vector<bool> kept;  // by factor of the replayed graph: not refused by the gate
+  std::vector<bool> kept;  // by factor of the replayed graph: trusted, or accepted by the gate
 };
 
 bool IsLoopClosure(const cairn::Factor& factor) {
@@ -263,9 +267,12 @@ cairn::Status RunDataset(const std::string& name, const std::vector<std::string>
       std::count_if(original.factors().begin(), original.factors().end(), IsLoopClosure));
   const std::vector<std::string> methods = cairn::cli::SplitList(FLAGS_methods);
   OnlineRun plain_online;
+  double plain_online_ate = 0.0;
   if (std::find(methods.begin(), methods.end(), "online") != methods.end()) {
     cairn::PoseGraph replayed = original;
     CAIRN_RETURN_IF_ERROR(ReplayOnline(/*gated=*/false, &replayed, &plain_online));
+    CAIRN_RETURN_IF_ERROR(cairn::internal::GraphAteRmse(
+        replayed, reference, cairn::AlignmentType::kSE3, &plain_online_ate));
   }
   for (const std::string& kind : kinds) {
     for (const double fraction : fractions) {
@@ -305,6 +312,7 @@ cairn::Status RunDataset(const std::string& name, const std::vector<std::string>
             row.avg_step_cpu_ms = run.cpu.Average();
             row.plain_avg_step_ms = plain_online.wall.Average();
             row.plain_avg_step_cpu_ms = plain_online.cpu.Average();
+            row.plain_ate_to_outlier_free_m = plain_online_ate;
           } else {
             const auto start = std::chrono::steady_clock::now();
             CAIRN_RETURN_IF_ERROR(

@@ -12,10 +12,10 @@ IncrementalMapper::IncrementalMapper(const FactorRegistry* registry,
   if (gate != nullptr) gate_ = std::make_unique<OnlineClosureGate>(&optimizer_, *gate);
 }
 
-void IncrementalMapper::Count(const UpdateSummary& summary) {
+void IncrementalMapper::Count(const UpdateSummary& summary, bool converged, int iterations) {
   ++totals_.updates;
-  totals_.converged += summary.converged() ? 1 : 0;
-  totals_.iterations += summary.iterations;
+  totals_.converged += converged ? 1 : 0;
+  totals_.iterations += iterations;
   totals_.relinearized_variables += summary.relinearized_variables;
   totals_.relinearized_factors += summary.relinearized_factors;
   totals_.reeliminations += summary.reeliminations;
@@ -39,18 +39,24 @@ Status IncrementalMapper::AddStep(const ReplayStep& step) {
     }
   }
   UpdateSummary summary;
+  bool converged = false;
+  int iterations = 0;
   if (gate_ == nullptr) {
     CAIRN_RETURN_IF_ERROR(optimizer_.Update(budget_, &summary));
+    converged = summary.converged();
+    iterations = summary.iterations;
     ++totals_.optimizer_updates;
   } else {
     ClosureGateSummary gated;
     CAIRN_RETURN_IF_ERROR(gate_->Update(budget_, &gated));
     summary = gated.last_update;
+    converged = gated.converged;
+    iterations = gated.iterations;
     totals_.closures_revived += gated.revived;
     totals_.optimizer_updates += gated.optimizer_updates;
     totals_.gate_seconds += gated.gate_seconds;
   }
-  Count(summary);
+  Count(summary, converged, iterations);
   return Status::Ok();
 }
 

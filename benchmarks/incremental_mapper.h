@@ -14,8 +14,9 @@
 namespace cairn {
 namespace internal {
 
-// What the incremental API did over a replay, summed over its steps (with the closure gate, each
-// step's last optimizer Update counts for the Update fields).
+// What the incremental API did over a replay, summed over its steps (with the closure gate, a
+// step's iterations are those of all its optimizer Updates, converged only if all converged;
+// the other Update fields are its last one's).
 struct IncrementalTotals {
   int updates = 0;
   int converged = 0;
@@ -51,7 +52,9 @@ class IncrementalMapper final : public OnlineMapper {
   const std::vector<size_t>& offered_factors() const { return offered_factors_; }
 
  private:
-  void Count(const UpdateSummary& summary);
+  // Sums a step into totals_: `summary` its (last) Update, `converged` and `iterations` over
+  // all of the step's Updates.
+  void Count(const UpdateSummary& summary, bool converged, int iterations);
 
   IncrementalOptimizer optimizer_;
   std::unique_ptr<OnlineClosureGate> gate_;

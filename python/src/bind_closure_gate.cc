@@ -56,7 +56,7 @@ void BindOptionsAndRecords(py::module_& m) {
       .def_property_readonly(
           "verdict",
           [](const OfferedClosure& self) { return std::string(ClosureVerdictName(self.verdict)); },
-          "pending, accepted, deferred or rejected")
+          "pending, accepted, deferred, rejected or retracted")
       .def_readonly("distance", &OfferedClosure::distance, "at its last judgement")
       .def_readonly("leverage", &OfferedClosure::leverage, "at its last judgement")
       .def_readonly("threshold", &OfferedClosure::threshold, "the chi-square quantile")
@@ -75,6 +75,8 @@ void BindOptionsAndRecords(py::module_& m) {
       .def_readonly("deferred", &ClosureGateSummary::deferred, "deferred after this update")
       .def_readonly("unit_variance", &ClosureGateSummary::unit_variance)
       .def_readonly("optimizer_updates", &ClosureGateSummary::optimizer_updates)
+      .def_readonly("iterations", &ClosureGateSummary::iterations, "over its optimizer updates")
+      .def_readonly("converged", &ClosureGateSummary::converged, "every one of them")
       .def_readonly("last_update", &ClosureGateSummary::last_update)
       .def_readonly("gate_seconds", &ClosureGateSummary::gate_seconds)
       .def_readonly("seconds", &ClosureGateSummary::seconds);
@@ -124,9 +126,23 @@ closures move the map. Not thread-safe.)doc")
           py::arg("callback") = py::none(),
           "Updates the map, judges the offered and deferred closures, updates again with those "
           "accepted (the budget applies to each of the optimizer's updates).")
+      .def(
+          "retract",
+          [](GateHandle& self, int64_t ticket) { ThrowIfError(self.gate.Retract(ticket)); },
+          py::arg("ticket"),
+          "Removes an accepted closure from the optimizer (update after); its verdict becomes "
+          "retracted.")
+      .def(
+          "closure",
+          [](const GateHandle& self, int64_t ticket) {
+            if (ticket < 0 || ticket >= static_cast<int64_t>(self.gate.closures().size()))
+              throw py::index_error("no closure with ticket " + std::to_string(ticket));
+            return self.gate.closures()[ticket];
+          },
+          py::arg("ticket"), "The closure offer() returned `ticket` for, with its verdict.")
       .def_property_readonly(
           "closures", [](const GateHandle& self) { return self.gate.closures(); },
-          "every closure offered, in the order offered");
+          "every closure offered, in the order offered (a copy: closure(ticket) reads one)");
 }
 
 }  // namespace python

@@ -32,6 +32,13 @@ int64_t AddFactorTo(IncrementalHandle& self, Factor factor) {
   return key;
 }
 
+// The joint marginal covariance of `ids` (one: its marginal).
+Eigen::MatrixXd CovarianceOf(const IncrementalHandle& self, const std::vector<VertexId>& ids) {
+  Eigen::MatrixXd covariance;
+  ThrowIfError(self.optimizer->MarginalCovariance(ids, &covariance));
+  return covariance;
+}
+
 // Whether update() goes on after its callback returned `result`: None or true yes, false no
 // (Python's or numpy's booleans; no other value converts).
 bool ContinueAfter(const py::object& result) {
@@ -55,6 +62,7 @@ UpdateBudget PythonBudget(int max_iterations, double max_seconds,
   // An exception in the callback stops the Update and is raised after it.
   if (callback) {
     budget.callback = [callback, raised](const IncrementalIteration& iteration) {
+      if (*raised) return false;  // raised already: stop without calling it again
       try {
         return ContinueAfter(callback(iteration));
       } catch (...) {
@@ -229,25 +237,14 @@ alone); the data added stays: remove what made it singular and update again.)doc
           "chi2 (without kernels) at the current estimate.")
       .def(
           "marginal_covariance",
-          [](const IncrementalHandle& self, VertexId id) {
-            Eigen::MatrixXd covariance;
-            ThrowIfError(self.optimizer->MarginalCovariance(id, &covariance));
-            return covariance;
-          },
+          [](const IncrementalHandle& self, VertexId id) { return CovarianceOf(self, {id}); },
           py::arg("id"),
           "The marginal covariance of a vertex at the last update's linearization (poses in "
           "world-frame perturbation coordinates, metres and radians, as covariances(); other "
           "types in their manifold's tangent; zero for a fixed or gauge vertex).")
-      .def(
-          "joint_marginal_covariance",
-          [](const IncrementalHandle& self, const std::vector<VertexId>& ids) {
-            Eigen::MatrixXd covariance;
-            ThrowIfError(self.optimizer->MarginalCovariance(ids, &covariance));
-            return covariance;
-          },
-          py::arg("ids"),
-          "The joint marginal covariance of several distinct vertices (blocks in the order "
-          "given, coordinates as marginal_covariance's).")
+      .def("joint_marginal_covariance", &CovarianceOf, py::arg("ids"),
+           "The joint marginal covariance of several distinct vertices (blocks in the order "
+           "given, coordinates as marginal_covariance's).")
       .def(
           "gate_distance",
           [](const IncrementalHandle& self, const std::vector<Factor>& candidates) {

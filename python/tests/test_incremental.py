@@ -148,7 +148,14 @@ def test_closure_gate_keeps_true_closures_and_rejects_far_ones():
     joint = optimizer.joint_marginal_covariance([1, 2])
     assert joint.shape == (6, 6)
     np.testing.assert_allclose(joint[3:, 3:], optimizer.marginal_covariance(2), rtol=1e-9)
-    assert optimizer.variance_of_unit_weight() >= 0.0
+    # Every measurement agrees: chi2 0, so the variance of unit weight is 0.
+    assert optimizer.variance_of_unit_weight() == pytest.approx(0.0, abs=1e-12)
+    assert gate.closure(true_ticket).verdict == "accepted"
+    gate.retract(true_ticket)
+    assert gate.closure(true_ticket).verdict == "retracted"
+    assert optimizer.num_factors == 2
+    with pytest.raises(IndexError):
+        gate.closure(99)
 
 
 def test_closure_gate_bad_input():

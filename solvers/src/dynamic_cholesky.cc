@@ -380,6 +380,9 @@ Status DynamicCholesky::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) cons
 Status DynamicCholesky::InverseBlock(const std::vector<int>& scalars,
                                      Eigen::MatrixXd* block) const {
   if (!factorized()) return Status::FailedPrecondition("no factorization to invert");
+  const cholmod_factor& factor = *cholmod_->holder.factor;
+  if (factor.is_super || factor.is_ll || factor.xtype != CHOLMOD_REAL)
+    return Status::FailedPrecondition("inverse block: not a simplicial LDL^T factor");
   std::vector<char> seen(n_, 0);
   for (int s : scalars) {
     if (s < 0 || s >= n_ || seen[s])
@@ -387,7 +390,7 @@ Status DynamicCholesky::InverseBlock(const std::vector<int>& scalars,
                                      (s < 0 || s >= n_ ? " out of range" : " repeated"));
     seen[s] = 1;
   }
-  const FactorColumns columns(*cholmod_->holder.factor);
+  const FactorColumns columns(factor);
   // Y's nonzero rows: the scalars' ancestors (every row L's columns on those paths reach).
   const std::vector<int> reach = RowsAffectedBy(scalars);
   std::vector<int> position(n_, -1);

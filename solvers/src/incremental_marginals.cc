@@ -1,5 +1,5 @@
-// Questions the incremental optimizer's factorization answers: marginal covariances and a
-// candidate factor's distance from the map.
+// Questions the incremental optimizer's factorization answers: marginal covariances and
+// candidate factors' distance from the map; and whether AddFactor would take a factor.
 #include <algorithm>
 #include <limits>
 #include <memory>
@@ -13,6 +13,16 @@
 #include "incremental_state.h"
 
 namespace cairn::internal {
+
+Status IncrementalState::CheckFactor(const Factor& candidate) const {
+  Factor factor = candidate;
+  CAIRN_RETURN_IF_ERROR(graph_.CheckFactor(&factor));
+  const FactorType& type = *registry_->Find(factor.tag);
+  const std::unique_ptr<ceres::CostFunction> cost = type.make_cost(factor);
+  if (cost == nullptr)
+    return Status::Internal(factor.tag + ": make_cost returned no cost function");
+  return CheckCostShape(*registry_, type, *cost);
+}
 
 Status IncrementalState::CheckFactorized(const std::string& what) const {
   if (needs_refresh_ || !pending_factors_.empty() || !removed_factors_.empty() ||
@@ -37,6 +47,7 @@ Status IncrementalState::SystemCovariance(const std::vector<int>& indices,
 
 Status IncrementalState::MarginalCovariance(const std::vector<VertexId>& ids,
                                             Eigen::MatrixXd* covariance) const {
+  if (ids.empty()) return Status::InvalidArgument("marginal covariance: no vertex listed");
   std::vector<int> indices;
   for (VertexId id : ids) {
     const int index = graph_.VertexIndex(id);
@@ -91,6 +102,27 @@ int IncrementalState::ComponentOf(int index) const {
   return index;
 }
 
+bool IncrementalState::MapRelates(const std::vector<Factor>& candidates,
+                                  const std::vector<int>& indices) const {
+  // A vertex without factors: nothing else determines it (a FIX'd one is known exactly).
+  for (int index : indices) {
+    if (variables_[index].factors.empty() && !variables_[index].held) return false;
+  }
+  // Each component without FIX'd vertices or priors is expressed in its own gauge: the relative
+  // pose of two such, or an absolute measurement in one, is not determined by the map.
+  const auto stable = [&](int index) { return components_[ComponentOf(index)].stable; };
+  for (int index : indices) {
+    if (ComponentOf(index) != ComponentOf(indices[0]) && !(stable(index) && stable(indices[0])))
+      return false;
+  }
+  for (const Factor& candidate : candidates) {
+    if (registry_->Find(candidate.tag)->is_absolute &&
+        !stable(graph_.VertexIndex(candidate.vertices[0])))
+      return false;
+  }
+  return true;
+}
+
 Status IncrementalState::GateDistance(const std::vector<Factor>& candidates,
                                       GateResult* result) const {
   if (candidates.empty()) return Status::InvalidArgument("gate distance: no candidate");
@@ -113,12 +145,9 @@ Status IncrementalState::GateDistance(const std::vector<Factor>& candidates,
     }
   }
   CAIRN_RETURN_IF_ERROR(CheckFactorized("gate distance"));
-  // Between components nothing else relates the vertices: the map cannot judge the factors.
-  for (int index : indices) {
-    if (ComponentOf(index) != ComponentOf(indices[0])) {
-      *result = GateResult{0.0, std::numeric_limits<double>::infinity()};
-      return Status::Ok();
-    }
+  if (!MapRelates(candidates, indices)) {
+    *result = GateResult{0.0, std::numeric_limits<double>::infinity()};
+    return Status::Ok();
   }
   // C over the vertices' system scalars; each factor linearized at the current estimates in
   // the system's tangent (a held vertex: no columns; a gauge vertex with its rotation held: its

@@ -267,8 +267,7 @@ Status IncrementalOptimizer::MarginalCovariance(const std::vector<VertexId>& ids
   return impl_->MarginalCovariance(ids, covariance);
 }
 Status IncrementalOptimizer::CheckFactor(const Factor& factor) const {
-  Factor copy = factor;
-  return impl_->vertices().CheckFactor(&copy);
+  return impl_->CheckFactor(factor);
 }
 Status IncrementalOptimizer::GateDistance(const std::vector<Factor>& candidates,
                                           GateResult* result) const {

@@ -78,6 +78,7 @@ class IncrementalState {
   // The marginals (incremental_marginals.cc): see IncrementalOptimizer's.
   Status MarginalCovariance(const std::vector<VertexId>& ids, Eigen::MatrixXd* covariance) const;
   Status GateDistance(const std::vector<Factor>& candidates, GateResult* result) const;
+  Status CheckFactor(const Factor& candidate) const;  // AddFactor's checks
 
   // The system (incremental_system.cc).
   Status Update(const UpdateBudget& budget, UpdateSummary* summary);
@@ -130,6 +131,8 @@ class IncrementalState {
   int ComponentOf(int index) const;  // Find without path compression
   // FailedPrecondition unless the factorization holds every change (`what` names the caller).
   Status CheckFactorized(const std::string& what) const;
+  // Whether the map determines what the candidates (their vertices `indices`) measure.
+  bool MapRelates(const std::vector<Factor>& candidates, const std::vector<int>& indices) const;
   // The joint covariance of the system scalars of vertices (indices, distinct), in their
   // system tangents (none for held ones).
   Status SystemCovariance(const std::vector<int>& indices, Eigen::MatrixXd* covariance) const;

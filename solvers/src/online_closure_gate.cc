@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <utility>
@@ -18,53 +17,6 @@ namespace {
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
-
-}  // namespace
-
-Status ClosureGateOptions::Validate() const {
-  if (!(accept_probability > 0.0 && accept_probability < 1.0))
-    return Status::InvalidArgument("accept_probability must be in (0, 1)");
-  if (!(reject_scale >= 1.0) || !std::isfinite(reject_scale))
-    return Status::InvalidArgument("reject_scale must be >= 1 and finite");
-  if (!(max_leverage >= 0.0) || std::isnan(max_leverage))
-    return Status::InvalidArgument("max_leverage must be >= 0");
-  if (support_window < 0) return Status::InvalidArgument("support_window must be >= 0");
-  if (max_rechecks < 1) return Status::InvalidArgument("max_rechecks must be >= 1");
-  if (max_deferred < 0) return Status::InvalidArgument("max_deferred must be >= 0");
-  return Status::Ok();
-}
-
-const char* ClosureVerdictName(ClosureVerdict verdict) {
-  switch (verdict) {
-    case ClosureVerdict::kPending:
-      return "pending";
-    case ClosureVerdict::kAccepted:
-      return "accepted";
-    case ClosureVerdict::kDeferred:
-      return "deferred";
-    case ClosureVerdict::kRejected:
-      return "rejected";
-  }
-  return "unknown";
-}
-
-OnlineClosureGate::OnlineClosureGate(IncrementalOptimizer* optimizer, ClosureGateOptions options)
-    : optimizer_(optimizer), options_(options) {}
-
-Status OnlineClosureGate::Offer(Factor closure, int64_t* ticket) {
-  if (optimizer_ == nullptr) return Status::InvalidArgument("closure gate: no optimizer");
-  CAIRN_RETURN_IF_ERROR(optimizer_->CheckFactor(closure).WithPrefix("offered closure"));
-  OfferedClosure offered;
-  offered.factor = std::move(closure);
-  offered.threshold = ChiSquareQuantile(optimizer_->registry().Find(offered.factor.tag)->error_size,
-                                        options_.accept_probability);
-  if (ticket != nullptr) *ticket = static_cast<int64_t>(closures_.size());
-  pending_.push_back(closures_.size());
-  closures_.push_back(std::move(offered));
-  return Status::Ok();
-}
-
-namespace {
 
 // A closure's ends, lower id first; a factor of another arity has none (never near).
 bool Ends(const Factor& factor, VertexId* low, VertexId* high) {
@@ -82,6 +34,64 @@ double Gap(VertexId a1, VertexId a2, VertexId b1, VertexId b2) {
 
 }  // namespace
 
+Status ClosureGateOptions::Validate() const {
+  if (!(accept_probability > 0.0 && accept_probability < 1.0))
+    return Status::InvalidArgument("accept_probability must be in (0, 1)");
+  if (!(reject_scale >= 1.0) || !std::isfinite(reject_scale))
+    return Status::InvalidArgument("reject_scale must be >= 1 and finite");
+  if (!(max_leverage >= 0.0)) return Status::InvalidArgument("max_leverage must be >= 0");
+  if (support_window < 0) return Status::InvalidArgument("support_window must be >= 0");
+  if (max_rechecks < 1) return Status::InvalidArgument("max_rechecks must be >= 1");
+  if (max_deferred < 0) return Status::InvalidArgument("max_deferred must be >= 0");
+  return Status::Ok();
+}
+
+const char* ClosureVerdictName(ClosureVerdict verdict) {
+  // In the enum's order.
+  static constexpr const char* kNames[] = {"pending", "accepted", "deferred", "rejected",
+                                           "retracted"};
+  const auto index = static_cast<size_t>(verdict);
+  return index < std::size(kNames) ? kNames[index] : "unknown";
+}
+
+OnlineClosureGate::OnlineClosureGate(IncrementalOptimizer* optimizer, ClosureGateOptions options)
+    : optimizer_(optimizer), options_(options) {}
+
+Status OnlineClosureGate::Offer(Factor closure, int64_t* ticket) {
+  if (optimizer_ == nullptr) return Status::InvalidArgument("closure gate: no optimizer");
+  CAIRN_RETURN_IF_ERROR(options_.Validate());
+  CAIRN_RETURN_IF_ERROR(optimizer_->CheckFactor(closure).WithPrefix("offered closure"));
+  OfferedClosure offered;
+  offered.factor = std::move(closure);
+  offered.threshold = ChiSquareQuantile(optimizer_->registry().Find(offered.factor.tag)->error_size,
+                                        options_.accept_probability);
+  if (ticket != nullptr) *ticket = static_cast<int64_t>(closures_.size());
+  pending_.push_back(closures_.size());
+  closures_.push_back(std::move(offered));
+  return Status::Ok();
+}
+
+Status OnlineClosureGate::Retract(int64_t ticket) {
+  if (ticket < 0 || ticket >= static_cast<int64_t>(closures_.size()) ||
+      closures_[ticket].verdict != ClosureVerdict::kAccepted)
+    return Status::NotFound("no accepted closure with ticket " + std::to_string(ticket));
+  OfferedClosure& closure = closures_[ticket];
+  CAIRN_RETURN_IF_ERROR(optimizer_->RemoveFactor(closure.key));
+  closure.verdict = ClosureVerdict::kRetracted;
+  closure.key = -1;
+  VertexId low, high;
+  if (Ends(closure.factor, &low, &high)) {
+    const auto [first, last] = accepted_ends_.equal_range(low);
+    for (auto it = first; it != last; ++it) {
+      if (it->second == high) {
+        accepted_ends_.erase(it);
+        break;
+      }
+    }
+  }
+  return Status::Ok();
+}
+
 bool OnlineClosureGate::Near(const Factor& a, const Factor& b) const {
   VertexId a1, a2, b1, b2;
   return Ends(a, &a1, &a2) && Ends(b, &b1, &b2) && Gap(a1, a2, b1, b2) <= options_.support_window;
@@ -90,14 +100,15 @@ bool OnlineClosureGate::Near(const Factor& a, const Factor& b) const {
 bool OnlineClosureGate::NearAnAccepted(const Factor& closure) const {
   VertexId low, high;
   if (!Ends(closure, &low, &high)) return false;
-  const double window = options_.support_window;
+  const int window = options_.support_window;
   // The accepted closures whose low end lies within the window of this one's, lowest first.
-  const VertexId from =
-      static_cast<double>(low) - window < static_cast<double>(std::numeric_limits<VertexId>::min())
-          ? std::numeric_limits<VertexId>::min()
-          : low - options_.support_window;
+  const VertexId from = low < std::numeric_limits<VertexId>::min() + window
+                            ? std::numeric_limits<VertexId>::min()
+                            : low - window;
   for (auto it = accepted_ends_.lower_bound(from);
-       it != accepted_ends_.end() && static_cast<double>(it->first) <= low + window; ++it) {
+       it != accepted_ends_.end() &&
+       static_cast<double>(it->first) - static_cast<double>(low) <= window;
+       ++it) {
     if (Gap(low, high, it->first, it->second) <= window) return true;
   }
   return false;
@@ -106,11 +117,11 @@ bool OnlineClosureGate::NearAnAccepted(const Factor& closure) const {
 Status OnlineClosureGate::EstimateUnitVariance() {
   // Few redundant residuals estimate the variance poorly.
   constexpr double kMinRedundancy = 50.0;
-  const int factors = optimizer_->factor_count();
   if (!options_.use_unit_variance) {
     unit_variance_ = 1.0;
     return Status::Ok();
   }
+  const int factors = optimizer_->factor_count();
   if (unit_variance_factors_ > 0 && factors < 1.05 * unit_variance_factors_) return Status::Ok();
   double variance = 1.0, redundancy = 0.0;
   CAIRN_RETURN_IF_ERROR(optimizer_->VarianceOfUnitWeight(&variance, &redundancy));
@@ -120,8 +131,7 @@ Status OnlineClosureGate::EstimateUnitVariance() {
   return Status::Ok();
 }
 
-Status OnlineClosureGate::Judge(size_t c, bool recheck, std::vector<size_t>* accepted,
-                                ClosureGateSummary* summary) {
+Status OnlineClosureGate::Judge(size_t c, bool recheck, Round* round, ClosureGateSummary* summary) {
   OfferedClosure& closure = closures_[c];
   // A vertex removed since the closure was offered: it can no longer be added.
   if (!optimizer_->CheckFactor(closure.factor).ok()) {
@@ -140,11 +150,14 @@ Status OnlineClosureGate::Judge(size_t c, bool recheck, std::vector<size_t>* acc
   ++closure.judgements;
   ++summary->judged;
   const bool fits = closure.distance <= closure.threshold;
-  // An infinite leverage: nothing else relates the vertices (the only tie).
-  if (fits && (closure.leverage <= options_.max_leverage || std::isinf(gate.leverage) ||
-               NearAnAccepted(closure.factor))) {
-    closure.revived = recheck;
-    accepted->push_back(c);
+  // Infinite leverage: the map does not relate the closure's vertices, so it cannot judge the
+  // closure (the only tie); one such per round, the others judged again once it is in the map.
+  const bool tie = std::isinf(gate.leverage) && !round->tie;
+  if (fits &&
+      (closure.leverage <= options_.max_leverage || tie || NearAnAccepted(closure.factor))) {
+    round->tie = round->tie || std::isinf(gate.leverage);
+    round->revived.push_back(recheck);
+    round->accepted.push_back(c);
   } else if (closure.distance > options_.reject_scale * closure.threshold ||
              (recheck && closure.judgements > options_.max_rechecks)) {
     closure.verdict = ClosureVerdict::kRejected;
@@ -155,17 +168,27 @@ Status OnlineClosureGate::Judge(size_t c, bool recheck, std::vector<size_t>* acc
   return Status::Ok();
 }
 
-Status OnlineClosureGate::Support(const std::vector<size_t>& fresh, std::vector<size_t>* accepted,
+Status OnlineClosureGate::Support(const std::vector<size_t>& fresh, Round* round,
                                   ClosureGateSummary* summary) {
+  const auto chosen = [&](size_t c) {
+    return std::find(round->accepted.begin(), round->accepted.end(), c) != round->accepted.end();
+  };
+  // Deferred and fitting at its last judgement (a deferred partner's may be from an older map;
+  // the pair is judged at the current one).
   const auto waiting = [&](size_t c) {
     const OfferedClosure& closure = closures_[c];
     return closure.verdict == ClosureVerdict::kDeferred && closure.distance <= closure.threshold &&
-           std::find(accepted->begin(), accepted->end(), c) == accepted->end();
+           !chosen(c);
   };
   for (size_t a : fresh) {
     if (!waiting(a)) continue;
     for (size_t b : deferred_) {
       if (b == a || !waiting(b) || !Near(closures_[a].factor, closures_[b].factor)) continue;
+      if (!optimizer_->CheckFactor(closures_[b].factor).ok()) {
+        closures_[b].verdict = ClosureVerdict::kRejected;  // a vertex removed since
+        ++summary->rejected;
+        continue;
+      }
       IncrementalOptimizer::GateResult gate;
       const auto start = std::chrono::steady_clock::now();
       const Status gated =
@@ -179,8 +202,9 @@ Status OnlineClosureGate::Support(const std::vector<size_t>& fresh, std::vector<
       if (gate.distance / unit_variance_ > ChiSquareQuantile(dof, options_.accept_probability))
         continue;
       for (size_t c : {a, b}) {
-        closures_[c].supported = true;
-        accepted->push_back(c);
+        round->accepted.push_back(c);
+        round->revived.push_back(false);
+        round->supported.push_back(c);
       }
       break;
     }
@@ -188,24 +212,43 @@ Status OnlineClosureGate::Support(const std::vector<size_t>& fresh, std::vector<
   return Status::Ok();
 }
 
-Status OnlineClosureGate::Accept(const std::vector<size_t>& accepted, const UpdateBudget& budget,
+Status OnlineClosureGate::Accept(const Round& round, const UpdateBudget& budget,
                                  ClosureGateSummary* summary) {
-  for (size_t c : accepted) {
-    OfferedClosure& closure = closures_[c];
+  for (size_t k = 0; k < round.accepted.size(); ++k) {
+    OfferedClosure& closure = closures_[round.accepted[k]];
     CAIRN_RETURN_IF_ERROR(optimizer_->AddFactor(closure.factor, &closure.key));
     closure.verdict = ClosureVerdict::kAccepted;
+    closure.revived = round.revived[k];
+    closure.supported = std::find(round.supported.begin(), round.supported.end(),
+                                  round.accepted[k]) != round.supported.end();
     VertexId low, high;
     if (Ends(closure.factor, &low, &high)) accepted_ends_.emplace(low, high);
     ++summary->accepted;
     if (closure.supported) ++summary->supported;
     if (closure.revived) ++summary->revived;
   }
+  return OptimizerUpdate(budget, summary);
+}
+
+Status OnlineClosureGate::OptimizerUpdate(const UpdateBudget& budget, ClosureGateSummary* summary) {
+  ++summary->optimizer_updates;
+  CAIRN_RETURN_IF_ERROR(optimizer_->Update(budget, &summary->last_update));
+  summary->iterations += summary->last_update.iterations;
+  summary->converged = summary->converged && summary->last_update.converged();
+  return Status::Ok();
+}
+
+void OnlineClosureGate::Tidy(const std::vector<size_t>& fresh) {
+  // Fresh closures not decided (those a failure left between judgement and Accept) wait again.
+  std::vector<size_t> undecided;
+  for (size_t c : fresh) {
+    if (closures_[c].verdict == ClosureVerdict::kPending) undecided.push_back(c);
+  }
+  pending_.insert(pending_.begin(), undecided.begin(), undecided.end());
   deferred_.erase(
       std::remove_if(deferred_.begin(), deferred_.end(),
                      [&](size_t c) { return closures_[c].verdict != ClosureVerdict::kDeferred; }),
       deferred_.end());
-  ++summary->optimizer_updates;
-  return optimizer_->Update(budget, &summary->last_update);
 }
 
 Status OnlineClosureGate::Update(const UpdateBudget& budget, ClosureGateSummary* summary_out) {
@@ -215,46 +258,21 @@ Status OnlineClosureGate::Update(const UpdateBudget& budget, ClosureGateSummary*
   summary = ClosureGateSummary();
   if (optimizer_ == nullptr) return Status::InvalidArgument("closure gate: no optimizer");
   CAIRN_RETURN_IF_ERROR(options_.Validate());
-  ++summary.optimizer_updates;
-  CAIRN_RETURN_IF_ERROR(optimizer_->Update(budget, &summary.last_update));
-
+  CAIRN_RETURN_IF_ERROR(OptimizerUpdate(budget, &summary));
+  // Stopped by the caller: the closures are judged at the next Update.
+  if (summary.last_update.termination == UpdateSummary::Termination::kUserStop) {
+    summary.deferred = static_cast<int>(deferred_.size());
+    summary.seconds = SecondsSince(start);
+    return Status::Ok();
+  }
   CAIRN_RETURN_IF_ERROR(EstimateUnitVariance());
   summary.unit_variance = unit_variance_;
 
-  // The new closures, each alone at the map of the trusted data, then with support.
-  std::vector<size_t> accepted;
   std::vector<size_t> fresh;
   fresh.swap(pending_);
-  // On failure the closures not decided yet (those judged acceptable included) stay pending.
-  const auto keep_undecided = [&](const Status& status) {
-    for (size_t c : fresh) {
-      if (closures_[c].verdict == ClosureVerdict::kPending) pending_.push_back(c);
-    }
-    return status;
-  };
-  for (size_t c : fresh) {
-    const Status status = Judge(c, /*recheck=*/false, &accepted, &summary);
-    if (!status.ok()) return keep_undecided(status);
-    if (closures_[c].verdict == ClosureVerdict::kDeferred) deferred_.push_back(c);
-  }
-  const Status supported = Support(fresh, &accepted, &summary);
-  if (!supported.ok()) return keep_undecided(supported);
-  if (!accepted.empty()) {
-    CAIRN_RETURN_IF_ERROR(Accept(accepted, budget, &summary));
-    // The map moved: the deferred closures judged again, the revived ones added.
-    accepted.clear();
-    for (size_t c : deferred_)
-      CAIRN_RETURN_IF_ERROR(Judge(c, /*recheck=*/true, &accepted, &summary));
-    if (!accepted.empty()) {
-      CAIRN_RETURN_IF_ERROR(Accept(accepted, budget, &summary));
-    } else {
-      deferred_.erase(std::remove_if(deferred_.begin(), deferred_.end(),
-                                     [&](size_t c) {
-                                       return closures_[c].verdict != ClosureVerdict::kDeferred;
-                                     }),
-                      deferred_.end());
-    }
-  }
+  const Status status = JudgeAndAccept(fresh, budget, &summary);
+  Tidy(fresh);
+  if (!status.ok()) return status;
   while (deferred_.size() > static_cast<size_t>(options_.max_deferred)) {
     closures_[deferred_.front()].verdict = ClosureVerdict::kRejected;
     ++summary.rejected;
@@ -263,6 +281,29 @@ Status OnlineClosureGate::Update(const UpdateBudget& budget, ClosureGateSummary*
   summary.deferred = static_cast<int>(deferred_.size());
   summary.seconds = SecondsSince(start);
   return Status::Ok();
+}
+
+Status OnlineClosureGate::JudgeAndAccept(const std::vector<size_t>& fresh,
+                                         const UpdateBudget& budget, ClosureGateSummary* summary) {
+  // The new closures, each alone at the map of the trusted data, then with support.
+  Round round;
+  for (size_t c : fresh) {
+    CAIRN_RETURN_IF_ERROR(Judge(c, /*recheck=*/false, &round, summary));
+    if (closures_[c].verdict == ClosureVerdict::kDeferred) deferred_.push_back(c);
+  }
+  CAIRN_RETURN_IF_ERROR(Support(fresh, &round, summary));
+  if (round.accepted.empty()) return Status::Ok();
+  CAIRN_RETURN_IF_ERROR(Accept(round, budget, summary));
+  if (summary->last_update.termination == UpdateSummary::Termination::kUserStop)
+    return Status::Ok();
+  // The map moved: the deferred closures judged again, the revived ones added.
+  Round again;
+  for (size_t c : deferred_) {
+    if (closures_[c].verdict == ClosureVerdict::kDeferred)
+      CAIRN_RETURN_IF_ERROR(Judge(c, /*recheck=*/true, &again, summary));
+  }
+  if (again.accepted.empty()) return Status::Ok();
+  return Accept(again, budget, summary);
 }
 
 }  // namespace cairn

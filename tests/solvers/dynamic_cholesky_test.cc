@@ -332,6 +332,28 @@ TEST(DynamicCholeskyTest, InverseBlocksAreTheDenseInverses) {
   EXPECT_EQ(empty.InverseBlock({0}, &block).code(), Status::Code::kFailedPrecondition);
 }
 
+// An arrow matrix: two independent chains (0-9, 10-19) coupled only through the last scalar
+// (20), so the elimination tree branches and a scalar's ancestors are its own chain and the root.
+TEST(DynamicCholeskyTest, InverseBlocksFollowABranchedTree) {
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(21, 21);
+  for (int i = 0; i < 21; ++i) a(i, i) = 4.0;
+  for (int i : {0, 10}) {
+    for (int k = i; k < i + 9; ++k) a(k, k + 1) = a(k + 1, k) = -1.0;
+    a(i + 9, 20) = a(20, i + 9) = 0.5;
+  }
+  DynamicCholesky cholesky;
+  ASSERT_TRUE(FactorizeDense(a, &cholesky).ok());
+  EXPECT_EQ(cholesky.RowsAffectedBy({3}).size(), 8u);  // 3..9 and the root
+  const Eigen::MatrixXd inverse = a.inverse();
+  const std::vector<int> scalars = {3, 15, 20, 0};
+  Eigen::MatrixXd block;
+  ASSERT_TRUE(cholesky.InverseBlock(scalars, &block).ok());
+  for (size_t r = 0; r < scalars.size(); ++r) {
+    for (size_t c = 0; c < scalars.size(); ++c)
+      EXPECT_NEAR(block(r, c), inverse(scalars[r], scalars[c]), 1e-12) << r << ", " << c;
+  }
+}
+
 TEST(DynamicCholeskyTest, ASingularMatrixIsRefused) {
   Eigen::MatrixXd a(3, 3);
   a << 1, 1, 0, 1, 1, 0, 0, 0, 2;  // rank 2

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "cairn/core/factor.h"
@@ -124,6 +125,10 @@ TEST(IncrementalMapQuestionsTest, BadQuestionsAreRefused) {
   const VertexId v = planted.without.vertices()[3].id;
   EXPECT_THAT(optimizer.MarginalCovariance(std::vector<VertexId>{v, v}, &covariance).message(),
               HasSubstr("listed twice"));
+  EXPECT_EQ(optimizer.MarginalCovariance(std::vector<VertexId>{}, &covariance).code(),
+            Status::Code::kInvalidArgument);
+  EXPECT_EQ(optimizer.MarginalCovariance(std::vector<VertexId>{v, 987654}, &covariance).code(),
+            Status::Code::kNotFound);
   // Pending changes: nothing to answer from until the next Update.
   ASSERT_TRUE(optimizer.AddFactor(candidates[0]).ok());
   EXPECT_EQ(optimizer.GateDistance({candidates[0]}, &gate).code(),
@@ -337,6 +342,18 @@ TEST(OnlineClosureGateTest, BadInputIsRefusedAndChangesNothing) {
   ClosureGateOptions bad;
   bad.accept_probability = 1.0;
   EXPECT_EQ(OnlineClosureGate(&optimizer, bad).Update().code(), Status::Code::kInvalidArgument);
+  bad.accept_probability = std::nan("");
+  EXPECT_EQ(OnlineClosureGate(&optimizer, bad).Offer(Relative(0, 1, 1.0, 0.1)).code(),
+            Status::Code::kInvalidArgument);
+  bad = ClosureGateOptions();
+  bad.reject_scale = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(bad.Validate().ok());
+  bad = ClosureGateOptions();
+  bad.max_leverage = -1.0;
+  EXPECT_FALSE(bad.Validate().ok());
+  bad = ClosureGateOptions();
+  bad.max_deferred = -1;
+  EXPECT_FALSE(bad.Validate().ok());
   bad = ClosureGateOptions();
   bad.reject_scale = 0.5;
   EXPECT_FALSE(bad.Validate().ok());
@@ -379,6 +396,211 @@ TEST(OnlineClosureGateTest, AClosureNothingElseJudgesIsAccepted) {
   double pose[3];
   ASSERT_TRUE(optimizer.Estimate(2, pose).ok());
   EXPECT_NEAR(pose[0], 2.0, 1e-6);
+}
+
+// Two corridors, each held by a FIX'd first pose: the map knows their relative pose (both are
+// anchored), so a closure between them is judged like any other; without the FIX'd vertices it
+// is the only tie and cannot be.
+TEST(OnlineClosureGateTest, AnchoredComponentsAreJudgedTogether) {
+  for (bool anchored : {true, false}) {
+    SCOPED_TRACE(anchored ? "anchored" : "gauge-held");
+    IncrementalOptimizer optimizer(&BuiltinRegistry());
+    for (VertexId id = 0; id < 10; ++id) {
+      const double pose[3] = {static_cast<double>(id % 5), id < 5 ? 0.0 : 10.0, 0.0};
+      ASSERT_TRUE(optimizer.AddVertex(id, "VERTEX_SE2", pose, anchored && id % 5 == 0).ok());
+      if (id % 5 != 0) {
+        ASSERT_TRUE(optimizer.AddFactor(Relative(id - 1, id, 1.0, 0.1)).ok());
+      }
+    }
+    OnlineClosureGate gate(&optimizer);
+    // The poses 4 and 9 lie 10 m apart (0 -> 9 in y); this closure says 60 m along x.
+    int64_t wrong = -1;
+    ASSERT_TRUE(gate.Offer(Relative(4, 9, 60.0, 0.1), &wrong).ok());
+    ASSERT_TRUE(gate.Update().ok());
+    if (anchored) {
+      EXPECT_EQ(gate.closures()[wrong].verdict, ClosureVerdict::kRejected);
+      EXPECT_TRUE(std::isfinite(gate.closures()[wrong].leverage));
+    } else {
+      EXPECT_EQ(gate.closures()[wrong].verdict, ClosureVerdict::kAccepted);
+      EXPECT_TRUE(std::isinf(gate.closures()[wrong].leverage));
+    }
+  }
+}
+
+// Two ties between the same components in one step disagree: only the first is accepted at
+// once; the second is judged again with the first in the map, and rejected.
+TEST(OnlineClosureGateTest, OneTieARoundTheOthersJudgedAfterIt) {
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  TwoPoses(&optimizer);
+  const double apart[3] = {20.0, 0.0, 0.0};
+  const double next[3] = {21.0, 0.0, 0.0};
+  ASSERT_TRUE(optimizer.AddVertex(10, "VERTEX_SE2", apart).ok());
+  ASSERT_TRUE(optimizer.AddVertex(11, "VERTEX_SE2", next).ok());
+  ASSERT_TRUE(optimizer.AddFactor(Relative(10, 11, 1.0, 0.1)).ok());
+  OnlineClosureGate gate(&optimizer);
+  int64_t first = -1, second = -1;
+  ASSERT_TRUE(gate.Offer(Relative(1, 11, 5.0, 0.1), &first).ok());
+  ASSERT_TRUE(gate.Offer(Relative(1, 11, -5.0, 0.1), &second).ok());
+  ClosureGateSummary summary;
+  ASSERT_TRUE(gate.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_EQ(gate.closures()[first].verdict, ClosureVerdict::kAccepted);
+  EXPECT_EQ(gate.closures()[second].verdict, ClosureVerdict::kRejected);
+  EXPECT_EQ(gate.closures()[second].judgements, 2);
+  EXPECT_EQ(summary.accepted, 1);
+}
+
+// A prior on a component held only by its gauge measures where the gauge put it: unjudgeable;
+// on a FIX'd component it is judged.
+TEST(OnlineClosureGateTest, PriorsAreJudgedOnlyWhereTheMapIsAnchored) {
+  const Factor prior =
+      MakeFactor("EDGE_PRIOR_SE2", {1}, {30.0, 0.0, 0.0}, Eigen::Matrix3d::Identity() / 0.01);
+  for (bool fixed : {false, true}) {
+    IncrementalOptimizer optimizer(&BuiltinRegistry());
+    const double origin[3] = {0.0, 0.0, 0.0};
+    const double one[3] = {1.0, 0.0, 0.0};
+    ASSERT_TRUE(optimizer.AddVertex(0, "VERTEX_SE2", origin, fixed).ok());
+    ASSERT_TRUE(optimizer.AddVertex(1, "VERTEX_SE2", one).ok());
+    ASSERT_TRUE(optimizer.AddFactor(Relative(0, 1, 1.0, 0.1)).ok());
+    ASSERT_TRUE(optimizer.Update().ok());
+    IncrementalOptimizer::GateResult gate;
+    ASSERT_TRUE(optimizer.GateDistance({prior}, &gate).ok());
+    if (fixed) {
+      EXPECT_GT(gate.distance, 1e4);  // 29 m at sigma 0.1 (and 0.1 from the map)
+      EXPECT_TRUE(std::isfinite(gate.leverage));
+    } else {
+      EXPECT_EQ(gate.distance, 0.0);
+      EXPECT_TRUE(std::isinf(gate.leverage));
+    }
+  }
+}
+
+// The distances are taken over the map's variance of unit weight: a chain whose doubled
+// odometry agrees to 1 cm at a claimed sigma of 1 m (the information 10^4 times pessimistic)
+// rejects a closure 3 m off that the claimed sigma alone would accept.
+TEST(OnlineClosureGateTest, PessimisticInformationIsScaledByTheUnitVariance) {
+  for (bool use : {false, true}) {
+    SCOPED_TRACE(use ? "scaled" : "as claimed");
+    IncrementalOptimizer optimizer(&BuiltinRegistry());
+    for (VertexId id = 0; id < 30; ++id) {
+      const double pose[3] = {static_cast<double>(id), 0.0, 0.0};
+      ASSERT_TRUE(optimizer.AddVertex(id, "VERTEX_SE2", pose).ok());
+      if (id > 0) {
+        ASSERT_TRUE(optimizer.AddFactor(Relative(id - 1, id, 1.005, 1.0)).ok());
+        ASSERT_TRUE(optimizer.AddFactor(Relative(id - 1, id, 0.995, 1.0)).ok());
+      }
+    }
+    ClosureGateOptions options;
+    options.use_unit_variance = use;
+    options.max_leverage = 1e9;  // the closure is judged by its distance alone
+    OnlineClosureGate gate(&optimizer, options);
+    int64_t off = -1;
+    ASSERT_TRUE(gate.Offer(Relative(0, 29, 32.0, 1.0), &off).ok());
+    ClosureGateSummary summary;
+    ASSERT_TRUE(gate.Update(UpdateBudget{}, &summary).ok());
+    double variance = 0.0, redundancy = 0.0;
+    ASSERT_TRUE(optimizer.VarianceOfUnitWeight(&variance, &redundancy).ok());
+    if (use) {
+      // 29 links x 2 factors x 3 residuals, minus 29 free poses x 3: 87; each link's two
+      // factors 0.01 apart: chi2 2 x 0.005^2 per link.
+      EXPECT_DOUBLE_EQ(redundancy, 87.0);
+      EXPECT_NEAR(summary.unit_variance, 29 * 2 * 0.005 * 0.005 / 87.0, 1e-9);
+      EXPECT_NE(gate.closures()[off].verdict, ClosureVerdict::kAccepted);
+    } else {
+      EXPECT_EQ(summary.unit_variance, 1.0);
+      EXPECT_EQ(gate.closures()[off].verdict, ClosureVerdict::kAccepted);
+    }
+  }
+}
+
+TEST(OnlineClosureGateTest, TheOldestDeferredIsRejectedBeyondTheLimit) {
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  TwoPoses(&optimizer);
+  ClosureGateOptions options;
+  options.max_deferred = 1;
+  OnlineClosureGate gate(&optimizer, options);
+  int64_t older = -1, newer = -1;
+  ASSERT_TRUE(gate.Offer(Relative(0, 1, 1.8, 0.1), &older).ok());  // distance 32: deferred
+  ASSERT_TRUE(gate.Update().ok());
+  ASSERT_TRUE(gate.Offer(Relative(0, 1, 1.81, 0.1), &newer).ok());
+  ClosureGateSummary summary;
+  ASSERT_TRUE(gate.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_EQ(gate.closures()[older].verdict, ClosureVerdict::kRejected);
+  EXPECT_EQ(gate.closures()[newer].verdict, ClosureVerdict::kDeferred);
+  EXPECT_EQ(summary.deferred, 1);
+  EXPECT_EQ(summary.rejected, 1);
+}
+
+// A deferred closure whose vertex is removed is rejected when a new closure would pair with it,
+// and Update goes on.
+TEST(OnlineClosureGateTest, ARemovedVertexRejectsItsDeferredClosure) {
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  Corridor(&optimizer);
+  const double beyond[3] = {21.0, 0.0, 0.0};
+  ASSERT_TRUE(optimizer.AddVertex(21, "VERTEX_SE2", beyond).ok());
+  int64_t link = -1;
+  ASSERT_TRUE(optimizer.AddFactor(Relative(20, 21, 1.0, 0.3), &link).ok());
+  OnlineClosureGate gate(&optimizer);
+  int64_t stale = -1, fresh = -1;
+  ASSERT_TRUE(gate.Offer(Relative(0, 21, 21.5, 0.05), &stale).ok());
+  ASSERT_TRUE(gate.Update().ok());
+  ASSERT_EQ(gate.closures()[stale].verdict, ClosureVerdict::kDeferred);
+  ASSERT_TRUE(optimizer.RemoveFactor(link).ok());
+  ASSERT_TRUE(optimizer.RemoveVertex(21).ok());
+  ASSERT_TRUE(gate.Offer(Relative(1, 20, 19.5, 0.05), &fresh).ok());
+  ClosureGateSummary summary;
+  ASSERT_TRUE(gate.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_EQ(gate.closures()[stale].verdict, ClosureVerdict::kRejected);
+  EXPECT_EQ(gate.closures()[fresh].verdict, ClosureVerdict::kDeferred);
+  EXPECT_EQ(summary.deferred, 1);
+}
+
+TEST(OnlineClosureGateTest, RetractedClosuresLeaveTheMapAndStopSupporting) {
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  Corridor(&optimizer);
+  OnlineClosureGate gate(&optimizer);
+  int64_t first = -1, second = -1, third = -1;
+  ASSERT_TRUE(gate.Offer(Relative(0, 20, 20.5, 0.05), &first).ok());
+  ASSERT_TRUE(gate.Offer(Relative(1, 20, 19.5, 0.05), &second).ok());
+  ASSERT_TRUE(gate.Update().ok());
+  ASSERT_EQ(gate.closures()[first].verdict, ClosureVerdict::kAccepted);
+  ASSERT_EQ(gate.closures()[second].verdict, ClosureVerdict::kAccepted);
+  ASSERT_TRUE(gate.Retract(first).ok());
+  ASSERT_TRUE(gate.Retract(second).ok());
+  EXPECT_EQ(gate.closures()[first].verdict, ClosureVerdict::kRetracted);
+  EXPECT_EQ(gate.closures()[first].key, -1);
+  EXPECT_EQ(gate.Retract(first).code(), Status::Code::kNotFound);
+  EXPECT_EQ(gate.Retract(99).code(), Status::Code::kNotFound);
+  EXPECT_EQ(optimizer.factor_count(), 20);
+  // With both gone the map is the uncertain corridor again: a lone closure there waits for
+  // support instead of being accepted as near an accepted one.
+  ASSERT_TRUE(gate.Offer(Relative(2, 19, 17.4, 0.05), &third).ok());
+  ASSERT_TRUE(gate.Update().ok());
+  EXPECT_EQ(gate.closures()[third].verdict, ClosureVerdict::kDeferred);
+  double pose[3];
+  ASSERT_TRUE(optimizer.Estimate(20, pose).ok());
+  EXPECT_NEAR(pose[0], 20.0, 1e-6);
+}
+
+// A callback that stops the trusted data's Update: nothing is judged until the next Update.
+TEST(OnlineClosureGateTest, AStoppedUpdateJudgesNothing) {
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  const double origin[3] = {0.0, 0.0, 0.0};
+  const double off[3] = {1.5, 0.4, 0.3};  // far from the odometry's (1, 0, 0): several steps
+  ASSERT_TRUE(optimizer.AddVertex(0, "VERTEX_SE2", origin).ok());
+  ASSERT_TRUE(optimizer.AddVertex(1, "VERTEX_SE2", off).ok());
+  ASSERT_TRUE(optimizer.AddFactor(Relative(0, 1, 1.0, 0.1)).ok());
+  OnlineClosureGate gate(&optimizer);
+  int64_t ticket = -1;
+  ASSERT_TRUE(gate.Offer(Relative(0, 1, 1.0, 0.1), &ticket).ok());
+  UpdateBudget stop;
+  stop.callback = [](const IncrementalIteration&) { return false; };
+  ClosureGateSummary summary;
+  ASSERT_TRUE(gate.Update(stop, &summary).ok());
+  EXPECT_EQ(summary.last_update.termination, UpdateSummary::Termination::kUserStop);
+  EXPECT_EQ(gate.closures()[ticket].verdict, ClosureVerdict::kPending);
+  EXPECT_EQ(summary.judged, 0);
+  ASSERT_TRUE(gate.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_EQ(gate.closures()[ticket].verdict, ClosureVerdict::kAccepted);
 }
 
 }  // namespace

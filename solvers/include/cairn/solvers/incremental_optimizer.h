@@ -144,13 +144,12 @@ class IncrementalOptimizer {
   // The marginal covariance (tangent_size x tangent_size of its type) of a vertex at the last
   // Update's linearization: for poses in covariance.h's world-frame perturbation coordinates
   // (metres, radians; the batch's), for other types in their manifold's tangent. Zero for a
-  // vertex held whole (FIX'd or the
-  // gauge); FailedPrecondition with changes not yet updated, or for a vertex whose rotation alone
-  // is held for the gauge.
+  // vertex held whole (FIX'd or the gauge); FailedPrecondition with changes not yet updated, or
+  // for a vertex whose rotation alone is held for the gauge.
   Status MarginalCovariance(VertexId id, Eigen::MatrixXd* covariance) const;
-  // The joint marginal covariance of several vertices (distinct; blocks in the order given,
-  // each its type's tangent size), the same conditions. Cost: the factor's columns on the
-  // vertices' elimination-tree paths (DynamicCholesky::InverseBlock), not a whole solve.
+  // The joint marginal covariance of several vertices (distinct, at least one; blocks in the
+  // order given, each its type's tangent size), the same conditions. Cost: the factor's columns
+  // on the vertices' elimination-tree paths (DynamicCholesky::InverseBlock), not a whole solve.
   Status MarginalCovariance(const std::vector<VertexId>& ids, Eigen::MatrixXd* covariance) const;
 
   // How far candidate factors (not added) lie from the current map, given the map's
@@ -162,9 +161,11 @@ class IncrementalOptimizer {
   // closures near each other: pairwise consistency). leverage: the largest eigenvalue of
   // J C J^T, how much more uncertain the map is along the factors than they are (above 1 the
   // map knows them less well than they know themselves, and the distance tests little). Zero
-  // distance and infinite leverage when the vertices lie in different components (nothing else
-  // relates them). The factors are checked as AddFactor checks them (nothing changes on
-  // failure); FailedPrecondition as for MarginalCovariance.
+  // distance and infinite leverage where the map does not determine what they measure: a vertex
+  // without factors, vertices in different components unless both are anchored (FIX'd vertices
+  // or priors), an absolute factor on a component held only by its gauge. The factors are
+  // checked as AddFactor checks them (InvalidArgument for none; nothing changes on failure);
+  // FailedPrecondition as for MarginalCovariance.
   struct GateResult {
     double distance = 0.0;
     double leverage = 0.0;

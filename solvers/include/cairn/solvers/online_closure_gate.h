@@ -37,11 +37,12 @@ namespace cairn {
 // with them; the map moved, so the deferred closures are judged again by the same rules, without
 // the support test (a later closure that moved the map to a deferred one revives it); a deferred
 // closure is rejected when its `max_rechecks`-th re-judgement does not accept it, and the oldest
-// beyond `max_deferred`. A closure whose vertices the map does not relate (different components, a
-// vertex without factors; GateDistance's infinite leverage) cannot be judged: it is accepted, the
-// only tie, as OptimizeRejectingInconsistent keeps such closures. Accepted closures are not judged
-// again: retract one with IncrementalOptimizer::RemoveFactor(key). A closure whose vertex was
-// removed after it was offered is rejected when judged.
+// beyond `max_deferred`. A closure the map cannot judge (GateDistance's infinite leverage: a
+// vertex without factors, two components not both anchored) is the only tie between what it
+// joins: it is accepted if it fits (d = 0), one per judgement round, the others deferred and
+// judged again once it is in the map. Retract an accepted closure through Retract, so that its
+// verdict and the near-accepted rule follow. A closure whose vertex was removed after it was
+// offered is rejected when judged.
 //
 // Not thread-safe; the optimizer is not owned and must outlive the gate.
 struct ClosureGateOptions {
@@ -66,7 +67,7 @@ struct ClosureGateOptions {
   Status Validate() const;
 };
 
-enum class ClosureVerdict { kPending, kAccepted, kDeferred, kRejected };
+enum class ClosureVerdict { kPending, kAccepted, kDeferred, kRejected, kRetracted };
 const char* ClosureVerdictName(ClosureVerdict verdict);
 
 struct OfferedClosure {
@@ -91,6 +92,8 @@ struct ClosureGateSummary {
   int deferred = 0;            // deferred after this Update (all, not only new ones)
   double unit_variance = 1.0;  // the distances' divisor this Update
   int optimizer_updates = 0;   // IncrementalOptimizer::Update calls (1 to 3)
+  int iterations = 0;          // over them
+  bool converged = true;       // every one of them
   UpdateSummary last_update;   // of the last of them
   double gate_seconds = 0.0;   // judging (GateDistance), wall
   double seconds = 0.0;        // the whole Update, wall
@@ -105,23 +108,43 @@ class OnlineClosureGate {
   Status Offer(Factor closure, int64_t* ticket = nullptr);
 
   // Updates the map with the trusted data, judges the offered and deferred closures and updates
-  // again with those accepted (`budget` applies to each IncrementalOptimizer::Update). Fails on
-  // invalid options or when an optimizer Update fails (closures not yet judged stay pending).
+  // again with those accepted (`budget` applies to each IncrementalOptimizer::Update; when one
+  // ends in USER_STOP, the closures not judged yet wait for the next Update). Fails on invalid
+  // options and when the optimizer fails (an Update, a gate distance, an AddFactor); the
+  // closures not decided then stay pending, those deferred stay deferred.
   Status Update(const UpdateBudget& budget = {}, ClosureGateSummary* summary = nullptr);
+
+  // Removes an accepted closure from the optimizer (call its Update, or this gate's, after);
+  // its verdict becomes kRetracted. NotFound unless `ticket` is an accepted closure.
+  Status Retract(int64_t ticket);
 
   // Every closure offered, in the order offered.
   const std::vector<OfferedClosure>& closures() const { return closures_; }
 
  private:
+  // What one judgement round accepts: closures (with whether each is a re-judgement) and which
+  // of them came with support; `tie`: an unjudgeable closure is among them.
+  struct Round {
+    std::vector<size_t> accepted;
+    std::vector<bool> revived;
+    std::vector<size_t> supported;
+    bool tie = false;
+  };
   // Re-estimates unit_variance_ when the factors grew enough (use_unit_variance).
   Status EstimateUnitVariance();
-  // Judges closure `c` alone at the current map: its verdict, accepted ones into `*accepted`.
-  Status Judge(size_t c, bool recheck, std::vector<size_t>* accepted, ClosureGateSummary* summary);
-  // Accepts the pairs of fitting deferred closures (one of them in `fresh`) that pass together.
-  Status Support(const std::vector<size_t>& fresh, std::vector<size_t>* accepted,
-                 ClosureGateSummary* summary);
-  Status Accept(const std::vector<size_t>& accepted, const UpdateBudget& budget,
-                ClosureGateSummary* summary);
+  // Judges closure `c` alone at the current map: its verdict, or into `round` when it passes.
+  Status Judge(size_t c, bool recheck, Round* round, ClosureGateSummary* summary);
+  // Adds the pairs of fitting deferred closures (one of them in `fresh`) that pass together.
+  Status Support(const std::vector<size_t>& fresh, Round* round, ClosureGateSummary* summary);
+  // Adds the round's closures to the optimizer and updates it.
+  Status Accept(const Round& round, const UpdateBudget& budget, ClosureGateSummary* summary);
+  Status OptimizerUpdate(const UpdateBudget& budget, ClosureGateSummary* summary);
+  // Update's judgements of `fresh` and of the deferred closures, and their acceptance.
+  Status JudgeAndAccept(const std::vector<size_t>& fresh, const UpdateBudget& budget,
+                        ClosureGateSummary* summary);
+  // After JudgeAndAccept, whatever it returned: undecided fresh closures pending again,
+  // deferred_ holding exactly the deferred ones.
+  void Tidy(const std::vector<size_t>& fresh);
   // Whether two closures' ends lie within support_window ids of each other.
   bool Near(const Factor& a, const Factor& b) const;
   // Whether an accepted closure lies near `closure`.
