@@ -77,6 +77,8 @@ DEFINE_int32(gate_support_window, cairn::ClosureGateOptions().support_window,
              "online: closures support each other when their ends lie within this many ids");
 DEFINE_int32(gate_max_rechecks, cairn::ClosureGateOptions().max_rechecks,
              "online: a deferred closure is rejected after this many re-judgements");
+DEFINE_bool(gate_unit_variance, cairn::ClosureGateOptions().use_unit_variance,
+            "online: judge with distances over the map's variance of unit weight");
 DEFINE_uint32(seeds, 1, "outlier seeds 1..N, one row each");
 DEFINE_string(json, "", "write the rows as a JSON array to this path");
 
@@ -158,6 +160,7 @@ cairn::Status ReplayOnline(bool gated, cairn::PoseGraph* graph, OnlineRun* run) 
   gate.max_leverage = FLAGS_gate_max_leverage;
   gate.support_window = FLAGS_gate_support_window;
   gate.max_rechecks = FLAGS_gate_max_rechecks;
+  gate.use_unit_variance = FLAGS_gate_unit_variance;
   cairn::internal::IncrementalMapper mapper(&graph->registry(), cairn::IncrementalOptions(),
                                             cairn::UpdateBudget(), gated ? &gate : nullptr);
   const auto start = std::chrono::steady_clock::now();
