@@ -110,7 +110,10 @@ bool IncrementalState::MapRelates(const std::vector<Factor>& candidates,
   }
   // Each component without FIX'd vertices or priors is expressed in its own gauge: the relative
   // pose of two such, or an absolute measurement in one, is not determined by the map.
-  const auto stable = [&](int index) { return components_[ComponentOf(index)].stable; };
+  const auto stable = [&](int index) {
+    const ComponentInfo& info = components_[ComponentOf(index)];
+    return info.stable || info.has_fixed;  // a lone FIX'd vertex has no refresh's `stable`
+  };
   for (int index : indices) {
     if (ComponentOf(index) != ComponentOf(indices[0]) && !(stable(index) && stable(indices[0])))
       return false;

@@ -76,7 +76,9 @@ Status OnlineClosureGate::Retract(int64_t ticket) {
       closures_[ticket].verdict != ClosureVerdict::kAccepted)
     return Status::NotFound("no accepted closure with ticket " + std::to_string(ticket));
   OfferedClosure& closure = closures_[ticket];
-  CAIRN_RETURN_IF_ERROR(optimizer_->RemoveFactor(closure.key));
+  // NotFound: removed from the optimizer directly; the gate forgets it all the same.
+  const Status removed = optimizer_->RemoveFactor(closure.key);
+  if (!removed.ok() && removed.code() != Status::Code::kNotFound) return removed;
   closure.verdict = ClosureVerdict::kRetracted;
   closure.key = -1;
   VertexId low, high;
@@ -152,10 +154,12 @@ Status OnlineClosureGate::Judge(size_t c, bool recheck, Round* round, ClosureGat
   const bool fits = closure.distance <= closure.threshold;
   // Infinite leverage: the map does not relate the closure's vertices, so it cannot judge the
   // closure (the only tie); one such per round, the others judged again once it is in the map.
-  const bool tie = std::isinf(gate.leverage) && !round->tie;
-  if (fits &&
-      (closure.leverage <= options_.max_leverage || tie || NearAnAccepted(closure.factor))) {
-    round->tie = round->tie || std::isinf(gate.leverage);
+  const bool unjudgeable = std::isinf(gate.leverage);
+  const bool accept = fits && (unjudgeable ? !round->tie
+                                           : closure.leverage <= options_.max_leverage ||
+                                                 NearAnAccepted(closure.factor));
+  if (accept) {
+    round->tie = round->tie || unjudgeable;
     round->revived.push_back(recheck);
     round->accepted.push_back(c);
   } else if (closure.distance > options_.reject_scale * closure.threshold ||
@@ -173,12 +177,12 @@ Status OnlineClosureGate::Support(const std::vector<size_t>& fresh, Round* round
   const auto chosen = [&](size_t c) {
     return std::find(round->accepted.begin(), round->accepted.end(), c) != round->accepted.end();
   };
-  // Deferred and fitting at its last judgement (a deferred partner's may be from an older map;
-  // the pair is judged at the current one).
+  // Deferred, fitting and judgeable at its last judgement (a deferred partner's may be from an
+  // older map; the pair is judged at the current one). A tie neither supports nor is supported.
   const auto waiting = [&](size_t c) {
     const OfferedClosure& closure = closures_[c];
     return closure.verdict == ClosureVerdict::kDeferred && closure.distance <= closure.threshold &&
-           !chosen(c);
+           !std::isinf(closure.leverage) && !chosen(c);
   };
   for (size_t a : fresh) {
     if (!waiting(a)) continue;
@@ -197,6 +201,7 @@ Status OnlineClosureGate::Support(const std::vector<size_t>& fresh, Round* round
       CAIRN_RETURN_IF_ERROR(
           gated.WithPrefix("closures " + std::to_string(a) + " and " + std::to_string(b)));
       ++summary->pairs;
+      if (std::isinf(gate.leverage)) continue;  // the map cannot judge the pair either
       const int dof = optimizer_->registry().Find(closures_[a].factor.tag)->error_size +
                       optimizer_->registry().Find(closures_[b].factor.tag)->error_size;
       if (gate.distance / unit_variance_ > ChiSquareQuantile(dof, options_.accept_probability))
@@ -258,9 +263,19 @@ Status OnlineClosureGate::Update(const UpdateBudget& budget, ClosureGateSummary*
   summary = ClosureGateSummary();
   if (optimizer_ == nullptr) return Status::InvalidArgument("closure gate: no optimizer");
   CAIRN_RETURN_IF_ERROR(options_.Validate());
-  CAIRN_RETURN_IF_ERROR(OptimizerUpdate(budget, &summary));
+  // The caller's callback, watched: once it asked to stop (even on an iteration that
+  // converged), nothing more is judged or updated in this call.
+  UpdateBudget watched = budget;
+  stopped_ = false;
+  if (budget.callback) {
+    watched.callback = [this, &budget](const IncrementalIteration& iteration) {
+      if (stopped_ || !budget.callback(iteration)) stopped_ = true;
+      return !stopped_;
+    };
+  }
+  CAIRN_RETURN_IF_ERROR(OptimizerUpdate(watched, &summary));
   // Stopped by the caller: the closures are judged at the next Update.
-  if (summary.last_update.termination == UpdateSummary::Termination::kUserStop) {
+  if (stopped_) {
     summary.deferred = static_cast<int>(deferred_.size());
     summary.seconds = SecondsSince(start);
     return Status::Ok();
@@ -270,7 +285,7 @@ Status OnlineClosureGate::Update(const UpdateBudget& budget, ClosureGateSummary*
 
   std::vector<size_t> fresh;
   fresh.swap(pending_);
-  const Status status = JudgeAndAccept(fresh, budget, &summary);
+  const Status status = JudgeAndAccept(fresh, watched, &summary);
   Tidy(fresh);
   if (!status.ok()) return status;
   while (deferred_.size() > static_cast<size_t>(options_.max_deferred)) {
@@ -294,8 +309,7 @@ Status OnlineClosureGate::JudgeAndAccept(const std::vector<size_t>& fresh,
   CAIRN_RETURN_IF_ERROR(Support(fresh, &round, summary));
   if (round.accepted.empty()) return Status::Ok();
   CAIRN_RETURN_IF_ERROR(Accept(round, budget, summary));
-  if (summary->last_update.termination == UpdateSummary::Termination::kUserStop)
-    return Status::Ok();
+  if (stopped_) return Status::Ok();
   // The map moved: the deferred closures judged again, the revived ones added.
   Round again;
   for (size_t c : deferred_) {

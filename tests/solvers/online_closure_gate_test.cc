@@ -1,6 +1,8 @@
-// The incremental optimizer's map questions (joint marginals, a candidate's gate distance)
+// The incremental optimizer's map questions (joint marginals, candidates' gate distances)
 // against the batch covariances of the same graph, and OnlineClosureGate's verdicts: a planted
-// replay, a deferred closure revived by a later one, the reject and re-check limits, bad input.
+// replay, a deferred closure revived by a later one, support, the reject, re-check and deferral
+// limits, ties between components, anchored components and priors, the unit variance,
+// removed vertices, retraction, stopped updates, bad input.
 #include "cairn/solvers/online_closure_gate.h"
 
 #include <algorithm>
@@ -413,7 +415,7 @@ TEST(OnlineClosureGateTest, AnchoredComponentsAreJudgedTogether) {
       }
     }
     OnlineClosureGate gate(&optimizer);
-    // The poses 4 and 9 lie 10 m apart (0 -> 9 in y); this closure says 60 m along x.
+    // Pose 9 lies 10 m from pose 4 (y 10, x the same); this closure says 60 m along x.
     int64_t wrong = -1;
     ASSERT_TRUE(gate.Offer(Relative(4, 9, 60.0, 0.1), &wrong).ok());
     ASSERT_TRUE(gate.Update().ok());
@@ -447,6 +449,68 @@ TEST(OnlineClosureGateTest, OneTieARoundTheOthersJudgedAfterIt) {
   EXPECT_EQ(gate.closures()[second].verdict, ClosureVerdict::kRejected);
   EXPECT_EQ(gate.closures()[second].judgements, 2);
   EXPECT_EQ(summary.accepted, 1);
+}
+
+// Ties cannot support each other: a third closure agreeing with the deferred second one does not
+// pair with it; both are judged once the first is in the map, and rejected.
+TEST(OnlineClosureGateTest, TiesDoNotSupportEachOther) {
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  TwoPoses(&optimizer);
+  const double apart[3] = {20.0, 0.0, 0.0};
+  const double next[3] = {21.0, 0.0, 0.0};
+  ASSERT_TRUE(optimizer.AddVertex(10, "VERTEX_SE2", apart).ok());
+  ASSERT_TRUE(optimizer.AddVertex(11, "VERTEX_SE2", next).ok());
+  ASSERT_TRUE(optimizer.AddFactor(Relative(10, 11, 1.0, 0.1)).ok());
+  OnlineClosureGate gate(&optimizer);
+  int64_t first = -1, second = -1, third = -1;
+  ASSERT_TRUE(gate.Offer(Relative(1, 11, 5.0, 0.1), &first).ok());
+  ASSERT_TRUE(gate.Offer(Relative(1, 11, -5.0, 0.1), &second).ok());
+  ASSERT_TRUE(gate.Offer(Relative(0, 11, -4.0, 0.1), &third).ok());  // agrees with the second
+  ClosureGateSummary summary;
+  ASSERT_TRUE(gate.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_EQ(gate.closures()[first].verdict, ClosureVerdict::kAccepted);
+  EXPECT_EQ(gate.closures()[second].verdict, ClosureVerdict::kRejected);
+  EXPECT_EQ(gate.closures()[third].verdict, ClosureVerdict::kRejected);
+  EXPECT_EQ(summary.accepted, 1);
+  EXPECT_EQ(summary.supported, 0);
+}
+
+// A tie near an accepted closure is still one tie a round.
+TEST(OnlineClosureGateTest, ANearbyAcceptedClosureDoesNotAdmitASecondTie) {
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  TwoPoses(&optimizer);
+  OnlineClosureGate gate(&optimizer);
+  int64_t agreeing = -1, first = -1, second = -1;
+  ASSERT_TRUE(gate.Offer(Relative(0, 1, 1.0, 10.0), &agreeing).ok());
+  ASSERT_TRUE(gate.Update().ok());
+  ASSERT_EQ(gate.closures()[agreeing].verdict, ClosureVerdict::kAccepted);
+  const double lone[3] = {2.0, 0.0, 0.0};
+  ASSERT_TRUE(optimizer.AddVertex(2, "VERTEX_SE2", lone).ok());
+  ASSERT_TRUE(gate.Offer(Relative(1, 2, 1.0, 0.1), &first).ok());
+  ASSERT_TRUE(gate.Offer(Relative(1, 2, 5.0, 0.1), &second).ok());
+  ASSERT_TRUE(gate.Update().ok());
+  EXPECT_EQ(gate.closures()[first].verdict, ClosureVerdict::kAccepted);
+  EXPECT_EQ(gate.closures()[second].verdict, ClosureVerdict::kRejected);
+}
+
+// A lone FIX'd vertex is known exactly: a closure onto it from an anchored chain is judged.
+TEST(OnlineClosureGateTest, ALoneFixedVertexIsJudged) {
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  for (VertexId id = 0; id < 5; ++id) {
+    const double pose[3] = {static_cast<double>(id), 0.0, 0.0};
+    ASSERT_TRUE(optimizer.AddVertex(id, "VERTEX_SE2", pose, id == 0).ok());
+    if (id > 0) {
+      ASSERT_TRUE(optimizer.AddFactor(Relative(id - 1, id, 1.0, 0.1)).ok());
+    }
+  }
+  const double far[3] = {100.0, 0.0, 0.0};
+  ASSERT_TRUE(optimizer.AddVertex(50, "VERTEX_SE2", far, /*fixed=*/true).ok());
+  OnlineClosureGate gate(&optimizer);
+  int64_t wrong = -1;
+  ASSERT_TRUE(gate.Offer(Relative(4, 50, 60.0, 0.1), &wrong).ok());  // it lies 96 m on
+  ASSERT_TRUE(gate.Update().ok());
+  EXPECT_EQ(gate.closures()[wrong].verdict, ClosureVerdict::kRejected);
+  EXPECT_TRUE(std::isfinite(gate.closures()[wrong].leverage));
 }
 
 // A prior on a component held only by its gauge measures where the gauge put it: unjudgeable;
@@ -601,6 +665,29 @@ TEST(OnlineClosureGateTest, AStoppedUpdateJudgesNothing) {
   EXPECT_EQ(summary.judged, 0);
   ASSERT_TRUE(gate.Update(UpdateBudget{}, &summary).ok());
   EXPECT_EQ(gate.closures()[ticket].verdict, ClosureVerdict::kAccepted);
+}
+
+// A callback that asks to stop on the iteration that converges (the Update reports
+// CONVERGENCE) stops the gate all the same.
+TEST(OnlineClosureGateTest, AStopOnTheConvergingIterationJudgesNothing) {
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  TwoPoses(&optimizer);  // the guess is the odometry's: one iteration converges
+  OnlineClosureGate gate(&optimizer);
+  int64_t ticket = -1;
+  ASSERT_TRUE(gate.Offer(Relative(0, 1, 1.0, 0.1), &ticket).ok());
+  int calls = 0;
+  UpdateBudget stop;
+  stop.callback = [&calls](const IncrementalIteration&) {
+    ++calls;
+    return false;
+  };
+  ClosureGateSummary summary;
+  ASSERT_TRUE(gate.Update(stop, &summary).ok());
+  EXPECT_EQ(summary.last_update.termination, UpdateSummary::Termination::kConvergence);
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(summary.judged, 0);
+  EXPECT_EQ(summary.optimizer_updates, 1);
+  EXPECT_EQ(gate.closures()[ticket].verdict, ClosureVerdict::kPending);
 }
 
 }  // namespace

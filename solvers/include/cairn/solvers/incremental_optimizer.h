@@ -162,8 +162,8 @@ class IncrementalOptimizer {
   // J C J^T, how much more uncertain the map is along the factors than they are (above 1 the
   // map knows them less well than they know themselves, and the distance tests little). Zero
   // distance and infinite leverage where the map does not determine what they measure: a vertex
-  // without factors, vertices in different components unless both are anchored (FIX'd vertices
-  // or priors), an absolute factor on a component held only by its gauge. The factors are
+  // without factors (not FIX'd), vertices in different components unless both are anchored (FIX'd
+  // vertices or priors), an absolute factor on a component held only by its gauge. The factors are
   // checked as AddFactor checks them (InvalidArgument for none; nothing changes on failure);
   // FailedPrecondition as for MarginalCovariance.
   struct GateResult {

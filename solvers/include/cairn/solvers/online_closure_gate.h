@@ -40,8 +40,9 @@ namespace cairn {
 // beyond `max_deferred`. A closure the map cannot judge (GateDistance's infinite leverage: a
 // vertex without factors, two components not both anchored) is the only tie between what it
 // joins: it is accepted if it fits (d = 0), one per judgement round, the others deferred and
-// judged again once it is in the map. Retract an accepted closure through Retract, so that its
-// verdict and the near-accepted rule follow. A closure whose vertex was removed after it was
+// judged again once it is in the map (a tie neither supports nor is supported; a deferred tie
+// waits for a round that accepts a closure). Retract an accepted closure through Retract, so that
+// its verdict and the near-accepted rule follow. A closure whose vertex was removed after it was
 // offered is rejected when judged.
 //
 // Not thread-safe; the optimizer is not owned and must outlive the gate.
@@ -108,14 +109,16 @@ class OnlineClosureGate {
   Status Offer(Factor closure, int64_t* ticket = nullptr);
 
   // Updates the map with the trusted data, judges the offered and deferred closures and updates
-  // again with those accepted (`budget` applies to each IncrementalOptimizer::Update; when one
-  // ends in USER_STOP, the closures not judged yet wait for the next Update). Fails on invalid
+  // again with those accepted (`budget` applies to each IncrementalOptimizer::Update; once its
+  // callback returns false, nothing more is judged or updated: the closures not judged yet wait
+  // for the next Update, the deferred ones for the next that accepts a closure). Fails on invalid
   // options and when the optimizer fails (an Update, a gate distance, an AddFactor); the
   // closures not decided then stay pending, those deferred stay deferred.
   Status Update(const UpdateBudget& budget = {}, ClosureGateSummary* summary = nullptr);
 
   // Removes an accepted closure from the optimizer (call its Update, or this gate's, after);
-  // its verdict becomes kRetracted. NotFound unless `ticket` is an accepted closure.
+  // its verdict becomes kRetracted, also when the factor was already removed from the
+  // optimizer directly. NotFound unless `ticket` is an accepted closure.
   Status Retract(int64_t ticket);
 
   // Every closure offered, in the order offered.
@@ -158,6 +161,7 @@ class OnlineClosureGate {
   std::multimap<VertexId, VertexId> accepted_ends_;  // accepted closures' (low, high) ids
   double unit_variance_ = 1.0;                       // the distances' divisor (use_unit_variance)
   int unit_variance_factors_ = 0;  // the optimizer's factors when it was estimated
+  bool stopped_ = false;           // the caller's callback asked this Update to stop
 };
 
 }  // namespace cairn
