@@ -123,7 +123,7 @@ struct OnlineRun {
   cairn::internal::StepTimes cpu;
   double seconds = 0;
   int iterations = 0;
-  bool converged = false;  // every step's (last) Update
+  bool converged = false;  // every step's Updates (all of a gated step's)
   std::vector<bool> kept;  // by factor of the replayed graph: trusted, or accepted by the gate
 };
 
