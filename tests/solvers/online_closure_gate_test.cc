@@ -429,16 +429,21 @@ TEST(OnlineClosureGateTest, AnchoredComponentsAreJudgedTogether) {
   }
 }
 
+// TwoPoses, and a second pair 10 -> 11 at x 20 that nothing relates to them (two components).
+void TwoPairs(IncrementalOptimizer* optimizer) {
+  TwoPoses(optimizer);
+  const double apart[3] = {20.0, 0.0, 0.0};
+  const double next[3] = {21.0, 0.0, 0.0};
+  ASSERT_TRUE(optimizer->AddVertex(10, "VERTEX_SE2", apart).ok());
+  ASSERT_TRUE(optimizer->AddVertex(11, "VERTEX_SE2", next).ok());
+  ASSERT_TRUE(optimizer->AddFactor(Relative(10, 11, 1.0, 0.1)).ok());
+}
+
 // Two ties between the same components in one step disagree: only the first is accepted at
 // once; the second is judged again with the first in the map, and rejected.
 TEST(OnlineClosureGateTest, OneTieARoundTheOthersJudgedAfterIt) {
   IncrementalOptimizer optimizer(&BuiltinRegistry());
-  TwoPoses(&optimizer);
-  const double apart[3] = {20.0, 0.0, 0.0};
-  const double next[3] = {21.0, 0.0, 0.0};
-  ASSERT_TRUE(optimizer.AddVertex(10, "VERTEX_SE2", apart).ok());
-  ASSERT_TRUE(optimizer.AddVertex(11, "VERTEX_SE2", next).ok());
-  ASSERT_TRUE(optimizer.AddFactor(Relative(10, 11, 1.0, 0.1)).ok());
+  TwoPairs(&optimizer);
   OnlineClosureGate gate(&optimizer);
   int64_t first = -1, second = -1;
   ASSERT_TRUE(gate.Offer(Relative(1, 11, 5.0, 0.1), &first).ok());
@@ -455,12 +460,7 @@ TEST(OnlineClosureGateTest, OneTieARoundTheOthersJudgedAfterIt) {
 // pair with it; both are judged once the first is in the map, and rejected.
 TEST(OnlineClosureGateTest, TiesDoNotSupportEachOther) {
   IncrementalOptimizer optimizer(&BuiltinRegistry());
-  TwoPoses(&optimizer);
-  const double apart[3] = {20.0, 0.0, 0.0};
-  const double next[3] = {21.0, 0.0, 0.0};
-  ASSERT_TRUE(optimizer.AddVertex(10, "VERTEX_SE2", apart).ok());
-  ASSERT_TRUE(optimizer.AddVertex(11, "VERTEX_SE2", next).ok());
-  ASSERT_TRUE(optimizer.AddFactor(Relative(10, 11, 1.0, 0.1)).ok());
+  TwoPairs(&optimizer);
   OnlineClosureGate gate(&optimizer);
   int64_t first = -1, second = -1, third = -1;
   ASSERT_TRUE(gate.Offer(Relative(1, 11, 5.0, 0.1), &first).ok());
