@@ -67,6 +67,15 @@ if(NOT DEFINED CMAKE_INSTALL_RPATH)
   set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN")
 endif()
 
+# The command-line tools and benchmarks link cairn and its numerical libraries statically when
+# the static archives are there (cmake/CairnStaticExecutables.cmake: start-up, and what it costs).
+option(CAIRN_STATIC_EXECUTABLES "Link the tools and benchmarks statically (needs CAIRN_SHARED_LIBS)" ON)
+include(cmake/CairnStaticExecutables.cmake)
+set(CAIRN_STATIC_TWINS OFF)
+if(CAIRN_STATIC_EXECUTABLES AND CAIRN_SHARED_LIBS AND (CAIRN_BUILD_EXAMPLES OR CAIRN_BUILD_BENCHMARKS))
+  cairn_find_static_numerics()
+endif()
+
 # The library's modules, each below the ones it depends on (docs/architecture.md).
 include(cmake/CairnModule.cmake)
 add_subdirectory(core)
@@ -83,6 +92,11 @@ add_library(cairn INTERFACE)
 add_library(cairn::cairn ALIAS cairn)
 target_link_libraries(cairn INTERFACE ${CAIRN_MODULE_TARGETS})
 set_target_properties(cairn PROPERTIES EXPORT_NAME cairn)
+if(CAIRN_STATIC_TWINS)
+  get_property(cairn_static_twins GLOBAL PROPERTY CAIRN_STATIC_TWIN_TARGETS)
+  add_library(cairn_static_umbrella INTERFACE)
+  target_link_libraries(cairn_static_umbrella INTERFACE ${cairn_static_twins})
+endif()
 
 # What the executables share around main() (cli/, target cairn::cli): not a module of the
 # library, not installed.

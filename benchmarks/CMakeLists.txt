@@ -4,13 +4,13 @@
 # The plain Ceres yardstick (Ceres' examples/slam style, g2o's error), shared by both.
 add_library(cairn_ceres_baseline STATIC ceres_baseline.cc)
 target_include_directories(cairn_ceres_baseline PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cairn_ceres_baseline PUBLIC cairn::solvers Ceres::ceres Eigen3::Eigen)
+cairn_link_cairn(cairn_ceres_baseline PUBLIC cairn::solvers Ceres::ceres Eigen3::Eigen)
 target_compile_options(cairn_ceres_baseline PRIVATE -Wall -Wextra)
 
 # What several benchmarks compute alike.
 add_library(cairn_bench_common STATIC graph_ate.cc)
 target_include_directories(cairn_bench_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cairn_bench_common PUBLIC cairn::toolkit)
+cairn_link_cairn(cairn_bench_common PUBLIC cairn::toolkit)
 target_compile_options(cairn_bench_common PRIVATE -Wall -Wextra)
 
 # cairn_add_benchmark(<name> <sources>... [LIBS <libraries>...]): the executable <name> from
@@ -19,7 +19,7 @@ function(cairn_add_benchmark name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cc ${ARG_UNPARSED_ARGUMENTS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE cairn::cli cairn_bench_common cairn::cairn ${ARG_LIBS})
+  cairn_link_executable(${name} cairn::cli cairn_bench_common cairn::cairn ${ARG_LIBS})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endfunction()
 

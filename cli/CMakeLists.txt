@@ -23,7 +23,8 @@ add_library(cairn_cli STATIC
 add_library(cairn::cli ALIAS cairn_cli)
 target_include_directories(cairn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # gflags and glog are public: an executable on cairn_cli defines its flags and logs with them.
-target_link_libraries(cairn_cli PUBLIC cairn::factors nlohmann_json::nlohmann_json gflags glog::glog)
+target_link_libraries(cairn_cli PUBLIC nlohmann_json::nlohmann_json gflags glog::glog)
+cairn_link_cairn(cairn_cli PUBLIC cairn::factors)
 # dladdr (help.cc) is in CMAKE_DL_LIBS.
 target_link_libraries(cairn_cli PRIVATE OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
 target_compile_options(cairn_cli PRIVATE -Wall -Wextra)

@@ -26,7 +26,7 @@ add_subdirectory(range_beacon)
 # tools/<name>.cc and <sources>, on cairn::cli and the whole library.
 function(cairn_add_tool name)
   add_executable(${name} tools/${name}.cc ${ARGN})
-  target_link_libraries(${name} PRIVATE cairn::cli cairn::cairn)
+  cairn_link_executable(${name} cairn::cli cairn::cairn)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
