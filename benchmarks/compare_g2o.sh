@@ -50,10 +50,12 @@ g2o="$(realpath "$g2o")" data_dir="$(realpath "$data_dir")" optimize="$(realpath
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 
-# Runs "$@" and prints "WALL USER" in seconds (bash's time); fails when the command does.
+# Runs "$@" in the scratch directory and prints "WALL USER" in seconds (bash's time, from the
+# subshell's fork to the command's exit); fails when the command does. No launcher (env
+# --chdir) in between: its own exec would add ~2 ms to both sides of a 10 ms run.
 timed() {
   local TIMEFORMAT="%R %U" report
-  report="$({ time env --chdir="$scratch" "$@" > "$scratch/run.log" 2>&1; } 2>&1)" ||
+  report="$({ time (cd "$scratch" && "$@" > "$scratch/run.log" 2>&1); } 2>&1)" ||
     { tail -3 "$scratch/run.log" >&2; return 1; }
   echo "$report"
 }

@@ -4,7 +4,7 @@
 # cairn_optimize --plugins=... The plugin compiles the types itself with hidden visibility, so it
 # exports only the entry point (CAIRN_FACTOR_PLUGIN marks it visible) and its own symbols never
 # clash with a host's. It links the shared cairn_core: the loading program's copy, not one of its
-# own.
+# own (a static tool exports its cairn, which the plugin's calls bind to first).
 function(cairn_add_example_factor name)
   add_library(cairn_${name} STATIC ${ARGN})
   target_include_directories(cairn_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <cstdio>
@@ -298,14 +299,19 @@ Status AtomicFileSet::Commit() {
       return status;
     }
   }
-  // Then the renames; the first that fails undoes those before it.
+  // Then the renames; the first that fails undoes those before it. The last one renamed needs
+  // no backup: nothing after it can fail.
+  size_t last_file = outputs_.size();
+  for (size_t i = 0; i < outputs_.size(); ++i) {
+    if (!outputs_[i].temporary.empty()) last_file = i;
+  }
   std::vector<std::string> backups(outputs_.size());
   std::vector<size_t> published;
   Status status;
   for (size_t i = 0; i < outputs_.size() && status.ok(); ++i) {
     Output& output = outputs_[i];
     if (output.temporary.empty()) continue;
-    if (output.existed) backups[i] = LinkBackup(output.target);
+    if (output.existed && i != last_file) backups[i] = LinkBackup(output.target);
     if (std::rename(output.temporary.c_str(), output.target.c_str()) != 0) {
       const int error = errno;
       status = Status::IoError(output.path + ": cannot rename " + output.temporary +
@@ -332,16 +338,20 @@ Status AtomicFileSet::Commit() {
         kept += "; " + output.path + " keeps the new content (no hard link for its old one)";
       }
     }
-    for (size_t i : published) SyncDirectory(DirectoryOf(outputs_[i].target));
     if (!kept.empty()) status = Status::IoError(status.message() + kept);
   }
   for (const std::string& backup : backups) {
     if (!backup.empty()) std::remove(backup.c_str());
   }
-  // Each rename is durable once its directory is synced.
-  if (status.ok()) {
-    for (size_t i : published) SyncDirectory(DirectoryOf(outputs_[i].target));
+  // Each rename (or its undoing) is durable once its directory is synced: each directory once.
+  std::vector<std::string> directories;
+  for (size_t i : published) {
+    std::string directory = DirectoryOf(outputs_[i].target);
+    if (std::find(directories.begin(), directories.end(), directory) == directories.end()) {
+      directories.push_back(std::move(directory));
+    }
   }
+  for (const std::string& directory : directories) SyncDirectory(directory);
   Discard();
   return status;
 }
