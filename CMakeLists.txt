@@ -74,6 +74,9 @@ include(cmake/CairnStaticExecutables.cmake)
 set(CAIRN_STATIC_TWINS OFF)
 if(CAIRN_STATIC_EXECUTABLES AND CAIRN_SHARED_LIBS AND (CAIRN_BUILD_EXAMPLES OR CAIRN_BUILD_BENCHMARKS))
   cairn_find_static_numerics()
+elseif(CAIRN_STATIC_EXECUTABLES AND NOT CAIRN_SHARED_LIBS)
+  message(STATUS "cairn: CAIRN_STATIC_EXECUTABLES needs CAIRN_SHARED_LIBS (the twins are archives "
+                 "of the shared libraries' objects); the tools link the static modules")
 endif()
 
 # The library's modules, each below the ones it depends on (docs/architecture.md).

@@ -42,7 +42,7 @@ cairn_add_benchmark(cairn_bench_robust online_replay.cc incremental_mapper.cc LI
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(cairn_micro_factors cairn_micro_factors.cc)
-  target_link_libraries(cairn_micro_factors PRIVATE cairn_ceres_baseline cairn::factors
+  cairn_link_executable(cairn_micro_factors cairn_ceres_baseline cairn::factors
                         benchmark::benchmark)
   target_compile_options(cairn_micro_factors PRIVATE -Wall -Wextra)
 else()

@@ -1,18 +1,23 @@
-# Static executables. A cairn tool linked to the shared libraries loads 31 shared objects before
-# main() (cairn's 6 modules; SuiteSparse, CXSparse, LAPACK, BLAS and ATLAS, gfortran; glog,
-# gflags, ...), and on a small graph loading them is most of the run (docs/benchmarks.md, "Start-up
-# of the executables"). With CAIRN_STATIC_EXECUTABLES the command-line tools and benchmarks link
+# Static executables. A cairn tool linked to the shared libraries loads 30 shared objects before
+# main() (5 of cairn's modules; CHOLMOD, AMD, CAMD, COLAMD, CCOLAMD, SuiteSparse_config,
+# CXSparse, METIS, LAPACK, BLAS, f77blas, ATLAS, gfortran, quadmath; glog, gflags, ...), and on a
+# small graph loading them is most of the run (docs/benchmarks.md, "Start-up of the
+# executables"). With CAIRN_STATIC_EXECUTABLES the command-line tools and benchmarks link
 # instead:
 #   - each module's static twin cairn_<module>_static: an archive of the shared library's own
 #     objects (nothing is compiled twice; not installed or exported), and
-#   - the target cairn_static_numerics: the static archives of Ceres, SuiteSparse, CXSparse and
-#     the LAPACK/BLAS that Ceres was built against (Debian's libsuitesparse-dev, liblapack-dev,
-#     libatlas-base-dev ship them). Their objects are not position-independent, which an
-#     executable allows and a shared library does not: the library itself, the Python module,
-#     the tests and plugins stay on the shared libraries.
+#   - the target cairn_static_numerics: the static archives of Ceres (already one in Debian),
+#     SuiteSparse, CXSparse and the LAPACK/BLAS that Ceres was built against (Debian's
+#     libsuitesparse-dev, liblapack-dev, libatlas-base-dev ship them). Debian's SuiteSparse
+#     archives link into an executable but not into a shared library (libcholmod.a's
+#     references to SuiteSparse_config are not position-independent), so the library itself,
+#     the Python module, the tests and plugins stay on the shared libraries.
+# glog, gflags, gfortran and METIS stay shared (METIS has no archive; a second glog would
+# register its flags twice when a plugin brings the shared one along).
 # A static tool exports its symbols (ENABLE_EXPORTS), so a factor plugin's calls into cairn, and
-# those of the libcairn_core.so it links, bind to the tool's own copy (the executable comes first
-# in the dynamic linker's global scope).
+# those of the libcairn_core.so it links, bind to the tool's copy of every function the tool
+# contains (the executable comes first in the dynamic linker's global scope); cairn keeps no
+# mutable global state that two copies could split.
 #
 # cairn_find_static_numerics(): defines cairn_static_numerics and sets CAIRN_STATIC_TWINS in the
 #   caller's scope when the archives exist and a program on them links (checked with
@@ -27,16 +32,21 @@
 
 # The static counterpart of one dependency, or the dependency itself when it has none.
 function(_cairn_static_counterpart out dependency)
-  if(dependency MATCHES "^cairn::(core|factors|toolkit|solvers|analysis|hierarchy|cairn)$")
-    if(CMAKE_MATCH_1 STREQUAL "cairn")
-      set(${out} cairn_static_umbrella PARENT_SCOPE)
-    else()
-      set(${out} cairn_${CMAKE_MATCH_1}_static PARENT_SCOPE)
-    endif()
+  set(${out} "${dependency}" PARENT_SCOPE)
+  if(dependency STREQUAL "cairn::cairn")
+    set(${out} cairn_static_umbrella PARENT_SCOPE)
   elseif(dependency STREQUAL "Ceres::ceres" OR dependency STREQUAL "CHOLMOD::CHOLMOD")
     set(${out} cairn_static_numerics PARENT_SCOPE)
-  else()
-    set(${out} "${dependency}" PARENT_SCOPE)
+  elseif(dependency MATCHES "^cairn::(.+)$")
+    set(module "${CMAKE_MATCH_1}")
+    get_property(modules GLOBAL PROPERTY CAIRN_MODULE_TARGETS)
+    if(TARGET cairn_${module}_static)
+      set(${out} cairn_${module}_static PARENT_SCOPE)
+    elseif("cairn_${module}" IN_LIST modules)
+      # Its shared library, and cairn_core's, would join a static tool beside the twins: two
+      # copies of cairn.
+      message(FATAL_ERROR "cairn: ${dependency} has no static twin")
+    endif()
   endif()
 endfunction()
 
@@ -108,12 +118,12 @@ int main(int argc, char**) {
 }
 ]=])
   get_target_property(ceres_includes Ceres::ceres INTERFACE_INCLUDE_DIRECTORIES)
-  try_compile(links "${probe_dir}/build" SOURCES "${probe_dir}/probe.cc"
+  try_compile(CAIRN_STATIC_NUMERICS_LINK "${probe_dir}/build" SOURCES "${probe_dir}/probe.cc"
     CMAKE_FLAGS "-DINCLUDE_DIRECTORIES=${ceres_includes};${CHOLMOD_INCLUDE_DIR}"
     LINK_LIBRARIES ${items} glog::glog gflags Threads::Threads Eigen3::Eigen
     CXX_STANDARD 17
     OUTPUT_VARIABLE probe_output)
-  if(NOT links)
+  if(NOT CAIRN_STATIC_NUMERICS_LINK)
     file(WRITE "${probe_dir}/link.log" "${probe_output}")
     message(STATUS "cairn: executables on shared libraries (the static archives do not link: "
                    "${probe_dir}/link.log)")
@@ -131,8 +141,11 @@ endfunction()
 
 function(cairn_link_cairn target scope)
   foreach(dependency IN LISTS ARGN)
-    _cairn_static_counterpart(counterpart "${dependency}")
-    if(CAIRN_STATIC_TWINS AND NOT counterpart STREQUAL dependency)
+    set(counterpart "${dependency}")
+    if(CAIRN_STATIC_TWINS)
+      _cairn_static_counterpart(counterpart "${dependency}")
+    endif()
+    if(NOT counterpart STREQUAL dependency)
       # Linked as the consumer decides; compiled with the dependency's usage requirements (the
       # same for both kinds). Naming the shared library in the target's own link libraries
       # would put its directory in every consumer's RUNPATH.
@@ -154,10 +167,11 @@ function(cairn_link_executable target)
     target_link_libraries(${target} PRIVATE ${ARGN})
     return()
   endif()
-  # No RUNPATH: it would name nothing the tool loads, and CMake's empty build placeholder
-  # (":::") would make the dynamic linker search the working directory for every library.
+  # No install RPATH: the tool loads none of cairn's libraries, and CMake's build placeholder
+  # for a longer install RPATH (":::") would make the dynamic linker search the working
+  # directory for every library.
   set_target_properties(${target} PROPERTIES CAIRN_STATIC_TOOL ON ENABLE_EXPORTS ON
-                        SKIP_BUILD_RPATH ON INSTALL_RPATH "")
+                        INSTALL_RPATH "")
   foreach(dependency IN LISTS ARGN)
     _cairn_static_counterpart(counterpart "${dependency}")
     target_link_libraries(${target} PRIVATE ${counterpart})

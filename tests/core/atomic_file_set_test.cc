@@ -77,6 +77,28 @@ TEST(AtomicFileSetTest, AFailedRenameUndoesTheEarlierOnes) {
   EXPECT_EQ(info.st_mode & 0777, 0600u);
 }
 
+// The same with the failure in the middle: the replaced file before it gets its old content
+// back, the one after it (never renamed) keeps its own, and a stream staged last (written first)
+// does not count as the last rename.
+TEST(AtomicFileSetTest, AFailedRenameInTheMiddleLeavesTheLaterFilesAlone) {
+  testing::ScratchDir dir;
+  ASSERT_TRUE(WriteFileAtomically(dir.File("first.txt"), "first old\n").ok());
+  ASSERT_TRUE(WriteFileAtomically(dir.File("last.txt"), "last old\n").ok());
+  AtomicFileSet outputs;
+  ASSERT_TRUE(outputs.Stage(dir.File("first.txt"), "first new\n").ok());
+  ASSERT_TRUE(outputs.Stage(dir.File("middle.txt"), "middle\n").ok());
+  ASSERT_TRUE(outputs.Stage(dir.File("last.txt"), "last new\n").ok());
+  ASSERT_TRUE(outputs.Stage("/dev/null", "stream\n").ok());
+  ASSERT_EQ(::mkdir(dir.File("middle.txt").c_str(), 0700), 0);
+  ASSERT_TRUE(WriteFileAtomically(dir.File("middle.txt/inside"), "x").ok());  // not empty
+  const Status status = outputs.Commit();
+  EXPECT_EQ(status.code(), Status::Code::kIoError);
+  EXPECT_THAT(status.message(), ::testing::HasSubstr("middle.txt: cannot rename"));
+  EXPECT_THAT(dir.List(), ::testing::ElementsAre("first.txt", "last.txt", "middle.txt"));
+  EXPECT_EQ(testing::ReadFileText(dir.File("first.txt")), "first old\n");
+  EXPECT_EQ(testing::ReadFileText(dir.File("last.txt")), "last old\n");
+}
+
 TEST(AtomicFileSetTest, RefusesOneFileStagedTwice) {
   testing::ScratchDir dir;
   AtomicFileSet outputs;
