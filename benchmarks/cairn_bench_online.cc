@@ -61,6 +61,8 @@ DEFINE_double(refactorize_fraction, cairn::IncrementalOptions().refactorize_frac
               "IncrementalOptions::refactorize_fraction");
 DEFINE_double(refresh_fill_ratio, cairn::IncrementalOptions().refresh_fill_ratio,
               "IncrementalOptions::refresh_fill_ratio");
+DEFINE_bool(shorten_runaway_steps, cairn::IncrementalOptions().shorten_runaway_steps,
+            "IncrementalOptions::shorten_runaway_steps");
 DEFINE_int32(incremental_checks, 10,
              "steps, evenly spaced and the last one included, where the incremental estimate's "
              "chi2 is compared with the batch optimum of the graph up to that step");
@@ -271,6 +273,7 @@ Status RunIncremental(const std::vector<ReplayStep>& steps, int count,
   options.relinearize_threshold = FLAGS_relinearize_threshold;
   options.refactorize_fraction = FLAGS_refactorize_fraction;
   options.refresh_fill_ratio = FLAGS_refresh_fill_ratio;
+  options.shorten_runaway_steps = FLAGS_shorten_runaway_steps;
   cairn::internal::IncrementalMapper mapper(&registry, options, cairn::UpdateBudget{});
   int last_converged = 0;
   const auto check = [&](int step) -> Status {

@@ -353,6 +353,7 @@ class IncrementalOptions:
     refactorize_fraction: float
     refresh_fill_ratio: float
     relinearize_threshold: float
+    shorten_runaway_steps: bool
     def validate(self) -> None: ...
 
 class InitialGuessReport:
@@ -668,6 +669,8 @@ class UpdateSummary:
     def relinearized_variables(self) -> int: ...
     @property
     def seconds(self) -> float: ...
+    @property
+    def shortened_steps(self) -> int: ...
     @property
     def termination(self) -> str: ...
 

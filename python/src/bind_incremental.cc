@@ -88,7 +88,10 @@ Options of IncrementalOptimizer. Keyword arguments set fields.)doc");
                      "refactorize whole in a fresh order when re-eliminating the rows a "
                      "relinearization changes would cost more than this fraction of the whole")
       .def_readwrite("refresh_fill_ratio", &IncrementalOptions::refresh_fill_ratio,
-                     "new elimination order when the factor's fill grows past this ratio");
+                     "new elimination order when the factor's fill grows past this ratio")
+      .def_readwrite("shorten_runaway_steps", &IncrementalOptions::shorten_runaway_steps,
+                     "halve a step that more than doubles its factors' objective; False: plain "
+                     "Gauss-Newton");
   DefValidate(options, "Raises InvalidArgumentError for a field out of range.");
 
   py::class_<IncrementalIteration>(m, "IncrementalIteration",
@@ -102,11 +105,15 @@ Options of IncrementalOptimizer. Keyword arguments set fields.)doc");
       .def_property_readonly(
           "termination",
           [](const UpdateSummary& self) { return std::string(TerminationName(self.termination)); },
-          "CONVERGENCE, NO_CONVERGENCE (iteration limit), TIME_LIMIT or USER_STOP")
+          "CONVERGENCE, ITERATION_LIMIT, TIME_LIMIT, USER_STOP or NO_DECREASE (the step ran "
+          "away even shortened)")
       .def_property_readonly("converged", &UpdateSummary::converged)
       .def_readonly("iterations", &UpdateSummary::iterations)
       .def_readonly("relinearized_variables", &UpdateSummary::relinearized_variables)
       .def_readonly("relinearized_factors", &UpdateSummary::relinearized_factors)
+      .def_readonly(
+          "shortened_steps", &UpdateSummary::shortened_steps,
+          "steps halved because they ran away (more than doubled their factors' objective)")
       .def_readonly("refactorized", &UpdateSummary::refactorized)
       .def_readonly("reeliminations", &UpdateSummary::reeliminations,
                     "relinearizations done by re-eliminating the rows they change in place")
@@ -121,8 +128,8 @@ void BindIncremental(py::module_& m) {
   py::class_<IncrementalHandle>(m, "IncrementalOptimizer", R"doc(
 The exact incremental counterpart of optimize() (iSAM-style, on CHOLMOD's sparse updates): add
 vertices and factors between calls to update(), which starts from the last estimate and changes
-only what the new data touches. Plain Gauss-Newton: give new poses a good initial guess (the
-odometry's prediction). Not thread-safe.)doc")
+only what the new data touches. Gauss-Newton, its step halved where it would run away (on
+wrong data): give new poses a good initial guess (the odometry's prediction). Not thread-safe.)doc")
       .def(py::init([](RegistryPtr registry, const IncrementalOptions& options) {
              return std::make_unique<IncrementalHandle>(RegistryOrDefault(std::move(registry)),
                                                         options);

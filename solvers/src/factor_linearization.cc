@@ -46,12 +46,14 @@ Status LinearizeFactor(const ceres::CostFunction& cost, const ceres::LossFunctio
   const double chi2 = out->residual.squaredNorm();
   if (!std::isfinite(chi2) || !out->jacobian.allFinite())
     return Status::Internal("the factor's residual or Jacobian is not finite");
+  out->objective = chi2;
   if (loss != nullptr) {
     double rho[3];
     loss->Evaluate(chi2, rho);
     const double scale = std::sqrt(std::max(0.0, rho[1]));
     out->residual *= scale;
     out->jacobian *= scale;
+    out->objective = rho[0];
   }
   return Status::Ok();
 }

@@ -19,6 +19,7 @@ using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eig
 struct FactorLinearization {
   RowMajorMatrix jacobian;  // residuals x (the free vertices' tangent sizes, in vertex order)
   Eigen::VectorXd residual;
+  double objective = 0.0;  // the factor's term of the objective there: |r|^2, rho(|r|^2) robust
 };
 
 // The vertices of one factor: each one's ambient values, manifold (null: Euclidean) and the

@@ -21,6 +21,8 @@ const char* TerminationName(UpdateSummary::Termination termination) {
       return "TIME_LIMIT";
     case UpdateSummary::Termination::kUserStop:
       return "USER_STOP";
+    case UpdateSummary::Termination::kNoDecrease:
+      return "NO_DECREASE";
   }
   return "UNKNOWN";
 }

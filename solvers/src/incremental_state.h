@@ -105,7 +105,15 @@ class IncrementalState {
   // elimination-tree ancestors of their variables; DynamicCholesky::RefactorizeRows), or, when that
   // would cost more than refactorize_fraction of the factor's work, by Refactorize. `*factors`: how
   // many were relinearized (0 after Refactorize).
-  Status Relinearize(const std::vector<int>& variables, int* factors);
+  // `*moved` false when the step ran away (StepBounded): taken back, the points, the system and
+  // the solved step are as they were.
+  Status Relinearize(const std::vector<int>& variables, int* factors, bool* moved);
+  // The objective of the factors in `slots` (those in the system) at their linearization points,
+  // and their residual count.
+  double SlotObjective(const std::vector<int>& slots, int* residuals) const;
+  // Whether factors whose objective went from `before` to `after` stay within
+  // kMaxObjectiveGrowth times it plus their residual count (always, without the guard).
+  bool StepBounded(double before, double after, int residuals) const;
   // A's upper triangle (the free slots the identity's), from the factors' stored
   // linearizations.
   void UpperTriangle(SparseColumns* upper) const;

@@ -30,6 +30,15 @@ using Clock = std::chrono::steady_clock;
 // before the kernel's restrict loop, one process): 32 rows 7.0 ms per step, 128 6.1, 512 7.5.
 constexpr int kMaxModifiedRows = 128;
 
+// A step is taken back when the objective of the factors it relinearizes, at their new points,
+// exceeds this many times its value at the old ones plus their residual count (about what
+// consistent factors add at an optimum): a guard against Gauss-Newton steps that run away on
+// data that disagree, loose enough that consistent data never meets it (a subset's objective can
+// rise while the whole graph's falls, so a strict decrease would refuse good steps).
+constexpr double kMaxObjectiveGrowth = 2.0;
+// A refused step is halved at most this many times before the update stops (kNoDecrease).
+constexpr int kMaxStepHalvings = 8;
+
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -371,18 +380,32 @@ Status IncrementalState::ApplyPending() {
   return Status::Ok();
 }
 
-Status IncrementalState::Relinearize(const std::vector<int>& variables, int* factor_count) {
+double IncrementalState::SlotObjective(const std::vector<int>& slots, int* residuals) const {
+  double objective = 0.0;
+  if (residuals != nullptr) *residuals = 0;
+  for (int slot : slots) {
+    const IncrementalFactor& factor = factors_[slot];
+    if (!factor.alive || !factor.in_system) continue;
+    objective += factor.linearization.objective;
+    if (residuals != nullptr) *residuals += factor.type->error_size;
+  }
+  return objective;
+}
+
+bool IncrementalState::StepBounded(double before, double after, int residuals) const {
+  return !options_.shorten_runaway_steps || after <= kMaxObjectiveGrowth * before + residuals;
+}
+
+Status IncrementalState::Relinearize(const std::vector<int>& variables, int* factor_count,
+                                     bool* moved) {
+  *factor_count = 0;
+  *moved = false;
   // The relinearized variables' factors change A's values (not its pattern) in the rows and
   // columns of their variables: the factor's rows there and above them in the elimination tree
   // change.
   std::vector<int> slots;
   for (int v : variables) {
-    IncrementalVariable& variable = variables_[v];
-    Point moved{};
-    CAIRN_RETURN_IF_ERROR(Estimate(v, moved.data()));
-    variable.point = moved;
-    delta_.segment(variable.offset, variable.tangent).setZero();
-    for (int slot : variable.factors) slots.push_back(slot);
+    for (int slot : variables_[v].factors) slots.push_back(slot);
   }
   std::sort(slots.begin(), slots.end());
   slots.erase(std::unique(slots.begin(), slots.end()), slots.end());
@@ -400,6 +423,11 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
     SystemScalarsOf(factors_[slot], &scalars_of);
     changed.insert(changed.end(), scalars_of.begin(), scalars_of.end());
   }
+  // A Gauss-Newton step on data that disagree can raise the objective, and such steps can grow
+  // without bound: the step is taken back when it leaves these variables' factors unbounded
+  // (StepBounded; their objective at the new points against the old) and the caller shortens it.
+  int slot_residuals = 0;
+  const double before = SlotObjective(slots, &slot_residuals);
   std::vector<int> rows;
   if (!modify) {
     // Re-eliminating much of the factor costs more than factorizing it whole in a fresh order,
@@ -409,10 +437,29 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
         options_.refactorize_fraction * cholesky_.EliminationWork(nullptr)) {
       std::vector<char> in_system(variables_.size());
       for (size_t v = 0; v < variables_.size(); ++v) in_system[v] = variables_[v].offset >= 0;
-      std::vector<Point> estimates;
+      // Made anew, the factor moves every variable to its estimate (the others than these by
+      // less than the threshold); taken back by making it anew at the old points, then solved
+      // again (the order and the step are lost with the old factor).
+      std::vector<Point> estimates, old_points(variables_.size());
+      for (size_t v = 0; v < variables_.size(); ++v) old_points[v] = variables_[v].point;
       CAIRN_RETURN_IF_ERROR(CurrentEstimates(&estimates));
-      return Refactorize(in_system, estimates);  // the gauge and the components as they are
+      CAIRN_RETURN_IF_ERROR(Refactorize(in_system, estimates));  // the gauge and components kept
+      *moved = StepBounded(before, SlotObjective(slots, nullptr), slot_residuals);
+      if (*moved) return Status::Ok();
+      CAIRN_RETURN_IF_ERROR(Refactorize(in_system, old_points));
+      return Solve();
     }
+  }
+  std::vector<Point> old_points(variables.size());
+  std::vector<Eigen::VectorXd> old_steps(variables.size());
+  for (size_t k = 0; k < variables.size(); ++k) {
+    IncrementalVariable& variable = variables_[variables[k]];
+    old_points[k] = variable.point;
+    old_steps[k] = delta_.segment(variable.offset, variable.tangent);
+    Point moved_to{};
+    CAIRN_RETURN_IF_ERROR(Estimate(variables[k], moved_to.data()));
+    variable.point = moved_to;
+    delta_.segment(variable.offset, variable.tangent).setZero();
   }
   std::vector<GramEntry> change;  // of A, when re-eliminating: new J^T J - old J^T J
   for (int slot : slots) {
@@ -433,6 +480,22 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
     }
   }
   *factor_count = static_cast<int>(slots.size());
+  *moved = StepBounded(before, SlotObjective(slots, nullptr), slot_residuals);
+  if (!*moved) {  // back to the old points and their linearization; the factor is untouched
+    for (size_t k = 0; k < variables.size(); ++k) {
+      IncrementalVariable& variable = variables_[variables[k]];
+      variable.point = old_points[k];
+      delta_.segment(variable.offset, variable.tangent) = old_steps[k];
+    }
+    for (int slot : slots) {
+      IncrementalFactor& factor = factors_[slot];
+      if (!factor.in_system) continue;
+      AccumulateGradient(factor, -1.0);
+      CAIRN_RETURN_IF_ERROR(LinearizeSlot(slot));
+      AccumulateGradient(factor, 1.0);
+    }
+    return Status::Ok();
+  }
   if (modify) {
     old_columns.Finish();
     new_columns.Finish();
@@ -618,13 +681,30 @@ Status IncrementalState::Update(const UpdateBudget& budget, UpdateSummary* summa
       summary->termination = UpdateSummary::Termination::kTimeLimit;
       break;
     }
+    // A step that would run away (StepBounded) is halved until it does not, or until what is
+    // left of it is below the relinearization threshold everywhere.
+    bool moved = false;
+    for (int halving = 0; !moved; ++halving) {
+      bool failed = false;  // and refreshed instead, which moved every variable
+      CAIRN_RETURN_IF_ERROR(modify_or_refresh([&] {
+        int factors = 0;
+        Status status = Relinearize(over, &factors, &moved);
+        summary->relinearized_factors += factors;
+        failed = !status.ok();
+        return status;
+      }));
+      if (failed) moved = true;
+      if (moved) break;
+      ++summary->shortened_steps;
+      delta_ *= 0.5;
+      summary->max_step = MaxStep(&over);
+      if (over.empty() || halving + 1 >= kMaxStepHalvings) break;
+    }
+    if (!moved) {
+      summary->termination = UpdateSummary::Termination::kNoDecrease;
+      break;
+    }
     summary->relinearized_variables += static_cast<int>(over.size());
-    CAIRN_RETURN_IF_ERROR(modify_or_refresh([&] {
-      int factors = 0;
-      Status status = Relinearize(over, &factors);
-      summary->relinearized_factors += factors;
-      return status;
-    }));
   }
   summary->refactorized = refactorizations_ > refactorizations_before;
   summary->reeliminations = reeliminations_ - reeliminations_before;

@@ -89,6 +89,7 @@ int ExpectReplayMatchesBatch(const PoseGraph& graph, int check_every,
     const Status status = optimizer.Update(UpdateBudget{}, &summary);
     EXPECT_TRUE(status.ok()) << "step " << v << ": " << status.ToString();
     EXPECT_TRUE(summary.converged()) << "step " << v;
+    EXPECT_EQ(summary.shortened_steps, 0) << "step " << v;  // consistent data: the guard is idle
     if (!status.ok()) return -1;
     if (reeliminations != nullptr) *reeliminations += summary.reeliminations;
     if ((v + 1) % check_every != 0 && v + 1 != count) continue;
@@ -419,6 +420,61 @@ TEST(IncrementalOptimizerTest, GaugeChangesMatchTheBatchOptimum) {
   ASSERT_TRUE(optimizer.Estimate(graph.vertices()[30].id, anchored.data()).ok());
   EXPECT_NEAR(anchored[0], 1.0, 0.1);
   EXPECT_NEAR(anchored[1], 2.0, 0.1);
+}
+
+// A 40-pose arc (1 m steps turning 0.2 rad, the odometry's own guess) and three wrong loop
+// closures a hundred times stiffer than the odometry: plain Gauss-Newton runs away (chi2 1.5e8,
+// the map 129 m wide where it was 10), the guarded steps are halved and the map stays (chi2
+// 1.1e4, 7.5 m; the same run in Python, numbers from there).
+double ArcWithWrongClosures(bool shorten_runaway_steps, UpdateSummary* summary, double* extent) {
+  IncrementalOptions options;
+  options.shorten_runaway_steps = shorten_runaway_steps;
+  IncrementalOptimizer optimizer(&BuiltinRegistry(), options);
+  const Eigen::Vector3d odometry_information(100.0, 100.0, 400.0);
+  double pose[3] = {0.0, 0.0, 0.0};
+  for (int i = 0; i < 40; ++i) {
+    EXPECT_TRUE(optimizer.AddVertex(i, "VERTEX_SE2", pose).ok());
+    if (i > 0) {
+      EXPECT_TRUE(optimizer
+                      .AddFactor(MakeFactor("EDGE_SE2", {i - 1, i}, {1.0, 0.0, 0.2},
+                                            odometry_information.asDiagonal().toDenseMatrix()))
+                      .ok());
+    }
+    pose[0] += std::cos(pose[2]);
+    pose[1] += std::sin(pose[2]);
+    pose[2] += 0.2;
+  }
+  EXPECT_TRUE(optimizer.Update().ok());
+  const Eigen::Matrix3d stiff = 1e4 * Eigen::Matrix3d::Identity();
+  EXPECT_TRUE(
+      optimizer.AddFactor(MakeFactor("EDGE_SE2", {25, 36}, {5.51, -5.5, -1.2}, stiff)).ok());
+  EXPECT_TRUE(
+      optimizer.AddFactor(MakeFactor("EDGE_SE2", {11, 34}, {-9.89, 6.42, 1.78}, stiff)).ok());
+  EXPECT_TRUE(
+      optimizer.AddFactor(MakeFactor("EDGE_SE2", {4, 18}, {-4.43, -4.9, -0.33}, stiff)).ok());
+  EXPECT_TRUE(optimizer.Update(UpdateBudget{}, summary).ok());
+  *extent = 0.0;
+  for (int i = 0; i < 40; ++i) {
+    double estimate[3];
+    EXPECT_TRUE(optimizer.Estimate(i, estimate).ok());
+    *extent = std::max({*extent, std::abs(estimate[0]), std::abs(estimate[1])});
+  }
+  double chi2 = 0.0;
+  EXPECT_TRUE(optimizer.Chi2(&chi2).ok());
+  return chi2;
+}
+
+TEST(IncrementalOptimizerTest, RunawayStepsOnWrongClosuresAreShortened) {
+  UpdateSummary plain, guarded;
+  double plain_extent = 0.0, guarded_extent = 0.0;
+  const double plain_chi2 = ArcWithWrongClosures(false, &plain, &plain_extent);
+  const double guarded_chi2 = ArcWithWrongClosures(true, &guarded, &guarded_extent);
+  EXPECT_EQ(plain.shortened_steps, 0);
+  EXPECT_GT(guarded.shortened_steps, 0);
+  EXPECT_GT(plain_chi2, 1e7);
+  EXPECT_LT(guarded_chi2, 1e-3 * plain_chi2);
+  EXPECT_GT(plain_extent, 50.0);
+  EXPECT_LT(guarded_extent, 12.0);  // the arc's own extent is about 10 m
 }
 
 TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {

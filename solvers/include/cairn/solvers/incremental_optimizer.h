@@ -42,12 +42,15 @@ namespace cairn {
 // threshold: on the replays measured (docs/benchmarks.md), within 1e-6 of the batch optimum's
 // chi2 at every check (threshold 0.005).
 //
-// Plain Gauss-Newton (no trust region): meant for a front-end's good initial guesses (the
-// odometry's prediction for a new pose). Robust kernels (Factor::robust) apply as in Optimize, by
-// iteratively reweighted least squares: a factor's weight is its kernel's derivative rho' at its
-// linearization point, so a converged Update is a stationary point of the same robust cost. A
-// factor with weight 0 (Tukey's kernel beyond its width) adds nothing: a vertex whose every
-// factor has weight 0 makes the system singular.
+// Gauss-Newton meant for a front-end's good initial guesses (the odometry's prediction for a
+// new pose), with one safeguard: on data that disagree (wrong loop closures) its steps can run
+// away, so a step that more than doubles the objective of the factors it relinearizes (plus
+// their residual count) is halved until it does not (UpdateSummary::shortened_steps;
+// Termination::kNoDecrease when what is left falls below the threshold). Robust kernels
+// (Factor::robust) apply as in Optimize, by iteratively reweighted least squares: a factor's weight
+// is its kernel's derivative rho' at its linearization point, so a converged Update is a stationary
+// point of the same robust cost. A factor with weight 0 (Tukey's kernel beyond its width) adds
+// nothing: a vertex whose every factor has weight 0 makes the system singular.
 //
 // Not thread-safe; one instance per map.
 struct IncrementalOptions {
@@ -62,6 +65,8 @@ struct IncrementalOptions {
   // The elimination order is refreshed when the factor's nonzeros per system scalar exceed this
   // many times their value after the last full factorization.
   double refresh_fill_ratio = 1.2;
+  // Halve a step that runs away (see the class comment); false: plain Gauss-Newton.
+  bool shorten_runaway_steps = true;
 
   // InvalidArgument unless the threshold is positive, the fraction >= 0 and the ratio >= 1 (all
   // finite); Update checks it.
@@ -86,12 +91,16 @@ struct UpdateBudget {
 };
 
 struct UpdateSummary {
-  enum class Termination { kConvergence, kIterationLimit, kTimeLimit, kUserStop };
+  // kNoDecrease: the solved step ran away (see the class comment) even halved 8 times or down to
+  // the relinearization threshold (data that disagree); the map stays at the last
+  // linearization points moved by what is left of the step.
+  enum class Termination { kConvergence, kIterationLimit, kTimeLimit, kUserStop, kNoDecrease };
   Termination termination = Termination::kConvergence;
   bool converged() const { return termination == Termination::kConvergence; }
   int iterations = 0;
   int relinearized_variables = 0;  // over all iterations
   int relinearized_factors = 0;
+  int shortened_steps = 0;    // steps halved because they ran away
   bool refactorized = false;  // at least one full factorization (a new order or a big change)
   int reeliminations = 0;     // relinearizations done by re-eliminating the rows they change
   double max_step = 0.0;      // of the last solve
