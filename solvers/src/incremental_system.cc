@@ -438,16 +438,26 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
       std::vector<char> in_system(variables_.size());
       for (size_t v = 0; v < variables_.size(); ++v) in_system[v] = variables_[v].offset >= 0;
       // Made anew, the factor moves every variable to its estimate (the others than these by
-      // less than the threshold); taken back by making it anew at the old points, then solved
-      // again (the order and the step are lost with the old factor).
+      // less than the threshold); taken back by making it anew at the old points with each
+      // variable's step as it was (the new order moves the steps' offsets).
       std::vector<Point> estimates, old_points(variables_.size());
-      for (size_t v = 0; v < variables_.size(); ++v) old_points[v] = variables_[v].point;
+      std::vector<Eigen::VectorXd> old_steps(variables_.size());
+      for (size_t v = 0; v < variables_.size(); ++v) {
+        const IncrementalVariable& variable = variables_[v];
+        old_points[v] = variable.point;
+        if (variable.offset >= 0) old_steps[v] = delta_.segment(variable.offset, variable.tangent);
+      }
       CAIRN_RETURN_IF_ERROR(CurrentEstimates(&estimates));
       CAIRN_RETURN_IF_ERROR(Refactorize(in_system, estimates));  // the gauge and components kept
       *moved = StepBounded(before, SlotObjective(slots, nullptr), slot_residuals);
       if (*moved) return Status::Ok();
       CAIRN_RETURN_IF_ERROR(Refactorize(in_system, old_points));
-      return Solve();
+      for (size_t v = 0; v < variables_.size(); ++v) {
+        const IncrementalVariable& variable = variables_[v];
+        if (variable.offset >= 0 && old_steps[v].size() == variable.tangent)
+          delta_.segment(variable.offset, variable.tangent) = old_steps[v];
+      }
+      return Status::Ok();
     }
   }
   std::vector<Point> old_points(variables.size());
@@ -479,8 +489,8 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
       AppendGram(factor, 1.0, &change);
     }
   }
-  *factor_count = static_cast<int>(slots.size());
   *moved = StepBounded(before, SlotObjective(slots, nullptr), slot_residuals);
+  if (*moved) *factor_count = static_cast<int>(slots.size());
   if (!*moved) {  // back to the old points and their linearization; the factor is untouched
     for (size_t k = 0; k < variables.size(); ++k) {
       IncrementalVariable& variable = variables_[variables[k]];
@@ -700,7 +710,9 @@ Status IncrementalState::Update(const UpdateBudget& budget, UpdateSummary* summa
       summary->max_step = MaxStep(&over);
       if (over.empty() || halving + 1 >= kMaxStepHalvings) break;
     }
-    if (!moved) {
+    if (!moved) {  // the map stays at the last points taken
+      delta_.setZero();
+      summary->max_step = 0.0;
       summary->termination = UpdateSummary::Termination::kNoDecrease;
       break;
     }

@@ -477,6 +477,66 @@ TEST(IncrementalOptimizerTest, RunawayStepsOnWrongClosuresAreShortened) {
   EXPECT_LT(guarded_extent, 12.0);  // the arc's own extent is about 10 m
 }
 
+// A 150-pose chain pulled far by six stiff wrong closures (20 iterations), the closures removed:
+// from that map the chain's first steps run away and are taken back, on both relinearization
+// paths (the factorization made anew, refactorize_fraction 0.75; rows modified in place, 1e6),
+// and its own optimum (chi2 0) is reached, so a step taken back leaves the map and the solved
+// step as they were (taking the step back by solving again undid every halving: NO_DECREASE).
+void ExpectRecoversAfterWrongClosuresAreRemoved(double refactorize_fraction) {
+  IncrementalOptions options;
+  options.refactorize_fraction = refactorize_fraction;
+  IncrementalOptimizer optimizer(&BuiltinRegistry(), options);
+  const Eigen::Matrix3d odometry = Eigen::Vector3d(100.0, 100.0, 400.0).asDiagonal();
+  double pose[3] = {0.0, 0.0, 0.0};
+  for (int i = 0; i < 150; ++i) {
+    ASSERT_TRUE(optimizer.AddVertex(i, "VERTEX_SE2", pose).ok());
+    if (i > 0) {
+      ASSERT_TRUE(
+          optimizer.AddFactor(MakeFactor("EDGE_SE2", {i - 1, i}, {1.0, 0.0, 0.05}, odometry)).ok());
+    }
+    pose[0] += std::cos(pose[2]);
+    pose[1] += std::sin(pose[2]);
+    pose[2] += 0.05;
+  }
+  ASSERT_TRUE(optimizer.Update().ok());
+  struct Closure {
+    int from, to;
+    double x, y, theta;
+  };
+  const std::vector<Closure> wrong_closures = {
+      {70, 76, -7.12, 8.97, -1.13},   {130, 141, 6.55, -1.82, 0.30}, {4, 12, 0.76, -3.41, 1.73},
+      {18, 112, -0.93, -7.32, -0.58}, {30, 134, 5.01, -4.39, -0.09}, {17, 39, 9.23, 4.50, 0.25}};
+  const Eigen::Matrix3d stiff = 1e4 * Eigen::Matrix3d::Identity();
+  std::vector<int64_t> keys;
+  for (const Closure& c : wrong_closures) {
+    int64_t key = 0;
+    ASSERT_TRUE(
+        optimizer
+            .AddFactor(MakeFactor("EDGE_SE2", {c.from, c.to}, {c.x, c.y, c.theta}, stiff), &key)
+            .ok());
+    keys.push_back(key);
+  }
+  UpdateSummary wrong;
+  ASSERT_TRUE(optimizer.Update(UpdateBudget{}, &wrong).ok());  // the map pulled far by them
+  EXPECT_FALSE(wrong.converged());
+  for (int64_t key : keys) ASSERT_TRUE(optimizer.RemoveFactor(key).ok());
+  // Back to the chain alone, from that far map: its first steps run away and are taken back.
+  UpdateBudget budget;
+  budget.max_iterations = 100;
+  UpdateSummary summary;
+  ASSERT_TRUE(optimizer.Update(budget, &summary).ok());
+  EXPECT_GT(summary.shortened_steps, 0);
+  EXPECT_TRUE(summary.converged()) << TerminationName(summary.termination);
+  double chi2 = 0.0;
+  ASSERT_TRUE(optimizer.Chi2(&chi2).ok());
+  EXPECT_LT(chi2, 1e-6);
+}
+
+TEST(IncrementalOptimizerTest, ATakenBackStepLeavesTheMapAsItWas) {
+  ExpectRecoversAfterWrongClosuresAreRemoved(0.75);
+  ExpectRecoversAfterWrongClosuresAreRemoved(1e6);
+}
+
 TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
   IncrementalOptimizer optimizer(&BuiltinRegistry());
   const double origin[3] = {0.0, 0.0, 0.0};

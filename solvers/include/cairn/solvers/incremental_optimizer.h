@@ -45,8 +45,10 @@ namespace cairn {
 // Gauss-Newton meant for a front-end's good initial guesses (the odometry's prediction for a
 // new pose), with one safeguard: on data that disagree (wrong loop closures) its steps can run
 // away, so a step that more than doubles the objective of the factors it relinearizes (plus
-// their residual count) is halved until it does not (UpdateSummary::shortened_steps;
-// Termination::kNoDecrease when what is left falls below the threshold). Robust kernels
+// their residual count) is taken back and halved, up to 8 times (UpdateSummary::shortened_steps;
+// Termination::kNoDecrease when that does not help before the step falls below the threshold).
+// The step an Update ends on by a budget (iterations, time, callback) is reported in the
+// estimate unchecked, as plain Gauss-Newton's. Robust kernels
 // (Factor::robust) apply as in Optimize, by iteratively reweighted least squares: a factor's weight
 // is its kernel's derivative rho' at its linearization point, so a converged Update is a stationary
 // point of the same robust cost. A factor with weight 0 (Tukey's kernel beyond its width) adds
@@ -93,18 +95,18 @@ struct UpdateBudget {
 struct UpdateSummary {
   // kNoDecrease: the solved step ran away (see the class comment) even halved 8 times or down to
   // the relinearization threshold (data that disagree); the map stays at the last
-  // linearization points moved by what is left of the step.
+  // linearization points (no step left).
   enum class Termination { kConvergence, kIterationLimit, kTimeLimit, kUserStop, kNoDecrease };
   Termination termination = Termination::kConvergence;
   bool converged() const { return termination == Termination::kConvergence; }
   int iterations = 0;
   int relinearized_variables = 0;  // over all iterations
-  int relinearized_factors = 0;
-  int shortened_steps = 0;    // steps halved because they ran away
-  bool refactorized = false;  // at least one full factorization (a new order or a big change)
-  int reeliminations = 0;     // relinearizations done by re-eliminating the rows they change
-  double max_step = 0.0;      // of the last solve
-  double seconds = 0.0;       // wall
+  int relinearized_factors = 0;    // of the steps taken
+  int shortened_steps = 0;         // steps halved because they ran away
+  bool refactorized = false;       // at least one full factorization (a new order or a big change)
+  int reeliminations = 0;          // relinearizations done by re-eliminating the rows they change
+  double max_step = 0.0;           // of the last solve, as shortened (0 after kNoDecrease)
+  double seconds = 0.0;            // wall
 };
 const char* TerminationName(UpdateSummary::Termination termination);
 
