@@ -334,9 +334,10 @@ void PrintIncremental(const IncrementalRun& run, double batch_chi2) {
   const cairn::internal::IncrementalTotals& totals = run.totals;
   std::printf(
       "incremental             %d updates (%d converged), %d GN iterations, %d variables / %d "
-      "factors relinearized (%d re-eliminations), %d full factorizations\n",
+      "factors relinearized (%d re-eliminations), %d full factorizations, %d steps shortened\n",
       totals.updates, totals.converged, totals.iterations, totals.relinearized_variables,
-      totals.relinearized_factors, totals.reeliminations, run.refactorizations);
+      totals.relinearized_factors, totals.reeliminations, run.refactorizations,
+      totals.shortened_steps);
   std::printf("incremental step ms     avg %.3f  std %.3f  max %.3f  p99 %.3f  (total %.2f s)\n",
               run.times.Average(), run.times.StandardDeviation(), run.times.Max(),
               run.times.Percentile(0.99), run.seconds);
@@ -478,6 +479,7 @@ Json ResultJson(const std::string& dataset, int vertices, int steps, const Batch
                  {"incremental_iterations", incremental.totals.iterations},
                  {"incremental_refactorizations", incremental.refactorizations},
                  {"incremental_reeliminations", incremental.totals.reeliminations},
+                 {"incremental_shortened_steps", incremental.totals.shortened_steps},
                  {"incremental_checks", checks},
                  {"incremental_worst_relative_chi2_converged", WorstCheck(incremental)}});
     if (FLAGS_baseline) {

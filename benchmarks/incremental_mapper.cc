@@ -19,6 +19,7 @@ void IncrementalMapper::Count(const UpdateSummary& summary, bool converged, int 
   totals_.relinearized_variables += summary.relinearized_variables;
   totals_.relinearized_factors += summary.relinearized_factors;
   totals_.reeliminations += summary.reeliminations;
+  totals_.shortened_steps += summary.shortened_steps;
   totals_.refactorized_updates += summary.refactorized ? 1 : 0;
   totals_.max_update_seconds = std::max(totals_.max_update_seconds, summary.seconds);
 }

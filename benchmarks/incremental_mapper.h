@@ -23,7 +23,8 @@ struct IncrementalTotals {
   int iterations = 0;
   int relinearized_variables = 0;
   int relinearized_factors = 0;
-  int reeliminations = 0;  // relinearizations that re-eliminated rows in place
+  int reeliminations = 0;   // relinearizations that re-eliminated rows in place
+  int shortened_steps = 0;  // steps taken back and halved (they ran away)
   int refactorized_updates = 0;
   double max_update_seconds = 0.0;
   // With the closure gate: its verdicts and time, summed.
