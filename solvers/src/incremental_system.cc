@@ -693,7 +693,7 @@ Status IncrementalState::Update(const UpdateBudget& budget, UpdateSummary* summa
     }
     // A step that would run away (StepBounded) is halved until it does not, or until what is
     // left of it is below the relinearization threshold everywhere.
-    bool moved = false;
+    bool moved = false, out_of_time = false;
     for (int halving = 0; !moved; ++halving) {
       bool failed = false;  // and refreshed instead, which moved every variable
       CAIRN_RETURN_IF_ERROR(modify_or_refresh([&] {
@@ -709,6 +709,12 @@ Status IncrementalState::Update(const UpdateBudget& budget, UpdateSummary* summa
       delta_ *= 0.5;
       summary->max_step = MaxStep(&over);
       if (over.empty() || halving + 1 >= kMaxStepHalvings) break;
+      out_of_time = budget.max_seconds > 0.0 && SecondsSince(start) >= budget.max_seconds;
+      if (out_of_time) break;
+    }
+    if (out_of_time) {  // the shortened step stays unchecked, as at any budget stop
+      summary->termination = UpdateSummary::Termination::kTimeLimit;
+      break;
     }
     if (!moved) {  // the map stays at the last points taken
       delta_.setZero();
