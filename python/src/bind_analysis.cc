@@ -14,6 +14,7 @@
 #include "cairn/analysis/weighted_laplacian.h"
 #include "enum_property.h"
 #include "errors.h"
+#include "fields.h"
 #include "graph_handle.h"
 
 namespace cairn {
@@ -61,42 +62,33 @@ void DefStructureMeasure(py::module_& m, const char* name,
 }  // namespace
 
 void BindAnalysis(py::module_& m) {
-  py::class_<DOptimality>(m, "DOptimality", R"doc(
+  py::class_<DOptimality> d_optimality(m, "DOptimality", R"doc(
 D-optimality (log det of the Fisher information): the graph-structure approximation
-d_t tau_t + d_r tau_r, with rigorous lower and upper bounds (Khosoussi et al., IJRR 2019).)doc")
-      .def_readonly("approximation", &DOptimality::approximation)
-      .def_readonly("lower", &DOptimality::lower)
-      .def_readonly("upper", &DOptimality::upper)
-      .def_readonly("translation_tau", &DOptimality::translation_tau)
-      .def_readonly("rotation_tau", &DOptimality::rotation_tau)
-      .def_readonly("dimension", &DOptimality::dimension);
+d_t tau_t + d_r tau_r, with rigorous lower and upper bounds (Khosoussi et al., IJRR 2019).)doc");
+  CAIRN_PY_READONLY(d_optimality, DOptimality, approximation, lower, upper, translation_tau,
+                    rotation_tau, dimension);
 
-  py::class_<TreeConnectivity>(m, "TreeConnectivity",
-                               "Log weighted numbers of spanning trees (tau) of the graph.")
-      .def_readonly("translation", &TreeConnectivity::translation)
-      .def_readonly("rotation", &TreeConnectivity::rotation)
-      .def_readonly("unweighted", &TreeConnectivity::unweighted)
-      .def_readonly("reduced_size", &TreeConnectivity::reduced_size);
+  py::class_<TreeConnectivity> connectivity(
+      m, "TreeConnectivity", "Log weighted numbers of spanning trees (tau) of the graph.");
+  CAIRN_PY_READONLY(connectivity, TreeConnectivity, translation, rotation, unweighted,
+                    reduced_size);
 
   py::class_<AnchorPick>(m, "AnchorPick", "One chosen anchor.")
       .def_readonly("id", &AnchorPick::id)
       .def_readonly("objective", &AnchorPick::objective, "f(S) after this pick")
       .def_readonly("seconds", &AnchorPick::seconds);
 
-  py::class_<AnchorSelection>(m, "AnchorSelection", "What select_anchors chose.")
-      .def_readonly("initial_objective", &AnchorSelection::initial_objective)
-      .def_readonly("picks", &AnchorSelection::picks)
-      .def_property_readonly(
-          "ids",
-          [](const AnchorSelection& self) {
-            std::vector<VertexId> ids;
-            for (const AnchorPick& pick : self.picks) ids.push_back(pick.id);
-            return ids;
-          },
-          "the picks' vertex ids, in pick order")
-      .def_readonly("gain_evaluations", &AnchorSelection::gain_evaluations)
-      .def_readonly("factorizations", &AnchorSelection::factorizations)
-      .def_readonly("seconds", &AnchorSelection::seconds);
+  py::class_<AnchorSelection> selection(m, "AnchorSelection", "What select_anchors chose.");
+  CAIRN_PY_READONLY(selection, AnchorSelection, initial_objective, picks, gain_evaluations,
+                    factorizations, seconds);
+  selection.def_property_readonly(
+      "ids",
+      [](const AnchorSelection& self) {
+        std::vector<VertexId> ids;
+        for (const AnchorPick& pick : self.picks) ids.push_back(pick.id);
+        return ids;
+      },
+      "the picks' vertex ids, in pick order");
 
   DefStructureMeasure(m, "t_optimality", &ComputeTOptimality, "trace_mean",
                       "T-optimality of the graph-structure FIM approximation. " CAIRN_RULE_DOC);

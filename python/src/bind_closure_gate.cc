@@ -12,6 +12,7 @@
 #include "cairn/solvers/online_closure_gate.h"
 #include "enum_property.h"
 #include "errors.h"
+#include "fields.h"
 #include "incremental_handle.h"
 
 namespace cairn {
@@ -65,21 +66,13 @@ void BindOptionsAndRecords(py::module_& m) {
       .def_readonly("revived", &OfferedClosure::revived, "accepted after it was deferred")
       .def_readonly("key", &OfferedClosure::key, "the optimizer's key once accepted, else -1");
 
-  py::class_<ClosureGateSummary>(m, "ClosureGateSummary", "What one update() of the gate did.")
-      .def_readonly("judged", &ClosureGateSummary::judged)
-      .def_readonly("pairs", &ClosureGateSummary::pairs)
-      .def_readonly("accepted", &ClosureGateSummary::accepted)
-      .def_readonly("supported", &ClosureGateSummary::supported)
-      .def_readonly("revived", &ClosureGateSummary::revived)
-      .def_readonly("rejected", &ClosureGateSummary::rejected)
-      .def_readonly("deferred", &ClosureGateSummary::deferred, "deferred after this update")
-      .def_readonly("unit_variance", &ClosureGateSummary::unit_variance)
-      .def_readonly("optimizer_updates", &ClosureGateSummary::optimizer_updates)
+  py::class_<ClosureGateSummary> summary(m, "ClosureGateSummary",
+                                         "What one update() of the gate did.");
+  CAIRN_PY_READONLY(summary, ClosureGateSummary, judged, pairs, accepted, supported, revived,
+                    rejected, unit_variance, optimizer_updates, last_update, gate_seconds, seconds);
+  summary.def_readonly("deferred", &ClosureGateSummary::deferred, "deferred after this update")
       .def_readonly("iterations", &ClosureGateSummary::iterations, "over its optimizer updates")
-      .def_readonly("converged", &ClosureGateSummary::converged, "every one of them")
-      .def_readonly("last_update", &ClosureGateSummary::last_update)
-      .def_readonly("gate_seconds", &ClosureGateSummary::gate_seconds)
-      .def_readonly("seconds", &ClosureGateSummary::seconds);
+      .def_readonly("converged", &ClosureGateSummary::converged, "every one of them");
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "cairn/toolkit/trajectory.h"
 #include "cairn/toolkit/trajectory_evaluation.h"
 #include "errors.h"
+#include "fields.h"
 #include "graph_handle.h"
 #include "numpy_io.h"
 
@@ -81,23 +82,15 @@ py::array_t<double> ArrayOf(const std::vector<double>& values) {
 }
 
 void BindResults(py::module_& m) {
-  py::class_<Alignment>(m, "Alignment",
-                        "x_gt = scale * rotation @ x_est + translation (estimate into the "
-                        "ground-truth frame).")
-      .def_readonly("rotation", &Alignment::rotation)
-      .def_readonly("translation", &Alignment::translation)
-      .def_readonly("scale", &Alignment::scale)
-      .def_property_readonly("rotation_angle", &Alignment::RotationAngle, "radians");
+  py::class_<Alignment> alignment(
+      m, "Alignment",
+      "x_gt = scale * rotation @ x_est + translation (estimate into the ground-truth frame).");
+  CAIRN_PY_READONLY(alignment, Alignment, rotation, translation, scale);
+  alignment.def_property_readonly("rotation_angle", &Alignment::RotationAngle, "radians");
 
-  py::class_<ErrorStatistics>(m, "ErrorStatistics",
-                              "Summary of per-pose errors (std and median as numpy's).")
-      .def_readonly("count", &ErrorStatistics::count)
-      .def_readonly("rmse", &ErrorStatistics::rmse)
-      .def_readonly("mean", &ErrorStatistics::mean)
-      .def_readonly("median", &ErrorStatistics::median)
-      .def_readonly("std", &ErrorStatistics::std)
-      .def_readonly("min", &ErrorStatistics::min)
-      .def_readonly("max", &ErrorStatistics::max);
+  py::class_<ErrorStatistics> statistics(m, "ErrorStatistics",
+                                         "Summary of per-pose errors (std and median as numpy's).");
+  CAIRN_PY_READONLY(statistics, ErrorStatistics, count, rmse, mean, median, std, min, max);
 
   py::class_<AteResult>(m, "AteResult", "Absolute trajectory error (metres).")
       .def_readonly("alignment", &AteResult::alignment)

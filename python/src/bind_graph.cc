@@ -13,6 +13,7 @@
 #include "cairn/solvers/optimizer.h"
 #include "enum_property.h"
 #include "errors.h"
+#include "fields.h"
 #include "graph_handle.h"
 #include "numpy_io.h"
 
@@ -58,11 +59,13 @@ units (the square root of the chi2 where the kernel starts to bend).)doc");
 }
 
 void BindFactor(py::module_& m) {
-  py::class_<Factor>(m, "Factor", R"doc(
+  py::class_<Factor> factor_class(m, "Factor", R"doc(
 One measurement: its type's `tag` (e.g. "EDGE_SE2"), the vertex ids it connects (in the order
 its type declares), the measurement values (the type's layout), the information matrix
 (error_size square, symmetric positive definite) and a robust kernel. Plain data: it is checked
-when added to a graph.)doc")
+when added to a graph.)doc");
+  CAIRN_PY_READWRITE(factor_class, Factor, tag, vertices, measurement, information, robust);
+  factor_class
       .def(py::init([](std::string tag, std::vector<VertexId> vertices,
                        const py::handle& measurement, Eigen::MatrixXd information,
                        RobustKernel robust) {
@@ -77,11 +80,6 @@ when added to a graph.)doc")
            py::arg("tag"), py::arg("vertices"), py::arg("measurement"), py::arg("information"),
            py::arg_v("robust", RobustKernel(), "RobustKernel()"),
            "A factor of any registered type; checked when added to a graph.")
-      .def_readwrite("tag", &Factor::tag)
-      .def_readwrite("vertices", &Factor::vertices)
-      .def_readwrite("measurement", &Factor::measurement)
-      .def_readwrite("information", &Factor::information)
-      .def_readwrite("robust", &Factor::robust)
       .def("__repr__", [](const Factor& self) {
         return "Factor('" + self.tag +
                "', vertices=" + py::repr(py::cast(self.vertices)).cast<std::string>() + ")";

@@ -14,6 +14,7 @@
 #include "cairn/hierarchy/hierarchy.h"
 #include "enum_property.h"
 #include "errors.h"
+#include "fields.h"
 #include "graph_handle.h"
 #include "numpy_io.h"
 
@@ -67,39 +68,20 @@ Keyword arguments set fields.)doc");
                      "per level k -> k+1, hops to a group's representative (empty: default)")
       .def_readwrite("default_group_distance", &Options::default_group_distance)
       .def_readwrite("propagation_translation", &Options::propagation_translation, "metres")
-      .def_readwrite("propagation_rotation", &Options::propagation_rotation, "radians")
-      .def_readwrite("coarse_edge_iterations", &Options::coarse_edge_iterations)
-      .def_readwrite("final_pass_summarizes_optimum", &Options::final_pass_summarizes_optimum)
-      .def_readwrite("top_level_iterations", &Options::top_level_iterations)
-      .def_readwrite("build_top_level_iterations", &Options::build_top_level_iterations)
-      .def_readwrite("online_top_level_tolerance", &Options::online_top_level_tolerance)
-      .def_readwrite("build_rounds", &Options::build_rounds)
-      .def_readwrite("online_refine_radius", &Options::online_refine_radius)
-      .def_readwrite("online_refine_iterations", &Options::online_refine_iterations)
-      .def_readwrite("refine_moved_from_level", &Options::refine_moved_from_level)
-      .def_readwrite("online_refine_max_seeds", &Options::online_refine_max_seeds)
-      .def_readwrite("refine_radius", &Options::refine_radius)
-      .def_readwrite("refine_iterations", &Options::refine_iterations)
-      .def_readwrite("relative_chi2_tolerance", &Options::relative_chi2_tolerance)
-      .def_readwrite("consistency_samples", &Options::consistency_samples)
-      .def_readwrite("consistency_seed", &Options::consistency_seed);
+      .def_readwrite("propagation_rotation", &Options::propagation_rotation, "radians");
+  CAIRN_PY_READWRITE(
+      options, Options, coarse_edge_iterations, final_pass_summarizes_optimum, top_level_iterations,
+      build_top_level_iterations, online_top_level_tolerance, build_rounds, online_refine_radius,
+      online_refine_iterations, refine_moved_from_level, online_refine_max_seeds, refine_radius,
+      refine_iterations, relative_chi2_tolerance, consistency_samples, consistency_seed);
   DefValidate(options, "Raises InvalidArgumentError for a field out of range.");
 
-  py::class_<HierarchyStepStats>(m, "HierarchyStepStats",
-                                 "What one update (or build, refine_around) did.")
-      .def_readonly("new_vertices", &HierarchyStepStats::new_vertices)
-      .def_readonly("new_groups", &HierarchyStepStats::new_groups)
-      .def_readonly("coarse_edges_recomputed", &HierarchyStepStats::coarse_edges_recomputed)
-      .def_readonly("top_level_optimized", &HierarchyStepStats::top_level_optimized)
-      .def_readonly("top_level_iterations", &HierarchyStepStats::top_level_iterations)
-      .def_readonly("top_level_chi2", &HierarchyStepStats::top_level_chi2)
-      .def_readonly("groups_moved", &HierarchyStepStats::groups_moved)
-      .def_readonly("level0_vertices_moved", &HierarchyStepStats::level0_vertices_moved)
-      .def_readonly("refined_vertices", &HierarchyStepStats::refined_vertices)
-      .def_readonly("seconds", &HierarchyStepStats::seconds)
-      .def_readonly("grouping_seconds", &HierarchyStepStats::grouping_seconds)
-      .def_readonly("top_level_seconds", &HierarchyStepStats::top_level_seconds)
-      .def_readonly("propagation_seconds", &HierarchyStepStats::propagation_seconds);
+  py::class_<HierarchyStepStats> stats(m, "HierarchyStepStats",
+                                       "What one update (or build, refine_around) did.");
+  CAIRN_PY_READONLY(stats, HierarchyStepStats, new_vertices, new_groups, coarse_edges_recomputed,
+                    top_level_optimized, top_level_iterations, top_level_chi2, groups_moved,
+                    level0_vertices_moved, refined_vertices, seconds, grouping_seconds,
+                    top_level_seconds, propagation_seconds);
 }
 
 }  // namespace

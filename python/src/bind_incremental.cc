@@ -15,6 +15,7 @@
 #include "cairn/solvers/incremental_optimizer.h"
 #include "enum_property.h"
 #include "errors.h"
+#include "fields.h"
 #include "graph_handle.h"
 #include "incremental_handle.h"
 #include "numpy_io.h"
@@ -94,31 +95,26 @@ Options of IncrementalOptimizer. Keyword arguments set fields.)doc");
                      "Gauss-Newton");
   DefValidate(options, "Raises InvalidArgumentError for a field out of range.");
 
-  py::class_<IncrementalIteration>(m, "IncrementalIteration",
-                                   "One Gauss-Newton iteration of update(), for its callback.")
-      .def_readonly("iteration", &IncrementalIteration::iteration)
-      .def_readonly("max_step", &IncrementalIteration::max_step)
-      .def_readonly("relinearized_variables", &IncrementalIteration::relinearized_variables)
-      .def_readonly("seconds", &IncrementalIteration::seconds);
+  py::class_<IncrementalIteration> iteration(
+      m, "IncrementalIteration", "One Gauss-Newton iteration of update(), for its callback.");
+  CAIRN_PY_READONLY(iteration, IncrementalIteration, iteration, max_step, relinearized_variables,
+                    seconds);
 
-  py::class_<UpdateSummary>(m, "UpdateSummary", "What one update() did.")
+  py::class_<UpdateSummary> summary(m, "UpdateSummary", "What one update() did.");
+  CAIRN_PY_READONLY(summary, UpdateSummary, iterations, relinearized_variables,
+                    relinearized_factors, refactorized, max_step, seconds);
+  summary
       .def_property_readonly(
           "termination",
           [](const UpdateSummary& self) { return std::string(TerminationName(self.termination)); },
           "CONVERGENCE, ITERATION_LIMIT, TIME_LIMIT, USER_STOP or NO_DECREASE (the step ran "
           "away even shortened)")
       .def_property_readonly("converged", &UpdateSummary::converged)
-      .def_readonly("iterations", &UpdateSummary::iterations)
-      .def_readonly("relinearized_variables", &UpdateSummary::relinearized_variables)
-      .def_readonly("relinearized_factors", &UpdateSummary::relinearized_factors)
       .def_readonly(
           "shortened_steps", &UpdateSummary::shortened_steps,
           "steps halved because they ran away (more than doubled their factors' objective)")
-      .def_readonly("refactorized", &UpdateSummary::refactorized)
       .def_readonly("reeliminations", &UpdateSummary::reeliminations,
-                    "relinearizations done by re-eliminating the rows they change in place")
-      .def_readonly("max_step", &UpdateSummary::max_step)
-      .def_readonly("seconds", &UpdateSummary::seconds);
+                    "relinearizations done by re-eliminating the rows they change in place");
 }
 
 }  // namespace

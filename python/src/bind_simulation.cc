@@ -10,6 +10,7 @@
 #include "cairn/toolkit/simulation.h"
 #include "enum_property.h"
 #include "errors.h"
+#include "fields.h"
 #include "graph_handle.h"
 #include "numpy_io.h"
 
@@ -24,18 +25,14 @@ void BindSimulation(py::module_& m) {
 A simulated world: a true trajectory, the loops a detector would find, Gaussian noise on the
 right of each true relative pose (metres, radians per axis). Deterministic for a seed. Keyword
 arguments set fields.)doc");
-  options.def_readwrite("pose_count", &SimulationOptions::pose_count)
-      .def_readwrite("poses_per_ring", &SimulationOptions::poses_per_ring, "sphere; 0: sqrt(N)")
+  CAIRN_PY_READWRITE(options, SimulationOptions, pose_count, translation_sigma, rotation_sigma,
+                     loop_probability, random_loop_closures, seed);
+  options.def_readwrite("poses_per_ring", &SimulationOptions::poses_per_ring, "sphere; 0: sqrt(N)")
       .def_readwrite("levels", &SimulationOptions::levels, "garage: floors")
       .def_readwrite("scale", &SimulationOptions::scale,
                      "metres: sphere radius or step length; 0: the world's default")
-      .def_readwrite("translation_sigma", &SimulationOptions::translation_sigma)
-      .def_readwrite("rotation_sigma", &SimulationOptions::rotation_sigma)
-      .def_readwrite("loop_probability", &SimulationOptions::loop_probability)
       .def_readwrite("outlier_ratio", &SimulationOptions::outlier_ratio,
-                     "fraction of loop closures that are wrong, [0, 1)")
-      .def_readwrite("random_loop_closures", &SimulationOptions::random_loop_closures)
-      .def_readwrite("seed", &SimulationOptions::seed);
+                     "fraction of loop closures that are wrong, [0, 1)");
   DefEnumProperty(options, "world", &SimulationOptions::world, &ParseWorld, &WorldName,
                   "sphere, grid3d (SE3), manhattan, corridor (SE2), garage (SE3)");
 

@@ -6,21 +6,28 @@
 #include "errors.h"
 #include "registry.h"
 
+namespace cairn {
+namespace python {
+namespace {
+
+// Every binder, in the order bindings.h gives (later ones use earlier classes in signatures).
+void BindAll(pybind11::module_& module) {
+  for (void (*bind)(pybind11::module_&) :
+       {RegisterErrors, BindRegistry, BindGraph, BindIo, BindOptimize, BindCovariance,
+        BindIncremental, BindClosureGate, BindHierarchy, BindAnalysis, BindSimulation,
+        BindEvaluation}) {
+    bind(module);
+  }
+}
+
+}  // namespace
+}  // namespace python
+}  // namespace cairn
+
 PYBIND11_MODULE(_cairn, module) {
   module.doc() =
       "cairn: pose-graph SLAM back-end on Ceres Solver (build graphs, optimize, covariances, "
       "incremental and hierarchical solving, graph analysis, simulation, evaluation).";
   module.attr("__version__") = cairn::VersionString();  // the library loaded
-  cairn::python::RegisterErrors(module);
-  cairn::python::BindRegistry(module);
-  cairn::python::BindGraph(module);
-  cairn::python::BindIo(module);
-  cairn::python::BindOptimize(module);
-  cairn::python::BindCovariance(module);
-  cairn::python::BindIncremental(module);
-  cairn::python::BindClosureGate(module);
-  cairn::python::BindHierarchy(module);
-  cairn::python::BindAnalysis(module);
-  cairn::python::BindSimulation(module);
-  cairn::python::BindEvaluation(module);
+  cairn::python::BindAll(module);
 }
