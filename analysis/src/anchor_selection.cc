@@ -9,6 +9,7 @@
 #include <Eigen/Cholesky>
 
 #include "cairn/analysis/weighted_laplacian.h"
+#include "cairn/core/enum_names.h"
 #include "cairn/core/information.h"
 #include "cairn/solvers/block_sparse_cholesky.h"
 #include "cairn/solvers/dynamic_cholesky.h"
@@ -281,16 +282,13 @@ Status AnchorOptions::Validate() const {
   return Status::Ok();
 }
 
+constexpr internal::EnumName<AnchorMethod> kAnchorMethodNames[] = {
+    {AnchorMethod::kGreedy, "greedy"},
+    {AnchorMethod::kGreedyRefactorize, "greedy_refactorize"},
+    {AnchorMethod::kExhaustive, "exhaustive"}};
+
 const char* AnchorMethodName(AnchorMethod method) {
-  switch (method) {
-    case AnchorMethod::kGreedy:
-      return "greedy";
-    case AnchorMethod::kGreedyRefactorize:
-      return "greedy_refactorize";
-    case AnchorMethod::kExhaustive:
-      return "exhaustive";
-  }
-  return "unknown";
+  return internal::EnumNameOf(method, kAnchorMethodNames);
 }
 
 Status SelectAnchors(const GraphStructure& structure, const AnchorOptions& options,

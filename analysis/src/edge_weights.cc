@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "cairn/core/factor_registry.h"
+#include "cairn/core/enum_names.h"
 #include "cairn/core/information.h"
 #include "cairn/solvers/gauge.h"
 
@@ -189,19 +190,13 @@ Status RemoveGauge(const PoseGraph& graph, bool any_full_prior,
 
 }  // namespace
 
-const char* WeightRuleName(WeightRule rule) {
-  switch (rule) {
-    case WeightRule::kGeometricMean:
-      return "geometric_mean";
-    case WeightRule::kTraceMean:
-      return "trace_mean";
-    case WeightRule::kLowerBound:
-      return "lower_bound";
-    case WeightRule::kUpperBound:
-      return "upper_bound";
-  }
-  return "unknown";
-}
+constexpr internal::EnumName<WeightRule> kWeightRuleNames[] = {
+    {WeightRule::kGeometricMean, "geometric_mean"},
+    {WeightRule::kTraceMean, "trace_mean"},
+    {WeightRule::kLowerBound, "lower_bound"},
+    {WeightRule::kUpperBound, "upper_bound"}};
+
+const char* WeightRuleName(WeightRule rule) { return internal::EnumNameOf(rule, kWeightRuleNames); }
 
 Status IsotropicWeights(const Eigen::MatrixXd& information, int translation_dim, WeightRule rule,
                         double* translation_weight, double* rotation_weight) {

@@ -1,25 +1,19 @@
 #include "cairn/core/status.h"
 
+#include "cairn/core/enum_names.h"
+
 namespace cairn {
 namespace {
 
-const char* CodeName(Status::Code code) {
-  switch (code) {
-    case Status::Code::kOk:
-      return "OK";
-    case Status::Code::kInvalidArgument:
-      return "invalid argument";
-    case Status::Code::kNotFound:
-      return "not found";
-    case Status::Code::kIoError:
-      return "I/O error";
-    case Status::Code::kFailedPrecondition:
-      return "failed precondition";
-    case Status::Code::kInternal:
-      return "internal error";
-  }
-  return "unknown";
-}
+constexpr internal::EnumName<Status::Code> kCodeNames[] = {
+    {Status::Code::kOk, "OK"},
+    {Status::Code::kInvalidArgument, "invalid argument"},
+    {Status::Code::kNotFound, "not found"},
+    {Status::Code::kIoError, "I/O error"},
+    {Status::Code::kFailedPrecondition, "failed precondition"},
+    {Status::Code::kInternal, "internal error"}};
+
+const char* CodeName(Status::Code code) { return internal::EnumNameOf(code, kCodeNames); }
 
 }  // namespace
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "cairn/core/enum_names.h"
 #include "cairn/core/robust_kernel.h"
 #include "cairn/core/variable_type.h"
 #include "cairn/solvers/graph_problem.h"
@@ -11,20 +12,15 @@
 
 namespace cairn {
 
+constexpr internal::EnumName<UpdateSummary::Termination> kTerminationNames[] = {
+    {UpdateSummary::Termination::kConvergence, "CONVERGENCE"},
+    {UpdateSummary::Termination::kIterationLimit, "ITERATION_LIMIT"},
+    {UpdateSummary::Termination::kTimeLimit, "TIME_LIMIT"},
+    {UpdateSummary::Termination::kUserStop, "USER_STOP"},
+    {UpdateSummary::Termination::kNoDecrease, "NO_DECREASE"}};
+
 const char* TerminationName(UpdateSummary::Termination termination) {
-  switch (termination) {
-    case UpdateSummary::Termination::kConvergence:
-      return "CONVERGENCE";
-    case UpdateSummary::Termination::kIterationLimit:
-      return "ITERATION_LIMIT";
-    case UpdateSummary::Termination::kTimeLimit:
-      return "TIME_LIMIT";
-    case UpdateSummary::Termination::kUserStop:
-      return "USER_STOP";
-    case UpdateSummary::Termination::kNoDecrease:
-      return "NO_DECREASE";
-  }
-  return "UNKNOWN";
+  return internal::EnumNameOf(termination, kTerminationNames, "UNKNOWN");
 }
 
 Status IncrementalOptions::Validate() const {
