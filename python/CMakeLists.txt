@@ -43,7 +43,8 @@ pybind11_add_module(cairn_python MODULE NO_EXTRAS
   src/bind_analysis.cc
   src/bind_simulation.cc
   src/bind_evaluation.cc)
-target_link_libraries(cairn_python PRIVATE cairn::cairn)
+find_package(nlohmann_json 3 REQUIRED)  # fields.h
+target_link_libraries(cairn_python PRIVATE cairn::cairn nlohmann_json::nlohmann_json)
 target_compile_options(cairn_python PRIVATE -Wall -Wextra)
 set_target_properties(cairn_python PROPERTIES OUTPUT_NAME _cairn
   LIBRARY_OUTPUT_DIRECTORY "${CAIRN_PYTHON_PACKAGE_DIR}")

@@ -65,13 +65,12 @@ void BindAnalysis(py::module_& m) {
   py::class_<DOptimality> d_optimality(m, "DOptimality", R"doc(
 D-optimality (log det of the Fisher information): the graph-structure approximation
 d_t tau_t + d_r tau_r, with rigorous lower and upper bounds (Khosoussi et al., IJRR 2019).)doc");
-  CAIRN_PY_READONLY(d_optimality, DOptimality, approximation, lower, upper, translation_tau,
-                    rotation_tau, dimension);
+  CAIRN_PY_READONLY(d_optimality, approximation, lower, upper, translation_tau, rotation_tau,
+                    dimension);
 
   py::class_<TreeConnectivity> connectivity(
       m, "TreeConnectivity", "Log weighted numbers of spanning trees (tau) of the graph.");
-  CAIRN_PY_READONLY(connectivity, TreeConnectivity, translation, rotation, unweighted,
-                    reduced_size);
+  CAIRN_PY_READONLY(connectivity, translation, rotation, unweighted, reduced_size);
 
   py::class_<AnchorPick>(m, "AnchorPick", "One chosen anchor.")
       .def_readonly("id", &AnchorPick::id)
@@ -79,8 +78,7 @@ d_t tau_t + d_r tau_r, with rigorous lower and upper bounds (Khosoussi et al., I
       .def_readonly("seconds", &AnchorPick::seconds);
 
   py::class_<AnchorSelection> selection(m, "AnchorSelection", "What select_anchors chose.");
-  CAIRN_PY_READONLY(selection, AnchorSelection, initial_objective, picks, gain_evaluations,
-                    factorizations, seconds);
+  CAIRN_PY_READONLY(selection, initial_objective, picks, gain_evaluations, factorizations, seconds);
   selection.def_property_readonly(
       "ids",
       [](const AnchorSelection& self) {

@@ -68,8 +68,8 @@ void BindOptionsAndRecords(py::module_& m) {
 
   py::class_<ClosureGateSummary> summary(m, "ClosureGateSummary",
                                          "What one update() of the gate did.");
-  CAIRN_PY_READONLY(summary, ClosureGateSummary, judged, pairs, accepted, supported, revived,
-                    rejected, unit_variance, optimizer_updates, last_update, gate_seconds, seconds);
+  CAIRN_PY_READONLY(summary, judged, pairs, accepted, supported, revived, rejected, unit_variance,
+                    optimizer_updates, last_update, gate_seconds, seconds);
   summary.def_readonly("deferred", &ClosureGateSummary::deferred, "deferred after this update")
       .def_readonly("iterations", &ClosureGateSummary::iterations, "over its optimizer updates")
       .def_readonly("converged", &ClosureGateSummary::converged, "every one of them");

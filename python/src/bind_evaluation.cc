@@ -85,12 +85,12 @@ void BindResults(py::module_& m) {
   py::class_<Alignment> alignment(
       m, "Alignment",
       "x_gt = scale * rotation @ x_est + translation (estimate into the ground-truth frame).");
-  CAIRN_PY_READONLY(alignment, Alignment, rotation, translation, scale);
+  CAIRN_PY_READONLY(alignment, rotation, translation, scale);
   alignment.def_property_readonly("rotation_angle", &Alignment::RotationAngle, "radians");
 
   py::class_<ErrorStatistics> statistics(m, "ErrorStatistics",
                                          "Summary of per-pose errors (std and median as numpy's).");
-  CAIRN_PY_READONLY(statistics, ErrorStatistics, count, rmse, mean, median, std, min, max);
+  CAIRN_PY_READONLY(statistics, count, rmse, mean, median, std, min, max);
 
   py::class_<AteResult>(m, "AteResult", "Absolute trajectory error (metres).")
       .def_readonly("alignment", &AteResult::alignment)

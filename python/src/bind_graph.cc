@@ -64,7 +64,7 @@ One measurement: its type's `tag` (e.g. "EDGE_SE2"), the vertex ids it connects 
 its type declares), the measurement values (the type's layout), the information matrix
 (error_size square, symmetric positive definite) and a robust kernel. Plain data: it is checked
 when added to a graph.)doc");
-  CAIRN_PY_READWRITE(factor_class, Factor, tag, vertices, measurement, information, robust);
+  CAIRN_PY_READWRITE(factor_class, tag, vertices, measurement, information, robust);
   factor_class
       .def(py::init([](std::string tag, std::vector<VertexId> vertices,
                        const py::handle& measurement, Eigen::MatrixXd information,

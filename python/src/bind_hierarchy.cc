@@ -70,7 +70,7 @@ Keyword arguments set fields.)doc");
       .def_readwrite("propagation_translation", &Options::propagation_translation, "metres")
       .def_readwrite("propagation_rotation", &Options::propagation_rotation, "radians");
   CAIRN_PY_READWRITE(
-      options, Options, coarse_edge_iterations, final_pass_summarizes_optimum, top_level_iterations,
+      options, coarse_edge_iterations, final_pass_summarizes_optimum, top_level_iterations,
       build_top_level_iterations, online_top_level_tolerance, build_rounds, online_refine_radius,
       online_refine_iterations, refine_moved_from_level, online_refine_max_seeds, refine_radius,
       refine_iterations, relative_chi2_tolerance, consistency_samples, consistency_seed);
@@ -78,10 +78,10 @@ Keyword arguments set fields.)doc");
 
   py::class_<HierarchyStepStats> stats(m, "HierarchyStepStats",
                                        "What one update (or build, refine_around) did.");
-  CAIRN_PY_READONLY(stats, HierarchyStepStats, new_vertices, new_groups, coarse_edges_recomputed,
-                    top_level_optimized, top_level_iterations, top_level_chi2, groups_moved,
-                    level0_vertices_moved, refined_vertices, seconds, grouping_seconds,
-                    top_level_seconds, propagation_seconds);
+  CAIRN_PY_READONLY(stats, new_vertices, new_groups, coarse_edges_recomputed, top_level_optimized,
+                    top_level_iterations, top_level_chi2, groups_moved, level0_vertices_moved,
+                    refined_vertices, seconds, grouping_seconds, top_level_seconds,
+                    propagation_seconds);
 }
 
 }  // namespace

@@ -97,12 +97,11 @@ Options of IncrementalOptimizer. Keyword arguments set fields.)doc");
 
   py::class_<IncrementalIteration> iteration(
       m, "IncrementalIteration", "One Gauss-Newton iteration of update(), for its callback.");
-  CAIRN_PY_READONLY(iteration, IncrementalIteration, iteration, max_step, relinearized_variables,
-                    seconds);
+  CAIRN_PY_READONLY(iteration, iteration, max_step, relinearized_variables, seconds);
 
   py::class_<UpdateSummary> summary(m, "UpdateSummary", "What one update() did.");
-  CAIRN_PY_READONLY(summary, UpdateSummary, iterations, relinearized_variables,
-                    relinearized_factors, refactorized, max_step, seconds);
+  CAIRN_PY_READONLY(summary, iterations, relinearized_variables, relinearized_factors, refactorized,
+                    max_step, seconds);
   summary
       .def_property_readonly(
           "termination",

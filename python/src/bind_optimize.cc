@@ -50,7 +50,7 @@ void BindOptimizerOptions(py::module_& m) {
   py::class_<Options> options = OptionsClass<Options>(m, "OptimizerOptions", R"doc(
 Options of optimize(); the defaults are the command-line tool's. Keyword arguments set fields:
 OptimizerOptions(max_iterations=50, initial_guess="estimates").)doc");
-  CAIRN_PY_READWRITE(options, Options, max_iterations, initial_trust_region_radius, num_threads,
+  CAIRN_PY_READWRITE(options, max_iterations, initial_trust_region_radius, num_threads,
                      gradient_tolerance, parameter_tolerance);
   options
       .def_readwrite("align_to_priors", &Options::align_to_priors,
@@ -78,12 +78,12 @@ void BindSummaries(py::module_& m) {
 What every solver reports. chi2 is g2o's convention (sum of e^T Omega e, twice Ceres' cost),
 without robust kernels. `termination`: CONVERGENCE, NO_CONVERGENCE, FAILURE or a solver's own;
 `converged` is whether the convergence test fired.)doc");
-  CAIRN_PY_READONLY(solve_summary, SolveSummary, vertices, factors, components, initial_chi2,
-                    final_chi2, iterations, solve_seconds, total_seconds, termination, converged);
+  CAIRN_PY_READONLY(solve_summary, vertices, factors, components, initial_chi2, final_chi2,
+                    iterations, solve_seconds, total_seconds, termination, converged);
 
   py::class_<IterationRecord> iteration(m, "IterationRecord",
                                         "One minimizer iteration (0: the start).");
-  CAIRN_PY_READONLY(iteration, IterationRecord, iteration, step_accepted);
+  CAIRN_PY_READONLY(iteration, iteration, step_accepted);
   iteration.def_readonly("chi2", &IterationRecord::chi2, "objective after it (robust if kernels)")
       .def_readonly("seconds", &IterationRecord::seconds, "since the solve started");
 
@@ -91,20 +91,19 @@ without robust kernels. `termination`: CONVERGENCE, NO_CONVERGENCE, FAILURE or a
       m, "PriorAlignmentReport",
       "How a composed guess was moved onto the priors, per component: rigidly, onto one pose "
       "prior, or translated.");
-  CAIRN_PY_READONLY(alignment, PriorAlignmentReport, rigid, pose, translated);
+  CAIRN_PY_READONLY(alignment, rigid, pose, translated);
 
   py::class_<InitialGuessReport> guess(m, "InitialGuessReport", "Where a solve started.");
   guess.def_property_readonly(
       "used", [](const InitialGuessReport& self) { return InitialGuessName(self.used); },
       "the guess used (what 'auto' chose)");
-  CAIRN_PY_READONLY(guess, InitialGuessReport, estimates_chi2, guess_chi2, fallback_reason, aligned,
-                    alignment, seconds);
+  CAIRN_PY_READONLY(guess, estimates_chi2, guess_chi2, fallback_reason, aligned, alignment,
+                    seconds);
 
   py::class_<OptimizerSummary, SolveSummary> summary(m, "OptimizerSummary", "What optimize() did.");
-  CAIRN_PY_READONLY(summary, OptimizerSummary, rotation_constant_vertices, final_objective,
-                    initial_guess, ordering, minimizer, ordering_seconds, build_seconds,
-                    preprocessor_seconds, minimizer_seconds, linear_solver_seconds, linear_solves,
-                    ceres_report, trace);
+  CAIRN_PY_READONLY(summary, rotation_constant_vertices, final_objective, initial_guess, ordering,
+                    minimizer, ordering_seconds, build_seconds, preprocessor_seconds,
+                    minimizer_seconds, linear_solver_seconds, linear_solves, ceres_report, trace);
   summary
       .def_readonly("constant_vertices", &OptimizerSummary::constant_vertices,
                     "held constant: one gauge vertex per component without priors, and the "
@@ -122,8 +121,8 @@ void BindGnc(py::module_& m) {
   py::class_<GncOptions> options = OptionsClass<GncOptions>(m, "GncOptions", R"doc(
 Graduated non-convexity over the loop closures (Yang et al., RA-L 2020). Keyword arguments set
 fields.)doc");
-  CAIRN_PY_READWRITE(options, GncOptions, inlier_probability, mu_factor, max_steps,
-                     weight_tolerance, iterations_per_step, refine_kept);
+  CAIRN_PY_READWRITE(options, inlier_probability, mu_factor, max_steps, weight_tolerance,
+                     iterations_per_step, refine_kept);
   DefEnumProperty(options, "loss", &GncOptions::loss, &ParseGncLoss, &GncLossName,
                   "tls (truncated least squares) or gm (Geman-McClure)");
   DefEnumProperty(
@@ -135,7 +134,7 @@ fields.)doc");
   summary.def_readonly("weights", &GncSummary::weights, "per factor, its final weight")
       .def_readonly("rejected", &GncSummary::rejected, "factor indices of rejected closures")
       .def_readonly("kept", &GncSummary::kept, "factor indices of kept closures");
-  CAIRN_PY_READONLY(summary, GncSummary, steps, final_mu, kept_chi2);
+  CAIRN_PY_READONLY(summary, steps, final_mu, kept_chi2);
 
   DefSolver(m, "optimize_gnc", &OptimizeGnc, "GncOptions()",
             "Optimizes in place with graduated non-convexity over the loop closures; odometry and "
@@ -147,16 +146,15 @@ void BindConsistentOptimization(py::module_& m) {
       OptionsClass<ConsistencyOptions>(m, "ConsistencyOptions", R"doc(
 The loop closures' pairwise consistency (loop_closure_consistency.h). Keyword arguments set
 fields.)doc");
-  CAIRN_PY_READWRITE(check, ConsistencyOptions, inlier_probability, max_neighbours, min_support);
+  CAIRN_PY_READWRITE(check, inlier_probability, max_neighbours, min_support);
   check.def_readwrite("window", &ConsistencyOptions::window,
                       "closures compared when their ends lie within this many odometry steps");
   py::class_<ConsistentOptimizationOptions> options =
       OptionsClass<ConsistentOptimizationOptions>(m, "ConsistentOptimizationOptions", R"doc(
 The solve that keeps the consistent loop closures (consistent_optimization.h). Keyword
 arguments set fields.)doc");
-  CAIRN_PY_READWRITE(options, ConsistentOptimizationOptions, consistency, admit_probability,
-                     map_probability, max_map_checks, max_cluster_check, max_cluster_passes,
-                     max_rounds);
+  CAIRN_PY_READWRITE(options, consistency, admit_probability, map_probability, max_map_checks,
+                     max_cluster_check, max_cluster_passes, max_rounds);
   options
       .def_readwrite("pairwise_only", &ConsistentOptimizationOptions::pairwise_only,
                      "keep the loop closures the pairwise check finds supported and solve once "
@@ -165,12 +163,12 @@ arguments set fields.)doc");
                      "every solve's OptimizerOptions (the first starts from its initial_guess)");
 
   py::class_<ConsistencyReport> report(m, "ConsistencyReport", "What the pairwise check found.");
-  CAIRN_PY_READONLY(report, ConsistencyReport, supported, unsupported, rejected, unchecked,
-                    clusters, pairs, inconsistent_pairs);
+  CAIRN_PY_READONLY(report, supported, unsupported, rejected, unchecked, clusters, pairs,
+                    inconsistent_pairs);
   using Summary = ConsistentOptimizationSummary;
   py::class_<Summary, SolveSummary> summary(m, "ConsistentOptimizationSummary",
                                             "What optimize_consistent() did.");
-  CAIRN_PY_READONLY(summary, Summary, consistency, rounds, kept_chi2);
+  CAIRN_PY_READONLY(summary, consistency, rounds, kept_chi2);
   summary.def_readonly("kept", &Summary::kept, "factor indices of kept closures")
       .def_readonly("rejected", &Summary::rejected, "factor indices of rejected closures");
 
@@ -212,7 +210,7 @@ void BindCycleSpace(py::module_& m) {
   py::class_<CycleOptions> options = OptionsClass<CycleOptions>(m, "CycleSolverOptions", R"doc(
 The cycle-space solver (Kelly & Unnikrishnan): one variable per relative-pose factor, hard loop
 equations. Keyword arguments set fields.)doc");
-  CAIRN_PY_READWRITE(options, CycleOptions, line_search, max_iterations, max_inner_iterations,
+  CAIRN_PY_READWRITE(options, line_search, max_iterations, max_inner_iterations,
                      constraint_tolerance, function_tolerance, stall_tolerance,
                      max_reduced_products, max_reduced_nonzeros);
   options.def_readwrite("path_equations", &CycleOptions::path_equations,
@@ -228,8 +226,8 @@ equations. Keyword arguments set fields.)doc");
 
   py::class_<CycleSolverSummary, SolveSummary> summary(m, "CycleSolverSummary",
                                                        "What optimize_cycle_space() did.");
-  CAIRN_PY_READONLY(summary, CycleSolverSummary, edges, loops, path_equations, loop_steps,
-                    reduced_nonzeros, inner_iterations, line_search_steps, second_order_corrections,
+  CAIRN_PY_READONLY(summary, edges, loops, path_equations, loop_steps, reduced_nonzeros,
+                    inner_iterations, line_search_steps, second_order_corrections,
                     merit_evaluations, line_search_seconds, edge_chi2, max_loop_residual,
                     basis_seconds);
 

@@ -25,8 +25,8 @@ void BindSimulation(py::module_& m) {
 A simulated world: a true trajectory, the loops a detector would find, Gaussian noise on the
 right of each true relative pose (metres, radians per axis). Deterministic for a seed. Keyword
 arguments set fields.)doc");
-  CAIRN_PY_READWRITE(options, SimulationOptions, pose_count, translation_sigma, rotation_sigma,
-                     loop_probability, random_loop_closures, seed);
+  CAIRN_PY_READWRITE(options, pose_count, translation_sigma, rotation_sigma, loop_probability,
+                     random_loop_closures, seed);
   options.def_readwrite("poses_per_ring", &SimulationOptions::poses_per_ring, "sphere; 0: sqrt(N)")
       .def_readwrite("levels", &SimulationOptions::levels, "garage: floors")
       .def_readwrite("scale", &SimulationOptions::scale,
