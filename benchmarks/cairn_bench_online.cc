@@ -208,14 +208,14 @@ void PrintHierarchy(const HierarchyRun& run, double batch_chi2) {
   std::printf(
       "hierarchy               %s; over the replay: %d coarse edges recomputed, top level "
       "optimized %d times (%d GN iterations), %d groups moved (%d level-0 vertex moves)\n",
-      run.description.c_str(), totals.coarse_edges_recomputed, totals.top_level_optimizations,
-      totals.top_level_iterations, totals.groups_moved, totals.level0_vertices_moved);
+      run.description.c_str(), totals.sum.coarse_edges_recomputed, totals.top_level_optimizations,
+      totals.sum.top_level_iterations, totals.sum.groups_moved, totals.sum.level0_vertices_moved);
   const cairn::HierarchyStepStats& slowest = totals.slowest;
   std::printf(
       "hierarchy time by phase grouping+coarse edges %.2f s, top level %.2f s, "
       "propagation+refinement %.2f s; slowest update #%d: %.1f ms = %.1f + %.1f + %.1f ms (%d "
       "coarse edges, top level %s %d iterations, %d groups moved)\n",
-      totals.grouping_seconds, totals.top_level_seconds, totals.propagation_seconds,
+      totals.sum.grouping_seconds, totals.sum.top_level_seconds, totals.sum.propagation_seconds,
       totals.slowest_update, 1e3 * slowest.seconds, 1e3 * slowest.grouping_seconds,
       1e3 * slowest.top_level_seconds, 1e3 * slowest.propagation_seconds,
       slowest.coarse_edges_recomputed, slowest.top_level_optimized ? "optimized" : "not optimized,",
@@ -436,10 +436,10 @@ Json ResultJson(const std::string& dataset, int vertices, int steps, const Batch
                {"converged", batch.summary.converged && hierarchy.final_summary.converged},
                {"final_pass_iterations", hierarchy.final_summary.iterations},
                {"hierarchy", hierarchy.description},
-               {"coarse_edges_recomputed", totals.coarse_edges_recomputed},
+               {"coarse_edges_recomputed", totals.sum.coarse_edges_recomputed},
                {"top_level_optimizations", totals.top_level_optimizations},
-               {"groups_moved", totals.groups_moved},
-               {"level0_vertex_moves", totals.level0_vertices_moved},
+               {"groups_moved", totals.sum.groups_moved},
+               {"level0_vertex_moves", totals.sum.level0_vertices_moved},
                {"baseline", FLAGS_baseline}});
   if (FLAGS_baseline) {
     json.update({{"baseline_avg_step_ms", baseline.times.Average()},

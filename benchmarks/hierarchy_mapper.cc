@@ -38,15 +38,19 @@ Status HierarchyMapper::AddStep(const ReplayStep& step) {
   CAIRN_RETURN_IF_ERROR(impl_->hierarchy->Update(&stats));
   HierarchyUpdateTotals& totals = impl_->totals;
   ++totals.updates;
-  totals.new_groups += stats.new_groups;
-  totals.coarse_edges_recomputed += stats.coarse_edges_recomputed;
   totals.top_level_optimizations += stats.top_level_optimized ? 1 : 0;
-  totals.top_level_iterations += stats.top_level_iterations;
-  totals.groups_moved += stats.groups_moved;
-  totals.level0_vertices_moved += stats.level0_vertices_moved;
-  totals.grouping_seconds += stats.grouping_seconds;
-  totals.top_level_seconds += stats.top_level_seconds;
-  totals.propagation_seconds += stats.propagation_seconds;
+  HierarchyStepStats& sum = totals.sum;
+  sum.new_vertices += stats.new_vertices;
+  sum.new_groups += stats.new_groups;
+  sum.coarse_edges_recomputed += stats.coarse_edges_recomputed;
+  sum.top_level_iterations += stats.top_level_iterations;
+  sum.groups_moved += stats.groups_moved;
+  sum.level0_vertices_moved += stats.level0_vertices_moved;
+  sum.refined_vertices += stats.refined_vertices;
+  sum.seconds += stats.seconds;
+  sum.grouping_seconds += stats.grouping_seconds;
+  sum.top_level_seconds += stats.top_level_seconds;
+  sum.propagation_seconds += stats.propagation_seconds;
   if (totals.slowest_update < 0 || stats.seconds > totals.slowest.seconds) {
     totals.slowest = stats;
     totals.slowest_update = totals.updates - 1;

@@ -14,19 +14,13 @@
 namespace cairn {
 namespace internal {
 
-// HierarchyStepStats summed over a replay: where the online work went.
+// HierarchyStepStats over a replay: where the online work went.
 struct HierarchyUpdateTotals {
   int updates = 0;
-  int new_groups = 0;
-  int coarse_edges_recomputed = 0;
-  int top_level_optimizations = 0;
-  int top_level_iterations = 0;
-  int groups_moved = 0;
-  int level0_vertices_moved = 0;
-  // Wall time by phase (HierarchyStepStats' *_seconds), summed.
-  double grouping_seconds = 0.0;
-  double top_level_seconds = 0.0;
-  double propagation_seconds = 0.0;
+  int top_level_optimizations = 0;  // updates that optimized the top level
+  // Each count and *_seconds field summed over the updates (top_level_optimized and
+  // top_level_chi2 are left as they were).
+  HierarchyStepStats sum;
   // The longest Update and its index among the updates (0-based), to see what bounds the max step.
   HierarchyStepStats slowest;
   int slowest_update = -1;

@@ -10,8 +10,7 @@ cairn_add_module(factors
     src/particle_prior.cc
     src/pose_variables.cc
     src/point_variables.cc
-    src/point_observation_se2.cc
-    src/point_observation_se3.cc
+    src/point_observation.cc
     src/builtin_factors.cc
     src/factor_type_util.cc
     src/graph_builders.cc

@@ -13,8 +13,7 @@
 #include <Eigen/Core>
 
 #include "cairn/core/pose_graph.h"
-#include "cairn/factors/point_observation_se2.h"
-#include "cairn/factors/point_observation_se3.h"
+#include "cairn/factors/point_observation.h"
 #include "cairn/factors/point_variables.h"
 #include "cairn/factors/pose_variables.h"
 #include "gtest/gtest.h"

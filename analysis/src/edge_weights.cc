@@ -7,8 +7,8 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "cairn/core/factor_registry.h"
 #include "cairn/core/enum_names.h"
+#include "cairn/core/factor_registry.h"
 #include "cairn/core/information.h"
 #include "cairn/solvers/gauge.h"
 

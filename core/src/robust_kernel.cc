@@ -21,13 +21,8 @@ constexpr internal::EnumName<RobustKernel::Type> kRobustKernelTypeNames[] = {
     {RobustKernel::Type::kTukey, "tukey"},
     {RobustKernel::Type::kDcs, "dcs"}};
 
-Status ParseRobustKernelType(const std::string& name, RobustKernel::Type* type) {
-  return internal::ParseEnumName(name, kRobustKernelTypeNames, "robust kernel", type);
-}
-
-const char* RobustKernelTypeName(RobustKernel::Type type) {
-  return internal::EnumNameOf(type, kRobustKernelTypeNames);
-}
+CAIRN_ENUM_NAME_FUNCTIONS(RobustKernel::Type, kRobustKernelTypeNames, "robust kernel",
+                          ParseRobustKernelType, RobustKernelTypeName)
 
 std::unique_ptr<ceres::LossFunction> MakeLossFunction(const RobustKernel& kernel) {
   switch (kernel.type) {

@@ -3,8 +3,7 @@
 #include <initializer_list>
 
 #include "cairn/factors/loop_cycle.h"
-#include "cairn/factors/point_observation_se2.h"
-#include "cairn/factors/point_observation_se3.h"
+#include "cairn/factors/point_observation.h"
 #include "cairn/factors/point_variables.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/pose_variables.h"

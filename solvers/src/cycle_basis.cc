@@ -186,13 +186,8 @@ void AddFundamentalLoops(const Adjacency& adjacency, const std::vector<bool>& in
 constexpr internal::EnumName<CycleBasisKind> kCycleBasisKindNames[] = {
     {CycleBasisKind::kFundamental, "fundamental"}, {CycleBasisKind::kShortCycles, "short"}};
 
-Status ParseCycleBasisKind(const std::string& name, CycleBasisKind* kind) {
-  return internal::ParseEnumName(name, kCycleBasisKindNames, "cycle basis", kind);
-}
-
-const char* CycleBasisKindName(CycleBasisKind kind) {
-  return internal::EnumNameOf(kind, kCycleBasisKindNames);
-}
+CAIRN_ENUM_NAME_FUNCTIONS(CycleBasisKind, kCycleBasisKindNames, "cycle basis", ParseCycleBasisKind,
+                          CycleBasisKindName)
 
 Status BuildCycleBasis(const PoseGraph& graph, CycleBasis* basis, CycleBasisKind kind) {
   const int n = static_cast<int>(graph.vertices().size());

@@ -48,13 +48,8 @@ constexpr internal::EnumName<CycleSolverOptions::Method> kCycleMethodNames[] = {
     {CycleSolverOptions::Method::kLagrange, "lagrange"},
     {CycleSolverOptions::Method::kAugmentedLagrangian, "augmented_lagrangian"}};
 
-Status ParseCycleMethod(const std::string& name, CycleSolverOptions::Method* method) {
-  return internal::ParseEnumName(name, kCycleMethodNames, "cycle method", method);
-}
-
-const char* CycleMethodName(CycleSolverOptions::Method method) {
-  return internal::EnumNameOf(method, kCycleMethodNames);
-}
+CAIRN_ENUM_NAME_FUNCTIONS(CycleSolverOptions::Method, kCycleMethodNames, "cycle method",
+                          ParseCycleMethod, CycleMethodName)
 
 Status OptimizeCycleSpace(PoseGraph* graph, const CycleSolverOptions& options,
                           CycleSolverSummary* summary) {

@@ -79,11 +79,7 @@ internal::FreeBlockStructure WithoutZeroWeights(const internal::FreeBlockStructu
 constexpr internal::EnumName<Loss> kGncLossNames[] = {{Loss::kTruncatedLeastSquares, "tls"},
                                                       {Loss::kGemanMcClure, "gm"}};
 
-Status ParseGncLoss(const std::string& name, GncOptions::Loss* loss) {
-  return internal::ParseEnumName(name, kGncLossNames, "GNC loss", loss);
-}
-
-const char* GncLossName(GncOptions::Loss loss) { return internal::EnumNameOf(loss, kGncLossNames); }
+CAIRN_ENUM_NAME_FUNCTIONS(GncOptions::Loss, kGncLossNames, "GNC loss", ParseGncLoss, GncLossName)
 
 Status GncOptions::Validate() const {
   if (!(inlier_probability > 0.0 && inlier_probability < 1.0))

@@ -35,13 +35,8 @@ constexpr internal::EnumName<InitialGuess> kInitialGuessNames[] = {
     {InitialGuess::kChordal, "chordal"},
     {InitialGuess::kAuto, "auto"}};
 
-Status ParseInitialGuess(const std::string& name, InitialGuess* guess) {
-  return internal::ParseEnumName(name, kInitialGuessNames, "initial guess", guess);
-}
-
-const char* InitialGuessName(InitialGuess guess) {
-  return internal::EnumNameOf(guess, kInitialGuessNames, "?");
-}
+CAIRN_ENUM_NAME_FUNCTIONS(InitialGuess, kInitialGuessNames, "initial guess", ParseInitialGuess,
+                          InitialGuessName)
 
 Status ApplyInitialGuess(InitialGuess guess, bool align_to_priors, PoseGraph* graph,
                          InitialGuessReport* report) {

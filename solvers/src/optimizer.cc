@@ -179,24 +179,14 @@ constexpr internal::EnumName<OptimizerOptions::Ordering> kOrderingNames[] = {
     {OptimizerOptions::Ordering::kCeres, "ceres"},
     {OptimizerOptions::Ordering::kNestedDissection, "metis"}};
 
-Status ParseOrdering(const std::string& name, OptimizerOptions::Ordering* ordering) {
-  return internal::ParseEnumName(name, kOrderingNames, "ordering", ordering);
-}
-
-const char* OrderingName(OptimizerOptions::Ordering ordering) {
-  return internal::EnumNameOf(ordering, kOrderingNames);
-}
+CAIRN_ENUM_NAME_FUNCTIONS(OptimizerOptions::Ordering, kOrderingNames, "ordering", ParseOrdering,
+                          OrderingName)
 
 constexpr internal::EnumName<OptimizerOptions::Minimizer> kMinimizerNames[] = {
     {OptimizerOptions::Minimizer::kAuto, "auto"}, {OptimizerOptions::Minimizer::kCeres, "ceres"}};
 
-Status ParseMinimizer(const std::string& name, OptimizerOptions::Minimizer* minimizer) {
-  return internal::ParseEnumName(name, kMinimizerNames, "minimizer", minimizer);
-}
-
-const char* MinimizerName(OptimizerOptions::Minimizer minimizer) {
-  return internal::EnumNameOf(minimizer, kMinimizerNames);
-}
+CAIRN_ENUM_NAME_FUNCTIONS(OptimizerOptions::Minimizer, kMinimizerNames, "minimizer", ParseMinimizer,
+                          MinimizerName)
 
 Status OptimizerOptions::Validate() const {
   if (max_iterations < 0) return Status::InvalidArgument("max_iterations must be >= 0");
@@ -217,25 +207,15 @@ constexpr internal::EnumName<OptimizerOptions::Algorithm> kAlgorithmNames[] = {
     {OptimizerOptions::Algorithm::kGaussNewton, "gn"},
     {OptimizerOptions::Algorithm::kDogleg, "dogleg"}};
 
-Status ParseAlgorithm(const std::string& name, OptimizerOptions::Algorithm* algorithm) {
-  return internal::ParseEnumName(name, kAlgorithmNames, "solver", algorithm);
-}
+CAIRN_ENUM_NAME_FUNCTIONS(OptimizerOptions::Algorithm, kAlgorithmNames, "solver", ParseAlgorithm,
+                          AlgorithmName)
 
 constexpr internal::EnumName<OptimizerOptions::SparseLibrary> kSparseLibraryNames[] = {
     {OptimizerOptions::SparseLibrary::kSuiteSparse, "suitesparse"},
     {OptimizerOptions::SparseLibrary::kEigen, "eigen"}};
 
-Status ParseSparseLibrary(const std::string& name, OptimizerOptions::SparseLibrary* library) {
-  return internal::ParseEnumName(name, kSparseLibraryNames, "sparse library", library);
-}
-
-const char* AlgorithmName(OptimizerOptions::Algorithm algorithm) {
-  return internal::EnumNameOf(algorithm, kAlgorithmNames, "?");
-}
-
-const char* SparseLibraryName(OptimizerOptions::SparseLibrary library) {
-  return internal::EnumNameOf(library, kSparseLibraryNames);
-}
+CAIRN_ENUM_NAME_FUNCTIONS(OptimizerOptions::SparseLibrary, kSparseLibraryNames, "sparse library",
+                          ParseSparseLibrary, SparseLibraryName)
 
 Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSummary* summary) {
   const auto start = std::chrono::steady_clock::now();

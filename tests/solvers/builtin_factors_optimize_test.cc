@@ -20,7 +20,7 @@
 #include "cairn/core/pose_graph.h"
 #include "cairn/core/spanning_tree.h"
 #include "cairn/factors/builtin_factors.h"
-#include "cairn/factors/point_observation_se3.h"
+#include "cairn/factors/point_observation.h"
 #include "cairn/solvers/optimizer.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"

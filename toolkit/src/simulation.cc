@@ -109,11 +109,7 @@ constexpr internal::EnumName<World> kWorldNames[] = {{World::kSphere, "sphere"},
                                                      {World::kCorridor, "corridor"},
                                                      {World::kGarage, "garage"}};
 
-Status ParseWorld(const std::string& name, World* world) {
-  return internal::ParseEnumName(name, kWorldNames, "world", world);
-}
-
-const char* WorldName(World world) { return internal::EnumNameOf(world, kWorldNames); }
+CAIRN_ENUM_NAME_FUNCTIONS(World, kWorldNames, "world", ParseWorld, WorldName)
 
 bool IsPlanarWorld(World world) { return world == World::kManhattan || world == World::kCorridor; }
 

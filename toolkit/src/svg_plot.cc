@@ -171,11 +171,7 @@ constexpr double kTickLabelGap = 8.0;
 constexpr internal::EnumName<PlotView> kPlotViewNames[] = {{PlotView::kXY, "xy"},
                                                            {PlotView::kXZ, "xz"}};
 
-Status ParsePlotView(const std::string& name, PlotView* view) {
-  return internal::ParseEnumName(name, kPlotViewNames, "plot view", view);
-}
-
-const char* PlotViewName(PlotView view) { return internal::EnumNameOf(view, kPlotViewNames); }
+CAIRN_ENUM_NAME_FUNCTIONS(PlotView, kPlotViewNames, "plot view", ParsePlotView, PlotViewName)
 
 Eigen::Vector2d ProjectToPlane(const Eigen::Vector3d& world, PlotView view) {
   return view == PlotView::kXY ? Eigen::Vector2d(world.x(), world.y())

@@ -190,13 +190,8 @@ constexpr internal::EnumName<TrajectoryFormat> kTrajectoryFormatNames[] = {
     {TrajectoryFormat::kTum, "tum"},
     {TrajectoryFormat::kG2o, "g2o"}};
 
-Status ParseTrajectoryFormat(const std::string& name, TrajectoryFormat* format) {
-  return internal::ParseEnumName(name, kTrajectoryFormatNames, "trajectory format", format);
-}
-
-const char* TrajectoryFormatName(TrajectoryFormat format) {
-  return internal::EnumNameOf(format, kTrajectoryFormatNames);
-}
+CAIRN_ENUM_NAME_FUNCTIONS(TrajectoryFormat, kTrajectoryFormatNames, "trajectory format",
+                          ParseTrajectoryFormat, TrajectoryFormatName)
 
 Status ResolveTrajectoryFormat(const std::string& path, TrajectoryFormat format,
                                TrajectoryFormat* resolved) {

@@ -39,13 +39,8 @@ bool Coincident(const Eigen::Matrix3Xd& points) {
 constexpr internal::EnumName<AlignmentType> kAlignmentTypeNames[] = {
     {AlignmentType::kNone, "none"}, {AlignmentType::kSE3, "se3"}, {AlignmentType::kSim3, "sim3"}};
 
-Status ParseAlignmentType(const std::string& name, AlignmentType* type) {
-  return internal::ParseEnumName(name, kAlignmentTypeNames, "alignment", type);
-}
-
-const char* AlignmentTypeName(AlignmentType type) {
-  return internal::EnumNameOf(type, kAlignmentTypeNames);
-}
+CAIRN_ENUM_NAME_FUNCTIONS(AlignmentType, kAlignmentTypeNames, "alignment", ParseAlignmentType,
+                          AlignmentTypeName)
 
 Eigen::Vector3d Alignment::Apply(const Eigen::Vector3d& point) const {
   return scale * (rotation * point) + translation;

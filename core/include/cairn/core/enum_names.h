@@ -7,13 +7,10 @@
 #include "cairn/core/status.h"
 
 // The names of an option's values (in flags, JSON, messages) in one table per enum, read by
-// both its Parse...() and its ...Name():
+// both its Parse...() and its ...Name() (CAIRN_ENUM_NAME_FUNCTIONS below defines the two):
 //
 //   constexpr internal::EnumName<GraphFormat> kGraphFormatNames[] = {
 //       {GraphFormat::kAuto, "auto"}, {GraphFormat::kG2o, "g2o"}, {GraphFormat::kToro, "toro"}};
-//   Status ParseGraphFormat(const std::string& name, GraphFormat* format) {
-//     return internal::ParseEnumName(name, kGraphFormatNames, "format", format);
-//   }
 namespace cairn::internal {
 
 template <typename Enum>
@@ -52,5 +49,15 @@ const char* EnumNameOf(Enum value, const EnumName<Enum> (&names)[N],
 }
 
 }  // namespace cairn::internal
+
+// Defines an enum's public pair `Status parse(const std::string& name, Enum* value)` and
+// `const char* to_name(Enum value)` from its table, at namespace cairn scope:
+//   CAIRN_ENUM_NAME_FUNCTIONS(GraphFormat, kGraphFormatNames, "format", ParseGraphFormat,
+//                             GraphFormatName)
+#define CAIRN_ENUM_NAME_FUNCTIONS(Enum, table, what, parse, to_name)   \
+  Status parse(const std::string& name, Enum* value) {                 \
+    return ::cairn::internal::ParseEnumName(name, table, what, value); \
+  }                                                                    \
+  const char* to_name(Enum value) { return ::cairn::internal::EnumNameOf(value, table); }
 
 #endif  // CAIRN_CORE_ENUM_NAMES_H_

@@ -13,9 +13,9 @@ namespace cairn {
 // (point_variables.h). Factors: the relative poses EDGE_SE2 (relative_pose_se2.h) and
 // EDGE_SE3:QUAT (relative_pose_se3.h), the absolute pose priors EDGE_PRIOR_SE2 and EDGE_SE3_PRIOR
 // (pose_prior.h), the absolute position priors EDGE_PRIOR_SE2_XY and EDGE_SE3_XYZ_PRIOR
-// (position_prior.h), the point observations EDGE_SE2_XY (point_observation_se2.h) and
-// EDGE_SE3_TRACKXYZ (point_observation_se3.h), and the cycle-space loop-cycle factors
-// LOOP_CYCLE_SE2 / LOOP_CYCLE_SE3 (loop_cycle.h). Fails if a tag is already taken.
+// (position_prior.h), the point observations EDGE_SE2_XY and EDGE_SE3_TRACKXYZ
+// (point_observation.h), and the cycle-space loop-cycle factors LOOP_CYCLE_SE2 / LOOP_CYCLE_SE3
+// (loop_cycle.h). Fails if a tag is already taken.
 Status RegisterBuiltinFactors(FactorRegistry* registry);
 
 }  // namespace cairn
