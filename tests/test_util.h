@@ -210,6 +210,21 @@ void ExpectNamesRoundTrip(Status (*parse)(const std::string&, T*), const char* (
 // ---------------------------------------------------------------------------------------------
 // Random states.
 
+using Matrix6d = Eigen::Matrix<double, 6, 6>;  // an SE3 factor's information
+using Vector6d = Eigen::Matrix<double, 6, 1>;  // an SE3 factor's error
+
+// Runs check(&rng, trial) for trial = 0 .. trials - 1 under SCOPED_TRACE("trial <n>"), every
+// trial drawing from one generator seeded `seed`: the random-state loop of the cost tests. A
+// fatal assertion in `check` ends its trial only.
+template <typename Check>
+void ForEachTrial(unsigned seed, int trials, const Check& check) {
+  std::mt19937 rng(seed);
+  for (int trial = 0; trial < trials; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    check(&rng, trial);
+  }
+}
+
 inline double Uniform(std::mt19937* rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(*rng);
 }
@@ -252,11 +267,11 @@ inline Eigen::Vector3d G2oErrorSE2(const double* a, const double* b, const doubl
 }
 
 // e = [t, q.vec()] of Z^-1 * (Xa^-1 * Xb), q taken with w >= 0.
-inline Eigen::Matrix<double, 6, 1> G2oErrorSE3(const double* a, const double* b, const double* z) {
+inline Vector6d G2oErrorSE3(const double* a, const double* b, const double* z) {
   const Eigen::Isometry3d d = Isometry3(z).inverse() * (Isometry3(a).inverse() * Isometry3(b));
   Eigen::Quaterniond q(Eigen::Matrix3d(d.linear()));
   if (q.w() < 0.0) q.coeffs() *= -1.0;
-  Eigen::Matrix<double, 6, 1> e;
+  Vector6d e;
   e << d.translation(), q.vec();
   return e;
 }
@@ -284,7 +299,7 @@ inline double IndependentChi2(const PoseGraph& graph) {
       const Eigen::Vector3d e = G2oErrorSE2(a, b, factor.measurement.data());
       chi2 += e.dot(factor.information * e);
     } else if (factor.tag == "EDGE_SE3:QUAT") {
-      const Eigen::Matrix<double, 6, 1> e = G2oErrorSE3(a, b, factor.measurement.data());
+      const Vector6d e = G2oErrorSE3(a, b, factor.measurement.data());
       chi2 += e.dot(factor.information * e);
     } else if (factor.tag == "EDGE_SE2_XY") {
       const Eigen::Vector2d e = G2oErrorSE2XY(a, b, factor.measurement.data());

@@ -25,8 +25,8 @@ namespace {
 
 using testing::RandomQuaternion;
 using testing::Uniform;
-using Matrix6d = Eigen::Matrix<double, 6, 6>;
-using Vector6d = Eigen::Matrix<double, 6, 1>;
+using testing::Matrix6d;
+using testing::Vector6d;
 
 // g2o's EdgeSE2Prior / EdgeSE3Prior (identity offset) error: that of Z^-1 * X, the relative-pose
 // error [t, wrap(theta)] / [t, q.vec()] (q.w >= 0) of X seen from the origin.
@@ -81,18 +81,16 @@ void ExpectMatchesG2oSE2(const ceres::CostFunction& cost, const StateSE2& s) {
 }
 
 TEST(PosePriorSE2Test, ResidualsAndJacobiansAtRandomStates) {
-  std::mt19937 rng(41);
   const SE2Manifold manifold;
   int across_pi = 0;
-  for (int trial = 0; trial < 60; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const StateSE2 s = RandomStateSE2(&rng, trial);
+  testing::ForEachTrial(41, 60, [&](std::mt19937* rng, int trial) {
+    const StateSE2 s = RandomStateSE2(rng, trial);
     if (std::abs(s.x[2] - s.z[2]) > M_PI) ++across_pi;
     const std::unique_ptr<ceres::CostFunction> cost =
         MakePosePriorSE2Cost(SE2::FromArray(s.z), s.information);
     ExpectMatchesG2oSE2(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, manifold, s.x, 1e-4);
-  }
+  });
   EXPECT_GE(across_pi, 10);  // the wrap was exercised
 }
 
@@ -100,17 +98,15 @@ TEST(PosePriorSE2Test, RegistryPathGivesTheSameCost) {
   const FactorType* type =
       testing::RegisteredPriorType(kPosePriorSE2Tag, kVertexSE2Tag, /*position_only=*/false);
   ASSERT_NE(type, nullptr);
-  std::mt19937 rng(42);
   const SE2Manifold manifold;
-  for (int trial = 0; trial < 30; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const StateSE2 s = RandomStateSE2(&rng, trial);
+  testing::ForEachTrial(42, 30, [&](std::mt19937* rng, int trial) {
+    const StateSE2 s = RandomStateSE2(rng, trial);
     const std::unique_ptr<ceres::CostFunction> cost =
         type->make_cost(MakeFactor(kPosePriorSE2Tag, {4}, {s.z[0], s.z[1], s.z[2]}, s.information));
     ASSERT_NE(cost, nullptr);
     ExpectMatchesG2oSE2(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, manifold, s.x, 1e-4);
-  }
+  });
 }
 
 TEST(PosePriorSE2Test, ZeroAtTheMeasurementAndPeriodicInTheAngle) {
@@ -159,18 +155,16 @@ void ExpectMatchesG2oSE3(const ceres::CostFunction& cost, const StateSE3& s) {
 }
 
 TEST(PosePriorSE3Test, ResidualsAndJacobiansAtRandomStates) {
-  std::mt19937 rng(43);
   const SE3Manifold manifold;
   int negative_w = 0;
-  for (int trial = 0; trial < 60; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const StateSE3 s = RandomStateSE3(&rng);
+  testing::ForEachTrial(43, 60, [&](std::mt19937* rng, int /*trial*/) {
+    const StateSE3 s = RandomStateSE3(rng);
     if (RawErrorW(s) < 0) ++negative_w;
     const std::unique_ptr<ceres::CostFunction> cost =
         MakePosePriorSE3Cost(SE3::FromArray(s.z), s.information);
     ExpectMatchesG2oSE3(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, manifold, s.x, 1e-2);
-  }
+  });
   EXPECT_GE(negative_w, 15);  // the w < 0 branch was exercised
 }
 
@@ -178,17 +172,15 @@ TEST(PosePriorSE3Test, RegistryPathGivesTheSameCost) {
   const FactorType* type =
       testing::RegisteredPriorType(kPosePriorSE3Tag, kVertexSE3Tag, /*position_only=*/false);
   ASSERT_NE(type, nullptr);
-  std::mt19937 rng(44);
   const SE3Manifold manifold;
-  for (int trial = 0; trial < 30; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const StateSE3 s = RandomStateSE3(&rng);
+  testing::ForEachTrial(44, 30, [&](std::mt19937* rng, int /*trial*/) {
+    const StateSE3 s = RandomStateSE3(rng);
     const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(
         MakeFactor(kPosePriorSE3Tag, {4}, std::vector<double>(s.z, s.z + 7), s.information));
     ASSERT_NE(cost, nullptr);
     ExpectMatchesG2oSE3(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, manifold, s.x, 1e-2);
-  }
+  });
 }
 
 TEST(PosePriorSE3Test, MeasurementQuaternionSignAndScaleDoNotMatter) {

@@ -84,27 +84,23 @@ void ExpectJacobiansMatchNumeric(const ceres::CostFunction& cost, const State& s
 }
 
 TEST(RelativePoseSE2Test, ResidualsAndJacobiansAtRandomStates) {
-  std::mt19937 rng(2024);
   int across_pi = 0;
-  for (int trial = 0; trial < 60; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const State s = RandomState(&rng, trial);
+  testing::ForEachTrial(2024, 60, [&](std::mt19937* rng, int trial) {
+    const State s = RandomState(rng, trial);
     if (std::abs(s.b[2] - s.a[2]) > M_PI) ++across_pi;
     const std::unique_ptr<ceres::CostFunction> cost =
         MakeRelativePoseSE2Cost(SE2::FromArray(s.z), s.information);
     ExpectMatchesG2o(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, s);
-  }
+  });
   EXPECT_GE(across_pi, 10);  // the wrap in the angle difference was exercised
 }
 
 TEST(RelativePoseSE2Test, RegistryPathGivesTheSameCost) {
   const FactorType* type = testing::BuiltinRegistry().Find(kRelativePoseSE2Tag);
   ASSERT_NE(type, nullptr);
-  std::mt19937 rng(77);
-  for (int trial = 0; trial < 50; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const State s = RandomState(&rng, trial);
+  testing::ForEachTrial(77, 50, [&](std::mt19937* rng, int trial) {
+    const State s = RandomState(rng, trial);
     const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(
         MakeFactor(kRelativePoseSE2Tag, {0, 1}, {s.z[0], s.z[1], s.z[2]}, s.information));
     ASSERT_NE(cost, nullptr);
@@ -113,7 +109,7 @@ TEST(RelativePoseSE2Test, RegistryPathGivesTheSameCost) {
     const std::unique_ptr<ceres::CostFunction> direct =
         MakeRelativePoseSE2Cost(SE2::FromArray(s.z), s.information);
     EXPECT_EQ(Residual(*cost, s), Residual(*direct, s));
-  }
+  });
 }
 
 TEST(RelativePoseSE2Test, ResidualIsPeriodicInTheAngles) {
@@ -132,17 +128,15 @@ TEST(RelativePoseSE2Test, ResidualIsPeriodicInTheAngles) {
 // The built-in cost has hand-derived Jacobians; the autodiff functor of the same error is the
 // reference (SE2's plus Jacobian is the identity, so ambient Jacobians must agree).
 TEST(RelativePoseSE2Test, AnalyticCostMatchesTheAutodiffFunctor) {
-  std::mt19937 rng(2026);
-  for (int trial = 0; trial < 60; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const State s = RandomState(&rng, trial);
+  testing::ForEachTrial(2026, 60, [&](std::mt19937* rng, int trial) {
+    const State s = RandomState(rng, trial);
     const std::unique_ptr<ceres::CostFunction> analytic =
         MakeRelativePoseSE2Cost(SE2::FromArray(s.z), s.information);
     const Eigen::Matrix3d sqrt_information = s.information.llt().matrixU();
     const ceres::AutoDiffCostFunction<RelativePoseSE2Error, 3, 3, 3> autodiff(
         new RelativePoseSE2Error(Eigen::Vector3d(s.z[0], s.z[1], s.z[2]), sqrt_information));
     testing::ExpectCostsAgree(*analytic, autodiff, {s.a, s.b}, {nullptr, nullptr}, 1e-12, 1e-12);
-  }
+  });
 }
 
 TEST(RelativePoseSE2Test, ZeroAtTheMeasurement) {

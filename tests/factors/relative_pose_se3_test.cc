@@ -26,8 +26,8 @@ namespace {
 
 using testing::RandomQuaternion;
 using testing::Uniform;
-using Matrix6d = Eigen::Matrix<double, 6, 6>;
-using Vector6d = Eigen::Matrix<double, 6, 1>;
+using testing::Matrix6d;
+using testing::Vector6d;
 
 struct State {
   double a[7], b[7], z[7];
@@ -79,27 +79,23 @@ void ExpectJacobiansMatchNumeric(const ceres::CostFunction& cost, const State& s
 }
 
 TEST(RelativePoseSE3Test, ResidualsAndJacobiansAtRandomStates) {
-  std::mt19937 rng(31337);
   int negative_w = 0;
-  for (int trial = 0; trial < 60; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const State s = RandomState(&rng);
+  testing::ForEachTrial(31337, 60, [&](std::mt19937* rng, int /*trial*/) {
+    const State s = RandomState(rng);
     if (RawErrorW(s) < 0) ++negative_w;
     const std::unique_ptr<ceres::CostFunction> cost =
         MakeRelativePoseSE3Cost(SE3::FromArray(s.z), s.information);
     ExpectMatchesG2o(*cost, s);
     ExpectJacobiansMatchNumeric(*cost, s);
-  }
+  });
   EXPECT_GE(negative_w, 15);  // the w < 0 branch was exercised
 }
 
 TEST(RelativePoseSE3Test, RegistryPathGivesTheSameCost) {
   const FactorType* type = testing::BuiltinRegistry().Find(kRelativePoseSE3Tag);
   ASSERT_NE(type, nullptr);
-  std::mt19937 rng(99);
-  for (int trial = 0; trial < 50; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const State s = RandomState(&rng);
+  testing::ForEachTrial(99, 50, [&](std::mt19937* rng, int /*trial*/) {
+    const State s = RandomState(rng);
     const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(
         MakeFactor(kRelativePoseSE3Tag, {0, 1}, std::vector<double>(s.z, s.z + 7), s.information));
     ASSERT_NE(cost, nullptr);
@@ -108,7 +104,7 @@ TEST(RelativePoseSE3Test, RegistryPathGivesTheSameCost) {
     const std::unique_ptr<ceres::CostFunction> direct =
         MakeRelativePoseSE3Cost(SE3::FromArray(s.z), s.information);
     EXPECT_EQ(Residual(*cost, s), Residual(*direct, s));
-  }
+  });
 }
 
 TEST(RelativePoseSE3Test, ResidualDoesNotDependOnQuaternionSigns) {
@@ -161,18 +157,16 @@ namespace {
 // The built-in cost has hand-derived Jacobians; the autodiff functor of the same error is the
 // reference. They must agree on residuals and on Jacobians in the manifold's tangent space.
 TEST(RelativePoseSE3Test, AnalyticCostMatchesTheAutodiffFunctor) {
-  std::mt19937 rng(2024);
   const SE3Manifold manifold;
-  for (int trial = 0; trial < 50; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const State s = RandomState(&rng);
+  testing::ForEachTrial(2024, 50, [&](std::mt19937* rng, int /*trial*/) {
+    const State s = RandomState(rng);
     const SE3 z = SE3::FromArray(s.z);
     const Matrix6d sqrt_information = s.information.llt().matrixU();
     const std::unique_ptr<ceres::CostFunction> analytic = MakeRelativePoseSE3Cost(z, s.information);
     const ceres::AutoDiffCostFunction<RelativePoseSE3Error, 6, 7, 7> autodiff(
         new RelativePoseSE3Error(z.t, z.q.normalized(), sqrt_information));
     testing::ExpectCostsAgree(*analytic, autodiff, {s.a, s.b}, {&manifold, &manifold}, 1e-9, 1e-8);
-  }
+  });
 }
 
 }  // namespace

@@ -201,14 +201,18 @@ Factor Relative(VertexId a, VertexId b, double x, double sigma) {
                     Eigen::Matrix3d::Identity() / (sigma * sigma));
 }
 
-// Two poses, odometry 0 -> 1 measuring (1, 0, 0) with sigma 0.1 (vertex 0 holds the gauge).
-void TwoPoses(IncrementalOptimizer* optimizer) {
-  const double origin[3] = {0.0, 0.0, 0.0};
-  const double one[3] = {1.0, 0.0, 0.0};
-  ASSERT_TRUE(optimizer->AddVertex(0, "VERTEX_SE2", origin).ok());
-  ASSERT_TRUE(optimizer->AddVertex(1, "VERTEX_SE2", one).ok());
-  ASSERT_TRUE(optimizer->AddFactor(Relative(0, 1, 1.0, 0.1)).ok());
+// Poses `first` at (x, 0, 0) and first + 1 at (x + 1, 0, 0), odometry between them measuring
+// (1, 0, 0) with sigma 0.1.
+void AddPair(IncrementalOptimizer* optimizer, VertexId first, double x) {
+  const double at[3] = {x, 0.0, 0.0};
+  const double next[3] = {x + 1.0, 0.0, 0.0};
+  ASSERT_TRUE(optimizer->AddVertex(first, "VERTEX_SE2", at).ok());
+  ASSERT_TRUE(optimizer->AddVertex(first + 1, "VERTEX_SE2", next).ok());
+  ASSERT_TRUE(optimizer->AddFactor(Relative(first, first + 1, 1.0, 0.1)).ok());
 }
+
+// Two poses, odometry 0 -> 1 (vertex 0 holds the gauge).
+void TwoPoses(IncrementalOptimizer* optimizer) { AddPair(optimizer, 0, 0.0); }
 
 // Closures 0 -> 1 with sigma 0.1 (leverage 1: the map's variance 0.01 over theirs) measuring
 // 1 + delta: distance delta^2 / 0.02 along x. A (delta 0.8, distance 32 > q = 21.1) is
@@ -432,11 +436,7 @@ TEST(OnlineClosureGateTest, AnchoredComponentsAreJudgedTogether) {
 // TwoPoses, and a second pair 10 -> 11 at x 20 that nothing relates to them (two components).
 void TwoPairs(IncrementalOptimizer* optimizer) {
   TwoPoses(optimizer);
-  const double apart[3] = {20.0, 0.0, 0.0};
-  const double next[3] = {21.0, 0.0, 0.0};
-  ASSERT_TRUE(optimizer->AddVertex(10, "VERTEX_SE2", apart).ok());
-  ASSERT_TRUE(optimizer->AddVertex(11, "VERTEX_SE2", next).ok());
-  ASSERT_TRUE(optimizer->AddFactor(Relative(10, 11, 1.0, 0.1)).ok());
+  AddPair(optimizer, 10, 20.0);
 }
 
 // Two ties between the same components in one step disagree: only the first is accepted at
