@@ -17,6 +17,7 @@ cairn_add_module(solvers
     src/factor_linearization.cc
     src/incremental_optimizer.cc
     src/incremental_system.cc
+    src/incremental_update.cc
     src/incremental_marginals.cc
     src/online_closure_gate.cc
     src/chi_square.cc

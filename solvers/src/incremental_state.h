@@ -2,6 +2,8 @@
 #define CAIRN_SOLVERS_SRC_INCREMENTAL_STATE_H_
 
 #include <array>
+#include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -80,7 +82,7 @@ class IncrementalState {
   Status GateDistance(const std::vector<Factor>& candidates, GateResult* result) const;
   Status CheckFactor(const Factor& candidate) const;  // AddFactor's checks
 
-  // The system (incremental_system.cc).
+  // The Gauss-Newton update (incremental_update.cc) on the system (incremental_system.cc).
   Status Update(const UpdateBudget& budget, UpdateSummary* summary);
 
   const PoseGraph& vertices() const { return graph_; }
@@ -108,6 +110,24 @@ class IncrementalState {
   // `*moved` false when the step ran away (StepBounded): taken back, the points, the system and
   // the solved step are as they were.
   Status Relinearize(const std::vector<int>& variables, int* factors, bool* moved);
+  // Relinearize by Refactorize at every variable's estimate, `slots` the relinearized factors
+  // with their objective `before` and `slot_residuals` at the old points; taken back the same way.
+  Status RefactorizeAtEstimates(const std::vector<int>& slots, double before, int slot_residuals,
+                                bool* moved);
+  // A factor's term of the gradient replaced by that of a new linearization at its variables'
+  // points (the factorization untouched).
+  Status RelinearizeSlot(int slot);
+  // `modify` (a change of the factorization); when it fails numerically (FailedPrecondition, a
+  // downdate that lost definiteness to rounding) without having refactorized, one Refresh
+  // instead. On failure the next Update refreshes.
+  Status ModifyOrRefresh(const std::function<Status()>& modify);
+  // One Gauss-Newton step: relinearizes the variables `*over` the threshold, halving the step
+  // while it runs away (StepBounded). kNoDecrease: still running away after kMaxStepHalvings
+  // halvings or with nothing left over the threshold; kOutOfTime: `max_seconds` (> 0) since
+  // `start` passed while halving. `*over` and summary->max_step follow the halvings.
+  enum class StepOutcome { kMoved, kNoDecrease, kOutOfTime };
+  Status TakeStep(std::chrono::steady_clock::time_point start, double max_seconds,
+                  std::vector<int>* over, UpdateSummary* summary, StepOutcome* outcome);
   // The objective of the factors in `slots` (those in the system) at their linearization points,
   // and their residual count.
   double SlotObjective(const std::vector<int>& slots, int* residuals) const;
