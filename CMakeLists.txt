@@ -124,12 +124,14 @@ if(CAIRN_SANITIZE OR CAIRN_BUILD_FUZZERS OR CAIRN_BUILD_PYTHON STREQUAL "OFF")
 elseif(CAIRN_BUILD_PYTHON STREQUAL "AUTO")
   find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module)
   find_package(pybind11 2.6 CONFIG QUIET)
-  if(pybind11_FOUND AND Python3_FOUND)
+  find_package(nlohmann_json 3 QUIET)
+  if(pybind11_FOUND AND Python3_FOUND AND nlohmann_json_FOUND)
     set(cairn_python_wanted TRUE)  # python/ checks the interpreter's numpy and pytest
   else()
     set(cairn_python_wanted FALSE)
-    message(STATUS "cairn: Python module not built (pybind11 or Python's development files not "
-                   "found; apt-get install pybind11-dev python3-dev)")
+    message(STATUS "cairn: Python module not built (pybind11, Python's development files or "
+                   "nlohmann-json not found; apt-get install pybind11-dev python3-dev "
+                   "nlohmann-json3-dev)")
   endif()
 else()
   set(cairn_python_wanted TRUE)

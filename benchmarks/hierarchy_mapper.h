@@ -19,7 +19,8 @@ struct HierarchyUpdateTotals {
   int updates = 0;
   int top_level_optimizations = 0;  // updates that optimized the top level
   // Each count and *_seconds field summed over the updates (top_level_optimized and
-  // top_level_chi2 are left as they were).
+  // top_level_chi2 are left as they were), field by field in HierarchyMapper::AddStep: a field
+  // added to HierarchyStepStats is added there too.
   HierarchyStepStats sum;
   // The longest Update and its index among the updates (0-based), to see what bounds the max step.
   HierarchyStepStats slowest;

@@ -10,7 +10,8 @@ namespace cairn {
 namespace python {
 namespace {
 
-// Every binder, in the order bindings.h gives (later ones use earlier classes in signatures).
+// Every binder: the errors (errors.h) and registries (registry.h) first, then those of
+// bindings.h in its order (later ones use earlier classes in their signatures).
 void BindAll(pybind11::module_& module) {
   for (void (*bind)(pybind11::module_&) :
        {RegisterErrors, BindRegistry, BindGraph, BindIo, BindOptimize, BindCovariance,

@@ -26,7 +26,8 @@ namespace cairn::internal {
 // The state behind IncrementalOptimizer: the vertices (with their linearization points), the
 // factors (with their Jacobians at the points they were linearized at, for downdates) and the
 // factorized normal equations. incremental_optimizer.cc keeps the data, incremental_system.cc
-// the linear system.
+// the linear system, incremental_update.cc its Gauss-Newton update, incremental_marginals.cc the
+// marginals and gate distances.
 using Point = std::array<double, kMaxVertexAmbientSize>;  // a vertex's ambient coordinates
 using GateResult = IncrementalOptimizer::GateResult;
 

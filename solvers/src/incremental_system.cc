@@ -7,7 +7,6 @@
 // iSAM). gradient_ holds b = -sum_f J_f^T r_f, delta_ the solution of (J^T J) delta = b.
 
 #include <algorithm>
-#include <numeric>
 #include <string>
 
 #include "cairn/core/variable_type.h"
@@ -351,36 +350,6 @@ Status IncrementalState::ApplyPending() {
   pending_factors_.clear();
   removed_factors_.clear();
   return Status::Ok();
-}
-
-void IncrementalState::ColumnsOf(const std::vector<GramEntry>& entries,
-                                 SparseColumns* upper) const {
-  // A counting sort by column; Finish sorts each column's rows and sums repeats.
-  upper->column_starts.assign(capacity_ + 1, 0);
-  for (const GramEntry& entry : entries) ++upper->column_starts[entry.column + 1];
-  std::partial_sum(upper->column_starts.begin(), upper->column_starts.end(),
-                   upper->column_starts.begin());
-  upper->rows.resize(entries.size());
-  upper->values.resize(entries.size());
-  std::vector<int> next(upper->column_starts.begin(), upper->column_starts.end() - 1);
-  for (const GramEntry& entry : entries) {
-    upper->rows[next[entry.column]] = entry.row;
-    upper->values[next[entry.column]++] = entry.value;
-  }
-  upper->Finish();
-}
-
-void IncrementalState::AppendGram(const IncrementalFactor& factor, double sign,
-                                  std::vector<GramEntry>* entries) {
-  std::vector<int>& scalars = scalars_scratch_;
-  SystemScalarsOf(factor, &scalars);
-  const RowMajorMatrix& jacobian = factor.linearization.jacobian;
-  for (size_t a = 0; a < scalars.size(); ++a) {
-    for (size_t b = 0; b < scalars.size(); ++b) {
-      if (scalars[a] > scalars[b]) continue;
-      entries->push_back({scalars[a], scalars[b], sign * jacobian.col(a).dot(jacobian.col(b))});
-    }
-  }
 }
 
 void IncrementalState::UpperTriangle(SparseColumns* upper) const {

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <numeric>
 #include <vector>
 
 #include "incremental_state.h"
@@ -175,6 +176,36 @@ Status IncrementalState::Relinearize(const std::vector<int>& variables, int* fac
   CAIRN_RETURN_IF_ERROR(cholesky_.RefactorizeRows(rows, upper));
   ++reeliminations_;
   return Status::Ok();
+}
+
+void IncrementalState::ColumnsOf(const std::vector<GramEntry>& entries,
+                                 SparseColumns* upper) const {
+  // A counting sort by column; Finish sorts each column's rows and sums repeats.
+  upper->column_starts.assign(capacity_ + 1, 0);
+  for (const GramEntry& entry : entries) ++upper->column_starts[entry.column + 1];
+  std::partial_sum(upper->column_starts.begin(), upper->column_starts.end(),
+                   upper->column_starts.begin());
+  upper->rows.resize(entries.size());
+  upper->values.resize(entries.size());
+  std::vector<int> next(upper->column_starts.begin(), upper->column_starts.end() - 1);
+  for (const GramEntry& entry : entries) {
+    upper->rows[next[entry.column]] = entry.row;
+    upper->values[next[entry.column]++] = entry.value;
+  }
+  upper->Finish();
+}
+
+void IncrementalState::AppendGram(const IncrementalFactor& factor, double sign,
+                                  std::vector<GramEntry>* entries) {
+  std::vector<int>& scalars = scalars_scratch_;
+  SystemScalarsOf(factor, &scalars);
+  const RowMajorMatrix& jacobian = factor.linearization.jacobian;
+  for (size_t a = 0; a < scalars.size(); ++a) {
+    for (size_t b = 0; b < scalars.size(); ++b) {
+      if (scalars[a] > scalars[b]) continue;
+      entries->push_back({scalars[a], scalars[b], sign * jacobian.col(a).dot(jacobian.col(b))});
+    }
+  }
 }
 
 Status IncrementalState::RelinearizeSlot(int slot) {

@@ -7,7 +7,6 @@
 #include <initializer_list>
 #include <memory>
 #include <random>
-#include <string>
 #include <vector>
 
 #include <ceres/cost_function.h>
@@ -35,6 +34,7 @@ void ExpectPositionPriorCosts(std::initializer_list<const ceres::CostFunction*> 
   const Eigen::VectorXd e = Eigen::Map<const Eigen::VectorXd>(x, z.size()) - z;
   const Eigen::VectorXd expected = information.llt().matrixU() * e;
   for (const ceres::CostFunction* cost : costs) {
+    ASSERT_NE(cost, nullptr);
     ASSERT_EQ(cost->num_residuals(), z.size());
     ASSERT_EQ(cost->parameter_block_sizes(), (std::vector<int32_t>{ambient}));
     const Eigen::VectorXd r = testing::Residual(*cost, {x});

@@ -52,8 +52,7 @@ const char* EnumNameOf(Enum value, const EnumName<Enum> (&names)[N],
 
 // Defines an enum's public pair `Status parse(const std::string& name, Enum* value)` and
 // `const char* to_name(Enum value)` from its table, at namespace cairn scope:
-//   CAIRN_ENUM_NAME_FUNCTIONS(GraphFormat, kGraphFormatNames, "format", ParseGraphFormat,
-//                             GraphFormatName)
+//   CAIRN_ENUM_NAME_FUNCTIONS(World, kWorldNames, "world", ParseWorld, WorldName)
 #define CAIRN_ENUM_NAME_FUNCTIONS(Enum, table, what, parse, to_name)   \
   Status parse(const std::string& name, Enum* value) {                 \
     return ::cairn::internal::ParseEnumName(name, table, what, value); \
