@@ -137,7 +137,8 @@ Status DynamicCholesky::Factorize(int n, const SparseColumns& upper) {
 }
 
 Status DynamicCholesky::Modify(bool add, const SparseColumns& c) {
-  if (c.columns() == 0) return Status::Ok();
+  // Nothing to change (also when every column is empty: CHOLMOD refuses a C without entries).
+  if (c.rows.empty()) return Status::Ok();
   CholmodFactor& holder = cholmod_->holder;
   cholmod_sparse view = ColumnsView(n_, c);
   const double sign = add ? 1.0 : -1.0;

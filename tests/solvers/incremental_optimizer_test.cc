@@ -165,6 +165,35 @@ TEST(IncrementalOptimizerTest, AVertexWithoutFactorsJoinsLater) {
   EXPECT_GT(covariance.trace(), 0.0);
 }
 
+TEST(IncrementalOptimizerTest, ANewVertexTiedOnlyToTheGaugeVertexIsAdded) {
+  // A star around vertex 0, the gauge: each new vertex's only factor also uses the held vertex,
+  // so the factorization's update has no entries (only the new vertex's row is added). CHOLMOD
+  // refuses an update without entries; this was an Internal error.
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  const Eigen::Matrix3d information = Eigen::Vector3d(100.0, 100.0, 400.0).asDiagonal();
+  const double origin[3] = {0.0, 0.0, 0.0};
+  ASSERT_TRUE(optimizer.AddVertex(0, "VERTEX_SE2", origin).ok());
+  for (int i = 1; i <= 3; ++i) {
+    const double guess[3] = {0.9 * i, 0.1, 0.0};
+    ASSERT_TRUE(optimizer.AddVertex(i, "VERTEX_SE2", guess).ok());
+    ASSERT_TRUE(
+        optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, i}, {1.0 * i, 0.0, 0.1 * i}, information))
+            .ok());
+    UpdateSummary summary;
+    const Status status = optimizer.Update(UpdateBudget{}, &summary);
+    ASSERT_TRUE(status.ok()) << "vertex " << i << ": " << status.ToString();
+    EXPECT_TRUE(summary.converged());
+    EXPECT_EQ(optimizer.refactorizations(), 1);  // the first Update's; then modifications only
+    for (int j = 1; j <= i; ++j) {
+      double estimate[3];
+      ASSERT_TRUE(optimizer.Estimate(j, estimate).ok());
+      EXPECT_NEAR(estimate[0], 1.0 * j, 1e-9);
+      EXPECT_NEAR(estimate[1], 0.0, 1e-9);
+      EXPECT_NEAR(estimate[2], 0.1 * j, 1e-9);
+    }
+  }
+}
+
 // The estimate of every vertex after adding `graph` in one Update, vertices in the given order
 // and factors in the given order.
 std::vector<std::array<double, kMaxVertexAmbientSize>> SolveAllAtOnce(
