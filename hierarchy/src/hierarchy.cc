@@ -95,9 +95,14 @@ Status PoseHierarchy::Update(HierarchyStepStats* stats) {
   impl_->ProcessPending(&local);
   local.grouping_seconds = Seconds(start);
   const auto top_start = std::chrono::steady_clock::now();
-  CAIRN_RETURN_IF_ERROR(impl_->OptimizeTop(impl_->options.top_level_iterations,
-                                           impl_->options.online_top_level_tolerance,
-                                           /*force=*/false, &local));
+  if (impl_->options.incremental_top_level) {
+    CAIRN_RETURN_IF_ERROR(
+        impl_->UpdateTopIncrementally(impl_->options.top_level_iterations, &local));
+  } else {
+    CAIRN_RETURN_IF_ERROR(impl_->OptimizeTop(impl_->options.top_level_iterations,
+                                             impl_->options.online_top_level_tolerance,
+                                             /*force=*/false, &local));
+  }
   local.top_level_seconds = Seconds(top_start);
   const auto propagation_start = std::chrono::steady_clock::now();
   impl_->Propagate(new_nodes, /*refine=*/true, impl_->options.online_refine_max_seeds, &local);
@@ -129,6 +134,7 @@ Status PoseHierarchy::Build(const PoseGraph& graph, HierarchyStepStats* stats) {
   for (int round = 1; round < impl_->options.build_rounds; ++round) {
     CAIRN_RETURN_IF_ERROR(impl_->BuildRound(&local));
   }
+  impl_->ResetTopEngine();
   local.seconds = Seconds(start);
   if (stats != nullptr) *stats = local;
   return Status::Ok();
@@ -209,6 +215,7 @@ Status PoseHierarchy::SetNodePose(int level, VertexId id, const double* estimate
   }
   l.nodes[it->second].pose = pose;
   l.all_chi2_stale = true;
+  if (level == impl_->top()) impl_->ResetTopEngine();
   ++impl_->version;
   return Status::Ok();
 }

@@ -34,6 +34,7 @@ std::vector<int> PoseHierarchy::Impl::RecomputePairs(int k,
       up.edges[e].factor = std::move(factor);
       up.edges[e].cost = std::move(cost);
       if (e < static_cast<int>(up.edge_chi2_stale.size())) up.edge_chi2_stale[e] = 1;
+      if (k + 1 == top()) top_recomputed.push_back(e);
     } else {
       e = static_cast<int>(up.edges.size());
       Edge edge;
@@ -129,6 +130,7 @@ void PoseHierarchy::Impl::RecomputeAll(int iterations, HierarchyStepStats* stats
     }
   }
   for (Level& level : levels) level.all_chi2_stale = true;
+  ResetTopEngine();
   top_chi2 = internal::LocalChi2(LevelProblem(top()));
   ++version;
 }

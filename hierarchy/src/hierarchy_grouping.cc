@@ -24,15 +24,15 @@ void PoseHierarchy::Impl::ProcessLevel(int k, const std::vector<int>& new_nodes,
                                        const std::vector<int>& changed_edges,
                                        HierarchyStepStats* stats) {
   if (k >= top()) return;
-  std::set<int> grown;  // up nodes that gained a member (or whose inside changed)
-  const std::vector<int> new_up_nodes = GroupNewNodes(k, new_nodes, &grown, stats);
-  const std::set<std::pair<int, int>> stale = StalePairs(k, changed_edges, &grown);
+  std::set<int> leaf_edges;  // level-k edges by which a new node joined a group as a leaf
+  const std::vector<int> new_up_nodes = GroupNewNodes(k, new_nodes, &leaf_edges, stats);
+  const std::set<std::pair<int, int>> stale = StalePairs(k, changed_edges, leaf_edges);
   const std::vector<int> changed_up = RecomputePairs(k, stale, stats);
   ProcessLevel(k + 1, new_up_nodes, changed_up, stats);
 }
 
 std::vector<int> PoseHierarchy::Impl::GroupNewNodes(int k, const std::vector<int>& new_nodes,
-                                                    std::set<int>* grown,
+                                                    std::set<int>* leaf_edges,
                                                     HierarchyStepStats* stats) {
   Level& low = levels[k];
   Level& up = levels[k + 1];
@@ -55,10 +55,26 @@ std::vector<int> PoseHierarchy::Impl::GroupNewNodes(int k, const std::vector<int
       }
     }
     if (best >= 0) {
-      node.group = low.nodes[best].group;
+      const int g = low.nodes[best].group;
+      node.group = g;
       node.depth = low.nodes[best].depth + 1;
-      up.nodes[node.group].members.push_back(n);
-      grown->insert(node.group);
+      up.nodes[g].members.push_back(n);
+      // Joined by one edge, the node is a leaf of every union of g with a neighbour: it leaves
+      // their marginals on the representatives, so g's coarse factors, as they are. Tied in by
+      // two or more it closes a loop inside g; those edges (all new) then mark g changed.
+      int inside = 0, joined_by = -1;
+      for (int e : node.edges) {
+        const Edge& edge = low.edges[e];
+        if (edge.absolute) continue;
+        for (int m : edge.nodes) {
+          if (m != n && low.nodes[m].group == g) {
+            ++inside;
+            joined_by = e;
+            break;
+          }
+        }
+      }
+      if (inside == 1) leaf_edges->insert(joined_by);
     } else {
       Node coarse;
       coarse.id = node.id;
@@ -77,12 +93,12 @@ std::vector<int> PoseHierarchy::Impl::GroupNewNodes(int k, const std::vector<int
   return new_up_nodes;
 }
 
-std::set<std::pair<int, int>> PoseHierarchy::Impl::StalePairs(int k,
-                                                              const std::vector<int>& changed_edges,
-                                                              std::set<int>* grown) const {
+std::set<std::pair<int, int>> PoseHierarchy::Impl::StalePairs(
+    int k, const std::vector<int>& changed_edges, const std::set<int>& leaf_edges) const {
   const Level& low = levels[k];
   const Level& up = levels[k + 1];
   std::set<std::pair<int, int>> dirty;
+  std::set<int> grown;  // up nodes whose inside changed
   for (int e : changed_edges) {
     const Edge& edge = low.edges[e];
     std::vector<int> groups;
@@ -91,16 +107,16 @@ std::set<std::pair<int, int>> PoseHierarchy::Impl::StalePairs(int k,
     groups.erase(std::unique(groups.begin(), groups.end()), groups.end());
     if (edge.absolute) {
       dirty.emplace(groups[0], groups[0]);
-      grown->insert(groups[0]);
+      grown.insert(groups[0]);
     } else if (groups.size() == 1) {
-      grown->insert(groups[0]);
+      if (leaf_edges.count(e) == 0) grown.insert(groups[0]);
     } else {
       for (size_t i = 0; i < groups.size(); ++i) {
         for (size_t j = i + 1; j < groups.size(); ++j) dirty.emplace(groups[i], groups[j]);
       }
     }
   }
-  for (int g : *grown) {
+  for (int g : grown) {
     for (int e : up.nodes[g].edges) {
       const std::vector<int>& ends = up.edges[e].nodes;
       dirty.emplace(ends.front(), ends.back());

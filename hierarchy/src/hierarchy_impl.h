@@ -20,6 +20,7 @@
 #include "cairn/core/vertex.h"
 #include "cairn/hierarchy/hierarchy.h"
 #include "cairn/hierarchy/hierarchy_options.h"
+#include "cairn/solvers/incremental_optimizer.h"
 #include "local_solver.h"
 
 namespace cairn {
@@ -101,6 +102,15 @@ struct PoseHierarchy::Impl {
   internal::LocalProblem top_problem;
   uint64_t top_problem_structure = UINT64_MAX;
   internal::GaussNewtonCache top_cache;
+  // The online top level with HierarchyOptions::incremental_top_level: the exact incremental
+  // optimizer over levels[top()], told each step only what changed (new nodes, new and
+  // recomputed coarse factors). Null until an Update needs it and after any change of the top's
+  // poses it does not make itself (Build, RecomputeAll, SetNodePose), when the next Update
+  // builds it again from the level.
+  std::unique_ptr<IncrementalOptimizer> top_engine;
+  std::vector<int64_t> top_engine_keys;  // per top edge: its factor's key there, -1 none
+  int top_engine_nodes = 0;              // top nodes [0, this) are in the engine
+  std::vector<int> top_recomputed;       // top edges recomputed since the engine saw them
   // Online refinement over budget (options.online_refine_max_seeds): per level, the moved nodes
   // not refined yet, oldest first, with a membership flag per node; later steps take them first.
   std::vector<std::deque<int>> refine_backlog;
@@ -125,15 +135,17 @@ struct PoseHierarchy::Impl {
   void ProcessLevel(int k, const std::vector<int>& new_nodes, const std::vector<int>& changed_edges,
                     HierarchyStepStats* stats);
   // Puts each of `new_nodes` (level k) into a neighbour's group one level up, or founds a group
-  // with it as representative. Returns the founded level-(k+1) nodes; `*grown` receives the groups
-  // that gained a member.
-  std::vector<int> GroupNewNodes(int k, const std::vector<int>& new_nodes, std::set<int>* grown,
-                                 HierarchyStepStats* stats);
+  // with it as representative. Returns the founded level-(k+1) nodes; `*leaf_edges` receives the
+  // edge by which a new member joined its group when it is its only edge into the group (a leaf
+  // changes none of the group's coarse factors).
+  std::vector<int> GroupNewNodes(int k, const std::vector<int>& new_nodes,
+                                 std::set<int>* leaf_edges, HierarchyStepStats* stats);
   // The level-(k+1) pairs (a, b), a < b, and priors (a, a) whose coarse factor `changed_edges`
-  // (level k) and the `grown` groups (their insides changed) make stale; `*grown` receives the
-  // groups an absolute or internal edge changed.
+  // (level k, every new edge among them) make stale: an edge across groups its pair; an absolute
+  // or internal edge, but for `leaf_edges`, changes its group's inside, so every coarse factor of
+  // the group.
   std::set<std::pair<int, int>> StalePairs(int k, const std::vector<int>& changed_edges,
-                                           std::set<int>* grown) const;
+                                           const std::set<int>& leaf_edges) const;
 
   // ---- Coarse edges (hierarchy_coarse_edges.cc).
   // Recomputes the level-(k+1) coarse factors of `pairs` (see StalePairs), adding the new ones to
@@ -162,6 +174,12 @@ struct PoseHierarchy::Impl {
   // Optimizes the top level when its chi2 rose since the last step (or always, `force`); the run
   // stops at `iterations` or an iteration's relative chi2 decrease below `tolerance`.
   Status OptimizeTop(int iterations, double tolerance, bool force, HierarchyStepStats* stats);
+  // Online, with incremental_top_level: hands the top level's changes since the last call to
+  // top_engine (building it first when null), updates it (at most `iterations` Gauss-Newton
+  // iterations; 0: nothing is optimized) and copies its estimates into the top nodes.
+  Status UpdateTopIncrementally(int iterations, HierarchyStepStats* stats);
+  // Drops top_engine: the top's poses changed outside it.
+  void ResetTopEngine();
 
   // ---- Top-down propagation (hierarchy_propagation.cc).
   // Moves group g of level k (k >= 1) rigidly so its representative (level k-1) sits on g's pose.

@@ -1,8 +1,13 @@
 #include "hierarchy_impl.h"
 
+#include <algorithm>
+#include <limits>
+#include <memory>
 #include <vector>
 
+#include "cairn/core/vertex.h"
 #include "cairn/solvers/gauge.h"
+#include "cairn/solvers/incremental_optimizer.h"
 
 namespace cairn {
 
@@ -87,6 +92,66 @@ Status PoseHierarchy::Impl::OptimizeTop(int iterations, double tolerance, bool f
   stats->top_level_iterations += result.iterations;
   top_chi2 = result.final_chi2;
   stats->top_level_chi2 = top_chi2;
+  ++version;
+  return Status::Ok();
+}
+
+void PoseHierarchy::Impl::ResetTopEngine() {
+  top_engine.reset();
+  top_engine_keys.clear();
+  top_engine_nodes = 0;
+  top_recomputed.clear();
+}
+
+Status PoseHierarchy::Impl::UpdateTopIncrementally(int iterations, HierarchyStepStats* stats) {
+  Level& level = levels[top()];
+  stats->top_level_chi2 = std::numeric_limits<double>::quiet_NaN();
+  if (top_engine == nullptr) {
+    ResetTopEngine();
+    top_engine = std::make_unique<IncrementalOptimizer>(registry);
+  }
+  const char* tag = VertexKindTag(kind);
+  const bool added_nodes = top_engine_nodes < static_cast<int>(level.nodes.size());
+  for (; top_engine_nodes < static_cast<int>(level.nodes.size()); ++top_engine_nodes) {
+    const Node& node = level.nodes[top_engine_nodes];
+    CAIRN_RETURN_IF_ERROR(
+        top_engine->AddVertex(node.id, tag, node.pose.data(), node.fixed).WithPrefix("top level"));
+  }
+  // A recomputed coarse factor replaces its old one: the new one added before the old one goes,
+  // so a node is never left without factors (which the engine would answer with a refresh).
+  // New factors are those past the keys' end.
+  std::vector<int64_t> replaced;
+  std::vector<int> to_add;
+  for (int e : top_recomputed) {
+    if (e >= static_cast<int>(top_engine_keys.size()) || top_engine_keys[e] < 0) continue;
+    replaced.push_back(top_engine_keys[e]);
+    top_engine_keys[e] = -1;
+    to_add.push_back(e);
+  }
+  top_recomputed.clear();
+  for (int e = static_cast<int>(top_engine_keys.size()); e < static_cast<int>(level.edges.size());
+       ++e) {
+    to_add.push_back(e);
+  }
+  top_engine_keys.resize(level.edges.size(), -1);
+  for (int e : to_add) {
+    CAIRN_RETURN_IF_ERROR(
+        top_engine->AddFactor(level.edges[e].factor, &top_engine_keys[e]).WithPrefix("top level"));
+  }
+  for (int64_t key : replaced)
+    CAIRN_RETURN_IF_ERROR(top_engine->RemoveFactor(key).WithPrefix("top level"));
+  // Nothing new at the top: the engine still holds the last Update's fixed point.
+  if (iterations == 0 || level.edges.empty() || (to_add.empty() && !added_nodes))
+    return Status::Ok();
+  UpdateBudget budget;
+  budget.max_iterations = iterations;
+  UpdateSummary summary;
+  CAIRN_RETURN_IF_ERROR(top_engine->Update(budget, &summary).WithPrefix("top level"));
+  for (Node& node : level.nodes)
+    CAIRN_RETURN_IF_ERROR(top_engine->Estimate(node.id, node.pose.data()));
+  level.all_chi2_stale = true;
+  stats->top_level_optimized = true;
+  stats->top_level_iterations += summary.iterations;
   ++version;
   return Status::Ok();
 }

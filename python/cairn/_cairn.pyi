@@ -269,6 +269,7 @@ class HierarchyOptions:
     default_group_distance: int
     final_pass_summarizes_optimum: bool
     group_distance: list[int]
+    incremental_top_level: bool
     levels: int
     online_refine_iterations: int
     online_refine_max_seeds: int

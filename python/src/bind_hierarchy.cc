@@ -61,19 +61,21 @@ auto StepStatsOf(Status (PoseHierarchy::*step)(HierarchyStepStats*)) {
 void BindOptionsAndReports(py::module_& m) {
   using Options = HierarchyOptions;
   py::class_<Options> options = OptionsClass<Options>(m, "HierarchyOptions", R"doc(
-Options of the HOG-Man hierarchy (Grisetti et al., ICRA 2010); defaults follow the paper.
-Keyword arguments set fields.)doc");
+Options of the HOG-Man hierarchy (Grisetti et al., ICRA 2010). Defaults follow the paper but
+online: finer propagation thresholds, moved level-0 groups refined, the exact incremental top
+level (see the C++ header). Keyword arguments set fields.)doc");
   options.def_readwrite("levels", &Options::levels, "levels including level 0")
       .def_readwrite("group_distance", &Options::group_distance,
                      "per level k -> k+1, hops to a group's representative (empty: default)")
       .def_readwrite("default_group_distance", &Options::default_group_distance)
       .def_readwrite("propagation_translation", &Options::propagation_translation, "metres")
       .def_readwrite("propagation_rotation", &Options::propagation_rotation, "radians");
-  CAIRN_PY_READWRITE(
-      options, coarse_edge_iterations, final_pass_summarizes_optimum, top_level_iterations,
-      build_top_level_iterations, online_top_level_tolerance, build_rounds, online_refine_radius,
-      online_refine_iterations, refine_moved_from_level, online_refine_max_seeds, refine_radius,
-      refine_iterations, relative_chi2_tolerance, consistency_samples, consistency_seed);
+  CAIRN_PY_READWRITE(options, coarse_edge_iterations, final_pass_summarizes_optimum,
+                     incremental_top_level, top_level_iterations, build_top_level_iterations,
+                     online_top_level_tolerance, build_rounds, online_refine_radius,
+                     online_refine_iterations, refine_moved_from_level, online_refine_max_seeds,
+                     refine_radius, refine_iterations, relative_chi2_tolerance, consistency_samples,
+                     consistency_seed);
   DefValidate(options, "Raises InvalidArgumentError for a field out of range.");
 
   py::class_<HierarchyStepStats> stats(m, "HierarchyStepStats",

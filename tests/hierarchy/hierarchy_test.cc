@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <tuple>
 
 #include "cairn/core/pose.h"
 #include "cairn/factors/pose_prior.h"
 #include "cairn/factors/position_prior.h"
 #include "cairn/factors/relative_pose_se3.h"
+#include "cairn/hierarchy/coarse_edge.h"
 #include "cairn/hierarchy/hierarchical_solve.h"
 #include "cairn/solvers/covariance.h"
 #include "cairn/solvers/optimizer.h"
@@ -47,7 +49,9 @@ double TopChi2(const PoseHierarchy& hierarchy) {
 
 TEST(HierarchyTopLevel, TrackedChi2MatchesAFullEvaluationAfterEveryUpdate) {
   const PoseGraph graph = SimulatedGraph2(World::kManhattan, 300);
-  auto hierarchy = MakeHierarchy(VertexKind::kSE2);
+  HierarchyOptions options;
+  options.incremental_top_level = false;  // the Gauss-Newton top level tracks its chi2
+  auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
   int optimized = 0, not_optimized = 0;
   ASSERT_TRUE(
       Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats& stats) {
@@ -63,6 +67,7 @@ TEST(HierarchyTopLevel, TrackedChi2FollowsPosesSetFromOutside) {
   // Without top-level iterations, Update reports the tracked chi2 as it is; moving top nodes
   // with SetNodePose (up or down in chi2) must be seen by the next Update.
   HierarchyOptions options;
+  options.incremental_top_level = false;
   options.top_level_iterations = 0;
   auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
   const PoseGraph graph = SimulatedGraph2(World::kManhattan, 200);
@@ -83,10 +88,81 @@ TEST(HierarchyTopLevel, TrackedChi2FollowsPosesSetFromOutside) {
   EXPECT_GT(moves, 20);
 }
 
+TEST(HierarchyTopLevel, TheIncrementalTopLevelIsAtItsOptimumAfterEveryUpdate) {
+  // The exact incremental top level, given iterations enough to converge, holds the optimum of
+  // the top level's graph after each Update, also after a final pass rebuilt the coarse levels
+  // halfway (the engine then starts again from the level).
+  const PoseGraph graph = SimulatedGraph2(World::kManhattan, 300);
+  HierarchyOptions options;
+  options.top_level_iterations = 20;
+  auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
+  const int top = hierarchy->num_levels() - 1;
+  int step = 0, checked = 0;
+  ASSERT_TRUE(
+      Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats& stats) {
+        EXPECT_TRUE(std::isnan(stats.top_level_chi2));
+        if (++step == 150) {
+          EXPECT_TRUE(hierarchy->OptimizeLevel0(OptimizerOptions(), nullptr).ok());
+          return;
+        }
+        if (step % 10 != 0 || hierarchy->level(top).factors().empty()) return;
+        double online = 0.0;
+        ASSERT_TRUE(ComputeChi2(hierarchy->level(top), &online).ok());
+        PoseGraph optimized = hierarchy->level(top);
+        OptimizerSummary summary;
+        ASSERT_TRUE(Optimize(&optimized, OptimizerOptions::FromEstimates(), &summary).ok());
+        EXPECT_LE(online - summary.final_chi2, 1e-6 * std::max(1.0, summary.final_chi2))
+            << "step " << step;
+        ++checked;
+      }).ok());
+  EXPECT_GE(checked, 25);
+}
+
+TEST(HierarchyOnline, CoarseEdgesLeftAsTheyAreEqualARecomputationFromScratch) {
+  // Online, a group's coarse edges are recomputed when its inside changes, but not when a new
+  // member joins it as a leaf (one edge into the group): a leaf leaves the union's marginal on
+  // the representatives as it was. With the unions solved to convergence, every coarse edge after
+  // every Update must equal the union's optimum computed from scratch.
+  const PoseGraph graph = SimulatedGraph2(World::kManhattan, 200, 5);
+  HierarchyOptions options;
+  options.levels = 2;
+  options.coarse_edge_iterations = 50;
+  auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
+  int step = 0, compared = 0;
+  ASSERT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats&) {
+                if (++step % 10 != 0) return;
+                const PoseGraph& level0 = hierarchy->level(0);
+                for (const Factor& coarse : hierarchy->level(1).factors()) {
+                  if (coarse.vertices.size() != 2) continue;
+                  std::vector<VertexId> members = hierarchy->GroupMembers(0, coarse.vertices[0]);
+                  const std::vector<VertexId> other =
+                      hierarchy->GroupMembers(0, coarse.vertices[1]);
+                  members.insert(members.end(), other.begin(), other.end());
+                  Factor fresh;
+                  ASSERT_TRUE(ComputeCoarseEdge(level0, members, coarse.vertices[0],
+                                                coarse.vertices[1], 50, &fresh)
+                                  .ok());
+                  for (int i = 0; i < 3; ++i) {
+                    const double d = coarse.measurement[i] - fresh.measurement[i];
+                    EXPECT_NEAR(i == 2 ? WrapAngle(d) : d, 0.0, 1e-6)
+                        << "step " << step << " edge " << coarse.vertices[0] << "-"
+                        << coarse.vertices[1];
+                  }
+                  EXPECT_LT((coarse.information - fresh.information).norm(),
+                            1e-6 * fresh.information.norm())
+                      << "step " << step;
+                  ++compared;
+                }
+              }).ok());
+  EXPECT_GT(compared, 300);
+}
+
 TEST(HierarchyPropagation, AGroupMovesExactlyWhenAThresholdIsCrossed) {
   // Two levels; groups {0,1,2} and {3,4,5}.
   HierarchyOptions options;
   options.levels = 2;
+  options.propagation_translation = 0.05;
+  options.propagation_rotation = 2.0 * M_PI / 180.0;
   auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
   ASSERT_TRUE(hierarchy->Build(Chain(6), nullptr).ok());
   ASSERT_EQ(hierarchy->GroupMembers(0, 3), (std::vector<VertexId>{3, 4, 5}));
@@ -146,26 +222,38 @@ TEST(HierarchyOnline, InsertionOrderDoesNotChangeTheFinalOptimum) {
   }
 }
 
+// HOG-Man's online settings: lazy propagation at 5 cm / 2 degrees, level-0 groups moved
+// rigidly, the top level by Gauss-Newton when its chi2 rose.
+HierarchyOptions HogManOnlineOptions() {
+  HierarchyOptions options;
+  options.propagation_translation = 0.05;
+  options.propagation_rotation = 2.0 * M_PI / 180.0;
+  options.refine_moved_from_level = 1;
+  options.incremental_top_level = false;
+  return options;
+}
+
+double OnlineLevel0Chi2(const PoseGraph& graph, const HierarchyOptions& options) {
+  auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
+  EXPECT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get()).ok());
+  double online = 0.0;
+  EXPECT_TRUE(ComputeChi2(hierarchy->level(0), &online).ok());
+  return online;
+}
+
 TEST(HierarchyOnline, OnlineLevel0StaysCloseToTheBatchOptimum) {
-  // The coarse structure must be right even without the final pass: the online level-0 chi2 is
-  // within a small factor of the optimum, closer when moved groups are refined down to level 0.
-  const PoseGraph graph = SimulatedGraph2(World::kManhattan, 120, 9);
-  const double batch = BatchChi2(graph);
-  double initial = 0.0;
-  ASSERT_TRUE(ComputeChi2(graph, &initial).ok());
-  for (auto [from_level, bound] : {std::pair{1, 4.0}, std::pair{0, 2.0}}) {
-    HierarchyOptions options;
-    options.refine_moved_from_level = from_level;
-    if (from_level == 0) {  // the accurate setting: wider, longer refinement too
-      options.online_refine_radius = 1;
-      options.online_refine_iterations = 3;
-    }
-    auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
-    ASSERT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get()).ok());
-    double online = 0.0;
-    ASSERT_TRUE(ComputeChi2(hierarchy->level(0), &online).ok());
-    EXPECT_LT(online, bound * batch)
-        << "refine_moved_from_level " << from_level << " initial " << initial;
+  // Without the final pass, the defaults (fine propagation thresholds, moved level-0 groups
+  // refined, the exact incremental top level) keep level 0 near the optimum; HOG-Man's settings
+  // leave it several times above.
+  // Measured: 300 poses 1.46x (HOG-Man's 2.96x), 600 poses 1.22x (2.94x).
+  for (const auto& [poses, seed, bound] : {std::tuple{300, 9u, 1.6}, std::tuple{600, 4u, 1.35}}) {
+    const PoseGraph graph = SimulatedGraph2(World::kManhattan, poses, seed);
+    const double batch = BatchChi2(graph);
+    const double defaults = OnlineLevel0Chi2(graph, HierarchyOptions());
+    const double hog_man = OnlineLevel0Chi2(graph, HogManOnlineOptions());
+    EXPECT_LT(defaults, bound * batch) << poses << " poses";
+    EXPECT_LT(defaults, 0.6 * hog_man) << poses << " poses";
+    EXPECT_GT(defaults, batch * (1.0 - 1e-9)) << poses << " poses";  // no lower than the optimum
   }
 }
 

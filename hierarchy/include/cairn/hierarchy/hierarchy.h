@@ -17,16 +17,20 @@ namespace cairn {
 
 // What one Update (or Build, PropagateCorrections, RefineAround) did.
 struct HierarchyStepStats {
-  int new_vertices = 0;              // level-0 vertices processed
-  int new_groups = 0;                // coarse nodes founded, all levels
-  int coarse_edges_recomputed = 0;   // coarse edges and coarse priors (re)computed, all levels
-  bool top_level_optimized = false;  // the top level's chi2 rose, so it was optimized
-  int top_level_iterations = 0;      // Gauss-Newton iterations run on the top level
-  double top_level_chi2 = 0.0;       // after the step
-  int groups_moved = 0;              // groups moved rigidly by propagation, all levels
-  int level0_vertices_moved = 0;     // level-0 vertices those moves touched
-  int refined_vertices = 0;          // RefineAround: free vertices of the region
-  double seconds = 0.0;              // wall time of the call
+  int new_vertices = 0;             // level-0 vertices processed
+  int new_groups = 0;               // coarse nodes founded, all levels
+  int coarse_edges_recomputed = 0;  // coarse edges and coarse priors (re)computed, all levels
+  // The top level was optimized: it changed (incremental_top_level), or its chi2 rose.
+  bool top_level_optimized = false;
+  int top_level_iterations = 0;  // Gauss-Newton iterations run on the top level
+  // The top level's chi2 after the step, from the Gauss-Newton top level (Build, and Update
+  // without incremental_top_level, which tracks it per coarse edge to see it rise); NaN after an
+  // Update with incremental_top_level, which does not evaluate the whole level.
+  double top_level_chi2 = 0.0;
+  int groups_moved = 0;           // groups moved rigidly by propagation, all levels
+  int level0_vertices_moved = 0;  // level-0 vertices those moves touched
+  int refined_vertices = 0;       // level-0 vertices refined (online refinement, RefineAround)
+  double seconds = 0.0;           // wall time of the call
   // Update only: where that wall time went (grouping and coarse edges; the top level's chi2
   // check and optimization; propagation and online refinement).
   double grouping_seconds = 0.0;

@@ -23,8 +23,12 @@ struct HierarchyOptions {
 
   // Lazy propagation (item 4): a coarse node whose pose differs from its representative's one
   // level down by more than either threshold moves its group rigidly. Metres / radians.
-  double propagation_translation = 0.05;
-  double propagation_rotation = 0.034906585039886591;  // 2 degrees
+  // HOG-Man's 5 cm / 2 degrees leave level 0 online at 1.5-41x the optimum's chi2 on the
+  // datasets measured; 5 mm / 0.2 degrees with the moved level-0 groups refined
+  // (refine_moved_from_level 0) at 1.005-1.9x, for 1.1-2.7x the time per step
+  // (docs/benchmarks.md, "Hierarchy (online)").
+  double propagation_translation = 0.005;
+  double propagation_rotation = 0.0034906585039886591;  // 0.2 degrees
 
   // Gauss-Newton iterations for a coarse edge's sub-problem (union of two groups). HOG-Man: 5.
   int coarse_edge_iterations = 5;
@@ -37,15 +41,23 @@ struct HierarchyOptions {
   // is far enough from the full optimum that the coarse marginals, linearized there, are
   // overconfident (docs/benchmarks.md, "Coarse vs full marginals").
   bool final_pass_summarizes_optimum = true;
-  // Gauss-Newton iterations on the top level after an insertion that raised its chi2. HOG-Man: 3.
+  // Online (Update), the top level's solver. true: the exact incremental optimizer
+  // (IncrementalOptimizer, the library's incremental API) keeps the top level factorized and
+  // is told only what each step changed (new coarse nodes, new and recomputed coarse factors):
+  // updates, downdates and re-eliminations of the rows they touch instead of a factorization
+  // of the whole level (its triangular solves still span it). false: HOG-Man's, Gauss-Newton on
+  // the whole top level whenever its chi2 rose (online_top_level_tolerance).
+  bool incremental_top_level = true;
+  // Online Gauss-Newton iterations on the top level per Update at most (0: the top level is
+  // not optimized online). HOG-Man: 3, after an insertion that raised its chi2.
   int top_level_iterations = 3;
   // Gauss-Newton iterations of the top level in a batch Build (the whole problem is new).
   int build_top_level_iterations = 20;
-  // Online (Update): the top level's run stops once an iteration lowers its chi2 by less than
-  // this fraction (Build and the other runs use relative_chi2_tolerance). The top is
-  // re-optimized, warm-started, whenever its chi2 rises, so polishing it to 1e-9 each time buys
-  // nothing: 1e-6 saves a quarter of the top level's iterations on the online replays and leaves
-  // level 0 as close to the optimum (docs/benchmarks.md, "Hierarchy (online)").
+  // Online (Update) without incremental_top_level: the top level's run stops once an iteration
+  // lowers its chi2 by less than this fraction (Build and the other runs use
+  // relative_chi2_tolerance). The top is re-optimized, warm-started, whenever its chi2 rises, so
+  // polishing it to 1e-9 each time buys nothing: 1e-6 saved a quarter of the top level's
+  // iterations on the online replays and left level 0 as close to the optimum.
   double online_top_level_tolerance = 1e-6;
   // Rounds of a batch Build. 1: one bottom-up pass of coarse factors from the input estimates,
   // the top level optimized, one top-down sweep (corrections propagated, online refinement).
@@ -63,10 +75,10 @@ struct HierarchyOptions {
   // setting that keeps level 0 near the optimum online (docs/benchmarks.md, "Hierarchy (online)").
   int online_refine_radius = 0;
   int online_refine_iterations = 1;
-  // Moved groups are refined on levels >= this one; the new vertex's region always is. 1 (the
-  // default): level-0 groups keep their shape when moved. 0: level 0 too, much closer to the
-  // optimum online at about 2.5x the time per step (docs/benchmarks.md, "Hierarchy (online)").
-  int refine_moved_from_level = 1;
+  // Moved groups are refined on levels >= this one; the new vertex's region always is. 0 (the
+  // default): level 0 too, so a correction reaches the poses inside a group. 1: level-0 groups
+  // keep their shape when moved (HOG-Man's rigid moves), cheaper and further from the optimum.
+  int refine_moved_from_level = 0;
   // Per-step budget of moved nodes refined per level (the new vertex's ancestors come on top);
   // the rest wait in a per-level backlog, oldest first, for the next steps. Bounds the step
   // after a big loop closure, which moves hundreds of groups at once. 0: no budget.
