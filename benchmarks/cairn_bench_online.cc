@@ -51,6 +51,22 @@ DEFINE_int32(
     refine_max_seeds, cairn::HierarchyOptions().online_refine_max_seeds,
     "HierarchyOptions::online_refine_max_seeds: moved nodes refined per level per step (0: all)");
 DEFINE_bool(
+    incremental_top_level, cairn::HierarchyOptions().incremental_top_level,
+    "HierarchyOptions::incremental_top_level: the online top level kept by the exact "
+    "incremental optimizer (false: Gauss-Newton on the whole top level when its chi2 rose)");
+DEFINE_int32(top_level_iterations, cairn::HierarchyOptions().top_level_iterations,
+             "HierarchyOptions::top_level_iterations");
+DEFINE_double(propagation_translation, cairn::HierarchyOptions().propagation_translation,
+              "HierarchyOptions::propagation_translation (metres)");
+DEFINE_double(propagation_rotation, cairn::HierarchyOptions().propagation_rotation,
+              "HierarchyOptions::propagation_rotation (radians)");
+DEFINE_int32(online_refine_radius, cairn::HierarchyOptions().online_refine_radius,
+             "HierarchyOptions::online_refine_radius (hops)");
+DEFINE_int32(online_refine_iterations, cairn::HierarchyOptions().online_refine_iterations,
+             "HierarchyOptions::online_refine_iterations");
+DEFINE_int32(refine_moved_from_level, cairn::HierarchyOptions().refine_moved_from_level,
+             "HierarchyOptions::refine_moved_from_level");
+DEFINE_bool(
     incremental, true,
     "also replay through the exact incremental API (IncrementalOptimizer, one Update per "
     "step) and compare it with the batch optimum of the graph so far at --incremental_checks "
@@ -203,6 +219,18 @@ Status RunHierarchy(const cairn::HierarchyOptions& options, const std::vector<Re
   return status.WithPrefix("final level-0 pass");
 }
 
+// Average of `times` by tenth of the replay.
+std::vector<double> AverageByTenth(const StepTimes& times) {
+  std::vector<double> averages;
+  for (int tenth = 0; tenth < 10; ++tenth) {
+    const int begin = times.count() * tenth / 10, end = times.count() * (tenth + 1) / 10;
+    double sum = 0;
+    for (int i = begin; i < end; ++i) sum += times.times()[i];
+    averages.push_back(end > begin ? sum / (end - begin) : 0.0);
+  }
+  return averages;
+}
+
 void PrintHierarchy(const HierarchyRun& run, double batch_chi2) {
   const cairn::internal::HierarchyUpdateTotals& totals = run.totals;
   std::printf(
@@ -229,14 +257,18 @@ void PrintHierarchy(const HierarchyRun& run, double batch_chi2) {
       "%.2f s; wall p99 %.3f ms)\n",
       cpu_times.Average(), cpu_times.StandardDeviation(), cpu_times.Max(),
       cpu_times.Percentile(0.99), 1e-3 * cpu_times.Total(), times.Percentile(0.99));
-  std::printf("hierarchy step ms avg by tenth of the replay:");
-  for (int tenth = 0; tenth < 10; ++tenth) {
-    const int begin = times.count() * tenth / 10, end = times.count() * (tenth + 1) / 10;
-    double sum = 0;
-    for (int i = begin; i < end; ++i) sum += times.times()[i];
-    std::printf(" %.2f", end > begin ? sum / (end - begin) : 0.0);
-  }
-  std::printf("\n");
+  const auto print_by_tenth = [](const char* label, const StepTimes& steps) {
+    std::printf("%s", label);
+    for (double average : AverageByTenth(steps)) std::printf(" %.2f", average);
+    std::printf("\n");
+  };
+  print_by_tenth("hierarchy step ms avg by tenth of the replay:", times);
+  print_by_tenth("  grouping+coarse edges:", totals.grouping_ms);
+  print_by_tenth("  top level:            ", totals.top_level_ms);
+  print_by_tenth("  propagation+refinement:", totals.propagation_ms);
+  print_by_tenth("per step by tenth: coarse edges recomputed", totals.coarse_edges);
+  print_by_tenth("  groups moved:", totals.groups_moved);
+  print_by_tenth("  level-0 vertices refined:", totals.refined_vertices);
   std::printf(
       "level-0 chi2, no final  %.10g  (ratio to batch %.6f, ATE to batch rmse %.4g m, max %.4g m)"
       "\n",
@@ -301,18 +333,6 @@ Status RunIncremental(const std::vector<ReplayStep>& steps, int count,
   run->totals = mapper.totals();
   run->refactorizations = mapper.optimizer().refactorizations();
   return mapper.optimizer().Chi2(&run->chi2).WithPrefix("incremental");
-}
-
-// Average of `times` by tenth of the replay.
-std::vector<double> AverageByTenth(const StepTimes& times) {
-  std::vector<double> averages;
-  for (int tenth = 0; tenth < 10; ++tenth) {
-    const int begin = times.count() * tenth / 10, end = times.count() * (tenth + 1) / 10;
-    double sum = 0;
-    for (int i = begin; i < end; ++i) sum += times.times()[i];
-    averages.push_back(end > begin ? sum / (end - begin) : 0.0);
-  }
-  return averages;
 }
 
 // chi2's difference to the batch optimum's, relative to it (to 1 when it is below 1: a graph
@@ -503,6 +523,13 @@ int main(int argc, char** argv) {
   cairn::HierarchyOptions hierarchy_options;
   hierarchy_options.levels = FLAGS_levels;
   hierarchy_options.online_refine_max_seeds = FLAGS_refine_max_seeds;
+  hierarchy_options.incremental_top_level = FLAGS_incremental_top_level;
+  hierarchy_options.top_level_iterations = FLAGS_top_level_iterations;
+  hierarchy_options.propagation_translation = FLAGS_propagation_translation;
+  hierarchy_options.propagation_rotation = FLAGS_propagation_rotation;
+  hierarchy_options.refine_moved_from_level = FLAGS_refine_moved_from_level;
+  hierarchy_options.online_refine_radius = FLAGS_online_refine_radius;
+  hierarchy_options.online_refine_iterations = FLAGS_online_refine_iterations;
   cairn::cli::ExitIfError(hierarchy_options.Validate().WithPrefix("--levels"));
   cairn::FactorRegistry registry;
   cairn::cli::ExitIfError(cairn::RegisterBuiltinFactors(&registry));

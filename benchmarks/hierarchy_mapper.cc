@@ -51,6 +51,12 @@ Status HierarchyMapper::AddStep(const ReplayStep& step) {
   sum.grouping_seconds += stats.grouping_seconds;
   sum.top_level_seconds += stats.top_level_seconds;
   sum.propagation_seconds += stats.propagation_seconds;
+  totals.grouping_ms.Add(1e3 * stats.grouping_seconds);
+  totals.top_level_ms.Add(1e3 * stats.top_level_seconds);
+  totals.propagation_ms.Add(1e3 * stats.propagation_seconds);
+  totals.coarse_edges.Add(stats.coarse_edges_recomputed);
+  totals.groups_moved.Add(stats.groups_moved);
+  totals.refined_vertices.Add(stats.refined_vertices);
   if (totals.slowest_update < 0 || stats.seconds > totals.slowest.seconds) {
     totals.slowest = stats;
     totals.slowest_update = totals.updates - 1;

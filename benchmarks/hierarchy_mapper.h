@@ -22,6 +22,11 @@ struct HierarchyUpdateTotals {
   // top_level_chi2 are left as they were), field by field in HierarchyMapper::AddStep: a field
   // added to HierarchyStepStats is added there too.
   HierarchyStepStats sum;
+  // Each update's phases (HierarchyStepStats' *_seconds), ms: where the per-step cost grows.
+  StepTimes grouping_ms, top_level_ms, propagation_ms;
+  // Each update's work counts (the same collector, counts instead of ms): coarse edges
+  // recomputed, groups moved, level-0 vertices refined.
+  StepTimes coarse_edges, groups_moved, refined_vertices;
   // The longest Update and its index among the updates (0-based), to see what bounds the max step.
   HierarchyStepStats slowest;
   int slowest_update = -1;
