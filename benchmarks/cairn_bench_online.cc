@@ -54,6 +54,9 @@ DEFINE_bool(
     incremental_top_level, cairn::HierarchyOptions().incremental_top_level,
     "HierarchyOptions::incremental_top_level: the online top level kept by the exact "
     "incremental optimizer (false: Gauss-Newton on the whole top level when its chi2 rose)");
+DEFINE_double(top_level_relinearize_threshold,
+              cairn::HierarchyOptions().top_level_relinearize_threshold,
+              "HierarchyOptions::top_level_relinearize_threshold (metres / radians)");
 DEFINE_int32(top_level_iterations, cairn::HierarchyOptions().top_level_iterations,
              "HierarchyOptions::top_level_iterations");
 DEFINE_double(propagation_translation, cairn::HierarchyOptions().propagation_translation,
@@ -524,6 +527,7 @@ int main(int argc, char** argv) {
   hierarchy_options.levels = FLAGS_levels;
   hierarchy_options.online_refine_max_seeds = FLAGS_refine_max_seeds;
   hierarchy_options.incremental_top_level = FLAGS_incremental_top_level;
+  hierarchy_options.top_level_relinearize_threshold = FLAGS_top_level_relinearize_threshold;
   hierarchy_options.top_level_iterations = FLAGS_top_level_iterations;
   hierarchy_options.propagation_translation = FLAGS_propagation_translation;
   hierarchy_options.propagation_rotation = FLAGS_propagation_rotation;

@@ -108,7 +108,9 @@ Status PoseHierarchy::Impl::UpdateTopIncrementally(int iterations, HierarchyStep
   stats->top_level_chi2 = std::numeric_limits<double>::quiet_NaN();
   if (top_engine == nullptr) {
     ResetTopEngine();
-    top_engine = std::make_unique<IncrementalOptimizer>(registry);
+    IncrementalOptions engine_options;
+    engine_options.relinearize_threshold = options.top_level_relinearize_threshold;
+    top_engine = std::make_unique<IncrementalOptimizer>(registry, engine_options);
   }
   const char* tag = VertexKindTag(kind);
   const bool added_nodes = top_engine_nodes < static_cast<int>(level.nodes.size());

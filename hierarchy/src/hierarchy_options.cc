@@ -60,6 +60,9 @@ Status HierarchyOptions::Validate() const {
   if (!std::isfinite(relative_chi2_tolerance) || relative_chi2_tolerance < 0.0) {
     return Status::InvalidArgument("relative_chi2_tolerance must be finite and >= 0");
   }
+  if (!std::isfinite(top_level_relinearize_threshold) || top_level_relinearize_threshold <= 0.0) {
+    return Status::InvalidArgument("top_level_relinearize_threshold must be finite and > 0");
+  }
   if (!std::isfinite(online_top_level_tolerance) || online_top_level_tolerance < 0.0) {
     return Status::InvalidArgument("online_top_level_tolerance must be finite and >= 0");
   }

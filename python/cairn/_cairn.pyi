@@ -282,6 +282,7 @@ class HierarchyOptions:
     refine_radius: int
     relative_chi2_tolerance: float
     top_level_iterations: int
+    top_level_relinearize_threshold: float
     def validate(self) -> None: ...
 
 class HierarchyStepStats:

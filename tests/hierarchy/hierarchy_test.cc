@@ -12,6 +12,7 @@
 #include "cairn/hierarchy/coarse_edge.h"
 #include "cairn/hierarchy/hierarchical_solve.h"
 #include "cairn/solvers/covariance.h"
+#include "cairn/solvers/incremental_optimizer.h"
 #include "cairn/solvers/optimizer.h"
 #include "hierarchy/hierarchy_test_util.h"
 
@@ -89,12 +90,14 @@ TEST(HierarchyTopLevel, TrackedChi2FollowsPosesSetFromOutside) {
 }
 
 TEST(HierarchyTopLevel, TheIncrementalTopLevelIsAtItsOptimumAfterEveryUpdate) {
-  // The exact incremental top level, given iterations enough to converge, holds the optimum of
-  // the top level's graph after each Update, also after a final pass rebuilt the coarse levels
-  // halfway (the engine then starts again from the level).
+  // The exact incremental top level, given iterations enough to converge and the exact API's
+  // relinearization threshold, holds the optimum of the top level's graph after each Update, also
+  // after a final pass rebuilt the coarse levels halfway (the engine then starts again from the
+  // level).
   const PoseGraph graph = SimulatedGraph2(World::kManhattan, 300);
   HierarchyOptions options;
   options.top_level_iterations = 20;
+  options.top_level_relinearize_threshold = IncrementalOptions().relinearize_threshold;
   auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
   const int top = hierarchy->num_levels() - 1;
   int step = 0, checked = 0;

@@ -48,6 +48,11 @@ struct HierarchyOptions {
   // of the whole level (its triangular solves still span it). false: HOG-Man's, Gauss-Newton on
   // the whole top level whenever its chi2 rose (online_top_level_tolerance).
   bool incremental_top_level = true;
+  // Its IncrementalOptions::relinearize_threshold (metres / radians). The top level is a summary
+  // of level 0 whose own error exceeds such steps: 5 cm instead of the exact API's 5 mm changed
+  // level 0's online chi2 by 0.2% or less and the time per step by -12% (w10000) to -42%
+  // (sphere2500, the first 20,000 steps of a 100,000-pose Manhattan).
+  double top_level_relinearize_threshold = 0.05;
   // Online Gauss-Newton iterations on the top level per Update at most (0: the top level is
   // not optimized online). HOG-Man: 3, after an insertion that raised its chi2.
   int top_level_iterations = 3;
