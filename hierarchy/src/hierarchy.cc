@@ -162,9 +162,9 @@ Status PoseHierarchy::RefineAround(VertexId id, int radius, HierarchyStepStats* 
   if (radius < 0) radius = impl.options.refine_radius;
   HierarchyStepStats local;
   std::vector<int> changed;
-  CAIRN_RETURN_IF_ERROR(
-      impl.RefineRegion(0, {it->second}, radius, impl.options.refine_iterations, &changed, &local)
-          .WithPrefix("RefineAround " + std::to_string(id)));
+  CAIRN_RETURN_IF_ERROR(impl.RefineRegion(0, {it->second}, radius, {},
+                                          impl.options.refine_iterations, &changed, &local)
+                            .WithPrefix("RefineAround " + std::to_string(id)));
   local.seconds = Seconds(start);
   if (stats != nullptr) *stats = local;
   return Status::Ok();

@@ -189,10 +189,10 @@ struct PoseHierarchy::Impl {
   // instead of all in one.
   void QueueAndTakeSeeds(int k, const std::vector<int>& moved, int budget, std::vector<int>* seeds);
   // Item 4, top-down: a coarse node that differs from its representative by more than the
-  // thresholds moves its group rigidly. With `refine`, the moved groups and the ancestors of
-  // `new_nodes` (level-0 indices) are then refined on each level (RefineRegion, radius
-  // online_refine_radius; at most `seed_budget` moved nodes per level, 0: all, the rest wait in
-  // the backlog), so corrections reach the groups' insides and the new node's region
+  // thresholds moves its group rigidly. With `refine`, the ancestors of `new_nodes` (level-0
+  // indices; radius online_refine_radius around them) and the moved nodes (alone; at most
+  // `seed_budget` per level, 0: all, the rest wait in the backlog) are then refined on each
+  // level (RefineRegion), so corrections reach the groups' insides and the new node's region
   // as HOG-Man's local re-optimization does; only the nodes so changed are compared one level
   // further down.
   void Propagate(const std::vector<int>& new_nodes, bool refine, int seed_budget,
@@ -201,11 +201,13 @@ struct PoseHierarchy::Impl {
   // ---- Refinement (hierarchy_refinement.cc).
   // The coarse node one level up that `n` (level k) represents, or -1.
   int RepresentedBy(int k, int n) const;
-  // Optimizes the level-k region within `radius` hops of `seeds`: the nodes one hop further
-  // (the boundary) are held, and so are the region's representatives, at their coarse node's
-  // pose one level up (the coarse estimate as constraint). `*changed` lists the free nodes.
-  Status RefineRegion(int k, const std::vector<int>& seeds, int radius, int iterations,
-                      std::vector<int>* changed, HierarchyStepStats* stats);
+  // Optimizes the level-k region within `radius` hops of `centres`, and the nodes `alone`
+  // (no hops around them): the nodes one hop further (the boundary) are held, and so are the
+  // region's representatives, at their coarse node's pose one level up (the coarse estimate as
+  // constraint). `*changed` lists the free nodes.
+  Status RefineRegion(int k, const std::vector<int>& centres, int radius,
+                      const std::vector<int>& alone, int iterations, std::vector<int>* changed,
+                      HierarchyStepStats* stats);
   // One more Build round: coarse factors recomputed from the unions of the current (refined)
   // level 0, the top level optimized, and every level below refined as a whole against its
   // parents (representatives held at their coarse poses), top down. A level whose refinement

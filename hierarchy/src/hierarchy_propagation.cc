@@ -104,15 +104,16 @@ void PoseHierarchy::Impl::Propagate(const std::vector<int>& new_nodes, bool refi
       }
     }
     if (refine && options.online_refine_iterations > 0) {
-      // Level 0 refines only the new vertices' region (its moved groups keep their shape: a
-      // group is a few poses); coarse levels refine their moved groups too.
-      std::vector<int> seeds = new_at[k - 1];
+      // The new vertices' region (online_refine_radius hops around their ancestors) and, from
+      // refine_moved_from_level up, the moved nodes, each alone with its neighbours held.
+      std::vector<int> moved_seeds;
       if (k - 1 >= options.refine_moved_from_level)
-        QueueAndTakeSeeds(k - 1, moved, seed_budget, &seeds);
+        QueueAndTakeSeeds(k - 1, moved, seed_budget, &moved_seeds);
       std::vector<int> changed;
-      if (!seeds.empty()) {
-        const Status status = RefineRegion(k - 1, seeds, options.online_refine_radius,
-                                           options.online_refine_iterations, &changed, stats);
+      if (!new_at[k - 1].empty() || !moved_seeds.empty()) {
+        const Status status =
+            RefineRegion(k - 1, new_at[k - 1], options.online_refine_radius, moved_seeds,
+                         options.online_refine_iterations, &changed, stats);
         if (!status.ok()) VLOG(1) << "level " << k - 1 << " refinement: " << status.message();
       }
       moved.insert(moved.end(), changed.begin(), changed.end());

@@ -14,18 +14,21 @@ int PoseHierarchy::Impl::RepresentedBy(int k, int n) const {
   return g >= 0 && levels[k + 1].nodes[g].representative == n ? g : -1;
 }
 
-Status PoseHierarchy::Impl::RefineRegion(int k, const std::vector<int>& seeds, int radius,
-                                         int iterations, std::vector<int>* changed,
-                                         HierarchyStepStats* stats) {
+Status PoseHierarchy::Impl::RefineRegion(int k, const std::vector<int>& centres, int radius,
+                                         const std::vector<int>& alone, int iterations,
+                                         std::vector<int>* changed, HierarchyStepStats* stats) {
   changed->clear();
   Level& level = levels[k];
   std::vector<int> region;
   std::vector<int> hops;
-  for (int n : seeds) {
-    if (level.nodes[n].local >= 0) continue;
-    level.nodes[n].local = static_cast<int>(region.size());
-    region.push_back(n);
-    hops.push_back(0);
+  // The centres' balls first, then the nodes refined alone (as if at the balls' rim).
+  for (const std::vector<int>* seeds : {&centres, &alone}) {
+    for (int n : *seeds) {
+      if (level.nodes[n].local >= 0) continue;
+      level.nodes[n].local = static_cast<int>(region.size());
+      region.push_back(n);
+      hops.push_back(seeds == &centres ? 0 : radius);
+    }
   }
   for (size_t i = 0; i < region.size(); ++i) {
     if (hops[i] > radius) continue;
@@ -93,7 +96,7 @@ Status PoseHierarchy::Impl::BuildRound(HierarchyStepStats* stats) {
     std::iota(all.begin(), all.end(), 0);
     std::vector<int> changed;
     const Status status =
-        RefineRegion(k, all, /*radius=*/0, options.build_top_level_iterations, &changed, stats);
+        RefineRegion(k, all, /*radius=*/0, {}, options.build_top_level_iterations, &changed, stats);
     if (!status.ok()) VLOG(1) << "Build: level " << k << " refinement: " << status.message();
   }
   return Status::Ok();

@@ -226,12 +226,13 @@ TEST(HierarchyOnline, InsertionOrderDoesNotChangeTheFinalOptimum) {
 }
 
 // HOG-Man's online settings: lazy propagation at 5 cm / 2 degrees, level-0 groups moved
-// rigidly, the top level by Gauss-Newton when its chi2 rose.
+// rigidly, the new node alone refined, the top level by Gauss-Newton when its chi2 rose.
 HierarchyOptions HogManOnlineOptions() {
   HierarchyOptions options;
   options.propagation_translation = 0.05;
   options.propagation_rotation = 2.0 * M_PI / 180.0;
   options.refine_moved_from_level = 1;
+  options.online_refine_radius = 0;
   options.incremental_top_level = false;
   return options;
 }
@@ -248,8 +249,8 @@ TEST(HierarchyOnline, OnlineLevel0StaysCloseToTheBatchOptimum) {
   // Without the final pass, the defaults (fine propagation thresholds, moved level-0 groups
   // refined, the exact incremental top level) keep level 0 near the optimum; HOG-Man's settings
   // leave it several times above.
-  // Measured: 300 poses 1.46x (HOG-Man's 2.96x), 600 poses 1.22x (2.94x).
-  for (const auto& [poses, seed, bound] : {std::tuple{300, 9u, 1.6}, std::tuple{600, 4u, 1.35}}) {
+  // Measured: 300 poses 1.18x (HOG-Man's settings 2.96x), 600 poses 1.17x (2.94x).
+  for (const auto& [poses, seed, bound] : {std::tuple{300, 9u, 1.3}, std::tuple{600, 4u, 1.3}}) {
     const PoseGraph graph = SimulatedGraph2(World::kManhattan, poses, seed);
     const double batch = BatchChi2(graph);
     const double defaults = OnlineLevel0Chi2(graph, HierarchyOptions());

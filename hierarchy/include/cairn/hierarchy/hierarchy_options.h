@@ -72,13 +72,15 @@ struct HierarchyOptions {
   // points; each round brings level 0 after Build much closer to the optimum on the noisy
   // spheres (docs/benchmarks.md, "Coarse vs full marginals").
   int build_rounds = 3;
-  // Online (Update): after the rigid moves, each level's moved groups and the new node's region
-  // are re-optimized with the boundary and the representatives held (HOG-Man re-optimizes the
-  // region around the new node on each level, 3 iterations): hop radius and iterations
-  // (0 iterations: rigid moves only).
-  // Defaults: radius 0 (the seeds free, their neighbours held), 1 iteration, the cheapest
-  // setting that keeps level 0 near the optimum online (docs/benchmarks.md, "Hierarchy (online)").
-  int online_refine_radius = 0;
+  // Online (Update): after the rigid moves, the new node's region (its ancestor on each level
+  // and the nodes within online_refine_radius hops) and each level's moved nodes (alone) are
+  // re-optimized with the boundary and the representatives held (HOG-Man re-optimizes the
+  // region around the new node on each level, 3 iterations); iterations 0: rigid moves only.
+  // Defaults: radius 2, 1 iteration: on the replays measured, radius 0 -> 2 brings level 0
+  // from 1.12x to 1.10x the optimum's chi2 on city10000, 1.34x -> 1.03x on parking-garage and
+  // 1.94x -> 1.06x on sphere_mednoise for up to 10% more time per step (docs/benchmarks.md,
+  // "Hierarchy (online)").
+  int online_refine_radius = 2;
   int online_refine_iterations = 1;
   // Moved groups are refined on levels >= this one; the new vertex's region always is. 0 (the
   // default): level 0 too, so a correction reaches the poses inside a group. 1: level-0 groups
