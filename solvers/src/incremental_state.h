@@ -101,6 +101,10 @@ class IncrementalState {
   Status CurrentEstimates(std::vector<Point>* estimates) const;
   // Whether the pending changes keep the gauge and fit the capacity (else: Refresh).
   bool PendingFitsIncrementally();
+  // Whether each removed factor's vertices are all in one pending factor (a factor replaced by a
+  // new one, as the hierarchy's recomputed coarse factors are): then no component can split, and
+  // PendingFitsIncrementally need not count them over every factor.
+  bool RemovalsAreReplaced() const;
   // Applies pending factors, new vertices and removals as modifications of the factorization.
   Status ApplyPending();
   // Moves the variables' linearization points by their solved steps and replaces their factors'

@@ -211,6 +211,24 @@ Status IncrementalState::Refactorize(const std::vector<char>& in_system,
   return Status::Ok();
 }
 
+bool IncrementalState::RemovalsAreReplaced() const {
+  for (int slot : removed_factors_) {
+    const std::vector<int>& removed = factors_[slot].variables;
+    bool replaced = false;
+    for (int other : variables_[removed[0]].factors) {  // alive factors only
+      const std::vector<int>& vars = factors_[other].variables;
+      replaced = std::find(pending_factors_.begin(), pending_factors_.end(), other) !=
+                     pending_factors_.end() &&
+                 std::all_of(removed.begin(), removed.end(), [&](int v) {
+                   return std::find(vars.begin(), vars.end(), v) != vars.end();
+                 });
+      if (replaced) break;
+    }
+    if (!replaced) return false;
+  }
+  return true;
+}
+
 bool IncrementalState::PendingFitsIncrementally() {
   if (needs_refresh_ || !cholesky_.factorized()) return false;
   if (used_ > 0 && (cholesky_.factor_nonzeros() - (capacity_ - used_)) / used_ >
@@ -257,7 +275,7 @@ bool IncrementalState::PendingFitsIncrementally() {
   int needed = 0;
   for (int v : fresh) needed += graph_.VariableTypeOf(graph_.vertices()[v]).tangent_size;
   if (used_ + needed > capacity_) return false;
-  if (!removed_factors_.empty()) {
+  if (!RemovalsAreReplaced()) {
     // A removal may split a component (its parts then need their own gauges): count them.
     std::vector<int> parent(variables_.size());
     for (size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<int>(v);

@@ -194,6 +194,52 @@ TEST(IncrementalOptimizerTest, ANewVertexTiedOnlyToTheGaugeVertexIsAdded) {
   }
 }
 
+TEST(IncrementalOptimizerTest, AReplacedFactorIsAModificationABridgeRemovedARefresh) {
+  // A chain 0-1-...-5. Replacing factor 2-3 by one with another measurement (added, then the old
+  // one removed, one Update) cannot split the chain: modifications only, and the optimum of the
+  // new chain. Removing the bridge 3-4 while adding 0-2 splits it: a refresh gives 4-5 its own
+  // gauge.
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  const Eigen::Matrix3d information = Eigen::Vector3d(100.0, 100.0, 400.0).asDiagonal();
+  std::vector<int64_t> keys(5);
+  for (int i = 0; i <= 5; ++i) {
+    const double guess[3] = {1.0 * i, 0.0, 0.0};
+    ASSERT_TRUE(optimizer.AddVertex(i, "VERTEX_SE2", guess).ok());
+    if (i > 0) {
+      ASSERT_TRUE(optimizer
+                      .AddFactor(MakeFactor("EDGE_SE2", {i - 1, i}, {1.0, 0.0, 0.0}, information),
+                                 &keys[i - 1])
+                      .ok());
+    }
+  }
+  ASSERT_TRUE(optimizer.Update().ok());
+  const int before = optimizer.refactorizations();
+  int64_t replacement = -1;
+  ASSERT_TRUE(
+      optimizer
+          .AddFactor(MakeFactor("EDGE_SE2", {2, 3}, {1.5, 0.0, 0.0}, information), &replacement)
+          .ok());
+  ASSERT_TRUE(optimizer.RemoveFactor(keys[2]).ok());
+  UpdateSummary summary;
+  ASSERT_TRUE(optimizer.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_TRUE(summary.converged());
+  EXPECT_EQ(optimizer.refactorizations(), before);
+  double estimate[3];
+  ASSERT_TRUE(optimizer.Estimate(5, estimate).ok());
+  EXPECT_NEAR(estimate[0], 5.5, 1e-9);  // 0 held at the origin; 2-3 now 1.5 m
+  ASSERT_TRUE(optimizer.RemoveFactor(keys[3]).ok());
+  ASSERT_TRUE(
+      optimizer.AddFactor(MakeFactor("EDGE_SE2", {0, 2}, {2.0, 0.0, 0.0}, information)).ok());
+  ASSERT_TRUE(optimizer.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_TRUE(summary.converged());
+  EXPECT_GT(optimizer.refactorizations(), before);
+  double chi2 = 1.0;
+  ASSERT_TRUE(optimizer.Chi2(&chi2).ok());
+  EXPECT_NEAR(chi2, 0.0, 1e-12);  // every factor still satisfied, 4-5 kept where they were
+  ASSERT_TRUE(optimizer.Estimate(5, estimate).ok());
+  EXPECT_NEAR(estimate[0], 5.5, 1e-9);
+}
+
 // The estimate of every vertex after adding `graph` in one Update, vertices in the given order
 // and factors in the given order.
 std::vector<std::array<double, kMaxVertexAmbientSize>> SolveAllAtOnce(
