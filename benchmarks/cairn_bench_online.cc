@@ -534,7 +534,7 @@ int main(int argc, char** argv) {
   hierarchy_options.refine_moved_from_level = FLAGS_refine_moved_from_level;
   hierarchy_options.online_refine_radius = FLAGS_online_refine_radius;
   hierarchy_options.online_refine_iterations = FLAGS_online_refine_iterations;
-  cairn::cli::ExitIfError(hierarchy_options.Validate().WithPrefix("--levels"));
+  cairn::cli::ExitIfError(hierarchy_options.Validate().WithPrefix("hierarchy flags"));
   cairn::FactorRegistry registry;
   cairn::cli::ExitIfError(cairn::RegisterBuiltinFactors(&registry));
   std::vector<ReplayStep> steps;

@@ -162,6 +162,7 @@ Status PoseHierarchy::RefineAround(VertexId id, int radius, HierarchyStepStats* 
   if (radius < 0) radius = impl.options.refine_radius;
   HierarchyStepStats local;
   std::vector<int> changed;
+  if (impl.top() == 0) impl.ResetTopEngine();  // level 0 is the top: its poses change here
   CAIRN_RETURN_IF_ERROR(impl.RefineRegion(0, {it->second}, radius, {},
                                           impl.options.refine_iterations, &changed, &local)
                             .WithPrefix("RefineAround " + std::to_string(id)));

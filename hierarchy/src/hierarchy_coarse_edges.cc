@@ -34,7 +34,7 @@ std::vector<int> PoseHierarchy::Impl::RecomputePairs(int k,
       up.edges[e].factor = std::move(factor);
       up.edges[e].cost = std::move(cost);
       if (e < static_cast<int>(up.edge_chi2_stale.size())) up.edge_chi2_stale[e] = 1;
-      if (k + 1 == top()) top_recomputed.push_back(e);
+      if (k + 1 == top() && top_engine != nullptr) top_recomputed.push_back(e);
     } else {
       e = static_cast<int>(up.edges.size());
       Edge edge;

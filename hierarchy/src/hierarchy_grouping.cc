@@ -60,8 +60,10 @@ std::vector<int> PoseHierarchy::Impl::GroupNewNodes(int k, const std::vector<int
       node.depth = low.nodes[best].depth + 1;
       up.nodes[g].members.push_back(n);
       // Joined by one edge, the node is a leaf of every union of g with a neighbour: it leaves
-      // their marginals on the representatives, so g's coarse factors, as they are. Tied in by
-      // two or more it closes a loop inside g; those edges (all new) then mark g changed.
+      // their marginals on the representatives, so g's coarse factors, as they are. That needs
+      // the edge to be a relative pose (two nodes, a full-rank error of the pose's size, so
+      // eliminating the leaf removes it). Tied in by two or more it closes a loop inside g; those
+      // edges (all new) then mark g changed.
       int inside = 0, joined_by = -1;
       for (int e : node.edges) {
         const Edge& edge = low.edges[e];
@@ -74,7 +76,10 @@ std::vector<int> PoseHierarchy::Impl::GroupNewNodes(int k, const std::vector<int
           }
         }
       }
-      if (inside == 1) leaf_edges->insert(joined_by);
+      if (inside == 1 && low.edges[joined_by].nodes.size() == 2 &&
+          low.edges[joined_by].cost->num_residuals() == TangentSize(kind)) {
+        leaf_edges->insert(joined_by);
+      }
     } else {
       Node coarse;
       coarse.id = node.id;

@@ -111,6 +111,7 @@ struct PoseHierarchy::Impl {
   std::vector<int64_t> top_engine_keys;  // per top edge: its factor's key there, -1 none
   int top_engine_nodes = 0;              // top nodes [0, this) are in the engine
   std::vector<int> top_recomputed;       // top edges recomputed since the engine saw them
+  bool top_engine_settled = true;        // its last Update converged
   // Online refinement over budget (options.online_refine_max_seeds): per level, the moved nodes
   // not refined yet, oldest first, with a membership flag per node; later steps take them first.
   std::vector<std::deque<int>> refine_backlog;
@@ -178,6 +179,9 @@ struct PoseHierarchy::Impl {
   // top_engine (building it first when null), updates it (at most `iterations` Gauss-Newton
   // iterations; 0: nothing is optimized) and copies its estimates into the top nodes.
   Status UpdateTopIncrementally(int iterations, HierarchyStepStats* stats);
+  // Hands the top level's new nodes and new, recomputed or once refused coarse factors to
+  // top_engine (created when null); `*changed`: it took any.
+  Status SyncTopEngine(bool* changed);
   // Drops top_engine: the top's poses changed outside it.
   void ResetTopEngine();
 

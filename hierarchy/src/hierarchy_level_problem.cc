@@ -5,6 +5,8 @@
 #include <memory>
 #include <vector>
 
+#include <glog/logging.h>
+
 #include "cairn/core/vertex.h"
 #include "cairn/solvers/gauge.h"
 #include "cairn/solvers/incremental_optimizer.h"
@@ -101,54 +103,77 @@ void PoseHierarchy::Impl::ResetTopEngine() {
   top_engine_keys.clear();
   top_engine_nodes = 0;
   top_recomputed.clear();
+  top_engine_settled = true;
 }
 
-Status PoseHierarchy::Impl::UpdateTopIncrementally(int iterations, HierarchyStepStats* stats) {
+Status PoseHierarchy::Impl::SyncTopEngine(bool* changed) {
   Level& level = levels[top()];
-  stats->top_level_chi2 = std::numeric_limits<double>::quiet_NaN();
   if (top_engine == nullptr) {
     ResetTopEngine();
     IncrementalOptions engine_options;
-    engine_options.relinearize_threshold = options.top_level_relinearize_threshold;
+    // A coarse top level summarizes level 0 with errors beyond such steps; a one-level
+    // hierarchy's top is level 0 itself and relinearizes as the exact API does.
+    if (top() > 0) engine_options.relinearize_threshold = options.top_level_relinearize_threshold;
     top_engine = std::make_unique<IncrementalOptimizer>(registry, engine_options);
   }
+  *changed = top_engine_nodes < static_cast<int>(level.nodes.size());
   const char* tag = VertexKindTag(kind);
-  const bool added_nodes = top_engine_nodes < static_cast<int>(level.nodes.size());
   for (; top_engine_nodes < static_cast<int>(level.nodes.size()); ++top_engine_nodes) {
     const Node& node = level.nodes[top_engine_nodes];
-    CAIRN_RETURN_IF_ERROR(
-        top_engine->AddVertex(node.id, tag, node.pose.data(), node.fixed).WithPrefix("top level"));
+    CAIRN_RETURN_IF_ERROR(top_engine->AddVertex(node.id, tag, node.pose.data(), node.fixed));
   }
   // A recomputed coarse factor replaces its old one: the new one added before the old one goes,
   // so a node is never left without factors (which the engine would answer with a refresh).
-  // New factors are those past the keys' end.
+  // New factors are those past the keys' end; a factor the engine refused (key -1) is offered
+  // again when it is recomputed.
   std::vector<int64_t> replaced;
   std::vector<int> to_add;
   for (int e : top_recomputed) {
-    if (e >= static_cast<int>(top_engine_keys.size()) || top_engine_keys[e] < 0) continue;
-    replaced.push_back(top_engine_keys[e]);
+    if (e >= static_cast<int>(top_engine_keys.size())) continue;  // new: below
+    if (top_engine_keys[e] >= 0) replaced.push_back(top_engine_keys[e]);
     top_engine_keys[e] = -1;
     to_add.push_back(e);
   }
   top_recomputed.clear();
+  std::sort(to_add.begin(), to_add.end());
+  to_add.erase(std::unique(to_add.begin(), to_add.end()), to_add.end());
   for (int e = static_cast<int>(top_engine_keys.size()); e < static_cast<int>(level.edges.size());
        ++e) {
     to_add.push_back(e);
   }
   top_engine_keys.resize(level.edges.size(), -1);
   for (int e : to_add) {
-    CAIRN_RETURN_IF_ERROR(
-        top_engine->AddFactor(level.edges[e].factor, &top_engine_keys[e]).WithPrefix("top level"));
+    const Status status = top_engine->AddFactor(level.edges[e].factor, &top_engine_keys[e]);
+    if (!status.ok()) {  // as LevelGraph does: the level goes on without it
+      VLOG(1) << "top level: coarse factor " << e << " left out: " << status.message();
+      continue;
+    }
+    *changed = true;
   }
-  for (int64_t key : replaced)
-    CAIRN_RETURN_IF_ERROR(top_engine->RemoveFactor(key).WithPrefix("top level"));
-  // Nothing new at the top: the engine still holds the last Update's fixed point.
-  if (iterations == 0 || level.edges.empty() || (to_add.empty() && !added_nodes))
+  for (int64_t key : replaced) {
+    CAIRN_RETURN_IF_ERROR(top_engine->RemoveFactor(key));
+    *changed = true;
+  }
+  return Status::Ok();
+}
+
+Status PoseHierarchy::Impl::UpdateTopIncrementally(int iterations, HierarchyStepStats* stats) {
+  Level& level = levels[top()];
+  stats->top_level_chi2 = std::numeric_limits<double>::quiet_NaN();
+  bool changed = false;
+  if (Status status = SyncTopEngine(&changed); !status.ok()) {
+    ResetTopEngine();  // the next Update builds it again from the level
+    return status.WithPrefix("top level");
+  }
+  // Nothing new at the top and the last Update converged: the engine holds its fixed point.
+  if (iterations == 0 || level.edges.empty() || (!changed && top_engine_settled))
     return Status::Ok();
   UpdateBudget budget;
   budget.max_iterations = iterations;
   UpdateSummary summary;
-  CAIRN_RETURN_IF_ERROR(top_engine->Update(budget, &summary).WithPrefix("top level"));
+  const Status status = top_engine->Update(budget, &summary);
+  top_engine_settled = status.ok() && summary.converged();
+  if (!status.ok()) return status.WithPrefix("top level");
   for (Node& node : level.nodes)
     CAIRN_RETURN_IF_ERROR(top_engine->Estimate(node.id, node.pose.data()));
   level.all_chi2_stale = true;

@@ -21,24 +21,30 @@ Status PoseHierarchy::Impl::RefineRegion(int k, const std::vector<int>& centres,
   Level& level = levels[k];
   std::vector<int> region;
   std::vector<int> hops;
-  // The centres' balls first, then the nodes refined alone (as if at the balls' rim).
-  for (const std::vector<int>* seeds : {&centres, &alone}) {
-    for (int n : *seeds) {
-      if (level.nodes[n].local >= 0) continue;
-      level.nodes[n].local = static_cast<int>(region.size());
+  // Hops from the nearest centre, the nodes alone counting as at the centres' rim: a node is
+  // taken in (or its count lowered, and then expanded again) by whichever reaches it first or
+  // closer, so a node alone beside a centre does not cut the centre's ball short.
+  std::vector<int> queue;
+  const auto reach = [&](int n, int hop) {
+    int& local = level.nodes[n].local;
+    if (local < 0) {
+      local = static_cast<int>(region.size());
       region.push_back(n);
-      hops.push_back(seeds == &centres ? 0 : radius);
+      hops.push_back(hop);
+    } else if (hop < hops[local]) {
+      hops[local] = hop;
+    } else {
+      return;
     }
-  }
-  for (size_t i = 0; i < region.size(); ++i) {
+    queue.push_back(local);
+  };
+  for (int n : centres) reach(n, 0);
+  for (int n : alone) reach(n, radius);
+  for (size_t q = 0; q < queue.size(); ++q) {
+    const int i = queue[q];
     if (hops[i] > radius) continue;
     for (int e : level.nodes[region[i]].edges) {
-      for (int m : level.edges[e].nodes) {
-        if (level.nodes[m].local >= 0) continue;
-        level.nodes[m].local = static_cast<int>(region.size());
-        region.push_back(m);
-        hops.push_back(hops[i] + 1);
-      }
+      for (int m : level.edges[e].nodes) reach(m, hops[i] + 1);
     }
   }
   internal::LocalProblem problem;

@@ -128,7 +128,9 @@ add_factor ..., update() once per new pose. Batch: build(graph), then optimize_l
           "Queues a level-0 EDGE_SE2 / EDGE_SE3:QUAT factor; update() applies it.")
       .def("update", StepStatsOf(&PoseHierarchy::Update),
            "Applies the queued insertions: groups them, recomputes the changed coarse edges, "
-           "optimizes the top level when its chi2 rose, propagates corrections down.")
+           "updates the top level (incremental_top_level: the exact incremental optimizer; "
+           "else Gauss-Newton when its chi2 rose), propagates corrections down and refines "
+           "where they land. The stats' top_level_chi2 is NaN with incremental_top_level.")
       .def(
           "build",
           [](HierarchyHandle& self, const GraphHandle& graph) {

@@ -217,8 +217,8 @@ bool IncrementalState::RemovalsAreReplaced() const {
     bool replaced = false;
     for (int other : variables_[removed[0]].factors) {  // alive factors only
       const std::vector<int>& vars = factors_[other].variables;
-      replaced = std::find(pending_factors_.begin(), pending_factors_.end(), other) !=
-                     pending_factors_.end() &&
+      // pending_factors_ ascends (slots are handed out in order, never reused).
+      replaced = std::binary_search(pending_factors_.begin(), pending_factors_.end(), other) &&
                  std::all_of(removed.begin(), removed.end(), [&](int v) {
                    return std::find(vars.begin(), vars.end(), v) != vars.end();
                  });

@@ -160,6 +160,27 @@ TEST(HierarchyOnline, CoarseEdgesLeftAsTheyAreEqualARecomputationFromScratch) {
   EXPECT_GT(compared, 300);
 }
 
+TEST(HierarchyTopLevel, AOneLevelHierarchyIsTheExactIncrementalOptimizer) {
+  // With one level, level 0 is the top and the incremental top level is the library's exact
+  // incremental API: after the replay level 0 is the batch optimum, with no final pass, also
+  // after RefineAround changed it in between (the engine starts again from the level).
+  const PoseGraph graph = SimulatedGraph2(World::kManhattan, 150, 6);
+  HierarchyOptions options;
+  options.levels = 1;
+  options.top_level_iterations = 20;
+  auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
+  int step = 0;
+  ASSERT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats&) {
+                if (++step == 100) {
+                  EXPECT_TRUE(hierarchy->RefineAround(graph.vertices()[50].id, 2, nullptr).ok());
+                }
+              }).ok());
+  double online = 0.0;
+  ASSERT_TRUE(ComputeChi2(hierarchy->level(0), &online).ok());
+  const double batch = BatchChi2(graph);
+  EXPECT_NEAR(online, batch, 1e-6 * batch);
+}
+
 TEST(HierarchyPropagation, AGroupMovesExactlyWhenAThresholdIsCrossed) {
   // Two levels; groups {0,1,2} and {3,4,5}.
   HierarchyOptions options;
@@ -368,6 +389,11 @@ TEST(HierarchyPriors, FullPriorsBecomeCoarsePriorsAndPositionPriorsStayAtLevel0)
   VertexId top_of_end = -1;
   const int top = hierarchy->num_levels() - 1;
   ASSERT_TRUE(hierarchy->AncestorAt(14, top, &top_of_end));
+  // Chain(15)'s odometry puts vertex i at x = i; the priors stretch it by 0.3 m over 14 m
+  // (measured: node 9 at 9.183, the linear share 9 / 14 * 0.3 = 0.193).
+  const double stretch = hierarchy->NodeEstimate(top, top_of_end)[0] - top_of_end;
+  EXPECT_GT(stretch, 0.1) << "node " << top_of_end;
+  EXPECT_LT(stretch, 0.3) << "node " << top_of_end;
   // With priors, nothing is held at the coarse levels: every covariance is a real one.
   std::vector<VertexCovariance> covariances;
   ASSERT_TRUE(hierarchy->ComputeLevelCovariances(top, {}, &covariances).ok());

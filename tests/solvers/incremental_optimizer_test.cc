@@ -240,6 +240,53 @@ TEST(IncrementalOptimizerTest, AReplacedFactorIsAModificationABridgeRemovedARefr
   EXPECT_NEAR(estimate[0], 5.5, 1e-9);
 }
 
+TEST(IncrementalOptimizerTest, ABridgeWhoseReplacementIsRemovedAgainSplitsTheMap) {
+  // Two triangles 0-1-2 and 3-4-5 joined by the bridge 2-3. A replacement of the bridge added
+  // and removed again before the Update replaces nothing: removing the bridge splits the map in
+  // two components, each with its own gauge, and every factor stays satisfied.
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  const Eigen::Matrix3d information = Eigen::Vector3d(100.0, 100.0, 400.0).asDiagonal();
+  for (int i = 0; i <= 5; ++i) {
+    const double guess[3] = {1.0 * i, 0.0, 0.0};
+    ASSERT_TRUE(optimizer.AddVertex(i, "VERTEX_SE2", guess).ok());
+  }
+  int64_t bridge = -1, replacement = -1;
+  for (auto [a, b] : {std::pair{0, 1}, std::pair{1, 2}, std::pair{3, 4}, std::pair{4, 5}}) {
+    ASSERT_TRUE(
+        optimizer.AddFactor(MakeFactor("EDGE_SE2", {a, b}, {1.0, 0.0, 0.0}, information)).ok());
+  }
+  for (auto [a, b] : {std::pair{0, 2}, std::pair{3, 5}}) {
+    ASSERT_TRUE(
+        optimizer.AddFactor(MakeFactor("EDGE_SE2", {a, b}, {2.0, 0.0, 0.0}, information)).ok());
+  }
+  ASSERT_TRUE(
+      optimizer.AddFactor(MakeFactor("EDGE_SE2", {2, 3}, {1.0, 0.0, 0.0}, information), &bridge)
+          .ok());
+  ASSERT_TRUE(optimizer.Update().ok());
+  ASSERT_TRUE(
+      optimizer
+          .AddFactor(MakeFactor("EDGE_SE2", {2, 3}, {1.2, 0.0, 0.0}, information), &replacement)
+          .ok());
+  ASSERT_TRUE(optimizer.RemoveFactor(replacement).ok());
+  ASSERT_TRUE(optimizer.RemoveFactor(bridge).ok());
+  const int before = optimizer.refactorizations();
+  UpdateSummary summary;
+  ASSERT_TRUE(optimizer.Update(UpdateBudget{}, &summary).ok());
+  EXPECT_TRUE(summary.converged());
+  EXPECT_GT(optimizer.refactorizations(), before);  // a refresh: the gauge of {3, 4, 5}
+  double chi2 = 1.0;
+  ASSERT_TRUE(optimizer.Chi2(&chi2).ok());
+  EXPECT_NEAR(chi2, 0.0, 1e-12);
+  for (int i = 0; i <= 5; ++i) {
+    double estimate[3];
+    ASSERT_TRUE(optimizer.Estimate(i, estimate).ok());
+    EXPECT_NEAR(estimate[0], 1.0 * i, 1e-9) << "vertex " << i;
+  }
+  Eigen::MatrixXd covariance;
+  ASSERT_TRUE(optimizer.MarginalCovariance(3, &covariance).ok());
+  EXPECT_NEAR(covariance.norm(), 0.0, 1e-12);  // 3 holds its component now
+}
+
 // The estimate of every vertex after adding `graph` in one Update, vertices in the given order
 // and factors in the given order.
 std::vector<std::array<double, kMaxVertexAmbientSize>> SolveAllAtOnce(

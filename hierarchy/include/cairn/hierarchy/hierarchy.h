@@ -84,10 +84,12 @@ struct ConsistencyReport {
 // Online use, as a front-end would:
 //   AddVertex(id, estimate); AddFactor(f) ...; Update(&stats);   // once per new pose
 // Update groups the new vertices (recursively up the levels), recomputes only the coarse edges
-// whose groups changed, optimizes the top level when its chi2 rose, and moves groups rigidly
-// top-down only where a coarse node and its representative one level down differ by more than
-// the propagation thresholds. Level 0 is never optimized as a whole by Update; RefineAround gives
-// a locally consistent map around a vertex, OptimizeLevel0 the best map.
+// whose groups' insides changed, updates the top level (by default the exact incremental
+// optimizer, told only what changed), moves groups rigidly top-down only where a coarse node
+// and its representative one level down differ by more than the propagation thresholds, and
+// refines the new vertex's region and the moved nodes on each level (HierarchyOptions). Level 0
+// is never optimized as a whole by Update; RefineAround gives a locally consistent map around a
+// vertex, OptimizeLevel0 the best map.
 //
 // Priors: an absolute factor at level 0 (EDGE_PRIOR_*, *_XYZ_PRIOR, any is_absolute type)
 // becomes, for the group holding its vertex, a coarse pose prior on the group's node (its
@@ -114,7 +116,10 @@ class PoseHierarchy {
   // Both only queue the change; Update applies it.
   Status AddVertex(VertexId id, const double* estimate);
   Status AddFactor(const Factor& factor);
-  // Applies the queued insertions (items 3 and 4). `stats` may be null.
+  // Applies the queued insertions (items 3 and 4). `stats` may be null. Fails when the top
+  // level's optimization does (singular: a node its factors do not determine); the insertions
+  // stay applied and the step's corrections are not propagated; with incremental_top_level
+  // the next Update tries the top level again.
   Status Update(HierarchyStepStats* stats);
 
   // Batch: inserts every vertex of `graph` (ascending id, each with its factors to earlier

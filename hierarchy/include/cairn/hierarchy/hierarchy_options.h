@@ -9,7 +9,9 @@
 namespace cairn {
 
 // Options of the HOG-Man hierarchy manager (Grisetti et al., ICRA 2010). Defaults follow the
-// paper and the original HOG-Man code where they exist.
+// paper and the original HOG-Man code where they exist, but for the online settings measured
+// closer to the optimum at little cost: the propagation thresholds, the refinement of moved
+// level-0 groups and of the new node's 2-hop region, and the exact incremental top level.
 struct HierarchyOptions {
   // Number of levels including level 0 (the input graph). 1 means no coarse level at all.
   int levels = 3;
@@ -25,8 +27,8 @@ struct HierarchyOptions {
   // level down by more than either threshold moves its group rigidly. Metres / radians.
   // HOG-Man's 5 cm / 2 degrees leave level 0 online at 1.5-41x the optimum's chi2 on the
   // datasets measured; 5 mm / 0.2 degrees with the moved level-0 groups refined
-  // (refine_moved_from_level 0) at 1.005-1.9x, for 1.1-2.7x the time per step
-  // (docs/benchmarks.md, "Hierarchy (online)").
+  // (refine_moved_from_level 0) and the other online defaults much closer (docs/benchmarks.md,
+  // "Hierarchy (online)").
   double propagation_translation = 0.005;
   double propagation_rotation = 0.0034906585039886591;  // 0.2 degrees
 
@@ -51,7 +53,9 @@ struct HierarchyOptions {
   // Its IncrementalOptions::relinearize_threshold (metres / radians). The top level is a summary
   // of level 0 whose own error exceeds such steps: 5 cm instead of the exact API's 5 mm changed
   // level 0's online chi2 by 0.2% or less and the time per step by -12% (w10000) to -42%
-  // (sphere2500, the first 20,000 steps of a 100,000-pose Manhattan).
+  // (sphere2500, the first 20,000 steps of a 100,000-pose Manhattan). A one-level hierarchy's top
+  // is level 0 itself and uses the exact API's threshold. A recomputed coarse prior at the top
+  // is a removed prior to the optimizer: that step refactorizes the level whole.
   double top_level_relinearize_threshold = 0.05;
   // Online Gauss-Newton iterations on the top level per Update at most (0: the top level is
   // not optimized online). HOG-Man: 3, after an insertion that raised its chi2.
