@@ -8,6 +8,8 @@
 
 #include <glog/logging.h>
 
+#include "cairn/core/robust_kernel.h"
+
 #include "coarse_edge_solver.h"
 
 namespace cairn {
@@ -27,12 +29,14 @@ std::vector<int> PoseHierarchy::Impl::RecomputePairs(int k,
       continue;
     }
     ++stats->coarse_edges_recomputed;
+    std::unique_ptr<ceres::LossFunction> loss = MakeLossFunction(factor.robust);
     auto it = up.pair_edge.find({a, b});
     int e;
     if (it != up.pair_edge.end()) {
       e = it->second;
       up.edges[e].factor = std::move(factor);
       up.edges[e].cost = std::move(cost);
+      up.edges[e].loss = std::move(loss);
       if (e < static_cast<int>(up.edge_chi2_stale.size())) up.edge_chi2_stale[e] = 1;
       if (k + 1 == top() && top_engine != nullptr) top_recomputed.push_back(e);
     } else {
@@ -40,6 +44,7 @@ std::vector<int> PoseHierarchy::Impl::RecomputePairs(int k,
       Edge edge;
       edge.factor = std::move(factor);
       edge.cost = std::move(cost);
+      edge.loss = std::move(loss);
       edge.absolute = a == b;
       edge.nodes = a == b ? std::vector<int>{a} : std::vector<int>{a, b};
       up.edges.push_back(std::move(edge));
@@ -72,6 +77,12 @@ Status PoseHierarchy::Impl::ComputePair(int k, int a, int b, int iterations, Fac
   bool any_absolute = false;
   bool full_absolute = false;
   std::set<int> position_prior_vertices;
+  // The factors joining the two groups: when every one carries a robust kernel (loop closures
+  // a front-end marked so), the coarse edge carries the first one's, so a wrong closure stays
+  // robust one level up (a lone closure between two groups is their coarse edge, mean and
+  // information).
+  const RobustKernel* cross_kernel = nullptr;
+  bool cross_all_robust = true;
   for (int m : members) {
     for (int e : low.nodes[m].edges) {
       Edge& edge = low.edges[e];
@@ -85,7 +96,19 @@ Status PoseHierarchy::Impl::ComputePair(int k, int a, int b, int iterations, Fac
       }
       if (local.variables.size() != edge.nodes.size()) continue;
       local.cost = edge.cost.get();
+      local.loss = edge.loss.get();
       problem.factors.push_back(local);
+      if (!prior && !edge.absolute) {
+        bool in_a = false, in_b = false;
+        for (int n : edge.nodes) {
+          in_a = in_a || low.nodes[n].group == a;
+          in_b = in_b || low.nodes[n].group == b;
+        }
+        if (in_a && in_b) {
+          if (edge.loss == nullptr) cross_all_robust = false;
+          if (cross_kernel == nullptr && edge.loss != nullptr) cross_kernel = &edge.factor.robust;
+        }
+      }
       if (edge.absolute) {
         any_absolute = true;
         if (edge.position_only) {
@@ -112,8 +135,10 @@ Status PoseHierarchy::Impl::ComputePair(int k, int a, int b, int iterations, Fac
       std::find(members.begin(), members.end(), up.nodes[a].representative) - members.begin());
   const int to = static_cast<int>(
       std::find(members.begin(), members.end(), up.nodes[b].representative) - members.begin());
-  return internal::SolveCoarseEdge(&problem, from, to, up.nodes[a].id, up.nodes[b].id, iterations,
-                                   *registry, factor, cost);
+  CAIRN_RETURN_IF_ERROR(internal::SolveCoarseEdge(
+      &problem, from, to, up.nodes[a].id, up.nodes[b].id, iterations, *registry, factor, cost));
+  if (cross_all_robust && cross_kernel != nullptr) factor->robust = *cross_kernel;
+  return Status::Ok();
 }
 
 void PoseHierarchy::Impl::RecomputeAll(int iterations, HierarchyStepStats* stats) {
@@ -126,6 +151,7 @@ void PoseHierarchy::Impl::RecomputeAll(int iterations, HierarchyStepStats* stats
       if (!ComputePair(k, pair.first, pair.second, iterations, &factor, &cost).ok()) continue;
       up.edges[e].factor = std::move(factor);
       up.edges[e].cost = std::move(cost);
+      up.edges[e].loss = MakeLossFunction(up.edges[e].factor.robust);
       ++stats->coarse_edges_recomputed;
     }
   }

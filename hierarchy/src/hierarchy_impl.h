@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <ceres/cost_function.h>
+#include <ceres/loss_function.h>
 
 #include "cairn/core/factor.h"
 #include "cairn/core/factor_registry.h"
@@ -47,7 +48,8 @@ struct LevelNode {
 struct LevelEdge {
   Factor factor;
   std::unique_ptr<ceres::CostFunction> cost;
-  std::vector<int> nodes;  // indices into Level::nodes, factor.vertices order
+  std::unique_ptr<ceres::LossFunction> loss;  // level 0: factor.robust's kernel (null: none)
+  std::vector<int> nodes;                     // indices into Level::nodes, factor.vertices order
   bool absolute = false;
   bool position_only = false;
   int stamp = 0;  // scratch: last sub-problem that collected it

@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include "cairn/core/robust_kernel.h"
+
 namespace cairn {
 
 Status PoseHierarchy::Impl::AddVertex(VertexId id, const double* estimate, bool fixed) {
@@ -31,6 +33,7 @@ Status PoseHierarchy::Impl::AddFactor(const Factor& factor) {
   edge.factor = graph0.factors().back();
   edge.cost = type->make_cost(edge.factor);
   if (edge.cost == nullptr) return Status::Internal(factor.tag + ": make_cost returned null");
+  edge.loss = MakeLossFunction(edge.factor.robust);
   edge.absolute = type->is_absolute;
   edge.position_only = type->position_only;
   const int e = static_cast<int>(l0.edges.size());

@@ -25,6 +25,7 @@ internal::LocalProblem PoseHierarchy::Impl::LevelProblem(int k) {
   for (const Edge& edge : level.edges) {
     internal::LocalFactor local;
     local.cost = edge.cost.get();
+    local.loss = edge.loss.get();
     local.variables = edge.nodes;
     problem.factors.push_back(local);
     if (edge.nodes.size() >= 2) gauge_input.links.push_back(edge.nodes);

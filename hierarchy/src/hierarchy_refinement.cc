@@ -73,6 +73,7 @@ Status PoseHierarchy::Impl::RefineRegion(int k, const std::vector<int>& centres,
       edge.stamp = stamp;
       internal::LocalFactor local;
       local.cost = edge.cost.get();
+      local.loss = edge.loss.get();
       for (int m : edge.nodes) local.variables.push_back(level.nodes[m].local);
       if (std::find(local.variables.begin(), local.variables.end(), -1) != local.variables.end())
         continue;

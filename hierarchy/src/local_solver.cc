@@ -110,6 +110,13 @@ struct FactorKernel {
     *finite = residual.allFinite();
     if (!*finite) return true;
     *chi2 = residual.squaredNorm();
+    double weight = 1.0;  // a robust kernel's rho'(|r|^2), the factor's weight in this step
+    if (factor.loss != nullptr) {
+      double rho[3];
+      factor.loss->Evaluate(*chi2, rho);
+      *chi2 = rho[0];
+      weight = rho[1];
+    }
     if (!any_free) return true;
     for (int b = 0; b < blocks; ++b) {
       if (jacobian_ptrs[b] == nullptr) continue;
@@ -129,10 +136,11 @@ struct FactorKernel {
     Eigen::Matrix<double, T, T> block;
     for (int i = 0; i < blocks; ++i) {
       if (jacobian_ptrs[i] == nullptr) continue;
-      gradient(i, (tangent[i].transpose() * residual).eval());
+      gradient(i, (weight * (tangent[i].transpose() * residual)).eval());
       for (int j = 0; j < blocks; ++j) {
         if (jacobian_ptrs[j] == nullptr) continue;
         block.noalias() = tangent[i].transpose() * tangent[j];
+        if (weight != 1.0) block *= weight;
         emit(i, j, block);
       }
     }
@@ -307,7 +315,10 @@ double LocalFactorChi2(const LocalProblem& problem, int factor_index) {
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxFactorErrorSize, 1> residual(
       factor.cost->num_residuals());
   if (!factor.cost->Evaluate(params.data(), residual.data(), nullptr)) return 0.0;
-  return residual.squaredNorm();
+  if (factor.loss == nullptr) return residual.squaredNorm();
+  double rho[3];
+  factor.loss->Evaluate(residual.squaredNorm(), rho);
+  return rho[0];
 }
 
 double LocalChi2(const LocalProblem& problem) {

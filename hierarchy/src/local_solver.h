@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <ceres/cost_function.h>
+#include <ceres/loss_function.h>
 #include <Eigen/Core>
 
 #include "cairn/core/status.h"
@@ -24,6 +25,10 @@ namespace internal {
 struct LocalFactor {
   const ceres::CostFunction* cost = nullptr;  // not owned
   std::vector<int> variables;                 // indices into LocalProblem::poses, block order
+  // Its robust kernel (not owned; null: the squared loss). Gauss-Newton then reweights it as
+  // the incremental optimizer does (iteratively reweighted least squares: the weight rho'(|r|^2)
+  // at the linearization point), and its chi2 below is rho(|r|^2).
+  const ceres::LossFunction* loss = nullptr;
 };
 
 struct LocalProblem {
@@ -55,7 +60,7 @@ class GaussNewtonCache {
   std::unique_ptr<State> state;
 };
 
-// chi2 = sum of squared residuals.
+// chi2 = sum over the factors of |r|^2, or rho(|r|^2) for a factor with a robust kernel.
 double LocalChi2(const LocalProblem& problem);
 // One factor's chi2 (0 if its cost function fails to evaluate, as LocalChi2 skips it).
 double LocalFactorChi2(const LocalProblem& problem, int factor);

@@ -181,6 +181,64 @@ TEST(HierarchyTopLevel, AOneLevelHierarchyIsTheExactIncrementalOptimizer) {
   EXPECT_NEAR(online, batch, 1e-6 * batch);
 }
 
+// Root-mean-square distance between the positions of `a` and `b` (same vertices, same gauge).
+double PositionRms(const PoseGraph& a, const PoseGraph& b) {
+  double sum = 0.0;
+  for (const Vertex& v : a.vertices()) {
+    const Vertex* w = b.FindVertex(v.id);
+    EXPECT_NE(w, nullptr);
+    if (w == nullptr) continue;
+    sum +=
+        std::pow(v.estimate[0] - w->estimate[0], 2) + std::pow(v.estimate[1] - w->estimate[1], 2);
+  }
+  return std::sqrt(sum / a.vertices().size());
+}
+
+TEST(HierarchyOnline, RobustKernelsKeepWrongLoopClosuresFromBendingTheMap) {
+  // 15 wrong loop closures (identity measurements between random far-apart poses) planted in a
+  // simulated Manhattan replay; every loop closure carries DCS. Online, without the final pass,
+  // level 0 ends closer to the optimum of the graph without them than with the squared loss
+  // (measured: 1.31 m rms against 2.17 m), the coarse edges across a robust closure robust
+  // themselves; the final pass reaches the batch robust objective (measured 467.97 against
+  // 464.15 from the chordal guess, 0.20 m from the clean optimum; the squared loss 1.66 m).
+  const PoseGraph clean = SimulatedGraph2(World::kManhattan, 300, 8);
+  PoseGraph clean_optimum = clean;
+  OptimizerSummary clean_summary;
+  ASSERT_TRUE(Optimize(&clean_optimum, OptimizerOptions(), &clean_summary).ok());
+  PoseGraph corrupted = clean;
+  std::mt19937 rng(17);
+  for (int planted = 0; planted < 15;) {
+    const int a = static_cast<int>(rng() % 300), b = static_cast<int>(rng() % 300);
+    if (std::abs(a - b) < 30) continue;
+    ASSERT_TRUE(corrupted.AddFactor(Se2Edge(std::min(a, b), std::max(a, b), 0.0, 0.0, 0.0)).ok());
+    ++planted;
+  }
+  std::vector<double> online_rms, final_rms, final_objective, batch_objective;
+  for (RobustKernel::Type type : {RobustKernel::Type::kNone, RobustKernel::Type::kDcs}) {
+    PoseGraph graph(&corrupted.registry());
+    for (const Vertex& v : corrupted.vertices()) ASSERT_TRUE(graph.AddVertex(v).ok());
+    for (Factor factor : corrupted.factors()) {
+      if (std::abs(factor.vertices[0] - factor.vertices[1]) > 1) factor.robust.type = type;
+      ASSERT_TRUE(graph.AddFactor(factor).ok());
+    }
+    auto hierarchy = MakeHierarchy(VertexKind::kSE2);
+    ASSERT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get()).ok());
+    online_rms.push_back(PositionRms(hierarchy->level(0), clean_optimum));
+    OptimizerSummary summary;
+    ASSERT_TRUE(hierarchy->OptimizeLevel0(OptimizerOptions(), &summary).ok());
+    final_objective.push_back(summary.final_objective);
+    final_rms.push_back(PositionRms(hierarchy->level(0), clean_optimum));
+    PoseGraph batch = graph;
+    OptimizerSummary batch_summary;
+    ASSERT_TRUE(Optimize(&batch, OptimizerOptions(), &batch_summary).ok());
+    batch_objective.push_back(batch_summary.final_objective);
+  }
+  EXPECT_LT(online_rms[1], 0.7 * online_rms[0]);
+  EXPECT_LT(final_rms[1], 0.3);
+  EXPECT_GT(final_rms[0], 1.0);  // the squared loss is bent by the wrong closures
+  EXPECT_LT(final_objective[1], 1.02 * batch_objective[1]);
+}
+
 TEST(HierarchyPropagation, AGroupMovesExactlyWhenAThresholdIsCrossed) {
   // Two levels; groups {0,1,2} and {3,4,5}.
   HierarchyOptions options;

@@ -100,6 +100,11 @@ struct ConsistencyReport {
 // each coarse level (cairn's gauge rule).
 // Disconnected input: groups never span components, so each component is its own hierarchy with
 // its own gauge. A single vertex is one node on every level.
+// Robust kernels: a level-0 factor's kernel (Factor::robust) applies in every local solve
+// (refinement, the unions of coarse edges: iteratively reweighted, as the incremental optimizer
+// does) and, through the coarse edges, at the top: a coarse edge whose factors joining its two
+// groups all carry kernels carries the first one's (a lone loop closure between two groups is
+// their coarse edge). OptimizeLevel0 solves with the kernels as Optimize does.
 class PoseHierarchy {
  public:
   // `registry` must hold the built-in factor types (RegisterBuiltinFactors); not owned, must

@@ -52,7 +52,7 @@ struct HierarchyOptions {
   bool incremental_top_level = true;
   // Its IncrementalOptions::relinearize_threshold (metres / radians). The top level is a summary
   // of level 0 whose own error exceeds such steps: 5 cm instead of the exact API's 5 mm changed
-  // level 0's online chi2 by 0.2% or less and the time per step by -12% (w10000) to -42%
+  // level 0's online chi2 by 0.2% or less and the time per step by -12% (w10000) to -43%
   // (sphere2500, the first 20,000 steps of a 100,000-pose Manhattan). A one-level hierarchy's top
   // is level 0 itself and uses the exact API's threshold. A recomputed coarse prior at the top
   // is a removed prior to the optimizer: that step refactorizes the level whole.
