@@ -371,7 +371,8 @@ int Main(int argc, char** argv) {
     status = cairn::ParseCycleBasisKind(FLAGS_cycle_basis, &cycle_basis);
   if (status.ok() && hierarchical && FLAGS_robust != "none") {
     status = cairn::Status::InvalidArgument(
-        "--solver=hierarchical does not take --robust (coarse edges are Gaussian)");
+        "--solver=hierarchical does not take --robust (its top-down result is judged by "
+        "plain chi2)");
   }
   cairn::InitialGuess init;
   if (status.ok()) status = ParseInit(&init);

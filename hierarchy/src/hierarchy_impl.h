@@ -48,7 +48,7 @@ struct LevelNode {
 struct LevelEdge {
   Factor factor;
   std::unique_ptr<ceres::CostFunction> cost;
-  std::unique_ptr<ceres::LossFunction> loss;  // level 0: factor.robust's kernel (null: none)
+  std::unique_ptr<ceres::LossFunction> loss;  // factor.robust's kernel (null: none)
   std::vector<int> nodes;                     // indices into Level::nodes, factor.vertices order
   bool absolute = false;
   bool position_only = false;
@@ -170,7 +170,7 @@ struct PoseHierarchy::Impl {
   // full one, or position-only ones on >= 2 (SE2) / 3 (SE3) vertices) holds its lowest-id node.
   internal::LocalProblem LevelProblem(int k);
   // The top level's local problem: rebuilt (LevelProblem) when the top's structure changed,
-  // else only its cost functions refreshed (recomputed coarse edges get new ones).
+  // else only its cost and loss functions refreshed (recomputed coarse edges get new ones).
   const internal::LocalProblem& TopProblem();
   // The top level's chi2, re-evaluating only the stale edges (Level::edge_chi2).
   double TopChi2(const internal::LocalProblem& problem);

@@ -46,8 +46,11 @@ const internal::LocalProblem& PoseHierarchy::Impl::TopProblem() {
     top_problem = LevelProblem(top());
     top_problem_structure = level.structure;
   } else {
-    for (size_t e = 0; e < level.edges.size(); ++e)
+    // Recomputed coarse edges get new cost and loss objects (the old ones are freed).
+    for (size_t e = 0; e < level.edges.size(); ++e) {
       top_problem.factors[e].cost = level.edges[e].cost.get();
+      top_problem.factors[e].loss = level.edges[e].loss.get();
+    }
   }
   return top_problem;
 }

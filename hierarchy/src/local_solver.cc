@@ -43,7 +43,8 @@ void PlusJacobian(VertexKind kind, const double* x, Matrix* p) {
   }
 }
 
-// The linear system J^T J dx = -J^T r over the free variables.
+// The linear system J^T W J dx = -J^T W r over the free variables (W: each factor's robust
+// weight rho'(|r|^2), 1 without a kernel).
 struct Linearization {
   int size = 0;
   bool dense = true;
@@ -59,8 +60,9 @@ struct Linearization {
 // problem's poses with fixed-size Eigen blocks: R residuals (R = T for relative-pose factors and
 // pose priors, the hot path; Dynamic up to kMaxFactorErrorSize otherwise), tangent size T and
 // ambient size A of the vertex kind (SE2: 3/3, SE3: 6/7). `emit(i, j, H_ij)` receives
-// J_i^T J_j for every pair of free blocks and `gradient(i, g)` J_i^T r, *chi2 the factor's
-// chi2; returns false if the cost function fails, *finite false if the residual is not finite.
+// w J_i^T J_j for every pair of free blocks and `gradient(i, g)` w J_i^T r (w the factor's robust
+// weight, 1 without a kernel), *chi2 the factor's chi2 (rho(|r|^2) with a kernel); returns false
+// if the cost function fails, *finite false if the residual is not finite.
 template <int T, int A, int R>
 struct FactorKernel {
   using Residual = Eigen::Matrix<double, R, 1, 0, R == Eigen::Dynamic ? kMaxFactorErrorSize : R, 1>;
@@ -136,7 +138,9 @@ struct FactorKernel {
     Eigen::Matrix<double, T, T> block;
     for (int i = 0; i < blocks; ++i) {
       if (jacobian_ptrs[i] == nullptr) continue;
-      gradient(i, (weight * (tangent[i].transpose() * residual)).eval());
+      Eigen::Matrix<double, T, 1> g = tangent[i].transpose() * residual;
+      if (weight != 1.0) g *= weight;
+      gradient(i, g);
       for (int j = 0; j < blocks; ++j) {
         if (jacobian_ptrs[j] == nullptr) continue;
         block.noalias() = tangent[i].transpose() * tangent[j];

@@ -81,7 +81,9 @@ Status GaussNewtonWithMarginal(const LocalProblem& problem, int max_iterations,
                                Eigen::MatrixXd* covariance);
 
 // Marginal covariance (tangent coordinates, TangentSize x TangentSize) of poses[variable] at the
-// current estimates: the block of the inverse Gauss-Newton Hessian. Fails if singular.
+// current estimates: the block of the inverse Gauss-Newton Hessian (robust factors weighted by
+// rho', as in ComputeMarginalCovariances). Fails if singular, e.g. when a Tukey kernel's zero
+// weight leaves a variable without information.
 Status LocalMarginalCovariance(const LocalProblem& problem, int variable,
                                Eigen::MatrixXd* covariance);
 

@@ -224,6 +224,20 @@ TEST(HierarchyOnline, RobustKernelsKeepWrongLoopClosuresFromBendingTheMap) {
     auto hierarchy = MakeHierarchy(VertexKind::kSE2);
     ASSERT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get()).ok());
     online_rms.push_back(PositionRms(hierarchy->level(0), clean_optimum));
+    int robust_coarse = 0;  // coarse edges across a robust closure are robust
+    for (int k = 1; k < hierarchy->num_levels(); ++k) {
+      for (const Factor& f : hierarchy->level(k).factors()) robust_coarse += f.robust.type == type;
+    }
+    if (type != RobustKernel::Type::kNone) EXPECT_GT(robust_coarse, 0);
+    // Build, and the Gauss-Newton top level online, solve the same kernels (their recomputed
+    // coarse edges replace cost and loss objects the top level's problem points at).
+    auto built = MakeHierarchy(VertexKind::kSE2);
+    ASSERT_TRUE(built->Build(graph, nullptr).ok());
+    HierarchyOptions gauss_newton_top;
+    gauss_newton_top.incremental_top_level = false;
+    auto replayed = MakeHierarchy(VertexKind::kSE2, gauss_newton_top);
+    ASSERT_TRUE(Replay(graph, IdsInOrder(graph), replayed.get()).ok());
+    EXPECT_LT(PositionRms(replayed->level(0), clean_optimum), 3.0);
     OptimizerSummary summary;
     ASSERT_TRUE(hierarchy->OptimizeLevel0(OptimizerOptions(), &summary).ok());
     final_objective.push_back(summary.final_objective);

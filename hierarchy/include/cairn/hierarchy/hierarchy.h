@@ -25,7 +25,8 @@ struct HierarchyStepStats {
   int top_level_iterations = 0;  // Gauss-Newton iterations run on the top level
   // The top level's chi2 after the step, from the Gauss-Newton top level (Build, and Update
   // without incremental_top_level, which tracks it per coarse edge to see it rise); NaN after an
-  // Update with incremental_top_level, which does not evaluate the whole level.
+  // Update with incremental_top_level, which does not evaluate the whole level. With robust
+  // coarse edges it is the robust objective (sum of rho), not ComputeChi2's plain chi2.
   double top_level_chi2 = 0.0;
   int groups_moved = 0;           // groups moved rigidly by propagation, all levels
   int level0_vertices_moved = 0;  // level-0 vertices those moves touched
@@ -104,7 +105,11 @@ struct ConsistencyReport {
 // (refinement, the unions of coarse edges: iteratively reweighted, as the incremental optimizer
 // does) and, through the coarse edges, at the top: a coarse edge whose factors joining its two
 // groups all carry kernels carries the first one's (a lone loop closure between two groups is
-// their coarse edge). OptimizeLevel0 solves with the kernels as Optimize does.
+// their coarse edge; with several, the first one's kernel, its width then against the coarse
+// edge's information). Coarse priors carry no kernel, and the public ComputeCoarseEdge and
+// ComputeCoarsePrior ignore kernels. A union a Tukey kernel leaves singular (zero weight on its
+// only link) keeps its previous coarse edge. OptimizeLevel0 solves with the kernels as Optimize
+// does.
 class PoseHierarchy {
  public:
   // `registry` must hold the built-in factor types (RegisterBuiltinFactors); not owned, must
