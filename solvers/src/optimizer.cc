@@ -219,6 +219,9 @@ CAIRN_ENUM_NAME_FUNCTIONS(OptimizerOptions::SparseLibrary, kSparseLibraryNames, 
 
 Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
+  if (graph == nullptr) return Status::InvalidArgument("Optimize: no graph");
+  OptimizerSummary unused;
+  if (summary == nullptr) summary = &unused;
   CAIRN_RETURN_IF_ERROR(internal::StartSolve(*graph, options, summary));
 
   // The guess replaces the estimates in place; the originals come back on any failure.

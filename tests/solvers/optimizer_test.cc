@@ -170,6 +170,19 @@ TEST(OptimizerGaugeTest, OneConstantVertexPerComponentLowestIdOrFix) {
   }
 }
 
+TEST(OptimizerTest, TheSummaryIsOptional) {
+  PoseGraph graph(&BuiltinRegistry());
+  ASSERT_TRUE(testing::ReadsInto(kTwoComponents, &graph));
+  PoseGraph with_summary = graph;
+  OptimizerSummary summary;
+  ASSERT_TRUE(Optimize(&with_summary, OptimizerOptions(), &summary).ok());
+  ASSERT_TRUE(Optimize(&graph, OptimizerOptions(), nullptr).ok());
+  double chi2 = -1.0;
+  ASSERT_TRUE(ComputeChi2(graph, &chi2).ok());
+  EXPECT_DOUBLE_EQ(chi2, summary.final_chi2);
+  EXPECT_EQ(Optimize(nullptr, OptimizerOptions(), &summary).code(), Status::Code::kInvalidArgument);
+}
+
 TEST(OptimizerGaugeTest, SE3ConstantVerticesDoNotMove) {
   // Two SE3 components; the quaternions in the file are not unit norm.
   const std::string info = " 100 0 0 0 0 0 100 0 0 0 0 100 0 0 0 400 0 0 400 0 400";

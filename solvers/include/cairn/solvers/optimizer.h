@@ -132,7 +132,7 @@ struct OptimizerSummary : SolveSummary {
 
 // Optimizes the graph's estimates in place from options.initial_guess: one Ceres parameter block
 // per vertex on its manifold, gauge fixed per component by cairn's gauge rule (gauge.h), sparse
-// normal Cholesky in options.ordering. Fails without touching the graph.
+// normal Cholesky in options.ordering. Fails without touching the graph. `summary` may be null.
 Status Optimize(PoseGraph* graph, const OptimizerOptions& options, OptimizerSummary* summary);
 
 // chi2 of the current estimates (g2o's convention).
