@@ -228,7 +228,9 @@ TEST(HierarchyOnline, RobustKernelsKeepWrongLoopClosuresFromBendingTheMap) {
     for (int k = 1; k < hierarchy->num_levels(); ++k) {
       for (const Factor& f : hierarchy->level(k).factors()) robust_coarse += f.robust.type == type;
     }
-    if (type != RobustKernel::Type::kNone) EXPECT_GT(robust_coarse, 0);
+    if (type != RobustKernel::Type::kNone) {
+      EXPECT_GT(robust_coarse, 0);
+    }
     // Build, and the Gauss-Newton top level online, solve the same kernels (their recomputed
     // coarse edges replace cost and loss objects the top level's problem points at).
     auto built = MakeHierarchy(VertexKind::kSE2);
