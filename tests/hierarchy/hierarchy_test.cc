@@ -231,8 +231,10 @@ TEST(HierarchyOnline, RobustKernelsKeepWrongLoopClosuresFromBendingTheMap) {
     if (type != RobustKernel::Type::kNone) {
       EXPECT_GT(robust_coarse, 0);
     }
-    // Build, and the Gauss-Newton top level online, solve the same kernels (their recomputed
-    // coarse edges replace cost and loss objects the top level's problem points at).
+    // Build and the Gauss-Newton top level online go through the kernels too; run here for the
+    // sanitizers (their recomputed coarse edges replace cost and loss objects the top level's
+    // problem points at: a stale pointer there is a use-after-free), their maps only checked to
+    // stay within a few metres of the clean optimum.
     auto built = MakeHierarchy(VertexKind::kSE2);
     ASSERT_TRUE(built->Build(graph, nullptr).ok());
     HierarchyOptions gauss_newton_top;
