@@ -4,6 +4,7 @@ cairn_add_module(hierarchy
     src/hierarchy_options.cc
     src/local_solver.cc
     src/coarse_edge_solver.cc
+    src/coarse_factor_divergence.cc
     src/coarse_edge.cc
     src/hierarchy.cc
     src/hierarchy_insertion.cc

@@ -111,6 +111,7 @@ struct PoseHierarchy::Impl {
   // builds it again from the level.
   std::unique_ptr<IncrementalOptimizer> top_engine;
   std::vector<int64_t> top_engine_keys;  // per top edge: its factor's key there, -1 none
+  std::vector<Factor> top_engine_factors;  // per top edge: the factor the engine holds
   int top_engine_nodes = 0;              // top nodes [0, this) are in the engine
   std::vector<int> top_recomputed;       // top edges recomputed since the engine saw them
   bool top_engine_settled = true;        // its last Update converged

@@ -11,6 +11,8 @@
 #include "cairn/solvers/gauge.h"
 #include "cairn/solvers/incremental_optimizer.h"
 
+#include "coarse_factor_divergence.h"
+
 namespace cairn {
 
 internal::LocalProblem PoseHierarchy::Impl::LevelProblem(int k) {
@@ -105,6 +107,7 @@ Status PoseHierarchy::Impl::OptimizeTop(int iterations, double tolerance, bool f
 void PoseHierarchy::Impl::ResetTopEngine() {
   top_engine.reset();
   top_engine_keys.clear();
+  top_engine_factors.clear();
   top_engine_nodes = 0;
   top_recomputed.clear();
   top_engine_settled = true;
@@ -129,29 +132,39 @@ Status PoseHierarchy::Impl::SyncTopEngine(bool* changed) {
   // A recomputed coarse factor replaces its old one: the new one added before the old one goes,
   // so a node is never left without factors (which the engine would answer with a refresh).
   // New factors are those past the keys' end; a factor the engine refused (key -1) is offered
-  // again when it is recomputed.
+  // again when it is recomputed. One that moved less than top_level_factor_change from the
+  // engine's copy is left as it is there.
+  std::sort(top_recomputed.begin(), top_recomputed.end());
+  top_recomputed.erase(std::unique(top_recomputed.begin(), top_recomputed.end()),
+                       top_recomputed.end());
   std::vector<int64_t> replaced;
   std::vector<int> to_add;
   for (int e : top_recomputed) {
     if (e >= static_cast<int>(top_engine_keys.size())) continue;  // new: below
+    if (top_engine_keys[e] >= 0 && options.top_level_factor_change > 0.0) {
+      double divergence = 0.0;
+      const Status status = internal::CoarseFactorDivergence(*registry, top_engine_factors[e],
+                                                             level.edges[e].factor, &divergence);
+      if (status.ok() && divergence <= options.top_level_factor_change) continue;
+    }
     if (top_engine_keys[e] >= 0) replaced.push_back(top_engine_keys[e]);
     top_engine_keys[e] = -1;
     to_add.push_back(e);
   }
   top_recomputed.clear();
-  std::sort(to_add.begin(), to_add.end());
-  to_add.erase(std::unique(to_add.begin(), to_add.end()), to_add.end());
   for (int e = static_cast<int>(top_engine_keys.size()); e < static_cast<int>(level.edges.size());
        ++e) {
     to_add.push_back(e);
   }
   top_engine_keys.resize(level.edges.size(), -1);
+  top_engine_factors.resize(level.edges.size());
   for (int e : to_add) {
     const Status status = top_engine->AddFactor(level.edges[e].factor, &top_engine_keys[e]);
     if (!status.ok()) {  // as LevelGraph does: the level goes on without it
       VLOG(1) << "top level: coarse factor " << e << " left out: " << status.message();
       continue;
     }
+    top_engine_factors[e] = level.edges[e].factor;
     *changed = true;
   }
   for (int64_t key : replaced) {
@@ -178,8 +191,18 @@ Status PoseHierarchy::Impl::UpdateTopIncrementally(int iterations, HierarchyStep
   const Status status = top_engine->Update(budget, &summary);
   top_engine_settled = status.ok() && summary.converged();
   if (!status.ok()) return status.WithPrefix("top level");
-  for (Node& node : level.nodes)
-    CAIRN_RETURN_IF_ERROR(top_engine->Estimate(node.id, node.pose.data()));
+  // The engine holds the top nodes in the level's order; a lookup only where they differ.
+  const int ambient = AmbientSize(kind);
+  int next = 0;
+  CAIRN_RETURN_IF_ERROR(top_engine->VisitEstimates([&](VertexId id, const double* estimate) {
+    int index = next++;
+    if (index >= static_cast<int>(level.nodes.size()) || level.nodes[index].id != id) {
+      const auto it = level.index.find(id);
+      if (it == level.index.end()) return;  // not a top node (the engine holds only those)
+      index = it->second;
+    }
+    std::copy(estimate, estimate + ambient, level.nodes[index].pose.data());
+  }));
   level.all_chi2_stale = true;
   stats->top_level_optimized = true;
   stats->top_level_iterations += summary.iterations;

@@ -281,6 +281,7 @@ class HierarchyOptions:
     refine_moved_from_level: int
     refine_radius: int
     relative_chi2_tolerance: float
+    top_level_factor_change: float
     top_level_iterations: int
     top_level_relinearize_threshold: float
     def validate(self) -> None: ...

@@ -1,6 +1,7 @@
 #include "cairn/solvers/incremental_optimizer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -241,6 +242,17 @@ Status IncrementalOptimizer::Estimate(VertexId id, double* estimate) const {
   const int index = impl_->vertices().VertexIndex(id);
   if (index < 0) return Status::NotFound("no vertex " + std::to_string(id));
   return impl_->Estimate(index, estimate);
+}
+Status IncrementalOptimizer::VisitEstimates(
+    const std::function<void(VertexId id, const double* estimate)>& visit) const {
+  if (!visit) return Status::InvalidArgument("VisitEstimates: no visitor");
+  const std::vector<Vertex>& vertices = impl_->vertices().vertices();
+  std::array<double, kMaxVertexAmbientSize> estimate{};
+  for (size_t v = 0; v < vertices.size(); ++v) {
+    CAIRN_RETURN_IF_ERROR(impl_->Estimate(static_cast<int>(v), estimate.data()));
+    visit(vertices[v].id, estimate.data());
+  }
+  return Status::Ok();
 }
 Status IncrementalOptimizer::ExportGraph(PoseGraph* graph) const {
   if (graph == nullptr) return Status::InvalidArgument("ExportGraph: no output");

@@ -734,6 +734,40 @@ TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
   EXPECT_NEAR(estimate[1], 0.0, 1e-9);
 }
 
+TEST(IncrementalOptimizerTest, VisitEstimatesGivesEveryEstimateInInsertionOrder) {
+  // After updates and a vertex removed from the middle: the visited ids are the remaining ones in
+  // the order they were added, each with the estimate Estimate gives.
+  const PoseGraph graph = SimulatedWorld(World::kManhattan, 40);
+  IncrementalOptimizer optimizer(&BuiltinRegistry());
+  for (int v = 0; v < 40; ++v) {
+    ASSERT_TRUE(optimizer.AddVertex(graph.vertices()[v]).ok());
+    for (const Factor& factor : FactorsOfStep(graph, v)) {
+      ASSERT_TRUE(optimizer.AddFactor(factor).ok());
+    }
+    if (v % 10 == 9) {
+      ASSERT_TRUE(optimizer.Update().ok());
+    }
+  }
+  const double spare_pose[3] = {3.0, -1.0, 0.5};
+  ASSERT_TRUE(optimizer.AddVertex(1000, "VERTEX_SE2", spare_pose).ok());
+  ASSERT_TRUE(optimizer.AddVertex(1001, "VERTEX_SE2", spare_pose).ok());
+  ASSERT_TRUE(optimizer.RemoveVertex(1000).ok());
+  std::vector<VertexId> expected_ids;
+  for (int v = 0; v < 40; ++v) expected_ids.push_back(graph.vertices()[v].id);
+  expected_ids.push_back(1001);
+  std::vector<VertexId> ids;
+  ASSERT_TRUE(optimizer
+                  .VisitEstimates([&](VertexId id, const double* estimate) {
+                    ids.push_back(id);
+                    std::array<double, kMaxVertexAmbientSize> expected{};
+                    ASSERT_TRUE(optimizer.Estimate(id, expected.data()).ok());
+                    for (int k = 0; k < 3; ++k) EXPECT_EQ(estimate[k], expected[k]) << id;
+                  })
+                  .ok());
+  EXPECT_EQ(ids, expected_ids);
+  EXPECT_EQ(optimizer.VisitEstimates(nullptr).code(), Status::Code::kInvalidArgument);
+}
+
 TEST(IncrementalOptimizerTest, InvalidOptionsAreRefusedByUpdate) {
   const double origin[3] = {0.0, 0.0, 0.0};
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -142,6 +142,11 @@ class IncrementalOptimizer {
   // The current estimate of a vertex (ambient_size values of its type): its linearization point
   // moved by the last solved step. NotFound for an unknown id.
   Status Estimate(VertexId id, double* estimate) const;
+  // Calls `visit` with every vertex's id and current estimate, in the order the vertices were
+  // added (removed ones left out): all estimates without a lookup per id. The estimate pointer
+  // is valid only during the call.
+  Status VisitEstimates(
+      const std::function<void(VertexId id, const double* estimate)>& visit) const;
   // Every vertex and every factor not removed, with the current estimates: a graph to write or
   // to hand to the batch tools.
   Status ExportGraph(PoseGraph* graph) const;
