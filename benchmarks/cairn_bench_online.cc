@@ -236,6 +236,24 @@ std::vector<double> AverageByTenth(const StepTimes& times) {
   return averages;
 }
 
+// Loop closures (binary factors between non-consecutive ids) arriving per step, by tenth of the
+// replay of its first `count` steps: the data's own growth beside the per-step times.
+std::vector<double> LoopClosuresByTenth(const std::vector<ReplayStep>& steps, int count) {
+  std::vector<double> averages;
+  for (int tenth = 0; tenth < 10; ++tenth) {
+    const int begin = count * tenth / 10, end = count * (tenth + 1) / 10;
+    int closures = 0;
+    for (int i = begin; i < end; ++i) {
+      for (const cairn::Factor& factor : steps[i].factors) {
+        closures += cairn::IsBinaryFactor(factor) &&
+                    cairn::ClassifyEdge(factor) == cairn::EdgeKind::kLoopClosure;
+      }
+    }
+    averages.push_back(end > begin ? static_cast<double>(closures) / (end - begin) : 0.0);
+  }
+  return averages;
+}
+
 void PrintHierarchy(const HierarchyRun& run, double batch_chi2) {
   const cairn::internal::HierarchyUpdateTotals& totals = run.totals;
   std::printf(
@@ -422,7 +440,8 @@ void PrintBaseline(const BaselineRun& run) {
 // The whole run as one JSON object.
 Json ResultJson(const std::string& dataset, int vertices, int steps, const Batch& batch,
                 const HierarchyRun& hierarchy, const IncrementalRun& incremental,
-                const BaselineRun& baseline, double peak_mb) {
+                const BaselineRun& baseline, const std::vector<double>& closures_by_tenth,
+                double peak_mb) {
   const double batch_chi2 = batch.summary.final_chi2;
   const StepTimes& times = hierarchy.times;
   const StepTimes& cpu_times = hierarchy.cpu_times;
@@ -442,6 +461,7 @@ Json ResultJson(const std::string& dataset, int vertices, int steps, const Batch
                {"p99_step_cpu_ms", cpu_times.Percentile(0.99)},
                {"avg_step_ms_by_tenth", AverageByTenth(times)},
                {"avg_step_cpu_ms_by_tenth", AverageByTenth(cpu_times)},
+               {"loop_closures_per_step_by_tenth", closures_by_tenth},
                {"chi2_without_final_pass", hierarchy.chi2_without},
                {"chi2_with_final_pass", hierarchy.chi2_with},
                {"batch_chi2", batch_chi2},
@@ -555,6 +575,10 @@ int main(int argc, char** argv) {
   std::printf("batch optimum           chi2 %.10g (chordal + %s, %d iterations, %s, %.2f s)\n",
               batch.summary.final_chi2, cairn::AlgorithmName(batch.options.algorithm),
               batch.summary.iterations, batch.summary.termination.c_str(), batch.seconds);
+  const std::vector<double> closures_by_tenth = LoopClosuresByTenth(steps, step_count);
+  std::printf("loop closures per step by tenth of the replay:");
+  for (double average : closures_by_tenth) std::printf(" %.2f", average);
+  std::printf("\n");
   std::fflush(stdout);
 
   HierarchyRun hierarchy;
@@ -600,6 +624,6 @@ int main(int argc, char** argv) {
   }
   cairn::cli::ExitIfError(cairn::cli::WriteJson(
       FLAGS_json, ResultJson(dataset, static_cast<int>(steps.size()), step_count, batch, hierarchy,
-                             incremental, baseline, peak_mb)));
+                             incremental, baseline, closures_by_tenth, peak_mb)));
   return 0;
 }
