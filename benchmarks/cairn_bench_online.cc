@@ -57,8 +57,8 @@ DEFINE_bool(
 DEFINE_double(top_level_relinearize_threshold,
               cairn::HierarchyOptions().top_level_relinearize_threshold,
               "HierarchyOptions::top_level_relinearize_threshold (metres / radians)");
-DEFINE_double(top_level_factor_change, cairn::HierarchyOptions().top_level_factor_change,
-              "HierarchyOptions::top_level_factor_change (nats)");
+DEFINE_double(coarse_factor_change, cairn::HierarchyOptions().coarse_factor_change,
+              "HierarchyOptions::coarse_factor_change (nats)");
 DEFINE_int32(top_level_iterations, cairn::HierarchyOptions().top_level_iterations,
              "HierarchyOptions::top_level_iterations");
 DEFINE_double(propagation_translation, cairn::HierarchyOptions().propagation_translation,
@@ -550,7 +550,7 @@ int main(int argc, char** argv) {
   hierarchy_options.online_refine_max_seeds = FLAGS_refine_max_seeds;
   hierarchy_options.incremental_top_level = FLAGS_incremental_top_level;
   hierarchy_options.top_level_relinearize_threshold = FLAGS_top_level_relinearize_threshold;
-  hierarchy_options.top_level_factor_change = FLAGS_top_level_factor_change;
+  hierarchy_options.coarse_factor_change = FLAGS_coarse_factor_change;
   hierarchy_options.top_level_iterations = FLAGS_top_level_iterations;
   hierarchy_options.propagation_translation = FLAGS_propagation_translation;
   hierarchy_options.propagation_rotation = FLAGS_propagation_rotation;

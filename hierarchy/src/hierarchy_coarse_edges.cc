@@ -11,8 +11,17 @@
 #include "cairn/core/robust_kernel.h"
 
 #include "coarse_edge_solver.h"
+#include "coarse_factor_divergence.h"
 
 namespace cairn {
+
+bool PoseHierarchy::Impl::MovedBeyondChangeThreshold(const Factor& before,
+                                                     const Factor& now) const {
+  if (options.coarse_factor_change <= 0.0) return true;
+  double divergence = 0.0;
+  const Status status = internal::CoarseFactorDivergence(*registry, before, now, &divergence);
+  return !status.ok() || divergence > options.coarse_factor_change;
+}
 
 std::vector<int> PoseHierarchy::Impl::RecomputePairs(int k,
                                                      const std::set<std::pair<int, int>>& pairs,
@@ -34,11 +43,15 @@ std::vector<int> PoseHierarchy::Impl::RecomputePairs(int k,
     int e;
     if (it != up.pair_edge.end()) {
       e = it->second;
-      up.edges[e].factor = std::move(factor);
-      up.edges[e].cost = std::move(cost);
-      up.edges[e].loss = std::move(loss);
+      Edge& edge = up.edges[e];
+      edge.factor = std::move(factor);
+      edge.cost = std::move(cost);
+      edge.loss = std::move(loss);
       if (e < static_cast<int>(up.edge_chi2_stale.size())) up.edge_chi2_stale[e] = 1;
       if (k + 1 == top() && top_engine != nullptr) top_recomputed.push_back(e);
+      // The level above keeps its coarse factors over this one while it moved little.
+      if (k + 1 < top() && !MovedBeyondChangeThreshold(edge.passed_on, edge.factor)) continue;
+      edge.passed_on = edge.factor;
     } else {
       e = static_cast<int>(up.edges.size());
       Edge edge;
@@ -47,6 +60,7 @@ std::vector<int> PoseHierarchy::Impl::RecomputePairs(int k,
       edge.loss = std::move(loss);
       edge.absolute = a == b;
       edge.nodes = a == b ? std::vector<int>{a} : std::vector<int>{a, b};
+      edge.passed_on = edge.factor;
       up.edges.push_back(std::move(edge));
       ++up.structure;
       up.pair_edge.emplace(std::make_pair(a, b), e);
@@ -152,6 +166,7 @@ void PoseHierarchy::Impl::RecomputeAll(int iterations, HierarchyStepStats* stats
       up.edges[e].factor = std::move(factor);
       up.edges[e].cost = std::move(cost);
       up.edges[e].loss = MakeLossFunction(up.edges[e].factor.robust);
+      up.edges[e].passed_on = up.edges[e].factor;  // the level above is recomputed from it
       ++stats->coarse_edges_recomputed;
     }
   }

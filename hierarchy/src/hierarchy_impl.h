@@ -53,6 +53,9 @@ struct LevelEdge {
   bool absolute = false;
   bool position_only = false;
   int stamp = 0;  // scratch: last sub-problem that collected it
+  // Coarse levels: the version of `factor` the level above last saw (see
+  // HierarchyOptions::coarse_factor_change).
+  Factor passed_on;
 };
 
 struct Level {
@@ -152,6 +155,9 @@ struct PoseHierarchy::Impl {
                                            const std::set<int>& leaf_edges) const;
 
   // ---- Coarse edges (hierarchy_coarse_edges.cc).
+  // Whether coarse factor `now` differs from `before` by more than
+  // options.coarse_factor_change (always with 0, or when they cannot be compared).
+  bool MovedBeyondChangeThreshold(const Factor& before, const Factor& now) const;
   // Recomputes the level-(k+1) coarse factors of `pairs` (see StalePairs), adding the new ones to
   // level k+1. Returns the level-(k+1) edges so made or changed.
   std::vector<int> RecomputePairs(int k, const std::set<std::pair<int, int>>& pairs,

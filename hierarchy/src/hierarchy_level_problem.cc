@@ -11,8 +11,6 @@
 #include "cairn/solvers/gauge.h"
 #include "cairn/solvers/incremental_optimizer.h"
 
-#include "coarse_factor_divergence.h"
-
 namespace cairn {
 
 internal::LocalProblem PoseHierarchy::Impl::LevelProblem(int k) {
@@ -132,7 +130,7 @@ Status PoseHierarchy::Impl::SyncTopEngine(bool* changed) {
   // A recomputed coarse factor replaces its old one: the new one added before the old one goes,
   // so a node is never left without factors (which the engine would answer with a refresh).
   // New factors are those past the keys' end; a factor the engine refused (key -1) is offered
-  // again when it is recomputed. One that moved less than top_level_factor_change from the
+  // again when it is recomputed. One that moved no more than coarse_factor_change from the
   // engine's copy is left as it is there.
   std::sort(top_recomputed.begin(), top_recomputed.end());
   top_recomputed.erase(std::unique(top_recomputed.begin(), top_recomputed.end()),
@@ -141,11 +139,9 @@ Status PoseHierarchy::Impl::SyncTopEngine(bool* changed) {
   std::vector<int> to_add;
   for (int e : top_recomputed) {
     if (e >= static_cast<int>(top_engine_keys.size())) continue;  // new: below
-    if (top_engine_keys[e] >= 0 && options.top_level_factor_change > 0.0) {
-      double divergence = 0.0;
-      const Status status = internal::CoarseFactorDivergence(*registry, top_engine_factors[e],
-                                                             level.edges[e].factor, &divergence);
-      if (status.ok() && divergence <= options.top_level_factor_change) continue;
+    if (top_engine_keys[e] >= 0 &&
+        !MovedBeyondChangeThreshold(top_engine_factors[e], level.edges[e].factor)) {
+      continue;
     }
     if (top_engine_keys[e] >= 0) replaced.push_back(top_engine_keys[e]);
     top_engine_keys[e] = -1;

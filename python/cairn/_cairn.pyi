@@ -264,6 +264,7 @@ class HierarchyOptions:
     build_rounds: int
     build_top_level_iterations: int
     coarse_edge_iterations: int
+    coarse_factor_change: float
     consistency_samples: int
     consistency_seed: int
     default_group_distance: int
@@ -281,7 +282,6 @@ class HierarchyOptions:
     refine_moved_from_level: int
     refine_radius: int
     relative_chi2_tolerance: float
-    top_level_factor_change: float
     top_level_iterations: int
     top_level_relinearize_threshold: float
     def validate(self) -> None: ...

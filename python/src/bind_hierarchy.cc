@@ -71,7 +71,7 @@ level (see the C++ header). Keyword arguments set fields.)doc");
       .def_readwrite("propagation_translation", &Options::propagation_translation, "metres")
       .def_readwrite("propagation_rotation", &Options::propagation_rotation, "radians");
   CAIRN_PY_READWRITE(options, coarse_edge_iterations, final_pass_summarizes_optimum,
-                     incremental_top_level, top_level_relinearize_threshold, top_level_factor_change,
+                     incremental_top_level, top_level_relinearize_threshold, coarse_factor_change,
                      top_level_iterations, build_top_level_iterations, online_top_level_tolerance,
                      build_rounds,
                      online_refine_radius, online_refine_iterations, refine_moved_from_level,

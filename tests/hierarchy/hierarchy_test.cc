@@ -98,7 +98,7 @@ TEST(HierarchyTopLevel, TheIncrementalTopLevelIsAtItsOptimumAfterEveryUpdate) {
   HierarchyOptions options;
   options.top_level_iterations = 20;
   options.top_level_relinearize_threshold = IncrementalOptions().relinearize_threshold;
-  options.top_level_factor_change = 0.0;  // every recomputed coarse factor reaches the engine
+  options.coarse_factor_change = 0.0;  // every recomputed coarse factor reaches the engine
   auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
   const int top = hierarchy->num_levels() - 1;
   int step = 0, checked = 0;
@@ -122,26 +122,29 @@ TEST(HierarchyTopLevel, TheIncrementalTopLevelIsAtItsOptimumAfterEveryUpdate) {
   EXPECT_GE(checked, 25);
 }
 
-TEST(HierarchyTopLevel, SmallCoarseFactorChangesAreLeftOutOfTheEngine) {
-  // Recomputed coarse factors within top_level_factor_change of the engine's copy do not reach
-  // it: fewer top-level updates, level 0 as close to the optimum; a threshold no change passes
-  // leaves the engine with the first version of every coarse factor and level 0 further off.
-  // Measured: 372 / 311 / 85 top-level updates, level-0 chi2 1294.5 / 1295.5 / 1440.3 (batch
-  // 1106.7).
+TEST(HierarchyOnline, SmallCoarseFactorChangesAreNotPassedOn) {
+  // Recomputed coarse factors within coarse_factor_change of the version passed on reach neither
+  // the level above nor the top level's optimizer: fewer coarse edges recomputed and top-level
+  // updates, level 0 as close to the optimum; a threshold no change passes leaves the level above
+  // and the engine with the first version of every coarse factor and level 0 further off.
+  // Measured: 372 / 311 / 85 top-level updates, 1836 / 1763 / 895 coarse edges recomputed,
+  // level-0 chi2 1294.5 / 1295.5 / 1440.3 (batch 1106.7).
   const PoseGraph graph = SimulatedGraph2(World::kManhattan, 600, 4);
   const double batch = BatchChi2(graph);
   struct Run {
     double level0_chi2 = 0.0;
     int top_updates = 0;
+    int coarse_edges = 0;  // recomputed
   };
   auto run = [&](double threshold) {
     HierarchyOptions options;
-    options.top_level_factor_change = threshold;
+    options.coarse_factor_change = threshold;
     auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
     Run result;
     EXPECT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get(),
                        [&](const HierarchyStepStats& stats) {
                          result.top_updates += stats.top_level_optimized ? 1 : 0;
+                         result.coarse_edges += stats.coarse_edges_recomputed;
                        })
                     .ok());
     EXPECT_TRUE(ComputeChi2(hierarchy->level(0), &result.level0_chi2).ok());
@@ -151,6 +154,8 @@ TEST(HierarchyTopLevel, SmallCoarseFactorChangesAreLeftOutOfTheEngine) {
   const Run thresholded = run(0.01);
   const Run frozen = run(1e12);
   EXPECT_LT(thresholded.top_updates, exact.top_updates);
+  // Level-1 edges that moved little do not make the level-2 edges over them stale.
+  EXPECT_LT(thresholded.coarse_edges, exact.coarse_edges);
   EXPECT_LT(frozen.top_updates, thresholded.top_updates);
   EXPECT_LT(thresholded.level0_chi2, 1.02 * exact.level0_chi2);
   EXPECT_LT(exact.level0_chi2, 1.3 * batch);
@@ -194,6 +199,49 @@ TEST(HierarchyOnline, CoarseEdgesLeftAsTheyAreEqualARecomputationFromScratch) {
                 }
               }).ok());
   EXPECT_GT(compared, 300);
+}
+
+TEST(HierarchyOnline, EveryChangedCoarseEdgeReachesTheLevelAboveWithoutAThreshold) {
+  // With coarse_factor_change 0 every recomputed level-1 edge is passed on, so every level-2
+  // edge after every Update equals its union's optimum recomputed from scratch over level 1;
+  // with the default threshold the level above keeps edges over level-1 factors that moved
+  // little, and some level-2 edges differ. Measured: 0 of 2567 comparisons (largest difference
+  // 5e-9), 17 of 2567 with the default (largest 1.8 mm).
+  const PoseGraph graph = SimulatedGraph2(World::kManhattan, 600, 4);
+  auto mismatches = [&](double threshold) {
+    HierarchyOptions options;
+    options.coarse_edge_iterations = 50;
+    options.coarse_factor_change = threshold;
+    auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
+    int step = 0, compared = 0, differing = 0;
+    EXPECT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats&) {
+                  if (++step % 10 != 0) return;
+                  const PoseGraph& level1 = hierarchy->level(1);
+                  for (const Factor& coarse : hierarchy->level(2).factors()) {
+                    if (coarse.vertices.size() != 2) continue;
+                    std::vector<VertexId> members = hierarchy->GroupMembers(1, coarse.vertices[0]);
+                    const std::vector<VertexId> other =
+                        hierarchy->GroupMembers(1, coarse.vertices[1]);
+                    members.insert(members.end(), other.begin(), other.end());
+                    Factor fresh;
+                    ASSERT_TRUE(ComputeCoarseEdge(level1, members, coarse.vertices[0],
+                                                  coarse.vertices[1], 50, &fresh)
+                                    .ok());
+                    double difference = (coarse.information - fresh.information).norm() /
+                                        fresh.information.norm();
+                    for (int i = 0; i < 3; ++i) {
+                      const double d = coarse.measurement[i] - fresh.measurement[i];
+                      difference = std::max(difference, std::abs(i == 2 ? WrapAngle(d) : d));
+                    }
+                    differing += difference > 1e-6;
+                    ++compared;
+                  }
+                }).ok());
+    EXPECT_GT(compared, 100) << threshold;
+    return differing;
+  };
+  EXPECT_EQ(mismatches(0.0), 0);
+  EXPECT_GT(mismatches(HierarchyOptions().coarse_factor_change), 0);
 }
 
 TEST(HierarchyTopLevel, AOneLevelHierarchyIsTheExactIncrementalOptimizer) {

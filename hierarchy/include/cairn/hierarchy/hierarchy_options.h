@@ -57,13 +57,14 @@ struct HierarchyOptions {
   // is level 0 itself and uses the exact API's threshold. A recomputed coarse prior at the top
   // is a removed prior to the optimizer: that step refactorizes the level whole.
   double top_level_relinearize_threshold = 0.05;
-  // With incremental_top_level: a recomputed coarse factor replaces the engine's copy only
-  // when the two differ by more than this Kullback-Leibler divergence (nats, of the Gaussians
-  // they state about their vertices' relative pose or, for a prior, pose). The copy is compared
-  // with each recomputation, never the last one, so small changes cannot add up beyond it. 0:
-  // every recomputation replaces it. 0.01 left the six replays' level-0 chi2 within 0.4% of 0's
-  // and took 3-14% off their time (docs/benchmarks.md, "Hierarchy (online)").
-  double top_level_factor_change = 0.01;
+  // Online: a recomputed coarse factor is passed on (to the level above, whose coarse factors
+  // over it then count as stale, and with incremental_top_level to the top level's optimizer)
+  // only when it differs from the version last passed on by more than this Kullback-Leibler
+  // divergence (nats, of the Gaussians the two state about their vertices' relative pose or, for
+  // a prior, pose). The level itself always holds the new one. Each recomputation is compared
+  // with the version passed on, never the last one, so small changes cannot add up beyond it.
+  // 0: every recomputation is passed on.
+  double coarse_factor_change = 0.01;
   // Online Gauss-Newton iterations on the top level per Update at most (0: the top level is
   // not optimized online). HOG-Man: 3, after an insertion that raised its chi2.
   int top_level_iterations = 3;
