@@ -1,5 +1,6 @@
 #include "coarse_factor_divergence.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -25,17 +26,21 @@ Status CoarseFactorDivergence(const FactorRegistry& registry, const Factor& curr
   if (!planar && !spatial) return Status::InvalidArgument(tag + " is not a coarse factor's tag");
   const int ambient = planar ? 3 : 7;
   const int tangent = planar ? 3 : 6;
-  const size_t arity = current.vertices.size();
-  if (arity < 1 || arity > 2 || static_cast<int>(current.measurement.size()) != ambient ||
-      current.information.rows() != tangent || current.information.cols() != tangent) {
-    return Status::InvalidArgument("a malformed " + tag + " factor");
-  }
+  const size_t arity = tag == kPosePriorSE2Tag || tag == kPosePriorSE3Tag ? 1 : 2;
+  const auto well_formed = [&](const Factor& factor) {
+    return factor.vertices.size() == arity &&
+           static_cast<int>(factor.measurement.size()) == ambient &&
+           factor.information.rows() == tangent && factor.information.cols() == tangent;
+  };
+  if (!well_formed(current)) return Status::InvalidArgument("a malformed " + tag + " factor");
   if (replacement.tag != tag || replacement.vertices != current.vertices ||
       replacement.robust.type != current.robust.type ||
       replacement.robust.width != current.robust.width) {
     *divergence = std::numeric_limits<double>::infinity();
     return Status::Ok();
   }
+  if (!well_formed(replacement))
+    return Status::InvalidArgument("a malformed replacement " + tag + " factor");
   const FactorType* type = registry.Find(tag);
   if (type == nullptr) return Status::FailedPrecondition("the registry has no " + tag);
   // Where `current` holds exactly: a prior's pose is its measurement; a relative pose from the
@@ -45,6 +50,8 @@ Status CoarseFactorDivergence(const FactorRegistry& registry, const Factor& curr
   if (!planar) first[6] = 1.0;
   const double* parameters[2] = {arity == 2 ? first.data() : second.data(), second.data()};
   const std::unique_ptr<ceres::CostFunction> cost = type->make_cost(replacement);
+  if (cost == nullptr || cost->num_residuals() != tangent)
+    return Status::Internal(tag + ": make_cost gave no cost of the error's size");
   Eigen::VectorXd error(cost->num_residuals());
   if (!cost->Evaluate(parameters, error.data(), nullptr) || !error.allFinite())
     return Status::InvalidArgument("the replacement " + tag + " factor does not evaluate");

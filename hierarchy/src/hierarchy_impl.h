@@ -53,8 +53,8 @@ struct LevelEdge {
   bool absolute = false;
   bool position_only = false;
   int stamp = 0;  // scratch: last sub-problem that collected it
-  // Coarse levels: the version of `factor` the level above last saw (see
-  // HierarchyOptions::coarse_factor_change).
+  // Coarse levels: the version of `factor` last passed on to the level above (which then
+  // recomputed its coarse factors over it), see HierarchyOptions::coarse_factor_change.
   Factor passed_on;
 };
 
@@ -108,8 +108,8 @@ struct PoseHierarchy::Impl {
   uint64_t top_problem_structure = UINT64_MAX;
   internal::GaussNewtonCache top_cache;
   // The online top level with HierarchyOptions::incremental_top_level: the exact incremental
-  // optimizer over levels[top()], told each step only what changed (new nodes, new and
-  // recomputed coarse factors). Null until an Update needs it and after any change of the top's
+  // optimizer over levels[top()], told each step only what changed (new nodes, new coarse
+  // factors, recomputed ones that moved beyond options.coarse_factor_change). Null until an Update needs it and after any change of the top's
   // poses it does not make itself (Build, RecomputeAll, SetNodePose), when the next Update
   // builds it again from the level.
   std::unique_ptr<IncrementalOptimizer> top_engine;
@@ -159,7 +159,8 @@ struct PoseHierarchy::Impl {
   // options.coarse_factor_change (always with 0, or when they cannot be compared).
   bool MovedBeyondChangeThreshold(const Factor& before, const Factor& now) const;
   // Recomputes the level-(k+1) coarse factors of `pairs` (see StalePairs), adding the new ones to
-  // level k+1. Returns the level-(k+1) edges so made or changed.
+  // level k+1. Returns the level-(k+1) edges so made and those that moved beyond
+  // options.coarse_factor_change from the version last passed on (the level above's stale ones).
   std::vector<int> RecomputePairs(int k, const std::set<std::pair<int, int>>& pairs,
                                   HierarchyStepStats* stats);
   // The coarse edge (a != b) or coarse prior (a == b) between level-(k+1) nodes a and b, from
@@ -188,8 +189,9 @@ struct PoseHierarchy::Impl {
   // top_engine (building it first when null), updates it (at most `iterations` Gauss-Newton
   // iterations; 0: nothing is optimized) and copies its estimates into the top nodes.
   Status UpdateTopIncrementally(int iterations, HierarchyStepStats* stats);
-  // Hands the top level's new nodes and new, recomputed or once refused coarse factors to
-  // top_engine (created when null); `*changed`: it took any.
+  // Hands the top level's new nodes and new or once refused coarse factors, and the recomputed
+  // ones that moved beyond options.coarse_factor_change from the engine's copy, to top_engine
+  // (created when null); `*changed`: it took any.
   Status SyncTopEngine(bool* changed);
   // Drops top_engine: the top's poses changed outside it.
   void ResetTopEngine();

@@ -63,8 +63,8 @@ Status HierarchyOptions::Validate() const {
   if (!std::isfinite(top_level_relinearize_threshold) || top_level_relinearize_threshold <= 0.0) {
     return Status::InvalidArgument("top_level_relinearize_threshold must be finite and > 0");
   }
-  if (!std::isfinite(coarse_factor_change) || coarse_factor_change < 0.0) {
-    return Status::InvalidArgument("coarse_factor_change must be finite and >= 0");
+  if (!(coarse_factor_change >= 0.0)) {
+    return Status::InvalidArgument("coarse_factor_change must be >= 0 (nats; infinity: never)");
   }
   if (!std::isfinite(online_top_level_tolerance) || online_top_level_tolerance < 0.0) {
     return Status::InvalidArgument("online_top_level_tolerance must be finite and >= 0");

@@ -70,6 +70,33 @@ TEST(CoarseFactorDivergence, InformationChangeIsTheGaussiansTerm) {
   }
 }
 
+TEST(CoarseFactorDivergence, MeanAndInformationChangeTogetherWhitenWithTheReplacement) {
+  // 0.3 m along x, information 100 -> 400 (all axes): 0.5 (400 * 0.09 + 3 (4 - 1 - ln 4)).
+  const Factor current = Se2Edge(0, 1, 1.0, 0.0, 0.0, 100.0, 100.0);
+  const Factor replacement = Se2Edge(0, 1, 1.3, 0.0, 0.0, 400.0, 400.0);
+  EXPECT_NEAR(Divergence(current, replacement), 0.5 * (36.0 + 3.0 * (3.0 - std::log(4.0))), 1e-9);
+  // Its reverse whitens with the other information: 0.5 (100 * 0.09 + 3 (1/4 - 1 + ln 4)).
+  EXPECT_NEAR(Divergence(replacement, current),
+              0.5 * (9.0 + 3.0 * (0.25 - 1.0 + std::log(4.0))), 1e-9);
+}
+
+TEST(CoarseFactorDivergence, SpatialRotationsAndPriorsInTheFactorsErrorCoordinates) {
+  // A yaw of 0.2 rad between the measurements: the SE3 error's rotation part is the quaternion's
+  // vector part, sin(0.1) about z, so 0.5 * 50 * sin(0.1)^2.
+  const Factor current = Se3Edge(0, 1, {1.0, 2.0, 0.5}, 0.3, 50.0);
+  const Factor turned = Se3Edge(0, 1, {1.0, 2.0, 0.5}, 0.5, 50.0);
+  EXPECT_NEAR(Divergence(current, turned), 0.5 * 50.0 * std::pow(std::sin(0.1), 2), 1e-9);
+  // An SE3 prior moved by (0.1, 0, -0.2) at information 20: 0.5 * 20 * 0.05.
+  Factor prior;
+  prior.tag = kPosePriorSE3Tag;
+  prior.vertices = {2};
+  prior.measurement = {1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+  prior.information = 20.0 * Eigen::MatrixXd::Identity(6, 6);
+  Factor moved = prior;
+  moved.measurement = {1.1, 1.0, 0.8, 0.0, 0.0, 0.0, 1.0};
+  EXPECT_NEAR(Divergence(prior, moved), 0.5 * 20.0 * 0.05, 1e-9);
+}
+
 TEST(CoarseFactorDivergence, DifferentFactorsAreInfinitelyFarAndBadInputIsAStatus) {
   const Factor current = Se2Edge(0, 1, 1.0, 0.0, 0.0);
   Factor other_vertices = Se2Edge(0, 2, 1.0, 0.0, 0.0);
@@ -96,6 +123,31 @@ TEST(CoarseFactorDivergence, DifferentFactorsAreInfinitelyFarAndBadInputIsAStatu
   EXPECT_EQ(
       CoarseFactorDivergence(BuiltinRegistry(), short_measurement, current, &divergence).code(),
       Status::Code::kInvalidArgument);
+  // The replacement is checked too (its measurement and information sizes).
+  EXPECT_EQ(
+      CoarseFactorDivergence(BuiltinRegistry(), current, short_measurement, &divergence).code(),
+      Status::Code::kInvalidArgument);
+  Factor wide_information = current;
+  wide_information.information = Eigen::MatrixXd::Identity(6, 6);
+  EXPECT_EQ(
+      CoarseFactorDivergence(BuiltinRegistry(), current, wide_information, &divergence).code(),
+      Status::Code::kInvalidArgument);
+  // A tag's vertex count: a relative pose on one vertex, a prior on two.
+  Factor one_vertex = current;
+  one_vertex.vertices = {0};
+  EXPECT_EQ(CoarseFactorDivergence(BuiltinRegistry(), one_vertex, one_vertex, &divergence).code(),
+            Status::Code::kInvalidArgument);
+  Factor prior;
+  prior.tag = kPosePriorSE2Tag;
+  prior.vertices = {4, 5};
+  prior.measurement = {2.0, 1.0, 0.3};
+  prior.information = Eigen::Matrix3d::Identity();
+  EXPECT_EQ(CoarseFactorDivergence(BuiltinRegistry(), prior, prior, &divergence).code(),
+            Status::Code::kInvalidArgument);
+  // A non-finite replacement measurement does not evaluate.
+  Factor not_a_number = current;
+  not_a_number.measurement[0] = std::nan("");
+  EXPECT_FALSE(CoarseFactorDivergence(BuiltinRegistry(), current, not_a_number, &divergence).ok());
 }
 
 }  // namespace

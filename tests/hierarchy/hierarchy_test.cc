@@ -2,6 +2,7 @@
 // single vertex, priors, the consistency report, local refinement and bad input.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <tuple>
 
@@ -125,10 +126,12 @@ TEST(HierarchyTopLevel, TheIncrementalTopLevelIsAtItsOptimumAfterEveryUpdate) {
 TEST(HierarchyOnline, SmallCoarseFactorChangesAreNotPassedOn) {
   // Recomputed coarse factors within coarse_factor_change of the version passed on reach neither
   // the level above nor the top level's optimizer: fewer coarse edges recomputed and top-level
-  // updates, level 0 as close to the optimum; a threshold no change passes leaves the level above
-  // and the engine with the first version of every coarse factor and level 0 further off.
-  // Measured: 372 / 311 / 85 top-level updates, 1836 / 1763 / 895 coarse edges recomputed,
-  // level-0 chi2 1294.5 / 1295.5 / 1440.3 (batch 1106.7).
+  // updates, level 0 as close to the optimum; an infinite threshold leaves the level above and the
+  // engine with the versions they were built from or recomputed with for other reasons, and level
+  // 0 further off. With two levels only the optimizer's side acts (level 1 is the top).
+  // Measured: three levels 372 / 311 / 85 top-level updates, 1836 / 1763 / 895 coarse edges
+  // recomputed, level-0 chi2 1294.5 / 1295.5 / 1440.3 (batch 1106.7); two levels 448 / 444 / 246
+  // top-level updates, 653 coarse edges each, level-0 chi2 1216.4 / 1216.6 / 1324.3.
   const PoseGraph graph = SimulatedGraph2(World::kManhattan, 600, 4);
   const double batch = BatchChi2(graph);
   struct Run {
@@ -136,8 +139,9 @@ TEST(HierarchyOnline, SmallCoarseFactorChangesAreNotPassedOn) {
     int top_updates = 0;
     int coarse_edges = 0;  // recomputed
   };
-  auto run = [&](double threshold) {
+  auto run = [&](int levels, double threshold) {
     HierarchyOptions options;
+    options.levels = levels;
     options.coarse_factor_change = threshold;
     auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
     Run result;
@@ -150,16 +154,27 @@ TEST(HierarchyOnline, SmallCoarseFactorChangesAreNotPassedOn) {
     EXPECT_TRUE(ComputeChi2(hierarchy->level(0), &result.level0_chi2).ok());
     return result;
   };
-  const Run exact = run(0.0);
-  const Run thresholded = run(0.01);
-  const Run frozen = run(1e12);
-  EXPECT_LT(thresholded.top_updates, exact.top_updates);
+  const double never = std::numeric_limits<double>::infinity();
+  const Run exact = run(3, 0.0);
+  const Run thresholded = run(3, HierarchyOptions().coarse_factor_change);
+  const Run frozen = run(3, never);
   // Level-1 edges that moved little do not make the level-2 edges over them stale.
   EXPECT_LT(thresholded.coarse_edges, exact.coarse_edges);
+  EXPECT_LT(frozen.coarse_edges, thresholded.coarse_edges);
+  EXPECT_LT(thresholded.top_updates, exact.top_updates);
   EXPECT_LT(frozen.top_updates, thresholded.top_updates);
   EXPECT_LT(thresholded.level0_chi2, 1.02 * exact.level0_chi2);
   EXPECT_LT(exact.level0_chi2, 1.3 * batch);
   EXPECT_GT(frozen.level0_chi2, 1.05 * thresholded.level0_chi2);
+  // The optimizer's side alone: the same coarse edges recomputed, fewer reach the engine.
+  const Run exact_top = run(2, 0.0);
+  const Run thresholded_top = run(2, HierarchyOptions().coarse_factor_change);
+  const Run frozen_top = run(2, never);
+  EXPECT_EQ(thresholded_top.coarse_edges, exact_top.coarse_edges);
+  EXPECT_LT(thresholded_top.top_updates, exact_top.top_updates);
+  EXPECT_LT(frozen_top.top_updates, thresholded_top.top_updates);
+  EXPECT_LT(thresholded_top.level0_chi2, 1.02 * exact_top.level0_chi2);
+  EXPECT_GT(frozen_top.level0_chi2, 1.02 * thresholded_top.level0_chi2);
 }
 
 TEST(HierarchyOnline, CoarseEdgesLeftAsTheyAreEqualARecomputationFromScratch) {

@@ -735,21 +735,24 @@ TEST(IncrementalOptimizerTest, BadInputIsRefusedAndChangesNothing) {
 }
 
 TEST(IncrementalOptimizerTest, VisitEstimatesGivesEveryEstimateInInsertionOrder) {
-  // After updates and a vertex removed from the middle: the visited ids are the remaining ones in
-  // the order they were added, each with the estimate Estimate gives.
+  // After updates and a vertex removed from the middle of the list (between poses 19 and 20):
+  // the visited ids are the remaining ones in the order they were added, each with the
+  // estimate Estimate gives.
   const PoseGraph graph = SimulatedWorld(World::kManhattan, 40);
   IncrementalOptimizer optimizer(&BuiltinRegistry());
+  const double spare_pose[3] = {3.0, -1.0, 0.5};
   for (int v = 0; v < 40; ++v) {
     ASSERT_TRUE(optimizer.AddVertex(graph.vertices()[v]).ok());
     for (const Factor& factor : FactorsOfStep(graph, v)) {
       ASSERT_TRUE(optimizer.AddFactor(factor).ok());
     }
+    if (v == 19) {
+      ASSERT_TRUE(optimizer.AddVertex(1000, "VERTEX_SE2", spare_pose).ok());
+    }
     if (v % 10 == 9) {
       ASSERT_TRUE(optimizer.Update().ok());
     }
   }
-  const double spare_pose[3] = {3.0, -1.0, 0.5};
-  ASSERT_TRUE(optimizer.AddVertex(1000, "VERTEX_SE2", spare_pose).ok());
   ASSERT_TRUE(optimizer.AddVertex(1001, "VERTEX_SE2", spare_pose).ok());
   ASSERT_TRUE(optimizer.RemoveVertex(1000).ok());
   std::vector<VertexId> expected_ids;

@@ -60,10 +60,15 @@ struct HierarchyOptions {
   // Online: a recomputed coarse factor is passed on (to the level above, whose coarse factors
   // over it then count as stale, and with incremental_top_level to the top level's optimizer)
   // only when it differs from the version last passed on by more than this Kullback-Leibler
-  // divergence (nats, of the Gaussians the two state about their vertices' relative pose or, for
-  // a prior, pose). The level itself always holds the new one. Each recomputation is compared
-  // with the version passed on, never the last one, so small changes cannot add up beyond it.
-  // 0: every recomputation is passed on.
+  // divergence (nats; KL(passed on || recomputed) of the Gaussians the two state about their
+  // vertices' relative pose or, for a prior, pose; CoarseFactorDivergence). The level itself
+  // always holds the new one. Each recomputation is compared with the version passed on, never
+  // the last one, so one factor's changes do not add up over time; a coarse factor one level up
+  // summarizes several of them and can differ from its recomputation by their sum. 0: every
+  // recomputation is passed on; infinity: none (the level above and the optimizer then keep
+  // the versions they were built from or recomputed with for other reasons). 0.01 left the six
+  // replays' level-0 chi2 within 0.4% of 0's and took 3-18% off their time (docs/benchmarks.md,
+  // "Hierarchy (online)").
   double coarse_factor_change = 0.01;
   // Online Gauss-Newton iterations on the top level per Update at most (0: the top level is
   // not optimized online). HOG-Man: 3, after an insertion that raised its chi2.
