@@ -1,8 +1,7 @@
 #include "cairn/solvers/block_sparse_cholesky.h"
 
 #include <algorithm>
-#include <functional>
-#include <queue>
+#include <map>
 #include <string>
 
 #include <Eigen/Cholesky>
@@ -311,46 +310,26 @@ Eigen::MatrixXd BlockSparseCholesky::ForwardSolveGram(
     const std::vector<std::pair<int, Eigen::MatrixXd>>& rhs) const {
   const Eigen::Index k = rhs.empty() ? 0 : rhs.front().second.cols();
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(k, k);
-  if (k == 0) return gram;
-  // The rows of Y not yet solved, by elimination position, in one buffer (`slot`: each pending
-  // position's offset there, -1 none): column p of L adds only to the rows of its pattern, which
-  // lie after p, so the smallest pending position (the heap's top) is always final.
-  std::vector<Eigen::Index> slot(columns_.size(), -1);
-  std::vector<double> buffer;
-  std::priority_queue<int, std::vector<int>, std::greater<int>> heap;
-  const auto pending_rows = [&](int position) {
-    const Eigen::Index rows = block_sizes_[order_.order[position]];
-    if (slot[position] < 0) {
-      slot[position] = static_cast<Eigen::Index>(buffer.size());
-      buffer.resize(buffer.size() + rows * k, 0.0);
-      heap.push(position);
-    }
-    return rows;
-  };
+  // The rows of Y not yet solved, by elimination position: column p of L adds only to the rows
+  // of its pattern, which lie after p, so the smallest position is always final.
+  std::map<int, Eigen::MatrixXd> pending;
   for (const auto& [block, value] : rhs) {
-    const int position = position_[block];
-    const Eigen::Index rows = pending_rows(position);
-    Eigen::Map<Eigen::MatrixXd>(buffer.data() + slot[position], rows, k) += value;
+    auto [entry, inserted] = pending.try_emplace(position_[block], value);
+    if (!inserted) entry->second += value;
   }
-  Eigen::MatrixXd y, update;
-  while (!heap.empty()) {
-    const int p = heap.top();
-    heap.pop();
+  while (!pending.empty()) {
+    const int p = pending.begin()->first;
+    Eigen::MatrixXd y = std::move(pending.begin()->second);
+    pending.erase(pending.begin());
     const Column& column = columns_[p];
-    const Eigen::Index size = column.panel.cols();
-    y = Eigen::Map<const Eigen::MatrixXd>(buffer.data() + slot[p], size, k);
+    const int size = column.panel.cols();
     column.panel.topRows(size).triangularView<Eigen::Lower>().solveInPlace(y);
-    // Blocks are a vertex's tangent (a few scalars): coefficient-wise products beat the
-    // blocked GEMM's packing at these sizes.
-    gram.noalias() += y.transpose().lazyProduct(y);
-    const Eigen::Index below = column.panel.rows() - size;
-    if (below == 0) continue;
-    update.noalias() = column.panel.bottomRows(below).lazyProduct(y);
+    gram.noalias() += y.transpose() * y;
     for (size_t r = 0; r < column.rows.size(); ++r) {
       const int row = column.rows[r];
-      const Eigen::Index rows = pending_rows(row);
-      Eigen::Map<Eigen::MatrixXd>(buffer.data() + slot[row], rows, k) -=
-          update.middleRows(column.row_offsets[r] - size, rows);
+      const int rows = block_sizes_[order_.order[row]];
+      auto [entry, inserted] = pending.try_emplace(row, Eigen::MatrixXd::Zero(rows, k));
+      entry->second.noalias() -= column.panel.middleRows(column.row_offsets[r], rows) * y;
     }
   }
   return gram;

@@ -422,7 +422,8 @@ TEST(HierarchyOnline, InsertionOrderDoesNotChangeTheFinalOptimum) {
 }
 
 // HOG-Man's online settings: lazy propagation at 5 cm / 2 degrees, level-0 groups moved
-// rigidly, the new node alone refined, the top level by Gauss-Newton when its chi2 rose.
+// rigidly, the new node alone refined, the top level by Gauss-Newton when its chi2 rose, every
+// recomputed coarse edge passed on.
 HierarchyOptions HogManOnlineOptions() {
   HierarchyOptions options;
   options.propagation_translation = 0.05;
@@ -430,6 +431,7 @@ HierarchyOptions HogManOnlineOptions() {
   options.refine_moved_from_level = 1;
   options.online_refine_radius = 0;
   options.incremental_top_level = false;
+  options.coarse_factor_change = 0.0;  // every recomputed coarse edge passed on
   return options;
 }
 

@@ -57,8 +57,7 @@ class BlockSparseCholesky {
   Eigen::VectorXd Solve(const Eigen::VectorXd& b) const;
   // Y^T Y for Y = L^-1 P B, where B (Dimension() x k) is zero but in the blocks `rhs` (original
   // block index, block size x k; repeats add up): B^T A^-1 B, from a forward solve that visits
-  // only the elimination-tree paths from those blocks to the root (and clears a scratch index of
-  // NumBlocks() entries).
+  // only the elimination-tree paths from those blocks to the root.
   Eigen::MatrixXd ForwardSolveGram(const std::vector<std::pair<int, Eigen::MatrixXd>>& rhs) const;
 
   int NumBlocks() const { return static_cast<int>(block_sizes_.size()); }
