@@ -61,7 +61,8 @@ Status CoarseFactorDivergence(const FactorRegistry& registry, const Factor& curr
   // Eigenvalues of L^-1 replacement L^-T, current = L L^T: those of current^-1 replacement.
   const Eigen::MatrixXd inverse_factor =
       llt.matrixL().solve(Eigen::MatrixXd::Identity(tangent, tangent));
-  const Eigen::MatrixXd ratio = inverse_factor * replacement.information * inverse_factor.transpose();
+  const Eigen::MatrixXd ratio =
+      inverse_factor * replacement.information * inverse_factor.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(0.5 * (ratio + ratio.transpose()),
                                                              Eigen::EigenvaluesOnly);
   double information_term = 0.0;

@@ -109,9 +109,9 @@ struct PoseHierarchy::Impl {
   internal::GaussNewtonCache top_cache;
   // The online top level with HierarchyOptions::incremental_top_level: the exact incremental
   // optimizer over levels[top()], told each step only what changed (new nodes, new coarse
-  // factors, recomputed ones that moved beyond options.coarse_factor_change). Null until an Update needs it and after any change of the top's
-  // poses it does not make itself (Build, RecomputeAll, SetNodePose), when the next Update
-  // builds it again from the level.
+  // factors, recomputed ones that moved beyond options.coarse_factor_change). Null until an Update
+  // needs it and after any change of the top's poses it does not make itself (Build, RecomputeAll,
+  // SetNodePose), when the next Update builds it again from the level.
   std::unique_ptr<IncrementalOptimizer> top_engine;
   std::vector<int64_t> top_engine_keys;  // per top edge: its factor's key there, -1 none
   std::vector<Factor> top_engine_factors;  // per top edge: the factor the engine holds

@@ -70,13 +70,12 @@ level (see the C++ header). Keyword arguments set fields.)doc");
       .def_readwrite("default_group_distance", &Options::default_group_distance)
       .def_readwrite("propagation_translation", &Options::propagation_translation, "metres")
       .def_readwrite("propagation_rotation", &Options::propagation_rotation, "radians");
-  CAIRN_PY_READWRITE(options, coarse_edge_iterations, final_pass_summarizes_optimum,
-                     incremental_top_level, top_level_relinearize_threshold, coarse_factor_change,
-                     top_level_iterations, build_top_level_iterations, online_top_level_tolerance,
-                     build_rounds,
-                     online_refine_radius, online_refine_iterations, refine_moved_from_level,
-                     online_refine_max_seeds, refine_radius, refine_iterations,
-                     relative_chi2_tolerance, consistency_samples, consistency_seed);
+  CAIRN_PY_READWRITE(
+      options, coarse_edge_iterations, final_pass_summarizes_optimum, incremental_top_level,
+      top_level_relinearize_threshold, coarse_factor_change, top_level_iterations,
+      build_top_level_iterations, online_top_level_tolerance, build_rounds, online_refine_radius,
+      online_refine_iterations, refine_moved_from_level, online_refine_max_seeds, refine_radius,
+      refine_iterations, relative_chi2_tolerance, consistency_samples, consistency_seed);
   DefValidate(options, "Raises InvalidArgumentError for a field out of range.");
 
   py::class_<HierarchyStepStats> stats(m, "HierarchyStepStats",

@@ -16,7 +16,8 @@ using internal::CoarseFactorDivergence;
 
 double Divergence(const Factor& current, const Factor& replacement) {
   double divergence = -1.0;
-  const Status status = CoarseFactorDivergence(BuiltinRegistry(), current, replacement, &divergence);
+  const Status status =
+      CoarseFactorDivergence(BuiltinRegistry(), current, replacement, &divergence);
   EXPECT_TRUE(status.ok()) << status.ToString();
   return divergence;
 }
@@ -76,8 +77,8 @@ TEST(CoarseFactorDivergence, MeanAndInformationChangeTogetherWhitenWithTheReplac
   const Factor replacement = Se2Edge(0, 1, 1.3, 0.0, 0.0, 400.0, 400.0);
   EXPECT_NEAR(Divergence(current, replacement), 0.5 * (36.0 + 3.0 * (3.0 - std::log(4.0))), 1e-9);
   // Its reverse whitens with the other information: 0.5 (100 * 0.09 + 3 (1/4 - 1 + ln 4)).
-  EXPECT_NEAR(Divergence(replacement, current),
-              0.5 * (9.0 + 3.0 * (0.25 - 1.0 + std::log(4.0))), 1e-9);
+  EXPECT_NEAR(Divergence(replacement, current), 0.5 * (9.0 + 3.0 * (0.25 - 1.0 + std::log(4.0))),
+              1e-9);
 }
 
 TEST(CoarseFactorDivergence, SpatialRotationsAndPriorsInTheFactorsErrorCoordinates) {

@@ -145,12 +145,11 @@ TEST(HierarchyOnline, SmallCoarseFactorChangesAreNotPassedOn) {
     options.coarse_factor_change = threshold;
     auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
     Run result;
-    EXPECT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get(),
-                       [&](const HierarchyStepStats& stats) {
-                         result.top_updates += stats.top_level_optimized ? 1 : 0;
-                         result.coarse_edges += stats.coarse_edges_recomputed;
-                       })
-                    .ok());
+    EXPECT_TRUE(
+        Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats& stats) {
+          result.top_updates += stats.top_level_optimized ? 1 : 0;
+          result.coarse_edges += stats.coarse_edges_recomputed;
+        }).ok());
     EXPECT_TRUE(ComputeChi2(hierarchy->level(0), &result.level0_chi2).ok());
     return result;
   };
@@ -242,8 +241,8 @@ TEST(HierarchyOnline, EveryChangedCoarseEdgeReachesTheLevelAboveWithoutAThreshol
                     ASSERT_TRUE(ComputeCoarseEdge(level1, members, coarse.vertices[0],
                                                   coarse.vertices[1], 50, &fresh)
                                     .ok());
-                    double difference = (coarse.information - fresh.information).norm() /
-                                        fresh.information.norm();
+                    double difference =
+                        (coarse.information - fresh.information).norm() / fresh.information.norm();
                     for (int i = 0; i < 3; ++i) {
                       const double d = coarse.measurement[i] - fresh.measurement[i];
                       difference = std::max(difference, std::abs(i == 2 ? WrapAngle(d) : d));
