@@ -446,7 +446,7 @@ TEST(HierarchyOnline, OnlineLevel0StaysCloseToTheBatchOptimum) {
   // Without the final pass, the defaults (fine propagation thresholds, moved level-0 groups
   // refined, the exact incremental top level) keep level 0 near the optimum; HOG-Man's settings
   // leave it several times above.
-  // Measured: 300 poses 1.18x (HOG-Man's settings 2.96x), 600 poses 1.17x (2.94x).
+  // Measured: 300 poses 1.17x (HOG-Man's settings 2.96x), 600 poses 1.17x (2.94x).
   for (const auto& [poses, seed, bound] : {std::tuple{300, 9u, 1.3}, std::tuple{600, 4u, 1.3}}) {
     const PoseGraph graph = SimulatedGraph2(World::kManhattan, poses, seed);
     const double batch = BatchChi2(graph);
