@@ -67,7 +67,7 @@ struct HierarchyOptions {
   // summarizes several of them and can differ from its recomputation by their sum. 0: every
   // recomputation is passed on; infinity: none (the level above and the optimizer then keep
   // the versions they were built from or recomputed with for other reasons). 0.01 left the six
-  // replays' level-0 chi2 within 0.4% of 0's and took 3-18% off their time (docs/benchmarks.md,
+  // replays' level-0 chi2 within 0.4% of 0's and took 2-18% off their time (docs/benchmarks.md,
   // "Hierarchy (online)").
   double coarse_factor_change = 0.01;
   // Online Gauss-Newton iterations on the top level per Update at most (0: the top level is
