@@ -176,42 +176,59 @@ TEST(HierarchyOnline, SmallCoarseFactorChangesAreNotPassedOn) {
   EXPECT_GT(frozen_top.level0_chi2, 1.02 * thresholded_top.level0_chi2);
 }
 
+// How far the level-(k+1) coarse edge `coarse` is from its union's optimum recomputed from
+// scratch over level k (unions solved to convergence): the largest difference of its measurement
+// (metres, radians wrapped) and its information's relative (Frobenius) difference.
+double DifferenceFromScratch(const PoseHierarchy& hierarchy, int k, const Factor& coarse) {
+  std::vector<VertexId> members = hierarchy.GroupMembers(k, coarse.vertices[0]);
+  const std::vector<VertexId> other = hierarchy.GroupMembers(k, coarse.vertices[1]);
+  members.insert(members.end(), other.begin(), other.end());
+  Factor fresh;
+  const Status status = ComputeCoarseEdge(hierarchy.level(k), members, coarse.vertices[0],
+                                          coarse.vertices[1], 50, &fresh);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  if (!status.ok()) return std::numeric_limits<double>::infinity();
+  double difference = (coarse.information - fresh.information).norm() / fresh.information.norm();
+  for (int i = 0; i < 3; ++i) {
+    const double d = coarse.measurement[i] - fresh.measurement[i];
+    difference = std::max(difference, std::abs(i == 2 ? WrapAngle(d) : d));
+  }
+  return difference;
+}
+
+// Replays `graph` with `options` (unions solved to convergence) and compares every coarse edge of
+// level k+1 with DifferenceFromScratch after every 10th Update; `*compared` counts them. Returns
+// how many differ by more than 1e-6.
+int EdgesDifferingFromScratch(const PoseGraph& graph, HierarchyOptions options, int k,
+                              int* compared) {
+  options.coarse_edge_iterations = 50;
+  auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
+  int step = 0, differing = 0;
+  *compared = 0;
+  EXPECT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats&) {
+                if (++step % 10 != 0) return;
+                for (const Factor& coarse : hierarchy->level(k + 1).factors()) {
+                  if (coarse.vertices.size() != 2) continue;
+                  const double difference = DifferenceFromScratch(*hierarchy, k, coarse);
+                  EXPECT_FALSE(std::isnan(difference));
+                  differing += !(difference <= 1e-6);
+                  ++*compared;
+                }
+              }).ok());
+  return differing;
+}
+
 TEST(HierarchyOnline, CoarseEdgesLeftAsTheyAreEqualARecomputationFromScratch) {
   // Online, a group's coarse edges are recomputed when its inside changes, but not when a new
   // member joins it as a leaf (one edge into the group): a leaf leaves the union's marginal on
   // the representatives as it was. With the unions solved to convergence, every coarse edge after
   // every Update must equal the union's optimum computed from scratch.
-  const PoseGraph graph = SimulatedGraph2(World::kManhattan, 200, 5);
   HierarchyOptions options;
   options.levels = 2;
-  options.coarse_edge_iterations = 50;
-  auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
-  int step = 0, compared = 0;
-  ASSERT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats&) {
-                if (++step % 10 != 0) return;
-                const PoseGraph& level0 = hierarchy->level(0);
-                for (const Factor& coarse : hierarchy->level(1).factors()) {
-                  if (coarse.vertices.size() != 2) continue;
-                  std::vector<VertexId> members = hierarchy->GroupMembers(0, coarse.vertices[0]);
-                  const std::vector<VertexId> other =
-                      hierarchy->GroupMembers(0, coarse.vertices[1]);
-                  members.insert(members.end(), other.begin(), other.end());
-                  Factor fresh;
-                  ASSERT_TRUE(ComputeCoarseEdge(level0, members, coarse.vertices[0],
-                                                coarse.vertices[1], 50, &fresh)
-                                  .ok());
-                  for (int i = 0; i < 3; ++i) {
-                    const double d = coarse.measurement[i] - fresh.measurement[i];
-                    EXPECT_NEAR(i == 2 ? WrapAngle(d) : d, 0.0, 1e-6)
-                        << "step " << step << " edge " << coarse.vertices[0] << "-"
-                        << coarse.vertices[1];
-                  }
-                  EXPECT_LT((coarse.information - fresh.information).norm(),
-                            1e-6 * fresh.information.norm())
-                      << "step " << step;
-                  ++compared;
-                }
-              }).ok());
+  int compared = 0;
+  EXPECT_EQ(
+      EdgesDifferingFromScratch(SimulatedGraph2(World::kManhattan, 200, 5), options, 0, &compared),
+      0);
   EXPECT_GT(compared, 300);
 }
 
@@ -222,40 +239,13 @@ TEST(HierarchyOnline, EveryChangedCoarseEdgeReachesTheLevelAboveWithoutAThreshol
   // little, and some level-2 edges differ. Measured: 0 of 2567 comparisons (largest difference
   // 5e-9), 17 of 2567 with the default (largest 1.8 mm).
   const PoseGraph graph = SimulatedGraph2(World::kManhattan, 600, 4);
-  auto mismatches = [&](double threshold) {
-    HierarchyOptions options;
-    options.coarse_edge_iterations = 50;
-    options.coarse_factor_change = threshold;
-    auto hierarchy = MakeHierarchy(VertexKind::kSE2, options);
-    int step = 0, compared = 0, differing = 0;
-    EXPECT_TRUE(Replay(graph, IdsInOrder(graph), hierarchy.get(), [&](const HierarchyStepStats&) {
-                  if (++step % 10 != 0) return;
-                  const PoseGraph& level1 = hierarchy->level(1);
-                  for (const Factor& coarse : hierarchy->level(2).factors()) {
-                    if (coarse.vertices.size() != 2) continue;
-                    std::vector<VertexId> members = hierarchy->GroupMembers(1, coarse.vertices[0]);
-                    const std::vector<VertexId> other =
-                        hierarchy->GroupMembers(1, coarse.vertices[1]);
-                    members.insert(members.end(), other.begin(), other.end());
-                    Factor fresh;
-                    ASSERT_TRUE(ComputeCoarseEdge(level1, members, coarse.vertices[0],
-                                                  coarse.vertices[1], 50, &fresh)
-                                    .ok());
-                    double difference =
-                        (coarse.information - fresh.information).norm() / fresh.information.norm();
-                    for (int i = 0; i < 3; ++i) {
-                      const double d = coarse.measurement[i] - fresh.measurement[i];
-                      difference = std::max(difference, std::abs(i == 2 ? WrapAngle(d) : d));
-                    }
-                    differing += difference > 1e-6;
-                    ++compared;
-                  }
-                }).ok());
-    EXPECT_GT(compared, 100) << threshold;
-    return differing;
-  };
-  EXPECT_EQ(mismatches(0.0), 0);
-  EXPECT_GT(mismatches(HierarchyOptions().coarse_factor_change), 0);
+  HierarchyOptions exact;
+  exact.coarse_factor_change = 0.0;
+  int compared = 0;
+  EXPECT_EQ(EdgesDifferingFromScratch(graph, exact, 1, &compared), 0);
+  EXPECT_GT(compared, 100);
+  EXPECT_GT(EdgesDifferingFromScratch(graph, HierarchyOptions(), 1, &compared), 0);
+  EXPECT_GT(compared, 100);
 }
 
 TEST(HierarchyTopLevel, AOneLevelHierarchyIsTheExactIncrementalOptimizer) {
